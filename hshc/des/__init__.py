@@ -1,0 +1,76 @@
+"""The supervisory-control core: automata and the Ramadge-Wonham operations on them.
+
+Integer-indexed automata on numpy arrays (:class:`Automaton`), composition of many
+components in one pass, and fixpoints vectorized over whole state sets.  Imports
+only numpy; nothing above this package.
+"""
+
+from .automaton import (
+    DEFAULT_MAX_STATES,
+    AlphabetError,
+    Automaton,
+    AutomatonError,
+    DESError,
+    NoInitialStateError,
+    NondeterminismError,
+    StateLimitError,
+    UnknownEventError,
+    UnknownStateError,
+)
+from .control import (
+    Counterexample,
+    condat,
+    controllability_counterexample,
+    is_controllable,
+    is_nonblocking,
+    nonconflicting,
+    supcon,
+    supreduce,
+)
+from .ops import (
+    accessible,
+    coaccessible,
+    distinguishing_string,
+    is_sublanguage,
+    isomorphic,
+    language_equal,
+    meet,
+    minstate,
+    project,
+    selfloop,
+    sync,
+    trim,
+)
+
+__all__ = [
+    "DEFAULT_MAX_STATES",
+    "AlphabetError",
+    "Automaton",
+    "AutomatonError",
+    "Counterexample",
+    "DESError",
+    "NoInitialStateError",
+    "NondeterminismError",
+    "StateLimitError",
+    "UnknownEventError",
+    "UnknownStateError",
+    "accessible",
+    "coaccessible",
+    "condat",
+    "controllability_counterexample",
+    "distinguishing_string",
+    "is_controllable",
+    "is_nonblocking",
+    "is_sublanguage",
+    "isomorphic",
+    "language_equal",
+    "meet",
+    "minstate",
+    "nonconflicting",
+    "project",
+    "selfloop",
+    "supcon",
+    "supreduce",
+    "sync",
+    "trim",
+]

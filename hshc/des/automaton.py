@@ -286,6 +286,8 @@ class Automaton:
             dup = _duplicates(self.state_names)
             if dup:
                 raise AutomatonError(f"{nm}: duplicate state name {dup[0]!r}")
+        if n == 0 and self.initial == -1 and self.n_transitions == 0:
+            return  # the empty automaton (empty language), e.g. an empty supervisor
         if n <= 0:
             raise NoInitialStateError(f"{nm} has no states, so no initial state")
         if not 0 <= self.initial < n:
@@ -306,6 +308,23 @@ class Automaton:
                     f"{nm}: nondeterministic: state {self.state_name(s)!r} has two transitions "
                     f"on event {self.events[e]!r}"
                 )
+
+    @classmethod
+    def empty(
+        cls, name: str, events: Sequence[str], controllable: Sequence[bool],
+        observable: Sequence[bool] | None = None,
+    ) -> Automaton:
+        """The automaton with no states (empty language) over the given alphabet."""
+        z = np.empty(0, dtype=np.int64)
+        return cls.from_arrays(
+            name, events, controllable, 0, -1, np.empty(0, bool), z, z, z,
+            observable=observable, state_names=(),
+        )
+
+    @property
+    def is_empty(self) -> bool:
+        """True for the automaton with no states."""
+        return self.n_states == 0
 
     # ------------------------------------------------------------------ queries
     def __repr__(self) -> str:

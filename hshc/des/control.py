@@ -1,0 +1,394 @@
+"""Supervisory control: controllability, nonblocking, supcon, control data, reduction.
+
+References
+----------
+P. J. Ramadge and W. M. Wonham, "Supervisory control of a class of discrete event
+processes", SIAM J. Control Optim. 25(1), 1987.
+W. M. Wonham and K. Cai, *Supervisory Control of Discrete-Event Systems*, Springer, 2019.
+R. Su and W. M. Wonham, "Supervisor reduction for discrete-event systems", Discrete
+Event Dyn. Syst. 14(1), 2004.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from .automaton import DEFAULT_MAX_STATES, Automaton, DESError
+from .fixpoint import coreachable, reachable, supcon_fixpoint
+from .ops import as_components, from_exploration, trim
+from .product import Exploration, explore
+
+__all__ = [
+    "is_controllable",
+    "controllability_counterexample",
+    "Counterexample",
+    "is_nonblocking",
+    "nonconflicting",
+    "supcon",
+    "condat",
+    "supreduce",
+    "SUPREDUCE_MAX_STATES",
+]
+
+Plant = Automaton | Sequence[Automaton]
+
+#: supreduce's merging is quadratic in the supervisor size; beyond this it refuses.
+SUPREDUCE_MAX_STATES = 5_000
+
+
+@dataclass(frozen=True)
+class Counterexample:
+    """Why a specification is not controllable.
+
+    After ``string`` (accepted by plant and spec), the plant can execute the
+    uncontrollable ``event`` but the spec forbids it, in product state ``state``.
+    """
+
+    string: tuple[str, ...]
+    event: str
+    state: str
+
+    def __str__(self) -> str:
+        s = " ".join(self.string) if self.string else "ε"
+        return f"after {s} the plant can do uncontrollable {self.event!r}, the spec forbids it"
+
+
+def _spec_list(K: Plant) -> list[Automaton]:
+    return as_components(K)
+
+
+def _parents(x: Exploration) -> tuple[np.ndarray, np.ndarray]:
+    """BFS-tree parent state and event of every product state (shortest paths)."""
+    par = np.full(x.n_states, -1, dtype=np.int64)
+    pev = np.full(x.n_states, -1, dtype=np.int64)
+    d, first = np.unique(x.dst, return_index=True)  # edges are sorted by src: min src first
+    keep = d != 0
+    par[d[keep]] = x.src[first[keep]]
+    pev[d[keep]] = x.evt[first[keep]]
+    return par, pev
+
+
+def _path(x: Exploration, i: int) -> tuple[str, ...]:
+    par, pev = _parents(x)
+    out = []
+    while i > 0:
+        out.append(x.alphabet.events[pev[i]])
+        i = int(par[i])
+    return tuple(out[::-1])
+
+
+def is_controllable(G: Plant, K: Plant, *, max_states: int = DEFAULT_MAX_STATES) -> bool:
+    """Whether ``L(K)`` is controllable with respect to ``L(G)``.
+
+    ``K`` is controllable when no string of ``L(G) ∩ L(K)`` can be extended in the plant
+    by an uncontrollable event that ``K`` forbids.  A spec over fewer events than the
+    plant is self-looped with the others.
+
+    Parameters
+    ----------
+    G, K : Automaton or sequence of Automaton
+        Plant and specification (sequences are composed implicitly).
+
+    Examples
+    --------
+    >>> G = Automaton.from_lists("G", ["0", "1"], ["c", "u"],
+    ...     [("0", "c", "1"), ("1", "u", "0")], "0", ["0"], ["c"])
+    >>> K = Automaton.from_lists("K", ["0", "1"], ["c", "u"], [("0", "c", "1")], "0", ["0"])
+    >>> is_controllable(G, K)
+    False
+    """
+    return controllability_counterexample(G, K, max_states=max_states) is None
+
+
+def controllability_counterexample(
+    G: Plant, K: Plant, *, max_states: int = DEFAULT_MAX_STATES
+) -> Counterexample | None:
+    """A shortest string showing that ``K`` is not controllable w.r.t. ``G``, or None.
+
+    Examples
+    --------
+    >>> G = Automaton.from_lists("G", ["0", "1"], ["c", "u"],
+    ...     [("0", "c", "1"), ("1", "u", "0")], "0", ["0"], ["c"])
+    >>> K = Automaton.from_lists("K", ["0", "1"], ["c", "u"], [("0", "c", "1")], "0", ["0"])
+    >>> print(controllability_counterexample(G, K))
+    after c the plant can do uncontrollable 'u', the spec forbids it
+    """
+    plant, spec = as_components(G), _spec_list(K)
+    if any(a.is_empty for a in plant + spec):
+        return None
+    x = explore(plant, spec, prune_bad=True, max_states=max_states)
+    if not x.bad.any():
+        return None
+    i = int(np.flatnonzero(x.bad)[0])
+    unc = ~x.alphabet.controllable[x.blocked_evt]
+    hit = np.flatnonzero((x.blocked_src == i) & unc)
+    ev = x.alphabet.events[int(x.blocked_evt[hit[0]])]
+    names = x.state_names() if x.n_states <= 100_000 else None
+    state = names[i] if names else str(i)
+    return Counterexample(_path(x, i), ev, state)
+
+
+def is_nonblocking(A: Automaton) -> bool:
+    """Whether every reachable state of ``A`` can reach a marked state.
+
+    Examples
+    --------
+    >>> A = Automaton.from_lists("A", ["0", "1"], ["a"], [("0", "a", "1")], "0", ["0"])
+    >>> is_nonblocking(A)
+    False
+    """
+    if A.is_empty:
+        return True
+    acc = reachable(A.n_states, A.src, A.dst, np.array([A.initial]))
+    co = coreachable(A.n_states, A.src, A.dst, np.flatnonzero(A.marked & acc), allowed=acc)
+    return bool(np.array_equal(acc, co))
+
+
+def nonconflicting(*automata: Automaton, max_states: int = DEFAULT_MAX_STATES) -> bool:
+    """Whether the trimmed automata are nonconflicting: their product is nonblocking.
+
+    ``pr(Lm(S1) ∥ ... ∥ Lm(Sn)) = pr(Lm(S1)) ∥ ... ∥ pr(Lm(Sn))``; events outside an
+    automaton's alphabet are not constrained by it (synchronous product).
+
+    Examples
+    --------
+    >>> A = Automaton.from_lists("A", ["0", "1"], ["a", "b"],
+    ...     [("0", "a", "1"), ("1", "b", "0")], "0", ["0"], ["a", "b"])
+    >>> B = Automaton.from_lists("B", ["0", "1"], ["a", "b"], [("0", "a", "1")], "0", ["1"],
+    ...     ["a", "b"])
+    >>> nonconflicting(A, B)
+    False
+    """
+    parts = [trim(a) for a in automata]
+    if any(p.is_empty for p in parts):
+        return True
+    x = explore(parts, max_states=max_states)
+    acc = np.ones(x.n_states, dtype=bool)
+    co = coreachable(x.n_states, x.src, x.dst, np.flatnonzero(x.marked()))
+    return bool(np.array_equal(acc, co))
+
+
+def supcon(
+    G: Plant,
+    K: Plant,
+    name: str | None = None,
+    *,
+    max_states: int = DEFAULT_MAX_STATES,
+    state_names: bool | None = None,
+) -> Automaton:
+    """Supremal controllable nonblocking sublanguage of ``Lm(K) ∩ Lm(G)`` w.r.t. ``G``.
+
+    Parameters
+    ----------
+    G : Automaton or sequence of Automaton
+        The plant, or its components (composed on the fly, never built separately).
+    K : Automaton or sequence of Automaton
+        The specification, or several whose conjunction is meant.  A specification over
+        fewer events than the plant is self-looped with the plant's other events, as in
+        TCT; it may not use events the plant lacks.
+    name : str, optional
+        Name of the supervisor (default ``Supcon(G,K)``).
+    max_states : int
+        Limit on the explored product.
+
+    Returns
+    -------
+    Automaton
+        A trim automaton over the plant's alphabet recognizing the supremal
+        sublanguage; empty if none exists.
+
+    Raises
+    ------
+    AlphabetError
+        If the specification uses an event no plant component has.
+    StateLimitError
+        If the product grows past ``max_states``.
+
+    Notes
+    -----
+    The plant × spec product is explored breadth-first without expanding states where the
+    spec already blocks an uncontrollable plant event (no state behind them can survive),
+    then :func:`hshc.des.fixpoint.supcon_fixpoint` alternates the uncontrollable backward
+    closure and the co-reachability fixpoint (Wonham & Cai 2019, Thm 3.5.1 construction).
+
+    Examples
+    --------
+    >>> M = Automaton.from_lists("M", ["i", "b"], ["s", "f"],
+    ...     [("i", "s", "b"), ("b", "f", "i")], "i", ["i"], ["s"])
+    >>> K = Automaton.from_lists("K", ["0"], ["f"], [], "0", ["0"])  # forbid f
+    >>> supcon(M, K)
+    Automaton('Supcon(M,K)', states=1, transitions=0, events=2)
+    """
+    plant, spec = as_components(G), _spec_list(K)
+    nm = name or f"Supcon({','.join(p.name for p in plant)},{','.join(s.name for s in spec)})"
+    x = explore(plant, spec, prune_bad=True, max_states=max_states)
+    if any(a.is_empty for a in plant + spec):
+        return from_exploration(x, nm, np.zeros(x.n_states, bool))
+    alive = supcon_fixpoint(
+        x.n_states, x.src, x.evt, x.dst, ~x.alphabet.controllable, x.bad, x.marked()
+    )
+    return from_exploration(x, nm, alive, state_names=state_names)
+
+
+def condat(G: Plant, S: Automaton) -> dict[str, frozenset[str]]:
+    """Control data: for each state of supervisor ``S``, the controllable events it disables.
+
+    An event is disabled at ``S``-state ``x`` when the plant enables it in some product
+    state ``(g, x)`` reachable under supervision but ``S`` does not.  States without
+    disablements are omitted.  Uncontrollable disablements (``S`` not controllable) are
+    not listed here; see :func:`is_controllable`.
+
+    Examples
+    --------
+    >>> M = Automaton.from_lists("M", ["i", "b"], ["s", "f"],
+    ...     [("i", "s", "b"), ("b", "f", "i")], "i", ["i"], ["s"])
+    >>> S = Automaton.from_lists("S", ["x"], ["s", "f"], [], "x", ["x"], ["s"])
+    >>> condat(M, S)
+    {'x': frozenset({'s'})}
+    """
+    plant = as_components(G)
+    if S.is_empty:
+        return {}
+    x = explore(plant, [S])
+    ctrl = x.alphabet.controllable[x.blocked_evt]
+    xs = x.local_states(len(plant), x.blocked_src[ctrl])
+    evs = x.blocked_evt[ctrl]
+    out: dict[int, set[str]] = {}
+    for s, e in zip(xs.tolist(), evs.tolist(), strict=True):
+        out.setdefault(s, set()).add(x.alphabet.events[e])
+    return {S.state_name(s): frozenset(out[s]) for s in sorted(out)}
+
+
+# ---------------------------------------------------------------------- reduction
+def _control_info(plant: list[Automaton], S: Automaton):  # type: ignore[no-untyped-def]
+    """Per S-state: enabled events E, disabled events D, S-marked M, plant-marked T."""
+    x = explore(plant, [S])
+    k = len(plant)
+    n, m = S.n_states, S.n_events
+    col = np.array([x.alphabet.events.index(e) for e in S.events], dtype=np.int64)
+    inv = np.full(len(x.alphabet.events), -1, dtype=np.int64)
+    inv[col] = np.arange(m)
+    E = S.delta() >= 0
+    D = np.zeros((n, m), dtype=bool)
+    bs = x.local_states(k, x.blocked_src)
+    be = inv[x.blocked_evt]
+    ok = be >= 0
+    D[bs[ok], be[ok]] = True
+    pm = np.ones(x.n_states, dtype=bool)
+    for j in range(k):
+        pm &= x.factors[j].marked[x.local_states(j)]
+    T = np.zeros(n, dtype=bool)
+    T[x.local_states(k)[pm]] = True
+    reached = np.zeros(n, dtype=bool)
+    reached[x.local_states(k)] = True
+    return E, D, S.marked.copy(), T, reached
+
+
+def supreduce(G: Plant, S: Automaton, name: str | None = None) -> Automaton:
+    """A reduced supervisor with the same control action as ``S`` on plant ``G``.
+
+    The result ``R`` satisfies ``L(G ∥ R) = L(G ∥ S)`` and ``Lm(G ∥ R) = Lm(G ∥ S)``
+    for a controllable, nonblocking ``S``, usually with far fewer states.
+
+    Parameters
+    ----------
+    G : Automaton or sequence of Automaton
+        The plant.
+    S : Automaton
+        The supervisor (e.g. from :func:`supcon`).
+    name : str, optional
+
+    Raises
+    ------
+    DESError
+        If ``S`` has more than :data:`SUPREDUCE_MAX_STATES` states.
+
+    Notes
+    -----
+    Su & Wonham (2004): two supervisor states are *control consistent* when neither
+    enables an event the other disables and, if the plant can be marked at both, both or
+    neither is marked.  States are merged greedily in index order; merging two states
+    forces merging their successors under common events (a congruence), and a merge is
+    kept only if every forced pair is consistent.  The quotient is the reduced supervisor.
+
+    Examples
+    --------
+    >>> M = Automaton.from_lists("M", ["i", "b"], ["s", "f"],
+    ...     [("i", "s", "b"), ("b", "f", "i")], "i", ["i"], ["s"])
+    >>> supreduce(M, M).n_states
+    1
+    """
+    plant = as_components(G)
+    if S.is_empty:
+        return S if name is None else S.renamed(name)
+    if S.n_states > SUPREDUCE_MAX_STATES:
+        raise DESError(
+            f"supreduce handles supervisors up to {SUPREDUCE_MAX_STATES:,} states; "
+            f"{S.name!r} has {S.n_states:,}"
+        )
+    E, D, M, T, reached = _control_info(plant, S)
+    delta = S.delta()
+    n = S.n_states
+
+    def consistent(a: int, b: int) -> bool:
+        if (E[a] & D[b]).any() or (E[b] & D[a]).any():
+            return False
+        return not (T[a] and T[b] and M[a] != M[b])
+
+    cell = list(range(n))  # representative per state (canonical = smallest member)
+    members: dict[int, list[int]] = {i: [i] for i in range(n)}
+
+    def try_merge(i: int, j: int) -> bool:
+        c = cell.copy()
+        mem = {k: v.copy() for k, v in members.items()}
+        wait = [(i, j)]
+        while wait:
+            a, b = wait.pop()
+            ca, cb = c[a], c[b]
+            if ca == cb:
+                continue
+            for p in mem[ca]:
+                for q in mem[cb]:
+                    if not consistent(p, q):
+                        return False
+            lo, hi = min(ca, cb), max(ca, cb)
+            for q in mem[hi]:
+                c[q] = lo
+            mem[lo].extend(mem.pop(hi))
+            for e in np.flatnonzero(np.any(E[mem[lo]], axis=0)):
+                ts = {c[int(t)] for t in delta[mem[lo], e] if t >= 0}
+                if len(ts) > 1:
+                    ts_l = sorted(ts)
+                    wait.extend((ts_l[0], t) for t in ts_l[1:])
+        cell[:] = c
+        members.clear()
+        members.update(mem)
+        return True
+
+    for i in range(n):
+        if cell[i] != i or not reached[i]:
+            continue
+        for j in range(i + 1, n):
+            if cell[j] == j and reached[j]:
+                try_merge(i, j)
+    reps = sorted({cell[i] for i in range(n) if reached[i]})
+    rid = {r: k for k, r in enumerate(reps)}
+    src, evt, dst = [], [], []
+    for r in reps:
+        mem = members[r]
+        for e in np.flatnonzero(np.any(E[mem], axis=0)):
+            t = next(int(t) for t in delta[mem, e] if t >= 0)
+            if cell[t] not in rid:  # a target the plant never lets S reach
+                continue
+            src.append(rid[r])
+            evt.append(int(e))
+            dst.append(rid[cell[t]])
+    marked = [bool(M[members[r]].any()) for r in reps]
+    names = [S.state_name(r) for r in reps]
+    return Automaton.from_arrays(
+        name or f"Supreduce({S.name})", S.events, S.controllable, len(reps), rid[cell[S.initial]],
+        marked, src, evt, dst, observable=S.observable, state_names=names,
+    )

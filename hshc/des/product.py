@@ -1,0 +1,338 @@
+"""Composition of many automata in one pass, without pairwise intermediate products.
+
+A product state is a mixed-radix integer: component ``k`` contributes its local state
+times the weight ``w_k = n_0 * ... * n_{k-1}``.  Exploration is breadth-first over whole
+frontiers at once: for every event the successors of the entire frontier are computed
+with numpy from each participating component's dense transition table, so the Python
+loop runs once per (level, event), never per state.
+
+The same explorer serves ``sync`` (every component constrains its own events), ``meet``
+(every component constrains every event) and supervisor synthesis, where components are
+split into a *plant* part and a *specification* part and the explorer records the
+(state, event) pairs that the plant enables and the specification forbids.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from .automaton import (
+    DEFAULT_MAX_STATES,
+    EVT,
+    IDX,
+    AlphabetError,
+    Automaton,
+    StateLimitError,
+)
+
+__all__ = ["Alphabet", "Exploration", "align", "explore"]
+
+#: Product spaces up to this many codes use a dense code -> index table.
+DENSE_CODES = 1 << 26
+
+
+@dataclass(frozen=True)
+class Alphabet:
+    """A global alphabet shared by several automata (union, in order of first appearance)."""
+
+    events: tuple[str, ...]
+    controllable: np.ndarray
+    observable: np.ndarray
+
+    def index(self) -> dict[str, int]:
+        return {e: i for i, e in enumerate(self.events)}
+
+
+def align(
+    automata: Sequence[Automaton], *, authority: Sequence[Automaton] | None = None
+) -> Alphabet:
+    """Union alphabet of ``automata``; attributes must agree.
+
+    When ``authority`` is given (the plant components), event attributes are taken from
+    it and the other automata may disagree (a specification's own flags are ignored).
+    """
+    names: dict[str, int] = {}
+    ctrl: list[bool] = []
+    obs: list[bool] = []
+    owner: list[str] = []
+    ruling = list(authority) if authority is not None else list(automata)
+    for a in ruling:
+        for e, c, o in zip(a.events, a.controllable, a.observable, strict=True):
+            if e in names:
+                i = names[e]
+                if ctrl[i] != bool(c):
+                    raise AlphabetError(
+                        f"event {e!r} is {'controllable' if ctrl[i] else 'uncontrollable'} in "
+                        f"{owner[i]!r} but {'controllable' if c else 'uncontrollable'} in {a.name!r}"
+                    )
+                continue
+            names[e] = len(ctrl)
+            ctrl.append(bool(c))
+            obs.append(bool(o))
+            owner.append(a.name)
+    for a in automata:
+        for e, c, o in zip(a.events, a.controllable, a.observable, strict=True):
+            if e not in names:
+                names[e] = len(ctrl)
+                ctrl.append(bool(c))
+                obs.append(bool(o))
+                owner.append(a.name)
+    return Alphabet(tuple(names), np.array(ctrl, dtype=bool), np.array(obs, dtype=bool))
+
+
+@dataclass
+class Exploration:
+    """Result of :func:`explore`: the reachable product and what the spec blocked.
+
+    ``codes[i]`` is the mixed-radix code of product state ``i`` (numbered in BFS order,
+    each level sorted by code).  ``blocked_src/blocked_evt`` list the pairs where all
+    plant components enable the event but a specification component does not.
+    ``bad`` marks states where such a blocked event is uncontrollable.
+    """
+
+    alphabet: Alphabet
+    factors: list[Automaton]
+    weights: np.ndarray
+    codes: np.ndarray
+    src: np.ndarray
+    evt: np.ndarray
+    dst: np.ndarray
+    blocked_src: np.ndarray
+    blocked_evt: np.ndarray
+    bad: np.ndarray
+
+    @property
+    def n_states(self) -> int:
+        return len(self.codes)
+
+    def local_states(self, k: int, idx: np.ndarray | None = None) -> np.ndarray:
+        """Local state of factor ``k`` in product states ``idx`` (all by default)."""
+        c = self.codes if idx is None else self.codes[idx]
+        return ((c // self.weights[k]) % self.factors[k].n_states).astype(IDX)
+
+    def marked(self) -> np.ndarray:
+        """Product states marked in every factor."""
+        m = np.ones(self.n_states, dtype=bool)
+        for k, f in enumerate(self.factors):
+            m &= f.marked[self.local_states(k)]
+        return m
+
+    def state_names(self) -> tuple[str, ...]:
+        """Names ``(q1,q2,...)`` built from the factors' state names."""
+        cols = [
+            np.asarray([f.state_name(i) for i in range(f.n_states)], dtype=object)[
+                self.local_states(k)
+            ]
+            for k, f in enumerate(self.factors)
+        ]
+        if len(cols) == 1:
+            return tuple(str(x) for x in cols[0])
+        return tuple("(" + ",".join(t) + ")" for t in zip(*cols, strict=True))
+
+
+def _global_tables(factors: Sequence[Automaton], alpha: Alphabet) -> list[np.ndarray]:
+    """Per factor, a dense (n_k, m_global) table: target or -1 (also -1 off its alphabet)."""
+    gidx = alpha.index()
+    tables = []
+    for f in factors:
+        tb = np.full((f.n_states, len(alpha.events)), -1, dtype=np.int64)
+        emap = np.array([gidx[e] for e in f.events], dtype=np.int64)
+        if f.n_transitions:
+            tb[f.src, emap[f.evt]] = f.dst
+        tables.append(tb)
+    return tables
+
+
+def _participants(factors: Sequence[Automaton], alpha: Alphabet) -> list[list[int]]:
+    owns = [f.event_set for f in factors]
+    return [[k for k, s in enumerate(owns) if e in s] for e in alpha.events]
+
+
+class _Index:
+    """Code -> state index: a dense table for small spaces, sorted arrays otherwise."""
+
+    def __init__(self, space: int):
+        self.dense = space <= DENSE_CODES
+        if self.dense:
+            self.table = np.full(space, -1, dtype=np.int64)
+        else:
+            self.keys = np.empty(0, dtype=np.int64)
+            self.vals = np.empty(0, dtype=np.int64)
+
+    def lookup(self, codes: np.ndarray) -> np.ndarray:
+        if self.dense:
+            return self.table[codes]
+        pos = np.searchsorted(self.keys, codes)
+        pos[pos >= len(self.keys)] = 0
+        hit = len(self.keys) > 0
+        out = np.full(len(codes), -1, dtype=np.int64)
+        if hit:
+            ok = self.keys[pos] == codes
+            out[ok] = self.vals[pos[ok]]
+        return out
+
+    def add(self, codes: np.ndarray, first: int) -> None:
+        ids = np.arange(first, first + len(codes), dtype=np.int64)
+        if self.dense:
+            self.table[codes] = ids
+            return
+        keys = np.concatenate([self.keys, codes])
+        vals = np.concatenate([self.vals, ids])
+        order = np.argsort(keys, kind="stable")
+        self.keys, self.vals = keys[order], vals[order]
+
+
+def _radix(factors: Sequence[Automaton]) -> tuple[np.ndarray, int]:
+    weights = np.ones(len(factors), dtype=np.int64)
+    space = 1
+    for k, f in enumerate(factors):
+        weights[k] = space
+        space *= max(f.n_states, 1)
+        if space >= 1 << 62:
+            raise StateLimitError(
+                f"the product of {len(factors)} components has more than 2^62 state "
+                "combinations; compose in smaller groups"
+            )
+    return weights, space
+
+
+def explore(
+    plant: Sequence[Automaton],
+    spec: Sequence[Automaton] = (),
+    *,
+    meet: bool = False,
+    prune_bad: bool = False,
+    max_states: int = DEFAULT_MAX_STATES,
+    alphabet: Alphabet | None = None,
+) -> Exploration:
+    """Breadth-first exploration of the product of ``plant`` and ``spec`` components.
+
+    Parameters
+    ----------
+    plant, spec : sequence of Automaton
+        An event occurs when every plant component that has it enables it (every plant
+        component, with ``meet=True``) and every spec component that has it enables it.
+        Events only the spec knows are rejected.
+    prune_bad : bool
+        Do not expand states where an uncontrollable plant event is blocked by the spec
+        (they can never belong to a controllable sublanguage).
+    max_states : int
+        Stop with :class:`StateLimitError` once more states than this are reached.
+
+    Returns
+    -------
+    Exploration
+    """
+    plant, spec = list(plant), list(spec)
+    factors = plant + spec
+    alpha = alphabet or align(factors, authority=plant if spec else None)
+    plant_events = set().union(*(p.event_set for p in plant))
+    foreign = [e for s in spec for e in s.events if e not in plant_events]
+    if foreign:
+        raise AlphabetError(
+            f"specification uses event {foreign[0]!r} that no plant component has"
+        )
+    tables = _global_tables(factors, alpha)
+    if meet:
+        part = [list(range(len(plant)))] * len(alpha.events)
+    else:
+        part = _participants(plant, alpha)
+    spart = [[len(plant) + k for k in ks] for ks in _participants(spec, alpha)]
+    weights, space = _radix(factors)
+    init = int(sum(int(f.initial) * int(w) for f, w in zip(factors, weights, strict=True)))
+    index = _Index(space)
+    index.add(np.array([init], dtype=np.int64), 0)
+    uncontrollable = ~alpha.controllable
+
+    levels_codes = [np.array([init], dtype=np.int64)]
+    out_s: list[np.ndarray] = []
+    out_e: list[np.ndarray] = []
+    out_d: list[np.ndarray] = []
+    blk_s: list[np.ndarray] = []
+    blk_e: list[np.ndarray] = []
+    bad_parts: list[np.ndarray] = []
+    frontier = levels_codes[0]
+    first, n = 0, 1
+    m = len(alpha.events)
+    while len(frontier):
+        digits = [(frontier // weights[k]) % max(f.n_states, 1) for k, f in enumerate(factors)]
+        bad = np.zeros(len(frontier), dtype=bool)
+        lvl_s, lvl_e, lvl_c = [], [], []
+        for e in range(m):
+            pk, sk = part[e], spart[e]
+            if not pk:
+                continue
+            ok = None
+            delta = np.zeros(len(frontier), dtype=np.int64)
+            for k in pk:
+                t = tables[k][digits[k], e]
+                d = t >= 0
+                ok = d if ok is None else ok & d
+                delta += (t - digits[k]) * weights[k]
+            if sk:
+                sok = None
+                for k in sk:
+                    t = tables[k][digits[k], e]
+                    d = t >= 0
+                    sok = d if sok is None else sok & d
+                    delta += (t - digits[k]) * weights[k]
+                blocked = ok & ~sok
+                if blocked.any():
+                    bi = np.flatnonzero(blocked)
+                    blk_s.append(bi + first)
+                    blk_e.append(np.full(len(bi), e, dtype=EVT))
+                    if uncontrollable[e]:
+                        bad |= blocked
+                ok = ok & sok
+            sel = np.flatnonzero(ok)
+            if len(sel):
+                lvl_s.append(sel)
+                lvl_e.append(np.full(len(sel), e, dtype=EVT))
+                lvl_c.append(frontier[sel] + delta[sel])
+        bad_parts.append(bad)
+        if not lvl_s:
+            break
+        s = np.concatenate(lvl_s)
+        ev = np.concatenate(lvl_e)
+        c = np.concatenate(lvl_c)
+        if prune_bad and bad.any():
+            keep = ~bad[s]
+            s, ev, c = s[keep], ev[keep], c[keep]
+        order = np.argsort(s.astype(np.int64) * m + ev, kind="stable")
+        s, ev, c = s[order], ev[order], c[order]
+        idx = index.lookup(c)
+        new = idx < 0
+        frontier = np.unique(c[new])
+        if n + len(frontier) > max_states:
+            raise StateLimitError(
+                f"composition stopped at {n + len(frontier):,} states (limit max_states="
+                f"{max_states:,}); raise the limit or reduce the model"
+            )
+        index.add(frontier, n)
+        if new.any():
+            idx[new] = index.lookup(c[new])
+        out_s.append((s + first).astype(IDX))
+        out_e.append(ev)
+        out_d.append(idx.astype(IDX))
+        first = n
+        n += len(frontier)
+        levels_codes.append(frontier)
+
+    def cat(parts: list[np.ndarray], dtype: type) -> np.ndarray:
+        return np.concatenate(parts).astype(dtype, copy=False) if parts else np.empty(0, dtype)
+
+    return Exploration(
+        alphabet=alpha,
+        factors=factors,
+        weights=weights,
+        codes=np.concatenate(levels_codes),
+        src=cat(out_s, IDX),
+        evt=cat(out_e, EVT),
+        dst=cat(out_d, IDX),
+        blocked_src=cat(blk_s, IDX),
+        blocked_evt=cat(blk_e, EVT),
+        bad=cat(bad_parts, bool),
+    )
