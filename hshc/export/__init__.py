@@ -1,0 +1,24 @@
+"""Writers and readers at the edge of the pipeline.
+
+:mod:`~hshc.export.gen` reads and writes libFAUDES ``.gen`` files,
+:mod:`~hshc.export.ads` TCT ``.ADS`` files, and :mod:`~hshc.export.dot` draws an
+automaton (optionally with a supervisor's disabled events) as Graphviz DOT text.
+"""
+
+from hshc.export.ads import AdsFormatError, read_ads, save_ads, write_ads
+from hshc.export.dot import DotRenderError, render, to_dot
+from hshc.export.gen import GenFormatError, read_gen, save_gen, write_gen
+
+__all__ = [
+    "AdsFormatError",
+    "DotRenderError",
+    "GenFormatError",
+    "read_ads",
+    "read_gen",
+    "render",
+    "save_ads",
+    "save_gen",
+    "to_dot",
+    "write_ads",
+    "write_gen",
+]

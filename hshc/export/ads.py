@@ -1,0 +1,403 @@
+"""Read and write TCT ``.ADS`` files (the ASCII DES description TCT reads and writes).
+
+An ADS file is line based.  Lines starting with ``#`` are comments; the first other
+line is the DES name; then come four sections, each opened by a header line::
+
+    State size (State set will be (0,1....,size-1)):   one integer n
+    Marker states:                                      state numbers, or * for all
+    Vocal states:                                       "state output" pairs
+    Transitions:                                        "source event target" triples
+
+States are ``0..n-1`` with initial state ``0``.  Events are integers: odd ones are
+controllable, even ones uncontrollable.
+
+TCT has no names for events or states, so :func:`write_ads` keeps them in comment
+lines that TCT ignores (the *hshc comment convention*)::
+
+    # hshc: name = "robot arm"
+    # hshc: event 1 = "take_off"
+    # hshc: event 0 = "land"
+    # hshc: unobservable 0
+    # hshc: state 0 = "A1"
+
+Names are JSON strings, so any name survives.  :func:`read_ads` restores names from
+these comments; without them, events are named by their numbers and states have no
+names.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from hshc.des.automaton import Automaton, DESError
+from hshc.export.gen import _atomic_write
+
+__all__ = ["AdsFormatError", "read_ads", "write_ads", "save_ads", "tct_event_numbers"]
+
+
+class AdsFormatError(DESError):
+    """A TCT ADS text is malformed; the message starts with ``source:line:column:``."""
+
+
+_HEADERS = {
+    "size": "State size (State set will be (0,1....,size-1)):",
+    "marker": "Marker states:",
+    "vocal": "Vocal states:",
+    "trans": "Transitions:",
+}
+_PREFIX = {"size": "State size", "marker": "Marker states", "vocal": "Vocal states",
+           "trans": "Transitions"}
+_HSHC = re.compile(r"#\s*hshc:\s*(\w+)\s*(.*)$")
+_WORD = re.compile(r"\S+")
+
+
+def tct_event_numbers(A: Automaton) -> list[int]:
+    """TCT event numbers: the k-th controllable event is ``2k+1``, the k-th uncontrollable ``2k``.
+
+    Examples
+    --------
+    >>> A = Automaton.from_lists("M", ["0"], ["s", "f", "b", "r"], [], "0",
+    ...                          controllable=["s", "r"])
+    >>> tct_event_numbers(A)
+    [1, 0, 2, 3]
+    """
+    out, odd, even = [], 1, 0
+    for c in A.controllable:
+        if c:
+            out.append(odd)
+            odd += 2
+        else:
+            out.append(even)
+            even += 2
+    return out
+
+
+def write_ads(A: Automaton) -> str:
+    """The TCT ADS text of ``A``, with names kept in ``# hshc:`` comments.
+
+    The initial state becomes TCT state 0; the other states follow in index order.
+
+    Parameters
+    ----------
+    A : Automaton
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> A = Automaton.from_lists("M", ["idle", "busy"], ["s", "f"],
+    ...     [("idle", "s", "busy"), ("busy", "f", "idle")], "idle", ["idle"], ["s"])
+    >>> print(write_ads(A))
+    # CTCT ADS auto-generated
+    # hshc: name = "M"
+    # hshc: event 1 = "s"
+    # hshc: event 0 = "f"
+    # hshc: state 0 = "idle"
+    # hshc: state 1 = "busy"
+    <BLANKLINE>
+    M
+    <BLANKLINE>
+    State size (State set will be (0,1....,size-1)):
+    # <-- Enter state size, in range 0 to 2000000, on line below.
+    2
+    <BLANKLINE>
+    Marker states:
+    # <-- Enter marker states, one per line.
+    # To mark all states, enter *.
+    # If no marker states, leave line blank.
+    # End marker list with blank line.
+    0
+    <BLANKLINE>
+    Vocal states:
+    # <-- Enter vocal output states, one per line.
+    # Format: State  Vocal_Output.  Vocal_Output in range 10 to 99.
+    # Example: 0 10
+    # If no vocal states, leave line blank.
+    # End vocal list with blank line.
+    <BLANKLINE>
+    Transitions:
+    # <-- Enter transition triple, one per line.
+    # Format: Exit_(Source)_State  Transition_Label  Entrance_(Target)_State.
+    # Transition_Label in range 0 to 9999.
+    # Example: 2 0 1 (for transition labeled 0 from state 2 to state 1).
+    0 1 1
+    1 0 0
+    <BLANKLINE>
+    """
+    num = tct_event_numbers(A)
+    order = [A.initial] + [i for i in range(A.n_states) if i != A.initial]
+    tct = {s: k for k, s in enumerate(order)}
+    lines = ["# CTCT ADS auto-generated", f"# hshc: name = {json.dumps(A.name)}"]
+    lines += [f"# hshc: event {k} = {json.dumps(e)}" for k, e in zip(num, A.events, strict=True)]
+    unobs = [str(k) for k, o in zip(num, A.observable, strict=True) if not o]
+    if unobs:
+        lines.append(f"# hshc: unobservable {' '.join(unobs)}")
+    if A.state_names is not None:
+        names = A.state_names
+        lines += [f"# hshc: state {k} = {json.dumps(names[s])}" for k, s in enumerate(order)]
+    name_line = re.sub(r"\s+", "_", A.name.strip()) or "DES"
+    marked = sorted(tct[int(i)] for i in np.flatnonzero(A.marked))
+    trans = sorted((tct[int(a)], num[int(e)], tct[int(b)])
+                   for a, e, b in zip(A.src, A.evt, A.dst, strict=True))
+    lines += [
+        "", name_line, "",
+        _HEADERS["size"],
+        "# <-- Enter state size, in range 0 to 2000000, on line below.",
+        str(A.n_states), "",
+        _HEADERS["marker"],
+        "# <-- Enter marker states, one per line.",
+        "# To mark all states, enter *.",
+        "# If no marker states, leave line blank.",
+        "# End marker list with blank line.",
+        *(str(k) for k in marked), "",
+        _HEADERS["vocal"],
+        "# <-- Enter vocal output states, one per line.",
+        "# Format: State  Vocal_Output.  Vocal_Output in range 10 to 99.",
+        "# Example: 0 10",
+        "# If no vocal states, leave line blank.",
+        "# End vocal list with blank line.", "",
+        _HEADERS["trans"],
+        "# <-- Enter transition triple, one per line.",
+        "# Format: Exit_(Source)_State  Transition_Label  Entrance_(Target)_State.",
+        "# Transition_Label in range 0 to 9999.",
+        "# Example: 2 0 1 (for transition labeled 0 from state 2 to state 1).",
+        *(f"{a} {e} {b}" for a, e, b in trans), "",
+    ]
+    return "\n".join(lines)
+
+
+def save_ads(A: Automaton, path: str | os.PathLike[str]) -> None:
+    """Write :func:`write_ads` of ``A`` to ``path`` atomically (temp file + rename)."""
+    _atomic_write(Path(path), write_ads(A))
+
+
+# --------------------------------------------------------------------------- reading
+@dataclass
+class _Parsed:
+    name: str | None = None
+    size: int | None = None
+    marked: list[int] = field(default_factory=list)
+    all_marked: bool = False
+    trans: list[tuple[int, int, int, int, int]] = field(default_factory=list)  # +line, col
+    ev_names: dict[int, str] = field(default_factory=dict)
+    unobs: set[int] = field(default_factory=set)
+    st_names: dict[int, str] = field(default_factory=dict)
+    hshc_name: str | None = None
+
+
+class _Reader:
+    def __init__(self, text: str, source: str) -> None:
+        self.lines = text.splitlines()
+        self.source = source
+        self.p = _Parsed()
+
+    def error(self, line: int, col: int, msg: str) -> AdsFormatError:
+        return AdsFormatError(f"{self.source}:{line}:{col}: {msg}")
+
+    def ints(self, no: int, text: str, count: int | None, what: str) -> list[tuple[int, int]]:
+        words = list(_WORD.finditer(text))
+        if count is not None and len(words) != count:
+            col = words[count].start() + 1 if len(words) > count else len(text) + 1
+            found = repr(words[count].group()) if len(words) > count else "end of line"
+            raise self.error(no, col, f"expected {what}, found {found}")
+        out = []
+        for w in words:
+            if not re.fullmatch(r"-?[0-9]+", w.group()):
+                raise self.error(no, w.start() + 1, f"expected {what}, found {w.group()!r}")
+            out.append((int(w.group()), w.start() + 1))
+        return out
+
+    def comment(self, no: int, line: str) -> None:
+        m = _HSHC.match(line.strip())
+        if not m:
+            return
+        key, rest = m.group(1), m.group(2)
+        col = line.index(rest) + 1 if rest else len(line) + 1
+        if key == "name":
+            self.p.hshc_name = self.json_name(no, col, rest.removeprefix("=").strip())
+        elif key in ("event", "state"):
+            mm = re.fullmatch(r"(-?[0-9]+)\s*=\s*(.*)", rest)
+            if not mm:
+                raise self.error(no, col, f"expected '# hshc: {key} <number> = \"<name>\"'")
+            k = int(mm.group(1))
+            table = self.p.ev_names if key == "event" else self.p.st_names
+            if k in table:
+                raise self.error(no, col, f"{key} {k} is named twice")
+            nm = self.json_name(no, line.index(mm.group(2), col - 1) + 1, mm.group(2))
+            if nm in table.values():
+                raise self.error(no, col, f"duplicate {key} name {nm!r}")
+            table[k] = nm
+        elif key == "unobservable":
+            self.p.unobs |= {k for k, _ in self.ints(no, rest, None, "an event number")}
+
+    def json_name(self, no: int, col: int, text: str) -> str:
+        try:
+            v = json.loads(text)
+        except json.JSONDecodeError:
+            v = None
+        if not isinstance(v, str):
+            raise self.error(no, col, f"expected a JSON string name, found {text!r}")
+        return v
+
+    def parse(self) -> _Parsed:
+        section = None
+        for no, raw in enumerate(self.lines, start=1):
+            line = raw.rstrip()
+            if line.lstrip().startswith("#"):
+                self.comment(no, line)
+                continue
+            if not line.strip():
+                continue
+            hdr = next((k for k, h in _PREFIX.items() if line.strip().startswith(h)), None)
+            if hdr is not None:
+                self.header(no, hdr, section)
+                section = hdr
+                continue
+            if section is None:
+                if self.p.name is not None:
+                    raise self.error(no, 1, f"expected {_HEADERS['size']!r}, found {line!r}")
+                self.p.name = line.strip()
+            else:
+                self.body(no, section, line)
+        if self.p.size is None:
+            raise self.error(len(self.lines) + 1, 1, "expected the state size section, "
+                             "found end of file")
+        return self.p
+
+    def header(self, no: int, hdr: str, section: str | None) -> None:
+        order = list(_HEADERS)
+        expected = order[0] if section is None else (
+            order[order.index(section) + 1] if section != "trans" else None)
+        if hdr != expected:
+            want = "end of file" if expected is None else repr(_HEADERS[expected])
+            raise self.error(no, 1, f"expected {want}, found {_HEADERS[hdr]!r}")
+        if section == "size" and self.p.size is None:
+            raise self.error(no, 1, "expected the state size, found " + repr(_HEADERS[hdr]))
+
+    def body(self, no: int, section: str, line: str) -> None:
+        p = self.p
+        if section == "size":
+            if p.size is not None:
+                raise self.error(no, 1, f"expected {_HEADERS['marker']!r}, found {line!r}")
+            (n, col), = self.ints(no, line, 1, "the state size (one integer)")
+            if n <= 0:
+                raise self.error(no, col, f"state size must be at least 1, found {n}")
+            p.size = n
+        elif section == "marker":
+            if line.strip() == "*":
+                p.all_marked = True
+                return
+            for k, col in self.ints(no, line, None, "a marker state or *"):
+                self.check_state(no, col, k)
+                p.marked.append(k)
+        elif section == "vocal":
+            (k, col), (v, vcol) = self.ints(no, line, 2, "'state vocal_output'")
+            self.check_state(no, col, k)
+        else:
+            (a, ca), (e, ce), (b, cb) = self.ints(no, line, 3, "'source event target'")
+            self.check_state(no, ca, a)
+            self.check_state(no, cb, b)
+            if not 0 <= e <= 9999:
+                raise self.error(no, ce, f"event label must be in 0..9999, found {e}")
+            p.trans.append((a, e, b, no, ca))
+
+    def check_state(self, no: int, col: int, k: int) -> None:
+        assert self.p.size is not None  # the size section comes first
+        if not 0 <= k < self.p.size:
+            raise self.error(no, col, f"state {k} is out of range 0..{self.p.size - 1}")
+
+
+def read_ads(path_or_text: str | os.PathLike[str]) -> Automaton:
+    """Read a TCT ADS file.
+
+    Parameters
+    ----------
+    path_or_text : str or path-like
+        A path, or the text itself (any ``str`` containing a newline is taken as text).
+
+    Returns
+    -------
+    Automaton
+        States ``0..n-1`` with initial state 0.  Events are the ones named in
+        ``# hshc: event`` comments (in comment order) followed by the others used in
+        transitions (by number); an event without a name comment is named by its
+        number.  Odd events are controllable.  States are named only if the file
+        carries ``# hshc: state`` comments.
+
+    Raises
+    ------
+    AdsFormatError
+        ``source:line:column: what was expected`` for a malformed file or a
+        nondeterministic transition.
+
+    Examples
+    --------
+    >>> text = '''G
+    ... State size (State set will be (0,1....,size-1)):
+    ... 2
+    ... Marker states:
+    ... 0
+    ... Vocal states:
+    ... Transitions:
+    ... 0 11 1
+    ... 1 10 0
+    ... '''
+    >>> G = read_ads(text)
+    >>> G, G.events, sorted(G.controllable_events)
+    (Automaton('G', states=2, transitions=2, events=2), ('10', '11'), ['11'])
+    >>> read_ads(text.replace("1 10 0", "1 10 7"))
+    Traceback (most recent call last):
+    ...
+    hshc.export.ads.AdsFormatError: <string>:9:6: state 7 is out of range 0..1
+    """
+    if isinstance(path_or_text, os.PathLike) or "\n" not in path_or_text:
+        path = Path(path_or_text)
+        text, source = path.read_text(encoding="utf-8", errors="replace"), str(path)
+    else:
+        text, source = path_or_text, "<string>"
+    r = _Reader(text, source)
+    p = r.parse()
+    assert p.size is not None  # parse() checks it
+    used = sorted({e for _, e, _, _, _ in p.trans} - set(p.ev_names))
+    numbers = list(p.ev_names) + used
+    names = [p.ev_names.get(k, str(k)) for k in numbers]
+    if len(set(names)) != len(names):
+        dup = next(x for x in names if names.count(x) > 1)
+        raise r.error(1, 1, f"event name {dup!r} is used by a named and a numbered event")
+    eidx = {k: j for j, k in enumerate(numbers)}
+    seen: dict[tuple[int, int], int] = {}
+    src, evt, dst = [], [], []
+    for a, e, b, no, col in p.trans:
+        key = (a, eidx[e])
+        if key in seen:
+            if seen[key] != b:
+                raise r.error(no, col, f"nondeterministic: state {a} has two transitions on "
+                              f"event {e} (to {seen[key]} and to {b})")
+            continue
+        seen[key] = b
+        src.append(a)
+        evt.append(eidx[e])
+        dst.append(b)
+    marked = np.zeros(p.size, dtype=bool)
+    marked[p.marked] = True
+    if p.all_marked:
+        marked[:] = True
+    state_names = None
+    if p.st_names:
+        state_names = [p.st_names.get(k, str(k)) for k in range(p.size)]
+        if len(set(state_names)) != p.size:
+            raise r.error(1, 1, "state names from '# hshc: state' comments clash with numbers")
+    return Automaton.from_arrays(
+        p.hshc_name if p.hshc_name is not None else (p.name or "DES"),
+        names, np.array([k % 2 == 1 for k in numbers], dtype=bool), p.size, 0, marked,
+        src, evt, dst, observable=np.array([k not in p.unobs for k in numbers], dtype=bool),
+        state_names=state_names,
+    )

@@ -1,0 +1,170 @@
+"""Draw automata as Graphviz DOT text, and render that text with the ``dot`` binary.
+
+:func:`to_dot` is a pure function: the same automaton always gives the same bytes
+(edges sorted by source, target and kind; no timestamps), so drawings diff cleanly.
+:func:`render` is the only place that needs Graphviz installed.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+
+from hshc.des.automaton import Automaton
+
+__all__ = ["DotRenderError", "to_dot", "render"]
+
+
+class DotRenderError(RuntimeError):
+    """Graphviz is missing or failed to render a drawing."""
+
+
+def _q(s: str) -> str:
+    """A DOT double-quoted string."""
+    return '"' + s.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
+
+
+def _disabled_notes(
+    A: Automaton, disabled: Mapping[str, Iterable[str]]
+) -> list[str]:
+    lines: list[str] = []
+    rows: list[tuple[int, list[str]]] = []
+    for state, events in disabled.items():
+        i = A.state_index(state)  # raises UnknownStateError
+        evs = sorted(set(events), key=lambda e: (A.event_index(e), e))
+        if evs:
+            rows.append((i, evs))
+    for i, evs in sorted(rows):
+        label = "\n".join(f"\u2715 {e}" for e in evs)
+        lines.append(f"  d{i} [shape=plaintext, fontcolor=red, label={_q(label)}];")
+        lines.append(f"  s{i} -> d{i} [color=red, style=dotted, arrowhead=none];")
+    return lines
+
+
+def to_dot(
+    A: Automaton,
+    *,
+    disabled: Mapping[str, Iterable[str]] | None = None,
+    title: str | None = None,
+) -> str:
+    """Graphviz DOT text of an automaton.
+
+    Parameters
+    ----------
+    A : Automaton
+    disabled : mapping of state name to event names, optional
+        Events a supervisor disables in each state (e.g. from ``condat``); drawn as a
+        red note attached to the state by a red dotted line.
+    title : str, optional
+        Graph label; the automaton name by default.
+
+    Returns
+    -------
+    str
+        DOT text.  Nodes are ``s0..s{n-1}`` labelled with the state names; the initial
+        state has an arrow from an invisible node; marked states are double circles.
+        Transitions between the same two states are merged into one edge whose label
+        lists the events (in alphabet order), one edge for the controllable events
+        (solid) and one for the uncontrollable ones (dashed).
+
+    Raises
+    ------
+    UnknownStateError, UnknownEventError
+        ``disabled`` names a state or event the automaton does not have.
+
+    Examples
+    --------
+    >>> A = Automaton.from_lists("M", ["idle", "busy"], ["s", "f", "b"],
+    ...     [("idle", "s", "busy"), ("busy", "f", "idle"), ("busy", "b", "idle")],
+    ...     "idle", ["idle"], ["s"])
+    >>> print(to_dot(A, disabled={"idle": {"s"}}))
+    digraph "M" {
+      rankdir=LR;
+      label="M";
+      labelloc=t;
+      node [shape=circle];
+      init [shape=point, style=invis];
+      init -> s0;
+      s0 [label="idle", shape=doublecircle];
+      s1 [label="busy"];
+      s0 -> s1 [label="s"];
+      s1 -> s0 [label="f, b", style=dashed];
+      d0 [shape=plaintext, fontcolor=red, label="✕ s"];
+      s0 -> d0 [color=red, style=dotted, arrowhead=none];
+    }
+    <BLANKLINE>
+    """
+    lines = [
+        f"digraph {_q(A.name)} {{",
+        "  rankdir=LR;",
+        f"  label={_q(A.name if title is None else title)};",
+        "  labelloc=t;",
+        "  node [shape=circle];",
+        "  init [shape=point, style=invis];",
+        f"  init -> s{A.initial};",
+    ]
+    for i in range(A.n_states):
+        shape = ", shape=doublecircle" if A.marked[i] else ""
+        lines.append(f"  s{i} [label={_q(A.state_name(i))}{shape}];")
+    edges: dict[tuple[int, int, bool], list[str]] = {}
+    for a, e, b in zip(A.src, A.evt, A.dst, strict=True):
+        edges.setdefault((int(a), int(b), not A.controllable[e]), []).append(A.events[e])
+    for (a, b, unctrl), evs in sorted(edges.items()):
+        style = ", style=dashed" if unctrl else ""
+        lines.append(f"  s{a} -> s{b} [label={_q(', '.join(evs))}{style}];")
+    if disabled:
+        lines += _disabled_notes(A, disabled)
+    lines.append("}")
+    return "\n".join(lines) + "\n"
+
+
+def render(dot_text: str, fmt: str, out_path: str | os.PathLike[str]) -> Path:
+    """Render DOT text with Graphviz's ``dot`` to ``out_path`` in format ``fmt``.
+
+    Parameters
+    ----------
+    dot_text : str
+        DOT text, e.g. from :func:`to_dot`.
+    fmt : str
+        Any Graphviz output format (``"svg"``, ``"png"``, ``"pdf"``...).
+    out_path : path-like
+        File to write.
+
+    Returns
+    -------
+    pathlib.Path
+        ``out_path``.
+
+    Raises
+    ------
+    DotRenderError
+        The ``dot`` binary is not installed, or it rejected the input.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> out = pathlib.Path(tempfile.mkdtemp()) / "g.svg"
+    >>> render('digraph { a -> b; }', "svg", out).read_text().count("<svg")  # doctest: +SKIP
+    1
+    """
+    exe = shutil.which("dot")
+    if exe is None:
+        raise DotRenderError(
+            "Graphviz's 'dot' program was not found on PATH; install graphviz "
+            "(e.g. 'apt-get install graphviz' or 'brew install graphviz')"
+        )
+    out = Path(out_path)
+    proc = subprocess.run(
+        [exe, f"-T{fmt}", "-o", str(out)], input=dot_text.encode("utf-8"),
+        capture_output=True, check=False,
+    )
+    if proc.returncode != 0:
+        raise DotRenderError(
+            f"dot -T{fmt} failed (exit {proc.returncode}): "
+            f"{proc.stderr.decode('utf-8', 'replace').strip()}"
+        )
+    return out
+

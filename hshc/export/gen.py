@@ -1,0 +1,638 @@
+"""Read and write libFAUDES ``.gen`` files (the generator token format).
+
+The format is the one ``faudes.Generator.Write()`` and ``faudes.System.Write()``
+produce: a ``<Generator name="..." ftype="System">`` element holding the sections
+``<Alphabet>``, ``<States>``, ``<TransRel>``, ``<InitStates>`` and ``<MarkedStates>``.
+Event attributes follow the event as an option token: ``+C+`` controllable, ``+o+``
+unobservable, ``+Co+`` both (``+F+`` forcible and ``+A+`` high-level are read and
+ignored).  States are either anonymous (an integer index) or named (a symbol,
+optionally with an explicit index ``name#7``); ``<Consecutive> a b </Consecutive>``
+stands for the anonymous states ``a..b``.  ``%`` starts a comment that runs to the end
+of the line.  Symbols whose first character is not a letter are double-quoted, and
+``&``, ``<``, ``>`` are written as XML entities.
+
+:func:`write_gen` returns the same bytes libFAUDES writes for the same system (layout,
+statistics comment and all), so a ``.gen`` file diffs cleanly against one saved by
+libFAUDES.  The older layout with a bare name string after ``<Generator>`` is read too.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from hshc.des.automaton import Automaton, DESError
+
+__all__ = ["GenFormatError", "read_gen", "write_gen", "save_gen"]
+
+
+class GenFormatError(DESError):
+    """A ``.gen`` text is malformed, or an automaton cannot be written as one.
+
+    Read errors start with ``source:line:column:`` of the offending token.
+    """
+
+
+# --------------------------------------------------------------------------- tokens
+_ENTITY = re.compile(r"&(lt|gt|amp|quot|apos|#[0-9]+|#x[0-9a-fA-F]+);")
+_ENTITIES = {"lt": "<", "gt": ">", "amp": "&", "quot": '"', "apos": "'"}
+_INT = re.compile(r"[0-9]+")
+_NUMBER = re.compile(r"[-+]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)?|0x[0-9a-fA-F]+")
+_ATTR = re.compile(r'\s*([A-Za-z_][\w.-]*)\s*=\s*"([^"]*)"')
+
+
+def _unescape(s: str) -> str:
+    def sub(m: re.Match[str]) -> str:
+        k = m.group(1)
+        if k.startswith("#x"):
+            return chr(int(k[2:], 16))
+        if k.startswith("#"):
+            return chr(int(k[1:]))
+        return _ENTITIES[k]
+
+    return _ENTITY.sub(sub, s)
+
+
+@dataclass(frozen=True)
+class _Tok:
+    kind: str  # "begin", "end", "option", "string", "int", "number", "eof"
+    value: str
+    line: int
+    col: int
+    quoted: bool = False
+    attrs: dict[str, str] = field(default_factory=dict)
+
+    def describe(self) -> str:
+        if self.kind == "begin":
+            return f"<{self.value}>"
+        if self.kind == "end":
+            return f"</{self.value}>"
+        if self.kind == "eof":
+            return "end of file"
+        if self.kind == "option":
+            return f"option +{self.value}+"
+        if self.kind == "string":
+            return f"symbol {self.value!r}"
+        return f"number {self.value}"
+
+
+class _Lexer:
+    def __init__(self, text: str, source: str) -> None:
+        self.text, self.source = text, source
+        self.pos, self.line, self.bol = 0, 1, 0
+
+    def error(self, line: int, col: int, msg: str) -> GenFormatError:
+        return GenFormatError(f"{self.source}:{line}:{col}: {msg}")
+
+    def _skip_space(self) -> None:
+        t = self.text
+        while self.pos < len(t):
+            c = t[self.pos]
+            if c == "\n":
+                self.line, self.bol = self.line + 1, self.pos + 1
+                self.pos += 1
+            elif c.isspace():
+                self.pos += 1
+            elif c == "%":
+                end = t.find("\n", self.pos)
+                self.pos = len(t) if end < 0 else end
+            else:
+                return
+
+    def tokens(self) -> list[_Tok]:
+        out: list[_Tok] = []
+        t = self.text
+        while True:
+            self._skip_space()
+            line, col = self.line, self.pos - self.bol + 1
+            if self.pos >= len(t):
+                out.append(_Tok("eof", "", line, col))
+                return out
+            c = t[self.pos]
+            if c == "<":
+                out.extend(self._markup(line, col))
+            elif c == '"':
+                end = t.find('"', self.pos + 1)
+                nl = t.find("\n", self.pos + 1)
+                if end < 0 or 0 <= nl < end:
+                    raise self.error(line, col, "unterminated quoted string")
+                out.append(_Tok("string", _unescape(t[self.pos + 1:end]), line, col, True))
+                self.pos = end + 1
+            else:
+                m = re.compile(r'[^\s<"]+').match(t, self.pos)
+                assert m is not None  # c is neither space, '<' nor '"'
+                word = m.group(0)
+                self.pos = m.end()
+                if len(word) > 2 and word[0] == "+" and word[-1] == "+":
+                    out.append(_Tok("option", word[1:-1], line, col))
+                elif _INT.fullmatch(word):
+                    out.append(_Tok("int", word, line, col))
+                elif _NUMBER.fullmatch(word):
+                    out.append(_Tok("number", word, line, col))
+                else:
+                    out.append(_Tok("string", _unescape(word), line, col))
+
+    def _markup(self, line: int, col: int) -> list[_Tok]:
+        t = self.text
+        end = t.find(">", self.pos)
+        if end < 0:
+            raise self.error(line, col, "unterminated markup: '<' without '>'")
+        body = t[self.pos + 1:end]
+        self.line += body.count("\n")
+        if "\n" in body:
+            self.bol = self.pos + 1 + body.rfind("\n") + 1
+        self.pos = end + 1
+        if body.startswith(("?", "!")):
+            raise self.error(line, col, "XML files are not supported; save with Write(), "
+                             "not XWrite()")
+        closing = body.startswith("/")
+        empty = body.endswith("/") and not closing
+        body = body.strip("/")
+        m = re.match(r"\s*([A-Za-z_][\w.-]*)", body)
+        if not m:
+            raise self.error(line, col, f"malformed markup <{t[self.pos - len(body) - 1:end]}>")
+        tag, rest = m.group(1), body[m.end():]
+        attrs: dict[str, str] = {}
+        while rest.strip():
+            a = _ATTR.match(rest)
+            if not a:
+                raise self.error(line, col, f"malformed attribute in <{tag}>: {rest.strip()!r}")
+            attrs[a.group(1)] = _unescape(a.group(2))
+            rest = rest[a.end():]
+        if closing:
+            return [_Tok("end", tag, line, col)]
+        begin = _Tok("begin", tag, line, col, attrs=attrs)
+        return [begin, _Tok("end", tag, line, col)] if empty else [begin]
+
+
+# --------------------------------------------------------------------------- parser
+class _Parser:
+    def __init__(self, text: str, source: str) -> None:
+        self.lex = _Lexer(text, source)
+        self.toks = self.lex.tokens()
+        self.i = 0
+
+    def peek(self) -> _Tok:
+        return self.toks[self.i]
+
+    def next(self) -> _Tok:
+        tok = self.toks[self.i]
+        self.i += 1
+        return tok
+
+    def error(self, tok: _Tok, msg: str) -> GenFormatError:
+        return self.lex.error(tok.line, tok.col, msg)
+
+    def expected(self, tok: _Tok, what: str) -> GenFormatError:
+        return self.error(tok, f"expected {what}, found {tok.describe()}")
+
+    def begin(self, tag: str) -> _Tok:
+        tok = self.next()
+        if tok.kind != "begin" or tok.value != tag:
+            raise self.expected(tok, f"<{tag}>")
+        return tok
+
+    def at_end(self, tag: str) -> bool:
+        tok = self.peek()
+        if tok.kind == "end" and tok.value == tag:
+            self.i += 1
+            return True
+        if tok.kind in ("end", "eof"):
+            raise self.expected(tok, f"</{tag}>")
+        return False
+
+    # ---- sections
+    def alphabet(self) -> tuple[list[str], list[bool], list[bool]]:
+        self.begin("Alphabet")
+        events: list[str] = []
+        ctrl: list[bool] = []
+        obs: list[bool] = []
+        while not self.at_end("Alphabet"):
+            tok = self.next()
+            if tok.kind != "string":
+                raise self.expected(tok, "an event name")
+            if tok.value in events:
+                raise self.error(tok, f"duplicate event {tok.value!r}")
+            c, o = False, True
+            if self.peek().kind == "option":
+                c, o = self._flags(self.next(), tok.value)
+            events.append(tok.value)
+            ctrl.append(c)
+            obs.append(o)
+        return events, ctrl, obs
+
+    def _flags(self, tok: _Tok, event: str) -> tuple[bool, bool]:
+        c, o = False, True
+        for ch in tok.value:
+            if ch in "Cc":
+                c = ch == "C"
+            elif ch in "Oo":
+                o = ch == "O"
+            elif ch not in "FfAa":
+                raise self.error(tok, f"unknown event attribute {ch!r} in +{tok.value}+ "
+                                 f"of event {event!r} (expected C, c, O, o, F, f, A or a)")
+        return c, o
+
+    def states(self) -> tuple[list[int], dict[int, str], dict[str, int]]:
+        """Faudes indices in file order, index -> name, name -> index."""
+        self.begin("States")
+        order: list[int] = []
+        names: dict[int, str] = {}
+        by_name: dict[str, int] = {}
+        explicit: bool | None = None
+
+        def add(idx: int, tok: _Tok, name: str | None = None) -> None:
+            if idx in names or idx in order:
+                raise self.error(tok, f"duplicate state index {idx}")
+            order.append(idx)
+            if name is not None:
+                if name in by_name:
+                    raise self.error(tok, f"duplicate state {name!r}")
+                names[idx], by_name[name] = name, idx
+
+        while not self.at_end("States"):
+            tok = self.next()
+            if tok.kind == "int":
+                add(self._index(tok), tok)
+            elif tok.kind == "begin" and tok.value == "Consecutive":
+                a, b = self._consecutive(tok)
+                for k in range(a, b + 1):
+                    add(k, tok)
+            elif tok.kind == "string":
+                name, idx = tok.value, None
+                if not tok.quoted and "#" in name:
+                    name, _, num = name.rpartition("#")
+                    if not _INT.fullmatch(num) or not name:
+                        raise self.expected(tok, "a state name or name#index")
+                    idx = self._index(tok, num)
+                if explicit is not None and explicit != (idx is not None):
+                    raise self.error(tok, "inconsistent explicit state indices: either every "
+                                     "named state has #index or none has")
+                explicit = idx is not None
+                add(len(order) + 1 if idx is None else idx, tok, name)
+            else:
+                raise self.expected(tok, "a state name, a state index or <Consecutive>")
+        return order, names, by_name
+
+    def _index(self, tok: _Tok, text: str | None = None) -> int:
+        k = int(tok.value if text is None else text)
+        if k <= 0:
+            raise self.error(tok, "state indices start at 1")
+        return k
+
+    def _consecutive(self, start: _Tok) -> tuple[int, int]:
+        toks = [self.next(), self.next()]
+        for tok in toks:
+            if tok.kind != "int":
+                raise self.expected(tok, "a state index in <Consecutive>")
+        a, b = (self._index(tok) for tok in toks)
+        if b < a:
+            raise self.error(toks[1], f"empty <Consecutive> range {a}..{b}")
+        if not self.at_end("Consecutive"):
+            raise self.expected(self.peek(), "</Consecutive>")
+        return a, b
+
+    def state_ref(self, tok: _Tok, known: set[int], by_name: dict[str, int]) -> int:
+        if tok.kind == "int":
+            k = int(tok.value)
+            if k not in known:
+                raise self.error(tok, f"unknown state index {k}")
+            return k
+        if tok.kind == "string":
+            if tok.value not in by_name:
+                raise self.error(tok, f"unknown state {tok.value!r}")
+            return by_name[tok.value]
+        raise self.expected(tok, "a state")
+
+    def state_set(self, tag: str, known: set[int], by_name: dict[str, int]) -> list[int]:
+        self.begin(tag)
+        out: list[int] = []
+        while not self.at_end(tag):
+            tok = self.next()
+            if tok.kind == "begin" and tok.value == "Consecutive":
+                a, b = self._consecutive(tok)
+                for k in range(a, b + 1):
+                    if k not in known:
+                        raise self.error(tok, f"unknown state index {k}")
+                    out.append(k)
+            else:
+                out.append(self.state_ref(tok, known, by_name))
+        return out
+
+
+def _text_of(path_or_text: str | os.PathLike[str]) -> tuple[str, str]:
+    if isinstance(path_or_text, os.PathLike) or "<" not in path_or_text:
+        p = Path(path_or_text)
+        data = p.read_bytes()
+        try:
+            return data.decode("utf-8"), str(p)
+        except UnicodeDecodeError:
+            return data.decode("latin-1"), str(p)
+    return path_or_text, "<string>"
+
+
+def read_gen(path_or_text: str | os.PathLike[str]) -> Automaton:
+    """Read a libFAUDES generator (``.gen`` token format).
+
+    Parameters
+    ----------
+    path_or_text : str or path-like
+        A path, or the text itself (any ``str`` containing ``<`` is taken as text).
+
+    Returns
+    -------
+    Automaton
+        Events in alphabet order, states in file order.  State names are kept; when
+        every state is anonymous and numbered ``1..n`` the result has no state names
+        (state ``k`` of the file is state ``k-1``), otherwise an anonymous state is
+        named by its index.  ``+C+`` events are controllable, ``+o+`` unobservable.
+
+    Raises
+    ------
+    GenFormatError
+        ``source:line:column: what was expected`` for a malformed file, for several or
+        no initial states, and for a nondeterministic transition relation.
+
+    Examples
+    --------
+    >>> A = read_gen('''<Generator name="M" ftype="System">
+    ... <Alphabet> s +C+ f </Alphabet>
+    ... <States> idle busy </States>
+    ... <TransRel> idle s busy  busy f idle </TransRel>
+    ... <InitStates> idle </InitStates> <MarkedStates> idle </MarkedStates>
+    ... </Generator>''')
+    >>> A, sorted(A.controllable_events)
+    (Automaton('M', states=2, transitions=2, events=2), ['s'])
+    >>> A.transitions()
+    [('idle', 's', 'busy'), ('busy', 'f', 'idle')]
+    >>> read_gen('<Generator> <Alphabet> a </Alphabet> <States> 1 </State>')
+    Traceback (most recent call last):
+    ...
+    hshc.export.gen.GenFormatError: <string>:1:49: expected </States>, found </State>
+    """
+    text, source = _text_of(path_or_text)
+    p = _Parser(text, source)
+    head = p.begin("Generator")
+    name = head.attrs.get("name", "Generator")
+    if p.peek().kind == "string":  # old layout: <Generator> "name" <Alphabet> ...
+        name = p.next().value
+    events, ctrl, obs = p.alphabet()
+    order, names, by_name = p.states()
+    pos = {k: i for i, k in enumerate(order)}
+    known = set(order)
+    eidx = {e: j for j, e in enumerate(events)}
+    p.begin("TransRel")
+    src: list[int] = []
+    evt: list[int] = []
+    dst: list[int] = []
+    seen: dict[tuple[int, int], int] = {}
+    while not p.at_end("TransRel"):
+        t1 = p.next()
+        a = p.state_ref(t1, known, by_name)
+        te = p.next()
+        if te.kind != "string" or te.value not in eidx:
+            raise (p.expected(te, "an event") if te.kind != "string"
+                   else p.error(te, f"transition uses unknown event {te.value!r}"))
+        b = p.state_ref(p.next(), known, by_name)
+        key = (pos[a], eidx[te.value])
+        if key in seen and seen[key] != pos[b]:
+            raise p.error(t1, f"nondeterministic: state {names.get(a, a)!r} has two "
+                          f"transitions on event {te.value!r}; hshc automata are deterministic")
+        if key not in seen:
+            seen[key] = pos[b]
+            src.append(key[0])
+            evt.append(key[1])
+            dst.append(pos[b])
+    init_tok = p.peek()
+    init = p.state_set("InitStates", known, by_name)
+    if len(set(init)) != 1:
+        raise p.error(init_tok, f"expected exactly one initial state, found {len(set(init))}")
+    marked = np.zeros(len(order), dtype=bool)
+    if p.peek().kind == "begin" and p.peek().value == "MarkedStates":
+        for k in p.state_set("MarkedStates", known, by_name):
+            marked[pos[k]] = True
+    if not p.at_end("Generator"):
+        raise p.expected(p.peek(), "</Generator>")
+    if p.peek().kind != "eof":
+        raise p.expected(p.peek(), "end of file")
+    if not order:
+        raise p.error(init_tok, "the generator has no states")
+    state_names: list[str] | None = None
+    if names or order != list(range(1, len(order) + 1)):
+        state_names = [names.get(k, str(k)) for k in order]
+        taken = set(names.values())
+        state_names = [
+            s if k in names or s not in taken else f"#{k}"
+            for s, k in zip(state_names, order, strict=True)
+        ]
+    return Automaton.from_arrays(
+        name, events, ctrl, len(order), pos[init[0]], marked, src, evt, dst,
+        observable=obs, state_names=state_names,
+    )
+
+
+# --------------------------------------------------------------------------- writer
+_COLUMNS = 6
+
+
+def _symbol(s: str, what: str) -> str:
+    if not s or any(c in s for c in '"#') or any(ord(c) < 32 for c in s):
+        raise GenFormatError(
+            f"cannot write {what} {s!r} to a .gen file: names must be non-empty and "
+            "contain no '\"', '#' or control characters"
+        )
+    esc = s.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+    if not (s[0].isascii() and s[0].isalpha()) or " " in s:
+        return f'"{esc}"'
+    return esc
+
+
+def _field(tok: str) -> str:
+    return tok + " " * max(14 - len(tok), 2)
+
+
+class _Out:
+    """Mimics libFAUDES's TokenWriter: six columns, markup on lines of its own."""
+
+    def __init__(self) -> None:
+        self.lines: list[str] = []
+        self.row: list[str] = []
+
+    def tok(self, t: str) -> None:
+        if len(self.row) == _COLUMNS:
+            self.endl()
+        self.row.append(t)
+
+    def endl(self) -> None:
+        if self.row:
+            self.lines.append(" ".join(_field(t) for t in self.row))
+            self.row = []
+
+    def markup(self, m: str) -> None:
+        self.endl()
+        self.lines.append(m)
+
+    def section(self, tag: str, items: list[str], per_line: int | None = None) -> None:
+        if not items:
+            self.markup(f"<{tag}/>")
+            return
+        self.markup(f"<{tag}>")
+        for k, it in enumerate(items):
+            if it.startswith("<"):
+                self.markup(it)
+            else:
+                self.tok(it)
+                if per_line and (k + 1) % per_line == 0:
+                    self.endl()
+        self.markup(f"</{tag}>")
+        self.lines.append("")
+
+
+def _index_set(idx: list[int], sym: list[str | None]) -> list[str]:
+    """libFAUDES's state-set layout: runs of more than 6 anonymous states become a block."""
+    out: list[str] = []
+    i = 0
+    while i < len(idx):
+        j = i
+        while j < len(idx) and sym[j] is None and idx[j] == idx[i] + (j - i):
+            j += 1
+        if j - i > 6:
+            out += ["<Consecutive>", str(idx[i]), str(idx[j - 1]), "</Consecutive>"]
+            i = j
+            if i == len(idx):
+                break
+        out.append(str(idx[i]) if sym[i] is None else sym[i])  # type: ignore[arg-type]
+        i += 1
+    return out
+
+
+def write_gen(A: Automaton) -> str:
+    """The libFAUDES ``.gen`` text of an automaton, byte for byte as libFAUDES writes it.
+
+    States ``0..n-1`` become libFAUDES states ``1..n``, named when ``A`` has state
+    names and anonymous otherwise.  The result is a ``System``: controllable events
+    carry ``+C+``, unobservable ones ``+o+``.
+
+    Parameters
+    ----------
+    A : Automaton
+
+    Returns
+    -------
+    str
+        The file text, ending with a newline.
+
+    Raises
+    ------
+    GenFormatError
+        A name is empty or contains ``"``, ``#`` or a control character.
+
+    Notes
+    -----
+    libFAUDES itself accepts only ASCII symbols without spaces; names with spaces are
+    written quoted and :func:`read_gen` reads them back, but libFAUDES will refuse them.
+
+    Examples
+    --------
+    >>> A = Automaton.from_lists("M", ["idle", "busy"], ["s", "f"],
+    ...     [("idle", "s", "busy"), ("busy", "f", "idle")], "idle", ["idle"], ["s"])
+    >>> print(write_gen(A))  # doctest: +NORMALIZE_WHITESPACE
+    <Generator name="M" ftype="System">
+    <BLANKLINE>
+    %
+    %  Statistics for M
+    %
+    %  States:        2
+    %  Init/Marked:   1/1
+    %  Events:        2
+    %  Transitions:   2
+    %  StateSymbols:  2
+    %  Attrib. E/S/T: 1/0/0
+    %
+    <BLANKLINE>
+    <Alphabet>
+    s              +C+            f
+    </Alphabet>
+    <BLANKLINE>
+    <States>
+    idle           busy
+    </States>
+    <BLANKLINE>
+    <TransRel>
+    idle           s              busy
+    busy           f              idle
+    </TransRel>
+    <BLANKLINE>
+    <InitStates>
+    idle
+    </InitStates>
+    <BLANKLINE>
+    <MarkedStates>
+    idle
+    </MarkedStates>
+    <BLANKLINE>
+    <BLANKLINE>
+    </Generator>
+    <BLANKLINE>
+    >>> read_gen(write_gen(A)).transitions() == A.transitions()
+    True
+    """
+    n = A.n_states
+    sym: list[str | None] = (
+        [None] * n if A.state_names is None
+        else [_symbol(s, "state") for s in A.state_names]
+    )
+    ref = [str(i + 1) if s is None else s for i, s in enumerate(sym)]
+    ev = [_symbol(e, "event") for e in A.events]
+    alphabet: list[str] = []
+    n_attr = 0
+    for e, c, o in zip(ev, A.controllable, A.observable, strict=True):
+        alphabet.append(e)
+        flags = ("C" if c else "") + ("" if o else "o")
+        if flags:
+            alphabet.append(f"+{flags}+")
+            n_attr += 1
+    attr_name = A.name.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+    head = "<Generator ftype=\"System\">" if A.name == "Generator" else (
+        f'<Generator name="{attr_name.replace(chr(34), "&quot;")}" ftype="System">'
+    )
+    stats = [
+        ("States:", n), ("Init/Marked:", f"1/{int(A.marked.sum())}"), ("Events:", A.n_events),
+        ("Transitions:", A.n_transitions), ("StateSymbols:", n - sym.count(None)),
+        ("Attrib. E/S/T:", f"{n_attr}/0/0"),
+    ]
+    out = _Out()
+    out.lines += [head, "", "% ", f"%  Statistics for {attr_name}", "% "]
+    out.lines += [f"%  {label:<15}{value}" for label, value in stats]
+    out.lines += ["% ", ""]
+    out.section("Alphabet", alphabet)
+    out.section("States", _index_set(list(range(1, n + 1)), sym))
+    trans = [x for a, e, b in zip(A.src, A.evt, A.dst, strict=True)
+             for x in (ref[a], ev[e], ref[b])]
+    out.section("TransRel", trans, per_line=3)
+    out.section("InitStates", _index_set([A.initial + 1], [sym[A.initial]]))
+    mk = [int(i) for i in np.flatnonzero(A.marked)]
+    out.section("MarkedStates", _index_set([i + 1 for i in mk], [sym[i] for i in mk]))
+    out.lines += ["", "</Generator>", ""]
+    return "\n".join(out.lines)
+
+
+def save_gen(A: Automaton, path: str | os.PathLike[str]) -> None:
+    """Write :func:`write_gen` of ``A`` to ``path`` atomically (temp file + rename)."""
+    _atomic_write(Path(path), write_gen(A))
+
+
+def _atomic_write(path: Path, text: str) -> None:
+    fd, tmp = tempfile.mkstemp(dir=path.parent or ".", prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
