@@ -1,0 +1,269 @@
+"""Distributed swarm control of virtual points (Sec. 2.2, eq. ``eq:pit``).
+
+Each VP obeys ``d_i' = u^f_i + u^o_i + u^u_i``: the formation/connectivity field over
+the dynamic communication graph, the obstacle field, and a PID on the tracking error
+``e_i = T_i - d_i`` to a moving target point ``T_i``.  The paper calls ``e_i`` a
+"velocity error" although it defines it as a position difference; it is treated here
+as the position error of the VP with respect to the target (project README).
+
+One :meth:`SwarmController.step` is an explicit Euler step made safe: the VP velocity
+is saturated and each VP's displacement is limited so that no pair can leave
+``(d_min, d_max)`` and no VP can reach an obstacle surface in one step, whatever
+``dt`` is.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from hshc.control.errors import ControlParameterError, ControlShapeError
+from hshc.control.potentials import (
+    FormationPotential,
+    ObstaclePotential,
+    formation_field,
+    obstacle_clearance,
+    obstacle_field,
+    pairwise,
+)
+
+__all__ = ["neighbours", "PIDGains", "SwarmController", "saturate_norm"]
+
+
+def neighbours(positions: np.ndarray, comm_range: float) -> np.ndarray:
+    """Adjacency (N, N, bool) of the undirected graph ``|d_i - d_j| <= comm_range``, i != j.
+
+    Examples
+    --------
+    >>> neighbours(np.array([[0.0, 0.0], [1.0, 0.0], [3.0, 0.0]]), 1.5).astype(int)
+    array([[0, 1, 0],
+           [1, 0, 0],
+           [0, 0, 0]])
+    """
+    _, dist = pairwise(positions)
+    return (dist <= comm_range) & ~np.eye(len(dist), dtype=bool)
+
+
+def saturate_norm(vectors: np.ndarray, limit: float) -> np.ndarray:
+    """Scale each row so its Euclidean norm is at most ``limit`` (direction kept).
+
+    Examples
+    --------
+    >>> saturate_norm(np.array([[3.0, 4.0], [0.3, 0.4]]), 1.0)
+    array([[0.6, 0.8],
+           [0.3, 0.4]])
+    """
+    v = np.asarray(vectors, float)
+    norm = np.linalg.norm(v, axis=-1, keepdims=True)
+    return v * np.minimum(1.0, limit / np.maximum(norm, 1e-300))
+
+
+@dataclass(frozen=True)
+class PIDGains:
+    """Gains of ``u^u = K_P e + K_I int e + K_D e'`` (eq. ``eq:un``).
+
+    Parameters
+    ----------
+    kp : float
+        Proportional gain (1/s).
+    ki : float
+        Integral gain (1/s^2).
+    kd : float
+        Derivative gain (dimensionless); ``e'`` is a backward difference.
+    integral_limit : float
+        Bound on each component of ``int e`` (m s), anti-windup.
+    """
+
+    kp: float = 2.0
+    ki: float = 0.5
+    kd: float = 0.0
+    integral_limit: float = 1.0
+
+    def __post_init__(self) -> None:
+        if min(self.kp, self.ki, self.kd, self.integral_limit) < 0:
+            raise ControlParameterError(f"PID gains must be >= 0, got {self}")
+
+
+@dataclass
+class SwarmController:
+    """Stateful integrator of the VP dynamics of ``N`` robots (vectorised).
+
+    Parameters
+    ----------
+    formation : FormationPotential
+        ``Phi^f`` with ``D_f``, ``d_min``, ``d_max``.
+    obstacle : ObstaclePotential
+        ``Phi^o`` with ``D_o``.
+    pid : PIDGains
+        Gains of ``u^u``.
+    comm_range : float
+        Communication range defining the dynamic neighbour sets (m); must be at least
+        ``d_max`` so that a connected pair stays connected.
+    max_speed : float
+        Saturation of ``|d_i'|`` (m/s).
+    max_tracking_speed : float
+        Saturation of ``|u^u_i|`` (m/s); sets the obstacle clearance bound.
+    step_fraction : float
+        In ``(0, 1)``: a VP moves at most this fraction of half its smallest margin to a
+        distance limit of a neighbour, and of its clearance to any obstacle.
+    force_cap : float
+        Clip of ``|phi'|`` and ``|psi'|`` per pair (m/s); keeps sums finite.
+
+    Notes
+    -----
+    Step limiting: with ``g_ij`` the margin of pair ``(i, j)`` to the limit it could
+    cross, VP ``i`` moves at most ``s g_ij / 2`` (``s = step_fraction``), so the pair
+    distance changes by at most ``s g_ij < g_ij``.  Likewise a VP moves at most ``s rho``
+    towards an obstacle at clearance ``rho``.  If ``|u^u| <= v_u`` and no neighbour acts,
+    a VP whose clearance is below ``rho* = obstacle.clearance_for_speed(v_u)`` has an
+    outward velocity, hence its clearance never falls below
+    ``max(rho* - max_speed dt, (1 - s) rho*)`` unless it started lower.
+
+    Examples
+    --------
+    >>> ctl = SwarmController(comm_range=2.0)
+    >>> vps = np.array([[0.0, 0.0], [1.2, 0.0]])
+    >>> for _ in range(400):
+    ...     vps = ctl.step(vps, vps, np.empty((0, 2)), 0.02)  # targets = current VPs
+    >>> round(float(np.linalg.norm(vps[0] - vps[1])), 3)  # a pair outside d_max joins
+    1.0
+    """
+
+    formation: FormationPotential = field(default_factory=FormationPotential)
+    obstacle: ObstaclePotential = field(default_factory=ObstaclePotential)
+    pid: PIDGains = field(default_factory=PIDGains)
+    comm_range: float = 3.0
+    max_speed: float = 1.0
+    max_tracking_speed: float = 0.8
+    step_fraction: float = 0.5
+    force_cap: float = 5.0
+    integral: np.ndarray | None = None
+    prev_error: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        if self.comm_range < self.formation.d_max:
+            raise ControlParameterError(
+                f"comm_range {self.comm_range} < d_max {self.formation.d_max}: "
+                "a pair at the connectivity limit would drop out of the graph"
+            )
+        if not 0 < self.step_fraction < 1:
+            raise ControlParameterError(
+                f"step_fraction must be in (0, 1), got {self.step_fraction}"
+            )
+        for name in ("max_speed", "max_tracking_speed", "force_cap"):
+            if not getattr(self, name) > 0:
+                raise ControlParameterError(f"{name} must be > 0, got {getattr(self, name)}")
+
+    def reset(self) -> None:
+        """Forget the PID integral and the previous error."""
+        self.integral = None
+        self.prev_error = None
+
+    def tracking_input(
+        self,
+        vps: np.ndarray,
+        targets: np.ndarray,
+        dt: float,
+        target_velocities: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """``u^u`` (N, dim): PID on ``e = T - d`` plus optional target-velocity feed-forward."""
+        err = np.asarray(targets, float) - vps
+        g = self.pid
+        if self.integral is None or self.integral.shape != err.shape:
+            self.integral, self.prev_error = np.zeros_like(err), err
+        self.integral = np.clip(self.integral + err * dt, -g.integral_limit, g.integral_limit)
+        deriv = (err - self.prev_error) / dt
+        self.prev_error = err
+        u = g.kp * err + g.ki * self.integral + g.kd * deriv
+        if target_velocities is not None:
+            u = u + np.asarray(target_velocities, float)
+        return saturate_norm(u, self.max_tracking_speed)
+
+    def _pair_margins(self, vps: np.ndarray, adjacency: np.ndarray) -> np.ndarray:
+        """Per VP, the smallest margin to a distance limit over its neighbours (inf if none)."""
+        _, dist = pairwise(vps)
+        f = self.formation
+        inside = f.inside(dist)
+        margin = np.where(
+            inside,
+            np.minimum(dist - f.d_min, f.d_max - dist),
+            np.where(dist >= f.d_max, dist - f.d_min, f.d_max - dist),
+        )
+        return np.min(np.where(adjacency, margin, np.inf), axis=1, initial=np.inf)
+
+    def velocities(
+        self,
+        vps: np.ndarray,
+        targets: np.ndarray,
+        obstacles: np.ndarray,
+        dt: float,
+        target_velocities: np.ndarray | None = None,
+        radii: np.ndarray | float = 0.0,
+        formation_enabled: bool = True,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Saturated ``d'`` (N, dim) and the adjacency used (updates the PID state)."""
+        adj = neighbours(vps, self.comm_range)
+        u = self.tracking_input(vps, targets, dt, target_velocities)
+        if formation_enabled:
+            u = u + formation_field(vps, adj, self.formation, self.force_cap)
+        u = u + obstacle_field(vps, obstacles, self.obstacle, radii, self.force_cap)
+        return saturate_norm(u, self.max_speed), adj
+
+    def step(
+        self,
+        vps: np.ndarray,
+        targets: np.ndarray,
+        obstacles: np.ndarray,
+        dt: float,
+        target_velocities: np.ndarray | None = None,
+        radii: np.ndarray | float = 0.0,
+        formation_enabled: bool = True,
+    ) -> np.ndarray:
+        """Advance the VPs by ``dt`` and return the new positions (N, dim).
+
+        Parameters
+        ----------
+        vps : array_like, shape (N, dim)
+            Current virtual points.
+        targets : array_like, shape (N, dim)
+            Target points ``T_i`` (e.g. from :class:`hshc.control.planning.PathFollower`).
+        obstacles : array_like, shape (M, dim)
+            Obstacle centres ``d^o``; ``M`` may be 0.
+        dt : float
+            Step (s), > 0.
+        target_velocities : array_like, shape (N, dim), optional
+            Feed-forward of the target motion added to ``u^u``.
+        radii : float or array_like, shape (M,)
+            Obstacle radii; clearance is measured to the surface.
+        formation_enabled : bool
+            False drops ``u^f`` and the pair step limits (formation event disabled).
+        """
+        vps = np.asarray(vps, float)
+        if vps.ndim != 2 or np.shape(targets) != vps.shape:
+            raise ControlShapeError(
+                f"vps and targets must have equal shape (N, dim), got {vps.shape}, "
+                f"{np.shape(targets)}"
+            )
+        if not dt > 0:
+            raise ControlParameterError(f"dt must be > 0, got {dt}")
+        obstacles = np.asarray(obstacles, float).reshape(-1, vps.shape[1])
+        vel, adj = self.velocities(
+            vps, targets, obstacles, dt, target_velocities, radii, formation_enabled
+        )
+        allowed = np.full(len(vps), np.inf)
+        if formation_enabled:
+            allowed = 0.5 * self.step_fraction * self._pair_margins(vps, adj)
+        if len(obstacles):
+            rho, _ = obstacle_clearance(vps, obstacles, radii)
+            # A VP already inside an obstacle is not held back (it has to get out).
+            room = np.where(rho > 0, self.step_fraction * rho, np.inf).min(axis=1)
+            allowed = np.minimum(allowed, room)
+        return vps + _limit(vel * dt, allowed)
+
+
+def _limit(steps: np.ndarray, allowed: np.ndarray) -> np.ndarray:
+    """Scale each row of ``steps`` to norm at most ``allowed`` (per row)."""
+    norm = np.linalg.norm(steps, axis=1)
+    scale = np.minimum(1.0, allowed / np.maximum(norm, 1e-300))
+    return steps * scale[:, None]
