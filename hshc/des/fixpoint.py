@@ -8,9 +8,11 @@ loop iterates over BFS frontiers, never over single states.
 from __future__ import annotations
 
 import numpy as np
+import scipy.sparse as sp
 
 __all__ = [
-    "csr",
+    "forward",
+    "backward",
     "reachable",
     "coreachable",
     "backward_closure",
@@ -18,45 +20,56 @@ __all__ = [
 ]
 
 
-def csr(keys: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
-    """Group edge ids by ``keys``: returns ``(indptr, order)`` with ``order`` stable."""
-    order = np.argsort(keys, kind="stable")
+def forward(n: int, src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Adjacency ``(indptr, targets)`` by source; ``src`` must be sorted."""
     indptr = np.zeros(n + 1, dtype=np.int64)
-    np.cumsum(np.bincount(keys, minlength=n), out=indptr[1:])
-    return indptr, order
+    np.cumsum(np.bincount(src, minlength=n), out=indptr[1:])
+    return indptr, dst
 
 
-def _gather(indptr: np.ndarray, order: np.ndarray, rows: np.ndarray) -> np.ndarray:
-    """Edge ids of all rows in ``rows`` (concatenated CSR ranges)."""
+def backward(n: int, src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Adjacency ``(indptr, sources)`` by target; ``src`` must be sorted.
+
+    A transpose in O(n + edges) by scipy's CSR -> CSC conversion (a counting sort),
+    several times faster than an argsort of ``dst``.
+    """
+    fwd_ptr, _ = forward(n, src, dst)
+    ones = np.ones(len(dst), dtype=np.int8)
+    m = sp.csr_matrix((ones, dst.astype(np.int32, copy=False), fwd_ptr), shape=(n, n))
+    c = m.tocsc()
+    return c.indptr.astype(np.int64, copy=False), c.indices
+
+
+def _gather(indptr: np.ndarray, targets: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """Concatenated adjacency lists of ``rows``."""
     starts = indptr[rows]
     lens = indptr[rows + 1] - starts
     total = int(lens.sum())
     if total == 0:
-        return np.empty(0, dtype=np.int64)
+        return targets[:0]
     offs = np.repeat(starts - np.cumsum(lens) + lens, lens)
-    return order[offs + np.arange(total)]
+    return targets[offs + np.arange(total)]
 
 
 def _bfs(
-    seeds: np.ndarray,
-    n: int,
-    indptr: np.ndarray,
-    order: np.ndarray,
-    step_to: np.ndarray,
-    allowed: np.ndarray | None,
+    seeds: np.ndarray, n: int, adj: tuple[np.ndarray, np.ndarray], allowed: np.ndarray | None
 ) -> np.ndarray:
-    """Generic BFS: from ``seeds`` follow edges grouped by ``indptr/order`` to ``step_to``."""
+    """States reachable from ``seeds`` along ``adj``, staying inside ``allowed``."""
+    indptr, targets = adj
     seen = np.zeros(n, dtype=bool)
+    stamp = np.zeros(n, dtype=np.int64)
     frontier = np.asarray(seeds, dtype=np.int64)
     if allowed is not None:
         frontier = frontier[allowed[frontier]]
     seen[frontier] = True
     while len(frontier):
-        nxt = step_to[_gather(indptr, order, frontier)]
+        nxt = _gather(indptr, targets, frontier)
         nxt = nxt[~seen[nxt]]
         if allowed is not None:
             nxt = nxt[allowed[nxt]]
-        frontier = np.unique(nxt)
+        pos = np.arange(len(nxt))
+        stamp[nxt] = pos  # one winner per distinct state: deduplicates without sorting
+        frontier = nxt[stamp[nxt] == pos]
         seen[frontier] = True
     return seen
 
@@ -65,9 +78,11 @@ def reachable(
     n: int, src: np.ndarray, dst: np.ndarray, seeds: np.ndarray,
     allowed: np.ndarray | None = None, fwd: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> np.ndarray:
-    """States reachable from ``seeds`` through states in ``allowed`` (all by default)."""
-    indptr, order = fwd if fwd is not None else csr(src, n)
-    return _bfs(seeds, n, indptr, order, dst, allowed)
+    """States reachable from ``seeds`` through states in ``allowed`` (all by default).
+
+    ``src`` must be sorted (as in every :class:`~hshc.des.Automaton`).
+    """
+    return _bfs(seeds, n, fwd if fwd is not None else forward(n, src, dst), allowed)
 
 
 def coreachable(
@@ -75,8 +90,7 @@ def coreachable(
     allowed: np.ndarray | None = None, bwd: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> np.ndarray:
     """States from which ``targets`` can be reached through states in ``allowed``."""
-    indptr, order = bwd if bwd is not None else csr(dst, n)
-    return _bfs(targets, n, indptr, order, src, allowed)
+    return _bfs(targets, n, bwd if bwd is not None else backward(n, src, dst), allowed)
 
 
 def backward_closure(
@@ -84,8 +98,7 @@ def backward_closure(
     bwd: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> np.ndarray:
     """All states that reach a ``dead`` state along the given (uncontrollable) edges."""
-    indptr, order = bwd if bwd is not None else csr(dst, n)
-    return _bfs(np.flatnonzero(dead), n, indptr, order, src, None)
+    return _bfs(np.flatnonzero(dead), n, bwd if bwd is not None else backward(n, src, dst), None)
 
 
 def supcon_fixpoint(
@@ -120,9 +133,9 @@ def supcon_fixpoint(
     no longer reach a marked state.
     """
     u = uncontrollable[evt]
-    ubwd = csr(dst[u], n)
     usrc, udst = src[u], dst[u]
-    bwd = csr(dst, n)
+    ubwd = backward(n, usrc, udst)
+    bwd = backward(n, src, dst)
     alive = ~bad
     while True:
         alive &= ~backward_closure(n, usrc, udst, ~alive, bwd=ubwd)

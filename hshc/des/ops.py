@@ -11,7 +11,7 @@ from collections.abc import Iterable, Sequence
 import numpy as np
 
 from .automaton import DEFAULT_MAX_STATES, IDX, Automaton, AutomatonError, NondeterminismError
-from .fixpoint import coreachable, reachable
+from .fixpoint import coreachable, forward, reachable
 from .product import Exploration, align, explore
 
 __all__ = [
@@ -80,10 +80,7 @@ def from_exploration(
     t = keep[x.src] & keep[x.dst]
     names = None
     if state_names:
-        idx = np.flatnonzero(keep)
-        sub = Exploration(x.alphabet, x.factors, x.weights, x.codes[idx], x.src[:0], x.evt[:0],
-                          x.dst[:0], x.blocked_src[:0], x.blocked_evt[:0], x.bad[:0])
-        names = sub.state_names()
+        names = x.state_names(np.flatnonzero(keep))
         if len(set(names)) != len(names):  # factors with clashing names: fall back to indices
             names = None
     return Automaton.from_arrays(
@@ -324,9 +321,7 @@ def project(A: Automaton, keep_events: Iterable[str], name: str | None = None) -
         return Automaton.empty(nm, evs, ctrl, obs)
     eps = ~np.isin(A.evt, kept)
     e_src, e_dst = A.src[eps], A.dst[eps]
-    from .fixpoint import csr
-
-    eps_fwd = csr(e_src, A.n_states)
+    eps_fwd = forward(A.n_states, e_src, e_dst)
 
     def closure(states: np.ndarray) -> frozenset[int]:
         r = reachable(A.n_states, e_src, e_dst, states, fwd=eps_fwd)

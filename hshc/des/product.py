@@ -103,6 +103,7 @@ class Exploration:
     blocked_src: np.ndarray
     blocked_evt: np.ndarray
     bad: np.ndarray
+    marked_states: np.ndarray
 
     @property
     def n_states(self) -> int:
@@ -115,16 +116,13 @@ class Exploration:
 
     def marked(self) -> np.ndarray:
         """Product states marked in every factor."""
-        m = np.ones(self.n_states, dtype=bool)
-        for k, f in enumerate(self.factors):
-            m &= f.marked[self.local_states(k)]
-        return m
+        return self.marked_states
 
-    def state_names(self) -> tuple[str, ...]:
-        """Names ``(q1,q2,...)`` built from the factors' state names."""
+    def state_names(self, idx: np.ndarray | None = None) -> tuple[str, ...]:
+        """Names ``(q1,q2,...)`` of states ``idx`` (all by default) from the factors' names."""
         cols = [
             np.asarray([f.state_name(i) for i in range(f.n_states)], dtype=object)[
-                self.local_states(k)
+                self.local_states(k, idx)
             ]
             for k, f in enumerate(self.factors)
         ]
@@ -174,6 +172,19 @@ class _Index:
             out[ok] = self.vals[pos[ok]]
         return out
 
+    def fresh(self, codes: np.ndarray) -> np.ndarray:
+        """Distinct values of ``codes`` in order of first occurrence."""
+        if len(codes) == 0:
+            return codes
+        if self.dense:
+            pos = np.arange(len(codes), dtype=np.int64)
+            self.table[codes[::-1]] = pos[::-1]  # the first occurrence writes last and wins
+            win = self.table[codes] == pos
+            self.table[codes] = -1
+            return codes[win]
+        _, first = np.unique(codes, return_index=True)
+        return codes[np.sort(first)]
+
     def add(self, codes: np.ndarray, first: int) -> None:
         ids = np.arange(first, first + len(codes), dtype=np.int64)
         if self.dense:
@@ -183,6 +194,31 @@ class _Index:
         vals = np.concatenate([self.vals, ids])
         order = np.argsort(keys, kind="stable")
         self.keys, self.vals = keys[order], vals[order]
+
+
+def _digits(codes: np.ndarray, factors: Sequence[Automaton]) -> list[np.ndarray]:
+    """Local state of every factor for each code (one divmod pass per factor)."""
+    out = []
+    q = codes
+    for f in factors:
+        q, d = np.divmod(q, max(f.n_states, 1))
+        out.append(d)
+    return out
+
+
+def _step(
+    tables: list[np.ndarray], digits: list[np.ndarray], weights: np.ndarray,
+    ks: list[int], e: int,
+) -> tuple[np.ndarray | None, np.ndarray]:
+    """Whether all factors ``ks`` enable event ``e`` and the code change they cause."""
+    ok = None
+    delta = np.zeros(len(digits[0]) if digits else 0, dtype=np.int64)
+    for k in ks:
+        t = tables[k][digits[k], e]
+        d = t >= 0
+        ok = d if ok is None else ok & d
+        delta += (t - digits[k]) * weights[k]
+    return ok, delta
 
 
 def _radix(factors: Sequence[Automaton]) -> tuple[np.ndarray, int]:
@@ -254,31 +290,25 @@ def explore(
     blk_s: list[np.ndarray] = []
     blk_e: list[np.ndarray] = []
     bad_parts: list[np.ndarray] = []
+    mark_parts: list[np.ndarray] = []
     frontier = levels_codes[0]
     first, n = 0, 1
     m = len(alpha.events)
+    marks = [f.marked for f in factors]
     while len(frontier):
-        digits = [(frontier // weights[k]) % max(f.n_states, 1) for k, f in enumerate(factors)]
+        digits = _digits(frontier, factors)
+        mk = np.ones(len(frontier), dtype=bool)
+        for k in range(len(factors)):
+            mk &= marks[k][digits[k]]
+        mark_parts.append(mk)
         bad = np.zeros(len(frontier), dtype=bool)
-        lvl_s, lvl_e, lvl_c = [], [], []
+        nxt = np.full((len(frontier), m), -1, dtype=np.int64)
         for e in range(m):
-            pk, sk = part[e], spart[e]
-            if not pk:
+            ok, delta = _step(tables, digits, weights, part[e], e)
+            if ok is None:
                 continue
-            ok = None
-            delta = np.zeros(len(frontier), dtype=np.int64)
-            for k in pk:
-                t = tables[k][digits[k], e]
-                d = t >= 0
-                ok = d if ok is None else ok & d
-                delta += (t - digits[k]) * weights[k]
-            if sk:
-                sok = None
-                for k in sk:
-                    t = tables[k][digits[k], e]
-                    d = t >= 0
-                    sok = d if sok is None else sok & d
-                    delta += (t - digits[k]) * weights[k]
+            if spart[e]:
+                sok, sdelta = _step(tables, digits, weights, spart[e], e)
                 blocked = ok & ~sok
                 if blocked.any():
                     bi = np.flatnonzero(blocked)
@@ -286,26 +316,18 @@ def explore(
                     blk_e.append(np.full(len(bi), e, dtype=EVT))
                     if uncontrollable[e]:
                         bad |= blocked
-                ok = ok & sok
-            sel = np.flatnonzero(ok)
-            if len(sel):
-                lvl_s.append(sel)
-                lvl_e.append(np.full(len(sel), e, dtype=EVT))
-                lvl_c.append(frontier[sel] + delta[sel])
+                ok &= sok
+                delta += sdelta
+            nxt[ok, e] = frontier[ok] + delta[ok]
         bad_parts.append(bad)
-        if not lvl_s:
-            break
-        s = np.concatenate(lvl_s)
-        ev = np.concatenate(lvl_e)
-        c = np.concatenate(lvl_c)
-        if prune_bad and bad.any():
-            keep = ~bad[s]
-            s, ev, c = s[keep], ev[keep], c[keep]
-        order = np.argsort(s.astype(np.int64) * m + ev, kind="stable")
-        s, ev, c = s[order], ev[order], c[order]
+        if prune_bad:
+            nxt[bad] = -1
+        s, ev = np.nonzero(nxt >= 0)  # row-major: sorted by (source, event)
+        c = nxt[s, ev]
+        del nxt
         idx = index.lookup(c)
         new = idx < 0
-        frontier = np.unique(c[new])
+        frontier = index.fresh(c[new])
         if n + len(frontier) > max_states:
             raise StateLimitError(
                 f"composition stopped at {n + len(frontier):,} states (limit max_states="
@@ -315,11 +337,12 @@ def explore(
         if new.any():
             idx[new] = index.lookup(c[new])
         out_s.append((s + first).astype(IDX))
-        out_e.append(ev)
+        out_e.append(ev.astype(EVT))
         out_d.append(idx.astype(IDX))
         first = n
         n += len(frontier)
-        levels_codes.append(frontier)
+        if len(frontier):
+            levels_codes.append(frontier)
 
     def cat(parts: list[np.ndarray], dtype: type) -> np.ndarray:
         return np.concatenate(parts).astype(dtype, copy=False) if parts else np.empty(0, dtype)
@@ -335,4 +358,5 @@ def explore(
         blocked_src=cat(blk_s, IDX),
         blocked_evt=cat(blk_e, EVT),
         bad=cat(bad_parts, bool),
+        marked_states=cat(mark_parts, bool),
     )
