@@ -82,6 +82,7 @@ def write_ads(A: Automaton) -> str:
     """The TCT ADS text of ``A``, with names kept in ``# hshc:`` comments.
 
     The initial state becomes TCT state 0; the other states follow in index order.
+    The empty automaton is written with state size 0.
 
     Parameters
     ----------
@@ -133,14 +134,15 @@ def write_ads(A: Automaton) -> str:
     <BLANKLINE>
     """
     num = tct_event_numbers(A)
-    order = [A.initial] + [i for i in range(A.n_states) if i != A.initial]
+    order = [] if A.is_empty else [A.initial] + [
+        i for i in range(A.n_states) if i != A.initial]
     tct = {s: k for k, s in enumerate(order)}
     lines = ["# CTCT ADS auto-generated", f"# hshc: name = {json.dumps(A.name)}"]
     lines += [f"# hshc: event {k} = {json.dumps(e)}" for k, e in zip(num, A.events, strict=True)]
     unobs = [str(k) for k, o in zip(num, A.observable, strict=True) if not o]
     if unobs:
         lines.append(f"# hshc: unobservable {' '.join(unobs)}")
-    if A.state_names is not None:
+    if A.state_names:
         names = A.state_names
         lines += [f"# hshc: state {k} = {json.dumps(names[s])}" for k, s in enumerate(order)]
     name_line = re.sub(r"\s+", "_", A.name.strip()) or "DES"
@@ -288,8 +290,8 @@ class _Reader:
             if p.size is not None:
                 raise self.error(no, 1, f"expected {_HEADERS['marker']!r}, found {line!r}")
             (n, col), = self.ints(no, line, 1, "the state size (one integer)")
-            if n <= 0:
-                raise self.error(no, col, f"state size must be at least 1, found {n}")
+            if n < 0:
+                raise self.error(no, col, f"state size must be at least 0, found {n}")
             p.size = n
         elif section == "marker":
             if line.strip() == "*":
@@ -386,6 +388,11 @@ def read_ads(path_or_text: str | os.PathLike[str]) -> Automaton:
         src.append(a)
         evt.append(eidx[e])
         dst.append(b)
+    ctrl = np.array([k % 2 == 1 for k in numbers], dtype=bool)
+    obs = np.array([k not in p.unobs for k in numbers], dtype=bool)
+    name = p.hshc_name if p.hshc_name is not None else (p.name or "DES")
+    if p.size == 0:
+        return Automaton.empty(name, names, ctrl, obs)
     marked = np.zeros(p.size, dtype=bool)
     marked[p.marked] = True
     if p.all_marked:
@@ -396,8 +403,6 @@ def read_ads(path_or_text: str | os.PathLike[str]) -> Automaton:
         if len(set(state_names)) != p.size:
             raise r.error(1, 1, "state names from '# hshc: state' comments clash with numbers")
     return Automaton.from_arrays(
-        p.hshc_name if p.hshc_name is not None else (p.name or "DES"),
-        names, np.array([k % 2 == 1 for k in numbers], dtype=bool), p.size, 0, marked,
-        src, evt, dst, observable=np.array([k not in p.unobs for k in numbers], dtype=bool),
+        name, names, ctrl, p.size, 0, marked, src, evt, dst, observable=obs,
         state_names=state_names,
     )

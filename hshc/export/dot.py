@@ -103,9 +103,9 @@ def to_dot(
         f"  label={_q(A.name if title is None else title)};",
         "  labelloc=t;",
         "  node [shape=circle];",
-        "  init [shape=point, style=invis];",
-        f"  init -> s{A.initial};",
     ]
+    if not A.is_empty:
+        lines += ["  init [shape=point, style=invis];", f"  init -> s{A.initial};"]
     for i in range(A.n_states):
         shape = ", shape=doublecircle" if A.marked[i] else ""
         lines.append(f"  s{i} [label={_q(A.state_name(i))}{shape}];")

@@ -355,8 +355,13 @@ def read_gen(path_or_text: str | os.PathLike[str]) -> Automaton:
     Raises
     ------
     GenFormatError
-        ``source:line:column: what was expected`` for a malformed file, for several or
-        no initial states, and for a nondeterministic transition relation.
+        ``source:line:column: what was expected`` for a malformed file, for several
+        initial states, and for a nondeterministic transition relation.
+
+    Notes
+    -----
+    A generator without an initial state has the empty language and is read as
+    :meth:`Automaton.empty` over its alphabet (its states are dropped).
 
     Examples
     --------
@@ -409,9 +414,10 @@ def read_gen(path_or_text: str | os.PathLike[str]) -> Automaton:
             evt.append(key[1])
             dst.append(pos[b])
     init_tok = p.peek()
-    init = p.state_set("InitStates", known, by_name)
-    if len(set(init)) != 1:
-        raise p.error(init_tok, f"expected exactly one initial state, found {len(set(init))}")
+    init = sorted(set(p.state_set("InitStates", known, by_name)))
+    if len(init) > 1:
+        raise p.error(init_tok, f"expected at most one initial state, found {len(init)}; "
+                      "hshc automata are deterministic")
     marked = np.zeros(len(order), dtype=bool)
     if p.peek().kind == "begin" and p.peek().value == "MarkedStates":
         for k in p.state_set("MarkedStates", known, by_name):
@@ -420,8 +426,8 @@ def read_gen(path_or_text: str | os.PathLike[str]) -> Automaton:
         raise p.expected(p.peek(), "</Generator>")
     if p.peek().kind != "eof":
         raise p.expected(p.peek(), "end of file")
-    if not order:
-        raise p.error(init_tok, "the generator has no states")
+    if not init:  # no initial state: the empty language
+        return Automaton.empty(name, events, ctrl, obs)
     state_names: list[str] | None = None
     if names or order != list(range(1, len(order) + 1)):
         state_names = [names.get(k, str(k)) for k in order]
@@ -602,7 +608,8 @@ def write_gen(A: Automaton) -> str:
         f'<Generator name="{attr_name.replace(chr(34), "&quot;")}" ftype="System">'
     )
     stats = [
-        ("States:", n), ("Init/Marked:", f"1/{int(A.marked.sum())}"), ("Events:", A.n_events),
+        ("States:", n), ("Init/Marked:", f"{int(not A.is_empty)}/{int(A.marked.sum())}"),
+        ("Events:", A.n_events),
         ("Transitions:", A.n_transitions), ("StateSymbols:", n - sym.count(None)),
         ("Attrib. E/S/T:", f"{n_attr}/0/0"),
     ]
@@ -615,7 +622,8 @@ def write_gen(A: Automaton) -> str:
     trans = [x for a, e, b in zip(A.src, A.evt, A.dst, strict=True)
              for x in (ref[a], ev[e], ref[b])]
     out.section("TransRel", trans, per_line=3)
-    out.section("InitStates", _index_set([A.initial + 1], [sym[A.initial]]))
+    init = [] if A.is_empty else [A.initial]
+    out.section("InitStates", _index_set([i + 1 for i in init], [sym[i] for i in init]))
     mk = [int(i) for i in np.flatnonzero(A.marked)]
     out.section("MarkedStates", _index_set([i + 1 for i in mk], [sym[i] for i in mk]))
     out.lines += ["", "</Generator>", ""]
