@@ -1,0 +1,245 @@
+"""Semantic checks of model files, one small ``_check_*`` function per rule.
+
+They run after the file validated against its schema (:mod:`hshc.model.schema`), see
+the typed file object together with the :class:`~hshc.model.yamlio.Positions` of the
+document, and add one positioned diagnostic per problem to a
+:class:`~hshc.model.errors.Collector`; none of them stops at the first problem.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+from .errors import Collector, did_you_mean
+from .expr import Expression, ExpressionError, Type, parse_expression
+from .schema import (
+    AutomatonFile,
+    HybridAutomatonFile,
+    PoliciesFile,
+    SpecificationFile,
+    TransitionDecl,
+)
+from .yamlio import Positions
+
+__all__ = ["check_automaton", "check_hybrid", "check_policies", "CompiledHybrid"]
+
+AnyAutomaton = AutomatonFile | HybridAutomatonFile | SpecificationFile
+
+
+def _check_unique(names: Sequence[str], key: str, what: str, pos: Positions,
+                  out: Collector) -> None:
+    """Each name in ``names`` (the ``name`` of the items of list ``key``) occurs once."""
+    first: dict[str, int] = {}
+    for i, n in enumerate(names):
+        if n in first:
+            line = pos.value((key, first[n], "name"))[0]
+            out.add(pos.value((key, i, "name")), f"duplicate {what} name {n!r} "
+                    f"(first defined at line {line})")
+        else:
+            first[n] = i
+
+
+def _check_initial(doc: AnyAutomaton, pos: Positions, out: Collector) -> None:
+    """Exactly one state is initial."""
+    initial = [i for i, s in enumerate(doc.states) if s.initial]
+    if not initial:
+        out.add(pos.key(("states",)), "no initial state: mark one state with 'initial: true'")
+    for i in initial[1:]:
+        first = doc.states[initial[0]]
+        line = pos.value(("states", initial[0], "name"))[0]
+        out.add(pos.key(("states", i, "initial")),
+                f"two initial states: {doc.states[i].name!r} and {first.name!r} (line {line})")
+
+
+def _check_transition_refs(doc: AnyAutomaton, pos: Positions, out: Collector) -> None:
+    """Transitions name declared states and events."""
+    states = [s.name for s in doc.states]
+    events = [e.name for e in doc.events]
+    known_s, known_e = set(states), set(events)
+    for i, t in enumerate(doc.transitions):
+        for key, value in (("from", t.source), ("to", t.target)):
+            if value not in known_s:
+                out.add(pos.value(("transitions", i, key)), f"transition uses unknown state "
+                        f"{value!r}{did_you_mean(value, states)}")
+        if t.event not in known_e:
+            out.add(pos.value(("transitions", i, "event")), f"transition uses unknown event "
+                    f"{t.event!r}{did_you_mean(t.event, events)}")
+
+
+def _check_determinism(transitions: Sequence[TransitionDecl], pos: Positions,
+                       out: Collector) -> None:
+    """No state has two transitions on one event; no transition is listed twice."""
+    seen: dict[tuple[str, str], int] = {}
+    for i, t in enumerate(transitions):
+        key = (t.source, t.event)
+        if key not in seen:
+            seen[key] = i
+            continue
+        j = seen[key]
+        line = pos.value(("transitions", j))[0]
+        if transitions[j].target == t.target:
+            msg = (f"duplicate transition ({t.source}, {t.event}, {t.target}) "
+                   f"(first listed at line {line})")
+        else:
+            msg = (f"nondeterministic: state {t.source!r} already has a transition on "
+                   f"{t.event!r} (to {transitions[j].target!r}, line {line})")
+        out.add(pos.value(("transitions", i)), msg)
+
+
+def check_automaton(doc: AnyAutomaton, pos: Positions, out: Collector) -> None:
+    """All discrete checks of an automaton, hybrid automaton or specification file.
+
+    Parameters
+    ----------
+    doc : AutomatonFile, HybridAutomatonFile or SpecificationFile
+        The validated file.
+    pos : Positions
+        Where its parts are.
+    out : Collector
+        Receives the diagnostics.
+    """
+    _check_unique([s.name for s in doc.states], "states", "state", pos, out)
+    _check_unique([e.name for e in doc.events], "events", "event", pos, out)
+    _check_initial(doc, pos, out)
+    _check_transition_refs(doc, pos, out)
+    _check_determinism(doc.transitions, pos, out)
+
+
+# --------------------------------------------------------------------- hybrid
+class CompiledHybrid:
+    """Checked expressions of a hybrid automaton file (filled by :func:`check_hybrid`)."""
+
+    def __init__(self) -> None:
+        self.invariants: dict[str, Expression] = {}
+        self.guards: dict[tuple[str, str], Expression] = {}
+        self.resets: dict[tuple[str, str], dict[str, Expression]] = {}
+        self.flow_params: dict[str, dict[str, float | bool | Expression]] = {}
+
+
+def _check_name_spaces(doc: HybridAutomatonFile, pos: Positions, out: Collector) -> None:
+    """Variables, parameters and signals have distinct names."""
+    _check_unique([v.name for v in doc.variables], "variables", "variable", pos, out)
+    _check_unique([s.name for s in doc.signals], "signals", "signal", pos, out)
+    owner: dict[str, str] = {}
+    entries: list[tuple[str, str, tuple[Any, ...]]] = [
+        *((v.name, "variable", ("variables", i, "name")) for i, v in enumerate(doc.variables)),
+        *((p, "parameter", ("parameters", p)) for p in doc.parameters),
+        *((s.name, "signal", ("signals", i, "name")) for i, s in enumerate(doc.signals)),
+    ]
+    for name, what, path in entries:
+        if name in owner and owner[name] != what:
+            out.add(pos.key(path), f"{what} {name!r} has the same name as a {owner[name]}")
+        owner.setdefault(name, what)
+
+
+def name_types(doc: HybridAutomatonFile) -> dict[str, Type]:
+    """The names expressions of ``doc`` may read, with their types."""
+    types: dict[str, Type] = {p: "real" for p in doc.parameters}
+    types.update({s.name: s.type for s in doc.signals})
+    types.update({v.name: "real" for v in doc.variables})
+    return types
+
+
+def _expression(text: str, path: tuple[Any, ...], what: str, names: Mapping[str, Type],
+                expect: Type | None, pos: Positions, out: Collector) -> Expression | None:
+    """Parse one expression; its problems are placed inside the YAML string."""
+    try:
+        return parse_expression(text, names, expect=expect)
+    except ExpressionError as e:
+        for _, offset, msg in e.problems:
+            out.add(pos.inside(path, offset), f"{what}: {msg}")
+        return None
+
+
+def _check_invariants(doc: HybridAutomatonFile, names: Mapping[str, Type], pos: Positions,
+                      out: Collector, into: CompiledHybrid) -> None:
+    """Invariants are boolean expressions over known names."""
+    for i, s in enumerate(doc.states):
+        if s.invariant is not None:
+            ex = _expression(s.invariant, ("states", i, "invariant"),
+                             f"invariant of {s.name!r}", names, "bool", pos, out)
+            if ex is not None:
+                into.invariants[s.name] = ex
+
+
+def _check_flows(doc: HybridAutomatonFile, names: Mapping[str, Type], pos: Positions,
+                 out: Collector, into: CompiledHybrid) -> None:
+    """Flow parameters given as strings are expressions over known names."""
+    for i, s in enumerate(doc.states):
+        if s.flow is None:
+            continue
+        params: dict[str, float | bool | Expression] = {}
+        for k, v in s.flow.params.items():
+            if isinstance(v, str):
+                ex = _expression(v, ("states", i, "flow", "params", k),
+                                 f"flow parameter {k!r}", names, None, pos, out)
+                if ex is not None:
+                    params[k] = ex
+            else:
+                params[k] = v
+        into.flow_params[s.name] = params
+
+
+def _check_guards_resets(doc: HybridAutomatonFile, names: Mapping[str, Type], pos: Positions,
+                         out: Collector, into: CompiledHybrid) -> None:
+    """Guards are boolean; resets assign numeric expressions to declared variables."""
+    variables = [v.name for v in doc.variables]
+    for i, t in enumerate(doc.transitions):
+        key = (t.source, t.event)
+        if t.guard is not None:
+            ex = _expression(t.guard, ("transitions", i, "guard"), "guard", names, "bool",
+                             pos, out)
+            if ex is not None:
+                into.guards[key] = ex
+        resets: dict[str, Expression] = {}
+        for var, value in t.reset.items():
+            if var not in variables:
+                out.add(pos.key(("transitions", i, "reset", var)), f"reset of unknown variable "
+                        f"{var!r}{did_you_mean(var, variables)}")
+                continue
+            text = value if isinstance(value, str) else repr(float(value))
+            ex = _expression(text, ("transitions", i, "reset", var), f"reset of {var!r}",
+                             names, "real", pos, out)
+            if ex is not None:
+                resets[var] = ex
+        if resets:
+            into.resets[key] = resets
+
+
+def check_hybrid(doc: HybridAutomatonFile, pos: Positions, out: Collector) -> CompiledHybrid:
+    """All checks of a hybrid automaton file; returns its compiled expressions.
+
+    Parameters
+    ----------
+    doc : HybridAutomatonFile
+        The validated file.
+    pos : Positions
+        Where its parts are.
+    out : Collector
+        Receives the diagnostics.
+
+    Returns
+    -------
+    CompiledHybrid
+        The expressions that parsed (complete when ``out`` got no new diagnostics).
+    """
+    check_automaton(doc, pos, out)
+    _check_name_spaces(doc, pos, out)
+    names = name_types(doc)
+    compiled = CompiledHybrid()
+    _check_invariants(doc, names, pos, out, compiled)
+    _check_flows(doc, names, pos, out, compiled)
+    _check_guards_resets(doc, names, pos, out, compiled)
+    return compiled
+
+
+def check_policies(doc: PoliciesFile, pos: Positions, out: Collector) -> None:
+    """Policy ids are unique."""
+    first: dict[str, int] = {}
+    for i, p in enumerate(doc.policies):
+        if p.id in first:
+            line = pos.value(("policies", first[p.id], "id"))[0]
+            out.add(pos.value(("policies", i, "id")),
+                    f"duplicate policy id {p.id!r} (first defined at line {line})")
+        first.setdefault(p.id, i)

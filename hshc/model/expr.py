@@ -1,0 +1,552 @@
+"""The safe expression language of guards, invariants, resets and flow parameters.
+
+An expression such as ``"obstacle_distance < D_o and not network_connected"`` is parsed
+with :func:`ast.parse` in ``mode="eval"``; the Python syntax tree is then translated,
+node by node against a strict whitelist, into a small tree of frozen dataclasses that
+can only do arithmetic, comparisons, boolean logic and calls of a fixed set of math
+functions.  User text is never passed to ``eval`` or ``compile``.  Translation also
+checks names (against the names the caller allows, with their types) and types
+(``real`` or ``bool``), and reports every problem with its offset in the text.
+
+Examples
+--------
+>>> g = parse_expression("0 <= d < D_o and not connected",
+...                      {"d": "real", "D_o": "real", "connected": "bool"}, expect="bool")
+>>> g.type, sorted(g.names)
+('bool', ['D_o', 'connected', 'd'])
+>>> g.evaluate({"d": 1.0, "D_o": 1.5, "connected": False})
+True
+>>> parse_expression("hypot(3, 4) + max(1, 2) * 2", {}).evaluate({})
+9.0
+>>> parse_expression("__import__('os')", {})
+Traceback (most recent call last):
+...
+hshc.model.expr.ExpressionError: 1: function '__import__' is not allowed (allowed: abs, ...)
+"""
+
+from __future__ import annotations
+
+import ast
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import ClassVar, Literal
+
+from .errors import did_you_mean
+
+__all__ = [
+    "Expression",
+    "ExpressionError",
+    "Node",
+    "Const",
+    "Name",
+    "Unary",
+    "Binary",
+    "Compare",
+    "BoolOp",
+    "IfElse",
+    "Call",
+    "FUNCTIONS",
+    "CONSTANTS",
+    "parse_expression",
+]
+
+Type = Literal["real", "bool"]
+Value = float | bool
+
+#: Longest expression text accepted.
+MAX_LENGTH = 2000
+
+
+def _norm(*xs: float) -> float:
+    return math.sqrt(sum(x * x for x in xs))
+
+
+def _clip(x: float, lo: float, hi: float) -> float:
+    return min(max(x, lo), hi)
+
+
+#: Allowed functions: name -> (implementation, minimum arity, maximum arity or None).
+FUNCTIONS: dict[str, tuple[Callable[..., float], int, int | None]] = {
+    "abs": (abs, 1, 1),
+    "min": (min, 1, None),
+    "max": (max, 1, None),
+    "sqrt": (math.sqrt, 1, 1),
+    "hypot": (math.hypot, 1, None),
+    "norm": (_norm, 1, None),
+    "exp": (math.exp, 1, 1),
+    "log": (math.log, 1, 2),
+    "sin": (math.sin, 1, 1),
+    "cos": (math.cos, 1, 1),
+    "tan": (math.tan, 1, 1),
+    "asin": (math.asin, 1, 1),
+    "acos": (math.acos, 1, 1),
+    "atan": (math.atan, 1, 1),
+    "atan2": (math.atan2, 2, 2),
+    "floor": (lambda x: float(math.floor(x)), 1, 1),
+    "ceil": (lambda x: float(math.ceil(x)), 1, 1),
+    "clip": (_clip, 3, 3),
+}
+
+#: Named constants every expression may use (declared names take precedence).
+CONSTANTS: dict[str, Value] = {
+    "pi": math.pi, "e": math.e, "true": True, "false": False, "True": True, "False": False,
+}
+
+_ARITH: dict[type, tuple[str, Callable[[float, float], float]]] = {
+    ast.Add: ("+", lambda a, b: a + b),
+    ast.Sub: ("-", lambda a, b: a - b),
+    ast.Mult: ("*", lambda a, b: a * b),
+    ast.Div: ("/", lambda a, b: a / b),
+    ast.FloorDiv: ("//", lambda a, b: a // b),
+    ast.Mod: ("%", lambda a, b: a % b),
+    ast.Pow: ("**", lambda a, b: a**b),
+}
+_CMP: dict[type, tuple[str, Callable[[Value, Value], bool]]] = {
+    ast.Lt: ("<", lambda a, b: a < b),
+    ast.LtE: ("<=", lambda a, b: a <= b),
+    ast.Gt: (">", lambda a, b: a > b),
+    ast.GtE: (">=", lambda a, b: a >= b),
+    ast.Eq: ("==", lambda a, b: a == b),
+    ast.NotEq: ("!=", lambda a, b: a != b),
+}
+_ARITH_BY_SYMBOL = {sym: fn for sym, fn in _ARITH.values()}
+_CMP_BY_SYMBOL = {sym: fn for sym, fn in _CMP.values()}
+
+_FORBIDDEN = {
+    ast.Attribute: "attribute access",
+    ast.Subscript: "subscripts",
+    ast.Lambda: "lambdas",
+    ast.List: "lists",
+    ast.Tuple: "tuples",
+    ast.Dict: "dicts",
+    ast.Set: "sets",
+    ast.ListComp: "comprehensions",
+    ast.SetComp: "comprehensions",
+    ast.DictComp: "comprehensions",
+    ast.GeneratorExp: "comprehensions",
+    ast.NamedExpr: "assignments ':='",
+    ast.JoinedStr: "strings",
+    ast.Starred: "'*' unpacking",
+    ast.Await: "await",
+    ast.Yield: "yield",
+    ast.YieldFrom: "yield",
+    ast.Slice: "slices",
+}
+
+
+class ExpressionError(ValueError):
+    """An expression is malformed, uses a forbidden construct, an unknown name or a wrong type.
+
+    Attributes
+    ----------
+    problems : list of (int, int, str)
+        ``(line, offset, message)``: 1-based line within the text (always 1 for single-line
+        text), 0-based character offset within that line, and the message.
+    """
+
+    def __init__(self, problems: list[tuple[int, int, str]]):
+        self.problems = problems
+        super().__init__("\n".join(f"{off + 1}: {msg}" for _, off, msg in problems))
+
+
+# --------------------------------------------------------------------- the checked tree
+class Node:
+    """Base class of the checked expression tree; every node is a frozen dataclass."""
+
+    type: Type
+
+    def evaluate(self, env: Mapping[str, Value]) -> Value:  # pragma: no cover - abstract
+        """Value of this node with names looked up in ``env``."""
+        raise NotImplementedError
+
+
+@dataclass(frozen=True)
+class Const(Node):
+    """A number or boolean literal."""
+
+    value: Value
+    type: Type
+
+    def evaluate(self, env: Mapping[str, Value]) -> Value:
+        return self.value
+
+
+@dataclass(frozen=True)
+class Name(Node):
+    """A variable, parameter, signal or constant, looked up at evaluation time."""
+
+    id: str
+    type: Type
+
+    def evaluate(self, env: Mapping[str, Value]) -> Value:
+        try:
+            return env[self.id]
+        except KeyError:
+            if self.id in CONSTANTS:
+                return CONSTANTS[self.id]
+            raise ExpressionError([(1, 0, f"no value given for {self.id!r}")]) from None
+
+
+@dataclass(frozen=True)
+class Unary(Node):
+    """``-x``, ``+x`` (real) or ``not x`` (bool)."""
+
+    op: str
+    operand: Node
+    type: Type
+
+    def evaluate(self, env: Mapping[str, Value]) -> Value:
+        v = self.operand.evaluate(env)
+        if self.op == "not":
+            return not v
+        return -v if self.op == "-" else +v
+
+
+@dataclass(frozen=True)
+class Binary(Node):
+    """An arithmetic operation on two reals."""
+
+    op: str
+    left: Node
+    right: Node
+    type: Type = "real"
+
+    def evaluate(self, env: Mapping[str, Value]) -> Value:
+        return float(_ARITH_BY_SYMBOL[self.op](self.left.evaluate(env), self.right.evaluate(env)))
+
+
+@dataclass(frozen=True)
+class Compare(Node):
+    """A (possibly chained) comparison ``a < b <= c``."""
+
+    ops: tuple[str, ...]
+    operands: tuple[Node, ...]
+    type: Type = "bool"
+
+    def evaluate(self, env: Mapping[str, Value]) -> Value:
+        left = self.operands[0].evaluate(env)
+        for op, node in zip(self.ops, self.operands[1:], strict=True):
+            right = node.evaluate(env)
+            if not _CMP_BY_SYMBOL[op](left, right):
+                return False
+            left = right
+        return True
+
+
+@dataclass(frozen=True)
+class BoolOp(Node):
+    """``a and b and ...`` or ``a or b or ...`` (short-circuit)."""
+
+    op: str
+    values: tuple[Node, ...]
+    type: Type = "bool"
+
+    def evaluate(self, env: Mapping[str, Value]) -> Value:
+        if self.op == "and":
+            return all(v.evaluate(env) for v in self.values)
+        return any(v.evaluate(env) for v in self.values)
+
+
+@dataclass(frozen=True)
+class IfElse(Node):
+    """``then if cond else other``."""
+
+    cond: Node
+    then: Node
+    other: Node
+    type: Type
+
+    def evaluate(self, env: Mapping[str, Value]) -> Value:
+        return self.then.evaluate(env) if self.cond.evaluate(env) else self.other.evaluate(env)
+
+
+@dataclass(frozen=True)
+class Call(Node):
+    """A call of one of the :data:`FUNCTIONS`."""
+
+    func: str
+    args: tuple[Node, ...]
+    type: Type = "real"
+
+    def evaluate(self, env: Mapping[str, Value]) -> Value:
+        return float(FUNCTIONS[self.func][0](*(a.evaluate(env) for a in self.args)))
+
+
+# --------------------------------------------------------------------- the public object
+@dataclass(frozen=True)
+class Expression:
+    """A checked expression: its source text, its tree, its type and the names it reads.
+
+    Examples
+    --------
+    >>> r = parse_expression("0.5 * v if v > 0 else 0", {"v": "real"}, expect="real")
+    >>> r.evaluate({"v": 3.0}), r.evaluate({"v": -1.0})
+    (1.5, 0.0)
+    >>> str(r)
+    '0.5 * v if v > 0 else 0'
+    """
+
+    text: str
+    root: Node
+    type: Type
+    names: frozenset[str]
+
+    def evaluate(self, env: Mapping[str, Value]) -> Value:
+        """Value of the expression.
+
+        Parameters
+        ----------
+        env : mapping of str to float or bool
+            Values of the variables, parameters and signals it reads.
+
+        Returns
+        -------
+        float or bool
+            ``bool`` for comparisons and logic, ``float`` for arithmetic.
+
+        Raises
+        ------
+        ExpressionError
+            A name it reads has no value in ``env``.
+        ArithmeticError, ValueError
+            Division by zero, overflow or a math domain error (e.g. ``sqrt(-1)``).
+        """
+        v = self.root.evaluate(env)
+        return bool(v) if self.type == "bool" else float(v)
+
+    def __str__(self) -> str:
+        return self.text
+
+    def __repr__(self) -> str:
+        return f"Expression({self.text!r})"
+
+
+# --------------------------------------------------------------------- translation
+class _Translator:
+    """Turns a Python AST into the checked tree, collecting every problem."""
+
+    KINDS: ClassVar[dict[type, str]] = _FORBIDDEN
+
+    def __init__(self, text: str, names: Mapping[str, Type]):
+        self.lines = text.split("\n")
+        self.names = names
+        self.problems: list[tuple[int, int, str]] = []
+        self.used: set[str] = set()
+
+    def error(self, node: ast.AST, message: str, col: int | None = None) -> None:
+        line = getattr(node, "lineno", 1)
+        col = getattr(node, "col_offset", 0) if col is None else col
+        raw = self.lines[line - 1].encode("utf-8")[:col] if line <= len(self.lines) else b""
+        self.problems.append((line, len(raw.decode("utf-8", errors="replace")), message))
+
+    def expect(self, node: ast.AST, got: Node | None, want: Type, what: str) -> None:
+        if got is not None and got.type != want:
+            article = "a boolean" if want == "bool" else "a number"
+            self.error(node, f"{what} must be {article}, got a {_describe(got.type)} expression")
+
+    def visit(self, node: ast.AST) -> Node | None:
+        method = getattr(self, f"visit_{type(node).__name__}", None)
+        if method is not None:
+            return method(node)
+        kind = self.KINDS.get(type(node), f"{type(node).__name__} expressions")
+        if isinstance(node, ast.Attribute):
+            dot = (node.end_col_offset or 0) - len(node.attr) - 1  # point at the '.'
+            self.error(node, f"attribute access '.{node.attr}' is not allowed", col=dot)
+        else:
+            self.error(node, f"{kind} are not allowed in expressions" if not kind.endswith(
+                "'") else f"{kind} is not allowed in expressions")
+        return None
+
+    def visit_Constant(self, node: ast.Constant) -> Node | None:
+        v = node.value
+        if isinstance(v, bool):
+            return Const(v, "bool")
+        if isinstance(v, int | float):
+            return Const(float(v), "real")
+        what = "strings" if isinstance(v, str | bytes) else f"constant {v!r}"
+        self.error(node, f"{what} are not allowed in expressions" if what == "strings"
+                   else f"{what} is not allowed in expressions")
+        return None
+
+    def visit_Name(self, node: ast.Name) -> Node | None:
+        n = node.id
+        if n in self.names:
+            self.used.add(n)
+            return Name(n, self.names[n])
+        if n in CONSTANTS:
+            v = CONSTANTS[n]
+            return Const(v, "bool" if isinstance(v, bool) else "real")
+        if n.startswith("__"):
+            self.error(node, f"name {n!r} is not allowed")
+        elif n in FUNCTIONS:
+            self.error(node, f"{n!r} is a function; call it, e.g. '{n}(x)'")
+        else:
+            known = [*self.names, *CONSTANTS]
+            self.error(node, f"unknown name {n!r}{did_you_mean(n, known)}")
+        return None
+
+    def visit_UnaryOp(self, node: ast.UnaryOp) -> Node | None:
+        operand = self.visit(node.operand)
+        if isinstance(node.op, ast.Not):
+            self.expect(node.operand, operand, "bool", "the operand of 'not'")
+            return None if operand is None else Unary("not", operand, "bool")
+        if isinstance(node.op, ast.Invert):
+            self.error(node, "operator '~' is not allowed; use 'not'")
+            return None
+        sym = "-" if isinstance(node.op, ast.USub) else "+"
+        self.expect(node.operand, operand, "real", f"the operand of unary '{sym}'")
+        return None if operand is None else Unary(sym, operand, "real")
+
+    def visit_BinOp(self, node: ast.BinOp) -> Node | None:
+        if type(node.op) not in _ARITH:
+            self.error(node, "bitwise operators are not allowed; use 'and', 'or', 'not'")
+            return None
+        sym = _ARITH[type(node.op)][0]
+        left, right = self.visit(node.left), self.visit(node.right)
+        self.expect(node.left, left, "real", f"the left operand of '{sym}'")
+        self.expect(node.right, right, "real", f"the right operand of '{sym}'")
+        if left is None or right is None:
+            return None
+        return Binary(sym, left, right)
+
+    def visit_Compare(self, node: ast.Compare) -> Node | None:
+        nodes = [node.left, *node.comparators]
+        operands = [self.visit(n) for n in nodes]
+        ops: list[str] = []
+        for i, op in enumerate(node.ops):
+            if type(op) not in _CMP:
+                self.error(node, "only < <= > >= == != comparisons are allowed")
+                return None
+            sym = _CMP[type(op)][0]
+            ops.append(sym)
+            a, b = operands[i], operands[i + 1]
+            if sym in ("==", "!="):
+                if a is not None and b is not None and a.type != b.type:
+                    self.error(nodes[i + 1], f"'{sym}' compares a {_describe(a.type)} with a "
+                               f"{_describe(b.type)}")
+            else:
+                self.expect(nodes[i], a, "real", f"the left operand of '{sym}'")
+                self.expect(nodes[i + 1], b, "real", f"the right operand of '{sym}'")
+        if any(o is None for o in operands):
+            return None
+        return Compare(tuple(ops), tuple(operands))  # type: ignore[arg-type]
+
+    def visit_BoolOp(self, node: ast.BoolOp) -> Node | None:
+        sym = "and" if isinstance(node.op, ast.And) else "or"
+        values = [self.visit(v) for v in node.values]
+        for n, v in zip(node.values, values, strict=True):
+            self.expect(n, v, "bool", f"an operand of '{sym}'")
+        if any(v is None for v in values):
+            return None
+        return BoolOp(sym, tuple(values))  # type: ignore[arg-type]
+
+    def visit_IfExp(self, node: ast.IfExp) -> Node | None:
+        cond, then, other = self.visit(node.test), self.visit(node.body), self.visit(node.orelse)
+        self.expect(node.test, cond, "bool", "the condition of 'if'")
+        if then is not None and other is not None and then.type != other.type:
+            self.error(node.orelse, "both branches of 'if ... else' must have the same type")
+        if cond is None or then is None or other is None:
+            return None
+        return IfElse(cond, then, other, then.type)
+
+    def visit_Call(self, node: ast.Call) -> Node | None:
+        func = node.func
+        if not isinstance(func, ast.Name):
+            return self.visit(func) and None
+        allowed = ", ".join(sorted(FUNCTIONS))
+        if func.id not in FUNCTIONS:
+            hint = did_you_mean(func.id, FUNCTIONS) if not func.id.startswith("__") else ""
+            self.error(node, f"function {func.id!r} is not allowed{hint} (allowed: {allowed})")
+            return None
+        if node.keywords:
+            self.error(node.keywords[0].value, f"keyword arguments are not allowed in {func.id}()")
+            return None
+        args = [self.visit(a) for a in node.args]
+        for a, v in zip(node.args, args, strict=True):
+            self.expect(a, v, "real", f"an argument of {func.id}()")
+        _, lo, hi = FUNCTIONS[func.id]
+        if len(args) < lo or (hi is not None and len(args) > hi):
+            want = f"{lo}" if lo == hi else f"at least {lo}" if hi is None else f"{lo} to {hi}"
+            plural = "" if want.endswith("1") else "s"
+            self.error(node, f"{func.id}() takes {want} argument{plural}, got {len(args)}")
+            return None
+        if any(v is None for v in args):
+            return None
+        return Call(func.id, tuple(args))  # type: ignore[arg-type]
+
+
+def _describe(t: Type) -> str:
+    return "boolean" if t == "bool" else "numeric"
+
+
+def parse_expression(
+    text: str,
+    names: Mapping[str, Type] | None = None,
+    *,
+    expect: Type | None = None,
+) -> Expression:
+    """Parse and check an expression.
+
+    Parameters
+    ----------
+    text : str
+        The expression, e.g. ``"obstacle_distance < D_o"``.
+    names : mapping of str to {'real', 'bool'}
+        Names the expression may read and their types (variables, parameters, signals).
+        The constants ``pi``, ``e``, ``true``, ``false`` are always available.
+    expect : {'real', 'bool'}, optional
+        Required type of the whole expression (``'bool'`` for guards and invariants,
+        ``'real'`` for resets).
+
+    Returns
+    -------
+    Expression
+
+    Raises
+    ------
+    ExpressionError
+        With every problem found and its offset in ``text``.
+
+    Examples
+    --------
+    >>> parse_expression("x.__class__", {"x": "real"})
+    Traceback (most recent call last):
+    ...
+    hshc.model.expr.ExpressionError: 2: attribute access '.__class__' is not allowed
+    >>> parse_expression("speed < v_mx", {"speed": "real", "v_max": "real"})
+    Traceback (most recent call last):
+    ...
+    hshc.model.expr.ExpressionError: 9: unknown name 'v_mx' (did you mean 'v_max'?)
+    >>> parse_expression("x + 1", {"x": "real"}, expect="bool")
+    Traceback (most recent call last):
+    ...
+    hshc.model.expr.ExpressionError: 1: expression must be a boolean, got a numeric expression
+    """
+    names = dict(names or {})
+    if not isinstance(text, str) or not text.strip():
+        raise ExpressionError([(1, 0, "empty expression")])
+    if len(text) > MAX_LENGTH:
+        raise ExpressionError([(1, 0, f"expression longer than {MAX_LENGTH} characters")])
+    source = text.replace("\r", " ").replace("\n", " ")
+    try:
+        tree = ast.parse(source, mode="eval")
+    except SyntaxError as e:
+        if not e.offset:  # Python reports an early end of input at offset 0
+            off, msg = len(source.rstrip()), "unexpected end of expression"
+        else:
+            off, msg = min(e.offset - 1, len(source)), e.msg
+        raise ExpressionError([(1, off, f"syntax error in expression: {msg}")]) from None
+    except (RecursionError, MemoryError, ValueError):
+        raise ExpressionError([(1, 0, "expression is too deeply nested")]) from None
+    tr = _Translator(source, names)
+    try:
+        root = tr.visit(tree.body)
+    except RecursionError:
+        raise ExpressionError([(1, 0, "expression is too deeply nested")]) from None
+    if root is not None and expect is not None and root.type != expect:
+        tr.expect(tree.body, root, expect, "expression")
+    if tr.problems:
+        raise ExpressionError(sorted(tr.problems))
+    assert root is not None  # no problems means a tree was built
+    return Expression(text, root, root.type, frozenset(tr.used))

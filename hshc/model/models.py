@@ -1,0 +1,225 @@
+"""The loaded models: frozen objects built from validated files, one class per kind.
+
+Each wraps the validated file (``.doc``, a pydantic object from
+:mod:`hshc.model.schema`) with the path it came from, and offers what algorithms need:
+:meth:`AutomatonModel.to_automaton` gives the :class:`hshc.des.Automaton`;
+:class:`HybridAutomatonModel` adds the checked expressions of its invariants, guards,
+resets and flows.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any, ClassVar
+
+from hshc.des import Automaton
+
+from .expr import Expression, Value
+from .schema import (
+    AutomatonFile,
+    HybridAutomatonFile,
+    PoliciesFile,
+    SignalDecl,
+    SpecificationFile,
+    SystemFile,
+    VariableDecl,
+)
+from .yamlio import Positions
+
+__all__ = [
+    "Model",
+    "AutomatonModel",
+    "HybridAutomatonModel",
+    "Flow",
+    "SpecificationModel",
+    "PoliciesModel",
+    "SystemModel",
+]
+
+
+def _automaton(name: str, doc: Any, controllable: list[str], observable: list[str]) -> Automaton:
+    initial = next(s.name for s in doc.states if s.initial)
+    return Automaton.from_lists(
+        name,
+        states=[s.name for s in doc.states],
+        events=[e.name for e in doc.events],
+        transitions=[(t.source, t.event, t.target) for t in doc.transitions],
+        initial=initial,
+        marked=[s.name for s in doc.states if s.marked],
+        controllable=controllable,
+        observable=observable,
+    )
+
+
+@dataclass(frozen=True)
+class Model:
+    """Base of every loaded model: the validated file and where it came from.
+
+    Attributes
+    ----------
+    path : Path
+        The file.
+    doc : pydantic model
+        The validated file content.
+    positions : Positions
+        Where each part of the file is (for later diagnostics).
+    """
+
+    kind: ClassVar[str] = ""
+    path: Path
+    doc: Any
+    positions: Positions = field(repr=False, compare=False)
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({self.name!r}, path={str(self.path)!r})"
+
+    @property
+    def name(self) -> str:
+        """The model's name."""
+        return str(self.doc.name)
+
+    @property
+    def description(self) -> str:
+        """The model's description."""
+        return str(self.doc.description)
+
+
+@dataclass(frozen=True, repr=False)
+class AutomatonModel(Model):
+    """A loaded ``kind: automaton`` file."""
+
+    kind: ClassVar[str] = "automaton"
+    doc: AutomatonFile
+
+    def to_automaton(self, name: str | None = None) -> Automaton:
+        """The plant as an :class:`~hshc.des.Automaton` (events in file order).
+
+        Parameters
+        ----------
+        name : str, optional
+            Name of the automaton; the model's name by default.
+        """
+        return _automaton(
+            name or self.name, self.doc,
+            controllable=[e.name for e in self.doc.events if e.controllable],
+            observable=[e.name for e in self.doc.events if e.observable],
+        )
+
+
+@dataclass(frozen=True)
+class Flow:
+    """Continuous dynamics of one mode: controller name and parameters."""
+
+    controller: str
+    params: Mapping[str, float | bool | Expression]
+
+
+@dataclass(frozen=True, repr=False)
+class HybridAutomatonModel(AutomatonModel):
+    """A loaded ``kind: hybrid_automaton`` file with its checked expressions.
+
+    Attributes
+    ----------
+    parameters : mapping of str to float
+        Values of the named constants (after any instance overrides).
+    invariants : mapping of state to Expression
+    guards : mapping of (state, event) to Expression
+    resets : mapping of (state, event) to mapping of variable to Expression
+    flows : mapping of state to Flow
+    """
+
+    kind: ClassVar[str] = "hybrid_automaton"
+    doc: HybridAutomatonFile
+    parameters: Mapping[str, float] = field(default_factory=dict)
+    invariants: Mapping[str, Expression] = field(default_factory=dict)
+    guards: Mapping[tuple[str, str], Expression] = field(default_factory=dict)
+    resets: Mapping[tuple[str, str], Mapping[str, Expression]] = field(default_factory=dict)
+    flows: Mapping[str, Flow] = field(default_factory=dict)
+
+    @property
+    def variables(self) -> tuple[VariableDecl, ...]:
+        """The continuous variables."""
+        return tuple(self.doc.variables)
+
+    @property
+    def signals(self) -> tuple[SignalDecl, ...]:
+        """The sensor signals expressions may read."""
+        return tuple(self.doc.signals)
+
+    def initial_values(self) -> dict[str, float]:
+        """Initial value of every continuous variable."""
+        return {v.name: v.initial for v in self.doc.variables}
+
+    def environment(self, values: Mapping[str, Value]) -> dict[str, Value]:
+        """Parameters plus ``values`` (variables and signals), ready for ``evaluate``."""
+        env: dict[str, Value] = dict(self.parameters)
+        env.update(values)
+        return env
+
+    def with_parameters(self, overrides: Mapping[str, float]) -> HybridAutomatonModel:
+        """The same model with some parameter values replaced (names must exist)."""
+        unknown = sorted(set(overrides) - set(self.parameters))
+        if unknown:
+            raise KeyError(f"{self.name}: unknown parameter {unknown[0]!r}")
+        merged = {**self.parameters, **{k: float(v) for k, v in overrides.items()}}
+        return replace(self, parameters=MappingProxyType(merged))
+
+
+@dataclass(frozen=True, repr=False)
+class SpecificationModel(Model):
+    """A loaded ``kind: specification`` file (events unbound)."""
+
+    kind: ClassVar[str] = "specification"
+    doc: SpecificationFile
+
+    @property
+    def policies(self) -> tuple[str, ...]:
+        """Ids of the policies this spec implements."""
+        return tuple(self.doc.policies)
+
+    @property
+    def roles(self) -> frozenset[str]:
+        """Roles its ``role.event`` references use."""
+        return frozenset(e.name.split(".")[0] for e in self.doc.events if "." in e.name)
+
+    def to_automaton(self, name: str | None = None) -> Automaton:
+        """The spec on its own, events as written; unstated events are uncontrollable.
+
+        For the spec bound to plants (controllability from the plants) use
+        :func:`hshc.model.load_system`.
+        """
+        return _automaton(
+            name or self.name, self.doc,
+            controllable=[e.name for e in self.doc.events if e.controllable],
+            observable=[e.name for e in self.doc.events if e.observable is not False],
+        )
+
+
+@dataclass(frozen=True, repr=False)
+class PoliciesModel(Model):
+    """A loaded ``kind: policies`` file."""
+
+    kind: ClassVar[str] = "policies"
+    doc: PoliciesFile
+
+    @property
+    def policies(self) -> dict[str, str]:
+        """Policy id -> text, in file order."""
+        return {p.id: p.text for p in self.doc.policies}
+
+
+@dataclass(frozen=True, repr=False)
+class SystemModel(Model):
+    """A loaded ``kind: system`` file (not yet expanded; see :func:`hshc.model.load_system`)."""
+
+    kind: ClassVar[str] = "system"
+    doc: SystemFile
+
+    def to_system(self, parameters: Mapping[str, Any] | None = None) -> Any:
+        """Expand into a :class:`hshc.model.System` (loads the referenced files)."""
+        from .system import build_system
+
+        return build_system(self, parameters)

@@ -1,0 +1,318 @@
+"""The file schema: pydantic models of what users write in each kind of model file.
+
+One model per file kind (:class:`AutomatonFile`, :class:`HybridAutomatonFile`,
+:class:`SpecificationFile`, :class:`PoliciesFile`, :class:`SystemFile`), strict
+(``extra="forbid"``, no type coercion) and with a ``description`` on every field, which
+also documents the JSON Schemas editors use (:func:`json_schemas`).  These models only
+check shape and types; cross-reference rules (unknown states, nondeterminism, ...) are
+checked afterwards by :mod:`hshc.model.checks`, which has the positions to report them.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, StringConstraints, field_validator
+
+__all__ = [
+    "IDENT",
+    "EventDecl",
+    "StateDecl",
+    "TransitionDecl",
+    "AutomatonFile",
+    "VariableDecl",
+    "ParameterDecl",
+    "SignalDecl",
+    "FlowDecl",
+    "HybridStateDecl",
+    "HybridTransitionDecl",
+    "HybridAutomatonFile",
+    "SpecEventDecl",
+    "SpecificationFile",
+    "PolicyDecl",
+    "PoliciesFile",
+    "InstanceDecl",
+    "SpecBinding",
+    "SynthesisDecl",
+    "SystemFile",
+    "FILE_MODELS",
+    "json_schemas",
+    "schema_text",
+]
+
+#: Pattern of every name: states, events, variables, parameters, instances, ids.
+IDENT = r"^[A-Za-z_][A-Za-z0-9_]*$"
+#: Pattern of a specification event: ``event`` or ``role.event``.
+SPEC_EVENT = r"^([A-Za-z_][A-Za-z0-9_]*\.)?[A-Za-z_][A-Za-z0-9_]*$"
+#: Pattern of a name template: an identifier that may contain ``{i}`` or ``{instance}``.
+TEMPLATE = r"^([A-Za-z0-9_]|\{i\}|\{instance\})+$"
+
+Ident = Annotated[str, StringConstraints(pattern=IDENT)]
+Text = Annotated[str, Field(description="Free text.")]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True, populate_by_name=True)
+
+
+class _FileBase(_Strict):
+    name: Ident = Field(description="Name of the model (an identifier), used in reports.")
+    description: str = Field("", description="What this model describes.")
+
+
+# --------------------------------------------------------------------- automaton
+class EventDecl(_Strict):
+    """One event of a plant."""
+
+    name: Ident = Field(description="Event name (an identifier).")
+    controllable: bool = Field(description="Whether a supervisor may disable the event.")
+    observable: bool = Field(True, description="Whether a supervisor sees the event.")
+    label: str | None = Field(None, description="Symbol used in the paper or drawings, e.g. 'α5'.")
+    description: str = Field("", description="What the event means.")
+
+
+class StateDecl(_Strict):
+    """One state of an automaton."""
+
+    name: Ident = Field(description="State name (an identifier).")
+    initial: bool = Field(False, description="The initial state; exactly one state has it.")
+    marked: bool = Field(False, description="A marked (desired, task-complete) state.")
+    description: str = Field("", description="What the state means.")
+
+
+class TransitionDecl(_Strict):
+    """One transition ``from --event--> to``."""
+
+    source: str = Field(alias="from", description="Source state name.")
+    event: str = Field(description="Event name.")
+    target: str = Field(alias="to", description="Target state name.")
+    description: str = Field("", description="Notes on this transition.")
+
+
+class AutomatonFile(_FileBase):
+    """A discrete plant: a deterministic finite automaton (``kind: automaton``)."""
+
+    kind: Literal["automaton"] = Field(description="File kind.")
+    events: list[EventDecl] = Field(description="The alphabet with event attributes.")
+    states: list[StateDecl] = Field(description="The states; one is initial.")
+    transitions: list[TransitionDecl] = Field(
+        default_factory=list, description="The transitions; deterministic.")
+
+
+# --------------------------------------------------------------------- hybrid automaton
+class VariableDecl(_Strict):
+    """A continuous state variable."""
+
+    name: Ident = Field(description="Variable name (an identifier).")
+    unit: str = Field("", description="Physical unit, e.g. 'm/s' (free text).")
+    initial: float = Field(0.0, description="Initial value.")
+    description: str = Field("", description="What the variable is.")
+
+
+class ParameterDecl(_Strict):
+    """A named constant; in files either a bare number or this mapping."""
+
+    value: float = Field(description="The constant's value.")
+    unit: str = Field("", description="Physical unit (free text).")
+    description: str = Field("", description="What the constant means.")
+
+
+class SignalDecl(_Strict):
+    """A sensor value the robot provides at run time (read by expressions)."""
+
+    name: Ident = Field(description="Signal name (an identifier).")
+    type: Literal["real", "bool"] = Field("real", description="Value type: real or bool.")
+    unit: str = Field("", description="Physical unit (free text).")
+    description: str = Field("", description="What the signal measures.")
+
+
+class FlowDecl(_Strict):
+    """The continuous dynamics of a mode: a named controller and its parameters."""
+
+    controller: Ident = Field(description="Name of the continuous controller (hshc.control).")
+    params: dict[Ident, float | bool | str] = Field(
+        default_factory=dict,
+        description="Controller parameters: numbers, booleans or expression strings.")
+
+
+class HybridStateDecl(StateDecl):
+    """A mode of a hybrid automaton."""
+
+    flow: FlowDecl | None = Field(None, description="Continuous dynamics in this mode.")
+    invariant: str | None = Field(
+        None, description="Boolean expression that holds while in this mode.")
+
+
+class HybridTransitionDecl(TransitionDecl):
+    """A discrete jump of a hybrid automaton."""
+
+    guard: str | None = Field(None, description="Boolean expression enabling the jump.")
+    reset: dict[Ident, float | str] = Field(
+        default_factory=dict, description="Variable -> new value (number or expression).")
+
+
+class HybridAutomatonFile(_FileBase):
+    """A hybrid plant (``kind: hybrid_automaton``); its discrete part is an automaton."""
+
+    kind: Literal["hybrid_automaton"] = Field(description="File kind.")
+    variables: list[VariableDecl] = Field(default_factory=list, description="Continuous state.")
+    parameters: dict[Ident, ParameterDecl] = Field(
+        default_factory=dict,
+        description="Named constants: name -> number or {value, unit, description}."
+    )
+    signals: list[SignalDecl] = Field(
+        default_factory=list, description="Sensor values expressions may read.")
+    events: list[EventDecl] = Field(description="The alphabet with event attributes.")
+    states: list[HybridStateDecl] = Field(description="The modes; one is initial.")
+    transitions: list[HybridTransitionDecl] = Field(
+        default_factory=list, description="The discrete jumps; deterministic.")
+
+    @field_validator("parameters", mode="before",
+                     json_schema_input_type=dict[Ident, float | ParameterDecl])
+    @classmethod
+    def _bare_numbers(cls, v: Any) -> Any:
+        if isinstance(v, dict):
+            return {k: {"value": x} if isinstance(x, int | float) and not isinstance(x, bool)
+                    else x for k, x in v.items()}
+        return v
+
+
+# --------------------------------------------------------------------- specification
+class SpecEventDecl(_Strict):
+    """An event a specification refers to; in files either a bare name or this mapping."""
+
+    name: Annotated[str, StringConstraints(pattern=SPEC_EVENT)] = Field(
+        description="'event' or 'role.event'.")
+    controllable: bool | None = Field(
+        None, description="Only for standalone use; in a system the plants decide.")
+    observable: bool | None = Field(None, description="Only for standalone use.")
+    description: str = Field("", description="Notes.")
+
+
+class SpecificationFile(_FileBase):
+    """A specification over plant events (``kind: specification``)."""
+
+    kind: Literal["specification"] = Field(description="File kind.")
+    policies: list[Ident] = Field(
+        default_factory=list, description="Ids of the policies this spec implements.")
+    events: list[SpecEventDecl] = Field(
+        description="The spec's alphabet: 'event' / 'role.event' or mappings."
+    )
+    states: list[StateDecl] = Field(description="The states; one is initial.")
+    transitions: list[TransitionDecl] = Field(
+        default_factory=list, description="The transitions; deterministic.")
+
+    @field_validator("events", mode="before", json_schema_input_type=list[
+        Annotated[str, StringConstraints(pattern=SPEC_EVENT)] | SpecEventDecl])
+    @classmethod
+    def _bare_names(cls, v: Any) -> Any:
+        if isinstance(v, list):
+            return [{"name": x} if isinstance(x, str) else x for x in v]
+        return v
+
+
+# --------------------------------------------------------------------- policies
+class PolicyDecl(_Strict):
+    """One textual policy."""
+
+    id: Ident = Field(description="Policy id, e.g. POL1.")
+    title: str = Field("", description="Short title.")
+    text: str = Field(description="The policy in words.")
+
+
+class PoliciesFile(_FileBase):
+    """The policies specifications implement (``kind: policies``)."""
+
+    kind: Literal["policies"] = Field(description="File kind.")
+    policies: list[PolicyDecl] = Field(description="The policies.")
+
+
+# --------------------------------------------------------------------- system
+class InstanceDecl(_Strict):
+    """A plant instance (or a counted family of instances) of a model file."""
+
+    name: Annotated[str, StringConstraints(pattern=TEMPLATE)] = Field(
+        description="Instance name; with 'count' it must contain '{i}' (1..count).")
+    model: str = Field(description="Path of an automaton or hybrid_automaton file.")
+    count: int | Ident | None = Field(
+        None, description="Number of instances: an integer or a system parameter name.")
+    group: Ident | None = Field(
+        None, description="Group name of a counted family (default: name without '{i}').")
+    parameters: dict[Ident, float] = Field(
+        default_factory=dict, description="Overrides of the hybrid model's parameters.")
+
+
+class SpecBinding(_Strict):
+    """A specification used in the system and how its roles bind to instances."""
+
+    name: Annotated[str, StringConstraints(pattern=TEMPLATE)] = Field(
+        description="Spec name in reports, e.g. H_A1 (with for_each: may use {i}, {instance}).")
+    file: str = Field(description="Path of the specification file.")
+    bind: dict[Ident, Ident | list[Ident]] = Field(
+        default_factory=dict,
+        description="Role -> instance, list of instances, group name, or 'all'.")
+    for_each: Ident | None = Field(
+        None, description="Replicate the spec once per instance of this group (or role).")
+
+
+class SynthesisDecl(_Strict):
+    """How supervisors are computed."""
+
+    mode: Literal["modular", "monolithic"] = Field(
+        "modular", description="modular: one supervisor per spec; monolithic: one overall.")
+
+
+class SystemFile(_FileBase):
+    """A team of plants with its specifications (``kind: system``)."""
+
+    kind: Literal["system"] = Field(description="File kind.")
+    parameters: dict[Ident, bool | int | float] = Field(
+        default_factory=dict, description="Team parameters, e.g. n_ugv; overridable.")
+    policies: str | None = Field(None, description="Path of the policies file.")
+    instances: list[InstanceDecl] = Field(description="The plant instances.")
+    shared_events: list[Ident] = Field(
+        default_factory=list, description="Event names synchronised across instances.")
+    specifications: list[SpecBinding] = Field(
+        default_factory=list, description="The specifications and their bindings.")
+    synthesis: SynthesisDecl = Field(
+        default_factory=SynthesisDecl, description="Synthesis settings.")
+
+
+#: File model by ``kind``.
+FILE_MODELS: dict[str, type[_FileBase]] = {
+    "automaton": AutomatonFile,
+    "hybrid_automaton": HybridAutomatonFile,
+    "specification": SpecificationFile,
+    "policies": PoliciesFile,
+    "system": SystemFile,
+}
+
+
+def json_schemas() -> dict[str, dict[str, Any]]:
+    """The JSON Schema of every file kind, for editors and documentation.
+
+    Returns
+    -------
+    dict
+        ``kind -> schema`` (JSON Schema draft 2020-12), deterministic.
+
+    Examples
+    --------
+    >>> s = json_schemas()
+    >>> sorted(s)
+    ['automaton', 'hybrid_automaton', 'policies', 'specification', 'system']
+    >>> s["automaton"]["properties"]["kind"]["const"]
+    'automaton'
+    """
+    out: dict[str, dict[str, Any]] = {}
+    for kind, model in FILE_MODELS.items():
+        schema = model.model_json_schema(by_alias=True)
+        out[kind] = {"$schema": "https://json-schema.org/draft/2020-12/schema",
+                     "$id": f"https://hshc.dev/schemas/{kind}.schema.json", **schema}
+    return out
+
+
+def schema_text(kind: str) -> str:
+    """The JSON Schema of ``kind`` as the text written to ``schemas/<kind>.schema.json``."""
+    return json.dumps(json_schemas()[kind], indent=2, ensure_ascii=False) + "\n"

@@ -1,0 +1,558 @@
+"""Expanding a ``kind: system`` file into plant components and bound specifications.
+
+:func:`load_system` reads the system file and every file it references, expands counted
+instances (``ugv{i}`` with ``count: n_ugv``), renames each instance's events
+``instance.event`` (shared events stay bare), binds each specification's roles to
+instances, expands ``role.x`` transitions into one transition per bound instance, takes
+event controllability from the plants, and checks policy ids.  Every problem in any of
+the files is collected and reported in one :class:`~hshc.model.errors.ModelError`.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from hshc.des import Automaton, AutomatonError
+
+from .errors import Collector, Diagnostic, ModelError, did_you_mean
+from .models import (
+    AutomatonModel,
+    HybridAutomatonModel,
+    Model,
+    PoliciesModel,
+    SpecificationModel,
+    SystemModel,
+)
+from .schema import IDENT, SpecBinding, SystemFile
+from .yamlio import Positions
+
+__all__ = ["System", "Spec", "load_system", "build_system"]
+
+Scalar = bool | int | float
+
+
+@dataclass(frozen=True)
+class Spec:
+    """A specification bound to the team's instances.
+
+    Attributes
+    ----------
+    name : str
+        Name from the system file (e.g. ``H_A1``); also the automaton's name.
+    automaton : Automaton
+        Over team events (``ugv1.start_mission``), controllability from the plants.
+    policies : tuple of str
+        Ids of the policies the spec implements.
+    source : Path
+        The specification file.
+    """
+
+    name: str
+    automaton: Automaton
+    policies: tuple[str, ...]
+    source: Path
+
+
+@dataclass(frozen=True)
+class System:
+    """A team ready for synthesis.
+
+    Attributes
+    ----------
+    name, mode : str
+        System name; synthesis mode ``'modular'`` or ``'monolithic'``.
+    components : list of Automaton
+        One per instance, named like it (``uav``, ``ugv1``), events renamed
+        ``instance.event`` except shared events.
+    specs : list of Spec
+        Bound specifications, in file order (``for_each`` copies in instance order).
+    hybrid : dict of str to HybridAutomatonModel
+        Hybrid model of every instance that has one (instance parameter overrides
+        applied); its events keep their local names, see ``event_map``.
+    policies : dict of str to str
+        Policy id -> text.
+    parameters : dict
+        System parameters after overrides.
+    groups : dict of str to tuple of str
+        Group name -> instance names (``ugv`` -> ``('ugv1', 'ugv2')``).
+    event_map : dict of str to dict of str to str
+        Instance -> local event name -> team event name.
+    models : dict of str to AutomatonModel
+        Instance -> the model it instantiates.
+    shared_events : tuple of str
+        Team-wide synchronised events.
+    path : Path
+        The system file.
+    """
+
+    name: str
+    mode: str
+    components: list[Automaton]
+    specs: list[Spec]
+    hybrid: dict[str, HybridAutomatonModel]
+    policies: dict[str, str]
+    parameters: dict[str, Scalar] = field(default_factory=dict)
+    groups: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    event_map: dict[str, dict[str, str]] = field(default_factory=dict)
+    models: dict[str, AutomatonModel] = field(default_factory=dict)
+    shared_events: tuple[str, ...] = ()
+    path: Path = Path()
+
+    @property
+    def instances(self) -> list[str]:
+        """Instance names in order."""
+        return [c.name for c in self.components]
+
+    def component(self, name: str) -> Automaton:
+        """The component automaton of instance ``name``."""
+        for c in self.components:
+            if c.name == name:
+                return c
+        raise KeyError(f"system {self.name!r} has no instance {name!r}")
+
+
+@dataclass
+class _Instance:
+    name: str
+    index: int  # position of its declaration in 'instances'
+    model: AutomatonModel | None = None
+
+
+class _Builder:
+    """State of one system expansion; every problem goes to a per-file collector."""
+
+    def __init__(self, model: SystemModel):
+        from .loader import display_path
+
+        self.model = model
+        self.doc: SystemFile = model.doc
+        self.pos: Positions = model.positions
+        self.base = model.path.parent
+        self.display = display_path
+        self.out = Collector(display_path(model.path))
+        self.files: dict[str, Collector] = {}
+        self.cache: dict[str, Model | None] = {}
+        self.instances: list[_Instance] = []
+        self.groups: dict[str, list[str]] = {}
+        self.shared = list(dict.fromkeys(self.doc.shared_events))
+        self.team: dict[str, tuple[bool, bool]] = {}
+        self.event_map: dict[str, dict[str, str]] = {}
+
+    # ----------------------------------------------------------------- helpers
+    def diagnostics(self) -> list[Diagnostic]:
+        found = list(self.out.diagnostics)
+        for c in self.files.values():
+            found += c.diagnostics
+        return found
+
+    def load(self, rel: str, where: tuple[Any, ...], kinds: Sequence[str]) -> Model | None:
+        """Load a referenced file once; problems go to that file (or here if missing)."""
+        from .loader import parse_model
+
+        key = self.display(self.base / rel)
+        path = Path(key)
+        if key not in self.cache:
+            if not path.is_file():
+                self.out.add(self.pos.value(where), f"file not found: {key}")
+                self.cache[key] = None
+            else:
+                self.files[key] = Collector(key)
+                self.cache[key] = parse_model(path, self.files[key])
+        m = self.cache[key]
+        if m is None or self.files.get(key, Collector(key)).diagnostics:
+            return None
+        if m.kind not in kinds:
+            self.out.add(self.pos.value(where), f"{key} is a {m.kind!r} file, expected "
+                         + " or ".join(repr(k) for k in kinds))
+            return None
+        return m
+
+    # ----------------------------------------------------------------- parameters
+    def parameters(self, overrides: Mapping[str, Any] | None) -> dict[str, Scalar]:
+        params: dict[str, Scalar] = dict(self.doc.parameters)
+        for k, v in (overrides or {}).items():
+            if k not in params:
+                self.out.add(self.pos.key(("parameters",)), f"parameter override {k!r}: the "
+                             f"system has no such parameter{did_you_mean(k, params)}")
+                continue
+            value = _coerce(v)
+            if value is None or isinstance(value, bool) != isinstance(params[k], bool):
+                want = "true or false" if isinstance(params[k], bool) else "a number"
+                self.out.add(self.pos.key(("parameters", k)),
+                             f"parameter override {k}={v!r}: expected {want}")
+                continue
+            params[k] = value
+        self.params = params
+        return params
+
+    def count(self, i: int, count: int | str) -> int | None:
+        where = ("instances", i, "count")
+        if isinstance(count, str):
+            if count not in self.params:
+                self.out.add(self.pos.value(where), f"count uses unknown parameter "
+                             f"{count!r}{did_you_mean(count, self.params)}")
+                return None
+            value: Any = self.params[count]
+        else:
+            value = count
+        if isinstance(value, bool) or not float(value).is_integer() or value < 0:
+            self.out.add(self.pos.value(where), f"count {count!r} = {value!r} is not a "
+                         "non-negative integer")
+            return None
+        return int(value)
+
+    # ----------------------------------------------------------------- instances
+    def expand_instances(self) -> None:
+        seen: dict[str, int] = {}
+        for i, decl in enumerate(self.doc.instances):
+            where = ("instances", i, "name")
+            if decl.count is None:
+                if "{" in decl.name:
+                    self.out.add(self.pos.value(where), f"instance name {decl.name!r} has a "
+                                 "placeholder but no 'count'")
+                    continue
+                names = [decl.name]
+                group = decl.group
+            else:
+                if "{i}" not in decl.name or "{instance}" in decl.name:
+                    self.out.add(self.pos.value(where), f"counted instance name {decl.name!r}"
+                                 " must contain '{i}' (replaced by 1..count)")
+                    continue
+                n = self.count(i, decl.count)
+                if n is None:
+                    continue
+                names = [decl.name.replace("{i}", str(k)) for k in range(1, n + 1)]
+                group = decl.group or decl.name.replace("{i}", "").strip("_") or None
+            for name in names:
+                if not re.match(IDENT, name):
+                    self.out.add(self.pos.value(where), f"instance name {name!r} is not a name")
+                elif name in seen:
+                    line = self.pos.value(("instances", seen[name]))[0]
+                    self.out.add(self.pos.value(where), f"duplicate instance name {name!r} "
+                                 f"(also declared at line {line})")
+                else:
+                    seen[name] = i
+                    self.instances.append(_Instance(name, i))
+            if group is not None:
+                self.groups.setdefault(group, []).extend(n for n in names if n in seen)
+        for g in self.groups:
+            if g in seen:
+                self.out.add(self.pos.value(("instances", seen[g], "name")),
+                             f"instance name {g!r} is also the name of a group of instances")
+
+    def load_instances(self) -> None:
+        for inst in self.instances:
+            decl = self.doc.instances[inst.index]
+            m = self.load(decl.model, ("instances", inst.index, "model"),
+                          ("automaton", "hybrid_automaton"))
+            if not isinstance(m, AutomatonModel):
+                continue
+            if decl.parameters and not isinstance(m, HybridAutomatonModel):
+                self.out.add(self.pos.key(("instances", inst.index, "parameters")),
+                             f"{m.name!r} is not a hybrid automaton; it has no parameters")
+                continue
+            if isinstance(m, HybridAutomatonModel):
+                bad = [k for k in decl.parameters if k not in m.parameters]
+                for k in bad:
+                    self.out.add(self.pos.key(("instances", inst.index, "parameters", k)),
+                                 f"model {m.name!r} has no parameter "
+                                 f"{k!r}{did_you_mean(k, m.parameters)}")
+                if bad:
+                    continue
+                if decl.parameters:
+                    m = m.with_parameters(decl.parameters)
+            inst.model = m
+
+    # ----------------------------------------------------------------- events
+    def components(self) -> list[Automaton]:
+        comps: list[Automaton] = []
+        owner: dict[str, tuple[str, bool]] = {}
+        for inst in self.instances:
+            if inst.model is None:
+                continue
+            a = inst.model.to_automaton(inst.name)
+            mapping = {e: e if e in self.shared else f"{inst.name}.{e}" for e in a.events}
+            self.event_map[inst.name] = mapping
+            for e, c, o in zip(a.events, a.controllable, a.observable, strict=True):
+                g = mapping[e]
+                if g in owner and owner[g][1] != bool(c):
+                    i = self.shared.index(g)
+                    self.out.add(self.pos.value(("shared_events", i)), f"shared event {g!r} is "
+                                 f"{_ctrl(owner[g][1])} in {owner[g][0]!r} but {_ctrl(bool(c))} "
+                                 f"in {inst.name!r}")
+                owner.setdefault(g, (inst.name, bool(c)))
+                self.team.setdefault(g, (bool(c), bool(o)))
+            comps.append(a.replace(events=tuple(mapping[e] for e in a.events)))
+        if all(i.model is not None for i in self.instances):
+            for i, s in enumerate(self.shared):
+                if s not in owner:
+                    self.out.add(self.pos.value(("shared_events", i)), f"shared event {s!r} is "
+                                 "not an event of any instance")
+        return comps
+
+    # ----------------------------------------------------------------- specs
+    def target(self, value: str | list[str], role: str, where: tuple[Any, ...]) -> list[str]:
+        """Instances a role is bound to (instance names, group names or 'all')."""
+        names = [i.name for i in self.instances]
+        if value == "all":
+            if role in self.groups:
+                return list(self.groups[role])
+            if role in names:
+                return [role]
+            self.out.add(self.pos.value(where), f"'all' binds role {role!r} to the instances "
+                         f"of group {role!r}, but there is no such group"
+                         f"{did_you_mean(role, self.groups)}")
+            return []
+        found: list[str] = []
+        items = [value] if isinstance(value, str) else value
+        for k, v in enumerate(items):
+            at = where if isinstance(value, str) else (*where, k)
+            if v in self.groups:
+                found += self.groups[v]
+            elif v in names:
+                found.append(v)
+            else:
+                self.out.add(self.pos.value(at), f"no instance or group {v!r}"
+                             f"{did_you_mean(v, [*names, *self.groups])}")
+        if isinstance(value, list) and not value:
+            self.out.add(self.pos.value(where), f"role {role!r} is bound to no instance")
+        return list(dict.fromkeys(found))
+
+    def bind_spec(self, k: int, b: SpecBinding, spec: SpecificationModel,
+                  policies: Mapping[str, str] | None) -> list[Spec]:
+        where = ("specifications", k)
+        shared = set(self.shared)
+        bare = [e.name for e in spec.doc.events if "." not in e.name and e.name not in shared]
+        default = next(iter(b.bind)) if len(b.bind) == 1 else (
+            b.for_each if not b.bind and b.for_each else None)
+        sfile = self.files[self.display(spec.path)]
+        if bare and default is None:
+            j = next(j for j, e in enumerate(spec.doc.events) if e.name == bare[0])
+            sfile.add(spec.positions.value(("events", j)), f"event {bare[0]!r} names no role "
+                      "and is not a shared event; write 'role.event' or bind exactly one role")
+            return []
+        roles = set(spec.roles) | ({default} if bare and default else set())
+        binding: dict[str, list[str]] = {}
+        for role, value in b.bind.items():
+            if role not in roles:
+                self.out.add(self.pos.key((*where, "bind", role)), f"role {role!r} is bound but "
+                             f"spec {spec.name!r} has no {role}.* events"
+                             f"{did_you_mean(role, roles)}")
+                continue
+            binding[role] = self.target(value, role, (*where, "bind", role))
+        for role in sorted(roles - set(b.bind) - {b.for_each}):
+            self.out.add(self.pos.value(where), f"role {role!r} of spec {spec.name!r} is not "
+                         f"bound; add '{role}: <instance>' to 'bind'")
+        if b.for_each is None:
+            if "{" in b.name:
+                self.out.add(self.pos.value((*where, "name")), f"spec name {b.name!r} has a "
+                             "placeholder but no 'for_each'")
+                return []
+            return [self.spec_automaton(b.name, spec, binding, policies)]
+        return self.replicate(k, b, spec, roles, binding, policies)
+
+    def replicate(self, k: int, b: SpecBinding, spec: SpecificationModel, roles: set[str],
+                  binding: dict[str, list[str]], policies: Mapping[str, str] | None) -> list[Spec]:
+        where = ("specifications", k)
+        role = b.for_each
+        assert role is not None
+        if role not in roles:
+            self.out.add(self.pos.value((*where, "for_each")), f"for_each {role!r} is not a "
+                         f"role of spec {spec.name!r}{did_you_mean(role, roles)}")
+            return []
+        if "{i}" not in b.name and "{instance}" not in b.name:
+            self.out.add(self.pos.value((*where, "name")), f"with for_each, spec name "
+                         f"{b.name!r} must contain '{{i}}' or '{{instance}}'")
+            return []
+        members = binding.get(role) or self.target(role, role, (*where, "for_each"))
+        return [
+            self.spec_automaton(
+                b.name.replace("{i}", str(n)).replace("{instance}", inst), spec,
+                {**binding, role: [inst]}, policies)
+            for n, inst in enumerate(members, 1)
+        ]
+
+    def spec_automaton(self, name: str, spec: SpecificationModel,
+                       binding: Mapping[str, list[str]],
+                       policies: Mapping[str, str] | None) -> Spec:
+        sfile = self.files[self.display(spec.path)]
+        shared = set(self.shared)
+        default = next(iter(binding)) if len(binding) == 1 else None
+        expansion: dict[str, list[str]] = {}
+        for j, e in enumerate(spec.doc.events):
+            role, _, local = e.name.rpartition(".")
+            if not role and local in shared:
+                expansion[e.name] = [local]
+                continue
+            insts = binding.get(role or default or "", [])
+            expansion[e.name] = self.team_events(j, e.name, local, insts, spec, sfile)
+            self.check_declared(j, e, expansion[e.name], spec, sfile)
+        self.check_policies(spec, policies, sfile)
+        events = list(dict.fromkeys(g for gs in expansion.values() for g in gs))
+        transitions = [(t.source, g, t.target) for t in spec.doc.transitions
+                       for g in expansion.get(t.event, [])]
+        initial = next(s.name for s in spec.doc.states if s.initial)
+        try:
+            a = Automaton.from_lists(
+                name, [s.name for s in spec.doc.states], events, transitions, initial,
+                marked=[s.name for s in spec.doc.states if s.marked],
+                controllable=[g for g in events if self.team.get(g, (False, True))[0]],
+                observable=[g for g in events if self.team.get(g, (False, True))[1]])
+        except AutomatonError as err:
+            sfile.add((1, 1), f"bound as {name!r}: {err}")
+            a = Automaton.from_lists(name, [initial], [], [], initial)
+        return Spec(name, a, spec.policies, spec.path)
+
+    def team_events(self, j: int, ref: str, local: str, insts: list[str],
+                    spec: SpecificationModel, sfile: Collector) -> list[str]:
+        found: list[str] = []
+        reported: set[str] = set()
+        for inst in insts:
+            mapping = self.event_map.get(inst)
+            if mapping is None:
+                continue  # its model failed to load; reported there
+            if local in mapping:
+                found.append(mapping[local])
+                continue
+            model = next(i.model for i in self.instances if i.name == inst)
+            assert model is not None
+            if model.name not in reported:
+                reported.add(model.name)
+                sfile.add(spec.positions.value(("events", j)), f"event {ref!r}: instance "
+                          f"{inst!r} (model {model.name!r}) has no event {local!r}"
+                          f"{did_you_mean(local, mapping)}")
+        return list(dict.fromkeys(found))
+
+    def check_declared(self, j: int, e: Any, team_events: list[str],
+                       spec: SpecificationModel, sfile: Collector) -> None:
+        for attr, k in (("controllable", 0), ("observable", 1)):
+            declared = getattr(e, attr)
+            if declared is None:
+                continue
+            for g in team_events:
+                actual = self.team[g][k]
+                if actual != declared:
+                    sfile.add(spec.positions.value(("events", j, attr)), f"event {e.name!r} is "
+                              f"declared {attr}: {str(declared).lower()} but the plant event "
+                              f"{g!r} is {'' if actual else 'not '}{attr}")
+                    break
+
+    def check_policies(self, spec: SpecificationModel, policies: Mapping[str, str] | None,
+                       sfile: Collector) -> None:
+        for n, pid in enumerate(spec.policies):
+            at = spec.positions.value(("policies", n))
+            if policies is None:
+                sfile.add(at, f"policy {pid!r} cannot be checked: the system has no "
+                          "'policies' file")
+            elif pid not in policies:
+                sfile.add(at, f"unknown policy id {pid!r}{did_you_mean(pid, policies)}")
+
+    # ----------------------------------------------------------------- all
+    def build(self, overrides: Mapping[str, Any] | None) -> System:
+        params = self.parameters(overrides)
+        self.expand_instances()
+        self.load_instances()
+        comps = self.components()
+        policies: dict[str, str] | None = None
+        if self.doc.policies is not None:
+            pm = self.load(self.doc.policies, ("policies",), ("policies",))
+            policies = pm.policies if isinstance(pm, PoliciesModel) else {}
+        specs: list[Spec] = []
+        for k, b in enumerate(self.doc.specifications):
+            sm = self.load(b.file, ("specifications", k, "file"), ("specification",))
+            if isinstance(sm, SpecificationModel):
+                specs += self.bind_spec(k, b, sm, policies)
+        self.check_spec_names(specs)
+        found = self.diagnostics()
+        if found:
+            raise ModelError(found)
+        return System(
+            name=self.doc.name, mode=self.doc.synthesis.mode, components=comps, specs=specs,
+            hybrid={i.name: i.model for i in self.instances
+                    if isinstance(i.model, HybridAutomatonModel)},
+            policies=dict(policies or {}), parameters=params,
+            groups={g: tuple(v) for g, v in self.groups.items()},
+            event_map=self.event_map,
+            models={i.name: i.model for i in self.instances if i.model is not None},
+            shared_events=tuple(self.shared), path=self.model.path,
+        )
+
+    def check_spec_names(self, specs: list[Spec]) -> None:
+        seen: set[str] = set()
+        for s in specs:
+            if s.name in seen:
+                k = next(k for k, b in enumerate(self.doc.specifications)
+                         if b.name == s.name or "{" in b.name)
+                self.out.add(self.pos.value(("specifications", k, "name")),
+                             f"duplicate specification name {s.name!r}")
+            seen.add(s.name)
+
+
+def _ctrl(c: bool) -> str:
+    return "controllable" if c else "uncontrollable"
+
+
+def _coerce(v: Any) -> Scalar | None:
+    """A parameter value from the API or the command line (``'3'``, ``'true'``, 3)."""
+    if isinstance(v, bool | int | float):
+        return v
+    if isinstance(v, str):
+        t = v.strip().lower()
+        if t in ("true", "false"):
+            return t == "true"
+        for conv in (int, float):
+            try:
+                return conv(t)
+            except ValueError:
+                pass
+    return None
+
+
+def build_system(model: SystemModel, parameters: Mapping[str, Any] | None = None) -> System:
+    """Expand a loaded system file; see :func:`load_system`."""
+    return _Builder(model).build(parameters)
+
+
+def load_system(path: str | Path, parameters: Mapping[str, Any] | None = None) -> System:
+    """Load a team: its plant instances, bound specifications and policies.
+
+    Parameters
+    ----------
+    path : str or Path
+        A ``kind: system`` file.
+    parameters : mapping, optional
+        Overrides of the system's ``parameters`` (e.g. ``{"n_ugv": 3}``); values may be
+        numbers, booleans or their text (``"3"``) as given on a command line.
+
+    Returns
+    -------
+    System
+
+    Raises
+    ------
+    ModelError
+        With every problem in the system file and in the files it references.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> root = Path(__file__).resolve().parents[2]
+    >>> S = load_system(root / "models/factory/factory.yaml", {"n_m2": 2})
+    >>> [c.name for c in S.components]
+    ['m1', 'm2_1', 'm2_2']
+    >>> S.specs[0].automaton.events
+    ('m1.finish', 'm2_1.start', 'm2_2.start')
+    """
+    from .loader import display_path, parse_model
+
+    out = Collector(display_path(path))
+    model = parse_model(path, out)
+    if model is not None and not isinstance(model, SystemModel):
+        out.add((1, 1), f"a {model.kind!r} file is not a system; expected kind: system")
+    out.raise_if_any()
+    assert isinstance(model, SystemModel)
+    return build_system(model, parameters)

@@ -1,0 +1,298 @@
+"""Safe YAML reading that keeps the position of every key and value.
+
+The file is read as bytes (missing, binary and non-UTF-8 files are reported, not
+raised), composed into a node graph with :mod:`ruamel.yaml`, checked for tags outside
+the YAML core schema and for alias bombs, and only then turned into plain Python data
+(``dict``/``list``/``str``/``int``/``float``/``bool``/``None``).  We build the data from
+the nodes ourselves instead of running a YAML constructor: no constructor ever sees a
+tag, duplicate keys are caught, and positions are recorded for every path in a
+:class:`Positions` table (1-based line and column) used to place diagnostics.
+"""
+
+from __future__ import annotations
+
+import io
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ruamel.yaml import YAML
+from ruamel.yaml.error import MarkedYAMLError, YAMLError
+from ruamel.yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
+
+from .errors import Collector
+
+__all__ = ["Positions", "YamlDocument", "read_yaml", "MAX_NODES"]
+
+#: Largest number of nodes a document may have once aliases are expanded.
+MAX_NODES = 100_000
+
+Path_ = tuple[str | int, ...]
+
+_CORE = "tag:yaml.org,2002:"
+_SCALAR_TAGS = {f"{_CORE}{t}" for t in ("str", "int", "float", "bool", "null", "timestamp")}
+
+
+@dataclass
+class Positions:
+    """Where every key and value of a document is, by path (1-based line, column).
+
+    Attributes
+    ----------
+    keys : dict
+        ``path -> (line, column)`` of the mapping key that ends ``path``.
+    values : dict
+        ``path -> (line, column)`` of the value (or list item) at ``path``.
+    styles : dict
+        ``path -> quote style`` of string scalars (``'"'``, ``"'"``, ``'|'``, ``'>'`` or
+        ``None`` for plain); used to place errors inside expression strings.
+    """
+
+    keys: dict[Path_, tuple[int, int]] = field(default_factory=dict)
+    values: dict[Path_, tuple[int, int]] = field(default_factory=dict)
+    styles: dict[Path_, str | None] = field(default_factory=dict)
+
+    def key(self, path: Path_) -> tuple[int, int]:
+        """Position of the key at ``path``, else of its value, else of the nearest parent."""
+        p = tuple(path)
+        if p in self.keys:
+            return self.keys[p]
+        return self.value(p)
+
+    def value(self, path: Path_) -> tuple[int, int]:
+        """Position of the value at ``path``, or of the nearest enclosing value that exists."""
+        p = tuple(path)
+        while p:
+            if p in self.values:
+                return self.values[p]
+            p = p[:-1]
+        return self.values.get((), (1, 1))
+
+    def inside(self, path: Path_, offset: int) -> tuple[int, int]:
+        """Position of character ``offset`` (0-based) of the single-line string at ``path``."""
+        line, col = self.value(path)
+        style = self.styles.get(tuple(path))
+        if style in ("|", ">"):
+            return line + 1, col
+        return line, col + offset + (1 if style in ('"', "'") else 0)
+
+
+@dataclass
+class YamlDocument:
+    """Plain data of a YAML file together with its :class:`Positions`."""
+
+    path: Path
+    data: Any
+    positions: Positions
+
+
+def _mark(node: Node) -> tuple[int, int]:
+    return node.start_mark.line + 1, node.start_mark.column + 1
+
+
+def _expanded_size(root: Node, out: Collector) -> bool:
+    """Check tags and that the alias-expanded document is small; False if not."""
+    size: dict[int, int] = {}
+    active: set[int] = set()
+
+    def visit(node: Node) -> int:
+        k = id(node)
+        if k in size:
+            return size[k]
+        if k in active:
+            raise _Recursive(node)
+        tag = str(node.tag)
+        if isinstance(node, ScalarNode) and tag not in _SCALAR_TAGS or (
+            isinstance(node, MappingNode) and tag != f"{_CORE}map"
+        ) or (isinstance(node, SequenceNode) and tag != f"{_CORE}seq"):
+            raise _BadTag(node)
+        active.add(k)
+        n = 1
+        if isinstance(node, MappingNode):
+            for kn, vn in node.value:
+                if str(kn.tag) == f"{_CORE}merge":
+                    n += visit(vn)
+                    continue
+                n += visit(kn) + visit(vn)
+                if n > MAX_NODES:
+                    break
+        elif isinstance(node, SequenceNode):
+            for vn in node.value:
+                n += visit(vn)
+                if n > MAX_NODES:
+                    break
+        active.discard(k)
+        size[k] = n
+        return n
+
+    try:
+        total = visit(root)
+    except _BadTag as e:
+        tag = str(e.node.tag).replace(_CORE, "!!")
+        out.add(_mark(e.node), f"YAML tag {tag!r} is not allowed; "
+                "model files use plain YAML (maps, lists, strings, numbers, booleans)")
+        return False
+    except _Recursive as e:
+        out.add(_mark(e.node), "recursive YAML alias: a node contains itself")
+        return False
+    if total > MAX_NODES:
+        out.add(_mark(root), f"YAML aliases expand to more than {MAX_NODES} nodes "
+                "(an alias bomb?); write the data out instead of nesting aliases")
+        return False
+    return True
+
+
+class _BadTag(Exception):
+    def __init__(self, node: Node):
+        self.node = node
+
+
+class _Recursive(Exception):
+    def __init__(self, node: Node):
+        self.node = node
+
+
+def _number(text: str, tag: str) -> int | float:
+    t = text.replace("_", "")
+    if tag.endswith("int"):
+        sign = -1 if t.startswith("-") else 1
+        body = t.lstrip("+-")
+        low = body.lower()
+        if low.startswith(("0x", "0o", "0b")):
+            return sign * int(body, 0)
+        return sign * int(body, 10)  # YAML 1.2: a leading 0 is still decimal
+    low = t.lower()
+    if low.lstrip("+-") == ".inf":
+        return float("-inf") if low.startswith("-") else float("inf")
+    if low == ".nan":
+        return float("nan")
+    return float(t)
+
+
+def _scalar(node: ScalarNode) -> Any:
+    tag = str(node.tag)
+    if tag in (f"{_CORE}int", f"{_CORE}float"):
+        try:
+            return _number(node.value, tag)
+        except ValueError:
+            return str(node.value)
+    if tag == f"{_CORE}bool":
+        return str(node.value).lower() in ("true", "yes", "on", "y")
+    if tag == f"{_CORE}null":
+        return None
+    if node.style == ">":  # ruamel marks the fold points of folded scalars with '\a'
+        return str(node.value).replace("\a", "")
+    return str(node.value)
+
+
+def _build(node: Node, path: Path_, pos: Positions, out: Collector) -> Any:
+    pos.values.setdefault(path, _mark(node))
+    if isinstance(node, ScalarNode):
+        value = _scalar(node)
+        if isinstance(value, str):
+            pos.styles[path] = node.style
+        return value
+    if isinstance(node, SequenceNode):
+        return [_build(v, (*path, i), pos, out) for i, v in enumerate(node.value)]
+    result: dict[Any, Any] = {}
+    merged: list[Node] = []
+    for kn, vn in node.value:
+        if str(kn.tag) == f"{_CORE}merge":
+            merged.extend(vn.value if isinstance(vn, SequenceNode) else [vn])
+            continue
+        key = _build_key(kn, out)
+        if key is None:
+            continue
+        if key in result:
+            out.add(_mark(kn), f"duplicate key {key!r}")
+            continue
+        pos.keys[(*path, key)] = _mark(kn)
+        result[key] = _build(vn, (*path, key), pos, out)
+    for mn in merged:
+        if not isinstance(mn, MappingNode):
+            out.add(_mark(mn), "a merge key '<<' must refer to a mapping")
+            continue
+        for k, v in _build(mn, path, pos, out).items():
+            result.setdefault(k, v)
+    return result
+
+
+def _build_key(node: Node, out: Collector) -> str | None:
+    if not isinstance(node, ScalarNode):
+        out.add(_mark(node), "mapping keys must be plain names, not lists or mappings")
+        return None
+    value = _scalar(node)
+    return str(value).lower() if isinstance(value, bool) else str(value)
+
+
+def _decode(raw: bytes, out: Collector) -> str | None:
+    if b"\x00" in raw:
+        out.add((1, 1), "binary file (contains NUL bytes); expected a UTF-8 YAML text file")
+        return None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as e:
+        before = raw[: e.start].decode("utf-8", errors="replace")
+        line = before.count("\n") + 1
+        col = len(before) - (before.rfind("\n") + 1) + 1
+        out.add((line, col), f"file is not valid UTF-8 (byte 0x{raw[e.start]:02x}); "
+                "save it as UTF-8")
+        return None
+    return text.removeprefix("\ufeff")
+
+
+def read_yaml(path: str | Path, out: Collector) -> YamlDocument | None:
+    """Read one YAML file safely; problems go to ``out`` and give ``None``.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    out : Collector
+        Receives a diagnostic for every problem found.
+
+    Returns
+    -------
+    YamlDocument or None
+        ``None`` when the file cannot be read as a single, safe YAML document.
+    """
+    p = Path(path)
+    try:
+        raw = p.read_bytes()
+    except FileNotFoundError:
+        out.add((1, 1), "file not found")
+        return None
+    except IsADirectoryError:
+        out.add((1, 1), "is a directory, expected a YAML file")
+        return None
+    except OSError as e:
+        out.add((1, 1), f"cannot read file: {e.strerror}")
+        return None
+    text = _decode(raw, out)
+    if text is None:
+        return None
+    try:
+        nodes = list(YAML(typ="rt").compose_all(io.StringIO(text)))
+    except MarkedYAMLError as e:
+        mark = e.problem_mark or e.context_mark
+        where = (mark.line + 1, mark.column + 1) if mark else (1, 1)
+        problem = e.problem or e.context or "syntax error"
+        ctx = f" ({e.context})" if e.context and e.problem else ""
+        out.add(where, f"YAML syntax error: {problem}{ctx}")
+        return None
+    except YAMLError as e:
+        out.add((1, 1), f"YAML error: {e}")
+        return None
+    nodes = [n for n in nodes if n is not None]
+    if not nodes:
+        out.add((1, 1), "file is empty; expected a YAML mapping with a 'kind' key")
+        return None
+    if len(nodes) > 1:
+        out.add(_mark(nodes[1]), "a model file holds one YAML document, found several")
+        return None
+    root = nodes[0]
+    if not _expanded_size(root, out):
+        return None
+    pos = Positions()
+    data = _build(root, (), pos, out)
+    return YamlDocument(p, data, pos)
