@@ -331,13 +331,20 @@ def quadrotor_derivatives(
     >>> quadrotor_derivatives(x, np.zeros(4), p)[3:6]  # free fall, down is +z
     array([0.  , 0.  , 9.81])
     """
-    _, v, rot, w = _split(state)
+    _split(state)
     thrust, torque = mix(rotor_speeds, params)
+    return _rhs(np.asarray(state, float), thrust, torque, params)
+
+
+def _rhs(x: np.ndarray, thrust: float, torque: np.ndarray, params: QuadrotorParams) -> np.ndarray:
+    rot, w = x[6:15].reshape(3, 3), x[15:18]
     inertia = np.asarray(params.inertia)
-    acc = params.gravity * E3 - (thrust / params.mass) * (rot @ E3)
-    wdot = (torque - _cross(w, inertia * w)) / inertia
-    rdot = rot @ hat(w)
-    return np.concatenate([v, acc, rdot.ravel(), wdot])
+    out = np.empty(18)
+    out[0:3] = x[3:6]
+    out[3:6] = params.gravity * E3 - (thrust / params.mass) * rot[:, 2]
+    out[6:15] = (rot @ hat(w)).ravel()
+    out[15:18] = (torque - _cross(w, inertia * w)) / inertia
+    return out
 
 
 def rk4_step(
@@ -355,8 +362,11 @@ def rk4_step(
     0.04905
     """
 
+    _split(state)
+    thrust, torque = mix(rotor_speeds, params)
+
     def f(x: np.ndarray) -> np.ndarray:
-        return quadrotor_derivatives(x, rotor_speeds, params)
+        return _rhs(x, thrust, torque, params)
 
     x = np.asarray(state, dtype=float)
     k1 = f(x)
@@ -374,7 +384,9 @@ class QuadrotorGains:
     """Gains of :class:`QuadrotorController`, as natural frequencies so they scale with size.
 
     The position loop shapes ``a = a_ref - wp^2 e_p - 2 zp wp e_v - ki int e_p``; the
-    attitude loop is ``gamma = -J (wa^2 e_R + 2 za wa e_w) + w x J w``.
+    attitude loop is ``gamma = -J (wa^2 e_R + 2 za wa e_w) + w x J w``.  The defaults
+    put the three position-error poles at -2 rad/s (``(s + 2)^3``: ``wp^2 = 12``,
+    ``2 zp wp = 6``, ``ki = 8``) and the attitude poles near -22.5 +/- 11i rad/s.
 
     Parameters
     ----------
@@ -383,7 +395,10 @@ class QuadrotorGains:
     pos_integral : float
         ``ki`` (1/s^3) of the position integral; 0 disables it.
     integral_limit : float
-        Bound on each component of the position-error integral (m s).
+        Bound on each component of the integral action ``ki int e_p`` (m/s^2).
+    integral_zone : float
+        An error component is integrated only while its magnitude is below this (m)
+        (conditional integration), so a large step does not wind the integral up.
     att_freq, att_damping : float
         ``wa`` (rad/s) and ``za`` of the attitude loop.
     yaw_freq_ratio : float
@@ -392,10 +407,11 @@ class QuadrotorGains:
         Largest commanded tilt from the vertical (rad).
     """
 
-    pos_freq: float = 3.0
-    pos_damping: float = 1.0
-    pos_integral: float = 0.3
-    integral_limit: float = 0.3
+    pos_freq: float = 2.0 * np.sqrt(3.0)
+    pos_damping: float = np.sqrt(3.0) / 2.0
+    pos_integral: float = 8.0
+    integral_limit: float = 2.0
+    integral_zone: float = 0.1
     att_freq: float = 25.0
     att_damping: float = 0.9
     yaw_freq_ratio: float = 0.4
@@ -459,8 +475,10 @@ class QuadrotorController:
         g, m = self.gains, self.params.mass
         e_p = p - np.asarray(pos_ref, float)
         e_v = v - np.asarray(vel_ref, float)
-        lim = g.integral_limit
-        self.integral = np.clip(self.integral + e_p * dt, -lim, lim)
+        if g.pos_integral > 0:
+            lim = g.integral_limit / g.pos_integral
+            step = np.where(np.abs(e_p) < g.integral_zone, e_p, 0.0) * dt
+            self.integral = np.clip(self.integral + step, -lim, lim)
         acc = np.zeros(3) if acc_ref is None else np.asarray(acc_ref, float)
         acc = acc - g.pos_freq**2 * e_p - 2 * g.pos_damping * g.pos_freq * e_v
         acc = acc - g.pos_integral * self.integral
