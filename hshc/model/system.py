@@ -137,6 +137,7 @@ class _Builder:
         self.files: dict[str, Collector] = {}
         self.cache: dict[str, Model | None] = {}
         self.instances: list[_Instance] = []
+        self.failed: set[str] = set()  # groups whose instances could not be expanded
         self.groups: dict[str, list[str]] = {}
         self.shared = list(dict.fromkeys(self.doc.shared_events))
         self.team: dict[str, tuple[bool, bool]] = {}
@@ -224,6 +225,7 @@ class _Builder:
                     continue
                 n = self.count(i, decl.count)
                 if n is None:
+                    self.failed.add(decl.group or decl.name.replace("{i}", "").strip("_"))
                     continue
                 names = [decl.name.replace("{i}", str(k)) for k in range(1, n + 1)]
                 group = decl.group or decl.name.replace("{i}", "").strip("_") or None
@@ -298,7 +300,9 @@ class _Builder:
     def target(self, value: str | list[str], role: str, where: tuple[Any, ...]) -> list[str]:
         """Instances a role is bound to (instance names, group names or 'all')."""
         names = [i.name for i in self.instances]
-        if value == "all":
+        if value == "all" or (isinstance(value, str) and value in self.failed):
+            if role in self.failed or value in self.failed:
+                return []  # the count is wrong; reported at the instance
             if role in self.groups:
                 return list(self.groups[role])
             if role in names:
