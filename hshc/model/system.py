@@ -138,6 +138,7 @@ class _Builder:
         self.cache: dict[str, Model | None] = {}
         self.instances: list[_Instance] = []
         self.failed: set[str] = set()  # groups whose instances could not be expanded
+        self.reported: set[tuple[Any, ...]] = set()  # problems already reported once
         self.groups: dict[str, list[str]] = {}
         self.shared = list(dict.fromkeys(self.doc.shared_events))
         self.team: dict[str, tuple[bool, bool]] = {}
@@ -220,6 +221,7 @@ class _Builder:
                 group = decl.group
             else:
                 if "{i}" not in decl.name or "{instance}" in decl.name:
+                    self.failed.add(decl.group or decl.name.replace("{i}", "").strip("_"))
                     self.out.add(self.pos.value(where), f"counted instance name {decl.name!r}"
                                  " must contain '{i}' (replaced by 1..count)")
                     continue
@@ -281,7 +283,8 @@ class _Builder:
             self.event_map[inst.name] = mapping
             for e, c, o in zip(a.events, a.controllable, a.observable, strict=True):
                 g = mapping[e]
-                if g in owner and owner[g][1] != bool(c):
+                if g in owner and owner[g][1] != bool(c) and ("shared", g) not in self.reported:
+                    self.reported.add(("shared", g))
                     i = self.shared.index(g)
                     self.out.add(self.pos.value(("shared_events", i)), f"shared event {g!r} is "
                                  f"{_ctrl(owner[g][1])} in {owner[g][0]!r} but {_ctrl(bool(c))} "
@@ -439,7 +442,9 @@ class _Builder:
                 continue
             for g in team_events:
                 actual = self.team[g][k]
-                if actual != declared:
+                once = (str(spec.path), j, attr)
+                if actual != declared and once not in self.reported:
+                    self.reported.add(once)
                     sfile.add(spec.positions.value(("events", j, attr)), f"event {e.name!r} is "
                               f"declared {attr}: {str(declared).lower()} but the plant event "
                               f"{g!r} is {'' if actual else 'not '}{attr}")
