@@ -114,24 +114,24 @@ _ARITH_BY_SYMBOL = {sym: fn for sym, fn in _ARITH.values()}
 _CMP_BY_SYMBOL = {sym: fn for sym, fn in _CMP.values()}
 
 _FORBIDDEN = {
-    ast.Attribute: "attribute access",
-    ast.Subscript: "subscripts",
-    ast.Lambda: "lambdas",
-    ast.List: "lists",
-    ast.Tuple: "tuples",
-    ast.Dict: "dicts",
-    ast.Set: "sets",
-    ast.ListComp: "comprehensions",
-    ast.SetComp: "comprehensions",
-    ast.DictComp: "comprehensions",
-    ast.GeneratorExp: "comprehensions",
-    ast.NamedExpr: "assignments ':='",
-    ast.JoinedStr: "strings",
-    ast.Starred: "'*' unpacking",
-    ast.Await: "await",
-    ast.Yield: "yield",
-    ast.YieldFrom: "yield",
-    ast.Slice: "slices",
+    ast.Attribute: "attribute access is",
+    ast.Subscript: "subscripts are",
+    ast.Lambda: "lambdas are",
+    ast.List: "lists are",
+    ast.Tuple: "tuples are",
+    ast.Dict: "dicts are",
+    ast.Set: "sets are",
+    ast.ListComp: "comprehensions are",
+    ast.SetComp: "comprehensions are",
+    ast.DictComp: "comprehensions are",
+    ast.GeneratorExp: "comprehensions are",
+    ast.NamedExpr: "assignments ':=' are",
+    ast.JoinedStr: "strings are",
+    ast.Starred: "'*' unpacking is",
+    ast.Await: "'await' is",
+    ast.Yield: "'yield' is",
+    ast.YieldFrom: "'yield' is",
+    ast.Slice: "slices are",
 }
 
 
@@ -349,13 +349,12 @@ class _Translator:
         method = getattr(self, f"visit_{type(node).__name__}", None)
         if method is not None:
             return method(node)
-        kind = self.KINDS.get(type(node), f"{type(node).__name__} expressions")
+        kind = self.KINDS.get(type(node), f"{type(node).__name__} expressions are")
         if isinstance(node, ast.Attribute):
             dot = (node.end_col_offset or 0) - len(node.attr) - 1  # point at the '.'
             self.error(node, f"attribute access '.{node.attr}' is not allowed", col=dot)
         else:
-            self.error(node, f"{kind} are not allowed in expressions" if not kind.endswith(
-                "'") else f"{kind} is not allowed in expressions")
+            self.error(node, f"{kind} not allowed in expressions")
         return None
 
     def visit_Constant(self, node: ast.Constant) -> Node | None:
@@ -411,13 +410,13 @@ class _Translator:
         return Binary(sym, left, right)
 
     def visit_Compare(self, node: ast.Compare) -> Node | None:
+        if any(type(op) not in _CMP for op in node.ops):
+            self.error(node, "only < <= > >= == != comparisons are allowed")
+            return None
         nodes = [node.left, *node.comparators]
         operands = [self.visit(n) for n in nodes]
         ops: list[str] = []
         for i, op in enumerate(node.ops):
-            if type(op) not in _CMP:
-                self.error(node, "only < <= > >= == != comparisons are allowed")
-                return None
             sym = _CMP[type(op)][0]
             ops.append(sym)
             a, b = operands[i], operands[i + 1]
