@@ -1,0 +1,238 @@
+"""Benchmark: supcon on the transfer line TL(N, K), hshc against libFAUDES and TCT.
+
+TL(N, K): N machines M_i (idle -s_i-> busy -f_i-> idle, s_i controllable, f_i not;
+idle initial and marked) and, between consecutive machines, a buffer of capacity K as
+the specification (f_i puts a part in, s_{i+1} takes one out; empty marked).
+
+hshc is timed from the components (composition included); libFAUDES is timed on
+Parallel(machines) + Parallel(buffers) + InvProject (self-loops) + SupCon; TCT (pitct) on sync + sync + selfloop + supcon.
+Every run is a fresh subprocess so peak memory (ru_maxrss) is per run.
+
+Run ``python benchmarks/transfer_line.py`` (see benchmarks/README.md).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+
+
+def transfer_line(N: int, K: int = 2):
+    """The components of TL(N, K) as hshc automata: (machines, buffers)."""
+    from hshc.des import Automaton
+
+    machines = [
+        Automaton.from_lists(
+            f"M{i}", ["idle", "busy"], [f"s{i}", f"f{i}"],
+            [("idle", f"s{i}", "busy"), ("busy", f"f{i}", "idle")], "idle", ["idle"], [f"s{i}"],
+        )
+        for i in range(1, N + 1)
+    ]
+    buffers = []
+    for i in range(1, N):
+        st = [str(k) for k in range(K + 1)]
+        tr = [(str(k), f"f{i}", str(k + 1)) for k in range(K)]
+        tr += [(str(k + 1), f"s{i + 1}", str(k)) for k in range(K)]
+        buffers.append(Automaton.from_lists(f"B{i}", st, [f"f{i}", f"s{i + 1}"], tr, "0", ["0"],
+                                            [f"s{i + 1}"]))
+    return machines, buffers
+
+
+def run_hshc(N: int, K: int) -> dict:
+    from hshc.des import supcon
+
+    machines, buffers = transfer_line(N, K)
+    t = time.perf_counter()
+    S = supcon(machines, buffers)
+    dt = time.perf_counter() - t
+    return {"states": S.n_states, "transitions": S.n_transitions, "seconds": dt}
+
+
+def run_faudes(N: int, K: int) -> dict:
+    import faudes
+
+    machines, buffers = transfer_line(N, K)
+
+    def gen(A, ctrl_events):
+        g = faudes.System()
+        for e, c in zip(A.events, A.controllable, strict=True):
+            g.InsEvent(e)
+            if c:
+                g.SetControllable(e)
+        for i in range(A.n_states):
+            g.InsState(f"q{i}")
+        g.SetInitState(f"q{A.initial}")
+        for i in range(A.n_states):
+            if A.marked[i]:
+                g.SetMarkedState(f"q{i}")
+        for a, e, b in zip(A.src, A.evt, A.dst, strict=True):
+            g.SetTransition(f"q{a}", A.events[int(e)], f"q{b}")
+        return g
+
+    gm = [gen(m, None) for m in machines]
+    gb = [gen(b, None) for b in buffers]
+    t = time.perf_counter()
+    plant = gm[0]
+    for g in gm[1:]:
+        r = faudes.System()
+        faudes.Parallel(plant, g, r)
+        plant = r
+    spec = gb[0]
+    for g in gb[1:]:
+        r = faudes.Generator()
+        faudes.Parallel(spec, g, r)
+        spec = r
+    faudes.InvProject(spec, plant.Alphabet())  # self-loop the plant's other events
+    sup = faudes.System()
+    faudes.SupCon(plant, spec, sup)
+    dt = time.perf_counter() - t
+    return {"states": sup.Size(), "transitions": sup.TransRelSize(), "seconds": dt}
+
+
+def run_tct(N: int, K: int) -> dict:
+    import pitct
+
+    machines, buffers = transfer_line(N, K)
+    # TCT events are integers: odd controllable, even uncontrollable
+    code, odd, even = {}, 1, 0
+    for A in machines + buffers:
+        for e, c in zip(A.events, A.controllable, strict=True):
+            if e in code:
+                continue
+            if c:
+                code[e] = odd
+                odd += 2
+            else:
+                even += 2
+                code[e] = even
+    with tempfile.TemporaryDirectory() as d:
+        pitct.init(d, overwrite=True)
+        for A in machines + buffers:
+            trans = [(int(a), code[A.events[int(e)]], int(b))
+                     for a, e, b in zip(A.src, A.evt, A.dst, strict=True)]
+            pitct.create(A.name, A.n_states, trans, [int(i) for i in A.marked.nonzero()[0]])
+        t = time.perf_counter()
+        pitct.sync("PLANT", *[m.name for m in machines])
+        pitct.sync("SPEC0", *[b.name for b in buffers])
+        spec_events = {e for b in buffers for e in b.events}
+        free = sorted(code[e] for e in code if e not in spec_events)
+        pitct.selfloop("SPEC", "SPEC0", free)  # TCT's supcon meets: self-loop the rest
+        pitct.supcon("SUP", "PLANT", "SPEC")
+        dt = time.perf_counter() - t
+        return {"states": pitct.statenum("SUP"), "transitions": pitct.transnum("SUP"),
+                "seconds": dt}
+
+
+TOOLS = {"hshc": run_hshc, "libfaudes": run_faudes, "tct": run_tct}
+
+
+def child(tool: str, N: int, K: int) -> None:
+    out = TOOLS[tool](N, K)
+    out["peak_mib"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    print(json.dumps(out))
+
+
+def measure(tool: str, N: int, K: int, timeout: float) -> dict | None:
+    """Run one measurement in a fresh process; None if the tool is missing or times out."""
+    cmd = [sys.executable, __file__, "--child", tool, str(N), str(K)]
+    env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    try:
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=env)
+    except subprocess.TimeoutExpired:
+        return {"timeout": timeout}
+    if p.returncode != 0:
+        if "ModuleNotFoundError" in p.stderr:
+            return None
+        raise RuntimeError(f"{tool} N={N} failed:\n{p.stderr}")
+    return json.loads(p.stdout.strip().splitlines()[-1])
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--child", nargs=3, metavar=("TOOL", "N", "K"), help=argparse.SUPPRESS)
+    ap.add_argument("--n", type=int, nargs="+", default=list(range(4, 11)), help="line lengths")
+    ap.add_argument("--k", type=int, default=2, help="buffer capacity")
+    ap.add_argument("--compare-up-to", type=int, default=8,
+                    help="run libFAUDES and TCT for N up to this (they take minutes beyond)")
+    ap.add_argument("--repeat", type=int, default=3, help="hshc runs per N (best is kept)")
+    ap.add_argument("--timeout", type=float, default=900)
+    ap.add_argument("--write-doc", action="store_true",
+                    help="rewrite the table in docs/performance.md")
+    args = ap.parse_args()
+    if args.child:
+        tool, N, K = args.child
+        child(tool, int(N), int(K))
+        return
+    rows = []
+    print(f"{'N':>3} {'tool':>10} {'states':>10} {'transitions':>12} {'seconds':>9} "
+          f"{'peak MiB':>9} {'ratio':>7}")
+    for N in args.n:
+        runs = [measure("hshc", N, args.k, args.timeout) for _ in range(args.repeat)]
+        best = min(runs, key=lambda r: r["seconds"])
+        best["peak_mib"] = max(r["peak_mib"] for r in runs)
+        row = {"N": N, "hshc": best}
+        print(f"{N:>3} {'hshc':>10} {best['states']:>10,} {best['transitions']:>12,} "
+              f"{best['seconds']:>9.3f} {best['peak_mib']:>9.0f}")
+        if N <= args.compare_up_to:
+            for tool in ("libfaudes", "tct"):
+                r = measure(tool, N, args.k, args.timeout)
+                if r is None:
+                    print(f"{N:>3} {tool:>10} (not installed, skipped)")
+                    continue
+                if "timeout" in r:
+                    print(f"{N:>3} {tool:>10} timed out after {r['timeout']:.0f} s")
+                    continue
+                ratio = r["seconds"] / best["seconds"]
+                r["ratio"] = ratio
+                row[tool] = r
+                agree = (r["states"], r["transitions"]) == (best["states"], best["transitions"])
+                print(f"{N:>3} {tool:>10} {r['states']:>10,} {r['transitions']:>12,} "
+                      f"{r['seconds']:>9.3f} {r['peak_mib']:>9.0f} {ratio:>6.1f}x"
+                      f"{'' if agree else '  SIZE DISAGREES'}")
+        rows.append(row)
+    if args.write_doc:
+        write_doc(rows, args.k)
+
+
+def write_doc(rows: list[dict], K: int) -> None:
+    path = ROOT / "docs" / "performance.md"
+    text = path.read_text() if path.exists() else "# Performance\n"
+    begin, end = "<!-- transfer-line:begin -->", "<!-- transfer-line:end -->"
+    lines = [begin, "",
+             f"supcon on TL(N, {K}), from the components (composition included); best of "
+             "3 runs for hshc; peak = max resident set of the process.", "",
+             "| N | states | transitions | hshc s | hshc peak MiB | libFAUDES s | ratio | "
+             "TCT s | ratio |",
+             "|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for r in rows:
+        h = r["hshc"]
+        f = r.get("libfaudes")
+        t = r.get("tct")
+        lines.append(
+            f"| {r['N']} | {h['states']:,} | {h['transitions']:,} | {h['seconds']:.3f} | "
+            f"{h['peak_mib']:.0f} | "
+            + (f"{f['seconds']:.2f} | {f['ratio']:.0f}x | " if f else "– | – | ")
+            + (f"{t['seconds']:.2f} | {t['ratio']:.0f}x |" if t else "– | – |")
+        )
+    lines += ["", end]
+    block = "\n".join(lines)
+    if begin in text and end in text:
+        text = text[: text.index(begin)] + block + text[text.index(end) + len(end):]
+    else:
+        text = text.rstrip() + "\n\n" + block + "\n"
+    path.write_text(text)
+    print(f"wrote {path}")
+
+
+if __name__ == "__main__":
+    main()
