@@ -312,6 +312,33 @@ def test_name_clash_between_variable_and_parameter(bad):
         load_model(bad(edit(HYBRID, "parameters: {D_o: 1.5}", "parameters: {D_o: 1.5, v: 2}")))
 
 
+MULTILINE = """\
+kind: hybrid_automaton
+name: H
+variables: [{name: v}]
+events: [{name: go, controllable: true}]
+states:
+  - name: s
+    initial: true
+    invariant: %s
+"""
+
+
+@pytest.mark.parametrize("invariant, line, column", [
+    ("v  >=  0 and  qq", 8, 30),                       # plain, several spaces
+    ("'v >= 0 and qq'", 8, 28),                        # single-quoted
+    ('"v >= 0 and\n      qq > 1"', 9, 7),             # double-quoted over two lines
+    ("v >= 0 and\n      qq > 1", 9, 7),               # plain over two lines
+    ("|\n      v >= 0 and\n      qq > 1", 10, 7),     # literal block
+    (">-\n      v >= 0 and\n      qq > 1", 10, 7),    # folded block
+])
+def test_expression_positions_in_every_scalar_style(bad, invariant, line, column):
+    with pytest.raises(ModelError) as err:
+        load_model(bad(MULTILINE % invariant))
+    (d,) = err.value.diagnostics
+    assert (d.line, d.column, d.message) == (line, column, "invariant of 's': unknown name 'qq'")
+
+
 # ----------------------------------------------------------------- all at once
 SEVERAL = """\
 several_problems.yaml:3:1: unknown key 'evnets_extra'

@@ -308,8 +308,7 @@ def json_schemas() -> dict[str, dict[str, Any]]:
     out: dict[str, dict[str, Any]] = {}
     for kind, model in FILE_MODELS.items():
         schema = model.model_json_schema(by_alias=True)
-        out[kind] = {"$schema": "https://json-schema.org/draft/2020-12/schema",
-                     "$id": f"https://hshc.dev/schemas/{kind}.schema.json", **schema}
+        out[kind] = {"$schema": "https://json-schema.org/draft/2020-12/schema", **schema}
     return out
 
 

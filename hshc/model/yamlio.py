@@ -43,14 +43,17 @@ class Positions:
         ``path -> (line, column)`` of the mapping key that ends ``path``.
     values : dict
         ``path -> (line, column)`` of the value (or list item) at ``path``.
-    styles : dict
-        ``path -> quote style`` of string scalars (``'"'``, ``"'"``, ``'|'``, ``'>'`` or
-        ``None`` for plain); used to place errors inside expression strings.
+    strings : dict
+        ``path -> (start, end)`` character span in ``text`` of each string scalar; used
+        to place errors inside expression strings.
+    text : str
+        The document's source text.
     """
 
     keys: dict[Path_, tuple[int, int]] = field(default_factory=dict)
     values: dict[Path_, tuple[int, int]] = field(default_factory=dict)
-    styles: dict[Path_, str | None] = field(default_factory=dict)
+    strings: dict[Path_, tuple[int, int]] = field(default_factory=dict)
+    text: str = ""
 
     def key(self, path: Path_) -> tuple[int, int]:
         """Position of the key at ``path``, else of its value, else of the nearest parent."""
@@ -69,12 +72,36 @@ class Positions:
         return self.values.get((), (1, 1))
 
     def inside(self, path: Path_, offset: int) -> tuple[int, int]:
-        """Position of character ``offset`` (0-based) of the single-line string at ``path``."""
-        line, col = self.value(path)
-        style = self.styles.get(tuple(path))
-        if style in ("|", ">"):
-            return line + 1, col
-        return line, col + offset + (1 if style in ('"', "'") else 0)
+        """Position of character ``offset`` (0-based) of the string value at ``path``.
+
+        Walks the source text of the value, counting a line break plus the following
+        indentation as the one character YAML folds it into, so the position is right
+        for plain, quoted, multi-line and block scalars (escape sequences aside).
+        """
+        p = tuple(path)
+        if p not in self.strings:
+            return self.value(p)
+        start, end = self.strings[p]
+        src = self.text
+        i = start
+        if i < end and src[i] in "|>":  # block scalar: content starts on the next line
+            i = src.find("\n", i) + 1
+            while i < end and src[i] in " \t":
+                i += 1
+        elif i < end and src[i] in "\"'":  # opening quote
+            i += 1
+        k = 0
+        while i < end and k < offset:
+            if src[i] in "\r\n":  # a line break and the next indentation: one character
+                while i < end and src[i] in " \t\r\n":
+                    i += 1
+            else:
+                i += 1
+            k += 1
+        while i < end and src[i] in "\r\n":
+            i += 1
+        line = src.count("\n", 0, i) + 1
+        return line, i - (src.rfind("\n", 0, i) + 1) + 1
 
 
 @dataclass
@@ -190,7 +217,7 @@ def _build(node: Node, path: Path_, pos: Positions, out: Collector) -> Any:
     if isinstance(node, ScalarNode):
         value = _scalar(node)
         if isinstance(value, str):
-            pos.styles[path] = node.style
+            pos.strings[path] = (node.start_mark.index, node.end_mark.index)
         return value
     if isinstance(node, SequenceNode):
         return [_build(v, (*path, i), pos, out) for i, v in enumerate(node.value)]
@@ -293,6 +320,6 @@ def read_yaml(path: str | Path, out: Collector) -> YamlDocument | None:
     root = nodes[0]
     if not _expanded_size(root, out):
         return None
-    pos = Positions()
+    pos = Positions(text=text)
     data = _build(root, (), pos, out)
     return YamlDocument(p, data, pos)
