@@ -68,6 +68,8 @@ def automata(
     name: str | None = None,
     named_states: bool | None = None,
     random_initial: bool = True,
+    density: float | None = None,
+    min_marked: int = 0,
 ) -> Automaton:
     """A random deterministic automaton.
 
@@ -88,6 +90,11 @@ def automata(
         ``None``: drawn.
     random_initial : bool
         Draw the initial state; otherwise it is state 0.
+    density : float, optional
+        Chance that a (state, event) pair has a transition; drawn from
+        0.25/0.5/0.75/1.0 when omitted.  Shrinking removes transitions.
+    min_marked : int
+        Mark at least this many states (the first ones, counting from the initial).
     """
     ctrl = _ctrl_of(controllable)
     if alphabet is None:
@@ -100,17 +107,20 @@ def automata(
         events = list(alphabet)
     n = draw(st.integers(min_states, max_states))
     m = len(events)
-    target = st.one_of(st.none(), st.integers(0, n - 1))
+    if density is None:
+        density = draw(st.sampled_from([0.25, 0.5, 0.75, 1.0]))
+    absent = round(100 * (1 - density))  # a slot is empty when its draw is below this
     src, evt, dst = [], [], []
     for i in range(n):
         for j in range(m):
-            k = draw(target)
-            if k is not None:
+            if draw(st.integers(0, 99)) >= absent:
                 src.append(i)
                 evt.append(j)
-                dst.append(k)
+                dst.append(draw(st.integers(0, n - 1)))
     marked = draw(st.lists(st.booleans(), min_size=n, max_size=n))
     initial = draw(st.integers(0, n - 1)) if random_initial else 0
+    for k in range(min(min_marked, n)):
+        marked[(initial + k) % n] = True
     if named_states is None:
         named_states = draw(st.booleans())
     names = [f"q{i}" for i in range(n)] if named_states else None
@@ -132,11 +142,13 @@ def components(
     min_events: int = 2,
     max_events: int = 6,
     controllable: Controllability = None,
+    **automaton_kw: object,
 ) -> list[Automaton]:
     """2-4 automata (1-6 states, 2-6 events each) with overlapping alphabets.
 
     Each component after the first shares at least one event with an earlier one, so
-    the synchronous product is genuinely coupled.  Components are named ``G1, G2, ...``.
+    the synchronous product is genuinely coupled.  Components are named ``G1, G2, ...``;
+    other keyword arguments go to :func:`automata`.
     """
     count = draw(st.integers(min_n, max_n))
     out: list[Automaton] = []
@@ -153,7 +165,7 @@ def components(
         used.extend(e for e in events if e not in used)
         out.append(
             draw(automata(max_states=max_states, alphabet=events, controllable=controllable,
-                          name=f"G{c + 1}"))
+                          name=f"G{c + 1}", **automaton_kw))  # type: ignore[arg-type]
         )
     return out
 
@@ -170,10 +182,14 @@ def plant_and_spec(
 ) -> tuple[list[Automaton], Automaton]:
     """Plant components and a spec over a non-empty subset of the plants' events.
 
-    The spec's events keep the plants' controllability.  The defaults keep the
-    product small (at most 4**3 * 4 states) so that reference tools stay fast.
+    The spec's events keep the plants' controllability.  Plants and spec start in state
+    0, which is marked, and have dense transitions (50-100 %), so that supervisors are
+    often non-empty.  The defaults keep the product small (at most 4**3 * 4 states) so
+    that reference tools stay fast.
     """
-    plants = draw(components(min_n, max_n, max_states=max_states, controllable=controllable))
+    dense = st.sampled_from([0.5, 0.75, 1.0])
+    plants = draw(components(min_n, max_n, max_states=max_states, controllable=controllable,
+                             random_initial=False, density=draw(dense), min_marked=1))
     pool = sorted({e for g in plants for e in g.events}, key=EVENT_POOL.index)
     spec_events = draw(
         st.lists(st.sampled_from(pool), min_size=1, max_size=len(pool), unique=True)
@@ -181,6 +197,6 @@ def plant_and_spec(
     spec_events.sort(key=EVENT_POOL.index)
     spec = draw(
         automata(max_states=spec_max_states, alphabet=spec_events, controllable=controllable,
-                 name="K", random_initial=False)
+                 name="K", random_initial=False, density=draw(dense), min_marked=1)
     )
     return plants, spec
