@@ -21,6 +21,7 @@ prints it) as a regression test and report it; never weaken the comparison.
 
 from __future__ import annotations
 
+import os
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
@@ -39,7 +40,7 @@ from refs import TctWorkspace, from_faudes, open_pitct, to_faudes  # noqa: E402
 import hshc.des as des  # noqa: E402
 from hshc.des.automaton import Automaton  # noqa: E402
 
-SETTINGS = settings(max_examples=60, deadline=None,
+SETTINGS = settings(max_examples=int(os.environ.get("HSHC_DIFF_EXAMPLES", "60")), deadline=None,
                     suppress_health_check=[HealthCheck.too_slow])
 
 

@@ -139,6 +139,7 @@ class _Lexer:
 
     def _markup(self, line: int, col: int) -> list[_Tok]:
         t = self.text
+        start = self.pos
         end = t.find(">", self.pos)
         if end < 0:
             raise self.error(line, col, "unterminated markup: '<' without '>'")
@@ -155,7 +156,7 @@ class _Lexer:
         body = body.strip("/")
         m = re.match(r"\s*([A-Za-z_][\w.-]*)", body)
         if not m:
-            raise self.error(line, col, f"malformed markup <{t[self.pos - len(body) - 1:end]}>")
+            raise self.error(line, col, f"malformed markup {t[start:end + 1]!r}")
         tag, rest = m.group(1), body[m.end():]
         attrs: dict[str, str] = {}
         while rest.strip():
