@@ -1,0 +1,163 @@
+# yaml-language-server: $schema=../schemas/hybrid_automaton.schema.json
+#
+# G_A -- hybrid automaton of the UAV (Ju & Son, Sec. 4.2, Fig. `fig:uav`, Table `table_ev`).
+#
+# The paper's figure is missing; this is a reconstruction.  What the text fixes:
+#   * modes A1 Idle ("Ideal" in the source), A2 Arming, A3 Hovering, A4 Flying, A5 Avoiding;
+#     initial A1, marked {A1, A3};
+#   * the 15 events of Table `table_ev` with their labels and controllability;
+#   * 5 states, 23 transitions, 15 events;
+#   * "if alpha5 occurs in A2 the state transitions to A3";
+#   * Sec. 5.2.1 / 5.2.2 mission run: A1 -> A2 (mission assigned while arming) -> A3 (take off,
+#     hover) -> A4 (mission) -> A3 (mission finished, hover while the UGVs work) -> A2 (land)
+#     -> A1 (mission cleared).
+# Everything else (which transition each remaining event labels) is our choice; each choice
+# is explained next to the transition and in docs/paper-models.md.  The 23 transitions were
+# checked with libFAUDES and the hshc engine against every finding of Sec. 4.4
+# (tests/test_paper_models.py).
+#
+# Continuous part (Sec. 2 and 4.2): p = (px, py, h) position of the robot R_i (h = height),
+# v = (vx, vy, vz) its velocity, d = (dx, dy, dz) the virtual point (VP) it follows and
+# u = (ux, uy, uz) = d-dot, the VP velocity produced by the distributed swarm controller
+# u^f + u^o + u^u (eq. pit).  Initial continuous state: h = 0, p-dot = 0, d-dot = 0.
+# `tau` is a mode clock (reset to 0 by every jump that needs it) used by the time-out guards.
+kind: hybrid_automaton
+name: UAV
+description: >-
+  G_A, the UAV of Ju & Son (Sec. 4.2): Idle, Arming, Hovering, Flying, Avoiding;
+  5 states, 23 transitions, 15 events (Table table_ev).  Reconstructed; see
+  docs/paper-models.md.
+variables:
+  - {name: px, unit: m, description: "position of the UAV, north (R_i)"}
+  - {name: py, unit: m, description: "position of the UAV, east"}
+  - {name: h, unit: m, initial: 0.0, description: "height h_i above ground"}
+  - {name: vx, unit: m/s, description: "velocity of the UAV (R_i-dot), x"}
+  - {name: vy, unit: m/s, description: "velocity, y"}
+  - {name: vz, unit: m/s, description: "velocity, vertical"}
+  - {name: dx, unit: m, description: "virtual point d_i, x"}
+  - {name: dy, unit: m, description: "virtual point d_i, y"}
+  - {name: dz, unit: m, description: "virtual point d_i, height"}
+  - {name: ux, unit: m/s, initial: 0.0, description: "VP velocity d_i-dot = u^f + u^o + u^u, x"}
+  - {name: uy, unit: m/s, initial: 0.0, description: "VP velocity, y"}
+  - {name: uz, unit: m/s, initial: 0.0, description: "VP velocity, vertical"}
+  - {name: tau, unit: s, initial: 0.0, description: "mode clock for the time-out guards (d tau/dt = 1)"}
+parameters:
+  D_o: {value: 1.5, unit: m, description: "obstacle threshold D_o of u^o (eq. uo): detect obstacle below it"}
+  D_hyst: {value: 0.3, unit: m, description: "hysteresis: free space only beyond D_o + D_hyst (no chattering)"}
+  h_hover: {value: 3.0, unit: m, description: "hover / take-off height"}
+  h_eps: {value: 0.05, unit: m, description: "on the ground when h <= h_eps"}
+  v_eps: {value: 0.15, unit: m/s, description: "'velocity close to zero' (Sec. 4.2, state A3)"}
+  v_max: {value: 2.0, unit: m/s, description: "VP speed limit (saturation of d-dot)"}
+  goal_tol: {value: 0.3, unit: m, description: "mission finished when the last waypoint is this close"}
+  T_arm: {value: 10.0, unit: s, description: "auto-disarm when armed this long without taking off"}
+  T_mission: {value: 300.0, unit: s, description: "mission time limit in Flying"}
+  T_avoid: {value: 30.0, unit: s, description: "an avoidance manoeuvre is abandoned after this long"}
+signals:
+  - {name: obstacle_distance, unit: m, description: "distance ||d_i - d^o_j|| from the VP to the nearest obstacle (lidar)"}
+  - {name: mission_uploaded, type: bool, description: "the ground station / planner has sent a mission"}
+  - {name: mission_loaded, type: bool, description: "a received mission is stored on board and not yet flown"}
+  - {name: goal_distance, unit: m, description: "distance from the UAV to the last waypoint of its mission"}
+events:
+  # Table table_ev; odd label = controllable (O), even = uncontrollable (X).
+  - {name: arm, controllable: true, label: "α1", description: "Arm"}
+  - {name: disarm, controllable: true, label: "α3", description: "Disarm"}
+  - {name: take_off, controllable: true, label: "α5", description: "Take off"}
+  - {name: land, controllable: true, label: "α7", description: "Land"}
+  - {name: keep_hovering, controllable: true, label: "α9", description: "Keep hovering: (re)select the hover controller"}
+  - {name: return_home, controllable: true, label: "α11", description: "Return to home"}
+  - {name: start_mission, controllable: false, label: "α14", description: "Start mission (the autopilot starts the loaded mission)"}
+  - {name: keep_mission, controllable: true, label: "α15", description: "Keep mission: (re)select the VP-tracking mission controller"}
+  - {name: receive_mission, controllable: false, label: "α18", description: "Receive mission"}
+  - {name: finish_mission, controllable: false, label: "α20", description: "Finish mission"}
+  - {name: time_out, controllable: false, label: "α22", description: "Time out"}
+  - {name: detect_obstacle, controllable: false, label: "α24", description: "Detect obstacles"}
+  - {name: detect_free, controllable: false, label: "α26", description: "Detect free space"}
+  - {name: keep_avoiding, controllable: true, label: "α27", description: "Keep avoiding: (re)select the obstacle-avoidance controller"}
+  # alpha29 "Clear mission": the table marks it X (uncontrollable) but it is odd-numbered and
+  # the text says "odd-numbered events are controllable".  We follow the parity rule:
+  #  (1) the rule is stated in the text and holds for all other 26 events;
+  #  (2) the seed tool TCT *derives* controllability from the parity of the event code, so
+  #      in the authors' own TCT model alpha29 cannot have been uncontrollable;
+  #  (3) the UGV's "Clear mission" beta21 is controllable (O);
+  #  (4) Sec. 5.2.1: the experiment ends when the mission is cleared -- a decision taken
+  #      by the mission logic, i.e. a command, not an observation.
+  # Every finding of Sec. 4.4 holds under both readings (tests/test_paper_models.py
+  # re-checks them with alpha29 uncontrollable).
+  - {name: clear_mission, controllable: true, label: "α29", description: "Clear mission (table: X; parity rule and TCT: controllable -- see comment)"}
+states:
+  - name: A1
+    description: "Idle ('Ideal' in the source): on the ground, motors off"
+    initial: true
+    marked: true
+    flow: {controller: motors_off}
+    invariant: "h <= h_eps and norm(vx, vy, vz) <= v_eps and norm(ux, uy, uz) == 0"
+  - name: A2
+    description: "Arming: on the ground, motors armed; the mission is assigned here (POL2)"
+    flow: {controller: armed_idle}
+    invariant: "h <= h_eps and norm(vx, vy, vz) <= v_eps"
+  - name: A3
+    description: "Hovering: airborne, velocity close to zero, VP commanded (Sec. 4.2)"
+    marked: true
+    flow: {controller: hover, params: {height: "h_hover"}}
+    # Sec. 4.2 literally: h_i > 0, velocity close to zero, ||d_i-dot|| > 0 (a control command is
+    # input to the VP; the hover controller keeps the VP commanded at the hover point).
+    invariant: "h > 0 and norm(vx, vy, vz) <= v_eps and norm(ux, uy, uz) > 0"
+  - name: A4
+    description: "Flying: the VP tracks the mission path (u^u) with formation and obstacle terms"
+    flow: {controller: track_vp, params: {v_max: "v_max", D_o: "D_o"}}
+    invariant: "h > 0 and norm(ux, uy, uz) > 0 and obstacle_distance >= D_o"
+  - name: A5
+    description: "Avoiding: the obstacle potential u^o dominates the VP velocity"
+    flow: {controller: avoid_obstacle, params: {D_o: "D_o", v_max: "v_max"}}
+    invariant: "h > 0 and norm(ux, uy, uz) > 0 and obstacle_distance < D_o + D_hyst"
+transitions:
+  # ---- A1 Idle (2)
+  - {from: A1, event: arm, to: A2, reset: {tau: 0},
+     description: "POL1: arming comes first"}
+  - {from: A1, event: clear_mission, to: A1,
+     description: "choice: a stored mission can also be cleared when idle (no mode change)"}
+  # ---- A2 Arming (5)
+  - {from: A2, event: disarm, to: A1}
+  - {from: A2, event: take_off, to: A3, reset: {tau: 0},
+     description: "given in Sec. 4.2: alpha5 in A2 leads to A3"}
+  - {from: A2, event: receive_mission, to: A2, guard: "mission_uploaded",
+     description: "Sec. 5.2.2 / POL2: the mission is assigned while arming (self-loop)"}
+  - {from: A2, event: time_out, to: A1, guard: "tau >= T_arm",
+     description: "choice: armed too long without take-off -> automatic disarm (autopilot failsafe)"}
+  - {from: A2, event: clear_mission, to: A1,
+     description: "Sec. 5.2.1: 'if the mission is cleared, the UAV state changes to A1'"}
+  # ---- A3 Hovering (5)
+  - {from: A3, event: land, to: A2,
+     description: "Sec. 5.2.1: land takes the UAV from hovering to arming"}
+  - {from: A3, event: keep_hovering, to: A3,
+     description: "hover controller stays selected (self-loop)"}
+  - {from: A3, event: return_home, to: A3,
+     description: "choice: return to the home point in hover mode"}
+  - {from: A3, event: start_mission, to: A4, guard: "mission_loaded and h >= h_hover - h_eps",
+     reset: {tau: 0}, description: "POL2: the mission is performed (started) from hovering"}
+  - {from: A3, event: keep_mission, to: A4,
+     description: "choice: resume the mission controller from hover (pair of A4 -keep_hovering-> A3)"}
+  # ---- A4 Flying (6)
+  - {from: A4, event: keep_mission, to: A4,
+     description: "VP-tracking mission controller stays selected (self-loop)"}
+  - {from: A4, event: keep_hovering, to: A3,
+     description: "choice: switch to the hover controller, i.e. pause the mission"}
+  - {from: A4, event: return_home, to: A3,
+     description: "choice: abort the mission, fly home and hover there"}
+  - {from: A4, event: finish_mission, to: A3, guard: "goal_distance < goal_tol",
+     description: "Sec. 5.2.1: after the mission the UAV hovers (POL7)"}
+  - {from: A4, event: time_out, to: A3, guard: "tau >= T_mission",
+     description: "choice: mission time limit -> stop and hover"}
+  - {from: A4, event: detect_obstacle, to: A5, guard: "obstacle_distance < D_o", reset: {tau: 0},
+     description: "nearest obstacle closer than D_o"}
+  # ---- A5 Avoiding (5)
+  - {from: A5, event: keep_avoiding, to: A5,
+     description: "Sec. 4.3: alpha27, the avoidance control, is allowed while avoiding"}
+  - {from: A5, event: detect_obstacle, to: A5, guard: "obstacle_distance < D_o",
+     description: "a further obstacle is detected while avoiding (makes H_A2's o3 -> o2 repeatable)"}
+  - {from: A5, event: detect_free, to: A4, guard: "obstacle_distance > D_o + D_hyst",
+     description: "free space (with hysteresis) -> resume the mission"}
+  - {from: A5, event: return_home, to: A3,
+     description: "choice: return to home is possible in flight, also while avoiding (S_A2 disables it)"}
+  - {from: A5, event: time_out, to: A3, guard: "tau >= T_avoid",
+     description: "choice: an avoidance that does not succeed is abandoned; the UAV hovers"}

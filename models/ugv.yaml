@@ -1,0 +1,107 @@
+# yaml-language-server: $schema=../schemas/hybrid_automaton.schema.json
+#
+# G_B -- hybrid automaton of one UGV (Ju & Son, Sec. 4.2, Fig. `fig:ugv`, Table `table_ev`).
+#
+# The figure is missing; reconstruction.  Fixed by the text: modes B1 Stationary, B2
+# Navigation, B3 Safety, B4 Formation; initial B1, marked {B1, B4}; the 12 beta events of
+# Table table_ev; 4 states, 13 transitions, 12 events; "in B4, beta4 (detect obstacle)
+# leads to B3" (Sec. 4.2); "B2 -> B3 when an obstacle is detected" (Sec. 5.2.2); formation
+# after the network connects (Sec. 5.2.3).
+# 12 events and 13 transitions: every event labels exactly one transition except one; the
+# text names two for beta4 (from B2 and from B4), so all other events label one transition
+# each.  Their placement follows the event names; see docs/paper-models.md.
+#
+# Continuous part: unicycle (eq. ugv_kine) x, y, psi with linear/angular speed v, w; the VP
+# d = (dx, dy) it tracks and the VP velocity u = (ux, uy) = d-dot of the swarm controller.
+kind: hybrid_automaton
+name: UGV
+description: >-
+  G_B, one UGV of Ju & Son (Sec. 4.2): Stationary, Navigation, Safety, Formation;
+  4 states, 13 transitions, 12 events (Table table_ev).  Reconstructed; see
+  docs/paper-models.md.
+variables:
+  - {name: x, unit: m, description: "position x_i (frame U)"}
+  - {name: y, unit: m, description: "position y_i"}
+  - {name: psi, unit: rad, description: "heading psi_i"}
+  - {name: v, unit: m/s, initial: 0.0, description: "linear speed nu_i (||R_i-dot||)"}
+  - {name: w, unit: rad/s, initial: 0.0, description: "angular speed omega_i"}
+  - {name: dx, unit: m, description: "virtual point d_i, x"}
+  - {name: dy, unit: m, description: "virtual point d_i, y"}
+  - {name: ux, unit: m/s, initial: 0.0, description: "VP velocity d_i-dot, x"}
+  - {name: uy, unit: m/s, initial: 0.0, description: "VP velocity d_i-dot, y"}
+parameters:
+  D_o: {value: 1.0, unit: m, description: "obstacle threshold D_o (eq. uo): Safety below it"}
+  D_hyst: {value: 0.3, unit: m, description: "free space only beyond D_o + D_hyst"}
+  D_f: {value: 1.0, unit: m, description: "desired inter-robot distance D_f (Sec. 5.2.3: 1 m)"}
+  d_min: {value: 0.9, unit: m, description: "lower asymptote of Phi^f (Sec. 5.2.3: 0.9 m)"}
+  d_max: {value: 1.1, unit: m, description: "upper asymptote of Phi^f (Sec. 5.2.3: 1.1 m)"}
+  v_eps: {value: 0.02, unit: m/s, description: "stopped when |v| <= v_eps"}
+  v_max: {value: 0.5, unit: m/s, description: "speed limit"}
+  goal_tol: {value: 0.3, unit: m, description: "mission finished within this distance of the target"}
+signals:
+  - {name: obstacle_distance, unit: m, description: "distance ||d_i - d^o_j|| to the nearest obstacle (lidar)"}
+  - {name: network_connected, type: bool, description: "connectivity graph C connected to the team (N_i not empty)"}
+  - {name: mission_uploaded, type: bool, description: "a path (A* on the UAV's map) has been sent to this UGV"}
+  - {name: goal_distance, unit: m, description: "distance to the target point of the mission"}
+events:
+  - {name: start_mission, controllable: true, label: "β1", description: "Start mission"}
+  - {name: detect_obstacle, controllable: false, label: "β4", description: "Detect obstacles"}
+  - {name: detect_free, controllable: false, label: "β6", description: "Detect free space"}
+  - {name: keep_avoiding, controllable: true, label: "β7", description: "Keep avoiding: obstacle-avoidance control input"}
+  - {name: network_connected, controllable: false, label: "β10", description: "Network connected"}
+  - {name: network_disconnected, controllable: false, label: "β12", description: "Network disconnected"}
+  - {name: keep_formation, controllable: true, label: "β13", description: "Keep formation: formation control input (Sec. 5.2.3)"}
+  - {name: keep_mission, controllable: true, label: "β15", description: "Keep mission: path-following control input"}
+  - {name: receive_mission, controllable: false, label: "β18", description: "Receive mission"}
+  - {name: finish_mission, controllable: false, label: "β20", description: "Finish mission"}
+  - {name: clear_mission, controllable: true, label: "β21", description: "Clear mission (abort: stop and drop the mission)"}
+  - {name: break_formation, controllable: true, label: "β23", description: "Break formation"}
+states:
+  - name: B1
+    description: "Stationary: stopped, waiting for / holding a mission"
+    initial: true
+    marked: true
+    flow: {controller: hold}
+    invariant: "abs(v) <= v_eps"
+  - name: B2
+    description: "Navigation: the VP follows the planned path (u^u), obstacle-free"
+    flow: {controller: track_vp, params: {v_max: "v_max"}}
+    invariant: "obstacle_distance >= D_o"
+  - name: B3
+    description: "Safety: obstacle avoidance (u^o dominates)"
+    flow: {controller: avoid_obstacle, params: {D_o: "D_o", v_max: "v_max"}}
+    # Sec. 4.2: ||R_i-dot|| > 0, ||d_i-dot|| > 0 and ||d_i - d^o_j|| < D_o (we allow the
+    # hysteresis band up to D_o + D_hyst, where free space is declared).
+    invariant: "abs(v) > 0 and norm(ux, uy) > 0 and obstacle_distance < D_o + D_hyst"
+  - name: B4
+    description: "Formation: formation control u^f with the team, following the path"
+    marked: true
+    flow: {controller: formation, params: {D_f: "D_f", d_min: "d_min", d_max: "d_max", v_max: "v_max"}}
+    invariant: "network_connected and obstacle_distance >= D_o"
+transitions:
+  # ---- B1 Stationary (2): POL5, mission received and started while stopped
+  - {from: B1, event: receive_mission, to: B1, guard: "mission_uploaded"}
+  - {from: B1, event: start_mission, to: B2}
+  # ---- B2 Navigation (4)
+  - {from: B2, event: keep_mission, to: B2,
+     description: "Sec. 4.3: 'in s2 the mission is performed according to beta15' (path following)"}
+  - {from: B2, event: detect_obstacle, to: B3, guard: "obstacle_distance < D_o",
+     description: "Sec. 5.2.2: B2 -> B3 when an obstacle is detected"}
+  - {from: B2, event: network_connected, to: B4, guard: "network_connected",
+     description: "Sec. 5.2.3 / POL4: the formation is formed after the network connects"}
+  - {from: B2, event: clear_mission, to: B1,
+     description: "choice: clearing the mission during navigation stops the UGV (H_B3: s2 -> s3)"}
+  # ---- B3 Safety (2)
+  - {from: B3, event: keep_avoiding, to: B3,
+     description: "Sec. 4.2: in B3 the avoidance event beta7 is allowed by the supervisor"}
+  - {from: B3, event: detect_free, to: B2, guard: "obstacle_distance > D_o + D_hyst",
+     description: "free space (with hysteresis) -> back to navigation; B3 has no other exit"}
+  # ---- B4 Formation (5)
+  - {from: B4, event: keep_formation, to: B4,
+     description: "formation control input (Sec. 5.2.3)"}
+  - {from: B4, event: detect_obstacle, to: B3, guard: "obstacle_distance < D_o",
+     description: "given in Sec. 4.2: in B4, beta4 leads to B3"}
+  - {from: B4, event: network_disconnected, to: B2, guard: "not network_connected"}
+  - {from: B4, event: break_formation, to: B2}
+  - {from: B4, event: finish_mission, to: B1, guard: "goal_distance < goal_tol",
+     description: "choice: the mission ends in formation (POL6), then the UGV stops (POL7)"}
