@@ -5,7 +5,8 @@ idle initial and marked) and, between consecutive machines, a buffer of capacity
 the specification (f_i puts a part in, s_{i+1} takes one out; empty marked).
 
 hshc is timed from the components (composition included); libFAUDES is timed on
-Parallel(machines) + Parallel(buffers) + InvProject (self-loops) + SupCon; TCT (pitct) on sync + sync + selfloop + supcon.
+Parallel(machines) + Parallel(buffers) + InvProject (self-loops) + SupCon; TCT (pitct)
+on sync + sync + selfloop + supcon.
 Every run is a fresh subprocess so peak memory (ru_maxrss) is per run.
 
 Run ``python benchmarks/transfer_line.py`` (see benchmarks/README.md).

@@ -42,7 +42,7 @@ class AutomatonError(DESError):
 
 
 class UnknownStateError(AutomatonError):
-    """A transition, the initial state or a marked state names a state that does not exist."""
+    """A transition, the initial or a marked state names a state that does not exist."""
 
 
 class UnknownEventError(AutomatonError):
@@ -58,7 +58,7 @@ class NoInitialStateError(AutomatonError):
 
 
 class AlphabetError(DESError):
-    """Two automata disagree on an event (e.g. its controllability) or a spec uses a foreign event."""
+    """Automata disagree on an event's attributes, or a spec uses an event no plant has."""
 
 
 class StateLimitError(DESError, MemoryError):
@@ -291,10 +291,13 @@ class Automaton:
         if n <= 0:
             raise NoInitialStateError(f"{nm} has no states, so no initial state")
         if not 0 <= self.initial < n:
-            raise UnknownStateError(f"{nm}: initial state {self.initial} is not a state (0..{n - 1})")
+            raise UnknownStateError(
+                f"{nm}: initial state {self.initial} is not a state (0..{n - 1})"
+            )
         if len(self.marked) != n or len(self.controllable) != m or len(self.observable) != m:
             raise AutomatonError(f"{nm}: attribute arrays do not match {n} states, {m} events")
-        for arr, hi, what in ((self.src, n, "state"), (self.dst, n, "state"), (self.evt, m, "event")):
+        checks = ((self.src, n, "state"), (self.dst, n, "state"), (self.evt, m, "event"))
+        for arr, hi, what in checks:
             if len(arr) and (arr.min() < 0 or arr.max() >= hi):
                 bad = int(arr[(arr < 0) | (arr >= hi)][0])
                 cls = UnknownStateError if what == "state" else UnknownEventError

@@ -491,7 +491,7 @@ def distinguishing_string(
         return [], why
     frontier = np.array(codes, dtype=np.int64)
     fidx = np.array([0], dtype=np.int64)
-    while len(frontier):
+    while len(frontier) and evs:
         a, b = frontier // nB, frontier % nB
         nxt_codes, nxt_par, nxt_evt = [], [], []
         for e in range(len(evs)):

@@ -64,9 +64,10 @@ def align(
             if e in names:
                 i = names[e]
                 if ctrl[i] != bool(c):
+                    was = "controllable" if ctrl[i] else "uncontrollable"
+                    now = "controllable" if c else "uncontrollable"
                     raise AlphabetError(
-                        f"event {e!r} is {'controllable' if ctrl[i] else 'uncontrollable'} in "
-                        f"{owner[i]!r} but {'controllable' if c else 'uncontrollable'} in {a.name!r}"
+                        f"event {e!r} is {was} in {owner[i]!r} but {now} in {a.name!r}"
                     )
                 continue
             names[e] = len(ctrl)
@@ -206,18 +207,30 @@ def _digits(codes: np.ndarray, factors: Sequence[Automaton]) -> list[np.ndarray]
     return out
 
 
+_OFF = np.int64(-(1 << 62))  # marks "event undefined" in a code-change column
+
+
+def _change_columns(tables: list[np.ndarray], weights: np.ndarray) -> list[np.ndarray]:
+    """Per factor, (n_k, m): the code change an event causes, or ``_OFF`` if undefined."""
+    out = []
+    for tb, w in zip(tables, weights, strict=True):
+        here = np.arange(tb.shape[0], dtype=np.int64)[:, None]
+        out.append(np.ascontiguousarray(np.where(tb >= 0, (tb - here) * w, _OFF).T))
+    return out
+
+
 def _step(
-    tables: list[np.ndarray], digits: list[np.ndarray], weights: np.ndarray,
-    ks: list[int], e: int,
-) -> tuple[np.ndarray | None, np.ndarray]:
-    """Whether all factors ``ks`` enable event ``e`` and the code change they cause."""
-    ok = None
-    delta = np.zeros(len(digits[0]) if digits else 0, dtype=np.int64)
-    for k in ks:
-        t = tables[k][digits[k], e]
-        d = t >= 0
-        ok = d if ok is None else ok & d
-        delta += (t - digits[k]) * weights[k]
+    cols: list[np.ndarray], digits: list[np.ndarray], ks: list[int], e: int
+) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """Whether all factors ``ks`` enable event ``e``, and the code change they cause."""
+    if not ks:
+        return None, None
+    delta = cols[ks[0]][e][digits[ks[0]]]
+    ok = delta != _OFF
+    for k in ks[1:]:
+        d = cols[k][e][digits[k]]
+        ok &= d != _OFF
+        delta = delta + d
     return ok, delta
 
 
@@ -295,6 +308,7 @@ def explore(
     first, n = 0, 1
     m = len(alpha.events)
     marks = [f.marked for f in factors]
+    cols = _change_columns(tables, weights)
     while len(frontier):
         digits = _digits(frontier, factors)
         mk = np.ones(len(frontier), dtype=bool)
@@ -304,11 +318,11 @@ def explore(
         bad = np.zeros(len(frontier), dtype=bool)
         nxt = np.full((len(frontier), m), -1, dtype=np.int64)
         for e in range(m):
-            ok, delta = _step(tables, digits, weights, part[e], e)
+            ok, delta = _step(cols, digits, part[e], e)
             if ok is None:
                 continue
             if spart[e]:
-                sok, sdelta = _step(tables, digits, weights, spart[e], e)
+                sok, sdelta = _step(cols, digits, spart[e], e)
                 blocked = ok & ~sok
                 if blocked.any():
                     bi = np.flatnonzero(blocked)
@@ -318,7 +332,7 @@ def explore(
                         bad |= blocked
                 ok &= sok
                 delta += sdelta
-            nxt[ok, e] = frontier[ok] + delta[ok]
+            nxt[:, e] = np.where(ok, frontier + delta, -1)
         bad_parts.append(bad)
         if prune_bad:
             nxt[bad] = -1

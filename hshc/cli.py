@@ -1,0 +1,321 @@
+"""The ``hshc`` command line: validate, synth, diagram, schema.
+
+Bad input never produces a traceback: every error is printed as
+``path:line:column: message`` (or a one-line reason) on stderr with exit code 2, and
+nothing is written.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from hshc import __version__
+
+app = typer.Typer(
+    name="hshc",
+    help=(
+        "Supervisory control of heterogeneous robot teams: YAML models -> synthesis -> "
+        "PyBullet execution.\n\n"
+        "Examples:\n\n"
+        "  hshc validate models/\n\n"
+        "  hshc synth models/field_team.yaml --out out/\n\n"
+        "  hshc synth --plant m1.gen --plant m2.gen --spec buf.ads --json out.json --out out/\n\n"
+        "  hshc diagram out/S_A1.yaml --out s_a1.svg --format svg"
+    ),
+    no_args_is_help=True,
+    add_completion=False,
+    rich_markup_mode=None,
+)
+
+EXIT_INPUT = 2
+
+
+class _Fail(Exception):
+    """A user-facing failure: message printed, exit code 2."""
+
+
+def _err(msg: str) -> None:
+    typer.echo(msg.rstrip("\n"), err=True)
+
+
+@contextmanager
+def _user_errors() -> Iterator[None]:
+    """Turn every input problem into a clear message and exit code 2."""
+    from hshc.des import DESError
+    from hshc.export import DotRenderError
+    from hshc.model import ModelError
+    from hshc.synthesis.io import InputError
+
+    try:
+        yield
+    except (ModelError, DESError, InputError, DotRenderError, _Fail) as e:
+        _err(str(e))
+        raise typer.Exit(EXIT_INPUT) from None
+    except MemoryError as e:
+        _err(f"out of memory: {e}")
+        raise typer.Exit(EXIT_INPUT) from None
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"hshc {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _main(
+    version: Annotated[bool, typer.Option("--version", callback=_version, is_eager=True,
+                                          help="Print the version and exit.")] = False,
+) -> None:
+    """hshc command line."""
+
+
+# ------------------------------------------------------------------ validate
+@app.command()
+def validate(
+    paths: Annotated[list[Path], typer.Argument(help="Model files or folders (recursed).")],
+) -> None:
+    """Check model files; one summary line per file, every problem as path:line:column.
+
+    Example: hshc validate models/ specs/
+    """
+    from hshc.model import validate_path
+    from hshc.model.loader import display_path
+
+    bad = 0
+    for p in paths:
+        if not p.exists():
+            _err(f"{p}: no such file or folder")
+            bad += 1
+            continue
+        files = sorted(x for x in p.rglob("*") if x.suffix in (".yaml", ".yml")) \
+            if p.is_dir() else [p]
+        for f in files:
+            diags = validate_path(f)
+            if diags:
+                bad += 1
+                for d in diags:
+                    _err(str(d))
+                typer.echo(f"{display_path(f)}: {len(diags)} problem(s)")
+            else:
+                typer.echo(f"{display_path(f)}: ok")
+    if bad:
+        raise typer.Exit(EXIT_INPUT)
+
+
+# ------------------------------------------------------------------ synth
+def _progress() -> tuple[Callable[[str], None], Callable[[], None]]:
+    """A rich spinner on a terminal; silence otherwise."""
+    if not sys.stderr.isatty():
+        return (lambda _msg: None), (lambda: None)
+    from rich.console import Console
+    from rich.status import Status
+
+    status = Status("synthesizing", console=Console(stderr=True))
+    status.start()
+    return (lambda msg: status.update(msg)), status.stop
+
+
+def _parse_params(items: list[str]) -> dict[str, str]:
+    out = {}
+    for it in items:
+        if "=" not in it:
+            raise _Fail(f"--param {it!r}: expected NAME=VALUE, e.g. --param n_ugv=4")
+        k, v = it.split("=", 1)
+        out[k.strip()] = v.strip()
+    return out
+
+
+@app.command()
+def synth(
+    system: Annotated[Path | None, typer.Argument(help="A kind: system YAML file.")] = None,
+    out: Annotated[Path, typer.Option("--out", "-o", help="Folder for the outputs.")] = Path(
+        "out"),
+    mode: Annotated[str | None, typer.Option(
+        help="modular or monolithic (default: the system file's synthesis.mode).")] = None,
+    json_path: Annotated[Path | None, typer.Option(
+        "--json", help="Also write the JSON summary to this file.")] = None,
+    plant: Annotated[list[Path] | None, typer.Option(
+        "--plant", help="Quick form: a plant component (.gen, .ads or YAML); repeatable.")] = None,
+    spec: Annotated[list[Path] | None, typer.Option(
+        "--spec", help="Quick form: a specification (.gen, .ads or YAML); repeatable.")] = None,
+    param: Annotated[list[str] | None, typer.Option(
+        "--param", "-p", help="Override a system parameter, e.g. -p n_ugv=4; repeatable.")]
+    = None,
+    max_states: Annotated[int | None, typer.Option(
+        help="Stop any product larger than this many states.")] = None,
+) -> None:
+    """Synthesize supervisors and write report.txt, synthesis.json and each supervisor.
+
+    Team form: hshc synth models/field_team.yaml --out out/ [--mode modular|monolithic]
+    Quick form: hshc synth --plant A.gen --plant B.gen --spec C.gen --json out.json --out DIR
+
+    Outputs (in DIR): report.txt (TCT-style log, control data, verdicts),
+    synthesis.json, and every supervisor as .yaml, .dot, .gen and .ads.
+    """
+    from hshc.des import DEFAULT_MAX_STATES
+
+    limit = max_states or DEFAULT_MAX_STATES
+    with _user_errors():
+        if mode is not None and mode not in ("modular", "monolithic"):
+            raise _Fail(f"--mode {mode!r}: expected 'modular' or 'monolithic'")
+        if system is not None and (plant or spec):
+            raise _Fail("give either a system file or --plant/--spec, not both")
+        if system is None and not plant:
+            raise _Fail("nothing to synthesize: give a system file or --plant ... --spec ...")
+        update, stop = _progress()
+        try:
+            if system is not None:
+                files, doc = _synth_system(system, mode, _parse_params(param or []), limit,
+                                           update)
+            else:
+                files, doc = _synth_quick(plant or [], spec or [], limit, update)
+        finally:
+            stop()
+        from hshc.synthesis import write_files
+        from hshc.synthesis.report import dumps
+
+        if json_path is not None:
+            write_files(json_path.parent, {json_path.name: dumps(doc)})
+        written = write_files(out, files)
+    typer.echo(f"wrote {len(written)} files to {out}")
+
+
+def _synth_system(path: Path, mode: str | None, params: dict[str, str], limit: int,
+                  update: Callable[[str], None]) -> tuple[dict[str, str], Any]:
+    from hshc.model import load_system
+    from hshc.model.loader import display_path
+    from hshc.synthesis import SpecInput, modular, monolithic, output_files, synthesis_json
+
+    if not path.is_file():
+        raise _Fail(f"{path}: no such file")
+    sysm = load_system(path, params or None)
+    specs = [SpecInput(s.name, s.automaton, tuple(s.policies)) for s in sysm.specs]
+    run = monolithic if (mode or sysm.mode) == "monolithic" else modular
+    res = run(sysm.name, sysm.components, specs, max_states=limit, progress=update)
+    source = display_path(path)
+    if params:
+        source += "  (" + ", ".join(f"{k}={v}" for k, v in sorted(params.items())) + ")"
+    return output_files(res, source), synthesis_json(res)
+
+
+def _synth_quick(plants: list[Path], specs: list[Path], limit: int,
+                 update: Callable[[str], None]) -> tuple[dict[str, str], Any]:
+    from hshc.des import controllability_counterexample, is_nonblocking, supcon, sync
+    from hshc.synthesis import load_automaton_file, quick_json
+    from hshc.synthesis.report import supervisor_files
+
+    if not specs:
+        raise _Fail("the quick form needs at least one --spec")
+    update("reading inputs")
+    G = [load_automaton_file(p) for p in plants]
+    K = [load_automaton_file(p) for p in specs]
+    names = [a.name for a in G + K]
+    dup = sorted({n for n in names if names.count(n) > 1})
+    if dup:
+        raise _Fail(f"two inputs are both named {dup[0]!r}; names must be distinct")
+    update("composing")
+    plant = sync(*G, name="PLANT", max_states=limit, state_names=False)
+    spec = sync(*K, name="SPEC", max_states=limit) if len(K) > 1 else K[0]
+    update("synthesizing")
+    S = supcon(G, K, name="SUPER", max_states=limit)
+    ctrl_k = controllability_counterexample(G, K, max_states=limit) is None
+    closed = sync(*G, *K, max_states=limit, state_names=False)
+    results = [
+        (plant, True, is_nonblocking(plant)),
+        (spec, ctrl_k, is_nonblocking(closed)),
+        (S, True, is_nonblocking(S)),
+    ]
+    from hshc.des import condat
+
+    data = condat(G, S) if not S.is_empty else {}
+    lines = [f"# hshc {__version__} synthesis report (quick form, monolithic)", "",
+             *(f"{a.name.upper()} = Create({a.name})  ({a.n_states},{a.n_transitions})"
+               for a in G + K),
+             f"PLANT = Sync({','.join(a.name.upper() for a in G)})  "
+             f"({plant.n_states},{plant.n_transitions})",
+             f"SUPER = Supcon(PLANT,{','.join(a.name.upper() for a in K)})  "
+             f"({S.n_states},{S.n_transitions})",
+             "SUPERDAT = Condat(PLANT,SUPER)  Controllable.", "",
+             "control data of SUPER (state : disabled controllable events):"]
+    rows = [(s, sorted(v)) for s, v in data.items() if v]
+    lines += [f"    {s} : {', '.join(v)}" for s, v in rows] or ["    (none)"]
+    doc = quick_json(G, results)
+    from hshc.synthesis.report import dumps
+
+    files = {"report.txt": "\n".join(lines) + "\n", "synthesis.json": dumps(doc)}
+    files.update(supervisor_files(S, disabled=data, note="monolithic supervisor"))
+    return files, doc
+
+
+# ------------------------------------------------------------------ diagram
+@app.command()
+def diagram(
+    file: Annotated[Path, typer.Argument(help="A model or result: YAML, .gen or .ads.")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="Output file.")],
+    fmt: Annotated[str, typer.Option("--format", "-f", help="dot, svg or png.")] = "dot",
+    plant: Annotated[list[Path] | None, typer.Option(
+        "--plant", help="Highlight the events this supervisor disables on these plants.")]
+    = None,
+) -> None:
+    """Draw an automaton: initial arrow, marked states double-circled, uncontrollable
+    transitions dashed; with --plant, the supervisor's disabled events in red.
+
+    Example: hshc diagram out/S_A1.yaml --out s_a1.svg --format svg --plant models/uav.yaml
+    SVG and PNG are rendered by Graphviz's `dot` program (apt-get install graphviz).
+    """
+    from hshc.export import render, to_dot
+    from hshc.synthesis import load_automaton_file, write_files
+
+    with _user_errors():
+        if fmt not in ("dot", "svg", "png"):
+            raise _Fail(f"--format {fmt!r}: expected dot, svg or png")
+        A = load_automaton_file(file)
+        disabled = None
+        if plant:
+            from hshc.des import condat
+
+            G = [load_automaton_file(p) for p in plant]
+            disabled = {k: set(v) for k, v in condat(G, A).items()}
+        text = to_dot(A, disabled=disabled)
+        if fmt == "dot":
+            write_files(out.parent, {out.name: text})
+        else:
+            render(text, fmt, out)
+    typer.echo(f"wrote {out}")
+
+
+# ------------------------------------------------------------------ schema
+@app.command()
+def schema(
+    out: Annotated[Path, typer.Option("--out", "-o", help="Folder for the schema files.")] = Path(
+        "schemas"),
+) -> None:
+    """Write the JSON Schema of every file kind (<kind>.schema.json) for editors.
+
+    Put this first line in a model file to get completion and checking in editors that
+    use yaml-language-server:  # yaml-language-server: $schema=schemas/automaton.schema.json
+    """
+    from hshc.model import json_schemas, schema_text
+    from hshc.synthesis import write_files
+
+    with _user_errors():
+        files = {f"{k}.schema.json": schema_text(k) for k in sorted(json_schemas())}
+        write_files(out, files)
+    for k in sorted(files):
+        typer.echo(f"wrote {out / k}")
+
+
+def main() -> None:
+    """Entry point of the ``hshc`` script."""
+    app()
+
+
+if __name__ == "__main__":
+    main()

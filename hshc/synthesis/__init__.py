@@ -1,0 +1,34 @@
+"""Synthesis workflows (monolithic, modular Algorithm 1), reports and output files.
+
+Sits above :mod:`hshc.des` and :mod:`hshc.model`: takes plant components and bound
+specifications, runs the engine, and turns the result into TCT-style text, JSON and
+supervisor files.  :func:`load_automaton_file` reads ``.gen``, ``.ads`` and YAML.
+"""
+
+from .io import load_automaton_file, write_files
+from .report import output_files, quick_json, report_text, synthesis_json
+from .workflow import (
+    SpecInput,
+    SpecResult,
+    SynthesisResult,
+    modular,
+    monolithic,
+    spec_name,
+    supervisor_name,
+)
+
+__all__ = [
+    "SpecInput",
+    "SpecResult",
+    "SynthesisResult",
+    "load_automaton_file",
+    "modular",
+    "monolithic",
+    "output_files",
+    "quick_json",
+    "report_text",
+    "spec_name",
+    "supervisor_name",
+    "synthesis_json",
+    "write_files",
+]

@@ -1,0 +1,69 @@
+"""Reading automata in any supported format, and writing a set of outputs atomically."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Mapping
+from pathlib import Path
+
+from hshc.des import Automaton
+from hshc.export import read_ads, read_gen
+
+__all__ = ["load_automaton_file", "write_files", "InputError"]
+
+
+class InputError(ValueError):
+    """An input file is missing, unreadable or of an unknown kind."""
+
+
+def load_automaton_file(path: str | Path) -> Automaton:
+    """Read an automaton from ``.gen`` (libFAUDES), ``.ads`` (TCT) or hshc YAML.
+
+    Raises
+    ------
+    InputError
+        For a missing file or an unknown extension.
+    hshc.model.ModelError, hshc.des.DESError
+        For malformed content, with ``path:line:column`` in the message.
+    """
+    p = Path(path)
+    if not p.is_file():
+        raise InputError(f"{path}: no such file")
+    ext = p.suffix.lower()
+    if ext == ".gen":
+        return read_gen(p)
+    if ext == ".ads":
+        return read_ads(p)
+    if ext in (".yaml", ".yml"):
+        from hshc.model import load_automaton
+
+        return load_automaton(p)
+    raise InputError(f"{path}: unknown file kind {ext or '(none)'!r}; "
+                     "expected .gen, .ads, .yaml or .yml")
+
+
+def write_files(folder: str | Path, files: Mapping[str, str]) -> list[Path]:
+    """Write ``{relative name: text}`` into ``folder``, each file atomically.
+
+    Every text is complete before anything is written; each file goes to a temporary
+    file in its target folder and is moved into place with :func:`os.replace`, so an
+    interrupted run never leaves a half-written file.
+    """
+    root = Path(folder)
+    written = []
+    for rel in sorted(files):
+        target = root / rel
+        target.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
+        try:
+            with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
+                f.write(files[rel])
+            os.replace(tmp, target)
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+        written.append(target)
+    return written
+
+

@@ -1,0 +1,268 @@
+"""Synthesis workflows: monolithic supcon and the paper's modular Algorithm 1.
+
+:func:`modular` follows Algorithm 1 of Ju & Son: for every specification K_i it builds
+the local plant G_sub,i (the components that share events with K_i), computes the
+supremal controllable sublanguage S_i, checks K_i itself for controllability and
+nonblocking w.r.t. G_sub,i, and uses K_i directly when it passes (after checking that
+its closed loop equals S_i, Step 8).  The supervisors are then checked for
+nonconflict with the whole plant and compared with the centralized supervisor.
+Every step is logged as one TCT-style line.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+from hshc.des import (
+    DEFAULT_MAX_STATES,
+    Automaton,
+    Counterexample,
+    condat,
+    controllability_counterexample,
+    is_nonblocking,
+    language_equal,
+    supcon,
+    supreduce,
+    sync,
+)
+from hshc.des.control import SUPREDUCE_MAX_STATES
+
+__all__ = [
+    "SpecInput",
+    "SpecResult",
+    "SynthesisResult",
+    "modular",
+    "monolithic",
+    "supervisor_name",
+    "spec_name",
+]
+
+Progress = Callable[[str], None]
+
+
+@dataclass(frozen=True)
+class SpecInput:
+    """A specification to synthesize for: its name (``H_A1``), automaton and policies."""
+
+    name: str
+    automaton: Automaton
+    policies: tuple[str, ...] = ()
+
+
+@dataclass
+class SpecResult:
+    """What Algorithm 1 found for one specification."""
+
+    name: str
+    policies: tuple[str, ...]
+    spec: Automaton
+    local_plant: list[str]
+    local_size: tuple[int, int]
+    controllable_as_given: bool
+    nonblocking_as_given: bool
+    counterexample: Counterexample | None
+    supcon: Automaton
+    used: str
+    supervisor: Automaton
+    control_data: dict[str, frozenset[str]]
+    reduced: Automaton | None
+    direct_matches_supcon: bool | None
+
+    @property
+    def k_name(self) -> str:
+        return spec_name(self.name)
+
+    @property
+    def s_name(self) -> str:
+        return supervisor_name(self.name)
+
+
+@dataclass
+class SynthesisResult:
+    """The outcome of a synthesis run, ready for reports and files."""
+
+    system: str
+    mode: str
+    components: list[Automaton]
+    specs: list[SpecResult]
+    plant_size: tuple[int, int] | None
+    nonconflicting: bool
+    modular_equals_centralized: bool | None
+    centralized: Automaton
+    log: list[str] = field(default_factory=list)
+
+    @property
+    def supervisors(self) -> list[Automaton]:
+        """The supervisors to run: one per spec (modular) or the centralized one."""
+        if self.mode == "monolithic":
+            return [self.centralized]
+        return [r.supervisor for r in self.specs]
+
+
+def spec_name(name: str) -> str:
+    """``H_A1`` -> ``K_A1`` (the legal language); other names get a ``K_`` prefix."""
+    return "K_" + name[2:] if name.startswith("H_") else f"K_{name}"
+
+
+def supervisor_name(name: str) -> str:
+    """``H_A1`` -> ``S_A1``; other names get an ``S_`` prefix."""
+    return "S_" + name[2:] if name.startswith("H_") else f"S_{name}"
+
+
+def _size(a: Automaton) -> str:
+    return f"({a.n_states},{a.n_transitions})"
+
+
+def _upper(name: str) -> str:
+    return name.upper().replace(".", "_")
+
+
+def local_plant(components: Sequence[Automaton], spec: Automaton) -> list[Automaton]:
+    """The components that share at least one event with ``spec`` (Algorithm 1, Step 1)."""
+    ev = spec.event_set
+    return [c for c in components if c.event_set & ev]
+
+
+def _quiet(_: str) -> None:
+    return None
+
+
+def _one_spec(
+    components: Sequence[Automaton], s: SpecInput, log: list[str], max_states: int
+) -> SpecResult:
+    K = s.automaton.renamed(spec_name(s.name))
+    sub = local_plant(components, K)
+    gname = "G_SUB_" + spec_name(s.name)[2:]
+    G = sync(*sub, name=gname, max_states=max_states)
+    log.append(f"{K.name} = Create({s.name})  {_size(K)}")
+    log.append(f"{gname} = Sync({','.join(_upper(c.name) for c in sub)})  {_size(G)}")
+    sname = supervisor_name(s.name)
+    S = supcon(sub, K, name=sname, max_states=max_states)
+    log.append(f"{sname} = Supcon({gname},{K.name})  {_size(S)}")
+    cex = controllability_counterexample(sub, K, max_states=max_states)
+    closed = sync(*sub, K, name=f"{gname}_{K.name}", max_states=max_states)
+    nonblocking = is_nonblocking(closed)
+    log.append(f"{K.name} = Condat({gname},{K.name})  "
+               f"{'Controllable.' if cex is None else 'Uncontrollable.'}")
+    log.append(f"{'true' if nonblocking else 'false'} = Nonblocking(Sync({gname},{K.name}))")
+    direct_ok = None
+    if cex is None and nonblocking:
+        direct_ok = language_equal(closed, S)
+        log.append(f"{'true' if direct_ok else 'false'} = Langequal(Sync({gname},{K.name}),"
+                   f"{sname})")
+    if direct_ok:
+        used, sup = "direct", K.renamed(sname)
+        log.append(f"{sname} = Edit({K.name})  {_size(sup)}")
+    else:
+        used, sup = "supcon", S
+    data = condat(sub, sup) if not sup.is_empty else {}
+    log.append(f"{sname}DAT = Condat({gname},{sname})  Controllable.")
+    reduced = None
+    if used == "supcon" and not sup.is_empty and sup.n_states <= SUPREDUCE_MAX_STATES:
+        reduced = supreduce(sub, sup, name=f"{sname}_RED")
+        log.append(f"{sname}_RED = Supreduce({gname},{sname},{sname}DAT)  {_size(reduced)}")
+    return SpecResult(
+        name=s.name, policies=tuple(s.policies), spec=K, local_plant=[c.name for c in sub],
+        local_size=(G.n_states, G.n_transitions), controllable_as_given=cex is None,
+        nonblocking_as_given=nonblocking, counterexample=cex, supcon=S, used=used,
+        supervisor=sup, control_data=data, reduced=reduced, direct_matches_supcon=direct_ok,
+    )
+
+
+def _plant_lines(components: Sequence[Automaton], log: list[str], max_states: int):
+    for c in components:
+        log.append(f"{_upper(c.name)} = Create({c.name})  {_size(c)}")
+    names = ",".join(_upper(c.name) for c in components)
+    plant = sync(*components, name="PLANT", max_states=max_states, state_names=False)
+    log.append(f"PLANT = Sync({names})  {_size(plant)}")
+    return plant
+
+
+def modular(
+    system: str,
+    components: Sequence[Automaton],
+    specs: Sequence[SpecInput],
+    *,
+    max_states: int = DEFAULT_MAX_STATES,
+    progress: Progress = _quiet,
+) -> SynthesisResult:
+    """Modular synthesis (Algorithm 1) with nonconflict and centralized comparison.
+
+    Parameters
+    ----------
+    system : str
+        Name for reports.
+    components : sequence of Automaton
+        Plant components (robot instances).
+    specs : sequence of SpecInput
+        Specifications over the components' events.
+    max_states : int
+        Limit for every product.
+    progress : callable, optional
+        Called with a short message before each step.
+    """
+    log: list[str] = []
+    progress("composing the plant")
+    plant = _plant_lines(components, log, max_states)
+    results = []
+    for s in specs:
+        progress(f"synthesizing {supervisor_name(s.name)}")
+        results.append(_one_spec(components, s, log, max_states))
+    sups = [r.supervisor for r in results]
+    progress("checking nonconflict")
+    loop = sync(*components, *sups, name="MODULAR", max_states=max_states, state_names=False)
+    nonconf = is_nonblocking(loop)
+    log.append(f"{'true' if nonconf else 'false'} = Nonconflict(PLANT,"
+               f"{','.join(r.s_name for r in results)})")
+    progress("computing the centralized supervisor")
+    ks = [r.spec for r in results]
+    central = supcon(list(components), ks, name="S", max_states=max_states, state_names=False)
+    log.append(f"S = Supcon(PLANT,{'&'.join(k.name for k in ks)})  {_size(central)}")
+    equal = language_equal(loop, central)
+    log.append(f"{'true' if equal else 'false'} = Langequal(Sync(PLANT,"
+               f"{','.join(r.s_name for r in results)}),S)")
+    return SynthesisResult(
+        system=system, mode="modular", components=list(components), specs=results,
+        plant_size=(plant.n_states, plant.n_transitions), nonconflicting=nonconf,
+        modular_equals_centralized=equal, centralized=central, log=log,
+    )
+
+
+def monolithic(
+    system: str,
+    components: Sequence[Automaton],
+    specs: Sequence[SpecInput],
+    *,
+    max_states: int = DEFAULT_MAX_STATES,
+    progress: Progress = _quiet,
+    name: str = "SUPER",
+) -> SynthesisResult:
+    """One supervisor for the whole plant under the conjunction of all specifications."""
+    log: list[str] = []
+    progress("composing the plant")
+    plant = _plant_lines(components, log, max_states)
+    results = []
+    for s in specs:
+        K = s.automaton.renamed(spec_name(s.name))
+        log.append(f"{K.name} = Create({s.name})  {_size(K)}")
+        cex = controllability_counterexample(list(components), K, max_states=max_states)
+        closed = sync(*components, K, max_states=max_states, state_names=False)
+        results.append(SpecResult(
+            name=s.name, policies=tuple(s.policies), spec=K,
+            local_plant=[c.name for c in components], local_size=(plant.n_states,
+                                                                  plant.n_transitions),
+            controllable_as_given=cex is None, nonblocking_as_given=is_nonblocking(closed),
+            counterexample=cex, supcon=K, used="supcon", supervisor=K, control_data={},
+            reduced=None, direct_matches_supcon=None,
+        ))
+    progress("synthesizing the monolithic supervisor")
+    ks = [r.spec for r in results]
+    S = supcon(list(components), ks, name=name, max_states=max_states)
+    log.append(f"{name} = Supcon(PLANT,{'&'.join(k.name for k in ks)})  {_size(S)}")
+    log.append(f"{name}DAT = Condat(PLANT,{name})  Controllable.")
+    return SynthesisResult(
+        system=system, mode="monolithic", components=list(components), specs=results,
+        plant_size=(plant.n_states, plant.n_transitions), nonconflicting=is_nonblocking(S),
+        modular_equals_centralized=None, centralized=S, log=log,
+    )
