@@ -285,5 +285,7 @@ def test_bad_parameters_raise():
         SwarmController(comm_range=1.0)
     with pytest.raises(ControlShapeError, match="vps and targets must have equal shape"):
         SwarmController().step(np.zeros((2, 2)), np.zeros((3, 2)), NO_OBSTACLES, 0.1)
+    with pytest.raises(ControlShapeError, match=r"obstacles must have shape \(M, 2\)"):
+        SwarmController().step(np.zeros((1, 2)), np.zeros((1, 2)), np.zeros((2, 3)), 0.1)
     with pytest.raises(ControlParameterError, match="dt must be > 0"):
         SwarmController().step(np.zeros((1, 2)), np.zeros((1, 2)), NO_OBSTACLES, 0.0)

@@ -113,7 +113,14 @@ class OccupancyGrid:
         )
 
     def is_free(self, points: np.ndarray) -> np.ndarray:
-        """True for world points inside the grid and not in an occupied cell."""
+        """True for world points inside the grid and not in an occupied cell.
+
+        Examples
+        --------
+        >>> g = OccupancyGrid.empty((0.0, 0.0, 1.0, 1.0), 0.5).mark_points([[0.2, 0.2]])
+        >>> g.is_free(np.array([[0.1, 0.1], [0.7, 0.7], [5.0, 0.0]]))
+        array([False,  True, False])
+        """
         cells = self.world_to_cell(points)
         ok = self.in_bounds(cells)
         out = np.zeros(len(cells), bool)
@@ -486,7 +493,13 @@ class PathFollower:
         return self.s >= self.length
 
     def point(self, s: float) -> tuple[np.ndarray, np.ndarray]:
-        """Position and unit tangent at arc length ``s`` (clipped to the path)."""
+        """Position and unit tangent at arc length ``s`` (clipped to the path).
+
+        Examples
+        --------
+        >>> PathFollower(np.array([[0.0, 0.0], [0.0, 2.0]]), speed=1.0).point(0.5)
+        (array([0. , 0.5]), array([0., 1.]))
+        """
         s = float(np.clip(s, 0.0, self.length))
         if len(self.path) == 1 or self.length == 0:
             return self.path[0].copy(), np.zeros(self.path.shape[1])

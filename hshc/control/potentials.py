@@ -207,7 +207,7 @@ def formation_field(
     (True, True)
     """
     diff, dist = pairwise(points)
-    adj = np.asarray(adjacency, bool) & ~np.eye(len(dist), dtype=bool)
+    adj = np.asarray(adjacency, bool) & ~np.eye(len(dist), dtype=bool) & (dist > 0)
     dphi = np.clip(potential.derivative(np.where(adj, dist, potential.desired)), -cap, cap)
     with np.errstate(divide="ignore", invalid="ignore"):
         unit = np.where(dist[..., None] > 0, diff / dist[..., None], 0.0)

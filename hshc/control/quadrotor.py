@@ -256,7 +256,13 @@ def unmix(thrust: float, torque: np.ndarray, params: QuadrotorParams) -> np.ndar
 
 
 def hover_rotor_speed(params: QuadrotorParams) -> float:
-    """Rotor speed (rad/s) at which four rotors carry the weight ``m g``."""
+    """Rotor speed (rad/s) at which four rotors carry the weight ``m g``.
+
+    Examples
+    --------
+    >>> round(hover_rotor_speed(QuadrotorParams()), 1)
+    1515.9
+    """
     return float(np.sqrt(params.mass * params.gravity / (4.0 * params.kappa)))
 
 

@@ -247,7 +247,7 @@ class SwarmController:
             )
         if not dt > 0:
             raise ControlParameterError(f"dt must be > 0, got {dt}")
-        obstacles = np.asarray(obstacles, float).reshape(-1, vps.shape[1])
+        obstacles = _obstacle_array(obstacles, vps.shape[1])
         vel, adj = self.velocities(
             vps, targets, obstacles, dt, target_velocities, radii, formation_enabled
         )
@@ -260,6 +260,16 @@ class SwarmController:
             room = np.where(rho > 0, self.step_fraction * rho, np.inf).min(axis=1)
             allowed = np.minimum(allowed, room)
         return vps + _limit(vel * dt, allowed)
+
+
+def _obstacle_array(obstacles: np.ndarray, dim: int) -> np.ndarray:
+    """Obstacles as an (M, dim) array; an empty input gives M = 0."""
+    obs = np.asarray(obstacles, float)
+    if obs.size == 0:
+        return np.empty((0, dim))
+    if obs.ndim != 2 or obs.shape[1] != dim:
+        raise ControlShapeError(f"obstacles must have shape (M, {dim}), got {obs.shape}")
+    return obs
 
 
 def _limit(steps: np.ndarray, allowed: np.ndarray) -> np.ndarray:

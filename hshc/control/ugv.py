@@ -208,7 +208,13 @@ class UnicycleTracker:
             )
 
     def lookahead_point(self, pose: np.ndarray) -> np.ndarray:
-        """Return ``q`` for each pose, shape ``(2,)`` or ``(N, 2)``."""
+        """Return ``q`` for each pose, shape ``(2,)`` or ``(N, 2)``.
+
+        Examples
+        --------
+        >>> UnicycleTracker(lookahead=0.5).lookahead_point(np.array([1.0, 1.0, np.pi / 2]))
+        array([1. , 1.5])
+        """
         p = _poses(pose)
         head = np.stack([np.cos(p[..., 2]), np.sin(p[..., 2])], -1)
         return p[..., :2] + self.lookahead * head
