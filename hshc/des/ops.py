@@ -216,7 +216,8 @@ def selfloop(
     key = src.astype(np.int64) * len(evs) + evt
     order = np.lexsort((dst, key))
     key, src, evt, dst = key[order], src[order], evt[order], dst[order]
-    dup = np.concatenate([[False], key[1:] == key[:-1]])
+    dup = np.zeros(len(key), dtype=bool)
+    dup[1:] = key[1:] == key[:-1]
     clash = dup & (dst != np.roll(dst, 1))
     if clash.any():
         i = int(np.flatnonzero(clash)[0])

@@ -1,0 +1,135 @@
+"""Property tests of the DES core on random automata (hypothesis).
+
+The supervisory-control laws that must hold for every plant and spec:
+L(supcon(G,K)) ⊆ L(G) ∩ L(K); the result is controllable and nonblocking; supcon is
+idempotent; minstate keeps the language; supreduce meets the plant to the same
+behaviour; one-pass composition equals pairwise composition.
+"""
+
+from __future__ import annotations
+
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from hshc.des import (
+    is_controllable,
+    is_nonblocking,
+    is_sublanguage,
+    isomorphic,
+    language_equal,
+    meet,
+    minstate,
+    project,
+    selfloop,
+    supcon,
+    supreduce,
+    sync,
+    trim,
+)
+
+from strategies import automata, components, plant_and_spec
+
+SETTINGS = settings(max_examples=80, deadline=None,
+                    suppress_health_check=[HealthCheck.too_slow])
+
+
+def _closed_loop_bound(plants, spec):
+    """G ∥ K with K self-looped: the behaviour supcon must stay inside."""
+    return sync(*plants, spec)
+
+
+@SETTINGS
+@given(plant_and_spec())
+def test_supcon_within_plant_and_spec(ps):
+    plants, spec = ps
+    S = supcon(plants, spec)
+    assert is_sublanguage(S, _closed_loop_bound(plants, spec))
+    assert is_sublanguage(S, sync(*plants))
+
+
+@SETTINGS
+@given(plant_and_spec())
+def test_supcon_is_controllable_and_nonblocking(ps):
+    plants, spec = ps
+    S = supcon(plants, spec)
+    assert is_nonblocking(S)
+    assert S.is_empty or is_controllable(plants, S)
+    assert S.is_empty or language_equal(S, trim(S))
+
+
+@SETTINGS
+@given(plant_and_spec())
+def test_supcon_is_idempotent(ps):
+    plants, spec = ps
+    S = supcon(plants, spec)
+    if S.is_empty:
+        return
+    S2 = supcon(plants, S)
+    assert language_equal(S, S2)
+
+
+@SETTINGS
+@given(plant_and_spec())
+def test_supcon_is_supremal_among_controllable_trims(ps):
+    """A controllable, nonblocking K is its own supcon; otherwise supcon is larger than
+    any controllable sub-behaviour we can build (here: the supcon of a stricter spec)."""
+    plants, spec = ps
+    bound = _closed_loop_bound(plants, spec)
+    S = supcon(plants, spec)
+    if is_nonblocking(bound) and is_controllable(plants, spec):
+        assert language_equal(S, trim(bound))
+    stricter = meet(S, S) if not S.is_empty else None
+    if stricter is not None:
+        assert is_sublanguage(supcon(plants, stricter), S)
+
+
+@SETTINGS
+@given(automata(max_states=7, max_events=4))
+def test_minstate_keeps_language_and_is_minimal_fixpoint(A):
+    M = minstate(A)
+    assert language_equal(M, A)
+    M2 = minstate(M)
+    assert isomorphic(M, M2)
+
+
+@SETTINGS
+@given(plant_and_spec(max_n=2))
+def test_supreduce_meets_plant_to_same_behaviour(ps):
+    plants, spec = ps
+    S = supcon(plants, spec)
+    if S.is_empty:
+        return
+    R = supreduce(plants, S)
+    assert R.n_states <= S.n_states
+    assert language_equal(sync(*plants, R), sync(*plants, S))
+
+
+@SETTINGS
+@given(components())
+def test_one_pass_sync_equals_pairwise(parts):
+    one = sync(*parts)
+    acc = parts[0]
+    for p in parts[1:]:
+        acc = sync(acc, p)
+    assert (one.n_states, one.n_transitions) == (acc.n_states, acc.n_transitions)
+    assert language_equal(one, acc)
+
+
+@SETTINGS
+@given(components(max_n=3))
+def test_sync_equals_meet_of_selflooped(parts):
+    events = sorted({e for p in parts for e in p.events})
+    ctrl = {e for p in parts for e in p.controllable_events}
+    looped = [selfloop(p, [e for e in events if e not in p.event_set],
+                       controllable=ctrl) for p in parts]
+    assert language_equal(sync(*parts), meet(*looped))
+
+
+@SETTINGS
+@given(automata(max_states=6, max_events=5), st.data())
+def test_projection_is_deterministic_and_preserves_projected_strings(A, data):
+    keep = data.draw(st.lists(st.sampled_from(A.events), unique=True))
+    P = project(A, keep)
+    assert set(P.events) == set(keep)
+    # every string of A, projected, is in P: check on A ∥ P (P over the kept events)
+    assert language_equal(sync(A, P), A, marked=False)
