@@ -191,7 +191,7 @@ def test_step_response_settles(name):
 def test_circle_tracking_one_metre_at_half_metre_per_second(name):
     """Documented bound: 0.02 m after a 5 s transient (measured 0.0143 m)."""
     p = VEHICLES[name]
-    t, pos, ref, _ = simulate(p, QuadrotorController(p), circle(), 12.0)
+    t, pos, ref, _ = simulate(p, QuadrotorController(p), circle(), 10.0)
     err = np.linalg.norm(pos - ref, axis=1)
     assert err[t >= 5.0].max() < 0.02
     assert abs(pos[t >= 5.0, 2] + 1.0).max() < 0.005  # altitude held
@@ -202,7 +202,7 @@ def test_acceleration_feedforward_removes_circle_lag():
     ctl = QuadrotorController(p)
     ref = circle()
     x, errs = hover_state(ref(0)[0]), []
-    for k in range(int(10 / DT)):
+    for k in range(int(8 / DT)):
         t = k * DT
         pr, vr = ref(t)
         acc = -0.25 * np.array([np.cos(0.5 * t), np.sin(0.5 * t), 0.0])

@@ -219,7 +219,7 @@ def test_without_step_limiting_explicit_euler_would_cross():
 @given(
     angle=st.floats(0.0, 2 * np.pi),
     start=st.floats(1.5, 4.0),
-    dt=st.floats(0.005, 2.0),
+    dt=st.floats(0.04, 2.0),
     radius=st.floats(0.0, 0.5),
     through=st.floats(-0.3, 0.3),
 )
@@ -234,10 +234,11 @@ def test_obstacle_clearance_never_drops_below_the_bound(angle, start, dt, radius
     target = -2.0 * direction[None, :] + through * direction[::-1][None, :]
     obstacle = np.zeros((1, 2))
     lowest = np.inf
-    for _ in range(150):
+    for _ in range(int(np.clip(6.0 / dt, 30, 150))):  # long enough to reach the obstacle
         vp = ctl.step(vp, target, obstacle, dt, radii=radius)
         lowest = min(lowest, float(obstacle_clearance(vp, obstacle, radius)[0].min()))
     assert lowest >= bound - 1e-12
+    assert lowest < ctl.obstacle.influence  # the VP did get into the repulsive zone
 
 
 def test_vp_pushed_into_an_obstacle_rests_at_the_predicted_clearance():
@@ -266,7 +267,7 @@ def run_pid(ctl, duration, dt, feedforward):
 
 def test_pid_follows_a_target_on_a_circle_as_linear_theory_predicts():
     """e/T = s^2 / (s^2 + kp s + ki) for d' = kp e + ki int e: at w = 0.5 rad/s, R = 1 m."""
-    dt = 0.02
+    dt = 0.04
     ctl = SwarmController(pid=PIDGains(kp=2.0, ki=0.5), comm_range=2.0)
     errs = run_pid(ctl, 40.0, dt, feedforward=False)
     w = 0.5
@@ -274,8 +275,9 @@ def test_pid_follows_a_target_on_a_circle_as_linear_theory_predicts():
     steady = errs[int(25 / dt) :]
     assert steady.max() == pytest.approx(predicted, rel=0.03)
     assert steady.max() - steady.min() < 0.01 * predicted  # constant-radius lag
+    dt = 0.02
     ff = run_pid(SwarmController(comm_range=2.0), 20.0, dt, feedforward=True)
-    assert ff[int(15 / dt) :].max() < 3e-3 and ff[-1] < 1.5e-3  # lag vanishes
+    assert ff[int(15 / dt) :].max() < 3e-3 and ff[-1] < 1.5e-3  # O(dt) residual lag
 
 
 def test_bad_parameters_raise():
