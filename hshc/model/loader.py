@@ -10,7 +10,6 @@ from __future__ import annotations
 import os
 from pathlib import Path
 from types import MappingProxyType
-from typing import Any
 
 from hshc.des import Automaton
 
@@ -25,7 +24,14 @@ from .models import (
     SpecificationModel,
     SystemModel,
 )
-from .schema import FILE_MODELS
+from .schema import (
+    FILE_MODELS,
+    AutomatonFile,
+    HybridAutomatonFile,
+    PoliciesFile,
+    SpecificationFile,
+    SystemFile,
+)
 from .validation import validate_document
 from .yamlio import YamlDocument, read_yaml
 
@@ -57,7 +63,7 @@ def _kind(doc: YamlDocument, out: Collector) -> str | None:
     return kind
 
 
-def _hybrid(doc: YamlDocument, file: Any, out: Collector) -> HybridAutomatonModel:
+def _hybrid(doc: YamlDocument, file: HybridAutomatonFile, out: Collector) -> HybridAutomatonModel:
     compiled = check_hybrid(file, doc.positions, out)
     flows = {
         s.name: Flow(s.flow.controller, MappingProxyType(compiled.flow_params.get(s.name, {})))
@@ -99,17 +105,18 @@ def parse_model(path: str | Path, out: Collector) -> Model | None:
     if file is None:
         return None
     pos = doc.positions
-    if kind == "automaton":
+    if isinstance(file, AutomatonFile):
         check_automaton(file, pos, out)
         return AutomatonModel(doc.path, file, pos)
-    if kind == "hybrid_automaton":
+    if isinstance(file, HybridAutomatonFile):
         return _hybrid(doc, file, out)
-    if kind == "specification":
+    if isinstance(file, SpecificationFile):
         check_automaton(file, pos, out)
         return SpecificationModel(doc.path, file, pos)
-    if kind == "policies":
+    if isinstance(file, PoliciesFile):
         check_policies(file, pos, out)
         return PoliciesModel(doc.path, file, pos)
+    assert isinstance(file, SystemFile)
     return SystemModel(doc.path, file, pos)
 
 

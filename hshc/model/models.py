@@ -92,7 +92,7 @@ class AutomatonModel(Model):
     """A loaded ``kind: automaton`` file."""
 
     kind: ClassVar[str] = "automaton"
-    doc: AutomatonFile
+    doc: AutomatonFile | HybridAutomatonFile
 
     def to_automaton(self, name: str | None = None) -> Automaton:
         """The plant as an :class:`~hshc.des.Automaton` (events in file order).

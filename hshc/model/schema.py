@@ -276,7 +276,7 @@ class SystemFile(_FileBase):
     specifications: list[SpecBinding] = Field(
         default_factory=list, description="The specifications and their bindings.")
     synthesis: SynthesisDecl = Field(
-        default_factory=SynthesisDecl, description="Synthesis settings.")
+        default=SynthesisDecl(mode="modular"), description="Synthesis settings.")
 
 
 #: File model by ``kind``.

@@ -199,7 +199,7 @@ def validate_document(doc: YamlDocument, model: type[M], out: Collector) -> M | 
     try:
         return model.model_validate(doc.data)
     except ValidationError as exc:
-        errors = exc.errors(include_url=False)
+        errors: list[Any] = list(exc.errors(include_url=False))
     groups: dict[tuple[Any, ...], list[tuple[int, dict[str, Any]]]] = {}
     for err in errors:
         path, rest, anchor = _resolve(doc.data, tuple(err["loc"]))
