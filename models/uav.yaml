@@ -117,7 +117,8 @@ transitions:
   - {from: A1, event: clear_mission, to: A1,
      description: "choice: a stored mission can also be cleared when idle (no mode change)"}
   # ---- A2 Arming (5)
-  - {from: A2, event: disarm, to: A1}
+  - {from: A2, event: disarm, to: A1,
+     description: "Sec. 5.2.1 run ends in A1; disarm is the commanded way back"}
   - {from: A2, event: take_off, to: A3, reset: {tau: 0},
      description: "given in Sec. 4.2: alpha5 in A2 leads to A3"}
   - {from: A2, event: receive_mission, to: A2, guard: "mission_uploaded",

@@ -80,8 +80,10 @@ states:
     invariant: "network_connected and obstacle_distance >= D_o"
 transitions:
   # ---- B1 Stationary (2): POL5, mission received and started while stopped
-  - {from: B1, event: receive_mission, to: B1, guard: "mission_uploaded"}
-  - {from: B1, event: start_mission, to: B2}
+  - {from: B1, event: receive_mission, to: B1, guard: "mission_uploaded",
+     description: "POL5: the mission is received while stopped (self-loop)"}
+  - {from: B1, event: start_mission, to: B2,
+     description: "POL5: the UGV starts from Stationary"}
   # ---- B2 Navigation (4)
   - {from: B2, event: keep_mission, to: B2,
      description: "Sec. 4.3: 'in s2 the mission is performed according to beta15' (path following)"}
@@ -101,7 +103,9 @@ transitions:
      description: "formation control input (Sec. 5.2.3)"}
   - {from: B4, event: detect_obstacle, to: B3, guard: "obstacle_distance < D_o",
      description: "given in Sec. 4.2: in B4, beta4 leads to B3"}
-  - {from: B4, event: network_disconnected, to: B2, guard: "not network_connected"}
-  - {from: B4, event: break_formation, to: B2}
+  - {from: B4, event: network_disconnected, to: B2, guard: "not network_connected",
+     description: "formation lost with the network -> plain navigation"}
+  - {from: B4, event: break_formation, to: B2,
+     description: "commanded end of the formation -> plain navigation"}
   - {from: B4, event: finish_mission, to: B1, guard: "goal_distance < goal_tol",
      description: "choice: the mission ends in formation (POL6), then the UGV stops (POL7)"}
