@@ -210,6 +210,51 @@ def test_supcon(ps):
     agree(ours, ("libFAUDES SupCon+Trim", fa), ("TCT supcon", tct))
 
 
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.data())
+def test_supcon_with_two_specs(data):
+    """A list of specs means their conjunction (TCT: meet; libFAUDES: Product)."""
+    plants, K1 = data.draw(plant_and_spec(1, 2, max_states=4, spec_max_states=3))
+    events, ctrl = alphabet_of(plants)
+    sub = data.draw(st.lists(st.sampled_from(events), min_size=1, unique=True))
+    K2 = data.draw(automata(max_states=3, alphabet=sorted(sub), name="K2",
+                            random_initial=False, density=0.75, min_marked=1,
+                            controllable=dict(zip(events, ctrl, strict=True))))
+    ours = des.supcon(plants, [K1, K2])
+    event("empty supervisor" if ours.is_empty else "non-empty supervisor")
+
+    spec = faudes.Generator()
+    faudes.Product(fa_selfloop(K1, events), fa_selfloop(K2, events), spec)
+    sup = faudes.System()
+    faudes.SupCon(fa_parallel(plants), spec, sup)
+    faudes.Trim(sup)
+    fa = from_faudes(sup)
+
+    tmp, ws = workspace()
+    with tmp:
+        gname = tct_plant(ws, plants, "G")
+        k1 = tct_selfloop(ws, K1, events, ctrl, "KA")
+        k2 = tct_selfloop(ws, K2, events, ctrl, "KB")
+        pitct.meet("K", k1, k2)
+        pitct.supcon("SUP", gname, "K")
+        tct = ws.get("SUP", events)
+    agree(ours, ("libFAUDES SupCon+Trim", fa), ("TCT supcon", tct))
+
+
+@SETTINGS
+@given(automata(max_states=6, max_events=4))
+def test_accessible_and_coaccessible(A):
+    """Accessible part and coaccessible part (no reachability cut) against libFAUDES."""
+    acc = to_faudes(A)
+    faudes.Accessible(acc)
+    co = to_faudes(A)
+    faudes.Coaccessible(co)
+    for ours, theirs in ((des.accessible(A), acc), (des.coaccessible(A), co)):
+        R = from_faudes(theirs)
+        assert counts(ours) == counts(R)
+        assert des.language_equal(ours, R)
+
+
 @SETTINGS
 @given(plant_and_spec(1, 3, max_states=4, spec_max_states=4))
 def test_is_controllable(ps):
