@@ -14,9 +14,9 @@
 #  * keep_mission (alpha15) and keep_hovering (alpha9) are not in the alphabet: the spec
 #    does not restrict the controller-selection events.
 # Finding (Sec. 4.4): K_A1 = L(H_A1 || G_A) is NOT controllable w.r.t. G_A.  Shortest
-# witness: arm take_off keep_mission, then the plant can detect_obstacle (alpha24, X)
-# which t2 does not allow: alpha15 in A3 (resume) lets the UAV fly without the spec's
-# start_mission, so t2 still believes it hovers.  supcon(G_A, K_A1) (5 states,
+# witness: arm take_off keep_mission, after which the plant can finish_mission (alpha20, X;
+# also time_out or detect_obstacle) which t2 does not allow: alpha15 in A3 (resume) lets
+# the UAV fly without the spec's start_mission, so the spec still believes it hovers.  supcon(G_A, K_A1) (5 states,
 # 21 transitions) disables keep_mission in A3 and keep_hovering in A4 (the pause/resume
 # pair that bypasses start/finish) and keeps everything else.
 kind: specification

@@ -15,7 +15,7 @@
 #    start_mission is not allowed in o2/o3 ("avoidance is ... guaranteed").
 #  * marked: o1 only (no episode open).
 # Finding: K_A2 is NOT controllable w.r.t. G_A.  Shortest witness:
-#   arm take_off keep_mission detect_obstacle return_home, then start_mission (alpha14, X):
+#   arm take_off start_mission detect_obstacle return_home, then start_mission (alpha14, X):
 # return_home (alpha11, not in the alphabet) leaves Avoiding without closing the episode,
 # the UAV hovers and its autopilot may start the mission, which o2 forbids.  The UGV has no
 # such exit from Safety, which is why K_B2 is controllable.  supcon(G_A, K_A2) (6 states,
