@@ -1,0 +1,642 @@
+"""The ``hshc`` command line: help, validate, synth (team and quick form), diagram, schema.
+
+Every command runs in-process through typer's ``CliRunner``.  Error cases check the
+exit code (2), the ``path:line:column`` message, that no exception escaped (a
+traceback would be a bug: the CLI promises none), and that nothing was written.
+
+Golden files live in ``tests/golden/cli/``; rewrite them after an intended change with
+
+    HSHC_UPDATE_GOLDEN=1 pytest tests/test_cli.py
+
+and review the diff before committing.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import stat
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from hshc import __version__
+from hshc.cli import app
+from hshc.des import Automaton, language_equal, supcon
+from hshc.export import read_ads, read_gen, write_ads, write_gen
+from hshc.model import json_schemas, load_automaton, load_system, schema_text
+
+REPO = Path(__file__).resolve().parents[1]
+DATA = Path(__file__).parent / "data" / "cli"
+GOLDEN = Path(__file__).parent / "golden" / "cli"
+FACTORY = "models/factory/factory.yaml"  # relative to REPO: the report's '# input:' line
+HAVE_DOT = shutil.which("dot") is not None
+UPDATE_GOLDEN = os.environ.get("HSHC_UPDATE_GOLDEN") == "1"
+
+runner = CliRunner()
+
+
+def run(*args: object):
+    """Invoke ``hshc args``; fail if an exception (a traceback for the user) escaped."""
+    r = runner.invoke(app, [str(a) for a in args])
+    if r.exception is not None and not isinstance(r.exception, SystemExit):
+        raise AssertionError(
+            f"hshc {' '.join(map(str, args))} raised {type(r.exception).__name__}: "
+            f"{r.exception}\n{r.output}")
+    assert "Traceback" not in r.output
+    return r
+
+
+def fails(*args: object, out: Path | None = None):
+    """Run ``hshc args``, expect exit 2 and (if given) no ``out`` folder written."""
+    r = run(*args)
+    assert r.exit_code == 2, r.output
+    if out is not None:
+        assert not out.exists() or not any(out.iterdir()), sorted(out.iterdir())
+    return r
+
+
+def machine(n: int) -> Automaton:
+    """Machine n: idle --a_n (controllable)--> working --b_n (uncontrollable)--> idle."""
+    return Automaton.from_lists(
+        f"M{n}", ["i", "w"], [f"a{n}", f"b{n}"],
+        [("i", f"a{n}", "w"), ("w", f"b{n}", "i")], "i", ["i"], [f"a{n}"])
+
+
+def buffer() -> Automaton:
+    """One-slot buffer between M1 and M2: b1 fills it, a2 empties it."""
+    return Automaton.from_lists(
+        "Buf", ["e", "f"], ["b1", "a2"], [("e", "b1", "f"), ("f", "a2", "e")], "e", ["e"],
+        ["a2"])
+
+
+@pytest.fixture(scope="module")
+def factory_out(tmp_path_factory) -> Path:
+    """``hshc synth models/factory/factory.yaml --out DIR --json DIR2/s.json`` from REPO."""
+    out = tmp_path_factory.mktemp("factory") / "out"
+    js = out.parent / "extra" / "summary.json"
+    with pytest.MonkeyPatch.context() as mp:
+        mp.chdir(REPO)
+        r = run("synth", FACTORY, "--out", out, "--json", js)
+    assert r.exit_code == 0, r.output
+    assert r.stdout == f"wrote 6 files to {out}\n"
+    return out
+
+
+@pytest.fixture()
+def quick_inputs(tmp_path) -> dict[str, Path]:
+    """Two machines (.gen and .ads) and the buffer spec (.gen) in ``tmp_path``."""
+    paths = {"A": tmp_path / "A.gen", "B": tmp_path / "B.ads", "C": tmp_path / "C.gen"}
+    paths["A"].write_text(write_gen(machine(1)), encoding="utf-8")
+    paths["B"].write_text(write_ads(machine(2)), encoding="utf-8")
+    paths["C"].write_text(write_gen(buffer()), encoding="utf-8")
+    return paths
+
+
+def check_golden(name: str, text: str) -> None:
+    path = GOLDEN / name
+    if UPDATE_GOLDEN:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text, encoding="utf-8", newline="\n")
+    assert text == path.read_text(encoding="utf-8"), f"{name} differs from the golden file"
+
+
+# ---------------------------------------------------------------------- help, version
+def test_version():
+    r = run("--version")
+    assert r.exit_code == 0
+    assert r.stdout == f"hshc {__version__}\n"
+
+
+def test_help_lists_commands_and_examples():
+    r = run("--help")
+    assert r.exit_code == 0
+    for cmd in ("validate", "synth", "diagram", "schema"):
+        assert re.search(rf"^\s+{cmd}\s", r.stdout, re.M), cmd
+    assert "Examples:" in r.stdout
+    assert "hshc validate models/" in r.stdout
+    assert "hshc synth --plant m1.gen" in r.stdout
+
+
+def test_no_arguments_shows_help():
+    r = run()
+    assert r.exit_code == 2
+    assert "Usage: hshc" in r.output and "Commands:" in r.output
+
+
+@pytest.mark.parametrize(("cmd", "example"), [
+    ("validate", "Example: hshc validate models/ specs/"),
+    ("synth", "hshc synth models/field_team.yaml --out out/"),
+    ("diagram", "Example: hshc diagram out/S_A1.yaml --out s_a1.svg --format svg"),
+    ("schema", "yaml-language-server"),
+])
+def test_subcommand_help_has_example(cmd, example):
+    r = run(cmd, "--help")
+    assert r.exit_code == 0
+    assert r.stdout.startswith(f"Usage: hshc {cmd} ")
+    assert example in " ".join(r.stdout.split())
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "BUG: click rewraps docstring paragraphs, so help examples are glued to the "
+    "previous sentence or split mid-command (synth: 'Team form' and 'Quick form' on one "
+    "line; diagram: example runs into 'SVG and PNG ...'; schema: the "
+    "'# yaml-language-server: $schema=...' line is broken in two and cannot be copied)"))
+@pytest.mark.parametrize(("cmd", "line_start"), [
+    ("synth", "Quick form: hshc synth"),
+    ("diagram", "SVG and PNG are rendered"),
+    ("schema", "# yaml-language-server: $schema=schemas/automaton.schema.json"),
+])
+def test_help_examples_stay_on_their_own_line(cmd, line_start):
+    r = run(cmd, "--help")
+    assert any(ln.strip().startswith(line_start) for ln in r.stdout.splitlines()), r.stdout
+
+
+# ---------------------------------------------------------------------- validate
+def test_validate_factory_example(monkeypatch):
+    monkeypatch.chdir(REPO)
+    r = run("validate", "models/factory", "specs/factory")
+    assert r.exit_code == 0, r.output
+    assert r.stdout.splitlines() == [
+        "models/factory/factory.yaml: ok",
+        "models/factory/m1.yaml: ok",
+        "models/factory/m2.yaml: ok",
+        "specs/factory/buffer.yaml: ok",
+        "specs/factory/policies.yaml: ok",
+    ]
+    assert r.stderr == ""
+
+
+def test_validate_folder_with_broken_file(monkeypatch):
+    monkeypatch.chdir(REPO)
+    r = fails("validate", "tests/data/cli/broken")
+    assert r.stdout.splitlines() == [
+        "tests/data/cli/broken/bad.yaml: 2 problem(s)",
+        "tests/data/cli/broken/good.yaml: ok",
+    ]
+    assert r.stderr.splitlines() == [
+        "tests/data/cli/broken/bad.yaml:11:25: transition uses unknown event 'turn_onn' "
+        "(did you mean 'turn_on'?)",
+        "tests/data/cli/broken/bad.yaml:12:38: transition uses unknown state 'drak' "
+        "(did you mean 'dark'?)",
+    ]
+    for line in r.stderr.splitlines():
+        assert re.match(r"^[^:\s]+:\d+:\d+: \S", line), line
+
+
+def test_validate_missing_path(tmp_path):
+    missing = tmp_path / "nope.yaml"
+    r = fails("validate", missing)
+    assert r.stderr == f"{missing}: no such file or folder\n"
+    assert r.stdout == ""
+
+
+def test_validate_missing_path_still_checks_the_others(monkeypatch):
+    monkeypatch.chdir(REPO)
+    r = fails("validate", "models/factory/m1.yaml", "no/such/dir")
+    assert r.stdout == "models/factory/m1.yaml: ok\n"
+    assert r.stderr == "no/such/dir: no such file or folder\n"
+
+
+# ---------------------------------------------------------------------- synth: team form
+SUPERVISOR_FILES = ["S_Buffer.ads", "S_Buffer.dot", "S_Buffer.gen", "S_Buffer.yaml"]
+
+
+def test_synth_factory_writes_every_file(factory_out):
+    assert sorted(p.name for p in factory_out.iterdir()) == sorted(
+        ["report.txt", "synthesis.json", *SUPERVISOR_FILES])
+
+
+def test_synth_json_has_exactly_the_agreed_keys(factory_out):
+    doc = json.loads((factory_out / "synthesis.json").read_text(encoding="utf-8"))
+    assert list(doc) == ["components", "specs", "nonconflicting",
+                         "modular_equals_centralized"]
+    assert [c["name"] for c in doc["components"]] == ["m1", "m2_1"]
+    (spec,) = doc["specs"]
+    assert set(spec) == {"name", "local_plant", "controllable_as_given",
+                         "nonblocking_as_given", "used", "supervisor"}
+    assert set(spec["supervisor"]) == {"name", "states", "transitions"}
+    assert spec["name"] == "Buffer"
+    assert spec["local_plant"] == ["m1", "m2_1"]
+    # M1 may finish into the full buffer: the buffer spec is not controllable as given
+    assert spec["controllable_as_given"] is False
+    assert spec["nonblocking_as_given"] is True
+    assert spec["used"] == "supcon"
+    assert doc["nonconflicting"] is True
+    assert doc["modular_equals_centralized"] is True
+
+
+def test_synth_supervisor_size_matches_an_independent_supcon(factory_out):
+    sysm = load_system(REPO / FACTORY)
+    (spec,) = sysm.specs
+    S = supcon(sysm.components, spec.automaton)
+    doc = json.loads((factory_out / "synthesis.json").read_text(encoding="utf-8"))
+    assert doc["specs"][0]["supervisor"] == {
+        "name": "S_Buffer", "states": S.n_states, "transitions": S.n_transitions}
+    assert (S.n_states, S.n_transitions) == (8, 13)
+    assert language_equal(read_gen(factory_out / "S_Buffer.gen"), S)
+
+
+def test_synth_json_option_writes_the_same_document(factory_out):
+    extra = factory_out.parent / "extra" / "summary.json"
+    assert extra.read_bytes() == (factory_out / "synthesis.json").read_bytes()
+
+
+def test_synth_gen_and_ads_are_language_equal(factory_out):
+    g = read_gen(factory_out / "S_Buffer.gen")
+    a = read_ads(factory_out / "S_Buffer.ads")
+    assert g.name == a.name == "S_Buffer"
+    assert g.events == a.events
+    assert language_equal(g, a)
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "BUG: the supervisor .yaml written by 'hshc synth' for a team does not re-load: its "
+    "events are instance-qualified ('m1.start') but kind: automaton only accepts "
+    "identifiers (hshc/model/schema.py EventDecl.name: Ident), although the file says "
+    "'written by hshc synth; re-loadable'"))
+def test_synth_supervisor_yaml_reloads(factory_out):
+    y = load_automaton(factory_out / "S_Buffer.yaml")
+    assert language_equal(y, read_gen(factory_out / "S_Buffer.gen"))
+    assert language_equal(y, read_ads(factory_out / "S_Buffer.ads"))
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "BUG: 'hshc diagram OUT/S_Buffer.yaml' (the --help example) exits 2: the supervisor "
+    "YAML does not re-load because of its dotted event names (same root cause as "
+    "test_synth_supervisor_yaml_reloads)"))
+def test_diagram_of_team_supervisor_yaml(factory_out, tmp_path):
+    r = run("diagram", factory_out / "S_Buffer.yaml", "--out", tmp_path / "s.dot")
+    assert r.exit_code == 0, r.output
+
+
+def test_synth_report_golden(factory_out):
+    check_golden("factory_report.txt", (factory_out / "report.txt").read_text(encoding="utf-8"))
+
+
+def test_synth_dot_golden(factory_out):
+    check_golden("factory_S_Buffer.dot", (factory_out / "S_Buffer.dot").read_text(encoding="utf-8"))
+
+
+def test_synth_report_content(factory_out):
+    text = (factory_out / "report.txt").read_text(encoding="utf-8")
+    assert text.startswith(f"# hshc {__version__} synthesis report: factory (modular)\n"
+                           f"# input: {FACTORY}\n")
+    assert "PLANT = Sync(M1,M2_1)  (6,14)" in text
+    assert ("shortest witness: after  m1.start m1.finish m1.start  the plant can execute "
+            "uncontrollable 'm1.finish'") in text
+    assert "(idle,idle,full)     : m1.start" in text
+
+
+def test_synth_is_deterministic(factory_out, tmp_path, monkeypatch):
+    monkeypatch.chdir(REPO)
+    again = tmp_path / "again"
+    assert run("synth", FACTORY, "--out", again).exit_code == 0
+    names = sorted(p.name for p in factory_out.iterdir())
+    assert sorted(p.name for p in again.iterdir()) == names
+    for n in names:
+        assert (again / n).read_bytes() == (factory_out / n).read_bytes(), n
+
+
+def test_synth_monolithic(tmp_path, monkeypatch):
+    monkeypatch.chdir(REPO)
+    out = tmp_path / "mono"
+    r = run("synth", FACTORY, "--mode", "monolithic", "--out", out)
+    assert r.exit_code == 0, r.output
+    assert sorted(p.name for p in out.iterdir()) == [
+        "SUPER.ads", "SUPER.dot", "SUPER.gen", "SUPER.yaml", "report.txt", "synthesis.json"]
+    doc = json.loads((out / "synthesis.json").read_text(encoding="utf-8"))
+    assert list(doc) == ["components", "specs", "nonconflicting",
+                         "modular_equals_centralized"]
+    assert doc["modular_equals_centralized"] is None
+    assert doc["specs"][0]["supervisor"] == {"name": "SUPER", "states": 8, "transitions": 13}
+    assert (out / "report.txt").read_text(encoding="utf-8").startswith(
+        f"# hshc {__version__} synthesis report: factory (monolithic)\n")
+
+
+def test_synth_param_changes_the_instances(tmp_path, monkeypatch):
+    monkeypatch.chdir(REPO)
+    out = tmp_path / "two"
+    r = run("synth", FACTORY, "-p", "n_m2=2", "--out", out)
+    assert r.exit_code == 0, r.output
+    doc = json.loads((out / "synthesis.json").read_text(encoding="utf-8"))
+    assert [c["name"] for c in doc["components"]] == ["m1", "m2_1", "m2_2"]
+    assert doc["specs"][0]["local_plant"] == ["m1", "m2_1", "m2_2"]
+    sysm = load_system(REPO / FACTORY, {"n_m2": "2"})
+    S = supcon(sysm.components, sysm.specs[0].automaton)
+    assert doc["specs"][0]["supervisor"]["states"] == S.n_states
+    assert "# input: models/factory/factory.yaml  (n_m2=2)\n" in (
+        out / "report.txt").read_text(encoding="utf-8")
+
+
+def test_synth_max_states_names_the_size_reached(tmp_path, monkeypatch):
+    monkeypatch.chdir(REPO)
+    out = tmp_path / "o"
+    r = fails("synth", FACTORY, "--max-states", "5", "--out", out, out=out)
+    # M1 x M2_1 has 6 states; the composition stops when it reaches the 6th
+    assert "6 states" in r.stderr and "max_states=5" in r.stderr
+    assert not out.exists()
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "BUG: '--max-states 0' is silently replaced by the default limit "
+    "(hshc/cli.py synth: 'limit = max_states or DEFAULT_MAX_STATES') and synthesis runs"))
+def test_synth_max_states_zero_is_not_unlimited(tmp_path, monkeypatch):
+    monkeypatch.chdir(REPO)
+    out = tmp_path / "o"
+    fails("synth", FACTORY, "--max-states", "0", "--out", out, out=out)
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "BUG: outputs are written with mode 0600 whatever the umask: "
+    "hshc/synthesis/io.py write_files creates them with tempfile.mkstemp (0600) and "
+    "os.replace keeps that mode"))
+def test_synth_files_respect_umask(tmp_path, monkeypatch):
+    monkeypatch.chdir(REPO)
+    old = os.umask(0o022)
+    try:
+        assert run("synth", FACTORY, "--out", tmp_path / "o").exit_code == 0
+    finally:
+        os.umask(old)
+    for p in (tmp_path / "o").iterdir():
+        assert stat.S_IMODE(p.stat().st_mode) == 0o644, p.name
+
+
+# ---------------------------------------------------------------------- synth: errors
+def test_synth_yaml_model_error(tmp_path, monkeypatch):
+    monkeypatch.chdir(REPO)
+    out = tmp_path / "o"
+    r = fails("synth", "tests/data/cli/bad_system.yaml", "--out", out, out=out)
+    assert "tests/data/cli/bad_system.yaml:7:81: no instance or group 'nobody'" in (
+        r.stderr.splitlines())
+    assert not out.exists()
+
+
+def test_synth_non_system_yaml(tmp_path, monkeypatch):
+    monkeypatch.chdir(REPO)
+    out = tmp_path / "o"
+    r = fails("synth", "models/factory/m1.yaml", "--out", out, out=out)
+    assert r.stderr.splitlines()[0] == (
+        "models/factory/m1.yaml:1:1: a 'automaton' file is not a system; expected kind: system")
+
+
+def test_synth_missing_system_file(tmp_path):
+    out = tmp_path / "o"
+    r = fails("synth", tmp_path / "nope.yaml", "--out", out, out=out)
+    assert r.stderr == f"{tmp_path / 'nope.yaml'}: no such file\n"
+
+
+def test_synth_system_and_plant_together(tmp_path, quick_inputs, monkeypatch):
+    monkeypatch.chdir(REPO)
+    out = tmp_path / "o"
+    r = fails("synth", FACTORY, "--plant", quick_inputs["A"], "--out", out, out=out)
+    assert r.stderr == "give either a system file or --plant/--spec, not both\n"
+
+
+def test_synth_bogus_mode(tmp_path, monkeypatch):
+    monkeypatch.chdir(REPO)
+    out = tmp_path / "o"
+    r = fails("synth", FACTORY, "--mode", "bogus", "--out", out, out=out)
+    assert r.stderr == "--mode 'bogus': expected 'modular' or 'monolithic'\n"
+
+
+@pytest.mark.parametrize(("param", "message"), [
+    ("n_m2", "--param 'n_m2': expected NAME=VALUE, e.g. --param n_ugv=4"),
+    ("bogus=3", "models/factory/factory.yaml:5:1: parameter override 'bogus': the system has "
+                "no such parameter"),
+    ("n_m2=abc", "models/factory/factory.yaml:5:14: parameter override n_m2='abc': expected "
+                 "a number"),
+])
+def test_synth_bad_param(tmp_path, monkeypatch, param, message):
+    monkeypatch.chdir(REPO)
+    out = tmp_path / "o"
+    r = fails("synth", FACTORY, "-p", param, "--out", out, out=out)
+    assert r.stderr == message + "\n"
+
+
+def test_synth_nothing_to_do(tmp_path):
+    r = fails("synth", "--out", tmp_path / "o", out=tmp_path / "o")
+    assert r.stderr.startswith("nothing to synthesize")
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "BUG: an --out that is an existing file gives a FileExistsError traceback (exit 1), "
+    "and --json was already written before the failure: hshc/cli.py synth writes "
+    "json_path before out and _user_errors does not catch OSError"))
+def test_synth_out_is_a_file(tmp_path, monkeypatch):
+    monkeypatch.chdir(REPO)
+    blocker = tmp_path / "blocker"
+    blocker.write_text("not a folder\n", encoding="utf-8")
+    js = tmp_path / "summary.json"
+    r = fails("synth", FACTORY, "--out", blocker, "--json", js)
+    assert "blocker" in r.stderr
+    assert not js.exists()
+
+
+# ---------------------------------------------------------------------- synth: quick form
+QUICK_KEYS = ["name", "states", "transitions", "controllable", "nonblocking"]
+
+
+def test_quick_form(tmp_path, quick_inputs):
+    out, js = tmp_path / "out", tmp_path / "out.json"
+    r = run("synth", "--plant", quick_inputs["A"], "--plant", quick_inputs["B"],
+            "--spec", quick_inputs["C"], "--json", js, "--out", out)
+    assert r.exit_code == 0, r.output
+    doc = json.loads(js.read_text(encoding="utf-8"))
+    assert isinstance(doc, list)
+    assert all(list(d) == QUICK_KEYS for d in doc)
+    S = supcon([machine(1), machine(2)], buffer())
+    assert doc == [
+        {"name": "PLANT", "states": 4, "transitions": 8, "controllable": True,
+         "nonblocking": True},
+        # after a1 b1 a1, M1 can finish into the full buffer: not controllable
+        {"name": "Buf", "states": 2, "transitions": 2, "controllable": False,
+         "nonblocking": True},
+        {"name": "SUPER", "states": S.n_states, "transitions": S.n_transitions,
+         "controllable": True, "nonblocking": True},
+    ]
+    assert (S.n_states, S.n_transitions) == (6, 8)
+    assert sorted(p.name for p in out.iterdir()) == [
+        "SUPER.ads", "SUPER.dot", "SUPER.gen", "SUPER.yaml", "report.txt", "synthesis.json"]
+    assert (out / "synthesis.json").read_text(encoding="utf-8") == js.read_text(encoding="utf-8")
+
+
+def test_quick_form_outputs_reload_language_equal(tmp_path, quick_inputs):
+    out = tmp_path / "out"
+    assert run("synth", "--plant", quick_inputs["A"], "--plant", quick_inputs["B"],
+               "--spec", quick_inputs["C"], "--out", out).exit_code == 0
+    S = supcon([machine(1), machine(2)], buffer())
+    y = load_automaton(out / "SUPER.yaml")
+    g = read_gen(out / "SUPER.gen")
+    a = read_ads(out / "SUPER.ads")
+    assert (y.n_states, y.n_transitions) == (S.n_states, S.n_transitions)
+    for other in (g, a, S):
+        assert language_equal(y, other)
+    report = (out / "report.txt").read_text(encoding="utf-8")
+    assert "SUPER = Supcon(PLANT,BUF)  (6,8)" in report
+    assert "    (i,i,f) : a1" in report
+
+
+def test_quick_form_is_deterministic(tmp_path, quick_inputs):
+    args = ["--plant", quick_inputs["A"], "--plant", quick_inputs["B"],
+            "--spec", quick_inputs["C"]]
+    for d in ("x", "y"):
+        assert run("synth", *args, "--out", tmp_path / d).exit_code == 0
+    for p in (tmp_path / "x").iterdir():
+        assert p.read_bytes() == (tmp_path / "y" / p.name).read_bytes(), p.name
+
+
+def test_quick_form_malformed_gen(tmp_path, quick_inputs):
+    bad = tmp_path / "bad.gen"
+    bad.write_text('<Generator name="X">\n<Alphabet>\na b\n</Alphabet>\n<States>\n1 2\n'
+                   "</Stat>\n", encoding="utf-8")
+    out, js = tmp_path / "o", tmp_path / "o.json"
+    r = fails("synth", "--plant", bad, "--spec", quick_inputs["C"], "--json", js,
+              "--out", out, out=out)
+    assert r.stderr == f"{bad}:7:1: expected </States>, found </Stat>\n"
+    assert not out.exists() and not js.exists()
+
+
+def test_quick_form_unknown_extension(tmp_path, quick_inputs):
+    odd = tmp_path / "A.txt"
+    odd.write_text("whatever\n", encoding="utf-8")
+    out = tmp_path / "o"
+    r = fails("synth", "--plant", odd, "--spec", quick_inputs["C"], "--out", out, out=out)
+    assert r.stderr == (f"{odd}: unknown file kind '.txt'; expected .gen, .ads, .yaml or "
+                        ".yml\n")
+
+
+def test_quick_form_missing_file(tmp_path, quick_inputs):
+    out = tmp_path / "o"
+    r = fails("synth", "--plant", tmp_path / "nope.gen", "--spec", quick_inputs["C"],
+              "--out", out, out=out)
+    assert r.stderr == f"{tmp_path / 'nope.gen'}: no such file\n"
+
+
+def test_quick_form_needs_a_spec(tmp_path, quick_inputs):
+    out = tmp_path / "o"
+    r = fails("synth", "--plant", quick_inputs["A"], "--out", out, out=out)
+    assert r.stderr == "the quick form needs at least one --spec\n"
+
+
+def test_quick_form_duplicate_names(tmp_path, quick_inputs):
+    twin = tmp_path / "twin.gen"
+    shutil.copy(quick_inputs["A"], twin)
+    out = tmp_path / "o"
+    r = fails("synth", "--plant", quick_inputs["A"], "--plant", twin, "--spec",
+              quick_inputs["C"], "--out", out, out=out)
+    assert r.stderr == "two inputs are both named 'M1'; names must be distinct\n"
+
+
+def test_quick_form_max_states(tmp_path, quick_inputs):
+    out = tmp_path / "o"
+    r = fails("synth", "--plant", quick_inputs["A"], "--plant", quick_inputs["B"], "--spec",
+              quick_inputs["C"], "--max-states", "3", "--out", out, out=out)
+    assert "4 states" in r.stderr and "max_states=3" in r.stderr
+
+
+# ---------------------------------------------------------------------- diagram
+@pytest.fixture()
+def supervisor_gen(tmp_path) -> Path:
+    p = tmp_path / "S.gen"
+    p.write_text(write_gen(supcon([machine(1), machine(2)], buffer(), name="S")),
+                 encoding="utf-8")
+    return p
+
+
+def test_diagram_dot(tmp_path, supervisor_gen):
+    out = tmp_path / "sub" / "s.dot"
+    r = run("diagram", supervisor_gen, "--out", out)
+    assert r.exit_code == 0, r.output
+    assert r.stdout == f"wrote {out}\n"
+    text = out.read_text(encoding="utf-8")
+    assert text.startswith('digraph "S" {\n')
+    assert "init -> s0;" in text
+    assert 's0 [label="(i,i,e)", shape=doublecircle];' in text
+    assert 'label="b1", style=dashed' in text  # uncontrollable
+    assert "red" not in text
+
+
+def test_diagram_plant_highlights_disabled_events(tmp_path, supervisor_gen, quick_inputs):
+    out = tmp_path / "s.dot"
+    r = run("diagram", supervisor_gen, "--out", out, "--plant", quick_inputs["A"],
+            "--plant", quick_inputs["B"])
+    assert r.exit_code == 0, r.output
+    text = out.read_text(encoding="utf-8")
+    # S disables a2 while the buffer is empty and a1 while it is full (see condat)
+    assert 'd0 [shape=plaintext, fontcolor=red, label="✕ a2"];' in text
+    assert "s0 -> d0 [color=red, style=dotted, arrowhead=none];" in text
+    assert 'label="✕ a1"' in text
+    assert text.count("fontcolor=red") == 4
+
+
+@pytest.mark.skipif(not HAVE_DOT, reason="Graphviz 'dot' is not installed")
+def test_diagram_svg(tmp_path, supervisor_gen):
+    out = tmp_path / "s.svg"
+    r = run("diagram", supervisor_gen, "--out", out, "--format", "svg")
+    assert r.exit_code == 0, r.output
+    text = out.read_text(encoding="utf-8")
+    assert "<svg" in text and "</svg>" in text
+    assert "(i,i,e)" in text
+
+
+@pytest.mark.skipif(not HAVE_DOT, reason="Graphviz 'dot' is not installed")
+@pytest.mark.xfail(strict=True, reason=(
+    "BUG: '--format svg' into a folder that does not exist yet fails ('dot -Tsvg failed "
+    "... Could not open'), while '--format dot' creates the folder: hshc/cli.py diagram "
+    "does not create out.parent before render()"))
+def test_diagram_svg_creates_the_folder(tmp_path, supervisor_gen):
+    out = tmp_path / "new" / "s.svg"
+    r = run("diagram", supervisor_gen, "--out", out, "--format", "svg")
+    assert r.exit_code == 0, r.output
+    assert out.is_file()
+
+
+def test_diagram_bad_format(tmp_path, supervisor_gen):
+    out = tmp_path / "s.pdf"
+    r = fails("diagram", supervisor_gen, "--out", out, "--format", "pdf")
+    assert r.stderr == "--format 'pdf': expected dot, svg or png\n"
+    assert not out.exists()
+
+
+def test_diagram_missing_file(tmp_path):
+    out = tmp_path / "s.dot"
+    r = fails("diagram", tmp_path / "nope.ads", "--out", out)
+    assert r.stderr == f"{tmp_path / 'nope.ads'}: no such file\n"
+    assert not out.exists()
+
+
+def test_diagram_of_yaml_model(tmp_path, monkeypatch):
+    monkeypatch.chdir(REPO)
+    out = tmp_path / "m1.dot"
+    assert run("diagram", "models/factory/m1.yaml", "--out", out).exit_code == 0
+    assert 's0 [label="idle", shape=doublecircle];' in out.read_text(encoding="utf-8")
+
+
+# ---------------------------------------------------------------------- schema
+def test_schema_writes_one_file_per_kind(tmp_path):
+    out = tmp_path / "schemas"
+    r = run("schema", "--out", out)
+    assert r.exit_code == 0, r.output
+    kinds = sorted(json_schemas())
+    assert {"automaton", "hybrid_automaton", "specification", "policies", "system"} <= set(
+        kinds)
+    assert sorted(p.name for p in out.iterdir()) == [f"{k}.schema.json" for k in kinds]
+    assert r.stdout.splitlines() == [f"wrote {out / f'{k}.schema.json'}" for k in kinds]
+    for k in kinds:
+        text = (out / f"{k}.schema.json").read_text(encoding="utf-8")
+        assert text == schema_text(k)
+        doc = json.loads(text)
+        assert isinstance(doc, dict) and "properties" in doc
+
+
+def test_committed_schemas_are_up_to_date(tmp_path):
+    """schemas/ in the repo is what 'hshc schema' writes (rerun it after a schema change)."""
+    out = tmp_path / "schemas"
+    assert run("schema", "--out", out).exit_code == 0
+    for p in out.iterdir():
+        assert p.read_text(encoding="utf-8") == (REPO / "schemas" / p.name).read_text(
+            encoding="utf-8"), p.name
