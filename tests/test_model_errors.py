@@ -131,6 +131,23 @@ def test_recursive_alias(bad):
         load_model(bad("kind: automaton\nname: X\nx: &a [*a]\n"))
 
 
+def test_deep_nesting(bad):
+    with pytest.raises(ModelError, match=r"bad\.yaml:2:104: lists and mappings are nested "
+                       r"deeper than 100 levels"):
+        load_model(bad("kind: automaton\na: " + "[" * 150 + "]" * 150))
+
+
+def test_nesting_too_deep_for_the_parser(bad):
+    with pytest.raises(ModelError, match=r"bad\.yaml:1:1: lists and mappings are nested "
+                       r"deeper than 100 levels"):
+        load_model(bad("kind: automaton\na: " + "{b: " * 5000 + "1" + "}" * 5000))
+
+
+def test_huge_file(bad):
+    with pytest.raises(ModelError, match=r"bad\.yaml:1:1: file is larger than 10 MB"):
+        load_model(bad("# " + "x" * 10_000_001 + "\n"))
+
+
 def test_duplicate_key(bad):
     with pytest.raises(ModelError, match=r"bad\.yaml:3:1: duplicate key 'name'"):
         load_model(bad(edit(UAV, "name: UAV\n", "name: UAV\nname: UAV2\n")))

@@ -26,6 +26,10 @@ __all__ = ["Positions", "YamlDocument", "read_yaml", "MAX_NODES"]
 
 #: Largest number of nodes a document may have once aliases are expanded.
 MAX_NODES = 100_000
+#: Deepest nesting of lists and mappings accepted.
+MAX_DEPTH = 100
+#: Largest file accepted, in bytes.
+MAX_BYTES = 10_000_000
 
 Path_ = tuple[str | int, ...]
 
@@ -122,12 +126,14 @@ def _expanded_size(root: Node, out: Collector) -> bool:
     size: dict[int, int] = {}
     active: set[int] = set()
 
-    def visit(node: Node) -> int:
+    def visit(node: Node, depth: int = 0) -> int:
         k = id(node)
         if k in size:
             return size[k]
         if k in active:
             raise _Recursive(node)
+        if depth > MAX_DEPTH:
+            raise _TooDeep(node)
         tag = str(node.tag)
         if isinstance(node, ScalarNode) and tag not in _SCALAR_TAGS or (
             isinstance(node, MappingNode) and tag != f"{_CORE}map"
@@ -138,14 +144,14 @@ def _expanded_size(root: Node, out: Collector) -> bool:
         if isinstance(node, MappingNode):
             for kn, vn in node.value:
                 if str(kn.tag) == f"{_CORE}merge":
-                    n += visit(vn)
+                    n += visit(vn, depth + 1)
                     continue
-                n += visit(kn) + visit(vn)
+                n += visit(kn, depth + 1) + visit(vn, depth + 1)
                 if n > MAX_NODES:
                     break
         elif isinstance(node, SequenceNode):
             for vn in node.value:
-                n += visit(vn)
+                n += visit(vn, depth + 1)
                 if n > MAX_NODES:
                     break
         active.discard(k)
@@ -162,6 +168,9 @@ def _expanded_size(root: Node, out: Collector) -> bool:
     except _Recursive as e:
         out.add(_mark(e.node), "recursive YAML alias: a node contains itself")
         return False
+    except _TooDeep as e:
+        out.add(_mark(e.node), f"lists and mappings are nested deeper than {MAX_DEPTH} levels")
+        return False
     if total > MAX_NODES:
         out.add(_mark(root), f"YAML aliases expand to more than {MAX_NODES} nodes "
                 "(an alias bomb?); write the data out instead of nesting aliases")
@@ -170,6 +179,11 @@ def _expanded_size(root: Node, out: Collector) -> bool:
 
 
 class _BadTag(Exception):
+    def __init__(self, node: Node):
+        self.node = node
+
+
+class _TooDeep(Exception):
     def __init__(self, node: Node):
         self.node = node
 
@@ -295,6 +309,10 @@ def read_yaml(path: str | Path, out: Collector) -> YamlDocument | None:
     except OSError as e:
         out.add((1, 1), f"cannot read file: {e.strerror}")
         return None
+    if len(raw) > MAX_BYTES:
+        out.add((1, 1), f"file is larger than {MAX_BYTES // 1_000_000} MB; model files are "
+                "small text files")
+        return None
     text = _decode(raw, out)
     if text is None:
         return None
@@ -309,6 +327,9 @@ def read_yaml(path: str | Path, out: Collector) -> YamlDocument | None:
         return None
     except YAMLError as e:
         out.add((1, 1), f"YAML error: {e}")
+        return None
+    except RecursionError:
+        out.add((1, 1), f"lists and mappings are nested deeper than {MAX_DEPTH} levels")
         return None
     nodes = [n for n in nodes if n is not None]
     if not nodes:
