@@ -150,6 +150,8 @@ def synth(
     = None,
     max_states: Annotated[int | None, typer.Option(
         help="Stop any product larger than this many states.")] = None,
+    svg: Annotated[bool, typer.Option(
+        "--svg", help="Also render each supervisor's diagram as SVG (needs Graphviz).")] = False,
 ) -> None:
     """Synthesize supervisors and write report.txt, synthesis.json and each supervisor.
 
@@ -157,7 +159,8 @@ def synth(
     Quick form: hshc synth --plant A.gen --plant B.gen --spec C.gen --json out.json --out DIR
 
     Outputs (in DIR): report.txt (TCT-style log, control data, verdicts),
-    synthesis.json, and every supervisor as .yaml, .dot, .gen and .ads.
+    synthesis.json, and every supervisor as .yaml, .dot, .gen and .ads (and .svg with
+    --svg).
     """
     from hshc.des import DEFAULT_MAX_STATES
 
@@ -181,10 +184,34 @@ def synth(
         from hshc.synthesis import write_files
         from hshc.synthesis.report import dumps
 
+        if svg:
+            import shutil
+
+            if shutil.which("dot") is None:
+                _err("warning: Graphviz 'dot' not found, SVG diagrams skipped "
+                     "(install it, e.g. apt-get install graphviz)")
+            else:
+                files.update(_svgs(files))
         if json_path is not None:
             write_files(json_path.parent, {json_path.name: dumps(doc)})
         written = write_files(out, files)
     typer.echo(f"wrote {len(written)} files to {out}")
+
+
+def _svgs(files: dict[str, str]) -> dict[str, str]:
+    """SVG text of every .dot output, rendered by Graphviz."""
+    import tempfile
+
+    from hshc.export import render
+
+    out = {}
+    with tempfile.TemporaryDirectory() as d:
+        for name, text in sorted(files.items()):
+            if name.endswith(".dot"):
+                target = Path(d) / (name[:-4] + ".svg")
+                render(text, "svg", target)
+                out[target.name] = target.read_text(encoding="utf-8")
+    return out
 
 
 def _synth_system(path: Path, mode: str | None, params: dict[str, str], limit: int,
@@ -209,13 +236,14 @@ def _synth_quick(plants: list[Path], specs: list[Path], limit: int,
                  update: Callable[[str], None]) -> tuple[dict[str, str], Any]:
     from hshc.des import controllability_counterexample, is_nonblocking, supcon, sync
     from hshc.synthesis import load_automaton_file, quick_json
+    from hshc.synthesis.io import adopt_attributes
     from hshc.synthesis.report import supervisor_files
 
     if not specs:
         raise _Fail("the quick form needs at least one --spec")
     update("reading inputs")
     G = [load_automaton_file(p) for p in plants]
-    K = [load_automaton_file(p) for p in specs]
+    K = [adopt_attributes(load_automaton_file(p), G) for p in specs]
     names = [a.name for a in G + K]
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:

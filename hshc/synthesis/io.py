@@ -7,10 +7,12 @@ import tempfile
 from collections.abc import Mapping
 from pathlib import Path
 
+import numpy as np
+
 from hshc.des import Automaton
 from hshc.export import read_ads, read_gen
 
-__all__ = ["load_automaton_file", "write_files", "InputError"]
+__all__ = ["load_automaton_file", "write_files", "adopt_attributes", "InputError"]
 
 
 class InputError(ValueError):
@@ -41,6 +43,22 @@ def load_automaton_file(path: str | Path) -> Automaton:
         return load_automaton(p)
     raise InputError(f"{path}: unknown file kind {ext or '(none)'!r}; "
                      "expected .gen, .ads, .yaml or .yml")
+
+
+def adopt_attributes(spec: Automaton, plants: list[Automaton]) -> Automaton:
+    """``spec`` with the controllability and observability its events have in ``plants``.
+
+    A specification file states no (or possibly stale) event attributes; the plant
+    decides.  Events the plants lack keep the spec's own flags (supcon rejects them).
+    """
+    attrs: dict[str, tuple[bool, bool]] = {}
+    for p in plants:
+        attrs.update(p.event_attributes())
+    ctrl = [attrs.get(e, (bool(c), True))[0] for e, c in zip(spec.events, spec.controllable,
+                                                                strict=True)]
+    obs = [attrs.get(e, (True, bool(o)))[1] for e, o in zip(spec.events, spec.observable,
+                                                            strict=True)]
+    return spec.replace(controllable=np.array(ctrl, bool), observable=np.array(obs, bool))
 
 
 def write_files(folder: str | Path, files: Mapping[str, str]) -> list[Path]:
