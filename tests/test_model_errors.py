@@ -405,3 +405,11 @@ def test_validate_path_returns_diagnostics_instead_of_raising(tmp_path):
 def test_load_automaton_rejects_policies_file(bad):
     with pytest.raises(ModelError, match=r"bad\.yaml:1:1: a 'policies' file has no automaton"):
         load_automaton(bad("kind: policies\nname: P\npolicies: []\n"))
+
+
+def test_boolean_literals_are_guards_and_invariants(bad):
+    text = edit(HYBRID, GUARD, "true")
+    text = edit(text, '"v >= 0"', "false")
+    m = load_model(bad(text))
+    assert m.guards[("s", "go")].evaluate({}) is True
+    assert m.invariants["s"].evaluate({}) is False

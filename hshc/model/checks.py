@@ -141,6 +141,13 @@ def name_types(doc: HybridAutomatonFile) -> dict[str, Type]:
     return types
 
 
+def _text(value: str | bool | float) -> str:
+    """Expression text of a YAML value: strings as written, booleans and numbers literally."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return value if isinstance(value, str) else repr(float(value))
+
+
 def _expression(text: str, path: tuple[Any, ...], what: str, names: Mapping[str, Type],
                 expect: Type | None, pos: Positions, out: Collector) -> Expression | None:
     """Parse one expression; its problems are placed inside the YAML string."""
@@ -157,7 +164,7 @@ def _check_invariants(doc: HybridAutomatonFile, names: Mapping[str, Type], pos: 
     """Invariants are boolean expressions over known names."""
     for i, s in enumerate(doc.states):
         if s.invariant is not None:
-            ex = _expression(s.invariant, ("states", i, "invariant"),
+            ex = _expression(_text(s.invariant), ("states", i, "invariant"),
                              f"invariant of {s.name!r}", names, "bool", pos, out)
             if ex is not None:
                 into.invariants[s.name] = ex
@@ -188,7 +195,7 @@ def _check_guards_resets(doc: HybridAutomatonFile, names: Mapping[str, Type], po
     for i, t in enumerate(doc.transitions):
         key = (t.source, t.event)
         if t.guard is not None:
-            ex = _expression(t.guard, ("transitions", i, "guard"), "guard", names, "bool",
+            ex = _expression(_text(t.guard), ("transitions", i, "guard"), "guard", names, "bool",
                              pos, out)
             if ex is not None:
                 into.guards[key] = ex
@@ -198,8 +205,7 @@ def _check_guards_resets(doc: HybridAutomatonFile, names: Mapping[str, Type], po
                 out.add(pos.key(("transitions", i, "reset", var)), f"reset of unknown variable "
                         f"{var!r}{did_you_mean(var, variables)}")
                 continue
-            text = value if isinstance(value, str) else repr(float(value))
-            ex = _expression(text, ("transitions", i, "reset", var), f"reset of {var!r}",
+            ex = _expression(_text(value), ("transitions", i, "reset", var), f"reset of {var!r}",
                              names, "real", pos, out)
             if ex is not None:
                 resets[var] = ex

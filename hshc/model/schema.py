@@ -140,14 +140,15 @@ class HybridStateDecl(StateDecl):
     """A mode of a hybrid automaton."""
 
     flow: FlowDecl | None = Field(None, description="Continuous dynamics in this mode.")
-    invariant: str | None = Field(
-        None, description="Boolean expression that holds while in this mode.")
+    invariant: str | bool | None = Field(
+        None, description="Boolean expression that holds while in this mode (or true/false).")
 
 
 class HybridTransitionDecl(TransitionDecl):
     """A discrete jump of a hybrid automaton."""
 
-    guard: str | None = Field(None, description="Boolean expression enabling the jump.")
+    guard: str | bool | None = Field(
+        None, description="Boolean expression enabling the jump (or true/false).")
     reset: dict[Ident, float | str] = Field(
         default_factory=dict, description="Variable -> new value (number or expression).")
 
