@@ -413,3 +413,17 @@ def test_boolean_literals_are_guards_and_invariants(bad):
     m = load_model(bad(text))
     assert m.guards[("s", "go")].evaluate({}) is True
     assert m.invariants["s"].evaluate({}) is False
+
+
+def test_qualified_event_names_load(bad):
+    """Supervisors over team events (written by hshc synth) have dotted event names."""
+    text = UAV.replace("takeoff", "uav1.takeoff").replace("land", "uav1.land")
+    A = load_automaton(bad(text))
+    assert A.events == ("uav1.takeoff", "uav1.land")
+
+
+def test_bad_event_name(bad):
+    with pytest.raises(ModelError, match=r"bad\.yaml:5:12: events\[1\]\.name: expected an "
+                       r"event name \('event', 'role\.event'; letters, digits, '_' and dots\), "
+                       r"got 'land\.'"):
+        load_model(bad(UAV.replace("{name: land,", "{name: land.,")))

@@ -17,6 +17,7 @@ from pydantic import BaseModel, ConfigDict, Field, StringConstraints, field_vali
 
 __all__ = [
     "IDENT",
+    "EVENT",
     "EventDecl",
     "StateDecl",
     "TransitionDecl",
@@ -43,8 +44,10 @@ __all__ = [
 
 #: Pattern of every name: states, events, variables, parameters, instances, ids.
 IDENT = r"^[A-Za-z_][A-Za-z0-9_]*$"
-#: Pattern of a specification event: ``event`` or ``role.event``.
-SPEC_EVENT = r"^([A-Za-z_][A-Za-z0-9_]*\.)?[A-Za-z_][A-Za-z0-9_]*$"
+#: Pattern of an event name: an identifier, or dot-qualified identifiers (``m1.start``),
+#: as in supervisors over team events; in a specification ``role.event``.
+EVENT = r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$"
+SPEC_EVENT = EVENT
 #: Pattern of a name template: an identifier that may contain ``{i}`` or ``{instance}``.
 TEMPLATE = r"^([A-Za-z0-9_]|\{i\}|\{instance\})+$"
 
@@ -65,7 +68,8 @@ class _FileBase(_Strict):
 class EventDecl(_Strict):
     """One event of a plant."""
 
-    name: Ident = Field(description="Event name (an identifier).")
+    name: Annotated[str, StringConstraints(pattern=EVENT)] = Field(
+        description="Event name: an identifier, or qualified like 'm1.start'.")
     controllable: bool = Field(description="Whether a supervisor may disable the event.")
     observable: bool = Field(True, description="Whether a supervisor sees the event.")
     label: str | None = Field(None, description="Symbol used in the paper or drawings, e.g. 'α5'.")

@@ -391,7 +391,9 @@ class _Builder:
         default = next(iter(binding)) if len(binding) == 1 else None
         expansion: dict[str, list[str]] = {}
         for j, e in enumerate(spec.doc.events):
-            role, _, local = e.name.rpartition(".")
+            role, dot, local = e.name.partition(".")
+            if not dot:
+                role, local = "", e.name
             if not role and local in shared:
                 expansion[e.name] = [local]
                 continue

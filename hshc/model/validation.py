@@ -17,7 +17,7 @@ from typing import Any, TypeVar, Union
 from pydantic import BaseModel, ValidationError
 
 from .errors import Collector, did_you_mean
-from .schema import IDENT, SPEC_EVENT, TEMPLATE
+from .schema import EVENT, IDENT, TEMPLATE
 from .yamlio import YamlDocument
 
 __all__ = ["validate_document", "label"]
@@ -41,7 +41,7 @@ _EXPECTED = {
 }
 _PATTERN_HINT = {
     IDENT: "a name (letters, digits and '_', not starting with a digit)",
-    SPEC_EVENT: "an event reference 'event' or 'role.event'",
+    EVENT: "an event name ('event', 'role.event'; letters, digits, '_' and dots)",
     TEMPLATE: "a name (letters, digits, '_'; '{i}' and '{instance}' allowed)",
 }
 
