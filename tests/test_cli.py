@@ -20,6 +20,7 @@ import shutil
 import stat
 from pathlib import Path
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
@@ -253,24 +254,23 @@ def test_synth_gen_and_ads_are_language_equal(factory_out):
     assert language_equal(g, a)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "BUG: the supervisor .yaml written by 'hshc synth' for a team does not re-load: its "
-    "events are instance-qualified ('m1.start') but kind: automaton only accepts "
-    "identifiers (hshc/model/schema.py EventDecl.name: Ident), although the file says "
-    "'written by hshc synth; re-loadable'"))
 def test_synth_supervisor_yaml_reloads(factory_out):
+    """Regression: team supervisors have instance-qualified events ('m1.start'), which
+    kind: automaton used to reject, so the 'written by hshc synth; re-loadable' file
+    did not re-load (found by this test; fixed in hshc/model/schema.py EventDecl)."""
     y = load_automaton(factory_out / "S_Buffer.yaml")
     assert language_equal(y, read_gen(factory_out / "S_Buffer.gen"))
     assert language_equal(y, read_ads(factory_out / "S_Buffer.ads"))
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "BUG: 'hshc diagram OUT/S_Buffer.yaml' (the --help example) exits 2: the supervisor "
-    "YAML does not re-load because of its dotted event names (same root cause as "
-    "test_synth_supervisor_yaml_reloads)"))
 def test_diagram_of_team_supervisor_yaml(factory_out, tmp_path):
-    r = run("diagram", factory_out / "S_Buffer.yaml", "--out", tmp_path / "s.dot")
+    """The --help example 'hshc diagram out/S_A1.yaml ...' on a team supervisor."""
+    out = tmp_path / "s.dot"
+    r = run("diagram", factory_out / "S_Buffer.yaml", "--out", out)
     assert r.exit_code == 0, r.output
+    text = out.read_text(encoding="utf-8")
+    assert 's0 [label="idle_idle_empty", shape=doublecircle];' in text
+    assert 'label="m1.finish", style=dashed' in text
 
 
 def test_synth_report_golden(factory_out):
@@ -363,6 +363,28 @@ def test_synth_files_respect_umask(tmp_path, monkeypatch):
         os.umask(old)
     for p in (tmp_path / "o").iterdir():
         assert stat.S_IMODE(p.stat().st_mode) == 0o644, p.name
+
+
+@pytest.mark.skipif(not HAVE_DOT, reason="Graphviz 'dot' is not installed")
+def test_synth_svg(tmp_path, monkeypatch):
+    monkeypatch.chdir(REPO)
+    out = tmp_path / "o"
+    r = run("synth", FACTORY, "--svg", "--out", out)
+    assert r.exit_code == 0, r.output
+    assert r.stdout == f"wrote 7 files to {out}\n"
+    svg = (out / "S_Buffer.svg").read_text(encoding="utf-8")
+    assert "<svg" in svg and "(idle,idle,empty)" in svg
+
+
+def test_synth_svg_without_graphviz_warns(tmp_path, monkeypatch):
+    monkeypatch.chdir(REPO)
+    monkeypatch.setattr(shutil, "which", lambda _name: None)
+    out = tmp_path / "o"
+    r = run("synth", FACTORY, "--svg", "--out", out)
+    assert r.exit_code == 0, r.output
+    assert "Graphviz 'dot' not found, SVG diagrams skipped" in r.stderr
+    assert not list(out.glob("*.svg"))
+    assert r.stdout == f"wrote 6 files to {out}\n"
 
 
 # ---------------------------------------------------------------------- synth: errors
@@ -462,6 +484,20 @@ def test_quick_form(tmp_path, quick_inputs):
     assert sorted(p.name for p in out.iterdir()) == [
         "SUPER.ads", "SUPER.dot", "SUPER.gen", "SUPER.yaml", "report.txt", "synthesis.json"]
     assert (out / "synthesis.json").read_text(encoding="utf-8") == js.read_text(encoding="utf-8")
+
+
+def test_quick_form_spec_adopts_plant_attributes(tmp_path, quick_inputs):
+    """A spec file whose a2 is (wrongly) uncontrollable gets a2's attributes from B."""
+    stale = tmp_path / "stale.gen"
+    stale.write_text(write_gen(buffer().replace(controllable=np.zeros(2, bool))),
+                     encoding="utf-8")
+    assert not read_gen(stale).controllable.any()
+    js = tmp_path / "o.json"
+    r = run("synth", "--plant", quick_inputs["A"], "--plant", quick_inputs["B"],
+            "--spec", stale, "--json", js, "--out", tmp_path / "o")
+    assert r.exit_code == 0, r.output
+    sup = json.loads(js.read_text(encoding="utf-8"))[-1]
+    assert (sup["states"], sup["transitions"]) == (6, 8)
 
 
 def test_quick_form_outputs_reload_language_equal(tmp_path, quick_inputs):
