@@ -40,8 +40,11 @@ from refs import TctWorkspace, from_faudes, open_pitct, to_faudes  # noqa: E402
 import hshc.des as des  # noqa: E402
 from hshc.des.automaton import Automaton  # noqa: E402
 
-SETTINGS = settings(max_examples=int(os.environ.get("HSHC_DIFF_EXAMPLES", "60")), deadline=None,
+#: ``HSHC_DIFF_EXAMPLES=2000 pytest tests/test_differential.py`` for a long local run.
+EXAMPLES = int(os.environ.get("HSHC_DIFF_EXAMPLES", "60"))
+SETTINGS = settings(max_examples=EXAMPLES, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow])
+SLOW = settings(SETTINGS, max_examples=max(1, EXAMPLES * 2 // 3))  # the costlier tests
 
 
 # --------------------------------------------------------------------------- helpers
@@ -210,7 +213,7 @@ def test_supcon(ps):
     agree(ours, ("libFAUDES SupCon+Trim", fa), ("TCT supcon", tct))
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@SLOW
 @given(st.data())
 def test_supcon_with_two_specs(data):
     """A list of specs means their conjunction (TCT: meet; libFAUDES: Product)."""
@@ -387,7 +390,7 @@ def test_minstate(A):
 
 
 # --------------------------------------------------------------------------- condat
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@SLOW
 @given(plant_and_spec(1, 2, max_states=4, spec_max_states=3))
 def test_condat(ps):
     """Disabled controllable events per supervisor state agree with TCT's condat."""
@@ -471,7 +474,7 @@ def test_language_equal_without_events():
 
 
 # --------------------------------------------------------------------------- supreduce
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@SLOW
 @given(plant_and_spec(1, 2, max_states=4, spec_max_states=3))
 def test_supreduce_controls_like_supcon(ps):
     """A reduced supervisor, met with the plant, gives the supcon behavior (as TCT's does).
