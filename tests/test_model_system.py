@@ -209,6 +209,14 @@ def test_spec_over_event_no_plant_has(team):
         "event 'start_mision' (did you mean 'start_mission'?)")
 
 
+def test_unknown_event_in_replicated_spec_is_reported_once(team):
+    edit(team, "solo.yaml", "[start_mission, detect_obstacle]", "[start_mision, detect_obstacle]")
+    edit(team, "solo.yaml", "event: start_mission", "event: start_mision")
+    assert errors(team, {"n_ugv": 3}) == (
+        "solo.yaml:3:10: event 'start_mision': instance 'ugv1' (model 'UGV') has no event "
+        "'start_mision' (did you mean 'start_mission'?)")
+
+
 def test_unknown_policy_id(team):
     edit(team, "together.yaml", "[POL1]", "[POL7]")
     assert errors(team) == "together.yaml:3:12: unknown policy id 'POL7' (did you mean 'POL1'?)"
@@ -237,6 +245,11 @@ def test_count_with_unknown_parameter_reports_once(team):
 def test_count_must_be_a_non_negative_integer(team):
     assert errors(team, {"n_ugv": -1}) == (
         "team.yaml:7:46: count 'n_ugv' = -1 is not a non-negative integer")
+
+
+def test_count_has_a_limit(team):
+    assert errors(team, {"n_ugv": 10**9}) == (
+        "team.yaml:7:46: count 'n_ugv' = 1000000000 is more than 10000 instances")
 
 
 def test_unknown_parameter_override(team):

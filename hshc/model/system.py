@@ -34,6 +34,9 @@ __all__ = ["System", "Spec", "load_system", "build_system"]
 
 Scalar = bool | int | float
 
+#: Largest ``count`` of one instance declaration.
+MAX_COUNT = 10_000
+
 
 @dataclass(frozen=True)
 class Spec:
@@ -204,6 +207,10 @@ class _Builder:
         if isinstance(value, bool) or not float(value).is_integer() or value < 0:
             self.out.add(self.pos.value(where), f"count {count!r} = {value!r} is not a "
                          "non-negative integer")
+            return None
+        if value > MAX_COUNT:
+            self.out.add(self.pos.value(where), f"count {count!r} = {value!r} is more than "
+                         f"{MAX_COUNT} instances")
             return None
         return int(value)
 
@@ -419,7 +426,6 @@ class _Builder:
     def team_events(self, j: int, ref: str, local: str, insts: list[str],
                     spec: SpecificationModel, sfile: Collector) -> list[str]:
         found: list[str] = []
-        reported: set[str] = set()
         for inst in insts:
             mapping = self.event_map.get(inst)
             if mapping is None:
@@ -429,8 +435,9 @@ class _Builder:
                 continue
             model = next(i.model for i in self.instances if i.name == inst)
             assert model is not None
-            if model.name not in reported:
-                reported.add(model.name)
+            once = (str(spec.path), j, str(model.path))  # once per spec event and model
+            if once not in self.reported:
+                self.reported.add(once)
                 sfile.add(spec.positions.value(("events", j)), f"event {ref!r}: instance "
                           f"{inst!r} (model {model.name!r}) has no event {local!r}"
                           f"{did_you_mean(local, mapping)}")
