@@ -188,6 +188,18 @@ def test_validate_folder_with_broken_file(monkeypatch):
         assert re.match(r"^[^:\s]+:\d+:\d+: \S", line), line
 
 
+@pytest.mark.xfail(strict=True, reason=(
+    "BUG: a folder named like a model file ('notes.yaml/') is reported as "
+    "'notes.yaml: ok': hshc/cli.py validate collects p.rglob('*') by suffix without "
+    "checking is_file()"))
+def test_validate_ignores_folders_named_like_yaml(tmp_path):
+    (tmp_path / "notes.yaml").mkdir()
+    shutil.copy(DATA / "broken" / "good.yaml", tmp_path / "good.yaml")
+    r = run("validate", tmp_path)
+    assert r.exit_code == 0, r.output
+    assert r.stdout == f"{tmp_path / 'good.yaml'}: ok\n"
+
+
 def test_validate_missing_path(tmp_path):
     missing = tmp_path / "nope.yaml"
     r = fails("validate", missing)
@@ -514,6 +526,23 @@ def test_quick_form_outputs_reload_language_equal(tmp_path, quick_inputs):
     report = (out / "report.txt").read_text(encoding="utf-8")
     assert "SUPER = Supcon(PLANT,BUF)  (6,8)" in report
     assert "    (i,i,f) : a1" in report
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "BUG: an empty supervisor's .yaml ('states: []') does not re-load ('no initial state: "
+    "mark one state with initial: true') although its .gen and .ads do: "
+    "hshc/export/yamlfmt.py write_yaml writes an empty state list that the model layer "
+    "(hshc/model/checks.py, initial-state rule) rejects"))
+def test_quick_form_empty_supervisor_reloads(tmp_path, quick_inputs):
+    never = tmp_path / "never.gen"  # no marked state: no nonblocking supervisor exists
+    never.write_text(write_gen(Automaton.from_lists("Never", ["0"], ["a1"], [], "0", [],
+                                                    ["a1"])), encoding="utf-8")
+    out = tmp_path / "o"
+    r = run("synth", "--plant", quick_inputs["A"], "--spec", never, "--out", out)
+    assert r.exit_code == 0, r.output
+    g = read_gen(out / "SUPER.gen")
+    assert g.is_empty and read_ads(out / "SUPER.ads").is_empty
+    assert language_equal(load_automaton(out / "SUPER.yaml"), g)
 
 
 def test_quick_form_is_deterministic(tmp_path, quick_inputs):

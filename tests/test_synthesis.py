@@ -265,6 +265,21 @@ def test_spec_without_shared_events_names_the_spec():
         modular("t", [M1], [SpecInput("H_Stray", stray)])
 
 
+@pytest.mark.xfail(strict=True, reason=(
+    "BUG: specs 'H_A' and 'A' both get supervisor 'S_A'; output_files silently keeps one "
+    "set of S_A.* files while synthesis.json lists two supervisors: "
+    "hshc/synthesis/workflow.py modular does not reject clashing supervisor names"))
+def test_clashing_supervisor_names_do_not_lose_a_supervisor():
+    specs = [SpecInput("H_A", buf()), SpecInput("A", alt())]
+    try:
+        r = modular("t", [M1, M2], specs)
+    except ValueError as e:  # rejecting the clash is a fix too
+        assert "S_A" in str(e)
+        return
+    yamls = [f for f in output_files(r) if f.endswith(".yaml")]
+    assert len(yamls) == 2, yamls
+
+
 def test_load_automaton_file_errors(tmp_path):
     with pytest.raises(InputError, match="no such file"):
         load_automaton_file(tmp_path / "nope.gen")
