@@ -195,6 +195,13 @@ def test_wrong_type(bad):
         load_model(bad(edit(UAV, "controllable: true", "controllable: yes")))
 
 
+def test_empty_value_is_reported_at_its_key(bad):
+    with pytest.raises(ModelError, match=r"bad\.yaml:6:1: states: expected a list, got nothing "
+                       r"\(null\)"):
+        load_model(bad(UAV.replace("states:\n  - {name: ground, initial: true, marked: true}\n"
+                                   "  - {name: air}\n", "states:\n")))
+
+
 def test_missing_required_key(bad):
     with pytest.raises(ModelError, match=r"bad\.yaml:11:5: transitions\[1\]: missing required "
                        r"key 'to'"):
