@@ -465,3 +465,61 @@ def test_libfaudes_agrees_n2():
         faudes.SupCon(fG, fH, fS)
         S = supervisors()[sp.name]
         assert (fS.Size(), fS.TransRelSize()) == (S.n_states, S.n_transitions), sp.name
+
+
+def test_tct_agrees_n2(tmp_path, monkeypatch):
+    """TCT (pitct) derives controllability from the parity of the event code, as the
+    authors' tool did: alpha_k -> k, beta_k of ugv i -> 100 i + k.  Same verdicts, sizes,
+    nonconflict and modular = centralized (isomorphic after minstate)."""
+    pitct = pytest.importorskip("pitct")
+    monkeypatch.chdir(tmp_path)
+    pitct.init("tct", overwrite=True)
+    s = team()
+    labels = {
+        inst: {e.name: int(e.label[1:]) for e in s.models[inst].doc.events}
+        for inst in s.instances
+    }
+
+    def code(ev):
+        inst, name = ev.split(".")
+        return labels[inst][name] + (0 if inst == "uav" else 100 * int(inst[3:]))
+
+    def create(name, A):
+        order = [A.initial] + [i for i in range(A.n_states) if i != A.initial]  # TCT: init 0
+        num = {A.state_names[q]: j for j, q in enumerate(order)}
+        tr = [(num[a], code(e), num[b]) for a, e, b in A.transitions()]
+        marked = [num[A.state_names[int(i)]] for i in np.flatnonzero(A.marked)]
+        pitct.create(name, A.n_states, tr, marked)
+        return name
+
+    for c in s.components:
+        ctrl = set(c.controllable_events)
+        assert all((code(e) % 2 == 1) == (e in ctrl) for e in c.events)  # TCT's parity rule
+        create(c.name.upper(), c)
+    plant = [c.name.upper() for c in s.components]
+    every = {code(e) for c in s.components for e in c.events}
+    full = []
+    for sp in s.specs:
+        H, k = sp.automaton, sp.name[2:]
+        loc = [c.name.upper() for c in local_plant(s, H)]
+        pitct.sync("G" + k, *(loc if len(loc) > 1 else loc * 2))
+        create("R" + k, H)
+        local = {code(e) for c in local_plant(s, H) for e in c.events}
+        pitct.selfloop("K" + k, "R" + k, sorted(local - {code(e) for e in H.events}))
+        assert pitct.is_controllable("G" + k, "K" + k) == (sp.name in DIRECT), sp.name
+        pitct.supcon("S" + k, "G" + k, "K" + k)
+        sup = supervisors()[sp.name]
+        assert (pitct.statenum("S" + k), pitct.transnum("S" + k)) == (
+            sup.n_states, sup.n_transitions), sp.name
+        pitct.selfloop("F" + k, "S" + k, sorted(every - local))
+        pitct.selfloop("A" + k, "R" + k, sorted(every - {code(e) for e in H.events}))
+        full.append(k)
+    pitct.sync("PLANT", *plant)
+    pitct.meet("MOD", "PLANT", *["F" + k for k in full])
+    assert pitct.is_nonblocking("MOD")
+    pitct.meet("KALL", *["A" + k for k in full])
+    pitct.supcon("SC", "PLANT", "KALL")
+    assert (pitct.statenum("SC"), pitct.transnum("SC")) == (678, 5482)
+    pitct.minstate("SCM", "SC")
+    pitct.minstate("MODM", "MOD")
+    assert pitct.isomorph("SCM", "MODM")
