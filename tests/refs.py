@@ -60,8 +60,8 @@ def to_faudes(A: Automaton) -> Any:
         assert k == i + 1, "libFAUDES numbers fresh states 1..n"
     if not A.is_empty:
         g.SetInitState(A.initial + 1)
-    for i in np.flatnonzero(A.marked):
-        g.SetMarkedState(int(i) + 1)
+    for x in np.flatnonzero(A.marked):
+        g.SetMarkedState(int(x) + 1)
     ev = [g.EventIndex(e) for e in A.events]
     for a, e, b in zip(A.src, A.evt, A.dst, strict=True):
         g.SetTransition(int(a) + 1, ev[int(e)], int(b) + 1)
@@ -170,12 +170,12 @@ class TctWorkspace:
         n = pitct.statenum(name)
         used = {int(e) for _, e, _ in pitct.trans(name, convert=False)}
         evs = list(dict.fromkeys([*events, *(self.name_of.get(k, str(k)) for k in sorted(used))]))
-        num = {e: self.number.get(e) for e in evs}
-        ctrl = [num[e] % 2 == 1 if num[e] is not None else int(e) % 2 == 1 for e in evs]
+        num = {e: self.number[e] if e in self.number else int(e) for e in evs}
+        ctrl = [num[e] % 2 == 1 for e in evs]
         nm = result_name or name
         if n == 0:
             return Automaton.empty(nm, evs, ctrl)
-        eidx = {(self.number[e] if e in self.number else int(e)): j for j, e in enumerate(evs)}
+        eidx = {num[e]: j for j, e in enumerate(evs)}
         tr = [(int(a), int(e), int(b)) for a, e, b in pitct.trans(name, convert=False)]
         marked = np.zeros(n, dtype=bool)
         for x in pitct.marker(name, convert=False):

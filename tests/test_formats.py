@@ -75,8 +75,8 @@ def same_up_to_numbering(A: Automaton, B: Automaton) -> None:
         assert B.state_names is not None
         assert sorted(B.transitions()) == sorted(A.transitions())
         assert B.state_name(B.initial) == A.state_name(A.initial)
-        assert {B.state_name(i) for i in np.flatnonzero(B.marked)} == {
-            A.state_name(i) for i in np.flatnonzero(A.marked)}
+        assert {B.state_name(int(i)) for i in np.flatnonzero(B.marked)} == {
+            A.state_name(int(i)) for i in np.flatnonzero(A.marked)}
 
 
 # =========================================================================== .gen

@@ -392,7 +392,7 @@ def read_ads(path_or_text: str | os.PathLike[str]) -> Automaton:
     obs = np.array([k not in p.unobs for k in numbers], dtype=bool)
     name = p.hshc_name if p.hshc_name is not None else (p.name or "DES")
     if p.size == 0:
-        return Automaton.empty(name, names, ctrl, obs)
+        return Automaton.empty(name, names, ctrl.tolist(), obs.tolist())
     marked = np.zeros(p.size, dtype=bool)
     marked[p.marked] = True
     if p.all_marked:
