@@ -523,3 +523,13 @@ def test_tct_agrees_n2(tmp_path, monkeypatch):
     pitct.minstate("SCM", "SC")
     pitct.minstate("MODM", "MOD")
     assert pitct.isomorph("SCM", "MODM")
+
+
+def test_return_home_in_flight_but_not_while_avoiding():
+    modular = sync(*team().components, *supervisors().values())
+    fly = ["uav.arm", "uav.receive_mission", "uav.take_off", "uav.start_mission"]
+    assert in_language(modular, [*fly, "uav.return_home"])
+    assert in_language(modular, [*fly, "uav.detect_obstacle", "uav.keep_avoiding"])
+    assert not in_language(modular, [*fly, "uav.detect_obstacle", "uav.return_home"])
+    assert in_language(modular, [*fly, "uav.detect_obstacle", "uav.detect_free",
+                                 "uav.return_home"])
