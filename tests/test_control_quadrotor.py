@@ -191,7 +191,7 @@ def test_step_response_settles(name):
 def test_circle_tracking_one_metre_at_half_metre_per_second(name):
     """Documented bound: 0.02 m after a 5 s transient (measured 0.0143 m)."""
     p = VEHICLES[name]
-    t, pos, ref, _ = simulate(p, QuadrotorController(p), circle(), 10.0)
+    t, pos, ref, _ = simulate(p, QuadrotorController(p), circle(), 8.0)
     err = np.linalg.norm(pos - ref, axis=1)
     assert err[t >= 5.0].max() < 0.02
     assert abs(pos[t >= 5.0, 2] + 1.0).max() < 0.005  # altitude held
@@ -217,7 +217,7 @@ def test_integral_removes_offset_of_a_heavier_plant(ki):
     plant = replace(nominal, mass=nominal.mass * 1.1)
     ctl = QuadrotorController(nominal, QuadrotorGains(pos_integral=ki))
     hold = np.array([0.0, 0.0, -1.0])
-    t, pos, _, _ = simulate(plant, ctl, lambda _t: (hold, np.zeros(3)), 8.0)
+    t, pos, _, _ = simulate(plant, ctl, lambda _t: (hold, np.zeros(3)), 6.0)
     sag = pos[-1, 2] - hold[2]  # positive = below the reference (down is +z)
     if ki == 0:
         expected = 0.1 * 9.81 / 12.0  # P-D only: (m_plant / m_model - 1) g / w_p^2

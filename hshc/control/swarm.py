@@ -110,6 +110,12 @@ class SwarmController:
     force_cap : float
         Clip of ``|phi'|`` and ``|psi'|`` per pair (m/s); keeps sums finite.
 
+    Attributes
+    ----------
+    velocity : numpy.ndarray or None
+        VP velocity ``d'`` (N, dim) actually applied in the last :meth:`step` (after
+        saturation and step limiting): the ``vel_ref`` for the robot trackers.
+
     Notes
     -----
     Step limiting: with ``g_ij`` the margin of pair ``(i, j)`` to the limit it could
@@ -140,6 +146,7 @@ class SwarmController:
     force_cap: float = 5.0
     integral: np.ndarray | None = None
     prev_error: np.ndarray | None = None
+    velocity: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         if self.comm_range < self.formation.d_max:
@@ -159,6 +166,7 @@ class SwarmController:
         """Forget the PID integral and the previous error."""
         self.integral = None
         self.prev_error = None
+        self.velocity = None
 
     def tracking_input(
         self,
@@ -259,7 +267,9 @@ class SwarmController:
             # A VP already inside an obstacle is not held back (it has to get out).
             room = np.where(rho > 0, self.step_fraction * rho, np.inf).min(axis=1)
             allowed = np.minimum(allowed, room)
-        return vps + _limit(vel * dt, allowed)
+        step = _limit(vel * dt, allowed)
+        self.velocity = step / dt
+        return vps + step
 
 
 def _obstacle_array(obstacles: np.ndarray, dim: int) -> np.ndarray:
