@@ -50,16 +50,53 @@ def _user_errors() -> Iterator[None]:
     from hshc.des import DESError
     from hshc.export import DotRenderError
     from hshc.model import ModelError
+    from hshc.synthesis import SynthesisError
     from hshc.synthesis.io import InputError
 
     try:
         yield
-    except (ModelError, DESError, InputError, DotRenderError, _Fail) as e:
+    except (ModelError, DESError, InputError, DotRenderError, SynthesisError, _Fail) as e:
         _err(str(e))
         raise typer.Exit(EXIT_INPUT) from None
     except MemoryError as e:
         _err(f"out of memory: {e}")
         raise typer.Exit(EXIT_INPUT) from None
+    except OSError as e:
+        where = e.filename if e.filename is not None else "output"
+        _err(f"{where}: {e.strerror or e}")
+        raise typer.Exit(EXIT_INPUT) from None
+
+
+def _check_writable(path: Path, *, folder: bool) -> None:
+    """Fail before any work is written if ``path`` cannot be the output it should be."""
+    if folder and path.exists() and not path.is_dir():
+        raise _Fail(f"{path}: exists and is not a folder")
+    if not folder and path.is_dir():
+        raise _Fail(f"{path}: is a folder, expected a file name")
+    for parent in path.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise _Fail(f"{parent}: exists and is not a folder")
+            break
+
+
+def _render_atomic(text: str, fmt: str, out: Path) -> None:
+    """Render DOT ``text`` with Graphviz into ``out`` via a temporary file."""
+    import os
+    import tempfile
+
+    from hshc.export import render
+
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.name}.", suffix=f".{fmt}")
+    os.close(fd)
+    try:
+        render(text, fmt, tmp)
+        from hshc.synthesis.io import publish
+
+        publish(Path(tmp), out)
+    finally:
+        Path(tmp).unlink(missing_ok=True)
 
 
 def _version(value: bool) -> None:
@@ -83,6 +120,7 @@ def validate(
 ) -> None:
     """Check model files; one summary line per file, every problem as path:line:column.
 
+    \b
     Example: hshc validate models/ specs/
     """
     from hshc.model import validate_path
@@ -94,8 +132,8 @@ def validate(
             _err(f"{p}: no such file or folder")
             bad += 1
             continue
-        files = sorted(x for x in p.rglob("*") if x.suffix in (".yaml", ".yml")) \
-            if p.is_dir() else [p]
+        files = sorted(x for x in p.rglob("*") if x.suffix in (".yaml", ".yml")
+                       and x.is_file()) if p.is_dir() else [p]
         for f in files:
             diags = validate_path(f)
             if diags:
@@ -155,7 +193,8 @@ def synth(
 ) -> None:
     """Synthesize supervisors and write report.txt, synthesis.json and each supervisor.
 
-    Team form: hshc synth models/field_team.yaml --out out/ [--mode modular|monolithic]
+    \b
+    Team form:  hshc synth models/field_team.yaml --out out/ [--mode modular|monolithic]
     Quick form: hshc synth --plant A.gen --plant B.gen --spec C.gen --json out.json --out DIR
 
     Outputs (in DIR): report.txt (TCT-style log, control data, verdicts),
@@ -164,8 +203,12 @@ def synth(
     """
     from hshc.des import DEFAULT_MAX_STATES
 
-    limit = max_states or DEFAULT_MAX_STATES
+    limit = DEFAULT_MAX_STATES if max_states is None else max_states
     with _user_errors():
+        if limit < 1:
+            raise _Fail(f"--max-states {limit}: must be at least 1")
+        for target in (out, *([json_path] if json_path else [])):
+            _check_writable(target, folder=target is out)
         if mode is not None and mode not in ("modular", "monolithic"):
             raise _Fail(f"--mode {mode!r}: expected 'modular' or 'monolithic'")
         if system is not None and (plant or spec):
@@ -192,9 +235,9 @@ def synth(
                      "(install it, e.g. apt-get install graphviz)")
             else:
                 files.update(_svgs(files))
+        written = write_files(out, files)
         if json_path is not None:
             write_files(json_path.parent, {json_path.name: dumps(doc)})
-        written = write_files(out, files)
     typer.echo(f"wrote {len(written)} files to {out}")
 
 
@@ -295,10 +338,12 @@ def diagram(
     """Draw an automaton: initial arrow, marked states double-circled, uncontrollable
     transitions dashed; with --plant, the supervisor's disabled events in red.
 
+    \b
     Example: hshc diagram out/S_A1.yaml --out s_a1.svg --format svg --plant models/uav.yaml
+
     SVG and PNG are rendered by Graphviz's `dot` program (apt-get install graphviz).
     """
-    from hshc.export import render, to_dot
+    from hshc.export import to_dot
     from hshc.synthesis import load_automaton_file, write_files
 
     with _user_errors():
@@ -312,10 +357,11 @@ def diagram(
             G = [load_automaton_file(p) for p in plant]
             disabled = {k: set(v) for k, v in condat(G, A).items()}
         text = to_dot(A, disabled=disabled)
+        _check_writable(out, folder=False)
         if fmt == "dot":
             write_files(out.parent, {out.name: text})
         else:
-            render(text, fmt, out)
+            _render_atomic(text, fmt, out)
     typer.echo(f"wrote {out}")
 
 
@@ -328,7 +374,10 @@ def schema(
     """Write the JSON Schema of every file kind (<kind>.schema.json) for editors.
 
     Put this first line in a model file to get completion and checking in editors that
-    use yaml-language-server:  # yaml-language-server: $schema=schemas/automaton.schema.json
+    use yaml-language-server:
+
+    \b
+      # yaml-language-server: $schema=schemas/automaton.schema.json
     """
     from hshc.model import json_schemas, schema_text
     from hshc.synthesis import write_files

@@ -141,11 +141,6 @@ def test_subcommand_help_has_example(cmd, example):
     assert example in " ".join(r.stdout.split())
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "BUG: click rewraps docstring paragraphs, so help examples are glued to the "
-    "previous sentence or split mid-command (synth: 'Team form' and 'Quick form' on one "
-    "line; diagram: example runs into 'SVG and PNG ...'; schema: the "
-    "'# yaml-language-server: $schema=...' line is broken in two and cannot be copied)"))
 @pytest.mark.parametrize(("cmd", "line_start"), [
     ("synth", "Quick form: hshc synth"),
     ("diagram", "SVG and PNG are rendered"),
@@ -188,10 +183,6 @@ def test_validate_folder_with_broken_file(monkeypatch):
         assert re.match(r"^[^:\s]+:\d+:\d+: \S", line), line
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "BUG: a folder named like a model file ('notes.yaml/') is reported as "
-    "'notes.yaml: ok': hshc/cli.py validate collects p.rglob('*') by suffix without "
-    "checking is_file()"))
 def test_validate_ignores_folders_named_like_yaml(tmp_path):
     (tmp_path / "notes.yaml").mkdir()
     shutil.copy(DATA / "broken" / "good.yaml", tmp_path / "good.yaml")
@@ -353,19 +344,12 @@ def test_synth_max_states_names_the_size_reached(tmp_path, monkeypatch):
     assert not out.exists()
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "BUG: '--max-states 0' is silently replaced by the default limit "
-    "(hshc/cli.py synth: 'limit = max_states or DEFAULT_MAX_STATES') and synthesis runs"))
 def test_synth_max_states_zero_is_not_unlimited(tmp_path, monkeypatch):
     monkeypatch.chdir(REPO)
     out = tmp_path / "o"
     fails("synth", FACTORY, "--max-states", "0", "--out", out, out=out)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "BUG: outputs are written with mode 0600 whatever the umask: "
-    "hshc/synthesis/io.py write_files creates them with tempfile.mkstemp (0600) and "
-    "os.replace keeps that mode"))
 def test_synth_files_respect_umask(tmp_path, monkeypatch):
     monkeypatch.chdir(REPO)
     old = os.umask(0o022)
@@ -456,10 +440,6 @@ def test_synth_nothing_to_do(tmp_path):
     assert r.stderr.startswith("nothing to synthesize")
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "BUG: an --out that is an existing file gives a FileExistsError traceback (exit 1), "
-    "and --json was already written before the failure: hshc/cli.py synth writes "
-    "json_path before out and _user_errors does not catch OSError"))
 def test_synth_out_is_a_file(tmp_path, monkeypatch):
     monkeypatch.chdir(REPO)
     blocker = tmp_path / "blocker"
@@ -649,10 +629,6 @@ def test_diagram_svg(tmp_path, supervisor_gen):
 
 
 @pytest.mark.skipif(not HAVE_DOT, reason="Graphviz 'dot' is not installed")
-@pytest.mark.xfail(strict=True, reason=(
-    "BUG: '--format svg' into a folder that does not exist yet fails ('dot -Tsvg failed "
-    "... Could not open'), while '--format dot' creates the folder: hshc/cli.py diagram "
-    "does not create out.parent before render()"))
 def test_diagram_svg_creates_the_folder(tmp_path, supervisor_gen):
     out = tmp_path / "new" / "s.svg"
     r = run("diagram", supervisor_gen, "--out", out, "--format", "svg")

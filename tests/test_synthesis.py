@@ -220,11 +220,6 @@ def test_monolithic_and_modular_agree_on_the_centralized_supervisor():
                           monolithic("t", [M1, M2, M3], specs).centralized)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "BUG: monolithic() reports nonconflicting=True when the supervisor is empty (no "
-    "nonblocking supervisor exists): hshc/synthesis/workflow.py monolithic uses "
-    "is_nonblocking(S), which is vacuously true for the empty automaton; modular() says "
-    "False for the same input"))
 def test_monolithic_empty_supervisor_is_not_nonconflicting():
     r = monolithic("c", [two_ways()], [SpecInput("H_AB", order("a", "b")),
                                        SpecInput("H_BA", order("b", "a"))])
@@ -255,20 +250,12 @@ def test_progress_is_reported():
                     "computing the centralized supervisor"]
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "BUG: a spec sharing no event with any component fails with the bare "
-    "'sync needs at least one automaton', naming neither the spec nor the cause: "
-    "hshc/synthesis/workflow.py _one_spec calls sync(*sub) on an empty local plant"))
 def test_spec_without_shared_events_names_the_spec():
     stray = Automaton.from_lists("Stray", ["0"], ["zz"], [("0", "zz", "0")], "0", ["0"], ["zz"])
     with pytest.raises(DESError, match="H_Stray"):
         modular("t", [M1], [SpecInput("H_Stray", stray)])
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "BUG: specs 'H_A' and 'A' both get supervisor 'S_A'; output_files silently keeps one "
-    "set of S_A.* files while synthesis.json lists two supervisors: "
-    "hshc/synthesis/workflow.py modular does not reject clashing supervisor names"))
 def test_clashing_supervisor_names_do_not_lose_a_supervisor():
     specs = [SpecInput("H_A", buf()), SpecInput("A", alt())]
     try:

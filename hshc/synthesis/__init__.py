@@ -10,6 +10,7 @@ from .report import output_files, quick_json, report_text, synthesis_json
 from .workflow import (
     SpecInput,
     SpecResult,
+    SynthesisError,
     SynthesisResult,
     modular,
     monolithic,
@@ -20,6 +21,7 @@ from .workflow import (
 __all__ = [
     "SpecInput",
     "SpecResult",
+    "SynthesisError",
     "SynthesisResult",
     "load_automaton_file",
     "modular",

@@ -12,7 +12,7 @@ import numpy as np
 from hshc.des import Automaton
 from hshc.export import read_ads, read_gen
 
-__all__ = ["load_automaton_file", "write_files", "adopt_attributes", "InputError"]
+__all__ = ["load_automaton_file", "write_files", "publish", "adopt_attributes", "InputError"]
 
 
 class InputError(ValueError):
@@ -77,11 +77,24 @@ def write_files(folder: str | Path, files: Mapping[str, str]) -> list[Path]:
         try:
             with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
                 f.write(files[rel])
-            os.replace(tmp, target)
+            publish(Path(tmp), target)
         except BaseException:
             Path(tmp).unlink(missing_ok=True)
             raise
         written.append(target)
     return written
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def publish(tmp: Path, target: Path) -> None:
+    """Give ``tmp`` the permissions a new file gets under the umask, then move it to
+    ``target`` atomically (``mkstemp`` creates files with mode 0600)."""
+    os.chmod(tmp, 0o666 & ~_umask())
+    os.replace(tmp, target)
 
 

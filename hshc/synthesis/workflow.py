@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 
 from hshc.des import (
     DEFAULT_MAX_STATES,
+    AlphabetError,
     Automaton,
     Counterexample,
     condat,
@@ -31,6 +32,7 @@ from hshc.des.control import SUPREDUCE_MAX_STATES
 __all__ = [
     "SpecInput",
     "SpecResult",
+    "SynthesisError",
     "SynthesisResult",
     "modular",
     "monolithic",
@@ -39,6 +41,10 @@ __all__ = [
 ]
 
 Progress = Callable[[str], None]
+
+
+class SynthesisError(ValueError):
+    """The inputs of a synthesis run do not fit together (the message says how)."""
 
 
 @dataclass(frozen=True)
@@ -133,6 +139,11 @@ def _one_spec(
 ) -> SpecResult:
     K = s.automaton.renamed(spec_name(s.name))
     sub = local_plant(components, K)
+    if not sub:
+        raise AlphabetError(
+            f"specification {s.name!r} shares no event with any plant component "
+            f"(its events: {', '.join(K.events) or 'none'})"
+        )
     gname = "G_SUB_" + spec_name(s.name)[2:]
     G = sync(*sub, name=gname, max_states=max_states)
     log.append(f"{K.name} = Create({s.name})  {_size(K)}")
@@ -170,6 +181,19 @@ def _one_spec(
     )
 
 
+def _check_names(specs: Sequence[SpecInput]) -> None:
+    """Two specs must not share a supervisor name: their output files would collide."""
+    owner: dict[str, str] = {}
+    for s in specs:
+        sup = supervisor_name(s.name)
+        if sup in owner:
+            if owner[sup] == s.name:
+                raise SynthesisError(f"two specifications are named {s.name!r}")
+            raise SynthesisError(f"specifications {owner[sup]!r} and {s.name!r} both give "
+                                 f"supervisor {sup!r}; rename one")
+        owner[sup] = s.name
+
+
 def _plant_lines(components: Sequence[Automaton], log: list[str], max_states: int):
     for c in components:
         log.append(f"{_upper(c.name)} = Create({c.name})  {_size(c)}")
@@ -202,6 +226,7 @@ def modular(
     progress : callable, optional
         Called with a short message before each step.
     """
+    _check_names(specs)
     log: list[str] = []
     progress("composing the plant")
     plant = _plant_lines(components, log, max_states)
@@ -212,7 +237,7 @@ def modular(
     sups = [r.supervisor for r in results]
     progress("checking nonconflict")
     loop = sync(*components, *sups, name="MODULAR", max_states=max_states, state_names=False)
-    nonconf = is_nonblocking(loop)
+    nonconf = not loop.is_empty and is_nonblocking(loop)
     log.append(f"{'true' if nonconf else 'false'} = Nonconflict(PLANT,"
                f"{','.join(r.s_name for r in results)})")
     progress("computing the centralized supervisor")
@@ -239,6 +264,7 @@ def monolithic(
     name: str = "SUPER",
 ) -> SynthesisResult:
     """One supervisor for the whole plant under the conjunction of all specifications."""
+    _check_names(specs)
     log: list[str] = []
     progress("composing the plant")
     plant = _plant_lines(components, log, max_states)
@@ -263,6 +289,7 @@ def monolithic(
     log.append(f"{name}DAT = Condat(PLANT,{name})  Controllable.")
     return SynthesisResult(
         system=system, mode="monolithic", components=list(components), specs=results,
-        plant_size=(plant.n_states, plant.n_transitions), nonconflicting=is_nonblocking(S),
+        plant_size=(plant.n_states, plant.n_transitions),
+        nonconflicting=not S.is_empty and is_nonblocking(S),
         modular_equals_centralized=None, centralized=S, log=log,
     )
