@@ -1,0 +1,396 @@
+"""Comparing two synthesized versions of a team by behaviour, not by text.
+
+A :class:`Version` is a loaded system with its synthesis result and its supervised
+system (the plant components synchronized with every supervisor).  :func:`compare`
+matches specifications by name and reports, for the whole team and for every spec:
+sizes before and after, verdict changes, and the language difference as witness strings
+(:func:`hshc.review.witness.new_strings`) both ways.  Edits that keep the languages --
+renamed states, reordered transitions, reformatted YAML -- report no behaviour change.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+from hshc.des import DEFAULT_MAX_STATES, Automaton, is_nonblocking, language_equal, sync
+from hshc.model import System
+from hshc.synthesis import SpecInput, SpecResult, SynthesisResult, modular, monolithic
+
+from .witness import new_strings
+
+__all__ = [
+    "Version",
+    "synthesize",
+    "Difference",
+    "difference",
+    "VerdictChange",
+    "SpecSide",
+    "SpecReview",
+    "Review",
+    "compare",
+    "SPEC_VERDICTS",
+    "SYSTEM_VERDICTS",
+]
+
+Witness = tuple[str, ...]
+
+#: Per-spec verdicts, in display order: (key, label, a change true -> false regresses).
+SPEC_VERDICTS: tuple[tuple[str, str, bool], ...] = (
+    ("controllable", "controllable", False),
+    ("nonblocking", "nonblocking", False),
+    ("supervisor_nonblocking", "supervisor nonblocking", True),
+    ("supervisor_nonempty", "supervisor non-empty", True),
+)
+
+#: Team verdicts, in display order: (key, label, a change true -> false regresses).
+SYSTEM_VERDICTS: tuple[tuple[str, str, bool], ...] = (
+    ("nonconflicting", "nonconflicting", True),
+    ("modular_equals_centralized", "modular = centralized", True),
+    ("nonempty", "supervised system non-empty", True),
+)
+
+
+@dataclass(frozen=True)
+class Version:
+    """One synthesized version of a team.
+
+    Attributes
+    ----------
+    label : str
+        Where it comes from, as the user wrote it (``origin/main``).
+    source : str
+        The system file, as shown in reports (``origin/main:models/field_team.yaml``).
+    system : System
+    result : SynthesisResult
+    supervised : Automaton
+        ``sync(*components, *supervisors)``: the behaviour of the controlled team.
+    """
+
+    label: str
+    source: str
+    system: System
+    result: SynthesisResult
+    supervised: Automaton
+
+
+def synthesize(
+    system: System, label: str, source: str, *, max_states: int = DEFAULT_MAX_STATES
+) -> Version:
+    """Run the system's synthesis mode and build its supervised system.
+
+    Parameters
+    ----------
+    system : System
+        From :func:`hshc.model.load_system`.
+    label, source : str
+        Names for reports (see :class:`Version`).
+    max_states : int
+        Limit for every product.
+
+    Returns
+    -------
+    Version
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from hshc.model import load_system
+    >>> root = Path(__file__).resolve().parents[2]
+    >>> v = synthesize(load_system(root / "models/factory/factory.yaml"), "HEAD", "factory")
+    >>> v.result.nonconflicting, v.supervised.n_states
+    (True, 8)
+    """
+    specs = [SpecInput(s.name, s.automaton, tuple(s.policies)) for s in system.specs]
+    run = monolithic if system.mode == "monolithic" else modular
+    res = run(system.name, system.components, specs, max_states=max_states)
+    sup = sync(*res.components, *res.supervisors, name="supervised", max_states=max_states,
+               state_names=False)
+    return Version(label, source, system, res, sup)
+
+
+@dataclass(frozen=True)
+class Difference:
+    """The language difference between a base and a head automaton.
+
+    Attributes
+    ----------
+    changed : bool
+        Whether the closed or the marked languages differ.
+    allowed, forbidden : list of tuple of str
+        Shortest strings the head allows and the base forbids (``allowed``) and the
+        reverse (``forbidden``): where one first goes beyond the other.
+    completes, no_longer_completes : list of tuple of str
+        Shortest strings both allow that only the head (``completes``) or only the base
+        (``no_longer_completes``) marks.
+    """
+
+    changed: bool
+    allowed: list[Witness] = field(default_factory=list)
+    forbidden: list[Witness] = field(default_factory=list)
+    completes: list[Witness] = field(default_factory=list)
+    no_longer_completes: list[Witness] = field(default_factory=list)
+
+
+def difference(base: Automaton, head: Automaton, k: int = 5) -> Difference:
+    """Compare ``L`` and ``Lm`` of ``base`` and ``head``, with up to ``k`` witnesses each way.
+
+    Examples
+    --------
+    >>> old = Automaton.from_lists("old", ["0", "1"], ["a", "b"], [("0", "a", "1")],
+    ...     "0", ["1"], ["a"])
+    >>> new = Automaton.from_lists("new", ["0", "1"], ["a", "b"],
+    ...     [("0", "a", "1"), ("1", "b", "1")], "0", ["1"], ["a"])
+    >>> d = difference(old, new)
+    >>> d.changed, d.allowed, d.forbidden
+    (True, [('a', 'b')], [])
+    >>> difference(new, new.renamed("copy")).changed
+    False
+    """
+    if language_equal(base, head):
+        return Difference(False)
+    return Difference(
+        True,
+        allowed=new_strings(head, base, k),
+        forbidden=new_strings(base, head, k),
+        completes=new_strings(head, base, k, marked=True),
+        no_longer_completes=new_strings(base, head, k, marked=True),
+    )
+
+
+@dataclass(frozen=True)
+class VerdictChange:
+    """One verdict that differs between base and head (``None``: not applicable)."""
+
+    label: str
+    before: bool | None
+    after: bool | None
+    regresses: bool
+
+    @property
+    def is_regression(self) -> bool:
+        """A regression verdict that was true (or absent) and is now false."""
+        return self.regresses and self.after is False and self.before is not False
+
+
+@dataclass(frozen=True)
+class SpecSide:
+    """One spec in one version.
+
+    Attributes
+    ----------
+    policies : tuple of str
+    plant : tuple of str
+        Names of the components in its local plant.
+    spec : Automaton
+        The bound specification (K).
+    supervisor : Automaton or None
+        Its modular supervisor (None in monolithic mode).
+    used : str
+        ``direct`` (K itself) or ``supcon``; ``monolithic`` in monolithic mode.
+    loop : Automaton
+        The supervisor with its local plant (monolithic: K with the whole plant).
+    verdicts : dict of str to bool
+        Keys of :data:`SPEC_VERDICTS`.
+    """
+
+    policies: tuple[str, ...]
+    plant: tuple[str, ...]
+    spec: Automaton
+    supervisor: Automaton | None
+    used: str
+    loop: Automaton
+    verdicts: dict[str, bool]
+
+
+@dataclass(frozen=True)
+class SpecReview:
+    """How one spec changed.
+
+    Attributes
+    ----------
+    name : str
+    status : str
+        ``added``, ``removed``, ``changed`` or ``unchanged``.
+    base, head : SpecSide or None
+        None where the spec does not exist.
+    spec_changed : bool
+        Whether the spec's alphabet or languages changed.
+    behaviour : Difference
+        Of the spec's closed loop; a missing spec counts as its local plant unrestricted.
+    verdicts : list of VerdictChange
+    """
+
+    name: str
+    status: str
+    base: SpecSide | None
+    head: SpecSide | None
+    spec_changed: bool
+    behaviour: Difference
+    verdicts: list[VerdictChange]
+
+    @property
+    def policies(self) -> tuple[str, ...]:
+        """Policy ids of either version, sorted."""
+        ids = set(self.base.policies if self.base else ()) | set(
+            self.head.policies if self.head else ())
+        return tuple(sorted(ids))
+
+
+@dataclass(frozen=True)
+class Review:
+    """Everything a reviewer needs about a spec change.
+
+    Attributes
+    ----------
+    base, head : Version
+    specs : list of SpecReview
+        Every spec of either version, sorted by name.
+    behaviour : Difference
+        Of the supervised systems.
+    verdicts : list of VerdictChange
+        Team verdicts that changed.
+    k : int
+        Most witnesses listed per direction.
+    """
+
+    base: Version
+    head: Version
+    specs: list[SpecReview]
+    behaviour: Difference
+    verdicts: list[VerdictChange]
+    k: int
+
+    @property
+    def changed_specs(self) -> list[SpecReview]:
+        """The specs that are not ``unchanged``."""
+        return [s for s in self.specs if s.status != "unchanged"]
+
+    @property
+    def regressions(self) -> list[str]:
+        """One sentence per verdict that regressed, team first."""
+        out = [f"{v.label}: {_word(v.before)} -> {_word(v.after)}"
+               for v in self.verdicts if v.is_regression]
+        out += [f"{s.name}: {v.label}: {_word(v.before)} -> {_word(v.after)}"
+                for s in self.specs for v in s.verdicts if v.is_regression]
+        return out
+
+    @property
+    def exit_code(self) -> int:
+        """1 when a verdict regressed, else 0 (for CI)."""
+        return 1 if self.regressions else 0
+
+
+def _word(v: bool | None) -> str:
+    return {True: "yes", False: "no", None: "n/a"}[v]
+
+
+def _local(components: Sequence[Automaton], names: Sequence[str]) -> list[Automaton]:
+    keep = set(names)
+    return [c for c in components if c.name in keep]
+
+
+def _side(r: SpecResult, v: Version, max_states: int) -> SpecSide:
+    modular_mode = v.result.mode == "modular"
+    plant = _local(v.result.components, r.local_plant) or list(v.result.components)
+    sup = r.supervisor if modular_mode else None
+    loop = sync(*plant, sup if sup is not None else r.spec, name=f"loop_{r.name}",
+                max_states=max_states, state_names=False)
+    verdicts = {"controllable": r.controllable_as_given, "nonblocking": r.nonblocking_as_given}
+    if sup is not None:
+        verdicts["supervisor_nonblocking"] = is_nonblocking(loop)
+        verdicts["supervisor_nonempty"] = not sup.is_empty
+    used = r.used if modular_mode else "monolithic"
+    return SpecSide(tuple(r.policies), tuple(c.name for c in plant), r.spec, sup, used, loop,
+                    verdicts)
+
+
+def _unrestricted(side: SpecSide, v: Version, max_states: int) -> Automaton:
+    """The local plant of ``side`` alone: the behaviour with the spec absent."""
+    names = {c.name for c in v.result.components if c.event_set & side.spec.event_set}
+    plant = _local(v.result.components, sorted(names)) or list(v.result.components)
+    return sync(*plant, name="plant", max_states=max_states, state_names=False)
+
+
+def _verdict_changes(table: Sequence[tuple[str, str, bool]], before: dict[str, bool | None],
+                     after: dict[str, bool | None]) -> list[VerdictChange]:
+    return [VerdictChange(label, before.get(key), after.get(key), reg)
+            for key, label, reg in table if before.get(key) != after.get(key)]
+
+
+def _spec_review(name: str, b: SpecSide | None, h: SpecSide | None, base: Version,
+                 head: Version, k: int, max_states: int) -> SpecReview:
+    if b is None or h is None:
+        present = h if h is not None else b
+        assert present is not None
+        free = _unrestricted(present, head if h is not None else base, max_states)
+        loops = (free, present.loop) if h is not None else (present.loop, free)
+        return SpecReview(
+            name, "added" if h is not None else "removed", b, h, True,
+            difference(*loops, k),
+            _verdict_changes(SPEC_VERDICTS, b.verdicts if b else {},
+                             h.verdicts if h else {}),
+        )
+    spec_changed = (b.spec.event_set != h.spec.event_set
+                    or not language_equal(b.spec, h.spec))
+    behaviour = difference(b.loop, h.loop, k)
+    verdicts = _verdict_changes(SPEC_VERDICTS, b.verdicts, h.verdicts)  # type: ignore[arg-type]
+    same = not (spec_changed or behaviour.changed or verdicts or b.policies != h.policies
+                or b.used != h.used)
+    return SpecReview(name, "unchanged" if same else "changed", b, h, spec_changed,
+                      behaviour, verdicts)
+
+
+def _system_verdicts(v: Version) -> dict[str, bool | None]:
+    return {
+        "nonconflicting": v.result.nonconflicting,
+        "modular_equals_centralized": v.result.modular_equals_centralized,
+        "nonempty": not v.supervised.is_empty,
+    }
+
+
+def compare(base: Version, head: Version, k: int = 5, *,
+            max_states: int = DEFAULT_MAX_STATES) -> Review:
+    """Review the change from ``base`` to ``head``.
+
+    Parameters
+    ----------
+    base, head : Version
+        From :func:`synthesize`.
+    k : int
+        Most witness strings per direction and kind.
+    max_states : int
+        Limit for the per-spec closed loops.
+
+    Returns
+    -------
+    Review
+
+    Notes
+    -----
+    Languages are compared with a product breadth-first search over the union alphabet
+    (:func:`hshc.des.language_equal`); witnesses are shortlex-first strings of the
+    difference (:func:`hshc.review.witness.new_strings`).  Specs are matched by name.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from hshc.model import load_system
+    >>> root = Path(__file__).resolve().parents[2]
+    >>> f = root / "models/factory/factory.yaml"
+    >>> one = synthesize(load_system(f), "base", "factory")
+    >>> two = synthesize(load_system(f, {"n_m2": 2}), "head", "factory")
+    >>> r = compare(one, two, k=1)
+    >>> r.behaviour.allowed, r.exit_code
+    ([('m1.start', 'm1.finish', 'm2_2.start')], 0)
+    """
+    if k < 0:
+        raise ValueError(f"k must be >= 0, got {k}")
+    bs = {r.name: _side(r, base, max_states) for r in base.result.specs}
+    hs = {r.name: _side(r, head, max_states) for r in head.result.specs}
+    specs = [_spec_review(n, bs.get(n), hs.get(n), base, head, k, max_states)
+             for n in sorted(set(bs) | set(hs))]
+    return Review(
+        base, head, specs, difference(base.supervised, head.supervised, k),
+        _verdict_changes(SYSTEM_VERDICTS, _system_verdicts(base), _system_verdicts(head)), k,
+    )

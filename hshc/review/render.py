@@ -1,0 +1,317 @@
+"""A :class:`~hshc.review.compare.Review` as Markdown (for a pull-request comment) or text.
+
+Pure functions of the review: the same review gives byte-identical text (specs sorted by
+name, witnesses in shortlex order, no timestamps), so a CI job can update one comment in
+place.  Markdown starts with the marker :data:`COMMENT_MARKER` for that purpose.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from hshc.des import Automaton
+
+from .compare import (
+    SPEC_VERDICTS,
+    Difference,
+    Review,
+    SpecReview,
+    SpecSide,
+    VerdictChange,
+    Witness,
+)
+
+__all__ = ["COMMENT_MARKER", "render_markdown", "render_text", "render"]
+
+#: First line of every Markdown review: lets a CI job find and update its own comment.
+COMMENT_MARKER = "<!-- hshc-review -->"
+
+_KINDS = (
+    ("allowed", "Allowed now, forbidden before"),
+    ("forbidden", "Forbidden now, allowed before"),
+    ("completes", "Completes a task now (marked), not before"),
+    ("no_longer_completes", "No longer completes a task (marked)"),
+)
+
+
+def _yn(v: bool | None) -> str:
+    return {True: "yes", False: "no", None: "n/a"}[v]
+
+
+def _plural(n: int, word: str) -> str:
+    return f"{n} {word}" if n == 1 else f"{n} {word}s"
+
+
+def _size(a: Automaton | None) -> str:
+    if a is None:
+        return "-"
+    return f"{_plural(a.n_states, 'state')}, {_plural(a.n_transitions, 'transition')}"
+
+
+def _states(a: Automaton | None) -> str:
+    return "-" if a is None else str(a.n_states)
+
+
+def _string(w: Witness) -> str:
+    return " ".join(w) if w else "(empty string)"
+
+
+def _verdict(v: VerdictChange, arrow: str) -> str:
+    text = f"{v.label} {_yn(v.before)} {arrow} {_yn(v.after)}"
+    return text + (" (regression)" if v.is_regression else "")
+
+
+def _side_sup(s: SpecSide | None) -> Automaton | None:
+    return None if s is None else s.supervisor
+
+
+def _verdict_cells(s: SpecReview, arrow: str) -> list[str]:
+    """Verdict changes; for an added or removed spec, its verdicts that are false."""
+    if s.status in ("added", "removed"):
+        return [f"{v.label} no" + (" (regression)" if v.is_regression else "")
+                for v in s.verdicts if v.after is False or v.before is False]
+    return [_verdict(v, arrow) for v in s.verdicts]
+
+
+def _one_side(s: SpecReview) -> SpecSide | None:
+    """The side that exists, for an added or removed spec."""
+    return s.head if s.status == "added" else s.base if s.status == "removed" else None
+
+
+def _side_lines(s: SpecReview, arrow: str) -> list[str]:
+    """Spec, supervisor, policy and verdict lines of one spec section (no bullets)."""
+    b, h, one = s.base, s.head, _one_side(s)
+    if one is not None:
+        out = [f"spec: {_size(one.spec)}"]
+        if one.supervisor is not None:
+            out.append(f"supervisor: {_size(one.supervisor)} ({one.used})")
+        names = dict((k, lab) for k, lab, _ in SPEC_VERDICTS)
+        out.append("verdicts: " + ", ".join(f"{names[k]} {_yn(v)}"
+                                            for k, v in one.verdicts.items()))
+        return out
+    assert b is not None and h is not None
+    out = [f"spec: {_size(b.spec)} {arrow} {_size(h.spec)}, "
+           + ("language changed" if s.spec_changed else "same language")]
+    if b.supervisor is not None or h.supervisor is not None:
+        out.append(f"supervisor: {_size(b.supervisor)} ({b.used}) {arrow} "
+                   f"{_size(h.supervisor)} ({h.used})")
+    if b.policies != h.policies:
+        out.append(f"policies: {', '.join(b.policies) or '-'} {arrow} "
+                   f"{', '.join(h.policies) or '-'}")
+    return out + [_verdict(v, arrow) for v in s.verdicts]
+
+
+def _witness_lists(d: Difference, k: int, item: Callable[[Witness], str]) -> list[str]:
+    """One block per witness kind: a title line, then the witnesses (or 'none')."""
+    lines = []
+    for attr, title in _KINDS:
+        ws = getattr(d, attr)
+        if attr in ("completes", "no_longer_completes") and not ws:
+            continue  # the closed-language lists always show; the marked ones when non-empty
+        more = f" (shortest {k})" if len(ws) == k else ""
+        lines.append(f"{title}{more}:" if ws else f"{title}: none")
+        lines += [item(w) for w in ws]
+    return lines
+
+
+# ------------------------------------------------------------------ markdown
+def _md_header(r: Review) -> list[str]:
+    out = [COMMENT_MARKER, f"## hshc review: `{r.head.system.name}`", "",
+           f"Base `{r.base.label}` (`{r.base.source}`) → head `{r.head.label}` "
+           f"(`{r.head.source}`).", ""]
+    if r.regressions:
+        out += ["> [!CAUTION]", "> **A verdict regressed** (exit code 1):"]
+        out += [f"> - {x.replace('->', '→')}" for x in r.regressions]
+    else:
+        out.append("No verdict regressed.")
+    out.append("")
+    if r.behaviour.changed:
+        out.append("**The supervised team's behaviour changed** (its closed or marked "
+                   "language differs).")
+    else:
+        out.append("**No behaviour change**: the supervised team has the same closed and "
+                   "marked language.")
+    return [*out, ""]
+
+
+def _md_summary(r: Review) -> list[str]:
+    changed = r.changed_specs
+    if not changed:
+        return [f"No specification changed ({len(r.specs)} compared).", ""]
+    out = ["| Spec | Policies | Status | Spec states | Supervisor states | Verdict changes "
+           "| Behaviour change |", "|---|---|---|---|---|---|---|"]
+    for s in changed:
+        verdicts = "<br>".join(_verdict_cells(s, "→")) or "—"
+        spec = f"{_states(s.base and s.base.spec)} → {_states(s.head and s.head.spec)}"
+        sup = f"{_states(_side_sup(s.base))} → {_states(_side_sup(s.head))}"
+        out.append(f"| {s.name} | {', '.join(s.policies) or '—'} | {s.status} | {spec} | "
+                   f"{sup} | {verdicts} | {_yn(s.behaviour.changed)} |")
+    unchanged = [s.name for s in r.specs if s.status == "unchanged"]
+    if unchanged:
+        out += ["", f"Unchanged: {', '.join(unchanged)}."]
+    return [*out, ""]
+
+
+def _md_witnesses(d: Difference, k: int) -> list[str]:
+    out = []
+    for line in _witness_lists(d, k, lambda w: f"- `{_string(w)}`"):
+        out += ([line] if line.startswith("- ") else ["", f"**{line}**"])
+    return out
+
+
+def _md_team(r: Review) -> list[str]:
+    b, h = r.base, r.head
+    rows = [
+        ("plant components", str(len(b.result.components)), str(len(h.result.components))),
+        ("supervised system", _size(b.supervised), _size(h.supervised)),
+        ("centralized supervisor", _size(b.result.centralized), _size(h.result.centralized)),
+        ("nonconflicting", _yn(b.result.nonconflicting), _yn(h.result.nonconflicting)),
+        ("modular = centralized", _yn(b.result.modular_equals_centralized),
+         _yn(h.result.modular_equals_centralized)),
+    ]
+    out = ["### Supervised team", "", "| | base | head |", "|---|---|---|"]
+    out += [f"| {a} | {x} | {y} |" for a, x, y in rows]
+    if r.behaviour.changed:
+        out += _md_witnesses(r.behaviour, r.k)
+    return [*out, ""]
+
+
+def _md_spec(s: SpecReview, k: int) -> list[str]:
+    pol = f" ({', '.join(s.policies)})" if s.policies else ""
+    out = [f"### {s.name}{pol}: {s.status}", ""]
+    out += [f"- {line}" for line in _side_lines(s, "→")]
+    plant = ", ".join((s.head or s.base).plant)  # type: ignore[union-attr]
+    if s.behaviour.changed:
+        out.append(f"- behaviour with its local plant ({plant}) changed"
+                   + (" (without the spec: the plant unrestricted)"
+                      if _one_side(s) is not None else ""))
+        out += _md_witnesses(s.behaviour, k)
+    else:
+        out.append(f"- no behaviour change with its local plant ({plant})")
+    return [*out, ""]
+
+
+def render_markdown(review: Review) -> str:
+    """The review as a GitHub-flavoured Markdown pull-request comment.
+
+    Parameters
+    ----------
+    review : Review
+
+    Returns
+    -------
+    str
+        Header with the regressions and the overall verdict, a summary table of the
+        changed specs, the team's sizes, verdicts and witnesses, and one section per
+        changed spec.  Witnesses are inline code, events separated by spaces.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from hshc.model import load_system
+    >>> from hshc.review import compare, synthesize
+    >>> f = Path(__file__).resolve().parents[2] / "models/factory/factory.yaml"
+    >>> v = synthesize(load_system(f), "base", "factory.yaml")
+    >>> print(render_markdown(compare(v, v)))
+    <!-- hshc-review -->
+    ## hshc review: `factory`
+    <BLANKLINE>
+    Base `base` (`factory.yaml`) → head `base` (`factory.yaml`).
+    <BLANKLINE>
+    No verdict regressed.
+    <BLANKLINE>
+    **No behaviour change**: the supervised team has the same closed and marked language.
+    <BLANKLINE>
+    No specification changed (1 compared).
+    ...
+    """
+    out = _md_header(review) + _md_summary(review) + _md_team(review)
+    for s in review.changed_specs:
+        out += _md_spec(s, review.k)
+    return "\n".join(out).rstrip("\n") + "\n"
+
+
+# ------------------------------------------------------------------ text
+def _txt_witnesses(d: Difference, k: int, indent: str) -> list[str]:
+    return [f"{indent}{line}" for line in
+            _witness_lists(d, k, lambda w: f"    {_string(w)}")]
+
+
+def _txt_spec(s: SpecReview, k: int) -> list[str]:
+    pol = f" [{', '.join(s.policies)}]" if s.policies else ""
+    out = [f"{s.name}{pol}: {s.status}, behaviour change: {_yn(s.behaviour.changed)}"]
+    out += [f"  {line}" for line in _side_lines(s, "->")]
+    if s.behaviour.changed:
+        plant = ", ".join((s.head or s.base).plant)  # type: ignore[union-attr]
+        out.append(f"  with its local plant ({plant}):")
+        out += _txt_witnesses(s.behaviour, k, "    ")
+    return out
+
+
+def render_text(review: Review) -> str:
+    """The review as plain text for a terminal: the same content as :func:`render_markdown`.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from hshc.model import load_system
+    >>> from hshc.review import compare, synthesize
+    >>> f = Path(__file__).resolve().parents[2] / "models/factory/factory.yaml"
+    >>> v = synthesize(load_system(f), "base", "factory.yaml")
+    >>> print(render_text(compare(v, v)))
+    hshc review: factory
+    base base (factory.yaml) -> head base (factory.yaml)
+    no verdict regressed
+    no behaviour change: the supervised team has the same closed and marked language
+    ...
+    """
+    r, b, h = review, review.base, review.head
+    out = [f"hshc review: {h.system.name}",
+           f"base {b.label} ({b.source}) -> head {h.label} ({h.source})"]
+    if r.regressions:
+        out += ["VERDICT REGRESSED (exit code 1):", *(f"  {x}" for x in r.regressions)]
+    else:
+        out.append("no verdict regressed")
+    out.append("behaviour of the supervised team changed" if r.behaviour.changed else
+               "no behaviour change: the supervised team has the same closed and marked "
+               "language")
+    out += ["", "team: base -> head",
+            f"  supervised system: {_size(b.supervised)} -> {_size(h.supervised)}",
+            f"  centralized supervisor: {_size(b.result.centralized)} -> "
+            f"{_size(h.result.centralized)}",
+            f"  nonconflicting: {_yn(b.result.nonconflicting)} -> "
+            f"{_yn(h.result.nonconflicting)}",
+            f"  modular = centralized: {_yn(b.result.modular_equals_centralized)} -> "
+            f"{_yn(h.result.modular_equals_centralized)}"]
+    if r.behaviour.changed:
+        out += _txt_witnesses(r.behaviour, r.k, "  ")
+    out.append("")
+    changed = r.changed_specs
+    out.append(f"specs: {len(changed)} of {len(r.specs)} changed")
+    for s in changed:
+        out += _txt_spec(s, r.k)
+    unchanged = [s.name for s in r.specs if s.status == "unchanged"]
+    if unchanged:
+        out.append(f"unchanged: {', '.join(unchanged)}")
+    return "\n".join(out) + "\n"
+
+
+def render(review: Review, fmt: str = "markdown") -> str:
+    """:func:`render_markdown` (``fmt="markdown"``) or :func:`render_text` (``"text"``).
+
+    Raises
+    ------
+    ValueError
+        For any other format.
+
+    Examples
+    --------
+    >>> render(None, "html")  # doctest: +IGNORE_EXCEPTION_DETAIL
+    Traceback (most recent call last):
+    ValueError: unknown format 'html'
+    """
+    if fmt == "markdown":
+        return render_markdown(review)
+    if fmt == "text":
+        return render_text(review)
+    raise ValueError(f"unknown format {fmt!r}: expected markdown or text")

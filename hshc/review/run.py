@@ -1,0 +1,88 @@
+"""The whole review in one call: two revisions or folders in, a :class:`Review` out."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+from hshc.des import DEFAULT_MAX_STATES
+
+from .compare import Review, compare, synthesize
+from .sources import Tree, load_side, open_tree, system_file
+
+__all__ = ["review"]
+
+
+def review(
+    base: str,
+    head: str,
+    path: str | None = None,
+    *,
+    repo: str = ".",
+    parameters: Mapping[str, Any] | None = None,
+    k: int = 5,
+    max_states: int = DEFAULT_MAX_STATES,
+) -> Review:
+    """Load, synthesize and compare two versions of a team.
+
+    Parameters
+    ----------
+    base, head : str
+        Each an existing file or folder, or else a git revision of ``repo``
+        (``origin/main``, ``HEAD``).
+    path : str, optional
+        The system file, relative to each folder or to the repository's top folder.
+        Default: a side's own file; else ``models/field_team.yaml`` if the head has it;
+        else the only ``kind: system`` file of the head.  The same relative path is
+        then used for the base.
+    repo : str
+        A folder inside the git repository that revisions are looked up in.
+    parameters : mapping, optional
+        System parameter overrides applied to both versions (``{"n_ugv": 4}``).
+    k : int
+        Most witness strings per direction.
+    max_states : int
+        Limit for every product.
+
+    Returns
+    -------
+    Review
+
+    Raises
+    ------
+    ReviewInputError
+        Unknown revision, missing file, no system file to choose, or ``k < 0``.
+    ModelError
+        A version does not load (files of a revision are named ``REV:path``).
+    DESError
+        Synthesis failed, e.g. a product grew past ``max_states``.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> root = Path(__file__).resolve().parents[2]
+    >>> r = review(str(root / "models"), str(root / "models"), "factory/factory.yaml")
+    >>> r.behaviour.changed, r.exit_code
+    (False, 0)
+    """
+    from .sources import ReviewInputError
+
+    if k < 0:
+        raise ReviewInputError(f"--witnesses {k}: expected a number >= 0")
+    with open_tree(head, repo) as h_tree, open_tree(base, repo) as b_tree:
+        h_file = system_file(h_tree, path)
+        rel = path if path is not None else _relative(h_tree, h_file)
+        b_file = system_file(b_tree, rel if b_tree.file is None else None)
+        versions = []
+        for tree, f in ((b_tree, b_file), (h_tree, h_file)):
+            system = load_side(tree, f, parameters)
+            versions.append(synthesize(system, tree.label, tree.display(f),
+                                       max_states=max_states))
+    return compare(versions[0], versions[1], k, max_states=max_states)
+
+
+def _relative(tree: Tree, file: Any) -> str | None:
+    """``file`` relative to the tree's root, or None for a side given as a file."""
+    if tree.file is not None:
+        return None
+    return file.relative_to(tree.root).as_posix()

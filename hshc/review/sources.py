@@ -1,0 +1,226 @@
+"""Where the two versions of a review come from: files, folders or git revisions.
+
+A side of a review (``BASE`` or ``HEAD``) that exists as a file or folder is read from
+disk; anything else is a git revision of the repository, whose tree is extracted into a
+temporary folder with ``git archive``.  Every problem is a :class:`ReviewInputError`
+whose message says what is wrong, and model errors found in an extracted tree name the
+file as ``REV:path`` instead of the temporary folder.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import re
+import subprocess
+import tarfile
+import tempfile
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from hshc.model import Diagnostic, ModelError, System, load_system
+
+__all__ = [
+    "DEFAULT_SYSTEM",
+    "ReviewInputError",
+    "Tree",
+    "open_tree",
+    "system_file",
+    "load_side",
+]
+
+#: The system file reviewed when no PATH is given and the tree has it.
+DEFAULT_SYSTEM = "models/field_team.yaml"
+
+_SKIP_DIRS = {".git", ".venv", "venv", "node_modules", "__pycache__", "out", "build", "dist"}
+_KIND_SYSTEM = re.compile(r"^kind:\s*['\"]?system['\"]?\s*(#.*)?$", re.MULTILINE)
+
+
+class ReviewInputError(ValueError):
+    """A review cannot start: unknown revision, missing file, no system to review."""
+
+
+@dataclass(frozen=True)
+class Tree:
+    """One side of a review, readable on disk.
+
+    Attributes
+    ----------
+    label : str
+        What the user gave (``origin/main``, ``old/``, ``a.yaml``).
+    root : Path
+        Folder that a PATH is relative to (the extracted tree for a revision).
+    file : Path or None
+        The system file when the side is a file.
+    revision : str or None
+        The commit id when the side is a git revision.
+    """
+
+    label: str
+    root: Path
+    file: Path | None = None
+    revision: str | None = None
+
+    def display(self, path: Path) -> str:
+        """How ``path`` inside this tree is shown: ``REV:rel/path`` for a revision."""
+        if self.revision is None:
+            return os.path.normpath(str(path))
+        return f"{self.label}:{path.relative_to(self.root).as_posix()}"
+
+    def clean_message(self, text: str) -> str:
+        """``text`` with the extracted tree's folder replaced by ``REV:``."""
+        if self.revision is None:
+            return text
+        return text.replace(str(self.root) + os.sep, f"{self.label}:")
+
+
+def _git(repo: Path, *args: str) -> subprocess.CompletedProcess[bytes]:
+    try:
+        return subprocess.run(["git", "-C", str(repo), *args], capture_output=True, check=False)
+    except FileNotFoundError:
+        raise ReviewInputError("git is not installed; give two files or folders instead") \
+            from None
+
+
+def _commit(repo: Path, rev: str) -> tuple[Path, str]:
+    """The repository's top folder and the commit id of ``rev``."""
+    top = _git(repo, "rev-parse", "--show-toplevel")
+    if top.returncode != 0:
+        raise ReviewInputError(
+            f"{rev!r} is not a file or folder, and {os.path.normpath(str(repo))} is not in a "
+            "git repository to look it up as a revision"
+        )
+    sha = _git(repo, "rev-parse", "--verify", "--quiet", f"{rev}^{{commit}}")
+    if sha.returncode != 0 or rev.startswith("-"):
+        raise ReviewInputError(
+            f"{rev!r} is neither a file or folder nor a git revision of "
+            f"{top.stdout.decode().strip()}"
+        )
+    return Path(top.stdout.decode().strip()), sha.stdout.decode().strip()
+
+
+@contextmanager
+def open_tree(ref: str, repo: str | Path = ".") -> Iterator[Tree]:
+    """Make one side of a review readable on disk for the duration of a ``with`` block.
+
+    Parameters
+    ----------
+    ref : str
+        An existing file or folder, or else a git revision (``HEAD~1``, ``origin/main``).
+    repo : str or Path
+        Any folder inside the git repository that revisions are looked up in.
+
+    Yields
+    ------
+    Tree
+        For a revision, its whole tree extracted into a temporary folder (removed
+        afterwards); ``Tree.root`` is then the repository's top folder at that revision.
+
+    Raises
+    ------
+    ReviewInputError
+        If ``ref`` is neither a path nor a revision, or git fails.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> root = Path(__file__).resolve().parents[2]
+    >>> with open_tree(str(root / "models")) as t:
+    ...     t.file is None and t.root.name == "models"
+    True
+    """
+    p = Path(ref)
+    if p.exists():
+        yield Tree(ref, p if p.is_dir() else p.parent, p if p.is_file() else None)
+        return
+    top, sha = _commit(Path(repo), ref)
+    arch = _git(top, "archive", "--format=tar", sha)
+    if arch.returncode != 0:
+        raise ReviewInputError(f"git archive {ref}: {arch.stderr.decode().strip()}")
+    with tempfile.TemporaryDirectory(prefix="hshc-review-") as tmp:
+        root = Path(tmp).resolve()
+        with tarfile.open(fileobj=io.BytesIO(arch.stdout)) as tar:
+            tar.extractall(root, filter="data")
+        yield Tree(ref, root, None, sha)
+
+
+def _system_files(root: Path) -> list[Path]:
+    """Every YAML file under ``root`` whose top-level ``kind`` is ``system``."""
+    found = []
+    for dirpath, dirnames, filenames in os.walk(root):
+        dirnames[:] = sorted(d for d in dirnames if d not in _SKIP_DIRS and not d.startswith("."))
+        for f in sorted(filenames):
+            if f.endswith((".yaml", ".yml")):
+                p = Path(dirpath) / f
+                try:
+                    head = p.read_text(encoding="utf-8", errors="replace")[:20_000]
+                except OSError:
+                    continue
+                if _KIND_SYSTEM.search(head):
+                    found.append(p)
+    return found
+
+
+def system_file(tree: Tree, path: str | None) -> Path:
+    """The system file to review in ``tree``.
+
+    Parameters
+    ----------
+    tree : Tree
+    path : str or None
+        Relative to ``tree.root``.  When None: the side's own file, else
+        :data:`DEFAULT_SYSTEM` if present, else the only ``kind: system`` file.
+
+    Raises
+    ------
+    ReviewInputError
+        If the file is missing, or there is no or more than one system file to choose.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> root = Path(__file__).resolve().parents[2]
+    >>> system_file(Tree("models", root / "models"), "factory/factory.yaml").name
+    'factory.yaml'
+    """
+    if path is not None:
+        p = tree.root / path
+        if not p.is_file():
+            raise ReviewInputError(f"{tree.display(p)}: no such file")
+        return p
+    if tree.file is not None:
+        return tree.file
+    if (tree.root / DEFAULT_SYSTEM).is_file():
+        return tree.root / DEFAULT_SYSTEM
+    found = _system_files(tree.root)
+    if len(found) == 1:
+        return found[0]
+    if not found:
+        raise ReviewInputError(f"{tree.label}: no 'kind: system' file found; give PATH")
+    names = ", ".join(tree.display(f) for f in found[:5])
+    more = f" and {len(found) - 5} more" if len(found) > 5 else ""
+    raise ReviewInputError(
+        f"{tree.label}: {len(found)} system files ({names}{more}); give PATH to choose one"
+    )
+
+
+def load_side(tree: Tree, file: Path, parameters: Mapping[str, Any] | None) -> System:
+    """Load the system ``file`` of ``tree``; model errors name files as the user knows them.
+
+    Raises
+    ------
+    ModelError
+        With every problem; inside a revision, files are named ``REV:path``.
+    """
+    try:
+        return load_system(file, parameters or None)
+    except ModelError as e:
+        if tree.revision is None:
+            raise
+        raise ModelError(
+            Diagnostic(tree.clean_message(d.path), d.line, d.column, tree.clean_message(d.message))
+            for d in e.diagnostics
+        ) from None
