@@ -202,6 +202,48 @@ def test_pairs_never_cross_d_min_or_d_max_even_with_huge_steps(n, gaps, goals, d
         assert np.all(dist[connected] < f.d_max)
 
 
+@settings(max_examples=40, deadline=None)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    rows=st.integers(1, 3),
+    cols=st.integers(2, 3),
+    dt=st.floats(0.01, 5.0),
+)
+def test_no_pair_ever_collides_in_random_formations_with_huge_steps(seed, rows, cols, dt):
+    """Jittered grids (spacing 1.2 m): neighbours inside and outside (d_min, d_max) and
+    pairs beyond comm range, all chasing random targets."""
+    rng = np.random.default_rng(seed)
+    f = FormationPotential()
+    ctl = SwarmController(f, pid=PIDGains(kp=5.0, ki=1.0), comm_range=1.5, max_speed=5.0)
+    ctl.max_tracking_speed = 5.0
+    grid = np.stack(np.meshgrid(np.arange(cols), np.arange(rows)), -1).reshape(-1, 2) * 1.2
+    vps = grid + rng.uniform(-0.1, 0.1, grid.shape)
+    _, dist0 = pairwise(vps)
+    inside0 = f.inside(dist0)
+    targets = rng.uniform(-10.0, 10.0, vps.shape)
+    off = ~np.eye(len(vps), dtype=bool)
+    for k in range(60):
+        if k % 20 == 0:
+            targets = rng.uniform(-10.0, 10.0, vps.shape)
+        vps = ctl.step(vps, targets, NO_OBSTACLES, dt)
+        _, dist = pairwise(vps)
+        assert np.all(dist[off] > f.d_min)
+        assert np.all(dist[inside0] < f.d_max)
+
+
+def test_vps_not_yet_neighbours_cannot_jump_through_each_other():
+    """Regression: two VPs just beyond comm range swap targets with a 2 s step."""
+    ctl = SwarmController(pid=PIDGains(kp=5.0), comm_range=1.5, max_speed=5.0)
+    vps = np.array([[0.0, 0.0], [1.6, 0.0]])
+    targets = vps[::-1].copy()
+    dists = []
+    for _ in range(30):
+        vps = ctl.step(vps, targets, NO_OBSTACLES, 2.0)
+        dists.append(np.linalg.norm(vps[1] - vps[0]))
+    assert min(dists) > ctl.formation.d_min
+    assert vps[1, 0] > vps[0, 0]  # never passed each other
+
+
 def test_without_step_limiting_explicit_euler_would_cross():
     """The property above is not vacuous: one raw Euler step jumps over d_max."""
     ctl = SwarmController(comm_range=1.5, max_speed=5.0, max_tracking_speed=5.0)

@@ -248,7 +248,7 @@ def unmix(thrust: float, torque: np.ndarray, params: QuadrotorParams) -> np.ndar
     scale = 1.0
     if np.all((base >= 0) & (base <= hi)):
         full = base + yaw
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             limit = np.where(full > hi, (hi - base) / yaw, np.where(full < 0, -base / yaw, 1.0))
         scale = float(np.clip(np.min(limit), 0.0, 1.0))
     w2 = np.clip(base + scale * yaw, 0.0, hi)

@@ -120,7 +120,9 @@ class SwarmController:
     -----
     Step limiting: with ``g_ij`` the margin of pair ``(i, j)`` to the limit it could
     cross, VP ``i`` moves at most ``s g_ij / 2`` (``s = step_fraction``), so the pair
-    distance changes by at most ``s g_ij < g_ij``.  Likewise a VP moves at most ``s rho``
+    distance changes by at most ``s g_ij < g_ij``.  Every VP also moves at most
+    ``s (comm_range - d_min) / 2``, so two VPs that are not yet neighbours cannot jump
+    below ``d_min`` either.  Likewise a VP moves at most ``s rho``
     towards an obstacle at clearance ``rho``.  If ``|u^u| <= v_u`` and no neighbour acts,
     a VP whose clearance is below ``rho* = obstacle.clearance_for_speed(v_u)`` has an
     outward velocity, hence its clearance never falls below
@@ -262,6 +264,9 @@ class SwarmController:
         allowed = np.full(len(vps), np.inf)
         if formation_enabled:
             allowed = 0.5 * self.step_fraction * self._pair_margins(vps, adj)
+            # A pair beyond comm_range (not yet neighbours) must not jump below d_min.
+            reach = 0.5 * self.step_fraction * (self.comm_range - self.formation.d_min)
+            allowed = np.minimum(allowed, reach)
         if len(obstacles):
             rho, _ = obstacle_clearance(vps, obstacles, radii)
             # A VP already inside an obstacle is not held back (it has to get out).
