@@ -112,6 +112,8 @@ def test_bad_params_and_shapes_raise():
         QuadrotorParams(arm_length=0.0)
     with pytest.raises(ControlParameterError, match="cannot lift"):
         QuadrotorParams(max_rotor_speed=100.0)
+    with pytest.raises(ControlParameterError, match="integral_zone must be >= 0"):
+        QuadrotorGains(integral_zone=-0.1)
     with pytest.raises(ControlShapeError, match=r"rotor_speeds must have shape \(4,\)"):
         mix(np.ones(3), QuadrotorParams())
     with pytest.raises(ControlShapeError, match=r"state must have shape \(18,\)"):

@@ -427,6 +427,9 @@ class QuadrotorGains:
         for name in ("pos_freq", "pos_damping", "att_freq", "att_damping", "max_tilt"):
             if not getattr(self, name) > 0:
                 raise ControlParameterError(f"{name} must be > 0, got {getattr(self, name)}")
+        for name in ("pos_integral", "integral_limit", "integral_zone", "yaw_freq_ratio"):
+            if getattr(self, name) < 0:
+                raise ControlParameterError(f"{name} must be >= 0, got {getattr(self, name)}")
 
 
 @dataclass
