@@ -284,6 +284,14 @@ def test_git_finds_the_only_system_file_and_mixes_with_a_folder(repo):
     assert not r.behaviour.changed
 
 
+def test_a_file_against_a_revision_uses_its_path_in_the_repository(repo):
+    edit(repo, BUFFER, "policies: [POL1, POL2]", "policies: [POL2]")  # uncommitted
+    res = run("HEAD", str(repo / SYSTEM), "--repo", str(repo), "-f", "text")
+    assert res.exit_code == 0, res.output
+    assert f"base HEAD (HEAD:{SYSTEM}) -> head" in res.output
+    assert "policies: POL1, POL2 -> POL2" in res.output
+
+
 def test_git_invalid_model_names_the_revision_not_the_temp_folder(repo):
     edit(repo, BUFFER, "to: full2}", "to: nowhere}")
     git(repo, "commit", "-q", "-am", "broken")
@@ -307,6 +315,7 @@ def test_bad_inputs_exit_2(repo, tmp_path):
         ([str(repo), str(repo), "-k", "-1"], "--witnesses -1: expected a number >= 0"),
         ([str(repo), str(repo), "-p", "n_m2=zero"], "n_m2"),
         ([str(repo / "models"), str(repo / "specs")], "no 'kind: system' file found"),
+        ([str(repo / SYSTEM), str(repo / SYSTEM), SYSTEM], "is for folders and revisions"),
     ]
     (tmp_path / "base0").mkdir()
     for args, message in cases:
@@ -406,11 +415,15 @@ def test_witnesses_are_in_a_not_b_and_exist_iff_not_included(ab, k):
 
 @SETTINGS
 @given(pairs)
-def test_difference_agrees_with_language_equal(ab):
+def test_difference_agrees_with_language_equal_and_both_directions(ab):
     A, B = ab
     d = difference(A, B, 2)
     assert d.changed == (not language_equal(A, B))
     assert d.changed == bool(d.allowed or d.forbidden or d.completes or d.no_longer_completes)
+    if d.changed:  # one product serves both directions
+        assert d.allowed == new_strings(B, A, 2) and d.forbidden == new_strings(A, B, 2)
+        assert d.completes == new_strings(B, A, 2, marked=True)
+        assert d.no_longer_completes == new_strings(A, B, 2, marked=True)
 
 
 @SETTINGS

@@ -17,7 +17,7 @@ from hshc.des import DEFAULT_MAX_STATES, Automaton, is_nonblocking, language_equ
 from hshc.model import System
 from hshc.synthesis import SpecInput, SpecResult, SynthesisResult, modular, monolithic
 
-from .witness import new_strings
+from .witness import Product, new_strings
 
 __all__ = [
     "Version",
@@ -147,14 +147,22 @@ def difference(base: Automaton, head: Automaton, k: int = 5) -> Difference:
     >>> difference(new, new.renamed("copy")).changed
     False
     """
-    if language_equal(base, head):
+    if base.is_empty or head.is_empty:
+        return Difference(
+            base.is_empty != head.is_empty,
+            allowed=new_strings(head, base, k), forbidden=new_strings(base, head, k),
+            completes=new_strings(head, base, k, marked=True),
+            no_longer_completes=new_strings(base, head, k, marked=True),
+        )
+    P = Product(head, base)
+    if P.equal:
         return Difference(False)
     return Difference(
         True,
-        allowed=new_strings(head, base, k),
-        forbidden=new_strings(base, head, k),
-        completes=new_strings(head, base, k, marked=True),
-        no_longer_completes=new_strings(base, head, k, marked=True),
+        allowed=P.witnesses(k),
+        forbidden=P.witnesses(k, reverse=True),
+        completes=P.witnesses(k, marked=True),
+        no_longer_completes=P.witnesses(k, marked=True, reverse=True),
     )
 
 

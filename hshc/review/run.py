@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
 from hshc.des import DEFAULT_MAX_STATES
 
 from .compare import Review, compare, synthesize
-from .sources import Tree, load_side, open_tree, system_file
+from .sources import ReviewInputError, Tree, load_side, open_tree, system_file
 
 __all__ = ["review"]
 
@@ -31,10 +32,11 @@ def review(
         Each an existing file or folder, or else a git revision of ``repo``
         (``origin/main``, ``HEAD``).
     path : str, optional
-        The system file, relative to each folder or to the repository's top folder.
-        Default: a side's own file; else ``models/field_team.yaml`` if the head has it;
-        else the only ``kind: system`` file of the head.  The same relative path is
-        then used for the base.
+        The system file, relative to each folder or to the repository's top folder
+        (not allowed when a side is a file).  Default: a side's own file; else
+        ``models/field_team.yaml`` if the head has it; else the only ``kind: system``
+        file of the head.  The base then uses the head's path (for a head file inside
+        the repository: its path there).
     repo : str
         A folder inside the git repository that revisions are looked up in.
     parameters : mapping, optional
@@ -65,13 +67,15 @@ def review(
     >>> r.behaviour.changed, r.exit_code
     (False, 0)
     """
-    from .sources import ReviewInputError
-
     if k < 0:
         raise ReviewInputError(f"--witnesses {k}: expected a number >= 0")
     with open_tree(head, repo) as h_tree, open_tree(base, repo) as b_tree:
+        if path is not None and (h_tree.file or b_tree.file):
+            raise ReviewInputError(
+                f"PATH {path!r} is for folders and revisions, but "
+                f"{(h_tree if h_tree.file else b_tree).label!r} is a file")
         h_file = system_file(h_tree, path)
-        rel = path if path is not None else _relative(h_tree, h_file)
+        rel = path if path is not None else _relative(h_tree, h_file, b_tree)
         b_file = system_file(b_tree, rel if b_tree.file is None else None)
         versions = []
         for tree, f in ((b_tree, b_file), (h_tree, h_file)):
@@ -81,8 +85,13 @@ def review(
     return compare(versions[0], versions[1], k, max_states=max_states)
 
 
-def _relative(tree: Tree, file: Any) -> str | None:
-    """``file`` relative to the tree's root, or None for a side given as a file."""
-    if tree.file is not None:
-        return None
-    return file.relative_to(tree.root).as_posix()
+def _relative(tree: Tree, file: Path, other: Tree) -> str | None:
+    """Where the base should find the head's system ``file`` (None: discover it)."""
+    if tree.file is None:
+        return file.relative_to(tree.root).as_posix()
+    if other.top is not None:  # a head file against a revision: its path in the repository
+        try:
+            return file.resolve().relative_to(other.top.resolve()).as_posix()
+        except ValueError:
+            return None
+    return None

@@ -57,12 +57,15 @@ class Tree:
         The system file when the side is a file.
     revision : str or None
         The commit id when the side is a git revision.
+    top : Path or None
+        The repository's top folder on disk, for a revision.
     """
 
     label: str
     root: Path
     file: Path | None = None
     revision: str | None = None
+    top: Path | None = None
 
     def display(self, path: Path) -> str:
         """How ``path`` inside this tree is shown: ``REV:rel/path`` for a revision."""
@@ -144,7 +147,7 @@ def open_tree(ref: str, repo: str | Path = ".") -> Iterator[Tree]:
         root = Path(tmp).resolve()
         with tarfile.open(fileobj=io.BytesIO(arch.stdout)) as tar:
             tar.extractall(root, filter="data")
-        yield Tree(ref, root, None, sha)
+        yield Tree(ref, root, None, sha, top)
 
 
 def _system_files(root: Path) -> list[Path]:

@@ -34,8 +34,9 @@ class Product:
         The ``A``- and ``B``-state of each product state; state 0 is the initial pair.
     delta : numpy.ndarray, shape (n, m)
         Product successor, or -1 where ``A`` or ``B`` does not enable the event.
-    only_a : numpy.ndarray of bool, shape (n, m)
-        ``A`` enables the event and ``B`` does not (a closed-language departure).
+    only_a, only_b : numpy.ndarray of bool, shape (n, m)
+        ``A`` enables the event and ``B`` does not (a closed-language departure of
+        ``A``), and the reverse.
 
     Notes
     -----
@@ -66,16 +67,38 @@ class Product:
         succ = np.where(both, ta * nB + tb, 0)
         self.delta = np.where(both, order[np.searchsorted(codes[order], succ)], -1)
         self.only_a = (ta >= 0) & (tb < 0)
+        self.only_b = (ta < 0) & (tb >= 0)
+        self.marked_a, self.marked_b = A.marked[self.a], B.marked[self.b]
 
     @property
     def n_states(self) -> int:
         """Number of reachable product states."""
         return len(self.a)
 
+    @property
+    def equal(self) -> bool:
+        """Whether ``L(A) = L(B)`` and ``Lm(A) = Lm(B)``."""
+        return not (self.only_a.any() or self.only_b.any()
+                    or (self.marked_a != self.marked_b).any())
+
     def coreachable(self, targets: np.ndarray) -> np.ndarray:
         """Product states from which a state in ``targets`` (bool mask) is reachable."""
         s, e = np.nonzero(self.delta >= 0)
         return coreachable(self.n_states, s, self.delta[s, e], np.flatnonzero(targets))
+
+    def witnesses(self, k: int, *, marked: bool = False, reverse: bool = False
+                  ) -> list[tuple[str, ...]]:
+        """:func:`new_strings` of ``(A, B)``, or of ``(B, A)`` when ``reverse``."""
+        if k <= 0:
+            return []
+        departs = self.only_b if reverse else self.only_a
+        if marked:
+            mine, theirs = ((self.marked_b, self.marked_a) if reverse
+                            else (self.marked_a, self.marked_b))
+            hit = mine & ~theirs
+        else:
+            hit = departs.any(axis=1)
+        return _enumerate(self, hit, self.coreachable(hit), departs, k, marked)
 
 
 def _table(A: Automaton, events: tuple[str, ...]) -> np.ndarray:
@@ -141,17 +164,11 @@ def new_strings(
         return []
     if B.is_empty:  # L(B) is empty: the empty string is where A goes beyond it
         return [] if marked else [()]
-    P = Product(A, B)
-    if marked:
-        hit = A.marked[P.a] & ~B.marked[P.b]
-    else:
-        hit = P.only_a.any(axis=1)
-    alive = P.coreachable(hit)
-    return _enumerate(P, hit, alive, k, marked)
+    return Product(A, B).witnesses(k, marked=marked)
 
 
 def _enumerate(
-    P: Product, hit: np.ndarray, alive: np.ndarray, k: int, marked: bool
+    P: Product, hit: np.ndarray, alive: np.ndarray, departs: np.ndarray, k: int, marked: bool
 ) -> list[tuple[str, ...]]:
     """The shortlex-first ``k`` witnesses, level by level (see :func:`new_strings`)."""
     out: list[tuple[str, ...]] = []
@@ -163,7 +180,7 @@ def _enumerate(
         if marked:
             rows, evs = np.flatnonzero(hit[state]), None
         else:
-            rows, evs = np.nonzero(P.only_a[state])
+            rows, evs = np.nonzero(departs[state])
         for j in range(min(k - len(out), len(rows))):
             s = _spell(P.events, parents, last, depth, int(rows[j]))
             out.append(s if evs is None else (*s, P.events[int(evs[j])]))
