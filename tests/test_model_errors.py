@@ -434,3 +434,16 @@ def test_bad_event_name(bad):
                        r"event name \('event', 'role\.event'; letters, digits, '_' and dots\), "
                        r"got 'land\.'"):
         load_model(bad(UAV.replace("{name: land,", "{name: land.,")))
+
+
+def test_alias_limit_counts_only_nodes_aliases_add(bad, monkeypatch):
+    import hshc.model.yamlio as yamlio
+
+    monkeypatch.setattr(yamlio, "MAX_NODES", 50)
+    states = "".join(f"  - {{name: s{i}}}\n" for i in range(60))  # 120+ distinct nodes
+    big = UAV.replace("  - {name: air}\n", "  - {name: air}\n" + states)
+    assert load_automaton(bad(big)).n_states == 62
+    aliased = UAV + "x: &x [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]\n" + "".join(
+        f"y{i}: *x\n" for i in range(6))  # the aliases add 6 * 11 = 66 nodes
+    with pytest.raises(ModelError, match=r"bad\.yaml:1:1: YAML aliases expand to more than 50"):
+        load_model(bad(aliased))

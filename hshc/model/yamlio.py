@@ -24,7 +24,7 @@ from .errors import Collector
 
 __all__ = ["Positions", "YamlDocument", "read_yaml", "MAX_NODES"]
 
-#: Largest number of nodes a document may have once aliases are expanded.
+#: Largest number of nodes that aliases may add to a document when expanded.
 MAX_NODES = 100_000
 #: Deepest nesting of lists and mappings accepted.
 MAX_DEPTH = 100
@@ -122,7 +122,11 @@ def _mark(node: Node) -> tuple[int, int]:
 
 
 def _expanded_size(root: Node, out: Collector) -> bool:
-    """Check tags and that the alias-expanded document is small; False if not."""
+    """Check tags, nesting depth, and that aliases add few nodes; False if not.
+
+    Sizes are memoised per node, so the check costs one pass over the distinct nodes
+    even for an alias bomb whose expansion has billions.
+    """
     size: dict[int, int] = {}
     active: set[int] = set()
 
@@ -147,13 +151,9 @@ def _expanded_size(root: Node, out: Collector) -> bool:
                     n += visit(vn, depth + 1)
                     continue
                 n += visit(kn, depth + 1) + visit(vn, depth + 1)
-                if n > MAX_NODES:
-                    break
         elif isinstance(node, SequenceNode):
             for vn in node.value:
                 n += visit(vn, depth + 1)
-                if n > MAX_NODES:
-                    break
         active.discard(k)
         size[k] = n
         return n
@@ -171,7 +171,7 @@ def _expanded_size(root: Node, out: Collector) -> bool:
     except _TooDeep as e:
         out.add(_mark(e.node), f"lists and mappings are nested deeper than {MAX_DEPTH} levels")
         return False
-    if total > MAX_NODES:
+    if total - len(size) > MAX_NODES:  # nodes added by expanding aliases
         out.add(_mark(root), f"YAML aliases expand to more than {MAX_NODES} nodes "
                 "(an alias bomb?); write the data out instead of nesting aliases")
         return False
