@@ -451,3 +451,38 @@ def test_empty_automata():
     assert new_strings(A, E, 2) == [()]
     assert new_strings(A, E, 2, marked=True) == []
     assert new_strings(E, A, 2) == [] and new_strings(E, A, 2, marked=True) == []
+
+
+# ------------------------------------------------------------------ docs/review.md
+DOC = ROOT / "docs" / "review.md"
+
+
+def _blocks(lang: str) -> list[str]:
+    return re.findall(rf"^```{lang}\n(.*?)^```$", DOC.read_text(), flags=re.S | re.M)
+
+
+def test_doc_workflow_runs_validate_synth_review_and_posts_the_comment():
+    from ruamel.yaml import YAML
+
+    (text,) = _blocks("yaml")
+    wf = YAML(typ="safe").load(text)
+    assert "pull_request" in wf["on"]  # YAML 1.2: 'on' is a string, not true
+    assert wf["permissions"]["pull-requests"] == "write"
+    (job,) = wf["jobs"].values()
+    runs = "\n".join(s.get("run", "") for s in job["steps"])
+    for cmd in ("hshc validate models/ specs/", 'hshc synth "$SYSTEM"',
+                'hshc review "origin/${{ github.base_ref }}" HEAD "$SYSTEM" --format markdown'):
+        assert cmd in runs
+    script = next(s["with"]["script"] for s in job["steps"]
+                  if s.get("uses", "").startswith("actions/github-script"))
+    assert COMMENT_MARKER in script and "createComment" in script
+    assert job["steps"][0]["with"]["fetch-depth"] == 0
+
+
+def test_doc_example_output_is_what_the_review_prints(repo):
+    (example,) = _blocks("markdown")
+    res = run("HEAD~1", "HEAD", SYSTEM, "--repo", str(repo), "-k", "2")
+    assert res.exit_code == 0
+    for line in example.splitlines():
+        if line != "...":
+            assert line in res.output.splitlines(), line
