@@ -230,6 +230,27 @@ def test_mode_switch_to_monolithic_keeps_behaviour(pair):
         ("modular = centralized", True, None)]
 
 
+def test_plant_changes_are_reported_per_component(pair):
+    base, head = pair
+    edit(head, "models/factory/m1.yaml", "  - {from: down, event: repair, to: idle}\n",
+         "  - {from: down, event: repair, to: idle}\n"
+         "  - {from: idle, event: breakdown, to: down}\n")
+    edit(head, "models/factory/m1.yaml", "{name: repair, controllable: true",
+         "{name: repair, controllable: false")
+    edit(head, SYSTEM, "parameters: {n_m2: 1}", "parameters: {n_m2: 2}")
+    r = review(str(base), str(head), k=1)
+    got = {c.name: c for c in r.changed_components}
+    assert sorted(got) == ["m1", "m2_2"] and got["m2_2"].status == "added"
+    assert got["m1"].behaviour.allowed == [("m1.breakdown",)]
+    assert got["m1"].behaviour.forbidden == []
+    assert got["m1"].controllability == [("m1.repair", True, False)]
+    md = render_markdown(r)
+    assert "### Plant component `m1`: changed\n\n- 3 states, 4 transitions → 3 states, " \
+           "5 transitions\n- m1.repair: controllable → uncontrollable\n" in md
+    assert "### Plant component `m2_2`: added" in md
+    assert "m1.repair: controllable -> uncontrollable" in render_text(r)
+
+
 def test_parameter_override_applies_to_both_versions(pair):
     base, head = pair
     two_slot_buffer(head)

@@ -85,7 +85,11 @@ def review_command(
     the old forbids (and the reverse).  A side that exists as a file or folder is read
     from disk, anything else is a git revision.
 
-    Examples: hshc review origin/main HEAD | hshc review old/ new/ models/factory/factory.yaml
+    Examples:
+
+      hshc review origin/main HEAD
+
+      hshc review old/ new/ models/factory/factory.yaml --format text
 
     Exit codes: 0 no verdict regressed; 1 a verdict regressed (the supervisors became
     conflicting or blocking, modular no longer equals centralized, a supervisor became

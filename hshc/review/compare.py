@@ -27,6 +27,7 @@ __all__ = [
     "VerdictChange",
     "SpecSide",
     "SpecReview",
+    "ComponentReview",
     "Review",
     "compare",
     "SPEC_VERDICTS",
@@ -246,6 +247,49 @@ class SpecReview:
 
 
 @dataclass(frozen=True)
+class ComponentReview:
+    """How one plant component (robot instance) changed.
+
+    Attributes
+    ----------
+    name : str
+        Instance name (``ugv1``).
+    status : str
+        ``added``, ``removed``, ``changed`` or ``unchanged``.
+    base, head : Automaton or None
+    behaviour : Difference
+        Of the component's own languages (no witnesses for an added or removed one).
+    controllability : list of (str, bool or None, bool or None)
+        Events whose controllability differs: (event, before, after); None where the
+        component does not have the event.
+    """
+
+    name: str
+    status: str
+    base: Automaton | None
+    head: Automaton | None
+    behaviour: Difference
+    controllability: list[tuple[str, bool | None, bool | None]]
+
+
+def _component_review(name: str, b: Automaton | None, h: Automaton | None,
+                      k: int) -> ComponentReview:
+    cb = {} if b is None else {e: bool(c) for e, c in zip(b.events, b.controllable,
+                                                          strict=True)}
+    ch = {} if h is None else {e: bool(c) for e, c in zip(h.events, h.controllable,
+                                                          strict=True)}
+    ctrl = [(e, cb.get(e), ch.get(e)) for e in sorted(set(cb) & set(ch)) if cb[e] != ch[e]]
+    if b is None or h is None:  # the team-level witnesses show what it means
+        return ComponentReview(name, "added" if h is not None else "removed", b, h,
+                               Difference(True), [])
+    diff = difference(b, h, k)
+    if b.event_set != h.event_set and not diff.changed:
+        diff = Difference(True)  # same strings, other alphabet: other synchronization
+    status = "changed" if diff.changed or ctrl else "unchanged"
+    return ComponentReview(name, status, b, h, diff, ctrl)
+
+
+@dataclass(frozen=True)
 class Review:
     """Everything a reviewer needs about a spec change.
 
@@ -254,6 +298,8 @@ class Review:
     base, head : Version
     specs : list of SpecReview
         Every spec of either version, sorted by name.
+    components : list of ComponentReview
+        Every plant component of either version, sorted by name.
     behaviour : Difference
         Of the supervised systems.
     verdicts : list of VerdictChange
@@ -265,6 +311,7 @@ class Review:
     base: Version
     head: Version
     specs: list[SpecReview]
+    components: list[ComponentReview]
     behaviour: Difference
     verdicts: list[VerdictChange]
     k: int
@@ -273,6 +320,11 @@ class Review:
     def changed_specs(self) -> list[SpecReview]:
         """The specs that are not ``unchanged``."""
         return [s for s in self.specs if s.status != "unchanged"]
+
+    @property
+    def changed_components(self) -> list[ComponentReview]:
+        """The plant components that are not ``unchanged``."""
+        return [c for c in self.components if c.status != "unchanged"]
 
     @property
     def regressions(self) -> list[str]:
@@ -398,7 +450,10 @@ def compare(base: Version, head: Version, k: int = 5, *,
     hs = {r.name: _side(r, head, max_states) for r in head.result.specs}
     specs = [_spec_review(n, bs.get(n), hs.get(n), base, head, k, max_states)
              for n in sorted(set(bs) | set(hs))]
+    bc = {c.name: c for c in base.result.components}
+    hc = {c.name: c for c in head.result.components}
+    comps = [_component_review(n, bc.get(n), hc.get(n), k) for n in sorted(set(bc) | set(hc))]
     return Review(
-        base, head, specs, difference(base.supervised, head.supervised, k),
+        base, head, specs, comps, difference(base.supervised, head.supervised, k),
         _verdict_changes(SYSTEM_VERDICTS, _system_verdicts(base), _system_verdicts(head)), k,
     )

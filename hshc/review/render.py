@@ -13,6 +13,7 @@ from hshc.des import Automaton
 
 from .compare import (
     SPEC_VERDICTS,
+    ComponentReview,
     Difference,
     Review,
     SpecReview,
@@ -159,9 +160,41 @@ def _md_witnesses(d: Difference, k: int) -> list[str]:
     return out
 
 
+def _plant_size(size: tuple[int, int] | None) -> str:
+    if size is None:
+        return "-"
+    return f"{_plural(size[0], 'state')}, {_plural(size[1], 'transition')}"
+
+
+def _ctrl(v: bool | None) -> str:
+    return {True: "controllable", False: "uncontrollable", None: "-"}[v]
+
+
+def _component_lines(c: ComponentReview, arrow: str) -> list[str]:
+    """Size and controllability lines of one changed component (no bullets)."""
+    if c.status in ("added", "removed"):
+        return [f"{c.status}: {_size(c.head if c.head is not None else c.base)}"]
+    out = [f"{_size(c.base)} {arrow} {_size(c.head)}"
+           + ("" if c.behaviour.changed else ", same language")]
+    out += [f"{e}: {_ctrl(x)} {arrow} {_ctrl(y)}" for e, x, y in c.controllability]
+    return out
+
+
+def _md_components(r: Review) -> list[str]:
+    out: list[str] = []
+    for c in r.changed_components:
+        out += [f"### Plant component `{c.name}`: {c.status}", ""]
+        out += [f"- {line}" for line in _component_lines(c, "→")]
+        if c.status == "changed" and c.behaviour.changed:
+            out += _md_witnesses(c.behaviour, r.k)
+        out.append("")
+    return out
+
+
 def _md_team(r: Review) -> list[str]:
     b, h = r.base, r.head
     rows = [
+        ("plant", _plant_size(b.result.plant_size), _plant_size(h.result.plant_size)),
         ("plant components", str(len(b.result.components)), str(len(h.result.components))),
         ("supervised system", _size(b.supervised), _size(h.supervised)),
         ("centralized supervisor", _size(b.result.centralized), _size(h.result.centralized)),
@@ -226,6 +259,7 @@ def render_markdown(review: Review) -> str:
     ...
     """
     out = _md_header(review) + _md_summary(review) + _md_team(review)
+    out += _md_components(review)
     for s in review.changed_specs:
         out += _md_spec(s, review.k)
     return "\n".join(out).rstrip("\n") + "\n"
@@ -276,6 +310,7 @@ def render_text(review: Review) -> str:
                "no behaviour change: the supervised team has the same closed and marked "
                "language")
     out += ["", "team: base -> head",
+            f"  plant: {_plant_size(b.result.plant_size)} -> {_plant_size(h.result.plant_size)}",
             f"  supervised system: {_size(b.supervised)} -> {_size(h.supervised)}",
             f"  centralized supervisor: {_size(b.result.centralized)} -> "
             f"{_size(h.result.centralized)}",
@@ -286,6 +321,15 @@ def render_text(review: Review) -> str:
     if r.behaviour.changed:
         out += _txt_witnesses(r.behaviour, r.k, "  ")
     out.append("")
+    comps = r.changed_components
+    if comps:
+        out.append(f"plant components: {len(comps)} of {len(r.components)} changed")
+        for c in comps:
+            out.append(f"{c.name}: {c.status}")
+            out += [f"  {line}" for line in _component_lines(c, "->")]
+            if c.status == "changed" and c.behaviour.changed:
+                out += _txt_witnesses(c.behaviour, r.k, "  ")
+        out.append("")
     changed = r.changed_specs
     out.append(f"specs: {len(changed)} of {len(r.specs)} changed")
     for s in changed:
