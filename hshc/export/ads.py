@@ -200,6 +200,7 @@ class _Reader:
         self.lines = text.splitlines()
         self.source = source
         self.p = _Parsed()
+        self.used_names: dict[str, set[str]] = {}
 
     def error(self, line: int, col: int, msg: str) -> AdsFormatError:
         return AdsFormatError(f"{self.source}:{line}:{col}: {msg}")
@@ -234,9 +235,11 @@ class _Reader:
             if k in table:
                 raise self.error(no, col, f"{key} {k} is named twice")
             nm = self.json_name(no, line.index(mm.group(2), col - 1) + 1, mm.group(2))
-            if nm in table.values():
+            used = self.used_names.setdefault(key, set())
+            if nm in used:
                 raise self.error(no, col, f"duplicate {key} name {nm!r}")
             table[k] = nm
+            used.add(nm)
         elif key == "unobservable":
             self.p.unobs |= {k for k, _ in self.ints(no, rest, None, "an event number")}
 

@@ -18,6 +18,7 @@ libFAUDES.  The older layout with a bare name string after ``<Generator>`` is re
 
 from __future__ import annotations
 
+import bisect
 import os
 import re
 import tempfile
@@ -81,73 +82,59 @@ class _Tok:
         return f"number {self.value}"
 
 
+_LEX = re.compile(
+    r"""(?P<space>\s+)
+      | (?P<comment>%[^\n]*)
+      | (?P<markup><[^>]*>?)
+      | (?P<quoted>"[^"\n]*"?)
+      | (?P<word>[^\s<"]+)""",
+    re.VERBOSE,
+)
+
+
 class _Lexer:
+    """Splits the text with one master regex; positions come from a table of line starts."""
+
     def __init__(self, text: str, source: str) -> None:
         self.text, self.source = text, source
-        self.pos, self.line, self.bol = 0, 1, 0
+        self.bol = [0] + [m.end() for m in re.finditer("\n", text)]
+
+    def where(self, pos: int) -> tuple[int, int]:
+        line = bisect.bisect_right(self.bol, pos)
+        return line, pos - self.bol[line - 1] + 1
 
     def error(self, line: int, col: int, msg: str) -> GenFormatError:
         return GenFormatError(f"{self.source}:{line}:{col}: {msg}")
 
-    def _skip_space(self) -> None:
-        t = self.text
-        while self.pos < len(t):
-            c = t[self.pos]
-            if c == "\n":
-                self.line, self.bol = self.line + 1, self.pos + 1
-                self.pos += 1
-            elif c.isspace():
-                self.pos += 1
-            elif c == "%":
-                end = t.find("\n", self.pos)
-                self.pos = len(t) if end < 0 else end
-            else:
-                return
-
     def tokens(self) -> list[_Tok]:
         out: list[_Tok] = []
-        t = self.text
-        while True:
-            self._skip_space()
-            line, col = self.line, self.pos - self.bol + 1
-            if self.pos >= len(t):
-                out.append(_Tok("eof", "", line, col))
-                return out
-            c = t[self.pos]
-            if c == "<":
-                out.extend(self._markup(line, col))
-            elif c == '"':
-                end = t.find('"', self.pos + 1)
-                nl = t.find("\n", self.pos + 1)
-                if end < 0 or 0 <= nl < end:
+        for m in _LEX.finditer(self.text):
+            kind = m.lastgroup
+            if kind in ("space", "comment"):
+                continue
+            line, col = self.where(m.start())
+            tok = m.group()
+            if kind == "markup":
+                out.extend(self._markup(tok, line, col))
+            elif kind == "quoted":
+                if len(tok) < 2 or not tok.endswith('"'):
                     raise self.error(line, col, "unterminated quoted string")
-                out.append(_Tok("string", _unescape(t[self.pos + 1:end]), line, col, True))
-                self.pos = end + 1
+                out.append(_Tok("string", _unescape(tok[1:-1]), line, col, True))
+            elif len(tok) > 2 and tok[0] == "+" and tok[-1] == "+":
+                out.append(_Tok("option", tok[1:-1], line, col))
+            elif tok.isdigit() and tok.isascii():
+                out.append(_Tok("int", tok, line, col))
+            elif _NUMBER.fullmatch(tok):
+                out.append(_Tok("number", tok, line, col))
             else:
-                m = re.compile(r'[^\s<"]+').match(t, self.pos)
-                assert m is not None  # c is neither space, '<' nor '"'
-                word = m.group(0)
-                self.pos = m.end()
-                if len(word) > 2 and word[0] == "+" and word[-1] == "+":
-                    out.append(_Tok("option", word[1:-1], line, col))
-                elif _INT.fullmatch(word):
-                    out.append(_Tok("int", word, line, col))
-                elif _NUMBER.fullmatch(word):
-                    out.append(_Tok("number", word, line, col))
-                else:
-                    out.append(_Tok("string", _unescape(word), line, col))
+                out.append(_Tok("string", _unescape(tok), line, col))
+        out.append(_Tok("eof", "", *self.where(len(self.text))))
+        return out
 
-    def _markup(self, line: int, col: int) -> list[_Tok]:
-        t = self.text
-        start = self.pos
-        end = t.find(">", self.pos)
-        if end < 0:
+    def _markup(self, tok: str, line: int, col: int) -> list[_Tok]:
+        if not tok.endswith(">"):
             raise self.error(line, col, "unterminated markup: '<' without '>'")
-        body = t[self.pos + 1:end]
-        self.line += body.count("\n")
-        if "\n" in body:
-            self.bol = self.pos + 1 + body.rfind("\n") + 1
-        self.pos = end + 1
+        body = tok[1:-1]
         if body.startswith(("?", "!")):
             raise self.error(line, col, "XML files are not supported; save with Write(), "
                              "not XWrite()")
@@ -156,7 +143,7 @@ class _Lexer:
         body = body.strip("/")
         m = re.match(r"\s*([A-Za-z_][\w.-]*)", body)
         if not m:
-            raise self.error(line, col, f"malformed markup {t[start:end + 1]!r}")
+            raise self.error(line, col, f"malformed markup {tok!r}")
         tag, rest = m.group(1), body[m.end():]
         attrs: dict[str, str] = {}
         while rest.strip():
@@ -243,14 +230,16 @@ class _Parser:
         """Faudes indices in file order, index -> name, name -> index."""
         self.begin("States")
         order: list[int] = []
+        seen: set[int] = set()
         names: dict[int, str] = {}
         by_name: dict[str, int] = {}
         explicit: bool | None = None
 
         def add(idx: int, tok: _Tok, name: str | None = None) -> None:
-            if idx in names or idx in order:
+            if idx in seen:
                 raise self.error(tok, f"duplicate state index {idx}")
             order.append(idx)
+            seen.add(idx)
             if name is not None:
                 if name in by_name:
                     raise self.error(tok, f"duplicate state {name!r}")
