@@ -1,0 +1,257 @@
+"""Run outputs: pure functions that build text (CSV, JSON) or figures, and one writer.
+
+``trace.csv`` (one row per executed event: ``time,robot,state,event`` with the mode
+*after* the event), ``telemetry.csv`` (50 Hz: ``time,robot,x,y,z,vx,vy,vz,vp_x,vp_y,
+vp_z,mode``), ``summary.json`` and the paper's plots (Sec. 5.2): trajectories with
+obstacles, state transitions per robot, event occurrences, the UGVs' relative distance
+with the 0.9-1.1 m band.  Text is byte-identical for identical runs except
+``wall_time_s`` and ``real_time_factor`` in the summary.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from .runner import RunResult
+
+__all__ = [
+    "trace_csv",
+    "telemetry_csv",
+    "summary_json",
+    "plot_trajectories",
+    "plot_states",
+    "plot_events",
+    "plot_relative_distance",
+    "write_outputs",
+]
+
+TELEMETRY_COLUMNS = ("time", "robot", "x", "y", "z", "vx", "vy", "vz", "vp_x", "vp_y", "vp_z",
+                     "mode")
+
+
+def trace_csv(res: RunResult) -> str:
+    """``trace.csv``: one row per executed event.
+
+    >>> from types import SimpleNamespace
+    >>> print(trace_csv(SimpleNamespace(trace=[(0.0, "uav", "A2", "arm")])), end="")
+    time,robot,state,event
+    0.00,uav,A2,arm
+    """
+    lines = ["time,robot,state,event"]
+    lines += [f"{t:.2f},{r},{s},{e}" for t, r, s, e in res.trace]
+    return "\n".join(lines) + "\n"
+
+
+def telemetry_csv(res: RunResult) -> str:
+    """``telemetry.csv``: every robot at every control tick (positions in m, speeds in m/s)."""
+    buf = io.StringIO()
+    buf.write(",".join(TELEMETRY_COLUMNS) + "\n")
+    for row in res.telemetry:
+        t, robot, *nums, mode = row
+        buf.write(f"{t:.2f},{robot}," + ",".join(f"{float(v):.4f}" for v in nums)
+                  + f",{mode}\n")
+    return buf.getvalue()
+
+
+def summary_json(res: RunResult) -> str:
+    """``summary.json`` (sorted keys, 2-space indent)."""
+    return json.dumps(res.summary, indent=2, sort_keys=True) + "\n"
+
+
+def _series(res: RunResult):
+    """Per robot: times (T,), xyz (T, 3), modes (T,)."""
+    out = {}
+    for name in res.robots:
+        rows = [r for r in res.telemetry if r[1] == name]
+        t = np.array([r[0] for r in rows])
+        xyz = np.array([r[2:5] for r in rows], float).reshape(-1, 3)
+        modes = [r[-1] for r in rows]
+        out[name] = (t, xyz, modes)
+    return out
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+COLORS = {"uav": "tab:red"}
+UGV_COLORS = ["tab:blue", "tab:cyan", "tab:purple", "tab:green", "tab:olive", "tab:brown",
+              "tab:pink", "tab:gray", "navy", "teal"]
+
+
+def _color(res: RunResult, name: str) -> str:
+    if res.kinds[name] == "uav":
+        return COLORS["uav"]
+    ugvs = [n for n in res.robots if res.kinds[n] == "ugv"]
+    return UGV_COLORS[ugvs.index(name) % len(UGV_COLORS)]
+
+
+def plot_trajectories(res: RunResult):
+    """Top view: orchard, cubes, the UAV's survey, the planned UGV path, trajectories."""
+    plt = _plt()
+    from matplotlib.patches import Circle, Polygon
+
+    fig, ax = plt.subplots(figsize=(7.5, 6.0))
+    o = res.obstacles
+    for x, y in o.trunks:
+        ax.add_patch(Circle((x, y), o.canopy_radius, color="tab:green", alpha=0.18, lw=0))
+        ax.add_patch(Circle((x, y), o.trunk_radius, color="saddlebrown"))
+    for (x, y, yaw), s in zip(o.cubes, o.cube_sizes, strict=True):
+        c, sn = np.cos(yaw), np.sin(yaw)
+        h = s / 2
+        pts = [(x + c * a - sn * b, y + sn * a + c * b) for a, b in
+               ((-h, -h), (h, -h), (h, h), (-h, h))]
+        ax.add_patch(Polygon(pts, color="goldenrod"))
+    ax.plot(res.survey[:, 0], res.survey[:, 1], ":", color="tab:red", lw=0.8,
+            label="UAV survey (planned)")
+    if res.planned_path is not None:
+        ax.plot(res.planned_path[:, 0], res.planned_path[:, 1], "--", color="gray", lw=1,
+                label="UGV path (A* on shared map)")
+    for name, (_t, xyz, _m) in _series(res).items():
+        ax.plot(xyz[:, 0], xyz[:, 1], color=_color(res, name), lw=1.4, label=name)
+        ax.plot(xyz[0, 0], xyz[0, 1], "o", color=_color(res, name), ms=4)
+    x0, y0, x1, y1 = res.bounds
+    ax.set_xlim(x0 - 0.5, x1 + 0.5)
+    ax.set_ylim(y0 - 0.5, y1 + 0.5)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(f"{res.scenario}: trajectories")
+    ax.legend(loc="upper right", fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def plot_states(res: RunResult):
+    """Mode of every robot over time (paper's state-transition panels)."""
+    plt = _plt()
+    groups = [[n for n in res.robots if res.kinds[n] == k] for k in ("uav", "ugv")]
+    groups = [g for g in groups if g]
+    fig, axes = plt.subplots(len(groups), 1, figsize=(8, 2.6 * len(groups)), sharex=True,
+                             squeeze=False)
+    series = _series(res)
+    for ax, names in zip(axes[:, 0], groups, strict=True):
+        order = res.mode_order[names[0]]
+        for k, name in enumerate(names):
+            t, _xyz, modes = series[name]
+            t = np.concatenate([[0.0], t])
+            modes = [res.initial_modes[name], *modes]
+            y = np.array([order.index(m) for m in modes], float) + 0.06 * k
+            ax.step(t, y, where="post", color=_color(res, name), label=name, lw=1.5)
+        ax.set_yticks(range(len(order)), order)
+        ax.set_ylim(-0.5, len(order) - 0.5)
+        ax.grid(alpha=0.3)
+        ax.legend(loc="upper right", fontsize=7)
+        ax.set_ylabel("state")
+    axes[-1, 0].set_xlabel("time (s)")
+    axes[0, 0].set_title(f"{res.scenario}: state transitions")
+    fig.tight_layout()
+    return fig
+
+
+def plot_events(res: RunResult):
+    """Event occurrences over time, one row per (robot, event)."""
+    plt = _plt()
+    keys = sorted({(r, e) for _t, r, _s, e in res.trace},
+                  key=lambda k: (res.robots.index(k[0]), k[1]))
+    fig, ax = plt.subplots(figsize=(8, max(2.5, 0.22 * len(keys) + 1)))
+    for i, (r, e) in enumerate(keys):
+        ts = [t for t, rr, _s, ee in res.trace if rr == r and ee == e]
+        ax.plot(ts, [i] * len(ts), "|", ms=9, mew=1.6, color=_color(res, r))
+    ax.set_yticks(range(len(keys)), [f"{r}.{e}" for r, e in keys], fontsize=7)
+    ax.set_xlabel("time (s)")
+    ax.grid(alpha=0.3, axis="x")
+    ax.set_title(f"{res.scenario}: event occurrences")
+    fig.tight_layout()
+    return fig
+
+
+def plot_relative_distance(res: RunResult):
+    """Distance between consecutive UGVs with the permitted band (Sec. 5.2.3)."""
+    plt = _plt()
+    ugvs = [n for n in res.robots if res.kinds[n] == "ugv"]
+    series = _series(res)
+    band = res.summary["formation"]["band_m"]
+    fig, ax = plt.subplots(figsize=(8, 3.2))
+    ax.axhspan(band[0], band[1], color="tab:green", alpha=0.15, label=f"{band[0]}-{band[1]} m")
+    for a, b in zip(ugvs, ugvs[1:], strict=False):
+        t, pa, ma = series[a]
+        _, pb, mb = series[b]
+        d = np.linalg.norm(pa[:, :2] - pb[:, :2], axis=1)
+        both = np.array([x == "B4" and y == "B4" for x, y in zip(ma, mb, strict=True)])
+        ax.plot(t, d, color="0.6", lw=0.8)
+        ax.plot(t, np.where(both, d, np.nan), color=_color(res, b), lw=1.5,
+                label=f"|{a}-{b}| (both in B4)")
+    ax.set_ylim(0, 3)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("distance (m)")
+    ax.set_title(f"{res.scenario}: relative distance between UGVs")
+    ax.legend(loc="upper right", fontsize=7)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+PLOTS = {
+    "trajectories.png": plot_trajectories,
+    "states.png": plot_states,
+    "events.png": plot_events,
+    "relative_distance.png": plot_relative_distance,
+}
+
+
+def _png(fig) -> bytes:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110, metadata={"Software": None})
+    _plt().close(fig)
+    return buf.getvalue()
+
+
+def _gif(frames: list[np.ndarray]) -> bytes:
+    import imageio.v3 as iio
+
+    return iio.imwrite("<bytes>", np.stack(frames), extension=".gif", duration=200, loop=0)
+
+
+def write_outputs(res: RunResult, out: str | Path, plots: bool = True) -> list[Path]:
+    """Build every output in memory, then write each file atomically into ``out``.
+
+    Returns the paths written, in order.
+    """
+    files: dict[str, bytes] = {
+        "trace.csv": trace_csv(res).encode(),
+        "telemetry.csv": telemetry_csv(res).encode(),
+        "summary.json": summary_json(res).encode(),
+    }
+    if plots:
+        for name, fn in PLOTS.items():
+            files[name] = _png(fn(res))
+    if res.frames:
+        files["animation.gif"] = _gif(res.frames)
+    folder = Path(out)
+    folder.mkdir(parents=True, exist_ok=True)
+    written = []
+    for name, data in files.items():
+        fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{name}.", suffix=".tmp")
+        try:
+            with os.fdopen(fd, "wb") as fh:
+                fh.write(data)
+            os.chmod(tmp, 0o644)
+            os.replace(tmp, folder / name)
+        except BaseException:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+            raise
+        written.append(folder / name)
+    return written

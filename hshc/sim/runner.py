@@ -1,0 +1,761 @@
+"""The simulation loop: physics at ``physics_hz``, supervisors/executive/log at ``control_hz``.
+
+One control tick (50 Hz by default) does, in this order:
+
+1. read every body's state; every ``control_hz / sensors.rate_hz`` ticks, scan the
+   lidars (and, while the UAV flies its survey, the downward mapping fan);
+2. communication: radio links within ``comm.range``, the UAV's map shared with every
+   UGV in range once the survey is finished, the UGVs' path planned with A*;
+3. CTS->DES and the executive (:class:`hshc.sim.runtime.Runtime`): uncontrollable events
+   from guards, controllable events proposed by the mission logic and enabled by all
+   supervisors; every executed event is checked by the monitor and written to the trace;
+4. DES->CTS: the robots' modes select the controllers (``flow.controller`` of the
+   hybrid model): VP updates by the swarm law ``d' = u^f + u^o + u^u``, the UGVs'
+   unicycle tracking -> wheel speeds, the UAV's position loop -> desired force;
+5. ``physics_hz / control_hz`` physics sub-steps, each with the UAV's attitude loop,
+   mixer inversion and rotor forces;
+6. telemetry row per robot, distance and collision bookkeeping.
+
+The run is deterministic for a given scenario and seed: a single
+``numpy.random.Generator`` (lidar noise), fixed iteration order, fixed time step.
+"""
+
+from __future__ import annotations
+
+import math
+import time as _time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from hshc.control import (
+    DiffDriveParams,
+    FormationPotential,
+    ObstaclePotential,
+    OccupancyGrid,
+    PathFollower,
+    PIDGains,
+    QuadrotorController,
+    QuadrotorParams,
+    SwarmController,
+    UnicycleTracker,
+    neighbours,
+    state_from_enu,
+    wheel_speeds,
+)
+from hshc.control.potentials import formation_field, obstacle_field
+from hshc.control.quadrotor import NED_TO_ENU
+from hshc.control.swarm import saturate_norm
+from hshc.des import Automaton
+
+from ._pb import pybullet as p
+from .bodies import AttitudeLoop, DiffDrive, Quadrotor
+from .planning import reference_path, repair_path, survey_path
+from .runtime import Firing, HybridRobot, Runtime
+from .scenario import Scenario
+from .sensors import DownwardFan, Lidar2D, closest_distance
+from .world import Obstacles, World, orchard_obstacles
+
+__all__ = ["RunResult", "simulate", "synthesize_supervisors", "load_supervisors"]
+
+UGV_COLORS = [(0.1, 0.3, 0.9, 1), (0.1, 0.7, 0.8, 1), (0.6, 0.2, 0.8, 1), (0.2, 0.5, 0.2, 1)]
+
+
+@dataclass
+class RunResult:
+    """Everything a run produced (outputs are built from it by :mod:`hshc.sim.outputs`)."""
+
+    scenario: str
+    robots: list[str]
+    kinds: dict[str, str]
+    trace: list[tuple[float, str, str, str]]
+    telemetry: list[tuple]
+    summary: dict
+    obstacles: Obstacles
+    bounds: tuple[float, float, float, float]
+    planned_path: np.ndarray | None
+    survey: np.ndarray
+    initial_modes: dict[str, str]
+    mode_order: dict[str, list[str]]
+    frames: list[np.ndarray] = field(default_factory=list)
+    map_occupied: np.ndarray | None = None
+
+
+def synthesize_supervisors(scn: Scenario) -> list[Automaton]:
+    """Run the system's synthesis (modular Algorithm 1 or monolithic) in process."""
+    from hshc.synthesis import SpecInput, modular, monolithic
+
+    s = scn.system
+    specs = [SpecInput(x.name, x.automaton, tuple(x.policies)) for x in s.specs]
+    run = monolithic if s.mode == "monolithic" else modular
+    return list(run(s.name, s.components, specs).supervisors)
+
+
+def load_supervisors(folder: str | Path, scn: Scenario) -> list[Automaton]:
+    """Load the ``S_*.yaml`` supervisors ``hshc synth`` wrote into ``folder``.
+
+    Raises
+    ------
+    ModelError
+        A file does not load, or uses events the team does not have.
+    """
+    from hshc.model import ModelError, load_automaton
+    from hshc.model.errors import Diagnostic
+
+    folder = Path(folder)
+    files = sorted(folder.glob("S_*.yaml")) if folder.is_dir() else []
+    if not files:
+        raise ModelError([Diagnostic(str(folder), 1, 1, "no supervisor files S_*.yaml here "
+                                     "(write them with: hshc synth SYSTEM --out DIR)")])
+    team = set().union(*(c.event_set for c in scn.system.components))
+    out = []
+    for f in files:
+        a = load_automaton(f)
+        extra = sorted(a.event_set - team)
+        if extra:
+            raise ModelError([Diagnostic(str(f), 1, 1, f"supervisor uses event {extra[0]!r}, "
+                                         f"which no robot of {scn.system.name!r} has")])
+        out.append(a)
+    return out
+
+
+# ----------------------------------------------------------------------------- agents
+class _UAV:
+    """The UAV: body, loops, VP, sensors, survey mission."""
+
+    def __init__(self, scn: Scenario, world: World, name: str, dt: float):
+        f = scn.file
+        self.name = name
+        self.hy = scn.system.hybrid[name]
+        prm = self.hy.parameters
+        self.params = QuadrotorParams.agricultural() if f.uav.vehicle == "agricultural" \
+            else QuadrotorParams()
+        x, y, yaw_deg = f.uav.start
+        self.home = np.array([x, y, 0.0])
+        self.yaw = math.radians(yaw_deg)
+        self.body = Quadrotor(world.client, self.params, (x, y, 0.0), self.yaw)
+        self.att = AttitudeLoop(self.params)
+        self.pos_ctl = QuadrotorController(self.params)
+        self.h_hover = float(prm.get("h_hover", 3.0))
+        self.h_eps = float(prm.get("h_eps", 0.05))
+        self.v_max = float(prm.get("v_max", 2.0))
+        self.vp = self.home.copy()
+        self.vp_vel = np.zeros(3)
+        self.swarm = SwarmController(
+            obstacle=ObstaclePotential(float(prm.get("D_o", 1.5)), 0.2),
+            pid=PIDGains(kp=1.5, ki=0.0), comm_range=50.0, max_speed=self.v_max,
+            max_tracking_speed=self.v_max)
+        hover_xy = f.uav.hover if f.uav.hover is not None else (x, y)
+        self.survey = survey_path(f.world.bounds, f.uav.survey_spacing, self.h_hover,
+                                  (x, y), hover_xy)
+        self.follower = PathFollower(self.survey, f.uav.speed, max_lead=2.0)
+        self.goal = self.survey[-1]
+        self.hover_point = np.array([x, y, self.h_hover])
+        self.force = (0.0, 0.0, 0.0)
+        self.w = (0.0, 0.0, 0.0, 0.0)
+        #: attitude-loop period in physics steps: about 125 Hz whatever the physics rate
+        self.inner_every = max(1, f.rates.physics_hz // 125)
+        self.idle = True
+        self.state = np.zeros(18)
+        self.pos = self.home.copy()
+        self.vel = np.zeros(3)
+        self.obstacle_distance = f.sensors.lidar_range
+        self.nearest = np.empty((0, 3))
+        self.mission_uploaded = True
+        self.mission_loaded = False
+        self.survey_done = False
+        self.landing_xy = None
+
+    def read(self) -> None:
+        pos, orn = p.getBasePositionAndOrientation(self.body.id)
+        lin, ang = p.getBaseVelocity(self.body.id)
+        rot = np.array(p.getMatrixFromQuaternion(orn)).reshape(3, 3)
+        self.pos = np.array(pos)
+        self.pos[2] -= self.body.half_height
+        self.vel = np.array(lin)
+        self.state = state_from_enu(self.pos, self.vel, rot, rot.T @ np.array(ang))
+
+    @property
+    def height(self) -> float:
+        return float(self.pos[2])
+
+    def values(self) -> dict:
+        d = self.vp
+        u = self.vp_vel
+        return {"px": self.pos[0], "py": self.pos[1], "h": self.height,
+                "vx": self.vel[0], "vy": self.vel[1], "vz": self.vel[2],
+                "dx": d[0], "dy": d[1], "dz": d[2], "ux": u[0], "uy": u[1], "uz": u[2],
+                "obstacle_distance": self.obstacle_distance,
+                "mission_uploaded": self.mission_uploaded,
+                "mission_loaded": self.mission_loaded,
+                "goal_distance": float(np.linalg.norm(self.pos - self.goal))}
+
+    def control(self, controller: str, dt: float) -> None:
+        """DES->CTS: the mode's controller sets the VP and the desired force."""
+        airborne = self.height > 0.12
+        if controller in ("motors_off", "armed_idle"):
+            if airborne:  # an autopilot lands before it disarms
+                if self.landing_xy is None:
+                    self.landing_xy = self.pos[:2].copy()
+                tgt = np.array([*self.landing_xy, -0.2])
+                self._track(tgt, None, dt, speed=0.8)
+                self.idle = False
+            else:
+                self.landing_xy = None
+                self.vp = np.array([self.pos[0], self.pos[1], 0.0])
+                self.vp_vel = np.zeros(3)
+                self.pos_ctl.reset()
+                self.idle = True
+            return
+        self.idle = False
+        self.landing_xy = None
+        if controller == "hover":
+            self._track(self.hover_point, None, dt)
+        else:  # track_vp / avoid_obstacle: follow the survey (u^o active near obstacles)
+            tgt, vel = self.follower.step(dt, self.vp)
+            self._track(tgt, vel, dt, obstacles=controller == "avoid_obstacle" or True)
+
+    def _track(self, target, target_vel, dt: float, speed: float | None = None,
+               obstacles: bool = False) -> None:
+        """VP update ``d' = u^u + u^o`` (scalar form of the swarm law for one VP), then the
+        50 Hz position loop."""
+        vp = self.vp
+        e = (target[0] - vp[0], target[1] - vp[1], target[2] - vp[2])
+        kp = 1.5
+        u = [kp * e[0], kp * e[1], kp * e[2]]
+        if target_vel is not None and speed is None:
+            u = [u[0] + target_vel[0], u[1] + target_vel[1], u[2] + target_vel[2]]
+        vmax = speed if speed is not None else self.v_max
+        if obstacles and len(self.nearest):
+            o = self.nearest[0]
+            dx, dy, dz = vp[0] - o[0], vp[1] - o[1], vp[2] - o[2]
+            rho = math.sqrt(dx * dx + dy * dy + dz * dz)
+            if 0 < rho < self.swarm.obstacle.influence:
+                push = min(-float(self.swarm.obstacle.derivative(rho)), self.swarm.force_cap)
+                u = [u[0] + push * dx / rho, u[1] + push * dy / rho, u[2] + push * dz / rho]
+        n = math.sqrt(u[0] ** 2 + u[1] ** 2 + u[2] ** 2)
+        if n > vmax:
+            u = [c * vmax / n for c in u]
+        self.vp_vel = np.array(u)
+        self.vp = vp + self.vp_vel * dt
+        ned = NED_TO_ENU  # its own inverse
+        a = self.pos_ctl.desired_force(self.state, ned @ self.vp, ned @ self.vp_vel, None, dt)
+        self.force = (float(a[1]), float(a[0]), float(-a[2]))
+
+    def substep(self, k: int) -> None:
+        """Physics sub-step ``k`` of the tick: attitude loop every ``inner_every`` steps
+        (rotor speeds held in between), rotor wrench applied on every step."""
+        if self.idle:
+            return
+        if k % self.inner_every == 0:
+            orn = p.getBasePositionAndOrientation(self.body.id)[1]
+            ang = p.getBaseVelocity(self.body.id)[1]
+            self.w = self.att.rotor_speeds(p.getMatrixFromQuaternion(orn), ang, self.force,
+                                           self.yaw)
+        self.body.apply_rotor_speeds(self.w)
+
+
+class _UGVs:
+    """The UGV team: bodies, VPs, trackers, lidars and the shared column mission."""
+
+    def __init__(self, scn: Scenario, world: World, names: list[str]):
+        f = scn.file
+        self.names = names
+        self.hy = [scn.system.hybrid[n] for n in names]
+        prm = self.hy[0].parameters
+        self.D_f = float(prm.get("D_f", 1.0))
+        self.v_max = float(prm.get("v_max", 0.5))
+        self.params = DiffDriveParams(max_linear=self.v_max)
+        starts = {u.instance: u.start for u in f.ugvs}
+        self.bodies = [DiffDrive(world.client, self.params,
+                                 (starts[n][0], starts[n][1], math.radians(starts[n][2])),
+                                 UGV_COLORS[k % len(UGV_COLORS)])
+                       for k, n in enumerate(names)]
+        self.tracker = UnicycleTracker(self.params, lookahead=0.15, gain=1.5)
+        self.formation = FormationPotential(self.D_f, float(prm.get("d_min", 0.9)),
+                                            float(prm.get("d_max", 1.1)), gain=0.01)
+        self.obstacle = ObstaclePotential(float(prm.get("D_o", 1.0)), 0.08)
+        self.swarm = SwarmController(self.formation, self.obstacle,
+                                     PIDGains(kp=1.5, ki=0.2), comm_range=f.comm.formation_range,
+                                     max_speed=self.v_max, max_tracking_speed=self.v_max)
+        n = len(names)
+        self.pose = np.array([b.pose() for b in self.bodies])
+        self.vel = np.zeros((n, 3))
+        self.vp = self.tracker.lookahead_point(self.pose)
+        self.vp_vel = np.zeros((n, 2))
+        self.vw = np.zeros((n, 2))
+        self.obstacle_distance = np.full(n, f.sensors.lidar_range)
+        self.nearest: list[np.ndarray] = [np.empty((0, 2))] * n
+        self.has_map = np.zeros(n, bool)
+        self.mission_uploaded = np.zeros(n, bool)
+        self.received = np.zeros(n, bool)
+        self.finished = np.zeros(n, bool)
+        self.connected = np.zeros(n, bool)
+        self.path: PathFollower | None = None
+        self.speed = f.mission.ugv_speed
+        self.s_lead = 0.0
+        self.slot_goal = np.zeros((n, 2))
+        self.offsets = self.D_f * np.arange(n)
+        self._stopped = False
+
+    def read(self) -> None:
+        for k, b in enumerate(self.bodies):
+            pos, orn = p.getBasePositionAndOrientation(b.id)
+            lin, ang = p.getBaseVelocity(b.id)
+            psi = p.getEulerFromQuaternion(orn)[2]
+            self.pose[k] = (pos[0], pos[1], psi)
+            self.vel[k] = lin
+            self.vw[k] = (lin[0] * math.cos(psi) + lin[1] * math.sin(psi), ang[2])
+
+    def plan(self, grid: OccupancyGrid, scn: Scenario) -> np.ndarray:
+        f = scn.file
+        n = len(self.names)
+        ref = reference_path(f.mission.path, f.mission.lead_in, (n - 1) * self.D_f)
+        path = repair_path(grid, ref, f.map.inflation)
+        self.path = PathFollower(path, self.speed)
+        seg = np.diff(path, axis=0)
+        ln = np.hypot(seg[:, 0], seg[:, 1])
+        self._arc = np.concatenate([[0.0], np.cumsum(ln)])
+        self._tan = seg / np.maximum(ln, 1e-12)[:, None]
+        self.s_lead = (n - 1) * self.D_f
+        for k in range(n):
+            self.slot_goal[k] = self.path.point(self.path.length - k * self.D_f)[0]
+        return path
+
+    def values(self, k: int) -> dict:
+        x, y, psi = self.pose[k]
+        goal = 1e9
+        if self.received[k] and self.path is not None:
+            # distance still to go: the slot target's remaining arc plus the robot's gap
+            rest = max(self.path.length - k * self.D_f - (self.s_lead - k * self.D_f), 0.0)
+            goal = rest + float(np.linalg.norm(self.tracker.lookahead_point(self.pose[k])
+                                               - self.slot_goal[k]))
+        return {"x": x, "y": y, "psi": psi, "v": self.vw[k, 0], "w": self.vw[k, 1],
+                "dx": self.vp[k, 0], "dy": self.vp[k, 1],
+                "ux": self.vp_vel[k, 0], "uy": self.vp_vel[k, 1],
+                "obstacle_distance": float(self.obstacle_distance[k]),
+                "network_connected": bool(self.connected[k]),
+                "mission_uploaded": bool(self.mission_uploaded[k]),
+                "goal_distance": goal}
+
+    def _points(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Path points and unit tangents at arc lengths ``s`` (vectorised
+        :meth:`PathFollower.point`)."""
+        arc, pts = self._arc, self.path.path  # type: ignore[union-attr]
+        s = np.clip(s, 0.0, arc[-1])
+        x = np.interp(s, arc, pts[:, 0])
+        y = np.interp(s, arc, pts[:, 1])
+        k = np.clip(np.searchsorted(arc, s, side="right") - 1, 0, len(arc) - 2)
+        return np.column_stack([x, y]), self._tan[k]
+
+    def control(self, controllers: list[str], dt: float) -> None:
+        """DES->CTS for the whole team (vectorised swarm step, then wheel speeds)."""
+        n = len(self.names)
+        moving = np.array([c != "hold" for c in controllers])
+        if not moving.any():
+            self.vp_vel[:] = 0.0
+            if not self._stopped:
+                for b in self.bodies:
+                    b.drive(0.0, 0.0)
+                self._stopped = True
+            return
+        self._stopped = False
+        form = np.array([c == "formation" for c in controllers])
+        targets = self.vp.copy()
+        tvel = np.zeros((n, 2))
+        if self.path is not None:
+            # the column's lead target advances only while every moving VP keeps up
+            pts, _ = self._points(self.s_lead - self.offsets)
+            gap = np.hypot(*(pts - self.vp).T)
+            ok = float(gap[moving].max()) < 1.0
+            if ok:
+                self.s_lead = min(self.s_lead + self.speed * dt, self.path.length)
+            pts, tan = self._points(self.s_lead - self.offsets)
+            targets[moving] = pts[moving]
+            if ok and self.s_lead < self.path.length:
+                tvel[moving] = self.speed * tan[moving]
+        sw = self.swarm
+        u = sw.tracking_input(self.vp, targets, dt, tvel)
+        adj_f = np.zeros((n, n), bool)
+        if form.any() and n > 1:
+            adj_f = neighbours(self.vp, sw.comm_range) & form[:, None]
+            if adj_f.any():
+                u = u + formation_field(self.vp, adj_f, self.formation, sw.force_cap)
+        allowed = np.full(n, np.inf)
+        for k in range(n):
+            if len(self.nearest[k]):
+                o = self.nearest[k][0]
+                rho = math.hypot(o[0] - self.vp[k, 0], o[1] - self.vp[k, 1])
+                if rho < self.obstacle.influence:
+                    u[k] += obstacle_field(self.vp[k:k + 1], self.nearest[k], self.obstacle,
+                                           0.0, sw.force_cap)[0]
+                if rho > 0:
+                    allowed[k] = sw.step_fraction * rho
+        vel = saturate_norm(u, sw.max_speed)
+        if adj_f.any():
+            allowed = np.minimum(allowed, 0.5 * sw.step_fraction * sw._pair_margins(self.vp, adj_f))
+        steps = vel * dt
+        norm = np.hypot(steps[:, 0], steps[:, 1])
+        steps *= np.minimum(1.0, allowed / np.maximum(norm, 1e-300))[:, None]
+        steps[~moving] = 0.0
+        self.vp = self.vp + steps
+        self.vp_vel = steps / dt
+        v, w = self.tracker.command(self.pose, self.vp, self.vp_vel)
+        v, w = np.where(moving, v, 0.0), np.where(moving, w, 0.0)
+        wl_wr = wheel_speeds(v, w, self.params)
+        for k, b in enumerate(self.bodies):
+            b.drive(float(wl_wr[k, 0]), float(wl_wr[k, 1]))
+
+
+# ----------------------------------------------------------------------------- the run
+@dataclass
+class _Stats:
+    min_rr: float = math.inf
+    min_ro: float = math.inf
+    collisions: int = 0
+    contacts: set = field(default_factory=set)
+    formation: list = field(default_factory=list)
+
+
+def _controller(robot: HybridRobot) -> str:
+    flow = robot.hybrid.flows.get(robot.mode_name)
+    return flow.controller if flow is not None else "hold"
+
+
+def simulate(
+    scn: Scenario,
+    *,
+    gui: bool = False,
+    gif: bool = False,
+    seed: int | None = None,
+    supervisors: Sequence[Automaton] | None = None,
+    max_time: float | None = None,
+    progress: Callable[[float, float], None] | None = None,
+    inject: Sequence[tuple[float, str, str]] = (),
+) -> RunResult:
+    """Run a scenario and return its trace, telemetry and summary.
+
+    Parameters
+    ----------
+    scn : Scenario
+        From :func:`hshc.sim.scenario.load_scenario`.
+    gui : bool
+        Open a PyBullet window (the run stays deterministic).
+    gif : bool
+        Render offscreen frames (5 per simulated second) for an animation.
+    seed : int, optional
+        Overrides the scenario's seed.
+    supervisors : sequence of Automaton, optional
+        Default: synthesized in process from the scenario's system.
+    max_time : float, optional
+        Stop earlier than ``mission.max_time`` (short test runs).
+    progress : callable, optional
+        ``progress(sim_time, limit)`` after every simulated second.
+    inject : sequence of (time, robot, local event)
+        Events executed bypassing the executive (monitor tests).
+    """
+    wall0 = _time.perf_counter()
+    f = scn.file
+    rng = np.random.default_rng(f.seed if seed is None else seed)
+    sups = list(supervisors) if supervisors is not None else synthesize_supervisors(scn)
+    system = scn.system
+    uav_name = f.uav.instance
+    ugv_names = [n for n in system.instances if n != uav_name]
+    robots = [HybridRobot(n, system.component(n), system.hybrid[n], system.event_map[n])
+              for n in system.instances]
+    rt = Runtime(robots, sups)
+    by_name = {r.name: r for r in robots}
+
+    obstacles = orchard_obstacles(f)
+    world = World(obstacles, f.rates.physics_hz, gui, f.rates.solver_iterations)
+    try:
+        return _loop(scn, world, rt, by_name, uav_name, ugv_names, obstacles, rng, gif,
+                     max_time, progress, inject, wall0)
+    finally:
+        world.close()
+
+
+def _loop(scn, world, rt, by_name, uav_name, ugv_names, obstacles, rng, gif, max_time,
+          progress, inject, wall0) -> RunResult:
+    f = scn.file
+    dt = 1.0 / f.rates.control_hz
+    subs = f.rates.physics_hz // f.rates.control_hz
+    sense_every = int(round(f.rates.control_hz / f.sensors.rate_hz))
+    uav = _UAV(scn, world, uav_name, dt)
+    team = _UGVs(scn, world, ugv_names)
+    robot_ids = {uav.body.id, *(b.id for b in team.bodies)}
+    lidar = Lidar2D(world.client, f.sensors.lidar_rays, f.sensors.lidar_range, robot_ids)
+    fan = DownwardFan(world.client, f.sensors.fan_rays, f.sensors.fan_deg, {world.ground},
+                      robot_ids)
+    grid = OccupancyGrid.empty(tuple(f.world.bounds), f.map.resolution)
+    static = list(world.static_ids)
+    limit = min(f.mission.max_time, max_time if max_time is not None else math.inf)
+    n_ticks = int(round(limit / dt))
+    names = [uav_name, *ugv_names]
+    trace: list[tuple[float, str, str, str]] = []
+    telemetry: list[tuple] = []
+    mode_time = {n: {} for n in names}
+    events_per = {n: {} for n in names}
+    stats = _Stats()
+    frames: list[np.ndarray] = []
+    planned = None
+    done_at = None
+    cleared = False
+    injections = sorted(inject)
+    noise = f.lidar_noise
+    comm_range = f.comm.range
+    form_range = f.comm.formation_range
+    initial = {n: by_name[n].mode_name for n in names}
+    uav_r = by_name[uav_name]
+    ugv_rs = [by_name[n] for n in ugv_names]
+    t = 0.0
+    tick = 0
+    for tick in range(n_ticks):
+        t = tick * dt
+        # 1. state and sensors
+        uav.read()
+        team.read()
+        if tick % sense_every == 0:
+            _sense(uav, team, lidar, rng, noise)
+            if uav_r.mode_name in ("A4", "A5") and not uav.survey_done:
+                occ, _free = fan.scan(uav.pos[0], uav.pos[1], uav.pos[2] + 0.0,
+                                      math.atan2(uav.vel[1], uav.vel[0])
+                                      if np.hypot(uav.vel[0], uav.vel[1]) > 0.2 else 0.0)
+                if len(occ):
+                    grid = grid.mark_points(occ)
+        # 2. communication, map sharing, planning
+        radio = np.linalg.norm(np.column_stack([team.pose[:, :2], np.zeros(len(ugv_names))])
+                               - uav.pos[None, :], axis=1) <= comm_range
+        ugv_adj = neighbours(team.pose[:, :2], form_range)
+        team.connected = radio & (ugv_adj.any(axis=1) if len(ugv_names) > 1 else True)
+        if uav.survey_done:
+            team.has_map |= radio
+            if planned is None and team.has_map.any():
+                planned = team.plan(grid, scn)
+            new = team.has_map & ~team.received & ~team.mission_uploaded
+            team.mission_uploaded |= new if planned is not None else False
+        # 3. CTS -> DES, executive
+        values = {uav_name: uav.values()}
+        for k, n in enumerate(ugv_names):
+            values[n] = team.values(k)
+        all_finished = bool(team.finished.all())
+        wants = {uav_name: _uav_wants(uav_r, uav, all_finished, cleared)}
+        for k, r in enumerate(ugv_rs):
+            wants[r.name] = _ugv_wants(r, team.received[k], team.finished[k])
+        fired = rt.step(t, dt, values, wants)
+        while injections and injections[0][0] <= t + 1e-12:
+            _, rob, ev = injections.pop(0)
+            fired.append(rt.inject(t, rob, ev))
+        for fz in fired:
+            _effects(fz, uav, team, ugv_names)
+            if fz.robot == uav_name and fz.event == "clear_mission":
+                cleared = True
+            trace.append((round(t, 6), fz.robot, fz.mode, fz.event))
+            events_per[fz.robot][fz.event] = events_per[fz.robot].get(fz.event, 0) + 1
+        # 4. DES -> CTS
+        uav.control(_controller(uav_r), dt)
+        team.control([_controller(r) for r in ugv_rs], dt)
+        # 5. physics
+        for k in range(subs):
+            uav.substep(k)
+            world.step()
+        # 6. bookkeeping (state after the tick's physics is read at the next tick)
+        for n in names:
+            m = by_name[n].mode_name
+            mode_time[n][m] = mode_time[n].get(m, 0.0) + dt
+        _log(telemetry, t, uav, team, uav_name, ugv_names, uav_r, ugv_rs)
+        _bookkeep(stats, world, uav, team, ugv_rs, static, tick, sense_every)
+        if gif and tick % max(1, f.rates.control_hz // 5) == 0:
+            frames.append(_frame(world, f.world.bounds))
+        if progress is not None and tick % f.rates.control_hz == 0:
+            progress(t, limit)
+        complete = cleared and bool(team.finished.all()) and uav.height < 0.15
+        if complete and done_at is None:
+            done_at = t
+        if done_at is not None and t - done_at >= f.mission.end_hold:
+            break
+    sim_time = (tick + 1) * dt
+    wall = _time.perf_counter() - wall0
+    summary = _summary(scn, rt, names, sim_time, wall, stats, events_per, mode_time,
+                       done_at is not None, done_at, trace, uav_name)
+    return RunResult(
+        scenario=f.name, robots=names,
+        kinds={uav_name: "uav", **{n: "ugv" for n in ugv_names}},
+        trace=trace, telemetry=telemetry, summary=summary, obstacles=obstacles,
+        bounds=tuple(f.world.bounds), planned_path=planned, survey=uav.survey,
+        initial_modes=initial,
+        mode_order={n: list(by_name[n].component.state_names or ()) for n in names},
+        frames=frames, map_occupied=grid.occupied.copy())
+
+
+def _sense(uav: _UAV, team: _UGVs, lidar: Lidar2D, rng, noise: float) -> None:
+    ranges, pts = lidar.scan(uav.pos[0], uav.pos[1], uav.pos[2] + 0.1, 0.0,
+                             offset=uav.params.arm_length * 1.5)
+    if noise:
+        ranges = ranges + rng.normal(0.0, noise, ranges.shape)
+    k = int(np.argmin(ranges))
+    uav.obstacle_distance = float(ranges[k])
+    uav.nearest = (np.array([[pts[k, 0], pts[k, 1], uav.pos[2]]])
+                   if ranges[k] < lidar.max_range else np.empty((0, 3)))
+    for i in range(len(team.names)):
+        x, y, psi = team.pose[i]
+        ranges, pts = lidar.scan(x, y, 0.15, psi, offset=0.32)
+        if noise:
+            ranges = ranges + rng.normal(0.0, noise, ranges.shape)
+        k = int(np.argmin(ranges))
+        team.obstacle_distance[i] = float(ranges[k])
+        team.nearest[i] = pts[k:k + 1] if ranges[k] < lidar.max_range else np.empty((0, 2))
+
+
+def _uav_wants(r: HybridRobot, uav: _UAV, all_finished: bool, cleared: bool) -> list[str]:
+    m = r.mode_name
+    w: list[str] = []
+    if m == "A1":
+        if all_finished and not cleared and uav.height < 0.15:
+            w.append("clear_mission")
+        elif not uav.survey_done and not all_finished:
+            w.append("arm")
+    elif m == "A2":
+        if uav.mission_loaded and not all_finished:
+            w.append("take_off")
+        if all_finished and not cleared and uav.height < 0.15:
+            w.append("clear_mission")
+    elif m == "A3":
+        if all_finished:
+            w.append("land")
+        if not r.kept:
+            w.append("keep_hovering")
+    elif m == "A4" and not r.kept:
+        w.append("keep_mission")
+    elif m == "A5" and not r.kept:
+        w.append("keep_avoiding")
+    return w
+
+
+def _ugv_wants(r: HybridRobot, received: bool, finished: bool) -> list[str]:
+    m = r.mode_name
+    if m == "B1":
+        return ["start_mission"] if received and not finished else []
+    keep = {"B2": "keep_mission", "B3": "keep_avoiding", "B4": "keep_formation"}.get(m)
+    return [keep] if keep and not r.kept else []
+
+
+def _effects(fz: Firing, uav: _UAV, team: _UGVs, ugv_names: list[str]) -> None:
+    """Discrete effects of events on the mission bookkeeping (not on the physics)."""
+    if fz.robot == uav.name:
+        if fz.event == "receive_mission":
+            uav.mission_uploaded, uav.mission_loaded = False, True
+        elif fz.event == "start_mission":
+            uav.mission_loaded = False
+        elif fz.event == "finish_mission":
+            uav.survey_done = True
+            uav.hover_point = uav.goal.copy()
+        elif fz.event == "take_off":
+            uav.hover_point = np.array([uav.pos[0], uav.pos[1], uav.h_hover])
+        return
+    k = ugv_names.index(fz.robot)
+    if fz.event == "receive_mission":
+        team.mission_uploaded[k], team.received[k] = False, True
+    elif fz.event == "finish_mission":
+        team.finished[k] = True
+
+
+def _log(rows, t, uav, team, uav_name, ugv_names, uav_r, ugv_rs) -> None:
+    rows.append((t, uav_name, *uav.pos, *uav.vel, *uav.vp, uav_r.mode_name))
+    for k, n in enumerate(ugv_names):
+        x, y, _ = team.pose[k]
+        rows.append((t, n, x, y, 0.0, *team.vel[k], team.vp[k, 0], team.vp[k, 1], 0.0,
+                     ugv_rs[k].mode_name))
+
+
+def _bookkeep(stats: _Stats, world: World, uav: _UAV, team: _UGVs, ugv_rs, static, tick,
+              every) -> None:
+    c = world.client
+    bodies = [uav.body.id, *(b.id for b in team.bodies)]
+    others = set(static) | set(bodies)
+    now = set()
+    for b in bodies:
+        for cp in p.getContactPoints(bodyA=b, physicsClientId=c):
+            o = cp[2]
+            if o in others and o != b:
+                now.add((min(b, o), max(b, o)))
+    stats.collisions += len(now - stats.contacts)
+    stats.contacts = now
+    # formation: adjacent pairs of the column while both are in B4
+    n = len(team.names)
+    for k in range(n - 1):
+        if ugv_rs[k].mode_name == "B4" and ugv_rs[k + 1].mode_name == "B4":
+            stats.formation.append(float(np.linalg.norm(team.pose[k, :2]
+                                                        - team.pose[k + 1, :2])))
+    if tick % every:
+        return
+    for i, b in enumerate(bodies):
+        stats.min_ro = min(stats.min_ro, closest_distance(c, b, static, 3.0))
+        for b2 in bodies[i + 1:]:
+            stats.min_rr = min(stats.min_rr, closest_distance(c, b, [b2], 5.0))
+
+
+def _frame(world: World, bounds) -> np.ndarray:
+    x0, y0, x1, y1 = bounds
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+    span = max(x1 - x0, y1 - y0)
+    view = p.computeViewMatrix([cx, cy - 0.9 * span, 0.75 * span], [cx, cy, 0], [0, 0, 1])
+    proj = p.computeProjectionMatrixFOV(55, 4 / 3, 0.1, 4 * span)
+    _w, _h, rgb, _d, _s = p.getCameraImage(320, 240, view, proj, renderer=p.ER_TINY_RENDERER,
+                                           physicsClientId=world.client)
+    return np.asarray(rgb, np.uint8).reshape(240, 320, 4)[:, :, :3].copy()
+
+
+def _summary(scn, rt: Runtime, names, sim_time, wall, stats: _Stats, events_per, mode_time,
+             complete, done_at, trace, uav_name) -> dict:
+    form = np.array(stats.formation)
+    band = (0.9, 1.1)
+    hy = scn.system.hybrid.get(names[1]) if len(names) > 1 else None
+    if hy is not None:
+        band = (float(hy.parameters.get("d_min", 0.9)), float(hy.parameters.get("d_max", 1.1)))
+    b3 = {n: 0 for n in names[1:]}
+    last = dict(rt_initial := {n: "" for n in names})
+    for _, r, s, _e in trace:
+        if s == "B3" and last.get(r) != "B3" and r in b3:
+            b3[r] += 1
+        last[r] = s
+    del rt_initial
+    fstats = {
+        "samples": int(len(form)),
+        "band_m": list(band),
+        "fraction_in_band": float(np.mean((form >= band[0]) & (form <= band[1])))
+        if len(form) else None,
+        "mean_m": float(form.mean()) if len(form) else None,
+        "std_m": float(form.std()) if len(form) else None,
+        "min_m": float(form.min()) if len(form) else None,
+        "max_m": float(form.max()) if len(form) else None,
+    }
+    return {
+        "scenario": scn.name,
+        "seed": scn.file.seed,
+        "sim_time_s": round(sim_time, 6),
+        "wall_time_s": round(wall, 3),
+        "real_time_factor": round(sim_time / wall, 2) if wall > 0 else None,
+        "physics_hz": scn.file.rates.physics_hz,
+        "control_hz": scn.file.rates.control_hz,
+        "mission_complete": bool(complete),
+        "mission_time_s": None if done_at is None else round(done_at, 6),
+        "collisions": int(stats.collisions),
+        "monitor_violations": int(rt.monitor.violations),
+        "monitor_log": [{"time": v.time, "event": v.event, "rejected_by": v.rejected_by}
+                        for v in rt.monitor.log[:20]],
+        "events_total": len(trace),
+        "events": {n: dict(sorted(events_per[n].items())) for n in names},
+        "b3_visits": b3,
+        "time_in_mode_s": {n: {m: round(v, 6) for m, v in sorted(mode_time[n].items())}
+                           for n in names},
+        "final_modes": {r.name: r.mode_name for r in rt.robots},
+        "supervisor_states": rt.bank.state_names(),
+        "min_robot_robot_distance_m": None if math.isinf(stats.min_rr)
+        else round(stats.min_rr, 4),
+        "min_robot_obstacle_distance_m": None if math.isinf(stats.min_ro)
+        else round(stats.min_ro, 4),
+        "formation": fstats,
+    }

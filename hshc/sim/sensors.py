@@ -1,0 +1,110 @@
+"""Sensors: a planar 2-D lidar and a downward mapping fan by ray casts, exact distances.
+
+Both scans use one ``rayTestBatch`` call.  Hits on robot bodies are discarded (team
+mates are known through communication, they are not obstacles), so a range equal to
+``max_range`` means "nothing seen".  :func:`closest_distance` uses ``getClosestPoints``
+for the exact surface distances reported in ``summary.json``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ._pb import pybullet as p
+
+__all__ = ["Lidar2D", "DownwardFan", "closest_distance"]
+
+
+class Lidar2D:
+    """A horizontal 360-degree lidar.
+
+    Parameters
+    ----------
+    client : int
+        PyBullet client.
+    rays : int
+        Number of beams, evenly spaced.
+    max_range : float
+        Range (m).
+    ignore : set of int
+        Body ids whose hits are discarded.
+    """
+
+    def __init__(self, client: int, rays: int, max_range: float, ignore: set[int]):
+        self.client, self.max_range, self.ignore = client, float(max_range), ignore
+        self.angles = np.linspace(-math.pi, math.pi, rays, endpoint=False)
+        self._c, self._s = np.cos(self.angles), np.sin(self.angles)
+
+    def scan(self, x: float, y: float, z: float, yaw: float,
+             offset: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+        """Return the ranges (K,) and the world hit points (K, 2) of one scan.
+
+        ``offset`` starts every beam that far from the centre (outside the own hull).
+        """
+        th = self.angles + yaw
+        c, s = np.cos(th), np.sin(th)
+        start = np.column_stack([x + offset * c, y + offset * s, np.full(len(c), z)])
+        end = np.column_stack([x + self.max_range * c, y + self.max_range * s,
+                               np.full(len(c), z)])
+        res = p.rayTestBatch(start.tolist(), end.tolist(), physicsClientId=self.client)
+        span = self.max_range - offset
+        ranges = np.full(len(c), self.max_range)
+        for k, (uid, _link, frac, _pos, _n) in enumerate(res):
+            if uid >= 0 and uid not in self.ignore:
+                ranges[k] = offset + frac * span
+        pts = np.column_stack([x + ranges * c, y + ranges * s])
+        return ranges, pts
+
+
+class DownwardFan:
+    """A line-scanning lidar looking down across the flight direction (UAV mapping).
+
+    Parameters
+    ----------
+    client : int
+        PyBullet client.
+    rays : int
+        Beams in the fan.
+    fov_deg : float
+        Full fan angle (degrees).
+    ground_ids : set of int
+        Bodies that count as ground (a hit there is free space).
+    ignore : set of int
+        Bodies whose hits are discarded.
+    """
+
+    def __init__(self, client: int, rays: int, fov_deg: float, ground_ids: set[int],
+                 ignore: set[int]):
+        self.client, self.ground, self.ignore = client, ground_ids, ignore
+        half = math.radians(fov_deg) / 2
+        self.tilt = np.linspace(-half, half, rays)
+
+    def scan(self, x: float, y: float, z: float, heading: float,
+             reach: float = 20.0) -> tuple[np.ndarray, np.ndarray]:
+        """Return ``(obstacle points (K, 2), free ground points (F, 2))`` of one fan."""
+        # the fan is perpendicular to the heading: lateral unit vector
+        lx, ly = -math.sin(heading), math.cos(heading)
+        t = np.tan(self.tilt)
+        ends = np.column_stack([x + lx * t * reach, y + ly * t * reach,
+                                np.full(len(t), z - reach)])
+        start = np.tile([x, y, z - 0.1], (len(t), 1))
+        res = p.rayTestBatch(start.tolist(), ends.tolist(), physicsClientId=self.client)
+        occ, free = [], []
+        for uid, _l, _f, pos, _n in res:
+            if uid < 0 or uid in self.ignore:
+                continue
+            (free if uid in self.ground else occ).append(pos[:2])
+        return np.array(occ, float).reshape(-1, 2), np.array(free, float).reshape(-1, 2)
+
+
+def closest_distance(client: int, body: int, others: list[int], max_distance: float) -> float:
+    """Smallest surface distance from ``body`` to any of ``others`` (``max_distance`` if none
+    is closer); negative when they interpenetrate."""
+    best = max_distance
+    for o in others:
+        for pt in p.getClosestPoints(body, o, max_distance, physicsClientId=client):
+            if pt[8] < best:
+                best = pt[8]
+    return float(best)

@@ -1,0 +1,153 @@
+"""The PyBullet scene: ground, orchard rows (trunk + canopy), cube obstacles.
+
+:class:`World` opens a physics client (``DIRECT`` by default, ``GUI`` on request), fixes
+the time step, disables real-time stepping and builds the static scenery of a
+:class:`~hshc.sim.scenario.Scenario` as *one* static compound body per obstacle kind
+(trunks, canopies, cubes), which keeps Bullet's broad phase cheap however many trees
+there are.  The geometry is also kept as numpy arrays (:class:`Obstacles`) for planning,
+plots and the exact distances of :mod:`hshc.sim.sensors`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._pb import pybullet as p
+
+__all__ = ["Obstacles", "World", "orchard_obstacles"]
+
+
+@dataclass(frozen=True)
+class Obstacles:
+    """Static obstacle geometry (m).
+
+    Attributes
+    ----------
+    trunks : numpy.ndarray, shape (T, 2)
+        Trunk centres; ``trunk_radius``, ``trunk_height``.
+    canopies : numpy.ndarray, shape (T, 3)
+        Canopy sphere centres; ``canopy_radius``.
+    cubes : numpy.ndarray, shape (C, 3)
+        ``(x, y, yaw)`` of each cube; ``cube_sizes`` (C,) edge lengths.
+    """
+
+    trunks: np.ndarray
+    trunk_radius: float
+    trunk_height: float
+    canopies: np.ndarray
+    canopy_radius: float
+    cubes: np.ndarray
+    cube_sizes: np.ndarray
+
+    def ground_discs(self) -> tuple[np.ndarray, np.ndarray]:
+        """Centres (K, 2) and radii (K,) of the ground-level obstacles (trunks, cubes)."""
+        c = self.cubes[:, :2] if len(self.cubes) else np.empty((0, 2))
+        centres = np.vstack([self.trunks.reshape(-1, 2), c])
+        radii = np.concatenate([np.full(len(self.trunks), self.trunk_radius),
+                                self.cube_sizes * math.sqrt(0.5)])
+        return centres, radii
+
+
+def orchard_obstacles(scn) -> Obstacles:
+    """Build the :class:`Obstacles` of a scenario file model (``scn.world``)."""
+    w = scn.world
+    trunks = []
+    o = w.orchard
+    if o is not None:
+        for row in o.rows:
+            a, b = np.asarray(row.start, float), np.asarray(row.end, float)
+            length = float(np.linalg.norm(b - a))
+            n = int(math.floor(length / row.spacing + 1e-9)) + 1
+            for k in range(n):
+                trunks.append(a + (b - a) * (k * row.spacing / length if length else 0.0))
+    trunks_a = np.array(trunks, float).reshape(-1, 2)
+    tr = o.trunk_radius if o else 0.15
+    th = o.trunk_height if o else 1.0
+    cr = o.canopy_radius if o else 0.7
+    canopies = np.column_stack([trunks_a, np.full(len(trunks_a), th + 0.6 * cr)])
+    cubes = np.array([[c.center[0], c.center[1], math.radians(c.yaw_deg)] for c in w.cubes],
+                     float).reshape(-1, 3)
+    sizes = np.array([c.size for c in w.cubes], float)
+    return Obstacles(trunks_a, tr, th, canopies, cr, cubes, sizes)
+
+
+class World:
+    """A PyBullet client with the static scene built.
+
+    Parameters
+    ----------
+    obstacles : Obstacles
+        Scenery.
+    physics_hz : int
+        Fixed physics rate (Hz).
+    gui : bool
+        Open a window instead of ``DIRECT``.
+    solver_iterations : int
+        Bullet constraint-solver iterations per step.
+    """
+
+    def __init__(self, obstacles: Obstacles, physics_hz: int, gui: bool = False,
+                 solver_iterations: int = 10):
+        self.client = p.connect(p.GUI if gui else p.DIRECT)
+        c = self.client
+        p.resetSimulation(physicsClientId=c)
+        p.setRealTimeSimulation(0, physicsClientId=c)
+        p.setTimeStep(1.0 / physics_hz, physicsClientId=c)
+        p.setGravity(0, 0, -9.81, physicsClientId=c)
+        p.setPhysicsEngineParameter(numSolverIterations=solver_iterations,
+                                    deterministicOverlappingPairs=1, physicsClientId=c)
+        if gui:
+            p.configureDebugVisualizer(p.COV_ENABLE_GUI, 0, physicsClientId=c)
+        self.obstacles = obstacles
+        ground = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=c)
+        gvis = p.createVisualShape(p.GEOM_BOX, halfExtents=[60, 60, 0.001],
+                                   rgbaColor=[0.55, 0.75, 0.45, 1], physicsClientId=c)
+        self.ground = p.createMultiBody(0, ground, gvis, physicsClientId=c)
+        self.static_ids: list[int] = []
+        o = obstacles
+        if len(o.trunks):
+            n = len(o.trunks)
+            pos = [[x, y, 0.5 * o.trunk_height] for x, y in o.trunks]
+            self._compound(p.GEOM_CYLINDER, pos, [0.45, 0.3, 0.15, 1],
+                           radii=[o.trunk_radius] * n, lengths=[o.trunk_height] * n)
+            self._compound(p.GEOM_SPHERE, o.canopies.tolist(), [0.15, 0.55, 0.15, 1],
+                           radii=[o.canopy_radius] * n)
+        for (x, y, yaw), s in zip(o.cubes, o.cube_sizes, strict=True):
+            h = 0.5 * float(s)
+            col = p.createCollisionShape(p.GEOM_BOX, halfExtents=[h, h, h], physicsClientId=c)
+            vis = p.createVisualShape(p.GEOM_BOX, halfExtents=[h, h, h],
+                                      rgbaColor=[0.8, 0.6, 0.1, 1], physicsClientId=c)
+            q = (0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2))
+            self.static_ids.append(p.createMultiBody(0, col, vis, [x, y, h], q,
+                                                     physicsClientId=c))
+
+    def _compound(self, geom: int, positions: list, color: list, **kw) -> None:
+        c, n = self.client, len(positions)
+        # Bullet limits a compound's children; chunk so any orchard size works.
+        for lo in range(0, n, 64):
+            sl = slice(lo, lo + 64)
+            part = {k: v[sl] for k, v in kw.items()}
+            m = len(positions[sl])
+            col = p.createCollisionShapeArray([geom] * m, collisionFramePositions=positions[sl],
+                                              physicsClientId=c, **part)
+            vkw = dict(part)
+            if "lengths" in vkw:
+                vkw["lengths"] = vkw["lengths"]
+            vis = p.createVisualShapeArray([geom] * m, visualFramePositions=positions[sl],
+                                           rgbaColors=[color] * m, physicsClientId=c, **vkw)
+            self.static_ids.append(p.createMultiBody(0, col, vis, physicsClientId=c))
+
+    def step(self) -> None:
+        """Advance the physics by one fixed step."""
+        p.stepSimulation(physicsClientId=self.client)
+
+    def close(self) -> None:
+        """Disconnect the client (idempotent)."""
+        if self.client is not None:
+            try:
+                p.disconnect(physicsClientId=self.client)
+            finally:
+                self.client = None  # type: ignore[assignment]
