@@ -132,8 +132,11 @@ def validate(
             _err(f"{p}: no such file or folder")
             bad += 1
             continue
-        files = sorted(x for x in p.rglob("*") if x.suffix in (".yaml", ".yml")
-                       and x.is_file()) if p.is_dir() else [p]
+        files = sorted(
+            x for x in p.rglob("*")
+            if x.suffix in (".yaml", ".yml") and x.is_file()
+            and not any(part.startswith(".") for part in x.relative_to(p).parts)
+        ) if p.is_dir() else [p]
         for f in files:
             diags = validate_path(f)
             if diags:

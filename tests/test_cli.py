@@ -508,11 +508,6 @@ def test_quick_form_outputs_reload_language_equal(tmp_path, quick_inputs):
     assert "    (i,i,f) : a1" in report
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "BUG: an empty supervisor's .yaml ('states: []') does not re-load ('no initial state: "
-    "mark one state with initial: true') although its .gen and .ads do: "
-    "hshc/export/yamlfmt.py write_yaml writes an empty state list that the model layer "
-    "(hshc/model/checks.py, initial-state rule) rejects"))
 def test_quick_form_empty_supervisor_reloads(tmp_path, quick_inputs):
     never = tmp_path / "never.gen"  # no marked state: no nonblocking supervisor exists
     never.write_text(write_gen(Automaton.from_lists("Never", ["0"], ["a1"], [], "0", [],

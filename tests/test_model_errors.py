@@ -447,3 +447,15 @@ def test_alias_limit_counts_only_nodes_aliases_add(bad, monkeypatch):
         f"y{i}: *x\n" for i in range(6))  # the aliases add 6 * 11 = 66 nodes
     with pytest.raises(ModelError, match=r"bad\.yaml:1:1: YAML aliases expand to more than 50"):
         load_model(bad(aliased))
+
+
+def test_empty_state_list_is_the_empty_automaton(tmp_path):
+    """``states: []`` loads as the empty automaton (what synth writes for no supervisor)."""
+    from hshc.model import load_automaton
+
+    f = tmp_path / "empty.yaml"
+    f.write_text("kind: automaton\nname: S\nevents:\n  - {name: a, controllable: true}\n"
+                 "states: []\ntransitions: []\n", encoding="utf-8")
+    A = load_automaton(f)
+    assert A.is_empty
+    assert A.events == ("a",) and bool(A.controllable[0])

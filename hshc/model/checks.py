@@ -41,9 +41,9 @@ def _check_unique(names: Sequence[str], key: str, what: str, pos: Positions,
 
 
 def _check_initial(doc: AnyAutomaton, pos: Positions, out: Collector) -> None:
-    """Exactly one state is initial."""
+    """Exactly one state is initial (none for ``states: []``, the empty automaton)."""
     initial = [i for i, s in enumerate(doc.states) if s.initial]
-    if not initial:
+    if not initial and doc.states:
         out.add(pos.key(("states",)), "no initial state: mark one state with 'initial: true'")
     for i in initial[1:]:
         first = doc.states[initial[0]]

@@ -41,6 +41,10 @@ __all__ = [
 
 
 def _automaton(name: str, doc: Any, controllable: list[str], observable: list[str]) -> Automaton:
+    if not doc.states:  # ``states: []``: the empty automaton (no supervisor exists)
+        events = [e.name for e in doc.events]
+        return Automaton.empty(name, events, [e in controllable for e in events],
+                               [e in observable for e in events])
     initial = next(s.name for s in doc.states if s.initial)
     return Automaton.from_lists(
         name,
