@@ -23,6 +23,7 @@ from hshc.export import (
     GenFormatError,
     read_ads,
     read_gen,
+    read_pitct_des,
     save_ads,
     save_gen,
     write_ads,
@@ -468,3 +469,57 @@ def test_gen_and_ads_agree(data):
     B = read_ads(write_ads(read_gen(write_gen(A))))
     same_up_to_numbering(A.replace(observable=np.ones(A.n_events, bool)),
                          B.replace(observable=np.ones(B.n_events, bool)))
+
+
+# =========================================================================== pitct .DES
+@settings(max_examples=40, deadline=None)
+@given(automata(max_states=6, max_events=5))
+def test_read_pitct_des_of_real_pitct_output(A):
+    """pitct's own files (a DES we created and its TCT minstate) read like pitct reads them."""
+    pytest.importorskip("pitct")
+    import tempfile
+
+    import pitct
+    from refs import open_pitct
+
+    with tempfile.TemporaryDirectory() as tmp:
+        ws = open_pitct(Path(tmp) / "w")
+        ws.put(A, "A")
+        pitct.minstate("AMIN", "A")
+        for name in ("A", "AMIN"):
+            ours = read_pitct_des(ws.folder / f"{name}.DES", ws.name_of)
+            theirs = ws.get(name, ours.events)  # pitct's API, same alphabet
+            same(theirs, ours)
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.recursive(
+    st.none() | st.booleans() | st.integers(-(2**63), 2**64 - 1) | st.text(max_size=40),
+    lambda inner: st.lists(inner, max_size=20) | st.dictionaries(
+        st.integers(-1000, 1000) | st.text(max_size=5), inner, max_size=20),
+    max_leaves=60,
+))
+def test_msgpack_subset_decodes_like_umsgpack(value):
+    umsgpack = pytest.importorskip("umsgpack")  # comes with pitct
+    from hshc.export.ads import _MsgPack
+
+    assert _MsgPack(umsgpack.packb(value)).value() == value
+
+
+@pytest.mark.parametrize(
+    ("data", "message"),
+    [
+        (b"\xc1", r"not a MessagePack file \(unsupported MessagePack type 0xc1 at byte 0\)"),
+        (b"\x92\x01", r"not a MessagePack file \(truncated at byte 2\)"),
+        (b"\x81\xa4name\xa3tct", r"expected a libtct 2.0 DES"),
+        (b"\x85\xa4name\xa6libtct\xa7version\xa32.0\xa4size\x01\xa4init\x00\xa6states\x81\x00"
+         b"\x81\xa4next\x91\x92\x0b\x05", r"state 0: target 5 is out of range 0..0"),
+        (b"\x85\xa4name\xa6libtct\xa7version\xa32.0\xa4size\x02\xa4init\x00\xa6states\x81\x00"
+         b"\x80", r"'states' must hold exactly the states 0..1"),
+    ],
+)
+def test_read_pitct_des_errors(tmp_path, data, message):
+    path = tmp_path / "X.DES"
+    path.write_bytes(data)
+    with pytest.raises(AdsFormatError, match=f"^{path}: {message}"):
+        read_pitct_des(path)

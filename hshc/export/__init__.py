@@ -1,11 +1,12 @@
 """Writers and readers at the edge of the pipeline.
 
 :mod:`~hshc.export.gen` reads and writes libFAUDES ``.gen`` files,
-:mod:`~hshc.export.ads` TCT ``.ADS`` files, and :mod:`~hshc.export.dot` draws an
-automaton (optionally with a supervisor's disabled events) as Graphviz DOT text.
+:mod:`~hshc.export.ads` TCT ``.ADS`` files (and reads pitct's ``.DES``), and
+:mod:`~hshc.export.dot` draws an automaton (optionally with a supervisor's disabled
+events) as Graphviz DOT text.
 """
 
-from hshc.export.ads import AdsFormatError, read_ads, save_ads, write_ads
+from hshc.export.ads import AdsFormatError, read_ads, read_pitct_des, save_ads, write_ads
 from hshc.export.dot import DotRenderError, render, to_dot
 from hshc.export.gen import GenFormatError, read_gen, save_gen, write_gen
 
@@ -15,6 +16,7 @@ __all__ = [
     "GenFormatError",
     "read_ads",
     "read_gen",
+    "read_pitct_des",
     "render",
     "save_ads",
     "save_gen",

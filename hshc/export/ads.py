@@ -22,7 +22,8 @@ lines that TCT ignores (the *hshc comment convention*)::
 
 Names are JSON strings, so any name survives.  :func:`read_ads` restores names from
 these comments; without them, events are named by their numbers and states have no
-names.
+names.  :func:`read_pitct_des` reads the ``.DES`` files that pitct (the Python TCT)
+keeps in its working directory.
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ from __future__ import annotations
 import json
 import os
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -38,7 +40,14 @@ import numpy as np
 from hshc.des.automaton import Automaton, DESError
 from hshc.export.gen import _atomic_write
 
-__all__ = ["AdsFormatError", "read_ads", "write_ads", "save_ads", "tct_event_numbers"]
+__all__ = [
+    "AdsFormatError",
+    "read_ads",
+    "read_pitct_des",
+    "save_ads",
+    "tct_event_numbers",
+    "write_ads",
+]
 
 
 class AdsFormatError(DESError):
@@ -409,3 +418,148 @@ def read_ads(path_or_text: str | os.PathLike[str]) -> Automaton:
         name, names, ctrl, p.size, 0, marked, src, evt, dst, observable=obs,
         state_names=state_names,
     )
+
+
+class _MsgPack:
+    """The MessagePack subset libtct writes: maps, arrays, strings, ints, bools, nil."""
+
+    def __init__(self, data: bytes) -> None:
+        self.data, self.pos = data, 0
+
+    def take(self, k: int) -> bytes:
+        if self.pos + k > len(self.data):
+            raise ValueError(f"truncated at byte {self.pos}")
+        out = self.data[self.pos:self.pos + k]
+        self.pos += k
+        return out
+
+    def uint(self, k: int, signed: bool = False) -> int:
+        return int.from_bytes(self.take(k), "big", signed=signed)
+
+    def value(self) -> object:
+        b = self.uint(1)
+        if b <= 0x7F or b >= 0xE0:
+            return b if b <= 0x7F else b - 0x100
+        if 0x80 <= b <= 0x8F:
+            return self.map(b & 0x0F)
+        if 0x90 <= b <= 0x9F:
+            return [self.value() for _ in range(b & 0x0F)]
+        if 0xA0 <= b <= 0xBF:
+            return self.take(b & 0x1F).decode("utf-8")
+        simple = {0xC0: None, 0xC2: False, 0xC3: True}
+        if b in simple:
+            return simple[b]
+        sizes = {0xCC: 1, 0xCD: 2, 0xCE: 4, 0xCF: 8, 0xD0: 1, 0xD1: 2, 0xD2: 4, 0xD3: 8}
+        if b in sizes:
+            return self.uint(sizes[b], signed=b >= 0xD0)
+        lengths = {0xD9: 1, 0xDA: 2, 0xDB: 4, 0xDC: 2, 0xDD: 4, 0xDE: 2, 0xDF: 4}
+        if b not in lengths:
+            raise ValueError(f"unsupported MessagePack type 0x{b:02x} at byte {self.pos - 1}")
+        k = self.uint(lengths[b])
+        if b <= 0xDB:
+            return self.take(k).decode("utf-8")
+        if b <= 0xDD:
+            return [self.value() for _ in range(k)]
+        return self.map(k)
+
+    def map(self, k: int) -> dict[object, object]:
+        out: dict[object, object] = {}
+        for _ in range(k):
+            key = self.value()
+            out[key] = self.value()
+        return out
+
+
+def read_pitct_des(
+    path: str | os.PathLike[str],
+    event_names: Mapping[int, str] | None = None,
+    name: str | None = None,
+) -> Automaton:
+    """Read a ``.DES`` file written by pitct (libtct's MessagePack format, version 2.0).
+
+    Parameters
+    ----------
+    path : path-like
+        The ``.DES`` file (pitct keeps one per DES in its working directory).
+    event_names : mapping of int to str, optional
+        Names of TCT event numbers; unnamed events are named by their numbers.
+    name : str, optional
+        Automaton name; the file stem by default (the file itself stores none).
+
+    Returns
+    -------
+    Automaton
+        States ``0..n-1`` without names, initial state as stored; events in increasing
+        number order (plus those named in ``event_names``), odd ones controllable.  A
+        DES of size 0 is :meth:`Automaton.empty`.
+
+    Raises
+    ------
+    AdsFormatError
+        The file is not a libtct 2.0 DES or is inconsistent; the message says where.
+
+    Notes
+    -----
+    A TCT DES stores no alphabet: only events used on transitions appear.  The file is
+    decoded by a small built-in MessagePack reader, so pitct need not be installed.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "M.DES"
+    >>> _ = p.write_bytes(  # what pitct.create("M", 2, [(0, 11, 1)], [0]) writes
+    ...     b"\\x85\\xa4name\\xa6libtct\\xa7version\\xa32.0\\xa4size\\x02\\xa4init\\x00"
+    ...     b"\\xa6states\\x82\\x00\\x83\\xa6marked\\xc3\\xa4next\\x91\\x92\\x0b\\x01"
+    ...     b"\\xa5vocal\\x00\\x01\\x83\\xa6marked\\xc2\\xa4next\\xc0\\xa5vocal\\x00")
+    >>> M = read_pitct_des(p, {11: "start"})
+    >>> M, M.transitions(), sorted(M.controllable_events)
+    (Automaton('M', states=2, transitions=1, events=1), [('0', 'start', '1')], ['start'])
+    """
+    p = Path(path)
+    where = str(p)
+    try:
+        raw = _MsgPack(p.read_bytes()).value()
+    except (ValueError, UnicodeDecodeError) as exc:
+        raise AdsFormatError(f"{where}: not a MessagePack file ({exc})") from None
+    if not isinstance(raw, dict) or raw.get("name") != "libtct" or raw.get("version") != "2.0":
+        raise AdsFormatError(f"{where}: expected a libtct 2.0 DES (name 'libtct', "
+                             "version '2.0')")
+    n, init, states = raw.get("size"), raw.get("init"), raw.get("states")
+    if not isinstance(n, int) or n < 0 or not isinstance(states, dict):
+        raise AdsFormatError(f"{where}: expected an integer 'size' and a 'states' map")
+    if set(states) != set(range(n)):
+        raise AdsFormatError(f"{where}: 'states' must hold exactly the states 0..{n - 1}")
+    trans: list[tuple[int, int, int]] = []
+    marked = []
+    for k in range(n):
+        st = states[k]
+        if not isinstance(st, dict):
+            raise AdsFormatError(f"{where}: state {k}: expected a map, found {st!r}")
+        marked.append(bool(st.get("marked")))
+        for pair in st.get("next") or []:
+            if (not isinstance(pair, list) or len(pair) != 2
+                    or not all(isinstance(v, int) for v in pair)):
+                raise AdsFormatError(f"{where}: state {k}: expected [event, target] pairs, "
+                                     f"found {pair!r}")
+            e, b = pair
+            if not 0 <= b < n:
+                raise AdsFormatError(f"{where}: state {k}: target {b} is out of range "
+                                     f"0..{n - 1}")
+            trans.append((k, e, b))
+    label = dict(event_names or {})
+    numbers = sorted({e for _, e, _ in trans} | set(label))
+    events = [label.get(e, str(e)) for e in numbers]
+    ctrl = [e % 2 == 1 for e in numbers]
+    nm = p.stem if name is None else name
+    if n == 0:
+        return Automaton.empty(nm, events, ctrl)
+    if not (isinstance(init, int) and 0 <= init < n):
+        raise AdsFormatError(f"{where}: initial state {init!r} is out of range 0..{n - 1}")
+    eidx = {e: j for j, e in enumerate(numbers)}
+    try:
+        return Automaton.from_arrays(
+            nm, events, ctrl, n, init, marked, [a for a, _, _ in trans],
+            [eidx[e] for _, e, _ in trans], [b for _, _, b in trans],
+        )
+    except DESError as exc:
+        raise AdsFormatError(f"{where}: {exc}") from None
