@@ -333,10 +333,9 @@ def supreduce(G: Plant, S: Automaton, name: str | None = None) -> Automaton:
     delta = S.delta()
     n = S.n_states
 
-    def consistent(a: int, b: int) -> bool:
-        if (E[a] & D[b]).any() or (E[b] & D[a]).any():
-            return False
-        return not (T[a] and T[b] and M[a] != M[b])
+    # ok[a, b]: states a and b are control consistent (computed for all pairs at once)
+    clash = (E.astype(np.int32) @ D.astype(np.int32).T) > 0
+    ok = ~(clash | clash.T | (T[:, None] & T[None, :] & (M[:, None] != M[None, :])))
 
     cell = list(range(n))  # representative per state (canonical = smallest member)
     members: dict[int, list[int]] = {i: [i] for i in range(n)}
@@ -350,10 +349,8 @@ def supreduce(G: Plant, S: Automaton, name: str | None = None) -> Automaton:
             ca, cb = c[a], c[b]
             if ca == cb:
                 continue
-            for p in mem[ca]:
-                for q in mem[cb]:
-                    if not consistent(p, q):
-                        return False
+            if not ok[np.ix_(mem[ca], mem[cb])].all():
+                return False
             lo, hi = min(ca, cb), max(ca, cb)
             for q in mem[hi]:
                 c[q] = lo
