@@ -379,10 +379,15 @@ class _UGVs:
         sw = self.swarm
         u = sw.tracking_input(self.vp, targets, dt, tvel)
         adj_f = np.zeros((n, n), bool)
-        if form.any() and n > 1:
-            adj_f = neighbours(self.vp, sw.comm_range) & form[:, None]
-            if adj_f.any():
-                u = u + formation_field(self.vp, adj_f, self.formation, sw.force_cap)
+        if n > 1:
+            adj = neighbours(self.vp, sw.comm_range)
+            adj_f = adj & form[:, None]
+            # outside B4 a moving VP keeps only the repulsive (collision-avoidance) part
+            # of u^f: pairs closer than D_f
+            near = np.hypot(*(self.vp[:, None, :] - self.vp[None, :, :]).transpose(2, 0, 1))
+            adj_r = adj & (moving & ~form)[:, None] & (near < self.D_f)
+            if adj_f.any() or adj_r.any():
+                u = u + formation_field(self.vp, adj_f | adj_r, self.formation, sw.force_cap)
         allowed = np.full(n, np.inf)
         for k in range(n):
             if len(self.nearest[k]):

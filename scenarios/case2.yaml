@@ -1,0 +1,31 @@
+# Case 2 of Ju & Son, Sec. 5.1.2: circular path WITHOUT obstacles (no cubes).
+# One UAV (uav) surveys the orchard and builds the occupancy map; it then hovers over the
+# field as the map/mission relay; two UGVs (ugv1, ugv2) drive the circle in column
+# formation (D_f = 1 m) on the path A* planned on the shared map.
+kind: scenario
+name: case2
+description: "Circular path without obstacles."
+system: ../models/field_team.yaml
+parameters: {n_ugv: 2}
+seed: 2
+rates: {physics_hz: 250, control_hz: 50}
+world:
+  bounds: [0.0, -7.0, 18.0, 7.0]
+  orchard:
+    rows:
+      - {start: [1.0, -6.0], end: [17.0, -6.0], spacing: 4.0}
+      - {start: [1.0, 6.0], end: [17.0, 6.0], spacing: 4.0}
+  cubes: []
+uav:
+  start: [4.0, -4.0, 0.0]
+  hover: [9.0, 0.0]
+  speed: 2.0
+  survey_spacing: 5.0
+ugvs:
+  - {instance: ugv1, start: [8.6, -4.0, 0.0]}
+  - {instance: ugv2, start: [6.9, -5.1, 0.0]}
+mission:
+  path: {kind: circle, center: [9.0, 0.0], radius: 3.5, start_deg: -90.0, direction: ccw}
+  ugv_speed: 0.4
+  lead_in: 1.0
+  max_time: 400.0
