@@ -470,6 +470,30 @@ class _MsgPack:
         return out
 
 
+def _des_states(
+    where: str, n: int, states: dict[object, object]
+) -> tuple[list[bool], list[tuple[int, int, int]]]:
+    """Marking and (source, event, target) triples of a libtct ``states`` map."""
+    trans: list[tuple[int, int, int]] = []
+    marked = []
+    for k in range(n):
+        st = states[k]
+        if not isinstance(st, dict):
+            raise AdsFormatError(f"{where}: state {k}: expected a map, found {st!r}")
+        marked.append(bool(st.get("marked")))
+        for pair in st.get("next") or []:
+            if (not isinstance(pair, list) or len(pair) != 2
+                    or not all(isinstance(v, int) for v in pair)):
+                raise AdsFormatError(f"{where}: state {k}: expected [event, target] pairs, "
+                                     f"found {pair!r}")
+            e, b = pair
+            if not 0 <= b < n:
+                raise AdsFormatError(f"{where}: state {k}: target {b} is out of range "
+                                     f"0..{n - 1}")
+            trans.append((k, e, b))
+    return marked, trans
+
+
 def read_pitct_des(
     path: str | os.PathLike[str],
     event_names: Mapping[int, str] | None = None,
@@ -529,23 +553,7 @@ def read_pitct_des(
         raise AdsFormatError(f"{where}: expected an integer 'size' and a 'states' map")
     if set(states) != set(range(n)):
         raise AdsFormatError(f"{where}: 'states' must hold exactly the states 0..{n - 1}")
-    trans: list[tuple[int, int, int]] = []
-    marked = []
-    for k in range(n):
-        st = states[k]
-        if not isinstance(st, dict):
-            raise AdsFormatError(f"{where}: state {k}: expected a map, found {st!r}")
-        marked.append(bool(st.get("marked")))
-        for pair in st.get("next") or []:
-            if (not isinstance(pair, list) or len(pair) != 2
-                    or not all(isinstance(v, int) for v in pair)):
-                raise AdsFormatError(f"{where}: state {k}: expected [event, target] pairs, "
-                                     f"found {pair!r}")
-            e, b = pair
-            if not 0 <= b < n:
-                raise AdsFormatError(f"{where}: state {k}: target {b} is out of range "
-                                     f"0..{n - 1}")
-            trans.append((k, e, b))
+    marked, trans = _des_states(where, n, states)
     label = dict(event_names or {})
     numbers = sorted({e for _, e, _ in trans} | set(label))
     events = [label.get(e, str(e)) for e in numbers]

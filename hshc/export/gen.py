@@ -299,6 +299,40 @@ class _Parser:
             return by_name[tok.value]
         raise self.expected(tok, "a state")
 
+    def trans_rel(
+        self, events: list[str], pos: dict[int, int], names: dict[int, str],
+        by_name: dict[str, int],
+    ) -> tuple[list[int], list[int], list[int]]:
+        """Transitions as (source, event, target) index lists; duplicates dropped."""
+        self.begin("TransRel")
+        eidx = {e: j for j, e in enumerate(events)}
+        known = set(pos)
+        src: list[int] = []
+        evt: list[int] = []
+        dst: list[int] = []
+        seen: dict[tuple[int, int], int] = {}
+        while not self.at_end("TransRel"):
+            t1 = self.next()
+            a = self.state_ref(t1, known, by_name)
+            te = self.next()
+            if te.kind != "string":
+                raise self.expected(te, "an event")
+            if te.value not in eidx:
+                raise self.error(te, f"transition uses unknown event {te.value!r}")
+            b = pos[self.state_ref(self.next(), known, by_name)]
+            key = (pos[a], eidx[te.value])
+            if key in seen:
+                if seen[key] != b:
+                    raise self.error(t1, f"nondeterministic: state {names.get(a, a)!r} has two "
+                                     f"transitions on event {te.value!r}; hshc automata are "
+                                     "deterministic")
+                continue
+            seen[key] = b
+            src.append(key[0])
+            evt.append(key[1])
+            dst.append(b)
+        return src, evt, dst
+
     def state_set(self, tag: str, known: set[int], by_name: dict[str, int]) -> list[int]:
         self.begin(tag)
         out: list[int] = []
@@ -380,29 +414,7 @@ def read_gen(path_or_text: str | os.PathLike[str]) -> Automaton:
     order, names, by_name = p.states()
     pos = {k: i for i, k in enumerate(order)}
     known = set(order)
-    eidx = {e: j for j, e in enumerate(events)}
-    p.begin("TransRel")
-    src: list[int] = []
-    evt: list[int] = []
-    dst: list[int] = []
-    seen: dict[tuple[int, int], int] = {}
-    while not p.at_end("TransRel"):
-        t1 = p.next()
-        a = p.state_ref(t1, known, by_name)
-        te = p.next()
-        if te.kind != "string" or te.value not in eidx:
-            raise (p.expected(te, "an event") if te.kind != "string"
-                   else p.error(te, f"transition uses unknown event {te.value!r}"))
-        b = p.state_ref(p.next(), known, by_name)
-        key = (pos[a], eidx[te.value])
-        if key in seen and seen[key] != pos[b]:
-            raise p.error(t1, f"nondeterministic: state {names.get(a, a)!r} has two "
-                          f"transitions on event {te.value!r}; hshc automata are deterministic")
-        if key not in seen:
-            seen[key] = pos[b]
-            src.append(key[0])
-            evt.append(key[1])
-            dst.append(pos[b])
+    src, evt, dst = p.trans_rel(events, pos, names, by_name)
     init_tok = p.peek()
     init = sorted(set(p.state_set("InitStates", known, by_name)))
     if len(init) > 1:
@@ -418,18 +430,19 @@ def read_gen(path_or_text: str | os.PathLike[str]) -> Automaton:
         raise p.expected(p.peek(), "end of file")
     if not init:  # no initial state: the empty language
         return Automaton.empty(name, events, ctrl, obs)
-    state_names: list[str] | None = None
-    if names or order != list(range(1, len(order) + 1)):
-        state_names = [names.get(k, str(k)) for k in order]
-        taken = set(names.values())
-        state_names = [
-            s if k in names or s not in taken else f"#{k}"
-            for s, k in zip(state_names, order, strict=True)
-        ]
     return Automaton.from_arrays(
         name, events, ctrl, len(order), pos[init[0]], marked, src, evt, dst,
-        observable=obs, state_names=state_names,
+        observable=obs, state_names=_state_names(order, names),
     )
+
+
+def _state_names(order: list[int], names: dict[int, str]) -> list[str] | None:
+    """None when all states are anonymous 1..n; else names, anonymous ones by index."""
+    if not names and order == list(range(1, len(order) + 1)):
+        return None
+    taken = set(names.values())
+    return [names[k] if k in names else (str(k) if str(k) not in taken else f"#{k}")
+            for k in order]
 
 
 # --------------------------------------------------------------------------- writer
