@@ -463,7 +463,8 @@ def simulate(
     """
     wall0 = _time.perf_counter()
     f = scn.file
-    rng = np.random.default_rng(f.seed if seed is None else seed)
+    run_seed = f.seed if seed is None else seed
+    rng = np.random.default_rng(run_seed)
     sups = list(supervisors) if supervisors is not None else synthesize_supervisors(scn)
     system = scn.system
     uav_name = f.uav.instance
@@ -477,13 +478,13 @@ def simulate(
     world = World(obstacles, f.rates.physics_hz, gui, f.rates.solver_iterations)
     try:
         return _loop(scn, world, rt, by_name, uav_name, ugv_names, obstacles, rng, gif,
-                     max_time, progress, inject, wall0)
+                     max_time, progress, inject, wall0, run_seed)
     finally:
         world.close()
 
 
 def _loop(scn, world, rt, by_name, uav_name, ugv_names, obstacles, rng, gif, max_time,
-          progress, inject, wall0) -> RunResult:
+          progress, inject, wall0, seed) -> RunResult:
     f = scn.file
     dt = 1.0 / f.rates.control_hz
     subs = f.rates.physics_hz // f.rates.control_hz
@@ -584,7 +585,7 @@ def _loop(scn, world, rt, by_name, uav_name, ugv_names, obstacles, rng, gif, max
     sim_time = (tick + 1) * dt
     wall = _time.perf_counter() - wall0
     summary = _summary(scn, rt, names, sim_time, wall, stats, events_per, mode_time,
-                       done_at is not None, done_at, trace, uav_name)
+                       done_at is not None, done_at, trace, uav_name, seed)
     return RunResult(
         scenario=f.name, robots=names,
         kinds={uav_name: "uav", **{n: "ugv" for n in ugv_names}},
@@ -714,7 +715,7 @@ def _frame(world: World, bounds) -> np.ndarray:
 
 
 def _summary(scn, rt: Runtime, names, sim_time, wall, stats: _Stats, events_per, mode_time,
-             complete, done_at, trace, uav_name) -> dict:
+             complete, done_at, trace, uav_name, seed) -> dict:
     form = np.array(stats.formation)
     band = (0.9, 1.1)
     hy = scn.system.hybrid.get(names[1]) if len(names) > 1 else None
@@ -739,7 +740,7 @@ def _summary(scn, rt: Runtime, names, sim_time, wall, stats: _Stats, events_per,
     }
     return {
         "scenario": scn.name,
-        "seed": scn.file.seed,
+        "seed": seed,
         "sim_time_s": round(sim_time, 6),
         "wall_time_s": round(wall, 3),
         "real_time_factor": round(sim_time / wall, 2) if wall > 0 else None,

@@ -1,0 +1,99 @@
+"""PyBullet bodies: the quadrotor hovers where commanded through the paper's mixer; the
+differential drive follows a commanded unicycle twist."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from hshc.control import (
+    DiffDriveParams,
+    QuadrotorController,
+    QuadrotorParams,
+    state_from_enu,
+    unicycle_step,
+    wheel_speeds,
+)
+from hshc.control.quadrotor import NED_TO_ENU
+from hshc.sim._pb import pybullet as p
+from hshc.sim.bodies import AttitudeLoop, DiffDrive, Quadrotor
+
+
+@pytest.fixture
+def client():
+    c = p.connect(p.DIRECT)
+    p.setTimeStep(1 / 250, physicsClientId=c)
+    p.setGravity(0, 0, -9.81, physicsClientId=c)
+    p.createMultiBody(0, p.createCollisionShape(p.GEOM_PLANE, physicsClientId=c),
+                      physicsClientId=c)
+    yield c
+    p.disconnect(c)
+
+
+@pytest.mark.parametrize("vehicle", ["agricultural", "crazyflie"])
+def test_quadrotor_takes_off_and_hovers_at_the_commanded_height(client, vehicle):
+    par = QuadrotorParams.agricultural() if vehicle == "agricultural" else QuadrotorParams()
+    q = Quadrotor(client, par, (0.0, 0.0, 0.0))
+    att, ctl = AttitudeLoop(par), QuadrotorController(par)
+    ref = np.array([0.5, -0.3, 2.0])
+    heights = []
+    for tick in range(50 * 8):                        # 8 s, position loop at 50 Hz
+        pos, orn = p.getBasePositionAndOrientation(q.id, physicsClientId=client)
+        lin, ang = p.getBaseVelocity(q.id, physicsClientId=client)
+        rot = np.array(p.getMatrixFromQuaternion(orn)).reshape(3, 3)
+        x = state_from_enu(np.array(pos) - [0, 0, q.half_height], np.array(lin), rot,
+                           rot.T @ np.array(ang))
+        a = ctl.desired_force(x, NED_TO_ENU @ ref, np.zeros(3), None, 0.02)
+        force = tuple(NED_TO_ENU @ a)
+        for k in range(5):
+            if k % 2 == 0:
+                orn = p.getBasePositionAndOrientation(q.id, physicsClientId=client)[1]
+                ang = p.getBaseVelocity(q.id, physicsClientId=client)[1]
+                w = att.rotor_speeds(p.getMatrixFromQuaternion(orn), ang, force, 0.0)
+                assert all(0.0 <= wi <= par.max_rotor_speed for wi in w)
+            q.apply_rotor_speeds(w)
+            p.stepSimulation(physicsClientId=client)
+        if tick >= 50 * 6:
+            heights.append(pos[2] - q.half_height)
+    pos = np.array(p.getBasePositionAndOrientation(q.id, physicsClientId=client)[0])
+    pos[2] -= q.half_height
+    assert np.linalg.norm(pos - ref) < 0.03
+    assert max(abs(h - ref[2]) for h in heights) < 0.03        # steady over the last 2 s
+
+
+def test_rotor_wrench_is_the_mixer_of_the_rotor_speeds(client):
+    """A body at rest in zero gravity gets exactly the mixer's thrust and torques."""
+    p.setGravity(0, 0, 0, physicsClientId=client)
+    par = QuadrotorParams.agricultural()
+    q = Quadrotor(client, par, (0.0, 0.0, 5.0))
+    w = (520.0, 480.0, 510.0, 470.0)
+    q.apply_rotor_speeds(w)
+    p.stepSimulation(physicsClientId=client)
+    lin, ang = p.getBaseVelocity(q.id, physicsClientId=client)
+    dt = 1 / 250
+    thrust = par.kappa * sum(x * x for x in w)
+    assert lin[2] == pytest.approx(thrust / par.mass * dt, rel=1e-6)
+    roll = par.arm_length * par.kappa * (w[3] ** 2 - w[1] ** 2)
+    pitch = par.arm_length * par.kappa * (w[0] ** 2 - w[2] ** 2)
+    yaw = par.beta * (w[0] ** 2 - w[1] ** 2 + w[2] ** 2 - w[3] ** 2)
+    j = par.inertia
+    # FRD torques -> FLU angular accelerations (x, -y, -z)
+    assert ang[0] == pytest.approx(roll / j[0] * dt, rel=1e-3)
+    assert ang[1] == pytest.approx(-pitch / j[1] * dt, rel=1e-3)
+    assert ang[2] == pytest.approx(-yaw / j[2] * dt, rel=1e-3)
+
+
+def test_diff_drive_follows_a_commanded_twist(client):
+    par = DiffDriveParams()
+    bot = DiffDrive(client, par, (0.0, 0.0, 0.3))
+    v, w = 0.4, 0.35
+    wl, wr = wheel_speeds(np.array(v), np.array(w), par)
+    bot.drive(float(wl), float(wr))
+    for _ in range(250 * 8):
+        p.stepSimulation(physicsClientId=client)
+    ideal = unicycle_step(np.array([0.0, 0.0, 0.3]), np.array(v), np.array(w), 8.0)
+    pose = bot.pose()
+    assert np.linalg.norm(pose[:2] - ideal[:2]) < 0.1           # 3.2 m driven
+    assert abs(math.remainder(pose[2] - ideal[2], 2 * math.pi)) < 0.05

@@ -1,0 +1,190 @@
+"""End-to-end runs of the four paper cases (Sec. 5.2) in PyBullet, asserted on the outputs.
+
+Each case runs once per module (whole mission, about 80-110 s simulated, a few seconds
+wall each); the expected behaviour of Sec. 5.2 is checked on the trace, the summary and
+the written files.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from hshc.sim.outputs import (
+    TELEMETRY_COLUMNS,
+    summary_json,
+    telemetry_csv,
+    trace_csv,
+    write_outputs,
+)
+from hshc.sim.runner import simulate, synthesize_supervisors
+from hshc.sim.scenario import load_scenario
+
+ROOT = Path(__file__).resolve().parents[1]
+CASES = ("case1", "case2", "case3", "case4")
+WITH_OBSTACLES = {"case1": True, "case2": False, "case3": True, "case4": False}
+
+
+@pytest.fixture(scope="module")
+def supervisors():
+    return synthesize_supervisors(load_scenario(ROOT / "scenarios" / "case1.yaml"))
+
+
+@pytest.fixture(scope="module")
+def runs(supervisors):
+    return {c: simulate(load_scenario(ROOT / "scenarios" / f"{c}.yaml"),
+                        supervisors=supervisors) for c in CASES}
+
+
+def _modes(res, robot):
+    """Initial mode, then the mode after each event, consecutive repeats merged."""
+    seq = [res.initial_modes[robot]]
+    for _t, r, s, _e in res.trace:
+        if r == robot and s != seq[-1]:
+            seq.append(s)
+    return seq
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_mission_completes_safely_and_legally(runs, case):
+    s = runs[case].summary
+    assert s["mission_complete"] is True
+    assert s["collisions"] == 0
+    assert s["monitor_violations"] == 0
+    assert s["final_modes"] == {"uav": "A1", "ugv1": "B1", "ugv2": "B1"}
+    assert s["min_robot_robot_distance_m"] > 0.1
+    assert s["min_robot_obstacle_distance_m"] > 0.1
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_uav_goes_idle_arming_hovering_flying_and_back(runs, case):
+    # Sec. 5.2.1: A1 -> A2 -> A3 -> A4 -> ... -> A3 -> A2 -> A1; it flies over the obstacles
+    assert _modes(runs[case], "uav") == ["A1", "A2", "A3", "A4", "A3", "A2", "A1"]
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_ugvs_enter_safety_only_with_obstacles(runs, case):
+    res = runs[case]
+    for ugv in ("ugv1", "ugv2"):
+        seq = _modes(res, ugv)
+        if WITH_OBSTACLES[case]:
+            assert res.summary["b3_visits"][ugv] >= 1
+            # every visit to B3 is left again, back to navigation (Sec. 5.2.2)
+            for i, m in enumerate(seq):
+                if m == "B3":
+                    assert seq[i + 1] == "B2"
+        else:
+            assert "B3" not in seq and res.summary["b3_visits"][ugv] == 0
+        assert seq[:3] == ["B1", "B2", "B4"] and seq[-1] == "B1"
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_formation_is_selected_after_the_network_connects(runs, case):
+    for ugv in ("ugv1", "ugv2"):
+        ev = [e for _t, r, _s, e in runs[case].trace if r == ugv]
+        assert ev.index("network_connected") < ev.index("keep_formation")
+        assert ev.index("start_mission") > ev.index("receive_mission")
+    uav_finish = next(t for t, r, _s, e in runs[case].trace
+                      if r == "uav" and e == "finish_mission")
+    starts = [t for t, r, _s, e in runs[case].trace if r != "uav" and e == "start_mission"]
+    assert min(starts) > uav_finish          # the UGVs start on the UAV's finished map
+
+
+def test_case4_keeps_the_formation_band(runs):
+    f = runs["case4"].summary["formation"]
+    assert f["band_m"] == [0.9, 1.1]
+    assert f["samples"] > 500
+    assert f["fraction_in_band"] >= 0.9
+
+
+def test_outputs_have_the_documented_columns(runs, tmp_path):
+    res = runs["case4"]
+    written = write_outputs(res, tmp_path / "out")
+    names = sorted(p.name for p in written)
+    assert names == ["events.png", "relative_distance.png", "states.png", "summary.json",
+                     "telemetry.csv", "trace.csv", "trajectories.png"]
+    rows = list(csv.reader(io.StringIO((tmp_path / "out" / "trace.csv").read_text())))
+    assert rows[0] == ["time", "robot", "state", "event"]
+    assert len(rows) - 1 == len(res.trace) == res.summary["events_total"]
+    assert rows[1] == ["0.00", "uav", "A2", "arm"]
+    tel = list(csv.reader(io.StringIO((tmp_path / "out" / "telemetry.csv").read_text())))
+    assert tuple(tel[0]) == TELEMETRY_COLUMNS
+    times = sorted({float(r[0]) for r in tel[1:]})
+    assert times[1] - times[0] == pytest.approx(0.02)         # 50 Hz
+    assert len(tel) - 1 == 3 * len(times)
+    s = json.loads((tmp_path / "out" / "summary.json").read_text())
+    for key in ("sim_time_s", "wall_time_s", "collisions", "monitor_violations",
+                "mission_complete", "events", "time_in_mode_s", "min_robot_robot_distance_m",
+                "min_robot_obstacle_distance_m", "formation"):
+        assert key in s
+    assert isinstance(s["collisions"], int) and isinstance(s["monitor_violations"], int)
+    assert sum(s["time_in_mode_s"]["uav"].values()) == pytest.approx(s["sim_time_s"])
+
+
+def test_a_run_is_deterministic(runs, supervisors):
+    again = simulate(load_scenario(ROOT / "scenarios" / "case4.yaml"), supervisors=supervisors)
+    first = runs["case4"]
+    assert trace_csv(again) == trace_csv(first)
+    assert telemetry_csv(again) == telemetry_csv(first)
+    a, b = json.loads(summary_json(again)), json.loads(summary_json(first))
+    for k in ("wall_time_s", "real_time_factor"):
+        a.pop(k), b.pop(k)
+    assert a == b
+
+
+def test_monitor_counts_an_injected_illegal_event(supervisors):
+    scn = load_scenario(ROOT / "scenarios" / "case4.yaml")
+    # a UGV starting before the UAV's map exists violates S_B1 (and S_B3, no mission yet)
+    res = simulate(scn, supervisors=supervisors, max_time=2.0,
+                   inject=[(1.0, "ugv1", "start_mission")])
+    assert res.summary["monitor_violations"] == 1
+    assert res.summary["monitor_log"][0]["event"] == "ugv1.start_mission"
+    assert "S_B1" in res.summary["monitor_log"][0]["rejected_by"]
+
+
+def _app():
+    import typer
+
+    from hshc.sim.cli_command import simulate_command
+
+    app = typer.Typer()
+    app.command("simulate")(simulate_command)
+    app.command("noop")(lambda: None)
+    return app
+
+
+def test_cli_bad_scenario_exits_2_and_writes_nothing(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("kind: scenario\nname: x\nsystem: 3\n")
+    out = tmp_path / "out"
+    r = CliRunner().invoke(_app(), ["simulate", str(bad), "--out", str(out)])
+    assert r.exit_code == 2
+    assert "bad.yaml:3:9: system: expected a string, got 3" in r.output
+    assert "Traceback" not in r.output
+    assert not out.exists()
+
+
+def test_cli_short_run_with_supervisors_from_hshc_synth(tmp_path):
+    from hshc.synthesis import write_files
+
+    scn = load_scenario(ROOT / "scenarios" / "case2.yaml")
+    from hshc.synthesis import SpecInput, modular, output_files
+
+    s = scn.system
+    res = modular(s.name, s.components, [SpecInput(x.name, x.automaton) for x in s.specs])
+    write_files(tmp_path / "sup", output_files(res, "field_team"))
+    out = tmp_path / "out"
+    r = CliRunner().invoke(_app(), ["simulate", str(ROOT / "scenarios" / "case2.yaml"),
+                                    "--out", str(out), "--supervisors", str(tmp_path / "sup"),
+                                    "--max-time", "4", "--no-plots", "--seed", "7"])
+    assert r.exit_code == 0, r.output
+    assert sorted(p.name for p in out.iterdir()) == ["summary.json", "telemetry.csv",
+                                                      "trace.csv"]
+    s = json.loads((out / "summary.json").read_text())
+    assert s["sim_time_s"] == pytest.approx(4.0) and s["monitor_violations"] == 0
+    assert s["seed"] == 7
