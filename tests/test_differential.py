@@ -502,3 +502,29 @@ def test_supreduce_controls_like_supcon(ps):
         tct = ws.get("SRED", events)
     tct_closed = des.trim(des.meet(G, tct))
     assert des.language_equal(tct_closed, S), "TCT supreduce changes the behavior"
+
+
+# --------------------------------------------------------------------------- isomorphism
+@SETTINGS
+@given(st.data())
+def test_isomorphic(data):
+    """Isomorphism of A with a renumbered copy and with an unrelated automaton (TCT isomorph).
+
+    Compared on the TCT views (used events only), since TCT keeps no alphabet.
+    """
+    A = tct_view(data.draw(automata(max_states=5, max_events=4, random_initial=False)))
+    perm = data.draw(st.permutations(range(A.n_states)))
+    inv = np.argsort(perm)
+    P = Automaton.from_arrays(
+        "P", A.events, A.controllable, A.n_states, int(inv[A.initial]),
+        A.marked[perm], inv[A.src], A.evt, inv[A.dst],
+    )
+    B = tct_view(data.draw(automata(max_states=5, alphabet=A.events, random_initial=False)))
+    assert des.isomorphic(A, P)
+    ours = des.isomorphic(A, B)
+    event(f"isomorphic: {ours}")
+    tmp, ws = workspace()
+    with tmp:
+        a, p, b = ws.put(A, "A"), ws.put(P, "P"), ws.put(B, "B")
+        assert pitct.isomorph(a, p)
+        assert ours == pitct.isomorph(a, b), "TCT isomorph disagrees"
