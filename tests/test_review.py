@@ -457,6 +457,31 @@ def test_no_witness_against_itself_or_a_renumbered_copy(A):
     assert new_strings(A, M, 3) == [] and new_strings(M, A, 3, marked=True) == []
 
 
+@settings(max_examples=40, deadline=None)
+@given(pairs, st.booleans())
+def test_sparse_and_dense_product_agree(ab, marked):
+    from hshc.review import witness
+
+    A, B = ab
+    dense = new_strings(A, B, 4, marked=marked)
+    saved, witness.DENSE_CODES = witness.DENSE_CODES, 0
+    try:
+        assert new_strings(A, B, 4, marked=marked) == dense
+    finally:
+        witness.DENSE_CODES = saved
+
+
+def test_long_witness_on_a_ring():
+    """A difference far from the initial state: the witness is the one shortest path."""
+    n = 300
+    ring = [(f"q{i}", "a", f"q{(i + 1) % n}") for i in range(n)]
+    A = Automaton.from_lists("A", [f"q{i}" for i in range(n)], ["a", "b"],
+                             [*ring, (f"q{n - 1}", "b", "q0")], "q0", ["q0"])
+    B = Automaton.from_lists("B", [f"q{i}" for i in range(n)], ["a", "b"], ring, "q0", ["q0"])
+    assert new_strings(A, B, 2) == [("a",) * (n - 1) + ("b",), ("a",) * (2 * n - 1) + ("b",)]
+    assert new_strings(B, A, 2) == []
+
+
 def test_k_zero_and_negative():
     A = Automaton.from_lists("A", ["0"], ["a"], [("0", "a", "0")], "0", ["0"])
     B = Automaton.from_lists("B", ["0"], ["a"], [], "0", ["0"])

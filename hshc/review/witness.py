@@ -47,27 +47,23 @@ class Product:
     def __init__(self, A: Automaton, B: Automaton) -> None:
         self.events = tuple(sorted(set(A.events) | set(B.events)))
         tA, tB = _table(A, self.events), _table(B, self.events)
-        nB = B.n_states
-        start = np.array([A.initial * nB + B.initial], dtype=np.int64)
-        levels = [start]
-        seen = start
-        frontier = start
-        while len(frontier):
-            ta, tb = tA[frontier // nB], tB[frontier % nB]
-            nxt = (ta * nB + tb)[(ta >= 0) & (tb >= 0)]
-            nxt = np.setdiff1d(nxt, seen)  # sorted, unique
-            seen = np.union1d(seen, nxt)
-            levels.append(nxt)
-            frontier = nxt
-        codes = np.concatenate(levels)  # BFS order: the initial pair first
+        codes = _reachable_codes(tA, tB, A.initial, B.initial)
+        nB = np.int64(B.n_states)
         order = np.argsort(codes)
+        ranked = codes[order]
         self.a, self.b = codes // nB, codes % nB
-        ta, tb = tA[self.a], tB[self.b]
-        both = (ta >= 0) & (tb >= 0)
-        succ = np.where(both, ta * nB + tb, 0)
-        self.delta = np.where(both, order[np.searchsorted(codes[order], succ)], -1)
-        self.only_a = (ta >= 0) & (tb < 0)
-        self.only_b = (ta < 0) & (tb >= 0)
+        n, m = len(codes), len(self.events)
+        self.delta = np.full((n, m), -1, dtype=np.int32)
+        self.only_a = np.zeros((n, m), dtype=bool)
+        self.only_b = np.zeros((n, m), dtype=bool)
+        for e in range(m):  # column by column: O(n) temporaries
+            ta, tb = tA[self.a, e], tB[self.b, e]
+            da, db = ta >= 0, tb >= 0
+            both = da & db
+            succ = ta[both].astype(np.int64) * nB + tb[both]
+            self.delta[both, e] = order[np.searchsorted(ranked, succ)]
+            self.only_a[:, e] = da & ~db
+            self.only_b[:, e] = db & ~da
         self.marked_a, self.marked_b = A.marked[self.a], B.marked[self.b]
 
     @property
@@ -91,19 +87,55 @@ class Product:
         """:func:`new_strings` of ``(A, B)``, or of ``(B, A)`` when ``reverse``."""
         if k <= 0:
             return []
-        departs = self.only_b if reverse else self.only_a
         if marked:
             mine, theirs = ((self.marked_b, self.marked_a) if reverse
                             else (self.marked_a, self.marked_b))
-            hit = mine & ~theirs
+            return _shortlex(self.delta, mine & ~theirs, self.events, k)
+        # closed: a departure event leads to an extra sink state n, the only target
+        departs = self.only_b if reverse else self.only_a
+        n = self.n_states
+        delta = np.vstack([np.where(departs, n, self.delta).astype(np.int32),
+                           np.full((1, len(self.events)), -1, dtype=np.int32)])
+        hit = np.zeros(n + 1, dtype=bool)
+        hit[n] = True
+        return _shortlex(delta, hit, self.events, k)
+
+
+#: Pair spaces up to this many codes are deduplicated with a dense bitmap.
+DENSE_CODES = 1 << 26
+
+
+def _reachable_codes(tA: np.ndarray, tB: np.ndarray, a0: int, b0: int) -> np.ndarray:
+    """Codes ``a * n_B + b`` of the reachable pairs, in breadth-first order (initial first).
+
+    New codes are told apart with a dense bitmap when the pair space is small enough,
+    else with a set (the reachable part of two similar automata is small).
+    """
+    nB = np.int64(tB.shape[0])
+    start = np.array([a0 * nB + b0], dtype=np.int64)
+    space = tA.shape[0] * tB.shape[0]
+    seen_map = np.zeros(space, dtype=bool) if space <= DENSE_CODES else None
+    seen_set: set[int] = set()
+    levels, frontier = [start], start
+    while len(frontier):
+        if seen_map is not None:
+            seen_map[frontier] = True
         else:
-            hit = departs.any(axis=1)
-        return _enumerate(self, hit, self.coreachable(hit), departs, k, marked)
+            seen_set.update(frontier.tolist())
+        ta, tb = tA[frontier // nB], tB[frontier % nB]
+        nxt = np.unique((ta.astype(np.int64) * nB + tb)[(ta >= 0) & (tb >= 0)])
+        if seen_map is not None:
+            nxt = nxt[~seen_map[nxt]]
+        else:
+            nxt = np.array([c for c in nxt.tolist() if c not in seen_set], dtype=np.int64)
+        levels.append(nxt)
+        frontier = nxt
+    return np.concatenate(levels)
 
 
 def _table(A: Automaton, events: tuple[str, ...]) -> np.ndarray:
     """Dense successor table of ``A`` over ``events`` (-1: not enabled)."""
-    tb = np.full((A.n_states, len(events)), -1, dtype=np.int64)
+    tb = np.full((A.n_states, len(events)), -1, dtype=np.int32)
     index = {e: i for i, e in enumerate(events)}
     col = np.array([index[e] for e in A.events], dtype=np.int64)
     if A.n_events and A.n_states:
@@ -139,11 +171,12 @@ def new_strings(
 
     Notes
     -----
-    Breadth-first enumeration over the product ``A × B`` restricted to the states that
-    can still reach a witness.  A level keeps, for every product state, only the ``k``
-    lexicographically first strings reaching it: strings reaching one state have the same
-    continuations, so a later one can never be among the first ``k`` witnesses.  Each
-    level therefore has at most ``k * |A × B|`` strings.
+    On the reachable product ``A × B`` (closed case: with a sink state that every
+    departure event of ``A`` leads to), length by length: a backward sweep marks the
+    states that reach a witness end in exactly ``j`` steps, and a depth-first walk in
+    event-name order that only enters such states lists the strings of one length in
+    lexicographic order without dead ends.  Time ``O(T * |A × B| * m + k * T * m)`` for
+    the length ``T`` of the last witness; no set of strings is ever stored.
 
     Examples
     --------
@@ -167,52 +200,72 @@ def new_strings(
     return Product(A, B).witnesses(k, marked=marked)
 
 
-def _enumerate(
-    P: Product, hit: np.ndarray, alive: np.ndarray, departs: np.ndarray, k: int, marked: bool
+def _shortlex(
+    delta: np.ndarray, hit: np.ndarray, events: tuple[str, ...], k: int
 ) -> list[tuple[str, ...]]:
-    """The shortlex-first ``k`` witnesses, level by level (see :func:`new_strings`)."""
+    """The shortlex-first ``k`` strings leading from state 0 of ``delta`` into ``hit``.
+
+    Length by length: ``exact[j]`` holds the states that reach ``hit`` in exactly ``j``
+    steps (bit-packed), so a depth-first walk in event order that only enters states
+    able to finish in the remaining steps never backtracks in vain and lists the strings
+    of one length in lexicographic order.  ``front`` (the states reachable in exactly
+    ``L`` steps that can still reach ``hit``) ends the search when no longer string can
+    exist.
+    """
+    n = len(hit)
+    s, e = np.nonzero(delta >= 0)
+    alive = coreachable(n, s, delta[s, e], np.flatnonzero(hit))
     out: list[tuple[str, ...]] = []
-    parents: list[np.ndarray] = []  # per level: index into the previous level
-    last: list[np.ndarray] = []  # per level: the last event
-    state = np.array([0], dtype=np.int64) if alive[0] else np.empty(0, dtype=np.int64)
-    while len(state) and len(out) < k:
-        depth = len(parents)
-        if marked:
-            rows, evs = np.flatnonzero(hit[state]), None
-        else:
-            rows, evs = np.nonzero(departs[state])
-        for j in range(min(k - len(out), len(rows))):
-            s = _spell(P.events, parents, last, depth, int(rows[j]))
-            out.append(s if evs is None else (*s, P.events[int(evs[j])]))
-        rows, evs = np.nonzero(P.delta[state] >= 0)  # row-major: shortlex order
-        nxt = P.delta[state[rows], evs]
-        keep = alive[nxt]
-        rows, evs, nxt = rows[keep], evs[keep], nxt[keep]
-        keep = _first_per_state(nxt, k)
-        parents.append(rows[keep])
-        last.append(evs[keep])
-        state = nxt[keep]
+    last = hit
+    exact = [np.packbits(hit)]
+    front = np.zeros(n, dtype=bool)
+    front[0] = alive[0]
+    length = 0
+    while front.any() and len(out) < k:
+        if last[0]:
+            out += _walk(delta, exact, events, length, k - len(out))
+        nxt = np.zeros(n, dtype=bool)
+        d = delta[front]
+        nxt[d[d >= 0]] = True
+        front = nxt & alive
+        pad = np.append(last, False)  # index -1 (no transition) reads False
+        last = pad[delta].any(axis=1)
+        exact.append(np.packbits(last))
+        length += 1
     return out
 
 
-def _first_per_state(states: np.ndarray, k: int) -> np.ndarray:
-    """Mask keeping the first ``k`` occurrences of every value, order preserved."""
-    order = np.argsort(states, kind="stable")
-    s = states[order]
-    start = np.flatnonzero(np.r_[True, s[1:] != s[:-1]])
-    rank = np.arange(len(s)) - np.repeat(start, np.diff(np.r_[start, len(s)]))
-    keep = np.zeros(len(states), dtype=bool)
-    keep[order[rank < k]] = True
-    return keep
+def _bits(packed: np.ndarray, idx: np.ndarray) -> np.ndarray:
+    """Entries ``idx`` of a :func:`numpy.packbits` array, as bool."""
+    return ((packed[idx >> 3] >> (7 - (idx & 7))) & 1).astype(bool)
 
 
-def _spell(
-    events: tuple[str, ...], parents: list[np.ndarray], last: list[np.ndarray], depth: int,
-    i: int,
-) -> tuple[str, ...]:
-    """The string of entry ``i`` of level ``depth``."""
-    out = []
-    for d in range(depth - 1, -1, -1):
-        out.append(events[int(last[d][i])])
-        i = int(parents[d][i])
-    return tuple(out[::-1])
+def _walk(delta: np.ndarray, exact: list[np.ndarray], events: tuple[str, ...], length: int,
+          k: int) -> list[tuple[str, ...]]:
+    """The lexicographically first ``k`` strings of exactly ``length`` events into hit."""
+    def options(q: int, remaining: int) -> list[int]:
+        row = delta[q]
+        ok = (row >= 0) & _bits(exact[remaining - 1], np.maximum(row, 0))
+        return np.flatnonzero(ok).tolist()[::-1]  # a stack: smallest event on top
+
+    if length == 0:
+        return [()]
+    out: list[tuple[str, ...]] = []
+    path: list[int] = []
+    stack = [(0, options(0, length))]
+    while stack and len(out) < k:
+        q, opts = stack[-1]
+        if not opts:
+            stack.pop()
+            if path:
+                path.pop()
+            continue
+        ev = opts.pop()
+        path.append(ev)
+        nxt = int(delta[q, ev])
+        if len(path) == length:
+            out.append(tuple(events[i] for i in path))
+            path.pop()
+        else:
+            stack.append((nxt, options(nxt, length - len(path))))
+    return out
