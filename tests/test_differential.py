@@ -510,16 +510,21 @@ def test_supreduce_controls_like_supcon(ps):
 def test_isomorphic(data):
     """Isomorphism of A with a renumbered copy and with an unrelated automaton (TCT isomorph).
 
-    Compared on the TCT views (used events only), since TCT keeps no alphabet.
+    Compared on accessible TCT views (used events only), since TCT keeps no alphabet and
+    its isomorph is wrong on DES with unreachable states: ``create(4, [(2,0,1)], [])``
+    and ``create(4, [(1,0,3)], [])`` are isomorphic (0->0, 2->1, 1->3, 3->2), but
+    ``isomorph`` says no (and says yes with the arguments swapped).
     """
-    A = tct_view(data.draw(automata(max_states=5, max_events=4, random_initial=False)))
+    A = tct_view(des.accessible(
+        data.draw(automata(max_states=5, max_events=4, random_initial=False))))
     perm = data.draw(st.permutations(range(A.n_states)))
     inv = np.argsort(perm)
     P = Automaton.from_arrays(
         "P", A.events, A.controllable, A.n_states, int(inv[A.initial]),
         A.marked[perm], inv[A.src], A.evt, inv[A.dst],
     )
-    B = tct_view(data.draw(automata(max_states=5, alphabet=A.events, random_initial=False)))
+    B = tct_view(des.accessible(
+        data.draw(automata(max_states=5, alphabet=A.events, random_initial=False))))
     assert des.isomorphic(A, P)
     ours = des.isomorphic(A, B)
     event(f"isomorphic: {ours}")
