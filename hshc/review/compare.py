@@ -367,9 +367,8 @@ def _side(r: SpecResult, v: Version, max_states: int) -> SpecSide:
 
 def _unrestricted(side: SpecSide, v: Version, max_states: int) -> Automaton:
     """The local plant of ``side`` alone: the behaviour with the spec absent."""
-    names = {c.name for c in v.result.components if c.event_set & side.spec.event_set}
-    plant = _local(v.result.components, sorted(names)) or list(v.result.components)
-    return sync(*plant, name="plant", max_states=max_states, state_names=False)
+    return sync(*_local(v.result.components, side.plant), name="plant",
+                max_states=max_states, state_names=False)
 
 
 def _verdict_changes(table: Sequence[tuple[str, str, bool]], before: dict[str, bool | None],
@@ -428,9 +427,10 @@ def compare(base: Version, head: Version, k: int = 5, *,
 
     Notes
     -----
-    Languages are compared with a product breadth-first search over the union alphabet
-    (:func:`hshc.des.language_equal`); witnesses are shortlex-first strings of the
-    difference (:func:`hshc.review.witness.new_strings`).  Specs are matched by name.
+    Each pair of languages is compared on one reachable product over the union alphabet
+    (:class:`hshc.review.witness.Product`), which also yields the shortlex-first witness
+    strings both ways (:func:`hshc.review.witness.new_strings`).  Specs and plant
+    components are matched by name.
 
     Examples
     --------

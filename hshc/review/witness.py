@@ -77,11 +77,6 @@ class Product:
         return not (self.only_a.any() or self.only_b.any()
                     or (self.marked_a != self.marked_b).any())
 
-    def coreachable(self, targets: np.ndarray) -> np.ndarray:
-        """Product states from which a state in ``targets`` (bool mask) is reachable."""
-        s, e = np.nonzero(self.delta >= 0)
-        return coreachable(self.n_states, s, self.delta[s, e], np.flatnonzero(targets))
-
     def witnesses(self, k: int, *, marked: bool = False, reverse: bool = False
                   ) -> list[tuple[str, ...]]:
         """:func:`new_strings` of ``(A, B)``, or of ``(B, A)`` when ``reverse``."""
