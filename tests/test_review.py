@@ -112,6 +112,9 @@ def test_new_sequence_in_markdown_and_text(pair):
     assert "**Allowed now, forbidden before (shortest 2):**\n- `m1.start m1.finish m1.start`\n" \
            "- `m1.start m1.breakdown m1.repair m1.start m1.finish m1.start`\n" in md
     assert "**Forbidden now, allowed before: none**" in md
+    assert "### Buffer (POL1, POL2): changed\n\n" \
+           "- POL1: An M2 machine may start only when the buffer holds a part.\n" \
+           "- POL2: M1 may not put a part into a full buffer.\n" in md
     txt = run(str(base), str(head), "-k", "1", "--format", "text").output
     assert "Allowed now, forbidden before (shortest 1):\n      m1.start m1.finish m1.start\n" \
         in txt

@@ -209,9 +209,15 @@ def _md_team(r: Review) -> list[str]:
     return [*out, ""]
 
 
-def _md_spec(s: SpecReview, k: int) -> list[str]:
+def _policy_texts(r: Review) -> dict[str, str]:
+    """Policy id -> text, the head's wording first."""
+    return {**r.base.system.policies, **r.head.system.policies}
+
+
+def _md_spec(s: SpecReview, k: int, texts: dict[str, str]) -> list[str]:
     pol = f" ({', '.join(s.policies)})" if s.policies else ""
     out = [f"### {s.name}{pol}: {s.status}", ""]
+    out += [f"- {p}: {texts[p]}" for p in s.policies if texts.get(p)]
     out += [f"- {line}" for line in _side_lines(s, "→")]
     plant = ", ".join((s.head or s.base).plant)  # type: ignore[union-attr]
     if s.behaviour.changed:
@@ -260,8 +266,9 @@ def render_markdown(review: Review) -> str:
     """
     out = _md_header(review) + _md_summary(review) + _md_team(review)
     out += _md_components(review)
+    texts = _policy_texts(review)
     for s in review.changed_specs:
-        out += _md_spec(s, review.k)
+        out += _md_spec(s, review.k, texts)
     return "\n".join(out).rstrip("\n") + "\n"
 
 
@@ -271,9 +278,10 @@ def _txt_witnesses(d: Difference, k: int, indent: str) -> list[str]:
             _witness_lists(d, k, lambda w: f"    {_string(w)}")]
 
 
-def _txt_spec(s: SpecReview, k: int) -> list[str]:
+def _txt_spec(s: SpecReview, k: int, texts: dict[str, str]) -> list[str]:
     pol = f" [{', '.join(s.policies)}]" if s.policies else ""
     out = [f"{s.name}{pol}: {s.status}, behaviour change: {_yn(s.behaviour.changed)}"]
+    out += [f"  {p}: {texts[p]}" for p in s.policies if texts.get(p)]
     out += [f"  {line}" for line in _side_lines(s, "->")]
     if s.behaviour.changed:
         plant = ", ".join((s.head or s.base).plant)  # type: ignore[union-attr]
@@ -332,8 +340,9 @@ def render_text(review: Review) -> str:
         out.append("")
     changed = r.changed_specs
     out.append(f"specs: {len(changed)} of {len(r.specs)} changed")
+    texts = _policy_texts(r)
     for s in changed:
-        out += _txt_spec(s, r.k)
+        out += _txt_spec(s, r.k, texts)
     unchanged = [s.name for s in r.specs if s.status == "unchanged"]
     if unchanged:
         out.append(f"unchanged: {', '.join(unchanged)}")
