@@ -10,7 +10,7 @@ renamed states, reordered transitions, reformatted YAML -- report no behaviour c
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 from hshc.des import DEFAULT_MAX_STATES, Automaton, is_nonblocking, language_equal, sync
@@ -371,8 +371,8 @@ def _unrestricted(side: SpecSide, v: Version, max_states: int) -> Automaton:
                 max_states=max_states, state_names=False)
 
 
-def _verdict_changes(table: Sequence[tuple[str, str, bool]], before: dict[str, bool | None],
-                     after: dict[str, bool | None]) -> list[VerdictChange]:
+def _verdict_changes(table: Sequence[tuple[str, str, bool]], before: Mapping[str, bool | None],
+                     after: Mapping[str, bool | None]) -> list[VerdictChange]:
     return [VerdictChange(label, before.get(key), after.get(key), reg)
             for key, label, reg in table if before.get(key) != after.get(key)]
 
@@ -393,7 +393,7 @@ def _spec_review(name: str, b: SpecSide | None, h: SpecSide | None, base: Versio
     spec_changed = (b.spec.event_set != h.spec.event_set
                     or not language_equal(b.spec, h.spec))
     behaviour = difference(b.loop, h.loop, k)
-    verdicts = _verdict_changes(SPEC_VERDICTS, b.verdicts, h.verdicts)  # type: ignore[arg-type]
+    verdicts = _verdict_changes(SPEC_VERDICTS, b.verdicts, h.verdicts)
     same = not (spec_changed or behaviour.changed or verdicts or b.policies != h.policies
                 or b.used != h.used)
     return SpecReview(name, "unchanged" if same else "changed", b, h, spec_changed,

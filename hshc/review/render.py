@@ -143,7 +143,8 @@ def _md_summary(r: Review) -> list[str]:
            "| Behaviour change |", "|---|---|---|---|---|---|---|"]
     for s in changed:
         verdicts = "<br>".join(_verdict_cells(s, "→")) or "—"
-        spec = f"{_states(s.base and s.base.spec)} → {_states(s.head and s.head.spec)}"
+        spec = (f"{_states(s.base.spec if s.base else None)} → "
+                f"{_states(s.head.spec if s.head else None)}")
         sup = f"{_states(_side_sup(s.base))} → {_states(_side_sup(s.head))}"
         out.append(f"| {s.name} | {', '.join(s.policies) or '—'} | {s.status} | {spec} | "
                    f"{sup} | {verdicts} | {_yn(s.behaviour.changed)} |")
