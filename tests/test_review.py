@@ -349,6 +349,26 @@ def test_bad_inputs_exit_2(repo, tmp_path):
         assert "Traceback" not in res.output and isinstance(res.exception, SystemExit)
 
 
+def test_state_limit_exits_2(pair):
+    base, head = pair
+    res = run(str(base), str(head), "--max-states", "5")
+    assert res.exit_code == 2 and "Traceback" not in res.output
+    assert re.search(r"\b5\b", res.output), res.output
+
+
+def test_product_state_limit():
+    from hshc.des import StateLimitError
+    from hshc.review.witness import Product
+
+    A = Automaton.from_lists("A", ["0", "1"], ["a"], [("0", "a", "1"), ("1", "a", "0")],
+                             "0", ["0"])
+    B = Automaton.from_lists("B", ["0", "1", "2"], ["a"],
+                             [("0", "a", "1"), ("1", "a", "2"), ("2", "a", "0")], "0", ["0"])
+    assert Product(A, B).n_states == 6
+    with pytest.raises(StateLimitError, match=r"comparing 'A' with 'B'.*max_states=4"):
+        Product(A, B, max_states=4)
+
+
 def test_several_system_files_need_path(pair, tmp_path):
     base, head = pair
     shutil.copy(head / SYSTEM, head / "models/factory/other.yaml")

@@ -133,8 +133,11 @@ class Difference:
     no_longer_completes: list[Witness] = field(default_factory=list)
 
 
-def difference(base: Automaton, head: Automaton, k: int = 5) -> Difference:
+def difference(base: Automaton, head: Automaton, k: int = 5, *,
+               max_states: int = DEFAULT_MAX_STATES) -> Difference:
     """Compare ``L`` and ``Lm`` of ``base`` and ``head``, with up to ``k`` witnesses each way.
+
+    Raises :class:`~hshc.des.StateLimitError` if their product passes ``max_states``.
 
     Examples
     --------
@@ -155,7 +158,7 @@ def difference(base: Automaton, head: Automaton, k: int = 5) -> Difference:
             completes=new_strings(head, base, k, marked=True),
             no_longer_completes=new_strings(base, head, k, marked=True),
         )
-    P = Product(head, base)
+    P = Product(head, base, max_states)
     if P.equal:
         return Difference(False)
     return Difference(
@@ -386,13 +389,13 @@ def _spec_review(name: str, b: SpecSide | None, h: SpecSide | None, base: Versio
         loops = (free, present.loop) if h is not None else (present.loop, free)
         return SpecReview(
             name, "added" if h is not None else "removed", b, h, True,
-            difference(*loops, k),
+            difference(*loops, k, max_states=max_states),
             _verdict_changes(SPEC_VERDICTS, b.verdicts if b else {},
                              h.verdicts if h else {}),
         )
     spec_changed = (b.spec.event_set != h.spec.event_set
                     or not language_equal(b.spec, h.spec))
-    behaviour = difference(b.loop, h.loop, k)
+    behaviour = difference(b.loop, h.loop, k, max_states=max_states)
     verdicts = _verdict_changes(SPEC_VERDICTS, b.verdicts, h.verdicts)
     same = not (spec_changed or behaviour.changed or verdicts or b.policies != h.policies
                 or b.used != h.used)
@@ -454,6 +457,7 @@ def compare(base: Version, head: Version, k: int = 5, *,
     hc = {c.name: c for c in head.result.components}
     comps = [_component_review(n, bc.get(n), hc.get(n), k) for n in sorted(set(bc) | set(hc))]
     return Review(
-        base, head, specs, comps, difference(base.supervised, head.supervised, k),
+        base, head, specs, comps,
+        difference(base.supervised, head.supervised, k, max_states=max_states),
         _verdict_changes(SYSTEM_VERDICTS, _system_verdicts(base), _system_verdicts(head)), k,
     )

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from hshc.des import Automaton
+from hshc.des import DEFAULT_MAX_STATES, Automaton, StateLimitError
 from hshc.des.fixpoint import coreachable
 
 __all__ = ["new_strings", "Product"]
@@ -25,6 +25,8 @@ __all__ = ["new_strings", "Product"]
 
 class Product:
     """The reachable part of ``A × B`` (both must enable an event), over sorted names.
+
+    Raises :class:`~hshc.des.StateLimitError` once it passes ``max_states`` states.
 
     Attributes
     ----------
@@ -44,10 +46,15 @@ class Product:
     frontier is expanded with one table lookup per event.
     """
 
-    def __init__(self, A: Automaton, B: Automaton) -> None:
+    def __init__(self, A: Automaton, B: Automaton, max_states: int = DEFAULT_MAX_STATES
+                 ) -> None:
         self.events = tuple(sorted(set(A.events) | set(B.events)))
         tA, tB = _table(A, self.events), _table(B, self.events)
-        codes = _reachable_codes(tA, tB, A.initial, B.initial)
+        codes = _reachable_codes(tA, tB, A.initial, B.initial, max_states)
+        if len(codes) > max_states:
+            raise StateLimitError(
+                f"comparing {A.name!r} with {B.name!r}: the product passed "
+                f"max_states={max_states} ({len(codes)} states reached)")
         nB = np.int64(B.n_states)
         order = np.argsort(codes)
         ranked = codes[order]
@@ -100,7 +107,8 @@ class Product:
 DENSE_CODES = 1 << 26
 
 
-def _reachable_codes(tA: np.ndarray, tB: np.ndarray, a0: int, b0: int) -> np.ndarray:
+def _reachable_codes(tA: np.ndarray, tB: np.ndarray, a0: int, b0: int,
+                     max_states: int = DEFAULT_MAX_STATES) -> np.ndarray:
     """Codes ``a * n_B + b`` of the reachable pairs, in breadth-first order (initial first).
 
     New codes are told apart with a dense bitmap when the pair space is small enough,
@@ -111,8 +119,8 @@ def _reachable_codes(tA: np.ndarray, tB: np.ndarray, a0: int, b0: int) -> np.nda
     space = tA.shape[0] * tB.shape[0]
     seen_map = np.zeros(space, dtype=bool) if space <= DENSE_CODES else None
     seen_set: set[int] = set()
-    levels, frontier = [start], start
-    while len(frontier):
+    levels, frontier, total = [start], start, 1
+    while len(frontier) and total <= max_states:
         if seen_map is not None:
             seen_map[frontier] = True
         else:
@@ -125,6 +133,7 @@ def _reachable_codes(tA: np.ndarray, tB: np.ndarray, a0: int, b0: int) -> np.nda
             nxt = np.array([c for c in nxt.tolist() if c not in seen_set], dtype=np.int64)
         levels.append(nxt)
         frontier = nxt
+        total += len(nxt)
     return np.concatenate(levels)
 
 
