@@ -545,8 +545,8 @@ def test_quick_form_unknown_extension(tmp_path, quick_inputs):
     odd.write_text("whatever\n", encoding="utf-8")
     out = tmp_path / "o"
     r = fails("synth", "--plant", odd, "--spec", quick_inputs["C"], "--out", out, out=out)
-    assert r.stderr == (f"{odd}: unknown file kind '.txt'; expected .gen, .ads, .yaml or "
-                        ".yml\n")
+    assert r.stderr == (f"{odd}: unknown file kind '.txt'; expected .gen, .ads, .des, .yaml "
+                        "or .yml\n")
 
 
 def test_quick_form_missing_file(tmp_path, quick_inputs):
@@ -676,3 +676,23 @@ def test_committed_schemas_are_up_to_date(tmp_path):
     for p in out.iterdir():
         assert p.read_text(encoding="utf-8") == (REPO / "schemas" / p.name).read_text(
             encoding="utf-8"), p.name
+
+
+def test_quick_form_reads_pitct_des_files(tmp_path):
+    """A plant kept by pitct (TCT's .DES working file) is accepted by the quick form."""
+    pitct = pytest.importorskip("pitct")
+    from hshc.des import supcon
+    from hshc.export import write_gen
+
+    pitct.init(str(tmp_path / "ws"), overwrite=True)
+    pitct.create("M", 2, [(0, 1, 1), (1, 0, 0)], [0])  # 1 controllable, 0 uncontrollable
+    K = Automaton.from_lists("K", ["0"], ["1"], [("0", "1", "0")], "0", ["0"])
+    (tmp_path / "K.gen").write_text(write_gen(K), encoding="utf-8")
+    out = tmp_path / "o"
+    r = run("synth", "--plant", tmp_path / "ws" / "M.DES", "--spec", tmp_path / "K.gen",
+            "--out", out)
+    assert r.exit_code == 0, r.output
+    from hshc.export import read_gen, read_pitct_des
+
+    S = read_gen(out / "SUPER.gen")
+    assert S.n_states == supcon(read_pitct_des(tmp_path / "ws" / "M.DES"), K).n_states

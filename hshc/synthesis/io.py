@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from hshc.des import Automaton
-from hshc.export import read_ads, read_gen
+from hshc.export import read_ads, read_gen, read_pitct_des
 
 __all__ = ["load_automaton_file", "write_files", "publish", "adopt_attributes", "InputError"]
 
@@ -20,7 +20,7 @@ class InputError(ValueError):
 
 
 def load_automaton_file(path: str | Path) -> Automaton:
-    """Read an automaton from ``.gen`` (libFAUDES), ``.ads`` (TCT) or hshc YAML.
+    """Read an automaton from ``.gen`` (libFAUDES), ``.ads`` / ``.des`` (TCT) or hshc YAML.
 
     Raises
     ------
@@ -37,12 +37,14 @@ def load_automaton_file(path: str | Path) -> Automaton:
         return read_gen(p)
     if ext == ".ads":
         return read_ads(p)
+    if ext == ".des":
+        return read_pitct_des(p)
     if ext in (".yaml", ".yml"):
         from hshc.model import load_automaton
 
         return load_automaton(p)
     raise InputError(f"{path}: unknown file kind {ext or '(none)'!r}; "
-                     "expected .gen, .ads, .yaml or .yml")
+                     "expected .gen, .ads, .des, .yaml or .yml")
 
 
 def adopt_attributes(spec: Automaton, plants: list[Automaton]) -> Automaton:
