@@ -384,6 +384,18 @@ def test_invalid_model_in_a_folder_exits_2(pair):
     assert re.search(r"buffer\.yaml:\d+:\d+: .*m2\.strat", res.output)
 
 
+def test_importing_the_command_is_cheap():
+    """hshc.cli registers the command at start-up: no model or synthesis import yet."""
+    import sys
+
+    code = ("import sys, hshc.review.cli_command; "
+            "print(sorted(m for m in ('hshc.model', 'hshc.synthesis', 'pydantic') "
+            "if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, cwd=ROOT).stdout
+    assert out.strip() == "[]"
+
+
 # ------------------------------------------------------------------ the paper's team
 def test_field_team_self_review_is_clean():
     r = review(str(ROOT), str(ROOT), "models/field_team.yaml", k=1)

@@ -1,46 +1,53 @@
 """Spec review for pull requests: what the robots may now do, and what they no longer can.
 
 ``hshc review BASE HEAD [PATH]`` synthesizes two versions of a team (git revisions,
-folders or files) and compares them by language, not by text: per specification and
-for the supervised team it reports sizes, verdict changes and the shortest witness
-strings of the language difference both ways (:mod:`.witness`), as Markdown for a
-pull-request comment or as text (:mod:`.render`).  :func:`review` does it all in one
-call; :mod:`.cli_command` holds the typer command.
+folders or files) and compares them by language, not by text: per specification, per
+plant component and for the supervised team it reports sizes, verdict changes and the
+shortest witness strings of the language difference both ways (:mod:`.witness`), as
+Markdown for a pull-request comment or as text (:mod:`.formats`).  :func:`review` does
+it all in one call; :mod:`.cli_command` holds the typer command.
+
+Names are imported on first use, so that ``import hshc.review.cli_command`` (done by
+the ``hshc`` command line at start-up) stays cheap.
 """
 
-from .compare import (
-    Difference,
-    Review,
-    SpecReview,
-    SpecSide,
-    VerdictChange,
-    Version,
-    compare,
-    difference,
-    synthesize,
-)
-from .render import COMMENT_MARKER, render, render_markdown, render_text
-from .run import review
-from .sources import ReviewInputError, open_tree, system_file
-from .witness import new_strings
+from __future__ import annotations
 
-__all__ = [
-    "COMMENT_MARKER",
-    "Difference",
-    "Review",
-    "ReviewInputError",
-    "SpecReview",
-    "SpecSide",
-    "VerdictChange",
-    "Version",
-    "compare",
-    "difference",
-    "new_strings",
-    "open_tree",
-    "render",
-    "render_markdown",
-    "render_text",
-    "review",
-    "synthesize",
-    "system_file",
-]
+import importlib
+from typing import Any
+
+_EXPORTS = {
+    "COMMENT_MARKER": "formats",
+    "ComponentReview": "changes",
+    "Difference": "changes",
+    "Review": "changes",
+    "ReviewInputError": "sources",
+    "SpecReview": "changes",
+    "SpecSide": "changes",
+    "VerdictChange": "changes",
+    "Version": "changes",
+    "compare": "changes",
+    "difference": "changes",
+    "new_strings": "witness",
+    "open_tree": "sources",
+    "render": "formats",
+    "render_markdown": "formats",
+    "render_text": "formats",
+    "review": "run",
+    "synthesize": "changes",
+    "system_file": "sources",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _EXPORTS:
+        raise AttributeError(f"module 'hshc.review' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_EXPORTS))

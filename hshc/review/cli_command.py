@@ -97,7 +97,7 @@ def review_command(
     """
     from hshc.des import DEFAULT_MAX_STATES
 
-    from .render import render
+    from .formats import render
     from .run import review
     from .sources import ReviewInputError
 

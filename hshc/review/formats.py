@@ -1,4 +1,4 @@
-"""A :class:`~hshc.review.compare.Review` as Markdown (for a pull-request comment) or text.
+"""A :class:`~hshc.review.changes.Review` as Markdown (for a pull-request comment) or text.
 
 Pure functions of the review: the same review gives byte-identical text (specs sorted by
 name, witnesses in shortlex order, no timestamps), so a CI job can update one comment in
@@ -11,7 +11,7 @@ from collections.abc import Callable
 
 from hshc.des import Automaton
 
-from .compare import (
+from .changes import (
     SPEC_VERDICTS,
     ComponentReview,
     Difference,

@@ -8,7 +8,7 @@ from typing import Any
 
 from hshc.des import DEFAULT_MAX_STATES
 
-from .compare import Review, compare, synthesize
+from .changes import Review, compare, synthesize
 from .sources import ReviewInputError, Tree, load_side, open_tree, system_file
 
 __all__ = ["review"]
