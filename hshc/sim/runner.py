@@ -58,7 +58,8 @@ from .scenario import Scenario
 from .sensors import DownwardFan, Lidar2D, closest_distance
 from .world import Obstacles, World, orchard_obstacles
 
-__all__ = ["RunResult", "simulate", "synthesize_supervisors", "load_supervisors"]
+__all__ = ["RunResult", "simulate", "synthesize_supervisors", "load_supervisors",
+           "specification_supervisors"]
 
 UGV_COLORS = [(0.1, 0.3, 0.9, 1), (0.1, 0.7, 0.8, 1), (0.6, 0.2, 0.8, 1), (0.2, 0.5, 0.2, 1)]
 
@@ -91,6 +92,17 @@ def synthesize_supervisors(scn: Scenario) -> list[Automaton]:
     specs = [SpecInput(x.name, x.automaton, tuple(x.policies)) for x in s.specs]
     run = monolithic if s.mode == "monolithic" else modular
     return list(run(s.name, s.components, specs).supervisors)
+
+
+def specification_supervisors(scn: Scenario) -> list[Automaton]:
+    """The bound specifications H_i themselves, used as supervisors without synthesis.
+
+    For teams too large to synthesize (the 1 UAV + 10 UGV benchmark: S_A3 would range
+    over 5 * 4^10 plant states).  Only K_A3, K_B1, K_B2 are controllable as given
+    (Sec. 4.4), so the monitor may count uncontrollable events a specification forbids;
+    the paper cases always use synthesized supervisors.
+    """
+    return [s.automaton for s in scn.system.specs]
 
 
 def load_supervisors(folder: str | Path, scn: Scenario) -> list[Automaton]:
@@ -299,6 +311,8 @@ class _UGVs:
         self.slot_goal = np.zeros((n, 2))
         self.offsets = self.D_f * np.arange(n)
         self._stopped = False
+        self._eye = np.eye(n, dtype=bool)
+        self._targets = self.vp.copy()
 
     def read(self) -> None:
         for k, b in enumerate(self.bodies):
@@ -320,21 +334,24 @@ class _UGVs:
         self._arc = np.concatenate([[0.0], np.cumsum(ln)])
         self._tan = seg / np.maximum(ln, 1e-12)[:, None]
         self.s_lead = (n - 1) * self.D_f
+        self._targets = self._points(self.s_lead - self.offsets)[0]
         for k in range(n):
             self.slot_goal[k] = self.path.point(self.path.length - k * self.D_f)[0]
         return path
 
     def values(self, k: int) -> dict:
-        x, y, psi = self.pose[k]
+        x, y, psi = (float(v) for v in self.pose[k])
         goal = 1e9
         if self.received[k] and self.path is not None:
             # distance still to go: the slot target's remaining arc plus the robot's gap
-            rest = max(self.path.length - k * self.D_f - (self.s_lead - k * self.D_f), 0.0)
-            goal = rest + float(np.linalg.norm(self.tracker.lookahead_point(self.pose[k])
-                                               - self.slot_goal[k]))
-        return {"x": x, "y": y, "psi": psi, "v": self.vw[k, 0], "w": self.vw[k, 1],
-                "dx": self.vp[k, 0], "dy": self.vp[k, 1],
-                "ux": self.vp_vel[k, 0], "uy": self.vp_vel[k, 1],
+            rest = max(self.path.length - self.s_lead, 0.0)
+            lx = x + self.tracker.lookahead * math.cos(psi) - self.slot_goal[k, 0]
+            ly = y + self.tracker.lookahead * math.sin(psi) - self.slot_goal[k, 1]
+            goal = rest + math.hypot(lx, ly)
+        vp, u = self.vp[k], self.vp_vel[k]
+        return {"x": x, "y": y, "psi": psi, "v": float(self.vw[k, 0]),
+                "w": float(self.vw[k, 1]), "dx": float(vp[0]), "dy": float(vp[1]),
+                "ux": float(u[0]), "uy": float(u[1]),
                 "obstacle_distance": float(self.obstacle_distance[k]),
                 "network_connected": bool(self.connected[k]),
                 "mission_uploaded": bool(self.mission_uploaded[k]),
@@ -367,12 +384,13 @@ class _UGVs:
         tvel = np.zeros((n, 2))
         if self.path is not None:
             # the column's lead target advances only while every moving VP keeps up
-            pts, _ = self._points(self.s_lead - self.offsets)
-            gap = np.hypot(*(pts - self.vp).T)
+            # (gap measured to the previous tick's targets)
+            gap = np.hypot(*(self._targets - self.vp).T)
             ok = float(gap[moving].max()) < 1.0
             if ok:
                 self.s_lead = min(self.s_lead + self.speed * dt, self.path.length)
             pts, tan = self._points(self.s_lead - self.offsets)
+            self._targets = pts
             targets[moving] = pts[moving]
             if ok and self.s_lead < self.path.length:
                 tvel[moving] = self.speed * tan[moving]
@@ -380,12 +398,13 @@ class _UGVs:
         u = sw.tracking_input(self.vp, targets, dt, tvel)
         adj_f = np.zeros((n, n), bool)
         if n > 1:
-            adj = neighbours(self.vp, sw.comm_range)
+            diff = self.vp[:, None, :] - self.vp[None, :, :]
+            dist = np.hypot(diff[..., 0], diff[..., 1])
+            adj = (dist <= sw.comm_range) & ~self._eye
             adj_f = adj & form[:, None]
             # outside B4 a moving VP keeps only the repulsive (collision-avoidance) part
             # of u^f: pairs closer than D_f
-            near = np.hypot(*(self.vp[:, None, :] - self.vp[None, :, :]).transpose(2, 0, 1))
-            adj_r = adj & (moving & ~form)[:, None] & (near < self.D_f)
+            adj_r = adj & (moving & ~form)[:, None] & (dist < self.D_f)
             if adj_f.any() or adj_r.any():
                 u = u + formation_field(self.vp, adj_f | adj_r, self.formation, sw.force_cap)
         allowed = np.full(n, np.inf)

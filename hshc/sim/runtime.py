@@ -277,6 +277,7 @@ class Runtime:
         self.rank = {e: i for i, e in enumerate(PRIORITY)}
         self.urank = {e: i for i, e in enumerate(UNCONTROLLABLE_ORDER)}
         self._unc = {r.name: self._uncontrollables(r) for r in self.robots}
+        self._unc_mode: dict[tuple[str, int], list[str]] = {}
 
     @staticmethod
     def _uncontrollables(r: HybridRobot) -> list[str]:
@@ -322,9 +323,11 @@ class Runtime:
 
     def _uncontrollable(self, r: HybridRobot, env: Mapping[str, object]) -> str | None:
         chosen = None
-        for loc in self._unc[r.name]:
-            if r.possible(loc) < 0:
-                continue
+        key = (r.name, r.mode)
+        cands = self._unc_mode.get(key)
+        if cands is None:
+            cands = self._unc_mode[key] = [x for x in self._unc[r.name] if r.possible(x) >= 0]
+        for loc in cands:
             g = r.guard(loc, env)
             if not g:
                 r.armed[loc] = True

@@ -1,0 +1,137 @@
+"""Real-time factor of ``hshc simulate``: the four paper cases and a 1 UAV + 10 UGV team.
+
+Each row runs in a fresh process (``python -m hshc.sim.cli_command``-equivalent through
+the typer command, headless, plots included: the *whole process* is timed) and reports
+simulated time, wall time, real-time factor (simulated / wall) and, from summary.json,
+the loop-only factor, B3 visits, formation statistics, collisions and monitor
+violations.  The 10-UGV team cannot be synthesized monolithically within memory
+(S_A3 ranges over 5 * 4^10 plant states), so it runs with the specifications as
+supervisors (``--supervisors specs``); see docs/simulation.md.
+
+Usage::
+
+    python benchmarks/simulation.py              # all rows
+    python benchmarks/simulation.py --cases case1 --physics-hz 250 100
+    python benchmarks/simulation.py --no-team    # skip the 10-UGV team
+
+Wall times vary with machine load; run on an otherwise idle machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+RUNNER = r"""
+import sys, json, time
+t0 = time.perf_counter()
+from pathlib import Path
+from hshc.sim.scenario import load_scenario
+from hshc.sim.runner import simulate, specification_supervisors
+from hshc.sim.outputs import write_outputs
+scn = load_scenario(sys.argv[1])
+sups = specification_supervisors(scn) if sys.argv[3] == "specs" else None
+res = simulate(scn, supervisors=sups)
+write_outputs(res, sys.argv[2], plots=sys.argv[4] == "1")
+s = res.summary
+s["process_wall_s"] = time.perf_counter() - t0
+print(json.dumps(s))
+"""
+
+
+def team_scenario(n_ugv: int, physics_hz: int) -> str:
+    """A straight-lane scenario for 1 UAV + ``n_ugv`` UGVs in column formation."""
+    lines = []
+    for k in range(n_ugv):
+        x = 15.0 - 1.6 * k
+        y = 0.0 if k % 2 == 0 else -0.8
+        lines.append(f"  - {{instance: ugv{k + 1}, start: [{x:.1f}, {y:.1f}, 0.0]}}")
+    ugvs = "\n".join(lines)
+    return f"""kind: scenario
+name: team{n_ugv}
+description: "1 UAV + {n_ugv} UGVs, straight lane, column formation (benchmark)."
+system: {ROOT / 'models' / 'field_team.yaml'}
+parameters: {{n_ugv: {n_ugv}}}
+seed: 5
+rates: {{physics_hz: {physics_hz}, control_hz: 50}}
+world:
+  bounds: [0.0, -7.0, 32.0, 7.0]
+  orchard:
+    rows:
+      - {{start: [1.0, -6.0], end: [31.0, -6.0], spacing: 4.0}}
+      - {{start: [1.0, 6.0], end: [31.0, 6.0], spacing: 4.0}}
+uav:
+  start: [2.0, -3.0, 0.0]
+  hover: [22.0, 0.0]
+  speed: 2.0
+  survey_spacing: 7.0
+ugvs:
+{ugvs}
+comm: {{range: 25.0, formation_range: 1.5}}
+mission:
+  path: {{kind: straight, start: [16.0, 0.0], end: [30.0, 0.0]}}
+  ugv_speed: 0.4
+  lead_in: 0.5
+  max_time: 400.0
+"""
+
+
+def run(path: Path, sups: str, plots: bool) -> dict:
+    with tempfile.TemporaryDirectory() as out:
+        t0 = time.perf_counter()
+        r = subprocess.run([sys.executable, "-c", RUNNER, str(path), out, sups,
+                            "1" if plots else "0"], capture_output=True, text=True, check=True)
+        wall = time.perf_counter() - t0
+    s = json.loads(r.stdout.strip().splitlines()[-1])
+    s["whole_wall_s"] = wall
+    return s
+
+
+def row(name: str, hz: int, s: dict) -> str:
+    f = s["formation"]
+    frac = "-" if f["fraction_in_band"] is None else f"{100 * f['fraction_in_band']:.1f} %"
+    b3 = sum(s["b3_visits"].values())
+    return (f"| {name} | {hz} | {s['sim_time_s']:.1f} | {s['whole_wall_s']:.1f} | "
+            f"{s['sim_time_s'] / s['whole_wall_s']:.1f} | {s['real_time_factor']:.1f} | {b3} | "
+            f"{frac} | {s['collisions']} | {s['monitor_violations']} | "
+            f"{s['mission_complete']} |")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--cases", nargs="*", default=["case1", "case2", "case3", "case4"])
+    ap.add_argument("--physics-hz", nargs="*", type=int, default=[250])
+    ap.add_argument("--team", type=int, default=10, help="UGVs of the team row")
+    ap.add_argument("--no-team", action="store_true")
+    ap.add_argument("--no-plots", action="store_true", help="time without the PNG plots")
+    a = ap.parse_args()
+    print("| scenario | physics Hz | simulated s | wall s (whole process) | RTF whole | "
+          "RTF loop | B3 visits | in 0.9-1.1 m (both B4) | collisions | violations | "
+          "complete |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    with tempfile.TemporaryDirectory() as tmp:
+        for hz in a.physics_hz:
+            for c in a.cases:
+                src = (ROOT / "scenarios" / f"{c}.yaml").read_text()
+                src = src.replace("system: ../models/field_team.yaml",
+                                  f"system: {ROOT / 'models' / 'field_team.yaml'}")
+                src = src.replace("physics_hz: 250", f"physics_hz: {hz}")
+                p = Path(tmp) / f"{c}_{hz}.yaml"
+                p.write_text(src)
+                print(row(c, hz, run(p, "synth", not a.no_plots)), flush=True)
+            if not a.no_team:
+                p = Path(tmp) / f"team_{hz}.yaml"
+                p.write_text(team_scenario(a.team, hz))
+                print(row(f"1 UAV + {a.team} UGV", hz, run(p, "specs", not a.no_plots)),
+                      flush=True)
+
+
+if __name__ == "__main__":
+    main()
