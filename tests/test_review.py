@@ -251,6 +251,13 @@ def test_plant_changes_are_reported_per_component(pair):
     assert "### Plant component `m1`: changed\n\n- 3 states, 4 transitions → 3 states, " \
            "5 transitions\n- m1.repair: controllable → uncontrollable\n" in md
     assert "### Plant component `m2_2`: added" in md
+    edit(head, "models/factory/m1.yaml", "  - {from: idle, event: breakdown, to: down}\n", "")
+    edit(head, "models/factory/m1.yaml", '''  - {name: repair,''',
+         "  - {name: idle_ping, controllable: true}\n  - {name: repair,")
+    c = next(c for c in review(str(base), str(head)).components if c.name == "m1")
+    # a new event that never occurs: same strings, but now m1 takes part in it
+    assert c.status == "changed" and c.behaviour.allowed == c.behaviour.forbidden == []
+    assert "- events: +m1.idle_ping\n" in render_markdown(review(str(base), str(head)))
     assert "m1.repair: controllable -> uncontrollable" in render_text(r)
 
 

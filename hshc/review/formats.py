@@ -177,6 +177,11 @@ def _component_lines(c: ComponentReview, arrow: str) -> list[str]:
         return [f"{c.status}: {_size(c.head if c.head is not None else c.base)}"]
     out = [f"{_size(c.base)} {arrow} {_size(c.head)}"
            + ("" if c.behaviour.changed else ", same language")]
+    assert c.base is not None and c.head is not None
+    gone = sorted(c.base.event_set - c.head.event_set)
+    new = sorted(c.head.event_set - c.base.event_set)
+    if gone or new:
+        out.append("events: " + ", ".join([*(f"+{e}" for e in new), *(f"-{e}" for e in gone)]))
     out += [f"{e}: {_ctrl(x)} {arrow} {_ctrl(y)}" for e, x, y in c.controllability]
     return out
 
