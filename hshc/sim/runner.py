@@ -543,7 +543,11 @@ def _loop(scn, world, rt, by_name, uav_name, ugv_names, obstacles, rng, gif, max
         uav.read()
         team.read()
         if tick % sense_every == 0:
-            _sense(uav, team, lidar, rng, noise)
+            # a lidar is read while its robot's controller uses it (parked robots and the
+            # hovering relay UAV have no guard or controller that needs it)
+            _sense(uav, team, lidar, rng, noise,
+                   _controller(uav_r) in ("track_vp", "avoid_obstacle"),
+                   [_controller(r) != "hold" for r in ugv_rs])
             if uav_r.mode_name in ("A4", "A5") and not uav.survey_done:
                 occ, _free = fan.scan(uav.pos[0], uav.pos[1], uav.pos[2] + 0.0,
                                       math.atan2(uav.vel[1], uav.vel[0])
@@ -615,16 +619,20 @@ def _loop(scn, world, rt, by_name, uav_name, ugv_names, obstacles, rng, gif, max
         frames=frames, map_occupied=grid.occupied.copy())
 
 
-def _sense(uav: _UAV, team: _UGVs, lidar: Lidar2D, rng, noise: float) -> None:
-    ranges, pts = lidar.scan(uav.pos[0], uav.pos[1], uav.pos[2] + 0.1, 0.0,
-                             offset=uav.params.arm_length * 1.5)
-    if noise:
-        ranges = ranges + rng.normal(0.0, noise, ranges.shape)
-    k = int(np.argmin(ranges))
-    uav.obstacle_distance = float(ranges[k])
-    uav.nearest = (np.array([[pts[k, 0], pts[k, 1], uav.pos[2]]])
-                   if ranges[k] < lidar.max_range else np.empty((0, 3)))
+def _sense(uav: _UAV, team: _UGVs, lidar: Lidar2D, rng, noise: float, uav_on: bool,
+           ugv_on: list[bool]) -> None:
+    if uav_on:
+        ranges, pts = lidar.scan(uav.pos[0], uav.pos[1], uav.pos[2] + 0.1, 0.0,
+                                 offset=uav.params.arm_length * 1.5)
+        if noise:
+            ranges = ranges + rng.normal(0.0, noise, ranges.shape)
+        k = int(np.argmin(ranges))
+        uav.obstacle_distance = float(ranges[k])
+        uav.nearest = (np.array([[pts[k, 0], pts[k, 1], uav.pos[2]]])
+                       if ranges[k] < lidar.max_range else np.empty((0, 3)))
     for i in range(len(team.names)):
+        if not ugv_on[i]:
+            continue
         x, y, psi = team.pose[i]
         ranges, pts = lidar.scan(x, y, 0.15, psi, offset=0.32)
         if noise:

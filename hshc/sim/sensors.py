@@ -49,11 +49,9 @@ class Lidar2D:
         end = np.column_stack([x + self.max_range * c, y + self.max_range * s,
                                np.full(len(c), z)])
         res = p.rayTestBatch(start.tolist(), end.tolist(), physicsClientId=self.client)
-        span = self.max_range - offset
-        ranges = np.full(len(c), self.max_range)
-        for k, (uid, _link, frac, _pos, _n) in enumerate(res):
-            if uid >= 0 and uid not in self.ignore:
-                ranges[k] = offset + frac * span
+        ign = self.ignore
+        frac = np.array([r[2] if r[0] >= 0 and r[0] not in ign else 1.0 for r in res])
+        ranges = offset + frac * (self.max_range - offset)
         pts = np.column_stack([x + ranges * c, y + ranges * s])
         return ranges, pts
 
