@@ -26,7 +26,8 @@ app = typer.Typer(
         "  hshc validate models/\n\n"
         "  hshc synth models/field_team.yaml --out out/\n\n"
         "  hshc synth --plant m1.gen --plant m2.gen --spec buf.ads --json out.json --out out/\n\n"
-        "  hshc diagram out/S_A1.yaml --out s_a1.svg --format svg"
+        "  hshc diagram out/S_A1.yaml --out s_a1.svg --format svg\n\n"
+        "  hshc review origin/main HEAD"
     ),
     no_args_is_help=True,
     add_completion=False,
@@ -390,6 +391,11 @@ def schema(
         write_files(out, files)
     for k in sorted(files):
         typer.echo(f"wrote {out / k}")
+
+
+from hshc.review.cli_command import review_command  # noqa: E402  (cheap: lazy package)
+
+app.command("review")(review_command)
 
 
 def main() -> None:

@@ -103,8 +103,11 @@ def synthesize(
     (True, 8)
     """
     specs = [SpecInput(s.name, s.automaton, tuple(s.policies)) for s in system.specs]
-    run = monolithic if system.mode == "monolithic" else modular
-    res = run(system.name, system.components, specs, max_states=max_states)
+    if system.mode == "monolithic":
+        res = monolithic(system.name, system.components, specs, max_states=max_states)
+    else:  # reduced supervisors play no part in a behaviour review
+        res = modular(system.name, system.components, specs, max_states=max_states,
+                      reduce=False)
     sup = sync(*res.components, *res.supervisors, name="supervised", max_states=max_states,
                state_names=False)
     return Version(label, source, system, res, sup)

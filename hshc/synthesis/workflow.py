@@ -135,7 +135,8 @@ def _quiet(_: str) -> None:
 
 
 def _one_spec(
-    components: Sequence[Automaton], s: SpecInput, log: list[str], max_states: int
+    components: Sequence[Automaton], s: SpecInput, log: list[str], max_states: int,
+    reduce: bool = True,
 ) -> SpecResult:
     K = s.automaton.renamed(spec_name(s.name))
     sub = local_plant(components, K)
@@ -170,7 +171,7 @@ def _one_spec(
     data = condat(sub, sup) if not sup.is_empty else {}
     log.append(f"{sname}DAT = Condat({gname},{sname})  Controllable.")
     reduced = None
-    if used == "supcon" and not sup.is_empty and sup.n_states <= SUPREDUCE_MAX_STATES:
+    if reduce and used == "supcon" and not sup.is_empty and sup.n_states <= SUPREDUCE_MAX_STATES:
         reduced = supreduce(sub, sup, name=f"{sname}_RED")
         log.append(f"{sname}_RED = Supreduce({gname},{sname},{sname}DAT)  {_size(reduced)}")
     return SpecResult(
@@ -210,6 +211,7 @@ def modular(
     *,
     max_states: int = DEFAULT_MAX_STATES,
     progress: Progress = _quiet,
+    reduce: bool = True,
 ) -> SynthesisResult:
     """Modular synthesis (Algorithm 1) with nonconflict and centralized comparison.
 
@@ -225,6 +227,9 @@ def modular(
         Limit for every product.
     progress : callable, optional
         Called with a short message before each step.
+    reduce : bool
+        Also compute the reduced supervisor (:func:`~hshc.des.supreduce`) of each
+        supcon result, for the report.
     """
     _check_names(specs)
     log: list[str] = []
@@ -233,7 +238,7 @@ def modular(
     results = []
     for s in specs:
         progress(f"synthesizing {supervisor_name(s.name)}")
-        results.append(_one_spec(components, s, log, max_states))
+        results.append(_one_spec(components, s, log, max_states, reduce))
     sups = [r.supervisor for r in results]
     progress("checking nonconflict")
     loop = sync(*components, *sups, name="MODULAR", max_states=max_states, state_names=False)
