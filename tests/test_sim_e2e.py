@@ -188,3 +188,22 @@ def test_cli_short_run_with_supervisors_from_hshc_synth(tmp_path):
     s = json.loads((out / "summary.json").read_text())
     assert s["sim_time_s"] == pytest.approx(4.0) and s["monitor_violations"] == 0
     assert s["seed"] == 7
+
+
+def test_missing_pybullet_gives_the_install_hint(tmp_path):
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; sys.modules['pybullet'] = None\n"
+        "import typer\n"
+        "from hshc.sim.cli_command import simulate_command\n"
+        "app = typer.Typer(); app.command('simulate')(simulate_command)\n"
+        "app.command('noop')(lambda: None)\n"
+        f"app(['simulate', {str(ROOT / 'scenarios' / 'case1.yaml')!r}, '--out', "
+        f"{str(tmp_path / 'out')!r}])\n"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 2
+    assert "pip install 'hshc[sim]'" in r.stderr and "Traceback" not in r.stderr
+    assert not (tmp_path / "out").exists()

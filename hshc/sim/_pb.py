@@ -4,11 +4,9 @@ from __future__ import annotations
 
 from typing import Any
 
+from .errors import SimDependencyError
+
 __all__ = ["pybullet", "SimDependencyError"]
-
-
-class SimDependencyError(ImportError):
-    """PyBullet (or another simulation extra) is not installed."""
 
 
 def _load() -> Any:

@@ -34,10 +34,11 @@ class _Fail(Exception):
 def _user_errors() -> Iterator[None]:
     from hshc.des import DESError
     from hshc.model import ModelError
+    from hshc.sim.errors import SimError
 
     try:
         yield
-    except (ModelError, DESError, _Fail, ImportError) as e:
+    except (ModelError, DESError, _Fail, ImportError, SimError) as e:
         typer.echo(str(e).rstrip("\n"), err=True)
         raise typer.Exit(EXIT_INPUT) from None
 

@@ -497,13 +497,13 @@ def simulate(
     world = World(obstacles, f.rates.physics_hz, gui, f.rates.solver_iterations)
     try:
         return _loop(scn, world, rt, by_name, uav_name, ugv_names, obstacles, rng, gif,
-                     max_time, progress, inject, wall0, run_seed)
+                     max_time, progress, inject, wall0, run_seed, gui)
     finally:
         world.close()
 
 
 def _loop(scn, world, rt, by_name, uav_name, ugv_names, obstacles, rng, gif, max_time,
-          progress, inject, wall0, seed) -> RunResult:
+          progress, inject, wall0, seed, gui=False) -> RunResult:
     f = scn.file
     dt = 1.0 / f.rates.control_hz
     subs = f.rates.physics_hz // f.rates.control_hz
@@ -537,6 +537,7 @@ def _loop(scn, world, rt, by_name, uav_name, ugv_names, obstacles, rng, gif, max
     ugv_rs = [by_name[n] for n in ugv_names]
     t = 0.0
     tick = 0
+    wall_start = _time.perf_counter()
     for tick in range(n_ticks):
         t = tick * dt
         # 1. state and sensors
@@ -600,6 +601,10 @@ def _loop(scn, world, rt, by_name, uav_name, ugv_names, obstacles, rng, gif, max
             frames.append(_frame(world, f.world.bounds))
         if progress is not None and tick % f.rates.control_hz == 0:
             progress(t, limit)
+        if gui:  # pace to real time so the window can be watched (results unchanged)
+            ahead = (t + dt) - (_time.perf_counter() - wall_start)
+            if ahead > 0:
+                _time.sleep(ahead)
         complete = cleared and bool(team.finished.all()) and uav.height < 0.15
         if complete and done_at is None:
             done_at = t

@@ -16,8 +16,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._pb import pybullet as p
+from .errors import SimError
 
-__all__ = ["Obstacles", "World", "orchard_obstacles"]
+__all__ = ["Obstacles", "World", "orchard_obstacles", "SimError"]
 
 
 @dataclass(frozen=True)
@@ -92,6 +93,9 @@ class World:
     def __init__(self, obstacles: Obstacles, physics_hz: int, gui: bool = False,
                  solver_iterations: int = 10):
         self.client = p.connect(p.GUI if gui else p.DIRECT)
+        if self.client < 0:
+            raise SimError("cannot open a PyBullet " + ("GUI window (is there a display?)"
+                                                         if gui else "physics client"))
         c = self.client
         p.resetSimulation(physicsClientId=c)
         p.setRealTimeSimulation(0, physicsClientId=c)
