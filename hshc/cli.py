@@ -1,4 +1,4 @@
-"""The ``hshc`` command line: validate, synth, diagram, schema.
+"""The ``hshc`` command line: validate, synth, diagram, schema, review.
 
 Bad input never produces a traceback: every error is printed as
 ``path:line:column: message`` (or a one-line reason) on stderr with exit code 2, and
@@ -51,12 +51,14 @@ def _user_errors() -> Iterator[None]:
     from hshc.des import DESError
     from hshc.export import DotRenderError
     from hshc.model import ModelError
+    from hshc.review.sources import ReviewInputError
     from hshc.synthesis import SynthesisError
     from hshc.synthesis.io import InputError
 
     try:
         yield
-    except (ModelError, DESError, InputError, DotRenderError, SynthesisError, _Fail) as e:
+    except (ModelError, DESError, InputError, DotRenderError, SynthesisError,
+            ReviewInputError, _Fail) as e:
         _err(str(e))
         raise typer.Exit(EXIT_INPUT) from None
     except MemoryError as e:
@@ -393,9 +395,68 @@ def schema(
         typer.echo(f"wrote {out / k}")
 
 
-from hshc.review.cli_command import review_command  # noqa: E402  (cheap: lazy package)
+# ------------------------------------------------------------------ review
+EXIT_REGRESSION = 1
 
-app.command("review")(review_command)
+
+@app.command()
+def review(
+    base: Annotated[str, typer.Argument(
+        help="Old version: a git revision (origin/main) or a file or folder.")],
+    head: Annotated[str, typer.Argument(
+        help="New version: a git revision (HEAD) or a file or folder.")],
+    path: Annotated[str | None, typer.Argument(
+        help="System file, relative to the repository or folders "
+             "(default: models/field_team.yaml, or the only kind: system file).")] = None,
+    fmt: Annotated[str | None, typer.Option(
+        "--format", "-f",
+        help="markdown or text (default: markdown unless stdout is a terminal).")] = None,
+    witnesses: Annotated[int, typer.Option(
+        "--witnesses", "-k", help="Most witness strings per direction.")] = 5,
+    param: Annotated[list[str] | None, typer.Option(
+        "--param", "-p", help="Override a system parameter in both versions, e.g. "
+                              "-p n_ugv=4; repeatable.")] = None,
+    repo: Annotated[str, typer.Option(
+        help="A folder of the git repository that revisions are looked up in.")] = ".",
+    max_states: Annotated[int | None, typer.Option(
+        help="Stop any product larger than this many states.")] = None,
+) -> None:
+    """Review a spec change by behaviour: what the robots may now do, and no longer can.
+
+    Synthesizes both versions and reports, for every changed spec and supervisor, sizes,
+    verdict changes, policies, and the shortest event strings the new version allows and
+    the old forbids (and the reverse).  A side that exists as a file or folder is read
+    from disk, anything else is a git revision.
+
+    \b
+    Examples:
+      hshc review origin/main HEAD
+      hshc review old/ new/ models/factory/factory.yaml --format text
+
+    Exit codes: 0 no verdict regressed; 1 a verdict regressed (the supervisors became
+    conflicting or blocking, modular no longer equals centralized, a supervisor became
+    empty); 2 bad input.
+    """
+    from hshc.des import DEFAULT_MAX_STATES
+    from hshc.review import render
+    from hshc.review import review as run_review
+
+    with _user_errors():
+        if fmt is None:
+            fmt = "text" if sys.stdout.isatty() else "markdown"
+        if fmt not in ("markdown", "text"):
+            raise _Fail(f"--format {fmt!r}: expected 'markdown' or 'text'")
+        if witnesses < 0:
+            raise _Fail(f"--witnesses {witnesses}: expected a number >= 0")
+        limit = DEFAULT_MAX_STATES if max_states is None else max_states
+        if limit < 1:
+            raise _Fail(f"--max-states {limit}: must be at least 1")
+        r = run_review(base, head, path, repo=repo, parameters=_parse_params(param or []),
+                       k=witnesses, max_states=limit)
+        text = render(r, fmt)
+    typer.echo(text, nl=False)
+    if r.exit_code:
+        raise typer.Exit(EXIT_REGRESSION)
 
 
 def main() -> None:

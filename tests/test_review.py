@@ -15,12 +15,12 @@ import subprocess
 from pathlib import Path
 
 import pytest
-import typer
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from strategies import automata
 from typer.testing import CliRunner
 
+from hshc.cli import app
 from hshc.des import Automaton, is_sublanguage, language_equal
 from hshc.review import (
     COMMENT_MARKER,
@@ -31,17 +31,11 @@ from hshc.review import (
     render_text,
     review,
 )
-from hshc.review.cli_command import review_command
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = Path(__file__).parent / "data" / "review"
 SYSTEM = "models/factory/factory.yaml"
 BUFFER = "specs/factory/buffer.yaml"
-
-app = typer.Typer()
-app.command("review")(review_command)
-app.command("noop")(lambda: None)  # two commands: the review is invoked by name
-
 
 def run(*args: str):
     return CliRunner().invoke(app, ["review", *args])
@@ -389,18 +383,6 @@ def test_invalid_model_in_a_folder_exits_2(pair):
     res = run(str(base), str(head))
     assert res.exit_code == 2
     assert re.search(r"buffer\.yaml:\d+:\d+: .*m2\.strat", res.output)
-
-
-def test_importing_the_command_is_cheap():
-    """hshc.cli registers the command at start-up: no model or synthesis import yet."""
-    import sys
-
-    code = ("import sys, hshc.review.cli_command; "
-            "print(sorted(m for m in ('hshc.model', 'hshc.synthesis', 'pydantic') "
-            "if m in sys.modules))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True, cwd=ROOT).stdout
-    assert out.strip() == "[]"
 
 
 # ------------------------------------------------------------------ the paper's team

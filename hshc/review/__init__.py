@@ -5,10 +5,9 @@ folders or files) and compares them by language, not by text: per specification,
 plant component and for the supervised team it reports sizes, verdict changes and the
 shortest witness strings of the language difference both ways (:mod:`.witness`), as
 Markdown for a pull-request comment or as text (:mod:`.formats`).  :func:`review` does
-it all in one call; :mod:`.cli_command` holds the typer command.
+it all in one call; the ``review`` command of :mod:`hshc.cli` calls it.
 
-Names are imported on first use, so that ``import hshc.review.cli_command`` (done by
-the ``hshc`` command line at start-up) stays cheap.
+Names are imported on first use, so importing the package stays cheap.
 """
 
 from __future__ import annotations
