@@ -8,6 +8,7 @@ description: "Circular path with obstacles (three cubes on the circle)."
 system: ../models/field_team.yaml
 parameters: {n_ugv: 2}
 seed: 1
+lidar_noise: 0.01        # std. dev. of lidar range noise (m), drawn from the seeded generator
 rates: {physics_hz: 250, control_hz: 50}
 world:
   bounds: [0.0, -7.0, 18.0, 7.0]

@@ -178,7 +178,6 @@ class _UAV:
         self.mission_uploaded = True
         self.mission_loaded = False
         self.survey_done = False
-        self.landing_xy = None
 
     def read(self) -> None:
         pos, orn = p.getBasePositionAndOrientation(self.body.id)
@@ -208,21 +207,21 @@ class _UAV:
         """DES->CTS: the mode's controller sets the VP and the desired force."""
         airborne = self.height > 0.12
         if controller in ("motors_off", "armed_idle"):
-            if airborne:  # an autopilot lands before it disarms
-                if self.landing_xy is None:
-                    self.landing_xy = self.pos[:2].copy()
-                tgt = np.array([*self.landing_xy, -0.2])
-                self._track(tgt, None, dt, speed=0.8)
+            if airborne:  # an autopilot returns to its take-off point and lands first
+                home = self.home[:2]
+                if math.hypot(*(self.vp[:2] - home)) > 0.05:
+                    tgt = np.array([home[0], home[1], max(self.vp[2], 0.5)])
+                    self._track(tgt, None, dt, speed=self.v_max)
+                else:
+                    self._track(np.array([home[0], home[1], -0.2]), None, dt, speed=0.8)
                 self.idle = False
             else:
-                self.landing_xy = None
                 self.vp = np.array([self.pos[0], self.pos[1], 0.0])
                 self.vp_vel = np.zeros(3)
                 self.pos_ctl.reset()
                 self.idle = True
             return
         self.idle = False
-        self.landing_xy = None
         if controller == "hover":
             self._track(self.hover_point, None, dt)
         else:  # track_vp / avoid_obstacle: follow the survey (u^o active near obstacles)
@@ -312,6 +311,9 @@ class _UGVs:
         self.offsets = self.D_f * np.arange(n)
         self._stopped = False
         self._eye = np.eye(n, dtype=bool)
+        idx = np.arange(n)
+        #: formation graph of the column: UGV k and k+1 (Sec. 2.2's desired distances)
+        self.chain = np.abs(idx[:, None] - idx[None, :]) == 1
         self._targets = self.vp.copy()
 
     def read(self) -> None:
@@ -401,10 +403,11 @@ class _UGVs:
             diff = self.vp[:, None, :] - self.vp[None, :, :]
             dist = np.hypot(diff[..., 0], diff[..., 1])
             adj = (dist <= sw.comm_range) & ~self._eye
-            adj_f = adj & form[:, None]
-            # outside B4 a moving VP keeps only the repulsive (collision-avoidance) part
-            # of u^f: pairs closer than D_f
-            adj_r = adj & (moving & ~form)[:, None] & (dist < self.D_f)
+            # the desired formation is the column: D_f between consecutive UGVs only
+            adj_f = adj & self.chain & form[:, None]
+            # every other close pair (and every pair outside B4) keeps only the repulsive,
+            # collision-avoiding part of u^f: pairs closer than D_f
+            adj_r = adj & moving[:, None] & (dist < self.D_f) & ~adj_f
             if adj_f.any() or adj_r.any():
                 u = u + formation_field(self.vp, adj_f | adj_r, self.formation, sw.force_cap)
         allowed = np.full(n, np.inf)
@@ -558,7 +561,7 @@ def _loop(scn, world, rt, by_name, uav_name, ugv_names, obstacles, rng, gif, max
         # 2. communication, map sharing, planning
         radio = np.linalg.norm(np.column_stack([team.pose[:, :2], np.zeros(len(ugv_names))])
                                - uav.pos[None, :], axis=1) <= comm_range
-        ugv_adj = neighbours(team.pose[:, :2], form_range)
+        ugv_adj = neighbours(team.pose[:, :2], form_range) & team.chain
         team.connected = radio & (ugv_adj.any(axis=1) if len(ugv_names) > 1 else True)
         if uav.survey_done:
             team.has_map |= radio
@@ -624,13 +627,21 @@ def _loop(scn, world, rt, by_name, uav_name, ugv_names, obstacles, rng, gif, max
         frames=frames, map_occupied=grid.occupied.copy())
 
 
+def _noisy(ranges: np.ndarray, rng: np.random.Generator, std: float, max_range: float
+           ) -> np.ndarray:
+    """Gaussian range noise on the beams that hit something (one draw per beam)."""
+    noise = rng.normal(0.0, std, ranges.shape)
+    hit = ranges < max_range
+    return np.where(hit, np.clip(ranges + noise, 0.0, max_range), ranges)
+
+
 def _sense(uav: _UAV, team: _UGVs, lidar: Lidar2D, rng, noise: float, uav_on: bool,
            ugv_on: list[bool]) -> None:
     if uav_on:
         ranges, pts = lidar.scan(uav.pos[0], uav.pos[1], uav.pos[2] + 0.1, 0.0,
                                  offset=uav.params.arm_length * 1.5)
         if noise:
-            ranges = ranges + rng.normal(0.0, noise, ranges.shape)
+            ranges = _noisy(ranges, rng, noise, lidar.max_range)
         k = int(np.argmin(ranges))
         uav.obstacle_distance = float(ranges[k])
         uav.nearest = (np.array([[pts[k, 0], pts[k, 1], uav.pos[2]]])
@@ -641,7 +652,7 @@ def _sense(uav: _UAV, team: _UGVs, lidar: Lidar2D, rng, noise: float, uav_on: bo
         x, y, psi = team.pose[i]
         ranges, pts = lidar.scan(x, y, 0.15, psi, offset=0.32)
         if noise:
-            ranges = ranges + rng.normal(0.0, noise, ranges.shape)
+            ranges = _noisy(ranges, rng, noise, lidar.max_range)
         k = int(np.argmin(ranges))
         team.obstacle_distance[i] = float(ranges[k])
         team.nearest[i] = pts[k:k + 1] if ranges[k] < lidar.max_range else np.empty((0, 2))
