@@ -224,7 +224,7 @@ def supcon(
     """
     plant, spec = as_components(G), _spec_list(K)
     nm = name or f"Supcon({','.join(p.name for p in plant)},{','.join(s.name for s in spec)})"
-    x = explore(plant, spec, prune_bad=True, max_states=max_states)
+    x = explore(plant, spec, prune_bad=True, max_states=max_states, record_blocked=False)
     if any(a.is_empty for a in plant + spec):
         return from_exploration(x, nm, np.zeros(x.n_states, bool))
     alive = supcon_fixpoint(

@@ -145,4 +145,20 @@ def supcon_fixpoint(
         alive = co
     if not alive[initial]:
         return np.zeros(n, dtype=bool)
+    if initial == 0 and _all_have_earlier_parent(src, dst, alive):
+        return alive
     return reachable(n, src, dst, np.array([initial]), allowed=alive)
+
+
+def _all_have_earlier_parent(src: np.ndarray, dst: np.ndarray, alive: np.ndarray) -> bool:
+    """Whether every kept state but 0 has a kept predecessor with a smaller index.
+
+    Then, by induction over the index, all kept states are reachable from state 0
+    inside the kept set, and the forward search can be skipped.  Breadth-first
+    numbering makes this the common case after removals.
+    """
+    keep = alive[src] & alive[dst] & (src < dst)
+    has = np.zeros(len(alive), dtype=bool)
+    has[dst[keep]] = True
+    has[0] = True
+    return bool(np.all(has | ~alive))

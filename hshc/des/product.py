@@ -256,6 +256,7 @@ def explore(
     prune_bad: bool = False,
     max_states: int = DEFAULT_MAX_STATES,
     alphabet: Alphabet | None = None,
+    record_blocked: bool = True,
 ) -> Exploration:
     """Breadth-first exploration of the product of ``plant`` and ``spec`` components.
 
@@ -270,6 +271,9 @@ def explore(
         (they can never belong to a controllable sublanguage).
     max_states : int
         Stop with :class:`StateLimitError` once more states than this are reached.
+    record_blocked : bool
+        Keep the (state, event) pairs the spec blocks (``blocked_src/blocked_evt``);
+        supcon needs only ``bad`` and skips them.
 
     Returns
     -------
@@ -316,28 +320,29 @@ def explore(
             mk &= marks[k][digits[k]]
         mark_parts.append(mk)
         bad = np.zeros(len(frontier), dtype=bool)
-        nxt = np.full((len(frontier), m), -1, dtype=np.int64)
+        nxt = np.full((m, len(frontier)), -1, dtype=np.int64)  # one contiguous row per event
         for e in range(m):
             ok, delta = _step(cols, digits, part[e], e)
             if ok is None:
                 continue
             if spart[e]:
                 sok, sdelta = _step(cols, digits, spart[e], e)
-                blocked = ok & ~sok
-                if blocked.any():
-                    bi = np.flatnonzero(blocked)
-                    blk_s.append(bi + first)
-                    blk_e.append(np.full(len(bi), e, dtype=EVT))
+                if record_blocked or uncontrollable[e]:
+                    blocked = ok & ~sok
                     if uncontrollable[e]:
                         bad |= blocked
+                    if record_blocked and blocked.any():
+                        bi = np.flatnonzero(blocked)
+                        blk_s.append(bi + first)
+                        blk_e.append(np.full(len(bi), e, dtype=EVT))
                 ok &= sok
                 delta += sdelta
-            nxt[:, e] = np.where(ok, frontier + delta, -1)
+            np.copyto(nxt[e], frontier + delta, where=ok)
         bad_parts.append(bad)
         if prune_bad:
-            nxt[bad] = -1
-        s, ev = np.nonzero(nxt >= 0)  # row-major: sorted by (source, event)
-        c = nxt[s, ev]
+            nxt[:, bad] = -1
+        s, ev = np.nonzero((nxt >= 0).T)  # (source, event) order: sorted as automata need
+        c = nxt[ev, s]
         del nxt
         idx = index.lookup(c)
         new = idx < 0
