@@ -22,6 +22,7 @@ The run is deterministic for a given scenario and seed: a single
 
 from __future__ import annotations
 
+import bisect
 import math
 import time as _time
 from collections.abc import Callable, Sequence
@@ -134,6 +135,38 @@ def load_supervisors(folder: str | Path, scn: Scenario) -> list[Automaton]:
 
 
 # ----------------------------------------------------------------------------- agents
+class _ArcFollower:
+    """:class:`hshc.control.PathFollower` semantics (constant-speed target on a polyline,
+    waiting while the tracked point lags more than ``max_lead``) with scalar bisection, for
+    a per-tick call."""
+
+    def __init__(self, path: np.ndarray, speed: float, max_lead: float):
+        self.path = np.asarray(path, float)
+        seg = np.diff(self.path, axis=0)
+        ln = np.linalg.norm(seg, axis=1)
+        self.arc = [0.0, *np.cumsum(ln).tolist()]
+        self.tan = [tuple(v) for v in (seg / np.maximum(ln, 1e-12)[:, None]).tolist()]
+        self.pts = [tuple(v) for v in self.path.tolist()]
+        self.speed, self.max_lead, self.s = speed, max_lead, 0.0
+        self.length = self.arc[-1]
+
+    def point(self, s: float) -> tuple[tuple, tuple]:
+        s = min(max(s, 0.0), self.length)
+        k = min(max(bisect.bisect_right(self.arc, s) - 1, 0), len(self.tan) - 1)
+        t, p0 = self.tan[k], self.pts[k]
+        d = s - self.arc[k]
+        return tuple(p0[i] + t[i] * d for i in range(len(p0))), t
+
+    def step(self, dt: float, tracked) -> tuple[np.ndarray, np.ndarray]:
+        here, _ = self.point(self.s)
+        waiting = math.dist(here, tracked) > self.max_lead
+        if not waiting:
+            self.s = min(self.s + self.speed * dt, self.length)
+        pos, tan = self.point(self.s)
+        moving = not waiting and self.s < self.length
+        return np.array(pos), np.array(tan) * (self.speed if moving else 0.0)
+
+
 class _UAV:
     """The UAV: body, loops, VP, sensors, survey mission."""
 
@@ -162,7 +195,7 @@ class _UAV:
         hover_xy = f.uav.hover if f.uav.hover is not None else (x, y)
         self.survey = survey_path(f.world.bounds, f.uav.survey_spacing, self.h_hover,
                                   (x, y), hover_xy)
-        self.follower = PathFollower(self.survey, f.uav.speed, max_lead=2.0)
+        self.follower = _ArcFollower(self.survey, f.uav.speed, max_lead=2.0)
         self.goal = self.survey[-1]
         self.hover_point = np.array([x, y, self.h_hover])
         self.force = (0.0, 0.0, 0.0)
@@ -201,7 +234,7 @@ class _UAV:
                 "obstacle_distance": self.obstacle_distance,
                 "mission_uploaded": self.mission_uploaded,
                 "mission_loaded": self.mission_loaded,
-                "goal_distance": float(np.linalg.norm(self.pos - self.goal))}
+                "goal_distance": math.dist(self.pos, self.goal)}
 
     def control(self, controller: str, dt: float) -> None:
         """DES->CTS: the mode's controller sets the VP and the desired force."""
@@ -559,8 +592,8 @@ def _loop(scn, world, rt, by_name, uav_name, ugv_names, obstacles, rng, gif, max
                 if len(occ):
                     grid = grid.mark_points(occ)
         # 2. communication, map sharing, planning
-        radio = np.linalg.norm(np.column_stack([team.pose[:, :2], np.zeros(len(ugv_names))])
-                               - uav.pos[None, :], axis=1) <= comm_range
+        dxy = team.pose[:, :2] - uav.pos[None, :2]
+        radio = dxy[:, 0] ** 2 + dxy[:, 1] ** 2 + uav.pos[2] ** 2 <= comm_range ** 2
         ugv_adj = neighbours(team.pose[:, :2], form_range) & team.chain
         team.connected = radio & (ugv_adj.any(axis=1) if len(ugv_names) > 1 else True)
         if uav.survey_done:
@@ -736,8 +769,8 @@ def _bookkeep(stats: _Stats, world: World, uav: _UAV, team: _UGVs, ugv_rs, stati
     n = len(team.names)
     for k in range(n - 1):
         if ugv_rs[k].mode_name == "B4" and ugv_rs[k + 1].mode_name == "B4":
-            stats.formation.append(float(np.linalg.norm(team.pose[k, :2]
-                                                        - team.pose[k + 1, :2])))
+            a, b = team.pose[k], team.pose[k + 1]
+            stats.formation.append(math.hypot(a[0] - b[0], a[1] - b[1]))
     if tick % every:
         return
     for i, b in enumerate(bodies):

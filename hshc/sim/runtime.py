@@ -212,12 +212,13 @@ class HybridRobot:
                        if v.unit == "s"}
         self.local = {team: local for local, team in self.event_map.items()}
         self._delta = self.component.delta()
+        self._names = [self.component.state_name(i) for i in range(self.component.n_states)]
         self._eidx = {e: i for i, e in enumerate(self.component.events)}
 
     @property
     def mode_name(self) -> str:
         """Current mode (paper id, e.g. ``A3``)."""
-        return self.component.state_name(self.mode)
+        return self._names[self.mode]
 
     def advance_clocks(self, dt: float) -> None:
         """Let every clock variable run (``d tau / dt = 1``)."""
