@@ -277,7 +277,8 @@ class _UAV:
             dx, dy, dz = vp[0] - o[0], vp[1] - o[1], vp[2] - o[2]
             rho = math.sqrt(dx * dx + dy * dy + dz * dz)
             if 0 < rho < self.swarm.obstacle.influence:
-                push = min(-float(self.swarm.obstacle.derivative(rho)), self.swarm.force_cap)
+                push = min(-float(self.swarm.obstacle.derivative(np.asarray(rho))),
+                           self.swarm.force_cap)
                 u = [u[0] + push * dx / rho, u[1] + push * dy / rho, u[2] + push * dz / rho]
         n = math.sqrt(u[0] ** 2 + u[1] ** 2 + u[2] ** 2)
         if n > vmax:
@@ -557,8 +558,8 @@ def _loop(scn, world, rt, by_name, uav_name, ugv_names, obstacles, rng, gif, max
     names = [uav_name, *ugv_names]
     trace: list[tuple[float, str, str, str]] = []
     telemetry: list[tuple] = []
-    mode_time = {n: {} for n in names}
-    events_per = {n: {} for n in names}
+    mode_time: dict[str, dict[str, float]] = {n: {} for n in names}
+    events_per: dict[str, dict[str, int]] = {n: {} for n in names}
     stats = _Stats()
     frames: list[np.ndarray] = []
     planned = None

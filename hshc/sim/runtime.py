@@ -233,7 +233,7 @@ class HybridRobot:
     def guard(self, local: str, env: Mapping[str, object]) -> bool:
         """The guard of ``local`` from the current mode (True when it has none)."""
         g = self.hybrid.guards.get((self.mode_name, local))
-        return True if g is None else bool(g.evaluate(env))
+        return True if g is None else bool(g.evaluate(env))  # type: ignore[arg-type]
 
     def fire(self, local: str, env: Mapping[str, object]) -> None:
         """Take the transition on ``local``: resets of clock variables, new mode."""

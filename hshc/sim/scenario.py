@@ -12,6 +12,7 @@ instances, poses inside the field) are checked afterwards with the same position
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -166,14 +167,18 @@ class ScenarioFile(_Strict):
         default_factory=dict, description="System parameter overrides (e.g. n_ugv).")
     seed: int = Field(0, ge=0, description="Seed of the run's numpy Generator (sensor noise).")
     lidar_noise: Num = Field(0.0, ge=0, description="Std. dev. of lidar range noise, m.")
-    rates: RatesDecl = Field(default_factory=RatesDecl, description="Loop rates.")
+    rates: RatesDecl = Field(
+        default_factory=lambda: RatesDecl.model_validate({}), description="Loop rates.")
     world: WorldDecl = Field(description="Field, orchard, cubes.")
     uav: UAVDecl = Field(description="The UAV.")
     ugvs: list[UGVDecl] = Field(min_length=1, description="The UGVs, one per UGV instance.")
     mission: MissionDecl = Field(description="UGV mission path and limits.")
-    comm: CommDecl = Field(default_factory=CommDecl, description="Communication.")
-    sensors: SensorDecl = Field(default_factory=SensorDecl, description="Lidars.")
-    map: MapDecl = Field(default_factory=MapDecl, description="Occupancy map and A*.")
+    comm: CommDecl = Field(
+        default_factory=lambda: CommDecl.model_validate({}), description="Communication.")
+    sensors: SensorDecl = Field(
+        default_factory=lambda: SensorDecl.model_validate({}), description="Lidars.")
+    map: MapDecl = Field(
+        default_factory=lambda: MapDecl.model_validate({}), description="Occupancy map and A*.")
 
 
 def scenario_schema() -> dict[str, Any]:
@@ -204,7 +209,7 @@ class Scenario:
         return self.file.name
 
 
-def _inside(b: tuple[float, float, float, float], x: float, y: float) -> bool:
+def _inside(b: Sequence[float], x: float, y: float) -> bool:
     return b[0] <= x <= b[2] and b[1] <= y <= b[3]
 
 
@@ -235,6 +240,7 @@ def _check(f: ScenarioFile, pos: Any, out: Collector) -> None:
             out.add(pos.value(("ugvs", i, "instance")), f"instance {u.instance!r} is used twice")
         seen[u.instance] = i
     p = f.mission.path
+    pts: list[Sequence[float]]
     if isinstance(p, CirclePath):
         pts = [(p.center[0] + s * p.radius, p.center[1] + t * p.radius)
                for s, t in ((1, 0), (-1, 0), (0, 1), (0, -1))]
@@ -277,12 +283,12 @@ def _check_team(f: ScenarioFile, system: System, pos: Any, out: Collector) -> No
                 out.add(pos.value(("system",)), f"{inst} mode {state} uses controller "
                         f"{flow.controller!r}, which the simulator does not provide "
                         f"(known: {', '.join(sorted(known))})")
-    ugv_hy = [system.hybrid.get(n) for n in ugvs]
-    for n, hy in zip(ugvs, ugv_hy, strict=True):
-        if hy is not None and f.comm.formation_range < float(hy.parameters.get("d_max", 0.0)):
+    for n in ugvs:
+        uh = system.hybrid.get(n)
+        if uh is not None and f.comm.formation_range < float(uh.parameters.get("d_max", 0.0)):
             out.add(pos.value(("comm", "formation_range")),
                     f"formation_range {f.comm.formation_range:g} is below d_max "
-                    f"{hy.parameters['d_max']:g} of {n}")
+                    f"{uh.parameters['d_max']:g} of {n}")
             break
     for inst in names:
         if inst not in system.hybrid:

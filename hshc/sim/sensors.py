@@ -89,12 +89,14 @@ class DownwardFan:
                                 np.full(len(t), z - reach)])
         start = np.tile([x, y, z - 0.1], (len(t), 1))
         res = p.rayTestBatch(start.tolist(), ends.tolist(), physicsClientId=self.client)
-        occ, free = [], []
+        occ: list = []
+        free: list = []
         for uid, _l, _f, pos, _n in res:
             if uid < 0 or uid in self.ignore:
                 continue
             (free if uid in self.ground else occ).append(pos[:2])
-        return np.array(occ, float).reshape(-1, 2), np.array(free, float).reshape(-1, 2)
+        return (np.asarray(occ, dtype=float).reshape(-1, 2),
+                np.asarray(free, dtype=float).reshape(-1, 2))
 
 
 def closest_distance(client: int, body: int, others: list[int], max_distance: float) -> float:
