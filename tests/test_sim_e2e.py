@@ -216,3 +216,18 @@ def test_the_seed_drives_the_sensor_noise_not_the_behaviour(supervisors):
     assert telemetry_csv(a) != telemetry_csv(b)
     assert [(r, e) for _t, r, _s, e in a.trace] == [(r, e) for _t, r, _s, e in b.trace]
     assert a.summary["seed"] == 3 and b.summary["seed"] == 11
+
+
+def test_cli_gif_and_bad_supervisor_folder(tmp_path):
+    case = str(ROOT / "scenarios" / "case4.yaml")
+    r = CliRunner().invoke(_app(), ["simulate", case, "--out", str(tmp_path / "bad"),
+                                    "--supervisors", str(tmp_path / "none")])
+    assert r.exit_code == 2 and "no supervisor files S_*.yaml here" in r.output
+    assert not (tmp_path / "bad").exists()
+    r = CliRunner().invoke(_app(), ["simulate", case, "--out", str(tmp_path / "gif"),
+                                    "--gif", "--max-time", "2", "--no-plots"])
+    assert r.exit_code == 0, r.output
+    import imageio.v3 as iio
+
+    frames = iio.imread(tmp_path / "gif" / "animation.gif", index=None)
+    assert frames.shape == (10, 240, 320, 3)          # 5 frames per simulated second
