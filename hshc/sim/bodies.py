@@ -213,11 +213,24 @@ class DiffDrive:
                              spinningFriction=0.0, physicsClientId=client)
         p.changeDynamics(self.id, 2, lateralFriction=0.0, rollingFriction=0.0,
                          spinningFriction=0.0, physicsClientId=client)
+        # A parked robot may sleep (Bullet stops integrating it until something touches
+        # it or it is woken): the UGVs wait through the UAV's whole survey.
+        p.changeDynamics(self.id, -1, activationState=p.ACTIVATION_STATE_ENABLE_SLEEPING,
+                         physicsClientId=client)
+        self._parked = False  # read by the runner's bookkeeping
         # left wheel is link 0 (+y side), right wheel link 1
         self.drive(0.0, 0.0)
 
     def drive(self, w_left: float, w_right: float, force: float = 20.0) -> None:
-        """Set the wheel speed targets (rad/s); they hold until the next call."""
+        """Set the wheel speed targets (rad/s); they hold until the next call.
+
+        A non-zero command wakes a sleeping body; ``(0, 0)`` lets it fall asleep.
+        """
+        parked = w_left == 0.0 and w_right == 0.0
+        if self._parked and not parked:
+            p.changeDynamics(self.id, -1, activationState=p.ACTIVATION_STATE_WAKE_UP,
+                             physicsClientId=self.client)
+        self._parked = parked
         p.setJointMotorControlArray(self.id, [0, 1], p.VELOCITY_CONTROL,
                                     targetVelocities=[w_left, w_right], forces=[force, force],
                                     physicsClientId=self.client)

@@ -774,10 +774,14 @@ def _bookkeep(stats: _Stats, world: World, uav: _UAV, team: _UGVs, ugv_rs, stati
             stats.formation.append(math.hypot(a[0] - b[0], a[1] - b[1]))
     if tick % every:
         return
+    # distances only change for bodies that move (parked UGVs, the UAV on the ground)
+    moving = [tick == 0 or not uav.idle, *(tick == 0 or not b._parked for b in team.bodies)]
     for i, b in enumerate(bodies):
-        stats.min_ro = min(stats.min_ro, closest_distance(c, b, static, 3.0))
-        for b2 in bodies[i + 1:]:
-            stats.min_rr = min(stats.min_rr, closest_distance(c, b, [b2], 5.0))
+        if moving[i]:
+            stats.min_ro = min(stats.min_ro, closest_distance(c, b, static, 3.0))
+        for j in range(i + 1, len(bodies)):
+            if moving[i] or moving[j]:
+                stats.min_rr = min(stats.min_rr, closest_distance(c, b, [bodies[j]], 5.0))
 
 
 def _frame(world: World, bounds) -> np.ndarray:
