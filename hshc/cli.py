@@ -1,4 +1,4 @@
-"""The ``hshc`` command line: validate, synth, diagram, schema, review.
+"""The ``hshc`` command line: validate, synth, diagram, schema, simulate, review.
 
 Bad input never produces a traceback: every error is printed as
 ``path:line:column: message`` (or a one-line reason) on stderr with exit code 2, and
@@ -27,6 +27,7 @@ app = typer.Typer(
         "  hshc synth models/field_team.yaml --out out/\n\n"
         "  hshc synth --plant m1.gen --plant m2.gen --spec buf.ads --json out.json --out out/\n\n"
         "  hshc diagram out/S_A1.yaml --out s_a1.svg --format svg\n\n"
+        "  hshc simulate scenarios/case1.yaml --out out/case1\n\n"
         "  hshc review origin/main HEAD"
     ),
     no_args_is_help=True,
@@ -52,13 +53,14 @@ def _user_errors() -> Iterator[None]:
     from hshc.export import DotRenderError
     from hshc.model import ModelError
     from hshc.review.sources import ReviewInputError
+    from hshc.sim.errors import SimDependencyError, SimError
     from hshc.synthesis import SynthesisError
     from hshc.synthesis.io import InputError
 
     try:
         yield
     except (ModelError, DESError, InputError, DotRenderError, SynthesisError,
-            ReviewInputError, _Fail) as e:
+            ReviewInputError, SimError, SimDependencyError, _Fail) as e:
         _err(str(e))
         raise typer.Exit(EXIT_INPUT) from None
     except MemoryError as e:
@@ -393,6 +395,82 @@ def schema(
         write_files(out, files)
     for k in sorted(files):
         typer.echo(f"wrote {out / k}")
+
+
+# ------------------------------------------------------------------ simulate
+def _progress_bar() -> tuple[Callable[[float, float], None], Callable[[], None]]:
+    """A rich progress bar of simulated time on a terminal; silence otherwise."""
+    if not sys.stderr.isatty():
+        return (lambda _t, _l: None), (lambda: None)
+    from rich.console import Console
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    bar = Progress(TextColumn("simulating"), BarColumn(),
+                   TextColumn("{task.completed:.0f}/{task.total:.0f} s simulated"),
+                   TimeElapsedColumn(), console=Console(stderr=True), transient=True)
+    task = bar.add_task("sim", total=1.0)
+    bar.start()
+
+    def update(t: float, limit: float) -> None:
+        bar.update(task, completed=t, total=limit)
+
+    return update, bar.stop
+
+
+@app.command()
+def simulate(
+    scenario: Annotated[Path, typer.Argument(help="A kind: scenario YAML file.")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="Folder for the outputs.")] = Path(
+        "sim_out"),
+    gui: Annotated[bool, typer.Option("--gui", help="Open the PyBullet window.")] = False,
+    gif: Annotated[bool, typer.Option("--gif", help="Also render animation.gif offscreen.")]
+    = False,
+    seed: Annotated[int | None, typer.Option(
+        "--seed", help="Seed of the run (default: the scenario's seed).")] = None,
+    supervisors: Annotated[Path | None, typer.Option(
+        "--supervisors", help="Folder of S_*.yaml written by 'hshc synth' (default: "
+        "synthesize in process).")] = None,
+    max_time: Annotated[float | None, typer.Option(
+        "--max-time", help="Stop after this much simulated time (s).")] = None,
+    no_plots: Annotated[bool, typer.Option("--no-plots", help="Skip the PNG plots.")] = False,
+) -> None:
+    """Run a scenario in PyBullet under the synthesized supervisors.
+
+    \b
+    Example: hshc simulate scenarios/case1.yaml --out out/case1 [--gui] [--gif] [--seed 3]
+
+    Writes trace.csv (time,robot,state,event), telemetry.csv (50 Hz), summary.json,
+    trajectories.png, states.png, events.png, relative_distance.png and, with --gif,
+    animation.gif.
+    """
+    with _user_errors():
+        if seed is not None and seed < 0:
+            raise _Fail(f"--seed {seed}: must be >= 0")
+        if max_time is not None and not max_time > 0:
+            raise _Fail(f"--max-time {max_time}: must be > 0")
+        _check_writable(out, folder=True)
+        if not scenario.is_file():
+            raise _Fail(f"{scenario}: no such file")
+        from hshc.sim.scenario import load_scenario
+
+        scn = load_scenario(scenario)
+        from hshc.sim.outputs import write_outputs
+        from hshc.sim.runner import load_supervisors
+        from hshc.sim.runner import simulate as run_simulation
+
+        sups = load_supervisors(supervisors, scn) if supervisors is not None else None
+        update, stop = _progress_bar()
+        try:
+            res = run_simulation(scn, gui=gui, gif=gif, seed=seed, supervisors=sups,
+                                 max_time=max_time, progress=update)
+        finally:
+            stop()
+        written = write_outputs(res, out, plots=not no_plots)
+    s = res.summary
+    typer.echo(f"{s['scenario']}: {s['sim_time_s']:.1f} s simulated in {s['wall_time_s']:.1f} s "
+               f"(x{s['real_time_factor']}), mission_complete={s['mission_complete']}, "
+               f"collisions={s['collisions']}, monitor_violations={s['monitor_violations']}")
+    typer.echo(f"wrote {len(written)} files to {out}")
 
 
 # ------------------------------------------------------------------ review

@@ -148,13 +148,8 @@ def test_monitor_counts_an_injected_illegal_event(supervisors):
 
 
 def _app():
-    import typer
+    from hshc.cli import app
 
-    from hshc.sim.cli_command import simulate_command
-
-    app = typer.Typer()
-    app.command("simulate")(simulate_command)
-    app.command("noop")(lambda: None)
     return app
 
 
@@ -196,10 +191,7 @@ def test_missing_pybullet_gives_the_install_hint(tmp_path):
 
     code = (
         "import sys; sys.modules['pybullet'] = None\n"
-        "import typer\n"
-        "from hshc.sim.cli_command import simulate_command\n"
-        "app = typer.Typer(); app.command('simulate')(simulate_command)\n"
-        "app.command('noop')(lambda: None)\n"
+        "from hshc.cli import app\n"
         f"app(['simulate', {str(ROOT / 'scenarios' / 'case1.yaml')!r}, '--out', "
         f"{str(tmp_path / 'out')!r}])\n"
     )

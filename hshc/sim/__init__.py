@@ -4,7 +4,7 @@
 :mod:`.world` (scene), :mod:`.bodies` (quadrotor, differential drive), :mod:`.sensors`
 (lidars) -> :mod:`.runtime` (supervisors, hybrid robots, executive, monitor; no physics)
 -> :mod:`.runner` (the 250 Hz / 50 Hz loop) -> :mod:`.outputs` (CSV, JSON, plots, GIF);
-:mod:`.cli_command` is the ``hshc simulate`` command.  PyBullet is imported only by the
+:func:`hshc.cli.simulate` is the ``hshc simulate`` command.  PyBullet is imported only by the
 modules that need it; without it they raise an error that says
 ``pip install 'hshc[sim]'``.  See ``docs/simulation.md``.
 """
