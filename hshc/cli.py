@@ -128,7 +128,6 @@ def validate(
     \b
     Example: hshc validate models/ specs/
     """
-    from hshc.model import validate_path
     from hshc.model.loader import display_path
 
     bad = 0
@@ -143,7 +142,7 @@ def validate(
             and not any(part.startswith(".") for part in x.relative_to(p).parts)
         ) if p.is_dir() else [p]
         for f in files:
-            diags = validate_path(f)
+            diags = _validate_file(f)
             if diags:
                 bad += 1
                 for d in diags:
@@ -392,6 +391,7 @@ def schema(
 
     with _user_errors():
         files = {f"{k}.schema.json": schema_text(k) for k in sorted(json_schemas())}
+        files["scenario.schema.json"] = _scenario_schema_text()
         write_files(out, files)
     for k in sorted(files):
         typer.echo(f"wrote {out / k}")
@@ -535,6 +535,32 @@ def review(
     typer.echo(text, nl=False)
     if r.exit_code:
         raise typer.Exit(EXIT_REGRESSION)
+
+
+def _scenario_schema_text() -> str:
+    """JSON Schema text of ``kind: scenario`` files (defined by the simulation layer)."""
+    import json
+
+    from hshc.sim.scenario import scenario_schema
+
+    doc = {"$schema": "https://json-schema.org/draft/2020-12/schema", **scenario_schema()}
+    return json.dumps(doc, indent=2, ensure_ascii=False) + "\n"
+
+
+def _validate_file(f: Path) -> list[Any]:
+    """Diagnostics of one file; scenario files are checked by the simulation layer."""
+    from hshc.model import ModelError, validate_path
+
+    diags = validate_path(f)
+    if any(d.message.startswith("unknown kind 'scenario'") for d in diags):
+        from hshc.sim.scenario import load_scenario
+
+        try:
+            load_scenario(f)
+        except ModelError as e:
+            return list(e.diagnostics)
+        return []
+    return diags
 
 
 def main() -> None:

@@ -652,6 +652,19 @@ def test_diagram_of_yaml_model(tmp_path, monkeypatch):
     assert 's0 [label="idle", shape=doublecircle];' in out.read_text(encoding="utf-8")
 
 
+def test_validate_checks_scenario_files(tmp_path, monkeypatch):
+    """Scenario files are validated by the simulation layer with positioned errors."""
+    monkeypatch.chdir(REPO)
+    r = run("validate", "scenarios")
+    assert r.exit_code == 0, r.output
+    assert r.stdout.splitlines() == [f"scenarios/case{i}.yaml: ok" for i in range(1, 5)]
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("kind: scenario\nname: x\nsystem: 3\n", encoding="utf-8")
+    r = run("validate", bad)
+    assert r.exit_code == 2
+    assert f"{bad}:3:9: system: expected a string, got 3" in r.stderr
+
+
 # ---------------------------------------------------------------------- schema
 def test_schema_writes_one_file_per_kind(tmp_path):
     out = tmp_path / "schemas"
@@ -660,8 +673,11 @@ def test_schema_writes_one_file_per_kind(tmp_path):
     kinds = sorted(json_schemas())
     assert {"automaton", "hybrid_automaton", "specification", "policies", "system"} <= set(
         kinds)
-    assert sorted(p.name for p in out.iterdir()) == [f"{k}.schema.json" for k in kinds]
-    assert r.stdout.splitlines() == [f"wrote {out / f'{k}.schema.json'}" for k in kinds]
+    every = sorted([*kinds, "scenario"])  # scenario files belong to the simulation layer
+    assert sorted(p.name for p in out.iterdir()) == [f"{k}.schema.json" for k in every]
+    assert r.stdout.splitlines() == [f"wrote {out / f'{k}.schema.json'}" for k in every]
+    scenario = json.loads((out / "scenario.schema.json").read_text(encoding="utf-8"))
+    assert scenario["properties"]["kind"]["const"] == "scenario"
     for k in kinds:
         text = (out / f"{k}.schema.json").read_text(encoding="utf-8")
         assert text == schema_text(k)
