@@ -128,8 +128,10 @@ transitions:
   - {from: A2, event: clear_mission, to: A1,
      description: "Sec. 5.2.1: 'if the mission is cleared, the UAV state changes to A1'"}
   # ---- A3 Hovering (5)
-  - {from: A3, event: land, to: A2,
-     description: "Sec. 5.2.1: land takes the UAV from hovering to arming"}
+  - {from: A3, event: land, to: A2, reset: {tau: 0},
+     description: "Sec. 5.2.1: land takes the UAV from hovering to arming; the arming
+       clock restarts, so A2's time-out counts from touch-down and clear_mission (not
+       time_out) ends the mission, in the paper's order"}
   - {from: A3, event: keep_hovering, to: A3,
      description: "hover controller stays selected (self-loop)"}
   - {from: A3, event: return_home, to: A3,
