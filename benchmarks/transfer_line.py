@@ -222,8 +222,8 @@ def write_doc(rows: list[dict], K: int) -> None:
         lines.append(
             f"| {r['N']} | {h['states']:,} | {h['transitions']:,} | {h['seconds']:.3f} | "
             f"{h['peak_mib']:.0f} | "
-            + (f"{f['seconds']:.2f} | {f['ratio']:.0f}x | " if f else "– | – | ")
-            + (f"{t['seconds']:.2f} | {t['ratio']:.0f}x |" if t else "– | – |")
+            + (f"{f['seconds']:.3f} | {f['ratio']:.1f}x | " if f else "– | – | ")
+            + (f"{t['seconds']:.3f} | {t['ratio']:.1f}x |" if t else "– | – |")
         )
     lines += ["", end]
     block = "\n".join(lines)
