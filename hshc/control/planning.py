@@ -14,7 +14,6 @@ import heapq
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from scipy.ndimage import distance_transform_edt
 
 from hshc.control.errors import ControlParameterError, ControlShapeError, PlanningError
 
@@ -217,6 +216,8 @@ class OccupancyGrid:
             raise ControlParameterError(f"radius must be >= 0, got {radius}")
         if not self.occupied.any():
             return self
+        from scipy.ndimage import distance_transform_edt  # heavy: imported when used
+
         dist = distance_transform_edt(~self.occupied) * self.resolution
         return replace(self, occupied=dist <= radius + 1e-9, known=self.known.copy())
 

@@ -25,7 +25,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 from hshc.control.errors import ControlParameterError, ControlShapeError
 
@@ -168,6 +167,8 @@ class ObstaclePotential:
         """
         if not speed > 0:
             raise ControlParameterError(f"speed must be > 0, got {speed}")
+        from scipy.optimize import brentq  # heavy: imported when used
+
         return float(brentq(lambda r: -self.derivative(r) - speed, 1e-12, self.influence))
 
 
