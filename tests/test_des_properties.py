@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from strategies import automata, components, plant_and_spec
 
 from hshc.des import (
     is_controllable,
@@ -26,8 +27,6 @@ from hshc.des import (
     sync,
     trim,
 )
-
-from strategies import automata, components, plant_and_spec
 
 SETTINGS = settings(max_examples=80, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow])
