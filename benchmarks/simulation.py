@@ -1,10 +1,11 @@
 """Real-time factor of ``hshc simulate``: the four paper cases and a 1 UAV + 10 UGV team.
 
 Each row runs in a fresh process (the functions behind ``hshc simulate``, headless,
-plots included: the *whole process* is timed) and reports simulated time, wall time, real-time factor (simulated / wall) and, from summary.json,
-the loop-only factor, B3 visits, formation statistics, collisions and monitor
-violations.  The 10-UGV team cannot be synthesized monolithically within memory
-(S_A3 ranges over 5 * 4^10 plant states), so it runs with the specifications as
+plots included: the *whole process* is timed) and reports simulated time, wall time,
+real-time factor (simulated / wall) and, from summary.json, the loop-only factor, B3
+visits, formation statistics, collisions and monitor violations.  The 10-UGV team
+cannot be synthesized within memory (S_A3 ranges over 5 * 4^10 plant states), so it
+runs with the specifications as
 supervisors (``--supervisors specs``); see docs/simulation.md.
 
 Usage::
