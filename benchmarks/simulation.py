@@ -3,10 +3,10 @@
 Each row runs in a fresh process (the functions behind ``hshc simulate``, headless,
 plots included: the *whole process* is timed) and reports simulated time, wall time,
 real-time factor (simulated / wall) and, from summary.json, the loop-only factor, B3
-visits, formation statistics, collisions and monitor violations.  The 10-UGV team
-cannot be synthesized within memory (S_A3 ranges over 5 * 4^10 plant states), so it
-runs with the specifications as
-supervisors (``--supervisors specs``); see docs/simulation.md.
+visits, formation statistics, collisions and monitor violations.  The 10-UGV team is
+not synthesized (the checks of Algorithm 1 range over products of 5 * 4^10 plant
+states), so it runs with the specifications as supervisors (``--supervisors specs``);
+see docs/simulation.md.
 
 Usage::
 
