@@ -22,6 +22,7 @@ Fields are ``u = -grad``: ``u^f_i = -sum_j phi'(d_ij) (d_i - d_j) / d_ij`` and
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -107,6 +108,27 @@ class FormationPotential:
             out = self.gain * (d - df) * g / m**2
         return np.where(self.inside(d), out, np.where(d <= a, -np.inf, np.inf))
 
+    def derivative_at(self, d: float) -> float:
+        """:meth:`derivative` of one float, without numpy (per-tick use on small teams).
+
+        Examples
+        --------
+        >>> f = FormationPotential(desired=1.0, d_min=0.9, d_max=1.1)
+        >>> f.derivative_at(0.95) == float(f.derivative(0.95)), f.derivative_at(2.0)
+        (True, inf)
+        """
+        a, b, df = self.d_min, self.d_max, self.desired
+        if d <= a:
+            return -math.inf
+        if d >= b:
+            return math.inf
+        m = (d - a) * (b - d)
+        g = d * (a + b - 2 * df) + df * (a + b) - 2 * a * b
+        m2 = m * m
+        if m2 == 0.0:  # underflow right at a limit
+            return math.copysign(math.inf, d - df)
+        return self.gain * (d - df) * g / m2
+
 
 @dataclass(frozen=True)
 class ObstaclePotential:
@@ -147,10 +169,28 @@ class ObstaclePotential:
     def derivative(self, rho: np.ndarray) -> np.ndarray:
         """``psi'(rho) <= 0``; ``-inf`` for ``rho <= 0``."""
         rho = np.asarray(rho, float)
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             r = np.maximum(rho, 0.0)
             out = -self.gain * (1.0 / r - 1.0 / self.influence) / r**2
         return np.where(rho <= 0, -np.inf, np.where(rho < self.influence, out, 0.0))
+
+    def derivative_at(self, rho: float) -> float:
+        """:meth:`derivative` of one float, without numpy.
+
+        Examples
+        --------
+        >>> o = ObstaclePotential(influence=1.0, gain=0.1)
+        >>> o.derivative_at(0.5), o.derivative_at(1.5), o.derivative_at(0.0)
+        (-0.4, 0.0, -inf)
+        """
+        if rho <= 0:
+            return -math.inf
+        if rho >= self.influence:
+            return 0.0
+        r2 = rho * rho
+        if r2 == 0.0:  # underflow
+            return -math.inf
+        return -self.gain * (1.0 / rho - 1.0 / self.influence) / r2
 
     def clearance_for_speed(self, speed: float) -> float:
         """Clearance ``rho*`` at which the repulsive speed ``-psi'(rho*)`` equals ``speed``.

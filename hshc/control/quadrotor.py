@@ -13,6 +13,8 @@ convert to and from the east-north-up / front-left-up frames PyBullet uses.
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass, field
 from functools import lru_cache
 
@@ -481,23 +483,52 @@ class QuadrotorController:
     ) -> np.ndarray:
         """Return ``A = -lambda_d b3_d`` (N, NED) from the position loop, tilt-limited."""
         p, v, _, _ = _split(state)
-        g, m = self.gains, self.params.mass
-        e_p = p - np.asarray(pos_ref, float)
-        e_v = v - np.asarray(vel_ref, float)
+        acc = (0.0, 0.0, 0.0) if acc_ref is None else tuple(np.asarray(acc_ref, float))
+        return np.array(self.desired_force_ned(
+            tuple(p.tolist()), tuple(v.tolist()), tuple(np.asarray(pos_ref, float).tolist()),
+            tuple(np.asarray(vel_ref, float).tolist()), dt, acc))
+
+    def desired_force_ned(
+        self,
+        pos: tuple[float, float, float],
+        vel: tuple[float, float, float],
+        pos_ref: tuple[float, float, float],
+        vel_ref: tuple[float, float, float],
+        dt: float,
+        acc_ref: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    ) -> tuple[float, float, float]:
+        """:meth:`desired_force` on plain NED 3-tuples, for a 50 Hz loop without numpy.
+
+        Same law and integral state as :meth:`desired_force` (which calls it).
+
+        Examples
+        --------
+        >>> ctl = QuadrotorController(QuadrotorParams())
+        >>> fz = ctl.desired_force_ned((0.0, 0.0, -1.0), (0.0, 0.0, 0.0), (0.0, 0.0, -1.0),
+        ...                            (0.0, 0.0, 0.0), 0.02)[2]
+        >>> round(fz / (ctl.params.mass * ctl.params.gravity), 12)  # hover: weight, upwards
+        -1.0
+        """
+        g, m, grav = self.gains, float(self.params.mass), float(self.params.gravity)
+        e_p = [pos[i] - pos_ref[i] for i in range(3)]
+        e_v = [vel[i] - vel_ref[i] for i in range(3)]
         if g.pos_integral > 0:
             lim = g.integral_limit / g.pos_integral
-            step = np.where(np.abs(e_p) < g.integral_zone, e_p, 0.0) * dt
-            self.integral = np.clip(self.integral + step, -lim, lim)
-        acc = np.zeros(3) if acc_ref is None else np.asarray(acc_ref, float)
-        acc = acc - g.pos_freq**2 * e_p - 2 * g.pos_damping * g.pos_freq * e_v
-        acc = acc - g.pos_integral * self.integral
-        force = m * (acc - self.params.gravity * E3)
-        force[2] = min(force[2], -0.2 * m * self.params.gravity)
-        horiz = np.hypot(force[0], force[1])
-        max_h = np.tan(g.max_tilt) * -force[2]
+            zone = g.integral_zone
+            it = self.integral
+            self.integral = np.array([min(max(it[i] + (e_p[i] if abs(e_p[i]) < zone else 0.0)
+                                              * dt, -lim), lim) for i in range(3)])
+        it = self.integral
+        kp = float(g.pos_freq) ** 2
+        kd, ki = 2 * float(g.pos_damping) * float(g.pos_freq), float(g.pos_integral)
+        a = [acc_ref[i] - kp * e_p[i] - kd * e_v[i] - ki * float(it[i]) for i in range(3)]
+        f = [m * a[0], m * a[1], min(m * (a[2] - grav), -0.2 * m * grav)]
+        horiz = math.hypot(f[0], f[1])
+        max_h = math.tan(float(g.max_tilt)) * -f[2]
         if horiz > max_h:
-            force[:2] *= max_h / horiz
-        return force
+            f[0] *= max_h / horiz
+            f[1] *= max_h / horiz
+        return f[0], f[1], f[2]
 
     def wrench(
         self,

@@ -10,6 +10,7 @@ within 0.02 m over 10 s.  Every function is vectorised over robots: a pose is
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -239,3 +240,27 @@ class UnicycleTracker:
         v = c * qdot[..., 0] + s * qdot[..., 1]
         w = (-s * qdot[..., 0] + c * qdot[..., 1]) / self.lookahead
         return saturate_twist(v, w, self.params)
+
+    def command_one(self, x: float, y: float, psi: float, tx: float, ty: float, tvx: float,
+                    tvy: float) -> tuple[float, float]:
+        """:meth:`command` for one robot on plain floats (same law and saturation).
+
+        Examples
+        --------
+        >>> trk = UnicycleTracker(DiffDriveParams(), lookahead=0.2, gain=1.0)
+        >>> trk.command_one(0.0, 0.0, 0.0, 1.2, 0.0, 0.0, 0.0)
+        (1.0, 0.0)
+        """
+        c, s = math.cos(psi), math.sin(psi)
+        k, ell = self.gain, self.lookahead
+        qx = tvx + k * (tx - (x + ell * c))
+        qy = tvy + k * (ty - (y + ell * s))
+        v = c * qx + s * qy
+        w = (-s * qx + c * qy) / ell
+        pr = self.params
+        half = pr.track * w / 2.0
+        wheels = max(abs((v - half) / pr.wheel_radius), abs((v + half) / pr.wheel_radius))
+        ratio = max(abs(v) / pr.max_linear, abs(w) / pr.max_angular,
+                    wheels / pr.max_wheel_speed)
+        scale = 1.0 / max(1.0, ratio)
+        return v * scale, w * scale

@@ -1,0 +1,73 @@
+"""The scalar fast paths used by the 50 Hz simulation loop agree with the numpy laws.
+
+The runner calls ``derivative_at``, ``command_one`` and ``desired_force_ned`` once per
+robot per tick instead of the vectorised functions; these tests pin that both forms
+compute the same law on random inputs (to rounding).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from hshc.control.potentials import FormationPotential, ObstaclePotential
+from hshc.control.quadrotor import QuadrotorController, QuadrotorParams
+from hshc.control.ugv import DiffDriveParams, UnicycleTracker
+
+coord = st.floats(-20.0, 20.0, allow_nan=False)
+speed = st.floats(-3.0, 3.0, allow_nan=False)
+
+
+def _same(a: float, b: float) -> bool:
+    if math.isinf(a) or math.isinf(b):
+        return a == b
+    return math.isclose(a, b, rel_tol=1e-12, abs_tol=1e-12)
+
+
+@settings(max_examples=300, deadline=None)
+@given(d=st.floats(0.0, 3.0), lo=st.floats(0.0, 0.9), gap=st.floats(0.05, 1.0),
+       gain=st.floats(1e-3, 2.0))
+def test_formation_derivative_at_matches_vectorised(d, lo, gap, gain):
+    f = FormationPotential(lo + gap, lo, lo + 2 * gap, gain=gain)
+    assert _same(f.derivative_at(d), float(f.derivative(d)))
+
+
+@settings(max_examples=300, deadline=None)
+@given(rho=st.floats(-1.0, 3.0), infl=st.floats(0.1, 2.5), gain=st.floats(1e-3, 1.0))
+def test_obstacle_derivative_at_matches_vectorised(rho, infl, gain):
+    o = ObstaclePotential(infl, gain)
+    assert _same(o.derivative_at(rho), float(o.derivative(rho)))
+
+
+@settings(max_examples=300, deadline=None)
+@given(x=coord, y=coord, psi=st.floats(-7.0, 7.0), tx=coord, ty=coord, tvx=speed, tvy=speed,
+       ell=st.floats(0.05, 0.5), k=st.floats(0.1, 3.0))
+def test_tracker_command_one_matches_vectorised(x, y, psi, tx, ty, tvx, tvy, ell, k):
+    trk = UnicycleTracker(DiffDriveParams(max_linear=0.5), lookahead=ell, gain=k)
+    v, w = trk.command(np.array([x, y, psi]), np.array([tx, ty]), np.array([tvx, tvy]))
+    v1, w1 = trk.command_one(x, y, psi, tx, ty, tvx, tvy)
+    assert math.isclose(v1, float(v), rel_tol=1e-9, abs_tol=1e-9)
+    assert math.isclose(w1, float(w), rel_tol=1e-9, abs_tol=1e-9)
+
+
+@settings(max_examples=200, deadline=None)
+@given(p=st.tuples(coord, coord, coord), v=st.tuples(speed, speed, speed),
+       r=st.tuples(coord, coord, coord), rv=st.tuples(speed, speed, speed),
+       steps=st.integers(1, 5))
+def test_desired_force_ned_matches_state_form(p, v, r, rv, steps):
+    """Same force and the same integral state after several calls, small errors included
+    (the conditional integral only runs within 0.1 m)."""
+    prm = QuadrotorParams()
+    a, b = QuadrotorController(prm), QuadrotorController(prm)
+    state = np.zeros(18)
+    state[0:3], state[3:6], state[6:15] = p, v, np.eye(3).ravel()
+    near = tuple(x + 0.05 for x in p)
+    for ref in [r, near] * steps:
+        fa = a.desired_force(state, np.array(ref), np.array(rv), None, 0.02)
+        fb = b.desired_force_ned(p, v, ref, rv, 0.02)
+        np.testing.assert_allclose(fa, fb, rtol=1e-12, atol=1e-12)
+    np.testing.assert_array_equal(a.integral, b.integral)
+    assert np.any(a.integral != 0)
