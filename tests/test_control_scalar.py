@@ -71,3 +71,55 @@ def test_desired_force_ned_matches_state_form(p, v, r, rv, steps):
         np.testing.assert_allclose(fa, fb, rtol=1e-12, atol=1e-12)
     np.testing.assert_array_equal(a.integral, b.integral)
     assert np.any(a.integral != 0)
+
+
+pts2 = st.lists(st.tuples(st.floats(-3, 3), st.floats(-3, 3)), min_size=1, max_size=6)
+
+
+@settings(max_examples=200, deadline=None)
+@given(vps=pts2, data=st.data(), ki=st.floats(0, 1), kd=st.floats(0, 0.5),
+       vmax=st.floats(0.05, 3.0))
+def test_tracking_rows_matches_tracking_input(vps, data, ki, kd, vmax):
+    from hshc.control.swarm import PIDGains, SwarmController
+
+    n = len(vps)
+    a = SwarmController(pid=PIDGains(kp=1.5, ki=ki, kd=kd), max_tracking_speed=vmax)
+    b = SwarmController(pid=PIDGains(kp=1.5, ki=ki, kd=kd), max_tracking_speed=vmax)
+    for _ in range(3):
+        tg = data.draw(st.lists(st.tuples(st.floats(-3, 3), st.floats(-3, 3)),
+                                min_size=n, max_size=n))
+        tv = data.draw(st.lists(st.tuples(speed, speed), min_size=n, max_size=n))
+        ua = a.tracking_input(np.array(vps, float), np.array(tg, float), 0.02,
+                              np.array(tv, float))
+        ub = b.tracking_rows(vps, tg, 0.02, tv)
+        np.testing.assert_allclose(ua, ub, rtol=1e-9, atol=1e-12)
+
+
+@settings(max_examples=200, deadline=None)
+@given(vps=pts2, data=st.data(), cap=st.floats(0.1, 10.0))
+def test_formation_rows_matches_formation_field(vps, data, cap):
+    from hshc.control.potentials import formation_field
+    from hshc.control.swarm import formation_rows
+
+    n = len(vps)
+    adj = np.array(data.draw(st.lists(st.lists(st.booleans(), min_size=n, max_size=n),
+                                      min_size=n, max_size=n)), bool).reshape(n, n)
+    f = FormationPotential(1.0, 0.6, 1.6, gain=0.5)
+    edges = [(i, j) for i in range(n) for j in range(n) if adj[i, j]]
+    ua = formation_field(np.array(vps, float), adj, f, cap)
+    ub = formation_rows(vps, edges, f, cap)
+    np.testing.assert_allclose(ua, ub, rtol=1e-9, atol=1e-12)
+
+
+@settings(max_examples=300, deadline=None)
+@given(vps=st.lists(st.tuples(st.floats(-2, 2), st.floats(-2, 2)), min_size=2, max_size=5))
+def test_pair_margin_matches_pair_margins(vps):
+    from hshc.control.swarm import SwarmController
+
+    ctl = SwarmController()
+    n = len(vps)
+    adj = ~np.eye(n, dtype=bool)
+    want = ctl._pair_margins(np.array(vps, float), adj)
+    got = [min(ctl.pair_margin(math.dist(vps[i], vps[j])) for j in range(n) if j != i)
+           for i in range(n)]
+    np.testing.assert_allclose(want, got, rtol=1e-12, atol=1e-12)

@@ -14,7 +14,6 @@ convert to and from the east-north-up / front-left-up frames PyBullet uses.
 from __future__ import annotations
 
 import math
-
 from dataclasses import dataclass, field
 from functools import lru_cache
 

@@ -14,6 +14,8 @@ is saturated and each VP's displacement is limited so that no pair can leave
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -28,7 +30,7 @@ from hshc.control.potentials import (
     pairwise,
 )
 
-__all__ = ["neighbours", "PIDGains", "SwarmController", "saturate_norm"]
+__all__ = ["neighbours", "PIDGains", "SwarmController", "saturate_norm", "formation_rows"]
 
 
 def neighbours(positions: np.ndarray, comm_range: float) -> np.ndarray:
@@ -57,6 +59,34 @@ def saturate_norm(vectors: np.ndarray, limit: float) -> np.ndarray:
     v = np.asarray(vectors, float)
     norm = np.linalg.norm(v, axis=-1, keepdims=True)
     return v * np.minimum(1.0, limit / np.maximum(norm, 1e-300))
+
+
+def formation_rows(
+    points: Sequence[Sequence[float]],
+    edges: Sequence[tuple[int, int]],
+    potential: FormationPotential,
+    cap: float = math.inf,
+) -> list[list[float]]:
+    """:func:`~hshc.control.potentials.formation_field` on plain 2-D rows and a list of
+    directed edges ``(i, j)`` (``j`` acts on ``i``), for small teams per tick.
+
+    Examples
+    --------
+    >>> f = FormationPotential(1.0, 0.5, 2.0, gain=1.0)
+    >>> u = formation_rows([[0.0, 0.0], [1.5, 0.0]], [(0, 1), (1, 0)], f)
+    >>> u[0][0] > 0 > u[1][0], u[0][0] + u[1][0] == 0.0  # attract, balanced
+    (True, True)
+    """
+    out = [[0.0, 0.0] for _ in points]
+    for i, j in edges:
+        dx, dy = points[i][0] - points[j][0], points[i][1] - points[j][1]
+        d = math.hypot(dx, dy)
+        if i == j or not d > 0:
+            continue
+        dphi = min(max(potential.derivative_at(d), -cap), cap)
+        out[i][0] -= dphi * (dx / d)
+        out[i][1] -= dphi * (dy / d)
+    return out
 
 
 @dataclass(frozen=True)
@@ -149,6 +179,8 @@ class SwarmController:
     integral: np.ndarray | None = None
     prev_error: np.ndarray | None = None
     velocity: np.ndarray | None = None
+    row_integral: list | None = None
+    row_prev: list | None = None
 
     def __post_init__(self) -> None:
         if self.comm_range < self.formation.d_max:
@@ -169,6 +201,8 @@ class SwarmController:
         self.integral = None
         self.prev_error = None
         self.velocity = None
+        self.row_integral = None
+        self.row_prev = None
 
     def tracking_input(
         self,
@@ -189,6 +223,54 @@ class SwarmController:
         if target_velocities is not None:
             u = u + np.asarray(target_velocities, float)
         return saturate_norm(u, self.max_tracking_speed)
+
+    def tracking_rows(
+        self,
+        vps: Sequence[Sequence[float]],
+        targets: Sequence[Sequence[float]],
+        dt: float,
+        target_velocities: Sequence[Sequence[float]] | None = None,
+    ) -> list[list[float]]:
+        """:meth:`tracking_input` on plain 2-D rows (lists), for small teams per tick.
+
+        Keeps its own PID state (``row_integral``, ``row_prev``), so do not mix the two
+        forms on one controller.
+
+        Examples
+        --------
+        >>> ctl = SwarmController(pid=PIDGains(kp=1.0, ki=0.0), max_tracking_speed=10.0)
+        >>> ctl.tracking_rows([[0.0, 0.0]], [[1.0, 2.0]], 0.02)
+        [[1.0, 2.0]]
+        """
+        g = self.pid
+        lim = g.integral_limit
+        err = [[t[0] - v[0], t[1] - v[1]] for v, t in zip(vps, targets, strict=True)]
+        if self.row_integral is None or len(self.row_integral) != len(err):
+            self.row_integral = [[0.0, 0.0] for _ in err]
+            self.row_prev = [list(e) for e in err]
+        out = []
+        vmax = self.max_tracking_speed
+        for k, e in enumerate(err):
+            it, prev = self.row_integral[k], self.row_prev[k]  # type: ignore[index]
+            u = [0.0, 0.0]
+            for i in (0, 1):
+                it[i] = min(max(it[i] + e[i] * dt, -lim), lim)
+                u[i] = g.kp * e[i] + g.ki * it[i] + g.kd * ((e[i] - prev[i]) / dt)
+                if target_velocities is not None:
+                    u[i] += target_velocities[k][i]
+            self.row_prev[k] = e  # type: ignore[index]
+            n = math.hypot(u[0], u[1])
+            if n > vmax:
+                u = [u[0] * (vmax / n), u[1] * (vmax / n)]
+            out.append(u)
+        return out
+
+    def pair_margin(self, d: float) -> float:
+        """Margin of one pair at distance ``d`` to the limit it could cross (see Notes)."""
+        f = self.formation
+        if f.d_min < d < f.d_max:
+            return min(d - f.d_min, f.d_max - d)
+        return d - f.d_min if d >= f.d_max else f.d_max - d
 
     def _pair_margins(self, vps: np.ndarray, adjacency: np.ndarray) -> np.ndarray:
         """Per VP, the smallest margin to a distance limit over its neighbours (inf if none)."""

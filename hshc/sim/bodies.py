@@ -56,6 +56,7 @@ class Quadrotor:
                                     physicsClientId=client)
         p.changeDynamics(self.id, -1, localInertiaDiagonal=list(params.inertia),
                          linearDamping=0.0, angularDamping=0.0, physicsClientId=client)
+        self._force = self._torque = (0.0, 0.0, 0.0)
 
     def apply_rotor_speeds(self, w: tuple[float, float, float, float]) -> None:
         """Apply the wrench of rotor speeds ``w`` (rad/s) for the next physics step.
@@ -66,15 +67,25 @@ class Quadrotor:
         This is the resultant of the four rotor forces at their arm positions plus the
         rotor drag torque, i.e. the same rigid-body load as applying them one by one.
         """
+        self.set_rotor_speeds(w)
+        self.apply()
+
+    def set_rotor_speeds(self, w: tuple[float, float, float, float]) -> None:
+        """Compute and hold the wrench of rotor speeds ``w`` (see :meth:`apply_rotor_speeds`)."""
         pr = self.params
         a, b, c, d = w[0] * w[0], w[1] * w[1], w[2] * w[2], w[3] * w[3]
         k, arm = pr.kappa, pr.arm_length
         thrust = k * (a + b + c + d)
         roll, pitch, yaw = arm * k * (d - b), arm * k * (a - c), pr.beta * (a - b + c - d)
         # FRD -> FLU: (x, y, z) -> (x, -y, -z)
-        p.applyExternalForce(self.id, -1, (0.0, 0.0, thrust), (0.0, 0.0, 0.0), p.LINK_FRAME,
+        self._force = (0.0, 0.0, thrust)
+        self._torque = (roll, -pitch, -yaw)
+
+    def apply(self) -> None:
+        """Apply the held wrench for the next physics step (Bullet clears it after each)."""
+        p.applyExternalForce(self.id, -1, self._force, (0.0, 0.0, 0.0), p.LINK_FRAME,
                              physicsClientId=self.client)
-        p.applyExternalTorque(self.id, -1, (roll, -pitch, -yaw), p.LINK_FRAME,
+        p.applyExternalTorque(self.id, -1, self._torque, p.LINK_FRAME,
                               physicsClientId=self.client)
 
 

@@ -42,13 +42,8 @@ from hshc.control import (
     QuadrotorParams,
     SwarmController,
     UnicycleTracker,
-    neighbours,
-    state_from_enu,
-    wheel_speeds,
 )
-from hshc.control.potentials import formation_field, obstacle_field
-from hshc.control.quadrotor import NED_TO_ENU
-from hshc.control.swarm import saturate_norm
+from hshc.control.swarm import formation_rows
 from hshc.des import Automaton
 
 from ._pb import pybullet as p
@@ -157,18 +152,21 @@ class _ArcFollower:
         d = s - self.arc[k]
         return tuple(p0[i] + t[i] * d for i in range(len(p0))), t
 
-    def step(self, dt: float, tracked) -> tuple[np.ndarray, np.ndarray]:
+    def step(self, dt: float, tracked) -> tuple[tuple, tuple]:
         here, _ = self.point(self.s)
         waiting = math.dist(here, tracked) > self.max_lead
         if not waiting:
             self.s = min(self.s + self.speed * dt, self.length)
         pos, tan = self.point(self.s)
-        moving = not waiting and self.s < self.length
-        return np.array(pos), np.array(tan) * (self.speed if moving else 0.0)
+        k = self.speed if not waiting and self.s < self.length else 0.0
+        return pos, tuple(c * k for c in tan)
 
 
 class _UAV:
-    """The UAV: body, loops, VP, sensors, survey mission."""
+    """The UAV: body, loops, VP, sensors, survey mission.
+
+    Per-tick state is kept in plain tuples: numpy on 3-vectors costs more than the math.
+    """
 
     def __init__(self, scn: Scenario, world: World, name: str, dt: float):
         f = scn.file
@@ -178,7 +176,7 @@ class _UAV:
         self.params = QuadrotorParams.agricultural() if f.uav.vehicle == "agricultural" \
             else QuadrotorParams()
         x, y, yaw_deg = f.uav.start
-        self.home = np.array([x, y, 0.0])
+        self.home = (float(x), float(y), 0.0)
         self.yaw = math.radians(yaw_deg)
         self.body = Quadrotor(world.client, self.params, (x, y, 0.0), self.yaw)
         self.att = AttitudeLoop(self.params)
@@ -186,50 +184,41 @@ class _UAV:
         self.h_hover = float(prm.get("h_hover", 3.0))
         self.h_eps = float(prm.get("h_eps", 0.05))
         self.v_max = float(prm.get("v_max", 2.0))
-        self.vp = self.home.copy()
-        self.vp_vel = np.zeros(3)
-        self.swarm = SwarmController(
-            obstacle=ObstaclePotential(float(prm.get("D_o", 1.5)), 0.2),
-            pid=PIDGains(kp=1.5, ki=0.0), comm_range=50.0, max_speed=self.v_max,
-            max_tracking_speed=self.v_max)
+        self.vp = self.home
+        self.vp_vel = (0.0, 0.0, 0.0)
+        self.obstacle = ObstaclePotential(float(prm.get("D_o", 1.5)), 0.2)
+        self.force_cap = SwarmController().force_cap
         hover_xy = f.uav.hover if f.uav.hover is not None else (x, y)
         self.survey = survey_path(f.world.bounds, f.uav.survey_spacing, self.h_hover,
                                   (x, y), hover_xy)
         self.follower = _ArcFollower(self.survey, f.uav.speed, max_lead=2.0)
-        self.goal = self.survey[-1]
-        self.hover_point = np.array([x, y, self.h_hover])
+        self.goal = tuple(float(v) for v in self.survey[-1])
+        self.hover_point = (float(x), float(y), self.h_hover)
         self.force = (0.0, 0.0, 0.0)
-        self.w = (0.0, 0.0, 0.0, 0.0)
         #: attitude-loop period in physics steps: about 125 Hz whatever the physics rate
         self.inner_every = max(1, f.rates.physics_hz // 125)
         self.idle = True
-        self.state = np.zeros(18)
-        self.pos = self.home.copy()
-        self.vel = np.zeros(3)
+        self.pos = self.home
+        self.vel = (0.0, 0.0, 0.0)
         self.obstacle_distance = f.sensors.lidar_range
-        self.nearest = np.empty((0, 3))
+        self.nearest: tuple | None = None
         self.mission_uploaded = True
         self.mission_loaded = False
         self.survey_done = False
 
     def read(self) -> None:
-        pos, orn = p.getBasePositionAndOrientation(self.body.id)
-        lin, ang = p.getBaseVelocity(self.body.id)
-        rot = np.array(p.getMatrixFromQuaternion(orn)).reshape(3, 3)
-        self.pos = np.array(pos)
-        self.pos[2] -= self.body.half_height
-        self.vel = np.array(lin)
-        self.state = state_from_enu(self.pos, self.vel, rot, rot.T @ np.array(ang))
+        pos, _orn = p.getBasePositionAndOrientation(self.body.id)
+        self.pos = (pos[0], pos[1], pos[2] - self.body.half_height)
+        self.vel = p.getBaseVelocity(self.body.id)[0]
 
     @property
     def height(self) -> float:
-        return float(self.pos[2])
+        return self.pos[2]
 
     def values(self) -> dict:
-        d = self.vp
-        u = self.vp_vel
-        return {"px": self.pos[0], "py": self.pos[1], "h": self.height,
-                "vx": self.vel[0], "vy": self.vel[1], "vz": self.vel[2],
+        (px, py, h), (vx, vy, vz) = self.pos, self.vel
+        d, u = self.vp, self.vp_vel
+        return {"px": px, "py": py, "h": h, "vx": vx, "vy": vy, "vz": vz,
                 "dx": d[0], "dy": d[1], "dz": d[2], "ux": u[0], "uy": u[1], "uz": u[2],
                 "obstacle_distance": self.obstacle_distance,
                 "mission_uploaded": self.mission_uploaded,
@@ -238,19 +227,18 @@ class _UAV:
 
     def control(self, controller: str, dt: float) -> None:
         """DES->CTS: the mode's controller sets the VP and the desired force."""
-        airborne = self.height > 0.12
+        airborne = self.pos[2] > 0.12
         if controller in ("motors_off", "armed_idle"):
             if airborne:  # an autopilot returns to its take-off point and lands first
-                home = self.home[:2]
-                if math.hypot(*(self.vp[:2] - home)) > 0.05:
-                    tgt = np.array([home[0], home[1], max(self.vp[2], 0.5)])
-                    self._track(tgt, None, dt, speed=self.v_max)
+                hx, hy = self.home[0], self.home[1]
+                if math.hypot(self.vp[0] - hx, self.vp[1] - hy) > 0.05:
+                    self._track((hx, hy, max(self.vp[2], 0.5)), None, dt, speed=self.v_max)
                 else:
-                    self._track(np.array([home[0], home[1], -0.2]), None, dt, speed=0.8)
+                    self._track((hx, hy, -0.2), None, dt, speed=0.8)
                 self.idle = False
             else:
-                self.vp = np.array([self.pos[0], self.pos[1], 0.0])
-                self.vp_vel = np.zeros(3)
+                self.vp = (self.pos[0], self.pos[1], 0.0)
+                self.vp_vel = (0.0, 0.0, 0.0)
                 self.pos_ctl.reset()
                 self.idle = True
             return
@@ -259,51 +247,56 @@ class _UAV:
             self._track(self.hover_point, None, dt)
         else:  # track_vp / avoid_obstacle: follow the survey (u^o active near obstacles)
             tgt, vel = self.follower.step(dt, self.vp)
-            self._track(tgt, vel, dt, obstacles=controller == "avoid_obstacle" or True)
+            self._track(tgt, vel, dt, obstacles=True)
 
     def _track(self, target, target_vel, dt: float, speed: float | None = None,
                obstacles: bool = False) -> None:
         """VP update ``d' = u^u + u^o`` (scalar form of the swarm law for one VP), then the
         50 Hz position loop."""
         vp = self.vp
-        e = (target[0] - vp[0], target[1] - vp[1], target[2] - vp[2])
         kp = 1.5
-        u = [kp * e[0], kp * e[1], kp * e[2]]
+        u = [kp * (target[0] - vp[0]), kp * (target[1] - vp[1]), kp * (target[2] - vp[2])]
         if target_vel is not None and speed is None:
             u = [u[0] + target_vel[0], u[1] + target_vel[1], u[2] + target_vel[2]]
         vmax = speed if speed is not None else self.v_max
-        if obstacles and len(self.nearest):
-            o = self.nearest[0]
+        if obstacles and self.nearest is not None:
+            o = self.nearest
             dx, dy, dz = vp[0] - o[0], vp[1] - o[1], vp[2] - o[2]
             rho = math.sqrt(dx * dx + dy * dy + dz * dz)
-            if 0 < rho < self.swarm.obstacle.influence:
-                push = min(-float(self.swarm.obstacle.derivative(np.asarray(rho))),
-                           self.swarm.force_cap)
+            if 0 < rho < self.obstacle.influence:
+                push = min(-self.obstacle.derivative_at(rho), self.force_cap)
                 u = [u[0] + push * dx / rho, u[1] + push * dy / rho, u[2] + push * dz / rho]
         n = math.sqrt(u[0] ** 2 + u[1] ** 2 + u[2] ** 2)
         if n > vmax:
             u = [c * vmax / n for c in u]
-        self.vp_vel = np.array(u)
-        self.vp = vp + self.vp_vel * dt
-        ned = NED_TO_ENU  # its own inverse
-        a = self.pos_ctl.desired_force(self.state, ned @ self.vp, ned @ self.vp_vel, None, dt)
-        self.force = (float(a[1]), float(a[0]), float(-a[2]))
+        self.vp_vel = (u[0], u[1], u[2])
+        vp = self.vp = (vp[0] + u[0] * dt, vp[1] + u[1] * dt, vp[2] + u[2] * dt)
+        # ENU -> NED is (x, y, z) -> (y, x, -z), its own inverse
+        (px, py, pz), (vx, vy, vz) = self.pos, self.vel
+        a = self.pos_ctl.desired_force_ned((py, px, -pz), (vy, vx, -vz), (vp[1], vp[0], -vp[2]),
+                                           (u[1], u[0], -u[2]), dt)
+        self.force = (a[1], a[0], -a[2])
 
     def substep(self, k: int) -> None:
         """Physics sub-step ``k`` of the tick: attitude loop every ``inner_every`` steps
         (rotor speeds held in between), rotor wrench applied on every step."""
         if self.idle:
             return
+        body = self.body
         if k % self.inner_every == 0:
-            orn = p.getBasePositionAndOrientation(self.body.id)[1]
-            ang = p.getBaseVelocity(self.body.id)[1]
-            self.w = self.att.rotor_speeds(p.getMatrixFromQuaternion(orn), ang, self.force,
-                                           self.yaw)
-        self.body.apply_rotor_speeds(self.w)
+            orn = p.getBasePositionAndOrientation(body.id)[1]
+            ang = p.getBaseVelocity(body.id)[1]
+            body.set_rotor_speeds(self.att.rotor_speeds(p.getMatrixFromQuaternion(orn), ang,
+                                                        self.force, self.yaw))
+        body.apply()
 
 
 class _UGVs:
-    """The UGV team: bodies, VPs, trackers, lidars and the shared column mission."""
+    """The UGV team: bodies, VPs, trackers, lidars and the shared column mission.
+
+    Per-tick state is kept in Python lists (one entry per UGV): for teams of a few robots
+    the scalar math is several times faster than numpy on (N, 2) arrays.
+    """
 
     def __init__(self, scn: Scenario, world: World, names: list[str]):
         f = scn.file
@@ -326,29 +319,28 @@ class _UGVs:
                                      PIDGains(kp=1.5, ki=0.2), comm_range=f.comm.formation_range,
                                      max_speed=self.v_max, max_tracking_speed=self.v_max)
         n = len(names)
-        self.pose = np.array([b.pose() for b in self.bodies])
-        self.vel = np.zeros((n, 3))
-        self.vp = self.tracker.lookahead_point(self.pose)
-        self.vp_vel = np.zeros((n, 2))
-        self.vw = np.zeros((n, 2))
-        self.obstacle_distance = np.full(n, f.sensors.lidar_range)
-        self.nearest: list[np.ndarray] = [np.empty((0, 2))] * n
-        self.has_map = np.zeros(n, bool)
-        self.mission_uploaded = np.zeros(n, bool)
-        self.received = np.zeros(n, bool)
-        self.finished = np.zeros(n, bool)
-        self.connected = np.zeros(n, bool)
+        self.pose = [tuple(float(v) for v in b.pose()) for b in self.bodies]
+        self.vel = [(0.0, 0.0, 0.0)] * n
+        ell = self.tracker.lookahead
+        self.vp = [(x + ell * math.cos(psi), y + ell * math.sin(psi)) for x, y, psi in self.pose]
+        self.vp_vel = [(0.0, 0.0)] * n
+        self.vw = [(0.0, 0.0)] * n
+        self.obstacle_distance = [float(f.sensors.lidar_range)] * n
+        self.nearest: list[tuple | None] = [None] * n
+        self.has_map = [False] * n
+        self.mission_uploaded = [False] * n
+        self.received = [False] * n
+        self.finished = [False] * n
+        self.connected = [False] * n
         self.path: PathFollower | None = None
         self.speed = f.mission.ugv_speed
         self.s_lead = 0.0
-        self.slot_goal = np.zeros((n, 2))
-        self.offsets = self.D_f * np.arange(n)
+        self.slot_goal = [(0.0, 0.0)] * n
+        self.offsets = [self.D_f * k for k in range(n)]
         self._stopped = False
-        self._eye = np.eye(n, dtype=bool)
-        idx = np.arange(n)
         #: formation graph of the column: UGV k and k+1 (Sec. 2.2's desired distances)
-        self.chain = np.abs(idx[:, None] - idx[None, :]) == 1
-        self._targets = self.vp.copy()
+        self.chain = [[abs(i - j) == 1 for j in range(n)] for i in range(n)]
+        self._targets = list(self.vp)
 
     def read(self) -> None:
         for k, b in enumerate(self.bodies):
@@ -367,107 +359,144 @@ class _UGVs:
         self.path = PathFollower(path, self.speed)
         seg = np.diff(path, axis=0)
         ln = np.hypot(seg[:, 0], seg[:, 1])
-        self._arc = np.concatenate([[0.0], np.cumsum(ln)])
-        self._tan = seg / np.maximum(ln, 1e-12)[:, None]
+        self._arc = [0.0, *np.cumsum(ln).tolist()]
+        self._pts = [tuple(v) for v in np.asarray(path, float).tolist()]
+        self._tan = [tuple(v) for v in (seg / np.maximum(ln, 1e-12)[:, None]).tolist()]
         self.s_lead = (n - 1) * self.D_f
-        self._targets = self._points(self.s_lead - self.offsets)[0]
+        self._targets = self._points([self.s_lead - o for o in self.offsets])[0]
         for k in range(n):
-            self.slot_goal[k] = self.path.point(self.path.length - k * self.D_f)[0]
+            self.slot_goal[k] = tuple(float(v) for v in
+                                      self.path.point(self.path.length - k * self.D_f)[0])
         return path
 
     def values(self, k: int) -> dict:
-        x, y, psi = (float(v) for v in self.pose[k])
+        x, y, psi = self.pose[k]
         goal = 1e9
         if self.received[k] and self.path is not None:
             # distance still to go: the slot target's remaining arc plus the robot's gap
             rest = max(self.path.length - self.s_lead, 0.0)
-            lx = x + self.tracker.lookahead * math.cos(psi) - self.slot_goal[k, 0]
-            ly = y + self.tracker.lookahead * math.sin(psi) - self.slot_goal[k, 1]
+            lx = x + self.tracker.lookahead * math.cos(psi) - self.slot_goal[k][0]
+            ly = y + self.tracker.lookahead * math.sin(psi) - self.slot_goal[k][1]
             goal = rest + math.hypot(lx, ly)
-        vp, u = self.vp[k], self.vp_vel[k]
-        return {"x": x, "y": y, "psi": psi, "v": float(self.vw[k, 0]),
-                "w": float(self.vw[k, 1]), "dx": float(vp[0]), "dy": float(vp[1]),
-                "ux": float(u[0]), "uy": float(u[1]),
-                "obstacle_distance": float(self.obstacle_distance[k]),
-                "network_connected": bool(self.connected[k]),
-                "mission_uploaded": bool(self.mission_uploaded[k]),
+        vp, u, vw = self.vp[k], self.vp_vel[k], self.vw[k]
+        return {"x": x, "y": y, "psi": psi, "v": vw[0], "w": vw[1], "dx": vp[0],
+                "dy": vp[1], "ux": u[0], "uy": u[1],
+                "obstacle_distance": self.obstacle_distance[k],
+                "network_connected": self.connected[k],
+                "mission_uploaded": self.mission_uploaded[k],
                 "goal_distance": goal}
 
-    def _points(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Path points and unit tangents at arc lengths ``s`` (vectorised
-        :meth:`PathFollower.point`)."""
-        arc, pts = self._arc, self.path.path  # type: ignore[union-attr]
-        s = np.clip(s, 0.0, arc[-1])
-        x = np.interp(s, arc, pts[:, 0])
-        y = np.interp(s, arc, pts[:, 1])
-        k = np.clip(np.searchsorted(arc, s, side="right") - 1, 0, len(arc) - 2)
-        return np.column_stack([x, y]), self._tan[k]
+    def _points(self, s: list[float]) -> tuple[list[tuple], list[tuple]]:
+        """Path points and unit tangents at arc lengths ``s`` (what ``np.interp`` on the
+        arc-length table gives, one scalar at a time)."""
+        arc, pts, tan = self._arc, self._pts, self._tan
+        last = len(arc) - 2
+        out_p, out_t = [], []
+        for si in s:
+            si = min(max(si, 0.0), arc[-1])
+            k = min(max(bisect.bisect_right(arc, si) - 1, 0), last)
+            a0, a1 = arc[k], arc[k + 1]
+            (x0, y0), (x1, y1) = pts[k], pts[k + 1]
+            r = (si - a0) / (a1 - a0) if a1 > a0 else 0.0
+            out_p.append((x0 + r * (x1 - x0), y0 + r * (y1 - y0)))
+            out_t.append(tan[k])
+        return out_p, out_t
 
     def control(self, controllers: list[str], dt: float) -> None:
-        """DES->CTS for the whole team (vectorised swarm step, then wheel speeds)."""
+        """DES->CTS for the whole team (one swarm step, then wheel speeds)."""
         n = len(self.names)
-        moving = np.array([c != "hold" for c in controllers])
-        if not moving.any():
-            self.vp_vel[:] = 0.0
+        moving = [c != "hold" for c in controllers]
+        if not any(moving):
+            self.vp_vel = [(0.0, 0.0)] * n
             if not self._stopped:
                 for b in self.bodies:
                     b.drive(0.0, 0.0)
                 self._stopped = True
             return
         self._stopped = False
-        form = np.array([c == "formation" for c in controllers])
-        targets = self.vp.copy()
-        tvel = np.zeros((n, 2))
+        form = [c == "formation" for c in controllers]
+        vp = self.vp
+        targets = list(vp)
+        tvel = [(0.0, 0.0)] * n
         if self.path is not None:
             # the column's lead target advances only while every moving VP keeps up
             # (gap measured to the previous tick's targets)
-            gap = np.hypot(*(self._targets - self.vp).T)
-            ok = float(gap[moving].max()) < 1.0
+            old = self._targets
+            gap = max(math.hypot(old[k][0] - vp[k][0], old[k][1] - vp[k][1])
+                      for k in range(n) if moving[k])
+            ok = gap < 1.0
             if ok:
                 self.s_lead = min(self.s_lead + self.speed * dt, self.path.length)
-            pts, tan = self._points(self.s_lead - self.offsets)
+            pts, tan = self._points([self.s_lead - o for o in self.offsets])
             self._targets = pts
-            targets[moving] = pts[moving]
-            if ok and self.s_lead < self.path.length:
-                tvel[moving] = self.speed * tan[moving]
+            going = ok and self.s_lead < self.path.length
+            for k in range(n):
+                if moving[k]:
+                    targets[k] = pts[k]
+                    if going:
+                        tvel[k] = (self.speed * tan[k][0], self.speed * tan[k][1])
         sw = self.swarm
-        u = sw.tracking_input(self.vp, targets, dt, tvel)
-        adj_f = np.zeros((n, n), bool)
-        if n > 1:
-            diff = self.vp[:, None, :] - self.vp[None, :, :]
-            dist = np.hypot(diff[..., 0], diff[..., 1])
-            adj = (dist <= sw.comm_range) & ~self._eye
-            # the desired formation is the column: D_f between consecutive UGVs only
-            adj_f = adj & self.chain & form[:, None]
-            # every other close pair (and every pair outside B4) keeps only the repulsive,
-            # collision-avoiding part of u^f: pairs closer than D_f
-            adj_r = adj & moving[:, None] & (dist < self.D_f) & ~adj_f
-            if adj_f.any() or adj_r.any():
-                u = u + formation_field(self.vp, adj_f | adj_r, self.formation, sw.force_cap)
-        allowed = np.full(n, np.inf)
+        u = sw.tracking_rows(vp, targets, dt, tvel)
+        # the desired formation is the column: D_f between consecutive UGVs only; every
+        # other close pair (and every pair outside B4) keeps only the repulsive,
+        # collision-avoiding part of u^f: pairs closer than D_f
+        dist = [[math.dist(a, b) for b in vp] for a in vp]
+        form_edges, edges = [], []
+        for i in range(n):
+            for j in range(n):
+                if i == j or dist[i][j] > sw.comm_range:
+                    continue
+                if form[i] and self.chain[i][j]:
+                    form_edges.append((i, j))
+                    edges.append((i, j))
+                elif moving[i] and dist[i][j] < self.D_f:
+                    edges.append((i, j))
+        if edges:
+            uf = formation_rows(vp, edges, self.formation, sw.force_cap)
+            u = [[a[0] + b[0], a[1] + b[1]] for a, b in zip(u, uf, strict=True)]
+        allowed = [math.inf] * n
+        infl, cap = self.obstacle.influence, sw.force_cap
         for k in range(n):
-            if len(self.nearest[k]):
-                o = self.nearest[k][0]
-                rho = math.hypot(o[0] - self.vp[k, 0], o[1] - self.vp[k, 1])
-                if rho < self.obstacle.influence:
-                    u[k] += obstacle_field(self.vp[k:k + 1], self.nearest[k], self.obstacle,
-                                           0.0, sw.force_cap)[0]
-                if rho > 0:
-                    allowed[k] = sw.step_fraction * rho
-        vel = saturate_norm(u, sw.max_speed)
-        if adj_f.any():
-            allowed = np.minimum(allowed, 0.5 * sw.step_fraction * sw._pair_margins(self.vp, adj_f))
-        steps = vel * dt
-        norm = np.hypot(steps[:, 0], steps[:, 1])
-        steps *= np.minimum(1.0, allowed / np.maximum(norm, 1e-300))[:, None]
-        steps[~moving] = 0.0
-        self.vp = self.vp + steps
-        self.vp_vel = steps / dt
-        v, w = self.tracker.command(self.pose, self.vp, self.vp_vel)
-        v, w = np.where(moving, v, 0.0), np.where(moving, w, 0.0)
-        wl_wr = wheel_speeds(v, w, self.params)
+            o = self.nearest[k]
+            if o is None:
+                continue
+            dx, dy = vp[k][0] - o[0], vp[k][1] - o[1]
+            rho = math.hypot(dx, dy)
+            if 0 < rho < infl:
+                push = min(-self.obstacle.derivative_at(rho), cap)
+                u[k][0] += push * dx / rho
+                u[k][1] += push * dy / rho
+            if rho > 0:
+                allowed[k] = sw.step_fraction * rho
+        for i, j in form_edges:
+            allowed[i] = min(allowed[i], 0.5 * sw.step_fraction * sw.pair_margin(dist[i][j]))
+        trk, pr = self.tracker, self.params
+        new_vp, new_vel = [], []
+        for k in range(n):
+            if not moving[k]:
+                new_vp.append(vp[k])
+                new_vel.append((0.0, 0.0))
+                continue
+            ux, uy = u[k]
+            norm = math.hypot(ux, uy)
+            if norm > sw.max_speed:
+                ux, uy = ux * (sw.max_speed / norm), uy * (sw.max_speed / norm)
+            sx, sy = ux * dt, uy * dt
+            sn = math.hypot(sx, sy)
+            if sn > allowed[k]:
+                sx, sy = sx * (allowed[k] / sn), sy * (allowed[k] / sn)
+            new_vp.append((vp[k][0] + sx, vp[k][1] + sy))
+            new_vel.append((sx / dt, sy / dt))
+        self.vp, self.vp_vel = new_vp, new_vel
+        half, r = pr.track / 2.0, pr.wheel_radius
         for k, b in enumerate(self.bodies):
-            b.drive(float(wl_wr[k, 0]), float(wl_wr[k, 1]))
+            if moving[k]:
+                x, y, psi = self.pose[k]
+                v, w = trk.command_one(x, y, psi, new_vp[k][0], new_vp[k][1], new_vel[k][0],
+                                       new_vel[k][1])
+                b.drive((v - half * w) / r, (v + half * w) / r)
+            else:
+                b.drive(0.0, 0.0)
 
 
 # ----------------------------------------------------------------------------- the run
@@ -556,6 +585,7 @@ def _loop(scn, world, rt, by_name, uav_name, ugv_names, obstacles, rng, gif, max
     limit = min(f.mission.max_time, max_time if max_time is not None else math.inf)
     n_ticks = int(round(limit / dt))
     names = [uav_name, *ugv_names]
+    n_ugv = len(ugv_names)
     trace: list[tuple[float, str, str, str]] = []
     telemetry: list[tuple] = []
     mode_time: dict[str, dict[str, float]] = {n: {} for n in names}
@@ -587,27 +617,36 @@ def _loop(scn, world, rt, by_name, uav_name, ugv_names, obstacles, rng, gif, max
                    _controller(uav_r) in ("track_vp", "avoid_obstacle"),
                    [_controller(r) != "hold" for r in ugv_rs])
             if uav_r.mode_name in ("A4", "A5") and not uav.survey_done:
-                occ, _free = fan.scan(uav.pos[0], uav.pos[1], uav.pos[2] + 0.0,
+                occ, _free = fan.scan(uav.pos[0], uav.pos[1], uav.pos[2],
                                       math.atan2(uav.vel[1], uav.vel[0])
-                                      if np.hypot(uav.vel[0], uav.vel[1]) > 0.2 else 0.0)
+                                      if math.hypot(uav.vel[0], uav.vel[1]) > 0.2 else 0.0)
                 if len(occ):
                     grid = grid.mark_points(occ)
         # 2. communication, map sharing, planning
-        dxy = team.pose[:, :2] - uav.pos[None, :2]
-        radio = dxy[:, 0] ** 2 + dxy[:, 1] ** 2 + uav.pos[2] ** 2 <= comm_range ** 2
-        ugv_adj = neighbours(team.pose[:, :2], form_range) & team.chain
-        team.connected = radio & (ugv_adj.any(axis=1) if len(ugv_names) > 1 else True)
+        ux, uy, uz = uav.pos
+        radio = [(x - ux) ** 2 + (y - uy) ** 2 + uz ** 2 <= comm_range ** 2
+                 for x, y, _ in team.pose]
+        if n_ugv > 1:  # a column neighbour within the formation range
+            near = [math.dist(a[:2], b[:2]) <= form_range
+                    for a, b in zip(team.pose, team.pose[1:], strict=False)]
+            linked = [(k > 0 and near[k - 1]) or (k < n_ugv - 1 and near[k])
+                      for k in range(n_ugv)]
+            team.connected = [a and b for a, b in zip(radio, linked, strict=True)]
+        else:
+            team.connected = radio
         if uav.survey_done:
-            team.has_map |= radio
-            if planned is None and team.has_map.any():
+            team.has_map = [a or b for a, b in zip(team.has_map, radio, strict=True)]
+            if planned is None and any(team.has_map):
                 planned = team.plan(grid, scn)
-            new = team.has_map & ~team.received & ~team.mission_uploaded
-            team.mission_uploaded |= new if planned is not None else False
+            if planned is not None:
+                for k in range(n_ugv):
+                    if team.has_map[k] and not team.received[k]:
+                        team.mission_uploaded[k] = True
         # 3. CTS -> DES, executive
         values = {uav_name: uav.values()}
         for k, n in enumerate(ugv_names):
             values[n] = team.values(k)
-        all_finished = bool(team.finished.all())
+        all_finished = all(team.finished)
         wants = {uav_name: _uav_wants(uav_r, uav, all_finished, cleared)}
         for k, r in enumerate(ugv_rs):
             wants[r.name] = _ugv_wants(r, team.received[k], team.finished[k])
@@ -642,7 +681,7 @@ def _loop(scn, world, rt, by_name, uav_name, ugv_names, obstacles, rng, gif, max
             ahead = (t + dt) - (_time.perf_counter() - wall_start)
             if ahead > 0:
                 _time.sleep(ahead)
-        complete = cleared and bool(team.finished.all()) and uav.height < 0.15
+        complete = cleared and all(team.finished) and uav.pos[2] < 0.15
         if complete and done_at is None:
             done_at = t
         if done_at is not None and t - done_at >= f.mission.end_hold:
@@ -678,8 +717,8 @@ def _sense(uav: _UAV, team: _UGVs, lidar: Lidar2D, rng, noise: float, uav_on: bo
             ranges = _noisy(ranges, rng, noise, lidar.max_range)
         k = int(np.argmin(ranges))
         uav.obstacle_distance = float(ranges[k])
-        uav.nearest = (np.array([[pts[k, 0], pts[k, 1], uav.pos[2]]])
-                       if ranges[k] < lidar.max_range else np.empty((0, 3)))
+        uav.nearest = ((float(pts[k, 0]), float(pts[k, 1]), uav.pos[2])
+                       if ranges[k] < lidar.max_range else None)
     for i in range(len(team.names)):
         if not ugv_on[i]:
             continue
@@ -689,7 +728,8 @@ def _sense(uav: _UAV, team: _UGVs, lidar: Lidar2D, rng, noise: float, uav_on: bo
             ranges = _noisy(ranges, rng, noise, lidar.max_range)
         k = int(np.argmin(ranges))
         team.obstacle_distance[i] = float(ranges[k])
-        team.nearest[i] = pts[k:k + 1] if ranges[k] < lidar.max_range else np.empty((0, 2))
+        team.nearest[i] = ((float(pts[k, 0]), float(pts[k, 1]))
+                           if ranges[k] < lidar.max_range else None)
 
 
 def _uav_wants(r: HybridRobot, uav: _UAV, all_finished: bool, cleared: bool) -> list[str]:
@@ -734,9 +774,9 @@ def _effects(fz: Firing, uav: _UAV, team: _UGVs, ugv_names: list[str]) -> None:
             uav.mission_loaded = False
         elif fz.event == "finish_mission":
             uav.survey_done = True
-            uav.hover_point = uav.goal.copy()
+            uav.hover_point = uav.goal
         elif fz.event == "take_off":
-            uav.hover_point = np.array([uav.pos[0], uav.pos[1], uav.h_hover])
+            uav.hover_point = (uav.pos[0], uav.pos[1], uav.h_hover)
         return
     k = ugv_names.index(fz.robot)
     if fz.event == "receive_mission":
@@ -749,8 +789,8 @@ def _log(rows, t, uav, team, uav_name, ugv_names, uav_r, ugv_rs) -> None:
     rows.append((t, uav_name, *uav.pos, *uav.vel, *uav.vp, uav_r.mode_name))
     for k, n in enumerate(ugv_names):
         x, y, _ = team.pose[k]
-        rows.append((t, n, x, y, 0.0, *team.vel[k], team.vp[k, 0], team.vp[k, 1], 0.0,
-                     ugv_rs[k].mode_name))
+        vx, vy = team.vp[k]
+        rows.append((t, n, x, y, 0.0, *team.vel[k], vx, vy, 0.0, ugv_rs[k].mode_name))
 
 
 def _bookkeep(stats: _Stats, world: World, uav: _UAV, team: _UGVs, ugv_rs, static, tick,
