@@ -8,6 +8,7 @@ behaviour; one-pass composition equals pairwise composition.
 
 from __future__ import annotations
 
+import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from strategies import automata, components, plant_and_spec
@@ -132,3 +133,24 @@ def test_projection_is_deterministic_and_preserves_projected_strings(A, data):
     assert set(P.events) == set(keep)
     # every string of A, projected, is in P: check on A ∥ P (P over the kept events)
     assert language_equal(sync(A, P), A, marked=False)
+
+
+@settings(max_examples=100, deadline=None)
+@given(n=st.integers(1, 60), data=st.data())
+def test_backward_numpy_and_scipy_transposes_agree(n, data):
+    """Both transposes of :func:`hshc.des.fixpoint.backward` give identical arrays."""
+    import scipy.sparse as sp
+
+    from hshc.des import fixpoint
+
+    m = data.draw(st.integers(0, 300))
+    src = np.sort(np.array(data.draw(st.lists(st.integers(0, n - 1), min_size=m, max_size=m)),
+                           dtype=np.int64))
+    dst = np.array(data.draw(st.lists(st.integers(0, n - 1), min_size=m, max_size=m)),
+                   dtype=np.int64)
+    ptr, srcs = fixpoint._backward_numpy(n, src, dst)
+    fwd, _ = fixpoint.forward(n, src, dst)
+    c = sp.csr_matrix((np.ones(m, np.int8), dst.astype(np.int32), fwd), shape=(n, n)).tocsc()
+    np.testing.assert_array_equal(ptr, c.indptr)
+    np.testing.assert_array_equal(srcs, c.indices)
+    assert srcs.dtype == c.indices.dtype

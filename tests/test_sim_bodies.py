@@ -7,6 +7,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from hshc.control import (
     DiffDriveParams,
@@ -97,3 +99,26 @@ def test_diff_drive_follows_a_commanded_twist(client):
     pose = bot.pose()
     assert np.linalg.norm(pose[:2] - ideal[:2]) < 0.1           # 3.2 m driven
     assert abs(math.remainder(pose[2] - ideal[2], 2 * math.pi)) < 0.05
+
+
+@settings(max_examples=300, deadline=None)
+@given(euler=st.tuples(*[st.floats(-0.6, 0.6)] * 3), omega=st.tuples(*[st.floats(-3, 3)] * 3),
+       acc=st.tuples(st.floats(-5, 5), st.floats(-5, 5), st.floats(2.0, 25)),
+       yaw=st.floats(-3.0, 3.0), agricultural=st.booleans())
+def test_attitude_loop_is_the_controllers_inner_loop(euler, omega, acc, yaw, agricultural):
+    """The scalar ENU/FLU attitude loop equals QuadrotorController's geometric PD and
+    unmix (NED/FRD) for the same desired force: one law, two frames.  The position loop
+    never asks for less than 0.2 g upwards, hence the range of the vertical part."""
+    from hshc.control.quadrotor import QuadrotorController, state_from_enu
+
+    prm = QuadrotorParams.agricultural() if agricultural else QuadrotorParams()
+    rot = np.array(p.getMatrixFromQuaternion(p.getQuaternionFromEuler(euler))).reshape(3, 3)
+    omega_world = np.array(omega)
+    force_enu = prm.mass * np.array(acc)
+    state = state_from_enu(np.zeros(3), np.zeros(3), rot, rot.T @ omega_world)
+    ctl = QuadrotorController(prm)
+    ctl.desired_force = lambda *_a, **_k: NED_TO_ENU @ force_enu  # type: ignore[method-assign]
+    want = ctl.update(state, np.zeros(3), np.zeros(3), 0.004, yaw_ref=np.pi / 2 - yaw)
+    got = AttitudeLoop(prm).rotor_speeds(tuple(rot.ravel()), tuple(omega_world),
+                                         tuple(force_enu), yaw)
+    np.testing.assert_allclose(got, want, rtol=1e-7, atol=1e-6 * prm.max_rotor_speed)

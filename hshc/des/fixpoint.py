@@ -8,7 +8,6 @@ loop iterates over BFS frontiers, never over single states.
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
 
 __all__ = [
     "forward",
@@ -27,17 +26,34 @@ def forward(n: int, src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.nd
     return indptr, dst
 
 
+#: Below this many transitions :func:`backward` sorts with numpy and does not import
+#: scipy (whose import alone costs about 0.2 s, more than small syntheses take).
+SCIPY_TRANSPOSE_MIN = 1 << 18
+
+
 def backward(n: int, src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Adjacency ``(indptr, sources)`` by target; ``src`` must be sorted.
 
-    A transpose in O(n + edges) by scipy's CSR -> CSC conversion (a counting sort),
-    several times faster than an argsort of ``dst``.
+    Sources of each target come out in ascending order.  Large inputs use scipy's CSR ->
+    CSC conversion (a counting sort in O(n + edges), several times faster than an
+    argsort); small ones a stable numpy argsort of ``dst``, which gives the same arrays.
     """
+    if len(dst) < SCIPY_TRANSPOSE_MIN:
+        return _backward_numpy(n, src, dst)
+    import scipy.sparse as sp
+
     fwd_ptr, _ = forward(n, src, dst)
     ones = np.ones(len(dst), dtype=np.int8)
     m = sp.csr_matrix((ones, dst.astype(np.int32, copy=False), fwd_ptr), shape=(n, n))
     c = m.tocsc()
     return c.indptr.astype(np.int64, copy=False), c.indices
+
+
+def _backward_numpy(n: int, src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    indptr = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(np.bincount(dst, minlength=n), out=indptr[1:])
+    order = np.argsort(dst, kind="stable")
+    return indptr, src[order].astype(np.int32, copy=False)
 
 
 def _gather(indptr: np.ndarray, targets: np.ndarray, rows: np.ndarray) -> np.ndarray:

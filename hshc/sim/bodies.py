@@ -128,46 +128,46 @@ class AttitudeLoop:
         r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
         fx, fy, fz = force
         n = math.sqrt(fx * fx + fy * fy + fz * fz) or 1.0
-        b3 = (fx / n, fy / n, fz / n)
-        c1 = (math.cos(yaw_ref), math.sin(yaw_ref), 0.0)
-        # b2 = b3 x c1 normalised, b1 = b2 x b3
-        b2 = (b3[1] * c1[2] - b3[2] * c1[1], b3[2] * c1[0] - b3[0] * c1[2],
-              b3[0] * c1[1] - b3[1] * c1[0])
-        m2 = math.sqrt(b2[0] ** 2 + b2[1] ** 2 + b2[2] ** 2) or 1.0
-        b2 = (b2[0] / m2, b2[1] / m2, b2[2] / m2)
-        b1 = (b2[1] * b3[2] - b2[2] * b3[1], b2[2] * b3[0] - b2[0] * b3[2],
-              b2[0] * b3[1] - b2[1] * b3[0])
-        # M = Rd^T R (columns of Rd are b1, b2, b3); e_R = vee(M - M^T) / 2
-        rc = ((r00, r10, r20), (r01, r11, r21), (r02, r12, r22))  # columns of R
-        m = [[b[0] * c[0] + b[1] * c[1] + b[2] * c[2] for c in rc] for b in (b1, b2, b3)]
-        ex = 0.5 * (m[2][1] - m[1][2])
-        ey = 0.5 * (m[0][2] - m[2][0])
-        ez = 0.5 * (m[1][0] - m[0][1])
+        b3x, b3y, b3z = fx / n, fy / n, fz / n
+        c1x, c1y = math.cos(yaw_ref), math.sin(yaw_ref)
+        # b2 = b3 x c1 normalised (c1 is horizontal), b1 = b2 x b3
+        b2x, b2y, b2z = -b3z * c1y, b3z * c1x, b3x * c1y - b3y * c1x
+        m2 = math.sqrt(b2x * b2x + b2y * b2y + b2z * b2z) or 1.0
+        b2x, b2y, b2z = b2x / m2, b2y / m2, b2z / m2
+        b1x, b1y, b1z = b2y * b3z - b2z * b3y, b2z * b3x - b2x * b3z, b2x * b3y - b2y * b3x
+        # M = Rd^T R (columns of Rd are b1, b2, b3; column c of R is (r0c, r1c, r2c));
+        # e_R = vee(M - M^T) / 2 needs M[2][1], M[1][2], M[0][2], M[2][0], M[1][0], M[0][1]
+        ex = 0.5 * ((b3x * r01 + b3y * r11 + b3z * r21) - (b2x * r02 + b2y * r12 + b2z * r22))
+        ey = 0.5 * ((b1x * r02 + b1y * r12 + b1z * r22) - (b3x * r00 + b3y * r10 + b3z * r20))
+        ez = 0.5 * ((b2x * r00 + b2y * r10 + b2z * r20) - (b1x * r01 + b1y * r11 + b1z * r21))
         ox, oy, oz = omega_world
         wx = r00 * ox + r10 * oy + r20 * oz
         wy = r01 * ox + r11 * oy + r21 * oz
         wz = r02 * ox + r12 * oy + r22 * oz
-        j, kr, kw = self.j, self.kr, self.kw
-        jw = (j[0] * wx, j[1] * wy, j[2] * wz)
-        tx = -kr[0] * ex - kw[0] * wx + (wy * jw[2] - wz * jw[1])
-        ty = -kr[1] * ey - kw[1] * wy + (wz * jw[0] - wx * jw[2])
-        tz = -kr[2] * ez - kw[2] * wz + (wx * jw[1] - wy * jw[0])
+        (jx, jy, jz), (krx, kry, krz), (kwx, kwy, kwz) = self.j, self.kr, self.kw
+        jwx, jwy, jwz = jx * wx, jy * wy, jz * wz
+        tx = -krx * ex - kwx * wx + (wy * jwz - wz * jwy)
+        ty = -kry * ey - kwy * wy + (wz * jwx - wx * jwz)
+        tz = -krz * ez - kwz * wz + (wx * jwy - wy * jwx)
         thrust = max(fx * r02 + fy * r12 + fz * r22, 0.0)
-        # FLU torques -> FRD for the paper's mixer; invert it, yaw scaled first.
-        u = (thrust, tx, -ty, -tz)
-        mi, hi = self.minv, self.hi
-        base = [mi[i][0] * u[0] + mi[i][1] * u[1] + mi[i][2] * u[2] for i in range(4)]
-        yaw = [mi[i][3] * u[3] for i in range(4)]
+        # FLU torques -> FRD for the paper's mixer (u = thrust, tx, -ty, -tz); invert it,
+        # yaw scaled first so that saturation never sacrifices thrust or roll/pitch.
+        (a0, a1, a2, a3), (b0, b1, b2, b3), (c0, c1, c2, c3), (d0, d1, d2, d3) = self.minv
+        ty, tz = -ty, -tz
+        base = (a0 * thrust + a1 * tx + a2 * ty, b0 * thrust + b1 * tx + b2 * ty,
+                c0 * thrust + c1 * tx + c2 * ty, d0 * thrust + d1 * tx + d2 * ty)
+        yaw = (a3 * tz, b3 * tz, c3 * tz, d3 * tz)
+        hi = self.hi
         s = 1.0
-        if all(0.0 <= x <= hi for x in base):
+        if min(base) >= 0.0 and max(base) <= hi:
             for x, y in zip(base, yaw, strict=True):
                 if x + y > hi and y > 0:
                     s = min(s, (hi - x) / y)
                 elif x + y < 0 and y < 0:
                     s = min(s, -x / y)
             s = max(s, 0.0)
-        w2 = [min(max(x + s * y, 0.0), hi) for x, y in zip(base, yaw, strict=True)]
-        return (math.sqrt(w2[0]), math.sqrt(w2[1]), math.sqrt(w2[2]), math.sqrt(w2[3]))
+        return tuple(math.sqrt(min(max(x + s * y, 0.0), hi))  # type: ignore[return-value]
+                     for x, y in zip(base, yaw, strict=True))
 
 
 class DiffDrive:

@@ -506,6 +506,8 @@ class _Stats:
     min_ro: float = math.inf
     collisions: int = 0
     contacts: set = field(default_factory=set)
+    bodies: list = field(default_factory=list)
+    others: set = field(default_factory=set)
     formation: list = field(default_factory=list)
 
 
@@ -796,16 +798,19 @@ def _log(rows, t, uav, team, uav_name, ugv_names, uav_r, ugv_rs) -> None:
 def _bookkeep(stats: _Stats, world: World, uav: _UAV, team: _UGVs, ugv_rs, static, tick,
               every) -> None:
     c = world.client
-    bodies = [uav.body.id, *(b.id for b in team.bodies)]
-    others = set(static) | set(bodies)
+    if not stats.bodies:
+        stats.bodies = [uav.body.id, *(b.id for b in team.bodies)]
+        stats.others = set(static) | set(stats.bodies)
+    bodies, others = stats.bodies, stats.others
     now = set()
     for b in bodies:
-        for cp in p.getContactPoints(bodyA=b, physicsClientId=c):
+        for cp in p.getContactPoints(b, physicsClientId=c):
             o = cp[2]
             if o in others and o != b:
                 now.add((min(b, o), max(b, o)))
-    stats.collisions += len(now - stats.contacts)
-    stats.contacts = now
+    if now != stats.contacts:
+        stats.collisions += len(now - stats.contacts)
+        stats.contacts = now
     # formation: adjacent pairs of the column while both are in B4
     n = len(team.names)
     for k in range(n - 1):
@@ -816,12 +821,16 @@ def _bookkeep(stats: _Stats, world: World, uav: _UAV, team: _UGVs, ugv_rs, stati
         return
     # distances only change for bodies that move (parked UGVs, the UAV on the ground)
     moving = [tick == 0 or not uav.idle, *(tick == 0 or not b._parked for b in team.bodies)]
+    # only a distance below the minimum so far matters: querying up to it lets Bullet's
+    # broadphase discard every farther pair (same result, a fraction of the cost)
     for i, b in enumerate(bodies):
         if moving[i]:
-            stats.min_ro = min(stats.min_ro, closest_distance(c, b, static, 3.0))
+            stats.min_ro = min(stats.min_ro,
+                               closest_distance(c, b, static, min(3.0, stats.min_ro)))
         for j in range(i + 1, len(bodies)):
             if moving[i] or moving[j]:
-                stats.min_rr = min(stats.min_rr, closest_distance(c, b, [bodies[j]], 5.0))
+                stats.min_rr = min(stats.min_rr,
+                                   closest_distance(c, b, [bodies[j]], min(5.0, stats.min_rr)))
 
 
 def _frame(world: World, bounds) -> np.ndarray:

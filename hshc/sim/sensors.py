@@ -36,24 +36,29 @@ class Lidar2D:
         self.client, self.max_range, self.ignore = client, float(max_range), ignore
         self.angles = np.linspace(-math.pi, math.pi, rays, endpoint=False)
         self._c, self._s = np.cos(self.angles), np.sin(self.angles)
+        self._start = np.empty((rays, 3))
+        self._end = np.empty((rays, 3))
 
     def scan(self, x: float, y: float, z: float, yaw: float,
              offset: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
         """Return the ranges (K,) and the world hit points (K, 2) of one scan.
 
         ``offset`` starts every beam that far from the centre (outside the own hull).
+        The beams are cast on all cores (``numThreads=0``); each beam's result does not
+        depend on the others, so scans stay deterministic.
         """
-        th = self.angles + yaw
-        c, s = np.cos(th), np.sin(th)
-        start = np.column_stack([x + offset * c, y + offset * s, np.full(len(c), z)])
-        end = np.column_stack([x + self.max_range * c, y + self.max_range * s,
-                               np.full(len(c), z)])
-        res = p.rayTestBatch(start.tolist(), end.tolist(), physicsClientId=self.client)
+        cy, sy = math.cos(yaw), math.sin(yaw)
+        c = self._c * cy - self._s * sy
+        s = self._s * cy + self._c * sy
+        r = self.max_range
+        start, end = self._start, self._end
+        start[:, 0], start[:, 1], start[:, 2] = x + offset * c, y + offset * s, z
+        end[:, 0], end[:, 1], end[:, 2] = x + r * c, y + r * s, z
+        res = p.rayTestBatch(start, end, numThreads=0, physicsClientId=self.client)
         ign = self.ignore
-        frac = np.array([r[2] if r[0] >= 0 and r[0] not in ign else 1.0 for r in res])
-        ranges = offset + frac * (self.max_range - offset)
-        pts = np.column_stack([x + ranges * c, y + ranges * s])
-        return ranges, pts
+        frac = np.array([h[2] if h[0] >= 0 and h[0] not in ign else 1.0 for h in res])
+        ranges = offset + frac * (r - offset)
+        return ranges, np.column_stack([x + ranges * c, y + ranges * s])
 
 
 class DownwardFan:
