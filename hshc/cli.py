@@ -451,21 +451,27 @@ def simulate(
         _check_writable(out, folder=True)
         if not scenario.is_file():
             raise _Fail(f"{scenario}: no such file")
-        from hshc.sim.scenario import load_scenario
+        from hshc.sim.outputs import PlotWorkers, write_outputs
 
-        scn = load_scenario(scenario)
-        from hshc.sim.outputs import write_outputs
-        from hshc.sim.runner import load_supervisors
-        from hshc.sim.runner import simulate as run_simulation
-
-        sups = load_supervisors(supervisors, scn) if supervisors is not None else None
-        update, stop = _progress_bar()
+        # plot helpers import matplotlib on the other core while this process simulates
+        workers = PlotWorkers() if not no_plots else None
         try:
-            res = run_simulation(scn, gui=gui, gif=gif, seed=seed, supervisors=sups,
-                                 max_time=max_time, progress=update)
+            from hshc.sim.runner import load_supervisors
+            from hshc.sim.runner import simulate as run_simulation
+            from hshc.sim.scenario import load_scenario
+
+            scn = load_scenario(scenario)
+            sups = load_supervisors(supervisors, scn) if supervisors is not None else None
+            update, stop = _progress_bar()
+            try:
+                res = run_simulation(scn, gui=gui, gif=gif, seed=seed, supervisors=sups,
+                                     max_time=max_time, progress=update)
+            finally:
+                stop()
+            written = write_outputs(res, out, plots=not no_plots, workers=workers)
         finally:
-            stop()
-        written = write_outputs(res, out, plots=not no_plots)
+            if workers is not None:
+                workers.close()
     s = res.summary
     typer.echo(f"{s['scenario']}: {s['sim_time_s']:.1f} s simulated in {s['wall_time_s']:.1f} s "
                f"(x{s['real_time_factor']}), mission_complete={s['mission_complete']}, "

@@ -1,12 +1,18 @@
 """Safe YAML reading that keeps the position of every key and value.
 
 The file is read as bytes (missing, binary and non-UTF-8 files are reported, not
-raised), composed into a node graph with :mod:`ruamel.yaml`, checked for tags outside
+raised), composed into a node graph, checked for tags outside
 the YAML core schema and for alias bombs, and only then turned into plain Python data
 (``dict``/``list``/``str``/``int``/``float``/``bool``/``None``).  We build the data from
 the nodes ourselves instead of running a YAML constructor: no constructor ever sees a
 tag, duplicate keys are caught, and positions are recorded for every path in a
 :class:`Positions` table (1-based line and column) used to place diagnostics.
+
+Composition uses libyaml (through PyYAML's C parser) with the YAML 1.2 core-schema
+resolver of :mod:`ruamel.yaml`, which is ten times faster than ruamel's pure-Python
+parser; a document libyaml rejects, or one with a ``%YAML`` directive or a tab, is
+composed by ruamel instead, so syntax errors always carry ruamel's messages and positions.  Both
+paths give the same data and positions (``tests/test_model_yaml_fast.py``).
 """
 
 from __future__ import annotations
@@ -18,7 +24,7 @@ from typing import Any
 
 from ruamel.yaml import YAML
 from ruamel.yaml.error import MarkedYAMLError, YAMLError
-from ruamel.yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
+from ruamel.yaml.nodes import Node
 
 from .errors import Collector
 
@@ -139,19 +145,20 @@ def _expanded_size(root: Node, out: Collector) -> bool:
         if depth > MAX_DEPTH:
             raise _TooDeep(node)
         tag = str(node.tag)
-        if isinstance(node, ScalarNode) and tag not in _SCALAR_TAGS or (
-            isinstance(node, MappingNode) and tag != f"{_CORE}map"
-        ) or (isinstance(node, SequenceNode) and tag != f"{_CORE}seq"):
+        kind = node.id
+        if kind == "scalar" and tag not in _SCALAR_TAGS or (
+            kind == "mapping" and tag != f"{_CORE}map"
+        ) or (kind == "sequence" and tag != f"{_CORE}seq"):
             raise _BadTag(node)
         active.add(k)
         n = 1
-        if isinstance(node, MappingNode):
+        if kind == "mapping":
             for kn, vn in node.value:
                 if str(kn.tag) == f"{_CORE}merge":
                     n += visit(vn, depth + 1)
                     continue
                 n += visit(kn, depth + 1) + visit(vn, depth + 1)
-        elif isinstance(node, SequenceNode):
+        elif kind == "sequence":
             for vn in node.value:
                 n += visit(vn, depth + 1)
         active.discard(k)
@@ -210,7 +217,7 @@ def _number(text: str, tag: str) -> int | float:
     return float(t)
 
 
-def _scalar(node: ScalarNode) -> Any:
+def _scalar(node: Node) -> Any:
     tag = str(node.tag)
     if tag in (f"{_CORE}int", f"{_CORE}float"):
         try:
@@ -221,25 +228,26 @@ def _scalar(node: ScalarNode) -> Any:
         return str(node.value).lower() in ("true", "yes", "on", "y")
     if tag == f"{_CORE}null":
         return None
-    if node.style == ">":  # ruamel marks the fold points of folded scalars with '\a'
+    if node.style == ">" and _is_ruamel(node):
+        # ruamel marks the fold points of folded scalars with '\a'
         return str(node.value).replace("\a", "")
     return str(node.value)
 
 
 def _build(node: Node, path: Path_, pos: Positions, out: Collector) -> Any:
     pos.values.setdefault(path, _mark(node))
-    if isinstance(node, ScalarNode):
+    if node.id == "scalar":
         value = _scalar(node)
         if isinstance(value, str):
             pos.strings[path] = (node.start_mark.index, node.end_mark.index)
         return value
-    if isinstance(node, SequenceNode):
+    if node.id == "sequence":
         return [_build(v, (*path, i), pos, out) for i, v in enumerate(node.value)]
     result: dict[Any, Any] = {}
     merged: list[Node] = []
     for kn, vn in node.value:
         if str(kn.tag) == f"{_CORE}merge":
-            merged.extend(vn.value if isinstance(vn, SequenceNode) else [vn])
+            merged.extend(vn.value if vn.id == "sequence" else [vn])
             continue
         key = _build_key(kn, out)
         if key is None:
@@ -250,7 +258,7 @@ def _build(node: Node, path: Path_, pos: Positions, out: Collector) -> Any:
         pos.keys[(*path, key)] = _mark(kn)
         result[key] = _build(vn, (*path, key), pos, out)
     for mn in merged:
-        if not isinstance(mn, MappingNode):
+        if mn.id != "mapping":
             out.add(_mark(mn), "a merge key '<<' must refer to a mapping")
             continue
         for k, v in _build(mn, path, pos, out).items():
@@ -259,7 +267,7 @@ def _build(node: Node, path: Path_, pos: Positions, out: Collector) -> Any:
 
 
 def _build_key(node: Node, out: Collector) -> str | None:
-    if not isinstance(node, ScalarNode):
+    if node.id != "scalar":
         out.add(_mark(node), "mapping keys must be plain names, not lists or mappings")
         return None
     value = _scalar(node)
@@ -280,6 +288,78 @@ def _decode(raw: bytes, out: Collector) -> str | None:
                 "save it as UTF-8")
         return None
     return text.removeprefix("\ufeff")
+
+
+def _is_ruamel(node: Node) -> bool:
+    return type(node).__module__.startswith("ruamel")
+
+
+def _make_fast_loader():
+    """A libyaml composer with ruamel's YAML 1.2 implicit resolvers, or ``None``."""
+    try:
+        import yaml
+        from yaml.cyaml import CParser  # only present when PyYAML was built with libyaml
+    except ImportError:
+        return None
+    from ruamel.yaml.resolver import implicit_resolvers
+
+    class Loader(CParser, yaml.resolver.BaseResolver):
+        def __init__(self, stream: str):
+            CParser.__init__(self, stream)
+            yaml.resolver.BaseResolver.__init__(self)
+
+    Loader.yaml_implicit_resolvers = {}
+    for versions, tag, regexp, first in implicit_resolvers:
+        if (1, 2) in versions:
+            Loader.add_implicit_resolver(tag, regexp, first)
+    return Loader
+
+
+_FAST_LOADER: Any = False  # built on first use
+
+
+def _compose_fast(text: str) -> list | None:
+    """All documents' root nodes composed by libyaml; ``None`` to let ruamel do it: no
+    libyaml, a ``%YAML`` directive, a tab (libyaml accepts some tabs ruamel rejects), or
+    anything libyaml rejects."""
+    global _FAST_LOADER
+    if _FAST_LOADER is False:
+        _FAST_LOADER = _make_fast_loader()
+    if _FAST_LOADER is None or "%YAML" in text or "\t" in text:
+        return None
+    import yaml
+
+    loader = _FAST_LOADER(text)
+    try:
+        nodes = []
+        while loader.check_node():
+            nodes.append(loader.get_node())
+    except (yaml.YAMLError, RecursionError, ValueError):
+        return None
+    finally:
+        loader.dispose()
+    # an empty plain scalar (``key:`` with no value) is placed differently by the two
+    # (libyaml: after the colon, ruamel: at the next token); keep ruamel's positions
+    return None if any(_has_empty_plain(n, set()) for n in nodes) else nodes
+
+
+def _has_empty_plain(node, seen: set) -> bool:
+    stack = [node]
+    while stack:
+        n = stack.pop()
+        if id(n) in seen:
+            continue
+        seen.add(id(n))
+        if n.id == "scalar":
+            if n.value == "" and not n.style:
+                return True
+        elif n.id == "sequence":
+            stack.extend(n.value)
+        else:
+            for k, v in n.value:
+                stack.append(k)
+                stack.append(v)
+    return False
 
 
 def read_yaml(path: str | Path, out: Collector) -> YamlDocument | None:
@@ -317,7 +397,9 @@ def read_yaml(path: str | Path, out: Collector) -> YamlDocument | None:
     if text is None:
         return None
     try:
-        nodes = list(YAML(typ="rt").compose_all(io.StringIO(text)))
+        nodes = _compose_fast(text)
+        if nodes is None:
+            nodes = list(YAML(typ="rt").compose_all(io.StringIO(text)))
     except MarkedYAMLError as e:
         mark = e.problem_mark or e.context_mark
         where = (mark.line + 1, mark.column + 1) if mark else (1, 1)

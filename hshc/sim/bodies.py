@@ -154,20 +154,25 @@ class AttitudeLoop:
         # yaw scaled first so that saturation never sacrifices thrust or roll/pitch.
         (a0, a1, a2, a3), (b0, b1, b2, b3), (c0, c1, c2, c3), (d0, d1, d2, d3) = self.minv
         ty, tz = -ty, -tz
-        base = (a0 * thrust + a1 * tx + a2 * ty, b0 * thrust + b1 * tx + b2 * ty,
-                c0 * thrust + c1 * tx + c2 * ty, d0 * thrust + d1 * tx + d2 * ty)
-        yaw = (a3 * tz, b3 * tz, c3 * tz, d3 * tz)
+        x0, x1 = a0 * thrust + a1 * tx + a2 * ty, b0 * thrust + b1 * tx + b2 * ty
+        x2, x3 = c0 * thrust + c1 * tx + c2 * ty, d0 * thrust + d1 * tx + d2 * ty
+        y0, y1, y2, y3 = a3 * tz, b3 * tz, c3 * tz, d3 * tz
         hi = self.hi
         s = 1.0
-        if min(base) >= 0.0 and max(base) <= hi:
-            for x, y in zip(base, yaw, strict=True):
+        if 0.0 <= x0 <= hi and 0.0 <= x1 <= hi and 0.0 <= x2 <= hi and 0.0 <= x3 <= hi:
+            for x, y in ((x0, y0), (x1, y1), (x2, y2), (x3, y3)):
                 if x + y > hi and y > 0:
                     s = min(s, (hi - x) / y)
                 elif x + y < 0 and y < 0:
                     s = min(s, -x / y)
-            s = max(s, 0.0)
-        return tuple(math.sqrt(min(max(x + s * y, 0.0), hi))  # type: ignore[return-value]
-                     for x, y in zip(base, yaw, strict=True))
+            if s < 0.0:
+                s = 0.0
+        sqrt = math.sqrt
+        w0, w1, w2, w3 = x0 + s * y0, x1 + s * y1, x2 + s * y2, x3 + s * y3
+        return (sqrt(0.0 if w0 < 0.0 else (hi if w0 > hi else w0)),
+                sqrt(0.0 if w1 < 0.0 else (hi if w1 > hi else w1)),
+                sqrt(0.0 if w2 < 0.0 else (hi if w2 > hi else w2)),
+                sqrt(0.0 if w3 < 0.0 else (hi if w3 > hi else w3)))
 
 
 class DiffDrive:

@@ -10,8 +10,10 @@ with the 0.9-1.1 m band.  Text is byte-identical for identical runs except
 
 from __future__ import annotations
 
+import dataclasses
 import io
 import json
+import multiprocessing
 import os
 import tempfile
 from pathlib import Path
@@ -29,6 +31,7 @@ __all__ = [
     "plot_events",
     "plot_relative_distance",
     "write_outputs",
+    "PlotWorkers",
 ]
 
 TELEMETRY_COLUMNS = ("time", "robot", "x", "y", "z", "vx", "vy", "vz", "vp_x", "vp_y", "vp_z",
@@ -224,19 +227,148 @@ def _gif(frames: list[np.ndarray]) -> bytes:
     return iio.imwrite("<bytes>", np.stack(frames), extension=".gif", duration=200, loop=0)
 
 
-def write_outputs(res: RunResult, out: str | Path, plots: bool = True) -> list[Path]:
+class PlotWorkers:
+    """Helper processes that render the PNG plots, started before the run.
+
+    Importing matplotlib and drawing four figures costs about 1.5 s, a quarter of a
+    whole case-1 run.  Each helper imports matplotlib on the other core while the main
+    process simulates, then renders its share of :data:`PLOTS` from the finished
+    :class:`RunResult`.  The bytes are those of in-process rendering (same code, same
+    matplotlib); if a helper cannot start or dies, :meth:`render` draws in process.
+
+    Parameters
+    ----------
+    n : int
+        Number of helpers (the plots are split between them).
+
+    Examples
+    --------
+    >>> with PlotWorkers(1) as pool:
+    ...     pool.alive()
+    1
+    """
+
+    #: plot -> helper, balanced by measured cost (events.png is the heaviest)
+    SHARE = {"trajectories.png": 0, "states.png": 0, "events.png": 1,
+             "relative_distance.png": 1}
+
+    def __init__(self, n: int = 2):
+        methods = multiprocessing.get_all_start_methods()
+        # fork before any simulator or thread exists: the child starts in milliseconds
+        ctx = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
+        self._helpers: list = []
+        for _ in range(n):
+            try:
+                mine, theirs = ctx.Pipe()
+                proc = ctx.Process(target=_plot_helper, args=(theirs,), daemon=True)
+                proc.start()
+                theirs.close()
+            except OSError:
+                break
+            self._helpers.append((proc, mine))
+
+    def alive(self) -> int:
+        """Number of helpers running."""
+        return sum(proc.is_alive() for proc, _ in self._helpers)
+
+    def render(self, res: RunResult, names: list[str]) -> dict[str, bytes]:
+        """PNG bytes of the plots ``names``, drawn by the helpers when they can."""
+        return self.collect(self.submit(res, names))
+
+    def submit(self, res: RunResult, names: list[str]) -> tuple:
+        """Hand the plots ``names`` to the helpers; :meth:`collect` returns their bytes."""
+        res = dataclasses.replace(res, frames=[])  # the GIF frames stay here
+        jobs: dict[int, list[str]] = {}
+        for name in names:
+            k = self.SHARE.get(name, 0) % max(len(self._helpers), 1)
+            jobs.setdefault(k, []).append(name)
+        sent = set()
+        for k, share in jobs.items():
+            if k < len(self._helpers):
+                try:
+                    self._helpers[k][1].send((res, share))
+                    sent.add(k)
+                except (OSError, ValueError):
+                    pass
+        return res, names, jobs, sent
+
+    def collect(self, pending: tuple) -> dict[str, bytes]:
+        """The bytes of a :meth:`submit`; plots whose helper failed are drawn here."""
+        res, names, jobs, sent = pending
+        out: dict[str, bytes] = {}
+        for k, share in jobs.items():
+            got = None
+            if k in sent:
+                try:
+                    got = self._helpers[k][1].recv()
+                except (EOFError, OSError):
+                    got = None
+            if not isinstance(got, dict):  # no helper, or it failed: draw here
+                got = {name: _png(PLOTS[name](res)) for name in share}
+            out.update(got)
+        return {name: out[name] for name in names}
+
+    def close(self) -> None:
+        """Stop the helpers (idempotent)."""
+        for _proc, conn in self._helpers:
+            try:
+                conn.send(None)
+            except (OSError, ValueError):
+                pass
+            conn.close()
+        for proc, _ in self._helpers:
+            proc.join(timeout=2)
+            if proc.is_alive():
+                proc.terminate()
+                proc.join()
+        self._helpers = []
+
+    def __enter__(self) -> PlotWorkers:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def _plot_helper(conn) -> None:
+    """Body of a :class:`PlotWorkers` helper: import matplotlib, then serve jobs."""
+    try:
+        # below the simulation in priority: it is the critical path until the run ends
+        if hasattr(os, "nice"):
+            os.nice(10)
+        _plt()
+        while True:
+            job = conn.recv()
+            if job is None:
+                return
+            res, names = job
+            try:
+                conn.send({name: _png(PLOTS[name](res)) for name in names})
+            except Exception as e:  # noqa: BLE001 - reported to the parent, which redraws
+                conn.send(f"{type(e).__name__}: {e}")
+    except (EOFError, OSError, KeyboardInterrupt):
+        return
+
+
+def write_outputs(res: RunResult, out: str | Path, plots: bool = True,
+                  workers: PlotWorkers | None = None) -> list[Path]:
     """Build every output in memory, then write each file atomically into ``out``.
 
+    With ``workers`` the plots are drawn by those helper processes (same bytes).
     Returns the paths written, in order.
     """
+    pending = workers.submit(res, list(PLOTS)) if plots and workers is not None else None
     files: dict[str, bytes] = {
         "trace.csv": trace_csv(res).encode(),
         "telemetry.csv": telemetry_csv(res).encode(),
         "summary.json": summary_json(res).encode(),
     }
     if plots:
-        for name, fn in PLOTS.items():
-            files[name] = _png(fn(res))
+        if pending is not None:
+            files.update(workers.collect(pending))  # type: ignore[union-attr]
+        else:
+            for name, fn in PLOTS.items():
+                files[name] = _png(fn(res))
     if res.frames:
         files["animation.gif"] = _gif(res.frames)
     folder = Path(out)

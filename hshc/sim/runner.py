@@ -277,18 +277,24 @@ class _UAV:
                                            (u[1], u[0], -u[2]), dt)
         self.force = (a[1], a[0], -a[2])
 
-    def substep(self, k: int) -> None:
-        """Physics sub-step ``k`` of the tick: attitude loop every ``inner_every`` steps
-        (rotor speeds held in between), rotor wrench applied on every step."""
+    def fly(self, subs: int, step: Callable[[], None]) -> None:
+        """The tick's ``subs`` physics steps: attitude loop every ``inner_every`` steps
+        (rotor speeds held in between), rotor wrench applied before every step."""
         if self.idle:
+            for _ in range(subs):
+                step()
             return
-        body = self.body
-        if k % self.inner_every == 0:
-            orn = p.getBasePositionAndOrientation(body.id)[1]
-            ang = p.getBaseVelocity(body.id)[1]
-            body.set_rotor_speeds(self.att.rotor_speeds(p.getMatrixFromQuaternion(orn), ang,
-                                                        self.force, self.yaw))
-        body.apply()
+        body, att, force, yaw = self.body, self.att, self.force, self.yaw
+        bid, cid, every = body.id, body.client, self.inner_every
+        pose, velocity, matrix = (p.getBasePositionAndOrientation, p.getBaseVelocity,
+                                  p.getMatrixFromQuaternion)
+        for k in range(subs):
+            if k % every == 0:
+                orn = pose(bid, physicsClientId=cid)[1]
+                ang = velocity(bid, physicsClientId=cid)[1]
+                body.set_rotor_speeds(att.rotor_speeds(matrix(orn), ang, force, yaw))
+            body.apply()
+            step()
 
 
 class _UGVs:
@@ -666,9 +672,7 @@ def _loop(scn, world, rt, by_name, uav_name, ugv_names, obstacles, rng, gif, max
         uav.control(_controller(uav_r), dt)
         team.control([_controller(r) for r in ugv_rs], dt)
         # 5. physics
-        for k in range(subs):
-            uav.substep(k)
-            world.step()
+        uav.fly(subs, world.step)
         # 6. bookkeeping (state after the tick's physics is read at the next tick)
         for n in names:
             m = by_name[n].mode_name
