@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -227,3 +229,21 @@ def test_plan_then_drive_a_vp_through_the_orchard():
         low = min(low, obstacle_clearance(vp, trees, 0.2)[0].min())
     assert follower.done and np.linalg.norm(vp[0] - goal) < 0.02
     assert low > 0.2
+
+
+@settings(max_examples=150, deadline=None)
+@given(data=st.data(), res=st.sampled_from([0.05, 0.1, 0.2, 0.25, 0.5]),
+       radius=st.floats(0.0, 1.2))
+def test_inflate_by_shifts_matches_the_distance_transform(data, res, radius):
+    """The shifted-copy inflation equals scipy's Euclidean distance transform."""
+    from scipy.ndimage import distance_transform_edt
+
+    rows, cols = data.draw(st.integers(1, 30)), data.draw(st.integers(1, 30))
+    g = OccupancyGrid.empty((0.0, 0.0, cols * res, rows * res), res)
+    n = g.occupied.size
+    occ = np.array(data.draw(st.lists(st.booleans(), min_size=n, max_size=n)),
+                   bool).reshape(g.occupied.shape)
+    g = replace(g, occupied=occ)
+    got = g.inflate(radius).occupied
+    want = (distance_transform_edt(~occ) * res <= radius + 1e-9) if occ.any() else occ
+    np.testing.assert_array_equal(got, want)

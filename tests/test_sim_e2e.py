@@ -223,3 +223,21 @@ def test_cli_gif_and_bad_supervisor_folder(tmp_path):
 
     frames = iio.imread(tmp_path / "gif" / "animation.gif", index=None)
     assert frames.shape == (10, 240, 320, 3)          # 5 frames per simulated second
+
+
+def test_plot_helpers_draw_the_same_bytes_and_survive_a_dead_helper(runs, tmp_path):
+    """PlotWorkers' PNGs equal in-process drawing; a helper that died is replaced by
+    drawing in process, so no plot is lost."""
+    from hshc.sim.outputs import PlotWorkers
+
+    res = runs["case2"]
+    here = write_outputs(res, tmp_path / "here")
+    with PlotWorkers() as pool:
+        assert pool.alive() == 2
+        there = write_outputs(res, tmp_path / "there", workers=pool)
+        pool._helpers[1][0].kill()
+        pool._helpers[1][0].join()
+        again = write_outputs(res, tmp_path / "again", workers=pool)
+    assert [p.name for p in here] == [p.name for p in there] == [p.name for p in again]
+    for a, b, c in zip(here, there, again, strict=True):
+        assert a.read_bytes() == b.read_bytes() == c.read_bytes(), a.name

@@ -28,6 +28,10 @@ __all__ = [
     "PathFollower",
 ]
 
+#: :meth:`OccupancyGrid.inflate` shifts the map once per cell of the inflation disc up
+#: to this many cells, and uses scipy's distance transform beyond.
+INFLATE_SHIFTS_MAX = 400
+
 _SQRT2 = float(np.sqrt(2.0))
 # 8-neighbourhood in a fixed order (part of the deterministic tie-breaking).
 _MOVES = ((1, 0), (0, 1), (-1, 0), (0, -1), (1, 1), (-1, 1), (-1, -1), (1, -1))
@@ -216,10 +220,23 @@ class OccupancyGrid:
             raise ControlParameterError(f"radius must be >= 0, got {radius}")
         if not self.occupied.any():
             return self
-        from scipy.ndimage import distance_transform_edt  # heavy: imported when used
+        reach = int(radius / self.resolution + 1e-9) + 1
+        di, dj = np.mgrid[-reach:reach + 1, -reach:reach + 1]
+        disc = np.sqrt(di * di + dj * dj) * self.resolution <= radius + 1e-9
+        if disc.sum() > INFLATE_SHIFTS_MAX:  # a large disc: the distance transform
+            from scipy.ndimage import distance_transform_edt  # heavy: imported when used
 
-        dist = distance_transform_edt(~self.occupied) * self.resolution
-        return replace(self, occupied=dist <= radius + 1e-9, known=self.known.copy())
+            dist = distance_transform_edt(~self.occupied) * self.resolution
+            return replace(self, occupied=dist <= radius + 1e-9, known=self.known.copy())
+        # a small disc: OR of shifted copies (no scipy import: 0.2 s, more than the work)
+        occ, (h, w) = self.occupied, self.occupied.shape
+        out = np.zeros_like(occ)
+        for a, b in zip(di[disc].tolist(), dj[disc].tolist(), strict=True):
+            if abs(a) >= h or abs(b) >= w:
+                continue
+            out[max(a, 0):h + min(a, 0), max(b, 0):w + min(b, 0)] |= \
+                occ[max(-a, 0):h + min(-a, 0), max(-b, 0):w + min(-b, 0)]
+        return replace(self, occupied=out, known=self.known.copy())
 
     def merge(self, other: OccupancyGrid) -> OccupancyGrid:
         """Union of two maps of the same geometry (occupied if either saw an obstacle).

@@ -81,13 +81,20 @@ class RunResult:
 
 
 def synthesize_supervisors(scn: Scenario) -> list[Automaton]:
-    """Run the system's synthesis (modular Algorithm 1 or monolithic) in process."""
+    """Run the system's synthesis (modular Algorithm 1 or monolithic) in process.
+
+    Only what execution needs: the supervisors and Algorithm 1's nonconflict check, not
+    the report's cross-checks (reduced supervisors, centralized comparison), which
+    ``hshc synth`` computes.
+    """
     from hshc.synthesis import SpecInput, modular, monolithic
 
     s = scn.system
     specs = [SpecInput(x.name, x.automaton, tuple(x.policies)) for x in s.specs]
-    run = monolithic if s.mode == "monolithic" else modular
-    return list(run(s.name, s.components, specs).supervisors)
+    if s.mode == "monolithic":
+        return list(monolithic(s.name, s.components, specs).supervisors)
+    return list(modular(s.name, s.components, specs, reduce=False,
+                        centralized=False).supervisors)
 
 
 def specification_supervisors(scn: Scenario) -> list[Automaton]:
@@ -196,7 +203,9 @@ class _UAV:
         self.hover_point = (float(x), float(y), self.h_hover)
         self.force = (0.0, 0.0, 0.0)
         #: attitude-loop period in physics steps: about 125 Hz whatever the physics rate
+        #: (every 2nd step at 250 Hz), counted over the whole run so the period is even
         self.inner_every = max(1, f.rates.physics_hz // 125)
+        self.steps = 0
         self.idle = True
         self.pos = self.home
         self.vel = (0.0, 0.0, 0.0)
@@ -280,6 +289,8 @@ class _UAV:
     def fly(self, subs: int, step: Callable[[], None]) -> None:
         """The tick's ``subs`` physics steps: attitude loop every ``inner_every`` steps
         (rotor speeds held in between), rotor wrench applied before every step."""
+        n0 = self.steps
+        self.steps += subs
         if self.idle:
             for _ in range(subs):
                 step()
@@ -288,7 +299,7 @@ class _UAV:
         bid, cid, every = body.id, body.client, self.inner_every
         pose, velocity, matrix = (p.getBasePositionAndOrientation, p.getBaseVelocity,
                                   p.getMatrixFromQuaternion)
-        for k in range(subs):
+        for k in range(n0, n0 + subs):  # global step count: a regular attitude rate
             if k % every == 0:
                 orn = pose(bid, physicsClientId=cid)[1]
                 ang = velocity(bid, physicsClientId=cid)[1]

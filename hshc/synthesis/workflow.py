@@ -95,7 +95,7 @@ class SynthesisResult:
     plant_size: tuple[int, int] | None
     nonconflicting: bool
     modular_equals_centralized: bool | None
-    centralized: Automaton
+    centralized: Automaton | None
     log: list[str] = field(default_factory=list)
 
     @property
@@ -212,6 +212,7 @@ def modular(
     max_states: int = DEFAULT_MAX_STATES,
     progress: Progress = _quiet,
     reduce: bool = True,
+    centralized: bool = True,
 ) -> SynthesisResult:
     """Modular synthesis (Algorithm 1) with nonconflict and centralized comparison.
 
@@ -230,6 +231,11 @@ def modular(
     reduce : bool
         Also compute the reduced supervisor (:func:`~hshc.des.supreduce`) of each
         supcon result, for the report.
+    centralized : bool
+        Also compute the centralized supervisor and compare it with the modular
+        closed loop (a cross-check for the report; the simulator skips it).  Without
+        it, ``centralized`` and ``modular_equals_centralized`` of the result are
+        ``None``.
     """
     _check_names(specs)
     log: list[str] = []
@@ -245,13 +251,16 @@ def modular(
     nonconf = not loop.is_empty and is_nonblocking(loop)
     log.append(f"{'true' if nonconf else 'false'} = Nonconflict(PLANT,"
                f"{','.join(r.s_name for r in results)})")
-    progress("computing the centralized supervisor")
-    ks = [r.spec for r in results]
-    central = supcon(list(components), ks, name="S", max_states=max_states, state_names=False)
-    log.append(f"S = Supcon(PLANT,{'&'.join(k.name for k in ks)})  {_size(central)}")
-    equal = language_equal(loop, central)
-    log.append(f"{'true' if equal else 'false'} = Langequal(Sync(PLANT,"
-               f"{','.join(r.s_name for r in results)}),S)")
+    central, equal = None, None
+    if centralized:
+        progress("computing the centralized supervisor")
+        ks = [r.spec for r in results]
+        central = supcon(list(components), ks, name="S", max_states=max_states,
+                         state_names=False)
+        log.append(f"S = Supcon(PLANT,{'&'.join(k.name for k in ks)})  {_size(central)}")
+        equal = language_equal(loop, central)
+        log.append(f"{'true' if equal else 'false'} = Langequal(Sync(PLANT,"
+                   f"{','.join(r.s_name for r in results)}),S)")
     return SynthesisResult(
         system=system, mode="modular", components=list(components), specs=results,
         plant_size=(plant.n_states, plant.n_transitions), nonconflicting=nonconf,
