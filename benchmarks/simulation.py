@@ -1,12 +1,13 @@
 """Real-time factor of ``hshc simulate``: the four paper cases and a 1 UAV + 10 UGV team.
 
-Each row runs in a fresh process (the functions behind ``hshc simulate``, headless,
-plots included: the *whole process* is timed) and reports simulated time, wall time,
+Each row runs ``python -m hshc.cli simulate SCENARIO --out DIR`` in a fresh process
+(headless, plots included: the *whole process* is timed from outside, interpreter start
+to exit, including the two plot helper processes) and reports simulated time, wall time,
 real-time factor (simulated / wall) and, from summary.json, the loop-only factor, B3
 visits, formation statistics, collisions and monitor violations.  The 10-UGV team is
 not synthesized (the checks of Algorithm 1 range over products of 5 * 4^10 plant
-states), so it runs with the specifications as supervisors (``--supervisors specs``);
-see docs/simulation.md.
+states), so it runs with the specifications written as ``S_*.yaml`` and passed with
+``--supervisors`` (outside the timing); see docs/simulation.md.
 
 Usage::
 
@@ -28,23 +29,6 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-
-RUNNER = r"""
-import sys, json, time
-t0 = time.perf_counter()
-from pathlib import Path
-from hshc.sim.scenario import load_scenario
-from hshc.sim.runner import simulate, specification_supervisors
-from hshc.sim.outputs import write_outputs
-scn = load_scenario(sys.argv[1])
-sups = specification_supervisors(scn) if sys.argv[3] == "specs" else None
-res = simulate(scn, supervisors=sups)
-write_outputs(res, sys.argv[2], plots=sys.argv[4] == "1")
-s = res.summary
-s["process_wall_s"] = time.perf_counter() - t0
-print(json.dumps(s))
-"""
-
 
 def team_scenario(n_ugv: int, physics_hz: int) -> str:
     """A straight-lane scenario for 1 UAV + ``n_ugv`` UGVs in column formation."""
@@ -83,13 +67,33 @@ mission:
 """
 
 
+def _spec_supervisors(scenario: Path, folder: Path) -> None:
+    """Write the scenario's specifications as ``S_*.yaml`` for ``--supervisors``."""
+    from hshc.export.yamlfmt import write_yaml
+    from hshc.sim.scenario import load_scenario
+
+    # what hshc.sim.runner.specification_supervisors returns (without importing pybullet)
+    for a in (s.automaton for s in load_scenario(scenario).system.specs):
+        (folder / f"S_{a.name}.yaml").write_text(
+            write_yaml(a, description="specification used as supervisor (benchmark)"))
+
+
 def run(path: Path, sups: str, plots: bool) -> dict:
-    with tempfile.TemporaryDirectory() as out:
+    """Time ``hshc simulate`` as a user runs it: one fresh process, wall clock outside."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "out"
+        cmd = [sys.executable, "-m", "hshc.cli", "simulate", str(path), "--out", str(out)]
+        if sups == "specs":
+            folder = Path(tmp) / "sups"
+            folder.mkdir()
+            _spec_supervisors(path, folder)
+            cmd += ["--supervisors", str(folder)]
+        if not plots:
+            cmd.append("--no-plots")
         t0 = time.perf_counter()
-        r = subprocess.run([sys.executable, "-c", RUNNER, str(path), out, sups,
-                            "1" if plots else "0"], capture_output=True, text=True, check=True)
+        subprocess.run(cmd, capture_output=True, text=True, check=True)
         wall = time.perf_counter() - t0
-    s = json.loads(r.stdout.strip().splitlines()[-1])
+        s = json.loads((out / "summary.json").read_text())
     s["whole_wall_s"] = wall
     return s
 

@@ -122,3 +122,14 @@ def test_attitude_loop_is_the_controllers_inner_loop(euler, omega, acc, yaw, agr
     got = AttitudeLoop(prm).rotor_speeds(tuple(rot.ravel()), tuple(omega_world),
                                          tuple(force_enu), yaw)
     np.testing.assert_allclose(got, want, rtol=1e-7, atol=1e-6 * prm.max_rotor_speed)
+
+
+def test_importing_pybullet_prints_no_banner():
+    """PyBullet's "build time" line is kept off stderr (hshc.sim._pb)."""
+    import subprocess
+    import sys
+
+    r = subprocess.run([sys.executable, "-c", "import hshc.sim._pb; print('ok')"],
+                       capture_output=True, text=True, check=True)
+    assert r.stdout == "ok\n"
+    assert r.stderr == ""
