@@ -251,6 +251,8 @@ class PlotWorkers:
     #: plot -> helper, balanced by measured cost (events.png is the heaviest)
     SHARE = {"trajectories.png": 0, "states.png": 0, "events.png": 1,
              "relative_distance.png": 1}
+    #: longest wait for a helper's plots (a 400 s mission draws in under 3 s)
+    TIMEOUT_S = 120.0
 
     def __init__(self, n: int = 2):
         methods = multiprocessing.get_all_start_methods()
@@ -299,8 +301,12 @@ class PlotWorkers:
         for k, share in jobs.items():
             got = None
             if k in sent:
-                try:
-                    got = self._helpers[k][1].recv()
+                conn = self._helpers[k][1]
+                try:  # a helper that hangs is given up on (and stopped), not waited for
+                    if conn.poll(self.TIMEOUT_S):
+                        got = conn.recv()
+                    else:
+                        self._helpers[k][0].kill()
                 except (EOFError, OSError):
                     got = None
             if not isinstance(got, dict):  # no helper, or it failed: draw here
