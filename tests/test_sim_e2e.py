@@ -241,3 +241,25 @@ def test_plot_helpers_draw_the_same_bytes_and_survive_a_dead_helper(runs, tmp_pa
     assert [p.name for p in here] == [p.name for p in there] == [p.name for p in again]
     for a, b, c in zip(here, there, again, strict=True):
         assert a.read_bytes() == b.read_bytes() == c.read_bytes(), a.name
+
+
+@pytest.mark.skipif(__import__("shutil").which("xvfb-run") is None,
+                    reason="needs xvfb-run (apt install xvfb) for a virtual display")
+def test_gui_run_on_a_virtual_display_matches_headless(tmp_path):
+    """--gui opens PyBullet's window (here on Xvfb) and changes nothing in the results."""
+    import subprocess
+    import sys
+
+    scn = str(ROOT / "scenarios" / "case4.yaml")
+    base = [sys.executable, "-m", "hshc.cli", "simulate", scn, "--max-time", "3", "--no-plots"]
+    subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1024x768x24", *base,
+                    "--out", str(tmp_path / "gui"), "--gui"], check=True,
+                   capture_output=True, timeout=120)
+    subprocess.run([*base, "--out", str(tmp_path / "headless")], check=True,
+                   capture_output=True, timeout=120)
+    for name in ("trace.csv", "telemetry.csv"):
+        assert (tmp_path / "gui" / name).read_bytes() == \
+            (tmp_path / "headless" / name).read_bytes()
+    gui = json.loads((tmp_path / "gui" / "summary.json").read_text())
+    assert gui["sim_time_s"] == 3.0
+    assert gui["wall_time_s"] >= 3.0  # paced to real time so the window can be watched
