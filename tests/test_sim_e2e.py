@@ -263,3 +263,21 @@ def test_gui_run_on_a_virtual_display_matches_headless(tmp_path):
     gui = json.loads((tmp_path / "gui" / "summary.json").read_text())
     assert gui["sim_time_s"] == 3.0
     assert gui["wall_time_s"] >= 3.0  # paced to real time so the window can be watched
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_summary_reports_invariant_checks(runs, case):
+    """Only modes the robot was in are sampled; the survey (A4) and
+    navigation (B2) invariants hold throughout; the total is the sum."""
+    s = runs[case].summary
+    inv = s["invariants"]
+    assert set(inv) == {"uav", "ugv1", "ugv2"}
+    for robot, modes in inv.items():
+        assert set(modes) <= set(s["time_in_mode_s"][robot])
+        for rec in modes.values():
+            assert 0 <= rec["violated"] <= rec["samples"]
+            assert (rec["first_violation_s"] is None) == (rec["violated"] == 0)
+    assert inv["uav"]["A4"]["violated"] == 0
+    assert all(inv[u]["B2"]["violated"] == 0 for u in ("ugv1", "ugv2"))
+    assert s["invariant_samples_violated"] == sum(
+        r["violated"] for m in inv.values() for r in m.values())

@@ -142,3 +142,19 @@ def test_monitor_rejects_events_the_plant_cannot_execute():
     assert not m.observe(0.2, "b")              # plant is back in 0: b undefined
     assert not m.observe(0.3, "zzz")            # no component has it
     assert m.violations == 2 and m.events == 4
+
+
+def test_invariants_are_checked_on_every_sample_of_the_mode(tmp_path):
+    """Runtime.invariants counts samples of the current mode whose invariant is false
+    (before that tick's events), and the time of the first."""
+    src = BOT.replace("{name: S1, flow: {controller: track_vp}}",
+                      '{name: S1, flow: {controller: track_vp}, invariant: "x <= 1"}')
+    p = tmp_path / "bot.yaml"
+    p.write_text(src)
+    r1 = _robot("r1", load_model(p))
+    rt = Runtime([r1], [])
+    rt.step(0.0, 0.02, {"r1": {"x": 5.0, "near": False}}, {"r1": ["go"]})  # S0: no inv.
+    assert rt.invariants["r1"] == {}
+    for k, x in enumerate([0.5, 2.0, 3.0, 0.0]):
+        rt.step(0.02 * (k + 1), 0.02, {"r1": {"x": x, "near": False}}, {})
+    assert rt.invariants["r1"] == {"S1": [4, 2, 0.04]}

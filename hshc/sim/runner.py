@@ -895,6 +895,10 @@ def _summary(scn, rt: Runtime, names, sim_time, wall, stats: _Stats, events_per,
         "mission_time_s": None if done_at is None else round(done_at, 6),
         "collisions": int(stats.collisions),
         "monitor_violations": int(rt.monitor.violations),
+        "invariant_samples_violated": sum(v[1] for m in rt.invariants.values()
+                                          for v in m.values()),
+        "invariants": {n: {m: {"samples": v[0], "violated": v[1], "first_violation_s": v[2]}
+                           for m, v in sorted(rt.invariants[n].items())} for n in names},
         "monitor_log": [{"time": v.time, "event": v.event, "rejected_by": v.rejected_by}
                         for v in rt.monitor.log[:20]],
         "events_total": len(trace),

@@ -17,6 +17,10 @@ the CTS->DES event generator, the mission executive and the runtime monitor.
 * :class:`Monitor` re-checks every executed event on an independent product-state
   tracker of plant || all supervisors and counts the events outside the supervised
   language.
+* Invariants: every tick, before any event, the invariant of each robot's current mode
+  is evaluated on the state the mode has flowed to; :attr:`Runtime.invariants` counts
+  the samples where it is false (a check of the model against the physics, not an
+  enforcement: no event is forced by it).
 
 At most one event per robot per tick (50 Hz); uncontrollable events first.
 """
@@ -279,6 +283,8 @@ class Runtime:
         self.urank = {e: i for i, e in enumerate(UNCONTROLLABLE_ORDER)}
         self._unc = {r.name: self._uncontrollables(r) for r in self.robots}
         self._unc_mode: dict[tuple[str, int], list[str]] = {}
+        #: robot -> mode -> [samples checked, samples violated, first violation time]
+        self.invariants: dict[str, dict[str, list]] = {r.name: {} for r in self.robots}
 
     @staticmethod
     def _uncontrollables(r: HybridRobot) -> list[str]:
@@ -312,6 +318,7 @@ class Runtime:
         for r in self.robots:
             r.advance_clocks(dt)
             env = self.environment(r, values[r.name])
+            self._check_invariant(time, r, env)
             before = r.mode
             fired = self._uncontrollable(r, env)
             if fired is None:
@@ -321,6 +328,19 @@ class Runtime:
             if r.mode == before:
                 r.entered = False
         return out
+
+    def _check_invariant(self, time: float, r: HybridRobot, env: Mapping[str, object]) -> None:
+        inv = r.hybrid.invariants.get(r.mode_name)
+        if inv is None:
+            return
+        rec = self.invariants[r.name].get(r.mode_name)
+        if rec is None:
+            rec = self.invariants[r.name][r.mode_name] = [0, 0, None]
+        rec[0] += 1
+        if not inv.evaluate(env):  # type: ignore[arg-type]
+            rec[1] += 1
+            if rec[2] is None:
+                rec[2] = round(time, 6)
 
     def _uncontrollable(self, r: HybridRobot, env: Mapping[str, object]) -> str | None:
         chosen = None
