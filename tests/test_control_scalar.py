@@ -73,7 +73,10 @@ def test_desired_force_ned_matches_state_form(p, v, r, rv, steps):
     assert np.any(a.integral != 0)
 
 
-pts2 = st.lists(st.tuples(st.floats(-3, 3), st.floats(-3, 3)), min_size=1, max_size=6)
+# centimetre grid: distances are 0 or >= 1 cm (numpy's norm underflows to 0 below about
+# 1e-154 where math.hypot does not, a difference of no physical meaning)
+cm = st.integers(-300, 300).map(lambda k: k / 100)
+pts2 = st.lists(st.tuples(cm, cm), min_size=1, max_size=6)
 
 
 @settings(max_examples=200, deadline=None)
@@ -112,7 +115,7 @@ def test_formation_rows_matches_formation_field(vps, data, cap):
 
 
 @settings(max_examples=300, deadline=None)
-@given(vps=st.lists(st.tuples(st.floats(-2, 2), st.floats(-2, 2)), min_size=2, max_size=5))
+@given(vps=st.lists(st.tuples(cm, cm), min_size=2, max_size=5))
 def test_pair_margin_matches_pair_margins(vps):
     from hshc.control.swarm import SwarmController
 
