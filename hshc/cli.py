@@ -10,6 +10,7 @@ from __future__ import annotations
 import sys
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
+from enum import StrEnum
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -398,6 +399,20 @@ def schema(
 
 
 # ------------------------------------------------------------------ simulate
+class Supervision(StrEnum):
+    """--supervision choices."""
+
+    on = "on"
+    off = "off"
+
+
+class Executive(StrEnum):
+    """--executive choices."""
+
+    priority = "priority"
+    random = "random"
+
+
 def _progress_bar() -> tuple[Callable[[float, float], None], Callable[[], None]]:
     """A rich progress bar of simulated time on a terminal; silence otherwise."""
     if not sys.stderr.isatty():
@@ -433,6 +448,13 @@ def simulate(
     max_time: Annotated[float | None, typer.Option(
         "--max-time", help="Stop after this much simulated time (s).")] = None,
     no_plots: Annotated[bool, typer.Option("--no-plots", help="Skip the PNG plots.")] = False,
+    supervision: Annotated[Supervision, typer.Option(
+        "--supervision", help="off: every controllable event enabled (the plant alone), an "
+        "ablation the specification monitor measures.")] = Supervision.on,
+    executive: Annotated[Executive, typer.Option(
+        "--executive", help="priority: the event generator's choice; random: a seeded "
+        "uniform choice among every enabled event the plant can take (a stress test).")]
+    = Executive.priority,
 ) -> None:
     """Run a scenario in PyBullet under the synthesized supervisors.
 
@@ -465,7 +487,9 @@ def simulate(
             update, stop = _progress_bar()
             try:
                 res = run_simulation(scn, gui=gui, gif=gif, seed=seed, supervisors=sups,
-                                     max_time=max_time, progress=update)
+                                     max_time=max_time, progress=update,
+                                     supervision=supervision is Supervision.on,
+                                     executive=executive.value)
             finally:
                 stop()
             written = write_outputs(res, out, plots=not no_plots, workers=workers)
@@ -475,7 +499,9 @@ def simulate(
     s = res.summary
     typer.echo(f"{s['scenario']}: {s['sim_time_s']:.1f} s simulated in {s['wall_time_s']:.1f} s "
                f"(x{s['real_time_factor']}), mission_complete={s['mission_complete']}, "
-               f"collisions={s['collisions']}, monitor_violations={s['monitor_violations']}")
+               f"collisions={s['collisions']}, monitor_violations={s['monitor_violations']}, "
+               f"spec_violations={s['spec_violations']}, "
+               f"invariant_violations={s['invariant_violations']}")
     typer.echo(f"wrote {len(written)} files to {out}")
 
 

@@ -20,7 +20,18 @@
 # v = (vx, vy, vz) its velocity, d = (dx, dy, dz) the virtual point (VP) it follows and
 # u = (ux, uy, uz) = d-dot, the VP velocity produced by the distributed swarm controller
 # u^f + u^o + u^u (eq. pit).  Initial continuous state: h = 0, p-dot = 0, d-dot = 0.
-# `tau` is a mode clock (reset to 0 by every jump that needs it) used by the time-out guards.
+# `tau` is a mode clock (reset to 0 by every jump that needs it) used by the time-out guards
+# and by the settling bounds of the invariants.
+#
+# Run time (Sec. 4.2, 5.3; docs/paper-models.md "Execution"): every variable and signal names
+# the quantity the simulator measures for it (`source`).  Controllable events are control
+# inputs: `control` lists the terms of the VP law d' = u^u + u^f + u^o the UAV runs after the
+# event (u_station: hold the mission route's current point; u_tracking: advance along the
+# route; u_home: the home point at cruise height; u_descend: straight down; u_obstacle: the
+# obstacle potential); a mode's `flow.terms` are the terms on entering it by an event without
+# `control`.  `effect` is the step of the mission life cycle an event performs.  The
+# `generator` is the UAV's own event generator: it asks for what its mission wants from its
+# own mode and signals, never from another robot's; the supervisors decide.
 kind: hybrid_automaton
 name: UAV
 description: >-
@@ -28,19 +39,19 @@ description: >-
   5 states, 23 transitions, 15 events (Table table_ev).  Reconstructed; see
   docs/paper-models.md.
 variables:
-  - {name: px, unit: m, description: "position of the UAV, north (R_i)"}
-  - {name: py, unit: m, description: "position of the UAV, east"}
-  - {name: h, unit: m, initial: 0.0, description: "height h_i above ground"}
-  - {name: vx, unit: m/s, description: "velocity of the UAV (R_i-dot), x"}
-  - {name: vy, unit: m/s, description: "velocity, y"}
-  - {name: vz, unit: m/s, description: "velocity, vertical"}
-  - {name: dx, unit: m, description: "virtual point d_i, x"}
-  - {name: dy, unit: m, description: "virtual point d_i, y"}
-  - {name: dz, unit: m, description: "virtual point d_i, height"}
-  - {name: ux, unit: m/s, initial: 0.0, description: "VP velocity d_i-dot = u^f + u^o + u^u, x"}
-  - {name: uy, unit: m/s, initial: 0.0, description: "VP velocity, y"}
-  - {name: uz, unit: m/s, initial: 0.0, description: "VP velocity, vertical"}
-  - {name: tau, unit: s, initial: 0.0, description: "mode clock for the time-out guards (d tau/dt = 1)"}
+  - {name: px, unit: m, source: body.x, description: "position of the UAV, north (R_i)"}
+  - {name: py, unit: m, source: body.y, description: "position of the UAV, east"}
+  - {name: h, unit: m, initial: 0.0, source: body.z, description: "height h_i above ground"}
+  - {name: vx, unit: m/s, source: body.vx, description: "velocity of the UAV (R_i-dot), x"}
+  - {name: vy, unit: m/s, source: body.vy, description: "velocity, y"}
+  - {name: vz, unit: m/s, source: body.vz, description: "velocity, vertical"}
+  - {name: dx, unit: m, source: vp.x, description: "virtual point d_i, x"}
+  - {name: dy, unit: m, source: vp.y, description: "virtual point d_i, y"}
+  - {name: dz, unit: m, source: vp.z, description: "virtual point d_i, height"}
+  - {name: ux, unit: m/s, initial: 0.0, source: vp.vx, description: "VP velocity d_i-dot = u^f + u^o + u^u, x"}
+  - {name: uy, unit: m/s, initial: 0.0, source: vp.vy, description: "VP velocity, y"}
+  - {name: uz, unit: m/s, initial: 0.0, source: vp.vz, description: "VP velocity, vertical"}
+  - {name: tau, unit: s, initial: 0.0, source: clock, description: "mode clock for the time-out guards and settling bounds (d tau/dt = 1)"}
 parameters:
   D_o: {value: 1.5, unit: m, description: "obstacle threshold D_o of u^o (eq. uo): detect obstacle below it"}
   D_hyst: {value: 0.3, unit: m, description: "hysteresis: free space only beyond D_o + D_hyst (no chattering)"}
@@ -48,31 +59,39 @@ parameters:
   h_eps: {value: 0.05, unit: m, description: "on the ground when h <= h_eps"}
   v_eps: {value: 0.15, unit: m/s, description: "'velocity close to zero' (Sec. 4.2, state A3)"}
   v_max: {value: 2.0, unit: m/s, description: "VP speed limit (saturation of d-dot)"}
+  v_land: {value: 0.8, unit: m/s, description: "descent speed of the VP after land"}
+  k_u: {value: 1.5, unit: 1/s, description: "proportional gain of the tracking term u^u"}
+  k_o: {value: 0.2, unit: m^3/s, description: "gain eta of the obstacle potential Phi^o"}
   goal_tol: {value: 0.3, unit: m, description: "mission finished when the last waypoint is this close"}
   T_arm: {value: 10.0, unit: s, description: "auto-disarm when armed this long without taking off"}
   T_mission: {value: 300.0, unit: s, description: "mission time limit in Flying"}
   T_avoid: {value: 30.0, unit: s, description: "an avoidance manoeuvre is abandoned after this long"}
+  T_land: {value: 8.0, unit: s, description: "settling bound: after land the UAV is on the ground within this time (measured: 4.4 s from 3 m)"}
+  T_settle: {value: 10.0, unit: s, description: "settling bound: after a commanded move into Hovering the velocity is close to zero within this time (climb to h_hover, stop at the relay point, flight home)"}
 signals:
-  - {name: obstacle_distance, unit: m, description: "distance ||d_i - d^o_j|| from the VP to the nearest obstacle (lidar)"}
-  - {name: mission_uploaded, type: bool, description: "the ground station / planner has sent a mission"}
-  - {name: mission_loaded, type: bool, description: "a received mission is stored on board and not yet flown"}
-  - {name: goal_distance, unit: m, description: "distance from the UAV to the last waypoint of its mission"}
+  - {name: obstacle_distance, unit: m, source: lidar.min_range, description: "distance ||d_i - d^o_j|| from the VP to the nearest obstacle (lidar)"}
+  - {name: mission_uploaded, type: bool, source: mission.uploaded, description: "the ground station has sent a mission that is not received yet"}
+  - {name: mission_loaded, type: bool, source: mission.loaded, description: "a received mission is stored on board and not yet flown"}
+  - {name: mission_active, type: bool, source: mission.active, description: "this UAV's own mission is started and not finished"}
+  - {name: mission_finished, type: bool, source: mission.finished, description: "this UAV's own mission is finished and not cleared"}
+  - {name: goal_distance, unit: m, source: mission.goal_distance, description: "distance from the UAV to the last waypoint of its mission"}
+  - {name: control_active, type: bool, source: control.active, description: "a control command is input to the VP (at least one term of d-dot runs)"}
 events:
   # Table table_ev; odd label = controllable (O), even = uncontrollable (X).
   - {name: arm, controllable: true, label: "α1", description: "Arm"}
   - {name: disarm, controllable: true, label: "α3", description: "Disarm"}
-  - {name: take_off, controllable: true, label: "α5", description: "Take off"}
-  - {name: land, controllable: true, label: "α7", description: "Land"}
-  - {name: keep_hovering, controllable: true, label: "α9", description: "Keep hovering: (re)select the hover controller"}
-  - {name: return_home, controllable: true, label: "α11", description: "Return to home"}
-  - {name: start_mission, controllable: false, label: "α14", description: "Start mission (the autopilot starts the loaded mission)"}
-  - {name: keep_mission, controllable: true, label: "α15", description: "Keep mission: (re)select the VP-tracking mission controller"}
-  - {name: receive_mission, controllable: false, label: "α18", description: "Receive mission"}
-  - {name: finish_mission, controllable: false, label: "α20", description: "Finish mission"}
-  - {name: time_out, controllable: false, label: "α22", description: "Time out"}
-  - {name: detect_obstacle, controllable: false, label: "α24", description: "Detect obstacles"}
-  - {name: detect_free, controllable: false, label: "α26", description: "Detect free space"}
-  - {name: keep_avoiding, controllable: true, label: "α27", description: "Keep avoiding: (re)select the obstacle-avoidance controller"}
+  - {name: take_off, controllable: true, label: "α5", control: [u_station], description: "Take off: climb to the mission route's start at cruise height"}
+  - {name: land, controllable: true, label: "α7", control: [u_descend], description: "Land: descend where the UAV is"}
+  - {name: keep_hovering, controllable: true, label: "α9", control: [u_station], description: "Keep hovering: (re)select the hover controller"}
+  - {name: return_home, controllable: true, label: "α11", control: [u_home], description: "Return to home"}
+  - {name: start_mission, controllable: false, label: "α14", priority: 6, effect: mission.start, description: "Start mission (the autopilot starts the loaded mission)"}
+  - {name: keep_mission, controllable: true, label: "α15", control: [u_tracking], description: "Keep mission: (re)select the VP-tracking mission controller"}
+  - {name: receive_mission, controllable: false, label: "α18", priority: 7, effect: mission.receive, description: "Receive mission"}
+  - {name: finish_mission, controllable: false, label: "α20", priority: 5, effect: mission.finish, description: "Finish mission"}
+  - {name: time_out, controllable: false, label: "α22", priority: 4, description: "Time out"}
+  - {name: detect_obstacle, controllable: false, label: "α24", priority: 0, description: "Detect obstacles"}
+  - {name: detect_free, controllable: false, label: "α26", priority: 1, description: "Detect free space"}
+  - {name: keep_avoiding, controllable: true, label: "α27", control: [u_tracking, u_obstacle], description: "Keep avoiding: (re)select the obstacle-avoidance controller"}
   # alpha29 "Clear mission": the table marks it X (uncontrollable) but it is odd-numbered and
   # the text says "odd-numbered events are controllable".  We follow the parity rule:
   #  (1) the rule is stated in the text and holds for all other 26 events;
@@ -83,7 +102,7 @@ events:
   #      by the mission logic, i.e. a command, not an observation.
   # Every finding of Sec. 4.4 holds under both readings (tests/test_paper_models.py
   # re-checks them with alpha29 uncontrollable).
-  - {name: clear_mission, controllable: true, label: "α29", description: "Clear mission (table: X; parity rule and TCT: controllable -- see comment)"}
+  - {name: clear_mission, controllable: true, label: "α29", effect: mission.clear, description: "Clear mission (table: X; parity rule and TCT: controllable -- see comment)"}
 states:
   - name: A1
     description: "Idle ('Ideal' in the source): on the ground, motors off"
@@ -93,22 +112,25 @@ states:
     invariant: "h <= h_eps and norm(vx, vy, vz) <= v_eps and norm(ux, uy, uz) == 0"
   - name: A2
     description: "Arming: on the ground, motors armed; the mission is assigned here (POL2)"
-    flow: {controller: armed_idle}
-    invariant: "h <= h_eps and norm(vx, vy, vz) <= v_eps"
+    flow: &fly {controller: quadrotor, params: {cruise_height: "h_hover", speed_limit: "v_max", tracking_gain: "k_u", obstacle_range: "D_o", obstacle_gain: "k_o", landing_speed: "v_land"}}
+    # On the ground -- or, after `land` (which resets tau), settling onto it for at most
+    # T_land: the descent that `land` commands happens in A2 (execution, docs/paper-models.md).
+    invariant: "(h <= h_eps and norm(vx, vy, vz) <= v_eps) or tau < T_land"
   - name: A3
     description: "Hovering: airborne, velocity close to zero, VP commanded (Sec. 4.2)"
     marked: true
-    flow: {controller: hover, params: {height: "h_hover"}}
-    # Sec. 4.2 literally: h_i > 0, velocity close to zero, ||d_i-dot|| > 0 (a control command is
-    # input to the VP; the hover controller keeps the VP commanded at the hover point).
-    invariant: "h > 0 and norm(vx, vy, vz) <= v_eps and norm(ux, uy, uz) > 0"
+    flow: *fly
+    # Sec. 4.2: h_i > 0, velocity close to zero, ||d_i-dot|| > 0 ("a control command is input
+    # to the VP": control_active).  Every jump into A3 resets tau; the velocity is close to zero
+    # once the commanded move (climb, stop at the relay point, flight home) has settled.
+    invariant: "control_active and (tau < T_settle or (h > h_eps and norm(vx, vy, vz) <= v_eps))"
   - name: A4
     description: "Flying: the VP tracks the mission path (u^u) with formation and obstacle terms"
-    flow: {controller: track_vp, params: {v_max: "v_max", D_o: "D_o"}}
+    flow: *fly
     invariant: "h > 0 and norm(ux, uy, uz) > 0 and obstacle_distance >= D_o"
   - name: A5
     description: "Avoiding: the obstacle potential u^o dominates the VP velocity"
-    flow: {controller: avoid_obstacle, params: {D_o: "D_o", v_max: "v_max"}}
+    flow: {controller: quadrotor, terms: [u_obstacle], params: {cruise_height: "h_hover", speed_limit: "v_max", tracking_gain: "k_u", obstacle_range: "D_o", obstacle_gain: "k_o", landing_speed: "v_land"}}
     invariant: "h > 0 and norm(ux, uy, uz) > 0 and obstacle_distance < D_o + D_hyst"
 transitions:
   # ---- A1 Idle (2)
@@ -117,16 +139,16 @@ transitions:
   - {from: A1, event: clear_mission, to: A1,
      description: "choice: a stored mission can also be cleared when idle (no mode change)"}
   # ---- A2 Arming (5)
-  - {from: A2, event: disarm, to: A1,
-     description: "Sec. 5.2.1 run ends in A1; disarm is the commanded way back"}
+  - {from: A2, event: disarm, to: A1, guard: "h <= h_eps and norm(vx, vy, vz) <= v_eps",
+     description: "Sec. 5.2.1 run ends in A1; disarm is the commanded way back (motors off at rest on the ground only)"}
   - {from: A2, event: take_off, to: A3, reset: {tau: 0},
      description: "given in Sec. 4.2: alpha5 in A2 leads to A3"}
   - {from: A2, event: receive_mission, to: A2, guard: "mission_uploaded",
      description: "Sec. 5.2.2 / POL2: the mission is assigned while arming (self-loop)"}
-  - {from: A2, event: time_out, to: A1, guard: "tau >= T_arm",
-     description: "choice: armed too long without take-off -> automatic disarm (autopilot failsafe)"}
-  - {from: A2, event: clear_mission, to: A1,
-     description: "Sec. 5.2.1: 'if the mission is cleared, the UAV state changes to A1'"}
+  - {from: A2, event: time_out, to: A1, guard: "tau >= T_arm and h <= h_eps and norm(vx, vy, vz) <= v_eps",
+     description: "choice: armed too long on the ground without take-off -> automatic disarm (autopilot failsafe)"}
+  - {from: A2, event: clear_mission, to: A1, guard: "h <= h_eps and norm(vx, vy, vz) <= v_eps",
+     description: "Sec. 5.2.1: 'if the mission is cleared, the UAV state changes to A1' (at rest on the ground)"}
   # ---- A3 Hovering (5)
   - {from: A3, event: land, to: A2, reset: {tau: 0},
      description: "Sec. 5.2.1: land takes the UAV from hovering to arming; the arming
@@ -134,22 +156,24 @@ transitions:
        time_out) ends the mission, in the paper's order"}
   - {from: A3, event: keep_hovering, to: A3,
      description: "hover controller stays selected (self-loop)"}
-  - {from: A3, event: return_home, to: A3,
+  - {from: A3, event: return_home, to: A3, reset: {tau: 0},
      description: "choice: return to the home point in hover mode"}
-  - {from: A3, event: start_mission, to: A4, guard: "mission_loaded and h >= h_hover - h_eps",
-     reset: {tau: 0}, description: "POL2: the mission is performed (started) from hovering"}
+  - {from: A3, event: start_mission, to: A4, guard: "(mission_loaded or mission_active) and h >= h_hover - h_eps",
+     reset: {tau: 0}, description: "POL2: the mission is performed (started) from hovering; the
+       autopilot also restarts a mission that is still on board after a pause or a return
+       home (H_A1 t2 -> t3, H_A3 m3 self-loop)"}
   - {from: A3, event: keep_mission, to: A4,
      description: "choice: resume the mission controller from hover (pair of A4 -keep_hovering-> A3)"}
   # ---- A4 Flying (6)
   - {from: A4, event: keep_mission, to: A4,
      description: "VP-tracking mission controller stays selected (self-loop)"}
-  - {from: A4, event: keep_hovering, to: A3,
+  - {from: A4, event: keep_hovering, to: A3, reset: {tau: 0},
      description: "choice: switch to the hover controller, i.e. pause the mission"}
-  - {from: A4, event: return_home, to: A3,
+  - {from: A4, event: return_home, to: A3, reset: {tau: 0},
      description: "choice: abort the mission, fly home and hover there"}
-  - {from: A4, event: finish_mission, to: A3, guard: "goal_distance < goal_tol",
+  - {from: A4, event: finish_mission, to: A3, guard: "goal_distance < goal_tol", reset: {tau: 0},
      description: "Sec. 5.2.1: after the mission the UAV hovers (POL7)"}
-  - {from: A4, event: time_out, to: A3, guard: "tau >= T_mission",
+  - {from: A4, event: time_out, to: A3, guard: "tau >= T_mission", reset: {tau: 0},
      description: "choice: mission time limit -> stop and hover"}
   - {from: A4, event: detect_obstacle, to: A5, guard: "obstacle_distance < D_o", reset: {tau: 0},
      description: "nearest obstacle closer than D_o"}
@@ -160,7 +184,18 @@ transitions:
      description: "a further obstacle is detected while avoiding (makes H_A2's o3 -> o2 repeatable)"}
   - {from: A5, event: detect_free, to: A4, guard: "obstacle_distance > D_o + D_hyst",
      description: "free space (with hysteresis) -> resume the mission"}
-  - {from: A5, event: return_home, to: A3,
+  - {from: A5, event: return_home, to: A3, reset: {tau: 0},
      description: "choice: return to home is possible in flight, also while avoiding (S_A2 disables it)"}
-  - {from: A5, event: time_out, to: A3, guard: "tau >= T_avoid",
+  - {from: A5, event: time_out, to: A3, guard: "tau >= T_avoid", reset: {tau: 0},
      description: "choice: an avoidance that does not succeed is abandoned; the UAV hovers"}
+# The UAV's event generator (Sec. 5.3): what the UAV asks for, from its own mode and signals
+# only.  It asks to land as soon as its own survey is finished; that it must wait for the
+# UGVs (POL3) is S_A3's decision, not the generator's.
+generator:
+  - {event: keep_avoiding, in: [A5], priority: 0, description: "avoid at once (POL8)"}
+  - {event: land, in: [A3], when: "mission_finished", priority: 1}
+  - {event: clear_mission, when: "mission_finished", priority: 2}
+  - {event: arm, in: [A1], when: "mission_uploaded or mission_loaded", priority: 3}
+  - {event: take_off, in: [A2], when: "mission_loaded", priority: 4}
+  - {event: keep_mission, in: [A4], priority: 5}
+  - {event: keep_hovering, in: [A3], priority: 6}

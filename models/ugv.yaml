@@ -13,6 +13,13 @@
 #
 # Continuous part: unicycle (eq. ugv_kine) x, y, psi with linear/angular speed v, w; the VP
 # d = (dx, dy) it tracks and the VP velocity u = (ux, uy) = d-dot of the swarm controller.
+#
+# Run time (see models/uav.yaml and docs/paper-models.md "Execution"): `source` names what the
+# simulator measures; `control` lists the terms of d' = u^u + u^f + u^o a control event
+# switches on (u_tracking: follow the planned route; u_formation: the formation potential
+# with the neighbours N_i; u_obstacle: the obstacle potential); `flow.terms` are the terms on
+# entering a mode by an event without `control`.  The generator asks to start as soon as the
+# UGV holds a mission: that it must wait for the UAV's map (POL5) is S_B1's decision.
 kind: hybrid_automaton
 name: UGV
 description: >-
@@ -20,15 +27,16 @@ description: >-
   4 states, 13 transitions, 12 events (Table table_ev).  Reconstructed; see
   docs/paper-models.md.
 variables:
-  - {name: x, unit: m, description: "position x_i (frame U)"}
-  - {name: y, unit: m, description: "position y_i"}
-  - {name: psi, unit: rad, description: "heading psi_i"}
-  - {name: v, unit: m/s, initial: 0.0, description: "linear speed nu_i (||R_i-dot||)"}
-  - {name: w, unit: rad/s, initial: 0.0, description: "angular speed omega_i"}
-  - {name: dx, unit: m, description: "virtual point d_i, x"}
-  - {name: dy, unit: m, description: "virtual point d_i, y"}
-  - {name: ux, unit: m/s, initial: 0.0, description: "VP velocity d_i-dot, x"}
-  - {name: uy, unit: m/s, initial: 0.0, description: "VP velocity d_i-dot, y"}
+  - {name: x, unit: m, source: body.x, description: "position x_i (frame U)"}
+  - {name: y, unit: m, source: body.y, description: "position y_i"}
+  - {name: psi, unit: rad, source: body.yaw, description: "heading psi_i"}
+  - {name: v, unit: m/s, initial: 0.0, source: body.speed, description: "linear speed nu_i (||R_i-dot||)"}
+  - {name: w, unit: rad/s, initial: 0.0, source: body.yaw_rate, description: "angular speed omega_i"}
+  - {name: dx, unit: m, source: vp.x, description: "virtual point d_i, x"}
+  - {name: dy, unit: m, source: vp.y, description: "virtual point d_i, y"}
+  - {name: ux, unit: m/s, initial: 0.0, source: vp.vx, description: "VP velocity d_i-dot, x"}
+  - {name: uy, unit: m/s, initial: 0.0, source: vp.vy, description: "VP velocity d_i-dot, y"}
+  - {name: tau, unit: s, initial: 0.0, source: clock, description: "mode clock for the settling bound of Stationary (d tau/dt = 1)"}
 parameters:
   D_o: {value: 1.0, unit: m, description: "obstacle threshold D_o (eq. uo): Safety below it"}
   D_hyst: {value: 0.3, unit: m, description: "free space only beyond D_o + D_hyst"}
@@ -37,46 +45,55 @@ parameters:
   d_max: {value: 1.1, unit: m, description: "upper asymptote of Phi^f (Sec. 5.2.3: 1.1 m)"}
   v_eps: {value: 0.02, unit: m/s, description: "stopped when |v| <= v_eps"}
   v_max: {value: 0.5, unit: m/s, description: "speed limit"}
+  k_u: {value: 1.5, unit: 1/s, description: "proportional gain K_P of the tracking PID u^u"}
+  k_i: {value: 0.2, unit: 1/s^2, description: "integral gain K_I of the tracking PID u^u"}
+  k_f: {value: 0.01, unit: m/s, description: "gain of the formation potential Phi^f"}
+  k_o: {value: 0.08, unit: m^3/s, description: "gain eta of the obstacle potential Phi^o"}
+  ell: {value: 0.15, unit: m, description: "look-ahead of the unicycle tracker (the VP is held this far ahead)"}
+  k_psi: {value: 1.5, unit: 1/s, description: "gain of the unicycle tracker"}
   goal_tol: {value: 0.3, unit: m, description: "mission finished within this distance of the target"}
+  T_stop: {value: 3.0, unit: s, description: "settling bound: a UGV entering Stationary has stopped within this time (measured: 1.1 s from 0.4 m/s)"}
 signals:
-  - {name: obstacle_distance, unit: m, description: "distance ||d_i - d^o_j|| to the nearest obstacle (lidar)"}
-  - {name: network_connected, type: bool, description: "connectivity graph C connected to the team (N_i not empty)"}
-  - {name: mission_uploaded, type: bool, description: "a path (A* on the UAV's map) has been sent to this UGV"}
-  - {name: goal_distance, unit: m, description: "distance to the target point of the mission"}
+  - {name: obstacle_distance, unit: m, source: lidar.min_range, description: "distance ||d_i - d^o_j|| to the nearest obstacle (lidar)"}
+  - {name: network_connected, type: bool, source: network.connected, description: "connectivity graph C connected to the team (N_i not empty)"}
+  - {name: mission_uploaded, type: bool, source: mission.uploaded, description: "the ground station has sent a mission that is not received yet"}
+  - {name: mission_loaded, type: bool, source: mission.loaded, description: "a received mission that is not started yet"}
+  - {name: goal_distance, unit: m, source: mission.goal_distance, description: "distance to the target point of the mission"}
 events:
-  - {name: start_mission, controllable: true, label: "β1", description: "Start mission"}
-  - {name: detect_obstacle, controllable: false, label: "β4", description: "Detect obstacles"}
-  - {name: detect_free, controllable: false, label: "β6", description: "Detect free space"}
-  - {name: keep_avoiding, controllable: true, label: "β7", description: "Keep avoiding: obstacle-avoidance control input"}
-  - {name: network_connected, controllable: false, label: "β10", description: "Network connected"}
-  - {name: network_disconnected, controllable: false, label: "β12", description: "Network disconnected"}
-  - {name: keep_formation, controllable: true, label: "β13", description: "Keep formation: formation control input (Sec. 5.2.3)"}
-  - {name: keep_mission, controllable: true, label: "β15", description: "Keep mission: path-following control input"}
-  - {name: receive_mission, controllable: false, label: "β18", description: "Receive mission"}
-  - {name: finish_mission, controllable: false, label: "β20", description: "Finish mission"}
-  - {name: clear_mission, controllable: true, label: "β21", description: "Clear mission (abort: stop and drop the mission)"}
+  - {name: start_mission, controllable: true, label: "β1", effect: mission.start, description: "Start mission"}
+  - {name: detect_obstacle, controllable: false, label: "β4", priority: 0, description: "Detect obstacles"}
+  - {name: detect_free, controllable: false, label: "β6", priority: 1, description: "Detect free space"}
+  - {name: keep_avoiding, controllable: true, label: "β7", control: [u_tracking, u_obstacle], description: "Keep avoiding: obstacle-avoidance control input"}
+  - {name: network_connected, controllable: false, label: "β10", priority: 3, description: "Network connected"}
+  - {name: network_disconnected, controllable: false, label: "β12", priority: 2, description: "Network disconnected"}
+  - {name: keep_formation, controllable: true, label: "β13", control: [u_tracking, u_formation], description: "Keep formation: formation control input (Sec. 5.2.3)"}
+  - {name: keep_mission, controllable: true, label: "β15", control: [u_tracking], description: "Keep mission: path-following control input"}
+  - {name: receive_mission, controllable: false, label: "β18", priority: 7, effect: mission.receive, description: "Receive mission"}
+  - {name: finish_mission, controllable: false, label: "β20", priority: 5, effect: mission.finish, description: "Finish mission"}
+  - {name: clear_mission, controllable: true, label: "β21", effect: mission.clear, description: "Clear mission (abort: stop and drop the mission)"}
   - {name: break_formation, controllable: true, label: "β23", description: "Break formation"}
 states:
   - name: B1
     description: "Stationary: stopped, waiting for / holding a mission"
     initial: true
     marked: true
-    flow: {controller: hold}
-    invariant: "abs(v) <= v_eps"
+    flow: {controller: park}
+    # stopped -- or stopping for at most T_stop after the jump into B1 (which resets tau)
+    invariant: "abs(v) <= v_eps or tau < T_stop"
   - name: B2
     description: "Navigation: the VP follows the planned path (u^u), obstacle-free"
-    flow: {controller: track_vp, params: {v_max: "v_max"}}
+    flow: &drive {controller: drive, params: {speed_limit: "v_max", tracking_gain: "k_u", tracking_integral: "k_i", spacing: "D_f", spacing_min: "d_min", spacing_max: "d_max", formation_gain: "k_f", obstacle_range: "D_o", obstacle_gain: "k_o", lookahead: "ell", heading_gain: "k_psi"}}
     invariant: "obstacle_distance >= D_o"
   - name: B3
     description: "Safety: obstacle avoidance (u^o dominates)"
-    flow: {controller: avoid_obstacle, params: {D_o: "D_o", v_max: "v_max"}}
+    flow: {controller: drive, terms: [u_obstacle], params: {speed_limit: "v_max", tracking_gain: "k_u", tracking_integral: "k_i", spacing: "D_f", spacing_min: "d_min", spacing_max: "d_max", formation_gain: "k_f", obstacle_range: "D_o", obstacle_gain: "k_o", lookahead: "ell", heading_gain: "k_psi"}}
     # Sec. 4.2: ||R_i-dot|| > 0, ||d_i-dot|| > 0 and ||d_i - d^o_j|| < D_o (we allow the
     # hysteresis band up to D_o + D_hyst, where free space is declared).
     invariant: "abs(v) > 0 and norm(ux, uy) > 0 and obstacle_distance < D_o + D_hyst"
   - name: B4
     description: "Formation: formation control u^f with the team, following the path"
     marked: true
-    flow: {controller: formation, params: {D_f: "D_f", d_min: "d_min", d_max: "d_max", v_max: "v_max"}}
+    flow: {controller: drive, terms: [u_tracking], params: {speed_limit: "v_max", tracking_gain: "k_u", tracking_integral: "k_i", spacing: "D_f", spacing_min: "d_min", spacing_max: "d_max", formation_gain: "k_f", obstacle_range: "D_o", obstacle_gain: "k_o", lookahead: "ell", heading_gain: "k_psi"}}
     invariant: "network_connected and obstacle_distance >= D_o"
 transitions:
   # ---- B1 Stationary (2): POL5, mission received and started while stopped
@@ -91,7 +108,7 @@ transitions:
      description: "Sec. 5.2.2: B2 -> B3 when an obstacle is detected"}
   - {from: B2, event: network_connected, to: B4, guard: "network_connected",
      description: "Sec. 5.2.3 / POL4: the formation is formed after the network connects"}
-  - {from: B2, event: clear_mission, to: B1,
+  - {from: B2, event: clear_mission, to: B1, reset: {tau: 0},
      description: "choice: clearing the mission during navigation stops the UGV (H_B3: s2 -> s3)"}
   # ---- B3 Safety (2)
   - {from: B3, event: keep_avoiding, to: B3,
@@ -107,5 +124,12 @@ transitions:
      description: "formation lost with the network -> plain navigation"}
   - {from: B4, event: break_formation, to: B2,
      description: "commanded end of the formation -> plain navigation"}
-  - {from: B4, event: finish_mission, to: B1, guard: "goal_distance < goal_tol",
+  - {from: B4, event: finish_mission, to: B1, guard: "goal_distance < goal_tol", reset: {tau: 0},
      description: "choice: the mission ends in formation (POL6), then the UGV stops (POL7)"}
+# The UGV's event generator (Sec. 5.3): its own mode and signals only.
+generator:
+  - {event: keep_avoiding, in: [B3], priority: 0, description: "avoid at once (POL8)"}
+  - {event: start_mission, in: [B1], when: "mission_loaded", priority: 1,
+     description: "start as soon as a mission is held; S_B1 makes it wait for the UAV's map"}
+  - {event: keep_formation, in: [B4], priority: 2}
+  - {event: keep_mission, in: [B2], priority: 3}

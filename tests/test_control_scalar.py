@@ -126,3 +126,56 @@ def test_pair_margin_matches_pair_margins(vps):
     got = [min(ctl.pair_margin(math.dist(vps[i], vps[j])) for j in range(n) if j != i)
            for i in range(n)]
     np.testing.assert_allclose(want, got, rtol=1e-12, atol=1e-12)
+
+
+@settings(max_examples=150, deadline=None)
+@given(vps=st.lists(st.tuples(cm, cm), min_size=1, max_size=5), data=st.data(),
+       dim3=st.booleans())
+def test_step_terms_rows_matches_step_terms(vps, data, dim3):
+    """The simulator's per-tick VP law is the vectorised law, term switches included."""
+    from hshc.control.swarm import PIDGains, SwarmController
+
+    n = len(vps)
+    dim = 3 if dim3 else 2
+    pts = [tuple(v) + ((0.5,) if dim3 else ()) for v in vps]
+    ctl = [SwarmController(FormationPotential(1.0, 0.6, 1.6, gain=0.05),
+                           ObstaclePotential(1.0, 0.1), PIDGains(kp=1.5, ki=0.2),
+                           comm_range=2.0, max_speed=0.6, max_tracking_speed=0.5)
+           for _ in range(2)]
+    state_a = np.array(pts, float)
+    state_b = list(pts)
+    for _ in range(3):
+        coord = st.floats(-3, 3)
+        tg = [tuple(data.draw(coord) for _ in range(dim)) for _ in range(n)]
+        tv = [tuple(data.draw(speed) for _ in range(dim)) for _ in range(n)]
+        on = data.draw(st.lists(st.booleans(), min_size=n, max_size=n))
+        obs = [data.draw(st.none() | st.tuples(*[coord] * dim)) for _ in range(n)]
+        pairs = [(i, j) for i in range(n) for j in range(n) if i != j]
+        edges = data.draw(st.lists(st.sampled_from(pairs), unique=True)) if pairs else []
+        lim = data.draw(st.lists(st.sampled_from(pairs), unique=True)) if pairs else []
+        obs_a = np.array([o if o is not None else (np.nan,) * dim for o in obs], float)
+        new_a, vel_a = ctl[0].step_terms(state_a, np.array(tg), np.array(tv), np.array(on),
+                                         obs_a, np.array(edges, int).reshape(-1, 2),
+                                         np.array(lim, int).reshape(-1, 2), 0.02)
+        new_b, vel_b = ctl[1].step_terms_rows(state_b, tg, tv, on, obs, edges, lim, 0.02)
+        np.testing.assert_allclose(new_a, np.array(new_b), rtol=1e-9, atol=1e-12)
+        np.testing.assert_allclose(vel_a, np.array(vel_b), rtol=1e-9, atol=1e-9)
+        state_a, state_b = new_a, new_b
+
+
+@settings(max_examples=150, deadline=None)
+@given(path=st.lists(st.tuples(cm, cm), min_size=1, max_size=6), data=st.data(),
+       speed=st.floats(0.05, 3.0), lead=st.none() | st.floats(0.1, 2.0))
+def test_scalar_path_follower_matches_path_follower(path, data, speed, lead):
+    from hshc.control.planning import PathFollower, ScalarPathFollower
+
+    a = PathFollower(np.array(path, float), speed, lead)
+    b = ScalarPathFollower(path, speed, lead)
+    for _ in range(6):
+        tracked = data.draw(st.none() | st.tuples(cm, cm))
+        dt = data.draw(st.floats(0.01, 2.0))
+        pa, va = a.step(dt, None if tracked is None else np.array(tracked))
+        pb, vb = b.step(dt, tracked)
+        np.testing.assert_allclose(pa, pb, rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(va, vb, rtol=1e-9, atol=1e-9)
+        assert a.done == b.done

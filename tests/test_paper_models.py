@@ -187,12 +187,16 @@ def test_hybrid_parts():
     assert g[("A5", "detect_free")] == "obstacle_distance > D_o + D_hyst"
     assert ("A2", "receive_mission") in g and ("A4", "finish_mission") in g
     assert ("A2", "time_out") in g and ("A4", "time_out") in g and ("A5", "time_out") in g
-    assert h.flows["A3"].controller == "hover" and h.flows["A5"].controller == "avoid_obstacle"
+    assert h.flows["A1"].controller == "motors_off" and h.flows["A3"].controller == "quadrotor"
+    assert h.flows["A5"].terms == ("u_obstacle",)   # the avoidance reflex on detection
     inv = h.invariants["A3"]
     env = h.environment({"h": 3.0, "vx": 0.0, "vy": 0.0, "vz": 0.01, "ux": 0.0, "uy": 0.1,
-                         "uz": 0.0, "obstacle_distance": 5.0})
+                         "uz": 0.0, "obstacle_distance": 5.0, "control_active": True,
+                         "tau": 20.0})
     assert inv.evaluate(env) is True
     assert inv.evaluate({**env, "h": 0.0}) is False
+    assert inv.evaluate({**env, "h": 0.0, "tau": 1.0}) is True  # settling after a jump
+    assert inv.evaluate({**env, "control_active": False}) is False
     zero = ("h", "vx", "vy", "vz", "ux", "uy", "uz")  # Sec. 4.2: h, R-dot, d-dot = 0
     assert all(v.initial == 0.0 for v in h.variables if v.name in zero)
     b = team().hybrid["ugv1"]
@@ -200,7 +204,11 @@ def test_hybrid_parts():
     assert gb[("B2", "detect_obstacle")] == "obstacle_distance < D_o"
     assert gb[("B3", "detect_free")] == "obstacle_distance > D_o + D_hyst"
     assert gb[("B2", "network_connected")] == "network_connected"
-    assert b.flows["B4"].controller == "formation" and b.flows["B3"].controller == "avoid_obstacle"
+    assert b.flows["B1"].controller == "park" and b.flows["B4"].controller == "drive"
+    assert b.flows["B4"].terms == ("u_tracking",) and b.flows["B3"].terms == ("u_obstacle",)
+    ctl = {e.name: e.control for e in b.doc.events if e.control is not None}
+    assert ctl["keep_formation"] == ["u_tracking", "u_formation"]  # beta13 is the input
+    assert ctl["keep_avoiding"] == ["u_tracking", "u_obstacle"]    # beta7
     envb = b.environment({"v": 0.4, "ux": 0.2, "uy": 0.0, "obstacle_distance": 0.5,
                           "network_connected": True})
     assert b.invariants["B3"].evaluate(envb) is True

@@ -56,6 +56,9 @@ def test_mission_completes_safely_and_legally(runs, case):
     assert s["mission_complete"] is True
     assert s["collisions"] == 0
     assert s["monitor_violations"] == 0
+    assert s["spec_violations"] == 0 and s["spec_violation_log"] == []
+    # the hybrid model is true of its execution: every sample satisfies its mode's invariant
+    assert s["invariant_violations"] == 0 and s["invariant_samples_violated"] == 0
     assert s["final_modes"] == {"uav": "A1", "ugv1": "B1", "ugv2": "B1"}
     assert s["min_robot_robot_distance_m"] > 0.1
     assert s["min_robot_obstacle_distance_m"] > 0.1
@@ -73,13 +76,13 @@ def test_ugvs_enter_safety_only_with_obstacles(runs, case):
     for ugv in ("ugv1", "ugv2"):
         seq = _modes(res, ugv)
         if WITH_OBSTACLES[case]:
-            assert res.summary["b3_visits"][ugv] >= 1
+            assert res.summary["mode_entries"][ugv]["B3"] >= 1
             # every visit to B3 is left again, back to navigation (Sec. 5.2.2)
             for i, m in enumerate(seq):
                 if m == "B3":
                     assert seq[i + 1] == "B2"
         else:
-            assert "B3" not in seq and res.summary["b3_visits"][ugv] == 0
+            assert "B3" not in seq and "B3" not in res.summary["mode_entries"][ugv]
         assert seq[:3] == ["B1", "B2", "B4"] and seq[-1] == "B1"
 
 
@@ -89,9 +92,11 @@ def test_formation_is_selected_after_the_network_connects(runs, case):
         ev = [e for _t, r, _s, e in runs[case].trace if r == ugv]
         assert ev.index("network_connected") < ev.index("keep_formation")
         assert ev.index("start_mission") > ev.index("receive_mission")
-    uav_finish = next(t for t, r, _s, e in runs[case].trace
+    trace = runs[case].trace
+    uav_finish = next(k for k, (_t, r, _s, e) in enumerate(trace)
                       if r == "uav" and e == "finish_mission")
-    starts = [t for t, r, _s, e in runs[case].trace if r != "uav" and e == "start_mission"]
+    starts = [k for k, (_t, r, _s, e) in enumerate(trace)
+              if r != "uav" and e == "start_mission"]
     assert min(starts) > uav_finish          # the UGVs start on the UAV's finished map
 
 

@@ -10,7 +10,9 @@ target point ``T_i`` of ``u^u`` along them.  Cells are indexed ``[ix, iy]``; cel
 
 from __future__ import annotations
 
+import bisect
 import heapq
+import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -26,6 +28,7 @@ __all__ = [
     "resample",
     "path_length",
     "PathFollower",
+    "ScalarPathFollower",
 ]
 
 #: :meth:`OccupancyGrid.inflate` shifts the map once per cell of the inflation disc up
@@ -542,3 +545,60 @@ class PathFollower:
         pos, tangent = self.point(self.s)
         moving = not waiting and not self.done
         return pos, (self.speed * tangent if moving else np.zeros_like(pos))
+
+
+class ScalarPathFollower:
+    """:class:`PathFollower` for one call per control tick: the same target semantics
+    (constant speed, waiting while the tracked point lags more than ``max_lead``) on plain
+    tuples with a bisection on the arc-length table (pinned to :class:`PathFollower` by
+    ``tests/test_control_scalar.py``).
+
+    Examples
+    --------
+    >>> f = ScalarPathFollower([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]], speed=0.5)
+    >>> for _ in range(3):
+    ...     target, vel = f.step(1.0)
+    >>> target, vel
+    ((1.0, 0.5), (0.0, 0.5))
+    """
+
+    def __init__(self, path, speed: float, max_lead: float | None = None):
+        pts = np.atleast_2d(np.asarray(path, float))
+        if not speed > 0:
+            raise ControlParameterError(f"speed must be > 0, got {speed}")
+        seg = np.diff(pts, axis=0)
+        ln = np.linalg.norm(seg, axis=1)
+        self.arc = [0.0, *np.cumsum(ln).tolist()]
+        self.tan = [tuple(v) for v in (seg / np.maximum(ln, 1e-300)[:, None] * (ln > 0)[:, None]
+                                       ).tolist()] or [tuple(0.0 for _ in pts[0])]
+        self.pts = [tuple(v) for v in pts.tolist()]
+        self.speed, self.max_lead, self.s = float(speed), max_lead, 0.0
+        self.length = self.arc[-1]
+
+    @property
+    def done(self) -> bool:
+        """True once the target has reached the end of the path."""
+        return self.s >= self.length
+
+    def point(self, s: float) -> tuple[tuple[float, ...], tuple[float, ...]]:
+        """Position and unit tangent at arc length ``s`` (clipped to the path)."""
+        s = min(max(s, 0.0), self.length)
+        if len(self.pts) == 1 or self.length == 0:
+            return self.pts[0], tuple(0.0 for _ in self.pts[0])
+        k = min(max(bisect.bisect_right(self.arc, s) - 1, 0), len(self.tan) - 1)
+        while k < len(self.tan) - 1 and self.arc[k + 1] - self.arc[k] == 0:
+            k += 1
+        t, p0 = self.tan[k], self.pts[k]
+        d = s - self.arc[k]
+        return tuple(p0[i] + t[i] * d for i in range(len(p0))), t
+
+    def step(self, dt: float, tracked=None) -> tuple[tuple[float, ...], tuple[float, ...]]:
+        """Advance by ``dt`` and return the target position and velocity."""
+        here, _ = self.point(self.s)
+        waiting = (self.max_lead is not None and tracked is not None
+                   and math.dist(here, tracked) > self.max_lead)
+        if not waiting:
+            self.s = min(self.s + self.speed * dt, self.length)
+        pos, tan = self.point(self.s)
+        k = self.speed if not waiting and not self.done else 0.0
+        return pos, tuple(c * k for c in tan)

@@ -67,7 +67,7 @@ def formation_rows(
     potential: FormationPotential,
     cap: float = math.inf,
 ) -> list[list[float]]:
-    """:func:`~hshc.control.potentials.formation_field` on plain 2-D rows and a list of
+    """:func:`~hshc.control.potentials.formation_field` on plain rows and a list of
     directed edges ``(i, j)`` (``j`` acts on ``i``), for small teams per tick.
 
     Examples
@@ -77,15 +77,16 @@ def formation_rows(
     >>> u[0][0] > 0 > u[1][0], u[0][0] + u[1][0] == 0.0  # attract, balanced
     (True, True)
     """
-    out = [[0.0, 0.0] for _ in points]
+    dim = len(points[0]) if len(points) else 2
+    out = [[0.0] * dim for _ in points]
     for i, j in edges:
-        dx, dy = points[i][0] - points[j][0], points[i][1] - points[j][1]
-        d = math.hypot(dx, dy)
+        off = [points[i][k] - points[j][k] for k in range(dim)]
+        d = math.sqrt(sum(c * c for c in off))
         if i == j or not d > 0:
             continue
         dphi = min(max(potential.derivative_at(d), -cap), cap)
-        out[i][0] -= dphi * (dx / d)
-        out[i][1] -= dphi * (dy / d)
+        for k in range(dim):
+            out[i][k] -= dphi * (off[k] / d)
     return out
 
 
@@ -230,11 +231,13 @@ class SwarmController:
         targets: Sequence[Sequence[float]],
         dt: float,
         target_velocities: Sequence[Sequence[float]] | None = None,
+        active: Sequence[bool] | None = None,
     ) -> list[list[float]]:
-        """:meth:`tracking_input` on plain 2-D rows (lists), for small teams per tick.
+        """:meth:`tracking_input` on plain rows (lists of any dimension), for small teams.
 
         Keeps its own PID state (``row_integral``, ``row_prev``), so do not mix the two
-        forms on one controller.
+        forms on one controller.  Rows with ``active`` false get ``u^u = 0`` and their
+        PID state is reset (the term is switched off).
 
         Examples
         --------
@@ -244,26 +247,156 @@ class SwarmController:
         """
         g = self.pid
         lim = g.integral_limit
-        err = [[t[0] - v[0], t[1] - v[1]] for v, t in zip(vps, targets, strict=True)]
+        dim = len(vps[0]) if len(vps) else 2
+        err = [[t[i] - v[i] for i in range(dim)] for v, t in zip(vps, targets, strict=True)]
         if self.row_integral is None or len(self.row_integral) != len(err):
-            self.row_integral = [[0.0, 0.0] for _ in err]
+            self.row_integral = [[0.0] * dim for _ in err]
             self.row_prev = [list(e) for e in err]
         out = []
         vmax = self.max_tracking_speed
         for k, e in enumerate(err):
+            if active is not None and not active[k]:
+                self.row_integral[k] = [0.0] * dim
+                self.row_prev[k] = [0.0] * dim  # type: ignore[index]
+                out.append([0.0] * dim)
+                continue
             it, prev = self.row_integral[k], self.row_prev[k]  # type: ignore[index]
-            u = [0.0, 0.0]
-            for i in (0, 1):
+            u = [0.0] * dim
+            for i in range(dim):
                 it[i] = min(max(it[i] + e[i] * dt, -lim), lim)
                 u[i] = g.kp * e[i] + g.ki * it[i] + g.kd * ((e[i] - prev[i]) / dt)
                 if target_velocities is not None:
                     u[i] += target_velocities[k][i]
             self.row_prev[k] = e  # type: ignore[index]
-            n = math.hypot(u[0], u[1])
+            n = math.sqrt(sum(c * c for c in u))
             if n > vmax:
-                u = [u[0] * (vmax / n), u[1] * (vmax / n)]
+                u = [c * (vmax / n) for c in u]
             out.append(u)
         return out
+
+    def step_terms(
+        self,
+        vps: np.ndarray,
+        targets: np.ndarray,
+        target_velocities: np.ndarray,
+        tracking: np.ndarray,
+        obstacles: np.ndarray,
+        edges: np.ndarray,
+        limit_edges: np.ndarray,
+        dt: float,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """One step of ``d' = u^u + u^f + u^o`` with each term switched per VP.
+
+        The law the simulator runs: the control events of the plant select the terms
+        (Sec. 4.2), so each VP has its own.  ``tracking[i]`` switches ``u^u`` (PID on
+        ``T_i - d_i`` plus the target-velocity feed-forward; off: zero and PID reset);
+        ``obstacles[i]`` is the nearest obstacle point acting on VP ``i`` (a row of NaN:
+        ``u^o`` off or nothing in range); ``edges`` are the directed pairs ``(i, j)`` of
+        ``u^f`` (``j`` acts on ``i``); ``limit_edges`` the pairs whose distance margin
+        limits VP ``i``'s step.  The sum is saturated at ``max_speed``; the step is
+        limited by ``step_fraction`` of the obstacle clearance and of half each limiting
+        pair's margin (see the class Notes).
+
+        Returns
+        -------
+        new_vps, velocities : numpy.ndarray
+            Positions after the step and the applied velocity ``step / dt``.
+        """
+        vps = np.asarray(vps, float)
+        n, dim = vps.shape
+        on = np.asarray(tracking, bool)
+        err = np.where(on[:, None], np.asarray(targets, float) - vps, 0.0)
+        g = self.pid
+        if self.integral is None or self.integral.shape != err.shape:
+            self.integral, self.prev_error = np.zeros_like(err), err.copy()
+        self.integral = np.where(on[:, None], np.clip(self.integral + err * dt,
+                                                      -g.integral_limit, g.integral_limit), 0.0)
+        prev = np.where(on[:, None], self.prev_error, 0.0)
+        uu = g.kp * err + g.ki * self.integral + g.kd * (err - prev) / dt
+        uu = saturate_norm(uu + np.where(on[:, None], target_velocities, 0.0),
+                           self.max_tracking_speed)
+        self.prev_error = err
+        adj = np.zeros((n, n), bool)
+        if len(edges):
+            adj[np.asarray(edges)[:, 0], np.asarray(edges)[:, 1]] = True
+        u = uu + formation_field(vps, adj, self.formation, self.force_cap)
+        obs = np.asarray(obstacles, float).reshape(n, dim)
+        have = ~np.isnan(obs).any(axis=1)
+        off = np.where(have[:, None], vps - np.nan_to_num(obs), 0.0)
+        rho = np.linalg.norm(off, axis=1)
+        near = have & (rho > 0) & (rho < self.obstacle.influence)
+        push = np.minimum(-self.obstacle.derivative(np.where(near, rho, 1.0)), self.force_cap)
+        u = u + np.where(near[:, None], push[:, None] * off / np.where(near, rho, 1.0)[:, None],
+                         0.0)
+        u = saturate_norm(u, self.max_speed)
+        allowed = np.where(have & (rho > 0), self.step_fraction * rho, np.inf)
+        for i, j in np.asarray(limit_edges, int).reshape(-1, 2):
+            d = float(np.linalg.norm(vps[i] - vps[j]))
+            allowed[i] = min(allowed[i], 0.5 * self.step_fraction * self.pair_margin(d))
+        step = _limit(u * dt, allowed)
+        return vps + step, step / dt
+
+    def step_terms_rows(
+        self,
+        vps: Sequence[Sequence[float]],
+        targets: Sequence[Sequence[float]],
+        target_velocities: Sequence[Sequence[float]],
+        tracking: Sequence[bool],
+        obstacles: Sequence[Sequence[float] | None],
+        edges: Sequence[tuple[int, int]],
+        limit_edges: Sequence[tuple[int, int]],
+        dt: float,
+    ) -> tuple[list[tuple[float, ...]], list[tuple[float, ...]]]:
+        """:meth:`step_terms` on plain rows (``None`` for no obstacle), for a tick of a
+        small team: the same law, several times faster than numpy on a few 2- or 3-vectors
+        (pinned to it by ``tests/test_control_scalar.py``).  Keeps the row PID state of
+        :meth:`tracking_rows`.
+
+        Examples
+        --------
+        >>> ctl = SwarmController(pid=PIDGains(kp=1.0, ki=0.0), max_speed=5.0,
+        ...                       max_tracking_speed=5.0)
+        >>> ctl.step_terms_rows([(0.0, 0.0)], [(1.0, 0.0)], [(0.0, 0.0)], [True], [None],
+        ...                     [], [], 0.1)
+        ([(0.1, 0.0)], [(1.0, 0.0)])
+        """
+        n = len(vps)
+        dim = len(vps[0]) if n else 2
+        u = self.tracking_rows(vps, targets, dt, target_velocities, tracking)
+        if edges:
+            uf = formation_rows(vps, edges, self.formation, self.force_cap)
+            u = [[a[i] + b[i] for i in range(dim)] for a, b in zip(u, uf, strict=True)]
+        allowed = [math.inf] * n
+        infl, cap, obstacle = self.obstacle.influence, self.force_cap, self.obstacle
+        for k in range(n):
+            o = obstacles[k]
+            if o is None:
+                continue
+            off = [vps[k][i] - o[i] for i in range(dim)]
+            rho = math.sqrt(sum(c * c for c in off))
+            if 0 < rho < infl:
+                push = min(-obstacle.derivative_at(rho), cap)
+                for i in range(dim):
+                    u[k][i] += push * off[i] / rho
+            if rho > 0:
+                allowed[k] = self.step_fraction * rho
+        for i, j in limit_edges:
+            d = math.dist(vps[i], vps[j])
+            allowed[i] = min(allowed[i], 0.5 * self.step_fraction * self.pair_margin(d))
+        new_vp, new_vel = [], []
+        vmax = self.max_speed
+        for k in range(n):
+            uk = u[k]
+            norm = math.sqrt(sum(c * c for c in uk))
+            if norm > vmax:
+                uk = [c * (vmax / norm) for c in uk]
+            st = [c * dt for c in uk]
+            sn = math.sqrt(sum(c * c for c in st))
+            if sn > allowed[k]:
+                st = [c * (allowed[k] / sn) for c in st]
+            new_vp.append(tuple(vps[k][i] + st[i] for i in range(dim)))
+            new_vel.append(tuple(c / dt for c in st))
+        return new_vp, new_vel
 
     def pair_margin(self, d: float) -> float:
         """Margin of one pair at distance ``d`` to the limit it could cross (see Notes)."""

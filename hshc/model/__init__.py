@@ -18,6 +18,7 @@ from .models import (
     HybridAutomatonModel,
     Model,
     PoliciesModel,
+    Request,
     SpecificationModel,
     SystemModel,
 )
@@ -41,6 +42,7 @@ __all__ = [
     "AutomatonModel",
     "HybridAutomatonModel",
     "Flow",
+    "Request",
     "SpecificationModel",
     "PoliciesModel",
     "SystemModel",

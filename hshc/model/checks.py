@@ -115,6 +115,7 @@ class CompiledHybrid:
         self.guards: dict[tuple[str, str], Expression] = {}
         self.resets: dict[tuple[str, str], dict[str, Expression]] = {}
         self.flow_params: dict[str, dict[str, float | bool | Expression]] = {}
+        self.requests: list[tuple[str, Expression | None, frozenset[str] | None, int]] = []
 
 
 def _check_name_spaces(doc: HybridAutomatonFile, pos: Positions, out: Collector) -> None:
@@ -213,6 +214,39 @@ def _check_guards_resets(doc: HybridAutomatonFile, names: Mapping[str, Type], po
             into.resets[key] = resets
 
 
+def _check_events_runtime(doc: HybridAutomatonFile, pos: Positions, out: Collector) -> None:
+    """Only controllable events carry a control input; clocks are not measured."""
+    for i, e in enumerate(doc.events):
+        if e.control is not None and not e.controllable:
+            out.add(pos.key(("events", i, "control")), f"event {e.name!r} is uncontrollable: "
+                    "only controllable events are control inputs (Sec. 4.2)")
+
+
+def _check_generator(doc: HybridAutomatonFile, names: Mapping[str, Type], pos: Positions,
+                     out: Collector, into: CompiledHybrid) -> None:
+    """Generator rules name controllable events and existing modes of this model."""
+    events = {e.name: e for e in doc.events}
+    modes = [s.name for s in doc.states]
+    for i, r in enumerate(doc.generator):
+        ev = events.get(r.event)
+        if ev is None:
+            out.add(pos.value(("generator", i, "event")), f"generator requests unknown event "
+                    f"{r.event!r}{did_you_mean(r.event, list(events))}")
+        elif not ev.controllable:
+            out.add(pos.value(("generator", i, "event")), f"generator requests {r.event!r}, "
+                    "which is uncontrollable: the plant produces it, nobody requests it")
+        for j, m in enumerate(r.modes or ()):
+            if m not in modes:
+                out.add(pos.value(("generator", i, "in", j)), f"unknown mode {m!r}"
+                        f"{did_you_mean(m, modes)}")
+        when = None
+        if r.when is not True:
+            when = _expression(_text(r.when), ("generator", i, "when"), "generator condition",
+                               names, "bool", pos, out)
+        into.requests.append((r.event, when, None if r.modes is None else frozenset(r.modes),
+                              r.priority))
+
+
 def check_hybrid(doc: HybridAutomatonFile, pos: Positions, out: Collector) -> CompiledHybrid:
     """All checks of a hybrid automaton file; returns its compiled expressions.
 
@@ -237,6 +271,8 @@ def check_hybrid(doc: HybridAutomatonFile, pos: Positions, out: Collector) -> Co
     _check_invariants(doc, names, pos, out, compiled)
     _check_flows(doc, names, pos, out, compiled)
     _check_guards_resets(doc, names, pos, out, compiled)
+    _check_events_runtime(doc, pos, out)
+    _check_generator(doc, names, pos, out, compiled)
     return compiled
 
 

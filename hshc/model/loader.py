@@ -21,6 +21,7 @@ from .models import (
     HybridAutomatonModel,
     Model,
     PoliciesModel,
+    Request,
     SpecificationModel,
     SystemModel,
 )
@@ -66,7 +67,8 @@ def _kind(doc: YamlDocument, out: Collector) -> str | None:
 def _hybrid(doc: YamlDocument, file: HybridAutomatonFile, out: Collector) -> HybridAutomatonModel:
     compiled = check_hybrid(file, doc.positions, out)
     flows = {
-        s.name: Flow(s.flow.controller, MappingProxyType(compiled.flow_params.get(s.name, {})))
+        s.name: Flow(s.flow.controller, MappingProxyType(compiled.flow_params.get(s.name, {})),
+                     tuple(s.flow.terms))
         for s in file.states if s.flow is not None
     }
     return HybridAutomatonModel(
@@ -76,6 +78,7 @@ def _hybrid(doc: YamlDocument, file: HybridAutomatonFile, out: Collector) -> Hyb
         guards=MappingProxyType(compiled.guards),
         resets=MappingProxyType({k: MappingProxyType(v) for k, v in compiled.resets.items()}),
         flows=MappingProxyType(flows),
+        requests=tuple(Request(*r) for r in compiled.requests),
     )
 
 

@@ -34,6 +34,7 @@ __all__ = [
     "AutomatonModel",
     "HybridAutomatonModel",
     "Flow",
+    "Request",
     "SpecificationModel",
     "PoliciesModel",
     "SystemModel",
@@ -115,10 +116,33 @@ class AutomatonModel(Model):
 
 @dataclass(frozen=True)
 class Flow:
-    """Continuous dynamics of one mode: controller name and parameters."""
+    """Continuous dynamics of one mode: controller name, entry control terms, parameters."""
 
     controller: str
     params: Mapping[str, float | bool | Expression]
+    terms: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class Request:
+    """One rule of a robot's event generator: ask for ``event`` while ``when`` holds.
+
+    Attributes
+    ----------
+    event : str
+        Local controllable event.
+    when : Expression or None
+        Condition over the robot's own variables, signals and parameters (None: always).
+    modes : frozenset of str or None
+        Modes the rule applies in (None: all).
+    priority : int
+        Lower first in the executive's choice.
+    """
+
+    event: str
+    when: Expression | None
+    modes: frozenset[str] | None
+    priority: int
 
 
 @dataclass(frozen=True, repr=False)
@@ -142,6 +166,7 @@ class HybridAutomatonModel(AutomatonModel):
     guards: Mapping[tuple[str, str], Expression] = field(default_factory=dict)
     resets: Mapping[tuple[str, str], Mapping[str, Expression]] = field(default_factory=dict)
     flows: Mapping[str, Flow] = field(default_factory=dict)
+    requests: tuple[Request, ...] = ()
 
     @property
     def variables(self) -> tuple[VariableDecl, ...]:

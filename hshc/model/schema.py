@@ -27,6 +27,8 @@ __all__ = [
     "SignalDecl",
     "FlowDecl",
     "HybridStateDecl",
+    "HybridEventDecl",
+    "RequestDecl",
     "HybridTransitionDecl",
     "HybridAutomatonFile",
     "SpecEventDecl",
@@ -53,6 +55,8 @@ TEMPLATE = r"^([A-Za-z0-9_]|\{i\}|\{instance\})+$"
 
 Ident = Annotated[str, StringConstraints(pattern=IDENT)]
 Text = Annotated[str, Field(description="Free text.")]
+#: A quantity the simulator provides: ``group.name`` or ``clock``.
+Source = Annotated[str, StringConstraints(pattern=r"^(clock|[a-z_]+\.[a-z_]+)$")]
 
 
 class _Strict(BaseModel):
@@ -110,7 +114,11 @@ class VariableDecl(_Strict):
 
     name: Ident = Field(description="Variable name (an identifier).")
     unit: str = Field("", description="Physical unit, e.g. 'm/s' (free text).")
-    initial: float = Field(0.0, description="Initial value.")
+    initial: float = Field(0.0, allow_inf_nan=False, description="Initial value.")
+    source: Source | None = Field(
+        None, description="What the simulator measures for it, e.g. 'body.z' or 'vp.vx'; "
+        "'clock' for a clock (d/dt = 1, set by resets). Without a source the simulator "
+        "does not provide the variable.")
     description: str = Field("", description="What the variable is.")
 
 
@@ -128,13 +136,21 @@ class SignalDecl(_Strict):
     name: Ident = Field(description="Signal name (an identifier).")
     type: Literal["real", "bool"] = Field("real", description="Value type: real or bool.")
     unit: str = Field("", description="Physical unit (free text).")
+    source: Source | None = Field(
+        None, description="Which quantity of the world or of the robot's sensors it is, "
+        "e.g. 'lidar.min_range', 'mission.loaded', 'network.connected'.")
     description: str = Field("", description="What the signal measures.")
 
 
 class FlowDecl(_Strict):
-    """The continuous dynamics of a mode: a named controller and its parameters."""
+    """The continuous dynamics of a mode: a named controller, the control terms it runs on
+    entering the mode, and its parameters."""
 
     controller: Ident = Field(description="Name of the continuous controller (hshc.control).")
+    terms: list[Ident] = Field(
+        default_factory=list,
+        description="Control terms active when the mode is entered (e.g. u_obstacle); an "
+        "executed event with 'control' replaces them.")
     params: dict[Ident, float | bool | str] = Field(
         default_factory=dict,
         description="Controller parameters: numbers, booleans or expression strings.")
@@ -146,6 +162,37 @@ class HybridStateDecl(StateDecl):
     flow: FlowDecl | None = Field(None, description="Continuous dynamics in this mode.")
     invariant: str | bool | None = Field(
         None, description="Boolean expression that holds while in this mode (or true/false).")
+
+
+class HybridEventDecl(EventDecl):
+    """An event of a hybrid plant, with what executing it does at run time."""
+
+    control: list[Ident] | None = Field(
+        None, description="Controllable events only: the control terms the robot runs "
+        "after this event (Sec. 4.2: controllable events are control inputs); replaces the "
+        "active terms. Omitted: the event leaves them (or the new mode's entry terms).")
+    effect: Literal["mission.receive", "mission.start", "mission.finish",
+                    "mission.clear"] | None = Field(
+        None, description="Step of the robot's mission life cycle this event performs "
+        "(offered -> received -> active -> finished -> cleared).")
+    priority: int = Field(
+        0, description="Uncontrollable events: when several guards of one robot hold on the "
+        "same tick, the lowest priority is served first (ties: file order).")
+
+
+class RequestDecl(_Strict):
+    """One rule of the robot's event generator (Sec. 5.3): ask for a controllable event."""
+
+    event: str = Field(description="A controllable event of this model.")
+    when: str | bool = Field(
+        True, description="Boolean expression over this robot's own variables, signals and "
+        "parameters; the event is requested while it holds.")
+    modes: list[str] | None = Field(
+        None, alias="in", description="Only in these modes (default: every mode).")
+    priority: int = Field(
+        0, description="Executive choice among requested and enabled events: lowest first "
+        "(ties: file order).")
+    description: str = Field("", description="Why the robot asks for it.")
 
 
 class HybridTransitionDecl(TransitionDecl):
@@ -168,10 +215,14 @@ class HybridAutomatonFile(_FileBase):
     )
     signals: list[SignalDecl] = Field(
         default_factory=list, description="Sensor values expressions may read.")
-    events: list[EventDecl] = Field(description="The alphabet with event attributes.")
+    events: list[HybridEventDecl] = Field(description="The alphabet with event attributes.")
     states: list[HybridStateDecl] = Field(description="The modes; one is initial.")
     transitions: list[HybridTransitionDecl] = Field(
         default_factory=list, description="The discrete jumps; deterministic.")
+    generator: list[RequestDecl] = Field(
+        default_factory=list,
+        description="The event generator: which controllable events the robot requests, "
+        "when, and with which priority. Whether it may is the supervisors' decision.")
 
     @field_validator("parameters", mode="before",
                      json_schema_input_type=dict[Ident, float | ParameterDecl])

@@ -1,28 +1,27 @@
-"""The hierarchical runtime of Sec. 4 without any physics: supervisors, hybrid plants,
-the CTS->DES event generator, the mission executive and the runtime monitor.
+"""The hierarchical runtime of Sec. 4 without any physics: hybrid plants under supervisors.
 
-* :class:`SupervisorBank` keeps the current state of every modular supervisor.  An event
-  is *enabled* when every supervisor whose alphabet contains it has a transition on it
-  from its current state (events outside a supervisor's alphabet are not its concern).
-* :class:`HybridRobot` is one robot's hybrid automaton at run time: current mode, clock
-  variables (``tau``), guards and resets from :class:`hshc.model.HybridAutomatonModel`.
-* CTS->DES: an uncontrollable event fires when the robot's mode has a transition on it
-  and its guard over the continuous state and sensor signals holds, *edge-triggered*:
-  the guard must have been false at an earlier evaluation in the same mode, or the
-  mode was just entered (otherwise a self-loop such as ``receive_mission`` would fire on
-  every tick while its guard stays true).
-* Executive: each tick, per robot, the mission logic proposes controllable events
-  (``wants``); the executive keeps those the plant can take (transition and guard) and
-  every supervisor enables, and fires the first one in :data:`PRIORITY`.
-* :class:`Monitor` re-checks every executed event on an independent product-state
-  tracker of plant || all supervisors and counts the events outside the supervised
-  language.
-* Invariants: every tick, before any event, the invariant of each robot's current mode
-  is evaluated on the state the mode has flowed to; :attr:`Runtime.invariants` counts
-  the samples where it is false (a check of the model against the physics, not an
-  enforcement: no event is forced by it).
+One :meth:`Runtime.step` per control tick does, for each robot in instance order
+(RUNTIME.md, "The loop"):
 
-At most one event per robot per tick (50 Hz); uncontrollable events first.
+1. clocks advance (``source: clock`` variables, ``d tau/dt = 1``);
+2. CTS->DES: at most one *uncontrollable* event of the plant -- a transition from the
+   current mode whose guard holds, edge-triggered (the guard was false at an earlier
+   evaluation in this mode, or the mode was just entered), lowest ``priority`` first.
+   Uncontrollable events are never requested and never refused;
+3. the robot's event generator requests controllable events from its own mode and
+   signals (:class:`hshc.sim.generator.EventGenerator`);
+4. the supervisors' current states give the enabled set;
+5. the executive picks at most one event among requested and enabled (guards re-evaluated
+   after step 2's event);
+6. every executed event advances the plant, the supervisors, the closed-loop monitor and
+   the specification monitor in one atomic step, performs its mission ``effect`` and,
+   for a control event, switches the robot's control terms;
+7. the invariant of the mode the robot is now in is evaluated on the sampled state (the
+   state at the instant of the jump belongs to the new mode): a violation is counted and
+   named (robot, mode, time), never enforced.
+
+The runtime knows modes, events, guards, resets, invariants, terms and effects only from
+the hybrid models; it holds no name of the paper's.
 """
 
 from __future__ import annotations
@@ -33,154 +32,11 @@ from dataclasses import dataclass, field
 from hshc.des import Automaton
 from hshc.model import HybridAutomatonModel
 
-__all__ = [
-    "PRIORITY",
-    "UNCONTROLLABLE_ORDER",
-    "SupervisorBank",
-    "Monitor",
-    "HybridRobot",
-    "Runtime",
-    "Firing",
-]
+from .generator import EventGenerator, PriorityExecutive
+from .signals import Mission
+from .supervision import Monitor, SpecMonitor, SupervisorBank
 
-#: Executive priority of controllable events (first = highest), local event names.
-#: Safety first (POL8), then the mission steps in the order the mission needs them, then
-#: the controller-(re)selection events, then the rest.
-PRIORITY: tuple[str, ...] = (
-    "keep_avoiding",
-    "land",
-    "clear_mission",
-    "arm",
-    "take_off",
-    "start_mission",
-    "keep_formation",
-    "keep_mission",
-    "keep_hovering",
-    "return_home",
-    "break_formation",
-    "disarm",
-)
-
-#: Order in which simultaneously true uncontrollable guards of one robot are served.
-UNCONTROLLABLE_ORDER: tuple[str, ...] = (
-    "detect_obstacle",
-    "detect_free",
-    "network_disconnected",
-    "network_connected",
-    "time_out",
-    "finish_mission",
-    "start_mission",
-    "receive_mission",
-)
-
-
-class SupervisorBank:
-    """Current states of the modular supervisors and the enabling rule.
-
-    Parameters
-    ----------
-    supervisors : sequence of Automaton
-        Over team event names.
-
-    Examples
-    --------
-    >>> S = Automaton.from_lists("S", ["a", "b"], ["x", "y"], [("a", "x", "b")],
-    ...                          "a", ["a"], controllable=["x", "y"])
-    >>> bank = SupervisorBank([S])
-    >>> bank.enabled("x"), bank.enabled("y"), bank.enabled("z")
-    (True, False, True)
-    """
-
-    def __init__(self, supervisors: Sequence[Automaton]):
-        self.automata = list(supervisors)
-        self.state = [a.initial for a in self.automata]
-        self.holders: dict[str, list[tuple[int, int]]] = {}
-        self._delta = [a.delta() for a in self.automata]
-        for k, a in enumerate(self.automata):
-            for j, e in enumerate(a.events):
-                self.holders.setdefault(e, []).append((k, j))
-
-    def enabled(self, event: str) -> bool:
-        """True when no supervisor that knows ``event`` blocks it in its current state."""
-        return all(self._delta[k][self.state[k], j] >= 0 for k, j in self.holders.get(event, ()))
-
-    def blockers(self, event: str) -> list[str]:
-        """Names of the supervisors disabling ``event`` now."""
-        return [self.automata[k].name for k, j in self.holders.get(event, ())
-                if self._delta[k][self.state[k], j] < 0]
-
-    def execute(self, event: str) -> None:
-        """Advance every supervisor that knows ``event`` (one that blocks it stays put)."""
-        for k, j in self.holders.get(event, ()):
-            nxt = self._delta[k][self.state[k], j]
-            if nxt >= 0:
-                self.state[k] = int(nxt)
-
-    def state_names(self) -> dict[str, str]:
-        """Supervisor name -> current state name."""
-        return {a.name: a.state_name(s) for a, s in zip(self.automata, self.state, strict=True)}
-
-
-@dataclass
-class Violation:
-    """An executed event outside the supervised language."""
-
-    time: float
-    event: str
-    rejected_by: list[str]
-
-
-class Monitor:
-    """Product-state tracker of plant components || supervisors; counts illegal events.
-
-    Parameters
-    ----------
-    components : sequence of Automaton
-        The plant components (one per robot).
-    supervisors : sequence of Automaton
-        The supervisors.
-
-    Examples
-    --------
-    >>> G = Automaton.from_lists("G", ["0", "1"], ["a", "b"], [("0", "a", "1"), ("1", "b", "0")],
-    ...                          "0", ["0"], controllable=["a"])
-    >>> S = Automaton.from_lists("S", ["s"], ["a", "b"], [("s", "b", "s")], "s", ["s"],
-    ...                          controllable=["a"])
-    >>> m = Monitor([G], [S])
-    >>> m.observe(0.0, "a"), m.violations
-    (False, 1)
-    """
-
-    def __init__(self, components: Sequence[Automaton], supervisors: Sequence[Automaton]):
-        self.automata = [*components, *supervisors]
-        self.state = [a.initial for a in self.automata]
-        self.index: dict[str, list[tuple[int, int]]] = {}
-        for k, a in enumerate(self.automata):
-            for j, e in enumerate(a.events):
-                self.index.setdefault(e, []).append((k, j))
-        self.log: list[Violation] = []
-        self.events = 0
-
-    @property
-    def violations(self) -> int:
-        """Number of executed events that were not in the supervised language."""
-        return len(self.log)
-
-    def observe(self, time: float, event: str) -> bool:
-        """Check and track one executed event; return whether it was legal."""
-        self.events += 1
-        holders = self.index.get(event, [])
-        bad = [self.automata[k].name for k, j in holders if self.automata[k].succ(
-            self.state[k], j) < 0]
-        if not holders:
-            bad = ["<no component has this event>"]
-        for k, j in holders:
-            nxt = self.automata[k].succ(self.state[k], j)
-            if nxt >= 0:
-                self.state[k] = nxt
-        if bad:
-            self.log.append(Violation(time, event, bad))
-        return not bad
+__all__ = ["HybridRobot", "Runtime", "Firing", "SupervisorBank", "Monitor", "SpecMonitor"]
 
 
 @dataclass
@@ -190,11 +46,11 @@ class HybridRobot:
     Parameters
     ----------
     name : str
-        Instance name (``uav``).
+        Instance name.
     component : Automaton
         Its plant component over team events.
     hybrid : HybridAutomatonModel
-        Guards, resets, flows (local event names).
+        Guards, resets, flows, invariants, events' control and effects, generator.
     event_map : mapping of str to str
         Local event -> team event.
     """
@@ -207,64 +63,145 @@ class HybridRobot:
     clocks: dict[str, float] = field(default_factory=dict)
     entered: bool = True
     armed: dict[str, bool] = field(default_factory=dict)
-    kept: bool = False
+    terms: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
+        hy = self.hybrid
         self.mode = self.component.initial
-        init = self.hybrid.initial_values()
-        self.clocks = {v.name: float(init.get(v.name, 0.0)) for v in self.hybrid.variables
-                       if v.unit == "s"}
+        self.mission = Mission()
+        init = hy.initial_values()
+        self.clocks = {v.name: float(init.get(v.name, 0.0)) for v in hy.variables
+                       if v.source == "clock"}
+        self.bindings = [(v.name, v.source) for v in hy.variables
+                         if v.source is not None and v.source != "clock"]
+        self.bindings += [(s.name, s.source) for s in hy.signals if s.source is not None]
         self.local = {team: local for local, team in self.event_map.items()}
         self._delta = self.component.delta()
         self._names = [self.component.state_name(i) for i in range(self.component.n_states)]
         self._eidx = {e: i for i, e in enumerate(self.component.events)}
+        decl = {e.name: e for e in hy.doc.events}
+        self.control = {n: (tuple(e.control) if e.control is not None else None)
+                        for n, e in decl.items()}
+        self.effect = {n: e.effect for n, e in decl.items()}
+        self.controllable = {n: e.controllable for n, e in decl.items()}
+        order = {n: (e.priority, k) for k, (n, e) in enumerate(decl.items())}
+        local_of_state = {}
+        for mode in range(self.component.n_states):
+            mn = self._names[mode]
+            outs = [n for n in decl if self.possible_from(mode, n) >= 0]
+            local_of_state[mn] = (
+                sorted((n for n in outs if not decl[n].controllable), key=order.__getitem__),
+                [n for n in outs if decl[n].controllable])
+        self._by_mode = local_of_state
+        self.generator = EventGenerator(hy)
+        flow = hy.flows.get(self.mode_name)
+        self.terms = flow.terms if flow is not None else ()
 
     @property
     def mode_name(self) -> str:
-        """Current mode (paper id, e.g. ``A3``)."""
+        """Current mode."""
         return self._names[self.mode]
 
+    @property
+    def controller(self) -> str | None:
+        """The current mode's controller (None: the mode declares no flow)."""
+        flow = self.hybrid.flows.get(self.mode_name)
+        return flow.controller if flow is not None else None
+
+    def uncontrollable_here(self) -> list[str]:
+        """Uncontrollable local events with a transition from the current mode, by priority."""
+        return self._by_mode[self.mode_name][0]
+
+    def controllable_here(self) -> list[str]:
+        """Controllable local events with a transition from the current mode (file order)."""
+        return self._by_mode[self.mode_name][1]
+
     def advance_clocks(self, dt: float) -> None:
-        """Let every clock variable run (``d tau / dt = 1``)."""
+        """Let every clock run."""
         for k in self.clocks:
             self.clocks[k] += dt
 
+    def possible_from(self, mode: int, local: str) -> int:
+        """Target mode of ``local`` from ``mode``, or -1."""
+        j = self._eidx.get(self.event_map.get(local, ""), -1)
+        return -1 if j < 0 else int(self._delta[mode, j])
+
     def possible(self, local: str) -> int:
         """Target mode index of ``local`` from the current mode, or -1."""
-        j = self._eidx.get(self.event_map.get(local, ""), -1)
-        return -1 if j < 0 else int(self._delta[self.mode, j])
+        return self.possible_from(self.mode, local)
+
+    def environment(self, quantities: Mapping[str, object]) -> dict[str, object]:
+        """Parameters, measured variables and signals (by their ``source``) and clocks."""
+        q = dict(quantities)
+        q.update(self.mission.flags())
+        q["control.active"] = bool(self.terms)
+        env: dict[str, object] = dict(self.hybrid.parameters)
+        for name, src in self.bindings:
+            if src in q:
+                env[name] = q[src]
+        env.update(self.clocks)
+        return env
 
     def guard(self, local: str, env: Mapping[str, object]) -> bool:
         """The guard of ``local`` from the current mode (True when it has none)."""
         g = self.hybrid.guards.get((self.mode_name, local))
         return True if g is None else bool(g.evaluate(env))  # type: ignore[arg-type]
 
+    def is_noop(self, local: str) -> bool:
+        """Executing ``local`` now would change nothing: a self-loop without reset whose
+        control terms are already active and whose mission effect does not act."""
+        if self.possible(local) != self.mode or (self.mode_name, local) in self.hybrid.resets:
+            return False
+        ctl = self.control.get(local)
+        if ctl is not None and set(ctl) != set(self.terms):
+            return False
+        return self.mission.after(self.effect.get(local)) == self.mission.state
+
     def fire(self, local: str, env: Mapping[str, object]) -> None:
-        """Take the transition on ``local``: resets of clock variables, new mode."""
+        """Take the transition on ``local``: resets, new mode, control terms, effect."""
         src = self.mode_name
         for var, expr in self.hybrid.resets.get((src, local), {}).items():
             if var in self.clocks:
                 self.clocks[var] = float(expr.evaluate(env))  # type: ignore[arg-type]
         new = self.possible(local)
+        ctl = self.control.get(local)
         if new != self.mode:
-            self.entered, self.kept = True, False
+            self.entered = True
             self.armed = {}
-        self.mode = new
+            self.mode = new
+            if ctl is None:
+                flow = self.hybrid.flows.get(self.mode_name)
+                ctl = flow.terms if flow is not None else ()
+        if ctl is not None:
+            self.terms = ctl
+        self.mission.apply(self.effect.get(local))
 
 
 @dataclass(frozen=True)
 class Firing:
-    """An executed event: robot, local and team event, mode after it, controllable."""
+    """An executed event: robot, local and team event, mode after it, controllable, the
+    supervisors whose alphabet holds it (they enabled it), the control terms after it."""
 
     robot: str
     event: str
     team_event: str
     mode: str
     controllable: bool
+    deciders: tuple[str, ...] = ()
+    terms: tuple[str, ...] = ()
+
+
+@dataclass
+class InvariantBreach:
+    """The first sample of an episode in which a mode's invariant is false."""
+
+    time: float
+    robot: str
+    mode: str
 
 
 class Runtime:
-    """Supervisors + hybrid robots + executive + monitor, stepped at the control rate.
+    """Hybrid robots + supervisors + generator/executive + monitors, at the control rate.
 
     Parameters
     ----------
@@ -272,36 +209,32 @@ class Runtime:
         In a fixed order (the system's instance order); that order is the tie-break
         between robots.
     supervisors : sequence of Automaton
-        Modular supervisors (or one centralized supervisor).
+        Modular supervisors, one centralized supervisor, or none (the plant alone).
+    specs : sequence of Automaton
+        The system's specifications, for :class:`SpecMonitor`.
+    executive : PriorityExecutive or RandomExecutive
+        Chooses among the candidate controllable events.
     """
 
-    def __init__(self, robots: Sequence[HybridRobot], supervisors: Sequence[Automaton]):
+    def __init__(self, robots: Sequence[HybridRobot], supervisors: Sequence[Automaton],
+                 specs: Sequence[Automaton] = (), executive=None):
         self.robots = list(robots)
         self.bank = SupervisorBank(supervisors)
         self.monitor = Monitor([r.component for r in self.robots], supervisors)
-        self.rank = {e: i for i, e in enumerate(PRIORITY)}
-        self.urank = {e: i for i, e in enumerate(UNCONTROLLABLE_ORDER)}
-        self._unc = {r.name: self._uncontrollables(r) for r in self.robots}
-        self._unc_mode: dict[tuple[str, int], list[str]] = {}
+        self.specs = SpecMonitor(specs)
+        self.executive = executive if executive is not None else PriorityExecutive()
         #: robot -> mode -> [samples checked, samples violated, first violation time]
         self.invariants: dict[str, dict[str, list]] = {r.name: {} for r in self.robots}
+        self.breaches: list[InvariantBreach] = []
+        self._breaching: dict[str, bool] = {r.name: False for r in self.robots}
+        #: events executed so far, and the count each robot saw at the end of its turn
+        #: (a robot's decision point: an event happened since its last turn)
+        self._events = 0
+        self._seen: dict[str, int] = {}
 
-    @staticmethod
-    def _uncontrollables(r: HybridRobot) -> list[str]:
-        unc = [loc for loc, team in r.event_map.items()
-               if team in r.component.uncontrollable_events]
-        order = {e: i for i, e in enumerate(UNCONTROLLABLE_ORDER)}
-        return sorted(unc, key=lambda e: (order.get(e, len(order)), e))
-
-    def environment(self, robot: HybridRobot, values: Mapping[str, object]) -> dict:
-        """Parameters, clocks and the measured ``values`` of one robot."""
-        env = robot.hybrid.environment(values)  # type: ignore[arg-type]
-        env.update(robot.clocks)
-        return env
-
-    def step(self, time: float, dt: float, values: Mapping[str, Mapping[str, object]],
-             wants: Mapping[str, Sequence[str]]) -> list[Firing]:
-        """One control tick: clocks, uncontrollable events, then the executive.
+    def step(self, time: float, dt: float, quantities: Mapping[str, Mapping[str, object]]
+             ) -> list[Firing]:
+        """One control tick (steps 1-7 of the module docstring) for every robot.
 
         Parameters
         ----------
@@ -309,46 +242,32 @@ class Runtime:
             Simulated time of the tick (s).
         dt : float
             Control period (s), for the clocks.
-        values : mapping
-            Robot -> variable and signal values for its guards.
-        wants : mapping
-            Robot -> controllable local events the mission logic would like now.
+        quantities : mapping
+            Robot -> source -> measured value (``body.x``, ``lidar.min_range``, ...).
         """
         out: list[Firing] = []
         for r in self.robots:
+            q = quantities[r.name]
             r.advance_clocks(dt)
-            env = self.environment(r, values[r.name])
-            self._check_invariant(time, r, env)
             before = r.mode
-            fired = self._uncontrollable(r, env)
-            if fired is None:
-                fired = self._controllable(r, env, wants.get(r.name, ()))
-            if fired is not None:
-                out.append(self._execute(time, r, fired, env))
+            env = r.environment(q)
+            local = self._uncontrollable(r, env)
+            if local is not None:
+                out.append(self._execute(time, r, local, env))
+                env = r.environment(q)
+            local = self._controllable(r, env)
+            if local is not None:
+                out.append(self._execute(time, r, local, env))
+                env = r.environment(q)
+            self._check_invariant(time, r, env)
+            self._seen[r.name] = self._events
             if r.mode == before:
                 r.entered = False
         return out
 
-    def _check_invariant(self, time: float, r: HybridRobot, env: Mapping[str, object]) -> None:
-        inv = r.hybrid.invariants.get(r.mode_name)
-        if inv is None:
-            return
-        rec = self.invariants[r.name].get(r.mode_name)
-        if rec is None:
-            rec = self.invariants[r.name][r.mode_name] = [0, 0, None]
-        rec[0] += 1
-        if not inv.evaluate(env):  # type: ignore[arg-type]
-            rec[1] += 1
-            if rec[2] is None:
-                rec[2] = round(time, 6)
-
     def _uncontrollable(self, r: HybridRobot, env: Mapping[str, object]) -> str | None:
         chosen = None
-        key = (r.name, r.mode)
-        cands = self._unc_mode.get(key)
-        if cands is None:
-            cands = self._unc_mode[key] = [x for x in self._unc[r.name] if r.possible(x) >= 0]
-        for loc in cands:
+        for loc in r.uncontrollable_here():
             g = r.guard(loc, env)
             if not g:
                 r.armed[loc] = True
@@ -356,35 +275,58 @@ class Runtime:
                 chosen = loc
         return chosen
 
-    def _controllable(self, r: HybridRobot, env: Mapping[str, object],
-                      wants: Sequence[str]) -> str | None:
-        cands = []
-        for loc in wants:
-            team = r.event_map.get(loc)
-            if team is None or team not in r.component.controllable_events:
-                continue
-            if r.possible(loc) < 0 or not self.bank.enabled(team) or not r.guard(loc, env):
-                continue
-            cands.append(loc)
-        if not cands:
-            return None
-        return min(cands, key=lambda e: (self.rank.get(e, len(self.rank)), e))
+    def _controllable(self, r: HybridRobot, env: Mapping[str, object]) -> str | None:
+        ex, bank, emap = self.executive, self.bank, r.event_map
+        asked = [loc for loc in r.generator.requests(r.mode_name, env)
+                 if r.possible(loc) >= 0 and not r.is_noop(loc)
+                 and bank.enabled(emap[loc]) and r.guard(loc, env)]
+        if not ex.explores_for(r.name):
+            return ex.choose(asked)
+        decision = self._events != self._seen.get(r.name, -1)
+        every = [loc for loc in r.controllable_here()
+                 if bank.enabled(emap[loc]) and r.guard(loc, env)]
+        return ex.choose(asked, every, decision)
+
+    def _check_invariant(self, time: float, r: HybridRobot, env: Mapping[str, object]) -> None:
+        inv = r.hybrid.invariants.get(r.mode_name)
+        if inv is None:
+            self._breaching[r.name] = False
+            return
+        rec = self.invariants[r.name].get(r.mode_name)
+        if rec is None:
+            rec = self.invariants[r.name][r.mode_name] = [0, 0, None]
+        rec[0] += 1
+        ok = bool(inv.evaluate(env))  # type: ignore[arg-type]
+        if not ok:
+            rec[1] += 1
+            if rec[2] is None:
+                rec[2] = round(time, 6)
+            if not self._breaching[r.name]:
+                self.breaches.append(InvariantBreach(round(time, 6), r.name, r.mode_name))
+        self._breaching[r.name] = not ok
 
     def _execute(self, time: float, r: HybridRobot, loc: str, env: Mapping[str, object]
                  ) -> Firing:
         team = r.event_map[loc]
+        self._events += 1
         self.monitor.observe(time, team)
+        self.specs.observe(time, r.name, team)
         self.bank.execute(team)
         was = r.mode
         r.fire(loc, env)
         if r.mode == was:
             r.armed[loc] = False
-        if loc.startswith("keep_"):
-            r.kept = True
-        return Firing(r.name, loc, team, r.mode_name, team in r.component.controllable_events)
+        return Firing(r.name, loc, team, r.mode_name, r.controllable[loc],
+                      tuple(self.bank.deciders(team)), r.terms)
 
     def inject(self, time: float, robot: str, local: str) -> Firing:
         """Execute ``local`` on ``robot`` bypassing the executive (tests, fault injection)."""
         r = next(x for x in self.robots if x.name == robot)
-        env = self.environment(r, {})
-        return self._execute(time, r, local, env)
+        return self._execute(time, r, local, r.environment({}))
+
+    def complete(self) -> bool:
+        """Every robot finished its mission and the closed loop rests in a marked state
+        (every robot's mode and every supervisor's state marked)."""
+        return (all(r.mission.finished_once for r in self.robots)
+                and all(bool(r.component.marked[r.mode]) for r in self.robots)
+                and self.bank.marked())

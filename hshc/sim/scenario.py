@@ -19,11 +19,14 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from hshc.control.registry import CONTROLLERS
 from hshc.model import ModelError, System, load_system
-from hshc.model.errors import Collector, Diagnostic
+from hshc.model.errors import Collector, Diagnostic, did_you_mean
 from hshc.model.loader import display_path
 from hshc.model.validation import validate_document
 from hshc.model.yamlio import read_yaml
+
+from .signals import SOURCES
 
 __all__ = ["ScenarioFile", "Scenario", "load_scenario", "scenario_schema"]
 
@@ -60,6 +63,8 @@ class CubeDecl(_Strict):
 
     center: XY = Field(description="Centre (x, y), m.")
     size: Pos = Field(0.6, description="Edge length, m.")
+    height: Pos | None = Field(None, description="Height, m (default: the edge length); a "
+                               "tall one is a mast or silo the UAV meets in flight.")
     yaw_deg: Num = Field(0.0, description="Rotation about the vertical, degrees.")
 
 
@@ -272,17 +277,15 @@ def _check_team(f: ScenarioFile, system: System, pos: Any, out: Collector) -> No
     if missing:
         out.add(pos.key(("ugvs",)), f"no start pose for instance(s) {', '.join(missing)} of "
                 f"the system")
-    need = {
-        f.uav.instance: {"motors_off", "armed_idle", "hover", "track_vp", "avoid_obstacle"},
-    }
-    ugv_ctl = {"hold", "track_vp", "avoid_obstacle", "formation"}
-    for inst, hy in system.hybrid.items():
-        known = need.get(inst, ugv_ctl)
-        for state, flow in hy.flows.items():
-            if flow.controller not in known:
-                out.add(pos.value(("system",)), f"{inst} mode {state} uses controller "
-                        f"{flow.controller!r}, which the simulator does not provide "
-                        f"(known: {', '.join(sorted(known))})")
+    bodies = {f.uav.instance: "quadrotor", **{n: "unicycle" for n in ugvs}}
+    checked: set[Path] = set()
+    for inst, body in bodies.items():
+        hy = system.hybrid.get(inst)
+        if hy is not None and hy.path not in checked:
+            checked.add(hy.path)
+            model_out = Collector(display_path(hy.path))
+            check_model_for_body(hy, body, model_out)
+            out.diagnostics.extend(model_out.diagnostics)
     for n in ugvs:
         uh = system.hybrid.get(n)
         if uh is not None and f.comm.formation_range < float(uh.parameters.get("d_max", 0.0)):
@@ -294,6 +297,95 @@ def _check_team(f: ScenarioFile, system: System, pos: Any, out: Collector) -> No
         if inst not in system.hybrid:
             out.add(pos.value(("system",)), f"instance {inst!r} has no hybrid automaton "
                     "(kind: hybrid_automaton); the simulator needs its flows and guards")
+
+
+def _check_flows(hy: Any, ctl_of: dict[str, str], body: str, out: Collector) -> None:
+    """Controllers exist for the body, terms are theirs, parameters complete and constant."""
+    pos = hy.positions
+    seen: dict[str, dict[str, float]] = {}
+    consts = dict(hy.parameters)
+    for i, st in enumerate(hy.doc.states):
+        if st.flow is None:
+            out.add(pos.key(("states", i)), f"mode {st.name!r} has no flow: the simulator "
+                    "needs its controller")
+            continue
+        c = CONTROLLERS.get(st.flow.controller)
+        if c is None or c.body != body:
+            known = sorted(k for k, v in CONTROLLERS.items() if v.body == body)
+            out.add(pos.value(("states", i, "flow", "controller")), f"mode {st.name!r}: "
+                    f"controller {st.flow.controller!r} does not drive a {body} body "
+                    f"(known: {', '.join(known)})")
+            continue
+        for j, term in enumerate(st.flow.terms):
+            if term not in c.terms:
+                out.add(pos.value(("states", i, "flow", "terms", j)), f"mode {st.name!r}: "
+                        f"controller {st.flow.controller!r} has no term {term!r} "
+                        f"(its terms: {', '.join(sorted(c.terms)) or 'none'})")
+        vals: dict[str, float] = {}
+        for k in c.params:
+            v = hy.flows[st.name].params.get(k)
+            if v is None:
+                out.add(pos.key(("states", i, "flow")), f"mode {st.name!r}: controller "
+                        f"{st.flow.controller!r} needs parameter {k!r}")
+                continue
+            if hasattr(v, "names") and not set(v.names) <= set(consts):
+                out.add(pos.value(("states", i, "flow", "params", k)), f"flow parameter {k!r} "
+                        "must be constant (read only parameters)")
+                continue
+            vals[k] = float(v.evaluate(consts) if hasattr(v, "evaluate") else v)
+        prev = seen.setdefault(st.flow.controller, vals)
+        if prev != vals:
+            out.add(pos.value(("states", i, "flow", "params")), f"mode {st.name!r}: "
+                    f"parameters of controller {st.flow.controller!r} differ from another "
+                    "mode's (one controller per body has one set of parameters)")
+
+
+def _check_controls(hy: Any, ctl_of: dict[str, str], out: Collector) -> None:
+    """Each control event's terms are terms of the controller of every mode it leads to."""
+    pos = hy.positions
+    idx = {e.name: i for i, e in enumerate(hy.doc.events)}
+    for t in hy.doc.transitions:
+        ev = hy.doc.events[idx[t.event]] if t.event in idx else None
+        c = CONTROLLERS.get(ctl_of.get(t.target, ""))
+        if ev is None or ev.control is None or c is None:
+            continue
+        for j, term in enumerate(ev.control):
+            if term not in c.terms:
+                out.add(pos.value(("events", idx[t.event], "control", j)), f"event {t.event!r} "
+                        f"leads to mode {t.target!r}, whose controller {ctl_of[t.target]!r} "
+                        f"has no term {term!r}")
+
+
+def _check_sources(hy: Any, body: str, out: Collector) -> None:
+    """Sources are the body's, and every name an expression reads is measured."""
+    pos = hy.positions
+    have = SOURCES[body]
+    measured = set(hy.parameters)
+    for key, items in (("variables", hy.doc.variables), ("signals", hy.doc.signals)):
+        for i, d in enumerate(items):
+            if d.source is None:
+                continue
+            measured.add(d.name)
+            if d.source not in have:
+                out.add(pos.value((key, i, "source")), f"{d.name}: source {d.source!r} is "
+                        f"not measured on a {body} body{did_you_mean(d.source, have)}")
+    read: set[str] = set()
+    for ex in (*hy.invariants.values(), *hy.guards.values(),
+               *(r.when for r in hy.requests if r.when is not None),
+               *(e for rs in hy.resets.values() for e in rs.values())):
+        read |= set(ex.names)
+    for name in sorted(read - measured):
+        out.add((1, 1), f"{name!r} is read by an expression but has no 'source': the "
+                "simulator does not know what to measure for it")
+
+
+def check_model_for_body(hy: Any, body: str, out: Collector) -> None:
+    """Check a hybrid model against what the simulator provides for a ``body`` kind:
+    controllers and terms (:mod:`hshc.control.registry`), parameters, measured sources."""
+    ctl_of = {st.name: st.flow.controller for st in hy.doc.states if st.flow is not None}
+    _check_flows(hy, ctl_of, body, out)
+    _check_controls(hy, ctl_of, out)
+    _check_sources(hy, body, out)
 
 
 def load_scenario(path: str | Path, parameters: dict[str, Any] | None = None) -> Scenario:

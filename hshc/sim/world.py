@@ -42,6 +42,11 @@ class Obstacles:
     canopy_radius: float
     cubes: np.ndarray
     cube_sizes: np.ndarray
+    cube_heights: np.ndarray | None = None
+
+    def heights(self) -> np.ndarray:
+        """Height of each cube (its edge length unless the scenario gave one)."""
+        return self.cube_sizes if self.cube_heights is None else self.cube_heights
 
     def ground_discs(self) -> tuple[np.ndarray, np.ndarray]:
         """Centres (K, 2) and radii (K,) of the ground-level obstacles (trunks, cubes)."""
@@ -72,7 +77,8 @@ def orchard_obstacles(scn) -> Obstacles:
     cubes = np.array([[c.center[0], c.center[1], math.radians(c.yaw_deg)] for c in w.cubes],
                      float).reshape(-1, 3)
     sizes = np.array([c.size for c in w.cubes], float)
-    return Obstacles(trunks_a, tr, th, canopies, cr, cubes, sizes)
+    heights = np.array([c.height if c.height is not None else c.size for c in w.cubes], float)
+    return Obstacles(trunks_a, tr, th, canopies, cr, cubes, sizes, heights)
 
 
 class World:
@@ -119,13 +125,13 @@ class World:
                            radii=[o.trunk_radius] * n, lengths=[o.trunk_height] * n)
             self._compound(p.GEOM_SPHERE, o.canopies.tolist(), [0.15, 0.55, 0.15, 1],
                            radii=[o.canopy_radius] * n)
-        for (x, y, yaw), s in zip(o.cubes, o.cube_sizes, strict=True):
-            h = 0.5 * float(s)
-            col = p.createCollisionShape(p.GEOM_BOX, halfExtents=[h, h, h], physicsClientId=c)
-            vis = p.createVisualShape(p.GEOM_BOX, halfExtents=[h, h, h],
+        for (x, y, yaw), s, z in zip(o.cubes, o.cube_sizes, o.heights(), strict=True):
+            h, hz = 0.5 * float(s), 0.5 * float(z)
+            col = p.createCollisionShape(p.GEOM_BOX, halfExtents=[h, h, hz], physicsClientId=c)
+            vis = p.createVisualShape(p.GEOM_BOX, halfExtents=[h, h, hz],
                                       rgbaColor=[0.8, 0.6, 0.1, 1], physicsClientId=c)
             q = (0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2))
-            self.static_ids.append(p.createMultiBody(0, col, vis, [x, y, h], q,
+            self.static_ids.append(p.createMultiBody(0, col, vis, [x, y, hz], q,
                                                      physicsClientId=c))
 
     def _compound(self, geom: int, positions: list, color: list, **kw) -> None:

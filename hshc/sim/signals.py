@@ -1,0 +1,82 @@
+"""What the simulator measures for a model's variables and signals, and the mission life cycle.
+
+A hybrid model names, for every variable and signal, the quantity it is (``source``):
+``body.*`` and ``vp.*`` from the physics and the VP law, ``lidar.min_range`` from the
+sensors, ``network.connected`` from the radio, ``mission.*`` from the robot's mission life
+cycle, ``control.active`` from the active control terms, and ``clock`` for a clock.
+:data:`SOURCES` is the vocabulary per body kind; the scenario loader rejects a source the
+body does not provide.
+
+The life cycle of one robot's mission (:class:`Mission`) is advanced only by executed
+events whose model declares an ``effect``::
+
+    offered --receive--> received --start--> active --finish--> finished --clear--> cleared
+
+Examples
+--------
+>>> m = Mission()
+>>> m.offer(); m.state, m.flags()["mission.uploaded"]
+('offered', True)
+>>> m.apply("mission.receive"), m.apply("mission.receive"), m.state
+(True, False, 'received')
+"""
+
+from __future__ import annotations
+
+__all__ = ["SOURCES", "Mission", "MISSION_STEPS"]
+
+_COMMON = ("body.x", "body.y", "body.vx", "body.vy", "body.yaw", "body.speed",
+           "body.yaw_rate", "vp.x", "vp.y", "vp.vx", "vp.vy", "lidar.min_range",
+           "mission.uploaded", "mission.loaded", "mission.active", "mission.finished",
+           "mission.goal_distance", "network.connected", "control.active", "clock")
+
+#: Sources each body kind provides.
+SOURCES: dict[str, frozenset[str]] = {
+    "quadrotor": frozenset((*_COMMON, "body.z", "body.vz", "vp.z", "vp.vz")),
+    "unicycle": frozenset(_COMMON),
+}
+
+#: effect -> (states it acts from, state it leads to)
+MISSION_STEPS: dict[str, tuple[frozenset[str], str]] = {
+    "mission.receive": (frozenset({"offered"}), "received"),
+    "mission.start": (frozenset({"received"}), "active"),
+    "mission.finish": (frozenset({"active"}), "finished"),
+    "mission.clear": (frozenset({"received", "active", "finished"}), "cleared"),
+}
+
+
+class Mission:
+    """One robot's mission life cycle (see the module docstring)."""
+
+    __slots__ = ("state", "finished_once")
+
+    def __init__(self) -> None:
+        self.state = "none"
+        self.finished_once = False
+
+    def offer(self) -> None:
+        """The ground station sends a mission (from ``none`` or ``cleared``)."""
+        if self.state in ("none", "cleared"):
+            self.state = "offered"
+
+    def after(self, effect: str | None) -> str:
+        """The state ``effect`` would lead to (unchanged where it does not act)."""
+        if effect is None:
+            return self.state
+        sources, target = MISSION_STEPS[effect]
+        return target if self.state in sources else self.state
+
+    def apply(self, effect: str | None) -> bool:
+        """Perform ``effect``; True when the state changed."""
+        new = self.after(effect)
+        changed = new != self.state
+        self.state = new
+        if new == "finished":
+            self.finished_once = True
+        return changed
+
+    def flags(self) -> dict[str, bool]:
+        """The boolean ``mission.*`` sources."""
+        s = self.state
+        return {"mission.uploaded": s == "offered", "mission.loaded": s == "received",
+                "mission.active": s == "active", "mission.finished": s == "finished"}
