@@ -34,6 +34,9 @@ __all__ = [
     "PlotWorkers",
 ]
 
+#: The control term whose samples the formation band is drawn for (hshc.control.registry).
+FORMATION_TERM = "u_formation"
+
 TELEMETRY_COLUMNS = ("time", "robot", "x", "y", "z", "vx", "vy", "vz", "vp_x", "vp_y", "vp_z",
                      "mode")
 
@@ -192,10 +195,14 @@ def plot_relative_distance(res: RunResult):
         t, pa, ma = series[a]
         _, pb, mb = series[b]
         d = np.linalg.norm(pa[:, :2] - pb[:, :2], axis=1)
-        both = np.array([x == "B4" and y == "B4" for x, y in zip(ma, mb, strict=True)])
-        ax.plot(t, d, color="0.6", lw=0.8)
+        fa, fb = res.terms.get(a, []), res.terms.get(b, [])
+        both = np.array([FORMATION_TERM in x and FORMATION_TERM in y
+                         for x, y in zip(fa, fb, strict=True)], bool)
+        if len(both) != len(d):
+            both = np.zeros(len(d), bool)
+        ax.plot(t, d, color="0.6", lw=0.8, label=f"|{a}-{b}| (not both running u^f)")
         ax.plot(t, np.where(both, d, np.nan), color=_color(res, b), lw=1.5,
-                label=f"|{a}-{b}| (both in B4)")
+                label=f"|{a}-{b}| (both running the formation term u^f)")
     ax.set_ylim(0, 3)
     ax.set_xlabel("time (s)")
     ax.set_ylabel("distance (m)")

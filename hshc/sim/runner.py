@@ -67,6 +67,8 @@ class RunResult:
     frames: list[np.ndarray] = field(default_factory=list)
     map_occupied: np.ndarray | None = None
     firings: list = field(default_factory=list)
+    #: robot -> the active control terms at every control tick
+    terms: dict[str, list[tuple[str, ...]]] = field(default_factory=dict)
 
 
 def synthesize_supervisors(scn: Scenario) -> list[Automaton]:
@@ -225,6 +227,7 @@ class _Run:
     trace: list = field(default_factory=list)
     telemetry: list = field(default_factory=list)
     firings: list = field(default_factory=list)
+    terms: dict = field(default_factory=dict)
     mode_time: dict = field(default_factory=dict)
     events_per: dict = field(default_factory=dict)
     stats: _Stats = field(default_factory=_Stats)
@@ -253,6 +256,7 @@ def _loop(scn, world, rt: Runtime, obstacles, rng, gif, max_time, progress, inje
     names = [uav_name, *ugv_names]
     run.mode_time = {n: {} for n in names}
     run.events_per = {n: {} for n in names}
+    run.terms = {n: [] for n in names}
     static = list(world.static_ids)
     limit = min(f.mission.max_time, max_time if max_time is not None else math.inf)
     n_ticks = int(round(limit / dt))
@@ -293,7 +297,8 @@ def _loop(scn, world, rt: Runtime, obstacles, rng, gif, max_time, progress, inje
         obstacles=obstacles, bounds=tuple(f.world.bounds), planned_path=team.planned,
         survey=uav.survey, initial_modes=initial,
         mode_order={n: list(by_name[n].component.state_names or ()) for n in names},
-        frames=run.frames, map_occupied=run.grid.occupied.copy(), firings=run.firings)
+        frames=run.frames, map_occupied=run.grid.occupied.copy(), firings=run.firings,
+        terms=run.terms)
 
 
 def _sense(scan: bool, uav: Quadrotor3D, team: UnicycleTeam, lidar: Lidar2D, fan, rng,
@@ -367,6 +372,7 @@ def _record(t, dt, uav, team, uav_r, ugv_rs, run: _Run, world, static, tick, eve
     for r in (uav_r, *ugv_rs):
         mt = run.mode_time[r.name]
         mt[r.mode_name] = mt.get(r.mode_name, 0.0) + dt
+        run.terms[r.name].append(r.terms)
     rows = run.telemetry
     rows.append((t, uav.name, *uav.pos, *uav.vel, *uav.vp, uav_r.mode_name))
     for k, n in enumerate(team.names):
