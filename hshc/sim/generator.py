@@ -19,9 +19,11 @@ robot per tick:
   take now (guard true) and the supervisors enable, requested or not, and "no event": a
   stress test in which only the supervisors stand between the robots and a violation of a
   specification.  On any other tick the same draw happens with probability ``tick_rate``
-  (1/100: about once in two seconds at 50 Hz).  Elsewhere the generator's choice stands, so runs get deep into the
-  mission (a random choice on every tick would undo every step at once: an armed UAV
-  disarms or clears its mission long before it could climb to its mission height).
+  (1/100: about once in two seconds at 50 Hz).  Elsewhere the generator's choice stands,
+  so runs get deep into the mission (a random choice on every tick would undo every step
+  at once: an armed UAV disarms or clears its mission long before it could climb to its
+  mission height).  ``robots`` limits the draws to some robots (the others keep their
+  generator's choice).
 """
 
 from __future__ import annotations
