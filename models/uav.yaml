@@ -66,7 +66,7 @@ parameters:
   T_arm: {value: 10.0, unit: s, description: "auto-disarm when armed this long without taking off"}
   T_mission: {value: 300.0, unit: s, description: "mission time limit in Flying"}
   T_avoid: {value: 30.0, unit: s, description: "an avoidance manoeuvre is abandoned after this long"}
-  T_land: {value: 8.0, unit: s, description: "settling bound: after land the UAV is on the ground within this time (measured: 4.4 s from 3 m)"}
+  T_land: {value: 8.0, unit: s, description: "settling bound: after land the UAV is on the ground within this time (case 1: 3.7 s from 3 m to touch-down)"}
   T_settle: {value: 10.0, unit: s, description: "settling bound: after a commanded move into Hovering the velocity is close to zero within this time (climb to h_hover, stop at the relay point, flight home)"}
 signals:
   - {name: obstacle_distance, unit: m, source: lidar.min_range, description: "distance ||d_i - d^o_j|| from the VP to the nearest obstacle (lidar)"}

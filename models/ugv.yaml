@@ -52,7 +52,7 @@ parameters:
   ell: {value: 0.15, unit: m, description: "look-ahead of the unicycle tracker (the VP is held this far ahead)"}
   k_psi: {value: 1.5, unit: 1/s, description: "gain of the unicycle tracker"}
   goal_tol: {value: 0.3, unit: m, description: "mission finished within this distance of the target"}
-  T_stop: {value: 3.0, unit: s, description: "settling bound: a UGV entering Stationary has stopped within this time (measured: 1.1 s from 0.4 m/s)"}
+  T_stop: {value: 3.0, unit: s, description: "settling bound: a UGV entering Stationary has stopped within this time (case 1: 0.45 s from 0.40 m/s)"}
 signals:
   - {name: obstacle_distance, unit: m, source: lidar.min_range, description: "distance ||d_i - d^o_j|| to the nearest obstacle (lidar)"}
   - {name: network_connected, type: bool, source: network.connected, description: "connectivity graph C connected to the team (N_i not empty)"}

@@ -657,7 +657,8 @@ def test_validate_checks_scenario_files(tmp_path, monkeypatch):
     monkeypatch.chdir(REPO)
     r = run("validate", "scenarios")
     assert r.exit_code == 0, r.output
-    assert r.stdout.splitlines() == [f"scenarios/case{i}.yaml: ok" for i in range(1, 5)]
+    assert r.stdout.splitlines() == [f"scenarios/case{i}.yaml: ok" for i in range(1, 5)] + [
+        "scenarios/mast.yaml: ok"]
     bad = tmp_path / "bad.yaml"
     bad.write_text("kind: scenario\nname: x\nsystem: 3\n", encoding="utf-8")
     r = run("validate", bad)

@@ -38,6 +38,10 @@ from .supervision import Monitor, SpecMonitor, SupervisorBank
 
 __all__ = ["HybridRobot", "Runtime", "Firing", "SupervisorBank", "Monitor", "SpecMonitor"]
 
+#: Sources a robot's own runtime state provides (not measured by the world).
+_OWN = frozenset({"mission.uploaded", "mission.loaded", "mission.active", "mission.finished",
+                  "control.active"})
+
 
 @dataclass
 class HybridRobot:
@@ -72,9 +76,13 @@ class HybridRobot:
         init = hy.initial_values()
         self.clocks = {v.name: float(init.get(v.name, 0.0)) for v in hy.variables
                        if v.source == "clock"}
-        self.bindings = [(v.name, v.source) for v in hy.variables
-                         if v.source is not None and v.source != "clock"]
-        self.bindings += [(s.name, s.source) for s in hy.signals if s.source is not None]
+        bound = [(v.name, v.source) for v in hy.variables
+                 if v.source is not None and v.source != "clock"]
+        bound += [(s.name, s.source) for s in hy.signals if s.source is not None]
+        #: names read from the measured quantities, and from this robot's own state
+        self.bindings = [(n, src) for n, src in bound if src not in _OWN]
+        self.own = [(n, src) for n, src in bound if src in _OWN]
+        self._params = dict(hy.parameters)
         self.local = {team: local for local, team in self.event_map.items()}
         self._delta = self.component.delta()
         self._names = [self.component.state_name(i) for i in range(self.component.n_states)]
@@ -132,15 +140,22 @@ class HybridRobot:
 
     def environment(self, quantities: Mapping[str, object]) -> dict[str, object]:
         """Parameters, measured variables and signals (by their ``source``) and clocks."""
-        q = dict(quantities)
-        q.update(self.mission.flags())
-        q["control.active"] = bool(self.terms)
-        env: dict[str, object] = dict(self.hybrid.parameters)
+        env: dict[str, object] = self._params.copy()
         for name, src in self.bindings:
-            if src in q:
-                env[name] = q[src]
-        env.update(self.clocks)
+            if src in quantities:
+                env[name] = quantities[src]
+        self.refresh(env)
         return env
+
+    def refresh(self, env: dict[str, object]) -> None:
+        """Update the names of ``env`` that this robot's own state gives (mission life
+        cycle, active terms, clocks): after an event, the rest is unchanged."""
+        if self.own:
+            flags = self.mission.flags()
+            flags["control.active"] = bool(self.terms)
+            for name, src in self.own:
+                env[name] = flags[src]
+        env.update(self.clocks)
 
     def guard(self, local: str, env: Mapping[str, object]) -> bool:
         """The guard of ``local`` from the current mode (True when it has none)."""
@@ -254,11 +269,11 @@ class Runtime:
             local = self._uncontrollable(r, env)
             if local is not None:
                 out.append(self._execute(time, r, local, env))
-                env = r.environment(q)
+                r.refresh(env)
             local = self._controllable(r, env)
             if local is not None:
                 out.append(self._execute(time, r, local, env))
-                env = r.environment(q)
+                r.refresh(env)
             self._check_invariant(time, r, env)
             self._seen[r.name] = self._events
             if r.mode == before:
