@@ -374,9 +374,13 @@ def _check_sources(hy: Any, body: str, out: Collector) -> None:
                *(r.when for r in hy.requests if r.when is not None),
                *(e for rs in hy.resets.values() for e in rs.values())):
         read |= set(ex.names)
+    where = {d.name: (key, i) for key, items in (("variables", hy.doc.variables),
+                                                 ("signals", hy.doc.signals))
+             for i, d in enumerate(items)}
     for name in sorted(read - measured):
-        out.add((1, 1), f"{name!r} is read by an expression but has no 'source': the "
-                "simulator does not know what to measure for it")
+        at = pos.key(where[name]) if name in where else (1, 1)
+        out.add(at, f"{name!r} is read by a guard, invariant, reset or generator rule but "
+                "has no 'source': the simulator does not know what to measure for it")
 
 
 def check_model_for_body(hy: Any, body: str, out: Collector) -> None:

@@ -1,0 +1,82 @@
+"""What the simulator needs from a hybrid model is checked with located errors: the
+generator's rules, control inputs, controllers and terms of the registry, sources."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+from hshc.model import ModelError, load_model
+from hshc.sim.scenario import load_scenario
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _bad_model(tmp_path: Path, old: str, new: str) -> Path:
+    p = tmp_path / "uav.yaml"
+    src = (ROOT / "models" / "uav.yaml").read_text()
+    assert old in src
+    p.write_text(src.replace(old, new, 1))
+    return p
+
+
+def _messages(exc: ModelError) -> list[str]:
+    return [str(d) for d in exc.diagnostics]
+
+
+@pytest.mark.parametrize(("old", "new", "message"), [
+    ("{event: land, in: [A3]", "{event: lnad, in: [A3]",
+     "generator requests unknown event 'lnad' (did you mean 'land'?)"),
+    ("{event: land, in: [A3]", "{event: detect_free, in: [A3]",
+     "generator requests 'detect_free', which is uncontrollable"),
+    ("{event: land, in: [A3]", "{event: land, in: [A9]", "unknown mode 'A9'"),
+    ('when: "mission_finished", priority: 1', 'when: "mision_finished", priority: 1',
+     "unknown name 'mision_finished' (did you mean 'mission_finished'?)"),
+    ('label: "α24", priority: 0,', 'label: "α24", priority: 0, control: [u_obstacle],',
+     "event 'detect_obstacle' is uncontrollable: only controllable events are control inputs"),
+])
+def test_generator_and_control_errors_are_located(tmp_path, old, new, message):
+    with pytest.raises(ModelError) as e:
+        load_model(_bad_model(tmp_path, old, new))
+    msgs = _messages(e.value)
+    assert any(message in m for m in msgs), msgs
+    assert all(m.startswith(str(tmp_path / "uav.yaml") + ":") for m in msgs)
+
+
+def _scenario_with(tmp_path: Path, old: str, new: str) -> Path:
+    for d in ("models", "specs", "scenarios"):
+        shutil.copytree(ROOT / d, tmp_path / d)
+    p = tmp_path / "models" / "uav.yaml"
+    src = p.read_text()
+    assert old in src
+    p.write_text(src.replace(old, new, 1))
+    return tmp_path / "scenarios" / "case1.yaml"
+
+
+@pytest.mark.parametrize(("old", "new", "message"), [
+    ("flow: {controller: motors_off}", "flow: {controller: park}",
+     "mode 'A1': controller 'park' does not drive a quadrotor body (known: motors_off, "
+     "quadrotor)"),
+    ("control: [u_station], description: \"Take off",
+     "control: [u_formation], description: \"Take off",
+     "event 'take_off' leads to mode 'A3', whose controller 'quadrotor' has no term "
+     "'u_formation'"),
+    ("source: body.z,", "source: body.height,",
+     "h: source 'body.height' is not measured on a quadrotor body"),
+    ("source: lidar.min_range,", "",
+     "'obstacle_distance' is read by a guard, invariant, reset or generator rule but has "
+     "no 'source'"),
+    ('tracking_gain: "k_u", obstacle_range: "D_o"',
+     'tracking_gain: "k_u + h", obstacle_range: "D_o"',
+     "flow parameter 'tracking_gain' must be constant"),
+])
+def test_what_the_simulator_cannot_run_is_a_located_error(tmp_path, old, new, message):
+    with pytest.raises(ModelError) as e:
+        load_scenario(_scenario_with(tmp_path, old, new))
+    msgs = _messages(e.value)
+    assert any(message in m for m in msgs), msgs
+    assert any(m.startswith(str(tmp_path / "models" / "uav.yaml") + ":") and
+               not m.startswith(str(tmp_path / "models" / "uav.yaml") + ":1:1:")
+               for m in msgs if message in m), msgs
