@@ -51,6 +51,7 @@ def _user_errors() -> Iterator[None]:
     """Turn every input problem into a clear message and exit code 2."""
     from hshc.des import DESError
     from hshc.export import DotRenderError
+    from hshc.fsio import OutputError
     from hshc.model import ModelError
     from hshc.review.sources import ReviewInputError
     from hshc.sim.errors import SimDependencyError, SimError
@@ -60,7 +61,7 @@ def _user_errors() -> Iterator[None]:
     try:
         yield
     except (ModelError, DESError, InputError, DotRenderError, SynthesisError,
-            ReviewInputError, SimError, SimDependencyError, _Fail) as e:
+            ReviewInputError, SimError, SimDependencyError, OutputError, _Fail) as e:
         _err(str(e))
         raise typer.Exit(EXIT_INPUT) from None
     except MemoryError as e:
@@ -85,23 +86,16 @@ def _check_writable(path: Path, *, folder: bool) -> None:
             break
 
 
-def _render_atomic(text: str, fmt: str, out: Path) -> None:
-    """Render DOT ``text`` with Graphviz into ``out`` via a temporary file."""
-    import os
+def _render_bytes(text: str, fmt: str) -> bytes:
+    """Render DOT ``text`` with Graphviz to ``fmt`` bytes (in a private temp folder)."""
     import tempfile
 
     from hshc.export import render
 
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.name}.", suffix=f".{fmt}")
-    os.close(fd)
-    try:
-        render(text, fmt, tmp)
-        from hshc.synthesis.io import publish
-
-        publish(Path(tmp), out)
-    finally:
-        Path(tmp).unlink(missing_ok=True)
+    with tempfile.TemporaryDirectory(prefix="hshc-render-") as d:
+        target = Path(d) / f"diagram.{fmt}"
+        render(text, fmt, target)
+        return target.read_bytes()
 
 
 def _version(value: bool) -> None:
@@ -225,13 +219,14 @@ def synth(
         update, stop = _progress()
         try:
             if system is not None:
-                files, doc = _synth_system(system, mode, _parse_params(param or []), limit,
-                                           update)
+                files, doc, inputs = _synth_system(system, mode, _parse_params(param or []),
+                                                   limit, update)
             else:
                 files, doc = _synth_quick(plant or [], spec or [], limit, update)
+                inputs = [*(plant or []), *(spec or [])]
         finally:
             stop()
-        from hshc.synthesis import write_files
+        from hshc.fsio import OutputGroup, publish_set
         from hshc.synthesis.report import dumps
 
         if svg:
@@ -242,10 +237,12 @@ def synth(
                      "(install it, e.g. apt-get install graphviz)")
             else:
                 files.update(_svgs(files))
-        written = write_files(out, files)
+        groups = [OutputGroup(out, files, command="synth")]
         if json_path is not None:
-            write_files(json_path.parent, {json_path.name: dumps(doc)})
-    typer.echo(f"wrote {len(written)} files to {out}")
+            groups.append(OutputGroup(json_path.parent, {json_path.name: dumps(doc)},
+                                      manifest=False))
+        publish_set(groups, inputs)
+    typer.echo(f"wrote {len(files)} files to {out}")
 
 
 def _svgs(files: dict[str, str]) -> dict[str, str]:
@@ -265,7 +262,7 @@ def _svgs(files: dict[str, str]) -> dict[str, str]:
 
 
 def _synth_system(path: Path, mode: str | None, params: dict[str, str], limit: int,
-                  update: Callable[[str], None]) -> tuple[dict[str, str], Any]:
+                  update: Callable[[str], None]) -> tuple[dict[str, str], Any, list[Path]]:
     from hshc.model import load_system
     from hshc.model.loader import display_path
     from hshc.synthesis import SpecInput, modular, monolithic, output_files, synthesis_json
@@ -279,7 +276,7 @@ def _synth_system(path: Path, mode: str | None, params: dict[str, str], limit: i
     source = display_path(path)
     if params:
         source += "  (" + ", ".join(f"{k}={v}" for k, v in sorted(params.items())) + ")"
-    return output_files(res, source), synthesis_json(res)
+    return output_files(res, source), synthesis_json(res), list(sysm.sources)
 
 
 def _synth_quick(plants: list[Path], specs: list[Path], limit: int,
@@ -365,10 +362,8 @@ def diagram(
             disabled = {k: set(v) for k, v in condat(G, A).items()}
         text = to_dot(A, disabled=disabled)
         _check_writable(out, folder=False)
-        if fmt == "dot":
-            write_files(out.parent, {out.name: text})
-        else:
-            _render_atomic(text, fmt, out)
+        data: str | bytes = text if fmt == "dot" else _render_bytes(text, fmt)
+        write_files(out.parent, {out.name: data}, inputs=[file, *(plant or [])])
     typer.echo(f"wrote {out}")
 
 
@@ -468,7 +463,11 @@ def simulate(
                                      max_time=max_time, progress=update)
             finally:
                 stop()
-            written = write_outputs(res, out, plots=not no_plots, workers=workers)
+            inputs = [scenario, *scn.system.sources]
+            if supervisors is not None and supervisors.is_dir():
+                inputs += sorted(supervisors.iterdir())
+            written = write_outputs(res, out, plots=not no_plots, workers=workers,
+                                    inputs=inputs)
         finally:
             if workers is not None:
                 workers.close()

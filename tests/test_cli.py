@@ -211,7 +211,7 @@ SUPERVISOR_FILES = ["S_Buffer.ads", "S_Buffer.dot", "S_Buffer.gen", "S_Buffer.ya
 
 def test_synth_factory_writes_every_file(factory_out):
     assert sorted(p.name for p in factory_out.iterdir()) == sorted(
-        ["report.txt", "synthesis.json", *SUPERVISOR_FILES])
+        [".hshc-manifest.json", "report.txt", "synthesis.json", *SUPERVISOR_FILES])
 
 
 def test_synth_json_has_exactly_the_agreed_keys(factory_out):
@@ -309,7 +309,7 @@ def test_synth_monolithic(tmp_path, monkeypatch):
     out = tmp_path / "mono"
     r = run("synth", FACTORY, "--mode", "monolithic", "--out", out)
     assert r.exit_code == 0, r.output
-    assert sorted(p.name for p in out.iterdir()) == [
+    assert sorted(p.name for p in out.iterdir()) == [".hshc-manifest.json",
         "SUPER.ads", "SUPER.dot", "SUPER.gen", "SUPER.yaml", "report.txt", "synthesis.json"]
     doc = json.loads((out / "synthesis.json").read_text(encoding="utf-8"))
     assert list(doc) == ["components", "specs", "nonconflicting",
@@ -473,7 +473,7 @@ def test_quick_form(tmp_path, quick_inputs):
          "controllable": True, "nonblocking": True},
     ]
     assert (S.n_states, S.n_transitions) == (6, 8)
-    assert sorted(p.name for p in out.iterdir()) == [
+    assert sorted(p.name for p in out.iterdir()) == [".hshc-manifest.json",
         "SUPER.ads", "SUPER.dot", "SUPER.gen", "SUPER.yaml", "report.txt", "synthesis.json"]
     assert (out / "synthesis.json").read_text(encoding="utf-8") == js.read_text(encoding="utf-8")
 

@@ -21,13 +21,13 @@ from __future__ import annotations
 import bisect
 import os
 import re
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from hshc.des.automaton import Automaton, DESError
+from hshc.fsio import write_atomic
 
 __all__ = ["GenFormatError", "read_gen", "write_gen", "save_gen"]
 
@@ -639,11 +639,4 @@ def save_gen(A: Automaton, path: str | os.PathLike[str]) -> None:
 
 
 def _atomic_write(path: Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent or ".", prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    write_atomic(path, text)

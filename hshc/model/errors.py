@@ -12,7 +12,10 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-__all__ = ["Diagnostic", "ModelError", "Collector", "did_you_mean"]
+__all__ = ["Diagnostic", "ModelError", "Collector", "did_you_mean", "excerpt"]
+
+#: Most characters of user text quoted in a message.
+EXCERPT_LENGTH = 40
 
 
 @dataclass(frozen=True, order=True)
@@ -99,3 +102,24 @@ def did_you_mean(word: str, choices: Iterable[str]) -> str:
     """
     best = difflib.get_close_matches(str(word), [str(c) for c in choices], n=1, cutoff=0.6)
     return f" (did you mean {best[0]!r}?)" if best else ""
+
+
+def excerpt(value: object, limit: int = EXCERPT_LENGTH) -> str:
+    """``value`` quoted for a message: escaped (``repr``), at most ``limit`` characters.
+
+    Messages quote the user's own text only through this, so a message never carries
+    more than a short, printable piece of a file.
+
+    Examples
+    --------
+    >>> excerpt("takeoff")
+    "'takeoff'"
+    >>> excerpt("root:x:0:0:root:/root:/bin/bash\\ndaemon:x:1:1:daemon:/usr/sbin", 20)
+    "'root:x:0:0:root:/roo...'"
+    >>> excerpt("a\\x1b[31mb")
+    "'a\\\\x1b[31mb'"
+    """
+    text = value if isinstance(value, str) else str(value)
+    if len(text) > limit:
+        return repr(text[:limit])[:-1] + "...'"
+    return repr(text)

@@ -14,7 +14,7 @@ from types import MappingProxyType
 from hshc.des import Automaton
 
 from .checks import check_automaton, check_hybrid, check_policies
-from .errors import Collector, Diagnostic, ModelError, did_you_mean
+from .errors import Collector, Diagnostic, ModelError, did_you_mean, excerpt
 from .models import (
     AutomatonModel,
     Flow,
@@ -46,7 +46,7 @@ def display_path(path: str | Path) -> str:
 def _kind(doc: YamlDocument, out: Collector) -> str | None:
     data = doc.data
     if not isinstance(data, dict):
-        what = "a list" if isinstance(data, list) else f"{type(data).__name__} {data!r}"
+        what = "a list" if isinstance(data, list) else f"{type(data).__name__} {excerpt(data)}"
         out.add(doc.positions.value(()), f"the file must be a mapping with a 'kind' key, "
                 f"got {what}")
         return None
@@ -57,7 +57,7 @@ def _kind(doc: YamlDocument, out: Collector) -> str | None:
     kind = data["kind"]
     if not isinstance(kind, str) or kind not in FILE_MODELS:
         hint = did_you_mean(kind, FILE_MODELS) if isinstance(kind, str) else ""
-        out.add(doc.positions.value(("kind",)), f"unknown kind {kind!r}{hint} "
+        out.add(doc.positions.value(("kind",)), f"unknown kind {excerpt(kind)}{hint} "
                 f"(expected one of {kinds})")
         return None
     return kind

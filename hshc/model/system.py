@@ -10,6 +10,7 @@ the files is collected and reported in one :class:`~hshc.model.errors.ModelError
 
 from __future__ import annotations
 
+import os
 import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -18,7 +19,7 @@ from typing import Any
 
 from hshc.des import Automaton, AutomatonError
 
-from .errors import Collector, Diagnostic, ModelError, did_you_mean
+from .errors import Collector, Diagnostic, ModelError, did_you_mean, excerpt
 from .models import (
     AutomatonModel,
     HybridAutomatonModel,
@@ -90,6 +91,8 @@ class System:
         Team-wide synchronised events.
     path : Path
         The system file.
+    sources : tuple of Path
+        Every file the system was read from (the system file first).
     """
 
     name: str
@@ -104,6 +107,7 @@ class System:
     models: dict[str, AutomatonModel] = field(default_factory=dict)
     shared_events: tuple[str, ...] = ()
     path: Path = Path()
+    sources: tuple[Path, ...] = ()
 
     @property
     def instances(self) -> list[str]:
@@ -128,10 +132,11 @@ class _Instance:
 class _Builder:
     """State of one system expansion; every problem goes to a per-file collector."""
 
-    def __init__(self, model: SystemModel):
+    def __init__(self, model: SystemModel, root: Path | None = None):
         from .loader import display_path
 
         self.model = model
+        self.root = project_root(model.path) if root is None else Path(root)
         self.doc: SystemFile = model.doc
         self.pos: Positions = model.positions
         self.base = model.path.parent
@@ -161,7 +166,12 @@ class _Builder:
         key = self.display(self.base / rel)
         path = Path(key)
         if key not in self.cache:
-            if not path.is_file():
+            if not inside(path, self.root):
+                self.out.add(self.pos.value(where), f"reference {excerpt(rel)} leaves the "
+                             f"project folder {self.display(self.root)}; referenced files "
+                             "must be inside it")
+                self.cache[key] = None
+            elif not path.is_file():
                 self.out.add(self.pos.value(where), f"file not found: {key}")
                 self.cache[key] = None
             else:
@@ -497,6 +507,7 @@ class _Builder:
             event_map=self.event_map,
             models={i.name: i.model for i in self.instances if i.model is not None},
             shared_events=tuple(self.shared), path=self.model.path,
+            sources=(self.model.path, *(Path(k) for k in self.cache)),
         )
 
     def check_spec_names(self, specs: list[Spec]) -> None:
@@ -530,12 +541,41 @@ def _coerce(v: Any) -> Scalar | None:
     return None
 
 
-def build_system(model: SystemModel, parameters: Mapping[str, Any] | None = None) -> System:
+#: Files or folders that mark the top folder of a project.
+PROJECT_MARKERS = (".git", "pyproject.toml", ".hshc-project")
+
+
+def project_root(system_file: str | Path) -> Path:
+    """The project a system file belongs to: the nearest folder above it (or its own)
+    holding ``.git``, ``pyproject.toml`` or ``.hshc-project``; else the file's folder.
+
+    Examples
+    --------
+    >>> root = Path(__file__).resolve().parents[2]
+    >>> project_root(root / "models/factory/factory.yaml") == root
+    True
+    """
+    folder = Path(os.path.abspath(system_file)).parent
+    for d in (folder, *folder.parents):
+        if any((d / m).exists() for m in PROJECT_MARKERS):
+            return d
+    return folder
+
+
+def inside(path: str | Path, root: str | Path) -> bool:
+    """Whether ``path``, symbolic links resolved, lies inside the folder ``root``."""
+    p, r = os.path.realpath(path), os.path.realpath(root)
+    return p == r or p.startswith(r.rstrip(os.sep) + os.sep)
+
+
+def build_system(model: SystemModel, parameters: Mapping[str, Any] | None = None,
+                 root: Path | None = None) -> System:
     """Expand a loaded system file; see :func:`load_system`."""
-    return _Builder(model).build(parameters)
+    return _Builder(model, root).build(parameters)
 
 
-def load_system(path: str | Path, parameters: Mapping[str, Any] | None = None) -> System:
+def load_system(path: str | Path, parameters: Mapping[str, Any] | None = None,
+                root: str | Path | None = None) -> System:
     """Load a team: its plant instances, bound specifications and policies.
 
     Parameters
@@ -545,6 +585,9 @@ def load_system(path: str | Path, parameters: Mapping[str, Any] | None = None) -
     parameters : mapping, optional
         Overrides of the system's ``parameters`` (e.g. ``{"n_ugv": 3}``); values may be
         numbers, booleans or their text (``"3"``) as given on a command line.
+    root : str or Path, optional
+        The project folder every referenced file must be inside (symbolic links
+        resolved); :func:`project_root` of ``path`` by default.
 
     Returns
     -------
@@ -573,4 +616,4 @@ def load_system(path: str | Path, parameters: Mapping[str, Any] | None = None) -
         out.add((1, 1), f"a {model.kind!r} file is not a system; expected kind: system")
     out.raise_if_any()
     assert isinstance(model, SystemModel)
-    return build_system(model, parameters)
+    return build_system(model, parameters, None if root is None else Path(root))

@@ -16,7 +16,7 @@ from typing import Any, TypeVar, Union
 
 from pydantic import BaseModel, ValidationError
 
-from .errors import Collector, did_you_mean
+from .errors import Collector, did_you_mean, excerpt
 from .schema import EVENT, IDENT, TEMPLATE
 from .yamlio import YamlDocument
 
@@ -165,12 +165,12 @@ def _report(group: list[dict[str, Any]], doc: YamlDocument, model: type[BaseMode
     if kind == "extra_forbidden":
         key = str(path[-1])
         allowed = _keys_at(model, path[:-1])
-        out.add(pos.key(path), f"unknown key {key!r}{did_you_mean(key, allowed)}")
+        out.add(pos.key(path), f"unknown key {excerpt(key)}{did_you_mean(key, allowed)}")
     elif kind == "missing" and len(rest) == 1:
         where = "" if not path else f"{label(path)}: "
         out.add(pos.value(path), f"{where}missing required key {rest[0]!r}")
     elif rest and rest[-1] == "[key]":
-        out.add(pos.key(path), f"{label(path[:-1])}: key {str(path[-1])!r} is not "
+        out.add(pos.key(path), f"{label(path[:-1])}: key {excerpt(str(path[-1]))} is not "
                 f"{_expected(err)}")
     else:
         wants = _one_of(list(dict.fromkeys(_expected(e) for e in group)))

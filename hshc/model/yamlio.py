@@ -26,7 +26,7 @@ from ruamel.yaml import YAML
 from ruamel.yaml.error import MarkedYAMLError, YAMLError
 from ruamel.yaml.nodes import Node
 
-from .errors import Collector
+from .errors import Collector, excerpt
 
 __all__ = ["Positions", "YamlDocument", "read_yaml", "MAX_NODES"]
 
@@ -169,7 +169,7 @@ def _expanded_size(root: Node, out: Collector) -> bool:
         total = visit(root)
     except _BadTag as e:
         tag = str(e.node.tag).replace(_CORE, "!!")
-        out.add(_mark(e.node), f"YAML tag {tag!r} is not allowed; "
+        out.add(_mark(e.node), f"YAML tag {excerpt(tag)} is not allowed; "
                 "model files use plain YAML (maps, lists, strings, numbers, booleans)")
         return False
     except _Recursive as e:
@@ -253,7 +253,7 @@ def _build(node: Node, path: Path_, pos: Positions, out: Collector) -> Any:
         if key is None:
             continue
         if key in result:
-            out.add(_mark(kn), f"duplicate key {key!r}")
+            out.add(_mark(kn), f"duplicate key {excerpt(key)}")
             continue
         pos.keys[(*path, key)] = _mark(kn)
         result[key] = _build(vn, (*path, key), pos, out)

@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from hshc.model import Diagnostic, ModelError, System, load_system
+from hshc.model.system import inside
 
 __all__ = [
     "DEFAULT_SYSTEM",
@@ -135,6 +136,9 @@ def open_tree(ref: str, repo: str | Path = ".") -> Iterator[Tree]:
     ...     t.file is None and t.root.name == "models"
     True
     """
+    if not ref.strip():
+        raise ReviewInputError("an empty revision or path was given (is a variable such as "
+                               "$BASE unset?); name a git revision, file or folder")
     p = Path(ref)
     if p.exists():
         yield Tree(ref, p if p.is_dir() else p.parent, p if p.is_file() else None)
@@ -145,9 +149,24 @@ def open_tree(ref: str, repo: str | Path = ".") -> Iterator[Tree]:
         raise ReviewInputError(f"git archive {ref}: {arch.stderr.decode().strip()}")
     with tempfile.TemporaryDirectory(prefix="hshc-review-") as tmp:
         root = Path(tmp).resolve()
-        with tarfile.open(fileobj=io.BytesIO(arch.stdout)) as tar:
-            tar.extractall(root, filter="data")
+        _extract(arch.stdout, root, ref)
         yield Tree(ref, root, None, sha, top)
+
+
+def _extract(archive: bytes, root: Path, ref: str) -> None:
+    """Unpack ``git archive`` output into ``root``; links out of the tree are refused."""
+    with tarfile.open(fileobj=io.BytesIO(archive)) as tar:
+        try:
+            tar.extractall(root, filter="data")
+        except tarfile.FilterError as e:
+            member = getattr(e, "tarinfo", None)
+            name = member.name if member is not None else "?"
+            raise ReviewInputError(
+                f"{ref}:{name}: a link that points outside the tree "
+                f"({type(e).__name__}); refusing to review a tree that reads files outside "
+                "itself") from None
+        except (tarfile.TarError, OSError) as e:
+            raise ReviewInputError(f"git archive {ref}: cannot unpack the tree ({e})") from None
 
 
 def _system_files(root: Path) -> list[Path]:
@@ -191,6 +210,8 @@ def system_file(tree: Tree, path: str | None) -> Path:
     """
     if path is not None:
         p = tree.root / path
+        if not inside(p, tree.root):
+            raise ReviewInputError(f"{tree.label}: {path!r} is outside the tree under review")
         if not p.is_file():
             raise ReviewInputError(f"{tree.display(p)}: no such file")
         return p
@@ -218,8 +239,9 @@ def load_side(tree: Tree, file: Path, parameters: Mapping[str, Any] | None) -> S
     ModelError
         With every problem; inside a revision, files are named ``REV:path``.
     """
+    root = tree.root if tree.file is None else None
     try:
-        return load_system(file, parameters or None)
+        return load_system(file, parameters or None, root=root)
     except ModelError as e:
         if tree.revision is None:
             raise

@@ -15,7 +15,7 @@ import io
 import json
 import multiprocessing
 import os
-import tempfile
+from collections.abc import Iterable
 from pathlib import Path
 
 import numpy as np
@@ -357,10 +357,12 @@ def _plot_helper(conn) -> None:
 
 
 def write_outputs(res: RunResult, out: str | Path, plots: bool = True,
-                  workers: PlotWorkers | None = None) -> list[Path]:
-    """Build every output in memory, then write each file atomically into ``out``.
+                  workers: PlotWorkers | None = None, inputs: Iterable[Path] = ()) -> list[Path]:
+    """Build every output in memory, then publish the whole set into ``out`` at once.
 
-    With ``workers`` the plots are drawn by those helper processes (same bytes).
+    With ``workers`` the plots are drawn by those helper processes (same bytes).  No
+    output may replace one of ``inputs``; files an earlier run wrote into ``out`` and
+    this one does not are removed (see :func:`hshc.fsio.publish_set`).
     Returns the paths written, in order.
     """
     pending = workers.submit(res, list(PLOTS)) if plots and workers is not None else None
@@ -377,19 +379,6 @@ def write_outputs(res: RunResult, out: str | Path, plots: bool = True,
                 files[name] = _png(fn(res))
     if res.frames:
         files["animation.gif"] = _gif(res.frames)
-    folder = Path(out)
-    folder.mkdir(parents=True, exist_ok=True)
-    written = []
-    for name, data in files.items():
-        fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{name}.", suffix=".tmp")
-        try:
-            with os.fdopen(fd, "wb") as fh:
-                fh.write(data)
-            os.chmod(tmp, 0o644)
-            os.replace(tmp, folder / name)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
-        written.append(folder / name)
-    return written
+    from hshc.fsio import OutputGroup, publish_set
+
+    return publish_set([OutputGroup(Path(out), files, command="simulate")], inputs)

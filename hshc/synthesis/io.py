@@ -2,17 +2,16 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 
 import numpy as np
 
 from hshc.des import Automaton
 from hshc.export import read_ads, read_gen, read_pitct_des
+from hshc.fsio import OutputGroup, publish_set
 
-__all__ = ["load_automaton_file", "write_files", "publish", "adopt_attributes", "InputError"]
+__all__ = ["load_automaton_file", "write_files", "adopt_attributes", "InputError"]
 
 
 class InputError(ValueError):
@@ -63,40 +62,14 @@ def adopt_attributes(spec: Automaton, plants: list[Automaton]) -> Automaton:
     return spec.replace(controllable=np.array(ctrl, bool), observable=np.array(obs, bool))
 
 
-def write_files(folder: str | Path, files: Mapping[str, str]) -> list[Path]:
-    """Write ``{relative name: text}`` into ``folder``, each file atomically.
+def write_files(folder: str | Path, files: Mapping[str, str | bytes], *,
+                inputs: Iterable[Path] = (), manifest: bool = False) -> list[Path]:
+    """Write ``{file name: text}`` into ``folder``, all files or none.
 
-    Every text is complete before anything is written; each file goes to a temporary
-    file in its target folder and is moved into place with :func:`os.replace`, so an
-    interrupted run never leaves a half-written file.
+    A thin form of :func:`hshc.fsio.publish_set` for one folder: every file is staged
+    first and the set is published at once; no file may replace one of ``inputs``.
+    With ``manifest`` the files an earlier hshc run wrote there and this one does not
+    are removed.
     """
-    root = Path(folder)
-    written = []
-    for rel in sorted(files):
-        target = root / rel
-        target.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
-                f.write(files[rel])
-            publish(Path(tmp), target)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
-        written.append(target)
-    return written
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
-def publish(tmp: Path, target: Path) -> None:
-    """Give ``tmp`` the permissions a new file gets under the umask, then move it to
-    ``target`` atomically (``mkstemp`` creates files with mode 0600)."""
-    os.chmod(tmp, 0o666 & ~_umask())
-    os.replace(tmp, target)
-
+    return publish_set([OutputGroup(Path(folder), files, manifest=manifest)], inputs)
 

@@ -1,0 +1,293 @@
+"""Issue 11: hostile or careless input never costs a file, leaks a secret or shows a traceback.
+
+One section per class of the issue: outputs that would destroy inputs (2), references
+outside the project (3), the all-or-nothing output set (6), review of odd trees and
+empty revisions (5).  Every command runs in-process through typer's ``CliRunner``;
+:func:`run` fails on any escaped exception.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from hshc import fsio
+from hshc.cli import app
+
+REPO = Path(__file__).resolve().parents[1]
+runner = CliRunner()
+
+
+def run(*args: object):
+    """Invoke ``hshc args``; fail if an exception (a traceback for the user) escaped."""
+    r = runner.invoke(app, [str(a) for a in args])
+    if r.exception is not None and not isinstance(r.exception, SystemExit):
+        raise AssertionError(f"hshc {' '.join(map(str, args))} raised "
+                             f"{type(r.exception).__name__}: {r.exception}\n{r.output}")
+    assert "Traceback" not in r.output
+    return r
+
+
+def digest(folder: Path) -> dict[str, str]:
+    """``{relative path: sha256}`` of every file below ``folder``."""
+    return {p.relative_to(folder).as_posix(): hashlib.sha256(p.read_bytes()).hexdigest()
+            for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+@pytest.fixture
+def project(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """A copy of the factory models and specs, the current folder, marked as a project."""
+    root = tmp_path / "proj"
+    for sub in ("models/factory", "specs/factory"):
+        shutil.copytree(REPO / sub, root / sub)
+    (root / "pyproject.toml").write_text("", encoding="utf-8")
+    monkeypatch.chdir(root)
+    return root
+
+
+FACTORY = "models/factory/factory.yaml"
+
+
+# ------------------------------------------------------------------ class 2
+@pytest.mark.parametrize("json_target", [
+    FACTORY,                      # the system file itself (the issue's example)
+    "specs/factory/buffer.yaml",  # a specification it references
+    "models/factory/m2.yaml",     # a plant model it references
+    "o/report.txt",               # another output of the same run
+])
+def test_synth_refuses_json_onto_an_input_or_output(project, json_target):
+    before = digest(project)
+    r = run("synth", FACTORY, "--out", "o", "--json", json_target)
+    assert r.exit_code == 2, r.output
+    assert json_target in r.output
+    assert "input of this run" in r.output or "written twice" in r.output
+    assert digest(project) == before  # nothing written, nothing replaced
+
+
+def test_synth_refuses_an_out_folder_holding_an_input(project):
+    # an output named like an input in the same folder: S_Buffer.yaml as a "spec"
+    shutil.copy(project / "specs/factory/buffer.yaml", project / "specs/factory/S_Buffer.yaml")
+    text = (project / FACTORY).read_text(encoding="utf-8").replace(
+        "specs/factory/buffer.yaml", "specs/factory/S_Buffer.yaml")
+    (project / FACTORY).write_text(text, encoding="utf-8")
+    before = digest(project)
+    r = run("synth", FACTORY, "--out", "specs/factory")
+    assert r.exit_code == 2, r.output
+    assert "specs/factory/S_Buffer.yaml: is an input of this run" in r.output
+    assert digest(project) == before
+
+
+def test_synth_quick_form_refuses_json_onto_a_plant(project, tmp_path):
+    from hshc.export import save_gen
+    from hshc.model import load_system
+
+    team = load_system(project / FACTORY)
+    for c in team.components:
+        save_gen(c, project / f"{c.name}.gen")
+    save_gen(team.specs[0].automaton, project / "buf.gen")
+    before = digest(project)
+    r = run("synth", "--plant", "m1.gen", "--plant", "m2_1.gen", "--spec", "buf.gen",
+            "--out", "o", "--json", "m1.gen")
+    assert r.exit_code == 2, r.output
+    assert "m1.gen: is an input of this run" in r.output
+    assert digest(project) == before
+
+
+def test_diagram_refuses_to_overwrite_its_input(project):
+    before = digest(project)
+    r = run("diagram", "models/factory/m1.yaml", "--out", "models/factory/m1.yaml")
+    assert r.exit_code == 2, r.output
+    assert "is an input of this run" in r.output
+    # the same file under another name (a hard link) is refused too
+    os.link(project / "models/factory/m1.yaml", project / "alias.dot")
+    r = run("diagram", "models/factory/m1.yaml", "--out", "alias.dot")
+    assert r.exit_code == 2, r.output
+    assert digest(project) == {**before, "alias.dot": before["models/factory/m1.yaml"]}
+
+
+# ------------------------------------------------------------------ class 3
+SECRET = "hshc-secret-token-8c1f"
+
+
+def _system_with_spec(project: Path, ref: str) -> None:
+    text = (project / FACTORY).read_text(encoding="utf-8").replace(
+        "../../specs/factory/buffer.yaml", ref)
+    (project / FACTORY).write_text(text, encoding="utf-8")
+
+
+@pytest.mark.parametrize("how", ["absolute", "dotdot", "symlink"])
+def test_references_must_stay_inside_the_project(project, tmp_path, how):
+    outside = tmp_path / "outside.yaml"
+    outside.write_text(f"kind: {SECRET}\nroot:x:0:0:{SECRET}\n", encoding="utf-8")
+    if how == "absolute":
+        ref = str(outside)
+    elif how == "dotdot":
+        ref = "../../../outside.yaml"
+    else:
+        (project / "specs/factory/link.yaml").symlink_to(outside)
+        ref = "../../specs/factory/link.yaml"
+    _system_with_spec(project, ref)
+    for cmd in (("validate", FACTORY), ("synth", FACTORY, "--out", "o")):
+        r = run(*cmd)
+        assert r.exit_code == 2, r.output
+        assert "leaves the project folder" in r.output
+        assert SECRET not in r.output
+    assert not (project / "o").exists()
+
+
+def test_error_messages_quote_only_a_short_excerpt(project):
+    long_kind = "x" * 5000
+    (project / "models/factory/m1.yaml").write_text(f"kind: {long_kind}\n", encoding="utf-8")
+    r = run("validate", "models/factory/m1.yaml")
+    assert r.exit_code == 2
+    assert long_kind[:100] not in r.output
+    assert "'xxxxxxxx" in r.output and len(r.output) < 400
+    # a whole file that is one YAML scalar (e.g. a key file) is not echoed either
+    (project / "key.yaml").write_text("A" * 3000 + "\n", encoding="utf-8")
+    r = run("validate", "key.yaml")
+    assert r.exit_code == 2 and "A" * 100 not in r.output
+    # control characters are escaped, not sent to the terminal
+    (project / "esc.yaml").write_text('kind: "a\\e[31mred"\n', encoding="utf-8")
+    r = run("validate", "esc.yaml")
+    assert r.exit_code == 2 and "\x1b" not in r.output and "\\x1b" in r.output
+
+
+# ------------------------------------------------------------------ class 6
+def test_folder_in_the_way_leaves_the_previous_set(project):
+    assert run("synth", FACTORY, "--out", "o").exit_code == 0
+    before = digest(project / "o")
+    (project / "o/S_Buffer.yaml").unlink()
+    (project / "o/S_Buffer.yaml/x").mkdir(parents=True)
+    r = run("synth", FACTORY, "--out", "o", "-p", "n_m2=2", "--json", "j.json")
+    assert r.exit_code == 2, r.output
+    assert "o/S_Buffer.yaml: is a folder" in r.output
+    del before["S_Buffer.yaml"]
+    assert digest(project / "o") == before
+    assert not (project / "j.json").exists()
+    assert not [p for p in (project / "o").iterdir() if p.name.startswith(fsio.STAGE_PREFIX)]
+
+
+def test_unwritable_json_fails_before_anything_is_replaced(project, monkeypatch):
+    assert run("synth", FACTORY, "--out", "o").exit_code == 0
+    before = digest(project / "o")
+    real = fsio._write_new
+
+    def refuse_json(path: Path, data):
+        if path.name == "j.json":
+            raise PermissionError(13, "Permission denied", str(path))
+        return real(path, data)
+
+    monkeypatch.setattr(fsio, "_write_new", refuse_json)
+    r = run("synth", FACTORY, "--out", "o", "-p", "n_m2=2", "--json", "j.json")
+    assert r.exit_code == 2, r.output
+    assert r.output.strip() == "j.json: cannot write it (Permission denied)"
+    assert digest(project / "o") == before
+    assert sorted(p.name for p in project.iterdir()) == ["models", "o", "pyproject.toml",
+                                                         "specs"]
+
+
+def test_failure_while_publishing_rolls_back(tmp_path, monkeypatch):
+    out = tmp_path / "o"
+    fsio.publish_set([fsio.OutputGroup(out, {"a": "old a", "b": "old b"})])
+    before = digest(out)
+    real = os.replace
+    calls = []
+
+    def flaky(src, dst):
+        calls.append(dst)
+        if str(dst).endswith("/b") and ".hshc-stage-" in str(src) and len(calls) < 5:
+            raise OSError(28, "No space left on device", str(src))
+        return real(src, dst)
+
+    monkeypatch.setattr(fsio.os, "replace", flaky)
+    with pytest.raises(fsio.OutputError) as e:
+        fsio.publish_set([fsio.OutputGroup(out, {"a": "new a", "b": "new b", "c": "new c"})])
+    assert fsio.STAGE_PREFIX not in str(e.value)
+    assert str(e.value) == f"{out / 'b'}: cannot write it (No space left on device)"
+    assert digest(out) == before
+    assert sorted(p.name for p in out.iterdir()) == [".hshc-manifest.json", "a", "b"]
+
+
+def test_stale_outputs_of_an_earlier_run_are_removed(project):
+    assert run("synth", FACTORY, "--out", "o", "--mode", "monolithic").exit_code == 0
+    assert (project / "o/SUPER.yaml").is_file()
+    (project / "o/notes.txt").write_text("mine", encoding="utf-8")
+    assert run("synth", FACTORY, "--out", "o").exit_code == 0
+    names = sorted(p.name for p in (project / "o").iterdir())
+    assert "SUPER.yaml" not in names  # the monolithic run's supervisor is gone
+    assert "S_Buffer.yaml" in names and "notes.txt" in names  # the user's own file stays
+    doc = json.loads((project / "o/.hshc-manifest.json").read_text(encoding="utf-8"))
+    assert doc["commands"]["synth"] == sorted(n for n in names
+                                              if n not in ("notes.txt", fsio.MANIFEST))
+
+
+def test_a_hostile_manifest_removes_nothing_outside(tmp_path):
+    out, victim = tmp_path / "o", tmp_path / "victim.txt"
+    victim.write_text("keep", encoding="utf-8")
+    out.mkdir()
+    (out / fsio.MANIFEST).write_text(json.dumps(
+        {"commands": {"synth": ["../victim.txt", str(victim), "/etc/passwd", 7]}}))
+    fsio.publish_set([fsio.OutputGroup(out, {"a": "1"}, command="synth")])
+    assert victim.read_text(encoding="utf-8") == "keep"
+
+
+def test_outputs_honour_the_umask(tmp_path):
+    from hshc.export import save_ads, save_gen
+    from hshc.model import load_automaton
+
+    A = load_automaton(REPO / "models/factory/m1.yaml")
+    old = os.umask(0o027)
+    try:
+        save_gen(A, tmp_path / "a.gen")
+        save_ads(A, tmp_path / "a.ads")
+        fsio.write_atomic(tmp_path / "w.txt", "x")
+        fsio.publish_set([fsio.OutputGroup(tmp_path / "o", {"s.txt": "x"})])
+    finally:
+        os.umask(old)
+    for p in ("a.gen", "a.ads", "w.txt", "o/s.txt", "o/.hshc-manifest.json"):
+        assert (tmp_path / p).stat().st_mode & 0o777 == 0o640, p
+
+
+# ------------------------------------------------------------------ class 5
+def git(repo: Path, *args: str) -> None:
+    subprocess.run(["git", "-C", str(repo), "-c", "user.name=t", "-c", "user.email=t@t",
+                    "-c", "commit.gpgsign=false", *args], check=True, capture_output=True)
+
+
+@pytest.mark.parametrize("target", ["/etc/passwd", "../../../outside"])
+def test_review_refuses_links_out_of_the_tree(project, target):
+    git(project, "init", "-q", "-b", "main")
+    git(project, "add", ".")
+    git(project, "commit", "-q", "-m", "base")
+    (project / "specs/factory/leak.yaml").symlink_to(target)
+    git(project, "add", ".")
+    git(project, "commit", "-q", "-m", "link")
+    r = run("review", "HEAD~1", "HEAD", FACTORY, "-f", "text")
+    assert r.exit_code == 2, r.output
+    assert "HEAD:specs/factory/leak.yaml: a link that points outside the tree" in r.output
+
+
+def test_review_of_a_folder_with_a_link_out_is_refused(project, tmp_path):
+    (tmp_path / "outside.yaml").write_text(f"kind: {SECRET}\n", encoding="utf-8")
+    (project / "specs/factory/leak.yaml").symlink_to(tmp_path / "outside.yaml")
+    _system_with_spec(project, "../../specs/factory/leak.yaml")
+    r = run("review", str(project), str(project), FACTORY, "-f", "text")
+    assert r.exit_code == 2, r.output
+    assert SECRET not in r.output and "leaves the project folder" in r.output
+
+
+@pytest.mark.parametrize("base,head", [("", "HEAD"), ("HEAD", ""), ("  ", "HEAD")])
+def test_review_refuses_an_empty_revision(project, base, head):
+    git(project, "init", "-q", "-b", "main")
+    git(project, "add", ".")
+    git(project, "commit", "-q", "-m", "base")
+    r = run("review", base, head, FACTORY)
+    assert r.exit_code == 2, r.output
+    assert "empty revision" in r.output
