@@ -330,6 +330,10 @@ def _synth_quick(plants: list[Path], specs: list[Path], limit: int,
 
 
 # ------------------------------------------------------------------ diagram
+#: Largest automaton ``hshc diagram`` draws (a DOT file of ~30 bytes per state and edge).
+MAX_DIAGRAM_STATES = 100_000
+
+
 @app.command()
 def diagram(
     file: Annotated[Path, typer.Argument(help="A model or result: YAML, .gen or .ads.")],
@@ -354,6 +358,9 @@ def diagram(
         if fmt not in ("dot", "svg", "png"):
             raise _Fail(f"--format {fmt!r}: expected dot, svg or png")
         A = load_automaton_file(file)
+        if A.n_states > MAX_DIAGRAM_STATES:
+            raise _Fail(f"{file}: {A.n_states} states are too many for a diagram (at most "
+                        f"{MAX_DIAGRAM_STATES}); draw a reduced supervisor instead")
         disabled = None
         if plant:
             from hshc.des import condat

@@ -38,7 +38,13 @@ from pathlib import Path
 import numpy as np
 
 from hshc.des.automaton import Automaton, DESError
-from hshc.export.gen import _atomic_write
+from hshc.export.gen import (
+    MAX_DIGITS,
+    MAX_FILE_STATES,
+    _atomic_write,
+    read_limited,
+    short,
+)
 
 __all__ = [
     "AdsFormatError",
@@ -218,12 +224,15 @@ class _Reader:
         words = list(_WORD.finditer(text))
         if count is not None and len(words) != count:
             col = words[count].start() + 1 if len(words) > count else len(text) + 1
-            found = repr(words[count].group()) if len(words) > count else "end of line"
+            found = short(words[count].group()) if len(words) > count else "end of line"
             raise self.error(no, col, f"expected {what}, found {found}")
         out = []
         for w in words:
             if not re.fullmatch(r"-?[0-9]+", w.group()):
-                raise self.error(no, w.start() + 1, f"expected {what}, found {w.group()!r}")
+                raise self.error(no, w.start() + 1, f"expected {what}, found {short(w.group())}")
+            if len(w.group().lstrip("-")) > MAX_DIGITS:
+                raise self.error(no, w.start() + 1, f"number {short(w.group(), 20)} is too "
+                                 f"large (at most {MAX_DIGITS} digits)")
             out.append((int(w.group()), w.start() + 1))
         return out
 
@@ -236,7 +245,7 @@ class _Reader:
         if key == "name":
             self.p.hshc_name = self.json_name(no, col, rest.removeprefix("=").strip())
         elif key in ("event", "state"):
-            mm = re.fullmatch(r"(-?[0-9]+)\s*=\s*(.*)", rest)
+            mm = re.fullmatch(r"(-?[0-9]{1,15})\s*=\s*(.*)", rest)
             if not mm:
                 raise self.error(no, col, f"expected '# hshc: {key} <number> = \"<name>\"'")
             k = int(mm.group(1))
@@ -246,7 +255,7 @@ class _Reader:
             nm = self.json_name(no, line.index(mm.group(2), col - 1) + 1, mm.group(2))
             used = self.used_names.setdefault(key, set())
             if nm in used:
-                raise self.error(no, col, f"duplicate {key} name {nm!r}")
+                raise self.error(no, col, f"duplicate {key} name {short(nm)}")
             table[k] = nm
             used.add(nm)
         elif key == "unobservable":
@@ -258,7 +267,7 @@ class _Reader:
         except json.JSONDecodeError:
             v = None
         if not isinstance(v, str):
-            raise self.error(no, col, f"expected a JSON string name, found {text!r}")
+            raise self.error(no, col, f"expected a JSON string name, found {short(text)}")
         return v
 
     def parse(self) -> _Parsed:
@@ -277,7 +286,7 @@ class _Reader:
                 continue
             if section is None:
                 if self.p.name is not None:
-                    raise self.error(no, 1, f"expected {_HEADERS['size']!r}, found {line!r}")
+                    raise self.error(no, 1, f"expected {_HEADERS['size']!r}, found {short(line)}")
                 self.p.name = line.strip()
             else:
                 self.body(no, section, line)
@@ -300,10 +309,13 @@ class _Reader:
         p = self.p
         if section == "size":
             if p.size is not None:
-                raise self.error(no, 1, f"expected {_HEADERS['marker']!r}, found {line!r}")
+                raise self.error(no, 1, f"expected {_HEADERS['marker']!r}, found {short(line)}")
             (n, col), = self.ints(no, line, 1, "the state size (one integer)")
             if n < 0:
                 raise self.error(no, col, f"state size must be at least 0, found {n}")
+            if n > MAX_FILE_STATES:
+                raise self.error(no, col, f"state size {n} is larger than the limit of "
+                                 f"{MAX_FILE_STATES} states")
             p.size = n
         elif section == "marker":
             if line.strip() == "*":
@@ -374,9 +386,21 @@ def read_ads(path_or_text: str | os.PathLike[str]) -> Automaton:
     """
     if isinstance(path_or_text, os.PathLike) or "\n" not in path_or_text:
         path = Path(path_or_text)
-        text, source = path.read_text(encoding="utf-8", errors="replace"), str(path)
+        raw = read_limited(path, "the .ads file")
+        text, source = raw.decode("utf-8", errors="replace"), str(path)
     else:
         text, source = path_or_text, "<string>"
+    try:
+        return _read_ads(text, source)
+    except DESError:
+        raise
+    except (ValueError, TypeError, KeyError, IndexError, OverflowError, RecursionError,
+            MemoryError) as e:  # a defect of this reader; the user still gets a located error
+        raise AdsFormatError(f"{source}:1:1: cannot read this .ads file "
+                             f"({type(e).__name__}: {short(str(e), 60)})") from None
+
+
+def _read_ads(text: str, source: str) -> Automaton:
     r = _Reader(text, source)
     p = r.parse()
     assert p.size is not None  # parse() checks it
@@ -385,7 +409,7 @@ def read_ads(path_or_text: str | os.PathLike[str]) -> Automaton:
     names = [p.ev_names.get(k, str(k)) for k in numbers]
     if len(set(names)) != len(names):
         dup = next(x for x in names if names.count(x) > 1)
-        raise r.error(1, 1, f"event name {dup!r} is used by a named and a numbered event")
+        raise r.error(1, 1, f"event name {short(dup)} is used by a named and a numbered event")
     eidx = {k: j for j, k in enumerate(numbers)}
     seen: dict[tuple[int, int], int] = {}
     src, evt, dst = [], [], []
@@ -423,8 +447,11 @@ def read_ads(path_or_text: str | os.PathLike[str]) -> Automaton:
 class _MsgPack:
     """The MessagePack subset libtct writes: maps, arrays, strings, ints, bools, nil."""
 
+    #: deepest nesting of maps and arrays (libtct writes 4 levels)
+    MAX_DEPTH = 32
+
     def __init__(self, data: bytes) -> None:
-        self.data, self.pos = data, 0
+        self.data, self.pos, self.depth = data, 0, 0
 
     def take(self, k: int) -> bytes:
         if self.pos + k > len(self.data):
@@ -437,6 +464,16 @@ class _MsgPack:
         return int.from_bytes(self.take(k), "big", signed=signed)
 
     def value(self) -> object:
+        self.depth += 1
+        try:
+            if self.depth > self.MAX_DEPTH:
+                raise ValueError(f"nested deeper than {self.MAX_DEPTH} levels at byte "
+                                 f"{self.pos}")
+            return self._value()
+        finally:
+            self.depth -= 1
+
+    def _value(self) -> object:
         b = self.uint(1)
         if b <= 0x7F or b >= 0xE0:
             return b if b <= 0x7F else b - 0x100
@@ -465,7 +502,10 @@ class _MsgPack:
     def map(self, k: int) -> dict[object, object]:
         out: dict[object, object] = {}
         for _ in range(k):
+            at = self.pos
             key = self.value()
+            if isinstance(key, list | dict):
+                raise ValueError(f"a map key at byte {at} is a map or an array")
             out[key] = self.value()
         return out
 
@@ -479,13 +519,17 @@ def _des_states(
     for k in range(n):
         st = states[k]
         if not isinstance(st, dict):
-            raise AdsFormatError(f"{where}: state {k}: expected a map, found {st!r}")
+            raise AdsFormatError(f"{where}: state {k}: expected a map, found {short(st)}")
         marked.append(bool(st.get("marked")))
-        for pair in st.get("next") or []:
+        nxt = st.get("next") or []
+        if not isinstance(nxt, list):
+            raise AdsFormatError(f"{where}: state {k}: 'next' must be an array, found "
+                                 f"{short(nxt)}")
+        for pair in nxt:
             if (not isinstance(pair, list) or len(pair) != 2
                     or not all(isinstance(v, int) for v in pair)):
                 raise AdsFormatError(f"{where}: state {k}: expected [event, target] pairs, "
-                                     f"found {pair!r}")
+                                     f"found {short(pair)}")
             e, b = pair
             if not 0 <= b < n:
                 raise AdsFormatError(f"{where}: state {k}: target {b} is out of range "
@@ -541,16 +585,33 @@ def read_pitct_des(
     """
     p = Path(path)
     where = str(p)
+    data = read_limited(p, "the .des file")
     try:
-        raw = _MsgPack(p.read_bytes()).value()
+        raw = _MsgPack(data).value()
     except (ValueError, UnicodeDecodeError) as exc:
         raise AdsFormatError(f"{where}: not a MessagePack file ({exc})") from None
+    try:
+        return _des_automaton(where, raw, event_names, p.stem if name is None else name)
+    except DESError:
+        raise
+    except (ValueError, TypeError, KeyError, IndexError, OverflowError, RecursionError,
+            MemoryError) as e:  # a defect of this reader; the user still gets a clear error
+        raise AdsFormatError(f"{where}: cannot read this .des file "
+                             f"({type(e).__name__}: {short(str(e), 60)})") from None
+
+
+def _des_automaton(where: str, raw: object, event_names: Mapping[int, str] | None,
+                   nm: str) -> Automaton:
+    """The automaton of a decoded libtct DES document."""
     if not isinstance(raw, dict) or raw.get("name") != "libtct" or raw.get("version") != "2.0":
         raise AdsFormatError(f"{where}: expected a libtct 2.0 DES (name 'libtct', "
                              "version '2.0')")
     n, init, states = raw.get("size"), raw.get("init"), raw.get("states")
     if not isinstance(n, int) or n < 0 or not isinstance(states, dict):
         raise AdsFormatError(f"{where}: expected an integer 'size' and a 'states' map")
+    if n > MAX_FILE_STATES:
+        raise AdsFormatError(f"{where}: size {n} is larger than the limit of "
+                             f"{MAX_FILE_STATES} states")
     if set(states) != set(range(n)):
         raise AdsFormatError(f"{where}: 'states' must hold exactly the states 0..{n - 1}")
     marked, trans = _des_states(where, n, states)
@@ -558,11 +619,10 @@ def read_pitct_des(
     numbers = sorted({e for _, e, _ in trans} | set(label))
     events = [label.get(e, str(e)) for e in numbers]
     ctrl = [e % 2 == 1 for e in numbers]
-    nm = p.stem if name is None else name
     if n == 0:
         return Automaton.empty(nm, events, ctrl)
     if not (isinstance(init, int) and 0 <= init < n):
-        raise AdsFormatError(f"{where}: initial state {init!r} is out of range 0..{n - 1}")
+        raise AdsFormatError(f"{where}: initial state {short(init)} is out of range 0..{n - 1}")
     eidx = {e: j for j, e in enumerate(numbers)}
     try:
         return Automaton.from_arrays(

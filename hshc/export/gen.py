@@ -39,6 +39,43 @@ class GenFormatError(DESError):
     """
 
 
+#: Most states an interchange file (.gen, .ads, .des) may declare.
+MAX_FILE_STATES = 10_000_000
+#: Largest interchange file read, in bytes.
+MAX_FILE_BYTES = 1 << 30
+#: Most digits of a number in an interchange file (state indices, sizes, labels).
+MAX_DIGITS = 15
+
+
+def short(text: object, limit: int = 40) -> str:
+    """``repr`` of ``text`` cut to about ``limit`` characters, for messages.
+
+    >>> short("x" * 100, 5)
+    "'xxxxx...'"
+    """
+    t = text if isinstance(text, str) else str(text)
+    return repr(t[:limit])[:-1] + "...'" if len(t) > limit else repr(t)
+
+
+def read_limited(path: Path, what: str) -> bytes:
+    """The bytes of the regular file ``path``, refusing FIFOs, devices and huge files."""
+    import stat
+
+    try:
+        st = os.stat(path)
+    except OSError as e:
+        raise GenFormatError(f"{path}:1:1: cannot read {what} ({e.strerror or e})") from None
+    if not stat.S_ISREG(st.st_mode):
+        raise GenFormatError(f"{path}:1:1: not a regular file")
+    if st.st_size > MAX_FILE_BYTES:
+        raise GenFormatError(f"{path}:1:1: {what} of {st.st_size} bytes is larger than the "
+                             f"limit of {MAX_FILE_BYTES} bytes")
+    try:
+        return path.read_bytes()
+    except OSError as e:
+        raise GenFormatError(f"{path}:1:1: cannot read {what} ({e.strerror or e})") from None
+
+
 # --------------------------------------------------------------------------- tokens
 _ENTITY = re.compile(r"&(lt|gt|amp|quot|apos|#[0-9]+|#x[0-9a-fA-F]+);")
 _ENTITIES = {"lt": "<", "gt": ">", "amp": "&", "quot": '"', "apos": "'"}
@@ -50,11 +87,14 @@ _ATTR = re.compile(r'\s*([A-Za-z_][\w.-]*)\s*=\s*"([^"]*)"')
 def _unescape(s: str) -> str:
     def sub(m: re.Match[str]) -> str:
         k = m.group(1)
-        if k.startswith("#x"):
-            return chr(int(k[2:], 16))
-        if k.startswith("#"):
-            return chr(int(k[1:]))
-        return _ENTITIES[k]
+        if not k.startswith("#"):
+            return _ENTITIES[k]
+        digits = k[2:] if k.startswith("#x") else k[1:]
+        code = int(digits, 16 if k.startswith("#x") else 10) if len(digits) <= 8 else -1
+        if not 0 <= code <= 0x10FFFF or 0xD800 <= code <= 0xDFFF:
+            raise ValueError(f"character reference {short('&' + k + ';', 20)} is not a "
+                             "valid character")
+        return chr(code)
 
     return _ENTITY.sub(sub, s)
 
@@ -78,7 +118,7 @@ class _Tok:
         if self.kind == "option":
             return f"option +{self.value}+"
         if self.kind == "string":
-            return f"symbol {self.value!r}"
+            return f"symbol {short(self.value)}"
         return f"number {self.value}"
 
 
@@ -113,23 +153,34 @@ class _Lexer:
             if kind in ("space", "comment"):
                 continue
             line, col = self.where(m.start())
-            tok = m.group()
-            if kind == "markup":
-                out.extend(self._markup(tok, line, col))
-            elif kind == "quoted":
-                if len(tok) < 2 or not tok.endswith('"'):
-                    raise self.error(line, col, "unterminated quoted string")
-                out.append(_Tok("string", _unescape(tok[1:-1]), line, col, True))
-            elif len(tok) > 2 and tok[0] == "+" and tok[-1] == "+":
-                out.append(_Tok("option", tok[1:-1], line, col))
-            elif tok.isdigit() and tok.isascii():
-                out.append(_Tok("int", tok, line, col))
-            elif _NUMBER.fullmatch(tok):
-                out.append(_Tok("number", tok, line, col))
-            else:
-                out.append(_Tok("string", _unescape(tok), line, col))
+            try:
+                self._token(out, kind, m.group(), line, col)
+            except ValueError as e:
+                if isinstance(e, GenFormatError):
+                    raise
+                raise self.error(line, col, str(e)) from None
         out.append(_Tok("eof", "", *self.where(len(self.text))))
         return out
+
+    def _token(self, out: list[_Tok], kind: str | None, tok: str, line: int, col: int) -> None:
+        """Append the token(s) of one lexeme ``tok`` (ValueError for a bad one)."""
+        if kind == "markup":
+            out.extend(self._markup(tok, line, col))
+        elif kind == "quoted":
+            if len(tok) < 2 or not tok.endswith('"'):
+                raise self.error(line, col, "unterminated quoted string")
+            out.append(_Tok("string", _unescape(tok[1:-1]), line, col, True))
+        elif len(tok) > 2 and tok[0] == "+" and tok[-1] == "+":
+            out.append(_Tok("option", tok[1:-1], line, col))
+        elif tok.isdigit() and tok.isascii():
+            if len(tok) > MAX_DIGITS:
+                raise ValueError(f"number {short(tok, 20)} is too large (at most "
+                                 f"{MAX_DIGITS} digits)")
+            out.append(_Tok("int", tok, line, col))
+        elif _NUMBER.fullmatch(tok):
+            out.append(_Tok("number", tok, line, col))
+        else:
+            out.append(_Tok("string", _unescape(tok), line, col))
 
     def _markup(self, tok: str, line: int, col: int) -> list[_Tok]:
         if not tok.endswith(">"):
@@ -143,13 +194,14 @@ class _Lexer:
         body = body.strip("/")
         m = re.match(r"\s*([A-Za-z_][\w.-]*)", body)
         if not m:
-            raise self.error(line, col, f"malformed markup {tok!r}")
+            raise self.error(line, col, f"malformed markup {short(tok)}")
         tag, rest = m.group(1), body[m.end():]
         attrs: dict[str, str] = {}
         while rest.strip():
             a = _ATTR.match(rest)
             if not a:
-                raise self.error(line, col, f"malformed attribute in <{tag}>: {rest.strip()!r}")
+                raise self.error(line, col,
+                                 f"malformed attribute in <{tag}>: {short(rest.strip())}")
             attrs[a.group(1)] = _unescape(a.group(2))
             rest = rest[a.end():]
         if closing:
@@ -205,7 +257,7 @@ class _Parser:
             if tok.kind != "string":
                 raise self.expected(tok, "an event name")
             if tok.value in events:
-                raise self.error(tok, f"duplicate event {tok.value!r}")
+                raise self.error(tok, f"duplicate event {short(tok.value)}")
             c, o = False, True
             if self.peek().kind == "option":
                 c, o = self._flags(self.next(), tok.value)
@@ -222,8 +274,8 @@ class _Parser:
             elif ch in "Oo":
                 o = ch == "O"
             elif ch not in "FfAa":
-                raise self.error(tok, f"unknown event attribute {ch!r} in +{tok.value}+ "
-                                 f"of event {event!r} (expected C, c, O, o, F, f, A or a)")
+                raise self.error(tok, f"unknown event attribute {short(ch)} in +{tok.value}+ "
+                                 f"of event {short(event)} (expected C, c, O, o, F, f, A or a)")
         return c, o
 
     def states(self) -> tuple[list[int], dict[int, str], dict[str, int]]:
@@ -236,13 +288,15 @@ class _Parser:
         explicit: bool | None = None
 
         def add(idx: int, tok: _Tok, name: str | None = None) -> None:
+            if len(order) >= MAX_FILE_STATES:
+                raise self.error(tok, f"more than {MAX_FILE_STATES} states")
             if idx in seen:
                 raise self.error(tok, f"duplicate state index {idx}")
             order.append(idx)
             seen.add(idx)
             if name is not None:
                 if name in by_name:
-                    raise self.error(tok, f"duplicate state {name!r}")
+                    raise self.error(tok, f"duplicate state {short(name)}")
                 names[idx], by_name[name] = name, idx
 
         while not self.at_end("States"):
@@ -283,6 +337,9 @@ class _Parser:
         a, b = (self._index(tok) for tok in toks)
         if b < a:
             raise self.error(toks[1], f"empty <Consecutive> range {a}..{b}")
+        if b - a >= MAX_FILE_STATES:
+            raise self.error(toks[1], f"<Consecutive> range {a}..{b} has more than "
+                             f"{MAX_FILE_STATES} states")
         if not self.at_end("Consecutive"):
             raise self.expected(self.peek(), "</Consecutive>")
         return a, b
@@ -295,7 +352,7 @@ class _Parser:
             return k
         if tok.kind == "string":
             if tok.value not in by_name:
-                raise self.error(tok, f"unknown state {tok.value!r}")
+                raise self.error(tok, f"unknown state {short(tok.value)}")
             return by_name[tok.value]
         raise self.expected(tok, "a state")
 
@@ -318,13 +375,13 @@ class _Parser:
             if te.kind != "string":
                 raise self.expected(te, "an event")
             if te.value not in eidx:
-                raise self.error(te, f"transition uses unknown event {te.value!r}")
+                raise self.error(te, f"transition uses unknown event {short(te.value)}")
             b = pos[self.state_ref(self.next(), known, by_name)]
             key = (pos[a], eidx[te.value])
             if key in seen:
                 if seen[key] != b:
                     raise self.error(t1, f"nondeterministic: state {names.get(a, a)!r} has two "
-                                     f"transitions on event {te.value!r}; hshc automata are "
+                                     f"transitions on event {short(te.value)}; hshc automata are "
                                      "deterministic")
                 continue
             seen[key] = b
@@ -352,7 +409,7 @@ class _Parser:
 def _text_of(path_or_text: str | os.PathLike[str]) -> tuple[str, str]:
     if isinstance(path_or_text, os.PathLike) or "<" not in path_or_text:
         p = Path(path_or_text)
-        data = p.read_bytes()
+        data = read_limited(p, "the .gen file")
         try:
             return data.decode("utf-8"), str(p)
         except UnicodeDecodeError:
@@ -405,6 +462,17 @@ def read_gen(path_or_text: str | os.PathLike[str]) -> Automaton:
     hshc.export.gen.GenFormatError: <string>:1:49: expected </States>, found </State>
     """
     text, source = _text_of(path_or_text)
+    try:
+        return _read_gen(text, source)
+    except DESError:
+        raise
+    except (ValueError, TypeError, KeyError, IndexError, OverflowError, RecursionError,
+            MemoryError) as e:  # a defect of this reader; the user still gets a located error
+        raise GenFormatError(f"{source}:1:1: cannot read this .gen file "
+                             f"({type(e).__name__}: {short(str(e), 60)})") from None
+
+
+def _read_gen(text: str, source: str) -> Automaton:
     p = _Parser(text, source)
     head = p.begin("Generator")
     name = head.attrs.get("name", "Generator")
@@ -452,7 +520,7 @@ _COLUMNS = 6
 def _symbol(s: str, what: str) -> str:
     if not s or any(c in s for c in '"#') or any(ord(c) < 32 for c in s):
         raise GenFormatError(
-            f"cannot write {what} {s!r} to a .gen file: names must be non-empty and "
+            f"cannot write {what} {short(s)} to a .gen file: names must be non-empty and "
             "contain no '\"', '#' or control characters"
         )
     esc = s.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
