@@ -122,8 +122,10 @@ def test_sync_rejects_conflicting_controllability():
 
 def test_state_limit_stops_early_with_size():
     parts = [machine(i) for i in range(1, 12)]  # 2^11 = 2048 states
-    with pytest.raises(StateLimitError, match=r"composition stopped at [\d,]+ states "
-                                              r"\(limit max_states=100\)"):
+    with pytest.raises(StateLimitError, match=r"the product of M1, M2, M3, M4, \.\.\. \(11 "
+                                              r"components\) stopped at [\d,]+ states reached "
+                                              r"\(limit max_states=100\); raise it with "
+                                              r"--max-states"):
         sync(*parts, max_states=100)
 
 

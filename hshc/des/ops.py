@@ -12,6 +12,7 @@ import numpy as np
 
 from .automaton import DEFAULT_MAX_STATES, IDX, Automaton, AutomatonError, NondeterminismError
 from .fixpoint import coreachable, forward, reachable
+from .memory import check_memory, memory_limit
 from .product import Exploration, align, explore
 
 __all__ = [
@@ -492,7 +493,12 @@ def distinguishing_string(
         return [], why
     frontier = np.array(codes, dtype=np.int64)
     fidx = np.array([0], dtype=np.int64)
+    limit = memory_limit()
     while len(frontier) and evs:
+        # a candidate pair costs about 48 bytes of arrays and, once reached (about twice
+        # as many pairs as the layer holds), 200 bytes of dict and list entries
+        check_memory(limit, len(frontier) * (48 * len(evs) + 400), len(seen), len(frontier),
+                     lambda: f"the comparison of {A.name} and {B.name}")
         a, b = frontier // nB, frontier % nB
         nxt_codes, nxt_par, nxt_evt = [], [], []
         for e in range(len(evs)):

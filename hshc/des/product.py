@@ -27,6 +27,7 @@ from .automaton import (
     Automaton,
     StateLimitError,
 )
+from .memory import check_memory, memory_limit
 
 __all__ = ["Alphabet", "Exploration", "align", "explore"]
 
@@ -248,6 +249,33 @@ def _radix(factors: Sequence[Automaton]) -> tuple[np.ndarray, int]:
     return weights, space
 
 
+#: Layers needing less than this are expanded without asking how much memory is left.
+_SMALL_LAYER = 32 << 20
+
+
+def _product_name(factors: Sequence[Automaton]) -> str:
+    names = [f.name for f in factors]
+    shown = ", ".join(names[:4]) + (f", ... ({len(names)} components)" if len(names) > 4 else "")
+    return f"the product of {shown}"
+
+
+def _layer_bytes(frontier: int, m: int, k: int, degree: float, n: int) -> int:
+    """Bytes the expansion of a layer of ``frontier`` states may need at its peak.
+
+    The successor table (``m`` int64 rows and a mask), the local states of ``k``
+    factors, about 40 bytes per transition found (``degree`` per state, as in the
+    previous layer, with a margin) and the growth of the state index.
+    """
+    nnz = min(m * frontier, int(degree * 1.5 * frontier) + frontier)
+    return 9 * m * frontier + 8 * k * frontier + 40 * nnz + 32 * (n + nnz)
+
+
+def _check_memory(limit: int | None, need: int, n: int, frontier: int,
+                  factors: Sequence[Automaton]) -> None:
+    """Stop before a layer whose expansion would not fit in ``limit`` bytes."""
+    check_memory(limit, need, n, frontier, lambda: _product_name(factors))
+
+
 def explore(
     plant: Sequence[Automaton],
     spec: Sequence[Automaton] = (),
@@ -313,7 +341,11 @@ def explore(
     m = len(alpha.events)
     marks = [f.marked for f in factors]
     cols = _change_columns(tables, weights)
+    limit = memory_limit()
+    degree = float(m)
     while len(frontier):
+        _check_memory(limit, _layer_bytes(len(frontier), m, len(factors), degree, n), n,
+                      len(frontier), factors)
         digits = _digits(frontier, factors)
         mk = np.ones(len(frontier), dtype=bool)
         for k in range(len(factors)):
@@ -344,13 +376,15 @@ def explore(
         s, ev = np.nonzero((nxt >= 0).T)  # (source, event) order: sorted as automata need
         c = nxt[ev, s]
         del nxt
+        degree = len(c) / max(len(frontier), 1)
         idx = index.lookup(c)
         new = idx < 0
         frontier = index.fresh(c[new])
         if n + len(frontier) > max_states:
             raise StateLimitError(
-                f"composition stopped at {n + len(frontier):,} states (limit max_states="
-                f"{max_states:,}); raise the limit or reduce the model"
+                f"{_product_name(factors)} stopped at {n + len(frontier):,} states reached "
+                f"(limit max_states={max_states:,}); raise it with --max-states or reduce "
+                "the model"
             )
         index.add(frontier, n)
         if new.any():
