@@ -113,7 +113,8 @@ class OutputGroup:
     folder : Path
         Target folder (created if missing).
     files : mapping of str to str or bytes
-        ``{name: content}``; names are plain file names.
+        ``{name: content}``; names are file names or relative paths (``sub/a.txt``)
+        without ``..``.
     manifest : bool
         Keep a :data:`MANIFEST` in ``folder`` and remove the stale files it lists.
     command : str
@@ -138,8 +139,10 @@ def _same(a: Path, b: Path) -> bool:
 
 
 def _safe_name(name: str) -> bool:
-    return bool(name) and name not in (".", "..") and "/" not in name and "\\" not in name \
-        and "\0" not in name
+    """A relative path of plain parts (``a.txt``, ``sub/a.txt``): no ``..``, no root."""
+    if not name or "\\" in name or "\0" in name or name.startswith("/"):
+        return False
+    return all(part not in ("", ".", "..") for part in name.split("/"))
 
 
 def check_targets(targets: Sequence[Path], inputs: Iterable[Path]) -> None:
@@ -202,11 +205,13 @@ def _stage(group: OutputGroup) -> None:
     _remove_stale_stages(group.folder)
     try:
         group._stage = Path(tempfile.mkdtemp(dir=group.folder, prefix=STAGE_PREFIX))
+        (group._stage / "new").mkdir()
     except OSError as e:
         raise OutputError(f"{group.folder}: cannot write there ({e.strerror or e})") from None
     for name, data in group.files.items():
         try:
-            _write_new(group._stage / name, data)
+            (group._stage / "new" / name).parent.mkdir(parents=True, exist_ok=True)
+            _write_new(group._stage / "new" / name, data)
         except OSError as e:
             raise OutputError(f"{group.folder / name}: cannot write it "
                               f"({e.strerror or e})") from None
@@ -235,23 +240,25 @@ def _manifest_text(runs: Mapping[str, Iterable[str]]) -> str:
 def _swap_in(group: OutputGroup, done: list[tuple[Path, Path | None]]) -> None:
     """Rename every staged file onto its target, keeping the previous file aside."""
     assert group._stage is not None
-    keep = group._stage / ".previous"
+    keep = group._stage / "old"
     keep.mkdir()
     names = list(group.files)
     if group.manifest:
         runs = _read_manifest(group.folder)
         runs[group.command] = names
-        _write_new(group._stage / MANIFEST, _manifest_text(runs))
+        _write_new(group._stage / "new" / MANIFEST, _manifest_text(runs))
         names = [*names, MANIFEST]
     for name in names:
         target = group.folder / name
         old: Path | None = None
+        _mkdirs(target.parent)
         if target.exists() or target.is_symlink():
             old = keep / name
+            old.parent.mkdir(parents=True, exist_ok=True)
             os.replace(target, old)
         done.append((target, old))
         try:
-            os.replace(group._stage / name, target)
+            os.replace(group._stage / "new" / name, target)
         except OSError as e:
             raise OutputError(f"{target}: cannot write it ({e.strerror or e})") from None
 
