@@ -7,6 +7,7 @@ nothing is written.
 
 from __future__ import annotations
 
+import os
 import sys
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -453,6 +454,10 @@ def simulate(
         _check_writable(out, folder=True)
         if not scenario.is_file():
             raise _Fail(f"{scenario}: no such file")
+        if gui and sys.platform.startswith("linux") and not (
+                os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+            raise _Fail("--gui needs a display, and DISPLAY is not set; run without --gui "
+                        "(or under xvfb-run)")
         from hshc.sim.outputs import PlotWorkers, write_outputs
 
         # plot helpers import matplotlib on the other core while this process simulates
@@ -575,8 +580,36 @@ def _validate_file(f: Path) -> list[Any]:
     return diags
 
 
+#: The signal that is stopping this run (0: none) and whether it is being re-delivered.
+_STOP = {"signal": 0, "retry": False}
+
+
+def _exit_on_signal(signum: int, _frame: Any) -> None:
+    """SIGTERM/SIGHUP end the run like an error would: ``finally`` blocks and context
+    managers run, so helpers stop, temporary folders go and no partial output is left."""
+    if _STOP["signal"] and not _STOP["retry"]:
+        return  # already stopping: let the clean-up finish
+    _STOP["signal"], _STOP["retry"] = signum, False
+    raise SystemExit(128 + signum)
+
+
+def _unraisable(hook: Callable[[Any], None], info: Any) -> None:
+    """A stop raised where Python cannot propagate it (a callback from C) is re-sent."""
+    if isinstance(info.exc_value, SystemExit) and _STOP["signal"]:
+        _STOP["retry"] = True
+        os.kill(os.getpid(), _STOP["signal"])
+        return
+    hook(info)
+
+
 def main() -> None:
     """Entry point of the ``hshc`` script."""
+    import functools
+    import signal
+
+    for sig in (signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, _exit_on_signal)
+    sys.unraisablehook = functools.partial(_unraisable, sys.unraisablehook)
     app()
 
 

@@ -291,3 +291,13 @@ def test_review_refuses_an_empty_revision(project, base, head):
     r = run("review", base, head, FACTORY)
     assert r.exit_code == 2, r.output
     assert "empty revision" in r.output
+
+
+# ------------------------------------------------------------------ class 8
+def test_gui_without_a_display_is_exit_2(project, monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    r = run("simulate", REPO / "scenarios/case1.yaml", "--gui", "--out", "sim")
+    assert r.exit_code == 2, r.output
+    assert "--gui needs a display, and DISPLAY is not set" in r.output
+    assert not (project / "sim").exists()

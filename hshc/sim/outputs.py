@@ -262,7 +262,11 @@ class PlotWorkers:
         for _ in range(n):
             try:
                 mine, theirs = ctx.Pipe()
-                proc = ctx.Process(target=_plot_helper, args=(theirs,), daemon=True)
+                # a forked helper inherits the parent's pipe ends; it closes them so that it
+                # sees EOF (and ends) when the parent dies, however it dies
+                ours = [mine, *(c for _, c in self._helpers)]
+                proc = ctx.Process(target=_plot_helper, args=(theirs, ours, os.getpid()),
+                                   daemon=True)
                 proc.start()
                 theirs.close()
             except OSError:
@@ -336,8 +340,32 @@ class PlotWorkers:
         self.close()
 
 
-def _plot_helper(conn) -> None:
+def _die_with_parent() -> None:
+    """Ask Linux to send this process SIGTERM when its parent ends (PR_SET_PDEATHSIG)."""
+    import signal
+    import sys
+
+    if not sys.platform.startswith("linux"):
+        return
+    try:
+        import ctypes
+
+        ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGTERM), 0, 0, 0)
+    except (OSError, AttributeError):
+        pass
+
+
+def _plot_helper(conn, parent_ends: list | None = None, parent: int | None = None) -> None:
     """Body of a :class:`PlotWorkers` helper: import matplotlib, then serve jobs."""
+    import signal
+
+    _die_with_parent()
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides what Ctrl-C stops
+    for c in parent_ends or []:
+        c.close()
+    if parent is not None and os.getppid() != parent:  # it died before the signal was armed
+        return
     try:
         # below the simulation in priority: it is the critical path until the run ends
         if hasattr(os, "nice"):
