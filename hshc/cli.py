@@ -469,10 +469,14 @@ def simulate(
 
             scn = load_scenario(scenario)
             sups = load_supervisors(supervisors, scn) if supervisors is not None else None
+            _check_supervisors(supervisors, sups)
             update, stop = _progress_bar()
             try:
                 res = run_simulation(scn, gui=gui, gif=gif, seed=seed, supervisors=sups,
                                      max_time=max_time, progress=update)
+            except ValueError as e:
+                _control_failure(scenario, e)
+                raise
             finally:
                 stop()
             inputs = [scenario, *scn.system.sources]
@@ -488,6 +492,26 @@ def simulate(
                f"(x{s['real_time_factor']}), mission_complete={s['mission_complete']}, "
                f"collisions={s['collisions']}, monitor_violations={s['monitor_violations']}")
     typer.echo(f"wrote {len(written)} files to {out}")
+
+
+def _check_supervisors(folder: Path | None, sups: list[Any] | None) -> None:
+    """An empty supervisor (a specification with no reachable marked state) cannot run."""
+    for a in sups or []:
+        if a.is_empty:
+            f = folder / f"{a.name}.yaml" if folder is not None else Path(a.name)
+            raise _Fail(f"{f}:1:1: supervisor {a.name!r} is empty (its specification "
+                        "reaches no marked state), so no robot may do anything; fix the "
+                        "specification")
+
+
+def _control_failure(scenario: Path, e: ValueError) -> None:
+    """A controller parameter out of its range is a user error (exit 2), not a crash."""
+    from hshc.control.errors import ControlError
+
+    if isinstance(e, ControlError):
+        raise _Fail(f"{scenario}:1:1: a controller parameter of the team is out of range: "
+                    f"{e} (declare 'min'/'max' on the model's parameter to have "
+                    "'hshc validate' check it)") from None
 
 
 # ------------------------------------------------------------------ review

@@ -9,6 +9,7 @@ empty revisions (5).  Every command runs in-process through typer's ``CliRunner`
 from __future__ import annotations
 
 import hashlib
+import importlib.util
 import json
 import os
 import shutil
@@ -301,3 +302,108 @@ def test_gui_without_a_display_is_exit_2(project, monkeypatch):
     assert r.exit_code == 2, r.output
     assert "--gui needs a display, and DISPLAY is not set" in r.output
     assert not (project / "sim").exists()
+
+
+# ------------------------------------------------------------------ class 1
+@pytest.fixture
+def team(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """A copy of the field team, its specs and scenarios: a project of its own."""
+    root = tmp_path / "team"
+    for sub in ("models", "specs", "scenarios"):
+        shutil.copytree(REPO / sub, root / sub)
+    (root / ".hshc-project").touch()
+    monkeypatch.chdir(root)
+    return root
+
+
+def _edit(path: Path, old: str, new: str) -> tuple[int, int]:
+    """Replace ``old`` once; the 1-based (line, column) where ``new`` starts."""
+    text = path.read_text(encoding="utf-8")
+    assert text.count(old) == 1, old
+    i = text.index(old)
+    path.write_text(text.replace(old, new), encoding="utf-8")
+    return text.count("\n", 0, i) + 1, i - text.rfind("\n", 0, i)
+
+
+A1_INVARIANT = '"h <= h_eps and norm(vx, vy, vz) <= v_eps and norm(ux, uy, uz) == 0"'
+
+
+@pytest.mark.parametrize("text, col, message", [
+    ('"1/0 > 0"', 3, "'/': division by zero, whatever the values"),
+    ('"9**9**9 > 1"', 3, "'**': the result is too large, whatever the values"),
+    ('"h <= h_eps and sqrt(-1) < 1"', 17, "sqrt(-1): math domain error, whatever the values"),
+    ('"h < (-8) ** 0.5"', 11, "'**': a negative number to a fractional power"),
+])
+def test_constant_arithmetic_without_a_value_is_a_validate_error(team, text, col, message):
+    line, start = _edit(team / "models/uav.yaml", A1_INVARIANT, text)
+    r = run("validate", "models/uav.yaml")
+    assert r.exit_code == 2, r.output
+    assert f"models/uav.yaml:{line}:{start + col - 1}: invariant of 'A1': {message}" in r.output
+
+
+def test_run_time_arithmetic_error_is_located():
+    from hshc.model import load_model
+    from hshc.model.expr import EvaluationError
+
+    m = load_model(REPO / "models/uav.yaml")
+    assert m.invariants["A1"].origin is not None  # the loader locates every expression
+    guard = located_text("log(v) <= v_eps")
+    with pytest.raises(EvaluationError, match=r"^models/uav\.yaml:7:3: invariant of 'A1': "
+                                              r"log\(0\): math domain error \(with v=0, "
+                                              r"v_eps=0\.15\)$"):
+        guard.evaluate({"v": 0.0, "v_eps": 0.15})
+
+
+def located_text(text):
+    """``text`` parsed and located as if it stood at line 7, column 3 of models/uav.yaml."""
+    from hshc.model import parse_expression
+
+    new = parse_expression(text, {"v": "real", "v_eps": "real"}, expect="bool")
+    return new.located("models/uav.yaml", "invariant of 'A1'",
+                       {k: (7, 3 + k) for k in new.offsets()})
+
+
+@pytest.mark.skipif(importlib.util.find_spec("pybullet") is None, reason="needs pybullet")
+def test_simulate_run_time_error_is_exit_2_with_position(team):
+    line, start = _edit(team / "models/uav.yaml", A1_INVARIANT, '"log(h) <= h_eps"')
+    assert run("validate", "models/uav.yaml").exit_code == 0  # h is only known at run time
+    r = run("simulate", "scenarios/case1.yaml", "--max-time", "1", "--no-plots", "--out", "s")
+    assert r.exit_code == 2, r.output
+    assert f"models/uav.yaml:{line}:{start + 1}: invariant of 'A1': log(0): math domain " \
+           "error (with h=0" in r.output
+    assert not (team / "s").exists()
+
+
+def test_parameter_ranges_are_checked_by_validate(team):
+    _edit(team / "models/uav.yaml", "D_o: {value: 1.5,", "D_o: {value: -1.0, min: 0,")
+    r = run("validate", "models/uav.yaml")
+    assert r.exit_code == 2, r.output
+    assert "parameter 'D_o' must be at least 0 (min), got -1" in r.output
+    _edit(team / "models/uav.yaml", "D_o: {value: -1.0, min: 0,", "D_o: {value: 1.5, min: 0,")
+    assert run("validate", "models/uav.yaml").exit_code == 0
+    # an instance override is held to the same range
+    _edit(team / "models/field_team.yaml", "model: uav.yaml", "model: uav.yaml, "
+          "parameters: {D_o: -2.0}")
+    r = run("validate", "models/field_team.yaml")
+    assert r.exit_code == 2, r.output
+    assert "parameter 'D_o' of 'UAV' must be at least 0 (min), got -2" in r.output
+
+
+@pytest.mark.parametrize("value", [".nan", ".inf", "-.inf"])
+def test_models_reject_nan_and_infinity(team, value):
+    _edit(team / "models/uav.yaml", "D_o: {value: 1.5,", f"D_o: {{value: {value},")
+    r = run("validate", "models/uav.yaml")
+    assert r.exit_code == 2, r.output
+    assert "finite number" in r.output
+
+
+def test_simulate_refuses_an_empty_supervisor(team):
+    from hshc.des import Automaton
+    from hshc.export.yamlfmt import write_yaml
+
+    (team / "sups").mkdir()
+    empty = Automaton.empty("S_H_A1", ["uav.take_off"], [True])
+    (team / "sups/S_H_A1.yaml").write_text(write_yaml(empty), encoding="utf-8")
+    r = run("simulate", "scenarios/case1.yaml", "--supervisors", "sups", "--out", "s")
+    assert r.exit_code == 2, r.output
+    assert "sups/S_H_A1.yaml:1:1: supervisor 'S_H_A1' is empty" in r.output

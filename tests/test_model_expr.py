@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hshc.model import ExpressionError, parse_expression
-from hshc.model.expr import FUNCTIONS, BoolOp, Compare, Const, Name
+from hshc.model.expr import FUNCTIONS, BoolOp, Compare, Const, EvaluationError, Name
 
 NAMES = {"x": "real", "y": "real", "D_o": "real", "ok": "bool", "obstacle_distance": "real"}
 
@@ -111,9 +111,13 @@ def test_no_code_runs_and_limits():
         parse_expression("(" * 300 + "1" + ")" * 300)
     with pytest.raises(ExpressionError, match="longer than 2000"):
         parse_expression("1+" * 1001 + "1")
-    big = parse_expression("10 ** 10 ** 10")  # floats: overflow, not a hang
-    with pytest.raises(OverflowError):
-        big.evaluate({})
+    with pytest.raises(ExpressionError, match=r"^4: '\*\*': the result is too large, "
+                                              "whatever the values"):
+        parse_expression("10 ** 10 ** 10")  # floats: overflow, found at parse time
+    big = parse_expression("x ** 10 ** 10", NAMES)  # not a hang either at run time
+    with pytest.raises(EvaluationError, match=r"^<expression>:1:3: '\*\*': the result is "
+                                              r"too large \(with x=10\)"):
+        big.evaluate({"x": 10.0})
 
 
 def test_missing_value_at_evaluation():

@@ -327,5 +327,6 @@ def test_validate_path_expands_systems(team):
 def test_factory_copy_with_two_m2(tmp_path):
     shutil.copytree(ROOT / "models" / "factory", tmp_path / "models" / "factory")
     shutil.copytree(ROOT / "specs" / "factory", tmp_path / "specs" / "factory")
+    (tmp_path / ".hshc-project").touch()  # the copy is a project: ../../specs is inside it
     S = load_system(tmp_path / "models" / "factory" / "factory.yaml", {"n_m2": 2})
     assert S.specs[0].automaton.n_transitions == 3

@@ -10,7 +10,7 @@ The file language is documented in ``docs/model-language.md``.
 """
 
 from .errors import Diagnostic, ModelError
-from .expr import Expression, ExpressionError, parse_expression
+from .expr import EvaluationError, Expression, ExpressionError, parse_expression
 from .loader import load_automaton, load_model, validate_path
 from .models import (
     AutomatonModel,
@@ -29,6 +29,7 @@ __all__ = [
     "ModelError",
     "Expression",
     "ExpressionError",
+    "EvaluationError",
     "parse_expression",
     "load_model",
     "load_automaton",

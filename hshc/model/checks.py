@@ -133,6 +133,32 @@ def _check_name_spaces(doc: HybridAutomatonFile, pos: Positions, out: Collector)
         owner.setdefault(name, what)
 
 
+def out_of_range(value: float, lo: float | None, hi: float | None) -> str | None:
+    """Why ``value`` is outside ``[lo, hi]`` (either bound may be None), or None.
+
+    >>> out_of_range(-1.0, 0.0, None)
+    'must be at least 0 (min), got -1'
+    """
+    if lo is not None and value < lo:
+        return f"must be at least {lo:g} (min), got {value:g}"
+    if hi is not None and value > hi:
+        return f"must be at most {hi:g} (max), got {value:g}"
+    return None
+
+
+def _check_parameter_ranges(doc: HybridAutomatonFile, pos: Positions, out: Collector) -> None:
+    """Every parameter lies within its own ``min`` and ``max``."""
+    for name, p in doc.parameters.items():
+        if p.min is not None and p.max is not None and p.min > p.max:
+            out.add(pos.value(("parameters", name, "max")),
+                    f"parameter {name!r}: max {p.max:g} is below min {p.min:g}")
+            continue
+        why = out_of_range(p.value, p.min, p.max)
+        if why:
+            where = ("parameters", name, "value")
+            out.add(pos.value(where), f"parameter {name!r} {why}")
+
+
 def name_types(doc: HybridAutomatonFile) -> dict[str, Type]:
     """The names expressions of ``doc`` may read, with their types."""
     types: dict[str, Type] = {p: "real" for p in doc.parameters}
@@ -150,13 +176,18 @@ def _text(value: str | bool | float) -> str:
 
 def _expression(text: str, path: tuple[Any, ...], what: str, names: Mapping[str, Type],
                 expect: Type | None, pos: Positions, out: Collector) -> Expression | None:
-    """Parse one expression; its problems are placed inside the YAML string."""
+    """Parse one expression; its problems are placed inside the YAML string.
+
+    The expression keeps where its operations are in the file, so an operation that
+    has no value at run time (``log(0)``) is reported there too.
+    """
     try:
-        return parse_expression(text, names, expect=expect)
+        ex = parse_expression(text, names, expect=expect)
     except ExpressionError as e:
         for _, offset, msg in e.problems:
             out.add(pos.inside(path, offset), f"{what}: {msg}")
         return None
+    return ex.located(str(out.path), what, {k: pos.inside(path, k) for k in ex.offsets()})
 
 
 def _check_invariants(doc: HybridAutomatonFile, names: Mapping[str, Type], pos: Positions,
@@ -232,6 +263,7 @@ def check_hybrid(doc: HybridAutomatonFile, pos: Positions, out: Collector) -> Co
     """
     check_automaton(doc, pos, out)
     _check_name_spaces(doc, pos, out)
+    _check_parameter_ranges(doc, pos, out)
     names = name_types(doc)
     compiled = CompiledHybrid()
     _check_invariants(doc, names, pos, out, compiled)

@@ -27,16 +27,18 @@ hshc.model.expr.ExpressionError: 1: function '__import__' is not allowed (allowe
 from __future__ import annotations
 
 import ast
+import dataclasses
 import math
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import ClassVar, Literal
 
-from .errors import did_you_mean
+from .errors import Diagnostic, ModelError, did_you_mean
 
 __all__ = [
     "Expression",
     "ExpressionError",
+    "EvaluationError",
     "Node",
     "Const",
     "Name",
@@ -135,6 +137,14 @@ _FORBIDDEN = {
 }
 
 
+class _Undefined(ArithmeticError):
+    """Raised inside evaluation: the operation at character ``at`` has no value."""
+
+    def __init__(self, at: int, message: str):
+        super().__init__(message)
+        self.at, self.message = at, message
+
+
 class ExpressionError(ValueError):
     """An expression is malformed, uses a forbidden construct, an unknown name or a wrong type.
 
@@ -148,6 +158,36 @@ class ExpressionError(ValueError):
     def __init__(self, problems: list[tuple[int, int, str]]):
         self.problems = problems
         super().__init__("\n".join(f"{off + 1}: {msg}" for _, off, msg in problems))
+
+
+class EvaluationError(ModelError):
+    """An expression has no value for the values it was given (``log(0)``, ``1/0``).
+
+    A :class:`~hshc.model.errors.ModelError`, so it is reported as
+    ``path:line:column: message`` (exit code 2 on the command line): the position is
+    the operation's place in the model file when the expression came from one,
+    ``<expression>:1:column`` otherwise.
+    """
+
+
+def _undefined(at: int, what: str, exc: BaseException | None = None) -> _Undefined:
+    if isinstance(exc, ZeroDivisionError):
+        return _Undefined(at, f"{what}: division by zero")
+    if isinstance(exc, OverflowError):
+        return _Undefined(at, f"{what}: the result is too large")
+    if exc is not None:
+        return _Undefined(at, f"{what}: {exc}")
+    return _Undefined(at, f"{what}: the result is not a finite number")
+
+
+def _real(x: object, at: int, what: str) -> float:
+    """``x`` as a finite float, or :class:`_Undefined` (inf, nan, a complex power)."""
+    if isinstance(x, complex):
+        raise _Undefined(at, f"{what}: a negative number to a fractional power")
+    v = float(x)  # type: ignore[arg-type]
+    if not math.isfinite(v):
+        raise _undefined(at, what)
+    return v
 
 
 # --------------------------------------------------------------------- the checked tree
@@ -211,9 +251,15 @@ class Binary(Node):
     left: Node
     right: Node
     type: Type = "real"
+    at: int = 0  # character offset of the operation in the text
 
     def evaluate(self, env: Mapping[str, Value]) -> Value:
-        return float(_ARITH_BY_SYMBOL[self.op](self.left.evaluate(env), self.right.evaluate(env)))
+        a, b = self.left.evaluate(env), self.right.evaluate(env)
+        try:
+            out = _ARITH_BY_SYMBOL[self.op](a, b)
+        except (ArithmeticError, ValueError) as e:
+            raise _undefined(self.at, f"'{self.op}'", e) from None
+        return _real(out, self.at, f"'{self.op}'")
 
 
 @dataclass(frozen=True)
@@ -268,9 +314,16 @@ class Call(Node):
     func: str
     args: tuple[Node, ...]
     type: Type = "real"
+    at: int = 0  # character offset of the call in the text
 
     def evaluate(self, env: Mapping[str, Value]) -> Value:
-        return float(FUNCTIONS[self.func][0](*(a.evaluate(env) for a in self.args)))
+        args = [a.evaluate(env) for a in self.args]
+        what = f"{self.func}({', '.join(f'{float(v):g}' for v in args)})"
+        try:
+            out = FUNCTIONS[self.func][0](*args)
+        except (ArithmeticError, ValueError) as e:
+            raise _undefined(self.at, what, e) from None
+        return _real(out, self.at, what)
 
 
 # --------------------------------------------------------------------- the public object
@@ -291,6 +344,24 @@ class Expression:
     root: Node
     type: Type
     names: frozenset[str]
+    #: where the text is: (file, what it is, {offset: (line, column)}), set by the loader
+    origin: tuple[str, str, Mapping[int, tuple[int, int]]] | None = field(
+        default=None, compare=False, repr=False)
+
+    def offsets(self) -> list[int]:
+        """Character offsets of the operations that can fail (divisions, powers, calls)."""
+        out, todo = set(), [self.root]
+        while todo:
+            n = todo.pop()
+            if isinstance(n, Binary | Call):
+                out.add(n.at)
+            todo += _children(n)
+        return sorted(out)
+
+    def located(self, path: str, what: str,
+                positions: Mapping[int, tuple[int, int]]) -> Expression:
+        """This expression, reporting evaluation errors at ``positions`` of ``path``."""
+        return dataclasses.replace(self, origin=(path, what, dict(positions)))
 
     def evaluate(self, env: Mapping[str, Value]) -> Value:
         """Value of the expression.
@@ -309,11 +380,33 @@ class Expression:
         ------
         ExpressionError
             A name it reads has no value in ``env``.
-        ArithmeticError, ValueError
-            Division by zero, overflow or a math domain error (e.g. ``sqrt(-1)``).
+        EvaluationError
+            Division by zero, overflow, a math domain error (``sqrt(-1)``, ``log(0)``) or
+            a result that is not a finite number; located in the model file, and
+            naming the values of the names the expression read.
+
+        Examples
+        --------
+        >>> parse_expression("log(v) <= 1", {"v": "real"}).evaluate({"v": 0.0})
+        Traceback (most recent call last):
+        ...
+        hshc.model.expr.EvaluationError: <expression>:1:1: log(0): math domain error (with v=0)
         """
-        v = self.root.evaluate(env)
+        try:
+            v = self.root.evaluate(env)
+        except _Undefined as e:
+            raise self._error(e, env) from None
         return bool(v) if self.type == "bool" else float(v)
+
+    def _error(self, e: _Undefined, env: Mapping[str, Value]) -> EvaluationError:
+        values = ", ".join(f"{n}={env[n]:g}" if not isinstance(env[n], bool) else
+                           f"{n}={env[n]}" for n in sorted(self.names) if n in env)
+        msg = e.message + (f" (with {values})" if values else "")
+        if self.origin is None:
+            return EvaluationError([Diagnostic("<expression>", 1, e.at + 1, msg)])
+        path, what, where = self.origin
+        line, col = where.get(e.at, (1, 1))
+        return EvaluationError([Diagnostic(path, line, col, f"{what}: {msg}")])
 
     def __str__(self) -> str:
         return self.text
@@ -339,6 +432,32 @@ class _Translator:
         col = getattr(node, "col_offset", 0) if col is None else col
         raw = self.lines[line - 1].encode("utf-8")[:col] if line <= len(self.lines) else b""
         self.problems.append((line, len(raw.decode("utf-8", errors="replace")), message))
+
+    def offset(self, node: ast.AST) -> int:
+        """Character offset of ``node`` in the (one-line) text."""
+        col = getattr(node, "col_offset", 0)
+        return len(self.lines[0].encode("utf-8")[:col].decode("utf-8", errors="replace"))
+
+    def operator(self, left: ast.AST, sym: str) -> int:
+        """Character offset of the operator ``sym`` that follows the operand ``left``."""
+        end = getattr(left, "end_col_offset", None)
+        text = self.lines[0]
+        start = len(text.encode("utf-8")[:end].decode("utf-8", errors="replace")) \
+            if end is not None else 0
+        at = text.find(sym, start)
+        return at if at >= 0 else start
+
+    def fold(self, node: ast.AST, built: Node) -> Node | None:
+        """``built``, or None with a located problem if it has constant operands and no
+        value (``1/0``, ``9**9**9``, ``log(0)``): found at validate time, not at run time."""
+        if not _constant(built):
+            return built
+        try:
+            built.evaluate({})
+        except _Undefined as e:
+            self.problems.append((1, e.at, f"{e.message}, whatever the values"))
+            return None
+        return built
 
     def expect(self, node: ast.AST, got: Node | None, want: Type, what: str) -> None:
         if got is not None and got.type != want:
@@ -407,7 +526,7 @@ class _Translator:
         self.expect(node.right, right, "real", f"the right operand of '{sym}'")
         if left is None or right is None:
             return None
-        return Binary(sym, left, right)
+        return self.fold(node, Binary(sym, left, right, at=self.operator(node.left, sym)))
 
     def visit_Compare(self, node: ast.Compare) -> Node | None:
         if any(type(op) not in _CMP for op in node.ops):
@@ -472,7 +591,18 @@ class _Translator:
             return None
         if any(v is None for v in args):
             return None
-        return Call(func.id, tuple(args))  # type: ignore[arg-type]
+        return self.fold(node, Call(func.id, tuple(args), at=self.offset(node)))  # type: ignore[arg-type]
+
+
+def _children(n: Node) -> list[Node]:
+    out = [v for v in vars(n).values() if isinstance(v, Node)]
+    return out + [x for v in vars(n).values() if isinstance(v, tuple) for x in v
+                  if isinstance(x, Node)]
+
+
+def _constant(n: Node) -> bool:
+    """Whether ``n`` reads no name (its value is the same for every evaluation)."""
+    return not isinstance(n, Name) and all(_constant(k) for k in _children(n))
 
 
 def _describe(t: Type) -> str:

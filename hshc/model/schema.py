@@ -56,7 +56,9 @@ Text = Annotated[str, Field(description="Free text.")]
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", strict=True, frozen=True, populate_by_name=True)
+    # NaN and infinities are no value a model can mean (scenarios reject them too)
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True, populate_by_name=True,
+                              allow_inf_nan=False)
 
 
 class _FileBase(_Strict):
@@ -120,6 +122,10 @@ class ParameterDecl(_Strict):
     value: float = Field(description="The constant's value.")
     unit: str = Field("", description="Physical unit (free text).")
     description: str = Field("", description="What the constant means.")
+    min: float | None = Field(None, description="Smallest admissible value (checked by "
+                              "validate, also for overrides).")
+    max: float | None = Field(None, description="Largest admissible value (checked by "
+                              "validate, also for overrides).")
 
 
 class SignalDecl(_Strict):

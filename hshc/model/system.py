@@ -169,7 +169,8 @@ class _Builder:
             if not inside(path, self.root):
                 self.out.add(self.pos.value(where), f"reference {excerpt(rel)} leaves the "
                              f"project folder {self.display(self.root)}; referenced files "
-                             "must be inside it")
+                             "must be inside it (a folder holding .git, pyproject.toml or "
+                             ".hshc-project marks the top of a project)")
                 self.cache[key] = None
             elif not path.is_file():
                 self.out.add(self.pos.value(where), f"file not found: {key}")
@@ -282,11 +283,26 @@ class _Builder:
                     self.out.add(self.pos.key(("instances", inst.index, "parameters", k)),
                                  f"model {m.name!r} has no parameter "
                                  f"{k!r}{did_you_mean(k, m.parameters)}")
-                if bad:
+                if bad or not self.check_ranges(inst.index, m, decl.parameters):
                     continue
                 if decl.parameters:
                     m = m.with_parameters(decl.parameters)
             inst.model = m
+
+    def check_ranges(self, index: int, m: HybridAutomatonModel,
+                     overrides: Mapping[str, float]) -> bool:
+        """Overrides lie within the ``min``/``max`` the model declares for them."""
+        from .checks import out_of_range
+
+        ok = True
+        for k, v in overrides.items():
+            d = m.doc.parameters[k]
+            why = out_of_range(float(v), d.min, d.max)
+            if why:
+                self.out.add(self.pos.value(("instances", index, "parameters", k)),
+                             f"parameter {k!r} of {m.name!r} {why}")
+                ok = False
+        return ok
 
     # ----------------------------------------------------------------- events
     def components(self) -> list[Automaton]:
@@ -547,7 +563,8 @@ PROJECT_MARKERS = (".git", "pyproject.toml", ".hshc-project")
 
 def project_root(system_file: str | Path) -> Path:
     """The project a system file belongs to: the nearest folder above it (or its own)
-    holding ``.git``, ``pyproject.toml`` or ``.hshc-project``; else the file's folder.
+    holding ``.git``, ``pyproject.toml`` or ``.hshc-project``; without one, the current
+    folder if the file is inside it, else the file's own folder.
 
     Examples
     --------
@@ -559,7 +576,8 @@ def project_root(system_file: str | Path) -> Path:
     for d in (folder, *folder.parents):
         if any((d / m).exists() for m in PROJECT_MARKERS):
             return d
-    return folder
+    here = Path.cwd()
+    return here if inside(folder, here) else folder
 
 
 def inside(path: str | Path, root: str | Path) -> bool:
