@@ -113,6 +113,16 @@ def _main(
     """hshc command line."""
 
 
+def _empty_argument(argv: list[str]) -> bool:
+    """Whether an argument is empty: ``Path('')`` is ``.``, so an unset ``$OUT`` would
+    silently mean "this folder" (and ``review '' HEAD`` review the working folder)."""
+    if any(not a.strip() for a in argv):
+        _err("an empty argument was given (is a variable such as $BASE or $OUT unset?); "
+             "every path, revision and value must be non-empty")
+        return True
+    return False
+
+
 # ------------------------------------------------------------------ validate
 @app.command()
 def validate(
@@ -634,6 +644,8 @@ def main() -> None:
     for sig in (signal.SIGTERM, signal.SIGHUP):
         signal.signal(sig, _exit_on_signal)
     sys.unraisablehook = functools.partial(_unraisable, sys.unraisablehook)
+    if _empty_argument(sys.argv[1:]):
+        raise SystemExit(EXIT_INPUT)
     app()
 
 

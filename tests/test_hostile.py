@@ -14,6 +14,7 @@ import json
 import os
 import shutil
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -407,3 +408,34 @@ def test_simulate_refuses_an_empty_supervisor(team):
     r = run("simulate", "scenarios/case1.yaml", "--supervisors", "sups", "--out", "s")
     assert r.exit_code == 2, r.output
     assert "sups/S_H_A1.yaml:1:1: supervisor 'S_H_A1' is empty" in r.output
+
+
+# ------------------------------------------------------------------ class 9
+def test_yaml_1_1_directive_is_refused(project):
+    (project / "y.yaml").write_text("%YAML 1.1\n---\nkind: automaton\nname: M\n"
+                                    "events: [{name: a, controllable: yes}]\n"
+                                    "states: [{name: s, initial: on}]\n", encoding="utf-8")
+    r = run("validate", "y.yaml")
+    assert r.exit_code == 2, r.output
+    assert "y.yaml:1:7: %YAML '1.1' directive: model files are YAML 1.2" in r.output
+
+
+def test_validate_of_a_fifo_does_not_block(project):
+    os.mkfifo(project / "f.yaml")
+    os.mkfifo(project / "f.gen")
+    r = subprocess.run([sys.executable, "-m", "hshc.cli", "validate", "f.yaml"],
+                       capture_output=True, text=True, timeout=60, check=False)
+    assert r.returncode == 2 and "f.yaml:1:1: not a regular file" in r.stderr
+    r = subprocess.run([sys.executable, "-m", "hshc.cli", "diagram", "f.gen", "--out", "d.dot"],
+                       capture_output=True, text=True, timeout=60, check=False)
+    assert r.returncode == 2 and "f.gen: not a regular file" in r.stderr
+
+
+@pytest.mark.parametrize("args", [["validate", ""], ["synth", FACTORY, "--out", ""],
+                                  ["review", "", "HEAD"], ["synth", FACTORY, "--json", " "]])
+def test_an_empty_argument_is_exit_2(project, args):
+    r = subprocess.run([sys.executable, "-m", "hshc.cli", *args], capture_output=True,
+                       text=True, timeout=120, check=False)
+    assert r.returncode == 2, r.stderr
+    assert r.stderr.startswith("an empty argument was given")
+    assert sorted(p.name for p in project.iterdir()) == ["models", "pyproject.toml", "specs"]

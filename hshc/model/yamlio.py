@@ -18,6 +18,9 @@ paths give the same data and positions (``tests/test_model_yaml_fast.py``).
 from __future__ import annotations
 
 import io
+import os
+import re
+import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -362,6 +365,21 @@ def _has_empty_plain(node, seen: set) -> bool:
     return False
 
 
+_DIRECTIVE = re.compile(r"^%YAML[ \t]+(\S*)", re.MULTILINE)
+
+
+def _version_ok(text: str, out: Collector) -> bool:
+    """Only YAML 1.2: a ``%YAML 1.1`` directive would bring back 1.1 booleans (``yes``)."""
+    for m in _DIRECTIVE.finditer(text):
+        if m.group(1) != "1.2":
+            line = text.count("\n", 0, m.start()) + 1
+            out.add((line, m.start(1) - m.start() + 1),
+                    f"%YAML {excerpt(m.group(1), 10)} directive: model files are YAML 1.2 "
+                    "(where yes, no, on and off are strings); remove the directive")
+            return False
+    return True
+
+
 def read_yaml(path: str | Path, out: Collector) -> YamlDocument | None:
     """Read one YAML file safely; problems go to ``out`` and give ``None``.
 
@@ -379,6 +397,10 @@ def read_yaml(path: str | Path, out: Collector) -> YamlDocument | None:
     """
     p = Path(path)
     try:
+        if not stat.S_ISREG(os.stat(p).st_mode) and not p.is_dir():
+            out.add((1, 1), "not a regular file (a FIFO, device or socket); expected a YAML "
+                    "file")
+            return None
         raw = p.read_bytes()
     except FileNotFoundError:
         out.add((1, 1), "file not found")
@@ -394,7 +416,7 @@ def read_yaml(path: str | Path, out: Collector) -> YamlDocument | None:
                 "small text files")
         return None
     text = _decode(raw, out)
-    if text is None:
+    if text is None or not _version_ok(text, out):
         return None
     try:
         nodes = _compose_fast(text)

@@ -29,6 +29,8 @@ def load_automaton_file(path: str | Path) -> Automaton:
         For malformed content, with ``path:line:column`` in the message.
     """
     p = Path(path)
+    if p.exists() and not p.is_file():
+        raise InputError(f"{path}: not a regular file")
     if not p.is_file():
         raise InputError(f"{path}: no such file")
     ext = p.suffix.lower()
