@@ -178,8 +178,8 @@ def test_cli_short_run_with_supervisors_from_hshc_synth(tmp_path):
                                     "--out", str(out), "--supervisors", str(tmp_path / "sup"),
                                     "--max-time", "4", "--no-plots", "--seed", "7"])
     assert r.exit_code == 0, r.output
-    assert sorted(p.name for p in out.iterdir()) == ["summary.json", "telemetry.csv",
-                                                      "trace.csv"]
+    assert sorted(p.name for p in out.iterdir()) == [".hshc-manifest.json", "summary.json",
+                                                      "telemetry.csv", "trace.csv"]
     s = json.loads((out / "summary.json").read_text())
     assert s["sim_time_s"] == pytest.approx(4.0) and s["monitor_violations"] == 0
     assert s["seed"] == 7
