@@ -439,3 +439,12 @@ def test_an_empty_argument_is_exit_2(project, args):
     assert r.returncode == 2, r.stderr
     assert r.stderr.startswith("an empty argument was given")
     assert sorted(p.name for p in project.iterdir()) == ["models", "pyproject.toml", "specs"]
+
+
+def test_a_staging_folder_left_by_sigkill_goes_with_the_next_run(tmp_path):
+    out = tmp_path / "o"
+    (out / f"{fsio.STAGE_PREFIX}abc123/new").mkdir(parents=True)
+    (out / f"{fsio.STAGE_PREFIX}abc123/new/report.txt").write_text("half", encoding="utf-8")
+    fsio.publish_set([fsio.OutputGroup(out, {"report.txt": "whole"})])
+    assert sorted(p.name for p in out.iterdir()) == [".hshc-manifest.json", "report.txt"]
+    assert (out / "report.txt").read_text(encoding="utf-8") == "whole"
