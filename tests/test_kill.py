@@ -196,3 +196,21 @@ def test_killing_simulate_stops_the_plot_helpers(project, tmp_path):
     # SIGKILL cannot be handled; the helpers still go, since they die with their parent
     for delay in moments(14, 2, span):
         kill_at([*args, "--max-time", "2"], project, tmp, delay, signal.SIGKILL)
+
+
+def test_review_removes_folders_of_killed_reviews(project, tmp_path):
+    """SIGKILL cannot be handled; the next review removes what the dead one left."""
+    tmp = tmp_path / "tmp"
+    tmp.mkdir()
+    _git(project, "init", "-q", "-b", "main")
+    _git(project, "add", ".")
+    _git(project, "commit", "-q", "-m", "base")
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
+                          capture_output=True, text=True, check=True).stdout.strip()
+    (tmp / f"hshc-review-{dead}-abc_123").mkdir()
+    (tmp / f"hshc-review-{dead}-abc_123/leak.txt").write_text("x")
+    (tmp / f"hshc-review-{os.getpid()}-live").mkdir()  # a live process's: kept
+    (tmp / "hshc-review-other").mkdir()  # not ours by name: kept
+    full_run(["review", "HEAD", "HEAD", FACTORY, "-f", "text"], project, tmp)
+    assert sorted(p.name for p in tmp.iterdir()) == [f"hshc-review-{os.getpid()}-live",
+                                                     "hshc-review-other"]

@@ -147,10 +147,47 @@ def open_tree(ref: str, repo: str | Path = ".") -> Iterator[Tree]:
     arch = _git(top, "archive", "--format=tar", sha)
     if arch.returncode != 0:
         raise ReviewInputError(f"git archive {ref}: {arch.stderr.decode().strip()}")
-    with tempfile.TemporaryDirectory(prefix="hshc-review-") as tmp:
+    _remove_orphans()
+    with tempfile.TemporaryDirectory(prefix=f"{_TMP_PREFIX}{os.getpid()}-") as tmp:
         root = Path(tmp).resolve()
         _extract(arch.stdout, root, ref)
         yield Tree(ref, root, None, sha, top)
+
+
+_TMP_PREFIX = "hshc-review-"
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # another user's process
+        return True
+    return True
+
+
+def _remove_orphans() -> None:
+    """Remove ``hshc-review-PID-*`` folders whose review was killed (SIGKILL, power loss).
+
+    A review removes its own folders on every exit it can handle; only a process that
+    no longer exists leaves one, and only folders of such processes are removed.
+    """
+    import shutil
+
+    base = Path(tempfile.gettempdir())
+    try:
+        entries = list(base.iterdir())
+    except OSError:
+        return
+    for d in entries:
+        m = re.fullmatch(re.escape(_TMP_PREFIX) + r"([0-9]+)-\w+", d.name)
+        if m and d.is_dir() and not d.is_symlink() and not _alive(int(m.group(1))):
+            try:
+                if d.stat().st_uid == os.getuid():
+                    shutil.rmtree(d, ignore_errors=True)
+            except OSError:
+                pass
 
 
 def _extract(archive: bytes, root: Path, ref: str) -> None:
