@@ -276,7 +276,7 @@ def load_side(tree: Tree, file: Path, parameters: Mapping[str, Any] | None) -> S
     ModelError
         With every problem; inside a revision, files are named ``REV:path``.
     """
-    root = tree.root if tree.file is None else None
+    root = tree.root if tree.revision is not None else None  # a PR: only its own tree
     try:
         return load_system(file, parameters or None, root=root)
     except ModelError as e:
