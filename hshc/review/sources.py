@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from hshc.model import Diagnostic, ModelError, System, load_system
-from hshc.model.system import inside
+from hshc.model.system import inside, project_root
 
 __all__ = [
     "DEFAULT_SYSTEM",
@@ -276,7 +276,10 @@ def load_side(tree: Tree, file: Path, parameters: Mapping[str, Any] | None) -> S
     ModelError
         With every problem; inside a revision, files are named ``REV:path``.
     """
-    root = tree.root if tree.revision is not None else None  # a PR: only its own tree
+    root = tree.root  # a revision (a pull request): only its own tree
+    if tree.revision is None:  # on disk: the project around the folder, if there is one
+        project = project_root(file)
+        root = project if inside(tree.root, project) else tree.root
     try:
         return load_system(file, parameters or None, root=root)
     except ModelError as e:
