@@ -448,3 +448,17 @@ def test_a_staging_folder_left_by_sigkill_goes_with_the_next_run(tmp_path):
     fsio.publish_set([fsio.OutputGroup(out, {"report.txt": "whole"})])
     assert sorted(p.name for p in out.iterdir()) == [".hshc-manifest.json", "report.txt"]
     assert (out / "report.txt").read_text(encoding="utf-8") == "whole"
+
+
+def test_review_of_a_revision_reads_nothing_outside_its_tree(project, tmp_path):
+    outside = tmp_path / "outside.yaml"
+    outside.write_text(f"kind: {SECRET}\n", encoding="utf-8")
+    git(project, "init", "-q", "-b", "main")
+    git(project, "add", ".")
+    git(project, "commit", "-q", "-m", "base")
+    _system_with_spec(project, str(outside))  # a pull request naming a file of the runner
+    git(project, "commit", "-q", "-am", "leak")
+    r = run("review", "HEAD~1", "HEAD", FACTORY, "-f", "text")
+    assert r.exit_code == 2, r.output
+    assert f"HEAD:{FACTORY}:" in r.output and "leaves the project folder" in r.output
+    assert SECRET not in r.output
