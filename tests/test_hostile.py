@@ -460,5 +460,6 @@ def test_review_of_a_revision_reads_nothing_outside_its_tree(project, tmp_path):
     git(project, "commit", "-q", "-am", "leak")
     r = run("review", "HEAD~1", "HEAD", FACTORY, "-f", "text")
     assert r.exit_code == 2, r.output
-    assert f"HEAD:{FACTORY}:" in r.output and "leaves the project folder" in r.output
-    assert SECRET not in r.output
+    assert f"HEAD:{FACTORY}:" in r.output
+    assert "leaves the project folder the tree of HEAD" in r.output
+    assert SECRET not in r.output and "hshc-review-" not in r.output

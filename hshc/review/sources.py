@@ -75,10 +75,12 @@ class Tree:
         return f"{self.label}:{path.relative_to(self.root).as_posix()}"
 
     def clean_message(self, text: str) -> str:
-        """``text`` with the extracted tree's folder replaced by ``REV:``."""
+        """``text`` with the extracted tree's folder replaced by ``REV:`` (the tree itself
+        by ``the tree of REV``): messages never name the temporary folder."""
         if self.revision is None:
             return text
-        return text.replace(str(self.root) + os.sep, f"{self.label}:")
+        text = text.replace(str(self.root) + os.sep, f"{self.label}:")
+        return text.replace(str(self.root), f"the tree of {self.label}")
 
 
 def _git(repo: Path, *args: str) -> subprocess.CompletedProcess[bytes]:
