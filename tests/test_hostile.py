@@ -463,3 +463,13 @@ def test_review_of_a_revision_reads_nothing_outside_its_tree(project, tmp_path):
     assert f"HEAD:{FACTORY}:" in r.output
     assert "leaves the project folder the tree of HEAD" in r.output
     assert SECRET not in r.output and "hshc-review-" not in r.output
+
+
+@pytest.mark.skipif(importlib.util.find_spec("pybullet") is None, reason="needs pybullet")
+def test_simulate_controller_parameter_out_of_range_is_exit_2(team):
+    _edit(team / "models/uav.yaml", "D_o: {value: 1.5,", "D_o: {value: -1.0,")
+    r = run("simulate", "scenarios/case1.yaml", "--max-time", "1", "--no-plots", "--out", "s")
+    assert r.exit_code == 2, r.output
+    assert r.output.startswith("scenarios/case1.yaml:1:1: a controller parameter of the team "
+                               "is out of range: ")
+    assert "got -1.0" in r.output and not (team / "s").exists()
