@@ -7,6 +7,7 @@ nothing is written.
 
 from __future__ import annotations
 
+import os
 import sys
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -52,6 +53,7 @@ def _user_errors() -> Iterator[None]:
     """Turn every input problem into a clear message and exit code 2."""
     from hshc.des import DESError
     from hshc.export import DotRenderError
+    from hshc.fsio import OutputError
     from hshc.model import ModelError
     from hshc.review.sources import ReviewInputError
     from hshc.sim.errors import SimDependencyError, SimError
@@ -61,7 +63,7 @@ def _user_errors() -> Iterator[None]:
     try:
         yield
     except (ModelError, DESError, InputError, DotRenderError, SynthesisError,
-            ReviewInputError, SimError, SimDependencyError, _Fail) as e:
+            ReviewInputError, SimError, SimDependencyError, OutputError, _Fail) as e:
         _err(str(e))
         raise typer.Exit(EXIT_INPUT) from None
     except MemoryError as e:
@@ -86,23 +88,16 @@ def _check_writable(path: Path, *, folder: bool) -> None:
             break
 
 
-def _render_atomic(text: str, fmt: str, out: Path) -> None:
-    """Render DOT ``text`` with Graphviz into ``out`` via a temporary file."""
-    import os
+def _render_bytes(text: str, fmt: str) -> bytes:
+    """Render DOT ``text`` with Graphviz to ``fmt`` bytes (in a private temp folder)."""
     import tempfile
 
     from hshc.export import render
 
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.name}.", suffix=f".{fmt}")
-    os.close(fd)
-    try:
-        render(text, fmt, tmp)
-        from hshc.synthesis.io import publish
-
-        publish(Path(tmp), out)
-    finally:
-        Path(tmp).unlink(missing_ok=True)
+    with tempfile.TemporaryDirectory(prefix="hshc-render-") as d:
+        target = Path(d) / f"diagram.{fmt}"
+        render(text, fmt, target)
+        return target.read_bytes()
 
 
 def _version(value: bool) -> None:
@@ -117,6 +112,16 @@ def _main(
                                           help="Print the version and exit.")] = False,
 ) -> None:
     """hshc command line."""
+
+
+def _empty_argument(argv: list[str]) -> bool:
+    """Whether an argument is empty: ``Path('')`` is ``.``, so an unset ``$OUT`` would
+    silently mean "this folder" (and ``review '' HEAD`` review the working folder)."""
+    if any(not a.strip() for a in argv):
+        _err("an empty argument was given (is a variable such as $BASE or $OUT unset?); "
+             "every path, revision and value must be non-empty")
+        return True
+    return False
 
 
 # ------------------------------------------------------------------ validate
@@ -226,13 +231,14 @@ def synth(
         update, stop = _progress()
         try:
             if system is not None:
-                files, doc = _synth_system(system, mode, _parse_params(param or []), limit,
-                                           update)
+                files, doc, inputs = _synth_system(system, mode, _parse_params(param or []),
+                                                   limit, update)
             else:
                 files, doc = _synth_quick(plant or [], spec or [], limit, update)
+                inputs = [*(plant or []), *(spec or [])]
         finally:
             stop()
-        from hshc.synthesis import write_files
+        from hshc.fsio import OutputGroup, publish_set
         from hshc.synthesis.report import dumps
 
         if svg:
@@ -243,10 +249,12 @@ def synth(
                      "(install it, e.g. apt-get install graphviz)")
             else:
                 files.update(_svgs(files))
-        written = write_files(out, files)
+        groups = [OutputGroup(out, files, command="synth")]
         if json_path is not None:
-            write_files(json_path.parent, {json_path.name: dumps(doc)})
-    typer.echo(f"wrote {len(written)} files to {out}")
+            groups.append(OutputGroup(json_path.parent, {json_path.name: dumps(doc)},
+                                      manifest=False))
+        publish_set(groups, inputs)
+    typer.echo(f"wrote {len(files)} files to {out}")
 
 
 def _svgs(files: dict[str, str]) -> dict[str, str]:
@@ -266,7 +274,7 @@ def _svgs(files: dict[str, str]) -> dict[str, str]:
 
 
 def _synth_system(path: Path, mode: str | None, params: dict[str, str], limit: int,
-                  update: Callable[[str], None]) -> tuple[dict[str, str], Any]:
+                  update: Callable[[str], None]) -> tuple[dict[str, str], Any, list[Path]]:
     from hshc.model import load_system
     from hshc.model.loader import display_path
     from hshc.synthesis import SpecInput, modular, monolithic, output_files, synthesis_json
@@ -280,7 +288,7 @@ def _synth_system(path: Path, mode: str | None, params: dict[str, str], limit: i
     source = display_path(path)
     if params:
         source += "  (" + ", ".join(f"{k}={v}" for k, v in sorted(params.items())) + ")"
-    return output_files(res, source), synthesis_json(res)
+    return output_files(res, source), synthesis_json(res), list(sysm.sources)
 
 
 def _synth_quick(plants: list[Path], specs: list[Path], limit: int,
@@ -334,6 +342,10 @@ def _synth_quick(plants: list[Path], specs: list[Path], limit: int,
 
 
 # ------------------------------------------------------------------ diagram
+#: Largest automaton ``hshc diagram`` draws (a DOT file of ~30 bytes per state and edge).
+MAX_DIAGRAM_STATES = 100_000
+
+
 @app.command()
 def diagram(
     file: Annotated[Path, typer.Argument(help="A model or result: YAML, .gen or .ads.")],
@@ -358,6 +370,9 @@ def diagram(
         if fmt not in ("dot", "svg", "png"):
             raise _Fail(f"--format {fmt!r}: expected dot, svg or png")
         A = load_automaton_file(file)
+        if A.n_states > MAX_DIAGRAM_STATES:
+            raise _Fail(f"{file}: {A.n_states} states are too many for a diagram (at most "
+                        f"{MAX_DIAGRAM_STATES}); draw a reduced supervisor instead")
         disabled = None
         if plant:
             from hshc.des import condat
@@ -366,10 +381,8 @@ def diagram(
             disabled = {k: set(v) for k, v in condat(G, A).items()}
         text = to_dot(A, disabled=disabled)
         _check_writable(out, folder=False)
-        if fmt == "dot":
-            write_files(out.parent, {out.name: text})
-        else:
-            _render_atomic(text, fmt, out)
+        data: str | bytes = text if fmt == "dot" else _render_bytes(text, fmt)
+        write_files(out.parent, {out.name: data}, inputs=[file, *(plant or [])])
     typer.echo(f"wrote {out}")
 
 
@@ -473,6 +486,10 @@ def simulate(
         _check_writable(out, folder=True)
         if not scenario.is_file():
             raise _Fail(f"{scenario}: no such file")
+        if gui and sys.platform.startswith("linux") and not (
+                os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+            raise _Fail("--gui needs a display, and DISPLAY is not set; run without --gui "
+                        "(or under xvfb-run)")
         from hshc.sim.outputs import PlotWorkers, write_outputs
 
         # plot helpers import matplotlib on the other core while this process simulates
@@ -484,15 +501,23 @@ def simulate(
 
             scn = load_scenario(scenario)
             sups = load_supervisors(supervisors, scn) if supervisors is not None else None
+            _check_supervisors(supervisors, sups)
             update, stop = _progress_bar()
             try:
                 res = run_simulation(scn, gui=gui, gif=gif, seed=seed, supervisors=sups,
                                      max_time=max_time, progress=update,
                                      supervision=supervision is Supervision.on,
                                      executive=executive.value)
+            except ValueError as e:
+                _control_failure(scenario, e)
+                raise
             finally:
                 stop()
-            written = write_outputs(res, out, plots=not no_plots, workers=workers)
+            inputs = [scenario, *scn.system.sources]
+            if supervisors is not None and supervisors.is_dir():
+                inputs += sorted(supervisors.iterdir())
+            written = write_outputs(res, out, plots=not no_plots, workers=workers,
+                                    inputs=inputs)
         finally:
             if workers is not None:
                 workers.close()
@@ -503,6 +528,26 @@ def simulate(
                f"spec_violations={s['spec_violations']}, "
                f"invariant_violations={s['invariant_violations']}")
     typer.echo(f"wrote {len(written)} files to {out}")
+
+
+def _check_supervisors(folder: Path | None, sups: list[Any] | None) -> None:
+    """An empty supervisor (a specification with no reachable marked state) cannot run."""
+    for a in sups or []:
+        if a.is_empty:
+            f = folder / f"{a.name}.yaml" if folder is not None else Path(a.name)
+            raise _Fail(f"{f}:1:1: supervisor {a.name!r} is empty (its specification "
+                        "reaches no marked state), so no robot may do anything; fix the "
+                        "specification")
+
+
+def _control_failure(scenario: Path, e: ValueError) -> None:
+    """A controller parameter out of its range is a user error (exit 2), not a crash."""
+    from hshc.control.errors import ControlError
+
+    if isinstance(e, ControlError):
+        raise _Fail(f"{scenario}:1:1: a controller parameter of the team is out of range: "
+                    f"{e} (declare 'min'/'max' on the model's parameter to have "
+                    "'hshc validate' check it)") from None
 
 
 # ------------------------------------------------------------------ review
@@ -595,8 +640,38 @@ def _validate_file(f: Path) -> list[Any]:
     return diags
 
 
+#: The signal that is stopping this run (0: none) and whether it is being re-delivered.
+_STOP = {"signal": 0, "retry": False}
+
+
+def _exit_on_signal(signum: int, _frame: Any) -> None:
+    """SIGTERM/SIGHUP end the run like an error would: ``finally`` blocks and context
+    managers run, so helpers stop, temporary folders go and no partial output is left."""
+    if _STOP["signal"] and not _STOP["retry"]:
+        return  # already stopping: let the clean-up finish
+    _STOP["signal"], _STOP["retry"] = signum, False
+    raise SystemExit(128 + signum)
+
+
+def _unraisable(hook: Callable[[Any], None], info: Any) -> None:
+    """A stop raised where Python cannot propagate it (a callback from C) is re-sent."""
+    if isinstance(info.exc_value, SystemExit) and _STOP["signal"]:
+        _STOP["retry"] = True
+        os.kill(os.getpid(), _STOP["signal"])
+        return
+    hook(info)
+
+
 def main() -> None:
     """Entry point of the ``hshc`` script."""
+    import functools
+    import signal
+
+    for sig in (signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, _exit_on_signal)
+    sys.unraisablehook = functools.partial(_unraisable, sys.unraisablehook)
+    if _empty_argument(sys.argv[1:]):
+        raise SystemExit(EXIT_INPUT)
     app()
 
 

@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from hshc.model import Diagnostic, ModelError, System, load_system
+from hshc.model.system import inside, project_root
 
 __all__ = [
     "DEFAULT_SYSTEM",
@@ -74,10 +75,12 @@ class Tree:
         return f"{self.label}:{path.relative_to(self.root).as_posix()}"
 
     def clean_message(self, text: str) -> str:
-        """``text`` with the extracted tree's folder replaced by ``REV:``."""
+        """``text`` with the extracted tree's folder replaced by ``REV:`` (the tree itself
+        by ``the tree of REV``): messages never name the temporary folder."""
         if self.revision is None:
             return text
-        return text.replace(str(self.root) + os.sep, f"{self.label}:")
+        text = text.replace(str(self.root) + os.sep, f"{self.label}:")
+        return text.replace(str(self.root), f"the tree of {self.label}")
 
 
 def _git(repo: Path, *args: str) -> subprocess.CompletedProcess[bytes]:
@@ -135,6 +138,9 @@ def open_tree(ref: str, repo: str | Path = ".") -> Iterator[Tree]:
     ...     t.file is None and t.root.name == "models"
     True
     """
+    if not ref.strip():
+        raise ReviewInputError("an empty revision or path was given (is a variable such as "
+                               "$BASE unset?); name a git revision, file or folder")
     p = Path(ref)
     if p.exists():
         yield Tree(ref, p if p.is_dir() else p.parent, p if p.is_file() else None)
@@ -143,11 +149,63 @@ def open_tree(ref: str, repo: str | Path = ".") -> Iterator[Tree]:
     arch = _git(top, "archive", "--format=tar", sha)
     if arch.returncode != 0:
         raise ReviewInputError(f"git archive {ref}: {arch.stderr.decode().strip()}")
-    with tempfile.TemporaryDirectory(prefix="hshc-review-") as tmp:
+    _remove_orphans()
+    with tempfile.TemporaryDirectory(prefix=f"{_TMP_PREFIX}{os.getpid()}-") as tmp:
         root = Path(tmp).resolve()
-        with tarfile.open(fileobj=io.BytesIO(arch.stdout)) as tar:
-            tar.extractall(root, filter="data")
+        _extract(arch.stdout, root, ref)
         yield Tree(ref, root, None, sha, top)
+
+
+_TMP_PREFIX = "hshc-review-"
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # another user's process
+        return True
+    return True
+
+
+def _remove_orphans() -> None:
+    """Remove ``hshc-review-PID-*`` folders whose review was killed (SIGKILL, power loss).
+
+    A review removes its own folders on every exit it can handle; only a process that
+    no longer exists leaves one, and only folders of such processes are removed.
+    """
+    import shutil
+
+    base = Path(tempfile.gettempdir())
+    try:
+        entries = list(base.iterdir())
+    except OSError:
+        return
+    for d in entries:
+        m = re.fullmatch(re.escape(_TMP_PREFIX) + r"([0-9]+)-\w+", d.name)
+        if m and d.is_dir() and not d.is_symlink() and not _alive(int(m.group(1))):
+            try:
+                if d.stat().st_uid == os.getuid():
+                    shutil.rmtree(d, ignore_errors=True)
+            except OSError:
+                pass
+
+
+def _extract(archive: bytes, root: Path, ref: str) -> None:
+    """Unpack ``git archive`` output into ``root``; links out of the tree are refused."""
+    with tarfile.open(fileobj=io.BytesIO(archive)) as tar:
+        try:
+            tar.extractall(root, filter="data")
+        except tarfile.FilterError as e:
+            member = getattr(e, "tarinfo", None)
+            name = member.name if member is not None else "?"
+            raise ReviewInputError(
+                f"{ref}:{name}: a link that points outside the tree "
+                f"({type(e).__name__}); refusing to review a tree that reads files outside "
+                "itself") from None
+        except (tarfile.TarError, OSError) as e:
+            raise ReviewInputError(f"git archive {ref}: cannot unpack the tree ({e})") from None
 
 
 def _system_files(root: Path) -> list[Path]:
@@ -191,6 +249,8 @@ def system_file(tree: Tree, path: str | None) -> Path:
     """
     if path is not None:
         p = tree.root / path
+        if not inside(p, tree.root):
+            raise ReviewInputError(f"{tree.label}: {path!r} is outside the tree under review")
         if not p.is_file():
             raise ReviewInputError(f"{tree.display(p)}: no such file")
         return p
@@ -218,8 +278,12 @@ def load_side(tree: Tree, file: Path, parameters: Mapping[str, Any] | None) -> S
     ModelError
         With every problem; inside a revision, files are named ``REV:path``.
     """
+    root = tree.root  # a revision (a pull request): only its own tree
+    if tree.revision is None:  # on disk: the project around the folder, if there is one
+        project = project_root(file)
+        root = project if inside(tree.root, project) else tree.root
     try:
-        return load_system(file, parameters or None)
+        return load_system(file, parameters or None, root=root)
     except ModelError as e:
         if tree.revision is None:
             raise

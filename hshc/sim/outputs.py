@@ -15,7 +15,7 @@ import io
 import json
 import multiprocessing
 import os
-import tempfile
+from collections.abc import Iterable
 from pathlib import Path
 
 import numpy as np
@@ -269,7 +269,11 @@ class PlotWorkers:
         for _ in range(n):
             try:
                 mine, theirs = ctx.Pipe()
-                proc = ctx.Process(target=_plot_helper, args=(theirs,), daemon=True)
+                # a forked helper inherits the parent's pipe ends; it closes them so that it
+                # sees EOF (and ends) when the parent dies, however it dies
+                ours = [mine, *(c for _, c in self._helpers)]
+                proc = ctx.Process(target=_plot_helper, args=(theirs, ours, os.getpid()),
+                                   daemon=True)
                 proc.start()
                 theirs.close()
             except OSError:
@@ -343,8 +347,32 @@ class PlotWorkers:
         self.close()
 
 
-def _plot_helper(conn) -> None:
+def _die_with_parent() -> None:
+    """Ask Linux to send this process SIGTERM when its parent ends (PR_SET_PDEATHSIG)."""
+    import signal
+    import sys
+
+    if not sys.platform.startswith("linux"):
+        return
+    try:
+        import ctypes
+
+        ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGTERM), 0, 0, 0)
+    except (OSError, AttributeError):
+        pass
+
+
+def _plot_helper(conn, parent_ends: list | None = None, parent: int | None = None) -> None:
     """Body of a :class:`PlotWorkers` helper: import matplotlib, then serve jobs."""
+    import signal
+
+    _die_with_parent()
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides what Ctrl-C stops
+    for c in parent_ends or []:
+        c.close()
+    if parent is not None and os.getppid() != parent:  # it died before the signal was armed
+        return
     try:
         # below the simulation in priority: it is the critical path until the run ends
         if hasattr(os, "nice"):
@@ -364,10 +392,12 @@ def _plot_helper(conn) -> None:
 
 
 def write_outputs(res: RunResult, out: str | Path, plots: bool = True,
-                  workers: PlotWorkers | None = None) -> list[Path]:
-    """Build every output in memory, then write each file atomically into ``out``.
+                  workers: PlotWorkers | None = None, inputs: Iterable[Path] = ()) -> list[Path]:
+    """Build every output in memory, then publish the whole set into ``out`` at once.
 
-    With ``workers`` the plots are drawn by those helper processes (same bytes).
+    With ``workers`` the plots are drawn by those helper processes (same bytes).  No
+    output may replace one of ``inputs``; files an earlier run wrote into ``out`` and
+    this one does not are removed (see :func:`hshc.fsio.publish_set`).
     Returns the paths written, in order.
     """
     pending = workers.submit(res, list(PLOTS)) if plots and workers is not None else None
@@ -384,19 +414,6 @@ def write_outputs(res: RunResult, out: str | Path, plots: bool = True,
                 files[name] = _png(fn(res))
     if res.frames:
         files["animation.gif"] = _gif(res.frames)
-    folder = Path(out)
-    folder.mkdir(parents=True, exist_ok=True)
-    written = []
-    for name, data in files.items():
-        fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{name}.", suffix=".tmp")
-        try:
-            with os.fdopen(fd, "wb") as fh:
-                fh.write(data)
-            os.chmod(tmp, 0o644)
-            os.replace(tmp, folder / name)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
-        written.append(folder / name)
-    return written
+    from hshc.fsio import OutputGroup, publish_set
+
+    return publish_set([OutputGroup(Path(out), files, command="simulate")], inputs)
