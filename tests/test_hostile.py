@@ -366,12 +366,14 @@ def located_text(text):
 
 @pytest.mark.skipif(importlib.util.find_spec("pybullet") is None, reason="needs pybullet")
 def test_simulate_run_time_error_is_exit_2_with_position(team):
-    line, start = _edit(team / "models/uav.yaml", A1_INVARIANT, '"log(h) <= h_eps"')
+    # A3 (hovering) is sampled from the take-off on; log(h - h) has no value there
+    a3 = '"control_active and (tau < T_settle or (h > h_eps and norm(vx, vy, vz) <= v_eps))"'
+    line, start = _edit(team / "models/uav.yaml", a3, '"log(h - h) <= h_eps"')
     assert run("validate", "models/uav.yaml").exit_code == 0  # h is only known at run time
     r = run("simulate", "scenarios/case1.yaml", "--max-time", "1", "--no-plots", "--out", "s")
     assert r.exit_code == 2, r.output
-    assert f"models/uav.yaml:{line}:{start + 1}: invariant of 'A1': log(0): math domain " \
-           "error (with h=0" in r.output
+    assert f"models/uav.yaml:{line}:{start + 1}: invariant of 'A3': log(0): math domain " \
+           "error (with h=" in r.output
     assert not (team / "s").exists()
 
 

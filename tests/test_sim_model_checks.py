@@ -48,6 +48,7 @@ def test_generator_and_control_errors_are_located(tmp_path, old, new, message):
 def _scenario_with(tmp_path: Path, old: str, new: str) -> Path:
     for d in ("models", "specs", "scenarios"):
         shutil.copytree(ROOT / d, tmp_path / d)
+    (tmp_path / ".hshc-project").write_text("")   # the top of the copied project
     p = tmp_path / "models" / "uav.yaml"
     src = p.read_text()
     assert old in src

@@ -75,6 +75,7 @@ EVENTS = {"take_off": "lift_off", "keep_formation": "hold_shape",
 def _renamed_tree(tmp: Path) -> Path:
     for d in ("models", "specs", "scenarios"):
         shutil.copytree(ROOT / d, tmp / d)
+    (tmp / ".hshc-project").write_text("")        # the top of the copied project
     table = {**MODES, **EVENTS}
     pat = re.compile(r"\b(" + "|".join(map(re.escape, table)) + r")\b")
     for f in tmp.rglob("*.yaml"):
@@ -116,6 +117,7 @@ def test_navigation_and_safety_run_different_control_terms(case1):
 def test_a_spec_disabling_keep_formation_leaves_the_formation_term_off(tmp_path):
     for d in ("models", "specs", "scenarios"):
         shutil.copytree(ROOT / d, tmp_path / d)
+    (tmp_path / ".hshc-project").write_text("")   # the top of the copied project
     (tmp_path / "specs" / "no_formation.yaml").write_text(
         "kind: specification\nname: H_NOFORM\ndescription: never keep the formation\n"
         "events: [ugv.keep_formation]\n"
