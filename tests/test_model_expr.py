@@ -153,3 +153,79 @@ def test_agrees_with_python(text, x, y, cmp):
     both = f"{text} {cmp} x"
     want_b = eval(both, {"abs": abs, "max": max, "min": min}, dict(env))
     assert parse_expression(both, NAMES).evaluate(env) is bool(want_b)
+
+
+# ----------------------------------------------------------------------------- compiled
+def _real_text(draw, depth):
+    from hypothesis import strategies as st
+    if depth <= 0:
+        return draw(st.sampled_from(["x", "y", "0", "1.5", "-2", "pi"]))
+    kind = draw(st.sampled_from(["leaf", "bin", "call", "neg", "if"]))
+    if kind == "leaf":
+        return _real_text(draw, 0)
+    if kind == "bin":
+        op = draw(st.sampled_from(["+", "-", "*", "/", "//", "%", "**"]))
+        return f"({_real_text(draw, depth - 1)} {op} {_real_text(draw, depth - 1)})"
+    if kind == "call":
+        f = draw(st.sampled_from(["sqrt", "log", "exp", "abs", "norm", "max", "atan2", "clip"]))
+        n = {"atan2": 2, "clip": 3, "norm": 2, "max": 2}.get(f, 1)
+        return f"{f}({', '.join(_real_text(draw, depth - 1) for _ in range(n))})"
+    if kind == "neg":
+        return f"-{_real_text(draw, depth - 1)}"
+    return (f"({_real_text(draw, depth - 1)} if {_bool_text(draw, depth - 1)} "
+            f"else {_real_text(draw, depth - 1)})")
+
+
+def _bool_text(draw, depth):
+    from hypothesis import strategies as st
+    if depth <= 0:
+        return draw(st.sampled_from(["b", "true", "x < y"]))
+    kind = draw(st.sampled_from(["cmp", "chain", "and", "or", "not"]))
+    if kind == "cmp":
+        op = draw(st.sampled_from(["<", "<=", ">", ">=", "==", "!="]))
+        return f"({_real_text(draw, depth - 1)} {op} {_real_text(draw, depth - 1)})"
+    if kind == "chain":
+        return f"({_real_text(draw, 0)} <= {_real_text(draw, depth - 1)} < {_real_text(draw, 0)})"
+    if kind == "not":
+        return f"not {_bool_text(draw, depth - 1)}"
+    return f"({_bool_text(draw, depth - 1)} {kind} {_bool_text(draw, depth - 1)})"
+
+
+def test_compiled_closures_give_the_tree_s_values_and_errors():
+    """Expression.evaluate runs closures compiled from the tree; they must agree with
+    Node.evaluate on every value and every located error."""
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
+
+    from hshc.model.expr import _compile, _Undefined
+
+    @st.composite
+    def case(draw):
+        text = _bool_text(draw, 3) if draw(st.booleans()) else _real_text(draw, 3)
+        env = {"x": draw(st.floats(-1e3, 1e3)), "y": draw(st.sampled_from([0.0, 1.0, -0.5,
+                                                                          1e300])),
+               "b": draw(st.booleans())}
+        return text, env
+
+    def outcome(fn, env):
+        try:
+            return ("value", fn(env))
+        except _Undefined as e:
+            return ("error", e.at, e.message)
+
+    @settings(max_examples=400, deadline=None)
+    @given(case())
+    def check(c):
+        text, env = c
+        try:
+            ex = parse_expression(text, {"x": "real", "y": "real", "b": "bool"})
+        except ExpressionError:
+            return                      # constant operands with no value: found when parsing
+        want = outcome(ex.root.evaluate, env)
+        got = outcome(_compile(ex.root), env)
+        if want[0] == "value" and isinstance(want[1], float) and want[1] != want[1]:
+            assert got[0] == "value" and got[1] != got[1]
+        else:
+            assert got == want, text
+
+    check()

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import ast
 import dataclasses
+import functools
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
@@ -190,6 +191,21 @@ def _real(x: object, at: int, what: str) -> float:
     return v
 
 
+def _call(name: str, fn: Callable[..., float], args: list, at: int) -> float:
+    """``fn(*args)`` as a finite float, or :class:`_Undefined` naming the call."""
+    try:
+        out = fn(*args)
+    except (ArithmeticError, ValueError) as e:
+        raise _undefined(at, _call_text(name, args), e) from None
+    if isinstance(out, float) and math.isfinite(out):
+        return out
+    return _real(out, at, _call_text(name, args))
+
+
+def _call_text(name: str, args: list) -> str:
+    return f"{name}({', '.join(f'{float(v):g}' for v in args)})"
+
+
 # --------------------------------------------------------------------- the checked tree
 class Node:
     """Base class of the checked expression tree; every node is a frozen dataclass."""
@@ -318,12 +334,7 @@ class Call(Node):
 
     def evaluate(self, env: Mapping[str, Value]) -> Value:
         args = [a.evaluate(env) for a in self.args]
-        what = f"{self.func}({', '.join(f'{float(v):g}' for v in args)})"
-        try:
-            out = FUNCTIONS[self.func][0](*args)
-        except (ArithmeticError, ValueError) as e:
-            raise _undefined(self.at, what, e) from None
-        return _real(out, self.at, what)
+        return _call(self.func, FUNCTIONS[self.func][0], args, self.at)
 
 
 # --------------------------------------------------------------------- the public object
@@ -393,10 +404,17 @@ class Expression:
         hshc.model.expr.EvaluationError: <expression>:1:1: log(0): math domain error (with v=0)
         """
         try:
-            v = self.root.evaluate(env)
+            v = self._compiled(env)
         except _Undefined as e:
             raise self._error(e, env) from None
         return bool(v) if self.type == "bool" else float(v)
+
+    @functools.cached_property
+    def _compiled(self) -> Callable[[Mapping[str, Value]], Value]:
+        """The tree as nested closures: the same values and errors as
+        :meth:`Node.evaluate`, without a method dispatch per node (guards and invariants
+        are evaluated on every simulation tick)."""
+        return _compile(self.root)
 
     def _error(self, e: _Undefined, env: Mapping[str, Value]) -> EvaluationError:
         values = ", ".join(f"{n}={env[n]:g}" if not isinstance(env[n], bool) else
@@ -592,6 +610,73 @@ class _Translator:
         if any(v is None for v in args):
             return None
         return self.fold(node, Call(func.id, tuple(args), at=self.offset(node)))  # type: ignore[arg-type]
+
+
+def _compile(n: Node) -> Callable[[Mapping[str, Value]], Value]:
+    """Closures with :meth:`Node.evaluate`'s semantics (pinned by tests/test_model_expr.py)."""
+    if isinstance(n, Const):
+        value = n.value
+        return lambda env: value
+    if isinstance(n, Name):
+        key = n.id
+        return lambda env: env[key] if key in env else n.evaluate(env)
+    if isinstance(n, Unary):
+        f = _compile(n.operand)
+        if n.op == "not":
+            return lambda env: not f(env)
+        return (lambda env: -f(env)) if n.op == "-" else (lambda env: +f(env))
+    if isinstance(n, Binary):
+        return _compile_binary(n)
+    if isinstance(n, Compare):
+        return _compile_compare(n)
+    if isinstance(n, BoolOp):
+        fs = [_compile(v) for v in n.values]
+        if n.op == "and":
+            return lambda env: all(f(env) for f in fs)
+        return lambda env: any(f(env) for f in fs)
+    if isinstance(n, IfElse):
+        c, a, b = _compile(n.cond), _compile(n.then), _compile(n.other)
+        return lambda env: a(env) if c(env) else b(env)
+    if isinstance(n, Call):
+        fn, args, name, at = FUNCTIONS[n.func][0], [_compile(a) for a in n.args], n.func, n.at
+        return lambda env: _call(name, fn, [a(env) for a in args], at)
+    return n.evaluate  # pragma: no cover - every node kind is handled above
+
+
+def _compile_binary(n: Binary) -> Callable[[Mapping[str, Value]], Value]:
+    op, left, right, at, sym = _ARITH_BY_SYMBOL[n.op], _compile(n.left), _compile(n.right), \
+        n.at, f"'{n.op}'"
+
+    def binary(env: Mapping[str, Value]) -> Value:
+        a, b = left(env), right(env)
+        try:
+            out = op(a, b)
+        except (ArithmeticError, ValueError) as e:
+            raise _undefined(at, sym, e) from None
+        if isinstance(out, float) and math.isfinite(out):
+            return out
+        return _real(out, at, sym)
+
+    return binary
+
+
+def _compile_compare(n: Compare) -> Callable[[Mapping[str, Value]], Value]:
+    fs = [_compile(x) for x in n.operands]
+    ops = [_CMP_BY_SYMBOL[o] for o in n.ops]
+    if len(ops) == 1:
+        cmp, a, b = ops[0], fs[0], fs[1]
+        return lambda env: cmp(a(env), b(env))
+
+    def chain(env: Mapping[str, Value]) -> Value:
+        left = fs[0](env)
+        for op, f in zip(ops, fs[1:], strict=True):
+            right = f(env)
+            if not op(left, right):
+                return False
+            left = right
+        return True
+
+    return chain
 
 
 def _children(n: Node) -> list[Node]:
