@@ -473,3 +473,32 @@ def test_simulate_controller_parameter_out_of_range_is_exit_2(team):
     assert r.output.startswith("scenarios/case1.yaml:1:1: a controller parameter of the team "
                                "is out of range: ")
     assert "got -1.0" in r.output and not (team / "s").exists()
+
+
+def test_sigterm_while_publishing_is_held_until_the_set_is_complete(tmp_path, monkeypatch):
+    import signal
+
+    from hshc import cli
+
+    out = tmp_path / "o"
+    fsio.publish_set([fsio.OutputGroup(out, {"a": "old", "b": "old"})])
+    real, sent = os.replace, []
+
+    def replace(src, dst):
+        if not sent:  # SIGTERM arrives as the first file is moved into place
+            sent.append(True)
+            os.kill(os.getpid(), signal.SIGTERM)
+        return real(src, dst)
+
+    monkeypatch.setattr(fsio.os, "replace", replace)
+    old = signal.signal(signal.SIGTERM, cli._exit_on_signal)
+    try:
+        with pytest.raises(SystemExit) as e:
+            fsio.publish_set([fsio.OutputGroup(out, {"a": "new", "b": "new", "c": "new"})])
+    finally:
+        signal.signal(signal.SIGTERM, old)
+        cli._STOP["signal"] = 0
+    assert e.value.code == 128 + signal.SIGTERM
+    assert sent and {p.name: p.read_text() for p in out.iterdir() if p.name != fsio.MANIFEST} \
+        == {"a": "new", "b": "new", "c": "new"}
+    assert not [p for p in out.iterdir() if p.name.startswith(fsio.STAGE_PREFIX)]
