@@ -42,7 +42,7 @@ class GenFormatError(DESError):
 #: Most states an interchange file (.gen, .ads, .des) may declare.
 MAX_FILE_STATES = 10_000_000
 #: Largest interchange file read, in bytes.
-MAX_FILE_BYTES = 1 << 30
+MAX_FILE_BYTES = 256 << 20
 #: Most digits of a number in an interchange file (state indices, sizes, labels).
 MAX_DIGITS = 15
 
