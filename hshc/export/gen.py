@@ -57,6 +57,11 @@ def short(text: object, limit: int = 40) -> str:
     return repr(t[:limit])[:-1] + "...'" if len(t) > limit else repr(t)
 
 
+def _cut(text: str, limit: int = 40) -> str:
+    """``text`` cut to ``limit`` characters (with ``...``), unquoted, for messages."""
+    return text if len(text) <= limit else text[:limit] + "..."
+
+
 def read_limited(path: Path, what: str) -> bytes:
     """The bytes of the regular file ``path``, refusing FIFOs, devices and huge files."""
     import stat
@@ -110,16 +115,16 @@ class _Tok:
 
     def describe(self) -> str:
         if self.kind == "begin":
-            return f"<{self.value}>"
+            return f"<{_cut(self.value)}>"
         if self.kind == "end":
-            return f"</{self.value}>"
+            return f"</{_cut(self.value)}>"
         if self.kind == "eof":
             return "end of file"
         if self.kind == "option":
-            return f"option +{self.value}+"
+            return f"option +{_cut(self.value)}+"
         if self.kind == "string":
             return f"symbol {short(self.value)}"
-        return f"number {self.value}"
+        return f"number {_cut(self.value)}"
 
 
 _LEX = re.compile(
@@ -201,7 +206,7 @@ class _Lexer:
             a = _ATTR.match(rest)
             if not a:
                 raise self.error(line, col,
-                                 f"malformed attribute in <{tag}>: {short(rest.strip())}")
+                                 f"malformed attribute in <{_cut(tag)}>: {short(rest.strip())}")
             attrs[a.group(1)] = _unescape(a.group(2))
             rest = rest[a.end():]
         if closing:
