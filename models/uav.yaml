@@ -53,21 +53,21 @@ variables:
   - {name: uz, unit: m/s, initial: 0.0, source: vp.vz, description: "VP velocity, vertical"}
   - {name: tau, unit: s, initial: 0.0, source: clock, description: "mode clock for the time-out guards and settling bounds (d tau/dt = 1)"}
 parameters:
-  D_o: {value: 1.5, unit: m, description: "obstacle threshold D_o of u^o (eq. uo): detect obstacle below it"}
-  D_hyst: {value: 0.3, unit: m, description: "hysteresis: free space only beyond D_o + D_hyst (no chattering)"}
-  h_hover: {value: 3.0, unit: m, description: "hover / take-off height"}
-  h_eps: {value: 0.05, unit: m, description: "on the ground when h <= h_eps"}
-  v_eps: {value: 0.15, unit: m/s, description: "'velocity close to zero' (Sec. 4.2, state A3)"}
-  v_max: {value: 2.0, unit: m/s, description: "VP speed limit (saturation of d-dot)"}
-  v_land: {value: 0.8, unit: m/s, description: "descent speed of the VP after land"}
-  k_u: {value: 1.5, unit: 1/s, description: "proportional gain of the tracking term u^u"}
-  k_o: {value: 0.2, unit: m^3/s, description: "gain eta of the obstacle potential Phi^o"}
-  goal_tol: {value: 0.3, unit: m, description: "mission finished when the last waypoint is this close"}
-  T_arm: {value: 10.0, unit: s, description: "auto-disarm when armed this long without taking off"}
-  T_mission: {value: 300.0, unit: s, description: "mission time limit in Flying"}
-  T_avoid: {value: 30.0, unit: s, description: "an avoidance manoeuvre is abandoned after this long"}
-  T_land: {value: 8.0, unit: s, description: "settling bound: after land the UAV is on the ground within this time (case 1: 3.7 s from 3 m to touch-down)"}
-  T_settle: {value: 10.0, unit: s, description: "settling bound: after a commanded move into Hovering the velocity is close to zero within this time (climb to h_hover, stop at the relay point, flight home)"}
+  D_o: {value: 1.5, min: 0, unit: m, description: "obstacle threshold D_o of u^o (eq. uo): detect obstacle below it"}
+  D_hyst: {value: 0.3, min: 0, unit: m, description: "hysteresis: free space only beyond D_o + D_hyst (no chattering)"}
+  h_hover: {value: 3.0, min: 0, unit: m, description: "hover / take-off height"}
+  h_eps: {value: 0.05, min: 0, unit: m, description: "on the ground when h <= h_eps"}
+  v_eps: {value: 0.15, min: 0, unit: m/s, description: "'velocity close to zero' (Sec. 4.2, state A3)"}
+  v_max: {value: 2.0, min: 0, unit: m/s, description: "VP speed limit (saturation of d-dot)"}
+  v_land: {value: 0.8, min: 0, unit: m/s, description: "descent speed of the VP after land"}
+  k_u: {value: 1.5, min: 0, unit: 1/s, description: "proportional gain of the tracking term u^u"}
+  k_o: {value: 0.2, min: 0, unit: m^3/s, description: "gain eta of the obstacle potential Phi^o"}
+  goal_tol: {value: 0.3, min: 0, unit: m, description: "mission finished when the last waypoint is this close"}
+  T_arm: {value: 10.0, min: 0, unit: s, description: "auto-disarm when armed this long without taking off"}
+  T_mission: {value: 300.0, min: 0, unit: s, description: "mission time limit in Flying"}
+  T_avoid: {value: 30.0, min: 0, unit: s, description: "an avoidance manoeuvre is abandoned after this long"}
+  T_land: {value: 8.0, min: 0, unit: s, description: "settling bound: after land the UAV is on the ground within this time (case 1: 3.7 s from 3 m to touch-down)"}
+  T_settle: {value: 10.0, min: 0, unit: s, description: "settling bound: after a commanded move into Hovering the velocity is close to zero within this time (climb to h_hover, stop at the relay point, flight home)"}
 signals:
   - {name: obstacle_distance, unit: m, source: lidar.min_range, description: "distance ||d_i - d^o_j|| from the VP to the nearest obstacle (lidar)"}
   - {name: mission_uploaded, type: bool, source: mission.uploaded, description: "the ground station has sent a mission that is not received yet"}

@@ -38,21 +38,21 @@ variables:
   - {name: uy, unit: m/s, initial: 0.0, source: vp.vy, description: "VP velocity d_i-dot, y"}
   - {name: tau, unit: s, initial: 0.0, source: clock, description: "mode clock for the settling bound of Stationary (d tau/dt = 1)"}
 parameters:
-  D_o: {value: 1.0, unit: m, description: "obstacle threshold D_o (eq. uo): Safety below it"}
-  D_hyst: {value: 0.3, unit: m, description: "free space only beyond D_o + D_hyst"}
-  D_f: {value: 1.0, unit: m, description: "desired inter-robot distance D_f (Sec. 5.2.3: 1 m)"}
-  d_min: {value: 0.9, unit: m, description: "lower asymptote of Phi^f (Sec. 5.2.3: 0.9 m)"}
-  d_max: {value: 1.1, unit: m, description: "upper asymptote of Phi^f (Sec. 5.2.3: 1.1 m)"}
-  v_eps: {value: 0.02, unit: m/s, description: "stopped when |v| <= v_eps"}
-  v_max: {value: 0.5, unit: m/s, description: "speed limit"}
-  k_u: {value: 1.5, unit: 1/s, description: "proportional gain K_P of the tracking PID u^u"}
-  k_i: {value: 0.2, unit: 1/s^2, description: "integral gain K_I of the tracking PID u^u"}
-  k_f: {value: 0.01, unit: m/s, description: "gain of the formation potential Phi^f"}
-  k_o: {value: 0.08, unit: m^3/s, description: "gain eta of the obstacle potential Phi^o"}
-  ell: {value: 0.15, unit: m, description: "look-ahead of the unicycle tracker (the VP is held this far ahead)"}
-  k_psi: {value: 1.5, unit: 1/s, description: "gain of the unicycle tracker"}
-  goal_tol: {value: 0.3, unit: m, description: "mission finished within this distance of the target"}
-  T_stop: {value: 3.0, unit: s, description: "settling bound: a UGV entering Stationary has stopped within this time (case 1: 0.45 s from 0.40 m/s)"}
+  D_o: {value: 1.0, min: 0, unit: m, description: "obstacle threshold D_o (eq. uo): Safety below it"}
+  D_hyst: {value: 0.3, min: 0, unit: m, description: "free space only beyond D_o + D_hyst"}
+  D_f: {value: 1.0, min: 0, unit: m, description: "desired inter-robot distance D_f (Sec. 5.2.3: 1 m)"}
+  d_min: {value: 0.9, min: 0, unit: m, description: "lower asymptote of Phi^f (Sec. 5.2.3: 0.9 m)"}
+  d_max: {value: 1.1, min: 0, unit: m, description: "upper asymptote of Phi^f (Sec. 5.2.3: 1.1 m)"}
+  v_eps: {value: 0.02, min: 0, unit: m/s, description: "stopped when |v| <= v_eps"}
+  v_max: {value: 0.5, min: 0, unit: m/s, description: "speed limit"}
+  k_u: {value: 1.5, min: 0, unit: 1/s, description: "proportional gain K_P of the tracking PID u^u"}
+  k_i: {value: 0.2, min: 0, unit: 1/s^2, description: "integral gain K_I of the tracking PID u^u"}
+  k_f: {value: 0.01, min: 0, unit: m/s, description: "gain of the formation potential Phi^f"}
+  k_o: {value: 0.08, min: 0, unit: m^3/s, description: "gain eta of the obstacle potential Phi^o"}
+  ell: {value: 0.15, min: 0, unit: m, description: "look-ahead of the unicycle tracker (the VP is held this far ahead)"}
+  k_psi: {value: 1.5, min: 0, unit: 1/s, description: "gain of the unicycle tracker"}
+  goal_tol: {value: 0.3, min: 0, unit: m, description: "mission finished within this distance of the target"}
+  T_stop: {value: 3.0, min: 0, unit: s, description: "settling bound: a UGV entering Stationary has stopped within this time (case 1: 0.45 s from 0.40 m/s)"}
 signals:
   - {name: obstacle_distance, unit: m, source: lidar.min_range, description: "distance ||d_i - d^o_j|| to the nearest obstacle (lidar)"}
   - {name: network_connected, type: bool, source: network.connected, description: "connectivity graph C connected to the team (N_i not empty)"}

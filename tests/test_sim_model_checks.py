@@ -81,3 +81,34 @@ def test_what_the_simulator_cannot_run_is_a_located_error(tmp_path, old, new, me
     assert any(m.startswith(str(tmp_path / "models" / "uav.yaml") + ":") and
                not m.startswith(str(tmp_path / "models" / "uav.yaml") + ":1:1:")
                for m in msgs if message in m), msgs
+
+
+@pytest.mark.parametrize(("old", "new", "message"), [
+    ("bounds: [0.0, -7.0, 18.0, 7.0]", "bounds: [-1e300, -1e300, 1e300, 1e300]",
+     ":14:11: bounds [-1e+300, -1e+300, 1e+300, 1e+300]: a coordinate beyond 100000 m"),
+    ("survey_spacing: 5.0", "survey_spacing: 0.000001",
+     ":24:19: survey_spacing 1e-06 m gives 1.4e+07 survey lines over the field"),
+    ("rates: {physics_hz: 250, control_hz: 50}", "rates: {physics_hz: 250, control_hz: 50}\n"
+     "map: {resolution: 0.0001}",
+     "the occupancy map would have 2.52e+10 cells (at most 25,000,000)"),
+])
+def test_sizes_a_run_derives_from_a_scenario_are_bounded(tmp_path, old, new, message):
+    """issue 11, class 1: a scenario that validates must not run out of memory."""
+    src = (ROOT / "scenarios" / "case2.yaml").read_text()
+    assert old in src
+    p = tmp_path / "scenarios" / "big.yaml"
+    p.parent.mkdir()
+    for d in ("models", "specs"):
+        shutil.copytree(ROOT / d, tmp_path / d)
+    (tmp_path / ".hshc-project").write_text("")
+    p.write_text(src.replace(old, new, 1))
+    with pytest.raises(ModelError) as e:
+        load_scenario(p)
+    msgs = _messages(e.value)
+    assert any(m.startswith(str(p)) and message in m for m in msgs), msgs
+
+
+def test_model_parameters_declare_their_ranges():
+    for f in ("uav.yaml", "ugv.yaml"):
+        m = load_model(ROOT / "models" / f)
+        assert all(p.min == 0 for p in m.doc.parameters.values()), f

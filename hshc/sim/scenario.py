@@ -218,6 +218,44 @@ def _inside(b: Sequence[float], x: float, y: float) -> bool:
     return b[0] <= x <= b[2] and b[1] <= y <= b[3]
 
 
+#: Largest field coordinate (m), occupancy-map cells, survey lines and path points a
+#: scenario may ask for: beyond them a run would not fit in memory or time.
+MAX_EXTENT = 1.0e5
+MAX_MAP_CELLS = 25_000_000
+MAX_SURVEY_LINES = 10_000
+MAX_PATH_POINTS = 1_000_000
+
+
+def _sizes(f: ScenarioFile, pos: Any, out: Collector) -> bool:
+    """Sizes the run derives from the scenario are bounded; True when one is not."""
+    b = f.world.bounds
+    bad = False
+    if max(abs(v) for v in b) > MAX_EXTENT:
+        out.add(pos.value(("world", "bounds")), f"bounds {b}: a coordinate beyond "
+                f"{MAX_EXTENT:g} m (the simulator covers fields, not continents)")
+        return True
+    cells = ((b[2] - b[0]) / f.map.resolution) * ((b[3] - b[1]) / f.map.resolution)
+    if cells > MAX_MAP_CELLS:
+        out.add(pos.value(("map", "resolution")) if "map" in f.model_fields_set else
+                pos.value(("world", "bounds")), f"the occupancy map would have {cells:.3g} "
+                f"cells (at most {MAX_MAP_CELLS:,}): use a coarser map resolution")
+        bad = True
+    lines = (b[3] - b[1]) / f.uav.survey_spacing
+    if lines > MAX_SURVEY_LINES:
+        out.add(pos.value(("uav", "survey_spacing")), f"survey_spacing {f.uav.survey_spacing:g}"
+                f" m gives {lines:.3g} survey lines over the field (at most "
+                f"{MAX_SURVEY_LINES:,})")
+        bad = True
+    p = f.mission.path
+    length = 2 * math.pi * p.radius * p.turns if isinstance(p, CirclePath) else math.dist(
+        p.start, p.end)
+    if length / 0.2 > MAX_PATH_POINTS:
+        out.add(pos.value(("mission", "path")), f"the mission path is {length:.3g} m long "
+                f"(at most {0.2 * MAX_PATH_POINTS:g} m)")
+        bad = True
+    return bad
+
+
 def _check(f: ScenarioFile, pos: Any, out: Collector) -> None:
     r = f.rates
     if r.physics_hz % r.control_hz:
@@ -231,6 +269,9 @@ def _check(f: ScenarioFile, pos: Any, out: Collector) -> None:
     if not (b[0] < b[2] and b[1] < b[3]):
         out.add(pos.value(("world", "bounds")),
                 "bounds must be (xmin, ymin, xmax, ymax) with xmin < xmax and ymin < ymax")
+        return
+    if _sizes(f, pos, out):
+        return
         return
     if not _inside(b, f.uav.start[0], f.uav.start[1]):
         out.add(pos.value(("uav", "start")), f"UAV start {f.uav.start[:2]} is outside the "
