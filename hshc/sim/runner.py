@@ -69,6 +69,9 @@ class RunResult:
     firings: list = field(default_factory=list)
     #: robot -> the active control terms at every control tick
     terms: dict[str, list[tuple[str, ...]]] = field(default_factory=dict)
+    #: the supervisors the run used (empty with supervision off) and the specifications
+    supervisors: list[Automaton] = field(default_factory=list)
+    specs: list[Automaton] = field(default_factory=list)
 
 
 def synthesize_supervisors(scn: Scenario) -> list[Automaton]:
@@ -215,6 +218,7 @@ def simulate(
     finally:
         world.close()
     wall = _time.perf_counter() - wall0
+    res.supervisors, res.specs = list(sups), specs
     res.summary.update(_summary(scn, rt, res, wall, run_seed, supervision, executive))
     return res
 
