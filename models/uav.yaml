@@ -119,14 +119,18 @@ states:
   - name: A3
     description: "Hovering: airborne, velocity close to zero, VP commanded (Sec. 4.2)"
     marked: true
-    flow: *fly
+    # entered by an uncontrollable event (mission finished, time-out) the autopilot holds
+    # the route's current point; alpha9 / alpha11 select hover / return home explicitly
+    flow: {controller: quadrotor, terms: [u_station], params: {cruise_height: "h_hover", speed_limit: "v_max", tracking_gain: "k_u", obstacle_range: "D_o", obstacle_gain: "k_o", landing_speed: "v_land"}}
     # Sec. 4.2: h_i > 0, velocity close to zero, ||d_i-dot|| > 0 ("a control command is input
     # to the VP": control_active).  Every jump into A3 resets tau; the velocity is close to zero
     # once the commanded move (climb, stop at the relay point, flight home) has settled.
     invariant: "control_active and (tau < T_settle or (h > h_eps and norm(vx, vy, vz) <= v_eps))"
   - name: A4
     description: "Flying: the VP tracks the mission path (u^u) with formation and obstacle terms"
-    flow: *fly
+    # entered by alpha14 (the autopilot starts the mission) or free space, the mission route
+    # is flown at once: Flying's invariant (the VP moves) holds whatever the executive does
+    flow: {controller: quadrotor, terms: [u_tracking], params: {cruise_height: "h_hover", speed_limit: "v_max", tracking_gain: "k_u", obstacle_range: "D_o", obstacle_gain: "k_o", landing_speed: "v_land"}}
     invariant: "h > 0 and norm(ux, uy, uz) > 0 and obstacle_distance >= D_o"
   - name: A5
     description: "Avoiding: the obstacle potential u^o dominates the VP velocity"
