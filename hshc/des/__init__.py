@@ -19,6 +19,7 @@ from .automaton import (
 )
 from .control import (
     Counterexample,
+    blocking_witness,
     condat,
     controllability_counterexample,
     is_controllable,
@@ -55,6 +56,7 @@ __all__ = [
     "UnknownEventError",
     "UnknownStateError",
     "accessible",
+    "blocking_witness",
     "coaccessible",
     "condat",
     "controllability_counterexample",

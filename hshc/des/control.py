@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .automaton import DEFAULT_MAX_STATES, Automaton, DESError
-from .fixpoint import coreachable, reachable, supcon_fixpoint
+from .fixpoint import _gather, coreachable, reachable, supcon_fixpoint
 from .ops import as_components, from_exploration, trim
 from .product import Exploration, explore
 
@@ -26,6 +26,7 @@ __all__ = [
     "controllability_counterexample",
     "Counterexample",
     "is_nonblocking",
+    "blocking_witness",
     "nonconflicting",
     "supcon",
     "condat",
@@ -145,6 +146,51 @@ def is_nonblocking(A: Automaton) -> bool:
     acc = reachable(A.n_states, A.src, A.dst, np.array([A.initial]))
     co = coreachable(A.n_states, A.src, A.dst, np.flatnonzero(A.marked & acc), allowed=acc)
     return bool(np.array_equal(acc, co))
+
+
+def blocking_witness(A: Automaton) -> tuple[str, ...] | None:
+    """A shortest string after which ``A`` can no longer reach a marked state, or None.
+
+    Breadth-first from the initial state over ``A``'s transitions; the first reached
+    state that is not co-reachable ends the witness.  None when ``A`` is nonblocking
+    (or empty).
+
+    Examples
+    --------
+    >>> A = Automaton.from_lists("A", ["0", "1", "2"], ["a", "b"],
+    ...     [("0", "a", "1"), ("0", "b", "2"), ("2", "a", "0")], "0", ["0"])
+    >>> blocking_witness(A)
+    ('a',)
+    """
+    if A.is_empty:
+        return None
+    n = A.n_states
+    co = coreachable(n, A.src, A.dst, np.flatnonzero(A.marked))
+    if co[A.initial]:
+        acc = reachable(n, A.src, A.dst, np.array([A.initial]))
+        if not (acc & ~co).any():
+            return None
+    par = np.full(n, -2, dtype=np.int64)
+    pev = np.full(n, -1, dtype=np.int64)
+    par[A.initial] = -1
+    frontier = np.array([A.initial], dtype=np.int64)
+    ip = A.indptr()
+    edge_ids = np.arange(A.n_transitions, dtype=np.int64)
+    while len(frontier):
+        hit = frontier[~co[frontier]]
+        if len(hit):
+            i, out = int(hit.min()), []
+            while par[i] >= 0:
+                out.append(A.events[int(pev[i])])
+                i = int(par[i])
+            return tuple(out[::-1])
+        rows = _gather(ip, edge_ids, frontier)
+        rows = rows[par[A.dst[rows]] == -2]
+        d, first = np.unique(A.dst[rows], return_index=True)
+        par[d] = A.src[rows[first]]
+        pev[d] = A.evt[rows[first]]
+        frontier = d
+    return None  # pragma: no cover - a non-co-reachable reachable state exists
 
 
 def nonconflicting(*automata: Automaton, max_states: int = DEFAULT_MAX_STATES) -> bool:
