@@ -155,8 +155,18 @@ def validate(
 
 
 # ------------------------------------------------------------------ synth
-def _progress() -> tuple[Callable[[str], None], Callable[[], None]]:
-    """A rich spinner on a terminal; silence otherwise."""
+def _progress(lines: bool = False) -> tuple[Callable[[str], None], Callable[[], None]]:
+    """A rich spinner on a terminal; silence otherwise.  ``lines``: one stderr line per
+    step, with the seconds since the start (for logs and long runs)."""
+    if lines:
+        import time
+
+        t0 = time.perf_counter()
+
+        def line(msg: str) -> None:
+            print(f"[{time.perf_counter() - t0:7.2f} s] {msg}", file=sys.stderr, flush=True)
+
+        return line, (lambda: None)
     if not sys.stderr.isatty():
         return (lambda _msg: None), (lambda: None)
     from rich.console import Console
@@ -197,6 +207,13 @@ def synth(
         help="Stop any product larger than this many states.")] = None,
     svg: Annotated[bool, typer.Option(
         "--svg", help="Also render each supervisor's diagram as SVG (needs Graphviz).")] = False,
+    method: Annotated[str, typer.Option(
+        help="auto, explicit or symmetric: how products are explored (auto: explicit up to "
+        "25,000 plant states, then the exact symmetry reduction of identical instances).")]
+    = "auto",
+    progress: Annotated[bool, typer.Option(
+        "--progress", help="Print each step (product or abstraction, and its size) as a "
+        "line on stderr.")] = False,
 ) -> None:
     """Synthesize supervisors and write report.txt, synthesis.json and each supervisor.
 
@@ -218,15 +235,17 @@ def synth(
             _check_writable(target, folder=target is out)
         if mode is not None and mode not in ("modular", "monolithic"):
             raise _Fail(f"--mode {mode!r}: expected 'modular' or 'monolithic'")
+        if method not in ("auto", "explicit", "symmetric"):
+            raise _Fail(f"--method {method!r}: expected 'auto', 'explicit' or 'symmetric'")
         if system is not None and (plant or spec):
             raise _Fail("give either a system file or --plant/--spec, not both")
         if system is None and not plant:
             raise _Fail("nothing to synthesize: give a system file or --plant ... --spec ...")
-        update, stop = _progress()
+        update, stop = _progress(progress)
         try:
             if system is not None:
                 files, doc = _synth_system(system, mode, _parse_params(param or []), limit,
-                                           update)
+                                           update, method)
             else:
                 files, doc = _synth_quick(plant or [], spec or [], limit, update)
         finally:
@@ -265,7 +284,8 @@ def _svgs(files: dict[str, str]) -> dict[str, str]:
 
 
 def _synth_system(path: Path, mode: str | None, params: dict[str, str], limit: int,
-                  update: Callable[[str], None]) -> tuple[dict[str, str], Any]:
+                  update: Callable[[str], None], method: str = "auto",
+                  ) -> tuple[dict[str, str], Any]:
     from hshc.model import load_system
     from hshc.model.loader import display_path
     from hshc.synthesis import SpecInput, modular, monolithic, output_files, synthesis_json
@@ -274,8 +294,11 @@ def _synth_system(path: Path, mode: str | None, params: dict[str, str], limit: i
         raise _Fail(f"{path}: no such file")
     sysm = load_system(path, params or None)
     specs = [SpecInput(s.name, s.automaton, tuple(s.policies)) for s in sysm.specs]
-    run = monolithic if (mode or sysm.mode) == "monolithic" else modular
-    res = run(sysm.name, sysm.components, specs, max_states=limit, progress=update)
+    if (mode or sysm.mode) == "monolithic":
+        res = monolithic(sysm.name, sysm.components, specs, max_states=limit, progress=update)
+    else:
+        res = modular(sysm.name, sysm.components, specs, max_states=limit, progress=update,
+                      method=method, groups=sysm.groups)
     source = display_path(path)
     if params:
         source += "  (" + ", ".join(f"{k}={v}" for k, v in sorted(params.items())) + ")"

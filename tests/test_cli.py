@@ -216,12 +216,15 @@ def test_synth_factory_writes_every_file(factory_out):
 
 def test_synth_json_has_exactly_the_agreed_keys(factory_out):
     doc = json.loads((factory_out / "synthesis.json").read_text(encoding="utf-8"))
+    # the keys of the paper-team issue, then (issue 13) the method of every check
     assert list(doc) == ["components", "specs", "nonconflicting",
-                         "modular_equals_centralized"]
+                         "modular_equals_centralized", "method", "plant", "checks"]
+    assert doc["method"] == "explicit product"
+    assert {c["method"] for c in doc["checks"]} >= {"explicit product"}
     assert [c["name"] for c in doc["components"]] == ["m1", "m2_1"]
     (spec,) = doc["specs"]
     assert set(spec) == {"name", "local_plant", "controllable_as_given",
-                         "nonblocking_as_given", "used", "supervisor"}
+                         "nonblocking_as_given", "used", "method", "supervisor", "witness"}
     assert set(spec["supervisor"]) == {"name", "states", "transitions"}
     assert spec["name"] == "Buffer"
     assert spec["local_plant"] == ["m1", "m2_1"]

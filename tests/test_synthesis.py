@@ -246,8 +246,9 @@ def test_max_states_limit():
 def test_progress_is_reported():
     seen: list[str] = []
     modular("t", [M1, M2], [SpecInput("H_Buf", buf())], progress=seen.append)
-    assert seen == ["composing the plant", "synthesizing S_Buf", "checking nonconflict",
-                    "computing the centralized supervisor"]
+    assert seen == ["composing the plant (2 components, up to 4 states)", "synthesizing S_Buf",
+                    "checking nonconflict: Sync(PLANT (4 states), 1 supervisors)",
+                    "computing the centralized supervisor over 4 plant states"]
 
 
 def test_spec_without_shared_events_names_the_spec():

@@ -14,9 +14,13 @@ from hshc.des import Automaton, is_controllable, is_nonblocking
 from hshc.export import to_dot, write_ads, write_gen
 from hshc.export.yamlfmt import write_yaml
 
-from .workflow import SpecResult, SynthesisResult
+from .workflow import EXPLICIT, SpecResult, SynthesisResult
 
 __all__ = ["report_text", "synthesis_json", "quick_json", "output_files"]
+
+
+#: Control data of a quotient supervisor is listed up to this many states in report.txt.
+CONTROL_LINES = 40
 
 
 def _yn(b: bool | None) -> str:
@@ -34,10 +38,11 @@ def _control_lines(data: dict[str, frozenset[str]]) -> list[str]:
 def _spec_section(r: SpecResult, mode: str) -> list[str]:
     pol = f" (policies {', '.join(r.policies)})" if r.policies else ""
     out = [f"== {r.name}{pol} ==",
-           f"  local plant     : {', '.join(r.local_plant)}  "
+           f"  local plant     : {_names(r.local_plant)}  "
            f"({r.local_size[0]} states, {r.local_size[1]} transitions)",
            f"  specification   : {r.spec.name}  ({r.spec.n_states} states, "
            f"{r.spec.n_transitions} transitions, {r.spec.n_events} events)",
+           f"  method          : {r.method}",
            f"  controllable as given : {_yn(r.controllable_as_given)}"]
     if r.counterexample is not None:
         c = r.counterexample
@@ -53,16 +58,41 @@ def _spec_section(r: SpecResult, mode: str) -> list[str]:
     else:
         out.append(f"  used            : supcon — {r.s_name} = Supcon(local plant, "
                    f"{r.spec.name})")
-    sup = r.supervisor
-    out.append(f"  supervisor      : {r.s_name}  ({sup.n_states} states, "
-               f"{sup.n_transitions} transitions)")
+    n, t = r.size
+    out.append(f"  supervisor      : {r.s_name}  ({n} states, {t} transitions)")
+    if r.on_quotient:
+        q = r.supervisor
+        out.append(f"    computed on the symmetry quotient: {q.n_states} orbit states, "
+                   f"{q.n_transitions} transitions (files orbits/{r.s_name}.*; run it "
+                   "with hshc.des.symmetry.SymmetricSupervisor)")
     if r.used == "supcon" and r.reduced is not None:
         out.append(f"  reduced         : {r.reduced.name}  ({r.reduced.n_states} states, "
                    f"{r.reduced.n_transitions} transitions; same closed loop)")
-    out.append(f"  control data of {r.s_name} (state : disabled controllable events):")
-    out += _control_lines(r.control_data)
+    where = " on the quotient (labels event@local state)" if r.method != EXPLICIT else ""
+    out.append(f"  control data of {r.s_name}{where} (state : disabled controllable events):")
+    rows = _control_lines(r.control_data)
+    if r.on_quotient and len(rows) > CONTROL_LINES:
+        more = len(rows) - CONTROL_LINES
+        rows = rows[:CONTROL_LINES] + [f"    ... {more} more orbit states (all of them in "
+                                       f"orbits/{r.s_name}.dot)"]
+    out += rows
     out.append("")
     return out
+
+
+def _names(names: list[str]) -> str:
+    if len(names) <= 8:
+        return ", ".join(names)
+    return f"{', '.join(names[:3])}, ..., {names[-1]} ({len(names)} instances)"
+
+
+def _check_lines(res: SynthesisResult) -> list[str]:
+    out = ["## Checks and the method that proved each", ""]
+    for c in res.checks:
+        out.append(f"  {c.name} [{c.subject}]: {_yn(c.holds)} — {c.method}")
+        if c.witness is not None:
+            out.append(f"    shortest witness: {' '.join(c.witness) or 'ε'}")
+    return out + [""]
 
 
 def report_text(res: SynthesisResult, source: str = "") -> str:
@@ -75,6 +105,8 @@ def report_text(res: SynthesisResult, source: str = "") -> str:
     lines += ["", "## Specifications and supervisors", ""]
     for r in res.specs:
         lines += _spec_section(r, res.mode)
+    if res.checks:
+        lines += _check_lines(res)
     lines += ["## Verdicts", ""]
     if res.mode == "modular":
         for r in res.specs:
@@ -82,11 +114,14 @@ def report_text(res: SynthesisResult, source: str = "") -> str:
                          f"{_yn(r.used == 'direct' or is_nonblocking(r.supervisor))}, "
                          f"{r.used}")
         lines.append(f"  nonconflicting (plant with all supervisors): {_yn(res.nonconflicting)}")
+        if res.conflict_witness is not None:
+            lines.append("    shortest witness (after it no marked state can be reached): "
+                         + (" ".join(res.conflict_witness) or "ε"))
         lines.append(f"  modular = centralized (same closed and marked language): "
                      f"{_yn(res.modular_equals_centralized)}")
-        c = res.centralized
-        lines.append(f"  centralized supervisor S: {c.n_states} states, {c.n_transitions} "
-                     "transitions")
+        if res.central_size is not None:
+            lines.append(f"  centralized supervisor S: {res.central_size[0]} states, "
+                         f"{res.central_size[1]} transitions")
     else:
         c = res.centralized
         lines.append(f"  {c.name}: {c.n_states} states, {c.n_transitions} transitions, "
@@ -107,15 +142,28 @@ def synthesis_json(res: SynthesisResult) -> dict[str, Any]:
             "controllable_as_given": r.controllable_as_given,
             "nonblocking_as_given": r.nonblocking_as_given,
             "used": r.used,
-            "supervisor": {"name": r.s_name if res.mode == "modular" else sup.name,
-                           "states": sup.n_states, "transitions": sup.n_transitions},
+            "method": r.method,
+            "supervisor": ({"name": r.s_name, "states": r.size[0], "transitions": r.size[1]}
+                           if res.mode == "modular" else
+                           {"name": sup.name, "states": sup.n_states,
+                            "transitions": sup.n_transitions}),
         })
-    return {
+        if r.counterexample is not None:
+            specs[-1]["witness"] = [*r.counterexample.string, r.counterexample.event]
+    doc: dict[str, Any] = {
         "components": comps,
         "specs": specs,
         "nonconflicting": res.nonconflicting,
         "modular_equals_centralized": res.modular_equals_centralized,
     }
+    if res.mode == "modular":
+        doc["method"] = res.method
+        if res.plant_size is not None:
+            doc["plant"] = {"states": res.plant_size[0], "transitions": res.plant_size[1]}
+        if res.conflict_witness is not None:
+            doc["conflict_witness"] = list(res.conflict_witness)
+        doc["checks"] = [c.as_json() for c in res.checks]
+    return doc
 
 
 def quick_json(plant: list[Automaton], results: list[tuple[Automaton, bool, bool]]) -> list:
@@ -148,7 +196,15 @@ def output_files(res: SynthesisResult, source: str = "") -> dict[str, str]:
     files = {"report.txt": report_text(res, source), "synthesis.json": dumps(synthesis_json(res))}
     if res.mode == "modular":
         for r in res.specs:
-            files.update(supervisor_files(r.supervisor, disabled=r.control_data,
+            if r.on_quotient:
+                note = (f"{r.s_name} for {r.name} ({r.used}) on the symmetry quotient: events "
+                        "are group.event@local_state; not loadable as a team supervisor")
+                sub = supervisor_files(r.supervisor.renamed(r.s_name),
+                                       disabled=r.control_data, note=note)
+                files.update({f"orbits/{k}": v for k, v in sub.items()})
+                continue
+            disabled = r.control_data if r.method == EXPLICIT else None
+            files.update(supervisor_files(r.supervisor, disabled=disabled,
                                           note=f"{r.s_name} for {r.name} ({r.used})"))
     else:
         files.update(supervisor_files(res.centralized, note="monolithic supervisor"))

@@ -11,14 +11,17 @@ Every step is logged as one TCT-style line.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+import math
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 from hshc.des import (
     DEFAULT_MAX_STATES,
     AlphabetError,
     Automaton,
     Counterexample,
+    blocking_witness,
     condat,
     controllability_counterexample,
     is_nonblocking,
@@ -30,6 +33,10 @@ from hshc.des import (
 from hshc.des.control import SUPREDUCE_MAX_STATES
 
 __all__ = [
+    "Check",
+    "EXPLICIT",
+    "EXPLICIT_UP_TO",
+    "THEOREM",
     "SpecInput",
     "SpecResult",
     "SynthesisError",
@@ -41,6 +48,20 @@ __all__ = [
 ]
 
 Progress = Callable[[str], None]
+
+#: Method name of checks decided on the explicit product of the team.
+EXPLICIT = "explicit product"
+
+#: Why modular = centralized follows from nonconflict (cited in reports).
+THEOREM = (
+    "theorem: nonconflicting local modular supervisors S_i = supC(K_i, G_sub,i) of a "
+    "product system give L(G || S_1 || ... || S_n) = supC(K_1 || ... || K_n, G) "
+    "(Wonham & Ramadge 1988; de Queiroz & Cury 2000)"
+)
+
+#: ``method='auto'`` decides everything on the explicit product up to this many plant
+#: states (the paper's team up to 6 UGVs) and uses the symmetry reduction beyond.
+EXPLICIT_UP_TO = 25_000
 
 
 class SynthesisError(ValueError):
@@ -54,6 +75,39 @@ class SpecInput:
     name: str
     automaton: Automaton
     policies: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class Check:
+    """One verdict of a synthesis run and the method that proved it.
+
+    Attributes
+    ----------
+    name : str
+        What was checked (``controllable``, ``nonblocking``, ``supervisor``,
+        ``nonconflicting``, ``modular = centralized``).
+    subject : str
+        What it was checked for (``K_A1``, ``S_A1``, the team).
+    holds : bool or None
+        The verdict (None: not decided).
+    method : str
+        How: :data:`EXPLICIT`, a symmetry reduction, a theorem.
+    witness : tuple of str, optional
+        A shortest team string showing a failure.
+    """
+
+    name: str
+    subject: str
+    holds: bool | None
+    method: str
+    witness: tuple[str, ...] | None = None
+
+    def as_json(self) -> dict[str, Any]:
+        d: dict[str, Any] = {"check": self.name, "subject": self.subject, "holds": self.holds,
+                             "method": self.method}
+        if self.witness is not None:
+            d["witness"] = list(self.witness)
+        return d
 
 
 @dataclass
@@ -74,6 +128,16 @@ class SpecResult:
     control_data: dict[str, frozenset[str]]
     reduced: Automaton | None
     direct_matches_supcon: bool | None
+    method: str = EXPLICIT
+    supervisor_size: tuple[int, int] | None = None
+    on_quotient: bool = False
+
+    @property
+    def size(self) -> tuple[int, int]:
+        """States and transitions of the supervisor over the team's events."""
+        if self.supervisor_size is not None:
+            return self.supervisor_size
+        return self.supervisor.n_states, self.supervisor.n_transitions
 
     @property
     def k_name(self) -> str:
@@ -97,13 +161,26 @@ class SynthesisResult:
     modular_equals_centralized: bool | None
     centralized: Automaton | None
     log: list[str] = field(default_factory=list)
+    checks: list[Check] = field(default_factory=list)
+    method: str = EXPLICIT
+    groups: list = field(default_factory=list)
+    central_size: tuple[int, int] | None = None
+    conflict_witness: tuple[str, ...] | None = None
 
     @property
-    def supervisors(self) -> list[Automaton]:
-        """The supervisors to run: one per spec (modular) or the centralized one."""
+    def supervisors(self) -> list:
+        """The supervisors to run: one per spec (modular) or the centralized one.
+
+        Supervisors computed on a symmetry quotient (:attr:`SpecResult.on_quotient`) come
+        as :class:`hshc.des.symmetry.SymmetricSupervisor` (``enabled(event)``,
+        ``execute(event)`` over team events); all others as :class:`Automaton`.
+        """
         if self.mode == "monolithic":
             return [self.centralized]
-        return [r.supervisor for r in self.specs]
+        from hshc.des.symmetry import SymmetricSupervisor
+
+        return [SymmetricSupervisor(r.supervisor, self.groups) if r.on_quotient
+                else r.supervisor for r in self.specs]
 
 
 def spec_name(name: str) -> str:
@@ -204,6 +281,18 @@ def _plant_lines(components: Sequence[Automaton], log: list[str], max_states: in
     return plant
 
 
+def _spec_checks(r: SpecResult, method: str) -> list[Check]:
+    """The three verdicts of Algorithm 1 for one specification."""
+    cex = r.counterexample
+    out = [Check("controllable", r.k_name, r.controllable_as_given, method,
+                 None if cex is None else (*cex.string, cex.event)),
+           Check("nonblocking", r.k_name, r.nonblocking_as_given, method)]
+    how = (f"{method}: Langequal(Sync(G_sub,{r.k_name}),Supcon)" if r.used == "direct"
+           else f"{method}: Supcon (controllable and nonblocking by construction)")
+    out.append(Check("supervisor controllable and nonblocking", r.s_name, True, how))
+    return out
+
+
 def modular(
     system: str,
     components: Sequence[Automaton],
@@ -213,6 +302,8 @@ def modular(
     progress: Progress = _quiet,
     reduce: bool = True,
     centralized: bool = True,
+    method: str = "auto",
+    groups: Mapping[str, Sequence[str]] | None = None,
 ) -> SynthesisResult:
     """Modular synthesis (Algorithm 1) with nonconflict and centralized comparison.
 
@@ -235,25 +326,66 @@ def modular(
         Also compute the centralized supervisor and compare it with the modular
         closed loop (a cross-check for the report; the simulator skips it).  Without
         it, ``centralized`` and ``modular_equals_centralized`` of the result are
-        ``None``.
+        ``None`` -- unless the supervisors are nonconflicting and the symmetry method
+        runs, where the equality follows from :data:`THEOREM`.
+    method : {'auto', 'explicit', 'symmetric'}
+        ``explicit``: every product over the team's own states.  ``symmetric``: groups
+        of identical instances that every specification treats alike are replaced by
+        counter automata (:mod:`hshc.des.symmetry`; exact).  ``auto``: explicit up to
+        :data:`EXPLICIT_UP_TO` plant states, symmetric beyond when possible.
+    groups : mapping, optional
+        Candidate groups of instances (a system's ``groups``); by default every set of
+        identical components.
+
+    Raises
+    ------
+    SynthesisError
+        ``method='symmetric'`` but no group can be reduced (the message says why).
     """
     _check_names(specs)
+    if method not in ("auto", "explicit", "symmetric"):
+        raise SynthesisError(f"method {method!r}: expected 'auto', 'explicit' or 'symmetric'")
+    space = math.prod(max(c.n_states, 1) for c in components)
+    if method == "symmetric" or (method == "auto" and space > EXPLICIT_UP_TO):
+        from .symmetric import modular_symmetric, reducible_groups
+
+        found, why = reducible_groups(components, specs, groups)
+        if found:
+            return modular_symmetric(system, components, specs, found, max_states=max_states,
+                                     progress=progress, centralized=centralized)
+        if method == "symmetric":
+            raise SynthesisError(f"method 'symmetric': {why}")
+        progress(f"no symmetry reduction ({why}); exploring the explicit product")
+    return _modular_explicit(system, components, specs, max_states=max_states,
+                             progress=progress, reduce=reduce, centralized=centralized)
+
+
+def _modular_explicit(
+    system: str, components: Sequence[Automaton], specs: Sequence[SpecInput], *,
+    max_states: int, progress: Progress, reduce: bool, centralized: bool,
+) -> SynthesisResult:
     log: list[str] = []
-    progress("composing the plant")
+    progress(f"composing the plant ({len(components)} components, "
+             f"up to {math.prod(max(c.n_states, 1) for c in components):,} states)")
     plant = _plant_lines(components, log, max_states)
     results = []
     for s in specs:
         progress(f"synthesizing {supervisor_name(s.name)}")
         results.append(_one_spec(components, s, log, max_states, reduce))
+    checks = [c for r in results for c in _spec_checks(r, EXPLICIT)]
     sups = [r.supervisor for r in results]
-    progress("checking nonconflict")
+    progress(f"checking nonconflict: Sync(PLANT ({plant.n_states:,} states), "
+             f"{len(sups)} supervisors)")
     loop = sync(*components, *sups, name="MODULAR", max_states=max_states, state_names=False)
     nonconf = not loop.is_empty and is_nonblocking(loop)
+    witness = None if nonconf or loop.is_empty else blocking_witness(loop)
     log.append(f"{'true' if nonconf else 'false'} = Nonconflict(PLANT,"
                f"{','.join(r.s_name for r in results)})")
+    checks.append(Check("nonconflicting", "PLANT," + ",".join(r.s_name for r in results),
+                        nonconf, EXPLICIT, witness))
     central, equal = None, None
     if centralized:
-        progress("computing the centralized supervisor")
+        progress(f"computing the centralized supervisor over {plant.n_states:,} plant states")
         ks = [r.spec for r in results]
         central = supcon(list(components), ks, name="S", max_states=max_states,
                          state_names=False)
@@ -261,10 +393,16 @@ def modular(
         equal = language_equal(loop, central)
         log.append(f"{'true' if equal else 'false'} = Langequal(Sync(PLANT,"
                    f"{','.join(r.s_name for r in results)}),S)")
+        checks.append(Check("modular = centralized", "Sync(PLANT,S_*) vs S", equal,
+                            f"{EXPLICIT}: Langequal(Sync(PLANT,S_*),Supcon(PLANT,K_*))"))
+        if nonconf:
+            checks.append(Check("modular = centralized", "Sync(PLANT,S_*) vs S", True, THEOREM))
     return SynthesisResult(
         system=system, mode="modular", components=list(components), specs=results,
         plant_size=(plant.n_states, plant.n_transitions), nonconflicting=nonconf,
-        modular_equals_centralized=equal, centralized=central, log=log,
+        modular_equals_centralized=equal, centralized=central, log=log, checks=checks,
+        central_size=None if central is None else (central.n_states, central.n_transitions),
+        conflict_witness=witness,
     )
 
 
