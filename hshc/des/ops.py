@@ -425,7 +425,7 @@ def _union_tables(A: Automaton, B: Automaton) -> tuple[list[str], np.ndarray, np
     evs = list(dict.fromkeys(A.events + B.events))
     tabs = []
     for X in (A, B):
-        tb = np.full((X.n_states, len(evs)), -1, dtype=np.int64)
+        tb = np.full((X.n_states, len(evs)), -1, dtype=IDX)
         col = np.array([evs.index(e) for e in X.events], dtype=np.int64)
         tb[:, col] = X.delta()
         tabs.append(tb)
@@ -465,65 +465,74 @@ def distinguishing_string(
         return [], "in L(A) only"
     evs, tA, tB = _union_tables(A, B)
     nB = B.n_states
-    par_state: list[int] = [-1]
-    par_evt: list[int] = [-1]
-    codes = [A.initial * nB + B.initial]
-    seen = {codes[0]: 0}
+    mA, mB = A.marked, B.marked
+    par_state = [np.array([-1], dtype=np.int64)]
+    par_evt = [np.array([-1], dtype=np.int64)]
+    n_found = 1
 
     def path(i: int) -> list[str]:
+        ps, pe = np.concatenate(par_state), np.concatenate(par_evt)
         out = []
-        while par_state[i] >= 0:
-            out.append(evs[par_evt[i]])
-            i = par_state[i]
+        while ps[i] >= 0:
+            out.append(evs[int(pe[i])])
+            i = int(ps[i])
         return out[::-1]
 
-    def mark_diff(a: int, b: int) -> str | None:
+    def mark_diff(a: np.ndarray, b: np.ndarray) -> tuple[int, str] | None:
+        """First position where the marking differs (in the sense asked), and why."""
         if not marked:
             return None
-        ma, mb = bool(A.marked[a]), bool(B.marked[b])
-        if ma and not mb:
-            return "in Lm(A) only"
-        if mb and not ma and not inclusion:
-            return "in Lm(B) only"
-        return None
+        only_a = mA[a] & ~mB[b]
+        only_b = np.zeros_like(only_a) if inclusion else mB[b] & ~mA[a]
+        bad = only_a | only_b
+        if not bad.any():
+            return None
+        i = int(np.flatnonzero(bad)[0])
+        return i, ("in Lm(A) only" if only_a[i] else "in Lm(B) only")
 
-    why = mark_diff(A.initial, B.initial)
+    first = np.array([A.initial * nB + B.initial], dtype=np.int64)
+    why = mark_diff(first // nB, first % nB)
     if why:
-        return [], why
-    frontier = np.array(codes, dtype=np.int64)
-    fidx = np.array([0], dtype=np.int64)
+        return [], why[1]
+    seen = first.copy()  # sorted codes of every pair found so far
+    frontier, fidx = first, np.array([0], dtype=np.int64)
     while len(frontier) and evs:
         a, b = frontier // nB, frontier % nB
-        nxt_codes, nxt_par, nxt_evt = [], [], []
-        for e in range(len(evs)):
-            ta, tb = tA[a, e], tB[b, e]
-            da, db = ta >= 0, tb >= 0
-            viol = da & ~db if inclusion else da != db
-            if viol.any():
-                i = int(np.flatnonzero(viol)[0])
-                return path(int(fidx[i])) + [evs[e]], ("in L(A) only" if da[i] else "in L(B) only")
-            both = np.flatnonzero(da & db)
-            nxt_codes.append(ta[both] * nB + tb[both])
-            nxt_par.append(fidx[both])
-            nxt_evt.append(np.full(len(both), e))
-        c = np.concatenate(nxt_codes)
-        p = np.concatenate(nxt_par)
-        ev = np.concatenate(nxt_evt)
-        new_f, new_i = [], []
-        for code, pi, e in zip(c.tolist(), p.tolist(), ev.tolist(), strict=True):
-            if code in seen:
-                continue
-            seen[code] = len(par_state)
-            par_state.append(pi)
-            par_evt.append(e)
-            why = mark_diff(code // nB, code % nB)
-            if why:
-                return path(seen[code]), why
-            new_f.append(code)
-            new_i.append(seen[code])
-        frontier = np.array(new_f, dtype=np.int64)
-        fidx = np.array(new_i, dtype=np.int64)
+        ta, tb = tA[a], tB[b]  # (frontier, events)
+        da, db = ta >= 0, tb >= 0
+        viol = (da & ~db) if inclusion else (da != db)
+        if viol.any():
+            e, i = (int(x[0]) for x in np.nonzero(viol.T))  # smallest event, then state
+            return path(int(fidx[i])) + [evs[e]], ("in L(A) only" if da[i, e] else
+                                                   "in L(B) only")
+        e_idx, f_idx = np.nonzero((da & db).T)  # event-major, frontier order within
+        c = ta[f_idx, e_idx].astype(np.int64) * nB + tb[f_idx, e_idx]
+        fresh = ~_member(c, seen)
+        c, parents, e_idx = c[fresh], fidx[f_idx[fresh]], e_idx[fresh]
+        _, pos = np.unique(c, return_index=True)
+        pos.sort()  # first occurrence of each new pair
+        c, parents, e_idx = c[pos], parents[pos], e_idx[pos]
+        if not len(c):
+            break
+        ids = np.arange(n_found, n_found + len(c), dtype=np.int64)
+        n_found += len(c)
+        par_state.append(parents)
+        par_evt.append(e_idx.astype(np.int64))
+        why = mark_diff(c // nB, c % nB)
+        if why:
+            return path(int(ids[why[0]])), why[1]
+        frontier, fidx = c, ids
+        seen = np.sort(np.concatenate([seen, c]))
     return None
+
+
+def _member(codes: np.ndarray, sorted_set: np.ndarray) -> np.ndarray:
+    """Whether each code is in ``sorted_set`` (a sorted array)."""
+    if not len(sorted_set) or not len(codes):
+        return np.zeros(len(codes), dtype=bool)
+    pos = np.searchsorted(sorted_set, codes)
+    pos[pos >= len(sorted_set)] = 0
+    return sorted_set[pos] == codes
 
 
 def language_equal(A: Automaton, B: Automaton, *, marked: bool = True) -> bool:
