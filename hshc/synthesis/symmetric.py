@@ -104,8 +104,11 @@ def _quotient_spec(
     max_states: int, method: str, members: dict[str, tuple[str, ...]],
 ) -> SpecResult:
     lifted = SpecInput(s.name, lift_spec(s.automaton, groups), s.policies)
-    r = _one_spec(qcomps, lifted, log, max_states, reduce=False)
-    sub = [c for c in qcomps if c.name in r.local_plant]
+    ev = s.automaton.event_set
+    touched = {g.counter()[0].name for g in groups
+               if any(g.team_event(0, x) in ev for x in g.template.events)}
+    sub = [c for c in qcomps if c.name in touched or c.event_set & lifted.automaton.event_set]
+    r = _one_spec(qcomps, lifted, log, max_states, reduce=False, sub=sub)
     local = explicit_size(sync(*sub, state_names=False), groups)
     names = [m for c in r.local_plant for m in members.get(c, (c,))]
     on_quotient = r.used == "supcon" and any(c.name in {g.counter()[0].name for g in groups}

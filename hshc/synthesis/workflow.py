@@ -213,10 +213,10 @@ def _quiet(_: str) -> None:
 
 def _one_spec(
     components: Sequence[Automaton], s: SpecInput, log: list[str], max_states: int,
-    reduce: bool = True,
+    reduce: bool = True, sub: list[Automaton] | None = None,
 ) -> SpecResult:
     K = s.automaton.renamed(spec_name(s.name))
-    sub = local_plant(components, K)
+    sub = local_plant(components, K) if sub is None else sub
     if not sub:
         raise AlphabetError(
             f"specification {s.name!r} shares no event with any plant component "
