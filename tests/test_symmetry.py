@@ -369,3 +369,28 @@ def test_factory_against_libfaudes(k):
     loop = sync(*s.components, ours)
     assert bool(faudes.IsNonblocking(to_faudes(loop))) == sy.nonconflicting
     assert is_nonblocking(coaccessible(loop)) and blocking_witness(loop) is None
+
+
+# ----------------------------------------------------------------------------- for the runtime
+def test_verified_supervisors_for_ten_ugvs():
+    from hshc.synthesis import verified_supervisors
+
+    s = system(TEAM, 10)
+    specs = [SpecInput(x.name, x.automaton) for x in s.specs]
+    sups = verified_supervisors(s.name, s.components, specs, groups=s.groups)
+    assert [type(x).__name__ for x in sups] == ["Automaton"] * 5 + ["SymmetricSupervisor"]
+    assert [x.name for x in sups] == ["S_A1", "S_A2", "S_A3", "S_B1", "S_B2", "S_B3"]
+    b3 = sups[5]
+    for e in ["ugv1.receive_mission", "ugv1.start_mission"]:
+        assert b3.enabled(e)
+        b3.execute(e)
+    assert b3.enabled("ugv1.clear_mission")  # the only UGV on the road may clear
+    b3.execute("ugv2.start_mission")
+    # now another UGV is on the road: whoever clears, it could still finish the mission
+    assert not b3.enabled("ugv1.clear_mission") and not b3.enabled("ugv2.clear_mission")
+    assert b3.enabled("ugv3.receive_mission")  # uncontrollable: never disabled
+    b = system(CONFLICT, 3)
+    with pytest.raises(SynthesisError, match="conflict; after uav.arm uav.receive_mission"):
+        verified_supervisors(b.name, b.components,
+                             [SpecInput(x.name, x.automaton) for x in b.specs],
+                             groups=b.groups)

@@ -542,7 +542,9 @@ class SymmetricSupervisor:
         if event not in self._owner and event not in self._col:
             return True
         j, _ = self._column(event)
-        return bool(j >= 0 and self._delta[self.state, j] >= 0)
+        if j < 0:  # a move the template cannot make from the member's state
+            return True
+        return bool(self._delta[self.state, j] >= 0)
 
     def execute(self, event: str) -> None:
         """Follow ``event`` (the plant executed it); a disallowed event leaves it in place."""

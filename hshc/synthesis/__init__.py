@@ -16,6 +16,7 @@ from .workflow import (
     monolithic,
     spec_name,
     supervisor_name,
+    verified_supervisors,
 )
 
 __all__ = [
@@ -32,5 +33,6 @@ __all__ = [
     "spec_name",
     "supervisor_name",
     "synthesis_json",
+    "verified_supervisors",
     "write_files",
 ]

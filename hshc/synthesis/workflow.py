@@ -43,6 +43,7 @@ __all__ = [
     "SynthesisResult",
     "modular",
     "monolithic",
+    "verified_supervisors",
     "supervisor_name",
     "spec_name",
 ]
@@ -404,6 +405,58 @@ def _modular_explicit(
         central_size=None if central is None else (central.n_states, central.n_transitions),
         conflict_witness=witness,
     )
+
+
+def verified_supervisors(
+    system: str,
+    components: Sequence[Automaton],
+    specs: Sequence[SpecInput],
+    *,
+    groups: Mapping[str, Sequence[str]] | None = None,
+    max_states: int = DEFAULT_MAX_STATES,
+    progress: Progress = _quiet,
+) -> list:
+    """The modular supervisors of Algorithm 1, verified nonconflicting, for execution.
+
+    Only what running the team needs (no reduced supervisors, no centralized
+    comparison -- for nonconflicting supervisors it follows from :data:`THEOREM`), with
+    ``method='auto'``: 1 UAV + 10 UGVs takes about 1.5 s.
+
+    Parameters
+    ----------
+    system : str
+        Name for messages.
+    components, specs
+        As for :func:`modular` (a :class:`hshc.model.System`'s ``components`` and its
+        ``specs`` as :class:`SpecInput`).
+    groups : mapping, optional
+        The system's groups (``System.groups``), so that identical robots are reduced.
+
+    Returns
+    -------
+    list
+        One per specification, in order: an :class:`Automaton` over team events, or --
+        for a supervisor computed on a symmetry quotient -- a
+        :class:`hshc.des.symmetry.SymmetricSupervisor` (``enabled(event)``,
+        ``execute(event)``, ``reset()``, ``state_name()``).
+
+    Raises
+    ------
+    SynthesisError
+        If the supervisors conflict (the message gives a shortest witness string) or a
+        supervisor is empty.
+    """
+    res = modular(system, components, specs, max_states=max_states, progress=progress,
+                  reduce=False, centralized=False, method="auto", groups=groups)
+    empty = [r.s_name for r in res.specs if r.supervisor.is_empty]
+    if empty:
+        raise SynthesisError(f"{system}: supervisor {empty[0]} is empty (no controllable "
+                             "nonblocking behaviour satisfies its specification)")
+    if not res.nonconflicting:
+        w = " ".join(res.conflict_witness or ()) or "ε"
+        raise SynthesisError(f"{system}: the modular supervisors conflict; after {w} no "
+                             "marked state can be reached")
+    return res.supervisors
 
 
 def monolithic(
