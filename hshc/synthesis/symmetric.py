@@ -137,8 +137,8 @@ def _stepwise(parts: Sequence[Automaton], groups: Sequence[Group], max_states: i
         progress(f"nonconflict: Sync(<{A.n_states:,} orbit states>, {P.name} "
                  f"<{P.n_states:,}>)")
         A = sync(A, P, name="MODULAR", max_states=max_states, state_names=False)
-        log.append(f"  step Sync(...,{P.name})  {_sz((A.n_states, A.n_transitions))} orbits, "
-                   f"{_sz(explicit_size(A, groups))} team")
+        log.append(f"  step Sync(...,{P.name})  {_sz((A.n_states, A.n_transitions))} orbits")
+    log.append(f"  closed loop  {_sz(explicit_size(A, groups))} team")
     return A
 
 
