@@ -394,3 +394,20 @@ def test_verified_supervisors_for_ten_ugvs():
         verified_supervisors(b.name, b.components,
                              [SpecInput(x.name, x.automaton) for x in b.specs],
                              groups=b.groups)
+
+
+# ----------------------------------------------------------------------------- a new kind
+SENSORS = ROOT / "models" / "sensor_team" / "team.yaml"
+
+
+def test_a_robot_of_a_new_kind_joins_with_yaml_only():
+    """Ground sensors (models/sensor_team): two groups reduced at once, same as explicit."""
+    s = load_system(SENSORS, {"n_ugv": 3, "n_sensor": 2})
+    specs = [SpecInput(x.name, x.automaton, tuple(x.policies)) for x in s.specs]
+    ex = modular(s.name, s.components, specs, method="explicit", reduce=False)
+    sy = modular(s.name, s.components, specs, method="symmetric", groups=s.groups)
+    assert [g.name for g in sy.groups] == ["ugv", "sensor"]
+    assert_same(ex, sy)
+    assert sy.nonconflicting and sy.modular_equals_centralized
+    assert [r.used for r in sy.specs][-2:] == ["direct", "direct"]
+    assert [r.used for r in sy.specs][:6] == [r.used for r in run(TEAM, 3, "explicit").specs]
