@@ -105,9 +105,10 @@ def synthesize(
     specs = [SpecInput(s.name, s.automaton, tuple(s.policies)) for s in system.specs]
     if system.mode == "monolithic":
         res = monolithic(system.name, system.components, specs, max_states=max_states)
-    else:  # reduced supervisors play no part in a behaviour review
+    else:  # reduced supervisors play no part in a behaviour review; the supervised
+        # product below is explicit, so the supervisors must be too
         res = modular(system.name, system.components, specs, max_states=max_states,
-                      reduce=False)
+                      reduce=False, method="explicit")
     sup = sync(*res.components, *res.supervisors, name="supervised", max_states=max_states,
                state_names=False)
     return Version(label, source, system, res, sup)
