@@ -411,3 +411,35 @@ def test_a_robot_of_a_new_kind_joins_with_yaml_only():
     assert sy.nonconflicting and sy.modular_equals_centralized
     assert [r.used for r in sy.specs][-2:] == ["direct", "direct"]
     assert [r.used for r in sy.specs][:6] == [r.used for r in run(TEAM, 3, "explicit").specs]
+
+
+# ----------------------------------------------------------------------------- command line
+def test_cli_method_and_progress(tmp_path):
+    import json
+
+    from typer.testing import CliRunner
+
+    from hshc.cli import app
+
+    runner = CliRunner()
+    out = tmp_path / "f3"
+    r = runner.invoke(app, ["synth", str(FACTORY), "-p", "n_m2=3", "--method", "symmetric",
+                            "--progress", "--out", str(out)])
+    assert r.exit_code == 0, r.output
+    assert "symmetry: 3 instances of m2_1 -> M2^3 (4 count states)" in r.stderr
+    assert "nonconflict: Sync(<" in r.stderr
+    assert sorted(p.name for p in (out / "orbits").iterdir()) == [
+        "S_Buffer.ads", "S_Buffer.dot", "S_Buffer.gen", "S_Buffer.yaml"]
+    doc = json.loads((out / "synthesis.json").read_text(encoding="utf-8"))
+    assert doc["method"].startswith("symmetry reduction (3 x m2 as M2^3")
+    assert {c["check"] for c in doc["checks"]} == {
+        "controllable", "nonblocking", "supervisor controllable and nonblocking",
+        "nonconflicting", "modular = centralized"}
+    r = runner.invoke(app, ["synth", str(FACTORY), "--method", "symmetric",
+                            "--out", str(tmp_path / "f1")])
+    assert r.exit_code == 2
+    assert "method 'symmetric': no two instances have the same automaton" in r.stderr
+    assert "Traceback" not in r.output
+    r = runner.invoke(app, ["synth", str(FACTORY), "--method", "fast", "--out",
+                            str(tmp_path / "f2")])
+    assert r.exit_code == 2 and "--method 'fast'" in r.stderr
