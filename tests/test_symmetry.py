@@ -426,7 +426,8 @@ def test_cli_method_and_progress(tmp_path):
     r = runner.invoke(app, ["synth", str(FACTORY), "-p", "n_m2=3", "--method", "symmetric",
                             "--progress", "--out", str(out)])
     assert r.exit_code == 0, r.output
-    assert "symmetry: 3 instances of m2_1 -> M2^3 (4 count states)" in r.stderr
+    assert ("symmetry: 3 identical instances m2_1..m2_3 -> M2^3 (4 count states for 8 "
+            "combinations)") in r.stderr
     assert "nonconflict: Sync(<" in r.stderr
     assert sorted(p.name for p in (out / "orbits").iterdir()) == [
         "S_Buffer.ads", "S_Buffer.dot", "S_Buffer.gen", "S_Buffer.yaml"]

@@ -187,8 +187,9 @@ def modular_symmetric(
     log = [f"{_upper(c.name)} = Create({c.name})  {_sz((c.n_states, c.n_transitions))}"
            for c in components]
     for g, C in zip(groups, counters, strict=True):
-        progress(f"symmetry: {g.size} instances of {g.template.name} -> {C.name} "
-                 f"({C.n_states:,} count states)")
+        progress(f"symmetry: {g.size} identical instances {g.members[0]}..{g.members[-1]} "
+                 f"-> {C.name} ({C.n_states:,} count states for "
+                 f"{g.template.n_states ** g.size:,} combinations)")
         log.append(f"{C.name} = Counter({','.join(_upper(m) for m in g.members)})  "
                    f"{_sz((C.n_states, C.n_transitions))}  [symmetry quotient]")
     progress(f"composing the plant quotient ({', '.join(c.name for c in qcomps)})")
