@@ -223,7 +223,9 @@ def synth(
 
     Outputs (in DIR): report.txt (TCT-style log, control data, verdicts),
     synthesis.json, and every supervisor as .yaml, .dot, .gen and .ads (and .svg with
-    --svg).
+    --svg).  A supervisor computed on the symmetry quotient of a large team goes to
+    DIR/orbits/ (its events are group.event@state; run it with
+    hshc.synthesis.verified_supervisors).
     """
     from hshc.des import DEFAULT_MAX_STATES
 
