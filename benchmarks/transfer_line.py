@@ -134,7 +134,15 @@ def run_tct(N: int, K: int) -> dict:
                 "seconds": dt}
 
 
-TOOLS = {"hshc": run_hshc, "libfaudes": run_faudes, "tct": run_tct}
+def run_symbolic(N: int, K: int) -> dict:
+    from hshc.des.symbolic import symbolic_supcon
+
+    machines, buffers = transfer_line(N, K)
+    r = symbolic_supcon(machines, buffers)
+    return {"states": r.states, "transitions": r.transitions, "seconds": r.seconds}
+
+
+TOOLS = {"hshc": run_hshc, "libfaudes": run_faudes, "tct": run_tct, "symbolic": run_symbolic}
 
 
 def child(tool: str, N: int, K: int) -> None:
@@ -169,10 +177,16 @@ def main() -> None:
     ap.add_argument("--timeout", type=float, default=900)
     ap.add_argument("--write-doc", action="store_true",
                     help="rewrite the table in docs/performance.md")
+    ap.add_argument("--symbolic", type=int, nargs="+", metavar="N",
+                    help="only count supcon on BDDs (hshc.des.symbolic) for these N, next to "
+                    "the explicit engine up to --compare-up-to, and write that table")
     args = ap.parse_args()
     if args.child:
         tool, N, K = args.child
         child(tool, int(N), int(K))
+        return
+    if args.symbolic:
+        symbolic_table(args)
         return
     rows = []
     print(f"{'N':>3} {'tool':>10} {'states':>10} {'transitions':>12} {'seconds':>9} "
@@ -203,6 +217,47 @@ def main() -> None:
         rows.append(row)
     if args.write_doc:
         write_doc(rows, args.k)
+
+
+def symbolic_table(args: argparse.Namespace) -> None:
+    """BDD counts for large N, checked against the explicit engine where it fits."""
+    rows = []
+    for N in args.symbolic:
+        sym = measure("symbolic", N, args.k, args.timeout)
+        if sym is None:
+            raise SystemExit("the 'dd' package is not installed: pip install dd")
+        ex = measure("hshc", N, args.k, args.timeout) if N <= args.compare_up_to else None
+        if ex and (ex["states"], ex["transitions"]) != (sym["states"], sym["transitions"]):
+            raise SystemExit(f"N={N}: symbolic and explicit counts disagree: {sym} {ex}")
+        print(f"{N:>3} symbolic {sym['states']:>16,} {sym['transitions']:>18,} "
+              f"{sym['seconds']:>8.3f} s {sym['peak_mib']:>6.0f} MiB"
+              + (f"   explicit {ex['seconds']:.3f} s {ex['peak_mib']:.0f} MiB" if ex else ""))
+        rows.append({"N": N, "symbolic": sym, "explicit": ex})
+    if not args.write_doc:
+        return
+    path = ROOT / "docs" / "performance.md"
+    text = path.read_text()
+    begin, end = "<!-- symbolic:begin -->", "<!-- symbolic:end -->"
+    lines = [begin, "", f"supcon on TL(N, {args.k}) counted on BDDs (`hshc.des.symbolic`, CUDD "
+             "via `dd`), seconds of the computation, peak = max resident set of the process; "
+             "explicit = `hshc.des.supcon` in the same run, where it fits.", "",
+             "| N | states | transitions | BDD s | BDD peak MiB | explicit s | explicit peak MiB |",
+             "|---:|---:|---:|---:|---:|---:|---:|"]
+    for r in rows:
+        s, e = r["symbolic"], r["explicit"]
+        lines.append(f"| {r['N']} | {s['states']:,} | {s['transitions']:,} | {s['seconds']:.3f} | "
+                     f"{s['peak_mib']:.0f} | "
+                     + (f"{e['seconds']:.3f} | {e['peak_mib']:.0f} |" if e else "– | – |"))
+    lines += ["", end]
+    block = "\n".join(lines)
+    if begin in text and end in text:
+        text = text[: text.index(begin)] + block + text[text.index(end) + len(end):]
+    else:
+        k = text.index("## Synthesis: all of Algorithm 1")
+        head = "## Synthesis: supcon on BDDs beyond explicit memory\n\n"
+        text = text[:k] + head + block + "\n\n" + text[k:]
+    path.write_text(text)
+    print(f"wrote {path}")
 
 
 def write_doc(rows: list[dict], K: int) -> None:
