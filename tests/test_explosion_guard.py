@@ -70,11 +70,14 @@ def test_parse_size():
 
 
 def test_issue_example_stops_within_seconds(tmp_path):
-    """``hshc synth factory.yaml -p n_m2=39`` under a 1 GiB limit: exit 2, clear message."""
+    """``hshc synth factory.yaml -p n_m2=39`` under a 1 GiB limit: exit 2, clear message.
+
+    The explicit product (the symmetry reduction of the 39 identical machines, the
+    default, finishes this team in a second)."""
     env = {**os.environ, MEMORY_ENV: "1G"}
     r = subprocess.run([sys.executable, "-m", "hshc.cli", "synth",
                         str(REPO / "models/factory/factory.yaml"), "-p", "n_m2=39",
-                        "--out", str(tmp_path / "o")],
+                        "--method", "explicit", "--out", str(tmp_path / "o")],
                        capture_output=True, text=True, env=env, timeout=300, check=False)
     assert r.returncode == 2, r.stderr
     assert "Traceback" not in r.stderr

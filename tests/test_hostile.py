@@ -378,7 +378,8 @@ def test_simulate_run_time_error_is_exit_2_with_position(team):
 
 
 def test_parameter_ranges_are_checked_by_validate(team):
-    _edit(team / "models/uav.yaml", "D_o: {value: 1.5,", "D_o: {value: -1.0, min: 0,")
+    # the repository's models declare their ranges (min: 0 on every UAV parameter)
+    _edit(team / "models/uav.yaml", "D_o: {value: 1.5, min: 0,", "D_o: {value: -1.0, min: 0,")
     r = run("validate", "models/uav.yaml")
     assert r.exit_code == 2, r.output
     assert "parameter 'D_o' must be at least 0 (min), got -1" in r.output
@@ -469,12 +470,20 @@ def test_review_of_a_revision_reads_nothing_outside_its_tree(project, tmp_path):
 
 @pytest.mark.skipif(importlib.util.find_spec("pybullet") is None, reason="needs pybullet")
 def test_simulate_controller_parameter_out_of_range_is_exit_2(team):
-    _edit(team / "models/uav.yaml", "D_o: {value: 1.5,", "D_o: {value: -1.0,")
+    # outside the declared range: the loader places it at the parameter
+    line, col = _edit(team / "models/uav.yaml", "D_o: {value: 1.5,", "D_o: {value: -1.0,")
+    r = run("simulate", "scenarios/case1.yaml", "--max-time", "1", "--no-plots", "--out", "s")
+    assert r.exit_code == 2, r.output
+    assert f"models/uav.yaml:{line}:" in r.output
+    assert "parameter 'D_o' must be at least 0 (min), got -1" in r.output
+    _edit(team / "models/uav.yaml", "D_o: {value: -1.0,", "D_o: {value: 1.5,")
+    # inside it, but not a value the controller accepts (a gain of 0)
+    _edit(team / "models/uav.yaml", "k_o: {value: 0.2,", "k_o: {value: 0.0,")
     r = run("simulate", "scenarios/case1.yaml", "--max-time", "1", "--no-plots", "--out", "s")
     assert r.exit_code == 2, r.output
     assert r.output.startswith("scenarios/case1.yaml:1:1: a controller parameter of the team "
                                "is out of range: ")
-    assert "got -1.0" in r.output and not (team / "s").exists()
+    assert "Traceback" not in r.output and not (team / "s").exists()
 
 
 def test_sigterm_while_publishing_is_held_until_the_set_is_complete(tmp_path, monkeypatch):
