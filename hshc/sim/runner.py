@@ -74,21 +74,24 @@ class RunResult:
     specs: list[Automaton] = field(default_factory=list)
 
 
-def synthesize_supervisors(scn: Scenario) -> list[Automaton]:
+def synthesize_supervisors(scn: Scenario) -> list:
     """Run the system's synthesis (modular Algorithm 1 or monolithic) in process.
 
-    Only what execution needs: the supervisors and Algorithm 1's nonconflict check, not
-    the report's cross-checks (reduced supervisors, centralized comparison), which
-    ``hshc synth`` computes.
+    Only what execution needs: the supervisors, verified nonconflicting
+    (:func:`hshc.synthesis.verified_supervisors`: identical robots are reduced by
+    symmetry, so a 1 UAV + 10 UGV team takes seconds), not the report's cross-checks
+    (reduced supervisors, centralized comparison), which ``hshc synth`` computes.  A
+    supervisor of a large team computed on the symmetry quotient is an on-line
+    supervisor (:class:`hshc.des.symmetry.SymmetricSupervisor`), which the runtime's
+    :class:`~hshc.sim.supervision.SupervisorBank` executes like an automaton.
     """
-    from hshc.synthesis import SpecInput, modular, monolithic
+    from hshc.synthesis import SpecInput, monolithic, verified_supervisors
 
     s = scn.system
     specs = [SpecInput(x.name, x.automaton, tuple(x.policies)) for x in s.specs]
     if s.mode == "monolithic":
         return list(monolithic(s.name, s.components, specs).supervisors)
-    return list(modular(s.name, s.components, specs, reduce=False,
-                        centralized=False).supervisors)
+    return list(verified_supervisors(s.name, s.components, specs, groups=s.groups))
 
 
 def specification_supervisors(scn: Scenario) -> list[Automaton]:
@@ -200,7 +203,7 @@ def simulate(
         sups: list[Automaton] = []
     else:
         sups = list(supervisors) if supervisors is not None else synthesize_supervisors(scn)
-    empty = [s.name for s in sups if s.is_empty]
+    empty = [s.name for s in sups if isinstance(s, Automaton) and s.is_empty]
     if empty:
         raise SimError(f"supervisor {empty[0]} is empty: no behaviour of the team satisfies its "
                        "specification, so there is nothing to run (see hshc synth's report)")

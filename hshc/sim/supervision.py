@@ -23,36 +23,57 @@ __all__ = ["SupervisorBank", "Monitor", "SpecMonitor", "Violation", "SpecViolati
 
 
 class _Tracker:
-    """Current states of several automata and the index event -> (automaton, event)."""
+    """Current states of several supervisors or automata and the index event -> holders.
 
-    def __init__(self, automata: Sequence[Automaton]):
+    An :class:`Automaton` is tracked on its transition array; an *on-line* supervisor (an
+    object with ``events``, ``enabled(event)``, ``execute(event)``, ``state_name()`` and
+    ``quotient``, such as :class:`hshc.des.symmetry.SymmetricSupervisor` of a large team)
+    through its methods.
+    """
+
+    def __init__(self, automata: Sequence):
         self.automata = list(automata)
-        self.state = [a.initial for a in self.automata]
+        self.online = [k for k, a in enumerate(self.automata) if not isinstance(a, Automaton)]
+        for k in self.online:
+            self.automata[k].reset()
+        self.state = [a.initial if isinstance(a, Automaton) else -1 for a in self.automata]
         self.holders: dict[str, list[tuple[int, int]]] = {}
-        self._delta = [a.delta() for a in self.automata]
+        self._delta = [a.delta() if isinstance(a, Automaton) else None for a in self.automata]
         for k, a in enumerate(self.automata):
             for j, e in enumerate(a.events):
                 self.holders.setdefault(e, []).append((k, j))
 
+    def _allows(self, k: int, j: int, event: str) -> bool:
+        d = self._delta[k]
+        return bool(d[self.state[k], j] >= 0) if d is not None else \
+            self.automata[k].enabled(event)
+
     def blockers(self, event: str) -> list[str]:
         """Names of the automata that know ``event`` and cannot take it now."""
         return [self.automata[k].name for k, j in self.holders.get(event, ())
-                if self._delta[k][self.state[k], j] < 0]
+                if not self._allows(k, j, event)]
 
     def advance(self, event: str) -> None:
         """Advance every automaton that knows ``event`` (one that blocks it stays put)."""
         for k, j in self.holders.get(event, ()):
-            nxt = self._delta[k][self.state[k], j]
+            d = self._delta[k]
+            if d is None:
+                self.automata[k].execute(event)
+                continue
+            nxt = d[self.state[k], j]
             if nxt >= 0:
                 self.state[k] = int(nxt)
 
     def marked(self) -> bool:
         """Every automaton is in a marked state."""
-        return all(bool(a.marked[s]) for a, s in zip(self.automata, self.state, strict=True))
+        return all(bool(a.marked[s]) if isinstance(a, Automaton)
+                   else bool(a.quotient.marked[a.state])
+                   for a, s in zip(self.automata, self.state, strict=True))
 
     def state_names(self) -> dict[str, str]:
         """Automaton name -> current state name."""
-        return {a.name: a.state_name(s) for a, s in zip(self.automata, self.state, strict=True)}
+        return {a.name: a.state_name(s) if isinstance(a, Automaton) else a.state_name()
+                for a, s in zip(self.automata, self.state, strict=True)}
 
 
 class SupervisorBank(_Tracker):
@@ -74,6 +95,8 @@ class SupervisorBank(_Tracker):
 
     def enabled(self, event: str) -> bool:
         """True when no supervisor that knows ``event`` blocks it in its current state."""
+        if self.online:
+            return all(self._allows(k, j, event) for k, j in self.holders.get(event, ()))
         return all(self._delta[k][self.state[k], j] >= 0 for k, j in self.holders.get(event, ()))
 
     def deciders(self, event: str) -> list[str]:
