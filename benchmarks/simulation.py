@@ -4,10 +4,10 @@ Each row runs ``python -m hshc.cli simulate SCENARIO --out DIR`` in a fresh proc
 (headless, plots included: the *whole process* is timed from outside, interpreter start
 to exit, including the two plot helper processes) and reports simulated time, wall time,
 real-time factor (simulated / wall) and, from summary.json, the loop-only factor, B3
-visits, formation statistics, collisions and monitor violations.  The 10-UGV team is
-not synthesized (the checks of Algorithm 1 range over products of 5 * 4^10 plant
-states), so it runs with the specifications written as ``S_*.yaml`` and passed with
-``--supervisors`` (outside the timing); see docs/simulation.md.
+visits, formation statistics, collisions and monitor, specification and invariant
+violations.  Every row runs under supervisors synthesized and verified in process
+(the 10-UGV team through the symmetry reduction of its identical UGVs, see
+docs/performance.md).
 
 Usage::
 
@@ -53,7 +53,7 @@ world:
       - {{start: [1.0, 6.0], end: [31.0, 6.0], spacing: 4.0}}
 uav:
   start: [2.0, -3.0, 0.0]
-  hover: [22.0, 0.0]
+  hover: [22.0, 3.0]   # relay point beside the lane: the UAV lands where it hovers
   speed: 2.0
   survey_spacing: 7.0
 ugvs:
@@ -67,27 +67,12 @@ mission:
 """
 
 
-def _spec_supervisors(scenario: Path, folder: Path) -> None:
-    """Write the scenario's specifications as ``S_*.yaml`` for ``--supervisors``."""
-    from hshc.export.yamlfmt import write_yaml
-    from hshc.sim.scenario import load_scenario
-
-    # what hshc.sim.runner.specification_supervisors returns (without importing pybullet)
-    for a in (s.automaton for s in load_scenario(scenario).system.specs):
-        (folder / f"S_{a.name}.yaml").write_text(
-            write_yaml(a, description="specification used as supervisor (benchmark)"))
-
-
-def run(path: Path, sups: str, plots: bool) -> dict:
-    """Time ``hshc simulate`` as a user runs it: one fresh process, wall clock outside."""
+def run(path: Path, plots: bool) -> dict:
+    """Time ``hshc simulate`` as a user runs it: one fresh process, wall clock outside
+    (supervisors synthesized and verified in process, as by default)."""
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "out"
         cmd = [sys.executable, "-m", "hshc.cli", "simulate", str(path), "--out", str(out)]
-        if sups == "specs":
-            folder = Path(tmp) / "sups"
-            folder.mkdir()
-            _spec_supervisors(path, folder)
-            cmd += ["--supervisors", str(folder)]
         if not plots:
             cmd.append("--no-plots")
         t0 = time.perf_counter()
@@ -101,10 +86,11 @@ def run(path: Path, sups: str, plots: bool) -> dict:
 def row(name: str, hz: int, s: dict) -> str:
     f = s["formation"]
     frac = "-" if f["fraction_in_band"] is None else f"{100 * f['fraction_in_band']:.1f} %"
-    b3 = sum(s["b3_visits"].values())
+    b3 = sum(m.get("B3", 0) for m in s["mode_entries"].values())   # the UGVs' Safety mode
     return (f"| {name} | {hz} | {s['sim_time_s']:.1f} | {s['whole_wall_s']:.1f} | "
             f"{s['sim_time_s'] / s['whole_wall_s']:.1f} | {s['real_time_factor']:.1f} | {b3} | "
-            f"{frac} | {s['collisions']} | {s['monitor_violations']} | "
+            f"{frac} | {s['collisions']} | {s['monitor_violations']} / "
+            f"{s['spec_violations']} / {s['invariant_violations']} | "
             f"{s['mission_complete']} |")
 
 
@@ -117,7 +103,8 @@ def main() -> None:
     ap.add_argument("--no-plots", action="store_true", help="time without the PNG plots")
     a = ap.parse_args()
     print("| scenario | physics Hz | simulated s | wall s (whole process) | RTF whole | "
-          "RTF loop | B3 visits | in 0.9-1.1 m (both B4) | collisions | violations | "
+          "RTF loop | B3 visits | in 0.9-1.1 m (both u^f) | collisions | "
+          "monitor / spec / invariant violations | "
           "complete |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
@@ -129,11 +116,11 @@ def main() -> None:
                 src = src.replace("physics_hz: 250", f"physics_hz: {hz}")
                 p = Path(tmp) / f"{c}_{hz}.yaml"
                 p.write_text(src)
-                print(row(c, hz, run(p, "synth", not a.no_plots)), flush=True)
+                print(row(c, hz, run(p, not a.no_plots)), flush=True)
             if not a.no_team:
                 p = Path(tmp) / f"team_{hz}.yaml"
                 p.write_text(team_scenario(a.team, hz))
-                print(row(f"1 UAV + {a.team} UGV", hz, run(p, "specs", not a.no_plots)),
+                print(row(f"1 UAV + {a.team} UGV", hz, run(p, not a.no_plots)),
                       flush=True)
 
 
