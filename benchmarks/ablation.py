@@ -52,8 +52,8 @@ def main() -> None:
                     help="limit of each random-executive run (default: the scenario's)")
     a = ap.parse_args()
     print("| scenario | supervision off: spec violations | on: spec / monitor / invariant "
-          "| random executive, on, %d seeds: spec / monitor / invariant violations, "
-          "collisions, missions completed |" % a.seeds)
+          f"| random executive, on, {a.seeds} seeds: spec / monitor / invariant violations, "
+          "collisions, missions completed |")
     print("|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
         t = Path(tmp)
