@@ -83,6 +83,7 @@ class HybridRobot:
         self.bindings = [(n, src) for n, src in bound if src not in _OWN]
         self.own = [(n, src) for n, src in bound if src in _OWN]
         self._params = dict(hy.parameters)
+        self._env: dict[str, object] = dict(self._params)
         self.local = {team: local for local, team in self.event_map.items()}
         self._delta = self.component.delta()
         self._names = [self.component.state_name(i) for i in range(self.component.n_states)]
@@ -101,6 +102,8 @@ class HybridRobot:
                 sorted((n for n in outs if not decl[n].controllable), key=order.__getitem__),
                 [n for n in outs if decl[n].controllable])
         self._by_mode = local_of_state
+        self._guards = {(self._names.index(m), e): g for (m, e), g in hy.guards.items()
+                        if m in self._names}
         self.generator = EventGenerator(hy)
         flow = hy.flows.get(self.mode_name)
         self.terms = flow.terms if flow is not None else ()
@@ -139,8 +142,11 @@ class HybridRobot:
         return self.possible_from(self.mode, local)
 
     def environment(self, quantities: Mapping[str, object]) -> dict[str, object]:
-        """Parameters, measured variables and signals (by their ``source``) and clocks."""
-        env: dict[str, object] = self._params.copy()
+        """Parameters, measured variables and signals (by their ``source``) and clocks.
+
+        One dictionary per robot, updated in place every tick (expressions only read it).
+        """
+        env = self._env
         for name, src in self.bindings:
             if src in quantities:
                 env[name] = quantities[src]
@@ -159,7 +165,7 @@ class HybridRobot:
 
     def guard(self, local: str, env: Mapping[str, object]) -> bool:
         """The guard of ``local`` from the current mode (True when it has none)."""
-        g = self.hybrid.guards.get((self.mode_name, local))
+        g = self._guards.get((self.mode, local))
         return True if g is None else bool(g.evaluate(env))  # type: ignore[arg-type]
 
     def is_noop(self, local: str) -> bool:
