@@ -69,18 +69,23 @@ def test_supcon_is_idempotent(ps):
 
 
 @SETTINGS
-@given(plant_and_spec())
-def test_supcon_is_supremal_among_controllable_trims(ps):
-    """A controllable, nonblocking K is its own supcon; otherwise supcon is larger than
-    any controllable sub-behaviour we can build (here: the supcon of a stricter spec)."""
+@given(plant_and_spec(), st.data())
+def test_supcon_is_supremal_among_controllable_trims(ps, data):
+    """A controllable, nonblocking K is its own supcon; and supcon is monotone: for a
+    stricter specification K' = K meet R, supcon(G, K') is within supcon(G, K) (issue 14:
+    the former form meet(S, S) = S could not fail)."""
     plants, spec = ps
     bound = _closed_loop_bound(plants, spec)
     S = supcon(plants, spec)
     if is_nonblocking(bound) and is_controllable(plants, spec):
         assert language_equal(S, trim(bound))
-    stricter = meet(S, S) if not S.is_empty else None
-    if stricter is not None:
-        assert is_sublanguage(supcon(plants, stricter), S)
+    ctl = [spec.controllable[i] for i in range(spec.n_events)]
+    R = data.draw(automata(max_states=3, alphabet=list(spec.events), name="R",
+                           controllable=dict(zip(spec.events, ctl, strict=True)),
+                           random_initial=False, min_marked=1))
+    stricter = meet(spec, R)
+    assert is_sublanguage(stricter, spec)
+    assert is_sublanguage(supcon(plants, stricter), S)
 
 
 @SETTINGS

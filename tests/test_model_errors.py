@@ -7,7 +7,6 @@ of the interface (see docs/model-language.md).
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import pytest
@@ -118,12 +117,13 @@ def test_custom_tag_is_rejected(bad):
         load_model(bad(edit(UAV, "name: UAV", "name: !Name UAV")))
 
 
-def test_billion_laughs_is_rejected_quickly():
-    t0 = time.perf_counter()
+def test_billion_laughs_is_rejected_before_expansion():
+    """Counted on the composed graph, never expanded (the expansion has billions of
+    nodes: a run that expanded it would not finish).  No wall-time assertion: timing
+    belongs in benchmarks/."""
     with pytest.raises(ModelError, match=r"billion_laughs\.yaml:2:1: YAML aliases expand to "
                        r"more than 100000 nodes \(an alias bomb\?\)"):
         load_model(DATA / "billion_laughs.yaml")
-    assert time.perf_counter() - t0 < 5  # generous: it takes milliseconds
 
 
 def test_recursive_alias(bad):

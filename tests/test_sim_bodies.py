@@ -10,7 +10,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hshc.control import (
+pytest.importorskip("pybullet", reason="the sim extra is not installed")
+
+from hshc.control import (  # noqa: E402
     DiffDriveParams,
     QuadrotorController,
     QuadrotorParams,
@@ -18,9 +20,9 @@ from hshc.control import (
     unicycle_step,
     wheel_speeds,
 )
-from hshc.control.quadrotor import NED_TO_ENU
-from hshc.sim._pb import pybullet as p
-from hshc.sim.bodies import AttitudeLoop, DiffDrive, Quadrotor
+from hshc.control.quadrotor import NED_TO_ENU  # noqa: E402
+from hshc.sim._pb import pybullet as p  # noqa: E402
+from hshc.sim.bodies import AttitudeLoop, DiffDrive, Quadrotor  # noqa: E402
 
 
 @pytest.fixture

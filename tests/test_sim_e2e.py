@@ -15,15 +15,17 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-from hshc.sim.outputs import (
+pytest.importorskip("pybullet", reason="the sim extra is not installed")
+
+from hshc.sim.outputs import (  # noqa: E402
     TELEMETRY_COLUMNS,
     summary_json,
     telemetry_csv,
     trace_csv,
     write_outputs,
 )
-from hshc.sim.runner import simulate, synthesize_supervisors
-from hshc.sim.scenario import load_scenario
+from hshc.sim.runner import simulate, synthesize_supervisors  # noqa: E402
+from hshc.sim.scenario import load_scenario  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 CASES = ("case1", "case2", "case3", "case4")
