@@ -243,3 +243,36 @@ def test_empty_automaton_everywhere():
     assert language_equal(E, Automaton.empty("F", ["a"], [True]))
     assert sync(E, machine(1)).is_empty
     assert np.array_equal(E.marked, np.empty(0, bool))
+
+
+# ----------------------------------------------------------------------------- issue 14
+def _one():
+    return Automaton.from_lists("A", ["s", "t"], ["a", "b"], [("s", "a", "t")], "s", ["s"],
+                                controllable=["a"])
+
+
+@pytest.mark.parametrize(("change", "error", "message"), [
+    ({"initial": 5}, UnknownStateError, "initial state 5 is not a state"),
+    ({"events": ("x", "x")}, AutomatonError, "duplicate event name 'x'"),
+    ({"controllable": np.array([True])}, AutomatonError, "attribute arrays do not match"),
+    ({"marked": np.array([True, False, True])}, AutomatonError,
+     "attribute arrays do not match"),
+    ({"state_names": ("p", "p")}, AutomatonError, "duplicate state name 'p'"),
+    ({"dst": np.array([7])}, UnknownStateError, "unknown state index 7"),
+])
+def test_replace_validates_every_rule(change, error, message):
+    with pytest.raises(error, match=message):
+        _one().replace(**change)
+
+
+def test_replace_keeps_a_valid_automaton_valid():
+    A = _one()
+    assert A.replace(name="B").name == "B" and A.replace(initial=1).initial == 1
+
+
+def test_alphabet_beyond_the_event_dtype_is_a_clear_error():
+    from hshc.des.automaton import MAX_EVENTS, AlphabetError
+
+    events = [f"e{i}" for i in range(MAX_EVENTS + 1)]
+    with pytest.raises(AlphabetError, match=rf"{MAX_EVENTS + 1} events; at most {MAX_EVENTS}"):
+        Automaton.from_arrays("big", events, [True] * len(events), 1, 0, [True], [0], [0], [0])

@@ -31,6 +31,8 @@ DEFAULT_MAX_STATES = 50_000_000
 
 IDX = np.int32  # dtype of state indices
 EVT = np.int16  # dtype of event indices
+#: Largest alphabet: event indices are ``EVT``.
+MAX_EVENTS = int(np.iinfo(EVT).max)
 
 
 class DESError(ValueError):
@@ -155,6 +157,9 @@ class Automaton:
         determinism with vectorized tests.
         """
         m = len(events)
+        if m > MAX_EVENTS:
+            raise AlphabetError(f"automaton {name!r}: {m} events; at most {MAX_EVENTS} "
+                                "(event indices are 16-bit)")
         ctrl = np.asarray(controllable, dtype=bool).copy()
         obs = np.ones(m, dtype=bool) if observable is None else np.asarray(observable, bool).copy()
         mk = np.asarray(marked, dtype=bool).copy()
@@ -274,42 +279,72 @@ class Automaton:
             observable=obs, state_names=states, check=False,
         )
 
-    def _validate(self) -> None:
-        n, m = self.n_states, len(self.events)
+    def _validate(self, arrays: bool = True, state_names: bool = True) -> None:
+        """Every rule, one method each; ``arrays`` the per-transition rules, ``state_names``
+        the uniqueness of state names (both linear in the automaton's size)."""
+        self._validate_names(state_names)
+        if self.n_states == 0 and self.initial == -1 and self.n_transitions == 0:
+            return  # the empty automaton (empty language), e.g. an empty supervisor
+        self._validate_initial()
+        self._validate_attributes()
+        if arrays:
+            self._validate_indices()
+            self._validate_determinism()
+
+    def _validate_names(self, state_names: bool = True) -> None:
+        """Event and state names are unique; one state name per state."""
         nm = f"automaton {self.name!r}"
         dup = _duplicates(self.events)
         if dup:
             raise AutomatonError(f"{nm}: duplicate event name {dup[0]!r}")
-        if self.state_names is not None:
-            if len(self.state_names) != n:
-                raise AutomatonError(f"{nm}: {len(self.state_names)} state names for {n} states")
+        if len(self.events) > MAX_EVENTS:
+            raise AlphabetError(f"{nm}: {len(self.events)} events; at most {MAX_EVENTS} "
+                                "(event indices are 16-bit)")
+        if self.state_names is not None and state_names:
+            if len(self.state_names) != self.n_states:
+                raise AutomatonError(
+                    f"{nm}: {len(self.state_names)} state names for {self.n_states} states")
             dup = _duplicates(self.state_names)
             if dup:
                 raise AutomatonError(f"{nm}: duplicate state name {dup[0]!r}")
-        if n == 0 and self.initial == -1 and self.n_transitions == 0:
-            return  # the empty automaton (empty language), e.g. an empty supervisor
+
+    def _validate_initial(self) -> None:
+        """There are states, and the initial state is one of them."""
+        n, nm = self.n_states, f"automaton {self.name!r}"
         if n <= 0:
             raise NoInitialStateError(f"{nm} has no states, so no initial state")
         if not 0 <= self.initial < n:
             raise UnknownStateError(
                 f"{nm}: initial state {self.initial} is not a state (0..{n - 1})"
             )
+
+    def _validate_attributes(self) -> None:
+        """One marking flag per state, one controllability and observability per event."""
+        n, m = self.n_states, len(self.events)
         if len(self.marked) != n or len(self.controllable) != m or len(self.observable) != m:
-            raise AutomatonError(f"{nm}: attribute arrays do not match {n} states, {m} events")
+            raise AutomatonError(f"automaton {self.name!r}: attribute arrays do not match "
+                                 f"{n} states, {m} events")
+
+    def _validate_indices(self) -> None:
+        """Transitions name existing states and events."""
+        n, m, nm = self.n_states, len(self.events), f"automaton {self.name!r}"
         checks = ((self.src, n, "state"), (self.dst, n, "state"), (self.evt, m, "event"))
         for arr, hi, what in checks:
             if len(arr) and (arr.min() < 0 or arr.max() >= hi):
                 bad = int(arr[(arr < 0) | (arr >= hi)][0])
                 cls = UnknownStateError if what == "state" else UnknownEventError
                 raise cls(f"{nm}: transition uses unknown {what} index {bad}")
+
+    def _validate_determinism(self) -> None:
+        """At most one transition per (state, event) (the arrays are sorted by both)."""
         if len(self.src) > 1:
             same = (self.src[1:] == self.src[:-1]) & (self.evt[1:] == self.evt[:-1])
             if same.any():
                 i = int(np.flatnonzero(same)[0])
                 s, e = int(self.src[i]), int(self.evt[i])
                 raise NondeterminismError(
-                    f"{nm}: nondeterministic: state {self.state_name(s)!r} has two transitions "
-                    f"on event {self.events[e]!r}"
+                    f"automaton {self.name!r}: nondeterministic: state "
+                    f"{self.state_name(s)!r} has two transitions on event {self.events[e]!r}"
                 )
 
     @classmethod
@@ -431,7 +466,17 @@ class Automaton:
         return self.replace(name=name)
 
     def replace(self, **kw: object) -> Automaton:
-        """A copy with some fields replaced (arrays are re-validated)."""
+        """A copy with some fields replaced, validated (the per-transition rules only when
+        the transition arrays change: they hold for the unchanged ones).
+
+        Examples
+        --------
+        >>> A = Automaton.from_lists("A", ["s"], ["a"], [("s", "a", "s")], "s", ["s"])
+        >>> A.replace(initial=5)
+        Traceback (most recent call last):
+        ...
+        hshc.des.automaton.UnknownStateError: automaton 'A': initial state 5 is not a state (0..0)
+        """
         fields = dict(
             name=self.name, events=self.events, controllable=self.controllable,
             n_states=self.n_states, initial=self.initial, marked=self.marked,
@@ -439,5 +484,7 @@ class Automaton:
             state_names=self.state_names,
         )
         fields.update(kw)
-        presorted = not any(k in kw for k in ("src", "evt", "dst"))
-        return Automaton.from_arrays(**fields, presorted=presorted, check=not presorted)  # type: ignore[arg-type]
+        arrays = any(k in kw for k in ("src", "evt", "dst", "n_states", "events"))
+        a = Automaton.from_arrays(**fields, presorted=not arrays, check=False)  # type: ignore[arg-type]
+        a._validate(arrays=arrays, state_names="state_names" in kw or "n_states" in kw)
+        return a
