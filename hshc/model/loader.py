@@ -9,118 +9,20 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from types import MappingProxyType
 
 from hshc.des import Automaton
 
-from .checks import check_automaton, check_hybrid, check_policies
-from .errors import Collector, Diagnostic, ModelError, did_you_mean, excerpt
+from .errors import Collector, Diagnostic, ModelError
 from .models import (
     AutomatonModel,
-    Flow,
-    HybridAutomatonModel,
     Model,
-    PoliciesModel,
-    Request,
     SpecificationModel,
     SystemModel,
 )
-from .schema import (
-    FILE_MODELS,
-    AutomatonFile,
-    HybridAutomatonFile,
-    PoliciesFile,
-    SpecificationFile,
-    SystemFile,
-)
-from .validation import validate_document
-from .yamlio import YamlDocument, read_yaml
+from .parse import display_path, parse_model
+from .system import build_system
 
 __all__ = ["load_model", "load_automaton", "validate_path", "parse_model", "display_path"]
-
-
-def display_path(path: str | Path) -> str:
-    """The path as shown in diagnostics: normalised, relative paths kept relative."""
-    return os.path.normpath(str(path))
-
-
-def _kind(doc: YamlDocument, out: Collector) -> str | None:
-    data = doc.data
-    if not isinstance(data, dict):
-        what = "a list" if isinstance(data, list) else f"{type(data).__name__} {excerpt(data)}"
-        out.add(doc.positions.value(()), f"the file must be a mapping with a 'kind' key, "
-                f"got {what}")
-        return None
-    kinds = ", ".join(FILE_MODELS)
-    if "kind" not in data:
-        out.add(doc.positions.value(()), f"missing required key 'kind' (one of {kinds})")
-        return None
-    kind = data["kind"]
-    if not isinstance(kind, str) or kind not in FILE_MODELS:
-        hint = did_you_mean(kind, FILE_MODELS) if isinstance(kind, str) else ""
-        out.add(doc.positions.value(("kind",)), f"unknown kind {excerpt(kind)}{hint} "
-                f"(expected one of {kinds})")
-        return None
-    return kind
-
-
-def _hybrid(doc: YamlDocument, file: HybridAutomatonFile, out: Collector) -> HybridAutomatonModel:
-    compiled = check_hybrid(file, doc.positions, out)
-    flows = {
-        s.name: Flow(s.flow.controller, MappingProxyType(compiled.flow_params.get(s.name, {})),
-                     tuple(s.flow.terms))
-        for s in file.states if s.flow is not None
-    }
-    return HybridAutomatonModel(
-        doc.path, file, doc.positions,
-        parameters=MappingProxyType({k: p.value for k, p in file.parameters.items()}),
-        invariants=MappingProxyType(compiled.invariants),
-        guards=MappingProxyType(compiled.guards),
-        resets=MappingProxyType({k: MappingProxyType(v) for k, v in compiled.resets.items()}),
-        flows=MappingProxyType(flows),
-        requests=tuple(Request(*r) for r in compiled.requests),
-    )
-
-
-def parse_model(path: str | Path, out: Collector) -> Model | None:
-    """Load one model file, adding every problem to ``out`` instead of raising.
-
-    Parameters
-    ----------
-    path : str or Path
-        The file.
-    out : Collector
-        Receives the diagnostics (its ``path`` is used in them).
-
-    Returns
-    -------
-    Model or None
-        ``None`` when the file could not be read or validated; a model may be returned
-        even when ``out`` holds diagnostics, so check ``out`` before trusting it.
-    """
-    doc = read_yaml(path, out)
-    if doc is None:
-        return None
-    kind = _kind(doc, out)
-    if kind is None:
-        return None
-    file = validate_document(doc, FILE_MODELS[kind], out)
-    if file is None:
-        return None
-    pos = doc.positions
-    if isinstance(file, AutomatonFile):
-        check_automaton(file, pos, out)
-        return AutomatonModel(doc.path, file, pos)
-    if isinstance(file, HybridAutomatonFile):
-        return _hybrid(doc, file, out)
-    if isinstance(file, SpecificationFile):
-        check_automaton(file, pos, out)
-        return SpecificationModel(doc.path, file, pos)
-    if isinstance(file, PoliciesFile):
-        check_policies(file, pos, out)
-        return PoliciesModel(doc.path, file, pos)
-    assert isinstance(file, SystemFile)
-    return SystemModel(doc.path, file, pos)
 
 
 def load_model(path: str | Path) -> Model:
@@ -217,8 +119,6 @@ def validate_path(path: str | Path) -> list[Diagnostic]:
     list of Diagnostic
         Every problem found, sorted by file and position; empty when all is well.
     """
-    from .system import build_system
-
     p = Path(path)
     files = _yaml_files(p) if p.is_dir() else [p]
     found: set[Diagnostic] = set()

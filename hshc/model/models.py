@@ -246,9 +246,3 @@ class SystemModel(Model):
 
     kind: ClassVar[str] = "system"
     doc: SystemFile
-
-    def to_system(self, parameters: Mapping[str, Any] | None = None) -> Any:
-        """Expand into a :class:`hshc.model.System` (loads the referenced files)."""
-        from .system import build_system
-
-        return build_system(self, parameters)

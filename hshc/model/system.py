@@ -28,6 +28,7 @@ from .models import (
     SpecificationModel,
     SystemModel,
 )
+from .parse import display_path, parse_model
 from .schema import IDENT, SpecBinding, SystemFile
 from .yamlio import Positions
 
@@ -133,8 +134,6 @@ class _Builder:
     """State of one system expansion; every problem goes to a per-file collector."""
 
     def __init__(self, model: SystemModel, root: Path | None = None):
-        from .loader import display_path
-
         self.model = model
         self.root = project_root(model.path) if root is None else Path(root)
         self.doc: SystemFile = model.doc
@@ -161,8 +160,6 @@ class _Builder:
 
     def load(self, rel: str, where: tuple[Any, ...], kinds: Sequence[str]) -> Model | None:
         """Load a referenced file once; problems go to that file (or here if missing)."""
-        from .loader import parse_model
-
         key = self.display(self.base / rel)
         path = Path(key)
         if key not in self.cache:
@@ -626,8 +623,6 @@ def load_system(path: str | Path, parameters: Mapping[str, Any] | None = None,
     >>> S.specs[0].automaton.events
     ('m1.finish', 'm2_1.start', 'm2_2.start')
     """
-    from .loader import display_path, parse_model
-
     out = Collector(display_path(path))
     model = parse_model(path, out)
     if model is not None and not isinstance(model, SystemModel):

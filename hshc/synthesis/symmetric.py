@@ -33,7 +33,7 @@ from hshc.des.symmetry import (
     lift_spec,
 )
 
-from .workflow import (
+from .steps import (
     EXPLICIT,
     THEOREM,
     Check,

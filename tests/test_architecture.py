@@ -1,0 +1,92 @@
+"""The layers of docs/engine.md hold in the code: model -> des -> synthesis -> export ->
+control -> sim -> cli, lower layers never import upper ones, and no module of a package
+imports another in a cycle (not even from inside a function, which only hides one)."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+PKG = Path(__file__).resolve().parents[1] / "hshc"
+
+#: rank of each sub-package; a module may import only packages of lower or equal rank
+RANK = {"des": 0, "model": 1, "synthesis": 2, "export": 2, "review": 3, "control": 3,
+        "sim": 4, "campaign": 5, "cli": 6}
+
+
+def _module(path: Path) -> str:
+    rel = path.relative_to(PKG.parent).with_suffix("")
+    parts = list(rel.parts)
+    if parts[-1] == "__init__":
+        parts.pop()
+    return ".".join(parts)
+
+
+def _imports(path: Path) -> set[str]:
+    """Modules of hshc this file imports, anywhere in it."""
+    mod = _module(path)
+    pkg = mod if path.name == "__init__.py" else mod.rsplit(".", 1)[0]
+    out = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            out |= {a.name for a in node.names if a.name.startswith("hshc")}
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = pkg.split(".")
+                base = base[: len(base) - node.level + 1]
+                name = ".".join(base + ([node.module] if node.module else []))
+            else:
+                name = node.module or ""
+            if name.startswith("hshc"):
+                out.add(name)
+                out |= {f"{name}.{a.name}" for a in node.names}
+    return out
+
+
+def _graph() -> dict[str, set[str]]:
+    files = {_module(p): p for p in PKG.rglob("*.py")}
+    return {m: {i for i in _imports(p) if i in files and i != m} for m, p in files.items()}
+
+
+def _layer(mod: str) -> str | None:
+    parts = mod.split(".")
+    return parts[1] if len(parts) > 1 else None
+
+
+def test_lower_layers_never_import_upper_ones():
+    bad = []
+    for mod, deps in _graph().items():
+        a = _layer(mod)
+        for d in deps:
+            b = _layer(d)
+            if a in RANK and b in RANK and RANK[b] > RANK[a]:
+                bad.append((mod, d))
+    assert bad == []
+
+
+@pytest.mark.parametrize("package", ["des", "model", "synthesis", "export", "control", "sim"])
+def test_no_import_cycle_inside_a_package(package):
+    g = {m: {d for d in deps if _layer(d) == package and not d.endswith("__init__")
+             and d != f"hshc.{package}"}
+         for m, deps in _graph().items() if _layer(m) == package and m != f"hshc.{package}"}
+    seen: dict[str, int] = {}
+    cycle: list[str] = []
+
+    def visit(m: str, path: list[str]) -> None:
+        if cycle:
+            return
+        seen[m] = 1
+        for d in sorted(g.get(m, ())):
+            if seen.get(d) == 1:
+                cycle.extend(path[path.index(d):] + [d] if d in path else [m, d])
+                return
+            if d not in seen:
+                visit(d, path + [d])
+        seen[m] = 2
+
+    for m in sorted(g):
+        if m not in seen:
+            visit(m, [m])
+    assert cycle == []
