@@ -44,8 +44,7 @@ from .scenario import Scenario
 from .sensors import DownwardFan, Lidar2D, closest_distance
 from .world import Obstacles, World, orchard_obstacles
 
-__all__ = ["RunResult", "simulate", "synthesize_supervisors", "load_supervisors",
-           "specification_supervisors"]
+__all__ = ["RunResult", "simulate", "synthesize_supervisors", "load_supervisors"]
 
 
 @dataclass
@@ -92,17 +91,6 @@ def synthesize_supervisors(scn: Scenario) -> list:
     if s.mode == "monolithic":
         return list(monolithic(s.name, s.components, specs).supervisors)
     return list(verified_supervisors(s.name, s.components, specs, groups=s.groups))
-
-
-def specification_supervisors(scn: Scenario) -> list[Automaton]:
-    """The bound specifications H_i themselves, used as supervisors without synthesis.
-
-    For teams too large to synthesize (the 1 UAV + 10 UGV benchmark: S_A3 would range
-    over 5 * 4^10 plant states).  Only K_A3, K_B1, K_B2 are controllable as given
-    (Sec. 4.4), so the monitor may count uncontrollable events a specification forbids;
-    the paper cases always use synthesized supervisors.
-    """
-    return [s.automaton for s in scn.system.specs]
 
 
 def load_supervisors(folder: str | Path, scn: Scenario) -> list[Automaton]:
