@@ -104,6 +104,11 @@ class HybridRobot:
         self._by_mode = local_of_state
         self._guards = {(self._names.index(m), e): g for (m, e), g in hy.guards.items()
                         if m in self._names}
+        #: mode -> local event -> target mode; (mode, event) of self-loops without reset
+        self._succ = [{n: t for n in decl if (t := self.possible_from(m, n)) >= 0}
+                      for m in range(self.component.n_states)]
+        self._quiet_loops = {(m, n) for m, succ in enumerate(self._succ) for n, t in succ.items()
+                             if t == m and (self._names[m], n) not in hy.resets}
         self.generator = EventGenerator(hy)
         flow = hy.flows.get(self.mode_name)
         self.terms = flow.terms if flow is not None else ()
@@ -139,7 +144,7 @@ class HybridRobot:
 
     def possible(self, local: str) -> int:
         """Target mode index of ``local`` from the current mode, or -1."""
-        return self.possible_from(self.mode, local)
+        return self._succ[self.mode].get(local, -1)
 
     def environment(self, quantities: Mapping[str, object]) -> dict[str, object]:
         """Parameters, measured variables and signals (by their ``source``) and clocks.
@@ -171,10 +176,10 @@ class HybridRobot:
     def is_noop(self, local: str) -> bool:
         """Executing ``local`` now would change nothing: a self-loop without reset whose
         control terms are already active and whose mission effect does not act."""
-        if self.possible(local) != self.mode or (self.mode_name, local) in self.hybrid.resets:
+        if (self.mode, local) not in self._quiet_loops:
             return False
         ctl = self.control.get(local)
-        if ctl is not None and set(ctl) != set(self.terms):
+        if ctl is not None and frozenset(ctl) != frozenset(self.terms):
             return False
         return self.mission.after(self.effect.get(local)) == self.mission.state
 
