@@ -33,9 +33,13 @@ CASES = ["case1", "case2", "case3", "case4", "mast"]
 
 
 def run(case: str, out: Path, *extra: str) -> dict:
+    """summary.json of one run; a run that does not exit 0 is a crash, shown as such."""
     cmd = [sys.executable, "-m", "hshc.cli", "simulate", str(ROOT / "scenarios" / f"{case}.yaml"),
            "--out", str(out), "--no-plots", *extra]
-    subprocess.run(cmd, check=True, capture_output=True, text=True)
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.stderr.write(f"{' '.join(cmd)}: exit {r.returncode}\n{r.stderr[-2000:]}\n")
+        return {"crash": True}
     return json.loads((out / "summary.json").read_text())
 
 
@@ -53,7 +57,7 @@ def main() -> None:
     a = ap.parse_args()
     print("| scenario | supervision off: spec violations | on: spec / monitor / invariant "
           f"| random executive, on, {a.seeds} seeds: spec / monitor / invariant violations, "
-          "collisions, missions completed |")
+          "collisions, missions completed, crashes |")
     print("|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
         t = Path(tmp)
@@ -63,6 +67,8 @@ def main() -> None:
             lim = ["--max-time", str(a.max_time)] if a.max_time else []
             rnd = [run(case, t / f"{case}-r{k}", "--executive", "random", "--seed", str(k), *lim)
                    for k in range(a.seeds)]
+            crashes = sum(bool(s.get("crash")) for s in rnd)
+            rnd = [s for s in rnd if not s.get("crash")]
             tot = {k: sum(s[k] for s in rnd) for k in ("spec_violations", "monitor_violations",
                                                        "invariant_violations", "collisions")}
             done = sum(bool(s["mission_complete"]) for s in rnd)
@@ -70,7 +76,7 @@ def main() -> None:
                   f"{on['spec_violations']} / {on['monitor_violations']} / "
                   f"{on['invariant_violations']} | {tot['spec_violations']} / "
                   f"{tot['monitor_violations']} / {tot['invariant_violations']}, "
-                  f"{tot['collisions']}, {done}/{a.seeds} |", flush=True)
+                  f"{tot['collisions']}, {done}/{a.seeds}, crashes {crashes} |", flush=True)
 
 
 if __name__ == "__main__":
