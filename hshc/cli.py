@@ -18,6 +18,7 @@ from typing import Annotated, Any
 import typer
 
 from hshc import __version__
+from hshc.errors import HshcError
 
 app = typer.Typer(
     name="hshc",
@@ -40,8 +41,8 @@ app = typer.Typer(
 EXIT_INPUT = 2
 
 
-class _Fail(Exception):
-    """A user-facing failure: message printed, exit code 2."""
+class _Fail(HshcError):
+    """A user-facing failure of the command line itself: message printed, exit code 2."""
 
 
 def _err(msg: str) -> None:
@@ -50,20 +51,11 @@ def _err(msg: str) -> None:
 
 @contextmanager
 def _user_errors() -> Iterator[None]:
-    """Turn every input problem into a clear message and exit code 2."""
-    from hshc.des import DESError
-    from hshc.export import DotRenderError
-    from hshc.fsio import OutputError
-    from hshc.model import ModelError
-    from hshc.review.sources import ReviewInputError
-    from hshc.sim.errors import SimDependencyError, SimError
-    from hshc.synthesis import SynthesisError
-    from hshc.synthesis.io import InputError
-
+    """Turn every input problem into a clear message and exit code 2: every error of hshc
+    is an :class:`hshc.errors.HshcError` (one clause, not a list of nine types)."""
     try:
         yield
-    except (ModelError, DESError, InputError, DotRenderError, SynthesisError,
-            ReviewInputError, SimError, SimDependencyError, OutputError, _Fail) as e:
+    except HshcError as e:
         _err(str(e))
         raise typer.Exit(EXIT_INPUT) from None
     except MemoryError as e:

@@ -30,6 +30,8 @@ from contextlib import contextmanager, suppress
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from hshc.errors import HshcError
+
 __all__ = [
     "OutputError",
     "OutputGroup",
@@ -49,7 +51,7 @@ STAGE_PREFIX = ".hshc-stage-"
 Data = str | bytes
 
 
-class OutputError(OSError):
+class OutputError(HshcError, OSError):
     """An output cannot be written where asked (the message names the target)."""
 
     def __init__(self, message: str):

@@ -90,3 +90,28 @@ def test_no_import_cycle_inside_a_package(package):
         if m not in seen:
             visit(m, [m])
     assert cycle == []
+
+
+def test_every_error_class_of_hshc_is_an_hshc_error():
+    """One root for every user error (issue 14), so the CLI needs one except clause."""
+    import importlib
+    import inspect
+
+    from hshc.errors import HshcError
+
+    bad = []
+    for path in sorted(PKG.rglob("*.py")):
+        mod = _module(path)
+        if mod.startswith("hshc.sim") or mod.startswith("hshc.campaign"):
+            try:
+                m = importlib.import_module(mod)
+            except ImportError:             # the sim extra is not installed
+                continue
+        else:
+            m = importlib.import_module(mod)
+        for name, obj in vars(m).items():
+            if inspect.isclass(obj) and issubclass(obj, Exception) and \
+                    obj.__module__ == mod and not name.startswith("_"):
+                if not issubclass(obj, HshcError):
+                    bad.append(f"{mod}.{name}")
+    assert bad == []

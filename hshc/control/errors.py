@@ -6,10 +6,12 @@ can catch the family or one precise case.
 
 from __future__ import annotations
 
+from hshc.errors import HshcError
+
 __all__ = ["ControlError", "ControlParameterError", "ControlShapeError", "PlanningError"]
 
 
-class ControlError(ValueError):
+class ControlError(HshcError, ValueError):
     """Base class of every error raised by :mod:`hshc.control`."""
 
 

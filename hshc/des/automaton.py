@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hshc.errors import HshcError
+
 __all__ = [
     "Automaton",
     "DESError",
@@ -35,7 +37,7 @@ EVT = np.int16  # dtype of event indices
 MAX_EVENTS = int(np.iinfo(EVT).max)
 
 
-class DESError(ValueError):
+class DESError(HshcError, ValueError):
     """Base class of every error raised by :mod:`hshc.des`."""
 
 

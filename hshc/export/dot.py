@@ -14,11 +14,12 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 
 from hshc.des.automaton import Automaton
+from hshc.errors import HshcError
 
 __all__ = ["DotRenderError", "to_dot", "render"]
 
 
-class DotRenderError(RuntimeError):
+class DotRenderError(HshcError, RuntimeError):
     """Graphviz is missing or failed to render a drawing."""
 
 

@@ -12,6 +12,8 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from hshc.errors import HshcError
+
 __all__ = ["Diagnostic", "ModelError", "Collector", "did_you_mean", "excerpt"]
 
 #: Most characters of user text quoted in a message.
@@ -46,7 +48,7 @@ class Diagnostic:
         return f"{self.path}:{self.line}:{self.column}: {self.message}"
 
 
-class ModelError(ValueError):
+class ModelError(HshcError, ValueError):
     """One or more problems in model files.
 
     Parameters

@@ -34,6 +34,8 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import ClassVar, Literal
 
+from hshc.errors import HshcError
+
 from .errors import Diagnostic, ModelError, did_you_mean
 
 __all__ = [
@@ -146,7 +148,7 @@ class _Undefined(ArithmeticError):
         self.at, self.message = at, message
 
 
-class ExpressionError(ValueError):
+class ExpressionError(HshcError, ValueError):
     """An expression is malformed, uses a forbidden construct, an unknown name or a wrong type.
 
     Attributes

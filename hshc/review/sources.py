@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from hshc.errors import HshcError
 from hshc.model import Diagnostic, ModelError, System, load_system
 from hshc.model.system import inside, project_root
 
@@ -40,7 +41,7 @@ _SKIP_DIRS = {".git", ".venv", "venv", "node_modules", "__pycache__", "out", "bu
 _KIND_SYSTEM = re.compile(r"^kind:\s*['\"]?system['\"]?\s*(#.*)?$", re.MULTILINE)
 
 
-class ReviewInputError(ValueError):
+class ReviewInputError(HshcError, ValueError):
     """A review cannot start: unknown revision, missing file, no system to review."""
 
 

@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+from hshc.errors import HshcError
+
 __all__ = ["SimError", "SimDependencyError"]
 
 
-class SimError(RuntimeError):
+class SimError(HshcError, RuntimeError):
     """The simulator could not run (e.g. no display for ``--gui``)."""
 
 
-class SimDependencyError(ImportError):
+class SimDependencyError(HshcError, ImportError):
     """PyBullet (or another simulation extra) is not installed."""

@@ -8,13 +8,14 @@ from pathlib import Path
 import numpy as np
 
 from hshc.des import Automaton
+from hshc.errors import HshcError
 from hshc.export import read_ads, read_gen, read_pitct_des
 from hshc.fsio import OutputGroup, publish_set
 
 __all__ = ["load_automaton_file", "write_files", "adopt_attributes", "InputError"]
 
 
-class InputError(ValueError):
+class InputError(HshcError, ValueError):
     """An input file is missing, unreadable or of an unknown kind."""
 
 

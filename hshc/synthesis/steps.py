@@ -24,6 +24,7 @@ from hshc.des import (
     sync,
 )
 from hshc.des.control import SUPREDUCE_MAX_STATES
+from hshc.errors import HshcError
 
 __all__ = ["Check", "EXPLICIT", "EXPLICIT_UP_TO", "THEOREM", "Progress", "SpecInput",
            "SpecResult", "SynthesisError", "SynthesisResult", "local_plant", "spec_name",
@@ -46,7 +47,7 @@ THEOREM = (
 EXPLICIT_UP_TO = 25_000
 
 
-class SynthesisError(ValueError):
+class SynthesisError(HshcError, ValueError):
     """The inputs of a synthesis run do not fit together (the message says how)."""
 
 
