@@ -311,7 +311,8 @@ class SwarmController:
             self.integral, self.prev_error = np.zeros_like(err), err.copy()
         self.integral = np.where(on[:, None], np.clip(self.integral + err * dt,
                                                       -g.integral_limit, g.integral_limit), 0.0)
-        prev = np.where(on[:, None], self.prev_error, 0.0)
+        prev = np.where(on[:, None], self.prev_error if self.prev_error is not None else err,
+                        0.0)
         uu = g.kp * err + g.ki * self.integral + g.kd * (err - prev) / dt
         uu = saturate_norm(uu + np.where(on[:, None], target_velocities, 0.0),
                            self.max_tracking_speed)

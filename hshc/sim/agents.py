@@ -100,8 +100,8 @@ class Quadrotor3D:
                                   hover_xy)
         self.route = ScalarPathFollower(self.survey, f.uav.speed, max_lead=2.0)
         self.goal = tuple(float(v) for v in self.survey[-1])
-        self.vp = self.home
-        self.vp_vel = (0.0, 0.0, 0.0)
+        self.vp: tuple[float, ...] = self.home
+        self.vp_vel: tuple[float, ...] = (0.0, 0.0, 0.0)
         self.force = (0.0, 0.0, 0.0)
         #: attitude-loop period in physics steps: about 125 Hz whatever the physics rate
         self.inner_every = max(1, f.rates.physics_hz // 125)
@@ -146,7 +146,7 @@ class Quadrotor3D:
             return
         self.idle = False
         vp = self.vp
-        tv = (0.0, 0.0, 0.0)
+        tv: tuple[float, ...] = (0.0, 0.0, 0.0)
         if ref == "u_tracking":
             tgt, tv = self.route.step(dt, vp)
         elif ref == "u_station":
@@ -222,8 +222,9 @@ class UnicycleTeam:
         self.pose = [tuple(float(v) for v in b.pose()) for b in self.bodies]
         self.vel = [(0.0, 0.0, 0.0)] * n
         ell = self.tracker.lookahead
-        self.vp = [(x + ell * math.cos(psi), y + ell * math.sin(psi)) for x, y, psi in self.pose]
-        self.vp_vel = [(0.0, 0.0)] * n
+        self.vp: list[tuple[float, ...]] = [(x + ell * math.cos(psi), y + ell * math.sin(psi))
+                                            for x, y, psi in self.pose]
+        self.vp_vel: list[tuple[float, ...]] = [(0.0, 0.0)] * n
         self.vw = [(0.0, 0.0)] * n
         self.obstacle_distance = [float(f.sensors.lidar_range)] * n
         self.nearest: list[tuple | None] = [None] * n
@@ -233,7 +234,7 @@ class UnicycleTeam:
         self.planned: np.ndarray | None = None
         self.speed = f.mission.ugv_speed
         self.s_lead = 0.0
-        self.slot_goal = [(0.0, 0.0)] * n
+        self.slot_goal: list[tuple[float, ...]] = [(0.0, 0.0)] * n
         self.offsets = [self.D_f * k for k in range(n)]
         self._stopped = False
         #: formation graph of the column: UGV k and k+1 (Sec. 2.2's desired distances)

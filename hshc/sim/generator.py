@@ -72,7 +72,8 @@ class PriorityExecutive:
         """Never: the generator's choice always stands."""
         return False
 
-    def choose(self, requested: Sequence[str], enabled: Sequence[str] = ()) -> str | None:
+    def choose(self, requested: Sequence[str], enabled: Sequence[str] = (),
+               decision: bool = False) -> str | None:
         """``requested`` (possible, enabled, best first): take the first."""
         return requested[0] if requested else None
 

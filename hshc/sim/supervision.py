@@ -97,7 +97,8 @@ class SupervisorBank(_Tracker):
         """True when no supervisor that knows ``event`` blocks it in its current state."""
         if self.online:
             return all(self._allows(k, j, event) for k, j in self.holders.get(event, ()))
-        return all(self._delta[k][self.state[k], j] >= 0 for k, j in self.holders.get(event, ()))
+        return all(self._delta[k][self.state[k], j] >= 0  # type: ignore[index]
+                   for k, j in self.holders.get(event, ()))
 
     def deciders(self, event: str) -> list[str]:
         """Names of the supervisors whose alphabet contains ``event``."""
