@@ -28,6 +28,7 @@ __all__ = [
     "QuadrotorParams",
     "QuadrotorGains",
     "QuadrotorController",
+    "AttitudeLoop",
     "mixer_matrix",
     "mix",
     "unmix",
@@ -668,3 +669,90 @@ def rotor_loads_flu(
     forces[:, 2] = params.kappa * w2
     yaw_frd = params.beta * (w2[0] - w2[1] + w2[2] - w2[3])
     return positions, forces, np.array([0.0, 0.0, -yaw_frd])
+
+
+class AttitudeLoop:
+    """Inner loop at the physics rate: geometric attitude PD, thrust, mixer inversion.
+
+    The scalar fast path of the inner part of :class:`QuadrotorController` (same law,
+    same gains; pinned to it and :func:`unmix` by ``tests/test_sim_bodies.py``) working
+    directly in the simulator's ENU world / FLU body frames, so that it can run every
+    4 ms without numpy overhead.  The position loop
+    (``QuadrotorController.desired_force``) runs at the 50 Hz control rate and hands over
+    the desired force.
+
+    Parameters
+    ----------
+    params : QuadrotorParams
+        Vehicle constants.
+    att_freq, att_damping, yaw_ratio : float
+        ``omega_a``, ``zeta_a`` and the yaw fraction of ``omega_a`` (as in
+        :class:`hshc.control.QuadrotorGains`).
+    """
+
+    def __init__(self, params: QuadrotorParams, att_freq: float = 25.0,
+                 att_damping: float = 0.9, yaw_ratio: float = 0.4):
+        self.params = params
+        j = params.inertia
+        fr = (att_freq, att_freq, att_freq * yaw_ratio)
+        self.kr = tuple(j[i] * fr[i] ** 2 for i in range(3))
+        self.kw = tuple(j[i] * 2 * att_damping * fr[i] for i in range(3))
+        self.j = tuple(j)
+        self.minv = tuple(tuple(float(x) for x in row) for row in _mixer_inverse(params))
+        self.hi = params.max_rotor_speed ** 2
+
+    def rotor_speeds(self, rot: tuple, omega_world: tuple, force: tuple,
+                     yaw_ref: float) -> tuple[float, float, float, float]:
+        """Rotor speeds for the desired force ``force`` (N, ENU) and heading ``yaw_ref``.
+
+        ``rot`` is PyBullet's row-major 3x3 matrix (body FLU -> world ENU) and
+        ``omega_world`` the angular velocity in the world frame.
+        """
+        r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
+        fx, fy, fz = force
+        n = math.sqrt(fx * fx + fy * fy + fz * fz) or 1.0
+        b3x, b3y, b3z = fx / n, fy / n, fz / n
+        c1x, c1y = math.cos(yaw_ref), math.sin(yaw_ref)
+        # b2 = b3 x c1 normalised (c1 is horizontal), b1 = b2 x b3
+        b2x, b2y, b2z = -b3z * c1y, b3z * c1x, b3x * c1y - b3y * c1x
+        m2 = math.sqrt(b2x * b2x + b2y * b2y + b2z * b2z) or 1.0
+        b2x, b2y, b2z = b2x / m2, b2y / m2, b2z / m2
+        b1x, b1y, b1z = b2y * b3z - b2z * b3y, b2z * b3x - b2x * b3z, b2x * b3y - b2y * b3x
+        # M = Rd^T R (columns of Rd are b1, b2, b3; column c of R is (r0c, r1c, r2c));
+        # e_R = vee(M - M^T) / 2 needs M[2][1], M[1][2], M[0][2], M[2][0], M[1][0], M[0][1]
+        ex = 0.5 * ((b3x * r01 + b3y * r11 + b3z * r21) - (b2x * r02 + b2y * r12 + b2z * r22))
+        ey = 0.5 * ((b1x * r02 + b1y * r12 + b1z * r22) - (b3x * r00 + b3y * r10 + b3z * r20))
+        ez = 0.5 * ((b2x * r00 + b2y * r10 + b2z * r20) - (b1x * r01 + b1y * r11 + b1z * r21))
+        ox, oy, oz = omega_world
+        wx = r00 * ox + r10 * oy + r20 * oz
+        wy = r01 * ox + r11 * oy + r21 * oz
+        wz = r02 * ox + r12 * oy + r22 * oz
+        (jx, jy, jz), (krx, kry, krz), (kwx, kwy, kwz) = self.j, self.kr, self.kw
+        jwx, jwy, jwz = jx * wx, jy * wy, jz * wz
+        tx = -krx * ex - kwx * wx + (wy * jwz - wz * jwy)
+        ty = -kry * ey - kwy * wy + (wz * jwx - wx * jwz)
+        tz = -krz * ez - kwz * wz + (wx * jwy - wy * jwx)
+        thrust = max(fx * r02 + fy * r12 + fz * r22, 0.0)
+        # FLU torques -> FRD for the paper's mixer (u = thrust, tx, -ty, -tz); invert it,
+        # yaw scaled first so that saturation never sacrifices thrust or roll/pitch.
+        (a0, a1, a2, a3), (b0, b1, b2, b3), (c0, c1, c2, c3), (d0, d1, d2, d3) = self.minv
+        ty, tz = -ty, -tz
+        x0, x1 = a0 * thrust + a1 * tx + a2 * ty, b0 * thrust + b1 * tx + b2 * ty
+        x2, x3 = c0 * thrust + c1 * tx + c2 * ty, d0 * thrust + d1 * tx + d2 * ty
+        y0, y1, y2, y3 = a3 * tz, b3 * tz, c3 * tz, d3 * tz
+        hi = self.hi
+        s = 1.0
+        if 0.0 <= x0 <= hi and 0.0 <= x1 <= hi and 0.0 <= x2 <= hi and 0.0 <= x3 <= hi:
+            for x, y in ((x0, y0), (x1, y1), (x2, y2), (x3, y3)):
+                if x + y > hi and y > 0:
+                    s = min(s, (hi - x) / y)
+                elif x + y < 0 and y < 0:
+                    s = min(s, -x / y)
+            if s < 0.0:
+                s = 0.0
+        sqrt = math.sqrt
+        w0, w1, w2, w3 = x0 + s * y0, x1 + s * y1, x2 + s * y2, x3 + s * y3
+        return (sqrt(0.0 if w0 < 0.0 else (hi if w0 > hi else w0)),
+                sqrt(0.0 if w1 < 0.0 else (hi if w1 > hi else w1)),
+                sqrt(0.0 if w2 < 0.0 else (hi if w2 > hi else w2)),
+                sqrt(0.0 if w3 < 0.0 else (hi if w3 > hi else w3)))

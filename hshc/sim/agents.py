@@ -6,7 +6,7 @@ that the runtime selected (:mod:`hshc.control.registry`) into actuation, using t
 :mod:`hshc.control`: the VP law :meth:`hshc.control.SwarmController.step_terms_rows`, the
 route target :class:`hshc.control.planning.ScalarPathFollower`, the quadrotor position
 loop :meth:`hshc.control.QuadrotorController.desired_force_ned` with the attitude loop of
-:class:`hshc.sim.bodies.AttitudeLoop`, and the look-ahead unicycle tracker
+:class:`hshc.control.quadrotor.AttitudeLoop`, and the look-ahead unicycle tracker
 :meth:`hshc.control.UnicycleTracker.command_one`.  Nothing here knows a mode or an event:
 only controllers, terms, and the quantities (``source`` names) the runtime reads.
 
