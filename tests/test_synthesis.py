@@ -40,7 +40,7 @@ from hshc.synthesis import (
     write_files,
 )
 from hshc.synthesis.io import InputError
-from hshc.synthesis.steps import local_plant
+from hshc.synthesis.workflow import local_plant
 
 
 def machine(n: int) -> Automaton:

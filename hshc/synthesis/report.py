@@ -14,7 +14,7 @@ from hshc.des import Automaton, is_controllable, is_nonblocking
 from hshc.export import to_dot, write_ads, write_gen
 from hshc.export.yamlfmt import write_yaml
 
-from .steps import EXPLICIT, SpecResult, SynthesisResult
+from .workflow import EXPLICIT, SpecResult, SynthesisResult
 
 __all__ = ["report_text", "synthesis_json", "quick_json", "output_files"]
 

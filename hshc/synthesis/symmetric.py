@@ -33,7 +33,7 @@ from hshc.des.symmetry import (
     lift_spec,
 )
 
-from .steps import (
+from .workflow import (
     EXPLICIT,
     THEOREM,
     Check,
