@@ -31,14 +31,16 @@ from __future__ import annotations
 import json
 import os
 import re
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from hshc.des.automaton import Automaton, DESError
+from hshc.export import rows
 from hshc.export.gen import _atomic_write
+from hshc.export.rows import CHUNK
 
 __all__ = [
     "AdsFormatError",
@@ -47,6 +49,7 @@ __all__ = [
     "save_ads",
     "tct_event_numbers",
     "write_ads",
+    "iter_ads",
 ]
 
 
@@ -142,34 +145,47 @@ def write_ads(A: Automaton) -> str:
     1 0 0
     <BLANKLINE>
     """
-    num = tct_event_numbers(A)
-    order = [] if A.is_empty else [A.initial] + [
-        i for i in range(A.n_states) if i != A.initial]
-    tct = {s: k for k, s in enumerate(order)}
+    return b"".join(iter_ads(A)).decode("utf-8")
+
+
+def iter_ads(A: Automaton) -> Iterator[bytes]:
+    """:func:`write_ads` as UTF-8 chunks, the transitions a column at a time."""
+    num = np.array(tct_event_numbers(A), dtype=np.int64)
+    n = A.n_states
+    # TCT state of each state: the initial state is 0, the others follow in index order
+    tct = np.arange(n, dtype=np.int64)
+    if not A.is_empty:
+        tct = np.where(tct < A.initial, tct + 1, tct)
+        tct[A.initial] = 0
     lines = ["# CTCT ADS auto-generated", f"# hshc: name = {json.dumps(A.name)}"]
-    lines += [f"# hshc: event {k} = {json.dumps(e)}" for k, e in zip(num, A.events, strict=True)]
-    unobs = [str(k) for k, o in zip(num, A.observable, strict=True) if not o]
+    lines += [f"# hshc: event {k} = {json.dumps(e)}"
+              for k, e in zip(num.tolist(), A.events, strict=True)]
+    unobs = [str(k) for k, o in zip(num.tolist(), A.observable, strict=True) if not o]
     if unobs:
         lines.append(f"# hshc: unobservable {' '.join(unobs)}")
     if A.state_names:
         names = A.state_names
+        order = [A.initial] + [i for i in range(n) if i != A.initial]
         lines += [f"# hshc: state {k} = {json.dumps(names[s])}" for k, s in enumerate(order)]
     name_line = re.sub(r"\s+", "_", A.name.strip()) or "DES"
-    marked = sorted(tct[int(i)] for i in np.flatnonzero(A.marked))
-    trans = sorted((tct[int(a)], num[int(e)], tct[int(b)])
-                   for a, e, b in zip(A.src, A.evt, A.dst, strict=True))
     lines += [
         "", name_line, "",
         _HEADERS["size"],
         "# <-- Enter state size, in range 0 to 2000000, on line below.",
-        str(A.n_states), "",
+        str(n), "",
         _HEADERS["marker"],
         "# <-- Enter marker states, one per line.",
         "# To mark all states, enter *.",
         "# If no marker states, leave line blank.",
         "# End marker list with blank line.",
-        *(str(k) for k in marked), "",
-        _HEADERS["vocal"],
+    ]
+    yield ("\n".join(lines) + "\n").encode("utf-8")
+    marked = np.sort(tct[A.marked])
+    for lo in range(0, len(marked), CHUNK):
+        part = marked[lo:lo + CHUNK]
+        yield rows.assemble([rows.digits(part), rows.const("\n", len(part))])
+    yield ("\n".join([
+        "", _HEADERS["vocal"],
         "# <-- Enter vocal output states, one per line.",
         "# Format: State  Vocal_Output.  Vocal_Output in range 10 to 99.",
         "# Example: 0 10",
@@ -180,9 +196,19 @@ def write_ads(A: Automaton) -> str:
         "# Format: Exit_(Source)_State  Transition_Label  Entrance_(Target)_State.",
         "# Transition_Label in range 0 to 9999.",
         "# Example: 2 0 1 (for transition labeled 0 from state 2 to state 1).",
-        *(f"{a} {e} {b}" for a, e, b in trans), "",
-    ]
-    return "\n".join(lines)
+    ]) + "\n").encode("utf-8")
+    a, e = tct[A.src], num[A.evt]
+    # (state, event) pairs are unique: sort by TCT source, then event number; the key is
+    # nearly sorted already (sources in index order), which the stable sort exploits
+    key = a * (int(num.max(initial=0)) + 1) + e
+    order = np.argsort(key, kind="stable")
+    del key
+    for lo in range(0, len(order), CHUNK):
+        o = order[lo:lo + CHUNK]
+        k = len(o)
+        yield rows.assemble([rows.digits(a[o]), rows.const(" ", k), rows.digits(e[o]),
+                             rows.const(" ", k), rows.digits(tct[A.dst[o]]),
+                             rows.const("\n", k)])
 
 
 def save_ads(A: Automaton, path: str | os.PathLike[str]) -> None:

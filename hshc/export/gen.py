@@ -22,14 +22,17 @@ import bisect
 import os
 import re
 import tempfile
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from hshc.des.automaton import Automaton, DESError
+from hshc.export import rows
+from hshc.export.rows import CHUNK
 
-__all__ = ["GenFormatError", "read_gen", "write_gen", "save_gen"]
+__all__ = ["GenFormatError", "read_gen", "write_gen", "iter_gen", "save_gen"]
 
 
 class GenFormatError(DESError):
@@ -502,22 +505,82 @@ class _Out:
         self.lines.append("")
 
 
-def _index_set(idx: list[int], sym: list[str | None]) -> list[str]:
-    """libFAUDES's state-set layout: runs of more than 6 anonymous states become a block."""
-    out: list[str] = []
-    i = 0
-    while i < len(idx):
-        j = i
-        while j < len(idx) and sym[j] is None and idx[j] == idx[i] + (j - i):
-            j += 1
-        if j - i > 6:
-            out += ["<Consecutive>", str(idx[i]), str(idx[j - 1]), "</Consecutive>"]
-            i = j
-            if i == len(idx):
-                break
-        out.append(str(idx[i]) if sym[i] is None else sym[i])  # type: ignore[arg-type]
-        i += 1
+_FIELD = 14  # libFAUDES pads every token to 14 columns, with at least 2 spaces
+
+
+class _Refs:
+    """How states are written: their name, or ``index + 1`` for anonymous states."""
+
+    def __init__(self, A: Automaton) -> None:
+        self.anonymous = A.state_names is None
+        if not self.anonymous:
+            self.fields = rows.Strings([_field(_symbol(s, "state")) for s in A.state_names])
+
+    def field(self, idx: np.ndarray) -> list[np.ndarray]:
+        """Blocks of the padded tokens of states ``idx``."""
+        if self.anonymous:
+            return rows.padded_digits(idx + 1, _FIELD)  # numbers of up to 12 digits
+        return [self.fields.take(idx)]
+
+
+def _token_lines(fields: list[np.ndarray]) -> bytes:
+    """Padded tokens laid out six to a line, as libFAUDES's TokenWriter does."""
+    k = len(fields[0])
+    if k == 0:
+        return b""
+    pos = np.arange(k)
+    end = (pos % _COLUMNS == _COLUMNS - 1) | (pos == k - 1)
+    sep = np.where(end, np.uint8(10), np.uint8(32))[:, None]
+    return rows.assemble([*fields, sep])
+
+
+def _runs(idx: np.ndarray) -> list[tuple[int, int]]:
+    """``(start, stop)`` positions in ``idx`` written as ``<Consecutive>`` blocks.
+
+    libFAUDES's layout: a run of more than six consecutive anonymous states becomes a
+    block, and the element right after a block is always written alone.
+    """
+    if len(idx) < 7:
+        return []
+    brk = np.flatnonzero(np.diff(idx) != 1) + 1
+    starts = np.concatenate([[0], brk])
+    stops = np.concatenate([brk, [len(idx)]])
+    long = np.flatnonzero(stops - starts >= 7)
+    out: list[tuple[int, int]] = []
+    last_stop = -1
+    for r in long.tolist():
+        a, b = int(starts[r]), int(stops[r])
+        if a == last_stop:  # the previous run was a block: its successor is taken alone
+            a += 1
+        if b - a > 6:
+            out.append((a, b))
+            last_stop = b
     return out
+
+
+def _state_set(tag: str, idx: np.ndarray, refs: _Refs) -> bytes:
+    """A ``<tag>`` section of states ``idx`` (0-based, increasing)."""
+    if len(idx) == 0:
+        return f"<{tag}/>\n".encode()
+    parts = [f"<{tag}>\n".encode()]
+    blocks = _runs(idx) if refs.anonymous else []
+    at = 0
+    for a, b in blocks:
+        parts.append(_plain(idx[at:a], refs))
+        parts.append(f"<Consecutive>\n{_field(str(idx[a] + 1))} "
+                     f"{_field(str(idx[b - 1] + 1))}\n</Consecutive>\n".encode())
+        at = b
+    parts.append(_plain(idx[at:], refs))
+    parts.append(f"</{tag}>\n\n".encode())
+    return b"".join(parts)
+
+
+def _plain(idx: np.ndarray, refs: _Refs) -> bytes:
+    out = []
+    for lo in range(0, len(idx), CHUNK * _COLUMNS):
+        part = idx[lo:lo + CHUNK * _COLUMNS]
+        out.append(_token_lines(refs.field(part)))
+    return b"".join(out)
 
 
 def write_gen(A: Automaton) -> str:
@@ -591,12 +654,13 @@ def write_gen(A: Automaton) -> str:
     >>> read_gen(write_gen(A)).transitions() == A.transitions()
     True
     """
+    return b"".join(iter_gen(A)).decode("utf-8")
+
+
+def iter_gen(A: Automaton) -> Iterator[bytes]:
+    """:func:`write_gen` as UTF-8 chunks, the transition relation a column at a time."""
     n = A.n_states
-    sym: list[str | None] = (
-        [None] * n if A.state_names is None
-        else [_symbol(s, "state") for s in A.state_names]
-    )
-    ref = [str(i + 1) if s is None else s for i, s in enumerate(sym)]
+    refs = _Refs(A)
     ev = [_symbol(e, "event") for e in A.events]
     alphabet: list[str] = []
     n_attr = 0
@@ -610,10 +674,11 @@ def write_gen(A: Automaton) -> str:
     head = "<Generator ftype=\"System\">" if A.name == "Generator" else (
         f'<Generator name="{attr_name.replace(chr(34), "&quot;")}" ftype="System">'
     )
+    n_sym = 0 if refs.anonymous else n
     stats = [
         ("States:", n), ("Init/Marked:", f"{int(not A.is_empty)}/{int(A.marked.sum())}"),
         ("Events:", A.n_events),
-        ("Transitions:", A.n_transitions), ("StateSymbols:", n - sym.count(None)),
+        ("Transitions:", A.n_transitions), ("StateSymbols:", n_sym),
         ("Attrib. E/S/T:", f"{n_attr}/0/0"),
     ]
     out = _Out()
@@ -621,16 +686,29 @@ def write_gen(A: Automaton) -> str:
     out.lines += [f"%  {label:<15}{value}" for label, value in stats]
     out.lines += ["% ", ""]
     out.section("Alphabet", alphabet)
-    out.section("States", _index_set(list(range(1, n + 1)), sym))
-    trans = [x for a, e, b in zip(A.src, A.evt, A.dst, strict=True)
-             for x in (ref[a], ev[e], ref[b])]
-    out.section("TransRel", trans, per_line=3)
-    init = [] if A.is_empty else [A.initial]
-    out.section("InitStates", _index_set([i + 1 for i in init], [sym[i] for i in init]))
-    mk = [int(i) for i in np.flatnonzero(A.marked)]
-    out.section("MarkedStates", _index_set([i + 1 for i in mk], [sym[i] for i in mk]))
-    out.lines += ["", "</Generator>", ""]
-    return "\n".join(out.lines)
+    yield ("\n".join(out.lines) + "\n").encode("utf-8")
+    yield _state_set("States", np.arange(n, dtype=np.int64), refs)
+    yield from _trans_rel(A, refs, rows.Strings([_field(e) + " " for e in ev]))
+    init = np.array([] if A.is_empty else [A.initial], dtype=np.int64)
+    yield _state_set("InitStates", init, refs)
+    yield _state_set("MarkedStates", np.flatnonzero(A.marked).astype(np.int64), refs)
+    yield b"\n</Generator>\n"
+
+
+def _trans_rel(A: Automaton, refs: _Refs, ev: rows.Strings) -> Iterator[bytes]:
+    if not A.n_transitions:
+        yield b"<TransRel/>\n"
+        return
+    yield b"<TransRel>\n"
+    for lo in range(0, A.n_transitions, CHUNK):
+        sl = slice(lo, lo + CHUNK)
+        src, evt, dst = A.src[sl], A.evt[sl], A.dst[sl]
+        k = len(src)
+        yield rows.assemble([
+            *refs.field(src), rows.const(" ", k), ev.take(evt),
+            *refs.field(dst), rows.const("\n", k),
+        ])
+    yield b"</TransRel>\n\n"
 
 
 def save_gen(A: Automaton, path: str | os.PathLike[str]) -> None:

@@ -10,10 +10,14 @@ from __future__ import annotations
 
 import json
 import re
+from collections.abc import Iterator
+
+import numpy as np
 
 from hshc.des import Automaton
+from hshc.export.rows import CHUNK, Strings, assemble, const, digits, optional
 
-__all__ = ["write_yaml", "identifier_names"]
+__all__ = ["write_yaml", "iter_yaml", "identifier_names"]
 
 _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
@@ -73,6 +77,11 @@ def write_yaml(A: Automaton, *, description: str = "", header: str = "") -> str:
       - {from: "busy", event: "f", to: "idle"}
     <BLANKLINE>
     """
+    return b"".join(iter_yaml(A, description=description, header=header)).decode("utf-8")
+
+
+def iter_yaml(A: Automaton, *, description: str = "", header: str = "") -> Iterator[bytes]:
+    """:func:`write_yaml` as UTF-8 chunks, the states and transitions a column at a time."""
     lines = [f"# {h}" if h else "#" for h in header.splitlines()]
     lines += ["kind: automaton", f"name: {_q(re.sub(r'[^A-Za-z0-9_]', '_', A.name))}"]
     if description:
@@ -81,19 +90,52 @@ def write_yaml(A: Automaton, *, description: str = "", header: str = "") -> str:
     for e, c, o in zip(A.events, A.controllable, A.observable, strict=True):
         lines.append(f"  - {{name: {_q(e)}, controllable: {str(bool(c)).lower()}, "
                      f"observable: {str(bool(o)).lower()}}}")
-    names = [A.state_name(i) for i in range(A.n_states)]
-    ids = identifier_names(names)
     lines.append("states:" if A.n_states else "states: []")
-    for i, (orig, ident) in enumerate(zip(names, ids, strict=True)):
-        attrs = [f"name: {_q(ident)}"]
-        if i == A.initial:
-            attrs.append("initial: true")
-        if A.marked[i]:
-            attrs.append("marked: true")
-        if orig != ident:
-            attrs.append(f"description: {_q(orig)}")
-        lines.append("  - {" + ", ".join(attrs) + "}")
-    lines.append("transitions:" if A.n_transitions else "transitions: []")
-    for a, e, b in zip(A.src.tolist(), A.evt.tolist(), A.dst.tolist(), strict=True):
-        lines.append(f"  - {{from: {_q(ids[a])}, event: {_q(A.events[e])}, to: {_q(ids[b])}}}")
-    return "\n".join(lines) + "\n"
+    yield ("\n".join(lines) + "\n").encode("utf-8")
+    ids = _StateIds(A)
+    for lo in range(0, A.n_states, CHUNK):
+        idx = np.arange(lo, min(lo + CHUNK, A.n_states), dtype=np.int64)
+        k = len(idx)
+        yield assemble([
+            const("  - {name: ", k), ids.take(idx),
+            optional(", initial: true", idx == A.initial),
+            optional(", marked: true", A.marked[idx]),
+            *ids.description(idx), const("}\n", k),
+        ])
+    yield b"transitions:\n" if A.n_transitions else b"transitions: []\n"
+    evq = Strings([_q(e) for e in A.events])
+    for lo in range(0, A.n_transitions, CHUNK):
+        sl = slice(lo, lo + CHUNK)
+        src, evt, dst = A.src[sl], A.evt[sl], A.dst[sl]
+        k = len(src)
+        yield assemble([
+            const("  - {from: ", k), ids.take(src), const(", event: ", k), evq.take(evt),
+            const(", to: ", k), ids.take(dst), const("}\n", k),
+        ])
+
+
+class _StateIds:
+    """Quoted identifiers (and, where they differ, quoted original names) of states."""
+
+    def __init__(self, A: Automaton) -> None:
+        self.anonymous = A.state_names is None
+        if self.anonymous:  # "0", "1"... become q0, q1... described by the number
+            return
+        names = list(A.state_names)
+        ids = identifier_names(names)
+        self.ids = Strings([_q(i) for i in ids])
+        differ = [o != i for o, i in zip(names, ids, strict=True)]
+        self.differ = np.array(differ, dtype=bool)
+        self.orig = Strings([_q(o) if d else "" for o, d in zip(names, differ, strict=True)])
+
+    def take(self, idx: np.ndarray) -> np.ndarray:
+        if self.anonymous:
+            k = len(idx)
+            return np.concatenate([const('"q', k), digits(idx), const('"', k)], axis=1)
+        return self.ids.take(idx)
+
+    def description(self, idx: np.ndarray) -> list[np.ndarray]:
+        k = len(idx)
+        if self.anonymous:
+            return [const(', description: "', k), digits(idx), const('"', k)]
+        return [optional(", description: ", self.differ[idx]), self.orig.take(idx)]

@@ -1,0 +1,95 @@
+"""The vectorized writers write exactly the bytes the per-string writers wrote.
+
+``legacy_writers`` holds verbatim copies of the writers as they were before they were
+vectorized; every check here compares the two on random automata: named and anonymous
+states, names that need quoting or escaping, marked and unmarked, empty automata, and
+automata spanning several formatting chunks.
+"""
+
+from __future__ import annotations
+
+import legacy_writers as legacy
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from hshc.des import Automaton
+from hshc.export import rows, to_dot, write_ads, write_gen
+from hshc.export.yamlfmt import write_yaml
+
+NAME = st.text(alphabet=st.sampled_from("abqAZ_09 (),.&<>é\\"), min_size=1, max_size=8)
+GEN_NAME = st.text(alphabet=st.sampled_from("abqAZ_09(),.&<>é"), min_size=1, max_size=8)
+
+
+@st.composite
+def automata(draw: st.DrawFn, names: st.SearchStrategy[str] = NAME) -> Automaton:
+    n = draw(st.integers(1, 40))
+    m = draw(st.integers(1, 5))
+    events = draw(st.lists(names, min_size=m, max_size=m, unique=True))
+    ctrl = draw(st.lists(st.booleans(), min_size=m, max_size=m))
+    obs = draw(st.lists(st.booleans(), min_size=m, max_size=m))
+    pairs = draw(st.lists(st.tuples(st.integers(0, n - 1), st.integers(0, m - 1)),
+                          unique=True, max_size=4 * n))
+    dst = draw(st.lists(st.integers(0, n - 1), min_size=len(pairs), max_size=len(pairs)))
+    marked = draw(st.lists(st.booleans(), min_size=n, max_size=n))
+    named = draw(st.booleans())
+    state_names = (draw(st.lists(names, min_size=n, max_size=n, unique=True))
+                   if named else None)
+    return Automaton.from_arrays(
+        draw(names), events, ctrl, n, draw(st.integers(0, n - 1)), marked,
+        [p[0] for p in pairs], [p[1] for p in pairs], dst, observable=obs,
+        state_names=state_names)
+
+
+def same_bytes(A: Automaton) -> None:
+    assert write_yaml(A, description="d \"x\"", header="h\n\nk") == legacy.write_yaml(
+        A, description="d \"x\"", header="h\n\nk")
+    assert write_ads(A) == legacy.write_ads(A)
+    assert to_dot(A) == legacy.to_dot(A)
+
+
+@settings(max_examples=80, deadline=None)
+@given(automata())
+def test_yaml_ads_dot_bytes_unchanged(A):
+    same_bytes(A)
+
+
+@settings(max_examples=80, deadline=None)
+@given(automata(GEN_NAME))
+def test_gen_bytes_unchanged(A):
+    assert write_gen(A) == legacy.write_gen(A)
+
+
+def test_empty_automaton_bytes_unchanged():
+    E = Automaton.empty("E", ["a", "b"], [True, False])
+    same_bytes(E)
+    assert write_gen(E) == legacy.write_gen(E)
+
+
+@pytest.mark.parametrize("named", [False, True])
+def test_several_chunks_bytes_unchanged(monkeypatch, named):
+    """Automata larger than a chunk: chunk borders leave no trace in the text."""
+    monkeypatch.setattr(rows, "CHUNK", 7)
+    for mod in ("yamlfmt", "gen", "ads"):  # each imported the name
+        monkeypatch.setattr(f"hshc.export.{mod}.CHUNK", 7)
+    rng = np.random.default_rng(1)
+    n, m = 60, 3
+    src = np.repeat(np.arange(n), m)
+    evt = np.tile(np.arange(m), n)
+    keep = rng.random(n * m) < 0.7
+    A = Automaton.from_arrays(
+        "Big", ["x", "y", "z"], [True, False, True], n, 5, rng.random(n) < 0.3,
+        src[keep], evt[keep], rng.integers(0, n, n * m)[keep],
+        state_names=[f"s{i}" for i in range(n)] if named else None)
+    same_bytes(A)
+    assert write_gen(A) == legacy.write_gen(A)
+
+
+def test_consecutive_runs_bytes_unchanged():
+    """libFAUDES's <Consecutive> blocks: runs of 7+, and the element after a block."""
+    for marks in ([1] * 7 + [0] + [1] * 8, [1] * 14, [1] * 6 + [0, 1], list(range(20))):
+        n = len(marks)
+        mk = np.array([bool(x) and (i % 9 != 3 or n != 20) for i, x in enumerate(marks)])
+        A = Automaton.from_arrays("R", ["a"], [True], n, 0, mk, [], [], [])
+        assert write_gen(A) == legacy.write_gen(A)
