@@ -195,8 +195,15 @@ def synth(
     = None,
     max_states: Annotated[int | None, typer.Option(
         help="Stop any product larger than this many states.")] = None,
+    formats: Annotated[str | None, typer.Option(
+        "--formats", help="Supervisor files to write, comma-separated among yaml, gen, ads, "
+        "dot, svg (default: yaml,gen,ads and dot for supervisors of at most 1,000 states); "
+        "listed drawings are written whatever the size.")] = None,
     svg: Annotated[bool, typer.Option(
-        "--svg", help="Also render each supervisor's diagram as SVG (needs Graphviz).")] = False,
+        "--svg", help="Also render the diagrams as SVG (needs Graphviz).")] = False,
+    strict: Annotated[bool, typer.Option(
+        "--strict", help="Exit 1 on a bad verdict: an empty supervisor, a blocking or "
+        "conflicting closed loop, modular smaller than centralized.")] = False,
 ) -> None:
     """Synthesize supervisors and write report.txt, synthesis.json and each supervisor.
 
@@ -204,9 +211,11 @@ def synth(
     Team form:  hshc synth models/field_team.yaml --out out/ [--mode modular|monolithic]
     Quick form: hshc synth --plant A.gen --plant B.gen --spec C.gen --json out.json --out DIR
 
-    Outputs (in DIR): report.txt (TCT-style log, control data, verdicts),
-    synthesis.json, and every supervisor as .yaml, .dot, .gen and .ads (and .svg with
-    --svg).
+    Outputs (in DIR): report.txt (TCT-style log, verdicts with shortest witnesses, control
+    data), synthesis.json (schemas/synthesis.schema.json), and every supervisor as .yaml,
+    .gen, .ads and .dot (drawings only up to 1,000 states unless --formats asks), reduced
+    supervisors as S_X.reduced.*, long control data as S_XDAT.txt.  Bad verdicts are
+    printed as warnings; with --strict they exit 1.
     """
     from hshc.des import DEFAULT_MAX_STATES
 
@@ -218,6 +227,7 @@ def synth(
             _check_writable(target, folder=target is out)
         if mode is not None and mode not in ("modular", "monolithic"):
             raise _Fail(f"--mode {mode!r}: expected 'modular' or 'monolithic'")
+        asked = _parse_formats(formats)
         if system is not None and (plant or spec):
             raise _Fail("give either a system file or --plant/--spec, not both")
         if system is None and not plant:
@@ -225,50 +235,51 @@ def synth(
         update, stop = _progress()
         try:
             if system is not None:
-                files, doc = _synth_system(system, mode, _parse_params(param or []), limit,
-                                           update)
+                res, source = _synth_system(system, mode, _parse_params(param or []), limit,
+                                            update)
             else:
-                files, doc = _synth_quick(plant or [], spec or [], limit, update)
-        finally:
-            stop()
-        from hshc.synthesis import write_files
-        from hshc.synthesis.report import dumps
+                res, source = _synth_quick(plant or [], spec or [], limit, update)
+            from hshc.export import has_graphviz
+            from hshc.synthesis import output_files, write_files
+            from hshc.synthesis.report import dumps, synthesis_json
 
-        if svg:
-            import shutil
-
-            if shutil.which("dot") is None:
+            wants_svg = svg or (asked is not None and "svg" in asked)
+            if wants_svg and not has_graphviz():
                 _err("warning: Graphviz 'dot' not found, SVG diagrams skipped "
                      "(install it, e.g. apt-get install graphviz)")
-            else:
-                files.update(_svgs(files))
-        written = write_files(out, files)
-        if json_path is not None:
-            write_files(json_path.parent, {json_path.name: dumps(doc)})
+            files = output_files(res, source, formats=asked, svg=svg,
+                                 svg_ok=not wants_svg or has_graphviz())
+            update("writing files")
+            written = write_files(out, files, progress=update)
+            if json_path is not None:
+                write_files(json_path.parent, {json_path.name: dumps(synthesis_json(res))})
+        finally:
+            stop()
+    for w in res.warnings:
+        _err(f"warning: {w}")
     typer.echo(f"wrote {len(written)} files to {out}")
+    if strict and res.warnings:
+        raise typer.Exit(EXIT_REGRESSION)
 
 
-def _svgs(files: dict[str, str]) -> dict[str, str]:
-    """SVG text of every .dot output, rendered by Graphviz."""
-    import tempfile
+def _parse_formats(text: str | None) -> list[str] | None:
+    from hshc.synthesis.report import FORMATS
 
-    from hshc.export import render
-
-    out = {}
-    with tempfile.TemporaryDirectory() as d:
-        for name, text in sorted(files.items()):
-            if name.endswith(".dot"):
-                target = Path(d) / (name[:-4] + ".svg")
-                render(text, "svg", target)
-                out[target.name] = target.read_text(encoding="utf-8")
-    return out
+    if text is None:
+        return None
+    items = [f.strip().lower() for f in text.split(",") if f.strip()]
+    bad = [f for f in items if f not in FORMATS]
+    if bad or not items:
+        raise _Fail(f"--formats {text!r}: expected a comma-separated list of "
+                    f"{', '.join(FORMATS)}")
+    return items
 
 
 def _synth_system(path: Path, mode: str | None, params: dict[str, str], limit: int,
-                  update: Callable[[str], None]) -> tuple[dict[str, str], Any]:
+                  update: Callable[[str], None]) -> tuple[Any, str]:
     from hshc.model import load_system
     from hshc.model.loader import display_path
-    from hshc.synthesis import SpecInput, modular, monolithic, output_files, synthesis_json
+    from hshc.synthesis import SpecInput, modular, monolithic
 
     if not path.is_file():
         raise _Fail(f"{path}: no such file")
@@ -279,57 +290,24 @@ def _synth_system(path: Path, mode: str | None, params: dict[str, str], limit: i
     source = display_path(path)
     if params:
         source += "  (" + ", ".join(f"{k}={v}" for k, v in sorted(params.items())) + ")"
-    return output_files(res, source), synthesis_json(res)
+    return res, source
 
 
 def _synth_quick(plants: list[Path], specs: list[Path], limit: int,
-                 update: Callable[[str], None]) -> tuple[dict[str, str], Any]:
-    from hshc.des import controllability_counterexample, is_nonblocking, supcon, sync
-    from hshc.synthesis import load_automaton_file, quick_json
+                 update: Callable[[str], None]) -> tuple[Any, str]:
+    from hshc.model.loader import display_path
+    from hshc.synthesis import load_automaton_file, quick
     from hshc.synthesis.io import adopt_attributes
-    from hshc.synthesis.report import supervisor_files
 
     if not specs:
         raise _Fail("the quick form needs at least one --spec")
     update("reading inputs")
     G = [load_automaton_file(p) for p in plants]
     K = [adopt_attributes(load_automaton_file(p), G) for p in specs]
-    names = [a.name for a in G + K]
-    dup = sorted({n for n in names if names.count(n) > 1})
-    if dup:
-        raise _Fail(f"two inputs are both named {dup[0]!r}; names must be distinct")
-    update("composing")
-    plant = sync(*G, name="PLANT", max_states=limit, state_names=False)
-    spec = sync(*K, name="SPEC", max_states=limit) if len(K) > 1 else K[0]
-    update("synthesizing")
-    S = supcon(G, K, name="SUPER", max_states=limit)
-    ctrl_k = controllability_counterexample(G, K, max_states=limit) is None
-    closed = sync(*G, *K, max_states=limit, state_names=False)
-    results = [
-        (plant, True, is_nonblocking(plant)),
-        (spec, ctrl_k, is_nonblocking(closed)),
-        (S, True, is_nonblocking(S)),
-    ]
-    from hshc.des import condat
-
-    data = condat(G, S) if not S.is_empty else {}
-    lines = [f"# hshc {__version__} synthesis report (quick form, monolithic)", "",
-             *(f"{a.name.upper()} = Create({a.name})  ({a.n_states},{a.n_transitions})"
-               for a in G + K),
-             f"PLANT = Sync({','.join(a.name.upper() for a in G)})  "
-             f"({plant.n_states},{plant.n_transitions})",
-             f"SUPER = Supcon(PLANT,{','.join(a.name.upper() for a in K)})  "
-             f"({S.n_states},{S.n_transitions})",
-             "SUPERDAT = Condat(PLANT,SUPER)  Controllable.", "",
-             "control data of SUPER (state : disabled controllable events):"]
-    rows = [(s, sorted(v)) for s, v in data.items() if v]
-    lines += [f"    {s} : {', '.join(v)}" for s, v in rows] or ["    (none)"]
-    doc = quick_json(G, results)
-    from hshc.synthesis.report import dumps
-
-    files = {"report.txt": "\n".join(lines) + "\n", "synthesis.json": dumps(doc)}
-    files.update(supervisor_files(S, disabled=data, note="monolithic supervisor"))
-    return files, doc
+    res = quick(G, K, max_states=limit, progress=update)
+    source = " ".join([*(f"--plant {display_path(p)}" for p in plants),
+                       *(f"--spec {display_path(p)}" for p in specs)])
+    return res, source
 
 
 # ------------------------------------------------------------------ diagram

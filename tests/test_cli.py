@@ -83,7 +83,7 @@ def factory_out(tmp_path_factory) -> Path:
         mp.chdir(REPO)
         r = run("synth", FACTORY, "--out", out, "--json", js)
     assert r.exit_code == 0, r.output
-    assert r.stdout == f"wrote 6 files to {out}\n"
+    assert r.stdout == f"wrote 10 files to {out}\n"
     return out
 
 
@@ -206,7 +206,11 @@ def test_validate_missing_path_still_checks_the_others(monkeypatch):
 
 
 # ---------------------------------------------------------------------- synth: team form
-SUPERVISOR_FILES = ["S_Buffer.ads", "S_Buffer.dot", "S_Buffer.gen", "S_Buffer.yaml"]
+SUPERVISOR_FILES = ["S_Buffer.ads", "S_Buffer.dot", "S_Buffer.gen", "S_Buffer.yaml",
+                    "S_Buffer.reduced.ads", "S_Buffer.reduced.dot", "S_Buffer.reduced.gen",
+                    "S_Buffer.reduced.yaml"]
+JSON_KEYS = ["form", "system", "mode", "components", "plant", "specs", "supervisors",
+             "nonconflicting", "modular_equals_centralized", "warnings"]
 
 
 def test_synth_factory_writes_every_file(factory_out):
@@ -216,12 +220,18 @@ def test_synth_factory_writes_every_file(factory_out):
 
 def test_synth_json_has_exactly_the_agreed_keys(factory_out):
     doc = json.loads((factory_out / "synthesis.json").read_text(encoding="utf-8"))
-    assert list(doc) == ["components", "specs", "nonconflicting",
-                         "modular_equals_centralized"]
+    assert list(doc) == JSON_KEYS
+    assert (doc["form"], doc["mode"]) == ("team", "modular")
     assert [c["name"] for c in doc["components"]] == ["m1", "m2_1"]
     (spec,) = doc["specs"]
     assert set(spec) == {"name", "local_plant", "controllable_as_given",
-                         "nonblocking_as_given", "used", "supervisor"}
+                         "nonblocking_as_given", "witness", "used", "supervisor"}
+    assert spec["witness"] == {"string": ["m1.start", "m1.finish", "m1.start"],
+                               "event": "m1.finish", "state": "(working,idle,full)"}
+    (sup,) = doc["supervisors"]
+    assert sup["name"] == "S_Buffer" and sup["empty"] is False
+    assert sup["reduced"]["name"] == "S_Buffer_RED"
+    assert doc["warnings"] == []
     assert set(spec["supervisor"]) == {"name", "states", "transitions"}
     assert spec["name"] == "Buffer"
     assert spec["local_plant"] == ["m1", "m2_1"]
@@ -312,8 +322,7 @@ def test_synth_monolithic(tmp_path, monkeypatch):
     assert sorted(p.name for p in out.iterdir()) == [
         "SUPER.ads", "SUPER.dot", "SUPER.gen", "SUPER.yaml", "report.txt", "synthesis.json"]
     doc = json.loads((out / "synthesis.json").read_text(encoding="utf-8"))
-    assert list(doc) == ["components", "specs", "nonconflicting",
-                         "modular_equals_centralized"]
+    assert list(doc) == JSON_KEYS
     assert doc["modular_equals_centralized"] is None
     assert doc["specs"][0]["supervisor"] == {"name": "SUPER", "states": 8, "transitions": 13}
     assert (out / "report.txt").read_text(encoding="utf-8").startswith(
@@ -367,7 +376,7 @@ def test_synth_svg(tmp_path, monkeypatch):
     out = tmp_path / "o"
     r = run("synth", FACTORY, "--svg", "--out", out)
     assert r.exit_code == 0, r.output
-    assert r.stdout == f"wrote 7 files to {out}\n"
+    assert r.stdout == f"wrote 12 files to {out}\n"
     svg = (out / "S_Buffer.svg").read_text(encoding="utf-8")
     assert "<svg" in svg and "(idle,idle,empty)" in svg
 
@@ -380,7 +389,7 @@ def test_synth_svg_without_graphviz_warns(tmp_path, monkeypatch):
     assert r.exit_code == 0, r.output
     assert "Graphviz 'dot' not found, SVG diagrams skipped" in r.stderr
     assert not list(out.glob("*.svg"))
-    assert r.stdout == f"wrote 6 files to {out}\n"
+    assert r.stdout == f"wrote 10 files to {out}\n"
 
 
 # ---------------------------------------------------------------------- synth: errors
@@ -451,31 +460,32 @@ def test_synth_out_is_a_file(tmp_path, monkeypatch):
 
 
 # ---------------------------------------------------------------------- synth: quick form
-QUICK_KEYS = ["name", "states", "transitions", "controllable", "nonblocking"]
-
-
 def test_quick_form(tmp_path, quick_inputs):
     out, js = tmp_path / "out", tmp_path / "out.json"
     r = run("synth", "--plant", quick_inputs["A"], "--plant", quick_inputs["B"],
             "--spec", quick_inputs["C"], "--json", js, "--out", out)
     assert r.exit_code == 0, r.output
     doc = json.loads(js.read_text(encoding="utf-8"))
-    assert isinstance(doc, list)
-    assert all(list(d) == QUICK_KEYS for d in doc)
+    assert list(doc) == JSON_KEYS  # one shape for the team and the quick form
+    assert (doc["form"], doc["mode"]) == ("quick", "monolithic")
     S = supcon([machine(1), machine(2)], buffer())
-    assert doc == [
-        {"name": "PLANT", "states": 4, "transitions": 8, "controllable": True,
-         "nonblocking": True},
-        # after a1 b1 a1, M1 can finish into the full buffer: not controllable
-        {"name": "Buf", "states": 2, "transitions": 2, "controllable": False,
-         "nonblocking": True},
-        {"name": "SUPER", "states": S.n_states, "transitions": S.n_transitions,
-         "controllable": True, "nonblocking": True},
-    ]
+    assert doc["plant"] == {"states": 4, "transitions": 8}
+    (spec,) = doc["specs"]
+    # after a1 b1 a1, M1 can finish into the full buffer: not controllable
+    assert spec["controllable_as_given"] is False and spec["nonblocking_as_given"] is True
+    assert spec["witness"] == {"string": ["a1", "b1", "a1"], "event": "b1",
+                               "state": "(w,i,f)"}
+    assert doc["supervisors"] == [{"name": "SUPER", "states": S.n_states,
+                                   "transitions": S.n_transitions, "empty": False,
+                                   "control_states": 4, "reduced": None}]
+    assert doc["nonconflicting"] is True and doc["warnings"] == []
     assert (S.n_states, S.n_transitions) == (6, 8)
     assert sorted(p.name for p in out.iterdir()) == [
         "SUPER.ads", "SUPER.dot", "SUPER.gen", "SUPER.yaml", "report.txt", "synthesis.json"]
     assert (out / "synthesis.json").read_text(encoding="utf-8") == js.read_text(encoding="utf-8")
+    report = (out / "report.txt").read_text(encoding="utf-8")
+    assert "  controllable as given : no\n    shortest witness: after  a1 b1 a1  " in report
+    assert "Controllable." not in report.split("## Log")[1].split("SUPERDAT")[0]
 
 
 def test_quick_form_spec_adopts_plant_attributes(tmp_path, quick_inputs):
@@ -488,7 +498,7 @@ def test_quick_form_spec_adopts_plant_attributes(tmp_path, quick_inputs):
     r = run("synth", "--plant", quick_inputs["A"], "--plant", quick_inputs["B"],
             "--spec", stale, "--json", js, "--out", tmp_path / "o")
     assert r.exit_code == 0, r.output
-    sup = json.loads(js.read_text(encoding="utf-8"))[-1]
+    (sup,) = json.loads(js.read_text(encoding="utf-8"))["supervisors"]
     assert (sup["states"], sup["transitions"]) == (6, 8)
 
 
@@ -504,7 +514,7 @@ def test_quick_form_outputs_reload_language_equal(tmp_path, quick_inputs):
     for other in (g, a, S):
         assert language_equal(y, other)
     report = (out / "report.txt").read_text(encoding="utf-8")
-    assert "SUPER = Supcon(PLANT,BUF)  (6,8)" in report
+    assert "SUPER = Supcon(PLANT,K_Buf)  (6,8)" in report
     assert "    (i,i,f) : a1" in report
 
 

@@ -154,3 +154,17 @@ def test_backward_numpy_and_scipy_transposes_agree(n, data):
     np.testing.assert_array_equal(ptr, c.indptr)
     np.testing.assert_array_equal(srcs, c.indices)
     assert srcs.dtype == c.indices.dtype
+
+
+@settings(max_examples=60, deadline=None)
+@given(plant_and_spec())
+def test_supcon_with_data_equals_supcon_and_condat(ps):
+    """Control data read off supcon's own exploration equals condat on a second product."""
+    from hshc.des import condat, supcon, supcon_with_data
+
+    plants, K = ps
+    S, table = supcon_with_data(plants, K, name="S")
+    ref = supcon(plants, K, name="S")
+    assert (S.n_states, S.transitions(), S.marked.tolist()) == (
+        ref.n_states, ref.transitions(), ref.marked.tolist())
+    assert table.as_dict() == condat(plants, S)

@@ -27,6 +27,7 @@ from hshc.des import (
     supcon,
     sync,
 )
+from hshc.export import read_gen
 from hshc.synthesis import (
     SpecInput,
     load_automaton_file,
@@ -39,7 +40,7 @@ from hshc.synthesis import (
     synthesis_json,
     write_files,
 )
-from hshc.synthesis.io import InputError
+from hshc.synthesis.io import InputError, content_bytes
 from hshc.synthesis.workflow import local_plant
 
 
@@ -148,7 +149,7 @@ def test_uncontrollable_spec_gets_supcon_and_a_witness():
         "(i,i,f)": frozenset({"a1"}), "(i,w,f)": frozenset({"a1"})}
     assert s.reduced is not None and s.reduced.n_states < s.supervisor.n_states
     assert language_equal(sync(M1, M2, s.reduced), sync(M1, M2, s.supervisor))
-    assert "K_Buf = Condat(G_SUB_Buf,K_Buf)  Uncontrollable." in r.log
+    assert "K_BufDAT = Condat(G_SUB_Buf,K_Buf)  Uncontrollable." in r.log
     assert r.nonconflicting is True and r.modular_equals_centralized is True
 
 
@@ -233,9 +234,15 @@ def test_output_files_modular():
     files = output_files(r, "x.yaml")
     assert sorted(files) == sorted(
         ["report.txt", "synthesis.json"]
-        + [f"{s}.{e}" for s in ("S_Buf", "S_Alt") for e in ("yaml", "dot", "gen", "ads")])
-    assert files == output_files(r, "x.yaml")  # pure, deterministic
+        + [f"{s}.{e}" for s in ("S_Buf", "S_Alt", "S_Buf.reduced")
+           for e in ("yaml", "dot", "gen", "ads")])
+    again = output_files(r, "x.yaml")  # pure, deterministic
+    assert {k: content_bytes(v) for k, v in files.items()} == {
+        k: content_bytes(v) for k, v in again.items()}
     assert files["report.txt"] == report_text(r, "x.yaml")
+    # the reduced supervisor is written as S_Buf.reduced.*, and reloads
+    R = read_gen(content_bytes(files["S_Buf.reduced.gen"]).decode())
+    assert R.n_states == r.specs[0].reduced.n_states < r.specs[0].supervisor.n_states
 
 
 def test_max_states_limit():

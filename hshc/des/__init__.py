@@ -18,13 +18,16 @@ from .automaton import (
     UnknownStateError,
 )
 from .control import (
+    ControlTable,
     Counterexample,
     condat,
+    condat_table,
     controllability_counterexample,
     is_controllable,
     is_nonblocking,
     nonconflicting,
     supcon,
+    supcon_with_data,
     supreduce,
 )
 from .ops import (
@@ -57,6 +60,9 @@ __all__ = [
     "accessible",
     "coaccessible",
     "condat",
+    "condat_table",
+    "ControlTable",
+    "supcon_with_data",
     "controllability_counterexample",
     "distinguishing_string",
     "is_controllable",

@@ -29,6 +29,9 @@ __all__ = [
     "nonconflicting",
     "supcon",
     "condat",
+    "condat_table",
+    "ControlTable",
+    "supcon_with_data",
     "supreduce",
     "SUPREDUCE_MAX_STATES",
 ]
@@ -54,6 +57,49 @@ class Counterexample:
     def __str__(self) -> str:
         s = " ".join(self.string) if self.string else "ε"
         return f"after {s} the plant can do uncontrollable {self.event!r}, the spec forbids it"
+
+
+@dataclass(frozen=True)
+class ControlTable:
+    """Control data as arrays: which controllable events each supervisor state disables.
+
+    ``states`` are the supervisor's state indices with at least one disablement, in
+    increasing order; ``disabled[i, e]`` says whether ``states[i]`` disables event ``e``
+    of the supervisor's alphabet.  :meth:`as_dict` gives :func:`condat`'s mapping.
+    """
+
+    supervisor: Automaton
+    states: np.ndarray
+    disabled: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.states)
+
+    def distinct(self) -> tuple[np.ndarray, np.ndarray]:
+        """The distinct rows of ``disabled`` and, per state, the index of its row."""
+        d = self.disabled
+        if d.shape[1] <= 62:  # rows as bit masks: a fast integer unique
+            codes = d.astype(np.int64) @ (np.int64(1) << np.arange(d.shape[1], dtype=np.int64))
+            uniq, first, inv = np.unique(codes, return_index=True, return_inverse=True)
+            return d[first], inv.ravel()
+        masks, inv = np.unique(d, axis=0, return_inverse=True)
+        return masks, inv.ravel()
+
+    def as_dict(self) -> dict[str, frozenset[str]]:
+        """``{state name: disabled events}`` for the states with a disablement."""
+        S = self.supervisor
+        masks, inv = self.distinct()
+        sets = [frozenset(S.events[e] for e in np.flatnonzero(row)) for row in masks]
+        return {S.state_name(s): sets[k]
+                for s, k in zip(self.states.tolist(), inv.tolist(), strict=True)}
+
+    @classmethod
+    def from_pairs(cls, S: Automaton, states: np.ndarray, events: np.ndarray) -> ControlTable:
+        """The table of (supervisor state, event) disablement pairs (repeats allowed)."""
+        rows_, inv = np.unique(states, return_inverse=True)
+        mat = np.zeros((len(rows_), S.n_events), dtype=bool)
+        mat[inv.ravel(), events] = True
+        return cls(S, rows_.astype(np.int64), mat)
 
 
 def _spec_list(K: Plant) -> list[Automaton]:
@@ -233,6 +279,71 @@ def supcon(
     return from_exploration(x, nm, alive, state_names=state_names)
 
 
+def supcon_with_data(
+    G: Plant,
+    K: Plant,
+    name: str | None = None,
+    *,
+    max_states: int = DEFAULT_MAX_STATES,
+    state_names: bool | None = None,
+) -> tuple[Automaton, ControlTable]:
+    """:func:`supcon` and its control data (:func:`condat_table`) from one exploration.
+
+    A supervisor state is a plant x spec product state, so the events it disables are
+    those the plant enables there and the spec blocks, plus those leading to a state the
+    fixpoint removed; no second product with the supervisor is needed.
+
+    Examples
+    --------
+    >>> M = Automaton.from_lists("M", ["i", "b"], ["s", "f"],
+    ...     [("i", "s", "b"), ("b", "f", "i")], "i", ["i"], ["s"])
+    >>> K = Automaton.from_lists("K", ["0"], ["f"], [], "0", ["0"])  # forbid f
+    >>> S, data = supcon_with_data(M, K)
+    >>> data.as_dict()
+    {'(i,0)': frozenset({'s'})}
+    """
+    plant, spec = as_components(G), _spec_list(K)
+    nm = name or f"Supcon({','.join(p.name for p in plant)},{','.join(s.name for s in spec)})"
+    x = explore(plant, spec, prune_bad=True, max_states=max_states)
+    if any(a.is_empty for a in plant + spec):
+        S = from_exploration(x, nm, np.zeros(x.n_states, bool))
+        return S, ControlTable.from_pairs(S, np.empty(0, np.int64), np.empty(0, np.int64))
+    ctrl = x.alphabet.controllable
+    alive = supcon_fixpoint(x.n_states, x.src, x.evt, x.dst, ~ctrl, x.bad, x.marked())
+    S = from_exploration(x, nm, alive, state_names=state_names)
+    new = np.cumsum(alive) - 1
+    cut = alive[x.src] & ~alive[x.dst]
+    blk = alive[x.blocked_src] & ctrl[x.blocked_evt]
+    states = np.concatenate([new[x.src[cut]], new[x.blocked_src[blk]]])
+    events = np.concatenate([x.evt[cut], x.blocked_evt[blk]]).astype(np.int64)
+    return S, ControlTable.from_pairs(S, states, events)
+
+
+def condat_table(G: Plant, S: Automaton) -> ControlTable:
+    """:func:`condat` as a :class:`ControlTable` (arrays, no per-state Python).
+
+    Examples
+    --------
+    >>> M = Automaton.from_lists("M", ["i", "b"], ["s", "f"],
+    ...     [("i", "s", "b"), ("b", "f", "i")], "i", ["i"], ["s"])
+    >>> S = Automaton.from_lists("S", ["x"], ["s", "f"], [], "x", ["x"], ["s"])
+    >>> t = condat_table(M, S)
+    >>> t.states.tolist(), t.disabled.tolist()
+    ([0], [[True, False]])
+    """
+    plant = as_components(G)
+    if S.is_empty:
+        return ControlTable.from_pairs(S, np.empty(0, np.int64), np.empty(0, np.int64))
+    x = explore(plant, [S])
+    ctrl = x.alphabet.controllable[x.blocked_evt]
+    xs = x.local_states(len(plant), x.blocked_src[ctrl]).astype(np.int64)
+    col = np.array([S.events.index(e) if e in S.event_set else -1
+                    for e in x.alphabet.events], dtype=np.int64)
+    evs = col[x.blocked_evt[ctrl]]
+    keep = evs >= 0
+    return ControlTable.from_pairs(S, xs[keep], evs[keep])
+
+
 def condat(G: Plant, S: Automaton) -> dict[str, frozenset[str]]:
     """Control data: for each state of supervisor ``S``, the controllable events it disables.
 
@@ -249,17 +360,7 @@ def condat(G: Plant, S: Automaton) -> dict[str, frozenset[str]]:
     >>> condat(M, S)
     {'x': frozenset({'s'})}
     """
-    plant = as_components(G)
-    if S.is_empty:
-        return {}
-    x = explore(plant, [S])
-    ctrl = x.alphabet.controllable[x.blocked_evt]
-    xs = x.local_states(len(plant), x.blocked_src[ctrl])
-    evs = x.blocked_evt[ctrl]
-    out: dict[int, set[str]] = {}
-    for s, e in zip(xs.tolist(), evs.tolist(), strict=True):
-        out.setdefault(s, set()).add(x.alphabet.events[e])
-    return {S.state_name(s): frozenset(out[s]) for s in sorted(out)}
+    return condat_table(G, S).as_dict()
 
 
 # ---------------------------------------------------------------------- reduction

@@ -7,7 +7,7 @@ events) as Graphviz DOT text.
 """
 
 from hshc.export.ads import AdsFormatError, read_ads, read_pitct_des, save_ads, write_ads
-from hshc.export.dot import DotRenderError, render, to_dot
+from hshc.export.dot import DotRenderError, has_graphviz, render, render_bytes, to_dot
 from hshc.export.gen import GenFormatError, read_gen, save_gen, write_gen
 
 __all__ = [
@@ -17,7 +17,9 @@ __all__ = [
     "read_ads",
     "read_gen",
     "read_pitct_des",
+    "has_graphviz",
     "render",
+    "render_bytes",
     "save_ads",
     "save_gen",
     "to_dot",

@@ -1,21 +1,21 @@
-"""Draw automata as Graphviz DOT text, and render that text with the ``dot`` binary.
+"""Draw automata as Graphviz DOT text, and render that text with Graphviz.
 
 :func:`to_dot` is a pure function: the same automaton always gives the same bytes
 (edges sorted by source, target and kind; no timestamps), so drawings diff cleanly.
-:func:`render` is the only place that needs Graphviz installed.
+:func:`render_bytes` and :func:`render` (through the ``graphviz`` package) are the only
+places that need Graphviz's ``dot`` program installed.
 """
 
 from __future__ import annotations
 
 import os
 import shutil
-import subprocess
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 
 from hshc.des.automaton import Automaton
 
-__all__ = ["DotRenderError", "to_dot", "render"]
+__all__ = ["DotRenderError", "to_dot", "render", "render_bytes", "has_graphviz"]
 
 
 class DotRenderError(RuntimeError):
@@ -121,8 +121,41 @@ def to_dot(
     return "\n".join(lines) + "\n"
 
 
+def render_bytes(dot_text: str, fmt: str) -> bytes:
+    """Render DOT text with Graphviz (through the ``graphviz`` package) in format ``fmt``.
+
+    Parameters
+    ----------
+    dot_text : str
+        DOT text, e.g. from :func:`to_dot`.
+    fmt : str
+        Any Graphviz output format (``"svg"``, ``"png"``, ``"pdf"``...).
+
+    Raises
+    ------
+    DotRenderError
+        The format is unknown, Graphviz's ``dot`` program is not installed, or it
+        rejected the input.
+    """
+    import graphviz
+
+    if fmt not in graphviz.FORMATS:
+        raise DotRenderError(f"unknown Graphviz format {fmt!r}; expected one of "
+                             f"{', '.join(sorted(graphviz.FORMATS))}")
+    try:
+        return graphviz.Source(dot_text).pipe(format=fmt, quiet=True)
+    except graphviz.ExecutableNotFound:
+        raise DotRenderError(
+            "Graphviz's 'dot' program was not found on PATH; install graphviz "
+            "(e.g. 'apt-get install graphviz' or 'brew install graphviz')"
+        ) from None
+    except graphviz.CalledProcessError as e:
+        err = (e.stderr or b"").decode("utf-8", "replace").strip()
+        raise DotRenderError(f"dot -T{fmt} failed (exit {e.returncode}): {err}") from None
+
+
 def render(dot_text: str, fmt: str, out_path: str | os.PathLike[str]) -> Path:
-    """Render DOT text with Graphviz's ``dot`` to ``out_path`` in format ``fmt``.
+    """Render DOT text with Graphviz into ``out_path`` in format ``fmt``.
 
     Parameters
     ----------
@@ -141,7 +174,7 @@ def render(dot_text: str, fmt: str, out_path: str | os.PathLike[str]) -> Path:
     Raises
     ------
     DotRenderError
-        The ``dot`` binary is not installed, or it rejected the input.
+        See :func:`render_bytes`.
 
     Examples
     --------
@@ -150,21 +183,11 @@ def render(dot_text: str, fmt: str, out_path: str | os.PathLike[str]) -> Path:
     >>> render('digraph { a -> b; }', "svg", out).read_text().count("<svg")  # doctest: +SKIP
     1
     """
-    exe = shutil.which("dot")
-    if exe is None:
-        raise DotRenderError(
-            "Graphviz's 'dot' program was not found on PATH; install graphviz "
-            "(e.g. 'apt-get install graphviz' or 'brew install graphviz')"
-        )
     out = Path(out_path)
-    proc = subprocess.run(
-        [exe, f"-T{fmt}", "-o", str(out)], input=dot_text.encode("utf-8"),
-        capture_output=True, check=False,
-    )
-    if proc.returncode != 0:
-        raise DotRenderError(
-            f"dot -T{fmt} failed (exit {proc.returncode}): "
-            f"{proc.stderr.decode('utf-8', 'replace').strip()}"
-        )
+    out.write_bytes(render_bytes(dot_text, fmt))
     return out
 
+
+def has_graphviz() -> bool:
+    """Whether Graphviz's ``dot`` program is installed (needed to render drawings)."""
+    return shutil.which("dot") is not None

@@ -6,7 +6,7 @@ supervisor files.  :func:`load_automaton_file` reads ``.gen``, ``.ads`` and YAML
 """
 
 from .io import load_automaton_file, write_files
-from .report import output_files, quick_json, report_text, synthesis_json
+from .report import output_files, report_text, synthesis_json
 from .workflow import (
     SpecInput,
     SpecResult,
@@ -14,6 +14,7 @@ from .workflow import (
     SynthesisResult,
     modular,
     monolithic,
+    quick,
     spec_name,
     supervisor_name,
 )
@@ -27,7 +28,7 @@ __all__ = [
     "modular",
     "monolithic",
     "output_files",
-    "quick_json",
+    "quick",
     "report_text",
     "spec_name",
     "supervisor_name",

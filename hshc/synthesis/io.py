@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 import tempfile
-from collections.abc import Mapping
+from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 
 import numpy as np
@@ -12,7 +12,8 @@ import numpy as np
 from hshc.des import Automaton
 from hshc.export import read_ads, read_gen, read_pitct_des
 
-__all__ = ["load_automaton_file", "write_files", "publish", "adopt_attributes", "InputError"]
+__all__ = ["load_automaton_file", "write_files", "content_bytes", "publish", "adopt_attributes",
+           "InputError"]
 
 
 class InputError(ValueError):
@@ -63,28 +64,72 @@ def adopt_attributes(spec: Automaton, plants: list[Automaton]) -> Automaton:
     return spec.replace(controllable=np.array(ctrl, bool), observable=np.array(obs, bool))
 
 
-def write_files(folder: str | Path, files: Mapping[str, str]) -> list[Path]:
-    """Write ``{relative name: text}`` into ``folder``, each file atomically.
+Content = str | bytes | Callable[[], Iterable[bytes]]
 
-    Every text is complete before anything is written; each file goes to a temporary
-    file in its target folder and is moved into place with :func:`os.replace`, so an
-    interrupted run never leaves a half-written file.
+
+def write_files(
+    folder: str | Path, files: Mapping[str, Content],
+    progress: Callable[[str], None] | None = None,
+) -> list[Path]:
+    """Write ``{relative name: content}`` into ``folder``: all of them or none.
+
+    A content is text, bytes, or a function returning UTF-8 chunks (large files are
+    streamed, never held whole in memory).  Every file is written to a temporary file
+    in its target folder first; only when all are complete are they moved into place
+    with :func:`os.replace`, so an interrupted or failed run leaves no half-written file
+    and replaces none of the old ones.  ``progress`` is called with each name and size.
     """
     root = Path(folder)
-    written = []
-    for rel in sorted(files):
-        target = root / rel
-        target.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
-                f.write(files[rel])
-            publish(Path(tmp), target)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
-        written.append(target)
-    return written
+    staged: list[tuple[Path, Path]] = []
+    try:
+        for rel in sorted(files):
+            target = root / rel
+            target.parent.mkdir(parents=True, exist_ok=True)
+            fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.",
+                                       suffix=".tmp")
+            staged.append((Path(tmp), target))
+            size = _write_content(fd, files[rel])
+            if progress is not None:
+                progress(f"wrote {rel} ({_human(size)})")
+        for tmp, target in staged:
+            publish(tmp, target)
+    except BaseException:
+        for tmp, _ in staged:
+            tmp.unlink(missing_ok=True)
+        raise
+    return [target for _, target in staged]
+
+
+def content_bytes(content: Content) -> bytes:
+    """The whole of a file content (text, bytes or a chunk function) as bytes."""
+    if isinstance(content, str):
+        return content.encode("utf-8")
+    if isinstance(content, bytes):
+        return content
+    return b"".join(content())
+
+
+def _write_content(fd: int, content: Content) -> int:
+    size = 0
+    with os.fdopen(fd, "wb") as f:
+        if isinstance(content, str):
+            size += f.write(content.encode("utf-8"))
+        elif isinstance(content, bytes):
+            size += f.write(content)
+        else:
+            for chunk in content():
+                size += f.write(chunk)
+    return size
+
+
+def _human(n: int) -> str:
+    """``1536`` -> ``'1.5 KiB'``."""
+    size = float(n)
+    for unit in ("B", "KiB", "MiB"):
+        if size < 1024:
+            return f"{size:.0f} {unit}" if unit == "B" else f"{size:.1f} {unit}"
+        size /= 1024
+    return f"{size:.1f} GiB"
 
 
 def _umask() -> int:

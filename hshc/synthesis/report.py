@@ -7,28 +7,107 @@ depends on the clock, so identical input gives byte-identical output.
 from __future__ import annotations
 
 import json
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from typing import Any
 
+import numpy as np
+
 from hshc import __version__
-from hshc.des import Automaton, is_controllable, is_nonblocking
-from hshc.export import to_dot, write_ads, write_gen
-from hshc.export.yamlfmt import write_yaml
+from hshc.des import Automaton, ControlTable, is_controllable, is_nonblocking
+from hshc.export import rows, to_dot
+from hshc.export.ads import iter_ads
+from hshc.export.gen import iter_gen
+from hshc.export.yamlfmt import iter_yaml
 
 from .workflow import SpecResult, SynthesisResult
 
-__all__ = ["report_text", "synthesis_json", "quick_json", "output_files"]
+__all__ = [
+    "CONTROL_ROWS_IN_REPORT",
+    "DEFAULT_FORMATS",
+    "DRAW_MAX_STATES",
+    "FORMATS",
+    "output_files",
+    "report_text",
+    "synthesis_json",
+]
+
+#: Every supervisor file format ``hshc synth --formats`` knows.
+FORMATS = ("yaml", "gen", "ads", "dot", "svg")
+#: Written when ``--formats`` is not given (DOT only for supervisors small enough to draw).
+DEFAULT_FORMATS = ("yaml", "gen", "ads", "dot")
+#: Above this many states a drawing is skipped unless asked for by ``--formats``.
+DRAW_MAX_STATES = 1_000
+#: Above this many rows, control data goes to its own ``<S>DAT.txt`` file.
+CONTROL_ROWS_IN_REPORT = 500
+
+#: A file's content: its text, or a function giving its UTF-8 bytes chunk by chunk.
+Content = str | Callable[[], Iterable[bytes]]
 
 
 def _yn(b: bool | None) -> str:
     return "n/a" if b is None else ("yes" if b else "no")
 
 
-def _control_lines(data: dict[str, frozenset[str]]) -> list[str]:
-    rows = [(s, sorted(evs)) for s, evs in data.items() if evs]
-    if not rows:
+ControlData = Mapping[str, frozenset[str]] | ControlTable
+
+
+def _n_rows(data: ControlData) -> int:
+    return len(data) if isinstance(data, ControlTable) else sum(1 for v in data.values() if v)
+
+
+def _control_lines(data: ControlData) -> list[str]:
+    if _n_rows(data) == 0:
         return ["    (no controllable event is ever disabled)"]
-    width = max(len(s) for s, _ in rows)
-    return [f"    {s:<{width}} : {', '.join(evs)}" for s, evs in rows]
+    return b"".join(_control_rows(data)).decode("utf-8").rstrip("\n").split("\n")
+
+
+def _control_rows(data: ControlData) -> Iterator[bytes]:
+    """``    state : e1, e2`` lines (events by name), a column at a time for a table."""
+    if not isinstance(data, ControlTable):
+        rows_ = [(s, sorted(evs)) for s, evs in data.items() if evs]
+        width = max((len(s) for s, _ in rows_), default=0)
+        yield "".join(f"    {s:<{width}} : {', '.join(evs)}\n" for s, evs in rows_).encode()
+        return
+    S = data.supervisor
+    masks, inv = data.distinct()
+    sets = rows.Strings([" : " + ", ".join(sorted(S.events[e] for e in np.flatnonzero(m)))
+                         + "\n" for m in masks])
+    if S.state_names is None:
+        width = len(str(int(data.states.max())))
+
+        def names(idx: np.ndarray) -> list[np.ndarray]:
+            return rows.padded_digits(data.states[idx], width)
+    else:
+        picked = [S.state_names[s] for s in data.states.tolist()]
+        width = max(len(s) for s in picked)
+        table = rows.Strings([s.ljust(width) for s in picked])
+
+        def names(idx: np.ndarray) -> list[np.ndarray]:
+            return [table.take(idx)]
+    for lo in range(0, len(data), rows.CHUNK):
+        idx = np.arange(lo, min(lo + rows.CHUNK, len(data)))
+        yield rows.assemble([rows.const("    ", len(idx)), *names(idx), sets.take(inv[idx])])
+
+
+def _control_summary(S: Automaton, data: ControlData, file: str) -> list[str]:
+    """A few lines in place of control data too long for the report."""
+    if isinstance(data, ControlTable):
+        counts = dict(zip(S.events, data.disabled.sum(axis=0).tolist(), strict=True))
+    else:
+        counts = {}
+        for evs in data.values():
+            for e in evs:
+                counts[e] = counts.get(e, 0) + 1
+    per = ", ".join(f"{e} in {counts[e]:,}" for e in sorted(counts) if counts[e])
+    return [f"    {_n_rows(data):,} of {S.n_states:,} states disable a controllable event; "
+            f"the full control data is in {file}",
+            f"    disabled: {per}"]
+
+
+def _control_block(S: Automaton, data: ControlData) -> list[str]:
+    if _n_rows(data) > CONTROL_ROWS_IN_REPORT:
+        return _control_summary(S, data, f"{S.name}DAT.txt")
+    return _control_lines(data)
 
 
 def _spec_section(r: SpecResult, mode: str) -> list[str]:
@@ -59,14 +138,30 @@ def _spec_section(r: SpecResult, mode: str) -> list[str]:
     if r.used == "supcon" and r.reduced is not None:
         out.append(f"  reduced         : {r.reduced.name}  ({r.reduced.n_states} states, "
                    f"{r.reduced.n_transitions} transitions; same closed loop)")
-    out.append(f"  control data of {r.s_name} (state : disabled controllable events):")
-    out += _control_lines(r.control_data)
+    out.append(f"  control data {r.s_name}DAT (state : disabled controllable events):")
+    out += _control_block(sup, r.control_data)
     out.append("")
     return out
 
 
-def report_text(res: SynthesisResult, source: str = "") -> str:
-    """The TCT-style ``report.txt`` of a synthesis run."""
+def _central_section(res: SynthesisResult) -> list[str]:
+    c = res.centralized
+    out = [f"== {c.name} (monolithic supervisor) ==",
+           f"  plant           : {', '.join(a.name for a in res.components)}  "
+           f"({res.plant_size[0]} states, {res.plant_size[1]} transitions)",
+           f"  supervisor      : {c.name}  ({c.n_states} states, {c.n_transitions} "
+           "transitions)" + ("  EMPTY" if c.is_empty else "")]
+    if res.central_data is not None:
+        out.append(f"  control data {c.name}DAT (state : disabled controllable events):")
+        out += _control_block(c, res.central_data)
+    return out + [""]
+
+
+def report_text(res: SynthesisResult, source: str = "", notes: Iterable[str] = ()) -> str:
+    """The TCT-style ``report.txt`` of a synthesis run.
+
+    ``notes`` are lines for a closing ``## Files`` section (files skipped or moved out).
+    """
     head = [f"# hshc {__version__} synthesis report: {res.system} ({res.mode})"]
     if source:
         head.append(f"# input: {source}")
@@ -75,6 +170,8 @@ def report_text(res: SynthesisResult, source: str = "") -> str:
     lines += ["", "## Specifications and supervisors", ""]
     for r in res.specs:
         lines += _spec_section(r, res.mode)
+    if res.mode == "monolithic":
+        lines += _central_section(res)
     lines += ["## Verdicts", ""]
     if res.mode == "modular":
         for r in res.specs:
@@ -91,11 +188,37 @@ def report_text(res: SynthesisResult, source: str = "") -> str:
         c = res.centralized
         lines.append(f"  {c.name}: {c.n_states} states, {c.n_transitions} transitions, "
                      f"controllable yes, nonblocking {_yn(res.nonconflicting)}")
+        for r in res.specs:
+            lines.append(f"  {r.spec.name:<8} controllable as given "
+                         f"{_yn(r.controllable_as_given)}, nonblocking as given "
+                         f"{_yn(r.nonblocking_as_given)}")
+    if res.warnings:
+        lines += ["", "## Warnings", ""]
+        lines += [f"  WARNING: {w}" for w in res.warnings]
+    notes = list(notes)
+    if notes:
+        lines += ["", "## Files", ""]
+        lines += [f"  {n}" for n in notes]
     return "\n".join(lines).rstrip() + "\n"
 
 
+def _size(a: Automaton) -> dict[str, Any]:
+    return {"name": a.name, "states": a.n_states, "transitions": a.n_transitions}
+
+
+def _witness(r: SpecResult) -> dict[str, Any] | None:
+    c = r.counterexample
+    if c is None:
+        return None
+    return {"string": list(c.string), "event": c.event, "state": c.state}
+
+
 def synthesis_json(res: SynthesisResult) -> dict[str, Any]:
-    """The ``synthesis.json`` document (keys fixed by the paper-team issue)."""
+    """The ``synthesis.json`` document, the same shape for the team and the quick form.
+
+    ``schemas/synthesis.schema.json`` describes it; the keys ``components``, ``specs``,
+    ``nonconflicting`` and ``modular_equals_centralized`` are the paper team's.
+    """
     comps = [{"name": c.name, "states": c.n_states, "transitions": c.n_transitions,
               "events": c.n_events} for c in res.components]
     specs = []
@@ -106,23 +229,28 @@ def synthesis_json(res: SynthesisResult) -> dict[str, Any]:
             "local_plant": list(r.local_plant),
             "controllable_as_given": r.controllable_as_given,
             "nonblocking_as_given": r.nonblocking_as_given,
+            "witness": _witness(r),
             "used": r.used,
             "supervisor": {"name": r.s_name if res.mode == "modular" else sup.name,
                            "states": sup.n_states, "transitions": sup.n_transitions},
         })
+    sups = []
+    for S, data, reduced in _supervisors(res):
+        sups.append({**_size(S), "empty": S.is_empty, "control_states": _n_rows(data),
+                     "reduced": None if reduced is None else _size(reduced)})
     return {
+        "form": res.form,
+        "system": res.system,
+        "mode": res.mode,
         "components": comps,
+        "plant": None if res.plant_size is None else {
+            "states": res.plant_size[0], "transitions": res.plant_size[1]},
         "specs": specs,
+        "supervisors": sups,
         "nonconflicting": res.nonconflicting,
         "modular_equals_centralized": res.modular_equals_centralized,
+        "warnings": res.warnings,
     }
-
-
-def quick_json(plant: list[Automaton], results: list[tuple[Automaton, bool, bool]]) -> list:
-    """``out.json`` of the quick form: name, states, transitions, controllable, nonblocking."""
-    del plant
-    return [{"name": a.name, "states": a.n_states, "transitions": a.n_transitions,
-             "controllable": bool(c), "nonblocking": bool(nb)} for a, c, nb in results]
 
 
 def dumps(doc: Any) -> str:
@@ -130,29 +258,150 @@ def dumps(doc: Any) -> str:
     return json.dumps(doc, indent=2, ensure_ascii=False) + "\n"
 
 
+def _supervisors(
+    res: SynthesisResult,
+) -> list[tuple[Automaton, ControlData, Automaton | None]]:
+    """(supervisor, its control data, its reduced form) for every supervisor written."""
+    if res.mode == "monolithic":
+        data = res.central_data if res.central_data is not None else {}
+        return [(res.centralized, data, None)]
+    return [(r.supervisor, r.control_data, r.reduced) for r in res.specs]
+
+
+def _stream(make: Callable[[], Iterable[bytes]]) -> Content:
+    return make
+
+
+def _disabled_dict(data: ControlData) -> dict[str, set[str]]:
+    d = data.as_dict() if isinstance(data, ControlTable) else data
+    return {k: set(v) for k, v in d.items()}
+
+
 def supervisor_files(
-    S: Automaton, *, disabled: dict[str, frozenset[str]] | None = None, note: str = ""
-) -> dict[str, str]:
-    """``{file name: text}`` of one supervisor in all four formats."""
-    return {
-        f"{S.name}.yaml": write_yaml(S, description=note,
-                                     header="written by hshc synth; re-loadable"),
-        f"{S.name}.dot": to_dot(S, disabled={k: set(v) for k, v in (disabled or {}).items()}),
-        f"{S.name}.gen": write_gen(S),
-        f"{S.name}.ads": write_ads(S),
-    }
+    S: Automaton,
+    *,
+    disabled: ControlData | None = None,
+    note: str = "",
+    stem: str | None = None,
+    formats: Iterable[str] = DEFAULT_FORMATS,
+) -> dict[str, Content]:
+    """``{file name: content}`` of one supervisor in the given formats.
+
+    Large files are streamed: their content is a function yielding UTF-8 chunks.
+    ``svg`` needs Graphviz and is rendered when the file is written.
+    """
+    stem = S.name if stem is None else stem
+    fmts = set(formats)
+    out: dict[str, Content] = {}
+    if "yaml" in fmts:
+        out[f"{stem}.yaml"] = _stream(lambda: iter_yaml(
+            S, description=note, header="written by hshc synth; re-loadable"))
+    if "gen" in fmts:
+        out[f"{stem}.gen"] = _stream(lambda: iter_gen(S))
+    if "ads" in fmts:
+        out[f"{stem}.ads"] = _stream(lambda: iter_ads(S))
+    if fmts & {"dot", "svg"}:
+        dot = to_dot(S, disabled=_disabled_dict(disabled or {}))
+        if "dot" in fmts:
+            out[f"{stem}.dot"] = dot
+        if "svg" in fmts:
+            from hshc.export import render_bytes
+
+            out[f"{stem}.svg"] = _stream(lambda: [render_bytes(dot, "svg")])
+    return out
 
 
-def output_files(res: SynthesisResult, source: str = "") -> dict[str, str]:
-    """Every file ``hshc synth`` writes for a system, as ``{relative path: text}``."""
-    files = {"report.txt": report_text(res, source), "synthesis.json": dumps(synthesis_json(res))}
-    if res.mode == "modular":
-        for r in res.specs:
-            files.update(supervisor_files(r.supervisor, disabled=r.control_data,
-                                          note=f"{r.s_name} for {r.name} ({r.used})"))
+def _plan(S: Automaton, asked: set[str] | None, draw_limit: int, svg: bool,
+          svg_ok: bool) -> tuple[list[str], list[str]]:
+    """Formats to write for ``S``, and report lines for the drawings skipped."""
+    if asked is None:
+        fmts = [*DEFAULT_FORMATS, *(["svg"] if svg else [])]
     else:
-        files.update(supervisor_files(res.centralized, note="monolithic supervisor"))
+        fmts = [f for f in FORMATS if f in asked]
+    notes = []
+    big = [f for f in fmts if f in ("dot", "svg")] if asked is None else []
+    if big and S.n_states > draw_limit:
+        fmts = [f for f in fmts if f not in big]
+        notes.append(f"{' and '.join(f'{S.name}.{f}' for f in big)} not written: "
+                     f"{S.n_states:,} states is above the drawing limit of {draw_limit:,} "
+                     f"(ask with --formats yaml,gen,ads,{','.join(big)})")
+    if "svg" in fmts and not svg_ok:
+        fmts.remove("svg")
+        notes.append(f"{S.name}.svg not written: Graphviz's 'dot' program was not found "
+                     "(install graphviz to draw)")
+    return fmts, notes
+
+
+def output_files(
+    res: SynthesisResult,
+    source: str = "",
+    *,
+    formats: Iterable[str] | None = None,
+    draw_limit: int = DRAW_MAX_STATES,
+    svg: bool = False,
+    svg_ok: bool = True,
+) -> dict[str, Content]:
+    """Every file ``hshc synth`` writes for a result, as ``{relative path: content}``.
+
+    Parameters
+    ----------
+    res : SynthesisResult
+    source : str
+        The input, for the report's header.
+    formats : iterable of str, optional
+        Supervisor formats among :data:`FORMATS`.  By default :data:`DEFAULT_FORMATS`,
+        with drawings only for supervisors of at most ``draw_limit`` states; formats
+        asked for explicitly are written whatever the size.
+    draw_limit : int
+        See ``formats``.
+    svg : bool
+        With the default formats, also SVG drawings (of supervisors small enough).
+    svg_ok : bool
+        Whether Graphviz can render SVG; if not, SVG files are skipped with a note.
+
+    Notes
+    -----
+    Reduced supervisors (``S_X_RED``) are written as ``S_X.reduced.*``; control data
+    longer than :data:`CONTROL_ROWS_IN_REPORT` rows goes to ``S_XDAT.txt`` and the
+    report summarizes it.  The report's ``## Files`` section says what was skipped.
+    """
+    asked = None if formats is None else set(formats)
+    unknown = sorted((asked or set()) - set(FORMATS))
+    if unknown:
+        raise ValueError(f"unknown format {unknown[0]!r}; expected some of {', '.join(FORMATS)}")
+    files: dict[str, Content] = {}
+    notes: list[str] = []
+    for S, data, reduced in _supervisors(res):
+        note = _note(res, S)
+        fmts, skipped = _plan(S, asked, draw_limit, svg, svg_ok)
+        notes += skipped
+        files.update(supervisor_files(S, disabled=data, note=note, formats=fmts))
+        if reduced is not None:
+            rf, rskip = _plan(reduced, asked, draw_limit, svg, svg_ok)
+            notes += rskip
+            files.update(supervisor_files(
+                reduced, note=f"reduced supervisor of {S.name}: same closed loop",
+                stem=f"{S.name}.reduced", formats=rf))
+        if _n_rows(data) > CONTROL_ROWS_IN_REPORT:
+            files[f"{S.name}DAT.txt"] = _stream(lambda S=S, data=data: _dat_file(S, data))
+            notes.append(f"{S.name}DAT.txt: the control data of {S.name} "
+                         f"({_n_rows(data):,} states), summarized above")
+    files["report.txt"] = report_text(res, source, notes)
+    files["synthesis.json"] = dumps(synthesis_json(res))
     return files
+
+
+def _note(res: SynthesisResult, S: Automaton) -> str:
+    if res.mode == "monolithic":
+        return "monolithic supervisor"
+    r = next(r for r in res.specs if r.supervisor is S)
+    return f"{r.s_name} for {r.name} ({r.used})"
+
+
+def _dat_file(S: Automaton, data: ControlData) -> Iterator[bytes]:
+    yield (f"# {S.name}DAT: control data of {S.name} "
+           "(state : disabled controllable events)\n").encode("utf-8")
+    yield from _control_rows(data)
 
 
 def verdicts(plant: list[Automaton], A: Automaton) -> tuple[bool, bool]:

@@ -18,12 +18,14 @@ from hshc.des import (
     DEFAULT_MAX_STATES,
     AlphabetError,
     Automaton,
+    ControlTable,
     Counterexample,
     condat,
     controllability_counterexample,
     is_nonblocking,
     language_equal,
     supcon,
+    supcon_with_data,
     supreduce,
     sync,
 )
@@ -36,6 +38,7 @@ __all__ = [
     "SynthesisResult",
     "modular",
     "monolithic",
+    "quick",
     "supervisor_name",
     "spec_name",
 ]
@@ -97,6 +100,27 @@ class SynthesisResult:
     modular_equals_centralized: bool | None
     centralized: Automaton | None
     log: list[str] = field(default_factory=list)
+    form: str = "team"
+    central_data: ControlTable | None = None
+
+    @property
+    def empty_supervisors(self) -> list[str]:
+        """Names of the supervisors that are empty (no behaviour satisfies the spec)."""
+        if self.mode == "monolithic":
+            return [self.centralized.name] if self.centralized.is_empty else []
+        return [r.s_name for r in self.specs if r.supervisor.is_empty]
+
+    @property
+    def warnings(self) -> list[str]:
+        """The bad verdicts, one sentence each (``hshc synth --strict`` exits 1 on any)."""
+        out = [f"supervisor {s} is empty: no controllable, nonblocking behaviour satisfies "
+               "its specification (the robots may do nothing)" for s in self.empty_supervisors]
+        if not self.nonconflicting and not self.empty_supervisors:
+            out.append("the supervised plant is blocking (the supervisors conflict)"
+                       if self.mode == "modular" else "the supervised plant is blocking")
+        if self.modular_equals_centralized is False:
+            out.append("the modular supervisors allow less than the centralized supervisor")
+        return out
 
     @property
     def supervisors(self) -> list[Automaton]:
@@ -155,7 +179,7 @@ def _one_spec(
     cex = controllability_counterexample(sub, K, max_states=max_states)
     closed = sync(*sub, K, name=f"{gname}_{K.name}", max_states=max_states)
     nonblocking = is_nonblocking(closed)
-    log.append(f"{K.name} = Condat({gname},{K.name})  "
+    log.append(f"{K.name}DAT = Condat({gname},{K.name})  "
                f"{'Controllable.' if cex is None else 'Uncontrollable.'}")
     log.append(f"{'true' if nonblocking else 'false'} = Nonblocking(Sync({gname},{K.name}))")
     direct_ok = None
@@ -298,12 +322,42 @@ def monolithic(
         ))
     progress("synthesizing the monolithic supervisor")
     ks = [r.spec for r in results]
-    S = supcon(list(components), ks, name=name, max_states=max_states)
+    S, data = supcon_with_data(list(components), ks, name=name, max_states=max_states)
     log.append(f"{name} = Supcon(PLANT,{'&'.join(k.name for k in ks)})  {_size(S)}")
     log.append(f"{name}DAT = Condat(PLANT,{name})  Controllable.")
     return SynthesisResult(
         system=system, mode="monolithic", components=list(components), specs=results,
         plant_size=(plant.n_states, plant.n_transitions),
-        nonconflicting=not S.is_empty and is_nonblocking(S),
-        modular_equals_centralized=None, centralized=S, log=log,
+        nonconflicting=not S.is_empty,  # supcon's result is trim: nonblocking unless empty
+        modular_equals_centralized=None, centralized=S, log=log, central_data=data,
     )
+
+
+def quick(
+    plants: Sequence[Automaton],
+    specs: Sequence[Automaton],
+    *,
+    max_states: int = DEFAULT_MAX_STATES,
+    progress: Progress = _quiet,
+) -> SynthesisResult:
+    """The quick form (``hshc synth --plant ... --spec ...``): monolithic synthesis.
+
+    Every specification is checked against the whole plant as the team form checks it
+    (controllable and nonblocking as given, with a shortest witness), then one
+    supervisor ``SUPER`` is computed for their conjunction.
+
+    Raises
+    ------
+    SynthesisError
+        Two inputs have the same name, or no specification is given.
+    """
+    if not specs:
+        raise SynthesisError("the quick form needs at least one --spec")
+    names = [a.name for a in [*plants, *specs]]
+    dup = sorted({n for n in names if names.count(n) > 1})
+    if dup:
+        raise SynthesisError(f"two inputs are both named {dup[0]!r}; names must be distinct")
+    res = monolithic("quick form", plants, [SpecInput(k.name, k) for k in specs],
+                     max_states=max_states, progress=progress)
+    res.form = "quick"
+    return res
