@@ -400,7 +400,7 @@ def _note(res: SynthesisResult, S: Automaton) -> str:
 
 def _dat_file(S: Automaton, data: ControlData) -> Iterator[bytes]:
     yield (f"# {S.name}DAT: control data of {S.name} "
-           "(state : disabled controllable events)\n").encode("utf-8")
+           "(state : disabled controllable events)\n").encode()
     yield from _control_rows(data)
 
 
