@@ -96,10 +96,10 @@ class ControlTable:
     @classmethod
     def from_pairs(cls, S: Automaton, states: np.ndarray, events: np.ndarray) -> ControlTable:
         """The table of (supervisor state, event) disablement pairs (repeats allowed)."""
-        rows_, inv = np.unique(states, return_inverse=True)
-        mat = np.zeros((len(rows_), S.n_events), dtype=bool)
-        mat[inv.ravel(), events] = True
-        return cls(S, rows_.astype(np.int64), mat)
+        full = np.zeros((max(S.n_states, 0), S.n_events), dtype=bool)
+        full[states, events] = True  # no sort: one scatter over all pairs
+        rows_ = np.flatnonzero(full.any(axis=1))
+        return cls(S, rows_.astype(np.int64), full[rows_])
 
 
 def _spec_list(K: Plant) -> list[Automaton]:

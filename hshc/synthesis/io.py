@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import tempfile
+from concurrent.futures import ThreadPoolExecutor
 from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 
@@ -66,6 +67,9 @@ def adopt_attributes(spec: Automaton, plants: list[Automaton]) -> Automaton:
 
 Content = str | bytes | Callable[[], Iterable[bytes]]
 
+#: Files formatted at once by :func:`write_files`.
+WRITER_THREADS = 2
+
 
 def write_files(
     folder: str | Path, files: Mapping[str, Content],
@@ -82,15 +86,21 @@ def write_files(
     root = Path(folder)
     staged: list[tuple[Path, Path]] = []
     try:
+        jobs = []
         for rel in sorted(files):
             target = root / rel
             target.parent.mkdir(parents=True, exist_ok=True)
             fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.",
                                        suffix=".tmp")
             staged.append((Path(tmp), target))
-            size = _write_content(fd, files[rel])
-            if progress is not None:
-                progress(f"wrote {rel} ({_human(size)})")
+            jobs.append((rel, fd))
+        # streamed writers spend their time in numpy, which releases the GIL: two threads
+        # format two files at once; each file's bytes do not depend on the others
+        with ThreadPoolExecutor(max_workers=WRITER_THREADS) as pool:
+            sizes = pool.map(lambda job: (job[0], _write_content(job[1], files[job[0]])), jobs)
+            for rel, size in sizes:
+                if progress is not None:
+                    progress(f"wrote {rel} ({_human(size)})")
         for tmp, target in staged:
             publish(tmp, target)
     except BaseException:
