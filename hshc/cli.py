@@ -356,7 +356,8 @@ def schema(
     out: Annotated[Path, typer.Option("--out", "-o", help="Folder for the schema files.")] = Path(
         "schemas"),
 ) -> None:
-    """Write the JSON Schema of every file kind (<kind>.schema.json) for editors.
+    """Write the JSON Schema of every file kind (<kind>.schema.json) for editors, and of
+    the synthesis.json that 'hshc synth' writes (synthesis.schema.json).
 
     Put this first line in a model file to get completion and checking in editors that
     use yaml-language-server:
@@ -368,8 +369,11 @@ def schema(
     from hshc.synthesis import write_files
 
     with _user_errors():
+        from hshc.synthesis.schema import synthesis_schema_text
+
         files = {f"{k}.schema.json": schema_text(k) for k in sorted(json_schemas())}
         files["scenario.schema.json"] = _scenario_schema_text()
+        files["synthesis.schema.json"] = synthesis_schema_text()
         write_files(out, files)
     for k in sorted(files):
         typer.echo(f"wrote {out / k}")

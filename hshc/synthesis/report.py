@@ -337,7 +337,7 @@ def output_files(
     source: str = "",
     *,
     formats: Iterable[str] | None = None,
-    draw_limit: int = DRAW_MAX_STATES,
+    draw_limit: int | None = None,
     svg: bool = False,
     svg_ok: bool = True,
 ) -> dict[str, Content]:
@@ -352,8 +352,8 @@ def output_files(
         Supervisor formats among :data:`FORMATS`.  By default :data:`DEFAULT_FORMATS`,
         with drawings only for supervisors of at most ``draw_limit`` states; formats
         asked for explicitly are written whatever the size.
-    draw_limit : int
-        See ``formats``.
+    draw_limit : int, optional
+        See ``formats``; :data:`DRAW_MAX_STATES` by default.
     svg : bool
         With the default formats, also SVG drawings (of supervisors small enough).
     svg_ok : bool
@@ -366,6 +366,8 @@ def output_files(
     report summarizes it.  The report's ``## Files`` section says what was skipped.
     """
     asked = None if formats is None else set(formats)
+    if draw_limit is None:
+        draw_limit = DRAW_MAX_STATES
     unknown = sorted((asked or set()) - set(FORMATS))
     if unknown:
         raise ValueError(f"unknown format {unknown[0]!r}; expected some of {', '.join(FORMATS)}")

@@ -1,0 +1,119 @@
+"""The JSON Schema of ``synthesis.json`` (both forms of ``hshc synth``).
+
+``hshc schema`` writes it as ``schemas/synthesis.schema.json``; the tests validate the
+documents of the team form and of the quick form against it.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+__all__ = ["synthesis_schema", "synthesis_schema_text"]
+
+_SIZE = {
+    "type": "object",
+    "additionalProperties": False,
+    "required": ["name", "states", "transitions"],
+    "properties": {
+        "name": {"type": "string"},
+        "states": {"type": "integer", "minimum": 0},
+        "transitions": {"type": "integer", "minimum": 0},
+    },
+}
+
+_WITNESS = {
+    "description": "Shortest string after which the plant can execute an uncontrollable "
+                   "event the specification forbids (null when controllable as given).",
+    "oneOf": [
+        {"type": "null"},
+        {"type": "object", "additionalProperties": False,
+         "required": ["string", "event", "state"],
+         "properties": {
+             "string": {"type": "array", "items": {"type": "string"}},
+             "event": {"type": "string"},
+             "state": {"type": "string", "description": "Product state reached."}}},
+    ],
+}
+
+
+def synthesis_schema() -> dict[str, Any]:
+    """The JSON Schema (draft 2020-12) of the ``synthesis.json`` document.
+
+    Examples
+    --------
+    >>> s = synthesis_schema()
+    >>> s["required"][:3]
+    ['form', 'system', 'mode']
+    """
+    spec = {
+        "type": "object",
+        "additionalProperties": False,
+        "required": ["name", "local_plant", "controllable_as_given", "nonblocking_as_given",
+                     "witness", "used", "supervisor"],
+        "properties": {
+            "name": {"type": "string", "description": "Specification as named in the input."},
+            "local_plant": {"type": "array", "items": {"type": "string"},
+                            "description": "Components the specification is checked on."},
+            "controllable_as_given": {"type": "boolean"},
+            "nonblocking_as_given": {"type": "boolean"},
+            "witness": _WITNESS,
+            "used": {"enum": ["direct", "supcon"],
+                     "description": "direct: the specification itself is the supervisor."},
+            "supervisor": _SIZE,
+        },
+    }
+    supervisor = {
+        "type": "object",
+        "additionalProperties": False,
+        "required": ["name", "states", "transitions", "empty", "control_states", "reduced"],
+        "properties": {
+            **_SIZE["properties"],
+            "empty": {"type": "boolean",
+                      "description": "No controllable, nonblocking behaviour exists."},
+            "control_states": {"type": "integer", "minimum": 0,
+                               "description": "States that disable a controllable event."},
+            "reduced": {"oneOf": [{"type": "null"}, _SIZE],
+                        "description": "The reduced supervisor (S_X.reduced.* files)."},
+        },
+    }
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "$id": "synthesis.schema.json",
+        "title": "hshc synth summary (synthesis.json)",
+        "description": "What 'hshc synth' found, the same shape for the team form "
+                       "(a system file) and the quick form (--plant/--spec).",
+        "type": "object",
+        "additionalProperties": False,
+        "required": ["form", "system", "mode", "components", "plant", "specs", "supervisors",
+                     "nonconflicting", "modular_equals_centralized", "warnings"],
+        "properties": {
+            "form": {"enum": ["team", "quick"]},
+            "system": {"type": "string"},
+            "mode": {"enum": ["modular", "monolithic"]},
+            "components": {"type": "array", "items": {
+                "type": "object", "additionalProperties": False,
+                "required": ["name", "states", "transitions", "events"],
+                "properties": {**_SIZE["properties"],
+                               "events": {"type": "integer", "minimum": 0}}}},
+            "plant": {"description": "The composed plant.", "oneOf": [
+                {"type": "null"},
+                {"type": "object", "additionalProperties": False,
+                 "required": ["states", "transitions"],
+                 "properties": {"states": {"type": "integer", "minimum": 0},
+                                "transitions": {"type": "integer", "minimum": 0}}}]},
+            "specs": {"type": "array", "items": spec},
+            "supervisors": {"type": "array", "items": supervisor},
+            "nonconflicting": {"type": "boolean",
+                               "description": "The supervised plant is nonblocking."},
+            "modular_equals_centralized": {"type": ["boolean", "null"],
+                                           "description": "null in monolithic mode."},
+            "warnings": {"type": "array", "items": {"type": "string"},
+                         "description": "Bad verdicts; 'hshc synth --strict' exits 1."},
+        },
+    }
+
+
+def synthesis_schema_text() -> str:
+    """The schema as written to ``schemas/synthesis.schema.json``."""
+    return json.dumps(synthesis_schema(), indent=2, ensure_ascii=False) + "\n"
