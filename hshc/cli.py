@@ -410,8 +410,11 @@ def simulate(
     seed: Annotated[int | None, typer.Option(
         "--seed", help="Seed of the run (default: the scenario's seed).")] = None,
     supervisors: Annotated[Path | None, typer.Option(
-        "--supervisors", help="Folder of S_*.yaml written by 'hshc synth' (default: "
-        "synthesize in process).")] = None,
+        "--supervisors", help="Folder written by 'hshc synth': its S_*.yaml, or SUPER.yaml "
+        "of --mode monolithic (default: synthesize in process).")] = None,
+    reduced: Annotated[bool, typer.Option(
+        "--reduced", help="With --supervisors, run the reduced supervisors "
+        "S_*.reduced.yaml (same closed loop, fewer states).")] = False,
     max_time: Annotated[float | None, typer.Option(
         "--max-time", help="Stop after this much simulated time (s).")] = None,
     no_plots: Annotated[bool, typer.Option("--no-plots", help="Skip the PNG plots.")] = False,
@@ -438,12 +441,16 @@ def simulate(
         # plot helpers import matplotlib on the other core while this process simulates
         workers = PlotWorkers() if not no_plots else None
         try:
-            from hshc.sim.runner import load_supervisors
             from hshc.sim.runner import simulate as run_simulation
             from hshc.sim.scenario import load_scenario
+            from hshc.synthesis.io import load_supervisor_folder
 
             scn = load_scenario(scenario)
-            sups = load_supervisors(supervisors, scn) if supervisors is not None else None
+            sups = None
+            if supervisors is not None:
+                team = set().union(*(c.event_set for c in scn.system.components))
+                sups = load_supervisor_folder(supervisors, team,
+                                              "reduced" if reduced else "auto")
             update, stop = _progress_bar()
             try:
                 res = run_simulation(scn, gui=gui, gif=gif, seed=seed, supervisors=sups,

@@ -145,3 +145,46 @@ def test_streamed_supervisor_matches_supcon(tmp_path, files):
     assert run(*quick(files, "Buf", extra=["--out", out])).exit_code == 0
     S = supcon([machine(1), machine(2)], read_gen(files["Buf"]))
     assert read_gen(out / "SUPER.gen").transitions() == S.transitions()
+
+
+def test_load_supervisor_folder_full_reduced_monolithic(tmp_path, monkeypatch):
+    """simulate --supervisors can take S_X.yaml, S_X.reduced.yaml or SUPER.yaml."""
+    from hshc.des import language_equal, sync
+    from hshc.model import ModelError, load_system
+    from hshc.synthesis.io import InputError, load_supervisor_folder
+
+    monkeypatch.chdir(REPO)
+    sysm = load_system("models/factory/factory.yaml")
+    team = set().union(*(c.event_set for c in sysm.components))
+    mod, mono = tmp_path / "mod", tmp_path / "mono"
+    assert run("synth", "models/factory/factory.yaml", "--out", mod).exit_code == 0
+    assert run("synth", "models/factory/factory.yaml", "--mode", "monolithic",
+               "--out", mono).exit_code == 0
+    (full,) = load_supervisor_folder(mod, team, "full")
+    (red,) = load_supervisor_folder(mod, team, "reduced")
+    (auto,) = load_supervisor_folder(mod, team)
+    (sup,) = load_supervisor_folder(mono, team)
+    assert full.name == red.name == auto.name == "S_Buffer" and sup.name == "SUPER"
+    assert red.n_states < full.n_states == auto.n_states
+    closed = sync(*sysm.components, full)
+    for other in (red, sup):
+        assert language_equal(sync(*sysm.components, other), closed)
+    with pytest.raises(InputError, match="no SUPER.yaml"):
+        load_supervisor_folder(mod, team, "monolithic")
+    with pytest.raises(InputError, match="no supervisor files S_"):
+        load_supervisor_folder(mono, team, "reduced")
+    with pytest.raises(ModelError, match="no robot of the team"):
+        load_supervisor_folder(mod, team - {"m1.start"})
+
+
+@pytest.mark.parametrize("mode,flag", [("monolithic", []), ("modular", ["--reduced"])])
+def test_simulate_runs_monolithic_and_reduced_supervisors(tmp_path, monkeypatch, mode, flag):
+    """SUPER.yaml of --mode monolithic, and S_X.reduced.yaml, run in simulate (5 s)."""
+    pytest.importorskip("pybullet")
+    monkeypatch.chdir(REPO)
+    sup = tmp_path / "sup"
+    assert run("synth", "models/field_team.yaml", "--mode", mode, "--out", sup).exit_code == 0
+    r = run("simulate", "scenarios/case1.yaml", "--out", tmp_path / "run", "--no-plots",
+            "--max-time", "5", "--supervisors", sup, *flag)
+    assert r.exit_code == 0, r.output
+    assert "monitor_violations=0" in r.stdout

@@ -13,8 +13,8 @@ import numpy as np
 from hshc.des import Automaton
 from hshc.export import read_ads, read_gen, read_pitct_des
 
-__all__ = ["load_automaton_file", "write_files", "content_bytes", "publish", "adopt_attributes",
-           "InputError"]
+__all__ = ["load_automaton_file", "load_supervisor_folder", "supervisor_files_in", "write_files",
+           "content_bytes", "publish", "adopt_attributes", "InputError", "SUPERVISOR_CHOICES"]
 
 
 class InputError(ValueError):
@@ -155,3 +155,84 @@ def publish(tmp: Path, target: Path) -> None:
     os.replace(tmp, target)
 
 
+
+
+#: What :func:`load_supervisor_folder` picks from a folder ``hshc synth`` wrote.
+SUPERVISOR_CHOICES = ("auto", "full", "reduced", "monolithic")
+
+
+def supervisor_files_in(folder: str | Path, which: str = "auto") -> list[Path]:
+    """The supervisor YAML files of ``folder`` that :func:`load_supervisor_folder` loads.
+
+    ``full``: every ``S_X.yaml`` (modular, one per spec); ``reduced``: ``S_X.reduced.yaml``
+    where it exists, else ``S_X.yaml`` (a spec used directly has no reduced form);
+    ``monolithic``: ``SUPER.yaml``; ``auto``: ``full`` if there is any ``S_X.yaml``, else
+    ``monolithic``.
+
+    Raises
+    ------
+    InputError
+        ``which`` is unknown, or the folder holds no such file.
+    """
+    if which not in SUPERVISOR_CHOICES:
+        raise InputError(f"supervisors {which!r}: expected one of {', '.join(SUPERVISOR_CHOICES)}")
+    root = Path(folder)
+    if not root.is_dir():
+        raise InputError(f"{folder}: no such folder (write one with: hshc synth SYSTEM --out "
+                         "DIR)")
+    full = sorted(p for p in root.glob("S_*.yaml") if not p.name.endswith(".reduced.yaml"))
+    mono = root / "SUPER.yaml"
+    if which == "auto":
+        which = "full" if full else "monolithic"
+    if which == "monolithic":
+        if not mono.is_file():
+            raise InputError(f"{folder}: no SUPER.yaml here (write it with: hshc synth SYSTEM "
+                             "--mode monolithic --out DIR)")
+        return [mono]
+    if not full:
+        raise InputError(f"{folder}: no supervisor files S_*.yaml here (write them with: "
+                         "hshc synth SYSTEM --out DIR)")
+    if which == "reduced":
+        return [p.with_name(p.stem + ".reduced.yaml")
+                if p.with_name(p.stem + ".reduced.yaml").is_file() else p for p in full]
+    return full
+
+
+def load_supervisor_folder(
+    folder: str | Path, team_events: Iterable[str], which: str = "auto"
+) -> list[Automaton]:
+    """Load the supervisors ``hshc synth`` wrote into ``folder`` (see :func:`supervisor_files_in`).
+
+    A reduced supervisor is returned under the name of the supervisor it stands for
+    (``S_B3``, not ``S_B3_RED``), so either choice drops into the same place.
+
+    Parameters
+    ----------
+    folder : path
+        The ``--out`` folder of ``hshc synth``.
+    team_events : iterable of str
+        Every event of the team; a supervisor using another event is rejected.
+    which : {"auto", "full", "reduced", "monolithic"}
+
+    Raises
+    ------
+    InputError
+        No such file (see :func:`supervisor_files_in`).
+    hshc.model.ModelError
+        A file does not load, or uses an event the team does not have.
+    """
+    from hshc.model import ModelError, load_automaton
+    from hshc.model.errors import Diagnostic
+
+    team = set(team_events)
+    out = []
+    for f in supervisor_files_in(folder, which):
+        a = load_automaton(f)
+        extra = sorted(a.event_set - team)
+        if extra:
+            raise ModelError([Diagnostic(str(f), 1, 1, f"supervisor uses event {extra[0]!r}, "
+                                         "which no robot of the team has")])
+        if f.name.endswith(".reduced.yaml"):
+            a = a.renamed(f.name.removesuffix(".reduced.yaml"))
+        out.append(a)
+    return out
