@@ -9,6 +9,11 @@ Parallel(machines) + Parallel(buffers) + InvProject (self-loops) + SupCon; TCT (
 on sync + sync + selfloop + supcon.
 Every run is a fresh subprocess so peak memory (ru_maxrss) is per run.
 
+The *whole-process* columns time what a user runs: ``hshc synth --plant M1.gen ...
+--spec B1.gen ... --out DIR --json F`` as its own process (interpreter start, imports,
+reading the files, the verdicts, synthesis, every output file written), measured from
+outside, under an 8 GB address-space limit (like ``ulimit -v 8000000``).
+
 Run ``python benchmarks/transfer_line.py`` (see benchmarks/README.md).
 """
 
@@ -134,12 +139,46 @@ def run_tct(N: int, K: int) -> dict:
                 "seconds": dt}
 
 
-TOOLS = {"hshc": run_hshc, "libfaudes": run_faudes, "tct": run_tct}
+#: Address-space limit of the whole-process runs (bytes), as ``ulimit -v 8000000``.
+WHOLE_AS_LIMIT = 8_000_000 * 1024
+
+
+def run_whole(N: int, K: int) -> dict:
+    """``hshc synth`` on TL(N, K) written as .gen files, as a separate process."""
+    from hshc.export import save_gen
+
+    machines, buffers = transfer_line(N, K)
+    with tempfile.TemporaryDirectory() as d:
+        args = [sys.executable, "-m", "hshc.cli", "synth"]
+        for kind, group in (("--plant", machines), ("--spec", buffers)):
+            for A in group:
+                save_gen(A, Path(d) / f"{A.name}.gen")
+                args += [kind, str(Path(d) / f"{A.name}.gen")]
+        args += ["--out", str(Path(d) / "out"), "--json", str(Path(d) / "out.json")]
+
+        def limit() -> None:
+            resource.setrlimit(resource.RLIMIT_AS, (WHOLE_AS_LIMIT, WHOLE_AS_LIMIT))
+
+        t = time.perf_counter()
+        p = subprocess.run(args, capture_output=True, text=True, preexec_fn=limit)
+        dt = time.perf_counter() - t
+        if p.returncode != 0:
+            raise RuntimeError(f"hshc synth N={N} failed (exit {p.returncode}):\n{p.stderr}")
+        doc = json.loads((Path(d) / "out.json").read_text())
+        size = sum(f.stat().st_size for f in (Path(d) / "out").iterdir())
+    sup = doc["supervisors"][0]
+    peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+    return {"states": sup["states"], "transitions": sup["transitions"], "seconds": dt,
+            "child_peak_mib": peak, "written_mib": size / 2**20}
+
+
+TOOLS = {"hshc": run_hshc, "libfaudes": run_faudes, "tct": run_tct, "whole": run_whole}
 
 
 def child(tool: str, N: int, K: int) -> None:
     out = TOOLS[tool](N, K)
-    out["peak_mib"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    out["peak_mib"] = out.pop("child_peak_mib", None) or (
+        resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
     print(json.dumps(out))
 
 
@@ -167,6 +206,8 @@ def main() -> None:
                     help="run libFAUDES and TCT for N up to this (they take minutes beyond)")
     ap.add_argument("--repeat", type=int, default=3, help="hshc runs per N (best is kept)")
     ap.add_argument("--timeout", type=float, default=900)
+    ap.add_argument("--no-whole", action="store_true",
+                    help="skip the whole-process 'hshc synth' runs")
     ap.add_argument("--write-doc", action="store_true",
                     help="rewrite the table in docs/performance.md")
     args = ap.parse_args()
@@ -184,6 +225,14 @@ def main() -> None:
         row = {"N": N, "hshc": best}
         print(f"{N:>3} {'hshc':>10} {best['states']:>10,} {best['transitions']:>12,} "
               f"{best['seconds']:>9.3f} {best['peak_mib']:>9.0f}")
+        if not args.no_whole:
+            wruns = [measure("whole", N, args.k, args.timeout) for _ in range(args.repeat)]
+            w = min(wruns, key=lambda r: r["seconds"])
+            w["peak_mib"] = max(r["peak_mib"] for r in wruns)
+            row["whole"] = w
+            print(f"{N:>3} {'synth':>10} {w['states']:>10,} {w['transitions']:>12,} "
+                  f"{w['seconds']:>9.3f} {w['peak_mib']:>9.0f}   (whole process, "
+                  f"{w['written_mib']:.0f} MiB written)")
         if N <= args.compare_up_to:
             for tool in ("libfaudes", "tct"):
                 r = measure(tool, N, args.k, args.timeout)
@@ -195,6 +244,8 @@ def main() -> None:
                     continue
                 ratio = r["seconds"] / best["seconds"]
                 r["ratio"] = ratio
+                if "whole" in row:
+                    r["whole_ratio"] = r["seconds"] / row["whole"]["seconds"]
                 row[tool] = r
                 agree = (r["states"], r["transitions"]) == (best["states"], best["transitions"])
                 print(f"{N:>3} {tool:>10} {r['states']:>10,} {r['transitions']:>12,} "
@@ -211,18 +262,26 @@ def write_doc(rows: list[dict], K: int) -> None:
     begin, end = "<!-- transfer-line:begin -->", "<!-- transfer-line:end -->"
     lines = [begin, "",
              f"supcon on TL(N, {K}), from the components (composition included); best of "
-             "3 runs for hshc; peak = max resident set of the process.", "",
-             "| N | states | transitions | hshc s | hshc peak MiB | libFAUDES s | ratio | "
-             "TCT s | ratio |",
-             "|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+             "3 runs for hshc; peak = max resident set of the process. *synth* = the whole "
+             "`hshc synth --plant ... --spec ... --out DIR --json F` process (start-up, "
+             "reading, verdicts, synthesis, every file written), best of 3, under an 8 GB "
+             "address-space limit; *ratio* = reference time / hshc time in this run.", "",
+             "| N | states | transitions | hshc s | hshc peak MiB | synth s (whole) | "
+             "synth peak MiB | written MiB | libFAUDES s | ratio | ratio to synth | TCT s "
+             "| ratio |",
+             "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in rows:
         h = r["hshc"]
+        w = r.get("whole")
         f = r.get("libfaudes")
         t = r.get("tct")
         lines.append(
             f"| {r['N']} | {h['states']:,} | {h['transitions']:,} | {h['seconds']:.3f} | "
             f"{h['peak_mib']:.0f} | "
+            + (f"{w['seconds']:.3f} | {w['peak_mib']:.0f} | {w['written_mib']:.0f} | "
+               if w else "– | – | – | ")
             + (f"{f['seconds']:.3f} | {f['ratio']:.1f}x | " if f else "– | – | ")
+            + (f"{f['whole_ratio']:.1f}x | " if f and "whole_ratio" in f else "– | ")
             + (f"{t['seconds']:.3f} | {t['ratio']:.1f}x |" if t else "– | – |")
         )
     lines += ["", end]
