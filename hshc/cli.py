@@ -26,7 +26,7 @@ app = typer.Typer(
         "  hshc validate models/\n\n"
         "  hshc synth models/field_team.yaml --out out/\n\n"
         "  hshc synth --plant m1.gen --plant m2.gen --spec buf.ads --json out.json --out out/\n\n"
-        "  hshc diagram out/S_A1.yaml --out s_a1.svg --format svg\n\n"
+        "  hshc diagram out/S_A1.yaml --out s_a1.svg\n\n"
         "  hshc simulate scenarios/case1.yaml --out out/case1\n\n"
         "  hshc review origin/main HEAD"
     ),
@@ -83,25 +83,6 @@ def _check_writable(path: Path, *, folder: bool) -> None:
             if not parent.is_dir():
                 raise _Fail(f"{parent}: exists and is not a folder")
             break
-
-
-def _render_atomic(text: str, fmt: str, out: Path) -> None:
-    """Render DOT ``text`` with Graphviz into ``out`` via a temporary file."""
-    import os
-    import tempfile
-
-    from hshc.export import render
-
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.name}.", suffix=f".{fmt}")
-    os.close(fd)
-    try:
-        render(text, fmt, tmp)
-        from hshc.synthesis.io import publish
-
-        publish(Path(tmp), out)
-    finally:
-        Path(tmp).unlink(missing_ok=True)
 
 
 def _version(value: bool) -> None:
@@ -311,42 +292,61 @@ def _synth_quick(plants: list[Path], specs: list[Path], limit: int,
 
 
 # ------------------------------------------------------------------ diagram
+def _graphviz_formats() -> list[str]:
+    import graphviz
+
+    return sorted(graphviz.FORMATS)
+
+
 @app.command()
 def diagram(
-    file: Annotated[Path, typer.Argument(help="A model or result: YAML, .gen or .ads.")],
-    out: Annotated[Path, typer.Option("--out", "-o", help="Output file.")],
-    fmt: Annotated[str, typer.Option("--format", "-f", help="dot, svg or png.")] = "dot",
+    file: Annotated[Path, typer.Argument(help="A model or result: YAML, .gen, .ads or .des.")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="Output file; its extension "
+                                      "chooses the format (.dot, .svg, .png, .pdf...).")],
+    fmt: Annotated[str | None, typer.Option(
+        "--format", "-f", help="dot or any Graphviz output format (svg, png, pdf...); "
+        "default: the extension of --out.")] = None,
     plant: Annotated[list[Path] | None, typer.Option(
-        "--plant", help="Highlight the events this supervisor disables on these plants.")]
+        "--plant", help="Highlight the events this supervisor disables on this plant: a "
+        "system file, or plant components (.gen, .ads, YAML); repeatable.")]
     = None,
 ) -> None:
     """Draw an automaton: initial arrow, marked states double-circled, uncontrollable
     transitions dashed; with --plant, the supervisor's disabled events in red.
 
     \b
-    Example: hshc diagram out/S_A1.yaml --out s_a1.svg --format svg --plant models/uav.yaml
+    Examples:
+      hshc diagram out/S_A1.yaml --out s_a1.svg --plant models/field_team.yaml
+      hshc diagram models/uav.yaml --out uav.pdf
+      hshc diagram out/S_A1.gen --out s_a1.dot
 
-    SVG and PNG are rendered by Graphviz's `dot` program (apt-get install graphviz).
+    SVG, PNG, PDF and every other Graphviz format are rendered by Graphviz (the graphviz
+    Python package runs its dot program: apt-get install graphviz); DOT needs nothing.
     """
     from hshc.export import to_dot
     from hshc.synthesis import load_automaton_file, write_files
+    from hshc.synthesis.io import load_plant_file
 
     with _user_errors():
-        if fmt not in ("dot", "svg", "png"):
-            raise _Fail(f"--format {fmt!r}: expected dot, svg or png")
+        kind = (fmt or out.suffix.lstrip(".") or "dot").lower()
+        if kind != "dot" and kind not in _graphviz_formats():
+            raise _Fail(f"--format {kind!r}: expected dot or a Graphviz format such as svg, "
+                        "png or pdf" + ("" if fmt else f" (from the extension of {out})"))
         A = load_automaton_file(file)
         disabled = None
         if plant:
             from hshc.des import condat
 
-            G = [load_automaton_file(p) for p in plant]
+            G = [c for p in plant for c in load_plant_file(p)]
             disabled = {k: set(v) for k, v in condat(G, A).items()}
         text = to_dot(A, disabled=disabled)
         _check_writable(out, folder=False)
-        if fmt == "dot":
+        if kind == "dot":
             write_files(out.parent, {out.name: text})
         else:
-            _render_atomic(text, fmt, out)
+            from hshc.export import render_bytes
+
+            write_files(out.parent, {out.name: render_bytes(text, kind)})
     typer.echo(f"wrote {out}")
 
 

@@ -131,7 +131,7 @@ def test_no_arguments_shows_help():
 @pytest.mark.parametrize(("cmd", "example"), [
     ("validate", "Example: hshc validate models/ specs/"),
     ("synth", "hshc synth models/field_team.yaml --out out/"),
-    ("diagram", "Example: hshc diagram out/S_A1.yaml --out s_a1.svg --format svg"),
+    ("diagram", "hshc diagram out/S_A1.yaml --out s_a1.svg --plant models/field_team.yaml"),
     ("schema", "yaml-language-server"),
 ])
 def test_subcommand_help_has_example(cmd, example):
@@ -143,7 +143,7 @@ def test_subcommand_help_has_example(cmd, example):
 
 @pytest.mark.parametrize(("cmd", "line_start"), [
     ("synth", "Quick form: hshc synth"),
-    ("diagram", "SVG and PNG are rendered"),
+    ("diagram", "SVG, PNG, PDF and every other Graphviz format are rendered"),
     ("schema", "# yaml-language-server: $schema=schemas/automaton.schema.json"),
 ])
 def test_help_examples_stay_on_their_own_line(cmd, line_start):
@@ -643,9 +643,34 @@ def test_diagram_svg_creates_the_folder(tmp_path, supervisor_gen):
 
 def test_diagram_bad_format(tmp_path, supervisor_gen):
     out = tmp_path / "s.pdf"
-    r = fails("diagram", supervisor_gen, "--out", out, "--format", "pdf")
-    assert r.stderr == "--format 'pdf': expected dot, svg or png\n"
+    r = fails("diagram", supervisor_gen, "--out", out, "--format", "nope")
+    assert r.stderr == "--format 'nope': expected dot or a Graphviz format such as svg, " \
+        "png or pdf\n"
     assert not out.exists()
+    r = fails("diagram", supervisor_gen, "--out", tmp_path / "s.xyz")
+    assert "(from the extension of" in r.stderr
+
+
+@pytest.mark.skipif(not HAVE_DOT, reason="Graphviz 'dot' is not installed")
+@pytest.mark.parametrize(("ext", "magic"), [("svg", b"<svg"), ("png", b"\x89PNG"),
+                                            ("pdf", b"%PDF")])
+def test_diagram_format_follows_the_extension(tmp_path, supervisor_gen, ext, magic):
+    out = tmp_path / f"s.{ext}"
+    r = run("diagram", supervisor_gen, "--out", out)
+    assert r.exit_code == 0, r.output
+    assert magic in out.read_bytes()[:1000]
+    forced = tmp_path / "s.txt"
+    assert run("diagram", supervisor_gen, "--out", forced, "--format", "svg").exit_code == 0
+    assert b"<svg" in forced.read_bytes()[:1000]
+
+
+def test_diagram_plant_may_be_a_system_file(tmp_path, monkeypatch, factory_out):
+    """A team supervisor's events are instance events: the system file is the plant."""
+    monkeypatch.chdir(REPO)
+    out = tmp_path / "s.dot"
+    r = run("diagram", factory_out / "S_Buffer.yaml", "--out", out, "--plant", FACTORY)
+    assert r.exit_code == 0, r.output
+    assert "fontcolor=red" in out.read_text(encoding="utf-8")
 
 
 def test_diagram_missing_file(tmp_path):

@@ -13,7 +13,7 @@ import numpy as np
 from hshc.des import Automaton
 from hshc.export import read_ads, read_gen, read_pitct_des
 
-__all__ = ["load_automaton_file", "load_supervisor_folder", "supervisor_files_in", "write_files",
+__all__ = ["load_automaton_file", "load_plant_file", "load_supervisor_folder", "supervisor_files_in", "write_files",
            "content_bytes", "publish", "adopt_attributes", "InputError", "SUPERVISOR_CHOICES"]
 
 
@@ -47,6 +47,26 @@ def load_automaton_file(path: str | Path) -> Automaton:
         return load_automaton(p)
     raise InputError(f"{path}: unknown file kind {ext or '(none)'!r}; "
                      "expected .gen, .ads, .des, .yaml or .yml")
+
+
+def load_plant_file(path: str | Path) -> list[Automaton]:
+    """Plant components of a file: a system file's instances, or the one automaton.
+
+    Raises
+    ------
+    InputError, hshc.model.ModelError, hshc.des.DESError
+        As :func:`load_automaton_file` and :func:`hshc.model.load_system` raise them.
+    """
+    p = Path(path)
+    if p.suffix.lower() in (".yaml", ".yml") and p.is_file():
+        from hshc.model import load_model
+        from hshc.model.models import SystemModel
+
+        if isinstance(load_model(p), SystemModel):
+            from hshc.model import load_system
+
+            return list(load_system(p).components)
+    return [load_automaton_file(p)]
 
 
 def adopt_attributes(spec: Automaton, plants: list[Automaton]) -> Automaton:
