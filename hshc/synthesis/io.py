@@ -13,8 +13,18 @@ import numpy as np
 from hshc.des import Automaton
 from hshc.export import read_ads, read_gen, read_pitct_des
 
-__all__ = ["load_automaton_file", "load_plant_file", "load_supervisor_folder", "supervisor_files_in", "write_files",
-           "content_bytes", "publish", "adopt_attributes", "InputError", "SUPERVISOR_CHOICES"]
+__all__ = [
+    "InputError",
+    "SUPERVISOR_CHOICES",
+    "adopt_attributes",
+    "content_bytes",
+    "load_automaton_file",
+    "load_plant_file",
+    "load_supervisor_folder",
+    "publish",
+    "supervisor_files_in",
+    "write_files",
+]
 
 
 class InputError(ValueError):
