@@ -102,9 +102,12 @@ def _main(
 # ------------------------------------------------------------------ validate
 @app.command()
 def validate(
-    paths: Annotated[list[Path], typer.Argument(help="Model files or folders (recursed).")],
+    paths: Annotated[list[Path], typer.Argument(
+        help="Files or folders (recursed): YAML models, .gen, .ads, .des.")],
 ) -> None:
-    """Check model files; one summary line per file, every problem as path:line:column.
+    """Check model and automaton files; one summary line per file, every problem as
+    path:line:column.  Reads every format the other commands read: YAML models, libFAUDES
+    .gen, TCT .ads and pitct .des files.
 
     \b
     Example: hshc validate models/ specs/
@@ -119,7 +122,7 @@ def validate(
             continue
         files = sorted(
             x for x in p.rglob("*")
-            if x.suffix in (".yaml", ".yml") and x.is_file()
+            if x.suffix.lower() in _VALIDATED and x.is_file()
             and not any(part.startswith(".") for part in x.relative_to(p).parts)
         ) if p.is_dir() else [p]
         for f in files:
@@ -542,10 +545,23 @@ def _scenario_schema_text() -> str:
     return json.dumps(doc, indent=2, ensure_ascii=False) + "\n"
 
 
+#: File kinds ``hshc validate`` reads (and finds in folders).
+_VALIDATED = (".yaml", ".yml", ".gen", ".ads", ".des")
+
+
 def _validate_file(f: Path) -> list[Any]:
     """Diagnostics of one file; scenario files are checked by the simulation layer."""
     from hshc.model import ModelError, validate_path
 
+    if f.suffix.lower() in (".gen", ".ads", ".des"):
+        from hshc.des import DESError
+        from hshc.synthesis import load_automaton_file
+
+        try:
+            load_automaton_file(f)
+        except DESError as e:
+            return [str(e)]
+        return []
     diags = validate_path(f)
     if any(d.message.startswith("unknown kind 'scenario'") for d in diags):
         from hshc.sim.scenario import load_scenario

@@ -188,3 +188,27 @@ def test_simulate_runs_monolithic_and_reduced_supervisors(tmp_path, monkeypatch,
             "--max-time", "5", "--supervisors", sup, *flag)
     assert r.exit_code == 0, r.output
     assert "monitor_violations=0" in r.stdout
+
+
+def test_validate_reads_gen_ads_and_des(tmp_path, files):
+    """validate checks every format the other commands read, with positioned errors."""
+    out = tmp_path / "o"
+    assert run(*quick(files, "Buf", extra=["--out", out])).exit_code == 0
+    r = run("validate", out / "SUPER.gen", out / "SUPER.ads")
+    assert r.exit_code == 0, r.output
+    assert r.stdout.splitlines() == [f"{out / 'SUPER.gen'}: ok", f"{out / 'SUPER.ads'}: ok"]
+    folder = run("validate", out)  # a folder: its .gen, .ads and .yaml files
+    assert folder.exit_code == 0 and folder.stdout.count(": ok") == 3
+    bad = tmp_path / "bad.gen"
+    bad.write_text('<Generator name="x">\n<Alphabet> a </Alphabet>\n<States> 1 </State>\n',
+                   encoding="utf-8")
+    r = run("validate", bad)
+    assert r.exit_code == 2
+    assert r.stdout == f"{bad}: 1 problem(s)\n"
+    assert r.stderr.startswith(f"{bad}:3:12: expected </States>, found </State>")
+    assert "YAML" not in r.stderr
+    ads = tmp_path / "bad.ads"
+    ads.write_text("G\nState size (State set will be (0,1....,size-1)):\n2\nMarker states:\n"
+                   "0\nVocal states:\nTransitions:\n0 1 7\n", encoding="utf-8")
+    r = run("validate", ads)
+    assert r.exit_code == 2 and f"{ads}:8:5: state 7 is out of range 0..1" in r.stderr
