@@ -8,8 +8,10 @@ nothing is written.
 from __future__ import annotations
 
 import sys
+import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
+from enum import Enum
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -31,9 +33,28 @@ app = typer.Typer(
         "  hshc review origin/main HEAD"
     ),
     no_args_is_help=True,
-    add_completion=False,
+    add_completion=True,
     rich_markup_mode=None,
+    context_settings={"help_option_names": ["-h", "--help"]},
 )
+
+
+class Mode(str, Enum):
+    """Synthesis mode of ``hshc synth --mode``."""
+
+    modular = "modular"
+    monolithic = "monolithic"
+
+
+class ReviewFormat(str, Enum):
+    """Output format of ``hshc review --format``."""
+
+    markdown = "markdown"
+    text = "text"
+
+
+#: How much ``hshc`` says on stderr while it works: 0 quiet, 1 normal, 2 verbose.
+_VERBOSITY = {"level": 1}
 
 EXIT_INPUT = 2
 
@@ -95,15 +116,21 @@ def _version(value: bool) -> None:
 def _main(
     version: Annotated[bool, typer.Option("--version", callback=_version, is_eager=True,
                                           help="Print the version and exit.")] = False,
+    quiet: Annotated[bool, typer.Option(
+        "--quiet", "-q", help="Print no progress (errors and warnings still).")] = False,
+    verbose: Annotated[bool, typer.Option(
+        "--verbose", "-v", help="Print every step and every file written, with sizes "
+        "and elapsed time.")] = False,
 ) -> None:
     """hshc command line."""
+    _VERBOSITY["level"] = 0 if quiet else (2 if verbose else 1)
 
 
 # ------------------------------------------------------------------ validate
 @app.command()
 def validate(
     paths: Annotated[list[Path], typer.Argument(
-        help="Files or folders (recursed): YAML models, .gen, .ads, .des.")],
+        metavar="PATH...", help="Files or folders (recursed): YAML models, .gen, .ads, .des.")],
 ) -> None:
     """Check model and automaton files; one summary line per file, every problem as
     path:line:column.  Reads every format the other commands read: YAML models, libFAUDES
@@ -140,15 +167,38 @@ def validate(
 
 # ------------------------------------------------------------------ synth
 def _progress() -> tuple[Callable[[str], None], Callable[[], None]]:
-    """A rich spinner on a terminal; silence otherwise."""
-    if not sys.stderr.isatty():
+    """Progress on stderr: a rich status line on a terminal, plain lines in a pipe or CI log.
+
+    Every message is shown with the time elapsed since the command started; in a pipe,
+    file-by-file messages (``wrote ...``) only with ``--verbose``.  ``--quiet``: nothing.
+    """
+    level = _VERBOSITY["level"]
+    if level == 0:
         return (lambda _msg: None), (lambda: None)
+    start = time.perf_counter()
+
+    def stamp(msg: str) -> str:
+        return f"[{time.perf_counter() - start:6.1f} s] {msg}"
+
+    if not sys.stderr.isatty():
+        def line(msg: str) -> None:
+            if level >= 2 or not msg.startswith("wrote "):
+                typer.echo(f"hshc: {stamp(msg)}", err=True)
+
+        return line, (lambda: None)
     from rich.console import Console
     from rich.status import Status
 
-    status = Status("synthesizing", console=Console(stderr=True))
+    console = Console(stderr=True)
+    status = Status("working", console=console)
     status.start()
-    return (lambda msg: status.update(msg)), status.stop
+
+    def update(msg: str) -> None:
+        if level >= 2:
+            console.log(stamp(msg))
+        status.update(stamp(msg))
+
+    return update, status.stop
 
 
 def _parse_params(items: list[str]) -> dict[str, str]:
@@ -163,24 +213,27 @@ def _parse_params(items: list[str]) -> dict[str, str]:
 
 @app.command()
 def synth(
-    system: Annotated[Path | None, typer.Argument(help="A kind: system YAML file.")] = None,
-    out: Annotated[Path, typer.Option("--out", "-o", help="Folder for the outputs.")] = Path(
-        "out"),
-    mode: Annotated[str | None, typer.Option(
-        help="modular or monolithic (default: the system file's synthesis.mode).")] = None,
+    system: Annotated[Path | None, typer.Argument(
+        metavar="[SYSTEM]", help="A kind: system YAML file.")] = None,
+    out: Annotated[Path, typer.Option("--out", "-o", metavar="DIR",
+                                      help="Folder for the outputs.")] = Path("out"),
+    mode: Annotated[Mode | None, typer.Option(
+        help="Synthesis mode (default: the system file's synthesis.mode).")] = None,
     json_path: Annotated[Path | None, typer.Option(
-        "--json", help="Also write the JSON summary to this file.")] = None,
+        "--json", metavar="FILE", help="Also write the JSON summary to this file.")] = None,
     plant: Annotated[list[Path] | None, typer.Option(
-        "--plant", help="Quick form: a plant component (.gen, .ads or YAML); repeatable.")] = None,
+        "--plant", metavar="FILE",
+        help="Quick form: a plant component (.gen, .ads or YAML); repeatable.")] = None,
     spec: Annotated[list[Path] | None, typer.Option(
-        "--spec", help="Quick form: a specification (.gen, .ads or YAML); repeatable.")] = None,
+        "--spec", metavar="FILE",
+        help="Quick form: a specification (.gen, .ads or YAML); repeatable.")] = None,
     param: Annotated[list[str] | None, typer.Option(
-        "--param", "-p", help="Override a system parameter, e.g. -p n_ugv=4; repeatable.")]
-    = None,
+        "--param", "-p", metavar="NAME=VALUE",
+        help="Override a system parameter, e.g. -p n_ugv=4; repeatable.")] = None,
     max_states: Annotated[int | None, typer.Option(
-        help="Stop any product larger than this many states.")] = None,
+        metavar="N", help="Stop any product larger than this many states.")] = None,
     formats: Annotated[str | None, typer.Option(
-        "--formats", help="Supervisor files to write, comma-separated among yaml, gen, ads, "
+        "--formats", metavar="LIST", help="Supervisor files to write, comma-separated among yaml, gen, ads, "
         "dot, svg (default: yaml,gen,ads and dot for supervisors of at most 1,000 states); "
         "listed drawings are written whatever the size.")] = None,
     svg: Annotated[bool, typer.Option(
@@ -209,8 +262,6 @@ def synth(
             raise _Fail(f"--max-states {limit}: must be at least 1")
         for target in (out, *([json_path] if json_path else [])):
             _check_writable(target, folder=target is out)
-        if mode is not None and mode not in ("modular", "monolithic"):
-            raise _Fail(f"--mode {mode!r}: expected 'modular' or 'monolithic'")
         asked = _parse_formats(formats)
         if system is not None and (plant or spec):
             raise _Fail("give either a system file or --plant/--spec, not both")
@@ -219,8 +270,8 @@ def synth(
         update, stop = _progress()
         try:
             if system is not None:
-                res, source = _synth_system(system, mode, _parse_params(param or []), limit,
-                                            update)
+                res, source = _synth_system(system, mode.value if mode else None,
+                                            _parse_params(param or []), limit, update)
             else:
                 res, source = _synth_quick(plant or [], spec or [], limit, update)
             from hshc.export import has_graphviz
@@ -303,14 +354,16 @@ def _graphviz_formats() -> list[str]:
 
 @app.command()
 def diagram(
-    file: Annotated[Path, typer.Argument(help="A model or result: YAML, .gen, .ads or .des.")],
-    out: Annotated[Path, typer.Option("--out", "-o", help="Output file; its extension "
+    file: Annotated[Path, typer.Argument(
+        metavar="FILE", help="A model or result: YAML, .gen, .ads or .des.")],
+    out: Annotated[Path, typer.Option("--out", "-o", metavar="FILE",
+                                      help="Output file; its extension "
                                       "chooses the format (.dot, .svg, .png, .pdf...).")],
     fmt: Annotated[str | None, typer.Option(
-        "--format", "-f", help="dot or any Graphviz output format (svg, png, pdf...); "
+        "--format", "-f", metavar="FORMAT", help="dot or any Graphviz output format (svg, png, pdf...); "
         "default: the extension of --out.")] = None,
     plant: Annotated[list[Path] | None, typer.Option(
-        "--plant", help="Highlight the events this supervisor disables on this plant: a "
+        "--plant", metavar="FILE", help="Highlight the events this supervisor disables on this plant: a "
         "system file, or plant components (.gen, .ads, YAML); repeatable.")]
     = None,
 ) -> None:
@@ -356,7 +409,8 @@ def diagram(
 # ------------------------------------------------------------------ schema
 @app.command()
 def schema(
-    out: Annotated[Path, typer.Option("--out", "-o", help="Folder for the schema files.")] = Path(
+    out: Annotated[Path, typer.Option("--out", "-o", metavar="DIR",
+                                      help="Folder for the schema files.")] = Path(
         "schemas"),
 ) -> None:
     """Write the JSON Schema of every file kind (<kind>.schema.json) for editors, and of
@@ -404,22 +458,24 @@ def _progress_bar() -> tuple[Callable[[float, float], None], Callable[[], None]]
 
 @app.command()
 def simulate(
-    scenario: Annotated[Path, typer.Argument(help="A kind: scenario YAML file.")],
-    out: Annotated[Path, typer.Option("--out", "-o", help="Folder for the outputs.")] = Path(
+    scenario: Annotated[Path, typer.Argument(metavar="SCENARIO",
+                                             help="A kind: scenario YAML file.")],
+    out: Annotated[Path, typer.Option("--out", "-o", metavar="DIR",
+                                      help="Folder for the outputs.")] = Path(
         "sim_out"),
     gui: Annotated[bool, typer.Option("--gui", help="Open the PyBullet window.")] = False,
     gif: Annotated[bool, typer.Option("--gif", help="Also render animation.gif offscreen.")]
     = False,
     seed: Annotated[int | None, typer.Option(
-        "--seed", help="Seed of the run (default: the scenario's seed).")] = None,
+        "--seed", metavar="N", help="Seed of the run (default: the scenario's seed).")] = None,
     supervisors: Annotated[Path | None, typer.Option(
-        "--supervisors", help="Folder written by 'hshc synth': its S_*.yaml, or SUPER.yaml "
+        "--supervisors", metavar="DIR", help="Folder written by 'hshc synth': its S_*.yaml, or SUPER.yaml "
         "of --mode monolithic (default: synthesize in process).")] = None,
     reduced: Annotated[bool, typer.Option(
         "--reduced", help="With --supervisors, run the reduced supervisors "
         "S_*.reduced.yaml (same closed loop, fewer states).")] = False,
     max_time: Annotated[float | None, typer.Option(
-        "--max-time", help="Stop after this much simulated time (s).")] = None,
+        "--max-time", metavar="SECONDS", help="Stop after this much simulated time (s).")] = None,
     no_plots: Annotated[bool, typer.Option("--no-plots", help="Skip the PNG plots.")] = False,
 ) -> None:
     """Run a scenario in PyBullet under the synthesized supervisors.
@@ -478,24 +534,24 @@ EXIT_REGRESSION = 1
 @app.command()
 def review(
     base: Annotated[str, typer.Argument(
-        help="Old version: a git revision (origin/main) or a file or folder.")],
+        metavar="BASE", help="Old version: a git revision (origin/main) or a file or folder.")],
     head: Annotated[str, typer.Argument(
-        help="New version: a git revision (HEAD) or a file or folder.")],
+        metavar="HEAD", help="New version: a git revision (HEAD) or a file or folder.")],
     path: Annotated[str | None, typer.Argument(
-        help="System file, relative to the repository or folders "
+        metavar="[PATH]", help="System file, relative to the repository or folders "
              "(default: models/field_team.yaml, or the only kind: system file).")] = None,
-    fmt: Annotated[str | None, typer.Option(
+    fmt: Annotated[ReviewFormat | None, typer.Option(
         "--format", "-f",
-        help="markdown or text (default: markdown unless stdout is a terminal).")] = None,
+        help="Report format (default: markdown unless stdout is a terminal).")] = None,
     witnesses: Annotated[int, typer.Option(
-        "--witnesses", "-k", help="Most witness strings per direction.")] = 5,
+        "--witnesses", "-k", metavar="K", help="Most witness strings per direction.")] = 5,
     param: Annotated[list[str] | None, typer.Option(
-        "--param", "-p", help="Override a system parameter in both versions, e.g. "
+        "--param", "-p", metavar="NAME=VALUE", help="Override a system parameter in both versions, e.g. "
                               "-p n_ugv=4; repeatable.")] = None,
     repo: Annotated[str, typer.Option(
-        help="A folder of the git repository that revisions are looked up in.")] = ".",
+        metavar="DIR", help="A folder of the git repository that revisions are looked up in.")] = ".",
     max_states: Annotated[int | None, typer.Option(
-        help="Stop any product larger than this many states.")] = None,
+        metavar="N", help="Stop any product larger than this many states.")] = None,
 ) -> None:
     """Review a spec change by behaviour: what the robots may now do, and no longer can.
 
@@ -518,10 +574,8 @@ def review(
     from hshc.review import review as run_review
 
     with _user_errors():
-        if fmt is None:
-            fmt = "text" if sys.stdout.isatty() else "markdown"
-        if fmt not in ("markdown", "text"):
-            raise _Fail(f"--format {fmt!r}: expected 'markdown' or 'text'")
+        fmt_name = fmt.value if fmt is not None else (
+            "text" if sys.stdout.isatty() else "markdown")
         if witnesses < 0:
             raise _Fail(f"--witnesses {witnesses}: expected a number >= 0")
         limit = DEFAULT_MAX_STATES if max_states is None else max_states
@@ -529,7 +583,7 @@ def review(
             raise _Fail(f"--max-states {limit}: must be at least 1")
         r = run_review(base, head, path, repo=repo, parameters=_parse_params(param or []),
                        k=witnesses, max_states=limit)
-        text = render(r, fmt)
+        text = render(r, fmt_name)
     typer.echo(text, nl=False)
     if r.exit_code:
         raise typer.Exit(EXIT_REGRESSION)

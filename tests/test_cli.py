@@ -51,6 +51,12 @@ def run(*args: object):
     return r
 
 
+def errors(r) -> str:
+    """stderr without the progress lines ('hshc: [  0.1 s] ...') a pipe gets."""
+    return "".join(ln for ln in r.stderr.splitlines(keepends=True)
+                   if not ln.startswith("hshc: ["))
+
+
 def fails(*args: object, out: Path | None = None):
     """Run ``hshc args``, expect exit 2 and (if given) no ``out`` folder written."""
     r = run(*args)
@@ -427,7 +433,7 @@ def test_synth_bogus_mode(tmp_path, monkeypatch):
     monkeypatch.chdir(REPO)
     out = tmp_path / "o"
     r = fails("synth", FACTORY, "--mode", "bogus", "--out", out, out=out)
-    assert r.stderr == "--mode 'bogus': expected 'modular' or 'monolithic'\n"
+    assert "'bogus' is not one of 'modular', 'monolithic'" in r.stderr
 
 
 @pytest.mark.parametrize(("param", "message"), [
@@ -546,7 +552,7 @@ def test_quick_form_malformed_gen(tmp_path, quick_inputs):
     out, js = tmp_path / "o", tmp_path / "o.json"
     r = fails("synth", "--plant", bad, "--spec", quick_inputs["C"], "--json", js,
               "--out", out, out=out)
-    assert r.stderr == f"{bad}:7:1: expected </States>, found </Stat>\n"
+    assert errors(r) == f"{bad}:7:1: expected </States>, found </Stat>\n"
     assert not out.exists() and not js.exists()
 
 
@@ -555,7 +561,7 @@ def test_quick_form_unknown_extension(tmp_path, quick_inputs):
     odd.write_text("whatever\n", encoding="utf-8")
     out = tmp_path / "o"
     r = fails("synth", "--plant", odd, "--spec", quick_inputs["C"], "--out", out, out=out)
-    assert r.stderr == (f"{odd}: unknown file kind '.txt'; expected .gen, .ads, .des, .yaml "
+    assert errors(r) == (f"{odd}: unknown file kind '.txt'; expected .gen, .ads, .des, .yaml "
                         "or .yml\n")
 
 
@@ -563,7 +569,7 @@ def test_quick_form_missing_file(tmp_path, quick_inputs):
     out = tmp_path / "o"
     r = fails("synth", "--plant", tmp_path / "nope.gen", "--spec", quick_inputs["C"],
               "--out", out, out=out)
-    assert r.stderr == f"{tmp_path / 'nope.gen'}: no such file\n"
+    assert errors(r) == f"{tmp_path / 'nope.gen'}: no such file\n"
 
 
 def test_quick_form_needs_a_spec(tmp_path, quick_inputs):
@@ -578,7 +584,7 @@ def test_quick_form_duplicate_names(tmp_path, quick_inputs):
     out = tmp_path / "o"
     r = fails("synth", "--plant", quick_inputs["A"], "--plant", twin, "--spec",
               quick_inputs["C"], "--out", out, out=out)
-    assert r.stderr == "two inputs are both named 'M1'; names must be distinct\n"
+    assert errors(r) == "two inputs are both named 'M1'; names must be distinct\n"
 
 
 def test_quick_form_max_states(tmp_path, quick_inputs):

@@ -336,7 +336,7 @@ def test_bad_inputs_exit_2(repo, tmp_path):
         (["HEAD", "HEAD", SYSTEM, "--repo", str(tmp_path / "base0")],
          "is not a file or folder, and"),
         ([str(repo), str(repo), "-p", "n_m2"], "--param 'n_m2': expected NAME=VALUE"),
-        ([str(repo), str(repo), "-f", "html"], "--format 'html': expected 'markdown' or 'text'"),
+        ([str(repo), str(repo), "-f", "html"], "'html' is not one of 'markdown', 'text'"),
         ([str(repo), str(repo), "-k", "-1"], "--witnesses -1: expected a number >= 0"),
         ([str(repo), str(repo), "-p", "n_m2=zero"], "n_m2"),
         ([str(repo / "models"), str(repo / "specs")], "no 'kind: system' file found"),

@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import jsonschema
@@ -212,3 +213,30 @@ def test_validate_reads_gen_ads_and_des(tmp_path, files):
                    "0\nVocal states:\nTransitions:\n0 1 7\n", encoding="utf-8")
     r = run("validate", ads)
     assert r.exit_code == 2 and f"{ads}:8:5: state 7 is out of range 0..1" in r.stderr
+
+
+# ---------------------------------------------------------------------- CLI ergonomics
+def test_short_help_choices_completion_and_readable_metavars():
+    top = run("-h")
+    assert top.exit_code == 0 and "--install-completion" in top.stdout
+    for cmd in ("validate", "synth", "diagram", "schema", "simulate", "review"):
+        r = run(cmd, "-h")
+        assert r.exit_code == 0, cmd
+        options = r.stdout.split("Options:")[1]
+        assert "<list[" not in options and "<str>" not in options, (cmd, r.stdout)
+    assert "--mode <modular|monolithic>" in run("synth", "-h").stdout
+    assert "--format <markdown|text>" in run("review", "-h").stdout
+
+
+def test_progress_lines_in_a_pipe_quiet_and_verbose(tmp_path, files):
+    args = quick(files, "Buf", extra=["--out", tmp_path / "o"])
+    r = run(*args)  # stderr is not a terminal here: plain lines with elapsed time
+    lines = [ln for ln in r.stderr.splitlines() if ln.startswith("hshc: [")]
+    assert any("SUPER = Supcon(PLANT,K_Buf)  (6,8)" in ln for ln in lines), r.stderr
+    assert any(ln.endswith("writing files") for ln in lines)
+    assert all(re.match(r"hshc: \[ *\d+\.\d s\] ", ln) for ln in lines)
+    assert not any("wrote SUPER.gen" in ln for ln in lines)
+    v = run("-v", *args)
+    assert re.search(r"wrote SUPER\.gen \(\d+(\.\d)? (B|KiB)\)", v.stderr), v.stderr
+    q = run("-q", *args)
+    assert q.exit_code == 0 and q.stderr == ""

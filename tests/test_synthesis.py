@@ -252,9 +252,13 @@ def test_max_states_limit():
 
 def test_progress_is_reported():
     seen: list[str] = []
-    modular("t", [M1, M2], [SpecInput("H_Buf", buf())], progress=seen.append)
-    assert seen == ["composing the plant", "synthesizing S_Buf", "checking nonconflict",
-                    "computing the centralized supervisor"]
+    r = modular("t", [M1, M2], [SpecInput("H_Buf", buf())], progress=seen.append)
+    steps = ["composing the plant", "synthesizing S_Buf", "checking nonconflict",
+             "computing the centralized supervisor"]
+    assert [s for s in seen if s in steps] == steps
+    # every log line is reported too, with the sizes reached
+    assert [s for s in seen if s not in steps] == r.log
+    assert "PLANT = Sync(M1,M2)  (4,8)" in seen
 
 
 def test_spec_without_shared_events_names_the_spec():

@@ -158,6 +158,18 @@ def _quiet(_: str) -> None:
     return None
 
 
+class _Log(list):
+    """The run's log; every line is also reported to ``progress`` (sizes as they come)."""
+
+    def __init__(self, progress: Progress) -> None:
+        super().__init__()
+        self.progress = progress
+
+    def append(self, line: str) -> None:
+        super().append(line)
+        self.progress(line)
+
+
 def _one_spec(
     components: Sequence[Automaton], s: SpecInput, log: list[str], max_states: int,
     reduce: bool = True,
@@ -262,7 +274,7 @@ def modular(
         ``None``.
     """
     _check_names(specs)
-    log: list[str] = []
+    log: list[str] = _Log(progress)
     progress("composing the plant")
     plant = _plant_lines(components, log, max_states)
     results = []
@@ -303,7 +315,7 @@ def monolithic(
 ) -> SynthesisResult:
     """One supervisor for the whole plant under the conjunction of all specifications."""
     _check_names(specs)
-    log: list[str] = []
+    log: list[str] = _Log(progress)
     progress("composing the plant")
     plant = _plant_lines(components, log, max_states)
     results = []
