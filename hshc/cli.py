@@ -11,7 +11,7 @@ import sys
 import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from enum import Enum
+from enum import StrEnum
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -39,14 +39,14 @@ app = typer.Typer(
 )
 
 
-class Mode(str, Enum):
+class Mode(StrEnum):
     """Synthesis mode of ``hshc synth --mode``."""
 
     modular = "modular"
     monolithic = "monolithic"
 
 
-class ReviewFormat(str, Enum):
+class ReviewFormat(StrEnum):
     """Output format of ``hshc review --format``."""
 
     markdown = "markdown"
@@ -233,8 +233,8 @@ def synth(
     max_states: Annotated[int | None, typer.Option(
         metavar="N", help="Stop any product larger than this many states.")] = None,
     formats: Annotated[str | None, typer.Option(
-        "--formats", metavar="LIST", help="Supervisor files to write, comma-separated among yaml, gen, ads, "
-        "dot, svg (default: yaml,gen,ads and dot for supervisors of at most 1,000 states); "
+        "--formats", metavar="LIST",
+        help="Supervisor files to write, comma-separated among yaml, gen, ads, dot, svg (default: yaml,gen,ads and dot for supervisors of at most 1,000 states); "
         "listed drawings are written whatever the size.")] = None,
     svg: Annotated[bool, typer.Option(
         "--svg", help="Also render the diagrams as SVG (needs Graphviz).")] = False,
@@ -360,11 +360,11 @@ def diagram(
                                       help="Output file; its extension "
                                       "chooses the format (.dot, .svg, .png, .pdf...).")],
     fmt: Annotated[str | None, typer.Option(
-        "--format", "-f", metavar="FORMAT", help="dot or any Graphviz output format (svg, png, pdf...); "
-        "default: the extension of --out.")] = None,
+        "--format", "-f", metavar="FORMAT",
+        help="dot or any Graphviz output format (svg, png, pdf...); default: the extension of --out.")] = None,
     plant: Annotated[list[Path] | None, typer.Option(
-        "--plant", metavar="FILE", help="Highlight the events this supervisor disables on this plant: a "
-        "system file, or plant components (.gen, .ads, YAML); repeatable.")]
+        "--plant", metavar="FILE",
+        help="Highlight the events this supervisor disables on this plant: a system file, or plant components (.gen, .ads, YAML); repeatable.")]
     = None,
 ) -> None:
     """Draw an automaton: initial arrow, marked states double-circled, uncontrollable
@@ -469,8 +469,8 @@ def simulate(
     seed: Annotated[int | None, typer.Option(
         "--seed", metavar="N", help="Seed of the run (default: the scenario's seed).")] = None,
     supervisors: Annotated[Path | None, typer.Option(
-        "--supervisors", metavar="DIR", help="Folder written by 'hshc synth': its S_*.yaml, or SUPER.yaml "
-        "of --mode monolithic (default: synthesize in process).")] = None,
+        "--supervisors", metavar="DIR",
+        help="Folder written by 'hshc synth': its S_*.yaml, or SUPER.yaml of --mode monolithic (default: synthesize in process).")] = None,
     reduced: Annotated[bool, typer.Option(
         "--reduced", help="With --supervisors, run the reduced supervisors "
         "S_*.reduced.yaml (same closed loop, fewer states).")] = False,
@@ -546,10 +546,11 @@ def review(
     witnesses: Annotated[int, typer.Option(
         "--witnesses", "-k", metavar="K", help="Most witness strings per direction.")] = 5,
     param: Annotated[list[str] | None, typer.Option(
-        "--param", "-p", metavar="NAME=VALUE", help="Override a system parameter in both versions, e.g. "
-                              "-p n_ugv=4; repeatable.")] = None,
+        "--param", "-p", metavar="NAME=VALUE",
+        help="Override a system parameter in both versions, e.g. -p n_ugv=4; repeatable.")] = None,
     repo: Annotated[str, typer.Option(
-        metavar="DIR", help="A folder of the git repository that revisions are looked up in.")] = ".",
+        metavar="DIR",
+        help="A folder of the git repository that revisions are looked up in.")] = ".",
     max_states: Annotated[int | None, typer.Option(
         metavar="N", help="Stop any product larger than this many states.")] = None,
 ) -> None:
