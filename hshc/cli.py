@@ -234,8 +234,8 @@ def synth(
         metavar="N", help="Stop any product larger than this many states.")] = None,
     formats: Annotated[str | None, typer.Option(
         "--formats", metavar="LIST",
-        help="Supervisor files to write, comma-separated among yaml, gen, ads, dot, svg (default: yaml,gen,ads and dot for supervisors of at most 1,000 states); "
-        "listed drawings are written whatever the size.")] = None,
+        help="Supervisor files to write, comma-separated among yaml, gen, ads, dot, svg "
+        "(default: yaml,gen,ads and dot for supervisors of at most 1,000 states); listed drawings are written whatever the size.")] = None,
     svg: Annotated[bool, typer.Option(
         "--svg", help="Also render the diagrams as SVG (needs Graphviz).")] = False,
     strict: Annotated[bool, typer.Option(
@@ -361,10 +361,12 @@ def diagram(
                                       "chooses the format (.dot, .svg, .png, .pdf...).")],
     fmt: Annotated[str | None, typer.Option(
         "--format", "-f", metavar="FORMAT",
-        help="dot or any Graphviz output format (svg, png, pdf...); default: the extension of --out.")] = None,
+        help="dot or any Graphviz output format (svg, png, pdf...); default: the "
+        "extension of --out.")] = None,
     plant: Annotated[list[Path] | None, typer.Option(
         "--plant", metavar="FILE",
-        help="Highlight the events this supervisor disables on this plant: a system file, or plant components (.gen, .ads, YAML); repeatable.")]
+        help="Highlight the events this supervisor disables on this plant: a system "
+        "file, or plant components (.gen, .ads, YAML); repeatable.")]
     = None,
 ) -> None:
     """Draw an automaton: initial arrow, marked states double-circled, uncontrollable
@@ -470,7 +472,8 @@ def simulate(
         "--seed", metavar="N", help="Seed of the run (default: the scenario's seed).")] = None,
     supervisors: Annotated[Path | None, typer.Option(
         "--supervisors", metavar="DIR",
-        help="Folder written by 'hshc synth': its S_*.yaml, or SUPER.yaml of --mode monolithic (default: synthesize in process).")] = None,
+        help="Folder written by 'hshc synth': its S_*.yaml, or SUPER.yaml of --mode "
+        "monolithic (default: synthesize in process).")] = None,
     reduced: Annotated[bool, typer.Option(
         "--reduced", help="With --supervisors, run the reduced supervisors "
         "S_*.reduced.yaml (same closed loop, fewer states).")] = False,
