@@ -235,7 +235,8 @@ def synth(
     formats: Annotated[str | None, typer.Option(
         "--formats", metavar="LIST",
         help="Supervisor files to write, comma-separated among yaml, gen, ads, dot, svg "
-        "(default: yaml,gen,ads and dot for supervisors of at most 1,000 states); listed drawings are written whatever the size.")] = None,
+        "(default: yaml,gen,ads and dot for supervisors of at most 1,000 states); listed "
+        "drawings are written whatever the size.")] = None,
     svg: Annotated[bool, typer.Option(
         "--svg", help="Also render the diagrams as SVG (needs Graphviz).")] = False,
     strict: Annotated[bool, typer.Option(
