@@ -6,4 +6,9 @@ Layers, lowest first: :mod:`hshc.des` (automata and Ramadge-Wonham algorithms),
 (continuous controllers), :mod:`hshc.sim` (PyBullet runner) and :mod:`hshc.cli`.
 """
 
+import sys
+
+if sys.version_info < (3, 11):  # pip refuses too; this catches a checkout on sys.path
+    raise ImportError(f"hshc needs Python >= 3.11; this is Python {sys.version.split()[0]}")
+
 __version__ = "0.1.0"
