@@ -63,10 +63,10 @@ def sandbox(tmp_path_factory) -> Path:
     """A clone of the repository (for ``review origin/main``) with the example inputs."""
     root = tmp_path_factory.mktemp("examples") / "repo"
     subprocess.run(["git", "clone", "--quiet", str(REPO), str(root)], check=True)
-    if subprocess.run(["git", "-C", str(root), "rev-parse", "--verify", "-q", "origin/main"],
-                      capture_output=True).returncode != 0:
-        subprocess.run(["git", "-C", str(root), "update-ref", "refs/remotes/origin/main",
-                        "HEAD"], check=True)
+    # origin/main is this checkout itself: the example must not depend on how far the
+    # real main has moved (its models may need a newer hshc than the one under test)
+    subprocess.run(["git", "-C", str(root), "update-ref", "refs/remotes/origin/main", "HEAD"],
+                   check=True)
     for name, text in (("m1.gen", write_gen(machine(1))), ("m2.gen", write_gen(machine(2))),
                        ("buf.ads", write_ads(BUFFER)), ("A.gen", write_gen(machine(1))),
                        ("B.gen", write_gen(machine(2))), ("C.gen", write_gen(BUFFER))):

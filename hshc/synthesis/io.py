@@ -207,12 +207,12 @@ def supervisor_files_in(folder: str | Path, which: str = "auto") -> list[Path]:
     if which not in SUPERVISOR_CHOICES:
         raise InputError(f"supervisors {which!r}: expected one of {', '.join(SUPERVISOR_CHOICES)}")
     root = Path(folder)
-    if not root.is_dir():
-        raise InputError(f"{folder}: no such folder (write one with: hshc synth SYSTEM --out "
-                         "DIR)")
     full = sorted(p for p in root.glob("S_*.yaml") if not p.name.endswith(".reduced.yaml"))
     mono = root / "SUPER.yaml"
     if which == "auto":
+        if not full and not mono.is_file():
+            raise InputError(f"{folder}: no supervisor files S_*.yaml here, nor SUPER.yaml "
+                             "(write them with: hshc synth SYSTEM --out DIR)")
         which = "full" if full else "monolithic"
     if which == "monolithic":
         if not mono.is_file():
