@@ -67,29 +67,37 @@ def _err(msg: str) -> None:
     typer.echo(msg.rstrip("\n"), err=True)
 
 
+#: The exceptions that are the user's input problems, by module (imported lazily).
+_USER_ERRORS = (
+    ("hshc.model.errors", "ModelError"), ("hshc.des.automaton", "DESError"),
+    ("hshc.synthesis.io", "InputError"), ("hshc.export.dot", "DotRenderError"),
+    ("hshc.synthesis.workflow", "SynthesisError"), ("hshc.review.sources", "ReviewInputError"),
+    ("hshc.sim.errors", "SimError"), ("hshc.sim.errors", "SimDependencyError"),
+)
+
+
+def _user_error_types() -> tuple[type[BaseException], ...]:
+    """The user-error classes of the modules imported so far (an error of a module never
+    imported cannot have been raised), so a command imports only what it uses."""
+    found = [getattr(sys.modules[m], n) for m, n in _USER_ERRORS if m in sys.modules]
+    return (*found, _Fail)
+
+
 @contextmanager
 def _user_errors() -> Iterator[None]:
     """Turn every input problem into a clear message and exit code 2."""
-    from hshc.des import DESError
-    from hshc.export import DotRenderError
-    from hshc.model import ModelError
-    from hshc.review.sources import ReviewInputError
-    from hshc.sim.errors import SimDependencyError, SimError
-    from hshc.synthesis import SynthesisError
-    from hshc.synthesis.io import InputError
-
     try:
         yield
-    except (ModelError, DESError, InputError, DotRenderError, SynthesisError,
-            ReviewInputError, SimError, SimDependencyError, _Fail) as e:
-        _err(str(e))
-        raise typer.Exit(EXIT_INPUT) from None
-    except MemoryError as e:
-        _err(f"out of memory: {e}")
-        raise typer.Exit(EXIT_INPUT) from None
-    except OSError as e:
-        where = e.filename if e.filename is not None else "output"
-        _err(f"{where}: {e.strerror or e}")
+    except Exception as e:
+        if isinstance(e, _user_error_types()):
+            _err(str(e))
+        elif isinstance(e, MemoryError):
+            _err(f"out of memory: {e}")
+        elif isinstance(e, OSError):
+            where = e.filename if e.filename is not None else "output"
+            _err(f"{where}: {e.strerror or e}")
+        else:
+            raise
         raise typer.Exit(EXIT_INPUT) from None
 
 
@@ -331,9 +339,13 @@ def _synth_system(path: Path, mode: str | None, params: dict[str, str], limit: i
 
 def _synth_quick(plants: list[Path], specs: list[Path], limit: int,
                  update: Callable[[str], None]) -> tuple[Any, str]:
-    from hshc.model.loader import display_path
+    import os
+
     from hshc.synthesis import load_automaton_file, quick
     from hshc.synthesis.io import adopt_attributes
+
+    def display_path(p: Path) -> str:
+        return os.path.normpath(str(p))
 
     if not specs:
         raise _Fail("the quick form needs at least one --spec")
