@@ -8,7 +8,7 @@ Layers, lowest first: :mod:`hshc.des` (automata and Ramadge-Wonham algorithms),
 
 import sys
 
-if sys.version_info < (3, 11):  # pip refuses too; this catches a checkout on sys.path
+if sys.version_info < (3, 11):  # noqa: UP036 - pip refuses too; this catches a checkout on sys.path
     raise ImportError(f"hshc needs Python >= 3.11; this is Python {sys.version.split()[0]}")
 
 __version__ = "0.1.0"
