@@ -15,7 +15,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hshc.des import Automaton
-from hshc.export import rows, to_dot, write_ads, write_gen
+from hshc.export import read_gen, rows, to_dot, write_ads, write_gen
 from hshc.export.yamlfmt import write_yaml
 
 NAME = st.text(alphabet=st.sampled_from("abqAZ_09 (),.&<>é\\"), min_size=1, max_size=8)
@@ -93,3 +93,32 @@ def test_consecutive_runs_bytes_unchanged():
         mk = np.array([bool(x) and (i % 9 != 3 or n != 20) for i, x in enumerate(marks)])
         A = Automaton.from_arrays("R", ["a"], [True], n, 0, mk, [], [], [])
         assert write_gen(A) == legacy.write_gen(A)
+
+
+@settings(max_examples=60, deadline=None)
+@given(automata(GEN_NAME), st.booleans())
+def test_gen_column_reader_equals_token_reader(A, repeat):
+    """The column-at-a-time reading of <TransRel> gives what the token reader gives."""
+    from hshc.export.gen import _read
+
+    text = write_gen(A)
+    if repeat and A.n_transitions:  # a transition listed twice is read once
+        a = text.index("<TransRel>\n") + len("<TransRel>\n")
+        line = text[a:text.index("\n", a) + 1]
+        text = text[:a] + line + text[a:]
+    fast, slow = read_gen(text), _read(text, "<string>", None)
+    assert (fast.n_states, fast.transitions(), fast.marked.tolist(), fast.initial) == (
+        slow.n_states, slow.transitions(), slow.marked.tolist(), slow.initial)
+
+
+def test_gen_column_reader_falls_back_for_precise_errors():
+    A = Automaton.from_lists("M", ["idle", "busy"], ["s", "f"],
+                             [("idle", "s", "busy"), ("busy", "f", "idle")], "idle", ["idle"],
+                             ["s"])
+    text = write_gen(A).replace("busy           f              idle",
+                                "busy           g              idle")
+    with pytest.raises(Exception, match=r"<string>:\d+:\d+: transition uses unknown event 'g'"):
+        read_gen(text)
+    nondet = write_gen(A).replace("</TransRel>", "idle s idle\n</TransRel>")
+    with pytest.raises(Exception, match="nondeterministic: state 'idle'"):
+        read_gen(nondet)

@@ -254,8 +254,13 @@ class _Parser:
                 add(self._index(tok), tok)
             elif tok.kind == "begin" and tok.value == "Consecutive":
                 a, b = self._consecutive(tok)
-                for k in range(a, b + 1):
-                    add(k, tok)
+                block = range(a, b + 1)
+                if seen.isdisjoint(block):  # the usual case, without a call per state
+                    order.extend(block)
+                    seen.update(block)
+                else:
+                    for k in block:
+                        add(k, tok)
             elif tok.kind == "string":
                 name, idx = tok.value, None
                 if not tok.quoted and "#" in name:
@@ -408,6 +413,79 @@ def read_gen(path_or_text: str | os.PathLike[str]) -> Automaton:
     hshc.export.gen.GenFormatError: <string>:1:49: expected </States>, found </State>
     """
     text, source = _text_of(path_or_text)
+    fast = _split_trans_rel(text)
+    if fast is not None:
+        try:
+            return _read(fast[0], source, fast[1])
+        except (GenFormatError, _NotSimple):
+            pass  # the token-by-token reader below says precisely what is wrong
+    return _read(text, source, None)
+
+
+class _NotSimple(Exception):
+    """The transition relation is not in the plain layout the column reader takes."""
+
+
+def _split_trans_rel(text: str) -> tuple[str, str] | None:
+    """The text without the body of ``<TransRel>``, and that body; None unless the body
+    is plain tokens.  (Positions in the rest may shift: any error re-reads the original.)"""
+    a = text.find("<TransRel>")
+    b = text.find("</TransRel>", a)
+    if a < 0 or b < 0:
+        return None
+    a += len("<TransRel>")
+    body = text[a:b]
+    if any(c in body for c in '"%<&#+'):
+        return None
+    return text[:a] + "\n" + text[b:], body
+
+
+def _columns(
+    body: str, events: list[str], pos: dict[int, int], by_name: dict[str, int],
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(source, event, target) arrays of a plain transition relation, a column at a time.
+
+    Raises
+    ------
+    _NotSimple
+        Anything unusual (unknown names, nondeterminism, ...): the caller re-reads the
+        file token by token for a positioned message.
+    """
+    toks = body.split()
+    if len(toks) % 3:
+        raise _NotSimple
+    eidx = {e: j for j, e in enumerate(events)}
+    try:
+        evt = np.fromiter((eidx[e] for e in toks[1::3]), dtype=np.int64, count=len(toks) // 3)
+        if by_name:
+            ends = [np.fromiter((by_name[s] for s in col), dtype=np.int64, count=len(col))
+                    for col in (toks[0::3], toks[2::3])]
+        else:
+            ends = [np.array(col, dtype=np.int64) for col in (toks[0::3], toks[2::3])]
+    except (KeyError, ValueError, OverflowError):
+        raise _NotSimple from None
+    table = np.full(max(pos, default=0) + 1, -1, dtype=np.int64)
+    table[list(pos)] = list(pos.values())
+    src, dst = ends
+    if len(src) and (src.min() < 1 or dst.min() < 1 or max(src.max(), dst.max()) >= len(table)):
+        raise _NotSimple
+    src, dst = table[src], table[dst]
+    if len(src) and (src.min() < 0 or dst.min() < 0):
+        raise _NotSimple
+    key = src * max(len(events), 1) + evt
+    order = np.argsort(key, kind="stable")
+    k, d = key[order], dst[order]
+    same = k[1:] == k[:-1]
+    if same.any():
+        if (d[1:][same] != d[:-1][same]).any():
+            raise _NotSimple  # nondeterministic: the slow reader names the transition
+        keep = np.concatenate([[True], ~same])
+        first = np.sort(order[keep])  # the first of repeated transitions, in file order
+        return src[first], evt[first], dst[first]
+    return src, evt, dst
+
+
+def _read(text: str, source: str, trans_body: str | None) -> Automaton:
     p = _Parser(text, source)
     head = p.begin("Generator")
     name = head.attrs.get("name", "Generator")
@@ -418,6 +496,8 @@ def read_gen(path_or_text: str | os.PathLike[str]) -> Automaton:
     pos = {k: i for i, k in enumerate(order)}
     known = set(order)
     src, evt, dst = p.trans_rel(events, pos, names, by_name)
+    if trans_body is not None:
+        src, evt, dst = _columns(trans_body, events, pos, by_name)
     init_tok = p.peek()
     init = sorted(set(p.state_set("InitStates", known, by_name)))
     if len(init) > 1:
