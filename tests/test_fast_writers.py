@@ -122,3 +122,46 @@ def test_gen_column_reader_falls_back_for_precise_errors():
     nondet = write_gen(A).replace("</TransRel>", "idle s idle\n</TransRel>")
     with pytest.raises(Exception, match="nondeterministic: state 'idle'"):
         read_gen(nondet)
+
+
+@settings(max_examples=60, deadline=None)
+@given(automata())
+def test_yaml_column_reader_equals_the_model_loader(tmp_path_factory, A):
+    """A supervisor YAML hshc wrote reads the same a column at a time as through the
+    model loader; where the model loader rejects the file, the column reader declines."""
+    from hshc.export.yamlfmt import read_columns
+    from hshc.model import ModelError, load_automaton
+
+    text = write_yaml(A, description="d", header="written by hshc synth; re-loadable")
+    p = tmp_path_factory.mktemp("y") / "a.yaml"
+    p.write_text(text, encoding="utf-8")
+    fast = read_columns(text)
+    try:
+        ref = load_automaton(p)
+    except ModelError:
+        assert fast is None
+        return
+    if fast is None:  # declined (e.g. escapes): allowed, the loader is the reference
+        return
+    assert (fast.name, fast.events, fast.state_names, fast.initial) == (
+        ref.name, ref.events, ref.state_names, ref.initial)
+    assert fast.transitions() == ref.transitions()
+    assert fast.marked.tolist() == ref.marked.tolist()
+    assert fast.controllable.tolist() == ref.controllable.tolist()
+    assert fast.observable.tolist() == ref.observable.tolist()
+
+
+def test_yaml_column_reader_reads_tl_supervisors(tmp_path):
+    """A plain-named supervisor is read by the column reader, not declined."""
+    from hshc.des import supcon
+    from hshc.export.yamlfmt import read_columns
+
+    M = [Automaton.from_lists(f"M{i}", ["i", "b"], [f"s{i}", f"f{i}"],
+                              [("i", f"s{i}", "b"), ("b", f"f{i}", "i")], "i", ["i"],
+                              [f"s{i}"]) for i in (1, 2)]
+    B = Automaton.from_lists("B", ["0", "1"], ["f1", "s2"], [("0", "f1", "1"), ("1", "s2", "0")],
+                             "0", ["0"], ["s2"])
+    S = supcon(M, B, name="S", state_names=False)
+    R = read_columns(write_yaml(S, header="written by hshc synth; re-loadable"))
+    assert R is not None and R.transitions() == [
+        (f"q{a}", e, f"q{b}") for a, e, b in S.transitions()]

@@ -139,3 +139,129 @@ class _StateIds:
         if self.anonymous:
             return [const(', description: "', k), digits(idx), const('"', k)]
         return [optional(", description: ", self.differ[idx]), self.orig.take(idx)]
+
+
+# --------------------------------------------------------------------------- reading
+_EVENT_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*")
+_EVENT_LINE = re.compile(r'  - \{name: "([^"]*)", controllable: (true|false), '
+                         r'observable: (true|false)\}')
+_STATE_LINE = re.compile(r'^  - \{name: "([^"]*)"(, initial: true)?(, marked: true)?'
+                         r'(?:, description: "[^"\n]*")?\}$', re.M)
+_HEAD = re.compile(r'(?:#[^\n]*\n)*kind: automaton\nname: "([A-Za-z0-9_]*)"\n'
+                   r'(?:description: "[^"\n]*"\n)?')
+
+
+def read_columns(text: str) -> Automaton | None:
+    """Read a YAML automaton in exactly the layout :func:`write_yaml` writes, fast.
+
+    The states and transitions are read a block at a time (a regular expression over
+    the state lines, a split at the quotes of the transition lines) instead of through
+    the general YAML model loader.
+
+    Returns
+    -------
+    Automaton or None
+        The automaton the model loader would build from the same text, or None when the
+        text is not in the writer's plain layout (escapes, other spacing, unknown names,
+        nondeterminism...): then the model loader reads it and reports any problem at
+        its line and column.
+
+    Examples
+    --------
+    >>> A = Automaton.from_lists("M", ["idle", "busy"], ["s", "f"],
+    ...     [("idle", "s", "busy"), ("busy", "f", "idle")], "idle", ["idle"], ["s"])
+    >>> read_columns(write_yaml(A)).transitions()
+    [('idle', 's', 'busy'), ('busy', 'f', 'idle')]
+    >>> read_columns("kind: automaton\\nname: M\\n") is None
+    True
+    """
+    if "\\" in text or "\r" in text:
+        return None
+    head = _HEAD.match(text)
+    if head is None or not _IDENT.match(head.group(1)):
+        return None
+    parts = _blocks(text, head.end())
+    if parts is None:
+        return None
+    ev_block, st_block, tr_block = parts
+    events = _events(ev_block)
+    if events is None:
+        return None
+    names, ctrl, obs = events
+    states = _STATE_LINE.findall(st_block)
+    if len(states) != st_block.count("\n"):
+        return None
+    if not states:
+        return Automaton.empty(head.group(1), names, ctrl, obs) if tr_block == "" else None
+    ids = [s[0] for s in states]
+    initial = [i for i, s in enumerate(states) if s[1]]
+    if (len(initial) != 1 or len(set(ids)) != len(ids)
+            or not all(_IDENT.match(s) for s in ids)):
+        return None
+    arrays = _transitions(tr_block, {s: i for i, s in enumerate(ids)},
+                          {e: j for j, e in enumerate(names)})
+    if arrays is None:
+        return None
+    src, evt, dst = arrays
+    if len(src) > 1:
+        key = src * len(names) + evt
+        if len(np.unique(key)) != len(key):
+            return None  # repeated or nondeterministic: the model loader decides
+    return Automaton.from_arrays(
+        head.group(1), names, ctrl, len(ids), initial[0], [bool(s[2]) for s in states],
+        src, evt, dst, observable=obs, state_names=ids,
+    )
+
+
+def _blocks(text: str, at: int) -> tuple[str, str, str] | None:
+    """The event, state and transition lines (each block ends with a newline)."""
+    out = []
+    rest = text[at:]
+    for key in ("events", "states", "transitions"):
+        if rest.startswith(f"{key}: []\n"):
+            out.append("")
+            rest = rest[len(key) + 5:]
+            continue
+        if not rest.startswith(f"{key}:\n"):
+            return None
+        rest = rest[len(key) + 2:]
+        nxt = {"events": "states:", "states": "transitions:", "transitions": None}[key]
+        end = len(rest) if nxt is None else rest.find(f"\n{nxt}") + 1
+        if end <= 0:
+            return None
+        out.append(rest[:end])
+        rest = rest[end:]
+    return (out[0], out[1], out[2]) if rest == "" else None
+
+
+def _events(block: str) -> tuple[list[str], list[bool], list[bool]] | None:
+    lines = block.splitlines()
+    found = [_EVENT_LINE.fullmatch(ln) for ln in lines]
+    if not all(found):
+        return None
+    names = [m.group(1) for m in found]  # type: ignore[union-attr]
+    if len(set(names)) != len(names) or not all(_EVENT_NAME.fullmatch(e) for e in names):
+        return None
+    return (names, [m.group(2) == "true" for m in found],  # type: ignore[union-attr]
+            [m.group(3) == "true" for m in found])  # type: ignore[union-attr]
+
+
+def _transitions(
+    block: str, sidx: dict[str, int], eidx: dict[str, int],
+) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    if block == "":
+        z = np.empty(0, dtype=np.int64)
+        return z, z, z
+    toks = block.split('"')
+    if len(toks) % 6 != 1 or toks[0] != "  - {from: " or toks[-1] != "}\n":
+        return None
+    if (set(toks[2::6]) != {", event: "} or set(toks[4::6]) != {", to: "}
+            or not set(toks[6:-1:6]) <= {"}\n  - {from: "}):
+        return None
+    n = len(toks) // 6
+    try:
+        return (np.fromiter(map(sidx.__getitem__, toks[1::6]), np.int64, n),
+                np.fromiter(map(eidx.__getitem__, toks[3::6]), np.int64, n),
+                np.fromiter(map(sidx.__getitem__, toks[5::6]), np.int64, n))
+    except KeyError:
+        return None

@@ -27,6 +27,10 @@ __all__ = [
 ]
 
 
+#: First line of the supervisor YAML files ``hshc synth`` writes.
+YAML_HEADER = "# written by hshc synth; re-loadable\n"
+
+
 class InputError(ValueError):
     """An input file is missing, unreadable or of an unknown kind."""
 
@@ -52,6 +56,12 @@ def load_automaton_file(path: str | Path) -> Automaton:
     if ext == ".des":
         return read_pitct_des(p)
     if ext in (".yaml", ".yml"):
+        from hshc.export.yamlfmt import read_columns
+
+        text = p.read_text(encoding="utf-8", errors="replace")
+        fast = read_columns(text) if text.startswith(YAML_HEADER) else None
+        if fast is not None:  # a supervisor hshc wrote: read a column at a time
+            return fast
         from hshc.model import load_automaton
 
         return load_automaton(p)
