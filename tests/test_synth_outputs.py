@@ -240,3 +240,35 @@ def test_progress_lines_in_a_pipe_quiet_and_verbose(tmp_path, files):
     assert re.search(r"wrote SUPER\.gen \(\d+(\.\d)? (B|KiB)\)", v.stderr), v.stderr
     q = run("-q", *args)
     assert q.exit_code == 0 and q.stderr == ""
+
+
+def test_validate_reads_pitct_des(tmp_path):
+    pitct = pytest.importorskip("pitct")
+    pitct.init(str(tmp_path / "ws"), overwrite=True)
+    pitct.create("M", 2, [(0, 1, 1), (1, 0, 0)], [0])
+    des = tmp_path / "ws" / "M.DES"
+    r = run("validate", des)
+    assert r.exit_code == 0 and r.stdout == f"{des}: ok\n"
+    broken = tmp_path / "broken.des"
+    broken.write_bytes(b"\x81\xa4name\xa3xyz")
+    r = run("validate", broken)
+    assert r.exit_code == 2 and "expected a libtct 2.0 DES" in r.stderr
+
+
+def test_readme_commands_check_python_first_and_work_without_root():
+    """The README's two commands (CI runs the second) stop at once on Python < 3.11 and
+    call apt-get only as root."""
+    text = (REPO / "README.md").read_text(encoding="utf-8")
+    block = text.split("```bash\n", 1)[1].split("```", 1)[0].splitlines()
+    assert len(block) == 2
+    for line in block:
+        assert line.startswith("python3 -c 'import sys; sys.version_info >= (3, 11) or "
+                               "sys.exit(\"hshc needs Python >= 3.11")
+        assert '[ "$(id -u)" -ne 0 ] || (apt-get update' in line
+    assert "Python ≥ 3.11" in text
+    import subprocess
+
+    check = block[0].split(" && ", 1)[0]
+    old = subprocess.run(["bash", "-c", check.replace("(3, 11)", "(99, 0)")],
+                         capture_output=True, text=True)
+    assert old.returncode == 1 and "hshc needs Python >= 3.11" in old.stderr
