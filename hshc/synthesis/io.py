@@ -109,6 +109,8 @@ Content = str | bytes | Callable[[], Iterable[bytes]]
 
 #: Files formatted at once by :func:`write_files`.
 WRITER_THREADS = 2
+#: The largest kinds of file start first, so that the two writers finish together.
+_WEIGHT = {".yaml": 3, ".gen": 2, ".ads": 1}
 
 
 def write_files(
@@ -134,6 +136,7 @@ def write_files(
                                        suffix=".tmp")
             staged.append((Path(tmp), target))
             jobs.append((rel, fd))
+        jobs.sort(key=lambda job: _WEIGHT.get(Path(job[0]).suffix, 0), reverse=True)
         # streamed writers spend their time in numpy, which releases the GIL: two threads
         # format two files at once; each file's bytes do not depend on the others
         with ThreadPoolExecutor(max_workers=WRITER_THREADS) as pool:
