@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 import sys
+import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from enum import StrEnum
@@ -29,14 +30,33 @@ app = typer.Typer(
         "  hshc validate models/\n\n"
         "  hshc synth models/field_team.yaml --out out/\n\n"
         "  hshc synth --plant m1.gen --plant m2.gen --spec buf.ads --json out.json --out out/\n\n"
-        "  hshc diagram out/S_A1.yaml --out s_a1.svg --format svg\n\n"
+        "  hshc diagram out/S_A1.yaml --out s_a1.svg\n\n"
         "  hshc simulate scenarios/case1.yaml --out out/case1\n\n"
         "  hshc review origin/main HEAD"
     ),
     no_args_is_help=True,
-    add_completion=False,
+    add_completion=True,
     rich_markup_mode=None,
+    context_settings={"help_option_names": ["-h", "--help"]},
 )
+
+
+class Mode(StrEnum):
+    """Synthesis mode of ``hshc synth --mode``."""
+
+    modular = "modular"
+    monolithic = "monolithic"
+
+
+class ReviewFormat(StrEnum):
+    """Output format of ``hshc review --format``."""
+
+    markdown = "markdown"
+    text = "text"
+
+
+#: How much ``hshc`` says on stderr while it works: 0 quiet, 1 normal, 2 verbose.
+_VERBOSITY = {"level": 1}
 
 EXIT_INPUT = 2
 
@@ -49,6 +69,7 @@ def _err(msg: str) -> None:
     typer.echo(msg.rstrip("\n"), err=True)
 
 
+#: The exceptions that are the user's input problems, by module (imported lazily).
 @contextmanager
 def _user_errors() -> Iterator[None]:
     """Turn every input problem into a clear message and exit code 2: every error of hshc
@@ -80,18 +101,6 @@ def _check_writable(path: Path, *, folder: bool) -> None:
             break
 
 
-def _render_bytes(text: str, fmt: str) -> bytes:
-    """Render DOT ``text`` with Graphviz to ``fmt`` bytes (in a private temp folder)."""
-    import tempfile
-
-    from hshc.export import render
-
-    with tempfile.TemporaryDirectory(prefix="hshc-render-") as d:
-        target = Path(d) / f"diagram.{fmt}"
-        render(text, fmt, target)
-        return target.read_bytes()
-
-
 def _version(value: bool) -> None:
     if value:
         typer.echo(f"hshc {__version__}")
@@ -102,8 +111,14 @@ def _version(value: bool) -> None:
 def _main(
     version: Annotated[bool, typer.Option("--version", callback=_version, is_eager=True,
                                           help="Print the version and exit.")] = False,
+    quiet: Annotated[bool, typer.Option(
+        "--quiet", "-q", help="Print no progress (errors and warnings still).")] = False,
+    verbose: Annotated[bool, typer.Option(
+        "--verbose", "-v", help="Print every step and every file written, with sizes "
+        "and elapsed time.")] = False,
 ) -> None:
     """hshc command line."""
+    _VERBOSITY["level"] = 0 if quiet else (2 if verbose else 1)
 
 
 def _empty_argument(argv: list[str]) -> bool:
@@ -119,9 +134,12 @@ def _empty_argument(argv: list[str]) -> bool:
 # ------------------------------------------------------------------ validate
 @app.command()
 def validate(
-    paths: Annotated[list[Path], typer.Argument(help="Model files or folders (recursed).")],
+    paths: Annotated[list[Path], typer.Argument(
+        metavar="PATH...", help="Files or folders (recursed): YAML models, .gen, .ads, .des.")],
 ) -> None:
-    """Check model files; one summary line per file, every problem as path:line:column.
+    """Check model and automaton files; one summary line per file, every problem as
+    path:line:column.  Reads every format the other commands read: YAML models, libFAUDES
+    .gen, TCT .ads and pitct .des files.
 
     \b
     Example: hshc validate models/ specs/
@@ -136,7 +154,7 @@ def validate(
             continue
         files = sorted(
             x for x in p.rglob("*")
-            if x.suffix in (".yaml", ".yml") and x.is_file()
+            if x.suffix.lower() in _VALIDATED and x.is_file()
             and not any(part.startswith(".") for part in x.relative_to(p).parts)
         ) if p.is_dir() else [p]
         for f in files:
@@ -153,26 +171,39 @@ def validate(
 
 
 # ------------------------------------------------------------------ synth
-def _progress(lines: bool = False) -> tuple[Callable[[str], None], Callable[[], None]]:
-    """A rich spinner on a terminal; silence otherwise.  ``lines``: one stderr line per
-    step, with the seconds since the start (for logs and long runs)."""
-    if lines:
-        import time
+def _progress() -> tuple[Callable[[str], None], Callable[[], None]]:
+    """Progress on stderr: a rich status line on a terminal, plain lines in a pipe or CI log.
 
-        t0 = time.perf_counter()
+    Every message is shown with the time elapsed since the command started; in a pipe,
+    file-by-file messages (``wrote ...``) only with ``--verbose``.  ``--quiet``: nothing.
+    """
+    level = _VERBOSITY["level"]
+    if level == 0:
+        return (lambda _msg: None), (lambda: None)
+    start = time.perf_counter()
 
+    def stamp(msg: str) -> str:
+        return f"[{time.perf_counter() - start:6.1f} s] {msg}"
+
+    if not sys.stderr.isatty():
         def line(msg: str) -> None:
-            print(f"[{time.perf_counter() - t0:7.2f} s] {msg}", file=sys.stderr, flush=True)
+            if level >= 2 or not msg.startswith("wrote "):
+                typer.echo(f"hshc: {stamp(msg)}", err=True)
 
         return line, (lambda: None)
-    if not sys.stderr.isatty():
-        return (lambda _msg: None), (lambda: None)
     from rich.console import Console
     from rich.status import Status
 
-    status = Status("synthesizing", console=Console(stderr=True))
+    console = Console(stderr=True)
+    status = Status("working", console=console)
     status.start()
-    return (lambda msg: status.update(msg)), status.stop
+
+    def update(msg: str) -> None:
+        if level >= 2:
+            console.log(stamp(msg))
+        status.update(stamp(msg))
+
+    return update, status.stop
 
 
 def _parse_params(items: list[str]) -> dict[str, str]:
@@ -187,31 +218,42 @@ def _parse_params(items: list[str]) -> dict[str, str]:
 
 @app.command()
 def synth(
-    system: Annotated[Path | None, typer.Argument(help="A kind: system YAML file.")] = None,
-    out: Annotated[Path, typer.Option("--out", "-o", help="Folder for the outputs.")] = Path(
-        "out"),
-    mode: Annotated[str | None, typer.Option(
-        help="modular or monolithic (default: the system file's synthesis.mode).")] = None,
+    system: Annotated[Path | None, typer.Argument(
+        metavar="[SYSTEM]", help="A kind: system YAML file.")] = None,
+    out: Annotated[Path, typer.Option("--out", "-o", metavar="DIR",
+                                      help="Folder for the outputs.")] = Path("out"),
+    mode: Annotated[Mode | None, typer.Option(
+        help="Synthesis mode (default: the system file's synthesis.mode).")] = None,
     json_path: Annotated[Path | None, typer.Option(
-        "--json", help="Also write the JSON summary to this file.")] = None,
+        "--json", metavar="FILE", help="Also write the JSON summary to this file.")] = None,
     plant: Annotated[list[Path] | None, typer.Option(
-        "--plant", help="Quick form: a plant component (.gen, .ads or YAML); repeatable.")] = None,
+        "--plant", metavar="FILE",
+        help="Quick form: a plant component (.gen, .ads or YAML); repeatable.")] = None,
     spec: Annotated[list[Path] | None, typer.Option(
-        "--spec", help="Quick form: a specification (.gen, .ads or YAML); repeatable.")] = None,
+        "--spec", metavar="FILE",
+        help="Quick form: a specification (.gen, .ads or YAML); repeatable.")] = None,
     param: Annotated[list[str] | None, typer.Option(
-        "--param", "-p", help="Override a system parameter, e.g. -p n_ugv=4; repeatable.")]
-    = None,
+        "--param", "-p", metavar="NAME=VALUE",
+        help="Override a system parameter, e.g. -p n_ugv=4; repeatable.")] = None,
     max_states: Annotated[int | None, typer.Option(
-        help="Stop any product larger than this many states.")] = None,
+        metavar="N", help="Stop any product larger than this many states.")] = None,
+    formats: Annotated[str | None, typer.Option(
+        "--formats", metavar="LIST",
+        help="Supervisor files to write, comma-separated among yaml, gen, ads, dot, svg "
+        "(default: yaml,gen,ads and dot for supervisors of at most 1,000 states); listed "
+        "drawings are written whatever the size.")] = None,
     svg: Annotated[bool, typer.Option(
-        "--svg", help="Also render each supervisor's diagram as SVG (needs Graphviz).")] = False,
+        "--svg", help="Also render the diagrams as SVG (needs Graphviz).")] = False,
     method: Annotated[str, typer.Option(
         help="auto, explicit or symmetric: how products are explored (auto: explicit up to "
         "25,000 plant states, then the exact symmetry reduction of identical instances).")]
     = "auto",
     progress: Annotated[bool, typer.Option(
         "--progress", help="Print each step (product or abstraction, and its size) as a "
-        "line on stderr.")] = False,
+        "line on stderr (as --verbose does).")] = False,
+    strict: Annotated[bool, typer.Option(
+        "--strict", help="Exit 1 on a bad verdict: an empty supervisor, a blocking or "
+        "conflicting closed loop, modular smaller than centralized.")] = False,
 ) -> None:
     """Synthesize supervisors and write report.txt, synthesis.json and each supervisor.
 
@@ -219,11 +261,13 @@ def synth(
     Team form:  hshc synth models/field_team.yaml --out out/ [--mode modular|monolithic]
     Quick form: hshc synth --plant A.gen --plant B.gen --spec C.gen --json out.json --out DIR
 
-    Outputs (in DIR): report.txt (TCT-style log, control data, verdicts),
-    synthesis.json, and every supervisor as .yaml, .dot, .gen and .ads (and .svg with
-    --svg).  A supervisor computed on the symmetry quotient of a large team goes to
-    DIR/orbits/ (its events are group.event@state; run it with
-    hshc.synthesis.verified_supervisors).
+    Outputs (in DIR): report.txt (TCT-style log, verdicts with shortest witnesses, control
+    data), synthesis.json (schemas/synthesis.schema.json), and every supervisor as .yaml,
+    .gen, .ads and .dot (drawings only up to 1,000 states unless --formats asks), reduced
+    supervisors as S_X.reduced.*, long control data as S_XDAT.txt.  Bad verdicts are
+    printed as warnings; with --strict they exit 1.  A supervisor computed on the symmetry
+    quotient of a large team goes to DIR/orbits/ (its events are group.event@state; run
+    it with hshc.synthesis.verified_supervisors).
     """
     from hshc.des import DEFAULT_MAX_STATES
 
@@ -233,65 +277,70 @@ def synth(
             raise _Fail(f"--max-states {limit}: must be at least 1")
         for target in (out, *([json_path] if json_path else [])):
             _check_writable(target, folder=target is out)
-        if mode is not None and mode not in ("modular", "monolithic"):
-            raise _Fail(f"--mode {mode!r}: expected 'modular' or 'monolithic'")
         if method not in ("auto", "explicit", "symmetric"):
             raise _Fail(f"--method {method!r}: expected 'auto', 'explicit' or 'symmetric'")
+        asked = _parse_formats(formats)
         if system is not None and (plant or spec):
             raise _Fail("give either a system file or --plant/--spec, not both")
         if system is None and not plant:
             raise _Fail("nothing to synthesize: give a system file or --plant ... --spec ...")
-        update, stop = _progress(progress)
+        if progress:  # every step as a line, as --verbose
+            _VERBOSITY["level"] = max(_VERBOSITY["level"], 2)
+        update, stop = _progress()
         try:
             if system is not None:
-                files, doc, inputs = _synth_system(system, mode, _parse_params(param or []),
-                                                   limit, update, method)
+                res, source, inputs = _synth_system(
+                    system, mode.value if mode else None, _parse_params(param or []), limit,
+                    update, method)
             else:
-                files, doc = _synth_quick(plant or [], spec or [], limit, update)
+                res, source = _synth_quick(plant or [], spec or [], limit, update)
                 inputs = [*(plant or []), *(spec or [])]
-        finally:
-            stop()
-        from hshc.fsio import OutputGroup, publish_set
-        from hshc.synthesis.report import dumps
+            from hshc.export import has_graphviz
+            from hshc.fsio import OutputGroup, publish_set
+            from hshc.synthesis import output_files
+            from hshc.synthesis.report import dumps, synthesis_json
 
-        if svg:
-            import shutil
-
-            if shutil.which("dot") is None:
+            wants_svg = svg or (asked is not None and "svg" in asked)
+            if wants_svg and not has_graphviz():
                 _err("warning: Graphviz 'dot' not found, SVG diagrams skipped "
                      "(install it, e.g. apt-get install graphviz)")
-            else:
-                files.update(_svgs(files))
-        groups = [OutputGroup(out, files, command="synth")]
-        if json_path is not None:
-            groups.append(OutputGroup(json_path.parent, {json_path.name: dumps(doc)},
-                                      manifest=False))
-        publish_set(groups, inputs)
+            files = output_files(res, source, formats=asked, svg=svg,
+                                 svg_ok=not wants_svg or has_graphviz())
+            update("writing files")
+            groups = [OutputGroup(out, files, command="synth")]
+            if json_path is not None:
+                groups.append(OutputGroup(json_path.parent,
+                                          {json_path.name: dumps(synthesis_json(res))},
+                                          manifest=False))
+            publish_set(groups, inputs, progress=update)
+        finally:
+            stop()
+    for w in res.warnings:
+        _err(f"warning: {w}")
     typer.echo(f"wrote {len(files)} files to {out}")
+    if strict and res.warnings:
+        raise typer.Exit(EXIT_REGRESSION)
 
 
-def _svgs(files: dict[str, str]) -> dict[str, str]:
-    """SVG text of every .dot output, rendered by Graphviz."""
-    import tempfile
+def _parse_formats(text: str | None) -> list[str] | None:
+    from hshc.synthesis.report import FORMATS
 
-    from hshc.export import render
-
-    out = {}
-    with tempfile.TemporaryDirectory() as d:
-        for name, text in sorted(files.items()):
-            if name.endswith(".dot"):
-                target = Path(d) / (name[:-4] + ".svg")
-                render(text, "svg", target)
-                out[target.name] = target.read_text(encoding="utf-8")
-    return out
+    if text is None:
+        return None
+    items = [f.strip().lower() for f in text.split(",") if f.strip()]
+    bad = [f for f in items if f not in FORMATS]
+    if bad or not items:
+        raise _Fail(f"--formats {text!r}: expected a comma-separated list of "
+                    f"{', '.join(FORMATS)}")
+    return items
 
 
 def _synth_system(path: Path, mode: str | None, params: dict[str, str], limit: int,
                   update: Callable[[str], None], method: str = "auto",
-                  ) -> tuple[dict[str, str], Any, list[Path]]:
+                  ) -> tuple[Any, str, list[Path]]:
     from hshc.model import load_system
     from hshc.model.loader import display_path
-    from hshc.synthesis import SpecInput, modular, monolithic, output_files, synthesis_json
+    from hshc.synthesis import SpecInput, modular, monolithic
 
     if not path.is_file():
         raise _Fail(f"{path}: no such file")
@@ -305,57 +354,28 @@ def _synth_system(path: Path, mode: str | None, params: dict[str, str], limit: i
     source = display_path(path)
     if params:
         source += "  (" + ", ".join(f"{k}={v}" for k, v in sorted(params.items())) + ")"
-    return output_files(res, source), synthesis_json(res), list(sysm.sources)
+    return res, source, list(sysm.sources)
 
 
 def _synth_quick(plants: list[Path], specs: list[Path], limit: int,
-                 update: Callable[[str], None]) -> tuple[dict[str, str], Any]:
-    from hshc.des import controllability_counterexample, is_nonblocking, supcon, sync
-    from hshc.synthesis import load_automaton_file, quick_json
+                 update: Callable[[str], None]) -> tuple[Any, str]:
+    import os
+
+    from hshc.synthesis import load_automaton_file, quick
     from hshc.synthesis.io import adopt_attributes
-    from hshc.synthesis.report import supervisor_files
+
+    def display_path(p: Path) -> str:
+        return os.path.normpath(str(p))
 
     if not specs:
         raise _Fail("the quick form needs at least one --spec")
     update("reading inputs")
     G = [load_automaton_file(p) for p in plants]
     K = [adopt_attributes(load_automaton_file(p), G) for p in specs]
-    names = [a.name for a in G + K]
-    dup = sorted({n for n in names if names.count(n) > 1})
-    if dup:
-        raise _Fail(f"two inputs are both named {dup[0]!r}; names must be distinct")
-    update("composing")
-    plant = sync(*G, name="PLANT", max_states=limit, state_names=False)
-    spec = sync(*K, name="SPEC", max_states=limit) if len(K) > 1 else K[0]
-    update("synthesizing")
-    S = supcon(G, K, name="SUPER", max_states=limit)
-    ctrl_k = controllability_counterexample(G, K, max_states=limit) is None
-    closed = sync(*G, *K, max_states=limit, state_names=False)
-    results = [
-        (plant, True, is_nonblocking(plant)),
-        (spec, ctrl_k, is_nonblocking(closed)),
-        (S, True, is_nonblocking(S)),
-    ]
-    from hshc.des import condat
-
-    data = condat(G, S) if not S.is_empty else {}
-    lines = [f"# hshc {__version__} synthesis report (quick form, monolithic)", "",
-             *(f"{a.name.upper()} = Create({a.name})  ({a.n_states},{a.n_transitions})"
-               for a in G + K),
-             f"PLANT = Sync({','.join(a.name.upper() for a in G)})  "
-             f"({plant.n_states},{plant.n_transitions})",
-             f"SUPER = Supcon(PLANT,{','.join(a.name.upper() for a in K)})  "
-             f"({S.n_states},{S.n_transitions})",
-             "SUPERDAT = Condat(PLANT,SUPER)  Controllable.", "",
-             "control data of SUPER (state : disabled controllable events):"]
-    rows = [(s, sorted(v)) for s, v in data.items() if v]
-    lines += [f"    {s} : {', '.join(v)}" for s, v in rows] or ["    (none)"]
-    doc = quick_json(G, results)
-    from hshc.synthesis.report import dumps
-
-    files = {"report.txt": "\n".join(lines) + "\n", "synthesis.json": dumps(doc)}
-    files.update(supervisor_files(S, disabled=data, note="monolithic supervisor"))
-    return files, doc
+    res = quick(G, K, max_states=limit, progress=update)
+    source = " ".join([*(f"--plant {display_path(p)}" for p in plants),
+                       *(f"--spec {display_path(p)}" for p in specs)])
+    return res, source
 
 
 # ------------------------------------------------------------------ diagram
@@ -363,29 +383,50 @@ def _synth_quick(plants: list[Path], specs: list[Path], limit: int,
 MAX_DIAGRAM_STATES = 100_000
 
 
+def _graphviz_formats() -> list[str]:
+    import graphviz
+
+    return sorted(graphviz.FORMATS)
+
+
 @app.command()
 def diagram(
-    file: Annotated[Path, typer.Argument(help="A model or result: YAML, .gen or .ads.")],
-    out: Annotated[Path, typer.Option("--out", "-o", help="Output file.")],
-    fmt: Annotated[str, typer.Option("--format", "-f", help="dot, svg or png.")] = "dot",
+    file: Annotated[Path, typer.Argument(
+        metavar="FILE", help="A model or result: YAML, .gen, .ads or .des.")],
+    out: Annotated[Path, typer.Option("--out", "-o", metavar="FILE",
+                                      help="Output file; its extension "
+                                      "chooses the format (.dot, .svg, .png, .pdf...).")],
+    fmt: Annotated[str | None, typer.Option(
+        "--format", "-f", metavar="FORMAT",
+        help="dot or any Graphviz output format (svg, png, pdf...); default: the "
+        "extension of --out.")] = None,
     plant: Annotated[list[Path] | None, typer.Option(
-        "--plant", help="Highlight the events this supervisor disables on these plants.")]
+        "--plant", metavar="FILE",
+        help="Highlight the events this supervisor disables on this plant: a system "
+        "file, or plant components (.gen, .ads, YAML); repeatable.")]
     = None,
 ) -> None:
     """Draw an automaton: initial arrow, marked states double-circled, uncontrollable
     transitions dashed; with --plant, the supervisor's disabled events in red.
 
     \b
-    Example: hshc diagram out/S_A1.yaml --out s_a1.svg --format svg --plant models/uav.yaml
+    Examples:
+      hshc diagram out/S_A1.yaml --out s_a1.svg --plant models/field_team.yaml
+      hshc diagram models/uav.yaml --out uav.pdf
+      hshc diagram out/S_A1.gen --out s_a1.dot
 
-    SVG and PNG are rendered by Graphviz's `dot` program (apt-get install graphviz).
+    SVG, PNG, PDF and every other Graphviz format are rendered by Graphviz (the graphviz
+    Python package runs its dot program: apt-get install graphviz); DOT needs nothing.
     """
     from hshc.export import to_dot
     from hshc.synthesis import load_automaton_file, write_files
+    from hshc.synthesis.io import load_plant_file
 
     with _user_errors():
-        if fmt not in ("dot", "svg", "png"):
-            raise _Fail(f"--format {fmt!r}: expected dot, svg or png")
+        kind = (fmt or out.suffix.lstrip(".") or "dot").lower()
+        if kind != "dot" and kind not in _graphviz_formats():
+            raise _Fail(f"--format {kind!r}: expected dot or a Graphviz format such as svg, "
+                        "png or pdf" + ("" if fmt else f" (from the extension of {out})"))
         A = load_automaton_file(file)
         if A.n_states > MAX_DIAGRAM_STATES:
             raise _Fail(f"{file}: {A.n_states} states are too many for a diagram (at most "
@@ -394,11 +435,16 @@ def diagram(
         if plant:
             from hshc.des import condat
 
-            G = [load_automaton_file(p) for p in plant]
+            G = [c for p in plant for c in load_plant_file(p)]
             disabled = {k: set(v) for k, v in condat(G, A).items()}
         text = to_dot(A, disabled=disabled)
         _check_writable(out, folder=False)
-        data: str | bytes = text if fmt == "dot" else _render_bytes(text, fmt)
+        if kind == "dot":
+            data: str | bytes = text
+        else:
+            from hshc.export import render_bytes
+
+            data = render_bytes(text, kind)
         write_files(out.parent, {out.name: data}, inputs=[file, *(plant or [])])
     typer.echo(f"wrote {out}")
 
@@ -406,10 +452,12 @@ def diagram(
 # ------------------------------------------------------------------ schema
 @app.command()
 def schema(
-    out: Annotated[Path, typer.Option("--out", "-o", help="Folder for the schema files.")] = Path(
+    out: Annotated[Path, typer.Option("--out", "-o", metavar="DIR",
+                                      help="Folder for the schema files.")] = Path(
         "schemas"),
 ) -> None:
-    """Write the JSON Schema of every file kind (<kind>.schema.json) for editors.
+    """Write the JSON Schema of every file kind (<kind>.schema.json) for editors, and of
+    the synthesis.json that 'hshc synth' writes (synthesis.schema.json).
 
     Put this first line in a model file to get completion and checking in editors that
     use yaml-language-server:
@@ -421,8 +469,11 @@ def schema(
     from hshc.synthesis import write_files
 
     with _user_errors():
+        from hshc.synthesis.schema import synthesis_schema_text
+
         files = {f"{k}.schema.json": schema_text(k) for k in sorted(json_schemas())}
         files["scenario.schema.json"] = _scenario_schema_text()
+        files["synthesis.schema.json"] = synthesis_schema_text()
         write_files(out, files)
     for k in sorted(files):
         typer.echo(f"wrote {out / k}")
@@ -464,19 +515,25 @@ def _progress_bar() -> tuple[Callable[[float, float], None], Callable[[], None]]
 
 @app.command()
 def simulate(
-    scenario: Annotated[Path, typer.Argument(help="A kind: scenario YAML file.")],
-    out: Annotated[Path, typer.Option("--out", "-o", help="Folder for the outputs.")] = Path(
+    scenario: Annotated[Path, typer.Argument(metavar="SCENARIO",
+                                             help="A kind: scenario YAML file.")],
+    out: Annotated[Path, typer.Option("--out", "-o", metavar="DIR",
+                                      help="Folder for the outputs.")] = Path(
         "sim_out"),
     gui: Annotated[bool, typer.Option("--gui", help="Open the PyBullet window.")] = False,
     gif: Annotated[bool, typer.Option("--gif", help="Also render animation.gif offscreen.")]
     = False,
     seed: Annotated[int | None, typer.Option(
-        "--seed", help="Seed of the run (default: the scenario's seed).")] = None,
+        "--seed", metavar="N", help="Seed of the run (default: the scenario's seed).")] = None,
     supervisors: Annotated[Path | None, typer.Option(
-        "--supervisors", help="Folder of S_*.yaml written by 'hshc synth' (default: "
-        "synthesize in process).")] = None,
+        "--supervisors", metavar="DIR",
+        help="Folder written by 'hshc synth': its S_*.yaml, or SUPER.yaml of --mode "
+        "monolithic (default: synthesize in process).")] = None,
+    reduced: Annotated[bool, typer.Option(
+        "--reduced", help="With --supervisors, run the reduced supervisors "
+        "S_*.reduced.yaml (same closed loop, fewer states).")] = False,
     max_time: Annotated[float | None, typer.Option(
-        "--max-time", help="Stop after this much simulated time (s).")] = None,
+        "--max-time", metavar="SECONDS", help="Stop after this much simulated time (s).")] = None,
     no_plots: Annotated[bool, typer.Option("--no-plots", help="Skip the PNG plots.")] = False,
     supervision: Annotated[Supervision, typer.Option(
         "--supervision", help="off: every controllable event enabled (the plant alone), an "
@@ -512,12 +569,16 @@ def simulate(
         # plot helpers import matplotlib on the other core while this process simulates
         workers = PlotWorkers() if not no_plots else None
         try:
-            from hshc.sim.runner import load_supervisors
             from hshc.sim.runner import simulate as run_simulation
             from hshc.sim.scenario import load_scenario
+            from hshc.synthesis.io import load_supervisor_folder
 
             scn = load_scenario(scenario)
-            sups = load_supervisors(supervisors, scn) if supervisors is not None else None
+            sups = None
+            if supervisors is not None:
+                team = set().union(*(c.event_set for c in scn.system.components))
+                sups = load_supervisor_folder(supervisors, team,
+                                              "reduced" if reduced else "auto")
             _check_supervisors(supervisors, sups)
             update, stop = _progress_bar()
             try:
@@ -574,24 +635,25 @@ EXIT_REGRESSION = 1
 @app.command()
 def review(
     base: Annotated[str, typer.Argument(
-        help="Old version: a git revision (origin/main) or a file or folder.")],
+        metavar="BASE", help="Old version: a git revision (origin/main) or a file or folder.")],
     head: Annotated[str, typer.Argument(
-        help="New version: a git revision (HEAD) or a file or folder.")],
+        metavar="HEAD", help="New version: a git revision (HEAD) or a file or folder.")],
     path: Annotated[str | None, typer.Argument(
-        help="System file, relative to the repository or folders "
+        metavar="[PATH]", help="System file, relative to the repository or folders "
              "(default: models/field_team.yaml, or the only kind: system file).")] = None,
-    fmt: Annotated[str | None, typer.Option(
+    fmt: Annotated[ReviewFormat | None, typer.Option(
         "--format", "-f",
-        help="markdown or text (default: markdown unless stdout is a terminal).")] = None,
+        help="Report format (default: markdown unless stdout is a terminal).")] = None,
     witnesses: Annotated[int, typer.Option(
-        "--witnesses", "-k", help="Most witness strings per direction.")] = 5,
+        "--witnesses", "-k", metavar="K", help="Most witness strings per direction.")] = 5,
     param: Annotated[list[str] | None, typer.Option(
-        "--param", "-p", help="Override a system parameter in both versions, e.g. "
-                              "-p n_ugv=4; repeatable.")] = None,
+        "--param", "-p", metavar="NAME=VALUE",
+        help="Override a system parameter in both versions, e.g. -p n_ugv=4; repeatable.")] = None,
     repo: Annotated[str, typer.Option(
+        metavar="DIR",
         help="A folder of the git repository that revisions are looked up in.")] = ".",
     max_states: Annotated[int | None, typer.Option(
-        help="Stop any product larger than this many states.")] = None,
+        metavar="N", help="Stop any product larger than this many states.")] = None,
 ) -> None:
     """Review a spec change by behaviour: what the robots may now do, and no longer can.
 
@@ -614,10 +676,8 @@ def review(
     from hshc.review import review as run_review
 
     with _user_errors():
-        if fmt is None:
-            fmt = "text" if sys.stdout.isatty() else "markdown"
-        if fmt not in ("markdown", "text"):
-            raise _Fail(f"--format {fmt!r}: expected 'markdown' or 'text'")
+        fmt_name = fmt.value if fmt is not None else (
+            "text" if sys.stdout.isatty() else "markdown")
         if witnesses < 0:
             raise _Fail(f"--witnesses {witnesses}: expected a number >= 0")
         limit = DEFAULT_MAX_STATES if max_states is None else max_states
@@ -625,7 +685,7 @@ def review(
             raise _Fail(f"--max-states {limit}: must be at least 1")
         r = run_review(base, head, path, repo=repo, parameters=_parse_params(param or []),
                        k=witnesses, max_states=limit)
-        text = render(r, fmt)
+        text = render(r, fmt_name)
     typer.echo(text, nl=False)
     if r.exit_code:
         raise typer.Exit(EXIT_REGRESSION)
@@ -641,10 +701,23 @@ def _scenario_schema_text() -> str:
     return json.dumps(doc, indent=2, ensure_ascii=False) + "\n"
 
 
+#: File kinds ``hshc validate`` reads (and finds in folders).
+_VALIDATED = (".yaml", ".yml", ".gen", ".ads", ".des")
+
+
 def _validate_file(f: Path) -> list[Any]:
     """Diagnostics of one file; scenario files are checked by the simulation layer."""
     from hshc.model import ModelError, validate_path
 
+    if f.suffix.lower() in (".gen", ".ads", ".des"):
+        from hshc.des import DESError
+        from hshc.synthesis import load_automaton_file
+
+        try:
+            load_automaton_file(f)
+        except DESError as e:
+            return [str(e)]
+        return []
     diags = validate_path(f)
     if any(d.message.startswith("unknown kind 'scenario'") for d in diags):
         from hshc.sim.scenario import load_scenario

@@ -25,7 +25,8 @@ import os
 import shutil
 import signal
 import tempfile
-from collections.abc import Iterable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from contextlib import contextmanager, suppress
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -48,7 +49,14 @@ MANIFEST = ".hshc-manifest.json"
 #: Prefix of the staging folders (removed on every exit but SIGKILL, and by the next run).
 STAGE_PREFIX = ".hshc-stage-"
 
-Data = str | bytes
+#: A file's content: text (UTF-8), bytes, or a function returning UTF-8 chunks (a large
+#: file streamed, never held whole in memory).
+Data = str | bytes | Callable[[], Iterable[bytes]]
+
+#: Files of one set are written by this many threads (streamed writers spend their time
+#: in numpy, which releases the GIL); the largest kinds start first.
+WRITER_THREADS = 2
+_WEIGHT = {".yaml": 3, ".gen": 2, ".ads": 1}
 
 
 class OutputError(HshcError, OSError):
@@ -72,11 +80,24 @@ def _bytes(data: Data) -> bytes:
     return data.encode("utf-8") if isinstance(data, str) else data
 
 
-def _write_new(path: Path, data: Data) -> None:
-    """Create ``path`` (which must not exist) with ``data`` and the umask's permissions."""
+def _write_new(path: Path, data: Data) -> int:
+    """Create ``path`` (which must not exist) with ``data`` and the umask's permissions;
+    the number of bytes written."""
     fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666 & ~_umask())
     with os.fdopen(fd, "wb") as f:
-        f.write(_bytes(data))
+        if callable(data):
+            return sum(f.write(chunk) for chunk in data())
+        return f.write(_bytes(data))
+
+
+def _human(n: int) -> str:
+    """``1536`` -> ``'1.5 KiB'``."""
+    size = float(n)
+    for unit in ("B", "KiB", "MiB"):
+        if size < 1024:
+            return f"{size:.0f} {unit}" if unit == "B" else f"{size:.1f} {unit}"
+        size /= 1024
+    return f"{size:.1f} GiB"
 
 
 def write_atomic(path: str | os.PathLike[str], data: Data) -> None:
@@ -202,7 +223,7 @@ def _mkdirs(folder: Path) -> None:
         raise OutputError(f"{folder}: cannot create the folder ({e.strerror or e})") from None
 
 
-def _stage(group: OutputGroup) -> None:
+def _stage(group: OutputGroup, progress: Callable[[str], None] | None = None) -> None:
     _mkdirs(group.folder)
     _remove_stale_stages(group.folder)
     try:
@@ -210,13 +231,19 @@ def _stage(group: OutputGroup) -> None:
         (group._stage / "new").mkdir()
     except OSError as e:
         raise OutputError(f"{group.folder}: cannot write there ({e.strerror or e})") from None
-    for name, data in group.files.items():
+    def write(name: str) -> tuple[str, int]:
         try:
             (group._stage / "new" / name).parent.mkdir(parents=True, exist_ok=True)
-            _write_new(group._stage / "new" / name, data)
+            return name, _write_new(group._stage / "new" / name, group.files[name])
         except OSError as e:
             raise OutputError(f"{group.folder / name}: cannot write it "
                               f"({e.strerror or e})") from None
+
+    names = sorted(group.files, key=lambda n: (-_WEIGHT.get(Path(n).suffix, 0), n))
+    with ThreadPoolExecutor(max_workers=WRITER_THREADS) as pool:
+        for name, size in pool.map(write, names):
+            if progress is not None:
+                progress(f"wrote {name} ({_human(size)})")
 
 
 def _read_manifest(folder: Path) -> dict[str, list[str]]:
@@ -284,7 +311,8 @@ def _remove_stale(group: OutputGroup, stale: list[str], inputs: Sequence[Path]) 
                 p.unlink()
 
 
-def publish_set(groups: Sequence[OutputGroup], inputs: Iterable[Path] = ()) -> list[Path]:
+def publish_set(groups: Sequence[OutputGroup], inputs: Iterable[Path] = (),
+                progress: Callable[[str], None] | None = None) -> list[Path]:
     """Write every file of ``groups``, all of them or none.
 
     Parameters
@@ -293,6 +321,8 @@ def publish_set(groups: Sequence[OutputGroup], inputs: Iterable[Path] = ()) -> l
         The folders and their files.
     inputs : iterable of Path
         Files the run read; no output may replace one of them.
+    progress : callable, optional
+        Called with ``wrote NAME (SIZE)`` as each file is staged.
 
     Returns
     -------
@@ -325,7 +355,7 @@ def publish_set(groups: Sequence[OutputGroup], inputs: Iterable[Path] = ()) -> l
     done: list[tuple[Path, Path | None]] = []
     try:
         for g in groups:
-            _stage(g)
+            _stage(g, progress)
         with deferred_signals():
             stale = {id(g): _read_manifest(g.folder).get(g.command, []) if g.manifest else []
                      for g in groups}

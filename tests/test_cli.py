@@ -51,6 +51,12 @@ def run(*args: object):
     return r
 
 
+def errors(r) -> str:
+    """stderr without the progress lines ('hshc: [  0.1 s] ...') a pipe gets."""
+    return "".join(ln for ln in r.stderr.splitlines(keepends=True)
+                   if not ln.startswith("hshc: ["))
+
+
 def fails(*args: object, out: Path | None = None):
     """Run ``hshc args``, expect exit 2 and (if given) no ``out`` folder written."""
     r = run(*args)
@@ -83,7 +89,7 @@ def factory_out(tmp_path_factory) -> Path:
         mp.chdir(REPO)
         r = run("synth", FACTORY, "--out", out, "--json", js)
     assert r.exit_code == 0, r.output
-    assert r.stdout == f"wrote 6 files to {out}\n"
+    assert r.stdout == f"wrote 10 files to {out}\n"
     return out
 
 
@@ -131,7 +137,7 @@ def test_no_arguments_shows_help():
 @pytest.mark.parametrize(("cmd", "example"), [
     ("validate", "Example: hshc validate models/ specs/"),
     ("synth", "hshc synth models/field_team.yaml --out out/"),
-    ("diagram", "Example: hshc diagram out/S_A1.yaml --out s_a1.svg --format svg"),
+    ("diagram", "hshc diagram out/S_A1.yaml --out s_a1.svg --plant models/field_team.yaml"),
     ("schema", "yaml-language-server"),
 ])
 def test_subcommand_help_has_example(cmd, example):
@@ -143,7 +149,7 @@ def test_subcommand_help_has_example(cmd, example):
 
 @pytest.mark.parametrize(("cmd", "line_start"), [
     ("synth", "Quick form: hshc synth"),
-    ("diagram", "SVG and PNG are rendered"),
+    ("diagram", "SVG, PNG, PDF and every other Graphviz format are rendered"),
     ("schema", "# yaml-language-server: $schema=schemas/automaton.schema.json"),
 ])
 def test_help_examples_stay_on_their_own_line(cmd, line_start):
@@ -206,7 +212,11 @@ def test_validate_missing_path_still_checks_the_others(monkeypatch):
 
 
 # ---------------------------------------------------------------------- synth: team form
-SUPERVISOR_FILES = ["S_Buffer.ads", "S_Buffer.dot", "S_Buffer.gen", "S_Buffer.yaml"]
+SUPERVISOR_FILES = ["S_Buffer.ads", "S_Buffer.dot", "S_Buffer.gen", "S_Buffer.yaml",
+                    "S_Buffer.reduced.ads", "S_Buffer.reduced.dot", "S_Buffer.reduced.gen",
+                    "S_Buffer.reduced.yaml"]
+JSON_KEYS = ["form", "system", "mode", "components", "plant", "specs", "supervisors",
+             "nonconflicting", "modular_equals_centralized", "warnings"]
 
 
 def test_synth_factory_writes_every_file(factory_out):
@@ -216,15 +226,21 @@ def test_synth_factory_writes_every_file(factory_out):
 
 def test_synth_json_has_exactly_the_agreed_keys(factory_out):
     doc = json.loads((factory_out / "synthesis.json").read_text(encoding="utf-8"))
-    # the keys of the paper-team issue, then (issue 13) the method of every check
-    assert list(doc) == ["components", "specs", "nonconflicting",
-                         "modular_equals_centralized", "method", "plant", "checks"]
+    # the shape of both forms, then (issue 13) the method of every check
+    assert list(doc) == JSON_KEYS + ["method", "checks"]
+    assert (doc["form"], doc["mode"]) == ("team", "modular")
     assert doc["method"] == "explicit product"
     assert {c["method"] for c in doc["checks"]} >= {"explicit product"}
     assert [c["name"] for c in doc["components"]] == ["m1", "m2_1"]
     (spec,) = doc["specs"]
     assert set(spec) == {"name", "local_plant", "controllable_as_given",
-                         "nonblocking_as_given", "used", "method", "supervisor", "witness"}
+                         "nonblocking_as_given", "witness", "used", "method", "supervisor"}
+    assert spec["witness"] == {"string": ["m1.start", "m1.finish", "m1.start"],
+                               "event": "m1.finish", "state": "(working,idle,full)"}
+    (sup,) = doc["supervisors"]
+    assert sup["name"] == "S_Buffer" and sup["empty"] is False
+    assert sup["reduced"]["name"] == "S_Buffer_RED"
+    assert doc["warnings"] == []
     assert set(spec["supervisor"]) == {"name", "states", "transitions"}
     assert spec["name"] == "Buffer"
     assert spec["local_plant"] == ["m1", "m2_1"]
@@ -315,8 +331,7 @@ def test_synth_monolithic(tmp_path, monkeypatch):
     assert sorted(p.name for p in out.iterdir()) == [".hshc-manifest.json",
         "SUPER.ads", "SUPER.dot", "SUPER.gen", "SUPER.yaml", "report.txt", "synthesis.json"]
     doc = json.loads((out / "synthesis.json").read_text(encoding="utf-8"))
-    assert list(doc) == ["components", "specs", "nonconflicting",
-                         "modular_equals_centralized"]
+    assert list(doc) == JSON_KEYS
     assert doc["modular_equals_centralized"] is None
     assert doc["specs"][0]["supervisor"] == {"name": "SUPER", "states": 8, "transitions": 13}
     assert (out / "report.txt").read_text(encoding="utf-8").startswith(
@@ -370,7 +385,7 @@ def test_synth_svg(tmp_path, monkeypatch):
     out = tmp_path / "o"
     r = run("synth", FACTORY, "--svg", "--out", out)
     assert r.exit_code == 0, r.output
-    assert r.stdout == f"wrote 7 files to {out}\n"
+    assert r.stdout == f"wrote 12 files to {out}\n"
     svg = (out / "S_Buffer.svg").read_text(encoding="utf-8")
     assert "<svg" in svg and "(idle,idle,empty)" in svg
 
@@ -383,7 +398,7 @@ def test_synth_svg_without_graphviz_warns(tmp_path, monkeypatch):
     assert r.exit_code == 0, r.output
     assert "Graphviz 'dot' not found, SVG diagrams skipped" in r.stderr
     assert not list(out.glob("*.svg"))
-    assert r.stdout == f"wrote 6 files to {out}\n"
+    assert r.stdout == f"wrote 10 files to {out}\n"
 
 
 # ---------------------------------------------------------------------- synth: errors
@@ -421,7 +436,7 @@ def test_synth_bogus_mode(tmp_path, monkeypatch):
     monkeypatch.chdir(REPO)
     out = tmp_path / "o"
     r = fails("synth", FACTORY, "--mode", "bogus", "--out", out, out=out)
-    assert r.stderr == "--mode 'bogus': expected 'modular' or 'monolithic'\n"
+    assert "'bogus' is not one of 'modular', 'monolithic'" in r.stderr
 
 
 @pytest.mark.parametrize(("param", "message"), [
@@ -454,31 +469,32 @@ def test_synth_out_is_a_file(tmp_path, monkeypatch):
 
 
 # ---------------------------------------------------------------------- synth: quick form
-QUICK_KEYS = ["name", "states", "transitions", "controllable", "nonblocking"]
-
-
 def test_quick_form(tmp_path, quick_inputs):
     out, js = tmp_path / "out", tmp_path / "out.json"
     r = run("synth", "--plant", quick_inputs["A"], "--plant", quick_inputs["B"],
             "--spec", quick_inputs["C"], "--json", js, "--out", out)
     assert r.exit_code == 0, r.output
     doc = json.loads(js.read_text(encoding="utf-8"))
-    assert isinstance(doc, list)
-    assert all(list(d) == QUICK_KEYS for d in doc)
+    assert list(doc) == JSON_KEYS  # one shape for the team and the quick form
+    assert (doc["form"], doc["mode"]) == ("quick", "monolithic")
     S = supcon([machine(1), machine(2)], buffer())
-    assert doc == [
-        {"name": "PLANT", "states": 4, "transitions": 8, "controllable": True,
-         "nonblocking": True},
-        # after a1 b1 a1, M1 can finish into the full buffer: not controllable
-        {"name": "Buf", "states": 2, "transitions": 2, "controllable": False,
-         "nonblocking": True},
-        {"name": "SUPER", "states": S.n_states, "transitions": S.n_transitions,
-         "controllable": True, "nonblocking": True},
-    ]
+    assert doc["plant"] == {"states": 4, "transitions": 8}
+    (spec,) = doc["specs"]
+    # after a1 b1 a1, M1 can finish into the full buffer: not controllable
+    assert spec["controllable_as_given"] is False and spec["nonblocking_as_given"] is True
+    assert spec["witness"] == {"string": ["a1", "b1", "a1"], "event": "b1",
+                               "state": "(w,i,f)"}
+    assert doc["supervisors"] == [{"name": "SUPER", "states": S.n_states,
+                                   "transitions": S.n_transitions, "empty": False,
+                                   "control_states": 4, "reduced": None}]
+    assert doc["nonconflicting"] is True and doc["warnings"] == []
     assert (S.n_states, S.n_transitions) == (6, 8)
     assert sorted(p.name for p in out.iterdir()) == [".hshc-manifest.json",
         "SUPER.ads", "SUPER.dot", "SUPER.gen", "SUPER.yaml", "report.txt", "synthesis.json"]
     assert (out / "synthesis.json").read_text(encoding="utf-8") == js.read_text(encoding="utf-8")
+    report = (out / "report.txt").read_text(encoding="utf-8")
+    assert "  controllable as given : no\n    shortest witness: after  a1 b1 a1  " in report
+    assert "Controllable." not in report.split("## Log")[1].split("SUPERDAT")[0]
 
 
 def test_quick_form_spec_adopts_plant_attributes(tmp_path, quick_inputs):
@@ -491,7 +507,7 @@ def test_quick_form_spec_adopts_plant_attributes(tmp_path, quick_inputs):
     r = run("synth", "--plant", quick_inputs["A"], "--plant", quick_inputs["B"],
             "--spec", stale, "--json", js, "--out", tmp_path / "o")
     assert r.exit_code == 0, r.output
-    sup = json.loads(js.read_text(encoding="utf-8"))[-1]
+    (sup,) = json.loads(js.read_text(encoding="utf-8"))["supervisors"]
     assert (sup["states"], sup["transitions"]) == (6, 8)
 
 
@@ -507,7 +523,7 @@ def test_quick_form_outputs_reload_language_equal(tmp_path, quick_inputs):
     for other in (g, a, S):
         assert language_equal(y, other)
     report = (out / "report.txt").read_text(encoding="utf-8")
-    assert "SUPER = Supcon(PLANT,BUF)  (6,8)" in report
+    assert "SUPER = Supcon(PLANT,K_Buf)  (6,8)" in report
     assert "    (i,i,f) : a1" in report
 
 
@@ -539,7 +555,7 @@ def test_quick_form_malformed_gen(tmp_path, quick_inputs):
     out, js = tmp_path / "o", tmp_path / "o.json"
     r = fails("synth", "--plant", bad, "--spec", quick_inputs["C"], "--json", js,
               "--out", out, out=out)
-    assert r.stderr == f"{bad}:7:1: expected </States>, found </Stat>\n"
+    assert errors(r) == f"{bad}:7:1: expected </States>, found </Stat>\n"
     assert not out.exists() and not js.exists()
 
 
@@ -548,7 +564,7 @@ def test_quick_form_unknown_extension(tmp_path, quick_inputs):
     odd.write_text("whatever\n", encoding="utf-8")
     out = tmp_path / "o"
     r = fails("synth", "--plant", odd, "--spec", quick_inputs["C"], "--out", out, out=out)
-    assert r.stderr == (f"{odd}: unknown file kind '.txt'; expected .gen, .ads, .des, .yaml "
+    assert errors(r) == (f"{odd}: unknown file kind '.txt'; expected .gen, .ads, .des, .yaml "
                         "or .yml\n")
 
 
@@ -556,7 +572,7 @@ def test_quick_form_missing_file(tmp_path, quick_inputs):
     out = tmp_path / "o"
     r = fails("synth", "--plant", tmp_path / "nope.gen", "--spec", quick_inputs["C"],
               "--out", out, out=out)
-    assert r.stderr == f"{tmp_path / 'nope.gen'}: no such file\n"
+    assert errors(r) == f"{tmp_path / 'nope.gen'}: no such file\n"
 
 
 def test_quick_form_needs_a_spec(tmp_path, quick_inputs):
@@ -571,7 +587,7 @@ def test_quick_form_duplicate_names(tmp_path, quick_inputs):
     out = tmp_path / "o"
     r = fails("synth", "--plant", quick_inputs["A"], "--plant", twin, "--spec",
               quick_inputs["C"], "--out", out, out=out)
-    assert r.stderr == "two inputs are both named 'M1'; names must be distinct\n"
+    assert errors(r) == "two inputs are both named 'M1'; names must be distinct\n"
 
 
 def test_quick_form_max_states(tmp_path, quick_inputs):
@@ -636,9 +652,34 @@ def test_diagram_svg_creates_the_folder(tmp_path, supervisor_gen):
 
 def test_diagram_bad_format(tmp_path, supervisor_gen):
     out = tmp_path / "s.pdf"
-    r = fails("diagram", supervisor_gen, "--out", out, "--format", "pdf")
-    assert r.stderr == "--format 'pdf': expected dot, svg or png\n"
+    r = fails("diagram", supervisor_gen, "--out", out, "--format", "nope")
+    assert r.stderr == "--format 'nope': expected dot or a Graphviz format such as svg, " \
+        "png or pdf\n"
     assert not out.exists()
+    r = fails("diagram", supervisor_gen, "--out", tmp_path / "s.xyz")
+    assert "(from the extension of" in r.stderr
+
+
+@pytest.mark.skipif(not HAVE_DOT, reason="Graphviz 'dot' is not installed")
+@pytest.mark.parametrize(("ext", "magic"), [("svg", b"<svg"), ("png", b"\x89PNG"),
+                                            ("pdf", b"%PDF")])
+def test_diagram_format_follows_the_extension(tmp_path, supervisor_gen, ext, magic):
+    out = tmp_path / f"s.{ext}"
+    r = run("diagram", supervisor_gen, "--out", out)
+    assert r.exit_code == 0, r.output
+    assert magic in out.read_bytes()[:1000]
+    forced = tmp_path / "s.txt"
+    assert run("diagram", supervisor_gen, "--out", forced, "--format", "svg").exit_code == 0
+    assert b"<svg" in forced.read_bytes()[:1000]
+
+
+def test_diagram_plant_may_be_a_system_file(tmp_path, monkeypatch, factory_out):
+    """A team supervisor's events are instance events: the system file is the plant."""
+    monkeypatch.chdir(REPO)
+    out = tmp_path / "s.dot"
+    r = run("diagram", factory_out / "S_Buffer.yaml", "--out", out, "--plant", FACTORY)
+    assert r.exit_code == 0, r.output
+    assert "fontcolor=red" in out.read_text(encoding="utf-8")
 
 
 def test_diagram_missing_file(tmp_path):
@@ -677,7 +718,8 @@ def test_schema_writes_one_file_per_kind(tmp_path):
     kinds = sorted(json_schemas())
     assert {"automaton", "hybrid_automaton", "specification", "policies", "system"} <= set(
         kinds)
-    every = sorted([*kinds, "scenario"])  # scenario files belong to the simulation layer
+    # scenario files belong to the simulation layer; synthesis.json is what synth writes
+    every = sorted([*kinds, "scenario", "synthesis"])
     assert sorted(p.name for p in out.iterdir()) == [f"{k}.schema.json" for k in every]
     assert r.stdout.splitlines() == [f"wrote {out / f'{k}.schema.json'}" for k in every]
     scenario = json.loads((out / "scenario.schema.json").read_text(encoding="utf-8"))

@@ -18,14 +18,17 @@ from .automaton import (
     UnknownStateError,
 )
 from .control import (
+    ControlTable,
     Counterexample,
     blocking_witness,
     condat,
+    condat_table,
     controllability_counterexample,
     is_controllable,
     is_nonblocking,
     nonconflicting,
     supcon,
+    supcon_with_data,
     supreduce,
 )
 from .ops import (
@@ -59,6 +62,9 @@ __all__ = [
     "blocking_witness",
     "coaccessible",
     "condat",
+    "condat_table",
+    "ControlTable",
+    "supcon_with_data",
     "controllability_counterexample",
     "distinguishing_string",
     "is_controllable",

@@ -21,15 +21,18 @@ from __future__ import annotations
 import bisect
 import os
 import re
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from hshc.des.automaton import Automaton, DESError
+from hshc.export import rows
+from hshc.export.rows import CHUNK
 from hshc.fsio import write_atomic
 
-__all__ = ["GenFormatError", "read_gen", "write_gen", "save_gen"]
+__all__ = ["GenFormatError", "read_gen", "write_gen", "iter_gen", "save_gen"]
 
 
 class GenFormatError(DESError):
@@ -310,8 +313,13 @@ class _Parser:
                 add(self._index(tok), tok)
             elif tok.kind == "begin" and tok.value == "Consecutive":
                 a, b = self._consecutive(tok)
-                for k in range(a, b + 1):
-                    add(k, tok)
+                block = range(a, b + 1)
+                if seen.isdisjoint(block):  # the usual case, without a call per state
+                    order.extend(block)
+                    seen.update(block)
+                else:
+                    for k in block:
+                        add(k, tok)
             elif tok.kind == "string":
                 name, idx = tok.value, None
                 if not tok.quoted and "#" in name:
@@ -478,6 +486,79 @@ def read_gen(path_or_text: str | os.PathLike[str]) -> Automaton:
 
 
 def _read_gen(text: str, source: str) -> Automaton:
+    fast = _split_trans_rel(text)
+    if fast is not None:
+        try:
+            return _read(fast[0], source, fast[1])
+        except (GenFormatError, _NotSimple):
+            pass  # the token-by-token reader below says precisely what is wrong
+    return _read(text, source, None)
+
+
+class _NotSimple(Exception):
+    """The transition relation is not in the plain layout the column reader takes."""
+
+
+def _split_trans_rel(text: str) -> tuple[str, str] | None:
+    """The text without the body of ``<TransRel>``, and that body; None unless the body
+    is plain tokens.  (Positions in the rest may shift: any error re-reads the original.)"""
+    a = text.find("<TransRel>")
+    b = text.find("</TransRel>", a)
+    if a < 0 or b < 0:
+        return None
+    a += len("<TransRel>")
+    body = text[a:b]
+    if any(c in body for c in '"%<&#+'):
+        return None
+    return text[:a] + "\n" + text[b:], body
+
+
+def _columns(
+    body: str, events: list[str], pos: dict[int, int], by_name: dict[str, int],
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(source, event, target) arrays of a plain transition relation, a column at a time.
+
+    Raises
+    ------
+    _NotSimple
+        Anything unusual (unknown names, nondeterminism, ...): the caller re-reads the
+        file token by token for a positioned message.
+    """
+    toks = body.split()
+    if len(toks) % 3:
+        raise _NotSimple
+    eidx = {e: j for j, e in enumerate(events)}
+    try:
+        evt = np.fromiter((eidx[e] for e in toks[1::3]), dtype=np.int64, count=len(toks) // 3)
+        if by_name:
+            ends = [np.fromiter((by_name[s] for s in col), dtype=np.int64, count=len(col))
+                    for col in (toks[0::3], toks[2::3])]
+        else:
+            ends = [np.array(col, dtype=np.int64) for col in (toks[0::3], toks[2::3])]
+    except (KeyError, ValueError, OverflowError):
+        raise _NotSimple from None
+    table = np.full(max(pos, default=0) + 1, -1, dtype=np.int64)
+    table[list(pos)] = list(pos.values())
+    src, dst = ends
+    if len(src) and (src.min() < 1 or dst.min() < 1 or max(src.max(), dst.max()) >= len(table)):
+        raise _NotSimple
+    src, dst = table[src], table[dst]
+    if len(src) and (src.min() < 0 or dst.min() < 0):
+        raise _NotSimple
+    key = src * max(len(events), 1) + evt
+    order = np.argsort(key, kind="stable")
+    k, d = key[order], dst[order]
+    same = k[1:] == k[:-1]
+    if same.any():
+        if (d[1:][same] != d[:-1][same]).any():
+            raise _NotSimple  # nondeterministic: the slow reader names the transition
+        keep = np.concatenate([[True], ~same])
+        first = np.sort(order[keep])  # the first of repeated transitions, in file order
+        return src[first], evt[first], dst[first]
+    return src, evt, dst
+
+
+def _read(text: str, source: str, trans_body: str | None) -> Automaton:
     p = _Parser(text, source)
     head = p.begin("Generator")
     name = head.attrs.get("name", "Generator")
@@ -488,6 +569,8 @@ def _read_gen(text: str, source: str) -> Automaton:
     pos = {k: i for i, k in enumerate(order)}
     known = set(order)
     src, evt, dst = p.trans_rel(events, pos, names, by_name)
+    if trans_body is not None:
+        src, evt, dst = _columns(trans_body, events, pos, by_name)
     init_tok = p.peek()
     init = sorted(set(p.state_set("InitStates", known, by_name)))
     if len(init) > 1:
@@ -575,22 +658,82 @@ class _Out:
         self.lines.append("")
 
 
-def _index_set(idx: list[int], sym: list[str | None]) -> list[str]:
-    """libFAUDES's state-set layout: runs of more than 6 anonymous states become a block."""
-    out: list[str] = []
-    i = 0
-    while i < len(idx):
-        j = i
-        while j < len(idx) and sym[j] is None and idx[j] == idx[i] + (j - i):
-            j += 1
-        if j - i > 6:
-            out += ["<Consecutive>", str(idx[i]), str(idx[j - 1]), "</Consecutive>"]
-            i = j
-            if i == len(idx):
-                break
-        out.append(str(idx[i]) if sym[i] is None else sym[i])  # type: ignore[arg-type]
-        i += 1
+_FIELD = 14  # libFAUDES pads every token to 14 columns, with at least 2 spaces
+
+
+class _Refs:
+    """How states are written: their name, or ``index + 1`` for anonymous states."""
+
+    def __init__(self, A: Automaton) -> None:
+        self.anonymous = A.state_names is None
+        if not self.anonymous:
+            self.fields = rows.Strings([_field(_symbol(s, "state")) for s in A.state_names])
+
+    def field(self, idx: np.ndarray) -> list[np.ndarray]:
+        """Blocks of the padded tokens of states ``idx``."""
+        if self.anonymous:
+            return rows.padded_digits(idx + 1, _FIELD)  # numbers of up to 12 digits
+        return [self.fields.take(idx)]
+
+
+def _token_lines(fields: list[np.ndarray]) -> bytes:
+    """Padded tokens laid out six to a line, as libFAUDES's TokenWriter does."""
+    k = len(fields[0])
+    if k == 0:
+        return b""
+    pos = np.arange(k)
+    end = (pos % _COLUMNS == _COLUMNS - 1) | (pos == k - 1)
+    sep = np.where(end, np.uint8(10), np.uint8(32))[:, None]
+    return rows.assemble([*fields, sep])
+
+
+def _runs(idx: np.ndarray) -> list[tuple[int, int]]:
+    """``(start, stop)`` positions in ``idx`` written as ``<Consecutive>`` blocks.
+
+    libFAUDES's layout: a run of more than six consecutive anonymous states becomes a
+    block, and the element right after a block is always written alone.
+    """
+    if len(idx) < 7:
+        return []
+    brk = np.flatnonzero(np.diff(idx) != 1) + 1
+    starts = np.concatenate([[0], brk])
+    stops = np.concatenate([brk, [len(idx)]])
+    long = np.flatnonzero(stops - starts >= 7)
+    out: list[tuple[int, int]] = []
+    last_stop = -1
+    for r in long.tolist():
+        a, b = int(starts[r]), int(stops[r])
+        if a == last_stop:  # the previous run was a block: its successor is taken alone
+            a += 1
+        if b - a > 6:
+            out.append((a, b))
+            last_stop = b
     return out
+
+
+def _state_set(tag: str, idx: np.ndarray, refs: _Refs) -> bytes:
+    """A ``<tag>`` section of states ``idx`` (0-based, increasing)."""
+    if len(idx) == 0:
+        return f"<{tag}/>\n".encode()
+    parts = [f"<{tag}>\n".encode()]
+    blocks = _runs(idx) if refs.anonymous else []
+    at = 0
+    for a, b in blocks:
+        parts.append(_plain(idx[at:a], refs))
+        parts.append(f"<Consecutive>\n{_field(str(idx[a] + 1))} "
+                     f"{_field(str(idx[b - 1] + 1))}\n</Consecutive>\n".encode())
+        at = b
+    parts.append(_plain(idx[at:], refs))
+    parts.append(f"</{tag}>\n\n".encode())
+    return b"".join(parts)
+
+
+def _plain(idx: np.ndarray, refs: _Refs) -> bytes:
+    out = []
+    for lo in range(0, len(idx), CHUNK * _COLUMNS):
+        part = idx[lo:lo + CHUNK * _COLUMNS]
+        out.append(_token_lines(refs.field(part)))
+    return b"".join(out)
 
 
 def write_gen(A: Automaton) -> str:
@@ -664,12 +807,13 @@ def write_gen(A: Automaton) -> str:
     >>> read_gen(write_gen(A)).transitions() == A.transitions()
     True
     """
+    return b"".join(iter_gen(A)).decode("utf-8")
+
+
+def iter_gen(A: Automaton) -> Iterator[bytes]:
+    """:func:`write_gen` as UTF-8 chunks, the transition relation a column at a time."""
     n = A.n_states
-    sym: list[str | None] = (
-        [None] * n if A.state_names is None
-        else [_symbol(s, "state") for s in A.state_names]
-    )
-    ref = [str(i + 1) if s is None else s for i, s in enumerate(sym)]
+    refs = _Refs(A)
     ev = [_symbol(e, "event") for e in A.events]
     alphabet: list[str] = []
     n_attr = 0
@@ -683,10 +827,11 @@ def write_gen(A: Automaton) -> str:
     head = "<Generator ftype=\"System\">" if A.name == "Generator" else (
         f'<Generator name="{attr_name.replace(chr(34), "&quot;")}" ftype="System">'
     )
+    n_sym = 0 if refs.anonymous else n
     stats = [
         ("States:", n), ("Init/Marked:", f"{int(not A.is_empty)}/{int(A.marked.sum())}"),
         ("Events:", A.n_events),
-        ("Transitions:", A.n_transitions), ("StateSymbols:", n - sym.count(None)),
+        ("Transitions:", A.n_transitions), ("StateSymbols:", n_sym),
         ("Attrib. E/S/T:", f"{n_attr}/0/0"),
     ]
     out = _Out()
@@ -694,16 +839,29 @@ def write_gen(A: Automaton) -> str:
     out.lines += [f"%  {label:<15}{value}" for label, value in stats]
     out.lines += ["% ", ""]
     out.section("Alphabet", alphabet)
-    out.section("States", _index_set(list(range(1, n + 1)), sym))
-    trans = [x for a, e, b in zip(A.src, A.evt, A.dst, strict=True)
-             for x in (ref[a], ev[e], ref[b])]
-    out.section("TransRel", trans, per_line=3)
-    init = [] if A.is_empty else [A.initial]
-    out.section("InitStates", _index_set([i + 1 for i in init], [sym[i] for i in init]))
-    mk = [int(i) for i in np.flatnonzero(A.marked)]
-    out.section("MarkedStates", _index_set([i + 1 for i in mk], [sym[i] for i in mk]))
-    out.lines += ["", "</Generator>", ""]
-    return "\n".join(out.lines)
+    yield ("\n".join(out.lines) + "\n").encode("utf-8")
+    yield _state_set("States", np.arange(n, dtype=np.int64), refs)
+    yield from _trans_rel(A, refs, rows.Strings([_field(e) + " " for e in ev]))
+    init = np.array([] if A.is_empty else [A.initial], dtype=np.int64)
+    yield _state_set("InitStates", init, refs)
+    yield _state_set("MarkedStates", np.flatnonzero(A.marked).astype(np.int64), refs)
+    yield b"\n</Generator>\n"
+
+
+def _trans_rel(A: Automaton, refs: _Refs, ev: rows.Strings) -> Iterator[bytes]:
+    if not A.n_transitions:
+        yield b"<TransRel/>\n"
+        return
+    yield b"<TransRel>\n"
+    for lo in range(0, A.n_transitions, CHUNK):
+        sl = slice(lo, lo + CHUNK)
+        src, evt, dst = A.src[sl], A.evt[sl], A.dst[sl]
+        k = len(src)
+        yield rows.assemble([
+            *refs.field(src), rows.const(" ", k), ev.take(evt),
+            *refs.field(dst), rows.const("\n", k),
+        ])
+    yield b"</TransRel>\n\n"
 
 
 def save_gen(A: Automaton, path: str | os.PathLike[str]) -> None:

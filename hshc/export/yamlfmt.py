@@ -10,10 +10,14 @@ from __future__ import annotations
 
 import json
 import re
+from collections.abc import Iterator
+
+import numpy as np
 
 from hshc.des import Automaton
+from hshc.export.rows import CHUNK, Strings, assemble, const, digits, optional
 
-__all__ = ["write_yaml", "identifier_names"]
+__all__ = ["write_yaml", "iter_yaml", "identifier_names"]
 
 _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
@@ -73,6 +77,11 @@ def write_yaml(A: Automaton, *, description: str = "", header: str = "") -> str:
       - {from: "busy", event: "f", to: "idle"}
     <BLANKLINE>
     """
+    return b"".join(iter_yaml(A, description=description, header=header)).decode("utf-8")
+
+
+def iter_yaml(A: Automaton, *, description: str = "", header: str = "") -> Iterator[bytes]:
+    """:func:`write_yaml` as UTF-8 chunks, the states and transitions a column at a time."""
     lines = [f"# {h}" if h else "#" for h in header.splitlines()]
     lines += ["kind: automaton", f"name: {_q(re.sub(r'[^A-Za-z0-9_]', '_', A.name))}"]
     if description:
@@ -81,19 +90,178 @@ def write_yaml(A: Automaton, *, description: str = "", header: str = "") -> str:
     for e, c, o in zip(A.events, A.controllable, A.observable, strict=True):
         lines.append(f"  - {{name: {_q(e)}, controllable: {str(bool(c)).lower()}, "
                      f"observable: {str(bool(o)).lower()}}}")
-    names = [A.state_name(i) for i in range(A.n_states)]
-    ids = identifier_names(names)
     lines.append("states:" if A.n_states else "states: []")
-    for i, (orig, ident) in enumerate(zip(names, ids, strict=True)):
-        attrs = [f"name: {_q(ident)}"]
-        if i == A.initial:
-            attrs.append("initial: true")
-        if A.marked[i]:
-            attrs.append("marked: true")
-        if orig != ident:
-            attrs.append(f"description: {_q(orig)}")
-        lines.append("  - {" + ", ".join(attrs) + "}")
-    lines.append("transitions:" if A.n_transitions else "transitions: []")
-    for a, e, b in zip(A.src.tolist(), A.evt.tolist(), A.dst.tolist(), strict=True):
-        lines.append(f"  - {{from: {_q(ids[a])}, event: {_q(A.events[e])}, to: {_q(ids[b])}}}")
-    return "\n".join(lines) + "\n"
+    yield ("\n".join(lines) + "\n").encode("utf-8")
+    ids = _StateIds(A)
+    for lo in range(0, A.n_states, CHUNK):
+        idx = np.arange(lo, min(lo + CHUNK, A.n_states), dtype=np.int64)
+        k = len(idx)
+        yield assemble([
+            const("  - {name: ", k), ids.take(idx),
+            optional(", initial: true", idx == A.initial),
+            optional(", marked: true", A.marked[idx]),
+            *ids.description(idx), const("}\n", k),
+        ])
+    yield b"transitions:\n" if A.n_transitions else b"transitions: []\n"
+    evq = Strings([_q(e) for e in A.events])
+    for lo in range(0, A.n_transitions, CHUNK):
+        sl = slice(lo, lo + CHUNK)
+        src, evt, dst = A.src[sl], A.evt[sl], A.dst[sl]
+        k = len(src)
+        yield assemble([
+            const("  - {from: ", k), ids.take(src), const(", event: ", k), evq.take(evt),
+            const(", to: ", k), ids.take(dst), const("}\n", k),
+        ])
+
+
+class _StateIds:
+    """Quoted identifiers (and, where they differ, quoted original names) of states."""
+
+    def __init__(self, A: Automaton) -> None:
+        self.anonymous = A.state_names is None
+        if self.anonymous:  # "0", "1"... become q0, q1... described by the number
+            return
+        names = list(A.state_names)
+        ids = identifier_names(names)
+        self.ids = Strings([_q(i) for i in ids])
+        differ = [o != i for o, i in zip(names, ids, strict=True)]
+        self.differ = np.array(differ, dtype=bool)
+        self.orig = Strings([_q(o) if d else "" for o, d in zip(names, differ, strict=True)])
+
+    def take(self, idx: np.ndarray) -> np.ndarray:
+        if self.anonymous:
+            k = len(idx)
+            return np.concatenate([const('"q', k), digits(idx), const('"', k)], axis=1)
+        return self.ids.take(idx)
+
+    def description(self, idx: np.ndarray) -> list[np.ndarray]:
+        k = len(idx)
+        if self.anonymous:
+            return [const(', description: "', k), digits(idx), const('"', k)]
+        return [optional(", description: ", self.differ[idx]), self.orig.take(idx)]
+
+
+# --------------------------------------------------------------------------- reading
+_EVENT_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*")
+_EVENT_LINE = re.compile(r'  - \{name: "([^"]*)", controllable: (true|false), '
+                         r'observable: (true|false)\}')
+_STATE_LINE = re.compile(r'^  - \{name: "([^"]*)"(, initial: true)?(, marked: true)?'
+                         r'(?:, description: "[^"\n]*")?\}$', re.M)
+_HEAD = re.compile(r'(?:#[^\n]*\n)*kind: automaton\nname: "([A-Za-z0-9_]*)"\n'
+                   r'(?:description: "[^"\n]*"\n)?')
+
+
+def read_columns(text: str) -> Automaton | None:
+    """Read a YAML automaton in exactly the layout :func:`write_yaml` writes, fast.
+
+    The states and transitions are read a block at a time (a regular expression over
+    the state lines, a split at the quotes of the transition lines) instead of through
+    the general YAML model loader.
+
+    Returns
+    -------
+    Automaton or None
+        The automaton the model loader would build from the same text, or None when the
+        text is not in the writer's plain layout (escapes, other spacing, unknown names,
+        nondeterminism...): then the model loader reads it and reports any problem at
+        its line and column.
+
+    Examples
+    --------
+    >>> A = Automaton.from_lists("M", ["idle", "busy"], ["s", "f"],
+    ...     [("idle", "s", "busy"), ("busy", "f", "idle")], "idle", ["idle"], ["s"])
+    >>> read_columns(write_yaml(A)).transitions()
+    [('idle', 's', 'busy'), ('busy', 'f', 'idle')]
+    >>> read_columns("kind: automaton\\nname: M\\n") is None
+    True
+    """
+    if "\\" in text or "\r" in text:
+        return None
+    head = _HEAD.match(text)
+    if head is None or not _IDENT.match(head.group(1)):
+        return None
+    parts = _blocks(text, head.end())
+    if parts is None:
+        return None
+    ev_block, st_block, tr_block = parts
+    events = _events(ev_block)
+    if events is None:
+        return None
+    names, ctrl, obs = events
+    states = _STATE_LINE.findall(st_block)
+    if len(states) != st_block.count("\n"):
+        return None
+    if not states:
+        return Automaton.empty(head.group(1), names, ctrl, obs) if tr_block == "" else None
+    ids = [s[0] for s in states]
+    initial = [i for i, s in enumerate(states) if s[1]]
+    if (len(initial) != 1 or len(set(ids)) != len(ids)
+            or not all(_IDENT.match(s) for s in ids)):
+        return None
+    arrays = _transitions(tr_block, {s: i for i, s in enumerate(ids)},
+                          {e: j for j, e in enumerate(names)})
+    if arrays is None:
+        return None
+    src, evt, dst = arrays
+    if len(src) > 1:
+        key = src * len(names) + evt
+        if len(np.unique(key)) != len(key):
+            return None  # repeated or nondeterministic: the model loader decides
+    return Automaton.from_arrays(
+        head.group(1), names, ctrl, len(ids), initial[0], [bool(s[2]) for s in states],
+        src, evt, dst, observable=obs, state_names=ids,
+    )
+
+
+def _blocks(text: str, at: int) -> tuple[str, str, str] | None:
+    """The event, state and transition lines (each block ends with a newline)."""
+    out = []
+    rest = text[at:]
+    for key in ("events", "states", "transitions"):
+        if rest.startswith(f"{key}: []\n"):
+            out.append("")
+            rest = rest[len(key) + 5:]
+            continue
+        if not rest.startswith(f"{key}:\n"):
+            return None
+        rest = rest[len(key) + 2:]
+        nxt = {"events": "states:", "states": "transitions:", "transitions": None}[key]
+        end = len(rest) if nxt is None else rest.find(f"\n{nxt}") + 1
+        if end <= 0:
+            return None
+        out.append(rest[:end])
+        rest = rest[end:]
+    return (out[0], out[1], out[2]) if rest == "" else None
+
+
+def _events(block: str) -> tuple[list[str], list[bool], list[bool]] | None:
+    lines = block.splitlines()
+    found = [_EVENT_LINE.fullmatch(ln) for ln in lines]
+    if not all(found):
+        return None
+    names = [m.group(1) for m in found]  # type: ignore[union-attr]
+    if len(set(names)) != len(names) or not all(_EVENT_NAME.fullmatch(e) for e in names):
+        return None
+    return (names, [m.group(2) == "true" for m in found],  # type: ignore[union-attr]
+            [m.group(3) == "true" for m in found])  # type: ignore[union-attr]
+
+
+def _transitions(
+    block: str, sidx: dict[str, int], eidx: dict[str, int],
+) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    if block == "":
+        z = np.empty(0, dtype=np.int64)
+        return z, z, z
+    toks = block.split('"')
+    if len(toks) % 6 != 1 or toks[0] != "  - {from: " or toks[-1] != "}\n":
+        return None
+    if (set(toks[2::6]) != {", event: "} or set(toks[4::6]) != {", to: "}
+            or not set(toks[6:-1:6]) <= {"}\n  - {from: "}):
+        return None
+    n = len(toks) // 6
+    try:
+        return (np.fromiter(map(sidx.__getitem__, toks[1::6]), np.int64, n),
+                np.fromiter(map(eidx.__getitem__, toks[3::6]), np.int64, n),
+                np.fromiter(map(sidx.__getitem__, toks[5::6]), np.int64, n))
+    except KeyError:
+        return None

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 
 import numpy as np
@@ -12,7 +12,21 @@ from hshc.errors import HshcError
 from hshc.export import read_ads, read_gen, read_pitct_des
 from hshc.fsio import OutputGroup, publish_set
 
-__all__ = ["load_automaton_file", "write_files", "adopt_attributes", "InputError"]
+__all__ = [
+    "InputError",
+    "SUPERVISOR_CHOICES",
+    "adopt_attributes",
+    "content_bytes",
+    "load_automaton_file",
+    "load_plant_file",
+    "load_supervisor_folder",
+    "supervisor_files_in",
+    "write_files",
+]
+
+
+#: First line of the supervisor YAML files ``hshc synth`` writes.
+YAML_HEADER = "# written by hshc synth; re-loadable\n"
 
 
 class InputError(HshcError, ValueError):
@@ -42,11 +56,37 @@ def load_automaton_file(path: str | Path) -> Automaton:
     if ext == ".des":
         return read_pitct_des(p)
     if ext in (".yaml", ".yml"):
+        from hshc.export.yamlfmt import read_columns
+
+        text = p.read_text(encoding="utf-8", errors="replace")
+        fast = read_columns(text) if text.startswith(YAML_HEADER) else None
+        if fast is not None:  # a supervisor hshc wrote: read a column at a time
+            return fast
         from hshc.model import load_automaton
 
         return load_automaton(p)
     raise InputError(f"{path}: unknown file kind {ext or '(none)'!r}; "
                      "expected .gen, .ads, .des, .yaml or .yml")
+
+
+def load_plant_file(path: str | Path) -> list[Automaton]:
+    """Plant components of a file: a system file's instances, or the one automaton.
+
+    Raises
+    ------
+    InputError, hshc.model.ModelError, hshc.des.DESError
+        As :func:`load_automaton_file` and :func:`hshc.model.load_system` raise them.
+    """
+    p = Path(path)
+    if p.suffix.lower() in (".yaml", ".yml") and p.is_file():
+        from hshc.model import load_model
+        from hshc.model.models import SystemModel
+
+        if isinstance(load_model(p), SystemModel):
+            from hshc.model import load_system
+
+            return list(load_system(p).components)
+    return [load_automaton_file(p)]
 
 
 def adopt_attributes(spec: Automaton, plants: list[Automaton]) -> Automaton:
@@ -65,14 +105,111 @@ def adopt_attributes(spec: Automaton, plants: list[Automaton]) -> Automaton:
     return spec.replace(controllable=np.array(ctrl, bool), observable=np.array(obs, bool))
 
 
-def write_files(folder: str | Path, files: Mapping[str, str | bytes], *,
-                inputs: Iterable[Path] = (), manifest: bool = False) -> list[Path]:
-    """Write ``{file name: text}`` into ``folder``, all files or none.
+Content = str | bytes | Callable[[], Iterable[bytes]]
 
-    A thin form of :func:`hshc.fsio.publish_set` for one folder: every file is staged
+
+def write_files(folder: str | Path, files: Mapping[str, Content], *,
+                inputs: Iterable[Path] = (), manifest: bool = False,
+                progress: Callable[[str], None] | None = None) -> list[Path]:
+    """Write ``{relative name: content}`` into ``folder``, all files or none.
+
+    A content is text, bytes, or a function returning UTF-8 chunks (large files are
+    streamed, never held whole in memory; two threads format two files at once).  A
+    thin form of :func:`hshc.fsio.publish_set` for one folder: every file is staged
     first and the set is published at once; no file may replace one of ``inputs``.
     With ``manifest`` the files an earlier hshc run wrote there and this one does not
-    are removed.
+    are removed.  ``progress`` is called with each name and size.
     """
-    return publish_set([OutputGroup(Path(folder), files, manifest=manifest)], inputs)
+    return publish_set([OutputGroup(Path(folder), files, manifest=manifest)], inputs,
+                       progress=progress)
 
+
+def content_bytes(content: Content) -> bytes:
+    """The whole of a file content (text, bytes or a chunk function) as bytes."""
+    if isinstance(content, str):
+        return content.encode("utf-8")
+    if isinstance(content, bytes):
+        return content
+    return b"".join(content())
+
+
+
+#: What :func:`load_supervisor_folder` picks from a folder ``hshc synth`` wrote.
+SUPERVISOR_CHOICES = ("auto", "full", "reduced", "monolithic")
+
+
+def supervisor_files_in(folder: str | Path, which: str = "auto") -> list[Path]:
+    """The supervisor YAML files of ``folder`` that :func:`load_supervisor_folder` loads.
+
+    ``full``: every ``S_X.yaml`` (modular, one per spec); ``reduced``: ``S_X.reduced.yaml``
+    where it exists, else ``S_X.yaml`` (a spec used directly has no reduced form);
+    ``monolithic``: ``SUPER.yaml``; ``auto``: ``full`` if there is any ``S_X.yaml``, else
+    ``monolithic``.
+
+    Raises
+    ------
+    InputError
+        ``which`` is unknown, or the folder holds no such file.
+    """
+    if which not in SUPERVISOR_CHOICES:
+        raise InputError(f"supervisors {which!r}: expected one of {', '.join(SUPERVISOR_CHOICES)}")
+    root = Path(folder)
+    full = sorted(p for p in root.glob("S_*.yaml") if not p.name.endswith(".reduced.yaml"))
+    mono = root / "SUPER.yaml"
+    if which == "auto":
+        if not full and not mono.is_file():
+            raise InputError(f"{folder}: no supervisor files S_*.yaml here, nor SUPER.yaml "
+                             "(write them with: hshc synth SYSTEM --out DIR)")
+        which = "full" if full else "monolithic"
+    if which == "monolithic":
+        if not mono.is_file():
+            raise InputError(f"{folder}: no SUPER.yaml here (write it with: hshc synth SYSTEM "
+                             "--mode monolithic --out DIR)")
+        return [mono]
+    if not full:
+        raise InputError(f"{folder}: no supervisor files S_*.yaml here (write them with: "
+                         "hshc synth SYSTEM --out DIR)")
+    if which == "reduced":
+        return [p.with_name(p.stem + ".reduced.yaml")
+                if p.with_name(p.stem + ".reduced.yaml").is_file() else p for p in full]
+    return full
+
+
+def load_supervisor_folder(
+    folder: str | Path, team_events: Iterable[str], which: str = "auto"
+) -> list[Automaton]:
+    """Load the supervisors ``hshc synth`` wrote into ``folder`` (see :func:`supervisor_files_in`).
+
+    A reduced supervisor is returned under the name of the supervisor it stands for
+    (``S_B3``, not ``S_B3_RED``), so either choice drops into the same place.
+
+    Parameters
+    ----------
+    folder : path
+        The ``--out`` folder of ``hshc synth``.
+    team_events : iterable of str
+        Every event of the team; a supervisor using another event is rejected.
+    which : {"auto", "full", "reduced", "monolithic"}
+
+    Raises
+    ------
+    InputError
+        No such file (see :func:`supervisor_files_in`).
+    hshc.model.ModelError
+        A file does not load, or uses an event the team does not have.
+    """
+    from hshc.model import ModelError, load_automaton
+    from hshc.model.errors import Diagnostic
+
+    team = set(team_events)
+    out = []
+    for f in supervisor_files_in(folder, which):
+        a = load_automaton(f)
+        extra = sorted(a.event_set - team)
+        if extra:
+            raise ModelError([Diagnostic(str(f), 1, 1, f"supervisor uses event {extra[0]!r}, "
+                                         "which no robot of the team has")])
+        if f.name.endswith(".reduced.yaml"):
+            a = a.renamed(f.name.removesuffix(".reduced.yaml"))
+        out.append(a)
+    return out

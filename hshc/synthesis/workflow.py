@@ -20,6 +20,7 @@ from hshc.des import (
     DEFAULT_MAX_STATES,
     AlphabetError,
     Automaton,
+    ControlTable,
     Counterexample,
     blocking_witness,
     condat,
@@ -27,6 +28,7 @@ from hshc.des import (
     is_nonblocking,
     language_equal,
     supcon,
+    supcon_with_data,
     supreduce,
     sync,
 )
@@ -45,6 +47,7 @@ __all__ = [
     "modular",
     "monolithic",
     "verified_supervisors",
+    "quick",
     "supervisor_name",
     "spec_name",
 ]
@@ -168,6 +171,27 @@ class SynthesisResult:
     groups: list = field(default_factory=list)
     central_size: tuple[int, int] | None = None
     conflict_witness: tuple[str, ...] | None = None
+    form: str = "team"
+    central_data: ControlTable | None = None
+
+    @property
+    def empty_supervisors(self) -> list[str]:
+        """Names of the supervisors that are empty (no behaviour satisfies the spec)."""
+        if self.mode == "monolithic":
+            return [self.centralized.name] if self.centralized.is_empty else []
+        return [r.s_name for r in self.specs if r.supervisor.is_empty]
+
+    @property
+    def warnings(self) -> list[str]:
+        """The bad verdicts, one sentence each (``hshc synth --strict`` exits 1 on any)."""
+        out = [f"supervisor {s} is empty: no controllable, nonblocking behaviour satisfies "
+               "its specification (the robots may do nothing)" for s in self.empty_supervisors]
+        if not self.nonconflicting and not self.empty_supervisors:
+            out.append("the supervised plant is blocking (the supervisors conflict)"
+                       if self.mode == "modular" else "the supervised plant is blocking")
+        if self.modular_equals_centralized is False:
+            out.append("the modular supervisors allow less than the centralized supervisor")
+        return out
 
     @property
     def supervisors(self) -> list:
@@ -213,6 +237,18 @@ def _quiet(_: str) -> None:
     return None
 
 
+class _Log(list):
+    """The run's log; every line is also reported to ``progress`` (sizes as they come)."""
+
+    def __init__(self, progress: Progress) -> None:
+        super().__init__()
+        self.progress = progress
+
+    def append(self, line: str) -> None:
+        super().append(line)
+        self.progress(line)
+
+
 def _one_spec(
     components: Sequence[Automaton], s: SpecInput, log: list[str], max_states: int,
     reduce: bool = True, sub: list[Automaton] | None = None,
@@ -234,7 +270,7 @@ def _one_spec(
     cex = controllability_counterexample(sub, K, max_states=max_states)
     closed = sync(*sub, K, name=f"{gname}_{K.name}", max_states=max_states)
     nonblocking = is_nonblocking(closed)
-    log.append(f"{K.name} = Condat({gname},{K.name})  "
+    log.append(f"{K.name}DAT = Condat({gname},{K.name})  "
                f"{'Controllable.' if cex is None else 'Uncontrollable.'}")
     log.append(f"{'true' if nonblocking else 'false'} = Nonblocking(Sync({gname},{K.name}))")
     direct_ok = None
@@ -366,7 +402,7 @@ def _modular_explicit(
     system: str, components: Sequence[Automaton], specs: Sequence[SpecInput], *,
     max_states: int, progress: Progress, reduce: bool, centralized: bool,
 ) -> SynthesisResult:
-    log: list[str] = []
+    log: list[str] = _Log(progress)
     progress(f"composing the plant ({len(components)} components, "
              f"up to {math.prod(max(c.n_states, 1) for c in components):,} states)")
     plant = _plant_lines(components, log, max_states)
@@ -471,7 +507,7 @@ def monolithic(
 ) -> SynthesisResult:
     """One supervisor for the whole plant under the conjunction of all specifications."""
     _check_names(specs)
-    log: list[str] = []
+    log: list[str] = _Log(progress)
     progress("composing the plant")
     plant = _plant_lines(components, log, max_states)
     results = []
@@ -490,12 +526,42 @@ def monolithic(
         ))
     progress("synthesizing the monolithic supervisor")
     ks = [r.spec for r in results]
-    S = supcon(list(components), ks, name=name, max_states=max_states)
+    S, data = supcon_with_data(list(components), ks, name=name, max_states=max_states)
     log.append(f"{name} = Supcon(PLANT,{'&'.join(k.name for k in ks)})  {_size(S)}")
     log.append(f"{name}DAT = Condat(PLANT,{name})  Controllable.")
     return SynthesisResult(
         system=system, mode="monolithic", components=list(components), specs=results,
         plant_size=(plant.n_states, plant.n_transitions),
-        nonconflicting=not S.is_empty and is_nonblocking(S),
-        modular_equals_centralized=None, centralized=S, log=log,
+        nonconflicting=not S.is_empty,  # supcon's result is trim: nonblocking unless empty
+        modular_equals_centralized=None, centralized=S, log=log, central_data=data,
     )
+
+
+def quick(
+    plants: Sequence[Automaton],
+    specs: Sequence[Automaton],
+    *,
+    max_states: int = DEFAULT_MAX_STATES,
+    progress: Progress = _quiet,
+) -> SynthesisResult:
+    """The quick form (``hshc synth --plant ... --spec ...``): monolithic synthesis.
+
+    Every specification is checked against the whole plant as the team form checks it
+    (controllable and nonblocking as given, with a shortest witness), then one
+    supervisor ``SUPER`` is computed for their conjunction.
+
+    Raises
+    ------
+    SynthesisError
+        Two inputs have the same name, or no specification is given.
+    """
+    if not specs:
+        raise SynthesisError("the quick form needs at least one --spec")
+    names = [a.name for a in [*plants, *specs]]
+    dup = sorted({n for n in names if names.count(n) > 1})
+    if dup:
+        raise SynthesisError(f"two inputs are both named {dup[0]!r}; names must be distinct")
+    res = monolithic("quick form", plants, [SpecInput(k.name, k) for k in specs],
+                     max_states=max_states, progress=progress)
+    res.form = "quick"
+    return res
