@@ -48,6 +48,14 @@ class Mode(StrEnum):
     monolithic = "monolithic"
 
 
+class Method(StrEnum):
+    """How ``hshc synth --method`` explores products."""
+
+    auto = "auto"
+    explicit = "explicit"
+    symmetric = "symmetric"
+
+
 class ReviewFormat(StrEnum):
     """Output format of ``hshc review --format``."""
 
@@ -244,10 +252,9 @@ def synth(
         "drawings are written whatever the size.")] = None,
     svg: Annotated[bool, typer.Option(
         "--svg", help="Also render the diagrams as SVG (needs Graphviz).")] = False,
-    method: Annotated[str, typer.Option(
-        help="auto, explicit or symmetric: how products are explored (auto: explicit up to "
-        "25,000 plant states, then the exact symmetry reduction of identical instances).")]
-    = "auto",
+    method: Annotated[Method, typer.Option(
+        help="How products are explored (auto: explicit up to 25,000 plant states, then "
+        "the exact symmetry reduction of identical instances).")] = Method.auto,
     progress: Annotated[bool, typer.Option(
         "--progress", help="Print each step (product or abstraction, and its size) as a "
         "line on stderr (as --verbose does).")] = False,
@@ -277,8 +284,6 @@ def synth(
             raise _Fail(f"--max-states {limit}: must be at least 1")
         for target in (out, *([json_path] if json_path else [])):
             _check_writable(target, folder=target is out)
-        if method not in ("auto", "explicit", "symmetric"):
-            raise _Fail(f"--method {method!r}: expected 'auto', 'explicit' or 'symmetric'")
         asked = _parse_formats(formats)
         if system is not None and (plant or spec):
             raise _Fail("give either a system file or --plant/--spec, not both")
@@ -291,7 +296,7 @@ def synth(
             if system is not None:
                 res, source, inputs = _synth_system(
                     system, mode.value if mode else None, _parse_params(param or []), limit,
-                    update, method)
+                    update, method.value)
             else:
                 res, source = _synth_quick(plant or [], spec or [], limit, update)
                 inputs = [*(plant or []), *(spec or [])]
@@ -569,16 +574,14 @@ def simulate(
         # plot helpers import matplotlib on the other core while this process simulates
         workers = PlotWorkers() if not no_plots else None
         try:
+            from hshc.sim.runner import load_supervisors
             from hshc.sim.runner import simulate as run_simulation
             from hshc.sim.scenario import load_scenario
-            from hshc.synthesis.io import load_supervisor_folder
 
             scn = load_scenario(scenario)
             sups = None
             if supervisors is not None:
-                team = set().union(*(c.event_set for c in scn.system.components))
-                sups = load_supervisor_folder(supervisors, team,
-                                              "reduced" if reduced else "auto")
+                sups = load_supervisors(supervisors, scn, "reduced" if reduced else "auto")
             _check_supervisors(supervisors, sups)
             update, stop = _progress_bar()
             try:

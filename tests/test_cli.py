@@ -216,7 +216,8 @@ SUPERVISOR_FILES = ["S_Buffer.ads", "S_Buffer.dot", "S_Buffer.gen", "S_Buffer.ya
                     "S_Buffer.reduced.ads", "S_Buffer.reduced.dot", "S_Buffer.reduced.gen",
                     "S_Buffer.reduced.yaml"]
 JSON_KEYS = ["form", "system", "mode", "components", "plant", "specs", "supervisors",
-             "nonconflicting", "modular_equals_centralized", "warnings"]
+             "nonconflicting", "modular_equals_centralized", "warnings", "method",
+             "conflict_witness", "checks"]
 
 
 def test_synth_factory_writes_every_file(factory_out):
@@ -227,7 +228,7 @@ def test_synth_factory_writes_every_file(factory_out):
 def test_synth_json_has_exactly_the_agreed_keys(factory_out):
     doc = json.loads((factory_out / "synthesis.json").read_text(encoding="utf-8"))
     # the shape of both forms, then (issue 13) the method of every check
-    assert list(doc) == JSON_KEYS + ["method", "checks"]
+    assert list(doc) == JSON_KEYS
     assert (doc["form"], doc["mode"]) == ("team", "modular")
     assert doc["method"] == "explicit product"
     assert {c["method"] for c in doc["checks"]} >= {"explicit product"}

@@ -104,7 +104,9 @@ def test_synth_quick_form_refuses_json_onto_a_plant(project, tmp_path):
 
 def test_diagram_refuses_to_overwrite_its_input(project):
     before = digest(project)
-    r = run("diagram", "models/factory/m1.yaml", "--out", "models/factory/m1.yaml")
+    # (the format follows the extension of --out: with .yaml, name one)
+    r = run("diagram", "models/factory/m1.yaml", "--out", "models/factory/m1.yaml",
+            "--format", "dot")
     assert r.exit_code == 2, r.output
     assert "is an input of this run" in r.output
     # the same file under another name (a hard link) is refused too
@@ -189,7 +191,8 @@ def test_unwritable_json_fails_before_anything_is_replaced(project, monkeypatch)
     monkeypatch.setattr(fsio, "_write_new", refuse_json)
     r = run("synth", FACTORY, "--out", "o", "-p", "n_m2=2", "--json", "j.json")
     assert r.exit_code == 2, r.output
-    assert r.output.strip() == "j.json: cannot write it (Permission denied)"
+    # progress lines come first in a pipe; the failure is the last line
+    assert r.output.strip().splitlines()[-1] == "j.json: cannot write it (Permission denied)"
     assert digest(project / "o") == before
     assert sorted(p.name for p in project.iterdir()) == ["models", "o", "pyproject.toml",
                                                          "specs"]

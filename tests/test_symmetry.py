@@ -443,4 +443,4 @@ def test_cli_method_and_progress(tmp_path):
     assert "Traceback" not in r.output
     r = runner.invoke(app, ["synth", str(FACTORY), "--method", "fast", "--out",
                             str(tmp_path / "f2")])
-    assert r.exit_code == 2 and "--method 'fast'" in r.stderr
+    assert r.exit_code == 2 and "'fast' is not one of 'auto', 'explicit', 'symmetric'" in r.stderr

@@ -111,7 +111,7 @@ def test_formats_choose_the_files(tmp_path, files):
     out = tmp_path / "o"
     r = run(*quick(files, "Buf", extra=["--out", out, "--formats", "gen,dot"]))
     assert r.exit_code == 0, r.output
-    assert sorted(p.name for p in out.iterdir()) == [
+    assert sorted(p.name for p in out.iterdir() if p.name != ".hshc-manifest.json") == [
         "SUPER.dot", "SUPER.gen", "report.txt", "synthesis.json"]
     bad = run(*quick(files, "Buf", extra=["--out", tmp_path / "b", "--formats", "gen,pdf"]))
     assert bad.exit_code == 2 and "--formats 'gen,pdf'" in bad.stderr
@@ -125,7 +125,7 @@ def test_large_supervisor_skips_the_drawing_and_moves_control_data(tmp_path, fil
     out = tmp_path / "o"
     r = run(*quick(files, "Buf", extra=["--out", out]))
     assert r.exit_code == 0, r.output
-    names = sorted(p.name for p in out.iterdir())
+    names = sorted(p.name for p in out.iterdir() if p.name != ".hshc-manifest.json")
     assert "SUPER.dot" not in names and "SUPERDAT.txt" in names
     text = (out / "report.txt").read_text(encoding="utf-8")
     assert "SUPER.dot not written: 6 states is above the drawing limit of 3" in text

@@ -93,32 +93,38 @@ def synthesize_supervisors(scn: Scenario) -> list:
     return list(verified_supervisors(s.name, s.components, specs, groups=s.groups))
 
 
-def load_supervisors(folder: str | Path, scn: Scenario) -> list[Automaton]:
-    """Load the ``S_*.yaml`` supervisors ``hshc synth`` wrote into ``folder``.
+def load_supervisors(folder: str | Path, scn: Scenario, which: str = "auto") -> list:
+    """Load the supervisors ``hshc synth`` wrote into ``folder`` for ``scn``'s team.
+
+    ``which``: ``auto`` (the ``S_*.yaml`` of a modular run, else ``SUPER.yaml``),
+    ``full``, ``reduced`` (``S_*.reduced.yaml`` where they exist) or ``monolithic``
+    (:func:`hshc.synthesis.io.load_supervisor_folder`).  A modular set must hold the
+    supervisor of every specification of the system: a supervisor that ``hshc synth``
+    computed on a symmetry quotient (in ``orbits/``) cannot be loaded, and running
+    without it would silently drop a specification.
 
     Raises
     ------
-    ModelError
-        A file does not load, or uses events the team does not have.
+    InputError, ModelError
+        No supervisor here, one is missing, a file does not load, or it uses events the
+        team does not have.
     """
-    from hshc.model import ModelError, load_automaton
-    from hshc.model.errors import Diagnostic
+    from hshc.synthesis.io import InputError, load_supervisor_folder
 
-    folder = Path(folder)
-    files = sorted(folder.glob("S_*.yaml")) if folder.is_dir() else []
-    if not files:
-        raise ModelError([Diagnostic(str(folder), 1, 1, "no supervisor files S_*.yaml here "
-                                     "(write them with: hshc synth SYSTEM --out DIR)")])
     team = set().union(*(c.event_set for c in scn.system.components))
-    out = []
-    for f in files:
-        a = load_automaton(f)
-        extra = sorted(a.event_set - team)
-        if extra:
-            raise ModelError([Diagnostic(str(f), 1, 1, f"supervisor uses event {extra[0]!r}, "
-                                         f"which no robot of {scn.system.name!r} has")])
-        out.append(a)
-    return out
+    sups = load_supervisor_folder(folder, team, which)
+    if [a.name for a in sups] == ["SUPER"]:
+        return sups
+    want = [f"S_{s.name[2:]}" if s.name.startswith("H_") else f"S_{s.name}"
+            for s in scn.system.specs]
+    missing = [n for n in want if n not in {a.name for a in sups}]
+    if missing:
+        where = (" (it was computed on the symmetry quotient, in orbits/: run hshc simulate "
+                 "without --supervisors to synthesize and verify in process)"
+                 if (Path(folder) / "orbits").is_dir() else "")
+        raise InputError(f"{folder}: no supervisor {', '.join(missing)} of "
+                         f"{scn.system.name!r} here{where}")
+    return sups
 
 
 # ----------------------------------------------------------------------------- the run

@@ -289,13 +289,11 @@ def synthesis_json(res: SynthesisResult) -> dict[str, Any]:
         "modular_equals_centralized": res.modular_equals_centralized,
         "warnings": res.warnings,
     }
-    if res.mode == "modular":
-        doc["method"] = res.method
-        if res.plant_size is not None:
-            doc["plant"] = {"states": res.plant_size[0], "transitions": res.plant_size[1]}
-        if res.conflict_witness is not None:
-            doc["conflict_witness"] = list(res.conflict_witness)
-        doc["checks"] = [c.as_json() for c in res.checks]
+    # the same keys for both forms: a monolithic run has one method and no modular checks
+    doc["method"] = res.method
+    doc["conflict_witness"] = (None if res.conflict_witness is None
+                               else list(res.conflict_witness))
+    doc["checks"] = [c.as_json() for c in res.checks]
     return doc
 
 

@@ -89,6 +89,7 @@ def synthesis_schema() -> dict[str, Any]:
         "type": "object",
         "additionalProperties": False,
         "required": ["form", "system", "mode", "components", "plant", "specs", "supervisors",
+                     "method", "conflict_witness", "checks",
                      "nonconflicting", "modular_equals_centralized", "warnings"],
         "properties": {
             "form": {"enum": ["team", "quick"]},
@@ -115,7 +116,8 @@ def synthesis_schema() -> dict[str, Any]:
                          "description": "Bad verdicts; 'hshc synth --strict' exits 1."},
             "method": {"type": "string", "description": "Modular mode: how the products "
                        "were explored (explicit product or symmetry reduction)."},
-            "conflict_witness": {"type": "array", "items": {"type": "string"},
+            "conflict_witness": {"oneOf": [{"type": "null"},
+                                           {"type": "array", "items": {"type": "string"}}],
                                  "description": "Conflicting supervisors: a shortest event "
                                  "string after which no marked state can be reached."},
             "checks": {"type": "array", "description": "Modular mode: every check of "
