@@ -461,6 +461,12 @@ def simulate(
     max_time: Annotated[float | None, typer.Option(
         "--max-time", help="Stop after this much simulated time (s).")] = None,
     no_plots: Annotated[bool, typer.Option("--no-plots", help="Skip the PNG plots.")] = False,
+    mcap: Annotated[bool, typer.Option(
+        "--mcap", help="Also write run.mcap, a Foxglove recording (3D scene, poses, states "
+        "of robots and supervisors, events).")] = False,
+    html: Annotated[bool, typer.Option(
+        "--html", help="Also write replay.html, a self-contained replay page (world, "
+        "supervisors' diagrams, event log on one time slider).")] = False,
     supervision: Annotated[Supervision, typer.Option(
         "--supervision", help="off: every controllable event enabled (the plant alone), an "
         "ablation the specification monitor measures.")] = Supervision.on,
@@ -476,7 +482,7 @@ def simulate(
 
     Writes trace.csv (time,robot,state,event), telemetry.csv (50 Hz), summary.json,
     trajectories.png, states.png, events.png, relative_distance.png and, with --gif,
-    animation.gif.
+    animation.gif; with --mcap run.mcap; with --html replay.html.
     """
     with _user_errors():
         if seed is not None and seed < 0:
@@ -491,6 +497,11 @@ def simulate(
             raise _Fail("--gui needs a display, and DISPLAY is not set; run without --gui "
                         "(or under xvfb-run)")
         from hshc.sim.outputs import PlotWorkers, write_outputs
+
+        if mcap:  # a missing package is reported before the run, not after it
+            from hshc.sim.recording import check_available
+
+            check_available()
 
         # plot helpers import matplotlib on the other core while this process simulates
         workers = PlotWorkers() if not no_plots else None
@@ -517,7 +528,7 @@ def simulate(
             if supervisors is not None and supervisors.is_dir():
                 inputs += sorted(supervisors.iterdir())
             written = write_outputs(res, out, plots=not no_plots, workers=workers,
-                                    inputs=inputs)
+                                    inputs=inputs, mcap=mcap, html=html)
         finally:
             if workers is not None:
                 workers.close()

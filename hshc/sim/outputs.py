@@ -392,10 +392,13 @@ def _plot_helper(conn, parent_ends: list | None = None, parent: int | None = Non
 
 
 def write_outputs(res: RunResult, out: str | Path, plots: bool = True,
-                  workers: PlotWorkers | None = None, inputs: Iterable[Path] = ()) -> list[Path]:
+                  workers: PlotWorkers | None = None, inputs: Iterable[Path] = (),
+                  mcap: bool = False, html: bool = False) -> list[Path]:
     """Build every output in memory, then publish the whole set into ``out`` at once.
 
-    With ``workers`` the plots are drawn by those helper processes (same bytes).  No
+    With ``workers`` the plots are drawn by those helper processes (same bytes).  With
+    ``mcap`` also ``run.mcap`` (:mod:`hshc.sim.recording`), with ``html`` also
+    ``replay.html`` (:mod:`hshc.sim.replay`).  No
     output may replace one of ``inputs``; files an earlier run wrote into ``out`` and
     this one does not are removed (see :func:`hshc.fsio.publish_set`).
     Returns the paths written, in order.
@@ -414,6 +417,14 @@ def write_outputs(res: RunResult, out: str | Path, plots: bool = True,
                 files[name] = _png(fn(res))
     if res.frames:
         files["animation.gif"] = _gif(res.frames)
+    if mcap:
+        from .recording import run_mcap
+
+        files["run.mcap"] = run_mcap(res)
+    if html:
+        from .replay import replay_html
+
+        files["replay.html"] = replay_html(res).encode()
     from hshc.fsio import OutputGroup, publish_set
 
     return publish_set([OutputGroup(Path(out), files, command="simulate")], inputs)
