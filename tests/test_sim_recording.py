@@ -169,13 +169,14 @@ def test_same_run_same_bytes(run):
     assert b"hshc" in (out / "run.mcap").read_bytes()[:64]
 
 
-def test_cli_writes_run_mcap(tmp_path):
+def test_cli_writes_run_mcap_and_replay_html(tmp_path):
     from hshc.cli import app
 
     out = tmp_path / "out"
     r = CliRunner().invoke(app, ["simulate", str(CASE1), "--out", str(out), "--max-time", "3",
-                                 "--no-plots", "--mcap"])
+                                 "--no-plots", "--mcap", "--html"])
     assert r.exit_code == 0, r.output
+    assert "<svg" in (out / "replay.html").read_text()
     with open(out / "run.mcap", "rb") as f:
         n = make_reader(f).get_summary().statistics.message_count
     assert n > 3 * 50 * 3  # three robots' poses at 50 Hz, at least

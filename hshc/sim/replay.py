@@ -1,0 +1,366 @@
+"""``replay.html``: one self-contained page that replays a run on a time slider.
+
+The page holds everything it needs (inline CSS, JavaScript, SVG and the run's data as
+JSON; it loads nothing at view time): a time slider and a play button; the world from
+above (trees, cubes, the planned paths, the shared map, the robots moving, a readout of
+every robot's position and mode); each supervisor's diagram with its current state
+highlighted and the events it disables in that state marked; the event log scrolling in
+step.
+
+Diagrams are those of :func:`hshc.export.dot.to_dot`, drawn by Graphviz (``dot -Tsvg``)
+when it is installed, otherwise by a simple built-in layout (states on a circle).  A
+supervisor *disables* in a state the controllable events of its alphabet that have no
+transition there.  :func:`replay_html` is a pure function of the run (and of the
+Graphviz version), so the same run gives the same bytes.
+"""
+
+from __future__ import annotations
+
+import html
+import json
+import math
+import re
+import shutil
+import subprocess
+
+import numpy as np
+
+from hshc.des import Automaton
+from hshc.export.dot import to_dot
+
+from .recording import robot_series, supervisor_timeline
+from .runner import RunResult
+
+__all__ = ["replay_html", "supervisor_svg", "disabled_events", "replay_data"]
+
+ROBOT_COLORS = ["#d62728", "#1f77b4", "#17becf", "#9467bd", "#2ca02c", "#bcbd22", "#8c564b",
+                "#e377c2", "#7f7f7f", "#000080", "#008080"]
+
+
+def disabled_events(A: Automaton) -> list[list[str]]:
+    """Per state, the controllable events of ``A``'s alphabet it has no transition on.
+
+    >>> S = Automaton.from_lists("S", ["a", "b"], ["x", "y", "u"], [("a", "x", "b"),
+    ...     ("b", "y", "a")], "a", ["a"], controllable=["x", "y"])
+    >>> disabled_events(S)
+    [['y'], ['x']]
+    """
+    d = A.delta()
+    return [[e for j, e in enumerate(A.events) if A.controllable[j] and d[i, j] < 0]
+            for i in range(A.n_states)]
+
+
+def _graphviz_svg(dot_text: str) -> str | None:
+    """SVG text from ``dot -Tsvg``, or None when Graphviz is missing or fails."""
+    exe = shutil.which("dot")
+    if exe is None:
+        return None
+    try:
+        proc = subprocess.run([exe, "-Tsvg"], input=dot_text.encode(), capture_output=True,
+                              check=False, timeout=60)
+    except (OSError, subprocess.TimeoutExpired):
+        return None
+    if proc.returncode != 0:
+        return None
+    svg = proc.stdout.decode("utf-8", "replace")
+    k = svg.find("<svg")
+    return _strip_ids(svg[k:]) if k >= 0 else None
+
+
+def _strip_ids(svg: str) -> str:
+    """Drop Graphviz's ``id="node3"`` attributes (they would repeat across diagrams)."""
+    return re.sub(r' id="(graph|node|edge)\d+"', "", svg)
+
+
+def _builtin_svg(A: Automaton) -> str:
+    """States on a circle, one straight edge per (source, target) with its events.
+
+    The same structure as Graphviz's SVG (``g.node``/``g.edge`` with a ``title`` of
+    ``s<i>`` or ``s<i>->s<j>``), so the page treats both alike.
+    """
+    n = max(A.n_states, 1)
+    r = 60 + 22 * n
+    cx = cy = r + 70
+    pos = [(cx + r * math.cos(2 * math.pi * i / n - math.pi / 2),
+            cy + r * math.sin(2 * math.pi * i / n - math.pi / 2)) for i in range(n)]
+    edges: dict[tuple[int, int], list[str]] = {}
+    for a, e, b in zip(A.src, A.evt, A.dst, strict=True):
+        edges.setdefault((int(a), int(b)), []).append(A.events[e])
+    parts = [f'<svg width="{2 * cx:.0f}pt" height="{2 * cy:.0f}pt" '
+             f'viewBox="0 0 {2 * cx:.0f} {2 * cy:.0f}" xmlns="http://www.w3.org/2000/svg">',
+             f'<g class="graph"><title>{html.escape(A.name)}</title>']
+    for (a, b), evs in sorted(edges.items()):
+        (x0, y0), (x1, y1) = pos[a], pos[b]
+        label = html.escape(", ".join(evs))
+        title = f"s{a}&#45;&gt;s{b}"
+        if a == b:
+            path = (f'<circle cx="{x0:.1f}" cy="{y0 - 38:.1f}" r="14" fill="none" '
+                    'stroke="black"/>')
+            tx, ty = x0, y0 - 56
+        else:
+            path = (f'<line x1="{x0:.1f}" y1="{y0:.1f}" x2="{x1:.1f}" y2="{y1:.1f}" '
+                    'stroke="black" marker-end="url(#arrow)"/>')
+            tx, ty = x0 + 0.6 * (x1 - x0), y0 + 0.6 * (y1 - y0)
+        parts.append(f'<g class="edge"><title>{title}</title>{path}<text text-anchor="middle" '
+                     f'x="{tx:.1f}" y="{ty:.1f}" font-size="10">{label}</text></g>')
+    for i in range(A.n_states):
+        x, y = pos[i]
+        ring = (f'<ellipse fill="none" stroke="black" cx="{x:.1f}" cy="{y:.1f}" rx="26" '
+                'ry="26"/>' if A.marked[i] else "")
+        parts.append(f'<g class="node"><title>s{i}</title><ellipse fill="white" stroke="black" '
+                     f'cx="{x:.1f}" cy="{y:.1f}" rx="22" ry="22"/>{ring}<text '
+                     f'text-anchor="middle" x="{x:.1f}" y="{y + 4:.1f}" font-size="11">'
+                     f'{html.escape(A.state_name(i))}</text></g>')
+    parts.insert(1, '<defs><marker id="arrow" viewBox="0 0 10 10" refX="30" refY="5" '
+                 'markerWidth="6" markerHeight="6" orient="auto"><path d="M0,0 L10,5 L0,10 z"/>'
+                 '</marker></defs>')
+    parts.append("</g></svg>")
+    return "".join(parts)
+
+
+def supervisor_svg(A: Automaton, graphviz: bool = True) -> tuple[str, str]:
+    """``(svg, layout)`` of a supervisor: ``layout`` is ``"graphviz"`` or ``"builtin"``."""
+    if graphviz:
+        svg = _graphviz_svg(to_dot(A))
+        if svg is not None:
+            return svg, "graphviz"
+    return _builtin_svg(A), "builtin"
+
+
+def _r(a, nd: int = 3) -> list:
+    return [round(float(v), nd) for v in np.asarray(a, float).ravel()]
+
+
+def replay_data(res: RunResult, graphviz: bool = True) -> dict:
+    """Everything the page shows, as plain JSON-ready data."""
+    series = robot_series(res)
+    o = res.obstacles
+    robots = []
+    for k, name in enumerate(res.robots):
+        s = series[name]
+        modes = s["mode"]
+        robots.append({"name": name, "kind": res.kinds[name],
+                       "color": ROBOT_COLORS[k % len(ROBOT_COLORS)],
+                       "x": _r(s["xyz"][:, 0]), "y": _r(s["xyz"][:, 1]),
+                       "z": _r(s["xyz"][:, 2]), "mode": modes})
+    t = _r(series[res.robots[0]]["t"]) if res.robots else []
+    init, steps = supervisor_timeline(res)
+    sups = []
+    for a in res.supervisors:
+        svg, layout = supervisor_svg(a, graphviz)
+        idx = {a.state_name(i): i for i in range(a.n_states)}
+        sups.append({"name": a.name, "svg": svg, "layout": layout,
+                     "states": [a.state_name(i) for i in range(a.n_states)],
+                     "disabled": disabled_events(a),
+                     "timeline": [idx[init[a.name]], *(idx[s.states[a.name]] for s in steps)]})
+    events = [{"t": round(float(tt), 3), "robot": fz.robot, "event": fz.event,
+               "team_event": fz.team_event, "mode": fz.mode,
+               "controllable": bool(fz.controllable), "deciders": list(fz.deciders)}
+              for tt, fz in res.firings]
+    occ = []
+    if res.map_occupied is not None:
+        nx, ny = res.map_occupied.shape
+        x0, y0, x1, y1 = res.bounds
+        cw, ch = (x1 - x0) / nx, (y1 - y0) / ny
+        occ = [[round(x0 + i * cw, 3), round(y0 + j * ch, 3)]
+               for i, j in zip(*np.nonzero(res.map_occupied), strict=True)]
+        occ = {"cells": occ, "w": round(cw, 4), "h": round(ch, 4)}
+    return {
+        "scenario": res.scenario, "bounds": _r(res.bounds), "t": t, "robots": robots,
+        "trees": [[*_r(p), round(o.trunk_radius, 3), round(o.canopy_radius, 3)]
+                  for p in o.trunks],
+        "cubes": [[*_r(c), round(float(s), 3)] for c, s in zip(o.cubes, o.cube_sizes,
+                                                              strict=True)],
+        "survey": [_r(p[:2]) for p in np.asarray(res.survey, float)],
+        "path": [] if res.planned_path is None else [_r(p[:2]) for p in res.planned_path],
+        "map": occ, "supervisors": sups, "events": events,
+        "initial_modes": dict(res.initial_modes),
+    }
+
+
+CSS = """
+body{font-family:system-ui,sans-serif;margin:0;background:#fafafa;color:#222}
+header{position:sticky;top:0;background:#fff;border-bottom:1px solid #ccc;padding:6px 10px;
+  display:flex;gap:10px;align-items:center;z-index:2}
+#slider{flex:1}
+#time{font-variant-numeric:tabular-nums;min-width:7em}
+main{display:grid;grid-template-columns:minmax(380px,1fr) minmax(380px,1fr);gap:8px;padding:8px}
+section{background:#fff;border:1px solid #ddd;border-radius:4px;padding:6px;min-width:0}
+h2{font-size:14px;margin:2px 0 6px}
+#world{width:100%;height:auto;background:#eef3e6}
+table{border-collapse:collapse;font-size:12px}
+td,th{padding:1px 6px;text-align:left}
+#readout td{font-variant-numeric:tabular-nums}
+#sups{max-height:80vh;overflow:auto}
+.sup{border-top:1px solid #eee;padding:4px 0}
+.sup .svgbox{overflow:auto;max-height:340px}
+.sup svg{max-width:100%;height:auto}
+.sup .now{font-size:12px}
+.dis{color:#c62828}
+g.node.current ellipse{fill:#ffd54f;fill-opacity:.65;stroke:#d32f2f;stroke-width:3}
+g.edge text.disabled-now{fill:#c62828;text-decoration:line-through}
+#logbox{max-height:260px;overflow:auto;grid-column:1 / span 2}
+#log tr.future{color:#aaa}
+#log tr.current{background:#fff3c4}
+#log .u{color:#6a1b9a}
+"""
+
+JS = r"""
+const D = JSON.parse(document.getElementById('data').textContent);
+const $ = (id) => document.getElementById(id);
+const NS = 'http://www.w3.org/2000/svg';
+const slider = $('slider');
+slider.max = D.t.length - 1;
+const fmt = (v) => v.toFixed(2);
+function el(tag, attrs, parent) {
+  const e = document.createElementNS(NS, tag);
+  for (const k in attrs) e.setAttribute(k, attrs[k]);
+  if (parent) parent.appendChild(e);
+  return e;
+}
+// ---- world from above (y up: the group is flipped)
+const [x0, y0, x1, y1] = D.bounds, pad = 1.0;
+const world = $('world');
+world.setAttribute('viewBox', `${x0 - pad} ${-(y1 + pad)} ${x1 - x0 + 2 * pad} ${y1 - y0 + 2 * pad}`);
+const g = el('g', {transform: 'scale(1,-1)'}, world);
+el('rect', {x: x0, y: y0, width: x1 - x0, height: y1 - y0, fill: 'none', stroke: '#999',
+            'stroke-width': 0.03}, g);
+if (D.map && D.map.cells) for (const [cx, cy] of D.map.cells)
+  el('rect', {x: cx, y: cy, width: D.map.w, height: D.map.h, fill: '#555', 'fill-opacity': 0.35,
+              class: 'mapcell'}, g);
+for (const [x, y, tr, cr] of D.trees) {
+  el('circle', {cx: x, cy: y, r: cr, fill: 'green', 'fill-opacity': 0.18}, g);
+  el('circle', {cx: x, cy: y, r: tr, fill: 'saddlebrown', class: 'tree'}, g);
+}
+for (const [x, y, yaw, s] of D.cubes)
+  el('rect', {x: x - s / 2, y: y - s / 2, width: s, height: s, fill: 'goldenrod', class: 'cube',
+              transform: `rotate(${yaw * 180 / Math.PI} ${x} ${y})`}, g);
+const line = (pts, attrs) => el('polyline', Object.assign({points: pts.map(p => p.join(',')).join(' '),
+  fill: 'none'}, attrs), g);
+if (D.survey.length) line(D.survey, {stroke: '#d62728', 'stroke-width': 0.05, 'stroke-dasharray': '0.15 0.15'});
+if (D.path.length) line(D.path, {stroke: '#777', 'stroke-width': 0.05, 'stroke-dasharray': '0.3 0.15'});
+const marks = {}, trails = {};
+for (const r of D.robots) {
+  trails[r.name] = el('polyline', {fill: 'none', stroke: r.color, 'stroke-width': 0.06}, g);
+  marks[r.name] = el('circle', {r: r.kind === 'uav' ? 0.3 : 0.25, fill: r.color, stroke: '#000',
+                                'stroke-width': 0.03, id: 'robot-' + r.name}, g);
+  const tr = document.createElement('tr');
+  tr.innerHTML = `<td style="color:${r.color}">&#9679; ${r.name}</td><td id="pos-${r.name}"></td>` +
+                 `<td id="mode-${r.name}"></td>`;
+  $('readout').appendChild(tr);
+}
+// ---- supervisors
+const SUP = D.supervisors.map((s) => {
+  const box = document.createElement('div');
+  box.className = 'sup';
+  box.id = 'sup-' + s.name;
+  box.innerHTML = `<h2>${s.name} <small>(${s.layout})</small></h2><div class="now">state ` +
+    `<b class="state" id="state-${s.name}"></b>; disables now: <span class="dis" ` +
+    `id="dis-${s.name}"></span></div><div class="svgbox">${s.svg}</div>`;
+  $('sups').appendChild(box);
+  const nodes = {};
+  for (const n of box.querySelectorAll('g.node')) nodes[n.querySelector('title').textContent] = n;
+  const labels = [];
+  for (const e of box.querySelectorAll('g.edge'))
+    for (const t of e.querySelectorAll('text'))
+      labels.push([t, t.textContent.split(',').map(x => x.trim())]);
+  return {s, nodes, labels, last: -1};
+});
+// ---- event log
+const log = $('log');
+D.events.forEach((e, k) => {
+  const tr = document.createElement('tr');
+  tr.dataset.k = k;
+  tr.innerHTML = `<td>${fmt(e.t)}</td><td>${e.robot}</td><td>${e.event}</td>` +
+    `<td>${e.mode}</td><td class="${e.controllable ? 'c' : 'u'}">` +
+    `${e.controllable ? 'controllable' : 'uncontrollable'}</td><td>${e.deciders.join(', ')}</td>`;
+  log.appendChild(tr);
+});
+const rows = Array.from(log.children);
+// number of events with time <= t (binary search)
+function executed(t) {
+  let lo = 0, hi = D.events.length;
+  while (lo < hi) { const m = (lo + hi) >> 1; if (D.events[m].t <= t + 1e-9) lo = m + 1; else hi = m; }
+  return lo;
+}
+let lastK = -1;
+function show(i) {
+  const t = D.t[i];
+  $('time').textContent = `t = ${fmt(t)} s`;
+  for (const r of D.robots) {
+    marks[r.name].setAttribute('cx', r.x[i]);
+    marks[r.name].setAttribute('cy', r.y[i]);
+    const from = Math.max(0, i - 500);
+    let pts = '';
+    for (let j = from; j <= i; j += 5) pts += r.x[j] + ',' + r.y[j] + ' ';
+    trails[r.name].setAttribute('points', pts + r.x[i] + ',' + r.y[i]);
+    $('pos-' + r.name).textContent = `x=${fmt(r.x[i])} y=${fmt(r.y[i])} z=${fmt(r.z[i])}`;
+    $('mode-' + r.name).textContent = r.mode[i];
+  }
+  const k = executed(t);
+  for (const sv of SUP) {
+    const q = sv.s.timeline[k];
+    if (q === sv.last) continue;
+    if (sv.last >= 0 && sv.nodes['s' + sv.last]) sv.nodes['s' + sv.last].classList.remove('current');
+    if (sv.nodes['s' + q]) sv.nodes['s' + q].classList.add('current');
+    sv.last = q;
+    const dis = new Set(sv.s.disabled[q]);
+    $('state-' + sv.s.name).textContent = sv.s.states[q];
+    $('dis-' + sv.s.name).textContent = dis.size ? [...dis].join(', ') : '(none)';
+    for (const [t, evs] of sv.labels) t.classList.toggle('disabled-now', evs.some(e => dis.has(e)));
+  }
+  if (k !== lastK) {
+    rows.forEach((r, j) => { r.className = j < k - 1 ? '' : (j === k - 1 ? 'current' : 'future'); });
+    const box = $('logbox');
+    const cur = rows[Math.max(0, k - 1)];
+    if (cur) box.scrollTop = Math.max(0, cur.offsetTop - box.clientHeight / 2);
+    lastK = k;
+  }
+}
+slider.addEventListener('input', () => show(+slider.value));
+let timer = null;
+$('play').addEventListener('click', () => {
+  if (timer) { clearInterval(timer); timer = null; $('play').textContent = 'Play'; return; }
+  $('play').textContent = 'Pause';
+  timer = setInterval(() => {
+    const step = +$('speed').value;
+    const i = Math.min(+slider.max, +slider.value + step);
+    slider.value = i; show(i);
+    if (i >= +slider.max) { clearInterval(timer); timer = null; $('play').textContent = 'Play'; }
+  }, 50);
+});
+show(0);
+document.body.dataset.ready = '1';
+"""
+
+
+def _page(data: dict) -> str:
+    blob = json.dumps(data, sort_keys=True, separators=(",", ":")).replace("</", "<\\/")
+    title = html.escape(f"{data['scenario']}: replay")
+    return f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8">
+<meta http-equiv="Content-Security-Policy" content="default-src 'none'; style-src 'unsafe-inline'; script-src 'unsafe-inline'; img-src data:">
+<title>{title}</title><style>{CSS}</style></head>
+<body>
+<header><b>{title}</b><button id="play">Play</button>
+<label>speed <select id="speed"><option value="5">1&times;</option>
+<option value="20" selected>4&times;</option><option value="50">10&times;</option></select></label>
+<input type="range" id="slider" min="0" max="0" step="1" value="0"
+ aria-label="time"><span id="time"></span></header>
+<main>
+<section><h2>World from above</h2><svg id="world" xmlns="http://www.w3.org/2000/svg"></svg>
+<table id="readout"><tr><th>robot</th><th>position (m)</th><th>mode</th></tr></table></section>
+<section id="sups"><h2>Supervisors: current state highlighted, disabled events in red</h2></section>
+<section id="logbox"><h2>Events</h2><table><thead><tr><th>t (s)</th><th>robot</th>
+<th>event</th><th>mode after</th><th>kind</th><th>supervisors that decide it</th></tr></thead>
+<tbody id="log"></tbody></table></section>
+</main>
+<script type="application/json" id="data">{blob}</script>
+<script>{JS}</script>
+</body></html>
+"""
+
+
+def replay_html(res: RunResult, graphviz: bool = True) -> str:
+    """The text of ``replay.html`` (see the module docstring)."""
+    return _page(replay_data(res, graphviz))
