@@ -451,8 +451,11 @@ def simulate(
     out: Annotated[Path, typer.Option("--out", "-o", help="Folder for the outputs.")] = Path(
         "sim_out"),
     gui: Annotated[bool, typer.Option("--gui", help="Open the PyBullet window.")] = False,
-    gif: Annotated[bool, typer.Option("--gif", help="Also render animation.gif offscreen.")]
-    = False,
+    gif: Annotated[bool, typer.Option(
+        "--gif", help="Also render animation.gif offscreen (640x480, 5 frames per simulated "
+        "second; rendering makes the run about 20x slower).")] = False,
+    mp4: Annotated[bool, typer.Option(
+        "--mp4", help="Also write animation.mp4 (H.264, the same frames as --gif).")] = False,
     seed: Annotated[int | None, typer.Option(
         "--seed", help="Seed of the run (default: the scenario's seed).")] = None,
     supervisors: Annotated[Path | None, typer.Option(
@@ -481,8 +484,9 @@ def simulate(
     Example: hshc simulate scenarios/case1.yaml --out out/case1 [--gui] [--gif] [--seed 3]
 
     Writes trace.csv (time,robot,state,event), telemetry.csv (50 Hz), summary.json,
-    trajectories.png, states.png, events.png, relative_distance.png and, with --gif,
-    animation.gif; with --mcap run.mcap; with --html replay.html.
+    trajectories.png, states.png, events.png, relative_distance.png, uav.png, ugv.png and,
+    with --gif, animation.gif; with --mp4 animation.mp4; with --mcap run.mcap; with --html
+    replay.html.
     """
     with _user_errors():
         if seed is not None and seed < 0:
@@ -498,6 +502,11 @@ def simulate(
                         "(or under xvfb-run)")
         from hshc.sim.outputs import PlotWorkers, write_outputs
 
+        if mp4:
+            try:
+                import imageio_ffmpeg  # noqa: F401
+            except ImportError:
+                raise _Fail("--mp4 needs imageio-ffmpeg: pip install 'hshc[sim]'") from None
         if mcap:  # a missing package is reported before the run, not after it
             from hshc.sim.recording import check_available
 
@@ -515,7 +524,7 @@ def simulate(
             _check_supervisors(supervisors, sups)
             update, stop = _progress_bar()
             try:
-                res = run_simulation(scn, gui=gui, gif=gif, seed=seed, supervisors=sups,
+                res = run_simulation(scn, gui=gui, gif=gif or mp4, seed=seed, supervisors=sups,
                                      max_time=max_time, progress=update,
                                      supervision=supervision is Supervision.on,
                                      executive=executive.value)
@@ -528,7 +537,7 @@ def simulate(
             if supervisors is not None and supervisors.is_dir():
                 inputs += sorted(supervisors.iterdir())
             written = write_outputs(res, out, plots=not no_plots, workers=workers,
-                                    inputs=inputs, mcap=mcap, html=html)
+                                    inputs=inputs, mcap=mcap, html=html, gif=gif, mp4=mp4)
         finally:
             if workers is not None:
                 workers.close()

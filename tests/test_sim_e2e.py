@@ -112,7 +112,7 @@ def test_outputs_have_the_documented_columns(runs, tmp_path):
     written = write_outputs(res, tmp_path / "out")
     names = sorted(p.name for p in written)
     assert names == ["events.png", "relative_distance.png", "states.png", "summary.json",
-                     "telemetry.csv", "trace.csv", "trajectories.png"]
+                     "telemetry.csv", "trace.csv", "trajectories.png", "uav.png", "ugv.png"]
     rows = list(csv.reader(io.StringIO((tmp_path / "out" / "trace.csv").read_text())))
     assert rows[0] == ["time", "robot", "state", "event"]
     assert len(rows) - 1 == len(res.trace) == res.summary["events_total"]
@@ -227,7 +227,7 @@ def test_cli_gif_and_bad_supervisor_folder(tmp_path):
     import imageio.v3 as iio
 
     frames = iio.imread(tmp_path / "gif" / "animation.gif", index=None)
-    assert frames.shape == (10, 240, 320, 3)          # 5 frames per simulated second
+    assert frames.shape == (10, 480, 640, 3)          # 5 frames per simulated second
 
 
 def test_plot_helpers_draw_the_same_bytes_and_survive_a_dead_helper(runs, tmp_path):

@@ -4,7 +4,8 @@
 *after* the event), ``telemetry.csv`` (50 Hz: ``time,robot,x,y,z,vx,vy,vz,vp_x,vp_y,
 vp_z,mode``), ``summary.json`` and the paper's plots (Sec. 5.2): trajectories with
 obstacles, state transitions per robot, event occurrences, the UGVs' relative distance
-with the 0.9-1.1 m band.  Text is byte-identical for identical runs except
+with the 0.9-1.1 m band, and the per-kind panels of cases 3 and 4 (``uav.png``,
+``ugv.png``: states above events).  Text is byte-identical for identical runs except
 ``wall_time_s`` and ``real_time_factor`` in the summary.
 """
 
@@ -30,6 +31,7 @@ __all__ = [
     "plot_states",
     "plot_events",
     "plot_relative_distance",
+    "plot_kind",
     "write_outputs",
     "PlotWorkers",
 ]
@@ -103,22 +105,41 @@ def _color(res: RunResult, name: str) -> str:
     return UGV_COLORS[ugvs.index(name) % len(UGV_COLORS)]
 
 
+def _limits(res: RunResult, margin: float = 0.5) -> tuple[float, float, float, float]:
+    """Axis limits holding the world bounds, the plans and every trajectory."""
+    x0, y0, x1, y1 = res.bounds
+    pts = [np.array([[x0, y0], [x1, y1]], float), np.asarray(res.survey, float)[:, :2]]
+    if res.planned_path is not None and len(res.planned_path):
+        pts.append(np.asarray(res.planned_path, float)[:, :2])
+    pts += [xyz[:, :2] for _t, xyz, _m in _series(res).values() if len(xyz)]
+    a = np.vstack(pts)
+    lo, hi = a.min(axis=0) - margin, a.max(axis=0) + margin
+    return float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])
+
+
 def plot_trajectories(res: RunResult):
-    """Top view: orchard, cubes, the UAV's survey, the planned UGV path, trajectories."""
+    """Top view: orchard, cubes, the UAV's survey, the planned UGV path, trajectories.
+
+    The legend (robots, trees, cubes, plans) sits outside the axes, and the limits hold
+    every trajectory, so nothing of the scene is covered or clipped.
+    """
     plt = _plt()
     from matplotlib.patches import Circle, Polygon
 
-    fig, ax = plt.subplots(figsize=(7.5, 6.0))
+    fig, ax = plt.subplots(figsize=(9.0, 6.0), layout="constrained")
     o = res.obstacles
-    for x, y in o.trunks:
-        ax.add_patch(Circle((x, y), o.canopy_radius, color="tab:green", alpha=0.18, lw=0))
-        ax.add_patch(Circle((x, y), o.trunk_radius, color="saddlebrown"))
-    for (x, y, yaw), s in zip(o.cubes, o.cube_sizes, strict=True):
+    for k, (x, y) in enumerate(o.trunks):
+        first = k == 0
+        ax.add_patch(Circle((x, y), o.canopy_radius, color="tab:green", alpha=0.18, lw=0,
+                            label="tree canopy" if first else None))
+        ax.add_patch(Circle((x, y), o.trunk_radius, color="saddlebrown",
+                            label="tree trunk" if first else None))
+    for k, ((x, y, yaw), s) in enumerate(zip(o.cubes, o.cube_sizes, strict=True)):
         c, sn = np.cos(yaw), np.sin(yaw)
         h = s / 2
         pts = [(x + c * a - sn * b, y + sn * a + c * b) for a, b in
                ((-h, -h), (h, -h), (h, h), (-h, h))]
-        ax.add_patch(Polygon(pts, color="goldenrod"))
+        ax.add_patch(Polygon(pts, color="goldenrod", label="cube (obstacle)" if k == 0 else None))
     ax.plot(res.survey[:, 0], res.survey[:, 1], ":", color="tab:red", lw=0.8,
             label="UAV survey (planned)")
     if res.planned_path is not None:
@@ -127,15 +148,15 @@ def plot_trajectories(res: RunResult):
     for name, (_t, xyz, _m) in _series(res).items():
         ax.plot(xyz[:, 0], xyz[:, 1], color=_color(res, name), lw=1.4, label=name)
         ax.plot(xyz[0, 0], xyz[0, 1], "o", color=_color(res, name), ms=4)
-    x0, y0, x1, y1 = res.bounds
-    ax.set_xlim(x0 - 0.5, x1 + 0.5)
-    ax.set_ylim(y0 - 0.5, y1 + 0.5)
+    x0, y0, x1, y1 = _limits(res)
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title(f"{res.scenario}: trajectories")
-    ax.legend(loc="upper right", fontsize=7)
-    fig.tight_layout()
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, fontsize=7,
+              title="o = start", title_fontsize=7)
     return fig
 
 
@@ -189,8 +210,9 @@ def plot_relative_distance(res: RunResult):
     ugvs = [n for n in res.robots if res.kinds[n] == "ugv"]
     series = _series(res)
     band = res.summary["formation"]["band_m"]
-    fig, ax = plt.subplots(figsize=(8, 3.2))
-    ax.axhspan(band[0], band[1], color="tab:green", alpha=0.15, label=f"{band[0]}-{band[1]} m")
+    fig, ax = plt.subplots(figsize=(8, 4.2), layout="constrained")
+    ax.axhspan(band[0], band[1], color="tab:green", alpha=0.15,
+               label=f"permitted band {band[0]}-{band[1]} m")
     for a, b in zip(ugvs, ugvs[1:], strict=False):
         t, pa, ma = series[a]
         _, pb, mb = series[b]
@@ -200,17 +222,62 @@ def plot_relative_distance(res: RunResult):
                          for x, y in zip(fa, fb, strict=True)], bool)
         if len(both) != len(d):
             both = np.zeros(len(d), bool)
-        ax.plot(t, d, color="0.6", lw=0.8, label=f"|{a}-{b}| (not both running u^f)")
+        ax.plot(t, d, color="0.6", lw=0.8,
+                label=f"|{a}-{b}| while not both run the formation term u^f (parked, "
+                      "joining, or one avoiding an obstacle): not held to the band")
         ax.plot(t, np.where(both, d, np.nan), color=_color(res, b), lw=1.5,
-                label=f"|{a}-{b}| (both running the formation term u^f)")
+                label=f"|{a}-{b}| while both run u^f (the formation the band applies to)")
     ax.set_ylim(0, 3)
     ax.set_xlabel("time (s)")
     ax.set_ylabel("distance (m)")
     ax.set_title(f"{res.scenario}: relative distance between UGVs")
-    ax.legend(loc="upper right", fontsize=7)
+    ax.legend(loc="upper left", bbox_to_anchor=(0.0, -0.22), fontsize=7, ncol=1)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
     return fig
+
+
+def plot_kind(res: RunResult, kind: str):
+    """The paper's per-kind panel of cases 3 and 4 (Figs. res_3, res_4 b and c): the
+    states of the robots of one kind (top) above their event occurrences (bottom)."""
+    plt = _plt()
+    names = [n for n in res.robots if res.kinds[n] == kind]
+    keys = sorted({(r, e) for _t, r, _s, e in res.trace if r in names},
+                  key=lambda k: (names.index(k[0]), k[1]))
+    order = res.mode_order[names[0]] if names else []
+    fig, (top, bottom) = plt.subplots(
+        2, 1, figsize=(8, 2.4 + max(2.0, 0.2 * len(keys) + 0.8)), sharex=True,
+        layout="constrained", gridspec_kw={"height_ratios": [2.4, max(2.0, 0.2 * len(keys))]})
+    series = _series(res)
+    for k, name in enumerate(names):
+        t, _xyz, modes = series[name]
+        y = np.array([order.index(m) for m in [res.initial_modes[name], *modes]], float)
+        top.step(np.concatenate([[0.0], t]), y + 0.06 * k, where="post",
+                 color=_color(res, name), label=name, lw=1.5)
+    top.set_yticks(range(len(order)), order)
+    top.set_ylim(-0.5, len(order) - 0.5)
+    top.set_ylabel("state")
+    top.grid(alpha=0.3)
+    top.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=7)
+    for i, (r, e) in enumerate(keys):
+        ts = [t for t, rr, _s, ee in res.trace if rr == r and ee == e]
+        bottom.plot(ts, [i] * len(ts), "|", ms=9, mew=1.6, color=_color(res, r))
+    bottom.set_yticks(range(len(keys)), [f"{r}.{e}" for r, e in keys], fontsize=7)
+    bottom.set_ylim(-0.7, max(len(keys), 1) - 0.3)
+    bottom.grid(alpha=0.3, axis="x")
+    bottom.set_xlabel("time (s)")
+    label = kind.upper()
+    top.set_title(f"{res.scenario}: {label} states and events")
+    return fig
+
+
+def plot_uav(res: RunResult):
+    """``uav.png``: :func:`plot_kind` of the UAV."""
+    return plot_kind(res, "uav")
+
+
+def plot_ugv(res: RunResult):
+    """``ugv.png``: :func:`plot_kind` of the UGVs."""
+    return plot_kind(res, "ugv")
 
 
 PLOTS = {
@@ -218,6 +285,8 @@ PLOTS = {
     "states.png": plot_states,
     "events.png": plot_events,
     "relative_distance.png": plot_relative_distance,
+    "uav.png": plot_uav,
+    "ugv.png": plot_ugv,
 }
 
 
@@ -228,10 +297,29 @@ def _png(fig) -> bytes:
     return buf.getvalue()
 
 
+#: animation frames per second of simulated time (hshc.sim.runner renders 5 per second)
+FRAME_RATE = 5
+
+
 def _gif(frames: list[np.ndarray]) -> bytes:
     import imageio.v3 as iio
 
-    return iio.imwrite("<bytes>", np.stack(frames), extension=".gif", duration=200, loop=0)
+    return iio.imwrite("<bytes>", np.stack(frames), extension=".gif",
+                       duration=1000 // FRAME_RATE, loop=0)
+
+
+def _mp4(frames: list[np.ndarray]) -> bytes:
+    """H.264 MP4 of the frames (imageio-ffmpeg), real time; same frames, same bytes."""
+    import imageio.v3 as iio
+
+    try:
+        import imageio_ffmpeg  # noqa: F401
+    except ImportError as e:
+        from .errors import SimDependencyError
+
+        raise SimDependencyError("--mp4 needs imageio-ffmpeg: pip install 'hshc[sim]'") from e
+    return iio.imwrite("<bytes>", np.stack(frames), extension=".mp4", fps=FRAME_RATE,
+                       codec="libx264", macro_block_size=16)
 
 
 class PlotWorkers:
@@ -257,7 +345,7 @@ class PlotWorkers:
 
     #: plot -> helper, balanced by measured cost (events.png is the heaviest)
     SHARE = {"trajectories.png": 0, "states.png": 0, "events.png": 1,
-             "relative_distance.png": 1}
+             "relative_distance.png": 1, "uav.png": 0, "ugv.png": 1}
     #: longest wait for a helper's plots (a 400 s mission draws in under 3 s)
     TIMEOUT_S = 120.0
 
@@ -393,12 +481,15 @@ def _plot_helper(conn, parent_ends: list | None = None, parent: int | None = Non
 
 def write_outputs(res: RunResult, out: str | Path, plots: bool = True,
                   workers: PlotWorkers | None = None, inputs: Iterable[Path] = (),
-                  mcap: bool = False, html: bool = False) -> list[Path]:
+                  mcap: bool = False, html: bool = False, gif: bool = True,
+                  mp4: bool = False) -> list[Path]:
     """Build every output in memory, then publish the whole set into ``out`` at once.
 
     With ``workers`` the plots are drawn by those helper processes (same bytes).  With
     ``mcap`` also ``run.mcap`` (:mod:`hshc.sim.recording`), with ``html`` also
-    ``replay.html`` (:mod:`hshc.sim.replay`).  No
+    ``replay.html`` (:mod:`hshc.sim.replay`).  The run's animation frames (if it rendered
+    any) become ``animation.gif`` unless ``gif`` is False, and ``animation.mp4`` with
+    ``mp4``.  No
     output may replace one of ``inputs``; files an earlier run wrote into ``out`` and
     this one does not are removed (see :func:`hshc.fsio.publish_set`).
     Returns the paths written, in order.
@@ -415,8 +506,10 @@ def write_outputs(res: RunResult, out: str | Path, plots: bool = True,
         else:
             for name, fn in PLOTS.items():
                 files[name] = _png(fn(res))
-    if res.frames:
+    if res.frames and gif:
         files["animation.gif"] = _gif(res.frames)
+    if res.frames and mp4:
+        files["animation.mp4"] = _mp4(res.frames)
     if mcap:
         from .recording import run_mcap
 

@@ -458,15 +458,21 @@ def _scan(uav: Quadrotor3D, team: UnicycleTeam, lidar: Lidar2D, rng, noise: floa
                            if ranges[k] < lidar.max_range else None)
 
 
+#: animation frame size (pixels); ER_TINY_RENDERER's cost grows with the pixel count
+FRAME_W, FRAME_H = 640, 480
+
+
 def _frame(world: World, bounds) -> np.ndarray:
     x0, y0, x1, y1 = bounds
     cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
     span = max(x1 - x0, y1 - y0)
-    view = p.computeViewMatrix([cx, cy - 0.9 * span, 0.75 * span], [cx, cy, 0], [0, 0, 1])
-    proj = p.computeProjectionMatrixFOV(55, 4 / 3, 0.1, 4 * span)
-    _w, _h, rgb, _d, _s = p.getCameraImage(320, 240, view, proj, renderer=p.ER_TINY_RENDERER,
+    # steeper and closer than a bird's-eye oblique: the field fills the frame
+    view = p.computeViewMatrix([cx, cy - 0.5 * span, 0.8 * span], [cx, cy, 0], [0, 0, 1])
+    proj = p.computeProjectionMatrixFOV(50, 4 / 3, 0.1, 4 * span)
+    _w, _h, rgb, _d, _s = p.getCameraImage(FRAME_W, FRAME_H, view, proj,
+                                           renderer=p.ER_TINY_RENDERER,
                                            physicsClientId=world.client)
-    return np.asarray(rgb, np.uint8).reshape(240, 320, 4)[:, :, :3].copy()
+    return np.asarray(rgb, np.uint8).reshape(FRAME_H, FRAME_W, 4)[:, :, :3].copy()
 
 
 def _stat(xs: list[float], band: tuple[float, float]) -> dict:
