@@ -104,3 +104,7 @@ def test_cli_mp4_without_gif(tmp_path):
     frames = iio.imread(out / "animation.mp4", index=None, extension=".mp4")
     assert frames.shape == (10, 480, 640, 3)
     assert frames.std() > 5  # a picture, not a blank
+    from hshc.sim.outputs import _mp4
+
+    again = _mp4(list(iio.imread(out / "animation.mp4", index=None, extension=".mp4")))
+    assert again == _mp4(list(iio.imread(out / "animation.mp4", index=None, extension=".mp4")))

@@ -150,3 +150,11 @@ def test_slider_shows_states_positions_and_log_in_a_real_browser(run, tmp_path):
         finally:
             browser.close()
     assert (tmp_path / "replay.png").stat().st_size > 10_000
+
+
+def test_a_run_without_supervisors_has_a_page_saying_so():
+    res = simulate(load_scenario(ROOT / "scenarios" / "case1.yaml"), max_time=3.0,
+                   supervision=False)
+    data = replay_data(res)
+    assert data["supervisors"] == [] and len(data["events"]) == len(res.trace) > 0
+    assert "--supervision off" in replay_html(res)

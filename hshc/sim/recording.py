@@ -343,7 +343,7 @@ def _discrete_messages(m, res: RunResult) -> Iterator[tuple[float, str, bytes]]:
                     "event": fz.team_event})
         before = dict(step.states)
         kind = "controllable" if fz.controllable else "uncontrollable"
-        by = ", ".join(fz.deciders) if fz.deciders else "no supervisor (not in any alphabet)"
+        by = ", ".join(fz.deciders) if fz.deciders else "no supervisor"
         verb = "enabled by" if fz.controllable else "tracked by"
         log = m["Log"](level=2, name=fz.robot, file=kind, message=(
             f"{fz.robot}.{fz.event} [{fz.team_event}] -> {fz.mode} ({kind}; {verb} {by})"))

@@ -266,6 +266,12 @@ const SUP = D.supervisors.map((s) => {
       labels.push([t, t.textContent.split(',').map(x => x.trim())]);
   return {s, nodes, labels, last: -1};
 });
+if (!D.supervisors.length) {
+  const p = document.createElement('p');
+  p.id = 'nosup';
+  p.textContent = 'No supervisors in this run (--supervision off): every controllable event was enabled.';
+  $('sups').appendChild(p);
+}
 // ---- event log
 const log = $('log');
 D.events.forEach((e, k) => {
