@@ -241,8 +241,12 @@ def plot_kind(res: RunResult, kind: str):
     states of the robots of one kind (top) above their event occurrences (bottom)."""
     plt = _plt()
     names = [n for n in res.robots if res.kinds[n] == kind]
-    keys = sorted({(r, e) for _t, r, _s, e in res.trace if r in names},
-                  key=lambda k: (names.index(k[0]), k[1]))
+    first: dict[tuple[str, str], float] = {}
+    for t, r, _s, e in res.trace:
+        if r in names:
+            first.setdefault((r, e), t)
+    # robot by robot, each robot's events in the order they first occur, top to bottom
+    keys = sorted(first, key=lambda k: (names.index(k[0]), first[k], k[1]))[::-1]
     order = res.mode_order[names[0]] if names else []
     fig, (top, bottom) = plt.subplots(
         2, 1, figsize=(8, 2.4 + max(2.0, 0.2 * len(keys) + 0.8)), sharex=True,
