@@ -113,8 +113,9 @@ def load_supervisors(folder: str | Path, scn: Scenario, which: str = "auto") -> 
 
     team = set().union(*(c.event_set for c in scn.system.components))
     sups = load_supervisor_folder(folder, team, which)
-    if [a.name for a in sups] == ["SUPER"]:
-        return sups
+    if [a.name for a in sups] == ["SUPER"] or any(
+            isinstance(a, Automaton) and a.is_empty for a in sups):
+        return sups  # an empty one is the first problem to report (simulate says which)
     want = [f"S_{s.name[2:]}" if s.name.startswith("H_") else f"S_{s.name}"
             for s in scn.system.specs]
     missing = [n for n in want if n not in {a.name for a in sups}]
