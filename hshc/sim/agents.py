@@ -112,10 +112,16 @@ class Quadrotor3D:
         self.obstacle_distance = float(f.sensors.lidar_range)
         self.nearest: tuple | None = None
         self.connected = False
+        #: health (injected faults, hshc.sim.faults): lidar and radio work; wind force (N)
+        self.lidar_ok = True
+        self.link_ok = True
+        self.wind: tuple[float, float, float] | None = None
+        self.drift = (0.0, 0.0)
 
     def read(self) -> None:
         pos, _orn = p.getBasePositionAndOrientation(self.body.id)
-        self.pos = (pos[0], pos[1], pos[2] - self.body.half_height)
+        ox, oy = self.drift
+        self.pos = (pos[0] + ox, pos[1] + oy, pos[2] - self.body.half_height)
         self.vel = p.getBaseVelocity(self.body.id)[0]
 
     def quantities(self) -> dict[str, object]:
@@ -128,7 +134,8 @@ class Quadrotor3D:
                 "vp.vx": u[0], "vp.vy": u[1], "vp.vz": u[2],
                 "lidar.min_range": self.obstacle_distance,
                 "network.connected": self.connected,
-                "mission.goal_distance": math.dist(self.pos, self.goal)}
+                "mission.goal_distance": math.dist(self.pos, self.goal),
+                "lidar.ok": self.lidar_ok, "radio.ok": self.link_ok}
 
     def _rest(self) -> None:
         self.vp = (self.pos[0], self.pos[1], 0.0)
@@ -181,12 +188,16 @@ class Quadrotor3D:
         bid, cid, every = body.id, body.client, self.inner_every
         pose, velocity, matrix = (p.getBasePositionAndOrientation, p.getBaseVelocity,
                                   p.getMatrixFromQuaternion)
+        wind = self.wind
         for k in range(n0, n0 + subs):  # global step count: a regular attitude rate
             if k % every == 0:
                 orn = pose(bid, physicsClientId=cid)[1]
                 ang = velocity(bid, physicsClientId=cid)[1]
                 body.set_rotor_speeds(att.rotor_speeds(matrix(orn), ang, force, yaw))
             body.apply()
+            if wind is not None:  # a gust: external force at the centre of mass
+                p.applyExternalForce(bid, -1, wind, pose(bid, physicsClientId=cid)[0],
+                                     p.WORLD_FRAME, physicsClientId=cid)
             step()
 
 
@@ -228,6 +239,11 @@ class UnicycleTeam:
         self.obstacle_distance = [float(f.sensors.lidar_range)] * n
         self.nearest: list[tuple | None] = [None] * n
         self.connected = [False] * n
+        #: health (injected faults): lidar and radio work, wheels stuck, odometry offset
+        self.lidar_ok = [True] * n
+        self.link_ok = [True] * n
+        self.stuck = [False] * n
+        self.drift = [(0.0, 0.0)] * n
         self.map: OccupancyGrid | None = None
         self.route: ScalarPathFollower | None = None
         self.planned: np.ndarray | None = None
@@ -245,7 +261,8 @@ class UnicycleTeam:
             pos, orn = p.getBasePositionAndOrientation(b.id)
             lin, ang = p.getBaseVelocity(b.id)
             psi = p.getEulerFromQuaternion(orn)[2]
-            self.pose[k] = (pos[0], pos[1], psi)
+            ox, oy = self.drift[k]
+            self.pose[k] = (pos[0] + ox, pos[1] + oy, psi)
             self.vel[k] = lin
             self.vw[k] = (lin[0] * math.cos(psi) + lin[1] * math.sin(psi), ang[2])
 
@@ -281,7 +298,8 @@ class UnicycleTeam:
         return {"body.x": x, "body.y": y, "body.vx": vx, "body.vy": vy, "body.yaw": psi,
                 "body.speed": vw[0], "body.yaw_rate": vw[1], "vp.x": vp[0], "vp.y": vp[1],
                 "vp.vx": u[0], "vp.vy": u[1], "lidar.min_range": self.obstacle_distance[k],
-                "network.connected": self.connected[k], "mission.goal_distance": goal}
+                "network.connected": self.connected[k], "mission.goal_distance": goal,
+                "lidar.ok": self.lidar_ok[k], "radio.ok": self.link_ok[k]}
 
     def _route_targets(self, tracking: list[bool], dt: float) -> tuple[list, list]:
         """Column slot targets and their velocities; the lead target advances only while
@@ -345,7 +363,7 @@ class UnicycleTeam:
         trk, pr = self.tracker, self.params
         half, r = pr.track / 2.0, pr.wheel_radius
         for k, b in enumerate(self.bodies):
-            if moving[k]:
+            if moving[k] and not self.stuck[k]:
                 x, y, psi = self.pose[k]
                 v, w = trk.command_one(x, y, psi, new_vp[k][0], new_vp[k][1], new_vel[k][0],
                                        new_vel[k][1])

@@ -74,6 +74,8 @@ def _series(res: RunResult):
     """Per robot: times (T,), xyz (T, 3), modes (T,)."""
     out = {}
     for name in res.robots:
+        if res.kinds[name] == "fault":  # a fault subplant has no body (no telemetry)
+            continue
         rows = [r for r in res.telemetry if r[1] == name]
         t = np.array([r[0] for r in rows])
         xyz = np.array([r[2:5] for r in rows], float).reshape(-1, 3)
@@ -99,6 +101,8 @@ UGV_COLORS = ["tab:blue", "tab:cyan", "tab:purple", "tab:green", "tab:olive", "t
 def _color(res: RunResult, name: str) -> str:
     if res.kinds[name] == "uav":
         return COLORS["uav"]
+    if res.kinds[name] == "fault":
+        return "0.4"
     ugvs = [n for n in res.robots if res.kinds[n] == "ugv"]
     return UGV_COLORS[ugvs.index(name) % len(UGV_COLORS)]
 

@@ -38,9 +38,10 @@ from hshc.des import Automaton
 from ._pb import pybullet as p
 from .agents import SENSING_TERMS, Quadrotor3D, UnicycleTeam
 from .errors import SimError
+from .faults import FaultPlan
 from .generator import PriorityExecutive, RandomExecutive
 from .runtime import HybridRobot, Runtime
-from .scenario import Scenario
+from .scenario import Scenario, attached_hosts
 from .sensors import DownwardFan, Lidar2D, closest_distance
 from .world import Obstacles, World, orchard_obstacles
 
@@ -207,19 +208,27 @@ def simulate(
     system = scn.system
     robots = [HybridRobot(n, system.component(n), system.hybrid[n], system.event_map[n])
               for n in system.instances]
+    hosts = attached_hosts(system)
+    for r in robots:  # a fault subplant has no mission of its own
+        if r.name in hosts:
+            r.mission.finished_once = True
     specs = [s.automaton.renamed(s.name) for s in system.specs]
     ex = PriorityExecutive() if executive == "priority" else RandomExecutive(run_seed)
     rt = Runtime(robots, sups, specs, ex)
+    bodies = [n for n in system.instances if n not in hosts]
+    limit = min(f.mission.max_time, max_time if max_time is not None else math.inf)
+    faults = FaultPlan(f.faults, bodies, run_seed, limit)
     obstacles = orchard_obstacles(f)
     world = World(obstacles, f.rates.physics_hz, gui, f.rates.solver_iterations)
     try:
         res = _loop(scn, world, rt, obstacles, np.random.default_rng(run_seed), gif, max_time,
-                    progress, inject, gui)
+                    progress, inject, gui, faults, hosts)
     finally:
         world.close()
     wall = _time.perf_counter() - wall0
     res.supervisors, res.specs = list(sups), specs
     res.summary.update(_summary(scn, rt, res, wall, run_seed, supervision, executive))
+    res.summary["faults"] = faults.log()
     return res
 
 
@@ -237,17 +246,22 @@ class _Run:
     stats: _Stats = field(default_factory=_Stats)
     frames: list = field(default_factory=list)
     done_at: float | None = None
+    end_reason: str = "max_time"
+    last_event: float = 0.0
 
 
 def _loop(scn, world, rt: Runtime, obstacles, rng, gif, max_time, progress, inject,
-          gui=False) -> RunResult:
+          gui=False, faults: FaultPlan | None = None, hosts=None) -> RunResult:
     f = scn.file
     dt = 1.0 / f.rates.control_hz
     subs = f.rates.physics_hz // f.rates.control_hz
     sense_every = int(round(f.rates.control_hz / f.sensors.rate_hz))
     by_name = {r.name: r for r in rt.robots}
     uav_name = f.uav.instance
-    ugv_names = [r.name for r in rt.robots if r.name != uav_name]
+    hosts = hosts or {}
+    faults = faults if faults is not None else FaultPlan([], [], 0, 0.0)
+    ugv_names = [r.name for r in rt.robots if r.name != uav_name and r.name not in hosts]
+    attached = [r.name for r in rt.robots if r.name in hosts]
     system = scn.system
     uav = Quadrotor3D(scn, world, uav_name, system.hybrid[uav_name])
     team = UnicycleTeam(scn, world, ugv_names, [system.hybrid[n] for n in ugv_names])
@@ -258,24 +272,34 @@ def _loop(scn, world, rt: Runtime, obstacles, rng, gif, max_time, progress, inje
                       robot_ids)
     run = _Run(OccupancyGrid.empty(tuple(f.world.bounds), f.map.resolution))
     names = [uav_name, *ugv_names]
-    run.mode_time = {n: {} for n in names}
-    run.events_per = {n: {} for n in names}
-    run.terms = {n: [] for n in names}
+    everyone = [*names, *attached]
+    run.mode_time = {n: {} for n in everyone}
+    run.events_per = {n: {} for n in everyone}
+    run.terms = {n: [] for n in everyone}
     static = list(world.static_ids)
     limit = min(f.mission.max_time, max_time if max_time is not None else math.inf)
     n_ticks = int(round(limit / dt))
     injections = sorted(inject)
     initial = {r.name: r.mode_name for r in rt.robots}
+    offers = {r.name: faults.mission_time(hosts.get(r.name, r.name)) for r in rt.robots}
     for r in rt.robots:  # the ground station sends every robot its mission at t = 0
-        r.mission.offer()
+        if offers[r.name] == 0.0:
+            r.mission.offer()
     wall_start = _time.perf_counter()
     tick = 0
     for tick in range(n_ticks):
         t = tick * dt
+        if faults:
+            _faults_before(t, faults, uav, team, by_name, offers)
         _sense(tick % sense_every == 0, uav, team, lidar, fan, rng, f.lidar_noise, uav_r,
                ugv_rs, run)
+        if faults and tick % sense_every == 0:
+            _faults_sensed(t, faults, uav, team, lidar.max_range)
+        held = team.map
         _communicate(uav, team, run.grid, f.comm, ugv_rs, scn)
-        _decide(t, dt, rt, uav, team, injections, run)
+        if faults and _faults_radio(t, faults, uav, team):
+            team.map = held  # no working link between the UAV and a UGV: no map arrives
+        _decide(t, dt, rt, uav, team, injections, run, attached, by_name)
         _actuate(uav, team, uav_r, ugv_rs, dt, subs, world)
         _record(t, dt, uav, team, uav_r, ugv_rs, run, world, static, tick, sense_every)
         if gif and tick % max(1, f.rates.control_hz // 5) == 0:
@@ -288,19 +312,24 @@ def _loop(scn, world, rt: Runtime, obstacles, rng, gif, max_time, progress, inje
                 _time.sleep(ahead)
         if run.done_at is None and rt.complete():
             run.done_at = t
+            run.end_reason = "complete"
         if run.done_at is not None and t - run.done_at >= f.mission.end_hold:
+            break
+        if faults and run.done_at is None and _stalled(t, run, uav, team, f.mission.stall_time):
+            run.end_reason = "stalled"
             break
     sim_time = (tick + 1) * dt
     return RunResult(
-        scenario=f.name, robots=names,
-        kinds={uav_name: "uav", **{n: "ugv" for n in ugv_names}},
+        scenario=f.name, robots=everyone,
+        kinds={uav_name: "uav", **{n: "ugv" for n in ugv_names}, **{n: "fault" for n in attached}},
         trace=run.trace, telemetry=run.telemetry,
         summary={"sim_time_s": round(sim_time, 6), "_stats": run.stats,
                  "_mode_time": run.mode_time, "_events_per": run.events_per,
-                 "_done_at": run.done_at, "_band": team.band},
+                 "_done_at": run.done_at, "_band": team.band,
+                 "_end_reason": run.end_reason},
         obstacles=obstacles, bounds=tuple(f.world.bounds), planned_path=team.planned,
         survey=uav.survey, initial_modes=initial,
-        mode_order={n: list(by_name[n].component.state_names or ()) for n in names},
+        mode_order={n: list(by_name[n].component.state_names or ()) for n in everyone},
         frames=run.frames, map_occupied=run.grid.occupied.copy(), firings=run.firings,
         terms=run.terms)
 
@@ -347,20 +376,93 @@ def _communicate(uav: Quadrotor3D, team: UnicycleTeam, grid: OccupancyGrid, comm
 
 
 def _decide(t: float, dt: float, rt: Runtime, uav: Quadrotor3D, team: UnicycleTeam,
-            injections: list, run: _Run) -> None:
-    """Step 3: the runtime's tick (events from guards, requests, enablement, choice)."""
+            injections: list, run: _Run, attached=(), by_name=None) -> None:
+    """Step 3: the runtime's tick (events from guards, requests, enablement, choice).
+    A fault subplant reads the quantities of the robot it is attached to."""
     q = {uav.name: uav.quantities()}
     for k, n in enumerate(team.names):
         q[n] = team.quantities(k)
+    for n in attached:
+        q[n] = q[n.rsplit("_", 1)[0]]
     fired = rt.step(t, dt, q)
     while injections and injections[0][0] <= t + 1e-12:
         _, rob, ev = injections.pop(0)
         fired.append(rt.inject(t, rob, ev))
+    if fired:
+        run.last_event = t
     for fz in fired:
         run.trace.append((round(t, 6), fz.robot, fz.mode, fz.event))
         run.firings.append((round(t, 6), fz))
         per = run.events_per[fz.robot]
         per[fz.event] = per.get(fz.event, 0) + 1
+
+
+def _faults_before(t: float, faults: FaultPlan, uav: Quadrotor3D, team: UnicycleTeam,
+                   by_name: dict, offers: dict) -> None:
+    """Faults that act before sensing: late missions, stuck wheels, odometry drift, wind,
+    and the health flags (lidar.ok, radio.ok) the fault subplants' guards read."""
+    for n, at in offers.items():
+        if at is not None and at > 0.0 and at <= t < at + 1e-9 + 0.02:
+            by_name[n].mission.offer()
+    for k, n in enumerate(team.names):
+        team.stuck[k] = faults.active("motor_stuck", n, t)
+        team.drift[k] = faults.drift(n, t)
+        team.lidar_ok[k] = not faults.active("lidar_failure", n, t)
+        team.link_ok[k] = not faults.active("link_loss", n, t)
+    w = faults.window("wind_gust", uav.name, t)
+    uav.wind = (None if w is None else
+                (w.magnitude * math.cos(w.direction), w.magnitude * math.sin(w.direction), 0.0))
+    uav.drift = faults.drift(uav.name, t)
+    uav.lidar_ok = not faults.active("lidar_failure", uav.name, t)
+    uav.link_ok = not faults.active("link_loss", uav.name, t)
+
+
+def _faults_sensed(t: float, faults: FaultPlan, uav: Quadrotor3D, team: UnicycleTeam,
+                   max_range: float) -> None:
+    """Lidar faults on the fresh scan: no returns (failure, dropout), extra noise (burst)."""
+    for k, n in enumerate(team.names):
+        if not team.lidar_ok[k] or faults.active("lidar_dropout", n, t):
+            team.obstacle_distance[k], team.nearest[k] = max_range, None
+            continue
+        w = faults.window("lidar_noise", n, t)
+        if w is not None and team.obstacle_distance[k] < max_range:
+            d = team.obstacle_distance[k] + float(faults.noise.normal(0.0, w.magnitude))
+            team.obstacle_distance[k] = min(max(d, 0.0), max_range)
+    if not uav.lidar_ok or faults.active("lidar_dropout", uav.name, t):
+        uav.obstacle_distance, uav.nearest = max_range, None
+    else:
+        w = faults.window("lidar_noise", uav.name, t)
+        if w is not None and uav.obstacle_distance < max_range:
+            d = uav.obstacle_distance + float(faults.noise.normal(0.0, w.magnitude))
+            uav.obstacle_distance = min(max(d, 0.0), max_range)
+
+
+def _faults_radio(t: float, faults: FaultPlan, uav: Quadrotor3D, team: UnicycleTeam) -> bool:
+    """Radio faults after the links were computed: a dead radio or a partition cuts the
+    robot's links; packet loss drops them for a tick with the given probability.  True
+    when no UGV has a working link to the UAV (the map does not pass this tick)."""
+    def down(n: str) -> bool:
+        if faults.active("link_loss", n, t) or faults.active("partition", n, t):
+            return True
+        w = faults.window("packet_loss", n, t)
+        return w is not None and float(faults.noise.random()) < w.magnitude
+    cut = [down(n) for n in team.names]
+    if down(uav.name):
+        uav.connected = False
+        cut = [True] * len(cut)
+    for k, c in enumerate(cut):
+        if c:
+            team.connected[k] = False
+    return all(cut)
+
+
+def _stalled(t: float, run: _Run, uav: Quadrotor3D, team: UnicycleTeam, limit: float) -> bool:
+    """No event for ``limit`` s and no robot moving: the run cannot progress."""
+    if t - run.last_event < limit:
+        return False
+    moving = math.hypot(*uav.vel) > 0.05 or any(math.hypot(v[0], v[1]) > 0.05
+                                                 for v in team.vel)
+    return not moving
 
 
 def _actuate(uav: Quadrotor3D, team: UnicycleTeam, uav_r: HybridRobot,
@@ -497,6 +599,7 @@ def _summary(scn, rt: Runtime, res: RunResult, wall: float, seed: int, supervisi
     stats: _Stats = s.pop("_stats")
     mode_time, events_per = s.pop("_mode_time"), s.pop("_events_per")
     done_at, band = s.pop("_done_at"), s.pop("_band")
+    end_reason = s.pop("_end_reason")
     sim_time = s.pop("sim_time_s")
     names = res.robots
     form = _stat(stats.formation, band)
@@ -515,6 +618,7 @@ def _summary(scn, rt: Runtime, res: RunResult, wall: float, seed: int, supervisi
         "physics_hz": scn.file.rates.physics_hz,
         "control_hz": scn.file.rates.control_hz,
         "mission_complete": done_at is not None,
+        "end_reason": end_reason,
         "mission_time_s": None if done_at is None else round(done_at, 6),
         "collisions": int(stats.collisions),
         "monitor_violations": int(rt.monitor.violations),

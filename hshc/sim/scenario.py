@@ -26,9 +26,10 @@ from hshc.model.loader import display_path
 from hshc.model.validation import validate_document
 from hshc.model.yamlio import read_yaml
 
+from .faults import UAV_ONLY, UGV_ONLY, FaultDecl
 from .signals import SOURCES
 
-__all__ = ["ScenarioFile", "Scenario", "load_scenario", "scenario_schema"]
+__all__ = ["ScenarioFile", "Scenario", "load_scenario", "scenario_schema", "attached_hosts"]
 
 Num = Annotated[float, Field(allow_inf_nan=False)]
 Pos = Annotated[float, Field(gt=0, allow_inf_nan=False)]
@@ -105,6 +106,8 @@ class MissionDecl(_Strict):
     lead_in: Num = Field(1.0, ge=0, description="Straight run-up before the path start, m.")
     max_time: Pos = Field(600.0, description="Simulated-time limit, s.")
     end_hold: Num = Field(1.0, ge=0, description="Time simulated after the mission completes, s.")
+    stall_time: Pos = Field(20.0, description="With faults: a run in which no event fires and "
+                            "no robot moves for this long ends (end_reason 'stalled'), s.")
 
 
 class UAVDecl(_Strict):
@@ -184,6 +187,9 @@ class ScenarioFile(_Strict):
         default_factory=lambda: SensorDecl.model_validate({}), description="Lidars.")
     map: MapDecl = Field(
         default_factory=lambda: MapDecl.model_validate({}), description="Occupancy map and A*.")
+    faults: list[FaultDecl] = Field(
+        default_factory=list, max_length=1000,
+        description="Injected faults (hshc.sim.faults): times or rates, seeded by the seed.")
 
 
 def scenario_schema() -> dict[str, Any]:
@@ -303,8 +309,50 @@ def _check(f: ScenarioFile, pos: Any, out: Collector) -> None:
                         f"tree row {key} {getattr(row, key)} is outside the field bounds {b}")
 
 
+def attached_hosts(system: System) -> dict[str, str]:
+    """Instances without a body -> the robot they are attached to.
+
+    A hybrid model none of whose modes declares a flow is a subplant (a fault automaton)
+    of the robot whose instance name its own starts with: ``ugv1_faults`` -> ``ugv1``.
+    It reads that robot's quantities and drives nothing.
+    """
+    out = {}
+    for n in system.instances:
+        hy = system.hybrid.get(n)
+        if hy is not None and hy.doc.states and all(st.flow is None for st in hy.doc.states):
+            out[n] = n.rsplit("_", 1)[0] if "_" in n else ""
+    return out
+
+
+def _check_faults(f: ScenarioFile, bodies: dict[str, str], pos: Any, out: Collector) -> None:
+    for i, fd in enumerate(f.faults):
+        if fd.robot != "all" and fd.robot not in bodies:
+            out.add(pos.value(("faults", i, "robot")), f"fault {fd.kind!r}: no robot "
+                    f"{fd.robot!r} (robots: {', '.join(bodies)}, or 'all')")
+            continue
+        if fd.at is None and fd.rate is None and fd.kind not in ("mission_lost",):
+            out.add(pos.key(("faults", i)), f"fault {fd.kind!r}: give 'at' (s) or 'rate' "
+                    "(per minute)")
+        if fd.at is not None and fd.rate is not None:
+            out.add(pos.value(("faults", i, "rate")), f"fault {fd.kind!r}: 'at' and 'rate' "
+                    "exclude each other")
+        kind = bodies.get(fd.robot)
+        if kind == "quadrotor" and fd.kind in UGV_ONLY or kind == "unicycle" and \
+                fd.kind in UAV_ONLY:
+            out.add(pos.value(("faults", i, "kind")), f"fault {fd.kind!r} does not apply to "
+                    f"{fd.robot!r} (a {kind} body)")
+        if fd.kind == "packet_loss" and fd.magnitude > 1:
+            out.add(pos.value(("faults", i, "magnitude")), "packet_loss magnitude is a "
+                    "probability (0..1)")
+
+
 def _check_team(f: ScenarioFile, system: System, pos: Any, out: Collector) -> None:
-    names = system.instances
+    attached = attached_hosts(system)
+    names = [n for n in system.instances if n not in attached]
+    for n, host in attached.items():
+        if host not in names:
+            out.add(pos.value(("system",)), f"instance {n!r} has no flows (a subplant) but "
+                    f"no robot {host!r} its name starts with to attach to")
     if f.uav.instance not in names:
         out.add(pos.value(("uav", "instance")), f"the system has no instance "
                 f"{f.uav.instance!r} (instances: {', '.join(names)})")
@@ -319,8 +367,9 @@ def _check_team(f: ScenarioFile, system: System, pos: Any, out: Collector) -> No
         out.add(pos.key(("ugvs",)), f"no start pose for instance(s) {', '.join(missing)} of "
                 f"the system")
     bodies = {f.uav.instance: "quadrotor", **{n: "unicycle" for n in ugvs}}
+    _check_faults(f, bodies, pos, out)
     checked: set[Path] = set()
-    for inst, body in bodies.items():
+    for inst, body in {**bodies, **{n: "attached" for n in attached}}.items():
         hy = system.hybrid.get(inst)
         if hy is not None and hy.path not in checked:
             checked.add(hy.path)
@@ -334,7 +383,7 @@ def _check_team(f: ScenarioFile, system: System, pos: Any, out: Collector) -> No
                     f"formation_range {f.comm.formation_range:g} is below d_max "
                     f"{uh.parameters['d_max']:g} of {n}")
             break
-    for inst in names:
+    for inst in system.instances:
         if inst not in system.hybrid:
             out.add(pos.value(("system",)), f"instance {inst!r} has no hybrid automaton "
                     "(kind: hybrid_automaton); the simulator needs its flows and guards")
@@ -428,8 +477,9 @@ def check_model_for_body(hy: Any, body: str, out: Collector) -> None:
     """Check a hybrid model against what the simulator provides for a ``body`` kind:
     controllers and terms (:mod:`hshc.control.registry`), parameters, measured sources."""
     ctl_of = {st.name: st.flow.controller for st in hy.doc.states if st.flow is not None}
-    _check_flows(hy, ctl_of, body, out)
-    _check_controls(hy, ctl_of, out)
+    if body != "attached":
+        _check_flows(hy, ctl_of, body, out)
+        _check_controls(hy, ctl_of, out)
     _check_sources(hy, body, out)
 
 

@@ -2,7 +2,8 @@
 
 A hybrid model names, for every variable and signal, the quantity it is (``source``):
 ``body.*`` and ``vp.*`` from the physics and the VP law, ``lidar.min_range`` from the
-sensors, ``network.connected`` from the radio, ``mission.*`` from the robot's mission life
+sensors, ``network.connected`` from the radio, ``lidar.ok`` and ``radio.ok``
+from the robot's health (false after an injected failure, :mod:`hshc.sim.faults`), ``mission.*`` from the robot's mission life
 cycle, ``control.active`` from the active control terms, and ``clock`` for a clock.
 :data:`SOURCES` is the vocabulary per body kind; the scenario loader rejects a source the
 body does not provide.
@@ -28,12 +29,15 @@ __all__ = ["SOURCES", "Mission", "MISSION_STEPS"]
 _COMMON = ("body.x", "body.y", "body.vx", "body.vy", "body.yaw", "body.speed",
            "body.yaw_rate", "vp.x", "vp.y", "vp.vx", "vp.vy", "lidar.min_range",
            "mission.uploaded", "mission.loaded", "mission.active", "mission.finished",
-           "mission.goal_distance", "network.connected", "control.active", "clock")
+           "mission.goal_distance", "network.connected", "control.active", "clock",
+           "lidar.ok", "radio.ok")
 
 #: Sources each body kind provides.
 SOURCES: dict[str, frozenset[str]] = {
     "quadrotor": frozenset((*_COMMON, "body.z", "body.vz", "vp.z", "vp.vz")),
     "unicycle": frozenset(_COMMON),
+    # a fault subplant attached to a robot (ugv1_faults -> ugv1) reads its host's sources
+    "attached": frozenset(_COMMON),
 }
 
 #: effect -> (states it acts from, state it leads to)

@@ -1,0 +1,102 @@
+"""Faults (issue 16): scenario schema, seeded fault plans, fault subplants and safe ends."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from hshc.model import ModelError
+from hshc.sim.faults import FaultDecl, FaultPlan
+
+ROOT = Path(__file__).resolve().parents[1]
+CASE = ROOT / "scenarios" / "faults_case1.yaml"
+
+
+def _scenario(tmp_path: Path, faults: str, system: str = "field_team_faults.yaml") -> Path:
+    text = CASE.read_text().split("faults:")[0]
+    text = text.replace("system: ../models/field_team_faults.yaml",
+                        f"system: {ROOT / 'models' / system}")
+    p = tmp_path / "s.yaml"
+    p.write_text(text + faults)
+    return p
+
+
+def test_rate_faults_are_seeded_and_deterministic():
+    f = [FaultDecl(kind="lidar_dropout", robot="all", rate=6.0, duration=0.5)]
+    a = FaultPlan(f, ["uav", "ugv1"], 3, 300.0).log()
+    b = FaultPlan(f, ["uav", "ugv1"], 3, 300.0).log()
+    c = FaultPlan(f, ["uav", "ugv1"], 4, 300.0).log()
+    assert a == b and a != c
+    assert 35 < len(a) < 90  # 6 per minute over 5 minutes on two robots: about 60
+
+
+def test_bad_fault_is_a_located_error(tmp_path):
+    from hshc.sim.scenario import load_scenario
+
+    p = _scenario(tmp_path, "faults:\n  - {kind: motor_stuck, robot: ugv7, at: 1.0}\n"
+                  "  - {kind: lidar_fail, robot: ugv1, at: 1.0}\n")
+    with pytest.raises(ModelError) as e:
+        load_scenario(p)
+    text = str(e.value)
+    assert "s.yaml:" in text and "lidar_fail" in text
+    p = _scenario(tmp_path, "faults:\n  - {kind: motor_stuck, robot: ugv7, at: 1.0}\n")
+    with pytest.raises(ModelError) as e:
+        load_scenario(p)
+    assert "no robot 'ugv7'" in str(e.value)
+    p = _scenario(tmp_path, "faults:\n  - {kind: wind_gust, robot: ugv1, at: 1.0}\n")
+    with pytest.raises(ModelError) as e:
+        load_scenario(p)
+    assert "does not apply" in str(e.value)
+
+
+def test_fault_subplants_are_attached_and_synthesized():
+    from hshc.sim.runner import synthesize_supervisors
+    from hshc.sim.scenario import attached_hosts, load_scenario
+
+    scn = load_scenario(CASE)
+    assert attached_hosts(scn.system) == {"ugv1_faults": "ugv1", "ugv2_faults": "ugv2"}
+    # G_A and G_B are the paper's automata; the faults are a separate component
+    assert (scn.system.component("ugv1").n_states,
+            scn.system.component("ugv1").n_transitions) == (4, 13)
+    sups = {s.name: s for s in synthesize_supervisors(scn)}
+    assert {"S_F1", "S_F2"} <= set(sups)
+    assert "ugv1_faults.sensor_fault" in sups["S_F1"].event_set
+
+
+def test_lidar_failure_fires_the_uncontrollable_event(tmp_path):
+    pytest.importorskip("pybullet")
+    from hshc.sim.runner import simulate
+    from hshc.sim.scenario import load_scenario
+
+    p = _scenario(tmp_path, "faults:\n  - {kind: lidar_failure, robot: ugv1, at: 2.0}\n")
+    res = simulate(load_scenario(p), max_time=6.0)
+    fired = [(t, r, e) for t, r, _m, e in res.trace if r == "ugv1_faults"]
+    assert fired == [(2.0, "ugv1_faults", "sensor_fault")]
+    s = res.summary
+    assert s["spec_violations"] == s["monitor_violations"] == s["invariant_violations"] == 0
+    assert s["end_reason"] == "max_time" and s["mission_complete"] is False
+    assert s["final_modes"]["ugv1_faults"] == "F_lidar"
+    # the run's outputs hold the fault subplant's rows and draw without error
+    from hshc.sim.outputs import write_outputs
+
+    write_outputs(res, tmp_path / "out", plots=True)
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert summary["faults"][0]["kind"] == "lidar_failure"
+
+
+def test_lost_mission_ends_stalled_in_a_safe_state(tmp_path):
+    pytest.importorskip("pybullet")
+    from hshc.sim.runner import simulate
+    from hshc.sim.scenario import load_scenario
+
+    p = _scenario(tmp_path, "faults:\n  - {kind: mission_lost, robot: all}\n",
+                  system="field_team.yaml")
+    scn = load_scenario(p)
+    res = simulate(scn)
+    s = res.summary
+    assert s["mission_complete"] is False and s["end_reason"] == "stalled"
+    assert s["sim_time_s"] < 30.0  # stall_time 20 s, not max_time 400 s
+    assert s["final_modes"] == {"uav": "A1", "ugv1": "B1", "ugv2": "B1"}
+    assert s["spec_violations"] == s["invariant_violations"] == 0
