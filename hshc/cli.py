@@ -550,6 +550,73 @@ def _control_failure(scenario: Path, e: ValueError) -> None:
                     "'hshc validate' check it)") from None
 
 
+# ------------------------------------------------------------------ campaign
+@app.command()
+def campaign(
+    campaign_file: Annotated[Path, typer.Argument(help="A kind: campaign YAML file.")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="Folder for runs and results.")]
+    = Path("campaign_out"),
+    scheduler: Annotated[str | None, typer.Option(
+        "--scheduler", help="Address of a running Dask scheduler (tcp://host:8786); "
+        "default: an embedded LocalCluster.")] = None,
+    workers: Annotated[int, typer.Option(
+        "--workers", help="Worker processes of the embedded LocalCluster.")] = 2,
+) -> None:
+    """Run many seeded scenario runs on Dask distributed; resume what is complete.
+
+    \b
+    Example: hshc campaign campaigns/smoke.yaml --out out/smoke [--scheduler tcp://host:8786]
+
+    Writes runs/<id>/ (each run's scenario.yaml and the outputs hshc simulate writes),
+    results.parquet (one row per run), campaign.md with plots, campaign.log.  Exit 1 when a
+    run violates a specification, the monitor or an invariant.
+    """
+    with _user_errors():
+        if workers < 1:
+            raise _Fail(f"--workers {workers}: must be >= 1")
+        if not campaign_file.is_file():
+            raise _Fail(f"{campaign_file}: no such file")
+        _check_writable(out, folder=True)
+        try:
+            import dask.distributed  # noqa: F401
+            import pyarrow  # noqa: F401
+        except ImportError as e:
+            raise _Fail(f"hshc campaign needs the campaign extra: pip install "
+                        f"'hshc[campaign]' ({e})") from None
+        from hshc.sim.campaign import run_campaign, violations
+
+        bar, stop = _campaign_bar()
+        try:
+            rows = run_campaign(campaign_file, out, scheduler=scheduler, workers=workers,
+                                log=None if sys.stderr.isatty() else
+                                (lambda m: typer.echo(m, err=True)), progress=bar)
+        finally:
+            stop()
+    bad = violations(rows)
+    typer.echo(f"{len(rows)} runs: {sum(r['mission_complete'] for r in rows)} complete, "
+               f"{len(bad)} with violations, {sum(r['collisions'] for r in rows)} collisions; "
+               f"results in {out / 'results.parquet'} and {out / 'campaign.md'}")
+    for r in bad:
+        typer.echo(f"violation: {r['run_id']} (spec={r['spec_violations']}, monitor="
+                   f"{r['monitor_violations']}, invariant={r['invariant_violations']})")
+    if bad:
+        raise typer.Exit(1)
+
+
+def _campaign_bar() -> tuple[Callable[[int, int], None], Callable[[], None]]:
+    """A rich progress bar of completed runs on a terminal; silence otherwise."""
+    if not sys.stderr.isatty():
+        return (lambda _d, _t: None), (lambda: None)
+    from rich.console import Console
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    bar = Progress(TextColumn("runs"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
+                   TimeElapsedColumn(), console=Console(stderr=True), transient=True)
+    task = bar.add_task("runs", total=None)
+    bar.start()
+    return (lambda d, t: bar.update(task, completed=d, total=t)), bar.stop
+
+
 # ------------------------------------------------------------------ review
 EXIT_REGRESSION = 1
 

@@ -1,0 +1,451 @@
+"""Campaigns (``kind: campaign``): many seeded runs of scenarios on Dask distributed.
+
+A campaign file lists scenarios and the axes swept (a full grid) or sampled: seeds, fault
+sets, system-parameter values (e.g. ``n_ugv``).  Every run is materialized as its own
+scenario file ``runs/<id>/scenario.yaml`` (the source scenario with the run's seed, faults
+and parameters), so ``hshc simulate runs/<id>/scenario.yaml`` reproduces it byte for byte;
+the run's outputs are written next to it by the same :func:`hshc.sim.outputs.write_outputs`.
+
+Runs go to a Dask cluster: an embedded ``LocalCluster`` or a running scheduler.  A run
+whose ``summary.json`` exists is complete and skipped (resume); a task whose worker dies
+is retried by Dask (``retries``).  The results are one row per run in ``results.parquet``
+and ``campaign.md`` with the aggregate table and plots.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import math
+import re
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from hshc.model import ModelError
+from hshc.model.errors import Collector, Diagnostic
+from hshc.model.loader import display_path
+from hshc.model.validation import validate_document
+from hshc.model.yamlio import read_yaml
+
+from .faults import FaultDecl
+
+__all__ = ["CampaignFile", "RunSpec", "load_campaign", "plan_runs", "run_one",
+           "run_campaign", "campaign_schema", "ROW_COLUMNS"]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
+
+
+class FaultSet(_Strict):
+    """One value of the fault axis: a named list of faults."""
+
+    name: Annotated[str, Field(pattern=r"^[A-Za-z0-9_\-]+$")] = Field(description="Its name "
+                                                                      "in the results.")
+    faults: list[FaultDecl] = Field(default_factory=list, description="The faults.")
+    system: str | None = Field(None, description="System file for these runs (relative to "
+                               "the campaign), e.g. one with fault subplants.")
+
+
+class SeedsDecl(_Strict):
+    """Seeds ``start .. start + count - 1``."""
+
+    start: int = Field(0, ge=0, description="First seed.")
+    count: int = Field(description="Number of seeds.", ge=1, le=100_000)
+
+
+class CampaignFile(_Strict):
+    """A ``kind: campaign`` file."""
+
+    kind: Literal["campaign"] = Field(description="'campaign'.")
+    name: Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_\-]*$")] = Field(
+        description="Campaign name.")
+    description: str = Field("", description="What it checks.")
+    scenarios: list[str] = Field(min_length=1, description="Scenario files, relative to "
+                                 "this file.")
+    seeds: SeedsDecl | list[Annotated[int, Field(ge=0)]] = Field(
+        description="Seeds: a list, or {start, count}.")
+    faults: list[FaultSet] = Field(default_factory=lambda: [FaultSet(name="none")],
+                                   min_length=1, description="Fault axis (default: none).")
+    parameters: dict[str, list[int | float | bool]] = Field(
+        default_factory=dict, description="System-parameter axes, e.g. {n_ugv: [2, 3]}.")
+    sample: int | None = Field(None, ge=1, description="Draw this many runs from the grid "
+                               "(seeded by sample_seed) instead of running all of it.")
+    sample_seed: int = Field(0, ge=0, description="Seed of the sample.")
+    max_time: Annotated[float, Field(gt=0, allow_inf_nan=False)] | None = Field(
+        None, description="Simulated-time limit of every run, s (default: the scenario's).")
+    retries: int = Field(2, ge=0, le=10, description="Retries of a run whose worker died.")
+
+
+def campaign_schema() -> dict[str, Any]:
+    """JSON Schema of campaign files."""
+    return CampaignFile.model_json_schema()
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One run of a campaign."""
+
+    run_id: str
+    scenario: Path
+    fault: FaultSet
+    params: tuple[tuple[str, Any], ...]
+    seed: int
+
+
+def load_campaign(path: str | Path) -> CampaignFile:
+    """Read and validate a campaign file; every problem as ``path:line:column: message``.
+
+    Raises
+    ------
+    ModelError
+    """
+    path = Path(path)
+    out = Collector(display_path(path))
+    doc = read_yaml(path, out)
+    if doc is None:
+        out.raise_if_any()
+        raise ModelError([Diagnostic(display_path(path), 1, 1, "cannot read the campaign")])
+    if isinstance(doc.data, dict) and doc.data.get("kind") not in (None, "campaign"):
+        out.add(doc.positions.value(("kind",)), f"kind {doc.data.get('kind')!r}: expected "
+                "'campaign'")
+        out.raise_if_any()
+    f = validate_document(doc, CampaignFile, out)
+    if f is None:
+        out.raise_if_any()
+        raise ModelError([Diagnostic(display_path(path), 1, 1, "invalid campaign")])
+    for i, s in enumerate(f.scenarios):
+        if not (path.parent / s).is_file():
+            out.add(doc.positions.value(("scenarios", i)), f"scenario {s!r} not found")
+    for i, fs in enumerate(f.faults):
+        if fs.system is not None and not (path.parent / fs.system).is_file():
+            out.add(doc.positions.value(("faults", i, "system")),
+                    f"system file {fs.system!r} not found")
+    names = [fs.name for fs in f.faults]
+    for i, n in enumerate(names):
+        if names.index(n) != i:
+            out.add(doc.positions.value(("faults", i, "name")), f"fault set {n!r} is used twice")
+    out.raise_if_any()
+    return f
+
+
+def _slug(text: str) -> str:
+    return re.sub(r"[^A-Za-z0-9_\-=.]+", "_", text)
+
+
+def plan_runs(f: CampaignFile, base: Path) -> list[RunSpec]:
+    """The campaign's runs in a fixed order (the grid, or its seeded sample)."""
+    seeds = (list(range(f.seeds.start, f.seeds.start + f.seeds.count))
+             if isinstance(f.seeds, SeedsDecl) else list(f.seeds))
+    axes = sorted(f.parameters.items())
+    grids = [tuple(zip([k for k, _ in axes], vals, strict=True))
+             for vals in itertools.product(*[v for _, v in axes])] or [()]
+    runs = []
+    for scn, fs, params, seed in itertools.product(f.scenarios, f.faults, grids, seeds):
+        ptxt = ",".join(f"{k}={v}" for k, v in params)
+        rid = _slug("-".join(x for x in (Path(scn).stem, fs.name, ptxt, f"s{seed}") if x))
+        runs.append(RunSpec(rid, (base / scn).resolve(), fs, params, seed))
+    if f.sample is not None and f.sample < len(runs):
+        import numpy as np
+
+        pick = np.random.default_rng(f.sample_seed).choice(len(runs), f.sample, replace=False)
+        runs = [runs[i] for i in sorted(int(i) for i in pick)]
+    return runs
+
+
+def materialize(spec: RunSpec, f: CampaignFile, base: Path, folder: Path) -> Path:
+    """Write the run's own scenario file (``folder/scenario.yaml``) and return it."""
+    import yaml
+
+    data = yaml.safe_load(spec.scenario.read_text())
+    system = (base / spec.fault.system) if spec.fault.system else (
+        spec.scenario.parent / data["system"])
+    data["system"] = str(system.resolve())
+    data["seed"] = spec.seed
+    if spec.params:
+        data["parameters"] = {**data.get("parameters", {}), **dict(spec.params)}
+        n = dict(spec.params).get("n_ugv")
+        if n is not None:
+            data["ugvs"] = _ugvs(data["ugvs"], int(n))
+    if spec.fault.faults:
+        data["faults"] = [fd.model_dump(exclude_defaults=True) for fd in spec.fault.faults]
+    if f.max_time is not None:
+        data.setdefault("mission", {})["max_time"] = f.max_time
+    text = (f"# run {spec.run_id} of a campaign: {spec.scenario.name}, faults "
+            f"{spec.fault.name}, seed {spec.seed}\n" + yaml.safe_dump(data, sort_keys=True))
+    from hshc.fsio import write_atomic
+
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / "scenario.yaml"
+    if not path.is_file() or path.read_text() != text:
+        write_atomic(path, text.encode())
+    return path
+
+
+def _ugvs(given: list[dict], n: int) -> list[dict]:
+    """Start poses for ``n`` UGVs: the given ones, then more in a column behind the last."""
+    out = [dict(u) for u in given[:n]]
+    while len(out) < n:
+        x, y, yaw = out[-1]["start"]
+        out.append({"instance": f"ugv{len(out) + 1}",
+                    "start": [x - 1.2 * math.cos(math.radians(yaw)),
+                              y - 1.2 * math.sin(math.radians(yaw)), yaw]})
+    return out
+
+
+#: Columns of results.parquet, in order.
+ROW_COLUMNS = ("run_id", "scenario", "fault", "parameters", "seed", "mission_complete",
+               "end_reason", "mission_time_s", "sim_time_s", "wall_time_s", "spec_violations",
+               "monitor_violations", "invariant_violations", "collisions",
+               "min_clearance_m", "min_robot_distance_m", "fault_events")
+
+
+def _row(spec_id: str, scenario: str, fault: str, params: str, s: dict, trace_faults: int
+         ) -> dict:
+    return {"run_id": spec_id, "scenario": scenario, "fault": fault, "parameters": params,
+            "seed": int(s["seed"]), "mission_complete": bool(s["mission_complete"]),
+            "end_reason": s.get("end_reason", ""), "mission_time_s": s["mission_time_s"],
+            "sim_time_s": float(s["sim_time_s"]), "wall_time_s": float(s["wall_time_s"]),
+            "spec_violations": int(s["spec_violations"]),
+            "monitor_violations": int(s["monitor_violations"]),
+            "invariant_violations": int(s["invariant_violations"]),
+            "collisions": int(s["collisions"]),
+            "min_clearance_m": s["min_robot_obstacle_distance_m"],
+            "min_robot_distance_m": s["min_robot_robot_distance_m"],
+            "fault_events": trace_faults}
+
+
+def run_one(scenario_file: str, out: str, meta: tuple[str, str, str, str]) -> dict:
+    """Simulate one materialized run into ``out`` (what ``hshc simulate --no-plots``
+    writes) and return its row.  Runs in a Dask worker."""
+    from .outputs import write_outputs
+    from .runner import simulate
+    from .scenario import attached_hosts, load_scenario
+
+    scn = load_scenario(scenario_file)
+    res = simulate(scn)
+    write_outputs(res, out, plots=False, inputs=[Path(scenario_file), *scn.system.sources])
+    sub = attached_hosts(scn.system)
+    n = sum(1 for _t, r, _m, _e in res.trace if r in sub)
+    return _row(*meta, res.summary, n)
+
+
+def _done_row(folder: Path, meta: tuple[str, str, str, str]) -> dict | None:
+    """The row of a completed run (its summary.json exists), else None."""
+    p = folder / "summary.json"
+    if not p.is_file():
+        return None
+    try:
+        s = json.loads(p.read_text())
+        trace = (folder / "trace.csv").read_text().splitlines()[1:]
+    except (OSError, ValueError):
+        return None
+    n = sum(1 for line in trace if line.split(",")[1].endswith("_faults"))
+    return _row(*meta, s, n)
+
+
+def run_campaign(path: str | Path, out: str | Path, scheduler: str | None = None,
+                 workers: int = 2, log: Callable[[str], None] | None = None,
+                 progress: Callable[[int, int], None] | None = None) -> list[dict]:
+    """Run (or resume) a campaign and write its results; return the rows by run id.
+
+    Parameters
+    ----------
+    path : path
+        The campaign file.
+    out : path
+        Output folder: ``runs/<id>/``, ``results.parquet``, ``campaign.md``, plots and
+        ``campaign.log``.
+    scheduler : str, optional
+        Address of a running Dask scheduler (``tcp://host:8786``); default: an embedded
+        ``LocalCluster`` with ``workers`` single-threaded worker processes.
+    """
+    path, out = Path(path), Path(out)
+    f = load_campaign(path)
+    runs = plan_runs(f, path.parent)
+    out.mkdir(parents=True, exist_ok=True)
+    logf = (out / "campaign.log").open("a")
+
+    def say(msg: str) -> None:
+        line = f"{time.strftime('%Y-%m-%dT%H:%M:%S')} {msg}"
+        logf.write(line + "\n")
+        logf.flush()
+        if log is not None:
+            log(msg)
+
+    rows: dict[str, dict] = {}
+    todo = []
+    for spec in runs:
+        folder = out / "runs" / spec.run_id
+        scn_file = materialize(spec, f, path.parent, folder)
+        meta = (spec.run_id, spec.scenario.stem, spec.fault.name,
+                ",".join(f"{k}={v}" for k, v in spec.params))
+        row = _done_row(folder, meta)
+        if row is not None:
+            rows[spec.run_id] = row
+        else:
+            todo.append((spec, str(scn_file), str(folder), meta))
+    say(f"campaign {f.name}: {len(runs)} runs, {len(rows)} already complete, "
+        f"{len(todo)} to run on {scheduler or f'a LocalCluster of {workers} workers'}")
+    if todo:
+        _dask_runs(todo, rows, scheduler, workers, f.retries, say, progress, len(runs))
+    logf.close()
+    ordered = [rows[s.run_id] for s in runs if s.run_id in rows]
+    write_results(ordered, out, f)
+    return ordered
+
+
+def _dask_runs(todo, rows, scheduler, workers, retries, say, progress, total) -> None:
+    from dask.distributed import Client, LocalCluster, as_completed
+
+    cluster = None
+    if scheduler is None:
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               dashboard_address=None, host="127.0.0.1")
+        client = Client(cluster)
+    else:
+        client = Client(scheduler, timeout="20s")
+    try:
+        futs = {client.submit(run_one, scn, folder, meta, key=f"run-{spec.run_id}-"
+                              f"{_digest(scn)}", retries=retries, pure=False): spec
+                for spec, scn, folder, meta in todo}
+        done = len(rows)
+        for fut in as_completed(futs):
+            spec = futs[fut]
+            try:
+                row = fut.result()
+            except Exception as e:  # noqa: BLE001 -- a run that failed is reported, not fatal
+                say(f"run {spec.run_id} FAILED: {type(e).__name__}: {e}")
+                continue
+            rows[spec.run_id] = row
+            done += 1
+            say(f"[{done}/{total}] {spec.run_id}: complete={row['mission_complete']} "
+                f"end={row['end_reason']} spec={row['spec_violations']} "
+                f"monitor={row['monitor_violations']} invariant={row['invariant_violations']} "
+                f"collisions={row['collisions']} wall={row['wall_time_s']:.1f}s")
+            if progress is not None:
+                progress(done, total)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def _digest(path: str) -> str:
+    return hashlib.sha1(Path(path).read_bytes()).hexdigest()[:10]
+
+
+def violations(rows: list[dict]) -> list[dict]:
+    """Rows with a specification, monitor or invariant violation."""
+    return [r for r in rows if r["spec_violations"] or r["monitor_violations"]
+            or r["invariant_violations"]]
+
+
+def write_results(rows: list[dict], out: Path, f: CampaignFile) -> None:
+    """``results.parquet`` (one row per run), ``campaign.md`` and its plots, atomically."""
+    import io
+
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    from hshc.fsio import write_atomic
+
+    cols = {c: [r[c] for r in rows] for c in ROW_COLUMNS}
+    table = pa.table(cols)
+    buf = io.BytesIO()
+    pq.write_table(table, buf)
+    write_atomic(out / "results.parquet", buf.getvalue())
+    for name, png in _plots(rows).items():
+        write_atomic(out / name, png)
+    write_atomic(out / "campaign.md", campaign_md(rows, f).encode())
+
+
+def _agg(rows: list[dict]) -> dict:
+    times = [r["mission_time_s"] for r in rows if r["mission_time_s"] is not None]
+    clear = [r["min_clearance_m"] for r in rows if r["min_clearance_m"] is not None]
+    return {"runs": len(rows), "complete": sum(r["mission_complete"] for r in rows),
+            "spec": sum(r["spec_violations"] for r in rows),
+            "monitor": sum(r["monitor_violations"] for r in rows),
+            "invariant": sum(r["invariant_violations"] for r in rows),
+            "collisions": sum(r["collisions"] for r in rows),
+            "time": f"{sum(times) / len(times):.1f}" if times else "-",
+            "clearance": f"{min(clear):.3f}" if clear else "-"}
+
+
+def campaign_md(rows: list[dict], f: CampaignFile) -> str:
+    """The aggregate table (by scenario and fault set), the runs with problems, plots."""
+    lines = [f"# Campaign {f.name}", "", f.description, "",
+             f"{len(rows)} runs; {len(violations(rows))} with a specification, monitor or "
+             "invariant violation.", "",
+             "| scenario | faults | runs | complete | spec | monitor | invariant | collisions "
+             "| mean completion (s) | min clearance (m) |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    keys = sorted({(r["scenario"], r["fault"]) for r in rows})
+    for sc, fa in keys:
+        a = _agg([r for r in rows if (r["scenario"], r["fault"]) == (sc, fa)])
+        lines.append(f"| {sc} | {fa} | {a['runs']} | {a['complete']} | {a['spec']} | "
+                     f"{a['monitor']} | {a['invariant']} | {a['collisions']} | {a['time']} | "
+                     f"{a['clearance']} |")
+    a = _agg(rows)
+    lines.append(f"| **all** | | {a['runs']} | {a['complete']} | {a['spec']} | {a['monitor']} "
+                 f"| {a['invariant']} | {a['collisions']} | {a['time']} | {a['clearance']} |")
+    odd = [r for r in rows if r["collisions"] or not r["mission_complete"]
+           or r in violations(rows)]
+    if odd:
+        lines += ["", "## Runs with a collision, a violation or an incomplete mission", "",
+                  "| run | end reason | collisions | spec | monitor | invariant | fault events |",
+                  "|---|---|---|---|---|---|---|"]
+        lines += [f"| {r['run_id']} | {r['end_reason']} | {r['collisions']} | "
+                  f"{r['spec_violations']} | {r['monitor_violations']} | "
+                  f"{r['invariant_violations']} | {r['fault_events']} |" for r in odd]
+    lines += ["", "![completion time](completion_time.png) ![clearance](clearance.png) "
+              "![violations by fault](violations_by_fault.png)", ""]
+    return "\n".join(lines)
+
+
+def _plots(rows: list[dict]) -> dict[str, bytes]:
+    import io
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    def png(fig) -> bytes:
+        b = io.BytesIO()
+        fig.savefig(b, format="png", dpi=90, metadata={"Software": None})
+        plt.close(fig)
+        return b.getvalue()
+
+    out = {}
+    fig, ax = plt.subplots(figsize=(5, 3))
+    ax.hist([r["mission_time_s"] for r in rows if r["mission_time_s"] is not None], bins=20)
+    ax.set_xlabel("completion time (s)")
+    ax.set_ylabel("runs")
+    fig.tight_layout()
+    out["completion_time.png"] = png(fig)
+    fig, ax = plt.subplots(figsize=(5, 3))
+    ax.hist([r["min_clearance_m"] for r in rows if r["min_clearance_m"] is not None], bins=20)
+    ax.set_xlabel("min robot-obstacle clearance (m)")
+    ax.set_ylabel("runs")
+    fig.tight_layout()
+    out["clearance.png"] = png(fig)
+    faults = sorted({r["fault"] for r in rows})
+    fig, ax = plt.subplots(figsize=(5, 3))
+    vals = [sum(r["spec_violations"] + r["monitor_violations"] + r["invariant_violations"]
+                for r in rows if r["fault"] == fa) for fa in faults]
+    inc = [sum(not r["mission_complete"] for r in rows if r["fault"] == fa) for fa in faults]
+    x = range(len(faults))
+    ax.bar([i - 0.2 for i in x], vals, 0.4, label="violations")
+    ax.bar([i + 0.2 for i in x], inc, 0.4, label="incomplete missions")
+    ax.set_xticks(list(x), faults, rotation=30, fontsize=7)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    out["violations_by_fault.png"] = png(fig)
+    return out

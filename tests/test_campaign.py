@@ -1,0 +1,125 @@
+"""Campaigns on Dask distributed (issue 16): a LocalCluster of 2 workers, and a scheduler
+with workers started as separate processes on localhost; both check the results table."""
+
+from __future__ import annotations
+
+import os
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("pybullet")
+pytest.importorskip("dask.distributed")
+pq = pytest.importorskip("pyarrow.parquet")
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _campaign(tmp_path: Path, seeds: str = "{start: 1, count: 2}") -> Path:
+    p = tmp_path / "c.yaml"
+    p.write_text(f"""kind: campaign
+name: tiny
+scenarios: [{ROOT / 'scenarios' / 'case1.yaml'}]
+seeds: {seeds}
+max_time: 8.0
+faults:
+  - {{name: none}}
+  - name: lidar
+    system: {ROOT / 'models' / 'field_team_faults.yaml'}
+    faults: [{{kind: lidar_failure, robot: ugv1, at: 3.0}}]
+""")
+    return p
+
+
+def _check_table(out: Path, n: int) -> list[dict]:
+    t = pq.read_table(out / "results.parquet").to_pylist()
+    assert len(t) == n
+    assert {r["fault"] for r in t} == {"none", "lidar"}
+    for r in t:
+        assert r["spec_violations"] == r["monitor_violations"] == r["invariant_violations"] == 0
+        assert r["end_reason"] == "max_time" and r["sim_time_s"] == pytest.approx(8.0)
+        assert r["fault_events"] == (1 if r["fault"] == "lidar" else 0)
+    md = (out / "campaign.md").read_text()
+    assert "| case1 | lidar | " in md and (out / "clearance.png").is_file()
+    return t
+
+
+def test_local_cluster_campaign_resumes_and_matches_simulate(tmp_path):
+    from hshc.sim.campaign import run_campaign
+
+    out = tmp_path / "out"
+    rows = run_campaign(_campaign(tmp_path), out, workers=2)
+    _check_table(out, 4)
+    log = (out / "campaign.log").read_text()
+    assert "4 to run" in log and "[4/4]" in log
+    # resume: nothing is run again
+    again = run_campaign(_campaign(tmp_path), out, workers=2)
+    assert "4 already complete, 0 to run" in (out / "campaign.log").read_text()
+    assert [r["run_id"] for r in again] == [r["run_id"] for r in rows]
+    # a run's outputs are byte-identical to hshc simulate's on its scenario file
+    run = out / "runs" / "case1-lidar-s2"
+    direct = tmp_path / "direct"
+    r = subprocess.run([sys.executable, "-m", "hshc.cli", "simulate",
+                        str(run / "scenario.yaml"), "--out", str(direct), "--no-plots"],
+                       capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    for name in ("trace.csv", "telemetry.csv"):
+        assert (direct / name).read_bytes() == (run / name).read_bytes(), name
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_campaign_on_a_scheduler_and_workers_in_separate_processes(tmp_path):
+    from hshc.sim.campaign import run_campaign
+
+    port = _free_port()
+    addr = f"tcp://127.0.0.1:{port}"
+    env = {**os.environ, "DASK_DISTRIBUTED__WORKER__DAEMON": "False"}
+    bindir = Path(sys.executable).parent
+    dask = [str(bindir / "dask")] if (bindir / "dask").exists() else [sys.executable, "-m",
+                                                                       "distributed.cli.dask_scheduler"]
+    procs = [subprocess.Popen([*dask, "scheduler", "--host", "127.0.0.1", "--port", str(port),
+                               "--no-dashboard"], env=env, stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL)]
+    try:
+        time.sleep(2.0)
+        for _ in range(2):
+            procs.append(subprocess.Popen([*dask, "worker", addr, "--nthreads", "1",
+                                           "--nworkers", "1", "--no-dashboard",
+                                           "--host", "127.0.0.1"], env=env, cwd=ROOT,
+                                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        from dask.distributed import Client
+
+        with Client(addr, timeout="30s") as c:
+            c.wait_for_workers(2, timeout=60)
+        out = tmp_path / "out"
+        run_campaign(_campaign(tmp_path, "[5]"), out, scheduler=addr)
+        _check_table(out, 2)
+    finally:
+        for p in reversed(procs):
+            p.terminate()
+        for p in procs:
+            try:
+                p.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                p.kill()
+
+
+def test_bad_campaign_is_a_located_error(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "hshc.cli", "campaign", str(tmp_path / "c.yaml"),
+                        "--out", str(tmp_path / "o")], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 2
+    p = tmp_path / "c.yaml"
+    p.write_text("kind: campaign\nname: x\nscenarios: [nowhere.yaml]\nseeds: [1]\nfoo: 1\n")
+    r = subprocess.run([sys.executable, "-m", "hshc.cli", "campaign", str(p), "--out",
+                        str(tmp_path / "o")], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert "c.yaml:5:1:" in r.stderr, r.stderr
