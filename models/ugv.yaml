@@ -59,8 +59,6 @@ signals:
   - {name: mission_uploaded, type: bool, source: mission.uploaded, description: "the ground station has sent a mission that is not received yet"}
   - {name: mission_loaded, type: bool, source: mission.loaded, description: "a received mission that is not started yet"}
   - {name: goal_distance, unit: m, source: mission.goal_distance, description: "distance to the target point of the mission"}
-  - {name: lidar_ok, type: bool, source: lidar.ok, description: "the lidar delivers returns (false after a lidar failure; issue 16)"}
-  - {name: link_ok, type: bool, source: radio.ok, description: "the radio works (false after a link loss; issue 16)"}
 events:
   - {name: start_mission, controllable: true, label: "β1", effect: mission.start, description: "Start mission"}
   - {name: detect_obstacle, controllable: false, label: "β4", priority: 0, description: "Detect obstacles"}
@@ -128,15 +126,8 @@ transitions:
      description: "commanded end of the formation -> plain navigation"}
   - {from: B4, event: finish_mission, to: B1, guard: "goal_distance < goal_tol", reset: {tau: 0},
      description: "choice: the mission ends in formation (POL6), then the UGV stops (POL7)"}
-# The UGV's event generator (Sec. 5.3): its own mode and signals only.  The two rules on
-# lidar_ok / link_ok are the UGV's own safe reaction to a failure (issue 16): break the
-# formation (B2 without a control event runs no term: the UGV stops) and, without a lidar,
-# park; H_F1 / H_F2 (models/field_team_faults.yaml) disable the motion commands.
+# The UGV's event generator (Sec. 5.3): its own mode and signals only.
 generator:
-  - {event: break_formation, in: [B4], when: "not lidar_ok or not link_ok", priority: 1,
-     description: "a failed lidar or radio: leave the formation and stop"}
-  - {event: clear_mission, in: [B2], when: "not lidar_ok", priority: 1,
-     description: "no lidar: drop the mission and park"}
   - {event: keep_avoiding, in: [B3], priority: 0, description: "avoid at once (POL8)"}
   - {event: start_mission, in: [B1], when: "mission_loaded", priority: 1,
      description: "start as soon as a mission is held; S_B1 makes it wait for the UAV's map"}

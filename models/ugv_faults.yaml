@@ -10,8 +10,10 @@
 # Two uncontrollable fault events, raised by guards over the UGV's own health signals:
 #   sensor_fault -- the lidar reports a failure (lidar.ok false: no returns any more);
 #   link_lost    -- the UGV's radio is dead (radio.ok false: no map, no neighbours).
-# Both failures are permanent (a broken lidar is not repaired during a mission), so every
-# mode is marked and the fault modes are absorbing but for the other fault.
+# and their recoveries sensor_restored / link_restored (the guard's signal is true again).
+# A recovery is possible but never forced: in DES terms it keeps a marked state reachable
+# (nonblocking), in the simulator a failure without end (no `duration`) makes the mission
+# impossible and the run ends stalled in a safe state (end_reason in summary.json).
 #
 # The subplant has no body: its instance (ugv1_faults) is attached to the robot its name
 # starts with (ugv1) and reads that robot's quantities; its modes declare no flow.
@@ -26,13 +28,19 @@ signals:
 events:
   - {name: sensor_fault, controllable: false, priority: 0, description: "Lidar failure detected"}
   - {name: link_lost, controllable: false, priority: 1, description: "Radio link lost"}
+  - {name: sensor_restored, controllable: false, priority: 2, description: "Lidar works again"}
+  - {name: link_restored, controllable: false, priority: 3, description: "Radio link works again"}
 states:
   - {name: F_ok, initial: true, marked: true, description: "healthy"}
-  - {name: F_lidar, marked: true, description: "lidar failed"}
-  - {name: F_link, marked: true, description: "radio link lost"}
-  - {name: F_both, marked: true, description: "lidar failed and radio link lost"}
+  - {name: F_lidar, description: "lidar failed"}
+  - {name: F_link, description: "radio link lost"}
+  - {name: F_both, description: "lidar failed and radio link lost"}
 transitions:
   - {from: F_ok, event: sensor_fault, to: F_lidar, guard: "not lidar_ok"}
   - {from: F_ok, event: link_lost, to: F_link, guard: "not link_ok"}
   - {from: F_lidar, event: link_lost, to: F_both, guard: "not link_ok"}
   - {from: F_link, event: sensor_fault, to: F_both, guard: "not lidar_ok"}
+  - {from: F_lidar, event: sensor_restored, to: F_ok, guard: "lidar_ok"}
+  - {from: F_both, event: sensor_restored, to: F_link, guard: "lidar_ok"}
+  - {from: F_link, event: link_restored, to: F_ok, guard: "link_ok"}
+  - {from: F_both, event: link_restored, to: F_lidar, guard: "link_ok"}

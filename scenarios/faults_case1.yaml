@@ -1,8 +1,9 @@
 # Case 1 of Ju & Son (Sec. 5.1.2) with injected faults (issue 16): the team of
-# models/field_team_faults.yaml (a fault subplant per UGV, H_F1/H_F2).  ugv1's lidar fails
-# at 45 s (an uncontrollable event of its fault subplant): H_F1 disables the UGVs'
-# motion commands; the paper's S_B1 (POL6) still disables break_formation during the
-# mission, so the UGVs finish on the control terms they hold (see docs/simulation.md).
+# models/field_team_faults.yaml (a fault subplant per UGV, H_F1_i/H_F2_i).  ugv1's lidar
+# fails at 45 s for good (sensor_fault, an uncontrollable event of its fault subplant):
+# ugv1 stops (its controller runs no term without a lidar) and S_F1_1 disables its motion
+# commands; the mission cannot complete, the team comes to rest and the run ends
+# "stalled" (summary.json: mission_complete false, end_reason) with 0 violations.
 kind: scenario
 name: faults_case1
 description: "Case 1 with a lidar failure of ugv1 at 45 s, a wind gust on the UAV and a partition and odometry drift (issue 16)."

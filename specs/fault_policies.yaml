@@ -27,6 +27,6 @@ policies:
   - {id: POL10, title: "Wait for the next mission",
      text: "When the mission is over, wait for the next mission."}
   - {id: POL11, title: "Stop on a sensor failure",
-     text: "If the lidar of a UGV fails, the UGVs stop: no mission is started, followed or kept in formation."}
+     text: "If the lidar of a UGV fails, the UGV stops: it starts, follows or keeps no mission or formation until the lidar works again."}
   - {id: POL12, title: "Hold on a lost link",
-     text: "If the radio link of a UGV is lost, no new mission is started, no formation is kept and the UAV does not take off."}
+     text: "If the radio link of a UGV is lost, the UGV stops: it starts, follows or keeps no mission or formation until the link works again."}

@@ -61,8 +61,8 @@ def test_fault_subplants_are_attached_and_synthesized():
     assert (scn.system.component("ugv1").n_states,
             scn.system.component("ugv1").n_transitions) == (4, 13)
     sups = {s.name: s for s in synthesize_supervisors(scn)}
-    assert {"S_F1", "S_F2"} <= set(sups)
-    assert "ugv1_faults.sensor_fault" in sups["S_F1"].event_set
+    assert {"S_F1_1", "S_F1_2", "S_F2_1", "S_F2_2"} <= set(sups)
+    assert "ugv1_faults.sensor_fault" in sups["S_F1_1"].event_set
 
 
 def test_lidar_failure_fires_the_uncontrollable_event(tmp_path):
@@ -100,3 +100,35 @@ def test_lost_mission_ends_stalled_in_a_safe_state(tmp_path):
     assert s["sim_time_s"] < 30.0  # stall_time 20 s, not max_time 400 s
     assert s["final_modes"] == {"uav": "A1", "ugv1": "B1", "ugv2": "B1"}
     assert s["spec_violations"] == s["invariant_violations"] == 0
+
+
+def test_permanent_lidar_failure_stops_the_team_safely(tmp_path):
+    pytest.importorskip("pybullet")
+    from hshc.sim.runner import simulate
+    from hshc.sim.scenario import load_scenario
+
+    res = simulate(load_scenario(CASE))
+    s = res.summary
+    assert s["mission_complete"] is False and s["end_reason"] == "stalled"
+    assert s["sim_time_s"] < 120.0
+    assert s["spec_violations"] == s["monitor_violations"] == s["invariant_violations"] == 0
+    assert s["collisions"] == 0
+    assert s["final_modes"]["ugv1_faults"] == "F_lidar"
+    # after the failure ugv1 received no motion command (S_F1_1 disabled them)
+    after = [e for t, r, _m, e in res.trace if r == "ugv1" and t > 45.0]
+    assert not {"keep_mission", "keep_formation", "keep_avoiding", "start_mission"} & set(after)
+
+
+def test_a_lidar_failure_that_recovers_lets_the_mission_complete(tmp_path):
+    pytest.importorskip("pybullet")
+    from hshc.sim.runner import simulate
+    from hshc.sim.scenario import load_scenario
+
+    p = _scenario(tmp_path, "faults:\n  - {kind: lidar_failure, robot: ugv1, at: 45.0, "
+                  "duration: 8.0}\n")
+    res = simulate(load_scenario(p))
+    s = res.summary
+    fired = [(t, e) for t, r, _m, e in res.trace if r == "ugv1_faults"]
+    assert fired == [(45.0, "sensor_fault"), (53.0, "sensor_restored")]
+    assert s["mission_complete"] is True and s["end_reason"] == "complete"
+    assert s["spec_violations"] == s["monitor_violations"] == s["invariant_violations"] == 0

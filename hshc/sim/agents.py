@@ -342,7 +342,8 @@ class UnicycleTeam:
                 dt: float) -> None:
         """DES->CTS for the whole team: one step of the VP law, then wheel speeds."""
         n = len(self.names)
-        moving = [c == "drive" for c in controllers]
+        # a UGV whose lidar failed runs no term (each needs the lidar): it stops
+        moving = [c == "drive" and self.lidar_ok[k] for k, c in enumerate(controllers)]
         if not any(moving):
             self.vp_vel = [(0.0, 0.0)] * n
             if not self._stopped:
