@@ -236,7 +236,8 @@ class UnicycleTeam:
         self.vp = [(x + ell * math.cos(psi), y + ell * math.sin(psi)) for x, y, psi in self.pose]
         self.vp_vel = [(0.0, 0.0)] * n
         self.vw = [(0.0, 0.0)] * n
-        self.obstacle_distance = [float(f.sensors.lidar_range)] * n
+        self.lidar_range = float(f.sensors.lidar_range)
+        self.obstacle_distance = [self.lidar_range] * n
         self.nearest: list[tuple | None] = [None] * n
         self.connected = [False] * n
         #: health (injected faults): lidar and radio work, wheels stuck, odometry offset
@@ -360,6 +361,9 @@ class UnicycleTeam:
                for k in range(n)]
         new_vp, new_vel = self.swarm.step_terms_rows(self.vp, targets, tvel, tracking, obs,
                                                      edges, form, dt)
+        if not all(moving):  # a halted UGV's VP stays where it is
+            new_vp = [v if moving[k] else self.vp[k] for k, v in enumerate(new_vp)]
+            new_vel = [v if moving[k] else (0.0, 0.0) for k, v in enumerate(new_vel)]
         self.vp, self.vp_vel = new_vp, new_vel
         trk, pr = self.tracker, self.params
         half, r = pr.track / 2.0, pr.wheel_radius

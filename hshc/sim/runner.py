@@ -408,6 +408,8 @@ def _faults_before(t: float, faults: FaultPlan, uav: Quadrotor3D, team: Unicycle
         team.stuck[k] = faults.active("motor_stuck", n, t)
         team.drift[k] = faults.drift(n, t)
         team.lidar_ok[k] = not faults.active("lidar_failure", n, t)
+        if not team.lidar_ok[k]:  # a failed lidar returns nothing from its failure on
+            team.obstacle_distance[k], team.nearest[k] = team.lidar_range, None
         team.link_ok[k] = not faults.active("link_loss", n, t)
     w = faults.window("wind_gust", uav.name, t)
     uav.wind = (None if w is None else
@@ -417,13 +419,26 @@ def _faults_before(t: float, faults: FaultPlan, uav: Quadrotor3D, team: Unicycle
     uav.link_ok = not faults.active("link_loss", uav.name, t)
 
 
+#: Radius (m) of a halted UGV as the others' lidars see it (the body's half diagonal).
+HALTED_RADIUS = 0.3
+
+
 def _faults_sensed(t: float, faults: FaultPlan, uav: Quadrotor3D, team: UnicycleTeam,
                    max_range: float) -> None:
     """Lidar faults on the fresh scan: no returns (failure, dropout), extra noise (burst)."""
+    # a robot halted by a fault (no lidar, stuck wheels) is an obstacle the others' lidars
+    # see (team members are otherwise left out of the scans: the formation spaces them)
+    halted = [team.pose[k] for k, n in enumerate(team.names)
+              if not team.lidar_ok[k] or team.stuck[k]]
     for k, n in enumerate(team.names):
         if not team.lidar_ok[k] or faults.active("lidar_dropout", n, t):
             team.obstacle_distance[k], team.nearest[k] = max_range, None
             continue
+        x, y, _ = team.pose[k]
+        for hx, hy, _ in halted:
+            d = math.hypot(hx - x, hy - y) - HALTED_RADIUS
+            if 1e-6 < d + HALTED_RADIUS and d < team.obstacle_distance[k]:
+                team.obstacle_distance[k], team.nearest[k] = max(d, 0.0), (hx, hy)
         w = faults.window("lidar_noise", n, t)
         if w is not None and team.obstacle_distance[k] < max_range:
             d = team.obstacle_distance[k] + float(faults.noise.normal(0.0, w.magnitude))
