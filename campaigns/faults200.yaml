@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/campaign.schema.json
 # The 200-run campaign of issue 16: the paper's four cases x five fault sets x ten seeds.
 # Fault onsets are Poisson (rate per minute) and drawn from each run's seed; every fault
 # ends (duration), so a mission that does not complete is explained by its fault log.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/campaign.schema.json
 # A small campaign (issue 16): case 1 and case 3 with and without faults, 2 seeds, short runs.
 kind: campaign
 name: smoke

@@ -406,6 +406,7 @@ def schema(
     with _user_errors():
         files = {f"{k}.schema.json": schema_text(k) for k in sorted(json_schemas())}
         files["scenario.schema.json"] = _scenario_schema_text()
+        files["campaign.schema.json"] = _campaign_schema_text()
         write_files(out, files)
     for k in sorted(files):
         typer.echo(f"wrote {out / k}")
@@ -688,6 +689,16 @@ def _scenario_schema_text() -> str:
     from hshc.sim.scenario import scenario_schema
 
     doc = {"$schema": "https://json-schema.org/draft/2020-12/schema", **scenario_schema()}
+    return json.dumps(doc, indent=2, ensure_ascii=False) + "\n"
+
+
+def _campaign_schema_text() -> str:
+    """JSON Schema text of ``kind: campaign`` files (hshc.sim.campaign)."""
+    import json
+
+    from hshc.sim.campaign import campaign_schema
+
+    doc = {"$schema": "https://json-schema.org/draft/2020-12/schema", **campaign_schema()}
     return json.dumps(doc, indent=2, ensure_ascii=False) + "\n"
 
 

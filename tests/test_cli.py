@@ -674,7 +674,8 @@ def test_schema_writes_one_file_per_kind(tmp_path):
     kinds = sorted(json_schemas())
     assert {"automaton", "hybrid_automaton", "specification", "policies", "system"} <= set(
         kinds)
-    every = sorted([*kinds, "scenario"])  # scenario files belong to the simulation layer
+    # scenario and campaign files belong to the simulation layer
+    every = sorted([*kinds, "scenario", "campaign"])
     assert sorted(p.name for p in out.iterdir()) == [f"{k}.schema.json" for k in every]
     assert r.stdout.splitlines() == [f"wrote {out / f'{k}.schema.json'}" for k in every]
     scenario = json.loads((out / "scenario.schema.json").read_text(encoding="utf-8"))
