@@ -101,8 +101,18 @@ def test_campaign_on_a_scheduler_and_workers_in_separate_processes(tmp_path):
         with Client(addr, timeout="30s") as c:
             c.wait_for_workers(2, timeout=60)
         out = tmp_path / "out"
-        run_campaign(_campaign(tmp_path, "[5]"), out, scheduler=addr)
-        _check_table(out, 2)
+        killed = []
+
+        def kill_a_worker(done: int, _total: int) -> None:
+            # a worker dies while runs are in flight: only its run is lost, and retried
+            if not killed:
+                procs[1].kill()
+                killed.append(done)
+
+        rows = run_campaign(_campaign(tmp_path, "[5, 6, 7]"), out, scheduler=addr,
+                            progress=kill_a_worker)
+        assert killed and len(rows) == 6
+        _check_table(out, 6)
     finally:
         for p in reversed(procs):
             p.terminate()
