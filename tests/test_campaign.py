@@ -133,3 +133,27 @@ def test_bad_campaign_is_a_located_error(tmp_path):
                         str(tmp_path / "o")], capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 2 and "Traceback" not in r.stderr
     assert "c.yaml:5:1:" in r.stderr, r.stderr
+
+
+def test_a_run_with_a_violation_makes_the_campaign_exit_1(tmp_path):
+    """Resume reads a completed run's summary.json; one violating run gates the campaign."""
+    import json
+
+    c = _campaign(tmp_path, "[3]").read_text().split("faults:")[0]
+    p = tmp_path / "one.yaml"
+    p.write_text(c)
+    run = tmp_path / "o" / "runs" / "case1-none-s3"
+    run.mkdir(parents=True)
+    summary = {"seed": 3, "mission_complete": True, "end_reason": "complete",
+               "mission_time_s": 80.0, "sim_time_s": 81.0, "wall_time_s": 4.0,
+               "spec_violations": 1, "monitor_violations": 0, "invariant_violations": 0,
+               "collisions": 0, "min_robot_obstacle_distance_m": 0.3,
+               "min_robot_robot_distance_m": 0.4}
+    (run / "summary.json").write_text(json.dumps(summary))
+    (run / "trace.csv").write_text("time,robot,state,event\n")
+    r = subprocess.run([sys.executable, "-m", "hshc.cli", "campaign", str(p), "--out",
+                        str(tmp_path / "o")], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 1, r.stderr
+    assert "violation: case1-none-s3 (spec=1" in r.stdout
+    t = pq.read_table(tmp_path / "o" / "results.parquet").to_pylist()
+    assert [x["spec_violations"] for x in t] == [1]
