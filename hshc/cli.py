@@ -715,6 +715,14 @@ def _validate_file(f: Path) -> list[Any]:
         except ModelError as e:
             return list(e.diagnostics)
         return []
+    if any(d.message.startswith("unknown kind 'campaign'") for d in diags):
+        from hshc.sim.campaign import load_campaign
+
+        try:
+            load_campaign(f)
+        except ModelError as e:
+            return list(e.diagnostics)
+        return []
     return diags
 
 

@@ -157,3 +157,15 @@ def test_a_run_with_a_violation_makes_the_campaign_exit_1(tmp_path):
     assert "violation: case1-none-s3 (spec=1" in r.stdout
     t = pq.read_table(tmp_path / "o" / "results.parquet").to_pylist()
     assert [x["spec_violations"] for x in t] == [1]
+
+
+def test_validate_checks_campaign_files(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "hshc.cli", "validate", "campaigns"],
+                       capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.splitlines() == ["campaigns/faults200.yaml: ok", "campaigns/smoke.yaml: ok"]
+    p = tmp_path / "bad.yaml"
+    p.write_text("kind: campaign\nname: x\nscenarios: [nowhere.yaml]\nseeds: [1]\n")
+    r = subprocess.run([sys.executable, "-m", "hshc.cli", "validate", str(p)],
+                       capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 2 and f"{p}:3:13: scenario 'nowhere.yaml' not found" in r.stderr
