@@ -97,6 +97,7 @@ class FaultPlan:
 
     def __init__(self, faults, robots, seed: int, horizon: float):
         self.windows: list[Window] = []
+        self.horizon = horizon
         self._rngs: list[np.random.Generator] = []
         for i, f in enumerate(faults):
             rng = np.random.default_rng([int(seed), 16, i])
@@ -135,6 +136,11 @@ class FaultPlan:
     def active(self, kind: str, robot: str, t: float) -> bool:
         """Whether ``kind`` acts on ``robot`` at ``t``."""
         return self.window(kind, robot, t) is not None
+
+    def pending(self, t: float) -> bool:
+        """Whether a fault starts or ends after ``t`` (within the run): the situation can
+        still change, so a team at rest is not stalled yet."""
+        return any(w.start > t or t < w.end < self.horizon for w in self.windows)
 
     def drift(self, robot: str, t: float) -> tuple[float, float]:
         """Accumulated odometry offset (m) of ``robot`` at ``t``."""

@@ -315,7 +315,8 @@ def _loop(scn, world, rt: Runtime, obstacles, rng, gif, max_time, progress, inje
             run.end_reason = "complete"
         if run.done_at is not None and t - run.done_at >= f.mission.end_hold:
             break
-        if faults and run.done_at is None and _stalled(t, run, uav, team, f.mission.stall_time):
+        if (faults and run.done_at is None and _stalled(t, run, uav, team, f.mission.stall_time)
+                and not faults.pending(t)):
             run.end_reason = "stalled"
             break
     sim_time = (tick + 1) * dt
@@ -472,7 +473,8 @@ def _faults_radio(t: float, faults: FaultPlan, uav: Quadrotor3D, team: UnicycleT
 
 
 def _stalled(t: float, run: _Run, uav: Quadrotor3D, team: UnicycleTeam, limit: float) -> bool:
-    """No event for ``limit`` s and no robot moving: the run cannot progress."""
+    """No event for ``limit`` s and no robot moving (and, checked by the caller, no fault
+    still to start or end): the run cannot progress."""
     if t - run.last_event < limit:
         return False
     moving = math.hypot(*uav.vel) > 0.05 or any(math.hypot(v[0], v[1]) > 0.05
