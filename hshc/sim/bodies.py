@@ -243,7 +243,9 @@ class DiffDrive:
         A non-zero command wakes a sleeping body; ``(0, 0)`` lets it fall asleep.
         """
         parked = w_left == 0.0 and w_right == 0.0
-        if self._parked and not parked:
+        # a body driven at low speed can fall asleep too (a UGV held still by its VP): any
+        # non-zero command keeps it awake
+        if not parked:
             p.changeDynamics(self.id, -1, activationState=p.ACTIVATION_STATE_WAKE_UP,
                              physicsClientId=self.client)
         self._parked = parked
