@@ -132,3 +132,30 @@ def test_a_lidar_failure_that_recovers_lets_the_mission_complete(tmp_path):
     assert fired == [(45.0, "sensor_fault"), (53.0, "sensor_restored")]
     assert s["mission_complete"] is True and s["end_reason"] == "complete"
     assert s["spec_violations"] == s["monitor_violations"] == s["invariant_violations"] == 0
+
+
+def test_a_ugv_held_at_low_wheel_speed_still_answers_a_later_command():
+    """Found by the 200-run campaign: a UGV held still by its VP (tiny wheel commands) fell
+    asleep in Bullet and ignored every later command; any non-zero command keeps it awake."""
+    pytest.importorskip("pybullet")
+    import numpy as np
+
+    from hshc.control import DiffDriveParams
+    from hshc.sim.bodies import DiffDrive
+    from hshc.sim.world import Obstacles, World
+
+    obs = Obstacles(np.zeros((0, 2)), 0.15, 1.2, np.zeros((0, 3)), 0.7, np.zeros((0, 3)),
+                    np.zeros(0))
+    world = World(obs, 250)
+    try:
+        b = DiffDrive(world.client, DiffDriveParams(), (0.0, 0.0, 0.0))
+        for _ in range(250 * 6):  # six seconds at a crawl: long enough to fall asleep
+            b.drive(1e-4, 1e-4)
+            world.step()
+        x0 = b.pose()[0]
+        for _ in range(250):
+            b.drive(5.0, 5.0)
+            world.step()
+        assert b.pose()[0] - x0 > 0.1
+    finally:
+        world.close()
