@@ -593,14 +593,20 @@ def campaign(
                                 (lambda m: typer.echo(m, err=True)), progress=bar)
         finally:
             stop()
+    from hshc.sim.campaign import load_campaign, plan_runs
+
+    planned = len(plan_runs(load_campaign(campaign_file), campaign_file.parent))
     bad = violations(rows)
+    if len(rows) < planned:
+        typer.echo(f"{planned - len(rows)} of {planned} runs failed (see "
+                   f"{out / 'campaign.log'})", err=True)
     typer.echo(f"{len(rows)} runs: {sum(r['mission_complete'] for r in rows)} complete, "
                f"{len(bad)} with violations, {sum(r['collisions'] for r in rows)} collisions; "
                f"results in {out / 'results.parquet'} and {out / 'campaign.md'}")
     for r in bad:
         typer.echo(f"violation: {r['run_id']} (spec={r['spec_violations']}, monitor="
                    f"{r['monitor_violations']}, invariant={r['invariant_violations']})")
-    if bad:
+    if bad or len(rows) < planned:
         raise typer.Exit(1)
 
 

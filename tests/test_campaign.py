@@ -169,3 +169,13 @@ def test_validate_checks_campaign_files(tmp_path):
     r = subprocess.run([sys.executable, "-m", "hshc.cli", "validate", str(p)],
                        capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 2 and f"{p}:3:13: scenario 'nowhere.yaml' not found" in r.stderr
+
+
+def test_a_bad_fault_in_a_campaign_is_exit_2_before_any_run(tmp_path):
+    p = _campaign(tmp_path).with_name("c.yaml")
+    p.write_text(p.read_text().replace("robot: ugv1", "robot: ugv9"))
+    r = subprocess.run([sys.executable, "-m", "hshc.cli", "campaign", str(p), "--out",
+                        str(tmp_path / "o")], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 2, r.stderr
+    assert "scenario.yaml:" in r.stderr and "no robot 'ugv9'" in r.stderr
+    assert "Traceback" not in r.stderr and not (tmp_path / "o" / "results.parquet").exists()

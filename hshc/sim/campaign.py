@@ -281,11 +281,18 @@ def run_campaign(path: str | Path, out: str | Path, scheduler: str | None = None
 
     rows: dict[str, dict] = {}
     todo = []
+    checked: set[tuple] = set()
     for spec in runs:
         folder = out / "runs" / spec.run_id
         scn_file = materialize(spec, f, path.parent, folder)
         meta = (spec.run_id, spec.scenario.stem, spec.fault.name,
                 ",".join(f"{k}={v}" for k, v in spec.params))
+        combo = (spec.scenario, spec.fault.name, spec.params)
+        if combo not in checked:  # bad input fails here (exit 2), not in a worker
+            from .scenario import load_scenario
+
+            load_scenario(scn_file)
+            checked.add(combo)
         row = _done_row(folder, meta)
         if row is not None:
             rows[spec.run_id] = row
