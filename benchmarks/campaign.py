@@ -33,10 +33,12 @@ def main() -> None:
                     (s.run_id, "case1", "none", ""))
         serial = time.perf_counter() - t0
         t0 = time.perf_counter()
-        run_campaign(c, Path(tmp) / "dask", workers=2)
+        rows = run_campaign(c, Path(tmp) / "dask", workers=2)
         dask = time.perf_counter() - t0
+    inside = sum(r["wall_time_s"] for r in rows)
     print(f"{n} runs of case1, {t:g} s simulated each: serial {serial:.1f} s, "
-          f"Dask LocalCluster(2) {dask:.1f} s, speed-up x{serial / dask:.2f}")
+          f"Dask LocalCluster(2) {dask:.1f} s (the runs' own wall times add up to "
+          f"{inside:.1f} s), speed-up x{serial / dask:.2f}")
 
 
 if __name__ == "__main__":
