@@ -179,3 +179,18 @@ def test_a_bad_fault_in_a_campaign_is_exit_2_before_any_run(tmp_path):
     assert r.returncode == 2, r.stderr
     assert "scenario.yaml:" in r.stderr and "no robot 'ugv9'" in r.stderr
     assert "Traceback" not in r.stderr and not (tmp_path / "o" / "results.parquet").exists()
+
+
+def test_team_size_axis_materializes_loadable_scenarios(tmp_path):
+    from hshc.sim.campaign import load_campaign, materialize, plan_runs
+    from hshc.sim.scenario import load_scenario
+
+    p = tmp_path / "c.yaml"
+    p.write_text(f"kind: campaign\nname: n\nscenarios: [{ROOT / 'scenarios' / 'case4.yaml'}]\n"
+                 "seeds: {start: 4, count: 2}\nparameters: {n_ugv: [2, 3]}\n")
+    f = load_campaign(p)
+    runs = plan_runs(f, tmp_path)
+    assert [r.run_id for r in runs] == ["case4-none-n_ugv=2-s4", "case4-none-n_ugv=2-s5",
+                                        "case4-none-n_ugv=3-s4", "case4-none-n_ugv=3-s5"]
+    scn = load_scenario(materialize(runs[3], f, tmp_path, tmp_path / "r"))
+    assert scn.system.instances == ["uav", "ugv1", "ugv2", "ugv3"] and scn.file.seed == 5

@@ -172,7 +172,7 @@ def materialize(spec: RunSpec, f: CampaignFile, base: Path, folder: Path) -> Pat
         data["parameters"] = {**data.get("parameters", {}), **dict(spec.params)}
         n = dict(spec.params).get("n_ugv")
         if n is not None:
-            data["ugvs"] = _ugvs(data["ugvs"], int(n))
+            data["ugvs"] = _ugvs(data["ugvs"], int(n), data["world"]["bounds"])
     if spec.fault.faults:
         data["faults"] = [fd.model_dump(exclude_defaults=True) for fd in spec.fault.faults]
     if f.max_time is not None:
@@ -188,14 +188,18 @@ def materialize(spec: RunSpec, f: CampaignFile, base: Path, folder: Path) -> Pat
     return path
 
 
-def _ugvs(given: list[dict], n: int) -> list[dict]:
-    """Start poses for ``n`` UGVs: the given ones, then more in a column behind the last."""
+def _ugvs(given: list[dict], n: int, bounds: list[float]) -> list[dict]:
+    """Start poses for ``n`` UGVs: the given ones, then more 1.2 m behind the last one (or
+    beside it, left then right, where behind leaves the field)."""
     out = [dict(u) for u in given[:n]]
     while len(out) < n:
         x, y, yaw = out[-1]["start"]
-        out.append({"instance": f"ugv{len(out) + 1}",
-                    "start": [x - 1.2 * math.cos(math.radians(yaw)),
-                              y - 1.2 * math.sin(math.radians(yaw)), yaw]})
+        c, s = math.cos(math.radians(yaw)), math.sin(math.radians(yaw))
+        for dx, dy in ((-1.2 * c, -1.2 * s), (-1.2 * s, 1.2 * c), (1.2 * s, -1.2 * c)):
+            q = [round(x + dx, 6), round(y + dy, 6)]
+            if bounds[0] <= q[0] <= bounds[2] and bounds[1] <= q[1] <= bounds[3]:
+                break
+        out.append({"instance": f"ugv{len(out) + 1}", "start": [*q, yaw]})
     return out
 
 
