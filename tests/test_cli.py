@@ -703,7 +703,7 @@ def test_validate_checks_scenario_files(tmp_path, monkeypatch):
     r = run("validate", "scenarios")
     assert r.exit_code == 0, r.output
     assert r.stdout.splitlines() == [f"scenarios/case{i}.yaml: ok" for i in range(1, 5)] + [
-        "scenarios/mast.yaml: ok"]
+        "scenarios/faults_case1.yaml: ok", "scenarios/mast.yaml: ok"]
     bad = tmp_path / "bad.yaml"
     bad.write_text("kind: scenario\nname: x\nsystem: 3\n", encoding="utf-8")
     r = run("validate", bad)
@@ -719,8 +719,9 @@ def test_schema_writes_one_file_per_kind(tmp_path):
     kinds = sorted(json_schemas())
     assert {"automaton", "hybrid_automaton", "specification", "policies", "system"} <= set(
         kinds)
-    # scenario files belong to the simulation layer; synthesis.json is what synth writes
-    every = sorted([*kinds, "scenario", "synthesis"])
+    # scenario and campaign files belong to the simulation layer; synthesis.json is what
+    # synth writes
+    every = sorted([*kinds, "scenario", "campaign", "synthesis"])
     assert sorted(p.name for p in out.iterdir()) == [f"{k}.schema.json" for k in every]
     assert r.stdout.splitlines() == [f"wrote {out / f'{k}.schema.json'}" for k in every]
     scenario = json.loads((out / "scenario.schema.json").read_text(encoding="utf-8"))

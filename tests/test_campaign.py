@@ -1,0 +1,196 @@
+"""Campaigns on Dask distributed (issue 16): a LocalCluster of 2 workers, and a scheduler
+with workers started as separate processes on localhost; both check the results table."""
+
+from __future__ import annotations
+
+import os
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("pybullet")
+pytest.importorskip("dask.distributed")
+pq = pytest.importorskip("pyarrow.parquet")
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _campaign(tmp_path: Path, seeds: str = "{start: 1, count: 2}") -> Path:
+    p = tmp_path / "c.yaml"
+    p.write_text(f"""kind: campaign
+name: tiny
+scenarios: [{ROOT / 'scenarios' / 'case1.yaml'}]
+seeds: {seeds}
+max_time: 8.0
+faults:
+  - {{name: none}}
+  - name: lidar
+    system: {ROOT / 'models' / 'field_team_faults.yaml'}
+    faults: [{{kind: lidar_failure, robot: ugv1, at: 3.0}}]
+""")
+    return p
+
+
+def _check_table(out: Path, n: int) -> list[dict]:
+    t = pq.read_table(out / "results.parquet").to_pylist()
+    assert len(t) == n
+    assert {r["fault"] for r in t} == {"none", "lidar"}
+    for r in t:
+        assert r["spec_violations"] == r["monitor_violations"] == r["invariant_violations"] == 0
+        assert r["end_reason"] == "max_time" and r["sim_time_s"] == pytest.approx(8.0)
+        assert r["fault_events"] == (1 if r["fault"] == "lidar" else 0)
+    md = (out / "campaign.md").read_text()
+    assert "| case1 | lidar | " in md and (out / "clearance.png").is_file()
+    return t
+
+
+def test_local_cluster_campaign_resumes_and_matches_simulate(tmp_path):
+    from hshc.sim.campaign import run_campaign
+
+    out = tmp_path / "out"
+    rows = run_campaign(_campaign(tmp_path), out, workers=2)
+    _check_table(out, 4)
+    log = (out / "campaign.log").read_text()
+    assert "4 to run" in log and "[4/4]" in log
+    # resume: nothing is run again
+    again = run_campaign(_campaign(tmp_path), out, workers=2)
+    assert "4 already complete, 0 to run" in (out / "campaign.log").read_text()
+    assert [r["run_id"] for r in again] == [r["run_id"] for r in rows]
+    # a run's outputs are byte-identical to hshc simulate's on its scenario file
+    run = out / "runs" / "case1-lidar-s2"
+    direct = tmp_path / "direct"
+    r = subprocess.run([sys.executable, "-m", "hshc.cli", "simulate",
+                        str(run / "scenario.yaml"), "--out", str(direct), "--no-plots"],
+                       capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    for name in ("trace.csv", "telemetry.csv"):
+        assert (direct / name).read_bytes() == (run / name).read_bytes(), name
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_campaign_on_a_scheduler_and_workers_in_separate_processes(tmp_path):
+    from hshc.sim.campaign import run_campaign
+
+    port = _free_port()
+    addr = f"tcp://127.0.0.1:{port}"
+    env = {**os.environ, "DASK_DISTRIBUTED__WORKER__DAEMON": "False"}
+    bindir = Path(sys.executable).parent
+    dask = [str(bindir / "dask")] if (bindir / "dask").exists() else [sys.executable, "-m",
+                                                                       "distributed.cli.dask_scheduler"]
+    procs = [subprocess.Popen([*dask, "scheduler", "--host", "127.0.0.1", "--port", str(port),
+                               "--no-dashboard"], env=env, stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL)]
+    try:
+        time.sleep(2.0)
+        for _ in range(2):
+            procs.append(subprocess.Popen([*dask, "worker", addr, "--nthreads", "1",
+                                           "--nworkers", "1", "--no-dashboard",
+                                           "--host", "127.0.0.1"], env=env, cwd=ROOT,
+                                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        from dask.distributed import Client
+
+        with Client(addr, timeout="30s") as c:
+            c.wait_for_workers(2, timeout=60)
+        out = tmp_path / "out"
+        killed = []
+
+        def kill_a_worker(done: int, _total: int) -> None:
+            # a worker dies while runs are in flight: only its run is lost, and retried
+            if not killed:
+                procs[1].kill()
+                killed.append(done)
+
+        rows = run_campaign(_campaign(tmp_path, "[5, 6, 7]"), out, scheduler=addr,
+                            progress=kill_a_worker)
+        assert killed and len(rows) == 6
+        _check_table(out, 6)
+    finally:
+        for p in reversed(procs):
+            p.terminate()
+        for p in procs:
+            try:
+                p.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                p.kill()
+
+
+def test_bad_campaign_is_a_located_error(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "hshc.cli", "campaign", str(tmp_path / "c.yaml"),
+                        "--out", str(tmp_path / "o")], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 2
+    p = tmp_path / "c.yaml"
+    p.write_text("kind: campaign\nname: x\nscenarios: [nowhere.yaml]\nseeds: [1]\nfoo: 1\n")
+    r = subprocess.run([sys.executable, "-m", "hshc.cli", "campaign", str(p), "--out",
+                        str(tmp_path / "o")], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert "c.yaml:5:1:" in r.stderr, r.stderr
+
+
+def test_a_run_with_a_violation_makes_the_campaign_exit_1(tmp_path):
+    """Resume reads a completed run's summary.json; one violating run gates the campaign."""
+    import json
+
+    c = _campaign(tmp_path, "[3]").read_text().split("faults:")[0]
+    p = tmp_path / "one.yaml"
+    p.write_text(c)
+    run = tmp_path / "o" / "runs" / "case1-none-s3"
+    run.mkdir(parents=True)
+    summary = {"seed": 3, "mission_complete": True, "end_reason": "complete",
+               "mission_time_s": 80.0, "sim_time_s": 81.0, "wall_time_s": 4.0,
+               "spec_violations": 1, "monitor_violations": 0, "invariant_violations": 0,
+               "collisions": 0, "min_robot_obstacle_distance_m": 0.3,
+               "min_robot_robot_distance_m": 0.4}
+    (run / "summary.json").write_text(json.dumps(summary))
+    (run / "trace.csv").write_text("time,robot,state,event\n")
+    r = subprocess.run([sys.executable, "-m", "hshc.cli", "campaign", str(p), "--out",
+                        str(tmp_path / "o")], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 1, r.stderr
+    assert "violation: case1-none-s3 (spec=1" in r.stdout
+    t = pq.read_table(tmp_path / "o" / "results.parquet").to_pylist()
+    assert [x["spec_violations"] for x in t] == [1]
+
+
+def test_validate_checks_campaign_files(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "hshc.cli", "validate", "campaigns"],
+                       capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.splitlines() == ["campaigns/faults200.yaml: ok", "campaigns/smoke.yaml: ok"]
+    p = tmp_path / "bad.yaml"
+    p.write_text("kind: campaign\nname: x\nscenarios: [nowhere.yaml]\nseeds: [1]\n")
+    r = subprocess.run([sys.executable, "-m", "hshc.cli", "validate", str(p)],
+                       capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 2 and f"{p}:3:13: scenario 'nowhere.yaml' not found" in r.stderr
+
+
+def test_a_bad_fault_in_a_campaign_is_exit_2_before_any_run(tmp_path):
+    p = _campaign(tmp_path).with_name("c.yaml")
+    p.write_text(p.read_text().replace("robot: ugv1", "robot: ugv9"))
+    r = subprocess.run([sys.executable, "-m", "hshc.cli", "campaign", str(p), "--out",
+                        str(tmp_path / "o")], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 2, r.stderr
+    assert "scenario.yaml:" in r.stderr and "no robot 'ugv9'" in r.stderr
+    assert "Traceback" not in r.stderr and not (tmp_path / "o" / "results.parquet").exists()
+
+
+def test_team_size_axis_materializes_loadable_scenarios(tmp_path):
+    from hshc.sim.campaign import load_campaign, materialize, plan_runs
+    from hshc.sim.scenario import load_scenario
+
+    p = tmp_path / "c.yaml"
+    p.write_text(f"kind: campaign\nname: n\nscenarios: [{ROOT / 'scenarios' / 'case4.yaml'}]\n"
+                 "seeds: {start: 4, count: 2}\nparameters: {n_ugv: [2, 3]}\n")
+    f = load_campaign(p)
+    runs = plan_runs(f, tmp_path)
+    assert [r.run_id for r in runs] == ["case4-none-n_ugv=2-s4", "case4-none-n_ugv=2-s5",
+                                        "case4-none-n_ugv=3-s4", "case4-none-n_ugv=3-s5"]
+    scn = load_scenario(materialize(runs[3], f, tmp_path, tmp_path / "r"))
+    assert scn.system.instances == ["uav", "ugv1", "ugv2", "ugv3"] and scn.file.seed == 5
