@@ -25,6 +25,7 @@ import os
 import shutil
 import signal
 import tempfile
+import threading
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from contextlib import contextmanager, suppress
@@ -192,17 +193,32 @@ def check_targets(targets: Sequence[Path], inputs: Iterable[Path]) -> None:
 
 @contextmanager
 def deferred_signals() -> Iterator[None]:
-    """Hold SIGINT, SIGTERM and SIGHUP until the block ends (then they are delivered)."""
-    sigs = {signal.SIGINT, signal.SIGTERM, signal.SIGHUP}
-    try:
-        old = signal.pthread_sigmask(signal.SIG_BLOCK, sigs)
-    except (AttributeError, ValueError, OSError):  # not the main thread / not POSIX
+    """Hold SIGINT, SIGTERM and SIGHUP until the block ends (then they are delivered).
+
+    Blocking them in the main thread is not enough once the process has other threads
+    (a signal sent to the process goes to any thread that does not block it, and Python
+    runs its handler in the main thread at once), so the Python handlers are replaced
+    by a recorder as well, and what it recorded is raised again after the block.
+    """
+    sigs = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+    if threading.current_thread() is not threading.main_thread():
         yield
         return
+    got: list[int] = []
+    old_handlers = {s: signal.signal(s, lambda n, _f: got.append(n)) for s in sigs}
+    try:
+        old = signal.pthread_sigmask(signal.SIG_BLOCK, set(sigs))
+    except (AttributeError, ValueError, OSError):  # not POSIX
+        old = None
     try:
         yield
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+        for s, h in old_handlers.items():
+            signal.signal(s, h)
+        if old is not None:
+            signal.pthread_sigmask(signal.SIG_SETMASK, old)  # pending ones arrive now
+        for n in dict.fromkeys(got):
+            signal.raise_signal(n)
 
 
 def _remove_stale_stages(folder: Path) -> None:

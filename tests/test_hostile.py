@@ -516,3 +516,18 @@ def test_sigterm_while_publishing_is_held_until_the_set_is_complete(tmp_path, mo
     assert sent and {p.name: p.read_text() for p in out.iterdir() if p.name != fsio.MANIFEST} \
         == {"a": "new", "b": "new", "c": "new"}
     assert not [p for p in out.iterdir() if p.name.startswith(fsio.STAGE_PREFIX)]
+
+
+def test_sigterm_while_publishing_is_held_with_other_threads_running(tmp_path, monkeypatch):
+    """A signal sent to the process goes to any thread that does not block it (a Dask
+    client, a writer pool): deferring must not rely on the main thread's mask alone."""
+    import threading
+
+    stop = threading.Event()
+    t = threading.Thread(target=stop.wait, args=(30,), daemon=True)
+    t.start()
+    try:
+        test_sigterm_while_publishing_is_held_until_the_set_is_complete(tmp_path, monkeypatch)
+    finally:
+        stop.set()
+        t.join()
