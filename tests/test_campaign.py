@@ -3,6 +3,7 @@ with workers started as separate processes on localhost; both check the results 
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import socket
 import subprocess
@@ -12,8 +13,9 @@ from pathlib import Path
 
 import pytest
 
-pytest.importorskip("pybullet")
-pytest.importorskip("dask.distributed")
+if importlib.util.find_spec("distributed") is None or importlib.util.find_spec(
+        "pybullet") is None:  # find_spec: importing distributed here would start threads
+    pytest.skip("needs the campaign and sim extras", allow_module_level=True)
 pq = pytest.importorskip("pyarrow.parquet")
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -35,6 +37,15 @@ faults:
     return p
 
 
+def _run_in_subprocess(code: str) -> str:
+    """Run campaign code in a fresh interpreter: a Dask client leaves threads behind in
+    its process, which would change how later tests' signals are delivered."""
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       cwd=ROOT, timeout=300)
+    assert r.returncode == 0, r.stderr[-3000:]
+    return r.stdout
+
+
 def _check_table(out: Path, n: int) -> list[dict]:
     t = pq.read_table(out / "results.parquet").to_pylist()
     assert len(t) == n
@@ -49,17 +60,19 @@ def _check_table(out: Path, n: int) -> list[dict]:
 
 
 def test_local_cluster_campaign_resumes_and_matches_simulate(tmp_path):
-    from hshc.sim.campaign import run_campaign
-
     out = tmp_path / "out"
-    rows = run_campaign(_campaign(tmp_path), out, workers=2)
+    c = _campaign(tmp_path)
+    code = ("import json\nfrom hshc.sim.campaign import run_campaign\n"
+            f"rows = run_campaign({str(c)!r}, {str(out)!r}, workers=2)\n"
+            "print(json.dumps([r['run_id'] for r in rows]))\n")
+    first = _run_in_subprocess(code).splitlines()[-1]
     _check_table(out, 4)
     log = (out / "campaign.log").read_text()
     assert "4 to run" in log and "[4/4]" in log
     # resume: nothing is run again
-    again = run_campaign(_campaign(tmp_path), out, workers=2)
+    again = _run_in_subprocess(code).splitlines()[-1]
     assert "4 already complete, 0 to run" in (out / "campaign.log").read_text()
-    assert [r["run_id"] for r in again] == [r["run_id"] for r in rows]
+    assert again == first
     # a run's outputs are byte-identical to hshc simulate's on its scenario file
     run = out / "runs" / "case1-lidar-s2"
     direct = tmp_path / "direct"
@@ -78,8 +91,6 @@ def _free_port() -> int:
 
 
 def test_campaign_on_a_scheduler_and_workers_in_separate_processes(tmp_path):
-    from hshc.sim.campaign import run_campaign
-
     port = _free_port()
     addr = f"tcp://127.0.0.1:{port}"
     env = {**os.environ, "DASK_DISTRIBUTED__WORKER__DAEMON": "False"}
@@ -96,22 +107,24 @@ def test_campaign_on_a_scheduler_and_workers_in_separate_processes(tmp_path):
                                            "--nworkers", "1", "--no-dashboard",
                                            "--host", "127.0.0.1"], env=env, cwd=ROOT,
                                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
-        from dask.distributed import Client
-
-        with Client(addr, timeout="30s") as c:
-            c.wait_for_workers(2, timeout=60)
         out = tmp_path / "out"
-        killed = []
-
-        def kill_a_worker(done: int, _total: int) -> None:
-            # a worker dies while runs are in flight: only its run is lost, and retried
-            if not killed:
-                procs[1].kill()
-                killed.append(done)
-
-        rows = run_campaign(_campaign(tmp_path, "[5, 6, 7]"), out, scheduler=addr,
-                            progress=kill_a_worker)
-        assert killed and len(rows) == 6
+        c = _campaign(tmp_path, "[5, 6, 7]")
+        # a worker dies while runs are in flight: only its run is lost, and retried
+        code = f"""import os, signal
+from dask.distributed import Client
+from hshc.sim.campaign import run_campaign
+with Client({addr!r}, timeout="30s") as c:
+    c.wait_for_workers(2, timeout=60)
+killed = []
+def kill_a_worker(done, total):
+    if not killed:
+        os.kill({procs[1].pid}, signal.SIGKILL)
+        killed.append(done)
+rows = run_campaign({str(c)!r}, {str(out)!r}, scheduler={addr!r}, progress=kill_a_worker)
+print(len(killed), len(rows))
+"""
+        assert _run_in_subprocess(code).splitlines()[-1] == "1 6"
+        assert procs[1].wait(timeout=20) == -9
         _check_table(out, 6)
     finally:
         for p in reversed(procs):
