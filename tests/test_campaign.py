@@ -16,7 +16,8 @@ import pytest
 if importlib.util.find_spec("distributed") is None or importlib.util.find_spec(
         "pybullet") is None:  # find_spec: importing distributed here would start threads
     pytest.skip("needs the campaign and sim extras", allow_module_level=True)
-pq = pytest.importorskip("pyarrow.parquet")
+if importlib.util.find_spec("pyarrow") is None:
+    pytest.skip("needs pyarrow (the campaign extra)", allow_module_level=True)
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -46,8 +47,18 @@ def _run_in_subprocess(code: str) -> str:
     return r.stdout
 
 
+def _read_parquet(path: Path) -> list[dict]:
+    """The rows of a Parquet table, read in a subprocess (pyarrow starts threads that do
+    not block signals, which the SIGTERM test of test_hostile.py depends on)."""
+    import json
+
+    code = ("import json, pyarrow.parquet as pq\n"
+            f"print(json.dumps(pq.read_table({str(path)!r}).to_pylist()))\n")
+    return json.loads(_run_in_subprocess(code).splitlines()[-1])
+
+
 def _check_table(out: Path, n: int) -> list[dict]:
-    t = pq.read_table(out / "results.parquet").to_pylist()
+    t = _read_parquet(out / "results.parquet")
     assert len(t) == n
     assert {r["fault"] for r in t} == {"none", "lidar"}
     for r in t:
@@ -168,7 +179,7 @@ def test_a_run_with_a_violation_makes_the_campaign_exit_1(tmp_path):
                         str(tmp_path / "o")], capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 1, r.stderr
     assert "violation: case1-none-s3 (spec=1" in r.stdout
-    t = pq.read_table(tmp_path / "o" / "results.parquet").to_pylist()
+    t = _read_parquet(tmp_path / "o" / "results.parquet")
     assert [x["spec_violations"] for x in t] == [1]
 
 
@@ -196,7 +207,6 @@ def test_a_bad_fault_in_a_campaign_is_exit_2_before_any_run(tmp_path):
 
 def test_team_size_axis_materializes_loadable_scenarios(tmp_path):
     from hshc.sim.campaign import load_campaign, materialize, plan_runs
-    from hshc.sim.scenario import load_scenario
 
     p = tmp_path / "c.yaml"
     p.write_text(f"kind: campaign\nname: n\nscenarios: [{ROOT / 'scenarios' / 'case4.yaml'}]\n"
@@ -205,5 +215,10 @@ def test_team_size_axis_materializes_loadable_scenarios(tmp_path):
     runs = plan_runs(f, tmp_path)
     assert [r.run_id for r in runs] == ["case4-none-n_ugv=2-s4", "case4-none-n_ugv=2-s5",
                                         "case4-none-n_ugv=3-s4", "case4-none-n_ugv=3-s5"]
-    scn = load_scenario(materialize(runs[3], f, tmp_path, tmp_path / "r"))
-    assert scn.system.instances == ["uav", "ugv1", "ugv2", "ugv3"] and scn.file.seed == 5
+    path = materialize(runs[3], f, tmp_path, tmp_path / "r")
+    # loaded in a subprocess: importing the simulator starts threads that do not block
+    # signals, which the SIGTERM test of test_hostile.py (run later) depends on
+    out = _run_in_subprocess("from hshc.sim.scenario import load_scenario\n"
+                             f"s = load_scenario({str(path)!r})\n"
+                             "print(s.system.instances, s.file.seed)\n")
+    assert out.splitlines()[-1] == "['uav', 'ugv1', 'ugv2', 'ugv3'] 5"
