@@ -47,9 +47,9 @@ def trace_csv(res: RunResult) -> str:
     """``trace.csv``: one row per executed event.
 
     >>> from types import SimpleNamespace
-    >>> print(trace_csv(SimpleNamespace(trace=[(0.0, "uav", "A2", "arm")])), end="")
+    >>> print(trace_csv(SimpleNamespace(trace=[(0.0, "bot", "Ready", "go")])), end="")
     time,robot,state,event
-    0.00,uav,A2,arm
+    0.00,bot,Ready,go
     """
     lines = ["time,robot,state,event"]
     lines += [f"{t:.2f},{r},{s},{e}" for t, r, s, e in res.trace]
