@@ -112,3 +112,23 @@ def test_model_parameters_declare_their_ranges():
     for f in ("uav.yaml", "ugv.yaml"):
         m = load_model(ROOT / "models" / f)
         assert all(p.min == 0 for p in m.doc.parameters.values()), f
+
+
+def test_an_empty_supervisor_synthesized_in_process_is_exit_2(tmp_path):
+    """issue 11, class 1: a spec with no marked state gives an empty supervisor; simulate
+    says so (exit 2) instead of an IndexError."""
+    pytest.importorskip("pybullet")
+    from typer.testing import CliRunner
+
+    from hshc.cli import app
+
+    for d in ("models", "specs", "scenarios"):
+        shutil.copytree(ROOT / d, tmp_path / d)
+    (tmp_path / ".hshc-project").write_text("")
+    spec = tmp_path / "specs" / "h_b2.yaml"
+    spec.write_text(spec.read_text().replace("marked: true", "marked: false"))
+    r = CliRunner().invoke(app, ["simulate", str(tmp_path / "scenarios" / "case1.yaml"),
+                                 "--out", str(tmp_path / "o"), "--no-plots"])
+    assert r.exit_code == 2, r.output
+    assert "supervisor S_B2 is empty" in r.output and "Traceback" not in r.output
+    assert not (tmp_path / "o").exists()
