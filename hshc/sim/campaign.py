@@ -18,6 +18,7 @@ import hashlib
 import itertools
 import json
 import math
+import os
 import re
 import time
 from collections.abc import Callable
@@ -232,6 +233,8 @@ def run_one(scenario_file: str, out: str, meta: tuple[str, str, str, str]) -> di
     from .runner import simulate
     from .scenario import attached_hosts, load_scenario
 
+    # the workers share the cores: one ray-cast thread each (the same scans, no contention)
+    os.environ["HSHC_RAY_THREADS"] = "1"
     scn = load_scenario(scenario_file)
     res = simulate(scn)
     write_outputs(res, out, plots=False, inputs=[Path(scenario_file), *scn.system.sources])

@@ -9,12 +9,21 @@ for the exact surface distances reported in ``summary.json``.
 from __future__ import annotations
 
 import math
+import os
 
 import numpy as np
 
 from ._pb import pybullet as p
 
 __all__ = ["Lidar2D", "DownwardFan", "closest_distance"]
+
+
+def ray_threads() -> int:
+    """Threads for a lidar's ray casts: ``HSHC_RAY_THREADS`` (0, the default: all cores)."""
+    try:
+        return max(int(os.environ.get("HSHC_RAY_THREADS", "0")), 0)
+    except ValueError:
+        return 0
 
 
 class Lidar2D:
@@ -34,6 +43,9 @@ class Lidar2D:
 
     def __init__(self, client: int, rays: int, max_range: float, ignore: set[int]):
         self.client, self.max_range, self.ignore = client, float(max_range), ignore
+        #: threads of each cast: all cores (0) for one run; 1 when runs share the cores
+        #: (a campaign sets HSHC_RAY_THREADS=1 in its workers)
+        self.threads = ray_threads()
         self.angles = np.linspace(-math.pi, math.pi, rays, endpoint=False)
         self._c, self._s = np.cos(self.angles), np.sin(self.angles)
         self._start = np.empty((rays, 3))
@@ -44,8 +56,8 @@ class Lidar2D:
         """Return the ranges (K,) and the world hit points (K, 2) of one scan.
 
         ``offset`` starts every beam that far from the centre (outside the own hull).
-        The beams are cast on all cores (``numThreads=0``); each beam's result does not
-        depend on the others, so scans stay deterministic.
+        The beams are cast on all cores (``numThreads=0``, or ``HSHC_RAY_THREADS``); each
+        beam's result does not depend on the others, so scans stay deterministic.
         """
         cy, sy = math.cos(yaw), math.sin(yaw)
         c = self._c * cy - self._s * sy
@@ -54,7 +66,7 @@ class Lidar2D:
         start, end = self._start, self._end
         start[:, 0], start[:, 1], start[:, 2] = x + offset * c, y + offset * s, z
         end[:, 0], end[:, 1], end[:, 2] = x + r * c, y + r * s, z
-        res = p.rayTestBatch(start, end, numThreads=0, physicsClientId=self.client)
+        res = p.rayTestBatch(start, end, numThreads=self.threads, physicsClientId=self.client)
         ign = self.ignore
         frac = np.array([h[2] if h[0] >= 0 and h[0] not in ign else 1.0 for h in res])
         ranges = offset + frac * (r - offset)
