@@ -43,6 +43,7 @@ from hshc.export.gen import (
     MAX_DIGITS,
     MAX_FILE_STATES,
     _atomic_write,
+    read_guarded,
     read_limited,
     short,
 )
@@ -416,14 +417,8 @@ def read_ads(path_or_text: str | os.PathLike[str]) -> Automaton:
         text, source = raw.decode("utf-8", errors="replace"), str(path)
     else:
         text, source = path_or_text, "<string>"
-    try:
-        return _read_ads(text, source)
-    except DESError:
-        raise
-    except (ValueError, TypeError, KeyError, IndexError, OverflowError, RecursionError,
-            MemoryError) as e:  # a defect of this reader; the user still gets a located error
-        raise AdsFormatError(f"{source}:1:1: cannot read this .ads file "
-                             f"({type(e).__name__}: {short(str(e), 60)})") from None
+    return read_guarded(lambda: _read_ads(text, source), AdsFormatError, f"{source}:1:1",
+                        ".ads file")
 
 
 def _read_ads(text: str, source: str) -> Automaton:
@@ -616,14 +611,9 @@ def read_pitct_des(
         raw = _MsgPack(data).value()
     except (ValueError, UnicodeDecodeError) as exc:
         raise AdsFormatError(f"{where}: not a MessagePack file ({exc})") from None
-    try:
-        return _des_automaton(where, raw, event_names, p.stem if name is None else name)
-    except DESError:
-        raise
-    except (ValueError, TypeError, KeyError, IndexError, OverflowError, RecursionError,
-            MemoryError) as e:  # a defect of this reader; the user still gets a clear error
-        raise AdsFormatError(f"{where}: cannot read this .des file "
-                             f"({type(e).__name__}: {short(str(e), 60)})") from None
+    nm = p.stem if name is None else name
+    return read_guarded(lambda: _des_automaton(where, raw, event_names, nm), AdsFormatError,
+                        where, ".des file")
 
 
 def _des_automaton(where: str, raw: object, event_names: Mapping[int, str] | None,

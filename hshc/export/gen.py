@@ -50,6 +50,23 @@ MAX_FILE_BYTES = 256 << 20
 MAX_DIGITS = 15
 
 
+#: What a reader's own defect can raise; it still reaches the user as a located error.
+READER_DEFECTS = (ValueError, TypeError, KeyError, IndexError, OverflowError, RecursionError,
+                  MemoryError)
+
+
+def read_guarded(read, error: type[DESError], where: str, what: str):
+    """``read()``, with any defect of the reader (not a :class:`DESError` it raises on
+    purpose) turned into ``error`` at ``where``: the user never sees a traceback."""
+    try:
+        return read()
+    except DESError:
+        raise
+    except READER_DEFECTS as e:
+        raise error(f"{where}: cannot read this {what} "
+                    f"({type(e).__name__}: {short(str(e), 60)})") from None
+
+
 def short(text: object, limit: int = 40) -> str:
     """``repr`` of ``text`` cut to about ``limit`` characters, for messages.
 
@@ -475,14 +492,8 @@ def read_gen(path_or_text: str | os.PathLike[str]) -> Automaton:
     hshc.export.gen.GenFormatError: <string>:1:49: expected </States>, found </State>
     """
     text, source = _text_of(path_or_text)
-    try:
-        return _read_gen(text, source)
-    except DESError:
-        raise
-    except (ValueError, TypeError, KeyError, IndexError, OverflowError, RecursionError,
-            MemoryError) as e:  # a defect of this reader; the user still gets a located error
-        raise GenFormatError(f"{source}:1:1: cannot read this .gen file "
-                             f"({type(e).__name__}: {short(str(e), 60)})") from None
+    return read_guarded(lambda: _read_gen(text, source), GenFormatError, f"{source}:1:1",
+                        ".gen file")
 
 
 def _read_gen(text: str, source: str) -> Automaton:
