@@ -9,9 +9,10 @@ from __future__ import annotations
 import os
 from pathlib import Path
 from types import MappingProxyType
+from typing import Any
 
 from .checks import check_automaton, check_hybrid, check_policies
-from .errors import Collector, did_you_mean, excerpt
+from .errors import Collector, Diagnostic, ModelError, did_you_mean, excerpt
 from .models import (
     AutomatonModel,
     Flow,
@@ -33,7 +34,7 @@ from .schema import (
 from .validation import validate_document
 from .yamlio import YamlDocument, read_yaml
 
-__all__ = ["parse_model", "display_path"]
+__all__ = ["parse_model", "display_path", "parse_kind_file"]
 
 
 def display_path(path: str | Path) -> str:
@@ -118,3 +119,35 @@ def parse_model(path: str | Path, out: Collector) -> Model | None:
         return PoliciesModel(doc.path, file, pos)
     assert isinstance(file, SystemFile)
     return SystemModel(doc.path, file, pos)
+
+
+def parse_kind_file(path: str | Path, kind: str, schema: type, out: Collector,
+                    hint: str = "") -> tuple[Any, YamlDocument]:
+    """Read a ``kind: KIND`` file of another layer (a scenario, a campaign) and validate
+    it against ``schema``: the same safe reader and located diagnostics as model files.
+
+    Returns
+    -------
+    (validated file, document)
+        The document keeps the positions for the caller's own checks.
+
+    Raises
+    ------
+    ModelError
+        The file does not read, names another kind, or fails the schema (every problem).
+    """
+    path = Path(path)
+    doc = read_yaml(path, out)
+    if doc is None:
+        out.raise_if_any()
+        raise ModelError([Diagnostic(display_path(path), 1, 1, f"cannot read the {kind}")])
+    data = doc.data
+    if isinstance(data, dict) and data.get("kind") not in (None, kind):
+        out.add(doc.positions.value(("kind",)), f"kind {data.get('kind')!r}: expected "
+                f"{kind!r}{hint}")
+        out.raise_if_any()
+    f = validate_document(doc, schema, out)
+    if f is None:
+        out.raise_if_any()
+        raise ModelError([Diagnostic(display_path(path), 1, 1, f"invalid {kind}")])
+    return f, doc

@@ -28,11 +28,8 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from hshc.model import ModelError
-from hshc.model.errors import Collector, Diagnostic
-from hshc.model.loader import display_path
-from hshc.model.validation import validate_document
-from hshc.model.yamlio import read_yaml
+from hshc.model.errors import Collector
+from hshc.model.parse import display_path, parse_kind_file
 
 from .faults import FaultDecl
 
@@ -109,18 +106,7 @@ def load_campaign(path: str | Path) -> CampaignFile:
     """
     path = Path(path)
     out = Collector(display_path(path))
-    doc = read_yaml(path, out)
-    if doc is None:
-        out.raise_if_any()
-        raise ModelError([Diagnostic(display_path(path), 1, 1, "cannot read the campaign")])
-    if isinstance(doc.data, dict) and doc.data.get("kind") not in (None, "campaign"):
-        out.add(doc.positions.value(("kind",)), f"kind {doc.data.get('kind')!r}: expected "
-                "'campaign'")
-        out.raise_if_any()
-    f = validate_document(doc, CampaignFile, out)
-    if f is None:
-        out.raise_if_any()
-        raise ModelError([Diagnostic(display_path(path), 1, 1, "invalid campaign")])
+    f, doc = parse_kind_file(path, "campaign", CampaignFile, out)
     for i, s in enumerate(f.scenarios):
         if not (path.parent / s).is_file():
             out.add(doc.positions.value(("scenarios", i)), f"scenario {s!r} not found")

@@ -20,11 +20,9 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 from hshc.control.registry import CONTROLLERS
-from hshc.model import ModelError, System, load_system
-from hshc.model.errors import Collector, Diagnostic, did_you_mean
-from hshc.model.loader import display_path
-from hshc.model.validation import validate_document
-from hshc.model.yamlio import read_yaml
+from hshc.model import System, load_system
+from hshc.model.errors import Collector, did_you_mean
+from hshc.model.parse import display_path, parse_kind_file
 
 from .faults import UAV_ONLY, UGV_ONLY, FaultDecl
 from .signals import SOURCES
@@ -501,19 +499,8 @@ def load_scenario(path: str | Path, parameters: dict[str, Any] | None = None) ->
     """
     path = Path(path)
     out = Collector(display_path(path))
-    doc = read_yaml(path, out)
-    if doc is None:
-        out.raise_if_any()
-        raise ModelError([Diagnostic(display_path(path), 1, 1, "cannot read the scenario")])
-    data = doc.data
-    if isinstance(data, dict) and data.get("kind") not in (None, "scenario"):
-        out.add(doc.positions.value(("kind",)), f"kind {data.get('kind')!r}: expected "
-                "'scenario' (use hshc synth/validate for model files)")
-        out.raise_if_any()
-    f = validate_document(doc, ScenarioFile, out)
-    if f is None:
-        out.raise_if_any()
-        raise ModelError([Diagnostic(display_path(path), 1, 1, "invalid scenario")])
+    f, doc = parse_kind_file(path, "scenario", ScenarioFile, out,
+                             " (use hshc synth/validate for model files)")
     _check(f, doc.positions, out)
     out.raise_if_any()
     sys_path = (path.parent / f.system)
