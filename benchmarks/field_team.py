@@ -31,6 +31,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from docblock import write_block
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 TEAM = ROOT / "models" / "field_team.yaml"
@@ -183,7 +185,6 @@ def _s(x: dict | None, key: str = "seconds") -> str:
 
 def write_doc(rows: list[dict]) -> None:
     path = ROOT / "docs" / "performance.md"
-    text = path.read_text()
     begin, end = "<!-- field-team:begin -->", "<!-- field-team:end -->"
     lines = [begin, "",
              "Whole `hshc synth models/field_team.yaml -p n_ugv=N` process (all of Algorithm 1 "
@@ -209,13 +210,7 @@ def write_doc(rows: list[dict]) -> None:
             f"{a['peak_mib']:.0f} | {'yes' if a['nonconflicting'] else 'no'} | {_s(ex)} | "
             f"{_s(sy)} | {speed} | {_s(f)} | {ratio} | {b['seconds']:.2f} | {found} |")
     lines += ["", end]
-    block = "\n".join(lines)
-    if begin in text and end in text:
-        text = text[: text.index(begin)] + block + text[text.index(end) + len(end):]
-    else:
-        text = text.rstrip() + "\n\n" + block + "\n"
-    path.write_text(text)
-    print(f"wrote {path}")
+    write_block(path, lines, begin, end)
 
 
 if __name__ == "__main__":

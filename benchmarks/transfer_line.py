@@ -29,6 +29,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from docblock import write_block
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 
@@ -288,7 +290,6 @@ def symbolic_table(args: argparse.Namespace) -> None:
     if not args.write_doc:
         return
     path = ROOT / "docs" / "performance.md"
-    text = path.read_text()
     begin, end = "<!-- symbolic:begin -->", "<!-- symbolic:end -->"
     lines = [begin, "", f"supcon on TL(N, {args.k}) counted on BDDs (`hshc.des.symbolic`, CUDD "
              "via `dd`), seconds of the computation, peak = max resident set of the process; "
@@ -301,20 +302,12 @@ def symbolic_table(args: argparse.Namespace) -> None:
                      f"{s['peak_mib']:.0f} | "
                      + (f"{e['seconds']:.3f} | {e['peak_mib']:.0f} |" if e else "– | – |"))
     lines += ["", end]
-    block = "\n".join(lines)
-    if begin in text and end in text:
-        text = text[: text.index(begin)] + block + text[text.index(end) + len(end):]
-    else:
-        k = text.index("## Synthesis: all of Algorithm 1")
-        head = "## Synthesis: supcon on BDDs beyond explicit memory\n\n"
-        text = text[:k] + head + block + "\n\n" + text[k:]
-    path.write_text(text)
-    print(f"wrote {path}")
+    write_block(path, lines, begin, end, before="## Synthesis: all of Algorithm 1",
+                head="## Synthesis: supcon on BDDs beyond explicit memory\n\n")
 
 
 def write_doc(rows: list[dict], K: int) -> None:
     path = ROOT / "docs" / "performance.md"
-    text = path.read_text() if path.exists() else "# Performance\n"
     begin, end = "<!-- transfer-line:begin -->", "<!-- transfer-line:end -->"
     lines = [begin, "",
              f"supcon on TL(N, {K}), from the components (composition included); best of "
@@ -341,13 +334,7 @@ def write_doc(rows: list[dict], K: int) -> None:
             + (f"{t['seconds']:.3f} | {t['ratio']:.1f}x |" if t else "– | – |")
         )
     lines += ["", end]
-    block = "\n".join(lines)
-    if begin in text and end in text:
-        text = text[: text.index(begin)] + block + text[text.index(end) + len(end):]
-    else:
-        text = text.rstrip() + "\n\n" + block + "\n"
-    path.write_text(text)
-    print(f"wrote {path}")
+    write_block(path, lines, begin, end)
 
 
 if __name__ == "__main__":
