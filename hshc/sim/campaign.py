@@ -423,19 +423,16 @@ def _plots(rows: list[dict]) -> dict[str, bytes]:
         plt.close(fig)
         return b.getvalue()
 
-    out = {}
-    fig, ax = plt.subplots(figsize=(5, 3))
-    ax.hist([r["mission_time_s"] for r in rows if r["mission_time_s"] is not None], bins=20)
-    ax.set_xlabel("completion time (s)")
-    ax.set_ylabel("runs")
-    fig.tight_layout()
-    out["completion_time.png"] = png(fig)
-    fig, ax = plt.subplots(figsize=(5, 3))
-    ax.hist([r["min_clearance_m"] for r in rows if r["min_clearance_m"] is not None], bins=20)
-    ax.set_xlabel("min robot-obstacle clearance (m)")
-    ax.set_ylabel("runs")
-    fig.tight_layout()
-    out["clearance.png"] = png(fig)
+    def histogram(key: str, label: str) -> bytes:
+        fig, ax = plt.subplots(figsize=(5, 3))
+        ax.hist([r[key] for r in rows if r[key] is not None], bins=20)
+        ax.set_xlabel(label)
+        ax.set_ylabel("runs")
+        fig.tight_layout()
+        return png(fig)
+
+    out = {"completion_time.png": histogram("mission_time_s", "completion time (s)"),
+           "clearance.png": histogram("min_clearance_m", "min robot-obstacle clearance (m)")}
     faults = sorted({r["fault"] for r in rows})
     fig, ax = plt.subplots(figsize=(5, 3))
     vals = [sum(r["spec_violations"] + r["monitor_violations"] + r["invariant_violations"]
