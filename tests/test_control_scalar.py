@@ -86,8 +86,11 @@ def test_tracking_rows_matches_tracking_input(vps, data, ki, kd, vmax):
     from hshc.control.swarm import PIDGains, SwarmController
 
     n = len(vps)
-    a = SwarmController(pid=PIDGains(kp=1.5, ki=ki, kd=kd), max_tracking_speed=vmax)
-    b = SwarmController(pid=PIDGains(kp=1.5, ki=ki, kd=kd), max_tracking_speed=vmax)
+    ramp = data.draw(st.sampled_from([0.0, 0.03, 1.0]))
+    a = SwarmController(pid=PIDGains(kp=1.5, ki=ki, kd=kd, kp_ramp=ramp),
+                        max_tracking_speed=vmax)
+    b = SwarmController(pid=PIDGains(kp=1.5, ki=ki, kd=kd, kp_ramp=ramp),
+                        max_tracking_speed=vmax)
     for _ in range(3):
         tg = data.draw(st.lists(st.tuples(st.floats(-3, 3), st.floats(-3, 3)),
                                 min_size=n, max_size=n))
@@ -130,34 +133,48 @@ def test_pair_margin_matches_pair_margins(vps):
 
 @settings(max_examples=150, deadline=None)
 @given(vps=st.lists(st.tuples(cm, cm), min_size=1, max_size=5), data=st.data(),
-       dim3=st.booleans())
-def test_step_terms_rows_matches_step_terms(vps, data, dim3):
-    """The simulator's per-tick VP law is the vectorised law, term switches included."""
+       dim3=st.booleans(), ramp=st.sampled_from([0.0, 0.05, 1.0]))
+def test_step_terms_rows_matches_step_terms(vps, data, dim3, ramp):
+    """The simulator's per-tick VP law is the vectorised law, term switches included:
+    K_P(t), tracked reference points, u^o summed over several obstacle points, the
+    formation's shape term."""
     from hshc.control.swarm import PIDGains, SwarmController
 
     n = len(vps)
     dim = 3 if dim3 else 2
     pts = [tuple(v) + ((0.5,) if dim3 else ()) for v in vps]
     ctl = [SwarmController(FormationPotential(1.0, 0.6, 1.6, gain=0.05),
-                           ObstaclePotential(1.0, 0.1), PIDGains(kp=1.5, ki=0.2),
-                           comm_range=2.0, max_speed=0.6, max_tracking_speed=0.5)
+                           ObstaclePotential(1.0, 0.1), PIDGains(kp=1.5, ki=0.2, kp_ramp=ramp),
+                           comm_range=2.0, max_speed=0.6, max_tracking_speed=0.5,
+                           shape_gain=0.8)
            for _ in range(2)]
     state_a = np.array(pts, float)
     state_b = list(pts)
+    coord = st.floats(-3, 3)
+    point = st.tuples(*[coord] * dim)
     for _ in range(3):
-        coord = st.floats(-3, 3)
         tg = [tuple(data.draw(coord) for _ in range(dim)) for _ in range(n)]
         tv = [tuple(data.draw(speed) for _ in range(dim)) for _ in range(n)]
         on = data.draw(st.lists(st.booleans(), min_size=n, max_size=n))
-        obs = [data.draw(st.none() | st.tuples(*[coord] * dim)) for _ in range(n)]
+        refs = data.draw(st.none() | st.lists(point, min_size=n, max_size=n))
+        obs = [data.draw(st.lists(point, max_size=3)) for _ in range(n)]
         pairs = [(i, j) for i in range(n) for j in range(n) if i != j]
         edges = data.draw(st.lists(st.sampled_from(pairs), unique=True)) if pairs else []
         lim = data.draw(st.lists(st.sampled_from(pairs), unique=True)) if pairs else []
-        obs_a = np.array([o if o is not None else (np.nan,) * dim for o in obs], float)
+        unit = st.sampled_from([(1.0, 0.0), (0.0, 1.0), (-0.6, 0.8), (0.0, -1.0)])
+        bear = [(i, j, b + ((0.0,) if dim3 else ())) for (i, j), b in
+                data.draw(st.lists(st.tuples(st.sampled_from(pairs), unit)))] if pairs else []
+        m = max([len(o) for o in obs] + [1])
+        obs_a = np.full((n, m, dim), np.nan)
+        for k, o in enumerate(obs):
+            if o:
+                obs_a[k, :len(o)] = o
         new_a, vel_a = ctl[0].step_terms(state_a, np.array(tg), np.array(tv), np.array(on),
                                          obs_a, np.array(edges, int).reshape(-1, 2),
-                                         np.array(lim, int).reshape(-1, 2), 0.02)
-        new_b, vel_b = ctl[1].step_terms_rows(state_b, tg, tv, on, obs, edges, lim, 0.02)
+                                         np.array(lim, int).reshape(-1, 2), 0.02,
+                                         None if refs is None else np.array(refs), bear)
+        new_b, vel_b = ctl[1].step_terms_rows(state_b, tg, tv, on, obs, edges, lim, 0.02,
+                                              refs, bear)
         np.testing.assert_allclose(new_a, np.array(new_b), rtol=1e-9, atol=1e-12)
         np.testing.assert_allclose(vel_a, np.array(vel_b), rtol=1e-9, atol=1e-9)
         state_a, state_b = new_a, new_b

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 from hypothesis import assume, given, settings
@@ -333,3 +335,40 @@ def test_bad_parameters_raise():
         SwarmController().step(np.zeros((1, 2)), np.zeros((1, 2)), np.zeros((2, 3)), 0.1)
     with pytest.raises(ControlParameterError, match="dt must be > 0"):
         SwarmController().step(np.zeros((1, 2)), np.zeros((1, 2)), NO_OBSTACLES, 0.0)
+
+
+def test_kp_schedule_ramps_the_tracking_gain_from_switch_on():
+    """K_P(t) = kp min(1, t_on / T_P): the first step of u^u after a switch-on is soft,
+    full gain after T_P; switching the term off restarts the schedule."""
+    ctl = SwarmController(pid=PIDGains(kp=2.0, ki=0.0, kp_ramp=1.0), max_tracking_speed=10.0)
+    first = ctl.tracking_rows([[0.0, 0.0]], [[1.0, 0.0]], 0.1)[0][0]
+    for _ in range(20):
+        late = ctl.tracking_rows([[0.0, 0.0]], [[1.0, 0.0]], 0.1)[0][0]
+    assert math.isclose(first, 0.2) and math.isclose(late, 2.0)
+    ctl.tracking_rows([[0.0, 0.0]], [[1.0, 0.0]], 0.1, active=[False])
+    assert math.isclose(ctl.tracking_rows([[0.0, 0.0]], [[1.0, 0.0]], 0.1)[0][0], 0.2)
+
+
+def test_shape_term_turns_a_pair_without_changing_its_spacing():
+    """The formation's shape term is tangential: a pair side by side is turned into a
+    column along b about its midpoint while u^f keeps the distance at D_f."""
+    from hshc.control.swarm import shape_rows
+
+    f = FormationPotential(1.0, 0.9, 1.1, gain=0.01)
+    ctl = SwarmController(f, pid=PIDGains(kp=0.0, ki=0.0), comm_range=1.5, max_speed=1.0,
+                          shape_gain=1.0)
+    vps = [(0.0, 0.5), (0.0, -0.5)]          # side by side, 1 m apart
+    b = (1.0, 0.0)                           # wanted: d_0 - d_1 along +x (a column)
+    bear = [(0, 1, b), (1, 0, (-1.0, 0.0))]
+    dists = []
+    for _ in range(500):
+        vps, _ = ctl.step_terms_rows(vps, vps, [(0.0, 0.0)] * 2, [False, False],
+                                     [None, None], [(0, 1), (1, 0)], [(0, 1), (1, 0)], 0.02,
+                                     bearings=bear)
+        dists.append(math.dist(*vps))
+    off = (vps[0][0] - vps[1][0], vps[0][1] - vps[1][1])
+    assert off[0] > 0.999 and abs(off[1]) < 1e-3               # a column along b
+    assert min(dists) > 0.9 and max(dists) < 1.1                # the spacing held
+    assert abs(vps[0][0] + vps[1][0]) < 1e-9 and abs(vps[0][1] + vps[1][1]) < 1e-9
+    u = shape_rows([(1.0, 0.0), (0.0, 0.0)], [(0, 1, (1.0, 0.0))], 1.0)
+    assert u == [[0.0, 0.0], [0.0, 0.0]]                        # aligned: no push

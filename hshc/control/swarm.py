@@ -30,7 +30,8 @@ from hshc.control.potentials import (
     pairwise,
 )
 
-__all__ = ["neighbours", "PIDGains", "SwarmController", "saturate_norm", "formation_rows"]
+__all__ = ["neighbours", "PIDGains", "SwarmController", "saturate_norm", "formation_rows",
+           "shape_rows", "shape_field", "obstacle_points"]
 
 
 def neighbours(positions: np.ndarray, comm_range: float) -> np.ndarray:
@@ -90,6 +91,134 @@ def formation_rows(
     return out
 
 
+def obstacle_points(o) -> list:
+    """The obstacle points of one VP as a list: ``None`` (none), one point, or a list of
+    points (an entry of ``step_terms_rows``'s ``obstacles``).
+
+    Examples
+    --------
+    >>> obstacle_points(None), obstacle_points((1.0, 2.0)), obstacle_points([(1.0, 2.0)])
+    ([], [(1.0, 2.0)], [(1.0, 2.0)])
+    """
+    if o is None or len(o) == 0:
+        return []
+    if isinstance(o[0], (int, float)):
+        return [o]
+    return list(o)
+
+
+def _shape_push(off: Sequence[float], b: Sequence[float]) -> list[float] | None:
+    """The unit-free tangential correction ``t`` of one pair (see :func:`shape_rows`)."""
+    dim = len(off)
+    rho = math.sqrt(sum(c * c for c in off))
+    if not rho > 0:
+        return None
+    r = [c / rho for c in off]
+    c = sum(b[i] * r[i] for i in range(dim))
+    t = [b[i] - c * r[i] for i in range(dim)]
+    if c < 0:  # more than 90 degrees off: turn at the full rate
+        nt = math.sqrt(sum(x * x for x in t))
+        if nt > 1e-12:
+            t = [x / nt for x in t]
+        elif dim == 2:  # exactly reversed: turn counter-clockwise
+            t = [-r[1], r[0]]
+        else:
+            return None
+    return [rho * x for x in t]
+
+
+def shape_rows(
+    points: Sequence[Sequence[float]],
+    bearings: Sequence[tuple[int, int, Sequence[float]]],
+    gain: float,
+) -> list[list[float]]:
+    """The formation's shape term: for each ``(i, j, b)`` (``b`` a unit vector, the
+    wanted direction of ``d_i - d_j``), VP ``i`` moves by
+    ``gain |r| / 2 (b - (b . r^) r^)`` with ``r = d_i - d_j`` (normalised to unit length
+    when the pair is more than 90 degrees off ``b``).
+
+    The term is perpendicular to ``r``: it turns the pair towards ``b`` and leaves its
+    distance to ``Phi^f`` (to first order); with ``(j, i, -b)`` as well the pair turns
+    about its midpoint at ``gain sin(angle)`` rad/s and the team's centre does not move.
+    The paper's ``Phi^f`` depends on the distances only, which fix no shape for two
+    robots: this is the added part (docs/control.md, "Formation shape").
+
+    Parameters
+    ----------
+    points : sequence of rows
+        The VPs.
+    bearings : sequence of (int, int, row)
+        ``(i, j, b)``: the wanted unit direction ``b`` of ``d_i - d_j``.
+    gain : float
+        Turn rate scale (1/s).
+
+    Examples
+    --------
+    >>> u = shape_rows([[0.0, 0.0], [1.0, 0.0]], [(0, 1, (0.0, -1.0)), (1, 0, (0.0, 1.0))],
+    ...                1.0)
+    >>> [[round(c, 9) for c in v] for v in u]  # turns the pair, midpoint kept
+    [[0.0, -0.5], [0.0, 0.5]]
+    """
+    dim = len(points[0]) if len(points) else 2
+    out = [[0.0] * dim for _ in points]
+    for i, j, b in bearings:
+        if i == j:
+            continue
+        t = _shape_push([points[i][k] - points[j][k] for k in range(dim)], b)
+        if t is None:
+            continue
+        for k in range(dim):
+            out[i][k] += 0.5 * gain * t[k]
+    return out
+
+
+def shape_field(
+    points: np.ndarray,
+    bearings: Sequence[tuple[int, int, Sequence[float]]],
+    gain: float,
+) -> np.ndarray:
+    """:func:`shape_rows` on an (N, dim) array, vectorised over the bearings.
+
+    Parameters
+    ----------
+    points : numpy.ndarray, shape (N, dim)
+        The VPs.
+    bearings : sequence of (int, int, row)
+        As for :func:`shape_rows`.
+    gain : float
+        Turn rate scale (1/s).
+
+    Examples
+    --------
+    >>> shape_field(np.array([[0.0, 0.0], [1.0, 0.0]]), [(0, 1, (0.0, -1.0))], 1.0)
+    array([[ 0. , -0.5],
+           [ 0. ,  0. ]])
+    """
+    p = np.asarray(points, float)
+    out = np.zeros_like(p)
+    if not len(bearings):
+        return out
+    ii = np.array([e[0] for e in bearings], int)
+    jj = np.array([e[1] for e in bearings], int)
+    b = np.array([tuple(e[2]) for e in bearings], float).reshape(len(ii), -1)
+    off = p[ii] - p[jj]
+    rho = np.linalg.norm(off, axis=1)
+    ok = (rho > 0) & (ii != jj)
+    r = off / np.where(ok, rho, 1.0)[:, None]
+    c = np.sum(b * r, axis=1)
+    t = b - c[:, None] * r
+    nt = np.linalg.norm(t, axis=1)
+    back = c < 0
+    unit = np.where((nt > 1e-12)[:, None], t / np.maximum(nt, 1e-300)[:, None], 0.0)
+    if p.shape[1] == 2:
+        unit = np.where((nt > 1e-12)[:, None], unit, np.column_stack([-r[:, 1], r[:, 0]]))
+    else:
+        ok &= ~back | (nt > 1e-12)
+    t = np.where(back[:, None], unit, t)
+    np.add.at(out, ii[ok], (0.5 * gain * rho[ok])[:, None] * t[ok])
+    return out
+
+
 @dataclass(frozen=True)
 class PIDGains:
     """Gains of ``u^u = K_P e + K_I int e + K_D e'`` (eq. ``eq:un``).
@@ -104,16 +233,40 @@ class PIDGains:
         Derivative gain (dimensionless); ``e'`` is a backward difference.
     integral_limit : float
         Bound on each component of ``int e`` (m s), anti-windup.
+    kp_ramp : float
+        ``T_P`` (s) of the gain schedule ``K_P(t) = kp min(1, t_on / T_P)``, ``t_on`` the
+        time the term has been on (counted from the first step, ``dt``): a bumpless
+        switch-on of ``u^u``.  0 keeps ``K_P`` constant.  The paper writes ``K_P(t)``
+        without its schedule (docs/control.md, "Tracking term").
+
+    Examples
+    --------
+    >>> g = PIDGains(kp=2.0, kp_ramp=1.0)
+    >>> g.kp_at(0.25), g.kp_at(3.0), PIDGains(kp=2.0).kp_at(0.0)
+    (0.5, 2.0, 2.0)
     """
 
     kp: float = 2.0
     ki: float = 0.5
     kd: float = 0.0
     integral_limit: float = 1.0
+    kp_ramp: float = 0.0
 
     def __post_init__(self) -> None:
-        if min(self.kp, self.ki, self.kd, self.integral_limit) < 0:
+        if min(self.kp, self.ki, self.kd, self.integral_limit, self.kp_ramp) < 0:
             raise ControlParameterError(f"PID gains must be >= 0, got {self}")
+
+    def kp_at(self, t_on: float) -> float:
+        """``K_P(t)`` after the term has been on for ``t_on`` seconds.
+
+        Parameters
+        ----------
+        t_on : float
+            Time since the term was switched on, this step included (s).
+        """
+        if self.kp_ramp <= 0 or t_on >= self.kp_ramp:
+            return self.kp
+        return self.kp * max(t_on, 0.0) / self.kp_ramp
 
 
 @dataclass
@@ -140,6 +293,8 @@ class SwarmController:
         distance limit of a neighbour, and of its clearance to any obstacle.
     force_cap : float
         Clip of ``|phi'|`` and ``|psi'|`` per pair (m/s); keeps sums finite.
+    shape_gain : float
+        Turn rate scale (1/s) of the formation's shape term (:func:`shape_rows`).
 
     Attributes
     ----------
@@ -182,6 +337,9 @@ class SwarmController:
     velocity: np.ndarray | None = None
     row_integral: list | None = None
     row_prev: list | None = None
+    on_time: np.ndarray | None = None
+    row_on: list | None = None
+    shape_gain: float = 1.0
 
     def __post_init__(self) -> None:
         if self.comm_range < self.formation.d_max:
@@ -204,6 +362,15 @@ class SwarmController:
         self.velocity = None
         self.row_integral = None
         self.row_prev = None
+        self.on_time = None
+        self.row_on = None
+
+    def _kp(self, on_time: np.ndarray) -> np.ndarray:
+        """``K_P(t)`` per row of ``on_time`` (see :class:`PIDGains`)."""
+        g = self.pid
+        if g.kp_ramp <= 0:
+            return np.full(on_time.shape, g.kp)
+        return g.kp * np.minimum(np.maximum(on_time, 0.0) / g.kp_ramp, 1.0)
 
     def tracking_input(
         self,
@@ -212,15 +379,18 @@ class SwarmController:
         dt: float,
         target_velocities: np.ndarray | None = None,
     ) -> np.ndarray:
-        """``u^u`` (N, dim): PID on ``e = T - d`` plus optional target-velocity feed-forward."""
+        """``u^u`` (N, dim): PID with ``K_P(t)`` on ``e = T - d`` plus optional
+        target-velocity feed-forward (every row on since the last :meth:`reset`)."""
         err = np.asarray(targets, float) - vps
         g = self.pid
         if self.integral is None or self.integral.shape != err.shape:
             self.integral, self.prev_error = np.zeros_like(err), err
+            self.on_time = np.zeros(len(err))
+        self.on_time = self.on_time + dt  # type: ignore[operator]
         self.integral = np.clip(self.integral + err * dt, -g.integral_limit, g.integral_limit)
         deriv = (err - self.prev_error) / dt
         self.prev_error = err
-        u = g.kp * err + g.ki * self.integral + g.kd * deriv
+        u = self._kp(self.on_time)[:, None] * err + g.ki * self.integral + g.kd * deriv
         if target_velocities is not None:
             u = u + np.asarray(target_velocities, float)
         return saturate_norm(u, self.max_tracking_speed)
@@ -232,12 +402,15 @@ class SwarmController:
         dt: float,
         target_velocities: Sequence[Sequence[float]] | None = None,
         active: Sequence[bool] | None = None,
+        refs: Sequence[Sequence[float]] | None = None,
     ) -> list[list[float]]:
         """:meth:`tracking_input` on plain rows (lists of any dimension), for small teams.
 
-        Keeps its own PID state (``row_integral``, ``row_prev``), so do not mix the two
-        forms on one controller.  Rows with ``active`` false get ``u^u = 0`` and their
-        PID state is reset (the term is switched off).
+        Keeps its own PID state (``row_integral``, ``row_prev``, ``row_on``), so do not
+        mix the two forms on one controller.  Rows with ``active`` false get ``u^u = 0``
+        and their PID state is reset (the term is switched off).  ``refs`` (default: the
+        VPs) are the points whose error ``e = T - ref`` is tracked: the formation's
+        centre for a VP in formation (its spacing is then left to ``u^f``).
 
         Examples
         --------
@@ -248,23 +421,28 @@ class SwarmController:
         g = self.pid
         lim = g.integral_limit
         dim = len(vps[0]) if len(vps) else 2
-        err = [[t[i] - v[i] for i in range(dim)] for v, t in zip(vps, targets, strict=True)]
+        src = vps if refs is None else refs
+        err = [[t[i] - v[i] for i in range(dim)] for v, t in zip(src, targets, strict=True)]
         if self.row_integral is None or len(self.row_integral) != len(err):
             self.row_integral = [[0.0] * dim for _ in err]
             self.row_prev = [list(e) for e in err]
+            self.row_on = [0.0] * len(err)
         out = []
         vmax = self.max_tracking_speed
         for k, e in enumerate(err):
             if active is not None and not active[k]:
                 self.row_integral[k] = [0.0] * dim
                 self.row_prev[k] = [0.0] * dim  # type: ignore[index]
+                self.row_on[k] = 0.0  # type: ignore[index]
                 out.append([0.0] * dim)
                 continue
             it, prev = self.row_integral[k], self.row_prev[k]  # type: ignore[index]
+            self.row_on[k] += dt  # type: ignore[index]
+            kp = g.kp_at(self.row_on[k])  # type: ignore[index]
             u = [0.0] * dim
             for i in range(dim):
                 it[i] = min(max(it[i] + e[i] * dt, -lim), lim)
-                u[i] = g.kp * e[i] + g.ki * it[i] + g.kd * ((e[i] - prev[i]) / dt)
+                u[i] = kp * e[i] + g.ki * it[i] + g.kd * ((e[i] - prev[i]) / dt)
                 if target_velocities is not None:
                     u[i] += target_velocities[k][i]
             self.row_prev[k] = e  # type: ignore[index]
@@ -284,17 +462,21 @@ class SwarmController:
         edges: np.ndarray,
         limit_edges: np.ndarray,
         dt: float,
+        refs: np.ndarray | None = None,
+        bearings: Sequence[tuple[int, int, Sequence[float]]] = (),
     ) -> tuple[np.ndarray, np.ndarray]:
         """One step of ``d' = u^u + u^f + u^o`` with each term switched per VP.
 
         The law the simulator runs: the control events of the plant select the terms
-        (Sec. 4.2), so each VP has its own.  ``tracking[i]`` switches ``u^u`` (PID on
-        ``T_i - d_i`` plus the target-velocity feed-forward; off: zero and PID reset);
-        ``obstacles[i]`` is the nearest obstacle point acting on VP ``i`` (a row of NaN:
-        ``u^o`` off or nothing in range); ``edges`` are the directed pairs ``(i, j)`` of
-        ``u^f`` (``j`` acts on ``i``); ``limit_edges`` the pairs whose distance margin
-        limits VP ``i``'s step.  The sum is saturated at ``max_speed``; the step is
-        limited by ``step_fraction`` of the obstacle clearance and of half each limiting
+        (Sec. 4.2), so each VP has its own.  ``tracking[i]`` switches ``u^u`` (PID with
+        ``K_P(t)`` on ``T_i - ref_i`` plus the target-velocity feed-forward; off: zero
+        and PID reset; ``refs`` default to the VPs); ``obstacles`` is (N, dim) or
+        (N, M, dim): the obstacle points acting on each VP (rows of NaN: none), ``u^o``
+        is summed over them (eq. ``uo``); ``edges`` are the directed pairs ``(i, j)`` of
+        ``u^f`` (``j`` acts on ``i``); ``bearings`` the shape terms
+        (:func:`shape_rows`); ``limit_edges`` the pairs whose distance margin limits VP
+        ``i``'s step.  The sum is saturated at ``max_speed``; the step is limited by
+        ``step_fraction`` of the nearest obstacle's clearance and of half each limiting
         pair's margin (see the class Notes).
 
         Returns
@@ -305,15 +487,19 @@ class SwarmController:
         vps = np.asarray(vps, float)
         n, dim = vps.shape
         on = np.asarray(tracking, bool)
-        err = np.where(on[:, None], np.asarray(targets, float) - vps, 0.0)
+        ref = vps if refs is None else np.asarray(refs, float)
+        err = np.where(on[:, None], np.asarray(targets, float) - ref, 0.0)
         g = self.pid
         if self.integral is None or self.integral.shape != err.shape:
             self.integral, self.prev_error = np.zeros_like(err), err.copy()
+            self.on_time = np.zeros(n)
+        self.on_time = np.where(on, self.on_time + dt, 0.0)  # type: ignore[operator]
         self.integral = np.where(on[:, None], np.clip(self.integral + err * dt,
                                                       -g.integral_limit, g.integral_limit), 0.0)
         prev = np.where(on[:, None], self.prev_error if self.prev_error is not None else err,
                         0.0)
-        uu = g.kp * err + g.ki * self.integral + g.kd * (err - prev) / dt
+        uu = self._kp(self.on_time)[:, None] * err + g.ki * self.integral \
+            + g.kd * (err - prev) / dt
         uu = saturate_norm(uu + np.where(on[:, None], target_velocities, 0.0),
                            self.max_tracking_speed)
         self.prev_error = err
@@ -321,16 +507,19 @@ class SwarmController:
         if len(edges):
             adj[np.asarray(edges)[:, 0], np.asarray(edges)[:, 1]] = True
         u = uu + formation_field(vps, adj, self.formation, self.force_cap)
-        obs = np.asarray(obstacles, float).reshape(n, dim)
-        have = ~np.isnan(obs).any(axis=1)
-        off = np.where(have[:, None], vps - np.nan_to_num(obs), 0.0)
-        rho = np.linalg.norm(off, axis=1)
+        u = u + shape_field(vps, bearings, self.shape_gain)
+        obs = np.asarray(obstacles, float).reshape(n, -1, dim)
+        have = ~np.isnan(obs).any(axis=2)
+        off = np.where(have[..., None], vps[:, None, :] - np.nan_to_num(obs), 0.0)
+        rho = np.linalg.norm(off, axis=2)
         near = have & (rho > 0) & (rho < self.obstacle.influence)
-        push = np.minimum(-self.obstacle.derivative(np.where(near, rho, 1.0)), self.force_cap)
-        u = u + np.where(near[:, None], push[:, None] * off / np.where(near, rho, 1.0)[:, None],
-                         0.0)
+        safe = np.where(near, rho, 1.0)
+        push = np.minimum(-self.obstacle.derivative(safe), self.force_cap)
+        u = u + np.where(near[..., None], push[..., None] * off / safe[..., None],
+                         0.0).sum(axis=1)
         u = saturate_norm(u, self.max_speed)
-        allowed = np.where(have & (rho > 0), self.step_fraction * rho, np.inf)
+        allowed = np.where(have & (rho > 0), self.step_fraction * rho, np.inf).min(
+            axis=1, initial=np.inf)
         for i, j in np.asarray(limit_edges, int).reshape(-1, 2):
             d = float(np.linalg.norm(vps[i] - vps[j]))
             allowed[i] = min(allowed[i], 0.5 * self.step_fraction * self.pair_margin(d))
@@ -343,14 +532,17 @@ class SwarmController:
         targets: Sequence[Sequence[float]],
         target_velocities: Sequence[Sequence[float]],
         tracking: Sequence[bool],
-        obstacles: Sequence[Sequence[float] | None],
+        obstacles: Sequence,
         edges: Sequence[tuple[int, int]],
         limit_edges: Sequence[tuple[int, int]],
         dt: float,
+        refs: Sequence[Sequence[float]] | None = None,
+        bearings: Sequence[tuple[int, int, Sequence[float]]] = (),
     ) -> tuple[list[tuple[float, ...]], list[tuple[float, ...]]]:
-        """:meth:`step_terms` on plain rows (``None`` for no obstacle), for a tick of a
-        small team: the same law, several times faster than numpy on a few 2- or 3-vectors
-        (pinned to it by ``tests/test_control_scalar.py``).  Keeps the row PID state of
+        """:meth:`step_terms` on plain rows, for a tick of a small team: the same law,
+        several times faster than numpy on a few 2- or 3-vectors (pinned to it by
+        ``tests/test_control_scalar.py``).  ``obstacles[i]`` is ``None``, one point, or a
+        list of points (``u^o`` summed over them).  Keeps the row PID state of
         :meth:`tracking_rows`.
 
         Examples
@@ -363,24 +555,25 @@ class SwarmController:
         """
         n = len(vps)
         dim = len(vps[0]) if n else 2
-        u = self.tracking_rows(vps, targets, dt, target_velocities, tracking)
+        u = self.tracking_rows(vps, targets, dt, target_velocities, tracking, refs)
         if edges:
             uf = formation_rows(vps, edges, self.formation, self.force_cap)
             u = [[a[i] + b[i] for i in range(dim)] for a, b in zip(u, uf, strict=True)]
+        if bearings:
+            us = shape_rows(vps, bearings, self.shape_gain)
+            u = [[a[i] + b[i] for i in range(dim)] for a, b in zip(u, us, strict=True)]
         allowed = [math.inf] * n
         infl, cap, obstacle = self.obstacle.influence, self.force_cap, self.obstacle
         for k in range(n):
-            o = obstacles[k]
-            if o is None:
-                continue
-            off = [vps[k][i] - o[i] for i in range(dim)]
-            rho = math.sqrt(sum(c * c for c in off))
-            if 0 < rho < infl:
-                push = min(-obstacle.derivative_at(rho), cap)
-                for i in range(dim):
-                    u[k][i] += push * off[i] / rho
-            if rho > 0:
-                allowed[k] = self.step_fraction * rho
+            for o in obstacle_points(obstacles[k]):
+                off = [vps[k][i] - o[i] for i in range(dim)]
+                rho = math.sqrt(sum(c * c for c in off))
+                if 0 < rho < infl:
+                    push = min(-obstacle.derivative_at(rho), cap)
+                    for i in range(dim):
+                        u[k][i] += push * off[i] / rho
+                if rho > 0:
+                    allowed[k] = min(allowed[k], self.step_fraction * rho)
         for i, j in limit_edges:
             d = math.dist(vps[i], vps[j])
             allowed[i] = min(allowed[i], 0.5 * self.step_fraction * self.pair_margin(d))
