@@ -1,42 +1,121 @@
-"""Mission geometry: reference paths, A* repair around mapped obstacles, survey pattern."""
+"""Mission geometry: waypoints of the mission path, the team's A* route from its start
+to the target on the shared map, replanning when the map blocks it, survey pattern."""
 
 from __future__ import annotations
 
 import math
+from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
+import pytest
 
-from hshc.control import OccupancyGrid, path_length
-from hshc.sim.planning import reference_path, repair_path, survey_path
+from hshc.control import OccupancyGrid
+from hshc.sim.planning import mission_waypoints, plan_route, route_free, survey_path
 
-
-def test_circle_reference_starts_with_a_tangent_run_up():
-    path = SimpleNamespace(kind="circle", center=(0.0, 0.0), radius=2.0, start_deg=-90.0,
-                           direction="ccw", turns=1.0)
-    pts = reference_path(path, lead_in=1.0, slots=1.0)
-    assert np.allclose(pts[0], [-2.0, -2.0])                 # 2 m behind (0, -2), facing +x
-    assert math.isclose(path_length(pts), 2.0 + 2 * math.pi * 2.0, rel_tol=2e-3)
-    n = math.ceil(2 * math.pi * 2.0 / 0.2) + 1               # circle samples, every 0.2 m
-    r = np.hypot(pts[:, 0], pts[:, 1])
-    assert np.allclose(r[-n:], 2.0)                          # then exactly on the circle
-    assert np.allclose(pts[:-n, 1], -2.0)                    # run-up on the tangent line
+ROOT = Path(__file__).resolve().parents[1]
+#: the cubes of case 3 (centre, edge) on the straight lane y = 0
+CUBES = [((6.0, 0.25), 0.6), ((10.0, -0.3), 0.6), ((14.0, 0.25), 0.6)]
 
 
-def test_repair_detours_around_a_mapped_obstacle_and_keeps_free_stretches():
-    line = SimpleNamespace(kind="straight", start=(0.5, 2.0), end=(7.5, 2.0))
-    pts = reference_path(line, lead_in=0.0, slots=0.0)
-    grid = OccupancyGrid.empty((0.0, 0.0, 8.0, 4.0), 0.1).mark_points(
-        np.array([[4.0 + dx, 2.0 + dy] for dx in (-0.2, 0.0, 0.2) for dy in (-0.2, 0.0, 0.2)]))
-    out = repair_path(grid, pts, inflation=0.5)
-    assert np.allclose(out[0], pts[0]) and np.allclose(out[-1], pts[-1])
-    inflated = grid.inflate(0.5)
-    assert inflated.is_free(out).all()                      # every waypoint is clear
-    d = np.min(np.hypot(out[:, 0] - 4.0, out[:, 1] - 2.0))
-    assert d > 0.5                                           # passes the obstacle at a margin
-    assert path_length(out) < path_length(pts) + 2.0         # a short detour, not a tour
-    assert np.array_equal(repair_path(OccupancyGrid.empty((0.0, 0.0, 8.0, 4.0), 0.1), pts,
-                                      0.5), pts)             # nothing mapped: unchanged
+def _mapped(cubes, h: float = 0.1) -> OccupancyGrid:
+    """Every footprint cell of the cubes occupied (a fully mapped field)."""
+    g = OccupancyGrid.empty((0.0, -7.0, 18.0, 7.0), h)
+    pts = []
+    for (cx, cy), a in cubes:
+        s = np.arange(-a / 2 + h / 4, a / 2, h / 2)
+        pts += [(cx + dx, cy + dy) for dx in s for dy in s]
+    return g.mark_points(np.array(pts))
+
+
+def _dense(points: np.ndarray, step: float = 0.02) -> np.ndarray:
+    out = [points[:1]]
+    for a, b in zip(points[:-1], points[1:], strict=True):
+        n = max(int(math.ceil(np.linalg.norm(b - a) / step)), 1)
+        out.append(a + (b - a) * np.linspace(0.0, 1.0, n + 1)[1:, None])
+    return np.vstack(out)
+
+
+def test_waypoints_sample_the_mission_path_and_end_at_the_target():
+    circle = SimpleNamespace(kind="circle", center=(9.0, 0.0), radius=3.5, start_deg=-90.0,
+                             direction="ccw", turns=1.0)
+    w = mission_waypoints(circle, 1.5)
+    assert np.allclose(np.hypot(w[:, 0] - 9.0, w[:, 1]), 3.5)           # on the circle
+    assert np.allclose(w[0], [9.0, -3.5]) and np.allclose(w[-1], w[0])   # one lap
+    assert np.max(np.linalg.norm(np.diff(w, axis=0), axis=1)) <= 1.5     # <= spacing apart
+    assert w[1, 0] > 9.0                                                 # counter-clockwise
+    line = SimpleNamespace(kind="straight", start=(3.0, 0.0), end=(17.0, 0.0))
+    w = mission_waypoints(line, 1.5)
+    assert np.allclose(w[0], [3.0, 0.0]) and np.allclose(w[-1], [17.0, 0.0])
+    assert len(w) == 11 and np.allclose(w[:, 1], 0.0)
+
+
+@pytest.mark.parametrize("inflation", [0.55, 1.05])
+def test_route_avoids_every_mapped_cube_with_the_inflation_margin(inflation):
+    grid = _mapped(CUBES)
+    line = SimpleNamespace(kind="straight", start=(3.0, 0.0), end=(17.0, 0.0))
+    route = plan_route(grid, (1.75, -0.55), mission_waypoints(line, 1.5), inflation)
+    pts = _dense(route.points)
+    assert np.allclose(pts[0], [1.75, -0.55]) and np.allclose(pts[-1], [17.0, 0.0])
+    occ = grid.cell_to_world(np.argwhere(grid.occupied))
+    clearance = np.min(np.linalg.norm(pts[:, None, :] - occ[None, :, :], axis=2))
+    # A* moves between free cell centres and the shortcuts stay in free cells: the
+    # margin holds to within half a cell diagonal
+    assert clearance >= inflation - 0.1 * math.sqrt(2) / 2
+    assert route_free(grid, route.points, inflation - 0.1 * math.sqrt(2) / 2 - 1e-9)
+    assert not route_free(grid, np.array([[3.0, 0.0], [17.0, 0.0]]), inflation)
+    # waypoints in an inflated cube are left out, every other one is on the route
+    free = grid.inflate(inflation).is_free(mission_waypoints(line, 1.5))
+    on = [np.min(np.linalg.norm(route.points - w, axis=1)) < 1e-9
+          for w in mission_waypoints(line, 1.5)]
+    assert on == free.tolist() and not free.all()
+    assert list(route.reached) == sorted(route.reached)
+
+
+def test_planning_is_deterministic():
+    grid = _mapped(CUBES)
+    circle = SimpleNamespace(kind="circle", center=(9.0, 0.0), radius=3.5, start_deg=-90.0,
+                             direction="ccw", turns=1.0)
+    runs = [plan_route(grid, (7.75, -4.55), mission_waypoints(circle, 1.5), 0.55)
+            for _ in range(2)]
+    assert runs[0].points.tobytes() == runs[1].points.tobytes()
+    assert runs[0].reached == runs[1].reached
+
+
+@pytest.fixture()
+def team():
+    pytest.importorskip("pybullet", reason="the sim extra is not installed")
+    from hshc.sim.agents import UnicycleTeam
+    from hshc.sim.scenario import load_scenario
+    from hshc.sim.world import World, orchard_obstacles
+
+    scn = load_scenario(ROOT / "scenarios" / "case3.yaml")
+    f = scn.file
+    world = World(orchard_obstacles(f), f.rates.physics_hz)
+    names = [u.instance for u in f.ugvs]
+    yield UnicycleTeam(scn, world, names, [scn.system.hybrid[n] for n in names])
+    world.close()
+
+
+def test_a_map_change_that_blocks_the_route_causes_a_replan(team):
+    empty = OccupancyGrid.empty((0.0, -7.0, 18.0, 7.0), 0.1)
+    assert team.set_map(empty) is False and team.route is None   # no route yet: held
+    first = team.plan().copy()
+    assert np.allclose(first[-1], [17.0, 0.0]) and np.allclose(first[1:, 1], 0.0)  # the lane
+    far = _mapped([((9.0, 5.0), 0.6)])                   # a new cube away from the lane
+    assert team.set_map(far) is False and team.replans == 0
+    blocked = _mapped([((9.0, 5.0), 0.6), ((9.0, 0.0), 0.6)])
+    assert team.set_map(blocked) is True and team.replans == 1
+    assert route_free(blocked, team.planned, team.inflation - 0.08)
+    assert np.allclose(team.planned[-1], [17.0, 0.0])
+    assert team.set_map(blocked) is False and team.replans == 1   # unchanged: no replan
+    # replanning starts from where the team's target is, not from the team's start
+    team.s = 6.0
+    here = team.route.point(6.0)[0]
+    team.target = here
+    assert team.set_map(_mapped([((9.0, 5.0), 0.6), ((9.0, 0.0), 0.6),
+                                 ((12.0, 0.0), 0.6)])) is True
+    assert np.allclose(team.planned[0], here) and team.replans == 2
 
 
 def test_survey_is_a_lawn_mower_over_the_field():

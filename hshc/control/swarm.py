@@ -365,6 +365,22 @@ class SwarmController:
         self.on_time = None
         self.row_on = None
 
+    def reset_integral(self, rows: Sequence[int]) -> None:
+        """Zero the PID integral of ``rows`` (both forms): a VP whose tracked reference
+        changes (it joins or leaves a formation) starts the integral of the new error,
+        so the VPs of one formation keep equal ``u^u``.
+
+        Parameters
+        ----------
+        rows : sequence of int
+            The VPs whose integral restarts.
+        """
+        for k in rows:
+            if self.integral is not None:
+                self.integral[k] = 0.0
+            if self.row_integral is not None:
+                self.row_integral[k] = [0.0] * len(self.row_integral[k])
+
     def _kp(self, on_time: np.ndarray) -> np.ndarray:
         """``K_P(t)`` per row of ``on_time`` (see :class:`PIDGains`)."""
         g = self.pid

@@ -15,6 +15,7 @@ Per-tick state is kept in plain tuples: numpy on 2- and 3-vectors costs more tha
 
 from __future__ import annotations
 
+import bisect
 import math
 from collections.abc import Callable, Sequence
 
@@ -36,7 +37,7 @@ from hshc.control.registry import REFERENCE_TERMS
 
 from ._pb import pybullet as p
 from .bodies import AttitudeLoop, DiffDrive, Quadrotor
-from .planning import reference_path, repair_path, survey_path
+from .planning import mission_waypoints, plan_route, route_free, survey_path
 from .world import World
 
 __all__ = ["Quadrotor3D", "UnicycleTeam", "SENSING_TERMS", "controller_params"]
@@ -164,7 +165,7 @@ class Quadrotor3D:
             tgt = (vp[0], vp[1], -0.2)
         else:
             tgt = vp
-        obs = self.nearest if "u_obstacle" in terms else None
+        obs = self.nearest if "u_obstacle" in terms else None  # every obstacle point in range
         law = self.laws[self.land_speed if ref == "u_descend" else self.speed]
         new, vel = law.step_terms_rows([vp], [tgt], [tv], [ref is not None], [obs], [], [], dt)
         self.vp, self.vp_vel = new[0], vel[0]
@@ -202,10 +203,24 @@ class Quadrotor3D:
 
 
 class UnicycleTeam:
-    """The unicycle bodies (the scenario's ``ugvs``): VPs, trackers, lidar readings, the
-    shared route with column slots ``k D_f`` behind the lead target."""
+    """The unicycle bodies (the scenario's ``ugvs``): VPs, trackers, lidar readings, and
+    the route A* planned for the team on the map the UGVs hold.
+
+    The UGVs share one target point ``T`` moving along the route; a VP in formation
+    tracks ``T`` with the centre of its formation (so ``u^u`` moves the formation, not
+    its spacing), and ``u^f`` alone spaces and shapes it (``mission.formation``: a
+    column along the route or a line abreast across it).  ``nearest[k]`` holds the
+    obstacle points UGV ``k``'s lidar sees in range, one per obstacle (nearest first).
+    """
 
     kind = "unicycle"
+    #: the target waits while a tracking VP's reference is this far from it (m)
+    MAX_GAP = 1.0
+    #: ... and while every tracking robot's look-ahead point is this close to its VP (m)
+    MAX_LAG = 0.1
+    #: control terms whose contribution is dropped (an ablation of the tests: the term
+    #: still runs, as the supervisors chose, but adds nothing)
+    ablate: frozenset[str] = frozenset()
 
     def __init__(self, scn, world: World, names: list[str], hybrids: Sequence):
         f = scn.file
@@ -227,8 +242,10 @@ class UnicycleTeam:
         self.swarm = SwarmController(
             self.formation,
             ObstaclePotential(prm.get("obstacle_range", 1.0), prm.get("obstacle_gain", 0.08)),
-            PIDGains(kp=prm.get("tracking_gain", 1.5), ki=prm.get("tracking_integral", 0.2)),
-            comm_range=f.comm.formation_range, max_speed=v_max, max_tracking_speed=v_max)
+            PIDGains(kp=prm.get("tracking_gain", 1.5), ki=prm.get("tracking_integral", 0.2),
+                     kp_ramp=prm.get("tracking_ramp", 0.0)),
+            comm_range=f.comm.formation_range, max_speed=v_max, max_tracking_speed=v_max,
+            shape_gain=prm.get("shape_gain", 1.0), force_cap=prm.get("formation_cap", 5.0))
         n = len(names)
         self.pose = [tuple(float(v) for v in b.pose()) for b in self.bodies]
         self.vel = [(0.0, 0.0, 0.0)] * n
@@ -239,7 +256,7 @@ class UnicycleTeam:
         self.vw = [(0.0, 0.0)] * n
         self.lidar_range = float(f.sensors.lidar_range)
         self.obstacle_distance = [self.lidar_range] * n
-        self.nearest: list[tuple | None] = [None] * n
+        self.nearest: list = [None] * n
         self.connected = [False] * n
         #: health (injected faults): lidar and radio work, wheels stuck, odometry offset
         self.lidar_ok = [True] * n
@@ -250,13 +267,22 @@ class UnicycleTeam:
         self.route: ScalarPathFollower | None = None
         self.planned: np.ndarray | None = None
         self.speed = f.mission.ugv_speed
-        self.s_lead = 0.0
-        self.slot_goal: list[tuple[float, ...]] = [(0.0, 0.0)] * n
-        self.offsets = [self.D_f * k for k in range(n)]
+        self.shape = f.mission.formation
+        self.waypoints = mission_waypoints(f.mission.path, f.mission.waypoint_spacing)
+        self.reached: tuple[float, ...] = ()
+        #: A* keeps this from every mapped cell: the map's inflation, plus half the
+        #: width of a line abreast (its outer UGVs are that far beside the route)
+        self.inflation = f.map.inflation + (
+            (n - 1) * self.D_f / 2 if self.shape == "line_abreast" else 0.0)
+        self._bounds, self._resolution = tuple(f.world.bounds), f.map.resolution
+        self.replans = 0
+        self.s = 0.0
         self._stopped = False
-        #: formation graph of the column: UGV k and k+1 (Sec. 2.2's desired distances)
+        #: formation graph: UGV k and k+1 (Sec. 2.2's desired distances)
         self.chain = [[abs(i - j) == 1 for j in range(n)] for i in range(n)]
-        self._targets = list(self.vp)
+        self.target: tuple[float, ...] = tuple(self.vp[0])
+        self._members: list[tuple[int, ...]] = [(k,) for k in range(n)]
+        self.tangent: tuple[float, ...] = (1.0, 0.0)
 
     def read(self) -> None:
         for k, b in enumerate(self.bodies):
@@ -268,33 +294,75 @@ class UnicycleTeam:
             self.vel[k] = lin
             self.vw[k] = (lin[0] * math.cos(psi) + lin[1] * math.sin(psi), ang[2])
 
-    def plan(self, scn) -> np.ndarray:
-        """The team's route: the mission's reference path, its blocked stretches replaced
-        by A* detours on the map the UGVs hold (an empty map if they hold none)."""
-        f = scn.file
-        n = len(self.names)
-        ref = reference_path(f.mission.path, f.mission.lead_in, (n - 1) * self.D_f)
-        grid = self.map if self.map is not None else OccupancyGrid.empty(
-            tuple(f.world.bounds), f.map.resolution)
-        path = repair_path(grid, ref, f.map.inflation)
-        self.route = ScalarPathFollower(path, self.speed)
-        self.planned = path
-        self.s_lead = (n - 1) * self.D_f
-        self._targets = [self.route.point(self.s_lead - o)[0] for o in self.offsets]
-        for k in range(n):
-            self.slot_goal[k] = self.route.point(self.route.length - k * self.D_f)[0]
-        return path
+    def _grid(self) -> OccupancyGrid:
+        return self.map if self.map is not None else OccupancyGrid.empty(
+            self._bounds, self._resolution)
+
+    def _centre(self) -> tuple[float, float]:
+        return (sum(v[0] for v in self.vp) / len(self.vp),
+                sum(v[1] for v in self.vp) / len(self.vp))
+
+    def _set_route(self, start, waypoints: np.ndarray, s0: float) -> np.ndarray:
+        """Plan from ``start`` through ``waypoints``; the target restarts at the route's
+        start; ``s0`` is the arc length already driven (waypoint bookkeeping)."""
+        route = plan_route(self._grid(), start, waypoints, self.inflation)
+        self.route = ScalarPathFollower(route.points, self.speed)
+        self.planned = route.points
+        self.reached = tuple(s0 + r for r in route.reached)
+        self._s0 = s0
+        self.s = 0.0
+        self.target, self.tangent = self.route.point(0.0)
+        return route.points
+
+    def plan(self, scn=None) -> np.ndarray:
+        """The team's route: A* on the map the UGVs hold (an empty map if they hold
+        none) from the team's centre to the mission target through its waypoints."""
+        return self._set_route(self._centre(), self.waypoints, 0.0)
+
+    def set_map(self, grid: OccupancyGrid) -> bool:
+        """Hold ``grid`` as the team's map; replan from the current positions when its
+        occupancy changed so that the rest of the route is blocked.  True if it
+        replanned.
+
+        Occupancy only grows (static scenery), so a route that is still free on the new
+        map is still the shortest one on it: replanning only a blocked route is the same
+        as replanning on every change.
+        """
+        old, self.map = self.map, grid
+        if self.route is None or (old is not None and np.array_equal(old.occupied,
+                                                                      grid.occupied)):
+            return False
+        here = self._s0 + self.s
+        k = max(bisect.bisect_right(self.route.arc, self.s) - 1, 0)
+        ahead = np.array([self.target, *self.route.pts[k + 1:]], float)
+        if route_free(grid, ahead, self.inflation):
+            return False
+        todo = [k for k, r in enumerate(self.reached) if r > here + 1e-9]
+        if not todo:
+            return False
+        t = np.array([self.target], float)
+        start = self.target if grid.inflate(self.inflation).is_free(t)[0] else self._centre()
+        self._set_route(start, self.waypoints[todo], here)
+        self.replans += 1
+        return True
 
     def quantities(self, k: int) -> dict[str, object]:
-        """The measured sources of UGV ``k``."""
+        """The measured sources of UGV ``k``.  ``mission.goal_distance`` is the common
+        target's remaining arc plus the distance from the centre of UGV ``k`` and its
+        formation neighbours in range (their look-ahead points) to the mission target:
+        the formation, not one UGV, reaches the target."""
         x, y, psi = self.pose[k]
         goal = 1e9
         if self.route is not None:
-            # distance still to go: the slot target's remaining arc plus the robot's gap
-            rest = max(self.route.length - self.s_lead, 0.0)
-            lx = x + self.tracker.lookahead * math.cos(psi) - self.slot_goal[k][0]
-            ly = y + self.tracker.lookahead * math.sin(psi) - self.slot_goal[k][1]
-            goal = rest + math.hypot(lx, ly)
+            rest = max(self.route.length - self.s, 0.0)
+            end = self.route.pts[-1]
+            ell, rng = self.tracker.lookahead, self.swarm.comm_range
+            pts = [(px + ell * math.cos(q), py + ell * math.sin(q))
+                   for j, (px, py, q) in enumerate(self.pose)
+                   if j == k or (self.chain[k][j] and math.hypot(px - x, py - y) <= rng)]
+            cx = sum(q[0] for q in pts) / len(pts)
+            cy = sum(q[1] for q in pts) / len(pts)
+            goal = rest + math.hypot(cx - end[0], cy - end[1])
         vp, u, vw = self.vp[k], self.vp_vel[k], self.vw[k]
         vx, vy, _ = self.vel[k]
         return {"body.x": x, "body.y": y, "body.vx": vx, "body.vy": vy, "body.yaw": psi,
@@ -303,26 +371,30 @@ class UnicycleTeam:
                 "network.connected": self.connected[k], "mission.goal_distance": goal,
                 "lidar.ok": self.lidar_ok[k], "radio.ok": self.link_ok[k]}
 
-    def _route_targets(self, tracking: list[bool], dt: float) -> tuple[list, list]:
-        """Column slot targets and their velocities; the lead target advances only while
-        every tracking VP keeps up (gap measured to the previous tick's targets)."""
+    def _route_targets(self, tracking: list[bool], refs: list, dt: float) -> tuple[list, list]:
+        """The common target and its velocity (for every VP); it advances only while
+        every tracking VP's reference keeps up (within ``MAX_GAP``) and every tracking
+        robot keeps up with its VP (look-ahead point within ``MAX_LAG``)."""
         n = len(self.names)
-        vp = self.vp
         if self.route is None or not any(tracking):
-            return list(vp), [(0.0, 0.0)] * n
-        old = self._targets
-        gap = max(math.dist(old[k], vp[k]) for k in range(n) if tracking[k])
-        ok = gap < 1.0
+            return list(self.vp), [(0.0, 0.0)] * n
+        gap = max(math.dist(self.target, refs[k]) for k in range(n) if tracking[k])
+        ell = self.tracker.lookahead
+        lag = max(math.hypot(x + ell * math.cos(q) - self.vp[k][0],
+                             y + ell * math.sin(q) - self.vp[k][1])
+                  for k, (x, y, q) in enumerate(self.pose) if tracking[k])
+        ok = gap < self.MAX_GAP and lag < self.MAX_LAG
         if ok:
-            self.s_lead = min(self.s_lead + self.speed * dt, self.route.length)
-        pts = [self.route.point(self.s_lead - o) for o in self.offsets]
-        self._targets = [q for q, _ in pts]
-        going = ok and self.s_lead < self.route.length
-        tvel = [(self.speed * t[0], self.speed * t[1]) if going else (0.0, 0.0) for _, t in pts]
-        return self._targets, tvel
+            self.s = min(self.s + self.speed * dt, self.route.length)
+        self.target, tan = self.route.point(self.s)
+        if any(tan):
+            self.tangent = tan
+        going = ok and self.s < self.route.length
+        tv = (self.speed * tan[0], self.speed * tan[1]) if going else (0.0, 0.0)
+        return [self.target] * n, [tv] * n
 
     def _edges(self, moving: list[bool], forming: list[bool]) -> tuple[list, list]:
-        """u^f pairs: the column pairs of UGVs running u_formation; every other close pair
+        """u^f pairs: the chain pairs of UGVs running u_formation; every other close pair
         of a moving UGV keeps only the repulsive (collision-avoiding) part: d < D_f."""
         n, vp, rng = len(self.names), self.vp, self.swarm.comm_range
         form, edges = [], []
@@ -340,6 +412,44 @@ class UnicycleTeam:
                     edges.append((i, j))
         return edges, form
 
+    def _refs(self, form: list) -> list:
+        """Each VP's tracked point: the centre of its formation (the VPs its formation
+        pairs connect it to), or the VP itself outside a formation."""
+        n = len(self.names)
+        root = list(range(n))
+
+        def find(i: int) -> int:
+            while root[i] != i:
+                i = root[i]
+            return i
+        for i, j in form:
+            a, b = find(i), find(j)
+            if a != b:
+                root[max(a, b)] = min(a, b)
+        groups: dict[int, list[int]] = {}
+        for i in range(n):
+            groups.setdefault(find(i), []).append(i)
+        forming = {i for i, _ in form}
+        out, members = [], []
+        for i in range(n):
+            g = groups[find(i)] if i in forming else [i]
+            members.append(tuple(g))
+            out.append((sum(self.vp[j][0] for j in g) / len(g),
+                        sum(self.vp[j][1] for j in g) / len(g)))
+        changed = [i for i in range(n) if members[i] != self._members[i]]
+        if changed:  # a new reference: its PID integral restarts (equal u^u in a formation)
+            self.swarm.reset_integral(changed)
+        self._members = members
+        return out
+
+    def _bearings(self, form: list) -> list:
+        """The shape of the formation: for each formation pair ``(i, j)`` the wanted
+        direction of ``d_i - d_j`` -- along the route's tangent at the target (column)
+        or across it to the left (line abreast), the lower index ahead or on the left."""
+        tx, ty = self.tangent
+        b = (tx, ty) if self.shape == "column" else (-ty, tx)
+        return [(i, j, (b[0], b[1]) if j > i else (-b[0], -b[1])) for i, j in form]
+
     def control(self, controllers: Sequence[str | None], terms: Sequence[Sequence[str]],
                 dt: float) -> None:
         """DES->CTS for the whole team: one step of the VP law, then wheel speeds."""
@@ -356,12 +466,17 @@ class UnicycleTeam:
         self._stopped = False
         tracking = [moving[k] and "u_tracking" in terms[k] for k in range(n)]
         forming = [moving[k] and "u_formation" in terms[k] for k in range(n)]
-        targets, tvel = self._route_targets(tracking, dt)
         edges, form = self._edges(moving, forming)
+        refs = self._refs(form)
+        targets, tvel = self._route_targets(tracking, refs, dt)
+        bearings = self._bearings(form)
+        if "u_formation" in self.ablate:  # the formation term adds nothing
+            edges = [e for e in edges if e not in set(form)]
+            bearings = []
         obs = [self.nearest[k] if moving[k] and "u_obstacle" in terms[k] else None
                for k in range(n)]
         new_vp, new_vel = self.swarm.step_terms_rows(self.vp, targets, tvel, tracking, obs,
-                                                     edges, form, dt)
+                                                     edges, form, dt, refs, bearings)
         if not all(moving):  # a halted UGV's VP stays where it is
             new_vp = [v if moving[k] else self.vp[k] for k, v in enumerate(new_vp)]
             new_vel = [v if moving[k] else (0.0, 0.0) for k, v in enumerate(new_vel)]

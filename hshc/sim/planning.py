@@ -1,79 +1,146 @@
-"""Mission paths of the scenario and their repair around mapped obstacles with A*.
+"""The UGVs' route planned with A* from the team's start to the mission target.
 
-The reference path (circle or straight line, with a straight run-up) is sampled densely;
-runs of samples that fall into the inflated occupancy map shared by the UAV are
-replaced by an A* detour (:func:`hshc.control.astar`) between the last free sample
-before and the first free sample after them, shortened by line-of-sight shortcuts.
+The scenario's ``mission.path`` (a straight line or a circle) is a *goal*, not a route:
+:func:`mission_waypoints` samples it into waypoints about ``mission.waypoint_spacing``
+apart, ending at the mission target.  :func:`plan_route` plans with A*
+(:func:`hshc.control.astar`, the paper's "start algorithm") on the inflated map the UGVs
+hold, from the team's start to the first waypoint and from each waypoint to the next,
+each leg shortened by line-of-sight shortcuts on the same inflated map; a waypoint in an
+inflated obstacle or unreachable is left out (the route goes around it to the next).
 The UAV's survey is a lawn-mower pattern over the field.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from hshc.control import OccupancyGrid, PlanningError, astar, shortcut
 
-__all__ = ["reference_path", "repair_path", "survey_path"]
+__all__ = ["Route", "mission_waypoints", "plan_route", "route_free", "survey_path"]
 
 
-def reference_path(path, lead_in: float, slots: float, step: float = 0.2) -> np.ndarray:
-    """Waypoints (K, 2) of a scenario path preceded by a straight run-up.
+def mission_waypoints(path, spacing: float) -> np.ndarray:
+    """Waypoints (K, 2) of a scenario path about ``spacing`` apart, the target last.
 
-    ``slots`` extra metres are added to the run-up so that followers ``k D_f`` behind the
-    leader have a target on the path from the start.
+    Parameters
+    ----------
+    path : CirclePath or StraightPath
+        The scenario's ``mission.path``.
+    spacing : float
+        Largest distance along the path between two waypoints (m).
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace as NS
+    >>> mission_waypoints(NS(kind="straight", start=(0.0, 0.0), end=(3.0, 0.0)), 1.5)
+    array([[0. , 0. ],
+           [1.5, 0. ],
+           [3. , 0. ]])
     """
     if path.kind == "circle":
         sign = 1.0 if path.direction == "ccw" else -1.0
         a0 = math.radians(path.start_deg)
-        n = max(int(math.ceil(2 * math.pi * path.radius * path.turns / step)), 8)
-        ang = a0 + sign * np.linspace(0.0, 2 * math.pi * path.turns, n + 1)
-        pts = np.column_stack([path.center[0] + path.radius * np.cos(ang),
-                               path.center[1] + path.radius * np.sin(ang)])
-        tangent = sign * np.array([-math.sin(a0), math.cos(a0)])
-    else:
-        a, b = np.asarray(path.start, float), np.asarray(path.end, float)
-        n = max(int(math.ceil(np.linalg.norm(b - a) / step)), 1)
-        pts = a + (b - a) * np.linspace(0.0, 1.0, n + 1)[:, None]
-        tangent = (b - a) / np.linalg.norm(b - a)
-    run = lead_in + slots
-    if run > 0:
-        m = max(int(math.ceil(run / step)), 1)
-        pre = pts[0] - tangent * np.linspace(run, 0.0, m + 1)[:-1, None]
-        pts = np.vstack([pre, pts])
-    return pts
+        arc = 2 * math.pi * path.turns
+        n = max(int(math.ceil(path.radius * arc / spacing - 1e-9)), 3)
+        ang = a0 + sign * np.linspace(0.0, arc, n + 1)
+        return np.column_stack([path.center[0] + path.radius * np.cos(ang),
+                                path.center[1] + path.radius * np.sin(ang)])
+    a, b = np.asarray(path.start, float), np.asarray(path.end, float)
+    n = max(int(math.ceil(np.linalg.norm(b - a) / spacing - 1e-9)), 1)
+    return a + (b - a) * np.linspace(0.0, 1.0, n + 1)[:, None]
 
 
-def repair_path(grid: OccupancyGrid, pts: np.ndarray, inflation: float) -> np.ndarray:
-    """Replace the blocked stretches of ``pts`` by A* detours on ``grid`` inflated."""
+@dataclass(frozen=True)
+class Route:
+    """A planned route and where on it each mission waypoint is reached.
+
+    Attributes
+    ----------
+    points : numpy.ndarray, shape (K, 2)
+        The route, from its start to the last reachable waypoint.
+    reached : tuple of float
+        Arc length (m) along ``points`` at which each waypoint is reached; a waypoint
+        left out gets the arc length of the next one reached (the route passes it).
+    """
+
+    points: np.ndarray
+    reached: tuple[float, ...]
+
+
+def _leg(inflated: OccupancyGrid, a: np.ndarray, b: np.ndarray) -> np.ndarray | None:
+    """A* from ``a`` to ``b`` shortened by shortcuts; a start inside an inflated
+    obstacle (a robot already close to one) goes straight; None if ``b`` is
+    unreachable."""
+    try:
+        cells = astar(inflated, a, b)
+    except PlanningError:  # a start in an inflated obstacle: leave it straight
+        return np.stack([a, b])
+    return None if cells is None else shortcut(inflated, cells)
+
+
+def plan_route(grid: OccupancyGrid, start, waypoints: np.ndarray, inflation: float) -> Route:
+    """Plan from ``start`` through every reachable waypoint on ``grid`` inflated.
+
+    Parameters
+    ----------
+    grid : OccupancyGrid
+        The map the UGVs hold.
+    start : sequence of float
+        Where the route begins (the team's formation centre), (x, y).
+    waypoints : numpy.ndarray, shape (K, 2)
+        The mission goals in order (:func:`mission_waypoints`).
+    inflation : float
+        Clearance (m) the route keeps from every occupied cell's centre.
+
+    Examples
+    --------
+    >>> g = OccupancyGrid.empty((0.0, -2.0, 6.0, 2.0), 0.1).mark_points([[3.0, 0.0]])
+    >>> r = plan_route(g, (0.5, 0.0), np.array([[5.5, 0.0]]), 0.5)
+    >>> bool(np.min(np.linalg.norm(r.points - [3.0, 0.0], axis=1)) >= 0.5), r.reached[-1] > 5
+    (True, True)
+    """
     inflated = grid.inflate(inflation) if inflation > 0 else grid
-    free = inflated.is_free(pts)
-    if free.all():
-        return pts
-    out = [pts[0]]
-    i, n = 1, len(pts)
-    while i < n:
-        if free[i]:
-            out.append(pts[i])
-            i += 1
+    here = np.asarray(start, float)[:2]
+    pts = [here]
+    arc, reached, pending = 0.0, [], 0
+    free = inflated.is_free(np.asarray(waypoints, float))
+    for w, ok in zip(np.asarray(waypoints, float), free, strict=True):
+        leg = None if not ok or np.allclose(w, here) else _leg(inflated, here, w)
+        if leg is None:
+            pending += 1
             continue
-        j = i
-        while j < n and not free[j]:
-            j += 1
-        if j >= n:  # the end is blocked: stop before it
-            break
-        try:
-            det = astar(inflated, out[-1], pts[j])
-        except PlanningError:  # an end inside an inflated obstacle: keep the reference
-            det = None
-        if det is not None:
-            det = shortcut(inflated, det)
-            out.extend(det[1:])
-        else:
-            out.append(pts[j])
-        i = j + 1
-    return np.array(out)
+        arc += float(np.linalg.norm(np.diff(leg, axis=0), axis=1).sum())
+        pts.extend(leg[1:])
+        reached.extend([arc] * (pending + 1))
+        pending, here = 0, w
+    reached.extend([arc] * pending)  # the last waypoints could not be reached
+    return Route(np.array(pts), tuple(reached))
+
+
+def route_free(grid: OccupancyGrid, points: np.ndarray, inflation: float,
+               step: float | None = None) -> bool:
+    """True when the polyline ``points`` (sampled every ``step``, default half a cell)
+    keeps ``inflation`` from every occupied cell of ``grid``.
+
+    Examples
+    --------
+    >>> g = OccupancyGrid.empty((0.0, 0.0, 4.0, 2.0), 0.1).mark_points([[2.0, 1.0]])
+    >>> route_free(g, np.array([[0.5, 1.0], [3.5, 1.0]]), 0.3)
+    False
+    >>> route_free(g, np.array([[0.5, 0.2], [3.5, 0.2]]), 0.3)
+    True
+    """
+    inflated = grid.inflate(inflation) if inflation > 0 else grid
+    h = step if step is not None else grid.resolution / 2
+    pts = np.asarray(points, float)
+    out = [pts[:1]]
+    for a, b in zip(pts[:-1], pts[1:], strict=True):
+        n = max(int(math.ceil(np.linalg.norm(b - a) / h)), 1)
+        out.append(a + (b - a) * np.linspace(0.0, 1.0, n + 1)[1:, None])
+    return bool(inflated.is_free(np.vstack(out)).all())
 
 
 def survey_path(bounds, spacing: float, altitude: float, start, end) -> np.ndarray:

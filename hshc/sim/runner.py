@@ -42,7 +42,7 @@ from .faults import FaultPlan
 from .generator import PriorityExecutive, RandomExecutive
 from .runtime import HybridRobot, Runtime
 from .scenario import Scenario, attached_hosts
-from .sensors import DownwardFan, Lidar2D, closest_distance
+from .sensors import DownwardFan, Lidar2D, closest_distance, obstacle_clusters
 from .world import Obstacles, World, orchard_obstacles
 
 __all__ = ["RunResult", "simulate", "synthesize_supervisors", "load_supervisors"]
@@ -325,12 +325,21 @@ def _loop(scn, world, rt: Runtime, obstacles, rng, gif, max_time, progress, inje
         summary={"sim_time_s": round(sim_time, 6), "_stats": run.stats,
                  "_mode_time": run.mode_time, "_events_per": run.events_per,
                  "_done_at": run.done_at, "_band": team.band,
-                 "_end_reason": run.end_reason},
+                 "_end_reason": run.end_reason, "planning": _planning(team)},
         obstacles=obstacles, bounds=tuple(f.world.bounds), planned_path=team.planned,
         survey=uav.survey, initial_modes=initial,
         mode_order={n: list(by_name[n].component.state_names or ()) for n in everyone},
         frames=run.frames, map_occupied=run.grid.occupied.copy(), firings=run.firings,
         terms=run.terms)
+
+
+def _planning(team: UnicycleTeam) -> dict:
+    """summary.json ``planning``: the route A* planned last, how often it replanned."""
+    pts = team.planned
+    return {"formation_shape": team.shape, "replans": team.replans,
+            "route_points": 0 if pts is None else len(pts),
+            "route_length_m": None if pts is None else round(float(
+                np.linalg.norm(np.diff(pts, axis=0), axis=1).sum()), 4)}
 
 
 def _sense(scan: bool, uav: Quadrotor3D, team: UnicycleTeam, lidar: Lidar2D, fan, rng,
@@ -368,7 +377,7 @@ def _communicate(uav: Quadrotor3D, team: UnicycleTeam, grid: OccupancyGrid, comm
         team.connected = radio
     uav.connected = any(radio)
     if any(radio) and team.map is not grid:
-        team.map = grid
+        team.set_map(grid)  # replans if the new map blocks the route
     if team.route is None and any(r.mission.state != "received" and r.mission.state
                                   not in ("none", "offered") for r in ugv_rs):
         team.plan(scn)
@@ -558,10 +567,9 @@ def _scan(uav: Quadrotor3D, team: UnicycleTeam, lidar: Lidar2D, rng, noise: floa
                                  offset=uav.params.arm_length * 1.5)
         if noise:
             ranges = _noisy(ranges, rng, noise, lidar.max_range)
-        k = int(np.argmin(ranges))
-        uav.obstacle_distance = float(ranges[k])
-        uav.nearest = ((float(pts[k, 0]), float(pts[k, 1]), uav.pos[2])
-                       if ranges[k] < lidar.max_range else None)
+        uav.obstacle_distance = float(ranges.min())
+        uav.nearest = [(x, y, uav.pos[2])
+                       for x, y in obstacle_clusters(ranges, pts, lidar.max_range)] or None
     for i in range(len(team.names)):
         if not ugv_on[i]:
             continue
@@ -569,10 +577,9 @@ def _scan(uav: Quadrotor3D, team: UnicycleTeam, lidar: Lidar2D, rng, noise: floa
         ranges, pts = lidar.scan(x, y, 0.15, psi, offset=0.32)
         if noise:
             ranges = _noisy(ranges, rng, noise, lidar.max_range)
-        k = int(np.argmin(ranges))
-        team.obstacle_distance[i] = float(ranges[k])
-        team.nearest[i] = ((float(pts[k, 0]), float(pts[k, 1]))
-                           if ranges[k] < lidar.max_range else None)
+        team.obstacle_distance[i] = float(ranges.min())
+        # every obstacle in range, one point each: u^o sums over them (eq. uo)
+        team.nearest[i] = obstacle_clusters(ranges, pts, lidar.max_range) or None
 
 
 #: animation frame size (pixels); ER_TINY_RENDERER's cost grows with the pixel count

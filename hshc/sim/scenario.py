@@ -96,12 +96,19 @@ class StraightPath(_Strict):
 
 
 class MissionDecl(_Strict):
-    """The UGVs' mission: a reference path planned around mapped obstacles with A*."""
+    """The UGVs' mission: goals along a path; A* plans the route to them on the map."""
 
-    path: CirclePath | StraightPath = Field(discriminator="kind",
-                                            description="Reference path of the lead UGV.")
+    path: CirclePath | StraightPath = Field(
+        discriminator="kind", description="The mission's goals: the path is sampled into "
+        "waypoints (the last is the target); A* plans the route through them.")
+    waypoint_spacing: Pos = Field(1.5, description="Distance along the path between two "
+                                  "waypoints, m.")
+    formation: Literal["column", "line_abreast"] = Field(
+        "column", description="Shape of the UGVs' formation: 'column' (one behind the other "
+        "along the route) or 'line_abreast' (side by side, the first UGV on the left).")
     ugv_speed: Pos = Field(0.35, description="Target speed along the path, m/s.")
-    lead_in: Num = Field(1.0, ge=0, description="Straight run-up before the path start, m.")
+    lead_in: Num = Field(1.0, ge=0, description="Ignored (the route starts at the team since "
+                         "A* plans it from the start); kept so older scenario files load.")
     max_time: Pos = Field(600.0, description="Simulated-time limit, s.")
     end_hold: Num = Field(1.0, ge=0, description="Time simulated after the mission completes, s.")
     stall_time: Pos = Field(20.0, description="With faults: a run in which no event fires and "

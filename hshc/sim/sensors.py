@@ -15,7 +15,10 @@ import numpy as np
 
 from ._pb import pybullet as p
 
-__all__ = ["Lidar2D", "DownwardFan", "closest_distance"]
+__all__ = ["Lidar2D", "DownwardFan", "closest_distance", "obstacle_clusters"]
+
+#: Two neighbouring beams' hits closer than this (m) belong to one obstacle.
+CLUSTER_GAP = 0.5
 
 
 def ray_threads() -> int:
@@ -125,3 +128,52 @@ def closest_distance(client: int, body: int, others: list[int], max_distance: fl
             if pt[8] < best:
                 best = pt[8]
     return float(best)
+
+
+def obstacle_clusters(ranges: np.ndarray, points: np.ndarray, max_range: float,
+                      gap: float = CLUSTER_GAP) -> list[tuple[float, float]]:
+    """The obstacles one 360-degree scan sees: the nearest hit of each cluster, nearest
+    first (the set ``O_i`` of eq. ``uo``).
+
+    Neighbouring beams (the first and the last are neighbours) whose hits lie less than
+    ``gap`` apart belong to one obstacle.
+
+    Parameters
+    ----------
+    ranges : numpy.ndarray, shape (K,)
+        Ranges of the beams in angular order; ``max_range`` means nothing seen.
+    points : numpy.ndarray, shape (K, >= 2)
+        The beams' hit points (x, y, ...).
+    max_range : float
+        The lidar's range (m).
+    gap : float
+        Largest distance (m) between the hits of two neighbouring beams on one obstacle.
+
+    Examples
+    --------
+    >>> pts = np.array([[1.0, 0.0], [1.0, 0.2], [5.0, 5.0], [0.0, -2.0]])
+    >>> obstacle_clusters(np.array([1.0, 1.02, 9.0, 2.0]), pts, 9.0)
+    [(1.0, 0.0), (0.0, -2.0)]
+    """
+    r = np.asarray(ranges, float)
+    hit = r < max_range
+    if not hit.any():
+        return []
+    k = len(r)
+    prev = np.roll(np.arange(k), 1)
+    xy = np.asarray(points, float)[:, :2]
+    joined = hit & hit[prev] & (np.linalg.norm(xy - xy[prev], axis=1) < gap)
+    if joined.all():
+        groups = [list(range(k))]
+    else:
+        first = int(np.argmin(joined))  # a beam that starts a cluster or sees nothing
+        groups = []
+        for i in np.roll(np.arange(k), -first).tolist():
+            if not hit[i]:
+                continue
+            if not joined[i]:
+                groups.append([])
+            groups[-1].append(i)
+    best = [min(g, key=lambda i: (r[i], i)) for g in groups]
+    best.sort(key=lambda i: (r[i], i))
+    return [(float(xy[i, 0]), float(xy[i, 1])) for i in best]
