@@ -48,7 +48,7 @@ parameters:
   k_u: {value: 1.5, min: 0, unit: 1/s, description: "proportional gain K_P of the tracking PID u^u"}
   k_i: {value: 0.2, min: 0, unit: 1/s^2, description: "integral gain K_I of the tracking PID u^u"}
   T_P: {value: 1.0, min: 0, unit: s, description: "ramp of the gain schedule K_P(t) = k_u min(1, t_on / T_P) after u^u switches on (docs/control.md)"}
-  k_b: {value: 1.0, min: 0, unit: 1/s, description: "turn rate of the formation's shape term (column or line abreast, docs/control.md)"}
+  k_b: {value: 2.0, min: 0, unit: 1/s, description: "turn rate of the formation's shape term (column or line abreast, docs/control.md)"}
   k_f: {value: 0.01, min: 0, unit: m/s, description: "gain of the formation potential Phi^f"}
   k_o: {value: 0.08, min: 0, unit: m^3/s, description: "gain eta of the obstacle potential Phi^o"}
   ell: {value: 0.15, min: 0, unit: m, description: "look-ahead of the unicycle tracker (the VP is held this far ahead)"}

@@ -31,5 +31,4 @@ ugvs:
 mission:
   path: {kind: circle, center: [9.0, 0.0], radius: 3.5, start_deg: -90.0, direction: ccw}
   ugv_speed: 0.4
-  lead_in: 1.0
   max_time: 400.0

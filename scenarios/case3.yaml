@@ -31,5 +31,4 @@ ugvs:
 mission:
   path: {kind: straight, start: [3.0, 0.0], end: [17.0, 0.0]}
   ugv_speed: 0.4
-  lead_in: 0.5
   max_time: 400.0

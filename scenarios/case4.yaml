@@ -27,6 +27,6 @@ ugvs:
   - {instance: ugv2, start: [0.9, -1.1, 0.0]}
 mission:
   path: {kind: straight, start: [3.0, 0.0], end: [17.0, 0.0]}
+  formation: line_abreast   # side by side (the first UGV on the left), D_f apart
   ugv_speed: 0.4
-  lead_in: 0.5
   max_time: 400.0

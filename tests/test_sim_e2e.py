@@ -12,6 +12,7 @@ import io
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
@@ -102,11 +103,68 @@ def test_formation_is_selected_after_the_network_connects(runs, case):
     assert min(starts) > uav_finish          # the UGVs start on the UAV's finished map
 
 
-def test_case4_keeps_the_formation_band(runs):
-    f = runs["case4"].summary["formation"]
+@pytest.mark.parametrize("case", ["case2", "case4"])
+def test_the_formation_keeps_the_band(runs, case):
+    """Sec. 5.2.3: >= 95 % of the formation time in 0.9-1.1 m, reported over all driving
+    time too (the join after network_connected included)."""
+    f = runs[case].summary["formation"]
     assert f["band_m"] == [0.9, 1.1]
-    assert f["samples"] > 500
-    assert f["fraction_in_band"] >= 0.9
+    assert f["samples"] > 1500 and f["fraction_in_band"] >= 0.95
+    assert f["all_driving"]["samples"] >= f["samples"]
+    assert f["all_driving"]["fraction_in_band"] >= 0.9
+
+
+def _pairs(res, t_from: float):
+    """(centre velocity direction, ugv1 - ugv2) of the robots at every telemetry time
+    after ``t_from`` at which both ran the formation term."""
+    rows: dict[float, dict] = {}
+    for row in res.telemetry:
+        rows.setdefault(row[0], {})[row[1]] = row
+    ts = sorted(rows)
+    terms1, terms2 = res.terms["ugv1"], res.terms["ugv2"]
+    out = []
+    for k in range(1, len(ts)):
+        a, b, pa, pb = rows[ts[k]]["ugv1"], rows[ts[k]]["ugv2"], rows[ts[k - 1]]["ugv1"], \
+            rows[ts[k - 1]]["ugv2"]
+        if ts[k] < t_from or "u_formation" not in terms1[k] or "u_formation" not in terms2[k]:
+            continue
+        move = np.array([a[2] + b[2] - pa[2] - pb[2], a[3] + b[3] - pa[3] - pb[3]])
+        if np.linalg.norm(move) > 1e-4:
+            out.append((move / np.linalg.norm(move), np.array([a[2] - b[2], a[3] - b[3]])))
+    return out
+
+
+def test_the_shape_is_the_scenarios_column_or_line_abreast(runs):
+    """case 2 drives its circle in a column (ugv1 ahead), case 4 its lane in a line
+    abreast (ugv1 on the left): the bearing of the pair to the formation's motion."""
+    joined = {c: next(t for t, r, _s, e in runs[c].trace if r == "ugv2" and e == "keep_formation")
+              for c in ("case2", "case4")}
+    for case, want in (("case2", "column"), ("case4", "line_abreast")):
+        assert runs[case].summary["planning"]["formation_shape"] == want
+        pairs = _pairs(runs[case], joined[case] + 8.0)
+        assert len(pairs) > 500
+        along = np.array([float(m @ off) for m, off in pairs])
+        left = np.array([float(m[0] * off[1] - m[1] * off[0]) for m, off in pairs])
+        # the shape term turns the pair at k_b sin(angle); it lags the turns of the route
+        # (the circle, 0.11 rad/s, and its corners between waypoints) by a few degrees
+        if want == "column":
+            assert np.quantile(along, 0.05) > 0.9 and np.median(np.abs(left)) < 0.1
+        else:
+            assert np.quantile(left, 0.05) > 0.9 and np.median(np.abs(along)) < 0.1
+
+
+def test_without_the_formation_term_the_band_is_lost(runs, supervisors, monkeypatch):
+    """The ablation: the supervisors still select u_formation, the term adds nothing.
+    The UGVs share one target and track it with their formation's centre, so nothing
+    else spaces them: the pair stays where it joined, outside the band."""
+    from hshc.sim.agents import UnicycleTeam
+
+    monkeypatch.setattr(UnicycleTeam, "ablate", frozenset({"u_formation"}))
+    off = simulate(load_scenario(ROOT / "scenarios" / "case4.yaml"), supervisors=supervisors)
+    f_on, f_off = runs["case4"].summary["formation"], off.summary["formation"]
+    assert off.summary["mission_complete"] is True and f_off["samples"] > 1500
+    assert f_off["fraction_in_band"] < 0.2 < 0.95 <= f_on["fraction_in_band"]
+    assert f_off["all_driving"]["fraction_in_band"] < 0.2
 
 
 def test_outputs_have_the_documented_columns(runs, tmp_path):

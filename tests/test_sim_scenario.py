@@ -98,3 +98,13 @@ def test_not_a_scenario(tmp_path):
     errs = _errors(_write(tmp_path, "kind: scenario\nname: x\n"))
     assert errs == [f"bad.yaml:1:1: missing required key '{k}'"
                     for k in ("mission", "system", "uav", "ugvs", "world")]
+
+
+def test_formation_shape_is_a_scenario_choice_with_a_located_error(tmp_path):
+    shapes = [load_scenario(c).file.mission.formation for c in CASES]
+    assert shapes == ["column", "column", "column", "line_abreast"]   # default: column
+    text = _case1(tmp_path).replace("  ugv_speed: 0.4", "  formation: wedge\n  ugv_speed: 0.4")
+    row = next(i for i, x in enumerate(text.splitlines()) if "formation:" in x) + 1
+    errs = _errors(_write(tmp_path, text))
+    assert len(errs) == 1 and errs[0].startswith(f"bad.yaml:{row}:14: mission.formation")
+    assert "wedge" in errs[0] and "line_abreast" in errs[0]
