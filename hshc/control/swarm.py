@@ -459,7 +459,7 @@ class SwarmController:
             for i in range(dim):
                 it[i] = min(max(it[i] + e[i] * dt, -lim), lim)
                 u[i] = kp * e[i] + g.ki * it[i] + g.kd * ((e[i] - prev[i]) / dt)
-                if target_velocities is not None:
+                if target_velocities is not None:  # deviation: feed-forward (docs/control.md)
                     u[i] += target_velocities[k][i]
             self.row_prev[k] = e  # type: ignore[index]
             n = math.sqrt(sum(c * c for c in u))
@@ -503,6 +503,7 @@ class SwarmController:
         vps = np.asarray(vps, float)
         n, dim = vps.shape
         on = np.asarray(tracking, bool)
+        # deviation: e = T - ref, ref the formation's centre in a formation (docs/control.md)
         ref = vps if refs is None else np.asarray(refs, float)
         err = np.where(on[:, None], np.asarray(targets, float) - ref, 0.0)
         g = self.pid

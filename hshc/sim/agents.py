@@ -414,7 +414,9 @@ class UnicycleTeam:
 
     def _refs(self, form: list) -> list:
         """Each VP's tracked point: the centre of its formation (the VPs its formation
-        pairs connect it to), or the VP itself outside a formation."""
+        pairs connect it to), or the VP itself outside a formation.  Deviation from the
+        paper's ``e = T - d_i``: with one common target it would set the spacing itself
+        (docs/control.md, "Tracking term")."""
         n = len(self.names)
         root = list(range(n))
 
