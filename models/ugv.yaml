@@ -49,6 +49,7 @@ parameters:
   k_i: {value: 0.2, min: 0, unit: 1/s^2, description: "integral gain K_I of the tracking PID u^u"}
   T_P: {value: 1.0, min: 0, unit: s, description: "ramp of the gain schedule K_P(t) = k_u min(1, t_on / T_P) after u^u switches on (docs/control.md)"}
   k_b: {value: 2.0, min: 0, unit: 1/s, description: "turn rate of the formation's shape term (column or line abreast, docs/control.md)"}
+  v_b: {value: 0.2, min: 0, unit: m/s, description: "largest speed the shape term gives a VP (the robots follow the turn)"}
   k_f: {value: 0.01, min: 0, unit: m/s, description: "gain of the formation potential Phi^f"}
   k_o: {value: 0.08, min: 0, unit: m^3/s, description: "gain eta of the obstacle potential Phi^o"}
   ell: {value: 0.15, min: 0, unit: m, description: "look-ahead of the unicycle tracker (the VP is held this far ahead)"}
@@ -84,18 +85,18 @@ states:
     invariant: "abs(v) <= v_eps or tau < T_stop"
   - name: B2
     description: "Navigation: the VP follows the planned path (u^u), obstacle-free"
-    flow: &drive {controller: drive, params: {speed_limit: "v_max", tracking_gain: "k_u", tracking_integral: "k_i", tracking_ramp: "T_P", shape_gain: "k_b", spacing: "D_f", spacing_min: "d_min", spacing_max: "d_max", formation_gain: "k_f", obstacle_range: "D_o", obstacle_gain: "k_o", lookahead: "ell", heading_gain: "k_psi"}}
+    flow: &drive {controller: drive, params: {speed_limit: "v_max", tracking_gain: "k_u", tracking_integral: "k_i", tracking_ramp: "T_P", shape_gain: "k_b", shape_speed: "v_b", spacing: "D_f", spacing_min: "d_min", spacing_max: "d_max", formation_gain: "k_f", obstacle_range: "D_o", obstacle_gain: "k_o", lookahead: "ell", heading_gain: "k_psi"}}
     invariant: "obstacle_distance >= D_o"
   - name: B3
     description: "Safety: obstacle avoidance (u^o dominates)"
-    flow: {controller: drive, terms: [u_obstacle], params: {speed_limit: "v_max", tracking_gain: "k_u", tracking_integral: "k_i", tracking_ramp: "T_P", shape_gain: "k_b", spacing: "D_f", spacing_min: "d_min", spacing_max: "d_max", formation_gain: "k_f", obstacle_range: "D_o", obstacle_gain: "k_o", lookahead: "ell", heading_gain: "k_psi"}}
+    flow: {controller: drive, terms: [u_obstacle], params: {speed_limit: "v_max", tracking_gain: "k_u", tracking_integral: "k_i", tracking_ramp: "T_P", shape_gain: "k_b", shape_speed: "v_b", spacing: "D_f", spacing_min: "d_min", spacing_max: "d_max", formation_gain: "k_f", obstacle_range: "D_o", obstacle_gain: "k_o", lookahead: "ell", heading_gain: "k_psi"}}
     # Sec. 4.2: ||R_i-dot|| > 0, ||d_i-dot|| > 0 and ||d_i - d^o_j|| < D_o (we allow the
     # hysteresis band up to D_o + D_hyst, where free space is declared).
     invariant: "abs(v) > 0 and norm(ux, uy) > 0 and obstacle_distance < D_o + D_hyst"
   - name: B4
     description: "Formation: formation control u^f with the team, following the path"
     marked: true
-    flow: {controller: drive, terms: [u_tracking], params: {speed_limit: "v_max", tracking_gain: "k_u", tracking_integral: "k_i", tracking_ramp: "T_P", shape_gain: "k_b", spacing: "D_f", spacing_min: "d_min", spacing_max: "d_max", formation_gain: "k_f", obstacle_range: "D_o", obstacle_gain: "k_o", lookahead: "ell", heading_gain: "k_psi"}}
+    flow: {controller: drive, terms: [u_tracking], params: {speed_limit: "v_max", tracking_gain: "k_u", tracking_integral: "k_i", tracking_ramp: "T_P", shape_gain: "k_b", shape_speed: "v_b", spacing: "D_f", spacing_min: "d_min", spacing_max: "d_max", formation_gain: "k_f", obstacle_range: "D_o", obstacle_gain: "k_o", lookahead: "ell", heading_gain: "k_psi"}}
     invariant: "network_connected and obstacle_distance >= D_o"
 transitions:
   # ---- B1 Stationary (2): POL5, mission received and started while stopped

@@ -146,7 +146,7 @@ def test_step_terms_rows_matches_step_terms(vps, data, dim3, ramp):
     ctl = [SwarmController(FormationPotential(1.0, 0.6, 1.6, gain=0.05),
                            ObstaclePotential(1.0, 0.1), PIDGains(kp=1.5, ki=0.2, kp_ramp=ramp),
                            comm_range=2.0, max_speed=0.6, max_tracking_speed=0.5,
-                           shape_gain=0.8)
+                           shape_gain=0.8, shape_cap=0.3)
            for _ in range(2)]
     state_a = np.array(pts, float)
     state_b = list(pts)

@@ -268,8 +268,9 @@ def test_missing_pybullet_gives_the_install_hint(tmp_path):
 
 def test_the_seed_drives_the_sensor_noise_not_the_behaviour(supervisors):
     scn = load_scenario(ROOT / "scenarios" / "case3.yaml")
-    a = simulate(scn, supervisors=supervisors, max_time=60.0, seed=3)
-    b = simulate(scn, supervisors=supervisors, max_time=60.0, seed=11)
+    # the noise shifts event times by a tick or so: the run ends where no event is near
+    a = simulate(scn, supervisors=supervisors, max_time=65.0, seed=3)
+    b = simulate(scn, supervisors=supervisors, max_time=65.0, seed=11)
     assert telemetry_csv(a) != telemetry_csv(b)
     assert [(r, e) for _t, r, _s, e in a.trace] == [(r, e) for _t, r, _s, e in b.trace]
     assert a.summary["seed"] == 3 and b.summary["seed"] == 11

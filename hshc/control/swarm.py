@@ -131,6 +131,7 @@ def shape_rows(
     points: Sequence[Sequence[float]],
     bearings: Sequence[tuple[int, int, Sequence[float]]],
     gain: float,
+    cap: float = math.inf,
 ) -> list[list[float]]:
     """The formation's shape term: for each ``(i, j, b)`` (``b`` a unit vector, the
     wanted direction of ``d_i - d_j``), VP ``i`` moves by
@@ -151,6 +152,8 @@ def shape_rows(
         ``(i, j, b)``: the wanted unit direction ``b`` of ``d_i - d_j``.
     gain : float
         Turn rate scale (1/s).
+    cap : float
+        Largest speed (m/s) one pair's term gives a VP (the robots must follow the turn).
 
     Examples
     --------
@@ -167,8 +170,12 @@ def shape_rows(
         t = _shape_push([points[i][k] - points[j][k] for k in range(dim)], b)
         if t is None:
             continue
+        u = [0.5 * gain * c for c in t]
+        n = math.sqrt(sum(c * c for c in u))
+        if n > cap:
+            u = [c * (cap / n) for c in u]
         for k in range(dim):
-            out[i][k] += 0.5 * gain * t[k]
+            out[i][k] += u[k]
     return out
 
 
@@ -176,6 +183,7 @@ def shape_field(
     points: np.ndarray,
     bearings: Sequence[tuple[int, int, Sequence[float]]],
     gain: float,
+    cap: float = math.inf,
 ) -> np.ndarray:
     """:func:`shape_rows` on an (N, dim) array, vectorised over the bearings.
 
@@ -187,6 +195,8 @@ def shape_field(
         As for :func:`shape_rows`.
     gain : float
         Turn rate scale (1/s).
+    cap : float
+        Largest speed (m/s) one pair's term gives a VP.
 
     Examples
     --------
@@ -215,7 +225,9 @@ def shape_field(
     else:
         ok &= ~back | (nt > 1e-12)
     t = np.where(back[:, None], unit, t)
-    np.add.at(out, ii[ok], (0.5 * gain * rho[ok])[:, None] * t[ok])
+    u = (0.5 * gain * rho)[:, None] * t
+    u = saturate_norm(u, cap) if math.isfinite(cap) else u
+    np.add.at(out, ii[ok], u[ok])
     return out
 
 
@@ -295,6 +307,8 @@ class SwarmController:
         Clip of ``|phi'|`` and ``|psi'|`` per pair (m/s); keeps sums finite.
     shape_gain : float
         Turn rate scale (1/s) of the formation's shape term (:func:`shape_rows`).
+    shape_cap : float
+        Largest speed (m/s) of the shape term per pair.
 
     Attributes
     ----------
@@ -340,6 +354,7 @@ class SwarmController:
     on_time: np.ndarray | None = None
     row_on: list | None = None
     shape_gain: float = 1.0
+    shape_cap: float = math.inf
 
     def __post_init__(self) -> None:
         if self.comm_range < self.formation.d_max:
@@ -524,7 +539,7 @@ class SwarmController:
         if len(edges):
             adj[np.asarray(edges)[:, 0], np.asarray(edges)[:, 1]] = True
         u = uu + formation_field(vps, adj, self.formation, self.force_cap)
-        u = u + shape_field(vps, bearings, self.shape_gain)
+        u = u + shape_field(vps, bearings, self.shape_gain, self.shape_cap)
         obs = np.asarray(obstacles, float).reshape(n, -1, dim)
         have = ~np.isnan(obs).any(axis=2)
         off = np.where(have[..., None], vps[:, None, :] - np.nan_to_num(obs), 0.0)
@@ -577,7 +592,7 @@ class SwarmController:
             uf = formation_rows(vps, edges, self.formation, self.force_cap)
             u = [[a[i] + b[i] for i in range(dim)] for a, b in zip(u, uf, strict=True)]
         if bearings:
-            us = shape_rows(vps, bearings, self.shape_gain)
+            us = shape_rows(vps, bearings, self.shape_gain, self.shape_cap)
             u = [[a[i] + b[i] for i in range(dim)] for a, b in zip(u, us, strict=True)]
         allowed = [math.inf] * n
         infl, cap, obstacle = self.obstacle.influence, self.force_cap, self.obstacle

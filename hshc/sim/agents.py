@@ -245,7 +245,7 @@ class UnicycleTeam:
             PIDGains(kp=prm.get("tracking_gain", 1.5), ki=prm.get("tracking_integral", 0.2),
                      kp_ramp=prm.get("tracking_ramp", 0.0)),
             comm_range=f.comm.formation_range, max_speed=v_max, max_tracking_speed=v_max,
-            shape_gain=prm.get("shape_gain", 1.0), force_cap=prm.get("formation_cap", 5.0))
+            shape_gain=prm.get("shape_gain", 1.0), shape_cap=prm.get("shape_speed", math.inf))
         n = len(names)
         self.pose = [tuple(float(v) for v in b.pose()) for b in self.bodies]
         self.vel = [(0.0, 0.0, 0.0)] * n
