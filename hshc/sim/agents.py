@@ -282,6 +282,7 @@ class UnicycleTeam:
         self.chain = [[abs(i - j) == 1 for j in range(n)] for i in range(n)]
         self.target: tuple[float, ...] = tuple(self.vp[0])
         self._members: list[tuple[int, ...]] = [(k,) for k in range(n)]
+        self._centres = self._formation_centres()
         self.tangent: tuple[float, ...] = (1.0, 0.0)
 
     def read(self) -> None:
@@ -293,6 +294,24 @@ class UnicycleTeam:
             self.pose[k] = (pos[0] + ox, pos[1] + oy, psi)
             self.vel[k] = lin
             self.vw[k] = (lin[0] * math.cos(psi) + lin[1] * math.sin(psi), ang[2])
+        self._centres = self._formation_centres()
+
+    def _formation_centres(self) -> list[tuple[float, float]]:
+        """Per UGV, the centre of the look-ahead points of the UGVs it is linked to
+        through formation neighbours in range (its connected part of the chain)."""
+        ell, rng, pose = self.tracker.lookahead, self.swarm.comm_range, self.pose
+        q = [(x + ell * math.cos(a), y + ell * math.sin(a)) for x, y, a in pose]
+        runs, out = [[0]], []
+        for k in range(1, len(pose)):  # the chain's pairs are k - 1, k: parts are runs
+            a, b = pose[k - 1], pose[k]
+            if math.hypot(a[0] - b[0], a[1] - b[1]) <= rng:
+                runs[-1].append(k)
+            else:
+                runs.append([k])
+        for g in runs:
+            c = (sum(q[j][0] for j in g) / len(g), sum(q[j][1] for j in g) / len(g))
+            out.extend([c] * len(g))
+        return out
 
     def _grid(self) -> OccupancyGrid:
         return self.map if self.map is not None else OccupancyGrid.empty(
@@ -348,20 +367,15 @@ class UnicycleTeam:
 
     def quantities(self, k: int) -> dict[str, object]:
         """The measured sources of UGV ``k``.  ``mission.goal_distance`` is the common
-        target's remaining arc plus the distance from the centre of UGV ``k`` and its
-        formation neighbours in range (their look-ahead points) to the mission target:
-        the formation, not one UGV, reaches the target."""
+        target's remaining arc plus the distance to the mission target from the centre
+        of the look-ahead points of UGV ``k`` and the UGVs it is linked to through
+        formation neighbours in range: the formation, not one UGV, reaches the target."""
         x, y, psi = self.pose[k]
         goal = 1e9
         if self.route is not None:
             rest = max(self.route.length - self.s, 0.0)
             end = self.route.pts[-1]
-            ell, rng = self.tracker.lookahead, self.swarm.comm_range
-            pts = [(px + ell * math.cos(q), py + ell * math.sin(q))
-                   for j, (px, py, q) in enumerate(self.pose)
-                   if j == k or (self.chain[k][j] and math.hypot(px - x, py - y) <= rng)]
-            cx = sum(q[0] for q in pts) / len(pts)
-            cy = sum(q[1] for q in pts) / len(pts)
+            cx, cy = self._centres[k]
             goal = rest + math.hypot(cx - end[0], cy - end[1])
         vp, u, vw = self.vp[k], self.vp_vel[k], self.vw[k]
         vx, vy, _ = self.vel[k]
