@@ -135,3 +135,23 @@ def test_importing_pybullet_prints_no_banner():
                        capture_output=True, text=True, check=True)
     assert r.stdout == "ok\n"
     assert r.stderr == ""
+
+
+def test_lidar_gives_one_obstacle_point_per_obstacle_in_range(client):
+    """O_i of eq. uo: a scan among three cubes (two in range of u^o, one farther) gives
+    three obstacle points, each the nearest return of its cube, nearest first."""
+    from hshc.sim.sensors import Lidar2D, obstacle_clusters
+
+    box = p.createCollisionShape(p.GEOM_BOX, halfExtents=[0.3, 0.3, 0.3], physicsClientId=client)
+    for x, y in ((1.2, 0.0), (-0.2, -1.5), (0.0, 3.5)):
+        p.createMultiBody(0, box, basePosition=[x, y, 0.3], physicsClientId=client)
+    lidar = Lidar2D(client, 360, 5.0, set())
+    ranges, pts = lidar.scan(0.0, 0.0, 0.15, 0.0)
+    obs = obstacle_clusters(ranges, pts, 5.0)
+    assert len(obs) == 3
+    assert np.allclose(obs[0], (0.9, 0.0), atol=1e-6)            # the near face of each
+    assert np.allclose(obs[1], (0.0, -1.2), atol=0.02)            # its nearest point
+    assert np.allclose(obs[2], (0.0, 3.2), atol=0.02)
+    d = [math.hypot(*o) for o in obs]
+    assert d == sorted(d) and math.isclose(d[0], float(ranges.min()), abs_tol=1e-6)
+    assert obstacle_clusters(np.full(360, 5.0), pts, 5.0) == []  # nothing in range
