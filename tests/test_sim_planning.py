@@ -4,14 +4,23 @@ to the target on the shared map, replanning when the map blocks it, survey patte
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from hshc.control import OccupancyGrid
-from hshc.sim.planning import mission_waypoints, plan_route, route_free, survey_path
+from hshc.sim.planning import (
+    mission_waypoints,
+    plan_route,
+    route_blocked_by,
+    route_free,
+    survey_path,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 #: the cubes of case 3 (centre, edge) on the straight lane y = 0
@@ -124,3 +133,19 @@ def test_survey_is_a_lawn_mower_over_the_field():
     assert np.allclose(s[0, :2], [1.0, -4.0]) and np.allclose(s[-1, :2], [5.0, 0.0])
     assert np.allclose(s[1:5, 1], [-2.5, -2.5, 2.5, 2.5])
     assert np.allclose(s[1:5, 0], [0.0, 10.0, 10.0, 0.0])
+
+
+@settings(max_examples=40, deadline=None)
+@given(data=st.data(), inflation=st.floats(0.0, 0.8))
+def test_the_incremental_block_check_is_route_free_on_the_new_cells(data, inflation):
+    """set_map checks only the cells a new map adds: the same answer as inflating a map
+    of those cells and testing the route on it."""
+    g = OccupancyGrid.empty((0.0, 0.0, 4.0, 3.0), 0.1)
+    cells = data.draw(st.lists(st.tuples(st.integers(0, 39), st.integers(0, 29)), max_size=6))
+    mask = np.zeros(g.shape, bool)
+    for c in cells:
+        mask[c] = True
+    pts = np.array(data.draw(st.lists(st.tuples(st.floats(0.05, 3.95), st.floats(0.05, 2.95)),
+                                      min_size=2, max_size=4)))
+    full = replace(g, occupied=mask, known=mask)
+    assert route_blocked_by(g, mask, pts, inflation) == (not route_free(full, pts, inflation))

@@ -37,7 +37,7 @@ from hshc.control.registry import REFERENCE_TERMS
 
 from ._pb import pybullet as p
 from .bodies import AttitudeLoop, DiffDrive, Quadrotor
-from .planning import mission_waypoints, plan_route, route_free, survey_path
+from .planning import mission_waypoints, plan_route, route_blocked_by, survey_path
 from .world import World
 
 __all__ = ["Quadrotor3D", "UnicycleTeam", "SENSING_TERMS", "controller_params"]
@@ -348,13 +348,14 @@ class UnicycleTeam:
         as replanning on every change.
         """
         old, self.map = self.map, grid
-        if self.route is None or (old is not None and np.array_equal(old.occupied,
-                                                                      grid.occupied)):
+        if self.route is None:
             return False
+        new = grid.occupied if old is None else grid.occupied & ~old.occupied
         here = self._s0 + self.s
         k = max(bisect.bisect_right(self.route.arc, self.s) - 1, 0)
         ahead = np.array([self.target, *self.route.pts[k + 1:]], float)
-        if route_free(grid, ahead, self.inflation):
+        # only new cells can block it (the route was planned free of the old ones)
+        if not route_blocked_by(grid, new, ahead, self.inflation):
             return False
         todo = [k for k, r in enumerate(self.reached) if r > here + 1e-9]
         if not todo:

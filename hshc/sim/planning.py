@@ -19,7 +19,8 @@ import numpy as np
 
 from hshc.control import OccupancyGrid, PlanningError, astar, shortcut
 
-__all__ = ["Route", "mission_waypoints", "plan_route", "route_free", "survey_path"]
+__all__ = ["Route", "mission_waypoints", "plan_route", "route_free", "route_blocked_by",
+           "survey_path"]
 
 
 def mission_waypoints(path, spacing: float) -> np.ndarray:
@@ -135,12 +136,60 @@ def route_free(grid: OccupancyGrid, points: np.ndarray, inflation: float,
     """
     inflated = grid.inflate(inflation) if inflation > 0 else grid
     h = step if step is not None else grid.resolution / 2
+    return bool(inflated.is_free(_samples(points, h)).all())
+
+
+def _samples(points: np.ndarray, h: float) -> np.ndarray:
     pts = np.asarray(points, float)
     out = [pts[:1]]
     for a, b in zip(pts[:-1], pts[1:], strict=True):
         n = max(int(math.ceil(np.linalg.norm(b - a) / h)), 1)
         out.append(a + (b - a) * np.linspace(0.0, 1.0, n + 1)[1:, None])
-    return bool(inflated.is_free(np.vstack(out)).all())
+    return np.vstack(out)
+
+
+def route_blocked_by(grid: OccupancyGrid, cells: np.ndarray, points: np.ndarray,
+                     inflation: float) -> bool:
+    """True when occupying ``cells`` (a boolean mask on ``grid``'s geometry: the cells a
+    new map adds) blocks the polyline ``points`` inflated as :func:`route_free` does.
+
+    Equal to ``not route_free`` on a map holding only ``cells`` (``tests``), but costs
+    only the new cells near the route: a map that grows elsewhere is checked in
+    microseconds.
+
+    Parameters
+    ----------
+    grid : OccupancyGrid
+        The geometry (origin, resolution, shape).
+    cells : numpy.ndarray of bool
+        The newly occupied cells.
+    points : numpy.ndarray, shape (K, 2)
+        The route still ahead.
+    inflation : float
+        The planner's clearance (m).
+
+    Examples
+    --------
+    >>> g = OccupancyGrid.empty((0.0, 0.0, 4.0, 2.0), 0.1)
+    >>> new = g.mark_points([[2.0, 1.0]]).occupied
+    >>> route_blocked_by(g, new, np.array([[0.5, 1.0], [3.5, 1.0]]), 0.3)
+    True
+    >>> route_blocked_by(g, new, np.array([[0.5, 0.2], [3.5, 0.2]]), 0.3)
+    False
+    """
+    if not cells.any():
+        return False
+    cen = np.unique(grid.world_to_cell(_samples(points, grid.resolution / 2)), axis=0)
+    centres = grid.cell_to_world(cen)
+    occ = grid.cell_to_world(np.argwhere(cells))
+    r = inflation + 1e-9
+    lo, hi = centres.min(axis=0) - r, centres.max(axis=0) + r
+    occ = occ[np.all((occ >= lo) & (occ <= hi), axis=1)]
+    for k in range(0, len(occ), 1024):  # bounded memory on a large first map
+        d2 = ((centres[:, None, :] - occ[None, k:k + 1024, :]) ** 2).sum(axis=2)
+        if (d2 <= r * r).any():
+            return True
+    return False
 
 
 def survey_path(bounds, spacing: float, altitude: float, start, end) -> np.ndarray:
