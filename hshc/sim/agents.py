@@ -277,6 +277,7 @@ class UnicycleTeam:
         self._bounds, self._resolution = tuple(f.world.bounds), f.map.resolution
         self.replans = 0
         self.s = 0.0
+        self._s0 = 0.0  # arc length driven before the current route (replans)
         self._stopped = False
         #: formation graph: UGV k and k+1 (Sec. 2.2's desired distances)
         self.chain = [[abs(i - j) == 1 for j in range(n)] for i in range(n)]
