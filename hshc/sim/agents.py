@@ -295,7 +295,8 @@ class UnicycleTeam:
             self.pose[k] = (pos[0] + ox, pos[1] + oy, psi)
             self.vel[k] = lin
             self.vw[k] = (lin[0] * math.cos(psi) + lin[1] * math.sin(psi), ang[2])
-        self._centres = self._formation_centres()
+        if self.route is not None:  # only the mission's goal distance needs them
+            self._centres = self._formation_centres()
 
     def _formation_centres(self) -> list[tuple[float, float]]:
         """Per UGV, the centre of the look-ahead points of the UGVs it is linked to
@@ -332,6 +333,7 @@ class UnicycleTeam:
         self._s0 = s0
         self.s = 0.0
         self.target, self.tangent = self.route.point(0.0)
+        self._centres = self._formation_centres()
         return route.points
 
     def plan(self, scn=None) -> np.ndarray:
@@ -433,31 +435,25 @@ class UnicycleTeam:
         pairs connect it to), or the VP itself outside a formation.  Deviation from the
         paper's ``e = T - d_i``: with one common target it would set the spacing itself
         (docs/control.md, "Tracking term")."""
-        n = len(self.names)
-        root = list(range(n))
-
-        def find(i: int) -> int:
-            while root[i] != i:
-                i = root[i]
-            return i
-        for i, j in form:
-            a, b = find(i), find(j)
-            if a != b:
-                root[max(a, b)] = min(a, b)
-        groups: dict[int, list[int]] = {}
-        for i in range(n):
-            groups.setdefault(find(i), []).append(i)
+        n, vp = len(self.names), self.vp
+        linked = {min(i, j) for i, j in form}  # formation pairs are chain pairs k, k + 1
         forming = {i for i, _ in form}
-        out, members = [], []
-        for i in range(n):
-            g = groups[find(i)] if i in forming else [i]
-            members.append(tuple(g))
-            out.append((sum(self.vp[j][0] for j in g) / len(g),
-                        sum(self.vp[j][1] for j in g) / len(g)))
-        changed = [i for i in range(n) if members[i] != self._members[i]]
-        if changed:  # a new reference: its PID integral restarts (equal u^u in a formation)
-            self.swarm.reset_integral(changed)
-        self._members = members
+        runs = [[0]]
+        for k in range(1, n):  # a formation is a run of the chain
+            if k - 1 in linked:
+                runs[-1].append(k)
+            else:
+                runs.append([k])
+        members: list[tuple[int, ...]] = [(k,) for k in range(n)]
+        out = list(vp)
+        for g in runs:
+            c = (sum(vp[j][0] for j in g) / len(g), sum(vp[j][1] for j in g) / len(g))
+            for j in g:
+                if j in forming:
+                    members[j], out[j] = tuple(g), c
+        if members != self._members:  # a new reference: its PID integral restarts
+            self.swarm.reset_integral([i for i in range(n) if members[i] != self._members[i]])
+            self._members = members
         return out
 
     def _bearings(self, form: list) -> list:
