@@ -61,7 +61,7 @@ signals:
   - {name: network_connected, type: bool, source: network.connected, description: "connectivity graph C connected to the team (N_i not empty)"}
   - {name: mission_uploaded, type: bool, source: mission.uploaded, description: "the ground station has sent a mission that is not received yet"}
   - {name: mission_loaded, type: bool, source: mission.loaded, description: "a received mission that is not started yet"}
-  - {name: goal_distance, unit: m, source: mission.goal_distance, description: "distance to the target point of the mission"}
+  - {name: goal_distance, unit: m, source: mission.goal_distance, description: "distance still to go to the mission target: the shared target's remaining route plus the distance of the centre of the UGV's connected formation to the target (docs/simulation.md)"}
 events:
   - {name: start_mission, controllable: true, label: "β1", effect: mission.start, description: "Start mission"}
   - {name: detect_obstacle, controllable: false, label: "β4", priority: 0, description: "Detect obstacles"}
