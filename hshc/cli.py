@@ -345,17 +345,12 @@ def _synth_system(path: Path, mode: str | None, params: dict[str, str], limit: i
                   ) -> tuple[Any, str, list[Path]]:
     from hshc.model import load_system
     from hshc.model.loader import display_path
-    from hshc.synthesis import SpecInput, modular, monolithic
+    from hshc.synthesis import synthesize
 
     if not path.is_file():
         raise _Fail(f"{path}: no such file")
     sysm = load_system(path, params or None)
-    specs = [SpecInput(s.name, s.automaton, tuple(s.policies)) for s in sysm.specs]
-    if (mode or sysm.mode) == "monolithic":
-        res = monolithic(sysm.name, sysm.components, specs, max_states=limit, progress=update)
-    else:
-        res = modular(sysm.name, sysm.components, specs, max_states=limit, progress=update,
-                      method=method, groups=sysm.groups)
+    res = synthesize(sysm, mode=mode, method=method, max_states=limit, progress=update)
     source = display_path(path)
     if params:
         source += "  (" + ", ".join(f"{k}={v}" for k, v in sorted(params.items())) + ")"
@@ -364,23 +359,11 @@ def _synth_system(path: Path, mode: str | None, params: dict[str, str], limit: i
 
 def _synth_quick(plants: list[Path], specs: list[Path], limit: int,
                  update: Callable[[str], None]) -> tuple[Any, str]:
-    import os
+    from hshc.synthesis import quick
+    from hshc.synthesis.io import read_quick_form
 
-    from hshc.synthesis import load_automaton_file, quick
-    from hshc.synthesis.io import adopt_attributes
-
-    def display_path(p: Path) -> str:
-        return os.path.normpath(str(p))
-
-    if not specs:
-        raise _Fail("the quick form needs at least one --spec")
-    update("reading inputs")
-    G = [load_automaton_file(p) for p in plants]
-    K = [adopt_attributes(load_automaton_file(p), G) for p in specs]
-    res = quick(G, K, max_states=limit, progress=update)
-    source = " ".join([*(f"--plant {display_path(p)}" for p in plants),
-                       *(f"--spec {display_path(p)}" for p in specs)])
-    return res, source
+    G, K, source = read_quick_form(plants, specs, update)
+    return quick(G, K, max_states=limit, progress=update), source
 
 
 # ------------------------------------------------------------------ diagram

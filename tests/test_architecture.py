@@ -66,13 +66,8 @@ def test_lower_layers_never_import_upper_ones():
     assert bad == []
 
 
-# hshc.synthesis (workflow <-> symmetric, kept apart by an import inside a function) is
-# not listed yet: it is split after the outputs change to workflow.py lands.
-@pytest.mark.parametrize("package", ["des", "model", "export", "control", "sim"])
-def test_no_import_cycle_inside_a_package(package):
-    g = {m: {d for d in deps if _layer(d) == package and not d.endswith("__init__")
-             and d != f"hshc.{package}"}
-         for m, deps in _graph().items() if _layer(m) == package and m != f"hshc.{package}"}
+def _cycle(g: dict[str, set[str]]) -> list[str]:
+    """One import cycle of the graph ``g`` (module -> modules it imports), or []."""
     seen: dict[str, int] = {}
     cycle: list[str] = []
 
@@ -91,7 +86,47 @@ def test_no_import_cycle_inside_a_package(package):
     for m in sorted(g):
         if m not in seen:
             visit(m, [m])
-    assert cycle == []
+    return cycle
+
+
+def _is_init(mod: str) -> bool:
+    return (PKG / Path(*mod.split(".")[1:]) / "__init__.py").is_file() or mod == "hshc"
+
+
+@pytest.mark.parametrize("package", ["des", "model", "synthesis", "export", "review",
+                                     "control", "sim"])
+def test_no_import_cycle_inside_a_package(package):
+    g = {m: {d for d in deps if _layer(d) == package and not d.endswith("__init__")
+             and d != f"hshc.{package}"}
+         for m, deps in _graph().items() if _layer(m) == package and m != f"hshc.{package}"}
+    assert _cycle(g) == []
+
+
+def test_no_import_cycle_across_the_modules_of_hshc():
+    """Over every module of hshc (cli, errors, fsio and every package's modules; a
+    package's ``__init__`` only re-exports, so it is left out)."""
+    g = {m: {d for d in deps if not _is_init(d)}
+         for m, deps in _graph().items() if not _is_init(m)}
+    assert _cycle(g) == []
+
+
+def test_the_cycle_finder_finds_a_cycle():
+    """The check above can fail: a two-module cycle and a three-module one are found."""
+    assert _cycle({"a": {"b"}, "b": {"a"}}) == ["a", "b", "a"]
+    assert _cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": set()}) == ["a", "b", "c", "a"]
+    assert _cycle({"a": {"b"}, "b": set()}) == []
+
+
+def test_synthesis_modules_import_each_other_one_way():
+    """workflow -> symmetric -> steps -> results: the split that broke the cycle of
+    workflow <-> symmetric (issue 14)."""
+    g = _graph()
+    assert "hshc.synthesis.symmetric" in g["hshc.synthesis.workflow"]
+    for low in ("hshc.synthesis.symmetric", "hshc.synthesis.steps", "hshc.synthesis.results"):
+        assert "hshc.synthesis.workflow" not in g[low], low
+    assert "hshc.synthesis.symmetric" not in g["hshc.synthesis.steps"]
+    assert g["hshc.synthesis.results"] & {"hshc.synthesis.steps",
+                                          "hshc.synthesis.symmetric"} == set()
 
 
 def test_every_error_class_of_hshc_is_an_hshc_error():

@@ -41,7 +41,7 @@ from hshc.synthesis import (
     write_files,
 )
 from hshc.synthesis.io import InputError, content_bytes
-from hshc.synthesis.workflow import local_plant
+from hshc.synthesis.steps import local_plant
 
 
 def machine(n: int) -> Automaton:

@@ -15,7 +15,8 @@ from dataclasses import dataclass, field
 
 from hshc.des import DEFAULT_MAX_STATES, Automaton, is_nonblocking, language_equal, sync
 from hshc.model import System
-from hshc.synthesis import SpecInput, SpecResult, SynthesisResult, modular, monolithic
+from hshc.synthesis import SpecResult, SynthesisResult
+from hshc.synthesis import synthesize as run_synthesis
 
 from .witness import Product, new_strings
 
@@ -102,13 +103,9 @@ def synthesize(
     >>> v.result.nonconflicting, v.supervised.n_states
     (True, 8)
     """
-    specs = [SpecInput(s.name, s.automaton, tuple(s.policies)) for s in system.specs]
-    if system.mode == "monolithic":
-        res = monolithic(system.name, system.components, specs, max_states=max_states)
-    else:  # reduced supervisors play no part in a behaviour review; the supervised
-        # product below is explicit, so the supervisors must be too
-        res = modular(system.name, system.components, specs, max_states=max_states,
-                      reduce=False, method="explicit")
+    # reduced supervisors play no part in a behaviour review; the supervised product
+    # below is explicit, so the (modular) supervisors must be too
+    res = run_synthesis(system, method="explicit", reduce=False, max_states=max_states)
     sup = sync(*res.components, *res.supervisors, name="supervised", max_states=max_states,
                state_names=False)
     return Version(label, source, system, res, sup)

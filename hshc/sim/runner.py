@@ -78,20 +78,17 @@ def synthesize_supervisors(scn: Scenario) -> list:
     """Run the system's synthesis (modular Algorithm 1 or monolithic) in process.
 
     Only what execution needs: the supervisors, verified nonconflicting
-    (:func:`hshc.synthesis.verified_supervisors`: identical robots are reduced by
+    (:func:`hshc.synthesis.runnable_supervisors`: identical robots are reduced by
     symmetry, so a 1 UAV + 10 UGV team takes seconds), not the report's cross-checks
     (reduced supervisors, centralized comparison), which ``hshc synth`` computes.  A
     supervisor of a large team computed on the symmetry quotient is an on-line
     supervisor (:class:`hshc.des.symmetry.SymmetricSupervisor`), which the runtime's
     :class:`~hshc.sim.supervision.SupervisorBank` executes like an automaton.
     """
-    from hshc.synthesis import SpecInput, monolithic, verified_supervisors
+    from hshc.synthesis import runnable_supervisors, synthesize
 
-    s = scn.system
-    specs = [SpecInput(x.name, x.automaton, tuple(x.policies)) for x in s.specs]
-    if s.mode == "monolithic":
-        return list(monolithic(s.name, s.components, specs).supervisors)
-    return list(verified_supervisors(s.name, s.components, specs, groups=s.groups))
+    res = synthesize(scn.system, reduce=False, centralized=False)
+    return list(runnable_supervisors(res))
 
 
 def load_supervisors(folder: str | Path, scn: Scenario, which: str = "auto") -> list:

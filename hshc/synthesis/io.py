@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Mapping
+import os
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -20,6 +21,7 @@ __all__ = [
     "load_automaton_file",
     "load_plant_file",
     "load_supervisor_folder",
+    "read_quick_form",
     "supervisor_files_in",
     "write_files",
 ]
@@ -213,3 +215,37 @@ def load_supervisor_folder(
             a = a.renamed(f.name.removesuffix(".reduced.yaml"))
         out.append(a)
     return out
+
+
+def read_quick_form(
+    plants: Sequence[str | Path], specs: Sequence[str | Path],
+    progress: Callable[[str], None] = lambda _: None,
+) -> tuple[list[Automaton], list[Automaton], str]:
+    """Read the inputs of the quick form (``hshc synth --plant G ... --spec K ...``).
+
+    Parameters
+    ----------
+    plants, specs : sequence of path
+        Automaton files in any format :func:`load_automaton_file` reads; every spec
+        adopts the plants' controllability (:func:`adopt_attributes`).
+    progress : callable, optional
+        Told ``reading inputs`` once the inputs are known to be complete.
+
+    Returns
+    -------
+    (plants, specs, source)
+        The automata, and the report's ``# input:`` text naming the files.
+
+    Raises
+    ------
+    InputError
+        No spec is given, or a file is missing or of an unknown kind.
+    """
+    if not specs:
+        raise InputError("the quick form needs at least one --spec")
+    progress("reading inputs")
+    G = [load_automaton_file(p) for p in plants]
+    K = [adopt_attributes(load_automaton_file(p), G) for p in specs]
+    source = " ".join([*(f"--plant {os.path.normpath(str(p))}" for p in plants),
+                       *(f"--spec {os.path.normpath(str(p))}" for p in specs)])
+    return G, K, source

@@ -421,7 +421,8 @@ def output_files(
         note = _note(res, S)
         fmts, skipped = _plan(S, asked, draw_limit, svg, svg_ok)
         notes += skipped
-        r = next((r for r in res.specs if r.supervisor is S), None)
+        r = None if res.mode == "monolithic" else next(
+            (r for r in res.specs if r.supervisor is S), None)
         if r is not None and r.on_quotient:
             note = (f"{r.s_name} for {r.name} ({r.used}) on the symmetry quotient: events "
                     "are group.event@local_state; not loadable as a team supervisor")
@@ -439,7 +440,7 @@ def output_files(
             files.update(supervisor_files(
                 reduced, note=f"reduced supervisor of {S.name}: same closed loop",
                 stem=f"{S.name}.reduced", formats=rf))
-        if _n_rows(data) > CONTROL_ROWS_IN_REPORT:
+        if data is not None and _n_rows(data) > CONTROL_ROWS_IN_REPORT:
             files[f"{S.name}DAT.txt"] = _stream(lambda S=S, data=data: _dat_file(S, data))
             notes.append(f"{S.name}DAT.txt: the control data of {S.name} "
                          f"({_n_rows(data):,} states), summarized above")

@@ -7,7 +7,7 @@ controllability and nonblocking of each K_i, the direct-use test of Step 8, the
 nonconflict check of all supervisors (composed step by step, each step reported with
 its size), and -- when asked -- the centralized supervisor on the quotient for the
 modular = centralized comparison, which for nonconflicting supervisors also follows
-from :data:`~hshc.synthesis.workflow.THEOREM`.  Witness strings are lifted back to team
+from :data:`~hshc.synthesis.results.THEOREM`.  Witness strings are lifted back to team
 events and sizes are given for the team (the sum of the orbits).
 """
 
@@ -33,20 +33,18 @@ from hshc.des.symmetry import (
     lift_spec,
 )
 
-from .workflow import (
+from .results import (
     EXPLICIT,
     THEOREM,
     Check,
     Progress,
     SpecInput,
     SpecResult,
-    SynthesisResult,
-    _one_spec,
-    _spec_checks,
-    _upper,
+    SymmetricResult,
     spec_name,
     supervisor_name,
 )
+from .steps import _one_spec, _spec_checks, _upper
 
 __all__ = ["modular_symmetric", "reducible_groups", "symmetry_method"]
 
@@ -151,7 +149,7 @@ def modular_symmetric(
     max_states: int,
     progress: Progress,
     centralized: bool = True,
-) -> SynthesisResult:
+) -> SymmetricResult:
     """Algorithm 1 for a team with reducible groups, decided exactly on the quotient.
 
     Parameters
@@ -173,7 +171,7 @@ def modular_symmetric(
 
     Returns
     -------
-    SynthesisResult
+    SymmetricResult
         Sizes and witnesses are the team's; supervisors that range over a group are
         quotient automata (``on_quotient``), run through
         :class:`~hshc.des.symmetry.SymmetricSupervisor`.
@@ -231,7 +229,7 @@ def modular_symmetric(
         checks.append(Check("modular = centralized", "Sync(PLANT,S_*) vs S", same,
                             f"{method}: Langequal(Sync(PLANT,S_*),Supcon(PLANT,K_*))"))
         equal = same
-    return SynthesisResult(
+    return SymmetricResult(
         system=system, mode="modular", components=list(components), specs=results,
         plant_size=plant_size, nonconflicting=nonconf, modular_equals_centralized=equal,
         centralized=central, log=log, checks=checks, method=method, groups=list(groups),
