@@ -484,15 +484,15 @@ def test_no_witness_against_itself_or_a_renumbered_copy(A):
 @settings(max_examples=40, deadline=None)
 @given(pairs, st.booleans())
 def test_sparse_and_dense_product_agree(ab, marked):
-    from hshc.review import witness
+    from hshc.des import search  # the shortest-string engine's pair set
 
     A, B = ab
     dense = new_strings(A, B, 4, marked=marked)
-    saved, witness.DENSE_CODES = witness.DENSE_CODES, 0
+    saved, search.DENSE_PAIRS = search.DENSE_PAIRS, 0
     try:
         assert new_strings(A, B, 4, marked=marked) == dense
     finally:
-        witness.DENSE_CODES = saved
+        search.DENSE_PAIRS = saved
 
 
 def test_long_witness_on_a_ring():

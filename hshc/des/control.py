@@ -19,7 +19,7 @@ import numpy as np
 from .automaton import DEFAULT_MAX_STATES, Automaton, DESError
 from .fixpoint import _gather, coreachable, reachable, supcon_fixpoint
 from .ops import as_components, from_exploration, trim
-from .product import Exploration, explore
+from .product import explore
 
 __all__ = [
     "is_controllable",
@@ -107,26 +107,6 @@ def _spec_list(K: Plant) -> list[Automaton]:
     return as_components(K)
 
 
-def _parents(x: Exploration) -> tuple[np.ndarray, np.ndarray]:
-    """BFS-tree parent state and event of every product state (shortest paths)."""
-    par = np.full(x.n_states, -1, dtype=np.int64)
-    pev = np.full(x.n_states, -1, dtype=np.int64)
-    d, first = np.unique(x.dst, return_index=True)  # edges are sorted by src: min src first
-    keep = d != 0
-    par[d[keep]] = x.src[first[keep]]
-    pev[d[keep]] = x.evt[first[keep]]
-    return par, pev
-
-
-def _path(x: Exploration, i: int) -> tuple[str, ...]:
-    par, pev = _parents(x)
-    out = []
-    while i > 0:
-        out.append(x.alphabet.events[pev[i]])
-        i = int(par[i])
-    return tuple(out[::-1])
-
-
 def is_controllable(G: Plant, K: Plant, *, max_states: int = DEFAULT_MAX_STATES) -> bool:
     """Whether ``L(K)`` is controllable with respect to ``L(G)``.
 
@@ -175,7 +155,7 @@ def controllability_counterexample(
     ev = x.alphabet.events[int(x.blocked_evt[hit[0]])]
     names = x.state_names() if x.n_states <= 100_000 else None
     state = names[i] if names else str(i)
-    return Counterexample(_path(x, i), ev, state)
+    return Counterexample(x.string_to(i), ev, state)
 
 
 def is_nonblocking(A: Automaton) -> bool:

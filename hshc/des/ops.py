@@ -6,14 +6,14 @@ Every operation is a free function that returns a new :class:`~hshc.des.Automato
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 
 import numpy as np
 
 from .automaton import DEFAULT_MAX_STATES, IDX, Automaton, AutomatonError, NondeterminismError
 from .fixpoint import coreachable, forward, reachable
-from .memory import check_memory, memory_limit
 from .product import Exploration, align, explore
+from .search import pair_tables, search_pairs
 
 __all__ = [
     "sync",
@@ -424,13 +424,8 @@ def minstate(A: Automaton, name: str | None = None) -> Automaton:
 
 def _union_tables(A: Automaton, B: Automaton) -> tuple[list[str], np.ndarray, np.ndarray]:
     evs = list(dict.fromkeys(A.events + B.events))
-    tabs = []
-    for X in (A, B):
-        tb = np.full((X.n_states, len(evs)), -1, dtype=IDX)
-        col = np.array([evs.index(e) for e in X.events], dtype=np.int64)
-        tb[:, col] = X.delta()
-        tabs.append(tb)
-    return evs, tabs[0], tabs[1]
+    tA, tB = pair_tables(A, B, evs)
+    return evs, tA, tB
 
 
 def distinguishing_string(
@@ -465,80 +460,49 @@ def distinguishing_string(
             return None if inclusion else ([], "in L(B) only")
         return [], "in L(A) only"
     evs, tA, tB = _union_tables(A, B)
-    nB = B.n_states
-    mA, mB = A.marked, B.marked
-    par_state = [np.array([-1], dtype=np.int64)]
-    par_evt = [np.array([-1], dtype=np.int64)]
-    n_found = 1
+    found = search_pairs(
+        tA, tB, A.initial, B.initial, evs,
+        on_level=_marking_difference(A.marked, B.marked, B.n_states, marked, inclusion),
+        on_expand=_closed_difference(inclusion),
+        what=lambda: f"the comparison of {A.name} and {B.name}")
+    if found.stopped is None:
+        return None
+    i, tail, why = found.stopped
+    return found.string_to(i) + [evs[e] for e in tail], why
 
-    def path(i: int) -> list[str]:
-        ps, pe = np.concatenate(par_state), np.concatenate(par_evt)
-        out = []
-        while ps[i] >= 0:
-            out.append(evs[int(pe[i])])
-            i = int(ps[i])
-        return out[::-1]
 
-    def mark_diff(a: np.ndarray, b: np.ndarray) -> tuple[int, str] | None:
-        """First position where the marking differs (in the sense asked), and why."""
+def _marking_difference(
+    mA: np.ndarray, mB: np.ndarray, nB: int, marked: bool, inclusion: bool
+) -> Callable[[np.ndarray, np.ndarray], tuple[int, list[int], str] | None]:
+    """The search hook that stops at the first new pair marked by one side only."""
+    def check(codes: np.ndarray, ids: np.ndarray) -> tuple[int, list[int], str] | None:
         if not marked:
             return None
+        a, b = codes // nB, codes % nB
         only_a = mA[a] & ~mB[b]
         only_b = np.zeros_like(only_a) if inclusion else mB[b] & ~mA[a]
         bad = only_a | only_b
         if not bad.any():
             return None
         i = int(np.flatnonzero(bad)[0])
-        return i, ("in Lm(A) only" if only_a[i] else "in Lm(B) only")
+        return int(ids[i]), [], ("in Lm(A) only" if only_a[i] else "in Lm(B) only")
+    return check
 
-    first = np.array([A.initial * nB + B.initial], dtype=np.int64)
-    why = mark_diff(first // nB, first % nB)
-    if why:
-        return [], why[1]
-    seen = first.copy()  # sorted codes of every pair found so far
-    frontier, fidx = first, np.array([0], dtype=np.int64)
-    limit = memory_limit()
-    while len(frontier) and evs:
-        # a candidate pair costs about 48 bytes of arrays and, once reached (about twice
-        # as many pairs as the layer holds), 200 bytes of dict and list entries
-        check_memory(limit, len(frontier) * (48 * len(evs) + 400), len(seen), len(frontier),
-                     lambda: f"the comparison of {A.name} and {B.name}")
-        a, b = frontier // nB, frontier % nB
-        ta, tb = tA[a], tB[b]  # (frontier, events)
+
+def _closed_difference(
+    inclusion: bool,
+) -> Callable[[np.ndarray, np.ndarray, np.ndarray], tuple[int, list[int], str] | None]:
+    """The search hook that stops at the first frontier pair where one side alone
+    enables an event (smallest event first, then frontier position)."""
+    def check(ids: np.ndarray, ta: np.ndarray, tb: np.ndarray
+              ) -> tuple[int, list[int], str] | None:
         da, db = ta >= 0, tb >= 0
         viol = (da & ~db) if inclusion else (da != db)
-        if viol.any():
-            e, i = (int(x[0]) for x in np.nonzero(viol.T))  # smallest event, then state
-            return path(int(fidx[i])) + [evs[e]], ("in L(A) only" if da[i, e] else
-                                                   "in L(B) only")
-        e_idx, f_idx = np.nonzero((da & db).T)  # event-major, frontier order within
-        c = ta[f_idx, e_idx].astype(np.int64) * nB + tb[f_idx, e_idx]
-        fresh = ~_member(c, seen)
-        c, parents, e_idx = c[fresh], fidx[f_idx[fresh]], e_idx[fresh]
-        _, pos = np.unique(c, return_index=True)
-        pos.sort()  # first occurrence of each new pair
-        c, parents, e_idx = c[pos], parents[pos], e_idx[pos]
-        if not len(c):
-            break
-        ids = np.arange(n_found, n_found + len(c), dtype=np.int64)
-        n_found += len(c)
-        par_state.append(parents)
-        par_evt.append(e_idx.astype(np.int64))
-        why = mark_diff(c // nB, c % nB)
-        if why:
-            return path(int(ids[why[0]])), why[1]
-        frontier, fidx = c, ids
-        seen = np.sort(np.concatenate([seen, c]))
-    return None
-
-
-def _member(codes: np.ndarray, sorted_set: np.ndarray) -> np.ndarray:
-    """Whether each code is in ``sorted_set`` (a sorted array)."""
-    if not len(sorted_set) or not len(codes):
-        return np.zeros(len(codes), dtype=bool)
-    pos = np.searchsorted(sorted_set, codes)
-    pos[pos >= len(sorted_set)] = 0
-    return sorted_set[pos] == codes
+        if not viol.any():
+            return None
+        e, i = (int(x[0]) for x in np.nonzero(viol.T))  # smallest event, then state
+        return int(ids[i]), [e], "in L(A) only" if da[i, e] else "in L(B) only"
+    return check
 
 
 def language_equal(A: Automaton, B: Automaton, *, marked: bool = True) -> bool:

@@ -132,6 +132,36 @@ class Exploration:
             return tuple(str(x) for x in cols[0])
         return tuple("(" + ",".join(t) + ")" for t in zip(*cols, strict=True))
 
+    def parents(self) -> tuple[np.ndarray, np.ndarray]:
+        """The BFS tree: parent state and event of every product state (-1 for state 0).
+
+        States are numbered in BFS order and transitions sorted by source, so the first
+        transition into a state comes from its earliest parent: paths in this tree are
+        shortest strings.
+        """
+        par = np.full(self.n_states, -1, dtype=np.int64)
+        pev = np.full(self.n_states, -1, dtype=np.int64)
+        d, first = np.unique(self.dst, return_index=True)  # min src first
+        keep = d != 0
+        par[d[keep]] = self.src[first[keep]]
+        pev[d[keep]] = self.evt[first[keep]]
+        return par, pev
+
+    def string_to(self, i: int) -> tuple[str, ...]:
+        """A shortest string from the initial state to product state ``i``.
+
+        Parameters
+        ----------
+        i : int
+            A product state (BFS number).
+        """
+        par, pev = self.parents()
+        out = []
+        while i > 0:
+            out.append(self.alphabet.events[pev[i]])
+            i = int(par[i])
+        return tuple(out[::-1])
+
 
 def _global_tables(factors: Sequence[Automaton], alpha: Alphabet) -> list[np.ndarray]:
     """Per factor, a dense (n_k, m_global) table: target or -1 (also -1 off its alphabet)."""

@@ -17,8 +17,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from hshc.des import DEFAULT_MAX_STATES, Automaton, StateLimitError
+from hshc.des import DEFAULT_MAX_STATES, Automaton
 from hshc.des.fixpoint import coreachable
+from hshc.des.search import pair_tables, search_pairs
 
 __all__ = ["new_strings", "Product"]
 
@@ -42,19 +43,19 @@ class Product:
 
     Notes
     -----
-    Breadth-first over whole frontiers: states are coded ``a * n_B + b`` and every
-    frontier is expanded with one table lookup per event.
+    The reachable pairs come from the shortest-string engine
+    (:func:`hshc.des.search.search_pairs`: breadth-first over whole frontiers, states
+    coded ``a * n_B + b``); this class adds the full successor table the K-shortest
+    search (:func:`_shortlex`) walks.
     """
 
     def __init__(self, A: Automaton, B: Automaton, max_states: int = DEFAULT_MAX_STATES
                  ) -> None:
         self.events = tuple(sorted(set(A.events) | set(B.events)))
-        tA, tB = _table(A, self.events), _table(B, self.events)
-        codes = _reachable_codes(tA, tB, A.initial, B.initial, max_states)
-        if len(codes) > max_states:
-            raise StateLimitError(
-                f"comparing {A.name!r} with {B.name!r}: the product passed "
-                f"max_states={max_states} ({len(codes)} states reached)")
+        tA, tB = pair_tables(A, B, self.events, dtype=np.int32)
+        codes = search_pairs(tA, tB, A.initial, B.initial, self.events,
+                             max_states=max_states,
+                             what=lambda: f"comparing {A.name!r} with {B.name!r}").codes
         nB = np.int64(B.n_states)
         order = np.argsort(codes)
         ranked = codes[order]
@@ -101,50 +102,6 @@ class Product:
         hit = np.zeros(n + 1, dtype=bool)
         hit[n] = True
         return _shortlex(delta, hit, self.events, k)
-
-
-#: Pair spaces up to this many codes are deduplicated with a dense bitmap.
-DENSE_CODES = 1 << 26
-
-
-def _reachable_codes(tA: np.ndarray, tB: np.ndarray, a0: int, b0: int,
-                     max_states: int = DEFAULT_MAX_STATES) -> np.ndarray:
-    """Codes ``a * n_B + b`` of the reachable pairs, in breadth-first order (initial first).
-
-    New codes are told apart with a dense bitmap when the pair space is small enough,
-    else with a set (the reachable part of two similar automata is small).
-    """
-    nB = np.int64(tB.shape[0])
-    start = np.array([a0 * nB + b0], dtype=np.int64)
-    space = tA.shape[0] * tB.shape[0]
-    seen_map = np.zeros(space, dtype=bool) if space <= DENSE_CODES else None
-    seen_set: set[int] = set()
-    levels, frontier, total = [start], start, 1
-    while len(frontier) and total <= max_states:
-        if seen_map is not None:
-            seen_map[frontier] = True
-        else:
-            seen_set.update(frontier.tolist())
-        ta, tb = tA[frontier // nB], tB[frontier % nB]
-        nxt = np.unique((ta.astype(np.int64) * nB + tb)[(ta >= 0) & (tb >= 0)])
-        if seen_map is not None:
-            nxt = nxt[~seen_map[nxt]]
-        else:
-            nxt = np.array([c for c in nxt.tolist() if c not in seen_set], dtype=np.int64)
-        levels.append(nxt)
-        frontier = nxt
-        total += len(nxt)
-    return np.concatenate(levels)
-
-
-def _table(A: Automaton, events: tuple[str, ...]) -> np.ndarray:
-    """Dense successor table of ``A`` over ``events`` (-1: not enabled)."""
-    tb = np.full((A.n_states, len(events)), -1, dtype=np.int32)
-    index = {e: i for i, e in enumerate(events)}
-    col = np.array([index[e] for e in A.events], dtype=np.int64)
-    if A.n_events and A.n_states:
-        tb[:, col] = A.delta()
-    return tb
 
 
 def new_strings(
