@@ -152,3 +152,21 @@ def test_every_error_class_of_hshc_is_an_hshc_error():
                 if not issubclass(obj, HshcError):
                     bad.append(f"{mod}.{name}")
     assert bad == []
+
+
+def _code_lines(fn: ast.FunctionDef) -> int:
+    """Lines of a function's body without its docstring."""
+    body = fn.body[1:] if (fn.body and isinstance(fn.body[0], ast.Expr)
+                           and isinstance(fn.body[0].value, ast.Constant)) else fn.body
+    return 0 if not body else body[-1].end_lineno - body[0].lineno + 1
+
+
+@pytest.mark.parametrize("path, name", [
+    ("des/product.py", "explore"), ("des/control.py", "supreduce"),
+    ("des/ops.py", "distinguishing_string"), ("des/automaton.py", "from_lists"),
+])
+def test_the_long_functions_stay_split_into_named_steps(path, name):
+    """They were 90-131 lines (issue 14); now named steps of at most 40 lines each."""
+    tree = ast.parse((PKG / path).read_text())
+    fns = [n for n in ast.walk(tree) if isinstance(n, ast.FunctionDef) and n.name == name]
+    assert fns and all(_code_lines(f) <= 40 for f in fns), [_code_lines(f) for f in fns]

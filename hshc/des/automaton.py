@@ -225,60 +225,15 @@ class Automaton:
         UnknownStateError, UnknownEventError, NondeterminismError, NoInitialStateError
             The message names the offending state, event or transition.
         """
-        states = list(states)
-        events = list(events)
-        for kind, seq in (("state", states), ("event", events)):
-            dup = _duplicates(seq)
-            if dup:
-                raise AutomatonError(f"automaton {name!r}: duplicate {kind} name {dup[0]!r}")
-        sidx = {s: i for i, s in enumerate(states)}
-        eidx = {e: i for i, e in enumerate(events)}
-        if initial is None or initial == "":
-            raise NoInitialStateError(f"automaton {name!r} has no initial state")
-        if initial not in sidx:
-            raise UnknownStateError(f"automaton {name!r}: initial state {initial!r} is not a state")
-
-        def state(x: str, where: str) -> int:
-            if x not in sidx:
-                raise UnknownStateError(f"automaton {name!r}: {where} uses unknown state {x!r}")
-            return sidx[x]
-
-        def event(x: str, where: str) -> int:
-            if x not in eidx:
-                raise UnknownEventError(f"automaton {name!r}: {where} uses unknown event {x!r}")
-            return eidx[x]
-
-        src, evt, dst = [], [], []
-        seen: dict[tuple[int, int], int] = {}
-        for t in transitions:
-            a, ev, b = t
-            where = f"transition ({a}, {ev}, {b})"
-            i, j, k = state(a, where), event(ev, where), state(b, where)
-            if (i, j) in seen:
-                if seen[(i, j)] == k:
-                    continue  # the same transition listed twice
-                raise NondeterminismError(
-                    f"automaton {name!r}: nondeterministic: state {a!r} has two transitions "
-                    f"on event {ev!r} (to {states[seen[(i, j)]]!r} and to {b!r})"
-                )
-            seen[(i, j)] = k
-            src.append(i)
-            evt.append(j)
-            dst.append(k)
-        mk = np.zeros(len(states), dtype=bool)
-        for x in marked:
-            mk[state(x, "marking")] = True
-        ctrl = np.zeros(len(events), dtype=bool)
-        for x in controllable:
-            ctrl[event(x, "controllability")] = True
-        obs = None
-        if observable is not None:
-            obs = np.zeros(len(events), dtype=bool)
-            for x in observable:
-                obs[event(x, "observability")] = True
+        names = _Names(name, list(states), list(events), initial)
+        src, evt, dst = names.transition_arrays(transitions)
+        mk = names.flags(marked, "state", "marking")
+        ctrl = names.flags(controllable, "event", "controllability")
+        obs = None if observable is None else names.flags(observable, "event",
+                                                           "observability")
         return cls.from_arrays(
-            name, events, ctrl, len(states), sidx[initial], mk, src, evt, dst,
-            observable=obs, state_names=states, check=False,
+            name, names.events, ctrl, len(names.states), names.sidx[initial], mk, src, evt,
+            dst, observable=obs, state_names=names.states, check=False,
         )
 
     def _validate(self, arrays: bool = True, state_names: bool = True) -> None:
@@ -490,3 +445,69 @@ class Automaton:
         a = Automaton.from_arrays(**fields, presorted=not arrays, check=False)  # type: ignore[arg-type]
         a._validate(arrays=arrays, state_names="state_names" in kw or "n_states" in kw)
         return a
+
+
+class _Names:
+    """The names of :meth:`Automaton.from_lists` and their indices, checked once.
+
+    Raises the errors of :meth:`Automaton.from_lists` (duplicate names, no or an unknown
+    initial state) on construction, and for an unknown state or event on lookup.
+    """
+
+    def __init__(self, name: str, states: list[str], events: list[str], initial: str
+                 ) -> None:
+        self.name, self.states, self.events = name, states, events
+        for kind, seq in (("state", states), ("event", events)):
+            dup = _duplicates(seq)
+            if dup:
+                raise AutomatonError(f"automaton {name!r}: duplicate {kind} name {dup[0]!r}")
+        self.sidx = {s: i for i, s in enumerate(states)}
+        self.eidx = {e: i for i, e in enumerate(events)}
+        if initial is None or initial == "":
+            raise NoInitialStateError(f"automaton {name!r} has no initial state")
+        if initial not in self.sidx:
+            raise UnknownStateError(f"automaton {name!r}: initial state {initial!r} is not a state")
+
+    def state(self, x: str, where: str) -> int:
+        """Index of state ``x``, used by ``where`` (for the message)."""
+        if x not in self.sidx:
+            raise UnknownStateError(f"automaton {self.name!r}: {where} uses unknown state {x!r}")
+        return self.sidx[x]
+
+    def event(self, x: str, where: str) -> int:
+        """Index of event ``x``, used by ``where`` (for the message)."""
+        if x not in self.eidx:
+            raise UnknownEventError(f"automaton {self.name!r}: {where} uses unknown event {x!r}")
+        return self.eidx[x]
+
+    def transition_arrays(self, transitions: Iterable[tuple[str, str, str]]
+                          ) -> tuple[list[int], list[int], list[int]]:
+        """Source, event and target indices; a transition listed twice is kept once, two
+        targets for one (state, event) are a :class:`NondeterminismError`."""
+        src, evt, dst = [], [], []
+        seen: dict[tuple[int, int], int] = {}
+        for t in transitions:
+            a, ev, b = t
+            where = f"transition ({a}, {ev}, {b})"
+            i, j, k = self.state(a, where), self.event(ev, where), self.state(b, where)
+            if (i, j) in seen:
+                if seen[(i, j)] == k:
+                    continue  # the same transition listed twice
+                raise NondeterminismError(
+                    f"automaton {self.name!r}: nondeterministic: state {a!r} has two "
+                    f"transitions on event {ev!r} (to {self.states[seen[(i, j)]]!r} and "
+                    f"to {b!r})"
+                )
+            seen[(i, j)] = k
+            src.append(i)
+            evt.append(j)
+            dst.append(k)
+        return src, evt, dst
+
+    def flags(self, items: Iterable[str], kind: str, where: str) -> np.ndarray:
+        """A boolean per state (``kind='state'``) or event, True for ``items``."""
+        look = self.state if kind == "state" else self.event
+        out = np.zeros(len(self.states if kind == "state" else self.events), dtype=bool)
+        for x in items:
+            out[look(x, where)] = True
+        return out

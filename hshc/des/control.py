@@ -457,48 +457,85 @@ def supreduce(G: Plant, S: Automaton, name: str | None = None) -> Automaton:
             f"{S.name!r} has {S.n_states:,}"
         )
     E, D, M, T, reached = _control_info(plant, S)
-    delta = S.delta()
-    n = S.n_states
+    cells = _Cells(_consistent_pairs(E, D, M, T), E, S.delta())
+    cells.merge_greedily(reached)
+    return _reduced_quotient(S, cells, E, M, reached, name)
 
-    # ok[a, b]: states a and b are control consistent (computed for all pairs at once)
+
+def _consistent_pairs(E: np.ndarray, D: np.ndarray, M: np.ndarray, T: np.ndarray
+                      ) -> np.ndarray:
+    """``ok[a, b]``: supervisor states a and b are control consistent (all pairs at once).
+
+    Neither enables (``E``) an event the other disables (``D``), and where the plant
+    can be marked at both (``T``), both or neither is marked (``M``).
+    """
     clash = (E.astype(np.int32) @ D.astype(np.int32).T) > 0
-    ok = ~(clash | clash.T | (T[:, None] & T[None, :] & (M[:, None] != M[None, :])))
+    return ~(clash | clash.T | (T[:, None] & T[None, :] & (M[:, None] != M[None, :])))
 
-    cell = list(range(n))  # representative per state (canonical = smallest member)
-    members: dict[int, list[int]] = {i: [i] for i in range(n)}
 
-    def try_merge(i: int, j: int) -> bool:
-        c = cell.copy()
-        mem = {k: v.copy() for k, v in members.items()}
+class _Cells:
+    """The partition of supervisor states that :func:`supreduce` builds by merging.
+
+    ``cell[q]`` is the representative (smallest member) of state ``q``'s cell and
+    ``members[r]`` the states of the cell represented by ``r``.
+    """
+
+    def __init__(self, ok: np.ndarray, E: np.ndarray, delta: np.ndarray) -> None:
+        self.ok, self.E, self.delta = ok, E, delta
+        n = len(ok)
+        self.cell = list(range(n))
+        self.members: dict[int, list[int]] = {i: [i] for i in range(n)}
+
+    def merge_greedily(self, reached: np.ndarray) -> None:
+        """Try every pair of reached cells in index order; keep the consistent merges."""
+        n = len(self.cell)
+        for i in range(n):
+            if self.cell[i] != i or not reached[i]:
+                continue
+            for j in range(i + 1, n):
+                if self.cell[j] == j and reached[j]:
+                    self.try_merge(i, j)
+
+    def try_merge(self, i: int, j: int) -> bool:
+        """Merge the cells of ``i`` and ``j`` and every pair the merge forces (their
+        successors under a common event), if all of them are consistent."""
+        c = self.cell.copy()
+        mem = {k: v.copy() for k, v in self.members.items()}
         wait = [(i, j)]
         while wait:
             a, b = wait.pop()
             ca, cb = c[a], c[b]
             if ca == cb:
                 continue
-            if not ok[np.ix_(mem[ca], mem[cb])].all():
+            if not self.ok[np.ix_(mem[ca], mem[cb])].all():
                 return False
             lo, hi = min(ca, cb), max(ca, cb)
             for q in mem[hi]:
                 c[q] = lo
             mem[lo].extend(mem.pop(hi))
-            for e in np.flatnonzero(np.any(E[mem[lo]], axis=0)):
-                ts = {c[int(t)] for t in delta[mem[lo], e] if t >= 0}
-                if len(ts) > 1:
-                    ts_l = sorted(ts)
-                    wait.extend((ts_l[0], t) for t in ts_l[1:])
-        cell[:] = c
-        members.clear()
-        members.update(mem)
+            wait.extend(self._forced(c, mem[lo]))
+        self.cell[:] = c
+        self.members.clear()
+        self.members.update(mem)
         return True
 
-    for i in range(n):
-        if cell[i] != i or not reached[i]:
-            continue
-        for j in range(i + 1, n):
-            if cell[j] == j and reached[j]:
-                try_merge(i, j)
-    reps = sorted({cell[i] for i in range(n) if reached[i]})
+    def _forced(self, c: list[int], cell: list[int]) -> list[tuple[int, int]]:
+        """Pairs of cells that must merge because ``cell``'s states lead into both
+        under one event."""
+        out: list[tuple[int, int]] = []
+        for e in np.flatnonzero(np.any(self.E[cell], axis=0)):
+            ts = {c[int(t)] for t in self.delta[cell, e] if t >= 0}
+            if len(ts) > 1:
+                ts_l = sorted(ts)
+                out.extend((ts_l[0], t) for t in ts_l[1:])
+        return out
+
+
+def _reduced_quotient(S: Automaton, cells: _Cells, E: np.ndarray, M: np.ndarray,
+                      reached: np.ndarray, name: str | None) -> Automaton:
+    """The quotient of ``S`` by the merged cells: one state per reached cell."""
+    cell, members, delta = cells.cell, cells.members, cells.delta
+    reps = sorted({cell[i] for i in range(len(cell)) if reached[i]})
     rid = {r: k for k, r in enumerate(reps)}
     src, evt, dst = [], [], []
     for r in reps:

@@ -340,106 +340,165 @@ def explore(
     plant, spec = list(plant), list(spec)
     factors = plant + spec
     alpha = alphabet or align(factors, authority=plant if spec else None)
-    plant_events = set().union(*(p.event_set for p in plant))
-    foreign = [e for s in spec for e in s.events if e not in plant_events]
-    if foreign:
-        raise AlphabetError(
-            f"specification uses event {foreign[0]!r} that no plant component has"
-        )
-    tables = _global_tables(factors, alpha)
-    if meet:
-        part = [list(range(len(plant)))] * len(alpha.events)
-    else:
-        part = _participants(plant, alpha)
-    spart = [[len(plant) + k for k in ks] for ks in _participants(spec, alpha)]
+    _check_spec_events(plant, spec)
+    part, spart = _event_participants(plant, spec, alpha, meet)
     weights, space = _radix(factors)
     init = int(sum(int(f.initial) * int(w) for f, w in zip(factors, weights, strict=True)))
     index = _Index(space)
     index.add(np.array([init], dtype=np.int64), 0)
-    uncontrollable = ~alpha.controllable
-
-    levels_codes = [np.array([init], dtype=np.int64)]
-    out_s: list[np.ndarray] = []
-    out_e: list[np.ndarray] = []
-    out_d: list[np.ndarray] = []
-    blk_s: list[np.ndarray] = []
-    blk_e: list[np.ndarray] = []
-    bad_parts: list[np.ndarray] = []
-    mark_parts: list[np.ndarray] = []
-    frontier = levels_codes[0]
-    first, n = 0, 1
-    m = len(alpha.events)
+    layers = _Layers(np.array([init], dtype=np.int64))
+    cols = _change_columns(_global_tables(factors, alpha), weights)
     marks = [f.marked for f in factors]
-    cols = _change_columns(tables, weights)
+    uncontrollable = ~alpha.controllable
+    frontier, first, n = layers.codes[0], 0, 1
+    m = len(alpha.events)
     limit = memory_limit()
     degree = float(m)
     while len(frontier):
         _check_memory(limit, _layer_bytes(len(frontier), m, len(factors), degree, n), n,
                       len(frontier), factors)
         digits = _digits(frontier, factors)
-        mk = np.ones(len(frontier), dtype=bool)
-        for k in range(len(factors)):
-            mk &= marks[k][digits[k]]
-        mark_parts.append(mk)
-        bad = np.zeros(len(frontier), dtype=bool)
-        nxt = np.full((m, len(frontier)), -1, dtype=np.int64)  # one contiguous row per event
-        for e in range(m):
-            ok, delta = _step(cols, digits, part[e], e)
-            if ok is None:
-                continue
-            if spart[e]:
-                sok, sdelta = _step(cols, digits, spart[e], e)
-                if record_blocked or uncontrollable[e]:
-                    blocked = ok & ~sok
-                    if uncontrollable[e]:
-                        bad |= blocked
-                    if record_blocked and blocked.any():
-                        bi = np.flatnonzero(blocked)
-                        blk_s.append(bi + first)
-                        blk_e.append(np.full(len(bi), e, dtype=EVT))
-                ok &= sok
-                delta += sdelta
-            np.copyto(nxt[e], frontier + delta, where=ok)
-        bad_parts.append(bad)
+        layers.mark_parts.append(_marked_in_all(marks, digits, len(frontier)))
+        nxt, bad = _successors(frontier, digits, cols, part, spart, uncontrollable,
+                               record_blocked, first, layers)
+        layers.bad_parts.append(bad)
         if prune_bad:
             nxt[:, bad] = -1
         s, ev = np.nonzero((nxt >= 0).T)  # (source, event) order: sorted as automata need
         c = nxt[ev, s]
         del nxt
         degree = len(c) / max(len(frontier), 1)
-        idx = index.lookup(c)
-        new = idx < 0
-        frontier = index.fresh(c[new])
-        if n + len(frontier) > max_states:
-            raise StateLimitError(
-                f"{_product_name(factors)} stopped at {n + len(frontier):,} states reached "
-                f"(limit max_states={max_states:,}); raise it with --max-states or reduce "
-                "the model"
-            )
-        index.add(frontier, n)
-        if new.any():
-            idx[new] = index.lookup(c[new])
-        out_s.append((s + first).astype(IDX))
-        out_e.append(ev.astype(EVT))
-        out_d.append(idx.astype(IDX))
+        frontier, idx = _admit(index, c, n, max_states, factors)
+        layers.add_edges(s + first, ev, idx)
         first = n
         n += len(frontier)
         if len(frontier):
-            levels_codes.append(frontier)
+            layers.codes.append(frontier)
+    return layers.exploration(alpha, factors, weights)
 
-    def cat(parts: list[np.ndarray], dtype: type) -> np.ndarray:
-        return np.concatenate(parts).astype(dtype, copy=False) if parts else np.empty(0, dtype)
 
-    return Exploration(
-        alphabet=alpha,
-        factors=factors,
-        weights=weights,
-        codes=np.concatenate(levels_codes),
-        src=cat(out_s, IDX),
-        evt=cat(out_e, EVT),
-        dst=cat(out_d, IDX),
-        blocked_src=cat(blk_s, IDX),
-        blocked_evt=cat(blk_e, EVT),
-        bad=cat(bad_parts, bool),
-        marked_states=cat(mark_parts, bool),
-    )
+def _check_spec_events(plant: list[Automaton], spec: list[Automaton]) -> None:
+    """A specification may not use an event that no plant component has."""
+    plant_events = set().union(*(p.event_set for p in plant))
+    foreign = [e for s in spec for e in s.events if e not in plant_events]
+    if foreign:
+        raise AlphabetError(
+            f"specification uses event {foreign[0]!r} that no plant component has"
+        )
+
+
+def _event_participants(
+    plant: list[Automaton], spec: list[Automaton], alpha: Alphabet, meet: bool
+) -> tuple[list[list[int]], list[list[int]]]:
+    """Per event, the factors (plant, then spec, numbered as in ``plant + spec``) that
+    must enable it: every plant component with ``meet``, else those that have it."""
+    if meet:
+        part = [list(range(len(plant)))] * len(alpha.events)
+    else:
+        part = _participants(plant, alpha)
+    spart = [[len(plant) + k for k in ks] for ks in _participants(spec, alpha)]
+    return part, spart
+
+
+def _marked_in_all(marks: list[np.ndarray], digits: list[np.ndarray], n: int) -> np.ndarray:
+    """Whether each frontier state is marked in every factor."""
+    mk = np.ones(n, dtype=bool)
+    for k in range(len(marks)):
+        mk &= marks[k][digits[k]]
+    return mk
+
+
+def _successors(
+    frontier: np.ndarray, digits: list[np.ndarray], cols: list[np.ndarray],
+    part: list[list[int]], spart: list[list[int]], uncontrollable: np.ndarray,
+    record_blocked: bool, first: int, layers: _Layers,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The successor code of every frontier state under every event (-1: none), and the
+    states where the spec blocks an uncontrollable plant event (``bad``).
+
+    Blocked (state, event) pairs are recorded into ``layers`` when asked.
+    """
+    m = len(part)
+    bad = np.zeros(len(frontier), dtype=bool)
+    nxt = np.full((m, len(frontier)), -1, dtype=np.int64)  # one contiguous row per event
+    for e in range(m):
+        ok, delta = _step(cols, digits, part[e], e)
+        if ok is None:
+            continue
+        if spart[e]:
+            sok, sdelta = _step(cols, digits, spart[e], e)
+            if record_blocked or uncontrollable[e]:
+                blocked = ok & ~sok
+                if uncontrollable[e]:
+                    bad |= blocked
+                if record_blocked and blocked.any():
+                    layers.add_blocked(np.flatnonzero(blocked) + first, e)
+            ok &= sok
+            delta += sdelta
+        np.copyto(nxt[e], frontier + delta, where=ok)
+    return nxt, bad
+
+
+def _admit(
+    index: _Index, c: np.ndarray, n: int, max_states: int, factors: Sequence[Automaton]
+) -> tuple[np.ndarray, np.ndarray]:
+    """Number the new codes among the successors ``c`` (``n`` states so far): the next
+    frontier, and the state index of every successor."""
+    idx = index.lookup(c)
+    new = idx < 0
+    frontier = index.fresh(c[new])
+    if n + len(frontier) > max_states:
+        raise StateLimitError(
+            f"{_product_name(factors)} stopped at {n + len(frontier):,} states reached "
+            f"(limit max_states={max_states:,}); raise it with --max-states or reduce "
+            "the model"
+        )
+    index.add(frontier, n)
+    if new.any():
+        idx[new] = index.lookup(c[new])
+    return frontier, idx
+
+
+class _Layers:
+    """What :func:`explore` collects level by level, joined at the end."""
+
+    def __init__(self, start: np.ndarray) -> None:
+        self.codes = [start]
+        self.src: list[np.ndarray] = []
+        self.evt: list[np.ndarray] = []
+        self.dst: list[np.ndarray] = []
+        self.blk_s: list[np.ndarray] = []
+        self.blk_e: list[np.ndarray] = []
+        self.bad_parts: list[np.ndarray] = []
+        self.mark_parts: list[np.ndarray] = []
+
+    def add_edges(self, s: np.ndarray, ev: np.ndarray, idx: np.ndarray) -> None:
+        self.src.append(s.astype(IDX))
+        self.evt.append(ev.astype(EVT))
+        self.dst.append(idx.astype(IDX))
+
+    def add_blocked(self, states: np.ndarray, e: int) -> None:
+        self.blk_s.append(states)
+        self.blk_e.append(np.full(len(states), e, dtype=EVT))
+
+    def exploration(
+        self, alpha: Alphabet, factors: list[Automaton], weights: np.ndarray
+    ) -> Exploration:
+        def cat(parts: list[np.ndarray], dtype: type) -> np.ndarray:
+            if not parts:
+                return np.empty(0, dtype)
+            return np.concatenate(parts).astype(dtype, copy=False)
+
+        return Exploration(
+            alphabet=alpha,
+            factors=factors,
+            weights=weights,
+            codes=np.concatenate(self.codes),
+            src=cat(self.src, IDX),
+            evt=cat(self.evt, EVT),
+            dst=cat(self.dst, IDX),
+            blocked_src=cat(self.blk_s, IDX),
+            blocked_evt=cat(self.blk_e, EVT),
+            bad=cat(self.bad_parts, bool),
+            marked_states=cat(self.mark_parts, bool),
+        )
