@@ -752,7 +752,7 @@ def review(
     empty); 2 bad input.
     """
     from hshc.des import DEFAULT_MAX_STATES
-    from hshc.review import render
+    from hshc.review import format_review
     from hshc.review import review as run_review
 
     with _user_errors():
@@ -765,7 +765,7 @@ def review(
             raise _Fail(f"--max-states {limit}: must be at least 1")
         r = run_review(base, head, path, repo=repo, parameters=_parse_params(param or []),
                        k=witnesses, max_states=limit)
-        text = render(r, fmt_name)
+        text = format_review(r, fmt_name)
     typer.echo(text, nl=False)
     if r.exit_code:
         raise typer.Exit(EXIT_REGRESSION)

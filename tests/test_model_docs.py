@@ -26,7 +26,7 @@ def test_example_loads(tmp_path, block):
     model = load_model(path)
     assert model.kind in KINDS
     if hasattr(model, "to_automaton"):
-        assert model.to_automaton().n_states == len(model.doc.states)
+        assert model.to_automaton().n_states == len(model.file.states)
 
 
 # Files the system example refers to, written just big enough to bind.

@@ -142,7 +142,7 @@ def test_ugv_counts_initial_marked():
 )
 def test_events_follow_table_and_parity_rule(path, table):
     m = load_model(ROOT / path)
-    labels = {e.label: e for e in m.doc.events}
+    labels = {e.label: e for e in m.file.events}
     assert set(labels) == set(table)
     for label, (text, ctrl) in table.items():
         e = labels[label]
@@ -206,7 +206,7 @@ def test_hybrid_parts():
     assert gb[("B2", "network_connected")] == "network_connected"
     assert b.flows["B1"].controller == "park" and b.flows["B4"].controller == "drive"
     assert b.flows["B4"].terms == ("u_tracking",) and b.flows["B3"].terms == ("u_obstacle",)
-    ctl = {e.name: e.control for e in b.doc.events if e.control is not None}
+    ctl = {e.name: e.control for e in b.file.events if e.control is not None}
     assert ctl["keep_formation"] == ["u_tracking", "u_formation"]  # beta13 is the input
     assert ctl["keep_avoiding"] == ["u_tracking", "u_obstacle"]    # beta7
     envb = b.environment({"v": 0.4, "ux": 0.2, "uy": 0.0, "obstacle_distance": 0.5,
@@ -484,7 +484,7 @@ def test_tct_agrees_n2(tmp_path, monkeypatch):
     pitct.init("tct", overwrite=True)
     s = team()
     labels = {
-        inst: {e.name: int(e.label[1:]) for e in s.models[inst].doc.events}
+        inst: {e.name: int(e.label[1:]) for e in s.models[inst].file.events}
         for inst in s.instances
     }
 

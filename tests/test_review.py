@@ -27,9 +27,9 @@ from hshc.review import (
     ReviewInputError,
     difference,
     new_strings,
-    render_markdown,
-    render_text,
     review,
+    review_markdown,
+    review_text,
 )
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -169,7 +169,7 @@ def test_policy_change_is_listed_without_behaviour_change(pair):
     r = review(str(base), str(head))
     (s,) = r.changed_specs
     assert s.status == "changed" and not s.behaviour.changed and not r.behaviour.changed
-    md = render_markdown(r)
+    md = review_markdown(r)
     assert "- policies: POL1, POL2 → POL1" in md and "**No behaviour change**" in md
 
 
@@ -241,7 +241,7 @@ def test_plant_changes_are_reported_per_component(pair):
     assert got["m1"].behaviour.allowed == [("m1.breakdown",)]
     assert got["m1"].behaviour.forbidden == []
     assert got["m1"].controllability == [("m1.repair", True, False)]
-    md = render_markdown(r)
+    md = review_markdown(r)
     assert "### Plant component `m1`: changed\n\n- 3 states, 4 transitions → 3 states, " \
            "5 transitions\n- m1.repair: controllable → uncontrollable\n" in md
     assert "### Plant component `m2_2`: added" in md
@@ -251,8 +251,8 @@ def test_plant_changes_are_reported_per_component(pair):
     c = next(c for c in review(str(base), str(head)).components if c.name == "m1")
     # a new event that never occurs: same strings, but now m1 takes part in it
     assert c.status == "changed" and c.behaviour.allowed == c.behaviour.forbidden == []
-    assert "- events: +m1.idle_ping\n" in render_markdown(review(str(base), str(head)))
-    assert "m1.repair: controllable -> uncontrollable" in render_text(r)
+    assert "- events: +m1.idle_ping\n" in review_markdown(review(str(base), str(head)))
+    assert "m1.repair: controllable -> uncontrollable" in review_text(r)
 
 
 def test_parameter_override_applies_to_both_versions(pair):
@@ -268,8 +268,8 @@ def test_output_is_deterministic(pair):
     two_slot_buffer(head)
     add_starve(head)
     r1, r2 = review(str(base), str(head)), review(str(base), str(head))
-    assert render_markdown(r1) == render_markdown(r2)
-    assert render_text(r1) == render_text(r2)
+    assert review_markdown(r1) == review_markdown(r2)
+    assert review_text(r1) == review_text(r2)
     names = [s.name for s in r1.specs]
     assert names == sorted(names)
 

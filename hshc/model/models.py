@@ -1,6 +1,6 @@
 """The loaded models: frozen objects built from validated files, one class per kind.
 
-Each wraps the validated file (``.doc``, a pydantic object from
+Each wraps the validated file (``.file``, a pydantic object from
 :mod:`hshc.model.schema`) with the path it came from, and offers what algorithms need:
 :meth:`AutomatonModel.to_automaton` gives the :class:`hshc.des.Automaton`;
 :class:`HybridAutomatonModel` adds the checked expressions of its invariants, guards,
@@ -67,16 +67,22 @@ class Model:
     ----------
     path : Path
         The file.
-    doc : pydantic model
-        The validated file content.
+    file : pydantic model
+        The validated file content (the same name as ``Scenario.file``).
     positions : Positions
         Where each part of the file is (for later diagnostics).
     """
 
     kind: ClassVar[str] = ""
     path: Path
-    doc: Any
+    file: Any
     positions: Positions = field(repr=False, compare=False)
+
+    @property
+    def doc(self) -> Any:
+        """The old name of :attr:`file`, kept while ``hshc/sim`` still reads it
+        (docs/engine.md, names)."""
+        return self.file
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.name!r}, path={str(self.path)!r})"
@@ -84,12 +90,12 @@ class Model:
     @property
     def name(self) -> str:
         """The model's name."""
-        return str(self.doc.name)
+        return str(self.file.name)
 
     @property
     def description(self) -> str:
         """The model's description."""
-        return str(self.doc.description)
+        return str(self.file.description)
 
 
 @dataclass(frozen=True, repr=False)
@@ -97,7 +103,7 @@ class AutomatonModel(Model):
     """A loaded ``kind: automaton`` file."""
 
     kind: ClassVar[str] = "automaton"
-    doc: AutomatonFile | HybridAutomatonFile
+    file: AutomatonFile | HybridAutomatonFile
 
     def to_automaton(self, name: str | None = None) -> Automaton:
         """The plant as an :class:`~hshc.des.Automaton` (events in file order).
@@ -108,9 +114,9 @@ class AutomatonModel(Model):
             Name of the automaton; the model's name by default.
         """
         return _automaton(
-            name or self.name, self.doc,
-            controllable=[e.name for e in self.doc.events if e.controllable],
-            observable=[e.name for e in self.doc.events if e.observable],
+            name or self.name, self.file,
+            controllable=[e.name for e in self.file.events if e.controllable],
+            observable=[e.name for e in self.file.events if e.observable],
         )
 
 
@@ -160,7 +166,7 @@ class HybridAutomatonModel(AutomatonModel):
     """
 
     kind: ClassVar[str] = "hybrid_automaton"
-    doc: HybridAutomatonFile
+    file: HybridAutomatonFile
     parameters: Mapping[str, float] = field(default_factory=dict)
     invariants: Mapping[str, Expression] = field(default_factory=dict)
     guards: Mapping[tuple[str, str], Expression] = field(default_factory=dict)
@@ -171,16 +177,16 @@ class HybridAutomatonModel(AutomatonModel):
     @property
     def variables(self) -> tuple[VariableDecl, ...]:
         """The continuous variables."""
-        return tuple(self.doc.variables)
+        return tuple(self.file.variables)
 
     @property
     def signals(self) -> tuple[SignalDecl, ...]:
         """The sensor signals expressions may read."""
-        return tuple(self.doc.signals)
+        return tuple(self.file.signals)
 
     def initial_values(self) -> dict[str, float]:
         """Initial value of every continuous variable."""
-        return {v.name: v.initial for v in self.doc.variables}
+        return {v.name: v.initial for v in self.file.variables}
 
     def environment(self, values: Mapping[str, Value]) -> dict[str, Value]:
         """Parameters plus ``values`` (variables and signals), ready for ``evaluate``."""
@@ -202,17 +208,17 @@ class SpecificationModel(Model):
     """A loaded ``kind: specification`` file (events unbound)."""
 
     kind: ClassVar[str] = "specification"
-    doc: SpecificationFile
+    file: SpecificationFile
 
     @property
     def policies(self) -> tuple[str, ...]:
         """Ids of the policies this spec implements."""
-        return tuple(self.doc.policies)
+        return tuple(self.file.policies)
 
     @property
     def roles(self) -> frozenset[str]:
         """Roles its ``role.event`` references use."""
-        return frozenset(e.name.split(".")[0] for e in self.doc.events if "." in e.name)
+        return frozenset(e.name.split(".")[0] for e in self.file.events if "." in e.name)
 
     def to_automaton(self, name: str | None = None) -> Automaton:
         """The spec on its own, events as written; unstated events are uncontrollable.
@@ -221,9 +227,9 @@ class SpecificationModel(Model):
         :func:`hshc.model.load_system`.
         """
         return _automaton(
-            name or self.name, self.doc,
-            controllable=[e.name for e in self.doc.events if e.controllable],
-            observable=[e.name for e in self.doc.events if e.observable is not False],
+            name or self.name, self.file,
+            controllable=[e.name for e in self.file.events if e.controllable],
+            observable=[e.name for e in self.file.events if e.observable is not False],
         )
 
 
@@ -232,12 +238,12 @@ class PoliciesModel(Model):
     """A loaded ``kind: policies`` file."""
 
     kind: ClassVar[str] = "policies"
-    doc: PoliciesFile
+    file: PoliciesFile
 
     @property
     def policies(self) -> dict[str, str]:
         """Policy id -> text, in file order."""
-        return {p.id: p.text for p in self.doc.policies}
+        return {p.id: p.text for p in self.file.policies}
 
 
 @dataclass(frozen=True, repr=False)
@@ -245,4 +251,4 @@ class SystemModel(Model):
     """A loaded ``kind: system`` file (not yet expanded; see :func:`hshc.model.load_system`)."""
 
     kind: ClassVar[str] = "system"
-    doc: SystemFile
+    file: SystemFile

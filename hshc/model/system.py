@@ -136,7 +136,7 @@ class _Builder:
     def __init__(self, model: SystemModel, root: Path | None = None):
         self.model = model
         self.root = project_root(model.path) if root is None else Path(root)
-        self.doc: SystemFile = model.doc
+        self.file: SystemFile = model.file
         self.pos: Positions = model.positions
         self.base = model.path.parent
         self.display = display_path
@@ -147,7 +147,7 @@ class _Builder:
         self.failed: set[str] = set()  # groups whose instances could not be expanded
         self.reported: set[tuple[Any, ...]] = set()  # problems already reported once
         self.groups: dict[str, list[str]] = {}
-        self.shared = list(dict.fromkeys(self.doc.shared_events))
+        self.shared = list(dict.fromkeys(self.file.shared_events))
         self.team: dict[str, tuple[bool, bool]] = {}
         self.event_map: dict[str, dict[str, str]] = {}
 
@@ -186,7 +186,7 @@ class _Builder:
 
     # ----------------------------------------------------------------- parameters
     def parameters(self, overrides: Mapping[str, Any] | None) -> dict[str, Scalar]:
-        params: dict[str, Scalar] = dict(self.doc.parameters)
+        params: dict[str, Scalar] = dict(self.file.parameters)
         for k, v in (overrides or {}).items():
             if k not in params:
                 self.out.add(self.pos.key(("parameters",)), f"parameter override {k!r}: the "
@@ -225,7 +225,7 @@ class _Builder:
     # ----------------------------------------------------------------- instances
     def expand_instances(self) -> None:
         seen: dict[str, int] = {}
-        for i, decl in enumerate(self.doc.instances):
+        for i, decl in enumerate(self.file.instances):
             where = ("instances", i, "name")
             if decl.count is None:
                 if "{" in decl.name:
@@ -265,7 +265,7 @@ class _Builder:
 
     def load_instances(self) -> None:
         for inst in self.instances:
-            decl = self.doc.instances[inst.index]
+            decl = self.file.instances[inst.index]
             m = self.load(decl.model, ("instances", inst.index, "model"),
                           ("automaton", "hybrid_automaton"))
             if not isinstance(m, AutomatonModel):
@@ -293,7 +293,7 @@ class _Builder:
 
         ok = True
         for k, v in overrides.items():
-            d = m.doc.parameters[k]
+            d = m.file.parameters[k]
             why = out_of_range(float(v), d.min, d.max)
             if why:
                 self.out.add(self.pos.value(("instances", index, "parameters", k)),
@@ -363,12 +363,12 @@ class _Builder:
                   policies: Mapping[str, str] | None) -> list[Spec]:
         where = ("specifications", k)
         shared = set(self.shared)
-        bare = [e.name for e in spec.doc.events if "." not in e.name and e.name not in shared]
+        bare = [e.name for e in spec.file.events if "." not in e.name and e.name not in shared]
         default = next(iter(b.bind)) if len(b.bind) == 1 else (
             b.for_each if not b.bind and b.for_each else None)
         sfile = self.files[self.display(spec.path)]
         if bare and default is None:
-            j = next(j for j, e in enumerate(spec.doc.events) if e.name == bare[0])
+            j = next(j for j, e in enumerate(spec.file.events) if e.name == bare[0])
             sfile.add(spec.positions.value(("events", j)), f"event {bare[0]!r} names no role "
                       "and is not a shared event; write 'role.event' or bind exactly one role")
             return []
@@ -420,7 +420,7 @@ class _Builder:
         shared = set(self.shared)
         default = next(iter(binding)) if len(binding) == 1 else None
         expansion: dict[str, list[str]] = {}
-        for j, e in enumerate(spec.doc.events):
+        for j, e in enumerate(spec.file.events):
             role, dot, local = e.name.partition(".")
             if not dot:
                 role, local = "", e.name
@@ -432,13 +432,13 @@ class _Builder:
             self.check_declared(j, e, expansion[e.name], spec, sfile)
         self.check_policies(spec, policies, sfile)
         events = list(dict.fromkeys(g for gs in expansion.values() for g in gs))
-        transitions = [(t.source, g, t.target) for t in spec.doc.transitions
+        transitions = [(t.source, g, t.target) for t in spec.file.transitions
                        for g in expansion.get(t.event, [])]
-        initial = next(s.name for s in spec.doc.states if s.initial)
+        initial = next(s.name for s in spec.file.states if s.initial)
         try:
             a = Automaton.from_lists(
-                name, [s.name for s in spec.doc.states], events, transitions, initial,
-                marked=[s.name for s in spec.doc.states if s.marked],
+                name, [s.name for s in spec.file.states], events, transitions, initial,
+                marked=[s.name for s in spec.file.states if s.marked],
                 controllable=[g for g in events if self.team.get(g, (False, True))[0]],
                 observable=[g for g in events if self.team.get(g, (False, True))[1]])
         except AutomatonError as err:
@@ -499,11 +499,11 @@ class _Builder:
         self.load_instances()
         comps = self.components()
         policies: dict[str, str] | None = None
-        if self.doc.policies is not None:
-            pm = self.load(self.doc.policies, ("policies",), ("policies",))
+        if self.file.policies is not None:
+            pm = self.load(self.file.policies, ("policies",), ("policies",))
             policies = pm.policies if isinstance(pm, PoliciesModel) else {}
         specs: list[Spec] = []
-        for k, b in enumerate(self.doc.specifications):
+        for k, b in enumerate(self.file.specifications):
             sm = self.load(b.file, ("specifications", k, "file"), ("specification",))
             if isinstance(sm, SpecificationModel):
                 specs += self.bind_spec(k, b, sm, policies)
@@ -512,7 +512,7 @@ class _Builder:
         if found:
             raise ModelError(found)
         return System(
-            name=self.doc.name, mode=self.doc.synthesis.mode, components=comps, specs=specs,
+            name=self.file.name, mode=self.file.synthesis.mode, components=comps, specs=specs,
             hybrid={i.name: i.model for i in self.instances
                     if isinstance(i.model, HybridAutomatonModel)},
             policies=dict(policies or {}), parameters=params,
@@ -527,7 +527,7 @@ class _Builder:
         seen: set[str] = set()
         for s in specs:
             if s.name in seen:
-                k = next(k for k, b in enumerate(self.doc.specifications)
+                k = next(k for k, b in enumerate(self.file.specifications)
                          if b.name == s.name or "{" in b.name)
                 self.out.add(self.pos.value(("specifications", k, "name")),
                              f"duplicate specification name {s.name!r}")

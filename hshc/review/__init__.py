@@ -29,11 +29,11 @@ _EXPORTS = {
     "difference": "changes",
     "new_strings": "witness",
     "open_tree": "sources",
-    "render": "formats",
-    "render_markdown": "formats",
-    "render_text": "formats",
+    "format_review": "formats",
+    "review_markdown": "formats",
+    "review_text": "formats",
     "review": "run",
-    "synthesize": "changes",
+    "version": "changes",
     "system_file": "sources",
 }
 

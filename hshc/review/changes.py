@@ -15,14 +15,13 @@ from dataclasses import dataclass, field
 
 from hshc.des import DEFAULT_MAX_STATES, Automaton, is_nonblocking, language_equal, sync
 from hshc.model import System
-from hshc.synthesis import SpecResult, SynthesisResult
-from hshc.synthesis import synthesize as run_synthesis
+from hshc.synthesis import SpecResult, SynthesisResult, synthesize
 
 from .witness import Product, new_strings
 
 __all__ = [
     "Version",
-    "synthesize",
+    "version",
     "Difference",
     "difference",
     "VerdictChange",
@@ -76,7 +75,7 @@ class Version:
     supervised: Automaton
 
 
-def synthesize(
+def version(
     system: System, label: str, source: str, *, max_states: int = DEFAULT_MAX_STATES
 ) -> Version:
     """Run the system's synthesis mode and build its supervised system.
@@ -99,13 +98,13 @@ def synthesize(
     >>> from pathlib import Path
     >>> from hshc.model import load_system
     >>> root = Path(__file__).resolve().parents[2]
-    >>> v = synthesize(load_system(root / "models/factory/factory.yaml"), "HEAD", "factory")
+    >>> v = version(load_system(root / "models/factory/factory.yaml"), "HEAD", "factory")
     >>> v.result.nonconflicting, v.supervised.n_states
     (True, 8)
     """
     # reduced supervisors play no part in a behaviour review; the supervised product
     # below is explicit, so the (modular) supervisors must be too
-    res = run_synthesis(system, method="explicit", reduce=False, max_states=max_states)
+    res = synthesize(system, method="explicit", reduce=False, max_states=max_states)
     sup = sync(*res.components, *res.supervisors, name="supervised", max_states=max_states,
                state_names=False)
     return Version(label, source, system, res, sup)
@@ -419,7 +418,7 @@ def compare(base: Version, head: Version, k: int = 5, *,
     Parameters
     ----------
     base, head : Version
-        From :func:`synthesize`.
+        From :func:`version`.
     k : int
         Most witness strings per direction and kind.
     max_states : int
@@ -442,8 +441,8 @@ def compare(base: Version, head: Version, k: int = 5, *,
     >>> from hshc.model import load_system
     >>> root = Path(__file__).resolve().parents[2]
     >>> f = root / "models/factory/factory.yaml"
-    >>> one = synthesize(load_system(f), "base", "factory")
-    >>> two = synthesize(load_system(f, {"n_m2": 2}), "head", "factory")
+    >>> one = version(load_system(f), "base", "factory")
+    >>> two = version(load_system(f, {"n_m2": 2}), "head", "factory")
     >>> r = compare(one, two, k=1)
     >>> r.behaviour.allowed, r.exit_code
     ([('m1.start', 'm1.finish', 'm2_2.start')], 0)

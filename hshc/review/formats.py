@@ -22,7 +22,7 @@ from .changes import (
     Witness,
 )
 
-__all__ = ["COMMENT_MARKER", "render_markdown", "render_text", "render"]
+__all__ = ["COMMENT_MARKER", "format_review", "review_markdown", "review_text"]
 
 #: First line of every Markdown review: lets a CI job find and update its own comment.
 COMMENT_MARKER = "<!-- hshc-review -->"
@@ -236,7 +236,7 @@ def _md_spec(s: SpecReview, k: int, texts: dict[str, str]) -> list[str]:
     return [*out, ""]
 
 
-def render_markdown(review: Review) -> str:
+def review_markdown(review: Review) -> str:
     """The review as a GitHub-flavoured Markdown pull-request comment.
 
     Parameters
@@ -254,10 +254,10 @@ def render_markdown(review: Review) -> str:
     --------
     >>> from pathlib import Path
     >>> from hshc.model import load_system
-    >>> from hshc.review import compare, synthesize
+    >>> from hshc.review import compare, version
     >>> f = Path(__file__).resolve().parents[2] / "models/factory/factory.yaml"
-    >>> v = synthesize(load_system(f), "base", "factory.yaml")
-    >>> print(render_markdown(compare(v, v)))
+    >>> v = version(load_system(f), "base", "factory.yaml")
+    >>> print(review_markdown(compare(v, v)))
     <!-- hshc-review -->
     ## hshc review: `factory`
     <BLANKLINE>
@@ -296,17 +296,17 @@ def _txt_spec(s: SpecReview, k: int, texts: dict[str, str]) -> list[str]:
     return out
 
 
-def render_text(review: Review) -> str:
-    """The review as plain text for a terminal: the same content as :func:`render_markdown`.
+def review_text(review: Review) -> str:
+    """The review as plain text for a terminal: the same content as :func:`review_markdown`.
 
     Examples
     --------
     >>> from pathlib import Path
     >>> from hshc.model import load_system
-    >>> from hshc.review import compare, synthesize
+    >>> from hshc.review import compare, version
     >>> f = Path(__file__).resolve().parents[2] / "models/factory/factory.yaml"
-    >>> v = synthesize(load_system(f), "base", "factory.yaml")
-    >>> print(render_text(compare(v, v)))
+    >>> v = version(load_system(f), "base", "factory.yaml")
+    >>> print(review_text(compare(v, v)))
     hshc review: factory
     base base (factory.yaml) -> head base (factory.yaml)
     no verdict regressed
@@ -355,8 +355,8 @@ def render_text(review: Review) -> str:
     return "\n".join(out) + "\n"
 
 
-def render(review: Review, fmt: str = "markdown") -> str:
-    """:func:`render_markdown` (``fmt="markdown"``) or :func:`render_text` (``"text"``).
+def format_review(review: Review, fmt: str = "markdown") -> str:
+    """:func:`review_markdown` (``fmt="markdown"``) or :func:`review_text` (``"text"``).
 
     Raises
     ------
@@ -365,12 +365,12 @@ def render(review: Review, fmt: str = "markdown") -> str:
 
     Examples
     --------
-    >>> render(None, "html")  # doctest: +IGNORE_EXCEPTION_DETAIL
+    >>> format_review(None, "html")  # doctest: +IGNORE_EXCEPTION_DETAIL
     Traceback (most recent call last):
     ValueError: unknown format 'html'
     """
     if fmt == "markdown":
-        return render_markdown(review)
+        return review_markdown(review)
     if fmt == "text":
-        return render_text(review)
+        return review_text(review)
     raise ValueError(f"unknown format {fmt!r}: expected markdown or text")

@@ -8,7 +8,7 @@ from typing import Any
 
 from hshc.des import DEFAULT_MAX_STATES
 
-from .changes import Review, compare, synthesize
+from .changes import Review, compare, version
 from .sources import ReviewInputError, Tree, load_side, open_tree, system_file
 
 __all__ = ["review"]
@@ -80,7 +80,7 @@ def review(
         versions = []
         for tree, f in ((b_tree, b_file), (h_tree, h_file)):
             system = load_side(tree, f, parameters)
-            versions.append(synthesize(system, tree.label, tree.display(f),
+            versions.append(version(system, tree.label, tree.display(f),
                                        max_states=max_states))
     return compare(versions[0], versions[1], k, max_states=max_states)
 
