@@ -152,6 +152,7 @@ def validate(
     \b
     Example: hshc validate models/ specs/
     """
+    from hshc.model.kinds import SUFFIXES, validate_file
     from hshc.model.loader import display_path
 
     bad = 0
@@ -162,11 +163,11 @@ def validate(
             continue
         files = sorted(
             x for x in p.rglob("*")
-            if x.suffix.lower() in _VALIDATED and x.is_file()
+            if x.suffix.lower() in SUFFIXES and x.is_file()
             and not any(part.startswith(".") for part in x.relative_to(p).parts)
         ) if p.is_dir() else [p]
         for f in files:
-            diags = _validate_file(f)
+            diags = validate_file(f)
             if diags:
                 bad += 1
                 for d in diags:
@@ -453,16 +454,14 @@ def schema(
     \b
       # yaml-language-server: $schema=schemas/automaton.schema.json
     """
-    from hshc.model import json_schemas, schema_text
+    from hshc.model.kinds import schema_texts
     from hshc.synthesis import write_files
 
     with _user_errors():
         from hshc.synthesis.schema import synthesis_schema_text
 
-        files = {f"{k}.schema.json": schema_text(k) for k in sorted(json_schemas())}
-        files["scenario.schema.json"] = _scenario_schema_text()
-        files["synthesis.schema.json"] = synthesis_schema_text()
-        files["campaign.schema.json"] = _campaign_schema_text()
+        files = schema_texts()  # every input kind of the registry
+        files["synthesis.schema.json"] = synthesis_schema_text()  # the output
         write_files(out, files)
     for k in sorted(files):
         typer.echo(f"wrote {out / k}")
@@ -769,63 +768,6 @@ def review(
     typer.echo(text, nl=False)
     if r.exit_code:
         raise typer.Exit(EXIT_REGRESSION)
-
-
-def _scenario_schema_text() -> str:
-    """JSON Schema text of ``kind: scenario`` files (defined by the simulation layer)."""
-    import json
-
-    from hshc.sim.scenario import scenario_schema
-
-    doc = {"$schema": "https://json-schema.org/draft/2020-12/schema", **scenario_schema()}
-    return json.dumps(doc, indent=2, ensure_ascii=False) + "\n"
-
-
-#: File kinds ``hshc validate`` reads (and finds in folders).
-_VALIDATED = (".yaml", ".yml", ".gen", ".ads", ".des")
-
-
-def _campaign_schema_text() -> str:
-    """JSON Schema text of ``kind: campaign`` files (hshc.sim.campaign)."""
-    import json
-
-    from hshc.sim.campaign import campaign_schema
-
-    doc = {"$schema": "https://json-schema.org/draft/2020-12/schema", **campaign_schema()}
-    return json.dumps(doc, indent=2, ensure_ascii=False) + "\n"
-
-
-def _validate_file(f: Path) -> list[Any]:
-    """Diagnostics of one file; scenario files are checked by the simulation layer."""
-    from hshc.model import ModelError, validate_path
-
-    if f.suffix.lower() in (".gen", ".ads", ".des"):
-        from hshc.des import DESError
-        from hshc.synthesis import load_automaton_file
-
-        try:
-            load_automaton_file(f)
-        except DESError as e:
-            return [str(e)]
-        return []
-    diags = validate_path(f)
-    if any(d.message.startswith("unknown kind 'scenario'") for d in diags):
-        from hshc.sim.scenario import load_scenario
-
-        try:
-            load_scenario(f)
-        except ModelError as e:
-            return list(e.diagnostics)
-        return []
-    if any(d.message.startswith("unknown kind 'campaign'") for d in diags):
-        from hshc.sim.campaign import load_campaign
-
-        try:
-            load_campaign(f)
-        except ModelError as e:
-            return list(e.diagnostics)
-        return []
-    return diags
 
 
 #: The signal that is stopping this run (0: none) and whether it is being re-delivered.

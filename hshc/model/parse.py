@@ -7,6 +7,7 @@ been kept apart by imports inside functions).
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from pathlib import Path
 from types import MappingProxyType
 from typing import Any
@@ -122,9 +123,23 @@ def parse_model(path: str | Path, out: Collector) -> Model | None:
 
 
 def parse_kind_file(path: str | Path, kind: str, schema: type, out: Collector,
-                    hint: str = "") -> tuple[Any, YamlDocument]:
+                    hint: str | Callable[[str], str] = "") -> tuple[Any, YamlDocument]:
     """Read a ``kind: KIND`` file of another layer (a scenario, a campaign) and validate
     it against ``schema``: the same safe reader and located diagnostics as model files.
+    (:func:`hshc.model.kinds.read_kind_file` calls it with the registered schema.)
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    kind : str
+        The kind it must be.
+    schema : type
+        Its pydantic schema.
+    out : Collector
+        Receives the diagnostics.
+    hint : str or callable
+        Said after a wrong ``kind:`` (a callable gets the kind found).
 
     Returns
     -------
@@ -143,8 +158,9 @@ def parse_kind_file(path: str | Path, kind: str, schema: type, out: Collector,
         raise ModelError([Diagnostic(display_path(path), 1, 1, f"cannot read the {kind}")])
     data = doc.data
     if isinstance(data, dict) and data.get("kind") not in (None, kind):
-        out.add(doc.positions.value(("kind",)), f"kind {data.get('kind')!r}: expected "
-                f"{kind!r}{hint}")
+        found = data.get("kind")
+        why = hint(str(found)) if callable(hint) else hint
+        out.add(doc.positions.value(("kind",)), f"kind {found!r}: expected {kind!r}{why}")
         out.raise_if_any()
     f = validate_document(doc, schema, out)
     if f is None:

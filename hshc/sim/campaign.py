@@ -29,7 +29,8 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 from hshc.model.errors import Collector
-from hshc.model.parse import display_path, parse_kind_file
+from hshc.model.kinds import read_kind_file
+from hshc.model.parse import display_path
 
 from .faults import FaultDecl
 
@@ -106,7 +107,7 @@ def load_campaign(path: str | Path) -> CampaignFile:
     """
     path = Path(path)
     out = Collector(display_path(path))
-    f, doc = parse_kind_file(path, "campaign", CampaignFile, out)
+    f, doc = read_kind_file(path, "campaign", out)
     for i, s in enumerate(f.scenarios):
         if not (path.parent / s).is_file():
             out.add(doc.positions.value(("scenarios", i)), f"scenario {s!r} not found")

@@ -2,11 +2,12 @@
 
 A scenario names the team's system file (models, specifications), the orchard, the
 mission path of the UGVs, robot start poses, rates, sensors, communication and the
-seed.  It is read with the model layer's machinery (:func:`hshc.model.yamlio.read_yaml`,
-:func:`hshc.model.validation.validate_document`), so a bad scenario gets the same
-``path:line:column: message`` diagnostics, all at once, in one
-:class:`hshc.model.ModelError`.  Cross-field rules (rates, names against the system's
-instances, poses inside the field) are checked afterwards with the same positions.
+seed.  It is read through the registry of file kinds
+(:func:`hshc.model.kinds.read_kind_file`: the model layer's safe reader and schema
+validation), so a bad scenario gets the same ``path:line:column: message``
+diagnostics, all at once, in one :class:`hshc.model.ModelError`.  Cross-field rules
+(rates, names against the system's instances, poses inside the field) are checked
+afterwards with the same positions.
 """
 
 from __future__ import annotations
@@ -22,7 +23,8 @@ from pydantic import BaseModel, ConfigDict, Field
 from hshc.control.registry import CONTROLLERS
 from hshc.model import System, load_system
 from hshc.model.errors import Collector, did_you_mean
-from hshc.model.parse import display_path, parse_kind_file
+from hshc.model.kinds import read_kind_file
+from hshc.model.parse import display_path
 
 from .faults import UAV_ONLY, UGV_ONLY, FaultDecl
 from .signals import SOURCES
@@ -499,8 +501,7 @@ def load_scenario(path: str | Path, parameters: dict[str, Any] | None = None) ->
     """
     path = Path(path)
     out = Collector(display_path(path))
-    f, doc = parse_kind_file(path, "scenario", ScenarioFile, out,
-                             " (use hshc synth/validate for model files)")
+    f, doc = read_kind_file(path, "scenario", out, " (use hshc synth/validate for model files)")
     _check(f, doc.positions, out)
     out.raise_if_any()
     sys_path = (path.parent / f.system)
