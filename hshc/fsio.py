@@ -77,7 +77,7 @@ def _umask() -> int:
     return mask
 
 
-def _bytes(data: Data) -> bytes:
+def _bytes(data: str | bytes) -> bytes:
     return data.encode("utf-8") if isinstance(data, str) else data
 
 
@@ -119,7 +119,11 @@ def write_atomic(path: str | os.PathLike[str], data: Data) -> None:
     fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{target.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "wb") as f:
-            f.write(_bytes(data))
+            if callable(data):  # a stream of chunks, as the output sets take
+                for chunk in data():
+                    f.write(chunk)
+            else:
+                f.write(_bytes(data))
         os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, target)
     except BaseException:
@@ -243,14 +247,14 @@ def _stage(group: OutputGroup, progress: Callable[[str], None] | None = None) ->
     _mkdirs(group.folder)
     _remove_stale_stages(group.folder)
     try:
-        group._stage = Path(tempfile.mkdtemp(dir=group.folder, prefix=STAGE_PREFIX))
-        (group._stage / "new").mkdir()
+        stage = group._stage = Path(tempfile.mkdtemp(dir=group.folder, prefix=STAGE_PREFIX))
+        (stage / "new").mkdir()
     except OSError as e:
         raise OutputError(f"{group.folder}: cannot write there ({e.strerror or e})") from None
     def write(name: str) -> tuple[str, int]:
         try:
-            (group._stage / "new" / name).parent.mkdir(parents=True, exist_ok=True)
-            return name, _write_new(group._stage / "new" / name, group.files[name])
+            (stage / "new" / name).parent.mkdir(parents=True, exist_ok=True)
+            return name, _write_new(stage / "new" / name, group.files[name])
         except OSError as e:
             raise OutputError(f"{group.folder / name}: cannot write it "
                               f"({e.strerror or e})") from None

@@ -306,8 +306,8 @@ class Automaton:
 
     @classmethod
     def empty(
-        cls, name: str, events: Sequence[str], controllable: Sequence[bool],
-        observable: Sequence[bool] | None = None,
+        cls, name: str, events: Sequence[str], controllable: Sequence[bool] | np.ndarray,
+        observable: Sequence[bool] | np.ndarray | None = None,
     ) -> Automaton:
         """The automaton with no states (empty language) over the given alphabet."""
         z = np.empty(0, dtype=np.int64)

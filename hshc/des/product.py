@@ -427,6 +427,7 @@ def _successors(
             continue
         if spart[e]:
             sok, sdelta = _step(cols, digits, spart[e], e)
+            assert sok is not None and sdelta is not None  # spart[e] is not empty
             if record_blocked or uncontrollable[e]:
                 blocked = ok & ~sok
                 if uncontrollable[e]:

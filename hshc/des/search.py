@@ -104,7 +104,7 @@ def pair_tables(
     index = {e: i for i, e in enumerate(events)}
     out = []
     for X in (A, B):
-        tb = np.full((X.n_states, len(events)), -1, dtype=dtype)
+        tb: np.ndarray = np.full((X.n_states, len(events)), -1, dtype=dtype)
         col = np.array([index[e] for e in X.events], dtype=np.int64)
         if X.n_events and X.n_states:
             tb[:, col] = X.delta()

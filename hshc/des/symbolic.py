@@ -153,14 +153,14 @@ def symbolic_supcon(
     bad = bdd.false
     unc = [e for e, c in zip(alpha.events, alpha.controllable, strict=True) if not c]
     for e in unc:
-        p = [k for k in range(nplant) if e in factors[k].event_set]
-        s = [k for k in range(nplant, len(factors)) if e in factors[k].event_set]
-        if s:
+        pk = [k for k in range(nplant) if e in factors[k].event_set]
+        sk = [k for k in range(nplant, len(factors)) if e in factors[k].event_set]
+        if sk:
             pe = bdd.true
-            for k in p:
+            for k in pk:
                 pe &= enabled[(k, e)]
             se = bdd.true
-            for k in s:
+            for k in sk:
                 se &= enabled[(k, e)]
             bad |= pe & ~se
     trans = {e: _event_relation(enc, factors, rel, e) for e in alpha.events}

@@ -145,16 +145,24 @@ def _counter_automaton(g: Group) -> tuple[Automaton, np.ndarray]:
         k += 1
     counts = np.array(rows, dtype=np.int64).reshape(len(rows), T.n_states)
     unmarked = ~T.marked
-    marked = ~(counts[:, unmarked] > 0).any(axis=1)
+    marked = np.asarray(~(counts[:, unmarked] > 0).any(axis=1), dtype=bool)
     ctrl_of = dict(zip(T.events, T.controllable.tolist(), strict=True))
     obs_of = dict(zip(T.events, T.observable.tolist(), strict=True))
-    local = [label_parts(x)[1] for x in labels]
+    local = [_group_label(x)[1] for x in labels]
     names = ["+".join(f"{T.state_name(q)}*{v}" for q, v in enumerate(row) if v) for row in rows]
     A = Automaton.from_arrays(
         f"{g.name.upper()}^{n}", labels, [ctrl_of[x] for x in local], len(rows), 0, marked,
         src, evt, dst, observable=[obs_of[x] for x in local], state_names=names,
     )
     return A, counts
+
+
+def _group_label(label: str) -> tuple[str, str, str]:
+    """:func:`label_parts` of a label known to be a group's."""
+    parts = label_parts(label)
+    if parts is None:
+        raise SymmetryError(f"{label!r} is not the label of a group event")
+    return parts
 
 
 def label_parts(label: str) -> tuple[str, str, str] | None:
@@ -408,7 +416,7 @@ def explicit_size(A: Automaton, groups: Sequence[Group]) -> tuple[int, int]:
 
     if A.is_empty:
         return 0, 0
-    used = [g for g in groups if any(label_parts(e) and label_parts(e)[0] == g.name
+    used = [g for g in groups if any((lp := label_parts(e)) and lp[0] == g.name
                                      for e in A.events)]
     if not used:
         return A.n_states, A.n_transitions
@@ -508,15 +516,15 @@ class SymmetricSupervisor:
     def __init__(self, quotient: Automaton, groups: Sequence[Group], name: str | None = None):
         self.quotient = quotient
         self.name = name or quotient.name
-        used = {label_parts(e)[0] for e in quotient.events if label_parts(e)}
+        used = {lp[0] for e in quotient.events if (lp := label_parts(e))}
         self.groups = [g for g in groups if g.name in used]
         self._owner = _owners(self.groups)
         self._delta = quotient.delta()
         self._col = {e: j for j, e in enumerate(quotient.events)}
         evs = [e for e in quotient.events if label_parts(e) is None]
         for g in self.groups:
-            locs = {label_parts(e)[1] for e in quotient.events
-                    if label_parts(e) and label_parts(e)[0] == g.name}
+            locs = {lp[1] for e in quotient.events
+                    if (lp := label_parts(e)) and lp[0] == g.name}
             evs += [g.team_event(m, x) for m in range(g.size) for x in g.template.events
                     if x in locs]
         self.events = tuple(evs)

@@ -208,10 +208,10 @@ def iter_ads(A: Automaton) -> Iterator[bytes]:
     # (state, event) pairs are unique: sort by TCT source, then event number; the key is
     # nearly sorted already (sources in index order), which the stable sort exploits
     key = a * (int(num.max(initial=0)) + 1) + e
-    order = np.argsort(key, kind="stable")
+    by_key = np.argsort(key, kind="stable")
     del key
-    for lo in range(0, len(order), CHUNK):
-        o = order[lo:lo + CHUNK]
+    for lo in range(0, len(by_key), CHUNK):
+        o = by_key[lo:lo + CHUNK]
         k = len(o)
         yield rows.assemble([rows.digits(a[o]), rows.const(" ", k), rows.digits(e[o]),
                              rows.const(" ", k), rows.digits(tct[A.dst[o]]),

@@ -579,6 +579,9 @@ def _read(text: str, source: str, trans_body: str | None) -> Automaton:
     order, names, by_name = p.states()
     pos = {k: i for i, k in enumerate(order)}
     known = set(order)
+    src: list[int] | np.ndarray
+    evt: list[int] | np.ndarray
+    dst: list[int] | np.ndarray
     src, evt, dst = p.trans_rel(events, pos, names, by_name)
     if trans_body is not None:
         src, evt, dst = _columns(trans_body, events, pos, by_name)
@@ -676,9 +679,10 @@ class _Refs:
     """How states are written: their name, or ``index + 1`` for anonymous states."""
 
     def __init__(self, A: Automaton) -> None:
-        self.anonymous = A.state_names is None
-        if not self.anonymous:
-            self.fields = rows.Strings([_field(_symbol(s, "state")) for s in A.state_names])
+        names = A.state_names
+        self.anonymous = names is None
+        if names is not None:
+            self.fields = rows.Strings([_field(_symbol(s, "state")) for s in names])
 
     def field(self, idx: np.ndarray) -> list[np.ndarray]:
         """Blocks of the padded tokens of states ``idx``."""

@@ -118,10 +118,11 @@ class _StateIds:
     """Quoted identifiers (and, where they differ, quoted original names) of states."""
 
     def __init__(self, A: Automaton) -> None:
-        self.anonymous = A.state_names is None
-        if self.anonymous:  # "0", "1"... become q0, q1... described by the number
+        given = A.state_names
+        self.anonymous = given is None
+        if given is None:  # "0", "1"... become q0, q1... described by the number
             return
-        names = list(A.state_names)
+        names = list(given)
         ids = identifier_names(names)
         self.ids = Strings([_q(i) for i in ids])
         differ = [o != i for o, i in zip(names, ids, strict=True)]

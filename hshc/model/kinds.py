@@ -22,6 +22,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from pydantic import BaseModel
+
 from hshc.errors import HshcError
 
 from .errors import Collector, ModelError
@@ -83,7 +85,7 @@ class FileKind:
         """
         return _resolve(self.loader)(path)
 
-    def schema_class(self) -> type:
+    def schema_class(self) -> type[BaseModel]:
         """The pydantic class that validates files of this kind."""
         if self.schema is None:
             raise ValueError(f"files of kind {self.name!r} have no hshc schema")

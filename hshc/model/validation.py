@@ -175,8 +175,8 @@ def _report(group: list[dict[str, Any]], doc: YamlDocument, model: type[BaseMode
     else:
         wants = _one_of(list(dict.fromkeys(_expected(e) for e in group)))
         # an empty value (`states:`) has no position of its own: point at its key
-        where = pos.key(path) if err["input"] is None else pos.value(path)
-        out.add(where, f"{label(path)}: expected {wants}, got {_show(err['input'])}")
+        at = pos.key(path) if err["input"] is None else pos.value(path)
+        out.add(at, f"{label(path)}: expected {wants}, got {_show(err['input'])}")
 
 
 def validate_document(doc: YamlDocument, model: type[M], out: Collector) -> M | None:

@@ -23,15 +23,27 @@ import re
 import stat
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 from ruamel.yaml import YAML
 from ruamel.yaml.error import MarkedYAMLError, YAMLError
-from ruamel.yaml.nodes import Node
 
 from .errors import Collector, excerpt
 
 __all__ = ["Positions", "YamlDocument", "read_yaml", "MAX_NODES"]
+
+
+class YamlNode(Protocol):
+    """A composed YAML node, of ruamel or of PyYAML's libyaml composer: both have these
+    (``id`` is ``'scalar'``, ``'sequence'`` or ``'mapping'``)."""
+
+    tag: Any
+    id: str
+    value: Any
+    style: Any
+    start_mark: Any
+    end_mark: Any
+
 
 #: Largest number of nodes that aliases may add to a document when expanded.
 MAX_NODES = 100_000
@@ -126,11 +138,11 @@ class YamlDocument:
     positions: Positions
 
 
-def _mark(node: Node) -> tuple[int, int]:
+def _mark(node: YamlNode) -> tuple[int, int]:
     return node.start_mark.line + 1, node.start_mark.column + 1
 
 
-def _expanded_size(root: Node, out: Collector) -> bool:
+def _expanded_size(root: YamlNode, out: Collector) -> bool:
     """Check tags, nesting depth, and that aliases add few nodes; False if not.
 
     Sizes are memoised per node, so the check costs one pass over the distinct nodes
@@ -139,7 +151,7 @@ def _expanded_size(root: Node, out: Collector) -> bool:
     size: dict[int, int] = {}
     active: set[int] = set()
 
-    def visit(node: Node, depth: int = 0) -> int:
+    def visit(node: YamlNode, depth: int = 0) -> int:
         k = id(node)
         if k in size:
             return size[k]
@@ -189,17 +201,17 @@ def _expanded_size(root: Node, out: Collector) -> bool:
 
 
 class _BadTag(Exception):
-    def __init__(self, node: Node):
+    def __init__(self, node: YamlNode):
         self.node = node
 
 
 class _TooDeep(Exception):
-    def __init__(self, node: Node):
+    def __init__(self, node: YamlNode):
         self.node = node
 
 
 class _Recursive(Exception):
-    def __init__(self, node: Node):
+    def __init__(self, node: YamlNode):
         self.node = node
 
 
@@ -220,7 +232,7 @@ def _number(text: str, tag: str) -> int | float:
     return float(t)
 
 
-def _scalar(node: Node) -> Any:
+def _scalar(node: YamlNode) -> Any:
     tag = str(node.tag)
     if tag in (f"{_CORE}int", f"{_CORE}float"):
         try:
@@ -237,7 +249,7 @@ def _scalar(node: Node) -> Any:
     return str(node.value)
 
 
-def _build(node: Node, path: Path_, pos: Positions, out: Collector) -> Any:
+def _build(node: YamlNode, path: Path_, pos: Positions, out: Collector) -> Any:
     pos.values.setdefault(path, _mark(node))
     if node.id == "scalar":
         value = _scalar(node)
@@ -247,7 +259,7 @@ def _build(node: Node, path: Path_, pos: Positions, out: Collector) -> Any:
     if node.id == "sequence":
         return [_build(v, (*path, i), pos, out) for i, v in enumerate(node.value)]
     result: dict[Any, Any] = {}
-    merged: list[Node] = []
+    merged: list[YamlNode] = []
     for kn, vn in node.value:
         if str(kn.tag) == f"{_CORE}merge":
             merged.extend(vn.value if vn.id == "sequence" else [vn])
@@ -269,7 +281,7 @@ def _build(node: Node, path: Path_, pos: Positions, out: Collector) -> Any:
     return result
 
 
-def _build_key(node: Node, out: Collector) -> str | None:
+def _build_key(node: YamlNode, out: Collector) -> str | None:
     if node.id != "scalar":
         out.add(_mark(node), "mapping keys must be plain names, not lists or mappings")
         return None
@@ -293,7 +305,7 @@ def _decode(raw: bytes, out: Collector) -> str | None:
     return text.removeprefix("\ufeff")
 
 
-def _is_ruamel(node: Node) -> bool:
+def _is_ruamel(node: YamlNode) -> bool:
     return type(node).__module__.startswith("ruamel")
 
 

@@ -108,7 +108,7 @@ class FaultPlan:
                     self.windows.append(Window(f.kind, r, start, end, f.magnitude,
                                                float(rng.uniform(0, 2 * math.pi))))
         self.noise = np.random.default_rng([int(seed), 16, 999])
-        self._by = {}
+        self._by: dict[tuple[str, str], list[Window]] = {}
         for w in self.windows:
             self._by.setdefault((w.kind, w.robot), []).append(w)
 
@@ -116,7 +116,8 @@ class FaultPlan:
     def _onsets(f: FaultDecl, rng: np.random.Generator, horizon: float) -> list[float]:
         if f.rate is None:
             return [float(f.at if f.at is not None else 0.0)]
-        out, t = [], 0.0
+        out: list[float] = []
+        t = 0.0
         while True:
             t += float(rng.exponential(60.0 / f.rate))
             if t >= horizon:

@@ -360,7 +360,8 @@ class PlotWorkers:
     def __init__(self, n: int = 2):
         methods = multiprocessing.get_all_start_methods()
         # fork before any simulator or thread exists: the child starts in milliseconds
-        ctx = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
+        ctx = (multiprocessing.get_context("fork") if "fork" in methods
+               else multiprocessing.get_context("spawn"))
         self._helpers: list = []
         for _ in range(n):
             try:

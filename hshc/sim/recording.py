@@ -33,6 +33,7 @@ import json
 import math
 from collections.abc import Iterator
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -102,7 +103,7 @@ def supervisor_timeline(res: RunResult) -> tuple[dict[str, str], list[Supervisor
     return initial, steps
 
 
-def robot_series(res: RunResult) -> dict[str, dict[str, np.ndarray | list]]:
+def robot_series(res: RunResult) -> dict[str, dict[str, Any]]:
     """Per robot: ``t`` (T,), ``xyz``, ``vel``, ``vp`` (T, 3), ``yaw`` (T,), ``mode``.
 
     The yaw is the heading of the horizontal velocity; it is held while the robot moves
@@ -111,7 +112,7 @@ def robot_series(res: RunResult) -> dict[str, dict[str, np.ndarray | list]]:
     rows: dict[str, list] = {n: [] for n in res.robots}
     for r in res.telemetry:
         rows[r[1]].append(r)
-    out = {}
+    out: dict[str, dict[str, Any]] = {}  # per robot: arrays, and the list of modes
     for name, rs in rows.items():
         a = np.array([r[2:11] for r in rs], float).reshape(-1, 9)
         yaw = np.zeros(len(a))
@@ -355,9 +356,9 @@ def _discrete_messages(m, res: RunResult) -> Iterator[tuple[float, str, bytes]]:
             "enabled_by": list(fz.deciders)})
 
 
-def _channels(m, res: RunResult) -> list[tuple[str, str, object]]:
+def _channels(m, res: RunResult) -> list[tuple[str, str, Any]]:
     """(topic, schema kind, schema) in a fixed order: protobuf class or JSON schema."""
-    ch: list[tuple[str, str, object]] = [("/scene", "pb", m["SceneUpdate"]),
+    ch: list[tuple[str, str, Any]] = [("/scene", "pb", m["SceneUpdate"]),
                                          ("/map", "pb", m["Grid"]),
                                          ("/tf", "pb", m["FrameTransforms"]),
                                          ("/virtual_points", "pb", m["SceneUpdate"])]

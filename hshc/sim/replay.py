@@ -22,6 +22,7 @@ import math
 import re
 import shutil
 import subprocess
+from typing import Any
 
 import numpy as np
 
@@ -157,14 +158,14 @@ def replay_data(res: RunResult, graphviz: bool = True) -> dict:
                "team_event": fz.team_event, "mode": fz.mode,
                "controllable": bool(fz.controllable), "deciders": list(fz.deciders)}
               for tt, fz in res.firings]
-    occ = []
+    occ: list[Any] | dict[str, Any] = []
     if res.map_occupied is not None:
         nx, ny = res.map_occupied.shape
         x0, y0, x1, y1 = res.bounds
         cw, ch = (x1 - x0) / nx, (y1 - y0) / ny
-        occ = [[round(x0 + i * cw, 3), round(y0 + j * ch, 3)]
-               for i, j in zip(*np.nonzero(res.map_occupied), strict=True)]
-        occ = {"cells": occ, "w": round(cw, 4), "h": round(ch, 4)}
+        cells = [[round(x0 + i * cw, 3), round(y0 + j * ch, 3)]
+                 for i, j in zip(*np.nonzero(res.map_occupied), strict=True)]
+        occ = {"cells": cells, "w": round(cw, 4), "h": round(ch, 4)}
     return {
         "scenario": res.scenario, "bounds": _r(res.bounds), "t": t, "robots": robots,
         "trees": [[*_r(p), round(o.trunk_radius, 3), round(o.canopy_radius, 3)]

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Callable, Iterable, Iterator, Mapping
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -19,7 +20,7 @@ from hshc.export.ads import iter_ads
 from hshc.export.gen import iter_gen
 from hshc.export.yamlfmt import iter_yaml
 
-from .workflow import EXPLICIT, SpecResult, SynthesisResult
+from .results import EXPLICIT, MonolithicResult, SpecResult, SynthesisResult
 
 __all__ = [
     "CONTROL_ROWS_IN_REPORT",
@@ -174,7 +175,7 @@ def _check_lines(res: SynthesisResult) -> list[str]:
     return out + [""]
 
 
-def _central_section(res: SynthesisResult) -> list[str]:
+def _central_section(res: MonolithicResult) -> list[str]:
     c = res.centralized
     out = [f"== {c.name} (monolithic supervisor) ==",
            f"  plant           : {', '.join(a.name for a in res.components)}  "
@@ -200,7 +201,7 @@ def report_text(res: SynthesisResult, source: str = "", notes: Iterable[str] = (
     lines += ["", "## Specifications and supervisors", ""]
     for r in res.specs:
         lines += _spec_section(r, res.mode)
-    if res.mode == "monolithic":
+    if isinstance(res, MonolithicResult):
         lines += _central_section(res)
     if res.checks:
         lines += _check_lines(res)
@@ -219,7 +220,7 @@ def report_text(res: SynthesisResult, source: str = "", notes: Iterable[str] = (
         if res.central_size is not None:
             lines.append(f"  centralized supervisor S: {res.central_size[0]} states, "
                          f"{res.central_size[1]} transitions")
-    else:
+    elif isinstance(res, MonolithicResult):
         c = res.centralized
         lines.append(f"  {c.name}: {c.n_states} states, {c.n_transitions} transitions, "
                      f"controllable yes, nonblocking {_yn(res.nonconflicting)}")
@@ -258,7 +259,7 @@ def synthesis_json(res: SynthesisResult) -> dict[str, Any]:
               "events": c.n_events} for c in res.components]
     specs = []
     for r in res.specs:
-        sup = r.supervisor if res.mode == "modular" else res.centralized
+        sup = res.centralized if isinstance(res, MonolithicResult) else r.supervisor
         specs.append({
             "name": r.name,
             "local_plant": list(r.local_plant),
@@ -306,8 +307,8 @@ def _supervisors(
     res: SynthesisResult,
 ) -> list[tuple[Automaton, ControlData, Automaton | None]]:
     """(supervisor, its control data, its reduced form) for every supervisor written."""
-    if res.mode == "monolithic":
-        data = res.central_data if res.central_data is not None else {}
+    if isinstance(res, MonolithicResult):
+        data: ControlData = res.central_data if res.central_data is not None else {}
         return [(res.centralized, data, None)]
     return [(r.supervisor, r.control_data, r.reduced) for r in res.specs]
 
@@ -417,7 +418,8 @@ def output_files(
         raise ValueError(f"unknown format {unknown[0]!r}; expected some of {', '.join(FORMATS)}")
     files: dict[str, Content] = {}
     notes: list[str] = []
-    for S, data, reduced in _supervisors(res):
+    for S, found, reduced in _supervisors(res):
+        data: ControlData | None = found
         note = _note(res, S)
         fmts, skipped = _plan(S, asked, draw_limit, svg, svg_ok)
         notes += skipped
@@ -441,7 +443,7 @@ def output_files(
                 reduced, note=f"reduced supervisor of {S.name}: same closed loop",
                 stem=f"{S.name}.reduced", formats=rf))
         if data is not None and _n_rows(data) > CONTROL_ROWS_IN_REPORT:
-            files[f"{S.name}DAT.txt"] = _stream(lambda S=S, data=data: _dat_file(S, data))
+            files[f"{S.name}DAT.txt"] = _stream(partial(_dat_file, S, data))
             notes.append(f"{S.name}DAT.txt: the control data of {S.name} "
                          f"({_n_rows(data):,} states), summarized above")
     files["report.txt"] = report_text(res, source, notes)

@@ -291,6 +291,7 @@ class MonolithicResult(SynthesisResult):
     """
 
     specs: list[SpecVerdict]
+    plant_size: tuple[int, int]
     centralized: Automaton
 
     @property

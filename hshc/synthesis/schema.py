@@ -11,7 +11,7 @@ from typing import Any
 
 __all__ = ["synthesis_schema", "synthesis_schema_text"]
 
-_SIZE = {
+_SIZE: dict[str, Any] = {
     "type": "object",
     "additionalProperties": False,
     "required": ["name", "states", "transitions"],
