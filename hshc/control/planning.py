@@ -99,7 +99,7 @@ class OccupancyGrid:
     @property
     def shape(self) -> tuple[int, int]:
         """``(nx, ny)``."""
-        return self.occupied.shape  # type: ignore[return-value]
+        return self.occupied.shape
 
     def world_to_cell(self, points: np.ndarray) -> np.ndarray:
         """Integer cells (K, 2) of world points (K, 2); may lie outside the grid."""

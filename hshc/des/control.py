@@ -390,7 +390,7 @@ def condat(G: Plant, S: Automaton) -> dict[str, frozenset[str]]:
 
 
 # ---------------------------------------------------------------------- reduction
-def _control_info(plant: list[Automaton], S: Automaton):  # type: ignore[no-untyped-def]
+def _control_info(plant: list[Automaton], S: Automaton):
     """Per S-state: enabled events E, disabled events D, S-marked M, plant-marked T."""
     x = explore(plant, [S])
     k = len(plant)

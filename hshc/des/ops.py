@@ -579,7 +579,7 @@ def isomorphic(A: Automaton, B: Automaton) -> bool:
     return _match_rest(A, B, extend, phi, used)
 
 
-def _match_rest(A, B, extend, phi, used) -> bool:  # type: ignore[no-untyped-def]
+def _match_rest(A, B, extend, phi, used) -> bool:
     """Backtracking over states unreachable from the initial state (rare, small)."""
     rest = np.flatnonzero(phi < 0)
     if len(rest) == 0:

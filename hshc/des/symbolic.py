@@ -64,7 +64,7 @@ def _bits(n: int) -> int:
 class _Encoding:
     """BDD variables of every component, and its states as cubes."""
 
-    def __init__(self, bdd, factors: Sequence[Automaton], order: Sequence[int]):  # type: ignore[no-untyped-def]
+    def __init__(self, bdd, factors: Sequence[Automaton], order: Sequence[int]):
         self.bdd = bdd
         self.cur = [[f"x{k}_{i}" for i in range(_bits(f.n_states))]
                     for k, f in enumerate(factors)]
@@ -73,7 +73,7 @@ class _Encoding:
             for a, b in zip(self.cur[k], self.nxt[k], strict=True):
                 bdd.declare(a, b)  # interleaved: good for relational products
 
-    def state(self, k: int, q: int, primed: bool = False):  # type: ignore[no-untyped-def]
+    def state(self, k: int, q: int, primed: bool = False):
         names = self.nxt[k] if primed else self.cur[k]
         u = self.bdd.true
         for i, v in enumerate(names):
@@ -81,7 +81,7 @@ class _Encoding:
             u &= lit if (q >> i) & 1 else ~lit
         return u
 
-    def valid(self, k: int, n: int):  # type: ignore[no-untyped-def]
+    def valid(self, k: int, n: int):
         u = self.bdd.false
         for q in range(n):
             u |= self.state(k, q)
@@ -200,7 +200,7 @@ def _order(plant: Sequence[Automaton], spec: Sequence[Automaton]) -> list[int]:
     return [k for slot in slots for k in slot]
 
 
-def _relations(enc: _Encoding, factors: Sequence[Automaton], events: Sequence[str]):  # type: ignore[no-untyped-def]
+def _relations(enc: _Encoding, factors: Sequence[Automaton], events: Sequence[str]):
     """Per (component, event): local relation R(x, x') and enabling predicate."""
     bdd = enc.bdd
     rel, enabled = {}, {}
@@ -216,7 +216,7 @@ def _relations(enc: _Encoding, factors: Sequence[Automaton], events: Sequence[st
     return rel, enabled
 
 
-def _event_relation(enc: _Encoding, factors: Sequence[Automaton], rel: dict, e: str):  # type: ignore[no-untyped-def]
+def _event_relation(enc: _Encoding, factors: Sequence[Automaton], rel: dict, e: str):
     ks = [k for k, f in enumerate(factors) if e in f.event_set]
     T = enc.bdd.true
     for k in ks:
@@ -227,7 +227,7 @@ def _event_relation(enc: _Encoding, factors: Sequence[Automaton], rel: dict, e: 
 class _Ops:
     """Pre- and post-images over the partitioned transition relation."""
 
-    def __init__(self, bdd, enc: _Encoding, factors: Sequence[Automaton], trans: dict):  # type: ignore[no-untyped-def]
+    def __init__(self, bdd, enc: _Encoding, factors: Sequence[Automaton], trans: dict):
         self.bdd, self.enc, self.trans = bdd, enc, trans
         self.to_next = {}
         self.to_cur = {}
@@ -236,17 +236,17 @@ class _Ops:
                                                                  strict=True)}
             self.to_cur[e] = {b: a for a, b in self.to_next[e].items()}
 
-    def pre(self, Z, e: str):  # type: ignore[no-untyped-def]
+    def pre(self, Z, e: str):
         T, _ = self.trans[e]
         Zp = self.bdd.let(self.to_next[e], Z)
         return self.bdd.exist(list(self.to_cur[e]), T & Zp)
 
-    def post(self, Z, e: str):  # type: ignore[no-untyped-def]
+    def post(self, Z, e: str):
         T, _ = self.trans[e]
         img = self.bdd.exist(list(self.to_next[e]), T & Z)
         return self.bdd.let(self.to_cur[e], img)
 
-    def backward(self, target, events: Sequence[str], within=None):  # type: ignore[no-untyped-def]
+    def backward(self, target, events: Sequence[str], within=None):
         """States reaching ``target`` by ``events`` (staying ``within``, if given)."""
         Y = target
         while True:
@@ -257,7 +257,7 @@ class _Ops:
             if Y == start:
                 return Y
 
-    def forward(self, source, events: Sequence[str], within):  # type: ignore[no-untyped-def]
+    def forward(self, source, events: Sequence[str], within):
         Y = source
         while True:
             start = Y

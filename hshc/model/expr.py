@@ -183,11 +183,17 @@ def _undefined(at: int, what: str, exc: BaseException | None = None) -> _Undefin
     return _Undefined(at, f"{what}: the result is not a finite number")
 
 
+def _all_checked(nodes: list[Node | None]) -> tuple[Node, ...] | None:
+    """The checked operands, or None when one failed its check (already reported)."""
+    out = tuple(n for n in nodes if n is not None)
+    return out if len(out) == len(nodes) else None
+
+
 def _real(x: object, at: int, what: str) -> float:
     """``x`` as a finite float, or :class:`_Undefined` (inf, nan, a complex power)."""
     if isinstance(x, complex):
         raise _Undefined(at, f"{what}: a negative number to a fractional power")
-    v = float(x)  # type: ignore[arg-type]
+    v = float(x)  # type: ignore[arg-type]  # the evaluator passes numbers only (bool, int, float)
     if not math.isfinite(v):
         raise _undefined(at, what)
     return v
@@ -566,18 +572,16 @@ class _Translator:
             else:
                 self.expect(nodes[i], a, "real", f"the left operand of '{sym}'")
                 self.expect(nodes[i + 1], b, "real", f"the right operand of '{sym}'")
-        if any(o is None for o in operands):
-            return None
-        return Compare(tuple(ops), tuple(operands))  # type: ignore[arg-type]
+        checked = _all_checked(operands)
+        return None if checked is None else Compare(tuple(ops), checked)
 
     def visit_BoolOp(self, node: ast.BoolOp) -> Node | None:
         sym = "and" if isinstance(node.op, ast.And) else "or"
         values = [self.visit(v) for v in node.values]
         for n, v in zip(node.values, values, strict=True):
             self.expect(n, v, "bool", f"an operand of '{sym}'")
-        if any(v is None for v in values):
-            return None
-        return BoolOp(sym, tuple(values))  # type: ignore[arg-type]
+        checked = _all_checked(values)
+        return None if checked is None else BoolOp(sym, checked)
 
     def visit_IfExp(self, node: ast.IfExp) -> Node | None:
         cond, then, other = self.visit(node.test), self.visit(node.body), self.visit(node.orelse)
@@ -609,9 +613,10 @@ class _Translator:
             plural = "" if want.endswith("1") else "s"
             self.error(node, f"{func.id}() takes {want} argument{plural}, got {len(args)}")
             return None
-        if any(v is None for v in args):
+        checked = _all_checked(args)
+        if checked is None:
             return None
-        return self.fold(node, Call(func.id, tuple(args), at=self.offset(node)))  # type: ignore[arg-type]
+        return self.fold(node, Call(func.id, checked, at=self.offset(node)))
 
 
 def _compile(n: Node) -> Callable[[Mapping[str, Value]], Value]:

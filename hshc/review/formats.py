@@ -79,6 +79,14 @@ def _one_side(s: SpecReview) -> SpecSide | None:
     return s.head if s.status == "added" else s.base if s.status == "removed" else None
 
 
+def _either(s: SpecReview) -> SpecSide:
+    """The head side of a spec, or its base side when the head removed it."""
+    side = s.head or s.base
+    if side is None:  # a SpecReview has at least one side (review.changes.compare)
+        raise ValueError(f"spec {s.name!r} is in neither version")
+    return side
+
+
 def _side_lines(s: SpecReview, arrow: str) -> list[str]:
     """Spec, supervisor, policy and verdict lines of one spec section (no bullets)."""
     b, h, one = s.base, s.head, _one_side(s)
@@ -225,7 +233,7 @@ def _md_spec(s: SpecReview, k: int, texts: dict[str, str]) -> list[str]:
     out = [f"### {s.name}{pol}: {s.status}", ""]
     out += [f"- {p}: {texts[p]}" for p in s.policies if texts.get(p)]
     out += [f"- {line}" for line in _side_lines(s, "→")]
-    plant = ", ".join((s.head or s.base).plant)  # type: ignore[union-attr]
+    plant = ", ".join(_either(s).plant)
     if s.behaviour.changed:
         out.append(f"- behaviour with its local plant ({plant}) changed"
                    + (" (without the spec: the plant unrestricted)"
@@ -290,7 +298,7 @@ def _txt_spec(s: SpecReview, k: int, texts: dict[str, str]) -> list[str]:
     out += [f"  {p}: {texts[p]}" for p in s.policies if texts.get(p)]
     out += [f"  {line}" for line in _side_lines(s, "->")]
     if s.behaviour.changed:
-        plant = ", ".join((s.head or s.base).plant)  # type: ignore[union-attr]
+        plant = ", ".join(_either(s).plant)
         out.append(f"  with its local plant ({plant}):")
         out += _txt_witnesses(s.behaviour, k, "    ")
     return out

@@ -42,7 +42,7 @@ def _c_stderr_silenced():
 def _load() -> Any:
     try:
         with _c_stderr_silenced():
-            import pybullet  # type: ignore[import-not-found]
+            import pybullet
     except ImportError as e:  # pragma: no cover - depends on the environment
         raise SimDependencyError(
             "hshc.sim needs PyBullet, which is not installed: pip install 'hshc[sim]'"

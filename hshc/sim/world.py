@@ -160,4 +160,4 @@ class World:
             try:
                 p.disconnect(physicsClientId=self.client)
             finally:
-                self.client = None  # type: ignore[assignment]
+                self.client = None

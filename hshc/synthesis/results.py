@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from typing import Any
 
 from hshc.des import Automaton, ControlTable, Counterexample
 from hshc.des.symmetry import Group, SymmetricSupervisor
@@ -130,11 +130,10 @@ class SpecVerdict:
         forbids.
     method : str
         How the verdicts were decided (:data:`EXPLICIT` or a symmetry reduction).
+    used : str
+        How the specification is enforced; a monolithic run enforces every one through
+        its single supcon (``synthesis.json`` ``specs[].used``).
     """
-
-    #: How the specification is enforced: a monolithic run enforces every
-    #: specification through its one supcon (``synthesis.json`` ``specs[].used``).
-    used: ClassVar[str] = "supcon"
 
     name: str
     policies: tuple[str, ...]
@@ -145,6 +144,7 @@ class SpecVerdict:
     nonblocking_as_given: bool
     counterexample: Counterexample | None
     method: str = EXPLICIT
+    used: str = "supcon"
 
     @property
     def k_name(self) -> str:
@@ -184,7 +184,7 @@ class SpecResult(SpecVerdict):
     """
 
     supcon: Automaton
-    used: str  # type: ignore[misc]  # an instance field here, a class constant on the base
+    used: str
     supervisor: Automaton
     control_data: dict[str, frozenset[str]]
     reduced: Automaton | None
