@@ -442,7 +442,8 @@ class Automaton:
         )
         fields.update(kw)
         arrays = any(k in kw for k in ("src", "evt", "dst", "n_states", "events"))
-        a = Automaton.from_arrays(**fields, presorted=not arrays, check=False)  # type: ignore[arg-type]  # fields: dict of mixed values, checked below
+        # fields is a dict of mixed values (mypy sees object); _validate checks them below
+        a = Automaton.from_arrays(**fields, presorted=not arrays, check=False)  # type: ignore[arg-type]
         a._validate(arrays=arrays, state_names="state_names" in kw or "n_states" in kw)
         return a
 
