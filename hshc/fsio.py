@@ -107,6 +107,12 @@ def write_atomic(path: str | os.PathLike[str], data: Data) -> None:
     The file gets the permissions of any new file under the current umask; a reader
     sees the old content or the new one, never a part.
 
+    Parameters
+    ----------
+    path : str | os.PathLike[str]
+        The file.
+    data : Data
+
     Examples
     --------
     >>> import pathlib, tempfile
@@ -175,6 +181,11 @@ def _safe_name(name: str) -> bool:
 
 def check_targets(targets: Sequence[Path], inputs: Iterable[Path]) -> None:
     """Refuse targets that are inputs, named twice, or folders.
+
+    Parameters
+    ----------
+    targets : Sequence[Path]
+    inputs : Iterable[Path]
 
     Raises
     ------

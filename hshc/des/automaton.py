@@ -157,6 +157,25 @@ class Automaton:
 
         Transitions are sorted by (source, event); ``check`` validates indices and
         determinism with vectorized tests.
+
+        Parameters
+        ----------
+        name : str
+            Name of the result (by default one made from the inputs).
+        events : Sequence[str]
+            Event names.
+        controllable : np.ndarray | Sequence[bool]
+        n_states : int
+        initial : int
+        marked : np.ndarray | Sequence[bool]
+        src : np.ndarray | Sequence[int]
+        evt : np.ndarray | Sequence[int]
+        dst : np.ndarray | Sequence[int]
+        observable : np.ndarray | Sequence[bool] | None, optional
+        state_names : Sequence[str] | None, optional
+            Whether to name the result's states after the factors' states.
+        check : bool, optional
+        presorted : bool, optional
         """
         m = len(events)
         if m > MAX_EVENTS:
@@ -309,7 +328,17 @@ class Automaton:
         cls, name: str, events: Sequence[str], controllable: Sequence[bool] | np.ndarray,
         observable: Sequence[bool] | np.ndarray | None = None,
     ) -> Automaton:
-        """The automaton with no states (empty language) over the given alphabet."""
+        """The automaton with no states (empty language) over the given alphabet.
+
+        Parameters
+        ----------
+        name : str
+            Name of the result (by default one made from the inputs).
+        events : Sequence[str]
+            Event names.
+        controllable : Sequence[bool] | np.ndarray
+        observable : Sequence[bool] | np.ndarray | None, optional
+        """
         z = np.empty(0, dtype=np.int64)
         return cls.from_arrays(
             name, events, controllable, 0, -1, np.empty(0, bool), z, z, z,
@@ -339,11 +368,22 @@ class Automaton:
         return len(self.events)
 
     def state_name(self, i: int) -> str:
-        """Name of state ``i`` (its index when the automaton has no state names)."""
+        """Name of state ``i`` (its index when the automaton has no state names).
+
+        Parameters
+        ----------
+        i : int
+        """
         return str(i) if self.state_names is None else self.state_names[i]
 
     def state_index(self, name: str) -> int:
-        """Index of the state called ``name``."""
+        """Index of the state called ``name``.
+
+        Parameters
+        ----------
+        name : str
+            Name of the result (by default one made from the inputs).
+        """
         if self.state_names is None:
             try:
                 i = int(name)
@@ -356,7 +396,13 @@ class Automaton:
         raise UnknownStateError(f"automaton {self.name!r} has no state {name!r}")
 
     def event_index(self, name: str) -> int:
-        """Index of the event called ``name``."""
+        """Index of the event called ``name``.
+
+        Parameters
+        ----------
+        name : str
+            Name of the result (by default one made from the inputs).
+        """
         try:
             return self.events.index(name)
         except ValueError:
@@ -396,7 +442,14 @@ class Automaton:
         return tb
 
     def succ(self, state: int, event: int) -> int:
-        """Target of ``state`` under ``event``, or -1 if the event is not enabled there."""
+        """Target of ``state`` under ``event``, or -1 if the event is not enabled there.
+
+        Parameters
+        ----------
+        state : int
+        event : int
+            An event name.
+        """
         ip = self.indptr()
         lo, hi = ip[state], ip[state + 1]
         k = lo + int(np.searchsorted(self.evt[lo:hi], event))
@@ -419,12 +472,22 @@ class Automaton:
         }
 
     def renamed(self, name: str) -> Automaton:
-        """The same automaton under another name."""
+        """The same automaton under another name.
+
+        Parameters
+        ----------
+        name : str
+            Name of the result (by default one made from the inputs).
+        """
         return self.replace(name=name)
 
     def replace(self, **kw: object) -> Automaton:
         """A copy with some fields replaced, validated (the per-transition rules only when
         the transition arrays change: they hold for the unchanged ones).
+
+        Parameters
+        ----------
+        **kw : object
 
         Examples
         --------

@@ -96,7 +96,16 @@ class ControlTable:
 
     @classmethod
     def from_pairs(cls, S: Automaton, states: np.ndarray, events: np.ndarray) -> ControlTable:
-        """The table of (supervisor state, event) disablement pairs (repeats allowed)."""
+        """The table of (supervisor state, event) disablement pairs (repeats allowed).
+
+        Parameters
+        ----------
+        S : Automaton
+            The supervisor.
+        states : np.ndarray
+        events : np.ndarray
+            Event names.
+        """
         full = np.zeros((max(S.n_states, 0), S.n_events), dtype=bool)
         full[states, events] = True  # no sort: one scatter over all pairs
         rows_ = np.flatnonzero(full.any(axis=1))
@@ -118,6 +127,8 @@ def is_controllable(G: Plant, K: Plant, *, max_states: int = DEFAULT_MAX_STATES)
     ----------
     G, K : Automaton or sequence of Automaton
         Plant and specification (sequences are composed implicitly).
+    max_states : int, optional
+        Limit for the product of plant and specification.
 
     Examples
     --------
@@ -134,6 +145,15 @@ def controllability_counterexample(
     G: Plant, K: Plant, *, max_states: int = DEFAULT_MAX_STATES
 ) -> Counterexample | None:
     """A shortest string showing that ``K`` is not controllable w.r.t. ``G``, or None.
+
+    Parameters
+    ----------
+    G : Plant
+        The plant (an automaton or a sequence of components).
+    K : Plant
+        The specification (an automaton or a sequence of components).
+    max_states : int, optional
+        Limit for every product (a StateLimitError beyond it).
 
     Examples
     --------
@@ -161,6 +181,11 @@ def controllability_counterexample(
 def is_nonblocking(A: Automaton) -> bool:
     """Whether every reachable state of ``A`` can reach a marked state.
 
+    Parameters
+    ----------
+    A : Automaton
+        An automaton.
+
     Examples
     --------
     >>> A = Automaton.from_lists("A", ["0", "1"], ["a"], [("0", "a", "1")], "0", ["0"])
@@ -180,6 +205,11 @@ def blocking_witness(A: Automaton) -> tuple[str, ...] | None:
     Breadth-first from the initial state over ``A``'s transitions; the first reached
     state that is not co-reachable ends the witness.  None when ``A`` is nonblocking
     (or empty).
+
+    Parameters
+    ----------
+    A : Automaton
+        An automaton.
 
     Examples
     --------
@@ -225,6 +255,12 @@ def nonconflicting(*automata: Automaton, max_states: int = DEFAULT_MAX_STATES) -
     ``pr(Lm(S1) ∥ ... ∥ Lm(Sn)) = pr(Lm(S1)) ∥ ... ∥ pr(Lm(Sn))``; events outside an
     automaton's alphabet are not constrained by it (synchronous product).
 
+    Parameters
+    ----------
+    *automata : Automaton
+    max_states : int, optional
+        Limit for every product (a StateLimitError beyond it).
+
     Examples
     --------
     >>> A = Automaton.from_lists("A", ["0", "1"], ["a", "b"],
@@ -265,6 +301,9 @@ def supcon(
         Name of the supervisor (default ``Supcon(G,K)``).
     max_states : int
         Limit on the explored product.
+    state_names : bool, optional
+        Name the states after the factors' states (default: for products up to
+        :data:`~hshc.des.ops.NAME_STATES_UP_TO` states).
 
     Returns
     -------
@@ -319,6 +358,19 @@ def supcon_with_data(
     those the plant enables there and the spec blocks, plus those leading to a state the
     fixpoint removed; no second product with the supervisor is needed.
 
+    Parameters
+    ----------
+    G : Plant
+        The plant (an automaton or a sequence of components).
+    K : Plant
+        The specification (an automaton or a sequence of components).
+    name : str | None, optional
+        Name of the result (by default one made from the inputs).
+    max_states : int, optional
+        Limit for every product (a StateLimitError beyond it).
+    state_names : bool | None, optional
+        Whether to name the result's states after the factors' states.
+
     Examples
     --------
     >>> M = Automaton.from_lists("M", ["i", "b"], ["s", "f"],
@@ -347,6 +399,13 @@ def supcon_with_data(
 
 def condat_table(G: Plant, S: Automaton) -> ControlTable:
     """:func:`condat` as a :class:`ControlTable` (arrays, no per-state Python).
+
+    Parameters
+    ----------
+    G : Plant
+        The plant (an automaton or a sequence of components).
+    S : Automaton
+        The supervisor.
 
     Examples
     --------
@@ -377,6 +436,13 @@ def condat(G: Plant, S: Automaton) -> dict[str, frozenset[str]]:
     state ``(g, x)`` reachable under supervision but ``S`` does not.  States without
     disablements are omitted.  Uncontrollable disablements (``S`` not controllable) are
     not listed here; see :func:`is_controllable`.
+
+    Parameters
+    ----------
+    G : Plant
+        The plant (an automaton or a sequence of components).
+    S : Automaton
+        The supervisor.
 
     Examples
     --------

@@ -20,7 +20,14 @@ __all__ = [
 
 
 def forward(n: int, src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Adjacency ``(indptr, targets)`` by source; ``src`` must be sorted."""
+    """Adjacency ``(indptr, targets)`` by source; ``src`` must be sorted.
+
+    Parameters
+    ----------
+    n : int
+    src : np.ndarray
+    dst : np.ndarray
+    """
     indptr = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(np.bincount(src, minlength=n), out=indptr[1:])
     return indptr, dst
@@ -37,6 +44,12 @@ def backward(n: int, src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.n
     Sources of each target come out in ascending order.  Large inputs use scipy's CSR ->
     CSC conversion (a counting sort in O(n + edges), several times faster than an
     argsort); small ones a stable numpy argsort of ``dst``, which gives the same arrays.
+
+    Parameters
+    ----------
+    n : int
+    src : np.ndarray
+    dst : np.ndarray
     """
     if len(dst) < SCIPY_TRANSPOSE_MIN:
         return _backward_numpy(n, src, dst)
@@ -97,6 +110,15 @@ def reachable(
     """States reachable from ``seeds`` through states in ``allowed`` (all by default).
 
     ``src`` must be sorted (as in every :class:`~hshc.des.Automaton`).
+
+    Parameters
+    ----------
+    n : int
+    src : np.ndarray
+    dst : np.ndarray
+    seeds : np.ndarray
+    allowed : np.ndarray | None, optional
+    fwd : tuple[np.ndarray, np.ndarray] | None, optional
     """
     return _bfs(seeds, n, fwd if fwd is not None else forward(n, src, dst), allowed)
 
@@ -105,7 +127,17 @@ def coreachable(
     n: int, src: np.ndarray, dst: np.ndarray, targets: np.ndarray,
     allowed: np.ndarray | None = None, bwd: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> np.ndarray:
-    """States from which ``targets`` can be reached through states in ``allowed``."""
+    """States from which ``targets`` can be reached through states in ``allowed``.
+
+    Parameters
+    ----------
+    n : int
+    src : np.ndarray
+    dst : np.ndarray
+    targets : np.ndarray
+    allowed : np.ndarray | None, optional
+    bwd : tuple[np.ndarray, np.ndarray] | None, optional
+    """
     return _bfs(targets, n, bwd if bwd is not None else backward(n, src, dst), allowed)
 
 
@@ -113,7 +145,16 @@ def backward_closure(
     n: int, src: np.ndarray, dst: np.ndarray, dead: np.ndarray,
     bwd: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> np.ndarray:
-    """All states that reach a ``dead`` state along the given (uncontrollable) edges."""
+    """All states that reach a ``dead`` state along the given (uncontrollable) edges.
+
+    Parameters
+    ----------
+    n : int
+    src : np.ndarray
+    dst : np.ndarray
+    dead : np.ndarray
+    bwd : tuple[np.ndarray, np.ndarray] | None, optional
+    """
     return _bfs(np.flatnonzero(dead), n, bwd if bwd is not None else backward(n, src, dst), None)
 
 
@@ -135,6 +176,8 @@ def supcon_fixpoint(
     uncontrollable : bool array over events.
     bad : bool array over states where the spec blocks an uncontrollable plant event.
     marked : bool array over states.
+    initial : int, optional
+        The initial state of the product.
 
     Returns
     -------

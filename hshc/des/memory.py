@@ -28,6 +28,11 @@ _UNITS = {"": 1, "K": 1 << 10, "M": 1 << 20, "G": 1 << 30, "T": 1 << 40}
 def parse_size(text: str) -> int:
     """Bytes of ``"12G"``, ``"512M"``, ``"1.5g"``, ``"1000000"``.
 
+    Parameters
+    ----------
+    text : str
+        The text.
+
     Raises
     ------
     ValueError
@@ -49,6 +54,10 @@ def format_bytes(n: float) -> str:
 
     >>> format_bytes(3 * 2**30), format_bytes(1536)
     ('3.0 GiB', '1.5 KiB')
+
+    Parameters
+    ----------
+    n : float
     """
     for unit in ("B", "KiB", "MiB", "GiB"):
         if abs(n) < 1024 or unit == "GiB":

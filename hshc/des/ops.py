@@ -38,7 +38,13 @@ NAME_STATES_UP_TO = 20_000
 
 
 def as_components(G: Automaton | Sequence[Automaton]) -> list[Automaton]:
-    """A single automaton or a sequence of them, as a list."""
+    """A single automaton or a sequence of them, as a list.
+
+    Parameters
+    ----------
+    G : Automaton | Sequence[Automaton]
+        The plant (an automaton or a sequence of components).
+    """
     return [G] if isinstance(G, Automaton) else list(G)
 
 
@@ -48,6 +54,15 @@ def restrict(
     """Sub-automaton on the states where ``keep`` is True (order preserved).
 
     Returns the empty automaton when the initial state is not kept.
+
+    Parameters
+    ----------
+    A : Automaton
+        An automaton.
+    keep : np.ndarray
+    name : str | None, optional
+        Name of the result (by default one made from the inputs).
+    initial : int | None, optional
     """
     init = A.initial if initial is None else initial
     nm = A.name if name is None else name
@@ -68,7 +83,17 @@ def restrict(
 def from_exploration(
     x: Exploration, name: str, keep: np.ndarray | None = None, state_names: bool | None = None
 ) -> Automaton:
-    """Turn an :class:`Exploration` (optionally restricted to ``keep``) into an Automaton."""
+    """Turn an :class:`Exploration` (optionally restricted to ``keep``) into an Automaton.
+
+    Parameters
+    ----------
+    x : Exploration
+    name : str
+        Name of the result (by default one made from the inputs).
+    keep : np.ndarray | None, optional
+    state_names : bool | None, optional
+        Whether to name the result's states after the factors' states.
+    """
     n = x.n_states
     if state_names is None:
         state_names = (n if keep is None else int(keep.sum())) <= NAME_STATES_UP_TO
@@ -159,6 +184,16 @@ def meet(
     The alphabet is the union; an event missing from one automaton's alphabet never
     occurs.  ``L(meet(A, B)) = L(A) ∩ L(B)`` and likewise for marked languages.
 
+    Parameters
+    ----------
+    *automata : Automaton
+    name : str | None, optional
+        Name of the result (by default one made from the inputs).
+    max_states : int, optional
+        Limit for every product (a StateLimitError beyond it).
+    state_names : bool | None, optional
+        Whether to name the result's states after the factors' states.
+
     Examples
     --------
     >>> A = Automaton.from_lists("A", ["0", "1"], ["a", "b"],
@@ -186,6 +221,15 @@ def selfloop(
     Events new to ``A`` join its alphabet; ``controllable`` (and ``observable``, all by
     default) give their attributes.  An event that already leaves a state to another
     state would make the result nondeterministic and is rejected.
+
+    Parameters
+    ----------
+    A : Automaton
+        An automaton.
+    events : Iterable[str]
+        Event names.
+    controllable : Iterable[str], optional
+    observable : Iterable[str] | None, optional
 
     Examples
     --------
@@ -244,6 +288,11 @@ def _coacc_mask(A: Automaton) -> np.ndarray:
 def accessible(A: Automaton) -> Automaton:
     """The reachable part of ``A``.
 
+    Parameters
+    ----------
+    A : Automaton
+        An automaton.
+
     Examples
     --------
     >>> A = Automaton.from_lists("A", ["0", "1", "2"], ["a"], [("2", "a", "1")], "0", ["0"])
@@ -258,6 +307,11 @@ def accessible(A: Automaton) -> Automaton:
 def coaccessible(A: Automaton) -> Automaton:
     """The states of ``A`` from which a marked state can be reached.
 
+    Parameters
+    ----------
+    A : Automaton
+        An automaton.
+
     Examples
     --------
     >>> A = Automaton.from_lists("A", ["0", "1"], ["a"], [("0", "a", "1")], "0", ["0"])
@@ -271,6 +325,11 @@ def coaccessible(A: Automaton) -> Automaton:
 
 def trim(A: Automaton) -> Automaton:
     """The reachable and coreachable part of ``A`` (empty if that excludes the initial state).
+
+    Parameters
+    ----------
+    A : Automaton
+        An automaton.
 
     Examples
     --------
@@ -508,6 +567,14 @@ def _closed_difference(
 def language_equal(A: Automaton, B: Automaton, *, marked: bool = True) -> bool:
     """Whether ``L(A) = L(B)`` and (if ``marked``) ``Lm(A) = Lm(B)``.
 
+    Parameters
+    ----------
+    A : Automaton
+        An automaton.
+    B : Automaton
+        The other automaton.
+    marked : bool, optional
+
     Examples
     --------
     >>> A = Automaton.from_lists("A", ["0", "1"], ["a"], [("0", "a", "1"), ("1", "a", "0")],
@@ -521,6 +588,14 @@ def language_equal(A: Automaton, B: Automaton, *, marked: bool = True) -> bool:
 
 def is_sublanguage(A: Automaton, B: Automaton, *, marked: bool = True) -> bool:
     """Whether ``L(A) ⊆ L(B)`` and (if ``marked``) ``Lm(A) ⊆ Lm(B)``.
+
+    Parameters
+    ----------
+    A : Automaton
+        An automaton.
+    B : Automaton
+        The other automaton.
+    marked : bool, optional
 
     Examples
     --------
@@ -537,6 +612,13 @@ def isomorphic(A: Automaton, B: Automaton) -> bool:
 
     Events are matched by name (with their controllability); initial state, marking and
     transitions must correspond.  State names are ignored.
+
+    Parameters
+    ----------
+    A : Automaton
+        An automaton.
+    B : Automaton
+        The other automaton.
 
     Examples
     --------

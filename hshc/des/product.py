@@ -44,6 +44,7 @@ class Alphabet:
     observable: np.ndarray
 
     def index(self) -> dict[str, int]:
+        """Event name -> its index in :attr:`events`."""
         return {e: i for i, e in enumerate(self.events)}
 
 
@@ -54,6 +55,11 @@ def align(
 
     When ``authority`` is given (the plant components), event attributes are taken from
     it and the other automata may disagree (a specification's own flags are ignored).
+
+    Parameters
+    ----------
+    automata : Sequence[Automaton]
+    authority : Sequence[Automaton] | None, optional
     """
     names: dict[str, int] = {}
     ctrl: list[bool] = []
@@ -109,10 +115,17 @@ class Exploration:
 
     @property
     def n_states(self) -> int:
+        """Number of reachable product states."""
         return len(self.codes)
 
     def local_states(self, k: int, idx: np.ndarray | None = None) -> np.ndarray:
-        """Local state of factor ``k`` in product states ``idx`` (all by default)."""
+        """Local state of factor ``k`` in product states ``idx`` (all by default).
+
+        Parameters
+        ----------
+        k : int
+        idx : np.ndarray | None, optional
+        """
         c = self.codes if idx is None else self.codes[idx]
         return ((c // self.weights[k]) % self.factors[k].n_states).astype(IDX)
 
@@ -121,7 +134,12 @@ class Exploration:
         return self.marked_states
 
     def state_names(self, idx: np.ndarray | None = None) -> tuple[str, ...]:
-        """Names ``(q1,q2,...)`` of states ``idx`` (all by default) from the factors' names."""
+        """Names ``(q1,q2,...)`` of states ``idx`` (all by default) from the factors' names.
+
+        Parameters
+        ----------
+        idx : np.ndarray | None, optional
+        """
         cols = [
             np.asarray([f.state_name(i) for i in range(f.n_states)], dtype=object)[
                 self.local_states(k, idx)
@@ -332,6 +350,11 @@ def explore(
     record_blocked : bool
         Keep the (state, event) pairs the spec blocks (``blocked_src/blocked_evt``);
         supcon needs only ``bad`` and skips them.
+    meet : bool
+        Every plant component constrains every event (``meet``), not only its own
+        (``sync``).
+    alphabet : Alphabet, optional
+        The global alphabet, when the caller aligned it already.
 
     Returns
     -------

@@ -89,11 +89,23 @@ class Group:
         return len(self.members)
 
     def team_event(self, member: int, local: str) -> str:
-        """Team name of a member's local event (``ugv3.start_mission``)."""
+        """Team name of a member's local event (``ugv3.start_mission``).
+
+        Parameters
+        ----------
+        member : int
+        local : str
+        """
         return f"{self.members[member]}.{local}"
 
     def label(self, local: str, state: int) -> str:
-        """Quotient label of ``local`` executed by a member in template state ``state``."""
+        """Quotient label of ``local`` executed by a member in template state ``state``.
+
+        Parameters
+        ----------
+        local : str
+        state : int
+        """
         return f"{self.name}.{local}{AT}{self.template.state_name(state)}"
 
     def counter(self) -> tuple[Automaton, np.ndarray]:
@@ -166,7 +178,12 @@ def _group_label(label: str) -> tuple[str, str, str]:
 
 
 def label_parts(label: str) -> tuple[str, str, str] | None:
-    """``'ugv.start@B1'`` -> ``('ugv', 'start', 'B1')``; None for a non-group event."""
+    """``'ugv.start@B1'`` -> ``('ugv', 'start', 'B1')``; None for a non-group event.
+
+    Parameters
+    ----------
+    label : str
+    """
     head, at, state = label.rpartition(AT)
     if not at:
         return None
@@ -277,6 +294,15 @@ def lift_spec(spec: Automaton, groups: Sequence[Group], name: str | None = None)
     A transition on ``ugv3.x`` from state ``s`` must exist, with the same target, for
     every member of the group (as the system file's ``ugv: all`` binding writes it).
 
+    Parameters
+    ----------
+    spec : Automaton
+        The specification.
+    groups : Sequence[Group]
+        Groups of identical instances (the system's groups).
+    name : str | None, optional
+        Name of the result (by default one made from the inputs).
+
     Raises
     ------
     SymmetryError
@@ -379,6 +405,12 @@ def concretize(labels: Iterable[str], groups: Sequence[Group]) -> tuple[str, ...
     orbit the quotient string reaches; a shortest quotient witness gives a shortest team
     witness.
 
+    Parameters
+    ----------
+    labels : Iterable[str]
+    groups : Sequence[Group]
+        Groups of identical instances (the system's groups).
+
     Raises
     ------
     SymmetryError
@@ -411,6 +443,13 @@ def explicit_size(A: Automaton, groups: Sequence[Group]) -> tuple[int, int]:
     ``UGV^N``, e.g. a local plant or a supervisor computed on the quotient), so that the
     count vector of each of its states is determined; an orbit with counts ``m`` has
     ``N!/(m_1!...m_n!)`` members, and a transition ``x@q`` from it ``m_q`` copies per member.
+
+    Parameters
+    ----------
+    A : Automaton
+        An automaton.
+    groups : Sequence[Group]
+        Groups of identical instances (the system's groups).
     """
     from .product import explore
 
@@ -546,7 +585,13 @@ class SymmetricSupervisor:
                                                                           g.template.event_index(x)))
 
     def enabled(self, event: str) -> bool:
-        """Whether the supervisor allows ``event`` now (events it does not know: yes)."""
+        """Whether the supervisor allows ``event`` now (events it does not know: yes).
+
+        Parameters
+        ----------
+        event : str
+            An event name.
+        """
         if event not in self._owner and event not in self._col:
             return True
         j, _ = self._column(event)
@@ -555,7 +600,13 @@ class SymmetricSupervisor:
         return bool(self._delta[self.state, j] >= 0)
 
     def execute(self, event: str) -> None:
-        """Follow ``event`` (the plant executed it); a disallowed event leaves it in place."""
+        """Follow ``event`` (the plant executed it); a disallowed event leaves it in place.
+
+        Parameters
+        ----------
+        event : str
+            An event name.
+        """
         j, move = self._column(event)
         if move is not None:
             gi, mi, nxt = move

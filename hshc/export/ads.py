@@ -79,6 +79,11 @@ _WORD = re.compile(r"\S+")
 def tct_event_numbers(A: Automaton) -> list[int]:
     """TCT event numbers: the k-th controllable event is ``2k+1``, the k-th uncontrollable ``2k``.
 
+    Parameters
+    ----------
+    A : Automaton
+        An automaton.
+
     Examples
     --------
     >>> A = Automaton.from_lists("M", ["0"], ["s", "f", "b", "r"], [], "0",
@@ -156,7 +161,13 @@ def write_ads(A: Automaton) -> str:
 
 
 def iter_ads(A: Automaton) -> Iterator[bytes]:
-    """:func:`write_ads` as UTF-8 chunks, the transitions a column at a time."""
+    """:func:`write_ads` as UTF-8 chunks, the transitions a column at a time.
+
+    Parameters
+    ----------
+    A : Automaton
+        An automaton.
+    """
     num = np.array(tct_event_numbers(A), dtype=np.int64)
     n = A.n_states
     # TCT state of each state: the initial state is 0, the others follow in index order
@@ -219,7 +230,15 @@ def iter_ads(A: Automaton) -> Iterator[bytes]:
 
 
 def save_ads(A: Automaton, path: str | os.PathLike[str]) -> None:
-    """Write :func:`write_ads` of ``A`` to ``path`` atomically (temp file + rename)."""
+    """Write :func:`write_ads` of ``A`` to ``path`` atomically (temp file + rename).
+
+    Parameters
+    ----------
+    A : Automaton
+        An automaton.
+    path : str | os.PathLike[str]
+        The file.
+    """
     _atomic_write(Path(path), write_ads(A))
 
 

@@ -57,7 +57,15 @@ READER_DEFECTS = (ValueError, TypeError, KeyError, IndexError, OverflowError, Re
 
 def read_guarded(read, error: type[DESError], where: str, what: str):
     """``read()``, with any defect of the reader (not a :class:`DESError` it raises on
-    purpose) turned into ``error`` at ``where``: the user never sees a traceback."""
+    purpose) turned into ``error`` at ``where``: the user never sees a traceback.
+
+    Parameters
+    ----------
+    read
+    error : type[DESError]
+    where : str
+    what : str
+    """
     try:
         return read()
     except DESError:
@@ -72,6 +80,12 @@ def short(text: object, limit: int = 40) -> str:
 
     >>> short("x" * 100, 5)
     "'xxxxx...'"
+
+    Parameters
+    ----------
+    text : object
+        The text.
+    limit : int, optional
     """
     t = text if isinstance(text, str) else str(text)
     return repr(t[:limit])[:-1] + "...'" if len(t) > limit else repr(t)
@@ -83,7 +97,14 @@ def _cut(text: str, limit: int = 40) -> str:
 
 
 def read_limited(path: Path, what: str) -> bytes:
-    """The bytes of the regular file ``path``, refusing FIFOs, devices and huge files."""
+    """The bytes of the regular file ``path``, refusing FIFOs, devices and huge files.
+
+    Parameters
+    ----------
+    path : Path
+        The file.
+    what : str
+    """
     import stat
 
     try:
@@ -826,7 +847,13 @@ def write_gen(A: Automaton) -> str:
 
 
 def iter_gen(A: Automaton) -> Iterator[bytes]:
-    """:func:`write_gen` as UTF-8 chunks, the transition relation a column at a time."""
+    """:func:`write_gen` as UTF-8 chunks, the transition relation a column at a time.
+
+    Parameters
+    ----------
+    A : Automaton
+        An automaton.
+    """
     n = A.n_states
     refs = _Refs(A)
     ev = [_symbol(e, "event") for e in A.events]
@@ -880,7 +907,15 @@ def _trans_rel(A: Automaton, refs: _Refs, ev: rows.Strings) -> Iterator[bytes]:
 
 
 def save_gen(A: Automaton, path: str | os.PathLike[str]) -> None:
-    """Write :func:`write_gen` of ``A`` to ``path`` atomically (temp file + rename)."""
+    """Write :func:`write_gen` of ``A`` to ``path`` atomically (temp file + rename).
+
+    Parameters
+    ----------
+    A : Automaton
+        An automaton.
+    path : str | os.PathLike[str]
+        The file.
+    """
     _atomic_write(Path(path), write_gen(A))
 
 

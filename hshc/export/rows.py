@@ -52,24 +52,49 @@ class Strings:
         self.lens = np.array([len(s) for s in items], dtype=np.int64)  # in characters
 
     def take(self, idx: np.ndarray) -> np.ndarray:
-        """The ``(len(idx), width)`` block of the strings ``idx``."""
+        """The ``(len(idx), width)`` block of the strings ``idx``.
+
+        Parameters
+        ----------
+        idx : np.ndarray
+        """
         return self.mat[idx]
 
 
 def const(text: str, rows: int) -> np.ndarray:
-    """A block repeating ``text`` on every row."""
+    """A block repeating ``text`` on every row.
+
+    Parameters
+    ----------
+    text : str
+        The text.
+    rows : int
+    """
     b = np.frombuffer(text.encode("utf-8"), dtype=np.uint8)
     return np.broadcast_to(b, (rows, len(b)))
 
 
 def optional(text: str, where: np.ndarray) -> np.ndarray:
-    """``text`` on the rows where ``where`` is true, nothing elsewhere."""
+    """``text`` on the rows where ``where`` is true, nothing elsewhere.
+
+    Parameters
+    ----------
+    text : str
+        The text.
+    where : np.ndarray
+    """
     b = np.frombuffer(text.encode("utf-8"), dtype=np.uint8)
     return np.where(where[:, None], b[None, :], np.uint8(0)).astype(np.uint8)
 
 
 def spaces(count: np.ndarray, width: int) -> np.ndarray:
-    """``count[i]`` spaces on row ``i`` (each at most ``width``)."""
+    """``count[i]`` spaces on row ``i`` (each at most ``width``).
+
+    Parameters
+    ----------
+    count : np.ndarray
+    width : int
+    """
     return np.where(np.arange(width)[None, :] < count[:, None], np.uint8(32), np.uint8(0))
 
 
@@ -78,6 +103,10 @@ def n_digits(values: np.ndarray) -> np.ndarray:
 
     >>> n_digits(np.array([0, 9, 10, 12345])).tolist()
     [1, 1, 2, 5]
+
+    Parameters
+    ----------
+    values : np.ndarray
     """
     v = np.asarray(values, dtype=np.int64)
     out = np.ones(len(v), dtype=np.int64)
@@ -95,6 +124,10 @@ def digits(values: np.ndarray) -> np.ndarray:
 
     >>> assemble([digits(np.array([7, 0, 120])), const(",", 3)])
     b'7,0,120,'
+
+    Parameters
+    ----------
+    values : np.ndarray
     """
     v = np.asarray(values)
     top = int(v.max()) if len(v) else 0
@@ -120,6 +153,11 @@ def padded_digits(values: np.ndarray, width: int) -> list[np.ndarray]:
 
     >>> assemble([*padded_digits(np.array([5, 123]), 4), const("|", 2)])
     b'5   |123 |'
+
+    Parameters
+    ----------
+    values : np.ndarray
+    width : int
     """
     d = digits(values)
     if d.shape[1] > width:
@@ -129,7 +167,12 @@ def padded_digits(values: np.ndarray, width: int) -> list[np.ndarray]:
 
 
 def assemble(blocks: Sequence[np.ndarray]) -> bytes:
-    """Concatenate row blocks and drop the zero bytes: the text of all rows."""
+    """Concatenate row blocks and drop the zero bytes: the text of all rows.
+
+    Parameters
+    ----------
+    blocks : Sequence[np.ndarray]
+    """
     if not blocks or blocks[0].shape[0] == 0:
         return b""
     flat = np.concatenate(blocks, axis=1).ravel()

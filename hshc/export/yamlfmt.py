@@ -25,6 +25,10 @@ _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 def identifier_names(names: list[str]) -> list[str]:
     """Distinct identifiers for ``names``: ``(A1,t1)`` -> ``A1_t1``; clashes get ``_2``...
 
+    Parameters
+    ----------
+    names : list[str]
+
     Examples
     --------
     >>> identifier_names(["(A1,t1)", "A1_t1", "0"])
@@ -81,7 +85,15 @@ def write_yaml(A: Automaton, *, description: str = "", header: str = "") -> str:
 
 
 def iter_yaml(A: Automaton, *, description: str = "", header: str = "") -> Iterator[bytes]:
-    """:func:`write_yaml` as UTF-8 chunks, the states and transitions a column at a time."""
+    """:func:`write_yaml` as UTF-8 chunks, the states and transitions a column at a time.
+
+    Parameters
+    ----------
+    A : Automaton
+        An automaton.
+    description : str, optional
+    header : str, optional
+    """
     lines = [f"# {h}" if h else "#" for h in header.splitlines()]
     lines += ["kind: automaton", f"name: {_q(re.sub(r'[^A-Za-z0-9_]', '_', A.name))}"]
     if description:
@@ -158,6 +170,11 @@ def read_columns(text: str) -> Automaton | None:
     The states and transitions are read a block at a time (a regular expression over
     the state lines, a split at the quotes of the transition lines) instead of through
     the general YAML model loader.
+
+    Parameters
+    ----------
+    text : str
+        The text.
 
     Returns
     -------

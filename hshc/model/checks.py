@@ -139,6 +139,12 @@ def out_of_range(value: float, lo: float | None, hi: float | None) -> str | None
 
     >>> out_of_range(-1.0, 0.0, None)
     'must be at least 0 (min), got -1'
+
+    Parameters
+    ----------
+    value : float
+    lo : float | None
+    hi : float | None
     """
     if lo is not None and value < lo:
         return f"must be at least {lo:g} (min), got {value:g}"
@@ -161,7 +167,12 @@ def _check_parameter_ranges(doc: HybridAutomatonFile, pos: Positions, out: Colle
 
 
 def name_types(doc: HybridAutomatonFile) -> dict[str, Type]:
-    """The names expressions of ``doc`` may read, with their types."""
+    """The names expressions of ``doc`` may read, with their types.
+
+    Parameters
+    ----------
+    doc : HybridAutomatonFile
+    """
     types: dict[str, Type] = {p: "real" for p in doc.parameters}
     types.update({s.name: s.type for s in doc.signals})
     types.update({v.name: "real" for v in doc.variables})
@@ -309,7 +320,14 @@ def check_hybrid(doc: HybridAutomatonFile, pos: Positions, out: Collector) -> Co
 
 
 def check_policies(doc: PoliciesFile, pos: Positions, out: Collector) -> None:
-    """Policy ids are unique."""
+    """Policy ids are unique.
+
+    Parameters
+    ----------
+    doc : PoliciesFile
+    pos : Positions
+    out : Collector
+    """
     first: dict[str, int] = {}
     for i, p in enumerate(doc.policies):
         if p.id in first:

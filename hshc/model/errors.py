@@ -83,7 +83,13 @@ class Collector:
     diagnostics: list[Diagnostic] = field(default_factory=list)
 
     def add(self, pos: tuple[int, int], message: str) -> None:
-        """Record ``message`` at ``pos`` = (line, column)."""
+        """Record ``message`` at ``pos`` = (line, column).
+
+        Parameters
+        ----------
+        pos : tuple[int, int]
+        message : str
+        """
         self.diagnostics.append(Diagnostic(str(self.path), pos[0], pos[1], message))
 
     def raise_if_any(self) -> None:
@@ -94,6 +100,11 @@ class Collector:
 
 def did_you_mean(word: str, choices: Iterable[str]) -> str:
     """A `` (did you mean 'x'?)`` suffix naming the closest choice, or ``''``.
+
+    Parameters
+    ----------
+    word : str
+    choices : Iterable[str]
 
     Examples
     --------
@@ -111,6 +122,11 @@ def excerpt(value: object, limit: int = EXCERPT_LENGTH) -> str:
 
     Messages quote the user's own text only through this, so a message never carries
     more than a short, printable piece of a file.
+
+    Parameters
+    ----------
+    value : object
+    limit : int, optional
 
     Examples
     --------

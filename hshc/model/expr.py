@@ -221,7 +221,13 @@ class Node:
     type: Type
 
     def evaluate(self, env: Mapping[str, Value]) -> Value:  # pragma: no cover - abstract
-        """Value of this node with names looked up in ``env``."""
+        """Value of this node with names looked up in ``env``.
+
+        Parameters
+        ----------
+        env : Mapping[str, Value]
+            The values of the names the expression uses.
+        """
         raise NotImplementedError
 
 
@@ -233,6 +239,13 @@ class Const(Node):
     type: Type
 
     def evaluate(self, env: Mapping[str, Value]) -> Value:
+        """The node's value.
+
+        Parameters
+        ----------
+        env : mapping of str to value
+            The values of the names the expression uses.
+        """
         return self.value
 
 
@@ -244,6 +257,13 @@ class Name(Node):
     type: Type
 
     def evaluate(self, env: Mapping[str, Value]) -> Value:
+        """The node's value.
+
+        Parameters
+        ----------
+        env : mapping of str to value
+            The values of the names the expression uses.
+        """
         try:
             return env[self.id]
         except KeyError:
@@ -261,6 +281,13 @@ class Unary(Node):
     type: Type
 
     def evaluate(self, env: Mapping[str, Value]) -> Value:
+        """The node's value.
+
+        Parameters
+        ----------
+        env : mapping of str to value
+            The values of the names the expression uses.
+        """
         v = self.operand.evaluate(env)
         if self.op == "not":
             return not v
@@ -278,6 +305,13 @@ class Binary(Node):
     at: int = 0  # character offset of the operation in the text
 
     def evaluate(self, env: Mapping[str, Value]) -> Value:
+        """The node's value.
+
+        Parameters
+        ----------
+        env : mapping of str to value
+            The values of the names the expression uses.
+        """
         a, b = self.left.evaluate(env), self.right.evaluate(env)
         try:
             out = _ARITH_BY_SYMBOL[self.op](a, b)
@@ -295,6 +329,13 @@ class Compare(Node):
     type: Type = "bool"
 
     def evaluate(self, env: Mapping[str, Value]) -> Value:
+        """The node's value.
+
+        Parameters
+        ----------
+        env : mapping of str to value
+            The values of the names the expression uses.
+        """
         left = self.operands[0].evaluate(env)
         for op, node in zip(self.ops, self.operands[1:], strict=True):
             right = node.evaluate(env)
@@ -313,6 +354,13 @@ class BoolOp(Node):
     type: Type = "bool"
 
     def evaluate(self, env: Mapping[str, Value]) -> Value:
+        """The node's value.
+
+        Parameters
+        ----------
+        env : mapping of str to value
+            The values of the names the expression uses.
+        """
         if self.op == "and":
             return all(v.evaluate(env) for v in self.values)
         return any(v.evaluate(env) for v in self.values)
@@ -328,6 +376,13 @@ class IfElse(Node):
     type: Type
 
     def evaluate(self, env: Mapping[str, Value]) -> Value:
+        """The node's value.
+
+        Parameters
+        ----------
+        env : mapping of str to value
+            The values of the names the expression uses.
+        """
         return self.then.evaluate(env) if self.cond.evaluate(env) else self.other.evaluate(env)
 
 
@@ -341,6 +396,13 @@ class Call(Node):
     at: int = 0  # character offset of the call in the text
 
     def evaluate(self, env: Mapping[str, Value]) -> Value:
+        """The node's value.
+
+        Parameters
+        ----------
+        env : mapping of str to value
+            The values of the names the expression uses.
+        """
         args = [a.evaluate(env) for a in self.args]
         return _call(self.func, FUNCTIONS[self.func][0], args, self.at)
 
@@ -379,7 +441,15 @@ class Expression:
 
     def located(self, path: str, what: str,
                 positions: Mapping[int, tuple[int, int]]) -> Expression:
-        """This expression, reporting evaluation errors at ``positions`` of ``path``."""
+        """This expression, reporting evaluation errors at ``positions`` of ``path``.
+
+        Parameters
+        ----------
+        path : str
+            The file.
+        what : str
+        positions : Mapping[int, tuple[int, int]]
+        """
         return dataclasses.replace(self, origin=(path, what, dict(positions)))
 
     def evaluate(self, env: Mapping[str, Value]) -> Value:

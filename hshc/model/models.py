@@ -189,13 +189,23 @@ class HybridAutomatonModel(AutomatonModel):
         return {v.name: v.initial for v in self.file.variables}
 
     def environment(self, values: Mapping[str, Value]) -> dict[str, Value]:
-        """Parameters plus ``values`` (variables and signals), ready for ``evaluate``."""
+        """Parameters plus ``values`` (variables and signals), ready for ``evaluate``.
+
+        Parameters
+        ----------
+        values : Mapping[str, Value]
+        """
         env: dict[str, Value] = dict(self.parameters)
         env.update(values)
         return env
 
     def with_parameters(self, overrides: Mapping[str, float]) -> HybridAutomatonModel:
-        """The same model with some parameter values replaced (names must exist)."""
+        """The same model with some parameter values replaced (names must exist).
+
+        Parameters
+        ----------
+        overrides : Mapping[str, float]
+        """
         unknown = sorted(set(overrides) - set(self.parameters))
         if unknown:
             raise KeyError(f"{self.name}: unknown parameter {unknown[0]!r}")
@@ -225,6 +235,10 @@ class SpecificationModel(Model):
 
         For the spec bound to plants (controllability from the plants) use
         :func:`hshc.model.load_system`.
+
+        Parameters
+        ----------
+        name : str | None, optional
         """
         return _automaton(
             name or self.name, self.file,

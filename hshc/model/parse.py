@@ -39,7 +39,13 @@ __all__ = ["parse_model", "display_path", "parse_kind_file"]
 
 
 def display_path(path: str | Path) -> str:
-    """The path as shown in diagnostics: normalised, relative paths kept relative."""
+    """The path as shown in diagnostics: normalised, relative paths kept relative.
+
+    Parameters
+    ----------
+    path : str | Path
+        The file.
+    """
     return os.path.normpath(str(path))
 
 

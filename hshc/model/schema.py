@@ -375,5 +375,10 @@ def json_schemas() -> dict[str, dict[str, Any]]:
 
 
 def schema_text(kind: str) -> str:
-    """The JSON Schema of ``kind`` as the text written to ``schemas/<kind>.schema.json``."""
+    """The JSON Schema of ``kind`` as the text written to ``schemas/<kind>.schema.json``.
+
+    Parameters
+    ----------
+    kind : str
+    """
     return json.dumps(json_schemas()[kind], indent=2, ensure_ascii=False) + "\n"

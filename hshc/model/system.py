@@ -116,7 +116,12 @@ class System:
         return [c.name for c in self.components]
 
     def component(self, name: str) -> Automaton:
-        """The component automaton of instance ``name``."""
+        """The component automaton of instance ``name``.
+
+        Parameters
+        ----------
+        name : str
+        """
         for c in self.components:
             if c.name == name:
                 return c
@@ -563,6 +568,10 @@ def project_root(system_file: str | Path) -> Path:
     holding ``.git``, ``pyproject.toml`` or ``.hshc-project``; without one, the current
     folder if the file is inside it, else the file's own folder.
 
+    Parameters
+    ----------
+    system_file : str | Path
+
     Examples
     --------
     >>> root = Path(__file__).resolve().parents[2]
@@ -578,14 +587,28 @@ def project_root(system_file: str | Path) -> Path:
 
 
 def inside(path: str | Path, root: str | Path) -> bool:
-    """Whether ``path``, symbolic links resolved, lies inside the folder ``root``."""
+    """Whether ``path``, symbolic links resolved, lies inside the folder ``root``.
+
+    Parameters
+    ----------
+    path : str | Path
+        The file.
+    root : str | Path
+    """
     p, r = os.path.realpath(path), os.path.realpath(root)
     return p == r or p.startswith(r.rstrip(os.sep) + os.sep)
 
 
 def build_system(model: SystemModel, parameters: Mapping[str, Any] | None = None,
                  root: Path | None = None) -> System:
-    """Expand a loaded system file; see :func:`load_system`."""
+    """Expand a loaded system file; see :func:`load_system`.
+
+    Parameters
+    ----------
+    model : SystemModel
+    parameters : Mapping[str, Any] | None, optional
+    root : Path | None, optional
+    """
     return _Builder(model, root).build(parameters)
 
 

@@ -49,6 +49,11 @@ _PATTERN_HINT = {
 def label(path: tuple[str | int, ...]) -> str:
     """A readable path such as ``transitions[3].from``.
 
+    Parameters
+    ----------
+    path : tuple[str | int, ...]
+        The file.
+
     Examples
     --------
     >>> label(("transitions", 3, "from"))

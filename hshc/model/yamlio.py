@@ -81,14 +81,26 @@ class Positions:
     text: str = ""
 
     def key(self, path: Path_) -> tuple[int, int]:
-        """Position of the key at ``path``, else of its value, else of the nearest parent."""
+        """Position of the key at ``path``, else of its value, else of the nearest parent.
+
+        Parameters
+        ----------
+        path : Path_
+            The file.
+        """
         p = tuple(path)
         if p in self.keys:
             return self.keys[p]
         return self.value(p)
 
     def value(self, path: Path_) -> tuple[int, int]:
-        """Position of the value at ``path``, or of the nearest enclosing value that exists."""
+        """Position of the value at ``path``, or of the nearest enclosing value that exists.
+
+        Parameters
+        ----------
+        path : Path_
+            The file.
+        """
         p = tuple(path)
         while p:
             if p in self.values:
@@ -102,6 +114,12 @@ class Positions:
         Walks the source text of the value, counting a line break plus the following
         indentation as the one character YAML folds it into, so the position is right
         for plain, quoted, multi-line and block scalars (escape sequences aside).
+
+        Parameters
+        ----------
+        path : Path_
+            The file.
+        offset : int
         """
         p = tuple(path)
         if p not in self.strings:

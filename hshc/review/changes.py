@@ -139,6 +139,14 @@ def difference(base: Automaton, head: Automaton, k: int = 5, *,
 
     Raises :class:`~hshc.des.StateLimitError` if their product passes ``max_states``.
 
+    Parameters
+    ----------
+    base : Automaton
+    head : Automaton
+    k : int, optional
+    max_states : int, optional
+        Limit for every product (a StateLimitError beyond it).
+
     Examples
     --------
     >>> old = Automaton.from_lists("old", ["0", "1"], ["a", "b"], [("0", "a", "1")],

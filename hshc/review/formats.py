@@ -307,6 +307,10 @@ def _txt_spec(s: SpecReview, k: int, texts: dict[str, str]) -> list[str]:
 def review_text(review: Review) -> str:
     """The review as plain text for a terminal: the same content as :func:`review_markdown`.
 
+    Parameters
+    ----------
+    review : Review
+
     Examples
     --------
     >>> from pathlib import Path
@@ -365,6 +369,11 @@ def review_text(review: Review) -> str:
 
 def format_review(review: Review, fmt: str = "markdown") -> str:
     """:func:`review_markdown` (``fmt="markdown"``) or :func:`review_text` (``"text"``).
+
+    Parameters
+    ----------
+    review : Review
+    fmt : str, optional
 
     Raises
     ------

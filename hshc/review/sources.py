@@ -70,14 +70,26 @@ class Tree:
     top: Path | None = None
 
     def display(self, path: Path) -> str:
-        """How ``path`` inside this tree is shown: ``REV:rel/path`` for a revision."""
+        """How ``path`` inside this tree is shown: ``REV:rel/path`` for a revision.
+
+        Parameters
+        ----------
+        path : Path
+            The file.
+        """
         if self.revision is None:
             return os.path.normpath(str(path))
         return f"{self.label}:{path.relative_to(self.root).as_posix()}"
 
     def clean_message(self, text: str) -> str:
         """``text`` with the extracted tree's folder replaced by ``REV:`` (the tree itself
-        by ``the tree of REV``): messages never name the temporary folder."""
+        by ``the tree of REV``): messages never name the temporary folder.
+
+        Parameters
+        ----------
+        text : str
+            The text.
+        """
         if self.revision is None:
             return text
         text = text.replace(str(self.root) + os.sep, f"{self.label}:")
@@ -273,6 +285,12 @@ def system_file(tree: Tree, path: str | None) -> Path:
 
 def load_side(tree: Tree, file: Path, parameters: Mapping[str, Any] | None) -> System:
     """Load the system ``file`` of ``tree``; model errors name files as the user knows them.
+
+    Parameters
+    ----------
+    tree : Tree
+    file : Path
+    parameters : Mapping[str, Any] | None
 
     Raises
     ------

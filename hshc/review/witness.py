@@ -87,7 +87,14 @@ class Product:
 
     def witnesses(self, k: int, *, marked: bool = False, reverse: bool = False
                   ) -> list[tuple[str, ...]]:
-        """:func:`new_strings` of ``(A, B)``, or of ``(B, A)`` when ``reverse``."""
+        """:func:`new_strings` of ``(A, B)``, or of ``(B, A)`` when ``reverse``.
+
+        Parameters
+        ----------
+        k : int
+        marked : bool, optional
+        reverse : bool, optional
+        """
         if k <= 0:
             return []
         if marked:

@@ -38,6 +38,11 @@ class InputError(HshcError, ValueError):
 def load_automaton_file(path: str | Path) -> Automaton:
     """Read an automaton from ``.gen`` (libFAUDES), ``.ads`` / ``.des`` (TCT) or hshc YAML.
 
+    Parameters
+    ----------
+    path : str | Path
+        The file.
+
     Raises
     ------
     InputError
@@ -74,6 +79,11 @@ def load_automaton_file(path: str | Path) -> Automaton:
 def load_plant_file(path: str | Path) -> list[Automaton]:
     """Plant components of a file: a system file's instances, or the one automaton.
 
+    Parameters
+    ----------
+    path : str | Path
+        The file.
+
     Raises
     ------
     InputError, hshc.model.ModelError, hshc.des.DESError
@@ -96,6 +106,12 @@ def adopt_attributes(spec: Automaton, plants: list[Automaton]) -> Automaton:
 
     A specification file states no (or possibly stale) event attributes; the plant
     decides.  Events the plants lack keep the spec's own flags (supcon rejects them).
+
+    Parameters
+    ----------
+    spec : Automaton
+        The specification.
+    plants : list[Automaton]
     """
     attrs: dict[str, tuple[bool, bool]] = {}
     for p in plants:
@@ -121,13 +137,28 @@ def write_files(folder: str | Path, files: Mapping[str, Content], *,
     first and the set is published at once; no file may replace one of ``inputs``.
     With ``manifest`` the files an earlier hshc run wrote there and this one does not
     are removed.  ``progress`` is called with each name and size.
+
+    Parameters
+    ----------
+    folder : str | Path
+        The folder.
+    files : Mapping[str, Content]
+    inputs : Iterable[Path], optional
+    manifest : bool, optional
+    progress : Callable[[str], None] | None, optional
+        Receives one line per step.
     """
     return publish_set([OutputGroup(Path(folder), files, manifest=manifest)], inputs,
                        progress=progress)
 
 
 def content_bytes(content: Content) -> bytes:
-    """The whole of a file content (text, bytes or a chunk function) as bytes."""
+    """The whole of a file content (text, bytes or a chunk function) as bytes.
+
+    Parameters
+    ----------
+    content : Content
+    """
     if isinstance(content, str):
         return content.encode("utf-8")
     if isinstance(content, bytes):
@@ -147,6 +178,12 @@ def supervisor_files_in(folder: str | Path, which: str = "auto") -> list[Path]:
     where it exists, else ``S_X.yaml`` (a spec used directly has no reduced form);
     ``monolithic``: ``SUPER.yaml``; ``auto``: ``full`` if there is any ``S_X.yaml``, else
     ``monolithic``.
+
+    Parameters
+    ----------
+    folder : str | Path
+        The folder.
+    which : str, optional
 
     Raises
     ------

@@ -192,6 +192,13 @@ def report_text(res: SynthesisResult, source: str = "", notes: Iterable[str] = (
     """The TCT-style ``report.txt`` of a synthesis run.
 
     ``notes`` are lines for a closing ``## Files`` section (files skipped or moved out).
+
+    Parameters
+    ----------
+    res : SynthesisResult
+        The synthesis result.
+    source : str, optional
+    notes : Iterable[str], optional
     """
     head = [f"# hshc {__version__} synthesis report: {res.system} ({res.mode})"]
     if source:
@@ -254,6 +261,11 @@ def synthesis_json(res: SynthesisResult) -> dict[str, Any]:
 
     ``schemas/synthesis.schema.json`` describes it; the keys ``components``, ``specs``,
     ``nonconflicting`` and ``modular_equals_centralized`` are the paper team's.
+
+    Parameters
+    ----------
+    res : SynthesisResult
+        The synthesis result.
     """
     comps = [{"name": c.name, "states": c.n_states, "transitions": c.n_transitions,
               "events": c.n_events} for c in res.components]
@@ -299,7 +311,12 @@ def synthesis_json(res: SynthesisResult) -> dict[str, Any]:
 
 
 def dumps(doc: Any) -> str:
-    """Deterministic JSON text."""
+    """Deterministic JSON text.
+
+    Parameters
+    ----------
+    doc : Any
+    """
     return json.dumps(doc, indent=2, ensure_ascii=False) + "\n"
 
 
@@ -334,6 +351,15 @@ def supervisor_files(
 
     Large files are streamed: their content is a function yielding UTF-8 chunks.
     ``svg`` needs Graphviz and is rendered when the file is written.
+
+    Parameters
+    ----------
+    S : Automaton
+        The supervisor.
+    disabled : ControlData | None, optional
+    note : str, optional
+    stem : str | None, optional
+    formats : Iterable[str], optional
     """
     stem = S.name if stem is None else stem
     fmts = set(formats)
@@ -465,5 +491,13 @@ def _dat_file(S: Automaton, data: ControlData) -> Iterator[bytes]:
 
 
 def verdicts(plant: list[Automaton], A: Automaton) -> tuple[bool, bool]:
-    """(controllable w.r.t. plant, nonblocking in closed loop) of a result automaton."""
+    """(controllable w.r.t. plant, nonblocking in closed loop) of a result automaton.
+
+    Parameters
+    ----------
+    plant : list[Automaton]
+        The plant components.
+    A : Automaton
+        An automaton.
+    """
     return is_controllable(plant, A), is_nonblocking(A)

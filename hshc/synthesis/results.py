@@ -99,6 +99,7 @@ class Check:
     witness: tuple[str, ...] | None = None
 
     def as_json(self) -> dict[str, Any]:
+        """The check as an entry of ``synthesis.json``'s ``checks``."""
         d: dict[str, Any] = {"check": self.name, "subject": self.subject, "holds": self.holds,
                              "method": self.method}
         if self.witness is not None:
@@ -306,11 +307,21 @@ class MonolithicResult(SynthesisResult):
 
 
 def spec_name(name: str) -> str:
-    """``H_A1`` -> ``K_A1`` (the legal language); other names get a ``K_`` prefix."""
+    """``H_A1`` -> ``K_A1`` (the legal language); other names get a ``K_`` prefix.
+
+    Parameters
+    ----------
+    name : str
+    """
     return "K_" + name[2:] if name.startswith("H_") else f"K_{name}"
 
 
 def supervisor_name(name: str) -> str:
-    """``H_A1`` -> ``S_A1``; other names get an ``S_`` prefix."""
+    """``H_A1`` -> ``S_A1``; other names get an ``S_`` prefix.
+
+    Parameters
+    ----------
+    name : str
+    """
     return "S_" + name[2:] if name.startswith("H_") else f"S_{name}"
 

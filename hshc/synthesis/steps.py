@@ -42,7 +42,15 @@ def _upper(name: str) -> str:
 
 
 def local_plant(components: Sequence[Automaton], spec: Automaton) -> list[Automaton]:
-    """The components that share at least one event with ``spec`` (Algorithm 1, Step 1)."""
+    """The components that share at least one event with ``spec`` (Algorithm 1, Step 1).
+
+    Parameters
+    ----------
+    components : Sequence[Automaton]
+        The plant components (robot instances).
+    spec : Automaton
+        The specification.
+    """
     ev = spec.event_set
     return [c for c in components if c.event_set & ev]
 

@@ -59,6 +59,14 @@ def reducible_groups(
 ) -> tuple[list[Group], str]:
     """The groups every specification treats alike, and why others were dropped.
 
+    Parameters
+    ----------
+    components : Sequence[Automaton]
+        The plant components (robot instances).
+    specs : Sequence[SpecInput]
+        The bound specifications.
+    candidates : Mapping[str, Sequence[str]] | None, optional
+
     Returns
     -------
     (groups, reason)
@@ -81,7 +89,13 @@ def reducible_groups(
 
 
 def symmetry_method(groups: Sequence[Group]) -> str:
-    """The method name recorded for checks decided on the quotient."""
+    """The method name recorded for checks decided on the quotient.
+
+    Parameters
+    ----------
+    groups : Sequence[Group]
+        Groups of identical instances (the system's groups).
+    """
     parts = []
     for g in groups:
         C = g.counter()[0]

@@ -209,6 +209,10 @@ def verified_supervisors(
         ``specs`` as :class:`SpecInput`).
     groups : mapping, optional
         The system's groups (``System.groups``), so that identical robots are reduced.
+    max_states : int
+        Limit for every product.
+    progress : callable, optional
+        Receives one line per step.
 
     Returns
     -------
@@ -270,7 +274,21 @@ def monolithic(
     progress: Progress = _quiet,
     name: str = "SUPER",
 ) -> MonolithicResult:
-    """One supervisor for the whole plant under the conjunction of all specifications."""
+    """One supervisor for the whole plant under the conjunction of all specifications.
+
+    Parameters
+    ----------
+    system : str
+    components : Sequence[Automaton]
+        The plant components (robot instances).
+    specs : Sequence[SpecInput]
+        The bound specifications.
+    max_states : int, optional
+        Limit for every product (a StateLimitError beyond it).
+    progress : Progress, optional
+        Receives one line per step.
+    name : str, optional
+    """
     _check_names(specs)
     log: list[str] = _Log(progress)
     progress("composing the plant")
@@ -313,6 +331,16 @@ def quick(
     Every specification is checked against the whole plant as the team form checks it
     (controllable and nonblocking as given, with a shortest witness), then one
     supervisor ``SUPER`` is computed for their conjunction.
+
+    Parameters
+    ----------
+    plants : Sequence[Automaton]
+    specs : Sequence[Automaton]
+        The bound specifications.
+    max_states : int, optional
+        Limit for every product (a StateLimitError beyond it).
+    progress : Progress, optional
+        Receives one line per step.
 
     Raises
     ------
