@@ -79,7 +79,13 @@ class OccupancyGrid:
 
     @classmethod
     def empty(cls, bounds: tuple[float, float, float, float], resolution: float) -> OccupancyGrid:
-        """An all-free, all-unknown grid covering ``(xmin, ymin, xmax, ymax)``."""
+        """An all-free, all-unknown grid covering ``(xmin, ymin, xmax, ymax)``.
+
+        Parameters
+        ----------
+        bounds : tuple[float, float, float, float]
+        resolution : float
+        """
         xmin, ymin, xmax, ymax = bounds
         if not (xmax > xmin and ymax > ymin):
             raise ControlParameterError(f"empty bounds {bounds}")
@@ -102,17 +108,32 @@ class OccupancyGrid:
         return self.occupied.shape
 
     def world_to_cell(self, points: np.ndarray) -> np.ndarray:
-        """Integer cells (K, 2) of world points (K, 2); may lie outside the grid."""
+        """Integer cells (K, 2) of world points (K, 2); may lie outside the grid.
+
+        Parameters
+        ----------
+        points : np.ndarray
+        """
         p = np.atleast_2d(np.asarray(points, float))
         return np.floor((p[:, :2] - np.asarray(self.origin)) / self.resolution).astype(int)
 
     def cell_to_world(self, cells: np.ndarray) -> np.ndarray:
-        """Centres (K, 2) of cells (K, 2)."""
+        """Centres (K, 2) of cells (K, 2).
+
+        Parameters
+        ----------
+        cells : np.ndarray
+        """
         c = np.atleast_2d(np.asarray(cells, float))
         return np.asarray(self.origin) + (c + 0.5) * self.resolution
 
     def in_bounds(self, cells: np.ndarray) -> np.ndarray:
-        """True for cells inside the grid."""
+        """True for cells inside the grid.
+
+        Parameters
+        ----------
+        cells : np.ndarray
+        """
         c = np.atleast_2d(cells)
         return (
             (c[:, 0] >= 0) & (c[:, 1] >= 0) & (c[:, 0] < self.shape[0]) & (c[:, 1] < self.shape[1])
@@ -120,6 +141,10 @@ class OccupancyGrid:
 
     def is_free(self, points: np.ndarray) -> np.ndarray:
         """True for world points inside the grid and not in an occupied cell.
+
+        Parameters
+        ----------
+        points : np.ndarray
 
         Examples
         --------
@@ -189,6 +214,10 @@ class OccupancyGrid:
     def mark_points(self, points: np.ndarray) -> OccupancyGrid:
         """Return a grid with the cells of world points (K, 2) marked occupied.
 
+        Parameters
+        ----------
+        points : np.ndarray
+
         Examples
         --------
         >>> g = OccupancyGrid.empty((0.0, 0.0, 1.0, 1.0), 0.5).mark_points([[0.7, 0.2]])
@@ -208,6 +237,10 @@ class OccupancyGrid:
 
         A cell becomes occupied when its centre is within ``radius`` of the centre of an
         occupied cell (Euclidean distance transform).
+
+        Parameters
+        ----------
+        radius : float
 
         Examples
         --------
@@ -243,6 +276,10 @@ class OccupancyGrid:
 
     def merge(self, other: OccupancyGrid) -> OccupancyGrid:
         """Union of two maps of the same geometry (occupied if either saw an obstacle).
+
+        Parameters
+        ----------
+        other : OccupancyGrid
 
         Raises
         ------
@@ -353,6 +390,13 @@ def astar(
 ) -> np.ndarray | None:
     """Plan from world point ``start`` to ``goal`` on ``grid`` inflated by ``inflation``.
 
+    Parameters
+    ----------
+    grid : OccupancyGrid
+    start : np.ndarray
+    goal : np.ndarray
+    inflation : float, optional
+
     Returns
     -------
     numpy.ndarray, shape (K, 2), or None
@@ -400,6 +444,12 @@ def astar(
 def segment_free(grid: OccupancyGrid, a: np.ndarray, b: np.ndarray) -> bool:
     """True when the segment ``a -> b`` (sampled every ``h / 4``) avoids occupied cells.
 
+    Parameters
+    ----------
+    grid : OccupancyGrid
+    a : np.ndarray
+    b : np.ndarray
+
     Examples
     --------
     >>> g = OccupancyGrid.empty((0.0, 0.0, 3.0, 3.0), 1.0).mark_points([[1.5, 1.5]])
@@ -416,6 +466,12 @@ def segment_free(grid: OccupancyGrid, a: np.ndarray, b: np.ndarray) -> bool:
 
 def shortcut(grid: OccupancyGrid, path: np.ndarray) -> np.ndarray:
     """Greedy line-of-sight smoothing: from each kept point jump to the farthest visible one.
+
+    Parameters
+    ----------
+    grid : OccupancyGrid
+    path : np.ndarray
+        The file.
 
     Examples
     --------
@@ -438,6 +494,11 @@ def shortcut(grid: OccupancyGrid, path: np.ndarray) -> np.ndarray:
 def path_length(path: np.ndarray) -> float:
     """Total length of a polyline (K, dim).
 
+    Parameters
+    ----------
+    path : np.ndarray
+        The file.
+
     Examples
     --------
     >>> path_length(np.array([[0.0, 0.0], [3.0, 4.0], [3.0, 5.0]]))
@@ -448,6 +509,12 @@ def path_length(path: np.ndarray) -> float:
 
 def resample(path: np.ndarray, spacing: float) -> np.ndarray:
     """Points at (nearly) equal arc-length ``<= spacing`` along a polyline, ends included.
+
+    Parameters
+    ----------
+    path : np.ndarray
+        The file.
+    spacing : float
 
     Examples
     --------
@@ -516,6 +583,10 @@ class PathFollower:
     def point(self, s: float) -> tuple[np.ndarray, np.ndarray]:
         """Position and unit tangent at arc length ``s`` (clipped to the path).
 
+        Parameters
+        ----------
+        s : float
+
         Examples
         --------
         >>> PathFollower(np.array([[0.0, 0.0], [0.0, 2.0]]), speed=1.0).point(0.5)
@@ -533,7 +604,14 @@ class PathFollower:
         return self.path[k] + tangent * (s - self._arc[k]), tangent
 
     def step(self, dt: float, tracked: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-        """Advance by ``dt`` and return the target position and velocity."""
+        """Advance by ``dt`` and return the target position and velocity.
+
+        Parameters
+        ----------
+        dt : float
+            Time step (s).
+        tracked : np.ndarray | None, optional
+        """
         here, _ = self.point(self.s)
         waiting = (
             self.max_lead is not None
@@ -581,7 +659,12 @@ class ScalarPathFollower:
         return self.s >= self.length
 
     def point(self, s: float) -> tuple[tuple[float, ...], tuple[float, ...]]:
-        """Position and unit tangent at arc length ``s`` (clipped to the path)."""
+        """Position and unit tangent at arc length ``s`` (clipped to the path).
+
+        Parameters
+        ----------
+        s : float
+        """
         s = min(max(s, 0.0), self.length)
         if len(self.pts) == 1 or self.length == 0:
             return self.pts[0], tuple(0.0 for _ in self.pts[0])
@@ -593,7 +676,14 @@ class ScalarPathFollower:
         return tuple(p0[i] + t[i] * d for i in range(len(p0))), t
 
     def step(self, dt: float, tracked=None) -> tuple[tuple[float, ...], tuple[float, ...]]:
-        """Advance by ``dt`` and return the target position and velocity."""
+        """Advance by ``dt`` and return the target position and velocity.
+
+        Parameters
+        ----------
+        dt : float
+            Time step (s).
+        tracked : optional
+        """
         here, _ = self.point(self.s)
         waiting = (self.max_lead is not None and tracked is not None
                    and math.dist(here, tracked) > self.max_lead)

@@ -86,12 +86,22 @@ class FormationPotential:
             raise ControlParameterError(f"gain must be > 0, got {self.gain}")
 
     def inside(self, d: np.ndarray) -> np.ndarray:
-        """True where ``d_min < d < d_max``."""
+        """True where ``d_min < d < d_max``.
+
+        Parameters
+        ----------
+        d : np.ndarray
+        """
         d = np.asarray(d, float)
         return (d > self.d_min) & (d < self.d_max)
 
     def value(self, d: np.ndarray) -> np.ndarray:
-        """``phi(d)``; ``inf`` outside the open range."""
+        """``phi(d)``; ``inf`` outside the open range.
+
+        Parameters
+        ----------
+        d : np.ndarray
+        """
         d = np.asarray(d, float)
         m = (d - self.d_min) * (self.d_max - d)
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -99,7 +109,12 @@ class FormationPotential:
         return np.where(self.inside(d), out, np.inf)
 
     def derivative(self, d: np.ndarray) -> np.ndarray:
-        """``phi'(d)``; ``-inf`` below ``d_min`` and ``+inf`` above ``d_max``."""
+        """``phi'(d)``; ``-inf`` below ``d_min`` and ``+inf`` above ``d_max``.
+
+        Parameters
+        ----------
+        d : np.ndarray
+        """
         d = np.asarray(d, float)
         a, b, df = self.d_min, self.d_max, self.desired
         m = (d - a) * (b - d)
@@ -110,6 +125,10 @@ class FormationPotential:
 
     def derivative_at(self, d: float) -> float:
         """:meth:`derivative` of one float, without numpy (per-tick use on small teams).
+
+        Parameters
+        ----------
+        d : float
 
         Examples
         --------
@@ -160,14 +179,24 @@ class ObstaclePotential:
             )
 
     def value(self, rho: np.ndarray) -> np.ndarray:
-        """``psi(rho)``; ``inf`` for ``rho <= 0``."""
+        """``psi(rho)``; ``inf`` for ``rho <= 0``.
+
+        Parameters
+        ----------
+        rho : np.ndarray
+        """
         rho = np.asarray(rho, float)
         with np.errstate(divide="ignore"):
             inv = 1.0 / np.maximum(rho, 0.0) - 1.0 / self.influence
         return np.where(rho < self.influence, 0.5 * self.gain * inv**2, 0.0)
 
     def derivative(self, rho: np.ndarray) -> np.ndarray:
-        """``psi'(rho) <= 0``; ``-inf`` for ``rho <= 0``."""
+        """``psi'(rho) <= 0``; ``-inf`` for ``rho <= 0``.
+
+        Parameters
+        ----------
+        rho : np.ndarray
+        """
         rho = np.asarray(rho, float)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             r = np.maximum(rho, 0.0)
@@ -176,6 +205,10 @@ class ObstaclePotential:
 
     def derivative_at(self, rho: float) -> float:
         """:meth:`derivative` of one float, without numpy.
+
+        Parameters
+        ----------
+        rho : float
 
         Examples
         --------
@@ -198,6 +231,10 @@ class ObstaclePotential:
         A VP whose other inputs are bounded by ``speed`` moves away from the obstacle
         whenever ``rho < rho*`` (see :class:`hshc.control.swarm.SwarmController`).
 
+        Parameters
+        ----------
+        speed : float
+
         Examples
         --------
         >>> o = ObstaclePotential(influence=1.0, gain=0.1)
@@ -214,6 +251,10 @@ class ObstaclePotential:
 
 def pairwise(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Differences ``diff[i, j] = p_i - p_j`` (N, N, dim) and distances (N, N).
+
+    Parameters
+    ----------
+    points : np.ndarray
 
     Examples
     --------
@@ -240,6 +281,13 @@ def formation_field(
     Pairs outside ``(d_min, d_max)`` (a new neighbour still too far) get the capped force
     towards the range, so ``cap`` must be finite if such pairs can occur.
 
+    Parameters
+    ----------
+    points : np.ndarray
+    adjacency : np.ndarray
+    potential : FormationPotential
+    cap : float, optional
+
     Examples
     --------
     >>> f = FormationPotential(1.0, 0.5, 2.0, gain=1.0)
@@ -259,6 +307,12 @@ def obstacle_clearance(
     points: np.ndarray, obstacles: np.ndarray, radii: np.ndarray | float = 0.0
 ) -> tuple[np.ndarray, np.ndarray]:
     """Clearances ``rho`` (N, M) to spheres/discs and unit vectors away from them (N, M, dim).
+
+    Parameters
+    ----------
+    points : np.ndarray
+    obstacles : np.ndarray
+    radii : np.ndarray | float, optional
 
     Examples
     --------
@@ -282,6 +336,14 @@ def obstacle_field(
     cap: float = np.inf,
 ) -> np.ndarray:
     """``u^o`` (N, dim): sum of repulsions from obstacles within ``D_o``, each ``<= cap``.
+
+    Parameters
+    ----------
+    points : np.ndarray
+    obstacles : np.ndarray
+    potential : ObstaclePotential
+    radii : np.ndarray | float, optional
+    cap : float, optional
 
     Examples
     --------

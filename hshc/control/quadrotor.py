@@ -187,6 +187,11 @@ def _mixer_inverse(params: QuadrotorParams) -> np.ndarray:
 def mix(rotor_speeds: np.ndarray, params: QuadrotorParams) -> tuple[float, np.ndarray]:
     """Map rotor speeds (rad/s) to collective thrust ``lambda`` (N) and torques ``gamma`` (N m).
 
+    Parameters
+    ----------
+    rotor_speeds : np.ndarray
+    params : QuadrotorParams
+
     Examples
     --------
     >>> p = QuadrotorParams()
@@ -260,6 +265,10 @@ def unmix(thrust: float, torque: np.ndarray, params: QuadrotorParams) -> np.ndar
 def hover_rotor_speed(params: QuadrotorParams) -> float:
     """Rotor speed (rad/s) at which four rotors carry the weight ``m g``.
 
+    Parameters
+    ----------
+    params : QuadrotorParams
+
     Examples
     --------
     >>> round(hover_rotor_speed(QuadrotorParams()), 1)
@@ -270,6 +279,10 @@ def hover_rotor_speed(params: QuadrotorParams) -> float:
 
 def hat(w: np.ndarray) -> np.ndarray:
     """Skew-symmetric matrix ``S(w)`` with ``S(w) b = w x b``.
+
+    Parameters
+    ----------
+    w : np.ndarray
 
     Examples
     --------
@@ -283,6 +296,10 @@ def hat(w: np.ndarray) -> np.ndarray:
 def vee(s: np.ndarray) -> np.ndarray:
     """Inverse of :func:`hat` (reads the three independent entries of a skew matrix).
 
+    Parameters
+    ----------
+    s : np.ndarray
+
     Examples
     --------
     >>> vee(hat(np.array([1.0, 2.0, 3.0])))
@@ -293,6 +310,11 @@ def vee(s: np.ndarray) -> np.ndarray:
 
 def hover_state(position: np.ndarray, yaw: float = 0.0) -> np.ndarray:
     """Return the 18-vector of a vehicle at rest at ``position`` (NED) with heading ``yaw``.
+
+    Parameters
+    ----------
+    position : np.ndarray
+    yaw : float, optional
 
     Examples
     --------
@@ -361,6 +383,14 @@ def rk4_step(
     """Advance the state by ``dt`` with classical Runge-Kutta (rotor speeds held constant).
 
     The rotation block is projected back onto SO(3) (polar decomposition) after the step.
+
+    Parameters
+    ----------
+    state : np.ndarray
+    rotor_speeds : np.ndarray
+    params : QuadrotorParams
+    dt : float
+        Time step (s).
 
     Examples
     --------
@@ -481,7 +511,17 @@ class QuadrotorController:
         acc_ref: np.ndarray | None,
         dt: float,
     ) -> np.ndarray:
-        """Return ``A = -lambda_d b3_d`` (N, NED) from the position loop, tilt-limited."""
+        """Return ``A = -lambda_d b3_d`` (N, NED) from the position loop, tilt-limited.
+
+        Parameters
+        ----------
+        state : np.ndarray
+        pos_ref : np.ndarray
+        vel_ref : np.ndarray
+        acc_ref : np.ndarray | None
+        dt : float
+            Time step (s).
+        """
         p, v, _, _ = _split(state)
         acc = (0.0, 0.0, 0.0) if acc_ref is None else tuple(np.asarray(acc_ref, float))
         return np.array(self.desired_force_ned(
@@ -500,6 +540,16 @@ class QuadrotorController:
         """:meth:`desired_force` on plain NED 3-tuples, for a 50 Hz loop without numpy.
 
         Same law and integral state as :meth:`desired_force` (which calls it).
+
+        Parameters
+        ----------
+        pos : tuple[float, float, float]
+        vel : tuple[float, float, float]
+        pos_ref : tuple[float, float, float]
+        vel_ref : tuple[float, float, float]
+        dt : float
+            Time step (s).
+        acc_ref : tuple[float, float, float], optional
 
         Examples
         --------
@@ -539,7 +589,18 @@ class QuadrotorController:
         acc_ref: np.ndarray | None = None,
         yaw_ref: float = 0.0,
     ) -> tuple[float, np.ndarray]:
-        """Return the commanded thrust ``lambda`` (N) and torque ``gamma`` (N m, FRD)."""
+        """Return the commanded thrust ``lambda`` (N) and torque ``gamma`` (N m, FRD).
+
+        Parameters
+        ----------
+        state : np.ndarray
+        pos_ref : np.ndarray
+        vel_ref : np.ndarray
+        dt : float
+            Time step (s).
+        acc_ref : np.ndarray | None, optional
+        yaw_ref : float, optional
+        """
         _, _, rot, w = _split(state)
         force = self.desired_force(state, pos_ref, vel_ref, acc_ref, dt)
         b3 = -force / np.linalg.norm(force)
@@ -593,6 +654,10 @@ FRD_TO_FLU = np.diag([1.0, -1.0, -1.0])
 def rotor_positions_frd(params: QuadrotorParams) -> np.ndarray:
     """Rotor positions (4, 3) in the FRD body frame: front, right, back, left.
 
+    Parameters
+    ----------
+    params : QuadrotorParams
+
     Examples
     --------
     >>> rotor_positions_frd(QuadrotorParams(arm_length=1.0, max_rotor_speed=1e4))
@@ -614,6 +679,13 @@ def state_from_enu(
     angular velocity in FLU (PyBullet reports it in the world frame: rotate it first by
     ``rot_enu_flu.T``).
 
+    Parameters
+    ----------
+    pos : np.ndarray
+    vel : np.ndarray
+    rot_enu_flu : np.ndarray
+    omega_flu : np.ndarray
+
     Examples
     --------
     >>> x = state_from_enu(np.array([1.0, 2.0, 3.0]), np.zeros(3), np.eye(3), np.zeros(3))
@@ -630,6 +702,10 @@ def state_from_enu(
 def state_to_enu(state: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Inverse of :func:`state_from_enu`: ``(pos, vel, rot_enu_flu, omega_flu)``.
 
+    Parameters
+    ----------
+    state : np.ndarray
+
     Examples
     --------
     >>> x = hover_state(np.array([1.0, 2.0, -3.0]), 0.3)
@@ -644,6 +720,11 @@ def rotor_loads_flu(
     rotor_speeds: np.ndarray, params: QuadrotorParams
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Per-rotor loads for a physics engine with an FLU body frame (PyBullet LINK_FRAME).
+
+    Parameters
+    ----------
+    rotor_speeds : np.ndarray
+    params : QuadrotorParams
 
     Returns
     -------
@@ -707,6 +788,13 @@ class AttitudeLoop:
 
         ``rot`` is PyBullet's row-major 3x3 matrix (body FLU -> world ENU) and
         ``omega_world`` the angular velocity in the world frame.
+
+        Parameters
+        ----------
+        rot : tuple
+        omega_world : tuple
+        force : tuple
+        yaw_ref : float
         """
         r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
         fx, fy, fz = force

@@ -36,6 +36,11 @@ __all__ = ["neighbours", "PIDGains", "SwarmController", "saturate_norm", "format
 def neighbours(positions: np.ndarray, comm_range: float) -> np.ndarray:
     """Adjacency (N, N, bool) of the undirected graph ``|d_i - d_j| <= comm_range``, i != j.
 
+    Parameters
+    ----------
+    positions : np.ndarray
+    comm_range : float
+
     Examples
     --------
     >>> neighbours(np.array([[0.0, 0.0], [1.0, 0.0], [3.0, 0.0]]), 1.5).astype(int)
@@ -49,6 +54,11 @@ def neighbours(positions: np.ndarray, comm_range: float) -> np.ndarray:
 
 def saturate_norm(vectors: np.ndarray, limit: float) -> np.ndarray:
     """Scale each row so its Euclidean norm is at most ``limit`` (direction kept).
+
+    Parameters
+    ----------
+    vectors : np.ndarray
+    limit : float
 
     Examples
     --------
@@ -69,6 +79,13 @@ def formation_rows(
 ) -> list[list[float]]:
     """:func:`~hshc.control.potentials.formation_field` on plain rows and a list of
     directed edges ``(i, j)`` (``j`` acts on ``i``), for small teams per tick.
+
+    Parameters
+    ----------
+    points : Sequence[Sequence[float]]
+    edges : Sequence[tuple[int, int]]
+    potential : FormationPotential
+    cap : float, optional
 
     Examples
     --------
@@ -212,7 +229,16 @@ class SwarmController:
         dt: float,
         target_velocities: np.ndarray | None = None,
     ) -> np.ndarray:
-        """``u^u`` (N, dim): PID on ``e = T - d`` plus optional target-velocity feed-forward."""
+        """``u^u`` (N, dim): PID on ``e = T - d`` plus optional target-velocity feed-forward.
+
+        Parameters
+        ----------
+        vps : np.ndarray
+        targets : np.ndarray
+        dt : float
+            Time step (s).
+        target_velocities : np.ndarray | None, optional
+        """
         err = np.asarray(targets, float) - vps
         g = self.pid
         if self.integral is None or self.integral.shape != err.shape:
@@ -238,6 +264,15 @@ class SwarmController:
         Keeps its own PID state (``row_integral``, ``row_prev``), so do not mix the two
         forms on one controller.  Rows with ``active`` false get ``u^u = 0`` and their
         PID state is reset (the term is switched off).
+
+        Parameters
+        ----------
+        vps : Sequence[Sequence[float]]
+        targets : Sequence[Sequence[float]]
+        dt : float
+            Time step (s).
+        target_velocities : Sequence[Sequence[float]] | None, optional
+        active : Sequence[bool] | None, optional
 
         Examples
         --------
@@ -297,6 +332,18 @@ class SwarmController:
         limited by ``step_fraction`` of the obstacle clearance and of half each limiting
         pair's margin (see the class Notes).
 
+        Parameters
+        ----------
+        vps : np.ndarray
+        targets : np.ndarray
+        target_velocities : np.ndarray
+        tracking : np.ndarray
+        obstacles : np.ndarray
+        edges : np.ndarray
+        limit_edges : np.ndarray
+        dt : float
+            Time step (s).
+
         Returns
         -------
         new_vps, velocities : numpy.ndarray
@@ -353,6 +400,18 @@ class SwarmController:
         (pinned to it by ``tests/test_control_scalar.py``).  Keeps the row PID state of
         :meth:`tracking_rows`.
 
+        Parameters
+        ----------
+        vps : Sequence[Sequence[float]]
+        targets : Sequence[Sequence[float]]
+        target_velocities : Sequence[Sequence[float]]
+        tracking : Sequence[bool]
+        obstacles : Sequence[Sequence[float] | None]
+        edges : Sequence[tuple[int, int]]
+        limit_edges : Sequence[tuple[int, int]]
+        dt : float
+            Time step (s).
+
         Examples
         --------
         >>> ctl = SwarmController(pid=PIDGains(kp=1.0, ki=0.0), max_speed=5.0,
@@ -400,7 +459,12 @@ class SwarmController:
         return new_vp, new_vel
 
     def pair_margin(self, d: float) -> float:
-        """Margin of one pair at distance ``d`` to the limit it could cross (see Notes)."""
+        """Margin of one pair at distance ``d`` to the limit it could cross (see Notes).
+
+        Parameters
+        ----------
+        d : float
+        """
         f = self.formation
         if f.d_min < d < f.d_max:
             return min(d - f.d_min, f.d_max - d)
@@ -428,7 +492,19 @@ class SwarmController:
         radii: np.ndarray | float = 0.0,
         formation_enabled: bool = True,
     ) -> tuple[np.ndarray, np.ndarray]:
-        """Saturated ``d'`` (N, dim) and the adjacency used (updates the PID state)."""
+        """Saturated ``d'`` (N, dim) and the adjacency used (updates the PID state).
+
+        Parameters
+        ----------
+        vps : np.ndarray
+        targets : np.ndarray
+        obstacles : np.ndarray
+        dt : float
+            Time step (s).
+        target_velocities : np.ndarray | None, optional
+        radii : np.ndarray | float, optional
+        formation_enabled : bool, optional
+        """
         adj = neighbours(vps, self.comm_range)
         u = self.tracking_input(vps, targets, dt, target_velocities)
         if formation_enabled:

@@ -77,6 +77,12 @@ def _poses(pose: np.ndarray) -> np.ndarray:
 def unicycle_derivatives(pose: np.ndarray, v: np.ndarray, w: np.ndarray) -> np.ndarray:
     """Right-hand side of eq. ``eq:ugv_kine`` for poses ``(x, y, psi)``.
 
+    Parameters
+    ----------
+    pose : np.ndarray
+    v : np.ndarray
+    w : np.ndarray
+
     Examples
     --------
     >>> unicycle_derivatives(np.array([0.0, 0.0, np.pi / 2]), 2.0, 0.5).round(12)
@@ -89,6 +95,14 @@ def unicycle_derivatives(pose: np.ndarray, v: np.ndarray, w: np.ndarray) -> np.n
 
 def unicycle_step(pose: np.ndarray, v: np.ndarray, w: np.ndarray, dt: float) -> np.ndarray:
     """Integrate the unicycle exactly over ``dt`` with constant ``(v, w)`` (arc of a circle).
+
+    Parameters
+    ----------
+    pose : np.ndarray
+    v : np.ndarray
+    w : np.ndarray
+    dt : float
+        Time step (s).
 
     Examples
     --------
@@ -114,6 +128,12 @@ def unicycle_step(pose: np.ndarray, v: np.ndarray, w: np.ndarray, dt: float) -> 
 def wheel_speeds(v: np.ndarray, w: np.ndarray, params: DiffDriveParams) -> np.ndarray:
     """Wheel angular speeds ``(w_L, w_R) = (v -/+ b w / 2) / r`` (last axis).
 
+    Parameters
+    ----------
+    v : np.ndarray
+    w : np.ndarray
+    params : DiffDriveParams
+
     Examples
     --------
     >>> wheel_speeds(1.0, 2.0, DiffDriveParams(wheel_radius=0.5, track=1.0))
@@ -126,6 +146,11 @@ def wheel_speeds(v: np.ndarray, w: np.ndarray, params: DiffDriveParams) -> np.nd
 
 def body_velocity(wheels: np.ndarray, params: DiffDriveParams) -> tuple[np.ndarray, np.ndarray]:
     """Inverse of :func:`wheel_speeds`: ``v = r (w_L + w_R) / 2``, ``w = r (w_R - w_L) / b``.
+
+    Parameters
+    ----------
+    wheels : np.ndarray
+    params : DiffDriveParams
 
     Examples
     --------
@@ -144,6 +169,12 @@ def saturate_twist(
     """Scale ``(v, w)`` by one factor per robot so every limit of ``params`` holds.
 
     Scaling both by the same factor keeps the path curvature ``w / v``.
+
+    Parameters
+    ----------
+    v : np.ndarray
+    w : np.ndarray
+    params : DiffDriveParams
 
     Examples
     --------
@@ -211,6 +242,10 @@ class UnicycleTracker:
     def lookahead_point(self, pose: np.ndarray) -> np.ndarray:
         """Return ``q`` for each pose, shape ``(2,)`` or ``(N, 2)``.
 
+        Parameters
+        ----------
+        pose : np.ndarray
+
         Examples
         --------
         >>> UnicycleTracker(lookahead=0.5).lookahead_point(np.array([1.0, 1.0, np.pi / 2]))
@@ -244,6 +279,16 @@ class UnicycleTracker:
     def command_one(self, x: float, y: float, psi: float, tx: float, ty: float, tvx: float,
                     tvy: float) -> tuple[float, float]:
         """:meth:`command` for one robot on plain floats (same law and saturation).
+
+        Parameters
+        ----------
+        x : float
+        y : float
+        psi : float
+        tx : float
+        ty : float
+        tvx : float
+        tvy : float
 
         Examples
         --------

@@ -54,7 +54,13 @@ TOUCH_H = 0.02
 
 def controller_params(hybrid, controller: str) -> dict[str, float]:
     """Values of the parameters the modes with ``controller`` give it (they agree: the
-    scenario loader checks that)."""
+    scenario loader checks that).
+
+    Parameters
+    ----------
+    hybrid
+    controller : str
+    """
     env = dict(hybrid.parameters)
     for flow in hybrid.flows.values():
         if flow.controller == controller:
@@ -119,6 +125,7 @@ class Quadrotor3D:
         self.drift = (0.0, 0.0)
 
     def read(self) -> None:
+        """Read the body's position from PyBullet into :attr:`pos` (plus its drift offset)."""
         pos, _orn = p.getBasePositionAndOrientation(self.body.id)
         ox, oy = self.drift
         self.pos = (pos[0] + ox, pos[1] + oy, pos[2] - self.body.half_height)
@@ -144,7 +151,15 @@ class Quadrotor3D:
         self.idle = True
 
     def control(self, controller: str | None, terms: Sequence[str], dt: float) -> None:
-        """DES->CTS: the controller and its active terms set the VP and the desired force."""
+        """DES->CTS: the controller and its active terms set the VP and the desired force.
+
+        Parameters
+        ----------
+        controller : str | None
+        terms : Sequence[str]
+        dt : float
+            Time step (s).
+        """
         ref = _reference(terms)
         h = self.pos[2]
         if controller != "quadrotor" or (ref is None and h <= GROUND_H) or (
@@ -177,7 +192,13 @@ class Quadrotor3D:
 
     def fly(self, subs: int, step: Callable[[], None]) -> None:
         """The tick's ``subs`` physics steps: attitude loop every ``inner_every`` steps
-        (rotor speeds held in between), rotor wrench applied before every step."""
+        (rotor speeds held in between), rotor wrench applied before every step.
+
+        Parameters
+        ----------
+        subs : int
+        step : Callable[[], None]
+        """
         n0 = self.steps
         self.steps += subs
         if self.idle:
@@ -259,6 +280,7 @@ class UnicycleTeam:
         self._targets = list(self.vp)
 
     def read(self) -> None:
+        """Read every body's pose and velocity from PyBullet."""
         for k, b in enumerate(self.bodies):
             pos, orn = p.getBasePositionAndOrientation(b.id)
             lin, ang = p.getBaseVelocity(b.id)
@@ -270,7 +292,13 @@ class UnicycleTeam:
 
     def plan(self, scn) -> np.ndarray:
         """The team's route: the mission's reference path, its blocked stretches replaced
-        by A* detours on the map the UGVs hold (an empty map if they hold none)."""
+        by A* detours on the map the UGVs hold (an empty map if they hold none).
+
+        Parameters
+        ----------
+        scn
+            The loaded scenario.
+        """
         f = scn.file
         n = len(self.names)
         ref = reference_path(f.mission.path, f.mission.lead_in, (n - 1) * self.D_f)
@@ -286,7 +314,12 @@ class UnicycleTeam:
         return path
 
     def quantities(self, k: int) -> dict[str, object]:
-        """The measured sources of UGV ``k``."""
+        """The measured sources of UGV ``k``.
+
+        Parameters
+        ----------
+        k : int
+        """
         x, y, psi = self.pose[k]
         goal = 1e9
         if self.route is not None:
@@ -342,7 +375,15 @@ class UnicycleTeam:
 
     def control(self, controllers: Sequence[str | None], terms: Sequence[Sequence[str]],
                 dt: float) -> None:
-        """DES->CTS for the whole team: one step of the VP law, then wheel speeds."""
+        """DES->CTS for the whole team: one step of the VP law, then wheel speeds.
+
+        Parameters
+        ----------
+        controllers : Sequence[str | None]
+        terms : Sequence[Sequence[str]]
+        dt : float
+            Time step (s).
+        """
         n = len(self.names)
         # a UGV whose lidar failed runs no term (each needs the lidar): it stops
         moving = [c == "drive" and self.lidar_ok[k] for k, c in enumerate(controllers)]

@@ -66,12 +66,21 @@ class Quadrotor:
         ``beta (w1^2 - w2^2 + w3^2 - w4^2)`` (FRD), converted to the FLU body frame.
         This is the resultant of the four rotor forces at their arm positions plus the
         rotor drag torque, i.e. the same rigid-body load as applying them one by one.
+
+        Parameters
+        ----------
+        w : tuple[float, float, float, float]
         """
         self.set_rotor_speeds(w)
         self.apply()
 
     def set_rotor_speeds(self, w: tuple[float, float, float, float]) -> None:
-        """Compute and hold the wrench of rotor speeds ``w`` (see :meth:`apply_rotor_speeds`)."""
+        """Compute and hold the wrench of rotor speeds ``w`` (see :meth:`apply_rotor_speeds`).
+
+        Parameters
+        ----------
+        w : tuple[float, float, float, float]
+        """
         pr = self.params
         a, b, c, d = w[0] * w[0], w[1] * w[1], w[2] * w[2], w[3] * w[3]
         k, arm = pr.kappa, pr.arm_length
@@ -155,6 +164,12 @@ class DiffDrive:
         """Set the wheel speed targets (rad/s); they hold until the next call.
 
         A non-zero command wakes a sleeping body; ``(0, 0)`` lets it fall asleep.
+
+        Parameters
+        ----------
+        w_left : float
+        w_right : float
+        force : float, optional
         """
         parked = w_left == 0.0 and w_right == 0.0
         # a body driven at low speed can fall asleep too (a UGV held still by its VP): any

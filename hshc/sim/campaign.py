@@ -101,6 +101,11 @@ class RunSpec:
 def load_campaign(path: str | Path) -> CampaignFile:
     """Read and validate a campaign file; every problem as ``path:line:column: message``.
 
+    Parameters
+    ----------
+    path : str | Path
+        The file.
+
     Raises
     ------
     ModelError
@@ -128,7 +133,13 @@ def _slug(text: str) -> str:
 
 
 def plan_runs(f: CampaignFile, base: Path) -> list[RunSpec]:
-    """The campaign's runs in a fixed order (the grid, or its seeded sample)."""
+    """The campaign's runs in a fixed order (the grid, or its seeded sample).
+
+    Parameters
+    ----------
+    f : CampaignFile
+    base : Path
+    """
     seeds = (list(range(f.seeds.start, f.seeds.start + f.seeds.count))
              if isinstance(f.seeds, SeedsDecl) else list(f.seeds))
     axes = sorted(f.parameters.items())
@@ -148,7 +159,17 @@ def plan_runs(f: CampaignFile, base: Path) -> list[RunSpec]:
 
 
 def materialize(spec: RunSpec, f: CampaignFile, base: Path, folder: Path) -> Path:
-    """Write the run's own scenario file (``folder/scenario.yaml``) and return it."""
+    """Write the run's own scenario file (``folder/scenario.yaml``) and return it.
+
+    Parameters
+    ----------
+    spec : RunSpec
+        The specification.
+    f : CampaignFile
+    base : Path
+    folder : Path
+        The folder.
+    """
     import yaml
 
     data = yaml.safe_load(spec.scenario.read_text())
@@ -215,7 +236,14 @@ def _row(spec_id: str, scenario: str, fault: str, params: str, s: dict, trace_fa
 
 def run_one(scenario_file: str, out: str, meta: tuple[str, str, str, str]) -> dict:
     """Simulate one materialized run into ``out`` (what ``hshc simulate --no-plots``
-    writes) and return its row.  Runs in a Dask worker."""
+    writes) and return its row.  Runs in a Dask worker.
+
+    Parameters
+    ----------
+    scenario_file : str
+    out : str
+    meta : tuple[str, str, str, str]
+    """
     from .outputs import write_outputs
     from .runner import simulate
     from .scenario import attached_hosts, load_scenario
@@ -259,6 +287,12 @@ def run_campaign(path: str | Path, out: str | Path, scheduler: str | None = None
     scheduler : str, optional
         Address of a running Dask scheduler (``tcp://host:8786``); default: an embedded
         ``LocalCluster`` with ``workers`` single-threaded worker processes.
+    workers : int
+        Worker processes of the embedded cluster.
+    log : callable, optional
+        Also receives every line written to ``campaign.log``.
+    progress : callable, optional
+        Called with (runs done, runs in all) as runs finish.
     """
     path, out = Path(path), Path(out)
     f = load_campaign(path)
@@ -343,13 +377,25 @@ def _digest(path: str) -> str:
 
 
 def violations(rows: list[dict]) -> list[dict]:
-    """Rows with a specification, monitor or invariant violation."""
+    """Rows with a specification, monitor or invariant violation.
+
+    Parameters
+    ----------
+    rows : list[dict]
+    """
     return [r for r in rows if r["spec_violations"] or r["monitor_violations"]
             or r["invariant_violations"]]
 
 
 def write_results(rows: list[dict], out: Path, f: CampaignFile) -> None:
-    """``results.parquet`` (one row per run), ``campaign.md`` and its plots, atomically."""
+    """``results.parquet`` (one row per run), ``campaign.md`` and its plots, atomically.
+
+    Parameters
+    ----------
+    rows : list[dict]
+    out : Path
+    f : CampaignFile
+    """
     import io
 
     import pyarrow as pa
@@ -380,7 +426,13 @@ def _agg(rows: list[dict]) -> dict:
 
 
 def campaign_md(rows: list[dict], f: CampaignFile) -> str:
-    """The aggregate table (by scenario and fault set), the runs with problems, plots."""
+    """The aggregate table (by scenario and fault set), the runs with problems, plots.
+
+    Parameters
+    ----------
+    rows : list[dict]
+    f : CampaignFile
+    """
     lines = [f"# Campaign {f.name}", "", f.description, "",
              f"{len(rows)} runs; {len(violations(rows))} with a specification, monitor or "
              "invariant violation.", "",

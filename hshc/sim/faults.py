@@ -128,23 +128,51 @@ class FaultPlan:
         return bool(self.windows)
 
     def window(self, kind: str, robot: str, t: float) -> Window | None:
-        """The window of ``kind`` active on ``robot`` at ``t`` (the first one), or None."""
+        """The window of ``kind`` active on ``robot`` at ``t`` (the first one), or None.
+
+        Parameters
+        ----------
+        kind : str
+        robot : str
+            The robot's name.
+        t : float
+        """
         for w in self._by.get((kind, robot), ()):
             if w.start <= t < w.end:
                 return w
         return None
 
     def active(self, kind: str, robot: str, t: float) -> bool:
-        """Whether ``kind`` acts on ``robot`` at ``t``."""
+        """Whether ``kind`` acts on ``robot`` at ``t``.
+
+        Parameters
+        ----------
+        kind : str
+        robot : str
+            The robot's name.
+        t : float
+        """
         return self.window(kind, robot, t) is not None
 
     def pending(self, t: float) -> bool:
         """Whether a fault starts or ends after ``t`` (within the run): the situation can
-        still change, so a team at rest is not stalled yet."""
+        still change, so a team at rest is not stalled yet.
+
+        Parameters
+        ----------
+        t : float
+        """
         return any(w.start > t or t < w.end < self.horizon for w in self.windows)
 
     def drift(self, robot: str, t: float) -> tuple[float, float]:
-        """Accumulated odometry offset (m) of ``robot`` at ``t``."""
+        """Accumulated odometry offset (m) of ``robot`` at ``t``.
+
+        Parameters
+        ----------
+        robot : str
+            The robot's name.
+        t : float
+        """
         ox = oy = 0.0
         for w in self._by.get(("odometry_drift", robot), ()):
             if t > w.start:
@@ -154,7 +182,13 @@ class FaultPlan:
         return ox, oy
 
     def mission_time(self, robot: str) -> float | None:
-        """When the ground station sends ``robot`` its mission (None: never)."""
+        """When the ground station sends ``robot`` its mission (None: never).
+
+        Parameters
+        ----------
+        robot : str
+            The robot's name.
+        """
         if self._by.get(("mission_lost", robot)):
             return None
         late = self._by.get(("mission_late", robot))

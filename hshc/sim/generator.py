@@ -57,7 +57,14 @@ class EventGenerator:
             rules.sort(key=lambda x: (x[0], x[1]))
 
     def requests(self, mode: str, env: Mapping[str, object]) -> list[str]:
-        """Requested local events in ``mode`` under ``env``, best first."""
+        """Requested local events in ``mode`` under ``env``, best first.
+
+        Parameters
+        ----------
+        mode : str
+        env : Mapping[str, object]
+            The values of the names the expression uses.
+        """
         return [ev for _p, _o, ev, when in self._by_mode[mode]
                 if when is None or when.evaluate(env)]  # type: ignore[attr-defined]
 
@@ -69,12 +76,25 @@ class PriorityExecutive:
     explores = False
 
     def explores_for(self, robot: str) -> bool:
-        """Never: the generator's choice always stands."""
+        """Never: the generator's choice always stands.
+
+        Parameters
+        ----------
+        robot : str
+            The robot's name.
+        """
         return False
 
     def choose(self, requested: Sequence[str], enabled: Sequence[str] = (),
                decision: bool = False) -> str | None:
-        """``requested`` (possible, enabled, best first): take the first."""
+        """``requested`` (possible, enabled, best first): take the first.
+
+        Parameters
+        ----------
+        requested : Sequence[str]
+        enabled : Sequence[str], optional
+        decision : bool, optional
+        """
         return requested[0] if requested else None
 
 
@@ -102,13 +122,26 @@ class RandomExecutive:
         self.robots = None if robots is None else frozenset(robots)
 
     def explores_for(self, robot: str) -> bool:
-        """Whether ``robot``'s choices are drawn at random."""
+        """Whether ``robot``'s choices are drawn at random.
+
+        Parameters
+        ----------
+        robot : str
+            The robot's name.
+        """
         return self.robots is None or robot in self.robots
 
     def choose(self, requested: Sequence[str], enabled: Sequence[str] = (),
                decision: bool = False) -> str | None:
         """At a ``decision`` point a draw from ``enabled`` + none with probability ``rate``
-        (on any other tick with probability ``tick_rate``)."""
+        (on any other tick with probability ``tick_rate``).
+
+        Parameters
+        ----------
+        requested : Sequence[str]
+        enabled : Sequence[str], optional
+        decision : bool, optional
+        """
         if self.rng.random() < (self.rate if decision else self.tick_rate):
             k = int(self.rng.integers(len(enabled) + 1))
             return enabled[k] if k < len(enabled) else None

@@ -50,6 +50,11 @@ def trace_csv(res: RunResult) -> str:
     >>> print(trace_csv(SimpleNamespace(trace=[(0.0, "bot", "Ready", "go")])), end="")
     time,robot,state,event
     0.00,bot,Ready,go
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
     """
     lines = ["time,robot,state,event"]
     lines += [f"{t:.2f},{r},{s},{e}" for t, r, s, e in res.trace]
@@ -57,7 +62,13 @@ def trace_csv(res: RunResult) -> str:
 
 
 def telemetry_csv(res: RunResult) -> str:
-    """``telemetry.csv``: every robot at every control tick (positions in m, speeds in m/s)."""
+    """``telemetry.csv``: every robot at every control tick (positions in m, speeds in m/s).
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
+    """
     buf = io.StringIO()
     buf.write(",".join(TELEMETRY_COLUMNS) + "\n")
     for row in res.telemetry:
@@ -68,7 +79,13 @@ def telemetry_csv(res: RunResult) -> str:
 
 
 def summary_json(res: RunResult) -> str:
-    """``summary.json`` (sorted keys, 2-space indent)."""
+    """``summary.json`` (sorted keys, 2-space indent).
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
+    """
     return json.dumps(res.summary, indent=2, sort_keys=True) + "\n"
 
 
@@ -126,6 +143,11 @@ def plot_trajectories(res: RunResult):
 
     The legend (robots, trees, cubes, plans) sits outside the axes, and the limits hold
     every trajectory, so nothing of the scene is covered or clipped.
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
     """
     plt = _plt()
     from matplotlib.patches import Circle, Polygon
@@ -165,7 +187,13 @@ def plot_trajectories(res: RunResult):
 
 
 def plot_states(res: RunResult):
-    """Mode of every robot over time (paper's state-transition panels)."""
+    """Mode of every robot over time (paper's state-transition panels).
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
+    """
     plt = _plt()
     groups = [[n for n in res.robots if res.kinds[n] == k] for k in ("uav", "ugv")]
     groups = [g for g in groups if g]
@@ -192,7 +220,13 @@ def plot_states(res: RunResult):
 
 
 def plot_events(res: RunResult):
-    """Event occurrences over time, one row per (robot, event)."""
+    """Event occurrences over time, one row per (robot, event).
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
+    """
     plt = _plt()
     keys = sorted({(r, e) for _t, r, _s, e in res.trace},
                   key=lambda k: (res.robots.index(k[0]), k[1]))
@@ -209,7 +243,13 @@ def plot_events(res: RunResult):
 
 
 def plot_relative_distance(res: RunResult):
-    """Distance between consecutive UGVs with the permitted band (Sec. 5.2.3)."""
+    """Distance between consecutive UGVs with the permitted band (Sec. 5.2.3).
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
+    """
     plt = _plt()
     ugvs = [n for n in res.robots if res.kinds[n] == "ugv"]
     series = _series(res)
@@ -242,7 +282,14 @@ def plot_relative_distance(res: RunResult):
 
 def plot_kind(res: RunResult, kind: str):
     """The paper's per-kind panel of cases 3 and 4 (Figs. res_3, res_4 b and c): the
-    states of the robots of one kind (top) above their event occurrences (bottom)."""
+    states of the robots of one kind (top) above their event occurrences (bottom).
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
+    kind : str
+    """
     plt = _plt()
     names = [n for n in res.robots if res.kinds[n] == kind]
     first: dict[tuple[str, str], float] = {}
@@ -279,12 +326,24 @@ def plot_kind(res: RunResult, kind: str):
 
 
 def plot_uav(res: RunResult):
-    """``uav.png``: :func:`plot_kind` of the UAV."""
+    """``uav.png``: :func:`plot_kind` of the UAV.
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
+    """
     return plot_kind(res, "uav")
 
 
 def plot_ugv(res: RunResult):
-    """``ugv.png``: :func:`plot_kind` of the UGVs."""
+    """``ugv.png``: :func:`plot_kind` of the UGVs.
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
+    """
     return plot_kind(res, "ugv")
 
 
@@ -382,11 +441,25 @@ class PlotWorkers:
         return sum(proc.is_alive() for proc, _ in self._helpers)
 
     def render(self, res: RunResult, names: list[str]) -> dict[str, bytes]:
-        """PNG bytes of the plots ``names``, drawn by the helpers when they can."""
+        """PNG bytes of the plots ``names``, drawn by the helpers when they can.
+
+        Parameters
+        ----------
+        res : RunResult
+            The run's result.
+        names : list[str]
+        """
         return self.collect(self.submit(res, names))
 
     def submit(self, res: RunResult, names: list[str]) -> tuple:
-        """Hand the plots ``names`` to the helpers; :meth:`collect` returns their bytes."""
+        """Hand the plots ``names`` to the helpers; :meth:`collect` returns their bytes.
+
+        Parameters
+        ----------
+        res : RunResult
+            The run's result.
+        names : list[str]
+        """
         res = dataclasses.replace(res, frames=[])  # the GIF frames stay here
         jobs: dict[int, list[str]] = {}
         for name in names:
@@ -403,7 +476,12 @@ class PlotWorkers:
         return res, names, jobs, sent
 
     def collect(self, pending: tuple) -> dict[str, bytes]:
-        """The bytes of a :meth:`submit`; plots whose helper failed are drawn here."""
+        """The bytes of a :meth:`submit`; plots whose helper failed are drawn here.
+
+        Parameters
+        ----------
+        pending : tuple
+        """
         res, names, jobs, sent = pending
         out: dict[str, bytes] = {}
         for k, share in jobs.items():
@@ -502,6 +580,19 @@ def write_outputs(res: RunResult, out: str | Path, plots: bool = True,
     output may replace one of ``inputs``; files an earlier run wrote into ``out`` and
     this one does not are removed (see :func:`hshc.fsio.publish_set`).
     Returns the paths written, in order.
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
+    out : str | Path
+    plots : bool, optional
+    workers : PlotWorkers | None, optional
+    inputs : Iterable[Path], optional
+    mcap : bool, optional
+    html : bool, optional
+    gif : bool, optional
+    mp4 : bool, optional
     """
     pending = workers.submit(res, list(PLOTS)) if plots and workers is not None else None
     files: dict[str, bytes] = {

@@ -23,6 +23,14 @@ def reference_path(path, lead_in: float, slots: float, step: float = 0.2) -> np.
 
     ``slots`` extra metres are added to the run-up so that followers ``k D_f`` behind the
     leader have a target on the path from the start.
+
+    Parameters
+    ----------
+    path
+        The file.
+    lead_in : float
+    slots : float
+    step : float, optional
     """
     if path.kind == "circle":
         sign = 1.0 if path.direction == "ccw" else -1.0
@@ -46,7 +54,14 @@ def reference_path(path, lead_in: float, slots: float, step: float = 0.2) -> np.
 
 
 def repair_path(grid: OccupancyGrid, pts: np.ndarray, inflation: float) -> np.ndarray:
-    """Replace the blocked stretches of ``pts`` by A* detours on ``grid`` inflated."""
+    """Replace the blocked stretches of ``pts`` by A* detours on ``grid`` inflated.
+
+    Parameters
+    ----------
+    grid : OccupancyGrid
+    pts : np.ndarray
+    inflation : float
+    """
     inflated = grid.inflate(inflation) if inflation > 0 else grid
     free = inflated.is_free(pts)
     if free.all():
@@ -77,7 +92,16 @@ def repair_path(grid: OccupancyGrid, pts: np.ndarray, inflation: float) -> np.nd
 
 
 def survey_path(bounds, spacing: float, altitude: float, start, end) -> np.ndarray:
-    """Lawn-mower waypoints (K, 3) over ``bounds`` at ``altitude`` from ``start`` to ``end``."""
+    """Lawn-mower waypoints (K, 3) over ``bounds`` at ``altitude`` from ``start`` to ``end``.
+
+    Parameters
+    ----------
+    bounds
+    spacing : float
+    altitude : float
+    start
+    end
+    """
     x0, y0, x1, y1 = bounds
     ny = max(int(math.ceil((y1 - y0) / spacing)), 1)
     ys = y0 + spacing * (np.arange(ny) + 0.5)

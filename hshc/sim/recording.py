@@ -93,6 +93,11 @@ def supervisor_timeline(res: RunResult) -> tuple[dict[str, str], list[Supervisor
     >>> init, steps = supervisor_timeline(SimpleNamespace(supervisors=[S], firings=[(0.5, f)]))
     >>> init, steps[0].states
     ({'S': 'a'}, {'S': 'b'})
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
     """
     bank = SupervisorBank(res.supervisors)
     initial = bank.state_names()
@@ -108,6 +113,11 @@ def robot_series(res: RunResult) -> dict[str, dict[str, Any]]:
 
     The yaw is the heading of the horizontal velocity; it is held while the robot moves
     slower than 5 cm/s (the telemetry has no attitude).
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
     """
     rows: dict[str, list] = {n: [] for n in res.robots}
     for r in res.telemetry:
@@ -372,6 +382,11 @@ def _channels(m, res: RunResult) -> list[tuple[str, str, Any]]:
 
 def run_mcap(res: RunResult) -> bytes:
     """The bytes of ``run.mcap`` (see the module docstring for the channels).
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
 
     Raises
     ------

@@ -45,6 +45,11 @@ def disabled_events(A: Automaton) -> list[list[str]]:
     ...     ("b", "y", "a")], "a", ["a"], controllable=["x", "y"])
     >>> disabled_events(S)
     [['y'], ['x']]
+
+    Parameters
+    ----------
+    A : Automaton
+        An automaton.
     """
     d = A.delta()
     return [[e for j, e in enumerate(A.events) if A.controllable[j] and d[i, j] < 0]
@@ -120,7 +125,15 @@ def _builtin_svg(A: Automaton) -> str:
 
 
 def supervisor_svg(A: Automaton, graphviz: bool = True) -> tuple[str, str]:
-    """``(svg, layout)`` of a supervisor: ``layout`` is ``"graphviz"`` or ``"builtin"``."""
+    """``(svg, layout)`` of a supervisor: ``layout`` is ``"graphviz"`` or ``"builtin"``.
+
+    Parameters
+    ----------
+    A : Automaton
+        An automaton.
+    graphviz : bool, optional
+        Whether Graphviz's dot program may be used.
+    """
     if graphviz:
         svg = _graphviz_svg(to_dot(A))
         if svg is not None:
@@ -133,7 +146,15 @@ def _r(a, nd: int = 3) -> list:
 
 
 def replay_data(res: RunResult, graphviz: bool = True) -> dict:
-    """Everything the page shows, as plain JSON-ready data."""
+    """Everything the page shows, as plain JSON-ready data.
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
+    graphviz : bool, optional
+        Whether Graphviz's dot program may be used.
+    """
     series = robot_series(res)
     o = res.obstacles
     robots = []
@@ -369,5 +390,13 @@ def _page(data: dict) -> str:
 
 
 def replay_html(res: RunResult, graphviz: bool = True) -> str:
-    """The text of ``replay.html`` (see the module docstring)."""
+    """The text of ``replay.html`` (see the module docstring).
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
+    graphviz : bool, optional
+        Whether Graphviz's dot program may be used.
+    """
     return _page(replay_data(res, graphviz))

@@ -84,6 +84,11 @@ def synthesize_supervisors(scn: Scenario) -> list:
     supervisor of a large team computed on the symmetry quotient is an on-line
     supervisor (:class:`hshc.des.symmetry.SymmetricSupervisor`), which the runtime's
     :class:`~hshc.sim.supervision.SupervisorBank` executes like an automaton.
+
+    Parameters
+    ----------
+    scn : Scenario
+        The loaded scenario.
     """
     from hshc.synthesis import runnable_supervisors, synthesize
 
@@ -100,6 +105,14 @@ def load_supervisors(folder: str | Path, scn: Scenario, which: str = "auto") -> 
     supervisor of every specification of the system: a supervisor that ``hshc synth``
     computed on a symmetry quotient (in ``orbits/``) cannot be loaded, and running
     without it would silently drop a specification.
+
+    Parameters
+    ----------
+    folder : str | Path
+        The folder.
+    scn : Scenario
+        The loaded scenario.
+    which : str, optional
 
     Raises
     ------

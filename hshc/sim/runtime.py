@@ -133,23 +133,44 @@ class HybridRobot:
         return self._by_mode[self.mode_name][1]
 
     def advance_clocks(self, dt: float) -> None:
-        """Let every clock run."""
+        """Let every clock run.
+
+        Parameters
+        ----------
+        dt : float
+            Time step (s).
+        """
         for k in self.clocks:
             self.clocks[k] += dt
 
     def possible_from(self, mode: int, local: str) -> int:
-        """Target mode of ``local`` from ``mode``, or -1."""
+        """Target mode of ``local`` from ``mode``, or -1.
+
+        Parameters
+        ----------
+        mode : int
+        local : str
+        """
         j = self._eidx.get(self.event_map.get(local, ""), -1)
         return -1 if j < 0 else int(self._delta[mode, j])
 
     def possible(self, local: str) -> int:
-        """Target mode index of ``local`` from the current mode, or -1."""
+        """Target mode index of ``local`` from the current mode, or -1.
+
+        Parameters
+        ----------
+        local : str
+        """
         return self._succ[self.mode].get(local, -1)
 
     def environment(self, quantities: Mapping[str, object]) -> dict[str, object]:
         """Parameters, measured variables and signals (by their ``source``) and clocks.
 
         One dictionary per robot, updated in place every tick (expressions only read it).
+
+        Parameters
+        ----------
+        quantities : Mapping[str, object]
         """
         env = self._env
         for name, src in self.bindings:
@@ -160,7 +181,13 @@ class HybridRobot:
 
     def refresh(self, env: dict[str, object]) -> None:
         """Update the names of ``env`` that this robot's own state gives (mission life
-        cycle, active terms, clocks): after an event, the rest is unchanged."""
+        cycle, active terms, clocks): after an event, the rest is unchanged.
+
+        Parameters
+        ----------
+        env : dict[str, object]
+            The values of the names the expression uses.
+        """
         if self.own:
             flags = self.mission.flags()
             flags["control.active"] = bool(self.terms)
@@ -169,13 +196,25 @@ class HybridRobot:
         env.update(self.clocks)
 
     def guard(self, local: str, env: Mapping[str, object]) -> bool:
-        """The guard of ``local`` from the current mode (True when it has none)."""
+        """The guard of ``local`` from the current mode (True when it has none).
+
+        Parameters
+        ----------
+        local : str
+        env : Mapping[str, object]
+            The values of the names the expression uses.
+        """
         g = self._guards.get((self.mode, local))
         return True if g is None else bool(g.evaluate(env))  # type: ignore[arg-type]
 
     def is_noop(self, local: str) -> bool:
         """Executing ``local`` now would change nothing: a self-loop without reset whose
-        control terms are already active and whose mission effect does not act."""
+        control terms are already active and whose mission effect does not act.
+
+        Parameters
+        ----------
+        local : str
+        """
         if (self.mode, local) not in self._quiet_loops:
             return False
         ctl = self.control.get(local)
@@ -184,7 +223,14 @@ class HybridRobot:
         return self.mission.after(self.effect.get(local)) == self.mission.state
 
     def fire(self, local: str, env: Mapping[str, object]) -> None:
-        """Take the transition on ``local``: resets, new mode, control terms, effect."""
+        """Take the transition on ``local``: resets, new mode, control terms, effect.
+
+        Parameters
+        ----------
+        local : str
+        env : Mapping[str, object]
+            The values of the names the expression uses.
+        """
         src = self.mode_name
         for var, expr in self.hybrid.resets.get((src, local), {}).items():
             if var in self.clocks:
@@ -346,7 +392,15 @@ class Runtime:
                       tuple(self.bank.deciders(team)), r.terms)
 
     def inject(self, time: float, robot: str, local: str) -> Firing:
-        """Execute ``local`` on ``robot`` bypassing the executive (tests, fault injection)."""
+        """Execute ``local`` on ``robot`` bypassing the executive (tests, fault injection).
+
+        Parameters
+        ----------
+        time : float
+        robot : str
+            The robot's name.
+        local : str
+        """
         r = next(x for x in self.robots if x.name == robot)
         return self._execute(time, r, local, r.environment({}))
 

@@ -217,6 +217,7 @@ class Scenario:
 
     @property
     def name(self) -> str:
+        """The scenario's name (its ``name:``)."""
         return self.file.name
 
 
@@ -315,6 +316,10 @@ def attached_hosts(system: System) -> dict[str, str]:
     A hybrid model none of whose modes declares a flow is a subplant (a fault automaton)
     of the robot whose instance name its own starts with: ``ugv1_faults`` -> ``ugv1``.
     It reads that robot's quantities and drives nothing.
+
+    Parameters
+    ----------
+    system : System
     """
     out = {}
     for n in system.instances:
@@ -475,7 +480,14 @@ def _check_sources(hy: Any, body: str, out: Collector) -> None:
 
 def check_model_for_body(hy: Any, body: str, out: Collector) -> None:
     """Check a hybrid model against what the simulator provides for a ``body`` kind:
-    controllers and terms (:mod:`hshc.control.registry`), parameters, measured sources."""
+    controllers and terms (:mod:`hshc.control.registry`), parameters, measured sources.
+
+    Parameters
+    ----------
+    hy : Any
+    body : str
+    out : Collector
+    """
     ctl_of = {st.name: st.flow.controller for st in hy.doc.states if st.flow is not None}
     if body != "attached":
         _check_flows(hy, ctl_of, body, out)

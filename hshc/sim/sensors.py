@@ -58,6 +58,14 @@ class Lidar2D:
         ``offset`` starts every beam that far from the centre (outside the own hull).
         The beams are cast on all cores (``numThreads=0``, or ``HSHC_RAY_THREADS``); each
         beam's result does not depend on the others, so scans stay deterministic.
+
+        Parameters
+        ----------
+        x : float
+        y : float
+        z : float
+        yaw : float
+        offset : float, optional
         """
         cy, sy = math.cos(yaw), math.sin(yaw)
         c = self._c * cy - self._s * sy
@@ -98,7 +106,16 @@ class DownwardFan:
 
     def scan(self, x: float, y: float, z: float, heading: float,
              reach: float = 20.0) -> tuple[np.ndarray, np.ndarray]:
-        """Return ``(obstacle points (K, 2), free ground points (F, 2))`` of one fan."""
+        """Return ``(obstacle points (K, 2), free ground points (F, 2))`` of one fan.
+
+        Parameters
+        ----------
+        x : float
+        y : float
+        z : float
+        heading : float
+        reach : float, optional
+        """
         # the fan is perpendicular to the heading: lateral unit vector
         lx, ly = -math.sin(heading), math.cos(heading)
         t = np.tan(self.tilt)
@@ -118,7 +135,15 @@ class DownwardFan:
 
 def closest_distance(client: int, body: int, others: list[int], max_distance: float) -> float:
     """Smallest surface distance from ``body`` to any of ``others`` (``max_distance`` if none
-    is closer); negative when they interpenetrate."""
+    is closer); negative when they interpenetrate.
+
+    Parameters
+    ----------
+    client : int
+    body : int
+    others : list[int]
+    max_distance : float
+    """
     best = max_distance
     for o in others:
         for pt in p.getClosestPoints(body, o, max_distance, physicsClientId=client):

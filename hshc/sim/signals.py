@@ -64,14 +64,24 @@ class Mission:
             self.state = "offered"
 
     def after(self, effect: str | None) -> str:
-        """The state ``effect`` would lead to (unchanged where it does not act)."""
+        """The state ``effect`` would lead to (unchanged where it does not act).
+
+        Parameters
+        ----------
+        effect : str | None
+        """
         if effect is None:
             return self.state
         sources, target = MISSION_STEPS[effect]
         return target if self.state in sources else self.state
 
     def apply(self, effect: str | None) -> bool:
-        """Perform ``effect``; True when the state changed."""
+        """Perform ``effect``; True when the state changed.
+
+        Parameters
+        ----------
+        effect : str | None
+        """
         new = self.after(effect)
         changed = new != self.state
         self.state = new

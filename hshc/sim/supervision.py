@@ -94,18 +94,36 @@ class SupervisorBank(_Tracker):
     """
 
     def enabled(self, event: str) -> bool:
-        """True when no supervisor that knows ``event`` blocks it in its current state."""
+        """True when no supervisor that knows ``event`` blocks it in its current state.
+
+        Parameters
+        ----------
+        event : str
+            An event name.
+        """
         if self.online:
             return all(self._allows(k, j, event) for k, j in self.holders.get(event, ()))
         return all(self._delta[k][self.state[k], j] >= 0  # type: ignore[index]
                    for k, j in self.holders.get(event, ()))
 
     def deciders(self, event: str) -> list[str]:
-        """Names of the supervisors whose alphabet contains ``event``."""
+        """Names of the supervisors whose alphabet contains ``event``.
+
+        Parameters
+        ----------
+        event : str
+            An event name.
+        """
         return [self.automata[k].name for k, _ in self.holders.get(event, ())]
 
     def execute(self, event: str) -> None:
-        """Advance every supervisor that knows ``event``."""
+        """Advance every supervisor that knows ``event``.
+
+        Parameters
+        ----------
+        event : str
+            An event name.
+        """
         self.advance(event)
 
 
@@ -143,7 +161,14 @@ class Monitor(_Tracker):
         return len(self.log)
 
     def observe(self, time: float, event: str) -> bool:
-        """Check and track one executed event; return whether it was legal."""
+        """Check and track one executed event; return whether it was legal.
+
+        Parameters
+        ----------
+        time : float
+        event : str
+            An event name.
+        """
         self.events += 1
         bad = self.blockers(event) if event in self.holders else [
             "<no component has this event>"]
@@ -180,7 +205,16 @@ class SpecMonitor(_Tracker):
         self.log: list[SpecViolation] = []
 
     def observe(self, time: float, robot: str, event: str) -> bool:
-        """Check and track one executed event; return whether every spec allows it."""
+        """Check and track one executed event; return whether every spec allows it.
+
+        Parameters
+        ----------
+        time : float
+        robot : str
+            The robot's name.
+        event : str
+            An event name.
+        """
         bad = self.blockers(event)
         for name in bad:
             self.log.append(SpecViolation(time, name, robot, event))

@@ -58,7 +58,13 @@ class Obstacles:
 
 
 def orchard_obstacles(scn) -> Obstacles:
-    """Build the :class:`Obstacles` of a scenario file model (``scn.world``)."""
+    """Build the :class:`Obstacles` of a scenario file model (``scn.world``).
+
+    Parameters
+    ----------
+    scn
+        The loaded scenario.
+    """
     w = scn.world
     trunks = []
     o = w.orchard
