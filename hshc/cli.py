@@ -345,11 +345,13 @@ def _synth_system(path: Path, mode: str | None, params: dict[str, str], limit: i
                   update: Callable[[str], None], method: str = "auto",
                   ) -> tuple[Any, str, list[Path]]:
     from hshc.model import load_system
+    from hshc.model.kinds import expect_kind
     from hshc.model.loader import display_path
     from hshc.synthesis import synthesize
 
     if not path.is_file():
         raise _Fail(f"{path}: no such file")
+    expect_kind(path, "system")
     sysm = load_system(path, params or None)
     res = synthesize(sysm, mode=mode, method=method, max_states=limit, progress=update)
     source = display_path(path)

@@ -417,7 +417,8 @@ def test_synth_non_system_yaml(tmp_path, monkeypatch):
     out = tmp_path / "o"
     r = fails("synth", "models/factory/m1.yaml", "--out", out, out=out)
     assert r.stderr.splitlines()[0] == (
-        "models/factory/m1.yaml:1:1: a 'automaton' file is not a system; expected kind: system")
+        "models/factory/m1.yaml:2:7: kind 'automaton': expected 'system' (automaton files are "
+        "read by hshc synth --plant, hshc diagram, systems)")
 
 
 def test_synth_missing_system_file(tmp_path):

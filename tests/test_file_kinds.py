@@ -96,3 +96,15 @@ def test_a_wrong_kind_says_which_command_reads_it(tmp_path):
     with pytest.raises(ModelError, match=r"c\.yaml:1:7: kind 'system': expected 'campaign' "
                        r"\(system files are read by hshc synth, hshc review, scenarios\)"):
         read_kind_file(f, "campaign", Collector(str(f)))
+
+
+def test_synth_given_a_scenario_says_which_command_reads_it(tmp_path):
+    from typer.testing import CliRunner
+
+    from hshc.cli import app
+
+    r = CliRunner().invoke(app, ["synth", str(ROOT / "scenarios" / "case1.yaml"), "--out",
+                                 str(tmp_path / "o")])
+    assert r.exit_code == 2
+    assert "case1.yaml:5:7: kind 'scenario': expected 'system' (scenario files are read by " \
+           "hshc simulate, campaigns)" in r.output

@@ -31,8 +31,8 @@ from .loader import validate_path
 from .parse import display_path, parse_kind_file
 from .yamlio import read_yaml
 
-__all__ = ["FILE_KINDS", "SUFFIXES", "FileKind", "kind_of", "read_kind_file", "schema_texts",
-           "validate_file"]
+__all__ = ["FILE_KINDS", "SUFFIXES", "FileKind", "expect_kind", "kind_of", "read_kind_file",
+           "schema_texts", "validate_file"]
 
 
 def _resolve(ref: str) -> Any:
@@ -195,6 +195,35 @@ def validate_file(path: str | Path) -> list[Any]:
     if kind is None:  # unreadable, or an unknown kind: the model parser says where
         return list(validate_path(path))
     return kind.validate(path)
+
+
+def expect_kind(path: str | Path, expected: str) -> None:
+    """Refuse a file of another registered kind before a command reads it as ``expected``.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    expected : str
+        The kind the command reads.
+
+    Raises
+    ------
+    ModelError
+        At the file's ``kind:`` key, saying which commands read the kind it has.  Files
+        that do not read, or name no registered kind, pass: the loader reports them.
+    """
+    p = Path(path)
+    out = Collector(display_path(p))
+    doc = read_yaml(p, out)  # a file that does not read is the loader's to report
+    data = None if doc is None else doc.data
+    found = data.get("kind") if isinstance(data, dict) else None
+    if doc is None or not isinstance(found, str) or found == expected or \
+            found not in FILE_KINDS:
+        return
+    out.add(doc.positions.value(("kind",)), f"kind {found!r}: expected {expected!r}"
+            f"{_read_by_hint(found)}")
+    out.raise_if_any()
 
 
 def schema_texts() -> dict[str, str]:
