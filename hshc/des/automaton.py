@@ -165,17 +165,27 @@ class Automaton:
         events : Sequence[str]
             Event names.
         controllable : np.ndarray | Sequence[bool]
+            Per event, whether it is controllable.
         n_states : int
+            Number of states (``0..n_states-1``).
         initial : int
+            The initial state (-1 only for the empty automaton).
         marked : np.ndarray | Sequence[bool]
+            Per state, whether it is marked.
         src : np.ndarray | Sequence[int]
+            Source state of every transition.
         evt : np.ndarray | Sequence[int]
+            Event of every transition.
         dst : np.ndarray | Sequence[int]
+            Target state of every transition.
         observable : np.ndarray | Sequence[bool] | None, optional
+            Per event, whether it is observable (all by default).
         state_names : Sequence[str] | None, optional
             Whether to name the result's states after the factors' states.
         check : bool, optional
+            Validate every rule (off only for arrays built by hshc itself).
         presorted : bool, optional
+            The transitions are sorted by (source, event) already.
         """
         m = len(events)
         if m > MAX_EVENTS:
@@ -337,7 +347,9 @@ class Automaton:
         events : Sequence[str]
             Event names.
         controllable : Sequence[bool] | np.ndarray
+            Per event, whether it is controllable.
         observable : Sequence[bool] | np.ndarray | None, optional
+            Per event, whether it is observable (all by default).
         """
         z = np.empty(0, dtype=np.int64)
         return cls.from_arrays(
@@ -373,6 +385,7 @@ class Automaton:
         Parameters
         ----------
         i : int
+            A state index.
         """
         return str(i) if self.state_names is None else self.state_names[i]
 
@@ -447,6 +460,7 @@ class Automaton:
         Parameters
         ----------
         state : int
+            A state index.
         event : int
             An event name.
         """
@@ -488,6 +502,7 @@ class Automaton:
         Parameters
         ----------
         **kw : object
+            Fields to change (``name``, ``initial``, ``marked``, ``src``, ...).
 
         Examples
         --------

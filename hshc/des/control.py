@@ -103,6 +103,7 @@ class ControlTable:
         S : Automaton
             The supervisor.
         states : np.ndarray
+            Supervisor state of every (state, event) pair.
         events : np.ndarray
             Event names.
         """
@@ -258,6 +259,7 @@ def nonconflicting(*automata: Automaton, max_states: int = DEFAULT_MAX_STATES) -
     Parameters
     ----------
     *automata : Automaton
+        The automata (e.g. the plant and the supervisors).
     max_states : int, optional
         Limit for every product (a StateLimitError beyond it).
 
@@ -493,6 +495,7 @@ def supreduce(G: Plant, S: Automaton, name: str | None = None) -> Automaton:
     S : Automaton
         The supervisor (e.g. from :func:`supcon`).
     name : str, optional
+        Name of the reduced supervisor (default ``Supreduce(S)``).
 
     Raises
     ------

@@ -187,6 +187,7 @@ def meet(
     Parameters
     ----------
     *automata : Automaton
+        The automata to intersect.
     name : str | None, optional
         Name of the result (by default one made from the inputs).
     max_states : int, optional
@@ -229,7 +230,9 @@ def selfloop(
     events : Iterable[str]
         Event names.
     controllable : Iterable[str], optional
+        Which of the new events are controllable.
     observable : Iterable[str] | None, optional
+        Which of the new events are observable (all by default).
 
     Examples
     --------
@@ -351,9 +354,11 @@ def project(A: Automaton, keep_events: Iterable[str], name: str | None = None) -
     Parameters
     ----------
     A : Automaton
+        An automaton.
     keep_events : iterable of str
         Events that remain; every other event of ``A`` is erased.
     name : str, optional
+        Name of the result (default ``Project(A)``).
 
     Returns
     -------
@@ -424,7 +429,9 @@ def minstate(A: Automaton, name: str | None = None) -> Automaton:
     Parameters
     ----------
     A : Automaton
+        An automaton.
     name : str, optional
+        Name of the result (default: ``A``'s).
 
     Returns
     -------
@@ -495,6 +502,7 @@ def distinguishing_string(
     Parameters
     ----------
     A, B : Automaton
+        The two automata.
     marked : bool
         Also compare marked languages (otherwise closed languages only).
     inclusion : bool
@@ -574,6 +582,7 @@ def language_equal(A: Automaton, B: Automaton, *, marked: bool = True) -> bool:
     B : Automaton
         The other automaton.
     marked : bool, optional
+        Also compare the marked languages.
 
     Examples
     --------
@@ -596,6 +605,7 @@ def is_sublanguage(A: Automaton, B: Automaton, *, marked: bool = True) -> bool:
     B : Automaton
         The other automaton.
     marked : bool, optional
+        Also compare the marked languages.
 
     Examples
     --------
