@@ -54,3 +54,14 @@ def test_any_hshc_error_is_exit_2_without_a_traceback(monkeypatch, tmp_path):
     assert r.exit_code == 2, r.output
     assert f"{f}:3:4: something the user can fix" in r.output
     assert "Traceback" not in r.output
+
+
+def test_write_atomic_streams_chunked_content(tmp_path):
+    """Found by mypy (issue 14): a function yielding chunks raised TypeError."""
+    from hshc.fsio import write_atomic
+
+    f = tmp_path / "x.txt"
+    write_atomic(f, lambda: iter([b"ab", b"c\n"]))
+    assert f.read_bytes() == b"abc\n"
+    write_atomic(f, "text\n")
+    assert f.read_text() == "text\n"
