@@ -152,6 +152,7 @@ def validate(
     \b
     Example: hshc validate models/ specs/
     """
+    from hshc.model.kinds import SUFFIXES, validate_file
     from hshc.model.loader import display_path
 
     bad = 0
@@ -162,11 +163,11 @@ def validate(
             continue
         files = sorted(
             x for x in p.rglob("*")
-            if x.suffix.lower() in _VALIDATED and x.is_file()
+            if x.suffix.lower() in SUFFIXES and x.is_file()
             and not any(part.startswith(".") for part in x.relative_to(p).parts)
         ) if p.is_dir() else [p]
         for f in files:
-            diags = _validate_file(f)
+            diags = validate_file(f)
             if diags:
                 bad += 1
                 for d in diags:
@@ -344,18 +345,15 @@ def _synth_system(path: Path, mode: str | None, params: dict[str, str], limit: i
                   update: Callable[[str], None], method: str = "auto",
                   ) -> tuple[Any, str, list[Path]]:
     from hshc.model import load_system
+    from hshc.model.kinds import expect_kind
     from hshc.model.loader import display_path
-    from hshc.synthesis import SpecInput, modular, monolithic
+    from hshc.synthesis import synthesize
 
     if not path.is_file():
         raise _Fail(f"{path}: no such file")
+    expect_kind(path, "system")
     sysm = load_system(path, params or None)
-    specs = [SpecInput(s.name, s.automaton, tuple(s.policies)) for s in sysm.specs]
-    if (mode or sysm.mode) == "monolithic":
-        res = monolithic(sysm.name, sysm.components, specs, max_states=limit, progress=update)
-    else:
-        res = modular(sysm.name, sysm.components, specs, max_states=limit, progress=update,
-                      method=method, groups=sysm.groups)
+    res = synthesize(sysm, mode=mode, method=method, max_states=limit, progress=update)
     source = display_path(path)
     if params:
         source += "  (" + ", ".join(f"{k}={v}" for k, v in sorted(params.items())) + ")"
@@ -364,23 +362,11 @@ def _synth_system(path: Path, mode: str | None, params: dict[str, str], limit: i
 
 def _synth_quick(plants: list[Path], specs: list[Path], limit: int,
                  update: Callable[[str], None]) -> tuple[Any, str]:
-    import os
+    from hshc.synthesis import quick
+    from hshc.synthesis.io import read_quick_form
 
-    from hshc.synthesis import load_automaton_file, quick
-    from hshc.synthesis.io import adopt_attributes
-
-    def display_path(p: Path) -> str:
-        return os.path.normpath(str(p))
-
-    if not specs:
-        raise _Fail("the quick form needs at least one --spec")
-    update("reading inputs")
-    G = [load_automaton_file(p) for p in plants]
-    K = [adopt_attributes(load_automaton_file(p), G) for p in specs]
-    res = quick(G, K, max_states=limit, progress=update)
-    source = " ".join([*(f"--plant {display_path(p)}" for p in plants),
-                       *(f"--spec {display_path(p)}" for p in specs)])
-    return res, source
+    G, K, source = read_quick_form(plants, specs, update)
+    return quick(G, K, max_states=limit, progress=update), source
 
 
 # ------------------------------------------------------------------ diagram
@@ -470,16 +456,14 @@ def schema(
     \b
       # yaml-language-server: $schema=schemas/automaton.schema.json
     """
-    from hshc.model import json_schemas, schema_text
+    from hshc.model.kinds import schema_texts
     from hshc.synthesis import write_files
 
     with _user_errors():
         from hshc.synthesis.schema import synthesis_schema_text
 
-        files = {f"{k}.schema.json": schema_text(k) for k in sorted(json_schemas())}
-        files["scenario.schema.json"] = _scenario_schema_text()
-        files["synthesis.schema.json"] = synthesis_schema_text()
-        files["campaign.schema.json"] = _campaign_schema_text()
+        files = schema_texts()  # every input kind of the registry
+        files["synthesis.schema.json"] = synthesis_schema_text()  # the output
         write_files(out, files)
     for k in sorted(files):
         typer.echo(f"wrote {out / k}")
@@ -769,7 +753,7 @@ def review(
     empty); 2 bad input.
     """
     from hshc.des import DEFAULT_MAX_STATES
-    from hshc.review import render
+    from hshc.review import format_review
     from hshc.review import review as run_review
 
     with _user_errors():
@@ -782,67 +766,10 @@ def review(
             raise _Fail(f"--max-states {limit}: must be at least 1")
         r = run_review(base, head, path, repo=repo, parameters=_parse_params(param or []),
                        k=witnesses, max_states=limit)
-        text = render(r, fmt_name)
+        text = format_review(r, fmt_name)
     typer.echo(text, nl=False)
     if r.exit_code:
         raise typer.Exit(EXIT_REGRESSION)
-
-
-def _scenario_schema_text() -> str:
-    """JSON Schema text of ``kind: scenario`` files (defined by the simulation layer)."""
-    import json
-
-    from hshc.sim.scenario import scenario_schema
-
-    doc = {"$schema": "https://json-schema.org/draft/2020-12/schema", **scenario_schema()}
-    return json.dumps(doc, indent=2, ensure_ascii=False) + "\n"
-
-
-#: File kinds ``hshc validate`` reads (and finds in folders).
-_VALIDATED = (".yaml", ".yml", ".gen", ".ads", ".des")
-
-
-def _campaign_schema_text() -> str:
-    """JSON Schema text of ``kind: campaign`` files (hshc.sim.campaign)."""
-    import json
-
-    from hshc.sim.campaign import campaign_schema
-
-    doc = {"$schema": "https://json-schema.org/draft/2020-12/schema", **campaign_schema()}
-    return json.dumps(doc, indent=2, ensure_ascii=False) + "\n"
-
-
-def _validate_file(f: Path) -> list[Any]:
-    """Diagnostics of one file; scenario files are checked by the simulation layer."""
-    from hshc.model import ModelError, validate_path
-
-    if f.suffix.lower() in (".gen", ".ads", ".des"):
-        from hshc.des import DESError
-        from hshc.synthesis import load_automaton_file
-
-        try:
-            load_automaton_file(f)
-        except DESError as e:
-            return [str(e)]
-        return []
-    diags = validate_path(f)
-    if any(d.message.startswith("unknown kind 'scenario'") for d in diags):
-        from hshc.sim.scenario import load_scenario
-
-        try:
-            load_scenario(f)
-        except ModelError as e:
-            return list(e.diagnostics)
-        return []
-    if any(d.message.startswith("unknown kind 'campaign'") for d in diags):
-        from hshc.sim.campaign import load_campaign
-
-        try:
-            load_campaign(f)
-        except ModelError as e:
-            return list(e.diagnostics)
-        return []
-    return diags
 
 
 #: The signal that is stopping this run (0: none) and whether it is being re-delivered.

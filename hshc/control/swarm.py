@@ -37,6 +37,11 @@ __all__ = ["neighbours", "PIDGains", "SwarmController", "saturate_norm", "format
 def neighbours(positions: np.ndarray, comm_range: float) -> np.ndarray:
     """Adjacency (N, N, bool) of the undirected graph ``|d_i - d_j| <= comm_range``, i != j.
 
+    Parameters
+    ----------
+    positions : np.ndarray
+    comm_range : float
+
     Examples
     --------
     >>> neighbours(np.array([[0.0, 0.0], [1.0, 0.0], [3.0, 0.0]]), 1.5).astype(int)
@@ -50,6 +55,11 @@ def neighbours(positions: np.ndarray, comm_range: float) -> np.ndarray:
 
 def saturate_norm(vectors: np.ndarray, limit: float) -> np.ndarray:
     """Scale each row so its Euclidean norm is at most ``limit`` (direction kept).
+
+    Parameters
+    ----------
+    vectors : np.ndarray
+    limit : float
 
     Examples
     --------
@@ -70,6 +80,13 @@ def formation_rows(
 ) -> list[list[float]]:
     """:func:`~hshc.control.potentials.formation_field` on plain rows and a list of
     directed edges ``(i, j)`` (``j`` acts on ``i``), for small teams per tick.
+
+    Parameters
+    ----------
+    points : Sequence[Sequence[float]]
+    edges : Sequence[tuple[int, int]]
+    potential : FormationPotential
+    cap : float, optional
 
     Examples
     --------
@@ -94,6 +111,11 @@ def formation_rows(
 def obstacle_points(o) -> list:
     """The obstacle points of one VP as a list: ``None`` (none), one point, or a list of
     points (an entry of ``step_terms_rows``'s ``obstacles``).
+
+    Parameters
+    ----------
+    o : sequence or None
+        ``None``, one point, or a sequence of points.
 
     Examples
     --------
@@ -411,17 +433,30 @@ class SwarmController:
         target_velocities: np.ndarray | None = None,
     ) -> np.ndarray:
         """``u^u`` (N, dim): PID with ``K_P(t)`` on ``e = T - d`` plus optional
-        target-velocity feed-forward (every row on since the last :meth:`reset`)."""
+        target-velocity feed-forward (every row on since the last :meth:`reset`).
+
+        Parameters
+        ----------
+        vps : np.ndarray
+            The virtual points (N, dim).
+        targets : np.ndarray
+            Their targets ``T`` (N, dim).
+        dt : float
+            Time step (s).
+        target_velocities : np.ndarray | None, optional
+            Feed-forward velocities of the targets (N, dim).
+        """
         err = np.asarray(targets, float) - vps
         g = self.pid
         if self.integral is None or self.integral.shape != err.shape:
             self.integral, self.prev_error = np.zeros_like(err), err
             self.on_time = np.zeros(len(err))
-        self.on_time = self.on_time + dt  # type: ignore[operator]
+        on = (self.on_time if self.on_time is not None else np.zeros(len(err))) + dt
+        self.on_time = on
         self.integral = np.clip(self.integral + err * dt, -g.integral_limit, g.integral_limit)
         deriv = (err - self.prev_error) / dt
         self.prev_error = err
-        u = self._kp(self.on_time)[:, None] * err + g.ki * self.integral + g.kd * deriv
+        u = self._kp(on)[:, None] * err + g.ki * self.integral + g.kd * deriv
         if target_velocities is not None:
             u = u + np.asarray(target_velocities, float)
         return saturate_norm(u, self.max_tracking_speed)
@@ -442,6 +477,17 @@ class SwarmController:
         and their PID state is reset (the term is switched off).  ``refs`` (default: the
         VPs) are the points whose error ``e = T - ref`` is tracked: the formation's
         centre for a VP in formation (its spacing is then left to ``u^f``).
+
+        Parameters
+        ----------
+        vps : Sequence[Sequence[float]]
+        targets : Sequence[Sequence[float]]
+        dt : float
+            Time step (s).
+        target_velocities : Sequence[Sequence[float]] | None, optional
+        active : Sequence[bool] | None, optional
+        refs : Sequence[Sequence[float]] | None, optional
+            The tracked points (default: the VPs).
 
         Examples
         --------
@@ -510,6 +556,22 @@ class SwarmController:
         ``step_fraction`` of the nearest obstacle's clearance and of half each limiting
         pair's margin (see the class Notes).
 
+        Parameters
+        ----------
+        vps : np.ndarray
+        targets : np.ndarray
+        target_velocities : np.ndarray
+        tracking : np.ndarray
+        obstacles : np.ndarray
+        edges : np.ndarray
+        limit_edges : np.ndarray
+        dt : float
+            Time step (s).
+        refs : np.ndarray | None, optional
+            The tracked points (default: the VPs).
+        bearings : sequence of (int, int, direction), optional
+            The shape terms (:func:`shape_rows`).
+
         Returns
         -------
         new_vps, velocities : numpy.ndarray
@@ -577,6 +639,22 @@ class SwarmController:
         list of points (``u^o`` summed over them).  Keeps the row PID state of
         :meth:`tracking_rows`.
 
+        Parameters
+        ----------
+        vps : Sequence[Sequence[float]]
+        targets : Sequence[Sequence[float]]
+        target_velocities : Sequence[Sequence[float]]
+        tracking : Sequence[bool]
+        obstacles : Sequence[Sequence[float] | None]
+        edges : Sequence[tuple[int, int]]
+        limit_edges : Sequence[tuple[int, int]]
+        dt : float
+            Time step (s).
+        refs : Sequence[Sequence[float]] | None, optional
+            The tracked points (default: the VPs).
+        bearings : Sequence[tuple[int, int, Sequence[float]]], optional
+            The shape terms (:func:`shape_rows`).
+
         Examples
         --------
         >>> ctl = SwarmController(pid=PIDGains(kp=1.0, ki=0.0), max_speed=5.0,
@@ -625,7 +703,12 @@ class SwarmController:
         return new_vp, new_vel
 
     def pair_margin(self, d: float) -> float:
-        """Margin of one pair at distance ``d`` to the limit it could cross (see Notes)."""
+        """Margin of one pair at distance ``d`` to the limit it could cross (see Notes).
+
+        Parameters
+        ----------
+        d : float
+        """
         f = self.formation
         if f.d_min < d < f.d_max:
             return min(d - f.d_min, f.d_max - d)
@@ -653,7 +736,19 @@ class SwarmController:
         radii: np.ndarray | float = 0.0,
         formation_enabled: bool = True,
     ) -> tuple[np.ndarray, np.ndarray]:
-        """Saturated ``d'`` (N, dim) and the adjacency used (updates the PID state)."""
+        """Saturated ``d'`` (N, dim) and the adjacency used (updates the PID state).
+
+        Parameters
+        ----------
+        vps : np.ndarray
+        targets : np.ndarray
+        obstacles : np.ndarray
+        dt : float
+            Time step (s).
+        target_velocities : np.ndarray | None, optional
+        radii : np.ndarray | float, optional
+        formation_enabled : bool, optional
+        """
         adj = neighbours(vps, self.comm_range)
         u = self.tracking_input(vps, targets, dt, target_velocities)
         if formation_enabled:

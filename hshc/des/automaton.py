@@ -157,6 +157,35 @@ class Automaton:
 
         Transitions are sorted by (source, event); ``check`` validates indices and
         determinism with vectorized tests.
+
+        Parameters
+        ----------
+        name : str
+            Name of the result (by default one made from the inputs).
+        events : Sequence[str]
+            Event names.
+        controllable : np.ndarray | Sequence[bool]
+            Per event, whether it is controllable.
+        n_states : int
+            Number of states (``0..n_states-1``).
+        initial : int
+            The initial state (-1 only for the empty automaton).
+        marked : np.ndarray | Sequence[bool]
+            Per state, whether it is marked.
+        src : np.ndarray | Sequence[int]
+            Source state of every transition.
+        evt : np.ndarray | Sequence[int]
+            Event of every transition.
+        dst : np.ndarray | Sequence[int]
+            Target state of every transition.
+        observable : np.ndarray | Sequence[bool] | None, optional
+            Per event, whether it is observable (all by default).
+        state_names : Sequence[str] | None, optional
+            Whether to name the result's states after the factors' states.
+        check : bool, optional
+            Validate every rule (off only for arrays built by hshc itself).
+        presorted : bool, optional
+            The transitions are sorted by (source, event) already.
         """
         m = len(events)
         if m > MAX_EVENTS:
@@ -225,60 +254,15 @@ class Automaton:
         UnknownStateError, UnknownEventError, NondeterminismError, NoInitialStateError
             The message names the offending state, event or transition.
         """
-        states = list(states)
-        events = list(events)
-        for kind, seq in (("state", states), ("event", events)):
-            dup = _duplicates(seq)
-            if dup:
-                raise AutomatonError(f"automaton {name!r}: duplicate {kind} name {dup[0]!r}")
-        sidx = {s: i for i, s in enumerate(states)}
-        eidx = {e: i for i, e in enumerate(events)}
-        if initial is None or initial == "":
-            raise NoInitialStateError(f"automaton {name!r} has no initial state")
-        if initial not in sidx:
-            raise UnknownStateError(f"automaton {name!r}: initial state {initial!r} is not a state")
-
-        def state(x: str, where: str) -> int:
-            if x not in sidx:
-                raise UnknownStateError(f"automaton {name!r}: {where} uses unknown state {x!r}")
-            return sidx[x]
-
-        def event(x: str, where: str) -> int:
-            if x not in eidx:
-                raise UnknownEventError(f"automaton {name!r}: {where} uses unknown event {x!r}")
-            return eidx[x]
-
-        src, evt, dst = [], [], []
-        seen: dict[tuple[int, int], int] = {}
-        for t in transitions:
-            a, ev, b = t
-            where = f"transition ({a}, {ev}, {b})"
-            i, j, k = state(a, where), event(ev, where), state(b, where)
-            if (i, j) in seen:
-                if seen[(i, j)] == k:
-                    continue  # the same transition listed twice
-                raise NondeterminismError(
-                    f"automaton {name!r}: nondeterministic: state {a!r} has two transitions "
-                    f"on event {ev!r} (to {states[seen[(i, j)]]!r} and to {b!r})"
-                )
-            seen[(i, j)] = k
-            src.append(i)
-            evt.append(j)
-            dst.append(k)
-        mk = np.zeros(len(states), dtype=bool)
-        for x in marked:
-            mk[state(x, "marking")] = True
-        ctrl = np.zeros(len(events), dtype=bool)
-        for x in controllable:
-            ctrl[event(x, "controllability")] = True
-        obs = None
-        if observable is not None:
-            obs = np.zeros(len(events), dtype=bool)
-            for x in observable:
-                obs[event(x, "observability")] = True
+        names = _Names(name, list(states), list(events), initial)
+        src, evt, dst = names.transition_arrays(transitions)
+        mk = names.flags(marked, "state", "marking")
+        ctrl = names.flags(controllable, "event", "controllability")
+        obs = None if observable is None else names.flags(observable, "event",
+                                                           "observability")
         return cls.from_arrays(
-            name, events, ctrl, len(states), sidx[initial], mk, src, evt, dst,
-            observable=obs, state_names=states, check=False,
+            name, names.events, ctrl, len(names.states), names.sidx[initial], mk, src, evt,
+            dst, observable=obs, state_names=names.states, check=False,
         )
 
     def _validate(self, arrays: bool = True, state_names: bool = True) -> None:
@@ -351,10 +335,22 @@ class Automaton:
 
     @classmethod
     def empty(
-        cls, name: str, events: Sequence[str], controllable: Sequence[bool],
-        observable: Sequence[bool] | None = None,
+        cls, name: str, events: Sequence[str], controllable: Sequence[bool] | np.ndarray,
+        observable: Sequence[bool] | np.ndarray | None = None,
     ) -> Automaton:
-        """The automaton with no states (empty language) over the given alphabet."""
+        """The automaton with no states (empty language) over the given alphabet.
+
+        Parameters
+        ----------
+        name : str
+            Name of the result (by default one made from the inputs).
+        events : Sequence[str]
+            Event names.
+        controllable : Sequence[bool] | np.ndarray
+            Per event, whether it is controllable.
+        observable : Sequence[bool] | np.ndarray | None, optional
+            Per event, whether it is observable (all by default).
+        """
         z = np.empty(0, dtype=np.int64)
         return cls.from_arrays(
             name, events, controllable, 0, -1, np.empty(0, bool), z, z, z,
@@ -384,11 +380,23 @@ class Automaton:
         return len(self.events)
 
     def state_name(self, i: int) -> str:
-        """Name of state ``i`` (its index when the automaton has no state names)."""
+        """Name of state ``i`` (its index when the automaton has no state names).
+
+        Parameters
+        ----------
+        i : int
+            A state index.
+        """
         return str(i) if self.state_names is None else self.state_names[i]
 
     def state_index(self, name: str) -> int:
-        """Index of the state called ``name``."""
+        """Index of the state called ``name``.
+
+        Parameters
+        ----------
+        name : str
+            Name of the result (by default one made from the inputs).
+        """
         if self.state_names is None:
             try:
                 i = int(name)
@@ -401,7 +409,13 @@ class Automaton:
         raise UnknownStateError(f"automaton {self.name!r} has no state {name!r}")
 
     def event_index(self, name: str) -> int:
-        """Index of the event called ``name``."""
+        """Index of the event called ``name``.
+
+        Parameters
+        ----------
+        name : str
+            Name of the result (by default one made from the inputs).
+        """
         try:
             return self.events.index(name)
         except ValueError:
@@ -441,7 +455,15 @@ class Automaton:
         return tb
 
     def succ(self, state: int, event: int) -> int:
-        """Target of ``state`` under ``event``, or -1 if the event is not enabled there."""
+        """Target of ``state`` under ``event``, or -1 if the event is not enabled there.
+
+        Parameters
+        ----------
+        state : int
+            A state index.
+        event : int
+            An event name.
+        """
         ip = self.indptr()
         lo, hi = ip[state], ip[state + 1]
         k = lo + int(np.searchsorted(self.evt[lo:hi], event))
@@ -464,12 +486,23 @@ class Automaton:
         }
 
     def renamed(self, name: str) -> Automaton:
-        """The same automaton under another name."""
+        """The same automaton under another name.
+
+        Parameters
+        ----------
+        name : str
+            Name of the result (by default one made from the inputs).
+        """
         return self.replace(name=name)
 
     def replace(self, **kw: object) -> Automaton:
         """A copy with some fields replaced, validated (the per-transition rules only when
         the transition arrays change: they hold for the unchanged ones).
+
+        Parameters
+        ----------
+        **kw : object
+            Fields to change (``name``, ``initial``, ``marked``, ``src``, ...).
 
         Examples
         --------
@@ -487,6 +520,73 @@ class Automaton:
         )
         fields.update(kw)
         arrays = any(k in kw for k in ("src", "evt", "dst", "n_states", "events"))
+        # fields is a dict of mixed values (mypy sees object); _validate checks them below
         a = Automaton.from_arrays(**fields, presorted=not arrays, check=False)  # type: ignore[arg-type]
         a._validate(arrays=arrays, state_names="state_names" in kw or "n_states" in kw)
         return a
+
+
+class _Names:
+    """The names of :meth:`Automaton.from_lists` and their indices, checked once.
+
+    Raises the errors of :meth:`Automaton.from_lists` (duplicate names, no or an unknown
+    initial state) on construction, and for an unknown state or event on lookup.
+    """
+
+    def __init__(self, name: str, states: list[str], events: list[str], initial: str
+                 ) -> None:
+        self.name, self.states, self.events = name, states, events
+        for kind, seq in (("state", states), ("event", events)):
+            dup = _duplicates(seq)
+            if dup:
+                raise AutomatonError(f"automaton {name!r}: duplicate {kind} name {dup[0]!r}")
+        self.sidx = {s: i for i, s in enumerate(states)}
+        self.eidx = {e: i for i, e in enumerate(events)}
+        if initial is None or initial == "":
+            raise NoInitialStateError(f"automaton {name!r} has no initial state")
+        if initial not in self.sidx:
+            raise UnknownStateError(f"automaton {name!r}: initial state {initial!r} is not a state")
+
+    def state(self, x: str, where: str) -> int:
+        """Index of state ``x``, used by ``where`` (for the message)."""
+        if x not in self.sidx:
+            raise UnknownStateError(f"automaton {self.name!r}: {where} uses unknown state {x!r}")
+        return self.sidx[x]
+
+    def event(self, x: str, where: str) -> int:
+        """Index of event ``x``, used by ``where`` (for the message)."""
+        if x not in self.eidx:
+            raise UnknownEventError(f"automaton {self.name!r}: {where} uses unknown event {x!r}")
+        return self.eidx[x]
+
+    def transition_arrays(self, transitions: Iterable[tuple[str, str, str]]
+                          ) -> tuple[list[int], list[int], list[int]]:
+        """Source, event and target indices; a transition listed twice is kept once, two
+        targets for one (state, event) are a :class:`NondeterminismError`."""
+        src, evt, dst = [], [], []
+        seen: dict[tuple[int, int], int] = {}
+        for t in transitions:
+            a, ev, b = t
+            where = f"transition ({a}, {ev}, {b})"
+            i, j, k = self.state(a, where), self.event(ev, where), self.state(b, where)
+            if (i, j) in seen:
+                if seen[(i, j)] == k:
+                    continue  # the same transition listed twice
+                raise NondeterminismError(
+                    f"automaton {self.name!r}: nondeterministic: state {a!r} has two "
+                    f"transitions on event {ev!r} (to {self.states[seen[(i, j)]]!r} and "
+                    f"to {b!r})"
+                )
+            seen[(i, j)] = k
+            src.append(i)
+            evt.append(j)
+            dst.append(k)
+        return src, evt, dst
+
+    def flags(self, items: Iterable[str], kind: str, where: str) -> np.ndarray:
+        """A boolean per state (``kind='state'``) or event, True for ``items``."""
+        look = self.state if kind == "state" else self.event
+        out = np.zeros(len(self.states if kind == "state" else self.events), dtype=bool)
+        for x in items:
+            out[look(x, where)] = True
+        return out

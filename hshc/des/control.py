@@ -19,7 +19,7 @@ import numpy as np
 from .automaton import DEFAULT_MAX_STATES, Automaton, DESError
 from .fixpoint import _gather, coreachable, reachable, supcon_fixpoint
 from .ops import as_components, from_exploration, trim
-from .product import Exploration, explore
+from .product import explore
 
 __all__ = [
     "is_controllable",
@@ -96,7 +96,17 @@ class ControlTable:
 
     @classmethod
     def from_pairs(cls, S: Automaton, states: np.ndarray, events: np.ndarray) -> ControlTable:
-        """The table of (supervisor state, event) disablement pairs (repeats allowed)."""
+        """The table of (supervisor state, event) disablement pairs (repeats allowed).
+
+        Parameters
+        ----------
+        S : Automaton
+            The supervisor.
+        states : np.ndarray
+            Supervisor state of every (state, event) pair.
+        events : np.ndarray
+            Event names.
+        """
         full = np.zeros((max(S.n_states, 0), S.n_events), dtype=bool)
         full[states, events] = True  # no sort: one scatter over all pairs
         rows_ = np.flatnonzero(full.any(axis=1))
@@ -105,26 +115,6 @@ class ControlTable:
 
 def _spec_list(K: Plant) -> list[Automaton]:
     return as_components(K)
-
-
-def _parents(x: Exploration) -> tuple[np.ndarray, np.ndarray]:
-    """BFS-tree parent state and event of every product state (shortest paths)."""
-    par = np.full(x.n_states, -1, dtype=np.int64)
-    pev = np.full(x.n_states, -1, dtype=np.int64)
-    d, first = np.unique(x.dst, return_index=True)  # edges are sorted by src: min src first
-    keep = d != 0
-    par[d[keep]] = x.src[first[keep]]
-    pev[d[keep]] = x.evt[first[keep]]
-    return par, pev
-
-
-def _path(x: Exploration, i: int) -> tuple[str, ...]:
-    par, pev = _parents(x)
-    out = []
-    while i > 0:
-        out.append(x.alphabet.events[pev[i]])
-        i = int(par[i])
-    return tuple(out[::-1])
 
 
 def is_controllable(G: Plant, K: Plant, *, max_states: int = DEFAULT_MAX_STATES) -> bool:
@@ -138,6 +128,8 @@ def is_controllable(G: Plant, K: Plant, *, max_states: int = DEFAULT_MAX_STATES)
     ----------
     G, K : Automaton or sequence of Automaton
         Plant and specification (sequences are composed implicitly).
+    max_states : int, optional
+        Limit for the product of plant and specification.
 
     Examples
     --------
@@ -154,6 +146,15 @@ def controllability_counterexample(
     G: Plant, K: Plant, *, max_states: int = DEFAULT_MAX_STATES
 ) -> Counterexample | None:
     """A shortest string showing that ``K`` is not controllable w.r.t. ``G``, or None.
+
+    Parameters
+    ----------
+    G : Plant
+        The plant (an automaton or a sequence of components).
+    K : Plant
+        The specification (an automaton or a sequence of components).
+    max_states : int, optional
+        Limit for every product (a StateLimitError beyond it).
 
     Examples
     --------
@@ -175,11 +176,16 @@ def controllability_counterexample(
     ev = x.alphabet.events[int(x.blocked_evt[hit[0]])]
     names = x.state_names() if x.n_states <= 100_000 else None
     state = names[i] if names else str(i)
-    return Counterexample(_path(x, i), ev, state)
+    return Counterexample(x.string_to(i), ev, state)
 
 
 def is_nonblocking(A: Automaton) -> bool:
     """Whether every reachable state of ``A`` can reach a marked state.
+
+    Parameters
+    ----------
+    A : Automaton
+        An automaton.
 
     Examples
     --------
@@ -200,6 +206,11 @@ def blocking_witness(A: Automaton) -> tuple[str, ...] | None:
     Breadth-first from the initial state over ``A``'s transitions; the first reached
     state that is not co-reachable ends the witness.  None when ``A`` is nonblocking
     (or empty).
+
+    Parameters
+    ----------
+    A : Automaton
+        An automaton.
 
     Examples
     --------
@@ -245,6 +256,13 @@ def nonconflicting(*automata: Automaton, max_states: int = DEFAULT_MAX_STATES) -
     ``pr(Lm(S1) ∥ ... ∥ Lm(Sn)) = pr(Lm(S1)) ∥ ... ∥ pr(Lm(Sn))``; events outside an
     automaton's alphabet are not constrained by it (synchronous product).
 
+    Parameters
+    ----------
+    *automata : Automaton
+        The automata (e.g. the plant and the supervisors).
+    max_states : int, optional
+        Limit for every product (a StateLimitError beyond it).
+
     Examples
     --------
     >>> A = Automaton.from_lists("A", ["0", "1"], ["a", "b"],
@@ -285,6 +303,9 @@ def supcon(
         Name of the supervisor (default ``Supcon(G,K)``).
     max_states : int
         Limit on the explored product.
+    state_names : bool, optional
+        Name the states after the factors' states (default: for products up to
+        :data:`~hshc.des.ops.NAME_STATES_UP_TO` states).
 
     Returns
     -------
@@ -339,6 +360,19 @@ def supcon_with_data(
     those the plant enables there and the spec blocks, plus those leading to a state the
     fixpoint removed; no second product with the supervisor is needed.
 
+    Parameters
+    ----------
+    G : Plant
+        The plant (an automaton or a sequence of components).
+    K : Plant
+        The specification (an automaton or a sequence of components).
+    name : str | None, optional
+        Name of the result (by default one made from the inputs).
+    max_states : int, optional
+        Limit for every product (a StateLimitError beyond it).
+    state_names : bool | None, optional
+        Whether to name the result's states after the factors' states.
+
     Examples
     --------
     >>> M = Automaton.from_lists("M", ["i", "b"], ["s", "f"],
@@ -367,6 +401,13 @@ def supcon_with_data(
 
 def condat_table(G: Plant, S: Automaton) -> ControlTable:
     """:func:`condat` as a :class:`ControlTable` (arrays, no per-state Python).
+
+    Parameters
+    ----------
+    G : Plant
+        The plant (an automaton or a sequence of components).
+    S : Automaton
+        The supervisor.
 
     Examples
     --------
@@ -398,6 +439,13 @@ def condat(G: Plant, S: Automaton) -> dict[str, frozenset[str]]:
     disablements are omitted.  Uncontrollable disablements (``S`` not controllable) are
     not listed here; see :func:`is_controllable`.
 
+    Parameters
+    ----------
+    G : Plant
+        The plant (an automaton or a sequence of components).
+    S : Automaton
+        The supervisor.
+
     Examples
     --------
     >>> M = Automaton.from_lists("M", ["i", "b"], ["s", "f"],
@@ -410,7 +458,7 @@ def condat(G: Plant, S: Automaton) -> dict[str, frozenset[str]]:
 
 
 # ---------------------------------------------------------------------- reduction
-def _control_info(plant: list[Automaton], S: Automaton):  # type: ignore[no-untyped-def]
+def _control_info(plant: list[Automaton], S: Automaton):
     """Per S-state: enabled events E, disabled events D, S-marked M, plant-marked T."""
     x = explore(plant, [S])
     k = len(plant)
@@ -447,6 +495,7 @@ def supreduce(G: Plant, S: Automaton, name: str | None = None) -> Automaton:
     S : Automaton
         The supervisor (e.g. from :func:`supcon`).
     name : str, optional
+        Name of the reduced supervisor (default ``Supreduce(S)``).
 
     Raises
     ------
@@ -477,48 +526,85 @@ def supreduce(G: Plant, S: Automaton, name: str | None = None) -> Automaton:
             f"{S.name!r} has {S.n_states:,}"
         )
     E, D, M, T, reached = _control_info(plant, S)
-    delta = S.delta()
-    n = S.n_states
+    cells = _Cells(_consistent_pairs(E, D, M, T), E, S.delta())
+    cells.merge_greedily(reached)
+    return _reduced_quotient(S, cells, E, M, reached, name)
 
-    # ok[a, b]: states a and b are control consistent (computed for all pairs at once)
+
+def _consistent_pairs(E: np.ndarray, D: np.ndarray, M: np.ndarray, T: np.ndarray
+                      ) -> np.ndarray:
+    """``ok[a, b]``: supervisor states a and b are control consistent (all pairs at once).
+
+    Neither enables (``E``) an event the other disables (``D``), and where the plant
+    can be marked at both (``T``), both or neither is marked (``M``).
+    """
     clash = (E.astype(np.int32) @ D.astype(np.int32).T) > 0
-    ok = ~(clash | clash.T | (T[:, None] & T[None, :] & (M[:, None] != M[None, :])))
+    return ~(clash | clash.T | (T[:, None] & T[None, :] & (M[:, None] != M[None, :])))
 
-    cell = list(range(n))  # representative per state (canonical = smallest member)
-    members: dict[int, list[int]] = {i: [i] for i in range(n)}
 
-    def try_merge(i: int, j: int) -> bool:
-        c = cell.copy()
-        mem = {k: v.copy() for k, v in members.items()}
+class _Cells:
+    """The partition of supervisor states that :func:`supreduce` builds by merging.
+
+    ``cell[q]`` is the representative (smallest member) of state ``q``'s cell and
+    ``members[r]`` the states of the cell represented by ``r``.
+    """
+
+    def __init__(self, ok: np.ndarray, E: np.ndarray, delta: np.ndarray) -> None:
+        self.ok, self.E, self.delta = ok, E, delta
+        n = len(ok)
+        self.cell = list(range(n))
+        self.members: dict[int, list[int]] = {i: [i] for i in range(n)}
+
+    def merge_greedily(self, reached: np.ndarray) -> None:
+        """Try every pair of reached cells in index order; keep the consistent merges."""
+        n = len(self.cell)
+        for i in range(n):
+            if self.cell[i] != i or not reached[i]:
+                continue
+            for j in range(i + 1, n):
+                if self.cell[j] == j and reached[j]:
+                    self.try_merge(i, j)
+
+    def try_merge(self, i: int, j: int) -> bool:
+        """Merge the cells of ``i`` and ``j`` and every pair the merge forces (their
+        successors under a common event), if all of them are consistent."""
+        c = self.cell.copy()
+        mem = {k: v.copy() for k, v in self.members.items()}
         wait = [(i, j)]
         while wait:
             a, b = wait.pop()
             ca, cb = c[a], c[b]
             if ca == cb:
                 continue
-            if not ok[np.ix_(mem[ca], mem[cb])].all():
+            if not self.ok[np.ix_(mem[ca], mem[cb])].all():
                 return False
             lo, hi = min(ca, cb), max(ca, cb)
             for q in mem[hi]:
                 c[q] = lo
             mem[lo].extend(mem.pop(hi))
-            for e in np.flatnonzero(np.any(E[mem[lo]], axis=0)):
-                ts = {c[int(t)] for t in delta[mem[lo], e] if t >= 0}
-                if len(ts) > 1:
-                    ts_l = sorted(ts)
-                    wait.extend((ts_l[0], t) for t in ts_l[1:])
-        cell[:] = c
-        members.clear()
-        members.update(mem)
+            wait.extend(self._forced(c, mem[lo]))
+        self.cell[:] = c
+        self.members.clear()
+        self.members.update(mem)
         return True
 
-    for i in range(n):
-        if cell[i] != i or not reached[i]:
-            continue
-        for j in range(i + 1, n):
-            if cell[j] == j and reached[j]:
-                try_merge(i, j)
-    reps = sorted({cell[i] for i in range(n) if reached[i]})
+    def _forced(self, c: list[int], cell: list[int]) -> list[tuple[int, int]]:
+        """Pairs of cells that must merge because ``cell``'s states lead into both
+        under one event."""
+        out: list[tuple[int, int]] = []
+        for e in np.flatnonzero(np.any(self.E[cell], axis=0)):
+            ts = {c[int(t)] for t in self.delta[cell, e] if t >= 0}
+            if len(ts) > 1:
+                ts_l = sorted(ts)
+                out.extend((ts_l[0], t) for t in ts_l[1:])
+        return out
+
+
+def _reduced_quotient(S: Automaton, cells: _Cells, E: np.ndarray, M: np.ndarray,
+                      reached: np.ndarray, name: str | None) -> Automaton:
+    """The quotient of ``S`` by the merged cells: one state per reached cell."""
+    cell, members, delta = cells.cell, cells.members, cells.delta
+    reps = sorted({cell[i] for i in range(len(cell)) if reached[i]})
     rid = {r: k for k, r in enumerate(reps)}
     src, evt, dst = [], [], []
     for r in reps:

@@ -89,11 +89,23 @@ class Group:
         return len(self.members)
 
     def team_event(self, member: int, local: str) -> str:
-        """Team name of a member's local event (``ugv3.start_mission``)."""
+        """Team name of a member's local event (``ugv3.start_mission``).
+
+        Parameters
+        ----------
+        member : int
+        local : str
+        """
         return f"{self.members[member]}.{local}"
 
     def label(self, local: str, state: int) -> str:
-        """Quotient label of ``local`` executed by a member in template state ``state``."""
+        """Quotient label of ``local`` executed by a member in template state ``state``.
+
+        Parameters
+        ----------
+        local : str
+        state : int
+        """
         return f"{self.name}.{local}{AT}{self.template.state_name(state)}"
 
     def counter(self) -> tuple[Automaton, np.ndarray]:
@@ -145,10 +157,10 @@ def _counter_automaton(g: Group) -> tuple[Automaton, np.ndarray]:
         k += 1
     counts = np.array(rows, dtype=np.int64).reshape(len(rows), T.n_states)
     unmarked = ~T.marked
-    marked = ~(counts[:, unmarked] > 0).any(axis=1)
+    marked = np.asarray(~(counts[:, unmarked] > 0).any(axis=1), dtype=bool)
     ctrl_of = dict(zip(T.events, T.controllable.tolist(), strict=True))
     obs_of = dict(zip(T.events, T.observable.tolist(), strict=True))
-    local = [label_parts(x)[1] for x in labels]
+    local = [_group_label(x)[1] for x in labels]
     names = ["+".join(f"{T.state_name(q)}*{v}" for q, v in enumerate(row) if v) for row in rows]
     A = Automaton.from_arrays(
         f"{g.name.upper()}^{n}", labels, [ctrl_of[x] for x in local], len(rows), 0, marked,
@@ -157,8 +169,21 @@ def _counter_automaton(g: Group) -> tuple[Automaton, np.ndarray]:
     return A, counts
 
 
+def _group_label(label: str) -> tuple[str, str, str]:
+    """:func:`label_parts` of a label known to be a group's."""
+    parts = label_parts(label)
+    if parts is None:
+        raise SymmetryError(f"{label!r} is not the label of a group event")
+    return parts
+
+
 def label_parts(label: str) -> tuple[str, str, str] | None:
-    """``'ugv.start@B1'`` -> ``('ugv', 'start', 'B1')``; None for a non-group event."""
+    """``'ugv.start@B1'`` -> ``('ugv', 'start', 'B1')``; None for a non-group event.
+
+    Parameters
+    ----------
+    label : str
+    """
     head, at, state = label.rpartition(AT)
     if not at:
         return None
@@ -269,6 +294,15 @@ def lift_spec(spec: Automaton, groups: Sequence[Group], name: str | None = None)
     A transition on ``ugv3.x`` from state ``s`` must exist, with the same target, for
     every member of the group (as the system file's ``ugv: all`` binding writes it).
 
+    Parameters
+    ----------
+    spec : Automaton
+        The specification.
+    groups : Sequence[Group]
+        Groups of identical instances (the system's groups).
+    name : str | None, optional
+        Name of the result (by default one made from the inputs).
+
     Raises
     ------
     SymmetryError
@@ -371,6 +405,12 @@ def concretize(labels: Iterable[str], groups: Sequence[Group]) -> tuple[str, ...
     orbit the quotient string reaches; a shortest quotient witness gives a shortest team
     witness.
 
+    Parameters
+    ----------
+    labels : Iterable[str]
+    groups : Sequence[Group]
+        Groups of identical instances (the system's groups).
+
     Raises
     ------
     SymmetryError
@@ -403,12 +443,19 @@ def explicit_size(A: Automaton, groups: Sequence[Group]) -> tuple[int, int]:
     ``UGV^N``, e.g. a local plant or a supervisor computed on the quotient), so that the
     count vector of each of its states is determined; an orbit with counts ``m`` has
     ``N!/(m_1!...m_n!)`` members, and a transition ``x@q`` from it ``m_q`` copies per member.
+
+    Parameters
+    ----------
+    A : Automaton
+        An automaton.
+    groups : Sequence[Group]
+        Groups of identical instances (the system's groups).
     """
     from .product import explore
 
     if A.is_empty:
         return 0, 0
-    used = [g for g in groups if any(label_parts(e) and label_parts(e)[0] == g.name
+    used = [g for g in groups if any((lp := label_parts(e)) and lp[0] == g.name
                                      for e in A.events)]
     if not used:
         return A.n_states, A.n_transitions
@@ -508,15 +555,15 @@ class SymmetricSupervisor:
     def __init__(self, quotient: Automaton, groups: Sequence[Group], name: str | None = None):
         self.quotient = quotient
         self.name = name or quotient.name
-        used = {label_parts(e)[0] for e in quotient.events if label_parts(e)}
+        used = {lp[0] for e in quotient.events if (lp := label_parts(e))}
         self.groups = [g for g in groups if g.name in used]
         self._owner = _owners(self.groups)
         self._delta = quotient.delta()
         self._col = {e: j for j, e in enumerate(quotient.events)}
         evs = [e for e in quotient.events if label_parts(e) is None]
         for g in self.groups:
-            locs = {label_parts(e)[1] for e in quotient.events
-                    if label_parts(e) and label_parts(e)[0] == g.name}
+            locs = {lp[1] for e in quotient.events
+                    if (lp := label_parts(e)) and lp[0] == g.name}
             evs += [g.team_event(m, x) for m in range(g.size) for x in g.template.events
                     if x in locs]
         self.events = tuple(evs)
@@ -538,7 +585,13 @@ class SymmetricSupervisor:
                                                                           g.template.event_index(x)))
 
     def enabled(self, event: str) -> bool:
-        """Whether the supervisor allows ``event`` now (events it does not know: yes)."""
+        """Whether the supervisor allows ``event`` now (events it does not know: yes).
+
+        Parameters
+        ----------
+        event : str
+            An event name.
+        """
         if event not in self._owner and event not in self._col:
             return True
         j, _ = self._column(event)
@@ -547,7 +600,13 @@ class SymmetricSupervisor:
         return bool(self._delta[self.state, j] >= 0)
 
     def execute(self, event: str) -> None:
-        """Follow ``event`` (the plant executed it); a disallowed event leaves it in place."""
+        """Follow ``event`` (the plant executed it); a disallowed event leaves it in place.
+
+        Parameters
+        ----------
+        event : str
+            An event name.
+        """
         j, move = self._column(event)
         if move is not None:
             gi, mi, nxt = move

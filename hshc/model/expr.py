@@ -183,11 +183,17 @@ def _undefined(at: int, what: str, exc: BaseException | None = None) -> _Undefin
     return _Undefined(at, f"{what}: the result is not a finite number")
 
 
+def _all_checked(nodes: list[Node | None]) -> tuple[Node, ...] | None:
+    """The checked operands, or None when one failed its check (already reported)."""
+    out = tuple(n for n in nodes if n is not None)
+    return out if len(out) == len(nodes) else None
+
+
 def _real(x: object, at: int, what: str) -> float:
     """``x`` as a finite float, or :class:`_Undefined` (inf, nan, a complex power)."""
     if isinstance(x, complex):
         raise _Undefined(at, f"{what}: a negative number to a fractional power")
-    v = float(x)  # type: ignore[arg-type]
+    v = float(x)  # type: ignore[arg-type]  # the evaluator passes numbers only (bool, int, float)
     if not math.isfinite(v):
         raise _undefined(at, what)
     return v
@@ -215,7 +221,13 @@ class Node:
     type: Type
 
     def evaluate(self, env: Mapping[str, Value]) -> Value:  # pragma: no cover - abstract
-        """Value of this node with names looked up in ``env``."""
+        """Value of this node with names looked up in ``env``.
+
+        Parameters
+        ----------
+        env : Mapping[str, Value]
+            The values of the names the expression uses.
+        """
         raise NotImplementedError
 
 
@@ -227,6 +239,13 @@ class Const(Node):
     type: Type
 
     def evaluate(self, env: Mapping[str, Value]) -> Value:
+        """The node's value.
+
+        Parameters
+        ----------
+        env : mapping of str to value
+            The values of the names the expression uses.
+        """
         return self.value
 
 
@@ -238,6 +257,13 @@ class Name(Node):
     type: Type
 
     def evaluate(self, env: Mapping[str, Value]) -> Value:
+        """The node's value.
+
+        Parameters
+        ----------
+        env : mapping of str to value
+            The values of the names the expression uses.
+        """
         try:
             return env[self.id]
         except KeyError:
@@ -255,6 +281,13 @@ class Unary(Node):
     type: Type
 
     def evaluate(self, env: Mapping[str, Value]) -> Value:
+        """The node's value.
+
+        Parameters
+        ----------
+        env : mapping of str to value
+            The values of the names the expression uses.
+        """
         v = self.operand.evaluate(env)
         if self.op == "not":
             return not v
@@ -272,6 +305,13 @@ class Binary(Node):
     at: int = 0  # character offset of the operation in the text
 
     def evaluate(self, env: Mapping[str, Value]) -> Value:
+        """The node's value.
+
+        Parameters
+        ----------
+        env : mapping of str to value
+            The values of the names the expression uses.
+        """
         a, b = self.left.evaluate(env), self.right.evaluate(env)
         try:
             out = _ARITH_BY_SYMBOL[self.op](a, b)
@@ -289,6 +329,13 @@ class Compare(Node):
     type: Type = "bool"
 
     def evaluate(self, env: Mapping[str, Value]) -> Value:
+        """The node's value.
+
+        Parameters
+        ----------
+        env : mapping of str to value
+            The values of the names the expression uses.
+        """
         left = self.operands[0].evaluate(env)
         for op, node in zip(self.ops, self.operands[1:], strict=True):
             right = node.evaluate(env)
@@ -307,6 +354,13 @@ class BoolOp(Node):
     type: Type = "bool"
 
     def evaluate(self, env: Mapping[str, Value]) -> Value:
+        """The node's value.
+
+        Parameters
+        ----------
+        env : mapping of str to value
+            The values of the names the expression uses.
+        """
         if self.op == "and":
             return all(v.evaluate(env) for v in self.values)
         return any(v.evaluate(env) for v in self.values)
@@ -322,6 +376,13 @@ class IfElse(Node):
     type: Type
 
     def evaluate(self, env: Mapping[str, Value]) -> Value:
+        """The node's value.
+
+        Parameters
+        ----------
+        env : mapping of str to value
+            The values of the names the expression uses.
+        """
         return self.then.evaluate(env) if self.cond.evaluate(env) else self.other.evaluate(env)
 
 
@@ -335,6 +396,13 @@ class Call(Node):
     at: int = 0  # character offset of the call in the text
 
     def evaluate(self, env: Mapping[str, Value]) -> Value:
+        """The node's value.
+
+        Parameters
+        ----------
+        env : mapping of str to value
+            The values of the names the expression uses.
+        """
         args = [a.evaluate(env) for a in self.args]
         return _call(self.func, FUNCTIONS[self.func][0], args, self.at)
 
@@ -373,7 +441,15 @@ class Expression:
 
     def located(self, path: str, what: str,
                 positions: Mapping[int, tuple[int, int]]) -> Expression:
-        """This expression, reporting evaluation errors at ``positions`` of ``path``."""
+        """This expression, reporting evaluation errors at ``positions`` of ``path``.
+
+        Parameters
+        ----------
+        path : str
+            The file.
+        what : str
+        positions : Mapping[int, tuple[int, int]]
+        """
         return dataclasses.replace(self, origin=(path, what, dict(positions)))
 
     def evaluate(self, env: Mapping[str, Value]) -> Value:
@@ -566,18 +642,16 @@ class _Translator:
             else:
                 self.expect(nodes[i], a, "real", f"the left operand of '{sym}'")
                 self.expect(nodes[i + 1], b, "real", f"the right operand of '{sym}'")
-        if any(o is None for o in operands):
-            return None
-        return Compare(tuple(ops), tuple(operands))  # type: ignore[arg-type]
+        checked = _all_checked(operands)
+        return None if checked is None else Compare(tuple(ops), checked)
 
     def visit_BoolOp(self, node: ast.BoolOp) -> Node | None:
         sym = "and" if isinstance(node.op, ast.And) else "or"
         values = [self.visit(v) for v in node.values]
         for n, v in zip(node.values, values, strict=True):
             self.expect(n, v, "bool", f"an operand of '{sym}'")
-        if any(v is None for v in values):
-            return None
-        return BoolOp(sym, tuple(values))  # type: ignore[arg-type]
+        checked = _all_checked(values)
+        return None if checked is None else BoolOp(sym, checked)
 
     def visit_IfExp(self, node: ast.IfExp) -> Node | None:
         cond, then, other = self.visit(node.test), self.visit(node.body), self.visit(node.orelse)
@@ -609,9 +683,10 @@ class _Translator:
             plural = "" if want.endswith("1") else "s"
             self.error(node, f"{func.id}() takes {want} argument{plural}, got {len(args)}")
             return None
-        if any(v is None for v in args):
+        checked = _all_checked(args)
+        if checked is None:
             return None
-        return self.fold(node, Call(func.id, tuple(args), at=self.offset(node)))  # type: ignore[arg-type]
+        return self.fold(node, Call(func.id, checked, at=self.offset(node)))
 
 
 def _compile(n: Node) -> Callable[[Mapping[str, Value]], Value]:

@@ -22,7 +22,7 @@ from .changes import (
     Witness,
 )
 
-__all__ = ["COMMENT_MARKER", "render_markdown", "render_text", "render"]
+__all__ = ["COMMENT_MARKER", "format_review", "review_markdown", "review_text"]
 
 #: First line of every Markdown review: lets a CI job find and update its own comment.
 COMMENT_MARKER = "<!-- hshc-review -->"
@@ -77,6 +77,14 @@ def _verdict_cells(s: SpecReview, arrow: str) -> list[str]:
 def _one_side(s: SpecReview) -> SpecSide | None:
     """The side that exists, for an added or removed spec."""
     return s.head if s.status == "added" else s.base if s.status == "removed" else None
+
+
+def _either(s: SpecReview) -> SpecSide:
+    """The head side of a spec, or its base side when the head removed it."""
+    side = s.head or s.base
+    if side is None:  # a SpecReview has at least one side (review.changes.compare)
+        raise ValueError(f"spec {s.name!r} is in neither version")
+    return side
 
 
 def _side_lines(s: SpecReview, arrow: str) -> list[str]:
@@ -225,7 +233,7 @@ def _md_spec(s: SpecReview, k: int, texts: dict[str, str]) -> list[str]:
     out = [f"### {s.name}{pol}: {s.status}", ""]
     out += [f"- {p}: {texts[p]}" for p in s.policies if texts.get(p)]
     out += [f"- {line}" for line in _side_lines(s, "→")]
-    plant = ", ".join((s.head or s.base).plant)  # type: ignore[union-attr]
+    plant = ", ".join(_either(s).plant)
     if s.behaviour.changed:
         out.append(f"- behaviour with its local plant ({plant}) changed"
                    + (" (without the spec: the plant unrestricted)"
@@ -236,7 +244,7 @@ def _md_spec(s: SpecReview, k: int, texts: dict[str, str]) -> list[str]:
     return [*out, ""]
 
 
-def render_markdown(review: Review) -> str:
+def review_markdown(review: Review) -> str:
     """The review as a GitHub-flavoured Markdown pull-request comment.
 
     Parameters
@@ -254,10 +262,10 @@ def render_markdown(review: Review) -> str:
     --------
     >>> from pathlib import Path
     >>> from hshc.model import load_system
-    >>> from hshc.review import compare, synthesize
+    >>> from hshc.review import compare, version
     >>> f = Path(__file__).resolve().parents[2] / "models/factory/factory.yaml"
-    >>> v = synthesize(load_system(f), "base", "factory.yaml")
-    >>> print(render_markdown(compare(v, v)))
+    >>> v = version(load_system(f), "base", "factory.yaml")
+    >>> print(review_markdown(compare(v, v)))
     <!-- hshc-review -->
     ## hshc review: `factory`
     <BLANKLINE>
@@ -290,23 +298,27 @@ def _txt_spec(s: SpecReview, k: int, texts: dict[str, str]) -> list[str]:
     out += [f"  {p}: {texts[p]}" for p in s.policies if texts.get(p)]
     out += [f"  {line}" for line in _side_lines(s, "->")]
     if s.behaviour.changed:
-        plant = ", ".join((s.head or s.base).plant)  # type: ignore[union-attr]
+        plant = ", ".join(_either(s).plant)
         out.append(f"  with its local plant ({plant}):")
         out += _txt_witnesses(s.behaviour, k, "    ")
     return out
 
 
-def render_text(review: Review) -> str:
-    """The review as plain text for a terminal: the same content as :func:`render_markdown`.
+def review_text(review: Review) -> str:
+    """The review as plain text for a terminal: the same content as :func:`review_markdown`.
+
+    Parameters
+    ----------
+    review : Review
 
     Examples
     --------
     >>> from pathlib import Path
     >>> from hshc.model import load_system
-    >>> from hshc.review import compare, synthesize
+    >>> from hshc.review import compare, version
     >>> f = Path(__file__).resolve().parents[2] / "models/factory/factory.yaml"
-    >>> v = synthesize(load_system(f), "base", "factory.yaml")
-    >>> print(render_text(compare(v, v)))
+    >>> v = version(load_system(f), "base", "factory.yaml")
+    >>> print(review_text(compare(v, v)))
     hshc review: factory
     base base (factory.yaml) -> head base (factory.yaml)
     no verdict regressed
@@ -355,8 +367,13 @@ def render_text(review: Review) -> str:
     return "\n".join(out) + "\n"
 
 
-def render(review: Review, fmt: str = "markdown") -> str:
-    """:func:`render_markdown` (``fmt="markdown"``) or :func:`render_text` (``"text"``).
+def format_review(review: Review, fmt: str = "markdown") -> str:
+    """:func:`review_markdown` (``fmt="markdown"``) or :func:`review_text` (``"text"``).
+
+    Parameters
+    ----------
+    review : Review
+    fmt : str, optional
 
     Raises
     ------
@@ -365,12 +382,12 @@ def render(review: Review, fmt: str = "markdown") -> str:
 
     Examples
     --------
-    >>> render(None, "html")  # doctest: +IGNORE_EXCEPTION_DETAIL
+    >>> format_review(None, "html")  # doctest: +IGNORE_EXCEPTION_DETAIL
     Traceback (most recent call last):
     ValueError: unknown format 'html'
     """
     if fmt == "markdown":
-        return render_markdown(review)
+        return review_markdown(review)
     if fmt == "text":
-        return render_text(review)
+        return review_text(review)
     raise ValueError(f"unknown format {fmt!r}: expected markdown or text")

@@ -55,7 +55,13 @@ TOUCH_H = 0.02
 
 def controller_params(hybrid, controller: str) -> dict[str, float]:
     """Values of the parameters the modes with ``controller`` give it (they agree: the
-    scenario loader checks that)."""
+    scenario loader checks that).
+
+    Parameters
+    ----------
+    hybrid
+    controller : str
+    """
     env = dict(hybrid.parameters)
     for flow in hybrid.flows.values():
         if flow.controller == controller:
@@ -111,7 +117,7 @@ class Quadrotor3D:
         self.pos = self.home
         self.vel = (0.0, 0.0, 0.0)
         self.obstacle_distance = float(f.sensors.lidar_range)
-        self.nearest: tuple | None = None
+        self.nearest: list[tuple[float, float, float]] | None = None  # obstacle points in range
         self.connected = False
         #: health (injected faults, hshc.sim.faults): lidar and radio work; wind force (N)
         self.lidar_ok = True
@@ -120,6 +126,7 @@ class Quadrotor3D:
         self.drift = (0.0, 0.0)
 
     def read(self) -> None:
+        """Read the body's position from PyBullet into :attr:`pos` (plus its drift offset)."""
         pos, _orn = p.getBasePositionAndOrientation(self.body.id)
         ox, oy = self.drift
         self.pos = (pos[0] + ox, pos[1] + oy, pos[2] - self.body.half_height)
@@ -145,7 +152,15 @@ class Quadrotor3D:
         self.idle = True
 
     def control(self, controller: str | None, terms: Sequence[str], dt: float) -> None:
-        """DES->CTS: the controller and its active terms set the VP and the desired force."""
+        """DES->CTS: the controller and its active terms set the VP and the desired force.
+
+        Parameters
+        ----------
+        controller : str | None
+        terms : Sequence[str]
+        dt : float
+            Time step (s).
+        """
         ref = _reference(terms)
         h = self.pos[2]
         if controller != "quadrotor" or (ref is None and h <= GROUND_H) or (
@@ -178,7 +193,13 @@ class Quadrotor3D:
 
     def fly(self, subs: int, step: Callable[[], None]) -> None:
         """The tick's ``subs`` physics steps: attitude loop every ``inner_every`` steps
-        (rotor speeds held in between), rotor wrench applied before every step."""
+        (rotor speeds held in between), rotor wrench applied before every step.
+
+        Parameters
+        ----------
+        subs : int
+        step : Callable[[], None]
+        """
         n0 = self.steps
         self.steps += subs
         if self.idle:
@@ -287,6 +308,7 @@ class UnicycleTeam:
         self.tangent: tuple[float, ...] = (1.0, 0.0)
 
     def read(self) -> None:
+        """Read every body's pose and velocity from PyBullet."""
         for k, b in enumerate(self.bodies):
             pos, orn = p.getBasePositionAndOrientation(b.id)
             lin, ang = p.getBaseVelocity(b.id)
@@ -338,7 +360,13 @@ class UnicycleTeam:
 
     def plan(self, scn=None) -> np.ndarray:
         """The team's route: A* on the map the UGVs hold (an empty map if they hold
-        none) from the team's centre to the mission target through its waypoints."""
+        none) from the team's centre to the mission target through its waypoints.
+
+        Parameters
+        ----------
+        scn : Scenario, optional
+            Unused (the route's inputs are read at construction); kept for callers.
+        """
         return self._set_route(self._centre(), self.waypoints, 0.0)
 
     def set_map(self, grid: OccupancyGrid) -> bool:
@@ -349,6 +377,11 @@ class UnicycleTeam:
         Occupancy only grows (static scenery), so a route that is still free on the new
         map is still the shortest one on it: replanning only a blocked route is the same
         as replanning on every change.
+
+        Parameters
+        ----------
+        grid : OccupancyGrid
+            The map the UGVs now hold.
         """
         old, self.map = self.map, grid
         if self.route is None:
@@ -373,7 +406,13 @@ class UnicycleTeam:
         """The measured sources of UGV ``k``.  ``mission.goal_distance`` is the common
         target's remaining arc plus the distance to the mission target from the centre
         of the look-ahead points of UGV ``k`` and the UGVs it is linked to through
-        formation neighbours in range: the formation, not one UGV, reaches the target."""
+        formation neighbours in range: the formation, not one UGV, reaches the target.
+
+        Parameters
+        ----------
+        k : int
+            Index of the UGV in the team.
+        """
         x, y, psi = self.pose[k]
         goal = 1e9
         if self.route is not None:
@@ -466,7 +505,15 @@ class UnicycleTeam:
 
     def control(self, controllers: Sequence[str | None], terms: Sequence[Sequence[str]],
                 dt: float) -> None:
-        """DES->CTS for the whole team: one step of the VP law, then wheel speeds."""
+        """DES->CTS for the whole team: one step of the VP law, then wheel speeds.
+
+        Parameters
+        ----------
+        controllers : Sequence[str | None]
+        terms : Sequence[Sequence[str]]
+        dt : float
+            Time step (s).
+        """
         n = len(self.names)
         # a UGV whose lidar failed runs no term (each needs the lidar): it stops
         moving = [c == "drive" and self.lidar_ok[k] for k, c in enumerate(controllers)]

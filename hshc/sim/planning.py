@@ -126,6 +126,17 @@ def route_free(grid: OccupancyGrid, points: np.ndarray, inflation: float,
     """True when the polyline ``points`` (sampled every ``step``, default half a cell)
     keeps ``inflation`` from every occupied cell of ``grid``.
 
+    Parameters
+    ----------
+    grid : OccupancyGrid
+        The map.
+    points : numpy.ndarray, shape (K, 2)
+        The polyline.
+    inflation : float
+        Clearance (m) kept from every occupied cell's centre.
+    step : float, optional
+        Sampling step along the polyline (m); default half a cell.
+
     Examples
     --------
     >>> g = OccupancyGrid.empty((0.0, 0.0, 4.0, 2.0), 0.1).mark_points([[2.0, 1.0]])
@@ -193,7 +204,16 @@ def route_blocked_by(grid: OccupancyGrid, cells: np.ndarray, points: np.ndarray,
 
 
 def survey_path(bounds, spacing: float, altitude: float, start, end) -> np.ndarray:
-    """Lawn-mower waypoints (K, 3) over ``bounds`` at ``altitude`` from ``start`` to ``end``."""
+    """Lawn-mower waypoints (K, 3) over ``bounds`` at ``altitude`` from ``start`` to ``end``.
+
+    Parameters
+    ----------
+    bounds
+    spacing : float
+    altitude : float
+    start
+    end
+    """
     x0, y0, x1, y1 = bounds
     ny = max(int(math.ceil((y1 - y0) / spacing)), 1)
     ys = y0 + spacing * (np.arange(ny) + 0.5)

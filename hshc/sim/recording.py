@@ -33,6 +33,7 @@ import json
 import math
 from collections.abc import Iterator
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -92,6 +93,11 @@ def supervisor_timeline(res: RunResult) -> tuple[dict[str, str], list[Supervisor
     >>> init, steps = supervisor_timeline(SimpleNamespace(supervisors=[S], firings=[(0.5, f)]))
     >>> init, steps[0].states
     ({'S': 'a'}, {'S': 'b'})
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
     """
     bank = SupervisorBank(res.supervisors)
     initial = bank.state_names()
@@ -102,16 +108,21 @@ def supervisor_timeline(res: RunResult) -> tuple[dict[str, str], list[Supervisor
     return initial, steps
 
 
-def robot_series(res: RunResult) -> dict[str, dict[str, np.ndarray | list]]:
+def robot_series(res: RunResult) -> dict[str, dict[str, Any]]:
     """Per robot: ``t`` (T,), ``xyz``, ``vel``, ``vp`` (T, 3), ``yaw`` (T,), ``mode``.
 
     The yaw is the heading of the horizontal velocity; it is held while the robot moves
     slower than 5 cm/s (the telemetry has no attitude).
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
     """
     rows: dict[str, list] = {n: [] for n in res.robots}
     for r in res.telemetry:
         rows[r[1]].append(r)
-    out = {}
+    out: dict[str, dict[str, Any]] = {}  # per robot: arrays, and the list of modes
     for name, rs in rows.items():
         a = np.array([r[2:11] for r in rs], float).reshape(-1, 9)
         yaw = np.zeros(len(a))
@@ -355,9 +366,9 @@ def _discrete_messages(m, res: RunResult) -> Iterator[tuple[float, str, bytes]]:
             "enabled_by": list(fz.deciders)})
 
 
-def _channels(m, res: RunResult) -> list[tuple[str, str, object]]:
+def _channels(m, res: RunResult) -> list[tuple[str, str, Any]]:
     """(topic, schema kind, schema) in a fixed order: protobuf class or JSON schema."""
-    ch: list[tuple[str, str, object]] = [("/scene", "pb", m["SceneUpdate"]),
+    ch: list[tuple[str, str, Any]] = [("/scene", "pb", m["SceneUpdate"]),
                                          ("/map", "pb", m["Grid"]),
                                          ("/tf", "pb", m["FrameTransforms"]),
                                          ("/virtual_points", "pb", m["SceneUpdate"])]
@@ -371,6 +382,11 @@ def _channels(m, res: RunResult) -> list[tuple[str, str, object]]:
 
 def run_mcap(res: RunResult) -> bytes:
     """The bytes of ``run.mcap`` (see the module docstring for the channels).
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
 
     Raises
     ------

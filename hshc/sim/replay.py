@@ -22,6 +22,7 @@ import math
 import re
 import shutil
 import subprocess
+from typing import Any
 
 import numpy as np
 
@@ -44,6 +45,11 @@ def disabled_events(A: Automaton) -> list[list[str]]:
     ...     ("b", "y", "a")], "a", ["a"], controllable=["x", "y"])
     >>> disabled_events(S)
     [['y'], ['x']]
+
+    Parameters
+    ----------
+    A : Automaton
+        An automaton.
     """
     d = A.delta()
     return [[e for j, e in enumerate(A.events) if A.controllable[j] and d[i, j] < 0]
@@ -119,7 +125,15 @@ def _builtin_svg(A: Automaton) -> str:
 
 
 def supervisor_svg(A: Automaton, graphviz: bool = True) -> tuple[str, str]:
-    """``(svg, layout)`` of a supervisor: ``layout`` is ``"graphviz"`` or ``"builtin"``."""
+    """``(svg, layout)`` of a supervisor: ``layout`` is ``"graphviz"`` or ``"builtin"``.
+
+    Parameters
+    ----------
+    A : Automaton
+        An automaton.
+    graphviz : bool, optional
+        Whether Graphviz's dot program may be used.
+    """
     if graphviz:
         svg = _graphviz_svg(to_dot(A))
         if svg is not None:
@@ -132,7 +146,15 @@ def _r(a, nd: int = 3) -> list:
 
 
 def replay_data(res: RunResult, graphviz: bool = True) -> dict:
-    """Everything the page shows, as plain JSON-ready data."""
+    """Everything the page shows, as plain JSON-ready data.
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
+    graphviz : bool, optional
+        Whether Graphviz's dot program may be used.
+    """
     series = robot_series(res)
     o = res.obstacles
     robots = []
@@ -157,14 +179,14 @@ def replay_data(res: RunResult, graphviz: bool = True) -> dict:
                "team_event": fz.team_event, "mode": fz.mode,
                "controllable": bool(fz.controllable), "deciders": list(fz.deciders)}
               for tt, fz in res.firings]
-    occ = []
+    occ: list[Any] | dict[str, Any] = []
     if res.map_occupied is not None:
         nx, ny = res.map_occupied.shape
         x0, y0, x1, y1 = res.bounds
         cw, ch = (x1 - x0) / nx, (y1 - y0) / ny
-        occ = [[round(x0 + i * cw, 3), round(y0 + j * ch, 3)]
-               for i, j in zip(*np.nonzero(res.map_occupied), strict=True)]
-        occ = {"cells": occ, "w": round(cw, 4), "h": round(ch, 4)}
+        cells = [[round(x0 + i * cw, 3), round(y0 + j * ch, 3)]
+                 for i, j in zip(*np.nonzero(res.map_occupied), strict=True)]
+        occ = {"cells": cells, "w": round(cw, 4), "h": round(ch, 4)}
     return {
         "scenario": res.scenario, "bounds": _r(res.bounds), "t": t, "robots": robots,
         "trees": [[*_r(p), round(o.trunk_radius, 3), round(o.canopy_radius, 3)]
@@ -368,5 +390,13 @@ def _page(data: dict) -> str:
 
 
 def replay_html(res: RunResult, graphviz: bool = True) -> str:
-    """The text of ``replay.html`` (see the module docstring)."""
+    """The text of ``replay.html`` (see the module docstring).
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
+    graphviz : bool, optional
+        Whether Graphviz's dot program may be used.
+    """
     return _page(replay_data(res, graphviz))

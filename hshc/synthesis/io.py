@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Mapping
+import os
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -20,6 +21,7 @@ __all__ = [
     "load_automaton_file",
     "load_plant_file",
     "load_supervisor_folder",
+    "read_quick_form",
     "supervisor_files_in",
     "write_files",
 ]
@@ -35,6 +37,11 @@ class InputError(HshcError, ValueError):
 
 def load_automaton_file(path: str | Path) -> Automaton:
     """Read an automaton from ``.gen`` (libFAUDES), ``.ads`` / ``.des`` (TCT) or hshc YAML.
+
+    Parameters
+    ----------
+    path : str | Path
+        The file.
 
     Raises
     ------
@@ -72,6 +79,11 @@ def load_automaton_file(path: str | Path) -> Automaton:
 def load_plant_file(path: str | Path) -> list[Automaton]:
     """Plant components of a file: a system file's instances, or the one automaton.
 
+    Parameters
+    ----------
+    path : str | Path
+        The file.
+
     Raises
     ------
     InputError, hshc.model.ModelError, hshc.des.DESError
@@ -94,6 +106,12 @@ def adopt_attributes(spec: Automaton, plants: list[Automaton]) -> Automaton:
 
     A specification file states no (or possibly stale) event attributes; the plant
     decides.  Events the plants lack keep the spec's own flags (supcon rejects them).
+
+    Parameters
+    ----------
+    spec : Automaton
+        The specification.
+    plants : list[Automaton]
     """
     attrs: dict[str, tuple[bool, bool]] = {}
     for p in plants:
@@ -119,13 +137,28 @@ def write_files(folder: str | Path, files: Mapping[str, Content], *,
     first and the set is published at once; no file may replace one of ``inputs``.
     With ``manifest`` the files an earlier hshc run wrote there and this one does not
     are removed.  ``progress`` is called with each name and size.
+
+    Parameters
+    ----------
+    folder : str | Path
+        The folder.
+    files : Mapping[str, Content]
+    inputs : Iterable[Path], optional
+    manifest : bool, optional
+    progress : Callable[[str], None] | None, optional
+        Receives one line per step.
     """
     return publish_set([OutputGroup(Path(folder), files, manifest=manifest)], inputs,
                        progress=progress)
 
 
 def content_bytes(content: Content) -> bytes:
-    """The whole of a file content (text, bytes or a chunk function) as bytes."""
+    """The whole of a file content (text, bytes or a chunk function) as bytes.
+
+    Parameters
+    ----------
+    content : Content
+    """
     if isinstance(content, str):
         return content.encode("utf-8")
     if isinstance(content, bytes):
@@ -145,6 +178,12 @@ def supervisor_files_in(folder: str | Path, which: str = "auto") -> list[Path]:
     where it exists, else ``S_X.yaml`` (a spec used directly has no reduced form);
     ``monolithic``: ``SUPER.yaml``; ``auto``: ``full`` if there is any ``S_X.yaml``, else
     ``monolithic``.
+
+    Parameters
+    ----------
+    folder : str | Path
+        The folder.
+    which : str, optional
 
     Raises
     ------
@@ -213,3 +252,37 @@ def load_supervisor_folder(
             a = a.renamed(f.name.removesuffix(".reduced.yaml"))
         out.append(a)
     return out
+
+
+def read_quick_form(
+    plants: Sequence[str | Path], specs: Sequence[str | Path],
+    progress: Callable[[str], None] = lambda _: None,
+) -> tuple[list[Automaton], list[Automaton], str]:
+    """Read the inputs of the quick form (``hshc synth --plant G ... --spec K ...``).
+
+    Parameters
+    ----------
+    plants, specs : sequence of path
+        Automaton files in any format :func:`load_automaton_file` reads; every spec
+        adopts the plants' controllability (:func:`adopt_attributes`).
+    progress : callable, optional
+        Told ``reading inputs`` once the inputs are known to be complete.
+
+    Returns
+    -------
+    (plants, specs, source)
+        The automata, and the report's ``# input:`` text naming the files.
+
+    Raises
+    ------
+    InputError
+        No spec is given, or a file is missing or of an unknown kind.
+    """
+    if not specs:
+        raise InputError("the quick form needs at least one --spec")
+    progress("reading inputs")
+    G = [load_automaton_file(p) for p in plants]
+    K = [adopt_attributes(load_automaton_file(p), G) for p in specs]
+    source = " ".join([*(f"--plant {os.path.normpath(str(p))}" for p in plants),
+                       *(f"--spec {os.path.normpath(str(p))}" for p in specs)])
+    return G, K, source

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Callable, Iterable, Iterator, Mapping
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -19,7 +20,7 @@ from hshc.export.ads import iter_ads
 from hshc.export.gen import iter_gen
 from hshc.export.yamlfmt import iter_yaml
 
-from .workflow import EXPLICIT, SpecResult, SynthesisResult
+from .results import EXPLICIT, MonolithicResult, SpecResult, SynthesisResult
 
 __all__ = [
     "CONTROL_ROWS_IN_REPORT",
@@ -174,7 +175,7 @@ def _check_lines(res: SynthesisResult) -> list[str]:
     return out + [""]
 
 
-def _central_section(res: SynthesisResult) -> list[str]:
+def _central_section(res: MonolithicResult) -> list[str]:
     c = res.centralized
     out = [f"== {c.name} (monolithic supervisor) ==",
            f"  plant           : {', '.join(a.name for a in res.components)}  "
@@ -191,6 +192,13 @@ def report_text(res: SynthesisResult, source: str = "", notes: Iterable[str] = (
     """The TCT-style ``report.txt`` of a synthesis run.
 
     ``notes`` are lines for a closing ``## Files`` section (files skipped or moved out).
+
+    Parameters
+    ----------
+    res : SynthesisResult
+        The synthesis result.
+    source : str, optional
+    notes : Iterable[str], optional
     """
     head = [f"# hshc {__version__} synthesis report: {res.system} ({res.mode})"]
     if source:
@@ -200,7 +208,7 @@ def report_text(res: SynthesisResult, source: str = "", notes: Iterable[str] = (
     lines += ["", "## Specifications and supervisors", ""]
     for r in res.specs:
         lines += _spec_section(r, res.mode)
-    if res.mode == "monolithic":
+    if isinstance(res, MonolithicResult):
         lines += _central_section(res)
     if res.checks:
         lines += _check_lines(res)
@@ -219,7 +227,7 @@ def report_text(res: SynthesisResult, source: str = "", notes: Iterable[str] = (
         if res.central_size is not None:
             lines.append(f"  centralized supervisor S: {res.central_size[0]} states, "
                          f"{res.central_size[1]} transitions")
-    else:
+    elif isinstance(res, MonolithicResult):
         c = res.centralized
         lines.append(f"  {c.name}: {c.n_states} states, {c.n_transitions} transitions, "
                      f"controllable yes, nonblocking {_yn(res.nonconflicting)}")
@@ -253,12 +261,17 @@ def synthesis_json(res: SynthesisResult) -> dict[str, Any]:
 
     ``schemas/synthesis.schema.json`` describes it; the keys ``components``, ``specs``,
     ``nonconflicting`` and ``modular_equals_centralized`` are the paper team's.
+
+    Parameters
+    ----------
+    res : SynthesisResult
+        The synthesis result.
     """
     comps = [{"name": c.name, "states": c.n_states, "transitions": c.n_transitions,
               "events": c.n_events} for c in res.components]
     specs = []
     for r in res.specs:
-        sup = r.supervisor if res.mode == "modular" else res.centralized
+        sup = res.centralized if isinstance(res, MonolithicResult) else r.supervisor
         specs.append({
             "name": r.name,
             "local_plant": list(r.local_plant),
@@ -298,7 +311,12 @@ def synthesis_json(res: SynthesisResult) -> dict[str, Any]:
 
 
 def dumps(doc: Any) -> str:
-    """Deterministic JSON text."""
+    """Deterministic JSON text.
+
+    Parameters
+    ----------
+    doc : Any
+    """
     return json.dumps(doc, indent=2, ensure_ascii=False) + "\n"
 
 
@@ -306,8 +324,8 @@ def _supervisors(
     res: SynthesisResult,
 ) -> list[tuple[Automaton, ControlData, Automaton | None]]:
     """(supervisor, its control data, its reduced form) for every supervisor written."""
-    if res.mode == "monolithic":
-        data = res.central_data if res.central_data is not None else {}
+    if isinstance(res, MonolithicResult):
+        data: ControlData = res.central_data if res.central_data is not None else {}
         return [(res.centralized, data, None)]
     return [(r.supervisor, r.control_data, r.reduced) for r in res.specs]
 
@@ -333,6 +351,15 @@ def supervisor_files(
 
     Large files are streamed: their content is a function yielding UTF-8 chunks.
     ``svg`` needs Graphviz and is rendered when the file is written.
+
+    Parameters
+    ----------
+    S : Automaton
+        The supervisor.
+    disabled : ControlData | None, optional
+    note : str, optional
+    stem : str | None, optional
+    formats : Iterable[str], optional
     """
     stem = S.name if stem is None else stem
     fmts = set(formats)
@@ -417,11 +444,13 @@ def output_files(
         raise ValueError(f"unknown format {unknown[0]!r}; expected some of {', '.join(FORMATS)}")
     files: dict[str, Content] = {}
     notes: list[str] = []
-    for S, data, reduced in _supervisors(res):
+    for S, found, reduced in _supervisors(res):
+        data: ControlData | None = found
         note = _note(res, S)
         fmts, skipped = _plan(S, asked, draw_limit, svg, svg_ok)
         notes += skipped
-        r = next((r for r in res.specs if r.supervisor is S), None)
+        r = None if res.mode == "monolithic" else next(
+            (r for r in res.specs if r.supervisor is S), None)
         if r is not None and r.on_quotient:
             note = (f"{r.s_name} for {r.name} ({r.used}) on the symmetry quotient: events "
                     "are group.event@local_state; not loadable as a team supervisor")
@@ -439,8 +468,8 @@ def output_files(
             files.update(supervisor_files(
                 reduced, note=f"reduced supervisor of {S.name}: same closed loop",
                 stem=f"{S.name}.reduced", formats=rf))
-        if _n_rows(data) > CONTROL_ROWS_IN_REPORT:
-            files[f"{S.name}DAT.txt"] = _stream(lambda S=S, data=data: _dat_file(S, data))
+        if data is not None and _n_rows(data) > CONTROL_ROWS_IN_REPORT:
+            files[f"{S.name}DAT.txt"] = _stream(partial(_dat_file, S, data))
             notes.append(f"{S.name}DAT.txt: the control data of {S.name} "
                          f"({_n_rows(data):,} states), summarized above")
     files["report.txt"] = report_text(res, source, notes)
@@ -462,5 +491,13 @@ def _dat_file(S: Automaton, data: ControlData) -> Iterator[bytes]:
 
 
 def verdicts(plant: list[Automaton], A: Automaton) -> tuple[bool, bool]:
-    """(controllable w.r.t. plant, nonblocking in closed loop) of a result automaton."""
+    """(controllable w.r.t. plant, nonblocking in closed loop) of a result automaton.
+
+    Parameters
+    ----------
+    plant : list[Automaton]
+        The plant components.
+    A : Automaton
+        An automaton.
+    """
     return is_controllable(plant, A), is_nonblocking(A)
