@@ -256,6 +256,8 @@ class UnicycleTeam:
         self._stopped = False
         #: formation graph of the column: UGV k and k+1 (Sec. 2.2's desired distances)
         self.chain = [[abs(i - j) == 1 for j in range(n)] for i in range(n)]
+        #: j in N_i of the connectivity graph (hshc.sim.network): u^f pulls only over links
+        self.links = [[i != j for j in range(n)] for i in range(n)]
         self._targets = list(self.vp)
 
     def read(self) -> None:
@@ -333,7 +335,7 @@ class UnicycleTeam:
                 d = math.dist(vp[i], vp[j])
                 if d > rng:
                     continue
-                if forming[i] and self.chain[i][j]:
+                if forming[i] and self.chain[i][j] and self.links[i][j]:
                     form.append((i, j))
                     edges.append((i, j))
                 elif moving[i] and d < self.D_f:

@@ -6,9 +6,11 @@ One control tick (50 Hz by default) runs five steps, one function each:
 1. :func:`_sense` -- read every body; every ``control_hz / sensors.rate_hz`` ticks scan
    the lidar of each robot whose active control terms need it, and the UAV's downward
    mapping fan while its own mission is active;
-2. :func:`_communicate` -- radio links within ``comm.range``, the UAV's occupancy map
-   copied to every UGV in range, the UGVs' route planned with A* on the map they hold
-   when their mission starts;
+2. :func:`_communicate` -- the connectivity graph C (:class:`hshc.sim.network.CommGraph`:
+   radio links within ``comm.range``, packet loss, latency, radio faults) gives every
+   robot's ``network.connected`` and neighbour set; each robot's occupancy map (marked
+   from its own scans in step 1) is merged over the live links of its component; the
+   UGVs' route is planned with A* on the map they hold when their mission starts;
 3. :func:`_decide` -- the hierarchical runtime (:class:`hshc.sim.runtime.Runtime`):
    uncontrollable events from guards, the robots' event generators request, the
    supervisors enable, the executive chooses; plant, supervisors and monitors advance;
@@ -30,6 +32,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import networkx as nx
 import numpy as np
 
 from hshc.control import OccupancyGrid
@@ -40,6 +43,7 @@ from .agents import SENSING_TERMS, Quadrotor3D, UnicycleTeam
 from .errors import SimError
 from .faults import FaultPlan
 from .generator import PriorityExecutive, RandomExecutive
+from .network import CommGraph, RobotMaps, footprint_cells, network_events
 from .runtime import HybridRobot, Runtime
 from .scenario import Scenario, attached_hosts
 from .sensors import DownwardFan, Lidar2D, closest_distance
@@ -72,6 +76,14 @@ class RunResult:
     #: the supervisors the run used (empty with supervision off) and the specifications
     supervisors: list[Automaton] = field(default_factory=list)
     specs: list[Automaton] = field(default_factory=list)
+    #: the connectivity graph: (time, edges) at every change of the perceived graph
+    comm_log: list = field(default_factory=list)
+    #: robot -> its local events that connectivity changes raise (guards on the network)
+    network_events: dict[str, list[str]] = field(default_factory=dict)
+    #: cells (K, 2) of the cubes' footprints in the map's grid, and the map's geometry
+    footprint: np.ndarray | None = None
+    map_origin: tuple[float, float] = (0.0, 0.0)
+    map_resolution: float = 0.1
 
 
 def synthesize_supervisors(scn: Scenario) -> list:
@@ -220,7 +232,7 @@ def simulate(
     world = World(obstacles, f.rates.physics_hz, gui, f.rates.solver_iterations)
     try:
         res = _loop(scn, world, rt, obstacles, np.random.default_rng(run_seed), gif, max_time,
-                    progress, inject, gui, faults, hosts)
+                    progress, inject, gui, faults, hosts, run_seed)
     finally:
         world.close()
     wall = _time.perf_counter() - wall0
@@ -234,7 +246,8 @@ def simulate(
 class _Run:
     """Per-run mutable state of the loop."""
 
-    grid: OccupancyGrid
+    maps: RobotMaps
+    net: CommGraph
     trace: list = field(default_factory=list)
     telemetry: list = field(default_factory=list)
     firings: list = field(default_factory=list)
@@ -246,14 +259,21 @@ class _Run:
     done_at: float | None = None
     end_reason: str = "max_time"
     last_event: float = 0.0
+    #: robot -> the obstacle points its scans of this sensor tick hit
+    hits: dict = field(default_factory=dict)
+    footprint: np.ndarray | None = None
+    #: (time, mapped footprint cells) of the map the UGVs hold when their route is planned
+    map_at_start: tuple[float, int] | None = None
 
 
 def _loop(scn, world, rt: Runtime, obstacles, rng, gif, max_time, progress, inject,
-          gui=False, faults: FaultPlan | None = None, hosts=None) -> RunResult:
+          gui=False, faults: FaultPlan | None = None, hosts=None, run_seed: int = 0
+          ) -> RunResult:
     f = scn.file
     dt = 1.0 / f.rates.control_hz
     subs = f.rates.physics_hz // f.rates.control_hz
     sense_every = int(round(f.rates.control_hz / f.sensors.rate_hz))
+    fan_every = int(round(f.rates.control_hz / f.sensors.fan_rate_hz))
     by_name = {r.name: r for r in rt.robots}
     uav_name = f.uav.instance
     hosts = hosts or {}
@@ -268,8 +288,11 @@ def _loop(scn, world, rt: Runtime, obstacles, rng, gif, max_time, progress, inje
     lidar = Lidar2D(world.client, f.sensors.lidar_rays, f.sensors.lidar_range, robot_ids)
     fan = DownwardFan(world.client, f.sensors.fan_rays, f.sensors.fan_deg, {world.ground},
                       robot_ids)
-    run = _Run(OccupancyGrid.empty(tuple(f.world.bounds), f.map.resolution))
     names = [uav_name, *ugv_names]
+    template = OccupancyGrid.empty(tuple(f.world.bounds), f.map.resolution)
+    run = _Run(RobotMaps(names, template), CommGraph(names, uav_name, f.comm, dt, run_seed))
+    run.footprint = footprint_cells(template, obstacles.cubes[:, :3] if len(obstacles.cubes)
+                                    else np.empty((0, 3)), obstacles.cube_sizes)
     everyone = [*names, *attached]
     run.mode_time = {n: {} for n in everyone}
     run.events_per = {n: {} for n in everyone}
@@ -289,14 +312,14 @@ def _loop(scn, world, rt: Runtime, obstacles, rng, gif, max_time, progress, inje
         t = tick * dt
         if faults:
             _faults_before(t, faults, uav, team, by_name, offers)
-        _sense(tick % sense_every == 0, uav, team, lidar, fan, rng, f.lidar_noise, uav_r,
-               ugv_rs, run)
-        if faults and tick % sense_every == 0:
-            _faults_sensed(t, faults, uav, team, lidar.max_range)
-        held = team.map
-        _communicate(uav, team, run.grid, f.comm, ugv_rs, scn)
-        if faults and _faults_radio(t, faults, uav, team):
-            team.map = held  # no working link between the UAV and a UGV: no map arrives
+        _sense(tick % sense_every == 0, tick % fan_every == 0, uav, team, lidar, fan, rng,
+               f.lidar_noise, uav_r, ugv_rs, run)
+        if tick % sense_every == 0 or tick % fan_every == 0:
+            if faults:
+                _faults_sensed(t, faults, uav, team, lidar.max_range)
+            _map(run, t, faults, uav, team)
+        down = _faults_radio(t, faults, uav, team) if faults else [False] * len(names)
+        _communicate(t, uav, team, run, down, ugv_rs, scn)
         _decide(t, dt, rt, uav, team, injections, run, attached, by_name)
         _actuate(uav, team, uav_r, ugv_rs, dt, subs, world)
         _record(t, dt, uav, team, uav_r, ugv_rs, run, world, static, tick, sense_every)
@@ -325,53 +348,90 @@ def _loop(scn, world, rt: Runtime, obstacles, rng, gif, max_time, progress, inje
         summary={"sim_time_s": round(sim_time, 6), "_stats": run.stats,
                  "_mode_time": run.mode_time, "_events_per": run.events_per,
                  "_done_at": run.done_at, "_band": team.band,
-                 "_end_reason": run.end_reason},
+                 "_end_reason": run.end_reason, "_map": _map_summary(run, names, ugv_names)},
         obstacles=obstacles, bounds=tuple(f.world.bounds), planned_path=team.planned,
         survey=uav.survey, initial_modes=initial,
         mode_order={n: list(by_name[n].component.state_names or ()) for n in everyone},
-        frames=run.frames, map_occupied=run.grid.occupied.copy(), firings=run.firings,
-        terms=run.terms)
+        frames=run.frames, map_occupied=run.maps.union(names).occupied.copy(),
+        firings=run.firings, terms=run.terms, comm_log=run.net.log,
+        network_events={n: sorted(network_events(system.hybrid[n])) for n in names},
+        footprint=run.footprint, map_origin=template.origin,
+        map_resolution=template.resolution)
 
 
-def _sense(scan: bool, uav: Quadrotor3D, team: UnicycleTeam, lidar: Lidar2D, fan, rng,
-           noise: float, uav_r: HybridRobot, ugv_rs: list[HybridRobot], run: _Run) -> None:
-    """Step 1: bodies; on sensor ticks the lidars of robots running a sensing term, and
-    the UAV's mapping fan while its own mission is active."""
+def _sense(scan: bool, scan_fan: bool, uav: Quadrotor3D, team: UnicycleTeam, lidar: Lidar2D,
+           fan, rng, noise: float, uav_r: HybridRobot, ugv_rs: list[HybridRobot], run: _Run
+           ) -> None:
+    """Step 1: bodies; on sensor ticks the lidars of robots running a sensing term; on fan
+    ticks the UAV's mapping fan while its own mission is active (hits: ``run.hits``)."""
     uav.read()
     team.read()
-    if not scan:
-        return
-    _scan(uav, team, lidar, rng, noise, bool(SENSING_TERMS.intersection(uav_r.terms)),
-          [bool(SENSING_TERMS.intersection(r.terms)) for r in ugv_rs])
-    if uav_r.mission.state == "active":
+    run.hits = {}
+    if scan:
+        _scan(uav, team, lidar, rng, noise, bool(SENSING_TERMS.intersection(uav_r.terms)),
+              [bool(SENSING_TERMS.intersection(r.terms)) for r in ugv_rs], run.hits)
+    if scan_fan and uav_r.mission.state == "active":
         heading = (math.atan2(uav.vel[1], uav.vel[0])
                    if math.hypot(uav.vel[0], uav.vel[1]) > 0.2 else 0.0)
         occ, _free = fan.scan(uav.pos[0], uav.pos[1], uav.pos[2], heading)
         if len(occ):
-            run.grid = run.grid.mark_points(occ)
+            lid = run.hits.get(uav.name)
+            run.hits[uav.name] = occ if lid is None else np.vstack([lid, occ])
 
 
-def _communicate(uav: Quadrotor3D, team: UnicycleTeam, grid: OccupancyGrid, comm,
-                 ugv_rs: list[HybridRobot], scn) -> None:
-    """Step 2: radio links, the UAV's map to every UGV in range, the UGVs' route planned
-    on the map they hold once one of their missions has started."""
-    ux, uy, uz = uav.pos
-    radio = [(x - ux) ** 2 + (y - uy) ** 2 + uz ** 2 <= comm.range ** 2
-             for x, y, _ in team.pose]
-    n = len(team.names)
-    if n > 1:  # a column neighbour within the formation range
-        near = [math.dist(a[:2], b[:2]) <= comm.formation_range
-                for a, b in zip(team.pose, team.pose[1:], strict=False)]
-        linked = [(k > 0 and near[k - 1]) or (k < n - 1 and near[k]) for k in range(n)]
-        team.connected = [a and b for a, b in zip(radio, linked, strict=True)]
-    else:
-        team.connected = radio
-    uav.connected = any(radio)
-    if any(radio) and team.map is not grid:
+def _map(run: _Run, t: float, faults: FaultPlan | None, uav: Quadrotor3D,
+         team: UnicycleTeam) -> None:
+    """Each robot marks its own map with its scans' hits (none from a failed lidar)."""
+    for name, pts in run.hits.items():
+        ok = uav.lidar_ok if name == uav.name else team.lidar_ok[team.names.index(name)]
+        if ok and not (faults and faults.active("lidar_dropout", name, t)):
+            run.maps.mark(name, pts)
+    run.hits = {}
+
+
+def _communicate(t: float, uav: Quadrotor3D, team: UnicycleTeam, run: _Run,
+                 down: list[bool], ugv_rs: list[HybridRobot], scn) -> None:
+    """Step 2: the connectivity graph C of this tick; each robot's ``network.connected``
+    and the UGVs' neighbour sets from it; the maps merged over its components; the
+    UGVs' route planned on the map they hold once one of their missions has started."""
+    net, maps = run.net, run.maps
+    net.update(t, [uav.pos, *((x, y, 0.0) for x, y, _ in team.pose)], down)
+    uav.connected = net.connected(uav.name)
+    team.connected = [net.connected(n) for n in team.names]
+    team.links = net.adjacency(team.names)
+    maps.relay(net.components)
+    grid = maps.union(team.names)
+    if grid is not team.map:  # the ONE place the team's map changes (same object: no change)
         team.map = grid
     if team.route is None and any(r.mission.state != "received" and r.mission.state
                                   not in ("none", "offered") for r in ugv_rs):
         team.plan(scn)
+        fp = run.footprint
+        mapped = 0 if fp is None or not len(fp) else int(grid.occupied[fp[:, 0], fp[:, 1]].sum())
+        run.map_at_start = (round(t, 6), mapped)
+
+
+def _map_summary(run: _Run, names: list[str], ugv_names: list[str]) -> dict:
+    """``summary.json``'s ``map``: footprint cells of the cubes mapped when the UGVs'
+    route was planned, and at the end by the UGVs and by the whole team."""
+    fp = run.footprint if run.footprint is not None else np.empty((0, 2), int)
+    n = len(fp)
+
+    def frac(k: int | None) -> float | None:
+        return None if k is None or not n else round(k / n, 4)
+
+    def held(who: list[str]) -> int:
+        occ = run.maps.union(who).occupied
+        return int(occ[fp[:, 0], fp[:, 1]].sum()) if n else 0
+
+    start = run.map_at_start
+    return {"footprint_cells": n,
+            "ugv_start_s": None if start is None else start[0],
+            "mapped_cells_at_ugv_start": None if start is None else start[1],
+            "mapped_fraction_at_ugv_start": frac(None if start is None else start[1]),
+            "mapped_fraction_end_ugvs": frac(held(ugv_names)),
+            "mapped_fraction_end_team": frac(held(names)),
+            "occupied_cells_end_team": int(run.maps.union(names).occupied.sum())}
 
 
 def _decide(t: float, dt: float, rt: Runtime, uav: Quadrotor3D, team: UnicycleTeam,
@@ -451,23 +511,18 @@ def _faults_sensed(t: float, faults: FaultPlan, uav: Quadrotor3D, team: Unicycle
             uav.obstacle_distance = min(max(d, 0.0), max_range)
 
 
-def _faults_radio(t: float, faults: FaultPlan, uav: Quadrotor3D, team: UnicycleTeam) -> bool:
-    """Radio faults after the links were computed: a dead radio or a partition cuts the
-    robot's links; packet loss drops them for a tick with the given probability.  True
-    when no UGV has a working link to the UAV (the map does not pass this tick)."""
+def _faults_radio(t: float, faults: FaultPlan, uav: Quadrotor3D, team: UnicycleTeam
+                 ) -> list[bool]:
+    """Radio faults before the graph is built: a dead radio or a partition cuts every
+    link of the robot; packet loss cuts them for a tick with the given probability.
+    Returns the robots whose radio is down, in the graph's node order (UAV first)."""
     def down(n: str) -> bool:
         if faults.active("link_loss", n, t) or faults.active("partition", n, t):
             return True
         w = faults.window("packet_loss", n, t)
         return w is not None and float(faults.noise.random()) < w.magnitude
     cut = [down(n) for n in team.names]
-    if down(uav.name):
-        uav.connected = False
-        cut = [True] * len(cut)
-    for k, c in enumerate(cut):
-        if c:
-            team.connected[k] = False
-    return all(cut)
+    return [down(uav.name), *cut]
 
 
 def _stalled(t: float, run: _Run, uav: Quadrotor3D, team: UnicycleTeam, limit: float) -> bool:
@@ -552,13 +607,14 @@ def _noisy(ranges: np.ndarray, rng: np.random.Generator, std: float, max_range: 
 
 
 def _scan(uav: Quadrotor3D, team: UnicycleTeam, lidar: Lidar2D, rng, noise: float,
-          uav_on: bool, ugv_on: list[bool]) -> None:
+          uav_on: bool, ugv_on: list[bool], hits: dict) -> None:
     if uav_on:
         ranges, pts = lidar.scan(uav.pos[0], uav.pos[1], uav.pos[2] + 0.1, 0.0,
                                  offset=uav.params.arm_length * 1.5)
         if noise:
             ranges = _noisy(ranges, rng, noise, lidar.max_range)
         k = int(np.argmin(ranges))
+        hits[uav.name] = pts[ranges < lidar.max_range]
         uav.obstacle_distance = float(ranges[k])
         uav.nearest = ((float(pts[k, 0]), float(pts[k, 1]), uav.pos[2])
                        if ranges[k] < lidar.max_range else None)
@@ -570,6 +626,7 @@ def _scan(uav: Quadrotor3D, team: UnicycleTeam, lidar: Lidar2D, rng, noise: floa
         if noise:
             ranges = _noisy(ranges, rng, noise, lidar.max_range)
         k = int(np.argmin(ranges))
+        hits[team.names[i]] = pts[ranges < lidar.max_range]
         team.obstacle_distance[i] = float(ranges[k])
         team.nearest[i] = ((float(pts[k, 0]), float(pts[k, 1]))
                            if ranges[k] < lidar.max_range else None)
@@ -621,6 +678,7 @@ def _summary(scn, rt: Runtime, res: RunResult, wall: float, seed: int, supervisi
     mode_time, events_per = s.pop("_mode_time"), s.pop("_events_per")
     done_at, band = s.pop("_done_at"), s.pop("_band")
     end_reason = s.pop("_end_reason")
+    map_summary = s.pop("_map")
     sim_time = s.pop("sim_time_s")
     names = res.robots
     form = _stat(stats.formation, band)
@@ -667,4 +725,24 @@ def _summary(scn, rt: Runtime, res: RunResult, wall: float, seed: int, supervisi
         "min_robot_obstacle_distance_m": None if math.isinf(stats.min_ro)
         else round(stats.min_ro, 4),
         "formation": form,
+        "map": map_summary,
+        "network": _network_summary(scn, res, events_per),
     }
+
+
+def _network_summary(scn, res: RunResult, events_per: dict) -> dict:
+    """``summary.json``'s ``network``: the radio's parameters, how often the graph
+    changed, the most components it had, and the events connectivity raised per robot."""
+    c = scn.file.comm
+    nodes = [n for n in res.robots if res.kinds[n] != "fault"]
+    most = 1
+    for _t, edges in res.comm_log:
+        g = nx.Graph()
+        g.add_nodes_from(nodes)
+        g.add_edges_from(edges)
+        most = max(most, nx.number_connected_components(g))
+    return {"range_m": c.range, "packet_loss": c.packet_loss, "latency_s": c.latency,
+            "link_timeout_s": c.link_timeout, "graph_changes": len(res.comm_log),
+            "max_components": most,
+            "events": {n: {e: events_per[n].get(e, 0) for e in res.network_events.get(n, [])}
+                       for n in nodes}}

@@ -129,11 +129,18 @@ class UGVDecl(_Strict):
 
 
 class CommDecl(_Strict):
-    """Communication: radio range (map sharing, network events) and formation neighbours."""
+    """Communication (:mod:`hshc.sim.network`): the radio links of the connectivity graph C
+    (map relay, ``network.connected``) and the formation neighbours."""
 
-    range: Pos = Field(12.0, description="Radio range between robots, m.")
+    range: Pos = Field(12.0, description="Radio range between robots (3-D distance), m.")
     formation_range: Pos = Field(1.5, description="Neighbour range N_i of the formation "
                                                   "potential between UGVs, m (>= d_max).")
+    packet_loss: Num = Field(0.0, ge=0, lt=1, description="Probability that a link loses "
+                             "a tick's packet (seeded by the scenario's seed).")
+    link_timeout: Pos = Field(0.1, le=60, description="A link in range stays up until no "
+                              "packet has passed for this long, s.")
+    latency: Num = Field(0.0, ge=0, le=10, description="Delay with which each robot "
+                         "perceives the graph (its neighbours' messages), s.")
 
 
 class SensorDecl(_Strict):
@@ -142,7 +149,9 @@ class SensorDecl(_Strict):
     lidar_rays: int = Field(72, ge=8, le=2048, description="Beams of each robot's 2-D lidar.")
     lidar_range: Pos = Field(5.0, description="2-D lidar range, m.")
     rate_hz: Pos = Field(10.0, description="Lidar and mapping rate, Hz (divides control_hz).")
-    fan_rays: int = Field(41, ge=3, le=2048, description="Beams of the UAV's downward fan.")
+    fan_rays: int = Field(81, ge=3, le=2048, description="Beams of the UAV's downward fan.")
+    fan_rate_hz: Pos = Field(25.0, description="Rate of the UAV's mapping fan, Hz (divides "
+                             "control_hz).")
     fan_deg: Pos = Field(100.0, lt=170, description="Full angle of the downward fan, degrees.")
 
 
@@ -265,10 +274,12 @@ def _check(f: ScenarioFile, pos: Any, out: Collector) -> None:
     if r.physics_hz % r.control_hz:
         out.add(pos.value(("rates", "physics_hz")),
                 f"physics_hz {r.physics_hz} is not a multiple of control_hz {r.control_hz}")
-    ratio = r.control_hz / f.sensors.rate_hz
-    if abs(ratio - round(ratio)) > 1e-9 or ratio < 1:
-        out.add(pos.value(("sensors", "rate_hz")),
-                f"rate_hz {f.sensors.rate_hz:g} must divide control_hz {r.control_hz}")
+    for key in ("rate_hz", "fan_rate_hz"):
+        hz = getattr(f.sensors, key)
+        ratio = r.control_hz / hz
+        if abs(ratio - round(ratio)) > 1e-9 or ratio < 1:
+            out.add(pos.value(("sensors", key)),
+                    f"{key} {hz:g} must divide control_hz {r.control_hz}")
     b = f.world.bounds
     if not (b[0] < b[2] and b[1] < b[3]):
         out.add(pos.value(("world", "bounds")),

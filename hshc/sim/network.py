@@ -1,0 +1,300 @@
+"""The radio: the connectivity graph C of Sec. 2.2 as a :mod:`networkx` graph, and the
+occupancy maps every robot holds, relayed over its live links.
+
+:class:`CommGraph` builds C every control tick: one node per robot (the UAV included), an
+edge between two robots whose 3-D distance is within ``comm.range`` and whose radios work.
+With ``comm.packet_loss`` every link loses each tick's packet with that probability (a
+seeded generator of its own, so the sensor noise does not change); a link stays up until
+no packet has passed for ``comm.link_timeout`` seconds.  With ``comm.latency`` every robot
+perceives the graph as it was ``latency`` seconds ago (its neighbours' messages take that
+long to arrive).  The neighbour set ``N_i`` of eq. ``pit`` is the node's neighbourhood in
+the perceived graph; the maps are relayed over its connected components (multi-hop).
+
+``network.connected`` of a robot (:meth:`CommGraph.connected`):
+
+* a UGV: it is in the UAV's connected component of C (multi-hop: through other UGVs) and,
+  in a team of more than one UGV, it has a formation neighbour -- a UGV ``j`` in ``N_i``
+  within ``comm.formation_range``;
+* the UAV: its component holds at least one UGV.
+
+:class:`RobotMaps` holds one occupancy layer per robot, marked from that robot's own scans
+(the UAV's mapping fan, each robot's 2-D lidar; teammates' bodies are never hits) and
+merged over every component of the perceived graph whose members hold different maps.
+Every layer carries a content id (equal ids: equal maps), so merging and the team map
+(:meth:`RobotMaps.union`, the same :class:`~hshc.control.OccupancyGrid` object while
+nothing changed, with a version counter) cost nothing while no new cell is seen.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from collections.abc import Sequence
+
+import networkx as nx
+import numpy as np
+
+from hshc.control import OccupancyGrid
+
+__all__ = ["CommGraph", "RobotMaps", "footprint_cells", "network_events", "NETWORK_SOURCE"]
+
+#: The signal source whose value :meth:`CommGraph.connected` gives.
+NETWORK_SOURCE = "network.connected"
+
+#: Salt of the packet-loss generator's seed (independent of the sensor-noise generator).
+_LOSS_SALT = 0x636F6D6D
+
+
+class CommGraph:
+    """The connectivity graph C, rebuilt each tick from the robots' positions.
+
+    Parameters
+    ----------
+    names : sequence of str
+        The robots (nodes), the UAV first.
+    uav : str
+        The UAV's name.
+    comm : CommDecl
+        ``range``, ``formation_range``, ``packet_loss``, ``link_timeout``, ``latency``.
+    dt : float
+        Control period (s).
+    seed : int
+        Seed of the packet-loss draws.
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace as NS
+    >>> c = NS(range=5.0, formation_range=1.5, packet_loss=0.0, link_timeout=0.1,
+    ...        latency=0.0)
+    >>> g = CommGraph(["uav", "a", "b"], "uav", c, 0.02, 0)
+    >>> g.update(0.0, [(0, 0, 3), (3, 0, 0), (4.5, 0, 0)], [False] * 3)
+    >>> sorted(g.neighbours("b")), g.connected("b"), g.components  # b relays through a
+    (['a'], True, [['a', 'b', 'uav']])
+    >>> g.update(0.02, [(0, 0, 3), (3, 0, 0), (9, 0, 0)], [False] * 3)
+    >>> g.connected("a"), g.connected("b"), g.components  # a: no formation neighbour
+    (False, False, [['a', 'uav'], ['b']])
+    """
+
+    def __init__(self, names: Sequence[str], uav: str, comm, dt: float, seed: int):
+        self.names = list(names)
+        self.uav = uav
+        self.range2 = float(comm.range) ** 2
+        self.form2 = float(comm.formation_range) ** 2
+        self.loss = float(comm.packet_loss)
+        self.timeout = max(int(round(float(comm.link_timeout) / dt)), 1)
+        self.delay = int(round(float(comm.latency) / dt))
+        self.rng = np.random.default_rng([int(seed), _LOSS_SALT])
+        n = len(self.names)
+        self.pairs = [(i, j) for i in range(n) for j in range(i + 1, n)]
+        #: ticks since a packet last passed on each pair (in range, radios up)
+        self._silent = [self.timeout] * len(self.pairs)
+        self._queue: deque = deque()
+        self.edges: tuple[tuple[int, int], ...] = ()
+        self.graph = nx.Graph()
+        self.graph.add_nodes_from(self.names)
+        self.components: list[list[str]] = [[x] for x in sorted(self.names)]
+        self._pos: list = [(0.0, 0.0, 0.0)] * n
+        self._conn = {x: False for x in self.names}
+        #: (time, edges) at every change of the perceived graph (for plots and summary)
+        self.log: list[tuple[float, tuple[tuple[str, str], ...]]] = []
+
+    def _links(self, pos: Sequence[Sequence[float]], down: Sequence[bool]) -> tuple:
+        """Edges that carry a packet this tick: in range, both radios up, not lost."""
+        out = []
+        loss, r2 = self.loss, self.range2
+        for k, (i, j) in enumerate(self.pairs):
+            a, b = pos[i], pos[j]
+            near = (not down[i] and not down[j] and (a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2
+                    + (a[2] - b[2]) ** 2 <= r2)
+            if near and not (loss > 0.0 and float(self.rng.random()) < loss):
+                self._silent[k] = 0
+            elif near:
+                self._silent[k] += 1
+            else:
+                self._silent[k] = self.timeout  # out of range or a dead radio: down at once
+            if self._silent[k] < self.timeout:
+                out.append((i, j))
+        return tuple(out)
+
+    def update(self, t: float, pos: Sequence[Sequence[float]], down: Sequence[bool]) -> None:
+        """Build this tick's graph from positions (x, y, z) in node order and the robots
+        whose radio is down (a dead radio, a partition, a dropped packet: no links)."""
+        self._queue.append((self._links(pos, down), [tuple(p) for p in pos]))
+        if len(self._queue) <= self.delay:
+            return  # nothing has arrived yet
+        edges, seen = self._queue.popleft()
+        self._pos = seen
+        self._conn = {}  # the formation neighbours depend on the positions
+        if edges == self.edges and self.log:
+            return
+        self.edges = edges
+        names = self.names
+        g = nx.Graph()
+        g.add_nodes_from(names)
+        g.add_edges_from((names[i], names[j]) for i, j in edges)
+        self.graph = g
+        self.components = sorted(sorted(c) for c in nx.connected_components(g))
+        self.log.append((round(t, 6), tuple((names[i], names[j]) for i, j in edges)))
+
+    def neighbours(self, name: str) -> set[str]:
+        """``N_i``: the robots ``name`` receives information from."""
+        return set(self.graph.adj[name])
+
+    def component(self, name: str) -> list[str]:
+        """The robots ``name`` reaches, multi-hop (itself included)."""
+        for c in self.components:
+            if name in c:
+                return c
+        return [name]
+
+    def connected(self, name: str) -> bool:
+        """``network.connected`` of ``name`` (module docstring)."""
+        hit = self._conn.get(name)
+        if hit is None:
+            hit = self._connected(name)
+            self._conn[name] = hit
+        return hit
+
+    def _connected(self, name: str) -> bool:
+        comp = self.component(name)
+        if name == self.uav:
+            return len(comp) > 1
+        if self.uav not in comp:
+            return False
+        ugvs = [x for x in self.names if x != self.uav]
+        if len(ugvs) < 2:
+            return True
+        me = self._pos[self.names.index(name)]
+        for j in self.graph.adj[name]:
+            if j == self.uav:
+                continue
+            q = self._pos[self.names.index(j)]
+            if (me[0] - q[0]) ** 2 + (me[1] - q[1]) ** 2 <= self.form2:
+                return True
+        return False
+
+    def adjacency(self, names: Sequence[str]) -> list[list[bool]]:
+        """Whether ``names[i]`` receives from ``names[j]`` (``j`` in ``N_i``)."""
+        adj = self.graph.adj
+        return [[a != b and b in adj[a] for b in names] for a in names]
+
+
+class RobotMaps:
+    """One occupancy layer per robot, marked from its own scans, merged over live links.
+
+    Parameters
+    ----------
+    names : sequence of str
+        The robots.
+    template : OccupancyGrid
+        An empty grid: geometry of every layer.
+
+    Examples
+    --------
+    >>> g = OccupancyGrid.empty((0.0, 0.0, 2.0, 2.0), 0.5)
+    >>> m = RobotMaps(["uav", "a", "b"], g)
+    >>> m.mark("uav", np.array([[0.2, 0.2]]))
+    >>> m.relay([["a", "uav"], ["b"]])
+    >>> int(m.layer("a").sum()), int(m.layer("b").sum())
+    (1, 0)
+    >>> v0 = m.union(["a", "b"]); v1 = m.union(["a", "b"]); v0 is v1
+    True
+    """
+
+    def __init__(self, names: Sequence[str], template: OccupancyGrid):
+        self.template = template
+        self._occ = {n: np.zeros(template.shape, bool) for n in names}
+        self._ids = dict.fromkeys(names, 0)
+        self._next = 1
+        self._cache: dict[tuple[str, ...], tuple[tuple[int, ...], OccupancyGrid]] = {}
+        #: number of times a robot set's union map changed (compare to replan)
+        self.version = 0
+
+    def _fresh(self) -> int:
+        self._next += 1
+        return self._next - 1
+
+    def layer(self, name: str) -> np.ndarray:
+        """The occupied cells ``name`` holds (read only)."""
+        return self._occ[name]
+
+    def mark(self, name: str, points: np.ndarray) -> None:
+        """Mark the cells of world points (K, 2) that ``name`` saw as occupied."""
+        if not len(points):
+            return
+        g = self.template
+        cells = g.world_to_cell(points)
+        cells = cells[g.in_bounds(cells)]
+        occ = self._occ[name]
+        ix, iy = cells[:, 0], cells[:, 1]
+        if len(cells) and not occ[ix, iy].all():
+            occ[ix, iy] = True
+            self._ids[name] = self._fresh()
+
+    def relay(self, components: Sequence[Sequence[str]]) -> None:
+        """Every robot of a component gets the union of the component's maps."""
+        ids = self._ids
+        for comp in components:
+            if len(comp) < 2 or len({ids[n] for n in comp}) == 1:
+                continue
+            merged = np.logical_or.reduce([self._occ[n] for n in comp])
+            new = self._fresh()
+            for n in comp:
+                self._occ[n][...] = merged
+                ids[n] = new
+
+    def union(self, names: Sequence[str]) -> OccupancyGrid:
+        """The map of what the robots ``names`` hold together; the same object while it
+        is unchanged (``version`` counts the changes)."""
+        key = tuple(names)
+        ids = tuple(self._ids[n] for n in key)
+        hit = self._cache.get(key)
+        if hit is not None and hit[0] == ids:
+            return hit[1]
+        occ = np.logical_or.reduce([self._occ[n] for n in key])
+        grid = OccupancyGrid(self.template.origin, self.template.resolution, occ, occ.copy())
+        self._cache[key] = (ids, grid)
+        self.version += 1
+        return grid
+
+
+def footprint_cells(grid: OccupancyGrid, cubes: np.ndarray, sizes: np.ndarray,
+                    samples: int = 40) -> np.ndarray:
+    """Cells (K, 2) of ``grid`` that the cubes' ground footprints cover.
+
+    Parameters
+    ----------
+    grid : OccupancyGrid
+        The map geometry.
+    cubes : numpy.ndarray, shape (C, 3)
+        ``(x, y, yaw)`` of each cube.
+    sizes : numpy.ndarray, shape (C,)
+        Edge lengths.
+    samples : int
+        Points per edge sampled inside each footprint (a cell counts when one falls in it).
+
+    Examples
+    --------
+    >>> g = OccupancyGrid.empty((0.0, 0.0, 2.0, 2.0), 0.1)
+    >>> len(footprint_cells(g, np.array([[1.0, 1.0, 0.0]]), np.array([0.6])))
+    36
+    """
+    out = []
+    u = (np.arange(samples) + 0.5) / samples - 0.5
+    a, b = (x.ravel() for x in np.meshgrid(u, u))
+    for (x, y, yaw), s in zip(cubes, sizes, strict=True):
+        c, sn = math.cos(yaw), math.sin(yaw)
+        pts = np.column_stack([x + s * (c * a - sn * b), y + s * (sn * a + c * b)])
+        out.append(grid.world_to_cell(pts))
+    if not out:
+        return np.empty((0, 2), int)
+    cells = np.unique(np.vstack(out), axis=0)
+    return cells[grid.in_bounds(cells)]
+
+
+def network_events(hybrid) -> set[str]:
+    """Local events of a hybrid model whose guard reads the ``network.connected`` signal
+    (the events that connectivity changes raise)."""
+    names = {v.name for v in (*hybrid.variables, *hybrid.signals)
+             if v.source == NETWORK_SOURCE}
+    return {e for (_m, e), g in hybrid.guards.items() if names & set(g.names)}
