@@ -703,7 +703,7 @@ def test_validate_checks_scenario_files(tmp_path, monkeypatch):
     r = run("validate", "scenarios")
     assert r.exit_code == 0, r.output
     assert r.stdout.splitlines() == [f"scenarios/case{i}.yaml: ok" for i in range(1, 5)] + [
-        "scenarios/faults_case1.yaml: ok", "scenarios/mast.yaml: ok"]
+        "scenarios/faults_case1.yaml: ok", "scenarios/mast.yaml: ok", "scenarios/radio.yaml: ok"]
     bad = tmp_path / "bad.yaml"
     bad.write_text("kind: scenario\nname: x\nsystem: 3\n", encoding="utf-8")
     r = run("validate", bad)

@@ -12,6 +12,7 @@ import io
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
@@ -288,3 +289,34 @@ def test_summary_reports_invariant_checks(runs, case):
     assert all(inv[u]["B2"]["violated"] == 0 for u in ("ugv1", "ugv2"))
     assert s["invariant_samples_violated"] == sum(
         r["violated"] for m in inv.values() for r in m.values())
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_the_map_the_ugvs_start_with_covers_the_cubes(runs, case):
+    """Point 2 of issue 15: >= 90 % of the cubes' footprint cells are in the map the UGVs
+    hold when their route is planned (the UAV's fan); with their own lidars it only grows.
+    Every occupied cell is near a real obstacle: teammates' bodies are never mapped."""
+    res = runs[case]
+    m = res.summary["map"]
+    if not WITH_OBSTACLES[case]:
+        assert m["footprint_cells"] == 0 and m["mapped_fraction_at_ugv_start"] is None
+        return
+    assert m["footprint_cells"] == len(res.footprint) > 100
+    assert m["mapped_fraction_at_ugv_start"] >= 0.9
+    assert m["mapped_fraction_end_ugvs"] >= m["mapped_fraction_at_ugv_start"]
+    o = res.obstacles
+    centres, radii = o.ground_discs()
+    centres = np.vstack([centres, o.canopies[:, :2]])
+    radii = np.concatenate([radii, np.full(len(o.canopies), o.canopy_radius)])
+    cells = np.argwhere(res.map_occupied)
+    xy = np.asarray(res.map_origin) + (cells + 0.5) * res.map_resolution
+    gap = np.min(np.linalg.norm(xy[:, None, :] - centres[None], axis=2) - radii[None], axis=1)
+    assert gap.max() < 0.2  # within a cell diagonal (plus noise) of an obstacle's surface
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_the_radio_never_binds_in_the_paper_cases(runs, case):
+    """At 12 m the team stays one network while the UGVs drive: beta12 never fires."""
+    ev = runs[case].summary["network"]["events"]
+    assert all(ev[u]["network_disconnected"] == 0 and ev[u]["network_connected"] >= 1
+               for u in ("ugv1", "ugv2"))
