@@ -55,7 +55,10 @@ parameters:
   T_stop: {value: 3.0, min: 0, unit: s, description: "settling bound: a UGV entering Stationary has stopped within this time (case 1: 0.45 s from 0.40 m/s)"}
 signals:
   - {name: obstacle_distance, unit: m, source: lidar.min_range, description: "distance ||d_i - d^o_j|| to the nearest obstacle (lidar)"}
-  - {name: network_connected, type: bool, source: network.connected, description: "connectivity graph C connected to the team (N_i not empty)"}
+  # network.connected (hshc/sim/network.py): this UGV is in the UAV's connected component of the
+  # radio graph C (edges: robots within comm.range, multi-hop) and, with more than one UGV, has
+  # a UGV of N_i within comm.formation_range (a formation neighbour).
+  - {name: network_connected, type: bool, source: network.connected, description: "in the UAV's component of the radio graph C, with a formation neighbour in N_i"}
   - {name: mission_uploaded, type: bool, source: mission.uploaded, description: "the ground station has sent a mission that is not received yet"}
   - {name: mission_loaded, type: bool, source: mission.loaded, description: "a received mission that is not started yet"}
   - {name: goal_distance, unit: m, source: mission.goal_distance, description: "distance to the target point of the mission"}

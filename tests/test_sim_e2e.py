@@ -114,8 +114,9 @@ def test_outputs_have_the_documented_columns(runs, tmp_path):
     res = runs["case4"]
     written = write_outputs(res, tmp_path / "out")
     names = sorted(p.name for p in written)
-    assert names == ["events.png", "relative_distance.png", "states.png", "summary.json",
-                     "telemetry.csv", "trace.csv", "trajectories.png", "uav.png", "ugv.png"]
+    assert names == ["comm.png", "events.png", "map.png", "relative_distance.png",
+                     "states.png", "summary.json", "telemetry.csv", "trace.csv",
+                     "trajectories.png", "uav.png", "ugv.png"]
     rows = list(csv.reader(io.StringIO((tmp_path / "out" / "trace.csv").read_text())))
     assert rows[0] == ["time", "robot", "state", "event"]
     assert len(rows) - 1 == len(res.trace) == res.summary["events_total"]
@@ -128,7 +129,7 @@ def test_outputs_have_the_documented_columns(runs, tmp_path):
     s = json.loads((tmp_path / "out" / "summary.json").read_text())
     for key in ("sim_time_s", "wall_time_s", "collisions", "monitor_violations",
                 "mission_complete", "events", "time_in_mode_s", "min_robot_robot_distance_m",
-                "min_robot_obstacle_distance_m", "formation"):
+                "min_robot_obstacle_distance_m", "formation", "map", "network"):
         assert key in s
     assert isinstance(s["collisions"], int) and isinstance(s["monitor_violations"], int)
     assert sum(s["time_in_mode_s"]["uav"].values()) == pytest.approx(s["sim_time_s"])

@@ -193,3 +193,29 @@ def test_the_uav_meets_the_mast_in_flight():
     after = seq[k + 1:]
     assert ("A5", "keep_avoiding", "A5") in after
     assert ("A5", "detect_free", "A4") in after
+
+
+def test_map_and_comm_plots_draw_the_run_and_are_deterministic(radio):
+    pytest.importorskip("matplotlib")
+    import matplotlib.pyplot as plt
+
+    from hshc.sim.outputs import PLOTS, _png, plot_comm, plot_map
+
+    assert {"map.png", "comm.png"} <= set(PLOTS)
+    fig = plot_map(radio)
+    img = fig.axes[0].get_images()[0].get_array()
+    assert np.array_equal(np.asarray(img).T > 0.5, radio.map_occupied)
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert "cube (true footprint)" in labels and "tree trunk (true)" in labels
+    plt.close(fig)
+    fig = plot_comm(radio)
+    top, bottom = fig.axes
+    assert len(top.collections) == 3  # one bar series per pair of the three robots
+    steps = bottom.lines[0].get_ydata()
+    assert max(steps) == 2 and min(steps) == 1
+    marks = bottom.lines[1:]
+    fired = sum(1 for _t, r, _s, e in radio.trace if e in radio.network_events[r])
+    assert len(marks) == fired >= 4
+    plt.close(fig)
+    assert _png(plot_comm(radio)) == _png(plot_comm(radio))
+    assert _png(plot_map(radio)) == _png(plot_map(radio))

@@ -4,9 +4,11 @@
 *after* the event), ``telemetry.csv`` (50 Hz: ``time,robot,x,y,z,vx,vy,vz,vp_x,vp_y,
 vp_z,mode``), ``summary.json`` and the paper's plots (Sec. 5.2): trajectories with
 obstacles, state transitions per robot, event occurrences, the UGVs' relative distance
-with the 0.9-1.1 m band, and the per-kind panels of cases 3 and 4 (``uav.png``,
-``ugv.png``: states above events).  Text is byte-identical for identical runs except
-``wall_time_s`` and ``real_time_factor`` in the summary.
+with the 0.9-1.1 m band, the per-kind panels of cases 3 and 4 (``uav.png``,
+``ugv.png``: states above events), the shared occupancy map over the true obstacles
+(``map.png``) and the connectivity graph over time (``comm.png``).  Text is
+byte-identical for identical runs except ``wall_time_s`` and ``real_time_factor`` in the
+summary.
 """
 
 from __future__ import annotations
@@ -32,6 +34,8 @@ __all__ = [
     "plot_events",
     "plot_relative_distance",
     "plot_kind",
+    "plot_map",
+    "plot_comm",
     "write_outputs",
     "PlotWorkers",
 ]
@@ -278,6 +282,139 @@ def plot_kind(res: RunResult, kind: str):
     return fig
 
 
+def _obstacle_outlines(ax, res: RunResult) -> None:
+    """The true obstacles as outlines: canopies (dashed), trunks, cubes."""
+    from matplotlib.patches import Circle, Polygon
+
+    o = res.obstacles
+    for k, (x, y) in enumerate(o.trunks):
+        ax.add_patch(Circle((x, y), o.canopy_radius, fill=False, ls="--", lw=0.7,
+                            color="tab:green", label="tree canopy (true)" if k == 0 else None))
+        ax.add_patch(Circle((x, y), o.trunk_radius, fill=False, lw=0.8, color="saddlebrown",
+                            label="tree trunk (true)" if k == 0 else None))
+    for k, ((x, y, yaw), sz) in enumerate(zip(o.cubes, o.cube_sizes, strict=True)):
+        c, sn = np.cos(yaw), np.sin(yaw)
+        h = sz / 2
+        pts = [(x + c * a - sn * b, y + sn * a + c * b) for a, b in
+               ((-h, -h), (h, -h), (h, h), (-h, h))]
+        ax.add_patch(Polygon(pts, fill=False, lw=1.2, color="goldenrod",
+                             label="cube (true footprint)" if k == 0 else None))
+
+
+def plot_map(res: RunResult):
+    """``map.png``: the occupancy map the whole team holds at the end (every robot's
+    scans, merged over the links), its cells over the true obstacles; the cubes'
+    footprint cells the map missed are marked."""
+    plt = _plt()
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Patch
+
+    fig, ax = plt.subplots(figsize=(9.0, 6.0), layout="constrained")
+    occ = res.map_occupied
+    h = res.map_resolution
+    x0, y0 = res.map_origin
+    if occ is not None:
+        nx_, ny_ = occ.shape
+        ax.imshow(occ.T.astype(float), origin="lower", interpolation="nearest",
+                  extent=(x0, x0 + nx_ * h, y0, y0 + ny_ * h),
+                  cmap=ListedColormap(["white", "0.25"]), vmin=0, vmax=1)
+    _obstacle_outlines(ax, res)
+    m = res.summary.get("map", {})
+    fp = res.footprint
+    if fp is not None and len(fp) and occ is not None:
+        miss = fp[~occ[fp[:, 0], fp[:, 1]]]
+        if len(miss):
+            xy = np.asarray(res.map_origin) + (miss + 0.5) * h
+            ax.plot(xy[:, 0], xy[:, 1], "x", color="tab:red", ms=3, mew=0.8,
+                    label="cube footprint cell not mapped")
+    handles, labels = ax.get_legend_handles_labels()
+    handles.insert(0, Patch(color="0.25", label=f"occupied cell ({h:g} m)"))
+    ax.set_xlim(res.bounds[0], res.bounds[2])
+    ax.set_ylim(res.bounds[1], res.bounds[3])
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    frac = m.get("mapped_fraction_end_team")
+    start = m.get("mapped_fraction_at_ugv_start")
+    note = ("" if frac is None else f"; cube footprint mapped {100 * frac:.0f} % at the end"
+            + ("" if start is None else f", {100 * start:.0f} % when the UGVs started"))
+    ax.set_title(f"{res.scenario}: shared occupancy map{note}", fontsize=9)
+    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=3,
+              borderaxespad=0.0, fontsize=7)
+    return fig
+
+
+def _link_intervals(res: RunResult, end: float) -> dict[tuple[str, str], list]:
+    """Pair -> [(start, duration)] while the link was up in the perceived graph."""
+    nodes = [n for n in res.robots if res.kinds[n] != "fault"]
+    pairs = [(a, b) for i, a in enumerate(nodes) for b in nodes[i + 1:]]
+    out: dict[tuple[str, str], list] = {pq: [] for pq in pairs}
+    log = list(res.comm_log)
+    for k, (t, edges) in enumerate(log):
+        t1 = log[k + 1][0] if k + 1 < len(log) else end
+        up = {tuple(sorted(e, key=nodes.index)) for e in edges}
+        for pq in pairs:
+            if pq not in up or t1 <= t:
+                continue
+            spans = out[pq]
+            if spans and abs(spans[-1][0] + spans[-1][1] - t) < 1e-9:  # still up: extend
+                spans[-1] = (spans[-1][0], t1 - spans[-1][0])
+            else:
+                spans.append((t, t1 - t))
+    return out
+
+
+def plot_comm(res: RunResult):
+    """``comm.png``: the connectivity graph over time -- every pair's radio link (top),
+    the number of connected components (bottom), and the events the network raised
+    (the models' events whose guards read ``network.connected``) as markers."""
+    plt = _plt()
+    import networkx as nx
+
+    end = float(res.summary.get("sim_time_s", res.telemetry[-1][0] if res.telemetry else 1.0))
+    links = _link_intervals(res, end)
+    fig, (top, bottom) = plt.subplots(
+        2, 1, figsize=(8, 2.0 + 0.35 * len(links) + 1.8), sharex=True, layout="constrained",
+        gridspec_kw={"height_ratios": [max(1.0, 0.35 * len(links)), 1.6]})
+    for i, spans in enumerate(links.values()):
+        top.broken_barh(spans, (i - 0.35, 0.7), color="tab:blue", alpha=0.7,
+                        label="link up" if i == 0 else None)
+    top.set_yticks(range(len(links)), [f"{a}-{b}" for a, b in links], fontsize=7)
+    top.set_ylim(-0.7, max(len(links), 1) - 0.3)
+    top.grid(alpha=0.3, axis="x")
+    nodes = [n for n in res.robots if res.kinds[n] != "fault"]
+    ts, counts = [], []
+    for t, edges in res.comm_log:
+        g = nx.Graph()
+        g.add_nodes_from(nodes)
+        g.add_edges_from(edges)
+        ts.append(t)
+        counts.append(nx.number_connected_components(g))
+    if ts:
+        bottom.step([*ts, end], [*counts, counts[-1]], where="post", color="0.2", lw=1.3,
+                    label="connected components")
+    bottom.set_ylim(0.5, max([*counts, 2]) + 0.5)
+    bottom.set_yticks(range(1, max([*counts, 2]) + 1))
+    bottom.set_ylabel("components")
+    bottom.set_xlabel("time (s)")
+    bottom.grid(alpha=0.3)
+    styles = ["-", "--", ":", "-."]
+    kinds: list[str] = []
+    for t, r, _s, e in res.trace:
+        if e in res.network_events.get(r, ()):
+            if e not in kinds:
+                kinds.append(e)
+            first = not any(ln.get_label() == f"{r}: {e}" for ln in bottom.lines)
+            for ax in (top, bottom):
+                ax.axvline(t, color=_color(res, r), lw=0.9, ls=styles[kinds.index(e) % 4],
+                           label=f"{r}: {e}" if first and ax is bottom else None)
+    top.set_title(f"{res.scenario}: connectivity graph C over time "
+                  f"(radio range {res.summary.get('network', {}).get('range_m', '?')} m)")
+    top.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=7)
+    bottom.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=7)
+    return fig
+
+
 def plot_uav(res: RunResult):
     """``uav.png``: :func:`plot_kind` of the UAV."""
     return plot_kind(res, "uav")
@@ -295,6 +432,8 @@ PLOTS = {
     "relative_distance.png": plot_relative_distance,
     "uav.png": plot_uav,
     "ugv.png": plot_ugv,
+    "map.png": plot_map,
+    "comm.png": plot_comm,
 }
 
 
@@ -353,7 +492,8 @@ class PlotWorkers:
 
     #: plot -> helper, balanced by measured cost (events.png is the heaviest)
     SHARE = {"trajectories.png": 0, "states.png": 0, "events.png": 1,
-             "relative_distance.png": 1, "uav.png": 0, "ugv.png": 1}
+             "relative_distance.png": 1, "uav.png": 0, "ugv.png": 1, "map.png": 0,
+             "comm.png": 1}
     #: longest wait for a helper's plots (a 400 s mission draws in under 3 s)
     TIMEOUT_S = 120.0
 
