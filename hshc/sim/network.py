@@ -94,32 +94,39 @@ class CommGraph:
         self.graph.add_nodes_from(self.names)
         self.components: list[list[str]] = [[x] for x in sorted(self.names)]
         self._pos: list = [(0.0, 0.0, 0.0)] * n
-        self._conn = {x: False for x in self.names}
+        self._index = {x: k for k, x in enumerate(self.names)}
+        #: per node (by index): the indices of its neighbours, and its component's nodes
+        self._adj: list[tuple[int, ...]] = [()] * n
+        self._comp: list[frozenset[int]] = [frozenset({k}) for k in range(n)]
+        self._matrix: dict[tuple[str, ...], list[list[bool]]] = {}
+        self._conn: dict[str, bool] = dict.fromkeys(self.names, False)
+        self._uav = self._index[uav]
+        self._solo = n <= 2  # one UGV: no formation neighbour needed
         #: (time, edges) at every change of the perceived graph (for plots and summary)
         self.log: list[tuple[float, tuple[tuple[str, str], ...]]] = []
 
     def _links(self, pos: Sequence[Sequence[float]], down: Sequence[bool]) -> tuple:
         """Edges that carry a packet this tick: in range, both radios up, not lost."""
         out = []
-        loss, r2 = self.loss, self.range2
+        loss, r2, silent = self.loss, self.range2, self._silent
         for k, (i, j) in enumerate(self.pairs):
             a, b = pos[i], pos[j]
             near = (not down[i] and not down[j] and (a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2
                     + (a[2] - b[2]) ** 2 <= r2)
             if near and not (loss > 0.0 and float(self.rng.random()) < loss):
-                self._silent[k] = 0
+                silent[k] = 0
             elif near:
-                self._silent[k] += 1
+                silent[k] += 1
             else:
-                self._silent[k] = self.timeout  # out of range or a dead radio: down at once
-            if self._silent[k] < self.timeout:
+                silent[k] = self.timeout  # out of range or a dead radio: down at once
+            if silent[k] < self.timeout:
                 out.append((i, j))
         return tuple(out)
 
     def update(self, t: float, pos: Sequence[Sequence[float]], down: Sequence[bool]) -> None:
         """Build this tick's graph from positions (x, y, z) in node order and the robots
         whose radio is down (a dead radio, a partition, a dropped packet: no links)."""
-        self._queue.append((self._links(pos, down), [tuple(p) for p in pos]))
+        self._queue.append((self._links(pos, down), list(pos)))
         if len(self._queue) <= self.delay:
             return  # nothing has arrived yet
         edges, seen = self._queue.popleft()
@@ -134,6 +141,13 @@ class CommGraph:
         g.add_edges_from((names[i], names[j]) for i, j in edges)
         self.graph = g
         self.components = sorted(sorted(c) for c in nx.connected_components(g))
+        idx = self._index
+        self._adj = [tuple(idx[b] for b in g.adj[a]) for a in names]
+        for c in self.components:
+            members = frozenset(idx[x] for x in c)
+            for k in members:
+                self._comp[k] = members
+        self._matrix = {}
         self.log.append((round(t, 6), tuple((names[i], names[j]) for i, j in edges)))
 
     def neighbours(self, name: str) -> set[str]:
@@ -142,41 +156,43 @@ class CommGraph:
 
     def component(self, name: str) -> list[str]:
         """The robots ``name`` reaches, multi-hop (itself included)."""
-        for c in self.components:
-            if name in c:
-                return c
-        return [name]
+        return sorted(self.names[k] for k in self._comp[self._index[name]])
 
     def connected(self, name: str) -> bool:
         """``network.connected`` of ``name`` (module docstring)."""
         hit = self._conn.get(name)
         if hit is None:
-            hit = self._connected(name)
+            hit = self._connected(self._index[name])
             self._conn[name] = hit
         return hit
 
-    def _connected(self, name: str) -> bool:
-        comp = self.component(name)
-        if name == self.uav:
+    def _connected(self, i: int) -> bool:
+        comp, uav = self._comp[i], self._uav
+        if i == uav:
             return len(comp) > 1
-        if self.uav not in comp:
+        if uav not in comp:
             return False
-        ugvs = [x for x in self.names if x != self.uav]
-        if len(ugvs) < 2:
+        if self._solo:
             return True
-        me = self._pos[self.names.index(name)]
-        for j in self.graph.adj[name]:
-            if j == self.uav:
-                continue
-            q = self._pos[self.names.index(j)]
-            if (me[0] - q[0]) ** 2 + (me[1] - q[1]) ** 2 <= self.form2:
-                return True
+        pos, f2 = self._pos, self.form2
+        me = pos[i]
+        for j in self._adj[i]:
+            if j != uav:
+                q = pos[j]
+                if (me[0] - q[0]) ** 2 + (me[1] - q[1]) ** 2 <= f2:
+                    return True
         return False
 
     def adjacency(self, names: Sequence[str]) -> list[list[bool]]:
-        """Whether ``names[i]`` receives from ``names[j]`` (``j`` in ``N_i``)."""
-        adj = self.graph.adj
-        return [[a != b and b in adj[a] for b in names] for a in names]
+        """Whether ``names[i]`` receives from ``names[j]`` (``j`` in ``N_i``); the same
+        lists while the graph is unchanged (read only)."""
+        key = tuple(names)
+        hit = self._matrix.get(key)
+        if hit is None:
+            adj = self.graph.adj
+            hit = [[a != b and b in adj[a] for b in names] for a in names]
+            self._matrix[key] = hit
+        return hit
 
 
 class RobotMaps:
