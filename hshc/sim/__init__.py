@@ -2,9 +2,10 @@
 
 :mod:`.scenario` (``kind: scenario`` files, strict schema, positioned errors) ->
 :mod:`.world` (scene), :mod:`.bodies` (quadrotor, differential drive), :mod:`.sensors`
-(lidars) -> :mod:`.runtime` (supervisors, hybrid robots, executive, monitor; no physics)
--> :mod:`.runner` (the 250 Hz / 50 Hz loop) -> :mod:`.outputs` (CSV, JSON, plots, GIF,
-MP4), :mod:`.recording` (``run.mcap`` for Foxglove), :mod:`.replay` (``replay.html``);
+(lidars), :mod:`.network` (connectivity graph, shared maps) -> :mod:`.runtime`
+(supervisors, hybrid robots, executive, monitor; no physics) -> :mod:`.runner` (the
+250 Hz / 50 Hz loop) -> :mod:`.outputs` (CSV, JSON, plots, GIF, MP4), :mod:`.recording`
+(``run.mcap`` for Foxglove), :mod:`.replay` (``replay.html``);
 :func:`hshc.cli.simulate` is the ``hshc simulate`` command.  PyBullet is imported only by the
 modules that need it; without it they raise an error that says
 ``pip install 'hshc[sim]'``.  See ``docs/simulation.md``.

@@ -31,12 +31,20 @@ import math
 from collections import deque
 from collections.abc import Sequence
 
-import networkx as nx
 import numpy as np
 
 from hshc.control import OccupancyGrid
 
-__all__ = ["CommGraph", "RobotMaps", "footprint_cells", "network_events", "NETWORK_SOURCE"]
+from .errors import SimDependencyError
+
+try:
+    import networkx as nx
+except ImportError as e:  # pragma: no cover - depends on the environment
+    raise SimDependencyError(
+        "hshc.sim needs networkx, which is not installed: pip install 'hshc[sim]'") from e
+
+__all__ = ["CommGraph", "RobotMaps", "footprint_cells", "network_events", "component_count",
+           "NETWORK_SOURCE"]
 
 #: The signal source whose value :meth:`CommGraph.connected` gives.
 NETWORK_SOURCE = "network.connected"
@@ -124,8 +132,18 @@ class CommGraph:
         return tuple(out)
 
     def update(self, t: float, pos: Sequence[Sequence[float]], down: Sequence[bool]) -> None:
-        """Build this tick's graph from positions (x, y, z) in node order and the robots
-        whose radio is down (a dead radio, a partition, a dropped packet: no links)."""
+        """Build this tick's graph; with a latency, perceive the one of ``latency`` earlier.
+
+        Parameters
+        ----------
+        t : float
+            Simulated time (s), logged with every change of the perceived graph.
+        pos : sequence of (x, y, z)
+            Robot positions in node order.
+        down : sequence of bool
+            Robots whose radio is down (a dead radio, a partition, a dropped packet of a
+            fault): they have no links this tick.
+        """
         self._queue.append((self._links(pos, down), list(pos)))
         if len(self._queue) <= self.delay:
             return  # nothing has arrived yet
@@ -235,7 +253,15 @@ class RobotMaps:
         return self._occ[name]
 
     def mark(self, name: str, points: np.ndarray) -> None:
-        """Mark the cells of world points (K, 2) that ``name`` saw as occupied."""
+        """Mark the cells that ``name``'s own scan hit as occupied.
+
+        Parameters
+        ----------
+        name : str
+            The robot that scanned.
+        points : numpy.ndarray, shape (K, 2)
+            World points of the hits (outside the grid: ignored).
+        """
         if not len(points):
             return
         g = self.template
@@ -248,7 +274,14 @@ class RobotMaps:
             self._ids[name] = self._fresh()
 
     def relay(self, components: Sequence[Sequence[str]]) -> None:
-        """Every robot of a component gets the union of the component's maps."""
+        """Every robot of a component gets the union of the component's maps.
+
+        Parameters
+        ----------
+        components : sequence of sequence of str
+            The connected components of the graph the robots perceive
+            (:attr:`CommGraph.components`): a map passes only over live links.
+        """
         ids = self._ids
         for comp in components:
             if len(comp) < 2 or len({ids[n] for n in comp}) == 1:
@@ -260,8 +293,19 @@ class RobotMaps:
                 ids[n] = new
 
     def union(self, names: Sequence[str]) -> OccupancyGrid:
-        """The map of what the robots ``names`` hold together; the same object while it
-        is unchanged (``version`` counts the changes)."""
+        """The map of what the robots ``names`` hold together.
+
+        Parameters
+        ----------
+        names : sequence of str
+            The robots (e.g. the UGVs, whose planner reads it).
+
+        Returns
+        -------
+        OccupancyGrid
+            The same object while no robot of ``names`` has seen a new cell (compare it
+            with ``is``); ``version`` counts the changes.
+        """
         key = tuple(names)
         ids = tuple(self._ids[n] for n in key)
         hit = self._cache.get(key)
@@ -308,9 +352,36 @@ def footprint_cells(grid: OccupancyGrid, cubes: np.ndarray, sizes: np.ndarray,
     return cells[grid.in_bounds(cells)]
 
 
+def component_count(nodes: Sequence[str], edges: Sequence[tuple[str, str]]) -> int:
+    """Number of connected components of the graph ``(nodes, edges)``.
+
+    Parameters
+    ----------
+    nodes : sequence of str
+        Every node (an isolated robot is a component).
+    edges : sequence of (str, str)
+        The links, as in :attr:`CommGraph.log`.
+
+    Examples
+    --------
+    >>> component_count(["uav", "a", "b"], [("a", "b")])
+    2
+    """
+    g = nx.Graph()
+    g.add_nodes_from(nodes)
+    g.add_edges_from(edges)
+    return nx.number_connected_components(g)
+
+
 def network_events(hybrid) -> set[str]:
     """Local events of a hybrid model whose guard reads the ``network.connected`` signal
-    (the events that connectivity changes raise)."""
+    (the events that connectivity changes raise).
+
+    Parameters
+    ----------
+    hybrid : HybridAutomatonModel
+        A robot's hybrid model (guards, variables and signals with their sources).
+    """
     names = {v.name for v in (*hybrid.variables, *hybrid.signals)
              if v.source == NETWORK_SOURCE}
     return {e for (_m, e), g in hybrid.guards.items() if names & set(g.names)}

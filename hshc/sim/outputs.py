@@ -369,7 +369,7 @@ def plot_comm(res: RunResult):
     the number of connected components (bottom), and the events the network raised
     (the models' events whose guards read ``network.connected``) as markers."""
     plt = _plt()
-    import networkx as nx
+    from .network import component_count
 
     end = float(res.summary.get("sim_time_s", res.telemetry[-1][0] if res.telemetry else 1.0))
     links = _link_intervals(res, end)
@@ -385,11 +385,8 @@ def plot_comm(res: RunResult):
     nodes = [n for n in res.robots if res.kinds[n] != "fault"]
     ts, counts = [], []
     for t, edges in res.comm_log:
-        g = nx.Graph()
-        g.add_nodes_from(nodes)
-        g.add_edges_from(edges)
         ts.append(t)
-        counts.append(nx.number_connected_components(g))
+        counts.append(component_count(nodes, edges))
     if ts:
         bottom.step([*ts, end], [*counts, counts[-1]], where="post", color="0.2", lw=1.3,
                     label="connected components")

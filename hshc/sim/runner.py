@@ -32,7 +32,6 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import networkx as nx
 import numpy as np
 
 from hshc.control import OccupancyGrid
@@ -43,7 +42,7 @@ from .agents import SENSING_TERMS, Quadrotor3D, UnicycleTeam
 from .errors import SimError
 from .faults import FaultPlan
 from .generator import PriorityExecutive, RandomExecutive
-from .network import CommGraph, RobotMaps, footprint_cells, network_events
+from .network import CommGraph, RobotMaps, component_count, footprint_cells, network_events
 from .runtime import HybridRobot, Runtime
 from .scenario import Scenario, attached_hosts
 from .sensors import DownwardFan, Lidar2D, closest_distance
@@ -735,12 +734,7 @@ def _network_summary(scn, res: RunResult, events_per: dict) -> dict:
     changed, the most components it had, and the events connectivity raised per robot."""
     c = scn.file.comm
     nodes = [n for n in res.robots if res.kinds[n] != "fault"]
-    most = 1
-    for _t, edges in res.comm_log:
-        g = nx.Graph()
-        g.add_nodes_from(nodes)
-        g.add_edges_from(edges)
-        most = max(most, nx.number_connected_components(g))
+    most = max([1, *(component_count(nodes, edges) for _t, edges in res.comm_log)])
     return {"range_m": c.range, "packet_loss": c.packet_loss, "latency_s": c.latency,
             "link_timeout_s": c.link_timeout, "graph_changes": len(res.comm_log),
             "max_components": most,
