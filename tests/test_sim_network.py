@@ -132,6 +132,28 @@ def test_a_bad_radio_parameter_is_a_located_error(tmp_path):
     assert "comm.packet_loss" in errs[0] and "1" in errs[0]
 
 
+def test_radio_faults_cut_the_robots_links_in_the_graph():
+    pytest.importorskip("pybullet", reason="the sim extra is not installed")
+    from hshc.sim.faults import FaultDecl, FaultPlan
+    from hshc.sim.runner import _faults_radio
+
+    plan = FaultPlan([FaultDecl(kind="partition", robot="ugv2", at=2.0, duration=1.0),
+                      FaultDecl(kind="link_loss", robot="uav", at=5.0, duration=1.0)],
+                     ["uav", "ugv1", "ugv2"], 0, 10.0)
+    uav, team = SimpleNamespace(name="uav"), SimpleNamespace(names=["ugv1", "ugv2"])
+    g = CommGraph(["uav", "ugv1", "ugv2"], "uav", _comm(rng=12.0), DT, 0)
+    pos = [(0, 0, 3), (1, 0, 0), (2, 0, 0)]
+    seen = {}
+    for t in (1.0, 2.5, 5.5):
+        g.update(t, pos, _faults_radio(t, plan, uav, team))
+        seen[t] = (g.components, [g.connected(n) for n in g.names])
+    assert seen[1.0] == ([["uav", "ugv1", "ugv2"]], [True, True, True])
+    # ugv2 partitioned: isolated, and ugv1 has lost its only formation neighbour
+    assert seen[2.5] == ([["uav", "ugv1"], ["ugv2"]], [True, False, False])
+    # the UAV's radio is dead: the UGVs still hear each other, but not the UAV
+    assert seen[5.5] == ([["uav"], ["ugv1", "ugv2"]], [False, False, False])
+
+
 # ------------------------------------------------------------------ in a run
 pytest.importorskip("pybullet", reason="the sim extra is not installed")
 
