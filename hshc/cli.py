@@ -564,8 +564,9 @@ def simulate(
     Example: hshc simulate scenarios/case1.yaml --out out/case1 [--gui] [--gif] [--seed 3]
 
     Writes trace.csv (time,robot,state,event), telemetry.csv (50 Hz), summary.json,
-    trajectories.png, states.png, events.png, relative_distance.png, uav.png, ugv.png and,
-    with --gif, animation.gif; with --mp4 animation.mp4; with --mcap run.mcap; with --html
+    trajectories.png, states.png, events.png, relative_distance.png, uav.png, ugv.png,
+    map.png (the shared occupancy map), comm.png (the radio graph over time) and, with
+    --gif, animation.gif; with --mp4 animation.mp4; with --mcap run.mcap; with --html
     replay.html.
     """
     with _user_errors():
