@@ -3,7 +3,8 @@
 Each row runs ``python -m hshc.cli simulate SCENARIO --out DIR`` in a fresh process
 (headless, plots included: the *whole process* is timed from outside, interpreter start
 to exit, including the two plot helper processes) and reports simulated time, wall time,
-real-time factor (simulated / wall) and, from summary.json, the loop-only factor, B3
+real-time factor (simulated / wall), the process's peak resident memory (``wait4``) and,
+from summary.json, the loop-only factor, B3
 visits, formation statistics, collisions and monitor, specification and invariant
 violations.  Every row runs under supervisors synthesized and verified in process
 (the 10-UGV team through the symmetry reduction of its identical UGVs, see
@@ -22,6 +23,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import subprocess
 import sys
 import tempfile
@@ -75,11 +77,20 @@ def run(path: Path, plots: bool) -> dict:
         cmd = [sys.executable, "-m", "hshc.cli", "simulate", str(path), "--out", str(out)]
         if not plots:
             cmd.append("--no-plots")
-        t0 = time.perf_counter()
-        subprocess.run(cmd, capture_output=True, text=True, check=True)
-        wall = time.perf_counter() - t0
+        log = Path(tmp) / "stderr.txt"
+        with log.open("wb") as err:  # a file, not a pipe: a full pipe would block the run
+            t0 = time.perf_counter()
+            proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err)
+            # wait4: this process's own peak memory (its plot helpers included once reaped)
+            _pid, status, usage = os.wait4(proc.pid, 0)
+            wall = time.perf_counter() - t0
+        proc.returncode = os.waitstatus_to_exitcode(status)
+        if proc.returncode:
+            raise SystemExit(f"{' '.join(cmd)} failed ({proc.returncode}):\n"
+                             f"{log.read_text(errors='replace')}")
         s = json.loads((out / "summary.json").read_text())
     s["whole_wall_s"] = wall
+    s["peak_rss_mb"] = usage.ru_maxrss / 1024  # Linux: kilobytes
     return s
 
 
@@ -88,7 +99,8 @@ def row(name: str, hz: int, s: dict) -> str:
     frac = "-" if f["fraction_in_band"] is None else f"{100 * f['fraction_in_band']:.1f} %"
     b3 = sum(m.get("B3", 0) for m in s["mode_entries"].values())   # the UGVs' Safety mode
     return (f"| {name} | {hz} | {s['sim_time_s']:.1f} | {s['whole_wall_s']:.1f} | "
-            f"{s['sim_time_s'] / s['whole_wall_s']:.1f} | {s['real_time_factor']:.1f} | {b3} | "
+            f"{s['sim_time_s'] / s['whole_wall_s']:.1f} | {s['real_time_factor']:.1f} | "
+            f"{s['peak_rss_mb']:.0f} | {b3} | "
             f"{frac} | {s['collisions']} | {s['monitor_violations']} / "
             f"{s['spec_violations']} / {s['invariant_violations']} | "
             f"{s['mission_complete']} |")
@@ -103,10 +115,11 @@ def main() -> None:
     ap.add_argument("--no-plots", action="store_true", help="time without the PNG plots")
     a = ap.parse_args()
     print("| scenario | physics Hz | simulated s | wall s (whole process) | RTF whole | "
-          "RTF loop | B3 visits | in 0.9-1.1 m (both u^f) | collisions | "
+          "RTF loop | peak RSS MB | B3 visits | in 0.9-1.1 m (both u^f) | collisions | "
           "monitor / spec / invariant violations | "
           "complete |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print(f"<!-- load average at start: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores -->")
     with tempfile.TemporaryDirectory() as tmp:
         for hz in a.physics_hz:
             for c in a.cases:
