@@ -130,6 +130,13 @@ def test_a_bad_radio_parameter_is_a_located_error(tmp_path):
     errs = [str(d).replace(os.path.normpath(str(p)), "bad.yaml") for d in e.value.diagnostics]
     assert len(errs) == 1 and errs[0].startswith(f"bad.yaml:{row}:")
     assert "comm.packet_loss" in errs[0] and "1" in errs[0]
+    p.write_text(text.replace("packet_loss: 1.5", "packet_loss: 0.1")
+                 + "sensors: {fan_rate_hz: 30.0}\n")
+    with pytest.raises(ModelError) as e:
+        load_scenario(p)
+    last = len(p.read_text().splitlines())
+    assert [str(d).replace(os.path.normpath(str(p)), "bad.yaml") for d in e.value.diagnostics] \
+        == [f"bad.yaml:{last}:24: fan_rate_hz 30 must divide control_hz 50"]
 
 
 def test_radio_faults_cut_the_robots_links_in_the_graph():
