@@ -248,3 +248,21 @@ def test_map_and_comm_plots_draw_the_run_and_are_deterministic(radio):
     plt.close(fig)
     assert _png(plot_comm(radio)) == _png(plot_comm(radio))
     assert _png(plot_map(radio)) == _png(plot_map(radio))
+
+
+def test_comm_rows_are_pairs_for_small_teams_and_paths_to_the_uav_for_large_ones():
+    from hshc.sim.outputs import _link_intervals
+
+    def fake(n):
+        robots = ["uav", *(f"g{k}" for k in range(1, n))]
+        kinds = {"uav": "uav", **{r: "ugv" for r in robots[1:]}}
+        chain = tuple((robots[k], robots[k + 1]) for k in range(n - 1))  # a relay chain
+        cut = chain[1:]  # the UAV's link lost at t = 4
+        return SimpleNamespace(robots=robots, kinds=kinds,
+                               comm_log=[(0.0, chain), (2.0, chain), (4.0, cut)])
+
+    small = _link_intervals(fake(3), 10.0)
+    assert small == {"uav-g1": [(0.0, 4.0)], "uav-g2": [], "g1-g2": [(0.0, 10.0)]}
+    large = _link_intervals(fake(7), 10.0)  # 21 pairs: one row per robot
+    assert list(large) == [f"g{k} reaches uav" for k in range(1, 7)]
+    assert all(spans == [(0.0, 4.0)] for spans in large.values())  # multi-hop, then cut

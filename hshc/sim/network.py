@@ -44,7 +44,7 @@ except ImportError as e:  # pragma: no cover - depends on the environment
         "hshc.sim needs networkx, which is not installed: pip install 'hshc[sim]'") from e
 
 __all__ = ["CommGraph", "RobotMaps", "footprint_cells", "network_events", "component_count",
-           "NETWORK_SOURCE"]
+           "component_of", "NETWORK_SOURCE"]
 
 #: The signal source whose value :meth:`CommGraph.connected` gives.
 NETWORK_SOURCE = "network.connected"
@@ -371,6 +371,30 @@ def component_count(nodes: Sequence[str], edges: Sequence[tuple[str, str]]) -> i
     g.add_nodes_from(nodes)
     g.add_edges_from(edges)
     return nx.number_connected_components(g)
+
+
+def component_of(nodes: Sequence[str], edges: Sequence[tuple[str, str]], node: str
+                 ) -> set[str]:
+    """The nodes that ``node`` reaches in the graph ``(nodes, edges)`` (itself included).
+
+    Parameters
+    ----------
+    nodes : sequence of str
+        Every node.
+    edges : sequence of (str, str)
+        The links, as in :attr:`CommGraph.log`.
+    node : str
+        Where to start.
+
+    Examples
+    --------
+    >>> sorted(component_of(["uav", "a", "b"], [("a", "uav")], "uav"))
+    ['a', 'uav']
+    """
+    g = nx.Graph()
+    g.add_nodes_from(nodes)
+    g.add_edges_from(edges)
+    return set(nx.node_connected_component(g, node))
 
 
 def network_events(hybrid) -> set[str]:

@@ -344,19 +344,37 @@ def plot_map(res: RunResult):
     return fig
 
 
-def _link_intervals(res: RunResult, end: float) -> dict[tuple[str, str], list]:
-    """Pair -> [(start, duration)] while the link was up in the perceived graph."""
+#: With more robot pairs than this, comm.png draws per robot when it reaches the UAV.
+COMM_PAIRS_MAX = 12
+
+
+def _link_intervals(res: RunResult, end: float) -> dict[str, list]:
+    """Row -> [(start, duration)] while it held in the perceived graph: each pair's link,
+    or, for a team with more than :data:`COMM_PAIRS_MAX` pairs, each robot's path to the
+    UAV (multi-hop)."""
+    from .network import component_of
+
     nodes = [n for n in res.robots if res.kinds[n] != "fault"]
     pairs = [(a, b) for i, a in enumerate(nodes) for b in nodes[i + 1:]]
-    out: dict[tuple[str, str], list] = {pq: [] for pq in pairs}
+    by_pair = len(pairs) <= COMM_PAIRS_MAX
+    uav = next((n for n in nodes if res.kinds[n] == "uav"), nodes[0])
+    rows = [f"{a}-{b}" for a, b in pairs] if by_pair else [f"{n} reaches {uav}"
+                                                            for n in nodes if n != uav]
+    out: dict[str, list] = {r: [] for r in rows}
     log = list(res.comm_log)
     for k, (t, edges) in enumerate(log):
         t1 = log[k + 1][0] if k + 1 < len(log) else end
-        up = {tuple(sorted(e, key=nodes.index)) for e in edges}
-        for pq in pairs:
-            if pq not in up or t1 <= t:
+        if t1 <= t:
+            continue
+        if by_pair:
+            up = {"-".join(sorted(e, key=nodes.index)) for e in edges}
+        else:
+            comp = component_of(nodes, edges, uav)
+            up = {f"{n} reaches {uav}" for n in comp if n != uav}
+        for r in rows:
+            if r not in up:
                 continue
-            spans = out[pq]
+            spans = out[r]
             if spans and abs(spans[-1][0] + spans[-1][1] - t) < 1e-9:  # still up: extend
                 spans[-1] = (spans[-1][0], t1 - spans[-1][0])
             else:
@@ -365,9 +383,10 @@ def _link_intervals(res: RunResult, end: float) -> dict[tuple[str, str], list]:
 
 
 def plot_comm(res: RunResult):
-    """``comm.png``: the connectivity graph over time -- every pair's radio link (top),
-    the number of connected components (bottom), and the events the network raised
-    (the models' events whose guards read ``network.connected``) as markers."""
+    """``comm.png``: the connectivity graph over time -- every pair's radio link (top;
+    in a team of more than :data:`COMM_PAIRS_MAX` pairs, every robot's multi-hop path to
+    the UAV), the number of connected components (bottom), and the events the network
+    raised (the models' events whose guards read ``network.connected``) as markers."""
     plt = _plt()
     from .network import component_count
 
@@ -376,10 +395,11 @@ def plot_comm(res: RunResult):
     fig, (top, bottom) = plt.subplots(
         2, 1, figsize=(8, 2.0 + 0.35 * len(links) + 1.8), sharex=True, layout="constrained",
         gridspec_kw={"height_ratios": [max(1.0, 0.35 * len(links)), 1.6]})
+    what = "path to the UAV" if any(" reaches " in r for r in links) else "link up"
     for i, spans in enumerate(links.values()):
         top.broken_barh(spans, (i - 0.35, 0.7), color="tab:blue", alpha=0.7,
-                        label="link up" if i == 0 else None)
-    top.set_yticks(range(len(links)), [f"{a}-{b}" for a, b in links], fontsize=7)
+                        label=what if i == 0 else None)
+    top.set_yticks(range(len(links)), list(links), fontsize=7)
     top.set_ylim(-0.7, max(len(links), 1) - 0.3)
     top.grid(alpha=0.3, axis="x")
     nodes = [n for n in res.robots if res.kinds[n] != "fault"]
