@@ -313,9 +313,9 @@ def _loop(scn, world, rt: Runtime, obstacles, rng, gif, max_time, progress, inje
             _faults_before(t, faults, uav, team, by_name, offers)
         _sense(tick % sense_every == 0, tick % fan_every == 0, uav, team, lidar, fan, rng,
                f.lidar_noise, uav_r, ugv_rs, run)
-        if tick % sense_every == 0 or tick % fan_every == 0:
-            if faults:
-                _faults_sensed(t, faults, uav, team, lidar.max_range)
+        if faults and tick % sense_every == 0:
+            _faults_sensed(t, faults, uav, team, lidar.max_range)
+        if run.hits:
             _map(run, t, faults, uav, team)
         down = _faults_radio(t, faults, uav, team) if faults else [False] * len(names)
         _communicate(t, uav, team, run, down, ugv_rs, scn)
