@@ -171,8 +171,9 @@ def test_outputs_have_the_documented_columns(runs, tmp_path):
     res = runs["case4"]
     written = write_outputs(res, tmp_path / "out")
     names = sorted(p.name for p in written)
-    assert names == ["events.png", "relative_distance.png", "states.png", "summary.json",
-                     "telemetry.csv", "trace.csv", "trajectories.png", "uav.png", "ugv.png"]
+    assert names == ["comm.png", "events.png", "map.png", "relative_distance.png",
+                     "states.png", "summary.json", "telemetry.csv", "trace.csv",
+                     "trajectories.png", "uav.png", "ugv.png"]
     rows = list(csv.reader(io.StringIO((tmp_path / "out" / "trace.csv").read_text())))
     assert rows[0] == ["time", "robot", "state", "event"]
     assert len(rows) - 1 == len(res.trace) == res.summary["events_total"]
@@ -185,7 +186,7 @@ def test_outputs_have_the_documented_columns(runs, tmp_path):
     s = json.loads((tmp_path / "out" / "summary.json").read_text())
     for key in ("sim_time_s", "wall_time_s", "collisions", "monitor_violations",
                 "mission_complete", "events", "time_in_mode_s", "min_robot_robot_distance_m",
-                "min_robot_obstacle_distance_m", "formation"):
+                "min_robot_obstacle_distance_m", "formation", "map", "network"):
         assert key in s
     assert isinstance(s["collisions"], int) and isinstance(s["monitor_violations"], int)
     assert sum(s["time_in_mode_s"]["uav"].values()) == pytest.approx(s["sim_time_s"])
@@ -347,3 +348,34 @@ def test_summary_reports_invariant_checks(runs, case):
     assert all(inv[u]["B2"]["violated"] == 0 for u in ("ugv1", "ugv2"))
     assert s["invariant_samples_violated"] == sum(
         r["violated"] for m in inv.values() for r in m.values())
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_the_map_the_ugvs_start_with_covers_the_cubes(runs, case):
+    """Point 2 of issue 15: >= 90 % of the cubes' footprint cells are in the map the UGVs
+    hold when their route is planned (the UAV's fan); with their own lidars it only grows.
+    Every occupied cell is near a real obstacle: teammates' bodies are never mapped."""
+    res = runs[case]
+    m = res.summary["map"]
+    if not WITH_OBSTACLES[case]:
+        assert m["footprint_cells"] == 0 and m["mapped_fraction_at_ugv_start"] is None
+        return
+    assert m["footprint_cells"] == len(res.footprint) > 100
+    assert m["mapped_fraction_at_ugv_start"] >= 0.9
+    assert m["mapped_fraction_end_ugvs"] >= m["mapped_fraction_at_ugv_start"]
+    o = res.obstacles
+    centres, radii = o.ground_discs()
+    centres = np.vstack([centres, o.canopies[:, :2]])
+    radii = np.concatenate([radii, np.full(len(o.canopies), o.canopy_radius)])
+    cells = np.argwhere(res.map_occupied)
+    xy = np.asarray(res.map_origin) + (cells + 0.5) * res.map_resolution
+    gap = np.min(np.linalg.norm(xy[:, None, :] - centres[None], axis=2) - radii[None], axis=1)
+    assert gap.max() < 0.2  # within a cell diagonal (plus noise) of an obstacle's surface
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_the_radio_never_binds_in_the_paper_cases(runs, case):
+    """At 12 m the team stays one network while the UGVs drive: beta12 never fires."""
+    ev = runs[case].summary["network"]["events"]
+    assert all(ev[u]["network_disconnected"] == 0 and ev[u]["network_connected"] >= 1
+               for u in ("ugv1", "ugv2"))

@@ -306,6 +306,8 @@ class UnicycleTeam:
         self._members: list[tuple[int, ...]] = [(k,) for k in range(n)]
         self._centres = self._formation_centres()
         self.tangent: tuple[float, ...] = (1.0, 0.0)
+        #: j in N_i of the connectivity graph (hshc.sim.network): u^f pulls only over links
+        self.links = [[i != j for j in range(n)] for i in range(n)]
 
     def read(self) -> None:
         """Read every body's pose and velocity from PyBullet."""
@@ -462,7 +464,7 @@ class UnicycleTeam:
                 d = math.dist(vp[i], vp[j])
                 if d > rng:
                     continue
-                if forming[i] and self.chain[i][j]:
+                if forming[i] and self.chain[i][j] and self.links[i][j]:
                     form.append((i, j))
                     edges.append((i, j))
                 elif moving[i] and d < self.D_f:
