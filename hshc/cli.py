@@ -214,6 +214,27 @@ def _progress() -> tuple[Callable[[str], None], Callable[[], None]]:
     return update, status.stop
 
 
+def _keep_freed_memory() -> None:
+    """Let glibc keep freed large blocks for reuse instead of returning them to the OS.
+
+    The engine and the writers allocate large numpy temporaries over and over (a BFS
+    level, a chunk of text); by default each one above 128 KiB-32 MiB is a fresh
+    ``mmap``, so every page is faulted in again, which at TL(10,2) costs seconds.  With
+    a high mmap threshold and no trimming the freed memory is reused; the peak hardly
+    moves (it is the live data that sets it).  Elsewhere than glibc: nothing happens.
+    """
+    if not sys.platform.startswith("linux"):
+        return
+    import ctypes
+
+    try:
+        libc = ctypes.CDLL("libc.so.6")
+        libc.mallopt(-3, 1 << 30)  # M_MMAP_THRESHOLD: blocks up to 1 GiB from the heap
+        libc.mallopt(-1, (1 << 31) - 1)  # M_TRIM_THRESHOLD: keep the heap's free top
+    except (OSError, AttributeError):
+        pass
+
+
 def _parse_params(items: list[str]) -> dict[str, str]:
     out = {}
     for it in items:
@@ -278,6 +299,7 @@ def synth(
     """
     from hshc.des import DEFAULT_MAX_STATES
 
+    _keep_freed_memory()
     limit = DEFAULT_MAX_STATES if max_states is None else max_states
     with _user_errors():
         if limit < 1:

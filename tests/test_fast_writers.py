@@ -165,3 +165,29 @@ def test_yaml_column_reader_reads_tl_supervisors(tmp_path):
     R = read_columns(write_yaml(S, header="written by hshc synth; re-loadable"))
     assert R is not None and R.transitions() == [
         (f"q{a}", e, f"q{b}") for a, e, b in S.transitions()]
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.integers(0, 10**12), min_size=1, max_size=30),
+       st.lists(st.sampled_from(["", "a", "bc", "dé f", "ghij klmno"]), min_size=30,
+                max_size=30),
+       st.booleans())
+def test_lines_equals_python_formatting(values, words, few_classes):
+    """rows.lines: numbers (plain and padded), tokens of several lengths, constants,
+    through the class path and the fallback, give the text Python formats."""
+    k = len(values)
+    table = rows.Strings(sorted(set(words)))
+    idx = np.array([sorted(set(words)).index(w) for w in words[:k]])
+    v = np.array(values, dtype=np.int64)
+    fields = [rows.Text("<"), rows.Num(v), rows.Text("|"), rows.Num(v % 1000, 5),
+              rows.Tok(table, idx), rows.Text(">\n")]
+    want = "".join(f"<{x}|{x % 1000:<5}{words[i]}>\n" for i, x in enumerate(values))
+    import hshc.export.rows as rows_mod
+
+    old = rows_mod.MAX_CLASSES
+    try:
+        if few_classes:
+            rows_mod.MAX_CLASSES = 1  # every chunk of several classes takes the fallback
+        assert bytes(rows.lines(k, fields)).decode("utf-8") == want
+    finally:
+        rows_mod.MAX_CLASSES = old

@@ -190,7 +190,7 @@ def iter_ads(A: Automaton) -> Iterator[bytes]:
     marked = np.sort(tct[A.marked])
     for lo in range(0, len(marked), CHUNK):
         part = marked[lo:lo + CHUNK]
-        yield rows.assemble([rows.digits(part), rows.const("\n", len(part))])
+        yield memoryview(rows.lines(len(part), [rows.Num(part), rows.Text("\n")]))
     yield ("\n".join([
         "", _HEADERS["vocal"],
         "# <-- Enter vocal output states, one per line.",
@@ -204,18 +204,45 @@ def iter_ads(A: Automaton) -> Iterator[bytes]:
         "# Transition_Label in range 0 to 9999.",
         "# Example: 2 0 1 (for transition labeled 0 from state 2 to state 1).",
     ]) + "\n").encode("utf-8")
-    a, e = tct[A.src], num[A.evt]
-    # (state, event) pairs are unique: sort by TCT source, then event number; the key is
-    # nearly sorted already (sources in index order), which the stable sort exploits
-    key = a * (int(num.max(initial=0)) + 1) + e
-    order = np.argsort(key, kind="stable")
-    del key
-    for lo in range(0, len(order), CHUNK):
-        o = order[lo:lo + CHUNK]
-        k = len(o)
-        yield rows.assemble([rows.digits(a[o]), rows.const(" ", k), rows.digits(e[o]),
-                             rows.const(" ", k), rows.digits(tct[A.dst[o]]),
-                             rows.const("\n", k)])
+    for a, e, d in _tct_order(A, tct, num):
+        yield memoryview(rows.lines(len(a), [
+            rows.Num(a), rows.Text(" "), rows.Num(e), rows.Text(" "), rows.Num(d),
+            rows.Text("\n")]))
+
+
+def _tct_order(A: Automaton, tct: np.ndarray, num: np.ndarray,
+               ) -> Iterator[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """(TCT source, event number, TCT target) of the transitions in TCT's order (by source,
+    then event number), a chunk at a time.
+
+    A's transitions are sorted by (source, event index); only the initial state's
+    transitions move (it is TCT state 0) and each source's transitions are re-sorted by
+    event number, so chunks end at source boundaries and are sorted on their own.
+    """
+    src = A.src
+    if not A.n_transitions:
+        return
+    first = np.zeros(0, dtype=np.int64)
+    if not A.is_empty and A.initial != 0:
+        lo, hi = np.searchsorted(src, [A.initial, A.initial + 1])
+        first = np.arange(lo, hi)
+    width = int(num.max(initial=0)) + 1
+    bounds = list(range(0, A.n_transitions, CHUNK)) + [A.n_transitions]
+    cuts = np.searchsorted(src, src[np.minimum(bounds, A.n_transitions - 1)])
+    cuts[-1] = A.n_transitions
+    cuts = np.unique(cuts)
+    pieces: list[np.ndarray] = [first] if len(first) else []
+    pieces += [np.arange(a, b) for a, b in zip(cuts[:-1], cuts[1:], strict=True)]
+    for sel in pieces:
+        if len(first) and sel is not first:
+            sel = sel[(src[sel] != A.initial)]
+        if not len(sel):
+            continue
+        a = tct[src[sel]]
+        e = num[A.evt[sel]]
+        key = (a - a[0]) * width + e
+        order = np.argsort(key, kind="stable")
+        yield a[order], e[order], tct[A.dst[sel[order]]]
 
 
 def save_ads(A: Automaton, path: str | os.PathLike[str]) -> None:

@@ -686,6 +686,12 @@ class _Refs:
             return rows.padded_digits(idx + 1, _FIELD)  # numbers of up to 12 digits
         return [self.fields.take(idx)]
 
+    def column(self, idx: np.ndarray) -> rows.Field:
+        """The padded tokens of states ``idx`` as a field of :func:`rows.lines`."""
+        if self.anonymous:
+            return rows.Num(idx + 1, _FIELD)
+        return rows.Tok(self.fields, idx)
+
 
 def _token_lines(fields: list[np.ndarray]) -> bytes:
     """Padded tokens laid out six to a line, as libFAUDES's TokenWriter does."""
@@ -867,11 +873,9 @@ def _trans_rel(A: Automaton, refs: _Refs, ev: rows.Strings) -> Iterator[bytes]:
     for lo in range(0, A.n_transitions, CHUNK):
         sl = slice(lo, lo + CHUNK)
         src, evt, dst = A.src[sl], A.evt[sl], A.dst[sl]
-        k = len(src)
-        yield rows.assemble([
-            *refs.field(src), rows.const(" ", k), ev.take(evt),
-            *refs.field(dst), rows.const("\n", k),
-        ])
+        yield memoryview(rows.lines(len(src), [
+            refs.column(src), rows.Text(" "), rows.Tok(ev, evt), refs.column(dst),
+            rows.Text("\n")]))
     yield b"</TransRel>\n\n"
 
 

@@ -15,7 +15,8 @@ from collections.abc import Iterator
 import numpy as np
 
 from hshc.des import Automaton
-from hshc.export.rows import CHUNK, Strings, assemble, const, digits, optional
+from hshc.export import rows
+from hshc.export.rows import CHUNK, Field, Num, Strings, Text, Tok
 
 __all__ = ["write_yaml", "iter_yaml", "identifier_names"]
 
@@ -93,25 +94,25 @@ def iter_yaml(A: Automaton, *, description: str = "", header: str = "") -> Itera
     lines.append("states:" if A.n_states else "states: []")
     yield ("\n".join(lines) + "\n").encode("utf-8")
     ids = _StateIds(A)
+    flag_init = Strings(["", ", initial: true"])
+    flag_marked = Strings(["", ", marked: true"])
     for lo in range(0, A.n_states, CHUNK):
         idx = np.arange(lo, min(lo + CHUNK, A.n_states), dtype=np.int64)
-        k = len(idx)
-        yield assemble([
-            const("  - {name: ", k), ids.take(idx),
-            optional(", initial: true", idx == A.initial),
-            optional(", marked: true", A.marked[idx]),
-            *ids.description(idx), const("}\n", k),
-        ])
+        yield memoryview(rows.lines(len(idx), [
+            Text("  - {name: "), *ids.fields(idx),
+            Tok(flag_init, (idx == A.initial).view(np.int8)),
+            Tok(flag_marked, A.marked[idx].view(np.int8)),
+            *ids.description_fields(idx), Text("}\n"),
+        ]))
     yield b"transitions:\n" if A.n_transitions else b"transitions: []\n"
     evq = Strings([_q(e) for e in A.events])
     for lo in range(0, A.n_transitions, CHUNK):
         sl = slice(lo, lo + CHUNK)
         src, evt, dst = A.src[sl], A.evt[sl], A.dst[sl]
-        k = len(src)
-        yield assemble([
-            const("  - {from: ", k), ids.take(src), const(", event: ", k), evq.take(evt),
-            const(", to: ", k), ids.take(dst), const("}\n", k),
-        ])
+        yield memoryview(rows.lines(len(src), [
+            Text("  - {from: "), *ids.fields(src), Text(", event: "), Tok(evq, evt),
+            Text(", to: "), *ids.fields(dst), Text("}\n"),
+        ]))
 
 
 class _StateIds:
@@ -127,18 +128,20 @@ class _StateIds:
         differ = [o != i for o, i in zip(names, ids, strict=True)]
         self.differ = np.array(differ, dtype=bool)
         self.orig = Strings([_q(o) if d else "" for o, d in zip(names, differ, strict=True)])
+        self.has_description = Strings(["", ", description: "])
 
-    def take(self, idx: np.ndarray) -> np.ndarray:
+    def fields(self, idx: np.ndarray) -> list[Field]:
+        """The quoted identifiers of states ``idx`` as fields of :func:`rows.lines`."""
         if self.anonymous:
-            k = len(idx)
-            return np.concatenate([const('"q', k), digits(idx), const('"', k)], axis=1)
-        return self.ids.take(idx)
+            return [Text('"q'), Num(idx), Text('"')]
+        return [Tok(self.ids, idx)]
 
-    def description(self, idx: np.ndarray) -> list[np.ndarray]:
-        k = len(idx)
+    def description_fields(self, idx: np.ndarray) -> list[Field]:
+        """``, description: "original name"`` where the identifier differs from it."""
         if self.anonymous:
-            return [const(', description: "', k), digits(idx), const('"', k)]
-        return [optional(", description: ", self.differ[idx]), self.orig.take(idx)]
+            return [Text(', description: "'), Num(idx), Text('"')]
+        return [Tok(self.has_description, self.differ[idx].view(np.int8)),
+                Tok(self.orig, idx)]
 
 
 # --------------------------------------------------------------------------- reading

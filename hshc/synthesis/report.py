@@ -79,18 +79,19 @@ def _control_rows(data: ControlData) -> Iterator[bytes]:
     if S.state_names is None:
         width = len(str(int(data.states.max())))
 
-        def names(idx: np.ndarray) -> list[np.ndarray]:
-            return rows.padded_digits(data.states[idx], width)
+        def names(idx: np.ndarray) -> rows.Field:
+            return rows.Num(data.states[idx], width)
     else:
         picked = [S.state_names[s] for s in data.states.tolist()]
         width = max(len(s) for s in picked)
         table = rows.Strings([s.ljust(width) for s in picked])
 
-        def names(idx: np.ndarray) -> list[np.ndarray]:
-            return [table.take(idx)]
+        def names(idx: np.ndarray) -> rows.Field:
+            return rows.Tok(table, idx)
     for lo in range(0, len(data), rows.CHUNK):
         idx = np.arange(lo, min(lo + rows.CHUNK, len(data)))
-        yield rows.assemble([rows.const("    ", len(idx)), *names(idx), sets.take(inv[idx])])
+        yield memoryview(rows.lines(len(idx), [rows.Text("    "), names(idx),
+                                               rows.Tok(sets, inv[idx])]))
 
 
 def _control_summary(S: Automaton, data: ControlData, file: str) -> list[str]:
