@@ -141,6 +141,18 @@ def test_large_supervisor_skips_the_drawing_and_moves_control_data(tmp_path, fil
     assert (asked / "SUPER.dot").exists()
 
 
+def test_ads_beyond_tcts_limit_is_skipped_unless_asked(tmp_path, files, monkeypatch):
+    monkeypatch.setattr(report, "ADS_MAX_STATES", 5)
+    out = tmp_path / "o"
+    assert run(*quick(files, "Buf", extra=["--out", out])).exit_code == 0
+    assert not (out / "SUPER.ads").exists() and (out / "SUPER.gen").exists()
+    text = (out / "report.txt").read_text(encoding="utf-8")
+    assert "SUPER.ads not written: 6 states is above TCT's limit of 5 states" in text
+    asked = tmp_path / "a"
+    assert run(*quick(files, "Buf", extra=["--out", asked, "--formats", "ads"])).exit_code == 0
+    assert (asked / "SUPER.ads").exists()
+
+
 def test_streamed_supervisor_matches_supcon(tmp_path, files):
     out = tmp_path / "o"
     assert run(*quick(files, "Buf", extra=["--out", out])).exit_code == 0

@@ -24,6 +24,7 @@ from .workflow import EXPLICIT, SpecResult, SynthesisResult
 __all__ = [
     "CONTROL_ROWS_IN_REPORT",
     "DEFAULT_FORMATS",
+    "ADS_MAX_STATES",
     "DRAW_MAX_STATES",
     "FORMATS",
     "output_files",
@@ -37,6 +38,9 @@ FORMATS = ("yaml", "gen", "ads", "dot", "svg")
 DEFAULT_FORMATS = ("yaml", "gen", "ads", "dot")
 #: Above this many states a drawing is skipped unless asked for by ``--formats``.
 DRAW_MAX_STATES = 1_000
+#: TCT's own limit on an automaton's states (its ADS files say "in range 0 to 2000000"):
+#: above it, a default run skips the .ads file, which TCT could not read.
+ADS_MAX_STATES = 2_000_000
 #: Above this many rows, control data goes to its own ``<S>DAT.txt`` file.
 CONTROL_ROWS_IN_REPORT = 500
 
@@ -370,6 +374,11 @@ def _plan(S: Automaton, asked: set[str] | None, draw_limit: int, svg: bool,
         notes.append(f"{' and '.join(f'{S.name}.{f}' for f in big)} not written: "
                      f"{S.n_states:,} states is above the drawing limit of {draw_limit:,} "
                      f"(ask with --formats yaml,gen,ads,{','.join(big)})")
+    if asked is None and "ads" in fmts and S.n_states > ADS_MAX_STATES:
+        fmts.remove("ads")
+        notes.append(f"{S.name}.ads not written: {S.n_states:,} states is above TCT's limit of "
+                     f"{ADS_MAX_STATES:,} states, so TCT could not read it (ask with "
+                     "--formats yaml,gen,ads)")
     if "svg" in fmts and not svg_ok:
         fmts.remove("svg")
         notes.append(f"{S.name}.svg not written: Graphviz's 'dot' program was not found "
@@ -395,8 +404,9 @@ def output_files(
         The input, for the report's header.
     formats : iterable of str, optional
         Supervisor formats among :data:`FORMATS`.  By default :data:`DEFAULT_FORMATS`,
-        with drawings only for supervisors of at most ``draw_limit`` states; formats
-        asked for explicitly are written whatever the size.
+        with drawings only for supervisors of at most ``draw_limit`` states and ``.ads``
+        only up to TCT's limit of :data:`ADS_MAX_STATES` states; formats asked for
+        explicitly are written whatever the size.
     draw_limit : int, optional
         See ``formats``; :data:`DRAW_MAX_STATES` by default.
     svg : bool
