@@ -21,7 +21,7 @@ from __future__ import annotations
 import bisect
 import os
 import re
-from collections.abc import Iterator
+from collections.abc import Container, Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -44,8 +44,9 @@ class GenFormatError(DESError):
 
 #: Most states an interchange file (.gen, .ads, .des) may declare.
 MAX_FILE_STATES = 10_000_000
-#: Largest interchange file read, in bytes.
-MAX_FILE_BYTES = 256 << 20
+#: Largest interchange file read, in bytes (a .gen of TL(10,2)'s supervisor, 26 M
+#: transitions, is 1.1 GiB).
+MAX_FILE_BYTES = 2 << 30
 #: Most digits of a number in an interchange file (state indices, sizes, labels).
 MAX_DIGITS = 15
 
@@ -331,6 +332,9 @@ class _Parser:
             elif tok.kind == "begin" and tok.value == "Consecutive":
                 a, b = self._consecutive(tok)
                 block = range(a, b + 1)
+                if not order and self.peek().kind == "end" and self.peek().value == "States":
+                    order = block  # type: ignore[assignment]  # all states, one block
+                    continue
                 if seen.isdisjoint(block):  # the usual case, without a call per state
                     order.extend(block)
                     seen.update(block)
@@ -387,13 +391,12 @@ class _Parser:
         raise self.expected(tok, "a state")
 
     def trans_rel(
-        self, events: list[str], pos: dict[int, int], names: dict[int, str],
-        by_name: dict[str, int],
+        self, events: list[str], pos: Mapping[int, int], names: dict[int, str],
+        by_name: dict[str, int], known: Container[int],
     ) -> tuple[list[int], list[int], list[int]]:
         """Transitions as (source, event, target) index lists; duplicates dropped."""
         self.begin("TransRel")
         eidx = {e: j for j, e in enumerate(events)}
-        known = set(pos)
         src: list[int] = []
         evt: list[int] = []
         dst: list[int] = []
@@ -436,15 +439,19 @@ class _Parser:
         return out
 
 
-def _text_of(path_or_text: str | os.PathLike[str]) -> tuple[str, str]:
+def _text_of(path_or_text: str | os.PathLike[str]) -> tuple[str | bytes, str]:
+    """The text to read (the file's bytes for a path) and the name for messages."""
     if isinstance(path_or_text, os.PathLike) or "<" not in path_or_text:
         p = Path(path_or_text)
-        data = read_limited(p, "the .gen file")
-        try:
-            return data.decode("utf-8"), str(p)
-        except UnicodeDecodeError:
-            return data.decode("latin-1"), str(p)
+        return read_limited(p, "the .gen file"), str(p)
     return path_or_text, "<string>"
+
+
+def _decode(data: bytes) -> str:
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError:
+        return data.decode("latin-1")
 
 
 def read_gen(path_or_text: str | os.PathLike[str]) -> Automaton:
@@ -496,23 +503,33 @@ def read_gen(path_or_text: str | os.PathLike[str]) -> Automaton:
                         ".gen file")
 
 
-def _read_gen(text: str, source: str) -> Automaton:
+def _read_gen(text: str | bytes, source: str) -> Automaton:
     fast = _split_trans_rel(text)
     if fast is not None:
         try:
             return _read(fast[0], source, fast[1])
         except (GenFormatError, _NotSimple):
             pass  # the token-by-token reader below says precisely what is wrong
-    return _read(text, source, None)
+    return _read(text if isinstance(text, str) else _decode(text), source, None)
 
 
 class _NotSimple(Exception):
     """The transition relation is not in the plain layout the column reader takes."""
 
 
-def _split_trans_rel(text: str) -> tuple[str, str] | None:
-    """The text without the body of ``<TransRel>``, and that body; None unless the body
-    is plain tokens.  (Positions in the rest may shift: any error re-reads the original.)"""
+def _split_trans_rel(text: str | bytes) -> tuple[str, str | memoryview] | None:
+    """The text without the body of ``<TransRel>``, and that body (a view of the bytes,
+    undecoded, when ``text`` is bytes); None unless the body is plain tokens.
+    (Positions in the rest may shift: any error re-reads the original.)"""
+    if isinstance(text, bytes):
+        a = text.find(b"<TransRel>")
+        b = text.rfind(b"</TransRel>")  # near the end (another one inside: '<' refused)
+        if a < 0 or b < a:
+            return None
+        a += len("<TransRel>")
+        if any(text.find(c, a, b) >= 0 for c in (b'"', b"%", b"<", b"&", b"#", b"+")):
+            return None
+        return _decode(text[:a] + b"\n" + text[b:]), memoryview(text)[a:b]
     a = text.find("<TransRel>")
     b = text.find("</TransRel>", a)
     if a < 0 or b < 0:
@@ -524,8 +541,115 @@ def _split_trans_rel(text: str) -> tuple[str, str] | None:
     return text[:a] + "\n" + text[b:], body
 
 
+#: Bytes of a padded state token and of the separator after it in libFAUDES's layout.
+_NUM_FIELD = 14
+
+
+def _fixed_width_columns(
+    body: memoryview, events: list[str],
+) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """(source, event, target) of a transition relation in libFAUDES's own layout for
+    anonymous states, read with array operations on the bytes; None if it is not.
+
+    That layout (what :func:`write_gen` and libFAUDES write) has one transition per line,
+    every token padded to 14 columns: ``source(14) ' ' event(w) target(14) '\\n'`` with
+    the same width ``w`` on every line when all events are short.  Numbers of at most 8
+    digits are parsed eight bytes at a time (SWAR); events of at most 8 bytes are
+    matched as 64-bit words.
+    """
+    if not events or max(len(e.encode()) for e in events) > 8 or len(body) < 2:
+        return None
+    raw = np.frombuffer(body, dtype=np.uint8)
+    nl = np.flatnonzero(raw[:256] == 10)
+    if len(nl) < 2 or nl[0] != 0:
+        return None
+    width = int(nl[1])  # bytes of the first line, newline included
+    k, left = divmod(len(raw) - 1, width)
+    if width != 3 * _NUM_FIELD + 3 or left:  # events of at most 12 characters
+        return None
+    ev_at, dst_at = _NUM_FIELD + 1, width - 1 - _NUM_FIELD
+    out = [np.empty(k, dtype=np.int64) for _ in range(3)]
+    for lo in range(0, k, _READ_CHUNK):  # small temporaries, reused: no page faults
+        n = min(_READ_CHUNK, k - lo)
+
+        def words(at: int, n: int = n, lo: int = lo) -> np.ndarray:
+            # bytes at..at+7 of every line of the chunk, as one integer
+            return np.ndarray((n,), dtype="<u8", buffer=raw, offset=1 + lo * width + at,
+                              strides=(width,)).copy()
+
+        if ((words(ev_at + 7) >> np.uint64(8)) != (_SPACES >> np.uint64(8))).any():
+            return None  # an event name longer than 8 bytes
+        # bytes 8-13 of a number field are spaces, then a space (source) or the newline
+        if (((words(7) >> np.uint64(8)) != (_SPACES >> np.uint64(8))).any()
+                or ((words(dst_at + 7) >> np.uint64(8)) != _LINE_END).any()):
+            return None
+        src = _swar_numbers(words(0))
+        dst = _swar_numbers(words(dst_at))
+        evt = _event_words(words(ev_at), events)
+        if src is None or dst is None or evt is None:
+            return None
+        for o, col in zip(out, (src, evt, dst), strict=True):
+            o[lo:lo + n] = col
+    return out[0], out[1], out[2]
+
+
+#: Lines the fixed-width reader converts at once.
+_READ_CHUNK = 1 << 18
+
+
+_SPACES = np.uint64(0x2020202020202020)
+_LOW7 = np.uint64(0x7F7F7F7F7F7F7F7F)
+_LINE_END = np.uint64(0x0A202020202020)  # six spaces and a newline (7 bytes)
+_HIGH = np.uint64(0x8080808080808080)
+#: Per digit count n: the flags (0x01 per byte) of a field whose first n bytes are digits.
+_PREFIX = np.array([int.from_bytes(b"\1" * n + b"\0" * (8 - n), "little") for n in range(9)],
+                   dtype=np.uint64)
+#: Per digit count n: 10**(n - 8), which scales the value of n digits followed by zeros.
+_SCALE = np.array([10.0 ** (n - 8) for n in range(9)])
+
+
+def _swar_numbers(head: np.ndarray) -> np.ndarray | None:
+    """The numbers of 14-byte fields (left-aligned, at most 8 digits, padded with spaces)
+    given as their bytes 0-7 (``head``; the caller checks the rest are spaces); None if
+    a field is anything else.
+
+    Eight bytes at a time: spaces become zero digits, the eight digits are combined by
+    three multiply-and-mask steps, and the trailing zeros are divided out.
+    """
+    y = head ^ _SPACES  # spaces -> 0x00, digits -> 0x10..0x19
+    used = (((y & _LOW7) + _LOW7) | y) & _HIGH  # 0x80 on every byte that is not a space
+    flags = used >> np.uint64(7)
+    nd = ((flags * np.uint64(0x0101010101010101)) >> np.uint64(56)).astype(np.intp)
+    if (_PREFIX[nd] != flags).any() or nd.min(initial=1) == 0:
+        return None  # not digits-then-spaces (nd: the bytes that are not spaces)
+    v = y ^ (used >> np.uint64(3))  # digit values; spaces stay 0
+    if np.bitwise_or.reduce((v | (v + np.uint64(0x7676767676767676))) & _HIGH):
+        return None  # a byte that is neither a digit nor a space
+    v = (v * np.uint64(2561)) >> np.uint64(8)
+    v = ((v & np.uint64(0x00FF00FF00FF00FF)) * np.uint64(6553601)) >> np.uint64(16)
+    v = ((v & np.uint64(0x0000FFFF0000FFFF)) * np.uint64(42949672960001)) >> np.uint64(32)
+    scaled = v.astype(np.float64)
+    scaled *= _SCALE[nd]
+    scaled += 0.5
+    return scaled.astype(np.int64)
+
+
+def _event_words(words: np.ndarray, events: list[str]) -> np.ndarray | None:
+    """Event index of each 8-byte word (a name padded with spaces); None if a word is not
+    one of ``events``."""
+    keys = np.array([int.from_bytes(e.encode().ljust(8, b" "), "little") for e in events],
+                    dtype=np.uint64)
+    order = np.argsort(keys)
+    pos = np.searchsorted(keys[order], words)
+    pos[pos >= len(keys)] = 0
+    hit = keys[order][pos] == words
+    if not hit.all():
+        return None
+    return order[pos].astype(np.int64)
+
+
 def _columns(
-    body: str, events: list[str], pos: dict[int, int], by_name: dict[str, int],
+    body: str | memoryview, events: list[str], order: list[int] | range, by_name: dict[str, int],
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(source, event, target) arrays of a plain transition relation, a column at a time.
 
@@ -535,6 +659,20 @@ def _columns(
         Anything unusual (unknown names, nondeterminism, ...): the caller re-reads the
         file token by token for a positioned message.
     """
+    fixed = (_fixed_width_columns(body, events)
+             if isinstance(body, memoryview) and not by_name else None)
+    if fixed is not None:
+        src, evt, dst = fixed
+    else:
+        src, evt, dst = _split_columns(body if isinstance(body, str) else _decode(bytes(body)),
+                                       events, by_name)
+    return _checked(src, evt, dst, events, order)
+
+
+def _split_columns(
+    body: str, events: list[str], by_name: dict[str, int],
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`_columns` of any plain layout: split at white space, names looked up."""
     toks = body.split()
     if len(toks) % 3:
         raise _NotSimple
@@ -548,28 +686,48 @@ def _columns(
             ends = [np.array(col, dtype=np.int64) for col in (toks[0::3], toks[2::3])]
     except (KeyError, ValueError, OverflowError):
         raise _NotSimple from None
-    table = np.full(max(pos, default=0) + 1, -1, dtype=np.int64)
-    table[list(pos)] = list(pos.values())
-    src, dst = ends
+    return ends[0], evt, ends[1]
+
+
+def _checked(
+    src: np.ndarray, evt: np.ndarray, dst: np.ndarray, events: list[str],
+    order: list[int] | range,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """File state numbers mapped to indices; repeated transitions dropped.
+
+    Raises
+    ------
+    _NotSimple
+        An unknown state or a nondeterministic pair.
+    """
+    file_idx = (np.arange(order.start, order.stop, dtype=np.int64) if isinstance(order, range)
+                else np.array(order, dtype=np.int64))
+    table = np.full(int(file_idx.max(initial=0)) + 1, -1, dtype=np.int64)
+    table[file_idx] = np.arange(len(file_idx))
     if len(src) and (src.min() < 1 or dst.min() < 1 or max(src.max(), dst.max()) >= len(table)):
         raise _NotSimple
-    src, dst = table[src], table[dst]
+    if isinstance(order, range) and order.start == 1:
+        src, dst = src - 1, dst - 1  # the table is k -> k - 1
+    else:
+        src, dst = table[src], table[dst]
     if len(src) and (src.min() < 0 or dst.min() < 0):
         raise _NotSimple
+    if _sorted_pairs(src, evt, len(events)):  # sorted and distinct, as writers write them
+        return src, evt, dst
     key = src * max(len(events), 1) + evt
-    order = np.argsort(key, kind="stable")
-    k, d = key[order], dst[order]
+    perm = np.argsort(key, kind="stable")
+    k, d = key[perm], dst[perm]
     same = k[1:] == k[:-1]
     if same.any():
         if (d[1:][same] != d[:-1][same]).any():
             raise _NotSimple  # nondeterministic: the slow reader names the transition
         keep = np.concatenate([[True], ~same])
-        first = np.sort(order[keep])  # the first of repeated transitions, in file order
+        first = np.sort(perm[keep])  # the first of repeated transitions, in file order
         return src[first], evt[first], dst[first]
     return src, evt, dst
 
 
-def _read(text: str, source: str, trans_body: str | None) -> Automaton:
+def _read(text: str, source: str, trans_body: str | memoryview | None) -> Automaton:
     p = _Parser(text, source)
     head = p.begin("Generator")
     name = head.attrs.get("name", "Generator")
@@ -577,11 +735,15 @@ def _read(text: str, source: str, trans_body: str | None) -> Automaton:
         name = p.next().value
     events, ctrl, obs = p.alphabet()
     order, names, by_name = p.states()
-    pos = {k: i for i, k in enumerate(order)}
-    known = set(order)
-    src, evt, dst = p.trans_rel(events, pos, names, by_name)
+    if isinstance(order, range):  # one <Consecutive> block: no table per state
+        pos: Mapping[int, int] = _RangeIndex(order)
+        known: Container[int] = order
+    else:
+        pos = {k: i for i, k in enumerate(order)}
+        known = set(order)
+    src, evt, dst = p.trans_rel(events, pos, names, by_name, known)
     if trans_body is not None:
-        src, evt, dst = _columns(trans_body, events, pos, by_name)
+        src, evt, dst = _columns(trans_body, events, order, by_name)
     init_tok = p.peek()
     init = sorted(set(p.state_set("InitStates", known, by_name)))
     if len(init) > 1:
@@ -600,12 +762,43 @@ def _read(text: str, source: str, trans_body: str | None) -> Automaton:
     return Automaton.from_arrays(
         name, events, ctrl, len(order), pos[init[0]], marked, src, evt, dst,
         observable=obs, state_names=_state_names(order, names),
+        presorted=_sorted_pairs(src, evt, len(events)),
     )
 
 
-def _state_names(order: list[int], names: dict[int, str]) -> list[str] | None:
+def _sorted_pairs(src: np.ndarray | list[int], evt: np.ndarray | list[int], m: int) -> bool:
+    """Whether (source, event) pairs are strictly increasing (a chunk at a time)."""
+    s, e = np.asarray(src, dtype=np.int64), np.asarray(evt, dtype=np.int64)
+    step = 1 << 20
+    for lo in range(0, max(len(s) - 1, 0), step):
+        key = s[lo:lo + step + 1] * max(m, 1) + e[lo:lo + step + 1]
+        if not (key[1:] > key[:-1]).all():
+            return False
+    return True
+
+
+class _RangeIndex(Mapping[int, int]):
+    """``{k: k - start}`` for the file states of one ``<Consecutive>`` block."""
+
+    def __init__(self, block: range) -> None:
+        self.block = block
+
+    def __getitem__(self, k: int) -> int:
+        if k not in self.block:
+            raise KeyError(k)
+        return k - self.block.start
+
+    def __iter__(self) -> Iterator[int]:
+        return iter(self.block)
+
+    def __len__(self) -> int:
+        return len(self.block)
+
+
+def _state_names(order: list[int] | range, names: dict[int, str]) -> list[str] | None:
     """None when all states are anonymous 1..n; else names, anonymous ones by index."""
-    if not names and order == list(range(1, len(order) + 1)):
+    if not names and (order == range(1, len(order) + 1)
+                      or list(order) == list(range(1, len(order) + 1))):
         return None
     taken = set(names.values())
     return [names[k] if k in names else (str(k) if str(k) not in taken else f"#{k}")
