@@ -56,12 +56,16 @@ def load_automaton_file(path: str | Path) -> Automaton:
     if ext == ".des":
         return read_pitct_des(p)
     if ext in (".yaml", ".yml"):
-        from hshc.export.yamlfmt import read_columns
+        from hshc.export.yamlfmt import read_anonymous, read_columns
 
-        text = p.read_text(encoding="utf-8", errors="replace")
-        fast = read_columns(text) if text.startswith(YAML_HEADER) else None
-        if fast is not None:  # a supervisor hshc wrote: read a column at a time
-            return fast
+        data = p.read_bytes()
+        if data.startswith(YAML_HEADER.encode()):  # a supervisor hshc wrote
+            fast = read_anonymous(data)  # anonymous states: array operations on the bytes
+            if fast is None:
+                fast = read_columns(data.decode("utf-8", errors="replace"))  # a column at a time
+            if fast is not None:
+                return fast
+        del data
         from hshc.model import load_automaton
 
         return load_automaton(p)
