@@ -153,8 +153,41 @@ def run_symbolic(N: int, K: int) -> dict:
 WHOLE_AS_LIMIT = 8_000_000 * 1024
 
 
-def run_whole(N: int, K: int) -> dict:
-    """``hshc synth`` on TL(N, K) written as .gen files, as a separate process."""
+def read_back(path: str) -> dict:
+    """Read a supervisor file the way ``hshc`` reads inputs, then write it again with the
+    writer of its format, in this (fresh) process: seconds of each and the bytes."""
+    from hshc.cli import _keep_freed_memory
+    from hshc.export.gen import iter_gen
+    from hshc.export.yamlfmt import iter_yaml
+    from hshc.synthesis.io import YAML_HEADER, load_automaton_file
+
+    _keep_freed_memory()  # as hshc synth runs
+    t = time.perf_counter()
+    A = load_automaton_file(path)
+    read_s = time.perf_counter() - t
+    p = Path(path)
+    out = p.with_name("again" + p.suffix)
+    t = time.perf_counter()
+    with open(out, "wb") as f:
+        if p.suffix == ".gen":
+            chunks = iter_gen(A)
+        else:  # states q0, q1, ... in the file were the supervisor's anonymous states
+            f.write(YAML_HEADER.encode())
+            anonymous = A.state_names == tuple(f"q{i}" for i in range(A.n_states))
+            chunks = iter_yaml(A.replace(state_names=None) if anonymous else A,
+                               description="monolithic supervisor")
+        for c in chunks:
+            f.write(c)
+    write_s = time.perf_counter() - t
+    same = out.read_bytes() == p.read_bytes()
+    out.unlink()
+    return {"read_s": read_s, "write_s": write_s, "bytes": p.stat().st_size,
+            "transitions": A.n_transitions, "identical": same}
+
+
+def run_whole(N: int, K: int, readback: bool = False) -> dict:
+    """``hshc synth`` on TL(N, K) written as .gen files, as a separate process; with
+    ``readback``, SUPER.gen and SUPER.yaml are then read back (each in a fresh process)."""
     from hshc.export import save_gen
 
     machines, buffers = transfer_line(N, K)
@@ -176,13 +209,23 @@ def run_whole(N: int, K: int) -> dict:
             raise RuntimeError(f"hshc synth N={N} failed (exit {p.returncode}):\n{p.stderr}")
         doc = json.loads((Path(d) / "out.json").read_text())
         size = sum(f.stat().st_size for f in (Path(d) / "out").iterdir())
+        peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+        back = {}
+        if readback:
+            for ext in ("gen", "yaml"):
+                q = subprocess.run([sys.executable, __file__, "--child-read",
+                                    str(Path(d) / "out" / f"SUPER.{ext}")],
+                                   capture_output=True, text=True, preexec_fn=limit)
+                if q.returncode != 0:
+                    raise RuntimeError(f"reading back SUPER.{ext} failed:\n{q.stderr}")
+                back[ext] = json.loads(q.stdout.strip().splitlines()[-1])
     sup = doc["supervisors"][0]
-    peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
     return {"states": sup["states"], "transitions": sup["transitions"], "seconds": dt,
-            "child_peak_mib": peak, "written_mib": size / 2**20}
+            "child_peak_mib": peak, "written_mib": size / 2**20, "readback": back}
 
 
 TOOLS = {"hshc": run_hshc, "libfaudes": run_faudes, "tct": run_tct, "whole": run_whole,
+         "whole+readback": lambda N, K: run_whole(N, K, readback=True),
          "symbolic": run_symbolic}
 
 
@@ -211,6 +254,7 @@ def measure(tool: str, N: int, K: int, timeout: float) -> dict | None:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--child", nargs=3, metavar=("TOOL", "N", "K"), help=argparse.SUPPRESS)
+    ap.add_argument("--child-read", metavar="FILE", help=argparse.SUPPRESS)
     ap.add_argument("--n", type=int, nargs="+", default=list(range(4, 11)), help="line lengths")
     ap.add_argument("--k", type=int, default=2, help="buffer capacity")
     ap.add_argument("--compare-up-to", type=int, default=8,
@@ -225,6 +269,9 @@ def main() -> None:
                     help="only count supcon on BDDs (hshc.des.symbolic) for these N, next to "
                     "the explicit engine up to --compare-up-to, and write that table")
     args = ap.parse_args()
+    if args.child_read:
+        print(json.dumps(read_back(args.child_read)))
+        return
     if args.child:
         tool, N, K = args.child
         child(tool, int(N), int(K))
@@ -243,13 +290,19 @@ def main() -> None:
         print(f"{N:>3} {'hshc':>10} {best['states']:>10,} {best['transitions']:>12,} "
               f"{best['seconds']:>9.3f} {best['peak_mib']:>9.0f}")
         if not args.no_whole:
-            wruns = [measure("whole", N, args.k, args.timeout) for _ in range(args.repeat)]
+            wruns = [measure("whole+readback" if i == 0 else "whole", N, args.k, args.timeout)
+                     for i in range(args.repeat)]
             w = min(wruns, key=lambda r: r["seconds"])
             w["peak_mib"] = max(r["peak_mib"] for r in wruns)
+            w["readback"] = wruns[0]["readback"]
             row["whole"] = w
             print(f"{N:>3} {'synth':>10} {w['states']:>10,} {w['transitions']:>12,} "
                   f"{w['seconds']:>9.3f} {w['peak_mib']:>9.0f}   (whole process, "
                   f"{w['written_mib']:.0f} MiB written)")
+            for ext, b in w["readback"].items():
+                print(f"{N:>3} {'read ' + ext:>10} {b['bytes'] / 2**20:>9.0f} MiB  read "
+                      f"{b['read_s']:.3f} s, written again {b['write_s']:.3f} s"
+                      f"{'' if b['identical'] else '  BYTES DIFFER'}")
         if N <= args.compare_up_to:
             for tool in ("libfaudes", "tct"):
                 r = measure(tool, N, args.k, args.timeout)
@@ -314,11 +367,14 @@ def write_doc(rows: list[dict], K: int) -> None:
              "3 runs for hshc; peak = max resident set of the process. *synth* = the whole "
              "`hshc synth --plant ... --spec ... --out DIR --json F` process (start-up, "
              "reading, verdicts, synthesis, every file written), best of 3, under an 8 GB "
-             "address-space limit; *ratio* = reference time / hshc time in this run.", "",
+             "address-space limit; *ratio* = reference time / hshc time in this run; "
+             "*read .gen / .yaml* = reading the written SUPER.gen / SUPER.yaml back (as "
+             "`hshc` reads inputs, a fresh process each) / writing the same file again "
+             "in that process, seconds.", "",
              "| N | states | transitions | hshc s | hshc peak MiB | synth s (whole) | "
-             "synth peak MiB | written MiB | libFAUDES s | ratio | ratio to synth | TCT s "
-             "| ratio |",
-             "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+             "synth peak MiB | written MiB | read .gen / write s | read .yaml / write s | "
+             "libFAUDES s | ratio | ratio to synth | TCT s | ratio |",
+             "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in rows:
         h = r["hshc"]
         w = r.get("whole")
@@ -329,6 +385,8 @@ def write_doc(rows: list[dict], K: int) -> None:
             f"{h['peak_mib']:.0f} | "
             + (f"{w['seconds']:.3f} | {w['peak_mib']:.0f} | {w['written_mib']:.0f} | "
                if w else "– | – | – | ")
+            + "".join(f"{b['read_s']:.2f} / {b['write_s']:.2f} | " if b else "– | "
+                      for b in ((w or {}).get("readback", {}).get(x) for x in ("gen", "yaml")))
             + (f"{f['seconds']:.3f} | {f['ratio']:.1f}x | " if f else "– | – | ")
             + (f"{f['whole_ratio']:.1f}x | " if f and "whole_ratio" in f else "– | ")
             + (f"{t['seconds']:.3f} | {t['ratio']:.1f}x |" if t else "– | – |")
