@@ -167,19 +167,20 @@ def read_back(path: str) -> dict:
     read_s = time.perf_counter() - t
     p = Path(path)
     out = p.with_name("again" + p.suffix)
+    anonymous = A.state_names == tuple(f"q{i}" for i in range(A.n_states))
     t = time.perf_counter()
     with open(out, "wb") as f:
         if p.suffix == ".gen":
             chunks = iter_gen(A)
         else:  # states q0, q1, ... in the file were the supervisor's anonymous states
             f.write(YAML_HEADER.encode())
-            anonymous = A.state_names == tuple(f"q{i}" for i in range(A.n_states))
             chunks = iter_yaml(A.replace(state_names=None) if anonymous else A,
                                description="monolithic supervisor")
         for c in chunks:
             f.write(c)
     write_s = time.perf_counter() - t
-    same = out.read_bytes() == p.read_bytes()
+    # a YAML file of named states keeps their identifiers, not the original names
+    same = out.read_bytes() == p.read_bytes() if p.suffix == ".gen" or anonymous else None
     out.unlink()
     return {"read_s": read_s, "write_s": write_s, "bytes": p.stat().st_size,
             "transitions": A.n_transitions, "identical": same}
@@ -302,7 +303,7 @@ def main() -> None:
             for ext, b in w["readback"].items():
                 print(f"{N:>3} {'read ' + ext:>10} {b['bytes'] / 2**20:>9.0f} MiB  read "
                       f"{b['read_s']:.3f} s, written again {b['write_s']:.3f} s"
-                      f"{'' if b['identical'] else '  BYTES DIFFER'}")
+                      f"{'  BYTES DIFFER' if b['identical'] is False else ''}")
         if N <= args.compare_up_to:
             for tool in ("libfaudes", "tct"):
                 r = measure(tool, N, args.k, args.timeout)
