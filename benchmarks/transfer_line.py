@@ -214,6 +214,13 @@ def run_whole(N: int, K: int, readback: bool = False) -> dict:
         back = {}
         if readback:
             for ext in ("gen", "yaml"):
+                target = Path(d) / "out" / f"SUPER.{ext}"
+                if not target.exists():  # not written by default at this size: make it
+                    subprocess.run([sys.executable, "-m", "hshc.cli", "-q", "synth",
+                                    *args[4:-4], "--out", str(Path(d) / "more"),
+                                    "--formats", ext], check=True, capture_output=True,
+                                   preexec_fn=limit)
+                    (Path(d) / "more" / f"SUPER.{ext}").rename(target)
                 q = subprocess.run([sys.executable, __file__, "--child-read",
                                     str(Path(d) / "out" / f"SUPER.{ext}")],
                                    capture_output=True, text=True, preexec_fn=limit)
@@ -324,7 +331,7 @@ def main() -> None:
                       f"{'' if agree else '  SIZE DISAGREES'}")
         rows.append(row)
     if args.write_doc:
-        write_doc(rows, args.k)
+        write_doc(rows, args.k, args.repeat)
 
 
 def symbolic_table(args: argparse.Namespace) -> None:
@@ -360,18 +367,20 @@ def symbolic_table(args: argparse.Namespace) -> None:
                 head="## Synthesis: supcon on BDDs beyond explicit memory\n\n")
 
 
-def write_doc(rows: list[dict], K: int) -> None:
+def write_doc(rows: list[dict], K: int, repeat: int = 3) -> None:
     path = ROOT / "docs" / "performance.md"
     begin, end = "<!-- transfer-line:begin -->", "<!-- transfer-line:end -->"
     lines = [begin, "",
              f"supcon on TL(N, {K}), from the components (composition included); best of "
-             "3 runs for hshc; peak = max resident set of the process. *synth* = the whole "
-             "`hshc synth --plant ... --spec ... --out DIR --json F` process (start-up, "
-             "reading, verdicts, synthesis, every file written), best of 3, under an 8 GB "
+             f"{repeat} runs for hshc; peak = max resident set of the process. *synth* = the "
+             "whole `hshc synth --plant ... --spec ... --out DIR --json F` process (start-up, "
+             "reading, verdicts, synthesis, every file written: by default above 1,000,000 "
+             f"transitions only SUPER.gen and SUPERDAT.txt), best of {repeat}, under an 8 GB "
              "address-space limit; *ratio* = reference time / hshc time in this run; "
              "*read .gen / .yaml* = reading the written SUPER.gen / SUPER.yaml back (as "
              "`hshc` reads inputs, a fresh process each) / writing the same file again "
-             "in that process, seconds.", "",
+             "in that process, seconds (a SUPER.yaml not written by default is made for this "
+             "by a separate run).", "",
              "| N | states | transitions | hshc s | hshc peak MiB | synth s (whole) | "
              "synth peak MiB | written MiB | read .gen / write s | read .yaml / write s | "
              "libFAUDES s | ratio | ratio to synth | TCT s | ratio |",

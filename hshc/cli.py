@@ -270,7 +270,7 @@ def synth(
         "--formats", metavar="LIST",
         help="Supervisor files to write, comma-separated among yaml, gen, ads, dot, svg "
         "(default: yaml,gen,ads and dot for supervisors of at most 1,000 states, ads only "
-        "up to TCT's limit of 2,000,000 states); listed "
+        "up to TCT's limit of 2,000,000 states, only gen above 1,000,000 transitions); listed "
         "drawings are written whatever the size.")] = None,
     svg: Annotated[bool, typer.Option(
         "--svg", help="Also render the diagrams as SVG (needs Graphviz).")] = False,
@@ -293,8 +293,8 @@ def synth(
     Outputs (in DIR): report.txt (TCT-style log, verdicts with shortest witnesses, control
     data), synthesis.json (schemas/synthesis.schema.json), and every supervisor as .yaml,
     .gen, .ads and .dot (drawings only up to 1,000 states, .ads up to TCT's limit of
-    2,000,000, unless --formats asks), reduced supervisors as S_X.reduced.*, long control
-    data as S_XDAT.txt.  Bad verdicts are
+    2,000,000, only .gen above 1,000,000 transitions, unless --formats asks), reduced
+    supervisors as S_X.reduced.*, long control data as S_XDAT.txt.  Bad verdicts are
     printed as warnings; with --strict they exit 1.  A supervisor computed on the symmetry
     quotient of a large team goes to DIR/orbits/ (its events are group.event@state; run
     it with hshc.synthesis.verified_supervisors).

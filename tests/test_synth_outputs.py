@@ -153,6 +153,21 @@ def test_ads_beyond_tcts_limit_is_skipped_unless_asked(tmp_path, files, monkeypa
     assert (asked / "SUPER.ads").exists()
 
 
+def test_large_supervisor_gets_one_file_unless_asked(tmp_path, files, monkeypatch):
+    monkeypatch.setattr(report, "ONE_FILE_TRANSITIONS", 3)
+    out = tmp_path / "o"
+    assert run(*quick(files, "Buf", extra=["--out", out])).exit_code == 0
+    names = sorted(p.name for p in out.iterdir() if p.name.startswith("SUPER."))
+    assert names == ["SUPER.dot", "SUPER.gen"]  # 6 states: still small enough to draw
+    text = (out / "report.txt").read_text(encoding="utf-8")
+    assert "SUPER.yaml and SUPER.ads not written: 8 transitions is above 3, where a " \
+           "default run writes one supervisor file, SUPER.gen" in text
+    asked = tmp_path / "a"
+    assert run(*quick(files, "Buf", extra=["--out", asked, "--formats",
+                                           "yaml,ads"])).exit_code == 0
+    assert (asked / "SUPER.yaml").exists() and (asked / "SUPER.ads").exists()
+
+
 def test_streamed_supervisor_matches_supcon(tmp_path, files):
     out = tmp_path / "o"
     assert run(*quick(files, "Buf", extra=["--out", out])).exit_code == 0

@@ -25,6 +25,7 @@ __all__ = [
     "CONTROL_ROWS_IN_REPORT",
     "DEFAULT_FORMATS",
     "ADS_MAX_STATES",
+    "ONE_FILE_TRANSITIONS",
     "DRAW_MAX_STATES",
     "FORMATS",
     "output_files",
@@ -38,6 +39,10 @@ FORMATS = ("yaml", "gen", "ads", "dot", "svg")
 DEFAULT_FORMATS = ("yaml", "gen", "ads", "dot")
 #: Above this many states a drawing is skipped unless asked for by ``--formats``.
 DRAW_MAX_STATES = 1_000
+#: Above this many transitions a default run writes one supervisor file, the ``.gen``
+#: (libFAUDES's format, which every hshc command reads back fast): 26 M transitions are
+#: 1.1 GiB as .gen, 1.4 GiB more as .yaml, and writing text that size is disk-bound.
+ONE_FILE_TRANSITIONS = 1_000_000
 #: TCT's own limit on an automaton's states (its ADS files say "in range 0 to 2000000"):
 #: above it, a default run skips the .ads file, which TCT could not read.
 ADS_MAX_STATES = 2_000_000
@@ -374,6 +379,15 @@ def _plan(S: Automaton, asked: set[str] | None, draw_limit: int, svg: bool,
         notes.append(f"{' and '.join(f'{S.name}.{f}' for f in big)} not written: "
                      f"{S.n_states:,} states is above the drawing limit of {draw_limit:,} "
                      f"(ask with --formats yaml,gen,ads,{','.join(big)})")
+    if asked is None and S.n_transitions > ONE_FILE_TRANSITIONS:
+        rest = [f for f in fmts if f in ("yaml", "ads")]
+        fmts = [f for f in fmts if f not in rest]
+        if rest:
+            notes.append(f"{' and '.join(f'{S.name}.{f}' for f in rest)} not written: "
+                         f"{S.n_transitions:,} transitions is above {ONE_FILE_TRANSITIONS:,}, "
+                         f"where a default run writes one supervisor file, {S.name}.gen "
+                         "(libFAUDES's format, read by every hshc command); ask with "
+                         "--formats yaml,gen,ads")
     if asked is None and "ads" in fmts and S.n_states > ADS_MAX_STATES:
         fmts.remove("ads")
         notes.append(f"{S.name}.ads not written: {S.n_states:,} states is above TCT's limit of "
@@ -404,9 +418,10 @@ def output_files(
         The input, for the report's header.
     formats : iterable of str, optional
         Supervisor formats among :data:`FORMATS`.  By default :data:`DEFAULT_FORMATS`,
-        with drawings only for supervisors of at most ``draw_limit`` states and ``.ads``
-        only up to TCT's limit of :data:`ADS_MAX_STATES` states; formats asked for
-        explicitly are written whatever the size.
+        with drawings only for supervisors of at most ``draw_limit`` states, ``.ads``
+        only up to TCT's limit of :data:`ADS_MAX_STATES` states, and only ``.gen``
+        above :data:`ONE_FILE_TRANSITIONS` transitions; formats asked for explicitly are
+        written whatever the size.
     draw_limit : int, optional
         See ``formats``; :data:`DRAW_MAX_STATES` by default.
     svg : bool
