@@ -215,6 +215,27 @@ def _progress() -> tuple[Callable[[str], None], Callable[[], None]]:
     return update, status.stop
 
 
+def _keep_freed_memory() -> None:
+    """Let glibc keep freed large blocks for reuse instead of returning them to the OS.
+
+    The engine and the writers allocate large numpy temporaries over and over (a BFS
+    level, a chunk of text); by default each one above 128 KiB-32 MiB is a fresh
+    ``mmap``, so every page is faulted in again, which at TL(10,2) costs seconds.  With
+    a high mmap threshold and no trimming the freed memory is reused; the peak hardly
+    moves (it is the live data that sets it).  Elsewhere than glibc: nothing happens.
+    """
+    if not sys.platform.startswith("linux"):
+        return
+    import ctypes
+
+    try:
+        libc = ctypes.CDLL("libc.so.6")
+        libc.mallopt(-3, 1 << 30)  # M_MMAP_THRESHOLD: blocks up to 1 GiB from the heap
+        libc.mallopt(-1, (1 << 31) - 1)  # M_TRIM_THRESHOLD: keep the heap's free top
+    except (OSError, AttributeError):
+        pass
+
+
 def _parse_params(items: list[str]) -> dict[str, str]:
     out = {}
     for it in items:
@@ -249,7 +270,8 @@ def synth(
     formats: Annotated[str | None, typer.Option(
         "--formats", metavar="LIST",
         help="Supervisor files to write, comma-separated among yaml, gen, ads, dot, svg "
-        "(default: yaml,gen,ads and dot for supervisors of at most 1,000 states); listed "
+        "(default: yaml,gen,ads and dot for supervisors of at most 1,000 states, ads only "
+        "up to TCT's limit of 2,000,000 states, only gen above 1,000,000 transitions); listed "
         "drawings are written whatever the size.")] = None,
     svg: Annotated[bool, typer.Option(
         "--svg", help="Also render the diagrams as SVG (needs Graphviz).")] = False,
@@ -271,7 +293,8 @@ def synth(
 
     Outputs (in DIR): report.txt (TCT-style log, verdicts with shortest witnesses, control
     data), synthesis.json (schemas/synthesis.schema.json), and every supervisor as .yaml,
-    .gen, .ads and .dot (drawings only up to 1,000 states unless --formats asks), reduced
+    .gen, .ads and .dot (drawings only up to 1,000 states, .ads up to TCT's limit of
+    2,000,000, only .gen above 1,000,000 transitions, unless --formats asks), reduced
     supervisors as S_X.reduced.*, long control data as S_XDAT.txt.  Bad verdicts are
     printed as warnings; with --strict they exit 1.  A supervisor computed on the symmetry
     quotient of a large team goes to DIR/orbits/ (its events are group.event@state; run
@@ -279,6 +302,7 @@ def synth(
     """
     from hshc.des import DEFAULT_MAX_STATES
 
+    _keep_freed_memory()
     limit = DEFAULT_MAX_STATES if max_states is None else max_states
     with _user_errors():
         if limit < 1:
