@@ -68,6 +68,9 @@ parameters:
   T_avoid: {value: 30.0, min: 0, unit: s, description: "an avoidance manoeuvre is abandoned after this long"}
   T_land: {value: 8.0, min: 0, unit: s, description: "settling bound: after land the UAV is on the ground within this time (case 1: 3.7 s from 3 m to touch-down)"}
   T_settle: {value: 10.0, min: 0, unit: s, description: "settling bound: after a commanded move into Hovering the velocity is close to zero within this time (climb to h_hover, stop at the relay point, flight home)"}
+  v_gust: {value: 0.5, min: 0, unit: m/s, description: "disturbance bound in Hovering: the velocity under a horizontal gust force up to F_gust stays below this (station keeping, peak 0.106 m/s per N measured)"}
+  D_hold: {value: 0.25, min: 0, unit: m, description: "disturbance bound in Hovering: under a gust up to F_gust the UAV stays this close to its VP (peak 0.05 m per N measured)"}
+  F_gust: {value: 4.0, min: 0, unit: N, description: "largest horizontal gust force the Hovering invariant claims (27 % of the 1.5 kg UAV's weight, 39 % of its 35-degree tilt authority); documentation of the v_gust / D_hold bound, not read by an expression"}
 signals:
   - {name: obstacle_distance, unit: m, source: lidar.min_range, description: "distance ||d_i - d^o_j|| from the VP to the nearest obstacle (lidar)"}
   - {name: mission_uploaded, type: bool, source: mission.uploaded, description: "the ground station has sent a mission that is not received yet"}
@@ -125,7 +128,13 @@ states:
     # Sec. 4.2: h_i > 0, velocity close to zero, ||d_i-dot|| > 0 ("a control command is input
     # to the VP": control_active).  Every jump into A3 resets tau; the velocity is close to zero
     # once the commanded move (climb, stop at the relay point, flight home) has settled.
-    invariant: "control_active and (tau < T_settle or (h > h_eps and norm(vx, vy, vz) <= v_eps))"
+    # Under a disturbance (issue 16: a wind gust, a horizontal force up to F_gust) the
+    # station-keeping loop cannot keep the velocity below v_eps -- a 3 N step gives 0.32 m/s
+    # for about 0.3 s, at the onset and again at the end of the gust, whatever the gains the
+    # attitude loop allows -- but it holds the station: the UAV stays within D_hold of its VP
+    # and slower than v_gust.  That is what Hovering claims (docs/paper-models.md, "Hovering
+    # under a disturbance"); a stronger gust breaks the invariant (tests/test_sim_faults.py).
+    invariant: "control_active and (tau < T_settle or (h > h_eps and (norm(vx, vy, vz) <= v_eps or (norm(px - dx, py - dy, h - dz) <= D_hold and norm(vx, vy, vz) <= v_gust))))"
   - name: A4
     description: "Flying: the VP tracks the mission path (u^u) with formation and obstacle terms"
     # entered by alpha14 (the autopilot starts the mission) or free space, the mission route

@@ -370,7 +370,8 @@ def located_text(text):
 @pytest.mark.skipif(importlib.util.find_spec("pybullet") is None, reason="needs pybullet")
 def test_simulate_run_time_error_is_exit_2_with_position(team):
     # A3 (hovering) is sampled from the take-off on; log(h - h) has no value there
-    a3 = '"control_active and (tau < T_settle or (h > h_eps and norm(vx, vy, vz) <= v_eps))"'
+    a3 = ('"control_active and (tau < T_settle or (h > h_eps and (norm(vx, vy, vz) <= v_eps '
+          'or (norm(px - dx, py - dy, h - dz) <= D_hold and norm(vx, vy, vz) <= v_gust))))"')
     line, start = _edit(team / "models/uav.yaml", a3, '"log(h - h) <= h_eps"')
     assert run("validate", "models/uav.yaml").exit_code == 0  # h is only known at run time
     r = run("simulate", "scenarios/case1.yaml", "--max-time", "1", "--no-plots", "--out", "s")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import pytest
@@ -159,3 +160,23 @@ def test_a_ugv_held_at_low_wheel_speed_still_answers_a_later_command():
         assert b.pose()[0] - x0 > 0.1
     finally:
         world.close()
+
+
+@pytest.mark.parametrize(("newtons", "breaks"), [(4.0, False), (6.0, True)])
+def test_hovering_invariant_holds_under_the_documented_gust_bound(tmp_path, newtons, breaks):
+    """A3 claims station keeping under a gust up to F_gust = 4 N (models/uav.yaml): within
+    D_hold of the VP and slower than v_gust.  A stronger gust breaks it: the bound is real."""
+    pytest.importorskip("pybullet")
+    from hshc.sim.runner import simulate
+    from hshc.sim.scenario import load_scenario
+
+    p = _scenario(tmp_path, "faults:\n  - {kind: wind_gust, robot: uav, at: 60.0, "
+                  f"duration: 3.0, magnitude: {newtons}}}\n", system="field_team.yaml")
+    res = simulate(load_scenario(p), max_time=66.0)
+    s = res.summary
+    hover = [r for r in res.telemetry if r[1] == "uav" and 59.0 <= r[0] <= 66.0]
+    assert {r[-1] for r in hover} == {"A3"}  # the gust hits the hovering UAV
+    assert max(math.hypot(*r[5:8]) for r in hover) > 0.15  # it does push the UAV
+    log = s["invariant_violation_log"]
+    assert bool(log) is breaks
+    assert all(v["robot"] == "uav" and v["mode"] == "A3" for v in log)
