@@ -111,9 +111,10 @@ def test_permanent_lidar_failure_stops_the_team_safely(tmp_path):
     res = simulate(load_scenario(CASE))
     s = res.summary
     assert s["mission_complete"] is False and s["end_reason"] == "stalled"
-    assert s["sim_time_s"] < 120.0
+    assert s["sim_time_s"] < 200.0  # stalled (at 131 s), long before max_time 400 s
     assert s["spec_violations"] == s["monitor_violations"] == s["invariant_violations"] == 0
     assert s["collisions"] == 0
+    assert s["min_robot_robot_distance_m"] > 0.2  # ugv2 keeps off the halted ugv1
     assert s["final_modes"]["ugv1_faults"] == "F_lidar"
     # after the failure ugv1 received no motion command (S_F1_1 disabled them)
     after = [e for t, r, _m, e in res.trace if r == "ugv1" and t > 45.0]
@@ -180,3 +181,19 @@ def test_hovering_invariant_holds_under_the_documented_gust_bound(tmp_path, newt
     log = s["invariant_violation_log"]
     assert bool(log) is breaks
     assert all(v["robot"] == "uav" and v["mode"] == "A3" for v in log)
+
+
+def test_the_team_keeps_off_a_ugv_whose_wheels_stuck(tmp_path):
+    """Found by the 200-run campaign: ugv2 drove into ugv1 while and after ugv1's wheels
+    were stuck (12 contacts).  A halted teammate, and one nearer than TEAMMATE_NEAR, is an
+    obstacle to the lidar, whose nearest point is the edge of its disc."""
+    pytest.importorskip("pybullet")
+    from hshc.sim.runner import simulate
+    from hshc.sim.scenario import load_scenario
+
+    p = _scenario(tmp_path, "faults:\n  - {kind: motor_stuck, robot: ugv1, at: 92.33, "
+                  "duration: 5.0}\n", system="field_team.yaml")
+    s = simulate(load_scenario(p), max_time=106.0).summary
+    assert s["collisions"] == 0
+    assert s["min_robot_robot_distance_m"] > 0.2
+    assert s["invariant_violations"] == 0

@@ -418,26 +418,38 @@ def _faults_before(t: float, faults: FaultPlan, uav: Quadrotor3D, team: Unicycle
     uav.link_ok = not faults.active("link_loss", uav.name, t)
 
 
-#: Radius (m) of a halted UGV as the others' lidars see it (the body's half diagonal).
-HALTED_RADIUS = 0.3
+#: A teammate the lidar sees (halted, or nearer than TEAMMATE_NEAR) is a disc of this
+#: radius (m) around its centre: its own half diagonal (0.32) and most of the observer's,
+#: so the obstacle term (which stops the VP some 0.3 m short of the disc) leaves a gap
+#: between the two hulls whatever their headings.
+TEAMMATE_RADIUS = 0.45
+#: Centre distance (m) below which a moving teammate is an obstacle too: under the
+#: formation band (0.9-1.1 m; the four cases never come closer than 0.89 m), so a column
+#: in formation is not affected.
+TEAMMATE_NEAR = 0.8
 
 
 def _faults_sensed(t: float, faults: FaultPlan, uav: Quadrotor3D, team: UnicycleTeam,
                    max_range: float) -> None:
     """Lidar faults on the fresh scan: no returns (failure, dropout), extra noise (burst)."""
-    # a robot halted by a fault (no lidar, stuck wheels) is an obstacle the others' lidars
-    # see (team members are otherwise left out of the scans: the formation spaces them)
-    halted = [team.pose[k] for k, n in enumerate(team.names)
-              if not team.lidar_ok[k] or team.stuck[k]]
+    # team members are left out of the scans (the formation spaces them), except a robot
+    # halted by a fault (no lidar, stuck wheels) and one nearer than TEAMMATE_NEAR: these
+    # are obstacles to the others' lidars (a stuck UGV, or one catching up after the fault)
+    halted = [not team.lidar_ok[k] or team.stuck[k] for k in range(len(team.names))]
     for k, n in enumerate(team.names):
         if not team.lidar_ok[k] or faults.active("lidar_dropout", n, t):
             team.obstacle_distance[k], team.nearest[k] = max_range, None
             continue
         x, y, _ = team.pose[k]
-        for hx, hy, _ in halted:
-            d = math.hypot(hx - x, hy - y) - HALTED_RADIUS
-            if 1e-6 < d + HALTED_RADIUS and d < team.obstacle_distance[k]:
-                team.obstacle_distance[k], team.nearest[k] = max(d, 0.0), (hx, hy)
+        for j, (hx, hy, _) in enumerate(team.pose):
+            c = math.hypot(hx - x, hy - y)
+            if j == k or not (halted[j] or c < TEAMMATE_NEAR):
+                continue
+            d = c - TEAMMATE_RADIUS
+            if d < team.obstacle_distance[k]:  # the nearest point: the disc's edge
+                f = TEAMMATE_RADIUS / max(c, 1e-9)
+                team.obstacle_distance[k] = max(d, 0.0)
+                team.nearest[k] = (hx + f * (x - hx), hy + f * (y - hy))
         w = faults.window("lidar_noise", n, t)
         if w is not None and team.obstacle_distance[k] < max_range:
             d = team.obstacle_distance[k] + float(faults.noise.normal(0.0, w.magnitude))
