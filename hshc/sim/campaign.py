@@ -194,7 +194,50 @@ def _ugvs(given: list[dict], n: int, bounds: list[float]) -> list[dict]:
 ROW_COLUMNS = ("run_id", "scenario", "fault", "parameters", "seed", "mission_complete",
                "end_reason", "mission_time_s", "sim_time_s", "wall_time_s", "spec_violations",
                "monitor_violations", "invariant_violations", "collisions",
-               "min_clearance_m", "min_robot_distance_m", "fault_events")
+               "min_clearance_m", "min_robot_distance_m", "fault_events", "explanation",
+               "unexplained")
+
+#: A fault explains a collision, violation or stall that starts within this long (s)
+#: after the fault ends (the team recovering from it: catching up, re-forming).
+RECOVERY_S = 20.0
+
+
+def explain(s: dict) -> tuple[str, int]:
+    """Each collision, invariant violation and incomplete mission of a run's summary, with
+    the fault windows that explain it (active, or ended at most RECOVERY_S before; on a
+    robot involved when there is one), and how many have none.
+
+    Parameters
+    ----------
+    s : dict
+        The run's ``summary.json``.
+
+    Examples
+    --------
+    >>> explain({"faults": [{"kind": "motor_stuck", "robot": "ugv1", "start_s": 90.0,
+    ...                      "end_s": 95.0}], "collision_log": [{"time": 96.0,
+    ...          "bodies": ["ugv1", "ugv2"]}], "mission_complete": True})
+    ('collision ugv1/ugv2 at 96 s: motor_stuck ugv1 90-95 s', 0)
+    """
+    faults = s.get("faults", [])
+    items = [(f"collision {'/'.join(c['bodies'])}", c["time"], set(c["bodies"]))
+             for c in s.get("collision_log", [])]
+    items += [(f"invariant {v['robot']} {v['mode']}", v["time"], {v["robot"]})
+              for v in s.get("invariant_violation_log", [])]
+    if not s.get("mission_complete", True):
+        items.append((f"incomplete ({s.get('end_reason', '')})", s.get("sim_time_s", 0.0),
+                      set()))
+    parts, unexplained = [], 0
+    for what, t, who in items:
+        near = [f for f in faults if f["start_s"] <= t and (
+            f["end_s"] is None or t <= f["end_s"] + RECOVERY_S)]
+        mine = [f for f in near if f["robot"] in who] or near
+        why = ", ".join(f"{f['kind']} {f['robot']} {f['start_s']:g}-"
+                        f"{'end' if f['end_s'] is None else format(f['end_s'], 'g')} s"
+                        for f in mine[-2:]) or "UNEXPLAINED"
+        unexplained += not mine
+        parts.append(f"{what} at {t:g} s: {why}")
+    return "; ".join(parts), unexplained
 
 
 def _row(spec_id: str, scenario: str, fault: str, params: str, s: dict, trace_faults: int
@@ -209,7 +252,8 @@ def _row(spec_id: str, scenario: str, fault: str, params: str, s: dict, trace_fa
             "collisions": int(s["collisions"]),
             "min_clearance_m": s["min_robot_obstacle_distance_m"],
             "min_robot_distance_m": s["min_robot_robot_distance_m"],
-            "fault_events": trace_faults}
+            "fault_events": trace_faults, **dict(zip(("explanation", "unexplained"),
+                                                     explain(s), strict=True))}
 
 
 def run_one(scenario_file: str, out: str, meta: tuple[str, str, str, str]) -> dict:
@@ -382,7 +426,8 @@ def campaign_md(rows: list[dict], f: CampaignFile) -> str:
     """The aggregate table (by scenario and fault set), the runs with problems, plots."""
     lines = [f"# Campaign {f.name}", "", f.description, "",
              f"{len(rows)} runs; {len(violations(rows))} with a specification, monitor or "
-             "invariant violation.", "",
+             "invariant violation; collisions, violations and incomplete missions not "
+             f"explained by a fault: {sum(r['unexplained'] for r in rows)}.", "",
              "| scenario | faults | runs | complete | spec | monitor | invariant | collisions "
              "| mean completion (s) | min clearance (m) |",
              "|---|---|---|---|---|---|---|---|---|---|"]
@@ -399,14 +444,22 @@ def campaign_md(rows: list[dict], f: CampaignFile) -> str:
            or r in violations(rows)]
     if odd:
         lines += ["", "## Runs with a collision, a violation or an incomplete mission", "",
-                  "| run | end reason | collisions | spec | monitor | invariant | fault events |",
-                  "|---|---|---|---|---|---|---|"]
+                  "| run | end reason | collisions | spec | monitor | invariant | fault events "
+                  "| explained by |",
+                  "|---|---|---|---|---|---|---|---|"]
         lines += [f"| {r['run_id']} | {r['end_reason']} | {r['collisions']} | "
                   f"{r['spec_violations']} | {r['monitor_violations']} | "
-                  f"{r['invariant_violations']} | {r['fault_events']} |" for r in odd]
+                  f"{r['invariant_violations']} | {r['fault_events']} | "
+                  f"{_cut(r['explanation'])} |" for r in odd]
     lines += ["", "![completion time](completion_time.png) ![clearance](clearance.png) "
               "![violations by fault](violations_by_fault.png)", ""]
     return "\n".join(lines)
+
+
+def _cut(text: str, n: int = 4) -> str:
+    """The first ``n`` items of an explanation (the table stays readable)."""
+    parts = text.split("; ")
+    return "; ".join(parts[:n]) + (f"; ... ({len(parts) - n} more)" if len(parts) > n else "")
 
 
 def _plots(rows: list[dict]) -> dict[str, bytes]:

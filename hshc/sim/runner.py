@@ -140,6 +140,8 @@ class _Stats:
     others: set = field(default_factory=set)
     formation: list = field(default_factory=list)
     driving: list = field(default_factory=list)
+    #: (time, body, body) of every new contact (campaigns explain them by their faults)
+    contact_log: list = field(default_factory=list)
 
 
 EXECUTIVE_NAMES = ("priority", "random")
@@ -512,7 +514,19 @@ def _record(t, dt, uav, team, uav_r, ugv_rs, run: _Run, world, static, tick, eve
         x, y, _ = team.pose[k]
         vx, vy = team.vp[k]
         rows.append((t, n, x, y, 0.0, *team.vel[k], vx, vy, 0.0, ugv_rs[k].mode_name))
+    before = run.stats.contacts
     _bookkeep(run.stats, world, uav, team, ugv_rs, static, tick, every)
+    if run.stats.contacts is not before and run.stats.contacts - before:
+        _log_contacts(t, run.stats, before, uav, team)
+
+
+def _log_contacts(t: float, stats: _Stats, before: set, uav, team) -> None:
+    """Name the bodies of the tick's new contacts (robots by name, the rest 'obstacle')."""
+    names = {uav.body.id: uav.name, **{b.id: n for b, n in zip(team.bodies, team.names,
+                                                                strict=True)}}
+    for a, b in sorted(stats.contacts - before):
+        stats.contact_log.append((round(t, 6), names.get(a, "obstacle"),
+                                  names.get(b, "obstacle")))
 
 
 def _bookkeep(stats: _Stats, world: World, uav, team, ugv_rs, static, tick, every) -> None:
@@ -654,6 +668,7 @@ def _summary(scn, rt: Runtime, res: RunResult, wall: float, seed: int, supervisi
         "end_reason": end_reason,
         "mission_time_s": None if done_at is None else round(done_at, 6),
         "collisions": int(stats.collisions),
+        "collision_log": [{"time": t, "bodies": [a, b]} for t, a, b in stats.contact_log[:200]],
         "monitor_violations": int(rt.monitor.violations),
         "monitor_log": [{"time": v.time, "event": v.event, "rejected_by": v.rejected_by}
                         for v in rt.monitor.log[:20]],
