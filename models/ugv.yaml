@@ -59,6 +59,7 @@ signals:
   - {name: mission_uploaded, type: bool, source: mission.uploaded, description: "the ground station has sent a mission that is not received yet"}
   - {name: mission_loaded, type: bool, source: mission.loaded, description: "a received mission that is not started yet"}
   - {name: goal_distance, unit: m, source: mission.goal_distance, description: "distance to the target point of the mission"}
+  - {name: drive_ok, type: bool, source: drive.ok, description: "the wheels turn as commanded (the drive reports no stall: motor current, encoders)"}
 events:
   - {name: start_mission, controllable: true, label: "β1", effect: mission.start, description: "Start mission"}
   - {name: detect_obstacle, controllable: false, label: "β4", priority: 0, description: "Detect obstacles"}
@@ -88,8 +89,11 @@ states:
     description: "Safety: obstacle avoidance (u^o dominates)"
     flow: {controller: drive, terms: [u_obstacle], params: {speed_limit: "v_max", tracking_gain: "k_u", tracking_integral: "k_i", spacing: "D_f", spacing_min: "d_min", spacing_max: "d_max", formation_gain: "k_f", obstacle_range: "D_o", obstacle_gain: "k_o", lookahead: "ell", heading_gain: "k_psi"}}
     # Sec. 4.2: ||R_i-dot|| > 0, ||d_i-dot|| > 0 and ||d_i - d^o_j|| < D_o (we allow the
-    # hysteresis band up to D_o + D_hyst, where free space is declared).
-    invariant: "abs(v) > 0 and norm(ux, uy) > 0 and obstacle_distance < D_o + D_hyst"
+    # hysteresis band up to D_o + D_hyst, where free space is declared).  A UGV whose
+    # wheels are stuck (its drive reports the stall: drive_ok false) does not move, and
+    # holds its VP (which would otherwise run ahead of the body): the model claims motion
+    # only of a working drive (issue 16, docs/paper-models.md).
+    invariant: "(not drive_ok or (abs(v) > 0 and norm(ux, uy) > 0)) and obstacle_distance < D_o + D_hyst"
   - name: B4
     description: "Formation: formation control u^f with the team, following the path"
     marked: true

@@ -210,9 +210,13 @@ def test_hybrid_parts():
     assert ctl["keep_formation"] == ["u_tracking", "u_formation"]  # beta13 is the input
     assert ctl["keep_avoiding"] == ["u_tracking", "u_obstacle"]    # beta7
     envb = b.environment({"v": 0.4, "ux": 0.2, "uy": 0.0, "obstacle_distance": 0.5,
-                          "network_connected": True})
+                          "network_connected": True, "drive_ok": True})
     assert b.invariants["B3"].evaluate(envb) is True
     assert b.invariants["B3"].evaluate({**envb, "obstacle_distance": 3.0}) is False
+    # B3 claims motion of a working drive only (issue 16: stuck wheels, drive_ok false)
+    still = {**envb, "v": 0.0, "ux": 0.0}
+    assert b.invariants["B3"].evaluate(still) is False
+    assert b.invariants["B3"].evaluate({**still, "drive_ok": False}) is True
 
 
 # ----------------------------------------------------------------------------- Sec. 4.3

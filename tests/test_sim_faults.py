@@ -183,17 +183,21 @@ def test_hovering_invariant_holds_under_the_documented_gust_bound(tmp_path, newt
     assert all(v["robot"] == "uav" and v["mode"] == "A3" for v in log)
 
 
-def test_the_team_keeps_off_a_ugv_whose_wheels_stuck(tmp_path):
-    """Found by the 200-run campaign: ugv2 drove into ugv1 while and after ugv1's wheels
-    were stuck (12 contacts).  A halted teammate, and one nearer than TEAMMATE_NEAR, is an
-    obstacle to the lidar, whose nearest point is the edge of its disc."""
+@pytest.mark.parametrize("at", [92.33, 94.28])
+def test_the_team_keeps_off_a_ugv_whose_wheels_stuck(tmp_path, at):
+    """Found by the 200-run campaign.  At 92.33 s ugv2 drove into ugv1 while and after
+    ugv1's wheels were stuck (12 contacts): a halted teammate, and one nearer than
+    TEAMMATE_NEAR, is now an obstacle to the lidar, whose nearest point is the edge of its
+    disc.  At 94.28 s ugv1's VP ran 1.4 m ahead of the stuck body, which then cut the
+    corner of a cube (and B3 counted the stuck body as a breach): a stalled UGV now holds
+    its VP, and B3 claims motion of a working drive only."""
     pytest.importorskip("pybullet")
     from hshc.sim.runner import simulate
     from hshc.sim.scenario import load_scenario
 
-    p = _scenario(tmp_path, "faults:\n  - {kind: motor_stuck, robot: ugv1, at: 92.33, "
+    p = _scenario(tmp_path, f"faults:\n  - {{kind: motor_stuck, robot: ugv1, at: {at}, "
                   "duration: 5.0}\n", system="field_team.yaml")
-    s = simulate(load_scenario(p), max_time=106.0).summary
+    s = simulate(load_scenario(p), max_time=at + 14.0).summary
     assert s["collisions"] == 0
     assert s["min_robot_robot_distance_m"] > 0.2
     assert s["invariant_violations"] == 0

@@ -245,6 +245,8 @@ class UnicycleTeam:
         self.lidar_ok = [True] * n
         self.link_ok = [True] * n
         self.stuck = [False] * n
+        #: the wheels were stuck during the last physics steps (what the drive reports)
+        self.stalled = [False] * n
         self.drift = [(0.0, 0.0)] * n
         self.map: OccupancyGrid | None = None
         self.route: ScalarPathFollower | None = None
@@ -301,7 +303,8 @@ class UnicycleTeam:
                 "body.speed": vw[0], "body.yaw_rate": vw[1], "vp.x": vp[0], "vp.y": vp[1],
                 "vp.vx": u[0], "vp.vy": u[1], "lidar.min_range": self.obstacle_distance[k],
                 "network.connected": self.connected[k], "mission.goal_distance": goal,
-                "lidar.ok": self.lidar_ok[k], "radio.ok": self.link_ok[k]}
+                "lidar.ok": self.lidar_ok[k], "radio.ok": self.link_ok[k],
+                "drive.ok": not self.stalled[k]}
 
     def _route_targets(self, tracking: list[bool], dt: float) -> tuple[list, list]:
         """Column slot targets and their velocities; the lead target advances only while
@@ -344,6 +347,7 @@ class UnicycleTeam:
                 dt: float) -> None:
         """DES->CTS for the whole team: one step of the VP law, then wheel speeds."""
         n = len(self.names)
+        self.stalled = list(self.stuck)  # the state the wheels have in this tick's physics
         # a UGV whose lidar failed runs no term (each needs the lidar): it stops
         moving = [c == "drive" and self.lidar_ok[k] for k, c in enumerate(controllers)]
         if not any(moving):
@@ -362,9 +366,12 @@ class UnicycleTeam:
                for k in range(n)]
         new_vp, new_vel = self.swarm.step_terms_rows(self.vp, targets, tvel, tracking, obs,
                                                      edges, form, dt)
-        if not all(moving):  # a halted UGV's VP stays where it is
-            new_vp = [v if moving[k] else self.vp[k] for k, v in enumerate(new_vp)]
-            new_vel = [v if moving[k] else (0.0, 0.0) for k, v in enumerate(new_vel)]
+        # a halted UGV's VP stays where it is; so does the VP of one whose drive reports
+        # a stall (it would run ahead of the stuck body and pull it across an obstacle)
+        free = [moving[k] and not self.stuck[k] for k in range(n)]
+        if not all(free):
+            new_vp = [v if free[k] else self.vp[k] for k, v in enumerate(new_vp)]
+            new_vel = [v if free[k] else (0.0, 0.0) for k, v in enumerate(new_vel)]
         self.vp, self.vp_vel = new_vp, new_vel
         trk, pr = self.tracker, self.params
         half, r = pr.track / 2.0, pr.wheel_radius

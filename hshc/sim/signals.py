@@ -35,9 +35,10 @@ _COMMON = ("body.x", "body.y", "body.vx", "body.vy", "body.yaw", "body.speed",
 #: Sources each body kind provides.
 SOURCES: dict[str, frozenset[str]] = {
     "quadrotor": frozenset((*_COMMON, "body.z", "body.vz", "vp.z", "vp.vz")),
-    "unicycle": frozenset(_COMMON),
+    # drive.ok: the wheels turn as commanded (motor current / encoders; false while stuck)
+    "unicycle": frozenset((*_COMMON, "drive.ok")),
     # a fault subplant attached to a robot (ugv1_faults -> ugv1) reads its host's sources
-    "attached": frozenset(_COMMON),
+    "attached": frozenset((*_COMMON, "drive.ok")),
 }
 
 #: effect -> (states it acts from, state it leads to)
