@@ -201,3 +201,19 @@ def test_the_team_keeps_off_a_ugv_whose_wheels_stuck(tmp_path, at):
     assert s["collisions"] == 0
     assert s["min_robot_robot_distance_m"] > 0.2
     assert s["invariant_violations"] == 0
+
+
+def test_a_gust_during_the_landing_does_not_tip_the_uav_onto_a_corner(tmp_path):
+    """Found by the 200-run campaign: a UAV leaning into a 3 N gust touched down on one
+    corner, 'on the ground at rest' for a sample (clear_mission fired), then fell flat
+    with its motors off (an A1 breach).  Below LAND_LEVEL_H the descent stays level."""
+    pytest.importorskip("pybullet")
+    from hshc.sim.runner import simulate
+    from hshc.sim.scenario import load_scenario
+
+    p = _scenario(tmp_path, "faults:\n  - {kind: wind_gust, robot: uav, at: 106.5, "
+                  "duration: 3.0, magnitude: 3.0}\n", system="field_team.yaml")
+    res = simulate(load_scenario(p), max_time=112.0)
+    assert ("uav", "land") in {(r, e) for t, r, _m, e in res.trace if t < 106.5}
+    assert res.summary["final_modes"]["uav"] == "A1"
+    assert res.summary["invariant_violations"] == 0

@@ -50,6 +50,12 @@ SENSING_TERMS = frozenset({"u_tracking", "u_home", "u_obstacle"})
 GROUND_H = 0.12
 #: A descending quadrotor cuts its rotors at touch-down: below this height.
 TOUCH_H = 0.02
+#: Below this height a descending quadrotor tilts at most LAND_TILT (rad): a UAV leaning
+#: into a gust (11 degrees at 3 N) would touch down on one corner of its frame first, its
+#: centre still 4 cm up and briefly at rest -- "on the ground, at rest" for a moment, then
+#: falling flat with its motors off (an A1 breach in the fault campaign).  A nominal
+#: descent never tilts this much (the four cases are byte-identical).
+LAND_LEVEL_H, LAND_TILT = 0.3, math.radians(4.0)
 
 
 def controller_params(hybrid, controller: str) -> dict[str, float]:
@@ -61,6 +67,30 @@ def controller_params(hybrid, controller: str) -> dict[str, float]:
             return {k: float(v.evaluate(env) if hasattr(v, "evaluate") else v)
                     for k, v in flow.params.items()}
     return {}
+
+
+def level_force(f: Sequence[float], tilt: float) -> tuple[float, float, float]:
+    """The force ``f`` (NED, thrust up: ``f[2] < 0``) with its horizontal part limited to
+    ``tilt`` (rad) from the vertical.
+
+    Parameters
+    ----------
+    f : sequence of 3 float
+        Desired force, N.
+    tilt : float
+        Largest tilt, rad.
+
+    Examples
+    --------
+    >>> [round(v, 6) for v in level_force((3.0, 0.0, -10.0), math.radians(45.0))]
+    [3.0, 0.0, -10.0]
+    >>> [round(v, 6) for v in level_force((3.0, 4.0, -10.0), math.atan(0.1))]
+    [0.6, 0.8, -10.0]
+    """
+    horiz, cap = math.hypot(f[0], f[1]), math.tan(tilt) * -f[2]
+    if horiz <= cap:
+        return f[0], f[1], f[2]
+    return f[0] * cap / horiz, f[1] * cap / horiz, f[2]
 
 
 def _reference(terms: Sequence[str]) -> str | None:
@@ -173,6 +203,8 @@ class Quadrotor3D:
         (px, py, pz), (vx, vy, vz) = self.pos, self.vel
         a = self.pos_ctl.desired_force_ned((py, px, -pz), (vy, vx, -vz), (vp[1], vp[0], -vp[2]),
                                            (u[1], u[0], -u[2]), dt)
+        if ref == "u_descend" and h < LAND_LEVEL_H:  # touch down level (a gust drifts it)
+            a = level_force(a, LAND_TILT)
         self.force = (a[1], a[0], -a[2])
 
     def fly(self, subs: int, step: Callable[[], None]) -> None:
