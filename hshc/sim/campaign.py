@@ -256,9 +256,37 @@ def _row(spec_id: str, scenario: str, fault: str, params: str, s: dict, trace_fa
                                                      explain(s), strict=True))}
 
 
+#: Supervisors synthesized in this process, by system (its files' bytes and parameters):
+#: the runs of a campaign share a handful of systems, and synthesis is deterministic.
+_SUPERVISORS: dict[str, list] = {}
+
+
+def _supervisors(scn) -> list:
+    """The scenario's supervisors, synthesized once per system and process."""
+    from .runner import synthesize_supervisors
+
+    h = hashlib.sha1(json.dumps(sorted(scn.file.parameters.items()), default=str).encode())
+    for src in scn.system.sources:
+        h.update(str(src).encode() + b"\0" + Path(src).read_bytes())
+    key = h.hexdigest()
+    if key not in _SUPERVISORS:
+        _SUPERVISORS[key] = synthesize_supervisors(scn)
+    return _SUPERVISORS[key]
+
+
 def run_one(scenario_file: str, out: str, meta: tuple[str, str, str, str]) -> dict:
     """Simulate one materialized run into ``out`` (what ``hshc simulate --no-plots``
-    writes) and return its row.  Runs in a Dask worker."""
+    writes) and return its row.  Runs in a Dask worker.
+
+    Parameters
+    ----------
+    scenario_file : str
+        The run's materialized scenario.
+    out : str
+        Its output folder.
+    meta : tuple of str
+        Run id, scenario, fault set and parameters, for the row.
+    """
     from .outputs import write_outputs
     from .runner import simulate
     from .scenario import attached_hosts, load_scenario
@@ -266,7 +294,7 @@ def run_one(scenario_file: str, out: str, meta: tuple[str, str, str, str]) -> di
     # the workers share the cores: one ray-cast thread each (the same scans, no contention)
     os.environ["HSHC_RAY_THREADS"] = "1"
     scn = load_scenario(scenario_file)
-    res = simulate(scn)
+    res = simulate(scn, supervisors=_supervisors(scn))
     write_outputs(res, out, plots=False, inputs=[Path(scenario_file), *scn.system.sources])
     sub = attached_hosts(scn.system)
     n = sum(1 for _t, r, _m, _e in res.trace if r in sub)
@@ -319,6 +347,31 @@ def run_campaign(path: str | Path, out: str | Path, scheduler: str | None = None
     rows: dict[str, dict] = {}
     todo = []
     checked: set[tuple] = set()
+    # the cluster starts (worker processes spawn and import) while the runs are written
+    cluster = (_Cluster(scheduler, workers) if any(
+        not (out / "runs" / s.run_id / "summary.json").is_file() for s in runs) else None)
+    try:
+        _prepare(runs, f, path, out, rows, todo, checked)
+    except BaseException:
+        if cluster is not None:
+            cluster.close()
+        raise
+    say(f"campaign {f.name}: {len(runs)} runs, {len(rows)} already complete, "
+        f"{len(todo)} to run on {scheduler or f'a LocalCluster of {workers} workers'}")
+    if cluster is not None:
+        try:
+            if todo:
+                _dask_runs(todo, rows, cluster.client(), f.retries, say, progress, len(runs))
+        finally:
+            cluster.close()
+    logf.close()
+    ordered = [rows[s.run_id] for s in runs if s.run_id in rows]
+    write_results(ordered, out, f)
+    return ordered
+
+
+def _prepare(runs, f, path: Path, out: Path, rows: dict, todo: list, checked: set) -> None:
+    """Materialize every run's scenario; read the rows of completed runs, list the rest."""
     for spec in runs:
         folder = out / "runs" / spec.run_id
         scn_file = materialize(spec, f, path.parent, folder)
@@ -335,50 +388,81 @@ def run_campaign(path: str | Path, out: str | Path, scheduler: str | None = None
             rows[spec.run_id] = row
         else:
             todo.append((spec, str(scn_file), str(folder), meta))
-    say(f"campaign {f.name}: {len(runs)} runs, {len(rows)} already complete, "
-        f"{len(todo)} to run on {scheduler or f'a LocalCluster of {workers} workers'}")
-    if todo:
-        _dask_runs(todo, rows, scheduler, workers, f.retries, say, progress, len(runs))
-    logf.close()
-    ordered = [rows[s.run_id] for s in runs if s.run_id in rows]
-    write_results(ordered, out, f)
-    return ordered
 
 
-def _dask_runs(todo, rows, scheduler, workers, retries, say, progress, total) -> None:
-    from dask.distributed import Client, LocalCluster, as_completed
+#: Worker settings of the embedded LocalCluster: no statistical profiler (it samples the
+#: run's stack every 10 ms) and no GIL monitor; a run is one long pure-Python task.
+WORKER_CONFIG = {"distributed.worker.profile.enabled": False,
+                 "distributed.admin.system-monitor.gil.enabled": False}
 
-    cluster = None
-    if scheduler is None:
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               dashboard_address=None, host="127.0.0.1")
-        client = Client(cluster)
-    else:
-        client = Client(scheduler, timeout="20s")
-    try:
-        futs = {client.submit(run_one, scn, folder, meta, key=f"run-{spec.run_id}-"
-                              f"{_digest(scn)}", retries=retries, pure=False): spec
-                for spec, scn, folder, meta in todo}
-        done = len(rows)
-        for fut in as_completed(futs):
-            spec = futs[fut]
-            try:
-                row = fut.result()
-            except Exception as e:  # noqa: BLE001 -- a run that failed is reported, not fatal
-                say(f"run {spec.run_id} FAILED: {type(e).__name__}: {e}")
-                continue
-            rows[spec.run_id] = row
-            done += 1
-            say(f"[{done}/{total}] {spec.run_id}: complete={row['mission_complete']} "
-                f"end={row['end_reason']} spec={row['spec_violations']} "
-                f"monitor={row['monitor_violations']} invariant={row['invariant_violations']} "
-                f"collisions={row['collisions']} wall={row['wall_time_s']:.1f}s")
-            if progress is not None:
-                progress(done, total)
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
+
+class _Cluster:
+    """A Dask client, connected in a background thread: an embedded ``LocalCluster`` of
+    ``workers`` single-threaded processes, or a running ``scheduler``."""
+
+    def __init__(self, scheduler: str | None, workers: int):
+        import threading
+
+        self._scheduler, self._workers = scheduler, workers
+        self._cluster = self._client = self._error = None
+        self._thread = threading.Thread(target=self._start, daemon=True)
+        self._thread.start()
+
+    def _start(self) -> None:
+        try:
+            import dask
+            from dask.distributed import Client, LocalCluster
+
+            if self._scheduler is not None:
+                self._client = Client(self._scheduler, timeout="20s")
+                return
+            with dask.config.set(WORKER_CONFIG):
+                self._cluster = LocalCluster(n_workers=self._workers, threads_per_worker=1,
+                                             processes=True, dashboard_address=None,
+                                             host="127.0.0.1")
+            self._client = Client(self._cluster)
+        except BaseException as e:  # noqa: BLE001 -- re-raised in the caller's thread
+            self._error = e
+
+    def client(self):
+        """The connected client (waits for the start); the start's error is raised here."""
+        self._thread.join()
+        if self._error is not None:
+            raise self._error
+        return self._client
+
+    def close(self) -> None:
+        """Close the client and the embedded cluster (after the start has ended)."""
+        self._thread.join()
+        for x in (self._client, self._cluster):
+            if x is not None:
+                x.close()
+
+
+def _dask_runs(todo, rows, client, retries, say, progress, total) -> None:
+    """Submit the runs to the cluster (Dask retries a run whose worker died); collect
+    their rows as they finish."""
+    from dask.distributed import as_completed
+
+    futs = {client.submit(run_one, scn, folder, meta, key=f"run-{spec.run_id}-"
+                          f"{_digest(scn)}", retries=retries, pure=False): spec
+            for spec, scn, folder, meta in todo}
+    done = len(rows)
+    for fut in as_completed(futs):
+        spec = futs[fut]
+        try:
+            row = fut.result()
+        except Exception as e:  # noqa: BLE001 -- a run that failed is reported, not fatal
+            say(f"run {spec.run_id} FAILED: {type(e).__name__}: {e}")
+            continue
+        rows[spec.run_id] = row
+        done += 1
+        say(f"[{done}/{total}] {spec.run_id}: complete={row['mission_complete']} "
+            f"end={row['end_reason']} spec={row['spec_violations']} "
+            f"monitor={row['monitor_violations']} invariant={row['invariant_violations']} "
+            f"collisions={row['collisions']} wall={row['wall_time_s']:.1f}s")
+        if progress is not None:
+            progress(done, total)
 
 
 def _digest(path: str) -> str:
