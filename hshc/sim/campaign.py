@@ -205,7 +205,9 @@ RECOVERY_S = 20.0
 def explain(s: dict) -> tuple[str, int]:
     """Each collision, invariant violation and incomplete mission of a run's summary, with
     the fault windows that explain it (active, or ended at most RECOVERY_S before; on a
-    robot involved when there is one), and how many have none.
+    robot involved when there is one), and how many have none.  An event with no such
+    window is put to the last earlier fault of a robot involved, with the delay ("56 s
+    after"), to be read in the run's trace; an event before any fault is unexplained.
 
     Parameters
     ----------
@@ -227,17 +229,28 @@ def explain(s: dict) -> tuple[str, int]:
     if not s.get("mission_complete", True):
         items.append((f"incomplete ({s.get('end_reason', '')})", s.get("sim_time_s", 0.0),
                       set()))
-    parts, unexplained = [], 0
+    parts: list[list] = []  # [what, first t, last t, count, why]
+    unexplained = 0
     for what, t, who in items:
         near = [f for f in faults if f["start_s"] <= t and (
             f["end_s"] is None or t <= f["end_s"] + RECOVERY_S)]
         mine = [f for f in near if f["robot"] in who] or near
+        late = ""
+        if not mine:  # the last earlier fault (of a robot involved, if any)
+            before = [f for f in faults if f["start_s"] <= t]
+            mine = ([f for f in before if f["robot"] in who] or before)[-1:]
+            late = "".join(f" ({t - f['end_s']:.0f} s after)" for f in mine)
         why = ", ".join(f"{f['kind']} {f['robot']} {f['start_s']:g}-"
                         f"{'end' if f['end_s'] is None else format(f['end_s'], 'g')} s"
                         for f in mine[-2:]) or "UNEXPLAINED"
         unexplained += not mine
-        parts.append(f"{what} at {t:g} s: {why}")
-    return "; ".join(parts), unexplained
+        if parts and parts[-1][0] == what and parts[-1][4].split(" (")[0] == why:
+            parts[-1][2] = t  # the same event again, explained the same way: one item
+            parts[-1][3] += 1
+        else:
+            parts.append([what, t, t, 1, why + late])
+    return "; ".join(f"{w} at {a:g} s: {y}" if n == 1 else f"{n} x {w} at {a:g}-{b:g} s: {y}"
+                     for w, a, b, n, y in parts), unexplained
 
 
 def _row(spec_id: str, scenario: str, fault: str, params: str, s: dict, trace_faults: int
