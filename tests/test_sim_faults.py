@@ -217,3 +217,14 @@ def test_a_gust_during_the_landing_does_not_tip_the_uav_onto_a_corner(tmp_path):
     assert ("uav", "land") in {(r, e) for t, r, _m, e in res.trace if t < 106.5}
     assert res.summary["final_modes"]["uav"] == "A1"
     assert res.summary["invariant_violations"] == 0
+
+
+def test_a_shorter_run_has_the_same_faults_up_to_its_end():
+    """hshc simulate --max-time T reproduces the first T s of a campaign run: each onset
+    is drawn with its direction, per fault and robot."""
+    f = [FaultDecl(kind="wind_gust", robot="uav", rate=2.0, duration=3.0, magnitude=3.0),
+         FaultDecl(kind="odometry_drift", robot="all", rate=1.0, duration=5.0,
+                   magnitude=0.01)]
+    full = FaultPlan(f, ["uav", "ugv1", "ugv2"], 5, 400.0).windows
+    short = FaultPlan(f, ["uav", "ugv1", "ugv2"], 5, 120.0).windows
+    assert short == [w for w in full if w.start < 120.0] and len(short) < len(full)

@@ -22,8 +22,10 @@ mission_late        the ground station sends the mission late        --
 mission_lost        the mission never arrives                        --
 ==================  ===============================================  =====================
 
-The fault draws use their own generator (``default_rng([seed, 16, index])``), never the
-run's sensor-noise stream, so a scenario without faults runs exactly as before.
+The fault draws use their own generators (``default_rng([seed, 16, index, target])`` per
+fault and robot), never the run's sensor-noise stream, so a scenario without faults runs
+exactly as before; each onset is drawn with its direction, so a shorter run (``--max-time``)
+has the same faults up to its end as the whole run.
 """
 
 from __future__ import annotations
@@ -100,28 +102,32 @@ class FaultPlan:
         self.horizon = horizon
         self._rngs: list[np.random.Generator] = []
         for i, f in enumerate(faults):
-            rng = np.random.default_rng([int(seed), 16, i])
             targets = list(robots) if f.robot == "all" else [f.robot]
-            for r in targets:
-                for start in self._onsets(f, rng, horizon):
+            for j, r in enumerate(targets):
+                rng = np.random.default_rng([int(seed), 16, i, j])
+                for start, direction in self._onsets(f, rng, horizon):
                     end = start + f.duration if f.duration is not None else math.inf
-                    self.windows.append(Window(f.kind, r, start, end, f.magnitude,
-                                               float(rng.uniform(0, 2 * math.pi))))
+                    self.windows.append(Window(f.kind, r, start, end, f.magnitude, direction))
         self.noise = np.random.default_rng([int(seed), 16, 999])
         self._by = {}
         for w in self.windows:
             self._by.setdefault((w.kind, w.robot), []).append(w)
 
     @staticmethod
-    def _onsets(f: FaultDecl, rng: np.random.Generator, horizon: float) -> list[float]:
+    def _onsets(f: FaultDecl, rng: np.random.Generator, horizon: float
+                ) -> list[tuple[float, float]]:
+        """(onset, direction) pairs, drawn in turn: the ones before a horizon do not
+        depend on it."""
         if f.rate is None:
-            return [float(f.at if f.at is not None else 0.0)]
+            return [(float(f.at if f.at is not None else 0.0),
+                     float(rng.uniform(0, 2 * math.pi)))]
         out, t = [], 0.0
         while True:
             t += float(rng.exponential(60.0 / f.rate))
+            direction = float(rng.uniform(0, 2 * math.pi))
             if t >= horizon:
                 return out
-            out.append(round(t, 3))
+            out.append((round(t, 3), direction))
 
     def __bool__(self) -> bool:
         return bool(self.windows)
