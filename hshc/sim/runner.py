@@ -294,7 +294,7 @@ def _loop(scn, world, rt: Runtime, obstacles, rng, gif, max_time, progress, inje
         _sense(tick % sense_every == 0, uav, team, lidar, fan, rng, f.lidar_noise, uav_r,
                ugv_rs, run)
         if faults and tick % sense_every == 0:
-            _faults_sensed(t, faults, uav, team, lidar.max_range)
+            _faults_sensed(t, faults, uav, team, lidar.max_range, ugv_rs)
         held = team.map
         _communicate(uav, team, run.grid, f.comm, ugv_rs, scn)
         if faults and _faults_radio(t, faults, uav, team):
@@ -432,8 +432,10 @@ TEAMMATE_NEAR = 0.8
 
 
 def _faults_sensed(t: float, faults: FaultPlan, uav: Quadrotor3D, team: UnicycleTeam,
-                   max_range: float) -> None:
-    """Lidar faults on the fresh scan: no returns (failure, dropout), extra noise (burst)."""
+                   max_range: float, ugv_rs: Sequence[HybridRobot] = ()) -> None:
+    """Lidar faults on the fresh scan: no returns (failure, dropout), extra noise (burst).
+    A UGV whose lidar is not read this tick (no sensing term runs) keeps its last
+    reading: no teammate and no noise is added to a stale value."""
     # team members are left out of the scans (the formation spaces them), except a robot
     # halted by a fault (no lidar, stuck wheels) and one nearer than TEAMMATE_NEAR: these
     # are obstacles to the others' lidars (a stuck UGV, or one catching up after the fault)
@@ -442,6 +444,8 @@ def _faults_sensed(t: float, faults: FaultPlan, uav: Quadrotor3D, team: Unicycle
         if not team.lidar_ok[k] or faults.active("lidar_dropout", n, t):
             team.obstacle_distance[k], team.nearest[k] = max_range, None
             continue
+        if ugv_rs and not SENSING_TERMS & set(ugv_rs[k].terms):
+            continue  # not scanned this tick (as _sense decides)
         x, y, _ = team.pose[k]
         for j, (hx, hy, _) in enumerate(team.pose):
             c = math.hypot(hx - x, hy - y)
