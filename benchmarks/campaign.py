@@ -7,7 +7,8 @@ ways, measured as the user runs them:
   each run in turn (the strictest serial baseline: imports and synthesis paid once);
 * ``serial, CLI``: ``hshc simulate RUN/scenario.yaml --no-plots`` once per run, one after
   the other (what a user without campaigns does);
-* ``campaign``: ``hshc campaign FILE --out DIR --workers 2``, a whole CLI process.
+* ``campaign``: ``hshc campaign FILE --out DIR --workers 1`` (what Dask adds) and
+  ``--workers 2``, each a whole CLI process.
 
 Each is timed as a whole process tree (wall clock, CPU seconds of the process and its
 children, peak resident memory of the tree sampled every 0.1 s).  The speed-up is serial
@@ -84,6 +85,9 @@ def main() -> None:
                 for s in plan_runs(f, c.parent)]
         res["serial, CLI"] = measure([[*HSHC, "simulate", str(r), "--no-plots", "--out",
                                        str(Path(tmp) / "cli" / r.parent.name)] for r in runs])
+        # one worker: what Dask itself adds, without two runs sharing the machine
+        res["campaign, 1 worker"] = measure([[*HSHC, "campaign", str(c), "--out",
+                                              str(Path(tmp) / "dask1"), "--workers", "1"]])
         res["campaign, 2 workers"] = measure([[*HSHC, "campaign", str(c), "--out",
                                                str(Path(tmp) / "dask"), "--workers", "2"]])
         load1 = os.getloadavg()[0]
