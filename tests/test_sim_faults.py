@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import pytest
@@ -110,9 +111,10 @@ def test_permanent_lidar_failure_stops_the_team_safely(tmp_path):
     res = simulate(load_scenario(CASE))
     s = res.summary
     assert s["mission_complete"] is False and s["end_reason"] == "stalled"
-    assert s["sim_time_s"] < 120.0
+    assert s["sim_time_s"] < 200.0  # stalled (at 131 s), long before max_time 400 s
     assert s["spec_violations"] == s["monitor_violations"] == s["invariant_violations"] == 0
     assert s["collisions"] == 0
+    assert s["min_robot_robot_distance_m"] > 0.2  # ugv2 keeps off the halted ugv1
     assert s["final_modes"]["ugv1_faults"] == "F_lidar"
     # after the failure ugv1 received no motion command (S_F1_1 disabled them)
     after = [e for t, r, _m, e in res.trace if r == "ugv1" and t > 45.0]
@@ -159,3 +161,70 @@ def test_a_ugv_held_at_low_wheel_speed_still_answers_a_later_command():
         assert b.pose()[0] - x0 > 0.1
     finally:
         world.close()
+
+
+@pytest.mark.parametrize(("newtons", "breaks"), [(4.0, False), (6.0, True)])
+def test_hovering_invariant_holds_under_the_documented_gust_bound(tmp_path, newtons, breaks):
+    """A3 claims station keeping under a gust up to F_gust = 4 N (models/uav.yaml): within
+    D_hold of the VP and slower than v_gust.  A stronger gust breaks it: the bound is real."""
+    pytest.importorskip("pybullet")
+    from hshc.sim.runner import simulate
+    from hshc.sim.scenario import load_scenario
+
+    p = _scenario(tmp_path, "faults:\n  - {kind: wind_gust, robot: uav, at: 60.0, "
+                  f"duration: 3.0, magnitude: {newtons}}}\n", system="field_team.yaml")
+    res = simulate(load_scenario(p), max_time=66.0)
+    s = res.summary
+    hover = [r for r in res.telemetry if r[1] == "uav" and 59.0 <= r[0] <= 66.0]
+    assert {r[-1] for r in hover} == {"A3"}  # the gust hits the hovering UAV
+    assert max(math.hypot(*r[5:8]) for r in hover) > 0.15  # it does push the UAV
+    log = s["invariant_violation_log"]
+    assert bool(log) is breaks
+    assert all(v["robot"] == "uav" and v["mode"] == "A3" for v in log)
+
+
+@pytest.mark.parametrize("at", [92.33, 94.28])
+def test_the_team_keeps_off_a_ugv_whose_wheels_stuck(tmp_path, at):
+    """Found by the 200-run campaign.  At 92.33 s ugv2 drove into ugv1 while and after
+    ugv1's wheels were stuck (12 contacts): a halted teammate, and one nearer than
+    TEAMMATE_NEAR, is now an obstacle to the lidar, whose nearest point is the edge of its
+    disc.  At 94.28 s ugv1's VP ran 1.4 m ahead of the stuck body, which then cut the
+    corner of a cube (and B3 counted the stuck body as a breach): a stalled UGV now holds
+    its VP, and B3 claims motion of a working drive only."""
+    pytest.importorskip("pybullet")
+    from hshc.sim.runner import simulate
+    from hshc.sim.scenario import load_scenario
+
+    p = _scenario(tmp_path, f"faults:\n  - {{kind: motor_stuck, robot: ugv1, at: {at}, "
+                  "duration: 5.0}\n", system="field_team.yaml")
+    s = simulate(load_scenario(p), max_time=at + 14.0).summary
+    assert s["collisions"] == 0
+    assert s["min_robot_robot_distance_m"] > 0.2
+    assert s["invariant_violations"] == 0
+
+
+def test_a_gust_during_the_landing_does_not_tip_the_uav_onto_a_corner(tmp_path):
+    """Found by the 200-run campaign: a UAV leaning into a 3 N gust touched down on one
+    corner, 'on the ground at rest' for a sample (clear_mission fired), then fell flat
+    with its motors off (an A1 breach).  Below LAND_LEVEL_H the descent stays level."""
+    pytest.importorskip("pybullet")
+    from hshc.sim.runner import simulate
+    from hshc.sim.scenario import load_scenario
+
+    p = _scenario(tmp_path, "faults:\n  - {kind: wind_gust, robot: uav, at: 106.5, "
+                  "duration: 3.0, magnitude: 3.0}\n", system="field_team.yaml")
+    res = simulate(load_scenario(p), max_time=112.0)
+    assert ("uav", "land") in {(r, e) for t, r, _m, e in res.trace if t < 106.5}
+    assert res.summary["final_modes"]["uav"] == "A1"
+    assert res.summary["invariant_violations"] == 0
+
+
+def test_a_shorter_run_has_the_same_faults_up_to_its_end():
+    """hshc simulate --max-time T reproduces the first T s of a campaign run: each onset
+    is drawn with its direction, per fault and robot."""
+    f = [FaultDecl(kind="wind_gust", robot="uav", rate=2.0, duration=3.0, magnitude=3.0),
+         FaultDecl(kind="odometry_drift", robot="all", rate=1.0, duration=5.0,
+                   magnitude=0.01)]
+    full = FaultPlan(f, ["uav", "ugv1", "ugv2"], 5, 400.0).windows
+    short = FaultPlan(f, ["uav", "ugv1", "ugv2"], 5, 120.0).windows
+    assert short == [w for w in full if w.start < 120.0] and len(short) < len(full)

@@ -51,6 +51,12 @@ SENSING_TERMS = frozenset({"u_tracking", "u_home", "u_obstacle"})
 GROUND_H = 0.12
 #: A descending quadrotor cuts its rotors at touch-down: below this height.
 TOUCH_H = 0.02
+#: Below this height a descending quadrotor tilts at most LAND_TILT (rad): a UAV leaning
+#: into a gust (11 degrees at 3 N) would touch down on one corner of its frame first, its
+#: centre still 4 cm up and briefly at rest -- "on the ground, at rest" for a moment, then
+#: falling flat with its motors off (an A1 breach in the fault campaign).  A nominal
+#: descent never tilts this much (the four cases are byte-identical).
+LAND_LEVEL_H, LAND_TILT = 0.3, math.radians(4.0)
 
 
 def controller_params(hybrid, controller: str) -> dict[str, float]:
@@ -68,6 +74,30 @@ def controller_params(hybrid, controller: str) -> dict[str, float]:
             return {k: float(v.evaluate(env) if hasattr(v, "evaluate") else v)
                     for k, v in flow.params.items()}
     return {}
+
+
+def level_force(f: Sequence[float], tilt: float) -> tuple[float, float, float]:
+    """The force ``f`` (NED, thrust up: ``f[2] < 0``) with its horizontal part limited to
+    ``tilt`` (rad) from the vertical.
+
+    Parameters
+    ----------
+    f : sequence of 3 float
+        Desired force, N.
+    tilt : float
+        Largest tilt, rad.
+
+    Examples
+    --------
+    >>> [round(v, 6) for v in level_force((3.0, 0.0, -10.0), math.radians(45.0))]
+    [3.0, 0.0, -10.0]
+    >>> [round(v, 6) for v in level_force((3.0, 4.0, -10.0), math.atan(0.1))]
+    [0.6, 0.8, -10.0]
+    """
+    horiz, cap = math.hypot(f[0], f[1]), math.tan(tilt) * -f[2]
+    if horiz <= cap:
+        return f[0], f[1], f[2]
+    return f[0] * cap / horiz, f[1] * cap / horiz, f[2]
 
 
 def _reference(terms: Sequence[str]) -> str | None:
@@ -189,6 +219,8 @@ class Quadrotor3D:
         (px, py, pz), (vx, vy, vz) = self.pos, self.vel
         a = self.pos_ctl.desired_force_ned((py, px, -pz), (vy, vx, -vz), (vp[1], vp[0], -vp[2]),
                                            (u[1], u[0], -u[2]), dt)
+        if ref == "u_descend" and h < LAND_LEVEL_H:  # touch down level (a gust drifts it)
+            a = level_force(a, LAND_TILT)
         self.force = (a[1], a[0], -a[2])
 
     def fly(self, subs: int, step: Callable[[], None]) -> None:
@@ -283,6 +315,8 @@ class UnicycleTeam:
         self.lidar_ok = [True] * n
         self.link_ok = [True] * n
         self.stuck = [False] * n
+        #: the wheels were stuck during the last physics steps (what the drive reports)
+        self.stalled = [False] * n
         self.drift = [(0.0, 0.0)] * n
         self.map: OccupancyGrid | None = None
         self.route: ScalarPathFollower | None = None
@@ -428,7 +462,8 @@ class UnicycleTeam:
                 "body.speed": vw[0], "body.yaw_rate": vw[1], "vp.x": vp[0], "vp.y": vp[1],
                 "vp.vx": u[0], "vp.vy": u[1], "lidar.min_range": self.obstacle_distance[k],
                 "network.connected": self.connected[k], "mission.goal_distance": goal,
-                "lidar.ok": self.lidar_ok[k], "radio.ok": self.link_ok[k]}
+                "lidar.ok": self.lidar_ok[k], "radio.ok": self.link_ok[k],
+                "drive.ok": not self.stalled[k]}
 
     def _route_targets(self, tracking: list[bool], refs: list, dt: float) -> tuple[list, list]:
         """The common target and its velocity (for every VP); it advances only while
@@ -517,6 +552,7 @@ class UnicycleTeam:
             Time step (s).
         """
         n = len(self.names)
+        self.stalled = list(self.stuck)  # the state the wheels have in this tick's physics
         # a UGV whose lidar failed runs no term (each needs the lidar): it stops
         moving = [c == "drive" and self.lidar_ok[k] for k, c in enumerate(controllers)]
         if not any(moving):
@@ -540,9 +576,12 @@ class UnicycleTeam:
                for k in range(n)]
         new_vp, new_vel = self.swarm.step_terms_rows(self.vp, targets, tvel, tracking, obs,
                                                      edges, form, dt, refs, bearings)
-        if not all(moving):  # a halted UGV's VP stays where it is
-            new_vp = [v if moving[k] else self.vp[k] for k, v in enumerate(new_vp)]
-            new_vel = [v if moving[k] else (0.0, 0.0) for k, v in enumerate(new_vel)]
+        # a halted UGV's VP stays where it is; so does the VP of one whose drive reports
+        # a stall (it would run ahead of the stuck body and pull it across an obstacle)
+        free = [moving[k] and not self.stuck[k] for k in range(n)]
+        if not all(free):
+            new_vp = [v if free[k] else self.vp[k] for k, v in enumerate(new_vp)]
+            new_vel = [v if free[k] else (0.0, 0.0) for k, v in enumerate(new_vel)]
         self.vp, self.vp_vel = new_vp, new_vel
         trk, pr = self.tracker, self.params
         half, r = pr.track / 2.0, pr.wheel_radius

@@ -216,7 +216,63 @@ def _ugvs(given: list[dict], n: int, bounds: list[float]) -> list[dict]:
 ROW_COLUMNS = ("run_id", "scenario", "fault", "parameters", "seed", "mission_complete",
                "end_reason", "mission_time_s", "sim_time_s", "wall_time_s", "spec_violations",
                "monitor_violations", "invariant_violations", "collisions",
-               "min_clearance_m", "min_robot_distance_m", "fault_events")
+               "min_clearance_m", "min_robot_distance_m", "fault_events", "explanation",
+               "unexplained")
+
+#: A fault explains a collision, violation or stall that starts within this long (s)
+#: after the fault ends (the team recovering from it: catching up, re-forming).
+RECOVERY_S = 20.0
+
+
+def explain(s: dict) -> tuple[str, int]:
+    """Each collision, invariant violation and incomplete mission of a run's summary, with
+    the fault windows that explain it (active, or ended at most RECOVERY_S before; on a
+    robot involved when there is one), and how many have none.  An event with no such
+    window is put to the last earlier fault of a robot involved, with the delay ("56 s
+    after"), to be read in the run's trace; an event before any fault is unexplained.
+
+    Parameters
+    ----------
+    s : dict
+        The run's ``summary.json``.
+
+    Examples
+    --------
+    >>> explain({"faults": [{"kind": "motor_stuck", "robot": "ugv1", "start_s": 90.0,
+    ...                      "end_s": 95.0}], "collision_log": [{"time": 96.0,
+    ...          "bodies": ["ugv1", "ugv2"]}], "mission_complete": True})
+    ('collision ugv1/ugv2 at 96 s: motor_stuck ugv1 90-95 s', 0)
+    """
+    faults = s.get("faults", [])
+    items = [(f"collision {'/'.join(c['bodies'])}", c["time"], set(c["bodies"]))
+             for c in s.get("collision_log", [])]
+    items += [(f"invariant {v['robot']} {v['mode']}", v["time"], {v["robot"]})
+              for v in s.get("invariant_violation_log", [])]
+    if not s.get("mission_complete", True):
+        items.append((f"incomplete ({s.get('end_reason', '')})", s.get("sim_time_s", 0.0),
+                      set()))
+    parts: list[list] = []  # [what, first t, last t, count, why]
+    unexplained = 0
+    for what, t, who in items:
+        near = [f for f in faults if f["start_s"] <= t and (
+            f["end_s"] is None or t <= f["end_s"] + RECOVERY_S)]
+        mine = [f for f in near if f["robot"] in who] or near
+        late = ""
+        if not mine:  # the last earlier fault (of a robot involved, if any)
+            before = [f for f in faults if f["start_s"] <= t]
+            mine = ([f for f in before if f["robot"] in who] or before)[-1:]
+            late = "".join(f" ({t - f['end_s']:.0f} s after)" for f in mine)
+        why = ", ".join(f"{f['kind']} {f['robot']} {f['start_s']:g}-"
+                        f"{'end' if f['end_s'] is None else format(f['end_s'], 'g')} s"
+                        for f in mine[-2:]) or "UNEXPLAINED"
+        unexplained += not mine
+        if parts and parts[-1][0] == what and parts[-1][4].split(" (")[0] == why:
+            parts[-1][2] = t  # the same event again, explained the same way: one item
+            parts[-1][3] += 1
+        else:
+            parts.append([what, t, t, 1, why + late])
+    return "; ".join(f"{w} at {a:g} s: {y}" if n == 1 else f"{n} x {w} at {a:g}-{b:g} s: {y}"
+                     for w, a, b, n, y in parts), unexplained
 
 
 def _row(spec_id: str, scenario: str, fault: str, params: str, s: dict, trace_faults: int
@@ -231,7 +287,26 @@ def _row(spec_id: str, scenario: str, fault: str, params: str, s: dict, trace_fa
             "collisions": int(s["collisions"]),
             "min_clearance_m": s["min_robot_obstacle_distance_m"],
             "min_robot_distance_m": s["min_robot_robot_distance_m"],
-            "fault_events": trace_faults}
+            "fault_events": trace_faults, **dict(zip(("explanation", "unexplained"),
+                                                     explain(s), strict=True))}
+
+
+#: Supervisors synthesized in this process, by system (its files' bytes and parameters):
+#: the runs of a campaign share a handful of systems, and synthesis is deterministic.
+_SUPERVISORS: dict[str, list] = {}
+
+
+def _supervisors(scn) -> list:
+    """The scenario's supervisors, synthesized once per system and process."""
+    from .runner import synthesize_supervisors
+
+    h = hashlib.sha1(json.dumps(sorted(scn.file.parameters.items()), default=str).encode())
+    for src in scn.system.sources:
+        h.update(str(src).encode() + b"\0" + Path(src).read_bytes())
+    key = h.hexdigest()
+    if key not in _SUPERVISORS:
+        _SUPERVISORS[key] = synthesize_supervisors(scn)
+    return _SUPERVISORS[key]
 
 
 def run_one(scenario_file: str, out: str, meta: tuple[str, str, str, str]) -> dict:
@@ -241,8 +316,11 @@ def run_one(scenario_file: str, out: str, meta: tuple[str, str, str, str]) -> di
     Parameters
     ----------
     scenario_file : str
+        The run's materialized scenario.
     out : str
-    meta : tuple[str, str, str, str]
+        Its output folder.
+    meta : tuple of str
+        Run id, scenario, fault set and parameters, for the row.
     """
     from .outputs import write_outputs
     from .runner import simulate
@@ -251,7 +329,7 @@ def run_one(scenario_file: str, out: str, meta: tuple[str, str, str, str]) -> di
     # the workers share the cores: one ray-cast thread each (the same scans, no contention)
     os.environ["HSHC_RAY_THREADS"] = "1"
     scn = load_scenario(scenario_file)
-    res = simulate(scn)
+    res = simulate(scn, supervisors=_supervisors(scn))
     write_outputs(res, out, plots=False, inputs=[Path(scenario_file), *scn.system.sources])
     sub = attached_hosts(scn.system)
     n = sum(1 for _t, r, _m, _e in res.trace if r in sub)
@@ -310,6 +388,31 @@ def run_campaign(path: str | Path, out: str | Path, scheduler: str | None = None
     rows: dict[str, dict] = {}
     todo = []
     checked: set[tuple] = set()
+    # the cluster starts (worker processes spawn and import) while the runs are written
+    cluster = (_Cluster(scheduler, workers) if any(
+        not (out / "runs" / s.run_id / "summary.json").is_file() for s in runs) else None)
+    try:
+        _prepare(runs, f, path, out, rows, todo, checked)
+    except BaseException:
+        if cluster is not None:
+            cluster.close()
+        raise
+    say(f"campaign {f.name}: {len(runs)} runs, {len(rows)} already complete, "
+        f"{len(todo)} to run on {scheduler or f'a LocalCluster of {workers} workers'}")
+    if cluster is not None:
+        try:
+            if todo:
+                _dask_runs(todo, rows, cluster.client(), f.retries, say, progress, len(runs))
+        finally:
+            cluster.close()
+    logf.close()
+    ordered = [rows[s.run_id] for s in runs if s.run_id in rows]
+    write_results(ordered, out, f)
+    return ordered
+
+
+def _prepare(runs, f, path: Path, out: Path, rows: dict, todo: list, checked: set) -> None:
+    """Materialize every run's scenario; read the rows of completed runs, list the rest."""
     for spec in runs:
         folder = out / "runs" / spec.run_id
         scn_file = materialize(spec, f, path.parent, folder)
@@ -326,50 +429,81 @@ def run_campaign(path: str | Path, out: str | Path, scheduler: str | None = None
             rows[spec.run_id] = row
         else:
             todo.append((spec, str(scn_file), str(folder), meta))
-    say(f"campaign {f.name}: {len(runs)} runs, {len(rows)} already complete, "
-        f"{len(todo)} to run on {scheduler or f'a LocalCluster of {workers} workers'}")
-    if todo:
-        _dask_runs(todo, rows, scheduler, workers, f.retries, say, progress, len(runs))
-    logf.close()
-    ordered = [rows[s.run_id] for s in runs if s.run_id in rows]
-    write_results(ordered, out, f)
-    return ordered
 
 
-def _dask_runs(todo, rows, scheduler, workers, retries, say, progress, total) -> None:
-    from dask.distributed import Client, LocalCluster, as_completed
+#: Worker settings of the embedded LocalCluster: no statistical profiler (it samples the
+#: run's stack every 10 ms) and no GIL monitor; a run is one long pure-Python task.
+WORKER_CONFIG = {"distributed.worker.profile.enabled": False,
+                 "distributed.admin.system-monitor.gil.enabled": False}
 
-    cluster = None
-    if scheduler is None:
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               dashboard_address=None, host="127.0.0.1")
-        client = Client(cluster)
-    else:
-        client = Client(scheduler, timeout="20s")
-    try:
-        futs = {client.submit(run_one, scn, folder, meta, key=f"run-{spec.run_id}-"
-                              f"{_digest(scn)}", retries=retries, pure=False): spec
-                for spec, scn, folder, meta in todo}
-        done = len(rows)
-        for fut in as_completed(futs):
-            spec = futs[fut]
-            try:
-                row = fut.result()
-            except Exception as e:  # noqa: BLE001 -- a run that failed is reported, not fatal
-                say(f"run {spec.run_id} FAILED: {type(e).__name__}: {e}")
-                continue
-            rows[spec.run_id] = row
-            done += 1
-            say(f"[{done}/{total}] {spec.run_id}: complete={row['mission_complete']} "
-                f"end={row['end_reason']} spec={row['spec_violations']} "
-                f"monitor={row['monitor_violations']} invariant={row['invariant_violations']} "
-                f"collisions={row['collisions']} wall={row['wall_time_s']:.1f}s")
-            if progress is not None:
-                progress(done, total)
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
+
+class _Cluster:
+    """A Dask client, connected in a background thread: an embedded ``LocalCluster`` of
+    ``workers`` single-threaded processes, or a running ``scheduler``."""
+
+    def __init__(self, scheduler: str | None, workers: int):
+        import threading
+
+        self._scheduler, self._workers = scheduler, workers
+        self._cluster = self._client = self._error = None
+        self._thread = threading.Thread(target=self._start, daemon=True)
+        self._thread.start()
+
+    def _start(self) -> None:
+        try:
+            import dask
+            from dask.distributed import Client, LocalCluster
+
+            if self._scheduler is not None:
+                self._client = Client(self._scheduler, timeout="20s")
+                return
+            with dask.config.set(WORKER_CONFIG):
+                self._cluster = LocalCluster(n_workers=self._workers, threads_per_worker=1,
+                                             processes=True, dashboard_address=None,
+                                             host="127.0.0.1")
+            self._client = Client(self._cluster)
+        except BaseException as e:  # noqa: BLE001 -- re-raised in the caller's thread
+            self._error = e
+
+    def client(self):
+        """The connected client (waits for the start); the start's error is raised here."""
+        self._thread.join()
+        if self._error is not None:
+            raise self._error
+        return self._client
+
+    def close(self) -> None:
+        """Close the client and the embedded cluster (after the start has ended)."""
+        self._thread.join()
+        for x in (self._client, self._cluster):
+            if x is not None:
+                x.close()
+
+
+def _dask_runs(todo, rows, client, retries, say, progress, total) -> None:
+    """Submit the runs to the cluster (Dask retries a run whose worker died); collect
+    their rows as they finish."""
+    from dask.distributed import as_completed
+
+    futs = {client.submit(run_one, scn, folder, meta, key=f"run-{spec.run_id}-"
+                          f"{_digest(scn)}", retries=retries, pure=False): spec
+            for spec, scn, folder, meta in todo}
+    done = len(rows)
+    for fut in as_completed(futs):
+        spec = futs[fut]
+        try:
+            row = fut.result()
+        except Exception as e:  # noqa: BLE001 -- a run that failed is reported, not fatal
+            say(f"run {spec.run_id} FAILED: {type(e).__name__}: {e}")
+            continue
+        rows[spec.run_id] = row
+        done += 1
+        say(f"[{done}/{total}] {spec.run_id}: complete={row['mission_complete']} "
+            f"end={row['end_reason']} spec={row['spec_violations']} "
+            f"monitor={row['monitor_violations']} invariant={row['invariant_violations']} "
+            f"collisions={row['collisions']} wall={row['wall_time_s']:.1f}s")
+        if progress is not None:
+            progress(done, total)
 
 
 def _digest(path: str) -> str:
@@ -435,7 +569,8 @@ def campaign_md(rows: list[dict], f: CampaignFile) -> str:
     """
     lines = [f"# Campaign {f.name}", "", f.description, "",
              f"{len(rows)} runs; {len(violations(rows))} with a specification, monitor or "
-             "invariant violation.", "",
+             "invariant violation; collisions, violations and incomplete missions not "
+             f"explained by a fault: {sum(r['unexplained'] for r in rows)}.", "",
              "| scenario | faults | runs | complete | spec | monitor | invariant | collisions "
              "| mean completion (s) | min clearance (m) |",
              "|---|---|---|---|---|---|---|---|---|---|"]
@@ -452,14 +587,22 @@ def campaign_md(rows: list[dict], f: CampaignFile) -> str:
            or r in violations(rows)]
     if odd:
         lines += ["", "## Runs with a collision, a violation or an incomplete mission", "",
-                  "| run | end reason | collisions | spec | monitor | invariant | fault events |",
-                  "|---|---|---|---|---|---|---|"]
+                  "| run | end reason | collisions | spec | monitor | invariant | fault events "
+                  "| explained by |",
+                  "|---|---|---|---|---|---|---|---|"]
         lines += [f"| {r['run_id']} | {r['end_reason']} | {r['collisions']} | "
                   f"{r['spec_violations']} | {r['monitor_violations']} | "
-                  f"{r['invariant_violations']} | {r['fault_events']} |" for r in odd]
+                  f"{r['invariant_violations']} | {r['fault_events']} | "
+                  f"{_cut(r['explanation'])} |" for r in odd]
     lines += ["", "![completion time](completion_time.png) ![clearance](clearance.png) "
               "![violations by fault](violations_by_fault.png)", ""]
     return "\n".join(lines)
+
+
+def _cut(text: str, n: int = 4) -> str:
+    """The first ``n`` items of an explanation (the table stays readable)."""
+    parts = text.split("; ")
+    return "; ".join(parts[:n]) + (f"; ... ({len(parts) - n} more)" if len(parts) > n else "")
 
 
 def _plots(rows: list[dict]) -> dict[str, bytes]:

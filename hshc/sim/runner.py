@@ -161,6 +161,8 @@ class _Stats:
     others: set = field(default_factory=set)
     formation: list = field(default_factory=list)
     driving: list = field(default_factory=list)
+    #: (time, body, body) of every new contact (campaigns explain them by their faults)
+    contact_log: list = field(default_factory=list)
 
 
 EXECUTIVE_NAMES = ("priority", "random")
@@ -324,7 +326,7 @@ def _loop(scn, world, rt: Runtime, obstacles, rng, gif, max_time, progress, inje
         _sense(tick % sense_every == 0, tick % fan_every == 0, uav, team, lidar, fan, rng,
                f.lidar_noise, uav_r, ugv_rs, run)
         if faults and tick % sense_every == 0:
-            _faults_sensed(t, faults, uav, team, lidar.max_range)
+            _faults_sensed(t, faults, uav, team, lidar.max_range, ugv_rs)
         if run.hits:
             _map(run, t, faults, uav, team)
         down = _faults_radio(t, faults, uav, team) if faults else [False] * len(names)
@@ -497,26 +499,42 @@ def _faults_before(t: float, faults: FaultPlan, uav: Quadrotor3D, team: Unicycle
     uav.link_ok = not faults.active("link_loss", uav.name, t)
 
 
-#: Radius (m) of a halted UGV as the others' lidars see it (the body's half diagonal).
-HALTED_RADIUS = 0.3
+#: A teammate the lidar sees (halted, or nearer than TEAMMATE_NEAR) is a disc of this
+#: radius (m) around its centre: its own half diagonal (0.32) and most of the observer's,
+#: so the obstacle term (which stops the VP some 0.3 m short of the disc) leaves a gap
+#: between the two hulls whatever their headings.
+TEAMMATE_RADIUS = 0.45
+#: Centre distance (m) below which a moving teammate is an obstacle too: under the
+#: formation band (0.9-1.1 m; the four cases never come closer than 0.89 m), so a column
+#: in formation is not affected.
+TEAMMATE_NEAR = 0.8
 
 
 def _faults_sensed(t: float, faults: FaultPlan, uav: Quadrotor3D, team: UnicycleTeam,
-                   max_range: float) -> None:
-    """Lidar faults on the fresh scan: no returns (failure, dropout), extra noise (burst)."""
-    # a robot halted by a fault (no lidar, stuck wheels) is an obstacle the others' lidars
-    # see (team members are otherwise left out of the scans: the formation spaces them)
-    halted = [team.pose[k] for k, n in enumerate(team.names)
-              if not team.lidar_ok[k] or team.stuck[k]]
+                   max_range: float, ugv_rs: Sequence[HybridRobot] = ()) -> None:
+    """Lidar faults on the fresh scan: no returns (failure, dropout), extra noise (burst).
+    A UGV whose lidar is not read this tick (no sensing term runs) keeps its last
+    reading: no teammate and no noise is added to a stale value."""
+    # team members are left out of the scans (the formation spaces them), except a robot
+    # halted by a fault (no lidar, stuck wheels) and one nearer than TEAMMATE_NEAR: these
+    # are obstacles to the others' lidars (a stuck UGV, or one catching up after the fault)
+    halted = [not team.lidar_ok[k] or team.stuck[k] for k in range(len(team.names))]
     for k, n in enumerate(team.names):
         if not team.lidar_ok[k] or faults.active("lidar_dropout", n, t):
             team.obstacle_distance[k], team.nearest[k] = max_range, None
             continue
+        if ugv_rs and not SENSING_TERMS & set(ugv_rs[k].terms):
+            continue  # not scanned this tick (as _sense decides)
         x, y, _ = team.pose[k]
-        for hx, hy, _ in halted:
-            d = math.hypot(hx - x, hy - y) - HALTED_RADIUS
-            if 1e-6 < d + HALTED_RADIUS and d < team.obstacle_distance[k]:
-                team.obstacle_distance[k], team.nearest[k] = max(d, 0.0), (hx, hy)
+        for j, (hx, hy, _) in enumerate(team.pose):
+            c = math.hypot(hx - x, hy - y)
+            if j == k or not (halted[j] or c < TEAMMATE_NEAR):
+                continue
+            d = c - TEAMMATE_RADIUS
+            if d < team.obstacle_distance[k]:  # the nearest point: the disc's edge
+                f = TEAMMATE_RADIUS / max(c, 1e-9)
+                team.obstacle_distance[k] = max(d, 0.0)
+                team.nearest[k] = (hx + f * (x - hx), hy + f * (y - hy))
         w = faults.window("lidar_noise", n, t)
         if w is not None and team.obstacle_distance[k] < max_range:
             d = team.obstacle_distance[k] + float(faults.noise.normal(0.0, w.magnitude))
@@ -574,7 +592,19 @@ def _record(t, dt, uav, team, uav_r, ugv_rs, run: _Run, world, static, tick, eve
         x, y, _ = team.pose[k]
         vx, vy = team.vp[k]
         rows.append((t, n, x, y, 0.0, *team.vel[k], vx, vy, 0.0, ugv_rs[k].mode_name))
+    before = run.stats.contacts
     _bookkeep(run.stats, world, uav, team, ugv_rs, static, tick, every)
+    if run.stats.contacts is not before and run.stats.contacts - before:
+        _log_contacts(t, run.stats, before, uav, team)
+
+
+def _log_contacts(t: float, stats: _Stats, before: set, uav, team) -> None:
+    """Name the bodies of the tick's new contacts (robots by name, the rest 'obstacle')."""
+    names = {uav.body.id: uav.name, **{b.id: n for b, n in zip(team.bodies, team.names,
+                                                                strict=True)}}
+    for a, b in sorted(stats.contacts - before):
+        stats.contact_log.append((round(t, 6), names.get(a, "obstacle"),
+                                  names.get(b, "obstacle")))
 
 
 def _bookkeep(stats: _Stats, world: World, uav, team, ugv_rs, static, tick, every) -> None:
@@ -717,6 +747,7 @@ def _summary(scn, rt: Runtime, res: RunResult, wall: float, seed: int, supervisi
         "end_reason": end_reason,
         "mission_time_s": None if done_at is None else round(done_at, 6),
         "collisions": int(stats.collisions),
+        "collision_log": [{"time": t, "bodies": [a, b]} for t, a, b in stats.contact_log[:200]],
         "monitor_violations": int(rt.monitor.violations),
         "monitor_log": [{"time": v.time, "event": v.event, "rejected_by": v.rejected_by}
                         for v in rt.monitor.log[:20]],
