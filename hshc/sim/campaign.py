@@ -386,7 +386,7 @@ def run_campaign(path: str | Path, out: str | Path, scheduler: str | None = None
             log(msg)
 
     rows: dict[str, dict] = {}
-    todo = []
+    todo: list[tuple] = []
     checked: set[tuple] = set()
     # the cluster starts (worker processes spawn and import) while the runs are written
     cluster = (_Cluster(scheduler, workers) if any(
@@ -445,7 +445,9 @@ class _Cluster:
         import threading
 
         self._scheduler, self._workers = scheduler, workers
-        self._cluster = self._client = self._error = None
+        self._cluster: Any = None  # dask.distributed.LocalCluster, imported lazily
+        self._client: Any = None  # dask.distributed.Client
+        self._error: BaseException | None = None
         self._thread = threading.Thread(target=self._start, daemon=True)
         self._thread.start()
 
