@@ -52,7 +52,7 @@ STAGE_PREFIX = ".hshc-stage-"
 
 #: A file's content: text (UTF-8), bytes, or a function returning UTF-8 chunks (a large
 #: file streamed, never held whole in memory).
-Data = str | bytes | Callable[[], Iterable[bytes]]
+Data = str | bytes | Callable[[], Iterable[bytes | memoryview]]
 
 #: Files of one set are written by this many threads (streamed writers spend their time
 #: in numpy, which releases the GIL); the largest kinds start first.

@@ -160,7 +160,7 @@ def write_ads(A: Automaton) -> str:
     return b"".join(iter_ads(A)).decode("utf-8")
 
 
-def iter_ads(A: Automaton) -> Iterator[bytes]:
+def iter_ads(A: Automaton) -> Iterator[bytes | memoryview]:
     """:func:`write_ads` as UTF-8 chunks, the transitions a column at a time.
 
     Parameters
@@ -201,7 +201,7 @@ def iter_ads(A: Automaton) -> Iterator[bytes]:
     marked = np.sort(tct[A.marked])
     for lo in range(0, len(marked), CHUNK):
         part = marked[lo:lo + CHUNK]
-        yield memoryview(rows.lines(len(part), [rows.Num(part), rows.Text("\n")]))
+        yield rows.lines(len(part), [rows.Num(part), rows.Text("\n")]).data  # no copy
     yield ("\n".join([
         "", _HEADERS["vocal"],
         "# <-- Enter vocal output states, one per line.",
@@ -216,9 +216,9 @@ def iter_ads(A: Automaton) -> Iterator[bytes]:
         "# Example: 2 0 1 (for transition labeled 0 from state 2 to state 1).",
     ]) + "\n").encode("utf-8")
     for a, e, d in _tct_order(A, tct, num):
-        yield memoryview(rows.lines(len(a), [
+        yield rows.lines(len(a), [
             rows.Num(a), rows.Text(" "), rows.Num(e), rows.Text(" "), rows.Num(d),
-            rows.Text("\n")]))
+            rows.Text("\n")]).data  # memoryview(array): no copy
 
 
 def _tct_order(A: Automaton, tct: np.ndarray, num: np.ndarray,

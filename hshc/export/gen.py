@@ -399,7 +399,7 @@ class _Parser:
             raise self.expected(self.peek(), "</Consecutive>")
         return a, b
 
-    def state_ref(self, tok: _Tok, known: set[int], by_name: dict[str, int]) -> int:
+    def state_ref(self, tok: _Tok, known: Container[int], by_name: dict[str, int]) -> int:
         if tok.kind == "int":
             k = int(tok.value)
             if k not in known:
@@ -444,7 +444,7 @@ class _Parser:
             dst.append(b)
         return src, evt, dst
 
-    def state_set(self, tag: str, known: set[int], by_name: dict[str, int]) -> list[int]:
+    def state_set(self, tag: str, known: Container[int], by_name: dict[str, int]) -> list[int]:
         self.begin(tag)
         out: list[int] = []
         while not self.at_end(tag):
@@ -762,6 +762,9 @@ def _read(text: str, source: str, trans_body: str | memoryview | None) -> Automa
     else:
         pos = {k: i for i, k in enumerate(order)}
         known = set(order)
+    src: list[int] | np.ndarray  # token by token, or a column at a time (plain body)
+    evt: list[int] | np.ndarray
+    dst: list[int] | np.ndarray
     src, evt, dst = p.trans_rel(events, pos, names, by_name, known)
     if trans_body is not None:
         src, evt, dst = _columns(trans_body, events, order, by_name)
@@ -1042,7 +1045,7 @@ def write_gen(A: Automaton) -> str:
     return b"".join(iter_gen(A)).decode("utf-8")
 
 
-def iter_gen(A: Automaton) -> Iterator[bytes]:
+def iter_gen(A: Automaton) -> Iterator[bytes | memoryview]:
     """:func:`write_gen` as UTF-8 chunks, the transition relation a column at a time.
 
     Parameters
@@ -1086,7 +1089,7 @@ def iter_gen(A: Automaton) -> Iterator[bytes]:
     yield b"\n</Generator>\n"
 
 
-def _trans_rel(A: Automaton, refs: _Refs, ev: rows.Strings) -> Iterator[bytes]:
+def _trans_rel(A: Automaton, refs: _Refs, ev: rows.Strings) -> Iterator[bytes | memoryview]:
     if not A.n_transitions:
         yield b"<TransRel/>\n"
         return
@@ -1094,9 +1097,9 @@ def _trans_rel(A: Automaton, refs: _Refs, ev: rows.Strings) -> Iterator[bytes]:
     for lo in range(0, A.n_transitions, CHUNK):
         sl = slice(lo, lo + CHUNK)
         src, evt, dst = A.src[sl], A.evt[sl], A.dst[sl]
-        yield memoryview(rows.lines(len(src), [
+        yield rows.lines(len(src), [
             refs.column(src), rows.Text(" "), rows.Tok(ev, evt), refs.column(dst),
-            rows.Text("\n")]))
+            rows.Text("\n")]).data  # memoryview(array): no copy
     yield b"</TransRel>\n\n"
 
 

@@ -84,6 +84,11 @@ class Strings:
         Each piece is an array of 1-, 2-, 4- or 8-byte integers holding the bytes at
         ``offset``; pieces may overlap (with the same bytes), so a token is copied with
         a few word copies whatever its width.
+
+        Parameters
+        ----------
+        width : int
+            Number of leading bytes, at least 1 and at most the table's width.
         """
         if width not in self._narrow:
             self._narrow[width] = _pieces(self.mat, width)
@@ -248,9 +253,23 @@ class Text:
         self.raw = text.encode("utf-8") if isinstance(text, str) else text
 
     def widths(self, k: int) -> tuple[np.ndarray | None, int]:
+        """(None, 1): every row is of one class, the text's width.
+
+        Parameters
+        ----------
+        k : int
+            Number of rows (unused).
+        """
         return None, 1
 
     def width_of(self, _c: int) -> int:
+        """The text's length in bytes.
+
+        Parameters
+        ----------
+        _c : int
+            The width class (unused: there is one).
+        """
         return len(self.raw)
 
 
@@ -263,7 +282,7 @@ class Num:
         top = int(v.max()) if len(v) else 0
         low = int(v.min()) if len(v) else 0
         wide = np.uint32 if top < 1 << 32 else np.uint64
-        self.values = v if v.dtype == wide else v.astype(wide)
+        self.values: np.ndarray = v if v.dtype == wide else v.astype(wide)
         self.pad = pad
         self.nd = len(str(top))
         self.low = len(str(low))  # digits of the smallest: no class below
@@ -271,7 +290,14 @@ class Num:
             raise ValueError(f"numbers of {self.nd} digits do not fit in {pad} columns")
 
     def widths(self, k: int) -> tuple[np.ndarray | None, int]:
-        """(class of each row: its digit count - 1, number of classes)."""
+        """(class of each row: its digit count less the smallest number's, number of
+        classes); the classes are None when all numbers have as many digits.
+
+        Parameters
+        ----------
+        k : int
+            Number of rows (the length of ``values``).
+        """
         if self.nd == self.low:
             return None, 1
         cls = np.zeros(k, dtype=np.uint8)
@@ -281,6 +307,14 @@ class Num:
         return cls, self.nd - self.low + 1
 
     def width_of(self, c: int) -> int:
+        """The field's width in bytes for the rows of class ``c``: ``pad`` if given,
+        else their digit count.
+
+        Parameters
+        ----------
+        c : int
+            A width class of :meth:`widths`.
+        """
         return self.pad or c + self.low
 
 
@@ -292,11 +326,27 @@ class Tok:
         self.lengths, self.cls = table.length_classes()
 
     def widths(self, k: int) -> tuple[np.ndarray | None, int]:
+        """(class of each row: the rank of its string's byte length among the table's
+        distinct lengths, number of classes); the classes are None when the table's
+        strings all have one length.
+
+        Parameters
+        ----------
+        k : int
+            Number of rows (the length of ``idx``; unused).
+        """
         if len(self.lengths) == 1:
             return None, 1
         return self.cls[self.idx], len(self.lengths)
 
     def width_of(self, c: int) -> int:
+        """The byte length of the strings of width class ``c``.
+
+        Parameters
+        ----------
+        c : int
+            A width class of :meth:`widths`.
+        """
         return int(self.lengths[c])
 
 
@@ -317,6 +367,15 @@ def _merge(fields: Sequence[Field]) -> list[Field]:
 def lines(k: int, fields: Sequence[Field]) -> np.ndarray:
     """The bytes (a ``uint8`` array) of ``k`` rows made of ``fields``, row after row.
 
+    Parameters
+    ----------
+    k : int
+        Number of rows; every field that is not a :class:`Text` has ``k`` values.
+    fields : sequence of Text, Num or Tok
+        The fields of a row, left to right.
+
+    Examples
+    --------
     >>> bytes(lines(3, [Num(np.array([7, 0, 120])), Text(","), Num(np.array([1, 22, 3]), 4),
     ...                 Tok(Strings(["a", "", "xyz"]), np.array([2, 1, 0])), Text("\\n")]))
     b'7,1   xyz\\n0,22  \\n120,3   a\\n'
@@ -338,9 +397,11 @@ def lines(k: int, fields: Sequence[Field]) -> np.ndarray:
         cl = [0] * len(fields)
         return _build(fields, cl, [f.width_of(0) for f in fields], None, k).view(
             np.uint8).ravel()
-    counts = np.bincount(key, minlength=radix) if radix <= MAX_CLASSES * 64 else None
-    present = np.flatnonzero(counts) if counts is not None else None
-    if present is None or len(present) > MAX_CLASSES:
+    if radix > MAX_CLASSES * 64:
+        return _fallback(k, fields)
+    counts = np.bincount(key, minlength=radix)
+    present = np.flatnonzero(counts)
+    if len(present) > MAX_CLASSES:
         return _fallback(k, fields)
     classes = [_decode(int(c), per) for c in present]
     widths = [[f.width_of(c) for f, c in zip(fields, cl, strict=True)] for cl in classes]

@@ -85,7 +85,9 @@ def write_yaml(A: Automaton, *, description: str = "", header: str = "") -> str:
     return b"".join(iter_yaml(A, description=description, header=header)).decode("utf-8")
 
 
-def iter_yaml(A: Automaton, *, description: str = "", header: str = "") -> Iterator[bytes]:
+def iter_yaml(
+    A: Automaton, *, description: str = "", header: str = ""
+) -> Iterator[bytes | memoryview]:
     """:func:`write_yaml` as UTF-8 chunks, the states and transitions a column at a time.
 
     Parameters
@@ -108,12 +110,12 @@ def iter_yaml(A: Automaton, *, description: str = "", header: str = "") -> Itera
     ids = _StateIds(A)
     for lo in range(0, A.n_states, CHUNK):
         idx = np.arange(lo, min(lo + CHUNK, A.n_states), dtype=np.int64)
-        yield memoryview(_state_lines(ids, idx, idx == A.initial, A.marked[idx]))
+        yield _state_lines(ids, idx, idx == A.initial, A.marked[idx]).data  # no copy
     yield b"transitions:\n" if A.n_transitions else b"transitions: []\n"
     evq = Strings([_q(e) for e in A.events])
     for lo in range(0, A.n_transitions, CHUNK):
         sl = slice(lo, lo + CHUNK)
-        yield memoryview(_transition_lines(ids, evq, A.src[sl], A.evt[sl], A.dst[sl]))
+        yield _transition_lines(ids, evq, A.src[sl], A.evt[sl], A.dst[sl]).data
 
 
 _FLAG_INIT = Strings(["", ", initial: true"])
@@ -314,6 +316,11 @@ def read_anonymous(data: bytes) -> Automaton | None:
     time; then each chunk is formatted again by the writer's own code and compared with
     the file's bytes, so anything but the exact layout (a changed constant, a leading
     zero, a stray space) is refused without a check per part.
+
+    Parameters
+    ----------
+    data : bytes
+        The file's content.
 
     Examples
     --------

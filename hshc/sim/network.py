@@ -169,15 +169,33 @@ class CommGraph:
         self.log.append((round(t, 6), tuple((names[i], names[j]) for i, j in edges)))
 
     def neighbours(self, name: str) -> set[str]:
-        """``N_i``: the robots ``name`` receives information from."""
+        """``N_i``: the robots ``name`` receives information from.
+
+        Parameters
+        ----------
+        name : str
+            A robot (node).
+        """
         return set(self.graph.adj[name])
 
     def component(self, name: str) -> list[str]:
-        """The robots ``name`` reaches, multi-hop (itself included)."""
+        """The robots ``name`` reaches, multi-hop (itself included), sorted.
+
+        Parameters
+        ----------
+        name : str
+            A robot (node).
+        """
         return sorted(self.names[k] for k in self._comp[self._index[name]])
 
     def connected(self, name: str) -> bool:
-        """``network.connected`` of ``name`` (module docstring)."""
+        """``network.connected`` of ``name`` (module docstring).
+
+        Parameters
+        ----------
+        name : str
+            A robot (node).
+        """
         hit = self._conn.get(name)
         if hit is None:
             hit = self._connected(self._index[name])
@@ -203,7 +221,13 @@ class CommGraph:
 
     def adjacency(self, names: Sequence[str]) -> list[list[bool]]:
         """Whether ``names[i]`` receives from ``names[j]`` (``j`` in ``N_i``); the same
-        lists while the graph is unchanged (read only)."""
+        lists while the graph is unchanged (read only).
+
+        Parameters
+        ----------
+        names : sequence of str
+            The robots, in the order of the rows and of the columns.
+        """
         key = tuple(names)
         hit = self._matrix.get(key)
         if hit is None:
@@ -249,7 +273,13 @@ class RobotMaps:
         return self._next - 1
 
     def layer(self, name: str) -> np.ndarray:
-        """The occupied cells ``name`` holds (read only)."""
+        """The occupied cells ``name`` holds (read only).
+
+        Parameters
+        ----------
+        name : str
+            The robot.
+        """
         return self._occ[name]
 
     def mark(self, name: str, points: np.ndarray) -> None:

@@ -349,9 +349,16 @@ def _obstacle_outlines(ax, res: RunResult) -> None:
 
 
 def plot_map(res: RunResult):
-    """``map.png``: the occupancy map the whole team holds at the end (every robot's
-    scans, merged over the links), its cells over the true obstacles; the cubes'
-    footprint cells the map missed are marked."""
+    """``map.png``: the occupancy map the whole team holds at the end.
+
+    The map (every robot's scans, merged over the links) is drawn as cells over the true
+    obstacles; the cubes' footprint cells the map missed are marked.
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
+    """
     plt = _plt()
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
@@ -430,10 +437,18 @@ def _link_intervals(res: RunResult, end: float) -> dict[str, list]:
 
 
 def plot_comm(res: RunResult):
-    """``comm.png``: the connectivity graph over time -- every pair's radio link (top;
-    in a team of more than :data:`COMM_PAIRS_MAX` pairs, every robot's multi-hop path to
-    the UAV), the number of connected components (bottom), and the events the network
-    raised (the models' events whose guards read ``network.connected``) as markers."""
+    """``comm.png``: the connectivity graph over time.
+
+    Every pair's radio link (top; in a team of more than :data:`COMM_PAIRS_MAX` pairs,
+    every robot's multi-hop path to the UAV), the number of connected components
+    (bottom), and the events the network raised (the models' events whose guards read
+    ``network.connected``) as markers.
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
+    """
     plt = _plt()
     from .network import component_count
 

@@ -127,7 +127,7 @@ def adopt_attributes(spec: Automaton, plants: list[Automaton]) -> Automaton:
     return spec.replace(controllable=np.array(ctrl, bool), observable=np.array(obs, bool))
 
 
-Content = str | bytes | Callable[[], Iterable[bytes]]
+Content = str | bytes | Callable[[], Iterable[bytes | memoryview]]
 
 
 def write_files(folder: str | Path, files: Mapping[str, Content], *,

@@ -51,7 +51,7 @@ ADS_MAX_STATES = 2_000_000
 CONTROL_ROWS_IN_REPORT = 500
 
 #: A file's content: its text, or a function giving its UTF-8 bytes chunk by chunk.
-Content = str | Callable[[], Iterable[bytes]]
+Content = str | Callable[[], Iterable[bytes | memoryview]]
 
 
 #: Control data of a quotient supervisor is listed up to this many states in report.txt.
@@ -75,7 +75,7 @@ def _control_lines(data: ControlData) -> list[str]:
     return b"".join(_control_rows(data)).decode("utf-8").rstrip("\n").split("\n")
 
 
-def _control_rows(data: ControlData) -> Iterator[bytes]:
+def _control_rows(data: ControlData) -> Iterator[bytes | memoryview]:
     """``    state : e1, e2`` lines (events by name), a column at a time for a table."""
     if not isinstance(data, ControlTable):
         rows_ = [(s, sorted(evs)) for s, evs in data.items() if evs]
@@ -100,8 +100,8 @@ def _control_rows(data: ControlData) -> Iterator[bytes]:
             return rows.Tok(table, idx)
     for lo in range(0, len(data), rows.CHUNK):
         idx = np.arange(lo, min(lo + rows.CHUNK, len(data)))
-        yield memoryview(rows.lines(len(idx), [rows.Text("    "), names(idx),
-                                               rows.Tok(sets, inv[idx])]))
+        yield rows.lines(len(idx), [rows.Text("    "), names(idx),
+                                    rows.Tok(sets, inv[idx])]).data  # no copy
 
 
 def _control_summary(S: Automaton, data: ControlData, file: str) -> list[str]:
@@ -340,7 +340,7 @@ def _supervisors(
     return [(r.supervisor, r.control_data, r.reduced) for r in res.specs]
 
 
-def _stream(make: Callable[[], Iterable[bytes]]) -> Content:
+def _stream(make: Callable[[], Iterable[bytes | memoryview]]) -> Content:
     return make
 
 
@@ -510,7 +510,7 @@ def _note(res: SynthesisResult, S: Automaton) -> str:
     return f"{r.s_name} for {r.name} ({r.used})"
 
 
-def _dat_file(S: Automaton, data: ControlData) -> Iterator[bytes]:
+def _dat_file(S: Automaton, data: ControlData) -> Iterator[bytes | memoryview]:
     yield (f"# {S.name}DAT: control data of {S.name} "
            "(state : disabled controllable events)\n").encode()
     yield from _control_rows(data)
