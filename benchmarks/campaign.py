@@ -71,37 +71,59 @@ def main() -> None:
     t = float(sys.argv[2]) if len(sys.argv) > 2 else None
     with tempfile.TemporaryDirectory() as tmp:
         c = Path(tmp) / "c.yaml"
-        c.write_text(f"kind: campaign\nname: bench\nscenarios: [{ROOT / 'scenarios/case1.yaml'}]"
-                     f"\nseeds: {{start: 1, count: {n}}}\n"
-                     + (f"max_time: {t}\n" if t is not None else ""))
+        c.write_text(
+            f"kind: campaign\nname: bench\nscenarios: [{ROOT / 'scenarios/case1.yaml'}]"
+            f"\nseeds: {{start: 1, count: {n}}}\n" + (f"max_time: {t}\n" if t is not None else "")
+        )
         load0 = os.getloadavg()[0]
-        res = {"serial, in process": measure([[sys.executable, "-c", SERIAL, str(c),
-                                               str(Path(tmp) / "serial")]])}
+        res = {
+            "serial, in process": measure(
+                [[sys.executable, "-c", SERIAL, str(c), str(Path(tmp) / "serial")]]
+            )
+        }
         # the CLI loop runs the scenario files the campaign writes (same runs, same seeds)
         from hshc.sim.campaign import load_campaign, materialize, plan_runs
 
         f = load_campaign(c)
-        runs = [materialize(s, f, c.parent, Path(tmp) / "plan" / s.run_id)
-                for s in plan_runs(f, c.parent)]
-        res["serial, CLI"] = measure([[*HSHC, "simulate", str(r), "--no-plots", "--out",
-                                       str(Path(tmp) / "cli" / r.parent.name)] for r in runs])
+        runs = [
+            materialize(s, f, c.parent, Path(tmp) / "plan" / s.run_id)
+            for s in plan_runs(f, c.parent)
+        ]
+        res["serial, CLI"] = measure(
+            [
+                [
+                    *HSHC,
+                    "simulate",
+                    str(r),
+                    "--no-plots",
+                    "--out",
+                    str(Path(tmp) / "cli" / r.parent.name),
+                ]
+                for r in runs
+            ]
+        )
         # one worker: what Dask itself adds, without two runs sharing the machine
-        res["campaign, 1 worker"] = measure([[*HSHC, "campaign", str(c), "--out",
-                                              str(Path(tmp) / "dask1"), "--workers", "1"]])
-        res["campaign, 2 workers"] = measure([[*HSHC, "campaign", str(c), "--out",
-                                               str(Path(tmp) / "dask"), "--workers", "2"]])
+        res["campaign, 1 worker"] = measure(
+            [[*HSHC, "campaign", str(c), "--out", str(Path(tmp) / "dask1"), "--workers", "1"]]
+        )
+        res["campaign, 2 workers"] = measure(
+            [[*HSHC, "campaign", str(c), "--out", str(Path(tmp) / "dask"), "--workers", "2"]]
+        )
         load1 = os.getloadavg()[0]
     base = res["serial, in process"]
     what = f"{t:g} s simulated" if t is not None else "whole mission"
-    print(f"{n} runs of case1 ({what}); load average {load0:.1f} before, {load1:.1f} after "
-          f"(2 cores)")
+    print(
+        f"{n} runs of case1 ({what}); load average {load0:.1f} before, {load1:.1f} after (2 cores)"
+    )
     print("| how | wall (s) | CPU (s) | peak memory (MB) | speed-up vs in-process serial |")
     print("|---|---|---|---|---|")
     for k, (wall, cpu, mb) in res.items():
         print(f"| {k} | {wall:.1f} | {cpu:.1f} | {mb:.0f} | x{base[0] / wall:.2f} |")
     d = res["campaign, 2 workers"]
-    print(f"campaign CPU / serial CPU: {d[1] / base[1]:.2f} (work the campaign adds); "
-          f"CPU-bound bound on 2 free cores: x{2 * base[1] / d[1]:.2f}")
+    print(
+        f"campaign CPU / serial CPU: {d[1] / base[1]:.2f} (work the campaign adds); "
+        f"CPU-bound bound on 2 free cores: x{2 * base[1] / d[1]:.2f}"
+    )
 
 
 if __name__ == "__main__":

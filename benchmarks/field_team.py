@@ -63,18 +63,33 @@ def timed(cmd: list[str], timeout: float) -> tuple[float, float, str, int]:
 def synth(system: Path, n: int, method: str, timeout: float) -> dict:
     """One ``hshc synth`` process; its verdicts come from synthesis.json."""
     with tempfile.TemporaryDirectory() as d:
-        cmd = [sys.executable, "-m", "hshc.cli", "synth", str(system), "-p", f"n_ugv={n}",
-               "--method", method, "--out", d]
+        cmd = [
+            sys.executable,
+            "-m",
+            "hshc.cli",
+            "synth",
+            str(system),
+            "-p",
+            f"n_ugv={n}",
+            "--method",
+            method,
+            "--out",
+            d,
+        ]
         dt, peak, _, rc = timed(cmd, timeout)
         if rc != 0:
             return {"seconds": dt, "failed": rc}
         doc = json.loads((Path(d) / "synthesis.json").read_text())
-    return {"seconds": dt, "peak_mib": peak, "method": doc["method"],
-            "nonconflicting": doc["nonconflicting"],
-            "equal": doc["modular_equals_centralized"],
-            "plant_states": doc["plant"]["states"],
-            "witness": doc.get("conflict_witness"),
-            "supervisor_states": {s["name"]: s["supervisor"]["states"] for s in doc["specs"]}}
+    return {
+        "seconds": dt,
+        "peak_mib": peak,
+        "method": doc["method"],
+        "nonconflicting": doc["nonconflicting"],
+        "equal": doc["modular_equals_centralized"],
+        "plant_states": doc["plant"]["states"],
+        "witness": doc.get("conflict_witness"),
+        "supervisor_states": {s["name"]: s["supervisor"]["states"] for s in doc["specs"]},
+    }
 
 
 def faudes_child(n: int) -> None:
@@ -88,8 +103,7 @@ def faudes_child(n: int) -> None:
 
     s = load_system(TEAM, {"n_ugv": n})
     specs = [SpecInput(x.name, x.automaton) for x in s.specs]
-    res = modular(s.name, s.components, specs, method="explicit", reduce=False,
-                  centralized=False)
+    res = modular(s.name, s.components, specs, method="explicit", reduce=False, centralized=False)
     parts = [to_faudes(a) for a in [*s.components, *(r.supervisor for r in res.specs)]]
     t = time.perf_counter()
     loop = parts[0]
@@ -99,8 +113,16 @@ def faudes_child(n: int) -> None:
         loop = r
     ok = bool(faudes.IsNonblocking(loop))
     dt = time.perf_counter() - t
-    print(json.dumps({"seconds": dt, "nonconflicting": ok, "states": loop.Size(),
-                      "peak_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
+    print(
+        json.dumps(
+            {
+                "seconds": dt,
+                "nonconflicting": ok,
+                "states": loop.Size(),
+                "peak_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+            }
+        )
+    )
 
 
 def to_faudes(A):  # type: ignore[no-untyped-def]
@@ -138,16 +160,22 @@ def main() -> None:
     ap.add_argument("--explicit-up-to", type=int, default=6)
     ap.add_argument("--faudes-up-to", type=int, default=6)
     ap.add_argument("--timeout", type=float, default=600)
-    ap.add_argument("--write-doc", action="store_true",
-                    help="rewrite the field-team table in docs/performance.md")
+    ap.add_argument(
+        "--write-doc",
+        action="store_true",
+        help="rewrite the field-team table in docs/performance.md",
+    )
     args = ap.parse_args()
     if args.faudes_child is not None:
         faudes_child(args.faudes_child)
         return
     rows = []
     for n in args.n:
-        row = {"N": n, "auto": synth(TEAM, n, "auto", args.timeout),
-               "broken": synth(BROKEN, n, "auto", args.timeout)}
+        row = {
+            "N": n,
+            "auto": synth(TEAM, n, "auto", args.timeout),
+            "broken": synth(BROKEN, n, "auto", args.timeout),
+        }
         if n <= args.explicit_up_to:
             row["explicit"] = synth(TEAM, n, "explicit", args.timeout)
             row["symmetric"] = synth(TEAM, n, "symmetric", args.timeout)
@@ -164,8 +192,7 @@ def check(rows: list[dict]) -> None:
     """Every method agrees on the verdicts and supervisor sizes; say so or fail loudly."""
     for r in rows:
         runs = [r[k] for k in ("auto", "explicit", "symmetric") if k in r]
-        keys = {(x["nonconflicting"], x["equal"], json.dumps(x["supervisor_states"]))
-                for x in runs}
+        keys = {(x["nonconflicting"], x["equal"], json.dumps(x["supervisor_states"])) for x in runs}
         if len(keys) != 1:
             raise SystemExit(f"N={r['N']}: methods disagree: {runs}")
         f = r.get("faudes")
@@ -186,29 +213,38 @@ def _s(x: dict | None, key: str = "seconds") -> str:
 def write_doc(rows: list[dict]) -> None:
     path = ROOT / "docs" / "performance.md"
     begin, end = "<!-- field-team:begin -->", "<!-- field-team:end -->"
-    lines = [begin, "",
-             "Whole `hshc synth models/field_team.yaml -p n_ugv=N` process (all of Algorithm 1 "
-             "and the centralized comparison), timed from outside; peak = maximum resident "
-             "set of that process.  auto = the default method.  libFAUDES: its nonconflict "
-             "check alone (Parallel of plant and six explicit supervisors + IsNonblocking); "
-             "ratio = libFAUDES nonconflict s / hshc auto s.  Broken team: the same with "
-             "`tests/data/synth/field_team_conflict.yaml`.", "",
-             "| N | plant states | method (auto) | hshc auto s | peak MiB | nonconflicting | "
-             "explicit s | symmetric s | explicit/symmetric | libFAUDES s | ratio | "
-             "broken team s | conflict found, witness length |",
-             "|---:|---:|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---|"]
+    lines = [
+        begin,
+        "",
+        "Whole `hshc synth models/field_team.yaml -p n_ugv=N` process (all of Algorithm 1 "
+        "and the centralized comparison), timed from outside; peak = maximum resident "
+        "set of that process.  auto = the default method.  libFAUDES: its nonconflict "
+        "check alone (Parallel of plant and six explicit supervisors + IsNonblocking); "
+        "ratio = libFAUDES nonconflict s / hshc auto s.  Broken team: the same with "
+        "`tests/data/synth/field_team_conflict.yaml`.",
+        "",
+        "| N | plant states | method (auto) | hshc auto s | peak MiB | nonconflicting | "
+        "explicit s | symmetric s | explicit/symmetric | libFAUDES s | ratio | "
+        "broken team s | conflict found, witness length |",
+        "|---:|---:|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---|",
+    ]
     for r in rows:
-        a, ex, sy, f, b = (r["auto"], r.get("explicit"), r.get("symmetric"), r.get("faudes"),
-                           r["broken"])
+        a, ex, sy, f, b = (
+            r["auto"],
+            r.get("explicit"),
+            r.get("symmetric"),
+            r.get("faudes"),
+            r["broken"],
+        )
         method = "explicit" if a["method"].startswith("explicit") else "symmetry"
         speed = f"{ex['seconds'] / sy['seconds']:.1f}x" if ex and sy else "–"
-        ratio = (f"{f['seconds'] / a['seconds']:.2f}x" if f and "seconds" in f else "–")
-        found = (f"yes, {len(b['witness'])} events" if b.get("nonconflicting") is False
-                 else "NO")
+        ratio = f"{f['seconds'] / a['seconds']:.2f}x" if f and "seconds" in f else "–"
+        found = f"yes, {len(b['witness'])} events" if b.get("nonconflicting") is False else "NO"
         lines.append(
             f"| {r['N']} | {a['plant_states']:,} | {method} | {a['seconds']:.2f} | "
             f"{a['peak_mib']:.0f} | {'yes' if a['nonconflicting'] else 'no'} | {_s(ex)} | "
-            f"{_s(sy)} | {speed} | {_s(f)} | {ratio} | {b['seconds']:.2f} | {found} |")
+            f"{_s(sy)} | {speed} | {_s(f)} | {ratio} | {b['seconds']:.2f} | {found} |"
+        )
     lines += ["", end]
     write_block(path, lines, begin, end)
 

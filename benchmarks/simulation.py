@@ -32,6 +32,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 
+
 def team_scenario(n_ugv: int, physics_hz: int) -> str:
     """A straight-lane scenario for 1 UAV + ``n_ugv`` UGVs in column formation."""
     lines = []
@@ -43,7 +44,7 @@ def team_scenario(n_ugv: int, physics_hz: int) -> str:
     return f"""kind: scenario
 name: team{n_ugv}
 description: "1 UAV + {n_ugv} UGVs, straight lane, column formation (benchmark)."
-system: {ROOT / 'models' / 'field_team.yaml'}
+system: {ROOT / "models" / "field_team.yaml"}
 parameters: {{n_ugv: {n_ugv}}}
 seed: 5
 rates: {{physics_hz: {physics_hz}, control_hz: 50}}
@@ -86,8 +87,9 @@ def run(path: Path, plots: bool) -> dict:
             wall = time.perf_counter() - t0
         proc.returncode = os.waitstatus_to_exitcode(status)
         if proc.returncode:
-            raise SystemExit(f"{' '.join(cmd)} failed ({proc.returncode}):\n"
-                             f"{log.read_text(errors='replace')}")
+            raise SystemExit(
+                f"{' '.join(cmd)} failed ({proc.returncode}):\n{log.read_text(errors='replace')}"
+            )
         s = json.loads((out / "summary.json").read_text())
     s["whole_wall_s"] = wall
     s["peak_rss_mb"] = usage.ru_maxrss / 1024  # Linux: kilobytes
@@ -97,13 +99,15 @@ def run(path: Path, plots: bool) -> dict:
 def row(name: str, hz: int, s: dict) -> str:
     f = s["formation"]
     frac = "-" if f["fraction_in_band"] is None else f"{100 * f['fraction_in_band']:.1f} %"
-    b3 = sum(m.get("B3", 0) for m in s["mode_entries"].values())   # the UGVs' Safety mode
-    return (f"| {name} | {hz} | {s['sim_time_s']:.1f} | {s['whole_wall_s']:.1f} | "
-            f"{s['sim_time_s'] / s['whole_wall_s']:.1f} | {s['real_time_factor']:.1f} | "
-            f"{s['peak_rss_mb']:.0f} | {b3} | "
-            f"{frac} | {s['collisions']} | {s['monitor_violations']} / "
-            f"{s['spec_violations']} / {s['invariant_violations']} | "
-            f"{s['mission_complete']} |")
+    b3 = sum(m.get("B3", 0) for m in s["mode_entries"].values())  # the UGVs' Safety mode
+    return (
+        f"| {name} | {hz} | {s['sim_time_s']:.1f} | {s['whole_wall_s']:.1f} | "
+        f"{s['sim_time_s'] / s['whole_wall_s']:.1f} | {s['real_time_factor']:.1f} | "
+        f"{s['peak_rss_mb']:.0f} | {b3} | "
+        f"{frac} | {s['collisions']} | {s['monitor_violations']} / "
+        f"{s['spec_violations']} / {s['invariant_violations']} | "
+        f"{s['mission_complete']} |"
+    )
 
 
 def main() -> None:
@@ -114,18 +118,22 @@ def main() -> None:
     ap.add_argument("--no-team", action="store_true")
     ap.add_argument("--no-plots", action="store_true", help="time without the PNG plots")
     a = ap.parse_args()
-    print("| scenario | physics Hz | simulated s | wall s (whole process) | RTF whole | "
-          "RTF loop | peak RSS MB | B3 visits | in 0.9-1.1 m (both u^f) | collisions | "
-          "monitor / spec / invariant violations | "
-          "complete |")
+    print(
+        "| scenario | physics Hz | simulated s | wall s (whole process) | RTF whole | "
+        "RTF loop | peak RSS MB | B3 visits | in 0.9-1.1 m (both u^f) | collisions | "
+        "monitor / spec / invariant violations | "
+        "complete |"
+    )
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     print(f"<!-- load average at start: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores -->")
     with tempfile.TemporaryDirectory() as tmp:
         for hz in a.physics_hz:
             for c in a.cases:
                 src = (ROOT / "scenarios" / f"{c}.yaml").read_text()
-                src = src.replace("system: ../models/field_team.yaml",
-                                  f"system: {ROOT / 'models' / 'field_team.yaml'}")
+                src = src.replace(
+                    "system: ../models/field_team.yaml",
+                    f"system: {ROOT / 'models' / 'field_team.yaml'}",
+                )
                 src = src.replace("physics_hz: 250", f"physics_hz: {hz}")
                 p = Path(tmp) / f"{c}_{hz}.yaml"
                 p.write_text(src)
@@ -133,8 +141,7 @@ def main() -> None:
             if not a.no_team:
                 p = Path(tmp) / f"team_{hz}.yaml"
                 p.write_text(team_scenario(a.team, hz))
-                print(row(f"1 UAV + {a.team} UGV", hz, run(p, not a.no_plots)),
-                      flush=True)
+                print(row(f"1 UAV + {a.team} UGV", hz, run(p, not a.no_plots)), flush=True)
 
 
 if __name__ == "__main__":

@@ -41,8 +41,13 @@ def transfer_line(N: int, K: int = 2):
 
     machines = [
         Automaton.from_lists(
-            f"M{i}", ["idle", "busy"], [f"s{i}", f"f{i}"],
-            [("idle", f"s{i}", "busy"), ("busy", f"f{i}", "idle")], "idle", ["idle"], [f"s{i}"],
+            f"M{i}",
+            ["idle", "busy"],
+            [f"s{i}", f"f{i}"],
+            [("idle", f"s{i}", "busy"), ("busy", f"f{i}", "idle")],
+            "idle",
+            ["idle"],
+            [f"s{i}"],
         )
         for i in range(1, N + 1)
     ]
@@ -51,8 +56,9 @@ def transfer_line(N: int, K: int = 2):
         st = [str(k) for k in range(K + 1)]
         tr = [(str(k), f"f{i}", str(k + 1)) for k in range(K)]
         tr += [(str(k + 1), f"s{i + 1}", str(k)) for k in range(K)]
-        buffers.append(Automaton.from_lists(f"B{i}", st, [f"f{i}", f"s{i + 1}"], tr, "0", ["0"],
-                                            [f"s{i + 1}"]))
+        buffers.append(
+            Automaton.from_lists(f"B{i}", st, [f"f{i}", f"s{i + 1}"], tr, "0", ["0"], [f"s{i + 1}"])
+        )
     return machines, buffers
 
 
@@ -126,8 +132,10 @@ def run_tct(N: int, K: int) -> dict:
     with tempfile.TemporaryDirectory() as d:
         pitct.init(d, overwrite=True)
         for A in machines + buffers:
-            trans = [(int(a), code[A.events[int(e)]], int(b))
-                     for a, e, b in zip(A.src, A.evt, A.dst, strict=True)]
+            trans = [
+                (int(a), code[A.events[int(e)]], int(b))
+                for a, e, b in zip(A.src, A.evt, A.dst, strict=True)
+            ]
             pitct.create(A.name, A.n_states, trans, [int(i) for i in A.marked.nonzero()[0]])
         t = time.perf_counter()
         pitct.sync("PLANT", *[m.name for m in machines])
@@ -137,8 +145,11 @@ def run_tct(N: int, K: int) -> dict:
         pitct.selfloop("SPEC", "SPEC0", free)  # TCT's supcon meets: self-loop the rest
         pitct.supcon("SUP", "PLANT", "SPEC")
         dt = time.perf_counter() - t
-        return {"states": pitct.statenum("SUP"), "transitions": pitct.transnum("SUP"),
-                "seconds": dt}
+        return {
+            "states": pitct.statenum("SUP"),
+            "transitions": pitct.transnum("SUP"),
+            "seconds": dt,
+        }
 
 
 def run_symbolic(N: int, K: int) -> dict:
@@ -174,16 +185,22 @@ def read_back(path: str) -> dict:
             chunks = iter_gen(A)
         else:  # states q0, q1, ... in the file were the supervisor's anonymous states
             f.write(YAML_HEADER.encode())
-            chunks = iter_yaml(A.replace(state_names=None) if anonymous else A,
-                               description="monolithic supervisor")
+            chunks = iter_yaml(
+                A.replace(state_names=None) if anonymous else A, description="monolithic supervisor"
+            )
         for c in chunks:
             f.write(c)
     write_s = time.perf_counter() - t
     # a YAML file of named states keeps their identifiers, not the original names
     same = out.read_bytes() == p.read_bytes() if p.suffix == ".gen" or anonymous else None
     out.unlink()
-    return {"read_s": read_s, "write_s": write_s, "bytes": p.stat().st_size,
-            "transitions": A.n_transitions, "identical": same}
+    return {
+        "read_s": read_s,
+        "write_s": write_s,
+        "bytes": p.stat().st_size,
+        "transitions": A.n_transitions,
+        "identical": same,
+    }
 
 
 def run_whole(N: int, K: int, readback: bool = False) -> dict:
@@ -216,31 +233,64 @@ def run_whole(N: int, K: int, readback: bool = False) -> dict:
             for ext in ("gen", "yaml"):
                 target = Path(d) / "out" / f"SUPER.{ext}"
                 if not target.exists():  # not written by default at this size: make it
-                    subprocess.run([sys.executable, "-m", "hshc.cli", "-q", "synth",
-                                    *args[4:-4], "--out", str(Path(d) / "more"),
-                                    "--formats", ext], check=True, capture_output=True,
-                                   preexec_fn=limit)
+                    subprocess.run(
+                        [
+                            sys.executable,
+                            "-m",
+                            "hshc.cli",
+                            "-q",
+                            "synth",
+                            *args[4:-4],
+                            "--out",
+                            str(Path(d) / "more"),
+                            "--formats",
+                            ext,
+                        ],
+                        check=True,
+                        capture_output=True,
+                        preexec_fn=limit,
+                    )
                     (Path(d) / "more" / f"SUPER.{ext}").rename(target)
-                q = subprocess.run([sys.executable, __file__, "--child-read",
-                                    str(Path(d) / "out" / f"SUPER.{ext}")],
-                                   capture_output=True, text=True, preexec_fn=limit)
+                q = subprocess.run(
+                    [
+                        sys.executable,
+                        __file__,
+                        "--child-read",
+                        str(Path(d) / "out" / f"SUPER.{ext}"),
+                    ],
+                    capture_output=True,
+                    text=True,
+                    preexec_fn=limit,
+                )
                 if q.returncode != 0:
                     raise RuntimeError(f"reading back SUPER.{ext} failed:\n{q.stderr}")
                 back[ext] = json.loads(q.stdout.strip().splitlines()[-1])
     sup = doc["supervisors"][0]
-    return {"states": sup["states"], "transitions": sup["transitions"], "seconds": dt,
-            "child_peak_mib": peak, "written_mib": size / 2**20, "readback": back}
+    return {
+        "states": sup["states"],
+        "transitions": sup["transitions"],
+        "seconds": dt,
+        "child_peak_mib": peak,
+        "written_mib": size / 2**20,
+        "readback": back,
+    }
 
 
-TOOLS = {"hshc": run_hshc, "libfaudes": run_faudes, "tct": run_tct, "whole": run_whole,
-         "whole+readback": lambda N, K: run_whole(N, K, readback=True),
-         "symbolic": run_symbolic}
+TOOLS = {
+    "hshc": run_hshc,
+    "libfaudes": run_faudes,
+    "tct": run_tct,
+    "whole": run_whole,
+    "whole+readback": lambda N, K: run_whole(N, K, readback=True),
+    "symbolic": run_symbolic,
+}
 
 
 def child(tool: str, N: int, K: int) -> None:
     out = TOOLS[tool](N, K)
     out["peak_mib"] = out.pop("child_peak_mib", None) or (
-        resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
+        resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    )
     print(json.dumps(out))
 
 
@@ -265,17 +315,28 @@ def main() -> None:
     ap.add_argument("--child-read", metavar="FILE", help=argparse.SUPPRESS)
     ap.add_argument("--n", type=int, nargs="+", default=list(range(4, 11)), help="line lengths")
     ap.add_argument("--k", type=int, default=2, help="buffer capacity")
-    ap.add_argument("--compare-up-to", type=int, default=8,
-                    help="run libFAUDES and TCT for N up to this (they take minutes beyond)")
+    ap.add_argument(
+        "--compare-up-to",
+        type=int,
+        default=8,
+        help="run libFAUDES and TCT for N up to this (they take minutes beyond)",
+    )
     ap.add_argument("--repeat", type=int, default=3, help="hshc runs per N (best is kept)")
     ap.add_argument("--timeout", type=float, default=900)
-    ap.add_argument("--no-whole", action="store_true",
-                    help="skip the whole-process 'hshc synth' runs")
-    ap.add_argument("--write-doc", action="store_true",
-                    help="rewrite the table in docs/performance.md")
-    ap.add_argument("--symbolic", type=int, nargs="+", metavar="N",
-                    help="only count supcon on BDDs (hshc.des.symbolic) for these N, next to "
-                    "the explicit engine up to --compare-up-to, and write that table")
+    ap.add_argument(
+        "--no-whole", action="store_true", help="skip the whole-process 'hshc synth' runs"
+    )
+    ap.add_argument(
+        "--write-doc", action="store_true", help="rewrite the table in docs/performance.md"
+    )
+    ap.add_argument(
+        "--symbolic",
+        type=int,
+        nargs="+",
+        metavar="N",
+        help="only count supcon on BDDs (hshc.des.symbolic) for these N, next to "
+        "the explicit engine up to --compare-up-to, and write that table",
+    )
     args = ap.parse_args()
     if args.child_read:
         print(json.dumps(read_back(args.child_read)))
@@ -288,29 +349,39 @@ def main() -> None:
         symbolic_table(args)
         return
     rows = []
-    print(f"{'N':>3} {'tool':>10} {'states':>10} {'transitions':>12} {'seconds':>9} "
-          f"{'peak MiB':>9} {'ratio':>7}")
+    print(
+        f"{'N':>3} {'tool':>10} {'states':>10} {'transitions':>12} {'seconds':>9} "
+        f"{'peak MiB':>9} {'ratio':>7}"
+    )
     for N in args.n:
         runs = [measure("hshc", N, args.k, args.timeout) for _ in range(args.repeat)]
         best = min(runs, key=lambda r: r["seconds"])
         best["peak_mib"] = max(r["peak_mib"] for r in runs)
         row = {"N": N, "hshc": best}
-        print(f"{N:>3} {'hshc':>10} {best['states']:>10,} {best['transitions']:>12,} "
-              f"{best['seconds']:>9.3f} {best['peak_mib']:>9.0f}")
+        print(
+            f"{N:>3} {'hshc':>10} {best['states']:>10,} {best['transitions']:>12,} "
+            f"{best['seconds']:>9.3f} {best['peak_mib']:>9.0f}"
+        )
         if not args.no_whole:
-            wruns = [measure("whole+readback" if i == 0 else "whole", N, args.k, args.timeout)
-                     for i in range(args.repeat)]
+            wruns = [
+                measure("whole+readback" if i == 0 else "whole", N, args.k, args.timeout)
+                for i in range(args.repeat)
+            ]
             w = min(wruns, key=lambda r: r["seconds"])
             w["peak_mib"] = max(r["peak_mib"] for r in wruns)
             w["readback"] = wruns[0]["readback"]
             row["whole"] = w
-            print(f"{N:>3} {'synth':>10} {w['states']:>10,} {w['transitions']:>12,} "
-                  f"{w['seconds']:>9.3f} {w['peak_mib']:>9.0f}   (whole process, "
-                  f"{w['written_mib']:.0f} MiB written)")
+            print(
+                f"{N:>3} {'synth':>10} {w['states']:>10,} {w['transitions']:>12,} "
+                f"{w['seconds']:>9.3f} {w['peak_mib']:>9.0f}   (whole process, "
+                f"{w['written_mib']:.0f} MiB written)"
+            )
             for ext, b in w["readback"].items():
-                print(f"{N:>3} {'read ' + ext:>10} {b['bytes'] / 2**20:>9.0f} MiB  read "
-                      f"{b['read_s']:.3f} s, written again {b['write_s']:.3f} s"
-                      f"{'  BYTES DIFFER' if b['identical'] is False else ''}")
+                print(
+                    f"{N:>3} {'read ' + ext:>10} {b['bytes'] / 2**20:>9.0f} MiB  read "
+                    f"{b['read_s']:.3f} s, written again {b['write_s']:.3f} s"
+                    f"{'  BYTES DIFFER' if b['identical'] is False else ''}"
+                )
         if N <= args.compare_up_to:
             for tool in ("libfaudes", "tct"):
                 r = measure(tool, N, args.k, args.timeout)
@@ -326,9 +397,11 @@ def main() -> None:
                     r["whole_ratio"] = r["seconds"] / row["whole"]["seconds"]
                 row[tool] = r
                 agree = (r["states"], r["transitions"]) == (best["states"], best["transitions"])
-                print(f"{N:>3} {tool:>10} {r['states']:>10,} {r['transitions']:>12,} "
-                      f"{r['seconds']:>9.3f} {r['peak_mib']:>9.0f} {ratio:>6.1f}x"
-                      f"{'' if agree else '  SIZE DISAGREES'}")
+                print(
+                    f"{N:>3} {tool:>10} {r['states']:>10,} {r['transitions']:>12,} "
+                    f"{r['seconds']:>9.3f} {r['peak_mib']:>9.0f} {ratio:>6.1f}x"
+                    f"{'' if agree else '  SIZE DISAGREES'}"
+                )
         rows.append(row)
     if args.write_doc:
         write_doc(rows, args.k, args.repeat)
@@ -344,47 +417,66 @@ def symbolic_table(args: argparse.Namespace) -> None:
         ex = measure("hshc", N, args.k, args.timeout) if N <= args.compare_up_to else None
         if ex and (ex["states"], ex["transitions"]) != (sym["states"], sym["transitions"]):
             raise SystemExit(f"N={N}: symbolic and explicit counts disagree: {sym} {ex}")
-        print(f"{N:>3} symbolic {sym['states']:>16,} {sym['transitions']:>18,} "
-              f"{sym['seconds']:>8.3f} s {sym['peak_mib']:>6.0f} MiB"
-              + (f"   explicit {ex['seconds']:.3f} s {ex['peak_mib']:.0f} MiB" if ex else ""))
+        print(
+            f"{N:>3} symbolic {sym['states']:>16,} {sym['transitions']:>18,} "
+            f"{sym['seconds']:>8.3f} s {sym['peak_mib']:>6.0f} MiB"
+            + (f"   explicit {ex['seconds']:.3f} s {ex['peak_mib']:.0f} MiB" if ex else "")
+        )
         rows.append({"N": N, "symbolic": sym, "explicit": ex})
     if not args.write_doc:
         return
     path = ROOT / "docs" / "performance.md"
     begin, end = "<!-- symbolic:begin -->", "<!-- symbolic:end -->"
-    lines = [begin, "", f"supcon on TL(N, {args.k}) counted on BDDs (`hshc.des.symbolic`, CUDD "
-             "via `dd`), seconds of the computation, peak = max resident set of the process; "
-             "explicit = `hshc.des.supcon` in the same run, where it fits.", "",
-             "| N | states | transitions | BDD s | BDD peak MiB | explicit s | explicit peak MiB |",
-             "|---:|---:|---:|---:|---:|---:|---:|"]
+    lines = [
+        begin,
+        "",
+        f"supcon on TL(N, {args.k}) counted on BDDs (`hshc.des.symbolic`, CUDD "
+        "via `dd`), seconds of the computation, peak = max resident set of the process; "
+        "explicit = `hshc.des.supcon` in the same run, where it fits.",
+        "",
+        "| N | states | transitions | BDD s | BDD peak MiB | explicit s | explicit peak MiB |",
+        "|---:|---:|---:|---:|---:|---:|---:|",
+    ]
     for r in rows:
         s, e = r["symbolic"], r["explicit"]
-        lines.append(f"| {r['N']} | {s['states']:,} | {s['transitions']:,} | {s['seconds']:.3f} | "
-                     f"{s['peak_mib']:.0f} | "
-                     + (f"{e['seconds']:.3f} | {e['peak_mib']:.0f} |" if e else "– | – |"))
+        lines.append(
+            f"| {r['N']} | {s['states']:,} | {s['transitions']:,} | {s['seconds']:.3f} | "
+            f"{s['peak_mib']:.0f} | "
+            + (f"{e['seconds']:.3f} | {e['peak_mib']:.0f} |" if e else "– | – |")
+        )
     lines += ["", end]
-    write_block(path, lines, begin, end, before="## Synthesis: all of Algorithm 1",
-                head="## Synthesis: supcon on BDDs beyond explicit memory\n\n")
+    write_block(
+        path,
+        lines,
+        begin,
+        end,
+        before="## Synthesis: all of Algorithm 1",
+        head="## Synthesis: supcon on BDDs beyond explicit memory\n\n",
+    )
 
 
 def write_doc(rows: list[dict], K: int, repeat: int = 3) -> None:
     path = ROOT / "docs" / "performance.md"
     begin, end = "<!-- transfer-line:begin -->", "<!-- transfer-line:end -->"
-    lines = [begin, "",
-             f"supcon on TL(N, {K}), from the components (composition included); best of "
-             f"{repeat} runs for hshc; peak = max resident set of the process. *synth* = the "
-             "whole `hshc synth --plant ... --spec ... --out DIR --json F` process (start-up, "
-             "reading, verdicts, synthesis, every file written: by default above 1,000,000 "
-             f"transitions only SUPER.gen and SUPERDAT.txt), best of {repeat}, under an 8 GB "
-             "address-space limit; *ratio* = reference time / hshc time in this run; "
-             "*read .gen / .yaml* = reading the written SUPER.gen / SUPER.yaml back (as "
-             "`hshc` reads inputs, a fresh process each) / writing the same file again "
-             "in that process, seconds (a SUPER.yaml not written by default is made for this "
-             "by a separate run).", "",
-             "| N | states | transitions | hshc s | hshc peak MiB | synth s (whole) | "
-             "synth peak MiB | written MiB | read .gen / write s | read .yaml / write s | "
-             "libFAUDES s | ratio | ratio to synth | TCT s | ratio |",
-             "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    lines = [
+        begin,
+        "",
+        f"supcon on TL(N, {K}), from the components (composition included); best of "
+        f"{repeat} runs for hshc; peak = max resident set of the process. *synth* = the "
+        "whole `hshc synth --plant ... --spec ... --out DIR --json F` process (start-up, "
+        "reading, verdicts, synthesis, every file written: by default above 1,000,000 "
+        f"transitions only SUPER.gen and SUPERDAT.txt), best of {repeat}, under an 8 GB "
+        "address-space limit; *ratio* = reference time / hshc time in this run; "
+        "*read .gen / .yaml* = reading the written SUPER.gen / SUPER.yaml back (as "
+        "`hshc` reads inputs, a fresh process each) / writing the same file again "
+        "in that process, seconds (a SUPER.yaml not written by default is made for this "
+        "by a separate run).",
+        "",
+        "| N | states | transitions | hshc s | hshc peak MiB | synth s (whole) | "
+        "synth peak MiB | written MiB | read .gen / write s | read .yaml / write s | "
+        "libFAUDES s | ratio | ratio to synth | TCT s | ratio |",
+        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
     for r in rows:
         h = r["hshc"]
         w = r.get("whole")
@@ -393,10 +485,15 @@ def write_doc(rows: list[dict], K: int, repeat: int = 3) -> None:
         lines.append(
             f"| {r['N']} | {h['states']:,} | {h['transitions']:,} | {h['seconds']:.3f} | "
             f"{h['peak_mib']:.0f} | "
-            + (f"{w['seconds']:.3f} | {w['peak_mib']:.0f} | {w['written_mib']:.0f} | "
-               if w else "– | – | – | ")
-            + "".join(f"{b['read_s']:.2f} / {b['write_s']:.2f} | " if b else "– | "
-                      for b in ((w or {}).get("readback", {}).get(x) for x in ("gen", "yaml")))
+            + (
+                f"{w['seconds']:.3f} | {w['peak_mib']:.0f} | {w['written_mib']:.0f} | "
+                if w
+                else "– | – | – | "
+            )
+            + "".join(
+                f"{b['read_s']:.2f} / {b['write_s']:.2f} | " if b else "– | "
+                for b in ((w or {}).get("readback", {}).get(x) for x in ("gen", "yaml"))
+            )
             + (f"{f['seconds']:.3f} | {f['ratio']:.1f}x | " if f else "– | – | ")
             + (f"{f['whole_ratio']:.1f}x | " if f and "whole_ratio" in f else "– | ")
             + (f"{t['seconds']:.3f} | {t['ratio']:.1f}x |" if t else "– | – |")

@@ -117,13 +117,23 @@ def _version(value: bool) -> None:
 
 @app.callback()
 def _main(
-    version: Annotated[bool, typer.Option("--version", callback=_version, is_eager=True,
-                                          help="Print the version and exit.")] = False,
-    quiet: Annotated[bool, typer.Option(
-        "--quiet", "-q", help="Print no progress (errors and warnings still).")] = False,
-    verbose: Annotated[bool, typer.Option(
-        "--verbose", "-v", help="Print every step and every file written, with sizes "
-        "and elapsed time.")] = False,
+    version: Annotated[
+        bool,
+        typer.Option(
+            "--version", callback=_version, is_eager=True, help="Print the version and exit."
+        ),
+    ] = False,
+    quiet: Annotated[
+        bool, typer.Option("--quiet", "-q", help="Print no progress (errors and warnings still).")
+    ] = False,
+    verbose: Annotated[
+        bool,
+        typer.Option(
+            "--verbose",
+            "-v",
+            help="Print every step and every file written, with sizes and elapsed time.",
+        ),
+    ] = False,
 ) -> None:
     """hshc command line."""
     _VERBOSITY["level"] = 0 if quiet else (2 if verbose else 1)
@@ -133,8 +143,10 @@ def _empty_argument(argv: list[str]) -> bool:
     """Whether an argument is empty: ``Path('')`` is ``.``, so an unset ``$OUT`` would
     silently mean "this folder" (and ``review '' HEAD`` review the working folder)."""
     if any(not a.strip() for a in argv):
-        _err("an empty argument was given (is a variable such as $BASE or $OUT unset?); "
-             "every path, revision and value must be non-empty")
+        _err(
+            "an empty argument was given (is a variable such as $BASE or $OUT unset?); "
+            "every path, revision and value must be non-empty"
+        )
         return True
     return False
 
@@ -142,8 +154,12 @@ def _empty_argument(argv: list[str]) -> bool:
 # ------------------------------------------------------------------ validate
 @app.command()
 def validate(
-    paths: Annotated[list[Path], typer.Argument(
-        metavar="PATH...", help="Files or folders (recursed): YAML models, .gen, .ads, .des.")],
+    paths: Annotated[
+        list[Path],
+        typer.Argument(
+            metavar="PATH...", help="Files or folders (recursed): YAML models, .gen, .ads, .des."
+        ),
+    ],
 ) -> None:
     """Check model and automaton files; one summary line per file, every problem as
     path:line:column.  Reads every format the other commands read: YAML models, libFAUDES
@@ -161,11 +177,17 @@ def validate(
             _err(f"{p}: no such file or folder")
             bad += 1
             continue
-        files = sorted(
-            x for x in p.rglob("*")
-            if x.suffix.lower() in SUFFIXES and x.is_file()
-            and not any(part.startswith(".") for part in x.relative_to(p).parts)
-        ) if p.is_dir() else [p]
+        files = (
+            sorted(
+                x
+                for x in p.rglob("*")
+                if x.suffix.lower() in SUFFIXES
+                and x.is_file()
+                and not any(part.startswith(".") for part in x.relative_to(p).parts)
+            )
+            if p.is_dir()
+            else [p]
+        )
         for f in files:
             diags = validate_file(f)
             if diags:
@@ -195,6 +217,7 @@ def _progress() -> tuple[Callable[[str], None], Callable[[], None]]:
         return f"[{time.perf_counter() - start:6.1f} s] {msg}"
 
     if not sys.stderr.isatty():
+
         def line(msg: str) -> None:
             if level >= 2 or not msg.startswith("wrote "):
                 typer.echo(f"hshc: {stamp(msg)}", err=True)
@@ -248,42 +271,85 @@ def _parse_params(items: list[str]) -> dict[str, str]:
 
 @app.command()
 def synth(
-    system: Annotated[Path | None, typer.Argument(
-        metavar="[SYSTEM]", help="A kind: system YAML file.")] = None,
-    out: Annotated[Path, typer.Option("--out", "-o", metavar="DIR",
-                                      help="Folder for the outputs.")] = Path("out"),
-    mode: Annotated[Mode | None, typer.Option(
-        help="Synthesis mode (default: the system file's synthesis.mode).")] = None,
-    json_path: Annotated[Path | None, typer.Option(
-        "--json", metavar="FILE", help="Also write the JSON summary to this file.")] = None,
-    plant: Annotated[list[Path] | None, typer.Option(
-        "--plant", metavar="FILE",
-        help="Quick form: a plant component (.gen, .ads or YAML); repeatable.")] = None,
-    spec: Annotated[list[Path] | None, typer.Option(
-        "--spec", metavar="FILE",
-        help="Quick form: a specification (.gen, .ads or YAML); repeatable.")] = None,
-    param: Annotated[list[str] | None, typer.Option(
-        "--param", "-p", metavar="NAME=VALUE",
-        help="Override a system parameter, e.g. -p n_ugv=4; repeatable.")] = None,
-    max_states: Annotated[int | None, typer.Option(
-        metavar="N", help="Stop any product larger than this many states.")] = None,
-    formats: Annotated[str | None, typer.Option(
-        "--formats", metavar="LIST",
-        help="Supervisor files to write, comma-separated among yaml, gen, ads, dot, svg "
-        "(default: yaml,gen,ads and dot for supervisors of at most 1,000 states, ads only "
-        "up to TCT's limit of 2,000,000 states, only gen above 1,000,000 transitions); listed "
-        "drawings are written whatever the size.")] = None,
-    svg: Annotated[bool, typer.Option(
-        "--svg", help="Also render the diagrams as SVG (needs Graphviz).")] = False,
-    method: Annotated[Method, typer.Option(
-        help="How products are explored (auto: explicit up to 25,000 plant states, then "
-        "the exact symmetry reduction of identical instances).")] = Method.auto,
-    progress: Annotated[bool, typer.Option(
-        "--progress", help="Print each step (product or abstraction, and its size) as a "
-        "line on stderr (as --verbose does).")] = False,
-    strict: Annotated[bool, typer.Option(
-        "--strict", help="Exit 1 on a bad verdict: an empty supervisor, a blocking or "
-        "conflicting closed loop, modular smaller than centralized.")] = False,
+    system: Annotated[
+        Path | None, typer.Argument(metavar="[SYSTEM]", help="A kind: system YAML file.")
+    ] = None,
+    out: Annotated[
+        Path, typer.Option("--out", "-o", metavar="DIR", help="Folder for the outputs.")
+    ] = Path("out"),
+    mode: Annotated[
+        Mode | None,
+        typer.Option(help="Synthesis mode (default: the system file's synthesis.mode)."),
+    ] = None,
+    json_path: Annotated[
+        Path | None,
+        typer.Option("--json", metavar="FILE", help="Also write the JSON summary to this file."),
+    ] = None,
+    plant: Annotated[
+        list[Path] | None,
+        typer.Option(
+            "--plant",
+            metavar="FILE",
+            help="Quick form: a plant component (.gen, .ads or YAML); repeatable.",
+        ),
+    ] = None,
+    spec: Annotated[
+        list[Path] | None,
+        typer.Option(
+            "--spec",
+            metavar="FILE",
+            help="Quick form: a specification (.gen, .ads or YAML); repeatable.",
+        ),
+    ] = None,
+    param: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--param",
+            "-p",
+            metavar="NAME=VALUE",
+            help="Override a system parameter, e.g. -p n_ugv=4; repeatable.",
+        ),
+    ] = None,
+    max_states: Annotated[
+        int | None, typer.Option(metavar="N", help="Stop any product larger than this many states.")
+    ] = None,
+    formats: Annotated[
+        str | None,
+        typer.Option(
+            "--formats",
+            metavar="LIST",
+            help="Supervisor files to write, comma-separated among yaml, gen, ads, dot, svg "
+            "(default: yaml,gen,ads and dot for supervisors of at most 1,000 states, ads only "
+            "up to TCT's limit of 2,000,000 states, only gen above 1,000,000 transitions); listed "
+            "drawings are written whatever the size.",
+        ),
+    ] = None,
+    svg: Annotated[
+        bool, typer.Option("--svg", help="Also render the diagrams as SVG (needs Graphviz).")
+    ] = False,
+    method: Annotated[
+        Method,
+        typer.Option(
+            help="How products are explored (auto: explicit up to 25,000 plant states, then "
+            "the exact symmetry reduction of identical instances)."
+        ),
+    ] = Method.auto,
+    progress: Annotated[
+        bool,
+        typer.Option(
+            "--progress",
+            help="Print each step (product or abstraction, and its size) as a "
+            "line on stderr (as --verbose does).",
+        ),
+    ] = False,
+    strict: Annotated[
+        bool,
+        typer.Option(
+            "--strict",
+            help="Exit 1 on a bad verdict: an empty supervisor, a blocking or "
+            "conflicting closed loop, modular smaller than centralized.",
+        ),
+    ] = False,
 ) -> None:
     """Synthesize supervisors and write report.txt, synthesis.json and each supervisor.
 
@@ -320,8 +386,13 @@ def synth(
         try:
             if system is not None:
                 res, source, inputs = _synth_system(
-                    system, mode.value if mode else None, _parse_params(param or []), limit,
-                    update, method.value)
+                    system,
+                    mode.value if mode else None,
+                    _parse_params(param or []),
+                    limit,
+                    update,
+                    method.value,
+                )
             else:
                 res, source = _synth_quick(plant or [], spec or [], limit, update)
                 inputs = [*(plant or []), *(spec or [])]
@@ -332,16 +403,23 @@ def synth(
 
             wants_svg = svg or (asked is not None and "svg" in asked)
             if wants_svg and not has_graphviz():
-                _err("warning: Graphviz 'dot' not found, SVG diagrams skipped "
-                     "(install it, e.g. apt-get install graphviz)")
-            files = output_files(res, source, formats=asked, svg=svg,
-                                 svg_ok=not wants_svg or has_graphviz())
+                _err(
+                    "warning: Graphviz 'dot' not found, SVG diagrams skipped "
+                    "(install it, e.g. apt-get install graphviz)"
+                )
+            files = output_files(
+                res, source, formats=asked, svg=svg, svg_ok=not wants_svg or has_graphviz()
+            )
             update("writing files")
             groups = [OutputGroup(out, files, command="synth")]
             if json_path is not None:
-                groups.append(OutputGroup(json_path.parent,
-                                          {json_path.name: dumps(synthesis_json(res))},
-                                          manifest=False))
+                groups.append(
+                    OutputGroup(
+                        json_path.parent,
+                        {json_path.name: dumps(synthesis_json(res))},
+                        manifest=False,
+                    )
+                )
             publish_set(groups, inputs, progress=update)
         finally:
             stop()
@@ -360,14 +438,18 @@ def _parse_formats(text: str | None) -> list[str] | None:
     items = [f.strip().lower() for f in text.split(",") if f.strip()]
     bad = [f for f in items if f not in FORMATS]
     if bad or not items:
-        raise _Fail(f"--formats {text!r}: expected a comma-separated list of "
-                    f"{', '.join(FORMATS)}")
+        raise _Fail(f"--formats {text!r}: expected a comma-separated list of {', '.join(FORMATS)}")
     return items
 
 
-def _synth_system(path: Path, mode: str | None, params: dict[str, str], limit: int,
-                  update: Callable[[str], None], method: str = "auto",
-                  ) -> tuple[Any, str, list[Path]]:
+def _synth_system(
+    path: Path,
+    mode: str | None,
+    params: dict[str, str],
+    limit: int,
+    update: Callable[[str], None],
+    method: str = "auto",
+) -> tuple[Any, str, list[Path]]:
     from hshc.model import load_system
     from hshc.model.kinds import expect_kind
     from hshc.model.loader import display_path
@@ -384,8 +466,9 @@ def _synth_system(path: Path, mode: str | None, params: dict[str, str], limit: i
     return res, source, list(sysm.sources)
 
 
-def _synth_quick(plants: list[Path], specs: list[Path], limit: int,
-                 update: Callable[[str], None]) -> tuple[Any, str]:
+def _synth_quick(
+    plants: list[Path], specs: list[Path], limit: int, update: Callable[[str], None]
+) -> tuple[Any, str]:
     from hshc.synthesis import quick
     from hshc.synthesis.io import read_quick_form
 
@@ -406,20 +489,37 @@ def _graphviz_formats() -> list[str]:
 
 @app.command()
 def diagram(
-    file: Annotated[Path, typer.Argument(
-        metavar="FILE", help="A model or result: YAML, .gen, .ads or .des.")],
-    out: Annotated[Path, typer.Option("--out", "-o", metavar="FILE",
-                                      help="Output file; its extension "
-                                      "chooses the format (.dot, .svg, .png, .pdf...).")],
-    fmt: Annotated[str | None, typer.Option(
-        "--format", "-f", metavar="FORMAT",
-        help="dot or any Graphviz output format (svg, png, pdf...); default: the "
-        "extension of --out.")] = None,
-    plant: Annotated[list[Path] | None, typer.Option(
-        "--plant", metavar="FILE",
-        help="Highlight the events this supervisor disables on this plant: a system "
-        "file, or plant components (.gen, .ads, YAML); repeatable.")]
-    = None,
+    file: Annotated[
+        Path, typer.Argument(metavar="FILE", help="A model or result: YAML, .gen, .ads or .des.")
+    ],
+    out: Annotated[
+        Path,
+        typer.Option(
+            "--out",
+            "-o",
+            metavar="FILE",
+            help="Output file; its extension chooses the format (.dot, .svg, .png, .pdf...).",
+        ),
+    ],
+    fmt: Annotated[
+        str | None,
+        typer.Option(
+            "--format",
+            "-f",
+            metavar="FORMAT",
+            help="dot or any Graphviz output format (svg, png, pdf...); default: the "
+            "extension of --out.",
+        ),
+    ] = None,
+    plant: Annotated[
+        list[Path] | None,
+        typer.Option(
+            "--plant",
+            metavar="FILE",
+            help="Highlight the events this supervisor disables on this plant: a system "
+            "file, or plant components (.gen, .ads, YAML); repeatable.",
+        ),
+    ] = None,
 ) -> None:
     """Draw an automaton: initial arrow, marked states double-circled, uncontrollable
     transitions dashed; with --plant, the supervisor's disabled events in red.
@@ -440,12 +540,16 @@ def diagram(
     with _user_errors():
         kind = (fmt or out.suffix.lstrip(".") or "dot").lower()
         if kind != "dot" and kind not in _graphviz_formats():
-            raise _Fail(f"--format {kind!r}: expected dot or a Graphviz format such as svg, "
-                        "png or pdf" + ("" if fmt else f" (from the extension of {out})"))
+            raise _Fail(
+                f"--format {kind!r}: expected dot or a Graphviz format such as svg, "
+                "png or pdf" + ("" if fmt else f" (from the extension of {out})")
+            )
         A = load_automaton_file(file)
         if A.n_states > MAX_DIAGRAM_STATES:
-            raise _Fail(f"{file}: {A.n_states} states are too many for a diagram (at most "
-                        f"{MAX_DIAGRAM_STATES}); draw a reduced supervisor instead")
+            raise _Fail(
+                f"{file}: {A.n_states} states are too many for a diagram (at most "
+                f"{MAX_DIAGRAM_STATES}); draw a reduced supervisor instead"
+            )
         disabled = None
         if plant:
             from hshc.des import condat
@@ -467,9 +571,9 @@ def diagram(
 # ------------------------------------------------------------------ schema
 @app.command()
 def schema(
-    out: Annotated[Path, typer.Option("--out", "-o", metavar="DIR",
-                                      help="Folder for the schema files.")] = Path(
-        "schemas"),
+    out: Annotated[
+        Path, typer.Option("--out", "-o", metavar="DIR", help="Folder for the schema files.")
+    ] = Path("schemas"),
 ) -> None:
     """Write the JSON Schema of every file kind (<kind>.schema.json) for editors, and of
     the synthesis.json that 'hshc synth' writes (synthesis.schema.json).
@@ -515,9 +619,14 @@ def _progress_bar() -> tuple[Callable[[float, float], None], Callable[[], None]]
     from rich.console import Console
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-    bar = Progress(TextColumn("simulating"), BarColumn(),
-                   TextColumn("{task.completed:.0f}/{task.total:.0f} s simulated"),
-                   TimeElapsedColumn(), console=Console(stderr=True), transient=True)
+    bar = Progress(
+        TextColumn("simulating"),
+        BarColumn(),
+        TextColumn("{task.completed:.0f}/{task.total:.0f} s simulated"),
+        TimeElapsedColumn(),
+        console=Console(stderr=True),
+        transient=True,
+    )
     task = bar.add_task("sim", total=1.0)
     bar.start()
 
@@ -529,42 +638,85 @@ def _progress_bar() -> tuple[Callable[[float, float], None], Callable[[], None]]
 
 @app.command()
 def simulate(
-    scenario: Annotated[Path, typer.Argument(metavar="SCENARIO",
-                                             help="A kind: scenario YAML file.")],
-    out: Annotated[Path, typer.Option("--out", "-o", metavar="DIR",
-                                      help="Folder for the outputs.")] = Path(
-        "sim_out"),
+    scenario: Annotated[
+        Path, typer.Argument(metavar="SCENARIO", help="A kind: scenario YAML file.")
+    ],
+    out: Annotated[
+        Path, typer.Option("--out", "-o", metavar="DIR", help="Folder for the outputs.")
+    ] = Path("sim_out"),
     gui: Annotated[bool, typer.Option("--gui", help="Open the PyBullet window.")] = False,
-    gif: Annotated[bool, typer.Option(
-        "--gif", help="Also render animation.gif offscreen (640x480, 5 frames per simulated "
-        "second; rendering makes the run about 20x slower).")] = False,
-    mp4: Annotated[bool, typer.Option(
-        "--mp4", help="Also write animation.mp4 (H.264, the same frames as --gif).")] = False,
-    seed: Annotated[int | None, typer.Option(
-        "--seed", metavar="N", help="Seed of the run (default: the scenario's seed).")] = None,
-    supervisors: Annotated[Path | None, typer.Option(
-        "--supervisors", metavar="DIR",
-        help="Folder written by 'hshc synth': its S_*.yaml, or SUPER.yaml of --mode "
-        "monolithic (default: synthesize in process).")] = None,
-    reduced: Annotated[bool, typer.Option(
-        "--reduced", help="With --supervisors, run the reduced supervisors "
-        "S_*.reduced.yaml (same closed loop, fewer states).")] = False,
-    max_time: Annotated[float | None, typer.Option(
-        "--max-time", metavar="SECONDS", help="Stop after this much simulated time (s).")] = None,
+    gif: Annotated[
+        bool,
+        typer.Option(
+            "--gif",
+            help="Also render animation.gif offscreen (640x480, 5 frames per simulated "
+            "second; rendering makes the run about 20x slower).",
+        ),
+    ] = False,
+    mp4: Annotated[
+        bool,
+        typer.Option("--mp4", help="Also write animation.mp4 (H.264, the same frames as --gif)."),
+    ] = False,
+    seed: Annotated[
+        int | None,
+        typer.Option("--seed", metavar="N", help="Seed of the run (default: the scenario's seed)."),
+    ] = None,
+    supervisors: Annotated[
+        Path | None,
+        typer.Option(
+            "--supervisors",
+            metavar="DIR",
+            help="Folder written by 'hshc synth': its S_*.yaml, or SUPER.yaml of --mode "
+            "monolithic (default: synthesize in process).",
+        ),
+    ] = None,
+    reduced: Annotated[
+        bool,
+        typer.Option(
+            "--reduced",
+            help="With --supervisors, run the reduced supervisors "
+            "S_*.reduced.yaml (same closed loop, fewer states).",
+        ),
+    ] = False,
+    max_time: Annotated[
+        float | None,
+        typer.Option(
+            "--max-time", metavar="SECONDS", help="Stop after this much simulated time (s)."
+        ),
+    ] = None,
     no_plots: Annotated[bool, typer.Option("--no-plots", help="Skip the PNG plots.")] = False,
-    mcap: Annotated[bool, typer.Option(
-        "--mcap", help="Also write run.mcap, a Foxglove recording (3D scene, poses, states "
-        "of robots and supervisors, events).")] = False,
-    html: Annotated[bool, typer.Option(
-        "--html", help="Also write replay.html, a self-contained replay page (world, "
-        "supervisors' diagrams, event log on one time slider).")] = False,
-    supervision: Annotated[Supervision, typer.Option(
-        "--supervision", help="off: every controllable event enabled (the plant alone), an "
-        "ablation the specification monitor measures.")] = Supervision.on,
-    executive: Annotated[Executive, typer.Option(
-        "--executive", help="priority: the event generator's choice; random: a seeded "
-        "uniform choice among every enabled event the plant can take (a stress test).")]
-    = Executive.priority,
+    mcap: Annotated[
+        bool,
+        typer.Option(
+            "--mcap",
+            help="Also write run.mcap, a Foxglove recording (3D scene, poses, states "
+            "of robots and supervisors, events).",
+        ),
+    ] = False,
+    html: Annotated[
+        bool,
+        typer.Option(
+            "--html",
+            help="Also write replay.html, a self-contained replay page (world, "
+            "supervisors' diagrams, event log on one time slider).",
+        ),
+    ] = False,
+    supervision: Annotated[
+        Supervision,
+        typer.Option(
+            "--supervision",
+            help="off: every controllable event enabled (the plant alone), an "
+            "ablation the specification monitor measures.",
+        ),
+    ] = Supervision.on,
+    executive: Annotated[
+        Executive,
+        typer.Option(
+            "--executive",
+            help="priority: the event generator's choice; random: a seeded "
+            "uniform choice among every enabled event the plant can take (a stress test).",
+        ),
+    ] = Executive.priority,
 ) -> None:
     """Run a scenario in PyBullet under the synthesized supervisors.
 
@@ -585,10 +737,15 @@ def simulate(
         _check_writable(out, folder=True)
         if not scenario.is_file():
             raise _Fail(f"{scenario}: no such file")
-        if gui and sys.platform.startswith("linux") and not (
-                os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
-            raise _Fail("--gui needs a display, and DISPLAY is not set; run without --gui "
-                        "(or under xvfb-run)")
+        if (
+            gui
+            and sys.platform.startswith("linux")
+            and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+        ):
+            raise _Fail(
+                "--gui needs a display, and DISPLAY is not set; run without --gui "
+                "(or under xvfb-run)"
+            )
         from hshc.sim.outputs import PlotWorkers, write_outputs
 
         if mp4:
@@ -615,10 +772,17 @@ def simulate(
             _check_supervisors(supervisors, sups)
             update, stop = _progress_bar()
             try:
-                res = run_simulation(scn, gui=gui, gif=gif or mp4, seed=seed, supervisors=sups,
-                                     max_time=max_time, progress=update,
-                                     supervision=supervision is Supervision.on,
-                                     executive=executive.value)
+                res = run_simulation(
+                    scn,
+                    gui=gui,
+                    gif=gif or mp4,
+                    seed=seed,
+                    supervisors=sups,
+                    max_time=max_time,
+                    progress=update,
+                    supervision=supervision is Supervision.on,
+                    executive=executive.value,
+                )
             except ValueError as e:
                 _control_failure(scenario, e)
                 raise
@@ -627,17 +791,28 @@ def simulate(
             inputs = [scenario, *scn.system.sources]
             if supervisors is not None and supervisors.is_dir():
                 inputs += sorted(supervisors.iterdir())
-            written = write_outputs(res, out, plots=not no_plots, workers=workers,
-                                    inputs=inputs, mcap=mcap, html=html, gif=gif, mp4=mp4)
+            written = write_outputs(
+                res,
+                out,
+                plots=not no_plots,
+                workers=workers,
+                inputs=inputs,
+                mcap=mcap,
+                html=html,
+                gif=gif,
+                mp4=mp4,
+            )
         finally:
             if workers is not None:
                 workers.close()
     s = res.summary
-    typer.echo(f"{s['scenario']}: {s['sim_time_s']:.1f} s simulated in {s['wall_time_s']:.1f} s "
-               f"(x{s['real_time_factor']}), mission_complete={s['mission_complete']}, "
-               f"collisions={s['collisions']}, monitor_violations={s['monitor_violations']}, "
-               f"spec_violations={s['spec_violations']}, "
-               f"invariant_violations={s['invariant_violations']}")
+    typer.echo(
+        f"{s['scenario']}: {s['sim_time_s']:.1f} s simulated in {s['wall_time_s']:.1f} s "
+        f"(x{s['real_time_factor']}), mission_complete={s['mission_complete']}, "
+        f"collisions={s['collisions']}, monitor_violations={s['monitor_violations']}, "
+        f"spec_violations={s['spec_violations']}, "
+        f"invariant_violations={s['invariant_violations']}"
+    )
     typer.echo(f"wrote {len(written)} files to {out}")
 
 
@@ -646,9 +821,11 @@ def _check_supervisors(folder: Path | None, sups: list[Any] | None) -> None:
     for a in sups or []:
         if a.is_empty:
             f = folder / f"{a.name}.yaml" if folder is not None else Path(a.name)
-            raise _Fail(f"{f}:1:1: supervisor {a.name!r} is empty (its specification "
-                        "reaches no marked state), so no robot may do anything; fix the "
-                        "specification")
+            raise _Fail(
+                f"{f}:1:1: supervisor {a.name!r} is empty (its specification "
+                "reaches no marked state), so no robot may do anything; fix the "
+                "specification"
+            )
 
 
 def _control_failure(scenario: Path, e: ValueError) -> None:
@@ -656,22 +833,31 @@ def _control_failure(scenario: Path, e: ValueError) -> None:
     from hshc.control.errors import ControlError
 
     if isinstance(e, ControlError):
-        raise _Fail(f"{scenario}:1:1: a controller parameter of the team is out of range: "
-                    f"{e} (declare 'min'/'max' on the model's parameter to have "
-                    "'hshc validate' check it)") from None
+        raise _Fail(
+            f"{scenario}:1:1: a controller parameter of the team is out of range: "
+            f"{e} (declare 'min'/'max' on the model's parameter to have "
+            "'hshc validate' check it)"
+        ) from None
 
 
 # ------------------------------------------------------------------ campaign
 @app.command()
 def campaign(
     campaign_file: Annotated[Path, typer.Argument(help="A kind: campaign YAML file.")],
-    out: Annotated[Path, typer.Option("--out", "-o", help="Folder for runs and results.")]
-    = Path("campaign_out"),
-    scheduler: Annotated[str | None, typer.Option(
-        "--scheduler", help="Address of a running Dask scheduler (tcp://host:8786); "
-        "default: an embedded LocalCluster.")] = None,
-    workers: Annotated[int, typer.Option(
-        "--workers", help="Worker processes of the embedded LocalCluster.")] = 2,
+    out: Annotated[Path, typer.Option("--out", "-o", help="Folder for runs and results.")] = Path(
+        "campaign_out"
+    ),
+    scheduler: Annotated[
+        str | None,
+        typer.Option(
+            "--scheduler",
+            help="Address of a running Dask scheduler (tcp://host:8786); "
+            "default: an embedded LocalCluster.",
+        ),
+    ] = None,
+    workers: Annotated[
+        int, typer.Option("--workers", help="Worker processes of the embedded LocalCluster.")
+    ] = 2,
 ) -> None:
     """Run many seeded scenario runs on Dask distributed; resume what is complete.
 
@@ -692,15 +878,21 @@ def campaign(
             import dask.distributed  # noqa: F401
             import pyarrow  # noqa: F401
         except ImportError as e:
-            raise _Fail(f"hshc campaign needs the campaign extra: pip install "
-                        f"'hshc[campaign]' ({e})") from None
+            raise _Fail(
+                f"hshc campaign needs the campaign extra: pip install 'hshc[campaign]' ({e})"
+            ) from None
         from hshc.sim.campaign import run_campaign, violations
 
         bar, stop = _campaign_bar()
         try:
-            rows = run_campaign(campaign_file, out, scheduler=scheduler, workers=workers,
-                                log=None if sys.stderr.isatty() else
-                                (lambda m: typer.echo(m, err=True)), progress=bar)
+            rows = run_campaign(
+                campaign_file,
+                out,
+                scheduler=scheduler,
+                workers=workers,
+                log=None if sys.stderr.isatty() else (lambda m: typer.echo(m, err=True)),
+                progress=bar,
+            )
         finally:
             stop()
     from hshc.sim.campaign import load_campaign, plan_runs
@@ -708,14 +900,19 @@ def campaign(
     planned = len(plan_runs(load_campaign(campaign_file), campaign_file.parent))
     bad = violations(rows)
     if len(rows) < planned:
-        typer.echo(f"{planned - len(rows)} of {planned} runs failed (see "
-                   f"{out / 'campaign.log'})", err=True)
-    typer.echo(f"{len(rows)} runs: {sum(r['mission_complete'] for r in rows)} complete, "
-               f"{len(bad)} with violations, {sum(r['collisions'] for r in rows)} collisions; "
-               f"results in {out / 'results.parquet'} and {out / 'campaign.md'}")
+        typer.echo(
+            f"{planned - len(rows)} of {planned} runs failed (see {out / 'campaign.log'})", err=True
+        )
+    typer.echo(
+        f"{len(rows)} runs: {sum(r['mission_complete'] for r in rows)} complete, "
+        f"{len(bad)} with violations, {sum(r['collisions'] for r in rows)} collisions; "
+        f"results in {out / 'results.parquet'} and {out / 'campaign.md'}"
+    )
     for r in bad:
-        typer.echo(f"violation: {r['run_id']} (spec={r['spec_violations']}, monitor="
-                   f"{r['monitor_violations']}, invariant={r['invariant_violations']})")
+        typer.echo(
+            f"violation: {r['run_id']} (spec={r['spec_violations']}, monitor="
+            f"{r['monitor_violations']}, invariant={r['invariant_violations']})"
+        )
     if bad or len(rows) < planned:
         raise typer.Exit(1)
 
@@ -727,8 +924,14 @@ def _campaign_bar() -> tuple[Callable[[int, int], None], Callable[[], None]]:
     from rich.console import Console
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-    bar = Progress(TextColumn("runs"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
-                   TimeElapsedColumn(), console=Console(stderr=True), transient=True)
+    bar = Progress(
+        TextColumn("runs"),
+        BarColumn(),
+        TextColumn("{task.completed}/{task.total}"),
+        TimeElapsedColumn(),
+        console=Console(stderr=True),
+        transient=True,
+    )
     task = bar.add_task("runs", total=None)
     bar.start()
     return (lambda d, t: bar.update(task, completed=d, total=t)), bar.stop
@@ -740,26 +943,54 @@ EXIT_REGRESSION = 1
 
 @app.command()
 def review(
-    base: Annotated[str, typer.Argument(
-        metavar="BASE", help="Old version: a git revision (origin/main) or a file or folder.")],
-    head: Annotated[str, typer.Argument(
-        metavar="HEAD", help="New version: a git revision (HEAD) or a file or folder.")],
-    path: Annotated[str | None, typer.Argument(
-        metavar="[PATH]", help="System file, relative to the repository or folders "
-             "(default: models/field_team.yaml, or the only kind: system file).")] = None,
-    fmt: Annotated[ReviewFormat | None, typer.Option(
-        "--format", "-f",
-        help="Report format (default: markdown unless stdout is a terminal).")] = None,
-    witnesses: Annotated[int, typer.Option(
-        "--witnesses", "-k", metavar="K", help="Most witness strings per direction.")] = 5,
-    param: Annotated[list[str] | None, typer.Option(
-        "--param", "-p", metavar="NAME=VALUE",
-        help="Override a system parameter in both versions, e.g. -p n_ugv=4; repeatable.")] = None,
-    repo: Annotated[str, typer.Option(
-        metavar="DIR",
-        help="A folder of the git repository that revisions are looked up in.")] = ".",
-    max_states: Annotated[int | None, typer.Option(
-        metavar="N", help="Stop any product larger than this many states.")] = None,
+    base: Annotated[
+        str,
+        typer.Argument(
+            metavar="BASE", help="Old version: a git revision (origin/main) or a file or folder."
+        ),
+    ],
+    head: Annotated[
+        str,
+        typer.Argument(
+            metavar="HEAD", help="New version: a git revision (HEAD) or a file or folder."
+        ),
+    ],
+    path: Annotated[
+        str | None,
+        typer.Argument(
+            metavar="[PATH]",
+            help="System file, relative to the repository or folders "
+            "(default: models/field_team.yaml, or the only kind: system file).",
+        ),
+    ] = None,
+    fmt: Annotated[
+        ReviewFormat | None,
+        typer.Option(
+            "--format", "-f", help="Report format (default: markdown unless stdout is a terminal)."
+        ),
+    ] = None,
+    witnesses: Annotated[
+        int,
+        typer.Option("--witnesses", "-k", metavar="K", help="Most witness strings per direction."),
+    ] = 5,
+    param: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--param",
+            "-p",
+            metavar="NAME=VALUE",
+            help="Override a system parameter in both versions, e.g. -p n_ugv=4; repeatable.",
+        ),
+    ] = None,
+    repo: Annotated[
+        str,
+        typer.Option(
+            metavar="DIR", help="A folder of the git repository that revisions are looked up in."
+        ),
+    ] = ".",
+    max_states: Annotated[
+        int | None, typer.Option(metavar="N", help="Stop any product larger than this many states.")
+    ] = None,
 ) -> None:
     """Review a spec change by behaviour: what the robots may now do, and no longer can.
 
@@ -782,15 +1013,21 @@ def review(
     from hshc.review import review as run_review
 
     with _user_errors():
-        fmt_name = fmt.value if fmt is not None else (
-            "text" if sys.stdout.isatty() else "markdown")
+        fmt_name = fmt.value if fmt is not None else ("text" if sys.stdout.isatty() else "markdown")
         if witnesses < 0:
             raise _Fail(f"--witnesses {witnesses}: expected a number >= 0")
         limit = DEFAULT_MAX_STATES if max_states is None else max_states
         if limit < 1:
             raise _Fail(f"--max-states {limit}: must be at least 1")
-        r = run_review(base, head, path, repo=repo, parameters=_parse_params(param or []),
-                       k=witnesses, max_states=limit)
+        r = run_review(
+            base,
+            head,
+            path,
+            repo=repo,
+            parameters=_parse_params(param or []),
+            k=witnesses,
+            max_states=limit,
+        )
         text = format_review(r, fmt_name)
     typer.echo(text, nl=False)
     if r.exit_code:

@@ -262,13 +262,15 @@ def _stage(group: OutputGroup, progress: Callable[[str], None] | None = None) ->
         (stage / "new").mkdir()
     except OSError as e:
         raise OutputError(f"{group.folder}: cannot write there ({e.strerror or e})") from None
+
     def write(name: str) -> tuple[str, int]:
         try:
             (stage / "new" / name).parent.mkdir(parents=True, exist_ok=True)
             return name, _write_new(stage / "new" / name, group.files[name])
         except OSError as e:
-            raise OutputError(f"{group.folder / name}: cannot write it "
-                              f"({e.strerror or e})") from None
+            raise OutputError(
+                f"{group.folder / name}: cannot write it ({e.strerror or e})"
+            ) from None
 
     names = sorted(group.files, key=lambda n: (-_WEIGHT.get(Path(n).suffix, 0), n))
     with ThreadPoolExecutor(max_workers=WRITER_THREADS) as pool:
@@ -288,8 +290,11 @@ def _read_manifest(folder: Path) -> dict[str, list[str]]:
     runs = doc.get("commands") if isinstance(doc, dict) else None
     if not isinstance(runs, dict):
         return {}
-    return {str(k): [n for n in v if isinstance(n, str) and _safe_name(n) and n != MANIFEST]
-            for k, v in runs.items() if isinstance(v, list)}
+    return {
+        str(k): [n for n in v if isinstance(n, str) and _safe_name(n) and n != MANIFEST]
+        for k, v in runs.items()
+        if isinstance(v, list)
+    }
 
 
 def _manifest_text(runs: Mapping[str, Iterable[str]]) -> str:
@@ -342,8 +347,11 @@ def _remove_stale(group: OutputGroup, stale: list[str], inputs: Sequence[Path]) 
                 p.unlink()
 
 
-def publish_set(groups: Sequence[OutputGroup], inputs: Iterable[Path] = (),
-                progress: Callable[[str], None] | None = None) -> list[Path]:
+def publish_set(
+    groups: Sequence[OutputGroup],
+    inputs: Iterable[Path] = (),
+    progress: Callable[[str], None] | None = None,
+) -> list[Path]:
     """Write every file of ``groups``, all of them or none.
 
     Parameters
@@ -388,8 +396,10 @@ def publish_set(groups: Sequence[OutputGroup], inputs: Iterable[Path] = (),
         for g in groups:
             _stage(g, progress)
         with deferred_signals():
-            stale = {id(g): _read_manifest(g.folder).get(g.command, []) if g.manifest else []
-                     for g in groups}
+            stale = {
+                id(g): _read_manifest(g.folder).get(g.command, []) if g.manifest else []
+                for g in groups
+            }
             try:
                 for g in groups:
                     _swap_in(g, done)
@@ -397,8 +407,9 @@ def publish_set(groups: Sequence[OutputGroup], inputs: Iterable[Path] = (),
                 _roll_back(done)
                 if isinstance(e, OutputError):
                     raise
-                raise OutputError(f"{e.filename or 'output'}: cannot write it "
-                                  f"({e.strerror or e})") from None
+                raise OutputError(
+                    f"{e.filename or 'output'}: cannot write it ({e.strerror or e})"
+                ) from None
             for g in groups:
                 _remove_stale(g, stale[id(g)], ins)
     finally:

@@ -4,6 +4,7 @@ distinguishing_string and review.witness.Product give the same witnesses.  Copie
 verbatim from hshc/des/ops.py and hshc/review/witness.py (docstrings cut); do not
 "improve" them.
 """
+
 # ruff: noqa
 from __future__ import annotations
 
@@ -72,16 +73,20 @@ def distinguishing_string(
     while len(frontier) and evs:
         # a candidate pair costs about 48 bytes of arrays and, once reached (about twice
         # as many pairs as the layer holds), 200 bytes of dict and list entries
-        check_memory(limit, len(frontier) * (48 * len(evs) + 400), len(seen), len(frontier),
-                     lambda: f"the comparison of {A.name} and {B.name}")
+        check_memory(
+            limit,
+            len(frontier) * (48 * len(evs) + 400),
+            len(seen),
+            len(frontier),
+            lambda: f"the comparison of {A.name} and {B.name}",
+        )
         a, b = frontier // nB, frontier % nB
         ta, tb = tA[a], tB[b]  # (frontier, events)
         da, db = ta >= 0, tb >= 0
         viol = (da & ~db) if inclusion else (da != db)
         if viol.any():
             e, i = (int(x[0]) for x in np.nonzero(viol.T))  # smallest event, then state
-            return path(int(fidx[i])) + [evs[e]], ("in L(A) only" if da[i, e] else
-                                                   "in L(B) only")
+            return path(int(fidx[i])) + [evs[e]], ("in L(A) only" if da[i, e] else "in L(B) only")
         e_idx, f_idx = np.nonzero((da & db).T)  # event-major, frontier order within
         c = ta[f_idx, e_idx].astype(np.int64) * nB + tb[f_idx, e_idx]
         fresh = ~_member(c, seen)
@@ -112,18 +117,16 @@ def _member(codes: np.ndarray, sorted_set: np.ndarray) -> np.ndarray:
     return sorted_set[pos] == codes
 
 
-
 class Product:
-
-    def __init__(self, A: Automaton, B: Automaton, max_states: int = DEFAULT_MAX_STATES
-                 ) -> None:
+    def __init__(self, A: Automaton, B: Automaton, max_states: int = DEFAULT_MAX_STATES) -> None:
         self.events = tuple(sorted(set(A.events) | set(B.events)))
         tA, tB = _table(A, self.events), _table(B, self.events)
         codes = _reachable_codes(tA, tB, A.initial, B.initial, max_states)
         if len(codes) > max_states:
             raise StateLimitError(
                 f"comparing {A.name!r} with {B.name!r}: the product passed "
-                f"max_states={max_states} ({len(codes)} states reached)")
+                f"max_states={max_states} ({len(codes)} states reached)"
+            )
         nB = np.int64(B.n_states)
         order = np.argsort(codes)
         ranked = codes[order]
@@ -150,23 +153,30 @@ class Product:
     @property
     def equal(self) -> bool:
         """Whether ``L(A) = L(B)`` and ``Lm(A) = Lm(B)``."""
-        return not (self.only_a.any() or self.only_b.any()
-                    or (self.marked_a != self.marked_b).any())
+        return not (
+            self.only_a.any() or self.only_b.any() or (self.marked_a != self.marked_b).any()
+        )
 
-    def witnesses(self, k: int, *, marked: bool = False, reverse: bool = False
-                  ) -> list[tuple[str, ...]]:
+    def witnesses(
+        self, k: int, *, marked: bool = False, reverse: bool = False
+    ) -> list[tuple[str, ...]]:
         """:func:`new_strings` of ``(A, B)``, or of ``(B, A)`` when ``reverse``."""
         if k <= 0:
             return []
         if marked:
-            mine, theirs = ((self.marked_b, self.marked_a) if reverse
-                            else (self.marked_a, self.marked_b))
+            mine, theirs = (
+                (self.marked_b, self.marked_a) if reverse else (self.marked_a, self.marked_b)
+            )
             return _shortlex(self.delta, mine & ~theirs, self.events, k)
         # closed: a departure event leads to an extra sink state n, the only target
         departs = self.only_b if reverse else self.only_a
         n = self.n_states
-        delta = np.vstack([np.where(departs, n, self.delta).astype(np.int32),
-                           np.full((1, len(self.events)), -1, dtype=np.int32)])
+        delta = np.vstack(
+            [
+                np.where(departs, n, self.delta).astype(np.int32),
+                np.full((1, len(self.events)), -1, dtype=np.int32),
+            ]
+        )
         hit = np.zeros(n + 1, dtype=bool)
         hit[n] = True
         return _shortlex(delta, hit, self.events, k)
@@ -176,8 +186,9 @@ class Product:
 DENSE_CODES = 1 << 26
 
 
-def _reachable_codes(tA: np.ndarray, tB: np.ndarray, a0: int, b0: int,
-                     max_states: int = DEFAULT_MAX_STATES) -> np.ndarray:
+def _reachable_codes(
+    tA: np.ndarray, tB: np.ndarray, a0: int, b0: int, max_states: int = DEFAULT_MAX_STATES
+) -> np.ndarray:
     """Codes ``a * n_B + b`` of the reachable pairs, in breadth-first order (initial first).
 
     New codes are told apart with a dense bitmap when the pair space is small enough,
@@ -214,6 +225,3 @@ def _table(A: Automaton, events: tuple[str, ...]) -> np.ndarray:
     if A.n_events and A.n_states:
         tb[:, col] = A.delta()
     return tb
-
-
-

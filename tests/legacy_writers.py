@@ -4,6 +4,7 @@
 bytes for random automata.  Copied verbatim (docstrings cut) from the per-string
 implementations; do not "improve" them.
 """
+
 # ruff: noqa
 from __future__ import annotations
 
@@ -15,6 +16,7 @@ import numpy as np
 from hshc.des import Automaton
 from hshc.export.ads import tct_event_numbers
 from hshc.export.yamlfmt import identifier_names
+
 
 # ---- yaml
 def _yq(s: str) -> str:
@@ -28,8 +30,10 @@ def write_yaml(A: Automaton, *, description: str = "", header: str = "") -> str:
         lines.append(f"description: {_yq(description)}")
     lines.append("events:" if A.n_events else "events: []")
     for e, c, o in zip(A.events, A.controllable, A.observable, strict=True):
-        lines.append(f"  - {{name: {_yq(e)}, controllable: {str(bool(c)).lower()}, "
-                     f"observable: {str(bool(o)).lower()}}}")
+        lines.append(
+            f"  - {{name: {_yq(e)}, controllable: {str(bool(c)).lower()}, "
+            f"observable: {str(bool(o)).lower()}}}"
+        )
     names = [A.state_name(i) for i in range(A.n_states)]
     ids = identifier_names(names)
     lines.append("states:" if A.n_states else "states: []")
@@ -46,6 +50,7 @@ def write_yaml(A: Automaton, *, description: str = "", header: str = "") -> str:
     for a, e, b in zip(A.src.tolist(), A.evt.tolist(), A.dst.tolist(), strict=True):
         lines.append(f"  - {{from: {_yq(ids[a])}, event: {_yq(A.events[e])}, to: {_yq(ids[b])}}}")
     return "\n".join(lines) + "\n"
+
 
 # ---- gen
 _COLUMNS = 6
@@ -68,7 +73,6 @@ def _field(tok: str) -> str:
 
 
 class _Out:
-
     def __init__(self) -> None:
         self.lines: list[str] = []
         self.row: list[str] = []
@@ -123,8 +127,7 @@ def _index_set(idx: list[int], sym: list[str | None]) -> list[str]:
 def write_gen(A: Automaton) -> str:
     n = A.n_states
     sym: list[str | None] = (
-        [None] * n if A.state_names is None
-        else [_symbol(s, "state") for s in A.state_names]
+        [None] * n if A.state_names is None else [_symbol(s, "state") for s in A.state_names]
     )
     ref = [str(i + 1) if s is None else s for i, s in enumerate(sym)]
     ev = [_symbol(e, "event") for e in A.events]
@@ -137,13 +140,17 @@ def write_gen(A: Automaton) -> str:
             alphabet.append(f"+{flags}+")
             n_attr += 1
     attr_name = A.name.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
-    head = "<Generator ftype=\"System\">" if A.name == "Generator" else (
-        f'<Generator name="{attr_name.replace(chr(34), "&quot;")}" ftype="System">'
+    head = (
+        '<Generator ftype="System">'
+        if A.name == "Generator"
+        else (f'<Generator name="{attr_name.replace(chr(34), "&quot;")}" ftype="System">')
     )
     stats = [
-        ("States:", n), ("Init/Marked:", f"{int(not A.is_empty)}/{int(A.marked.sum())}"),
+        ("States:", n),
+        ("Init/Marked:", f"{int(not A.is_empty)}/{int(A.marked.sum())}"),
         ("Events:", A.n_events),
-        ("Transitions:", A.n_transitions), ("StateSymbols:", n - sym.count(None)),
+        ("Transitions:", A.n_transitions),
+        ("StateSymbols:", n - sym.count(None)),
         ("Attrib. E/S/T:", f"{n_attr}/0/0"),
     ]
     out = _Out()
@@ -152,8 +159,9 @@ def write_gen(A: Automaton) -> str:
     out.lines += ["% ", ""]
     out.section("Alphabet", alphabet)
     out.section("States", _index_set(list(range(1, n + 1)), sym))
-    trans = [x for a, e, b in zip(A.src, A.evt, A.dst, strict=True)
-             for x in (ref[a], ev[e], ref[b])]
+    trans = [
+        x for a, e, b in zip(A.src, A.evt, A.dst, strict=True) for x in (ref[a], ev[e], ref[b])
+    ]
     out.section("TransRel", trans, per_line=3)
     init = [] if A.is_empty else [A.initial]
     out.section("InitStates", _index_set([i + 1 for i in init], [sym[i] for i in init]))
@@ -166,8 +174,7 @@ def write_gen(A: Automaton) -> str:
 # ---- ads
 def write_ads(A: Automaton) -> str:
     num = tct_event_numbers(A)
-    order = [] if A.is_empty else [A.initial] + [
-        i for i in range(A.n_states) if i != A.initial]
+    order = [] if A.is_empty else [A.initial] + [i for i in range(A.n_states) if i != A.initial]
     tct = {s: k for k, s in enumerate(order)}
     lines = ["# CTCT ADS auto-generated", f"# hshc: name = {json.dumps(A.name)}"]
     lines += [f"# hshc: event {k} = {json.dumps(e)}" for k, e in zip(num, A.events, strict=True)]
@@ -179,31 +186,38 @@ def write_ads(A: Automaton) -> str:
         lines += [f"# hshc: state {k} = {json.dumps(names[s])}" for k, s in enumerate(order)]
     name_line = re.sub(r"\s+", "_", A.name.strip()) or "DES"
     marked = sorted(tct[int(i)] for i in np.flatnonzero(A.marked))
-    trans = sorted((tct[int(a)], num[int(e)], tct[int(b)])
-                   for a, e, b in zip(A.src, A.evt, A.dst, strict=True))
+    trans = sorted(
+        (tct[int(a)], num[int(e)], tct[int(b)]) for a, e, b in zip(A.src, A.evt, A.dst, strict=True)
+    )
     lines += [
-        "", name_line, "",
+        "",
+        name_line,
+        "",
         "State size (State set will be (0,1....,size-1)):",
         "# <-- Enter state size, in range 0 to 2000000, on line below.",
-        str(A.n_states), "",
+        str(A.n_states),
+        "",
         "Marker states:",
         "# <-- Enter marker states, one per line.",
         "# To mark all states, enter *.",
         "# If no marker states, leave line blank.",
         "# End marker list with blank line.",
-        *(str(k) for k in marked), "",
+        *(str(k) for k in marked),
+        "",
         "Vocal states:",
         "# <-- Enter vocal output states, one per line.",
         "# Format: State  Vocal_Output.  Vocal_Output in range 10 to 99.",
         "# Example: 0 10",
         "# If no vocal states, leave line blank.",
-        "# End vocal list with blank line.", "",
+        "# End vocal list with blank line.",
+        "",
         "Transitions:",
         "# <-- Enter transition triple, one per line.",
         "# Format: Exit_(Source)_State  Transition_Label  Entrance_(Target)_State.",
         "# Transition_Label in range 0 to 9999.",
         "# Example: 2 0 1 (for transition labeled 0 from state 2 to state 1).",
-        *(f"{a} {e} {b}" for a, e, b in trans), "",
+        *(f"{a} {e} {b}" for a, e, b in trans),
+        "",
     ]
     return "\n".join(lines)
 
@@ -213,9 +227,7 @@ def _dq(s: str) -> str:
     return '"' + s.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
 
 
-def _disabled_notes(
-    A: Automaton, disabled: Mapping[str, Iterable[str]]
-) -> list[str]:
+def _disabled_notes(A: Automaton, disabled: Mapping[str, Iterable[str]]) -> list[str]:
     lines: list[str] = []
     rows: list[tuple[int, list[str]]] = []
     for state, events in disabled.items():
@@ -258,5 +270,3 @@ def to_dot(
         lines += _disabled_notes(A, disabled)
     lines.append("}")
     return "\n".join(lines) + "\n"
-
-

@@ -103,9 +103,17 @@ def from_faudes(g: Any, name: str | None = None) -> Automaton:
     for x in g.MarkedStates():
         marked[pos[x]] = True
     return Automaton.from_arrays(
-        nm, events, ctrl, len(states), pos[init[0]], marked,
-        [pos[a] for a, _, _ in trans], [eidx[e] for _, e, _ in trans],
-        [pos[b] for _, _, b in trans], observable=obs, state_names=names,
+        nm,
+        events,
+        ctrl,
+        len(states),
+        pos[init[0]],
+        marked,
+        [pos[a] for a, _, _ in trans],
+        [eidx[e] for _, e, _ in trans],
+        [pos[b] for _, _, b in trans],
+        observable=obs,
+        state_names=names,
     )
 
 
@@ -150,16 +158,19 @@ class TctWorkspace:
             return name
         order = [A.initial] + [i for i in range(A.n_states) if i != A.initial]
         tct = {s: k for k, s in enumerate(order)}
-        trans = [(tct[int(a)], nums[int(e)], tct[int(b)])
-                 for a, e, b in zip(A.src, A.evt, A.dst, strict=True)]
+        trans = [
+            (tct[int(a)], nums[int(e)], tct[int(b)])
+            for a, e, b in zip(A.src, A.evt, A.dst, strict=True)
+        ]
         marked = sorted(tct[int(i)] for i in np.flatnonzero(A.marked))
         with warnings.catch_warnings():  # pitct warns when the last states are isolated
             warnings.simplefilter("ignore", UserWarning)
             pitct.create(name, A.n_states, trans, marked)
         return name
 
-    def get(self, name: str, events: Iterable[str] = (), result_name: str | None = None
-            ) -> Automaton:
+    def get(
+        self, name: str, events: Iterable[str] = (), result_name: str | None = None
+    ) -> Automaton:
         """Read DES ``name`` back; ``events`` adds alphabet events TCT does not store.
 
         TCT keeps no alphabet, only the events used on transitions, so pass the
@@ -181,7 +192,14 @@ class TctWorkspace:
         for x in pitct.marker(name, convert=False):
             marked[int(x)] = True
         return Automaton.from_arrays(
-            nm, evs, ctrl, n, 0, marked, [a for a, _, _ in tr], [eidx[e] for _, e, _ in tr],
+            nm,
+            evs,
+            ctrl,
+            n,
+            0,
+            marked,
+            [a for a, _, _ in tr],
+            [eidx[e] for _, e, _ in tr],
             [b for _, _, b in tr],
         )
 

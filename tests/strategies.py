@@ -99,8 +99,9 @@ def automata(
     ctrl = _ctrl_of(controllable)
     if alphabet is None:
         events = draw(
-            st.lists(st.sampled_from(EVENT_POOL), min_size=min_events,
-                     max_size=max_events, unique=True)
+            st.lists(
+                st.sampled_from(EVENT_POOL), min_size=min_events, max_size=max_events, unique=True
+            )
         )
         events.sort(key=EVENT_POOL.index)
     else:
@@ -127,8 +128,16 @@ def automata(
     if name is None:
         name = f"G{draw(st.integers(0, 9))}"
     return Automaton.from_arrays(
-        name, events, np.array([ctrl(e) for e in events], dtype=bool), n, initial,
-        marked, src, evt, dst, state_names=names,
+        name,
+        events,
+        np.array([ctrl(e) for e in events], dtype=bool),
+        n,
+        initial,
+        marked,
+        src,
+        evt,
+        dst,
+        state_names=names,
     )
 
 
@@ -155,8 +164,9 @@ def components(
     used: list[str] = []
     for c in range(count):
         events = draw(
-            st.lists(st.sampled_from(EVENT_POOL), min_size=min_events,
-                     max_size=max_events, unique=True)
+            st.lists(
+                st.sampled_from(EVENT_POOL), min_size=min_events, max_size=max_events, unique=True
+            )
         )
         if used and not set(events) & set(used):
             shared = draw(st.sampled_from(used))
@@ -164,8 +174,15 @@ def components(
         events.sort(key=EVENT_POOL.index)
         used.extend(e for e in events if e not in used)
         out.append(
-            draw(automata(max_states=max_states, alphabet=events, controllable=controllable,
-                          name=f"G{c + 1}", **automaton_kw))  # type: ignore[arg-type]
+            draw(
+                automata(
+                    max_states=max_states,
+                    alphabet=events,
+                    controllable=controllable,
+                    name=f"G{c + 1}",
+                    **automaton_kw,
+                )
+            )  # type: ignore[arg-type]
         )
     return out
 
@@ -188,15 +205,29 @@ def plant_and_spec(
     that reference tools stay fast.
     """
     dense = st.sampled_from([0.5, 0.75, 1.0])
-    plants = draw(components(min_n, max_n, max_states=max_states, controllable=controllable,
-                             random_initial=False, density=draw(dense), min_marked=1))
-    pool = sorted({e for g in plants for e in g.events}, key=EVENT_POOL.index)
-    spec_events = draw(
-        st.lists(st.sampled_from(pool), min_size=1, max_size=len(pool), unique=True)
+    plants = draw(
+        components(
+            min_n,
+            max_n,
+            max_states=max_states,
+            controllable=controllable,
+            random_initial=False,
+            density=draw(dense),
+            min_marked=1,
+        )
     )
+    pool = sorted({e for g in plants for e in g.events}, key=EVENT_POOL.index)
+    spec_events = draw(st.lists(st.sampled_from(pool), min_size=1, max_size=len(pool), unique=True))
     spec_events.sort(key=EVENT_POOL.index)
     spec = draw(
-        automata(max_states=spec_max_states, alphabet=spec_events, controllable=controllable,
-                 name="K", random_initial=False, density=draw(dense), min_marked=1)
+        automata(
+            max_states=spec_max_states,
+            alphabet=spec_events,
+            controllable=controllable,
+            name="K",
+            random_initial=False,
+            density=draw(dense),
+            min_marked=1,
+        )
     )
     return plants, spec

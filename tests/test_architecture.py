@@ -12,8 +12,17 @@ import pytest
 PKG = Path(__file__).resolve().parents[1] / "hshc"
 
 #: rank of each sub-package; a module may import only packages of lower or equal rank
-RANK = {"des": 0, "model": 1, "synthesis": 2, "export": 2, "review": 3, "control": 3,
-        "sim": 4, "campaign": 5, "cli": 6}
+RANK = {
+    "des": 0,
+    "model": 1,
+    "synthesis": 2,
+    "export": 2,
+    "review": 3,
+    "control": 3,
+    "sim": 4,
+    "campaign": 5,
+    "cli": 6,
+}
 
 
 def _module(path: Path) -> str:
@@ -77,7 +86,7 @@ def _cycle(g: dict[str, set[str]]) -> list[str]:
         seen[m] = 1
         for d in sorted(g.get(m, ())):
             if seen.get(d) == 1:
-                cycle.extend(path[path.index(d):] + [d] if d in path else [m, d])
+                cycle.extend(path[path.index(d) :] + [d] if d in path else [m, d])
                 return
             if d not in seen:
                 visit(d, path + [d])
@@ -93,20 +102,26 @@ def _is_init(mod: str) -> bool:
     return (PKG / Path(*mod.split(".")[1:]) / "__init__.py").is_file() or mod == "hshc"
 
 
-@pytest.mark.parametrize("package", ["des", "model", "synthesis", "export", "review",
-                                     "control", "sim"])
+@pytest.mark.parametrize(
+    "package", ["des", "model", "synthesis", "export", "review", "control", "sim"]
+)
 def test_no_import_cycle_inside_a_package(package):
-    g = {m: {d for d in deps if _layer(d) == package and not d.endswith("__init__")
-             and d != f"hshc.{package}"}
-         for m, deps in _graph().items() if _layer(m) == package and m != f"hshc.{package}"}
+    g = {
+        m: {
+            d
+            for d in deps
+            if _layer(d) == package and not d.endswith("__init__") and d != f"hshc.{package}"
+        }
+        for m, deps in _graph().items()
+        if _layer(m) == package and m != f"hshc.{package}"
+    }
     assert _cycle(g) == []
 
 
 def test_no_import_cycle_across_the_modules_of_hshc():
     """Over every module of hshc (cli, errors, fsio and every package's modules; a
     package's ``__init__`` only re-exports, so it is left out)."""
-    g = {m: {d for d in deps if not _is_init(d)}
-         for m, deps in _graph().items() if not _is_init(m)}
+    g = {m: {d for d in deps if not _is_init(d)} for m, deps in _graph().items() if not _is_init(m)}
     assert _cycle(g) == []
 
 
@@ -125,8 +140,9 @@ def test_synthesis_modules_import_each_other_one_way():
     for low in ("hshc.synthesis.symmetric", "hshc.synthesis.steps", "hshc.synthesis.results"):
         assert "hshc.synthesis.workflow" not in g[low], low
     assert "hshc.synthesis.symmetric" not in g["hshc.synthesis.steps"]
-    assert g["hshc.synthesis.results"] & {"hshc.synthesis.steps",
-                                          "hshc.synthesis.symmetric"} == set()
+    assert (
+        g["hshc.synthesis.results"] & {"hshc.synthesis.steps", "hshc.synthesis.symmetric"} == set()
+    )
 
 
 def test_every_error_class_of_hshc_is_an_hshc_error():
@@ -142,13 +158,17 @@ def test_every_error_class_of_hshc_is_an_hshc_error():
         if mod.startswith("hshc.sim") or mod.startswith("hshc.campaign"):
             try:
                 m = importlib.import_module(mod)
-            except ImportError:             # the sim extra is not installed
+            except ImportError:  # the sim extra is not installed
                 continue
         else:
             m = importlib.import_module(mod)
         for name, obj in vars(m).items():
-            if inspect.isclass(obj) and issubclass(obj, Exception) and \
-                    obj.__module__ == mod and not name.startswith("_"):
+            if (
+                inspect.isclass(obj)
+                and issubclass(obj, Exception)
+                and obj.__module__ == mod
+                and not name.startswith("_")
+            ):
                 if not issubclass(obj, HshcError):
                     bad.append(f"{mod}.{name}")
     assert bad == []
@@ -156,15 +176,27 @@ def test_every_error_class_of_hshc_is_an_hshc_error():
 
 def _code_lines(fn: ast.FunctionDef) -> int:
     """Lines of a function's body without its docstring."""
-    body = fn.body[1:] if (fn.body and isinstance(fn.body[0], ast.Expr)
-                           and isinstance(fn.body[0].value, ast.Constant)) else fn.body
+    body = (
+        fn.body[1:]
+        if (
+            fn.body
+            and isinstance(fn.body[0], ast.Expr)
+            and isinstance(fn.body[0].value, ast.Constant)
+        )
+        else fn.body
+    )
     return 0 if not body else body[-1].end_lineno - body[0].lineno + 1
 
 
-@pytest.mark.parametrize("path, name", [
-    ("des/product.py", "explore"), ("des/control.py", "supreduce"),
-    ("des/ops.py", "distinguishing_string"), ("des/automaton.py", "from_lists"),
-])
+@pytest.mark.parametrize(
+    "path, name",
+    [
+        ("des/product.py", "explore"),
+        ("des/control.py", "supreduce"),
+        ("des/ops.py", "distinguishing_string"),
+        ("des/automaton.py", "from_lists"),
+    ],
+)
 def test_the_long_functions_stay_split_into_named_steps(path, name):
     """They were 90-131 lines (issue 14); now named steps of at most 40 lines each."""
     tree = ast.parse((PKG / path).read_text())

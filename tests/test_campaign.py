@@ -13,8 +13,9 @@ from pathlib import Path
 
 import pytest
 
-if importlib.util.find_spec("distributed") is None or importlib.util.find_spec(
-        "pybullet") is None:  # find_spec: importing distributed here would start threads
+if (
+    importlib.util.find_spec("distributed") is None or importlib.util.find_spec("pybullet") is None
+):  # find_spec: importing distributed here would start threads
     pytest.skip("needs the campaign and sim extras", allow_module_level=True)
 if importlib.util.find_spec("pyarrow") is None:
     pytest.skip("needs pyarrow (the campaign extra)", allow_module_level=True)
@@ -26,13 +27,13 @@ def _campaign(tmp_path: Path, seeds: str = "{start: 1, count: 2}") -> Path:
     p = tmp_path / "c.yaml"
     p.write_text(f"""kind: campaign
 name: tiny
-scenarios: [{ROOT / 'scenarios' / 'case1.yaml'}]
+scenarios: [{ROOT / "scenarios" / "case1.yaml"}]
 seeds: {seeds}
 max_time: 8.0
 faults:
   - {{name: none}}
   - name: lidar
-    system: {ROOT / 'models' / 'field_team_faults.yaml'}
+    system: {ROOT / "models" / "field_team_faults.yaml"}
     faults: [{{kind: lidar_failure, robot: ugv1, at: 3.0}}]
 """)
     return p
@@ -41,8 +42,9 @@ faults:
 def _run_in_subprocess(code: str) -> str:
     """Run campaign code in a fresh interpreter: a Dask client leaves threads behind in
     its process, which would change how later tests' signals are delivered."""
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                       cwd=ROOT, timeout=300)
+    r = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=300
+    )
     assert r.returncode == 0, r.stderr[-3000:]
     return r.stdout
 
@@ -52,8 +54,10 @@ def _read_parquet(path: Path) -> list[dict]:
     not block signals, which the SIGTERM test of test_hostile.py depends on)."""
     import json
 
-    code = ("import json, pyarrow.parquet as pq\n"
-            f"print(json.dumps(pq.read_table({str(path)!r}).to_pylist()))\n")
+    code = (
+        "import json, pyarrow.parquet as pq\n"
+        f"print(json.dumps(pq.read_table({str(path)!r}).to_pylist()))\n"
+    )
     return json.loads(_run_in_subprocess(code).splitlines()[-1])
 
 
@@ -73,9 +77,11 @@ def _check_table(out: Path, n: int) -> list[dict]:
 def test_local_cluster_campaign_resumes_and_matches_simulate(tmp_path):
     out = tmp_path / "out"
     c = _campaign(tmp_path)
-    code = ("import json\nfrom hshc.sim.campaign import run_campaign\n"
-            f"rows = run_campaign({str(c)!r}, {str(out)!r}, workers=2)\n"
-            "print(json.dumps([r['run_id'] for r in rows]))\n")
+    code = (
+        "import json\nfrom hshc.sim.campaign import run_campaign\n"
+        f"rows = run_campaign({str(c)!r}, {str(out)!r}, workers=2)\n"
+        "print(json.dumps([r['run_id'] for r in rows]))\n"
+    )
     first = _run_in_subprocess(code).splitlines()[-1]
     _check_table(out, 4)
     log = (out / "campaign.log").read_text()
@@ -87,9 +93,21 @@ def test_local_cluster_campaign_resumes_and_matches_simulate(tmp_path):
     # a run's outputs are byte-identical to hshc simulate's on its scenario file
     run = out / "runs" / "case1-lidar-s2"
     direct = tmp_path / "direct"
-    r = subprocess.run([sys.executable, "-m", "hshc.cli", "simulate",
-                        str(run / "scenario.yaml"), "--out", str(direct), "--no-plots"],
-                       capture_output=True, text=True, cwd=ROOT)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "hshc.cli",
+            "simulate",
+            str(run / "scenario.yaml"),
+            "--out",
+            str(direct),
+            "--no-plots",
+        ],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
     assert r.returncode == 0, r.stderr
     for name in ("trace.csv", "telemetry.csv"):
         assert (direct / name).read_bytes() == (run / name).read_bytes(), name
@@ -106,18 +124,42 @@ def test_campaign_on_a_scheduler_and_workers_in_separate_processes(tmp_path):
     addr = f"tcp://127.0.0.1:{port}"
     env = {**os.environ, "DASK_DISTRIBUTED__WORKER__DAEMON": "False"}
     bindir = Path(sys.executable).parent
-    dask = [str(bindir / "dask")] if (bindir / "dask").exists() else [sys.executable, "-m",
-                                                                       "distributed.cli.dask_scheduler"]
-    procs = [subprocess.Popen([*dask, "scheduler", "--host", "127.0.0.1", "--port", str(port),
-                               "--no-dashboard"], env=env, stdout=subprocess.DEVNULL,
-                              stderr=subprocess.DEVNULL)]
+    dask = (
+        [str(bindir / "dask")]
+        if (bindir / "dask").exists()
+        else [sys.executable, "-m", "distributed.cli.dask_scheduler"]
+    )
+    procs = [
+        subprocess.Popen(
+            [*dask, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+            env=env,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+    ]
     try:
         time.sleep(2.0)
         for _ in range(2):
-            procs.append(subprocess.Popen([*dask, "worker", addr, "--nthreads", "1",
-                                           "--nworkers", "1", "--no-dashboard",
-                                           "--host", "127.0.0.1"], env=env, cwd=ROOT,
-                                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+            procs.append(
+                subprocess.Popen(
+                    [
+                        *dask,
+                        "worker",
+                        addr,
+                        "--nthreads",
+                        "1",
+                        "--nworkers",
+                        "1",
+                        "--no-dashboard",
+                        "--host",
+                        "127.0.0.1",
+                    ],
+                    env=env,
+                    cwd=ROOT,
+                    stdout=subprocess.DEVNULL,
+                    stderr=subprocess.DEVNULL,
+                )
+            )
         out = tmp_path / "out"
         c = _campaign(tmp_path, "[5, 6, 7]")
         # a worker dies while runs are in flight: only its run is lost, and retried
@@ -148,13 +190,29 @@ print(len(killed), len(rows))
 
 
 def test_bad_campaign_is_a_located_error(tmp_path):
-    r = subprocess.run([sys.executable, "-m", "hshc.cli", "campaign", str(tmp_path / "c.yaml"),
-                        "--out", str(tmp_path / "o")], capture_output=True, text=True, cwd=ROOT)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "hshc.cli",
+            "campaign",
+            str(tmp_path / "c.yaml"),
+            "--out",
+            str(tmp_path / "o"),
+        ],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
     assert r.returncode == 2
     p = tmp_path / "c.yaml"
     p.write_text("kind: campaign\nname: x\nscenarios: [nowhere.yaml]\nseeds: [1]\nfoo: 1\n")
-    r = subprocess.run([sys.executable, "-m", "hshc.cli", "campaign", str(p), "--out",
-                        str(tmp_path / "o")], capture_output=True, text=True, cwd=ROOT)
+    r = subprocess.run(
+        [sys.executable, "-m", "hshc.cli", "campaign", str(p), "--out", str(tmp_path / "o")],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
     assert r.returncode == 2 and "Traceback" not in r.stderr
     assert "c.yaml:5:1:" in r.stderr, r.stderr
 
@@ -168,15 +226,28 @@ def test_a_run_with_a_violation_makes_the_campaign_exit_1(tmp_path):
     p.write_text(c)
     run = tmp_path / "o" / "runs" / "case1-none-s3"
     run.mkdir(parents=True)
-    summary = {"seed": 3, "mission_complete": True, "end_reason": "complete",
-               "mission_time_s": 80.0, "sim_time_s": 81.0, "wall_time_s": 4.0,
-               "spec_violations": 1, "monitor_violations": 0, "invariant_violations": 0,
-               "collisions": 0, "min_robot_obstacle_distance_m": 0.3,
-               "min_robot_robot_distance_m": 0.4}
+    summary = {
+        "seed": 3,
+        "mission_complete": True,
+        "end_reason": "complete",
+        "mission_time_s": 80.0,
+        "sim_time_s": 81.0,
+        "wall_time_s": 4.0,
+        "spec_violations": 1,
+        "monitor_violations": 0,
+        "invariant_violations": 0,
+        "collisions": 0,
+        "min_robot_obstacle_distance_m": 0.3,
+        "min_robot_robot_distance_m": 0.4,
+    }
     (run / "summary.json").write_text(json.dumps(summary))
     (run / "trace.csv").write_text("time,robot,state,event\n")
-    r = subprocess.run([sys.executable, "-m", "hshc.cli", "campaign", str(p), "--out",
-                        str(tmp_path / "o")], capture_output=True, text=True, cwd=ROOT)
+    r = subprocess.run(
+        [sys.executable, "-m", "hshc.cli", "campaign", str(p), "--out", str(tmp_path / "o")],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
     assert r.returncode == 1, r.stderr
     assert "violation: case1-none-s3 (spec=1" in r.stdout
     t = _read_parquet(tmp_path / "o" / "results.parquet")
@@ -184,22 +255,34 @@ def test_a_run_with_a_violation_makes_the_campaign_exit_1(tmp_path):
 
 
 def test_validate_checks_campaign_files(tmp_path):
-    r = subprocess.run([sys.executable, "-m", "hshc.cli", "validate", "campaigns"],
-                       capture_output=True, text=True, cwd=ROOT)
+    r = subprocess.run(
+        [sys.executable, "-m", "hshc.cli", "validate", "campaigns"],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
     assert r.returncode == 0, r.stderr
     assert r.stdout.splitlines() == ["campaigns/faults200.yaml: ok", "campaigns/smoke.yaml: ok"]
     p = tmp_path / "bad.yaml"
     p.write_text("kind: campaign\nname: x\nscenarios: [nowhere.yaml]\nseeds: [1]\n")
-    r = subprocess.run([sys.executable, "-m", "hshc.cli", "validate", str(p)],
-                       capture_output=True, text=True, cwd=ROOT)
+    r = subprocess.run(
+        [sys.executable, "-m", "hshc.cli", "validate", str(p)],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
     assert r.returncode == 2 and f"{p}:3:13: scenario 'nowhere.yaml' not found" in r.stderr
 
 
 def test_a_bad_fault_in_a_campaign_is_exit_2_before_any_run(tmp_path):
     p = _campaign(tmp_path).with_name("c.yaml")
     p.write_text(p.read_text().replace("robot: ugv1", "robot: ugv9"))
-    r = subprocess.run([sys.executable, "-m", "hshc.cli", "campaign", str(p), "--out",
-                        str(tmp_path / "o")], capture_output=True, text=True, cwd=ROOT)
+    r = subprocess.run(
+        [sys.executable, "-m", "hshc.cli", "campaign", str(p), "--out", str(tmp_path / "o")],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
     assert r.returncode == 2, r.stderr
     assert "scenario.yaml:" in r.stderr and "no robot 'ugv9'" in r.stderr
     assert "Traceback" not in r.stderr and not (tmp_path / "o" / "results.parquet").exists()
@@ -209,16 +292,24 @@ def test_team_size_axis_materializes_loadable_scenarios(tmp_path):
     from hshc.sim.campaign import load_campaign, materialize, plan_runs
 
     p = tmp_path / "c.yaml"
-    p.write_text(f"kind: campaign\nname: n\nscenarios: [{ROOT / 'scenarios' / 'case4.yaml'}]\n"
-                 "seeds: {start: 4, count: 2}\nparameters: {n_ugv: [2, 3]}\n")
+    p.write_text(
+        f"kind: campaign\nname: n\nscenarios: [{ROOT / 'scenarios' / 'case4.yaml'}]\n"
+        "seeds: {start: 4, count: 2}\nparameters: {n_ugv: [2, 3]}\n"
+    )
     f = load_campaign(p)
     runs = plan_runs(f, tmp_path)
-    assert [r.run_id for r in runs] == ["case4-none-n_ugv=2-s4", "case4-none-n_ugv=2-s5",
-                                        "case4-none-n_ugv=3-s4", "case4-none-n_ugv=3-s5"]
+    assert [r.run_id for r in runs] == [
+        "case4-none-n_ugv=2-s4",
+        "case4-none-n_ugv=2-s5",
+        "case4-none-n_ugv=3-s4",
+        "case4-none-n_ugv=3-s5",
+    ]
     path = materialize(runs[3], f, tmp_path, tmp_path / "r")
     # loaded in a subprocess: importing the simulator starts threads that do not block
     # signals, which the SIGTERM test of test_hostile.py (run later) depends on
-    out = _run_in_subprocess("from hshc.sim.scenario import load_scenario\n"
-                             f"s = load_scenario({str(path)!r})\n"
-                             "print(s.system.instances, s.file.seed)\n")
+    out = _run_in_subprocess(
+        "from hshc.sim.scenario import load_scenario\n"
+        f"s = load_scenario({str(path)!r})\n"
+        "print(s.system.instances, s.file.seed)\n"
+    )
     assert out.splitlines()[-1] == "['uav', 'ugv1', 'ugv2', 'ugv3'] 5"

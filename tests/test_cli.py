@@ -46,15 +46,15 @@ def run(*args: object):
     if r.exception is not None and not isinstance(r.exception, SystemExit):
         raise AssertionError(
             f"hshc {' '.join(map(str, args))} raised {type(r.exception).__name__}: "
-            f"{r.exception}\n{r.output}")
+            f"{r.exception}\n{r.output}"
+        )
     assert "Traceback" not in r.output
     return r
 
 
 def errors(r) -> str:
     """stderr without the progress lines ('hshc: [  0.1 s] ...') a pipe gets."""
-    return "".join(ln for ln in r.stderr.splitlines(keepends=True)
-                   if not ln.startswith("hshc: ["))
+    return "".join(ln for ln in r.stderr.splitlines(keepends=True) if not ln.startswith("hshc: ["))
 
 
 def fails(*args: object, out: Path | None = None):
@@ -69,15 +69,21 @@ def fails(*args: object, out: Path | None = None):
 def machine(n: int) -> Automaton:
     """Machine n: idle --a_n (controllable)--> working --b_n (uncontrollable)--> idle."""
     return Automaton.from_lists(
-        f"M{n}", ["i", "w"], [f"a{n}", f"b{n}"],
-        [("i", f"a{n}", "w"), ("w", f"b{n}", "i")], "i", ["i"], [f"a{n}"])
+        f"M{n}",
+        ["i", "w"],
+        [f"a{n}", f"b{n}"],
+        [("i", f"a{n}", "w"), ("w", f"b{n}", "i")],
+        "i",
+        ["i"],
+        [f"a{n}"],
+    )
 
 
 def buffer() -> Automaton:
     """One-slot buffer between M1 and M2: b1 fills it, a2 empties it."""
     return Automaton.from_lists(
-        "Buf", ["e", "f"], ["b1", "a2"], [("e", "b1", "f"), ("f", "a2", "e")], "e", ["e"],
-        ["a2"])
+        "Buf", ["e", "f"], ["b1", "a2"], [("e", "b1", "f"), ("f", "a2", "e")], "e", ["e"], ["a2"]
+    )
 
 
 @pytest.fixture(scope="module")
@@ -134,12 +140,15 @@ def test_no_arguments_shows_help():
     assert "Usage: hshc" in r.output and "Commands:" in r.output
 
 
-@pytest.mark.parametrize(("cmd", "example"), [
-    ("validate", "Example: hshc validate models/ specs/"),
-    ("synth", "hshc synth models/field_team.yaml --out out/"),
-    ("diagram", "hshc diagram out/S_A1.yaml --out s_a1.svg --plant models/field_team.yaml"),
-    ("schema", "yaml-language-server"),
-])
+@pytest.mark.parametrize(
+    ("cmd", "example"),
+    [
+        ("validate", "Example: hshc validate models/ specs/"),
+        ("synth", "hshc synth models/field_team.yaml --out out/"),
+        ("diagram", "hshc diagram out/S_A1.yaml --out s_a1.svg --plant models/field_team.yaml"),
+        ("schema", "yaml-language-server"),
+    ],
+)
 def test_subcommand_help_has_example(cmd, example):
     r = run(cmd, "--help")
     assert r.exit_code == 0
@@ -147,11 +156,14 @@ def test_subcommand_help_has_example(cmd, example):
     assert example in " ".join(r.stdout.split())
 
 
-@pytest.mark.parametrize(("cmd", "line_start"), [
-    ("synth", "Quick form: hshc synth"),
-    ("diagram", "SVG, PNG, PDF and every other Graphviz format are rendered"),
-    ("schema", "# yaml-language-server: $schema=schemas/automaton.schema.json"),
-])
+@pytest.mark.parametrize(
+    ("cmd", "line_start"),
+    [
+        ("synth", "Quick form: hshc synth"),
+        ("diagram", "SVG, PNG, PDF and every other Graphviz format are rendered"),
+        ("schema", "# yaml-language-server: $schema=schemas/automaton.schema.json"),
+    ],
+)
 def test_help_examples_stay_on_their_own_line(cmd, line_start):
     r = run(cmd, "--help")
     assert any(ln.strip().startswith(line_start) for ln in r.stdout.splitlines()), r.stdout
@@ -212,17 +224,37 @@ def test_validate_missing_path_still_checks_the_others(monkeypatch):
 
 
 # ---------------------------------------------------------------------- synth: team form
-SUPERVISOR_FILES = ["S_Buffer.ads", "S_Buffer.dot", "S_Buffer.gen", "S_Buffer.yaml",
-                    "S_Buffer.reduced.ads", "S_Buffer.reduced.dot", "S_Buffer.reduced.gen",
-                    "S_Buffer.reduced.yaml"]
-JSON_KEYS = ["form", "system", "mode", "components", "plant", "specs", "supervisors",
-             "nonconflicting", "modular_equals_centralized", "warnings", "method",
-             "conflict_witness", "checks"]
+SUPERVISOR_FILES = [
+    "S_Buffer.ads",
+    "S_Buffer.dot",
+    "S_Buffer.gen",
+    "S_Buffer.yaml",
+    "S_Buffer.reduced.ads",
+    "S_Buffer.reduced.dot",
+    "S_Buffer.reduced.gen",
+    "S_Buffer.reduced.yaml",
+]
+JSON_KEYS = [
+    "form",
+    "system",
+    "mode",
+    "components",
+    "plant",
+    "specs",
+    "supervisors",
+    "nonconflicting",
+    "modular_equals_centralized",
+    "warnings",
+    "method",
+    "conflict_witness",
+    "checks",
+]
 
 
 def test_synth_factory_writes_every_file(factory_out):
     assert sorted(p.name for p in factory_out.iterdir()) == sorted(
-        [".hshc-manifest.json", "report.txt", "synthesis.json", *SUPERVISOR_FILES])
+        [".hshc-manifest.json", "report.txt", "synthesis.json", *SUPERVISOR_FILES]
+    )
 
 
 def test_synth_json_has_exactly_the_agreed_keys(factory_out):
@@ -234,10 +266,21 @@ def test_synth_json_has_exactly_the_agreed_keys(factory_out):
     assert {c["method"] for c in doc["checks"]} >= {"explicit product"}
     assert [c["name"] for c in doc["components"]] == ["m1", "m2_1"]
     (spec,) = doc["specs"]
-    assert set(spec) == {"name", "local_plant", "controllable_as_given",
-                         "nonblocking_as_given", "witness", "used", "method", "supervisor"}
-    assert spec["witness"] == {"string": ["m1.start", "m1.finish", "m1.start"],
-                               "event": "m1.finish", "state": "(working,idle,full)"}
+    assert set(spec) == {
+        "name",
+        "local_plant",
+        "controllable_as_given",
+        "nonblocking_as_given",
+        "witness",
+        "used",
+        "method",
+        "supervisor",
+    }
+    assert spec["witness"] == {
+        "string": ["m1.start", "m1.finish", "m1.start"],
+        "event": "m1.finish",
+        "state": "(working,idle,full)",
+    }
     (sup,) = doc["supervisors"]
     assert sup["name"] == "S_Buffer" and sup["empty"] is False
     assert sup["reduced"]["name"] == "S_Buffer_RED"
@@ -259,7 +302,10 @@ def test_synth_supervisor_size_matches_an_independent_supcon(factory_out):
     S = supcon(sysm.components, spec.automaton)
     doc = json.loads((factory_out / "synthesis.json").read_text(encoding="utf-8"))
     assert doc["specs"][0]["supervisor"] == {
-        "name": "S_Buffer", "states": S.n_states, "transitions": S.n_transitions}
+        "name": "S_Buffer",
+        "states": S.n_states,
+        "transitions": S.n_transitions,
+    }
     assert (S.n_states, S.n_transitions) == (8, 13)
     assert language_equal(read_gen(factory_out / "S_Buffer.gen"), S)
 
@@ -306,11 +352,14 @@ def test_synth_dot_golden(factory_out):
 
 def test_synth_report_content(factory_out):
     text = (factory_out / "report.txt").read_text(encoding="utf-8")
-    assert text.startswith(f"# hshc {__version__} synthesis report: factory (modular)\n"
-                           f"# input: {FACTORY}\n")
+    assert text.startswith(
+        f"# hshc {__version__} synthesis report: factory (modular)\n# input: {FACTORY}\n"
+    )
     assert "PLANT = Sync(M1,M2_1)  (6,14)" in text
-    assert ("shortest witness: after  m1.start m1.finish m1.start  the plant can execute "
-            "uncontrollable 'm1.finish'") in text
+    assert (
+        "shortest witness: after  m1.start m1.finish m1.start  the plant can execute "
+        "uncontrollable 'm1.finish'"
+    ) in text
     assert "(idle,idle,full)     : m1.start" in text
 
 
@@ -329,14 +378,24 @@ def test_synth_monolithic(tmp_path, monkeypatch):
     out = tmp_path / "mono"
     r = run("synth", FACTORY, "--mode", "monolithic", "--out", out)
     assert r.exit_code == 0, r.output
-    assert sorted(p.name for p in out.iterdir()) == [".hshc-manifest.json",
-        "SUPER.ads", "SUPER.dot", "SUPER.gen", "SUPER.yaml", "report.txt", "synthesis.json"]
+    assert sorted(p.name for p in out.iterdir()) == [
+        ".hshc-manifest.json",
+        "SUPER.ads",
+        "SUPER.dot",
+        "SUPER.gen",
+        "SUPER.yaml",
+        "report.txt",
+        "synthesis.json",
+    ]
     doc = json.loads((out / "synthesis.json").read_text(encoding="utf-8"))
     assert list(doc) == JSON_KEYS
     assert doc["modular_equals_centralized"] is None
     assert doc["specs"][0]["supervisor"] == {"name": "SUPER", "states": 8, "transitions": 13}
-    assert (out / "report.txt").read_text(encoding="utf-8").startswith(
-        f"# hshc {__version__} synthesis report: factory (monolithic)\n")
+    assert (
+        (out / "report.txt")
+        .read_text(encoding="utf-8")
+        .startswith(f"# hshc {__version__} synthesis report: factory (monolithic)\n")
+    )
 
 
 def test_synth_param_changes_the_instances(tmp_path, monkeypatch):
@@ -350,8 +409,9 @@ def test_synth_param_changes_the_instances(tmp_path, monkeypatch):
     sysm = load_system(REPO / FACTORY, {"n_m2": "2"})
     S = supcon(sysm.components, sysm.specs[0].automaton)
     assert doc["specs"][0]["supervisor"]["states"] == S.n_states
-    assert "# input: models/factory/factory.yaml  (n_m2=2)\n" in (
-        out / "report.txt").read_text(encoding="utf-8")
+    assert "# input: models/factory/factory.yaml  (n_m2=2)\n" in (out / "report.txt").read_text(
+        encoding="utf-8"
+    )
 
 
 def test_synth_max_states_names_the_size_reached(tmp_path, monkeypatch):
@@ -408,7 +468,8 @@ def test_synth_yaml_model_error(tmp_path, monkeypatch):
     out = tmp_path / "o"
     r = fails("synth", "tests/data/cli/bad_system.yaml", "--out", out, out=out)
     assert "tests/data/cli/bad_system.yaml:7:81: no instance or group 'nobody'" in (
-        r.stderr.splitlines())
+        r.stderr.splitlines()
+    )
     assert not out.exists()
 
 
@@ -418,7 +479,8 @@ def test_synth_non_system_yaml(tmp_path, monkeypatch):
     r = fails("synth", "models/factory/m1.yaml", "--out", out, out=out)
     assert r.stderr.splitlines()[0] == (
         "models/factory/m1.yaml:2:7: kind 'automaton': expected 'system' (automaton files are "
-        "read by hshc synth --plant, hshc diagram, systems)")
+        "read by hshc synth --plant, hshc diagram, systems)"
+    )
 
 
 def test_synth_missing_system_file(tmp_path):
@@ -441,13 +503,21 @@ def test_synth_bogus_mode(tmp_path, monkeypatch):
     assert "'bogus' is not one of 'modular', 'monolithic'" in r.stderr
 
 
-@pytest.mark.parametrize(("param", "message"), [
-    ("n_m2", "--param 'n_m2': expected NAME=VALUE, e.g. --param n_ugv=4"),
-    ("bogus=3", "models/factory/factory.yaml:5:1: parameter override 'bogus': the system has "
-                "no such parameter"),
-    ("n_m2=abc", "models/factory/factory.yaml:5:14: parameter override n_m2='abc': expected "
-                 "a number"),
-])
+@pytest.mark.parametrize(
+    ("param", "message"),
+    [
+        ("n_m2", "--param 'n_m2': expected NAME=VALUE, e.g. --param n_ugv=4"),
+        (
+            "bogus=3",
+            "models/factory/factory.yaml:5:1: parameter override 'bogus': the system has "
+            "no such parameter",
+        ),
+        (
+            "n_m2=abc",
+            "models/factory/factory.yaml:5:14: parameter override n_m2='abc': expected a number",
+        ),
+    ],
+)
 def test_synth_bad_param(tmp_path, monkeypatch, param, message):
     monkeypatch.chdir(REPO)
     out = tmp_path / "o"
@@ -473,8 +543,19 @@ def test_synth_out_is_a_file(tmp_path, monkeypatch):
 # ---------------------------------------------------------------------- synth: quick form
 def test_quick_form(tmp_path, quick_inputs):
     out, js = tmp_path / "out", tmp_path / "out.json"
-    r = run("synth", "--plant", quick_inputs["A"], "--plant", quick_inputs["B"],
-            "--spec", quick_inputs["C"], "--json", js, "--out", out)
+    r = run(
+        "synth",
+        "--plant",
+        quick_inputs["A"],
+        "--plant",
+        quick_inputs["B"],
+        "--spec",
+        quick_inputs["C"],
+        "--json",
+        js,
+        "--out",
+        out,
+    )
     assert r.exit_code == 0, r.output
     doc = json.loads(js.read_text(encoding="utf-8"))
     assert list(doc) == JSON_KEYS  # one shape for the team and the quick form
@@ -484,15 +565,28 @@ def test_quick_form(tmp_path, quick_inputs):
     (spec,) = doc["specs"]
     # after a1 b1 a1, M1 can finish into the full buffer: not controllable
     assert spec["controllable_as_given"] is False and spec["nonblocking_as_given"] is True
-    assert spec["witness"] == {"string": ["a1", "b1", "a1"], "event": "b1",
-                               "state": "(w,i,f)"}
-    assert doc["supervisors"] == [{"name": "SUPER", "states": S.n_states,
-                                   "transitions": S.n_transitions, "empty": False,
-                                   "control_states": 4, "reduced": None}]
+    assert spec["witness"] == {"string": ["a1", "b1", "a1"], "event": "b1", "state": "(w,i,f)"}
+    assert doc["supervisors"] == [
+        {
+            "name": "SUPER",
+            "states": S.n_states,
+            "transitions": S.n_transitions,
+            "empty": False,
+            "control_states": 4,
+            "reduced": None,
+        }
+    ]
     assert doc["nonconflicting"] is True and doc["warnings"] == []
     assert (S.n_states, S.n_transitions) == (6, 8)
-    assert sorted(p.name for p in out.iterdir()) == [".hshc-manifest.json",
-        "SUPER.ads", "SUPER.dot", "SUPER.gen", "SUPER.yaml", "report.txt", "synthesis.json"]
+    assert sorted(p.name for p in out.iterdir()) == [
+        ".hshc-manifest.json",
+        "SUPER.ads",
+        "SUPER.dot",
+        "SUPER.gen",
+        "SUPER.yaml",
+        "report.txt",
+        "synthesis.json",
+    ]
     assert (out / "synthesis.json").read_text(encoding="utf-8") == js.read_text(encoding="utf-8")
     report = (out / "report.txt").read_text(encoding="utf-8")
     assert "  controllable as given : no\n    shortest witness: after  a1 b1 a1  " in report
@@ -502,12 +596,22 @@ def test_quick_form(tmp_path, quick_inputs):
 def test_quick_form_spec_adopts_plant_attributes(tmp_path, quick_inputs):
     """A spec file whose a2 is (wrongly) uncontrollable gets a2's attributes from B."""
     stale = tmp_path / "stale.gen"
-    stale.write_text(write_gen(buffer().replace(controllable=np.zeros(2, bool))),
-                     encoding="utf-8")
+    stale.write_text(write_gen(buffer().replace(controllable=np.zeros(2, bool))), encoding="utf-8")
     assert not read_gen(stale).controllable.any()
     js = tmp_path / "o.json"
-    r = run("synth", "--plant", quick_inputs["A"], "--plant", quick_inputs["B"],
-            "--spec", stale, "--json", js, "--out", tmp_path / "o")
+    r = run(
+        "synth",
+        "--plant",
+        quick_inputs["A"],
+        "--plant",
+        quick_inputs["B"],
+        "--spec",
+        stale,
+        "--json",
+        js,
+        "--out",
+        tmp_path / "o",
+    )
     assert r.exit_code == 0, r.output
     (sup,) = json.loads(js.read_text(encoding="utf-8"))["supervisors"]
     assert (sup["states"], sup["transitions"]) == (6, 8)
@@ -515,8 +619,20 @@ def test_quick_form_spec_adopts_plant_attributes(tmp_path, quick_inputs):
 
 def test_quick_form_outputs_reload_language_equal(tmp_path, quick_inputs):
     out = tmp_path / "out"
-    assert run("synth", "--plant", quick_inputs["A"], "--plant", quick_inputs["B"],
-               "--spec", quick_inputs["C"], "--out", out).exit_code == 0
+    assert (
+        run(
+            "synth",
+            "--plant",
+            quick_inputs["A"],
+            "--plant",
+            quick_inputs["B"],
+            "--spec",
+            quick_inputs["C"],
+            "--out",
+            out,
+        ).exit_code
+        == 0
+    )
     S = supcon([machine(1), machine(2)], buffer())
     y = load_automaton(out / "SUPER.yaml")
     g = read_gen(out / "SUPER.gen")
@@ -531,8 +647,10 @@ def test_quick_form_outputs_reload_language_equal(tmp_path, quick_inputs):
 
 def test_quick_form_empty_supervisor_reloads(tmp_path, quick_inputs):
     never = tmp_path / "never.gen"  # no marked state: no nonblocking supervisor exists
-    never.write_text(write_gen(Automaton.from_lists("Never", ["0"], ["a1"], [], "0", [],
-                                                    ["a1"])), encoding="utf-8")
+    never.write_text(
+        write_gen(Automaton.from_lists("Never", ["0"], ["a1"], [], "0", [], ["a1"])),
+        encoding="utf-8",
+    )
     out = tmp_path / "o"
     r = run("synth", "--plant", quick_inputs["A"], "--spec", never, "--out", out)
     assert r.exit_code == 0, r.output
@@ -542,8 +660,7 @@ def test_quick_form_empty_supervisor_reloads(tmp_path, quick_inputs):
 
 
 def test_quick_form_is_deterministic(tmp_path, quick_inputs):
-    args = ["--plant", quick_inputs["A"], "--plant", quick_inputs["B"],
-            "--spec", quick_inputs["C"]]
+    args = ["--plant", quick_inputs["A"], "--plant", quick_inputs["B"], "--spec", quick_inputs["C"]]
     for d in ("x", "y"):
         assert run("synth", *args, "--out", tmp_path / d).exit_code == 0
     for p in (tmp_path / "x").iterdir():
@@ -552,11 +669,14 @@ def test_quick_form_is_deterministic(tmp_path, quick_inputs):
 
 def test_quick_form_malformed_gen(tmp_path, quick_inputs):
     bad = tmp_path / "bad.gen"
-    bad.write_text('<Generator name="X">\n<Alphabet>\na b\n</Alphabet>\n<States>\n1 2\n'
-                   "</Stat>\n", encoding="utf-8")
+    bad.write_text(
+        '<Generator name="X">\n<Alphabet>\na b\n</Alphabet>\n<States>\n1 2\n</Stat>\n',
+        encoding="utf-8",
+    )
     out, js = tmp_path / "o", tmp_path / "o.json"
-    r = fails("synth", "--plant", bad, "--spec", quick_inputs["C"], "--json", js,
-              "--out", out, out=out)
+    r = fails(
+        "synth", "--plant", bad, "--spec", quick_inputs["C"], "--json", js, "--out", out, out=out
+    )
     assert errors(r) == f"{bad}:7:1: expected </States>, found </Stat>\n"
     assert not out.exists() and not js.exists()
 
@@ -566,14 +686,23 @@ def test_quick_form_unknown_extension(tmp_path, quick_inputs):
     odd.write_text("whatever\n", encoding="utf-8")
     out = tmp_path / "o"
     r = fails("synth", "--plant", odd, "--spec", quick_inputs["C"], "--out", out, out=out)
-    assert errors(r) == (f"{odd}: unknown file kind '.txt'; expected .gen, .ads, .des, .yaml "
-                        "or .yml\n")
+    assert errors(r) == (
+        f"{odd}: unknown file kind '.txt'; expected .gen, .ads, .des, .yaml or .yml\n"
+    )
 
 
 def test_quick_form_missing_file(tmp_path, quick_inputs):
     out = tmp_path / "o"
-    r = fails("synth", "--plant", tmp_path / "nope.gen", "--spec", quick_inputs["C"],
-              "--out", out, out=out)
+    r = fails(
+        "synth",
+        "--plant",
+        tmp_path / "nope.gen",
+        "--spec",
+        quick_inputs["C"],
+        "--out",
+        out,
+        out=out,
+    )
     assert errors(r) == f"{tmp_path / 'nope.gen'}: no such file\n"
 
 
@@ -587,15 +716,37 @@ def test_quick_form_duplicate_names(tmp_path, quick_inputs):
     twin = tmp_path / "twin.gen"
     shutil.copy(quick_inputs["A"], twin)
     out = tmp_path / "o"
-    r = fails("synth", "--plant", quick_inputs["A"], "--plant", twin, "--spec",
-              quick_inputs["C"], "--out", out, out=out)
+    r = fails(
+        "synth",
+        "--plant",
+        quick_inputs["A"],
+        "--plant",
+        twin,
+        "--spec",
+        quick_inputs["C"],
+        "--out",
+        out,
+        out=out,
+    )
     assert errors(r) == "two inputs are both named 'M1'; names must be distinct\n"
 
 
 def test_quick_form_max_states(tmp_path, quick_inputs):
     out = tmp_path / "o"
-    r = fails("synth", "--plant", quick_inputs["A"], "--plant", quick_inputs["B"], "--spec",
-              quick_inputs["C"], "--max-states", "3", "--out", out, out=out)
+    r = fails(
+        "synth",
+        "--plant",
+        quick_inputs["A"],
+        "--plant",
+        quick_inputs["B"],
+        "--spec",
+        quick_inputs["C"],
+        "--max-states",
+        "3",
+        "--out",
+        out,
+        out=out,
+    )
     assert "4 states" in r.stderr and "max_states=3" in r.stderr
 
 
@@ -603,8 +754,7 @@ def test_quick_form_max_states(tmp_path, quick_inputs):
 @pytest.fixture()
 def supervisor_gen(tmp_path) -> Path:
     p = tmp_path / "S.gen"
-    p.write_text(write_gen(supcon([machine(1), machine(2)], buffer(), name="S")),
-                 encoding="utf-8")
+    p.write_text(write_gen(supcon([machine(1), machine(2)], buffer(), name="S")), encoding="utf-8")
     return p
 
 
@@ -623,8 +773,16 @@ def test_diagram_dot(tmp_path, supervisor_gen):
 
 def test_diagram_plant_highlights_disabled_events(tmp_path, supervisor_gen, quick_inputs):
     out = tmp_path / "s.dot"
-    r = run("diagram", supervisor_gen, "--out", out, "--plant", quick_inputs["A"],
-            "--plant", quick_inputs["B"])
+    r = run(
+        "diagram",
+        supervisor_gen,
+        "--out",
+        out,
+        "--plant",
+        quick_inputs["A"],
+        "--plant",
+        quick_inputs["B"],
+    )
     assert r.exit_code == 0, r.output
     text = out.read_text(encoding="utf-8")
     # S disables a2 while the buffer is empty and a1 while it is full (see condat)
@@ -655,16 +813,18 @@ def test_diagram_svg_creates_the_folder(tmp_path, supervisor_gen):
 def test_diagram_bad_format(tmp_path, supervisor_gen):
     out = tmp_path / "s.pdf"
     r = fails("diagram", supervisor_gen, "--out", out, "--format", "nope")
-    assert r.stderr == "--format 'nope': expected dot or a Graphviz format such as svg, " \
-        "png or pdf\n"
+    assert (
+        r.stderr == "--format 'nope': expected dot or a Graphviz format such as svg, png or pdf\n"
+    )
     assert not out.exists()
     r = fails("diagram", supervisor_gen, "--out", tmp_path / "s.xyz")
     assert "(from the extension of" in r.stderr
 
 
 @pytest.mark.skipif(not HAVE_DOT, reason="Graphviz 'dot' is not installed")
-@pytest.mark.parametrize(("ext", "magic"), [("svg", b"<svg"), ("png", b"\x89PNG"),
-                                            ("pdf", b"%PDF")])
+@pytest.mark.parametrize(
+    ("ext", "magic"), [("svg", b"<svg"), ("png", b"\x89PNG"), ("pdf", b"%PDF")]
+)
 def test_diagram_format_follows_the_extension(tmp_path, supervisor_gen, ext, magic):
     out = tmp_path / f"s.{ext}"
     r = run("diagram", supervisor_gen, "--out", out)
@@ -704,7 +864,10 @@ def test_validate_checks_scenario_files(tmp_path, monkeypatch):
     r = run("validate", "scenarios")
     assert r.exit_code == 0, r.output
     assert r.stdout.splitlines() == [f"scenarios/case{i}.yaml: ok" for i in range(1, 5)] + [
-        "scenarios/faults_case1.yaml: ok", "scenarios/mast.yaml: ok", "scenarios/radio.yaml: ok"]
+        "scenarios/faults_case1.yaml: ok",
+        "scenarios/mast.yaml: ok",
+        "scenarios/radio.yaml: ok",
+    ]
     bad = tmp_path / "bad.yaml"
     bad.write_text("kind: scenario\nname: x\nsystem: 3\n", encoding="utf-8")
     r = run("validate", bad)
@@ -718,8 +881,7 @@ def test_schema_writes_one_file_per_kind(tmp_path):
     r = run("schema", "--out", out)
     assert r.exit_code == 0, r.output
     kinds = sorted(json_schemas())
-    assert {"automaton", "hybrid_automaton", "specification", "policies", "system"} <= set(
-        kinds)
+    assert {"automaton", "hybrid_automaton", "specification", "policies", "system"} <= set(kinds)
     # scenario and campaign files belong to the simulation layer; synthesis.json is what
     # synth writes
     every = sorted([*kinds, "scenario", "campaign", "synthesis"])
@@ -740,7 +902,8 @@ def test_committed_schemas_are_up_to_date(tmp_path):
     assert run("schema", "--out", out).exit_code == 0
     for p in out.iterdir():
         assert p.read_text(encoding="utf-8") == (REPO / "schemas" / p.name).read_text(
-            encoding="utf-8"), p.name
+            encoding="utf-8"
+        ), p.name
 
 
 def test_quick_form_reads_pitct_des_files(tmp_path):
@@ -754,8 +917,9 @@ def test_quick_form_reads_pitct_des_files(tmp_path):
     K = Automaton.from_lists("K", ["0"], ["1"], [("0", "1", "0")], "0", ["0"])
     (tmp_path / "K.gen").write_text(write_gen(K), encoding="utf-8")
     out = tmp_path / "o"
-    r = run("synth", "--plant", tmp_path / "ws" / "M.DES", "--spec", tmp_path / "K.gen",
-            "--out", out)
+    r = run(
+        "synth", "--plant", tmp_path / "ws" / "M.DES", "--spec", tmp_path / "K.gen", "--out", out
+    )
     assert r.exit_code == 0, r.output
     from hshc.export import read_gen, read_pitct_des
 

@@ -232,8 +232,7 @@ def test_plan_then_drive_a_vp_through_the_orchard():
 
 
 @settings(max_examples=150, deadline=None)
-@given(data=st.data(), res=st.sampled_from([0.05, 0.1, 0.2, 0.25, 0.5]),
-       radius=st.floats(0.0, 1.2))
+@given(data=st.data(), res=st.sampled_from([0.05, 0.1, 0.2, 0.25, 0.5]), radius=st.floats(0.0, 1.2))
 def test_inflate_by_shifts_matches_the_distance_transform(data, res, radius):
     """The shifted-copy inflation equals scipy's Euclidean distance transform."""
     from scipy.ndimage import distance_transform_edt
@@ -241,8 +240,9 @@ def test_inflate_by_shifts_matches_the_distance_transform(data, res, radius):
     rows, cols = data.draw(st.integers(1, 30)), data.draw(st.integers(1, 30))
     g = OccupancyGrid.empty((0.0, 0.0, cols * res, rows * res), res)
     n = g.occupied.size
-    occ = np.array(data.draw(st.lists(st.booleans(), min_size=n, max_size=n)),
-                   bool).reshape(g.occupied.shape)
+    occ = np.array(data.draw(st.lists(st.booleans(), min_size=n, max_size=n)), bool).reshape(
+        g.occupied.shape
+    )
     g = replace(g, occupied=occ)
     got = g.inflate(radius).occupied
     want = (distance_transform_edt(~occ) * res <= radius + 1e-9) if occ.any() else occ

@@ -28,8 +28,12 @@ def _same(a: float, b: float) -> bool:
 
 
 @settings(max_examples=300, deadline=None)
-@given(d=st.floats(0.0, 3.0), lo=st.floats(0.0, 0.9), gap=st.floats(0.05, 1.0),
-       gain=st.floats(1e-3, 2.0))
+@given(
+    d=st.floats(0.0, 3.0),
+    lo=st.floats(0.0, 0.9),
+    gap=st.floats(0.05, 1.0),
+    gain=st.floats(1e-3, 2.0),
+)
 def test_formation_derivative_at_matches_vectorised(d, lo, gap, gain):
     f = FormationPotential(lo + gap, lo, lo + 2 * gap, gain=gain)
     assert _same(f.derivative_at(d), float(f.derivative(d)))
@@ -43,8 +47,17 @@ def test_obstacle_derivative_at_matches_vectorised(rho, infl, gain):
 
 
 @settings(max_examples=300, deadline=None)
-@given(x=coord, y=coord, psi=st.floats(-7.0, 7.0), tx=coord, ty=coord, tvx=speed, tvy=speed,
-       ell=st.floats(0.05, 0.5), k=st.floats(0.1, 3.0))
+@given(
+    x=coord,
+    y=coord,
+    psi=st.floats(-7.0, 7.0),
+    tx=coord,
+    ty=coord,
+    tvx=speed,
+    tvy=speed,
+    ell=st.floats(0.05, 0.5),
+    k=st.floats(0.1, 3.0),
+)
 def test_tracker_command_one_matches_vectorised(x, y, psi, tx, ty, tvx, tvy, ell, k):
     trk = UnicycleTracker(DiffDriveParams(max_linear=0.5), lookahead=ell, gain=k)
     v, w = trk.command(np.array([x, y, psi]), np.array([tx, ty]), np.array([tvx, tvy]))
@@ -54,9 +67,13 @@ def test_tracker_command_one_matches_vectorised(x, y, psi, tx, ty, tvx, tvy, ell
 
 
 @settings(max_examples=200, deadline=None)
-@given(p=st.tuples(coord, coord, coord), v=st.tuples(speed, speed, speed),
-       r=st.tuples(coord, coord, coord), rv=st.tuples(speed, speed, speed),
-       steps=st.integers(1, 5))
+@given(
+    p=st.tuples(coord, coord, coord),
+    v=st.tuples(speed, speed, speed),
+    r=st.tuples(coord, coord, coord),
+    rv=st.tuples(speed, speed, speed),
+    steps=st.integers(1, 5),
+)
 def test_desired_force_ned_matches_state_form(p, v, r, rv, steps):
     """Same force and the same integral state after several calls, small errors included
     (the conditional integral only runs within 0.1 m)."""
@@ -80,23 +97,22 @@ pts2 = st.lists(st.tuples(cm, cm), min_size=1, max_size=6)
 
 
 @settings(max_examples=200, deadline=None)
-@given(vps=pts2, data=st.data(), ki=st.floats(0, 1), kd=st.floats(0, 0.5),
-       vmax=st.floats(0.05, 3.0))
+@given(
+    vps=pts2, data=st.data(), ki=st.floats(0, 1), kd=st.floats(0, 0.5), vmax=st.floats(0.05, 3.0)
+)
 def test_tracking_rows_matches_tracking_input(vps, data, ki, kd, vmax):
     from hshc.control.swarm import PIDGains, SwarmController
 
     n = len(vps)
     ramp = data.draw(st.sampled_from([0.0, 0.03, 1.0]))
-    a = SwarmController(pid=PIDGains(kp=1.5, ki=ki, kd=kd, kp_ramp=ramp),
-                        max_tracking_speed=vmax)
-    b = SwarmController(pid=PIDGains(kp=1.5, ki=ki, kd=kd, kp_ramp=ramp),
-                        max_tracking_speed=vmax)
+    a = SwarmController(pid=PIDGains(kp=1.5, ki=ki, kd=kd, kp_ramp=ramp), max_tracking_speed=vmax)
+    b = SwarmController(pid=PIDGains(kp=1.5, ki=ki, kd=kd, kp_ramp=ramp), max_tracking_speed=vmax)
     for _ in range(3):
-        tg = data.draw(st.lists(st.tuples(st.floats(-3, 3), st.floats(-3, 3)),
-                                min_size=n, max_size=n))
+        tg = data.draw(
+            st.lists(st.tuples(st.floats(-3, 3), st.floats(-3, 3)), min_size=n, max_size=n)
+        )
         tv = data.draw(st.lists(st.tuples(speed, speed), min_size=n, max_size=n))
-        ua = a.tracking_input(np.array(vps, float), np.array(tg, float), 0.02,
-                              np.array(tv, float))
+        ua = a.tracking_input(np.array(vps, float), np.array(tg, float), 0.02, np.array(tv, float))
         ub = b.tracking_rows(vps, tg, 0.02, tv)
         np.testing.assert_allclose(ua, ub, rtol=1e-9, atol=1e-12)
 
@@ -108,8 +124,12 @@ def test_formation_rows_matches_formation_field(vps, data, cap):
     from hshc.control.swarm import formation_rows
 
     n = len(vps)
-    adj = np.array(data.draw(st.lists(st.lists(st.booleans(), min_size=n, max_size=n),
-                                      min_size=n, max_size=n)), bool).reshape(n, n)
+    adj = np.array(
+        data.draw(
+            st.lists(st.lists(st.booleans(), min_size=n, max_size=n), min_size=n, max_size=n)
+        ),
+        bool,
+    ).reshape(n, n)
     f = FormationPotential(1.0, 0.6, 1.6, gain=0.5)
     edges = [(i, j) for i in range(n) for j in range(n) if adj[i, j]]
     ua = formation_field(np.array(vps, float), adj, f, cap)
@@ -126,14 +146,20 @@ def test_pair_margin_matches_pair_margins(vps):
     n = len(vps)
     adj = ~np.eye(n, dtype=bool)
     want = ctl._pair_margins(np.array(vps, float), adj)
-    got = [min(ctl.pair_margin(math.dist(vps[i], vps[j])) for j in range(n) if j != i)
-           for i in range(n)]
+    got = [
+        min(ctl.pair_margin(math.dist(vps[i], vps[j])) for j in range(n) if j != i)
+        for i in range(n)
+    ]
     np.testing.assert_allclose(want, got, rtol=1e-12, atol=1e-12)
 
 
 @settings(max_examples=150, deadline=None)
-@given(vps=st.lists(st.tuples(cm, cm), min_size=1, max_size=5), data=st.data(),
-       dim3=st.booleans(), ramp=st.sampled_from([0.0, 0.05, 1.0]))
+@given(
+    vps=st.lists(st.tuples(cm, cm), min_size=1, max_size=5),
+    data=st.data(),
+    dim3=st.booleans(),
+    ramp=st.sampled_from([0.0, 0.05, 1.0]),
+)
 def test_step_terms_rows_matches_step_terms(vps, data, dim3, ramp):
     """The simulator's per-tick VP law is the vectorised law, term switches included:
     K_P(t), tracked reference points, u^o summed over several obstacle points, the
@@ -143,11 +169,19 @@ def test_step_terms_rows_matches_step_terms(vps, data, dim3, ramp):
     n = len(vps)
     dim = 3 if dim3 else 2
     pts = [tuple(v) + ((0.5,) if dim3 else ()) for v in vps]
-    ctl = [SwarmController(FormationPotential(1.0, 0.6, 1.6, gain=0.05),
-                           ObstaclePotential(1.0, 0.1), PIDGains(kp=1.5, ki=0.2, kp_ramp=ramp),
-                           comm_range=2.0, max_speed=0.6, max_tracking_speed=0.5,
-                           shape_gain=0.8, shape_cap=0.3)
-           for _ in range(2)]
+    ctl = [
+        SwarmController(
+            FormationPotential(1.0, 0.6, 1.6, gain=0.05),
+            ObstaclePotential(1.0, 0.1),
+            PIDGains(kp=1.5, ki=0.2, kp_ramp=ramp),
+            comm_range=2.0,
+            max_speed=0.6,
+            max_tracking_speed=0.5,
+            shape_gain=0.8,
+            shape_cap=0.3,
+        )
+        for _ in range(2)
+    ]
     state_a = np.array(pts, float)
     state_b = list(pts)
     coord = st.floats(-3, 3)
@@ -162,27 +196,46 @@ def test_step_terms_rows_matches_step_terms(vps, data, dim3, ramp):
         edges = data.draw(st.lists(st.sampled_from(pairs), unique=True)) if pairs else []
         lim = data.draw(st.lists(st.sampled_from(pairs), unique=True)) if pairs else []
         unit = st.sampled_from([(1.0, 0.0), (0.0, 1.0), (-0.6, 0.8), (0.0, -1.0)])
-        bear = [(i, j, b + ((0.0,) if dim3 else ())) for (i, j), b in
-                data.draw(st.lists(st.tuples(st.sampled_from(pairs), unit)))] if pairs else []
+        bear = (
+            [
+                (i, j, b + ((0.0,) if dim3 else ()))
+                for (i, j), b in data.draw(st.lists(st.tuples(st.sampled_from(pairs), unit)))
+            ]
+            if pairs
+            else []
+        )
         m = max([len(o) for o in obs] + [1])
         obs_a = np.full((n, m, dim), np.nan)
         for k, o in enumerate(obs):
             if o:
-                obs_a[k, :len(o)] = o
-        new_a, vel_a = ctl[0].step_terms(state_a, np.array(tg), np.array(tv), np.array(on),
-                                         obs_a, np.array(edges, int).reshape(-1, 2),
-                                         np.array(lim, int).reshape(-1, 2), 0.02,
-                                         None if refs is None else np.array(refs), bear)
-        new_b, vel_b = ctl[1].step_terms_rows(state_b, tg, tv, on, obs, edges, lim, 0.02,
-                                              refs, bear)
+                obs_a[k, : len(o)] = o
+        new_a, vel_a = ctl[0].step_terms(
+            state_a,
+            np.array(tg),
+            np.array(tv),
+            np.array(on),
+            obs_a,
+            np.array(edges, int).reshape(-1, 2),
+            np.array(lim, int).reshape(-1, 2),
+            0.02,
+            None if refs is None else np.array(refs),
+            bear,
+        )
+        new_b, vel_b = ctl[1].step_terms_rows(
+            state_b, tg, tv, on, obs, edges, lim, 0.02, refs, bear
+        )
         np.testing.assert_allclose(new_a, np.array(new_b), rtol=1e-9, atol=1e-12)
         np.testing.assert_allclose(vel_a, np.array(vel_b), rtol=1e-9, atol=1e-9)
         state_a, state_b = new_a, new_b
 
 
 @settings(max_examples=150, deadline=None)
-@given(path=st.lists(st.tuples(cm, cm), min_size=1, max_size=6), data=st.data(),
-       speed=st.floats(0.05, 3.0), lead=st.none() | st.floats(0.1, 2.0))
+@given(
+    path=st.lists(st.tuples(cm, cm), min_size=1, max_size=6),
+    data=st.data(),
+    speed=st.floats(0.05, 3.0),
+    lead=st.none() | st.floats(0.1, 2.0),
+)
 def test_scalar_path_follower_matches_path_follower(path, data, speed, lead):
     from hshc.control.planning import PathFollower, ScalarPathFollower
 

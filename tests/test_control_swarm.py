@@ -355,20 +355,29 @@ def test_shape_term_turns_a_pair_without_changing_its_spacing():
     from hshc.control.swarm import shape_rows
 
     f = FormationPotential(1.0, 0.9, 1.1, gain=0.01)
-    ctl = SwarmController(f, pid=PIDGains(kp=0.0, ki=0.0), comm_range=1.5, max_speed=1.0,
-                          shape_gain=1.0)
-    vps = [(0.0, 0.5), (0.0, -0.5)]          # side by side, 1 m apart
-    b = (1.0, 0.0)                           # wanted: d_0 - d_1 along +x (a column)
+    ctl = SwarmController(
+        f, pid=PIDGains(kp=0.0, ki=0.0), comm_range=1.5, max_speed=1.0, shape_gain=1.0
+    )
+    vps = [(0.0, 0.5), (0.0, -0.5)]  # side by side, 1 m apart
+    b = (1.0, 0.0)  # wanted: d_0 - d_1 along +x (a column)
     bear = [(0, 1, b), (1, 0, (-1.0, 0.0))]
     dists = []
     for _ in range(500):
-        vps, _ = ctl.step_terms_rows(vps, vps, [(0.0, 0.0)] * 2, [False, False],
-                                     [None, None], [(0, 1), (1, 0)], [(0, 1), (1, 0)], 0.02,
-                                     bearings=bear)
+        vps, _ = ctl.step_terms_rows(
+            vps,
+            vps,
+            [(0.0, 0.0)] * 2,
+            [False, False],
+            [None, None],
+            [(0, 1), (1, 0)],
+            [(0, 1), (1, 0)],
+            0.02,
+            bearings=bear,
+        )
         dists.append(math.dist(*vps))
     off = (vps[0][0] - vps[1][0], vps[0][1] - vps[1][1])
-    assert off[0] > 0.999 and abs(off[1]) < 1e-3               # a column along b
-    assert min(dists) > 0.9 and max(dists) < 1.1                # the spacing held
+    assert off[0] > 0.999 and abs(off[1]) < 1e-3  # a column along b
+    assert min(dists) > 0.9 and max(dists) < 1.1  # the spacing held
     assert abs(vps[0][0] + vps[1][0]) < 1e-9 and abs(vps[0][1] + vps[1][1]) < 1e-9
     u = shape_rows([(1.0, 0.0), (0.0, 0.0)], [(0, 1, (1.0, 0.0))], 1.0)
-    assert u == [[0.0, 0.0], [0.0, 0.0]]                        # aligned: no push
+    assert u == [[0.0, 0.0], [0.0, 0.0]]  # aligned: no push

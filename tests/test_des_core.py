@@ -37,8 +37,13 @@ from hshc.des import (
 
 def machine(i: int) -> Automaton:
     return Automaton.from_lists(
-        f"M{i}", ["idle", "busy"], [f"s{i}", f"f{i}"],
-        [("idle", f"s{i}", "busy"), ("busy", f"f{i}", "idle")], "idle", ["idle"], [f"s{i}"],
+        f"M{i}",
+        ["idle", "busy"],
+        [f"s{i}", f"f{i}"],
+        [("idle", f"s{i}", "busy"), ("busy", f"f{i}", "idle")],
+        "idle",
+        ["idle"],
+        [f"s{i}"],
     )
 
 
@@ -51,8 +56,11 @@ def buffer(i: int, cap: int = 1) -> Automaton:
 
 # ------------------------------------------------------------------ construction errors
 def test_nondeterministic_transition_is_named():
-    with pytest.raises(NondeterminismError, match=r"state 'a' has two transitions on event 'x' "
-                                                  r"\(to 'a' and to 'b'\)"):
+    with pytest.raises(
+        NondeterminismError,
+        match=r"state 'a' has two transitions on event 'x' "
+        r"\(to 'a' and to 'b'\)",
+    ):
         Automaton.from_lists("G", ["a", "b"], ["x"], [("a", "x", "a"), ("a", "x", "b")], "a")
 
 
@@ -115,17 +123,23 @@ def test_sync_of_many_equals_pairwise():
 def test_sync_rejects_conflicting_controllability():
     a = Automaton.from_lists("A", ["0"], ["e"], [("0", "e", "0")], "0", ["0"], ["e"])
     b = Automaton.from_lists("B", ["0"], ["e"], [("0", "e", "0")], "0", ["0"], [])
-    with pytest.raises(AlphabetError, match=r"event 'e' is controllable in 'A' but "
-                                            r"uncontrollable in 'B'"):
+    with pytest.raises(
+        AlphabetError,
+        match=r"event 'e' is controllable in 'A' but "
+        r"uncontrollable in 'B'",
+    ):
         sync(a, b)
 
 
 def test_state_limit_stops_early_with_size():
     parts = [machine(i) for i in range(1, 12)]  # 2^11 = 2048 states
-    with pytest.raises(StateLimitError, match=r"the product of M1, M2, M3, M4, \.\.\. \(11 "
-                                              r"components\) stopped at [\d,]+ states reached "
-                                              r"\(limit max_states=100\); raise it with "
-                                              r"--max-states"):
+    with pytest.raises(
+        StateLimitError,
+        match=r"the product of M1, M2, M3, M4, \.\.\. \(11 "
+        r"components\) stopped at [\d,]+ states reached "
+        r"\(limit max_states=100\); raise it with "
+        r"--max-states",
+    ):
         sync(*parts, max_states=100)
 
 
@@ -142,9 +156,14 @@ def test_selfloop_clash_is_an_error():
 
 
 def test_trim_accessible_coaccessible():
-    G = Automaton.from_lists("G", ["0", "1", "2", "3"], ["a", "b"],
-                             [("0", "a", "1"), ("1", "b", "0"), ("0", "b", "2"), ("3", "a", "0")],
-                             "0", ["0"])
+    G = Automaton.from_lists(
+        "G",
+        ["0", "1", "2", "3"],
+        ["a", "b"],
+        [("0", "a", "1"), ("1", "b", "0"), ("0", "b", "2"), ("3", "a", "0")],
+        "0",
+        ["0"],
+    )
     assert accessible(G).n_states == 3  # 3 unreachable
     assert coaccessible(G).n_states == 3  # 2 is a deadlock
     assert trim(G).n_states == 2
@@ -154,8 +173,9 @@ def test_trim_accessible_coaccessible():
 
 def test_project_and_minstate_of_known_language():
     # (u a)* with u erased is a*, one state
-    G = Automaton.from_lists("G", ["0", "1"], ["u", "a"], [("0", "u", "1"), ("1", "a", "0")],
-                             "0", ["0"], ["a"])
+    G = Automaton.from_lists(
+        "G", ["0", "1"], ["u", "a"], [("0", "u", "1"), ("1", "a", "0")], "0", ["0"], ["a"]
+    )
     P = minstate(project(G, ["a"]))
     assert (P.n_states, P.n_transitions) == (1, 1)
     assert P.marked.all()
@@ -171,9 +191,15 @@ def test_minstate_keeps_blocking_states_apart_from_dump():
 
 def test_distinguishing_string_is_shortest():
     A = sync(machine(1))
-    B = Automaton.from_lists("B", ["i", "b", "x"], ["s1", "f1"],
-                             [("i", "s1", "b"), ("b", "f1", "x"), ("x", "s1", "b")], "i",
-                             ["i"], ["s1"])
+    B = Automaton.from_lists(
+        "B",
+        ["i", "b", "x"],
+        ["s1", "f1"],
+        [("i", "s1", "b"), ("b", "f1", "x"), ("x", "s1", "b")],
+        "i",
+        ["i"],
+        ["s1"],
+    )
     assert distinguishing_string(A, B) == (["s1", "f1"], "in Lm(A) only")
 
 
@@ -203,8 +229,9 @@ def test_supcon_rejects_foreign_spec_events():
 
 def test_supcon_empty_when_uncontrollable_cannot_be_stopped():
     m = machine(1)
-    K = Automaton.from_lists("K", ["0", "1"], ["s1", "f1"], [("0", "s1", "1")], "0", ["0"],
-                             ["s1"])  # forbids f1 after s1, and f1 is uncontrollable
+    K = Automaton.from_lists(
+        "K", ["0", "1"], ["s1", "f1"], [("0", "s1", "1")], "0", ["0"], ["s1"]
+    )  # forbids f1 after s1, and f1 is uncontrollable
     S = supcon(m, K)
     assert (S.n_states, S.n_transitions) == (1, 0)  # only idle: s1 is disabled
     assert condat(m, S) == {"(idle,0)": frozenset({"s1"})}
@@ -220,10 +247,10 @@ def test_counterexample_names_event_and_string():
 
 
 def test_nonconflicting_detects_conflict():
-    a = Automaton.from_lists("A", ["0", "1"], ["x", "y"], [("0", "x", "1"), ("1", "y", "0")],
-                             "0", ["0"], ["x", "y"])
-    b = Automaton.from_lists("B", ["0", "1"], ["x", "y"], [("0", "x", "1")], "0", ["1"],
-                             ["x", "y"])
+    a = Automaton.from_lists(
+        "A", ["0", "1"], ["x", "y"], [("0", "x", "1"), ("1", "y", "0")], "0", ["0"], ["x", "y"]
+    )
+    b = Automaton.from_lists("B", ["0", "1"], ["x", "y"], [("0", "x", "1")], "0", ["1"], ["x", "y"])
     assert not nonconflicting(a, b)
     assert nonconflicting(a, a)
 
@@ -247,19 +274,26 @@ def test_empty_automaton_everywhere():
 
 # ----------------------------------------------------------------------------- issue 14
 def _one():
-    return Automaton.from_lists("A", ["s", "t"], ["a", "b"], [("s", "a", "t")], "s", ["s"],
-                                controllable=["a"])
+    return Automaton.from_lists(
+        "A", ["s", "t"], ["a", "b"], [("s", "a", "t")], "s", ["s"], controllable=["a"]
+    )
 
 
-@pytest.mark.parametrize(("change", "error", "message"), [
-    ({"initial": 5}, UnknownStateError, "initial state 5 is not a state"),
-    ({"events": ("x", "x")}, AutomatonError, "duplicate event name 'x'"),
-    ({"controllable": np.array([True])}, AutomatonError, "attribute arrays do not match"),
-    ({"marked": np.array([True, False, True])}, AutomatonError,
-     "attribute arrays do not match"),
-    ({"state_names": ("p", "p")}, AutomatonError, "duplicate state name 'p'"),
-    ({"dst": np.array([7])}, UnknownStateError, "unknown state index 7"),
-])
+@pytest.mark.parametrize(
+    ("change", "error", "message"),
+    [
+        ({"initial": 5}, UnknownStateError, "initial state 5 is not a state"),
+        ({"events": ("x", "x")}, AutomatonError, "duplicate event name 'x'"),
+        ({"controllable": np.array([True])}, AutomatonError, "attribute arrays do not match"),
+        (
+            {"marked": np.array([True, False, True])},
+            AutomatonError,
+            "attribute arrays do not match",
+        ),
+        ({"state_names": ("p", "p")}, AutomatonError, "duplicate state name 'p'"),
+        ({"dst": np.array([7])}, UnknownStateError, "unknown state index 7"),
+    ],
+)
 def test_replace_validates_every_rule(change, error, message):
     with pytest.raises(error, match=message):
         _one().replace(**change)

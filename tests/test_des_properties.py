@@ -29,8 +29,7 @@ from hshc.des import (
     trim,
 )
 
-SETTINGS = settings(max_examples=80, deadline=None,
-                    suppress_health_check=[HealthCheck.too_slow])
+SETTINGS = settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
 def _closed_loop_bound(plants, spec):
@@ -80,9 +79,16 @@ def test_supcon_is_supremal_among_controllable_trims(ps, data):
     if is_nonblocking(bound) and is_controllable(plants, spec):
         assert language_equal(S, trim(bound))
     ctl = [spec.controllable[i] for i in range(spec.n_events)]
-    R = data.draw(automata(max_states=3, alphabet=list(spec.events), name="R",
-                           controllable=dict(zip(spec.events, ctl, strict=True)),
-                           random_initial=False, min_marked=1))
+    R = data.draw(
+        automata(
+            max_states=3,
+            alphabet=list(spec.events),
+            name="R",
+            controllable=dict(zip(spec.events, ctl, strict=True)),
+            random_initial=False,
+            min_marked=1,
+        )
+    )
     stricter = meet(spec, R)
     assert is_sublanguage(stricter, spec)
     assert is_sublanguage(supcon(plants, stricter), S)
@@ -125,8 +131,9 @@ def test_one_pass_sync_equals_pairwise(parts):
 def test_sync_equals_meet_of_selflooped(parts):
     events = sorted({e for p in parts for e in p.events})
     ctrl = {e for p in parts for e in p.controllable_events}
-    looped = [selfloop(p, [e for e in events if e not in p.event_set],
-                       controllable=ctrl) for p in parts]
+    looped = [
+        selfloop(p, [e for e in events if e not in p.event_set], controllable=ctrl) for p in parts
+    ]
     assert language_equal(sync(*parts), meet(*looped))
 
 
@@ -149,10 +156,12 @@ def test_backward_numpy_and_scipy_transposes_agree(n, data):
     from hshc.des import fixpoint
 
     m = data.draw(st.integers(0, 300))
-    src = np.sort(np.array(data.draw(st.lists(st.integers(0, n - 1), min_size=m, max_size=m)),
-                           dtype=np.int64))
-    dst = np.array(data.draw(st.lists(st.integers(0, n - 1), min_size=m, max_size=m)),
-                   dtype=np.int64)
+    src = np.sort(
+        np.array(data.draw(st.lists(st.integers(0, n - 1), min_size=m, max_size=m)), dtype=np.int64)
+    )
+    dst = np.array(
+        data.draw(st.lists(st.integers(0, n - 1), min_size=m, max_size=m)), dtype=np.int64
+    )
     ptr, srcs = fixpoint._backward_numpy(n, src, dst)
     fwd, _ = fixpoint.forward(n, src, dst)
     c = sp.csr_matrix((np.ones(m, np.int8), dst.astype(np.int32), fwd), shape=(n, n)).tocsc()
@@ -171,5 +180,8 @@ def test_supcon_with_data_equals_supcon_and_condat(ps):
     S, table = supcon_with_data(plants, K, name="S")
     ref = supcon(plants, K, name="S")
     assert (S.n_states, S.transitions(), S.marked.tolist()) == (
-        ref.n_states, ref.transitions(), ref.marked.tolist())
+        ref.n_states,
+        ref.transitions(),
+        ref.marked.tolist(),
+    )
     assert table.as_dict() == condat(plants, S)

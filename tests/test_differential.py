@@ -42,8 +42,9 @@ from hshc.des.automaton import Automaton  # noqa: E402
 
 #: ``HSHC_DIFF_EXAMPLES=2000 pytest tests/test_differential.py`` for a long local run.
 EXAMPLES = int(os.environ.get("HSHC_DIFF_EXAMPLES", "60"))
-SETTINGS = settings(max_examples=EXAMPLES, deadline=None,
-                    suppress_health_check=[HealthCheck.too_slow])
+SETTINGS = settings(
+    max_examples=EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.too_slow]
+)
 SLOW = settings(SETTINGS, max_examples=max(1, EXAMPLES * 2 // 3))  # the costlier tests
 
 
@@ -96,8 +97,16 @@ def tct_view(A: Automaton) -> Automaton:
     new = np.full(A.n_events, -1, dtype=np.int64)
     new[used] = np.arange(len(used))
     return Automaton.from_arrays(
-        A.name, [A.events[j] for j in used], A.controllable[used], A.n_states, A.initial,
-        A.marked, A.src, new[A.evt], A.dst, observable=A.observable[used],
+        A.name,
+        [A.events[j] for j in used],
+        A.controllable[used],
+        A.n_states,
+        A.initial,
+        A.marked,
+        A.src,
+        new[A.evt],
+        A.dst,
+        observable=A.observable[used],
         state_names=A.state_names,
     )
 
@@ -126,8 +135,9 @@ def tct_plant(ws: TctWorkspace, parts: Sequence[Automaton], name: str) -> str:
     return name
 
 
-def tct_selfloop(ws: TctWorkspace, spec: Automaton, events: Sequence[str],
-                 ctrl: Sequence[bool], name: str) -> str:
+def tct_selfloop(
+    ws: TctWorkspace, spec: Automaton, events: Sequence[str], ctrl: Sequence[bool], name: str
+) -> str:
     ws.put(spec, name + "0")
     extra = [(e, c) for e, c in zip(events, ctrl, strict=True) if e not in spec.events]
     if not extra:
@@ -220,9 +230,17 @@ def test_supcon_with_two_specs(data):
     plants, K1 = data.draw(plant_and_spec(1, 2, max_states=4, spec_max_states=3))
     events, ctrl = alphabet_of(plants)
     sub = data.draw(st.lists(st.sampled_from(events), min_size=1, unique=True))
-    K2 = data.draw(automata(max_states=3, alphabet=sorted(sub), name="K2",
-                            random_initial=False, density=0.75, min_marked=1,
-                            controllable=dict(zip(events, ctrl, strict=True))))
+    K2 = data.draw(
+        automata(
+            max_states=3,
+            alphabet=sorted(sub),
+            name="K2",
+            random_initial=False,
+            density=0.75,
+            min_marked=1,
+            controllable=dict(zip(events, ctrl, strict=True)),
+        )
+    )
     ours = des.supcon(plants, [K1, K2])
     event("empty supervisor" if ours.is_empty else "non-empty supervisor")
 
@@ -429,8 +447,7 @@ def parse_tct_control_data(text: str) -> dict[int, list[int]]:
     return out
 
 
-def tct_condat(ws: TctWorkspace, gname: str, sname: str, S: Automaton
-               ) -> dict[str, frozenset[str]]:
+def tct_condat(ws: TctWorkspace, gname: str, sname: str, S: Automaton) -> dict[str, frozenset[str]]:
     """TCT's condat of supervisor ``S`` (stored as ``sname``), keyed by S's state names."""
     pitct.condat(sname + "DAT", gname, sname)
     info = pitct.printdat(sname + "DAT_txt", sname + "DAT", convert=False)
@@ -449,8 +466,7 @@ def test_condat_more_than_two_disabled_events():
     """
     events = ["a0", "a2", "a3", "a4", "a6", "a8"]
     ctrl = [e for e in events if e != "a3"]
-    G = Automaton.from_lists("G", ["0"], events, [("0", e, "0") for e in events], "0",
-                             ["0"], ctrl)
+    G = Automaton.from_lists("G", ["0"], events, [("0", e, "0") for e in events], "0", ["0"], ctrl)
     K = Automaton.from_lists("K", ["0"], events, [("0", "a3", "0")], "0", ["0"], ctrl)
     S = des.supcon(G, K)
     ours = des.condat(G, S)
@@ -515,16 +531,25 @@ def test_isomorphic(data):
     and ``create(4, [(1,0,3)], [])`` are isomorphic (0->0, 2->1, 1->3, 3->2), but
     ``isomorph`` says no (and says yes with the arguments swapped).
     """
-    A = tct_view(des.accessible(
-        data.draw(automata(max_states=5, max_events=4, random_initial=False))))
+    A = tct_view(
+        des.accessible(data.draw(automata(max_states=5, max_events=4, random_initial=False)))
+    )
     perm = data.draw(st.permutations(range(A.n_states)))
     inv = np.argsort(perm)
     P = Automaton.from_arrays(
-        "P", A.events, A.controllable, A.n_states, int(inv[A.initial]),
-        A.marked[perm], inv[A.src], A.evt, inv[A.dst],
+        "P",
+        A.events,
+        A.controllable,
+        A.n_states,
+        int(inv[A.initial]),
+        A.marked[perm],
+        inv[A.src],
+        A.evt,
+        inv[A.dst],
     )
-    B = tct_view(des.accessible(
-        data.draw(automata(max_states=5, alphabet=A.events, random_initial=False))))
+    B = tct_view(
+        des.accessible(data.draw(automata(max_states=5, alphabet=A.events, random_initial=False)))
+    )
     assert des.isomorphic(A, P)
     ours = des.isomorphic(A, B)
     event(f"isomorphic: {ours}")

@@ -17,8 +17,11 @@ import pytest
 
 PKG = Path(__file__).resolve().parents[1] / "hshc"
 SECTION = re.compile(r"^Parameters\n-{3,}\n", re.M)
-NEXT = re.compile(r"^(Returns|Yields|Receives|Other Parameters|Raises|Warns|Warnings|"
-                  r"See Also|Notes|References|Examples|Attributes|Methods)\n-{3,}$", re.M)
+NEXT = re.compile(
+    r"^(Returns|Yields|Receives|Other Parameters|Raises|Warns|Warnings|"
+    r"See Also|Notes|References|Examples|Attributes|Methods)\n-{3,}$",
+    re.M,
+)
 
 
 def _params(fn: ast.FunctionDef | ast.AsyncFunctionDef, method: bool) -> list[str]:
@@ -53,9 +56,9 @@ def documented_parameters(doc: str) -> set[str] | None:
     m = SECTION.search(doc)
     if m is None:
         return None
-    body = doc[m.end():]
+    body = doc[m.end() :]
     end = NEXT.search(body)
-    body = body[:end.start()] if end else body
+    body = body[: end.start()] if end else body
     names: set[str] = set()
     for line in body.splitlines():
         if line and not line[0].isspace():
@@ -76,8 +79,11 @@ def public_functions() -> list[tuple[str, str, ast.FunctionDef | ast.AsyncFuncti
             if isinstance(n, funcs) and not n.name.startswith("_") and not _is_command(n):
                 out.append((str(rel), n.name, n, False))
             elif isinstance(n, ast.ClassDef) and not n.name.startswith("_"):
-                out += [(str(rel), f"{n.name}.{m.name}", m, True) for m in n.body
-                        if isinstance(m, funcs) and not m.name.startswith("_")]
+                out += [
+                    (str(rel), f"{n.name}.{m.name}", m, True)
+                    for m in n.body
+                    if isinstance(m, funcs) and not m.name.startswith("_")
+                ]
     return out
 
 
@@ -113,10 +119,13 @@ def test_the_check_finds_what_it_should():
     assert documented_parameters("Sum.\n\nParameters\n----------\na : int\n") == {"a"}
 
 
-@pytest.mark.parametrize("src, method, want", [
-    ("def f(a, *b, c=1, **d): pass", False, ["a", "c", "b", "d"]),
-    ("def f(self, x): pass", True, ["x"]),
-])
+@pytest.mark.parametrize(
+    "src, method, want",
+    [
+        ("def f(a, *b, c=1, **d): pass", False, ["a", "c", "b", "d"]),
+        ("def f(self, x): pass", True, ["x"]),
+    ],
+)
 def test_parameters_of_a_signature(src, method, want):
     fn = ast.parse(src).body[0]
     assert _params(fn, method) == want

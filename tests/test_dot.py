@@ -20,18 +20,26 @@ HAVE_DOT = shutil.which("dot") is not None
 def cell() -> Automaton:
     """Two robots share a charger; parallel and uncontrollable edges, a marked state."""
     return Automaton.from_lists(
-        "cell", ["idle", "charging", "flying"],
+        "cell",
+        ["idle", "charging", "flying"],
         ["dock", "undock", "take_off", "land", "low_batt"],
-        [("idle", "dock", "charging"), ("charging", "undock", "idle"),
-         ("idle", "take_off", "flying"), ("flying", "land", "idle"),
-         ("flying", "low_batt", "idle")],
-        "idle", ["idle", "charging"], controllable=["dock", "undock", "take_off"],
+        [
+            ("idle", "dock", "charging"),
+            ("charging", "undock", "idle"),
+            ("idle", "take_off", "flying"),
+            ("flying", "land", "idle"),
+            ("flying", "low_batt", "idle"),
+        ],
+        "idle",
+        ["idle", "charging"],
+        controllable=["dock", "undock", "take_off"],
     )
 
 
 def test_dot_golden():
-    text = to_dot(cell(), disabled={"idle": {"take_off", "dock"}, "flying": set()},
-                  title="charging cell")
+    text = to_dot(
+        cell(), disabled={"idle": {"take_off", "dock"}, "flying": set()}, title="charging cell"
+    )
     path = GOLDEN / "cell.dot"
     if os.environ.get("HSHC_REGEN_GOLDEN"):
         path.write_text(text, encoding="utf-8")
@@ -50,17 +58,27 @@ def test_dot_structure():
 
 
 def test_dot_keeps_controllable_and_uncontrollable_edges_apart():
-    A = Automaton.from_lists("m", ["a", "b"], ["c1", "u1", "c2"],
-                             [("a", "c1", "b"), ("a", "u1", "b"), ("a", "c2", "b")],
-                             "a", controllable=["c1", "c2"])
+    A = Automaton.from_lists(
+        "m",
+        ["a", "b"],
+        ["c1", "u1", "c2"],
+        [("a", "c1", "b"), ("a", "u1", "b"), ("a", "c2", "b")],
+        "a",
+        controllable=["c1", "c2"],
+    )
     text = to_dot(A)
     assert 's0 -> s1 [label="c1, c2"];' in text
     assert 's0 -> s1 [label="u1", style=dashed];' in text
 
 
 def test_dot_escapes_names():
-    A = Automaton.from_lists('say "hi"', ['a"b', "c\\d", "e\nf"], ['x"y', "z\\"],
-                             [('a"b', 'x"y', "c\\d"), ("c\\d", "z\\", "e\nf")], 'a"b')
+    A = Automaton.from_lists(
+        'say "hi"',
+        ['a"b', "c\\d", "e\nf"],
+        ['x"y', "z\\"],
+        [('a"b', 'x"y', "c\\d"), ("c\\d", "z\\", "e\nf")],
+        'a"b',
+    )
     text = to_dot(A, disabled={'a"b': ['x"y']})
     assert text.startswith('digraph "say \\"hi\\"" {')
     assert 's0 [label="a\\"b"];' in text

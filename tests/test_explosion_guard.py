@@ -24,8 +24,13 @@ REPO = Path(__file__).resolve().parents[1]
 
 def machine(i: int) -> Automaton:
     return Automaton.from_lists(
-        f"M{i}", ["idle", "busy"], [f"s{i}", f"f{i}"],
-        [("idle", f"s{i}", "busy"), ("busy", f"f{i}", "idle")], "idle", ["idle"], [f"s{i}"],
+        f"M{i}",
+        ["idle", "busy"],
+        [f"s{i}", f"f{i}"],
+        [("idle", f"s{i}", "busy"), ("busy", f"f{i}", "idle")],
+        "idle",
+        ["idle"],
+        [f"s{i}"],
     )
 
 
@@ -75,10 +80,26 @@ def test_issue_example_stops_within_seconds(tmp_path):
     The explicit product (the symmetry reduction of the 39 identical machines, the
     default, finishes this team in a second)."""
     env = {**os.environ, MEMORY_ENV: "1G"}
-    r = subprocess.run([sys.executable, "-m", "hshc.cli", "synth",
-                        str(REPO / "models/factory/factory.yaml"), "-p", "n_m2=39",
-                        "--method", "explicit", "--out", str(tmp_path / "o")],
-                       capture_output=True, text=True, env=env, timeout=300, check=False)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "hshc.cli",
+            "synth",
+            str(REPO / "models/factory/factory.yaml"),
+            "-p",
+            "n_m2=39",
+            "--method",
+            "explicit",
+            "--out",
+            str(tmp_path / "o"),
+        ],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=300,
+        check=False,
+    )
     assert r.returncode == 2, r.stderr
     assert "Traceback" not in r.stderr
     assert "the product of m1, m2_1, m2_2, m2_3, ... (40 components) stopped at" in r.stderr

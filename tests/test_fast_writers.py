@@ -29,22 +29,34 @@ def automata(draw: st.DrawFn, names: st.SearchStrategy[str] = NAME) -> Automaton
     events = draw(st.lists(names, min_size=m, max_size=m, unique=True))
     ctrl = draw(st.lists(st.booleans(), min_size=m, max_size=m))
     obs = draw(st.lists(st.booleans(), min_size=m, max_size=m))
-    pairs = draw(st.lists(st.tuples(st.integers(0, n - 1), st.integers(0, m - 1)),
-                          unique=True, max_size=4 * n))
+    pairs = draw(
+        st.lists(
+            st.tuples(st.integers(0, n - 1), st.integers(0, m - 1)), unique=True, max_size=4 * n
+        )
+    )
     dst = draw(st.lists(st.integers(0, n - 1), min_size=len(pairs), max_size=len(pairs)))
     marked = draw(st.lists(st.booleans(), min_size=n, max_size=n))
     named = draw(st.booleans())
-    state_names = (draw(st.lists(names, min_size=n, max_size=n, unique=True))
-                   if named else None)
+    state_names = draw(st.lists(names, min_size=n, max_size=n, unique=True)) if named else None
     return Automaton.from_arrays(
-        draw(names), events, ctrl, n, draw(st.integers(0, n - 1)), marked,
-        [p[0] for p in pairs], [p[1] for p in pairs], dst, observable=obs,
-        state_names=state_names)
+        draw(names),
+        events,
+        ctrl,
+        n,
+        draw(st.integers(0, n - 1)),
+        marked,
+        [p[0] for p in pairs],
+        [p[1] for p in pairs],
+        dst,
+        observable=obs,
+        state_names=state_names,
+    )
 
 
 def same_bytes(A: Automaton) -> None:
-    assert write_yaml(A, description="d \"x\"", header="h\n\nk") == legacy.write_yaml(
-        A, description="d \"x\"", header="h\n\nk")
+    assert write_yaml(A, description='d "x"', header="h\n\nk") == legacy.write_yaml(
+        A, description='d "x"', header="h\n\nk"
+    )
     assert write_ads(A) == legacy.write_ads(A)
     assert to_dot(A) == legacy.to_dot(A)
 
@@ -79,9 +91,17 @@ def test_several_chunks_bytes_unchanged(monkeypatch, named):
     evt = np.tile(np.arange(m), n)
     keep = rng.random(n * m) < 0.7
     A = Automaton.from_arrays(
-        "Big", ["x", "y", "z"], [True, False, True], n, 5, rng.random(n) < 0.3,
-        src[keep], evt[keep], rng.integers(0, n, n * m)[keep],
-        state_names=[f"s{i}" for i in range(n)] if named else None)
+        "Big",
+        ["x", "y", "z"],
+        [True, False, True],
+        n,
+        5,
+        rng.random(n) < 0.3,
+        src[keep],
+        evt[keep],
+        rng.integers(0, n, n * m)[keep],
+        state_names=[f"s{i}" for i in range(n)] if named else None,
+    )
     same_bytes(A)
     assert write_gen(A) == legacy.write_gen(A)
 
@@ -104,19 +124,30 @@ def test_gen_column_reader_equals_token_reader(A, repeat):
     text = write_gen(A)
     if repeat and A.n_transitions:  # a transition listed twice is read once
         a = text.index("<TransRel>\n") + len("<TransRel>\n")
-        line = text[a:text.index("\n", a) + 1]
+        line = text[a : text.index("\n", a) + 1]
         text = text[:a] + line + text[a:]
     fast, slow = read_gen(text), _read(text, "<string>", None)
     assert (fast.n_states, fast.transitions(), fast.marked.tolist(), fast.initial) == (
-        slow.n_states, slow.transitions(), slow.marked.tolist(), slow.initial)
+        slow.n_states,
+        slow.transitions(),
+        slow.marked.tolist(),
+        slow.initial,
+    )
 
 
 def test_gen_column_reader_falls_back_for_precise_errors():
-    A = Automaton.from_lists("M", ["idle", "busy"], ["s", "f"],
-                             [("idle", "s", "busy"), ("busy", "f", "idle")], "idle", ["idle"],
-                             ["s"])
-    text = write_gen(A).replace("busy           f              idle",
-                                "busy           g              idle")
+    A = Automaton.from_lists(
+        "M",
+        ["idle", "busy"],
+        ["s", "f"],
+        [("idle", "s", "busy"), ("busy", "f", "idle")],
+        "idle",
+        ["idle"],
+        ["s"],
+    )
+    text = write_gen(A).replace(
+        "busy           f              idle", "busy           g              idle"
+    )
     with pytest.raises(Exception, match=r"<string>:\d+:\d+: transition uses unknown event 'g'"):
         read_gen(text)
     nondet = write_gen(A).replace("</TransRel>", "idle s idle\n</TransRel>")
@@ -144,7 +175,11 @@ def test_yaml_column_reader_equals_the_model_loader(tmp_path_factory, A):
     if fast is None:  # declined (e.g. escapes): allowed, the loader is the reference
         return
     assert (fast.name, fast.events, fast.state_names, fast.initial) == (
-        ref.name, ref.events, ref.state_names, ref.initial)
+        ref.name,
+        ref.events,
+        ref.state_names,
+        ref.initial,
+    )
     assert fast.transitions() == ref.transitions()
     assert fast.marked.tolist() == ref.marked.tolist()
     assert fast.controllable.tolist() == ref.controllable.tolist()
@@ -156,22 +191,34 @@ def test_yaml_column_reader_reads_tl_supervisors(tmp_path):
     from hshc.des import supcon
     from hshc.export.yamlfmt import read_columns
 
-    M = [Automaton.from_lists(f"M{i}", ["i", "b"], [f"s{i}", f"f{i}"],
-                              [("i", f"s{i}", "b"), ("b", f"f{i}", "i")], "i", ["i"],
-                              [f"s{i}"]) for i in (1, 2)]
-    B = Automaton.from_lists("B", ["0", "1"], ["f1", "s2"], [("0", "f1", "1"), ("1", "s2", "0")],
-                             "0", ["0"], ["s2"])
+    M = [
+        Automaton.from_lists(
+            f"M{i}",
+            ["i", "b"],
+            [f"s{i}", f"f{i}"],
+            [("i", f"s{i}", "b"), ("b", f"f{i}", "i")],
+            "i",
+            ["i"],
+            [f"s{i}"],
+        )
+        for i in (1, 2)
+    ]
+    B = Automaton.from_lists(
+        "B", ["0", "1"], ["f1", "s2"], [("0", "f1", "1"), ("1", "s2", "0")], "0", ["0"], ["s2"]
+    )
     S = supcon(M, B, name="S", state_names=False)
     R = read_columns(write_yaml(S, header="written by hshc synth; re-loadable"))
     assert R is not None and R.transitions() == [
-        (f"q{a}", e, f"q{b}") for a, e, b in S.transitions()]
+        (f"q{a}", e, f"q{b}") for a, e, b in S.transitions()
+    ]
 
 
 @settings(max_examples=60, deadline=None)
-@given(st.lists(st.integers(0, 10**12), min_size=1, max_size=30),
-       st.lists(st.sampled_from(["", "a", "bc", "dé f", "ghij klmno"]), min_size=30,
-                max_size=30),
-       st.booleans())
+@given(
+    st.lists(st.integers(0, 10**12), min_size=1, max_size=30),
+    st.lists(st.sampled_from(["", "a", "bc", "dé f", "ghij klmno"]), min_size=30, max_size=30),
+    st.booleans(),
+)
 def test_lines_equals_python_formatting(values, words, few_classes):
     """rows.lines: numbers (plain and padded), tokens of several lengths, constants,
     through the class path and the fallback, give the text Python formats."""
@@ -179,8 +226,14 @@ def test_lines_equals_python_formatting(values, words, few_classes):
     table = rows.Strings(sorted(set(words)))
     idx = np.array([sorted(set(words)).index(w) for w in words[:k]])
     v = np.array(values, dtype=np.int64)
-    fields = [rows.Text("<"), rows.Num(v), rows.Text("|"), rows.Num(v % 1000, 5),
-              rows.Tok(table, idx), rows.Text(">\n")]
+    fields = [
+        rows.Text("<"),
+        rows.Num(v),
+        rows.Text("|"),
+        rows.Num(v % 1000, 5),
+        rows.Tok(table, idx),
+        rows.Text(">\n"),
+    ]
     want = "".join(f"<{x}|{x % 1000:<5}{words[i]}>\n" for i, x in enumerate(values))
     import hshc.export.rows as rows_mod
 

@@ -32,17 +32,25 @@ def test_every_model_kind_and_the_simulation_kinds_are_registered():
 
 def test_the_schemas_come_from_the_registry_and_match_the_checked_in_files():
     texts = schema_texts()
-    assert sorted(texts) == sorted(p.name for p in (ROOT / "schemas").glob("*.schema.json")
-                                   if p.name != "synthesis.schema.json")
+    assert sorted(texts) == sorted(
+        p.name
+        for p in (ROOT / "schemas").glob("*.schema.json")
+        if p.name != "synthesis.schema.json"
+    )
     for name, text in texts.items():
         assert (ROOT / "schemas" / name).read_text(encoding="utf-8") == text, name
 
 
-@pytest.mark.parametrize("path, kind", [
-    ("models/uav.yaml", "hybrid_automaton"), ("models/field_team.yaml", "system"),
-    ("scenarios/case1.yaml", "scenario"), ("tests/golden/tiny.gen", "gen"),
-    ("tests/golden/tiny.ads", "ads"),
-])
+@pytest.mark.parametrize(
+    "path, kind",
+    [
+        ("models/uav.yaml", "hybrid_automaton"),
+        ("models/field_team.yaml", "system"),
+        ("scenarios/case1.yaml", "scenario"),
+        ("tests/golden/tiny.gen", "gen"),
+        ("tests/golden/tiny.ads", "ads"),
+    ],
+)
 def test_a_file_is_known_by_its_kind_key_or_its_suffix(path, kind):
     assert kind_of(ROOT / path).name == kind
 
@@ -60,8 +68,9 @@ def test_validate_knows_a_scenario_by_its_kind_not_by_an_error_message(tmp_path)
 
 def test_no_command_recognizes_a_kind_by_matching_error_text():
     tree = ast.parse((ROOT / "hshc" / "cli.py").read_text())
-    texts = [n.value for n in ast.walk(tree) if isinstance(n, ast.Constant)
-             and isinstance(n.value, str)]
+    texts = [
+        n.value for n in ast.walk(tree) if isinstance(n, ast.Constant) and isinstance(n.value, str)
+    ]
     assert not [t for t in texts if "unknown kind" in t]
 
 
@@ -72,14 +81,18 @@ def test_the_simulation_kinds_read_through_the_registry(module):
         if isinstance(n, ast.ImportFrom):
             names |= {f"{n.module}.{a.name}" for a in n.names}
     assert "hshc.model.kinds.read_kind_file" in names
-    assert not names & {"hshc.model.parse.parse_kind_file", "hshc.model.yamlio.read_yaml",
-                        "hshc.model.validation.validate_document"}
+    assert not names & {
+        "hshc.model.parse.parse_kind_file",
+        "hshc.model.yamlio.read_yaml",
+        "hshc.model.validation.validate_document",
+    }
 
 
 def test_a_new_kind_is_one_registry_entry(tmp_path, monkeypatch):
     """Extensible: register a kind, and validate checks its files with its loader."""
-    monkeypatch.setitem(FILE_KINDS, "widget",
-                        FileKind("widget", "test_file_kinds:_load_widget", "nothing"))
+    monkeypatch.setitem(
+        FILE_KINDS, "widget", FileKind("widget", "test_file_kinds:_load_widget", "nothing")
+    )
     f = tmp_path / "w.yaml"
     f.write_text("kind: widget\n", encoding="utf-8")
     assert [d.message for d in validate_file(f)] == ["a widget needs a size"]
@@ -93,8 +106,11 @@ def test_a_wrong_kind_says_which_command_reads_it(tmp_path):
 
     f = tmp_path / "c.yaml"
     f.write_text("kind: system\n", encoding="utf-8")
-    with pytest.raises(ModelError, match=r"c\.yaml:1:7: kind 'system': expected 'campaign' "
-                       r"\(system files are read by hshc synth, hshc review, scenarios\)"):
+    with pytest.raises(
+        ModelError,
+        match=r"c\.yaml:1:7: kind 'system': expected 'campaign' "
+        r"\(system files are read by hshc synth, hshc review, scenarios\)",
+    ):
         read_kind_file(f, "campaign", Collector(str(f)))
 
 
@@ -103,8 +119,11 @@ def test_synth_given_a_scenario_says_which_command_reads_it(tmp_path):
 
     from hshc.cli import app
 
-    r = CliRunner().invoke(app, ["synth", str(ROOT / "scenarios" / "case1.yaml"), "--out",
-                                 str(tmp_path / "o")])
+    r = CliRunner().invoke(
+        app, ["synth", str(ROOT / "scenarios" / "case1.yaml"), "--out", str(tmp_path / "o")]
+    )
     assert r.exit_code == 2
-    assert "case1.yaml:5:7: kind 'scenario': expected 'system' (scenario files are read by " \
-           "hshc simulate, campaigns)" in r.output
+    assert (
+        "case1.yaml:5:7: kind 'scenario': expected 'system' (scenario files are read by "
+        "hshc simulate, campaigns)" in r.output
+    )

@@ -32,17 +32,26 @@ from hshc.export import (
 from hshc.export.ads import tct_event_numbers
 
 GOLDEN = Path(__file__).parent / "golden"
-SETTINGS = settings(max_examples=60, deadline=None,
-                    suppress_health_check=[HealthCheck.function_scoped_fixture])
+SETTINGS = settings(
+    max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
 
 
 def tiny() -> Automaton:
     """A machine that starts, finishes or breaks down; 'brk' is unobservable."""
     return Automaton.from_lists(
-        "machine", ["idle", "busy", "down"], ["start", "finish", "brk", "repair"],
-        [("idle", "start", "busy"), ("busy", "finish", "idle"), ("busy", "brk", "down"),
-         ("down", "repair", "idle")],
-        "idle", ["idle"], controllable=["start", "repair"],
+        "machine",
+        ["idle", "busy", "down"],
+        ["start", "finish", "brk", "repair"],
+        [
+            ("idle", "start", "busy"),
+            ("busy", "finish", "idle"),
+            ("busy", "brk", "down"),
+            ("down", "repair", "idle"),
+        ],
+        "idle",
+        ["idle"],
+        controllable=["start", "repair"],
         observable=["start", "finish", "repair"],
     )
 
@@ -77,7 +86,8 @@ def same_up_to_numbering(A: Automaton, B: Automaton) -> None:
         assert sorted(B.transitions()) == sorted(A.transitions())
         assert B.state_name(B.initial) == A.state_name(A.initial)
         assert {B.state_name(int(i)) for i in np.flatnonzero(B.marked)} == {
-            A.state_name(int(i)) for i in np.flatnonzero(A.marked)}
+            A.state_name(int(i)) for i in np.flatnonzero(A.marked)
+        }
 
 
 # =========================================================================== .gen
@@ -108,8 +118,16 @@ def in_faudes_event_order(A: Automaton) -> Automaton:
     new = np.empty(A.n_events, dtype=np.int64)
     new[order] = np.arange(A.n_events)
     return Automaton.from_arrays(
-        A.name, [A.events[j] for j in order], A.controllable[order], A.n_states, A.initial,
-        A.marked, A.src, new[A.evt], A.dst, observable=A.observable[order],
+        A.name,
+        [A.events[j] for j in order],
+        A.controllable[order],
+        A.n_states,
+        A.initial,
+        A.marked,
+        A.src,
+        new[A.evt],
+        A.dst,
+        observable=A.observable[order],
         state_names=A.state_names,
     )
 
@@ -118,8 +136,7 @@ def same_as_faudes_sees_it(A: Automaton, B: Automaton) -> None:
     """``B`` (read back through libFAUDES) equals ``A`` up to libFAUDES's event order."""
     assert B.name == A.name
     assert B.event_attributes() == A.event_attributes()
-    assert (B.n_states, B.initial, B.marked.tolist()) == (A.n_states, A.initial,
-                                                          A.marked.tolist())
+    assert (B.n_states, B.initial, B.marked.tolist()) == (A.n_states, A.initial, A.marked.tolist())
     assert sorted(B.transitions()) == sorted(A.transitions())
 
 
@@ -165,12 +182,24 @@ def _faudes_products(faudes, tmp_path):
     """Real libFAUDES output: a product (named states, gaps after deletion) and more."""
     from refs import to_faudes
 
-    M1 = Automaton.from_lists("M1", ["i", "w", "d"], ["s1", "f1", "b1", "r1"],
-                              [("i", "s1", "w"), ("w", "f1", "i"), ("w", "b1", "d"),
-                               ("d", "r1", "i")], "i", ["i"], ["s1", "r1"])
-    M2 = Automaton.from_lists("M2", ["i", "w"], ["s2", "f1", "f2"],
-                              [("i", "f1", "w"), ("w", "s2", "w"), ("w", "f2", "i")],
-                              "i", ["i"], ["s2"])
+    M1 = Automaton.from_lists(
+        "M1",
+        ["i", "w", "d"],
+        ["s1", "f1", "b1", "r1"],
+        [("i", "s1", "w"), ("w", "f1", "i"), ("w", "b1", "d"), ("d", "r1", "i")],
+        "i",
+        ["i"],
+        ["s1", "r1"],
+    )
+    M2 = Automaton.from_lists(
+        "M2",
+        ["i", "w"],
+        ["s2", "f1", "f2"],
+        [("i", "f1", "w"), ("w", "s2", "w"), ("w", "f2", "i")],
+        "i",
+        ["i"],
+        ["s2"],
+    )
     out = []
     p = faudes.System()
     faudes.Parallel(to_faudes(M1), to_faudes(M2), p)
@@ -182,9 +211,15 @@ def _faudes_products(faudes, tmp_path):
     r.DelState(2)  # leaves a gap: explicit name#index or a jump in anonymous indices
     out.append(("gap", r))
     big = faudes.System()
-    M3 = Automaton.from_lists("M3", ["0", "1", "2"], ["x", "y"],
-                              [("0", "x", "1"), ("1", "x", "2"), ("2", "y", "0")],
-                              "0", ["0"], ["x"])
+    M3 = Automaton.from_lists(
+        "M3",
+        ["0", "1", "2"],
+        ["x", "y"],
+        [("0", "x", "1"), ("1", "x", "2"), ("2", "y", "0")],
+        "0",
+        ["0"],
+        ["x"],
+    )
     faudes.Parallel(p, to_faudes(M3), big)
     big.ClearStateNames()  # many anonymous states: <Consecutive> blocks
     out.append(("consecutive", big))
@@ -229,18 +264,26 @@ busy "1 odd name" down
     A = read_gen(text)
     assert A.name == "simple machine"
     assert A.events == ("alpha", "beta", "1 odd name")
-    assert A.event_attributes() == {"alpha": (True, True), "beta": (False, True),
-                                    "1 odd name": (True, False)}
+    assert A.event_attributes() == {
+        "alpha": (True, True),
+        "beta": (False, True),
+        "1 odd name": (True, False),
+    }
     assert A.state_names == ("idle", "busy", "down")
-    assert A.transitions() == [("idle", "alpha", "busy"), ("busy", "beta", "idle"),
-                               ("busy", "1 odd name", "down")]
+    assert A.transitions() == [
+        ("idle", "alpha", "busy"),
+        ("busy", "beta", "idle"),
+        ("busy", "1 odd name", "down"),
+    ]
     assert A.marked.tolist() == [True, False, True]
 
 
 def test_read_gen_entities_and_quoted_numbers():
-    A = read_gen('<Generator name="a&amp;b &quot;x&quot;"> <Alphabet> x&lt;y "7up" </Alphabet>'
-                 '<States> "1" 2 </States> <TransRel> "1" "7up" 2 </TransRel>'
-                 "<InitStates> 2 </InitStates> <MarkedStates/> </Generator>")
+    A = read_gen(
+        '<Generator name="a&amp;b &quot;x&quot;"> <Alphabet> x&lt;y "7up" </Alphabet>'
+        '<States> "1" 2 </States> <TransRel> "1" "7up" 2 </TransRel>'
+        "<InitStates> 2 </InitStates> <MarkedStates/> </Generator>"
+    )
     assert A.name == 'a&b "x"'
     assert A.events == ("x<y", "7up")
     assert A.state_names == ("1", "2")  # the named state "1" and the anonymous state 2
@@ -250,8 +293,9 @@ def test_read_gen_entities_and_quoted_numbers():
 
 
 def test_write_gen_quotes_like_libfaudes():
-    A = Automaton.from_lists("q", ["s 1", "2"], ["_a", "b&c"], [("s 1", "_a", "2")],
-                             "s 1", controllable=["_a"])
+    A = Automaton.from_lists(
+        "q", ["s 1", "2"], ["_a", "b&c"], [("s 1", "_a", "2")], "s 1", controllable=["_a"]
+    )
     text = write_gen(A)
     assert '"s 1"' in text and '"2"' in text and '"_a"' in text and "b&amp;c" in text
     same(A, read_gen(text))
@@ -260,49 +304,82 @@ def test_write_gen_quotes_like_libfaudes():
 @pytest.mark.parametrize(
     ("text", "message"),
     [
-        ("<Generator> <Alphabet> a </Alphabet> <States> 1 </State>",
-         "<string>:1:49: expected </States>, found </State>"),
-        ("<Generator>\n<Alphabet> a +X+ </Alphabet>",
-         r"<string>:2:14: unknown event attribute 'X' in \+X\+ of event 'a'"),
+        (
+            "<Generator> <Alphabet> a </Alphabet> <States> 1 </State>",
+            "<string>:1:49: expected </States>, found </State>",
+        ),
+        (
+            "<Generator>\n<Alphabet> a +X+ </Alphabet>",
+            r"<string>:2:14: unknown event attribute 'X' in \+X\+ of event 'a'",
+        ),
         ("<Generator>\n<Alphabet> a b a </Alphabet>", "<string>:2:16: duplicate event 'a'"),
-        ("<Generator> <Alphabet> 12 </Alphabet>",
-         "<string>:1:24: expected an event name, found number 12"),
-        ("<Generator> <Alphabet> a </Alphabet> <States> x y </States>\n"
-         "<TransRel>\n x b y\n</TransRel>",
-         "<string>:3:4: transition uses unknown event 'b'"),
-        ("<Generator> <Alphabet> a </Alphabet> <States> x y </States>\n"
-         "<TransRel> x a z </TransRel>", "<string>:2:16: unknown state 'z'"),
-        ("<Generator> <Alphabet> a </Alphabet> <States> 1 2 </States>\n"
-         "<TransRel> 1 a 2\n1 a 1 </TransRel>",
-         "<string>:3:1: nondeterministic: state 1 has two transitions on event 'a'"),
-        ("<Generator> <Alphabet> a </Alphabet> <States> 1 2 </States> <TransRel/>\n"
-         "<InitStates> 1 2 </InitStates>",
-         "<string>:2:1: expected at most one initial state, found 2"),
-        ("<Generator> <Alphabet> a </Alphabet> <States> x#1 y </States>",
-         "<string>:1:51: inconsistent explicit state indices"),
-        ("<Generator> <Alphabet> a </Alphabet> <States> <Consecutive> 1 x </Consecutive>",
-         "<string>:1:63: expected a state index in <Consecutive>, found symbol 'x'"),
+        (
+            "<Generator> <Alphabet> 12 </Alphabet>",
+            "<string>:1:24: expected an event name, found number 12",
+        ),
+        (
+            "<Generator> <Alphabet> a </Alphabet> <States> x y </States>\n"
+            "<TransRel>\n x b y\n</TransRel>",
+            "<string>:3:4: transition uses unknown event 'b'",
+        ),
+        (
+            "<Generator> <Alphabet> a </Alphabet> <States> x y </States>\n"
+            "<TransRel> x a z </TransRel>",
+            "<string>:2:16: unknown state 'z'",
+        ),
+        (
+            "<Generator> <Alphabet> a </Alphabet> <States> 1 2 </States>\n"
+            "<TransRel> 1 a 2\n1 a 1 </TransRel>",
+            "<string>:3:1: nondeterministic: state 1 has two transitions on event 'a'",
+        ),
+        (
+            "<Generator> <Alphabet> a </Alphabet> <States> 1 2 </States> <TransRel/>\n"
+            "<InitStates> 1 2 </InitStates>",
+            "<string>:2:1: expected at most one initial state, found 2",
+        ),
+        (
+            "<Generator> <Alphabet> a </Alphabet> <States> x#1 y </States>",
+            "<string>:1:51: inconsistent explicit state indices",
+        ),
+        (
+            "<Generator> <Alphabet> a </Alphabet> <States> <Consecutive> 1 x </Consecutive>",
+            "<string>:1:63: expected a state index in <Consecutive>, found symbol 'x'",
+        ),
         ('<Generator> <Alphabet> "a </Alphabet>', "<string>:1:24: unterminated quoted string"),
         ("<?xml version='1.0'?>\n<Generator>", "<string>:1:1: XML files are not supported"),
-        ("<Generator> <Alphabet/> <States> 1 </States> <TransRel/> <InitStates> 1 "
-         "</InitStates> <MarkedStates/> </Generator> junk",
-         "<string>:1:116: expected end of file, found symbol 'junk'"),
-        ("<Generator> <Alphabet/> <States> 1 </States> <TransRel/>",
-         "<string>:1:57: expected <InitStates>, found end of file"),
+        (
+            "<Generator> <Alphabet/> <States> 1 </States> <TransRel/> <InitStates> 1 "
+            "</InitStates> <MarkedStates/> </Generator> junk",
+            "<string>:1:116: expected end of file, found symbol 'junk'",
+        ),
+        (
+            "<Generator> <Alphabet/> <States> 1 </States> <TransRel/>",
+            "<string>:1:57: expected <InitStates>, found end of file",
+        ),
         ("<System>", "<string>:1:1: expected <Generator>, found <System>"),
         ("<Generator> < >", "<string>:1:13: malformed markup '< >'"),
         ("<Generator name=x>", "<string>:1:1: malformed attribute in <Generator>: 'name=x'"),
         ("<Generator\n name='a'\n>", "<string>:1:1: malformed attribute in <Generator>"),
-        ('<Generator\n name="a"\n>\n<Alphabet> 3',
-         "<string>:4:12: expected an event name, found number 3"),
-        ("<Generator> <Alphabet> a </Alphabet> <States> 0 </States>",
-         "<string>:1:47: state indices start at 1"),
-        ("<Generator> <Alphabet> a </Alphabet> <States> 1 1 </States>",
-         "<string>:1:49: duplicate state index 1"),
-        ("<Generator> <Alphabet> a </Alphabet> <States> x x </States>",
-         "<string>:1:49: duplicate state 'x'"),
-        ("<Generator> <Alphabet> a </Alphabet> <States> 1 </States> <TransRel> 1 a 1.5",
-         "<string>:1:74: expected a state, found number 1.5"),
+        (
+            '<Generator\n name="a"\n>\n<Alphabet> 3',
+            "<string>:4:12: expected an event name, found number 3",
+        ),
+        (
+            "<Generator> <Alphabet> a </Alphabet> <States> 0 </States>",
+            "<string>:1:47: state indices start at 1",
+        ),
+        (
+            "<Generator> <Alphabet> a </Alphabet> <States> 1 1 </States>",
+            "<string>:1:49: duplicate state index 1",
+        ),
+        (
+            "<Generator> <Alphabet> a </Alphabet> <States> x x </States>",
+            "<string>:1:49: duplicate state 'x'",
+        ),
+        (
+            "<Generator> <Alphabet> a </Alphabet> <States> 1 </States> <TransRel> 1 a 1.5",
+            "<string>:1:74: expected a state, found number 1.5",
+        ),
     ],
 )
 def test_read_gen_errors(text, message):
@@ -382,8 +459,12 @@ Transitions:
     assert A.events == ("10", "11", "12", "13")
     assert sorted(A.controllable_events) == ["11", "13"]
     assert A.marked.tolist() == [True, True, True]
-    assert A.transitions() == [("0", "11", "1"), ("1", "10", "0"), ("1", "12", "2"),
-                               ("2", "13", "0")]
+    assert A.transitions() == [
+        ("0", "11", "1"),
+        ("1", "10", "0"),
+        ("1", "12", "2"),
+        ("2", "13", "0"),
+    ]
 
 
 def test_tct_numbers_match_pitct(tmp_path):
@@ -391,18 +472,21 @@ def test_tct_numbers_match_pitct(tmp_path):
     pitct = pytest.importorskip("pitct")
     pitct.init(str(tmp_path / "w"), overwrite=True)
     A = tiny()
-    trans = [(a, e, b, "c" if A.controllable[A.event_index(e)] else "u")
-             for a, e, b in A.transitions()]
+    trans = [
+        (a, e, b, "c" if A.controllable[A.event_index(e)] else "u") for a, e, b in A.transitions()
+    ]
     pitct.create("TINY", A.n_states, trans, ["idle"])
     codes = pitct.name_converter.NameConverter.event_encode_dict
     ours = dict(zip(A.events, tct_event_numbers(A), strict=True))
     # pitct numbers events in order of first use on a transition; tiny() uses them in
     # alphabet order, so both numberings agree.
     assert {name: k for k, name in codes.items()} == ours
-    lines = [ln for ln in write_ads(A).splitlines()
-             if ln and ln[0].isdigit() and len(ln.split()) == 3]
+    lines = [
+        ln for ln in write_ads(A).splitlines() if ln and ln[0].isdigit() and len(ln.split()) == 3
+    ]
     assert sorted(tuple(map(int, ln.split())) for ln in lines) == sorted(
-        pitct.trans("TINY", convert=False))
+        pitct.trans("TINY", convert=False)
+    )
 
 
 @settings(max_examples=25, deadline=None)
@@ -427,27 +511,42 @@ def test_ads_of_tct_results_round_trip(A):
 @pytest.mark.parametrize(
     ("text", "message"),
     [
-        ("G\nState size (State set will be (0,1....,size-1)):\nthree\n",
-         r"<string>:3:1: expected the state size \(one integer\), found 'three'"),
-        ("G\nState size:\n2\nMarker states:\n0 5\n",
-         r"<string>:5:3: state 5 is out of range 0..1"),
-        ("G\nState size:\n2\nMarker states:\nVocal states:\nTransitions:\n0 1\n",
-         r"<string>:7:4: expected 'source event target', found end of line"),
-        ("G\nState size:\n2\nMarker states:\nVocal states:\nTransitions:\n0 1 1 1\n",
-         r"<string>:7:7: expected 'source event target', found '1'"),
-        ("G\nState size:\n2\nMarker states:\nVocal states:\nTransitions:\n0 1 1\n0 1 0\n",
-         r"<string>:8:1: nondeterministic: state 0 has two transitions on event 1 "
-         r"\(to 1 and to 0\)"),
-        ("G\nState size:\n2\nTransitions:\n",
-         r"<string>:4:1: expected 'Marker states:', found 'Transitions:'"),
+        (
+            "G\nState size (State set will be (0,1....,size-1)):\nthree\n",
+            r"<string>:3:1: expected the state size \(one integer\), found 'three'",
+        ),
+        ("G\nState size:\n2\nMarker states:\n0 5\n", r"<string>:5:3: state 5 is out of range 0..1"),
+        (
+            "G\nState size:\n2\nMarker states:\nVocal states:\nTransitions:\n0 1\n",
+            r"<string>:7:4: expected 'source event target', found end of line",
+        ),
+        (
+            "G\nState size:\n2\nMarker states:\nVocal states:\nTransitions:\n0 1 1 1\n",
+            r"<string>:7:7: expected 'source event target', found '1'",
+        ),
+        (
+            "G\nState size:\n2\nMarker states:\nVocal states:\nTransitions:\n0 1 1\n0 1 0\n",
+            r"<string>:8:1: nondeterministic: state 0 has two transitions on event 1 "
+            r"\(to 1 and to 0\)",
+        ),
+        (
+            "G\nState size:\n2\nTransitions:\n",
+            r"<string>:4:1: expected 'Marker states:', found 'Transitions:'",
+        ),
         ("G\nH\n", r"<string>:2:1: expected 'State size .*', found 'H'"),
         ("G\n", r"<string>:2:1: expected the state size section, found end of file"),
-        ("# hshc: event 1 = take_off\nG\nState size:\n1\n",
-         r"<string>:1:19: expected a JSON string name, found 'take_off'"),
-        ('# hshc: event 1 = "a"\n# hshc: event 3 = "a"\nG\nState size:\n1\n',
-         r"<string>:2:15: duplicate event name 'a'"),
-        ("G\nState size:\n2\nMarker states:\nVocal states:\nTransitions:\n0 10000 1\n",
-         r"<string>:7:3: event label must be in 0..9999, found 10000"),
+        (
+            "# hshc: event 1 = take_off\nG\nState size:\n1\n",
+            r"<string>:1:19: expected a JSON string name, found 'take_off'",
+        ),
+        (
+            '# hshc: event 1 = "a"\n# hshc: event 3 = "a"\nG\nState size:\n1\n',
+            r"<string>:2:15: duplicate event name 'a'",
+        ),
+        (
+            "G\nState size:\n2\nMarker states:\nVocal states:\nTransitions:\n0 10000 1\n",
+            r"<string>:7:3: event label must be in 0..9999, found 10000",
+        ),
     ],
 )
 def test_read_ads_errors(text, message):
@@ -467,8 +566,10 @@ def test_save_ads_and_read_path(tmp_path):
 def test_gen_and_ads_agree(data):
     A = data.draw(automata(max_states=6, max_events=6))
     B = read_ads(write_ads(read_gen(write_gen(A))))
-    same_up_to_numbering(A.replace(observable=np.ones(A.n_events, bool)),
-                         B.replace(observable=np.ones(B.n_events, bool)))
+    same_up_to_numbering(
+        A.replace(observable=np.ones(A.n_events, bool)),
+        B.replace(observable=np.ones(B.n_events, bool)),
+    )
 
 
 # =========================================================================== pitct .DES
@@ -493,12 +594,16 @@ def test_read_pitct_des_of_real_pitct_output(A):
 
 
 @settings(max_examples=100, deadline=None)
-@given(st.recursive(
-    st.none() | st.booleans() | st.integers(-(2**63), 2**64 - 1) | st.text(max_size=40),
-    lambda inner: st.lists(inner, max_size=20) | st.dictionaries(
-        st.integers(-1000, 1000) | st.text(max_size=5), inner, max_size=20),
-    max_leaves=60,
-))
+@given(
+    st.recursive(
+        st.none() | st.booleans() | st.integers(-(2**63), 2**64 - 1) | st.text(max_size=40),
+        lambda inner: (
+            st.lists(inner, max_size=20)
+            | st.dictionaries(st.integers(-1000, 1000) | st.text(max_size=5), inner, max_size=20)
+        ),
+        max_leaves=60,
+    )
+)
 def test_msgpack_subset_decodes_like_umsgpack(value):
     umsgpack = pytest.importorskip("umsgpack")  # comes with pitct
     from hshc.export.ads import _MsgPack
@@ -512,10 +617,16 @@ def test_msgpack_subset_decodes_like_umsgpack(value):
         (b"\xc1", r"not a MessagePack file \(unsupported MessagePack type 0xc1 at byte 0\)"),
         (b"\x92\x01", r"not a MessagePack file \(truncated at byte 2\)"),
         (b"\x81\xa4name\xa3tct", r"expected a libtct 2.0 DES"),
-        (b"\x85\xa4name\xa6libtct\xa7version\xa32.0\xa4size\x01\xa4init\x00\xa6states\x81\x00"
-         b"\x81\xa4next\x91\x92\x0b\x05", r"state 0: target 5 is out of range 0..0"),
-        (b"\x85\xa4name\xa6libtct\xa7version\xa32.0\xa4size\x02\xa4init\x00\xa6states\x81\x00"
-         b"\x80", r"'states' must hold exactly the states 0..1"),
+        (
+            b"\x85\xa4name\xa6libtct\xa7version\xa32.0\xa4size\x01\xa4init\x00\xa6states\x81\x00"
+            b"\x81\xa4next\x91\x92\x0b\x05",
+            r"state 0: target 5 is out of range 0..0",
+        ),
+        (
+            b"\x85\xa4name\xa6libtct\xa7version\xa32.0\xa4size\x02\xa4init\x00\xa6states\x81\x00"
+            b"\x80",
+            r"'states' must hold exactly the states 0..1",
+        ),
     ],
 )
 def test_read_pitct_des_errors(tmp_path, data, message):

@@ -22,12 +22,19 @@ from hshc.export import read_ads, read_gen, read_pitct_des, write_ads, write_gen
 from hshc.export.ads import AdsFormatError
 from hshc.export.gen import MAX_FILE_STATES, GenFormatError
 
-FUZZ = settings(max_examples=200, deadline=None,
-                suppress_health_check=[HealthCheck.function_scoped_fixture])
+FUZZ = settings(
+    max_examples=200, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
 
-M = Automaton.from_lists("M", ["idle", "busy", "down"], ["s", "f", "b", "r"],
-                         [("idle", "s", "busy"), ("busy", "f", "idle"), ("busy", "b", "down"),
-                          ("down", "r", "idle")], "idle", ["idle"], ["s", "r"])
+M = Automaton.from_lists(
+    "M",
+    ["idle", "busy", "down"],
+    ["s", "f", "b", "r"],
+    [("idle", "s", "busy"), ("busy", "f", "idle"), ("busy", "b", "down"), ("down", "r", "idle")],
+    "idle",
+    ["idle"],
+    ["s", "r"],
+)
 GEN = write_gen(M)
 ADS = write_ads(M)
 
@@ -47,7 +54,7 @@ def _mutate(draw, text: str, pieces: list[str]) -> str:
         i = draw(st.integers(0, len(text)))
         op = draw(st.sampled_from(["delete", "insert", "duplicate"]))
         if op == "delete":
-            text = text[:i] + text[i + draw(st.integers(1, 12)):]
+            text = text[:i] + text[i + draw(st.integers(1, 12)) :]
         elif op == "insert":
             text = text[:i] + draw(st.sampled_from(pieces)) + text[i:]
         else:
@@ -58,13 +65,54 @@ def _mutate(draw, text: str, pieces: list[str]) -> str:
 
 # ------------------------------------------------------------------ .gen
 GEN_PIECES = [
-    "<Generator>", "</Generator>", "<Alphabet>", "</Alphabet>", "<States>", "</States>",
-    "<TransRel>", "</TransRel>", "<InitStates>", "</InitStates>", "<MarkedStates>",
-    "</MarkedStates>", "<Consecutive>", "</Consecutive>", '<Generator name="&#99999999;">',
-    "+C+", "+o+", "+Co+", "+x+", " a ", " b ", " s ", " idle ", " 1 ", " 2 ", " 0 ", " -1 ",
-    ' "q" ', ' "&#99999999;" ', ' "&#x110000;" ', " &#xD800; ", " &#0; ", " x#3 ", " y#0 ",
-    " " + "9" * 5000 + " ", " 1e999 ", " 0x1F ", "%", "\n", "<", ">", '"', "<!x>", "<?xml?>",
-    "<a b=>", " 100000000000 ", "&amp;", "&#1234567890123;",
+    "<Generator>",
+    "</Generator>",
+    "<Alphabet>",
+    "</Alphabet>",
+    "<States>",
+    "</States>",
+    "<TransRel>",
+    "</TransRel>",
+    "<InitStates>",
+    "</InitStates>",
+    "<MarkedStates>",
+    "</MarkedStates>",
+    "<Consecutive>",
+    "</Consecutive>",
+    '<Generator name="&#99999999;">',
+    "+C+",
+    "+o+",
+    "+Co+",
+    "+x+",
+    " a ",
+    " b ",
+    " s ",
+    " idle ",
+    " 1 ",
+    " 2 ",
+    " 0 ",
+    " -1 ",
+    ' "q" ',
+    ' "&#99999999;" ',
+    ' "&#x110000;" ',
+    " &#xD800; ",
+    " &#0; ",
+    " x#3 ",
+    " y#0 ",
+    " " + "9" * 5000 + " ",
+    " 1e999 ",
+    " 0x1F ",
+    "%",
+    "\n",
+    "<",
+    ">",
+    '"',
+    "<!x>",
+    "<?xml?>",
+    "<a b=>",
+    " 100000000000 ",
+    "&amp;",
+    "&#1234567890123;",
 ]
 
 
@@ -81,14 +129,22 @@ def test_fuzz_read_gen(text):
     _own_error(read_gen, text if "<" in text else "<" + text)
 
 
-@pytest.mark.parametrize("text, message", [
-    ('<Generator> <Alphabet> "&#99999999;" </Alphabet>', "is not a valid character"),
-    ("<Generator> <Alphabet> &#x110000; </Alphabet>", "is not a valid character"),
-    ("<Generator> <Alphabet> a </Alphabet> <States> " + "9" * 5000 + " </States>",
-     "is too large (at most 15 digits)"),
-    ("<Generator> <Alphabet> a </Alphabet> <States> <Consecutive> 1 100000000000 "
-     "</Consecutive> </States>", f"has more than {MAX_FILE_STATES} states"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ('<Generator> <Alphabet> "&#99999999;" </Alphabet>', "is not a valid character"),
+        ("<Generator> <Alphabet> &#x110000; </Alphabet>", "is not a valid character"),
+        (
+            "<Generator> <Alphabet> a </Alphabet> <States> " + "9" * 5000 + " </States>",
+            "is too large (at most 15 digits)",
+        ),
+        (
+            "<Generator> <Alphabet> a </Alphabet> <States> <Consecutive> 1 100000000000 "
+            "</Consecutive> </States>",
+            f"has more than {MAX_FILE_STATES} states",
+        ),
+    ],
+)
 def test_gen_examples_of_the_issue(text, message):
     with pytest.raises(GenFormatError, match=r"^<string>:1:\d+: .*" + re.escape(message)):
         read_gen(text)
@@ -105,12 +161,31 @@ def test_gen_file_must_be_a_regular_file(tmp_path):
 
 # ------------------------------------------------------------------ .ads
 ADS_PIECES = [
-    "\n", "State size (State set will be (0,1....,size-1)):\n", "Marker states:\n",
-    "Vocal states:\n", "Transitions:\n", "*\n", "0\n", "1\n", "-3\n", "0 1 1\n", "1 0 0\n",
-    "0 10000 1\n", "2 1 0\n", "9" * 5000 + "\n", "50000000\n", "0 " + "7" * 5000 + " 1\n",
-    "# hshc: event 1 = \"s\"\n", "# hshc: event 1 = \"f\"\n", "# hshc: state 0 = 1\n",
-    "# hshc: state " + "1" * 5000 + " = \"x\"\n", "# hshc: unobservable 1 2\n",
-    "# hshc: name = \"\\ud800\"\n", "# hshc: event 3 = \"\\u0000\"\n", "x y\n", "\t\n",
+    "\n",
+    "State size (State set will be (0,1....,size-1)):\n",
+    "Marker states:\n",
+    "Vocal states:\n",
+    "Transitions:\n",
+    "*\n",
+    "0\n",
+    "1\n",
+    "-3\n",
+    "0 1 1\n",
+    "1 0 0\n",
+    "0 10000 1\n",
+    "2 1 0\n",
+    "9" * 5000 + "\n",
+    "50000000\n",
+    "0 " + "7" * 5000 + " 1\n",
+    '# hshc: event 1 = "s"\n',
+    '# hshc: event 1 = "f"\n',
+    "# hshc: state 0 = 1\n",
+    "# hshc: state " + "1" * 5000 + ' = "x"\n',
+    "# hshc: unobservable 1 2\n",
+    '# hshc: name = "\\ud800"\n',
+    '# hshc: event 3 = "\\u0000"\n',
+    "x y\n",
+    "\t\n",
 ]
 
 
@@ -127,10 +202,13 @@ def test_fuzz_read_ads(text):
     _own_error(read_ads, text if "\n" in text else text + "\n")
 
 
-@pytest.mark.parametrize("size, message", [
-    ("9" * 5000, "is too large (at most 15 digits)"),
-    ("50000000", f"larger than the limit of {MAX_FILE_STATES} states"),
-])
+@pytest.mark.parametrize(
+    "size, message",
+    [
+        ("9" * 5000, "is too large (at most 15 digits)"),
+        ("50000000", f"larger than the limit of {MAX_FILE_STATES} states"),
+    ],
+)
 def test_ads_examples_of_the_issue(size, message):
     text = ADS.replace("\n3\n", f"\n{size}\n")
     with pytest.raises(AdsFormatError, match=r"^<string>:\d+:1: .*" + re.escape(message)):
@@ -158,8 +236,7 @@ def pack(v) -> bytes:
     if isinstance(v, list):
         return b"\xdc" + len(v).to_bytes(2, "big") + b"".join(pack(x) for x in v)
     assert isinstance(v, dict)
-    return b"\xde" + len(v).to_bytes(2, "big") + b"".join(pack(k) + pack(x)
-                                                           for k, x in v.items())
+    return b"\xde" + len(v).to_bytes(2, "big") + b"".join(pack(k) + pack(x) for k, x in v.items())
 
 
 def des_doc(n: int = 2) -> dict:
@@ -167,11 +244,19 @@ def des_doc(n: int = 2) -> dict:
     return {"name": "libtct", "version": "2.0", "size": n, "init": 0, "states": states}
 
 
-scalars = st.one_of(st.none(), st.booleans(), st.integers(-(2**70), 2**70),
-                    st.sampled_from(["name", "libtct", "version", "2.0", "size", "init",
-                                     "states", "marked", "next", "vocal"]))
-values = st.recursive(scalars, lambda kids: st.one_of(
-    st.lists(kids, max_size=4), st.dictionaries(scalars, kids, max_size=4)), max_leaves=20)
+scalars = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.integers(-(2**70), 2**70),
+    st.sampled_from(
+        ["name", "libtct", "version", "2.0", "size", "init", "states", "marked", "next", "vocal"]
+    ),
+)
+values = st.recursive(
+    scalars,
+    lambda kids: st.one_of(st.lists(kids, max_size=4), st.dictionaries(scalars, kids, max_size=4)),
+    max_leaves=20,
+)
 
 
 @st.composite
@@ -236,8 +321,11 @@ def test_unknown_errors_are_still_own_errors(monkeypatch):
         raise TypeError("unhashable type: 'list'")
 
     monkeypatch.setattr(gen, "_state_names", broken)
-    with pytest.raises(GenFormatError, match=r"^<string>:1:1: cannot read this .gen file "
-                                             r"\(TypeError: "):
+    with pytest.raises(
+        GenFormatError,
+        match=r"^<string>:1:1: cannot read this .gen file "
+        r"\(TypeError: ",
+    ):
         read_gen(GEN)
 
 

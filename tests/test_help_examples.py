@@ -50,12 +50,19 @@ def examples() -> list[str]:
 
 def machine(n: int) -> Automaton:
     return Automaton.from_lists(
-        f"M{n}", ["i", "w"], [f"a{n}", f"b{n}"],
-        [("i", f"a{n}", "w"), ("w", f"b{n}", "i")], "i", ["i"], [f"a{n}"])
+        f"M{n}",
+        ["i", "w"],
+        [f"a{n}", f"b{n}"],
+        [("i", f"a{n}", "w"), ("w", f"b{n}", "i")],
+        "i",
+        ["i"],
+        [f"a{n}"],
+    )
 
 
-BUFFER = Automaton.from_lists("Buf", ["e", "f"], ["b1", "a2"],
-                              [("e", "b1", "f"), ("f", "a2", "e")], "e", ["e"], ["a2"])
+BUFFER = Automaton.from_lists(
+    "Buf", ["e", "f"], ["b1", "a2"], [("e", "b1", "f"), ("f", "a2", "e")], "e", ["e"], ["a2"]
+)
 
 
 @pytest.fixture(scope="module")
@@ -65,11 +72,17 @@ def sandbox(tmp_path_factory) -> Path:
     subprocess.run(["git", "clone", "--quiet", str(REPO), str(root)], check=True)
     # origin/main is this checkout itself: the example must not depend on how far the
     # real main has moved (its models may need a newer hshc than the one under test)
-    subprocess.run(["git", "-C", str(root), "update-ref", "refs/remotes/origin/main", "HEAD"],
-                   check=True)
-    for name, text in (("m1.gen", write_gen(machine(1))), ("m2.gen", write_gen(machine(2))),
-                       ("buf.ads", write_ads(BUFFER)), ("A.gen", write_gen(machine(1))),
-                       ("B.gen", write_gen(machine(2))), ("C.gen", write_gen(BUFFER))):
+    subprocess.run(
+        ["git", "-C", str(root), "update-ref", "refs/remotes/origin/main", "HEAD"], check=True
+    )
+    for name, text in (
+        ("m1.gen", write_gen(machine(1))),
+        ("m2.gen", write_gen(machine(2))),
+        ("buf.ads", write_ads(BUFFER)),
+        ("A.gen", write_gen(machine(1))),
+        ("B.gen", write_gen(machine(2))),
+        ("C.gen", write_gen(BUFFER)),
+    ):
         (root / name).write_text(text, encoding="utf-8")
     for side in ("old", "new"):
         for part in ("models", "specs"):
@@ -92,8 +105,9 @@ def test_help_example_runs(example, sandbox, monkeypatch):
         pytest.skip("Graphviz 'dot' is not installed")
     monkeypatch.chdir(sandbox)
     if args[0] == "diagram" and not Path(args[1]).exists():  # made by the synth example
-        assert runner.invoke(app, ["synth", "models/field_team.yaml", "--out", "out/"]
-                             ).exit_code == 0
+        assert (
+            runner.invoke(app, ["synth", "models/field_team.yaml", "--out", "out/"]).exit_code == 0
+        )
     r = runner.invoke(app, args)
     assert r.exception is None or isinstance(r.exception, SystemExit), r.exception
     assert r.exit_code in ((0, 1) if args[0] == "review" else (0,)), r.output

@@ -31,16 +31,21 @@ def run(*args: object):
     """Invoke ``hshc args``; fail if an exception (a traceback for the user) escaped."""
     r = runner.invoke(app, [str(a) for a in args])
     if r.exception is not None and not isinstance(r.exception, SystemExit):
-        raise AssertionError(f"hshc {' '.join(map(str, args))} raised "
-                             f"{type(r.exception).__name__}: {r.exception}\n{r.output}")
+        raise AssertionError(
+            f"hshc {' '.join(map(str, args))} raised "
+            f"{type(r.exception).__name__}: {r.exception}\n{r.output}"
+        )
     assert "Traceback" not in r.output
     return r
 
 
 def digest(folder: Path) -> dict[str, str]:
     """``{relative path: sha256}`` of every file below ``folder``."""
-    return {p.relative_to(folder).as_posix(): hashlib.sha256(p.read_bytes()).hexdigest()
-            for p in sorted(folder.rglob("*")) if p.is_file()}
+    return {
+        p.relative_to(folder).as_posix(): hashlib.sha256(p.read_bytes()).hexdigest()
+        for p in sorted(folder.rglob("*"))
+        if p.is_file()
+    }
 
 
 @pytest.fixture
@@ -58,12 +63,15 @@ FACTORY = "models/factory/factory.yaml"
 
 
 # ------------------------------------------------------------------ class 2
-@pytest.mark.parametrize("json_target", [
-    FACTORY,                      # the system file itself (the issue's example)
-    "specs/factory/buffer.yaml",  # a specification it references
-    "models/factory/m2.yaml",     # a plant model it references
-    "o/report.txt",               # another output of the same run
-])
+@pytest.mark.parametrize(
+    "json_target",
+    [
+        FACTORY,  # the system file itself (the issue's example)
+        "specs/factory/buffer.yaml",  # a specification it references
+        "models/factory/m2.yaml",  # a plant model it references
+        "o/report.txt",  # another output of the same run
+    ],
+)
 def test_synth_refuses_json_onto_an_input_or_output(project, json_target):
     before = digest(project)
     r = run("synth", FACTORY, "--out", "o", "--json", json_target)
@@ -76,8 +84,11 @@ def test_synth_refuses_json_onto_an_input_or_output(project, json_target):
 def test_synth_refuses_an_out_folder_holding_an_input(project):
     # an output named like an input in the same folder: S_Buffer.yaml as a "spec"
     shutil.copy(project / "specs/factory/buffer.yaml", project / "specs/factory/S_Buffer.yaml")
-    text = (project / FACTORY).read_text(encoding="utf-8").replace(
-        "specs/factory/buffer.yaml", "specs/factory/S_Buffer.yaml")
+    text = (
+        (project / FACTORY)
+        .read_text(encoding="utf-8")
+        .replace("specs/factory/buffer.yaml", "specs/factory/S_Buffer.yaml")
+    )
     (project / FACTORY).write_text(text, encoding="utf-8")
     before = digest(project)
     r = run("synth", FACTORY, "--out", "specs/factory")
@@ -95,8 +106,19 @@ def test_synth_quick_form_refuses_json_onto_a_plant(project, tmp_path):
         save_gen(c, project / f"{c.name}.gen")
     save_gen(team.specs[0].automaton, project / "buf.gen")
     before = digest(project)
-    r = run("synth", "--plant", "m1.gen", "--plant", "m2_1.gen", "--spec", "buf.gen",
-            "--out", "o", "--json", "m1.gen")
+    r = run(
+        "synth",
+        "--plant",
+        "m1.gen",
+        "--plant",
+        "m2_1.gen",
+        "--spec",
+        "buf.gen",
+        "--out",
+        "o",
+        "--json",
+        "m1.gen",
+    )
     assert r.exit_code == 2, r.output
     assert "m1.gen: is an input of this run" in r.output
     assert digest(project) == before
@@ -105,8 +127,9 @@ def test_synth_quick_form_refuses_json_onto_a_plant(project, tmp_path):
 def test_diagram_refuses_to_overwrite_its_input(project):
     before = digest(project)
     # (the format follows the extension of --out: with .yaml, name one)
-    r = run("diagram", "models/factory/m1.yaml", "--out", "models/factory/m1.yaml",
-            "--format", "dot")
+    r = run(
+        "diagram", "models/factory/m1.yaml", "--out", "models/factory/m1.yaml", "--format", "dot"
+    )
     assert r.exit_code == 2, r.output
     assert "is an input of this run" in r.output
     # the same file under another name (a hard link) is refused too
@@ -121,8 +144,11 @@ SECRET = "hshc-secret-token-8c1f"
 
 
 def _system_with_spec(project: Path, ref: str) -> None:
-    text = (project / FACTORY).read_text(encoding="utf-8").replace(
-        "../../specs/factory/buffer.yaml", ref)
+    text = (
+        (project / FACTORY)
+        .read_text(encoding="utf-8")
+        .replace("../../specs/factory/buffer.yaml", ref)
+    )
     (project / FACTORY).write_text(text, encoding="utf-8")
 
 
@@ -194,8 +220,7 @@ def test_unwritable_json_fails_before_anything_is_replaced(project, monkeypatch)
     # progress lines come first in a pipe; the failure is the last line
     assert r.output.strip().splitlines()[-1] == "j.json: cannot write it (Permission denied)"
     assert digest(project / "o") == before
-    assert sorted(p.name for p in project.iterdir()) == ["models", "o", "pyproject.toml",
-                                                         "specs"]
+    assert sorted(p.name for p in project.iterdir()) == ["models", "o", "pyproject.toml", "specs"]
 
 
 def test_failure_while_publishing_rolls_back(tmp_path, monkeypatch):
@@ -229,16 +254,18 @@ def test_stale_outputs_of_an_earlier_run_are_removed(project):
     assert "SUPER.yaml" not in names  # the monolithic run's supervisor is gone
     assert "S_Buffer.yaml" in names and "notes.txt" in names  # the user's own file stays
     doc = json.loads((project / "o/.hshc-manifest.json").read_text(encoding="utf-8"))
-    assert doc["commands"]["synth"] == sorted(n for n in names
-                                              if n not in ("notes.txt", fsio.MANIFEST))
+    assert doc["commands"]["synth"] == sorted(
+        n for n in names if n not in ("notes.txt", fsio.MANIFEST)
+    )
 
 
 def test_a_hostile_manifest_removes_nothing_outside(tmp_path):
     out, victim = tmp_path / "o", tmp_path / "victim.txt"
     victim.write_text("keep", encoding="utf-8")
     out.mkdir()
-    (out / fsio.MANIFEST).write_text(json.dumps(
-        {"commands": {"synth": ["../victim.txt", str(victim), "/etc/passwd", 7]}}))
+    (out / fsio.MANIFEST).write_text(
+        json.dumps({"commands": {"synth": ["../victim.txt", str(victim), "/etc/passwd", 7]}})
+    )
     fsio.publish_set([fsio.OutputGroup(out, {"a": "1"}, command="synth")])
     assert victim.read_text(encoding="utf-8") == "keep"
 
@@ -262,8 +289,22 @@ def test_outputs_honour_the_umask(tmp_path):
 
 # ------------------------------------------------------------------ class 5
 def git(repo: Path, *args: str) -> None:
-    subprocess.run(["git", "-C", str(repo), "-c", "user.name=t", "-c", "user.email=t@t",
-                    "-c", "commit.gpgsign=false", *args], check=True, capture_output=True)
+    subprocess.run(
+        [
+            "git",
+            "-C",
+            str(repo),
+            "-c",
+            "user.name=t",
+            "-c",
+            "user.email=t@t",
+            "-c",
+            "commit.gpgsign=false",
+            *args,
+        ],
+        check=True,
+        capture_output=True,
+    )
 
 
 @pytest.mark.parametrize("target", ["/etc/passwd", "../../../outside"])
@@ -332,12 +373,15 @@ def _edit(path: Path, old: str, new: str) -> tuple[int, int]:
 A1_INVARIANT = '"h <= h_eps and norm(vx, vy, vz) <= v_eps and norm(ux, uy, uz) == 0"'
 
 
-@pytest.mark.parametrize("text, col, message", [
-    ('"1/0 > 0"', 3, "'/': division by zero, whatever the values"),
-    ('"9**9**9 > 1"', 3, "'**': the result is too large, whatever the values"),
-    ('"h <= h_eps and sqrt(-1) < 1"', 17, "sqrt(-1): math domain error, whatever the values"),
-    ('"h < (-8) ** 0.5"', 11, "'**': a negative number to a fractional power"),
-])
+@pytest.mark.parametrize(
+    "text, col, message",
+    [
+        ('"1/0 > 0"', 3, "'/': division by zero, whatever the values"),
+        ('"9**9**9 > 1"', 3, "'**': the result is too large, whatever the values"),
+        ('"h <= h_eps and sqrt(-1) < 1"', 17, "sqrt(-1): math domain error, whatever the values"),
+        ('"h < (-8) ** 0.5"', 11, "'**': a negative number to a fractional power"),
+    ],
+)
 def test_constant_arithmetic_without_a_value_is_a_validate_error(team, text, col, message):
     line, start = _edit(team / "models/uav.yaml", A1_INVARIANT, text)
     r = run("validate", "models/uav.yaml")
@@ -352,9 +396,12 @@ def test_run_time_arithmetic_error_is_located():
     m = load_model(REPO / "models/uav.yaml")
     assert m.invariants["A1"].origin is not None  # the loader locates every expression
     guard = located_text("log(v) <= v_eps")
-    with pytest.raises(EvaluationError, match=r"^models/uav\.yaml:7:3: invariant of 'A1': "
-                                              r"log\(0\): math domain error \(with v=0, "
-                                              r"v_eps=0\.15\)$"):
+    with pytest.raises(
+        EvaluationError,
+        match=r"^models/uav\.yaml:7:3: invariant of 'A1': "
+        r"log\(0\): math domain error \(with v=0, "
+        r"v_eps=0\.15\)$",
+    ):
         guard.evaluate({"v": 0.0, "v_eps": 0.15})
 
 
@@ -363,21 +410,26 @@ def located_text(text):
     from hshc.model import parse_expression
 
     new = parse_expression(text, {"v": "real", "v_eps": "real"}, expect="bool")
-    return new.located("models/uav.yaml", "invariant of 'A1'",
-                       {k: (7, 3 + k) for k in new.offsets()})
+    return new.located(
+        "models/uav.yaml", "invariant of 'A1'", {k: (7, 3 + k) for k in new.offsets()}
+    )
 
 
 @pytest.mark.skipif(importlib.util.find_spec("pybullet") is None, reason="needs pybullet")
 def test_simulate_run_time_error_is_exit_2_with_position(team):
     # A3 (hovering) is sampled from the take-off on; log(h - h) has no value there
-    a3 = ('"control_active and (tau < T_settle or (h > h_eps and (norm(vx, vy, vz) <= v_eps '
-          'or (norm(px - dx, py - dy, h - dz) <= D_hold and norm(vx, vy, vz) <= v_gust))))"')
+    a3 = (
+        '"control_active and (tau < T_settle or (h > h_eps and (norm(vx, vy, vz) <= v_eps '
+        'or (norm(px - dx, py - dy, h - dz) <= D_hold and norm(vx, vy, vz) <= v_gust))))"'
+    )
     line, start = _edit(team / "models/uav.yaml", a3, '"log(h - h) <= h_eps"')
     assert run("validate", "models/uav.yaml").exit_code == 0  # h is only known at run time
     r = run("simulate", "scenarios/case1.yaml", "--max-time", "1", "--no-plots", "--out", "s")
     assert r.exit_code == 2, r.output
-    assert f"models/uav.yaml:{line}:{start + 1}: invariant of 'A3': log(0): math domain " \
-           "error (with h=" in r.output
+    assert (
+        f"models/uav.yaml:{line}:{start + 1}: invariant of 'A3': log(0): math domain "
+        "error (with h=" in r.output
+    )
     assert not (team / "s").exists()
 
 
@@ -390,8 +442,11 @@ def test_parameter_ranges_are_checked_by_validate(team):
     _edit(team / "models/uav.yaml", "D_o: {value: -1.0, min: 0,", "D_o: {value: 1.5, min: 0,")
     assert run("validate", "models/uav.yaml").exit_code == 0
     # an instance override is held to the same range
-    _edit(team / "models/field_team.yaml", "model: uav.yaml", "model: uav.yaml, "
-          "parameters: {D_o: -2.0}")
+    _edit(
+        team / "models/field_team.yaml",
+        "model: uav.yaml",
+        "model: uav.yaml, parameters: {D_o: -2.0}",
+    )
     r = run("validate", "models/field_team.yaml")
     assert r.exit_code == 2, r.output
     assert "parameter 'D_o' of 'UAV' must be at least 0 (min), got -2" in r.output
@@ -419,9 +474,12 @@ def test_simulate_refuses_an_empty_supervisor(team):
 
 # ------------------------------------------------------------------ class 9
 def test_yaml_1_1_directive_is_refused(project):
-    (project / "y.yaml").write_text("%YAML 1.1\n---\nkind: automaton\nname: M\n"
-                                    "events: [{name: a, controllable: yes}]\n"
-                                    "states: [{name: s, initial: on}]\n", encoding="utf-8")
+    (project / "y.yaml").write_text(
+        "%YAML 1.1\n---\nkind: automaton\nname: M\n"
+        "events: [{name: a, controllable: yes}]\n"
+        "states: [{name: s, initial: on}]\n",
+        encoding="utf-8",
+    )
     r = run("validate", "y.yaml")
     assert r.exit_code == 2, r.output
     assert "y.yaml:1:7: %YAML '1.1' directive: model files are YAML 1.2" in r.output
@@ -430,19 +488,41 @@ def test_yaml_1_1_directive_is_refused(project):
 def test_validate_of_a_fifo_does_not_block(project):
     os.mkfifo(project / "f.yaml")
     os.mkfifo(project / "f.gen")
-    r = subprocess.run([sys.executable, "-m", "hshc.cli", "validate", "f.yaml"],
-                       capture_output=True, text=True, timeout=60, check=False)
+    r = subprocess.run(
+        [sys.executable, "-m", "hshc.cli", "validate", "f.yaml"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        check=False,
+    )
     assert r.returncode == 2 and "f.yaml:1:1: not a regular file" in r.stderr
-    r = subprocess.run([sys.executable, "-m", "hshc.cli", "diagram", "f.gen", "--out", "d.dot"],
-                       capture_output=True, text=True, timeout=60, check=False)
+    r = subprocess.run(
+        [sys.executable, "-m", "hshc.cli", "diagram", "f.gen", "--out", "d.dot"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        check=False,
+    )
     assert r.returncode == 2 and "f.gen: not a regular file" in r.stderr
 
 
-@pytest.mark.parametrize("args", [["validate", ""], ["synth", FACTORY, "--out", ""],
-                                  ["review", "", "HEAD"], ["synth", FACTORY, "--json", " "]])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["validate", ""],
+        ["synth", FACTORY, "--out", ""],
+        ["review", "", "HEAD"],
+        ["synth", FACTORY, "--json", " "],
+    ],
+)
 def test_an_empty_argument_is_exit_2(project, args):
-    r = subprocess.run([sys.executable, "-m", "hshc.cli", *args], capture_output=True,
-                       text=True, timeout=120, check=False)
+    r = subprocess.run(
+        [sys.executable, "-m", "hshc.cli", *args],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
     assert r.returncode == 2, r.stderr
     assert r.stderr.startswith("an empty argument was given")
     assert sorted(p.name for p in project.iterdir()) == ["models", "pyproject.toml", "specs"]
@@ -485,8 +565,9 @@ def test_simulate_controller_parameter_out_of_range_is_exit_2(team):
     _edit(team / "models/uav.yaml", "k_o: {value: 0.2,", "k_o: {value: 0.0,")
     r = run("simulate", "scenarios/case1.yaml", "--max-time", "1", "--no-plots", "--out", "s")
     assert r.exit_code == 2, r.output
-    assert r.output.startswith("scenarios/case1.yaml:1:1: a controller parameter of the team "
-                               "is out of range: ")
+    assert r.output.startswith(
+        "scenarios/case1.yaml:1:1: a controller parameter of the team is out of range: "
+    )
     assert "Traceback" not in r.output and not (team / "s").exists()
 
 
@@ -514,8 +595,11 @@ def test_sigterm_while_publishing_is_held_until_the_set_is_complete(tmp_path, mo
         signal.signal(signal.SIGTERM, old)
         cli._STOP["signal"] = 0
     assert e.value.code == 128 + signal.SIGTERM
-    assert sent and {p.name: p.read_text() for p in out.iterdir() if p.name != fsio.MANIFEST} \
-        == {"a": "new", "b": "new", "c": "new"}
+    assert sent and {p.name: p.read_text() for p in out.iterdir() if p.name != fsio.MANIFEST} == {
+        "a": "new",
+        "b": "new",
+        "c": "new",
+    }
     assert not [p for p in out.iterdir() if p.name.startswith(fsio.STAGE_PREFIX)]
 
 

@@ -28,10 +28,14 @@ def test_the_simulation_tests_are_skipped_without_pybullet():
     """Collection must not error (importorskip), so a machine without the sim extra runs
     the rest of the suite."""
     files = sorted(str(p) for p in (ROOT / "tests").glob("test_sim_*.py"))
-    files += [str(ROOT / "tests" / "test_campaign.py"),
-              str(ROOT / "tests" / "test_determinism.py")]
-    r = subprocess.run([sys.executable, "-c", _NO_PYBULLET, *files], cwd=ROOT,
-                       capture_output=True, text=True, timeout=300)
+    files += [str(ROOT / "tests" / "test_campaign.py"), str(ROOT / "tests" / "test_determinism.py")]
+    r = subprocess.run(
+        [sys.executable, "-c", _NO_PYBULLET, *files],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert r.returncode in (0, 5), r.stdout[-3000:] + r.stderr[-2000:]  # 5: none collected
 
 

@@ -37,8 +37,11 @@ HAVE_SIM = importlib.util.find_spec("pybullet") is not None
 def digest(folder: Path) -> dict[str, str]:
     if not folder.exists():
         return {}
-    return {p.relative_to(folder).as_posix(): hashlib.sha256(p.read_bytes()).hexdigest()
-            for p in sorted(folder.rglob("*")) if p.is_file()}
+    return {
+        p.relative_to(folder).as_posix(): hashlib.sha256(p.read_bytes()).hexdigest()
+        for p in sorted(folder.rglob("*"))
+        if p.is_file()
+    }
 
 
 def marked_processes(marker: str) -> list[int]:
@@ -59,8 +62,13 @@ def marked_processes(marker: str) -> list[int]:
 
 def start(args: list[str], cwd: Path, tmp: Path, marker: str) -> subprocess.Popen:
     env = {**os.environ, "HSHC_KILL_TEST": marker, "TMPDIR": str(tmp)}
-    return subprocess.Popen([sys.executable, "-m", "hshc.cli", *args], cwd=cwd, env=env,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    return subprocess.Popen(
+        [sys.executable, "-m", "hshc.cli", *args],
+        cwd=cwd,
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+    )
 
 
 def full_run(args: list[str], cwd: Path, tmp: Path) -> float:
@@ -71,8 +79,9 @@ def full_run(args: list[str], cwd: Path, tmp: Path) -> float:
     return time.monotonic() - t0
 
 
-def kill_at(args: list[str], cwd: Path, tmp: Path, delay: float,
-            sig: int = signal.SIGTERM) -> tuple[int, str]:
+def kill_at(
+    args: list[str], cwd: Path, tmp: Path, delay: float, sig: int = signal.SIGTERM
+) -> tuple[int, str]:
     marker = uuid.uuid4().hex
     p = start(args, cwd, tmp, marker)
     time.sleep(delay)
@@ -80,16 +89,20 @@ def kill_at(args: list[str], cwd: Path, tmp: Path, delay: float,
     try:  # a helper that outlives the run keeps stderr open
         _, err = p.communicate(timeout=30)
     except subprocess.TimeoutExpired:
-        pytest.fail(f"stderr still open 30 s after {signal.Signals(sig).name} at {delay:.2f} s: "
-                    "a child process outlived the run")
+        pytest.fail(
+            f"stderr still open 30 s after {signal.Signals(sig).name} at {delay:.2f} s: "
+            "a child process outlived the run"
+        )
     t0 = time.monotonic()
     deadline = t0 + 10
     while marked_processes(marker) and time.monotonic() < deadline:
         time.sleep(0.05)
     left = marked_processes(marker)
     if os.environ.get("KILL_DEBUG"):
-        print(f"{args[0]} {signal.Signals(sig).name} at {delay:.2f}: rc={p.returncode} "
-              f"gone after {time.monotonic() - t0:.2f} s")
+        print(
+            f"{args[0]} {signal.Signals(sig).name} at {delay:.2f}: rc={p.returncode} "
+            f"gone after {time.monotonic() - t0:.2f} s"
+        )
     for pid in left:  # do not leave them to the rest of the suite
         os.kill(pid, signal.SIGKILL)
     assert not left, f"processes left after {signal.Signals(sig).name} at {delay:.2f} s: {left}"
@@ -100,8 +113,11 @@ def kill_at(args: list[str], cwd: Path, tmp: Path, delay: float,
 
 def no_debris(out: Path, tmp: Path) -> None:
     if out.exists():
-        junk = [p.name for p in out.iterdir()
-                if p.name.startswith(".hshc-stage-") or p.name.endswith(".tmp")]
+        junk = [
+            p.name
+            for p in out.iterdir()
+            if p.name.startswith(".hshc-stage-") or p.name.endswith(".tmp")
+        ]
         assert not junk, junk
     assert not list(tmp.iterdir()), sorted(p.name for p in tmp.iterdir())
 
@@ -146,8 +162,22 @@ def test_killing_synth_leaves_the_old_or_the_new_set(project, tmp_path):
 
 
 def _git(repo: Path, *args: str) -> None:
-    subprocess.run(["git", "-C", str(repo), "-c", "user.name=t", "-c", "user.email=t@t",
-                    "-c", "commit.gpgsign=false", *args], check=True, capture_output=True)
+    subprocess.run(
+        [
+            "git",
+            "-C",
+            str(repo),
+            "-c",
+            "user.name=t",
+            "-c",
+            "user.email=t@t",
+            "-c",
+            "commit.gpgsign=false",
+            *args,
+        ],
+        check=True,
+        capture_output=True,
+    )
 
 
 def test_killing_review_leaves_no_temporary_folder(project, tmp_path):
@@ -157,10 +187,14 @@ def test_killing_review_leaves_no_temporary_folder(project, tmp_path):
     _git(project, "add", ".")
     _git(project, "commit", "-q", "-m", "base")
     spec = project / "specs/factory/buffer.yaml"
-    spec.write_text(spec.read_text(encoding="utf-8").replace(
-        "  - {from: full, event: m2.start, to: empty}",
-        "  - {from: full, event: m2.start, to: empty}\n  - {from: empty, event: m2.start, "
-        "to: empty}"), encoding="utf-8")
+    spec.write_text(
+        spec.read_text(encoding="utf-8").replace(
+            "  - {from: full, event: m2.start, to: empty}",
+            "  - {from: full, event: m2.start, to: empty}\n  - {from: empty, event: m2.start, "
+            "to: empty}",
+        ),
+        encoding="utf-8",
+    )
     _git(project, "commit", "-q", "-am", "head")
     args = ["review", "HEAD~1", "HEAD", FACTORY, "-p", "n_m2=3", "-f", "text"]
     span = full_run(args, project, tmp)
@@ -189,10 +223,14 @@ def test_killing_simulate_stops_the_plot_helpers(project, tmp_path):
         now = digest(out)
         changing = {"summary.json"}  # its wall-clock fields differ from run to run
         assert {k for k in now if k not in changing} in (
-            {k for k in first if k not in changing}, {k for k in second if k not in changing})
+            {k for k in first if k not in changing},
+            {k for k in second if k not in changing},
+        )
         same = {k: v for k, v in now.items() if k not in changing}
-        assert same in ({k: v for k, v in first.items() if k not in changing},
-                        {k: v for k, v in second.items() if k not in changing}), delay
+        assert same in (
+            {k: v for k, v in first.items() if k not in changing},
+            {k: v for k, v in second.items() if k not in changing},
+        ), delay
     # SIGKILL cannot be handled; the helpers still go, since they die with their parent
     for delay in moments(14, 2, span):
         kill_at([*args, "--max-time", "2"], project, tmp, delay, signal.SIGKILL)
@@ -205,12 +243,18 @@ def test_review_removes_folders_of_killed_reviews(project, tmp_path):
     _git(project, "init", "-q", "-b", "main")
     _git(project, "add", ".")
     _git(project, "commit", "-q", "-m", "base")
-    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
-                          capture_output=True, text=True, check=True).stdout.strip()
+    dead = subprocess.run(
+        [sys.executable, "-c", "import os; print(os.getpid())"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.strip()
     (tmp / f"hshc-review-{dead}-abc_123").mkdir()
     (tmp / f"hshc-review-{dead}-abc_123/leak.txt").write_text("x")
     (tmp / f"hshc-review-{os.getpid()}-live").mkdir()  # a live process's: kept
     (tmp / "hshc-review-other").mkdir()  # not ours by name: kept
     full_run(["review", "HEAD", "HEAD", FACTORY, "-f", "text"], project, tmp)
-    assert sorted(p.name for p in tmp.iterdir()) == [f"hshc-review-{os.getpid()}-live",
-                                                     "hshc-review-other"]
+    assert sorted(p.name for p in tmp.iterdir()) == [
+        f"hshc-review-{os.getpid()}-live",
+        "hshc-review-other",
+    ]

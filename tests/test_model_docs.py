@@ -15,8 +15,7 @@ KINDS = [re.search(r"^kind: (\w+)", b, flags=re.M).group(1) for b in BLOCKS]
 
 
 def test_the_page_shows_every_kind():
-    assert sorted(KINDS) == ["automaton", "hybrid_automaton", "policies", "specification",
-                             "system"]
+    assert sorted(KINDS) == ["automaton", "hybrid_automaton", "policies", "specification", "system"]
 
 
 @pytest.mark.parametrize("block", BLOCKS, ids=KINDS)
@@ -90,10 +89,13 @@ def test_system_example_expands(tmp_path):
         (tmp_path / name).write_text(text, encoding="utf-8")
     S = load_system(tmp_path / "team.yaml", {"n_ugv": "3"})
     assert S.instances == ["uav", "ugv1", "ugv2", "ugv3"]
-    assert [s.name for s in S.specs] == ["H_A1", "H_AB", "H_B1_ugv2", "H_B1_1", "H_B1_2",
-                                         "H_B1_3"]
-    assert S.specs[1].automaton.events == ("uav.start_mission", "ugv1.start_mission",
-                                           "ugv2.start_mission", "ugv3.start_mission",
-                                           "network_connected")
+    assert [s.name for s in S.specs] == ["H_A1", "H_AB", "H_B1_ugv2", "H_B1_1", "H_B1_2", "H_B1_3"]
+    assert S.specs[1].automaton.events == (
+        "uav.start_mission",
+        "ugv1.start_mission",
+        "ugv2.start_mission",
+        "ugv3.start_mission",
+        "network_connected",
+    )
     assert S.hybrid["ugv2"].parameters["D_o"] == 2.0
     assert S.mode == "modular"

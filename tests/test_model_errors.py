@@ -84,14 +84,20 @@ def test_missing_file(tmp_path):
 
 
 def test_empty_file(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:1:1: file is empty; expected a YAML "
-                       r"mapping with a 'kind' key"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:1:1: file is empty; expected a YAML "
+        r"mapping with a 'kind' key",
+    ):
         load_model(bad("# nothing here\n"))
 
 
 def test_non_utf8_file(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:2:10: file is not valid UTF-8 "
-                       r"\(byte 0xe9\); save it as UTF-8"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:2:10: file is not valid UTF-8 "
+        r"\(byte 0xe9\); save it as UTF-8",
+    ):
         load_model(bad(b"kind: automaton\nname: caf\xe9\n"))
 
 
@@ -101,14 +107,20 @@ def test_binary_file(bad):
 
 
 def test_yaml_syntax_error(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:3:6: YAML syntax error: mapping values "
-                       r"are not allowed here"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:3:6: YAML syntax error: mapping values "
+        r"are not allowed here",
+    ):
         load_model(bad(edit(UAV, "name: UAV\n", "name: UAV\n  bad: [1\n")))
 
 
 def test_python_object_tag_is_rejected():
-    with pytest.raises(ModelError, match=r"python_tag\.yaml:3:9: YAML tag "
-                       r"'!!python/object/apply:os\.system' is not allowed"):
+    with pytest.raises(
+        ModelError,
+        match=r"python_tag\.yaml:3:9: YAML tag "
+        r"'!!python/object/apply:os\.system' is not allowed",
+    ):
         load_model(DATA / "python_tag.yaml")
 
 
@@ -121,8 +133,11 @@ def test_billion_laughs_is_rejected_before_expansion():
     """Counted on the composed graph, never expanded (the expansion has billions of
     nodes: a run that expanded it would not finish).  No wall-time assertion: timing
     belongs in benchmarks/."""
-    with pytest.raises(ModelError, match=r"billion_laughs\.yaml:2:1: YAML aliases expand to "
-                       r"more than 100000 nodes \(an alias bomb\?\)"):
+    with pytest.raises(
+        ModelError,
+        match=r"billion_laughs\.yaml:2:1: YAML aliases expand to "
+        r"more than 100000 nodes \(an alias bomb\?\)",
+    ):
         load_model(DATA / "billion_laughs.yaml")
 
 
@@ -132,14 +147,20 @@ def test_recursive_alias(bad):
 
 
 def test_deep_nesting(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:2:104: lists and mappings are nested "
-                       r"deeper than 100 levels"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:2:104: lists and mappings are nested "
+        r"deeper than 100 levels",
+    ):
         load_model(bad("kind: automaton\na: " + "[" * 150 + "]" * 150))
 
 
 def test_nesting_too_deep_for_the_parser(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:1:1: lists and mappings are nested "
-                       r"deeper than 100 levels"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:1:1: lists and mappings are nested "
+        r"deeper than 100 levels",
+    ):
         load_model(bad("kind: automaton\na: " + "{b: " * 5000 + "1" + "}" * 5000))
 
 
@@ -154,20 +175,29 @@ def test_duplicate_key(bad):
 
 
 def test_several_documents(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:13:1: a model file holds one YAML "
-                       r"document, found several"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:13:1: a model file holds one YAML "
+        r"document, found several",
+    ):
         load_model(bad(UAV + "---\nkind: automaton\n"))
 
 
 def test_top_level_not_a_mapping(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:1:1: the file must be a mapping with a "
-                       r"'kind' key, got a list"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:1:1: the file must be a mapping with a "
+        r"'kind' key, got a list",
+    ):
         load_model(bad("- a\n- b\n"))
 
 
 def test_unknown_kind(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:1:7: unknown kind 'automata' \(did you "
-                       r"mean 'automaton'\?\)"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:1:7: unknown kind 'automata' \(did you "
+        r"mean 'automaton'\?\)",
+    ):
         load_model(bad(edit(UAV, "kind: automaton", "kind: automata")))
 
 
@@ -178,150 +208,228 @@ def test_missing_kind(bad):
 
 # ----------------------------------------------------------------- schema errors
 def test_unknown_key_with_did_you_mean(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:9:1: unknown key 'tranistions' \(did "
-                       r"you mean 'transitions'\?\)"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:9:1: unknown key 'tranistions' \(did "
+        r"you mean 'transitions'\?\)",
+    ):
         load_model(bad(edit(UAV, "transitions:", "tranistions:")))
 
 
 def test_unknown_nested_key_with_did_you_mean(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:7:35: unknown key 'markd' \(did you "
-                       r"mean 'marked'\?\)"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:7:35: unknown key 'markd' \(did you "
+        r"mean 'marked'\?\)",
+    ):
         load_model(bad(edit(UAV, "marked: true", "markd: true")))
 
 
 def test_wrong_type(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:4:35: events\[0\]\.controllable: expected "
-                       r"a boolean \(true or false\), got 'yes'"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:4:35: events\[0\]\.controllable: expected "
+        r"a boolean \(true or false\), got 'yes'",
+    ):
         load_model(bad(edit(UAV, "controllable: true", "controllable: yes")))
 
 
 def test_empty_value_is_reported_at_its_key(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:6:1: states: expected a list, got nothing "
-                       r"\(null\)"):
-        load_model(bad(UAV.replace("states:\n  - {name: ground, initial: true, marked: true}\n"
-                                   "  - {name: air}\n", "states:\n")))
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:6:1: states: expected a list, got nothing "
+        r"\(null\)",
+    ):
+        load_model(
+            bad(
+                UAV.replace(
+                    "states:\n  - {name: ground, initial: true, marked: true}\n  - {name: air}\n",
+                    "states:\n",
+                )
+            )
+        )
 
 
 def test_missing_required_key(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:11:5: transitions\[1\]: missing required "
-                       r"key 'to'"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:11:5: transitions\[1\]: missing required "
+        r"key 'to'",
+    ):
         load_model(bad(edit(UAV, ", to: ground}", "}")))
 
 
 def test_invalid_name(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:8:12: states\[1\]\.name: expected a name "
-                       r"\(letters, digits and '_', not starting with a digit\), got 'in air'"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:8:12: states\[1\]\.name: expected a name "
+        r"\(letters, digits and '_', not starting with a digit\), got 'in air'",
+    ):
         load_model(bad(edit(UAV, "{name: air}", "{name: in air}")))
 
 
 def test_literal_choice(bad):
     text = edit(HYBRID, "{name: obstacle_distance}", "{name: obstacle_distance, type: float}")
-    with pytest.raises(ModelError, match=r"bad\.yaml:7:37: signals\[0\]\.type: expected one of "
-                       r"'real' or 'bool', got 'float'"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:7:37: signals\[0\]\.type: expected one of "
+        r"'real' or 'bool', got 'float'",
+    ):
         load_model(bad(text))
 
 
 # ----------------------------------------------------------------- semantic errors
 def test_duplicate_state(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:9:12: duplicate state name 'ground' "
-                       r"\(first defined at line 7\)"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:9:12: duplicate state name 'ground' "
+        r"\(first defined at line 7\)",
+    ):
         load_model(bad(edit(UAV, "  - {name: air}\n", "  - {name: air}\n  - {name: ground}\n")))
 
 
 def test_duplicate_event(bad):
-    text = edit(UAV, "  - {name: land, controllable: true}\n",
-                "  - {name: land, controllable: true}\n  - {name: land, controllable: false}\n")
-    with pytest.raises(ModelError, match=r"bad\.yaml:6:12: duplicate event name 'land' "
-                       r"\(first defined at line 5\)"):
+    text = edit(
+        UAV,
+        "  - {name: land, controllable: true}\n",
+        "  - {name: land, controllable: true}\n  - {name: land, controllable: false}\n",
+    )
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:6:12: duplicate event name 'land' "
+        r"\(first defined at line 5\)",
+    ):
         load_model(bad(text))
 
 
 def test_unknown_event_in_transition(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:10:27: transition uses unknown event "
-                       r"'takeof' \(did you mean 'takeoff'\?\)"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:10:27: transition uses unknown event "
+        r"'takeof' \(did you mean 'takeoff'\?\)",
+    ):
         load_model(bad(edit(UAV, "event: takeoff,", "event: takeof,")))
 
 
 def test_unknown_state_in_transition(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:11:34: transition uses unknown state "
-                       r"'grund' \(did you mean 'ground'\?\)"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:11:34: transition uses unknown state "
+        r"'grund' \(did you mean 'ground'\?\)",
+    ):
         load_model(bad(edit(UAV, "to: ground}", "to: grund}")))
 
 
 def test_nondeterminism(bad):
     text = UAV + "  - {from: ground, event: takeoff, to: ground}\n"
-    with pytest.raises(ModelError, match=r"bad\.yaml:12:5: nondeterministic: state 'ground' "
-                       r"already has a transition on 'takeoff' \(to 'air', line 10\)"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:12:5: nondeterministic: state 'ground' "
+        r"already has a transition on 'takeoff' \(to 'air', line 10\)",
+    ):
         load_model(bad(text))
 
 
 def test_duplicate_transition(bad):
     text = UAV + "  - {from: ground, event: takeoff, to: air}\n"
-    with pytest.raises(ModelError, match=r"bad\.yaml:12:5: duplicate transition \(ground, "
-                       r"takeoff, air\) \(first listed at line 10\)"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:12:5: duplicate transition \(ground, "
+        r"takeoff, air\) \(first listed at line 10\)",
+    ):
         load_model(bad(text))
 
 
 def test_no_initial_state(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:6:1: no initial state: mark one state "
-                       r"with 'initial: true'"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:6:1: no initial state: mark one state "
+        r"with 'initial: true'",
+    ):
         load_model(bad(edit(UAV, "initial: true, ", "")))
 
 
 def test_two_initial_states(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:8:17: two initial states: 'air' and "
-                       r"'ground' \(line 7\)"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:8:17: two initial states: 'air' and "
+        r"'ground' \(line 7\)",
+    ):
         load_model(bad(edit(UAV, "{name: air}", "{name: air, initial: true}")))
 
 
 def test_duplicate_policy_id(bad):
     text = "kind: policies\nname: P\npolicies:\n  - {id: POL1, text: a}\n  - {id: POL1, text: b}\n"
-    with pytest.raises(ModelError, match=r"bad\.yaml:5:10: duplicate policy id 'POL1' "
-                       r"\(first defined at line 4\)"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:5:10: duplicate policy id 'POL1' "
+        r"\(first defined at line 4\)",
+    ):
         load_model(bad(text))
 
 
 # ----------------------------------------------------------------- expressions
 def test_expression_syntax_error(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:16:68: guard: syntax error in expression: "
-                       r"unexpected end of expression"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:16:68: guard: syntax error in expression: "
+        r"unexpected end of expression",
+    ):
         load_model(bad(edit(HYBRID, GUARD, '"obstacle_distance > D_o and"')))
 
 
 def test_expression_unknown_variable(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:16:41: guard: unknown name "
-                       r"'obstacle_distanc' \(did you mean 'obstacle_distance'\?\)"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:16:41: guard: unknown name "
+        r"'obstacle_distanc' \(did you mean 'obstacle_distance'\?\)",
+    ):
         load_model(bad(edit(HYBRID, GUARD, '"obstacle_distanc > D_o"')))
 
 
 def test_expression_unknown_name_in_plain_scalar(bad):
     text = edit(HYBRID, "invariant: obstacle_distance >= D_o", "invariant: speed >= D_o")
-    with pytest.raises(ModelError, match=r"bad\.yaml:14:16: invariant of 'm': unknown name "
-                       r"'speed'$"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:14:16: invariant of 'm': unknown name "
+        r"'speed'$",
+    ):
         load_model(bad(text))
 
 
 def test_expression_dunder_import(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:16:41: guard: function '__import__' is "
-                       r"not allowed \(allowed: abs, acos, "):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:16:41: guard: function '__import__' is "
+        r"not allowed \(allowed: abs, acos, ",
+    ):
         load_model(bad(edit(HYBRID, GUARD, "\"__import__('os')\"")))
 
 
 def test_expression_dunder_attribute(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:16:42: guard: attribute access "
-                       r"'\.__class__' is not allowed"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:16:42: guard: attribute access "
+        r"'\.__class__' is not allowed",
+    ):
         load_model(bad(edit(HYBRID, GUARD, '"v.__class__ == 1"')))
 
 
 def test_expression_call_outside_whitelist(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:16:41: guard: function 'open' is not "
-                       r"allowed \(allowed: abs, "):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:16:41: guard: function 'open' is not "
+        r"allowed \(allowed: abs, ",
+    ):
         load_model(bad(edit(HYBRID, GUARD, "\"open('f')\"")))
 
 
 def test_expression_wrong_type(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:17:47: reset of 'v': expression must be "
-                       r"a number, got a boolean expression"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:17:47: reset of 'v': expression must be "
+        r"a number, got a boolean expression",
+    ):
         load_model(bad(edit(HYBRID, 'reset: {v: "0.5 * v"}', "reset: {v: 'v > 1'}")))
 
 
@@ -331,8 +439,11 @@ def test_reset_of_unknown_variable(bad):
 
 
 def test_name_clash_between_variable_and_parameter(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:5:24: parameter 'v' has the same name as "
-                       r"a variable"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:5:24: parameter 'v' has the same name as "
+        r"a variable",
+    ):
         load_model(bad(edit(HYBRID, "parameters: {D_o: 1.5}", "parameters: {D_o: 1.5, v: 2}")))
 
 
@@ -348,14 +459,17 @@ states:
 """
 
 
-@pytest.mark.parametrize("invariant, line, column", [
-    ("v  >=  0 and  qq", 8, 30),                       # plain, several spaces
-    ("'v >= 0 and qq'", 8, 28),                        # single-quoted
-    ('"v >= 0 and\n      qq > 1"', 9, 7),             # double-quoted over two lines
-    ("v >= 0 and\n      qq > 1", 9, 7),               # plain over two lines
-    ("|\n      v >= 0 and\n      qq > 1", 10, 7),     # literal block
-    (">-\n      v >= 0 and\n      qq > 1", 10, 7),    # folded block
-])
+@pytest.mark.parametrize(
+    "invariant, line, column",
+    [
+        ("v  >=  0 and  qq", 8, 30),  # plain, several spaces
+        ("'v >= 0 and qq'", 8, 28),  # single-quoted
+        ('"v >= 0 and\n      qq > 1"', 9, 7),  # double-quoted over two lines
+        ("v >= 0 and\n      qq > 1", 9, 7),  # plain over two lines
+        ("|\n      v >= 0 and\n      qq > 1", 10, 7),  # literal block
+        (">-\n      v >= 0 and\n      qq > 1", 10, 7),  # folded block
+    ],
+)
 def test_expression_positions_in_every_scalar_style(bad, invariant, line, column):
     with pytest.raises(ModelError) as err:
         load_model(bad(MULTILINE % invariant))
@@ -392,9 +506,13 @@ def test_several_expression_problems_in_one_file(bad):
     assert messages == [
         (12, 64, "invariant of 's': syntax error in expression: unexpected end of expression"),
         (16, 41, "guard: unknown name 'obstacle_distanc' (did you mean 'obstacle_distance'?)"),
-        (16, 68, "guard: function 'open' is not allowed (allowed: abs, "
-                 "acos, asin, atan, atan2, ceil, clip, cos, exp, floor, hypot, log, max, min, "
-                 "norm, sin, sqrt, tan)"),
+        (
+            16,
+            68,
+            "guard: function 'open' is not allowed (allowed: abs, "
+            "acos, asin, atan, atan2, ceil, clip, cos, exp, floor, hypot, log, max, min, "
+            "norm, sin, sqrt, tan)",
+        ),
     ]
 
 
@@ -430,9 +548,12 @@ def test_qualified_event_names_load(bad):
 
 
 def test_bad_event_name(bad):
-    with pytest.raises(ModelError, match=r"bad\.yaml:5:12: events\[1\]\.name: expected an "
-                       r"event name \('event', 'role\.event'; letters, digits, '_' and dots\), "
-                       r"got 'land\.'"):
+    with pytest.raises(
+        ModelError,
+        match=r"bad\.yaml:5:12: events\[1\]\.name: expected an "
+        r"event name \('event', 'role\.event'; letters, digits, '_' and dots\), "
+        r"got 'land\.'",
+    ):
         load_model(bad(UAV.replace("{name: land,", "{name: land.,")))
 
 
@@ -443,8 +564,9 @@ def test_alias_limit_counts_only_nodes_aliases_add(bad, monkeypatch):
     states = "".join(f"  - {{name: s{i}}}\n" for i in range(60))  # 120+ distinct nodes
     big = UAV.replace("  - {name: air}\n", "  - {name: air}\n" + states)
     assert load_automaton(bad(big)).n_states == 62
-    aliased = UAV + "x: &x [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]\n" + "".join(
-        f"y{i}: *x\n" for i in range(6))  # the aliases add 6 * 11 = 66 nodes
+    aliased = (
+        UAV + "x: &x [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]\n" + "".join(f"y{i}: *x\n" for i in range(6))
+    )  # the aliases add 6 * 11 = 66 nodes
     with pytest.raises(ModelError, match=r"bad\.yaml:1:1: YAML aliases expand to more than 50"):
         load_model(bad(aliased))
 
@@ -454,8 +576,11 @@ def test_empty_state_list_is_the_empty_automaton(tmp_path):
     from hshc.model import load_automaton
 
     f = tmp_path / "empty.yaml"
-    f.write_text("kind: automaton\nname: S\nevents:\n  - {name: a, controllable: true}\n"
-                 "states: []\ntransitions: []\n", encoding="utf-8")
+    f.write_text(
+        "kind: automaton\nname: S\nevents:\n  - {name: a, controllable: true}\n"
+        "states: []\ntransitions: []\n",
+        encoding="utf-8",
+    )
     A = load_automaton(f)
     assert A.is_empty
     assert A.events == ("a",) and bool(A.controllable[0])

@@ -20,25 +20,28 @@ def messages(text: str, names=NAMES, expect=None) -> list[tuple[int, str]]:
     return [(off, msg) for _, off, msg in err.value.problems]
 
 
-@pytest.mark.parametrize("text, env, value", [
-    ("1 + 2 * 3", {}, 7.0),
-    ("2 ** 3 ** 2", {}, 512.0),
-    ("-x + +y", {"x": 1, "y": 3}, 2.0),
-    ("7 // 2 + 7 % 2", {}, 4.0),
-    ("0 <= x < D_o", {"x": 1.0, "D_o": 1.5}, True),
-    ("0 <= x < D_o", {"x": 1.5, "D_o": 1.5}, False),
-    ("x == y != 0", {"x": 2, "y": 2}, True),
-    ("not ok or x > 1", {"ok": True, "x": 0}, False),
-    ("ok and x > 0 and y > 0", {"ok": True, "x": 1, "y": 1}, True),
-    ("x if ok else y", {"ok": False, "x": 1, "y": 2}, 2.0),
-    ("abs(-2) + min(3, 1, 2) + max(x, 4)", {"x": 0}, 7.0),
-    ("sqrt(16) + hypot(3, 4) + norm(1, 2, 2)", {}, 12.0),
-    ("clip(x, 0, 1)", {"x": 5}, 1.0),
-    ("floor(2.7) + ceil(2.2)", {}, 5.0),
-    ("atan2(1, 1) * 4", {}, math.pi),
-    ("pi > 3 and e < 3 and true and not False", {}, True),
-    ("obstacle_distance < D_o", {"obstacle_distance": 1.0, "D_o": 1.5}, True),
-])
+@pytest.mark.parametrize(
+    "text, env, value",
+    [
+        ("1 + 2 * 3", {}, 7.0),
+        ("2 ** 3 ** 2", {}, 512.0),
+        ("-x + +y", {"x": 1, "y": 3}, 2.0),
+        ("7 // 2 + 7 % 2", {}, 4.0),
+        ("0 <= x < D_o", {"x": 1.0, "D_o": 1.5}, True),
+        ("0 <= x < D_o", {"x": 1.5, "D_o": 1.5}, False),
+        ("x == y != 0", {"x": 2, "y": 2}, True),
+        ("not ok or x > 1", {"ok": True, "x": 0}, False),
+        ("ok and x > 0 and y > 0", {"ok": True, "x": 1, "y": 1}, True),
+        ("x if ok else y", {"ok": False, "x": 1, "y": 2}, 2.0),
+        ("abs(-2) + min(3, 1, 2) + max(x, 4)", {"x": 0}, 7.0),
+        ("sqrt(16) + hypot(3, 4) + norm(1, 2, 2)", {}, 12.0),
+        ("clip(x, 0, 1)", {"x": 5}, 1.0),
+        ("floor(2.7) + ceil(2.2)", {}, 5.0),
+        ("atan2(1, 1) * 4", {}, math.pi),
+        ("pi > 3 and e < 3 and true and not False", {}, True),
+        ("obstacle_distance < D_o", {"obstacle_distance": 1.0, "D_o": 1.5}, True),
+    ],
+)
 def test_evaluation(text, env, value):
     ex = parse_expression(text, NAMES)
     got = ex.evaluate(env)
@@ -57,48 +60,66 @@ def test_tree_is_made_of_frozen_dataclasses():
     assert ex.names == {"x", "D_o", "ok"}
 
 
-@pytest.mark.parametrize("text, expected", [
-    ("__import__('os')", [(0, "function '__import__' is not allowed (allowed: "
-                          + ", ".join(sorted(FUNCTIONS)) + ")")]),
-    ("x.__class__", [(1, "attribute access '.__class__' is not allowed")]),
-    ("x.real", [(1, "attribute access '.real' is not allowed")]),
-    ("open('f')", [(0, "function 'open' is not allowed (allowed: "
-                   + ", ".join(sorted(FUNCTIONS)) + ")")]),
-    ("(lambda: 1)()", [(1, "lambdas are not allowed in expressions")]),
-    ("x[0]", [(0, "subscripts are not allowed in expressions")]),
-    ("'abc' == x", [(0, "strings are not allowed in expressions")]),
-    ("[x, y]", [(0, "lists are not allowed in expressions")]),
-    ("(y := 2)", [(1, "assignments ':=' are not allowed in expressions")]),
-    ("x & 1", [(0, "bitwise operators are not allowed; use 'and', 'or', 'not'")]),
-    ("~ok", [(0, "operator '~' is not allowed; use 'not'")]),
-    ("x is None", [(0, "only < <= > >= == != comparisons are allowed")]),
-    ("sqrt(x, y)", [(0, "sqrt() takes 1 argument, got 2")]),
-    ("min()", [(0, "min() takes at least 1 argument, got 0")]),
-    ("max(x=1)", [(6, "keyword arguments are not allowed in max()")]),
-    ("__builtins__", [(0, "name '__builtins__' is not allowed")]),
-    ("sqrt", [(0, "'sqrt' is a function; call it, e.g. 'sqrt(x)'")]),
-    ("obstacle_distanc < D_o", [(0, "unknown name 'obstacle_distanc' (did you mean "
-                                "'obstacle_distance'?)")]),
-    ("not x", [(4, "the operand of 'not' must be a boolean, got a numeric expression")]),
-    ("ok + 1", [(0, "the left operand of '+' must be a number, got a boolean expression")]),
-    ("ok < 1", [(0, "the left operand of '<' must be a number, got a boolean expression")]),
-    ("ok == 1", [(6, "'==' compares a boolean with a numeric")]),
-    ("x and ok", [(0, "an operand of 'and' must be a boolean, got a numeric expression")]),
-    ("1 if ok else ok", [(13, "both branches of 'if ... else' must have the same type")]),
-    ("x <", [(3, "syntax error in expression: unexpected end of expression")]),
-    ("x y", [(2, "syntax error in expression: invalid syntax")]),
-    ("", [(0, "empty expression")]),
-    ("zz + qq", [(0, "unknown name 'zz'"), (5, "unknown name 'qq'")]),
-])
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        (
+            "__import__('os')",
+            [
+                (
+                    0,
+                    "function '__import__' is not allowed (allowed: "
+                    + ", ".join(sorted(FUNCTIONS))
+                    + ")",
+                )
+            ],
+        ),
+        ("x.__class__", [(1, "attribute access '.__class__' is not allowed")]),
+        ("x.real", [(1, "attribute access '.real' is not allowed")]),
+        (
+            "open('f')",
+            [(0, "function 'open' is not allowed (allowed: " + ", ".join(sorted(FUNCTIONS)) + ")")],
+        ),
+        ("(lambda: 1)()", [(1, "lambdas are not allowed in expressions")]),
+        ("x[0]", [(0, "subscripts are not allowed in expressions")]),
+        ("'abc' == x", [(0, "strings are not allowed in expressions")]),
+        ("[x, y]", [(0, "lists are not allowed in expressions")]),
+        ("(y := 2)", [(1, "assignments ':=' are not allowed in expressions")]),
+        ("x & 1", [(0, "bitwise operators are not allowed; use 'and', 'or', 'not'")]),
+        ("~ok", [(0, "operator '~' is not allowed; use 'not'")]),
+        ("x is None", [(0, "only < <= > >= == != comparisons are allowed")]),
+        ("sqrt(x, y)", [(0, "sqrt() takes 1 argument, got 2")]),
+        ("min()", [(0, "min() takes at least 1 argument, got 0")]),
+        ("max(x=1)", [(6, "keyword arguments are not allowed in max()")]),
+        ("__builtins__", [(0, "name '__builtins__' is not allowed")]),
+        ("sqrt", [(0, "'sqrt' is a function; call it, e.g. 'sqrt(x)'")]),
+        (
+            "obstacle_distanc < D_o",
+            [(0, "unknown name 'obstacle_distanc' (did you mean 'obstacle_distance'?)")],
+        ),
+        ("not x", [(4, "the operand of 'not' must be a boolean, got a numeric expression")]),
+        ("ok + 1", [(0, "the left operand of '+' must be a number, got a boolean expression")]),
+        ("ok < 1", [(0, "the left operand of '<' must be a number, got a boolean expression")]),
+        ("ok == 1", [(6, "'==' compares a boolean with a numeric")]),
+        ("x and ok", [(0, "an operand of 'and' must be a boolean, got a numeric expression")]),
+        ("1 if ok else ok", [(13, "both branches of 'if ... else' must have the same type")]),
+        ("x <", [(3, "syntax error in expression: unexpected end of expression")]),
+        ("x y", [(2, "syntax error in expression: invalid syntax")]),
+        ("", [(0, "empty expression")]),
+        ("zz + qq", [(0, "unknown name 'zz'"), (5, "unknown name 'qq'")]),
+    ],
+)
 def test_rejections(text, expected):
     assert messages(text) == expected
 
 
 def test_expected_type():
     assert messages("x + 1", expect="bool") == [
-        (0, "expression must be a boolean, got a numeric expression")]
+        (0, "expression must be a boolean, got a numeric expression")
+    ]
     assert messages("x > 1", expect="real") == [
-        (0, "expression must be a number, got a boolean expression")]
+        (0, "expression must be a number, got a boolean expression")
+    ]
 
 
 def test_offsets_count_characters_not_bytes():
@@ -111,12 +132,18 @@ def test_no_code_runs_and_limits():
         parse_expression("(" * 300 + "1" + ")" * 300)
     with pytest.raises(ExpressionError, match="longer than 2000"):
         parse_expression("1+" * 1001 + "1")
-    with pytest.raises(ExpressionError, match=r"^4: '\*\*': the result is too large, "
-                                              "whatever the values"):
+    with pytest.raises(
+        ExpressionError,
+        match=r"^4: '\*\*': the result is too large, "
+        "whatever the values",
+    ):
         parse_expression("10 ** 10 ** 10")  # floats: overflow, found at parse time
     big = parse_expression("x ** 10 ** 10", NAMES)  # not a hang either at run time
-    with pytest.raises(EvaluationError, match=r"^<expression>:1:3: '\*\*': the result is "
-                                              r"too large \(with x=10\)"):
+    with pytest.raises(
+        EvaluationError,
+        match=r"^<expression>:1:3: '\*\*': the result is "
+        r"too large \(with x=10\)",
+    ):
         big.evaluate({"x": 10.0})
 
 
@@ -144,8 +171,12 @@ def arithmetic(draw, depth=0):
 
 
 @settings(max_examples=200, deadline=None)
-@given(text=arithmetic(), x=st.floats(-10, 10), y=st.floats(-10, 10),
-       cmp=st.sampled_from(["<", "<=", ">", ">=", "==", "!="]))
+@given(
+    text=arithmetic(),
+    x=st.floats(-10, 10),
+    y=st.floats(-10, 10),
+    cmp=st.sampled_from(["<", "<=", ">", ">=", "==", "!="]),
+)
 def test_agrees_with_python(text, x, y, cmp):
     env = {"x": x, "y": y}
     want = eval(text, {"abs": abs, "max": max, "min": min}, dict(env))  # trusted test text
@@ -158,6 +189,7 @@ def test_agrees_with_python(text, x, y, cmp):
 # ----------------------------------------------------------------------------- compiled
 def _real_text(draw, depth):
     from hypothesis import strategies as st
+
     if depth <= 0:
         return draw(st.sampled_from(["x", "y", "0", "1.5", "-2", "pi"]))
     kind = draw(st.sampled_from(["leaf", "bin", "call", "neg", "if"]))
@@ -172,12 +204,15 @@ def _real_text(draw, depth):
         return f"{f}({', '.join(_real_text(draw, depth - 1) for _ in range(n))})"
     if kind == "neg":
         return f"-{_real_text(draw, depth - 1)}"
-    return (f"({_real_text(draw, depth - 1)} if {_bool_text(draw, depth - 1)} "
-            f"else {_real_text(draw, depth - 1)})")
+    return (
+        f"({_real_text(draw, depth - 1)} if {_bool_text(draw, depth - 1)} "
+        f"else {_real_text(draw, depth - 1)})"
+    )
 
 
 def _bool_text(draw, depth):
     from hypothesis import strategies as st
+
     if depth <= 0:
         return draw(st.sampled_from(["b", "true", "x < y"]))
     kind = draw(st.sampled_from(["cmp", "chain", "and", "or", "not"]))
@@ -202,9 +237,11 @@ def test_compiled_closures_give_the_tree_s_values_and_errors():
     @st.composite
     def case(draw):
         text = _bool_text(draw, 3) if draw(st.booleans()) else _real_text(draw, 3)
-        env = {"x": draw(st.floats(-1e3, 1e3)), "y": draw(st.sampled_from([0.0, 1.0, -0.5,
-                                                                          1e300])),
-               "b": draw(st.booleans())}
+        env = {
+            "x": draw(st.floats(-1e3, 1e3)),
+            "y": draw(st.sampled_from([0.0, 1.0, -0.5, 1e300])),
+            "b": draw(st.booleans()),
+        }
         return text, env
 
     def outcome(fn, env):
@@ -220,7 +257,7 @@ def test_compiled_closures_give_the_tree_s_values_and_errors():
         try:
             ex = parse_expression(text, {"x": "real", "y": "real", "b": "bool"})
         except ExpressionError:
-            return                      # constant operands with no value: found when parsing
+            return  # constant operands with no value: found when parsing
         want = outcome(ex.root.evaluate, env)
         got = outcome(_compile(ex.root), env)
         if want[0] == "value" and isinstance(want[1], float) and want[1] != want[1]:

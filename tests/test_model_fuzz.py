@@ -13,12 +13,17 @@ from hshc.model import ModelError, load_model
 from hshc.model.schema import FILE_MODELS
 
 ROOT = Path(__file__).resolve().parents[1]
-SOURCES = [ROOT / "models" / "factory" / "m1.yaml", ROOT / "models" / "factory" / "m2.yaml",
-           ROOT / "specs" / "factory" / "buffer.yaml", ROOT / "models" / "factory" / "factory.yaml"]
+SOURCES = [
+    ROOT / "models" / "factory" / "m1.yaml",
+    ROOT / "models" / "factory" / "m2.yaml",
+    ROOT / "specs" / "factory" / "buffer.yaml",
+    ROOT / "models" / "factory" / "factory.yaml",
+]
 TEXTS = [p.read_text(encoding="utf-8") for p in SOURCES]
 
-FUZZ = settings(max_examples=150, deadline=None,
-                suppress_health_check=[HealthCheck.function_scoped_fixture])
+FUZZ = settings(
+    max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
 
 
 def loads_or_reports(path: Path) -> None:
@@ -37,14 +42,14 @@ def mutated(draw):
         i = draw(st.integers(0, len(text)))
         op = draw(st.sampled_from(["delete", "insert", "duplicate_line"]))
         if op == "delete":
-            text = text[:i] + text[i + draw(st.integers(1, 5)):]
+            text = text[:i] + text[i + draw(st.integers(1, 5)) :]
         elif op == "insert":
             junk = draw(st.text(alphabet=" :-{}[],'\"!&*#|>\n\tabc01_.x", max_size=6))
             text = text[:i] + junk + text[i:]
         else:
             lines = text.splitlines(keepends=True)
             k = draw(st.integers(0, len(lines) - 1))
-            text = "".join(lines[:k + 1] + lines[k:])
+            text = "".join(lines[: k + 1] + lines[k:])
     return text
 
 
@@ -56,16 +61,59 @@ def test_mutated_files_never_crash(tmp_path, text):
     loads_or_reports(p)
 
 
-scalars = st.one_of(st.none(), st.booleans(), st.integers(-3, 3), st.floats(allow_nan=False),
-                    st.sampled_from(["idle", "x", "a.b", "x > 1", "__import__('os')", ""]))
-values = st.recursive(scalars, lambda c: st.lists(c, max_size=3)
-                      | st.dictionaries(st.sampled_from(
-                          ["name", "from", "to", "event", "guard", "reset", "initial", "count",
-                           "controllable", "model", "bind", "flow", "params", "value"]),
-                          c, max_size=4), max_leaves=12)
-keys = st.sampled_from(["name", "events", "states", "transitions", "variables", "parameters",
-                        "signals", "policies", "instances", "specifications", "synthesis",
-                        "shared_events", "description"])
+scalars = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.integers(-3, 3),
+    st.floats(allow_nan=False),
+    st.sampled_from(["idle", "x", "a.b", "x > 1", "__import__('os')", ""]),
+)
+values = st.recursive(
+    scalars,
+    lambda c: (
+        st.lists(c, max_size=3)
+        | st.dictionaries(
+            st.sampled_from(
+                [
+                    "name",
+                    "from",
+                    "to",
+                    "event",
+                    "guard",
+                    "reset",
+                    "initial",
+                    "count",
+                    "controllable",
+                    "model",
+                    "bind",
+                    "flow",
+                    "params",
+                    "value",
+                ]
+            ),
+            c,
+            max_size=4,
+        )
+    ),
+    max_leaves=12,
+)
+keys = st.sampled_from(
+    [
+        "name",
+        "events",
+        "states",
+        "transitions",
+        "variables",
+        "parameters",
+        "signals",
+        "policies",
+        "instances",
+        "specifications",
+        "synthesis",
+        "shared_events",
+        "description",
+    ]
+)
 
 
 @FUZZ
@@ -101,7 +149,9 @@ def test_mutated_systems_never_crash(tmp_path, which, text):
     victim = target / SOURCES[which].relative_to(ROOT)
     victim.write_text(text.draw(mutated()), encoding="utf-8")
     try:
-        load_system(target / "models" / "factory" / "factory.yaml",
-                    {"n_m2": text.draw(st.sampled_from([0, 1, 2, "3", "x", -1, 1.5]))})
+        load_system(
+            target / "models" / "factory" / "factory.yaml",
+            {"n_m2": text.draw(st.sampled_from([0, 1, 2, "3", "x", -1, 1.5]))},
+        )
     except ModelError as e:
         assert e.diagnostics

@@ -16,9 +16,13 @@ from hshc.model.schema import FILE_MODELS
 from hshc.model.yamlio import read_yaml
 
 ROOT = Path(__file__).resolve().parents[1]
-EXAMPLES = sorted([*(ROOT / "models" / "factory").glob("*.yaml"),
-                   *(ROOT / "specs" / "factory").glob("*.yaml"),
-                   *(ROOT / "tests" / "data" / "model").glob("uav_hybrid.yaml")])
+EXAMPLES = sorted(
+    [
+        *(ROOT / "models" / "factory").glob("*.yaml"),
+        *(ROOT / "specs" / "factory").glob("*.yaml"),
+        *(ROOT / "tests" / "data" / "model").glob("uav_hybrid.yaml"),
+    ]
+)
 
 
 def _models(model: type[BaseModel], seen: set[type[BaseModel]]) -> None:
@@ -45,7 +49,8 @@ def all_models() -> list[type[BaseModel]]:
 def test_committed_schema_is_current(kind):
     committed = (ROOT / "schemas" / f"{kind}.schema.json").read_text(encoding="utf-8")
     assert committed == schema_text(kind), (
-        "schemas/ is stale: run python -c 'import hshc.model as m; m.write_schemas()'")
+        "schemas/ is stale: run python -c 'import hshc.model as m; m.write_schemas()'"
+    )
 
 
 def test_schemas_are_deterministic():

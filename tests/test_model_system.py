@@ -93,8 +93,14 @@ synthesis: {mode: monolithic}
 
 @pytest.fixture
 def team(tmp_path: Path) -> Path:
-    for name, text in [("uav.yaml", UAV), ("ugv.yaml", UGV), ("together.yaml", SPEC),
-                       ("solo.yaml", SOLO), ("policies.yaml", POLICIES), ("team.yaml", TEAM)]:
+    for name, text in [
+        ("uav.yaml", UAV),
+        ("ugv.yaml", UGV),
+        ("together.yaml", SPEC),
+        ("solo.yaml", SOLO),
+        ("policies.yaml", POLICIES),
+        ("team.yaml", TEAM),
+    ]:
         (tmp_path / name).write_text(text)
     return tmp_path
 
@@ -115,8 +121,10 @@ def test_factory_example_loads():
     assert S.component("m1").controllable_events == {"m1.start", "m1.repair"}
     (buffer,) = S.specs
     assert buffer.name == "Buffer" and buffer.policies == ("POL1", "POL2")
-    assert buffer.automaton.transitions() == [("empty", "m1.finish", "full"),
-                                              ("full", "m2_1.start", "empty")]
+    assert buffer.automaton.transitions() == [
+        ("empty", "m1.finish", "full"),
+        ("full", "m2_1.start", "empty"),
+    ]
     assert buffer.automaton.controllable_events == {"m2_1.start"}
     assert set(S.policies) == {"POL1", "POL2"}
     assert set(S.hybrid) == {"m2_1"}
@@ -145,8 +153,11 @@ def test_count_parameter_and_override_give_instance_and_event_names(team):
     assert S3.instances == ["uav", "ugv1", "ugv2", "ugv3"]
     assert S3.parameters == {"n_ugv": 3}
     assert S3.groups == {"ugv": ("ugv1", "ugv2", "ugv3")}
-    assert S3.component("ugv3").events == ("ugv3.start_mission", "ugv3.detect_obstacle",
-                                           "network_connected")
+    assert S3.component("ugv3").events == (
+        "ugv3.start_mission",
+        "ugv3.detect_obstacle",
+        "network_connected",
+    )
     assert S3.event_map["ugv2"]["start_mission"] == "ugv2.start_mission"
     assert load_system(team / "team.yaml", {"n_ugv": "1"}).instances == ["uav", "ugv1"]
 
@@ -155,12 +166,20 @@ def test_role_bound_to_group_expands_transitions(team):
     S = load_system(team / "team.yaml", {"n_ugv": 3})
     h = S.specs[0]
     assert h.name == "H_T" and h.policies == ("POL1",)
-    assert h.automaton.events == ("uav.start_mission", "ugv1.start_mission",
-                                  "ugv2.start_mission", "ugv3.start_mission", "network_connected")
+    assert h.automaton.events == (
+        "uav.start_mission",
+        "ugv1.start_mission",
+        "ugv2.start_mission",
+        "ugv3.start_mission",
+        "network_connected",
+    )
     assert sorted(h.automaton.transitions()) == [
-        ("s0", "uav.start_mission", "s1"), ("s1", "network_connected", "s1"),
-        ("s1", "ugv1.start_mission", "s0"), ("s1", "ugv2.start_mission", "s0"),
-        ("s1", "ugv3.start_mission", "s0")]
+        ("s0", "uav.start_mission", "s1"),
+        ("s1", "network_connected", "s1"),
+        ("s1", "ugv1.start_mission", "s0"),
+        ("s1", "ugv2.start_mission", "s0"),
+        ("s1", "ugv3.start_mission", "s0"),
+    ]
     # controllability comes from the plants: UAV start is uncontrollable, UGV start is not
     assert h.automaton.controllable_events == {f"ugv{i}.start_mission" for i in (1, 2, 3)}
 
@@ -197,8 +216,9 @@ def test_explicit_list_binding(team):
 def errors(folder: Path, parameters: dict | None = None) -> str:
     with pytest.raises(ModelError) as err:
         load_system(folder / "team.yaml", parameters)
-    return "\n".join(f"{Path(d.path).name}:{d.line}:{d.column}: {d.message}"
-                     for d in err.value.diagnostics)
+    return "\n".join(
+        f"{Path(d.path).name}:{d.line}:{d.column}: {d.message}" for d in err.value.diagnostics
+    )
 
 
 def test_spec_over_event_no_plant_has(team):
@@ -206,7 +226,8 @@ def test_spec_over_event_no_plant_has(team):
     edit(team, "together.yaml", "event: ugv.start_mission", "event: ugv.start_mision")
     assert errors(team) == (
         "together.yaml:4:29: event 'ugv.start_mision': instance 'ugv1' (model 'UGV') has no "
-        "event 'start_mision' (did you mean 'start_mission'?)")
+        "event 'start_mision' (did you mean 'start_mission'?)"
+    )
 
 
 def test_unknown_event_in_replicated_spec_is_reported_once(team):
@@ -214,7 +235,8 @@ def test_unknown_event_in_replicated_spec_is_reported_once(team):
     edit(team, "solo.yaml", "event: start_mission", "event: start_mision")
     assert errors(team, {"n_ugv": 3}) == (
         "solo.yaml:3:10: event 'start_mision': instance 'ugv1' (model 'UGV') has no event "
-        "'start_mision' (did you mean 'start_mission'?)")
+        "'start_mision' (did you mean 'start_mission'?)"
+    )
 
 
 def test_unknown_policy_id(team):
@@ -228,7 +250,8 @@ def test_unbound_role_and_bound_unknown_role(team):
         "team.yaml:10:5: role 'ugv' of spec 'Together' is not bound; add 'ugv: <instance>' "
         "to 'bind'\n"
         "team.yaml:10:55: role 'ugb' is bound but spec 'Together' has no ugb.* events "
-        "(did you mean 'ugv'?)")
+        "(did you mean 'ugv'?)"
+    )
 
 
 def test_binding_to_unknown_instance(team):
@@ -239,23 +262,27 @@ def test_binding_to_unknown_instance(team):
 def test_count_with_unknown_parameter_reports_once(team):
     edit(team, "team.yaml", "count: n_ugv", "count: n_ugvs")
     assert errors(team) == (
-        "team.yaml:7:46: count uses unknown parameter 'n_ugvs' (did you mean 'n_ugv'?)")
+        "team.yaml:7:46: count uses unknown parameter 'n_ugvs' (did you mean 'n_ugv'?)"
+    )
 
 
 def test_count_must_be_a_non_negative_integer(team):
     assert errors(team, {"n_ugv": -1}) == (
-        "team.yaml:7:46: count 'n_ugv' = -1 is not a non-negative integer")
+        "team.yaml:7:46: count 'n_ugv' = -1 is not a non-negative integer"
+    )
 
 
 def test_count_has_a_limit(team):
     assert errors(team, {"n_ugv": 10**9}) == (
-        "team.yaml:7:46: count 'n_ugv' = 1000000000 is more than 10000 instances")
+        "team.yaml:7:46: count 'n_ugv' = 1000000000 is more than 10000 instances"
+    )
 
 
 def test_unknown_parameter_override(team):
     assert errors(team, {"n_ugvs": 3}) == (
         "team.yaml:3:1: parameter override 'n_ugvs': the system has no such parameter "
-        "(did you mean 'n_ugv'?)")
+        "(did you mean 'n_ugv'?)"
+    )
 
 
 def test_missing_model_file(team):
@@ -268,30 +295,42 @@ def test_errors_inside_a_referenced_model_are_reported_in_that_file(team):
     edit(team, "ugv.yaml", "event: detect_obstacle,", "event: detect_obstacles,")
     assert errors(team) == (
         "ugv.yaml:14:31: transition uses unknown event 'detect_obstacles' "
-        "(did you mean 'detect_obstacle'?)")
+        "(did you mean 'detect_obstacle'?)"
+    )
 
 
 def test_wrong_kind_of_referenced_file(team):
     edit(team, "team.yaml", "model: uav.yaml", "model: solo.yaml")
     msg = errors(team)
     assert msg.startswith("team.yaml:6:24: ") and msg.endswith(
-        "solo.yaml is a 'specification' file, expected 'automaton' or 'hybrid_automaton'")
+        "solo.yaml is a 'specification' file, expected 'automaton' or 'hybrid_automaton'"
+    )
 
 
 def test_spec_declares_other_controllability_than_plant(team):
-    edit(team, "solo.yaml", "[start_mission, detect_obstacle]",
-         "[{name: start_mission, controllable: false}, detect_obstacle]")
+    edit(
+        team,
+        "solo.yaml",
+        "[start_mission, detect_obstacle]",
+        "[{name: start_mission, controllable: false}, detect_obstacle]",
+    )
     assert errors(team) == (
         "solo.yaml:3:46: event 'start_mission' is declared controllable: false but the plant "
-        "event 'ugv1.start_mission' is controllable")
+        "event 'ugv1.start_mission' is controllable"
+    )
 
 
 def test_shared_event_controllability_must_agree(team):
-    edit(team, "uav.yaml", "{name: network_connected, controllable: false}",
-         "{name: network_connected, controllable: true}")
+    edit(
+        team,
+        "uav.yaml",
+        "{name: network_connected, controllable: false}",
+        "{name: network_connected, controllable: true}",
+    )
     assert errors(team) == (
         "team.yaml:8:17: shared event 'network_connected' is controllable in 'uav' but "
-        "uncontrollable in 'ugv1'")
+        "uncontrollable in 'ugv1'"
+    )
 
 
 def test_unused_shared_event(team):
@@ -304,13 +343,15 @@ def test_bare_event_needs_a_single_role(team):
     edit(team, "team.yaml", '"H_S{i}"', "H_S")
     assert errors(team) == (
         "solo.yaml:3:10: event 'start_mission' names no role and is not a shared event; "
-        "write 'role.event' or bind exactly one role")
+        "write 'role.event' or bind exactly one role"
+    )
 
 
 def test_counted_name_needs_placeholder(team):
     edit(team, "team.yaml", '"ugv{i}"', "ugv")
     assert errors(team) == (
-        "team.yaml:7:12: counted instance name 'ugv' must contain '{i}' (replaced by 1..count)")
+        "team.yaml:7:12: counted instance name 'ugv' must contain '{i}' (replaced by 1..count)"
+    )
 
 
 def test_not_a_system_file(team):

@@ -19,16 +19,22 @@ from hshc.model import yamlio
 from hshc.model.errors import Collector
 
 ROOT = Path(__file__).resolve().parents[1]
-FILES = sorted(p for d in ("models", "specs", "scenarios", "tests/data", "schemas", "docs")
-               for p in (ROOT / d).rglob("*.yaml"))
+FILES = sorted(
+    p
+    for d in ("models", "specs", "scenarios", "tests/data", "schemas", "docs")
+    for p in (ROOT / d).rglob("*.yaml")
+)
 
 
 def _both(path: Path) -> tuple[tuple, tuple]:
     def run() -> tuple:
         out = Collector(path)
         doc = yamlio.read_yaml(path, out)
-        got = None if doc is None else (doc.data, doc.positions.keys, doc.positions.values,
-                                        doc.positions.strings)
+        got = (
+            None
+            if doc is None
+            else (doc.data, doc.positions.keys, doc.positions.values, doc.positions.strings)
+        )
         return got, [(d.line, d.column, d.message) for d in out.diagnostics]
 
     fast = run()
@@ -52,11 +58,47 @@ def test_repository_files_compose_alike(path):
     assert repr(fast) == repr(slow)
 
 
-SCALARS = ["yes", "No", "on", "OFF", "y", "n", "true", "False", "null", "~", "Null", "",
-           "0o17", "017", "0x1F", "0b101", "1_000", "-3", "+4", "1e3", "1.5e-3", ".5", "1.",
-           ".inf", "-.Inf", ".nan", "=", "2001-12-14", "2001-12-14t21:59:43.10-05:00",
-           "12:30", "a b", "uav.arm", "x < 0.5 and h > 1", "'quoted: yes'", '"dq \\t é"',
-           "é", "0.1", "-0", "1_0.5"]
+SCALARS = [
+    "yes",
+    "No",
+    "on",
+    "OFF",
+    "y",
+    "n",
+    "true",
+    "False",
+    "null",
+    "~",
+    "Null",
+    "",
+    "0o17",
+    "017",
+    "0x1F",
+    "0b101",
+    "1_000",
+    "-3",
+    "+4",
+    "1e3",
+    "1.5e-3",
+    ".5",
+    "1.",
+    ".inf",
+    "-.Inf",
+    ".nan",
+    "=",
+    "2001-12-14",
+    "2001-12-14t21:59:43.10-05:00",
+    "12:30",
+    "a b",
+    "uav.arm",
+    "x < 0.5 and h > 1",
+    "'quoted: yes'",
+    '"dq \\t é"',
+    "é",
+    "0.1",
+    "-0",
+    "1_0.5",
+]
 
 
 @st.composite
@@ -64,8 +106,13 @@ def documents(draw, depth: int = 0) -> str:
     """Block-style YAML text with random keys, scalars, flows, blocks and anchors."""
     lines = []
     n = draw(st.integers(1, 4))
-    keys = draw(st.lists(st.sampled_from(["a", "b", "kind", "yes", "on", "1", "x y", "<<",
-                                          "events", "é"]), min_size=n, max_size=n))
+    keys = draw(
+        st.lists(
+            st.sampled_from(["a", "b", "kind", "yes", "on", "1", "x y", "<<", "events", "é"]),
+            min_size=n,
+            max_size=n,
+        )
+    )
     for k in keys:
         form = draw(st.integers(0, 6 if depth < 2 else 3))
         pad = "  " * depth
@@ -93,9 +140,11 @@ def documents(draw, depth: int = 0) -> str:
 
 @pytest.mark.filterwarnings("ignore::ruamel.yaml.error.ReusedAnchorWarning")
 @settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(text=documents(), noise=st.sampled_from(["", "\t", "  ", ": ", "- ", "*anc0", "&",
-                                                "---\n", "[", "'", "!!str x"]),
-       where=st.integers(0, 400))
+@given(
+    text=documents(),
+    noise=st.sampled_from(["", "\t", "  ", ": ", "- ", "*anc0", "&", "---\n", "[", "'", "!!str x"]),
+    where=st.integers(0, 400),
+)
 def test_random_documents_compose_alike(tmp_path_factory, text, noise, where):
     """Valid documents, and documents broken by one inserted token (which libyaml may
     reject: then ruamel reports, on both paths)."""

@@ -40,21 +40,35 @@ SUPCON = {"H_A1", "H_A2", "H_B3"}  # not controllable: S = supcon
 
 # Table table_ev: label -> (description, controllable as printed in the table).
 TABLE_UAV = {
-    "α1": ("Arm", True), "α3": ("Disarm", True), "α5": ("Take off", True),
-    "α7": ("Land", True), "α9": ("Keep hovering", True), "α11": ("Return to home", True),
-    "α14": ("Start mission", False), "α15": ("Keep mission", True),
-    "α18": ("Receive mission", False), "α20": ("Finish mission", False),
-    "α22": ("Time out", False), "α24": ("Detect obstacles", False),
-    "α26": ("Detect free space", False), "α27": ("Keep avoiding", True),
+    "α1": ("Arm", True),
+    "α3": ("Disarm", True),
+    "α5": ("Take off", True),
+    "α7": ("Land", True),
+    "α9": ("Keep hovering", True),
+    "α11": ("Return to home", True),
+    "α14": ("Start mission", False),
+    "α15": ("Keep mission", True),
+    "α18": ("Receive mission", False),
+    "α20": ("Finish mission", False),
+    "α22": ("Time out", False),
+    "α24": ("Detect obstacles", False),
+    "α26": ("Detect free space", False),
+    "α27": ("Keep avoiding", True),
     "α29": ("Clear mission", False),  # the table says X; we resolve it (parity rule)
 }
 TABLE_UGV = {
-    "β1": ("Start mission", True), "β4": ("Detect obstacles", False),
-    "β6": ("Detect free space", False), "β7": ("Keep avoiding", True),
-    "β10": ("Network connected", False), "β12": ("Network disconnected", False),
-    "β13": ("Keep formation", True), "β15": ("Keep mission", True),
-    "β18": ("Receive mission", False), "β20": ("Finish mission", False),
-    "β21": ("Clear mission", True), "β23": ("Break formation", True),
+    "β1": ("Start mission", True),
+    "β4": ("Detect obstacles", False),
+    "β6": ("Detect free space", False),
+    "β7": ("Keep avoiding", True),
+    "β10": ("Network connected", False),
+    "β12": ("Network disconnected", False),
+    "β13": ("Keep formation", True),
+    "β15": ("Keep mission", True),
+    "β18": ("Receive mission", False),
+    "β20": ("Finish mission", False),
+    "β21": ("Clear mission", True),
+    "β23": ("Break formation", True),
 }
 
 
@@ -91,15 +105,31 @@ def mission_run(ugvs):
     """The Sec. 5.2.1 run: UAV A1-A2-A3-A4-(A5)-A4-A3, UGVs navigate, avoid, form, finish,
     UAV lands (A2) and the mission is cleared (A1)."""
     a, b = ugvs[0], ugvs[-1]
-    run = ["uav.arm", "uav.receive_mission", "uav.take_off", "uav.keep_hovering",
-           "uav.start_mission", "uav.keep_mission", "uav.detect_obstacle", "uav.keep_avoiding",
-           "uav.detect_free", "uav.keep_mission", "uav.finish_mission", "uav.keep_hovering"]
+    run = [
+        "uav.arm",
+        "uav.receive_mission",
+        "uav.take_off",
+        "uav.keep_hovering",
+        "uav.start_mission",
+        "uav.keep_mission",
+        "uav.detect_obstacle",
+        "uav.keep_avoiding",
+        "uav.detect_free",
+        "uav.keep_mission",
+        "uav.finish_mission",
+        "uav.keep_hovering",
+    ]
     run += [f"{u}.receive_mission" for u in ugvs] + [f"{u}.start_mission" for u in ugvs]
     run += [f"{u}.keep_mission" for u in ugvs]
     run += [f"{a}.detect_obstacle", f"{a}.keep_avoiding", f"{a}.detect_free", f"{a}.keep_mission"]
     run += [f"{u}.network_connected" for u in ugvs] + [f"{u}.keep_formation" for u in ugvs]
-    run += [f"{b}.detect_obstacle", f"{b}.keep_avoiding", f"{b}.detect_free",
-            f"{b}.network_connected", f"{b}.keep_formation"]
+    run += [
+        f"{b}.detect_obstacle",
+        f"{b}.keep_avoiding",
+        f"{b}.detect_free",
+        f"{b}.network_connected",
+        f"{b}.keep_formation",
+    ]
     run += [f"{u}.finish_mission" for u in ugvs] + ["uav.land", "uav.clear_mission"]
     return run
 
@@ -108,11 +138,13 @@ def in_language(A, string, marked=False):
     """Whether ``string`` is in L(A) (or Lm(A))."""
     B = _word(A, string)
     from hshc.des import is_sublanguage
+
     return is_sublanguage(B, A, marked=marked)
 
 
 def _word(A, string):
     from hshc.des import Automaton
+
     states = [str(i) for i in range(len(string) + 1)]
     tr = [(str(i), e, str(i + 1)) for i, e in enumerate(string)]
     ctrl = [e for e, c in zip(A.events, A.controllable, strict=True) if c]
@@ -188,11 +220,22 @@ def test_hybrid_parts():
     assert ("A2", "receive_mission") in g and ("A4", "finish_mission") in g
     assert ("A2", "time_out") in g and ("A4", "time_out") in g and ("A5", "time_out") in g
     assert h.flows["A1"].controller == "motors_off" and h.flows["A3"].controller == "quadrotor"
-    assert h.flows["A5"].terms == ("u_obstacle",)   # the avoidance reflex on detection
+    assert h.flows["A5"].terms == ("u_obstacle",)  # the avoidance reflex on detection
     inv = h.invariants["A3"]
-    env = h.environment({"h": 3.0, "vx": 0.0, "vy": 0.0, "vz": 0.01, "ux": 0.0, "uy": 0.1,
-                         "uz": 0.0, "obstacle_distance": 5.0, "control_active": True,
-                         "tau": 20.0})
+    env = h.environment(
+        {
+            "h": 3.0,
+            "vx": 0.0,
+            "vy": 0.0,
+            "vz": 0.01,
+            "ux": 0.0,
+            "uy": 0.1,
+            "uz": 0.0,
+            "obstacle_distance": 5.0,
+            "control_active": True,
+            "tau": 20.0,
+        }
+    )
     assert inv.evaluate(env) is True
     assert inv.evaluate({**env, "h": 0.0}) is False
     assert inv.evaluate({**env, "h": 0.0, "tau": 1.0}) is True  # settling after a jump
@@ -208,9 +251,17 @@ def test_hybrid_parts():
     assert b.flows["B4"].terms == ("u_tracking",) and b.flows["B3"].terms == ("u_obstacle",)
     ctl = {e.name: e.control for e in b.file.events if e.control is not None}
     assert ctl["keep_formation"] == ["u_tracking", "u_formation"]  # beta13 is the input
-    assert ctl["keep_avoiding"] == ["u_tracking", "u_obstacle"]    # beta7
-    envb = b.environment({"v": 0.4, "ux": 0.2, "uy": 0.0, "obstacle_distance": 0.5,
-                          "network_connected": True, "drive_ok": True})
+    assert ctl["keep_avoiding"] == ["u_tracking", "u_obstacle"]  # beta7
+    envb = b.environment(
+        {
+            "v": 0.4,
+            "ux": 0.2,
+            "uy": 0.0,
+            "obstacle_distance": 0.5,
+            "network_connected": True,
+            "drive_ok": True,
+        }
+    )
     assert b.invariants["B3"].evaluate(envb) is True
     assert b.invariants["B3"].evaluate({**envb, "obstacle_distance": 3.0}) is False
     # B3 claims motion of a working drive only (issue 16: stuck wheels, drive_ok false)
@@ -241,10 +292,16 @@ def test_six_specs_with_policies_and_state_names():
 def test_avoidance_specs_follow_the_text():
     s = team()
     for name, (x1, x2, x3), (det, keep, free) in [
-        ("H_A2", ("o1", "o2", "o3"),
-         ("uav.detect_obstacle", "uav.keep_avoiding", "uav.detect_free")),
-        ("H_B2", ("v1", "v2", "v3"),
-         ("ugv1.detect_obstacle", "ugv1.keep_avoiding", "ugv1.detect_free")),
+        (
+            "H_A2",
+            ("o1", "o2", "o3"),
+            ("uav.detect_obstacle", "uav.keep_avoiding", "uav.detect_free"),
+        ),
+        (
+            "H_B2",
+            ("v1", "v2", "v3"),
+            ("ugv1.detect_obstacle", "ugv1.keep_avoiding", "ugv1.detect_free"),
+        ),
     ]:
         t = set(spec(s, name).transitions())
         assert (x1, det, x2) in t and (x2, keep, x3) in t and (x3, det, x2) in t
@@ -269,8 +326,14 @@ def test_h_b3_transitions_of_sec_4_3_for_every_ugv():
 def test_local_plants(n):
     s = team(n)
     ugvs = [f"ugv{i}" for i in range(1, n + 1)]
-    expect = {"H_A1": ["uav"], "H_A2": ["uav"], "H_A3": ["uav", *ugvs], "H_B1": ["uav", *ugvs],
-              "H_B2": ugvs, "H_B3": ugvs}
+    expect = {
+        "H_A1": ["uav"],
+        "H_A2": ["uav"],
+        "H_A3": ["uav", *ugvs],
+        "H_B1": ["uav", *ugvs],
+        "H_B2": ugvs,
+        "H_B3": ugvs,
+    }
     for sp in s.specs:
         assert [c.name for c in local_plant(s, sp.automaton)] == expect[sp.name]
 
@@ -294,7 +357,8 @@ def test_shortest_witnesses():
         cex = controllability_counterexample(local_plant(s, H), H)
         got[name] = cex
         unc = set(team().component("uav").uncontrollable_events).union(
-            *[c.uncontrollable_events for c in s.components])
+            *[c.uncontrollable_events for c in s.components]
+        )
         assert cex.event in unc
     assert list(got["H_A1"].string) == ["uav.arm", "uav.take_off", "uav.keep_mission"]
     assert list(got["H_A2"].string)[-1] == "uav.return_home" and len(got["H_A2"].string) == 5
@@ -306,8 +370,14 @@ def test_shortest_witnesses():
 def test_supervisor_sizes_n2():
     S = supervisors(2)
     sizes = {k: (v.n_states, v.n_transitions) for k, v in S.items()}
-    assert sizes == {"H_A1": (5, 21), "H_A2": (6, 26), "H_A3": (192, 2064),
-                     "H_B1": (125, 1267), "H_B2": (29, 172), "H_B3": (30, 160)}
+    assert sizes == {
+        "H_A1": (5, 21),
+        "H_A2": (6, 26),
+        "H_A3": (192, 2064),
+        "H_B1": (125, 1267),
+        "H_B2": (29, 172),
+        "H_B3": (30, 160),
+    }
 
 
 def test_supcon_disables_only_what_it_must():
@@ -315,17 +385,23 @@ def test_supcon_disables_only_what_it_must():
     uav = s.component("uav")
     S1 = supervisors()["H_A1"]
     dis1 = {k: v for k, v in condat([uav], S1).items() if v}
-    assert dis1 == {"(A3,t2)": frozenset({"uav.keep_mission"}),
-                    "(A4,t3)": frozenset({"uav.keep_hovering"})}
+    assert dis1 == {
+        "(A3,t2)": frozenset({"uav.keep_mission"}),
+        "(A4,t3)": frozenset({"uav.keep_hovering"}),
+    }
     S2 = supervisors()["H_A2"]
     dis2 = {k: v for k, v in condat([uav], S2).items() if v}
-    assert dis2 == {"(A5,o2)": frozenset({"uav.return_home"}),
-                    "(A5,o3)": frozenset({"uav.return_home"})}
+    assert dis2 == {
+        "(A5,o2)": frozenset({"uav.return_home"}),
+        "(A5,o3)": frozenset({"uav.return_home"}),
+    }
     # S_B3: a UGV may clear the mission only when the other UGV is not on the road.
     S3 = supervisors()["H_B3"]
     assert in_language(S3, ["ugv1.receive_mission", "ugv1.start_mission", "ugv1.clear_mission"])
-    assert not in_language(S3, ["ugv1.receive_mission", "ugv1.start_mission",
-                                "ugv2.start_mission", "ugv1.clear_mission"])
+    assert not in_language(
+        S3,
+        ["ugv1.receive_mission", "ugv1.start_mission", "ugv2.start_mission", "ugv1.clear_mission"],
+    )
 
 
 @pytest.mark.parametrize("n", [2, 4])
@@ -333,14 +409,32 @@ def test_supervisors_nonempty_and_sensible(n):
     S = supervisors(n)
     for name, sup in S.items():
         assert not sup.is_empty, name
-    uav_run = ["uav.arm", "uav.receive_mission", "uav.take_off", "uav.start_mission",
-               "uav.keep_mission", "uav.detect_obstacle", "uav.keep_avoiding", "uav.detect_free",
-               "uav.return_home", "uav.land", "uav.disarm"]
+    uav_run = [
+        "uav.arm",
+        "uav.receive_mission",
+        "uav.take_off",
+        "uav.start_mission",
+        "uav.keep_mission",
+        "uav.detect_obstacle",
+        "uav.keep_avoiding",
+        "uav.detect_free",
+        "uav.return_home",
+        "uav.land",
+        "uav.disarm",
+    ]
     for name in ("H_A1", "H_A2"):
         assert in_language(S[name], uav_run, marked=True), name
-    ugv_run = ["ugv1.receive_mission", "ugv1.start_mission", "ugv1.keep_mission",
-               "ugv1.detect_obstacle", "ugv1.keep_avoiding", "ugv1.detect_free",
-               "ugv1.network_connected", "ugv1.keep_formation", "ugv1.finish_mission"]
+    ugv_run = [
+        "ugv1.receive_mission",
+        "ugv1.start_mission",
+        "ugv1.keep_mission",
+        "ugv1.detect_obstacle",
+        "ugv1.keep_avoiding",
+        "ugv1.detect_free",
+        "ugv1.network_connected",
+        "ugv1.keep_formation",
+        "ugv1.finish_mission",
+    ]
     assert in_language(S["H_B3"], ugv_run, marked=True)
     assert in_language(S["H_B2"], ugv_run, marked=True)
 
@@ -378,8 +472,16 @@ def test_sec5_mission_run_under_supervision(n):
 
 def test_uav_cannot_land_before_the_ugvs_complete():
     modular = sync(*team().components, *supervisors().values())
-    early = ["uav.arm", "uav.receive_mission", "uav.take_off", "uav.start_mission",
-             "uav.finish_mission", "ugv1.receive_mission", "ugv1.start_mission", "uav.land"]
+    early = [
+        "uav.arm",
+        "uav.receive_mission",
+        "uav.take_off",
+        "uav.start_mission",
+        "uav.finish_mission",
+        "ugv1.receive_mission",
+        "ugv1.start_mission",
+        "uav.land",
+    ]
     assert not in_language(modular, early)
     assert in_language(modular, early[:-1])
 
@@ -414,11 +516,17 @@ def test_findings_hold_with_alpha29_uncontrollable():
 
 def _without(A, drop):
     from hshc.des import Automaton
+
     tr = [t for t in A.transitions() if t not in drop]
-    return Automaton.from_lists(A.name, list(A.state_names), list(A.events), tr,
-                                A.state_names[A.initial],
-                                [A.state_names[i] for i in np.flatnonzero(A.marked)],
-                                list(A.controllable_events))
+    return Automaton.from_lists(
+        A.name,
+        list(A.state_names),
+        list(A.events),
+        tr,
+        A.state_names[A.initial],
+        [A.state_names[i] for i in np.flatnonzero(A.marked)],
+        list(A.controllable_events),
+    )
 
 
 def test_the_reasons_of_the_uncontrollable_findings():
@@ -488,8 +596,7 @@ def test_tct_agrees_n2(tmp_path, monkeypatch):
     pitct.init("tct", overwrite=True)
     s = team()
     labels = {
-        inst: {e.name: int(e.label[1:]) for e in s.models[inst].file.events}
-        for inst in s.instances
+        inst: {e.name: int(e.label[1:]) for e in s.models[inst].file.events} for inst in s.instances
     }
 
     def code(ev):
@@ -522,7 +629,9 @@ def test_tct_agrees_n2(tmp_path, monkeypatch):
         pitct.supcon("S" + k, "G" + k, "K" + k)
         sup = supervisors()[sp.name]
         assert (pitct.statenum("S" + k), pitct.transnum("S" + k)) == (
-            sup.n_states, sup.n_transitions), sp.name
+            sup.n_states,
+            sup.n_transitions,
+        ), sp.name
         pitct.selfloop("F" + k, "S" + k, sorted(every - local))
         pitct.selfloop("A" + k, "R" + k, sorted(every - {code(e) for e in H.events}))
         full.append(k)
@@ -543,5 +652,4 @@ def test_return_home_in_flight_but_not_while_avoiding():
     assert in_language(modular, [*fly, "uav.return_home"])
     assert in_language(modular, [*fly, "uav.detect_obstacle", "uav.keep_avoiding"])
     assert not in_language(modular, [*fly, "uav.detect_obstacle", "uav.return_home"])
-    assert in_language(modular, [*fly, "uav.detect_obstacle", "uav.detect_free",
-                                 "uav.return_home"])
+    assert in_language(modular, [*fly, "uav.detect_obstacle", "uav.detect_free", "uav.return_home"])

@@ -37,6 +37,7 @@ DATA = Path(__file__).parent / "data" / "review"
 SYSTEM = "models/factory/factory.yaml"
 BUFFER = "specs/factory/buffer.yaml"
 
+
 def run(*args: str):
     return CliRunner().invoke(app, ["review", *args])
 
@@ -61,10 +62,12 @@ def edit(root: Path, rel: str, old: str, new: str, count: int = 1) -> None:
     p.write_text(text.replace(old, new))
 
 
-TWO_SLOTS = ("  - {from: full, event: m2.start, to: empty}\n",
-             "  - {from: full, event: m2.start, to: empty}\n"
-             "  - {from: full, event: m1.finish, to: full2}\n"
-             "  - {from: full2, event: m2.start, to: full}\n")
+TWO_SLOTS = (
+    "  - {from: full, event: m2.start, to: empty}\n",
+    "  - {from: full, event: m2.start, to: empty}\n"
+    "  - {from: full, event: m1.finish, to: full2}\n"
+    "  - {from: full2, event: m2.start, to: full}\n",
+)
 
 
 def two_slot_buffer(root: Path) -> None:
@@ -76,9 +79,13 @@ def two_slot_buffer(root: Path) -> None:
 def add_starve(root: Path) -> None:
     """Add the Starve spec, which conflicts with Buffer."""
     shutil.copy(DATA / "starve.yaml", root / "specs/factory/starve.yaml")
-    edit(root, SYSTEM, "bind: {m1: m1, m2: all}}\n",
-         "bind: {m1: m1, m2: all}}\n"
-         "  - {name: Starve, file: ../../specs/factory/starve.yaml, bind: {m1: m1, m2: all}}\n")
+    edit(
+        root,
+        SYSTEM,
+        "bind: {m1: m1, m2: all}}\n",
+        "bind: {m1: m1, m2: all}}\n"
+        "  - {name: Starve, file: ../../specs/factory/starve.yaml, bind: {m1: m1, m2: all}}\n",
+    )
 
 
 # ------------------------------------------------------------------ issue: new sequence
@@ -103,15 +110,18 @@ def test_new_sequence_in_markdown_and_text(pair):
     md = res.output
     assert md.startswith(COMMENT_MARKER + "\n")
     assert "| Buffer | POL1, POL2 | changed | 2 → 3 | 8 → 14 | — | yes |" in md
-    assert "**Allowed now, forbidden before (shortest 2):**\n- `m1.start m1.finish m1.start`\n" \
-           "- `m1.start m1.breakdown m1.repair m1.start m1.finish m1.start`\n" in md
+    assert (
+        "**Allowed now, forbidden before (shortest 2):**\n- `m1.start m1.finish m1.start`\n"
+        "- `m1.start m1.breakdown m1.repair m1.start m1.finish m1.start`\n" in md
+    )
     assert "**Forbidden now, allowed before: none**" in md
-    assert "### Buffer (POL1, POL2): changed\n\n" \
-           "- POL1: An M2 machine may start only when the buffer holds a part.\n" \
-           "- POL2: M1 may not put a part into a full buffer.\n" in md
+    assert (
+        "### Buffer (POL1, POL2): changed\n\n"
+        "- POL1: An M2 machine may start only when the buffer holds a part.\n"
+        "- POL2: M1 may not put a part into a full buffer.\n" in md
+    )
     txt = run(str(base), str(head), "-k", "1", "--format", "text").output
-    assert "Allowed now, forbidden before (shortest 1):\n      m1.start m1.finish m1.start\n" \
-        in txt
+    assert "Allowed now, forbidden before (shortest 1):\n      m1.start m1.finish m1.start\n" in txt
     assert "Buffer [POL1, POL2]: changed, behaviour change: yes" in txt
 
 
@@ -137,11 +147,12 @@ def test_renaming_reordering_reformatting_reports_no_behaviour_change(pair):
         "  - name: vacant\n    marked: true\n    initial: true\n"
         "transitions:\n"
         "  - from: occupied\n    event: m2.start\n    to: vacant\n"
-        "  - {from: vacant,   event: m1.finish, to: occupied}\n")
+        "  - {from: vacant,   event: m1.finish, to: occupied}\n"
+    )
     edit(head, "models/factory/m1.yaml", "idle", "waiting", count=4)
     m1 = (head / "models/factory/m1.yaml").read_text().splitlines(keepends=True)
     i = next(n for n, line in enumerate(m1) if line.startswith("transitions:"))
-    (head / "models/factory/m1.yaml").write_text("".join(m1[:i + 1] + m1[i + 1:][::-1]))
+    (head / "models/factory/m1.yaml").write_text("".join(m1[: i + 1] + m1[i + 1 :][::-1]))
     res = run(str(base), str(head))
     assert res.exit_code == 0, res.output
     assert "**No behaviour change**" in res.output
@@ -154,9 +165,13 @@ def test_renaming_reordering_reformatting_reports_no_behaviour_change(pair):
 def test_redundant_state_changes_sizes_but_not_behaviour(pair):
     base, head = pair
     edit(head, BUFFER, "  - {name: full}\n", "  - {name: full}\n  - {name: empty2, marked: true}\n")
-    edit(head, BUFFER, "  - {from: full, event: m2.start, to: empty}\n",
-         "  - {from: full, event: m2.start, to: empty2}\n"
-         "  - {from: empty2, event: m1.finish, to: full}\n")
+    edit(
+        head,
+        BUFFER,
+        "  - {from: full, event: m2.start, to: empty}\n",
+        "  - {from: full, event: m2.start, to: empty2}\n"
+        "  - {from: empty2, event: m1.finish, to: full}\n",
+    )
     r = review(str(base), str(head))
     assert r.head.system.specs[0].automaton.n_states == 3
     assert not r.behaviour.changed and r.changed_specs == []
@@ -209,8 +224,12 @@ def test_empty_supervisor_regresses(pair):
     base, head = pair
     # M1 may never finish: the only way to complete is to never start, so supcon is
     # not empty; but unmarking the initial state leaves no marked string at all.
-    edit(head, BUFFER, "  - {name: empty, initial: true, marked: true}",
-         "  - {name: empty, initial: true}")
+    edit(
+        head,
+        BUFFER,
+        "  - {name: empty, initial: true, marked: true}",
+        "  - {name: empty, initial: true}",
+    )
     r = review(str(base), str(head))
     assert "Buffer: supervisor non-empty: yes -> no" in r.regressions
     assert "supervised system non-empty: yes -> no" in r.regressions
@@ -224,16 +243,24 @@ def test_mode_switch_to_monolithic_keeps_behaviour(pair):
     r = review(str(base), str(head))
     assert not r.behaviour.changed and r.exit_code == 0
     assert [(v.label, v.before, v.after) for v in r.verdicts] == [
-        ("modular = centralized", True, None)]
+        ("modular = centralized", True, None)
+    ]
 
 
 def test_plant_changes_are_reported_per_component(pair):
     base, head = pair
-    edit(head, "models/factory/m1.yaml", "  - {from: down, event: repair, to: idle}\n",
-         "  - {from: down, event: repair, to: idle}\n"
-         "  - {from: idle, event: breakdown, to: down}\n")
-    edit(head, "models/factory/m1.yaml", "{name: repair, controllable: true",
-         "{name: repair, controllable: false")
+    edit(
+        head,
+        "models/factory/m1.yaml",
+        "  - {from: down, event: repair, to: idle}\n",
+        "  - {from: down, event: repair, to: idle}\n  - {from: idle, event: breakdown, to: down}\n",
+    )
+    edit(
+        head,
+        "models/factory/m1.yaml",
+        "{name: repair, controllable: true",
+        "{name: repair, controllable: false",
+    )
     edit(head, SYSTEM, "parameters: {n_m2: 1}", "parameters: {n_m2: 2}")
     r = review(str(base), str(head), k=1)
     got = {c.name: c for c in r.changed_components}
@@ -242,12 +269,18 @@ def test_plant_changes_are_reported_per_component(pair):
     assert got["m1"].behaviour.forbidden == []
     assert got["m1"].controllability == [("m1.repair", True, False)]
     md = review_markdown(r)
-    assert "### Plant component `m1`: changed\n\n- 3 states, 4 transitions → 3 states, " \
-           "5 transitions\n- m1.repair: controllable → uncontrollable\n" in md
+    assert (
+        "### Plant component `m1`: changed\n\n- 3 states, 4 transitions → 3 states, "
+        "5 transitions\n- m1.repair: controllable → uncontrollable\n" in md
+    )
     assert "### Plant component `m2_2`: added" in md
     edit(head, "models/factory/m1.yaml", "  - {from: idle, event: breakdown, to: down}\n", "")
-    edit(head, "models/factory/m1.yaml", '''  - {name: repair,''',
-         "  - {name: idle_ping, controllable: true}\n  - {name: repair,")
+    edit(
+        head,
+        "models/factory/m1.yaml",
+        """  - {name: repair,""",
+        "  - {name: idle_ping, controllable: true}\n  - {name: repair,",
+    )
     c = next(c for c in review(str(base), str(head)).components if c.name == "m1")
     # a new event that never occurs: same strings, but now m1 takes part in it
     assert c.status == "changed" and c.behaviour.allowed == c.behaviour.forbidden == []
@@ -276,8 +309,22 @@ def test_output_is_deterministic(pair):
 
 # ------------------------------------------------------------------ git revisions
 def git(repo: Path, *args: str) -> None:
-    subprocess.run(["git", "-C", str(repo), "-c", "user.name=t", "-c", "user.email=t@t",
-                    "-c", "commit.gpgsign=false", *args], check=True, capture_output=True)
+    subprocess.run(
+        [
+            "git",
+            "-C",
+            str(repo),
+            "-c",
+            "user.name=t",
+            "-c",
+            "user.email=t@t",
+            "-c",
+            "commit.gpgsign=false",
+            *args,
+        ],
+        check=True,
+        capture_output=True,
+    )
 
 
 @pytest.fixture
@@ -329,12 +376,18 @@ def test_git_invalid_model_names_the_revision_not_the_temp_folder(repo):
 # ------------------------------------------------------------------ bad input: exit 2
 def test_bad_inputs_exit_2(repo, tmp_path):
     cases = [
-        (["nosuchrev", "HEAD", SYSTEM, "--repo", str(repo)],
-         "'nosuchrev' is neither a file or folder nor a git revision of"),
-        (["HEAD~1", "HEAD", "models/nope.yaml", "--repo", str(repo)],
-         "HEAD:models/nope.yaml: no such file"),
-        (["HEAD", "HEAD", SYSTEM, "--repo", str(tmp_path / "base0")],
-         "is not a file or folder, and"),
+        (
+            ["nosuchrev", "HEAD", SYSTEM, "--repo", str(repo)],
+            "'nosuchrev' is neither a file or folder nor a git revision of",
+        ),
+        (
+            ["HEAD~1", "HEAD", "models/nope.yaml", "--repo", str(repo)],
+            "HEAD:models/nope.yaml: no such file",
+        ),
+        (
+            ["HEAD", "HEAD", SYSTEM, "--repo", str(tmp_path / "base0")],
+            "is not a file or folder, and",
+        ),
         ([str(repo), str(repo), "-p", "n_m2"], "--param 'n_m2': expected NAME=VALUE"),
         ([str(repo), str(repo), "-f", "html"], "'html' is not one of 'markdown', 'text'"),
         ([str(repo), str(repo), "-k", "-1"], "--witnesses -1: expected a number >= 0"),
@@ -361,10 +414,10 @@ def test_product_state_limit():
     from hshc.des import StateLimitError
     from hshc.review.witness import Product
 
-    A = Automaton.from_lists("A", ["0", "1"], ["a"], [("0", "a", "1"), ("1", "a", "0")],
-                             "0", ["0"])
-    B = Automaton.from_lists("B", ["0", "1", "2"], ["a"],
-                             [("0", "a", "1"), ("1", "a", "2"), ("2", "a", "0")], "0", ["0"])
+    A = Automaton.from_lists("A", ["0", "1"], ["a"], [("0", "a", "1"), ("1", "a", "0")], "0", ["0"])
+    B = Automaton.from_lists(
+        "B", ["0", "1", "2"], ["a"], [("0", "a", "1"), ("1", "a", "2"), ("2", "a", "0")], "0", ["0"]
+    )
     assert Product(A, B).n_states == 6
     with pytest.raises(StateLimitError, match=r"comparing 'A' with 'B'.*max_states=4"):
         Product(A, B, max_states=4)
@@ -442,8 +495,8 @@ def test_witnesses_are_the_shortlex_first_strings(ab, k, marked):
     if len(expect) >= k:
         assert got == expect[:k]
     else:
-        assert got[:len(expect)] == expect
-        assert all(len(s) > 4 for s in got[len(expect):])
+        assert got[: len(expect)] == expect
+        assert all(len(s) > 4 for s in got[len(expect) :])
 
 
 @SETTINGS
@@ -499,8 +552,14 @@ def test_long_witness_on_a_ring():
     """A difference far from the initial state: the witness is the one shortest path."""
     n = 300
     ring = [(f"q{i}", "a", f"q{(i + 1) % n}") for i in range(n)]
-    A = Automaton.from_lists("A", [f"q{i}" for i in range(n)], ["a", "b"],
-                             [*ring, (f"q{n - 1}", "b", "q0")], "q0", ["q0"])
+    A = Automaton.from_lists(
+        "A",
+        [f"q{i}" for i in range(n)],
+        ["a", "b"],
+        [*ring, (f"q{n - 1}", "b", "q0")],
+        "q0",
+        ["q0"],
+    )
     B = Automaton.from_lists("B", [f"q{i}" for i in range(n)], ["a", "b"], ring, "q0", ["q0"])
     assert new_strings(A, B, 2) == [("a",) * (n - 1) + ("b",), ("a",) * (2 * n - 1) + ("b",)]
     assert new_strings(B, A, 2) == []
@@ -540,11 +599,17 @@ def test_doc_workflow_runs_validate_synth_review_and_posts_the_comment():
     assert wf["permissions"]["pull-requests"] == "write"
     (job,) = wf["jobs"].values()
     runs = "\n".join(s.get("run", "") for s in job["steps"])
-    for cmd in ("hshc validate models/ specs/", 'hshc synth "$SYSTEM"',
-                'hshc review "origin/${{ github.base_ref }}" HEAD "$SYSTEM" --format markdown'):
+    for cmd in (
+        "hshc validate models/ specs/",
+        'hshc synth "$SYSTEM"',
+        'hshc review "origin/${{ github.base_ref }}" HEAD "$SYSTEM" --format markdown',
+    ):
         assert cmd in runs
-    script = next(s["with"]["script"] for s in job["steps"]
-                  if s.get("uses", "").startswith("actions/github-script"))
+    script = next(
+        s["with"]["script"]
+        for s in job["steps"]
+        if s.get("uses", "").startswith("actions/github-script")
+    )
     assert COMMENT_MARKER in script and "createComment" in script
     assert job["steps"][0]["with"]["fetch-depth"] == 0
 

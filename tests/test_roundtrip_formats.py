@@ -19,27 +19,46 @@ from hshc.export.yamlfmt import read_anonymous, write_yaml
 from hshc.synthesis.io import YAML_HEADER, load_automaton_file
 
 SHORT = st.text(alphabet=st.sampled_from("abfsxyz_0123456789"), min_size=1, max_size=8).filter(
-    lambda s: s[0].isalpha())
+    lambda s: s[0].isalpha()
+)
 LONG = st.text(alphabet=st.sampled_from("abqAZ_09"), min_size=9, max_size=14).filter(
-    lambda s: s[0].isalpha())
+    lambda s: s[0].isalpha()
+)
 
 
 @st.composite
 def automata(draw: st.DrawFn) -> Automaton:
     n = draw(st.integers(1, 300))
     m = draw(st.integers(1, 5))
-    events = draw(st.lists(st.one_of(SHORT, LONG) if draw(st.booleans()) else SHORT,
-                           min_size=m, max_size=m, unique=True))
-    pairs = draw(st.lists(st.tuples(st.integers(0, n - 1), st.integers(0, m - 1)),
-                          unique=True, max_size=3 * n))
+    events = draw(
+        st.lists(
+            st.one_of(SHORT, LONG) if draw(st.booleans()) else SHORT,
+            min_size=m,
+            max_size=m,
+            unique=True,
+        )
+    )
+    pairs = draw(
+        st.lists(
+            st.tuples(st.integers(0, n - 1), st.integers(0, m - 1)), unique=True, max_size=3 * n
+        )
+    )
     dst = draw(st.lists(st.integers(0, n - 1), min_size=len(pairs), max_size=len(pairs)))
     named = draw(st.booleans())
     names = [f"st{i}x" for i in range(n)] if named else None
     return Automaton.from_arrays(
-        "A", events, draw(st.lists(st.booleans(), min_size=m, max_size=m)), n,
-        draw(st.integers(0, n - 1)), draw(st.lists(st.booleans(), min_size=n, max_size=n)),
-        [p[0] for p in pairs], [p[1] for p in pairs], dst,
-        observable=draw(st.lists(st.booleans(), min_size=m, max_size=m)), state_names=names)
+        "A",
+        events,
+        draw(st.lists(st.booleans(), min_size=m, max_size=m)),
+        n,
+        draw(st.integers(0, n - 1)),
+        draw(st.lists(st.booleans(), min_size=n, max_size=n)),
+        [p[0] for p in pairs],
+        [p[1] for p in pairs],
+        dst,
+        observable=draw(st.lists(st.booleans(), min_size=m, max_size=m)),
+        state_names=names,
+    )
 
 
 def same(A: Automaton, B: Automaton, *, names: bool) -> None:
@@ -75,7 +94,8 @@ def test_ads_round_trip(A):
     assert B.observable.tolist() == A.observable.tolist()
     assert B.marked[tct].tolist() == A.marked.tolist()
     assert sorted(zip(B.src.tolist(), B.evt.tolist(), B.dst.tolist(), strict=True)) == sorted(
-        zip(tct[A.src].tolist(), A.evt.tolist(), tct[A.dst].tolist(), strict=True))
+        zip(tct[A.src].tolist(), A.evt.tolist(), tct[A.dst].tolist(), strict=True)
+    )
     if A.state_names is not None:
         assert [B.state_names[t] for t in tct] == list(A.state_names)
 
@@ -88,8 +108,7 @@ def test_yaml_round_trip_through_the_file_reader(tmp_path_factory, A):
     B = load_automaton_file(f)
     same(A, B, names=False)
     assert B.observable.tolist() == A.observable.tolist()
-    want = [f"q{i}" for i in range(A.n_states)] if A.state_names is None else list(
-        A.state_names)
+    want = [f"q{i}" for i in range(A.n_states)] if A.state_names is None else list(A.state_names)
     assert list(B.state_names) == want
 
 
@@ -97,8 +116,17 @@ def anonymous(n: int = 50, seed: int = 0) -> Automaton:
     rng = np.random.default_rng(seed)
     src = np.repeat(np.arange(n), 3)
     evt = np.tile(np.arange(3), n)
-    return Automaton.from_arrays("T", ["s1", "f1", "s10"], [True, False, True], n, 3,
-                                 rng.random(n) < 0.3, src, evt, rng.integers(0, n, 3 * n))
+    return Automaton.from_arrays(
+        "T",
+        ["s1", "f1", "s10"],
+        [True, False, True],
+        n,
+        3,
+        rng.random(n) < 0.3,
+        src,
+        evt,
+        rng.integers(0, n, 3 * n),
+    )
 
 
 def test_array_readers_take_the_writers_layout_and_agree():
@@ -112,9 +140,16 @@ def test_array_readers_take_the_writers_layout_and_agree():
     same(A, B, names=False)
 
 
-@pytest.mark.parametrize("old,new", [(b'event: "f1"', b'event: "f2"'), (b"{from:", b"{frm: "),
-                                     (b'"q7"', b'"q07"'), (b'"q7"', b'"q 7"'),
-                                     (b"marked: true", b"marked: tru_")])
+@pytest.mark.parametrize(
+    "old,new",
+    [
+        (b'event: "f1"', b'event: "f2"'),
+        (b"{from:", b"{frm: "),
+        (b'"q7"', b'"q07"'),
+        (b'"q7"', b'"q 7"'),
+        (b"marked: true", b"marked: tru_"),
+    ],
+)
 def test_yaml_array_reader_refuses_anything_else(tmp_path, old, new):
     A = anonymous()
     text = write_yaml(A).encode()
@@ -122,9 +157,16 @@ def test_yaml_array_reader_refuses_anything_else(tmp_path, old, new):
     assert read_anonymous(text.replace(old, new, 1)) is None
 
 
-@pytest.mark.parametrize("old,new", [(b"s10 ", b"s11 "), (b"\n7  ", b"\n07 "),
-                                     (b"\n7  ", b"\n7x "), (b"\n7  ", b"\n 7 "),
-                                     (b"\n7  ", b"\n99 ")])
+@pytest.mark.parametrize(
+    "old,new",
+    [
+        (b"s10 ", b"s11 "),
+        (b"\n7  ", b"\n07 "),
+        (b"\n7  ", b"\n7x "),
+        (b"\n7  ", b"\n 7 "),
+        (b"\n7  ", b"\n99 "),
+    ],
+)
 def test_gen_array_reader_agrees_with_the_token_reader_on_edited_files(tmp_path, old, new):
     """Whatever the array reader makes of an edited file, the token reader makes too."""
     from hshc.export import gen as gen_mod
@@ -145,7 +187,8 @@ def test_gen_array_reader_agrees_with_the_token_reader_on_edited_files(tmp_path,
     f = tmp_path / "T.gen"
     f.write_bytes(bad)
     assert outcome(lambda: read_gen(f)) == outcome(
-        lambda: gen_mod._read(bad.decode(), str(f), None))
+        lambda: gen_mod._read(bad.decode(), str(f), None)
+    )
 
 
 def test_big_files_read_back(tmp_path: Path):

@@ -30,8 +30,7 @@ def client():
     c = p.connect(p.DIRECT)
     p.setTimeStep(1 / 250, physicsClientId=c)
     p.setGravity(0, 0, -9.81, physicsClientId=c)
-    p.createMultiBody(0, p.createCollisionShape(p.GEOM_PLANE, physicsClientId=c),
-                      physicsClientId=c)
+    p.createMultiBody(0, p.createCollisionShape(p.GEOM_PLANE, physicsClientId=c), physicsClientId=c)
     yield c
     p.disconnect(c)
 
@@ -43,12 +42,13 @@ def test_quadrotor_takes_off_and_hovers_at_the_commanded_height(client, vehicle)
     att, ctl = AttitudeLoop(par), QuadrotorController(par)
     ref = np.array([0.5, -0.3, 2.0])
     heights = []
-    for tick in range(50 * 8):                        # 8 s, position loop at 50 Hz
+    for tick in range(50 * 8):  # 8 s, position loop at 50 Hz
         pos, orn = p.getBasePositionAndOrientation(q.id, physicsClientId=client)
         lin, ang = p.getBaseVelocity(q.id, physicsClientId=client)
         rot = np.array(p.getMatrixFromQuaternion(orn)).reshape(3, 3)
-        x = state_from_enu(np.array(pos) - [0, 0, q.half_height], np.array(lin), rot,
-                           rot.T @ np.array(ang))
+        x = state_from_enu(
+            np.array(pos) - [0, 0, q.half_height], np.array(lin), rot, rot.T @ np.array(ang)
+        )
         a = ctl.desired_force(x, NED_TO_ENU @ ref, np.zeros(3), None, 0.02)
         force = tuple(NED_TO_ENU @ a)
         for k in range(5):
@@ -64,7 +64,7 @@ def test_quadrotor_takes_off_and_hovers_at_the_commanded_height(client, vehicle)
     pos = np.array(p.getBasePositionAndOrientation(q.id, physicsClientId=client)[0])
     pos[2] -= q.half_height
     assert np.linalg.norm(pos - ref) < 0.03
-    assert max(abs(h - ref[2]) for h in heights) < 0.03        # steady over the last 2 s
+    assert max(abs(h - ref[2]) for h in heights) < 0.03  # steady over the last 2 s
 
 
 def test_rotor_wrench_is_the_mixer_of_the_rotor_speeds(client):
@@ -99,14 +99,18 @@ def test_diff_drive_follows_a_commanded_twist(client):
         p.stepSimulation(physicsClientId=client)
     ideal = unicycle_step(np.array([0.0, 0.0, 0.3]), np.array(v), np.array(w), 8.0)
     pose = bot.pose()
-    assert np.linalg.norm(pose[:2] - ideal[:2]) < 0.1           # 3.2 m driven
+    assert np.linalg.norm(pose[:2] - ideal[:2]) < 0.1  # 3.2 m driven
     assert abs(math.remainder(pose[2] - ideal[2], 2 * math.pi)) < 0.05
 
 
 @settings(max_examples=300, deadline=None)
-@given(euler=st.tuples(*[st.floats(-0.6, 0.6)] * 3), omega=st.tuples(*[st.floats(-3, 3)] * 3),
-       acc=st.tuples(st.floats(-5, 5), st.floats(-5, 5), st.floats(2.0, 25)),
-       yaw=st.floats(-3.0, 3.0), agricultural=st.booleans())
+@given(
+    euler=st.tuples(*[st.floats(-0.6, 0.6)] * 3),
+    omega=st.tuples(*[st.floats(-3, 3)] * 3),
+    acc=st.tuples(st.floats(-5, 5), st.floats(-5, 5), st.floats(2.0, 25)),
+    yaw=st.floats(-3.0, 3.0),
+    agricultural=st.booleans(),
+)
 def test_attitude_loop_is_the_controllers_inner_loop(euler, omega, acc, yaw, agricultural):
     """The scalar ENU/FLU attitude loop equals QuadrotorController's geometric PD and
     unmix (NED/FRD) for the same desired force: one law, two frames.  The position loop
@@ -121,8 +125,9 @@ def test_attitude_loop_is_the_controllers_inner_loop(euler, omega, acc, yaw, agr
     ctl = QuadrotorController(prm)
     ctl.desired_force = lambda *_a, **_k: NED_TO_ENU @ force_enu  # type: ignore[method-assign]
     want = ctl.update(state, np.zeros(3), np.zeros(3), 0.004, yaw_ref=np.pi / 2 - yaw)
-    got = AttitudeLoop(prm).rotor_speeds(tuple(rot.ravel()), tuple(omega_world),
-                                         tuple(force_enu), yaw)
+    got = AttitudeLoop(prm).rotor_speeds(
+        tuple(rot.ravel()), tuple(omega_world), tuple(force_enu), yaw
+    )
     np.testing.assert_allclose(got, want, rtol=1e-7, atol=1e-6 * prm.max_rotor_speed)
 
 
@@ -131,8 +136,12 @@ def test_importing_pybullet_prints_no_banner():
     import subprocess
     import sys
 
-    r = subprocess.run([sys.executable, "-c", "import hshc.sim._pb; print('ok')"],
-                       capture_output=True, text=True, check=True)
+    r = subprocess.run(
+        [sys.executable, "-c", "import hshc.sim._pb; print('ok')"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     assert r.stdout == "ok\n"
     assert r.stderr == ""
 
@@ -149,8 +158,8 @@ def test_lidar_gives_one_obstacle_point_per_obstacle_in_range(client):
     ranges, pts = lidar.scan(0.0, 0.0, 0.15, 0.0)
     obs = obstacle_clusters(ranges, pts, 5.0)
     assert len(obs) == 3
-    assert np.allclose(obs[0], (0.9, 0.0), atol=1e-6)            # the near face of each
-    assert np.allclose(obs[1], (0.0, -1.2), atol=0.02)            # its nearest point
+    assert np.allclose(obs[0], (0.9, 0.0), atol=1e-6)  # the near face of each
+    assert np.allclose(obs[1], (0.0, -1.2), atol=0.02)  # its nearest point
     assert np.allclose(obs[2], (0.0, 3.2), atol=0.02)
     d = [math.hypot(*o) for o in obs]
     assert d == sorted(d) and math.isclose(d[0], float(ranges.min()), abs_tol=1e-6)

@@ -40,8 +40,10 @@ def supervisors():
 
 @pytest.fixture(scope="module")
 def runs(supervisors):
-    return {c: simulate(load_scenario(ROOT / "scenarios" / f"{c}.yaml"),
-                        supervisors=supervisors) for c in CASES}
+    return {
+        c: simulate(load_scenario(ROOT / "scenarios" / f"{c}.yaml"), supervisors=supervisors)
+        for c in CASES
+    }
 
 
 def _modes(res, robot):
@@ -96,11 +98,11 @@ def test_formation_is_selected_after_the_network_connects(runs, case):
         assert ev.index("network_connected") < ev.index("keep_formation")
         assert ev.index("start_mission") > ev.index("receive_mission")
     trace = runs[case].trace
-    uav_finish = next(k for k, (_t, r, _s, e) in enumerate(trace)
-                      if r == "uav" and e == "finish_mission")
-    starts = [k for k, (_t, r, _s, e) in enumerate(trace)
-              if r != "uav" and e == "start_mission"]
-    assert min(starts) > uav_finish          # the UGVs start on the UAV's finished map
+    uav_finish = next(
+        k for k, (_t, r, _s, e) in enumerate(trace) if r == "uav" and e == "finish_mission"
+    )
+    starts = [k for k, (_t, r, _s, e) in enumerate(trace) if r != "uav" and e == "start_mission"]
+    assert min(starts) > uav_finish  # the UGVs start on the UAV's finished map
 
 
 @pytest.mark.parametrize("case", ["case2", "case4"])
@@ -124,8 +126,12 @@ def _pairs(res, t_from: float):
     terms1, terms2 = res.terms["ugv1"], res.terms["ugv2"]
     out = []
     for k in range(1, len(ts)):
-        a, b, pa, pb = rows[ts[k]]["ugv1"], rows[ts[k]]["ugv2"], rows[ts[k - 1]]["ugv1"], \
-            rows[ts[k - 1]]["ugv2"]
+        a, b, pa, pb = (
+            rows[ts[k]]["ugv1"],
+            rows[ts[k]]["ugv2"],
+            rows[ts[k - 1]]["ugv1"],
+            rows[ts[k - 1]]["ugv2"],
+        )
         if ts[k] < t_from or "u_formation" not in terms1[k] or "u_formation" not in terms2[k]:
             continue
         move = np.array([a[2] + b[2] - pa[2] - pb[2], a[3] + b[3] - pa[3] - pb[3]])
@@ -137,8 +143,10 @@ def _pairs(res, t_from: float):
 def test_the_shape_is_the_scenarios_column_or_line_abreast(runs):
     """case 2 drives its circle in a column (ugv1 ahead), case 4 its lane in a line
     abreast (ugv1 on the left): the bearing of the pair to the formation's motion."""
-    joined = {c: next(t for t, r, _s, e in runs[c].trace if r == "ugv2" and e == "keep_formation")
-              for c in ("case2", "case4")}
+    joined = {
+        c: next(t for t, r, _s, e in runs[c].trace if r == "ugv2" and e == "keep_formation")
+        for c in ("case2", "case4")
+    }
     for case, want in (("case2", "column"), ("case4", "line_abreast")):
         assert runs[case].summary["planning"]["formation_shape"] == want
         pairs = _pairs(runs[case], joined[case] + 8.0)
@@ -171,9 +179,19 @@ def test_outputs_have_the_documented_columns(runs, tmp_path):
     res = runs["case4"]
     written = write_outputs(res, tmp_path / "out")
     names = sorted(p.name for p in written)
-    assert names == ["comm.png", "events.png", "map.png", "relative_distance.png",
-                     "states.png", "summary.json", "telemetry.csv", "trace.csv",
-                     "trajectories.png", "uav.png", "ugv.png"]
+    assert names == [
+        "comm.png",
+        "events.png",
+        "map.png",
+        "relative_distance.png",
+        "states.png",
+        "summary.json",
+        "telemetry.csv",
+        "trace.csv",
+        "trajectories.png",
+        "uav.png",
+        "ugv.png",
+    ]
     rows = list(csv.reader(io.StringIO((tmp_path / "out" / "trace.csv").read_text())))
     assert rows[0] == ["time", "robot", "state", "event"]
     assert len(rows) - 1 == len(res.trace) == res.summary["events_total"]
@@ -181,12 +199,23 @@ def test_outputs_have_the_documented_columns(runs, tmp_path):
     tel = list(csv.reader(io.StringIO((tmp_path / "out" / "telemetry.csv").read_text())))
     assert tuple(tel[0]) == TELEMETRY_COLUMNS
     times = sorted({float(r[0]) for r in tel[1:]})
-    assert times[1] - times[0] == pytest.approx(0.02)         # 50 Hz
+    assert times[1] - times[0] == pytest.approx(0.02)  # 50 Hz
     assert len(tel) - 1 == 3 * len(times)
     s = json.loads((tmp_path / "out" / "summary.json").read_text())
-    for key in ("sim_time_s", "wall_time_s", "collisions", "monitor_violations",
-                "mission_complete", "events", "time_in_mode_s", "min_robot_robot_distance_m",
-                "min_robot_obstacle_distance_m", "formation", "map", "network"):
+    for key in (
+        "sim_time_s",
+        "wall_time_s",
+        "collisions",
+        "monitor_violations",
+        "mission_complete",
+        "events",
+        "time_in_mode_s",
+        "min_robot_robot_distance_m",
+        "min_robot_obstacle_distance_m",
+        "formation",
+        "map",
+        "network",
+    ):
         assert key in s
     assert isinstance(s["collisions"], int) and isinstance(s["monitor_violations"], int)
     assert sum(s["time_in_mode_s"]["uav"].values()) == pytest.approx(s["sim_time_s"])
@@ -206,8 +235,9 @@ def test_a_run_is_deterministic(runs, supervisors):
 def test_monitor_counts_an_injected_illegal_event(supervisors):
     scn = load_scenario(ROOT / "scenarios" / "case4.yaml")
     # a UGV starting before the UAV's map exists violates S_B1 (and S_B3, no mission yet)
-    res = simulate(scn, supervisors=supervisors, max_time=2.0,
-                   inject=[(1.0, "ugv1", "start_mission")])
+    res = simulate(
+        scn, supervisors=supervisors, max_time=2.0, inject=[(1.0, "ugv1", "start_mission")]
+    )
     assert res.summary["monitor_violations"] == 1
     assert res.summary["monitor_log"][0]["event"] == "ugv1.start_mission"
     assert "S_B1" in res.summary["monitor_log"][0]["rejected_by"]
@@ -240,12 +270,29 @@ def test_cli_short_run_with_supervisors_from_hshc_synth(tmp_path):
     res = modular(s.name, s.components, [SpecInput(x.name, x.automaton) for x in s.specs])
     write_files(tmp_path / "sup", output_files(res, "field_team"))
     out = tmp_path / "out"
-    r = CliRunner().invoke(_app(), ["simulate", str(ROOT / "scenarios" / "case2.yaml"),
-                                    "--out", str(out), "--supervisors", str(tmp_path / "sup"),
-                                    "--max-time", "4", "--no-plots", "--seed", "7"])
+    r = CliRunner().invoke(
+        _app(),
+        [
+            "simulate",
+            str(ROOT / "scenarios" / "case2.yaml"),
+            "--out",
+            str(out),
+            "--supervisors",
+            str(tmp_path / "sup"),
+            "--max-time",
+            "4",
+            "--no-plots",
+            "--seed",
+            "7",
+        ],
+    )
     assert r.exit_code == 0, r.output
-    assert sorted(p.name for p in out.iterdir()) == [".hshc-manifest.json", "summary.json",
-                                                      "telemetry.csv", "trace.csv"]
+    assert sorted(p.name for p in out.iterdir()) == [
+        ".hshc-manifest.json",
+        "summary.json",
+        "telemetry.csv",
+        "trace.csv",
+    ]
     s = json.loads((out / "summary.json").read_text())
     assert s["sim_time_s"] == pytest.approx(4.0) and s["monitor_violations"] == 0
     assert s["seed"] == 7
@@ -279,17 +326,30 @@ def test_the_seed_drives_the_sensor_noise_not_the_behaviour(supervisors):
 
 def test_cli_gif_and_bad_supervisor_folder(tmp_path):
     case = str(ROOT / "scenarios" / "case4.yaml")
-    r = CliRunner().invoke(_app(), ["simulate", case, "--out", str(tmp_path / "bad"),
-                                    "--supervisors", str(tmp_path / "none")])
+    r = CliRunner().invoke(
+        _app(),
+        ["simulate", case, "--out", str(tmp_path / "bad"), "--supervisors", str(tmp_path / "none")],
+    )
     assert r.exit_code == 2 and "no supervisor files S_*.yaml here" in r.output
     assert not (tmp_path / "bad").exists()
-    r = CliRunner().invoke(_app(), ["simulate", case, "--out", str(tmp_path / "gif"),
-                                    "--gif", "--max-time", "2", "--no-plots"])
+    r = CliRunner().invoke(
+        _app(),
+        [
+            "simulate",
+            case,
+            "--out",
+            str(tmp_path / "gif"),
+            "--gif",
+            "--max-time",
+            "2",
+            "--no-plots",
+        ],
+    )
     assert r.exit_code == 0, r.output
     import imageio.v3 as iio
 
     frames = iio.imread(tmp_path / "gif" / "animation.gif", index=None)
-    assert frames.shape == (10, 480, 640, 3)          # 5 frames per simulated second
+    assert frames.shape == (10, 480, 640, 3)  # 5 frames per simulated second
 
 
 def test_plot_helpers_draw_the_same_bytes_and_survive_a_dead_helper(runs, tmp_path):
@@ -310,8 +370,10 @@ def test_plot_helpers_draw_the_same_bytes_and_survive_a_dead_helper(runs, tmp_pa
         assert a.read_bytes() == b.read_bytes() == c.read_bytes(), a.name
 
 
-@pytest.mark.skipif(__import__("shutil").which("xvfb-run") is None,
-                    reason="needs xvfb-run (apt install xvfb) for a virtual display")
+@pytest.mark.skipif(
+    __import__("shutil").which("xvfb-run") is None,
+    reason="needs xvfb-run (apt install xvfb) for a virtual display",
+)
 def test_gui_run_on_a_virtual_display_matches_headless(tmp_path):
     """--gui opens PyBullet's window (here on Xvfb) and changes nothing in the results."""
     import subprocess
@@ -319,14 +381,26 @@ def test_gui_run_on_a_virtual_display_matches_headless(tmp_path):
 
     scn = str(ROOT / "scenarios" / "case4.yaml")
     base = [sys.executable, "-m", "hshc.cli", "simulate", scn, "--max-time", "3", "--no-plots"]
-    subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1024x768x24", *base,
-                    "--out", str(tmp_path / "gui"), "--gui"], check=True,
-                   capture_output=True, timeout=120)
-    subprocess.run([*base, "--out", str(tmp_path / "headless")], check=True,
-                   capture_output=True, timeout=120)
+    subprocess.run(
+        [
+            "xvfb-run",
+            "-a",
+            "-s",
+            "-screen 0 1024x768x24",
+            *base,
+            "--out",
+            str(tmp_path / "gui"),
+            "--gui",
+        ],
+        check=True,
+        capture_output=True,
+        timeout=120,
+    )
+    subprocess.run(
+        [*base, "--out", str(tmp_path / "headless")], check=True, capture_output=True, timeout=120
+    )
     for name in ("trace.csv", "telemetry.csv"):
-        assert (tmp_path / "gui" / name).read_bytes() == \
-            (tmp_path / "headless" / name).read_bytes()
+        assert (tmp_path / "gui" / name).read_bytes() == (tmp_path / "headless" / name).read_bytes()
     gui = json.loads((tmp_path / "gui" / "summary.json").read_text())
     assert gui["sim_time_s"] == 3.0
     assert gui["wall_time_s"] >= 3.0  # paced to real time so the window can be watched
@@ -347,7 +421,8 @@ def test_summary_reports_invariant_checks(runs, case):
     assert inv["uav"]["A4"]["violated"] == 0
     assert all(inv[u]["B2"]["violated"] == 0 for u in ("ugv1", "ugv2"))
     assert s["invariant_samples_violated"] == sum(
-        r["violated"] for m in inv.values() for r in m.values())
+        r["violated"] for m in inv.values() for r in m.values()
+    )
 
 
 @pytest.mark.parametrize("case", CASES)
@@ -377,5 +452,7 @@ def test_the_map_the_ugvs_start_with_covers_the_cubes(runs, case):
 def test_the_radio_never_binds_in_the_paper_cases(runs, case):
     """At 12 m the team stays one network while the UGVs drive: beta12 never fires."""
     ev = runs[case].summary["network"]["events"]
-    assert all(ev[u]["network_disconnected"] == 0 and ev[u]["network_connected"] >= 1
-               for u in ("ugv1", "ugv2"))
+    assert all(
+        ev[u]["network_disconnected"] == 0 and ev[u]["network_connected"] >= 1
+        for u in ("ugv1", "ugv2")
+    )

@@ -17,8 +17,9 @@ CASE = ROOT / "scenarios" / "faults_case1.yaml"
 
 def _scenario(tmp_path: Path, faults: str, system: str = "field_team_faults.yaml") -> Path:
     text = CASE.read_text().split("faults:")[0]
-    text = text.replace("system: ../models/field_team_faults.yaml",
-                        f"system: {ROOT / 'models' / system}")
+    text = text.replace(
+        "system: ../models/field_team_faults.yaml", f"system: {ROOT / 'models' / system}"
+    )
     p = tmp_path / "s.yaml"
     p.write_text(text + faults)
     return p
@@ -36,8 +37,11 @@ def test_rate_faults_are_seeded_and_deterministic():
 def test_bad_fault_is_a_located_error(tmp_path):
     from hshc.sim.scenario import load_scenario
 
-    p = _scenario(tmp_path, "faults:\n  - {kind: motor_stuck, robot: ugv7, at: 1.0}\n"
-                  "  - {kind: lidar_fail, robot: ugv1, at: 1.0}\n")
+    p = _scenario(
+        tmp_path,
+        "faults:\n  - {kind: motor_stuck, robot: ugv7, at: 1.0}\n"
+        "  - {kind: lidar_fail, robot: ugv1, at: 1.0}\n",
+    )
     with pytest.raises(ModelError) as e:
         load_scenario(p)
     text = str(e.value)
@@ -59,8 +63,10 @@ def test_fault_subplants_are_attached_and_synthesized():
     scn = load_scenario(CASE)
     assert attached_hosts(scn.system) == {"ugv1_faults": "ugv1", "ugv2_faults": "ugv2"}
     # G_A and G_B are the paper's automata; the faults are a separate component
-    assert (scn.system.component("ugv1").n_states,
-            scn.system.component("ugv1").n_transitions) == (4, 13)
+    assert (scn.system.component("ugv1").n_states, scn.system.component("ugv1").n_transitions) == (
+        4,
+        13,
+    )
     sups = {s.name: s for s in synthesize_supervisors(scn)}
     assert {"S_F1_1", "S_F1_2", "S_F2_1", "S_F2_2"} <= set(sups)
     assert "ugv1_faults.sensor_fault" in sups["S_F1_1"].event_set
@@ -92,8 +98,9 @@ def test_lost_mission_ends_stalled_in_a_safe_state(tmp_path):
     from hshc.sim.runner import simulate
     from hshc.sim.scenario import load_scenario
 
-    p = _scenario(tmp_path, "faults:\n  - {kind: mission_lost, robot: all}\n",
-                  system="field_team.yaml")
+    p = _scenario(
+        tmp_path, "faults:\n  - {kind: mission_lost, robot: all}\n", system="field_team.yaml"
+    )
     scn = load_scenario(p)
     res = simulate(scn)
     s = res.summary
@@ -126,8 +133,9 @@ def test_a_lidar_failure_that_recovers_lets_the_mission_complete(tmp_path):
     from hshc.sim.runner import simulate
     from hshc.sim.scenario import load_scenario
 
-    p = _scenario(tmp_path, "faults:\n  - {kind: lidar_failure, robot: ugv1, at: 45.0, "
-                  "duration: 8.0}\n")
+    p = _scenario(
+        tmp_path, "faults:\n  - {kind: lidar_failure, robot: ugv1, at: 45.0, duration: 8.0}\n"
+    )
     res = simulate(load_scenario(p))
     s = res.summary
     fired = [(t, e) for t, r, _m, e in res.trace if r == "ugv1_faults"]
@@ -146,8 +154,9 @@ def test_a_ugv_held_at_low_wheel_speed_still_answers_a_later_command():
     from hshc.sim.bodies import DiffDrive
     from hshc.sim.world import Obstacles, World
 
-    obs = Obstacles(np.zeros((0, 2)), 0.15, 1.2, np.zeros((0, 3)), 0.7, np.zeros((0, 3)),
-                    np.zeros(0))
+    obs = Obstacles(
+        np.zeros((0, 2)), 0.15, 1.2, np.zeros((0, 3)), 0.7, np.zeros((0, 3)), np.zeros(0)
+    )
     world = World(obs, 250)
     try:
         b = DiffDrive(world.client, DiffDriveParams(), (0.0, 0.0, 0.0))
@@ -171,8 +180,12 @@ def test_hovering_invariant_holds_under_the_documented_gust_bound(tmp_path, newt
     from hshc.sim.runner import simulate
     from hshc.sim.scenario import load_scenario
 
-    p = _scenario(tmp_path, "faults:\n  - {kind: wind_gust, robot: uav, at: 60.0, "
-                  f"duration: 3.0, magnitude: {newtons}}}\n", system="field_team.yaml")
+    p = _scenario(
+        tmp_path,
+        "faults:\n  - {kind: wind_gust, robot: uav, at: 60.0, "
+        f"duration: 3.0, magnitude: {newtons}}}\n",
+        system="field_team.yaml",
+    )
     res = simulate(load_scenario(p), max_time=66.0)
     s = res.summary
     hover = [r for r in res.telemetry if r[1] == "uav" and 59.0 <= r[0] <= 66.0]
@@ -195,8 +208,11 @@ def test_the_team_keeps_off_a_ugv_whose_wheels_stuck(tmp_path, at):
     from hshc.sim.runner import simulate
     from hshc.sim.scenario import load_scenario
 
-    p = _scenario(tmp_path, f"faults:\n  - {{kind: motor_stuck, robot: ugv1, at: {at}, "
-                  "duration: 5.0}\n", system="field_team.yaml")
+    p = _scenario(
+        tmp_path,
+        f"faults:\n  - {{kind: motor_stuck, robot: ugv1, at: {at}, duration: 5.0}}\n",
+        system="field_team.yaml",
+    )
     s = simulate(load_scenario(p), max_time=at + 14.0).summary
     assert s["collisions"] == 0
     assert s["min_robot_robot_distance_m"] > 0.2
@@ -211,8 +227,11 @@ def test_a_gust_during_the_landing_does_not_tip_the_uav_onto_a_corner(tmp_path):
     from hshc.sim.runner import simulate
     from hshc.sim.scenario import load_scenario
 
-    p = _scenario(tmp_path, "faults:\n  - {kind: wind_gust, robot: uav, at: 106.5, "
-                  "duration: 3.0, magnitude: 3.0}\n", system="field_team.yaml")
+    p = _scenario(
+        tmp_path,
+        "faults:\n  - {kind: wind_gust, robot: uav, at: 106.5, duration: 3.0, magnitude: 3.0}\n",
+        system="field_team.yaml",
+    )
     res = simulate(load_scenario(p), max_time=112.0)
     assert ("uav", "land") in {(r, e) for t, r, _m, e in res.trace if t < 106.5}
     assert res.summary["final_modes"]["uav"] == "A1"
@@ -222,9 +241,10 @@ def test_a_gust_during_the_landing_does_not_tip_the_uav_onto_a_corner(tmp_path):
 def test_a_shorter_run_has_the_same_faults_up_to_its_end():
     """hshc simulate --max-time T reproduces the first T s of a campaign run: each onset
     is drawn with its direction, per fault and robot."""
-    f = [FaultDecl(kind="wind_gust", robot="uav", rate=2.0, duration=3.0, magnitude=3.0),
-         FaultDecl(kind="odometry_drift", robot="all", rate=1.0, duration=5.0,
-                   magnitude=0.01)]
+    f = [
+        FaultDecl(kind="wind_gust", robot="uav", rate=2.0, duration=3.0, magnitude=3.0),
+        FaultDecl(kind="odometry_drift", robot="all", rate=1.0, duration=5.0, magnitude=0.01),
+    ]
     full = FaultPlan(f, ["uav", "ugv1", "ugv2"], 5, 400.0).windows
     short = FaultPlan(f, ["uav", "ugv1", "ugv2"], 5, 120.0).windows
     assert short == [w for w in full if w.start < 120.0] and len(short) < len(full)

@@ -24,8 +24,13 @@ DT = 0.02
 
 
 def _comm(rng=5.0, loss=0.0, timeout=0.1, latency=0.0, formation=1.5):
-    return SimpleNamespace(range=rng, formation_range=formation, packet_loss=loss,
-                           link_timeout=timeout, latency=latency)
+    return SimpleNamespace(
+        range=rng,
+        formation_range=formation,
+        packet_loss=loss,
+        link_timeout=timeout,
+        latency=latency,
+    )
 
 
 # ------------------------------------------------------------------ the graph alone
@@ -33,11 +38,13 @@ coords = st.floats(-10.0, 10.0, allow_nan=False)
 
 
 @settings(max_examples=40, deadline=None)
-@given(st.lists(st.tuples(coords, coords, st.floats(0.0, 3.0)), min_size=2, max_size=6),
-       st.lists(st.booleans(), min_size=6, max_size=6))
+@given(
+    st.lists(st.tuples(coords, coords, st.floats(0.0, 3.0)), min_size=2, max_size=6),
+    st.lists(st.booleans(), min_size=6, max_size=6),
+)
 def test_graph_is_the_range_graph_and_connected_follows_its_definition(pos, down):
     names = ["uav", *(f"g{k}" for k in range(1, len(pos)))]
-    down = down[:len(pos)]
+    down = down[: len(pos)]
     g = CommGraph(names, "uav", _comm(), DT, 0)
     g.update(0.0, pos, down)
     ref = nx.Graph()
@@ -49,8 +56,11 @@ def test_graph_is_the_range_graph_and_connected_follows_its_definition(pos, down
     assert nx.utils.graphs_equal(g.graph, ref)
     assert g.components == sorted(sorted(c) for c in nx.connected_components(ref))
     for k, n in enumerate(names[1:], start=1):
-        formation = any(math.dist(pos[k][:2], pos[j][:2]) <= 1.5
-                        for j in range(1, len(pos)) if names[j] in ref.adj[n])
+        formation = any(
+            math.dist(pos[k][:2], pos[j][:2]) <= 1.5
+            for j in range(1, len(pos))
+            if names[j] in ref.adj[n]
+        )
         want = nx.has_path(ref, n, "uav") and (len(pos) == 2 or formation)
         assert g.connected(n) == want
         assert g.neighbours(n) == set(ref.adj[n])
@@ -110,18 +120,23 @@ def test_the_map_is_relayed_multi_hop_and_only_over_live_links():
 
 def test_footprint_cells_are_the_cells_a_cube_covers():
     grid = OccupancyGrid.empty((0.0, 0.0, 4.0, 4.0), 0.1)
-    cells = footprint_cells(grid, np.array([[1.05, 1.05, 0.0], [3.0, 3.0, math.pi / 4]]),
-                            np.array([0.6, 0.4]))
+    cells = footprint_cells(
+        grid, np.array([[1.05, 1.05, 0.0], [3.0, 3.0, math.pi / 4]]), np.array([0.6, 0.4])
+    )
     square = {(i, j) for i in range(7, 14) for j in range(7, 14)}  # [0.75, 1.35]: 7 x 7
     got = {tuple(c) for c in cells.tolist()}
     assert square <= got and len(got - square) > 16  # the rotated one covers 0.16 m^2
 
 
 def test_a_bad_radio_parameter_is_a_located_error(tmp_path):
-    text = (ROOT / "scenarios" / "radio.yaml").read_text().replace(
-        "system: ../models/field_team.yaml",
-        f"system: {ROOT / 'models' / 'field_team.yaml'}").replace(
-        "packet_loss: 0.05", "packet_loss: 1.5")
+    text = (
+        (ROOT / "scenarios" / "radio.yaml")
+        .read_text()
+        .replace(
+            "system: ../models/field_team.yaml", f"system: {ROOT / 'models' / 'field_team.yaml'}"
+        )
+        .replace("packet_loss: 0.05", "packet_loss: 1.5")
+    )
     p = tmp_path / "bad.yaml"
     p.write_text(text)
     with pytest.raises(ModelError) as e:
@@ -130,13 +145,15 @@ def test_a_bad_radio_parameter_is_a_located_error(tmp_path):
     errs = [str(d).replace(os.path.normpath(str(p)), "bad.yaml") for d in e.value.diagnostics]
     assert len(errs) == 1 and errs[0].startswith(f"bad.yaml:{row}:")
     assert "comm.packet_loss" in errs[0] and "1" in errs[0]
-    p.write_text(text.replace("packet_loss: 1.5", "packet_loss: 0.1")
-                 + "sensors: {fan_rate_hz: 30.0}\n")
+    p.write_text(
+        text.replace("packet_loss: 1.5", "packet_loss: 0.1") + "sensors: {fan_rate_hz: 30.0}\n"
+    )
     with pytest.raises(ModelError) as e:
         load_scenario(p)
     last = len(p.read_text().splitlines())
-    assert [str(d).replace(os.path.normpath(str(p)), "bad.yaml") for d in e.value.diagnostics] \
-        == [f"bad.yaml:{last}:24: fan_rate_hz 30 must divide control_hz 50"]
+    assert [str(d).replace(os.path.normpath(str(p)), "bad.yaml") for d in e.value.diagnostics] == [
+        f"bad.yaml:{last}:24: fan_rate_hz 30 must divide control_hz 50"
+    ]
 
 
 def test_radio_faults_cut_the_robots_links_in_the_graph():
@@ -144,9 +161,15 @@ def test_radio_faults_cut_the_robots_links_in_the_graph():
     from hshc.sim.faults import FaultDecl, FaultPlan
     from hshc.sim.runner import _faults_radio
 
-    plan = FaultPlan([FaultDecl(kind="partition", robot="ugv2", at=2.0, duration=1.0),
-                      FaultDecl(kind="link_loss", robot="uav", at=5.0, duration=1.0)],
-                     ["uav", "ugv1", "ugv2"], 0, 10.0)
+    plan = FaultPlan(
+        [
+            FaultDecl(kind="partition", robot="ugv2", at=2.0, duration=1.0),
+            FaultDecl(kind="link_loss", robot="uav", at=5.0, duration=1.0),
+        ],
+        ["uav", "ugv1", "ugv2"],
+        0,
+        10.0,
+    )
     uav, team = SimpleNamespace(name="uav"), SimpleNamespace(names=["ugv1", "ugv2"])
     g = CommGraph(["uav", "ugv1", "ugv2"], "uav", _comm(rng=12.0), DT, 0)
     pos = [(0, 0, 3), (1, 0, 0), (2, 0, 0)]
@@ -183,16 +206,14 @@ def _steps(res, robot):
 
 
 @pytest.mark.parametrize("robot", ["ugv1", "ugv2"])
-def test_leaving_the_radio_range_breaks_the_formation_and_coming_back_restores_it(radio,
-                                                                                  robot):
+def test_leaving_the_radio_range_breaks_the_formation_and_coming_back_restores_it(radio, robot):
     s = radio.summary
     assert s["mission_complete"] and s["collisions"] == 0
     assert s["spec_violations"] == s["monitor_violations"] == s["invariant_violations"] == 0
     steps = _steps(radio, robot)
-    lost = next(k for k, x in enumerate(steps) if x[1:] == ("B4", "network_disconnected",
-                                                            "B2"))
+    lost = next(k for k, x in enumerate(steps) if x[1:] == ("B4", "network_disconnected", "B2"))
     # disconnected, the UGV meets the cube: B2 -> B3 (Sec. 5.2.2), then navigates again
-    seen = [x[1:] for x in steps[lost + 1:]]
+    seen = [x[1:] for x in steps[lost + 1 :]]
     back = seen.index(("B2", "network_connected", "B4"))
     assert ("B2", "detect_obstacle", "B3") in seen[:back]
     assert ("B3", "detect_free", "B2") in seen[:back]
@@ -219,7 +240,7 @@ def test_the_uav_meets_the_mast_in_flight():
     res = simulate(load_scenario(ROOT / "scenarios" / "mast.yaml"), max_time=20.0)
     seq = [x[1:] for x in _steps(res, "uav")]
     k = seq.index(("A4", "detect_obstacle", "A5"))
-    after = seq[k + 1:]
+    after = seq[k + 1 :]
     assert ("A5", "keep_avoiding", "A5") in after
     assert ("A5", "detect_free", "A4") in after
 
@@ -258,8 +279,9 @@ def test_comm_rows_are_pairs_for_small_teams_and_paths_to_the_uav_for_large_ones
         kinds = {"uav": "uav", **{r: "ugv" for r in robots[1:]}}
         chain = tuple((robots[k], robots[k + 1]) for k in range(n - 1))  # a relay chain
         cut = chain[1:]  # the UAV's link lost at t = 4
-        return SimpleNamespace(robots=robots, kinds=kinds,
-                               comm_log=[(0.0, chain), (2.0, chain), (4.0, cut)])
+        return SimpleNamespace(
+            robots=robots, kinds=kinds, comm_log=[(0.0, chain), (2.0, chain), (4.0, cut)]
+        )
 
     small = _link_intervals(fake(3), 10.0)
     assert small == {"uav-g1": [(0.0, 4.0)], "uav-g2": [], "g1-g2": [(0.0, 10.0)]}

@@ -46,13 +46,14 @@ def _dense(points: np.ndarray, step: float = 0.02) -> np.ndarray:
 
 
 def test_waypoints_sample_the_mission_path_and_end_at_the_target():
-    circle = SimpleNamespace(kind="circle", center=(9.0, 0.0), radius=3.5, start_deg=-90.0,
-                             direction="ccw", turns=1.0)
+    circle = SimpleNamespace(
+        kind="circle", center=(9.0, 0.0), radius=3.5, start_deg=-90.0, direction="ccw", turns=1.0
+    )
     w = mission_waypoints(circle, 1.5)
-    assert np.allclose(np.hypot(w[:, 0] - 9.0, w[:, 1]), 3.5)           # on the circle
-    assert np.allclose(w[0], [9.0, -3.5]) and np.allclose(w[-1], w[0])   # one lap
-    assert np.max(np.linalg.norm(np.diff(w, axis=0), axis=1)) <= 1.5     # <= spacing apart
-    assert w[1, 0] > 9.0                                                 # counter-clockwise
+    assert np.allclose(np.hypot(w[:, 0] - 9.0, w[:, 1]), 3.5)  # on the circle
+    assert np.allclose(w[0], [9.0, -3.5]) and np.allclose(w[-1], w[0])  # one lap
+    assert np.max(np.linalg.norm(np.diff(w, axis=0), axis=1)) <= 1.5  # <= spacing apart
+    assert w[1, 0] > 9.0  # counter-clockwise
     line = SimpleNamespace(kind="straight", start=(3.0, 0.0), end=(17.0, 0.0))
     w = mission_waypoints(line, 1.5)
     assert np.allclose(w[0], [3.0, 0.0]) and np.allclose(w[-1], [17.0, 0.0])
@@ -75,18 +76,20 @@ def test_route_avoids_every_mapped_cube_with_the_inflation_margin(inflation):
     assert not route_free(grid, np.array([[3.0, 0.0], [17.0, 0.0]]), inflation)
     # waypoints in an inflated cube are left out, every other one is on the route
     free = grid.inflate(inflation).is_free(mission_waypoints(line, 1.5))
-    on = [np.min(np.linalg.norm(route.points - w, axis=1)) < 1e-9
-          for w in mission_waypoints(line, 1.5)]
+    on = [
+        np.min(np.linalg.norm(route.points - w, axis=1)) < 1e-9
+        for w in mission_waypoints(line, 1.5)
+    ]
     assert on == free.tolist() and not free.all()
     assert list(route.reached) == sorted(route.reached)
 
 
 def test_planning_is_deterministic():
     grid = _mapped(CUBES)
-    circle = SimpleNamespace(kind="circle", center=(9.0, 0.0), radius=3.5, start_deg=-90.0,
-                             direction="ccw", turns=1.0)
-    runs = [plan_route(grid, (7.75, -4.55), mission_waypoints(circle, 1.5), 0.55)
-            for _ in range(2)]
+    circle = SimpleNamespace(
+        kind="circle", center=(9.0, 0.0), radius=3.5, start_deg=-90.0, direction="ccw", turns=1.0
+    )
+    runs = [plan_route(grid, (7.75, -4.55), mission_waypoints(circle, 1.5), 0.55) for _ in range(2)]
     assert runs[0].points.tobytes() == runs[1].points.tobytes()
     assert runs[0].reached == runs[1].reached
 
@@ -108,22 +111,21 @@ def team():
 
 def test_a_map_change_that_blocks_the_route_causes_a_replan(team):
     empty = OccupancyGrid.empty((0.0, -7.0, 18.0, 7.0), 0.1)
-    assert team.set_map(empty) is False and team.route is None   # no route yet: held
+    assert team.set_map(empty) is False and team.route is None  # no route yet: held
     first = team.plan().copy()
     assert np.allclose(first[-1], [17.0, 0.0]) and np.allclose(first[1:, 1], 0.0)  # the lane
-    far = _mapped([((9.0, 5.0), 0.6)])                   # a new cube away from the lane
+    far = _mapped([((9.0, 5.0), 0.6)])  # a new cube away from the lane
     assert team.set_map(far) is False and team.replans == 0
     blocked = _mapped([((9.0, 5.0), 0.6), ((9.0, 0.0), 0.6)])
     assert team.set_map(blocked) is True and team.replans == 1
     assert route_free(blocked, team.planned, team.inflation - 0.08)
     assert np.allclose(team.planned[-1], [17.0, 0.0])
-    assert team.set_map(blocked) is False and team.replans == 1   # unchanged: no replan
+    assert team.set_map(blocked) is False and team.replans == 1  # unchanged: no replan
     # replanning starts from where the team's target is, not from the team's start
     team.s = 6.0
     here = team.route.point(6.0)[0]
     team.target = here
-    assert team.set_map(_mapped([((9.0, 5.0), 0.6), ((9.0, 0.0), 0.6),
-                                 ((12.0, 0.0), 0.6)])) is True
+    assert team.set_map(_mapped([((9.0, 5.0), 0.6), ((9.0, 0.0), 0.6), ((12.0, 0.0), 0.6)])) is True
     assert np.allclose(team.planned[0], here) and team.replans == 2
 
 
@@ -145,7 +147,12 @@ def test_the_incremental_block_check_is_route_free_on_the_new_cells(data, inflat
     mask = np.zeros(g.shape, bool)
     for c in cells:
         mask[c] = True
-    pts = np.array(data.draw(st.lists(st.tuples(st.floats(0.05, 3.95), st.floats(0.05, 2.95)),
-                                      min_size=2, max_size=4)))
+    pts = np.array(
+        data.draw(
+            st.lists(
+                st.tuples(st.floats(0.05, 3.95), st.floats(0.05, 2.95)), min_size=2, max_size=4
+            )
+        )
+    )
     full = replace(g, occupied=mask, known=mask)
     assert route_blocked_by(g, mask, pts, inflation) == (not route_free(full, pts, inflation))

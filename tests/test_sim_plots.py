@@ -51,8 +51,13 @@ def test_trajectories_legend_is_outside_and_nothing_is_clipped(res):
     b = res.bounds
     assert xy[:, 0].min() < b[0] or xy[:, 0].max() > b[2]  # the case that used to clip
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
-    for want in ("tree trunk", "tree canopy", "cube (obstacle)", "UAV survey (planned)",
-                 *res.robots):
+    for want in (
+        "tree trunk",
+        "tree canopy",
+        "cube (obstacle)",
+        "UAV survey (planned)",
+        *res.robots,
+    ):
         assert want in labels
     assert labels.count("tree trunk") == 1 and labels.count("cube (obstacle)") == 1
     plt.close(fig)
@@ -97,8 +102,19 @@ def test_cli_mp4_without_gif(tmp_path):
     from hshc.cli import app
 
     out = tmp_path / "out"
-    r = CliRunner().invoke(app, ["simulate", str(ROOT / "scenarios" / "case4.yaml"), "--out",
-                                 str(out), "--mp4", "--max-time", "2", "--no-plots"])
+    r = CliRunner().invoke(
+        app,
+        [
+            "simulate",
+            str(ROOT / "scenarios" / "case4.yaml"),
+            "--out",
+            str(out),
+            "--mp4",
+            "--max-time",
+            "2",
+            "--no-plots",
+        ],
+    )
     assert r.exit_code == 0, r.output
     assert not (out / "animation.gif").exists()
     frames = iio.imread(out / "animation.mp4", index=None, extension=".mp4")

@@ -65,9 +65,16 @@ def _t(message) -> float:
 def test_every_channel_decodes_with_its_schema(run):
     res, trace, _tel, summary, msgs, _out = run
     topics = {c.topic for c in summary.channels.values()}
-    expected = {"/scene", "/map", "/tf", "/virtual_points", "/events", "/events/detail",
-                *(f"/{n}/{k}" for n in res.robots for k in ("pose", "velocity", "state")),
-                *(f"/supervisor/{a.name}/state" for a in res.supervisors)}
+    expected = {
+        "/scene",
+        "/map",
+        "/tf",
+        "/virtual_points",
+        "/events",
+        "/events/detail",
+        *(f"/{n}/{k}" for n in res.robots for k in ("pose", "velocity", "state")),
+        *(f"/supervisor/{a.name}/state" for a in res.supervisors),
+    }
     assert topics == expected
     assert set(msgs) == expected  # every channel has messages, and all of them decoded
     schemas = {c.topic: summary.schemas[c.schema_id].name for c in summary.channels.values()}
@@ -128,8 +135,11 @@ def test_discrete_states_follow_the_trace_and_the_supervisors(run):
         assert len(ms) == 1 + len(rows)
         assert ms[0][2]["state"] == res.initial_modes[name] and _t(ms[0][1]) == 0.0
         for row, (_n, m, d) in zip(rows, ms[1:], strict=True):
-            assert (_t(m), d["state"], d["event"]) == (float(row["time"]), row["state"],
-                                                       row["event"])
+            assert (_t(m), d["state"], d["event"]) == (
+                float(row["time"]),
+                row["state"],
+                row["event"],
+            )
     team_events = [d["team_event"] for _a, _m, d in msgs["/events/detail"]]
     for a in res.supervisors:  # an independent replay on the automaton's own transitions
         ms = msgs[f"/supervisor/{a.name}/state"]
@@ -173,8 +183,20 @@ def test_cli_writes_run_mcap_and_replay_html(tmp_path):
     from hshc.cli import app
 
     out = tmp_path / "out"
-    r = CliRunner().invoke(app, ["simulate", str(CASE1), "--out", str(out), "--max-time", "3",
-                                 "--no-plots", "--mcap", "--html"])
+    r = CliRunner().invoke(
+        app,
+        [
+            "simulate",
+            str(CASE1),
+            "--out",
+            str(out),
+            "--max-time",
+            "3",
+            "--no-plots",
+            "--mcap",
+            "--html",
+        ],
+    )
     assert r.exit_code == 0, r.output
     assert "<svg" in (out / "replay.html").read_text()
     with open(out / "run.mcap", "rb") as f:
@@ -191,8 +213,9 @@ def test_cli_without_the_recording_packages_exits_2_before_running(tmp_path, mon
 
     monkeypatch.setattr(recording, "_modules", missing)
     out = tmp_path / "out"
-    r = CliRunner().invoke(app, ["simulate", str(CASE1), "--out", str(out), "--max-time", "3",
-                                 "--no-plots", "--mcap"])
+    r = CliRunner().invoke(
+        app, ["simulate", str(CASE1), "--out", str(out), "--max-time", "3", "--no-plots", "--mcap"]
+    )
     assert r.exit_code == 2
     assert "pip install 'hshc[sim]'" in r.output and "Traceback" not in r.output
     assert not out.exists()

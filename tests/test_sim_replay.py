@@ -19,8 +19,14 @@ from hshc.sim.scenario import load_scenario  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 CHROMIUM = "/usr/bin/chromium"
-FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-         "--disable-component-update", "--no-first-run"]
+FLAGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--no-first-run",
+]
 
 
 @pytest.fixture(scope="module")
@@ -55,22 +61,29 @@ def test_builtin_layout_without_graphviz(run):
         assert svg.count('<g class="node">') == a.n_states
         assert f"<title>{a.name}</title>" in svg
         assert sup["disabled"] == disabled_events(a) and len(sup["timeline"]) == 1 + len(
-            res.firings)
+            res.firings
+        )
     assert "<\\/svg>" in replay_html(res, graphviz=False)  # "</" is escaped in the JSON
 
 
 def _browser():
     if not os.path.exists(CHROMIUM):
-        pytest.skip(f"{CHROMIUM} is missing (apt-get install -y chromium); the replay page "
-                    "is checked in a real browser only where one is installed")
-    sync = pytest.importorskip("playwright.sync_api", reason="playwright is not installed "
-                               "(pip install -e '.[test]')")
+        pytest.skip(
+            f"{CHROMIUM} is missing (apt-get install -y chromium); the replay page "
+            "is checked in a real browser only where one is installed"
+        )
+    sync = pytest.importorskip(
+        "playwright.sync_api", reason="playwright is not installed (pip install -e '.[test]')"
+    )
     return sync.sync_playwright()
 
 
 def _move(page, index: int) -> None:
-    page.evaluate("(i) => { const s = document.getElementById('slider'); s.value = i; "
-                  "s.dispatchEvent(new Event('input')); }", index)
+    page.evaluate(
+        "(i) => { const s = document.getElementById('slider'); s.value = i; "
+        "s.dispatchEvent(new Event('input')); }",
+        index,
+    )
 
 
 def _replayed_state(a, team_events: list[str]) -> str:
@@ -88,18 +101,23 @@ def test_slider_shows_states_positions_and_log_in_a_real_browser(run, tmp_path):
         try:
             page = browser.new_page(viewport={"width": 1400, "height": 1000})
             fetched, errors = [], []
-            page.route("**/*", lambda route: (fetched.append(route.request.url)
-                                               if not route.request.url.startswith("file:")
-                                               else None, route.continue_()
-                                               if route.request.url.startswith("file:")
-                                               else route.abort()))
+            page.route(
+                "**/*",
+                lambda route: (
+                    fetched.append(route.request.url)
+                    if not route.request.url.startswith("file:")
+                    else None,
+                    route.continue_() if route.request.url.startswith("file:") else route.abort(),
+                ),
+            )
             page.on("pageerror", lambda e: errors.append(str(e)))
             page.goto(html_file.as_uri())
             page.wait_for_selector("body[data-ready='1']", timeout=20_000)
             times = [round(r[0], 2) for r in res.telemetry if r[1] == res.robots[0]]
             # a known event: the first one after the first second that moves a supervisor
-            k, (t_ev, fz) = next((k, f) for k, f in enumerate(res.firings) if f[0] > 1.0
-                                 and f[1].deciders)
+            k, (t_ev, fz) = next(
+                (k, f) for k, f in enumerate(res.firings) if f[0] > 1.0 and f[1].deciders
+            )
             done = [f.team_event for tt, f in res.firings if tt <= t_ev]
             before = [f.team_event for tt, f in res.firings if tt < t_ev]
             sup = next(a for a in res.supervisors if a.name == fz.deciders[0])
@@ -119,8 +137,11 @@ def test_slider_shows_states_positions_and_log_in_a_real_browser(run, tmp_path):
             if dis:
                 assert page.locator(f"{box} text.disabled-now").count() > 0
             # the robot position shown is telemetry.csv's row at that time
-            row = next(r for r in telemetry if r["robot"] == fz.robot
-                       and float(r["time"]) == round(t_ev, 2))
+            row = next(
+                r
+                for r in telemetry
+                if r["robot"] == fz.robot and float(r["time"]) == round(t_ev, 2)
+            )
             x, y, z = (float(row[c]) for c in ("x", "y", "z"))
             assert page.text_content(f"#pos-{fz.robot}") == f"x={x:.2f} y={y:.2f} z={z:.2f}"
             cx = float(page.get_attribute(f"#robot-{fz.robot}", "cx"))
@@ -153,8 +174,9 @@ def test_slider_shows_states_positions_and_log_in_a_real_browser(run, tmp_path):
 
 
 def test_a_run_without_supervisors_has_a_page_saying_so():
-    res = simulate(load_scenario(ROOT / "scenarios" / "case1.yaml"), max_time=3.0,
-                   supervision=False)
+    res = simulate(
+        load_scenario(ROOT / "scenarios" / "case1.yaml"), max_time=3.0, supervision=False
+    )
     data = replay_data(res)
     assert data["supervisors"] == [] and len(data["events"]) == len(res.trace) > 0
     assert "--supervision off" in replay_html(res)

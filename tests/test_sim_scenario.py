@@ -42,8 +42,9 @@ def _errors(path: Path) -> list[str]:
 def _case1(tmp_path: Path) -> str:
     """case1.yaml with its system path made absolute (so it loads from tmp_path)."""
     text = (ROOT / "scenarios" / "case1.yaml").read_text()
-    return text.replace("system: ../models/field_team.yaml",
-                        f"system: {ROOT / 'models' / 'field_team.yaml'}")
+    return text.replace(
+        "system: ../models/field_team.yaml", f"system: {ROOT / 'models' / 'field_team.yaml'}"
+    )
 
 
 def test_unknown_key_and_wrong_type_are_placed_exactly(tmp_path):
@@ -58,11 +59,15 @@ def test_unknown_key_and_wrong_type_are_placed_exactly(tmp_path):
 
 
 def test_rates_and_names_are_checked_against_the_team(tmp_path):
-    text = (_case1(tmp_path)
-            .replace("rates: {physics_hz: 250, control_hz: 50}",
-                     "rates: {physics_hz: 240, control_hz: 50}")
-            .replace("{instance: ugv2, start: [6.9, -5.1, 0.0]}",
-                     "{instance: ugv9, start: [6.9, -5.1, 0.0]}"))
+    text = (
+        _case1(tmp_path)
+        .replace(
+            "rates: {physics_hz: 250, control_hz: 50}", "rates: {physics_hz: 240, control_hz: 50}"
+        )
+        .replace(
+            "{instance: ugv2, start: [6.9, -5.1, 0.0]}", "{instance: ugv9, start: [6.9, -5.1, 0.0]}"
+        )
+    )
     lines = text.splitlines()
     rates = next(i for i, x in enumerate(lines) if x.startswith("rates:")) + 1
     ugv9 = next(i for i, x in enumerate(lines) if "ugv9" in x) + 1
@@ -82,27 +87,34 @@ def test_start_outside_the_field_and_missing_system(tmp_path):
     lines = text.splitlines()
     row = next(i for i, x in enumerate(lines) if "start: [40.0" in x) + 1
     errs = _errors(_write(tmp_path, text))
-    assert errs == [f"bad.yaml:{row}:10: UAV start [40.0, -4.0] is outside the field bounds "
-                    "[0.0, -7.0, 18.0, 7.0]"]
+    assert errs == [
+        f"bad.yaml:{row}:10: UAV start [40.0, -4.0] is outside the field bounds "
+        "[0.0, -7.0, 18.0, 7.0]"
+    ]
     text = _case1(tmp_path).replace(str(ROOT / "models" / "field_team.yaml"), "nowhere.yaml")
     row = next(i for i, x in enumerate(text.splitlines()) if x.startswith("system:")) + 1
     errs = _errors(_write(tmp_path, text))
-    assert len(errs) == 1 and errs[0].startswith(f"bad.yaml:{row}:9: system file 'nowhere.yaml' "
-                                                 "not found")
+    assert len(errs) == 1 and errs[0].startswith(
+        f"bad.yaml:{row}:9: system file 'nowhere.yaml' not found"
+    )
 
 
 def test_not_a_scenario(tmp_path):
     errs = _errors(_write(tmp_path, "kind: automaton\nname: x\n"))
-    assert errs == ["bad.yaml:1:7: kind 'automaton': expected 'scenario' (use hshc "
-                    "synth/validate for model files)"]
+    assert errs == [
+        "bad.yaml:1:7: kind 'automaton': expected 'scenario' (use hshc "
+        "synth/validate for model files)"
+    ]
     errs = _errors(_write(tmp_path, "kind: scenario\nname: x\n"))
-    assert errs == [f"bad.yaml:1:1: missing required key '{k}'"
-                    for k in ("mission", "system", "uav", "ugvs", "world")]
+    assert errs == [
+        f"bad.yaml:1:1: missing required key '{k}'"
+        for k in ("mission", "system", "uav", "ugvs", "world")
+    ]
 
 
 def test_formation_shape_is_a_scenario_choice_with_a_located_error(tmp_path):
     shapes = [load_scenario(c).file.mission.formation for c in CASES]
-    assert shapes == ["column", "column", "column", "line_abreast"]   # default: column
+    assert shapes == ["column", "column", "column", "line_abreast"]  # default: column
     text = _case1(tmp_path).replace("  ugv_speed: 0.4", "  formation: wedge\n  ugv_speed: 0.4")
     row = next(i for i, x in enumerate(text.splitlines()) if "formation:" in x) + 1
     errs = _errors(_write(tmp_path, text))

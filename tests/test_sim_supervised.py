@@ -44,13 +44,20 @@ def _code_strings(folder: Path):
     """Every string constant of the code in ``folder`` that is not a docstring."""
     for path in sorted(folder.glob("*.py")):
         tree = ast.parse(path.read_text())
-        docs = {id(n.body[0].value) for n in ast.walk(tree)
-                if isinstance(n, ast.Module | ast.ClassDef | ast.FunctionDef)
-                and n.body and isinstance(n.body[0], ast.Expr)
-                and isinstance(n.body[0].value, ast.Constant)}
+        docs = {
+            id(n.body[0].value)
+            for n in ast.walk(tree)
+            if isinstance(n, ast.Module | ast.ClassDef | ast.FunctionDef)
+            and n.body
+            and isinstance(n.body[0], ast.Expr)
+            and isinstance(n.body[0].value, ast.Constant)
+        }
         for node in ast.walk(tree):
-            if isinstance(node, ast.Constant) and isinstance(node.value, str) \
-                    and id(node) not in docs:
+            if (
+                isinstance(node, ast.Constant)
+                and isinstance(node.value, str)
+                and id(node) not in docs
+            ):
                 yield path, node.lineno, node.value
 
 
@@ -59,23 +66,40 @@ def test_no_mode_or_event_of_the_paper_is_named_in_the_runtime_code(layer):
     paper = _paper_names()
     assert {"A4", "B3", "keep_formation", "take_off", "clear_mission"} <= paper
     words = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
-    bad = [(p.name, line, s) for p, line, s in _code_strings(ROOT / "hshc" / layer)
-           if paper & set(words.findall(s))]
+    bad = [
+        (p.name, line, s)
+        for p, line, s in _code_strings(ROOT / "hshc" / layer)
+        if paper & set(words.findall(s))
+    ]
     assert bad == []
 
 
 # ----------------------------------------------------------------------------- renaming
-MODES = {"A1": "Grounded", "A2": "Ready", "A3": "Station", "A4": "Cruise", "A5": "Evade",
-         "B1": "Parked", "B2": "Roam", "B3": "Guard", "B4": "Convoy"}
-EVENTS = {"take_off": "lift_off", "keep_formation": "hold_shape",
-          "detect_obstacle": "see_obstacle", "finish_mission": "mission_done",
-          "keep_mission": "follow_route", "network_connected": "link_up"}
+MODES = {
+    "A1": "Grounded",
+    "A2": "Ready",
+    "A3": "Station",
+    "A4": "Cruise",
+    "A5": "Evade",
+    "B1": "Parked",
+    "B2": "Roam",
+    "B3": "Guard",
+    "B4": "Convoy",
+}
+EVENTS = {
+    "take_off": "lift_off",
+    "keep_formation": "hold_shape",
+    "detect_obstacle": "see_obstacle",
+    "finish_mission": "mission_done",
+    "keep_mission": "follow_route",
+    "network_connected": "link_up",
+}
 
 
 def _renamed_tree(tmp: Path) -> Path:
     for d in ("models", "specs", "scenarios"):
         shutil.copytree(ROOT / d, tmp / d)
-    (tmp / ".hshc-project").write_text("")        # the top of the copied project
+    (tmp / ".hshc-project").write_text("")  # the top of the copied project
     table = {**MODES, **EVENTS}
     pat = re.compile(r"\b(" + "|".join(map(re.escape, table)) + r")\b")
     for f in tmp.rglob("*.yaml"):
@@ -86,7 +110,7 @@ def _renamed_tree(tmp: Path) -> Path:
 def test_a_renamed_team_runs_the_same_trace_up_to_the_renaming(tmp_path):
     back = {v: k for k, v in {**MODES, **EVENTS}.items()}
     renamed = load_scenario(_renamed_tree(tmp_path))
-    assert "Convoy" in renamed.system.hybrid["ugv1"].flows     # the models really changed
+    assert "Convoy" in renamed.system.hybrid["ugv1"].flows  # the models really changed
     a = simulate(load_scenario(ROOT / "scenarios" / "case1.yaml"), max_time=60.0)
     b = simulate(renamed, max_time=60.0)
     events = {e for _t, _r, _s, e in a.trace}
@@ -117,22 +141,27 @@ def test_navigation_and_safety_run_different_control_terms(case1):
 def test_a_spec_disabling_keep_formation_leaves_the_formation_term_off(tmp_path):
     for d in ("models", "specs", "scenarios"):
         shutil.copytree(ROOT / d, tmp_path / d)
-    (tmp_path / ".hshc-project").write_text("")   # the top of the copied project
+    (tmp_path / ".hshc-project").write_text("")  # the top of the copied project
     (tmp_path / "specs" / "no_formation.yaml").write_text(
         "kind: specification\nname: H_NOFORM\ndescription: never keep the formation\n"
         "events: [ugv.keep_formation]\n"
-        "states:\n  - {name: q, initial: true, marked: true}\ntransitions: []\n")
+        "states:\n  - {name: q, initial: true, marked: true}\ntransitions: []\n"
+    )
     team = tmp_path / "models" / "field_team.yaml"
-    team.write_text(team.read_text().replace(
-        "synthesis: {mode: modular}",
-        "  - {name: H_NOFORM, file: ../specs/no_formation.yaml, bind: {ugv: all}}\n"
-        "synthesis: {mode: modular}"))
+    team.write_text(
+        team.read_text().replace(
+            "synthesis: {mode: modular}",
+            "  - {name: H_NOFORM, file: ../specs/no_formation.yaml, bind: {ugv: all}}\n"
+            "synthesis: {mode: modular}",
+        )
+    )
     scn = load_scenario(tmp_path / "scenarios" / "case4.yaml")
     res = simulate(scn, max_time=60.0)
     assert "S_NOFORM" in res.summary["supervisors"] or any(
-        "NOFORM" in s for s in res.summary["supervisors"])
+        "NOFORM" in s for s in res.summary["supervisors"]
+    )
     assert not any(e == "keep_formation" for _t, _r, _s, e in res.trace)
-    assert any(m == "B4" for _t, _r, m, _e in res.trace)        # the UGVs do reach B4
+    assert any(m == "B4" for _t, _r, m, _e in res.trace)  # the UGVs do reach B4
     assert all("u_formation" not in t for n in ("ugv1", "ugv2") for t in res.terms[n])
     assert res.summary["formation"]["samples"] == 0
     assert res.summary["spec_violations"] == 0
@@ -144,8 +173,18 @@ def test_cli_supervision_off_reports_the_violations_the_supervisors_prevent(tmp_
 
     from hshc.cli import app
 
-    r = CliRunner().invoke(app, ["simulate", str(ROOT / "scenarios" / "case1.yaml"), "--out",
-                                 str(tmp_path / "off"), "--supervision", "off", "--no-plots"])
+    r = CliRunner().invoke(
+        app,
+        [
+            "simulate",
+            str(ROOT / "scenarios" / "case1.yaml"),
+            "--out",
+            str(tmp_path / "off"),
+            "--supervision",
+            "off",
+            "--no-plots",
+        ],
+    )
     assert r.exit_code == 0, r.output
     assert "spec_violations=" in r.output
     off = json.loads((tmp_path / "off" / "summary.json").read_text())
@@ -177,19 +216,26 @@ def mast_supervisors():
 
 
 @pytest.mark.parametrize(("drop", "case", "robots", "rate", "seed"), DROPS)
-def test_dropping_one_supervisor_violates_its_specification(monkeypatch, mast_supervisors,
-                                                            drop, case, robots, rate, seed):
+def test_dropping_one_supervisor_violates_its_specification(
+    monkeypatch, mast_supervisors, drop, case, robots, rate, seed
+):
     scn = load_scenario(ROOT / "scenarios" / f"{case}.yaml")
-    monkeypatch.setattr(sim_runner, "RandomExecutive",
-                        lambda s: RandomExecutive(s, rate=rate, robots=robots))
+    monkeypatch.setattr(
+        sim_runner, "RandomExecutive", lambda s: RandomExecutive(s, rate=rate, robots=robots)
+    )
     sups = mast_supervisors
     assert drop in [s.name for s in sups]
     spec = "H_" + drop[2:]
-    without = simulate(scn, supervisors=[s for s in sups if s.name != drop],
-                       executive="random", seed=seed, max_time=60.0)
+    without = simulate(
+        scn,
+        supervisors=[s for s in sups if s.name != drop],
+        executive="random",
+        seed=seed,
+        max_time=60.0,
+    )
     hits = [v for v in without.summary["spec_violation_log"] if v["spec"] == spec]
     assert hits, f"dropping {drop} left {spec} intact"
-    assert without.summary["monitor_violations"] == 0   # the plant allowed every event
+    assert without.summary["monitor_violations"] == 0  # the plant allowed every event
     full = simulate(scn, supervisors=sups, executive="random", seed=seed, max_time=60.0)
     assert full.summary["spec_violations"] == 0
     assert full.summary["monitor_violations"] == 0
@@ -197,8 +243,12 @@ def test_dropping_one_supervisor_violates_its_specification(monkeypatch, mast_su
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_random_executive_under_supervision_never_violates_a_spec(seed):
-    res = simulate(load_scenario(ROOT / "scenarios" / "mast.yaml"), executive="random",
-                   seed=seed, max_time=90.0)
+    res = simulate(
+        load_scenario(ROOT / "scenarios" / "mast.yaml"),
+        executive="random",
+        seed=seed,
+        max_time=90.0,
+    )
     s = res.summary
     assert s["executive"] == "random"
     assert s["spec_violations"] == 0 and s["monitor_violations"] == 0

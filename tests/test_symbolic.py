@@ -34,8 +34,7 @@ def test_transfer_line_counts(n):
     r = symbolic_supcon(machines, buffers)
     assert (r.states, r.transitions) == (S.n_states, S.n_transitions)
     if n >= 3:  # the closed form used beyond explicit memory below
-        assert (S.n_states, S.n_transitions) == (2 * 5 ** (n - 1),
-                                                 16 * (2 * n + 1) * 5 ** (n - 3))
+        assert (S.n_states, S.n_transitions) == (2 * 5 ** (n - 1), 16 * (2 * n + 1) * 5 ** (n - 3))
 
 
 @pytest.mark.parametrize("n", [12, 16])
@@ -48,8 +47,12 @@ def test_transfer_lines_beyond_explicit_memory(n):
     assert (r.states, r.transitions) == (2 * 5 ** (n - 1), 16 * (2 * n + 1) * 5 ** (n - 3))
 
 
-@settings(max_examples=EXAMPLES, deadline=None, derandomize=True,
-          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@settings(
+    max_examples=EXAMPLES,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+)
 @given(plant_and_spec(1, 3, max_states=4, spec_max_states=4))
 def test_random_supcon_counts(ps):
     plants, spec = ps

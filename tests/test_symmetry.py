@@ -58,8 +58,15 @@ def system(path: Path, n: int):
 def run(path: Path, n: int, method: str, centralized: bool = True):
     s = system(path, n)
     specs = [SpecInput(x.name, x.automaton, tuple(x.policies)) for x in s.specs]
-    return modular(s.name, s.components, specs, method=method, groups=s.groups, reduce=False,
-                   centralized=centralized)
+    return modular(
+        s.name,
+        s.components,
+        specs,
+        method=method,
+        groups=s.groups,
+        reduce=False,
+        centralized=centralized,
+    )
 
 
 @cache
@@ -114,8 +121,9 @@ def assert_witnesses_real(ex, sy) -> None:
         plant = sync(*sub)
         assert state_after(plant, (*c.string, c.event)) >= 0, "the plant cannot do the event"
         assert state_after(a.spec, (*c.string, c.event)) < 0, "the spec allows the event"
-        assert c.event in {e for e, k in zip(plant.events, plant.controllable, strict=True)
-                           if not k}
+        assert c.event in {
+            e for e, k in zip(plant.events, plant.controllable, strict=True) if not k
+        }
     if sy.conflict_witness is not None:
         loop = sync(*comps, *(r.supervisor for r in ex.specs), state_names=False)
         q = state_after(loop, sy.conflict_witness)
@@ -139,15 +147,13 @@ def test_field_team_findings_at_scale(n, centralized):
     """Sec. 4.4's findings hold for 1 UAV + 10 and 20 UGVs; theorem and quotient agree."""
     r = run(TEAM, n, "auto", centralized)
     assert r.method.startswith("symmetry reduction")
-    assert [s.used for s in r.specs] == ["supcon", "supcon", "direct", "direct", "direct",
-                                         "supcon"]
+    assert [s.used for s in r.specs] == ["supcon", "supcon", "direct", "direct", "direct", "supcon"]
     assert r.plant_size[0] == 5 * 4**n
     assert r.nonconflicting is True and r.modular_equals_centralized is True
     eq = [c for c in r.checks if c.name == "modular = centralized"]
-    assert [c.holds for c in eq] == [True, True][:1 + centralized]
+    assert [c.holds for c in eq] == [True, True][: 1 + centralized]
     assert eq[0].method.startswith("theorem") and "Queiroz" in eq[0].method
-    assert r.specs[5].counterexample.string[:2] == ("ugv1.receive_mission",
-                                                   "ugv1.start_mission")
+    assert r.specs[5].counterexample.string[:2] == ("ugv1.receive_mission", "ugv1.start_mission")
 
 
 def test_auto_keeps_the_explicit_product_for_the_paper_team():
@@ -178,8 +184,11 @@ def test_broken_team_conflicts_at_n20_with_the_shortest_witness():
     assert r.nonconflicting is False
     assert r.modular_equals_centralized is None  # the theorem needs nonconflict
     small = both(CONFLICT, 2)[0]
-    assert r.conflict_witness == small.conflict_witness == (
-        "uav.arm", "uav.receive_mission", "uav.take_off", "uav.start_mission")
+    assert (
+        r.conflict_witness
+        == small.conflict_witness
+        == ("uav.arm", "uav.receive_mission", "uav.take_off", "uav.start_mission")
+    )
     # the witness is a string of the supervised team: every supervisor allows it
     sups = r.supervisors
     for S in sups:
@@ -205,8 +214,9 @@ def test_symmetric_supervisor_enables_like_the_explicit_one():
         Q.reset()
         q, g = S.initial, plant.initial
         for _ in range(40):
-            choices = [plant.events[int(e)] for e in plant.evt[plant.indptr()[g]:
-                                                               plant.indptr()[g + 1]]]
+            choices = [
+                plant.events[int(e)] for e in plant.evt[plant.indptr()[g] : plant.indptr()[g + 1]]
+            ]
             for e in choices:
                 assert Q.enabled(e) == (S.succ(q, S.event_index(e)) >= 0), e
             allowed = [e for e in choices if Q.enabled(e)]
@@ -225,10 +235,14 @@ def test_a_spec_that_singles_out_a_member_is_not_lifted():
     K = next(x.automaton for x in s.specs if x.name == "H_B3")
     keep = [i for i, e in enumerate(K.events) if not e.startswith("ugv2.")]
     one = Automaton.from_lists(
-        "H_one", list(K.state_names), [K.events[i] for i in keep],
+        "H_one",
+        list(K.state_names),
+        [K.events[i] for i in keep],
         [t for t in K.transitions() if not t[1].startswith("ugv2.")],
-        K.state_name(K.initial), [K.state_name(i) for i in np.flatnonzero(K.marked)],
-        [e for e in K.controllable_events if not e.startswith("ugv2.")])
+        K.state_name(K.initial),
+        [K.state_name(i) for i in np.flatnonzero(K.marked)],
+        [e for e in K.controllable_events if not e.startswith("ugv2.")],
+    )
     with pytest.raises(SymmetryError, match=r"'H_one'.*no transition for ugv2\.|does not treat"):
         lift_spec(one, groups)
     specs = [SpecInput("H_one", one)]
@@ -260,11 +274,22 @@ def test_counter_automaton_and_explicit_sizes():
 def test_concretize_picks_the_first_member_in_the_state():
     s = system(TEAM, 3)
     (g,) = find_groups(s.components, s.groups)
-    labels = ["ugv.receive_mission@B1", "ugv.start_mission@B1", "ugv.start_mission@B1",
-              "uav.arm", "ugv.receive_mission@B1", "ugv.detect_obstacle@B2"]
+    labels = [
+        "ugv.receive_mission@B1",
+        "ugv.start_mission@B1",
+        "ugv.start_mission@B1",
+        "uav.arm",
+        "ugv.receive_mission@B1",
+        "ugv.detect_obstacle@B2",
+    ]
     assert concretize(labels, [g]) == (
-        "ugv1.receive_mission", "ugv1.start_mission", "ugv2.start_mission", "uav.arm",
-        "ugv3.receive_mission", "ugv1.detect_obstacle")
+        "ugv1.receive_mission",
+        "ugv1.start_mission",
+        "ugv2.start_mission",
+        "uav.arm",
+        "ugv3.receive_mission",
+        "ugv1.detect_obstacle",
+    )
     with pytest.raises(SymmetryError, match="no member"):
         concretize(["ugv.finish_mission@B2"], [g])
 
@@ -282,46 +307,89 @@ def _ctrl(e: str) -> bool:
 def symmetric_teams(draw):
     """(components, specs, groups): a base, 2-3 copies of a template, 1-3 uniform specs."""
     dense = st.sampled_from([0.5, 0.75, 1.0])
-    T = draw(automata(max_states=3, alphabet=LOCAL, controllable=_ctrl, name="T",
-                      random_initial=False, density=draw(dense), min_marked=1,
-                      named_states=True))
-    base = draw(automata(max_states=3, alphabet=BASE, controllable=_ctrl, name="b",
-                         random_initial=False, density=draw(dense), min_marked=1))
+    T = draw(
+        automata(
+            max_states=3,
+            alphabet=LOCAL,
+            controllable=_ctrl,
+            name="T",
+            random_initial=False,
+            density=draw(dense),
+            min_marked=1,
+            named_states=True,
+        )
+    )
+    base = draw(
+        automata(
+            max_states=3,
+            alphabet=BASE,
+            controllable=_ctrl,
+            name="b",
+            random_initial=False,
+            density=draw(dense),
+            min_marked=1,
+        )
+    )
     n = draw(st.integers(2, 3))
-    members = [T.replace(name=f"r{i}", events=tuple(f"r{i}.{x}" for x in LOCAL))
-               for i in range(1, n + 1)]
+    members = [
+        T.replace(name=f"r{i}", events=tuple(f"r{i}.{x}" for x in LOCAL)) for i in range(1, n + 1)
+    ]
     specs = []
     for k in range(draw(st.integers(1, 3))):
         pool = [*BASE, *(f"r.{x}" for x in LOCAL)]
         evs = draw(st.lists(st.sampled_from(pool), min_size=1, max_size=4, unique=True))
-        H = draw(automata(max_states=3, alphabet=sorted(evs), controllable=_ctrl,
-                          name=f"H_{k}", random_initial=False, density=draw(dense),
-                          min_marked=1, named_states=True))
+        H = draw(
+            automata(
+                max_states=3,
+                alphabet=sorted(evs),
+                controllable=_ctrl,
+                name=f"H_{k}",
+                random_initial=False,
+                density=draw(dense),
+                min_marked=1,
+                named_states=True,
+            )
+        )
         specs.append(SpecInput(f"H_{k}", _expand(H, n)))
     return [base, *members], specs, {"r": [m.name for m in members]}
 
 
 def _expand(H: Automaton, n: int) -> Automaton:
     """Role ``r.x`` -> one transition per member ``ri.x`` (same source and target)."""
+
     def team(e):
         return [f"r{i}.{e[2:]}" for i in range(1, n + 1)] if e.startswith("r.") else [e]
+
     events = [g for e in H.events for g in team(e)]
     tr = [(a, g, b) for a, e, b in H.transitions() for g in team(e)]
     return Automaton.from_lists(
-        H.name, list(H.state_names), events, tr, H.state_name(H.initial),
-        [H.state_name(i) for i in np.flatnonzero(H.marked)], [e for e in events if _ctrl(e)])
+        H.name,
+        list(H.state_names),
+        events,
+        tr,
+        H.state_name(H.initial),
+        [H.state_name(i) for i in np.flatnonzero(H.marked)],
+        [e for e in events if _ctrl(e)],
+    )
 
 
-@settings(max_examples=EXAMPLES, deadline=None, derandomize=True,
-          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@settings(
+    max_examples=EXAMPLES,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+)
 @given(symmetric_teams())
 def test_random_symmetric_teams_agree_with_the_explicit_engine(team):
     comps, specs, groups = team
     ex = modular("r", comps, specs, method="explicit", reduce=False)
     sy = modular("r", comps, specs, method="symmetric", groups=groups)
     event("conflicting" if not ex.nonconflicting else "nonconflicting")
-    event("some spec uncontrollable" if not all(r.controllable_as_given for r in ex.specs)
-          else "all controllable")
+    event(
+        "some spec uncontrollable"
+        if not all(r.controllable_as_given for r in ex.specs)
+        else "all controllable"
+    )
     assert_same(ex, sy)
     assert_witnesses_real(ex, sy)
 
@@ -330,13 +398,21 @@ def test_the_random_teams_include_conflicting_ones():
     """The strategy above reaches both verdicts (so the comparison covers conflicts)."""
     seen = set()
 
-    @settings(max_examples=60, deadline=None, derandomize=True, database=None,
-              suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+    @settings(
+        max_examples=60,
+        deadline=None,
+        derandomize=True,
+        database=None,
+        suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+    )
     @given(symmetric_teams())
     def probe(team):
         comps, specs, groups = team
-        seen.add(modular("r", comps, specs, method="symmetric", groups=groups,
-                         centralized=False).nonconflicting)
+        seen.add(
+            modular(
+                "r", comps, specs, method="symmetric", groups=groups, centralized=False
+            ).nonconflicting
+        )
 
     probe()
     assert seen == {True, False}
@@ -391,9 +467,9 @@ def test_verified_supervisors_for_ten_ugvs():
     assert b3.enabled("ugv3.receive_mission")  # uncontrollable: never disabled
     b = system(CONFLICT, 3)
     with pytest.raises(SynthesisError, match="conflict; after uav.arm uav.receive_mission"):
-        verified_supervisors(b.name, b.components,
-                             [SpecInput(x.name, x.automaton) for x in b.specs],
-                             groups=b.groups)
+        verified_supervisors(
+            b.name, b.components, [SpecInput(x.name, x.automaton) for x in b.specs], groups=b.groups
+        )
 
 
 # ----------------------------------------------------------------------------- a new kind
@@ -423,24 +499,47 @@ def test_cli_method_and_progress(tmp_path):
 
     runner = CliRunner()
     out = tmp_path / "f3"
-    r = runner.invoke(app, ["synth", str(FACTORY), "-p", "n_m2=3", "--method", "symmetric",
-                            "--progress", "--out", str(out)])
+    r = runner.invoke(
+        app,
+        [
+            "synth",
+            str(FACTORY),
+            "-p",
+            "n_m2=3",
+            "--method",
+            "symmetric",
+            "--progress",
+            "--out",
+            str(out),
+        ],
+    )
     assert r.exit_code == 0, r.output
-    assert ("symmetry: 3 identical instances m2_1..m2_3 -> M2^3 (4 count states for 8 "
-            "combinations)") in r.stderr
+    assert (
+        "symmetry: 3 identical instances m2_1..m2_3 -> M2^3 (4 count states for 8 combinations)"
+    ) in r.stderr
     assert "nonconflict: Sync(<" in r.stderr
     assert sorted(p.name for p in (out / "orbits").iterdir()) == [
-        "S_Buffer.ads", "S_Buffer.dot", "S_Buffer.gen", "S_Buffer.yaml"]
+        "S_Buffer.ads",
+        "S_Buffer.dot",
+        "S_Buffer.gen",
+        "S_Buffer.yaml",
+    ]
     doc = json.loads((out / "synthesis.json").read_text(encoding="utf-8"))
     assert doc["method"].startswith("symmetry reduction (3 x m2 as M2^3")
     assert {c["check"] for c in doc["checks"]} == {
-        "controllable", "nonblocking", "supervisor controllable and nonblocking",
-        "nonconflicting", "modular = centralized"}
-    r = runner.invoke(app, ["synth", str(FACTORY), "--method", "symmetric",
-                            "--out", str(tmp_path / "f1")])
+        "controllable",
+        "nonblocking",
+        "supervisor controllable and nonblocking",
+        "nonconflicting",
+        "modular = centralized",
+    }
+    r = runner.invoke(
+        app, ["synth", str(FACTORY), "--method", "symmetric", "--out", str(tmp_path / "f1")]
+    )
     assert r.exit_code == 2
     assert "method 'symmetric': no two instances have the same automaton" in r.stderr
     assert "Traceback" not in r.output
-    r = runner.invoke(app, ["synth", str(FACTORY), "--method", "fast", "--out",
-                            str(tmp_path / "f2")])
+    r = runner.invoke(
+        app, ["synth", str(FACTORY), "--method", "fast", "--out", str(tmp_path / "f2")]
+    )
     assert r.exit_code == 2 and "'fast' is not one of 'auto', 'explicit', 'symmetric'" in r.stderr

@@ -30,15 +30,22 @@ def run(*args: object):
 
 def machine(n: int) -> Automaton:
     return Automaton.from_lists(
-        f"M{n}", ["i", "w"], [f"a{n}", f"b{n}"],
-        [("i", f"a{n}", "w"), ("w", f"b{n}", "i")], "i", ["i"], [f"a{n}"])
+        f"M{n}",
+        ["i", "w"],
+        [f"a{n}", f"b{n}"],
+        [("i", f"a{n}", "w"), ("w", f"b{n}", "i")],
+        "i",
+        ["i"],
+        [f"a{n}"],
+    )
 
 
 @pytest.fixture()
 def files(tmp_path) -> dict[str, Path]:
     """M1, M2, the one-slot buffer, a spec forbidding M1's finish, one that marks nothing."""
-    buf = Automaton.from_lists("Buf", ["e", "f"], ["b1", "a2"],
-                               [("e", "b1", "f"), ("f", "a2", "e")], "e", ["e"], ["a2"])
+    buf = Automaton.from_lists(
+        "Buf", ["e", "f"], ["b1", "a2"], [("e", "b1", "f"), ("f", "a2", "e")], "e", ["e"], ["a2"]
+    )
     no_finish = Automaton.from_lists("NoFinish", ["0"], ["b1"], [], "0", ["0"])
     never = Automaton.from_lists("Never", ["0"], ["a1"], [], "0", [], ["a1"])
     out = {}
@@ -49,8 +56,15 @@ def files(tmp_path) -> dict[str, Path]:
 
 
 def quick(files, *specs: str, extra=()):
-    return ["synth", "--plant", files["M1"], "--plant", files["M2"],
-            *(x for s in specs for x in ("--spec", files[s])), *extra]
+    return [
+        "synth",
+        "--plant",
+        files["M1"],
+        "--plant",
+        files["M2"],
+        *(x for s in specs for x in ("--spec", files[s])),
+        *extra,
+    ]
 
 
 def test_spec_forbidding_an_uncontrollable_event_is_reported_with_a_witness(tmp_path, files):
@@ -87,9 +101,12 @@ def test_team_and_quick_json_share_one_schema(tmp_path, files, monkeypatch):
     monkeypatch.chdir(REPO)
     validator = jsonschema.Draft202012Validator(synthesis_schema())
     docs = []
-    for args in (["models/factory/factory.yaml"],
-                 ["models/factory/factory.yaml", "--mode", "monolithic"],
-                 quick(files, "Buf", "NoFinish")[1:], quick(files, "Never")[1:]):
+    for args in (
+        ["models/factory/factory.yaml"],
+        ["models/factory/factory.yaml", "--mode", "monolithic"],
+        quick(files, "Buf", "NoFinish")[1:],
+        quick(files, "Never")[1:],
+    ):
         js = tmp_path / f"{len(docs)}.json"
         r = run("synth", *args, "--out", tmp_path / f"o{len(docs)}", "--json", js)
         assert r.exit_code == 0, r.output
@@ -104,7 +121,8 @@ def test_committed_synthesis_schema_is_current():
     from hshc.synthesis.schema import synthesis_schema_text
 
     assert (REPO / "schemas" / "synthesis.schema.json").read_text(
-        encoding="utf-8") == synthesis_schema_text()
+        encoding="utf-8"
+    ) == synthesis_schema_text()
 
 
 def test_formats_choose_the_files(tmp_path, files):
@@ -112,14 +130,17 @@ def test_formats_choose_the_files(tmp_path, files):
     r = run(*quick(files, "Buf", extra=["--out", out, "--formats", "gen,dot"]))
     assert r.exit_code == 0, r.output
     assert sorted(p.name for p in out.iterdir() if p.name != ".hshc-manifest.json") == [
-        "SUPER.dot", "SUPER.gen", "report.txt", "synthesis.json"]
+        "SUPER.dot",
+        "SUPER.gen",
+        "report.txt",
+        "synthesis.json",
+    ]
     bad = run(*quick(files, "Buf", extra=["--out", tmp_path / "b", "--formats", "gen,pdf"]))
     assert bad.exit_code == 2 and "--formats 'gen,pdf'" in bad.stderr
     assert not (tmp_path / "b").exists()
 
 
-def test_large_supervisor_skips_the_drawing_and_moves_control_data(tmp_path, files,
-                                                                   monkeypatch):
+def test_large_supervisor_skips_the_drawing_and_moves_control_data(tmp_path, files, monkeypatch):
     monkeypatch.setattr(report, "DRAW_MAX_STATES", 3)
     monkeypatch.setattr(report, "CONTROL_ROWS_IN_REPORT", 2)
     out = tmp_path / "o"
@@ -129,8 +150,10 @@ def test_large_supervisor_skips_the_drawing_and_moves_control_data(tmp_path, fil
     assert "SUPER.dot" not in names and "SUPERDAT.txt" in names
     text = (out / "report.txt").read_text(encoding="utf-8")
     assert "SUPER.dot not written: 6 states is above the drawing limit of 3" in text
-    assert "4 of 6 states disable a controllable event; the full control data is in " \
-           "SUPERDAT.txt" in text
+    assert (
+        "4 of 6 states disable a controllable event; the full control data is in "
+        "SUPERDAT.txt" in text
+    )
     dat = (out / "SUPERDAT.txt").read_text(encoding="utf-8").splitlines()
     assert dat[0].startswith("# SUPERDAT: control data of SUPER")
     assert "    (i,i,f) : a1" in dat
@@ -160,11 +183,12 @@ def test_large_supervisor_gets_one_file_unless_asked(tmp_path, files, monkeypatc
     names = sorted(p.name for p in out.iterdir() if p.name.startswith("SUPER."))
     assert names == ["SUPER.dot", "SUPER.gen"]  # 6 states: still small enough to draw
     text = (out / "report.txt").read_text(encoding="utf-8")
-    assert "SUPER.yaml and SUPER.ads not written: 8 transitions is above 3, where a " \
-           "default run writes one supervisor file, SUPER.gen" in text
+    assert (
+        "SUPER.yaml and SUPER.ads not written: 8 transitions is above 3, where a "
+        "default run writes one supervisor file, SUPER.gen" in text
+    )
     asked = tmp_path / "a"
-    assert run(*quick(files, "Buf", extra=["--out", asked, "--formats",
-                                           "yaml,ads"])).exit_code == 0
+    assert run(*quick(files, "Buf", extra=["--out", asked, "--formats", "yaml,ads"])).exit_code == 0
     assert (asked / "SUPER.yaml").exists() and (asked / "SUPER.ads").exists()
 
 
@@ -186,8 +210,10 @@ def test_load_supervisor_folder_full_reduced_monolithic(tmp_path, monkeypatch):
     team = set().union(*(c.event_set for c in sysm.components))
     mod, mono = tmp_path / "mod", tmp_path / "mono"
     assert run("synth", "models/factory/factory.yaml", "--out", mod).exit_code == 0
-    assert run("synth", "models/factory/factory.yaml", "--mode", "monolithic",
-               "--out", mono).exit_code == 0
+    assert (
+        run("synth", "models/factory/factory.yaml", "--mode", "monolithic", "--out", mono).exit_code
+        == 0
+    )
     (full,) = load_supervisor_folder(mod, team, "full")
     (red,) = load_supervisor_folder(mod, team, "reduced")
     (auto,) = load_supervisor_folder(mod, team)
@@ -212,8 +238,18 @@ def test_simulate_runs_monolithic_and_reduced_supervisors(tmp_path, monkeypatch,
     monkeypatch.chdir(REPO)
     sup = tmp_path / "sup"
     assert run("synth", "models/field_team.yaml", "--mode", mode, "--out", sup).exit_code == 0
-    r = run("simulate", "scenarios/case1.yaml", "--out", tmp_path / "run", "--no-plots",
-            "--max-time", "5", "--supervisors", sup, *flag)
+    r = run(
+        "simulate",
+        "scenarios/case1.yaml",
+        "--out",
+        tmp_path / "run",
+        "--no-plots",
+        "--max-time",
+        "5",
+        "--supervisors",
+        sup,
+        *flag,
+    )
     assert r.exit_code == 0, r.output
     assert "monitor_violations=0" in r.stdout
 
@@ -228,16 +264,20 @@ def test_validate_reads_gen_ads_and_des(tmp_path, files):
     folder = run("validate", out)  # a folder: its .gen, .ads and .yaml files
     assert folder.exit_code == 0 and folder.stdout.count(": ok") == 3
     bad = tmp_path / "bad.gen"
-    bad.write_text('<Generator name="x">\n<Alphabet> a </Alphabet>\n<States> 1 </State>\n',
-                   encoding="utf-8")
+    bad.write_text(
+        '<Generator name="x">\n<Alphabet> a </Alphabet>\n<States> 1 </State>\n', encoding="utf-8"
+    )
     r = run("validate", bad)
     assert r.exit_code == 2
     assert r.stdout == f"{bad}: 1 problem(s)\n"
     assert r.stderr.startswith(f"{bad}:3:12: expected </States>, found </State>")
     assert "YAML" not in r.stderr
     ads = tmp_path / "bad.ads"
-    ads.write_text("G\nState size (State set will be (0,1....,size-1)):\n2\nMarker states:\n"
-                   "0\nVocal states:\nTransitions:\n0 1 7\n", encoding="utf-8")
+    ads.write_text(
+        "G\nState size (State set will be (0,1....,size-1)):\n2\nMarker states:\n"
+        "0\nVocal states:\nTransitions:\n0 1 7\n",
+        encoding="utf-8",
+    )
     r = run("validate", ads)
     assert r.exit_code == 2 and f"{ads}:8:5: state 7 is out of range 0..1" in r.stderr
 
@@ -289,13 +329,16 @@ def test_readme_commands_check_python_first_and_work_without_root():
     block = text.split("```bash\n", 1)[1].split("```", 1)[0].splitlines()
     assert len(block) == 2
     for line in block:
-        assert line.startswith("python3 -c 'import sys; sys.version_info >= (3, 11) or "
-                               "sys.exit(\"hshc needs Python >= 3.11")
+        assert line.startswith(
+            "python3 -c 'import sys; sys.version_info >= (3, 11) or "
+            'sys.exit("hshc needs Python >= 3.11'
+        )
         assert '[ "$(id -u)" -ne 0 ] || (apt-get update' in line
     assert "Python ≥ 3.11" in text
     import subprocess
 
     check = block[0].split(" && ", 1)[0]
-    old = subprocess.run(["bash", "-c", check.replace("(3, 11)", "(99, 0)")],
-                         capture_output=True, text=True)
+    old = subprocess.run(
+        ["bash", "-c", check.replace("(3, 11)", "(99, 0)")], capture_output=True, text=True
+    )
     assert old.returncode == 1 and "hshc needs Python >= 3.11" in old.stderr

@@ -46,34 +46,57 @@ from hshc.synthesis.steps import local_plant
 
 def machine(n: int) -> Automaton:
     return Automaton.from_lists(
-        f"M{n}", ["i", "w"], [f"a{n}", f"b{n}"],
-        [("i", f"a{n}", "w"), ("w", f"b{n}", "i")], "i", ["i"], [f"a{n}"])
+        f"M{n}",
+        ["i", "w"],
+        [f"a{n}", f"b{n}"],
+        [("i", f"a{n}", "w"), ("w", f"b{n}", "i")],
+        "i",
+        ["i"],
+        [f"a{n}"],
+    )
 
 
 def buf() -> Automaton:
     return Automaton.from_lists(
-        "Buf", ["e", "f"], ["b1", "a2"], [("e", "b1", "f"), ("f", "a2", "e")], "e", ["e"],
-        ["a2"])
+        "Buf", ["e", "f"], ["b1", "a2"], [("e", "b1", "f"), ("f", "a2", "e")], "e", ["e"], ["a2"]
+    )
 
 
 def alt() -> Automaton:
     return Automaton.from_lists(
-        "Alt", ["0", "1"], ["a1", "a2"], [("0", "a1", "1"), ("1", "a2", "0")], "0", ["0"],
-        ["a1", "a2"])
+        "Alt",
+        ["0", "1"],
+        ["a1", "a2"],
+        [("0", "a1", "1"), ("1", "a2", "0")],
+        "0",
+        ["0"],
+        ["a1", "a2"],
+    )
 
 
 def two_ways() -> Automaton:
     """0 --a--> 1 --b--> 3 and 0 --b--> 2 --a--> 4; 3 and 4 marked; all controllable."""
     return Automaton.from_lists(
-        "G", ["0", "1", "2", "3", "4"], ["a", "b"],
-        [("0", "a", "1"), ("0", "b", "2"), ("1", "b", "3"), ("2", "a", "4")], "0",
-        ["3", "4"], ["a", "b"])
+        "G",
+        ["0", "1", "2", "3", "4"],
+        ["a", "b"],
+        [("0", "a", "1"), ("0", "b", "2"), ("1", "b", "3"), ("2", "a", "4")],
+        "0",
+        ["3", "4"],
+        ["a", "b"],
+    )
 
 
 def order(first: str, second: str) -> Automaton:
     return Automaton.from_lists(
-        f"{first.upper()}{second.upper()}", ["p0", "p1", "p2"], ["a", "b"],
-        [("p0", first, "p1"), ("p1", second, "p2")], "p0", ["p2"], ["a", "b"])
+        f"{first.upper()}{second.upper()}",
+        ["p0", "p1", "p2"],
+        ["a", "b"],
+        [("p0", first, "p1"), ("p1", second, "p2")],
+        "p0",
+        ["p2"],
+        ["a", "b"],
+    )
 
 
 M1, M2, M3 = machine(1), machine(2), machine(3)
@@ -90,8 +113,7 @@ def test_spec_and_supervisor_names():
 # ---------------------------------------------------------------------- local plant
 def test_local_plant_is_the_components_sharing_events():
     assert [c.name for c in local_plant([M1, M2, M3], alt())] == ["M1", "M2"]
-    only3 = Automaton.from_lists("Only3", ["0"], ["a3"], [("0", "a3", "0")], "0", ["0"],
-                                 ["a3"])
+    only3 = Automaton.from_lists("Only3", ["0"], ["a3"], [("0", "a3", "0")], "0", ["0"], ["a3"])
     assert [c.name for c in local_plant([M1, M2, M3], only3)] == ["M3"]
     r = modular("t", [M1, M2, M3], [SpecInput("H_O", only3)])
     (s,) = r.specs
@@ -145,8 +167,11 @@ def test_uncontrollable_spec_gets_supcon_and_a_witness():
     assert language_equal(s.supervisor, S)
     # a2 is disabled while the buffer is empty, a1 while it is full and M1 is idle
     assert s.control_data == {
-        "(i,i,e)": frozenset({"a2"}), "(w,i,e)": frozenset({"a2"}),
-        "(i,i,f)": frozenset({"a1"}), "(i,w,f)": frozenset({"a1"})}
+        "(i,i,e)": frozenset({"a2"}),
+        "(w,i,e)": frozenset({"a2"}),
+        "(i,i,f)": frozenset({"a1"}),
+        "(i,w,f)": frozenset({"a1"}),
+    }
     assert s.reduced is not None and s.reduced.n_states < s.supervisor.n_states
     assert language_equal(sync(M1, M2, s.reduced), sync(M1, M2, s.supervisor))
     assert "K_BufDAT = Condat(G_SUB_Buf,K_Buf)  Uncontrollable." in r.log
@@ -159,8 +184,10 @@ def test_report_shows_the_witness_and_verdicts():
     assert text.startswith("# hshc ")
     assert "# input: x.yaml\n" in text
     assert "== H_Buf (policies POL1) ==" in text
-    assert ("    shortest witness: after  a1 b1 a1  the plant can execute uncontrollable 'b1', "
-            "which K_Buf forbids (state (w,i,f))\n") in text
+    assert (
+        "    shortest witness: after  a1 b1 a1  the plant can execute uncontrollable 'b1', "
+        "which K_Buf forbids (state (w,i,f))\n"
+    ) in text
     assert "  S_Buf    controllable yes, nonblocking yes, supcon\n" in text
     assert "  nonconflicting (plant with all supervisors): yes\n" in text
 
@@ -179,8 +206,7 @@ def test_two_compatible_specs_are_nonconflicting_and_equal_centralized():
 # ---------------------------------------------------------------------- conflict
 def test_conflicting_specs():
     G = two_ways()
-    r = modular("c", [G], [SpecInput("H_AB", order("a", "b")), SpecInput("H_BA",
-                                                                          order("b", "a"))])
+    r = modular("c", [G], [SpecInput("H_AB", order("a", "b")), SpecInput("H_BA", order("b", "a"))])
     # each alone is controllable and nonblocking with G ...
     assert [s.used for s in r.specs] == ["direct", "direct"]
     assert all(s.nonblocking_as_given for s in r.specs)
@@ -206,24 +232,36 @@ def test_monolithic():
     assert all(s.local_plant == ["M1", "M2", "M3"] for s in r.specs)
     assert [s.controllable_as_given for s in r.specs] == [False, True]
     assert r.nonconflicting is True
-    assert r.log[-2:] == ["SUPER = Supcon(PLANT,K_Buf&K_Alt)  (12,28)",
-                          "SUPERDAT = Condat(PLANT,SUPER)  Controllable."]
+    assert r.log[-2:] == [
+        "SUPER = Supcon(PLANT,K_Buf&K_Alt)  (12,28)",
+        "SUPERDAT = Condat(PLANT,SUPER)  Controllable.",
+    ]
     doc = synthesis_json(r)
     assert [s["supervisor"] for s in doc["specs"]] == [
-        {"name": "SUPER", "states": 12, "transitions": 28}] * 2
-    assert sorted(output_files(r)) == ["SUPER.ads", "SUPER.dot", "SUPER.gen", "SUPER.yaml",
-                                       "report.txt", "synthesis.json"]
+        {"name": "SUPER", "states": 12, "transitions": 28}
+    ] * 2
+    assert sorted(output_files(r)) == [
+        "SUPER.ads",
+        "SUPER.dot",
+        "SUPER.gen",
+        "SUPER.yaml",
+        "report.txt",
+        "synthesis.json",
+    ]
 
 
 def test_monolithic_and_modular_agree_on_the_centralized_supervisor():
     specs = [SpecInput("H_Buf", buf()), SpecInput("H_Alt", alt())]
-    assert language_equal(modular("t", [M1, M2, M3], specs).centralized,
-                          monolithic("t", [M1, M2, M3], specs).centralized)
+    assert language_equal(
+        modular("t", [M1, M2, M3], specs).centralized,
+        monolithic("t", [M1, M2, M3], specs).centralized,
+    )
 
 
 def test_monolithic_empty_supervisor_is_not_nonconflicting():
-    r = monolithic("c", [two_ways()], [SpecInput("H_AB", order("a", "b")),
-                                       SpecInput("H_BA", order("b", "a"))])
+    r = monolithic(
+        "c", [two_ways()], [SpecInput("H_AB", order("a", "b")), SpecInput("H_BA", order("b", "a"))]
+    )
     assert r.centralized.is_empty
     assert r.nonconflicting is False
 
@@ -234,11 +272,16 @@ def test_output_files_modular():
     files = output_files(r, "x.yaml")
     assert sorted(files) == sorted(
         ["report.txt", "synthesis.json"]
-        + [f"{s}.{e}" for s in ("S_Buf", "S_Alt", "S_Buf.reduced")
-           for e in ("yaml", "dot", "gen", "ads")])
+        + [
+            f"{s}.{e}"
+            for s in ("S_Buf", "S_Alt", "S_Buf.reduced")
+            for e in ("yaml", "dot", "gen", "ads")
+        ]
+    )
     again = output_files(r, "x.yaml")  # pure, deterministic
     assert {k: content_bytes(v) for k, v in files.items()} == {
-        k: content_bytes(v) for k, v in again.items()}
+        k: content_bytes(v) for k, v in again.items()
+    }
     assert files["report.txt"] == report_text(r, "x.yaml")
     # the reduced supervisor is written as S_Buf.reduced.*, and reloads
     R = read_gen(content_bytes(files["S_Buf.reduced.gen"]).decode())
@@ -253,12 +296,18 @@ def test_max_states_limit():
 def test_progress_is_reported():
     seen: list[str] = []
     r = modular("t", [M1, M2], [SpecInput("H_Buf", buf())], progress=seen.append)
-    steps = ["composing the plant", "synthesizing S_Buf", "checking nonconflict",
-             "computing the centralized supervisor"]
+    steps = [
+        "composing the plant",
+        "synthesizing S_Buf",
+        "checking nonconflict",
+        "computing the centralized supervisor",
+    ]
     assert [next(s for s in seen if s.startswith(x)) for x in steps] == [
-        "composing the plant (2 components, up to 4 states)", "synthesizing S_Buf",
+        "composing the plant (2 components, up to 4 states)",
+        "synthesizing S_Buf",
         "checking nonconflict: Sync(PLANT (4 states), 1 supervisors)",
-        "computing the centralized supervisor over 4 plant states"]
+        "computing the centralized supervisor over 4 plant states",
+    ]
     # every log line is reported too, with the sizes reached
     assert [s for s in seen if not any(s.startswith(x) for x in steps)] == r.log
     assert "PLANT = Sync(M1,M2)  (4,8)" in seen
@@ -294,7 +343,9 @@ def test_write_files_leaves_no_temporary_files(tmp_path):
     written = write_files(tmp_path / "o", {"b.txt": "B\n", "sub/a.txt": "A\n"})
     assert written == [tmp_path / "o" / "b.txt", tmp_path / "o" / "sub" / "a.txt"]
     assert sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*") if p.is_file()) == [
-        "o/b.txt", "o/sub/a.txt"]
+        "o/b.txt",
+        "o/sub/a.txt",
+    ]
     assert (tmp_path / "o" / "sub" / "a.txt").read_text(encoding="utf-8") == "A\n"
 
 

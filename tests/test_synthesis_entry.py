@@ -64,8 +64,11 @@ def test_a_run_on_the_quotient_is_a_symmetric_result():
 def test_the_entry_point_gives_what_the_workflows_give(mode):
     """Same log and report as calling the workflow by hand (what every caller did)."""
     s = load_system(FACTORY)
-    by_hand = (modular(s.name, s.components, _specs(s), groups=s.groups) if mode == "modular"
-               else monolithic(s.name, s.components, _specs(s)))
+    by_hand = (
+        modular(s.name, s.components, _specs(s), groups=s.groups)
+        if mode == "modular"
+        else monolithic(s.name, s.components, _specs(s))
+    )
     res = synthesize(s, mode=mode)
     assert list(res.log) == list(by_hand.log)
     assert report_text(res, "x") == report_text(by_hand, "x")
@@ -112,8 +115,7 @@ def test_a_large_team_writes_its_quotient_supervisors(tmp_path):
 
     from hshc.cli import app
 
-    r = CliRunner().invoke(app, ["synth", str(TEAM), "-p", "n_ugv=7", "--out",
-                                 str(tmp_path / "o")])
+    r = CliRunner().invoke(app, ["synth", str(TEAM), "-p", "n_ugv=7", "--out", str(tmp_path / "o")])
     assert r.exit_code == 0, r.output
     assert (tmp_path / "o" / "report.txt").is_file()
     assert list((tmp_path / "o" / "orbits").glob("S_*.yaml"))

@@ -257,7 +257,7 @@ class OccupancyGrid:
         if not self.occupied.any():
             return self
         reach = int(radius / self.resolution + 1e-9) + 1
-        di, dj = np.mgrid[-reach:reach + 1, -reach:reach + 1]
+        di, dj = np.mgrid[-reach : reach + 1, -reach : reach + 1]
         disc = np.sqrt(di * di + dj * dj) * self.resolution <= radius + 1e-9
         if disc.sum() > INFLATE_SHIFTS_MAX:  # a large disc: the distance transform
             from scipy.ndimage import distance_transform_edt  # heavy: imported when used
@@ -270,8 +270,9 @@ class OccupancyGrid:
         for a, b in zip(di[disc].tolist(), dj[disc].tolist(), strict=True):
             if abs(a) >= h or abs(b) >= w:
                 continue
-            out[max(a, 0):h + min(a, 0), max(b, 0):w + min(b, 0)] |= \
-                occ[max(-a, 0):h + min(-a, 0), max(-b, 0):w + min(-b, 0)]
+            out[max(a, 0) : h + min(a, 0), max(b, 0) : w + min(b, 0)] |= occ[
+                max(-a, 0) : h + min(-a, 0), max(-b, 0) : w + min(-b, 0)
+            ]
         return replace(self, occupied=out, known=self.known.copy())
 
     def merge(self, other: OccupancyGrid) -> OccupancyGrid:
@@ -647,8 +648,9 @@ class ScalarPathFollower:
         seg = np.diff(pts, axis=0)
         ln = np.linalg.norm(seg, axis=1)
         self.arc = [0.0, *np.cumsum(ln).tolist()]
-        self.tan = [tuple(v) for v in (seg / np.maximum(ln, 1e-300)[:, None] * (ln > 0)[:, None]
-                                       ).tolist()] or [tuple(0.0 for _ in pts[0])]
+        self.tan = [
+            tuple(v) for v in (seg / np.maximum(ln, 1e-300)[:, None] * (ln > 0)[:, None]).tolist()
+        ] or [tuple(0.0 for _ in pts[0])]
         self.pts = [tuple(v) for v in pts.tolist()]
         self.speed, self.max_lead, self.s = float(speed), max_lead, 0.0
         self.length = self.arc[-1]
@@ -685,8 +687,11 @@ class ScalarPathFollower:
         tracked : optional
         """
         here, _ = self.point(self.s)
-        waiting = (self.max_lead is not None and tracked is not None
-                   and math.dist(here, tracked) > self.max_lead)
+        waiting = (
+            self.max_lead is not None
+            and tracked is not None
+            and math.dist(here, tracked) > self.max_lead
+        )
         if not waiting:
             self.s = min(self.s + self.speed * dt, self.length)
         pos, tan = self.point(self.s)

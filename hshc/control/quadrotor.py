@@ -524,9 +524,16 @@ class QuadrotorController:
         """
         p, v, _, _ = _split(state)
         acc = (0.0, 0.0, 0.0) if acc_ref is None else tuple(np.asarray(acc_ref, float))
-        return np.array(self.desired_force_ned(
-            tuple(p.tolist()), tuple(v.tolist()), tuple(np.asarray(pos_ref, float).tolist()),
-            tuple(np.asarray(vel_ref, float).tolist()), dt, acc))
+        return np.array(
+            self.desired_force_ned(
+                tuple(p.tolist()),
+                tuple(v.tolist()),
+                tuple(np.asarray(pos_ref, float).tolist()),
+                tuple(np.asarray(vel_ref, float).tolist()),
+                dt,
+                acc,
+            )
+        )
 
     def desired_force_ned(
         self,
@@ -566,8 +573,12 @@ class QuadrotorController:
             lim = g.integral_limit / g.pos_integral
             zone = g.integral_zone
             it = self.integral
-            self.integral = np.array([min(max(it[i] + (e_p[i] if abs(e_p[i]) < zone else 0.0)
-                                              * dt, -lim), lim) for i in range(3)])
+            self.integral = np.array(
+                [
+                    min(max(it[i] + (e_p[i] if abs(e_p[i]) < zone else 0.0) * dt, -lim), lim)
+                    for i in range(3)
+                ]
+            )
         it = self.integral
         kp = float(g.pos_freq) ** 2
         kd, ki = 2 * float(g.pos_damping) * float(g.pos_freq), float(g.pos_integral)
@@ -771,8 +782,13 @@ class AttitudeLoop:
         :class:`hshc.control.QuadrotorGains`).
     """
 
-    def __init__(self, params: QuadrotorParams, att_freq: float = 25.0,
-                 att_damping: float = 0.9, yaw_ratio: float = 0.4):
+    def __init__(
+        self,
+        params: QuadrotorParams,
+        att_freq: float = 25.0,
+        att_damping: float = 0.9,
+        yaw_ratio: float = 0.4,
+    ):
         self.params = params
         j = params.inertia
         fr = (att_freq, att_freq, att_freq * yaw_ratio)
@@ -780,10 +796,11 @@ class AttitudeLoop:
         self.kw = tuple(j[i] * 2 * att_damping * fr[i] for i in range(3))
         self.j = tuple(j)
         self.minv = tuple(tuple(float(x) for x in row) for row in _mixer_inverse(params))
-        self.hi = params.max_rotor_speed ** 2
+        self.hi = params.max_rotor_speed**2
 
-    def rotor_speeds(self, rot: tuple, omega_world: tuple, force: tuple,
-                     yaw_ref: float) -> tuple[float, float, float, float]:
+    def rotor_speeds(
+        self, rot: tuple, omega_world: tuple, force: tuple, yaw_ref: float
+    ) -> tuple[float, float, float, float]:
         """Rotor speeds for the desired force ``force`` (N, ENU) and heading ``yaw_ref``.
 
         ``rot`` is PyBullet's row-major 3x3 matrix (body FLU -> world ENU) and
@@ -840,7 +857,9 @@ class AttitudeLoop:
                 s = 0.0
         sqrt = math.sqrt
         w0, w1, w2, w3 = x0 + s * y0, x1 + s * y1, x2 + s * y2, x3 + s * y3
-        return (sqrt(0.0 if w0 < 0.0 else (hi if w0 > hi else w0)),
-                sqrt(0.0 if w1 < 0.0 else (hi if w1 > hi else w1)),
-                sqrt(0.0 if w2 < 0.0 else (hi if w2 > hi else w2)),
-                sqrt(0.0 if w3 < 0.0 else (hi if w3 > hi else w3)))
+        return (
+            sqrt(0.0 if w0 < 0.0 else (hi if w0 > hi else w0)),
+            sqrt(0.0 if w1 < 0.0 else (hi if w1 > hi else w1)),
+            sqrt(0.0 if w2 < 0.0 else (hi if w2 > hi else w2)),
+            sqrt(0.0 if w3 < 0.0 else (hi if w3 > hi else w3)),
+        )

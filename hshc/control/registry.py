@@ -24,7 +24,7 @@ __all__ = ["Controller", "CONTROLLERS", "TERMS", "REFERENCE_TERMS", "BODIES"]
 #: Control terms of the VP law and what each one is.
 TERMS: dict[str, str] = {
     "u_tracking": "u^u (PID) towards a target moving along the mission route, with "
-                  "feed-forward of its velocity",
+    "feed-forward of its velocity",
     "u_station": "u^u towards the mission route's current point (the route does not advance)",
     "u_home": "u^u towards the home point at cruise height",
     "u_descend": "u^u straight down to the ground at landing speed",
@@ -50,21 +50,41 @@ class Controller:
 
 
 CONTROLLERS: dict[str, Controller] = {
-    "motors_off": Controller("quadrotor", frozenset(), (),
-                             "no rotor thrust; the VP rests at the body"),
+    "motors_off": Controller(
+        "quadrotor", frozenset(), (), "no rotor thrust; the VP rests at the body"
+    ),
     "quadrotor": Controller(
-        "quadrotor", frozenset({"u_tracking", "u_station", "u_home", "u_descend",
-                                "u_obstacle"}),
-        ("cruise_height", "speed_limit", "tracking_gain", "obstacle_range", "obstacle_gain",
-         "landing_speed"),
+        "quadrotor",
+        frozenset({"u_tracking", "u_station", "u_home", "u_descend", "u_obstacle"}),
+        (
+            "cruise_height",
+            "speed_limit",
+            "tracking_gain",
+            "obstacle_range",
+            "obstacle_gain",
+            "landing_speed",
+        ),
         "VP law -> cascaded position/attitude loops -> rotor speeds; with no term the VP "
-        "holds still (a body resting on the ground idles its rotors)"),
+        "holds still (a body resting on the ground idles its rotors)",
+    ),
     "park": Controller("unicycle", frozenset(), (), "wheels stopped; the VP rests"),
     "drive": Controller(
-        "unicycle", frozenset({"u_tracking", "u_station", "u_formation", "u_obstacle"}),
-        ("speed_limit", "tracking_gain", "tracking_integral", "spacing", "spacing_min",
-         "spacing_max", "formation_gain", "obstacle_range", "obstacle_gain", "lookahead",
-         "heading_gain"),
+        "unicycle",
+        frozenset({"u_tracking", "u_station", "u_formation", "u_obstacle"}),
+        (
+            "speed_limit",
+            "tracking_gain",
+            "tracking_integral",
+            "spacing",
+            "spacing_min",
+            "spacing_max",
+            "formation_gain",
+            "obstacle_range",
+            "obstacle_gain",
+            "lookahead",
+            "heading_gain",
+        ),
         "VP law -> look-ahead unicycle tracker -> wheel speeds; with no term the VP holds "
-        "still and the UGV stops at it"),
+        "still and the UGV stops at it",
+    ),
 }

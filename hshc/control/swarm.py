@@ -30,8 +30,16 @@ from hshc.control.potentials import (
     pairwise,
 )
 
-__all__ = ["neighbours", "PIDGains", "SwarmController", "saturate_norm", "formation_rows",
-           "shape_rows", "shape_field", "obstacle_points"]
+__all__ = [
+    "neighbours",
+    "PIDGains",
+    "SwarmController",
+    "saturate_norm",
+    "formation_rows",
+    "shape_rows",
+    "shape_field",
+    "obstacle_points",
+]
 
 
 def neighbours(positions: np.ndarray, comm_range: float) -> np.ndarray:
@@ -588,14 +596,14 @@ class SwarmController:
             self.integral, self.prev_error = np.zeros_like(err), err.copy()
             self.on_time = np.zeros(n)
         self.on_time = np.where(on, self.on_time + dt, 0.0)  # type: ignore[operator]
-        self.integral = np.where(on[:, None], np.clip(self.integral + err * dt,
-                                                      -g.integral_limit, g.integral_limit), 0.0)
-        prev = np.where(on[:, None], self.prev_error if self.prev_error is not None else err,
-                        0.0)
-        uu = self._kp(self.on_time)[:, None] * err + g.ki * self.integral \
-            + g.kd * (err - prev) / dt
-        uu = saturate_norm(uu + np.where(on[:, None], target_velocities, 0.0),
-                           self.max_tracking_speed)
+        self.integral = np.where(
+            on[:, None], np.clip(self.integral + err * dt, -g.integral_limit, g.integral_limit), 0.0
+        )
+        prev = np.where(on[:, None], self.prev_error if self.prev_error is not None else err, 0.0)
+        uu = self._kp(self.on_time)[:, None] * err + g.ki * self.integral + g.kd * (err - prev) / dt
+        uu = saturate_norm(
+            uu + np.where(on[:, None], target_velocities, 0.0), self.max_tracking_speed
+        )
         self.prev_error = err
         adj = np.zeros((n, n), bool)
         if len(edges):
@@ -609,11 +617,11 @@ class SwarmController:
         near = have & (rho > 0) & (rho < self.obstacle.influence)
         safe = np.where(near, rho, 1.0)
         push = np.minimum(-self.obstacle.derivative(safe), self.force_cap)
-        u = u + np.where(near[..., None], push[..., None] * off / safe[..., None],
-                         0.0).sum(axis=1)
+        u = u + np.where(near[..., None], push[..., None] * off / safe[..., None], 0.0).sum(axis=1)
         u = saturate_norm(u, self.max_speed)
         allowed = np.where(have & (rho > 0), self.step_fraction * rho, np.inf).min(
-            axis=1, initial=np.inf)
+            axis=1, initial=np.inf
+        )
         for i, j in np.asarray(limit_edges, int).reshape(-1, 2):
             d = float(np.linalg.norm(vps[i] - vps[j]))
             allowed[i] = min(allowed[i], 0.5 * self.step_fraction * self.pair_margin(d))

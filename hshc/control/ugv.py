@@ -276,8 +276,9 @@ class UnicycleTracker:
         w = (-s * qdot[..., 0] + c * qdot[..., 1]) / self.lookahead
         return saturate_twist(v, w, self.params)
 
-    def command_one(self, x: float, y: float, psi: float, tx: float, ty: float, tvx: float,
-                    tvy: float) -> tuple[float, float]:
+    def command_one(
+        self, x: float, y: float, psi: float, tx: float, ty: float, tvx: float, tvy: float
+    ) -> tuple[float, float]:
         """:meth:`command` for one robot on plain floats (same law and saturation).
 
         Parameters
@@ -305,7 +306,6 @@ class UnicycleTracker:
         pr = self.params
         half = pr.track * w / 2.0
         wheels = max(abs((v - half) / pr.wheel_radius), abs((v + half) / pr.wheel_radius))
-        ratio = max(abs(v) / pr.max_linear, abs(w) / pr.max_angular,
-                    wheels / pr.max_wheel_speed)
+        ratio = max(abs(v) / pr.max_linear, abs(w) / pr.max_angular, wheels / pr.max_wheel_speed)
         scale = 1.0 / max(1.0, ratio)
         return v * scale, w * scale

@@ -189,8 +189,9 @@ class Automaton:
         """
         m = len(events)
         if m > MAX_EVENTS:
-            raise AlphabetError(f"automaton {name!r}: {m} events; at most {MAX_EVENTS} "
-                                "(event indices are 16-bit)")
+            raise AlphabetError(
+                f"automaton {name!r}: {m} events; at most {MAX_EVENTS} (event indices are 16-bit)"
+            )
         ctrl = np.asarray(controllable, dtype=bool).copy()
         obs = np.ones(m, dtype=bool) if observable is None else np.asarray(observable, bool).copy()
         mk = np.asarray(marked, dtype=bool).copy()
@@ -258,11 +259,20 @@ class Automaton:
         src, evt, dst = names.transition_arrays(transitions)
         mk = names.flags(marked, "state", "marking")
         ctrl = names.flags(controllable, "event", "controllability")
-        obs = None if observable is None else names.flags(observable, "event",
-                                                           "observability")
+        obs = None if observable is None else names.flags(observable, "event", "observability")
         return cls.from_arrays(
-            name, names.events, ctrl, len(names.states), names.sidx[initial], mk, src, evt,
-            dst, observable=obs, state_names=names.states, check=False,
+            name,
+            names.events,
+            ctrl,
+            len(names.states),
+            names.sidx[initial],
+            mk,
+            src,
+            evt,
+            dst,
+            observable=obs,
+            state_names=names.states,
+            check=False,
         )
 
     def _validate(self, arrays: bool = True, state_names: bool = True) -> None:
@@ -284,12 +294,14 @@ class Automaton:
         if dup:
             raise AutomatonError(f"{nm}: duplicate event name {dup[0]!r}")
         if len(self.events) > MAX_EVENTS:
-            raise AlphabetError(f"{nm}: {len(self.events)} events; at most {MAX_EVENTS} "
-                                "(event indices are 16-bit)")
+            raise AlphabetError(
+                f"{nm}: {len(self.events)} events; at most {MAX_EVENTS} (event indices are 16-bit)"
+            )
         if self.state_names is not None and state_names:
             if len(self.state_names) != self.n_states:
                 raise AutomatonError(
-                    f"{nm}: {len(self.state_names)} state names for {self.n_states} states")
+                    f"{nm}: {len(self.state_names)} state names for {self.n_states} states"
+                )
             dup = _duplicates(self.state_names)
             if dup:
                 raise AutomatonError(f"{nm}: duplicate state name {dup[0]!r}")
@@ -308,8 +320,9 @@ class Automaton:
         """One marking flag per state, one controllability and observability per event."""
         n, m = self.n_states, len(self.events)
         if len(self.marked) != n or len(self.controllable) != m or len(self.observable) != m:
-            raise AutomatonError(f"automaton {self.name!r}: attribute arrays do not match "
-                                 f"{n} states, {m} events")
+            raise AutomatonError(
+                f"automaton {self.name!r}: attribute arrays do not match {n} states, {m} events"
+            )
 
     def _validate_indices(self) -> None:
         """Transitions name existing states and events."""
@@ -335,7 +348,10 @@ class Automaton:
 
     @classmethod
     def empty(
-        cls, name: str, events: Sequence[str], controllable: Sequence[bool] | np.ndarray,
+        cls,
+        name: str,
+        events: Sequence[str],
+        controllable: Sequence[bool] | np.ndarray,
         observable: Sequence[bool] | np.ndarray | None = None,
     ) -> Automaton:
         """The automaton with no states (empty language) over the given alphabet.
@@ -353,8 +369,17 @@ class Automaton:
         """
         z = np.empty(0, dtype=np.int64)
         return cls.from_arrays(
-            name, events, controllable, 0, -1, np.empty(0, bool), z, z, z,
-            observable=observable, state_names=(),
+            name,
+            events,
+            controllable,
+            0,
+            -1,
+            np.empty(0, bool),
+            z,
+            z,
+            z,
+            observable=observable,
+            state_names=(),
         )
 
     @property
@@ -513,9 +538,16 @@ class Automaton:
         hshc.des.automaton.UnknownStateError: automaton 'A': initial state 5 is not a state (0..0)
         """
         fields = dict(
-            name=self.name, events=self.events, controllable=self.controllable,
-            n_states=self.n_states, initial=self.initial, marked=self.marked,
-            src=self.src, evt=self.evt, dst=self.dst, observable=self.observable,
+            name=self.name,
+            events=self.events,
+            controllable=self.controllable,
+            n_states=self.n_states,
+            initial=self.initial,
+            marked=self.marked,
+            src=self.src,
+            evt=self.evt,
+            dst=self.dst,
+            observable=self.observable,
             state_names=self.state_names,
         )
         fields.update(kw)
@@ -533,8 +565,7 @@ class _Names:
     initial state) on construction, and for an unknown state or event on lookup.
     """
 
-    def __init__(self, name: str, states: list[str], events: list[str], initial: str
-                 ) -> None:
+    def __init__(self, name: str, states: list[str], events: list[str], initial: str) -> None:
         self.name, self.states, self.events = name, states, events
         for kind, seq in (("state", states), ("event", events)):
             dup = _duplicates(seq)
@@ -559,8 +590,9 @@ class _Names:
             raise UnknownEventError(f"automaton {self.name!r}: {where} uses unknown event {x!r}")
         return self.eidx[x]
 
-    def transition_arrays(self, transitions: Iterable[tuple[str, str, str]]
-                          ) -> tuple[list[int], list[int], list[int]]:
+    def transition_arrays(
+        self, transitions: Iterable[tuple[str, str, str]]
+    ) -> tuple[list[int], list[int], list[int]]:
         """Source, event and target indices; a transition listed twice is kept once, two
         targets for one (state, event) are a :class:`NondeterminismError`."""
         src, evt, dst = [], [], []

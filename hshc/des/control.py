@@ -91,8 +91,10 @@ class ControlTable:
         S = self.supervisor
         masks, inv = self.distinct()
         sets = [frozenset(S.events[e] for e in np.flatnonzero(row)) for row in masks]
-        return {S.state_name(s): sets[k]
-                for s, k in zip(self.states.tolist(), inv.tolist(), strict=True)}
+        return {
+            S.state_name(s): sets[k]
+            for s, k in zip(self.states.tolist(), inv.tolist(), strict=True)
+        }
 
     @classmethod
     def from_pairs(cls, S: Automaton, states: np.ndarray, events: np.ndarray) -> ControlTable:
@@ -424,8 +426,9 @@ def condat_table(G: Plant, S: Automaton) -> ControlTable:
     x = explore(plant, [S])
     ctrl = x.alphabet.controllable[x.blocked_evt]
     xs = x.local_states(len(plant), x.blocked_src[ctrl]).astype(np.int64)
-    col = np.array([S.events.index(e) if e in S.event_set else -1
-                    for e in x.alphabet.events], dtype=np.int64)
+    col = np.array(
+        [S.events.index(e) if e in S.event_set else -1 for e in x.alphabet.events], dtype=np.int64
+    )
     evs = col[x.blocked_evt[ctrl]]
     keep = evs >= 0
     return ControlTable.from_pairs(S, xs[keep], evs[keep])
@@ -531,8 +534,7 @@ def supreduce(G: Plant, S: Automaton, name: str | None = None) -> Automaton:
     return _reduced_quotient(S, cells, E, M, reached, name)
 
 
-def _consistent_pairs(E: np.ndarray, D: np.ndarray, M: np.ndarray, T: np.ndarray
-                      ) -> np.ndarray:
+def _consistent_pairs(E: np.ndarray, D: np.ndarray, M: np.ndarray, T: np.ndarray) -> np.ndarray:
     """``ok[a, b]``: supervisor states a and b are control consistent (all pairs at once).
 
     Neither enables (``E``) an event the other disables (``D``), and where the plant
@@ -600,8 +602,9 @@ class _Cells:
         return out
 
 
-def _reduced_quotient(S: Automaton, cells: _Cells, E: np.ndarray, M: np.ndarray,
-                      reached: np.ndarray, name: str | None) -> Automaton:
+def _reduced_quotient(
+    S: Automaton, cells: _Cells, E: np.ndarray, M: np.ndarray, reached: np.ndarray, name: str | None
+) -> Automaton:
     """The quotient of ``S`` by the merged cells: one state per reached cell."""
     cell, members, delta = cells.cell, cells.members, cells.delta
     reps = sorted({cell[i] for i in range(len(cell)) if reached[i]})
@@ -619,6 +622,15 @@ def _reduced_quotient(S: Automaton, cells: _Cells, E: np.ndarray, M: np.ndarray,
     marked = [bool(M[members[r]].any()) for r in reps]
     names = [S.state_name(r) for r in reps]
     return Automaton.from_arrays(
-        name or f"Supreduce({S.name})", S.events, S.controllable, len(reps), rid[cell[S.initial]],
-        marked, src, evt, dst, observable=S.observable, state_names=names,
+        name or f"Supreduce({S.name})",
+        S.events,
+        S.controllable,
+        len(reps),
+        rid[cell[S.initial]],
+        marked,
+        src,
+        evt,
+        dst,
+        observable=S.observable,
+        state_names=names,
     )

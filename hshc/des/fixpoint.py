@@ -104,8 +104,12 @@ def _bfs(
 
 
 def reachable(
-    n: int, src: np.ndarray, dst: np.ndarray, seeds: np.ndarray,
-    allowed: np.ndarray | None = None, fwd: tuple[np.ndarray, np.ndarray] | None = None,
+    n: int,
+    src: np.ndarray,
+    dst: np.ndarray,
+    seeds: np.ndarray,
+    allowed: np.ndarray | None = None,
+    fwd: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> np.ndarray:
     """States reachable from ``seeds`` through states in ``allowed`` (all by default).
 
@@ -124,8 +128,12 @@ def reachable(
 
 
 def coreachable(
-    n: int, src: np.ndarray, dst: np.ndarray, targets: np.ndarray,
-    allowed: np.ndarray | None = None, bwd: tuple[np.ndarray, np.ndarray] | None = None,
+    n: int,
+    src: np.ndarray,
+    dst: np.ndarray,
+    targets: np.ndarray,
+    allowed: np.ndarray | None = None,
+    bwd: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> np.ndarray:
     """States from which ``targets`` can be reached through states in ``allowed``.
 
@@ -142,7 +150,10 @@ def coreachable(
 
 
 def backward_closure(
-    n: int, src: np.ndarray, dst: np.ndarray, dead: np.ndarray,
+    n: int,
+    src: np.ndarray,
+    dst: np.ndarray,
+    dead: np.ndarray,
     bwd: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> np.ndarray:
     """All states that reach a ``dead`` state along the given (uncontrollable) edges.

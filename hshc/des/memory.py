@@ -14,8 +14,7 @@ import os
 import re
 from collections.abc import Callable
 
-__all__ = ["memory_limit", "footprint", "check_memory", "parse_size", "format_bytes",
-           "MEMORY_ENV"]
+__all__ = ["memory_limit", "footprint", "check_memory", "parse_size", "format_bytes", "MEMORY_ENV"]
 
 #: Environment variable that overrides the memory limit of compositions.
 MEMORY_ENV = "HSHC_MAX_MEMORY"
@@ -137,8 +136,9 @@ def memory_limit() -> int | None:
 SMALL_STEP = 32 << 20
 
 
-def check_memory(limit: int | None, need: int, reached: int, frontier: int,
-                 what: Callable[[], str]) -> None:
+def check_memory(
+    limit: int | None, need: int, reached: int, frontier: int, what: Callable[[], str]
+) -> None:
     """Stop before a breadth-first layer whose expansion would not fit in ``limit``.
 
     Parameters

@@ -74,9 +74,19 @@ def restrict(
     if A.state_names is not None:
         names = [A.state_names[i] for i in np.flatnonzero(keep)]
     return Automaton.from_arrays(
-        nm, A.events, A.controllable, int(keep.sum()), int(new[init]), A.marked[keep],
-        new[A.src[t]], A.evt[t], new[A.dst[t]], observable=A.observable,
-        state_names=names, check=False, presorted=True,
+        nm,
+        A.events,
+        A.controllable,
+        int(keep.sum()),
+        int(new[init]),
+        A.marked[keep],
+        new[A.src[t]],
+        A.evt[t],
+        new[A.dst[t]],
+        observable=A.observable,
+        state_names=names,
+        check=False,
+        presorted=True,
     )
 
 
@@ -100,8 +110,9 @@ def from_exploration(
     if keep is None:
         keep = np.ones(n, dtype=bool)
     if not keep[0]:
-        return Automaton.empty(name, x.alphabet.events, x.alphabet.controllable,
-                               x.alphabet.observable)
+        return Automaton.empty(
+            name, x.alphabet.events, x.alphabet.controllable, x.alphabet.observable
+        )
     new = np.cumsum(keep) - 1
     t = keep[x.src] & keep[x.dst]
     names = None
@@ -110,9 +121,19 @@ def from_exploration(
         if len(set(names)) != len(names):  # factors with clashing names: fall back to indices
             names = None
     return Automaton.from_arrays(
-        name, x.alphabet.events, x.alphabet.controllable, int(keep.sum()), 0,
-        x.marked()[keep], new[x.src[t]].astype(IDX), x.evt[t], new[x.dst[t]].astype(IDX),
-        observable=x.alphabet.observable, state_names=names, check=False, presorted=True,
+        name,
+        x.alphabet.events,
+        x.alphabet.controllable,
+        int(keep.sum()),
+        0,
+        x.marked()[keep],
+        new[x.src[t]].astype(IDX),
+        x.evt[t],
+        new[x.dst[t]].astype(IDX),
+        observable=x.alphabet.observable,
+        state_names=names,
+        check=False,
+        presorted=True,
     )
 
 
@@ -214,7 +235,9 @@ def meet(
 
 
 def selfloop(
-    A: Automaton, events: Iterable[str], controllable: Iterable[str] = (),
+    A: Automaton,
+    events: Iterable[str],
+    controllable: Iterable[str] = (),
     observable: Iterable[str] | None = None,
 ) -> Automaton:
     """Add a self-loop on every state for each of ``events``.
@@ -275,8 +298,19 @@ def selfloop(
         )
     keep = ~dup
     return Automaton.from_arrays(
-        A.name, evs, ctrl, n, A.initial, A.marked, src[keep], evt[keep], dst[keep],
-        observable=obs, state_names=A.state_names, check=False, presorted=True,
+        A.name,
+        evs,
+        ctrl,
+        n,
+        A.initial,
+        A.marked,
+        src[keep],
+        evt[keep],
+        dst[keep],
+        observable=obs,
+        state_names=A.state_names,
+        check=False,
+        presorted=True,
     )
 
 
@@ -418,8 +452,18 @@ def project(A: Automaton, keep_events: Iterable[str], name: str | None = None) -
     marked = [bool(A.marked[list(S)].any()) for S in order]
     names = ["{" + ",".join(A.state_name(i) for i in sorted(S)) + "}" for S in order]
     return Automaton.from_arrays(
-        nm, evs, ctrl, len(order), 0, marked, src, evt, dst, observable=obs,
-        state_names=names, check=False,
+        nm,
+        evs,
+        ctrl,
+        len(order),
+        0,
+        marked,
+        src,
+        evt,
+        dst,
+        observable=obs,
+        state_names=names,
+        check=False,
     )
 
 
@@ -482,9 +526,18 @@ def minstate(A: Automaton, name: str | None = None) -> Automaton:
     sub = D[reps]
     r, e = np.nonzero(block[sub] != dump)
     return Automaton.from_arrays(
-        name or A.name, A.events, A.controllable, len(reps), int(renum[block[A.initial]]),
-        A.marked[reps], r, e, renum[block[sub[r, e]]], observable=A.observable,
-        state_names=[A.state_name(int(s)) for s in reps], check=False,
+        name or A.name,
+        A.events,
+        A.controllable,
+        len(reps),
+        int(renum[block[A.initial]]),
+        A.marked[reps],
+        r,
+        e,
+        renum[block[sub[r, e]]],
+        observable=A.observable,
+        state_names=[A.state_name(int(s)) for s in reps],
+        check=False,
     )
 
 
@@ -528,10 +581,15 @@ def distinguishing_string(
         return [], "in L(A) only"
     evs, tA, tB = _union_tables(A, B)
     found = search_pairs(
-        tA, tB, A.initial, B.initial, evs,
+        tA,
+        tB,
+        A.initial,
+        B.initial,
+        evs,
         on_level=_marking_difference(A.marked, B.marked, B.n_states, marked, inclusion),
         on_expand=_closed_difference(inclusion),
-        what=lambda: f"the comparison of {A.name} and {B.name}")
+        what=lambda: f"the comparison of {A.name} and {B.name}",
+    )
     if found.stopped is None:
         return None
     i, tail, why = found.stopped
@@ -542,6 +600,7 @@ def _marking_difference(
     mA: np.ndarray, mB: np.ndarray, nB: int, marked: bool, inclusion: bool
 ) -> Callable[[np.ndarray, np.ndarray], tuple[int, list[int], str] | None]:
     """The search hook that stops at the first new pair marked by one side only."""
+
     def check(codes: np.ndarray, ids: np.ndarray) -> tuple[int, list[int], str] | None:
         if not marked:
             return None
@@ -553,6 +612,7 @@ def _marking_difference(
             return None
         i = int(np.flatnonzero(bad)[0])
         return int(ids[i]), [], ("in Lm(A) only" if only_a[i] else "in Lm(B) only")
+
     return check
 
 
@@ -561,14 +621,15 @@ def _closed_difference(
 ) -> Callable[[np.ndarray, np.ndarray, np.ndarray], tuple[int, list[int], str] | None]:
     """The search hook that stops at the first frontier pair where one side alone
     enables an event (smallest event first, then frontier position)."""
-    def check(ids: np.ndarray, ta: np.ndarray, tb: np.ndarray
-              ) -> tuple[int, list[int], str] | None:
+
+    def check(ids: np.ndarray, ta: np.ndarray, tb: np.ndarray) -> tuple[int, list[int], str] | None:
         da, db = ta >= 0, tb >= 0
         viol = (da & ~db) if inclusion else (da != db)
         if not viol.any():
             return None
         e, i = (int(x[0]) for x in np.nonzero(viol.T))  # smallest event, then state
         return int(ids[i]), [e], "in L(A) only" if da[i, e] else "in L(B) only"
+
     return check
 
 

@@ -318,8 +318,9 @@ def _layer_bytes(frontier: int, m: int, k: int, degree: float, n: int) -> int:
     return 9 * m * frontier + 8 * k * frontier + 40 * nnz + 32 * (n + nnz)
 
 
-def _check_memory(limit: int | None, need: int, n: int, frontier: int,
-                  factors: Sequence[Automaton]) -> None:
+def _check_memory(
+    limit: int | None, need: int, n: int, frontier: int, factors: Sequence[Automaton]
+) -> None:
     """Stop before a layer whose expansion would not fit in ``limit`` bytes."""
     check_memory(limit, need, n, frontier, lambda: _product_name(factors))
 
@@ -378,12 +379,18 @@ def explore(
     limit = memory_limit()
     degree = float(m)
     while len(frontier):
-        _check_memory(limit, _layer_bytes(len(frontier), m, len(factors), degree, n), n,
-                      len(frontier), factors)
+        _check_memory(
+            limit,
+            _layer_bytes(len(frontier), m, len(factors), degree, n),
+            n,
+            len(frontier),
+            factors,
+        )
         digits = _digits(frontier, factors)
         layers.mark_parts.append(_marked_in_all(marks, digits, len(frontier)))
-        nxt, bad = _successors(frontier, digits, cols, part, spart, uncontrollable,
-                               record_blocked, first, layers)
+        nxt, bad = _successors(
+            frontier, digits, cols, part, spart, uncontrollable, record_blocked, first, layers
+        )
         layers.bad_parts.append(bad)
         if prune_bad:
             nxt[:, bad] = -1
@@ -405,9 +412,7 @@ def _check_spec_events(plant: list[Automaton], spec: list[Automaton]) -> None:
     plant_events = set().union(*(p.event_set for p in plant))
     foreign = [e for s in spec for e in s.events if e not in plant_events]
     if foreign:
-        raise AlphabetError(
-            f"specification uses event {foreign[0]!r} that no plant component has"
-        )
+        raise AlphabetError(f"specification uses event {foreign[0]!r} that no plant component has")
 
 
 def _event_participants(
@@ -432,9 +437,15 @@ def _marked_in_all(marks: list[np.ndarray], digits: list[np.ndarray], n: int) ->
 
 
 def _successors(
-    frontier: np.ndarray, digits: list[np.ndarray], cols: list[np.ndarray],
-    part: list[list[int]], spart: list[list[int]], uncontrollable: np.ndarray,
-    record_blocked: bool, first: int, layers: _Layers,
+    frontier: np.ndarray,
+    digits: list[np.ndarray],
+    cols: list[np.ndarray],
+    part: list[list[int]],
+    spart: list[list[int]],
+    uncontrollable: np.ndarray,
+    record_blocked: bool,
+    first: int,
+    layers: _Layers,
 ) -> tuple[np.ndarray, np.ndarray]:
     """The successor code of every frontier state under every event (-1: none), and the
     states where the spec blocks an uncontrollable plant event (``bad``).

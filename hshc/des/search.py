@@ -139,7 +139,11 @@ class _Seen:
 
 
 def _next_level(
-    frontier: np.ndarray, fidx: np.ndarray, ta: np.ndarray, tb: np.ndarray, n_b: int,
+    frontier: np.ndarray,
+    fidx: np.ndarray,
+    ta: np.ndarray,
+    tb: np.ndarray,
+    n_b: int,
     seen: _Seen,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The new pairs one step from the frontier: (codes, parent ids, events), event-major,
@@ -154,9 +158,16 @@ def _next_level(
 
 
 def search_pairs(
-    tA: np.ndarray, tB: np.ndarray, a0: int, b0: int, events: Sequence[str], *,
-    on_level: LevelHook | None = None, on_expand: ExpandHook | None = None,
-    max_states: int | None = None, what: Callable[[], str] = lambda: "the pair product",
+    tA: np.ndarray,
+    tB: np.ndarray,
+    a0: int,
+    b0: int,
+    events: Sequence[str],
+    *,
+    on_level: LevelHook | None = None,
+    on_expand: ExpandHook | None = None,
+    max_states: int | None = None,
+    what: Callable[[], str] = lambda: "the pair product",
 ) -> PairSearch:
     """Breadth-first search of the pairs both tables reach together, with its BFS tree.
 
@@ -191,8 +202,9 @@ def search_pairs(
     codes, par, pev = [first], [np.array([-1], dtype=np.int64)], [np.array([-1], np.int64)]
 
     def result(stop: Any = None) -> PairSearch:
-        return PairSearch(events, n_b, np.concatenate(codes), np.concatenate(par),
-                          np.concatenate(pev), stop)
+        return PairSearch(
+            events, n_b, np.concatenate(codes), np.concatenate(par), np.concatenate(pev), stop
+        )
 
     frontier, fidx, n = first, np.array([0], dtype=np.int64), 1
     stop = on_level(frontier, fidx) if on_level else None
@@ -215,8 +227,9 @@ def search_pairs(
         pev.append(evs)
         seen.add(c)
         if max_states is not None and n > max_states:
-            raise StateLimitError(f"{what()}: the product passed max_states={max_states} "
-                                  f"({n} states reached)")
+            raise StateLimitError(
+                f"{what()}: the product passed max_states={max_states} ({n} states reached)"
+            )
         stop = on_level(c, ids) if on_level else None
         frontier, fidx = c, ids
     return result(stop)

@@ -66,8 +66,7 @@ class _Encoding:
 
     def __init__(self, bdd, factors: Sequence[Automaton], order: Sequence[int]):
         self.bdd = bdd
-        self.cur = [[f"x{k}_{i}" for i in range(_bits(f.n_states))]
-                    for k, f in enumerate(factors)]
+        self.cur = [[f"x{k}_{i}" for i in range(_bits(f.n_states))] for k, f in enumerate(factors)]
         self.nxt = [[v + "p" for v in c] for c in self.cur]
         for k in order:
             for a, b in zip(self.cur[k], self.nxt[k], strict=True):
@@ -89,7 +88,8 @@ class _Encoding:
 
 
 def symbolic_supcon(
-    plant: Sequence[Automaton], spec: Sequence[Automaton],
+    plant: Sequence[Automaton],
+    spec: Sequence[Automaton],
     progress: Callable[[str], None] | None = None,
 ) -> SymbolicSupcon:
     """Count the states and transitions of supcon(plant, spec) on BDDs.
@@ -124,8 +124,7 @@ def symbolic_supcon(
     try:
         from dd import cudd
     except ImportError as err:  # pragma: no cover - depends on the installation
-        raise DESError("symbolic_supcon needs the 'dd' package with CUDD: pip install dd") \
-            from err
+        raise DESError("symbolic_supcon needs the 'dd' package with CUDD: pip install dd") from err
     t0 = time.perf_counter()
     plant, spec = list(plant), list(spec)
     factors = plant + spec
@@ -183,8 +182,7 @@ def symbolic_supcon(
     states = int(bdd.count(R, nvars=nvars))
     transitions = 0
     for T, ks in trans.values():
-        Rp = bdd.let({a: b for k in ks for a, b in zip(enc.cur[k], enc.nxt[k],
-                                                         strict=True)}, R)
+        Rp = bdd.let({a: b for k in ks for a, b in zip(enc.cur[k], enc.nxt[k], strict=True)}, R)
         u = T & R & Rp
         transitions += int(bdd.count(u, nvars=nvars + sum(len(enc.nxt[k]) for k in ks)))
     return SymbolicSupcon(states, transitions, rounds, len(R), time.perf_counter() - t0)
@@ -232,8 +230,9 @@ class _Ops:
         self.to_next = {}
         self.to_cur = {}
         for e, (_, ks) in trans.items():
-            self.to_next[e] = {a: b for k in ks for a, b in zip(enc.cur[k], enc.nxt[k],
-                                                                 strict=True)}
+            self.to_next[e] = {
+                a: b for k in ks for a, b in zip(enc.cur[k], enc.nxt[k], strict=True)
+            }
             self.to_cur[e] = {b: a for a, b in self.to_next[e].items()}
 
     def pre(self, Z, e: str):

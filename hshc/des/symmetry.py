@@ -133,8 +133,9 @@ def _counter_automaton(g: Group) -> tuple[Automaton, np.ndarray]:
     start[T.initial] = n
     index = {tuple(start): 0}
     rows = [tuple(start)]
-    moves = [(int(q), T.events[int(e)], int(r)) for q, e, r in zip(T.src, T.evt, T.dst,
-                                                                    strict=True)]
+    moves = [
+        (int(q), T.events[int(e)], int(r)) for q, e, r in zip(T.src, T.evt, T.dst, strict=True)
+    ]
     labels = list(dict.fromkeys(g.label(x, q) for q, x, _ in moves))
     lidx = {x: i for i, x in enumerate(labels)}
     src, evt, dst = [], [], []
@@ -163,8 +164,17 @@ def _counter_automaton(g: Group) -> tuple[Automaton, np.ndarray]:
     local = [_group_label(x)[1] for x in labels]
     names = ["+".join(f"{T.state_name(q)}*{v}" for q, v in enumerate(row) if v) for row in rows]
     A = Automaton.from_arrays(
-        f"{g.name.upper()}^{n}", labels, [ctrl_of[x] for x in local], len(rows), 0, marked,
-        src, evt, dst, observable=[obs_of[x] for x in local], state_names=names,
+        f"{g.name.upper()}^{n}",
+        labels,
+        [ctrl_of[x] for x in local],
+        len(rows),
+        0,
+        marked,
+        src,
+        evt,
+        dst,
+        observable=[obs_of[x] for x in local],
+        state_names=names,
     )
     return A, counts
 
@@ -199,13 +209,22 @@ def _local_view(c: Automaton) -> tuple[str, ...] | None:
     p = c.name + "."
     if not all(e.startswith(p) for e in c.events):
         return None
-    return tuple(e[len(p):] for e in c.events)
+    return tuple(e[len(p) :] for e in c.events)
 
 
 def _signature(c: Automaton, local: tuple[str, ...]) -> tuple:
-    return (local, c.controllable.tobytes(), c.observable.tobytes(), c.n_states, c.initial,
-            c.marked.tobytes(), c.src.tobytes(), c.evt.tobytes(), c.dst.tobytes(),
-            c.state_names)
+    return (
+        local,
+        c.controllable.tobytes(),
+        c.observable.tobytes(),
+        c.n_states,
+        c.initial,
+        c.marked.tobytes(),
+        c.src.tobytes(),
+        c.evt.tobytes(),
+        c.dst.tobytes(),
+        c.state_names,
+    )
 
 
 def _group_name(members: Sequence[str], taken: set[str]) -> str:
@@ -217,7 +236,8 @@ def _group_name(members: Sequence[str], taken: set[str]) -> str:
 
 
 def find_groups(
-    components: Sequence[Automaton], candidates: Mapping[str, Sequence[str]] | None = None,
+    components: Sequence[Automaton],
+    candidates: Mapping[str, Sequence[str]] | None = None,
     min_size: int = 2,
 ) -> list[Group]:
     """Groups of components that are identical up to the ``instance.`` event prefix.
@@ -250,8 +270,11 @@ def find_groups(
     [('m1', 'm2')]
     """
     pos = {c.name: i for i, c in enumerate(components)}
-    pools = ([[pos[m] for m in ms if m in pos] for ms in candidates.values()]
-             if candidates is not None else [list(range(len(components)))])
+    pools = (
+        [[pos[m] for m in ms if m in pos] for ms in candidates.values()]
+        if candidates is not None
+        else [list(range(len(components)))]
+    )
     by_sig: dict[tuple, list[int]] = {}
     locals_: dict[int, tuple[str, ...]] = {}
     for k, pool in enumerate(pools):
@@ -270,8 +293,11 @@ def find_groups(
         first = components[idx[0]]
         template = first.replace(name=first.name, events=locals_[idx[0]])
         members = [components[i].name for i in idx]
-        name = (keys[k] if keys and keys[k] not in taken and "." not in keys[k]
-                else _group_name(members, taken))
+        name = (
+            keys[k]
+            if keys and keys[k] not in taken and "." not in keys[k]
+            else _group_name(members, taken)
+        )
         taken.add(name)
         groups.append(Group(name, tuple(components[i].name for i in idx), template))
     return groups
@@ -338,17 +364,22 @@ def lift_spec(spec: Automaton, groups: Sequence[Group], name: str | None = None)
                     raise SymmetryError(
                         f"specification {spec.name!r} has event {ev!r} but not "
                         f"{groups[gi].team_event(mi, x)!r}: it does not treat all members of "
-                        f"group {groups[gi].name!r} alike")
+                        f"group {groups[gi].name!r} alike"
+                    )
     out = list(plain)
     for (s, gi, x), targets in uniform.items():
         g = groups[gi]
         if len(targets) != g.size or len(set(targets.values())) != 1:
             miss = [g.members[m] for m in range(g.size) if m not in targets]
-            why = (f"no transition for {miss[0]}.{x}" if miss
-                   else f"the members' {x} transitions go to different states")
+            why = (
+                f"no transition for {miss[0]}.{x}"
+                if miss
+                else f"the members' {x} transitions go to different states"
+            )
             raise SymmetryError(
                 f"specification {spec.name!r}, state {spec.state_name(s)!r}: {why}; it does "
-                f"not treat all members of group {g.name!r} alike")
+                f"not treat all members of group {g.name!r} alike"
+            )
         d = next(iter(targets.values()))
         T = g.template
         xi = T.events.index(x)
@@ -360,15 +391,20 @@ def lift_spec(spec: Automaton, groups: Sequence[Group], name: str | None = None)
     obs = _label_flags(events, spec, groups, owners, "observable")
     states = [spec.state_name(i) for i in range(spec.n_states)]
     return Automaton.from_lists(
-        name or spec.name, states, events, [(states[s], e, states[d]) for s, e, d in out],
-        states[spec.initial], [states[i] for i in np.flatnonzero(spec.marked)],
+        name or spec.name,
+        states,
+        events,
+        [(states[s], e, states[d]) for s, e, d in out],
+        states[spec.initial],
+        [states[i] for i in np.flatnonzero(spec.marked)],
         controllable=[e for e, c in zip(events, ctrl, strict=True) if c],
         observable=[e for e, o in zip(events, obs, strict=True) if o],
     )
 
 
-def _lifted_alphabet(spec: Automaton, groups: Sequence[Group],
-                     owners: dict[str, tuple[int, int, str]]) -> list[str]:
+def _lifted_alphabet(
+    spec: Automaton, groups: Sequence[Group], owners: dict[str, tuple[int, int, str]]
+) -> list[str]:
     """Every label of the spec's alphabet (also those with no transition: forbidden)."""
     out: list[str] = []
     for ev in spec.events:
@@ -382,8 +418,13 @@ def _lifted_alphabet(spec: Automaton, groups: Sequence[Group],
     return list(dict.fromkeys(out))
 
 
-def _label_flags(events: list[str], spec: Automaton, groups: Sequence[Group],
-                 owners: dict[str, tuple[int, int, str]], attr: str) -> list[bool]:
+def _label_flags(
+    events: list[str],
+    spec: Automaton,
+    groups: Sequence[Group],
+    owners: dict[str, tuple[int, int, str]],
+    attr: str,
+) -> list[bool]:
     flags = dict(zip(spec.events, getattr(spec, attr).tolist(), strict=True))
     out = []
     for e in events:
@@ -455,14 +496,15 @@ def explicit_size(A: Automaton, groups: Sequence[Group]) -> tuple[int, int]:
 
     if A.is_empty:
         return 0, 0
-    used = [g for g in groups if any((lp := label_parts(e)) and lp[0] == g.name
-                                     for e in A.events)]
+    used = [g for g in groups if any((lp := label_parts(e)) and lp[0] == g.name for e in A.events)]
     if not used:
         return A.n_states, A.n_transitions
     x = explore([A, *(g.counter()[0] for g in used)])
     if x.n_states != A.n_states:
-        raise SymmetryError(f"{A.name!r} does not track the counts of its groups: "
-                            f"{x.n_states} product states for {A.n_states}")
+        raise SymmetryError(
+            f"{A.name!r} does not track the counts of its groups: "
+            f"{x.n_states} product states for {A.n_states}"
+        )
     order = x.local_states(0)
     back = np.empty(A.n_states, dtype=np.int64)
     back[order] = np.arange(A.n_states)  # back[A state] = product state
@@ -475,8 +517,9 @@ def explicit_size(A: Automaton, groups: Sequence[Group]) -> tuple[int, int]:
         key = key + cs.astype(np.int64) * radix
         radix *= g.counter()[0].n_states
     weight = _weights(key, per_group, used)
-    states = sum(int(c) * weight[int(k)] for k, c in zip(*np.unique(key, return_counts=True),
-                                                          strict=True))
+    states = sum(
+        int(c) * weight[int(k)] for k, c in zip(*np.unique(key, return_counts=True), strict=True)
+    )
     trans = _transition_weight(A, key, per_group, used, weight)
     return states, trans
 
@@ -490,8 +533,9 @@ def _weights(key: np.ndarray, per_group: list[np.ndarray], used: Sequence[Group]
     return weight
 
 
-def _transition_weight(A: Automaton, key: np.ndarray, per_group: list[np.ndarray],
-                       used: Sequence[Group], weight: dict) -> int:
+def _transition_weight(
+    A: Automaton, key: np.ndarray, per_group: list[np.ndarray], used: Sequence[Group], weight: dict
+) -> int:
     """Sum over transitions of (orbit size of the source) x (members that can move)."""
     col = np.ones(len(A.events), dtype=np.int64) * -1  # template state index per label
     grp = np.full(len(A.events), -1, dtype=np.int64)
@@ -517,8 +561,9 @@ def _transition_weight(A: Automaton, key: np.ndarray, per_group: list[np.ndarray
         pair = k_src[sel] * (int(movers.max()) + 1) + movers
         ps, cnt = np.unique(pair, return_counts=True)
         base = int(movers.max()) + 1
-        total += sum(int(c) * weight[int(p) // base] * (int(p) % base)
-                     for p, c in zip(ps, cnt, strict=True))
+        total += sum(
+            int(c) * weight[int(p) // base] * (int(p) % base) for p, c in zip(ps, cnt, strict=True)
+        )
     return total
 
 
@@ -562,10 +607,10 @@ class SymmetricSupervisor:
         self._col = {e: j for j, e in enumerate(quotient.events)}
         evs = [e for e in quotient.events if label_parts(e) is None]
         for g in self.groups:
-            locs = {lp[1] for e in quotient.events
-                    if (lp := label_parts(e)) and lp[0] == g.name}
-            evs += [g.team_event(m, x) for m in range(g.size) for x in g.template.events
-                    if x in locs]
+            locs = {lp[1] for e in quotient.events if (lp := label_parts(e)) and lp[0] == g.name}
+            evs += [
+                g.team_event(m, x) for m in range(g.size) for x in g.template.events if x in locs
+            ]
         self.events = tuple(evs)
         self.reset()
 
@@ -581,8 +626,11 @@ class SymmetricSupervisor:
         gi, mi, x = own
         g = self.groups[gi]
         q = self.local[gi][mi]
-        return self._col.get(g.label(x, q), -1), (gi, mi, g.template.succ(q,
-                                                                          g.template.event_index(x)))
+        return self._col.get(g.label(x, q), -1), (
+            gi,
+            mi,
+            g.template.succ(q, g.template.event_index(x)),
+        )
 
     def enabled(self, event: str) -> bool:
         """Whether the supervisor allows ``event`` now (events it does not know: yes).

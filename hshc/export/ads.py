@@ -70,8 +70,12 @@ _HEADERS = {
     "vocal": "Vocal states:",
     "trans": "Transitions:",
 }
-_PREFIX = {"size": "State size", "marker": "Marker states", "vocal": "Vocal states",
-           "trans": "Transitions"}
+_PREFIX = {
+    "size": "State size",
+    "marker": "Marker states",
+    "vocal": "Vocal states",
+    "trans": "Transitions",
+}
 _HSHC = re.compile(r"#\s*hshc:\s*(\w+)\s*(.*)$")
 _WORD = re.compile(r"\S+")
 
@@ -176,8 +180,9 @@ def iter_ads(A: Automaton) -> Iterator[bytes | memoryview]:
         tct = np.where(tct < A.initial, tct + 1, tct)
         tct[A.initial] = 0
     lines = ["# CTCT ADS auto-generated", f"# hshc: name = {json.dumps(A.name)}"]
-    lines += [f"# hshc: event {k} = {json.dumps(e)}"
-              for k, e in zip(num.tolist(), A.events, strict=True)]
+    lines += [
+        f"# hshc: event {k} = {json.dumps(e)}" for k, e in zip(num.tolist(), A.events, strict=True)
+    ]
     unobs = [str(k) for k, o in zip(num.tolist(), A.observable, strict=True) if not o]
     if unobs:
         lines.append(f"# hshc: unobservable {' '.join(unobs)}")
@@ -187,10 +192,13 @@ def iter_ads(A: Automaton) -> Iterator[bytes | memoryview]:
         lines += [f"# hshc: state {k} = {json.dumps(names[s])}" for k, s in enumerate(order)]
     name_line = re.sub(r"\s+", "_", A.name.strip()) or "DES"
     lines += [
-        "", name_line, "",
+        "",
+        name_line,
+        "",
         _HEADERS["size"],
         "# <-- Enter state size, in range 0 to 2000000, on line below.",
-        str(n), "",
+        str(n),
+        "",
         _HEADERS["marker"],
         "# <-- Enter marker states, one per line.",
         "# To mark all states, enter *.",
@@ -200,29 +208,47 @@ def iter_ads(A: Automaton) -> Iterator[bytes | memoryview]:
     yield ("\n".join(lines) + "\n").encode("utf-8")
     marked = np.sort(tct[A.marked])
     for lo in range(0, len(marked), CHUNK):
-        part = marked[lo:lo + CHUNK]
+        part = marked[lo : lo + CHUNK]
         yield rows.lines(len(part), [rows.Num(part), rows.Text("\n")]).data  # no copy
-    yield ("\n".join([
-        "", _HEADERS["vocal"],
-        "# <-- Enter vocal output states, one per line.",
-        "# Format: State  Vocal_Output.  Vocal_Output in range 10 to 99.",
-        "# Example: 0 10",
-        "# If no vocal states, leave line blank.",
-        "# End vocal list with blank line.", "",
-        _HEADERS["trans"],
-        "# <-- Enter transition triple, one per line.",
-        "# Format: Exit_(Source)_State  Transition_Label  Entrance_(Target)_State.",
-        "# Transition_Label in range 0 to 9999.",
-        "# Example: 2 0 1 (for transition labeled 0 from state 2 to state 1).",
-    ]) + "\n").encode("utf-8")
+    yield (
+        "\n".join(
+            [
+                "",
+                _HEADERS["vocal"],
+                "# <-- Enter vocal output states, one per line.",
+                "# Format: State  Vocal_Output.  Vocal_Output in range 10 to 99.",
+                "# Example: 0 10",
+                "# If no vocal states, leave line blank.",
+                "# End vocal list with blank line.",
+                "",
+                _HEADERS["trans"],
+                "# <-- Enter transition triple, one per line.",
+                "# Format: Exit_(Source)_State  Transition_Label  Entrance_(Target)_State.",
+                "# Transition_Label in range 0 to 9999.",
+                "# Example: 2 0 1 (for transition labeled 0 from state 2 to state 1).",
+            ]
+        )
+        + "\n"
+    ).encode("utf-8")
     for a, e, d in _tct_order(A, tct, num):
-        yield rows.lines(len(a), [
-            rows.Num(a), rows.Text(" "), rows.Num(e), rows.Text(" "), rows.Num(d),
-            rows.Text("\n")]).data  # memoryview(array): no copy
+        yield rows.lines(
+            len(a),
+            [
+                rows.Num(a),
+                rows.Text(" "),
+                rows.Num(e),
+                rows.Text(" "),
+                rows.Num(d),
+                rows.Text("\n"),
+            ],
+        ).data  # memoryview(array): no copy
 
 
-def _tct_order(A: Automaton, tct: np.ndarray, num: np.ndarray,
-               ) -> Iterator[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+def _tct_order(
+    A: Automaton,
+    tct: np.ndarray,
+    num: np.ndarray,
+) -> Iterator[tuple[np.ndarray, np.ndarray, np.ndarray]]:
     """(TCT source, event number, TCT target) of the transitions in TCT's order (by source,
     then event number), a chunk at a time.
 
@@ -304,8 +330,11 @@ class _Reader:
             if not re.fullmatch(r"-?[0-9]+", w.group()):
                 raise self.error(no, w.start() + 1, f"expected {what}, found {short(w.group())}")
             if len(w.group().lstrip("-")) > MAX_DIGITS:
-                raise self.error(no, w.start() + 1, f"number {short(w.group(), 20)} is too "
-                                 f"large (at most {MAX_DIGITS} digits)")
+                raise self.error(
+                    no,
+                    w.start() + 1,
+                    f"number {short(w.group(), 20)} is too large (at most {MAX_DIGITS} digits)",
+                )
             out.append((int(w.group()), w.start() + 1))
         return out
 
@@ -364,14 +393,18 @@ class _Reader:
             else:
                 self.body(no, section, line)
         if self.p.size is None:
-            raise self.error(len(self.lines) + 1, 1, "expected the state size section, "
-                             "found end of file")
+            raise self.error(
+                len(self.lines) + 1, 1, "expected the state size section, found end of file"
+            )
         return self.p
 
     def header(self, no: int, hdr: str, section: str | None) -> None:
         order = list(_HEADERS)
-        expected = order[0] if section is None else (
-            order[order.index(section) + 1] if section != "trans" else None)
+        expected = (
+            order[0]
+            if section is None
+            else (order[order.index(section) + 1] if section != "trans" else None)
+        )
         if hdr != expected:
             want = "end of file" if expected is None else repr(_HEADERS[expected])
             raise self.error(no, 1, f"expected {want}, found {_HEADERS[hdr]!r}")
@@ -383,12 +416,13 @@ class _Reader:
         if section == "size":
             if p.size is not None:
                 raise self.error(no, 1, f"expected {_HEADERS['marker']!r}, found {short(line)}")
-            (n, col), = self.ints(no, line, 1, "the state size (one integer)")
+            ((n, col),) = self.ints(no, line, 1, "the state size (one integer)")
             if n < 0:
                 raise self.error(no, col, f"state size must be at least 0, found {n}")
             if n > MAX_FILE_STATES:
-                raise self.error(no, col, f"state size {n} is larger than the limit of "
-                                 f"{MAX_FILE_STATES} states")
+                raise self.error(
+                    no, col, f"state size {n} is larger than the limit of {MAX_FILE_STATES} states"
+                )
             p.size = n
         elif section == "marker":
             if line.strip() == "*":
@@ -463,8 +497,9 @@ def read_ads(path_or_text: str | os.PathLike[str]) -> Automaton:
         text, source = raw.decode("utf-8", errors="replace"), str(path)
     else:
         text, source = path_or_text, "<string>"
-    return read_guarded(lambda: _read_ads(text, source), AdsFormatError, f"{source}:1:1",
-                        ".ads file")
+    return read_guarded(
+        lambda: _read_ads(text, source), AdsFormatError, f"{source}:1:1", ".ads file"
+    )
 
 
 def _read_ads(text: str, source: str) -> Automaton:
@@ -484,8 +519,12 @@ def _read_ads(text: str, source: str) -> Automaton:
         key = (a, eidx[e])
         if key in seen:
             if seen[key] != b:
-                raise r.error(no, col, f"nondeterministic: state {a} has two transitions on "
-                              f"event {e} (to {seen[key]} and to {b})")
+                raise r.error(
+                    no,
+                    col,
+                    f"nondeterministic: state {a} has two transitions on "
+                    f"event {e} (to {seen[key]} and to {b})",
+                )
             continue
         seen[key] = b
         src.append(a)
@@ -506,7 +545,16 @@ def _read_ads(text: str, source: str) -> Automaton:
         if len(set(state_names)) != p.size:
             raise r.error(1, 1, "state names from '# hshc: state' comments clash with numbers")
     return Automaton.from_arrays(
-        name, names, ctrl, p.size, 0, marked, src, evt, dst, observable=obs,
+        name,
+        names,
+        ctrl,
+        p.size,
+        0,
+        marked,
+        src,
+        evt,
+        dst,
+        observable=obs,
         state_names=state_names,
     )
 
@@ -523,7 +571,7 @@ class _MsgPack:
     def take(self, k: int) -> bytes:
         if self.pos + k > len(self.data):
             raise ValueError(f"truncated at byte {self.pos}")
-        out = self.data[self.pos:self.pos + k]
+        out = self.data[self.pos : self.pos + k]
         self.pos += k
         return out
 
@@ -534,8 +582,7 @@ class _MsgPack:
         self.depth += 1
         try:
             if self.depth > self.MAX_DEPTH:
-                raise ValueError(f"nested deeper than {self.MAX_DEPTH} levels at byte "
-                                 f"{self.pos}")
+                raise ValueError(f"nested deeper than {self.MAX_DEPTH} levels at byte {self.pos}")
             return self._value()
         finally:
             self.depth -= 1
@@ -590,17 +637,19 @@ def _des_states(
         marked.append(bool(st.get("marked")))
         nxt = st.get("next") or []
         if not isinstance(nxt, list):
-            raise AdsFormatError(f"{where}: state {k}: 'next' must be an array, found "
-                                 f"{short(nxt)}")
+            raise AdsFormatError(f"{where}: state {k}: 'next' must be an array, found {short(nxt)}")
         for pair in nxt:
-            if (not isinstance(pair, list) or len(pair) != 2
-                    or not all(isinstance(v, int) for v in pair)):
-                raise AdsFormatError(f"{where}: state {k}: expected [event, target] pairs, "
-                                     f"found {short(pair)}")
+            if (
+                not isinstance(pair, list)
+                or len(pair) != 2
+                or not all(isinstance(v, int) for v in pair)
+            ):
+                raise AdsFormatError(
+                    f"{where}: state {k}: expected [event, target] pairs, found {short(pair)}"
+                )
             e, b = pair
             if not 0 <= b < n:
-                raise AdsFormatError(f"{where}: state {k}: target {b} is out of range "
-                                     f"0..{n - 1}")
+                raise AdsFormatError(f"{where}: state {k}: target {b} is out of range 0..{n - 1}")
             trans.append((k, e, b))
     return marked, trans
 
@@ -658,22 +707,24 @@ def read_pitct_des(
     except (ValueError, UnicodeDecodeError) as exc:
         raise AdsFormatError(f"{where}: not a MessagePack file ({exc})") from None
     nm = p.stem if name is None else name
-    return read_guarded(lambda: _des_automaton(where, raw, event_names, nm), AdsFormatError,
-                        where, ".des file")
+    return read_guarded(
+        lambda: _des_automaton(where, raw, event_names, nm), AdsFormatError, where, ".des file"
+    )
 
 
-def _des_automaton(where: str, raw: object, event_names: Mapping[int, str] | None,
-                   nm: str) -> Automaton:
+def _des_automaton(
+    where: str, raw: object, event_names: Mapping[int, str] | None, nm: str
+) -> Automaton:
     """The automaton of a decoded libtct DES document."""
     if not isinstance(raw, dict) or raw.get("name") != "libtct" or raw.get("version") != "2.0":
-        raise AdsFormatError(f"{where}: expected a libtct 2.0 DES (name 'libtct', "
-                             "version '2.0')")
+        raise AdsFormatError(f"{where}: expected a libtct 2.0 DES (name 'libtct', version '2.0')")
     n, init, states = raw.get("size"), raw.get("init"), raw.get("states")
     if not isinstance(n, int) or n < 0 or not isinstance(states, dict):
         raise AdsFormatError(f"{where}: expected an integer 'size' and a 'states' map")
     if n > MAX_FILE_STATES:
-        raise AdsFormatError(f"{where}: size {n} is larger than the limit of "
-                             f"{MAX_FILE_STATES} states")
+        raise AdsFormatError(
+            f"{where}: size {n} is larger than the limit of {MAX_FILE_STATES} states"
+        )
     if set(states) != set(range(n)):
         raise AdsFormatError(f"{where}: 'states' must hold exactly the states 0..{n - 1}")
     marked, trans = _des_states(where, n, states)
@@ -688,8 +739,15 @@ def _des_automaton(where: str, raw: object, event_names: Mapping[int, str] | Non
     eidx = {e: j for j, e in enumerate(numbers)}
     try:
         return Automaton.from_arrays(
-            nm, events, ctrl, n, init, marked, [a for a, _, _ in trans],
-            [eidx[e] for _, e, _ in trans], [b for _, _, b in trans],
+            nm,
+            events,
+            ctrl,
+            n,
+            init,
+            marked,
+            [a for a, _, _ in trans],
+            [eidx[e] for _, e, _ in trans],
+            [b for _, _, b in trans],
         )
     except DESError as exc:
         raise AdsFormatError(f"{where}: {exc}") from None

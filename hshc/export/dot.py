@@ -28,9 +28,7 @@ def _q(s: str) -> str:
     return '"' + s.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
 
 
-def _disabled_notes(
-    A: Automaton, disabled: Mapping[str, Iterable[str]]
-) -> list[str]:
+def _disabled_notes(A: Automaton, disabled: Mapping[str, Iterable[str]]) -> list[str]:
     lines: list[str] = []
     rows: list[tuple[int, list[str]]] = []
     for state, events in disabled.items():
@@ -141,8 +139,10 @@ def render_bytes(dot_text: str, fmt: str) -> bytes:
     import graphviz
 
     if fmt not in graphviz.FORMATS:
-        raise DotRenderError(f"unknown Graphviz format {fmt!r}; expected one of "
-                             f"{', '.join(sorted(graphviz.FORMATS))}")
+        raise DotRenderError(
+            f"unknown Graphviz format {fmt!r}; expected one of "
+            f"{', '.join(sorted(graphviz.FORMATS))}"
+        )
     try:
         return graphviz.Source(dot_text).pipe(format=fmt, quiet=True)
     except graphviz.ExecutableNotFound:

@@ -52,8 +52,15 @@ MAX_DIGITS = 15
 
 
 #: What a reader's own defect can raise; it still reaches the user as a located error.
-READER_DEFECTS = (ValueError, TypeError, KeyError, IndexError, OverflowError, RecursionError,
-                  MemoryError)
+READER_DEFECTS = (
+    ValueError,
+    TypeError,
+    KeyError,
+    IndexError,
+    OverflowError,
+    RecursionError,
+    MemoryError,
+)
 
 
 def read_guarded(read, error: type[DESError], where: str, what: str):
@@ -72,8 +79,9 @@ def read_guarded(read, error: type[DESError], where: str, what: str):
     except DESError:
         raise
     except READER_DEFECTS as e:
-        raise error(f"{where}: cannot read this {what} "
-                    f"({type(e).__name__}: {short(str(e), 60)})") from None
+        raise error(
+            f"{where}: cannot read this {what} ({type(e).__name__}: {short(str(e), 60)})"
+        ) from None
 
 
 def short(text: object, limit: int = 40) -> str:
@@ -115,8 +123,10 @@ def read_limited(path: Path, what: str) -> bytes:
     if not stat.S_ISREG(st.st_mode):
         raise GenFormatError(f"{path}:1:1: not a regular file")
     if st.st_size > MAX_FILE_BYTES:
-        raise GenFormatError(f"{path}:1:1: {what} of {st.st_size} bytes is larger than the "
-                             f"limit of {MAX_FILE_BYTES} bytes")
+        raise GenFormatError(
+            f"{path}:1:1: {what} of {st.st_size} bytes is larger than the "
+            f"limit of {MAX_FILE_BYTES} bytes"
+        )
     try:
         return path.read_bytes()
     except OSError as e:
@@ -139,8 +149,9 @@ def _unescape(s: str) -> str:
         digits = k[2:] if k.startswith("#x") else k[1:]
         code = int(digits, 16 if k.startswith("#x") else 10) if len(digits) <= 8 else -1
         if not 0 <= code <= 0x10FFFF or 0xD800 <= code <= 0xDFFF:
-            raise ValueError(f"character reference {short('&' + k + ';', 20)} is not a "
-                             "valid character")
+            raise ValueError(
+                f"character reference {short('&' + k + ';', 20)} is not a valid character"
+            )
         return chr(code)
 
     return _ENTITY.sub(sub, s)
@@ -221,8 +232,9 @@ class _Lexer:
             out.append(_Tok("option", tok[1:-1], line, col))
         elif tok.isdigit() and tok.isascii():
             if len(tok) > MAX_DIGITS:
-                raise ValueError(f"number {short(tok, 20)} is too large (at most "
-                                 f"{MAX_DIGITS} digits)")
+                raise ValueError(
+                    f"number {short(tok, 20)} is too large (at most {MAX_DIGITS} digits)"
+                )
             out.append(_Tok("int", tok, line, col))
         elif _NUMBER.fullmatch(tok):
             out.append(_Tok("number", tok, line, col))
@@ -234,23 +246,25 @@ class _Lexer:
             raise self.error(line, col, "unterminated markup: '<' without '>'")
         body = tok[1:-1]
         if body.startswith(("?", "!")):
-            raise self.error(line, col, "XML files are not supported; save with Write(), "
-                             "not XWrite()")
+            raise self.error(
+                line, col, "XML files are not supported; save with Write(), not XWrite()"
+            )
         closing = body.startswith("/")
         empty = body.endswith("/") and not closing
         body = body.strip("/")
         m = re.match(r"\s*([A-Za-z_][\w.-]*)", body)
         if not m:
             raise self.error(line, col, f"malformed markup {short(tok)}")
-        tag, rest = m.group(1), body[m.end():]
+        tag, rest = m.group(1), body[m.end() :]
         attrs: dict[str, str] = {}
         while rest.strip():
             a = _ATTR.match(rest)
             if not a:
-                raise self.error(line, col,
-                                 f"malformed attribute in <{_cut(tag)}>: {short(rest.strip())}")
+                raise self.error(
+                    line, col, f"malformed attribute in <{_cut(tag)}>: {short(rest.strip())}"
+                )
             attrs[a.group(1)] = _unescape(a.group(2))
-            rest = rest[a.end():]
+            rest = rest[a.end() :]
         if closing:
             return [_Tok("end", tag, line, col)]
         begin = _Tok("begin", tag, line, col, attrs=attrs)
@@ -321,8 +335,11 @@ class _Parser:
             elif ch in "Oo":
                 o = ch == "O"
             elif ch not in "FfAa":
-                raise self.error(tok, f"unknown event attribute {short(ch)} in +{tok.value}+ "
-                                 f"of event {short(event)} (expected C, c, O, o, F, f, A or a)")
+                raise self.error(
+                    tok,
+                    f"unknown event attribute {short(ch)} in +{tok.value}+ "
+                    f"of event {short(event)} (expected C, c, O, o, F, f, A or a)",
+                )
         return c, o
 
     def states(self) -> tuple[list[int], dict[int, str], dict[str, int]]:
@@ -370,8 +387,11 @@ class _Parser:
                         raise self.expected(tok, "a state name or name#index")
                     idx = self._index(tok, num)
                 if explicit is not None and explicit != (idx is not None):
-                    raise self.error(tok, "inconsistent explicit state indices: either every "
-                                     "named state has #index or none has")
+                    raise self.error(
+                        tok,
+                        "inconsistent explicit state indices: either every "
+                        "named state has #index or none has",
+                    )
                 explicit = idx is not None
                 add(len(order) + 1 if idx is None else idx, tok, name)
             else:
@@ -393,8 +413,9 @@ class _Parser:
         if b < a:
             raise self.error(toks[1], f"empty <Consecutive> range {a}..{b}")
         if b - a >= MAX_FILE_STATES:
-            raise self.error(toks[1], f"<Consecutive> range {a}..{b} has more than "
-                             f"{MAX_FILE_STATES} states")
+            raise self.error(
+                toks[1], f"<Consecutive> range {a}..{b} has more than {MAX_FILE_STATES} states"
+            )
         if not self.at_end("Consecutive"):
             raise self.expected(self.peek(), "</Consecutive>")
         return a, b
@@ -412,8 +433,12 @@ class _Parser:
         raise self.expected(tok, "a state")
 
     def trans_rel(
-        self, events: list[str], pos: Mapping[int, int], names: dict[int, str],
-        by_name: dict[str, int], known: Container[int],
+        self,
+        events: list[str],
+        pos: Mapping[int, int],
+        names: dict[int, str],
+        by_name: dict[str, int],
+        known: Container[int],
     ) -> tuple[list[int], list[int], list[int]]:
         """Transitions as (source, event, target) index lists; duplicates dropped."""
         self.begin("TransRel")
@@ -434,9 +459,12 @@ class _Parser:
             key = (pos[a], eidx[te.value])
             if key in seen:
                 if seen[key] != b:
-                    raise self.error(t1, f"nondeterministic: state {names.get(a, a)!r} has two "
-                                     f"transitions on event {short(te.value)}; hshc automata are "
-                                     "deterministic")
+                    raise self.error(
+                        t1,
+                        f"nondeterministic: state {names.get(a, a)!r} has two "
+                        f"transitions on event {short(te.value)}; hshc automata are "
+                        "deterministic",
+                    )
                 continue
             seen[key] = b
             src.append(key[0])
@@ -520,8 +548,9 @@ def read_gen(path_or_text: str | os.PathLike[str]) -> Automaton:
     hshc.export.gen.GenFormatError: <string>:1:49: expected </States>, found </State>
     """
     text, source = _text_of(path_or_text)
-    return read_guarded(lambda: _read_gen(text, source), GenFormatError, f"{source}:1:1",
-                        ".gen file")
+    return read_guarded(
+        lambda: _read_gen(text, source), GenFormatError, f"{source}:1:1", ".gen file"
+    )
 
 
 def _read_gen(text: str | bytes, source: str) -> Automaton:
@@ -567,7 +596,8 @@ _NUM_FIELD = 14
 
 
 def _fixed_width_columns(
-    body: memoryview, events: list[str],
+    body: memoryview,
+    events: list[str],
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     """(source, event, target) of a transition relation in libFAUDES's own layout for
     anonymous states, read with array operations on the bytes; None if it is not.
@@ -595,14 +625,16 @@ def _fixed_width_columns(
 
         def words(at: int, n: int = n, lo: int = lo) -> np.ndarray:
             # bytes at..at+7 of every line of the chunk, as one integer
-            return np.ndarray((n,), dtype="<u8", buffer=raw, offset=1 + lo * width + at,
-                              strides=(width,)).copy()
+            return np.ndarray(
+                (n,), dtype="<u8", buffer=raw, offset=1 + lo * width + at, strides=(width,)
+            ).copy()
 
         if ((words(ev_at + 7) >> np.uint64(8)) != (_SPACES >> np.uint64(8))).any():
             return None  # an event name longer than 8 bytes
         # bytes 8-13 of a number field are spaces, then a space (source) or the newline
-        if (((words(7) >> np.uint64(8)) != (_SPACES >> np.uint64(8))).any()
-                or ((words(dst_at + 7) >> np.uint64(8)) != _LINE_END).any()):
+        if ((words(7) >> np.uint64(8)) != (_SPACES >> np.uint64(8))).any() or (
+            (words(dst_at + 7) >> np.uint64(8)) != _LINE_END
+        ).any():
             return None
         src = _swar_numbers(words(0))
         dst = _swar_numbers(words(dst_at))
@@ -610,7 +642,7 @@ def _fixed_width_columns(
         if src is None or dst is None or evt is None:
             return None
         for o, col in zip(out, (src, evt, dst), strict=True):
-            o[lo:lo + n] = col
+            o[lo : lo + n] = col
     return out[0], out[1], out[2]
 
 
@@ -623,8 +655,9 @@ _LOW7 = np.uint64(0x7F7F7F7F7F7F7F7F)
 _LINE_END = np.uint64(0x0A202020202020)  # six spaces and a newline (7 bytes)
 _HIGH = np.uint64(0x8080808080808080)
 #: Per digit count n: the flags (0x01 per byte) of a field whose first n bytes are digits.
-_PREFIX = np.array([int.from_bytes(b"\1" * n + b"\0" * (8 - n), "little") for n in range(9)],
-                   dtype=np.uint64)
+_PREFIX = np.array(
+    [int.from_bytes(b"\1" * n + b"\0" * (8 - n), "little") for n in range(9)], dtype=np.uint64
+)
 #: Per digit count n: 10**(n - 8), which scales the value of n digits followed by zeros.
 _SCALE = np.array([10.0 ** (n - 8) for n in range(9)])
 
@@ -658,8 +691,9 @@ def _swar_numbers(head: np.ndarray) -> np.ndarray | None:
 def _event_words(words: np.ndarray, events: list[str]) -> np.ndarray | None:
     """Event index of each 8-byte word (a name padded with spaces); None if a word is not
     one of ``events``."""
-    keys = np.array([int.from_bytes(e.encode().ljust(8, b" "), "little") for e in events],
-                    dtype=np.uint64)
+    keys = np.array(
+        [int.from_bytes(e.encode().ljust(8, b" "), "little") for e in events], dtype=np.uint64
+    )
     order = np.argsort(keys)
     pos = np.searchsorted(keys[order], words)
     pos[pos >= len(keys)] = 0
@@ -670,7 +704,10 @@ def _event_words(words: np.ndarray, events: list[str]) -> np.ndarray | None:
 
 
 def _columns(
-    body: str | memoryview, events: list[str], order: list[int] | range, by_name: dict[str, int],
+    body: str | memoryview,
+    events: list[str],
+    order: list[int] | range,
+    by_name: dict[str, int],
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(source, event, target) arrays of a plain transition relation, a column at a time.
 
@@ -680,18 +717,22 @@ def _columns(
         Anything unusual (unknown names, nondeterminism, ...): the caller re-reads the
         file token by token for a positioned message.
     """
-    fixed = (_fixed_width_columns(body, events)
-             if isinstance(body, memoryview) and not by_name else None)
+    fixed = (
+        _fixed_width_columns(body, events) if isinstance(body, memoryview) and not by_name else None
+    )
     if fixed is not None:
         src, evt, dst = fixed
     else:
-        src, evt, dst = _split_columns(body if isinstance(body, str) else _decode(bytes(body)),
-                                       events, by_name)
+        src, evt, dst = _split_columns(
+            body if isinstance(body, str) else _decode(bytes(body)), events, by_name
+        )
     return _checked(src, evt, dst, events, order)
 
 
 def _split_columns(
-    body: str, events: list[str], by_name: dict[str, int],
+    body: str,
+    events: list[str],
+    by_name: dict[str, int],
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """:func:`_columns` of any plain layout: split at white space, names looked up."""
     toks = body.split()
@@ -701,8 +742,10 @@ def _split_columns(
     try:
         evt = np.fromiter((eidx[e] for e in toks[1::3]), dtype=np.int64, count=len(toks) // 3)
         if by_name:
-            ends = [np.fromiter((by_name[s] for s in col), dtype=np.int64, count=len(col))
-                    for col in (toks[0::3], toks[2::3])]
+            ends = [
+                np.fromiter((by_name[s] for s in col), dtype=np.int64, count=len(col))
+                for col in (toks[0::3], toks[2::3])
+            ]
         else:
             ends = [np.array(col, dtype=np.int64) for col in (toks[0::3], toks[2::3])]
     except (KeyError, ValueError, OverflowError):
@@ -711,7 +754,10 @@ def _split_columns(
 
 
 def _checked(
-    src: np.ndarray, evt: np.ndarray, dst: np.ndarray, events: list[str],
+    src: np.ndarray,
+    evt: np.ndarray,
+    dst: np.ndarray,
+    events: list[str],
     order: list[int] | range,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """File state numbers mapped to indices; repeated transitions dropped.
@@ -721,8 +767,11 @@ def _checked(
     _NotSimple
         An unknown state or a nondeterministic pair.
     """
-    file_idx = (np.arange(order.start, order.stop, dtype=np.int64) if isinstance(order, range)
-                else np.array(order, dtype=np.int64))
+    file_idx = (
+        np.arange(order.start, order.stop, dtype=np.int64)
+        if isinstance(order, range)
+        else np.array(order, dtype=np.int64)
+    )
     table = np.full(int(file_idx.max(initial=0)) + 1, -1, dtype=np.int64)
     table[file_idx] = np.arange(len(file_idx))
     if len(src) and (src.min() < 1 or dst.min() < 1 or max(src.max(), dst.max()) >= len(table)):
@@ -771,8 +820,11 @@ def _read(text: str, source: str, trans_body: str | memoryview | None) -> Automa
     init_tok = p.peek()
     init = sorted(set(p.state_set("InitStates", known, by_name)))
     if len(init) > 1:
-        raise p.error(init_tok, f"expected at most one initial state, found {len(init)}; "
-                      "hshc automata are deterministic")
+        raise p.error(
+            init_tok,
+            f"expected at most one initial state, found {len(init)}; "
+            "hshc automata are deterministic",
+        )
     marked = np.zeros(len(order), dtype=bool)
     if p.peek().kind == "begin" and p.peek().value == "MarkedStates":
         for k in p.state_set("MarkedStates", known, by_name):
@@ -784,8 +836,17 @@ def _read(text: str, source: str, trans_body: str | memoryview | None) -> Automa
     if not init:  # no initial state: the empty language
         return Automaton.empty(name, events, ctrl, obs)
     return Automaton.from_arrays(
-        name, events, ctrl, len(order), pos[init[0]], marked, src, evt, dst,
-        observable=obs, state_names=_state_names(order, names),
+        name,
+        events,
+        ctrl,
+        len(order),
+        pos[init[0]],
+        marked,
+        src,
+        evt,
+        dst,
+        observable=obs,
+        state_names=_state_names(order, names),
         presorted=_sorted_pairs(src, evt, len(events)),
     )
 
@@ -795,7 +856,7 @@ def _sorted_pairs(src: np.ndarray | list[int], evt: np.ndarray | list[int], m: i
     s, e = np.asarray(src, dtype=np.int64), np.asarray(evt, dtype=np.int64)
     step = 1 << 20
     for lo in range(0, max(len(s) - 1, 0), step):
-        key = s[lo:lo + step + 1] * max(m, 1) + e[lo:lo + step + 1]
+        key = s[lo : lo + step + 1] * max(m, 1) + e[lo : lo + step + 1]
         if not (key[1:] > key[:-1]).all():
             return False
     return True
@@ -821,12 +882,12 @@ class _RangeIndex(Mapping[int, int]):
 
 def _state_names(order: list[int] | range, names: dict[int, str]) -> list[str] | None:
     """None when all states are anonymous 1..n; else names, anonymous ones by index."""
-    if not names and (order == range(1, len(order) + 1)
-                      or list(order) == list(range(1, len(order) + 1))):
+    if not names and (
+        order == range(1, len(order) + 1) or list(order) == list(range(1, len(order) + 1))
+    ):
         return None
     taken = set(names.values())
-    return [names[k] if k in names else (str(k) if str(k) not in taken else f"#{k}")
-            for k in order]
+    return [names[k] if k in names else (str(k) if str(k) not in taken else f"#{k}") for k in order]
 
 
 # --------------------------------------------------------------------------- writer
@@ -955,8 +1016,10 @@ def _state_set(tag: str, idx: np.ndarray, refs: _Refs) -> bytes:
     at = 0
     for a, b in blocks:
         parts.append(_plain(idx[at:a], refs))
-        parts.append(f"<Consecutive>\n{_field(str(idx[a] + 1))} "
-                     f"{_field(str(idx[b - 1] + 1))}\n</Consecutive>\n".encode())
+        parts.append(
+            f"<Consecutive>\n{_field(str(idx[a] + 1))} "
+            f"{_field(str(idx[b - 1] + 1))}\n</Consecutive>\n".encode()
+        )
         at = b
     parts.append(_plain(idx[at:], refs))
     parts.append(f"</{tag}>\n\n".encode())
@@ -966,7 +1029,7 @@ def _state_set(tag: str, idx: np.ndarray, refs: _Refs) -> bytes:
 def _plain(idx: np.ndarray, refs: _Refs) -> bytes:
     out = []
     for lo in range(0, len(idx), CHUNK * _COLUMNS):
-        part = idx[lo:lo + CHUNK * _COLUMNS]
+        part = idx[lo : lo + CHUNK * _COLUMNS]
         out.append(_token_lines(refs.field(part)))
     return b"".join(out)
 
@@ -1065,14 +1128,18 @@ def iter_gen(A: Automaton) -> Iterator[bytes | memoryview]:
             alphabet.append(f"+{flags}+")
             n_attr += 1
     attr_name = A.name.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
-    head = "<Generator ftype=\"System\">" if A.name == "Generator" else (
-        f'<Generator name="{attr_name.replace(chr(34), "&quot;")}" ftype="System">'
+    head = (
+        '<Generator ftype="System">'
+        if A.name == "Generator"
+        else (f'<Generator name="{attr_name.replace(chr(34), "&quot;")}" ftype="System">')
     )
     n_sym = 0 if refs.anonymous else n
     stats = [
-        ("States:", n), ("Init/Marked:", f"{int(not A.is_empty)}/{int(A.marked.sum())}"),
+        ("States:", n),
+        ("Init/Marked:", f"{int(not A.is_empty)}/{int(A.marked.sum())}"),
         ("Events:", A.n_events),
-        ("Transitions:", A.n_transitions), ("StateSymbols:", n_sym),
+        ("Transitions:", A.n_transitions),
+        ("StateSymbols:", n_sym),
         ("Attrib. E/S/T:", f"{n_attr}/0/0"),
     ]
     out = _Out()
@@ -1097,9 +1164,16 @@ def _trans_rel(A: Automaton, refs: _Refs, ev: rows.Strings) -> Iterator[bytes | 
     for lo in range(0, A.n_transitions, CHUNK):
         sl = slice(lo, lo + CHUNK)
         src, evt, dst = A.src[sl], A.evt[sl], A.dst[sl]
-        yield rows.lines(len(src), [
-            refs.column(src), rows.Text(" "), rows.Tok(ev, evt), refs.column(dst),
-            rows.Text("\n")]).data  # memoryview(array): no copy
+        yield rows.lines(
+            len(src),
+            [
+                refs.column(src),
+                rows.Text(" "),
+                rows.Tok(ev, evt),
+                refs.column(dst),
+                rows.Text("\n"),
+            ],
+        ).data  # memoryview(array): no copy
     yield b"</TransRel>\n\n"
 
 

@@ -18,8 +18,20 @@ from collections.abc import Sequence
 
 import numpy as np
 
-__all__ = ["CHUNK", "Strings", "const", "digits", "padded_digits", "assemble", "optional",
-           "spaces", "Text", "Num", "Tok", "lines"]
+__all__ = [
+    "CHUNK",
+    "Strings",
+    "const",
+    "digits",
+    "padded_digits",
+    "assemble",
+    "optional",
+    "spaces",
+    "Text",
+    "Num",
+    "Tok",
+    "lines",
+]
 
 #: Rows formatted at once by the chunked writers.
 CHUNK = 1 << 18
@@ -31,8 +43,9 @@ def _pieces(mat: np.ndarray, width: int) -> list[tuple[int, np.ndarray]]:
     starts = list(range(0, width - size + 1, size))
     if starts[-1] != width - size:
         starts.append(width - size)
-    return [(a, np.ascontiguousarray(mat[:, a:a + size]).view(f"<u{size}").ravel())
-            for a in starts]
+    return [
+        (a, np.ascontiguousarray(mat[:, a : a + size]).view(f"<u{size}").ravel()) for a in starts
+    ]
 
 
 class Strings:
@@ -395,8 +408,7 @@ def lines(k: int, fields: Sequence[Field]) -> np.ndarray:
         radix *= n
     if key is None:
         cl = [0] * len(fields)
-        return _build(fields, cl, [f.width_of(0) for f in fields], None, k).view(
-            np.uint8).ravel()
+        return _build(fields, cl, [f.width_of(0) for f in fields], None, k).view(np.uint8).ravel()
     if radix > MAX_CLASSES * 64:
         return _fallback(k, fields)
     counts = np.bincount(key, minlength=radix)
@@ -420,7 +432,7 @@ def lines(k: int, fields: Sequence[Field]) -> np.ndarray:
         L = int(row_len[j])
         if L == 0:
             continue
-        rows_j = order[bounds[j]:bounds[j + 1]]
+        rows_j = order[bounds[j] : bounds[j + 1]]
         block = _build(fields, cl, widths[j], rows_j, k)
         view = np.ndarray((len(out) - L + 1,), dtype=f"V{L}", buffer=out, strides=(1,))
         view[starts[rows_j]] = block
@@ -435,8 +447,9 @@ def _decode(code: int, per: list[int]) -> list[int]:
     return out
 
 
-def _build(fields: Sequence[Field], cl: list[int], widths: list[int],
-           rows_j: np.ndarray | None, k: int) -> np.ndarray:
+def _build(
+    fields: Sequence[Field], cl: list[int], widths: list[int], rows_j: np.ndarray | None, k: int
+) -> np.ndarray:
     """The rows ``rows_j`` (all ``k`` if None) of one class, as a ``V{row length}`` array.
 
     The constant bytes (texts, padding) come from one template row; then every variable
@@ -450,7 +463,7 @@ def _build(fields: Sequence[Field], cl: list[int], widths: list[int],
         if w == 0:
             continue
         if isinstance(f, Text):
-            template[at:at + w] = f.raw
+            template[at : at + w] = f.raw
         elif isinstance(f, Tok):
             idx = f.idx if rows_j is None else f.idx[rows_j]
             parts += [(at + off, words[idx]) for off, words in f.table.pieces(w)]
@@ -458,13 +471,12 @@ def _build(fields: Sequence[Field], cl: list[int], widths: list[int],
             v = f.values if rows_j is None else f.values[rows_j]
             nd = c + f.low
             parts += _number_parts(v, nd, at)
-            template[at + nd:at + w] = b" " * (w - nd)
+            template[at + nd : at + w] = b" " * (w - nd)
         at += w
     rec = np.empty(k if rows_j is None else len(rows_j), dtype=f"V{L}")
     rec[...] = np.frombuffer(bytes(template), dtype=f"V{L}")[0]
     for off, words in parts:
-        dt = np.dtype({"names": ["w"], "formats": [words.dtype], "offsets": [off],
-                       "itemsize": L})
+        dt = np.dtype({"names": ["w"], "formats": [words.dtype], "offsets": [off], "itemsize": L})
         np.copyto(rec.view(dt)["w"], words)
     return rec
 

@@ -103,8 +103,10 @@ def iter_yaml(
         lines.append(f"description: {_q(description)}")
     lines.append("events:" if A.n_events else "events: []")
     for e, c, o in zip(A.events, A.controllable, A.observable, strict=True):
-        lines.append(f"  - {{name: {_q(e)}, controllable: {str(bool(c)).lower()}, "
-                     f"observable: {str(bool(o)).lower()}}}")
+        lines.append(
+            f"  - {{name: {_q(e)}, controllable: {str(bool(c)).lower()}, "
+            f"observable: {str(bool(o)).lower()}}}"
+        )
     lines.append("states:" if A.n_states else "states: []")
     yield ("\n".join(lines) + "\n").encode("utf-8")
     ids = _StateIds(A)
@@ -122,22 +124,39 @@ _FLAG_INIT = Strings(["", ", initial: true"])
 _FLAG_MARKED = Strings(["", ", marked: true"])
 
 
-def _state_lines(ids: _StateIds, idx: np.ndarray, initial: np.ndarray,
-                 marked: np.ndarray) -> np.ndarray:
+def _state_lines(
+    ids: _StateIds, idx: np.ndarray, initial: np.ndarray, marked: np.ndarray
+) -> np.ndarray:
     """The bytes of the state lines of states ``idx``."""
-    return rows.lines(len(idx), [
-        Text("  - {name: "), *ids.fields(idx), Tok(_FLAG_INIT, initial.view(np.int8)),
-        Tok(_FLAG_MARKED, marked.view(np.int8)), *ids.description_fields(idx), Text("}\n"),
-    ])
+    return rows.lines(
+        len(idx),
+        [
+            Text("  - {name: "),
+            *ids.fields(idx),
+            Tok(_FLAG_INIT, initial.view(np.int8)),
+            Tok(_FLAG_MARKED, marked.view(np.int8)),
+            *ids.description_fields(idx),
+            Text("}\n"),
+        ],
+    )
 
 
-def _transition_lines(ids: _StateIds, evq: Strings, src: np.ndarray, evt: np.ndarray,
-                      dst: np.ndarray) -> np.ndarray:
+def _transition_lines(
+    ids: _StateIds, evq: Strings, src: np.ndarray, evt: np.ndarray, dst: np.ndarray
+) -> np.ndarray:
     """The bytes of the transition lines of ``(src, evt, dst)``."""
-    return rows.lines(len(src), [
-        Text("  - {from: "), *ids.fields(src), Text(", event: "), Tok(evq, evt),
-        Text(", to: "), *ids.fields(dst), Text("}\n"),
-    ])
+    return rows.lines(
+        len(src),
+        [
+            Text("  - {from: "),
+            *ids.fields(src),
+            Text(", event: "),
+            Tok(evq, evt),
+            Text(", to: "),
+            *ids.fields(dst),
+            Text("}\n"),
+        ],
+    )
 
 
 class _StateIds:
@@ -166,18 +185,24 @@ class _StateIds:
         """``, description: "original name"`` where the identifier differs from it."""
         if self.anonymous:
             return [Text(', description: "'), Num(idx), Text('"')]
-        return [Tok(self.has_description, self.differ[idx].view(np.int8)),
-                Tok(self.orig, idx)]
+        return [Tok(self.has_description, self.differ[idx].view(np.int8)), Tok(self.orig, idx)]
 
 
 # --------------------------------------------------------------------------- reading
 _EVENT_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*")
-_EVENT_LINE = re.compile(r'  - \{name: "([^"]*)", controllable: (true|false), '
-                         r'observable: (true|false)\}')
-_STATE_LINE = re.compile(r'^  - \{name: "([^"]*)"(, initial: true)?(, marked: true)?'
-                         r'(?:, description: "[^"\n]*")?\}$', re.M)
-_HEAD = re.compile(r'(?:#[^\n]*\n)*kind: automaton\nname: "([A-Za-z0-9_]*)"\n'
-                   r'(?:description: "[^"\n]*"\n)?')
+_EVENT_LINE = re.compile(
+    r'  - \{name: "([^"]*)", controllable: (true|false), '
+    r"observable: (true|false)\}"
+)
+_STATE_LINE = re.compile(
+    r'^  - \{name: "([^"]*)"(, initial: true)?(, marked: true)?'
+    r'(?:, description: "[^"\n]*")?\}$',
+    re.M,
+)
+_HEAD = re.compile(
+    r'(?:#[^\n]*\n)*kind: automaton\nname: "([A-Za-z0-9_]*)"\n'
+    r'(?:description: "[^"\n]*"\n)?'
+)
 
 
 def read_columns(text: str) -> Automaton | None:
@@ -229,11 +254,11 @@ def read_columns(text: str) -> Automaton | None:
         return Automaton.empty(head.group(1), names, ctrl, obs) if tr_block == "" else None
     ids = [s[0] for s in states]
     initial = [i for i, s in enumerate(states) if s[1]]
-    if (len(initial) != 1 or len(set(ids)) != len(ids)
-            or not all(_IDENT.match(s) for s in ids)):
+    if len(initial) != 1 or len(set(ids)) != len(ids) or not all(_IDENT.match(s) for s in ids):
         return None
-    arrays = _transitions(tr_block, {s: i for i, s in enumerate(ids)},
-                          {e: j for j, e in enumerate(names)})
+    arrays = _transitions(
+        tr_block, {s: i for i, s in enumerate(ids)}, {e: j for j, e in enumerate(names)}
+    )
     if arrays is None:
         return None
     src, evt, dst = arrays
@@ -242,8 +267,17 @@ def read_columns(text: str) -> Automaton | None:
         if len(np.unique(key)) != len(key):
             return None  # repeated or nondeterministic: the model loader decides
     return Automaton.from_arrays(
-        head.group(1), names, ctrl, len(ids), initial[0], [bool(s[2]) for s in states],
-        src, evt, dst, observable=obs, state_names=ids,
+        head.group(1),
+        names,
+        ctrl,
+        len(ids),
+        initial[0],
+        [bool(s[2]) for s in states],
+        src,
+        evt,
+        dst,
+        observable=obs,
+        state_names=ids,
     )
 
 
@@ -254,11 +288,11 @@ def _blocks(text: str, at: int) -> tuple[str, str, str] | None:
     for key in ("events", "states", "transitions"):
         if rest.startswith(f"{key}: []\n"):
             out.append("")
-            rest = rest[len(key) + 5:]
+            rest = rest[len(key) + 5 :]
             continue
         if not rest.startswith(f"{key}:\n"):
             return None
-        rest = rest[len(key) + 2:]
+        rest = rest[len(key) + 2 :]
         nxt = {"events": "states:", "states": "transitions:", "transitions": None}[key]
         end = len(rest) if nxt is None else rest.find(f"\n{nxt}") + 1
         if end <= 0:
@@ -276,12 +310,17 @@ def _events(block: str) -> tuple[list[str], list[bool], list[bool]] | None:
     names = [m.group(1) for m in found]  # type: ignore[union-attr]
     if len(set(names)) != len(names) or not all(_EVENT_NAME.fullmatch(e) for e in names):
         return None
-    return (names, [m.group(2) == "true" for m in found],  # type: ignore[union-attr]
-            [m.group(3) == "true" for m in found])  # type: ignore[union-attr]
+    return (
+        names,
+        [m.group(2) == "true" for m in found],  # type: ignore[union-attr]
+        [m.group(3) == "true" for m in found],  # type: ignore[union-attr]
+    )
 
 
 def _transitions(
-    block: str, sidx: dict[str, int], eidx: dict[str, int],
+    block: str,
+    sidx: dict[str, int],
+    eidx: dict[str, int],
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     if block == "":
         z = np.empty(0, dtype=np.int64)
@@ -289,14 +328,19 @@ def _transitions(
     toks = block.split('"')
     if len(toks) % 6 != 1 or toks[0] != "  - {from: " or toks[-1] != "}\n":
         return None
-    if (set(toks[2::6]) != {", event: "} or set(toks[4::6]) != {", to: "}
-            or not set(toks[6:-1:6]) <= {"}\n  - {from: "}):
+    if (
+        set(toks[2::6]) != {", event: "}
+        or set(toks[4::6]) != {", to: "}
+        or not set(toks[6:-1:6]) <= {"}\n  - {from: "}
+    ):
         return None
     n = len(toks) // 6
     try:
-        return (np.fromiter(map(sidx.__getitem__, toks[1::6]), np.int64, n),
-                np.fromiter(map(eidx.__getitem__, toks[3::6]), np.int64, n),
-                np.fromiter(map(sidx.__getitem__, toks[5::6]), np.int64, n))
+        return (
+            np.fromiter(map(sidx.__getitem__, toks[1::6]), np.int64, n),
+            np.fromiter(map(eidx.__getitem__, toks[3::6]), np.int64, n),
+            np.fromiter(map(sidx.__getitem__, toks[5::6]), np.int64, n),
+        )
     except KeyError:
         return None
 
@@ -333,8 +377,7 @@ def read_anonymous(data: bytes) -> Automaton | None:
     b = data.find(b"\ntransitions:\n", a)
     if a < 0 or b < 0 or b"\\" in data[:a] or b"\r" in data[:a]:
         return None
-    head = read_columns(data[:a + 1].decode("utf-8", "replace") + "states: []\n"
-                        "transitions: []\n")
+    head = read_columns(data[: a + 1].decode("utf-8", "replace") + "states: []\ntransitions: []\n")
     if head is None:  # the same header and events as read_columns takes
         return None
     events = list(head.events)
@@ -353,17 +396,28 @@ def read_anonymous(data: bytes) -> Automaton | None:
     if not _increasing(src, evt, len(events)):
         return None  # unsorted or repeated: the general readers decide
     # checked here: indices in range, (source, event) pairs distinct, q0.. distinct names
-    return Automaton.from_arrays(head.name, events, head.controllable, n, initial, marked,
-                                 src, evt, dst, observable=head.observable,
-                                 state_names=[f"q{i}" for i in range(n)], presorted=True,
-                                 check=False)
+    return Automaton.from_arrays(
+        head.name,
+        events,
+        head.controllable,
+        n,
+        initial,
+        marked,
+        src,
+        evt,
+        dst,
+        observable=head.observable,
+        state_names=[f"q{i}" for i in range(n)],
+        presorted=True,
+        check=False,
+    )
 
 
 def _increasing(src: np.ndarray, evt: np.ndarray, m: int) -> bool:
     """Whether the (source, event) pairs strictly increase (a chunk at a time)."""
     for lo in range(0, max(len(src) - 1, 0), _ROWS):
-        s = src[lo:lo + _ROWS + 1].astype(np.int64)
-        key = s * m + evt[lo:lo + _ROWS + 1]
+        s = src[lo : lo + _ROWS + 1].astype(np.int64)
+        key = s * m + evt[lo : lo + _ROWS + 1]
         if not (key[1:] > key[:-1]).all():
             return False
     return True
@@ -411,7 +465,7 @@ def _state_flags(buf: np.ndarray, lo: int, hi: int) -> tuple[int, np.ndarray] | 
     for at in range(0, n, _ROWS):
         idx = np.arange(at, min(n, at + _ROWS), dtype=np.int64)
         text = _state_lines(ids, idx, initial[idx], marked[idx])
-        if not np.array_equal(text, buf[pos:pos + len(text)]):
+        if not np.array_equal(text, buf[pos : pos + len(text)]):
             return None
         pos += len(text)
     if pos != hi:
@@ -419,8 +473,13 @@ def _state_flags(buf: np.ndarray, lo: int, hi: int) -> tuple[int, np.ndarray] | 
     return int(np.flatnonzero(initial)[0]), marked
 
 
-def _transition_columns(buf: np.ndarray, lo: int, hi: int, events: list[str], n: int,
-                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+def _transition_columns(
+    buf: np.ndarray,
+    lo: int,
+    hi: int,
+    events: list[str],
+    n: int,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     """(source, event, target) of the transition lines filling ``buf[lo:hi]``, a chunk of
     lines at a time; None unless they are exactly what the writer writes."""
     if lo == hi:
@@ -437,7 +496,7 @@ def _transition_columns(buf: np.ndarray, lo: int, hi: int, events: list[str], n:
     while at < hi:
         stop = min(hi, at + _ROWS * 48)
         if stop < hi:  # end the chunk at a line end
-            ends = np.flatnonzero(buf[stop:min(hi, stop + 4096)] == 10)
+            ends = np.flatnonzero(buf[stop : min(hi, stop + 4096)] == 10)
             stop = int(ends[0]) + stop + 1 if len(ends) else hi
         part = _transition_chunk(buf, W, at, stop, ksorted, korder, n)
         if part is None:
@@ -450,9 +509,15 @@ def _transition_columns(buf: np.ndarray, lo: int, hi: int, events: list[str], n:
     return np.concatenate(cols[0]), np.concatenate(cols[1]), np.concatenate(cols[2])
 
 
-def _transition_chunk(buf: np.ndarray, W: np.ndarray, lo: int, hi: int, ksorted: np.ndarray,
-                      korder: np.ndarray, n: int,
-                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+def _transition_chunk(
+    buf: np.ndarray,
+    W: np.ndarray,
+    lo: int,
+    hi: int,
+    ksorted: np.ndarray,
+    korder: np.ndarray,
+    n: int,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     """The numbers and events between the six quotes of each line of ``buf[lo:hi]``."""
     q = np.flatnonzero(buf[lo:hi] == 34) + lo
     k, left = divmod(len(q), 6)

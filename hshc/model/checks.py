@@ -27,15 +27,18 @@ __all__ = ["check_automaton", "check_hybrid", "check_policies", "CompiledHybrid"
 AnyAutomaton = AutomatonFile | HybridAutomatonFile | SpecificationFile
 
 
-def _check_unique(names: Sequence[str], key: str, what: str, pos: Positions,
-                  out: Collector) -> None:
+def _check_unique(
+    names: Sequence[str], key: str, what: str, pos: Positions, out: Collector
+) -> None:
     """Each name in ``names`` (the ``name`` of the items of list ``key``) occurs once."""
     first: dict[str, int] = {}
     for i, n in enumerate(names):
         if n in first:
             line = pos.value((key, first[n], "name"))[0]
-            out.add(pos.value((key, i, "name")), f"duplicate {what} name {n!r} "
-                    f"(first defined at line {line})")
+            out.add(
+                pos.value((key, i, "name")),
+                f"duplicate {what} name {n!r} (first defined at line {line})",
+            )
         else:
             first[n] = i
 
@@ -48,8 +51,10 @@ def _check_initial(doc: AnyAutomaton, pos: Positions, out: Collector) -> None:
     for i in initial[1:]:
         first = doc.states[initial[0]]
         line = pos.value(("states", initial[0], "name"))[0]
-        out.add(pos.key(("states", i, "initial")),
-                f"two initial states: {doc.states[i].name!r} and {first.name!r} (line {line})")
+        out.add(
+            pos.key(("states", i, "initial")),
+            f"two initial states: {doc.states[i].name!r} and {first.name!r} (line {line})",
+        )
 
 
 def _check_transition_refs(doc: AnyAutomaton, pos: Positions, out: Collector) -> None:
@@ -60,15 +65,20 @@ def _check_transition_refs(doc: AnyAutomaton, pos: Positions, out: Collector) ->
     for i, t in enumerate(doc.transitions):
         for key, value in (("from", t.source), ("to", t.target)):
             if value not in known_s:
-                out.add(pos.value(("transitions", i, key)), f"transition uses unknown state "
-                        f"{value!r}{did_you_mean(value, states)}")
+                out.add(
+                    pos.value(("transitions", i, key)),
+                    f"transition uses unknown state {value!r}{did_you_mean(value, states)}",
+                )
         if t.event not in known_e:
-            out.add(pos.value(("transitions", i, "event")), f"transition uses unknown event "
-                    f"{t.event!r}{did_you_mean(t.event, events)}")
+            out.add(
+                pos.value(("transitions", i, "event")),
+                f"transition uses unknown event {t.event!r}{did_you_mean(t.event, events)}",
+            )
 
 
-def _check_determinism(transitions: Sequence[TransitionDecl], pos: Positions,
-                       out: Collector) -> None:
+def _check_determinism(
+    transitions: Sequence[TransitionDecl], pos: Positions, out: Collector
+) -> None:
     """No state has two transitions on one event; no transition is listed twice."""
     seen: dict[tuple[str, str], int] = {}
     for i, t in enumerate(transitions):
@@ -79,11 +89,15 @@ def _check_determinism(transitions: Sequence[TransitionDecl], pos: Positions,
         j = seen[key]
         line = pos.value(("transitions", j))[0]
         if transitions[j].target == t.target:
-            msg = (f"duplicate transition ({t.source}, {t.event}, {t.target}) "
-                   f"(first listed at line {line})")
+            msg = (
+                f"duplicate transition ({t.source}, {t.event}, {t.target}) "
+                f"(first listed at line {line})"
+            )
         else:
-            msg = (f"nondeterministic: state {t.source!r} already has a transition on "
-                   f"{t.event!r} (to {transitions[j].target!r}, line {line})")
+            msg = (
+                f"nondeterministic: state {t.source!r} already has a transition on "
+                f"{t.event!r} (to {transitions[j].target!r}, line {line})"
+            )
         out.add(pos.value(("transitions", i)), msg)
 
 
@@ -157,8 +171,10 @@ def _check_parameter_ranges(doc: HybridAutomatonFile, pos: Positions, out: Colle
     """Every parameter lies within its own ``min`` and ``max``."""
     for name, p in doc.parameters.items():
         if p.min is not None and p.max is not None and p.min > p.max:
-            out.add(pos.value(("parameters", name, "max")),
-                    f"parameter {name!r}: max {p.max:g} is below min {p.min:g}")
+            out.add(
+                pos.value(("parameters", name, "max")),
+                f"parameter {name!r}: max {p.max:g} is below min {p.min:g}",
+            )
             continue
         why = out_of_range(p.value, p.min, p.max)
         if why:
@@ -186,8 +202,15 @@ def _text(value: str | bool | float) -> str:
     return value if isinstance(value, str) else repr(float(value))
 
 
-def _expression(text: str, path: tuple[Any, ...], what: str, names: Mapping[str, Type],
-                expect: Type | None, pos: Positions, out: Collector) -> Expression | None:
+def _expression(
+    text: str,
+    path: tuple[Any, ...],
+    what: str,
+    names: Mapping[str, Type],
+    expect: Type | None,
+    pos: Positions,
+    out: Collector,
+) -> Expression | None:
     """Parse one expression; its problems are placed inside the YAML string.
 
     The expression keeps where its operations are in the file, so an operation that
@@ -202,19 +225,36 @@ def _expression(text: str, path: tuple[Any, ...], what: str, names: Mapping[str,
     return ex.located(str(out.path), what, {k: pos.inside(path, k) for k in ex.offsets()})
 
 
-def _check_invariants(doc: HybridAutomatonFile, names: Mapping[str, Type], pos: Positions,
-                      out: Collector, into: CompiledHybrid) -> None:
+def _check_invariants(
+    doc: HybridAutomatonFile,
+    names: Mapping[str, Type],
+    pos: Positions,
+    out: Collector,
+    into: CompiledHybrid,
+) -> None:
     """Invariants are boolean expressions over known names."""
     for i, s in enumerate(doc.states):
         if s.invariant is not None:
-            ex = _expression(_text(s.invariant), ("states", i, "invariant"),
-                             f"invariant of {s.name!r}", names, "bool", pos, out)
+            ex = _expression(
+                _text(s.invariant),
+                ("states", i, "invariant"),
+                f"invariant of {s.name!r}",
+                names,
+                "bool",
+                pos,
+                out,
+            )
             if ex is not None:
                 into.invariants[s.name] = ex
 
 
-def _check_flows(doc: HybridAutomatonFile, names: Mapping[str, Type], pos: Positions,
-                 out: Collector, into: CompiledHybrid) -> None:
+def _check_flows(
+    doc: HybridAutomatonFile,
+    names: Mapping[str, Type],
+    pos: Positions,
+    out: Collector,
+    into: CompiledHybrid,
+) -> None:
     """Flow parameters given as strings are expressions over known names."""
     for i, s in enumerate(doc.states):
         if s.flow is None:
@@ -222,8 +262,15 @@ def _check_flows(doc: HybridAutomatonFile, names: Mapping[str, Type], pos: Posit
         params: dict[str, float | bool | Expression] = {}
         for k, v in s.flow.params.items():
             if isinstance(v, str):
-                ex = _expression(v, ("states", i, "flow", "params", k),
-                                 f"flow parameter {k!r}", names, None, pos, out)
+                ex = _expression(
+                    v,
+                    ("states", i, "flow", "params", k),
+                    f"flow parameter {k!r}",
+                    names,
+                    None,
+                    pos,
+                    out,
+                )
                 if ex is not None:
                     params[k] = ex
             else:
@@ -231,25 +278,40 @@ def _check_flows(doc: HybridAutomatonFile, names: Mapping[str, Type], pos: Posit
         into.flow_params[s.name] = params
 
 
-def _check_guards_resets(doc: HybridAutomatonFile, names: Mapping[str, Type], pos: Positions,
-                         out: Collector, into: CompiledHybrid) -> None:
+def _check_guards_resets(
+    doc: HybridAutomatonFile,
+    names: Mapping[str, Type],
+    pos: Positions,
+    out: Collector,
+    into: CompiledHybrid,
+) -> None:
     """Guards are boolean; resets assign numeric expressions to declared variables."""
     variables = [v.name for v in doc.variables]
     for i, t in enumerate(doc.transitions):
         key = (t.source, t.event)
         if t.guard is not None:
-            ex = _expression(_text(t.guard), ("transitions", i, "guard"), "guard", names, "bool",
-                             pos, out)
+            ex = _expression(
+                _text(t.guard), ("transitions", i, "guard"), "guard", names, "bool", pos, out
+            )
             if ex is not None:
                 into.guards[key] = ex
         resets: dict[str, Expression] = {}
         for var, value in t.reset.items():
             if var not in variables:
-                out.add(pos.key(("transitions", i, "reset", var)), f"reset of unknown variable "
-                        f"{var!r}{did_you_mean(var, variables)}")
+                out.add(
+                    pos.key(("transitions", i, "reset", var)),
+                    f"reset of unknown variable {var!r}{did_you_mean(var, variables)}",
+                )
                 continue
-            ex = _expression(_text(value), ("transitions", i, "reset", var), f"reset of {var!r}",
-                             names, "real", pos, out)
+            ex = _expression(
+                _text(value),
+                ("transitions", i, "reset", var),
+                f"reset of {var!r}",
+                names,
+                "real",
+                pos,
+                out,
+            )
             if ex is not None:
                 resets[var] = ex
         if resets:
@@ -260,33 +322,57 @@ def _check_events_runtime(doc: HybridAutomatonFile, pos: Positions, out: Collect
     """Only controllable events carry a control input; clocks are not measured."""
     for i, e in enumerate(doc.events):
         if e.control is not None and not e.controllable:
-            out.add(pos.key(("events", i, "control")), f"event {e.name!r} is uncontrollable: "
-                    "only controllable events are control inputs (Sec. 4.2)")
+            out.add(
+                pos.key(("events", i, "control")),
+                f"event {e.name!r} is uncontrollable: "
+                "only controllable events are control inputs (Sec. 4.2)",
+            )
 
 
-def _check_generator(doc: HybridAutomatonFile, names: Mapping[str, Type], pos: Positions,
-                     out: Collector, into: CompiledHybrid) -> None:
+def _check_generator(
+    doc: HybridAutomatonFile,
+    names: Mapping[str, Type],
+    pos: Positions,
+    out: Collector,
+    into: CompiledHybrid,
+) -> None:
     """Generator rules name controllable events and existing modes of this model."""
     events = {e.name: e for e in doc.events}
     modes = [s.name for s in doc.states]
     for i, r in enumerate(doc.generator):
         ev = events.get(r.event)
         if ev is None:
-            out.add(pos.value(("generator", i, "event")), f"generator requests unknown event "
-                    f"{r.event!r}{did_you_mean(r.event, list(events))}")
+            out.add(
+                pos.value(("generator", i, "event")),
+                f"generator requests unknown event "
+                f"{r.event!r}{did_you_mean(r.event, list(events))}",
+            )
         elif not ev.controllable:
-            out.add(pos.value(("generator", i, "event")), f"generator requests {r.event!r}, "
-                    "which is uncontrollable: the plant produces it, nobody requests it")
+            out.add(
+                pos.value(("generator", i, "event")),
+                f"generator requests {r.event!r}, "
+                "which is uncontrollable: the plant produces it, nobody requests it",
+            )
         for j, m in enumerate(r.modes or ()):
             if m not in modes:
-                out.add(pos.value(("generator", i, "in", j)), f"unknown mode {m!r}"
-                        f"{did_you_mean(m, modes)}")
+                out.add(
+                    pos.value(("generator", i, "in", j)),
+                    f"unknown mode {m!r}{did_you_mean(m, modes)}",
+                )
         when = None
         if r.when is not True:
-            when = _expression(_text(r.when), ("generator", i, "when"), "generator condition",
-                               names, "bool", pos, out)
-        into.requests.append((r.event, when, None if r.modes is None else frozenset(r.modes),
-                              r.priority))
+            when = _expression(
+                _text(r.when),
+                ("generator", i, "when"),
+                "generator condition",
+                names,
+                "bool",
+                pos,
+                out,
+            )
+        into.requests.append(
+            (r.event, when, None if r.modes is None else frozenset(r.modes), r.priority)
+        )
 
 
 def check_hybrid(doc: HybridAutomatonFile, pos: Positions, out: Collector) -> CompiledHybrid:
@@ -332,6 +418,8 @@ def check_policies(doc: PoliciesFile, pos: Positions, out: Collector) -> None:
     for i, p in enumerate(doc.policies):
         if p.id in first:
             line = pos.value(("policies", first[p.id], "id"))[0]
-            out.add(pos.value(("policies", i, "id")),
-                    f"duplicate policy id {p.id!r} (first defined at line {line})")
+            out.add(
+                pos.value(("policies", i, "id")),
+                f"duplicate policy id {p.id!r} (first defined at line {line})",
+            )
         first.setdefault(p.id, i)

@@ -95,7 +95,12 @@ FUNCTIONS: dict[str, tuple[Callable[..., float], int, int | None]] = {
 
 #: Named constants every expression may use (declared names take precedence).
 CONSTANTS: dict[str, Value] = {
-    "pi": math.pi, "e": math.e, "true": True, "false": False, "True": True, "False": False,
+    "pi": math.pi,
+    "e": math.e,
+    "true": True,
+    "false": False,
+    "True": True,
+    "False": False,
 }
 
 _ARITH: dict[type, tuple[str, Callable[[float, float], float]]] = {
@@ -427,7 +432,8 @@ class Expression:
     names: frozenset[str]
     #: where the text is: (file, what it is, {offset: (line, column)}), set by the loader
     origin: tuple[str, str, Mapping[int, tuple[int, int]]] | None = field(
-        default=None, compare=False, repr=False)
+        default=None, compare=False, repr=False
+    )
 
     def offsets(self) -> list[int]:
         """Character offsets of the operations that can fail (divisions, powers, calls)."""
@@ -439,8 +445,7 @@ class Expression:
             todo += _children(n)
         return sorted(out)
 
-    def located(self, path: str, what: str,
-                positions: Mapping[int, tuple[int, int]]) -> Expression:
+    def located(self, path: str, what: str, positions: Mapping[int, tuple[int, int]]) -> Expression:
         """This expression, reporting evaluation errors at ``positions`` of ``path``.
 
         Parameters
@@ -495,8 +500,11 @@ class Expression:
         return _compile(self.root)
 
     def _error(self, e: _Undefined, env: Mapping[str, Value]) -> EvaluationError:
-        values = ", ".join(f"{n}={env[n]:g}" if not isinstance(env[n], bool) else
-                           f"{n}={env[n]}" for n in sorted(self.names) if n in env)
+        values = ", ".join(
+            f"{n}={env[n]:g}" if not isinstance(env[n], bool) else f"{n}={env[n]}"
+            for n in sorted(self.names)
+            if n in env
+        )
         msg = e.message + (f" (with {values})" if values else "")
         if self.origin is None:
             return EvaluationError([Diagnostic("<expression>", 1, e.at + 1, msg)])
@@ -538,8 +546,11 @@ class _Translator:
         """Character offset of the operator ``sym`` that follows the operand ``left``."""
         end = getattr(left, "end_col_offset", None)
         text = self.lines[0]
-        start = len(text.encode("utf-8")[:end].decode("utf-8", errors="replace")) \
-            if end is not None else 0
+        start = (
+            len(text.encode("utf-8")[:end].decode("utf-8", errors="replace"))
+            if end is not None
+            else 0
+        )
         at = text.find(sym, start)
         return at if at >= 0 else start
 
@@ -579,8 +590,12 @@ class _Translator:
         if isinstance(v, int | float):
             return Const(float(v), "real")
         what = "strings" if isinstance(v, str | bytes) else f"constant {v!r}"
-        self.error(node, f"{what} are not allowed in expressions" if what == "strings"
-                   else f"{what} is not allowed in expressions")
+        self.error(
+            node,
+            f"{what} are not allowed in expressions"
+            if what == "strings"
+            else f"{what} is not allowed in expressions",
+        )
         return None
 
     def visit_Name(self, node: ast.Name) -> Node | None:
@@ -637,8 +652,10 @@ class _Translator:
             a, b = operands[i], operands[i + 1]
             if sym in ("==", "!="):
                 if a is not None and b is not None and a.type != b.type:
-                    self.error(nodes[i + 1], f"'{sym}' compares a {_describe(a.type)} with a "
-                               f"{_describe(b.type)}")
+                    self.error(
+                        nodes[i + 1],
+                        f"'{sym}' compares a {_describe(a.type)} with a {_describe(b.type)}",
+                    )
             else:
                 self.expect(nodes[i], a, "real", f"the left operand of '{sym}'")
                 self.expect(nodes[i + 1], b, "real", f"the right operand of '{sym}'")
@@ -721,8 +738,13 @@ def _compile(n: Node) -> Callable[[Mapping[str, Value]], Value]:
 
 
 def _compile_binary(n: Binary) -> Callable[[Mapping[str, Value]], Value]:
-    op, left, right, at, sym = _ARITH_BY_SYMBOL[n.op], _compile(n.left), _compile(n.right), \
-        n.at, f"'{n.op}'"
+    op, left, right, at, sym = (
+        _ARITH_BY_SYMBOL[n.op],
+        _compile(n.left),
+        _compile(n.right),
+        n.at,
+        f"'{n.op}'",
+    )
 
     def binary(env: Mapping[str, Value]) -> Value:
         a, b = left(env), right(env)
@@ -758,8 +780,9 @@ def _compile_compare(n: Compare) -> Callable[[Mapping[str, Value]], Value]:
 
 def _children(n: Node) -> list[Node]:
     out = [v for v in vars(n).values() if isinstance(v, Node)]
-    return out + [x for v in vars(n).values() if isinstance(v, tuple) for x in v
-                  if isinstance(x, Node)]
+    return out + [
+        x for v in vars(n).values() if isinstance(v, tuple) for x in v if isinstance(x, Node)
+    ]
 
 
 def _constant(n: Node) -> bool:

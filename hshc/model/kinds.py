@@ -31,8 +31,16 @@ from .loader import validate_path
 from .parse import display_path, parse_kind_file
 from .yamlio import read_yaml
 
-__all__ = ["FILE_KINDS", "SUFFIXES", "FileKind", "expect_kind", "kind_of", "read_kind_file",
-           "schema_texts", "validate_file"]
+__all__ = [
+    "FILE_KINDS",
+    "SUFFIXES",
+    "FileKind",
+    "expect_kind",
+    "kind_of",
+    "read_kind_file",
+    "schema_texts",
+    "validate_file",
+]
 
 
 def _resolve(ref: str) -> Any:
@@ -119,39 +127,68 @@ class FileKind:
         """The kind's JSON Schema as written to ``schemas/<kind>.schema.json``."""
         if self.schema is None:
             return None
-        doc = {"$schema": "https://json-schema.org/draft/2020-12/schema",
-               **self.schema_class().model_json_schema(by_alias=self.by_alias)}
+        doc = {
+            "$schema": "https://json-schema.org/draft/2020-12/schema",
+            **self.schema_class().model_json_schema(by_alias=self.by_alias),
+        }
         return json.dumps(doc, indent=2, ensure_ascii=False) + "\n"
 
 
 def _model_kind(name: str, cls: str, read_by: str) -> FileKind:
-    return FileKind(name, "hshc.model.loader:load_model", read_by,
-                    schema=f"hshc.model.schema:{cls}", checks="hshc.model.loader:validate_path",
-                    by_alias=True)
+    return FileKind(
+        name,
+        "hshc.model.loader:load_model",
+        read_by,
+        schema=f"hshc.model.schema:{cls}",
+        checks="hshc.model.loader:validate_path",
+        by_alias=True,
+    )
 
 
 #: Every kind of file hshc reads, by name.
-FILE_KINDS: dict[str, FileKind] = {k.name: k for k in (
-    _model_kind("automaton", "AutomatonFile", "hshc synth --plant, hshc diagram, systems"),
-    _model_kind("hybrid_automaton", "HybridAutomatonFile", "systems, hshc diagram"),
-    _model_kind("specification", "SpecificationFile", "hshc synth --spec, systems"),
-    _model_kind("policies", "PoliciesFile", "systems"),
-    _model_kind("system", "SystemFile", "hshc synth, hshc review, scenarios"),
-    FileKind("scenario", "hshc.sim.scenario:load_scenario", "hshc simulate, campaigns",
-             schema="hshc.sim.scenario:ScenarioFile"),
-    FileKind("campaign", "hshc.sim.campaign:load_campaign", "hshc campaign",
-             schema="hshc.sim.campaign:CampaignFile"),
-    FileKind("gen", "hshc.synthesis.io:load_automaton_file",
-             "hshc synth --plant/--spec, hshc diagram (libFAUDES)", suffix=".gen"),
-    FileKind("ads", "hshc.synthesis.io:load_automaton_file",
-             "hshc synth --plant/--spec, hshc diagram (TCT)", suffix=".ads"),
-    FileKind("des", "hshc.synthesis.io:load_automaton_file",
-             "hshc synth --plant/--spec, hshc diagram (pitct)", suffix=".des"),
-)}
+FILE_KINDS: dict[str, FileKind] = {
+    k.name: k
+    for k in (
+        _model_kind("automaton", "AutomatonFile", "hshc synth --plant, hshc diagram, systems"),
+        _model_kind("hybrid_automaton", "HybridAutomatonFile", "systems, hshc diagram"),
+        _model_kind("specification", "SpecificationFile", "hshc synth --spec, systems"),
+        _model_kind("policies", "PoliciesFile", "systems"),
+        _model_kind("system", "SystemFile", "hshc synth, hshc review, scenarios"),
+        FileKind(
+            "scenario",
+            "hshc.sim.scenario:load_scenario",
+            "hshc simulate, campaigns",
+            schema="hshc.sim.scenario:ScenarioFile",
+        ),
+        FileKind(
+            "campaign",
+            "hshc.sim.campaign:load_campaign",
+            "hshc campaign",
+            schema="hshc.sim.campaign:CampaignFile",
+        ),
+        FileKind(
+            "gen",
+            "hshc.synthesis.io:load_automaton_file",
+            "hshc synth --plant/--spec, hshc diagram (libFAUDES)",
+            suffix=".gen",
+        ),
+        FileKind(
+            "ads",
+            "hshc.synthesis.io:load_automaton_file",
+            "hshc synth --plant/--spec, hshc diagram (TCT)",
+            suffix=".ads",
+        ),
+        FileKind(
+            "des",
+            "hshc.synthesis.io:load_automaton_file",
+            "hshc synth --plant/--spec, hshc diagram (pitct)",
+            suffix=".des",
+        ),
+    )
+}
 
 #: Suffixes of the files ``hshc validate`` looks at in a folder.
-SUFFIXES: tuple[str, ...] = (".yaml", ".yml",
-                             *(k.suffix for k in FILE_KINDS.values() if k.suffix))
+SUFFIXES: tuple[str, ...] = (".yaml", ".yml", *(k.suffix for k in FILE_KINDS.values() if k.suffix))
 
 
 def kind_of(path: str | Path) -> FileKind | None:
@@ -218,11 +255,12 @@ def expect_kind(path: str | Path, expected: str) -> None:
     doc = read_yaml(p, out)  # a file that does not read is the loader's to report
     data = None if doc is None else doc.data
     found = data.get("kind") if isinstance(data, dict) else None
-    if doc is None or not isinstance(found, str) or found == expected or \
-            found not in FILE_KINDS:
+    if doc is None or not isinstance(found, str) or found == expected or found not in FILE_KINDS:
         return
-    out.add(doc.positions.value(("kind",)), f"kind {found!r}: expected {expected!r}"
-            f"{_read_by_hint(found)}")
+    out.add(
+        doc.positions.value(("kind",)),
+        f"kind {found!r}: expected {expected!r}{_read_by_hint(found)}",
+    )
     out.raise_if_any()
 
 
@@ -236,8 +274,9 @@ def schema_texts() -> dict[str, str]:
     return out
 
 
-def read_kind_file(path: str | Path, kind: str, out: Collector, hint: str | None = None
-                   ) -> tuple[Any, Any]:
+def read_kind_file(
+    path: str | Path, kind: str, out: Collector, hint: str | None = None
+) -> tuple[Any, Any]:
     """Read and validate a ``kind: KIND`` file against its registered schema.
 
     The same safe reader and located diagnostics as model files; the loaders of the
@@ -264,8 +303,13 @@ def read_kind_file(path: str | Path, kind: str, out: Collector, hint: str | None
     ModelError
         The file does not read, names another kind, or fails the schema.
     """
-    return parse_kind_file(path, kind, FILE_KINDS[kind].schema_class(), out,
-                           hint if hint is not None else _read_by_hint)
+    return parse_kind_file(
+        path,
+        kind,
+        FILE_KINDS[kind].schema_class(),
+        out,
+        hint if hint is not None else _read_by_hint,
+    )
 
 
 def _read_by_hint(found: str) -> str:

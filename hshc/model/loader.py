@@ -89,9 +89,18 @@ def load_automaton(path: str | Path) -> Automaton:
     """
     model = load_model(path)
     if not isinstance(model, AutomatonModel | SpecificationModel):
-        raise ModelError([Diagnostic(display_path(path), 1, 1, f"a {model.kind!r} file has no "
-                                     "automaton; expected an automaton, hybrid_automaton or "
-                                     "specification file")])
+        raise ModelError(
+            [
+                Diagnostic(
+                    display_path(path),
+                    1,
+                    1,
+                    f"a {model.kind!r} file has no "
+                    "automaton; expected an automaton, hybrid_automaton or "
+                    "specification file",
+                )
+            ]
+        )
     return model.to_automaton()
 
 

@@ -44,8 +44,9 @@ __all__ = [
 def _automaton(name: str, doc: Any, controllable: list[str], observable: list[str]) -> Automaton:
     if not doc.states:  # ``states: []``: the empty automaton (no supervisor exists)
         events = [e.name for e in doc.events]
-        return Automaton.empty(name, events, [e in controllable for e in events],
-                               [e in observable for e in events])
+        return Automaton.empty(
+            name, events, [e in controllable for e in events], [e in observable for e in events]
+        )
     initial = next(s.name for s in doc.states if s.initial)
     return Automaton.from_lists(
         name,
@@ -114,7 +115,8 @@ class AutomatonModel(Model):
             Name of the automaton; the model's name by default.
         """
         return _automaton(
-            name or self.name, self.file,
+            name or self.name,
+            self.file,
             controllable=[e.name for e in self.file.events if e.controllable],
             observable=[e.name for e in self.file.events if e.observable],
         )
@@ -241,7 +243,8 @@ class SpecificationModel(Model):
         name : str | None, optional
         """
         return _automaton(
-            name or self.name, self.file,
+            name or self.name,
+            self.file,
             controllable=[e.name for e in self.file.events if e.controllable],
             observable=[e.name for e in self.file.events if e.observable is not False],
         )

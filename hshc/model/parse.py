@@ -53,8 +53,9 @@ def _kind(doc: YamlDocument, out: Collector) -> str | None:
     data = doc.data
     if not isinstance(data, dict):
         what = "a list" if isinstance(data, list) else f"{type(data).__name__} {excerpt(data)}"
-        out.add(doc.positions.value(()), f"the file must be a mapping with a 'kind' key, "
-                f"got {what}")
+        out.add(
+            doc.positions.value(()), f"the file must be a mapping with a 'kind' key, got {what}"
+        )
         return None
     kinds = ", ".join(FILE_MODELS)
     if "kind" not in data:
@@ -63,8 +64,10 @@ def _kind(doc: YamlDocument, out: Collector) -> str | None:
     kind = data["kind"]
     if not isinstance(kind, str) or kind not in FILE_MODELS:
         hint = did_you_mean(kind, FILE_MODELS) if isinstance(kind, str) else ""
-        out.add(doc.positions.value(("kind",)), f"unknown kind {excerpt(kind)}{hint} "
-                f"(expected one of {kinds})")
+        out.add(
+            doc.positions.value(("kind",)),
+            f"unknown kind {excerpt(kind)}{hint} (expected one of {kinds})",
+        )
         return None
     return kind
 
@@ -72,12 +75,18 @@ def _kind(doc: YamlDocument, out: Collector) -> str | None:
 def _hybrid(doc: YamlDocument, file: HybridAutomatonFile, out: Collector) -> HybridAutomatonModel:
     compiled = check_hybrid(file, doc.positions, out)
     flows = {
-        s.name: Flow(s.flow.controller, MappingProxyType(compiled.flow_params.get(s.name, {})),
-                     tuple(s.flow.terms))
-        for s in file.states if s.flow is not None
+        s.name: Flow(
+            s.flow.controller,
+            MappingProxyType(compiled.flow_params.get(s.name, {})),
+            tuple(s.flow.terms),
+        )
+        for s in file.states
+        if s.flow is not None
     }
     return HybridAutomatonModel(
-        doc.path, file, doc.positions,
+        doc.path,
+        file,
+        doc.positions,
         parameters=MappingProxyType({k: p.value for k, p in file.parameters.items()}),
         invariants=MappingProxyType(compiled.invariants),
         guards=MappingProxyType(compiled.guards),
@@ -128,8 +137,9 @@ def parse_model(path: str | Path, out: Collector) -> Model | None:
     return SystemModel(doc.path, file, pos)
 
 
-def parse_kind_file(path: str | Path, kind: str, schema: type, out: Collector,
-                    hint: str | Callable[[str], str] = "") -> tuple[Any, YamlDocument]:
+def parse_kind_file(
+    path: str | Path, kind: str, schema: type, out: Collector, hint: str | Callable[[str], str] = ""
+) -> tuple[Any, YamlDocument]:
     """Read a ``kind: KIND`` file of another layer (a scenario, a campaign) and validate
     it against ``schema``: the same safe reader and located diagnostics as model files.
     (:func:`hshc.model.kinds.read_kind_file` calls it with the registered schema.)

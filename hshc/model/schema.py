@@ -61,8 +61,9 @@ Source = Annotated[str, StringConstraints(pattern=r"^(clock|[a-z_]+\.[a-z_]+)$")
 
 class _Strict(BaseModel):
     # NaN and infinities are no value a model can mean (scenarios reject them too)
-    model_config = ConfigDict(extra="forbid", strict=True, frozen=True, populate_by_name=True,
-                              allow_inf_nan=False)
+    model_config = ConfigDict(
+        extra="forbid", strict=True, frozen=True, populate_by_name=True, allow_inf_nan=False
+    )
 
 
 class _FileBase(_Strict):
@@ -75,7 +76,8 @@ class EventDecl(_Strict):
     """One event of a plant."""
 
     name: Annotated[str, StringConstraints(pattern=EVENT)] = Field(
-        description="Event name: an identifier, or qualified like 'm1.start'.")
+        description="Event name: an identifier, or qualified like 'm1.start'."
+    )
     controllable: bool = Field(description="Whether a supervisor may disable the event.")
     observable: bool = Field(True, description="Whether a supervisor sees the event.")
     label: str | None = Field(None, description="Symbol used in the paper or drawings, e.g. 'α5'.")
@@ -107,7 +109,8 @@ class AutomatonFile(_FileBase):
     events: list[EventDecl] = Field(description="The alphabet with event attributes.")
     states: list[StateDecl] = Field(description="The states; one is initial.")
     transitions: list[TransitionDecl] = Field(
-        default_factory=list, description="The transitions; deterministic.")
+        default_factory=list, description="The transitions; deterministic."
+    )
 
 
 # --------------------------------------------------------------------- hybrid automaton
@@ -118,9 +121,11 @@ class VariableDecl(_Strict):
     unit: str = Field("", description="Physical unit, e.g. 'm/s' (free text).")
     initial: float = Field(0.0, allow_inf_nan=False, description="Initial value.")
     source: Source | None = Field(
-        None, description="What the simulator measures for it, e.g. 'body.z' or 'vp.vx'; "
+        None,
+        description="What the simulator measures for it, e.g. 'body.z' or 'vp.vx'; "
         "'clock' for a clock (d/dt = 1, set by resets). Without a source the simulator "
-        "does not provide the variable.")
+        "does not provide the variable.",
+    )
     description: str = Field("", description="What the variable is.")
 
 
@@ -130,10 +135,12 @@ class ParameterDecl(_Strict):
     value: float = Field(description="The constant's value.")
     unit: str = Field("", description="Physical unit (free text).")
     description: str = Field("", description="What the constant means.")
-    min: float | None = Field(None, description="Smallest admissible value (checked by "
-                              "validate, also for overrides).")
-    max: float | None = Field(None, description="Largest admissible value (checked by "
-                              "validate, also for overrides).")
+    min: float | None = Field(
+        None, description="Smallest admissible value (checked by validate, also for overrides)."
+    )
+    max: float | None = Field(
+        None, description="Largest admissible value (checked by validate, also for overrides)."
+    )
 
 
 class SignalDecl(_Strict):
@@ -143,8 +150,10 @@ class SignalDecl(_Strict):
     type: Literal["real", "bool"] = Field("real", description="Value type: real or bool.")
     unit: str = Field("", description="Physical unit (free text).")
     source: Source | None = Field(
-        None, description="Which quantity of the world or of the robot's sensors it is, "
-        "e.g. 'lidar.min_range', 'mission.loaded', 'network.connected'.")
+        None,
+        description="Which quantity of the world or of the robot's sensors it is, "
+        "e.g. 'lidar.min_range', 'mission.loaded', 'network.connected'.",
+    )
     description: str = Field("", description="What the signal measures.")
 
 
@@ -156,10 +165,12 @@ class FlowDecl(_Strict):
     terms: list[Ident] = Field(
         default_factory=list,
         description="Control terms active when the mode is entered (e.g. u_obstacle); an "
-        "executed event with 'control' replaces them.")
+        "executed event with 'control' replaces them.",
+    )
     params: dict[Ident, float | bool | str] = Field(
         default_factory=dict,
-        description="Controller parameters: numbers, booleans or expression strings.")
+        description="Controller parameters: numbers, booleans or expression strings.",
+    )
 
 
 class HybridStateDecl(StateDecl):
@@ -167,23 +178,31 @@ class HybridStateDecl(StateDecl):
 
     flow: FlowDecl | None = Field(None, description="Continuous dynamics in this mode.")
     invariant: str | bool | None = Field(
-        None, description="Boolean expression that holds while in this mode (or true/false).")
+        None, description="Boolean expression that holds while in this mode (or true/false)."
+    )
 
 
 class HybridEventDecl(EventDecl):
     """An event of a hybrid plant, with what executing it does at run time."""
 
     control: list[Ident] | None = Field(
-        None, description="Controllable events only: the control terms the robot runs "
+        None,
+        description="Controllable events only: the control terms the robot runs "
         "after this event (Sec. 4.2: controllable events are control inputs); replaces the "
-        "active terms. Omitted: the event leaves them (or the new mode's entry terms).")
-    effect: Literal["mission.receive", "mission.start", "mission.finish",
-                    "mission.clear"] | None = Field(
-        None, description="Step of the robot's mission life cycle this event performs "
-        "(offered -> received -> active -> finished -> cleared).")
+        "active terms. Omitted: the event leaves them (or the new mode's entry terms).",
+    )
+    effect: (
+        Literal["mission.receive", "mission.start", "mission.finish", "mission.clear"] | None
+    ) = Field(
+        None,
+        description="Step of the robot's mission life cycle this event performs "
+        "(offered -> received -> active -> finished -> cleared).",
+    )
     priority: int = Field(
-        0, description="Uncontrollable events: when several guards of one robot hold on the "
-        "same tick, the lowest priority is served first (ties: file order).")
+        0,
+        description="Uncontrollable events: when several guards of one robot hold on the "
+        "same tick, the lowest priority is served first (ties: file order).",
+    )
 
 
 class RequestDecl(_Strict):
@@ -191,13 +210,18 @@ class RequestDecl(_Strict):
 
     event: str = Field(description="A controllable event of this model.")
     when: str | bool = Field(
-        True, description="Boolean expression over this robot's own variables, signals and "
-        "parameters; the event is requested while it holds.")
+        True,
+        description="Boolean expression over this robot's own variables, signals and "
+        "parameters; the event is requested while it holds.",
+    )
     modes: list[str] | None = Field(
-        None, alias="in", description="Only in these modes (default: every mode).")
+        None, alias="in", description="Only in these modes (default: every mode)."
+    )
     priority: int = Field(
-        0, description="Executive choice among requested and enabled events: lowest first "
-        "(ties: file order).")
+        0,
+        description="Executive choice among requested and enabled events: lowest first "
+        "(ties: file order).",
+    )
     description: str = Field("", description="Why the robot asks for it.")
 
 
@@ -205,9 +229,11 @@ class HybridTransitionDecl(TransitionDecl):
     """A discrete jump of a hybrid automaton."""
 
     guard: str | bool | None = Field(
-        None, description="Boolean expression enabling the jump (or true/false).")
+        None, description="Boolean expression enabling the jump (or true/false)."
+    )
     reset: dict[Ident, float | str] = Field(
-        default_factory=dict, description="Variable -> new value (number or expression).")
+        default_factory=dict, description="Variable -> new value (number or expression)."
+    )
 
 
 class HybridAutomatonFile(_FileBase):
@@ -217,26 +243,32 @@ class HybridAutomatonFile(_FileBase):
     variables: list[VariableDecl] = Field(default_factory=list, description="Continuous state.")
     parameters: dict[Ident, ParameterDecl] = Field(
         default_factory=dict,
-        description="Named constants: name -> number or {value, unit, description}."
+        description="Named constants: name -> number or {value, unit, description}.",
     )
     signals: list[SignalDecl] = Field(
-        default_factory=list, description="Sensor values expressions may read.")
+        default_factory=list, description="Sensor values expressions may read."
+    )
     events: list[HybridEventDecl] = Field(description="The alphabet with event attributes.")
     states: list[HybridStateDecl] = Field(description="The modes; one is initial.")
     transitions: list[HybridTransitionDecl] = Field(
-        default_factory=list, description="The discrete jumps; deterministic.")
+        default_factory=list, description="The discrete jumps; deterministic."
+    )
     generator: list[RequestDecl] = Field(
         default_factory=list,
         description="The event generator: which controllable events the robot requests, "
-        "when, and with which priority. Whether it may is the supervisors' decision.")
+        "when, and with which priority. Whether it may is the supervisors' decision.",
+    )
 
-    @field_validator("parameters", mode="before",
-                     json_schema_input_type=dict[Ident, float | ParameterDecl])
+    @field_validator(
+        "parameters", mode="before", json_schema_input_type=dict[Ident, float | ParameterDecl]
+    )
     @classmethod
     def _bare_numbers(cls, v: Any) -> Any:
         if isinstance(v, dict):
-            return {k: {"value": x} if isinstance(x, int | float) and not isinstance(x, bool)
-                    else x for k, x in v.items()}
+            return {
+                k: {"value": x} if isinstance(x, int | float) and not isinstance(x, bool) else x
+                for k, x in v.items()
+            }
         return v
 
 
@@ -245,9 +277,11 @@ class SpecEventDecl(_Strict):
     """An event a specification refers to; in files either a bare name or this mapping."""
 
     name: Annotated[str, StringConstraints(pattern=SPEC_EVENT)] = Field(
-        description="'event' or 'role.event'.")
+        description="'event' or 'role.event'."
+    )
     controllable: bool | None = Field(
-        None, description="Only for standalone use; in a system the plants decide.")
+        None, description="Only for standalone use; in a system the plants decide."
+    )
     observable: bool | None = Field(None, description="Only for standalone use.")
     description: str = Field("", description="Notes.")
 
@@ -257,16 +291,23 @@ class SpecificationFile(_FileBase):
 
     kind: Literal["specification"] = Field(description="File kind.")
     policies: list[Ident] = Field(
-        default_factory=list, description="Ids of the policies this spec implements.")
+        default_factory=list, description="Ids of the policies this spec implements."
+    )
     events: list[SpecEventDecl] = Field(
         description="The spec's alphabet: 'event' / 'role.event' or mappings."
     )
     states: list[StateDecl] = Field(description="The states; one is initial.")
     transitions: list[TransitionDecl] = Field(
-        default_factory=list, description="The transitions; deterministic.")
+        default_factory=list, description="The transitions; deterministic."
+    )
 
-    @field_validator("events", mode="before", json_schema_input_type=list[
-        Annotated[str, StringConstraints(pattern=SPEC_EVENT)] | SpecEventDecl])
+    @field_validator(
+        "events",
+        mode="before",
+        json_schema_input_type=list[
+            Annotated[str, StringConstraints(pattern=SPEC_EVENT)] | SpecEventDecl
+        ],
+    )
     @classmethod
     def _bare_names(cls, v: Any) -> Any:
         if isinstance(v, list):
@@ -295,34 +336,42 @@ class InstanceDecl(_Strict):
     """A plant instance (or a counted family of instances) of a model file."""
 
     name: Annotated[str, StringConstraints(pattern=TEMPLATE)] = Field(
-        description="Instance name; with 'count' it must contain '{i}' (1..count).")
+        description="Instance name; with 'count' it must contain '{i}' (1..count)."
+    )
     model: str = Field(description="Path of an automaton or hybrid_automaton file.")
     count: int | Ident | None = Field(
-        None, description="Number of instances: an integer or a system parameter name.")
+        None, description="Number of instances: an integer or a system parameter name."
+    )
     group: Ident | None = Field(
-        None, description="Group name of a counted family (default: name without '{i}').")
+        None, description="Group name of a counted family (default: name without '{i}')."
+    )
     parameters: dict[Ident, float] = Field(
-        default_factory=dict, description="Overrides of the hybrid model's parameters.")
+        default_factory=dict, description="Overrides of the hybrid model's parameters."
+    )
 
 
 class SpecBinding(_Strict):
     """A specification used in the system and how its roles bind to instances."""
 
     name: Annotated[str, StringConstraints(pattern=TEMPLATE)] = Field(
-        description="Spec name in reports, e.g. H_A1 (with for_each: may use {i}, {instance}).")
+        description="Spec name in reports, e.g. H_A1 (with for_each: may use {i}, {instance})."
+    )
     file: str = Field(description="Path of the specification file.")
     bind: dict[Ident, Ident | list[Ident]] = Field(
         default_factory=dict,
-        description="Role -> instance, list of instances, group name, or 'all'.")
+        description="Role -> instance, list of instances, group name, or 'all'.",
+    )
     for_each: Ident | None = Field(
-        None, description="Replicate the spec once per instance of this group (or role).")
+        None, description="Replicate the spec once per instance of this group (or role)."
+    )
 
 
 class SynthesisDecl(_Strict):
     """How supervisors are computed."""
 
     mode: Literal["modular", "monolithic"] = Field(
-        "modular", description="modular: one supervisor per spec; monolithic: one overall.")
+        "modular", description="modular: one supervisor per spec; monolithic: one overall."
+    )
 
 
 class SystemFile(_FileBase):
@@ -330,15 +379,19 @@ class SystemFile(_FileBase):
 
     kind: Literal["system"] = Field(description="File kind.")
     parameters: dict[Ident, bool | int | float] = Field(
-        default_factory=dict, description="Team parameters, e.g. n_ugv; overridable.")
+        default_factory=dict, description="Team parameters, e.g. n_ugv; overridable."
+    )
     policies: str | None = Field(None, description="Path of the policies file.")
     instances: list[InstanceDecl] = Field(description="The plant instances.")
     shared_events: list[Ident] = Field(
-        default_factory=list, description="Event names synchronised across instances.")
+        default_factory=list, description="Event names synchronised across instances."
+    )
     specifications: list[SpecBinding] = Field(
-        default_factory=list, description="The specifications and their bindings.")
+        default_factory=list, description="The specifications and their bindings."
+    )
     synthesis: SynthesisDecl = Field(
-        default=SynthesisDecl(mode="modular"), description="Synthesis settings.")
+        default=SynthesisDecl(mode="modular"), description="Synthesis settings."
+    )
 
 
 #: File model by ``kind``.

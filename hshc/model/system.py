@@ -169,10 +169,13 @@ class _Builder:
         path = Path(key)
         if key not in self.cache:
             if not inside(path, self.root):
-                self.out.add(self.pos.value(where), f"reference {excerpt(rel)} leaves the "
-                             f"project folder {self.display(self.root)}; referenced files "
-                             "must be inside it (a folder holding .git, pyproject.toml or "
-                             ".hshc-project marks the top of a project)")
+                self.out.add(
+                    self.pos.value(where),
+                    f"reference {excerpt(rel)} leaves the "
+                    f"project folder {self.display(self.root)}; referenced files "
+                    "must be inside it (a folder holding .git, pyproject.toml or "
+                    ".hshc-project marks the top of a project)",
+                )
                 self.cache[key] = None
             elif not path.is_file():
                 self.out.add(self.pos.value(where), f"file not found: {key}")
@@ -184,8 +187,10 @@ class _Builder:
         if m is None or self.files.get(key, Collector(key)).diagnostics:
             return None
         if m.kind not in kinds:
-            self.out.add(self.pos.value(where), f"{key} is a {m.kind!r} file, expected "
-                         + " or ".join(repr(k) for k in kinds))
+            self.out.add(
+                self.pos.value(where),
+                f"{key} is a {m.kind!r} file, expected " + " or ".join(repr(k) for k in kinds),
+            )
             return None
         return m
 
@@ -194,14 +199,19 @@ class _Builder:
         params: dict[str, Scalar] = dict(self.file.parameters)
         for k, v in (overrides or {}).items():
             if k not in params:
-                self.out.add(self.pos.key(("parameters",)), f"parameter override {k!r}: the "
-                             f"system has no such parameter{did_you_mean(k, params)}")
+                self.out.add(
+                    self.pos.key(("parameters",)),
+                    f"parameter override {k!r}: the "
+                    f"system has no such parameter{did_you_mean(k, params)}",
+                )
                 continue
             value = _coerce(v)
             if value is None or isinstance(value, bool) != isinstance(params[k], bool):
                 want = "true or false" if isinstance(params[k], bool) else "a number"
-                self.out.add(self.pos.key(("parameters", k)),
-                             f"parameter override {k}={v!r}: expected {want}")
+                self.out.add(
+                    self.pos.key(("parameters", k)),
+                    f"parameter override {k}={v!r}: expected {want}",
+                )
                 continue
             params[k] = value
         self.params = params
@@ -211,19 +221,24 @@ class _Builder:
         where = ("instances", i, "count")
         if isinstance(count, str):
             if count not in self.params:
-                self.out.add(self.pos.value(where), f"count uses unknown parameter "
-                             f"{count!r}{did_you_mean(count, self.params)}")
+                self.out.add(
+                    self.pos.value(where),
+                    f"count uses unknown parameter {count!r}{did_you_mean(count, self.params)}",
+                )
                 return None
             value: Any = self.params[count]
         else:
             value = count
         if isinstance(value, bool) or not float(value).is_integer() or value < 0:
-            self.out.add(self.pos.value(where), f"count {count!r} = {value!r} is not a "
-                         "non-negative integer")
+            self.out.add(
+                self.pos.value(where), f"count {count!r} = {value!r} is not a non-negative integer"
+            )
             return None
         if value > MAX_COUNT:
-            self.out.add(self.pos.value(where), f"count {count!r} = {value!r} is more than "
-                         f"{MAX_COUNT} instances")
+            self.out.add(
+                self.pos.value(where),
+                f"count {count!r} = {value!r} is more than {MAX_COUNT} instances",
+            )
             return None
         return int(value)
 
@@ -234,16 +249,21 @@ class _Builder:
             where = ("instances", i, "name")
             if decl.count is None:
                 if "{" in decl.name:
-                    self.out.add(self.pos.value(where), f"instance name {decl.name!r} has a "
-                                 "placeholder but no 'count'")
+                    self.out.add(
+                        self.pos.value(where),
+                        f"instance name {decl.name!r} has a placeholder but no 'count'",
+                    )
                     continue
                 names = [decl.name]
                 group = decl.group
             else:
                 if "{i}" not in decl.name or "{instance}" in decl.name:
                     self.failed.add(decl.group or decl.name.replace("{i}", "").strip("_"))
-                    self.out.add(self.pos.value(where), f"counted instance name {decl.name!r}"
-                                 " must contain '{i}' (replaced by 1..count)")
+                    self.out.add(
+                        self.pos.value(where),
+                        f"counted instance name {decl.name!r}"
+                        " must contain '{i}' (replaced by 1..count)",
+                    )
                     continue
                 n = self.count(i, decl.count)
                 if n is None:
@@ -256,8 +276,10 @@ class _Builder:
                     self.out.add(self.pos.value(where), f"instance name {name!r} is not a name")
                 elif name in seen:
                     line = self.pos.value(("instances", seen[name]))[0]
-                    self.out.add(self.pos.value(where), f"duplicate instance name {name!r} "
-                                 f"(also declared at line {line})")
+                    self.out.add(
+                        self.pos.value(where),
+                        f"duplicate instance name {name!r} (also declared at line {line})",
+                    )
                 else:
                     seen[name] = i
                     self.instances.append(_Instance(name, i))
@@ -265,34 +287,41 @@ class _Builder:
                 self.groups.setdefault(group, []).extend(n for n in names if n in seen)
         for g in self.groups:
             if g in seen:
-                self.out.add(self.pos.value(("instances", seen[g], "name")),
-                             f"instance name {g!r} is also the name of a group of instances")
+                self.out.add(
+                    self.pos.value(("instances", seen[g], "name")),
+                    f"instance name {g!r} is also the name of a group of instances",
+                )
 
     def load_instances(self) -> None:
         for inst in self.instances:
             decl = self.file.instances[inst.index]
-            m = self.load(decl.model, ("instances", inst.index, "model"),
-                          ("automaton", "hybrid_automaton"))
+            m = self.load(
+                decl.model, ("instances", inst.index, "model"), ("automaton", "hybrid_automaton")
+            )
             if not isinstance(m, AutomatonModel):
                 continue
             if decl.parameters and not isinstance(m, HybridAutomatonModel):
-                self.out.add(self.pos.key(("instances", inst.index, "parameters")),
-                             f"{m.name!r} is not a hybrid automaton; it has no parameters")
+                self.out.add(
+                    self.pos.key(("instances", inst.index, "parameters")),
+                    f"{m.name!r} is not a hybrid automaton; it has no parameters",
+                )
                 continue
             if isinstance(m, HybridAutomatonModel):
                 bad = [k for k in decl.parameters if k not in m.parameters]
                 for k in bad:
-                    self.out.add(self.pos.key(("instances", inst.index, "parameters", k)),
-                                 f"model {m.name!r} has no parameter "
-                                 f"{k!r}{did_you_mean(k, m.parameters)}")
+                    self.out.add(
+                        self.pos.key(("instances", inst.index, "parameters", k)),
+                        f"model {m.name!r} has no parameter {k!r}{did_you_mean(k, m.parameters)}",
+                    )
                 if bad or not self.check_ranges(inst.index, m, decl.parameters):
                     continue
                 if decl.parameters:
                     m = m.with_parameters(decl.parameters)
             inst.model = m
 
-    def check_ranges(self, index: int, m: HybridAutomatonModel,
-                     overrides: Mapping[str, float]) -> bool:
+    def check_ranges(
+        self, index: int, m: HybridAutomatonModel, overrides: Mapping[str, float]
+    ) -> bool:
         """Overrides lie within the ``min``/``max`` the model declares for them."""
         from .checks import out_of_range
 
@@ -301,8 +330,10 @@ class _Builder:
             d = m.file.parameters[k]
             why = out_of_range(float(v), d.min, d.max)
             if why:
-                self.out.add(self.pos.value(("instances", index, "parameters", k)),
-                             f"parameter {k!r} of {m.name!r} {why}")
+                self.out.add(
+                    self.pos.value(("instances", index, "parameters", k)),
+                    f"parameter {k!r} of {m.name!r} {why}",
+                )
                 ok = False
         return ok
 
@@ -321,17 +352,22 @@ class _Builder:
                 if g in owner and owner[g][1] != bool(c) and ("shared", g) not in self.reported:
                     self.reported.add(("shared", g))
                     i = self.shared.index(g)
-                    self.out.add(self.pos.value(("shared_events", i)), f"shared event {g!r} is "
-                                 f"{_ctrl(owner[g][1])} in {owner[g][0]!r} but {_ctrl(bool(c))} "
-                                 f"in {inst.name!r}")
+                    self.out.add(
+                        self.pos.value(("shared_events", i)),
+                        f"shared event {g!r} is "
+                        f"{_ctrl(owner[g][1])} in {owner[g][0]!r} but {_ctrl(bool(c))} "
+                        f"in {inst.name!r}",
+                    )
                 owner.setdefault(g, (inst.name, bool(c)))
                 self.team.setdefault(g, (bool(c), bool(o)))
             comps.append(a.replace(events=tuple(mapping[e] for e in a.events)))
         if all(i.model is not None for i in self.instances):
             for i, s in enumerate(self.shared):
                 if s not in owner:
-                    self.out.add(self.pos.value(("shared_events", i)), f"shared event {s!r} is "
-                                 "not an event of any instance")
+                    self.out.add(
+                        self.pos.value(("shared_events", i)),
+                        f"shared event {s!r} is not an event of any instance",
+                    )
         return comps
 
     # ----------------------------------------------------------------- specs
@@ -345,9 +381,12 @@ class _Builder:
                 return list(self.groups[role])
             if role in names:
                 return [role]
-            self.out.add(self.pos.value(where), f"'all' binds role {role!r} to the instances "
-                         f"of group {role!r}, but there is no such group"
-                         f"{did_you_mean(role, self.groups)}")
+            self.out.add(
+                self.pos.value(where),
+                f"'all' binds role {role!r} to the instances "
+                f"of group {role!r}, but there is no such group"
+                f"{did_you_mean(role, self.groups)}",
+            )
             return []
         found: list[str] = []
         items = [value] if isinstance(value, str) else value
@@ -358,69 +397,104 @@ class _Builder:
             elif v in names:
                 found.append(v)
             else:
-                self.out.add(self.pos.value(at), f"no instance or group {v!r}"
-                             f"{did_you_mean(v, [*names, *self.groups])}")
+                self.out.add(
+                    self.pos.value(at),
+                    f"no instance or group {v!r}{did_you_mean(v, [*names, *self.groups])}",
+                )
         if isinstance(value, list) and not value:
             self.out.add(self.pos.value(where), f"role {role!r} is bound to no instance")
         return list(dict.fromkeys(found))
 
-    def bind_spec(self, k: int, b: SpecBinding, spec: SpecificationModel,
-                  policies: Mapping[str, str] | None) -> list[Spec]:
+    def bind_spec(
+        self, k: int, b: SpecBinding, spec: SpecificationModel, policies: Mapping[str, str] | None
+    ) -> list[Spec]:
         where = ("specifications", k)
         shared = set(self.shared)
         bare = [e.name for e in spec.file.events if "." not in e.name and e.name not in shared]
-        default = next(iter(b.bind)) if len(b.bind) == 1 else (
-            b.for_each if not b.bind and b.for_each else None)
+        default = (
+            next(iter(b.bind))
+            if len(b.bind) == 1
+            else (b.for_each if not b.bind and b.for_each else None)
+        )
         sfile = self.files[self.display(spec.path)]
         if bare and default is None:
             j = next(j for j, e in enumerate(spec.file.events) if e.name == bare[0])
-            sfile.add(spec.positions.value(("events", j)), f"event {bare[0]!r} names no role "
-                      "and is not a shared event; write 'role.event' or bind exactly one role")
+            sfile.add(
+                spec.positions.value(("events", j)),
+                f"event {bare[0]!r} names no role "
+                "and is not a shared event; write 'role.event' or bind exactly one role",
+            )
             return []
         roles = set(spec.roles) | ({default} if bare and default else set())
         binding: dict[str, list[str]] = {}
         for role, value in b.bind.items():
             if role not in roles:
-                self.out.add(self.pos.key((*where, "bind", role)), f"role {role!r} is bound but "
-                             f"spec {spec.name!r} has no {role}.* events"
-                             f"{did_you_mean(role, roles)}")
+                self.out.add(
+                    self.pos.key((*where, "bind", role)),
+                    f"role {role!r} is bound but "
+                    f"spec {spec.name!r} has no {role}.* events"
+                    f"{did_you_mean(role, roles)}",
+                )
                 continue
             binding[role] = self.target(value, role, (*where, "bind", role))
         for role in sorted(roles - set(b.bind) - {b.for_each}):
-            self.out.add(self.pos.value(where), f"role {role!r} of spec {spec.name!r} is not "
-                         f"bound; add '{role}: <instance>' to 'bind'")
+            self.out.add(
+                self.pos.value(where),
+                f"role {role!r} of spec {spec.name!r} is not "
+                f"bound; add '{role}: <instance>' to 'bind'",
+            )
         if b.for_each is None:
             if "{" in b.name:
-                self.out.add(self.pos.value((*where, "name")), f"spec name {b.name!r} has a "
-                             "placeholder but no 'for_each'")
+                self.out.add(
+                    self.pos.value((*where, "name")),
+                    f"spec name {b.name!r} has a placeholder but no 'for_each'",
+                )
                 return []
             return [self.spec_automaton(b.name, spec, binding, policies)]
         return self.replicate(k, b, spec, roles, binding, policies)
 
-    def replicate(self, k: int, b: SpecBinding, spec: SpecificationModel, roles: set[str],
-                  binding: dict[str, list[str]], policies: Mapping[str, str] | None) -> list[Spec]:
+    def replicate(
+        self,
+        k: int,
+        b: SpecBinding,
+        spec: SpecificationModel,
+        roles: set[str],
+        binding: dict[str, list[str]],
+        policies: Mapping[str, str] | None,
+    ) -> list[Spec]:
         where = ("specifications", k)
         role = b.for_each
         assert role is not None
         if role not in roles:
-            self.out.add(self.pos.value((*where, "for_each")), f"for_each {role!r} is not a "
-                         f"role of spec {spec.name!r}{did_you_mean(role, roles)}")
+            self.out.add(
+                self.pos.value((*where, "for_each")),
+                f"for_each {role!r} is not a role of spec {spec.name!r}{did_you_mean(role, roles)}",
+            )
             return []
         if "{i}" not in b.name and "{instance}" not in b.name:
-            self.out.add(self.pos.value((*where, "name")), f"with for_each, spec name "
-                         f"{b.name!r} must contain '{{i}}' or '{{instance}}'")
+            self.out.add(
+                self.pos.value((*where, "name")),
+                f"with for_each, spec name {b.name!r} must contain '{{i}}' or '{{instance}}'",
+            )
             return []
         members = binding.get(role) or self.target(role, role, (*where, "for_each"))
         return [
             self.spec_automaton(
-                b.name.replace("{i}", str(n)).replace("{instance}", inst), spec,
-                {**binding, role: [inst]}, policies)
+                b.name.replace("{i}", str(n)).replace("{instance}", inst),
+                spec,
+                {**binding, role: [inst]},
+                policies,
+            )
             for n, inst in enumerate(members, 1)
         ]
 
-    def spec_automaton(self, name: str, spec: SpecificationModel,
-                       binding: Mapping[str, list[str]],
-                       policies: Mapping[str, str] | None) -> Spec:
+    def spec_automaton(
+        self,
+        name: str,
+        spec: SpecificationModel,
+        binding: Mapping[str, list[str]],
+        policies: Mapping[str, str] | None,
+    ) -> Spec:
         sfile = self.files[self.display(spec.path)]
         shared = set(self.shared)
         default = next(iter(binding)) if len(binding) == 1 else None
@@ -437,22 +511,37 @@ class _Builder:
             self.check_declared(j, e, expansion[e.name], spec, sfile)
         self.check_policies(spec, policies, sfile)
         events = list(dict.fromkeys(g for gs in expansion.values() for g in gs))
-        transitions = [(t.source, g, t.target) for t in spec.file.transitions
-                       for g in expansion.get(t.event, [])]
+        transitions = [
+            (t.source, g, t.target)
+            for t in spec.file.transitions
+            for g in expansion.get(t.event, [])
+        ]
         initial = next(s.name for s in spec.file.states if s.initial)
         try:
             a = Automaton.from_lists(
-                name, [s.name for s in spec.file.states], events, transitions, initial,
+                name,
+                [s.name for s in spec.file.states],
+                events,
+                transitions,
+                initial,
                 marked=[s.name for s in spec.file.states if s.marked],
                 controllable=[g for g in events if self.team.get(g, (False, True))[0]],
-                observable=[g for g in events if self.team.get(g, (False, True))[1]])
+                observable=[g for g in events if self.team.get(g, (False, True))[1]],
+            )
         except AutomatonError as err:
             sfile.add((1, 1), f"bound as {name!r}: {err}")
             a = Automaton.from_lists(name, [initial], [], [], initial)
         return Spec(name, a, spec.policies, spec.path)
 
-    def team_events(self, j: int, ref: str, local: str, insts: list[str],
-                    spec: SpecificationModel, sfile: Collector) -> list[str]:
+    def team_events(
+        self,
+        j: int,
+        ref: str,
+        local: str,
+        insts: list[str],
+        spec: SpecificationModel,
+        sfile: Collector,
+    ) -> list[str]:
         found: list[str] = []
         for inst in insts:
             mapping = self.event_map.get(inst)
@@ -466,13 +555,17 @@ class _Builder:
             once = (str(spec.path), j, str(model.path))  # once per spec event and model
             if once not in self.reported:
                 self.reported.add(once)
-                sfile.add(spec.positions.value(("events", j)), f"event {ref!r}: instance "
-                          f"{inst!r} (model {model.name!r}) has no event {local!r}"
-                          f"{did_you_mean(local, mapping)}")
+                sfile.add(
+                    spec.positions.value(("events", j)),
+                    f"event {ref!r}: instance "
+                    f"{inst!r} (model {model.name!r}) has no event {local!r}"
+                    f"{did_you_mean(local, mapping)}",
+                )
         return list(dict.fromkeys(found))
 
-    def check_declared(self, j: int, e: Any, team_events: list[str],
-                       spec: SpecificationModel, sfile: Collector) -> None:
+    def check_declared(
+        self, j: int, e: Any, team_events: list[str], spec: SpecificationModel, sfile: Collector
+    ) -> None:
         for attr, k in (("controllable", 0), ("observable", 1)):
             declared = getattr(e, attr)
             if declared is None:
@@ -482,18 +575,23 @@ class _Builder:
                 once = (str(spec.path), j, attr)
                 if actual != declared and once not in self.reported:
                     self.reported.add(once)
-                    sfile.add(spec.positions.value(("events", j, attr)), f"event {e.name!r} is "
-                              f"declared {attr}: {str(declared).lower()} but the plant event "
-                              f"{g!r} is {'' if actual else 'not '}{attr}")
+                    sfile.add(
+                        spec.positions.value(("events", j, attr)),
+                        f"event {e.name!r} is "
+                        f"declared {attr}: {str(declared).lower()} but the plant event "
+                        f"{g!r} is {'' if actual else 'not '}{attr}",
+                    )
                     break
 
-    def check_policies(self, spec: SpecificationModel, policies: Mapping[str, str] | None,
-                       sfile: Collector) -> None:
+    def check_policies(
+        self, spec: SpecificationModel, policies: Mapping[str, str] | None, sfile: Collector
+    ) -> None:
         for n, pid in enumerate(spec.policies):
             at = spec.positions.value(("policies", n))
             if policies is None:
-                sfile.add(at, f"policy {pid!r} cannot be checked: the system has no "
-                          "'policies' file")
+                sfile.add(
+                    at, f"policy {pid!r} cannot be checked: the system has no 'policies' file"
+                )
             elif pid not in policies:
                 sfile.add(at, f"unknown policy id {pid!r}{did_you_mean(pid, policies)}")
 
@@ -517,14 +615,20 @@ class _Builder:
         if found:
             raise ModelError(found)
         return System(
-            name=self.file.name, mode=self.file.synthesis.mode, components=comps, specs=specs,
-            hybrid={i.name: i.model for i in self.instances
-                    if isinstance(i.model, HybridAutomatonModel)},
-            policies=dict(policies or {}), parameters=params,
+            name=self.file.name,
+            mode=self.file.synthesis.mode,
+            components=comps,
+            specs=specs,
+            hybrid={
+                i.name: i.model for i in self.instances if isinstance(i.model, HybridAutomatonModel)
+            },
+            policies=dict(policies or {}),
+            parameters=params,
             groups={g: tuple(v) for g, v in self.groups.items()},
             event_map=self.event_map,
             models={i.name: i.model for i in self.instances if i.model is not None},
-            shared_events=tuple(self.shared), path=self.model.path,
+            shared_events=tuple(self.shared),
+            path=self.model.path,
             sources=(self.model.path, *(Path(k) for k in self.cache)),
         )
 
@@ -532,10 +636,15 @@ class _Builder:
         seen: set[str] = set()
         for s in specs:
             if s.name in seen:
-                k = next(k for k, b in enumerate(self.file.specifications)
-                         if b.name == s.name or "{" in b.name)
-                self.out.add(self.pos.value(("specifications", k, "name")),
-                             f"duplicate specification name {s.name!r}")
+                k = next(
+                    k
+                    for k, b in enumerate(self.file.specifications)
+                    if b.name == s.name or "{" in b.name
+                )
+                self.out.add(
+                    self.pos.value(("specifications", k, "name")),
+                    f"duplicate specification name {s.name!r}",
+                )
             seen.add(s.name)
 
 
@@ -599,8 +708,9 @@ def inside(path: str | Path, root: str | Path) -> bool:
     return p == r or p.startswith(r.rstrip(os.sep) + os.sep)
 
 
-def build_system(model: SystemModel, parameters: Mapping[str, Any] | None = None,
-                 root: Path | None = None) -> System:
+def build_system(
+    model: SystemModel, parameters: Mapping[str, Any] | None = None, root: Path | None = None
+) -> System:
     """Expand a loaded system file; see :func:`load_system`.
 
     Parameters
@@ -612,8 +722,9 @@ def build_system(model: SystemModel, parameters: Mapping[str, Any] | None = None
     return _Builder(model, root).build(parameters)
 
 
-def load_system(path: str | Path, parameters: Mapping[str, Any] | None = None,
-                root: str | Path | None = None) -> System:
+def load_system(
+    path: str | Path, parameters: Mapping[str, Any] | None = None, root: str | Path | None = None
+) -> System:
     """Load a team: its plant instances, bound specifications and policies.
 
     Parameters

@@ -78,8 +78,9 @@ def _show(value: Any) -> str:
     return text if len(text) <= 40 else text[:37] + "..."
 
 
-def _resolve(data: Any, loc: tuple[Any, ...]) -> tuple[tuple[str | int, ...], tuple[Any, ...],
-                                                       tuple[str | int, ...]]:
+def _resolve(
+    data: Any, loc: tuple[Any, ...]
+) -> tuple[tuple[str | int, ...], tuple[Any, ...], tuple[str | int, ...]]:
     """Split ``loc`` into the part that exists in ``data`` and the rest.
 
     Also returns the anchor: the path of the value where a union branch tag was
@@ -93,8 +94,9 @@ def _resolve(data: Any, loc: tuple[Any, ...]) -> tuple[tuple[str | int, ...], tu
             cur = cur[el]
         elif isinstance(cur, list) and isinstance(el, int) and 0 <= el < len(cur):
             cur = cur[el]
-        elif isinstance(el, str) and (isinstance(cur, list) or (
-                i + 1 < len(loc) and not isinstance(cur, dict))):
+        elif isinstance(el, str) and (
+            isinstance(cur, list) or (i + 1 < len(loc) and not isinstance(cur, dict))
+        ):
             anchor = tuple(path) if anchor is None else anchor  # a union branch tag
             continue
         else:
@@ -141,8 +143,14 @@ def _keys_at(model: type[BaseModel], path: tuple[Any, ...]) -> list[str]:
             return []
     t = _unwrap(t)
     if typing.get_origin(t) in (Union, types.UnionType):
-        t = next((m for m in map(_unwrap, typing.get_args(t))
-                  if isinstance(m, type) and issubclass(m, BaseModel)), None)
+        t = next(
+            (
+                m
+                for m in map(_unwrap, typing.get_args(t))
+                if isinstance(m, type) and issubclass(m, BaseModel)
+            ),
+            None,
+        )
     if isinstance(t, type) and issubclass(t, BaseModel):
         return [f.alias or n for n, f in t.model_fields.items()]
     return []
@@ -161,8 +169,9 @@ def _one_of(items: list[str]) -> str:
     return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " or " + items[-1]
 
 
-def _report(group: list[dict[str, Any]], doc: YamlDocument, model: type[BaseModel],
-            out: Collector) -> None:
+def _report(
+    group: list[dict[str, Any]], doc: YamlDocument, model: type[BaseModel], out: Collector
+) -> None:
     err = group[0]
     path, rest, _ = _resolve(doc.data, tuple(err["loc"]))
     pos = doc.positions
@@ -175,8 +184,10 @@ def _report(group: list[dict[str, Any]], doc: YamlDocument, model: type[BaseMode
         where = "" if not path else f"{label(path)}: "
         out.add(pos.value(path), f"{where}missing required key {rest[0]!r}")
     elif rest and rest[-1] == "[key]":
-        out.add(pos.key(path), f"{label(path[:-1])}: key {excerpt(str(path[-1]))} is not "
-                f"{_expected(err)}")
+        out.add(
+            pos.key(path),
+            f"{label(path[:-1])}: key {excerpt(str(path[-1]))} is not {_expected(err)}",
+        )
     else:
         wants = _one_of(list(dict.fromkeys(_expected(e) for e in group)))
         # an empty value (`states:`) has no position of its own: point at its key
@@ -226,8 +237,9 @@ def validate_document(doc: YamlDocument, model: type[M], out: Collector) -> M | 
     return None
 
 
-def _without_unknown_keys(doc: YamlDocument, model: type[M],
-                          errors: list[dict[str, Any]]) -> M | None:
+def _without_unknown_keys(
+    doc: YamlDocument, model: type[M], errors: list[dict[str, Any]]
+) -> M | None:
     """The file validated with its unknown keys dropped, so later checks still run."""
     data = copy.deepcopy(doc.data)
     for err in errors:

@@ -179,9 +179,12 @@ def _expanded_size(root: YamlNode, out: Collector) -> bool:
             raise _TooDeep(node)
         tag = str(node.tag)
         kind = node.id
-        if kind == "scalar" and tag not in _SCALAR_TAGS or (
-            kind == "mapping" and tag != f"{_CORE}map"
-        ) or (kind == "sequence" and tag != f"{_CORE}seq"):
+        if (
+            kind == "scalar"
+            and tag not in _SCALAR_TAGS
+            or (kind == "mapping" and tag != f"{_CORE}map")
+            or (kind == "sequence" and tag != f"{_CORE}seq")
+        ):
             raise _BadTag(node)
         active.add(k)
         n = 1
@@ -202,8 +205,11 @@ def _expanded_size(root: YamlNode, out: Collector) -> bool:
         total = visit(root)
     except _BadTag as e:
         tag = str(e.node.tag).replace(_CORE, "!!")
-        out.add(_mark(e.node), f"YAML tag {excerpt(tag)} is not allowed; "
-                "model files use plain YAML (maps, lists, strings, numbers, booleans)")
+        out.add(
+            _mark(e.node),
+            f"YAML tag {excerpt(tag)} is not allowed; "
+            "model files use plain YAML (maps, lists, strings, numbers, booleans)",
+        )
         return False
     except _Recursive as e:
         out.add(_mark(e.node), "recursive YAML alias: a node contains itself")
@@ -212,8 +218,11 @@ def _expanded_size(root: YamlNode, out: Collector) -> bool:
         out.add(_mark(e.node), f"lists and mappings are nested deeper than {MAX_DEPTH} levels")
         return False
     if total - len(size) > MAX_NODES:  # nodes added by expanding aliases
-        out.add(_mark(root), f"YAML aliases expand to more than {MAX_NODES} nodes "
-                "(an alias bomb?); write the data out instead of nesting aliases")
+        out.add(
+            _mark(root),
+            f"YAML aliases expand to more than {MAX_NODES} nodes "
+            "(an alias bomb?); write the data out instead of nesting aliases",
+        )
         return False
     return True
 
@@ -317,8 +326,9 @@ def _decode(raw: bytes, out: Collector) -> str | None:
         before = raw[: e.start].decode("utf-8", errors="replace")
         line = before.count("\n") + 1
         col = len(before) - (before.rfind("\n") + 1) + 1
-        out.add((line, col), f"file is not valid UTF-8 (byte 0x{raw[e.start]:02x}); "
-                "save it as UTF-8")
+        out.add(
+            (line, col), f"file is not valid UTF-8 (byte 0x{raw[e.start]:02x}); save it as UTF-8"
+        )
         return None
     return text.removeprefix("\ufeff")
 
@@ -403,9 +413,11 @@ def _version_ok(text: str, out: Collector) -> bool:
     for m in _DIRECTIVE.finditer(text):
         if m.group(1) != "1.2":
             line = text.count("\n", 0, m.start()) + 1
-            out.add((line, m.start(1) - m.start() + 1),
-                    f"%YAML {excerpt(m.group(1), 10)} directive: model files are YAML 1.2 "
-                    "(where yes, no, on and off are strings); remove the directive")
+            out.add(
+                (line, m.start(1) - m.start() + 1),
+                f"%YAML {excerpt(m.group(1), 10)} directive: model files are YAML 1.2 "
+                "(where yes, no, on and off are strings); remove the directive",
+            )
             return False
     return True
 
@@ -428,8 +440,7 @@ def read_yaml(path: str | Path, out: Collector) -> YamlDocument | None:
     p = Path(path)
     try:
         if not stat.S_ISREG(os.stat(p).st_mode) and not p.is_dir():
-            out.add((1, 1), "not a regular file (a FIFO, device or socket); expected a YAML "
-                    "file")
+            out.add((1, 1), "not a regular file (a FIFO, device or socket); expected a YAML file")
             return None
         raw = p.read_bytes()
     except FileNotFoundError:
@@ -442,8 +453,10 @@ def read_yaml(path: str | Path, out: Collector) -> YamlDocument | None:
         out.add((1, 1), f"cannot read file: {e.strerror}")
         return None
     if len(raw) > MAX_BYTES:
-        out.add((1, 1), f"file is larger than {MAX_BYTES // 1_000_000} MB; model files are "
-                "small text files")
+        out.add(
+            (1, 1),
+            f"file is larger than {MAX_BYTES // 1_000_000} MB; model files are small text files",
+        )
         return None
     text = _decode(raw, out)
     if text is None or not _version_ok(text, out):

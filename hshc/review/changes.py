@@ -105,8 +105,13 @@ def version(
     # reduced supervisors play no part in a behaviour review; the supervised product
     # below is explicit, so the (modular) supervisors must be too
     res = synthesize(system, method="explicit", reduce=False, max_states=max_states)
-    sup = sync(*res.components, *res.supervisors, name="supervised", max_states=max_states,
-               state_names=False)
+    sup = sync(
+        *res.components,
+        *res.supervisors,
+        name="supervised",
+        max_states=max_states,
+        state_names=False,
+    )
     return Version(label, source, system, res, sup)
 
 
@@ -133,8 +138,9 @@ class Difference:
     no_longer_completes: list[Witness] = field(default_factory=list)
 
 
-def difference(base: Automaton, head: Automaton, k: int = 5, *,
-               max_states: int = DEFAULT_MAX_STATES) -> Difference:
+def difference(
+    base: Automaton, head: Automaton, k: int = 5, *, max_states: int = DEFAULT_MAX_STATES
+) -> Difference:
     """Compare ``L`` and ``Lm`` of ``base`` and ``head``, with up to ``k`` witnesses each way.
 
     Raises :class:`~hshc.des.StateLimitError` if their product passes ``max_states``.
@@ -162,7 +168,8 @@ def difference(base: Automaton, head: Automaton, k: int = 5, *,
     if base.is_empty or head.is_empty:
         return Difference(
             base.is_empty != head.is_empty,
-            allowed=new_strings(head, base, k), forbidden=new_strings(base, head, k),
+            allowed=new_strings(head, base, k),
+            forbidden=new_strings(base, head, k),
             completes=new_strings(head, base, k, marked=True),
             no_longer_completes=new_strings(base, head, k, marked=True),
         )
@@ -253,7 +260,8 @@ class SpecReview:
     def policies(self) -> tuple[str, ...]:
         """Policy ids of either version, sorted."""
         ids = set(self.base.policies if self.base else ()) | set(
-            self.head.policies if self.head else ())
+            self.head.policies if self.head else ()
+        )
         return tuple(sorted(ids))
 
 
@@ -283,16 +291,16 @@ class ComponentReview:
     controllability: list[tuple[str, bool | None, bool | None]]
 
 
-def _component_review(name: str, b: Automaton | None, h: Automaton | None,
-                      k: int) -> ComponentReview:
-    cb = {} if b is None else {e: bool(c) for e, c in zip(b.events, b.controllable,
-                                                          strict=True)}
-    ch = {} if h is None else {e: bool(c) for e, c in zip(h.events, h.controllable,
-                                                          strict=True)}
+def _component_review(
+    name: str, b: Automaton | None, h: Automaton | None, k: int
+) -> ComponentReview:
+    cb = {} if b is None else {e: bool(c) for e, c in zip(b.events, b.controllable, strict=True)}
+    ch = {} if h is None else {e: bool(c) for e, c in zip(h.events, h.controllable, strict=True)}
     ctrl = [(e, cb.get(e), ch.get(e)) for e in sorted(set(cb) & set(ch)) if cb[e] != ch[e]]
     if b is None or h is None:  # the team-level witnesses show what it means
-        return ComponentReview(name, "added" if h is not None else "removed", b, h,
-                               Difference(True), [])
+        return ComponentReview(
+            name, "added" if h is not None else "removed", b, h, Difference(True), []
+        )
     diff = difference(b, h, k)
     if b.event_set != h.event_set and not diff.changed:
         diff = Difference(True)  # same strings, other alphabet: other synchronization
@@ -340,10 +348,17 @@ class Review:
     @property
     def regressions(self) -> list[str]:
         """One sentence per verdict that regressed, team first."""
-        out = [f"{v.label}: {_word(v.before)} -> {_word(v.after)}"
-               for v in self.verdicts if v.is_regression]
-        out += [f"{s.name}: {v.label}: {_word(v.before)} -> {_word(v.after)}"
-                for s in self.specs for v in s.verdicts if v.is_regression]
+        out = [
+            f"{v.label}: {_word(v.before)} -> {_word(v.after)}"
+            for v in self.verdicts
+            if v.is_regression
+        ]
+        out += [
+            f"{s.name}: {v.label}: {_word(v.before)} -> {_word(v.after)}"
+            for s in self.specs
+            for v in s.verdicts
+            if v.is_regression
+        ]
         return out
 
     @property
@@ -365,50 +380,81 @@ def _side(r: SpecResult, v: Version, max_states: int) -> SpecSide:
     modular_mode = v.result.mode == "modular"
     plant = _local(v.result.components, r.local_plant) or list(v.result.components)
     sup = r.supervisor if modular_mode else None
-    loop = sync(*plant, sup if sup is not None else r.spec, name=f"loop_{r.name}",
-                max_states=max_states, state_names=False)
+    loop = sync(
+        *plant,
+        sup if sup is not None else r.spec,
+        name=f"loop_{r.name}",
+        max_states=max_states,
+        state_names=False,
+    )
     verdicts = {"controllable": r.controllable_as_given, "nonblocking": r.nonblocking_as_given}
     if sup is not None:
         verdicts["supervisor_nonblocking"] = is_nonblocking(loop)
         verdicts["supervisor_nonempty"] = not sup.is_empty
     used = r.used if modular_mode else "monolithic"
-    return SpecSide(tuple(r.policies), tuple(c.name for c in plant), r.spec, sup, used, loop,
-                    verdicts)
+    return SpecSide(
+        tuple(r.policies), tuple(c.name for c in plant), r.spec, sup, used, loop, verdicts
+    )
 
 
 def _unrestricted(side: SpecSide, v: Version, max_states: int) -> Automaton:
     """The local plant of ``side`` alone: the behaviour with the spec absent."""
-    return sync(*_local(v.result.components, side.plant), name="plant",
-                max_states=max_states, state_names=False)
+    return sync(
+        *_local(v.result.components, side.plant),
+        name="plant",
+        max_states=max_states,
+        state_names=False,
+    )
 
 
-def _verdict_changes(table: Sequence[tuple[str, str, bool]], before: Mapping[str, bool | None],
-                     after: Mapping[str, bool | None]) -> list[VerdictChange]:
-    return [VerdictChange(label, before.get(key), after.get(key), reg)
-            for key, label, reg in table if before.get(key) != after.get(key)]
+def _verdict_changes(
+    table: Sequence[tuple[str, str, bool]],
+    before: Mapping[str, bool | None],
+    after: Mapping[str, bool | None],
+) -> list[VerdictChange]:
+    return [
+        VerdictChange(label, before.get(key), after.get(key), reg)
+        for key, label, reg in table
+        if before.get(key) != after.get(key)
+    ]
 
 
-def _spec_review(name: str, b: SpecSide | None, h: SpecSide | None, base: Version,
-                 head: Version, k: int, max_states: int) -> SpecReview:
+def _spec_review(
+    name: str,
+    b: SpecSide | None,
+    h: SpecSide | None,
+    base: Version,
+    head: Version,
+    k: int,
+    max_states: int,
+) -> SpecReview:
     if b is None or h is None:
         present = h if h is not None else b
         assert present is not None
         free = _unrestricted(present, head if h is not None else base, max_states)
         loops = (free, present.loop) if h is not None else (present.loop, free)
         return SpecReview(
-            name, "added" if h is not None else "removed", b, h, True,
+            name,
+            "added" if h is not None else "removed",
+            b,
+            h,
+            True,
             difference(*loops, k, max_states=max_states),
-            _verdict_changes(SPEC_VERDICTS, b.verdicts if b else {},
-                             h.verdicts if h else {}),
+            _verdict_changes(SPEC_VERDICTS, b.verdicts if b else {}, h.verdicts if h else {}),
         )
-    spec_changed = (b.spec.event_set != h.spec.event_set
-                    or not language_equal(b.spec, h.spec))
+    spec_changed = b.spec.event_set != h.spec.event_set or not language_equal(b.spec, h.spec)
     behaviour = difference(b.loop, h.loop, k, max_states=max_states)
     verdicts = _verdict_changes(SPEC_VERDICTS, b.verdicts, h.verdicts)
-    same = not (spec_changed or behaviour.changed or verdicts or b.policies != h.policies
-                or b.used != h.used)
-    return SpecReview(name, "unchanged" if same else "changed", b, h, spec_changed,
-                      behaviour, verdicts)
+    same = not (
+        spec_changed
+        or behaviour.changed
+        or verdicts
+        or b.policies != h.policies
+        or b.used != h.used
+    )
+    return SpecReview(
+        name, "unchanged" if same else "changed", b, h, spec_changed, behaviour, verdicts
+    )
 
 
 def _system_verdicts(v: Version) -> dict[str, bool | None]:
@@ -419,8 +465,9 @@ def _system_verdicts(v: Version) -> dict[str, bool | None]:
     }
 
 
-def compare(base: Version, head: Version, k: int = 5, *,
-            max_states: int = DEFAULT_MAX_STATES) -> Review:
+def compare(
+    base: Version, head: Version, k: int = 5, *, max_states: int = DEFAULT_MAX_STATES
+) -> Review:
     """Review the change from ``base`` to ``head``.
 
     Parameters
@@ -459,13 +506,19 @@ def compare(base: Version, head: Version, k: int = 5, *,
         raise ValueError(f"k must be >= 0, got {k}")
     bs = {r.name: _side(r, base, max_states) for r in base.result.specs}
     hs = {r.name: _side(r, head, max_states) for r in head.result.specs}
-    specs = [_spec_review(n, bs.get(n), hs.get(n), base, head, k, max_states)
-             for n in sorted(set(bs) | set(hs))]
+    specs = [
+        _spec_review(n, bs.get(n), hs.get(n), base, head, k, max_states)
+        for n in sorted(set(bs) | set(hs))
+    ]
     bc = {c.name: c for c in base.result.components}
     hc = {c.name: c for c in head.result.components}
     comps = [_component_review(n, bc.get(n), hc.get(n), k) for n in sorted(set(bc) | set(hc))]
     return Review(
-        base, head, specs, comps,
+        base,
+        head,
+        specs,
+        comps,
         difference(base.supervised, head.supervised, k, max_states=max_states),
-        _verdict_changes(SYSTEM_VERDICTS, _system_verdicts(base), _system_verdicts(head)), k,
+        _verdict_changes(SYSTEM_VERDICTS, _system_verdicts(base), _system_verdicts(head)),
+        k,
     )

@@ -69,8 +69,11 @@ def _side_sup(s: SpecSide | None) -> Automaton | None:
 def _verdict_cells(s: SpecReview, arrow: str) -> list[str]:
     """Verdict changes; for an added or removed spec, its verdicts that are false."""
     if s.status in ("added", "removed"):
-        return [f"{v.label} no" + (" (regression)" if v.is_regression else "")
-                for v in s.verdicts if v.after is False or v.before is False]
+        return [
+            f"{v.label} no" + (" (regression)" if v.is_regression else "")
+            for v in s.verdicts
+            if v.after is False or v.before is False
+        ]
     return [_verdict(v, arrow) for v in s.verdicts]
 
 
@@ -95,18 +98,23 @@ def _side_lines(s: SpecReview, arrow: str) -> list[str]:
         if one.supervisor is not None:
             out.append(f"supervisor: {_size(one.supervisor)} ({one.used})")
         names = dict((k, lab) for k, lab, _ in SPEC_VERDICTS)
-        out.append("verdicts: " + ", ".join(f"{names[k]} {_yn(v)}"
-                                            for k, v in one.verdicts.items()))
+        out.append(
+            "verdicts: " + ", ".join(f"{names[k]} {_yn(v)}" for k, v in one.verdicts.items())
+        )
         return out
     assert b is not None and h is not None
-    out = [f"spec: {_size(b.spec)} {arrow} {_size(h.spec)}, "
-           + ("language changed" if s.spec_changed else "same language")]
+    out = [
+        f"spec: {_size(b.spec)} {arrow} {_size(h.spec)}, "
+        + ("language changed" if s.spec_changed else "same language")
+    ]
     if b.supervisor is not None or h.supervisor is not None:
-        out.append(f"supervisor: {_size(b.supervisor)} ({b.used}) {arrow} "
-                   f"{_size(h.supervisor)} ({h.used})")
+        out.append(
+            f"supervisor: {_size(b.supervisor)} ({b.used}) {arrow} {_size(h.supervisor)} ({h.used})"
+        )
     if b.policies != h.policies:
-        out.append(f"policies: {', '.join(b.policies) or '-'} {arrow} "
-                   f"{', '.join(h.policies) or '-'}")
+        out.append(
+            f"policies: {', '.join(b.policies) or '-'} {arrow} {', '.join(h.policies) or '-'}"
+        )
     return out + [_verdict(v, arrow) for v in s.verdicts]
 
 
@@ -125,9 +133,13 @@ def _witness_lists(d: Difference, k: int, item: Callable[[Witness], str]) -> lis
 
 # ------------------------------------------------------------------ markdown
 def _md_header(r: Review) -> list[str]:
-    out = [COMMENT_MARKER, f"## hshc review: `{r.head.system.name}`", "",
-           f"Base `{r.base.label}` (`{r.base.source}`) → head `{r.head.label}` "
-           f"(`{r.head.source}`).", ""]
+    out = [
+        COMMENT_MARKER,
+        f"## hshc review: `{r.head.system.name}`",
+        "",
+        f"Base `{r.base.label}` (`{r.base.source}`) → head `{r.head.label}` (`{r.head.source}`).",
+        "",
+    ]
     if r.regressions:
         out += ["> [!CAUTION]", "> **A verdict regressed** (exit code 1):"]
         out += [f"> - {x.replace('->', '→')}" for x in r.regressions]
@@ -135,11 +147,13 @@ def _md_header(r: Review) -> list[str]:
         out.append("No verdict regressed.")
     out.append("")
     if r.behaviour.changed:
-        out.append("**The supervised team's behaviour changed** (its closed or marked "
-                   "language differs).")
+        out.append(
+            "**The supervised team's behaviour changed** (its closed or marked language differs)."
+        )
     else:
-        out.append("**No behaviour change**: the supervised team has the same closed and "
-                   "marked language.")
+        out.append(
+            "**No behaviour change**: the supervised team has the same closed and marked language."
+        )
     return [*out, ""]
 
 
@@ -147,15 +161,22 @@ def _md_summary(r: Review) -> list[str]:
     changed = r.changed_specs
     if not changed:
         return [f"No specification changed ({len(r.specs)} compared).", ""]
-    out = ["| Spec | Policies | Status | Spec states | Supervisor states | Verdict changes "
-           "| Behaviour change |", "|---|---|---|---|---|---|---|"]
+    out = [
+        "| Spec | Policies | Status | Spec states | Supervisor states | Verdict changes "
+        "| Behaviour change |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for s in changed:
         verdicts = "<br>".join(_verdict_cells(s, "→")) or "—"
-        spec = (f"{_states(s.base.spec if s.base else None)} → "
-                f"{_states(s.head.spec if s.head else None)}")
+        spec = (
+            f"{_states(s.base.spec if s.base else None)} → "
+            f"{_states(s.head.spec if s.head else None)}"
+        )
         sup = f"{_states(_side_sup(s.base))} → {_states(_side_sup(s.head))}"
-        out.append(f"| {s.name} | {', '.join(s.policies) or '—'} | {s.status} | {spec} | "
-                   f"{sup} | {verdicts} | {_yn(s.behaviour.changed)} |")
+        out.append(
+            f"| {s.name} | {', '.join(s.policies) or '—'} | {s.status} | {spec} | "
+            f"{sup} | {verdicts} | {_yn(s.behaviour.changed)} |"
+        )
     unchanged = [s.name for s in r.specs if s.status == "unchanged"]
     if unchanged:
         out += ["", f"Unchanged: {', '.join(unchanged)}."]
@@ -165,7 +186,7 @@ def _md_summary(r: Review) -> list[str]:
 def _md_witnesses(d: Difference, k: int) -> list[str]:
     out = []
     for line in _witness_lists(d, k, lambda w: f"- `{_string(w)}`"):
-        out += ([line] if line.startswith("- ") else ["", f"**{line}**"])
+        out += [line] if line.startswith("- ") else ["", f"**{line}**"]
     return out
 
 
@@ -183,8 +204,10 @@ def _component_lines(c: ComponentReview, arrow: str) -> list[str]:
     """Size and controllability lines of one changed component (no bullets)."""
     if c.status in ("added", "removed"):
         return [f"{c.status}: {_size(c.head if c.head is not None else c.base)}"]
-    out = [f"{_size(c.base)} {arrow} {_size(c.head)}"
-           + ("" if c.behaviour.changed else ", same language")]
+    out = [
+        f"{_size(c.base)} {arrow} {_size(c.head)}"
+        + ("" if c.behaviour.changed else ", same language")
+    ]
     assert c.base is not None and c.head is not None
     gone = sorted(c.base.event_set - c.head.event_set)
     new = sorted(c.head.event_set - c.base.event_set)
@@ -213,8 +236,11 @@ def _md_team(r: Review) -> list[str]:
         ("supervised system", _size(b.supervised), _size(h.supervised)),
         ("centralized supervisor", _size(b.result.centralized), _size(h.result.centralized)),
         ("nonconflicting", _yn(b.result.nonconflicting), _yn(h.result.nonconflicting)),
-        ("modular = centralized", _yn(b.result.modular_equals_centralized),
-         _yn(h.result.modular_equals_centralized)),
+        (
+            "modular = centralized",
+            _yn(b.result.modular_equals_centralized),
+            _yn(h.result.modular_equals_centralized),
+        ),
     ]
     out = ["### Supervised team", "", "| | base | head |", "|---|---|---|"]
     out += [f"| {a} | {x} | {y} |" for a, x, y in rows]
@@ -235,9 +261,10 @@ def _md_spec(s: SpecReview, k: int, texts: dict[str, str]) -> list[str]:
     out += [f"- {line}" for line in _side_lines(s, "→")]
     plant = ", ".join(_either(s).plant)
     if s.behaviour.changed:
-        out.append(f"- behaviour with its local plant ({plant}) changed"
-                   + (" (without the spec: the plant unrestricted)"
-                      if _one_side(s) is not None else ""))
+        out.append(
+            f"- behaviour with its local plant ({plant}) changed"
+            + (" (without the spec: the plant unrestricted)" if _one_side(s) is not None else "")
+        )
         out += _md_witnesses(s.behaviour, k)
     else:
         out.append(f"- no behaviour change with its local plant ({plant})")
@@ -288,8 +315,7 @@ def review_markdown(review: Review) -> str:
 
 # ------------------------------------------------------------------ text
 def _txt_witnesses(d: Difference, k: int, indent: str) -> list[str]:
-    return [f"{indent}{line}" for line in
-            _witness_lists(d, k, lambda w: f"    {_string(w)}")]
+    return [f"{indent}{line}" for line in _witness_lists(d, k, lambda w: f"    {_string(w)}")]
 
 
 def _txt_spec(s: SpecReview, k: int, texts: dict[str, str]) -> list[str]:
@@ -326,24 +352,29 @@ def review_text(review: Review) -> str:
     ...
     """
     r, b, h = review, review.base, review.head
-    out = [f"hshc review: {h.system.name}",
-           f"base {b.label} ({b.source}) -> head {h.label} ({h.source})"]
+    out = [
+        f"hshc review: {h.system.name}",
+        f"base {b.label} ({b.source}) -> head {h.label} ({h.source})",
+    ]
     if r.regressions:
         out += ["VERDICT REGRESSED (exit code 1):", *(f"  {x}" for x in r.regressions)]
     else:
         out.append("no verdict regressed")
-    out.append("behaviour of the supervised team changed" if r.behaviour.changed else
-               "no behaviour change: the supervised team has the same closed and marked "
-               "language")
-    out += ["", "team: base -> head",
-            f"  plant: {_plant_size(b.result.plant_size)} -> {_plant_size(h.result.plant_size)}",
-            f"  supervised system: {_size(b.supervised)} -> {_size(h.supervised)}",
-            f"  centralized supervisor: {_size(b.result.centralized)} -> "
-            f"{_size(h.result.centralized)}",
-            f"  nonconflicting: {_yn(b.result.nonconflicting)} -> "
-            f"{_yn(h.result.nonconflicting)}",
-            f"  modular = centralized: {_yn(b.result.modular_equals_centralized)} -> "
-            f"{_yn(h.result.modular_equals_centralized)}"]
+    out.append(
+        "behaviour of the supervised team changed"
+        if r.behaviour.changed
+        else "no behaviour change: the supervised team has the same closed and marked language"
+    )
+    out += [
+        "",
+        "team: base -> head",
+        f"  plant: {_plant_size(b.result.plant_size)} -> {_plant_size(h.result.plant_size)}",
+        f"  supervised system: {_size(b.supervised)} -> {_size(h.supervised)}",
+        f"  centralized supervisor: {_size(b.result.centralized)} -> {_size(h.result.centralized)}",
+        f"  nonconflicting: {_yn(b.result.nonconflicting)} -> {_yn(h.result.nonconflicting)}",
+        f"  modular = centralized: {_yn(b.result.modular_equals_centralized)} -> "
+        f"{_yn(h.result.modular_equals_centralized)}",
+    ]
     if r.behaviour.changed:
         out += _txt_witnesses(r.behaviour, r.k, "  ")
     out.append("")

@@ -73,15 +73,15 @@ def review(
         if path is not None and (h_tree.file or b_tree.file):
             raise ReviewInputError(
                 f"PATH {path!r} is for folders and revisions, but "
-                f"{(h_tree if h_tree.file else b_tree).label!r} is a file")
+                f"{(h_tree if h_tree.file else b_tree).label!r} is a file"
+            )
         h_file = system_file(h_tree, path)
         rel = path if path is not None else _relative(h_tree, h_file, b_tree)
         b_file = system_file(b_tree, rel if b_tree.file is None else None)
         versions = []
         for tree, f in ((b_tree, b_file), (h_tree, h_file)):
             system = load_side(tree, f, parameters)
-            versions.append(version(system, tree.label, tree.display(f),
-                                       max_states=max_states))
+            versions.append(version(system, tree.label, tree.display(f), max_states=max_states))
     return compare(versions[0], versions[1], k, max_states=max_states)
 
 

@@ -100,8 +100,7 @@ def _git(repo: Path, *args: str) -> subprocess.CompletedProcess[bytes]:
     try:
         return subprocess.run(["git", "-C", str(repo), *args], capture_output=True, check=False)
     except FileNotFoundError:
-        raise ReviewInputError("git is not installed; give two files or folders instead") \
-            from None
+        raise ReviewInputError("git is not installed; give two files or folders instead") from None
 
 
 def _commit(repo: Path, rev: str) -> tuple[Path, str]:
@@ -152,8 +151,10 @@ def open_tree(ref: str, repo: str | Path = ".") -> Iterator[Tree]:
     True
     """
     if not ref.strip():
-        raise ReviewInputError("an empty revision or path was given (is a variable such as "
-                               "$BASE unset?); name a git revision, file or folder")
+        raise ReviewInputError(
+            "an empty revision or path was given (is a variable such as "
+            "$BASE unset?); name a git revision, file or folder"
+        )
     p = Path(ref)
     if p.exists():
         yield Tree(ref, p if p.is_dir() else p.parent, p if p.is_file() else None)
@@ -216,7 +217,8 @@ def _extract(archive: bytes, root: Path, ref: str) -> None:
             raise ReviewInputError(
                 f"{ref}:{name}: a link that points outside the tree "
                 f"({type(e).__name__}); refusing to review a tree that reads files outside "
-                "itself") from None
+                "itself"
+            ) from None
         except (tarfile.TarError, OSError) as e:
             raise ReviewInputError(f"git archive {ref}: cannot unpack the tree ({e})") from None
 

@@ -49,13 +49,18 @@ class Product:
     search (:func:`_shortlex`) walks.
     """
 
-    def __init__(self, A: Automaton, B: Automaton, max_states: int = DEFAULT_MAX_STATES
-                 ) -> None:
+    def __init__(self, A: Automaton, B: Automaton, max_states: int = DEFAULT_MAX_STATES) -> None:
         self.events = tuple(sorted(set(A.events) | set(B.events)))
         tA, tB = pair_tables(A, B, self.events, dtype=np.int32)
-        codes = search_pairs(tA, tB, A.initial, B.initial, self.events,
-                             max_states=max_states,
-                             what=lambda: f"comparing {A.name!r} with {B.name!r}").codes
+        codes = search_pairs(
+            tA,
+            tB,
+            A.initial,
+            B.initial,
+            self.events,
+            max_states=max_states,
+            what=lambda: f"comparing {A.name!r} with {B.name!r}",
+        ).codes
         nB = np.int64(B.n_states)
         order = np.argsort(codes)
         ranked = codes[order]
@@ -82,11 +87,13 @@ class Product:
     @property
     def equal(self) -> bool:
         """Whether ``L(A) = L(B)`` and ``Lm(A) = Lm(B)``."""
-        return not (self.only_a.any() or self.only_b.any()
-                    or (self.marked_a != self.marked_b).any())
+        return not (
+            self.only_a.any() or self.only_b.any() or (self.marked_a != self.marked_b).any()
+        )
 
-    def witnesses(self, k: int, *, marked: bool = False, reverse: bool = False
-                  ) -> list[tuple[str, ...]]:
+    def witnesses(
+        self, k: int, *, marked: bool = False, reverse: bool = False
+    ) -> list[tuple[str, ...]]:
         """:func:`new_strings` of ``(A, B)``, or of ``(B, A)`` when ``reverse``.
 
         Parameters
@@ -98,14 +105,19 @@ class Product:
         if k <= 0:
             return []
         if marked:
-            mine, theirs = ((self.marked_b, self.marked_a) if reverse
-                            else (self.marked_a, self.marked_b))
+            mine, theirs = (
+                (self.marked_b, self.marked_a) if reverse else (self.marked_a, self.marked_b)
+            )
             return _shortlex(self.delta, mine & ~theirs, self.events, k)
         # closed: a departure event leads to an extra sink state n, the only target
         departs = self.only_b if reverse else self.only_a
         n = self.n_states
-        delta = np.vstack([np.where(departs, n, self.delta).astype(np.int32),
-                           np.full((1, len(self.events)), -1, dtype=np.int32)])
+        delta = np.vstack(
+            [
+                np.where(departs, n, self.delta).astype(np.int32),
+                np.full((1, len(self.events)), -1, dtype=np.int32),
+            ]
+        )
         hit = np.zeros(n + 1, dtype=bool)
         hit[n] = True
         return _shortlex(delta, hit, self.events, k)
@@ -208,9 +220,11 @@ def _bits(packed: np.ndarray, idx: np.ndarray) -> np.ndarray:
     return ((packed[idx >> 3] >> (7 - (idx & 7))) & 1).astype(bool)
 
 
-def _walk(delta: np.ndarray, exact: list[np.ndarray], events: tuple[str, ...], length: int,
-          k: int) -> list[tuple[str, ...]]:
+def _walk(
+    delta: np.ndarray, exact: list[np.ndarray], events: tuple[str, ...], length: int, k: int
+) -> list[tuple[str, ...]]:
     """The lexicographically first ``k`` strings of exactly ``length`` events into hit."""
+
     def options(q: int, remaining: int) -> list[int]:
         row = delta[q]
         ok = (row >= 0) & _bits(exact[remaining - 1], np.maximum(row, 0))

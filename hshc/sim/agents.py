@@ -71,8 +71,10 @@ def controller_params(hybrid, controller: str) -> dict[str, float]:
     env = dict(hybrid.parameters)
     for flow in hybrid.flows.values():
         if flow.controller == controller:
-            return {k: float(v.evaluate(env) if hasattr(v, "evaluate") else v)
-                    for k, v in flow.params.items()}
+            return {
+                k: float(v.evaluate(env) if hasattr(v, "evaluate") else v)
+                for k, v in flow.params.items()
+            }
     return {}
 
 
@@ -116,8 +118,9 @@ class Quadrotor3D:
         f = scn.file
         self.name = name
         prm = controller_params(hybrid, "quadrotor")
-        self.params = QuadrotorParams.agricultural() if f.uav.vehicle == "agricultural" \
-            else QuadrotorParams()
+        self.params = (
+            QuadrotorParams.agricultural() if f.uav.vehicle == "agricultural" else QuadrotorParams()
+        )
         x, y, yaw_deg = f.uav.start
         self.home = (float(x), float(y), 0.0)
         self.yaw = math.radians(yaw_deg)
@@ -129,12 +132,17 @@ class Quadrotor3D:
         obstacle = ObstaclePotential(prm.get("obstacle_range", 1.5), prm.get("obstacle_gain", 0.2))
         pid = PIDGains(kp=prm.get("tracking_gain", 1.5), ki=0.0)
         far = FormationPotential(1.0, 0.5, 2.0)  # a single VP: no formation pairs
-        self.laws = {v: SwarmController(far, obstacle, pid, comm_range=2.0, max_speed=v,
-                                        max_tracking_speed=v) for v in (speed, land)}
+        self.laws = {
+            v: SwarmController(
+                far, obstacle, pid, comm_range=2.0, max_speed=v, max_tracking_speed=v
+            )
+            for v in (speed, land)
+        }
         self.speed, self.land_speed = speed, land
         hover_xy = f.uav.hover if f.uav.hover is not None else (x, y)
-        self.survey = survey_path(f.world.bounds, f.uav.survey_spacing, self.cruise, (x, y),
-                                  hover_xy)
+        self.survey = survey_path(
+            f.world.bounds, f.uav.survey_spacing, self.cruise, (x, y), hover_xy
+        )
         self.route = ScalarPathFollower(self.survey, f.uav.speed, max_lead=2.0)
         self.goal = tuple(float(v) for v in self.survey[-1])
         self.vp: tuple[float, ...] = self.home
@@ -166,14 +174,28 @@ class Quadrotor3D:
         """The measured sources of this body (``body.*``, ``vp.*``, ``lidar``, ...)."""
         (px, py, h), (vx, vy, vz) = self.pos, self.vel
         d, u = self.vp, self.vp_vel
-        return {"body.x": px, "body.y": py, "body.z": h, "body.vx": vx, "body.vy": vy,
-                "body.vz": vz, "body.yaw": self.yaw, "body.speed": math.hypot(vx, vy),
-                "body.yaw_rate": 0.0, "vp.x": d[0], "vp.y": d[1], "vp.z": d[2],
-                "vp.vx": u[0], "vp.vy": u[1], "vp.vz": u[2],
-                "lidar.min_range": self.obstacle_distance,
-                "network.connected": self.connected,
-                "mission.goal_distance": math.dist(self.pos, self.goal),
-                "lidar.ok": self.lidar_ok, "radio.ok": self.link_ok}
+        return {
+            "body.x": px,
+            "body.y": py,
+            "body.z": h,
+            "body.vx": vx,
+            "body.vy": vy,
+            "body.vz": vz,
+            "body.yaw": self.yaw,
+            "body.speed": math.hypot(vx, vy),
+            "body.yaw_rate": 0.0,
+            "vp.x": d[0],
+            "vp.y": d[1],
+            "vp.z": d[2],
+            "vp.vx": u[0],
+            "vp.vy": u[1],
+            "vp.vz": u[2],
+            "lidar.min_range": self.obstacle_distance,
+            "network.connected": self.connected,
+            "mission.goal_distance": math.dist(self.pos, self.goal),
+            "lidar.ok": self.lidar_ok,
+            "radio.ok": self.link_ok,
+        }
 
     def _rest(self) -> None:
         self.vp = (self.pos[0], self.pos[1], 0.0)
@@ -193,8 +215,11 @@ class Quadrotor3D:
         """
         ref = _reference(terms)
         h = self.pos[2]
-        if controller != "quadrotor" or (ref is None and h <= GROUND_H) or (
-                ref == "u_descend" and h <= TOUCH_H):
+        if (
+            controller != "quadrotor"
+            or (ref is None and h <= GROUND_H)
+            or (ref == "u_descend" and h <= TOUCH_H)
+        ):
             self._rest()
             return
         self.idle = False
@@ -217,8 +242,9 @@ class Quadrotor3D:
         vp, u = self.vp, self.vp_vel
         # ENU -> NED is (x, y, z) -> (y, x, -z), its own inverse
         (px, py, pz), (vx, vy, vz) = self.pos, self.vel
-        a = self.pos_ctl.desired_force_ned((py, px, -pz), (vy, vx, -vz), (vp[1], vp[0], -vp[2]),
-                                           (u[1], u[0], -u[2]), dt)
+        a = self.pos_ctl.desired_force_ned(
+            (py, px, -pz), (vy, vx, -vz), (vp[1], vp[0], -vp[2]), (u[1], u[0], -u[2]), dt
+        )
         if ref == "u_descend" and h < LAND_LEVEL_H:  # touch down level (a gust drifts it)
             a = level_force(a, LAND_TILT)
         self.force = (a[1], a[0], -a[2])
@@ -240,8 +266,11 @@ class Quadrotor3D:
             return
         body, att, force, yaw = self.body, self.att, self.force, self.yaw
         bid, cid, every = body.id, body.client, self.inner_every
-        pose, velocity, matrix = (p.getBasePositionAndOrientation, p.getBaseVelocity,
-                                  p.getMatrixFromQuaternion)
+        pose, velocity, matrix = (
+            p.getBasePositionAndOrientation,
+            p.getBaseVelocity,
+            p.getMatrixFromQuaternion,
+        )
         wind = self.wind
         for k in range(n0, n0 + subs):  # global step count: a regular attitude rate
             if k % every == 0:
@@ -250,8 +279,14 @@ class Quadrotor3D:
                 body.set_rotor_speeds(att.rotor_speeds(matrix(orn), ang, force, yaw))
             body.apply()
             if wind is not None:  # a gust: external force at the centre of mass
-                p.applyExternalForce(bid, -1, wind, pose(bid, physicsClientId=cid)[0],
-                                     p.WORLD_FRAME, physicsClientId=cid)
+                p.applyExternalForce(
+                    bid,
+                    -1,
+                    wind,
+                    pose(bid, physicsClientId=cid)[0],
+                    p.WORLD_FRAME,
+                    physicsClientId=cid,
+                )
             step()
 
 
@@ -284,27 +319,42 @@ class UnicycleTeam:
         v_max = prm.get("speed_limit", 0.5)
         self.params = DiffDriveParams(max_linear=v_max)
         starts = {u.instance: u.start for u in f.ugvs}
-        self.bodies = [DiffDrive(world.client, self.params,
-                                 (starts[n][0], starts[n][1], math.radians(starts[n][2])),
-                                 UGV_COLORS[k % len(UGV_COLORS)])
-                       for k, n in enumerate(names)]
-        self.tracker = UnicycleTracker(self.params, lookahead=prm.get("lookahead", 0.15),
-                                       gain=prm.get("heading_gain", 1.5))
-        self.formation = FormationPotential(self.D_f, *self.band,
-                                            gain=prm.get("formation_gain", 0.01))
+        self.bodies = [
+            DiffDrive(
+                world.client,
+                self.params,
+                (starts[n][0], starts[n][1], math.radians(starts[n][2])),
+                UGV_COLORS[k % len(UGV_COLORS)],
+            )
+            for k, n in enumerate(names)
+        ]
+        self.tracker = UnicycleTracker(
+            self.params, lookahead=prm.get("lookahead", 0.15), gain=prm.get("heading_gain", 1.5)
+        )
+        self.formation = FormationPotential(
+            self.D_f, *self.band, gain=prm.get("formation_gain", 0.01)
+        )
         self.swarm = SwarmController(
             self.formation,
             ObstaclePotential(prm.get("obstacle_range", 1.0), prm.get("obstacle_gain", 0.08)),
-            PIDGains(kp=prm.get("tracking_gain", 1.5), ki=prm.get("tracking_integral", 0.2),
-                     kp_ramp=prm.get("tracking_ramp", 0.0)),
-            comm_range=f.comm.formation_range, max_speed=v_max, max_tracking_speed=v_max,
-            shape_gain=prm.get("shape_gain", 1.0), shape_cap=prm.get("shape_speed", math.inf))
+            PIDGains(
+                kp=prm.get("tracking_gain", 1.5),
+                ki=prm.get("tracking_integral", 0.2),
+                kp_ramp=prm.get("tracking_ramp", 0.0),
+            ),
+            comm_range=f.comm.formation_range,
+            max_speed=v_max,
+            max_tracking_speed=v_max,
+            shape_gain=prm.get("shape_gain", 1.0),
+            shape_cap=prm.get("shape_speed", math.inf),
+        )
         n = len(names)
         self.pose = [tuple(float(v) for v in b.pose()) for b in self.bodies]
         self.vel = [(0.0, 0.0, 0.0)] * n
         ell = self.tracker.lookahead
-        self.vp: list[tuple[float, ...]] = [(x + ell * math.cos(psi), y + ell * math.sin(psi))
-                                            for x, y, psi in self.pose]
+        self.vp: list[tuple[float, ...]] = [
+            (x + ell * math.cos(psi), y + ell * math.sin(psi)) for x, y, psi in self.pose
+        ]
         self.vp_vel: list[tuple[float, ...]] = [(0.0, 0.0)] * n
         self.vw = [(0.0, 0.0)] * n
         self.lidar_range = float(f.sensors.lidar_range)
@@ -328,7 +378,8 @@ class UnicycleTeam:
         #: A* keeps this from every mapped cell: the map's inflation, plus half the
         #: width of a line abreast (its outer UGVs are that far beside the route)
         self.inflation = f.map.inflation + (
-            (n - 1) * self.D_f / 2 if self.shape == "line_abreast" else 0.0)
+            (n - 1) * self.D_f / 2 if self.shape == "line_abreast" else 0.0
+        )
         self._bounds, self._resolution = tuple(f.world.bounds), f.map.resolution
         self.replans = 0
         self.s = 0.0
@@ -374,12 +425,17 @@ class UnicycleTeam:
         return out
 
     def _grid(self) -> OccupancyGrid:
-        return self.map if self.map is not None else OccupancyGrid.empty(
-            self._bounds, self._resolution)
+        return (
+            self.map
+            if self.map is not None
+            else OccupancyGrid.empty(self._bounds, self._resolution)
+        )
 
     def _centre(self) -> tuple[float, float]:
-        return (sum(v[0] for v in self.vp) / len(self.vp),
-                sum(v[1] for v in self.vp) / len(self.vp))
+        return (
+            sum(v[0] for v in self.vp) / len(self.vp),
+            sum(v[1] for v in self.vp) / len(self.vp),
+        )
 
     def _set_route(self, start, waypoints: np.ndarray, s0: float) -> np.ndarray:
         """Plan from ``start`` through ``waypoints``; the target restarts at the route's
@@ -425,7 +481,7 @@ class UnicycleTeam:
         new = grid.occupied if old is None else grid.occupied & ~old.occupied
         here = self._s0 + self.s
         k = max(bisect.bisect_right(self.route.arc, self.s) - 1, 0)
-        ahead = np.array([self.target, *self.route.pts[k + 1:]], float)
+        ahead = np.array([self.target, *self.route.pts[k + 1 :]], float)
         # only new cells can block it (the route was planned free of the old ones)
         if not route_blocked_by(grid, new, ahead, self.inflation):
             return False
@@ -458,12 +514,25 @@ class UnicycleTeam:
             goal = rest + math.hypot(cx - end[0], cy - end[1])
         vp, u, vw = self.vp[k], self.vp_vel[k], self.vw[k]
         vx, vy, _ = self.vel[k]
-        return {"body.x": x, "body.y": y, "body.vx": vx, "body.vy": vy, "body.yaw": psi,
-                "body.speed": vw[0], "body.yaw_rate": vw[1], "vp.x": vp[0], "vp.y": vp[1],
-                "vp.vx": u[0], "vp.vy": u[1], "lidar.min_range": self.obstacle_distance[k],
-                "network.connected": self.connected[k], "mission.goal_distance": goal,
-                "lidar.ok": self.lidar_ok[k], "radio.ok": self.link_ok[k],
-                "drive.ok": not self.stalled[k]}
+        return {
+            "body.x": x,
+            "body.y": y,
+            "body.vx": vx,
+            "body.vy": vy,
+            "body.yaw": psi,
+            "body.speed": vw[0],
+            "body.yaw_rate": vw[1],
+            "vp.x": vp[0],
+            "vp.y": vp[1],
+            "vp.vx": u[0],
+            "vp.vy": u[1],
+            "lidar.min_range": self.obstacle_distance[k],
+            "network.connected": self.connected[k],
+            "mission.goal_distance": goal,
+            "lidar.ok": self.lidar_ok[k],
+            "radio.ok": self.link_ok[k],
+            "drive.ok": not self.stalled[k],
+        }
 
     def _route_targets(self, tracking: list[bool], refs: list, dt: float) -> tuple[list, list]:
         """The common target and its velocity (for every VP); it advances only while
@@ -474,9 +543,11 @@ class UnicycleTeam:
             return list(self.vp), [(0.0, 0.0)] * n
         gap = max(math.dist(self.target, refs[k]) for k in range(n) if tracking[k])
         ell = self.tracker.lookahead
-        lag = max(math.hypot(x + ell * math.cos(q) - self.vp[k][0],
-                             y + ell * math.sin(q) - self.vp[k][1])
-                  for k, (x, y, q) in enumerate(self.pose) if tracking[k])
+        lag = max(
+            math.hypot(x + ell * math.cos(q) - self.vp[k][0], y + ell * math.sin(q) - self.vp[k][1])
+            for k, (x, y, q) in enumerate(self.pose)
+            if tracking[k]
+        )
         ok = gap < self.MAX_GAP and lag < self.MAX_LAG
         if ok:
             self.s = min(self.s + self.speed * dt, self.route.length)
@@ -540,8 +611,9 @@ class UnicycleTeam:
         b = (tx, ty) if self.shape == "column" else (-ty, tx)
         return [(i, j, (b[0], b[1]) if j > i else (-b[0], -b[1])) for i, j in form]
 
-    def control(self, controllers: Sequence[str | None], terms: Sequence[Sequence[str]],
-                dt: float) -> None:
+    def control(
+        self, controllers: Sequence[str | None], terms: Sequence[Sequence[str]], dt: float
+    ) -> None:
         """DES->CTS for the whole team: one step of the VP law, then wheel speeds.
 
         Parameters
@@ -572,10 +644,12 @@ class UnicycleTeam:
         if "u_formation" in self.ablate:  # the formation term adds nothing
             edges = [e for e in edges if e not in set(form)]
             bearings = []
-        obs = [self.nearest[k] if moving[k] and "u_obstacle" in terms[k] else None
-               for k in range(n)]
-        new_vp, new_vel = self.swarm.step_terms_rows(self.vp, targets, tvel, tracking, obs,
-                                                     edges, form, dt, refs, bearings)
+        obs = [
+            self.nearest[k] if moving[k] and "u_obstacle" in terms[k] else None for k in range(n)
+        ]
+        new_vp, new_vel = self.swarm.step_terms_rows(
+            self.vp, targets, tvel, tracking, obs, edges, form, dt, refs, bearings
+        )
         # a halted UGV's VP stays where it is; so does the VP of one whose drive reports
         # a stall (it would run ahead of the stuck body and pull it across an obstacle)
         free = [moving[k] and not self.stuck[k] for k in range(n)]
@@ -588,9 +662,9 @@ class UnicycleTeam:
         for k, b in enumerate(self.bodies):
             if moving[k] and not self.stuck[k]:
                 x, y, psi = self.pose[k]
-                v, w = trk.command_one(x, y, psi, new_vp[k][0], new_vp[k][1], new_vel[k][0],
-                                       new_vel[k][1])
+                v, w = trk.command_one(
+                    x, y, psi, new_vp[k][0], new_vp[k][1], new_vel[k][0], new_vel[k][1]
+                )
                 b.drive((v - half * w) / r, (v + half * w) / r)
             else:
                 b.drive(0.0, 0.0)
-

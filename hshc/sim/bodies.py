@@ -47,15 +47,27 @@ class Quadrotor:
         self.client, self.params = client, params
         arm = params.arm_length
         self.half_height = 0.25 * arm
-        col = p.createCollisionShape(p.GEOM_BOX, halfExtents=[arm, arm, self.half_height],
-                                     physicsClientId=client)
-        vis = p.createVisualShape(p.GEOM_BOX, halfExtents=[arm, arm, self.half_height],
-                                  rgbaColor=[0.85, 0.1, 0.1, 1], physicsClientId=client)
+        col = p.createCollisionShape(
+            p.GEOM_BOX, halfExtents=[arm, arm, self.half_height], physicsClientId=client
+        )
+        vis = p.createVisualShape(
+            p.GEOM_BOX,
+            halfExtents=[arm, arm, self.half_height],
+            rgbaColor=[0.85, 0.1, 0.1, 1],
+            physicsClientId=client,
+        )
         pos = [float(position[0]), float(position[1]), float(position[2]) + self.half_height]
-        self.id = p.createMultiBody(params.mass, col, vis, pos, _quat_z(yaw),
-                                    physicsClientId=client)
-        p.changeDynamics(self.id, -1, localInertiaDiagonal=list(params.inertia),
-                         linearDamping=0.0, angularDamping=0.0, physicsClientId=client)
+        self.id = p.createMultiBody(
+            params.mass, col, vis, pos, _quat_z(yaw), physicsClientId=client
+        )
+        p.changeDynamics(
+            self.id,
+            -1,
+            localInertiaDiagonal=list(params.inertia),
+            linearDamping=0.0,
+            angularDamping=0.0,
+            physicsClientId=client,
+        )
         self._force = self._torque = (0.0, 0.0, 0.0)
 
     def apply_rotor_speeds(self, w: tuple[float, float, float, float]) -> None:
@@ -92,10 +104,10 @@ class Quadrotor:
 
     def apply(self) -> None:
         """Apply the held wrench for the next physics step (Bullet clears it after each)."""
-        p.applyExternalForce(self.id, -1, self._force, (0.0, 0.0, 0.0), p.LINK_FRAME,
-                             physicsClientId=self.client)
-        p.applyExternalTorque(self.id, -1, self._torque, p.LINK_FRAME,
-                              physicsClientId=self.client)
+        p.applyExternalForce(
+            self.id, -1, self._force, (0.0, 0.0, 0.0), p.LINK_FRAME, physicsClientId=self.client
+        )
+        p.applyExternalTorque(self.id, -1, self._torque, p.LINK_FRAME, physicsClientId=self.client)
 
 
 class DiffDrive:
@@ -117,24 +129,44 @@ class DiffDrive:
         self.client, self.params = client, params
         r, b = params.wheel_radius, params.track
         half = [0.25, 0.5 * b - 0.04, 0.06]
-        body_col = p.createCollisionShape(p.GEOM_BOX, halfExtents=half,
-                                          collisionFramePosition=[-0.05, 0, 0.04],
-                                          physicsClientId=client)
-        body_vis = p.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=list(color),
-                                       visualFramePosition=[-0.05, 0, 0.04],
-                                       physicsClientId=client)
+        body_col = p.createCollisionShape(
+            p.GEOM_BOX,
+            halfExtents=half,
+            collisionFramePosition=[-0.05, 0, 0.04],
+            physicsClientId=client,
+        )
+        body_vis = p.createVisualShape(
+            p.GEOM_BOX,
+            halfExtents=half,
+            rgbaColor=list(color),
+            visualFramePosition=[-0.05, 0, 0.04],
+            physicsClientId=client,
+        )
         wq = p.getQuaternionFromEuler([math.pi / 2, 0, 0])
-        wheel_col = p.createCollisionShape(p.GEOM_CYLINDER, radius=r, height=0.04,
-                                           collisionFrameOrientation=wq, physicsClientId=client)
-        wheel_vis = p.createVisualShape(p.GEOM_CYLINDER, radius=r, length=0.04,
-                                        rgbaColor=[0.1, 0.1, 0.1, 1], visualFrameOrientation=wq,
-                                        physicsClientId=client)
+        wheel_col = p.createCollisionShape(
+            p.GEOM_CYLINDER,
+            radius=r,
+            height=0.04,
+            collisionFrameOrientation=wq,
+            physicsClientId=client,
+        )
+        wheel_vis = p.createVisualShape(
+            p.GEOM_CYLINDER,
+            radius=r,
+            length=0.04,
+            rgbaColor=[0.1, 0.1, 0.1, 1],
+            visualFrameOrientation=wq,
+            physicsClientId=client,
+        )
         cr = 0.5 * r
         caster_col = p.createCollisionShape(p.GEOM_SPHERE, radius=cr, physicsClientId=client)
         x, y, psi = (float(v) for v in pose)
         self.id = p.createMultiBody(
-            baseMass=4.0, baseCollisionShapeIndex=body_col, baseVisualShapeIndex=body_vis,
-            basePosition=[x, y, r + 0.002], baseOrientation=_quat_z(psi),
+            baseMass=4.0,
+            baseCollisionShapeIndex=body_col,
+            baseVisualShapeIndex=body_vis,
+            basePosition=[x, y, r + 0.002],
+            baseOrientation=_quat_z(psi),
             linkMasses=[0.3, 0.3, 0.1],
             linkCollisionShapeIndices=[wheel_col, wheel_col, caster_col],
             linkVisualShapeIndices=[wheel_vis, wheel_vis, -1],
@@ -148,14 +180,27 @@ class DiffDrive:
             physicsClientId=client,
         )
         for link in (0, 1):
-            p.changeDynamics(self.id, link, lateralFriction=1.0, rollingFriction=0.0,
-                             spinningFriction=0.0, physicsClientId=client)
-        p.changeDynamics(self.id, 2, lateralFriction=0.0, rollingFriction=0.0,
-                         spinningFriction=0.0, physicsClientId=client)
+            p.changeDynamics(
+                self.id,
+                link,
+                lateralFriction=1.0,
+                rollingFriction=0.0,
+                spinningFriction=0.0,
+                physicsClientId=client,
+            )
+        p.changeDynamics(
+            self.id,
+            2,
+            lateralFriction=0.0,
+            rollingFriction=0.0,
+            spinningFriction=0.0,
+            physicsClientId=client,
+        )
         # A parked robot may sleep (Bullet stops integrating it until something touches
         # it or it is woken): the UGVs wait through the UAV's whole survey.
-        p.changeDynamics(self.id, -1, activationState=p.ACTIVATION_STATE_ENABLE_SLEEPING,
-                         physicsClientId=client)
+        p.changeDynamics(
+            self.id, -1, activationState=p.ACTIVATION_STATE_ENABLE_SLEEPING, physicsClientId=client
+        )
         self._parked = False  # read by the runner's bookkeeping
         # left wheel is link 0 (+y side), right wheel link 1
         self.drive(0.0, 0.0)
@@ -175,12 +220,18 @@ class DiffDrive:
         # a body driven at low speed can fall asleep too (a UGV held still by its VP): any
         # non-zero command keeps it awake
         if not parked:
-            p.changeDynamics(self.id, -1, activationState=p.ACTIVATION_STATE_WAKE_UP,
-                             physicsClientId=self.client)
+            p.changeDynamics(
+                self.id, -1, activationState=p.ACTIVATION_STATE_WAKE_UP, physicsClientId=self.client
+            )
         self._parked = parked
-        p.setJointMotorControlArray(self.id, [0, 1], p.VELOCITY_CONTROL,
-                                    targetVelocities=[w_left, w_right], forces=[force, force],
-                                    physicsClientId=self.client)
+        p.setJointMotorControlArray(
+            self.id,
+            [0, 1],
+            p.VELOCITY_CONTROL,
+            targetVelocities=[w_left, w_right],
+            forces=[force, force],
+            physicsClientId=self.client,
+        )
 
     def pose(self) -> np.ndarray:
         """Current ``(x, y, psi)``."""

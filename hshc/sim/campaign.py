@@ -34,8 +34,16 @@ from hshc.model.parse import display_path
 
 from .faults import FaultDecl
 
-__all__ = ["CampaignFile", "RunSpec", "load_campaign", "plan_runs", "run_one",
-           "run_campaign", "campaign_schema", "ROW_COLUMNS"]
+__all__ = [
+    "CampaignFile",
+    "RunSpec",
+    "load_campaign",
+    "plan_runs",
+    "run_one",
+    "run_campaign",
+    "campaign_schema",
+    "ROW_COLUMNS",
+]
 
 
 class _Strict(BaseModel):
@@ -45,11 +53,15 @@ class _Strict(BaseModel):
 class FaultSet(_Strict):
     """One value of the fault axis: a named list of faults."""
 
-    name: Annotated[str, Field(pattern=r"^[A-Za-z0-9_\-]+$")] = Field(description="Its name "
-                                                                      "in the results.")
+    name: Annotated[str, Field(pattern=r"^[A-Za-z0-9_\-]+$")] = Field(
+        description="Its name in the results."
+    )
     faults: list[FaultDecl] = Field(default_factory=list, description="The faults.")
-    system: str | None = Field(None, description="System file for these runs (relative to "
-                               "the campaign), e.g. one with fault subplants.")
+    system: str | None = Field(
+        None,
+        description="System file for these runs (relative to "
+        "the campaign), e.g. one with fault subplants.",
+    )
 
 
 class SeedsDecl(_Strict):
@@ -64,21 +76,31 @@ class CampaignFile(_Strict):
 
     kind: Literal["campaign"] = Field(description="'campaign'.")
     name: Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_\-]*$")] = Field(
-        description="Campaign name.")
+        description="Campaign name."
+    )
     description: str = Field("", description="What it checks.")
-    scenarios: list[str] = Field(min_length=1, description="Scenario files, relative to "
-                                 "this file.")
+    scenarios: list[str] = Field(min_length=1, description="Scenario files, relative to this file.")
     seeds: SeedsDecl | list[Annotated[int, Field(ge=0)]] = Field(
-        description="Seeds: a list, or {start, count}.")
-    faults: list[FaultSet] = Field(default_factory=lambda: [FaultSet(name="none")],
-                                   min_length=1, description="Fault axis (default: none).")
+        description="Seeds: a list, or {start, count}."
+    )
+    faults: list[FaultSet] = Field(
+        default_factory=lambda: [FaultSet(name="none")],
+        min_length=1,
+        description="Fault axis (default: none).",
+    )
     parameters: dict[str, list[int | float | bool]] = Field(
-        default_factory=dict, description="System-parameter axes, e.g. {n_ugv: [2, 3]}.")
-    sample: int | None = Field(None, ge=1, description="Draw this many runs from the grid "
-                               "(seeded by sample_seed) instead of running all of it.")
+        default_factory=dict, description="System-parameter axes, e.g. {n_ugv: [2, 3]}."
+    )
+    sample: int | None = Field(
+        None,
+        ge=1,
+        description="Draw this many runs from the grid "
+        "(seeded by sample_seed) instead of running all of it.",
+    )
     sample_seed: int = Field(0, ge=0, description="Seed of the sample.")
     max_time: Annotated[float, Field(gt=0, allow_inf_nan=False)] | None = Field(
-        None, description="Simulated-time limit of every run, s (default: the scenario's).")
+        None, description="Simulated-time limit of every run, s (default: the scenario's)."
+    )
     retries: int = Field(2, ge=0, le=10, description="Retries of a run whose worker died.")
 
 
@@ -118,8 +140,9 @@ def load_campaign(path: str | Path) -> CampaignFile:
             out.add(doc.positions.value(("scenarios", i)), f"scenario {s!r} not found")
     for i, fs in enumerate(f.faults):
         if fs.system is not None and not (path.parent / fs.system).is_file():
-            out.add(doc.positions.value(("faults", i, "system")),
-                    f"system file {fs.system!r} not found")
+            out.add(
+                doc.positions.value(("faults", i, "system")), f"system file {fs.system!r} not found"
+            )
     names = [fs.name for fs in f.faults]
     for i, n in enumerate(names):
         if names.index(n) != i:
@@ -140,11 +163,16 @@ def plan_runs(f: CampaignFile, base: Path) -> list[RunSpec]:
     f : CampaignFile
     base : Path
     """
-    seeds = (list(range(f.seeds.start, f.seeds.start + f.seeds.count))
-             if isinstance(f.seeds, SeedsDecl) else list(f.seeds))
+    seeds = (
+        list(range(f.seeds.start, f.seeds.start + f.seeds.count))
+        if isinstance(f.seeds, SeedsDecl)
+        else list(f.seeds)
+    )
     axes = sorted(f.parameters.items())
-    grids = [tuple(zip([k for k, _ in axes], vals, strict=True))
-             for vals in itertools.product(*[v for _, v in axes])] or [()]
+    grids = [
+        tuple(zip([k for k, _ in axes], vals, strict=True))
+        for vals in itertools.product(*[v for _, v in axes])
+    ] or [()]
     runs = []
     for scn, fs, params, seed in itertools.product(f.scenarios, f.faults, grids, seeds):
         ptxt = ",".join(f"{k}={v}" for k, v in params)
@@ -173,8 +201,9 @@ def materialize(spec: RunSpec, f: CampaignFile, base: Path, folder: Path) -> Pat
     import yaml
 
     data = yaml.safe_load(spec.scenario.read_text())
-    system = (base / spec.fault.system) if spec.fault.system else (
-        spec.scenario.parent / data["system"])
+    system = (
+        (base / spec.fault.system) if spec.fault.system else (spec.scenario.parent / data["system"])
+    )
     data["system"] = str(system.resolve())
     data["seed"] = spec.seed
     if spec.params:
@@ -186,8 +215,10 @@ def materialize(spec: RunSpec, f: CampaignFile, base: Path, folder: Path) -> Pat
         data["faults"] = [fd.model_dump(exclude_defaults=True) for fd in spec.fault.faults]
     if f.max_time is not None:
         data.setdefault("mission", {})["max_time"] = f.max_time
-    text = (f"# run {spec.run_id} of a campaign: {spec.scenario.name}, faults "
-            f"{spec.fault.name}, seed {spec.seed}\n" + yaml.safe_dump(data, sort_keys=True))
+    text = (
+        f"# run {spec.run_id} of a campaign: {spec.scenario.name}, faults "
+        f"{spec.fault.name}, seed {spec.seed}\n" + yaml.safe_dump(data, sort_keys=True)
+    )
     from hshc.fsio import write_atomic
 
     folder.mkdir(parents=True, exist_ok=True)
@@ -213,11 +244,27 @@ def _ugvs(given: list[dict], n: int, bounds: list[float]) -> list[dict]:
 
 
 #: Columns of results.parquet, in order.
-ROW_COLUMNS = ("run_id", "scenario", "fault", "parameters", "seed", "mission_complete",
-               "end_reason", "mission_time_s", "sim_time_s", "wall_time_s", "spec_violations",
-               "monitor_violations", "invariant_violations", "collisions",
-               "min_clearance_m", "min_robot_distance_m", "fault_events", "explanation",
-               "unexplained")
+ROW_COLUMNS = (
+    "run_id",
+    "scenario",
+    "fault",
+    "parameters",
+    "seed",
+    "mission_complete",
+    "end_reason",
+    "mission_time_s",
+    "sim_time_s",
+    "wall_time_s",
+    "spec_violations",
+    "monitor_violations",
+    "invariant_violations",
+    "collisions",
+    "min_clearance_m",
+    "min_robot_distance_m",
+    "fault_events",
+    "explanation",
+    "unexplained",
+)
 
 #: A fault explains a collision, violation or stall that starts within this long (s)
 #: after the fault ends (the team recovering from it: catching up, re-forming).
@@ -244,51 +291,71 @@ def explain(s: dict) -> tuple[str, int]:
     ('collision ugv1/ugv2 at 96 s: motor_stuck ugv1 90-95 s', 0)
     """
     faults = s.get("faults", [])
-    items = [(f"collision {'/'.join(c['bodies'])}", c["time"], set(c["bodies"]))
-             for c in s.get("collision_log", [])]
-    items += [(f"invariant {v['robot']} {v['mode']}", v["time"], {v["robot"]})
-              for v in s.get("invariant_violation_log", [])]
+    items = [
+        (f"collision {'/'.join(c['bodies'])}", c["time"], set(c["bodies"]))
+        for c in s.get("collision_log", [])
+    ]
+    items += [
+        (f"invariant {v['robot']} {v['mode']}", v["time"], {v["robot"]})
+        for v in s.get("invariant_violation_log", [])
+    ]
     if not s.get("mission_complete", True):
-        items.append((f"incomplete ({s.get('end_reason', '')})", s.get("sim_time_s", 0.0),
-                      set()))
+        items.append((f"incomplete ({s.get('end_reason', '')})", s.get("sim_time_s", 0.0), set()))
     parts: list[list] = []  # [what, first t, last t, count, why]
     unexplained = 0
     for what, t, who in items:
-        near = [f for f in faults if f["start_s"] <= t and (
-            f["end_s"] is None or t <= f["end_s"] + RECOVERY_S)]
+        near = [
+            f
+            for f in faults
+            if f["start_s"] <= t and (f["end_s"] is None or t <= f["end_s"] + RECOVERY_S)
+        ]
         mine = [f for f in near if f["robot"] in who] or near
         late = ""
         if not mine:  # the last earlier fault (of a robot involved, if any)
             before = [f for f in faults if f["start_s"] <= t]
             mine = ([f for f in before if f["robot"] in who] or before)[-1:]
             late = "".join(f" ({t - f['end_s']:.0f} s after)" for f in mine)
-        why = ", ".join(f"{f['kind']} {f['robot']} {f['start_s']:g}-"
-                        f"{'end' if f['end_s'] is None else format(f['end_s'], 'g')} s"
-                        for f in mine[-2:]) or "UNEXPLAINED"
+        why = (
+            ", ".join(
+                f"{f['kind']} {f['robot']} {f['start_s']:g}-"
+                f"{'end' if f['end_s'] is None else format(f['end_s'], 'g')} s"
+                for f in mine[-2:]
+            )
+            or "UNEXPLAINED"
+        )
         unexplained += not mine
         if parts and parts[-1][0] == what and parts[-1][4].split(" (")[0] == why:
             parts[-1][2] = t  # the same event again, explained the same way: one item
             parts[-1][3] += 1
         else:
             parts.append([what, t, t, 1, why + late])
-    return "; ".join(f"{w} at {a:g} s: {y}" if n == 1 else f"{n} x {w} at {a:g}-{b:g} s: {y}"
-                     for w, a, b, n, y in parts), unexplained
+    return "; ".join(
+        f"{w} at {a:g} s: {y}" if n == 1 else f"{n} x {w} at {a:g}-{b:g} s: {y}"
+        for w, a, b, n, y in parts
+    ), unexplained
 
 
-def _row(spec_id: str, scenario: str, fault: str, params: str, s: dict, trace_faults: int
-         ) -> dict:
-    return {"run_id": spec_id, "scenario": scenario, "fault": fault, "parameters": params,
-            "seed": int(s["seed"]), "mission_complete": bool(s["mission_complete"]),
-            "end_reason": s.get("end_reason", ""), "mission_time_s": s["mission_time_s"],
-            "sim_time_s": float(s["sim_time_s"]), "wall_time_s": float(s["wall_time_s"]),
-            "spec_violations": int(s["spec_violations"]),
-            "monitor_violations": int(s["monitor_violations"]),
-            "invariant_violations": int(s["invariant_violations"]),
-            "collisions": int(s["collisions"]),
-            "min_clearance_m": s["min_robot_obstacle_distance_m"],
-            "min_robot_distance_m": s["min_robot_robot_distance_m"],
-            "fault_events": trace_faults, **dict(zip(("explanation", "unexplained"),
-                                                     explain(s), strict=True))}
+def _row(spec_id: str, scenario: str, fault: str, params: str, s: dict, trace_faults: int) -> dict:
+    return {
+        "run_id": spec_id,
+        "scenario": scenario,
+        "fault": fault,
+        "parameters": params,
+        "seed": int(s["seed"]),
+        "mission_complete": bool(s["mission_complete"]),
+        "end_reason": s.get("end_reason", ""),
+        "mission_time_s": s["mission_time_s"],
+        "sim_time_s": float(s["sim_time_s"]),
+        "wall_time_s": float(s["wall_time_s"]),
+        "spec_violations": int(s["spec_violations"]),
+        "monitor_violations": int(s["monitor_violations"]),
+        "invariant_violations": int(s["invariant_violations"]),
+        "collisions": int(s["collisions"]),
+        "min_clearance_m": s["min_robot_obstacle_distance_m"],
+        "min_robot_distance_m": s["min_robot_robot_distance_m"],
+        "fault_events": trace_faults,
+        **dict(zip(("explanation", "unexplained"), explain(s), strict=True)),
+    }
 
 
 #: Supervisors synthesized in this process, by system (its files' bytes and parameters):
@@ -350,9 +417,14 @@ def _done_row(folder: Path, meta: tuple[str, str, str, str]) -> dict | None:
     return _row(*meta, s, n)
 
 
-def run_campaign(path: str | Path, out: str | Path, scheduler: str | None = None,
-                 workers: int = 2, log: Callable[[str], None] | None = None,
-                 progress: Callable[[int, int], None] | None = None) -> list[dict]:
+def run_campaign(
+    path: str | Path,
+    out: str | Path,
+    scheduler: str | None = None,
+    workers: int = 2,
+    log: Callable[[str], None] | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> list[dict]:
     """Run (or resume) a campaign and write its results; return the rows by run id.
 
     Parameters
@@ -389,16 +461,21 @@ def run_campaign(path: str | Path, out: str | Path, scheduler: str | None = None
     todo: list[tuple] = []
     checked: set[tuple] = set()
     # the cluster starts (worker processes spawn and import) while the runs are written
-    cluster = (_Cluster(scheduler, workers) if any(
-        not (out / "runs" / s.run_id / "summary.json").is_file() for s in runs) else None)
+    cluster = (
+        _Cluster(scheduler, workers)
+        if any(not (out / "runs" / s.run_id / "summary.json").is_file() for s in runs)
+        else None
+    )
     try:
         _prepare(runs, f, path, out, rows, todo, checked)
     except BaseException:
         if cluster is not None:
             cluster.close()
         raise
-    say(f"campaign {f.name}: {len(runs)} runs, {len(rows)} already complete, "
-        f"{len(todo)} to run on {scheduler or f'a LocalCluster of {workers} workers'}")
+    say(
+        f"campaign {f.name}: {len(runs)} runs, {len(rows)} already complete, "
+        f"{len(todo)} to run on {scheduler or f'a LocalCluster of {workers} workers'}"
+    )
     if cluster is not None:
         try:
             if todo:
@@ -416,8 +493,12 @@ def _prepare(runs, f, path: Path, out: Path, rows: dict, todo: list, checked: se
     for spec in runs:
         folder = out / "runs" / spec.run_id
         scn_file = materialize(spec, f, path.parent, folder)
-        meta = (spec.run_id, spec.scenario.stem, spec.fault.name,
-                ",".join(f"{k}={v}" for k, v in spec.params))
+        meta = (
+            spec.run_id,
+            spec.scenario.stem,
+            spec.fault.name,
+            ",".join(f"{k}={v}" for k, v in spec.params),
+        )
         combo = (spec.scenario, spec.fault.name, spec.params)
         if combo not in checked:  # bad input fails here (exit 2), not in a worker
             from .scenario import load_scenario
@@ -433,8 +514,10 @@ def _prepare(runs, f, path: Path, out: Path, rows: dict, todo: list, checked: se
 
 #: Worker settings of the embedded LocalCluster: no statistical profiler (it samples the
 #: run's stack every 10 ms) and no GIL monitor; a run is one long pure-Python task.
-WORKER_CONFIG = {"distributed.worker.profile.enabled": False,
-                 "distributed.admin.system-monitor.gil.enabled": False}
+WORKER_CONFIG = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.system-monitor.gil.enabled": False,
+}
 
 
 class _Cluster:
@@ -460,9 +543,13 @@ class _Cluster:
                 self._client = Client(self._scheduler, timeout="20s")
                 return
             with dask.config.set(WORKER_CONFIG):
-                self._cluster = LocalCluster(n_workers=self._workers, threads_per_worker=1,
-                                             processes=True, dashboard_address=None,
-                                             host="127.0.0.1")
+                self._cluster = LocalCluster(
+                    n_workers=self._workers,
+                    threads_per_worker=1,
+                    processes=True,
+                    dashboard_address=None,
+                    host="127.0.0.1",
+                )
             self._client = Client(self._cluster)
         except BaseException as e:  # noqa: BLE001 -- re-raised in the caller's thread
             self._error = e
@@ -487,9 +574,18 @@ def _dask_runs(todo, rows, client, retries, say, progress, total) -> None:
     their rows as they finish."""
     from dask.distributed import as_completed
 
-    futs = {client.submit(run_one, scn, folder, meta, key=f"run-{spec.run_id}-"
-                          f"{_digest(scn)}", retries=retries, pure=False): spec
-            for spec, scn, folder, meta in todo}
+    futs = {
+        client.submit(
+            run_one,
+            scn,
+            folder,
+            meta,
+            key=f"run-{spec.run_id}-{_digest(scn)}",
+            retries=retries,
+            pure=False,
+        ): spec
+        for spec, scn, folder, meta in todo
+    }
     done = len(rows)
     for fut in as_completed(futs):
         spec = futs[fut]
@@ -500,10 +596,12 @@ def _dask_runs(todo, rows, client, retries, say, progress, total) -> None:
             continue
         rows[spec.run_id] = row
         done += 1
-        say(f"[{done}/{total}] {spec.run_id}: complete={row['mission_complete']} "
+        say(
+            f"[{done}/{total}] {spec.run_id}: complete={row['mission_complete']} "
             f"end={row['end_reason']} spec={row['spec_violations']} "
             f"monitor={row['monitor_violations']} invariant={row['invariant_violations']} "
-            f"collisions={row['collisions']} wall={row['wall_time_s']:.1f}s")
+            f"collisions={row['collisions']} wall={row['wall_time_s']:.1f}s"
+        )
         if progress is not None:
             progress(done, total)
 
@@ -519,8 +617,11 @@ def violations(rows: list[dict]) -> list[dict]:
     ----------
     rows : list[dict]
     """
-    return [r for r in rows if r["spec_violations"] or r["monitor_violations"]
-            or r["invariant_violations"]]
+    return [
+        r
+        for r in rows
+        if r["spec_violations"] or r["monitor_violations"] or r["invariant_violations"]
+    ]
 
 
 def write_results(rows: list[dict], out: Path, f: CampaignFile) -> None:
@@ -552,13 +653,16 @@ def write_results(rows: list[dict], out: Path, f: CampaignFile) -> None:
 def _agg(rows: list[dict]) -> dict:
     times = [r["mission_time_s"] for r in rows if r["mission_time_s"] is not None]
     clear = [r["min_clearance_m"] for r in rows if r["min_clearance_m"] is not None]
-    return {"runs": len(rows), "complete": sum(r["mission_complete"] for r in rows),
-            "spec": sum(r["spec_violations"] for r in rows),
-            "monitor": sum(r["monitor_violations"] for r in rows),
-            "invariant": sum(r["invariant_violations"] for r in rows),
-            "collisions": sum(r["collisions"] for r in rows),
-            "time": f"{sum(times) / len(times):.1f}" if times else "-",
-            "clearance": f"{min(clear):.3f}" if clear else "-"}
+    return {
+        "runs": len(rows),
+        "complete": sum(r["mission_complete"] for r in rows),
+        "spec": sum(r["spec_violations"] for r in rows),
+        "monitor": sum(r["monitor_violations"] for r in rows),
+        "invariant": sum(r["invariant_violations"] for r in rows),
+        "collisions": sum(r["collisions"] for r in rows),
+        "time": f"{sum(times) / len(times):.1f}" if times else "-",
+        "clearance": f"{min(clear):.3f}" if clear else "-",
+    }
 
 
 def campaign_md(rows: list[dict], f: CampaignFile) -> str:
@@ -569,35 +673,55 @@ def campaign_md(rows: list[dict], f: CampaignFile) -> str:
     rows : list[dict]
     f : CampaignFile
     """
-    lines = [f"# Campaign {f.name}", "", f.description, "",
-             f"{len(rows)} runs; {len(violations(rows))} with a specification, monitor or "
-             "invariant violation; collisions, violations and incomplete missions not "
-             f"explained by a fault: {sum(r['unexplained'] for r in rows)}.", "",
-             "| scenario | faults | runs | complete | spec | monitor | invariant | collisions "
-             "| mean completion (s) | min clearance (m) |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        f"# Campaign {f.name}",
+        "",
+        f.description,
+        "",
+        f"{len(rows)} runs; {len(violations(rows))} with a specification, monitor or "
+        "invariant violation; collisions, violations and incomplete missions not "
+        f"explained by a fault: {sum(r['unexplained'] for r in rows)}.",
+        "",
+        "| scenario | faults | runs | complete | spec | monitor | invariant | collisions "
+        "| mean completion (s) | min clearance (m) |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
     keys = sorted({(r["scenario"], r["fault"]) for r in rows})
     for sc, fa in keys:
         a = _agg([r for r in rows if (r["scenario"], r["fault"]) == (sc, fa)])
-        lines.append(f"| {sc} | {fa} | {a['runs']} | {a['complete']} | {a['spec']} | "
-                     f"{a['monitor']} | {a['invariant']} | {a['collisions']} | {a['time']} | "
-                     f"{a['clearance']} |")
+        lines.append(
+            f"| {sc} | {fa} | {a['runs']} | {a['complete']} | {a['spec']} | "
+            f"{a['monitor']} | {a['invariant']} | {a['collisions']} | {a['time']} | "
+            f"{a['clearance']} |"
+        )
     a = _agg(rows)
-    lines.append(f"| **all** | | {a['runs']} | {a['complete']} | {a['spec']} | {a['monitor']} "
-                 f"| {a['invariant']} | {a['collisions']} | {a['time']} | {a['clearance']} |")
-    odd = [r for r in rows if r["collisions"] or not r["mission_complete"]
-           or r in violations(rows)]
+    lines.append(
+        f"| **all** | | {a['runs']} | {a['complete']} | {a['spec']} | {a['monitor']} "
+        f"| {a['invariant']} | {a['collisions']} | {a['time']} | {a['clearance']} |"
+    )
+    odd = [r for r in rows if r["collisions"] or not r["mission_complete"] or r in violations(rows)]
     if odd:
-        lines += ["", "## Runs with a collision, a violation or an incomplete mission", "",
-                  "| run | end reason | collisions | spec | monitor | invariant | fault events "
-                  "| explained by |",
-                  "|---|---|---|---|---|---|---|---|"]
-        lines += [f"| {r['run_id']} | {r['end_reason']} | {r['collisions']} | "
-                  f"{r['spec_violations']} | {r['monitor_violations']} | "
-                  f"{r['invariant_violations']} | {r['fault_events']} | "
-                  f"{_cut(r['explanation'])} |" for r in odd]
-    lines += ["", "![completion time](completion_time.png) ![clearance](clearance.png) "
-              "![violations by fault](violations_by_fault.png)", ""]
+        lines += [
+            "",
+            "## Runs with a collision, a violation or an incomplete mission",
+            "",
+            "| run | end reason | collisions | spec | monitor | invariant | fault events "
+            "| explained by |",
+            "|---|---|---|---|---|---|---|---|",
+        ]
+        lines += [
+            f"| {r['run_id']} | {r['end_reason']} | {r['collisions']} | "
+            f"{r['spec_violations']} | {r['monitor_violations']} | "
+            f"{r['invariant_violations']} | {r['fault_events']} | "
+            f"{_cut(r['explanation'])} |"
+            for r in odd
+        ]
+    lines += [
+        "",
+        "![completion time](completion_time.png) ![clearance](clearance.png) "
+        "![violations by fault](violations_by_fault.png)",
+        "",
+    ]
     return "\n".join(lines)
 
 
@@ -629,12 +753,20 @@ def _plots(rows: list[dict]) -> dict[str, bytes]:
         fig.tight_layout()
         return png(fig)
 
-    out = {"completion_time.png": histogram("mission_time_s", "completion time (s)"),
-           "clearance.png": histogram("min_clearance_m", "min robot-obstacle clearance (m)")}
+    out = {
+        "completion_time.png": histogram("mission_time_s", "completion time (s)"),
+        "clearance.png": histogram("min_clearance_m", "min robot-obstacle clearance (m)"),
+    }
     faults = sorted({r["fault"] for r in rows})
     fig, ax = plt.subplots(figsize=(5, 3))
-    vals = [sum(r["spec_violations"] + r["monitor_violations"] + r["invariant_violations"]
-                for r in rows if r["fault"] == fa) for fa in faults]
+    vals = [
+        sum(
+            r["spec_violations"] + r["monitor_violations"] + r["invariant_violations"]
+            for r in rows
+            if r["fault"] == fa
+        )
+        for fa in faults
+    ]
     inc = [sum(not r["mission_complete"] for r in rows if r["fault"] == fa) for fa in faults]
     x = range(len(faults))
     ax.bar([i - 0.2 for i in x], vals, 0.4, label="violations")

@@ -39,9 +39,19 @@ from pydantic import BaseModel, ConfigDict, Field
 
 __all__ = ["FAULT_KINDS", "FaultDecl", "FaultPlan", "Window"]
 
-FAULT_KINDS = ("lidar_failure", "link_loss", "lidar_dropout", "lidar_noise", "packet_loss",
-               "partition", "motor_stuck", "odometry_drift", "wind_gust", "mission_late",
-               "mission_lost")
+FAULT_KINDS = (
+    "lidar_failure",
+    "link_loss",
+    "lidar_dropout",
+    "lidar_noise",
+    "packet_loss",
+    "partition",
+    "motor_stuck",
+    "odometry_drift",
+    "wind_gust",
+    "mission_late",
+    "mission_lost",
+)
 #: kinds that act on a UGV body only, and on the UAV only
 UGV_ONLY = frozenset({"motor_stuck"})
 UAV_ONLY = frozenset({"wind_gust"})
@@ -57,10 +67,12 @@ class FaultDecl(BaseModel):
     kind: Literal[FAULT_KINDS] = Field(description="What fails (see hshc.sim.faults).")  # type: ignore[valid-type]
     robot: str = Field("all", description="Instance it hits, or 'all'.")
     at: Num | None = Field(None, ge=0, description="Onset time, s (or give 'rate').")
-    rate: Num | None = Field(None, gt=0, description="Onsets per minute (Poisson), instead of "
-                             "'at'.")
-    duration: Num | None = Field(None, gt=0, description="How long it lasts, s (default: "
-                                 "to the end of the run).")
+    rate: Num | None = Field(
+        None, gt=0, description="Onsets per minute (Poisson), instead of 'at'."
+    )
+    duration: Num | None = Field(
+        None, gt=0, description="How long it lasts, s (default: to the end of the run)."
+    )
     magnitude: Num = Field(0.0, ge=0, description="Kind-dependent size (see the table).")
 
 
@@ -114,13 +126,13 @@ class FaultPlan:
             self._by.setdefault((w.kind, w.robot), []).append(w)
 
     @staticmethod
-    def _onsets(f: FaultDecl, rng: np.random.Generator, horizon: float
-                ) -> list[tuple[float, float]]:
+    def _onsets(
+        f: FaultDecl, rng: np.random.Generator, horizon: float
+    ) -> list[tuple[float, float]]:
         """(onset, direction) pairs, drawn in turn: the ones before a horizon do not
         depend on it."""
         if f.rate is None:
-            return [(float(f.at if f.at is not None else 0.0),
-                     float(rng.uniform(0, 2 * math.pi)))]
+            return [(float(f.at if f.at is not None else 0.0), float(rng.uniform(0, 2 * math.pi)))]
         out: list[tuple[float, float]] = []
         t = 0.0
         while True:
@@ -202,7 +214,13 @@ class FaultPlan:
 
     def log(self) -> list[dict]:
         """The windows, for summary.json (sorted; ``end`` None when permanent)."""
-        return [{"kind": w.kind, "robot": w.robot, "start_s": round(w.start, 3),
-                 "end_s": None if math.isinf(w.end) else round(w.end, 3),
-                 "magnitude": w.magnitude}
-                for w in sorted(self.windows, key=lambda w: (w.start, w.robot, w.kind))]
+        return [
+            {
+                "kind": w.kind,
+                "robot": w.robot,
+                "start_s": round(w.start, 3),
+                "end_s": None if math.isinf(w.end) else round(w.end, 3),
+                "magnitude": w.magnitude,
+            }
+            for w in sorted(self.windows, key=lambda w: (w.start, w.robot, w.kind))
+        ]

@@ -65,8 +65,11 @@ class EventGenerator:
         env : Mapping[str, object]
             The values of the names the expression uses.
         """
-        return [ev for _p, _o, ev, when in self._by_mode[mode]
-                if when is None or when.evaluate(env)]  # type: ignore[attr-defined]
+        return [
+            ev
+            for _p, _o, ev, when in self._by_mode[mode]
+            if when is None or when.evaluate(env)  # type: ignore[attr-defined]
+        ]
 
 
 class PriorityExecutive:
@@ -85,8 +88,9 @@ class PriorityExecutive:
         """
         return False
 
-    def choose(self, requested: Sequence[str], enabled: Sequence[str] = (),
-               decision: bool = False) -> str | None:
+    def choose(
+        self, requested: Sequence[str], enabled: Sequence[str] = (), decision: bool = False
+    ) -> str | None:
         """``requested`` (possible, enabled, best first): take the first.
 
         Parameters
@@ -114,8 +118,13 @@ class RandomExecutive:
     name = "random"
     explores = True
 
-    def __init__(self, seed: int, rate: float = 0.5, tick_rate: float = 0.01,
-                 robots: Collection[str] | None = None):
+    def __init__(
+        self,
+        seed: int,
+        rate: float = 0.5,
+        tick_rate: float = 0.01,
+        robots: Collection[str] | None = None,
+    ):
         self.rng = np.random.default_rng([int(seed), 0x5EC])
         self.rate, self.tick_rate = float(rate), float(tick_rate)
         #: the robots whose choices are drawn (None: all); the others keep the generator's
@@ -131,8 +140,9 @@ class RandomExecutive:
         """
         return self.robots is None or robot in self.robots
 
-    def choose(self, requested: Sequence[str], enabled: Sequence[str] = (),
-               decision: bool = False) -> str | None:
+    def choose(
+        self, requested: Sequence[str], enabled: Sequence[str] = (), decision: bool = False
+    ) -> str | None:
         """At a ``decision`` point a draw from ``enabled`` + none with probability ``rate``
         (on any other tick with probability ``tick_rate``).
 

@@ -41,10 +41,18 @@ try:
     import networkx as nx
 except ImportError as e:  # pragma: no cover - depends on the environment
     raise SimDependencyError(
-        "hshc.sim needs networkx, which is not installed: pip install 'hshc[sim]'") from e
+        "hshc.sim needs networkx, which is not installed: pip install 'hshc[sim]'"
+    ) from e
 
-__all__ = ["CommGraph", "RobotMaps", "footprint_cells", "network_events", "component_count",
-           "component_of", "NETWORK_SOURCE"]
+__all__ = [
+    "CommGraph",
+    "RobotMaps",
+    "footprint_cells",
+    "network_events",
+    "component_count",
+    "component_of",
+    "NETWORK_SOURCE",
+]
 
 #: The signal source whose value :meth:`CommGraph.connected` gives.
 NETWORK_SOURCE = "network.connected"
@@ -119,8 +127,11 @@ class CommGraph:
         loss, r2, silent = self.loss, self.range2, self._silent
         for k, (i, j) in enumerate(self.pairs):
             a, b = pos[i], pos[j]
-            near = (not down[i] and not down[j] and (a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2
-                    + (a[2] - b[2]) ** 2 <= r2)
+            near = (
+                not down[i]
+                and not down[j]
+                and (a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2 + (a[2] - b[2]) ** 2 <= r2
+            )
             if near and not (loss > 0.0 and float(self.rng.random()) < loss):
                 silent[k] = 0
             elif near:
@@ -348,8 +359,9 @@ class RobotMaps:
         return grid
 
 
-def footprint_cells(grid: OccupancyGrid, cubes: np.ndarray, sizes: np.ndarray,
-                    samples: int = 40) -> np.ndarray:
+def footprint_cells(
+    grid: OccupancyGrid, cubes: np.ndarray, sizes: np.ndarray, samples: int = 40
+) -> np.ndarray:
     """Cells (K, 2) of ``grid`` that the cubes' ground footprints cover.
 
     Parameters
@@ -403,8 +415,7 @@ def component_count(nodes: Sequence[str], edges: Sequence[tuple[str, str]]) -> i
     return nx.number_connected_components(g)
 
 
-def component_of(nodes: Sequence[str], edges: Sequence[tuple[str, str]], node: str
-                 ) -> set[str]:
+def component_of(nodes: Sequence[str], edges: Sequence[tuple[str, str]], node: str) -> set[str]:
     """The nodes that ``node`` reaches in the graph ``(nodes, edges)`` (itself included).
 
     Parameters
@@ -436,6 +447,5 @@ def network_events(hybrid) -> set[str]:
     hybrid : HybridAutomatonModel
         A robot's hybrid model (guards, variables and signals with their sources).
     """
-    names = {v.name for v in (*hybrid.variables, *hybrid.signals)
-             if v.source == NETWORK_SOURCE}
+    names = {v.name for v in (*hybrid.variables, *hybrid.signals) if v.source == NETWORK_SOURCE}
     return {e for (_m, e), g in hybrid.guards.items() if names & set(g.names)}

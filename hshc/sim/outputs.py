@@ -43,8 +43,20 @@ __all__ = [
 #: The control term whose samples the formation band is drawn for (hshc.control.registry).
 FORMATION_TERM = "u_formation"
 
-TELEMETRY_COLUMNS = ("time", "robot", "x", "y", "z", "vx", "vy", "vz", "vp_x", "vp_y", "vp_z",
-                     "mode")
+TELEMETRY_COLUMNS = (
+    "time",
+    "robot",
+    "x",
+    "y",
+    "z",
+    "vx",
+    "vy",
+    "vz",
+    "vp_x",
+    "vp_y",
+    "vp_z",
+    "mode",
+)
 
 
 def trace_csv(res: RunResult) -> str:
@@ -77,8 +89,7 @@ def telemetry_csv(res: RunResult) -> str:
     buf.write(",".join(TELEMETRY_COLUMNS) + "\n")
     for row in res.telemetry:
         t, robot, *nums, mode = row
-        buf.write(f"{t:.2f},{robot}," + ",".join(f"{float(v):.4f}" for v in nums)
-                  + f",{mode}\n")
+        buf.write(f"{t:.2f},{robot}," + ",".join(f"{float(v):.4f}" for v in nums) + f",{mode}\n")
     return buf.getvalue()
 
 
@@ -117,8 +128,18 @@ def _plt():
 
 
 COLORS = {"uav": "tab:red"}
-UGV_COLORS = ["tab:blue", "tab:cyan", "tab:purple", "tab:green", "tab:olive", "tab:brown",
-              "tab:pink", "tab:gray", "navy", "teal"]
+UGV_COLORS = [
+    "tab:blue",
+    "tab:cyan",
+    "tab:purple",
+    "tab:green",
+    "tab:olive",
+    "tab:brown",
+    "tab:pink",
+    "tab:gray",
+    "navy",
+    "teal",
+]
 
 
 def _color(res: RunResult, name: str) -> str:
@@ -160,21 +181,46 @@ def plot_trajectories(res: RunResult):
     o = res.obstacles
     for k, (x, y) in enumerate(o.trunks):
         first = k == 0
-        ax.add_patch(Circle((x, y), o.canopy_radius, color="tab:green", alpha=0.18, lw=0,
-                            label="tree canopy" if first else None))
-        ax.add_patch(Circle((x, y), o.trunk_radius, color="saddlebrown",
-                            label="tree trunk" if first else None))
+        ax.add_patch(
+            Circle(
+                (x, y),
+                o.canopy_radius,
+                color="tab:green",
+                alpha=0.18,
+                lw=0,
+                label="tree canopy" if first else None,
+            )
+        )
+        ax.add_patch(
+            Circle(
+                (x, y), o.trunk_radius, color="saddlebrown", label="tree trunk" if first else None
+            )
+        )
     for k, ((x, y, yaw), s) in enumerate(zip(o.cubes, o.cube_sizes, strict=True)):
         c, sn = np.cos(yaw), np.sin(yaw)
         h = s / 2
-        pts = [(x + c * a - sn * b, y + sn * a + c * b) for a, b in
-               ((-h, -h), (h, -h), (h, h), (-h, h))]
+        pts = [
+            (x + c * a - sn * b, y + sn * a + c * b)
+            for a, b in ((-h, -h), (h, -h), (h, h), (-h, h))
+        ]
         ax.add_patch(Polygon(pts, color="goldenrod", label="cube (obstacle)" if k == 0 else None))
-    ax.plot(res.survey[:, 0], res.survey[:, 1], ":", color="tab:red", lw=0.8,
-            label="UAV survey (planned)")
+    ax.plot(
+        res.survey[:, 0],
+        res.survey[:, 1],
+        ":",
+        color="tab:red",
+        lw=0.8,
+        label="UAV survey (planned)",
+    )
     if res.planned_path is not None:
-        ax.plot(res.planned_path[:, 0], res.planned_path[:, 1], "--", color="gray", lw=1,
-                label="UGV path (A* on shared map)")
+        ax.plot(
+            res.planned_path[:, 0],
+            res.planned_path[:, 1],
+            "--",
+            color="gray",
+            lw=1,
+            label="UGV path (A* on shared map)",
+        )
     for name, (_t, xyz, _m) in _series(res).items():
         ax.plot(xyz[:, 0], xyz[:, 1], color=_color(res, name), lw=1.4, label=name)
         ax.plot(xyz[0, 0], xyz[0, 1], "o", color=_color(res, name), ms=4)
@@ -185,8 +231,14 @@ def plot_trajectories(res: RunResult):
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title(f"{res.scenario}: trajectories")
-    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, fontsize=7,
-              title="o = start", title_fontsize=7)
+    ax.legend(
+        loc="upper left",
+        bbox_to_anchor=(1.02, 1.0),
+        borderaxespad=0.0,
+        fontsize=7,
+        title="o = start",
+        title_fontsize=7,
+    )
     return fig
 
 
@@ -201,8 +253,9 @@ def plot_states(res: RunResult):
     plt = _plt()
     groups = [[n for n in res.robots if res.kinds[n] == k] for k in ("uav", "ugv")]
     groups = [g for g in groups if g]
-    fig, axes = plt.subplots(len(groups), 1, figsize=(8, 2.6 * len(groups)), sharex=True,
-                             squeeze=False)
+    fig, axes = plt.subplots(
+        len(groups), 1, figsize=(8, 2.6 * len(groups)), sharex=True, squeeze=False
+    )
     series = _series(res)
     for ax, names in zip(axes[:, 0], groups, strict=True):
         order = res.mode_order[names[0]]
@@ -232,8 +285,9 @@ def plot_events(res: RunResult):
         The run's result.
     """
     plt = _plt()
-    keys = sorted({(r, e) for _t, r, _s, e in res.trace},
-                  key=lambda k: (res.robots.index(k[0]), k[1]))
+    keys = sorted(
+        {(r, e) for _t, r, _s, e in res.trace}, key=lambda k: (res.robots.index(k[0]), k[1])
+    )
     fig, ax = plt.subplots(figsize=(8, max(2.5, 0.22 * len(keys) + 1)))
     for i, (r, e) in enumerate(keys):
         ts = [t for t, rr, _s, ee in res.trace if rr == r and ee == e]
@@ -259,22 +313,38 @@ def plot_relative_distance(res: RunResult):
     series = _series(res)
     band = res.summary["formation"]["band_m"]
     fig, ax = plt.subplots(figsize=(8, 4.2), layout="constrained")
-    ax.axhspan(band[0], band[1], color="tab:green", alpha=0.15,
-               label=f"permitted band {band[0]}-{band[1]} m")
+    ax.axhspan(
+        band[0],
+        band[1],
+        color="tab:green",
+        alpha=0.15,
+        label=f"permitted band {band[0]}-{band[1]} m",
+    )
     for a, b in zip(ugvs, ugvs[1:], strict=False):
         t, pa, ma = series[a]
         _, pb, mb = series[b]
         d = np.linalg.norm(pa[:, :2] - pb[:, :2], axis=1)
         fa, fb = res.terms.get(a, []), res.terms.get(b, [])
-        both = np.array([FORMATION_TERM in x and FORMATION_TERM in y
-                         for x, y in zip(fa, fb, strict=True)], bool)
+        both = np.array(
+            [FORMATION_TERM in x and FORMATION_TERM in y for x, y in zip(fa, fb, strict=True)], bool
+        )
         if len(both) != len(d):
             both = np.zeros(len(d), bool)
-        ax.plot(t, d, color="0.6", lw=0.8,
-                label=f"|{a}-{b}| while not both run the formation term u^f (parked, "
-                      "joining, or one avoiding an obstacle): not held to the band")
-        ax.plot(t, np.where(both, d, np.nan), color=_color(res, b), lw=1.5,
-                label=f"|{a}-{b}| while both run u^f (the formation the band applies to)")
+        ax.plot(
+            t,
+            d,
+            color="0.6",
+            lw=0.8,
+            label=f"|{a}-{b}| while not both run the formation term u^f (parked, "
+            "joining, or one avoiding an obstacle): not held to the band",
+        )
+        ax.plot(
+            t,
+            np.where(both, d, np.nan),
+            color=_color(res, b),
+            lw=1.5,
+            label=f"|{a}-{b}| while both run u^f (the formation the band applies to)",
+        )
     ax.set_ylim(0, 3)
     ax.set_xlabel("time (s)")
     ax.set_ylabel("distance (m)")
@@ -304,14 +374,25 @@ def plot_kind(res: RunResult, kind: str):
     keys = sorted(first, key=lambda k: (names.index(k[0]), first[k], k[1]))[::-1]
     order = res.mode_order[names[0]] if names else []
     fig, (top, bottom) = plt.subplots(
-        2, 1, figsize=(8, 2.4 + max(2.0, 0.2 * len(keys) + 0.8)), sharex=True,
-        layout="constrained", gridspec_kw={"height_ratios": [2.4, max(2.0, 0.2 * len(keys))]})
+        2,
+        1,
+        figsize=(8, 2.4 + max(2.0, 0.2 * len(keys) + 0.8)),
+        sharex=True,
+        layout="constrained",
+        gridspec_kw={"height_ratios": [2.4, max(2.0, 0.2 * len(keys))]},
+    )
     series = _series(res)
     for k, name in enumerate(names):
         t, _xyz, modes = series[name]
         y = np.array([order.index(m) for m in [res.initial_modes[name], *modes]], float)
-        top.step(np.concatenate([[0.0], t]), y + 0.06 * k, where="post",
-                 color=_color(res, name), label=name, lw=1.5)
+        top.step(
+            np.concatenate([[0.0], t]),
+            y + 0.06 * k,
+            where="post",
+            color=_color(res, name),
+            label=name,
+            lw=1.5,
+        )
     top.set_yticks(range(len(order)), order)
     top.set_ylim(-0.5, len(order) - 0.5)
     top.set_ylabel("state")
@@ -335,17 +416,43 @@ def _obstacle_outlines(ax, res: RunResult) -> None:
 
     o = res.obstacles
     for k, (x, y) in enumerate(o.trunks):
-        ax.add_patch(Circle((x, y), o.canopy_radius, fill=False, ls="--", lw=0.7,
-                            color="tab:green", label="tree canopy (true)" if k == 0 else None))
-        ax.add_patch(Circle((x, y), o.trunk_radius, fill=False, lw=0.8, color="saddlebrown",
-                            label="tree trunk (true)" if k == 0 else None))
+        ax.add_patch(
+            Circle(
+                (x, y),
+                o.canopy_radius,
+                fill=False,
+                ls="--",
+                lw=0.7,
+                color="tab:green",
+                label="tree canopy (true)" if k == 0 else None,
+            )
+        )
+        ax.add_patch(
+            Circle(
+                (x, y),
+                o.trunk_radius,
+                fill=False,
+                lw=0.8,
+                color="saddlebrown",
+                label="tree trunk (true)" if k == 0 else None,
+            )
+        )
     for k, ((x, y, yaw), sz) in enumerate(zip(o.cubes, o.cube_sizes, strict=True)):
         c, sn = np.cos(yaw), np.sin(yaw)
         h = sz / 2
-        pts = [(x + c * a - sn * b, y + sn * a + c * b) for a, b in
-               ((-h, -h), (h, -h), (h, h), (-h, h))]
-        ax.add_patch(Polygon(pts, fill=False, lw=1.2, color="goldenrod",
-                             label="cube (true footprint)" if k == 0 else None))
+        pts = [
+            (x + c * a - sn * b, y + sn * a + c * b)
+            for a, b in ((-h, -h), (h, -h), (h, h), (-h, h))
+        ]
+        ax.add_patch(
+            Polygon(
+                pts,
+                fill=False,
+                lw=1.2,
+                color="goldenrod",
+                label="cube (true footprint)" if k == 0 else None,
+            )
+        )
 
 
 def plot_map(res: RunResult):
@@ -369,9 +476,15 @@ def plot_map(res: RunResult):
     x0, y0 = res.map_origin
     if occ is not None:
         nx_, ny_ = occ.shape
-        ax.imshow(occ.T.astype(float), origin="lower", interpolation="nearest",
-                  extent=(x0, x0 + nx_ * h, y0, y0 + ny_ * h),
-                  cmap=ListedColormap(["white", "0.25"]), vmin=0, vmax=1)
+        ax.imshow(
+            occ.T.astype(float),
+            origin="lower",
+            interpolation="nearest",
+            extent=(x0, x0 + nx_ * h, y0, y0 + ny_ * h),
+            cmap=ListedColormap(["white", "0.25"]),
+            vmin=0,
+            vmax=1,
+        )
     _obstacle_outlines(ax, res)
     m = res.summary.get("map", {})
     fp = res.footprint
@@ -379,8 +492,15 @@ def plot_map(res: RunResult):
         miss = fp[~occ[fp[:, 0], fp[:, 1]]]
         if len(miss):
             xy = np.asarray(res.map_origin) + (miss + 0.5) * h
-            ax.plot(xy[:, 0], xy[:, 1], "x", color="tab:red", ms=3, mew=0.8,
-                    label="cube footprint cell not mapped")
+            ax.plot(
+                xy[:, 0],
+                xy[:, 1],
+                "x",
+                color="tab:red",
+                ms=3,
+                mew=0.8,
+                label="cube footprint cell not mapped",
+            )
     handles, labels = ax.get_legend_handles_labels()
     handles.insert(0, Patch(color="0.25", label=f"occupied cell ({h:g} m)"))
     ax.set_xlim(res.bounds[0], res.bounds[2])
@@ -390,11 +510,21 @@ def plot_map(res: RunResult):
     ax.set_ylabel("y (m)")
     frac = m.get("mapped_fraction_end_team")
     start = m.get("mapped_fraction_at_ugv_start")
-    note = ("" if frac is None else f"; cube footprint mapped {100 * frac:.0f} % at the end"
-            + ("" if start is None else f", {100 * start:.0f} % when the UGVs started"))
+    note = (
+        ""
+        if frac is None
+        else f"; cube footprint mapped {100 * frac:.0f} % at the end"
+        + ("" if start is None else f", {100 * start:.0f} % when the UGVs started")
+    )
     ax.set_title(f"{res.scenario}: shared occupancy map{note}", fontsize=9)
-    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=3,
-              borderaxespad=0.0, fontsize=7)
+    ax.legend(
+        handles=handles,
+        loc="upper center",
+        bbox_to_anchor=(0.5, -0.09),
+        ncol=3,
+        borderaxespad=0.0,
+        fontsize=7,
+    )
     return fig
 
 
@@ -409,11 +539,14 @@ def _link_intervals(res: RunResult, end: float) -> dict[str, list]:
     from .network import component_of
 
     nodes = [n for n in res.robots if res.kinds[n] != "fault"]
-    pairs = [(a, b) for i, a in enumerate(nodes) for b in nodes[i + 1:]]
+    pairs = [(a, b) for i, a in enumerate(nodes) for b in nodes[i + 1 :]]
     by_pair = len(pairs) <= COMM_PAIRS_MAX
     uav = next((n for n in nodes if res.kinds[n] == "uav"), nodes[0])
-    rows = [f"{a}-{b}" for a, b in pairs] if by_pair else [f"{n} reaches {uav}"
-                                                            for n in nodes if n != uav]
+    rows = (
+        [f"{a}-{b}" for a, b in pairs]
+        if by_pair
+        else [f"{n} reaches {uav}" for n in nodes if n != uav]
+    )
     out: dict[str, list] = {r: [] for r in rows}
     log = list(res.comm_log)
     for k, (t, edges) in enumerate(log):
@@ -455,12 +588,18 @@ def plot_comm(res: RunResult):
     end = float(res.summary.get("sim_time_s", res.telemetry[-1][0] if res.telemetry else 1.0))
     links = _link_intervals(res, end)
     fig, (top, bottom) = plt.subplots(
-        2, 1, figsize=(8, 2.0 + 0.35 * len(links) + 1.8), sharex=True, layout="constrained",
-        gridspec_kw={"height_ratios": [max(1.0, 0.35 * len(links)), 1.6]})
+        2,
+        1,
+        figsize=(8, 2.0 + 0.35 * len(links) + 1.8),
+        sharex=True,
+        layout="constrained",
+        gridspec_kw={"height_ratios": [max(1.0, 0.35 * len(links)), 1.6]},
+    )
     what = "path to the UAV" if any(" reaches " in r for r in links) else "link up"
     for i, spans in enumerate(links.values()):
-        top.broken_barh(spans, (i - 0.35, 0.7), color="tab:blue", alpha=0.7,
-                        label=what if i == 0 else None)
+        top.broken_barh(
+            spans, (i - 0.35, 0.7), color="tab:blue", alpha=0.7, label=what if i == 0 else None
+        )
     top.set_yticks(range(len(links)), list(links), fontsize=7)
     top.set_ylim(-0.7, max(len(links), 1) - 0.3)
     top.grid(alpha=0.3, axis="x")
@@ -470,8 +609,14 @@ def plot_comm(res: RunResult):
         ts.append(t)
         counts.append(component_count(nodes, edges))
     if ts:
-        bottom.step([*ts, end], [*counts, counts[-1]], where="post", color="0.2", lw=1.3,
-                    label="connected components")
+        bottom.step(
+            [*ts, end],
+            [*counts, counts[-1]],
+            where="post",
+            color="0.2",
+            lw=1.3,
+            label="connected components",
+        )
     bottom.set_ylim(0.5, max([*counts, 2]) + 0.5)
     bottom.set_yticks(range(1, max([*counts, 2]) + 1))
     bottom.set_ylabel("components")
@@ -485,10 +630,17 @@ def plot_comm(res: RunResult):
                 kinds.append(e)
             first = not any(ln.get_label() == f"{r}: {e}" for ln in bottom.lines)
             for ax in (top, bottom):
-                ax.axvline(t, color=_color(res, r), lw=0.9, ls=styles[kinds.index(e) % 4],
-                           label=f"{r}: {e}" if first and ax is bottom else None)
-    top.set_title(f"{res.scenario}: connectivity graph C over time "
-                  f"(radio range {res.summary.get('network', {}).get('range_m', '?')} m)")
+                ax.axvline(
+                    t,
+                    color=_color(res, r),
+                    lw=0.9,
+                    ls=styles[kinds.index(e) % 4],
+                    label=f"{r}: {e}" if first and ax is bottom else None,
+                )
+    top.set_title(
+        f"{res.scenario}: connectivity graph C over time "
+        f"(radio range {res.summary.get('network', {}).get('range_m', '?')} m)"
+    )
     top.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=7)
     bottom.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=7)
     return fig
@@ -542,8 +694,9 @@ FRAME_RATE = 5
 def _gif(frames: list[np.ndarray]) -> bytes:
     import imageio.v3 as iio
 
-    return iio.imwrite("<bytes>", np.stack(frames), extension=".gif",
-                       duration=1000 // FRAME_RATE, loop=0)
+    return iio.imwrite(
+        "<bytes>", np.stack(frames), extension=".gif", duration=1000 // FRAME_RATE, loop=0
+    )
 
 
 def _mp4(frames: list[np.ndarray]) -> bytes:
@@ -556,8 +709,14 @@ def _mp4(frames: list[np.ndarray]) -> bytes:
         from .errors import SimDependencyError
 
         raise SimDependencyError("--mp4 needs imageio-ffmpeg: pip install 'hshc[sim]'") from e
-    return iio.imwrite("<bytes>", np.stack(frames), extension=".mp4", fps=FRAME_RATE,
-                       codec="libx264", macro_block_size=16)
+    return iio.imwrite(
+        "<bytes>",
+        np.stack(frames),
+        extension=".mp4",
+        fps=FRAME_RATE,
+        codec="libx264",
+        macro_block_size=16,
+    )
 
 
 class PlotWorkers:
@@ -582,17 +741,27 @@ class PlotWorkers:
     """
 
     #: plot -> helper, balanced by measured cost (events.png is the heaviest)
-    SHARE = {"trajectories.png": 0, "states.png": 0, "events.png": 1,
-             "relative_distance.png": 1, "uav.png": 0, "ugv.png": 1, "map.png": 0,
-             "comm.png": 1}
+    SHARE = {
+        "trajectories.png": 0,
+        "states.png": 0,
+        "events.png": 1,
+        "relative_distance.png": 1,
+        "uav.png": 0,
+        "ugv.png": 1,
+        "map.png": 0,
+        "comm.png": 1,
+    }
     #: longest wait for a helper's plots (a 400 s mission draws in under 3 s)
     TIMEOUT_S = 120.0
 
     def __init__(self, n: int = 2):
         methods = multiprocessing.get_all_start_methods()
         # fork before any simulator or thread exists: the child starts in milliseconds
-        ctx = (multiprocessing.get_context("fork") if "fork" in methods
-               else multiprocessing.get_context("spawn"))
+        ctx = (
+            multiprocessing.get_context("fork")
+            if "fork" in methods
+            else multiprocessing.get_context("spawn")
+        )
         self._helpers: list = []
         for _ in range(n):
             try:
@@ -600,8 +769,9 @@ class PlotWorkers:
                 # a forked helper inherits the parent's pipe ends; it closes them so that it
                 # sees EOF (and ends) when the parent dies, however it dies
                 ours = [mine, *(c for _, c in self._helpers)]
-                proc = ctx.Process(target=_plot_helper, args=(theirs, ours, os.getpid()),
-                                   daemon=True)
+                proc = ctx.Process(
+                    target=_plot_helper, args=(theirs, ours, os.getpid()), daemon=True
+                )
                 proc.start()
                 theirs.close()
             except OSError:
@@ -738,10 +908,17 @@ def _plot_helper(conn, parent_ends: list | None = None, parent: int | None = Non
         return
 
 
-def write_outputs(res: RunResult, out: str | Path, plots: bool = True,
-                  workers: PlotWorkers | None = None, inputs: Iterable[Path] = (),
-                  mcap: bool = False, html: bool = False, gif: bool = True,
-                  mp4: bool = False) -> list[Path]:
+def write_outputs(
+    res: RunResult,
+    out: str | Path,
+    plots: bool = True,
+    workers: PlotWorkers | None = None,
+    inputs: Iterable[Path] = (),
+    mcap: bool = False,
+    html: bool = False,
+    gif: bool = True,
+    mp4: bool = False,
+) -> list[Path]:
     """Build every output in memory, then publish the whole set into ``out`` at once.
 
     With ``workers`` the plots are drawn by those helper processes (same bytes).  With

@@ -19,8 +19,14 @@ import numpy as np
 
 from hshc.control import OccupancyGrid, PlanningError, astar, shortcut
 
-__all__ = ["Route", "mission_waypoints", "plan_route", "route_free", "route_blocked_by",
-           "survey_path"]
+__all__ = [
+    "Route",
+    "mission_waypoints",
+    "plan_route",
+    "route_free",
+    "route_blocked_by",
+    "survey_path",
+]
 
 
 def mission_waypoints(path, spacing: float) -> np.ndarray:
@@ -47,8 +53,9 @@ def mission_waypoints(path, spacing: float) -> np.ndarray:
         arc = 2 * math.pi * path.turns
         n = max(int(math.ceil(path.radius * arc / spacing - 1e-9)), 3)
         ang = a0 + sign * np.linspace(0.0, arc, n + 1)
-        return np.column_stack([path.center[0] + path.radius * np.cos(ang),
-                                path.center[1] + path.radius * np.sin(ang)])
+        return np.column_stack(
+            [path.center[0] + path.radius * np.cos(ang), path.center[1] + path.radius * np.sin(ang)]
+        )
     a, b = np.asarray(path.start, float), np.asarray(path.end, float)
     n = max(int(math.ceil(np.linalg.norm(b - a) / spacing - 1e-9)), 1)
     return a + (b - a) * np.linspace(0.0, 1.0, n + 1)[:, None]
@@ -121,8 +128,9 @@ def plan_route(grid: OccupancyGrid, start, waypoints: np.ndarray, inflation: flo
     return Route(np.array(pts), tuple(reached))
 
 
-def route_free(grid: OccupancyGrid, points: np.ndarray, inflation: float,
-               step: float | None = None) -> bool:
+def route_free(
+    grid: OccupancyGrid, points: np.ndarray, inflation: float, step: float | None = None
+) -> bool:
     """True when the polyline ``points`` (sampled every ``step``, default half a cell)
     keeps ``inflation`` from every occupied cell of ``grid``.
 
@@ -159,8 +167,9 @@ def _samples(points: np.ndarray, h: float) -> np.ndarray:
     return np.vstack(out)
 
 
-def route_blocked_by(grid: OccupancyGrid, cells: np.ndarray, points: np.ndarray,
-                     inflation: float) -> bool:
+def route_blocked_by(
+    grid: OccupancyGrid, cells: np.ndarray, points: np.ndarray, inflation: float
+) -> bool:
     """True when occupying ``cells`` (a boolean mask on ``grid``'s geometry: the cells a
     new map adds) blocks the polyline ``points`` inflated as :func:`route_free` does.
 
@@ -197,7 +206,7 @@ def route_blocked_by(grid: OccupancyGrid, cells: np.ndarray, points: np.ndarray,
     lo, hi = centres.min(axis=0) - r, centres.max(axis=0) + r
     occ = occ[np.all((occ >= lo) & (occ <= hi), axis=1)]
     for k in range(0, len(occ), 1024):  # bounded memory on a large first map
-        d2 = ((centres[:, None, :] - occ[None, k:k + 1024, :]) ** 2).sum(axis=2)
+        d2 = ((centres[:, None, :] - occ[None, k : k + 1024, :]) ** 2).sum(axis=2)
         if (d2 <= r * r).any():
             return True
     return False

@@ -41,27 +41,49 @@ from .errors import SimDependencyError
 from .runner import RunResult
 from .supervision import SupervisorBank
 
-__all__ = ["run_mcap", "supervisor_timeline", "robot_series", "SupervisorStep",
-           "RecordingUnavailable", "MCAP_HINT", "check_available"]
+__all__ = [
+    "run_mcap",
+    "supervisor_timeline",
+    "robot_series",
+    "SupervisorStep",
+    "RecordingUnavailable",
+    "MCAP_HINT",
+    "check_available",
+]
 
-MCAP_HINT = "install the recording packages: pip install 'hshc[sim]' (mcap, " \
-            "foxglove-schemas-protobuf)"
+MCAP_HINT = (
+    "install the recording packages: pip install 'hshc[sim]' (mcap, foxglove-schemas-protobuf)"
+)
 
 STATE_SCHEMA = {
-    "title": "hshc.DiscreteState", "type": "object",
-    "properties": {"timestamp": {"type": "object", "properties": {
-        "sec": {"type": "integer"}, "nsec": {"type": "integer"}}},
-        "name": {"type": "string"}, "state": {"type": "string"},
-        "previous": {"type": "string"}, "event": {"type": "string"}},
+    "title": "hshc.DiscreteState",
+    "type": "object",
+    "properties": {
+        "timestamp": {
+            "type": "object",
+            "properties": {"sec": {"type": "integer"}, "nsec": {"type": "integer"}},
+        },
+        "name": {"type": "string"},
+        "state": {"type": "string"},
+        "previous": {"type": "string"},
+        "event": {"type": "string"},
+    },
 }
 EVENT_SCHEMA = {
-    "title": "hshc.Event", "type": "object",
-    "properties": {"timestamp": {"type": "object", "properties": {
-        "sec": {"type": "integer"}, "nsec": {"type": "integer"}}},
-        "robot": {"type": "string"}, "event": {"type": "string"},
-        "team_event": {"type": "string"}, "mode": {"type": "string"},
+    "title": "hshc.Event",
+    "type": "object",
+    "properties": {
+        "timestamp": {
+            "type": "object",
+            "properties": {"sec": {"type": "integer"}, "nsec": {"type": "integer"}},
+        },
+        "robot": {"type": "string"},
+        "event": {"type": "string"},
+        "team_event": {"type": "string"},
+        "mode": {"type": "string"},
         "controllable": {"type": "boolean"},
-        "enabled_by": {"type": "array", "items": {"type": "string"}}},
+        "enabled_by": {"type": "array", "items": {"type": "string"}},
+    },
 }
 
 
@@ -131,9 +153,14 @@ def robot_series(res: RunResult) -> dict[str, dict[str, Any]]:
             if math.hypot(vx, vy) > 0.05:
                 last = math.atan2(vy, vx)
             yaw[i] = last
-        out[name] = {"t": np.array([r[0] for r in rs], float), "xyz": a[:, 0:3],
-                     "vel": a[:, 3:6], "vp": a[:, 6:9], "yaw": yaw,
-                     "mode": [r[-1] for r in rs]}
+        out[name] = {
+            "t": np.array([r[0] for r in rs], float),
+            "xyz": a[:, 0:3],
+            "vel": a[:, 3:6],
+            "vp": a[:, 6:9],
+            "yaw": yaw,
+            "mode": [r[-1] for r in rs],
+        }
     return out
 
 
@@ -158,12 +185,18 @@ def _modules():
         from mcap.writer import CompressionType, Writer
     except ImportError as e:  # pragma: no cover - exercised only without the extra
         raise RecordingUnavailable(f"{e}; {MCAP_HINT}") from e
-    return {"Color": Color_pb2.Color, "FrameTransforms": FrameTransforms_pb2.FrameTransforms,
-            "Grid": Grid_pb2.Grid, "Log": Log_pb2.Log,
-            "PackedElementField": PackedElementField_pb2.PackedElementField,
-            "PoseInFrame": PoseInFrame_pb2.PoseInFrame,
-            "SceneUpdate": SceneUpdate_pb2.SceneUpdate, "Vector3": Vector3_pb2.Vector3,
-            "Writer": Writer, "Compression": CompressionType}
+    return {
+        "Color": Color_pb2.Color,
+        "FrameTransforms": FrameTransforms_pb2.FrameTransforms,
+        "Grid": Grid_pb2.Grid,
+        "Log": Log_pb2.Log,
+        "PackedElementField": PackedElementField_pb2.PackedElementField,
+        "PoseInFrame": PoseInFrame_pb2.PoseInFrame,
+        "SceneUpdate": SceneUpdate_pb2.SceneUpdate,
+        "Vector3": Vector3_pb2.Vector3,
+        "Writer": Writer,
+        "Compression": CompressionType,
+    }
 
 
 def _descriptor_set(cls) -> bytes:
@@ -239,8 +272,10 @@ def _scene(m, res: RunResult):
         k.size.x = k.size.y = float(size)
         k.size.z = float(h)
         _rgba(k.color, 0.85, 0.65, 0.13)
-    for ident, pts, rgb, z in (("uav_survey", res.survey, (0.84, 0.15, 0.16), 0.05),
-                               ("planned_path", res.planned_path, (0.3, 0.3, 0.3), 0.03)):
+    for ident, pts, rgb, z in (
+        ("uav_survey", res.survey, (0.84, 0.15, 0.16), 0.05),
+        ("planned_path", res.planned_path, (0.3, 0.3, 0.3), 0.03),
+    ):
         if pts is None or not len(pts):
             continue
         ent = up.entities.add(frame_id="world", id=ident)
@@ -333,48 +368,101 @@ def _discrete_messages(m, res: RunResult) -> Iterator[tuple[float, str, bytes]]:
     init, steps = supervisor_timeline(res)
     mode = dict(res.initial_modes)
     for name in res.robots:
-        yield 0.0, f"/{name}/state", _json({"timestamp": _jstamp(0.0), "name": name,
-                                            "state": mode[name], "previous": "",
-                                            "event": ""})
+        yield (
+            0.0,
+            f"/{name}/state",
+            _json(
+                {
+                    "timestamp": _jstamp(0.0),
+                    "name": name,
+                    "state": mode[name],
+                    "previous": "",
+                    "event": "",
+                }
+            ),
+        )
     for s, q in init.items():
-        yield 0.0, f"/supervisor/{s}/state", _json({"timestamp": _jstamp(0.0), "name": s,
-                                                    "state": q, "previous": "", "event": ""})
+        yield (
+            0.0,
+            f"/supervisor/{s}/state",
+            _json({"timestamp": _jstamp(0.0), "name": s, "state": q, "previous": "", "event": ""}),
+        )
     alphabets = {a.name: a.event_set for a in res.supervisors}
     before = dict(init)
     for (t, fz), step in zip(res.firings, steps, strict=True):
         t = float(t)
-        yield t, f"/{fz.robot}/state", _json({
-            "timestamp": _jstamp(t), "name": fz.robot, "state": fz.mode,
-            "previous": mode[fz.robot], "event": fz.event})
+        yield (
+            t,
+            f"/{fz.robot}/state",
+            _json(
+                {
+                    "timestamp": _jstamp(t),
+                    "name": fz.robot,
+                    "state": fz.mode,
+                    "previous": mode[fz.robot],
+                    "event": fz.event,
+                }
+            ),
+        )
         mode[fz.robot] = fz.mode
         for s, q in step.states.items():
             if fz.team_event in alphabets[s]:
-                yield t, f"/supervisor/{s}/state", _json({
-                    "timestamp": _jstamp(t), "name": s, "state": q, "previous": before[s],
-                    "event": fz.team_event})
+                yield (
+                    t,
+                    f"/supervisor/{s}/state",
+                    _json(
+                        {
+                            "timestamp": _jstamp(t),
+                            "name": s,
+                            "state": q,
+                            "previous": before[s],
+                            "event": fz.team_event,
+                        }
+                    ),
+                )
         before = dict(step.states)
         kind = "controllable" if fz.controllable else "uncontrollable"
         by = ", ".join(fz.deciders) if fz.deciders else "no supervisor"
         verb = "enabled by" if fz.controllable else "tracked by"
-        log = m["Log"](level=2, name=fz.robot, file=kind, message=(
-            f"{fz.robot}.{fz.event} [{fz.team_event}] -> {fz.mode} ({kind}; {verb} {by})"))
+        log = m["Log"](
+            level=2,
+            name=fz.robot,
+            file=kind,
+            message=(f"{fz.robot}.{fz.event} [{fz.team_event}] -> {fz.mode} ({kind}; {verb} {by})"),
+        )
         _stamp(log.timestamp, t)
         yield t, "/events", log.SerializeToString()
-        yield t, "/events/detail", _json({
-            "timestamp": _jstamp(t), "robot": fz.robot, "event": fz.event,
-            "team_event": fz.team_event, "mode": fz.mode, "controllable": bool(fz.controllable),
-            "enabled_by": list(fz.deciders)})
+        yield (
+            t,
+            "/events/detail",
+            _json(
+                {
+                    "timestamp": _jstamp(t),
+                    "robot": fz.robot,
+                    "event": fz.event,
+                    "team_event": fz.team_event,
+                    "mode": fz.mode,
+                    "controllable": bool(fz.controllable),
+                    "enabled_by": list(fz.deciders),
+                }
+            ),
+        )
 
 
 def _channels(m, res: RunResult) -> list[tuple[str, str, Any]]:
     """(topic, schema kind, schema) in a fixed order: protobuf class or JSON schema."""
-    ch: list[tuple[str, str, Any]] = [("/scene", "pb", m["SceneUpdate"]),
-                                         ("/map", "pb", m["Grid"]),
-                                         ("/tf", "pb", m["FrameTransforms"]),
-                                         ("/virtual_points", "pb", m["SceneUpdate"])]
+    ch: list[tuple[str, str, Any]] = [
+        ("/scene", "pb", m["SceneUpdate"]),
+        ("/map", "pb", m["Grid"]),
+        ("/tf", "pb", m["FrameTransforms"]),
+        ("/virtual_points", "pb", m["SceneUpdate"]),
+    ]
     for n in res.robots:
-        ch += [(f"/{n}/pose", "pb", m["PoseInFrame"]), (f"/{n}/velocity", "pb", m["Vector3"]),
-               (f"/{n}/state", "json", STATE_SCHEMA)]
+        ch += [
+            (f"/{n}/pose", "pb", m["PoseInFrame"]),
+            (f"/{n}/velocity", "pb", m["Vector3"]),
+            (f"/{n}/state", "json", STATE_SCHEMA),
+        ]
     ch += [(f"/supervisor/{a.name}/state", "json", STATE_SCHEMA) for a in res.supervisors]
     ch += [("/events", "pb", m["Log"]), ("/events/detail", "json", EVENT_SCHEMA)]
     return ch
@@ -420,7 +508,8 @@ def run_mcap(res: RunResult) -> bytes:
     seq: dict[str, int] = {}
     for t, topic, data in msgs:
         seq[topic] = seq.get(topic, 0) + 1
-        w.add_message(topics[topic], log_time=_ns(t), data=data, publish_time=_ns(t),
-                      sequence=seq[topic])
+        w.add_message(
+            topics[topic], log_time=_ns(t), data=data, publish_time=_ns(t), sequence=seq[topic]
+        )
     w.finish()
     return buf.getvalue()

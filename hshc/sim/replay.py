@@ -34,8 +34,19 @@ from .runner import RunResult
 
 __all__ = ["replay_html", "supervisor_svg", "disabled_events", "replay_data"]
 
-ROBOT_COLORS = ["#d62728", "#1f77b4", "#17becf", "#9467bd", "#2ca02c", "#bcbd22", "#8c564b",
-                "#e377c2", "#7f7f7f", "#000080", "#008080"]
+ROBOT_COLORS = [
+    "#d62728",
+    "#1f77b4",
+    "#17becf",
+    "#9467bd",
+    "#2ca02c",
+    "#bcbd22",
+    "#8c564b",
+    "#e377c2",
+    "#7f7f7f",
+    "#000080",
+    "#008080",
+]
 
 
 def disabled_events(A: Automaton) -> list[list[str]]:
@@ -52,8 +63,10 @@ def disabled_events(A: Automaton) -> list[list[str]]:
         An automaton.
     """
     d = A.delta()
-    return [[e for j, e in enumerate(A.events) if A.controllable[j] and d[i, j] < 0]
-            for i in range(A.n_states)]
+    return [
+        [e for j, e in enumerate(A.events) if A.controllable[j] and d[i, j] < 0]
+        for i in range(A.n_states)
+    ]
 
 
 def _graphviz_svg(dot_text: str) -> str | None:
@@ -62,8 +75,9 @@ def _graphviz_svg(dot_text: str) -> str | None:
     if exe is None:
         return None
     try:
-        proc = subprocess.run([exe, "-Tsvg"], input=dot_text.encode(), capture_output=True,
-                              check=False, timeout=60)
+        proc = subprocess.run(
+            [exe, "-Tsvg"], input=dot_text.encode(), capture_output=True, check=False, timeout=60
+        )
     except (OSError, subprocess.TimeoutExpired):
         return None
     if proc.returncode != 0:
@@ -87,39 +101,57 @@ def _builtin_svg(A: Automaton) -> str:
     n = max(A.n_states, 1)
     r = 60 + 22 * n
     cx = cy = r + 70
-    pos = [(cx + r * math.cos(2 * math.pi * i / n - math.pi / 2),
-            cy + r * math.sin(2 * math.pi * i / n - math.pi / 2)) for i in range(n)]
+    pos = [
+        (
+            cx + r * math.cos(2 * math.pi * i / n - math.pi / 2),
+            cy + r * math.sin(2 * math.pi * i / n - math.pi / 2),
+        )
+        for i in range(n)
+    ]
     edges: dict[tuple[int, int], list[str]] = {}
     for a, e, b in zip(A.src, A.evt, A.dst, strict=True):
         edges.setdefault((int(a), int(b)), []).append(A.events[e])
-    parts = [f'<svg width="{2 * cx:.0f}pt" height="{2 * cy:.0f}pt" '
-             f'viewBox="0 0 {2 * cx:.0f} {2 * cy:.0f}" xmlns="http://www.w3.org/2000/svg">',
-             f'<g class="graph"><title>{html.escape(A.name)}</title>']
+    parts = [
+        f'<svg width="{2 * cx:.0f}pt" height="{2 * cy:.0f}pt" '
+        f'viewBox="0 0 {2 * cx:.0f} {2 * cy:.0f}" xmlns="http://www.w3.org/2000/svg">',
+        f'<g class="graph"><title>{html.escape(A.name)}</title>',
+    ]
     for (a, b), evs in sorted(edges.items()):
         (x0, y0), (x1, y1) = pos[a], pos[b]
         label = html.escape(", ".join(evs))
         title = f"s{a}&#45;&gt;s{b}"
         if a == b:
-            path = (f'<circle cx="{x0:.1f}" cy="{y0 - 38:.1f}" r="14" fill="none" '
-                    'stroke="black"/>')
+            path = f'<circle cx="{x0:.1f}" cy="{y0 - 38:.1f}" r="14" fill="none" stroke="black"/>'
             tx, ty = x0, y0 - 56
         else:
-            path = (f'<line x1="{x0:.1f}" y1="{y0:.1f}" x2="{x1:.1f}" y2="{y1:.1f}" '
-                    'stroke="black" marker-end="url(#arrow)"/>')
+            path = (
+                f'<line x1="{x0:.1f}" y1="{y0:.1f}" x2="{x1:.1f}" y2="{y1:.1f}" '
+                'stroke="black" marker-end="url(#arrow)"/>'
+            )
             tx, ty = x0 + 0.6 * (x1 - x0), y0 + 0.6 * (y1 - y0)
-        parts.append(f'<g class="edge"><title>{title}</title>{path}<text text-anchor="middle" '
-                     f'x="{tx:.1f}" y="{ty:.1f}" font-size="10">{label}</text></g>')
+        parts.append(
+            f'<g class="edge"><title>{title}</title>{path}<text text-anchor="middle" '
+            f'x="{tx:.1f}" y="{ty:.1f}" font-size="10">{label}</text></g>'
+        )
     for i in range(A.n_states):
         x, y = pos[i]
-        ring = (f'<ellipse fill="none" stroke="black" cx="{x:.1f}" cy="{y:.1f}" rx="26" '
-                'ry="26"/>' if A.marked[i] else "")
-        parts.append(f'<g class="node"><title>s{i}</title><ellipse fill="white" stroke="black" '
-                     f'cx="{x:.1f}" cy="{y:.1f}" rx="22" ry="22"/>{ring}<text '
-                     f'text-anchor="middle" x="{x:.1f}" y="{y + 4:.1f}" font-size="11">'
-                     f'{html.escape(A.state_name(i))}</text></g>')
-    parts.insert(1, '<defs><marker id="arrow" viewBox="0 0 10 10" refX="30" refY="5" '
-                 'markerWidth="6" markerHeight="6" orient="auto"><path d="M0,0 L10,5 L0,10 z"/>'
-                 '</marker></defs>')
+        ring = (
+            f'<ellipse fill="none" stroke="black" cx="{x:.1f}" cy="{y:.1f}" rx="26" ry="26"/>'
+            if A.marked[i]
+            else ""
+        )
+        parts.append(
+            f'<g class="node"><title>s{i}</title><ellipse fill="white" stroke="black" '
+            f'cx="{x:.1f}" cy="{y:.1f}" rx="22" ry="22"/>{ring}<text '
+            f'text-anchor="middle" x="{x:.1f}" y="{y + 4:.1f}" font-size="11">'
+            f"{html.escape(A.state_name(i))}</text></g>"
+        )
+    parts.insert(
+        1,
+        '<defs><marker id="arrow" viewBox="0 0 10 10" refX="30" refY="5" '
+        'markerWidth="6" markerHeight="6" orient="auto"><path d="M0,0 L10,5 L0,10 z"/>'
+        "</marker></defs>",
+    )
     parts.append("</g></svg>")
     return "".join(parts)
 
@@ -161,41 +193,67 @@ def replay_data(res: RunResult, graphviz: bool = True) -> dict:
     for k, name in enumerate(res.robots):
         s = series[name]
         modes = s["mode"]
-        robots.append({"name": name, "kind": res.kinds[name],
-                       "color": ROBOT_COLORS[k % len(ROBOT_COLORS)],
-                       "x": _r(s["xyz"][:, 0]), "y": _r(s["xyz"][:, 1]),
-                       "z": _r(s["xyz"][:, 2]), "mode": modes})
+        robots.append(
+            {
+                "name": name,
+                "kind": res.kinds[name],
+                "color": ROBOT_COLORS[k % len(ROBOT_COLORS)],
+                "x": _r(s["xyz"][:, 0]),
+                "y": _r(s["xyz"][:, 1]),
+                "z": _r(s["xyz"][:, 2]),
+                "mode": modes,
+            }
+        )
     t = _r(series[res.robots[0]]["t"]) if res.robots else []
     init, steps = supervisor_timeline(res)
     sups = []
     for a in res.supervisors:
         svg, layout = supervisor_svg(a, graphviz)
         idx = {a.state_name(i): i for i in range(a.n_states)}
-        sups.append({"name": a.name, "svg": svg, "layout": layout,
-                     "states": [a.state_name(i) for i in range(a.n_states)],
-                     "disabled": disabled_events(a),
-                     "timeline": [idx[init[a.name]], *(idx[s.states[a.name]] for s in steps)]})
-    events = [{"t": round(float(tt), 3), "robot": fz.robot, "event": fz.event,
-               "team_event": fz.team_event, "mode": fz.mode,
-               "controllable": bool(fz.controllable), "deciders": list(fz.deciders)}
-              for tt, fz in res.firings]
+        sups.append(
+            {
+                "name": a.name,
+                "svg": svg,
+                "layout": layout,
+                "states": [a.state_name(i) for i in range(a.n_states)],
+                "disabled": disabled_events(a),
+                "timeline": [idx[init[a.name]], *(idx[s.states[a.name]] for s in steps)],
+            }
+        )
+    events = [
+        {
+            "t": round(float(tt), 3),
+            "robot": fz.robot,
+            "event": fz.event,
+            "team_event": fz.team_event,
+            "mode": fz.mode,
+            "controllable": bool(fz.controllable),
+            "deciders": list(fz.deciders),
+        }
+        for tt, fz in res.firings
+    ]
     occ: list[Any] | dict[str, Any] = []
     if res.map_occupied is not None:
         nx, ny = res.map_occupied.shape
         x0, y0, x1, y1 = res.bounds
         cw, ch = (x1 - x0) / nx, (y1 - y0) / ny
-        cells = [[round(x0 + i * cw, 3), round(y0 + j * ch, 3)]
-                 for i, j in zip(*np.nonzero(res.map_occupied), strict=True)]
+        cells = [
+            [round(x0 + i * cw, 3), round(y0 + j * ch, 3)]
+            for i, j in zip(*np.nonzero(res.map_occupied), strict=True)
+        ]
         occ = {"cells": cells, "w": round(cw, 4), "h": round(ch, 4)}
     return {
-        "scenario": res.scenario, "bounds": _r(res.bounds), "t": t, "robots": robots,
-        "trees": [[*_r(p), round(o.trunk_radius, 3), round(o.canopy_radius, 3)]
-                  for p in o.trunks],
-        "cubes": [[*_r(c), round(float(s), 3)] for c, s in zip(o.cubes, o.cube_sizes,
-                                                              strict=True)],
+        "scenario": res.scenario,
+        "bounds": _r(res.bounds),
+        "t": t,
+        "robots": robots,
+        "trees": [[*_r(p), round(o.trunk_radius, 3), round(o.canopy_radius, 3)] for p in o.trunks],
+        "cubes": [[*_r(c), round(float(s), 3)] for c, s in zip(o.cubes, o.cube_sizes, strict=True)],
         "survey": [_r(p[:2]) for p in np.asarray(res.survey, float)],
         "path": [] if res.planned_path is None else [_r(p[:2]) for p in res.planned_path],
-        "map": occ, "supervisors": sups, "events": events,
+        "map": occ,
+        "supervisors": sups,
+        "events": events,
         "initial_modes": dict(res.initial_modes),
     }
 

@@ -136,17 +136,23 @@ def load_supervisors(folder: str | Path, scn: Scenario, which: str = "auto") -> 
     team = set().union(*(c.event_set for c in scn.system.components))
     sups = load_supervisor_folder(folder, team, which)
     if [a.name for a in sups] == ["SUPER"] or any(
-            isinstance(a, Automaton) and a.is_empty for a in sups):
+        isinstance(a, Automaton) and a.is_empty for a in sups
+    ):
         return sups  # an empty one is the first problem to report (simulate says which)
-    want = [f"S_{s.name[2:]}" if s.name.startswith("H_") else f"S_{s.name}"
-            for s in scn.system.specs]
+    want = [
+        f"S_{s.name[2:]}" if s.name.startswith("H_") else f"S_{s.name}" for s in scn.system.specs
+    ]
     missing = [n for n in want if n not in {a.name for a in sups}]
     if missing:
-        where = (" (it was computed on the symmetry quotient, in orbits/: run hshc simulate "
-                 "without --supervisors to synthesize and verify in process)"
-                 if (Path(folder) / "orbits").is_dir() else "")
-        raise InputError(f"{folder}: no supervisor {', '.join(missing)} of "
-                         f"{scn.system.name!r} here{where}")
+        where = (
+            " (it was computed on the symmetry quotient, in orbits/: run hshc simulate "
+            "without --supervisors to synthesize and verify in process)"
+            if (Path(folder) / "orbits").is_dir()
+            else ""
+        )
+        raise InputError(
+            f"{folder}: no supervisor {', '.join(missing)} of {scn.system.name!r} here{where}"
+        )
     return sups
 
 
@@ -224,11 +230,15 @@ def simulate(
         sups = list(supervisors) if supervisors is not None else synthesize_supervisors(scn)
     empty = [s.name for s in sups if isinstance(s, Automaton) and s.is_empty]
     if empty:
-        raise SimError(f"supervisor {empty[0]} is empty: no behaviour of the team satisfies its "
-                       "specification, so there is nothing to run (see hshc synth's report)")
+        raise SimError(
+            f"supervisor {empty[0]} is empty: no behaviour of the team satisfies its "
+            "specification, so there is nothing to run (see hshc synth's report)"
+        )
     system = scn.system
-    robots = [HybridRobot(n, system.component(n), system.hybrid[n], system.event_map[n])
-              for n in system.instances]
+    robots = [
+        HybridRobot(n, system.component(n), system.hybrid[n], system.event_map[n])
+        for n in system.instances
+    ]
     hosts = attached_hosts(system)
     for r in robots:  # a fault subplant has no mission of its own
         if r.name in hosts:
@@ -242,8 +252,21 @@ def simulate(
     obstacles = orchard_obstacles(f)
     world = World(obstacles, f.rates.physics_hz, gui, f.rates.solver_iterations)
     try:
-        res = _loop(scn, world, rt, obstacles, np.random.default_rng(run_seed), gif, max_time,
-                    progress, inject, gui, faults, hosts, run_seed)
+        res = _loop(
+            scn,
+            world,
+            rt,
+            obstacles,
+            np.random.default_rng(run_seed),
+            gif,
+            max_time,
+            progress,
+            inject,
+            gui,
+            faults,
+            hosts,
+            run_seed,
+        )
     finally:
         world.close()
     wall = _time.perf_counter() - wall0
@@ -277,9 +300,21 @@ class _Run:
     map_at_start: tuple[float, int] | None = None
 
 
-def _loop(scn, world, rt: Runtime, obstacles, rng, gif, max_time, progress, inject,
-          gui=False, faults: FaultPlan | None = None, hosts=None, run_seed: int = 0
-          ) -> RunResult:
+def _loop(
+    scn,
+    world,
+    rt: Runtime,
+    obstacles,
+    rng,
+    gif,
+    max_time,
+    progress,
+    inject,
+    gui=False,
+    faults: FaultPlan | None = None,
+    hosts=None,
+    run_seed: int = 0,
+) -> RunResult:
     f = scn.file
     dt = 1.0 / f.rates.control_hz
     subs = f.rates.physics_hz // f.rates.control_hz
@@ -297,13 +332,17 @@ def _loop(scn, world, rt: Runtime, obstacles, rng, gif, max_time, progress, inje
     uav_r, ugv_rs = by_name[uav_name], [by_name[n] for n in ugv_names]
     robot_ids = {uav.body.id, *(b.id for b in team.bodies)}
     lidar = Lidar2D(world.client, f.sensors.lidar_rays, f.sensors.lidar_range, robot_ids)
-    fan = DownwardFan(world.client, f.sensors.fan_rays, f.sensors.fan_deg, {world.ground},
-                      robot_ids)
+    fan = DownwardFan(
+        world.client, f.sensors.fan_rays, f.sensors.fan_deg, {world.ground}, robot_ids
+    )
     names = [uav_name, *ugv_names]
     template = OccupancyGrid.empty(tuple(f.world.bounds), f.map.resolution)
     run = _Run(RobotMaps(names, template), CommGraph(names, uav_name, f.comm, dt, run_seed))
-    run.footprint = footprint_cells(template, obstacles.cubes[:, :3] if len(obstacles.cubes)
-                                    else np.empty((0, 3)), obstacles.cube_sizes)
+    run.footprint = footprint_cells(
+        template,
+        obstacles.cubes[:, :3] if len(obstacles.cubes) else np.empty((0, 3)),
+        obstacles.cube_sizes,
+    )
     everyone = [*names, *attached]
     run.mode_time = {n: {} for n in everyone}
     run.events_per = {n: {} for n in everyone}
@@ -323,8 +362,19 @@ def _loop(scn, world, rt: Runtime, obstacles, rng, gif, max_time, progress, inje
         t = tick * dt
         if faults:
             _faults_before(t, faults, uav, team, by_name, offers)
-        _sense(tick % sense_every == 0, tick % fan_every == 0, uav, team, lidar, fan, rng,
-               f.lidar_noise, uav_r, ugv_rs, run)
+        _sense(
+            tick % sense_every == 0,
+            tick % fan_every == 0,
+            uav,
+            team,
+            lidar,
+            fan,
+            rng,
+            f.lidar_noise,
+            uav_r,
+            ugv_rs,
+            run,
+        )
         if faults and tick % sense_every == 0:
             _faults_sensed(t, faults, uav, team, lidar.max_range, ugv_rs)
         if run.hits:
@@ -347,61 +397,105 @@ def _loop(scn, world, rt: Runtime, obstacles, rng, gif, max_time, progress, inje
             run.end_reason = "complete"
         if run.done_at is not None and t - run.done_at >= f.mission.end_hold:
             break
-        if (faults and run.done_at is None and _stalled(t, run, uav, team, f.mission.stall_time)
-                and not faults.pending(t)):
+        if (
+            faults
+            and run.done_at is None
+            and _stalled(t, run, uav, team, f.mission.stall_time)
+            and not faults.pending(t)
+        ):
             run.end_reason = "stalled"
             break
     sim_time = (tick + 1) * dt
     return RunResult(
-        scenario=f.name, robots=everyone,
+        scenario=f.name,
+        robots=everyone,
         kinds={uav_name: "uav", **{n: "ugv" for n in ugv_names}, **{n: "fault" for n in attached}},
-        trace=run.trace, telemetry=run.telemetry,
-        summary={"sim_time_s": round(sim_time, 6), "_stats": run.stats,
-                 "_mode_time": run.mode_time, "_events_per": run.events_per,
-                 "_done_at": run.done_at, "_band": team.band,
-                 "_end_reason": run.end_reason, "planning": _planning(team),
-                 "_map": _map_summary(run, names, ugv_names)},
-        obstacles=obstacles, bounds=tuple(f.world.bounds), planned_path=team.planned,
-        survey=uav.survey, initial_modes=initial,
+        trace=run.trace,
+        telemetry=run.telemetry,
+        summary={
+            "sim_time_s": round(sim_time, 6),
+            "_stats": run.stats,
+            "_mode_time": run.mode_time,
+            "_events_per": run.events_per,
+            "_done_at": run.done_at,
+            "_band": team.band,
+            "_end_reason": run.end_reason,
+            "planning": _planning(team),
+            "_map": _map_summary(run, names, ugv_names),
+        },
+        obstacles=obstacles,
+        bounds=tuple(f.world.bounds),
+        planned_path=team.planned,
+        survey=uav.survey,
+        initial_modes=initial,
         mode_order={n: list(by_name[n].component.state_names or ()) for n in everyone},
-        frames=run.frames, map_occupied=run.maps.union(names).occupied.copy(),
-        firings=run.firings, terms=run.terms, comm_log=run.net.log,
+        frames=run.frames,
+        map_occupied=run.maps.union(names).occupied.copy(),
+        firings=run.firings,
+        terms=run.terms,
+        comm_log=run.net.log,
         network_events={n: sorted(network_events(system.hybrid[n])) for n in names},
-        footprint=run.footprint, map_origin=template.origin,
-        map_resolution=template.resolution)
+        footprint=run.footprint,
+        map_origin=template.origin,
+        map_resolution=template.resolution,
+    )
 
 
 def _planning(team: UnicycleTeam) -> dict:
     """summary.json ``planning``: the route A* planned last, how often it replanned."""
     pts = team.planned
-    return {"formation_shape": team.shape, "replans": team.replans,
-            "route_points": 0 if pts is None else len(pts),
-            "route_length_m": None if pts is None else round(float(
-                np.linalg.norm(np.diff(pts, axis=0), axis=1).sum()), 4)}
+    return {
+        "formation_shape": team.shape,
+        "replans": team.replans,
+        "route_points": 0 if pts is None else len(pts),
+        "route_length_m": None
+        if pts is None
+        else round(float(np.linalg.norm(np.diff(pts, axis=0), axis=1).sum()), 4),
+    }
 
 
-def _sense(scan: bool, scan_fan: bool, uav: Quadrotor3D, team: UnicycleTeam, lidar: Lidar2D,
-           fan, rng, noise: float, uav_r: HybridRobot, ugv_rs: list[HybridRobot], run: _Run
-           ) -> None:
+def _sense(
+    scan: bool,
+    scan_fan: bool,
+    uav: Quadrotor3D,
+    team: UnicycleTeam,
+    lidar: Lidar2D,
+    fan,
+    rng,
+    noise: float,
+    uav_r: HybridRobot,
+    ugv_rs: list[HybridRobot],
+    run: _Run,
+) -> None:
     """Step 1: bodies; on sensor ticks the lidars of robots running a sensing term; on fan
     ticks the UAV's mapping fan while its own mission is active (hits: ``run.hits``)."""
     uav.read()
     team.read()
     run.hits = {}
     if scan:
-        _scan(uav, team, lidar, rng, noise, bool(SENSING_TERMS.intersection(uav_r.terms)),
-              [bool(SENSING_TERMS.intersection(r.terms)) for r in ugv_rs], run.hits)
+        _scan(
+            uav,
+            team,
+            lidar,
+            rng,
+            noise,
+            bool(SENSING_TERMS.intersection(uav_r.terms)),
+            [bool(SENSING_TERMS.intersection(r.terms)) for r in ugv_rs],
+            run.hits,
+        )
     if scan_fan and uav_r.mission.state == "active":
-        heading = (math.atan2(uav.vel[1], uav.vel[0])
-                   if math.hypot(uav.vel[0], uav.vel[1]) > 0.2 else 0.0)
+        heading = (
+            math.atan2(uav.vel[1], uav.vel[0]) if math.hypot(uav.vel[0], uav.vel[1]) > 0.2 else 0.0
+        )
         occ, _free = fan.scan(uav.pos[0], uav.pos[1], uav.pos[2], heading)
         if len(occ):
             lid = run.hits.get(uav.name)
             run.hits[uav.name] = occ if lid is None else np.vstack([lid, occ])
 
 
-def _map(run: _Run, t: float, faults: FaultPlan | None, uav: Quadrotor3D,
-         team: UnicycleTeam) -> None:
+def _map(
+    run: _Run, t: float, faults: FaultPlan | None, uav: Quadrotor3D, team: UnicycleTeam
+) -> None:
     """Each robot marks its own map with its scans' hits (none from a failed lidar)."""
     for name, pts in run.hits.items():
         ok = uav.lidar_ok if name == uav.name else team.lidar_ok[team.names.index(name)]
@@ -410,8 +504,15 @@ def _map(run: _Run, t: float, faults: FaultPlan | None, uav: Quadrotor3D,
     run.hits = {}
 
 
-def _communicate(t: float, uav: Quadrotor3D, team: UnicycleTeam, run: _Run,
-                 down: list[bool], ugv_rs: list[HybridRobot], scn) -> None:
+def _communicate(
+    t: float,
+    uav: Quadrotor3D,
+    team: UnicycleTeam,
+    run: _Run,
+    down: list[bool],
+    ugv_rs: list[HybridRobot],
+    scn,
+) -> None:
     """Step 2: the connectivity graph C of this tick; each robot's ``network.connected``
     and the UGVs' neighbour sets from it; the maps merged over its components; the
     UGVs' route planned on the map they hold once one of their missions has started."""
@@ -424,8 +525,9 @@ def _communicate(t: float, uav: Quadrotor3D, team: UnicycleTeam, run: _Run,
     grid = maps.union(team.names)
     if grid is not team.map:  # the ONE place the team's map changes (same object: no change)
         team.set_map(grid)  # replans if the new map blocks the route
-    if team.route is None and any(r.mission.state != "received" and r.mission.state
-                                  not in ("none", "offered") for r in ugv_rs):
+    if team.route is None and any(
+        r.mission.state != "received" and r.mission.state not in ("none", "offered") for r in ugv_rs
+    ):
         team.plan(scn)
         fp = run.footprint
         mapped = 0 if fp is None or not len(fp) else int(grid.occupied[fp[:, 0], fp[:, 1]].sum())
@@ -446,17 +548,28 @@ def _map_summary(run: _Run, names: list[str], ugv_names: list[str]) -> dict:
         return int(occ[fp[:, 0], fp[:, 1]].sum()) if n else 0
 
     start = run.map_at_start
-    return {"footprint_cells": n,
-            "ugv_start_s": None if start is None else start[0],
-            "mapped_cells_at_ugv_start": None if start is None else start[1],
-            "mapped_fraction_at_ugv_start": frac(None if start is None else start[1]),
-            "mapped_fraction_end_ugvs": frac(held(ugv_names)),
-            "mapped_fraction_end_team": frac(held(names)),
-            "occupied_cells_end_team": int(run.maps.union(names).occupied.sum())}
+    return {
+        "footprint_cells": n,
+        "ugv_start_s": None if start is None else start[0],
+        "mapped_cells_at_ugv_start": None if start is None else start[1],
+        "mapped_fraction_at_ugv_start": frac(None if start is None else start[1]),
+        "mapped_fraction_end_ugvs": frac(held(ugv_names)),
+        "mapped_fraction_end_team": frac(held(names)),
+        "occupied_cells_end_team": int(run.maps.union(names).occupied.sum()),
+    }
 
 
-def _decide(t: float, dt: float, rt: Runtime, uav: Quadrotor3D, team: UnicycleTeam,
-            injections: list, run: _Run, attached=(), by_name=None) -> None:
+def _decide(
+    t: float,
+    dt: float,
+    rt: Runtime,
+    uav: Quadrotor3D,
+    team: UnicycleTeam,
+    injections: list,
+    run: _Run,
+    attached=(),
+    by_name=None,
+) -> None:
     """Step 3: the runtime's tick (events from guards, requests, enablement, choice).
     A fault subplant reads the quantities of the robot it is attached to."""
     q = {uav.name: uav.quantities()}
@@ -477,8 +590,9 @@ def _decide(t: float, dt: float, rt: Runtime, uav: Quadrotor3D, team: UnicycleTe
         per[fz.event] = per.get(fz.event, 0) + 1
 
 
-def _faults_before(t: float, faults: FaultPlan, uav: Quadrotor3D, team: UnicycleTeam,
-                   by_name: dict, offers: dict) -> None:
+def _faults_before(
+    t: float, faults: FaultPlan, uav: Quadrotor3D, team: UnicycleTeam, by_name: dict, offers: dict
+) -> None:
     """Faults that act before sensing: late missions, stuck wheels, odometry drift, wind,
     and the health flags (lidar.ok, radio.ok) the fault subplants' guards read."""
     for n, at in offers.items():
@@ -492,8 +606,11 @@ def _faults_before(t: float, faults: FaultPlan, uav: Quadrotor3D, team: Unicycle
             team.obstacle_distance[k], team.nearest[k] = team.lidar_range, None
         team.link_ok[k] = not faults.active("link_loss", n, t)
     w = faults.window("wind_gust", uav.name, t)
-    uav.wind = (None if w is None else
-                (w.magnitude * math.cos(w.direction), w.magnitude * math.sin(w.direction), 0.0))
+    uav.wind = (
+        None
+        if w is None
+        else (w.magnitude * math.cos(w.direction), w.magnitude * math.sin(w.direction), 0.0)
+    )
     uav.drift = faults.drift(uav.name, t)
     uav.lidar_ok = not faults.active("lidar_failure", uav.name, t)
     uav.link_ok = not faults.active("link_loss", uav.name, t)
@@ -510,8 +627,14 @@ TEAMMATE_RADIUS = 0.45
 TEAMMATE_NEAR = 0.8
 
 
-def _faults_sensed(t: float, faults: FaultPlan, uav: Quadrotor3D, team: UnicycleTeam,
-                   max_range: float, ugv_rs: Sequence[HybridRobot] = ()) -> None:
+def _faults_sensed(
+    t: float,
+    faults: FaultPlan,
+    uav: Quadrotor3D,
+    team: UnicycleTeam,
+    max_range: float,
+    ugv_rs: Sequence[HybridRobot] = (),
+) -> None:
     """Lidar faults on the fresh scan: no returns (failure, dropout), extra noise (burst).
     A UGV whose lidar is not read this tick (no sensing term runs) keeps its last
     reading: no teammate and no noise is added to a stale value."""
@@ -548,16 +671,17 @@ def _faults_sensed(t: float, faults: FaultPlan, uav: Quadrotor3D, team: Unicycle
             uav.obstacle_distance = min(max(d, 0.0), max_range)
 
 
-def _faults_radio(t: float, faults: FaultPlan, uav: Quadrotor3D, team: UnicycleTeam
-                 ) -> list[bool]:
+def _faults_radio(t: float, faults: FaultPlan, uav: Quadrotor3D, team: UnicycleTeam) -> list[bool]:
     """Radio faults before the graph is built: a dead radio or a partition cuts every
     link of the robot; packet loss cuts them for a tick with the given probability.
     Returns the robots whose radio is down, in the graph's node order (UAV first)."""
+
     def down(n: str) -> bool:
         if faults.active("link_loss", n, t) or faults.active("partition", n, t):
             return True
         w = faults.window("packet_loss", n, t)
         return w is not None and float(faults.noise.random()) < w.magnitude
+
     cut = [down(n) for n in team.names]
     return [down(uav.name), *cut]
 
@@ -567,13 +691,19 @@ def _stalled(t: float, run: _Run, uav: Quadrotor3D, team: UnicycleTeam, limit: f
     still to start or end): the run cannot progress."""
     if t - run.last_event < limit:
         return False
-    moving = math.hypot(*uav.vel) > 0.05 or any(math.hypot(v[0], v[1]) > 0.05
-                                                 for v in team.vel)
+    moving = math.hypot(*uav.vel) > 0.05 or any(math.hypot(v[0], v[1]) > 0.05 for v in team.vel)
     return not moving
 
 
-def _actuate(uav: Quadrotor3D, team: UnicycleTeam, uav_r: HybridRobot,
-             ugv_rs: list[HybridRobot], dt: float, subs: int, world: World) -> None:
+def _actuate(
+    uav: Quadrotor3D,
+    team: UnicycleTeam,
+    uav_r: HybridRobot,
+    ugv_rs: list[HybridRobot],
+    dt: float,
+    subs: int,
+    world: World,
+) -> None:
     """Step 4: each robot's controller runs its active control terms; physics."""
     uav.control(uav_r.controller, uav_r.terms, dt)
     team.control([r.controller for r in ugv_rs], [r.terms for r in ugv_rs], dt)
@@ -600,11 +730,12 @@ def _record(t, dt, uav, team, uav_r, ugv_rs, run: _Run, world, static, tick, eve
 
 def _log_contacts(t: float, stats: _Stats, before: set, uav, team) -> None:
     """Name the bodies of the tick's new contacts (robots by name, the rest 'obstacle')."""
-    names = {uav.body.id: uav.name, **{b.id: n for b, n in zip(team.bodies, team.names,
-                                                                strict=True)}}
+    names = {
+        uav.body.id: uav.name,
+        **{b.id: n for b, n in zip(team.bodies, team.names, strict=True)},
+    }
     for a, b in sorted(stats.contacts - before):
-        stats.contact_log.append((round(t, 6), names.get(a, "obstacle"),
-                                  names.get(b, "obstacle")))
+        stats.contact_log.append((round(t, 6), names.get(a, "obstacle"), names.get(b, "obstacle")))
 
 
 def _bookkeep(stats: _Stats, world: World, uav, team, ugv_rs, static, tick, every) -> None:
@@ -639,33 +770,44 @@ def _bookkeep(stats: _Stats, world: World, uav, team, ugv_rs, static, tick, ever
     # broadphase discard every farther pair (same result, a fraction of the cost)
     for i, b in enumerate(bodies):
         if moving[i]:
-            stats.min_ro = min(stats.min_ro,
-                               closest_distance(c, b, static, min(3.0, stats.min_ro)))
+            stats.min_ro = min(stats.min_ro, closest_distance(c, b, static, min(3.0, stats.min_ro)))
         for j in range(i + 1, len(bodies)):
             if moving[i] or moving[j]:
-                stats.min_rr = min(stats.min_rr,
-                                   closest_distance(c, b, [bodies[j]], min(5.0, stats.min_rr)))
+                stats.min_rr = min(
+                    stats.min_rr, closest_distance(c, b, [bodies[j]], min(5.0, stats.min_rr))
+                )
 
 
-def _noisy(ranges: np.ndarray, rng: np.random.Generator, std: float, max_range: float
-           ) -> np.ndarray:
+def _noisy(
+    ranges: np.ndarray, rng: np.random.Generator, std: float, max_range: float
+) -> np.ndarray:
     """Gaussian range noise on the beams that hit something (one draw per beam)."""
     noise = rng.normal(0.0, std, ranges.shape)
     hit = ranges < max_range
     return np.where(hit, np.clip(ranges + noise, 0.0, max_range), ranges)
 
 
-def _scan(uav: Quadrotor3D, team: UnicycleTeam, lidar: Lidar2D, rng, noise: float,
-          uav_on: bool, ugv_on: list[bool], hits: dict) -> None:
+def _scan(
+    uav: Quadrotor3D,
+    team: UnicycleTeam,
+    lidar: Lidar2D,
+    rng,
+    noise: float,
+    uav_on: bool,
+    ugv_on: list[bool],
+    hits: dict,
+) -> None:
     if uav_on:
-        ranges, pts = lidar.scan(uav.pos[0], uav.pos[1], uav.pos[2] + 0.1, 0.0,
-                                 offset=uav.params.arm_length * 1.5)
+        ranges, pts = lidar.scan(
+            uav.pos[0], uav.pos[1], uav.pos[2] + 0.1, 0.0, offset=uav.params.arm_length * 1.5
+        )
         if noise:
             ranges = _noisy(ranges, rng, noise, lidar.max_range)
         hits[uav.name] = pts[ranges < lidar.max_range]
         uav.obstacle_distance = float(ranges.min())
-        uav.nearest = [(x, y, uav.pos[2])
-                       for x, y in obstacle_clusters(ranges, pts, lidar.max_range)] or None
+        uav.nearest = [
+            (x, y, uav.pos[2]) for x, y in obstacle_clusters(ranges, pts, lidar.max_range)
+        ] or None
     for i in range(len(team.names)):
         if not ugv_on[i]:
             continue
@@ -690,21 +832,31 @@ def _frame(world: World, bounds) -> np.ndarray:
     # steeper and closer than a bird's-eye oblique: the field fills the frame
     view = p.computeViewMatrix([cx, cy - 0.5 * span, 0.8 * span], [cx, cy, 0], [0, 0, 1])
     proj = p.computeProjectionMatrixFOV(50, 4 / 3, 0.1, 4 * span)
-    _w, _h, rgb, _d, _s = p.getCameraImage(FRAME_W, FRAME_H, view, proj,
-                                           renderer=p.ER_TINY_RENDERER,
-                                           physicsClientId=world.client)
+    _w, _h, rgb, _d, _s = p.getCameraImage(
+        FRAME_W, FRAME_H, view, proj, renderer=p.ER_TINY_RENDERER, physicsClientId=world.client
+    )
     return np.asarray(rgb, np.uint8).reshape(FRAME_H, FRAME_W, 4)[:, :, :3].copy()
 
 
 def _stat(xs: list[float], band: tuple[float, float]) -> dict:
     a = np.array(xs)
     if not len(a):
-        return {"samples": 0, "fraction_in_band": None, "mean_m": None, "std_m": None,
-                "min_m": None, "max_m": None}
-    return {"samples": int(len(a)),
-            "fraction_in_band": float(np.mean((a >= band[0]) & (a <= band[1]))),
-            "mean_m": float(a.mean()), "std_m": float(a.std()), "min_m": float(a.min()),
-            "max_m": float(a.max())}
+        return {
+            "samples": 0,
+            "fraction_in_band": None,
+            "mean_m": None,
+            "std_m": None,
+            "min_m": None,
+            "max_m": None,
+        }
+    return {
+        "samples": int(len(a)),
+        "fraction_in_band": float(np.mean((a >= band[0]) & (a <= band[1]))),
+        "mean_m": float(a.mean()),
+        "std_m": float(a.std()),
+        "min_m": float(a.min()),
+        "max_m": float(a.max()),
+    }
 
 
 def _mode_entries(trace, initial: dict[str, str]) -> dict[str, dict[str, int]]:
@@ -718,8 +870,9 @@ def _mode_entries(trace, initial: dict[str, str]) -> dict[str, dict[str, int]]:
     return {r: dict(sorted(m.items())) for r, m in out.items()}
 
 
-def _summary(scn, rt: Runtime, res: RunResult, wall: float, seed: int, supervision: bool,
-             executive: str) -> dict:
+def _summary(
+    scn, rt: Runtime, res: RunResult, wall: float, seed: int, supervision: bool, executive: str
+) -> dict:
     s = res.summary
     stats: _Stats = s.pop("_stats")
     mode_time, events_per = s.pop("_mode_time"), s.pop("_events_per")
@@ -749,28 +902,38 @@ def _summary(scn, rt: Runtime, res: RunResult, wall: float, seed: int, supervisi
         "collisions": int(stats.collisions),
         "collision_log": [{"time": t, "bodies": [a, b]} for t, a, b in stats.contact_log[:200]],
         "monitor_violations": int(rt.monitor.violations),
-        "monitor_log": [{"time": v.time, "event": v.event, "rejected_by": v.rejected_by}
-                        for v in rt.monitor.log[:20]],
+        "monitor_log": [
+            {"time": v.time, "event": v.event, "rejected_by": v.rejected_by}
+            for v in rt.monitor.log[:20]
+        ],
         "spec_violations": len(spec_log),
-        "spec_violation_log": [{"time": round(v.time, 6), "spec": v.spec, "robot": v.robot,
-                                "event": v.event} for v in spec_log[:200]],
+        "spec_violation_log": [
+            {"time": round(v.time, 6), "spec": v.spec, "robot": v.robot, "event": v.event}
+            for v in spec_log[:200]
+        ],
         "invariant_violations": len(rt.breaches),
-        "invariant_violation_log": [{"time": b.time, "robot": b.robot, "mode": b.mode}
-                                    for b in rt.breaches[:200]],
-        "invariant_samples_violated": sum(v[1] for m in rt.invariants.values()
-                                          for v in m.values()),
-        "invariants": {n: {m: {"samples": v[0], "violated": v[1], "first_violation_s": v[2]}
-                           for m, v in sorted(rt.invariants[n].items())} for n in names},
+        "invariant_violation_log": [
+            {"time": b.time, "robot": b.robot, "mode": b.mode} for b in rt.breaches[:200]
+        ],
+        "invariant_samples_violated": sum(v[1] for m in rt.invariants.values() for v in m.values()),
+        "invariants": {
+            n: {
+                m: {"samples": v[0], "violated": v[1], "first_violation_s": v[2]}
+                for m, v in sorted(rt.invariants[n].items())
+            }
+            for n in names
+        },
         "events_total": len(res.trace),
         "events": {n: dict(sorted(events_per[n].items())) for n in names},
         "mode_entries": _mode_entries(res.trace, res.initial_modes),
-        "time_in_mode_s": {n: {m: round(v, 6) for m, v in sorted(mode_time[n].items())}
-                           for n in names},
+        "time_in_mode_s": {
+            n: {m: round(v, 6) for m, v in sorted(mode_time[n].items())} for n in names
+        },
         "final_modes": {r.name: r.mode_name for r in rt.robots},
         "supervisor_states": rt.bank.state_names(),
-        "min_robot_robot_distance_m": None if math.isinf(stats.min_rr)
-        else round(stats.min_rr, 4),
-        "min_robot_obstacle_distance_m": None if math.isinf(stats.min_ro)
+        "min_robot_robot_distance_m": None if math.isinf(stats.min_rr) else round(stats.min_rr, 4),
+        "min_robot_obstacle_distance_m": None
+        if math.isinf(stats.min_ro)
         else round(stats.min_ro, 4),
         "formation": form,
         "map": map_summary,
@@ -784,8 +947,14 @@ def _network_summary(scn, res: RunResult, events_per: dict) -> dict:
     c = scn.file.comm
     nodes = [n for n in res.robots if res.kinds[n] != "fault"]
     most = max([1, *(component_count(nodes, edges) for _t, edges in res.comm_log)])
-    return {"range_m": c.range, "packet_loss": c.packet_loss, "latency_s": c.latency,
-            "link_timeout_s": c.link_timeout, "graph_changes": len(res.comm_log),
-            "max_components": most,
-            "events": {n: {e: events_per[n].get(e, 0) for e in res.network_events.get(n, [])}
-                       for n in nodes}}
+    return {
+        "range_m": c.range,
+        "packet_loss": c.packet_loss,
+        "latency_s": c.latency,
+        "link_timeout_s": c.link_timeout,
+        "graph_changes": len(res.comm_log),
+        "max_components": most,
+        "events": {
+            n: {e: events_per[n].get(e, 0) for e in res.network_events.get(n, [])} for n in nodes
+        },
+    }

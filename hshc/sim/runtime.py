@@ -39,8 +39,9 @@ from .supervision import Monitor, SpecMonitor, SupervisorBank
 __all__ = ["HybridRobot", "Runtime", "Firing", "SupervisorBank", "Monitor", "SpecMonitor"]
 
 #: Sources a robot's own runtime state provides (not measured by the world).
-_OWN = frozenset({"mission.uploaded", "mission.loaded", "mission.active", "mission.finished",
-                  "control.active"})
+_OWN = frozenset(
+    {"mission.uploaded", "mission.loaded", "mission.active", "mission.finished", "control.active"}
+)
 
 
 @dataclass
@@ -74,10 +75,12 @@ class HybridRobot:
         self.mode = self.component.initial
         self.mission = Mission()
         init = hy.initial_values()
-        self.clocks = {v.name: float(init.get(v.name, 0.0)) for v in hy.variables
-                       if v.source == "clock"}
-        bound = [(v.name, v.source) for v in hy.variables
-                 if v.source is not None and v.source != "clock"]
+        self.clocks = {
+            v.name: float(init.get(v.name, 0.0)) for v in hy.variables if v.source == "clock"
+        }
+        bound = [
+            (v.name, v.source) for v in hy.variables if v.source is not None and v.source != "clock"
+        ]
         bound += [(s.name, s.source) for s in hy.signals if s.source is not None]
         #: names read from the measured quantities, and from this robot's own state
         self.bindings = [(n, src) for n, src in bound if src not in _OWN]
@@ -89,8 +92,9 @@ class HybridRobot:
         self._names = [self.component.state_name(i) for i in range(self.component.n_states)]
         self._eidx = {e: i for i, e in enumerate(self.component.events)}
         decl = {e.name: e for e in hy.doc.events}
-        self.control = {n: (tuple(e.control) if e.control is not None else None)
-                        for n, e in decl.items()}
+        self.control = {
+            n: (tuple(e.control) if e.control is not None else None) for n, e in decl.items()
+        }
         self.effect = {n: e.effect for n, e in decl.items()}
         self.controllable = {n: e.controllable for n, e in decl.items()}
         order = {n: (e.priority, k) for k, (n, e) in enumerate(decl.items())}
@@ -100,15 +104,23 @@ class HybridRobot:
             outs = [n for n in decl if self.possible_from(mode, n) >= 0]
             local_of_state[mn] = (
                 sorted((n for n in outs if not decl[n].controllable), key=order.__getitem__),
-                [n for n in outs if decl[n].controllable])
+                [n for n in outs if decl[n].controllable],
+            )
         self._by_mode = local_of_state
-        self._guards = {(self._names.index(m), e): g for (m, e), g in hy.guards.items()
-                        if m in self._names}
+        self._guards = {
+            (self._names.index(m), e): g for (m, e), g in hy.guards.items() if m in self._names
+        }
         #: mode -> local event -> target mode; (mode, event) of self-loops without reset
-        self._succ = [{n: t for n in decl if (t := self.possible_from(m, n)) >= 0}
-                      for m in range(self.component.n_states)]
-        self._quiet_loops = {(m, n) for m, succ in enumerate(self._succ) for n, t in succ.items()
-                             if t == m and (self._names[m], n) not in hy.resets}
+        self._succ = [
+            {n: t for n in decl if (t := self.possible_from(m, n)) >= 0}
+            for m in range(self.component.n_states)
+        ]
+        self._quiet_loops = {
+            (m, n)
+            for m, succ in enumerate(self._succ)
+            for n, t in succ.items()
+            if t == m and (self._names[m], n) not in hy.resets
+        }
         self.generator = EventGenerator(hy)
         flow = hy.flows.get(self.mode_name)
         self.terms = flow.terms if flow is not None else ()
@@ -288,8 +300,13 @@ class Runtime:
         Chooses among the candidate controllable events.
     """
 
-    def __init__(self, robots: Sequence[HybridRobot], supervisors: Sequence[Automaton],
-                 specs: Sequence[Automaton] = (), executive=None):
+    def __init__(
+        self,
+        robots: Sequence[HybridRobot],
+        supervisors: Sequence[Automaton],
+        specs: Sequence[Automaton] = (),
+        executive=None,
+    ):
         self.robots = list(robots)
         self.bank = SupervisorBank(supervisors)
         self.monitor = Monitor([r.component for r in self.robots], supervisors)
@@ -304,8 +321,9 @@ class Runtime:
         self._events = 0
         self._seen: dict[str, int] = {}
 
-    def step(self, time: float, dt: float, quantities: Mapping[str, Mapping[str, object]]
-             ) -> list[Firing]:
+    def step(
+        self, time: float, dt: float, quantities: Mapping[str, Mapping[str, object]]
+    ) -> list[Firing]:
         """One control tick (steps 1-7 of the module docstring) for every robot.
 
         Parameters
@@ -349,14 +367,20 @@ class Runtime:
 
     def _controllable(self, r: HybridRobot, env: Mapping[str, object]) -> str | None:
         ex, bank, emap = self.executive, self.bank, r.event_map
-        asked = [loc for loc in r.generator.requests(r.mode_name, env)
-                 if r.possible(loc) >= 0 and not r.is_noop(loc)
-                 and bank.enabled(emap[loc]) and r.guard(loc, env)]
+        asked = [
+            loc
+            for loc in r.generator.requests(r.mode_name, env)
+            if r.possible(loc) >= 0
+            and not r.is_noop(loc)
+            and bank.enabled(emap[loc])
+            and r.guard(loc, env)
+        ]
         if not ex.explores_for(r.name):
             return ex.choose(asked)
         decision = self._events != self._seen.get(r.name, -1)
-        every = [loc for loc in r.controllable_here()
-                 if bank.enabled(emap[loc]) and r.guard(loc, env)]
+        every = [
+            loc for loc in r.controllable_here() if bank.enabled(emap[loc]) and r.guard(loc, env)
+        ]
         return ex.choose(asked, every, decision)
 
     def _check_invariant(self, time: float, r: HybridRobot, env: Mapping[str, object]) -> None:
@@ -377,8 +401,7 @@ class Runtime:
                 self.breaches.append(InvariantBreach(round(time, 6), r.name, r.mode_name))
         self._breaching[r.name] = not ok
 
-    def _execute(self, time: float, r: HybridRobot, loc: str, env: Mapping[str, object]
-                 ) -> Firing:
+    def _execute(self, time: float, r: HybridRobot, loc: str, env: Mapping[str, object]) -> Firing:
         team = r.event_map[loc]
         self._events += 1
         self.monitor.observe(time, team)
@@ -388,8 +411,15 @@ class Runtime:
         r.fire(loc, env)
         if r.mode == was:
             r.armed[loc] = False
-        return Firing(r.name, loc, team, r.mode_name, r.controllable[loc],
-                      tuple(self.bank.deciders(team)), r.terms)
+        return Firing(
+            r.name,
+            loc,
+            team,
+            r.mode_name,
+            r.controllable[loc],
+            tuple(self.bank.deciders(team)),
+            r.terms,
+        )
 
     def inject(self, time: float, robot: str, local: str) -> Firing:
         """Execute ``local`` on ``robot`` bypassing the executive (tests, fault injection).
@@ -407,6 +437,8 @@ class Runtime:
     def complete(self) -> bool:
         """Every robot finished its mission and the closed loop rests in a marked state
         (every robot's mode and every supervisor's state marked)."""
-        return (all(r.mission.finished_once for r in self.robots)
-                and all(bool(r.component.marked[r.mode]) for r in self.robots)
-                and self.bank.marked())
+        return (
+            all(r.mission.finished_once for r in self.robots)
+            and all(bool(r.component.marked[r.mode]) for r in self.robots)
+            and self.bank.marked()
+        )

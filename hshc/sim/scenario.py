@@ -64,8 +64,11 @@ class CubeDecl(_Strict):
 
     center: XY = Field(description="Centre (x, y), m.")
     size: Pos = Field(0.6, description="Edge length, m.")
-    height: Pos | None = Field(None, description="Height, m (default: the edge length); a "
-                               "tall one is a mast or silo the UAV meets in flight.")
+    height: Pos | None = Field(
+        None,
+        description="Height, m (default: the edge length); a "
+        "tall one is a mast or silo the UAV meets in flight.",
+    )
     yaw_deg: Num = Field(0.0, description="Rotation about the vertical, degrees.")
 
 
@@ -73,7 +76,8 @@ class WorldDecl(_Strict):
     """The field."""
 
     bounds: Box = Field(
-        description="Field rectangle (xmin, ymin, xmax, ymax), m: map extent and UAV survey area.")
+        description="Field rectangle (xmin, ymin, xmax, ymax), m: map extent and UAV survey area."
+    )
     orchard: OrchardDecl | None = Field(None, description="Orchard rows (optional).")
     cubes: list[CubeDecl] = Field(default_factory=list, description="Cube obstacles.")
 
@@ -101,20 +105,32 @@ class MissionDecl(_Strict):
     """The UGVs' mission: goals along a path; A* plans the route to them on the map."""
 
     path: CirclePath | StraightPath = Field(
-        discriminator="kind", description="The mission's goals: the path is sampled into "
-        "waypoints (the last is the target); A* plans the route through them.")
-    waypoint_spacing: Pos = Field(1.5, description="Distance along the path between two "
-                                  "waypoints, m.")
+        discriminator="kind",
+        description="The mission's goals: the path is sampled into "
+        "waypoints (the last is the target); A* plans the route through them.",
+    )
+    waypoint_spacing: Pos = Field(
+        1.5, description="Distance along the path between two waypoints, m."
+    )
     formation: Literal["column", "line_abreast"] = Field(
-        "column", description="Shape of the UGVs' formation: 'column' (one behind the other "
-        "along the route) or 'line_abreast' (side by side, the first UGV on the left).")
+        "column",
+        description="Shape of the UGVs' formation: 'column' (one behind the other "
+        "along the route) or 'line_abreast' (side by side, the first UGV on the left).",
+    )
     ugv_speed: Pos = Field(0.35, description="Target speed along the path, m/s.")
-    lead_in: Num = Field(1.0, ge=0, description="Ignored (the route starts at the team since "
-                         "A* plans it from the start); kept so older scenario files load.")
+    lead_in: Num = Field(
+        1.0,
+        ge=0,
+        description="Ignored (the route starts at the team since "
+        "A* plans it from the start); kept so older scenario files load.",
+    )
     max_time: Pos = Field(600.0, description="Simulated-time limit, s.")
     end_hold: Num = Field(1.0, ge=0, description="Time simulated after the mission completes, s.")
-    stall_time: Pos = Field(20.0, description="With faults: a run in which no event fires and "
-                            "no robot moves for this long ends (end_reason 'stalled'), s.")
+    stall_time: Pos = Field(
+        20.0,
+        description="With faults: a run in which no event fires and "
+        "no robot moves for this long ends (end_reason 'stalled'), s.",
+    )
 
 
 class UAVDecl(_Strict):
@@ -122,12 +138,14 @@ class UAVDecl(_Strict):
 
     instance: str = Field("uav", description="Its instance name in the system file.")
     vehicle: Literal["agricultural", "crazyflie"] = Field(
-        "agricultural", description="QuadrotorParams preset: 1.5 kg agricultural or Crazyflie.")
+        "agricultural", description="QuadrotorParams preset: 1.5 kg agricultural or Crazyflie."
+    )
     start: Pose = Field(description="Start (x, y, yaw_deg) on the ground; also home.")
     speed: Pos = Field(1.5, description="Survey target speed, m/s.")
     survey_spacing: Pos = Field(5.0, description="Distance between lawn-mower survey lines, m.")
-    hover: XY | None = Field(None, description="Where the UAV hovers after the survey (relay "
-                                               "point); default: its home.")
+    hover: XY | None = Field(
+        None, description="Where the UAV hovers after the survey (relay point); default: its home."
+    )
 
 
 class UGVDecl(_Strict):
@@ -142,14 +160,29 @@ class CommDecl(_Strict):
     (map relay, ``network.connected``) and the formation neighbours."""
 
     range: Pos = Field(12.0, description="Radio range between robots (3-D distance), m.")
-    formation_range: Pos = Field(1.5, description="Neighbour range N_i of the formation "
-                                                  "potential between UGVs, m (>= d_max).")
-    packet_loss: Num = Field(0.0, ge=0, lt=1, description="Probability that a link loses "
-                             "a tick's packet (seeded by the scenario's seed).")
-    link_timeout: Pos = Field(0.1, le=60, description="A link in range stays up until no "
-                              "packet has passed for this long, s.")
-    latency: Num = Field(0.0, ge=0, le=10, description="Delay with which each robot "
-                         "perceives the graph (its neighbours' messages), s.")
+    formation_range: Pos = Field(
+        1.5,
+        description="Neighbour range N_i of the formation potential between UGVs, m (>= d_max).",
+    )
+    packet_loss: Num = Field(
+        0.0,
+        ge=0,
+        lt=1,
+        description="Probability that a link loses "
+        "a tick's packet (seeded by the scenario's seed).",
+    )
+    link_timeout: Pos = Field(
+        0.1,
+        le=60,
+        description="A link in range stays up until no packet has passed for this long, s.",
+    )
+    latency: Num = Field(
+        0.0,
+        ge=0,
+        le=10,
+        description="Delay with which each robot "
+        "perceives the graph (its neighbours' messages), s.",
+    )
 
 
 class SensorDecl(_Strict):
@@ -159,8 +192,9 @@ class SensorDecl(_Strict):
     lidar_range: Pos = Field(5.0, description="2-D lidar range, m.")
     rate_hz: Pos = Field(10.0, description="Lidar and mapping rate, Hz (divides control_hz).")
     fan_rays: int = Field(81, ge=3, le=2048, description="Beams of the UAV's downward fan.")
-    fan_rate_hz: Pos = Field(25.0, description="Rate of the UAV's mapping fan, Hz (divides "
-                             "control_hz).")
+    fan_rate_hz: Pos = Field(
+        25.0, description="Rate of the UAV's mapping fan, Hz (divides control_hz)."
+    )
     fan_deg: Pos = Field(100.0, lt=170, description="Full angle of the downward fan, degrees.")
 
 
@@ -184,28 +218,36 @@ class ScenarioFile(_Strict):
 
     kind: Literal["scenario"] = Field(description="'scenario'.")
     name: Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_\-]*$")] = Field(
-        description="Scenario name.")
+        description="Scenario name."
+    )
     description: str = Field("", description="What the scenario shows.")
     system: str = Field(description="The team's kind: system file, relative to this file.")
     parameters: dict[str, int | float | bool] = Field(
-        default_factory=dict, description="System parameter overrides (e.g. n_ugv).")
+        default_factory=dict, description="System parameter overrides (e.g. n_ugv)."
+    )
     seed: int = Field(0, ge=0, description="Seed of the run's numpy Generator (sensor noise).")
     lidar_noise: Num = Field(0.0, ge=0, description="Std. dev. of lidar range noise, m.")
     rates: RatesDecl = Field(
-        default_factory=lambda: RatesDecl.model_validate({}), description="Loop rates.")
+        default_factory=lambda: RatesDecl.model_validate({}), description="Loop rates."
+    )
     world: WorldDecl = Field(description="Field, orchard, cubes.")
     uav: UAVDecl = Field(description="The UAV.")
     ugvs: list[UGVDecl] = Field(min_length=1, description="The UGVs, one per UGV instance.")
     mission: MissionDecl = Field(description="UGV mission path and limits.")
     comm: CommDecl = Field(
-        default_factory=lambda: CommDecl.model_validate({}), description="Communication.")
+        default_factory=lambda: CommDecl.model_validate({}), description="Communication."
+    )
     sensors: SensorDecl = Field(
-        default_factory=lambda: SensorDecl.model_validate({}), description="Lidars.")
+        default_factory=lambda: SensorDecl.model_validate({}), description="Lidars."
+    )
     map: MapDecl = Field(
-        default_factory=lambda: MapDecl.model_validate({}), description="Occupancy map and A*.")
+        default_factory=lambda: MapDecl.model_validate({}), description="Occupancy map and A*."
+    )
     faults: list[FaultDecl] = Field(
-        default_factory=list, max_length=1000,
-        description="Injected faults (hshc.sim.faults): times or rates, seeded by the seed.")
+        default_factory=list,
+        max_length=1000,
+        description="Injected faults (hshc.sim.faults): times or rates, seeded by the seed.",
+    )
 
 
 def scenario_schema() -> dict[str, Any]:
@@ -254,27 +296,40 @@ def _sizes(f: ScenarioFile, pos: Any, out: Collector) -> bool:
     b = f.world.bounds
     bad = False
     if max(abs(v) for v in b) > MAX_EXTENT:
-        out.add(pos.value(("world", "bounds")), f"bounds {b}: a coordinate beyond "
-                f"{MAX_EXTENT:g} m (the simulator covers fields, not continents)")
+        out.add(
+            pos.value(("world", "bounds")),
+            f"bounds {b}: a coordinate beyond "
+            f"{MAX_EXTENT:g} m (the simulator covers fields, not continents)",
+        )
         return True
     cells = ((b[2] - b[0]) / f.map.resolution) * ((b[3] - b[1]) / f.map.resolution)
     if cells > MAX_MAP_CELLS:
-        out.add(pos.value(("map", "resolution")) if "map" in f.model_fields_set else
-                pos.value(("world", "bounds")), f"the occupancy map would have {cells:.3g} "
-                f"cells (at most {MAX_MAP_CELLS:,}): use a coarser map resolution")
+        out.add(
+            pos.value(("map", "resolution"))
+            if "map" in f.model_fields_set
+            else pos.value(("world", "bounds")),
+            f"the occupancy map would have {cells:.3g} "
+            f"cells (at most {MAX_MAP_CELLS:,}): use a coarser map resolution",
+        )
         bad = True
     lines = (b[3] - b[1]) / f.uav.survey_spacing
     if lines > MAX_SURVEY_LINES:
-        out.add(pos.value(("uav", "survey_spacing")), f"survey_spacing {f.uav.survey_spacing:g}"
-                f" m gives {lines:.3g} survey lines over the field (at most "
-                f"{MAX_SURVEY_LINES:,})")
+        out.add(
+            pos.value(("uav", "survey_spacing")),
+            f"survey_spacing {f.uav.survey_spacing:g}"
+            f" m gives {lines:.3g} survey lines over the field (at most "
+            f"{MAX_SURVEY_LINES:,})",
+        )
         bad = True
     p = f.mission.path
-    length = 2 * math.pi * p.radius * p.turns if isinstance(p, CirclePath) else math.dist(
-        p.start, p.end)
+    length = (
+        2 * math.pi * p.radius * p.turns if isinstance(p, CirclePath) else math.dist(p.start, p.end)
+    )
     if length / 0.2 > MAX_PATH_POINTS:
-        out.add(pos.value(("mission", "path")), f"the mission path is {length:.3g} m long "
-                f"(at most {0.2 * MAX_PATH_POINTS:g} m)")
+        out.add(
+            pos.value(("mission", "path")),
+            f"the mission path is {length:.3g} m long (at most {0.2 * MAX_PATH_POINTS:g} m)",
+        )
         bad = True
     return bad
 
@@ -282,29 +337,38 @@ def _sizes(f: ScenarioFile, pos: Any, out: Collector) -> bool:
 def _check(f: ScenarioFile, pos: Any, out: Collector) -> None:
     r = f.rates
     if r.physics_hz % r.control_hz:
-        out.add(pos.value(("rates", "physics_hz")),
-                f"physics_hz {r.physics_hz} is not a multiple of control_hz {r.control_hz}")
+        out.add(
+            pos.value(("rates", "physics_hz")),
+            f"physics_hz {r.physics_hz} is not a multiple of control_hz {r.control_hz}",
+        )
     for key in ("rate_hz", "fan_rate_hz"):
         hz = getattr(f.sensors, key)
         ratio = r.control_hz / hz
         if abs(ratio - round(ratio)) > 1e-9 or ratio < 1:
-            out.add(pos.value(("sensors", key)),
-                    f"{key} {hz:g} must divide control_hz {r.control_hz}")
+            out.add(
+                pos.value(("sensors", key)), f"{key} {hz:g} must divide control_hz {r.control_hz}"
+            )
     b = f.world.bounds
     if not (b[0] < b[2] and b[1] < b[3]):
-        out.add(pos.value(("world", "bounds")),
-                "bounds must be (xmin, ymin, xmax, ymax) with xmin < xmax and ymin < ymax")
+        out.add(
+            pos.value(("world", "bounds")),
+            "bounds must be (xmin, ymin, xmax, ymax) with xmin < xmax and ymin < ymax",
+        )
         return
     if _sizes(f, pos, out):
         return
         return
     if not _inside(b, f.uav.start[0], f.uav.start[1]):
-        out.add(pos.value(("uav", "start")), f"UAV start {f.uav.start[:2]} is outside the "
-                f"field bounds {b}")
+        out.add(
+            pos.value(("uav", "start")),
+            f"UAV start {f.uav.start[:2]} is outside the field bounds {b}",
+        )
     for i, u in enumerate(f.ugvs):
         if not _inside(b, u.start[0], u.start[1]):
-            out.add(pos.value(("ugvs", i, "start")), f"start of {u.instance!r} "
-                    f"{u.start[:2]} is outside the field bounds {b}")
+            out.add(
+                pos.value(("ugvs", i, "start")),
+                f"start of {u.instance!r} {u.start[:2]} is outside the field bounds {b}",
+            )
     seen: dict[str, int] = {}
     for i, u in enumerate(f.ugvs):
         if u.instance in seen or u.instance == f.uav.instance:
@@ -313,8 +377,10 @@ def _check(f: ScenarioFile, pos: Any, out: Collector) -> None:
     p = f.mission.path
     pts: list[Sequence[float]]
     if isinstance(p, CirclePath):
-        pts = [(p.center[0] + s * p.radius, p.center[1] + t * p.radius)
-               for s, t in ((1, 0), (-1, 0), (0, 1), (0, -1))]
+        pts = [
+            (p.center[0] + s * p.radius, p.center[1] + t * p.radius)
+            for s, t in ((1, 0), (-1, 0), (0, 1), (0, -1))
+        ]
     else:
         pts = [p.start, p.end]
         if math.dist(p.start, p.end) == 0:
@@ -324,8 +390,10 @@ def _check(f: ScenarioFile, pos: Any, out: Collector) -> None:
     for i, row in enumerate(f.world.orchard.rows if f.world.orchard else []):
         for key in ("start", "end"):
             if not _inside(b, *getattr(row, key)):
-                out.add(pos.value(("world", "orchard", "rows", i, key)),
-                        f"tree row {key} {getattr(row, key)} is outside the field bounds {b}")
+                out.add(
+                    pos.value(("world", "orchard", "rows", i, key)),
+                    f"tree row {key} {getattr(row, key)} is outside the field bounds {b}",
+                )
 
 
 def attached_hosts(system: System) -> dict[str, str]:
@@ -350,23 +418,36 @@ def attached_hosts(system: System) -> dict[str, str]:
 def _check_faults(f: ScenarioFile, bodies: dict[str, str], pos: Any, out: Collector) -> None:
     for i, fd in enumerate(f.faults):
         if fd.robot != "all" and fd.robot not in bodies:
-            out.add(pos.value(("faults", i, "robot")), f"fault {fd.kind!r}: no robot "
-                    f"{fd.robot!r} (robots: {', '.join(bodies)}, or 'all')")
+            out.add(
+                pos.value(("faults", i, "robot")),
+                f"fault {fd.kind!r}: no robot {fd.robot!r} (robots: {', '.join(bodies)}, or 'all')",
+            )
             continue
         if fd.at is None and fd.rate is None and fd.kind not in ("mission_lost",):
-            out.add(pos.key(("faults", i)), f"fault {fd.kind!r}: give 'at' (s) or 'rate' "
-                    "(per minute)")
+            out.add(
+                pos.key(("faults", i)), f"fault {fd.kind!r}: give 'at' (s) or 'rate' (per minute)"
+            )
         if fd.at is not None and fd.rate is not None:
-            out.add(pos.value(("faults", i, "rate")), f"fault {fd.kind!r}: 'at' and 'rate' "
-                    "exclude each other")
+            out.add(
+                pos.value(("faults", i, "rate")),
+                f"fault {fd.kind!r}: 'at' and 'rate' exclude each other",
+            )
         kind = bodies.get(fd.robot)
-        if kind == "quadrotor" and fd.kind in UGV_ONLY or kind == "unicycle" and \
-                fd.kind in UAV_ONLY:
-            out.add(pos.value(("faults", i, "kind")), f"fault {fd.kind!r} does not apply to "
-                    f"{fd.robot!r} (a {kind} body)")
+        if (
+            kind == "quadrotor"
+            and fd.kind in UGV_ONLY
+            or kind == "unicycle"
+            and fd.kind in UAV_ONLY
+        ):
+            out.add(
+                pos.value(("faults", i, "kind")),
+                f"fault {fd.kind!r} does not apply to {fd.robot!r} (a {kind} body)",
+            )
         if fd.kind == "packet_loss" and fd.magnitude > 1:
-            out.add(pos.value(("faults", i, "magnitude")), "packet_loss magnitude is a "
-                    "probability (0..1)")
+            out.add(
+                pos.value(("faults", i, "magnitude")),
+                "packet_loss magnitude is a probability (0..1)",
+            )
 
 
 def _check_team(f: ScenarioFile, system: System, pos: Any, out: Collector) -> None:
@@ -374,21 +455,29 @@ def _check_team(f: ScenarioFile, system: System, pos: Any, out: Collector) -> No
     names = [n for n in system.instances if n not in attached]
     for n, host in attached.items():
         if host not in names:
-            out.add(pos.value(("system",)), f"instance {n!r} has no flows (a subplant) but "
-                    f"no robot {host!r} its name starts with to attach to")
+            out.add(
+                pos.value(("system",)),
+                f"instance {n!r} has no flows (a subplant) but "
+                f"no robot {host!r} its name starts with to attach to",
+            )
     if f.uav.instance not in names:
-        out.add(pos.value(("uav", "instance")), f"the system has no instance "
-                f"{f.uav.instance!r} (instances: {', '.join(names)})")
+        out.add(
+            pos.value(("uav", "instance")),
+            f"the system has no instance {f.uav.instance!r} (instances: {', '.join(names)})",
+        )
     ugvs = [n for n in names if n != f.uav.instance]
     given = [u.instance for u in f.ugvs]
     for i, u in enumerate(f.ugvs):
         if u.instance not in names:
-            out.add(pos.value(("ugvs", i, "instance")), f"the system has no instance "
-                    f"{u.instance!r} (instances: {', '.join(names)})")
+            out.add(
+                pos.value(("ugvs", i, "instance")),
+                f"the system has no instance {u.instance!r} (instances: {', '.join(names)})",
+            )
     missing = [n for n in ugvs if n not in given]
     if missing:
-        out.add(pos.key(("ugvs",)), f"no start pose for instance(s) {', '.join(missing)} of "
-                f"the system")
+        out.add(
+            pos.key(("ugvs",)), f"no start pose for instance(s) {', '.join(missing)} of the system"
+        )
     bodies = {f.uav.instance: "quadrotor", **{n: "unicycle" for n in ugvs}}
     _check_faults(f, bodies, pos, out)
     checked: set[Path] = set()
@@ -402,14 +491,19 @@ def _check_team(f: ScenarioFile, system: System, pos: Any, out: Collector) -> No
     for n in ugvs:
         uh = system.hybrid.get(n)
         if uh is not None and f.comm.formation_range < float(uh.parameters.get("d_max", 0.0)):
-            out.add(pos.value(("comm", "formation_range")),
-                    f"formation_range {f.comm.formation_range:g} is below d_max "
-                    f"{uh.parameters['d_max']:g} of {n}")
+            out.add(
+                pos.value(("comm", "formation_range")),
+                f"formation_range {f.comm.formation_range:g} is below d_max "
+                f"{uh.parameters['d_max']:g} of {n}",
+            )
             break
     for inst in system.instances:
         if inst not in system.hybrid:
-            out.add(pos.value(("system",)), f"instance {inst!r} has no hybrid automaton "
-                    "(kind: hybrid_automaton); the simulator needs its flows and guards")
+            out.add(
+                pos.value(("system",)),
+                f"instance {inst!r} has no hybrid automaton "
+                "(kind: hybrid_automaton); the simulator needs its flows and guards",
+            )
 
 
 def _check_flows(hy: Any, ctl_of: dict[str, str], body: str, out: Collector) -> None:
@@ -419,38 +513,53 @@ def _check_flows(hy: Any, ctl_of: dict[str, str], body: str, out: Collector) -> 
     consts = dict(hy.parameters)
     for i, st in enumerate(hy.doc.states):
         if st.flow is None:
-            out.add(pos.key(("states", i)), f"mode {st.name!r} has no flow: the simulator "
-                    "needs its controller")
+            out.add(
+                pos.key(("states", i)),
+                f"mode {st.name!r} has no flow: the simulator needs its controller",
+            )
             continue
         c = CONTROLLERS.get(st.flow.controller)
         if c is None or c.body != body:
             known = sorted(k for k, v in CONTROLLERS.items() if v.body == body)
-            out.add(pos.value(("states", i, "flow", "controller")), f"mode {st.name!r}: "
-                    f"controller {st.flow.controller!r} does not drive a {body} body "
-                    f"(known: {', '.join(known)})")
+            out.add(
+                pos.value(("states", i, "flow", "controller")),
+                f"mode {st.name!r}: "
+                f"controller {st.flow.controller!r} does not drive a {body} body "
+                f"(known: {', '.join(known)})",
+            )
             continue
         for j, term in enumerate(st.flow.terms):
             if term not in c.terms:
-                out.add(pos.value(("states", i, "flow", "terms", j)), f"mode {st.name!r}: "
-                        f"controller {st.flow.controller!r} has no term {term!r} "
-                        f"(its terms: {', '.join(sorted(c.terms)) or 'none'})")
+                out.add(
+                    pos.value(("states", i, "flow", "terms", j)),
+                    f"mode {st.name!r}: "
+                    f"controller {st.flow.controller!r} has no term {term!r} "
+                    f"(its terms: {', '.join(sorted(c.terms)) or 'none'})",
+                )
         vals: dict[str, float] = {}
         for k in c.params:
             v = hy.flows[st.name].params.get(k)
             if v is None:
-                out.add(pos.key(("states", i, "flow")), f"mode {st.name!r}: controller "
-                        f"{st.flow.controller!r} needs parameter {k!r}")
+                out.add(
+                    pos.key(("states", i, "flow")),
+                    f"mode {st.name!r}: controller {st.flow.controller!r} needs parameter {k!r}",
+                )
                 continue
             if hasattr(v, "names") and not set(v.names) <= set(consts):
-                out.add(pos.value(("states", i, "flow", "params", k)), f"flow parameter {k!r} "
-                        "must be constant (read only parameters)")
+                out.add(
+                    pos.value(("states", i, "flow", "params", k)),
+                    f"flow parameter {k!r} must be constant (read only parameters)",
+                )
                 continue
             vals[k] = float(v.evaluate(consts) if hasattr(v, "evaluate") else v)
         prev = seen.setdefault(st.flow.controller, vals)
         if prev != vals:
-            out.add(pos.value(("states", i, "flow", "params")), f"mode {st.name!r}: "
-                    f"parameters of controller {st.flow.controller!r} differ from another "
-                    "mode's (one controller per body has one set of parameters)")
+            out.add(
+                pos.value(("states", i, "flow", "params")),
+                f"mode {st.name!r}: "
+                f"parameters of controller {st.flow.controller!r} differ from another "
+                "mode's (one controller per body has one set of parameters)",
+            )
 
 
 def _check_controls(hy: Any, ctl_of: dict[str, str], out: Collector) -> None:
@@ -464,9 +573,12 @@ def _check_controls(hy: Any, ctl_of: dict[str, str], out: Collector) -> None:
             continue
         for j, term in enumerate(ev.control):
             if term not in c.terms:
-                out.add(pos.value(("events", idx[t.event], "control", j)), f"event {t.event!r} "
-                        f"leads to mode {t.target!r}, whose controller {ctl_of[t.target]!r} "
-                        f"has no term {term!r}")
+                out.add(
+                    pos.value(("events", idx[t.event], "control", j)),
+                    f"event {t.event!r} "
+                    f"leads to mode {t.target!r}, whose controller {ctl_of[t.target]!r} "
+                    f"has no term {term!r}",
+                )
 
 
 def _check_sources(hy: Any, body: str, out: Collector) -> None:
@@ -480,20 +592,31 @@ def _check_sources(hy: Any, body: str, out: Collector) -> None:
                 continue
             measured.add(d.name)
             if d.source not in have:
-                out.add(pos.value((key, i, "source")), f"{d.name}: source {d.source!r} is "
-                        f"not measured on a {body} body{did_you_mean(d.source, have)}")
+                out.add(
+                    pos.value((key, i, "source")),
+                    f"{d.name}: source {d.source!r} is "
+                    f"not measured on a {body} body{did_you_mean(d.source, have)}",
+                )
     read: set[str] = set()
-    for ex in (*hy.invariants.values(), *hy.guards.values(),
-               *(r.when for r in hy.requests if r.when is not None),
-               *(e for rs in hy.resets.values() for e in rs.values())):
+    for ex in (
+        *hy.invariants.values(),
+        *hy.guards.values(),
+        *(r.when for r in hy.requests if r.when is not None),
+        *(e for rs in hy.resets.values() for e in rs.values()),
+    ):
         read |= set(ex.names)
-    where = {d.name: (key, i) for key, items in (("variables", hy.doc.variables),
-                                                 ("signals", hy.doc.signals))
-             for i, d in enumerate(items)}
+    where = {
+        d.name: (key, i)
+        for key, items in (("variables", hy.doc.variables), ("signals", hy.doc.signals))
+        for i, d in enumerate(items)
+    }
     for name in sorted(read - measured):
         at = pos.key(where[name]) if name in where else (1, 1)
-        out.add(at, f"{name!r} is read by a guard, invariant, reset or generator rule but "
-                "has no 'source': the simulator does not know what to measure for it")
+        out.add(
+            at,
+            f"{name!r} is read by a guard, invariant, reset or generator rule but "
+            "has no 'source': the simulator does not know what to measure for it",
+        )
 
 
 def check_model_for_body(hy: Any, body: str, out: Collector) -> None:
@@ -534,10 +657,12 @@ def load_scenario(path: str | Path, parameters: dict[str, Any] | None = None) ->
     f, doc = read_kind_file(path, "scenario", out, " (use hshc synth/validate for model files)")
     _check(f, doc.positions, out)
     out.raise_if_any()
-    sys_path = (path.parent / f.system)
+    sys_path = path.parent / f.system
     if not sys_path.is_file():
-        out.add(doc.positions.value(("system",)), f"system file {f.system!r} not found "
-                f"(looked for {display_path(sys_path)})")
+        out.add(
+            doc.positions.value(("system",)),
+            f"system file {f.system!r} not found (looked for {display_path(sys_path)})",
+        )
         out.raise_if_any()
     params = {**f.parameters, **(parameters or {})}
     system = load_system(sys_path, params or None)

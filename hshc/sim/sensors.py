@@ -54,8 +54,9 @@ class Lidar2D:
         self._start = np.empty((rays, 3))
         self._end = np.empty((rays, 3))
 
-    def scan(self, x: float, y: float, z: float, yaw: float,
-             offset: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    def scan(
+        self, x: float, y: float, z: float, yaw: float, offset: float = 0.0
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Return the ranges (K,) and the world hit points (K, 2) of one scan.
 
         ``offset`` starts every beam that far from the centre (outside the own hull).
@@ -101,14 +102,16 @@ class DownwardFan:
         Bodies whose hits are discarded.
     """
 
-    def __init__(self, client: int, rays: int, fov_deg: float, ground_ids: set[int],
-                 ignore: set[int]):
+    def __init__(
+        self, client: int, rays: int, fov_deg: float, ground_ids: set[int], ignore: set[int]
+    ):
         self.client, self.ground, self.ignore = client, ground_ids, ignore
         half = math.radians(fov_deg) / 2
         self.tilt = np.linspace(-half, half, rays)
 
-    def scan(self, x: float, y: float, z: float, heading: float,
-             reach: float = 20.0) -> tuple[np.ndarray, np.ndarray]:
+    def scan(
+        self, x: float, y: float, z: float, heading: float, reach: float = 20.0
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Return ``(obstacle points (K, 2), free ground points (F, 2))`` of one fan.
 
         Parameters
@@ -122,8 +125,7 @@ class DownwardFan:
         # the fan is perpendicular to the heading: lateral unit vector
         lx, ly = -math.sin(heading), math.cos(heading)
         t = np.tan(self.tilt)
-        ends = np.column_stack([x + lx * t * reach, y + ly * t * reach,
-                                np.full(len(t), z - reach)])
+        ends = np.column_stack([x + lx * t * reach, y + ly * t * reach, np.full(len(t), z - reach)])
         start = np.tile([x, y, z - 0.1], (len(t), 1))
         res = p.rayTestBatch(start.tolist(), ends.tolist(), physicsClientId=self.client)
         occ: list = []
@@ -132,8 +134,10 @@ class DownwardFan:
             if uid < 0 or uid in self.ignore:
                 continue
             (free if uid in self.ground else occ).append(pos[:2])
-        return (np.asarray(occ, dtype=float).reshape(-1, 2),
-                np.asarray(free, dtype=float).reshape(-1, 2))
+        return (
+            np.asarray(occ, dtype=float).reshape(-1, 2),
+            np.asarray(free, dtype=float).reshape(-1, 2),
+        )
 
 
 def closest_distance(client: int, body: int, others: list[int], max_distance: float) -> float:
@@ -155,8 +159,9 @@ def closest_distance(client: int, body: int, others: list[int], max_distance: fl
     return float(best)
 
 
-def obstacle_clusters(ranges: np.ndarray, points: np.ndarray, max_range: float,
-                      gap: float = CLUSTER_GAP) -> list[tuple[float, float]]:
+def obstacle_clusters(
+    ranges: np.ndarray, points: np.ndarray, max_range: float, gap: float = CLUSTER_GAP
+) -> list[tuple[float, float]]:
     """The obstacles one 360-degree scan sees: the nearest hit of each cluster, nearest
     first (the set ``O_i`` of eq. ``uo``).
 

@@ -26,11 +26,30 @@ from __future__ import annotations
 
 __all__ = ["SOURCES", "Mission", "MISSION_STEPS"]
 
-_COMMON = ("body.x", "body.y", "body.vx", "body.vy", "body.yaw", "body.speed",
-           "body.yaw_rate", "vp.x", "vp.y", "vp.vx", "vp.vy", "lidar.min_range",
-           "mission.uploaded", "mission.loaded", "mission.active", "mission.finished",
-           "mission.goal_distance", "network.connected", "control.active", "clock",
-           "lidar.ok", "radio.ok")
+_COMMON = (
+    "body.x",
+    "body.y",
+    "body.vx",
+    "body.vy",
+    "body.yaw",
+    "body.speed",
+    "body.yaw_rate",
+    "vp.x",
+    "vp.y",
+    "vp.vx",
+    "vp.vy",
+    "lidar.min_range",
+    "mission.uploaded",
+    "mission.loaded",
+    "mission.active",
+    "mission.finished",
+    "mission.goal_distance",
+    "network.connected",
+    "control.active",
+    "clock",
+    "lidar.ok",
+    "radio.ok",
+)
 
 #: Sources each body kind provides.
 SOURCES: dict[str, frozenset[str]] = {
@@ -93,5 +112,9 @@ class Mission:
     def flags(self) -> dict[str, bool]:
         """The boolean ``mission.*`` sources."""
         s = self.state
-        return {"mission.uploaded": s == "offered", "mission.loaded": s == "received",
-                "mission.active": s == "active", "mission.finished": s == "finished"}
+        return {
+            "mission.uploaded": s == "offered",
+            "mission.loaded": s == "received",
+            "mission.active": s == "active",
+            "mission.finished": s == "finished",
+        }

@@ -45,13 +45,15 @@ class _Tracker:
 
     def _allows(self, k: int, j: int, event: str) -> bool:
         d = self._delta[k]
-        return bool(d[self.state[k], j] >= 0) if d is not None else \
-            self.automata[k].enabled(event)
+        return bool(d[self.state[k], j] >= 0) if d is not None else self.automata[k].enabled(event)
 
     def blockers(self, event: str) -> list[str]:
         """Names of the automata that know ``event`` and cannot take it now."""
-        return [self.automata[k].name for k, j in self.holders.get(event, ())
-                if not self._allows(k, j, event)]
+        return [
+            self.automata[k].name
+            for k, j in self.holders.get(event, ())
+            if not self._allows(k, j, event)
+        ]
 
     def advance(self, event: str) -> None:
         """Advance every automaton that knows ``event`` (one that blocks it stays put)."""
@@ -66,14 +68,17 @@ class _Tracker:
 
     def marked(self) -> bool:
         """Every automaton is in a marked state."""
-        return all(bool(a.marked[s]) if isinstance(a, Automaton)
-                   else bool(a.quotient.marked[a.state])
-                   for a, s in zip(self.automata, self.state, strict=True))
+        return all(
+            bool(a.marked[s]) if isinstance(a, Automaton) else bool(a.quotient.marked[a.state])
+            for a, s in zip(self.automata, self.state, strict=True)
+        )
 
     def state_names(self) -> dict[str, str]:
         """Automaton name -> current state name."""
-        return {a.name: a.state_name(s) if isinstance(a, Automaton) else a.state_name()
-                for a, s in zip(self.automata, self.state, strict=True)}
+        return {
+            a.name: a.state_name(s) if isinstance(a, Automaton) else a.state_name()
+            for a, s in zip(self.automata, self.state, strict=True)
+        }
 
 
 class SupervisorBank(_Tracker):
@@ -103,8 +108,10 @@ class SupervisorBank(_Tracker):
         """
         if self.online:
             return all(self._allows(k, j, event) for k, j in self.holders.get(event, ()))
-        return all(self._delta[k][self.state[k], j] >= 0  # type: ignore[index]
-                   for k, j in self.holders.get(event, ()))
+        return all(
+            self._delta[k][self.state[k], j] >= 0  # type: ignore[index]
+            for k, j in self.holders.get(event, ())
+        )
 
     def deciders(self, event: str) -> list[str]:
         """Names of the supervisors whose alphabet contains ``event``.
@@ -170,8 +177,7 @@ class Monitor(_Tracker):
             An event name.
         """
         self.events += 1
-        bad = self.blockers(event) if event in self.holders else [
-            "<no component has this event>"]
+        bad = self.blockers(event) if event in self.holders else ["<no component has this event>"]
         self.advance(event)
         if bad:
             self.log.append(Violation(time, event, bad))

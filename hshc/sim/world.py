@@ -52,8 +52,9 @@ class Obstacles:
         """Centres (K, 2) and radii (K,) of the ground-level obstacles (trunks, cubes)."""
         c = self.cubes[:, :2] if len(self.cubes) else np.empty((0, 2))
         centres = np.vstack([self.trunks.reshape(-1, 2), c])
-        radii = np.concatenate([np.full(len(self.trunks), self.trunk_radius),
-                                self.cube_sizes * math.sqrt(0.5)])
+        radii = np.concatenate(
+            [np.full(len(self.trunks), self.trunk_radius), self.cube_sizes * math.sqrt(0.5)]
+        )
         return centres, radii
 
 
@@ -80,8 +81,9 @@ def orchard_obstacles(scn) -> Obstacles:
     th = o.trunk_height if o else 1.0
     cr = o.canopy_radius if o else 0.7
     canopies = np.column_stack([trunks_a, np.full(len(trunks_a), th + 0.6 * cr)])
-    cubes = np.array([[c.center[0], c.center[1], math.radians(c.yaw_deg)] for c in w.cubes],
-                     float).reshape(-1, 3)
+    cubes = np.array(
+        [[c.center[0], c.center[1], math.radians(c.yaw_deg)] for c in w.cubes], float
+    ).reshape(-1, 3)
     sizes = np.array([c.size for c in w.cubes], float)
     heights = np.array([c.height if c.height is not None else c.size for c in w.cubes], float)
     return Obstacles(trunks_a, tr, th, canopies, cr, cubes, sizes, heights)
@@ -102,43 +104,62 @@ class World:
         Bullet constraint-solver iterations per step.
     """
 
-    def __init__(self, obstacles: Obstacles, physics_hz: int, gui: bool = False,
-                 solver_iterations: int = 10):
+    def __init__(
+        self, obstacles: Obstacles, physics_hz: int, gui: bool = False, solver_iterations: int = 10
+    ):
         self.client = p.connect(p.GUI if gui else p.DIRECT)
         if self.client < 0:
-            raise SimError("cannot open a PyBullet " + ("GUI window (is there a display?)"
-                                                         if gui else "physics client"))
+            raise SimError(
+                "cannot open a PyBullet "
+                + ("GUI window (is there a display?)" if gui else "physics client")
+            )
         c = self.client
         p.resetSimulation(physicsClientId=c)
         p.setRealTimeSimulation(0, physicsClientId=c)
         p.setTimeStep(1.0 / physics_hz, physicsClientId=c)
         p.setGravity(0, 0, -9.81, physicsClientId=c)
-        p.setPhysicsEngineParameter(numSolverIterations=solver_iterations,
-                                    deterministicOverlappingPairs=1, physicsClientId=c)
+        p.setPhysicsEngineParameter(
+            numSolverIterations=solver_iterations,
+            deterministicOverlappingPairs=1,
+            physicsClientId=c,
+        )
         if gui:
             p.configureDebugVisualizer(p.COV_ENABLE_GUI, 0, physicsClientId=c)
         self.obstacles = obstacles
         ground = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=c)
-        gvis = p.createVisualShape(p.GEOM_BOX, halfExtents=[60, 60, 0.001],
-                                   rgbaColor=[0.55, 0.75, 0.45, 1], physicsClientId=c)
+        gvis = p.createVisualShape(
+            p.GEOM_BOX,
+            halfExtents=[60, 60, 0.001],
+            rgbaColor=[0.55, 0.75, 0.45, 1],
+            physicsClientId=c,
+        )
         self.ground = p.createMultiBody(0, ground, gvis, physicsClientId=c)
         self.static_ids: list[int] = []
         o = obstacles
         if len(o.trunks):
             n = len(o.trunks)
             pos = [[x, y, 0.5 * o.trunk_height] for x, y in o.trunks]
-            self._compound(p.GEOM_CYLINDER, pos, [0.45, 0.3, 0.15, 1],
-                           radii=[o.trunk_radius] * n, lengths=[o.trunk_height] * n)
-            self._compound(p.GEOM_SPHERE, o.canopies.tolist(), [0.15, 0.55, 0.15, 1],
-                           radii=[o.canopy_radius] * n)
+            self._compound(
+                p.GEOM_CYLINDER,
+                pos,
+                [0.45, 0.3, 0.15, 1],
+                radii=[o.trunk_radius] * n,
+                lengths=[o.trunk_height] * n,
+            )
+            self._compound(
+                p.GEOM_SPHERE,
+                o.canopies.tolist(),
+                [0.15, 0.55, 0.15, 1],
+                radii=[o.canopy_radius] * n,
+            )
         for (x, y, yaw), s, z in zip(o.cubes, o.cube_sizes, o.heights(), strict=True):
             h, hz = 0.5 * float(s), 0.5 * float(z)
             col = p.createCollisionShape(p.GEOM_BOX, halfExtents=[h, h, hz], physicsClientId=c)
-            vis = p.createVisualShape(p.GEOM_BOX, halfExtents=[h, h, hz],
-                                      rgbaColor=[0.8, 0.6, 0.1, 1], physicsClientId=c)
+            vis = p.createVisualShape(
+                p.GEOM_BOX, halfExtents=[h, h, hz], rgbaColor=[0.8, 0.6, 0.1, 1], physicsClientId=c
+            )
             q = (0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2))
-            self.static_ids.append(p.createMultiBody(0, col, vis, [x, y, hz], q,
-                                                     physicsClientId=c))
+            self.static_ids.append(p.createMultiBody(0, col, vis, [x, y, hz], q, physicsClientId=c))
 
     def _compound(self, geom: int, positions: list, color: list, **kw) -> None:
         c, n = self.client, len(positions)
@@ -147,13 +168,19 @@ class World:
             sl = slice(lo, lo + 64)
             part = {k: v[sl] for k, v in kw.items()}
             m = len(positions[sl])
-            col = p.createCollisionShapeArray([geom] * m, collisionFramePositions=positions[sl],
-                                              physicsClientId=c, **part)
+            col = p.createCollisionShapeArray(
+                [geom] * m, collisionFramePositions=positions[sl], physicsClientId=c, **part
+            )
             vkw = dict(part)
             if "lengths" in vkw:
                 vkw["lengths"] = vkw["lengths"]
-            vis = p.createVisualShapeArray([geom] * m, visualFramePositions=positions[sl],
-                                           rgbaColors=[color] * m, physicsClientId=c, **vkw)
+            vis = p.createVisualShapeArray(
+                [geom] * m,
+                visualFramePositions=positions[sl],
+                rgbaColors=[color] * m,
+                physicsClientId=c,
+                **vkw,
+            )
             self.static_ids.append(p.createMultiBody(0, col, vis, physicsClientId=c))
 
     def step(self) -> None:

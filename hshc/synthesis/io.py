@@ -76,8 +76,9 @@ def load_automaton_file(path: str | Path) -> Automaton:
         from hshc.model import load_automaton
 
         return load_automaton(p)
-    raise InputError(f"{path}: unknown file kind {ext or '(none)'!r}; "
-                     "expected .gen, .ads, .des, .yaml or .yml")
+    raise InputError(
+        f"{path}: unknown file kind {ext or '(none)'!r}; expected .gen, .ads, .des, .yaml or .yml"
+    )
 
 
 def load_plant_file(path: str | Path) -> list[Automaton]:
@@ -120,19 +121,27 @@ def adopt_attributes(spec: Automaton, plants: list[Automaton]) -> Automaton:
     attrs: dict[str, tuple[bool, bool]] = {}
     for p in plants:
         attrs.update(p.event_attributes())
-    ctrl = [attrs.get(e, (bool(c), True))[0] for e, c in zip(spec.events, spec.controllable,
-                                                                strict=True)]
-    obs = [attrs.get(e, (True, bool(o)))[1] for e, o in zip(spec.events, spec.observable,
-                                                            strict=True)]
+    ctrl = [
+        attrs.get(e, (bool(c), True))[0]
+        for e, c in zip(spec.events, spec.controllable, strict=True)
+    ]
+    obs = [
+        attrs.get(e, (True, bool(o)))[1] for e, o in zip(spec.events, spec.observable, strict=True)
+    ]
     return spec.replace(controllable=np.array(ctrl, bool), observable=np.array(obs, bool))
 
 
 Content = str | bytes | Callable[[], Iterable[bytes | memoryview]]
 
 
-def write_files(folder: str | Path, files: Mapping[str, Content], *,
-                inputs: Iterable[Path] = (), manifest: bool = False,
-                progress: Callable[[str], None] | None = None) -> list[Path]:
+def write_files(
+    folder: str | Path,
+    files: Mapping[str, Content],
+    *,
+    inputs: Iterable[Path] = (),
+    manifest: bool = False,
+    progress: Callable[[str], None] | None = None,
+) -> list[Path]:
     """Write ``{relative name: content}`` into ``folder``, all files or none.
 
     A content is text, bytes, or a function returning UTF-8 chunks (large files are
@@ -152,8 +161,9 @@ def write_files(folder: str | Path, files: Mapping[str, Content], *,
     progress : Callable[[str], None] | None, optional
         Receives one line per step.
     """
-    return publish_set([OutputGroup(Path(folder), files, manifest=manifest)], inputs,
-                       progress=progress)
+    return publish_set(
+        [OutputGroup(Path(folder), files, manifest=manifest)], inputs, progress=progress
+    )
 
 
 def content_bytes(content: Content) -> bytes:
@@ -168,7 +178,6 @@ def content_bytes(content: Content) -> bytes:
     if isinstance(content, bytes):
         return content
     return b"".join(content())
-
 
 
 #: What :func:`load_supervisor_folder` picks from a folder ``hshc synth`` wrote.
@@ -201,20 +210,30 @@ def supervisor_files_in(folder: str | Path, which: str = "auto") -> list[Path]:
     mono = root / "SUPER.yaml"
     if which == "auto":
         if not full and not mono.is_file():
-            raise InputError(f"{folder}: no supervisor files S_*.yaml here, nor SUPER.yaml "
-                             "(write them with: hshc synth SYSTEM --out DIR)")
+            raise InputError(
+                f"{folder}: no supervisor files S_*.yaml here, nor SUPER.yaml "
+                "(write them with: hshc synth SYSTEM --out DIR)"
+            )
         which = "full" if full else "monolithic"
     if which == "monolithic":
         if not mono.is_file():
-            raise InputError(f"{folder}: no SUPER.yaml here (write it with: hshc synth SYSTEM "
-                             "--mode monolithic --out DIR)")
+            raise InputError(
+                f"{folder}: no SUPER.yaml here (write it with: hshc synth SYSTEM "
+                "--mode monolithic --out DIR)"
+            )
         return [mono]
     if not full:
-        raise InputError(f"{folder}: no supervisor files S_*.yaml here (write them with: "
-                         "hshc synth SYSTEM --out DIR)")
+        raise InputError(
+            f"{folder}: no supervisor files S_*.yaml here (write them with: "
+            "hshc synth SYSTEM --out DIR)"
+        )
     if which == "reduced":
-        return [p.with_name(p.stem + ".reduced.yaml")
-                if p.with_name(p.stem + ".reduced.yaml").is_file() else p for p in full]
+        return [
+            p.with_name(p.stem + ".reduced.yaml")
+            if p.with_name(p.stem + ".reduced.yaml").is_file()
+            else p
+            for p in full
+        ]
     return full
 
 
@@ -250,8 +269,16 @@ def load_supervisor_folder(
         a = load_automaton(f)
         extra = sorted(a.event_set - team)
         if extra:
-            raise ModelError([Diagnostic(str(f), 1, 1, f"supervisor uses event {extra[0]!r}, "
-                                         "which no robot of the team has")])
+            raise ModelError(
+                [
+                    Diagnostic(
+                        str(f),
+                        1,
+                        1,
+                        f"supervisor uses event {extra[0]!r}, which no robot of the team has",
+                    )
+                ]
+            )
         if f.name.endswith(".reduced.yaml"):
             a = a.renamed(f.name.removesuffix(".reduced.yaml"))
         out.append(a)
@@ -259,7 +286,8 @@ def load_supervisor_folder(
 
 
 def read_quick_form(
-    plants: Sequence[str | Path], specs: Sequence[str | Path],
+    plants: Sequence[str | Path],
+    specs: Sequence[str | Path],
     progress: Callable[[str], None] = lambda _: None,
 ) -> tuple[list[Automaton], list[Automaton], str]:
     """Read the inputs of the quick form (``hshc synth --plant G ... --spec K ...``).
@@ -287,6 +315,10 @@ def read_quick_form(
     progress("reading inputs")
     G = [load_automaton_file(p) for p in plants]
     K = [adopt_attributes(load_automaton_file(p), G) for p in specs]
-    source = " ".join([*(f"--plant {os.path.normpath(str(p))}" for p in plants),
-                       *(f"--spec {os.path.normpath(str(p))}" for p in specs)])
+    source = " ".join(
+        [
+            *(f"--plant {os.path.normpath(str(p))}" for p in plants),
+            *(f"--spec {os.path.normpath(str(p))}" for p in specs),
+        ]
+    )
     return G, K, source

@@ -84,8 +84,9 @@ def _control_rows(data: ControlData) -> Iterator[bytes | memoryview]:
         return
     S = data.supervisor
     masks, inv = data.distinct()
-    sets = rows.Strings([" : " + ", ".join(sorted(S.events[e] for e in np.flatnonzero(m)))
-                         + "\n" for m in masks])
+    sets = rows.Strings(
+        [" : " + ", ".join(sorted(S.events[e] for e in np.flatnonzero(m))) + "\n" for m in masks]
+    )
     if S.state_names is None:
         width = len(str(int(data.states.max())))
 
@@ -98,10 +99,12 @@ def _control_rows(data: ControlData) -> Iterator[bytes | memoryview]:
 
         def names(idx: np.ndarray) -> rows.Field:
             return rows.Tok(table, idx)
+
     for lo in range(0, len(data), rows.CHUNK):
         idx = np.arange(lo, min(lo + rows.CHUNK, len(data)))
-        yield rows.lines(len(idx), [rows.Text("    "), names(idx),
-                                    rows.Tok(sets, inv[idx])]).data  # no copy
+        yield rows.lines(
+            len(idx), [rows.Text("    "), names(idx), rows.Tok(sets, inv[idx])]
+        ).data  # no copy
 
 
 def _control_summary(S: Automaton, data: ControlData, file: str) -> list[str]:
@@ -114,9 +117,11 @@ def _control_summary(S: Automaton, data: ControlData, file: str) -> list[str]:
             for e in evs:
                 counts[e] = counts.get(e, 0) + 1
     per = ", ".join(f"{e} in {counts[e]:,}" for e in sorted(counts) if counts[e])
-    return [f"    {_n_rows(data):,} of {S.n_states:,} states disable a controllable event; "
-            f"the full control data is in {file}",
-            f"    disabled: {per}"]
+    return [
+        f"    {_n_rows(data):,} of {S.n_states:,} states disable a controllable event; "
+        f"the full control data is in {file}",
+        f"    disabled: {per}",
+    ]
 
 
 def _control_block(S: Automaton, data: ControlData) -> list[str]:
@@ -127,44 +132,54 @@ def _control_block(S: Automaton, data: ControlData) -> list[str]:
 
 def _spec_section(r: SpecResult, mode: str) -> list[str]:
     pol = f" (policies {', '.join(r.policies)})" if r.policies else ""
-    out = [f"== {r.name}{pol} ==",
-           f"  local plant     : {_names(r.local_plant)}  "
-           f"({r.local_size[0]} states, {r.local_size[1]} transitions)",
-           f"  specification   : {r.spec.name}  ({r.spec.n_states} states, "
-           f"{r.spec.n_transitions} transitions, {r.spec.n_events} events)",
-           f"  method          : {r.method}",
-           f"  controllable as given : {_yn(r.controllable_as_given)}"]
+    out = [
+        f"== {r.name}{pol} ==",
+        f"  local plant     : {_names(r.local_plant)}  "
+        f"({r.local_size[0]} states, {r.local_size[1]} transitions)",
+        f"  specification   : {r.spec.name}  ({r.spec.n_states} states, "
+        f"{r.spec.n_transitions} transitions, {r.spec.n_events} events)",
+        f"  method          : {r.method}",
+        f"  controllable as given : {_yn(r.controllable_as_given)}",
+    ]
     if r.counterexample is not None:
         c = r.counterexample
         s = " ".join(c.string) if c.string else "ε (at the start)"
-        out.append(f"    shortest witness: after  {s}  the plant can execute uncontrollable "
-                   f"{c.event!r}, which {r.spec.name} forbids (state {c.state})")
+        out.append(
+            f"    shortest witness: after  {s}  the plant can execute uncontrollable "
+            f"{c.event!r}, which {r.spec.name} forbids (state {c.state})"
+        )
     out.append(f"  nonblocking as given  : {_yn(r.nonblocking_as_given)}")
     if mode == "monolithic":
         return out + [""]
     if r.used == "direct":
-        out.append(f"  used            : direct — {r.spec.name} is the supervisor {r.s_name} "
-                   f"(its closed loop equals Supcon: {_yn(r.direct_matches_supcon)})")
+        out.append(
+            f"  used            : direct — {r.spec.name} is the supervisor {r.s_name} "
+            f"(its closed loop equals Supcon: {_yn(r.direct_matches_supcon)})"
+        )
     else:
-        out.append(f"  used            : supcon — {r.s_name} = Supcon(local plant, "
-                   f"{r.spec.name})")
+        out.append(f"  used            : supcon — {r.s_name} = Supcon(local plant, {r.spec.name})")
     n, t = r.size
     out.append(f"  supervisor      : {r.s_name}  ({n} states, {t} transitions)")
     if r.on_quotient:
         q = r.supervisor
-        out.append(f"    computed on the symmetry quotient: {q.n_states} orbit states, "
-                   f"{q.n_transitions} transitions (files orbits/{r.s_name}.*; run it "
-                   "with hshc.des.symmetry.SymmetricSupervisor)")
+        out.append(
+            f"    computed on the symmetry quotient: {q.n_states} orbit states, "
+            f"{q.n_transitions} transitions (files orbits/{r.s_name}.*; run it "
+            "with hshc.des.symmetry.SymmetricSupervisor)"
+        )
     if r.used == "supcon" and r.reduced is not None:
-        out.append(f"  reduced         : {r.reduced.name}  ({r.reduced.n_states} states, "
-                   f"{r.reduced.n_transitions} transitions; same closed loop)")
+        out.append(
+            f"  reduced         : {r.reduced.name}  ({r.reduced.n_states} states, "
+            f"{r.reduced.n_transitions} transitions; same closed loop)"
+        )
     where = " on the quotient (labels event@local state)" if r.method != EXPLICIT else ""
     out.append(f"  control data {r.s_name}DAT{where} (state : disabled controllable events):")
     data_lines = _control_block(r.supervisor, r.control_data)
     if r.on_quotient and len(data_lines) > CONTROL_LINES:
         more = len(data_lines) - CONTROL_LINES
         data_lines = data_lines[:CONTROL_LINES] + [
-            f"    ... {more} more orbit states (all of them in orbits/{r.s_name}.dot)"]
+            f"    ... {more} more orbit states (all of them in orbits/{r.s_name}.dot)"
+        ]
     out += data_lines
     out.append("")
     return out
@@ -187,11 +202,13 @@ def _check_lines(res: SynthesisResult) -> list[str]:
 
 def _central_section(res: MonolithicResult) -> list[str]:
     c = res.centralized
-    out = [f"== {c.name} (monolithic supervisor) ==",
-           f"  plant           : {', '.join(a.name for a in res.components)}  "
-           f"({res.plant_size[0]} states, {res.plant_size[1]} transitions)",
-           f"  supervisor      : {c.name}  ({c.n_states} states, {c.n_transitions} "
-           "transitions)" + ("  EMPTY" if c.is_empty else "")]
+    out = [
+        f"== {c.name} (monolithic supervisor) ==",
+        f"  plant           : {', '.join(a.name for a in res.components)}  "
+        f"({res.plant_size[0]} states, {res.plant_size[1]} transitions)",
+        f"  supervisor      : {c.name}  ({c.n_states} states, {c.n_transitions} "
+        "transitions)" + ("  EMPTY" if c.is_empty else ""),
+    ]
     if res.central_data is not None:
         out.append(f"  control data {c.name}DAT (state : disabled controllable events):")
         out += _control_block(c, res.central_data)
@@ -225,26 +242,38 @@ def report_text(res: SynthesisResult, source: str = "", notes: Iterable[str] = (
     lines += ["## Verdicts", ""]
     if res.mode == "modular":
         for r in res.specs:
-            lines.append(f"  {r.s_name:<8} controllable yes, nonblocking "
-                         f"{_yn(r.used == 'direct' or is_nonblocking(r.supervisor))}, "
-                         f"{r.used}")
+            lines.append(
+                f"  {r.s_name:<8} controllable yes, nonblocking "
+                f"{_yn(r.used == 'direct' or is_nonblocking(r.supervisor))}, "
+                f"{r.used}"
+            )
         lines.append(f"  nonconflicting (plant with all supervisors): {_yn(res.nonconflicting)}")
         if res.conflict_witness is not None:
-            lines.append("    shortest witness (after it no marked state can be reached): "
-                         + (" ".join(res.conflict_witness) or "ε"))
-        lines.append(f"  modular = centralized (same closed and marked language): "
-                     f"{_yn(res.modular_equals_centralized)}")
+            lines.append(
+                "    shortest witness (after it no marked state can be reached): "
+                + (" ".join(res.conflict_witness) or "ε")
+            )
+        lines.append(
+            f"  modular = centralized (same closed and marked language): "
+            f"{_yn(res.modular_equals_centralized)}"
+        )
         if res.central_size is not None:
-            lines.append(f"  centralized supervisor S: {res.central_size[0]} states, "
-                         f"{res.central_size[1]} transitions")
+            lines.append(
+                f"  centralized supervisor S: {res.central_size[0]} states, "
+                f"{res.central_size[1]} transitions"
+            )
     elif isinstance(res, MonolithicResult):
         c = res.centralized
-        lines.append(f"  {c.name}: {c.n_states} states, {c.n_transitions} transitions, "
-                     f"controllable yes, nonblocking {_yn(res.nonconflicting)}")
+        lines.append(
+            f"  {c.name}: {c.n_states} states, {c.n_transitions} transitions, "
+            f"controllable yes, nonblocking {_yn(res.nonconflicting)}"
+        )
         for r in res.specs:
-            lines.append(f"  {r.spec.name:<8} controllable as given "
-                         f"{_yn(r.controllable_as_given)}, nonblocking as given "
-                         f"{_yn(r.nonblocking_as_given)}")
+            lines.append(
+                f"  {r.spec.name:<8} controllable as given "
+                f"{_yn(r.controllable_as_given)}, nonblocking as given "
+                f"{_yn(r.nonblocking_as_given)}"
+            )
     if res.warnings:
         lines += ["", "## Warnings", ""]
         lines += [f"  WARNING: {w}" for w in res.warnings]
@@ -277,35 +306,51 @@ def synthesis_json(res: SynthesisResult) -> dict[str, Any]:
     res : SynthesisResult
         The synthesis result.
     """
-    comps = [{"name": c.name, "states": c.n_states, "transitions": c.n_transitions,
-              "events": c.n_events} for c in res.components]
+    comps = [
+        {"name": c.name, "states": c.n_states, "transitions": c.n_transitions, "events": c.n_events}
+        for c in res.components
+    ]
     specs = []
     for r in res.specs:
         sup = res.centralized if isinstance(res, MonolithicResult) else r.supervisor
-        specs.append({
-            "name": r.name,
-            "local_plant": list(r.local_plant),
-            "controllable_as_given": r.controllable_as_given,
-            "nonblocking_as_given": r.nonblocking_as_given,
-            "witness": _witness(r),
-            "used": r.used,
-            "method": r.method,
-            "supervisor": ({"name": r.s_name, "states": r.size[0], "transitions": r.size[1]}
-                           if res.mode == "modular" else
-                           {"name": sup.name, "states": sup.n_states,
-                            "transitions": sup.n_transitions}),
-        })
+        specs.append(
+            {
+                "name": r.name,
+                "local_plant": list(r.local_plant),
+                "controllable_as_given": r.controllable_as_given,
+                "nonblocking_as_given": r.nonblocking_as_given,
+                "witness": _witness(r),
+                "used": r.used,
+                "method": r.method,
+                "supervisor": (
+                    {"name": r.s_name, "states": r.size[0], "transitions": r.size[1]}
+                    if res.mode == "modular"
+                    else {
+                        "name": sup.name,
+                        "states": sup.n_states,
+                        "transitions": sup.n_transitions,
+                    }
+                ),
+            }
+        )
     sups = []
     for S, data, reduced in _supervisors(res):
-        sups.append({**_size(S), "empty": S.is_empty, "control_states": _n_rows(data),
-                     "reduced": None if reduced is None else _size(reduced)})
+        sups.append(
+            {
+                **_size(S),
+                "empty": S.is_empty,
+                "control_states": _n_rows(data),
+                "reduced": None if reduced is None else _size(reduced),
+            }
+        )
     doc: dict[str, Any] = {
         "form": res.form,
         "system": res.system,
         "mode": res.mode,
         "components": comps,
-        "plant": None if res.plant_size is None else {
-            "states": res.plant_size[0], "transitions": res.plant_size[1]},
+        "plant": None
+        if res.plant_size is None
+        else {"states": res.plant_size[0], "transitions": res.plant_size[1]},
         "specs": specs,
         "supervisors": sups,
         "nonconflicting": res.nonconflicting,
@@ -314,8 +359,7 @@ def synthesis_json(res: SynthesisResult) -> dict[str, Any]:
     }
     # the same keys for both forms: a monolithic run has one method and no modular checks
     doc["method"] = res.method
-    doc["conflict_witness"] = (None if res.conflict_witness is None
-                               else list(res.conflict_witness))
+    doc["conflict_witness"] = None if res.conflict_witness is None else list(res.conflict_witness)
     doc["checks"] = [c.as_json() for c in res.checks]
     return doc
 
@@ -375,8 +419,9 @@ def supervisor_files(
     fmts = set(formats)
     out: dict[str, Content] = {}
     if "yaml" in fmts:
-        out[f"{stem}.yaml"] = _stream(lambda: iter_yaml(
-            S, description=note, header="written by hshc synth; re-loadable"))
+        out[f"{stem}.yaml"] = _stream(
+            lambda: iter_yaml(S, description=note, header="written by hshc synth; re-loadable")
+        )
     if "gen" in fmts:
         out[f"{stem}.gen"] = _stream(lambda: iter_gen(S))
     if "ads" in fmts:
@@ -392,8 +437,9 @@ def supervisor_files(
     return out
 
 
-def _plan(S: Automaton, asked: set[str] | None, draw_limit: int, svg: bool,
-          svg_ok: bool) -> tuple[list[str], list[str]]:
+def _plan(
+    S: Automaton, asked: set[str] | None, draw_limit: int, svg: bool, svg_ok: bool
+) -> tuple[list[str], list[str]]:
     """Formats to write for ``S``, and report lines for the drawings skipped."""
     if asked is None:
         fmts = [*DEFAULT_FORMATS, *(["svg"] if svg else [])]
@@ -403,27 +449,35 @@ def _plan(S: Automaton, asked: set[str] | None, draw_limit: int, svg: bool,
     big = [f for f in fmts if f in ("dot", "svg")] if asked is None else []
     if big and S.n_states > draw_limit:
         fmts = [f for f in fmts if f not in big]
-        notes.append(f"{' and '.join(f'{S.name}.{f}' for f in big)} not written: "
-                     f"{S.n_states:,} states is above the drawing limit of {draw_limit:,} "
-                     f"(ask with --formats yaml,gen,ads,{','.join(big)})")
+        notes.append(
+            f"{' and '.join(f'{S.name}.{f}' for f in big)} not written: "
+            f"{S.n_states:,} states is above the drawing limit of {draw_limit:,} "
+            f"(ask with --formats yaml,gen,ads,{','.join(big)})"
+        )
     if asked is None and S.n_transitions > ONE_FILE_TRANSITIONS:
         rest = [f for f in fmts if f in ("yaml", "ads")]
         fmts = [f for f in fmts if f not in rest]
         if rest:
-            notes.append(f"{' and '.join(f'{S.name}.{f}' for f in rest)} not written: "
-                         f"{S.n_transitions:,} transitions is above {ONE_FILE_TRANSITIONS:,}, "
-                         f"where a default run writes one supervisor file, {S.name}.gen "
-                         "(libFAUDES's format, read by every hshc command); ask with "
-                         "--formats yaml,gen,ads")
+            notes.append(
+                f"{' and '.join(f'{S.name}.{f}' for f in rest)} not written: "
+                f"{S.n_transitions:,} transitions is above {ONE_FILE_TRANSITIONS:,}, "
+                f"where a default run writes one supervisor file, {S.name}.gen "
+                "(libFAUDES's format, read by every hshc command); ask with "
+                "--formats yaml,gen,ads"
+            )
     if asked is None and "ads" in fmts and S.n_states > ADS_MAX_STATES:
         fmts.remove("ads")
-        notes.append(f"{S.name}.ads not written: {S.n_states:,} states is above TCT's limit of "
-                     f"{ADS_MAX_STATES:,} states, so TCT could not read it (ask with "
-                     "--formats yaml,gen,ads)")
+        notes.append(
+            f"{S.name}.ads not written: {S.n_states:,} states is above TCT's limit of "
+            f"{ADS_MAX_STATES:,} states, so TCT could not read it (ask with "
+            "--formats yaml,gen,ads)"
+        )
     if "svg" in fmts and not svg_ok:
         fmts.remove("svg")
-        notes.append(f"{S.name}.svg not written: Graphviz's 'dot' program was not found "
-                     "(install graphviz to draw)")
+        notes.append(
+            f"{S.name}.svg not written: Graphviz's 'dot' program was not found "
+            "(install graphviz to draw)"
+        )
     return fmts, notes
 
 
@@ -475,13 +529,17 @@ def output_files(
         note = _note(res, S)
         fmts, skipped = _plan(S, asked, draw_limit, svg, svg_ok)
         notes += skipped
-        r = None if res.mode == "monolithic" else next(
-            (r for r in res.specs if r.supervisor is S), None)
+        r = (
+            None
+            if res.mode == "monolithic"
+            else next((r for r in res.specs if r.supervisor is S), None)
+        )
         if r is not None and r.on_quotient:
-            note = (f"{r.s_name} for {r.name} ({r.used}) on the symmetry quotient: events "
-                    "are group.event@local_state; not loadable as a team supervisor")
-            sub = supervisor_files(S.renamed(r.s_name), disabled=data, note=note,
-                                   formats=fmts)
+            note = (
+                f"{r.s_name} for {r.name} ({r.used}) on the symmetry quotient: events "
+                "are group.event@local_state; not loadable as a team supervisor"
+            )
+            sub = supervisor_files(S.renamed(r.s_name), disabled=data, note=note, formats=fmts)
             files.update({f"orbits/{k}": v for k, v in sub.items()})
             notes.append(f"orbits/{r.s_name}.*: {r.s_name}, computed on the symmetry quotient")
             continue
@@ -491,13 +549,20 @@ def output_files(
         if reduced is not None:
             rf, rskip = _plan(reduced, asked, draw_limit, svg, svg_ok)
             notes += rskip
-            files.update(supervisor_files(
-                reduced, note=f"reduced supervisor of {S.name}: same closed loop",
-                stem=f"{S.name}.reduced", formats=rf))
+            files.update(
+                supervisor_files(
+                    reduced,
+                    note=f"reduced supervisor of {S.name}: same closed loop",
+                    stem=f"{S.name}.reduced",
+                    formats=rf,
+                )
+            )
         if data is not None and _n_rows(data) > CONTROL_ROWS_IN_REPORT:
             files[f"{S.name}DAT.txt"] = _stream(partial(_dat_file, S, data))
-            notes.append(f"{S.name}DAT.txt: the control data of {S.name} "
-                         f"({_n_rows(data):,} states), summarized above")
+            notes.append(
+                f"{S.name}DAT.txt: the control data of {S.name} "
+                f"({_n_rows(data):,} states), summarized above"
+            )
     files["report.txt"] = report_text(res, source, notes)
     files["synthesis.json"] = dumps(synthesis_json(res))
     return files
@@ -511,8 +576,9 @@ def _note(res: SynthesisResult, S: Automaton) -> str:
 
 
 def _dat_file(S: Automaton, data: ControlData) -> Iterator[bytes | memoryview]:
-    yield (f"# {S.name}DAT: control data of {S.name} "
-           "(state : disabled controllable events)\n").encode()
+    yield (
+        f"# {S.name}DAT: control data of {S.name} (state : disabled controllable events)\n"
+    ).encode()
     yield from _control_rows(data)
 
 

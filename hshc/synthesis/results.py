@@ -100,8 +100,12 @@ class Check:
 
     def as_json(self) -> dict[str, Any]:
         """The check as an entry of ``synthesis.json``'s ``checks``."""
-        d: dict[str, Any] = {"check": self.name, "subject": self.subject, "holds": self.holds,
-                             "method": self.method}
+        d: dict[str, Any] = {
+            "check": self.name,
+            "subject": self.subject,
+            "holds": self.holds,
+            "method": self.method,
+        }
         if self.witness is not None:
             d["witness"] = list(self.witness)
         return d
@@ -235,11 +239,17 @@ class SynthesisResult:
     @property
     def warnings(self) -> list[str]:
         """The bad verdicts, one sentence each (``hshc synth --strict`` exits 1 on any)."""
-        out = [f"supervisor {s} is empty: no controllable, nonblocking behaviour satisfies "
-               "its specification (the robots may do nothing)" for s in self.empty_supervisors]
+        out = [
+            f"supervisor {s} is empty: no controllable, nonblocking behaviour satisfies "
+            "its specification (the robots may do nothing)"
+            for s in self.empty_supervisors
+        ]
         if not self.nonconflicting and not self.empty_supervisors:
-            out.append("the supervised plant is blocking (the supervisors conflict)"
-                       if self.mode == "modular" else "the supervised plant is blocking")
+            out.append(
+                "the supervised plant is blocking (the supervisors conflict)"
+                if self.mode == "modular"
+                else "the supervised plant is blocking"
+            )
         if self.modular_equals_centralized is False:
             out.append("the modular supervisors allow less than the centralized supervisor")
         return out
@@ -278,8 +288,10 @@ class SymmetricResult(ModularResult):
         :class:`hshc.des.symmetry.SymmetricSupervisor` (``enabled(event)``,
         ``execute(event)`` over team events); all others as :class:`Automaton`.
         """
-        return [SymmetricSupervisor(r.supervisor, self.groups) if r.on_quotient
-                else r.supervisor for r in self.specs]
+        return [
+            SymmetricSupervisor(r.supervisor, self.groups) if r.on_quotient else r.supervisor
+            for r in self.specs
+        ]
 
 
 @dataclass
@@ -324,4 +336,3 @@ def supervisor_name(name: str) -> str:
     name : str
     """
     return "S_" + name[2:] if name.startswith("H_") else f"S_{name}"
-

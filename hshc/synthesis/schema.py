@@ -24,15 +24,19 @@ _SIZE: dict[str, Any] = {
 
 _WITNESS = {
     "description": "Shortest string after which the plant can execute an uncontrollable "
-                   "event the specification forbids (null when controllable as given).",
+    "event the specification forbids (null when controllable as given).",
     "oneOf": [
         {"type": "null"},
-        {"type": "object", "additionalProperties": False,
-         "required": ["string", "event", "state"],
-         "properties": {
-             "string": {"type": "array", "items": {"type": "string"}},
-             "event": {"type": "string"},
-             "state": {"type": "string", "description": "Product state reached."}}},
+        {
+            "type": "object",
+            "additionalProperties": False,
+            "required": ["string", "event", "state"],
+            "properties": {
+                "string": {"type": "array", "items": {"type": "string"}},
+                "event": {"type": "string"},
+                "state": {"type": "string", "description": "Product state reached."},
+            },
+        },
     ],
 }
 
@@ -49,20 +53,34 @@ def synthesis_schema() -> dict[str, Any]:
     spec = {
         "type": "object",
         "additionalProperties": False,
-        "required": ["name", "local_plant", "controllable_as_given", "nonblocking_as_given",
-                     "witness", "used", "supervisor"],
+        "required": [
+            "name",
+            "local_plant",
+            "controllable_as_given",
+            "nonblocking_as_given",
+            "witness",
+            "used",
+            "supervisor",
+        ],
         "properties": {
             "name": {"type": "string", "description": "Specification as named in the input."},
-            "local_plant": {"type": "array", "items": {"type": "string"},
-                            "description": "Components the specification is checked on."},
+            "local_plant": {
+                "type": "array",
+                "items": {"type": "string"},
+                "description": "Components the specification is checked on.",
+            },
             "controllable_as_given": {"type": "boolean"},
             "nonblocking_as_given": {"type": "boolean"},
             "witness": _WITNESS,
-            "used": {"enum": ["direct", "supcon"],
-                     "description": "direct: the specification itself is the supervisor."},
-            "method": {"type": "string",
-                       "description": "How this specification's checks were decided "
-                       "(explicit product, symmetry reduction, ...)."},
+            "used": {
+                "enum": ["direct", "supcon"],
+                "description": "direct: the specification itself is the supervisor.",
+            },
+            "method": {
+                "type": "string",
+                "description": "How this specification's checks were decided "
+                "(explicit product, symmetry reduction, ...).",
+            },
             "supervisor": _SIZE,
         },
     }
@@ -72,12 +90,19 @@ def synthesis_schema() -> dict[str, Any]:
         "required": ["name", "states", "transitions", "empty", "control_states", "reduced"],
         "properties": {
             **_SIZE["properties"],
-            "empty": {"type": "boolean",
-                      "description": "No controllable, nonblocking behaviour exists."},
-            "control_states": {"type": "integer", "minimum": 0,
-                               "description": "States that disable a controllable event."},
-            "reduced": {"oneOf": [{"type": "null"}, _SIZE],
-                        "description": "The reduced supervisor (S_X.reduced.* files)."},
+            "empty": {
+                "type": "boolean",
+                "description": "No controllable, nonblocking behaviour exists.",
+            },
+            "control_states": {
+                "type": "integer",
+                "minimum": 0,
+                "description": "States that disable a controllable event.",
+            },
+            "reduced": {
+                "oneOf": [{"type": "null"}, _SIZE],
+                "description": "The reduced supervisor (S_X.reduced.* files).",
+            },
         },
     }
     return {
@@ -85,52 +110,97 @@ def synthesis_schema() -> dict[str, Any]:
         "$id": "synthesis.schema.json",
         "title": "hshc synth summary (synthesis.json)",
         "description": "What 'hshc synth' found, the same shape for the team form "
-                       "(a system file) and the quick form (--plant/--spec).",
+        "(a system file) and the quick form (--plant/--spec).",
         "type": "object",
         "additionalProperties": False,
-        "required": ["form", "system", "mode", "components", "plant", "specs", "supervisors",
-                     "method", "conflict_witness", "checks",
-                     "nonconflicting", "modular_equals_centralized", "warnings"],
+        "required": [
+            "form",
+            "system",
+            "mode",
+            "components",
+            "plant",
+            "specs",
+            "supervisors",
+            "method",
+            "conflict_witness",
+            "checks",
+            "nonconflicting",
+            "modular_equals_centralized",
+            "warnings",
+        ],
         "properties": {
             "form": {"enum": ["team", "quick"]},
             "system": {"type": "string"},
             "mode": {"enum": ["modular", "monolithic"]},
-            "components": {"type": "array", "items": {
-                "type": "object", "additionalProperties": False,
-                "required": ["name", "states", "transitions", "events"],
-                "properties": {**_SIZE["properties"],
-                               "events": {"type": "integer", "minimum": 0}}}},
-            "plant": {"description": "The composed plant.", "oneOf": [
-                {"type": "null"},
-                {"type": "object", "additionalProperties": False,
-                 "required": ["states", "transitions"],
-                 "properties": {"states": {"type": "integer", "minimum": 0},
-                                "transitions": {"type": "integer", "minimum": 0}}}]},
+            "components": {
+                "type": "array",
+                "items": {
+                    "type": "object",
+                    "additionalProperties": False,
+                    "required": ["name", "states", "transitions", "events"],
+                    "properties": {
+                        **_SIZE["properties"],
+                        "events": {"type": "integer", "minimum": 0},
+                    },
+                },
+            },
+            "plant": {
+                "description": "The composed plant.",
+                "oneOf": [
+                    {"type": "null"},
+                    {
+                        "type": "object",
+                        "additionalProperties": False,
+                        "required": ["states", "transitions"],
+                        "properties": {
+                            "states": {"type": "integer", "minimum": 0},
+                            "transitions": {"type": "integer", "minimum": 0},
+                        },
+                    },
+                ],
+            },
             "specs": {"type": "array", "items": spec},
             "supervisors": {"type": "array", "items": supervisor},
-            "nonconflicting": {"type": "boolean",
-                               "description": "The supervised plant is nonblocking."},
-            "modular_equals_centralized": {"type": ["boolean", "null"],
-                                           "description": "null in monolithic mode."},
-            "warnings": {"type": "array", "items": {"type": "string"},
-                         "description": "Bad verdicts; 'hshc synth --strict' exits 1."},
-            "method": {"type": "string", "description": "Modular mode: how the products "
-                       "were explored (explicit product or symmetry reduction)."},
-            "conflict_witness": {"oneOf": [{"type": "null"},
-                                           {"type": "array", "items": {"type": "string"}}],
-                                 "description": "Conflicting supervisors: a shortest event "
-                                 "string after which no marked state can be reached."},
-            "checks": {"type": "array", "description": "Modular mode: every check of "
-                       "Algorithm 1 and the method (or theorem) that decided it.",
-                       "items": {"type": "object", "additionalProperties": False,
-                                 "required": ["check", "subject", "holds", "method"],
-                                 "properties": {
-                                     "check": {"type": "string"},
-                                     "subject": {"type": "string"},
-                                     "holds": {"type": ["boolean", "null"]},
-                                     "method": {"type": "string"},
-                                     "witness": {"type": "array",
-                                                 "items": {"type": "string"}}}}},
+            "nonconflicting": {
+                "type": "boolean",
+                "description": "The supervised plant is nonblocking.",
+            },
+            "modular_equals_centralized": {
+                "type": ["boolean", "null"],
+                "description": "null in monolithic mode.",
+            },
+            "warnings": {
+                "type": "array",
+                "items": {"type": "string"},
+                "description": "Bad verdicts; 'hshc synth --strict' exits 1.",
+            },
+            "method": {
+                "type": "string",
+                "description": "Modular mode: how the products "
+                "were explored (explicit product or symmetry reduction).",
+            },
+            "conflict_witness": {
+                "oneOf": [{"type": "null"}, {"type": "array", "items": {"type": "string"}}],
+                "description": "Conflicting supervisors: a shortest event "
+                "string after which no marked state can be reached.",
+            },
+            "checks": {
+                "type": "array",
+                "description": "Modular mode: every check of "
+                "Algorithm 1 and the method (or theorem) that decided it.",
+                "items": {
+                    "type": "object",
+                    "additionalProperties": False,
+                    "required": ["check", "subject", "holds", "method"],
+                    "properties": {
+                        "check": {"type": "string"},
+                        "subject": {"type": "string"},
+                        "holds": {"type": ["boolean", "null"]},
+                        "method": {"type": "string"},
+                        "witness": {"type": "array", "items": {"type": "string"}},
+                    },
+                },
+            },
         },
     }
 

@@ -72,8 +72,12 @@ class _Log(list):
 
 
 def _one_spec(
-    components: Sequence[Automaton], s: SpecInput, log: list[str], max_states: int,
-    reduce: bool = True, sub: list[Automaton] | None = None,
+    components: Sequence[Automaton],
+    s: SpecInput,
+    log: list[str],
+    max_states: int,
+    reduce: bool = True,
+    sub: list[Automaton] | None = None,
 ) -> SpecResult:
     K = s.automaton.renamed(spec_name(s.name))
     sub = local_plant(components, K) if sub is None else sub
@@ -92,14 +96,17 @@ def _one_spec(
     cex = controllability_counterexample(sub, K, max_states=max_states)
     closed = sync(*sub, K, name=f"{gname}_{K.name}", max_states=max_states)
     nonblocking = is_nonblocking(closed)
-    log.append(f"{K.name}DAT = Condat({gname},{K.name})  "
-               f"{'Controllable.' if cex is None else 'Uncontrollable.'}")
+    log.append(
+        f"{K.name}DAT = Condat({gname},{K.name})  "
+        f"{'Controllable.' if cex is None else 'Uncontrollable.'}"
+    )
     log.append(f"{'true' if nonblocking else 'false'} = Nonblocking(Sync({gname},{K.name}))")
     direct_ok = None
     if cex is None and nonblocking:
         direct_ok = language_equal(closed, S)
-        log.append(f"{'true' if direct_ok else 'false'} = Langequal(Sync({gname},{K.name}),"
-                   f"{sname})")
+        log.append(
+            f"{'true' if direct_ok else 'false'} = Langequal(Sync({gname},{K.name}),{sname})"
+        )
     if direct_ok:
         used, sup = "direct", K.renamed(sname)
         log.append(f"{sname} = Edit({K.name})  {_size(sup)}")
@@ -112,10 +119,20 @@ def _one_spec(
         reduced = supreduce(sub, sup, name=f"{sname}_RED")
         log.append(f"{sname}_RED = Supreduce({gname},{sname},{sname}DAT)  {_size(reduced)}")
     return SpecResult(
-        name=s.name, policies=tuple(s.policies), spec=K, local_plant=[c.name for c in sub],
-        local_size=(G.n_states, G.n_transitions), controllable_as_given=cex is None,
-        nonblocking_as_given=nonblocking, counterexample=cex, supcon=S, used=used,
-        supervisor=sup, control_data=data, reduced=reduced, direct_matches_supcon=direct_ok,
+        name=s.name,
+        policies=tuple(s.policies),
+        spec=K,
+        local_plant=[c.name for c in sub],
+        local_size=(G.n_states, G.n_transitions),
+        controllable_as_given=cex is None,
+        nonblocking_as_given=nonblocking,
+        counterexample=cex,
+        supcon=S,
+        used=used,
+        supervisor=sup,
+        control_data=data,
+        reduced=reduced,
+        direct_matches_supcon=direct_ok,
     )
 
 
@@ -127,8 +144,10 @@ def _check_names(specs: Sequence[SpecInput]) -> None:
         if sup in owner:
             if owner[sup] == s.name:
                 raise SynthesisError(f"two specifications are named {s.name!r}")
-            raise SynthesisError(f"specifications {owner[sup]!r} and {s.name!r} both give "
-                                 f"supervisor {sup!r}; rename one")
+            raise SynthesisError(
+                f"specifications {owner[sup]!r} and {s.name!r} both give "
+                f"supervisor {sup!r}; rename one"
+            )
         owner[sup] = s.name
 
 
@@ -144,10 +163,20 @@ def _plant_lines(components: Sequence[Automaton], log: list[str], max_states: in
 def _spec_checks(r: SpecResult, method: str) -> list[Check]:
     """The three verdicts of Algorithm 1 for one specification."""
     cex = r.counterexample
-    out = [Check("controllable", r.k_name, r.controllable_as_given, method,
-                 None if cex is None else (*cex.string, cex.event)),
-           Check("nonblocking", r.k_name, r.nonblocking_as_given, method)]
-    how = (f"{method}: Langequal(Sync(G_sub,{r.k_name}),Supcon)" if r.used == "direct"
-           else f"{method}: Supcon (controllable and nonblocking by construction)")
+    out = [
+        Check(
+            "controllable",
+            r.k_name,
+            r.controllable_as_given,
+            method,
+            None if cex is None else (*cex.string, cex.event),
+        ),
+        Check("nonblocking", r.k_name, r.nonblocking_as_given, method),
+    ]
+    how = (
+        f"{method}: Langequal(Sync(G_sub,{r.k_name}),Supcon)"
+        if r.used == "direct"
+        else f"{method}: Supcon (controllable and nonblocking by construction)"
+    )
     out.append(Check("supervisor controllable and nonblocking", r.s_name, True, how))
     return out

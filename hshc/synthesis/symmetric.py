@@ -54,7 +54,8 @@ def _sz(n: tuple[int, int]) -> str:
 
 
 def reducible_groups(
-    components: Sequence[Automaton], specs: Sequence[SpecInput],
+    components: Sequence[Automaton],
+    specs: Sequence[SpecInput],
     candidates: Mapping[str, Sequence[str]] | None = None,
 ) -> tuple[list[Group], str]:
     """The groups every specification treats alike, and why others were dropped.
@@ -99,8 +100,10 @@ def symmetry_method(groups: Sequence[Group]) -> str:
     parts = []
     for g in groups:
         C = g.counter()[0]
-        parts.append(f"{g.size} x {g.name} as {C.name}, {C.n_states:,} count states for "
-                     f"{g.template.n_states}^{g.size}")
+        parts.append(
+            f"{g.size} x {g.name} as {C.name}, {C.n_states:,} count states for "
+            f"{g.template.n_states}^{g.size}"
+        )
     return "symmetry reduction (" + "; ".join(parts) + ")"
 
 
@@ -112,19 +115,28 @@ def _lift_cex(c: Counterexample | None, groups: Sequence[Group]) -> Counterexamp
 
 
 def _quotient_spec(
-    qcomps: list[Automaton], s: SpecInput, groups: Sequence[Group], log: list[str],
-    max_states: int, method: str, members: dict[str, tuple[str, ...]],
+    qcomps: list[Automaton],
+    s: SpecInput,
+    groups: Sequence[Group],
+    log: list[str],
+    max_states: int,
+    method: str,
+    members: dict[str, tuple[str, ...]],
 ) -> SpecResult:
     lifted = SpecInput(s.name, lift_spec(s.automaton, groups), s.policies)
     ev = s.automaton.event_set
-    touched = {g.counter()[0].name for g in groups
-               if any(g.team_event(0, x) in ev for x in g.template.events)}
+    touched = {
+        g.counter()[0].name
+        for g in groups
+        if any(g.team_event(0, x) in ev for x in g.template.events)
+    }
     sub = [c for c in qcomps if c.name in touched or c.event_set & lifted.automaton.event_set]
     r = _one_spec(qcomps, lifted, log, max_states, reduce=False, sub=sub)
     local = explicit_size(sync(*sub, state_names=False), groups)
     names = [m for c in r.local_plant for m in members.get(c, (c,))]
-    on_quotient = r.used == "supcon" and any(c.name in {g.counter()[0].name for g in groups}
-                                             for c in sub)
+    on_quotient = r.used == "supcon" and any(
+        c.name in {g.counter()[0].name for g in groups} for c in sub
+    )
     if r.used == "direct":
         sup = s.automaton.renamed(supervisor_name(s.name))
         size = (sup.n_states, sup.n_transitions)
@@ -141,13 +153,17 @@ def _quotient_spec(
     return r
 
 
-def _stepwise(parts: Sequence[Automaton], groups: Sequence[Group], max_states: int,
-              progress: Progress, log: list[str]) -> Automaton:
+def _stepwise(
+    parts: Sequence[Automaton],
+    groups: Sequence[Group],
+    max_states: int,
+    progress: Progress,
+    log: list[str],
+) -> Automaton:
     """Synchronous composition one factor at a time, each step reported with its size."""
     A = parts[0]
     for P in parts[1:]:
-        progress(f"nonconflict: Sync(<{A.n_states:,} orbit states>, {P.name} "
-                 f"<{P.n_states:,}>)")
+        progress(f"nonconflict: Sync(<{A.n_states:,} orbit states>, {P.name} <{P.n_states:,}>)")
         A = sync(A, P, name="MODULAR", max_states=max_states, state_names=False)
         log.append(f"  step Sync(...,{P.name})  {_sz((A.n_states, A.n_transitions))} orbits")
     log.append(f"  closed loop  {_sz(explicit_size(A, groups))} team")
@@ -196,36 +212,53 @@ def modular_symmetric(
     members = {g.counter()[0].name: g.members for g in groups}
     base = [c for c in components if c.name not in grouped]
     qcomps = base + counters
-    log = [f"{_upper(c.name)} = Create({c.name})  {_sz((c.n_states, c.n_transitions))}"
-           for c in components]
+    log = [
+        f"{_upper(c.name)} = Create({c.name})  {_sz((c.n_states, c.n_transitions))}"
+        for c in components
+    ]
     for g, C in zip(groups, counters, strict=True):
-        progress(f"symmetry: {g.size} identical instances {g.members[0]}..{g.members[-1]} "
-                 f"-> {C.name} ({C.n_states:,} count states for "
-                 f"{g.template.n_states ** g.size:,} combinations)")
-        log.append(f"{C.name} = Counter({','.join(_upper(m) for m in g.members)})  "
-                   f"{_sz((C.n_states, C.n_transitions))}  [symmetry quotient]")
+        progress(
+            f"symmetry: {g.size} identical instances {g.members[0]}..{g.members[-1]} "
+            f"-> {C.name} ({C.n_states:,} count states for "
+            f"{g.template.n_states**g.size:,} combinations)"
+        )
+        log.append(
+            f"{C.name} = Counter({','.join(_upper(m) for m in g.members)})  "
+            f"{_sz((C.n_states, C.n_transitions))}  [symmetry quotient]"
+        )
     progress(f"composing the plant quotient ({', '.join(c.name for c in qcomps)})")
     qplant = sync(*qcomps, name="PLANT", max_states=max_states, state_names=False)
     plant_size = explicit_size(qplant, groups)
-    log.append(f"PLANT = Sync({','.join(_upper(c.name) for c in qcomps)})  "
-               f"{_sz((qplant.n_states, qplant.n_transitions))} orbits, {_sz(plant_size)} team")
+    log.append(
+        f"PLANT = Sync({','.join(_upper(c.name) for c in qcomps)})  "
+        f"{_sz((qplant.n_states, qplant.n_transitions))} orbits, {_sz(plant_size)} team"
+    )
     results = []
     for s in specs:
         progress(f"synthesizing {supervisor_name(s.name)} on the quotient")
         results.append(_quotient_spec(qcomps, s, groups, log, max_states, method, members))
     checks = [c for r in results for c in _spec_checks(r, method)]
-    qsups = [lift_spec(r.supervisor, groups) if not r.on_quotient and r.used == "direct"
-             else r.supervisor for r in results]
+    qsups = [
+        lift_spec(r.supervisor, groups)
+        if not r.on_quotient and r.used == "direct"
+        else r.supervisor
+        for r in results
+    ]
     loop = _stepwise([qplant, *qsups], groups, max_states, progress, log)
     progress(f"nonconflict: nonblocking of the closed loop ({loop.n_states:,} orbit states)")
     nonconf = not loop.is_empty and is_nonblocking(loop)
     raw = None if nonconf or loop.is_empty else blocking_witness(loop)
     witness = None if raw is None else concretize(raw, groups)
     sups = ",".join(r.s_name for r in results)
-    log.append(f"{'true' if nonconf else 'false'} = Nonconflict(PLANT,{sups})  "
-               f"{_sz((loop.n_states, loop.n_transitions))} orbits")
-    checks.append(Check("nonconflicting", f"PLANT,{sups}", nonconf,
-                        f"{method}, composed step by step", witness))
+    log.append(
+        f"{'true' if nonconf else 'false'} = Nonconflict(PLANT,{sups})  "
+        f"{_sz((loop.n_states, loop.n_transitions))} orbits"
+    )
+    checks.append(
+        Check(
+            "nonconflicting", f"PLANT,{sups}", nonconf, f"{method}, composed step by step", witness
+        )
+    )
     central, equal, csize = None, None, None
     if nonconf:
         equal = True
@@ -235,17 +268,36 @@ def modular_symmetric(
         ks = [lift_spec(r.spec, groups) for r in results]
         central = supcon(qcomps, ks, name="S", max_states=max_states, state_names=False)
         csize = explicit_size(central, groups)
-        log.append(f"S = Supcon(PLANT,{'&'.join(r.k_name for r in results)})  "
-                   f"{_sz((central.n_states, central.n_transitions))} orbits, {_sz(csize)} team")
+        log.append(
+            f"S = Supcon(PLANT,{'&'.join(r.k_name for r in results)})  "
+            f"{_sz((central.n_states, central.n_transitions))} orbits, {_sz(csize)} team"
+        )
         same = language_equal(loop, central)
-        log.append(f"{'true' if same else 'false'} = Langequal(Sync(PLANT,{sups}),S)  "
-                   "[on the quotient]")
-        checks.append(Check("modular = centralized", "Sync(PLANT,S_*) vs S", same,
-                            f"{method}: Langequal(Sync(PLANT,S_*),Supcon(PLANT,K_*))"))
+        log.append(
+            f"{'true' if same else 'false'} = Langequal(Sync(PLANT,{sups}),S)  [on the quotient]"
+        )
+        checks.append(
+            Check(
+                "modular = centralized",
+                "Sync(PLANT,S_*) vs S",
+                same,
+                f"{method}: Langequal(Sync(PLANT,S_*),Supcon(PLANT,K_*))",
+            )
+        )
         equal = same
     return SymmetricResult(
-        system=system, mode="modular", components=list(components), specs=results,
-        plant_size=plant_size, nonconflicting=nonconf, modular_equals_centralized=equal,
-        centralized=central, log=log, checks=checks, method=method, groups=list(groups),
-        central_size=csize, conflict_witness=witness,
+        system=system,
+        mode="modular",
+        components=list(components),
+        specs=results,
+        plant_size=plant_size,
+        nonconflicting=nonconf,
+        modular_equals_centralized=equal,
+        centralized=central,
+        log=log,
+        checks=checks,
+        method=method,
+        groups=list(groups),
+        central_size=csize,
+        conflict_witness=witness,
     )

@@ -130,22 +130,44 @@ def modular(
     if method == "symmetric" or (method == "auto" and space > EXPLICIT_UP_TO):
         found, why = reducible_groups(components, specs, groups)
         if found:
-            return modular_symmetric(system, components, specs, found, max_states=max_states,
-                                     progress=progress, centralized=centralized)
+            return modular_symmetric(
+                system,
+                components,
+                specs,
+                found,
+                max_states=max_states,
+                progress=progress,
+                centralized=centralized,
+            )
         if method == "symmetric":
             raise SynthesisError(f"method 'symmetric': {why}")
         progress(f"no symmetry reduction ({why}); exploring the explicit product")
-    return _modular_explicit(system, components, specs, max_states=max_states,
-                             progress=progress, reduce=reduce, centralized=centralized)
+    return _modular_explicit(
+        system,
+        components,
+        specs,
+        max_states=max_states,
+        progress=progress,
+        reduce=reduce,
+        centralized=centralized,
+    )
 
 
 def _modular_explicit(
-    system: str, components: Sequence[Automaton], specs: Sequence[SpecInput], *,
-    max_states: int, progress: Progress, reduce: bool, centralized: bool,
+    system: str,
+    components: Sequence[Automaton],
+    specs: Sequence[SpecInput],
+    *,
+    max_states: int,
+    progress: Progress,
+    reduce: bool,
+    centralized: bool,
 ) -> ModularResult:
     log: list[str] = _Log(progress)
-    progress(f"composing the plant ({len(components)} components, "
-             f"up to {math.prod(max(c.n_states, 1) for c in components):,} states)")
+    progress(
+        f"composing the plant ({len(components)} components, "
+        f"up to {math.prod(max(c.n_states, 1) for c in components):,} states)"
+    )
     plant = _plant_lines(components, log, max_states)
     results = []
     for s in specs:
@@ -153,33 +175,57 @@ def _modular_explicit(
         results.append(_one_spec(components, s, log, max_states, reduce))
     checks = [c for r in results for c in _spec_checks(r, EXPLICIT)]
     sups = [r.supervisor for r in results]
-    progress(f"checking nonconflict: Sync(PLANT ({plant.n_states:,} states), "
-             f"{len(sups)} supervisors)")
+    progress(
+        f"checking nonconflict: Sync(PLANT ({plant.n_states:,} states), {len(sups)} supervisors)"
+    )
     loop = sync(*components, *sups, name="MODULAR", max_states=max_states, state_names=False)
     nonconf = not loop.is_empty and is_nonblocking(loop)
     witness = None if nonconf or loop.is_empty else blocking_witness(loop)
-    log.append(f"{'true' if nonconf else 'false'} = Nonconflict(PLANT,"
-               f"{','.join(r.s_name for r in results)})")
-    checks.append(Check("nonconflicting", "PLANT," + ",".join(r.s_name for r in results),
-                        nonconf, EXPLICIT, witness))
+    log.append(
+        f"{'true' if nonconf else 'false'} = Nonconflict(PLANT,"
+        f"{','.join(r.s_name for r in results)})"
+    )
+    checks.append(
+        Check(
+            "nonconflicting",
+            "PLANT," + ",".join(r.s_name for r in results),
+            nonconf,
+            EXPLICIT,
+            witness,
+        )
+    )
     central, equal = None, None
     if centralized:
         progress(f"computing the centralized supervisor over {plant.n_states:,} plant states")
         ks = [r.spec for r in results]
-        central = supcon(list(components), ks, name="S", max_states=max_states,
-                         state_names=False)
+        central = supcon(list(components), ks, name="S", max_states=max_states, state_names=False)
         log.append(f"S = Supcon(PLANT,{'&'.join(k.name for k in ks)})  {_size(central)}")
         equal = language_equal(loop, central)
-        log.append(f"{'true' if equal else 'false'} = Langequal(Sync(PLANT,"
-                   f"{','.join(r.s_name for r in results)}),S)")
-        checks.append(Check("modular = centralized", "Sync(PLANT,S_*) vs S", equal,
-                            f"{EXPLICIT}: Langequal(Sync(PLANT,S_*),Supcon(PLANT,K_*))"))
+        log.append(
+            f"{'true' if equal else 'false'} = Langequal(Sync(PLANT,"
+            f"{','.join(r.s_name for r in results)}),S)"
+        )
+        checks.append(
+            Check(
+                "modular = centralized",
+                "Sync(PLANT,S_*) vs S",
+                equal,
+                f"{EXPLICIT}: Langequal(Sync(PLANT,S_*),Supcon(PLANT,K_*))",
+            )
+        )
         if nonconf:
             checks.append(Check("modular = centralized", "Sync(PLANT,S_*) vs S", True, THEOREM))
     return ModularResult(
-        system=system, mode="modular", components=list(components), specs=results,
-        plant_size=(plant.n_states, plant.n_transitions), nonconflicting=nonconf,
-        modular_equals_centralized=equal, centralized=central, log=log, checks=checks,
+        system=system,
+        mode="modular",
+        components=list(components),
+        specs=results,
+        plant_size=(plant.n_states, plant.n_transitions),
+        nonconflicting=nonconf,
+        modular_equals_centralized=equal,
+        centralized=central,
+        log=log,
+        checks=checks,
         central_size=None if central is None else (central.n_states, central.n_transitions),
         conflict_witness=witness,
     )
@@ -228,8 +274,17 @@ def verified_supervisors(
         If the supervisors conflict (the message gives a shortest witness string) or a
         supervisor is empty.
     """
-    res = modular(system, components, specs, max_states=max_states, progress=progress,
-                  reduce=False, centralized=False, method="auto", groups=groups)
+    res = modular(
+        system,
+        components,
+        specs,
+        max_states=max_states,
+        progress=progress,
+        reduce=False,
+        centralized=False,
+        method="auto",
+        groups=groups,
+    )
     return runnable_supervisors(res)
 
 
@@ -256,12 +311,16 @@ def runnable_supervisors(res: SynthesisResult) -> list[Any]:
     """
     empty = res.empty_supervisors
     if empty:
-        raise SynthesisError(f"{res.system}: supervisor {empty[0]} is empty (no controllable "
-                             "nonblocking behaviour satisfies its specification)")
+        raise SynthesisError(
+            f"{res.system}: supervisor {empty[0]} is empty (no controllable "
+            "nonblocking behaviour satisfies its specification)"
+        )
     if not res.nonconflicting:
         w = " ".join(res.conflict_witness or ()) or "ε"
-        raise SynthesisError(f"{res.system}: the modular supervisors conflict; after {w} no "
-                             "marked state can be reached")
+        raise SynthesisError(
+            f"{res.system}: the modular supervisors conflict; after {w} no "
+            "marked state can be reached"
+        )
     return res.supervisors
 
 
@@ -299,23 +358,34 @@ def monolithic(
         log.append(f"{K.name} = Create({s.name})  {_size(K)}")
         cex = controllability_counterexample(list(components), K, max_states=max_states)
         closed = sync(*components, K, max_states=max_states, state_names=False)
-        results.append(SpecVerdict(
-            name=s.name, policies=tuple(s.policies), spec=K,
-            local_plant=[c.name for c in components], local_size=(plant.n_states,
-                                                                  plant.n_transitions),
-            controllable_as_given=cex is None, nonblocking_as_given=is_nonblocking(closed),
-            counterexample=cex,
-        ))
+        results.append(
+            SpecVerdict(
+                name=s.name,
+                policies=tuple(s.policies),
+                spec=K,
+                local_plant=[c.name for c in components],
+                local_size=(plant.n_states, plant.n_transitions),
+                controllable_as_given=cex is None,
+                nonblocking_as_given=is_nonblocking(closed),
+                counterexample=cex,
+            )
+        )
     progress("synthesizing the monolithic supervisor")
     ks = [r.spec for r in results]
     S, data = supcon_with_data(list(components), ks, name=name, max_states=max_states)
     log.append(f"{name} = Supcon(PLANT,{'&'.join(k.name for k in ks)})  {_size(S)}")
     log.append(f"{name}DAT = Condat(PLANT,{name})  Controllable.")
     return MonolithicResult(
-        system=system, mode="monolithic", components=list(components), specs=results,
+        system=system,
+        mode="monolithic",
+        components=list(components),
+        specs=results,
         plant_size=(plant.n_states, plant.n_transitions),
         nonconflicting=not S.is_empty,  # supcon's result is trim: nonblocking unless empty
-        modular_equals_centralized=None, centralized=S, log=log, central_data=data,
+        modular_equals_centralized=None,
+        centralized=S,
+        log=log,
+        central_data=data,
     )
 
 
@@ -353,8 +423,13 @@ def quick(
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
         raise SynthesisError(f"two inputs are both named {dup[0]!r}; names must be distinct")
-    res = monolithic("quick form", plants, [SpecInput(k.name, k) for k in specs],
-                     max_states=max_states, progress=progress)
+    res = monolithic(
+        "quick form",
+        plants,
+        [SpecInput(k.name, k) for k in specs],
+        max_states=max_states,
+        progress=progress,
+    )
     res.form = "quick"
     return res
 
@@ -418,10 +493,19 @@ def synthesize(
     specs = [SpecInput(s.name, s.automaton, tuple(s.policies)) for s in system.specs]
     chosen = mode or system.mode
     if chosen == "monolithic":
-        return monolithic(system.name, system.components, specs, max_states=max_states,
-                          progress=progress)
+        return monolithic(
+            system.name, system.components, specs, max_states=max_states, progress=progress
+        )
     if chosen != "modular":
         raise SynthesisError(f"mode {chosen!r}: expected 'modular' or 'monolithic'")
-    return modular(system.name, system.components, specs, max_states=max_states,
-                   progress=progress, reduce=reduce, centralized=centralized, method=method,
-                   groups=system.groups)
+    return modular(
+        system.name,
+        system.components,
+        specs,
+        max_states=max_states,
+        progress=progress,
+        reduce=reduce,
+        centralized=centralized,
+        method=method,
+        groups=system.groups,
+    )
