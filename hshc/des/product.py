@@ -379,13 +379,7 @@ def explore(
     limit = memory_limit()
     degree = float(m)
     while len(frontier):
-        _check_memory(
-            limit,
-            _layer_bytes(len(frontier), m, len(factors), degree, n),
-            n,
-            len(frontier),
-            factors,
-        )
+        _check_layer(limit, frontier, m, factors, degree, n)
         digits = _digits(frontier, factors)
         layers.mark_parts.append(_marked_in_all(marks, digits, len(frontier)))
         nxt, bad = _successors(
@@ -405,6 +399,15 @@ def explore(
         if len(frontier):
             layers.codes.append(frontier)
     return layers.exploration(alpha, factors, weights)
+
+
+def _check_layer(
+    limit: int | None, frontier: np.ndarray, m: int, factors: list, degree: float, n: int
+) -> None:
+    """The explosion guard before expanding a layer: its estimated bytes against ``limit``."""
+    _check_memory(
+        limit, _layer_bytes(len(frontier), m, len(factors), degree, n), n, len(frontier), factors
+    )
 
 
 def _check_spec_events(plant: list[Automaton], spec: list[Automaton]) -> None:
