@@ -1,6 +1,6 @@
 """The scalar fast paths used by the 50 Hz simulation loop agree with the numpy laws.
 
-The runner calls ``derivative_at``, ``command_one`` and ``desired_force_ned`` once per
+The runner calls ``derivative_plain``, ``command_plain`` and ``desired_force_plain`` once per
 robot per tick instead of the vectorised functions; these tests pin that both forms
 compute the same law on random inputs (to rounding).
 """
@@ -36,14 +36,14 @@ def _same(a: float, b: float) -> bool:
 )
 def test_formation_derivative_at_matches_vectorised(d, lo, gap, gain):
     f = FormationPotential(lo + gap, lo, lo + 2 * gap, gain=gain)
-    assert _same(f.derivative_at(d), float(f.derivative(d)))
+    assert _same(f.derivative_plain(d), float(f.derivative(d)))
 
 
 @settings(max_examples=300, deadline=None)
 @given(rho=st.floats(-1.0, 3.0), infl=st.floats(0.1, 2.5), gain=st.floats(1e-3, 1.0))
 def test_obstacle_derivative_at_matches_vectorised(rho, infl, gain):
     o = ObstaclePotential(infl, gain)
-    assert _same(o.derivative_at(rho), float(o.derivative(rho)))
+    assert _same(o.derivative_plain(rho), float(o.derivative(rho)))
 
 
 @settings(max_examples=300, deadline=None)
@@ -61,7 +61,7 @@ def test_obstacle_derivative_at_matches_vectorised(rho, infl, gain):
 def test_tracker_command_one_matches_vectorised(x, y, psi, tx, ty, tvx, tvy, ell, k):
     trk = UnicycleTracker(DiffDriveParams(max_linear=0.5), lookahead=ell, gain=k)
     v, w = trk.command(np.array([x, y, psi]), np.array([tx, ty]), np.array([tvx, tvy]))
-    v1, w1 = trk.command_one(x, y, psi, tx, ty, tvx, tvy)
+    v1, w1 = trk.command_plain(x, y, psi, tx, ty, tvx, tvy)
     assert math.isclose(v1, float(v), rel_tol=1e-9, abs_tol=1e-9)
     assert math.isclose(w1, float(w), rel_tol=1e-9, abs_tol=1e-9)
 
@@ -84,7 +84,7 @@ def test_desired_force_ned_matches_state_form(p, v, r, rv, steps):
     near = tuple(x + 0.05 for x in p)
     for ref in [r, near] * steps:
         fa = a.desired_force(state, np.array(ref), np.array(rv), None, 0.02)
-        fb = b.desired_force_ned(p, v, ref, rv, 0.02)
+        fb = b.desired_force_plain(p, v, ref, rv, 0.02)
         np.testing.assert_allclose(fa, fb, rtol=1e-12, atol=1e-12)
     np.testing.assert_array_equal(a.integral, b.integral)
     assert np.any(a.integral != 0)
@@ -113,7 +113,7 @@ def test_tracking_rows_matches_tracking_input(vps, data, ki, kd, vmax):
         )
         tv = data.draw(st.lists(st.tuples(speed, speed), min_size=n, max_size=n))
         ua = a.tracking_input(np.array(vps, float), np.array(tg, float), 0.02, np.array(tv, float))
-        ub = b.tracking_rows(vps, tg, 0.02, tv)
+        ub = b.tracking_plain(vps, tg, 0.02, tv)
         np.testing.assert_allclose(ua, ub, rtol=1e-9, atol=1e-12)
 
 
@@ -121,7 +121,7 @@ def test_tracking_rows_matches_tracking_input(vps, data, ki, kd, vmax):
 @given(vps=pts2, data=st.data(), cap=st.floats(0.1, 10.0))
 def test_formation_rows_matches_formation_field(vps, data, cap):
     from hshc.control.potentials import formation_field
-    from hshc.control.swarm import formation_rows
+    from hshc.control.swarm import formation_plain
 
     n = len(vps)
     adj = np.array(
@@ -133,7 +133,7 @@ def test_formation_rows_matches_formation_field(vps, data, cap):
     f = FormationPotential(1.0, 0.6, 1.6, gain=0.5)
     edges = [(i, j) for i in range(n) for j in range(n) if adj[i, j]]
     ua = formation_field(np.array(vps, float), adj, f, cap)
-    ub = formation_rows(vps, edges, f, cap)
+    ub = formation_plain(vps, edges, f, cap)
     np.testing.assert_allclose(ua, ub, rtol=1e-9, atol=1e-12)
 
 
@@ -221,7 +221,7 @@ def test_step_terms_rows_matches_step_terms(vps, data, dim3, ramp):
             None if refs is None else np.array(refs),
             bear,
         )
-        new_b, vel_b = ctl[1].step_terms_rows(
+        new_b, vel_b = ctl[1].step_terms_plain(
             state_b, tg, tv, on, obs, edges, lim, 0.02, refs, bear
         )
         np.testing.assert_allclose(new_a, np.array(new_b), rtol=1e-9, atol=1e-12)

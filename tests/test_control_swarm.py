@@ -341,18 +341,18 @@ def test_kp_schedule_ramps_the_tracking_gain_from_switch_on():
     """K_P(t) = kp min(1, t_on / T_P): the first step of u^u after a switch-on is soft,
     full gain after T_P; switching the term off restarts the schedule."""
     ctl = SwarmController(pid=PIDGains(kp=2.0, ki=0.0, kp_ramp=1.0), max_tracking_speed=10.0)
-    first = ctl.tracking_rows([[0.0, 0.0]], [[1.0, 0.0]], 0.1)[0][0]
+    first = ctl.tracking_plain([[0.0, 0.0]], [[1.0, 0.0]], 0.1)[0][0]
     for _ in range(20):
-        late = ctl.tracking_rows([[0.0, 0.0]], [[1.0, 0.0]], 0.1)[0][0]
+        late = ctl.tracking_plain([[0.0, 0.0]], [[1.0, 0.0]], 0.1)[0][0]
     assert math.isclose(first, 0.2) and math.isclose(late, 2.0)
-    ctl.tracking_rows([[0.0, 0.0]], [[1.0, 0.0]], 0.1, active=[False])
-    assert math.isclose(ctl.tracking_rows([[0.0, 0.0]], [[1.0, 0.0]], 0.1)[0][0], 0.2)
+    ctl.tracking_plain([[0.0, 0.0]], [[1.0, 0.0]], 0.1, active=[False])
+    assert math.isclose(ctl.tracking_plain([[0.0, 0.0]], [[1.0, 0.0]], 0.1)[0][0], 0.2)
 
 
 def test_shape_term_turns_a_pair_without_changing_its_spacing():
     """The formation's shape term is tangential: a pair side by side is turned into a
     column along b about its midpoint while u^f keeps the distance at D_f."""
-    from hshc.control.swarm import shape_rows
+    from hshc.control.swarm import shape_plain
 
     f = FormationPotential(1.0, 0.9, 1.1, gain=0.01)
     ctl = SwarmController(
@@ -363,7 +363,7 @@ def test_shape_term_turns_a_pair_without_changing_its_spacing():
     bear = [(0, 1, b), (1, 0, (-1.0, 0.0))]
     dists = []
     for _ in range(500):
-        vps, _ = ctl.step_terms_rows(
+        vps, _ = ctl.step_terms_plain(
             vps,
             vps,
             [(0.0, 0.0)] * 2,
@@ -379,5 +379,5 @@ def test_shape_term_turns_a_pair_without_changing_its_spacing():
     assert off[0] > 0.999 and abs(off[1]) < 1e-3  # a column along b
     assert min(dists) > 0.9 and max(dists) < 1.1  # the spacing held
     assert abs(vps[0][0] + vps[1][0]) < 1e-9 and abs(vps[0][1] + vps[1][1]) < 1e-9
-    u = shape_rows([(1.0, 0.0), (0.0, 0.0)], [(0, 1, (1.0, 0.0))], 1.0)
+    u = shape_plain([(1.0, 0.0), (0.0, 0.0)], [(0, 1, (1.0, 0.0))], 1.0)
     assert u == [[0.0, 0.0], [0.0, 0.0]]  # aligned: no push

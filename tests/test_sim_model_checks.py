@@ -157,7 +157,7 @@ def test_sizes_a_run_derives_from_a_scenario_are_bounded(tmp_path, old, new, mes
 def test_model_parameters_declare_their_ranges():
     for f in ("uav.yaml", "ugv.yaml"):
         m = load_model(ROOT / "models" / f)
-        assert all(p.min == 0 for p in m.doc.parameters.values()), f
+        assert all(p.min == 0 for p in m.file.parameters.values()), f
 
 
 def test_an_empty_supervisor_synthesized_in_process_is_exit_2(tmp_path):

@@ -36,7 +36,7 @@ def _paper_names() -> set[str]:
     names: set[str] = set()
     for f in ("uav.yaml", "ugv.yaml"):
         m = load_model(ROOT / "models" / f)
-        names |= {s.name for s in m.doc.states} | {e.name for e in m.doc.events}
+        names |= {s.name for s in m.file.states} | {e.name for e in m.file.events}
     return names
 
 

@@ -123,7 +123,7 @@ class FormationPotential:
             out = self.gain * (d - df) * g / m**2
         return np.where(self.inside(d), out, np.where(d <= a, -np.inf, np.inf))
 
-    def derivative_at(self, d: float) -> float:
+    def derivative_plain(self, d: float) -> float:
         """:meth:`derivative` of one float, without numpy (per-tick use on small teams).
 
         Parameters
@@ -133,7 +133,7 @@ class FormationPotential:
         Examples
         --------
         >>> f = FormationPotential(desired=1.0, d_min=0.9, d_max=1.1)
-        >>> f.derivative_at(0.95) == float(f.derivative(0.95)), f.derivative_at(2.0)
+        >>> f.derivative_plain(0.95) == float(f.derivative(0.95)), f.derivative_plain(2.0)
         (True, inf)
         """
         a, b, df = self.d_min, self.d_max, self.desired
@@ -203,7 +203,7 @@ class ObstaclePotential:
             out = -self.gain * (1.0 / r - 1.0 / self.influence) / r**2
         return np.where(rho <= 0, -np.inf, np.where(rho < self.influence, out, 0.0))
 
-    def derivative_at(self, rho: float) -> float:
+    def derivative_plain(self, rho: float) -> float:
         """:meth:`derivative` of one float, without numpy.
 
         Parameters
@@ -213,7 +213,7 @@ class ObstaclePotential:
         Examples
         --------
         >>> o = ObstaclePotential(influence=1.0, gain=0.1)
-        >>> o.derivative_at(0.5), o.derivative_at(1.5), o.derivative_at(0.0)
+        >>> o.derivative_plain(0.5), o.derivative_plain(1.5), o.derivative_plain(0.0)
         (-0.4, 0.0, -inf)
         """
         if rho <= 0:

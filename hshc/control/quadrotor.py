@@ -525,7 +525,7 @@ class QuadrotorController:
         p, v, _, _ = _split(state)
         acc = (0.0, 0.0, 0.0) if acc_ref is None else tuple(np.asarray(acc_ref, float))
         return np.array(
-            self.desired_force_ned(
+            self.desired_force_plain(
                 tuple(p.tolist()),
                 tuple(v.tolist()),
                 tuple(np.asarray(pos_ref, float).tolist()),
@@ -535,7 +535,7 @@ class QuadrotorController:
             )
         )
 
-    def desired_force_ned(
+    def desired_force_plain(
         self,
         pos: tuple[float, float, float],
         vel: tuple[float, float, float],
@@ -561,7 +561,7 @@ class QuadrotorController:
         Examples
         --------
         >>> ctl = QuadrotorController(QuadrotorParams())
-        >>> fz = ctl.desired_force_ned((0.0, 0.0, -1.0), (0.0, 0.0, 0.0), (0.0, 0.0, -1.0),
+        >>> fz = ctl.desired_force_plain((0.0, 0.0, -1.0), (0.0, 0.0, 0.0), (0.0, 0.0, -1.0),
         ...                            (0.0, 0.0, 0.0), 0.02)[2]
         >>> round(fz / (ctl.params.mass * ctl.params.gravity), 12)  # hover: weight, upwards
         -1.0

@@ -35,8 +35,8 @@ __all__ = [
     "PIDGains",
     "SwarmController",
     "saturate_norm",
-    "formation_rows",
-    "shape_rows",
+    "formation_plain",
+    "shape_plain",
     "shape_field",
     "obstacle_points",
 ]
@@ -80,7 +80,7 @@ def saturate_norm(vectors: np.ndarray, limit: float) -> np.ndarray:
     return v * np.minimum(1.0, limit / np.maximum(norm, 1e-300))
 
 
-def formation_rows(
+def formation_plain(
     points: Sequence[Sequence[float]],
     edges: Sequence[tuple[int, int]],
     potential: FormationPotential,
@@ -99,7 +99,7 @@ def formation_rows(
     Examples
     --------
     >>> f = FormationPotential(1.0, 0.5, 2.0, gain=1.0)
-    >>> u = formation_rows([[0.0, 0.0], [1.5, 0.0]], [(0, 1), (1, 0)], f)
+    >>> u = formation_plain([[0.0, 0.0], [1.5, 0.0]], [(0, 1), (1, 0)], f)
     >>> u[0][0] > 0 > u[1][0], u[0][0] + u[1][0] == 0.0  # attract, balanced
     (True, True)
     """
@@ -110,7 +110,7 @@ def formation_rows(
         d = math.sqrt(sum(c * c for c in off))
         if i == j or not d > 0:
             continue
-        dphi = min(max(potential.derivative_at(d), -cap), cap)
+        dphi = min(max(potential.derivative_plain(d), -cap), cap)
         for k in range(dim):
             out[i][k] -= dphi * (off[k] / d)
     return out
@@ -118,7 +118,7 @@ def formation_rows(
 
 def obstacle_points(o) -> list:
     """The obstacle points of one VP as a list: ``None`` (none), one point, or a list of
-    points (an entry of ``step_terms_rows``'s ``obstacles``).
+    points (an entry of ``step_terms_plain``'s ``obstacles``).
 
     Parameters
     ----------
@@ -138,7 +138,7 @@ def obstacle_points(o) -> list:
 
 
 def _shape_push(off: Sequence[float], b: Sequence[float]) -> list[float] | None:
-    """The unit-free tangential correction ``t`` of one pair (see :func:`shape_rows`)."""
+    """The unit-free tangential correction ``t`` of one pair (see :func:`shape_plain`)."""
     dim = len(off)
     rho = math.sqrt(sum(c * c for c in off))
     if not rho > 0:
@@ -157,7 +157,7 @@ def _shape_push(off: Sequence[float], b: Sequence[float]) -> list[float] | None:
     return [rho * x for x in t]
 
 
-def shape_rows(
+def shape_plain(
     points: Sequence[Sequence[float]],
     bearings: Sequence[tuple[int, int, Sequence[float]]],
     gain: float,
@@ -187,7 +187,7 @@ def shape_rows(
 
     Examples
     --------
-    >>> u = shape_rows([[0.0, 0.0], [1.0, 0.0]], [(0, 1, (0.0, -1.0)), (1, 0, (0.0, 1.0))],
+    >>> u = shape_plain([[0.0, 0.0], [1.0, 0.0]], [(0, 1, (0.0, -1.0)), (1, 0, (0.0, 1.0))],
     ...                1.0)
     >>> [[round(c, 9) for c in v] for v in u]  # turns the pair, midpoint kept
     [[0.0, -0.5], [0.0, 0.5]]
@@ -215,14 +215,14 @@ def shape_field(
     gain: float,
     cap: float = math.inf,
 ) -> np.ndarray:
-    """:func:`shape_rows` on an (N, dim) array, vectorised over the bearings.
+    """:func:`shape_plain` on an (N, dim) array, vectorised over the bearings.
 
     Parameters
     ----------
     points : numpy.ndarray, shape (N, dim)
         The VPs.
     bearings : sequence of (int, int, row)
-        As for :func:`shape_rows`.
+        As for :func:`shape_plain`.
     gain : float
         Turn rate scale (1/s).
     cap : float
@@ -284,7 +284,7 @@ class PIDGains:
     Examples
     --------
     >>> g = PIDGains(kp=2.0, kp_ramp=1.0)
-    >>> g.kp_at(0.25), g.kp_at(3.0), PIDGains(kp=2.0).kp_at(0.0)
+    >>> g.kp_plain(0.25), g.kp_plain(3.0), PIDGains(kp=2.0).kp_plain(0.0)
     (0.5, 2.0, 2.0)
     """
 
@@ -298,7 +298,7 @@ class PIDGains:
         if min(self.kp, self.ki, self.kd, self.integral_limit, self.kp_ramp) < 0:
             raise ControlParameterError(f"PID gains must be >= 0, got {self}")
 
-    def kp_at(self, t_on: float) -> float:
+    def kp_plain(self, t_on: float) -> float:
         """``K_P(t)`` after the term has been on for ``t_on`` seconds.
 
         Parameters
@@ -336,7 +336,7 @@ class SwarmController:
     force_cap : float
         Clip of ``|phi'|`` and ``|psi'|`` per pair (m/s); keeps sums finite.
     shape_gain : float
-        Turn rate scale (1/s) of the formation's shape term (:func:`shape_rows`).
+        Turn rate scale (1/s) of the formation's shape term (:func:`shape_plain`).
     shape_cap : float
         Largest speed (m/s) of the shape term per pair.
 
@@ -469,7 +469,7 @@ class SwarmController:
             u = u + np.asarray(target_velocities, float)
         return saturate_norm(u, self.max_tracking_speed)
 
-    def tracking_rows(
+    def tracking_plain(
         self,
         vps: Sequence[Sequence[float]],
         targets: Sequence[Sequence[float]],
@@ -500,7 +500,7 @@ class SwarmController:
         Examples
         --------
         >>> ctl = SwarmController(pid=PIDGains(kp=1.0, ki=0.0), max_tracking_speed=10.0)
-        >>> ctl.tracking_rows([[0.0, 0.0]], [[1.0, 2.0]], 0.02)
+        >>> ctl.tracking_plain([[0.0, 0.0]], [[1.0, 2.0]], 0.02)
         [[1.0, 2.0]]
         """
         g = self.pid
@@ -523,7 +523,7 @@ class SwarmController:
                 continue
             it, prev = self.row_integral[k], self.row_prev[k]  # type: ignore[index]
             self.row_on[k] += dt  # type: ignore[index]
-            kp = g.kp_at(self.row_on[k])  # type: ignore[index]
+            kp = g.kp_plain(self.row_on[k])  # type: ignore[index]
             u = [0.0] * dim
             for i in range(dim):
                 it[i] = min(max(it[i] + e[i] * dt, -lim), lim)
@@ -559,7 +559,7 @@ class SwarmController:
         (N, M, dim): the obstacle points acting on each VP (rows of NaN: none), ``u^o``
         is summed over them (eq. ``uo``); ``edges`` are the directed pairs ``(i, j)`` of
         ``u^f`` (``j`` acts on ``i``); ``bearings`` the shape terms
-        (:func:`shape_rows`); ``limit_edges`` the pairs whose distance margin limits VP
+        (:func:`shape_plain`); ``limit_edges`` the pairs whose distance margin limits VP
         ``i``'s step.  The sum is saturated at ``max_speed``; the step is limited by
         ``step_fraction`` of the nearest obstacle's clearance and of half each limiting
         pair's margin (see the class Notes).
@@ -578,7 +578,7 @@ class SwarmController:
         refs : np.ndarray | None, optional
             The tracked points (default: the VPs).
         bearings : sequence of (int, int, direction), optional
-            The shape terms (:func:`shape_rows`).
+            The shape terms (:func:`shape_plain`).
 
         Returns
         -------
@@ -628,7 +628,7 @@ class SwarmController:
         step = _limit(u * dt, allowed)
         return vps + step, step / dt
 
-    def step_terms_rows(
+    def step_terms_plain(
         self,
         vps: Sequence[Sequence[float]],
         targets: Sequence[Sequence[float]],
@@ -645,7 +645,7 @@ class SwarmController:
         several times faster than numpy on a few 2- or 3-vectors (pinned to it by
         ``tests/test_control_scalar.py``).  ``obstacles[i]`` is ``None``, one point, or a
         list of points (``u^o`` summed over them).  Keeps the row PID state of
-        :meth:`tracking_rows`.
+        :meth:`tracking_plain`.
 
         Parameters
         ----------
@@ -661,24 +661,24 @@ class SwarmController:
         refs : Sequence[Sequence[float]] | None, optional
             The tracked points (default: the VPs).
         bearings : Sequence[tuple[int, int, Sequence[float]]], optional
-            The shape terms (:func:`shape_rows`).
+            The shape terms (:func:`shape_plain`).
 
         Examples
         --------
         >>> ctl = SwarmController(pid=PIDGains(kp=1.0, ki=0.0), max_speed=5.0,
         ...                       max_tracking_speed=5.0)
-        >>> ctl.step_terms_rows([(0.0, 0.0)], [(1.0, 0.0)], [(0.0, 0.0)], [True], [None],
+        >>> ctl.step_terms_plain([(0.0, 0.0)], [(1.0, 0.0)], [(0.0, 0.0)], [True], [None],
         ...                     [], [], 0.1)
         ([(0.1, 0.0)], [(1.0, 0.0)])
         """
         n = len(vps)
         dim = len(vps[0]) if n else 2
-        u = self.tracking_rows(vps, targets, dt, target_velocities, tracking, refs)
+        u = self.tracking_plain(vps, targets, dt, target_velocities, tracking, refs)
         if edges:
-            uf = formation_rows(vps, edges, self.formation, self.force_cap)
+            uf = formation_plain(vps, edges, self.formation, self.force_cap)
             u = [[a[i] + b[i] for i in range(dim)] for a, b in zip(u, uf, strict=True)]
         if bearings:
-            us = shape_rows(vps, bearings, self.shape_gain, self.shape_cap)
+            us = shape_plain(vps, bearings, self.shape_gain, self.shape_cap)
             u = [[a[i] + b[i] for i in range(dim)] for a, b in zip(u, us, strict=True)]
         allowed = [math.inf] * n
         infl, cap, obstacle = self.obstacle.influence, self.force_cap, self.obstacle
@@ -687,7 +687,7 @@ class SwarmController:
                 off = [vps[k][i] - o[i] for i in range(dim)]
                 rho = math.sqrt(sum(c * c for c in off))
                 if 0 < rho < infl:
-                    push = min(-obstacle.derivative_at(rho), cap)
+                    push = min(-obstacle.derivative_plain(rho), cap)
                     for i in range(dim):
                         u[k][i] += push * off[i] / rho
                 if rho > 0:

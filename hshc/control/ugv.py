@@ -276,7 +276,7 @@ class UnicycleTracker:
         w = (-s * qdot[..., 0] + c * qdot[..., 1]) / self.lookahead
         return saturate_twist(v, w, self.params)
 
-    def command_one(
+    def command_plain(
         self, x: float, y: float, psi: float, tx: float, ty: float, tvx: float, tvy: float
     ) -> tuple[float, float]:
         """:meth:`command` for one robot on plain floats (same law and saturation).
@@ -294,7 +294,7 @@ class UnicycleTracker:
         Examples
         --------
         >>> trk = UnicycleTracker(DiffDriveParams(), lookahead=0.2, gain=1.0)
-        >>> trk.command_one(0.0, 0.0, 0.0, 1.2, 0.0, 0.0, 0.0)
+        >>> trk.command_plain(0.0, 0.0, 0.0, 1.2, 0.0, 0.0, 0.0)
         (1.0, 0.0)
         """
         c, s = math.cos(psi), math.sin(psi)

@@ -79,12 +79,6 @@ class Model:
     file: Any
     positions: Positions = field(repr=False, compare=False)
 
-    @property
-    def doc(self) -> Any:
-        """The old name of :attr:`file`, kept while ``hshc/sim`` still reads it
-        (docs/engine.md, names)."""
-        return self.file
-
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.name!r}, path={str(self.path)!r})"
 

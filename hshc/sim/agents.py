@@ -3,11 +3,11 @@
 :class:`Quadrotor3D` (a ``quadrotor`` body: the scenario's ``uav``) and :class:`UnicycleTeam`
 (``unicycle`` bodies: the scenario's ``ugvs``) turn the controller and the control terms
 that the runtime selected (:mod:`hshc.control.registry`) into actuation, using the laws of
-:mod:`hshc.control`: the VP law :meth:`hshc.control.SwarmController.step_terms_rows`, the
+:mod:`hshc.control`: the VP law :meth:`hshc.control.SwarmController.step_terms_plain`, the
 route target :class:`hshc.control.planning.ScalarPathFollower`, the quadrotor position
-loop :meth:`hshc.control.QuadrotorController.desired_force_ned` with the attitude loop of
+loop :meth:`hshc.control.QuadrotorController.desired_force_plain` with the attitude loop of
 :class:`hshc.control.quadrotor.AttitudeLoop`, and the look-ahead unicycle tracker
-:meth:`hshc.control.UnicycleTracker.command_one`.  Nothing here knows a mode or an event:
+:meth:`hshc.control.UnicycleTracker.command_plain`.  Nothing here knows a mode or an event:
 only controllers, terms, and the quantities (``source`` names) the runtime reads.
 
 Per-tick state is kept in plain tuples: numpy on 2- and 3-vectors costs more than the math.
@@ -237,12 +237,12 @@ class Quadrotor3D:
             tgt = vp
         obs = self.nearest if "u_obstacle" in terms else None  # every obstacle point in range
         law = self.laws[self.land_speed if ref == "u_descend" else self.speed]
-        new, vel = law.step_terms_rows([vp], [tgt], [tv], [ref is not None], [obs], [], [], dt)
+        new, vel = law.step_terms_plain([vp], [tgt], [tv], [ref is not None], [obs], [], [], dt)
         self.vp, self.vp_vel = new[0], vel[0]
         vp, u = self.vp, self.vp_vel
         # ENU -> NED is (x, y, z) -> (y, x, -z), its own inverse
         (px, py, pz), (vx, vy, vz) = self.pos, self.vel
-        a = self.pos_ctl.desired_force_ned(
+        a = self.pos_ctl.desired_force_plain(
             (py, px, -pz), (vy, vx, -vz), (vp[1], vp[0], -vp[2]), (u[1], u[0], -u[2]), dt
         )
         if ref == "u_descend" and h < LAND_LEVEL_H:  # touch down level (a gust drifts it)
@@ -647,7 +647,7 @@ class UnicycleTeam:
         obs = [
             self.nearest[k] if moving[k] and "u_obstacle" in terms[k] else None for k in range(n)
         ]
-        new_vp, new_vel = self.swarm.step_terms_rows(
+        new_vp, new_vel = self.swarm.step_terms_plain(
             self.vp, targets, tvel, tracking, obs, edges, form, dt, refs, bearings
         )
         # a halted UGV's VP stays where it is; so does the VP of one whose drive reports
@@ -662,7 +662,7 @@ class UnicycleTeam:
         for k, b in enumerate(self.bodies):
             if moving[k] and not self.stuck[k]:
                 x, y, psi = self.pose[k]
-                v, w = trk.command_one(
+                v, w = trk.command_plain(
                     x, y, psi, new_vp[k][0], new_vp[k][1], new_vel[k][0], new_vel[k][1]
                 )
                 b.drive((v - half * w) / r, (v + half * w) / r)

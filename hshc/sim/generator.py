@@ -47,7 +47,7 @@ class EventGenerator:
     """
 
     def __init__(self, hybrid: HybridAutomatonModel):
-        modes = [s.name for s in hybrid.doc.states]
+        modes = [s.name for s in hybrid.file.states]
         self._by_mode: dict[str, list[tuple[int, int, str, object]]] = {m: [] for m in modes}
         for order, r in enumerate(hybrid.requests):
             for m in modes:

@@ -91,7 +91,7 @@ class HybridRobot:
         self._delta = self.component.delta()
         self._names = [self.component.state_name(i) for i in range(self.component.n_states)]
         self._eidx = {e: i for i, e in enumerate(self.component.events)}
-        decl = {e.name: e for e in hy.doc.events}
+        decl = {e.name: e for e in hy.file.events}
         self.control = {
             n: (tuple(e.control) if e.control is not None else None) for n, e in decl.items()
         }

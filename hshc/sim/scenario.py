@@ -410,7 +410,7 @@ def attached_hosts(system: System) -> dict[str, str]:
     out = {}
     for n in system.instances:
         hy = system.hybrid.get(n)
-        if hy is not None and hy.doc.states and all(st.flow is None for st in hy.doc.states):
+        if hy is not None and hy.file.states and all(st.flow is None for st in hy.file.states):
             out[n] = n.rsplit("_", 1)[0] if "_" in n else ""
     return out
 
@@ -511,7 +511,7 @@ def _check_flows(hy: Any, ctl_of: dict[str, str], body: str, out: Collector) -> 
     pos = hy.positions
     seen: dict[str, dict[str, float]] = {}
     consts = dict(hy.parameters)
-    for i, st in enumerate(hy.doc.states):
+    for i, st in enumerate(hy.file.states):
         if st.flow is None:
             out.add(
                 pos.key(("states", i)),
@@ -565,9 +565,9 @@ def _check_flows(hy: Any, ctl_of: dict[str, str], body: str, out: Collector) -> 
 def _check_controls(hy: Any, ctl_of: dict[str, str], out: Collector) -> None:
     """Each control event's terms are terms of the controller of every mode it leads to."""
     pos = hy.positions
-    idx = {e.name: i for i, e in enumerate(hy.doc.events)}
-    for t in hy.doc.transitions:
-        ev = hy.doc.events[idx[t.event]] if t.event in idx else None
+    idx = {e.name: i for i, e in enumerate(hy.file.events)}
+    for t in hy.file.transitions:
+        ev = hy.file.events[idx[t.event]] if t.event in idx else None
         c = CONTROLLERS.get(ctl_of.get(t.target, ""))
         if ev is None or ev.control is None or c is None:
             continue
@@ -586,7 +586,7 @@ def _check_sources(hy: Any, body: str, out: Collector) -> None:
     pos = hy.positions
     have = SOURCES[body]
     measured = set(hy.parameters)
-    for key, items in (("variables", hy.doc.variables), ("signals", hy.doc.signals)):
+    for key, items in (("variables", hy.file.variables), ("signals", hy.file.signals)):
         for i, d in enumerate(items):
             if d.source is None:
                 continue
@@ -607,7 +607,7 @@ def _check_sources(hy: Any, body: str, out: Collector) -> None:
         read |= set(ex.names)
     where = {
         d.name: (key, i)
-        for key, items in (("variables", hy.doc.variables), ("signals", hy.doc.signals))
+        for key, items in (("variables", hy.file.variables), ("signals", hy.file.signals))
         for i, d in enumerate(items)
     }
     for name in sorted(read - measured):
@@ -629,7 +629,7 @@ def check_model_for_body(hy: Any, body: str, out: Collector) -> None:
     body : str
     out : Collector
     """
-    ctl_of = {st.name: st.flow.controller for st in hy.doc.states if st.flow is not None}
+    ctl_of = {st.name: st.flow.controller for st in hy.file.states if st.flow is not None}
     if body != "attached":
         _check_flows(hy, ctl_of, body, out)
         _check_controls(hy, ctl_of, out)
