@@ -195,6 +195,8 @@ def _code_lines(fn: ast.FunctionDef) -> int:
         ("des/control.py", "supreduce"),
         ("des/ops.py", "distinguishing_string"),
         ("des/automaton.py", "from_lists"),
+        ("export/ads.py", "iter_ads"),
+        ("export/ads.py", "_read_ads"),
     ],
 )
 def test_the_long_functions_stay_split_into_named_steps(path, name):

@@ -173,12 +173,52 @@ def iter_ads(A: Automaton) -> Iterator[bytes | memoryview]:
         An automaton.
     """
     num = np.array(tct_event_numbers(A), dtype=np.int64)
-    n = A.n_states
-    # TCT state of each state: the initial state is 0, the others follow in index order
-    tct = np.arange(n, dtype=np.int64)
+    tct = _tct_states(A)
+    yield ("\n".join(_ads_header(A, num)) + "\n").encode("utf-8")
+    marked = np.sort(tct[A.marked])
+    for lo in range(0, len(marked), CHUNK):
+        part = marked[lo : lo + CHUNK]
+        yield rows.lines(len(part), [rows.Num(part), rows.Text("\n")]).data  # no copy
+    yield ("\n".join(_VOCAL_AND_TRANS) + "\n").encode("utf-8")
+    for a, e, d in _tct_order(A, tct, num):
+        sp, nl = rows.Text(" "), rows.Text("\n")
+        fields: list[rows.Text | rows.Num | rows.Tok] = [rows.Num(a), sp, rows.Num(e), sp]
+        fields += [rows.Num(d), nl]
+        yield rows.lines(len(a), fields).data  # memoryview(array): no copy
+
+
+#: the .ads lines between the marker list and the transitions (no vocal states)
+_VOCAL_AND_TRANS = [
+    "",
+    _HEADERS["vocal"],
+    "# <-- Enter vocal output states, one per line.",
+    "# Format: State  Vocal_Output.  Vocal_Output in range 10 to 99.",
+    "# Example: 0 10",
+    "# If no vocal states, leave line blank.",
+    "# End vocal list with blank line.",
+    "",
+    _HEADERS["trans"],
+    "# <-- Enter transition triple, one per line.",
+    "# Format: Exit_(Source)_State  Transition_Label  Entrance_(Target)_State.",
+    "# Transition_Label in range 0 to 9999.",
+    "# Example: 2 0 1 (for transition labeled 0 from state 2 to state 1).",
+]
+
+
+def _tct_states(A: Automaton) -> np.ndarray:
+    """TCT's number of each state: the initial state is 0, the others follow in index
+    order."""
+    tct = np.arange(A.n_states, dtype=np.int64)
     if not A.is_empty:
         tct = np.where(tct < A.initial, tct + 1, tct)
         tct[A.initial] = 0
+    return tct
+
+
+def _ads_header(A: Automaton, num: np.ndarray) -> list[str]:
+    """The lines before the marker list: hshc's comments (name, events, unobservable
+    events, state names), the DES name and the state size."""
+    n = A.n_states
     lines = ["# CTCT ADS auto-generated", f"# hshc: name = {json.dumps(A.name)}"]
     lines += [
         f"# hshc: event {k} = {json.dumps(e)}" for k, e in zip(num.tolist(), A.events, strict=True)
@@ -191,7 +231,7 @@ def iter_ads(A: Automaton) -> Iterator[bytes | memoryview]:
         order = [A.initial] + [i for i in range(n) if i != A.initial]
         lines += [f"# hshc: state {k} = {json.dumps(names[s])}" for k, s in enumerate(order)]
     name_line = re.sub(r"\s+", "_", A.name.strip()) or "DES"
-    lines += [
+    return lines + [
         "",
         name_line,
         "",
@@ -205,43 +245,6 @@ def iter_ads(A: Automaton) -> Iterator[bytes | memoryview]:
         "# If no marker states, leave line blank.",
         "# End marker list with blank line.",
     ]
-    yield ("\n".join(lines) + "\n").encode("utf-8")
-    marked = np.sort(tct[A.marked])
-    for lo in range(0, len(marked), CHUNK):
-        part = marked[lo : lo + CHUNK]
-        yield rows.lines(len(part), [rows.Num(part), rows.Text("\n")]).data  # no copy
-    yield (
-        "\n".join(
-            [
-                "",
-                _HEADERS["vocal"],
-                "# <-- Enter vocal output states, one per line.",
-                "# Format: State  Vocal_Output.  Vocal_Output in range 10 to 99.",
-                "# Example: 0 10",
-                "# If no vocal states, leave line blank.",
-                "# End vocal list with blank line.",
-                "",
-                _HEADERS["trans"],
-                "# <-- Enter transition triple, one per line.",
-                "# Format: Exit_(Source)_State  Transition_Label  Entrance_(Target)_State.",
-                "# Transition_Label in range 0 to 9999.",
-                "# Example: 2 0 1 (for transition labeled 0 from state 2 to state 1).",
-            ]
-        )
-        + "\n"
-    ).encode("utf-8")
-    for a, e, d in _tct_order(A, tct, num):
-        yield rows.lines(
-            len(a),
-            [
-                rows.Num(a),
-                rows.Text(" "),
-                rows.Num(e),
-                rows.Text(" "),
-                rows.Num(d),
-                rows.Text("\n"),
-            ],
-        ).data  # memoryview(array): no copy
 
 
 def _tct_order(
@@ -506,13 +509,43 @@ def _read_ads(text: str, source: str) -> Automaton:
     r = _Reader(text, source)
     p = r.parse()
     assert p.size is not None  # parse() checks it
+    numbers, names = _ads_events(r, p)
+    src, evt, dst = _ads_transitions(r, p, {k: j for j, k in enumerate(numbers)})
+    ctrl = np.array([k % 2 == 1 for k in numbers], dtype=bool)
+    obs = np.array([k not in p.unobs for k in numbers], dtype=bool)
+    name = p.hshc_name if p.hshc_name is not None else (p.name or "DES")
+    if p.size == 0:
+        return Automaton.empty(name, names, ctrl.tolist(), obs.tolist())
+    marked = np.zeros(p.size, dtype=bool)
+    marked[p.marked] = True
+    if p.all_marked:
+        marked[:] = True
+    state_names = None
+    if p.st_names:
+        state_names = [p.st_names.get(k, str(k)) for k in range(p.size)]
+        if len(set(state_names)) != p.size:
+            raise r.error(1, 1, "state names from '# hshc: state' comments clash with numbers")
+    return Automaton.from_arrays(
+        name, names, ctrl, p.size, 0, marked, src, evt, dst, observable=obs,
+        state_names=state_names,
+    )  # fmt: skip
+
+
+def _ads_events(r: _Reader, p) -> tuple[list[int], list[str]]:
+    """TCT event numbers (named ones first, then the numbers only transitions use) and
+    their names; a name used by a named and a numbered event is an error."""
     used = sorted({e for _, e, _, _, _ in p.trans} - set(p.ev_names))
     numbers = list(p.ev_names) + used
     names = [p.ev_names.get(k, str(k)) for k in numbers]
     if len(set(names)) != len(names):
         dup = next(x for x in names if names.count(x) > 1)
         raise r.error(1, 1, f"event name {short(dup)} is used by a named and a numbered event")
-    eidx = {k: j for j, k in enumerate(numbers)}
+    return numbers, names
+
+
+def _ads_transitions(r: _Reader, p, eidx: dict[int, int]) -> tuple[list[int], list[int], list[int]]:
+    """The transition columns; a repeated triple is dropped, two targets for one (state,
+    event) are an error at the second one's line."""
     seen: dict[tuple[int, int], int] = {}
     src, evt, dst = [], [], []
     for a, e, b, no, col in p.trans:
@@ -530,33 +563,7 @@ def _read_ads(text: str, source: str) -> Automaton:
         src.append(a)
         evt.append(eidx[e])
         dst.append(b)
-    ctrl = np.array([k % 2 == 1 for k in numbers], dtype=bool)
-    obs = np.array([k not in p.unobs for k in numbers], dtype=bool)
-    name = p.hshc_name if p.hshc_name is not None else (p.name or "DES")
-    if p.size == 0:
-        return Automaton.empty(name, names, ctrl.tolist(), obs.tolist())
-    marked = np.zeros(p.size, dtype=bool)
-    marked[p.marked] = True
-    if p.all_marked:
-        marked[:] = True
-    state_names = None
-    if p.st_names:
-        state_names = [p.st_names.get(k, str(k)) for k in range(p.size)]
-        if len(set(state_names)) != p.size:
-            raise r.error(1, 1, "state names from '# hshc: state' comments clash with numbers")
-    return Automaton.from_arrays(
-        name,
-        names,
-        ctrl,
-        p.size,
-        0,
-        marked,
-        src,
-        evt,
-        dst,
-        observable=obs,
-        state_names=state_names,
-    )
+    return src, evt, dst
 
 
 class _MsgPack:
