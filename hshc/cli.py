@@ -1034,26 +1034,61 @@ def review(
         raise typer.Exit(EXIT_REGRESSION)
 
 
-#: The signal that is stopping this run (0: none) and whether it is being re-delivered.
-_STOP = {"signal": 0, "retry": False}
+#: The signal that is stopping this run (0: none), whether it is being re-delivered, and
+#: whether the unraisable hook is running (a stop raised there would be lost).
+_STOP = {"signal": 0, "retry": False, "in_hook": False}
 
 
 def _exit_on_signal(signum: int, _frame: Any) -> None:
     """SIGTERM/SIGHUP end the run like an error would: ``finally`` blocks and context
-    managers run, so helpers stop, temporary folders go and no partial output is left."""
+    managers run, so helpers stop, temporary folders go and no partial output is left.
+
+    Parameters
+    ----------
+    signum : int
+        The signal.
+    _frame : frame
+        Unused.
+    """
+    if _STOP["in_hook"]:  # raised here it would be printed and lost: deliver it later
+        _STOP["signal"], _STOP["retry"] = signum, True
+        _resend_later(signum)
+        return
     if _STOP["signal"] and not _STOP["retry"]:
         return  # already stopping: let the clean-up finish
     _STOP["signal"], _STOP["retry"] = signum, False
     raise SystemExit(128 + signum)
 
 
+def _resend_later(signum: int) -> None:
+    """Send ``signum`` to this process from another thread, so that its handler runs in
+    the main thread's own code, after the hook that could not take it has returned."""
+    import threading
+
+    timer = threading.Timer(0.005, os.kill, (os.getpid(), signum))
+    timer.daemon = True  # never holds the exit up
+    timer.start()
+
+
 def _unraisable(hook: Callable[[Any], None], info: Any) -> None:
-    """A stop raised where Python cannot propagate it (a callback from C) is re-sent."""
-    if isinstance(info.exc_value, SystemExit) and _STOP["signal"]:
-        _STOP["retry"] = True
-        os.kill(os.getpid(), _STOP["signal"])
-        return
-    hook(info)
+    """A stop raised where Python cannot propagate it (a callback from C) is re-sent.
+
+    Parameters
+    ----------
+    hook : callable
+        The hook this one wraps (Python's default).
+    info : UnraisableHookArgs
+        What could not be raised.
+    """
+    _STOP["in_hook"] = True
+    try:
+        if isinstance(info.exc_value, SystemExit) and _STOP["signal"]:
+            _STOP["retry"] = True
+            _resend_later(_STOP["signal"])
+            return
+        hook(info)
+    finally:
+        _STOP["in_hook"] = False
 
 
 def main() -> None:
