@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from builders import machine
 from typer.testing import CliRunner
 
 from hshc import __version__
@@ -64,19 +65,6 @@ def fails(*args: object, out: Path | None = None):
     if out is not None:
         assert not out.exists() or not any(out.iterdir()), sorted(out.iterdir())
     return r
-
-
-def machine(n: int) -> Automaton:
-    """Machine n: idle --a_n (controllable)--> working --b_n (uncontrollable)--> idle."""
-    return Automaton.from_lists(
-        f"M{n}",
-        ["i", "w"],
-        [f"a{n}", f"b{n}"],
-        [("i", f"a{n}", "w"), ("w", f"b{n}", "i")],
-        "i",
-        ["i"],
-        [f"a{n}"],
-    )
 
 
 def buffer() -> Automaton:

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from builders import line_buffer as buffer
+from builders import line_machine as machine
 
 from hshc.des import (
     AlphabetError,
@@ -33,25 +35,6 @@ from hshc.des import (
     sync,
     trim,
 )
-
-
-def machine(i: int) -> Automaton:
-    return Automaton.from_lists(
-        f"M{i}",
-        ["idle", "busy"],
-        [f"s{i}", f"f{i}"],
-        [("idle", f"s{i}", "busy"), ("busy", f"f{i}", "idle")],
-        "idle",
-        ["idle"],
-        [f"s{i}"],
-    )
-
-
-def buffer(i: int, cap: int = 1) -> Automaton:
-    st = [str(k) for k in range(cap + 1)]
-    tr = [(str(k), f"f{i}", str(k + 1)) for k in range(cap)]
-    tr += [(str(k + 1), f"s{i + 1}", str(k)) for k in range(cap)]
-    return Automaton.from_lists(f"B{i}", st, [f"f{i}", f"s{i + 1}"], tr, "0", ["0"], [f"s{i + 1}"])
 
 
 # ------------------------------------------------------------------ construction errors

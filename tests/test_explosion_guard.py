@@ -15,23 +15,12 @@ import sys
 from pathlib import Path
 
 import pytest
+from builders import line_machine as machine
 
-from hshc.des import Automaton, DESError, StateLimitError, sync
+from hshc.des import DESError, StateLimitError, sync
 from hshc.des.memory import MEMORY_ENV, footprint, memory_limit, parse_size
 
 REPO = Path(__file__).resolve().parents[1]
-
-
-def machine(i: int) -> Automaton:
-    return Automaton.from_lists(
-        f"M{i}",
-        ["idle", "busy"],
-        [f"s{i}", f"f{i}"],
-        [("idle", f"s{i}", "busy"), ("busy", f"f{i}", "idle")],
-        "idle",
-        ["idle"],
-        [f"s{i}"],
-    )
 
 
 def test_layer_that_does_not_fit_is_not_expanded(monkeypatch):

@@ -14,6 +14,7 @@ import subprocess
 from pathlib import Path
 
 import pytest
+from builders import machine
 from typer.main import get_command
 from typer.testing import CliRunner
 
@@ -46,18 +47,6 @@ def examples() -> list[str]:
             if cmd not in out:
                 out.append(cmd)
     return out
-
-
-def machine(n: int) -> Automaton:
-    return Automaton.from_lists(
-        f"M{n}",
-        ["i", "w"],
-        [f"a{n}", f"b{n}"],
-        [("i", f"a{n}", "w"), ("w", f"b{n}", "i")],
-        "i",
-        ["i"],
-        [f"a{n}"],
-    )
 
 
 BUFFER = Automaton.from_lists(

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import jsonschema
 import pytest
+from builders import machine
 from typer.testing import CliRunner
 
 from hshc.cli import app
@@ -26,18 +27,6 @@ def run(*args: object):
     if r.exception is not None and not isinstance(r.exception, SystemExit):
         raise AssertionError(f"hshc raised {r.exception!r}\n{r.output}")
     return r
-
-
-def machine(n: int) -> Automaton:
-    return Automaton.from_lists(
-        f"M{n}",
-        ["i", "w"],
-        [f"a{n}", f"b{n}"],
-        [("i", f"a{n}", "w"), ("w", f"b{n}", "i")],
-        "i",
-        ["i"],
-        [f"a{n}"],
-    )
 
 
 @pytest.fixture()

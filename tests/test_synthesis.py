@@ -17,6 +17,7 @@ controllable (start) and ``b_n`` uncontrollable (finish), ``i`` marked.  Over th
 from __future__ import annotations
 
 import pytest
+from builders import machine
 
 from hshc.des import (
     Automaton,
@@ -42,18 +43,6 @@ from hshc.synthesis import (
 )
 from hshc.synthesis.io import InputError, content_bytes
 from hshc.synthesis.steps import local_plant
-
-
-def machine(n: int) -> Automaton:
-    return Automaton.from_lists(
-        f"M{n}",
-        ["i", "w"],
-        [f"a{n}", f"b{n}"],
-        [("i", f"a{n}", "w"), ("w", f"b{n}", "i")],
-        "i",
-        ["i"],
-        [f"a{n}"],
-    )
 
 
 def buf() -> Automaton:
