@@ -1,4 +1,7 @@
-"""Small automata the tests build again and again: one definition each."""
+"""Small automata and helpers the tests build again and again: one definition each."""
+
+import subprocess
+from pathlib import Path
 
 from hshc.des import Automaton
 
@@ -35,3 +38,9 @@ def line_buffer(i: int, cap: int = 1) -> Automaton:
     tr = [(str(k), f"f{i}", str(k + 1)) for k in range(cap)]
     tr += [(str(k + 1), f"s{i + 1}", str(k)) for k in range(cap)]
     return Automaton.from_lists(f"B{i}", st, [f"f{i}", f"s{i + 1}"], tr, "0", ["0"], [f"s{i + 1}"])
+
+
+def git(repo: Path, *args: str) -> None:
+    """Run ``git -C repo *args`` with a throw-away identity and no signing."""
+    ident = ["-c", "user.name=t", "-c", "user.email=t@t", "-c", "commit.gpgsign=false"]
+    subprocess.run(["git", "-C", str(repo), *ident, *args], check=True, capture_output=True)

@@ -18,6 +18,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from builders import git
 from typer.testing import CliRunner
 
 from hshc import fsio
@@ -288,25 +289,6 @@ def test_outputs_honour_the_umask(tmp_path):
 
 
 # ------------------------------------------------------------------ class 5
-def git(repo: Path, *args: str) -> None:
-    subprocess.run(
-        [
-            "git",
-            "-C",
-            str(repo),
-            "-c",
-            "user.name=t",
-            "-c",
-            "user.email=t@t",
-            "-c",
-            "commit.gpgsign=false",
-            *args,
-        ],
-        check=True,
-        capture_output=True,
-    )
-
-
 @pytest.mark.parametrize("target", ["/etc/passwd", "../../../outside"])
 def test_review_refuses_links_out_of_the_tree(project, target):
     git(project, "init", "-q", "-b", "main")

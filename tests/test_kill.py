@@ -28,6 +28,7 @@ import uuid
 from pathlib import Path
 
 import pytest
+from builders import git as _git
 
 REPO = Path(__file__).resolve().parents[1]
 FACTORY = "models/factory/factory.yaml"
@@ -159,25 +160,6 @@ def test_killing_synth_leaves_the_old_or_the_new_set(project, tmp_path):
         outcomes.add("new" if now == new else "old")
         assert code in (0, 128 + signal.SIGTERM, -signal.SIGTERM), (code, err)
     assert "old" in outcomes  # the kills did land during the run
-
-
-def _git(repo: Path, *args: str) -> None:
-    subprocess.run(
-        [
-            "git",
-            "-C",
-            str(repo),
-            "-c",
-            "user.name=t",
-            "-c",
-            "user.email=t@t",
-            "-c",
-            "commit.gpgsign=false",
-            *args,
-        ],
-        check=True,
-        capture_output=True,
-    )
 
 
 def test_killing_review_leaves_no_temporary_folder(project, tmp_path):

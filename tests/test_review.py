@@ -11,10 +11,10 @@ from __future__ import annotations
 import itertools
 import re
 import shutil
-import subprocess
 from pathlib import Path
 
 import pytest
+from builders import git
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from strategies import automata
@@ -308,25 +308,6 @@ def test_output_is_deterministic(pair):
 
 
 # ------------------------------------------------------------------ git revisions
-def git(repo: Path, *args: str) -> None:
-    subprocess.run(
-        [
-            "git",
-            "-C",
-            str(repo),
-            "-c",
-            "user.name=t",
-            "-c",
-            "user.email=t@t",
-            "-c",
-            "commit.gpgsign=false",
-            *args,
-        ],
-        check=True,
-        capture_output=True,
-    )
-
-
 @pytest.fixture
 def repo(tmp_path: Path) -> Path:
     r = factory_copy(tmp_path / "repo")
