@@ -34,16 +34,19 @@ def forward(n: int, src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.nd
 
 
 #: Below this many transitions :func:`backward` sorts with numpy and does not import
-#: scipy (whose import alone costs about 0.2 s, more than small syntheses take).
-SCIPY_TRANSPOSE_MIN = 1 << 18
+#: scipy: its import alone costs about 0.15 s, and a numpy sort of packed (target,
+#: source) keys is within that of scipy's conversion up to about 3 M transitions
+#: (850 k: 0.019 s against 0.014 s + the import; 3 M: 0.19 s against 0.06 s + 0.15 s).
+SCIPY_TRANSPOSE_MIN = 1 << 22
 
 
 def backward(n: int, src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Adjacency ``(indptr, sources)`` by target; ``src`` must be sorted.
 
     Sources of each target come out in ascending order.  Large inputs use scipy's CSR ->
-    CSC conversion (a counting sort in O(n + edges), several times faster than an
-    argsort); small ones a stable numpy argsort of ``dst``, which gives the same arrays.
+    CSC conversion (a counting sort in O(n + edges)); smaller ones sort the 64-bit keys
+    ``dst << 32 | src`` with numpy (about 5 times faster than a stable argsort of
+    ``dst``), which gives the same arrays.
 
     Parameters
     ----------
@@ -65,8 +68,10 @@ def backward(n: int, src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.n
 def _backward_numpy(n: int, src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     indptr = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(np.bincount(dst, minlength=n), out=indptr[1:])
-    order = np.argsort(dst, kind="stable")
-    return indptr, src[order].astype(np.int32, copy=False)
+    keys = np.left_shift(dst.astype(np.int64), 32)
+    keys |= src.astype(np.int64, copy=False)
+    keys.sort()
+    return indptr, (keys & 0xFFFFFFFF).astype(np.int32)
 
 
 def _gather(indptr: np.ndarray, targets: np.ndarray, rows: np.ndarray) -> np.ndarray:
