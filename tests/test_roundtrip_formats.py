@@ -207,3 +207,62 @@ def test_big_files_read_back(tmp_path: Path):
         same(A, B, names=False)
     finally:
         gen_mod._READ_CHUNK, yaml_mod._ROWS = old
+
+
+def _general(text: bytes, tmp: Path):
+    """What the model loader (the general YAML reader) makes of ``text``: an automaton,
+    or the error it reports."""
+    from hshc.des import DESError
+    from hshc.model import ModelError, load_automaton
+
+    f = tmp / "S.yaml"
+    f.write_bytes(text)
+    try:
+        return load_automaton(f)
+    except (ModelError, DESError, ValueError) as e:
+        return e
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    n=st.integers(4, 40),
+    seed=st.integers(0, 2**16),
+    edit=st.sampled_from(["replace", "insert", "delete"]),
+    where=st.floats(0.0, 1.0, exclude_max=True),
+    byte=st.sampled_from(b'q0123456789 "{}:,\n-abfsx'),
+    chunk=st.sampled_from([1, 2, 3, 7, 1 << 13]),
+)
+def test_yaml_array_reader_takes_an_edited_file_only_as_the_loader_reads_it(
+    tmp_path_factory, n, seed, edit, where, byte, chunk
+):
+    """One byte changed, added or removed anywhere after the events, read in chunks of
+    a few lines (so edits fall at chunk ends too, and the chunks go to two threads): the
+    array reader returns None, or exactly the automaton the general model loader reads
+    from it."""
+    import hshc.export.yamlfmt as yaml_mod
+
+    A = anonymous(n, seed=seed)
+    text = write_yaml(A).encode()
+    lo = text.index(b"\nstates:\n")
+    at = lo + int(where * (len(text) - lo))
+    old = text[at : at + 1]
+    new = bytes([byte])
+    edited = {
+        "replace": text[:at] + new + text[at + 1 :],
+        "insert": text[:at] + new + text[at:],
+        "delete": text[:at] + text[at + 1 :],
+    }[edit]
+    old = yaml_mod._ROWS, yaml_mod.READ_THREADS
+    yaml_mod._ROWS, yaml_mod.READ_THREADS = chunk, 2  # small chunks: on two threads
+    try:
+        B = read_anonymous(edited)
+    finally:
+        yaml_mod._ROWS, yaml_mod.READ_THREADS = old
+    if B is None:
+        return
+    C = _general(edited, tmp_path_factory.mktemp("y"))
+    assert isinstance(C, Automaton), (
+        f"array reader took what the loader refuses ({old}->{new}): {C}"
+    )
+    same(C, B, names=True)
+    assert B.observable.tolist() == C.observable.tolist()

@@ -9,8 +9,10 @@ original name is kept as the state's description.
 from __future__ import annotations
 
 import json
+import os
 import re
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
+from typing import Any
 
 import numpy as np
 
@@ -346,8 +348,11 @@ def _transitions(
 
 
 # --------------------------------------------------------------------------- big files
-#: Lines the array reader of anonymous automata converts at once.
-_ROWS = 1 << 18
+#: Threads of the array reader of anonymous automata for large files.
+READ_THREADS = min(os.cpu_count() or 1, 2)
+#: Lines the array reader of anonymous automata converts at once (about 400 kB of the
+#: file: its arrays stay in the core's cache; 1 << 18 lines took 1.7 times as long).
+_ROWS = 1 << 13
 
 
 def read_anonymous(data: bytes) -> Automaton | None:
@@ -356,10 +361,11 @@ def read_anonymous(data: bytes) -> Automaton | None:
     its number), events of at most 8 bytes; None for anything else (then
     :func:`read_columns` or the model loader reads it).
 
-    Lines are located by their quotes, the numbers between them parsed eight bytes at a
-    time; then each chunk is formatted again by the writer's own code and compared with
-    the file's bytes, so anything but the exact layout (a changed constant, a leading
-    zero, a stray space) is refused without a check per part.
+    Lines are located by their quotes; every other byte of a line is then checked in
+    place (the constant text between the quotes eight bytes at a time, the numbers as
+    decimal digits without a leading zero, the events against the declared names), so
+    any departure from the writer's layout (a changed constant, a leading zero, a stray
+    space) is refused, and nothing is formatted again.
 
     Parameters
     ----------
@@ -384,10 +390,10 @@ def read_anonymous(data: bytes) -> Automaton | None:
     if not events or max(len(e.encode()) for e in events) > 8:
         return None
     buf = np.frombuffer(data, dtype=np.uint8)
-    states = _state_flags(buf, a + len(b"\nstates:\n"), b + 1)
+    states = _state_lines_read(buf, a + len(b"\nstates:\n"), b + 1)
     if states is None:
         return None
-    initial, marked = states
+    initial, marked, names = states
     n = len(marked)
     arrays = _transition_columns(buf, b + len(b"\ntransitions:\n"), len(data), events, n)
     if arrays is None:
@@ -407,7 +413,7 @@ def read_anonymous(data: bytes) -> Automaton | None:
         evt,
         dst,
         observable=head.observable,
-        state_names=[f"q{i}" for i in range(n)],
+        state_names=names,
         presorted=True,
         check=False,
     )
@@ -425,52 +431,149 @@ def _increasing(src: np.ndarray, evt: np.ndarray, m: int) -> bool:
 
 def _words(buf: np.ndarray) -> np.ndarray:
     """The 8 bytes starting at every position of ``buf``, as little-endian integers."""
-    return np.ndarray((len(buf) - 7,), dtype="<u8", buffer=buf, strides=(1,))
+    return np.ndarray((max(len(buf) - 7, 0),), dtype="<u8", buffer=buf, strides=(1,))
 
 
 _MASK = np.array([(1 << (8 * n)) - 1 for n in range(8)] + [(1 << 64) - 1], dtype=np.uint64)
 _ZERO_CHARS = np.uint64(0x3030303030303030)
+_HIGH_NIBBLES = np.uint64(0xF0F0F0F0F0F0F0F0)
+_SIXES = np.uint64(0x0606060606060606)
 
 
-def _numbers_before(words: np.ndarray, start: np.ndarray, end: np.ndarray) -> np.ndarray | None:
-    """The numbers in bytes ``start[i] .. end[i] - 1`` if they are decimal digits (1 to
-    8 of them, ending at least 8 bytes into the buffer); a wrong digit gives a wrong
-    number, which the caller's comparison with the formatted text catches."""
-    nd = (end - start).astype(np.intp)
-    if len(nd) and (nd.min() < 1 or nd.max() > 8):
+def _spells(words: np.ndarray, pos: np.ndarray, const: bytes) -> bool:
+    """Whether ``const`` is written at every position ``pos`` (8 bytes per comparison;
+    each ``pos + len(const)`` at least 8 bytes before the buffer's end)."""
+    for k in range(0, len(const), 8):
+        piece = const[k : k + 8]
+        w = words[pos + k]
+        if len(piece) < 8:
+            w = w & _MASK[len(piece)]
+        if not (w == np.uint64(int.from_bytes(piece, "little"))).all():
+            return False
+    return True
+
+
+#: What the writer puts between a state's two quoted fields, by flags (initial, marked).
+_STATE_GAPS = {
+    (False, False): b'", description: "',
+    (True, False): b'", initial: true, description: "',
+    (False, True): b'", marked: true, description: "',
+    (True, True): b'", initial: true, marked: true, description: "',
+}
+
+
+def _state_lines_read(
+    buf: np.ndarray, lo: int, hi: int
+) -> tuple[int, np.ndarray, list[str]] | None:
+    """(initial state, marked flags, names) of the state lines in ``buf[lo:hi]`` if they
+    are exactly what the writer writes for anonymous states ``q0, q1, ...``; else None."""
+    if hi + 8 > len(buf):
         return None
-    keep = ~_MASK[8 - nd]
-    v = (words[end - 8] & keep) | (_ZERO_CHARS & ~keep)  # low 8 - nd bytes become '0'
-    v = (v - _ZERO_CHARS) & np.uint64(0x0F0F0F0F0F0F0F0F)
-    v = (v * np.uint64(10) + (v >> np.uint64(8))) & np.uint64(0x00FF00FF00FF00FF)
-    v = (v * np.uint64(100) + (v >> np.uint64(16))) & np.uint64(0x0000FFFF0000FFFF)
-    v = (v * np.uint64(10000) + (v >> np.uint64(32))) & np.uint64(0xFFFFFFFF)
-    return v.astype(np.int64)
-
-
-def _state_flags(buf: np.ndarray, lo: int, hi: int) -> tuple[int, np.ndarray] | None:
-    """(initial state, marked flags) of the state lines in ``buf[lo:hi]`` if they are
-    exactly what the writer writes for anonymous states ``q0, q1, ...``; else None."""
-    block = buf[lo:hi]
-    q = np.flatnonzero(block == 34)
-    n, left = divmod(len(q), 4)
-    if left or n == 0:
+    W = _words(buf)
+    parts = _map_chunks(lambda at, stop: _state_chunk(buf, W, at, stop), buf, lo, hi, 40)
+    if parts is None:
         return None
-    gap = q[2::4] - q[1::4] - 1  # ", initial: true, marked: true, description: "
-    initial, marked = (gap == 30) | (gap == 44), (gap == 29) | (gap == 44)
-    if int(initial.sum()) != 1:
-        return None
-    ids = _StateIds(None)
-    pos = lo
-    for at in range(0, n, _ROWS):
-        idx = np.arange(at, min(n, at + _ROWS), dtype=np.int64)
-        text = _state_lines(ids, idx, initial[idx], marked[idx])
-        if not np.array_equal(text, buf[pos : pos + len(text)]):
+    names: list[str] = []
+    for first, _i, _m, chunk_names in parts:
+        if first != len(names):  # each chunk numbers its states on from the one before
             return None
-        pos += len(text)
-    if pos != hi:
+        names += chunk_names
+    flags = np.concatenate([p[1] for p in parts])
+    if int(flags.sum()) != 1:
         return None
-    return int(np.flatnonzero(initial)[0]), marked
+    return int(np.flatnonzero(flags)[0]), np.concatenate([p[2] for p in parts]), names
+
+
+def _map_chunks(fn: Callable[[int, int], Any], buf: np.ndarray, lo: int, hi: int, width: int):
+    """``fn(at, stop)`` for the chunks of lines of ``buf[lo:hi]`` (see :func:`_line_chunks`),
+    in order; None if any is None.  On two cores the chunks go to ``READ_THREADS``
+    threads, 8 times as large (numpy lets go of the GIL inside its array operations;
+    with chunks of 1 << 16 lines the reader takes 0.55 of the time on one thread)."""
+    threads = READ_THREADS if hi - lo > 64 * _ROWS * width else 1
+    chunks = list(_line_chunks(buf, lo, hi, width * (8 if threads > 1 else 1)))
+    if threads > 1:
+        from concurrent.futures import ThreadPoolExecutor
+
+        with ThreadPoolExecutor(threads) as pool:
+            parts = list(pool.map(lambda c: fn(*c), chunks))
+    else:
+        parts = [fn(*c) for c in chunks]
+    return None if any(p is None for p in parts) else parts
+
+
+def _line_chunks(buf: np.ndarray, lo: int, hi: int, width: int) -> Iterator[tuple[int, int]]:
+    """``buf[lo:hi]`` in pieces of about ``_ROWS`` lines of ``width`` bytes, each ending
+    at a line end (or at ``hi``)."""
+    at = lo
+    while at < hi:
+        stop = min(hi, at + _ROWS * width)
+        if stop < hi:
+            ends = np.flatnonzero(buf[stop : min(hi, stop + 4096)] == 10)
+            stop = int(ends[0]) + stop + 1 if len(ends) else hi
+        yield at, stop
+        at = stop
+
+
+def _word(text: bytes) -> np.uint64:
+    return np.uint64(int.from_bytes(text, "little"))
+
+
+#: A state line's constant text as 8-byte words: ``"}\n  - {name: "q`` from each line's
+#: last quote into the next line; ``", description: "`` after the name of a state
+#: without flags.
+_STATE_JOIN = (_word(b'"}\n  - {'), _word(b'name: "q'))
+_PLAIN = (_word(b'", descr'), _word(b"iption: "), _word(b'"'))
+
+
+def _state_chunk(
+    buf: np.ndarray, W: np.ndarray, lo: int, hi: int
+) -> tuple[int, np.ndarray, np.ndarray, list[str]] | None:
+    """(first state's number, initial flags, marked flags, names) of the lines ``  -
+    {name: "q<i>"<flags>, description: "<i>"}`` filling ``buf[lo:hi]``, ``i`` counting
+    up by one: the four quotes found, the constants around them and both numbers
+    checked."""
+    q = np.flatnonzero(buf[lo:hi] == 34) + lo
+    n, left = divmod(len(q), 4)
+    if left or n == 0 or q[0] != lo + 11 or q[-1] + 3 != hi:
+        return None
+    if buf[hi - 2] != 0x7D or buf[hi - 1] != 10 or not _spells(W, np.array([lo]), b'  - {name: "q'):
+        return None  # the last line's end, the first one's start (the rest from the quotes)
+    q0, q1, q2, q3 = q[0::4], q[1::4], q[2::4], q[3::4]
+    join = _windows(buf, 16)[q3[:-1]].view("<u8").reshape(n - 1, 2)
+    if (q0[1:] - q3[:-1] != 14).any() or (
+        (join[:, 0] ^ _STATE_JOIN[0]) | (join[:, 1] ^ _STATE_JOIN[1])
+    ).any():
+        return None
+    gap = q2 - q1 + 1  # the bytes from the one quote to the other, both included
+    initial = (gap == len(_STATE_GAPS[True, False])) | (gap == len(_STATE_GAPS[True, True]))
+    marked = (gap == len(_STATE_GAPS[False, True])) | (gap == len(_STATE_GAPS[True, True]))
+    plain = ~(initial | marked)
+    at = _windows(buf, 32)[q1 - 8].view("<u8").reshape(n, 4)  # name's digits, what follows
+    w = at[plain]
+    if (gap[plain] != len(_STATE_GAPS[False, False])).any() or (
+        (w[:, 1] ^ _PLAIN[0]) | (w[:, 2] ^ _PLAIN[1]) | ((w[:, 3] & _MASK[1]) ^ _PLAIN[2])
+    ).any():
+        return None
+    for (i, m), const in _STATE_GAPS.items():
+        sel = (initial == i) & (marked == m) & ~plain
+        if (gap[sel] != len(const)).any() or not _spells(W, q1[sel], const):
+            return None
+    nd = q1 - q0 - 2  # the name's digits (after its 'q'); the description has as many
+    name = _number_words(at[:, 0], nd)
+    keep = ~_MASK[8 - nd]
+    if name is None or (q3 - q2 - 1 != nd).any() or ((W[q3 - 8] ^ at[:, 0]) & keep).any():
+        return None
+    first = int(name[0])
+    if (name != np.arange(first, first + n)).any():
+        return None
+    return first, initial, marked, _quoted_names(buf, q0 + 1, q1)
+
+
+def _quoted_names(buf: np.ndarray, start: np.ndarray, end: np.ndarray) -> list[str]:
+    """The strings ``buf[start[i]:end[i]]`` (ASCII, no quote inside), cut out together."""
+    lens = end - start + 1  # each with the quote that ends it, the separator
+    offs = np.repeat(start - np.cumsum(lens) + lens, lens) + np.arange(int(lens.sum()))
+    return buf[offs].tobytes().decode("ascii").split('"')[:-1]
 
 
 def _transition_columns(
@@ -486,27 +589,30 @@ def _transition_columns(
         z = np.empty(0, dtype=np.int64)
         return z, z, z
     W = _words(buf)
-    keys = np.array([int.from_bytes(e.encode(), "little") for e in events], dtype=np.uint64)
-    korder = np.argsort(keys)
-    ksorted = keys[korder]
-    evq = Strings([_q(e) for e in events])
-    ids = _StateIds(None)
-    cols: list[list[np.ndarray]] = [[], [], []]
-    at = lo
-    while at < hi:
-        stop = min(hi, at + _ROWS * 48)
-        if stop < hi:  # end the chunk at a line end
-            ends = np.flatnonzero(buf[stop : min(hi, stop + 4096)] == 10)
-            stop = int(ends[0]) + stop + 1 if len(ends) else hi
-        part = _transition_chunk(buf, W, at, stop, ksorted, korder, n)
-        if part is None:
-            return None
-        if not np.array_equal(_transition_lines(ids, evq, *part), buf[at:stop]):
-            return None
-        for c, p, dt in zip(cols, part, (np.int32, np.int16, np.int32), strict=True):
-            c.append(p.astype(dt))  # the automaton's own index types: 10 bytes a row
-        at = stop
-    return np.concatenate(cols[0]), np.concatenate(cols[1]), np.concatenate(cols[2])
+    lookup = _EventLookup(events)
+    parts = _map_chunks(
+        lambda at, stop: _transition_chunk(buf, W, at, stop, lookup, n), buf, lo, hi, 48
+    )
+    if parts is None:
+        return None
+    return tuple(np.concatenate([p[i] for p in parts]) for i in range(3))  # type: ignore
+
+
+#: A transition line's constant text, as 8-byte words at its quotes: ``"}\n  - {from:
+#: "q`` from each line's last quote into the next line, ``", event: "`` at the second
+#: quote and ``, to: "q`` after the fourth.
+_JOIN = (_word(b'"}\n  - {'), _word(b'from: "q'))
+_EVENT = (_word(b'", event'), _word(b': "'))
+_TO = _word(b', to: "q')
+_START = b'  - {from: "q'
+#: Quote-to-quote distances of a line that do not depend on its numbers and event.
+_FIXED_GAPS = np.array([10, 7, 14])
+
+
+def _windows(buf: np.ndarray, width: int) -> np.ndarray:
+    """The ``width`` bytes starting at every position of ``buf`` (one gather of such a
+    window costs about as much as one of a single byte)."""
+    return np.ndarray((max(len(buf) - width + 1, 0),), dtype=f"V{width}", buffer=buf, strides=(1,))
 
 
 def _transition_chunk(
@@ -514,25 +620,99 @@ def _transition_chunk(
     W: np.ndarray,
     lo: int,
     hi: int,
-    ksorted: np.ndarray,
-    korder: np.ndarray,
+    lookup: _EventLookup,
     n: int,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
-    """The numbers and events between the six quotes of each line of ``buf[lo:hi]``."""
+    """The numbers and events of the lines ``  - {from: "q<s>", event: "<e>", to:
+    "q<d>"}`` filling ``buf[lo:hi]``: the six quotes of each line found, every byte
+    between them checked.  Three gathers per line: 32 bytes around the second quote
+    (source number, ``", event: "``, event), 24 around the last (target number, the
+    text to the next line's first number) and the 8 after the fourth."""
     q = np.flatnonzero(buf[lo:hi] == 34) + lo
     k, left = divmod(len(q), 6)
-    if left or k == 0 or q[0] < 8:
+    if left or k == 0 or q[0] != lo + 11 or q[-1] + 3 != hi:
         return None
-    length = (q[3::6] - q[2::6] - 1).astype(np.intp)
-    if length.min() < 1 or length.max() > 8:
+    if buf[hi - 2] != 0x7D or buf[hi - 1] != 10 or not _spells(W, np.array([lo]), _START):
+        return None  # the last line's end, the first one's start (the rest from the quotes)
+    flat = np.empty(6 * k, dtype=np.int64)
+    np.subtract(q[1:], q[:-1], out=flat[:-1])
+    flat[-1] = 14  # the next chunk's first line is checked by that chunk
+    gaps = flat.reshape(k, 6)
+    if (gaps[:, 1::2] != _FIXED_GAPS).any():
         return None
-    ew = W[q[2::6] + 1] & _MASK[length]
-    pos = np.searchsorted(ksorted, ew)
-    pos[pos >= len(ksorted)] = 0
-    if not (ksorted[pos] == ew).all():
+    q1, q5 = q[1::6], q[5::6]
+    at1 = _windows(buf, 32)[q1 - 8].view("<u8").reshape(k, 4)
+    at5 = np.empty((k, 3), dtype=np.uint64)
+    at5[:-1] = _windows(buf, 24)[q5[:-1] - 8].view("<u8").reshape(k - 1, 3)
+    at5[-1, 0], at5[-1, 1:] = W[q5[-1] - 8], _JOIN  # the file may end after the last
+    if (
+        ((at5[:, 1] ^ _JOIN[0]) | (at5[:, 2] ^ _JOIN[1])).any()
+        or ((at1[:, 1] ^ _EVENT[0]) | ((at1[:, 2] & _MASK[3]) ^ _EVENT[1])).any()
+        or (W[q[3::6] + 1] != _TO).any()
+    ):
         return None
-    src = _numbers_before(W, q[0::6] + 2, q[1::6])
-    dst = _numbers_before(W, q[4::6] + 2, q[5::6])
-    if src is None or dst is None or max(int(src.max()), int(dst.max())) >= n:
+    evt = lookup((at1[:, 2] >> np.uint64(24)) | (at1[:, 3] << np.uint64(40)), gaps[:, 2] - 1)
+    src = _number_words(at1[:, 0], gaps[:, 0] - 2)
+    dst = _number_words(at5[:, 0], gaps[:, 4] - 2)
+    if evt is None or src is None or dst is None or max(int(src.max()), int(dst.max())) >= n:
         return None
-    return src, korder[pos].astype(np.int64), dst
+    return src, evt, dst
+
+
+#: The smallest number of each count of digits (a leading zero makes it smaller).
+_SMALLEST = np.array([0, 0] + [10**i for i in range(1, 8)], dtype=np.int64)
+
+
+def _number_words(words: np.ndarray, nd: np.ndarray) -> np.ndarray | None:
+    """The numbers written in the last ``nd[i]`` bytes of ``words[i]`` (8 bytes, little
+    endian), or None unless every one is 1 to 8 decimal digits without a leading zero,
+    as the writer writes them."""
+    if len(nd) and (nd.min() < 1 or nd.max() > 8):
+        return None
+    keep = ~_MASK[8 - nd]
+    v = (words & keep) ^ (_ZERO_CHARS & keep)  # digits become 0..9, the rest 0
+    if (((v + _SIXES) | v) & _HIGH_NIBBLES).any():  # a byte that was not a digit
+        return None
+    v = (v * np.uint64(10) + (v >> np.uint64(8))) & np.uint64(0x00FF00FF00FF00FF)
+    v = (v * np.uint64(100) + (v >> np.uint64(16))) & np.uint64(0x0000FFFF0000FFFF)
+    v = ((v * np.uint64(10000) + (v >> np.uint64(32))) & np.uint64(0xFFFFFFFF)).astype(np.int32)
+    if (v < _SMALLEST[nd]).any():
+        return None
+    return v  # int32: the automaton's own index type
+
+
+class _EventLookup:
+    """Event indices of names of at most 8 bytes read as little-endian words: a table
+    indexed by a multiplicative hash of the word, each hit then compared with the name
+    (a binary search of the sorted words where no small table separates them)."""
+
+    def __init__(self, events: list[str]) -> None:
+        enc = [e.encode() for e in events]
+        self.keys = np.array([int.from_bytes(e, "little") for e in enc], dtype=np.uint64)
+        self.lens = np.array([len(e) for e in enc], dtype=np.int64)
+        self.table: np.ndarray | None = None
+        bits = max(len(enc) - 1, 1).bit_length() + 4  # a table 16 times the events
+        for mult in range(0x9E3779B97F4A7C15, 0x9E3779B97F4A7C15 + 64 * 2, 2):
+            m, shift = np.uint64(mult), np.uint64(64 - bits)
+            h = (self.keys * m) >> shift
+            if len(np.unique(h)) == len(h):
+                self.mult, self.shift = m, shift
+                self.table = np.full(1 << bits, 0, dtype=np.int16)
+                self.table[h.astype(np.intp)] = np.arange(len(enc))
+                break
+        self.order = np.argsort(self.keys).astype(np.int16)
+
+    def __call__(self, words: np.ndarray, length: np.ndarray) -> np.ndarray | None:
+        """The event written in the first ``length[i]`` bytes of ``words[i]`` (None if a
+        name is not an event)."""
+        if length.min() < 1 or length.max() > 8:
+            return None
+        ew = words & _MASK[length]
+        if self.table is not None:
+            idx = self.table[((ew * self.mult) >> self.shift).astype(np.intp)]
+        else:
+            pos = np.searchsorted(self.keys[self.order], ew)
+            idx = self.order[np.minimum(pos, len(self.keys) - 1)]
+        if ((self.keys[idx] != ew) | (self.lens[idx] != length)).any():
+            return None
+        return idx
