@@ -16,7 +16,14 @@ time / campaign time; the target (>= 1.8) is against the in-process loop.  The l
 average is printed: on a machine shared with other jobs the two workers do not get two
 cores, and the CPU-time ratio tells how much work the campaign adds.
 
-Usage: python benchmarks/campaign.py [N] [T]
+N defaults to 32 and the serial loop and the 2-worker campaign alternate for ROUNDS
+(default 2) rounds: this machine's speed drifts by 10-25 % from one run to the next, so
+each round gives its own ratio.  The fixed cost of a campaign (worker processes that
+start and import, the table and plots at the end: about 2 s) is paid once, and a
+campaign a user runs has tens to hundreds of runs (the one in docs/simulation.md has
+200).
+
+Usage: python benchmarks/campaign.py [N] [T or -] [ROUNDS]
 """
 
 from __future__ import annotations
@@ -67,8 +74,9 @@ def measure(cmds: list[list[str]]) -> tuple[float, float, float]:
 
 
 def main() -> None:
-    n = int(sys.argv[1]) if len(sys.argv) > 1 else 16
-    t = float(sys.argv[2]) if len(sys.argv) > 2 else None
+    n = int(sys.argv[1]) if len(sys.argv) > 1 else 32
+    t = float(sys.argv[2]) if len(sys.argv) > 2 and sys.argv[2] != "-" else None
+    rounds = int(sys.argv[3]) if len(sys.argv) > 3 else 2
     with tempfile.TemporaryDirectory() as tmp:
         c = Path(tmp) / "c.yaml"
         c.write_text(
@@ -76,11 +84,24 @@ def main() -> None:
             f"\nseeds: {{start: 1, count: {n}}}\n" + (f"max_time: {t}\n" if t is not None else "")
         )
         load0 = os.getloadavg()[0]
-        res = {
-            "serial, in process": measure(
-                [[sys.executable, "-c", SERIAL, str(c), str(Path(tmp) / "serial")]]
-            )
-        }
+        res: dict[str, list[tuple[float, float, float]]] = {}
+
+        def run(key: str, cmds: list[list[str]]) -> None:
+            res.setdefault(key, []).append(measure(cmds))
+
+        def serial(i: int) -> None:
+            run("serial, in process", [[sys.executable, "-c", SERIAL, str(c), f"{tmp}/serial{i}"]])
+
+        def campaign(i: int, workers: int) -> None:
+            key = f"campaign, {workers} worker{'s' if workers > 1 else ''}"
+            out = f"{tmp}/dask{workers}-{i}"
+            run(key, [[*HSHC, "campaign", str(c), "--out", out, "--workers", str(workers)]])
+
+        # the machine's speed drifts by 10-25 % between runs: the serial loop and the
+        # 2-worker campaign alternate, and each round gives its own ratio
+        for i in range(rounds):
+            serial(i)
+            campaign(i, 2)
         # the CLI loop runs the scenario files the campaign writes (same runs, same seeds)
         from hshc.sim.campaign import load_campaign, materialize, plan_runs
 
@@ -89,40 +110,44 @@ def main() -> None:
             materialize(s, f, c.parent, Path(tmp) / "plan" / s.run_id)
             for s in plan_runs(f, c.parent)
         ]
-        res["serial, CLI"] = measure(
+        run(
+            "serial, CLI",
             [
-                [
-                    *HSHC,
-                    "simulate",
-                    str(r),
-                    "--no-plots",
-                    "--out",
-                    str(Path(tmp) / "cli" / r.parent.name),
-                ]
+                [*HSHC, "simulate", str(r), "--no-plots", "--out", f"{tmp}/cli/{r.parent.name}"]
                 for r in runs
-            ]
+            ],
         )
-        # one worker: what Dask itself adds, without two runs sharing the machine
-        res["campaign, 1 worker"] = measure(
-            [[*HSHC, "campaign", str(c), "--out", str(Path(tmp) / "dask1"), "--workers", "1"]]
-        )
-        res["campaign, 2 workers"] = measure(
-            [[*HSHC, "campaign", str(c), "--out", str(Path(tmp) / "dask"), "--workers", "2"]]
-        )
+        campaign(0, 1)  # one worker: what Dask itself adds, without two runs side by side
         load1 = os.getloadavg()[0]
+    report(res, n, t, rounds, load0, load1)
+
+
+def report(res: dict, n: int, t: float | None, rounds: int, load0: float, load1: float) -> None:
+    """The table: every measurement, with its speed-up against the serial loop of its
+    round (the rows measured once: against the mean serial loop)."""
     base = res["serial, in process"]
+    mean_base = sum(w for w, _c, _m in base) / len(base)
     what = f"{t:g} s simulated" if t is not None else "whole mission"
     print(
-        f"{n} runs of case1 ({what}); load average {load0:.1f} before, {load1:.1f} after (2 cores)"
+        f"{n} runs of case1 ({what}), {rounds} rounds; load average {load0:.1f} before, "
+        f"{load1:.1f} after (2 cores)"
     )
-    print("| how | wall (s) | CPU (s) | peak memory (MB) | speed-up vs in-process serial |")
-    print("|---|---|---|---|---|")
-    for k, (wall, cpu, mb) in res.items():
-        print(f"| {k} | {wall:.1f} | {cpu:.1f} | {mb:.0f} | x{base[0] / wall:.2f} |")
-    d = res["campaign, 2 workers"]
+    print("| how | round | wall (s) | CPU (s) | peak memory (MB) | speed-up vs in-process serial |")
+    print("|---|---|---|---|---|---|")
+    ratios = []
+    for key, values in res.items():
+        for i, (wall, cpu, mb) in enumerate(values):
+            ref = base[i][0] if len(values) == len(base) else mean_base
+            if key == "campaign, 2 workers":
+                ratios.append(ref / wall)
+            rnd = str(i + 1) if len(values) > 1 else "-"
+            print(f"| {key} | {rnd} | {wall:.1f} | {cpu:.1f} | {mb:.0f} | x{ref / wall:.2f} |")
+    two = res["campaign, 2 workers"]
+    cpu_ratio = sum(c for _w, c, _m in two) / sum(c for _w, c, _m in base)
     print(
-        f"campaign CPU / serial CPU: {d[1] / base[1]:.2f} (work the campaign adds); "
-        f"CPU-bound bound on 2 free cores: x{2 * base[1] / d[1]:.2f}"
+        f"2 workers against the serial loop of the same round: "
+        f"{', '.join(f'x{r:.2f}' for r in ratios)}; "
+        f"campaign CPU / serial CPU: {cpu_ratio:.2f} (work the campaign adds)"
     )
 
 

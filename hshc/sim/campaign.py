@@ -512,11 +512,19 @@ def _prepare(runs, f, path: Path, out: Path, rows: dict, todo: list, checked: se
             todo.append((spec, str(scn_file), str(folder), meta))
 
 
-#: Worker settings of the embedded LocalCluster: no statistical profiler (it samples the
-#: run's stack every 10 ms) and no GIL monitor; a run is one long pure-Python task.
+#: Worker settings of the embedded LocalCluster.  A run is one long pure-Python task, and
+#: every periodic callback of a worker's event loop takes the GIL from it: no statistical
+#: profiler (it samples the run's stack every 10 ms), no GIL monitor, the event-loop
+#: tick every 1 s (20 ms by default) and the system and memory monitors every 1-5 s
+#: (0.1-0.5 s).  Measured on 6 runs of case 1 on one worker, twice: 17.6 and 15.4 s of
+#: runs against 19.5 and 17.9 s with Dask's defaults (the same runs in a plain loop:
+#: 17.1 and 18.2 s).
 WORKER_CONFIG = {
     "distributed.worker.profile.enabled": False,
     "distributed.admin.system-monitor.gil.enabled": False,
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.system-monitor.interval": "5s",
+    "distributed.worker.memory.monitor-interval": "1s",
 }
 
 
@@ -586,6 +594,7 @@ def _dask_runs(todo, rows, client, retries, say, progress, total) -> None:
         ): spec
         for spec, scn, folder, meta in todo
     }
+    _warm_result_writers()
     done = len(rows)
     for fut in as_completed(futs):
         spec = futs[fut]
@@ -604,6 +613,22 @@ def _dask_runs(todo, rows, client, retries, say, progress, total) -> None:
         )
         if progress is not None:
             progress(done, total)
+
+
+def _warm_result_writers() -> None:
+    """Import what :func:`write_results` needs (matplotlib, pyarrow: about 0.7 s) on a
+    thread while this process only waits for the runs, not after the last one."""
+    import threading
+
+    def warm() -> None:
+        try:
+            import matplotlib.backends.backend_agg  # noqa: F401
+            import matplotlib.figure  # noqa: F401
+            import pyarrow.parquet  # noqa: F401
+        except ImportError:  # reported where they are used
+            pass
+
+    threading.Thread(target=warm, daemon=True, name="hshc-warm-writers").start()
 
 
 def _digest(path: str) -> str:
@@ -734,19 +759,16 @@ def _cut(text: str, n: int = 4) -> str:
 def _plots(rows: list[dict]) -> dict[str, bytes]:
     import io
 
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure  # not pyplot: 0.3 s less at the campaign's end
 
     def png(fig) -> bytes:
         b = io.BytesIO()
         fig.savefig(b, format="png", dpi=90, metadata={"Software": None})
-        plt.close(fig)
         return b.getvalue()
 
     def histogram(key: str, label: str) -> bytes:
-        fig, ax = plt.subplots(figsize=(5, 3))
+        fig = Figure(figsize=(5, 3))
+        ax = fig.subplots()
         ax.hist([r[key] for r in rows if r[key] is not None], bins=20)
         ax.set_xlabel(label)
         ax.set_ylabel("runs")
@@ -758,7 +780,8 @@ def _plots(rows: list[dict]) -> dict[str, bytes]:
         "clearance.png": histogram("min_clearance_m", "min robot-obstacle clearance (m)"),
     }
     faults = sorted({r["fault"] for r in rows})
-    fig, ax = plt.subplots(figsize=(5, 3))
+    fig = Figure(figsize=(5, 3))
+    ax = fig.subplots()
     vals = [
         sum(
             r["spec_violations"] + r["monitor_violations"] + r["invariant_violations"]
