@@ -23,7 +23,10 @@ start and import, the table and plots at the end: about 2 s) is paid once, and a
 campaign a user runs has tens to hundreds of runs (the one in docs/simulation.md has
 200).
 
-Usage: python benchmarks/campaign.py [N] [T or -] [ROUNDS]
+Usage: python benchmarks/campaign.py [N] [T or -] [ROUNDS] [--pair-only]
+
+``--pair-only`` measures only the serial loop and the 2-worker campaign (for long
+campaigns: the loop of ``hshc simulate`` processes takes 1.6 times the serial loop).
 """
 
 from __future__ import annotations
@@ -74,6 +77,9 @@ def measure(cmds: list[list[str]]) -> tuple[float, float, float]:
 
 
 def main() -> None:
+    pair_only = "--pair-only" in sys.argv  # only the serial loop and the 2-worker campaign
+    if pair_only:
+        sys.argv.remove("--pair-only")
     n = int(sys.argv[1]) if len(sys.argv) > 1 else 32
     t = float(sys.argv[2]) if len(sys.argv) > 2 and sys.argv[2] != "-" else None
     rounds = int(sys.argv[3]) if len(sys.argv) > 3 else 2
@@ -102,6 +108,9 @@ def main() -> None:
         for i in range(rounds):
             serial(i)
             campaign(i, 2)
+        if pair_only:
+            report(res, n, t, rounds, load0, os.getloadavg()[0])
+            return
         # the CLI loop runs the scenario files the campaign writes (same runs, same seeds)
         from hshc.sim.campaign import load_campaign, materialize, plan_runs
 
