@@ -23,10 +23,13 @@ start and import, the table and plots at the end: about 2 s) is paid once, and a
 campaign a user runs has tens to hundreds of runs (the one in docs/simulation.md has
 200).
 
-Usage: python benchmarks/campaign.py [N] [T or -] [ROUNDS] [--pair-only]
+Usage: python benchmarks/campaign.py [N or -] [T or -] [ROUNDS] [--pair-only] [--campaign FILE]
 
 ``--pair-only`` measures only the serial loop and the 2-worker campaign (for long
 campaigns: the loop of ``hshc simulate`` processes takes 1.6 times the serial loop).
+``--campaign FILE`` measures that campaign file instead of N runs of case 1 (N and T
+are then ignored), e.g. ``campaigns/faults200.yaml``: the issue's 200 runs over the four
+cases with random faults, the serial loop running the same materialized runs.
 """
 
 from __future__ import annotations
@@ -44,12 +47,23 @@ HSHC = [sys.executable, "-m", "hshc.cli"]
 SERIAL = """
 import sys
 from pathlib import Path
-from hshc.sim.campaign import load_campaign, materialize, plan_runs, run_one
-c = Path(sys.argv[1]); f = load_campaign(c)
-for s in plan_runs(f, c.parent):
-    folder = Path(sys.argv[2]) / s.run_id
-    run_one(str(materialize(s, f, c.parent, folder)), str(folder), (s.run_id, "case1", "none", ""))
+from hshc.sim.campaign import load_campaign, plan_runs, run_one, _prepare
+c, out = Path(sys.argv[1]), Path(sys.argv[2]); f = load_campaign(c)
+todo = []
+_prepare(plan_runs(f, c.parent), f, c, out, {}, todo, set())  # what the campaign prepares
+for _spec, scn, folder, meta in todo:
+    run_one(scn, folder, meta)
 """
+
+
+def run_seconds(folder: Path) -> float:
+    """The runs' own wall time, summed: ``wall_time_s`` of every ``summary.json`` under
+    ``folder`` (the simulation loop of each run, without the process around it).  The
+    same runs in the serial loop and in the campaign: their difference is what two runs
+    side by side cost each other; the rest of the campaign's extra time is its own."""
+    import json
+
+    return sum(json.loads(p.read_text())["wall_time_s"] for p in folder.rglob("summary.json"))
 
 
 def measure(cmds: list[list[str]]) -> tuple[float, float, float]:
@@ -80,7 +94,12 @@ def main() -> None:
     pair_only = "--pair-only" in sys.argv  # only the serial loop and the 2-worker campaign
     if pair_only:
         sys.argv.remove("--pair-only")
-    n = int(sys.argv[1]) if len(sys.argv) > 1 else 32
+    given = None  # --campaign FILE: that campaign instead of N runs of case 1
+    if "--campaign" in sys.argv:
+        i = sys.argv.index("--campaign")
+        given = Path(sys.argv[i + 1]).resolve()
+        del sys.argv[i : i + 2]
+    n = int(sys.argv[1]) if len(sys.argv) > 1 and sys.argv[1] != "-" else 32
     t = float(sys.argv[2]) if len(sys.argv) > 2 and sys.argv[2] != "-" else None
     rounds = int(sys.argv[3]) if len(sys.argv) > 3 else 2
     with tempfile.TemporaryDirectory() as tmp:
@@ -89,19 +108,28 @@ def main() -> None:
             f"kind: campaign\nname: bench\nscenarios: [{ROOT / 'scenarios/case1.yaml'}]"
             f"\nseeds: {{start: 1, count: {n}}}\n" + (f"max_time: {t}\n" if t is not None else "")
         )
-        load0 = os.getloadavg()[0]
-        res: dict[str, list[tuple[float, float, float]]] = {}
+        what = f"{t:g} s simulated" if t is not None else "whole mission"
+        title = f"{n} runs of case1 ({what})"
+        if given is not None:
+            from hshc.sim.campaign import load_campaign, plan_runs
 
-        def run(key: str, cmds: list[list[str]]) -> None:
-            res.setdefault(key, []).append(measure(cmds))
+            c = given
+            title = f"{given.name}: {len(plan_runs(load_campaign(c), c.parent))} runs"
+        load0 = os.getloadavg()[0]
+        res: dict[str, list[tuple[float, float, float, float]]] = {}
+
+        def run(key: str, cmds: list[list[str]], out: str) -> None:
+            wall, cpu, mb = measure(cmds)
+            res.setdefault(key, []).append((wall, cpu, mb, run_seconds(Path(out))))
 
         def serial(i: int) -> None:
-            run("serial, in process", [[sys.executable, "-c", SERIAL, str(c), f"{tmp}/serial{i}"]])
+            out = f"{tmp}/serial{i}"
+            run("serial, in process", [[sys.executable, "-c", SERIAL, str(c), out]], out)
 
         def campaign(i: int, workers: int) -> None:
             key = f"campaign, {workers} worker{'s' if workers > 1 else ''}"
             out = f"{tmp}/dask{workers}-{i}"
-            run(key, [[*HSHC, "campaign", str(c), "--out", out, "--workers", str(workers)]])
+            run(key, [[*HSHC, "campaign", str(c), "--out", out, "--workers", str(workers)]], out)
 
         # the machine's speed drifts by 10-25 % between runs: the serial loop and the
         # 2-worker campaign alternate, and each round gives its own ratio
@@ -109,7 +137,7 @@ def main() -> None:
             serial(i)
             campaign(i, 2)
         if pair_only:
-            report(res, n, t, rounds, load0, os.getloadavg()[0])
+            report(res, title, rounds, load0, os.getloadavg()[0])
             return
         # the CLI loop runs the scenario files the campaign writes (same runs, same seeds)
         from hshc.sim.campaign import load_campaign, materialize, plan_runs
@@ -125,34 +153,37 @@ def main() -> None:
                 [*HSHC, "simulate", str(r), "--no-plots", "--out", f"{tmp}/cli/{r.parent.name}"]
                 for r in runs
             ],
+            f"{tmp}/cli",
         )
         campaign(0, 1)  # one worker: what Dask itself adds, without two runs side by side
         load1 = os.getloadavg()[0]
-    report(res, n, t, rounds, load0, load1)
+    report(res, title, rounds, load0, load1)
 
 
-def report(res: dict, n: int, t: float | None, rounds: int, load0: float, load1: float) -> None:
+def report(res: dict, title: str, rounds: int, load0: float, load1: float) -> None:
     """The table: every measurement, with its speed-up against the serial loop of its
     round (the rows measured once: against the mean serial loop)."""
     base = res["serial, in process"]
-    mean_base = sum(w for w, _c, _m in base) / len(base)
-    what = f"{t:g} s simulated" if t is not None else "whole mission"
+    mean_base = sum(v[0] for v in base) / len(base)
+    print(f"{title}, {rounds} rounds; load average {load0:.1f} before, {load1:.1f} after (2 cores)")
     print(
-        f"{n} runs of case1 ({what}), {rounds} rounds; load average {load0:.1f} before, "
-        f"{load1:.1f} after (2 cores)"
+        "| how | round | wall (s) | CPU (s) | peak memory (MB) | runs' own wall, summed (s) "
+        "| speed-up vs in-process serial |"
     )
-    print("| how | round | wall (s) | CPU (s) | peak memory (MB) | speed-up vs in-process serial |")
-    print("|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|")
     ratios = []
     for key, values in res.items():
-        for i, (wall, cpu, mb) in enumerate(values):
+        for i, (wall, cpu, mb, own) in enumerate(values):
             ref = base[i][0] if len(values) == len(base) else mean_base
             if key == "campaign, 2 workers":
                 ratios.append(ref / wall)
             rnd = str(i + 1) if len(values) > 1 else "-"
-            print(f"| {key} | {rnd} | {wall:.1f} | {cpu:.1f} | {mb:.0f} | x{ref / wall:.2f} |")
+            print(
+                f"| {key} | {rnd} | {wall:.1f} | {cpu:.1f} | {mb:.0f} | {own:.1f} "
+                f"| x{ref / wall:.2f} |"
+            )
     two = res["campaign, 2 workers"]
-    cpu_ratio = sum(c for _w, c, _m in two) / sum(c for _w, c, _m in base)
+    cpu_ratio = sum(v[1] for v in two) / sum(v[1] for v in base)
     print(
         f"2 workers against the serial loop of the same round: "
         f"{', '.join(f'x{r:.2f}' for r in ratios)}; "
