@@ -313,3 +313,21 @@ def test_team_size_axis_materializes_loadable_scenarios(tmp_path):
         "print(s.system.instances, s.file.seed)\n"
     )
     assert out.splitlines()[-1] == "['uav', 'ugv1', 'ugv2', 'ugv3'] 5"
+
+
+def test_embedded_workers_keep_the_allocator_of_a_plain_process():
+    # Dask spawns its workers with MALLOC_TRIM_THRESHOLD_=65536, which doubles the page
+    # faults of a run (and turns off glibc's adaptive mmap threshold); the embedded
+    # cluster's workers see the environment of the command that started them
+    code = (
+        "import os\nfrom hshc.sim.campaign import _Cluster\n"
+        "c = _Cluster(None, 1)\n"
+        "try:\n"
+        "    got = c.client().submit(os.environ.get, 'MALLOC_TRIM_THRESHOLD_', 'unset').result()\n"
+        "finally:\n"
+        "    c.close()\n"
+        "print('WORKER', got)\n"
+    )
+    out = _run_in_subprocess(code)
+    expected = os.environ.get("MALLOC_TRIM_THRESHOLD_", "unset")
+    assert f"WORKER {expected}" in out

@@ -518,8 +518,13 @@ def _prepare(runs, f, path: Path, out: Path, rows: dict, todo: list, checked: se
 #: tick every 1 s (20 ms by default) and the system and memory monitors every 1-5 s
 #: (0.1-0.5 s).  Measured on 6 runs of case 1 on one worker, twice: 17.6 and 15.4 s of
 #: runs against 19.5 and 17.9 s with Dask's defaults (the same runs in a plain loop:
-#: 17.1 and 18.2 s).
+#: 17.1 and 18.2 s).  Dask also starts its workers with ``MALLOC_TRIM_THRESHOLD_=65536``
+#: (freed memory goes back to the OS at once, which also turns off glibc's adaptive mmap
+#: threshold): a run then takes twice the page faults of the same run in a plain process
+#: (10.7 k against 5.4 k for a run of case 1) and more system time, so the workers keep
+#: glibc's defaults, as ``hshc simulate`` does.
 WORKER_CONFIG = {
+    "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
     "distributed.worker.profile.enabled": False,
     "distributed.admin.system-monitor.gil.enabled": False,
     "distributed.admin.tick.interval": "1s",
