@@ -19,7 +19,7 @@ cores, and the CPU-time ratio tells how much work the campaign adds.
 N defaults to 32 and the serial loop and the 2-worker campaign alternate for ROUNDS
 (default 2) rounds: this machine's speed drifts by 10-25 % from one run to the next, so
 each round gives its own ratio.  The fixed cost of a campaign (worker processes that
-start and import, the table and plots at the end: about 2 s) is paid once, and a
+start and import, the table and plots at the end: about 2.5 s) is paid once, and a
 campaign a user runs has tens to hundreds of runs (the one in docs/simulation.md has
 200).
 
