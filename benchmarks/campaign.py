@@ -3,7 +3,7 @@
 The same N runs (case 1, seeds 1..N, ``--max-time`` T; default: the whole mission) three
 ways, measured as the user runs them:
 
-* ``serial, in process``: one Python process calling ``hshc.sim.campaign.run_one`` for
+* ``serial, in process``: one Python process calling ``hshc.campaign.run_one`` for
   each run in turn (the strictest serial baseline: imports and synthesis paid once);
 * ``serial, CLI``: ``hshc simulate RUN/scenario.yaml --no-plots`` once per run, one after
   the other (what a user without campaigns does);
@@ -47,7 +47,7 @@ HSHC = [sys.executable, "-m", "hshc.cli"]
 SERIAL = """
 import sys
 from pathlib import Path
-from hshc.sim.campaign import load_campaign, plan_runs, run_one, _prepare
+from hshc.campaign import load_campaign, plan_runs, run_one, _prepare
 c, out = Path(sys.argv[1]), Path(sys.argv[2]); f = load_campaign(c)
 todo = []
 _prepare(plan_runs(f, c.parent), f, c, out, {}, todo, set())  # what the campaign prepares
@@ -111,7 +111,7 @@ def main() -> None:
         what = f"{t:g} s simulated" if t is not None else "whole mission"
         title = f"{n} runs of case1 ({what})"
         if given is not None:
-            from hshc.sim.campaign import load_campaign, plan_runs
+            from hshc.campaign import load_campaign, plan_runs
 
             c = given
             title = f"{given.name}: {len(plan_runs(load_campaign(c), c.parent))} runs"
@@ -140,7 +140,7 @@ def main() -> None:
             report(res, title, rounds, load0, os.getloadavg()[0])
             return
         # the CLI loop runs the scenario files the campaign writes (same runs, same seeds)
-        from hshc.sim.campaign import load_campaign, materialize, plan_runs
+        from hshc.campaign import load_campaign, materialize, plan_runs
 
         f = load_campaign(c)
         runs = [

@@ -881,7 +881,7 @@ def campaign(
             raise _Fail(
                 f"hshc campaign needs the campaign extra: pip install 'hshc[campaign]' ({e})"
             ) from None
-        from hshc.sim.campaign import run_campaign, violations
+        from hshc.campaign import run_campaign, violations
 
         bar, stop = _campaign_bar()
         try:
@@ -895,7 +895,7 @@ def campaign(
             )
         finally:
             stop()
-    from hshc.sim.campaign import load_campaign, plan_runs
+    from hshc.campaign import load_campaign, plan_runs
 
     planned = len(plan_runs(load_campaign(campaign_file), campaign_file.parent))
     bad = violations(rows)

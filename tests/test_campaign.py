@@ -78,7 +78,7 @@ def test_local_cluster_campaign_resumes_and_matches_simulate(tmp_path):
     out = tmp_path / "out"
     c = _campaign(tmp_path)
     code = (
-        "import json\nfrom hshc.sim.campaign import run_campaign\n"
+        "import json\nfrom hshc.campaign import run_campaign\n"
         f"rows = run_campaign({str(c)!r}, {str(out)!r}, workers=2)\n"
         "print(json.dumps([r['run_id'] for r in rows]))\n"
     )
@@ -165,7 +165,7 @@ def test_campaign_on_a_scheduler_and_workers_in_separate_processes(tmp_path):
         # a worker dies while runs are in flight: only its run is lost, and retried
         code = f"""import os, signal
 from dask.distributed import Client
-from hshc.sim.campaign import run_campaign
+from hshc.campaign import run_campaign
 with Client({addr!r}, timeout="30s") as c:
     c.wait_for_workers(2, timeout=60)
 killed = []
@@ -289,7 +289,7 @@ def test_a_bad_fault_in_a_campaign_is_exit_2_before_any_run(tmp_path):
 
 
 def test_team_size_axis_materializes_loadable_scenarios(tmp_path):
-    from hshc.sim.campaign import load_campaign, materialize, plan_runs
+    from hshc.campaign import load_campaign, materialize, plan_runs
 
     p = tmp_path / "c.yaml"
     p.write_text(
@@ -320,7 +320,7 @@ def test_embedded_workers_keep_the_allocator_of_a_plain_process():
     # faults of a run (and turns off glibc's adaptive mmap threshold); the embedded
     # cluster's workers see the environment of the command that started them
     code = (
-        "import os\nfrom hshc.sim.campaign import _Cluster\n"
+        "import os\nfrom hshc.campaign import _Cluster\n"
         "c = _Cluster(None, 1)\n"
         "try:\n"
         "    got = c.client().submit(os.environ.get, 'MALLOC_TRIM_THRESHOLD_', 'unset').result()\n"

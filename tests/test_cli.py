@@ -855,6 +855,10 @@ def test_validate_checks_scenario_files(tmp_path, monkeypatch):
         "scenarios/faults_case1.yaml: ok",
         "scenarios/mast.yaml: ok",
         "scenarios/radio.yaml: ok",
+        "scenarios/sensors.yaml: ok",
+        "scenarios/two_groups.yaml: ok",
+        "scenarios/uav_ugv.yaml: ok",
+        "scenarios/ugv_alone.yaml: ok",
     ]
     bad = tmp_path / "bad.yaml"
     bad.write_text("kind: scenario\nname: x\nsystem: 3\n", encoding="utf-8")

@@ -60,7 +60,7 @@ def test_validate_knows_a_scenario_by_its_kind_not_by_an_error_message(tmp_path)
     bad.write_text("kind: scenario\nname: x\nsystem: 3\n", encoding="utf-8")
     found = [str(d) for d in validate_file(bad)]
     assert f"{bad}:3:9: system: expected a string, got 3" in found
-    assert f"{bad}:1:1: missing required key 'mission'" in found  # the scenario schema's
+    assert f"{bad}:1:1: missing required key 'world'" in found  # the scenario schema's
     bad.write_text("kind: scenari\n", encoding="utf-8")  # unknown: the model parser says so
     (d,) = validate_file(bad)
     assert "unknown kind 'scenari'" in d.message
@@ -74,7 +74,7 @@ def test_no_command_recognizes_a_kind_by_matching_error_text():
     assert not [t for t in texts if "unknown kind" in t]
 
 
-@pytest.mark.parametrize("module", ["sim/scenario.py", "sim/campaign.py"])
+@pytest.mark.parametrize("module", ["sim/scenario.py", "campaign/__init__.py"])
 def test_the_simulation_kinds_read_through_the_registry(module):
     names = set()
     for n in ast.walk(ast.parse((ROOT / "hshc" / module).read_text())):

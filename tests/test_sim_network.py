@@ -170,12 +170,11 @@ def test_radio_faults_cut_the_robots_links_in_the_graph():
         0,
         10.0,
     )
-    uav, team = SimpleNamespace(name="uav"), SimpleNamespace(names=["ugv1", "ugv2"])
     g = CommGraph(["uav", "ugv1", "ugv2"], "uav", _comm(rng=12.0), DT, 0)
     pos = [(0, 0, 3), (1, 0, 0), (2, 0, 0)]
     seen = {}
     for t in (1.0, 2.5, 5.5):
-        g.update(t, pos, _faults_radio(t, plan, uav, team))
+        g.update(t, pos, _faults_radio(t, plan, ["uav", "ugv1", "ugv2"]))
         seen[t] = (g.components, [g.connected(n) for n in g.names])
     assert seen[1.0] == ([["uav", "ugv1", "ugv2"]], [True, True, True])
     # ugv2 partitioned: isolated, and ugv1 has lost its only formation neighbour

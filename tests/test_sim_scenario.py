@@ -108,7 +108,7 @@ def test_not_a_scenario(tmp_path):
     errs = _errors(_write(tmp_path, "kind: scenario\nname: x\n"))
     assert errs == [
         f"bad.yaml:1:1: missing required key '{k}'"
-        for k in ("mission", "system", "uav", "ugvs", "world")
+        for k in ("system", "world")
     ]
 
 

@@ -35,8 +35,12 @@ TERMS: dict[str, str] = {
 #: Terms that set the target of u^u; when several are active the first listed here wins.
 REFERENCE_TERMS: tuple[str, ...] = ("u_tracking", "u_station", "u_home", "u_descend")
 
-#: Body kinds and the scenario section that creates them.
-BODIES: dict[str, str] = {"quadrotor": "uav", "unicycle": "ugvs"}
+#: Body kinds a scenario's ``robots:`` may give, and what each one is.
+BODIES: dict[str, str] = {
+    "quadrotor": "a quadrotor UAV (rotor thrust, cascaded position/attitude loops)",
+    "unicycle": "a differential-drive UGV (wheel speeds from a look-ahead tracker)",
+    "static": "a fixed station: a sensor post or a mast (it does not move)",
+}
 
 
 @dataclass(frozen=True)
@@ -66,6 +70,9 @@ CONTROLLERS: dict[str, Controller] = {
         ),
         "VP law -> cascaded position/attitude loops -> rotor speeds; with no term the VP "
         "holds still (a body resting on the ground idles its rotors)",
+    ),
+    "station": Controller(
+        "static", frozenset(), (), "nothing to drive: the station stands where it was put"
     ),
     "park": Controller("unicycle", frozenset(), (), "wheels stopped; the VP rests"),
     "drive": Controller(

@@ -7,7 +7,7 @@ here) and ``hshc schema`` (the JSON Schemas).  A YAML file says its kind in its
 ``.des``).
 
 Kinds of upper layers (``scenario`` in :mod:`hshc.sim.scenario`, ``campaign`` in
-:mod:`hshc.sim.campaign`, the automaton files of :mod:`hshc.synthesis.io`) are named by
+:mod:`hshc.campaign`, the automaton files of :mod:`hshc.synthesis.io`) are named by
 module path and imported only when such a file is met, so this module imports no upper
 layer (docs/engine.md, "Layers").  To add a kind: write its pydantic schema, its loader
 (raising :class:`~hshc.model.ModelError` with every problem) and one :class:`FileKind`
@@ -162,9 +162,9 @@ FILE_KINDS: dict[str, FileKind] = {
         ),
         FileKind(
             "campaign",
-            "hshc.sim.campaign:load_campaign",
+            "hshc.campaign:load_campaign",
             "hshc campaign",
-            schema="hshc.sim.campaign:CampaignFile",
+            schema="hshc.campaign:CampaignFile",
         ),
         FileKind(
             "gen",

@@ -36,11 +36,19 @@ from hshc.control.planning import ScalarPathFollower
 from hshc.control.registry import REFERENCE_TERMS
 
 from ._pb import pybullet as p
-from .bodies import AttitudeLoop, DiffDrive, Quadrotor
+from .bodies import AttitudeLoop, DiffDrive, Post, Quadrotor
 from .planning import mission_waypoints, plan_route, route_blocked_by, survey_path
 from .world import World
 
-__all__ = ["Quadrotor3D", "UnicycleTeam", "SENSING_TERMS", "controller_params"]
+__all__ = [
+    "Quadrotor3D",
+    "UnicycleTeam",
+    "Station",
+    "SENSING_TERMS",
+    "controller_params",
+    "flight_route",
+    "fly",
+]
 
 UGV_COLORS = [(0.1, 0.3, 0.9, 1), (0.1, 0.7, 0.8, 1), (0.6, 0.2, 0.8, 1), (0.2, 0.5, 0.2, 1)]
 
@@ -109,19 +117,57 @@ def _reference(terms: Sequence[str]) -> str | None:
     return None
 
 
+def flight_route(mission, bounds, cruise: float, home, strip: tuple[int, int]) -> np.ndarray:
+    """A flying robot's route (K, 3) at ``cruise`` height: its strip of a ``survey``
+    mission's area (strip ``j`` of ``n`` along y), lawn-mower, ending at its hold point
+    (default: its home); or straight to a ``hold`` mission's station.
+
+    Parameters
+    ----------
+    mission : SurveyMission or HoldMission or None
+    bounds : sequence of 4 float
+        The field (the default survey area).
+    cruise : float
+        Height (m).
+    home : (x, y)
+        Where the robot starts.
+    strip : (j, n)
+        This robot's strip of the survey area, and how many robots share it.
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace as NS
+    >>> m = NS(kind="survey", area=None, spacing=2.0, hold=None)
+    >>> flight_route(m, (0.0, 0.0, 4.0, 4.0), 3.0, (0.0, 0.0), (1, 2))[:, 1].tolist()
+    [0.0, 3.0, 3.0, 0.0]
+    """
+    j, n = strip
+    hx, hy = float(home[0]), float(home[1])
+    if mission is None or mission.kind == "hold":
+        at = getattr(mission, "at", None) or (hx, hy)
+        return np.array([(hx, hy, cruise), (float(at[0]), float(at[1]), cruise)], float)
+    x0, y0, x1, y1 = mission.area or bounds
+    h = (y1 - y0) / n
+    top = y1 if j == n - 1 else y0 + (j + 1) * h  # the last strip ends at the area's edge
+    hold = mission.hold[j] if mission.hold is not None else (hx, hy)
+    return survey_path((x0, y0 + j * h, x1, top), mission.spacing, cruise, home, hold)
+
+
 class Quadrotor3D:
     """A quadrotor body (the scenario's ``uav``): its VP, loops, lidar reading, survey route."""
 
     kind = "quadrotor"
 
-    def __init__(self, scn, world: World, name: str, hybrid):
+    def __init__(self, scn, world: World, name: str, hybrid, strip: tuple[int, int] = (0, 1)):
         f = scn.file
+        robot = next(r for r in scn.team.robots if r.instance == name)
+        mission = scn.team.mission_of(name)
         self.name = name
         prm = controller_params(hybrid, "quadrotor")
         self.params = (
-            QuadrotorParams.agricultural() if f.uav.vehicle == "agricultural" else QuadrotorParams()
+            QuadrotorParams.agricultural() if robot.vehicle == "agricultural" else QuadrotorParams()
         )
-        x, y, yaw_deg = f.uav.start
+        x, y, yaw_deg = robot.start
         self.home = (float(x), float(y), 0.0)
         self.yaw = math.radians(yaw_deg)
         self.body = Quadrotor(world.client, self.params, (x, y, 0.0), self.yaw)
@@ -139,11 +185,10 @@ class Quadrotor3D:
             for v in (speed, land)
         }
         self.speed, self.land_speed = speed, land
-        hover_xy = f.uav.hover if f.uav.hover is not None else (x, y)
-        self.survey = survey_path(
-            f.world.bounds, f.uav.survey_spacing, self.cruise, (x, y), hover_xy
+        self.survey = flight_route(mission, f.world.bounds, self.cruise, (x, y), strip)
+        self.route = ScalarPathFollower(
+            self.survey, mission.speed if mission is not None else 1.5, max_lead=2.0
         )
-        self.route = ScalarPathFollower(self.survey, f.uav.speed, max_lead=2.0)
         self.goal = tuple(float(v) for v in self.survey[-1])
         self.vp: tuple[float, ...] = self.home
         self.vp_vel: tuple[float, ...] = (0.0, 0.0, 0.0)
@@ -249,45 +294,41 @@ class Quadrotor3D:
             a = level_force(a, LAND_TILT)
         self.force = (a[1], a[0], -a[2])
 
-    def fly(self, subs: int, step: Callable[[], None]) -> None:
-        """The tick's ``subs`` physics steps: attitude loop every ``inner_every`` steps
-        (rotor speeds held in between), rotor wrench applied before every step.
-
-        Parameters
-        ----------
-        subs : int
-        step : Callable[[], None]
-        """
-        n0 = self.steps
-        self.steps += subs
+    def before_step(self) -> None:
+        """Before one physics step: the attitude loop every ``inner_every`` steps (rotor
+        speeds held in between), then the rotor wrench (and a gust) for the step."""
+        k = self.steps
+        self.steps = k + 1
         if self.idle:
-            for _ in range(subs):
-                step()
             return
-        body, att, force, yaw = self.body, self.att, self.force, self.yaw
-        bid, cid, every = body.id, body.client, self.inner_every
-        pose, velocity, matrix = (
-            p.getBasePositionAndOrientation,
-            p.getBaseVelocity,
-            p.getMatrixFromQuaternion,
-        )
-        wind = self.wind
-        for k in range(n0, n0 + subs):  # global step count: a regular attitude rate
-            if k % every == 0:
-                orn = pose(bid, physicsClientId=cid)[1]
-                ang = velocity(bid, physicsClientId=cid)[1]
-                body.set_rotor_speeds(att.rotor_speeds(matrix(orn), ang, force, yaw))
-            body.apply()
-            if wind is not None:  # a gust: external force at the centre of mass
-                p.applyExternalForce(
-                    bid,
-                    -1,
-                    wind,
-                    pose(bid, physicsClientId=cid)[0],
-                    p.WORLD_FRAME,
-                    physicsClientId=cid,
-                )
-            step()
+        body = self.body
+        bid, cid = body.id, body.client
+        if k % self.inner_every == 0:  # global step count: a regular attitude rate
+            orn = p.getBasePositionAndOrientation(bid, physicsClientId=cid)[1]
+            ang = p.getBaseVelocity(bid, physicsClientId=cid)[1]
+            m = p.getMatrixFromQuaternion(orn)
+            body.set_rotor_speeds(self.att.rotor_speeds(m, ang, self.force, self.yaw))
+        body.apply()
+        if self.wind is not None:  # a gust: external force at the centre of mass
+            at = p.getBasePositionAndOrientation(bid, physicsClientId=cid)[0]
+            p.applyExternalForce(bid, -1, self.wind, at, p.WORLD_FRAME, physicsClientId=cid)
+
+
+def fly(uavs: Sequence[Quadrotor3D], subs: int, step: Callable[[], None]) -> None:
+    """The tick's ``subs`` physics steps of the world, each flying robot's wrench applied
+    before every one (Bullet clears external forces after each step).
+
+    Parameters
+    ----------
+    uavs : sequence of Quadrotor3D
+    subs : int
+    step : Callable[[], None]
+        The world's physics step.
+    """
+    for _ in range(subs):
+        for u in uavs:
+            u.before_step()
+        step()
 
 
 class UnicycleTeam:
@@ -310,21 +351,22 @@ class UnicycleTeam:
     #: still runs, as the supervisors chose, but adds nothing)
     ablate: frozenset[str] = frozenset()
 
-    def __init__(self, scn, world: World, names: list[str], hybrids: Sequence):
+    def __init__(self, scn, world: World, names: list[str], hybrids: Sequence, color0: int = 0):
         f = scn.file
         self.names = names
+        mission = scn.team.mission_of(names[0])
         prm = controller_params(hybrids[0], "drive")
         self.D_f = prm.get("spacing", 1.0)
         self.band = (prm.get("spacing_min", 0.9), prm.get("spacing_max", 1.1))
         v_max = prm.get("speed_limit", 0.5)
         self.params = DiffDriveParams(max_linear=v_max)
-        starts = {u.instance: u.start for u in f.ugvs}
+        starts = {r.instance: r.start for r in scn.team.robots}
         self.bodies = [
             DiffDrive(
                 world.client,
                 self.params,
                 (starts[n][0], starts[n][1], math.radians(starts[n][2])),
-                UGV_COLORS[k % len(UGV_COLORS)],
+                UGV_COLORS[(color0 + k) % len(UGV_COLORS)],
             )
             for k, n in enumerate(names)
         ]
@@ -371,9 +413,13 @@ class UnicycleTeam:
         self.map: OccupancyGrid | None = None
         self.route: ScalarPathFollower | None = None
         self.planned: np.ndarray | None = None
-        self.speed = f.mission.ugv_speed
-        self.shape = f.mission.formation
-        self.waypoints = mission_waypoints(f.mission.path, f.mission.waypoint_spacing)
+        self.speed = mission.speed
+        self.shape = mission.formation.shape
+        self.waypoints = (
+            mission_waypoints(mission.path, mission.waypoint_spacing)
+            if mission.kind == "path"
+            else np.array(mission.points, float)
+        )
         self.reached: tuple[float, ...] = ()
         #: A* keeps this from every mapped cell: the map's inflation, plus half the
         #: width of a line abreast (its outer UGVs are that far beside the route)
@@ -668,3 +714,35 @@ class UnicycleTeam:
                 b.drive((v - half * w) / r, (v + half * w) / r)
             else:
                 b.drive(0.0, 0.0)
+
+
+class Station:
+    """A ``static`` body (a sensor station, a mast): it stands where the scenario puts
+    it; its model's events are decided by guards over its clock and mission and by the
+    supervisors, like any robot's.  It has a radio (a node of the graph C) and no lidar."""
+
+    kind = "static"
+
+    def __init__(self, scn, world: World, name: str, hybrid):
+        robot = next(r for r in scn.team.robots if r.instance == name)
+        self.name = name
+        x, y, _yaw = robot.start
+        self.body = Post(world.client, (float(x), float(y)))
+        self.pos = (float(x), float(y), 0.0)
+        self.vel = (0.0, 0.0, 0.0)
+        self.vp = self.pos
+        self.connected = False
+        self.link_ok = True
+        self.idle = True
+
+    def read(self) -> None:
+        """Nothing moves: the position stays the one it was put at."""
+
+    def quantities(self) -> dict[str, object]:
+        """The measured sources of a station (``body.x``, ``body.y``, the radio)."""
+        return {
+            "body.x": self.pos[0],
+            "body.y": self.pos[1],
+            "network.connected": self.connected,
+            "radio.ok": self.link_ok,
+        }

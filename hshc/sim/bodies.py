@@ -21,7 +21,7 @@ from hshc.control.quadrotor import AttitudeLoop
 
 from ._pb import pybullet as p
 
-__all__ = ["Quadrotor", "DiffDrive", "AttitudeLoop"]
+__all__ = ["Quadrotor", "DiffDrive", "Post", "AttitudeLoop"]
 
 
 def _quat_z(yaw: float) -> tuple[float, float, float, float]:
@@ -237,3 +237,34 @@ class DiffDrive:
         """Current ``(x, y, psi)``."""
         pos, orn = p.getBasePositionAndOrientation(self.id, physicsClientId=self.client)
         return np.array([pos[0], pos[1], p.getEulerFromQuaternion(orn)[2]])
+
+
+class Post:
+    """A static body: a post of radius 0.15 m and height 1 m standing on the ground
+    (mass 0, so Bullet never moves it), e.g. a soil-sensor station or a radio mast.
+
+    Parameters
+    ----------
+    client : int
+        PyBullet physics client id.
+    xy : (x, y)
+        Where it stands.
+    """
+
+    RADIUS, HEIGHT = 0.15, 1.0
+
+    def __init__(self, client: int, xy):
+        self.client = client
+        col = p.createCollisionShape(
+            p.GEOM_CYLINDER, radius=self.RADIUS, height=self.HEIGHT, physicsClientId=client
+        )
+        vis = p.createVisualShape(
+            p.GEOM_CYLINDER,
+            radius=self.RADIUS,
+            length=self.HEIGHT,
+            rgbaColor=(0.9, 0.6, 0.1, 1),
+            physicsClientId=client,
+        )
+        self.id = p.createMultiBody(
+            0.0, col, vis, (float(xy[0]), float(xy[1]), self.HEIGHT / 2), physicsClientId=client
+        )

@@ -12,10 +12,11 @@ the perceived graph; the maps are relayed over its connected components (multi-h
 
 ``network.connected`` of a robot (:meth:`CommGraph.connected`):
 
-* a UGV: it is in the UAV's connected component of C (multi-hop: through other UGVs) and,
-  in a team of more than one UGV, it has a formation neighbour -- a UGV ``j`` in ``N_i``
-  within ``comm.formation_range``;
-* the UAV: its component holds at least one UGV.
+* a ground robot or a station: it is in the component of a relay (a flying robot; with
+  none in the team this condition is void) and, in a formation group of more than one
+  member, it has a formation neighbour -- a member ``j`` of its group in ``N_i`` within
+  ``comm.formation_range``;
+* a relay (a UAV): its component holds at least one other robot.
 
 :class:`RobotMaps` holds one occupancy layer per robot, marked from that robot's own scans
 (the UAV's mapping fan, each robot's 2-D lidar; teammates' bodies are never hits) and
@@ -67,15 +68,20 @@ class CommGraph:
     Parameters
     ----------
     names : sequence of str
-        The robots (nodes), the UAV first.
-    uav : str
-        The UAV's name.
+        The robots (nodes).
+    hubs : str or sequence of str
+        The relays (the flying robots): a robot is connected when its component holds
+        one (with no relay in the team, its formation neighbour alone connects it).
     comm : CommDecl
         ``range``, ``formation_range``, ``packet_loss``, ``link_timeout``, ``latency``.
     dt : float
         Control period (s).
     seed : int
         Seed of the packet-loss draws.
+    groups : sequence of sequences of str, optional
+        The formation groups: a formation neighbour is a member of the robot's own group,
+        and a robot alone in its group needs none.  Default: every node that is not a
+        relay, in one group.
 
     Examples
     --------
@@ -91,9 +97,17 @@ class CommGraph:
     (False, False, [['a', 'uav'], ['b']])
     """
 
-    def __init__(self, names: Sequence[str], uav: str, comm, dt: float, seed: int):
+    def __init__(
+        self,
+        names: Sequence[str],
+        hubs: str | Sequence[str],
+        comm,
+        dt: float,
+        seed: int,
+        groups: Sequence[Sequence[str]] | None = None,
+    ):
         self.names = list(names)
-        self.uav = uav
+        self.hubs = [hubs] if isinstance(hubs, str) else list(hubs)
         self.range2 = float(comm.range) ** 2
         self.form2 = float(comm.formation_range) ** 2
         self.loss = float(comm.packet_loss)
@@ -116,8 +130,15 @@ class CommGraph:
         self._comp: list[frozenset[int]] = [frozenset({k}) for k in range(n)]
         self._matrix: dict[tuple[str, ...], list[list[bool]]] = {}
         self._conn: dict[str, bool] = dict.fromkeys(self.names, False)
-        self._uav = self._index[uav]
-        self._solo = n <= 2  # one UGV: no formation neighbour needed
+        self._hubs = frozenset(self._index[h] for h in self.hubs)
+        if groups is None:
+            groups = [[x for x in self.names if x not in self.hubs]]
+        #: per node: the other members of its formation group (none: it needs no neighbour)
+        self._mates: list[frozenset[int]] = [frozenset()] * n
+        for g in groups:
+            members = frozenset(self._index[x] for x in g)
+            for k in members:
+                self._mates[k] = members - {k}
         #: (time, edges) at every change of the perceived graph (for plots and summary)
         self.log: list[tuple[float, tuple[tuple[str, str], ...]]] = []
 
@@ -214,17 +235,18 @@ class CommGraph:
         return hit
 
     def _connected(self, i: int) -> bool:
-        comp, uav = self._comp[i], self._uav
-        if i == uav:
+        comp, hubs = self._comp[i], self._hubs
+        if i in hubs:
             return len(comp) > 1
-        if uav not in comp:
+        if hubs and not comp & hubs:
             return False
-        if self._solo:
-            return True
+        mates = self._mates[i]
+        if not mates:
+            return True  # alone in its group: no formation neighbour needed
         pos, f2 = self._pos, self.form2
         me = pos[i]
         for j in self._adj[i]:
-            if j != uav:
+            if j in mates:
                 q = pos[j]
                 if (me[0] - q[0]) ** 2 + (me[1] - q[1]) ** 2 <= f2:
                     return True

@@ -128,6 +128,7 @@ def _plt():
 
 
 COLORS = {"uav": "tab:red"}
+UAV_COLORS = ["tab:red", "tab:pink", "tab:brown"]
 UGV_COLORS = [
     "tab:blue",
     "tab:cyan",
@@ -144,19 +145,36 @@ UGV_COLORS = [
 
 def _color(res: RunResult, name: str) -> str:
     if res.kinds[name] == "uav":
-        return COLORS["uav"]
+        uavs = [n for n in res.robots if res.kinds[n] == "uav"]
+        return UAV_COLORS[uavs.index(name) % len(UAV_COLORS)]
     if res.kinds[name] == "fault":
         return "0.4"
+    if res.kinds[name] == "station":
+        return "tab:orange"
     ugvs = [n for n in res.robots if res.kinds[n] == "ugv"]
     return UGV_COLORS[ugvs.index(name) % len(UGV_COLORS)]
+
+
+def _routes(res: RunResult) -> tuple[list[np.ndarray], list[np.ndarray]]:
+    """The flying robots' routes, and each ground group's route (once per group)."""
+    if not res.routes:
+        drive = [] if res.planned_path is None else [res.planned_path]
+        return ([res.survey] if len(res.survey) else []), drive
+    flights = [res.routes[n] for n in res.robots if res.kinds[n] == "uav" and n in res.routes]
+    drives: list[np.ndarray] = []
+    for n in res.robots:
+        pts = res.routes.get(n)
+        if res.kinds[n] == "ugv" and pts is not None and not any(pts is d for d in drives):
+            drives.append(pts)
+    return flights, drives
 
 
 def _limits(res: RunResult, margin: float = 0.5) -> tuple[float, float, float, float]:
     """Axis limits holding the world bounds, the plans and every trajectory."""
     x0, y0, x1, y1 = res.bounds
-    pts = [np.array([[x0, y0], [x1, y1]], float), np.asarray(res.survey, float)[:, :2]]
-    if res.planned_path is not None and len(res.planned_path):
-        pts.append(np.asarray(res.planned_path, float)[:, :2])
+    flights, drives = _routes(res)
+    pts = [np.array([[x0, y0], [x1, y1]], float)]
+    pts += [np.asarray(r, float)[:, :2] for r in (*flights, *drives) if len(r)]
     pts += [xyz[:, :2] for _t, xyz, _m in _series(res).values() if len(xyz)]
     a = np.vstack(pts)
     lo, hi = a.min(axis=0) - margin, a.max(axis=0) + margin
@@ -204,23 +222,13 @@ def plot_trajectories(res: RunResult):
             for a, b in ((-h, -h), (h, -h), (h, h), (-h, h))
         ]
         ax.add_patch(Polygon(pts, color="goldenrod", label="cube (obstacle)" if k == 0 else None))
-    ax.plot(
-        res.survey[:, 0],
-        res.survey[:, 1],
-        ":",
-        color="tab:red",
-        lw=0.8,
-        label="UAV survey (planned)",
-    )
-    if res.planned_path is not None:
-        ax.plot(
-            res.planned_path[:, 0],
-            res.planned_path[:, 1],
-            "--",
-            color="gray",
-            lw=1,
-            label="UGV path (A* on shared map)",
-        )
+    flights, drives = _routes(res)
+    for k, fr in enumerate(flights):
+        label = "UAV survey (planned)" if k == 0 else None
+        ax.plot(fr[:, 0], fr[:, 1], ":", color="tab:red", lw=0.8, label=label)
+    for k, dr in enumerate(drives):
+        label = "UGV path (A* on shared map)" if k == 0 else None
+        ax.plot(dr[:, 0], dr[:, 1], "--", color="gray", lw=1, label=label)
     for name, (_t, xyz, _m) in _series(res).items():
         ax.plot(xyz[:, 0], xyz[:, 1], color=_color(res, name), lw=1.4, label=name)
         ax.plot(xyz[0, 0], xyz[0, 1], "o", color=_color(res, name), ms=4)
@@ -668,6 +676,17 @@ def plot_ugv(res: RunResult):
     return plot_kind(res, "ugv")
 
 
+def plot_station(res: RunResult):
+    """``station.png``: :func:`plot_kind` of the static bodies (sensor stations, masts).
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
+    """
+    return plot_kind(res, "station")
+
+
 PLOTS = {
     "trajectories.png": plot_trajectories,
     "states.png": plot_states,
@@ -677,7 +696,23 @@ PLOTS = {
     "ugv.png": plot_ugv,
     "map.png": plot_map,
     "comm.png": plot_comm,
+    "station.png": plot_station,
 }
+
+#: Plots of one kind of robot: drawn only when the team has such a robot.
+KIND_PLOTS = {"uav.png": "uav", "ugv.png": "ugv", "station.png": "station"}
+
+
+def plots_for(res: RunResult) -> list[str]:
+    """The plots of :data:`PLOTS` that ``res``'s team has something to draw in.
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
+    """
+    have = set(res.kinds.values())
+    return [n for n in PLOTS if n not in KIND_PLOTS or KIND_PLOTS[n] in have]
 
 
 def _png(fig) -> bytes:
@@ -943,7 +978,8 @@ def write_outputs(
     gif : bool, optional
     mp4 : bool, optional
     """
-    pending = workers.submit(res, list(PLOTS)) if plots and workers is not None else None
+    names = plots_for(res)
+    pending = workers.submit(res, names) if plots and workers is not None else None
     files: dict[str, bytes] = {
         "trace.csv": trace_csv(res).encode(),
         "telemetry.csv": telemetry_csv(res).encode(),
@@ -953,8 +989,8 @@ def write_outputs(
         if pending is not None:
             files.update(workers.collect(pending))  # type: ignore[union-attr]
         else:
-            for name, fn in PLOTS.items():
-                files[name] = _png(fn(res))
+            for name in names:
+                files[name] = _png(PLOTS[name](res))
     if res.frames and gif:
         files["animation.gif"] = _gif(res.frames)
     if res.frames and mp4:

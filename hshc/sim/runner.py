@@ -38,9 +38,10 @@ from hshc.control import OccupancyGrid
 from hshc.des import Automaton
 
 from ._pb import pybullet as p
-from .agents import SENSING_TERMS, Quadrotor3D, UnicycleTeam
+from .agents import SENSING_TERMS, Quadrotor3D, UnicycleTeam, fly
 from .errors import SimError
 from .faults import FaultPlan
+from .fleet import Fleet
 from .generator import PriorityExecutive, RandomExecutive
 from .network import CommGraph, RobotMaps, component_count, footprint_cells, network_events
 from .runtime import HybridRobot, Runtime
@@ -83,6 +84,8 @@ class RunResult:
     footprint: np.ndarray | None = None
     map_origin: tuple[float, float] = (0.0, 0.0)
     map_resolution: float = 0.1
+    #: robot -> the route it flew (its survey strip) or its group drove (A*'s last plan)
+    routes: dict[str, np.ndarray] = field(default_factory=dict)
 
 
 def synthesize_supervisors(scn: Scenario) -> list:
@@ -240,8 +243,8 @@ def simulate(
         for n in system.instances
     ]
     hosts = attached_hosts(system)
-    for r in robots:  # a fault subplant has no mission of its own
-        if r.name in hosts:
+    for r in robots:  # a fault subplant, or a model with no mission effect, has no mission
+        if r.name in hosts or not any(r.effect.values()):
             r.mission.finished_once = True
     specs = [s.automaton.renamed(s.name) for s in system.specs]
     ex = PriorityExecutive() if executive == "priority" else RandomExecutive(run_seed)
@@ -300,6 +303,42 @@ class _Run:
     map_at_start: tuple[float, int] | None = None
 
 
+def _setup(scn, world, rt: Runtime, obstacles, faults, hosts, run_seed) -> tuple:
+    """The fleet, sensors, maps and radio graph of a run."""
+    f = scn.file
+    dt = 1.0 / f.rates.control_hz
+    fleet = Fleet.build(scn, world)
+    robot_ids = set(fleet.body_ids()) - {s.body.id for s in fleet.stations}
+    lidar = Lidar2D(world.client, f.sensors.lidar_rays, f.sensors.lidar_range, robot_ids)
+    fan = DownwardFan(
+        world.client, f.sensors.fan_rays, f.sensors.fan_deg, {world.ground}, robot_ids
+    )
+    names = fleet.names
+    template = OccupancyGrid.empty(tuple(f.world.bounds), f.map.resolution)
+    groups = [g.names for g in fleet.groups] + [[s.name] for s in fleet.stations]
+    net = CommGraph(names, fleet.hubs, f.comm, dt, run_seed, groups)
+    run = _Run(RobotMaps(names, template), net)
+    cubes = obstacles.cubes[:, :3] if len(obstacles.cubes) else np.empty((0, 3))
+    run.footprint = footprint_cells(template, cubes, obstacles.cube_sizes)
+    if f.map.known:  # the team is given the map: every robot holds the obstacles
+        for n in names:
+            run.maps.mark(n, _known_points(template, run.footprint, obstacles))
+    attached = [r.name for r in rt.robots if r.name in hosts]
+    everyone = [*names, *attached]
+    run.mode_time = {n: {} for n in everyone}
+    run.events_per = {n: {} for n in everyone}
+    run.terms = {n: [] for n in everyone}
+    return fleet, lidar, fan, run, template, everyone, attached
+
+
+def _known_points(template, footprint, obstacles) -> np.ndarray:
+    """Cell centres of the cubes' footprints and the trees' trunks (a given map)."""
+    o, r = template.origin, template.resolution
+    pts = [(o[0] + (i + 0.5) * r, o[1] + (j + 0.5) * r) for i, j in footprint]
+    pts += [(float(t[0]), float(t[1])) for t in obstacles.trunks]
+    return np.array(pts, float).reshape(-1, 2)
+
+
 def _loop(
     scn,
     world,
@@ -321,32 +360,12 @@ def _loop(
     sense_every = int(round(f.rates.control_hz / f.sensors.rate_hz))
     fan_every = int(round(f.rates.control_hz / f.sensors.fan_rate_hz))
     by_name = {r.name: r for r in rt.robots}
-    uav_name = f.uav.instance
     hosts = hosts or {}
     faults = faults if faults is not None else FaultPlan([], [], 0, 0.0)
-    ugv_names = [r.name for r in rt.robots if r.name != uav_name and r.name not in hosts]
-    attached = [r.name for r in rt.robots if r.name in hosts]
-    system = scn.system
-    uav = Quadrotor3D(scn, world, uav_name, system.hybrid[uav_name])
-    team = UnicycleTeam(scn, world, ugv_names, [system.hybrid[n] for n in ugv_names])
-    uav_r, ugv_rs = by_name[uav_name], [by_name[n] for n in ugv_names]
-    robot_ids = {uav.body.id, *(b.id for b in team.bodies)}
-    lidar = Lidar2D(world.client, f.sensors.lidar_rays, f.sensors.lidar_range, robot_ids)
-    fan = DownwardFan(
-        world.client, f.sensors.fan_rays, f.sensors.fan_deg, {world.ground}, robot_ids
+    fleet, lidar, fan, run, template, everyone, attached = _setup(
+        scn, world, rt, obstacles, faults, hosts, run_seed
     )
-    names = [uav_name, *ugv_names]
-    template = OccupancyGrid.empty(tuple(f.world.bounds), f.map.resolution)
-    run = _Run(RobotMaps(names, template), CommGraph(names, uav_name, f.comm, dt, run_seed))
-    run.footprint = footprint_cells(
-        template,
-        obstacles.cubes[:, :3] if len(obstacles.cubes) else np.empty((0, 3)),
-        obstacles.cube_sizes,
-    )
-    everyone = [*names, *attached]
-    run.mode_time = {n: {} for n in everyone}
-    run.events_per = {n: {} for n in everyone}
-    run.terms = {n: [] for n in everyone}
+    names = fleet.names
     static = list(world.static_ids)
     limit = min(f.mission.max_time, max_time if max_time is not None else math.inf)
     n_ticks = int(round(limit / dt))
@@ -361,29 +380,27 @@ def _loop(
     for tick in range(n_ticks):
         t = tick * dt
         if faults:
-            _faults_before(t, faults, uav, team, by_name, offers)
+            _faults_before(t, faults, fleet, by_name, offers)
         _sense(
             tick % sense_every == 0,
             tick % fan_every == 0,
-            uav,
-            team,
+            fleet,
             lidar,
             fan,
             rng,
             f.lidar_noise,
-            uav_r,
-            ugv_rs,
+            by_name,
             run,
         )
-        if faults and tick % sense_every == 0:
-            _faults_sensed(t, faults, uav, team, lidar.max_range, ugv_rs)
+        if tick % sense_every == 0 and (faults or len(fleet.groups) > 1):
+            _teammates_seen(t, faults, fleet, lidar.max_range, by_name)
         if run.hits:
-            _map(run, t, faults, uav, team)
-        down = _faults_radio(t, faults, uav, team) if faults else [False] * len(names)
-        _communicate(t, uav, team, run, down, ugv_rs, scn)
-        _decide(t, dt, rt, uav, team, injections, run, attached, by_name)
-        _actuate(uav, team, uav_r, ugv_rs, dt, subs, world)
-        _record(t, dt, uav, team, uav_r, ugv_rs, run, world, static, tick, sense_every)
+            _map(run, t, faults, fleet)
+        down = _faults_radio(t, faults, names) if faults else [False] * len(names)
+        _communicate(t, fleet, run, down, by_name)
+        _decide(t, dt, rt, fleet, injections, run, attached)
+        _actuate(fleet, by_name, dt, subs, world)
+        _record(t, dt, fleet, by_name, run, world, static, tick, sense_every)
         if gif and tick % max(1, f.rates.control_hz // 5) == 0:
             run.frames.append(_frame(world, f.world.bounds))
         if progress is not None and tick % f.rates.control_hz == 0:
@@ -400,16 +417,17 @@ def _loop(
         if (
             faults
             and run.done_at is None
-            and _stalled(t, run, uav, team, f.mission.stall_time)
+            and _stalled(t, run, fleet, f.mission.stall_time)
             and not faults.pending(t)
         ):
             run.end_reason = "stalled"
             break
     sim_time = (tick + 1) * dt
+    first = fleet.groups[0] if fleet.groups else None
     return RunResult(
         scenario=f.name,
         robots=everyone,
-        kinds={uav_name: "uav", **{n: "ugv" for n in ugv_names}, **{n: "fault" for n in attached}},
+        kinds={**fleet.kinds(), **{n: "fault" for n in attached}},
         trace=run.trace,
         telemetry=run.telemetry,
         summary={
@@ -418,15 +436,16 @@ def _loop(
             "_mode_time": run.mode_time,
             "_events_per": run.events_per,
             "_done_at": run.done_at,
-            "_band": team.band,
+            "_band": first.band if first is not None else (0.0, 0.0),
             "_end_reason": run.end_reason,
-            "planning": _planning(team),
-            "_map": _map_summary(run, names, ugv_names),
+            "planning": _planning(first),
+            "groups": [{"robots": g.names, **_planning(g)} for g in fleet.groups],
+            "_map": _map_summary(run, names, fleet.ugv_names),
         },
         obstacles=obstacles,
         bounds=tuple(f.world.bounds),
-        planned_path=team.planned,
-        survey=uav.survey,
+        planned_path=first.planned if first is not None else None,
+        survey=fleet.uavs[0].survey if fleet.uavs else np.empty((0, 3)),
         initial_modes=initial,
         mode_order={n: list(by_name[n].component.state_names or ()) for n in everyone},
         frames=run.frames,
@@ -434,19 +453,23 @@ def _loop(
         firings=run.firings,
         terms=run.terms,
         comm_log=run.net.log,
-        network_events={n: sorted(network_events(system.hybrid[n])) for n in names},
+        network_events={n: sorted(network_events(scn.system.hybrid[n])) for n in names},
         footprint=run.footprint,
         map_origin=template.origin,
         map_resolution=template.resolution,
+        routes={
+            **{u.name: u.survey for u in fleet.uavs},
+            **{n: g.planned for g in fleet.groups for n in g.names if g.planned is not None},
+        },
     )
 
 
-def _planning(team: UnicycleTeam) -> dict:
+def _planning(team: UnicycleTeam | None) -> dict:
     """summary.json ``planning``: the route A* planned last, how often it replanned."""
-    pts = team.planned
+    pts = None if team is None else team.planned
     return {
-        "formation_shape": team.shape,
-        "replans": team.replans,
+        "formation_shape": None if team is None else team.shape,
+        "replans": 0 if team is None else team.replans,
         "route_points": 0 if pts is None else len(pts),
         "route_length_m": None
         if pts is None
@@ -457,81 +480,88 @@ def _planning(team: UnicycleTeam) -> dict:
 def _sense(
     scan: bool,
     scan_fan: bool,
-    uav: Quadrotor3D,
-    team: UnicycleTeam,
+    fleet: Fleet,
     lidar: Lidar2D,
     fan,
     rng,
     noise: float,
-    uav_r: HybridRobot,
-    ugv_rs: list[HybridRobot],
+    by_name: dict[str, HybridRobot],
     run: _Run,
 ) -> None:
     """Step 1: bodies; on sensor ticks the lidars of robots running a sensing term; on fan
-    ticks the UAV's mapping fan while its own mission is active (hits: ``run.hits``)."""
-    uav.read()
-    team.read()
+    ticks the mapping fan of each flying robot whose own mission is active (hits:
+    ``run.hits``)."""
+    for u in fleet.uavs:
+        u.read()
+    for g in fleet.groups:
+        g.read()
     run.hits = {}
     if scan:
-        _scan(
-            uav,
-            team,
-            lidar,
-            rng,
-            noise,
-            bool(SENSING_TERMS.intersection(uav_r.terms)),
-            [bool(SENSING_TERMS.intersection(r.terms)) for r in ugv_rs],
-            run.hits,
-        )
-    if scan_fan and uav_r.mission.state == "active":
-        heading = (
-            math.atan2(uav.vel[1], uav.vel[0]) if math.hypot(uav.vel[0], uav.vel[1]) > 0.2 else 0.0
-        )
-        occ, _free = fan.scan(uav.pos[0], uav.pos[1], uav.pos[2], heading)
+        for u in fleet.uavs:
+            if SENSING_TERMS.intersection(by_name[u.name].terms):
+                _scan_uav(u, lidar, rng, noise, run.hits)
+        for g in fleet.groups:
+            on = [bool(SENSING_TERMS.intersection(by_name[n].terms)) for n in g.names]
+            _scan_group(g, lidar, rng, noise, on, run.hits)
+    if not scan_fan:
+        return
+    for u in fleet.uavs:
+        if by_name[u.name].mission.state != "active":
+            continue
+        heading = math.atan2(u.vel[1], u.vel[0]) if math.hypot(u.vel[0], u.vel[1]) > 0.2 else 0.0
+        occ, _free = fan.scan(u.pos[0], u.pos[1], u.pos[2], heading)
         if len(occ):
-            lid = run.hits.get(uav.name)
-            run.hits[uav.name] = occ if lid is None else np.vstack([lid, occ])
+            lid = run.hits.get(u.name)
+            run.hits[u.name] = occ if lid is None else np.vstack([lid, occ])
 
 
-def _map(
-    run: _Run, t: float, faults: FaultPlan | None, uav: Quadrotor3D, team: UnicycleTeam
-) -> None:
+def _lidar_ok(fleet: Fleet, name: str) -> bool:
+    for u in fleet.uavs:
+        if u.name == name:
+            return u.lidar_ok
+    for g in fleet.groups:
+        if name in g.names:
+            return g.lidar_ok[g.names.index(name)]
+    return False
+
+
+def _map(run: _Run, t: float, faults: FaultPlan | None, fleet: Fleet) -> None:
     """Each robot marks its own map with its scans' hits (none from a failed lidar)."""
     for name, pts in run.hits.items():
-        ok = uav.lidar_ok if name == uav.name else team.lidar_ok[team.names.index(name)]
-        if ok and not (faults and faults.active("lidar_dropout", name, t)):
+        if _lidar_ok(fleet, name) and not (faults and faults.active("lidar_dropout", name, t)):
             run.maps.mark(name, pts)
     run.hits = {}
 
 
 def _communicate(
-    t: float,
-    uav: Quadrotor3D,
-    team: UnicycleTeam,
-    run: _Run,
-    down: list[bool],
-    ugv_rs: list[HybridRobot],
-    scn,
+    t: float, fleet: Fleet, run: _Run, down: list[bool], by_name: dict[str, HybridRobot]
 ) -> None:
     """Step 2: the connectivity graph C of this tick; each robot's ``network.connected``
-    and the UGVs' neighbour sets from it; the maps merged over its components; the
-    UGVs' route planned on the map they hold once one of their missions has started."""
+    and each group's neighbour sets from it; the maps merged over its components; a
+    group's route planned on the map it holds once one of its members' missions has
+    started."""
     net, maps = run.net, run.maps
-    net.update(t, [uav.pos, *((x, y, 0.0) for x, y, _ in team.pose)], down)
-    uav.connected = net.connected(uav.name)
-    team.connected = [net.connected(n) for n in team.names]
-    team.links = net.adjacency(team.names)
+    net.update(t, fleet.positions(), down)
+    for u in fleet.uavs:
+        u.connected = net.connected(u.name)
+    for s in fleet.stations:
+        s.connected = net.connected(s.name)
     maps.relay(net.components)
-    grid = maps.union(team.names)
-    if grid is not team.map:  # the ONE place the team's map changes (same object: no change)
-        team.set_map(grid)  # replans if the new map blocks the route
-    if team.route is None and any(
-        r.mission.state != "received" and r.mission.state not in ("none", "offered") for r in ugv_rs
-    ):
-        team.plan(scn)
-        fp = run.footprint
-        mapped = 0 if fp is None or not len(fp) else int(grid.occupied[fp[:, 0], fp[:, 1]].sum())
-        run.map_at_start = (round(t, 6), mapped)
+    for team in fleet.groups:
+        team.connected = [net.connected(n) for n in team.names]
+        team.links = net.adjacency(team.names)
+        grid = maps.union(team.names)
+        if grid is not team.map:  # the ONE place a group's map changes
+            team.set_map(grid)  # replans if the new map blocks the route
+        states = [by_name[n].mission.state for n in team.names]
+        if team.route is None and any(s not in ("received", "none", "offered") for s in states):
+            team.plan()
+            fp = run.footprint
+            mapped = (
+                0 if fp is None or not len(fp) else int(grid.occupied[fp[:, 0], fp[:, 1]].sum())
+            )
+            if run.map_at_start is None:
+                run.map_at_start = (round(t, 6), mapped)
 
 
 def _map_summary(run: _Run, names: list[str], ugv_names: list[str]) -> dict:
@@ -545,7 +575,7 @@ def _map_summary(run: _Run, names: list[str], ugv_names: list[str]) -> dict:
 
     def held(who: list[str]) -> int:
         occ = run.maps.union(who).occupied
-        return int(occ[fp[:, 0], fp[:, 1]].sum()) if n else 0
+        return int(occ[fp[:, 0], fp[:, 1]].sum()) if n and who else 0
 
     start = run.map_at_start
     return {
@@ -563,18 +593,19 @@ def _decide(
     t: float,
     dt: float,
     rt: Runtime,
-    uav: Quadrotor3D,
-    team: UnicycleTeam,
+    fleet: Fleet,
     injections: list,
     run: _Run,
     attached=(),
-    by_name=None,
 ) -> None:
     """Step 3: the runtime's tick (events from guards, requests, enablement, choice).
     A fault subplant reads the quantities of the robot it is attached to."""
-    q = {uav.name: uav.quantities()}
-    for k, n in enumerate(team.names):
-        q[n] = team.quantities(k)
+    q: dict[str, dict] = {u.name: u.quantities() for u in fleet.uavs}
+    for team in fleet.groups:
+        for k, n in enumerate(team.names):
+            q[n] = team.quantities(k)
+    for s in fleet.stations:
+        q[s.name] = s.quantities()
     for n in attached:
         q[n] = q[n.rsplit("_", 1)[0]]
     fired = rt.step(t, dt, q)
@@ -590,30 +621,32 @@ def _decide(
         per[fz.event] = per.get(fz.event, 0) + 1
 
 
-def _faults_before(
-    t: float, faults: FaultPlan, uav: Quadrotor3D, team: UnicycleTeam, by_name: dict, offers: dict
-) -> None:
+def _faults_before(t: float, faults: FaultPlan, fleet: Fleet, by_name: dict, offers: dict) -> None:
     """Faults that act before sensing: late missions, stuck wheels, odometry drift, wind,
     and the health flags (lidar.ok, radio.ok) the fault subplants' guards read."""
     for n, at in offers.items():
         if at is not None and at > 0.0 and at <= t < at + 1e-9 + 0.02:
             by_name[n].mission.offer()
-    for k, n in enumerate(team.names):
-        team.stuck[k] = faults.active("motor_stuck", n, t)
-        team.drift[k] = faults.drift(n, t)
-        team.lidar_ok[k] = not faults.active("lidar_failure", n, t)
-        if not team.lidar_ok[k]:  # a failed lidar returns nothing from its failure on
-            team.obstacle_distance[k], team.nearest[k] = team.lidar_range, None
-        team.link_ok[k] = not faults.active("link_loss", n, t)
-    w = faults.window("wind_gust", uav.name, t)
-    uav.wind = (
-        None
-        if w is None
-        else (w.magnitude * math.cos(w.direction), w.magnitude * math.sin(w.direction), 0.0)
-    )
-    uav.drift = faults.drift(uav.name, t)
-    uav.lidar_ok = not faults.active("lidar_failure", uav.name, t)
-    uav.link_ok = not faults.active("link_loss", uav.name, t)
+    for team in fleet.groups:
+        for k, n in enumerate(team.names):
+            team.stuck[k] = faults.active("motor_stuck", n, t)
+            team.drift[k] = faults.drift(n, t)
+            team.lidar_ok[k] = not faults.active("lidar_failure", n, t)
+            if not team.lidar_ok[k]:  # a failed lidar returns nothing from its failure on
+                team.obstacle_distance[k], team.nearest[k] = team.lidar_range, None
+            team.link_ok[k] = not faults.active("link_loss", n, t)
+    for uav in fleet.uavs:
+        w = faults.window("wind_gust", uav.name, t)
+        uav.wind = (
+            None
+            if w is None
+            else (w.magnitude * math.cos(w.direction), w.magnitude * math.sin(w.direction), 0.0)
+        )
+        uav.drift = faults.drift(uav.name, t)
+        uav.lidar_ok = not faults.active("lidar_failure", uav.name, t)
+        uav.link_ok = not faults.active("link_loss", uav.name, t)
+    for s in fleet.stations:
+        s.link_ok = not faults.active("link_loss", s.name, t)
 
 
 #: A teammate the lidar sees (halted, or nearer than TEAMMATE_NEAR) is a disc of this
@@ -627,54 +660,61 @@ TEAMMATE_RADIUS = 0.45
 TEAMMATE_NEAR = 0.8
 
 
-def _faults_sensed(
-    t: float,
-    faults: FaultPlan,
-    uav: Quadrotor3D,
-    team: UnicycleTeam,
-    max_range: float,
-    ugv_rs: Sequence[HybridRobot] = (),
+def _teammates_seen(
+    t: float, faults: FaultPlan, fleet: Fleet, max_range: float, by_name: dict
 ) -> None:
-    """Lidar faults on the fresh scan: no returns (failure, dropout), extra noise (burst).
-    A UGV whose lidar is not read this tick (no sensing term runs) keeps its last
-    reading: no teammate and no noise is added to a stale value."""
-    # team members are left out of the scans (the formation spaces them), except a robot
-    # halted by a fault (no lidar, stuck wheels) and one nearer than TEAMMATE_NEAR: these
-    # are obstacles to the others' lidars (a stuck UGV, or one catching up after the fault)
-    halted = [not team.lidar_ok[k] or team.stuck[k] for k in range(len(team.names))]
-    for k, n in enumerate(team.names):
-        if not team.lidar_ok[k] or faults.active("lidar_dropout", n, t):
-            team.obstacle_distance[k], team.nearest[k] = max_range, None
-            continue
-        if ugv_rs and not SENSING_TERMS & set(ugv_rs[k].terms):
-            continue  # not scanned this tick (as _sense decides)
-        x, y, _ = team.pose[k]
-        for j, (hx, hy, _) in enumerate(team.pose):
-            c = math.hypot(hx - x, hy - y)
-            if j == k or not (halted[j] or c < TEAMMATE_NEAR):
+    """What a ground robot's fresh scan sees of other robots, and lidar faults on it.
+
+    Robots are left out of the scans (a group's formation spaces its members), except
+    every member of another group and, in a run with faults, a member halted by a fault
+    (no lidar, stuck wheels) or nearer than ``TEAMMATE_NEAR`` (one catching up after a
+    fault): these are discs of ``TEAMMATE_RADIUS`` to the lidar.  Then the faults: no
+    returns (failure, dropout), extra noise (burst).  A robot whose lidar is not read
+    this tick (no sensing term runs) keeps its last reading."""
+    everyone = [(g, k) for g in fleet.groups for k in range(len(g.names))]
+    for team in fleet.groups:
+        halted = [not team.lidar_ok[k] or team.stuck[k] for k in range(len(team.names))]
+        for k, n in enumerate(team.names):
+            if not team.lidar_ok[k] or faults.active("lidar_dropout", n, t):
+                team.obstacle_distance[k], team.nearest[k] = max_range, None
                 continue
-            d = c - TEAMMATE_RADIUS
-            if d < team.obstacle_distance[k]:  # the nearest point: the disc's edge
-                f = TEAMMATE_RADIUS / max(c, 1e-9)
-                team.obstacle_distance[k] = max(d, 0.0)
-                team.nearest[k] = (hx + f * (x - hx), hy + f * (y - hy))
-        w = faults.window("lidar_noise", n, t)
-        if w is not None and team.obstacle_distance[k] < max_range:
-            d = team.obstacle_distance[k] + float(faults.noise.normal(0.0, w.magnitude))
-            team.obstacle_distance[k] = min(max(d, 0.0), max_range)
-    if not uav.lidar_ok or faults.active("lidar_dropout", uav.name, t):
-        uav.obstacle_distance, uav.nearest = max_range, None
-    else:
+            if not SENSING_TERMS & set(by_name[n].terms):
+                continue  # not scanned this tick (as _sense decides)
+            x, y, _ = team.pose[k]
+            for other, j in everyone:
+                hx, hy, _ = other.pose[j]
+                c = math.hypot(hx - x, hy - y)
+                mine = other is team
+                if mine and (j == k or not faults or not (halted[j] or c < TEAMMATE_NEAR)):
+                    continue
+                _disc(team, k, x, y, hx, hy, c)
+            w = faults.window("lidar_noise", n, t)
+            if w is not None and team.obstacle_distance[k] < max_range:
+                d = team.obstacle_distance[k] + float(faults.noise.normal(0.0, w.magnitude))
+                team.obstacle_distance[k] = min(max(d, 0.0), max_range)
+    for uav in fleet.uavs:
+        if not uav.lidar_ok or faults.active("lidar_dropout", uav.name, t):
+            uav.obstacle_distance, uav.nearest = max_range, None
+            continue
         w = faults.window("lidar_noise", uav.name, t)
         if w is not None and uav.obstacle_distance < max_range:
             d = uav.obstacle_distance + float(faults.noise.normal(0.0, w.magnitude))
             uav.obstacle_distance = min(max(d, 0.0), max_range)
 
 
-def _faults_radio(t: float, faults: FaultPlan, uav: Quadrotor3D, team: UnicycleTeam) -> list[bool]:
+def _disc(team: UnicycleTeam, k: int, x, y, hx, hy, c: float) -> None:
+    """A robot at (hx, hy), ``c`` from UGV ``k``, as a disc in UGV ``k``'s reading."""
+    d = c - TEAMMATE_RADIUS
+    if d < team.obstacle_distance[k]:  # the nearest point: the disc's edge
+        f = TEAMMATE_RADIUS / max(c, 1e-9)
+        team.obstacle_distance[k] = max(d, 0.0)
+        team.nearest[k] = (hx + f * (x - hx), hy + f * (y - hy))
+
+
+def _faults_radio(t: float, faults: FaultPlan, names: list[str]) -> list[bool]:
     """Radio faults before the graph is built: a dead radio or a partition cuts every
     link of the robot; packet loss cuts them for a tick with the given probability.
-    Returns the robots whose radio is down, in the graph's node order (UAV first)."""
+    Returns the robots whose radio is down, in the graph's node order."""
 
     def down(n: str) -> bool:
         if faults.active("link_loss", n, t) or faults.active("partition", n, t):
@@ -682,66 +722,65 @@ def _faults_radio(t: float, faults: FaultPlan, uav: Quadrotor3D, team: UnicycleT
         w = faults.window("packet_loss", n, t)
         return w is not None and float(faults.noise.random()) < w.magnitude
 
-    cut = [down(n) for n in team.names]
-    return [down(uav.name), *cut]
+    return [down(n) for n in names]
 
 
-def _stalled(t: float, run: _Run, uav: Quadrotor3D, team: UnicycleTeam, limit: float) -> bool:
+def _stalled(t: float, run: _Run, fleet: Fleet, limit: float) -> bool:
     """No event for ``limit`` s and no robot moving (and, checked by the caller, no fault
     still to start or end): the run cannot progress."""
     if t - run.last_event < limit:
         return False
-    moving = math.hypot(*uav.vel) > 0.05 or any(math.hypot(v[0], v[1]) > 0.05 for v in team.vel)
-    return not moving
+    if any(math.hypot(*u.vel) > 0.05 for u in fleet.uavs):
+        return False
+    return not any(math.hypot(v[0], v[1]) > 0.05 for g in fleet.groups for v in g.vel)
 
 
-def _actuate(
-    uav: Quadrotor3D,
-    team: UnicycleTeam,
-    uav_r: HybridRobot,
-    ugv_rs: list[HybridRobot],
-    dt: float,
-    subs: int,
-    world: World,
-) -> None:
-    """Step 4: each robot's controller runs its active control terms; physics."""
-    uav.control(uav_r.controller, uav_r.terms, dt)
-    team.control([r.controller for r in ugv_rs], [r.terms for r in ugv_rs], dt)
-    uav.fly(subs, world.step)
+def _actuate(fleet: Fleet, by_name: dict, dt: float, subs: int, world: World) -> None:
+    """Step 4: each robot's controller runs its active control terms; then the world
+    steps the physics ``subs`` times (the flying robots' attitude loops between steps)."""
+    for u in fleet.uavs:
+        r = by_name[u.name]
+        u.control(r.controller, r.terms, dt)
+    for g in fleet.groups:
+        rs = [by_name[n] for n in g.names]
+        g.control([r.controller for r in rs], [r.terms for r in rs], dt)
+    fly(fleet.uavs, subs, world.step)
 
 
-def _record(t, dt, uav, team, uav_r, ugv_rs, run: _Run, world, static, tick, every) -> None:
+def _record(t, dt, fleet: Fleet, by_name, run: _Run, world, static, tick, every) -> None:
     """Step 5: time in mode, telemetry, collisions, distances, formation samples."""
-    for r in (uav_r, *ugv_rs):
-        mt = run.mode_time[r.name]
+    for n in run.mode_time:
+        r = by_name[n]
+        mt = run.mode_time[n]
         mt[r.mode_name] = mt.get(r.mode_name, 0.0) + dt
-        run.terms[r.name].append(r.terms)
+        run.terms[n].append(r.terms)
     rows = run.telemetry
-    rows.append((t, uav.name, *uav.pos, *uav.vel, *uav.vp, uav_r.mode_name))
-    for k, n in enumerate(team.names):
-        x, y, _ = team.pose[k]
-        vx, vy = team.vp[k]
-        rows.append((t, n, x, y, 0.0, *team.vel[k], vx, vy, 0.0, ugv_rs[k].mode_name))
+    for u in fleet.uavs:
+        rows.append((t, u.name, *u.pos, *u.vel, *u.vp, by_name[u.name].mode_name))
+    for team in fleet.groups:
+        for k, n in enumerate(team.names):
+            x, y, _ = team.pose[k]
+            vx, vy = team.vp[k]
+            rows.append((t, n, x, y, 0.0, *team.vel[k], vx, vy, 0.0, by_name[n].mode_name))
+    for s in fleet.stations:
+        rows.append((t, s.name, *s.pos, 0.0, 0.0, 0.0, *s.pos, by_name[s.name].mode_name))
     before = run.stats.contacts
-    _bookkeep(run.stats, world, uav, team, ugv_rs, static, tick, every)
+    _bookkeep(run.stats, world, fleet, by_name, static, tick, every)
     if run.stats.contacts is not before and run.stats.contacts - before:
-        _log_contacts(t, run.stats, before, uav, team)
+        _log_contacts(t, run.stats, before, fleet)
 
 
-def _log_contacts(t: float, stats: _Stats, before: set, uav, team) -> None:
+def _log_contacts(t: float, stats: _Stats, before: set, fleet: Fleet) -> None:
     """Name the bodies of the tick's new contacts (robots by name, the rest 'obstacle')."""
-    names = {
-        uav.body.id: uav.name,
-        **{b.id: n for b, n in zip(team.bodies, team.names, strict=True)},
-    }
+    names = dict(zip(fleet.body_ids(), fleet.names, strict=True))
     for a, b in sorted(stats.contacts - before):
         stats.contact_log.append((round(t, 6), names.get(a, "obstacle"), names.get(b, "obstacle")))
 
 
-def _bookkeep(stats: _Stats, world: World, uav, team, ugv_rs, static, tick, every) -> None:
+def _bookkeep(stats: _Stats, world: World, fleet: Fleet, by_name, static, tick, every) -> None:
     c = world.client
     if not stats.bodies:
-        stats.bodies = [uav.body.id, *(b.id for b in team.bodies)]
+        stats.bodies = fleet.body_ids()
         stats.others = set(static) | set(stats.bodies)
     bodies, others = stats.bodies, stats.others
     now = set()
@@ -753,19 +792,24 @@ def _bookkeep(stats: _Stats, world: World, uav, team, ugv_rs, static, tick, ever
     if now != stats.contacts:
         stats.collisions += len(now - stats.contacts)
         stats.contacts = now
-    # formation: column pairs while both run the formation term; driving: both drive
-    for k in range(len(team.names) - 1):
-        a, b = team.pose[k], team.pose[k + 1]
-        ta, tb = ugv_rs[k].terms, ugv_rs[k + 1].terms
-        if "u_tracking" in ta and "u_tracking" in tb:
-            d = math.hypot(a[0] - b[0], a[1] - b[1])
-            stats.driving.append(d)
-            if "u_formation" in ta and "u_formation" in tb:
-                stats.formation.append(d)
+    # formation: chain pairs of a group while both run the formation term; driving: both drive
+    for team in fleet.groups:
+        for k in range(len(team.names) - 1):
+            a, b = team.pose[k], team.pose[k + 1]
+            ta, tb = by_name[team.names[k]].terms, by_name[team.names[k + 1]].terms
+            if "u_tracking" in ta and "u_tracking" in tb:
+                d = math.hypot(a[0] - b[0], a[1] - b[1])
+                stats.driving.append(d)
+                if "u_formation" in ta and "u_formation" in tb:
+                    stats.formation.append(d)
     if tick % every:
         return
     # distances only change for bodies that move (parked UGVs, the UAV on the ground)
-    moving = [tick == 0 or not uav.idle, *(tick == 0 or not b._parked for b in team.bodies)]
+    moving = [
+        *(tick == 0 or not u.idle for u in fleet.uavs),
+        *(tick == 0 or not b._parked for g in fleet.groups for b in g.bodies),
+        *(tick == 0 for _s in fleet.stations),
+    ]
     # only a distance below the minimum so far matters: querying up to it lets Bullet's
     # broadphase discard every farther pair (same result, a fraction of the cost)
     for i, b in enumerate(bodies):
@@ -787,29 +831,24 @@ def _noisy(
     return np.where(hit, np.clip(ranges + noise, 0.0, max_range), ranges)
 
 
-def _scan(
-    uav: Quadrotor3D,
-    team: UnicycleTeam,
-    lidar: Lidar2D,
-    rng,
-    noise: float,
-    uav_on: bool,
-    ugv_on: list[bool],
-    hits: dict,
+def _scan_uav(uav: Quadrotor3D, lidar: Lidar2D, rng, noise: float, hits: dict) -> None:
+    ranges, pts = lidar.scan(
+        uav.pos[0], uav.pos[1], uav.pos[2] + 0.1, 0.0, offset=uav.params.arm_length * 1.5
+    )
+    if noise:
+        ranges = _noisy(ranges, rng, noise, lidar.max_range)
+    hits[uav.name] = pts[ranges < lidar.max_range]
+    uav.obstacle_distance = float(ranges.min())
+    uav.nearest = [
+        (x, y, uav.pos[2]) for x, y in obstacle_clusters(ranges, pts, lidar.max_range)
+    ] or None
+
+
+def _scan_group(
+    team: UnicycleTeam, lidar: Lidar2D, rng, noise: float, on: list[bool], hits: dict
 ) -> None:
-    if uav_on:
-        ranges, pts = lidar.scan(
-            uav.pos[0], uav.pos[1], uav.pos[2] + 0.1, 0.0, offset=uav.params.arm_length * 1.5
-        )
-        if noise:
-            ranges = _noisy(ranges, rng, noise, lidar.max_range)
-        hits[uav.name] = pts[ranges < lidar.max_range]
-        uav.obstacle_distance = float(ranges.min())
-        uav.nearest = [
-            (x, y, uav.pos[2]) for x, y in obstacle_clusters(ranges, pts, lidar.max_range)
-        ] or None
     for i in range(len(team.names)):
-        if not ugv_on[i]:
+        if not on[i]:
             continue
         x, y, psi = team.pose[i]
         ranges, pts = lidar.scan(x, y, 0.15, psi, offset=0.32)

@@ -13,7 +13,7 @@ afterwards with the same positions.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -101,13 +101,82 @@ class StraightPath(_Strict):
     end: XY = Field(description="End point (x, y), m.")
 
 
-class MissionDecl(_Strict):
-    """The UGVs' mission: goals along a path; A* plans the route to them on the map."""
+class FormationDecl(_Strict):
+    """A group's formation: its shape (the spacing comes from the members' models)."""
 
-    path: CirclePath | StraightPath = Field(
+    shape: Literal["column", "line_abreast"] = Field(
+        "column",
+        description="'column' (one behind the other along the route) or 'line_abreast' "
+        "(side by side, the first member on the left).",
+    )
+
+
+class _MissionBase(_Strict):
+    robots: list[str] = Field(
+        min_length=1, description="The robots (instances) that fly or drive it."
+    )
+
+
+class SurveyMission(_MissionBase):
+    """Survey an area on a lawn-mower route at cruise height, mapping it with the
+    downward fan; several robots split the area into strips (one each, in order), and
+    each then holds its ``hold`` point (a relay) or its home."""
+
+    kind: Literal["survey"] = Field(description="'survey'.")
+    area: Box | None = Field(None, description="(xmin, ymin, xmax, ymax), m; default: the field.")
+    spacing: Pos = Field(5.0, description="Distance between survey lines, m.")
+    speed: Pos = Field(1.5, description="Target speed along the route, m/s.")
+    hold: list[XY] | None = Field(
+        None, description="Where each robot holds after its strip (one point per robot)."
+    )
+
+
+class PathMission(_MissionBase):
+    """Follow a path in formation: the path is sampled into waypoints (the last is the
+    target) and A* plans the group's route through them on the map it holds."""
+
+    kind: Literal["path"] = Field(description="'path'.")
+    path: CirclePath | StraightPath = Field(discriminator="kind", description="The path.")
+    waypoint_spacing: Pos = Field(1.5, description="Distance between two waypoints, m.")
+    speed: Pos = Field(0.35, description="Target speed along the route, m/s.")
+    formation: FormationDecl = Field(
+        default_factory=lambda: FormationDecl.model_validate({}), description="The formation."
+    )
+
+
+class WaypointsMission(_MissionBase):
+    """Visit waypoints in order in formation (the last is the target); A* plans the route."""
+
+    kind: Literal["waypoints"] = Field(description="'waypoints'.")
+    points: list[XY] = Field(min_length=1, description="The waypoints (x, y), m, in order.")
+    speed: Pos = Field(0.35, description="Target speed along the route, m/s.")
+    formation: FormationDecl = Field(
+        default_factory=lambda: FormationDecl.model_validate({}), description="The formation."
+    )
+
+
+class HoldMission(_MissionBase):
+    """Hold a station: a flying robot climbs to cruise height over ``at`` and stays (a
+    relay); a static one stays where it stands."""
+
+    kind: Literal["hold"] = Field(description="'hold'.")
+    at: XY | None = Field(None, description="The station (x, y), m; default: the robot's start.")
+    speed: Pos = Field(1.5, description="Target speed on the way there, m/s.")
+
+
+MissionItem = Annotated[
+    SurveyMission | PathMission | WaypointsMission | HoldMission, Field(discriminator="kind")
+]
+
+
+class MissionDecl(_Strict):
+    """The run's limits, and (with ``uav:`` / ``ugvs:``) the UGVs' path mission."""
+
+    path: CirclePath | StraightPath | None = Field(
+        None,
         discriminator="kind",
-        description="The mission's goals: the path is sampled into "
-        "waypoints (the last is the target); A* plans the route through them.",
+        description="With ``ugvs:``: the UGVs' path (sampled into waypoints, the last "
+        "the target; A* plans the route through them).  With ``robots:`` use ``missions:``.",
     )
     waypoint_spacing: Pos = Field(
         1.5, description="Distance along the path between two waypoints, m."
@@ -153,6 +222,24 @@ class UGVDecl(_Strict):
 
     instance: str = Field(description="Its instance name in the system file (ugv1, ...).")
     start: Pose = Field(description="Start (x, y, yaw_deg), m and degrees.")
+
+
+BodyKind = Literal["quadrotor", "unicycle", "static"]
+
+
+class RobotDecl(_Strict):
+    """One robot: the system instance it executes, its body, where it starts."""
+
+    instance: str = Field(description="Its instance name in the system file.")
+    body: BodyKind | None = Field(
+        None,
+        description="Body kind: 'quadrotor', 'unicycle' or 'static' (a sensor station, a "
+        "mast); default: the body the controllers of its model drive.",
+    )
+    start: Pose = Field(description="Start (x, y, yaw_deg), m and degrees; a UAV's home.")
+    vehicle: Literal["agricultural", "crazyflie"] = Field(
+        "agricultural", description="Quadrotor preset (quadrotor bodies only)."
+    )
 
 
 class CommDecl(_Strict):
@@ -201,6 +288,11 @@ class SensorDecl(_Strict):
 class MapDecl(_Strict):
     """Occupancy map and planning."""
 
+    known: bool = Field(
+        False,
+        description="Every robot starts with the obstacles' footprints in its map (a map "
+        "given to the team, e.g. a UGV team without a UAV to survey).",
+    )
     resolution: Pos = Field(0.1, description="Cell size, m.")
     inflation: Num = Field(0.55, ge=0, description="Obstacle inflation for A*, m.")
 
@@ -231,9 +323,20 @@ class ScenarioFile(_Strict):
         default_factory=lambda: RatesDecl.model_validate({}), description="Loop rates."
     )
     world: WorldDecl = Field(description="Field, orchard, cubes.")
-    uav: UAVDecl = Field(description="The UAV.")
-    ugvs: list[UGVDecl] = Field(min_length=1, description="The UGVs, one per UGV instance.")
-    mission: MissionDecl = Field(description="UGV mission path and limits.")
+    robots: list[RobotDecl] | None = Field(
+        None, min_length=1, max_length=500, description="The robots, any number of each kind."
+    )
+    missions: list[MissionItem] | None = Field(
+        None, min_length=1, max_length=500, description="What each robot or group does."
+    )
+    uav: UAVDecl | None = Field(None, description="Sugar: the one UAV (with ``ugvs:``).")
+    ugvs: list[UGVDecl] | None = Field(
+        None, min_length=1, description="Sugar: the UGVs, one per UGV instance."
+    )
+    mission: MissionDecl = Field(
+        default_factory=lambda: MissionDecl.model_validate({}),
+        description="Run limits (and with ``ugvs:`` the UGVs' path).",
+    )
     comm: CommDecl = Field(
         default_factory=lambda: CommDecl.model_validate({}), description="Communication."
     )
@@ -255,6 +358,131 @@ def scenario_schema() -> dict[str, Any]:
     return ScenarioFile.model_json_schema()
 
 
+Mission = SurveyMission | PathMission | WaypointsMission | HoldMission
+
+
+@dataclass(frozen=True)
+class Team:
+    """The robots of a scenario and their missions, as declared (``robots:`` /
+    ``missions:``) or desugared from ``uav:`` / ``ugvs:``.
+
+    Attributes
+    ----------
+    robots : tuple of RobotDecl
+        Every robot with a body, in the file's order.
+    missions : tuple
+        The missions (survey, path, waypoints, hold).
+    where : dict
+        Robot instance or ``("mission", k)`` -> the key path of its declaration in the
+        file (for located errors).
+    """
+
+    robots: tuple[RobotDecl, ...]
+    missions: tuple[Mission, ...]
+    where: dict[Any, tuple]
+
+    def body(self, name: str) -> str:
+        """The body kind of robot ``name``.
+
+        Parameters
+        ----------
+        name : str
+        """
+        for r in self.robots:
+            if r.instance == name:
+                return r.body or ""
+        raise KeyError(name)
+
+    def mission_of(self, name: str) -> Mission | None:
+        """The mission robot ``name`` takes part in (None: it has none).
+
+        Parameters
+        ----------
+        name : str
+        """
+        for m in self.missions:
+            if name in m.robots:
+                return m
+        return None
+
+    def names(self, body: str | None = None) -> list[str]:
+        """The robots (of one body kind), in the file's order.
+
+        Parameters
+        ----------
+        body : str, optional
+        """
+        return [r.instance for r in self.robots if body is None or r.body == body]
+
+
+def _sugar(f: ScenarioFile) -> Team:
+    """``uav:`` / ``ugvs:`` / ``mission.path`` as robots and missions."""
+    u, ugvs, path = f.uav, f.ugvs or [], f.mission.path
+    if u is None or path is None:  # _check_style refuses such a file first
+        raise ValueError("the uav:/ugvs: sugar needs uav:, ugvs: and mission.path")
+    robots = [
+        RobotDecl(instance=u.instance, body="quadrotor", start=u.start, vehicle=u.vehicle),
+        *(RobotDecl(instance=g.instance, body="unicycle", start=g.start) for g in ugvs),
+    ]
+    where: dict[Any, tuple] = {u.instance: ("uav",)}
+    where.update({g.instance: ("ugvs", i) for i, g in enumerate(ugvs)})
+    survey = SurveyMission(
+        kind="survey",
+        robots=[u.instance],
+        spacing=u.survey_spacing,
+        speed=u.speed,
+        hold=None if u.hover is None else [u.hover],
+    )
+    m = f.mission
+    route = PathMission(
+        kind="path",
+        robots=[g.instance for g in ugvs],
+        path=path,
+        waypoint_spacing=m.waypoint_spacing,
+        speed=m.ugv_speed,
+        formation=FormationDecl(shape=m.formation),
+    )
+    where[("mission", 0)], where[("mission", 1)] = ("uav",), ("mission", "path")
+    return Team(tuple(robots), (survey, route), where)
+
+
+def _team(f: ScenarioFile, system: System | None) -> Team:
+    """The scenario's robots and missions; bodies not given are the models' (the body the
+    controllers of the instance's hybrid model drive)."""
+    if f.robots is None:
+        team = _sugar(f)
+    else:
+        where: dict[Any, tuple] = {r.instance: ("robots", i) for i, r in enumerate(f.robots)}
+        where.update({("mission", k): ("missions", k) for k in range(len(f.missions or ()))})
+        team = Team(tuple(f.robots), tuple(f.missions or ()), where)
+    if system is None:
+        return team
+    robots = tuple(
+        r if r.body is not None else r.model_copy(update={"body": model_body(system, r.instance)})
+        for r in team.robots
+    )
+    return Team(robots, team.missions, team.where)
+
+
+def model_body(system: System, instance: str) -> str | None:
+    """The body kind the controllers of ``instance``'s hybrid model drive (None: no
+    model, or its modes name no known controller).
+
+    Parameters
+    ----------
+    system : System
+    instance : str
+    """
+    hy = system.hybrid.get(instance)
+    if hy is None:
+        return None
+    for st in hy.file.states:
+        c = CONTROLLERS.get(st.flow.controller) if st.flow is not None else None
+        if c is not None:
+            return c.body
+    return None
+
+
 @dataclass(frozen=True)
 class Scenario:
     """A checked scenario with its loaded team.
@@ -267,11 +495,15 @@ class Scenario:
         The team (components, specs, hybrid models).
     path : Path
         The scenario file.
+    team : Team
+        The robots and their missions (``robots:`` / ``missions:``, or the ``uav:`` /
+        ``ugvs:`` sugar), with the body of every robot resolved.
     """
 
     file: ScenarioFile
     system: System
     path: Path
+    team: Team
 
     @property
     def name(self) -> str:
@@ -291,7 +523,13 @@ MAX_SURVEY_LINES = 10_000
 MAX_PATH_POINTS = 1_000_000
 
 
-def _sizes(f: ScenarioFile, pos: Any, out: Collector) -> bool:
+def _path_length(p: CirclePath | StraightPath) -> float:
+    return (
+        2 * math.pi * p.radius * p.turns if isinstance(p, CirclePath) else math.dist(p.start, p.end)
+    )
+
+
+def _sizes(f: ScenarioFile, team: Team, pos: Any, out: Collector) -> bool:
     """Sizes the run derives from the scenario are bounded; True when one is not."""
     b = f.world.bounds
     bad = False
@@ -312,29 +550,120 @@ def _sizes(f: ScenarioFile, pos: Any, out: Collector) -> bool:
             f"cells (at most {MAX_MAP_CELLS:,}): use a coarser map resolution",
         )
         bad = True
-    lines = (b[3] - b[1]) / f.uav.survey_spacing
-    if lines > MAX_SURVEY_LINES:
-        out.add(
-            pos.value(("uav", "survey_spacing")),
-            f"survey_spacing {f.uav.survey_spacing:g}"
-            f" m gives {lines:.3g} survey lines over the field (at most "
-            f"{MAX_SURVEY_LINES:,})",
-        )
-        bad = True
-    p = f.mission.path
-    length = (
-        2 * math.pi * p.radius * p.turns if isinstance(p, CirclePath) else math.dist(p.start, p.end)
-    )
-    if length / 0.2 > MAX_PATH_POINTS:
-        out.add(
-            pos.value(("mission", "path")),
-            f"the mission path is {length:.3g} m long (at most {0.2 * MAX_PATH_POINTS:g} m)",
-        )
-        bad = True
+    for k, m in enumerate(team.missions):
+        at = team.where[("mission", k)]
+        if isinstance(m, SurveyMission):
+            area = m.area or b
+            lines = (area[3] - area[1]) / m.spacing
+            if lines > MAX_SURVEY_LINES:
+                key = ("uav", "survey_spacing") if at == ("uav",) else (*at, "spacing")
+                out.add(
+                    pos.value(key),
+                    f"survey_spacing {m.spacing:g} m gives {lines:.3g} survey lines over "
+                    f"the field (at most {MAX_SURVEY_LINES:,})",
+                )
+                bad = True
+        elif isinstance(m, PathMission) and _path_length(m.path) / 0.2 > MAX_PATH_POINTS:
+            out.add(
+                pos.value(at if at == ("mission", "path") else (*at, "path")),
+                f"the mission path is {_path_length(m.path):.3g} m long "
+                f"(at most {0.2 * MAX_PATH_POINTS:g} m)",
+            )
+            bad = True
     return bad
 
 
-def _check(f: ScenarioFile, pos: Any, out: Collector) -> None:
+def _check_style(f: ScenarioFile, pos: Any, out: Collector) -> bool:
+    """``robots:`` + ``missions:``, or the ``uav:`` + ``ugvs:`` sugar; True when fine."""
+    sugar = [k for k in ("uav", "ugvs") if getattr(f, k) is not None]
+    if f.robots is not None:
+        for k in sugar:
+            out.add(pos.key((k,)), f"{k!r} is sugar for 'robots:'; give one or the other")
+        if f.missions is None:
+            out.add(pos.key(("robots",)), "'robots:' needs 'missions:' (what each robot does)")
+        if f.mission.path is not None:
+            out.add(
+                pos.key(("mission", "path")),
+                "with 'robots:' a path is a mission of 'missions:' (kind: path)",
+            )
+        return not sugar and f.missions is not None and f.mission.path is None
+    if f.missions is not None:
+        out.add(pos.key(("missions",)), "'missions:' needs 'robots:'")
+        return False
+    missing = [k for k in ("uav", "ugvs") if getattr(f, k) is None]
+    if missing or f.mission.path is None:
+        what = ", ".join([*missing, *([] if f.mission.path is not None else ["mission.path"])])
+        out.add((1, 1), f"no robots: give 'robots:' and 'missions:' (or {what})")
+        return False
+    return True
+
+
+def _check_places(f: ScenarioFile, team: Team, pos: Any, out: Collector) -> None:
+    """Starts, paths, waypoints, stations, survey areas and tree rows lie in the field."""
+    b = f.world.bounds
+    for r in team.robots:
+        if not _inside(b, r.start[0], r.start[1]):
+            who = "UAV start" if team.where[r.instance] == ("uav",) else f"start of {r.instance!r}"
+            out.add(
+                pos.value((*team.where[r.instance], "start")),
+                f"{who} {r.start[:2]} is outside the field bounds {b}",
+            )
+    for k, m in enumerate(team.missions):
+        at = team.where[("mission", k)]
+        pts: list[Sequence[float]] = []
+        if isinstance(m, PathMission):
+            p = m.path
+            if isinstance(p, CirclePath):
+                pts = [
+                    (p.center[0] + s * p.radius, p.center[1] + t * p.radius)
+                    for s, t in ((1, 0), (-1, 0), (0, 1), (0, -1))
+                ]
+            else:
+                pts = [p.start, p.end]
+                if math.dist(p.start, p.end) == 0:
+                    key = at if at == ("mission", "path") else (*at, "path")
+                    out.add(pos.value((*key, "end")), "straight path has zero length")
+            if not all(_inside(b, *q) for q in pts):
+                key = at if at == ("mission", "path") else (*at, "path")
+                out.add(pos.value(key), f"the mission path leaves the field bounds {b}")
+        elif isinstance(m, WaypointsMission):
+            for j, q in enumerate(m.points):
+                if not _inside(b, *q):
+                    out.add(pos.value((*at, "points", j)), f"waypoint {q} is outside {b}")
+        elif isinstance(m, HoldMission) and m.at is not None and not _inside(b, *m.at):
+            out.add(pos.value((*at, "at")), f"station {m.at} is outside the field bounds {b}")
+        elif isinstance(m, SurveyMission):
+            _check_survey(m, at, b, pos, out)
+    for i, row in enumerate(f.world.orchard.rows if f.world.orchard else []):
+        for end in ("start", "end"):
+            if not _inside(b, *getattr(row, end)):
+                out.add(
+                    pos.value(("world", "orchard", "rows", i, end)),
+                    f"tree row {end} {getattr(row, end)} is outside the field bounds {b}",
+                )
+
+
+def _check_survey(m: SurveyMission, at: tuple, b: Sequence[float], pos: Any, out) -> None:
+    a = m.area
+    if a is not None and not (a[0] < a[2] and a[1] < a[3] and _inside(b, a[0], a[1])):
+        out.add(pos.value((*at, "area")), f"survey area {a} is not a rectangle inside {b}")
+    if at == ("uav",):
+        key: tuple = ("uav", "hover")
+    else:
+        key = (*at, "hold")
+    if m.hold is not None and len(m.hold) != len(m.robots):
+        out.add(
+            pos.value(key), f"{len(m.hold)} hold point(s) for {len(m.robots)} surveying robot(s)"
+        )
+    for j, q in enumerate(m.hold or ()):
+        if not _inside(b, *q):
+            where = pos.value(key) if at == ("uav",) else pos.value((*key, j))
+            out.add(where, f"hold point {q} is outside the field bounds {b}")
+
+
+def _check(f: ScenarioFile, pos: Any, out: Collector) -> Team | None:
+    """The checks that need no system: rates, style, sizes, places; the team, or None
+    when the file cannot describe one."""
     r = f.rates
     if r.physics_hz % r.control_hz:
         out.add(
@@ -348,52 +677,28 @@ def _check(f: ScenarioFile, pos: Any, out: Collector) -> None:
             out.add(
                 pos.value(("sensors", key)), f"{key} {hz:g} must divide control_hz {r.control_hz}"
             )
+    if not _check_style(f, pos, out):
+        return None
+    team = _team(f, None)
     b = f.world.bounds
     if not (b[0] < b[2] and b[1] < b[3]):
         out.add(
             pos.value(("world", "bounds")),
             "bounds must be (xmin, ymin, xmax, ymax) with xmin < xmax and ymin < ymax",
         )
-        return
-    if _sizes(f, pos, out):
-        return
-        return
-    if not _inside(b, f.uav.start[0], f.uav.start[1]):
-        out.add(
-            pos.value(("uav", "start")),
-            f"UAV start {f.uav.start[:2]} is outside the field bounds {b}",
-        )
-    for i, u in enumerate(f.ugvs):
-        if not _inside(b, u.start[0], u.start[1]):
+        return None
+    if _sizes(f, team, pos, out):
+        return None
+    _check_places(f, team, pos, out)
+    seen: set[str] = set()
+    for x in team.robots:
+        if x.instance in seen:
             out.add(
-                pos.value(("ugvs", i, "start")),
-                f"start of {u.instance!r} {u.start[:2]} is outside the field bounds {b}",
+                pos.value((*team.where[x.instance], "instance")),
+                f"instance {x.instance!r} is used twice",
             )
-    seen: dict[str, int] = {}
-    for i, u in enumerate(f.ugvs):
-        if u.instance in seen or u.instance == f.uav.instance:
-            out.add(pos.value(("ugvs", i, "instance")), f"instance {u.instance!r} is used twice")
-        seen[u.instance] = i
-    p = f.mission.path
-    pts: list[Sequence[float]]
-    if isinstance(p, CirclePath):
-        pts = [
-            (p.center[0] + s * p.radius, p.center[1] + t * p.radius)
-            for s, t in ((1, 0), (-1, 0), (0, 1), (0, -1))
-        ]
-    else:
-        pts = [p.start, p.end]
-        if math.dist(p.start, p.end) == 0:
-            out.add(pos.value(("mission", "path", "end")), "straight path has zero length")
-    if not all(_inside(b, *q) for q in pts):
-        out.add(pos.value(("mission", "path")), f"the mission path leaves the field bounds {b}")
-    for i, row in enumerate(f.world.orchard.rows if f.world.orchard else []):
-        for key in ("start", "end"):
-            if not _inside(b, *getattr(row, key)):
-                out.add(
-                    pos.value(("world", "orchard", "rows", i, key)),
-                    f"tree row {key} {getattr(row, key)} is outside the field bounds {b}",
-                )
+        seen.add(x.instance)
+    return team
 
 
 def attached_hosts(system: System) -> dict[str, str]:
@@ -415,7 +720,7 @@ def attached_hosts(system: System) -> dict[str, str]:
     return out
 
 
-def _check_faults(f: ScenarioFile, bodies: dict[str, str], pos: Any, out: Collector) -> None:
+def _check_faults(f: ScenarioFile, bodies: Mapping[str, str], pos: Any, out: Collector) -> None:
     for i, fd in enumerate(f.faults):
         if fd.robot != "all" and fd.robot not in bodies:
             out.add(
@@ -450,7 +755,73 @@ def _check_faults(f: ScenarioFile, bodies: dict[str, str], pos: Any, out: Collec
             )
 
 
-def _check_team(f: ScenarioFile, system: System, pos: Any, out: Collector) -> None:
+#: Body kinds each mission kind can be flown or driven by.
+MISSION_BODIES: dict[str, frozenset[str]] = {
+    "survey": frozenset({"quadrotor"}),
+    "path": frozenset({"unicycle"}),
+    "waypoints": frozenset({"unicycle"}),
+    "hold": frozenset({"quadrotor", "static"}),
+}
+
+
+def _check_robots(team: Team, system: System, names: list[str], pos: Any, out: Collector) -> None:
+    """Every robot is an instance with a body its model can drive; every instance has one."""
+    given = set(team.names())
+    for r in team.robots:
+        at = team.where[r.instance]
+        if r.instance not in names:
+            out.add(
+                pos.value((*at, "instance")),
+                f"the system has no instance {r.instance!r} (instances: {', '.join(names)})",
+            )
+            continue
+        want = model_body(system, r.instance)
+        if r.body is None:
+            out.add(
+                pos.key(at),
+                f"robot {r.instance!r}: its model names no controller of a known body; "
+                "give 'body:'",
+            )
+        elif want is not None and want != r.body:
+            out.add(
+                pos.value((*at, "body")) if at[0] == "robots" else pos.value((*at, "instance")),
+                f"robot {r.instance!r} has a {r.body} body, but its model's controllers "
+                f"drive a {want} body",
+            )
+    missing = [n for n in names if n not in given]
+    if missing:
+        key = ("ugvs",) if team.where.get(("mission", 1)) == ("mission", "path") else ("robots",)
+        out.add(pos.key(key), f"no start pose for instance(s) {', '.join(missing)} of the system")
+
+
+def _check_missions(team: Team, pos: Any, out: Collector) -> None:
+    """Each robot takes part in at most one mission, of a kind its body can do; robots
+    that move take part in one."""
+    bodies = {r.instance: r.body for r in team.robots}
+    taken: dict[str, int] = {}
+    for k, m in enumerate(team.missions):
+        at = team.where[("mission", k)]
+        for j, n in enumerate(m.robots):
+            key = (*at, "robots", j) if at[0] == "missions" else at
+            if n not in bodies:
+                out.add(pos.value(key), f"{m.kind} mission: no robot {n!r}")
+                continue
+            if n in taken:
+                out.add(pos.value(key), f"robot {n!r} already takes part in mission {taken[n]}")
+            taken[n] = k
+            b = bodies[n]
+            if b is not None and b not in MISSION_BODIES[m.kind]:
+                out.add(
+                    pos.value(key),
+                    f"robot {n!r} (a {b} body) cannot fly or drive a {m.kind!r} mission "
+                    f"(it needs a {' or '.join(sorted(MISSION_BODIES[m.kind]))} body)",
+                )
+    for r in team.robots:
+        if r.instance not in taken and r.body in ("quadrotor", "unicycle"):
+            out.add(pos.key(team.where[r.instance]), f"robot {r.instance!r} has no mission")
+
+
+def _check_team(f: ScenarioFile, team: Team, system: System, pos: Any, out: Collector) -> None:
     attached = attached_hosts(system)
     names = [n for n in system.instances if n not in attached]
     for n, host in attached.items():
@@ -460,35 +831,19 @@ def _check_team(f: ScenarioFile, system: System, pos: Any, out: Collector) -> No
                 f"instance {n!r} has no flows (a subplant) but "
                 f"no robot {host!r} its name starts with to attach to",
             )
-    if f.uav.instance not in names:
-        out.add(
-            pos.value(("uav", "instance")),
-            f"the system has no instance {f.uav.instance!r} (instances: {', '.join(names)})",
-        )
-    ugvs = [n for n in names if n != f.uav.instance]
-    given = [u.instance for u in f.ugvs]
-    for i, u in enumerate(f.ugvs):
-        if u.instance not in names:
-            out.add(
-                pos.value(("ugvs", i, "instance")),
-                f"the system has no instance {u.instance!r} (instances: {', '.join(names)})",
-            )
-    missing = [n for n in ugvs if n not in given]
-    if missing:
-        out.add(
-            pos.key(("ugvs",)), f"no start pose for instance(s) {', '.join(missing)} of the system"
-        )
-    bodies = {f.uav.instance: "quadrotor", **{n: "unicycle" for n in ugvs}}
+    _check_robots(team, system, names, pos, out)
+    _check_missions(team, pos, out)
+    bodies = {r.instance: r.body or "" for r in team.robots if r.instance in names}
     _check_faults(f, bodies, pos, out)
     checked: set[Path] = set()
     for inst, body in {**bodies, **{n: "attached" for n in attached}}.items():
         hy = system.hybrid.get(inst)
-        if hy is not None and hy.path not in checked:
+        if hy is not None and body and hy.path not in checked:
             checked.add(hy.path)
             model_out = Collector(display_path(hy.path))
             check_model_for_body(hy, body, model_out)
             out.diagnostics.extend(model_out.diagnostics)
-    for n in ugvs:
+    for n in (n for n, b in bodies.items() if b == "unicycle"):
         uh = system.hybrid.get(n)
         if uh is not None and f.comm.formation_range < float(uh.parameters.get("d_max", 0.0)):
             out.add(
@@ -655,7 +1010,7 @@ def load_scenario(path: str | Path, parameters: dict[str, Any] | None = None) ->
     path = Path(path)
     out = Collector(display_path(path))
     f, doc = read_kind_file(path, "scenario", out, " (use hshc synth/validate for model files)")
-    _check(f, doc.positions, out)
+    plain = _check(f, doc.positions, out)
     out.raise_if_any()
     sys_path = path.parent / f.system
     if not sys_path.is_file():
@@ -666,6 +1021,9 @@ def load_scenario(path: str | Path, parameters: dict[str, Any] | None = None) ->
         out.raise_if_any()
     params = {**f.parameters, **(parameters or {})}
     system = load_system(sys_path, params or None)
-    _check_team(f, system, doc.positions, out)
+    if plain is None:  # _check said why (raise_if_any above)
+        out.raise_if_any()
+    team = _team(f, system)
+    _check_team(f, team, system, doc.positions, out)
     out.raise_if_any()
-    return Scenario(f, system, path)
+    return Scenario(f, system, path, team)

@@ -56,6 +56,21 @@ SOURCES: dict[str, frozenset[str]] = {
     "quadrotor": frozenset((*_COMMON, "body.z", "body.vz", "vp.z", "vp.vz")),
     # drive.ok: the wheels turn as commanded (motor current / encoders; false while stuck)
     "unicycle": frozenset((*_COMMON, "drive.ok")),
+    # a sensor station or a mast: it stands where it is put (no VP, no lidar of its own)
+    "static": frozenset(
+        (
+            "body.x",
+            "body.y",
+            "mission.uploaded",
+            "mission.loaded",
+            "mission.active",
+            "mission.finished",
+            "network.connected",
+            "control.active",
+            "clock",
+            "radio.ok",
+        )
+    ),
     # a fault subplant attached to a robot (ugv1_faults -> ugv1) reads its host's sources
     "attached": frozenset((*_COMMON, "drive.ok")),
 }

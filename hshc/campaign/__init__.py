@@ -31,8 +31,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from hshc.model.errors import Collector
 from hshc.model.kinds import read_kind_file
 from hshc.model.parse import display_path
-
-from .faults import FaultDecl
+from hshc.sim.faults import FaultDecl
 
 __all__ = [
     "CampaignFile",
@@ -365,7 +364,7 @@ _SUPERVISORS: dict[str, list] = {}
 
 def _supervisors(scn) -> list:
     """The scenario's supervisors, synthesized once per system and process."""
-    from .runner import synthesize_supervisors
+    from hshc.sim.runner import synthesize_supervisors
 
     h = hashlib.sha1(json.dumps(sorted(scn.file.parameters.items()), default=str).encode())
     for src in scn.system.sources:
@@ -389,9 +388,9 @@ def run_one(scenario_file: str, out: str, meta: tuple[str, str, str, str]) -> di
     meta : tuple of str
         Run id, scenario, fault set and parameters, for the row.
     """
-    from .outputs import write_outputs
-    from .runner import simulate
-    from .scenario import attached_hosts, load_scenario
+    from hshc.sim.outputs import write_outputs
+    from hshc.sim.runner import simulate
+    from hshc.sim.scenario import attached_hosts, load_scenario
 
     # the workers share the cores: one ray-cast thread each (the same scans, no contention)
     os.environ["HSHC_RAY_THREADS"] = "1"
@@ -501,7 +500,7 @@ def _prepare(runs, f, path: Path, out: Path, rows: dict, todo: list, checked: se
         )
         combo = (spec.scenario, spec.fault.name, spec.params)
         if combo not in checked:  # bad input fails here (exit 2), not in a worker
-            from .scenario import load_scenario
+            from hshc.sim.scenario import load_scenario
 
             load_scenario(scn_file)
             checked.add(combo)
