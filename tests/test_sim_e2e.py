@@ -221,6 +221,14 @@ def test_outputs_have_the_documented_columns(runs, tmp_path):
     assert sum(s["time_in_mode_s"]["uav"].values()) == pytest.approx(s["sim_time_s"])
 
 
+@pytest.mark.parametrize("case", CASES)
+def test_the_paper_cases_keep_their_golden_traces(runs, case):
+    """Issue 23: the loop's redesign (robots and missions as data) left every event of
+    the four cases where it was (trace.csv of ad69c82, before the redesign)."""
+    golden = (ROOT / "tests" / "golden" / "sim" / f"{case}.trace.csv").read_text()
+    assert trace_csv(runs[case]) == golden
+
+
 def test_a_run_is_deterministic(runs, supervisors):
     again = simulate(load_scenario(ROOT / "scenarios" / "case4.yaml"), supervisors=supervisors)
     first = runs["case4"]

@@ -106,10 +106,7 @@ def test_not_a_scenario(tmp_path):
         "synth/validate for model files)"
     ]
     errs = _errors(_write(tmp_path, "kind: scenario\nname: x\n"))
-    assert errs == [
-        f"bad.yaml:1:1: missing required key '{k}'"
-        for k in ("system", "world")
-    ]
+    assert errs == [f"bad.yaml:1:1: missing required key '{k}'" for k in ("system", "world")]
 
 
 def test_formation_shape_is_a_scenario_choice_with_a_located_error(tmp_path):

@@ -143,17 +143,21 @@ ROBOTS = """robots:
   - {instance: ugv2, start: [6.9, -5.1, 0.0]}
 """
 SURVEY = "  - {kind: survey, robots: [uav]}\n"
-PATH = "  - {kind: path, robots: [ugv1, ugv2], path: {kind: straight, start: [3, 0], end: [9, 0]}}\n"
+PATH = (
+    "  - {kind: path, robots: [ugv1, ugv2], path: {kind: straight, start: [3, 0], end: [9, 0]}}\n"
+)
 
 
 def test_a_body_the_model_cannot_drive_is_a_located_error(tmp_path):
     robots = ROBOTS.replace("{instance: ugv1,", "{instance: ugv1, body: quadrotor,")
     errs = _bad(tmp_path, robots, "missions:\n" + SURVEY + PATH)
     assert any(
-        e.startswith("bad.yaml:") and "robot 'ugv1' has a quadrotor body, but its model's "
-        "controllers drive a unicycle body" in e
+        "bad.yaml:" in e
+        and "robot 'ugv1' has a quadrotor body, but its model's controllers drive a unicycle body"
+        in e
         for e in errs
     ), errs
+    assert not any("ugv.yaml" in e for e in errs), errs  # said once, not per mode
 
 
 def test_a_mission_its_body_cannot_do_and_a_robot_in_two_missions(tmp_path):

@@ -430,6 +430,8 @@ class UnicycleTeam:
         self.replans = 0
         self.s = 0.0
         self._s0 = 0.0  # arc length driven before the current route (replans)
+        #: indices into ``waypoints`` of the current route's waypoints (``reached``'s order)
+        self._wp: list[int] = list(range(len(self.waypoints)))
         self._stopped = False
         #: formation graph: UGV k and k+1 (Sec. 2.2's desired distances)
         self.chain = [[abs(i - j) == 1 for j in range(n)] for i in range(n)]
@@ -491,6 +493,8 @@ class UnicycleTeam:
         self.planned = route.points
         self.reached = tuple(s0 + r for r in route.reached)
         self._s0 = s0
+        if s0 == 0.0:  # a new plan from the start: all the mission's waypoints
+            self._wp = list(range(len(self.waypoints)))
         self.s = 0.0
         self.target, self.tangent = self.route.point(0.0)
         self._centres = self._formation_centres()
@@ -531,12 +535,15 @@ class UnicycleTeam:
         # only new cells can block it (the route was planned free of the old ones)
         if not route_blocked_by(grid, new, ahead, self.inflation):
             return False
-        todo = [k for k, r in enumerate(self.reached) if r > here + 1e-9]
+        # the current route's waypoints not reached yet, as indices of the mission's
+        # (a replan keeps only those, so ``reached`` and ``_wp`` shrink together)
+        todo = [self._wp[k] for k, r in enumerate(self.reached) if r > here + 1e-9]
         if not todo:
             return False
         t = np.array([self.target], float)
         start = self.target if grid.inflate(self.inflation).is_free(t)[0] else self._centre()
         self._set_route(start, self.waypoints[todo], here)
+        self._wp = todo
         self.replans += 1
         return True
 

@@ -833,7 +833,11 @@ def _check_team(f: ScenarioFile, team: Team, system: System, pos: Any, out: Coll
             )
     _check_robots(team, system, names, pos, out)
     _check_missions(team, pos, out)
-    bodies = {r.instance: r.body or "" for r in team.robots if r.instance in names}
+    bodies = {
+        r.instance: r.body or ""
+        for r in team.robots
+        if r.instance in names and model_body(system, r.instance) in (None, r.body)
+    }
     _check_faults(f, bodies, pos, out)
     checked: set[Path] = set()
     for inst, body in {**bodies, **{n: "attached" for n in attached}}.items():
