@@ -204,3 +204,60 @@ def test_the_long_functions_stay_split_into_named_steps(path, name):
     tree = ast.parse((PKG / path).read_text())
     fns = [n for n in ast.walk(tree) if isinstance(n, ast.FunctionDef) and n.name == name]
     assert fns and all(_code_lines(f) <= 40 for f in fns), [_code_lines(f) for f in fns]
+
+
+def _attribute_writes(tree: ast.AST) -> list[tuple[str, int, str]]:
+    """(function, line, target) of every assignment to an attribute, with the class the
+    function is a method of ('' for a module-level function)."""
+    out = []
+
+    def visit(node: ast.AST, cls: str, fn: str) -> None:
+        for child in ast.iter_child_nodes(node):
+            if isinstance(child, ast.ClassDef):
+                visit(child, child.name, fn)
+            elif isinstance(child, ast.FunctionDef | ast.AsyncFunctionDef):
+                visit(child, cls, f"{cls}.{child.name}" if cls else child.name)
+            else:
+                targets: list[ast.expr] = []
+                if isinstance(child, ast.Assign):
+                    targets = list(child.targets)
+                elif isinstance(child, ast.AugAssign | ast.AnnAssign):
+                    targets = [child.target]
+                while targets:
+                    t = targets.pop()
+                    if isinstance(t, ast.Tuple | ast.List):
+                        targets.extend(t.elts)
+                    elif isinstance(t, ast.Starred):
+                        targets.append(t.value)
+                    elif isinstance(t, ast.Attribute):  # obj.x = ..., not d[obj.x] = ...
+                        out.append((fn, t.lineno, ast.unparse(t)))
+                visit(child, cls, fn)
+
+    visit(tree, "", "")
+    return out
+
+
+def test_no_phase_of_the_loop_writes_into_another_modules_objects():
+    """Issue 23: each phase of a tick reads typed values and calls the robots' own
+    methods; only the Simulation sets its own attributes (``self.x``)."""
+    tree = ast.parse((PKG / "sim" / "loop.py").read_text())
+    own = {n.name for n in ast.walk(tree) if isinstance(n, ast.ClassDef)}
+    bad = [
+        (fn, line, target)
+        for fn, line, target in _attribute_writes(tree)
+        if not (target.startswith("self.") and fn.split(".")[0] in own)
+    ]
+    assert bad == []
+
+
+def test_the_tick_reads_in_one_screen():
+    """Issue 23: ``Simulation.tick`` calls the phases and is at most 30 lines."""
+    tree = ast.parse((PKG / "sim" / "loop.py").read_text())
+    tick = next(n for n in ast.walk(tree) if isinstance(n, ast.FunctionDef) and n.name == "tick")
+    assert tick.end_lineno - tick.lineno + 1 <= 30
+    called = {
+        c.func.id
+        for c in ast.walk(tick)
+        if isinstance(c, ast.Call) and isinstance(c.func, ast.Name)
+    }
+    assert {"sense", "communicate", "decide", "actuate", "record"} <= called

@@ -159,7 +159,7 @@ def test_a_bad_radio_parameter_is_a_located_error(tmp_path):
 def test_radio_faults_cut_the_robots_links_in_the_graph():
     pytest.importorskip("pybullet", reason="the sim extra is not installed")
     from hshc.sim.faults import FaultDecl, FaultPlan
-    from hshc.sim.runner import _faults_radio
+    from hshc.sim.loop import radio_down
 
     plan = FaultPlan(
         [
@@ -174,7 +174,7 @@ def test_radio_faults_cut_the_robots_links_in_the_graph():
     pos = [(0, 0, 3), (1, 0, 0), (2, 0, 0)]
     seen = {}
     for t in (1.0, 2.5, 5.5):
-        g.update(t, pos, _faults_radio(t, plan, ["uav", "ugv1", "ugv2"]))
+        g.update(t, pos, radio_down(t, plan, ["uav", "ugv1", "ugv2"]))
         seen[t] = (g.components, [g.connected(n) for n in g.names])
     assert seen[1.0] == ([["uav", "ugv1", "ugv2"]], [True, True, True])
     # ugv2 partitioned: isolated, and ugv1 has lost its only formation neighbour

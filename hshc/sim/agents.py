@@ -199,24 +199,32 @@ class Quadrotor3D:
         self.idle = True
         self.pos = self.home
         self.vel = (0.0, 0.0, 0.0)
-        self.obstacle_distance = float(f.sensors.lidar_range)
-        self.nearest: list[tuple[float, float, float]] | None = None  # obstacle points in range
-        self.connected = False
-        #: health (injected faults, hshc.sim.faults): lidar and radio work; wind force (N)
-        self.lidar_ok = True
-        self.link_ok = True
-        self.wind: tuple[float, float, float] | None = None
-        self.drift = (0.0, 0.0)
 
-    def read(self) -> None:
-        """Read the body's position from PyBullet into :attr:`pos` (plus its drift offset)."""
+    def read(self, drift: tuple[float, float] = (0.0, 0.0)) -> None:
+        """Read the body's position from PyBullet into :attr:`pos`, as its odometry sees
+        it: offset by ``drift`` (an injected odometry fault).
+
+        Parameters
+        ----------
+        drift : (float, float)
+        """
         pos, _orn = p.getBasePositionAndOrientation(self.body.id)
-        ox, oy = self.drift
+        ox, oy = drift
         self.pos = (pos[0] + ox, pos[1] + oy, pos[2] - self.body.half_height)
         self.vel = p.getBaseVelocity(self.body.id)[0]
 
-    def quantities(self) -> dict[str, object]:
-        """The measured sources of this body (``body.*``, ``vp.*``, ``lidar``, ...)."""
+    def quantities(self, reading, connected: bool, health) -> dict[str, object]:
+        """The measured sources of this body (``body.*``, ``vp.*``, ``lidar``, ...).
+
+        Parameters
+        ----------
+        reading : Reading
+            Its lidar's last reading (after faults).
+        connected : bool
+            ``network.connected`` of this tick.
+        health : Health
+            Its health flags this tick.
+        """
         (px, py, h), (vx, vy, vz) = self.pos, self.vel
         d, u = self.vp, self.vp_vel
         return {
@@ -235,11 +243,11 @@ class Quadrotor3D:
             "vp.vx": u[0],
             "vp.vy": u[1],
             "vp.vz": u[2],
-            "lidar.min_range": self.obstacle_distance,
-            "network.connected": self.connected,
+            "lidar.min_range": reading.distance,
+            "network.connected": connected,
             "mission.goal_distance": math.dist(self.pos, self.goal),
-            "lidar.ok": self.lidar_ok,
-            "radio.ok": self.link_ok,
+            "lidar.ok": health.lidar_ok,
+            "radio.ok": health.link_ok,
         }
 
     def _rest(self) -> None:
@@ -248,7 +256,9 @@ class Quadrotor3D:
         self.pos_ctl.reset()
         self.idle = True
 
-    def control(self, controller: str | None, terms: Sequence[str], dt: float) -> None:
+    def control(
+        self, controller: str | None, terms: Sequence[str], dt: float, nearest=None
+    ) -> None:
         """DES->CTS: the controller and its active terms set the VP and the desired force.
 
         Parameters
@@ -257,6 +267,8 @@ class Quadrotor3D:
         terms : Sequence[str]
         dt : float
             Time step (s).
+        nearest : list of points, optional
+            The obstacle points the lidar sees in range (for ``u_obstacle``).
         """
         ref = _reference(terms)
         h = self.pos[2]
@@ -280,7 +292,7 @@ class Quadrotor3D:
             tgt = (vp[0], vp[1], -0.2)
         else:
             tgt = vp
-        obs = self.nearest if "u_obstacle" in terms else None  # every obstacle point in range
+        obs = nearest if "u_obstacle" in terms else None  # every obstacle point in range
         law = self.laws[self.land_speed if ref == "u_descend" else self.speed]
         new, vel = law.step_terms_plain([vp], [tgt], [tv], [ref is not None], [obs], [], [], dt)
         self.vp, self.vp_vel = new[0], vel[0]
@@ -294,9 +306,15 @@ class Quadrotor3D:
             a = level_force(a, LAND_TILT)
         self.force = (a[1], a[0], -a[2])
 
-    def before_step(self) -> None:
+    def before_step(self, wind: tuple[float, float, float] | None = None) -> None:
         """Before one physics step: the attitude loop every ``inner_every`` steps (rotor
-        speeds held in between), then the rotor wrench (and a gust) for the step."""
+        speeds held in between), then the rotor wrench (and a gust) for the step.
+
+        Parameters
+        ----------
+        wind : (float, float, float), optional
+            A gust's force (N) at the centre of mass (an injected fault).
+        """
         k = self.steps
         self.steps = k + 1
         if self.idle:
@@ -309,12 +327,17 @@ class Quadrotor3D:
             m = p.getMatrixFromQuaternion(orn)
             body.set_rotor_speeds(self.att.rotor_speeds(m, ang, self.force, self.yaw))
         body.apply()
-        if self.wind is not None:  # a gust: external force at the centre of mass
+        if wind is not None:  # a gust: external force at the centre of mass
             at = p.getBasePositionAndOrientation(bid, physicsClientId=cid)[0]
-            p.applyExternalForce(bid, -1, self.wind, at, p.WORLD_FRAME, physicsClientId=cid)
+            p.applyExternalForce(bid, -1, wind, at, p.WORLD_FRAME, physicsClientId=cid)
 
 
-def fly(uavs: Sequence[Quadrotor3D], subs: int, step: Callable[[], None]) -> None:
+def fly(
+    uavs: Sequence[Quadrotor3D],
+    subs: int,
+    step: Callable[[], None],
+    winds: Sequence[tuple[float, float, float] | None] = (),
+) -> None:
     """The tick's ``subs`` physics steps of the world, each flying robot's wrench applied
     before every one (Bullet clears external forces after each step).
 
@@ -324,10 +347,13 @@ def fly(uavs: Sequence[Quadrotor3D], subs: int, step: Callable[[], None]) -> Non
     subs : int
     step : Callable[[], None]
         The world's physics step.
+    winds : sequence, optional
+        Per flying robot, a gust's force (N) or None.
     """
+    gusts = list(winds) or [None] * len(uavs)
     for _ in range(subs):
-        for u in uavs:
-            u.before_step()
+        for u, w in zip(uavs, gusts, strict=True):
+            u.before_step(w)
         step()
 
 
@@ -399,17 +425,13 @@ class UnicycleTeam:
         ]
         self.vp_vel: list[tuple[float, ...]] = [(0.0, 0.0)] * n
         self.vw = [(0.0, 0.0)] * n
-        self.lidar_range = float(f.sensors.lidar_range)
-        self.obstacle_distance = [self.lidar_range] * n
+        #: this tick's inputs (set by :meth:`control` from its arguments): obstacle points
+        #: in range, lidars working, wheels stuck, and the radio links between members
         self.nearest: list = [None] * n
-        self.connected = [False] * n
-        #: health (injected faults): lidar and radio work, wheels stuck, odometry offset
         self.lidar_ok = [True] * n
-        self.link_ok = [True] * n
         self.stuck = [False] * n
         #: the wheels were stuck during the last physics steps (what the drive reports)
         self.stalled = [False] * n
-        self.drift = [(0.0, 0.0)] * n
         self.map: OccupancyGrid | None = None
         self.route: ScalarPathFollower | None = None
         self.planned: np.ndarray | None = None
@@ -442,13 +464,19 @@ class UnicycleTeam:
         #: j in N_i of the connectivity graph (hshc.sim.network): u^f pulls only over links
         self.links = [[i != j for j in range(n)] for i in range(n)]
 
-    def read(self) -> None:
-        """Read every body's pose and velocity from PyBullet."""
+    def read(self, drifts: Sequence[tuple[float, float]] | None = None) -> None:
+        """Read every body's pose and velocity from PyBullet, as each odometry sees it
+        (offset by its ``drifts[k]``, an injected odometry fault).
+
+        Parameters
+        ----------
+        drifts : sequence of (float, float), optional
+        """
         for k, b in enumerate(self.bodies):
             pos, orn = p.getBasePositionAndOrientation(b.id)
             lin, ang = p.getBaseVelocity(b.id)
             psi = p.getEulerFromQuaternion(orn)[2]
-            ox, oy = self.drift[k]
+            ox, oy = drifts[k] if drifts is not None else (0.0, 0.0)
             self.pose[k] = (pos[0] + ox, pos[1] + oy, psi)
             self.vel[k] = lin
             self.vw[k] = (lin[0] * math.cos(psi) + lin[1] * math.sin(psi), ang[2])
@@ -547,7 +575,7 @@ class UnicycleTeam:
         self.replans += 1
         return True
 
-    def quantities(self, k: int) -> dict[str, object]:
+    def quantities(self, k: int, reading, connected: bool, health) -> dict[str, object]:
         """The measured sources of UGV ``k``.  ``mission.goal_distance`` is the common
         target's remaining arc plus the distance to the mission target from the centre
         of the look-ahead points of UGV ``k`` and the UGVs it is linked to through
@@ -557,6 +585,12 @@ class UnicycleTeam:
         ----------
         k : int
             Index of the UGV in the team.
+        reading : Reading
+            Its lidar's last reading (after faults).
+        connected : bool
+            Its ``network.connected`` of this tick.
+        health : Health
+            Its health flags this tick.
         """
         x, y, psi = self.pose[k]
         goal = 1e9
@@ -579,11 +613,11 @@ class UnicycleTeam:
             "vp.y": vp[1],
             "vp.vx": u[0],
             "vp.vy": u[1],
-            "lidar.min_range": self.obstacle_distance[k],
-            "network.connected": self.connected[k],
+            "lidar.min_range": reading.distance,
+            "network.connected": connected,
             "mission.goal_distance": goal,
-            "lidar.ok": self.lidar_ok[k],
-            "radio.ok": self.link_ok[k],
+            "lidar.ok": health.lidar_ok,
+            "radio.ok": health.link_ok,
             "drive.ok": not self.stalled[k],
         }
 
@@ -665,7 +699,14 @@ class UnicycleTeam:
         return [(i, j, (b[0], b[1]) if j > i else (-b[0], -b[1])) for i, j in form]
 
     def control(
-        self, controllers: Sequence[str | None], terms: Sequence[Sequence[str]], dt: float
+        self,
+        controllers: Sequence[str | None],
+        terms: Sequence[Sequence[str]],
+        dt: float,
+        nearest: Sequence | None = None,
+        lidar_ok: Sequence[bool] | None = None,
+        stuck: Sequence[bool] | None = None,
+        links: list[list[bool]] | None = None,
     ) -> None:
         """DES->CTS for the whole team: one step of the VP law, then wheel speeds.
 
@@ -675,8 +716,19 @@ class UnicycleTeam:
         terms : Sequence[Sequence[str]]
         dt : float
             Time step (s).
+        nearest : sequence, optional
+            Per member, the obstacle points its lidar sees in range (None: none).
+        lidar_ok, stuck : sequence of bool, optional
+            Per member: its lidar works; its wheels are stuck (injected faults).
+        links : list of list of bool, optional
+            ``links[i][j]``: member ``i`` hears member ``j`` over the radio (N_i).
         """
         n = len(self.names)
+        self.nearest = list(nearest) if nearest is not None else [None] * n
+        self.lidar_ok = list(lidar_ok) if lidar_ok is not None else [True] * n
+        self.stuck = list(stuck) if stuck is not None else [False] * n
+        if links is not None:
+            self.links = links
         self.stalled = list(self.stuck)  # the state the wheels have in this tick's physics
         # a UGV whose lidar failed runs no term (each needs the lidar): it stops
         moving = [c == "drive" and self.lidar_ok[k] for k, c in enumerate(controllers)]
@@ -738,18 +790,30 @@ class Station:
         self.pos = (float(x), float(y), 0.0)
         self.vel = (0.0, 0.0, 0.0)
         self.vp = self.pos
-        self.connected = False
-        self.link_ok = True
         self.idle = True
 
-    def read(self) -> None:
-        """Nothing moves: the position stays the one it was put at."""
+    def read(self, drift: tuple[float, float] = (0.0, 0.0)) -> None:
+        """Nothing moves: the position stays the one it was put at.
 
-    def quantities(self) -> dict[str, object]:
-        """The measured sources of a station (``body.x``, ``body.y``, the radio)."""
+        Parameters
+        ----------
+        drift : (float, float)
+            Unused (a station has no odometry).
+        """
+
+    def quantities(self, reading, connected: bool, health) -> dict[str, object]:
+        """The measured sources of a station (``body.x``, ``body.y``, the radio).
+
+        Parameters
+        ----------
+        reading : Reading
+            Unused (a station has no lidar).
+        connected : bool
+        health : Health
+        """
         return {
             "body.x": self.pos[0],
             "body.y": self.pos[1],
-            "network.connected": self.connected,
-            "radio.ok": self.link_ok,
+            "network.connected": connected,
+            "radio.ok": health.link_ok,
         }

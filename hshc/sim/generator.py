@@ -3,8 +3,8 @@
 Each robot's generator is read from its hybrid model (``generator:``): which controllable
 events the robot *requests*, in which of its modes, under which condition over its own
 variables, signals and parameters, with which priority.  It never reads another robot's
-state: whether a request may be granted is the supervisors' decision alone (RUNTIME.md,
-"What this means for the event generator").
+state: whether a request may be granted is the supervisors' decision alone
+(docs/runtime.md, "One decision per tick").
 
 Two executives turn the requested-and-enabled set into at most one controllable event per
 robot per tick:

@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .runner import RunResult
+from .result import RunResult
 
 __all__ = [
     "trace_csv",

@@ -38,7 +38,7 @@ from typing import Any
 import numpy as np
 
 from .errors import SimDependencyError
-from .runner import RunResult
+from .result import RunResult
 from .supervision import SupervisorBank
 
 __all__ = [

@@ -30,7 +30,7 @@ from hshc.des import Automaton
 from hshc.export.dot import to_dot
 
 from .recording import robot_series, supervisor_timeline
-from .runner import RunResult
+from .result import RunResult
 
 __all__ = ["replay_html", "supervisor_svg", "disabled_events", "replay_data"]
 

@@ -1,27 +1,13 @@
-"""The simulation loop: physics at ``physics_hz``; sensing, supervision and logging at
-``control_hz``.
+"""``simulate()``: one run of a scenario under its supervisors.
 
-One control tick (50 Hz by default) runs five steps, one function each:
-
-1. :func:`_sense` -- read every body; every ``control_hz / sensors.rate_hz`` ticks scan
-   the lidar of each robot whose active control terms need it, and the UAV's downward
-   mapping fan while its own mission is active;
-2. :func:`_communicate` -- the connectivity graph C (:class:`hshc.sim.network.CommGraph`:
-   radio links within ``comm.range``, packet loss, latency, radio faults) gives every
-   robot's ``network.connected`` and neighbour set; each robot's occupancy map (marked
-   from its own scans in step 1) is merged over the live links of its component; the
-   UGVs' route is planned with A* on the map they hold when their mission starts;
-3. :func:`_decide` -- the hierarchical runtime (:class:`hshc.sim.runtime.Runtime`):
-   uncontrollable events from guards, the robots' event generators request, the
-   supervisors enable, the executive chooses; plant, supervisors and monitors advance;
-4. :func:`_actuate` -- each robot's controller runs the control terms its executed
-   control events selected (:mod:`hshc.sim.agents`), then ``physics_hz / control_hz``
-   physics sub-steps with the UAV's attitude loop;
-5. :func:`_record` -- telemetry row per robot, distance and collision bookkeeping.
-
-Which robot is which body comes from the scenario (``uav``, ``ugvs``); which mode runs
-which controller and terms, what every guard reads, and what each robot asks for come
-from the hybrid models.  The run is deterministic for a given scenario and seed.
+It builds the runtime (each instance's hybrid robot, the supervisors, the
+specification monitors, the executive), the world and the fault plan, ticks the
+:class:`~hshc.sim.loop.Simulation` (five phases: sense, communicate, decide, actuate,
+record) until the mission completes or the time is up, and returns the typed
+:class:`~hshc.sim.result.RunResult`.  Which robot is which body and what each does come
+from the scenario (``robots:``, ``missions:``); which mode runs which controller and
+terms, what every guard reads and what each robot asks for, from the hybrid models.  The
+run is deterministic for a given scenario and seed.
 """
 
 from __future__ import annotations
@@ -29,63 +15,24 @@ from __future__ import annotations
 import math
 import time as _time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from hshc.control import OccupancyGrid
 from hshc.des import Automaton
 
 from ._pb import pybullet as p
-from .agents import SENSING_TERMS, Quadrotor3D, UnicycleTeam, fly
 from .errors import SimError
 from .faults import FaultPlan
-from .fleet import Fleet
 from .generator import PriorityExecutive, RandomExecutive
-from .network import CommGraph, RobotMaps, component_count, footprint_cells, network_events
+from .loop import Simulation, run
+from .network import network_events
+from .result import RunInfo, RunResult, summarize
 from .runtime import HybridRobot, Runtime
 from .scenario import Scenario, attached_hosts
-from .sensors import DownwardFan, Lidar2D, closest_distance, obstacle_clusters
-from .world import Obstacles, World, orchard_obstacles
+from .world import World, orchard_obstacles
 
 __all__ = ["RunResult", "simulate", "synthesize_supervisors", "load_supervisors"]
-
-
-@dataclass
-class RunResult:
-    """Everything a run produced (outputs are built from it by :mod:`hshc.sim.outputs`)."""
-
-    scenario: str
-    robots: list[str]
-    kinds: dict[str, str]
-    trace: list[tuple[float, str, str, str]]
-    telemetry: list[tuple]
-    summary: dict
-    obstacles: Obstacles
-    bounds: tuple[float, float, float, float]
-    planned_path: np.ndarray | None
-    survey: np.ndarray
-    initial_modes: dict[str, str]
-    mode_order: dict[str, list[str]]
-    frames: list[np.ndarray] = field(default_factory=list)
-    map_occupied: np.ndarray | None = None
-    firings: list = field(default_factory=list)
-    #: robot -> the active control terms at every control tick
-    terms: dict[str, list[tuple[str, ...]]] = field(default_factory=dict)
-    #: the supervisors the run used (empty with supervision off) and the specifications
-    supervisors: list[Automaton] = field(default_factory=list)
-    specs: list[Automaton] = field(default_factory=list)
-    #: the connectivity graph: (time, edges) at every change of the perceived graph
-    comm_log: list = field(default_factory=list)
-    #: robot -> its local events that connectivity changes raise (guards on the network)
-    network_events: dict[str, list[str]] = field(default_factory=dict)
-    #: cells (K, 2) of the cubes' footprints in the map's grid, and the map's geometry
-    footprint: np.ndarray | None = None
-    map_origin: tuple[float, float] = (0.0, 0.0)
-    map_resolution: float = 0.1
-    #: robot -> the route it flew (its survey strip) or its group drove (A*'s last plan)
-    routes: dict[str, np.ndarray] = field(default_factory=dict)
 
 
 def synthesize_supervisors(scn: Scenario) -> list:
@@ -157,21 +104,6 @@ def load_supervisors(folder: str | Path, scn: Scenario, which: str = "auto") -> 
             f"{folder}: no supervisor {', '.join(missing)} of {scn.system.name!r} here{where}"
         )
     return sups
-
-
-# ----------------------------------------------------------------------------- the run
-@dataclass
-class _Stats:
-    min_rr: float = math.inf
-    min_ro: float = math.inf
-    collisions: int = 0
-    contacts: set = field(default_factory=set)
-    bodies: list = field(default_factory=list)
-    others: set = field(default_factory=set)
-    formation: list = field(default_factory=list)
-    driving: list = field(default_factory=list)
-    #: (time, body, body) of every new contact (campaigns explain them by their faults)
-    contact_log: list = field(default_factory=list)
 
 
 EXECUTIVE_NAMES = ("priority", "random")
@@ -255,216 +187,90 @@ def simulate(
     obstacles = orchard_obstacles(f)
     world = World(obstacles, f.rates.physics_hz, gui, f.rates.solver_iterations)
     try:
-        res = _loop(
-            scn,
-            world,
-            rt,
-            obstacles,
-            np.random.default_rng(run_seed),
-            gif,
-            max_time,
-            progress,
-            inject,
-            gui,
-            faults,
-            hosts,
-            run_seed,
+        sim = Simulation(
+            scn, world, rt, faults, hosts, np.random.default_rng(run_seed), run_seed, inject
         )
+        hooks = _hooks(sim, f, gif, gui, progress, limit)
+        ticks = run(sim, limit, f.mission.end_hold, f.mission.stall_time, hooks)
+        res = _result(scn, sim, ticks)
     finally:
         world.close()
     wall = _time.perf_counter() - wall0
     res.supervisors, res.specs = list(sups), specs
-    res.summary.update(_summary(scn, rt, res, wall, run_seed, supervision, executive))
+    first = sim.fleet.groups[0] if sim.fleet.groups else None
+    info = RunInfo(
+        res.summary["sim_time_s"],
+        wall,
+        run_seed,
+        supervision,
+        executive,
+        first.band if first is not None else (0.0, 0.0),
+    )
+    res.summary.update(summarize(scn, rt, res, sim.log, info))
     res.summary["faults"] = faults.log()
     return res
 
 
-@dataclass
-class _Run:
-    """Per-run mutable state of the loop."""
+def _hooks(sim: Simulation, f, gif: bool, gui: bool, progress, limit: float):
+    """After every tick: an animation frame, a progress call, GUI pacing."""
+    every = max(1, f.rates.control_hz // 5)
+    start = _time.perf_counter()
 
-    maps: RobotMaps
-    net: CommGraph
-    trace: list = field(default_factory=list)
-    telemetry: list = field(default_factory=list)
-    firings: list = field(default_factory=list)
-    terms: dict = field(default_factory=dict)
-    mode_time: dict = field(default_factory=dict)
-    events_per: dict = field(default_factory=dict)
-    stats: _Stats = field(default_factory=_Stats)
-    frames: list = field(default_factory=list)
-    done_at: float | None = None
-    end_reason: str = "max_time"
-    last_event: float = 0.0
-    #: robot -> the obstacle points its scans of this sensor tick hit
-    hits: dict = field(default_factory=dict)
-    footprint: np.ndarray | None = None
-    #: (time, mapped footprint cells) of the map the UGVs hold when their route is planned
-    map_at_start: tuple[float, int] | None = None
-
-
-def _setup(scn, world, rt: Runtime, obstacles, faults, hosts, run_seed) -> tuple:
-    """The fleet, sensors, maps and radio graph of a run."""
-    f = scn.file
-    dt = 1.0 / f.rates.control_hz
-    fleet = Fleet.build(scn, world)
-    robot_ids = set(fleet.body_ids()) - {s.body.id for s in fleet.stations}
-    lidar = Lidar2D(world.client, f.sensors.lidar_rays, f.sensors.lidar_range, robot_ids)
-    fan = DownwardFan(
-        world.client, f.sensors.fan_rays, f.sensors.fan_deg, {world.ground}, robot_ids
-    )
-    names = fleet.names
-    template = OccupancyGrid.empty(tuple(f.world.bounds), f.map.resolution)
-    groups = [g.names for g in fleet.groups] + [[s.name] for s in fleet.stations]
-    net = CommGraph(names, fleet.hubs, f.comm, dt, run_seed, groups)
-    run = _Run(RobotMaps(names, template), net)
-    cubes = obstacles.cubes[:, :3] if len(obstacles.cubes) else np.empty((0, 3))
-    run.footprint = footprint_cells(template, cubes, obstacles.cube_sizes)
-    if f.map.known:  # the team is given the map: every robot holds the obstacles
-        for n in names:
-            run.maps.mark(n, _known_points(template, run.footprint, obstacles))
-    attached = [r.name for r in rt.robots if r.name in hosts]
-    everyone = [*names, *attached]
-    run.mode_time = {n: {} for n in everyone}
-    run.events_per = {n: {} for n in everyone}
-    run.terms = {n: [] for n in everyone}
-    return fleet, lidar, fan, run, template, everyone, attached
-
-
-def _known_points(template, footprint, obstacles) -> np.ndarray:
-    """Cell centres of the cubes' footprints and the trees' trunks (a given map)."""
-    o, r = template.origin, template.resolution
-    pts = [(o[0] + (i + 0.5) * r, o[1] + (j + 0.5) * r) for i, j in footprint]
-    pts += [(float(t[0]), float(t[1])) for t in obstacles.trunks]
-    return np.array(pts, float).reshape(-1, 2)
-
-
-def _loop(
-    scn,
-    world,
-    rt: Runtime,
-    obstacles,
-    rng,
-    gif,
-    max_time,
-    progress,
-    inject,
-    gui=False,
-    faults: FaultPlan | None = None,
-    hosts=None,
-    run_seed: int = 0,
-) -> RunResult:
-    f = scn.file
-    dt = 1.0 / f.rates.control_hz
-    subs = f.rates.physics_hz // f.rates.control_hz
-    sense_every = int(round(f.rates.control_hz / f.sensors.rate_hz))
-    fan_every = int(round(f.rates.control_hz / f.sensors.fan_rate_hz))
-    by_name = {r.name: r for r in rt.robots}
-    hosts = hosts or {}
-    faults = faults if faults is not None else FaultPlan([], [], 0, 0.0)
-    fleet, lidar, fan, run, template, everyone, attached = _setup(
-        scn, world, rt, obstacles, faults, hosts, run_seed
-    )
-    names = fleet.names
-    static = list(world.static_ids)
-    limit = min(f.mission.max_time, max_time if max_time is not None else math.inf)
-    n_ticks = int(round(limit / dt))
-    injections = sorted(inject)
-    initial = {r.name: r.mode_name for r in rt.robots}
-    offers = {r.name: faults.mission_time(hosts.get(r.name, r.name)) for r in rt.robots}
-    for r in rt.robots:  # the ground station sends every robot its mission at t = 0
-        if offers[r.name] == 0.0:
-            r.mission.offer()
-    wall_start = _time.perf_counter()
-    tick = 0
-    for tick in range(n_ticks):
-        t = tick * dt
-        if faults:
-            _faults_before(t, faults, fleet, by_name, offers)
-        _sense(
-            tick % sense_every == 0,
-            tick % fan_every == 0,
-            fleet,
-            lidar,
-            fan,
-            rng,
-            f.lidar_noise,
-            by_name,
-            run,
-        )
-        if tick % sense_every == 0 and (faults or len(fleet.groups) > 1):
-            _teammates_seen(t, faults, fleet, lidar.max_range, by_name)
-        if run.hits:
-            _map(run, t, faults, fleet)
-        down = _faults_radio(t, faults, names) if faults else [False] * len(names)
-        _communicate(t, fleet, run, down, by_name)
-        _decide(t, dt, rt, fleet, injections, run, attached)
-        _actuate(fleet, by_name, dt, subs, world)
-        _record(t, dt, fleet, by_name, run, world, static, tick, sense_every)
-        if gif and tick % max(1, f.rates.control_hz // 5) == 0:
-            run.frames.append(_frame(world, f.world.bounds))
+    def hook(tick: int, t: float) -> None:
+        if gif and tick % every == 0:
+            sim.log.frames.append(_frame(sim.world, f.world.bounds))
         if progress is not None and tick % f.rates.control_hz == 0:
             progress(t, limit)
         if gui:  # pace to real time so the window can be watched (results unchanged)
-            ahead = (t + dt) - (_time.perf_counter() - wall_start)
+            ahead = (t + sim.dt) - (_time.perf_counter() - start)
             if ahead > 0:
                 _time.sleep(ahead)
-        if run.done_at is None and rt.complete():
-            run.done_at = t
-            run.end_reason = "complete"
-        if run.done_at is not None and t - run.done_at >= f.mission.end_hold:
-            break
-        if (
-            faults
-            and run.done_at is None
-            and _stalled(t, run, fleet, f.mission.stall_time)
-            and not faults.pending(t)
-        ):
-            run.end_reason = "stalled"
-            break
-    sim_time = (tick + 1) * dt
+
+    return hook
+
+
+def _result(scn, sim: Simulation, ticks: int) -> RunResult:
+    """The run's :class:`RunResult` from the finished simulation."""
+    fleet, log = sim.fleet, sim.log
+    names = fleet.names
+    everyone = [*names, *sim.attached]
     first = fleet.groups[0] if fleet.groups else None
     return RunResult(
-        scenario=f.name,
+        scenario=scn.file.name,
         robots=everyone,
-        kinds={**fleet.kinds(), **{n: "fault" for n in attached}},
-        trace=run.trace,
-        telemetry=run.telemetry,
+        kinds={**fleet.kinds(), **{n: "fault" for n in sim.attached}},
+        trace=log.trace,
+        telemetry=log.telemetry,
         summary={
-            "sim_time_s": round(sim_time, 6),
-            "_stats": run.stats,
-            "_mode_time": run.mode_time,
-            "_events_per": run.events_per,
-            "_done_at": run.done_at,
-            "_band": first.band if first is not None else (0.0, 0.0),
-            "_end_reason": run.end_reason,
+            "sim_time_s": round(ticks * sim.dt, 6),
             "planning": _planning(first),
             "groups": [{"robots": g.names, **_planning(g)} for g in fleet.groups],
-            "_map": _map_summary(run, names, fleet.ugv_names),
+            "map": _map_summary(sim, names, fleet.ugv_names),
         },
-        obstacles=obstacles,
-        bounds=tuple(f.world.bounds),
+        obstacles=sim.world.obstacles,
+        bounds=tuple(scn.file.world.bounds),
         planned_path=first.planned if first is not None else None,
         survey=fleet.uavs[0].survey if fleet.uavs else np.empty((0, 3)),
-        initial_modes=initial,
-        mode_order={n: list(by_name[n].component.state_names or ()) for n in everyone},
-        frames=run.frames,
-        map_occupied=run.maps.union(names).occupied.copy(),
-        firings=run.firings,
-        terms=run.terms,
-        comm_log=run.net.log,
+        initial_modes=sim.initial,
+        mode_order={n: list(sim.by_name[n].component.state_names or ()) for n in everyone},
+        frames=log.frames,
+        map_occupied=sim.maps.union(names).occupied.copy(),
+        firings=log.firings,
+        terms=log.terms,
+        comm_log=sim.net.log,
         network_events={n: sorted(network_events(scn.system.hybrid[n])) for n in names},
-        footprint=run.footprint,
-        map_origin=template.origin,
-        map_resolution=template.resolution,
+        footprint=log.footprint,
+        map_origin=sim.template.origin,
+        map_resolution=sim.template.resolution,
         routes={
             **{u.name: u.survey for u in fleet.uavs},
             **{n: g.planned for g in fleet.groups for n in g.names if g.planned is not None},
         },
+        log=log,
     )
 
 
-def _planning(team: UnicycleTeam | None) -> dict:
+def _planning(team) -> dict:
     """summary.json ``planning``: the route A* planned last, how often it replanned."""
     pts = None if team is None else team.planned
     return {
@@ -477,107 +283,20 @@ def _planning(team: UnicycleTeam | None) -> dict:
     }
 
 
-def _sense(
-    scan: bool,
-    scan_fan: bool,
-    fleet: Fleet,
-    lidar: Lidar2D,
-    fan,
-    rng,
-    noise: float,
-    by_name: dict[str, HybridRobot],
-    run: _Run,
-) -> None:
-    """Step 1: bodies; on sensor ticks the lidars of robots running a sensing term; on fan
-    ticks the mapping fan of each flying robot whose own mission is active (hits:
-    ``run.hits``)."""
-    for u in fleet.uavs:
-        u.read()
-    for g in fleet.groups:
-        g.read()
-    run.hits = {}
-    if scan:
-        for u in fleet.uavs:
-            if SENSING_TERMS.intersection(by_name[u.name].terms):
-                _scan_uav(u, lidar, rng, noise, run.hits)
-        for g in fleet.groups:
-            on = [bool(SENSING_TERMS.intersection(by_name[n].terms)) for n in g.names]
-            _scan_group(g, lidar, rng, noise, on, run.hits)
-    if not scan_fan:
-        return
-    for u in fleet.uavs:
-        if by_name[u.name].mission.state != "active":
-            continue
-        heading = math.atan2(u.vel[1], u.vel[0]) if math.hypot(u.vel[0], u.vel[1]) > 0.2 else 0.0
-        occ, _free = fan.scan(u.pos[0], u.pos[1], u.pos[2], heading)
-        if len(occ):
-            lid = run.hits.get(u.name)
-            run.hits[u.name] = occ if lid is None else np.vstack([lid, occ])
-
-
-def _lidar_ok(fleet: Fleet, name: str) -> bool:
-    for u in fleet.uavs:
-        if u.name == name:
-            return u.lidar_ok
-    for g in fleet.groups:
-        if name in g.names:
-            return g.lidar_ok[g.names.index(name)]
-    return False
-
-
-def _map(run: _Run, t: float, faults: FaultPlan | None, fleet: Fleet) -> None:
-    """Each robot marks its own map with its scans' hits (none from a failed lidar)."""
-    for name, pts in run.hits.items():
-        if _lidar_ok(fleet, name) and not (faults and faults.active("lidar_dropout", name, t)):
-            run.maps.mark(name, pts)
-    run.hits = {}
-
-
-def _communicate(
-    t: float, fleet: Fleet, run: _Run, down: list[bool], by_name: dict[str, HybridRobot]
-) -> None:
-    """Step 2: the connectivity graph C of this tick; each robot's ``network.connected``
-    and each group's neighbour sets from it; the maps merged over its components; a
-    group's route planned on the map it holds once one of its members' missions has
-    started."""
-    net, maps = run.net, run.maps
-    net.update(t, fleet.positions(), down)
-    for u in fleet.uavs:
-        u.connected = net.connected(u.name)
-    for s in fleet.stations:
-        s.connected = net.connected(s.name)
-    maps.relay(net.components)
-    for team in fleet.groups:
-        team.connected = [net.connected(n) for n in team.names]
-        team.links = net.adjacency(team.names)
-        grid = maps.union(team.names)
-        if grid is not team.map:  # the ONE place a group's map changes
-            team.set_map(grid)  # replans if the new map blocks the route
-        states = [by_name[n].mission.state for n in team.names]
-        if team.route is None and any(s not in ("received", "none", "offered") for s in states):
-            team.plan()
-            fp = run.footprint
-            mapped = (
-                0 if fp is None or not len(fp) else int(grid.occupied[fp[:, 0], fp[:, 1]].sum())
-            )
-            if run.map_at_start is None:
-                run.map_at_start = (round(t, 6), mapped)
-
-
-def _map_summary(run: _Run, names: list[str], ugv_names: list[str]) -> dict:
-    """``summary.json``'s ``map``: footprint cells of the cubes mapped when the UGVs'
-    route was planned, and at the end by the UGVs and by the whole team."""
-    fp = run.footprint if run.footprint is not None else np.empty((0, 2), int)
+def _map_summary(sim: Simulation, names: list[str], ugv_names: list[str]) -> dict:
+    """``summary.json``'s ``map``: footprint cells of the cubes mapped when the first
+    group planned its route, and at the end by the ground robots and by the whole team."""
+    fp = sim.log.footprint if sim.log.footprint is not None else np.empty((0, 2), int)
     n = len(fp)
 
     def frac(k: int | None) -> float | None:
         return None if k is None or not n else round(k / n, 4)
 
     def held(who: list[str]) -> int:
-        occ = run.maps.union(who).occupied
+        occ = sim.maps.union(who).occupied
         return int(occ[fp[:, 0], fp[:, 1]].sum()) if n and who else 0
 
-    start = run.map_at_start
+    start = sim.log.map_at_start
     return {
         "footprint_cells": n,
         "ugv_start_s": None if start is None else start[0],
@@ -585,279 +304,8 @@ def _map_summary(run: _Run, names: list[str], ugv_names: list[str]) -> dict:
         "mapped_fraction_at_ugv_start": frac(None if start is None else start[1]),
         "mapped_fraction_end_ugvs": frac(held(ugv_names)),
         "mapped_fraction_end_team": frac(held(names)),
-        "occupied_cells_end_team": int(run.maps.union(names).occupied.sum()),
+        "occupied_cells_end_team": int(sim.maps.union(names).occupied.sum()),
     }
-
-
-def _decide(
-    t: float,
-    dt: float,
-    rt: Runtime,
-    fleet: Fleet,
-    injections: list,
-    run: _Run,
-    attached=(),
-) -> None:
-    """Step 3: the runtime's tick (events from guards, requests, enablement, choice).
-    A fault subplant reads the quantities of the robot it is attached to."""
-    q: dict[str, dict] = {u.name: u.quantities() for u in fleet.uavs}
-    for team in fleet.groups:
-        for k, n in enumerate(team.names):
-            q[n] = team.quantities(k)
-    for s in fleet.stations:
-        q[s.name] = s.quantities()
-    for n in attached:
-        q[n] = q[n.rsplit("_", 1)[0]]
-    fired = rt.step(t, dt, q)
-    while injections and injections[0][0] <= t + 1e-12:
-        _, rob, ev = injections.pop(0)
-        fired.append(rt.inject(t, rob, ev))
-    if fired:
-        run.last_event = t
-    for fz in fired:
-        run.trace.append((round(t, 6), fz.robot, fz.mode, fz.event))
-        run.firings.append((round(t, 6), fz))
-        per = run.events_per[fz.robot]
-        per[fz.event] = per.get(fz.event, 0) + 1
-
-
-def _faults_before(t: float, faults: FaultPlan, fleet: Fleet, by_name: dict, offers: dict) -> None:
-    """Faults that act before sensing: late missions, stuck wheels, odometry drift, wind,
-    and the health flags (lidar.ok, radio.ok) the fault subplants' guards read."""
-    for n, at in offers.items():
-        if at is not None and at > 0.0 and at <= t < at + 1e-9 + 0.02:
-            by_name[n].mission.offer()
-    for team in fleet.groups:
-        for k, n in enumerate(team.names):
-            team.stuck[k] = faults.active("motor_stuck", n, t)
-            team.drift[k] = faults.drift(n, t)
-            team.lidar_ok[k] = not faults.active("lidar_failure", n, t)
-            if not team.lidar_ok[k]:  # a failed lidar returns nothing from its failure on
-                team.obstacle_distance[k], team.nearest[k] = team.lidar_range, None
-            team.link_ok[k] = not faults.active("link_loss", n, t)
-    for uav in fleet.uavs:
-        w = faults.window("wind_gust", uav.name, t)
-        uav.wind = (
-            None
-            if w is None
-            else (w.magnitude * math.cos(w.direction), w.magnitude * math.sin(w.direction), 0.0)
-        )
-        uav.drift = faults.drift(uav.name, t)
-        uav.lidar_ok = not faults.active("lidar_failure", uav.name, t)
-        uav.link_ok = not faults.active("link_loss", uav.name, t)
-    for s in fleet.stations:
-        s.link_ok = not faults.active("link_loss", s.name, t)
-
-
-#: A teammate the lidar sees (halted, or nearer than TEAMMATE_NEAR) is a disc of this
-#: radius (m) around its centre: its own half diagonal (0.32) and most of the observer's,
-#: so the obstacle term (which stops the VP some 0.3 m short of the disc) leaves a gap
-#: between the two hulls whatever their headings.
-TEAMMATE_RADIUS = 0.45
-#: Centre distance (m) below which a moving teammate is an obstacle too: under the
-#: formation band (0.9-1.1 m; the four cases never come closer than 0.89 m), so a column
-#: in formation is not affected.
-TEAMMATE_NEAR = 0.8
-
-
-def _teammates_seen(
-    t: float, faults: FaultPlan, fleet: Fleet, max_range: float, by_name: dict
-) -> None:
-    """What a ground robot's fresh scan sees of other robots, and lidar faults on it.
-
-    Robots are left out of the scans (a group's formation spaces its members), except
-    every member of another group and, in a run with faults, a member halted by a fault
-    (no lidar, stuck wheels) or nearer than ``TEAMMATE_NEAR`` (one catching up after a
-    fault): these are discs of ``TEAMMATE_RADIUS`` to the lidar.  Then the faults: no
-    returns (failure, dropout), extra noise (burst).  A robot whose lidar is not read
-    this tick (no sensing term runs) keeps its last reading."""
-    everyone = [(g, k) for g in fleet.groups for k in range(len(g.names))]
-    for team in fleet.groups:
-        halted = [not team.lidar_ok[k] or team.stuck[k] for k in range(len(team.names))]
-        for k, n in enumerate(team.names):
-            if not team.lidar_ok[k] or faults.active("lidar_dropout", n, t):
-                team.obstacle_distance[k], team.nearest[k] = max_range, None
-                continue
-            if not SENSING_TERMS & set(by_name[n].terms):
-                continue  # not scanned this tick (as _sense decides)
-            x, y, _ = team.pose[k]
-            for other, j in everyone:
-                hx, hy, _ = other.pose[j]
-                c = math.hypot(hx - x, hy - y)
-                mine = other is team
-                if mine and (j == k or not faults or not (halted[j] or c < TEAMMATE_NEAR)):
-                    continue
-                _disc(team, k, x, y, hx, hy, c)
-            w = faults.window("lidar_noise", n, t)
-            if w is not None and team.obstacle_distance[k] < max_range:
-                d = team.obstacle_distance[k] + float(faults.noise.normal(0.0, w.magnitude))
-                team.obstacle_distance[k] = min(max(d, 0.0), max_range)
-    for uav in fleet.uavs:
-        if not uav.lidar_ok or faults.active("lidar_dropout", uav.name, t):
-            uav.obstacle_distance, uav.nearest = max_range, None
-            continue
-        w = faults.window("lidar_noise", uav.name, t)
-        if w is not None and uav.obstacle_distance < max_range:
-            d = uav.obstacle_distance + float(faults.noise.normal(0.0, w.magnitude))
-            uav.obstacle_distance = min(max(d, 0.0), max_range)
-
-
-def _disc(team: UnicycleTeam, k: int, x, y, hx, hy, c: float) -> None:
-    """A robot at (hx, hy), ``c`` from UGV ``k``, as a disc in UGV ``k``'s reading."""
-    d = c - TEAMMATE_RADIUS
-    if d < team.obstacle_distance[k]:  # the nearest point: the disc's edge
-        f = TEAMMATE_RADIUS / max(c, 1e-9)
-        team.obstacle_distance[k] = max(d, 0.0)
-        team.nearest[k] = (hx + f * (x - hx), hy + f * (y - hy))
-
-
-def _faults_radio(t: float, faults: FaultPlan, names: list[str]) -> list[bool]:
-    """Radio faults before the graph is built: a dead radio or a partition cuts every
-    link of the robot; packet loss cuts them for a tick with the given probability.
-    Returns the robots whose radio is down, in the graph's node order."""
-
-    def down(n: str) -> bool:
-        if faults.active("link_loss", n, t) or faults.active("partition", n, t):
-            return True
-        w = faults.window("packet_loss", n, t)
-        return w is not None and float(faults.noise.random()) < w.magnitude
-
-    return [down(n) for n in names]
-
-
-def _stalled(t: float, run: _Run, fleet: Fleet, limit: float) -> bool:
-    """No event for ``limit`` s and no robot moving (and, checked by the caller, no fault
-    still to start or end): the run cannot progress."""
-    if t - run.last_event < limit:
-        return False
-    if any(math.hypot(*u.vel) > 0.05 for u in fleet.uavs):
-        return False
-    return not any(math.hypot(v[0], v[1]) > 0.05 for g in fleet.groups for v in g.vel)
-
-
-def _actuate(fleet: Fleet, by_name: dict, dt: float, subs: int, world: World) -> None:
-    """Step 4: each robot's controller runs its active control terms; then the world
-    steps the physics ``subs`` times (the flying robots' attitude loops between steps)."""
-    for u in fleet.uavs:
-        r = by_name[u.name]
-        u.control(r.controller, r.terms, dt)
-    for g in fleet.groups:
-        rs = [by_name[n] for n in g.names]
-        g.control([r.controller for r in rs], [r.terms for r in rs], dt)
-    fly(fleet.uavs, subs, world.step)
-
-
-def _record(t, dt, fleet: Fleet, by_name, run: _Run, world, static, tick, every) -> None:
-    """Step 5: time in mode, telemetry, collisions, distances, formation samples."""
-    for n in run.mode_time:
-        r = by_name[n]
-        mt = run.mode_time[n]
-        mt[r.mode_name] = mt.get(r.mode_name, 0.0) + dt
-        run.terms[n].append(r.terms)
-    rows = run.telemetry
-    for u in fleet.uavs:
-        rows.append((t, u.name, *u.pos, *u.vel, *u.vp, by_name[u.name].mode_name))
-    for team in fleet.groups:
-        for k, n in enumerate(team.names):
-            x, y, _ = team.pose[k]
-            vx, vy = team.vp[k]
-            rows.append((t, n, x, y, 0.0, *team.vel[k], vx, vy, 0.0, by_name[n].mode_name))
-    for s in fleet.stations:
-        rows.append((t, s.name, *s.pos, 0.0, 0.0, 0.0, *s.pos, by_name[s.name].mode_name))
-    before = run.stats.contacts
-    _bookkeep(run.stats, world, fleet, by_name, static, tick, every)
-    if run.stats.contacts is not before and run.stats.contacts - before:
-        _log_contacts(t, run.stats, before, fleet)
-
-
-def _log_contacts(t: float, stats: _Stats, before: set, fleet: Fleet) -> None:
-    """Name the bodies of the tick's new contacts (robots by name, the rest 'obstacle')."""
-    names = dict(zip(fleet.body_ids(), fleet.names, strict=True))
-    for a, b in sorted(stats.contacts - before):
-        stats.contact_log.append((round(t, 6), names.get(a, "obstacle"), names.get(b, "obstacle")))
-
-
-def _bookkeep(stats: _Stats, world: World, fleet: Fleet, by_name, static, tick, every) -> None:
-    c = world.client
-    if not stats.bodies:
-        stats.bodies = fleet.body_ids()
-        stats.others = set(static) | set(stats.bodies)
-    bodies, others = stats.bodies, stats.others
-    now = set()
-    for b in bodies:
-        for cp in p.getContactPoints(b, physicsClientId=c):
-            o = cp[2]
-            if o in others and o != b:
-                now.add((min(b, o), max(b, o)))
-    if now != stats.contacts:
-        stats.collisions += len(now - stats.contacts)
-        stats.contacts = now
-    # formation: chain pairs of a group while both run the formation term; driving: both drive
-    for team in fleet.groups:
-        for k in range(len(team.names) - 1):
-            a, b = team.pose[k], team.pose[k + 1]
-            ta, tb = by_name[team.names[k]].terms, by_name[team.names[k + 1]].terms
-            if "u_tracking" in ta and "u_tracking" in tb:
-                d = math.hypot(a[0] - b[0], a[1] - b[1])
-                stats.driving.append(d)
-                if "u_formation" in ta and "u_formation" in tb:
-                    stats.formation.append(d)
-    if tick % every:
-        return
-    # distances only change for bodies that move (parked UGVs, the UAV on the ground)
-    moving = [
-        *(tick == 0 or not u.idle for u in fleet.uavs),
-        *(tick == 0 or not b._parked for g in fleet.groups for b in g.bodies),
-        *(tick == 0 for _s in fleet.stations),
-    ]
-    # only a distance below the minimum so far matters: querying up to it lets Bullet's
-    # broadphase discard every farther pair (same result, a fraction of the cost)
-    for i, b in enumerate(bodies):
-        if moving[i]:
-            stats.min_ro = min(stats.min_ro, closest_distance(c, b, static, min(3.0, stats.min_ro)))
-        for j in range(i + 1, len(bodies)):
-            if moving[i] or moving[j]:
-                stats.min_rr = min(
-                    stats.min_rr, closest_distance(c, b, [bodies[j]], min(5.0, stats.min_rr))
-                )
-
-
-def _noisy(
-    ranges: np.ndarray, rng: np.random.Generator, std: float, max_range: float
-) -> np.ndarray:
-    """Gaussian range noise on the beams that hit something (one draw per beam)."""
-    noise = rng.normal(0.0, std, ranges.shape)
-    hit = ranges < max_range
-    return np.where(hit, np.clip(ranges + noise, 0.0, max_range), ranges)
-
-
-def _scan_uav(uav: Quadrotor3D, lidar: Lidar2D, rng, noise: float, hits: dict) -> None:
-    ranges, pts = lidar.scan(
-        uav.pos[0], uav.pos[1], uav.pos[2] + 0.1, 0.0, offset=uav.params.arm_length * 1.5
-    )
-    if noise:
-        ranges = _noisy(ranges, rng, noise, lidar.max_range)
-    hits[uav.name] = pts[ranges < lidar.max_range]
-    uav.obstacle_distance = float(ranges.min())
-    uav.nearest = [
-        (x, y, uav.pos[2]) for x, y in obstacle_clusters(ranges, pts, lidar.max_range)
-    ] or None
-
-
-def _scan_group(
-    team: UnicycleTeam, lidar: Lidar2D, rng, noise: float, on: list[bool], hits: dict
-) -> None:
-    for i in range(len(team.names)):
-        if not on[i]:
-            continue
-        x, y, psi = team.pose[i]
-        ranges, pts = lidar.scan(x, y, 0.15, psi, offset=0.32)
-        if noise:
-            ranges = _noisy(ranges, rng, noise, lidar.max_range)
-        hits[team.names[i]] = pts[ranges < lidar.max_range]
-        team.obstacle_distance[i] = float(ranges.min())
-        # every obstacle in range, one point each: u^o sums over them (eq. uo)
-        team.nearest[i] = obstacle_clusters(ranges, pts, lidar.max_range) or None
 
 
 #: animation frame size (pixels); ER_TINY_RENDERER's cost grows with the pixel count
@@ -875,125 +323,3 @@ def _frame(world: World, bounds) -> np.ndarray:
         FRAME_W, FRAME_H, view, proj, renderer=p.ER_TINY_RENDERER, physicsClientId=world.client
     )
     return np.asarray(rgb, np.uint8).reshape(FRAME_H, FRAME_W, 4)[:, :, :3].copy()
-
-
-def _stat(xs: list[float], band: tuple[float, float]) -> dict:
-    a = np.array(xs)
-    if not len(a):
-        return {
-            "samples": 0,
-            "fraction_in_band": None,
-            "mean_m": None,
-            "std_m": None,
-            "min_m": None,
-            "max_m": None,
-        }
-    return {
-        "samples": int(len(a)),
-        "fraction_in_band": float(np.mean((a >= band[0]) & (a <= band[1]))),
-        "mean_m": float(a.mean()),
-        "std_m": float(a.std()),
-        "min_m": float(a.min()),
-        "max_m": float(a.max()),
-    }
-
-
-def _mode_entries(trace, initial: dict[str, str]) -> dict[str, dict[str, int]]:
-    """Robot -> mode -> how often the robot entered it (from the trace)."""
-    last = dict(initial)
-    out: dict[str, dict[str, int]] = {r: {} for r in initial}
-    for _, r, s, _e in trace:
-        if s != last[r]:
-            out[r][s] = out[r].get(s, 0) + 1
-        last[r] = s
-    return {r: dict(sorted(m.items())) for r, m in out.items()}
-
-
-def _summary(
-    scn, rt: Runtime, res: RunResult, wall: float, seed: int, supervision: bool, executive: str
-) -> dict:
-    s = res.summary
-    stats: _Stats = s.pop("_stats")
-    mode_time, events_per = s.pop("_mode_time"), s.pop("_events_per")
-    done_at, band = s.pop("_done_at"), s.pop("_band")
-    end_reason = s.pop("_end_reason")
-    map_summary = s.pop("_map")
-    sim_time = s.pop("sim_time_s")
-    names = res.robots
-    form = _stat(stats.formation, band)
-    form["band_m"] = list(band)
-    form["all_driving"] = _stat(stats.driving, band)
-    spec_log = rt.specs.log
-    return {
-        "scenario": scn.name,
-        "seed": seed,
-        "supervision": "on" if supervision else "off",
-        "supervisors": [a.name for a in rt.bank.automata],
-        "executive": executive,
-        "sim_time_s": sim_time,
-        "wall_time_s": round(wall, 3),
-        "real_time_factor": round(sim_time / wall, 2) if wall > 0 else None,
-        "physics_hz": scn.file.rates.physics_hz,
-        "control_hz": scn.file.rates.control_hz,
-        "mission_complete": done_at is not None,
-        "end_reason": end_reason,
-        "mission_time_s": None if done_at is None else round(done_at, 6),
-        "collisions": int(stats.collisions),
-        "collision_log": [{"time": t, "bodies": [a, b]} for t, a, b in stats.contact_log[:200]],
-        "monitor_violations": int(rt.monitor.violations),
-        "monitor_log": [
-            {"time": v.time, "event": v.event, "rejected_by": v.rejected_by}
-            for v in rt.monitor.log[:20]
-        ],
-        "spec_violations": len(spec_log),
-        "spec_violation_log": [
-            {"time": round(v.time, 6), "spec": v.spec, "robot": v.robot, "event": v.event}
-            for v in spec_log[:200]
-        ],
-        "invariant_violations": len(rt.breaches),
-        "invariant_violation_log": [
-            {"time": b.time, "robot": b.robot, "mode": b.mode} for b in rt.breaches[:200]
-        ],
-        "invariant_samples_violated": sum(v[1] for m in rt.invariants.values() for v in m.values()),
-        "invariants": {
-            n: {
-                m: {"samples": v[0], "violated": v[1], "first_violation_s": v[2]}
-                for m, v in sorted(rt.invariants[n].items())
-            }
-            for n in names
-        },
-        "events_total": len(res.trace),
-        "events": {n: dict(sorted(events_per[n].items())) for n in names},
-        "mode_entries": _mode_entries(res.trace, res.initial_modes),
-        "time_in_mode_s": {
-            n: {m: round(v, 6) for m, v in sorted(mode_time[n].items())} for n in names
-        },
-        "final_modes": {r.name: r.mode_name for r in rt.robots},
-        "supervisor_states": rt.bank.state_names(),
-        "min_robot_robot_distance_m": None if math.isinf(stats.min_rr) else round(stats.min_rr, 4),
-        "min_robot_obstacle_distance_m": None
-        if math.isinf(stats.min_ro)
-        else round(stats.min_ro, 4),
-        "formation": form,
-        "map": map_summary,
-        "network": _network_summary(scn, res, events_per),
-    }
-
-
-def _network_summary(scn, res: RunResult, events_per: dict) -> dict:
-    """``summary.json``'s ``network``: the radio's parameters, how often the graph
-    changed, the most components it had, and the events connectivity raised per robot."""
-    c = scn.file.comm
-    nodes = [n for n in res.robots if res.kinds[n] != "fault"]
-    most = max([1, *(component_count(nodes, edges) for _t, edges in res.comm_log)])
-    return {
-        "range_m": c.range,
-        "packet_loss": c.packet_loss,
-        "latency_s": c.latency,
-        "link_timeout_s": c.link_timeout,
-        "graph_changes": len(res.comm_log),
-        "max_components": most,
-        "events": {
-            n: {e: events_per[n].get(e, 0) for e in res.network_events.get(n, [])} for n in nodes
-        },
-    }

@@ -1,7 +1,7 @@
 """The hierarchical runtime of Sec. 4 without any physics: hybrid plants under supervisors.
 
 One :meth:`Runtime.step` per control tick does, for each robot in instance order
-(RUNTIME.md, "The loop"):
+(docs/runtime.md, "One decision per tick"):
 
 1. clocks advance (``source: clock`` variables, ``d tau/dt = 1``);
 2. CTS->DES: at most one *uncontrollable* event of the plant -- a transition from the

@@ -466,7 +466,7 @@ def _team(f: ScenarioFile, system: System | None) -> Team:
 
 def model_body(system: System, instance: str) -> str | None:
     """The body kind the controllers of ``instance``'s hybrid model drive (None: no
-    model, or its modes name no known controller).
+    model, its modes name no known controller, or controllers of different bodies).
 
     Parameters
     ----------
@@ -476,11 +476,13 @@ def model_body(system: System, instance: str) -> str | None:
     hy = system.hybrid.get(instance)
     if hy is None:
         return None
-    for st in hy.file.states:
-        c = CONTROLLERS.get(st.flow.controller) if st.flow is not None else None
-        if c is not None:
-            return c.body
-    return None
+    bodies = {
+        CONTROLLERS[st.flow.controller].body
+        for st in hy.file.states
+        if st.flow is not None and st.flow.controller in CONTROLLERS
+    }
+    # controllers of different bodies: no body follows (the model check says which mode)
+    return bodies.pop() if len(bodies) == 1 else None
 
 
 @dataclass(frozen=True)

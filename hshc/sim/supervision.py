@@ -9,7 +9,7 @@
   events outside the supervised language.
 * :class:`SpecMonitor` checks every executed event against each specification of the
   system on its own alphabet, independently of the supervisors: what an ablation
-  measures (RUNTIME.md, "Monitors").
+  measures (docs/runtime.md, "Monitors").
 """
 
 from __future__ import annotations
