@@ -840,6 +840,94 @@ def _control_failure(scenario: Path, e: ValueError) -> None:
         ) from None
 
 
+# ------------------------------------------------------------------ codegen (issue 28)
+class Language(StrEnum):
+    """Target language of ``hshc codegen --lang``."""
+
+    c = "c"
+    python = "python"
+
+
+def _team_supervisors(
+    system: Path, params: dict[str, str], limit: int
+) -> tuple[list[Any], dict[str, str], list[Path]]:
+    """The runnable supervisors of a system file, team event -> robot, and the inputs."""
+    from hshc.model import load_system
+    from hshc.model.kinds import expect_kind
+    from hshc.synthesis import runnable_supervisors, synthesize
+
+    if not system.is_file():
+        raise _Fail(f"{system}: no such file")
+    expect_kind(system, "system")
+    sysm = load_system(system, params or None)
+    res = synthesize(sysm, max_states=limit)
+    owners = {team: r for r, m in sysm.event_map.items() for team in m.values()}
+    return list(runnable_supervisors(res)), owners, list(sysm.sources)
+
+
+@app.command()
+def codegen(
+    system: Annotated[Path, typer.Argument(metavar="SYSTEM", help="A kind: system YAML file.")],
+    lang: Annotated[Language, typer.Option("--lang", help="Target language.")],
+    out: Annotated[
+        Path, typer.Option("--out", "-o", metavar="DIR", help="Folder for the generated files.")
+    ],
+    param: Annotated[
+        list[str] | None,
+        typer.Option("--param", "-p", metavar="NAME=VALUE", help="Override a system parameter."),
+    ] = None,
+) -> None:
+    """Generate standalone code (C99 or pure Python) for every supervisor of a system.
+
+    \b
+    Example: hshc codegen models/field_team.yaml --lang c --out gen/c
+
+    Each supervisor S becomes S.h + S.c (C99, constant tables, no allocation) or S.py
+    (standard library only), with reset(), step(event) -> enabled, enabled(robot, out).
+    Every file's header records the input files and their SHA-256, the hshc version and
+    this command line; names in the code are the model's names, sanitized (the header
+    lists both).  The code does not depend on hshc.
+    """
+    from hshc.fsio import OutputGroup, publish_set
+
+    with _user_errors():
+        _check_writable(out, folder=True)
+        files, inputs = codegen_files(system, lang.value, out, _parse_params(param or []))
+        publish_set([OutputGroup(out, files, command="codegen")], inputs)
+    typer.echo(f"wrote {len(files)} files to {out}")
+
+
+def codegen_files(
+    system: Path, lang: str, out: Path, params: dict[str, str]
+) -> tuple[dict[str, str], list[Path]]:
+    """What ``hshc codegen SYSTEM --lang LANG --out OUT`` writes, and its input files.
+
+    Parameters
+    ----------
+    system : Path
+        The system file.
+    lang : {'c', 'python'}
+        Target language.
+    out : Path
+        The output folder (only recorded in the command line of the headers).
+    params : dict of str to str
+        System parameter overrides.
+    """
+    import hashlib
+
+    from hshc.des import DEFAULT_MAX_STATES
+    from hshc.export.codegen import Provenance, generate
+    from hshc.model.loader import display_path
+
+    sups, owners, inputs = _team_supervisors(system, params, DEFAULT_MAX_STATES)
+    command = " ".join(
+        ["hshc codegen", display_path(system), "--lang", lang, "--out", display_path(out)]
+        + [f"--param {k}={v}" for k, v in sorted(params.items())]
+    )
+    digests = [(display_path(p), hashlib.sha256(p.read_bytes()).hexdigest()) for p in inputs]
+    return generate(sups, owners, lang, Provenance(digests, command)), inputs
+
+
 # ------------------------------------------------------------------ campaign
 @app.command()
 def campaign(
