@@ -612,6 +612,13 @@ class Executive(StrEnum):
     random = "random"
 
 
+class Bus(StrEnum):
+    """``hshc simulate --bus`` choices."""
+
+    none = "none"
+    zenoh = "zenoh"
+
+
 def _progress_bar() -> tuple[Callable[[float, float], None], Callable[[], None]]:
     """A rich progress bar of simulated time on a terminal; silence otherwise."""
     if not sys.stderr.isatty():
@@ -717,6 +724,24 @@ def simulate(
             "uniform choice among every enabled event the plant can take (a stress test).",
         ),
     ] = Executive.priority,
+    bus: Annotated[
+        Bus,
+        typer.Option(
+            "--bus",
+            help="zenoh: the supervisors answer from a running 'hshc serve' of the same "
+            "system (the simulator is its plant); none: in process.",
+        ),
+    ] = Bus.none,
+    connect: Annotated[
+        str,
+        typer.Option(
+            "--connect", metavar="ENDPOINT", help="With --bus zenoh: where serve listens."
+        ),
+    ] = "tcp/127.0.0.1:7447",
+    prefix: Annotated[
+        str | None,
+        typer.Option("--prefix", metavar="KEY", help="With --bus zenoh: key prefix of serve."),
+    ] = None,
 ) -> None:
     """Run a scenario in PyBullet under the synthesized supervisors.
 
@@ -770,6 +795,7 @@ def simulate(
             if supervisors is not None:
                 sups = load_supervisors(supervisors, scn, "reduced" if reduced else "auto")
             _check_supervisors(supervisors, sups)
+            client = _bus_hook(connect, prefix, scn.system) if _asks_bus(supervision, bus) else None
             update, stop = _progress_bar()
             try:
                 res = run_simulation(
@@ -782,12 +808,15 @@ def simulate(
                     progress=update,
                     supervision=supervision is Supervision.on,
                     executive=executive.value,
+                    bus=client,
                 )
             except ValueError as e:
                 _control_failure(scenario, e)
                 raise
             finally:
                 stop()
+                if client is not None:
+                    client.close()
             inputs = [scenario, *scn.system.sources]
             if supervisors is not None and supervisors.is_dir():
                 inputs += sorted(supervisors.iterdir())
@@ -838,6 +867,86 @@ def _control_failure(scenario: Path, e: ValueError) -> None:
             f"{e} (declare 'min'/'max' on the model's parameter to have "
             "'hshc validate' check it)"
         ) from None
+
+
+# ------------------------------------------------------------------ serve (issue 28)
+def _asks_bus(supervision: Any, bus: Bus) -> bool:
+    """Whether the run asks a supervisor process (``--bus zenoh`` needs supervision on)."""
+    if bus is Bus.zenoh and supervision.value == "off":
+        raise _Fail("--bus zenoh runs the supervisors of a process; it needs --supervision on")
+    return bus is Bus.zenoh
+
+
+class _BusHook:
+    """``simulate(bus=...)``: wraps the run's bank in a :class:`hshc.deploy.bus.BusBank`."""
+
+    def __init__(self, connect: str, prefix: str, system: Any):
+        from hshc.deploy.bus import BusClient
+
+        self.owner = {team: r for r, m in system.event_map.items() for team in m.values()}
+        self.client = BusClient(prefix, list(system.instances), [connect])
+
+    def __call__(self, bank: Any) -> Any:
+        from hshc.deploy.bus import BusBank
+
+        return BusBank(bank, self.client, self.owner)
+
+    def close(self) -> None:
+        self.client.close()
+
+
+def _bus_hook(connect: str, prefix: str | None, system: Any) -> _BusHook:
+    return _BusHook(connect, prefix or f"hshc/{system.name}", system)
+
+
+@app.command()
+def serve(
+    system: Annotated[Path, typer.Argument(metavar="SYSTEM", help="A kind: system YAML file.")],
+    listen: Annotated[
+        str, typer.Option("--listen", metavar="ENDPOINT", help="Zenoh endpoint to listen on.")
+    ] = "tcp/127.0.0.1:7447",
+    prefix: Annotated[
+        str | None,
+        typer.Option("--prefix", metavar="KEY", help="Key prefix (default: hshc/<system name>)."),
+    ] = None,
+    param: Annotated[
+        list[str] | None,
+        typer.Option("--param", "-p", metavar="NAME=VALUE", help="Override a system parameter."),
+    ] = None,
+) -> None:
+    """Run the supervisors of a system as a process on Eclipse Zenoh until stopped.
+
+    \b
+    Example: hshc serve models/field_team.yaml --listen tcp/127.0.0.1:7447
+
+    Robots report events on PREFIX/robot/<robot>/event; after every event the process
+    publishes PREFIX/state and each robot's PREFIX/robot/<robot>/enabled (JSON, see
+    docs/deploy.md); PREFIX/snapshot answers queries.  A robot without its liveliness
+    token PREFIX/alive/<robot> is stale: its enabled set is empty.  Peer mode, multicast
+    scouting off, only the endpoint given.  Needs: pip install 'hshc[deploy]'.
+    """
+    with _user_errors():
+        from hshc.deploy.bus import serve_team
+        from hshc.des import DEFAULT_MAX_STATES
+        from hshc.model import load_system
+
+        params = _parse_params(param or [])
+        sups, _owners, _inputs = _team_supervisors(system, params, DEFAULT_MAX_STATES)
+        sysm = load_system(system, params or None)
+        robot_events = {r: list(m.values()) for r, m in sysm.event_map.items()}
+        key = prefix or f"hshc/{sysm.name}"
+        server = serve_team(sups, robot_events, sysm.name, key, [listen])
+    typer.echo(
+        f"serving {len(sups)} supervisors of {sysm.name} on {listen} under {key}/", err=False
+    )
+    sys.stdout.flush()
+    try:
+        while True:
+            time.sleep(1.0)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        server.close()
 
 
 # ------------------------------------------------------------------ codegen (issue 28)

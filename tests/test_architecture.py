@@ -18,6 +18,7 @@ RANK = {
     "synthesis": 2,
     "export": 2,
     "review": 3,
+    "deploy": 3,
     "control": 3,
     "sim": 4,
     "campaign": 5,

@@ -31,6 +31,7 @@ import time as _time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -43,7 +44,7 @@ from .errors import SimError
 from .faults import FaultPlan
 from .generator import PriorityExecutive, RandomExecutive
 from .network import CommGraph, RobotMaps, component_count, footprint_cells, network_events
-from .runtime import HybridRobot, Runtime
+from .runtime import HybridRobot, Runtime, SupervisorBank
 from .scenario import Scenario, attached_hosts
 from .sensors import DownwardFan, Lidar2D, closest_distance, obstacle_clusters
 from .world import Obstacles, World, orchard_obstacles
@@ -186,6 +187,7 @@ def simulate(
     inject: Sequence[tuple[float, str, str]] = (),
     supervision: bool = True,
     executive: str = "priority",
+    bus: Callable[[SupervisorBank], Any] | None = None,
 ) -> RunResult:
     """Run a scenario and return its trace, telemetry and summary.
 
@@ -213,6 +215,11 @@ def simulate(
     executive : {'priority', 'random'}
         The generator's priority choice, or a seeded uniform choice among every enabled
         controllable event the plant can take (a stress test).
+    bus : callable, optional
+        ``bus(bank)`` returns the bank the runtime asks instead of its in-process
+        :class:`SupervisorBank` (``hshc simulate --bus zenoh``:
+        :class:`hshc.deploy.bus.BusBank`); the closed-loop monitor keeps the in-process
+        supervisors.
 
     Raises
     ------
@@ -246,6 +253,8 @@ def simulate(
     specs = [s.automaton.renamed(s.name) for s in system.specs]
     ex = PriorityExecutive() if executive == "priority" else RandomExecutive(run_seed)
     rt = Runtime(robots, sups, specs, ex)
+    if bus is not None:  # issue 28: the supervisor process answers over a message bus
+        rt.bank = bus(rt.bank)
     bodies = [n for n in system.instances if n not in hosts]
     limit = min(f.mission.max_time, max_time if max_time is not None else math.inf)
     faults = FaultPlan(f.faults, bodies, run_seed, limit)
