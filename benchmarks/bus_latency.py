@@ -131,7 +131,7 @@ int main(void)
 """
 
 
-def step_times(n: int = 200_000, seed: int = 1) -> dict[str, float]:
+def step_times(n: int = 50_000, seed: int = 1) -> dict[str, float]:
     """Mean ns per step (step + enabled of the event's robot), C and Python."""
     from hshc.cli import _team_supervisors
     from hshc.export.codegen import Provenance, component, generate

@@ -42,6 +42,8 @@ int main(void)
         if (op == 'r') {{
             {p}_reset();
             printf("r %d\n", {p}_state());
+        }} else if (op == 'a') {{
+            printf("a %d\n", {p}_allows(x));
         }} else if (op == 's') {{
             n = {p}_step(x);
             printf("s %d %d\n", n, {p}_state());
@@ -84,7 +86,7 @@ def _walk(sup: Automaton, owners: dict[str, str], seed: int, n: int) -> list[str
             state = sup.initial
             continue
         e = int(rng.choice(on)) if on and rng.random() < 0.8 else int(rng.integers(sup.n_events))
-        cmds.append(f"s {e}")
+        cmds += [f"a {e}", f"a {sup.n_events}", f"s {e}"]  # and an unknown event
         if d[state, e] >= 0:
             state = int(d[state, e])
     return cmds
@@ -101,6 +103,8 @@ def _engine(sup: Automaton, owners: dict[str, str], cmds: list[str]) -> list[str
         if op == "r":
             bank = SupervisorBank([sup])
             out.append(f"r {bank.state[0]}")
+        elif op == "a":
+            out.append(f"a {int(k < sup.n_events and bank.enabled(sup.events[k]))}")
         elif op == "s":
             ok = bank.enabled(sup.events[k])
             bank.execute(sup.events[k])
@@ -125,6 +129,8 @@ def _python(path: Path, cmds: list[str]) -> list[str]:
         if op == "r":
             sv.reset()
             out.append(f"r {sv.state()}")
+        elif op == "a":
+            out.append(f"a {int(sv.allows(k))}")
         elif op == "s":
             out.append(f"s {int(sv.step(k))} {sv.state()}")
         else:
@@ -301,3 +307,43 @@ def test_cli_writes_files_and_rejects_bad_input(tmp_path: Path) -> None:
         app, ["codegen", str(REPO / TEAM), "--lang", "python", "--out", str(tmp_path)]
     )
     assert r.exit_code == 0 and first == {p.name: p.read_bytes() for p in tmp_path.glob("*.py")}
+
+
+@needs_cc
+def test_team_example_composes_the_six_supervisors_like_the_engine(tmp_path: Path) -> None:
+    """examples/codegen/team.c (the plain-C use of docs/deploy.md) against the engine."""
+    from hshc.deploy import TeamSupervisor
+    from hshc.model import load_system
+
+    sups, _ = _team()
+    sysm = load_system(REPO / TEAM)
+    robot_events = {r: list(m.values()) for r, m in sysm.event_map.items()}
+    team = TeamSupervisor(sups, robot_events)
+    for r in robot_events:
+        team.alive(r)
+    events = [(r, e) for r, evs in robot_events.items() for e in evs]
+    rng = np.random.default_rng(5)
+    walk, want = [], []
+    for _ in range(1500):
+        on = [x for x in events if team.allows(x[1])]
+        r, e = (
+            on[int(rng.integers(len(on)))]
+            if rng.random() < 0.85
+            else events[int(rng.integers(len(events)))]
+        )
+        msg = team.report(r, e, 0)
+        walk.append(e)
+        verdict = "accepted" if msg["after"]["accepted"] else "refused"
+        want.append(" ".join([e, verdict, *(msg["states"][s.name] for s in sups)]))
+    exe = tmp_path / "team"
+    c = EXAMPLES / "c"
+    srcs = [str(c / f"{s.name}.c") for s in sups]
+    flags = ["-std=c99", "-Wall", "-Werror", "-pedantic", f"-I{c}"]
+    r = subprocess.run(
+        [CC, *flags, "-o", str(exe), str(EXAMPLES / "team.c"), *srcs],
+        capture_output=True,
+        text=True,
+    )
+    assert r.returncode == 0, r.stderr
+    assert _c(exe, walk) == want
+    assert sum("refused" in w for w in want) > 50 and sum("accepted" in w for w in want) > 1000

@@ -192,3 +192,13 @@ def test_simulate_without_serve_fails_clearly(tmp_path: Path) -> None:
         cwd=REPO,
     )
     assert r.returncode == 2 and "hshc serve" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_serve_rejects_a_bad_endpoint() -> None:
+    pytest.importorskip("zenoh")
+    r = subprocess.run(
+        [sys.executable, "-m", "hshc.cli", "serve", str(TEAM), "--listen", "nowhere"],
+        capture_output=True,
+        text=True,
+    )
+    assert r.returncode == 2 and "bad Zenoh endpoint" in r.stderr and "Traceback" not in r.stderr

@@ -79,8 +79,11 @@ def zenoh_config(listen: Sequence[str] = (), connect: Sequence[str] = ()) -> Any
         conf.insert_json5("scouting/multicast/enabled", "false")
         conf.insert_json5("listen/endpoints", json.dumps(list(listen) or ["tcp/127.0.0.1:0"]))
         conf.insert_json5("connect/endpoints", json.dumps(list(connect)))
-    except Exception as e:  # zenoh raises its own ZError
-        raise BusError(f"bad Zenoh endpoint in {list(listen) + list(connect)}: {e}") from None
+    except Exception:  # zenoh raises its own ZError, with Rust source locations
+        raise BusError(
+            f"bad Zenoh endpoint in {list(listen) + list(connect)}: expected "
+            "<protocol>/<address>:<port>, e.g. tcp/127.0.0.1:7447"
+        ) from None
     return conf
 
 

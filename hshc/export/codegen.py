@@ -5,15 +5,17 @@ Each supervisor becomes one self-contained component that depends on nothing of 
 * ``reset()`` puts it back in its initial state;
 * ``step(event)`` returns whether ``event`` was enabled in the current state and, if it
   was, takes the transition (a refused event leaves the state unchanged);
+* ``allows(event)`` says whether ``event`` is enabled now, without taking it;
 * ``enabled(robot, out)`` writes the indices of ``robot``'s events that are enabled now
   (in C into ``out``, at most ``<P>_MAX_ROBOT_EVENTS`` entries, returning how many; in
   Python as the returned list).
 
 An event is enabled when the supervisor has a transition on it from its current state,
 the rule of :class:`hshc.sim.supervision.SupervisorBank`; an event outside the
-supervisor's alphabet is not its concern (it has no index in the component).  Tables
+supervisor's alphabet is not its concern (it has no index in the component).  C tables
 are constant arrays of the smallest unsigned type that holds their values: transitions
-sorted by (state, event) in compressed rows, so ``step`` scans the current state's row.
+sorted by (state, event) in compressed rows, so ``step`` scans the current state's row;
+Python holds one ``{event: target}`` dictionary per state.
 The C code allocates nothing and keeps its state in one static variable per component.
 
 Names in the code are the model's names, sanitized (:func:`sanitize`): every character
@@ -291,6 +293,8 @@ def _c_header(c: Component, prov: Provenance) -> str:
         "/* 1 if `event` is enabled now (the transition is taken), 0 if not or unknown",
         "   (the state is unchanged). */",
         f"int {p}_step(int event);",
+        "/* 1 if `event` is enabled now, 0 if not or unknown; the state is unchanged. */",
+        f"int {p}_allows(int event);",
         "/* Writes the enabled events of `robot` into out[] (ascending), returns how many;",
         f"   out needs {p}_MAX_ROBOT_EVENTS entries; an unknown robot gives 0. */",
         f"int {p}_enabled(int robot, int *out);",
@@ -372,6 +376,11 @@ int {p}_step(int event)
     }}
     {p}_current = (int){p}_tdst[k];
     return 1;
+}}
+
+int {p}_allows(int event)
+{{
+    return (event >= 0 && event < {p}_N_EVENTS && {p}_find({p}_current, event) >= 0) ? 1 : 0;
 }}
 
 int {p}_enabled(int robot, int *out)
@@ -461,27 +470,24 @@ class Supervisor:
         """Back to the initial state."""
         self.current = INITIAL
 
-    def _find(self, state, event):
-        for k in range(ROW[state], ROW[state + 1]):
-            if TEV[k] == event:
-                return k
-        return -1
-
     def step(self, event):
         """True if ``event`` (an index) is enabled now, and take it; False leaves the state."""
-        if not 0 <= event < N_EVENTS:
+        target = DELTA[self.current].get(event)
+        if target is None:
             return False
-        k = self._find(self.current, event)
-        if k < 0:
-            return False
-        self.current = TDST[k]
+        self.current = target
         return True
+
+    def allows(self, event):
+        """Whether ``event`` (an index) is enabled now; the state is unchanged."""
+        return event in DELTA[self.current]
 
     def enabled(self, robot):
         """Indices of ``robot``'s events enabled now, ascending ([] for an unknown robot)."""
         if not 0 <= robot < N_ROBOTS:
             return []
-        return [e for e in ROBOT_EVENTS[robot] if self._find(self.current, e) >= 0]
+        out = DELTA[self.current]
+        return [e for e in EVENTS_OF_ROBOT[robot] if e in out]
 
     def state(self):
         """Current state index."""
@@ -495,6 +501,7 @@ class Supervisor:
 _DEFAULT = Supervisor()
 reset = _DEFAULT.reset
 step = _DEFAULT.step
+allows = _DEFAULT.allows
 enabled = _DEFAULT.enabled
 state = _DEFAULT.state
 marked = _DEFAULT.marked
@@ -517,7 +524,8 @@ def python_files(c: Component, prov: Provenance) -> dict[str, str]:
         ``{"<prefix>.py": ...}``.
     """
     doc = [*_intro(c, prov), *_name_table(c, "EV_", "ST_", "ROBOT_")]
-    doc += ["", "API: reset(), step(event) -> bool, enabled(robot) -> list of event indices,"]
+    doc += ["", "API: reset(), step(event) -> bool, allows(event) -> bool, enabled(robot) ->"]
+    doc += ["list of event indices,"]
     doc += ["state(), marked(); class Supervisor for more than one running copy."]
     text = '"""' + "\n".join(doc).replace("\\", "\\\\").replace('"""', '\\"\\"\\"') + '\n"""\n\n'
     lines = [
@@ -532,16 +540,23 @@ def python_files(c: Component, prov: Provenance) -> dict[str, str]:
         lines += [f"{kind}_{n} = {k}" for k, n in enumerate(ids)] + [""]
     lines += _py_tuple("EVENT_NAMES", c.events, 4)
     lines += _py_tuple("STATE_NAMES", c.states, 4)
-    lines += _py_tuple("ROBOT_NAMES", c.robots, 4)
+    lines += _py_tuple("ROBOTS", c.robots, 4)
     lines += ["EVENT_INDEX = {n: i for i, n in enumerate(EVENT_NAMES)}"]
     lines += _py_tuple("CONTROLLABLE", c.controllable, 8)
     lines += _py_tuple("OWNER", c.owner)
     lines += _py_tuple("MARKED", c.marked, 8)
-    lines += _py_tuple("ROW", c.row)
-    lines += _py_tuple("TEV", c.tev)
-    lines += _py_tuple("TDST", c.tdst)
+    lines += ["# DELTA[state] = {event: target state}: the transitions leaving each state."]
+    lines += ["DELTA = ("]
+    for st in range(len(c.states)):
+        lines.append(f"    {{  # {st}: ST_{c.state_ids[st]}")
+        lines += [
+            f"        EV_{c.event_ids[c.tev[k]]}: ST_{c.state_ids[c.tdst[k]]},"
+            for k in range(c.row[st], c.row[st + 1])
+        ]
+        lines.append("    },")
+    lines += [")"]
     groups = [tuple(c.robot_events(r)) for r in range(len(c.robots))]
-    lines += _py_tuple("ROBOT_EVENTS", groups, 1)
+    lines += _py_tuple("EVENTS_OF_ROBOT", groups, 1)
     return {f"{c.prefix}.py": text + "\n".join(lines) + "\n" + _PY_BODY}
 
 

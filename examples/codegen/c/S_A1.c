@@ -105,6 +105,11 @@ int S_A1_step(int event)
     return 1;
 }
 
+int S_A1_allows(int event)
+{
+    return (event >= 0 && event < S_A1_N_EVENTS && S_A1_find(S_A1_current, event) >= 0) ? 1 : 0;
+}
+
 int S_A1_enabled(int robot, int *out)
 {
     int n = 0;

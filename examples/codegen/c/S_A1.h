@@ -85,6 +85,8 @@ void S_A1_reset(void);
 /* 1 if `event` is enabled now (the transition is taken), 0 if not or unknown
    (the state is unchanged). */
 int S_A1_step(int event);
+/* 1 if `event` is enabled now, 0 if not or unknown; the state is unchanged. */
+int S_A1_allows(int event);
 /* Writes the enabled events of `robot` into out[] (ascending), returns how many;
    out needs S_A1_MAX_ROBOT_EVENTS entries; an unknown robot gives 0. */
 int S_A1_enabled(int robot, int *out);

@@ -106,6 +106,11 @@ int S_A2_step(int event)
     return 1;
 }
 
+int S_A2_allows(int event)
+{
+    return (event >= 0 && event < S_A2_N_EVENTS && S_A2_find(S_A2_current, event) >= 0) ? 1 : 0;
+}
+
 int S_A2_enabled(int robot, int *out)
 {
     int n = 0;

@@ -101,6 +101,11 @@ int S_A3_step(int event)
     return 1;
 }
 
+int S_A3_allows(int event)
+{
+    return (event >= 0 && event < S_A3_N_EVENTS && S_A3_find(S_A3_current, event) >= 0) ? 1 : 0;
+}
+
 int S_A3_enabled(int robot, int *out)
 {
     int n = 0;

@@ -99,6 +99,11 @@ int S_B1_step(int event)
     return 1;
 }
 
+int S_B1_allows(int event)
+{
+    return (event >= 0 && event < S_B1_N_EVENTS && S_B1_find(S_B1_current, event) >= 0) ? 1 : 0;
+}
+
 int S_B1_enabled(int robot, int *out)
 {
     int n = 0;

@@ -99,6 +99,11 @@ int S_B2_step(int event)
     return 1;
 }
 
+int S_B2_allows(int event)
+{
+    return (event >= 0 && event < S_B2_N_EVENTS && S_B2_find(S_B2_current, event) >= 0) ? 1 : 0;
+}
+
 int S_B2_enabled(int robot, int *out)
 {
     int n = 0;

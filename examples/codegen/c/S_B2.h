@@ -73,6 +73,8 @@ void S_B2_reset(void);
 /* 1 if `event` is enabled now (the transition is taken), 0 if not or unknown
    (the state is unchanged). */
 int S_B2_step(int event);
+/* 1 if `event` is enabled now, 0 if not or unknown; the state is unchanged. */
+int S_B2_allows(int event);
 /* Writes the enabled events of `robot` into out[] (ascending), returns how many;
    out needs S_B2_MAX_ROBOT_EVENTS entries; an unknown robot gives 0. */
 int S_B2_enabled(int robot, int *out);

@@ -161,6 +161,11 @@ int S_B3_step(int event)
     return 1;
 }
 
+int S_B3_allows(int event)
+{
+    return (event >= 0 && event < S_B3_N_EVENTS && S_B3_find(S_B3_current, event) >= 0) ? 1 : 0;
+}
+
 int S_B3_enabled(int robot, int *out)
 {
     int n = 0;

@@ -155,6 +155,8 @@ void S_B3_reset(void);
 /* 1 if `event` is enabled now (the transition is taken), 0 if not or unknown
    (the state is unchanged). */
 int S_B3_step(int event);
+/* 1 if `event` is enabled now, 0 if not or unknown; the state is unchanged. */
+int S_B3_allows(int event);
 /* Writes the enabled events of `robot` into out[] (ascending), returns how many;
    out needs S_B3_MAX_ROBOT_EVENTS entries; an unknown robot gives 0. */
 int S_B3_enabled(int robot, int *out);

@@ -38,7 +38,8 @@ States (code name = model name):
 Robots (code name = model name):
   ROBOT_uav = uav
 
-API: reset(), step(event) -> bool, enabled(robot) -> list of event indices,
+API: reset(), step(event) -> bool, allows(event) -> bool, enabled(robot) ->
+list of event indices,
 state(), marked(); class Supervisor for more than one running copy.
 """
 
@@ -82,7 +83,7 @@ STATE_NAMES = (
     '(A1,t1)', '(A2,t2)', '(A3,t2)', '(A4,t3)',
     '(A5,t4)',
 )
-ROBOT_NAMES = (
+ROBOTS = (
     'uav',
 )
 EVENT_INDEX = {n: i for i, n in enumerate(EVENT_NAMES)}
@@ -96,18 +97,41 @@ OWNER = (
 MARKED = (
     True, False, True, False, False,
 )
-ROW = (
-    0, 2, 7, 11, 16, 21,
+# DELTA[state] = {event: target state}: the transitions leaving each state.
+DELTA = (
+    {  # 0: ST_A1_t1
+        EV_uav_arm: ST_A2_t2,
+        EV_uav_clear_mission: ST_A1_t1,
+    },
+    {  # 1: ST_A2_t2
+        EV_uav_disarm: ST_A1_t1,
+        EV_uav_take_off: ST_A3_t2,
+        EV_uav_receive_mission: ST_A2_t2,
+        EV_uav_time_out: ST_A1_t1,
+        EV_uav_clear_mission: ST_A1_t1,
+    },
+    {  # 2: ST_A3_t2
+        EV_uav_land: ST_A2_t2,
+        EV_uav_keep_hovering: ST_A3_t2,
+        EV_uav_return_home: ST_A3_t2,
+        EV_uav_start_mission: ST_A4_t3,
+    },
+    {  # 3: ST_A4_t3
+        EV_uav_return_home: ST_A3_t2,
+        EV_uav_keep_mission: ST_A4_t3,
+        EV_uav_finish_mission: ST_A3_t2,
+        EV_uav_time_out: ST_A3_t2,
+        EV_uav_detect_obstacle: ST_A5_t4,
+    },
+    {  # 4: ST_A5_t4
+        EV_uav_return_home: ST_A3_t2,
+        EV_uav_time_out: ST_A3_t2,
+        EV_uav_detect_obstacle: ST_A5_t4,
+        EV_uav_detect_free: ST_A4_t3,
+        EV_uav_keep_avoiding: ST_A5_t4,
+    },
 )
-TEV = (
-    0, 14, 1, 2, 8, 10, 14, 3, 4, 5, 6, 5, 7, 9, 10, 11,
-    5, 10, 11, 12, 13,
-)
-TDST = (
-    1, 0, 0, 2, 1, 0, 0, 1, 2, 2, 3, 2, 3, 2, 2, 4,
-    2, 2, 4, 3, 4,
-)
-ROBOT_EVENTS = (
+EVENTS_OF_ROBOT = (
     (0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14),
 )
 
@@ -122,27 +146,24 @@ class Supervisor:
         """Back to the initial state."""
         self.current = INITIAL
 
-    def _find(self, state, event):
-        for k in range(ROW[state], ROW[state + 1]):
-            if TEV[k] == event:
-                return k
-        return -1
-
     def step(self, event):
         """True if ``event`` (an index) is enabled now, and take it; False leaves the state."""
-        if not 0 <= event < N_EVENTS:
+        target = DELTA[self.current].get(event)
+        if target is None:
             return False
-        k = self._find(self.current, event)
-        if k < 0:
-            return False
-        self.current = TDST[k]
+        self.current = target
         return True
+
+    def allows(self, event):
+        """Whether ``event`` (an index) is enabled now; the state is unchanged."""
+        return event in DELTA[self.current]
 
     def enabled(self, robot):
         """Indices of ``robot``'s events enabled now, ascending ([] for an unknown robot)."""
         if not 0 <= robot < N_ROBOTS:
             return []
-        return [e for e in ROBOT_EVENTS[robot] if self._find(self.current, e) >= 0]
+        out = DELTA[self.current]
+        return [e for e in EVENTS_OF_ROBOT[robot] if e in out]
 
     def state(self):
         """Current state index."""
@@ -156,6 +177,7 @@ class Supervisor:
 _DEFAULT = Supervisor()
 reset = _DEFAULT.reset
 step = _DEFAULT.step
+allows = _DEFAULT.allows
 enabled = _DEFAULT.enabled
 state = _DEFAULT.state
 marked = _DEFAULT.marked

@@ -34,7 +34,8 @@ Robots (code name = model name):
   ROBOT_ugv1 = ugv1
   ROBOT_ugv2 = ugv2
 
-API: reset(), step(event) -> bool, enabled(robot) -> list of event indices,
+API: reset(), step(event) -> bool, allows(event) -> bool, enabled(robot) ->
+list of event indices,
 state(), marked(); class Supervisor for more than one running copy.
 """
 
@@ -73,7 +74,7 @@ STATE_NAMES = (
     'm1', 'm2', 'm3', 'm4',
     'm5',
 )
-ROBOT_NAMES = (
+ROBOTS = (
     'uav', 'ugv1', 'ugv2',
 )
 EVENT_INDEX = {n: i for i, n in enumerate(EVENT_NAMES)}
@@ -87,18 +88,45 @@ OWNER = (
 MARKED = (
     True, False, False, False, False,
 )
-ROW = (
-    0, 4, 11, 16, 19, 25,
+# DELTA[state] = {event: target state}: the transitions leaving each state.
+DELTA = (
+    {  # 0: ST_m1
+        EV_uav_receive_mission: ST_m2,
+        EV_uav_clear_mission: ST_m1,
+        EV_ugv1_finish_mission: ST_m1,
+        EV_ugv2_finish_mission: ST_m1,
+    },
+    {  # 1: ST_m2
+        EV_uav_receive_mission: ST_m2,
+        EV_uav_take_off: ST_m2,
+        EV_uav_land: ST_m2,
+        EV_uav_clear_mission: ST_m1,
+        EV_uav_start_mission: ST_m3,
+        EV_ugv1_finish_mission: ST_m2,
+        EV_ugv2_finish_mission: ST_m2,
+    },
+    {  # 2: ST_m3
+        EV_uav_start_mission: ST_m3,
+        EV_uav_finish_mission: ST_m4,
+        EV_uav_keep_mission: ST_m3,
+        EV_ugv1_finish_mission: ST_m5,
+        EV_ugv2_finish_mission: ST_m5,
+    },
+    {  # 3: ST_m4
+        EV_uav_start_mission: ST_m3,
+        EV_ugv1_finish_mission: ST_m5,
+        EV_ugv2_finish_mission: ST_m5,
+    },
+    {  # 4: ST_m5
+        EV_uav_land: ST_m1,
+        EV_uav_start_mission: ST_m5,
+        EV_uav_finish_mission: ST_m5,
+        EV_uav_keep_mission: ST_m5,
+        EV_ugv1_finish_mission: ST_m5,
+        EV_ugv2_finish_mission: ST_m5,
+    },
 )
-TEV = (
-    0, 3, 7, 8, 0, 1, 2, 3, 4, 7, 8, 4, 5, 6, 7, 8,
-    4, 7, 8, 2, 4, 5, 6, 7, 8,
-)
-TDST = (
-    1, 0, 0, 0, 1, 1, 1, 0, 2, 1, 1, 2, 3, 2, 4, 4,
-    2, 4, 4, 0, 4, 4, 4, 4, 4,
-)
-ROBOT_EVENTS = (
+EVENTS_OF_ROBOT = (
     (0, 1, 2, 3, 4, 5, 6),
     (7,),
     (8,),
@@ -115,27 +143,24 @@ class Supervisor:
         """Back to the initial state."""
         self.current = INITIAL
 
-    def _find(self, state, event):
-        for k in range(ROW[state], ROW[state + 1]):
-            if TEV[k] == event:
-                return k
-        return -1
-
     def step(self, event):
         """True if ``event`` (an index) is enabled now, and take it; False leaves the state."""
-        if not 0 <= event < N_EVENTS:
+        target = DELTA[self.current].get(event)
+        if target is None:
             return False
-        k = self._find(self.current, event)
-        if k < 0:
-            return False
-        self.current = TDST[k]
+        self.current = target
         return True
+
+    def allows(self, event):
+        """Whether ``event`` (an index) is enabled now; the state is unchanged."""
+        return event in DELTA[self.current]
 
     def enabled(self, robot):
         """Indices of ``robot``'s events enabled now, ascending ([] for an unknown robot)."""
         if not 0 <= robot < N_ROBOTS:
             return []
-        return [e for e in ROBOT_EVENTS[robot] if self._find(self.current, e) >= 0]
+        out = DELTA[self.current]
+        return [e for e in EVENTS_OF_ROBOT[robot] if e in out]
 
     def state(self):
         """Current state index."""
@@ -149,6 +174,7 @@ class Supervisor:
 _DEFAULT = Supervisor()
 reset = _DEFAULT.reset
 step = _DEFAULT.step
+allows = _DEFAULT.allows
 enabled = _DEFAULT.enabled
 state = _DEFAULT.state
 marked = _DEFAULT.marked

@@ -73,7 +73,8 @@ Robots (code name = model name):
   ROBOT_ugv1 = ugv1
   ROBOT_ugv2 = ugv2
 
-API: reset(), step(event) -> bool, enabled(robot) -> list of event indices,
+API: reset(), step(event) -> bool, allows(event) -> bool, enabled(robot) ->
+list of event indices,
 state(), marked(); class Supervisor for more than one running copy.
 """
 
@@ -160,7 +161,7 @@ STATE_NAMES = (
     '(B1,B3,s4)', '(B1,B4,s4)', '(B4,B1,s4)', '(B1,B3,s1)',
     '(B1,B4,s1)', '(B4,B1,s1)',
 )
-ROBOT_NAMES = (
+ROBOTS = (
     'ugv1', 'ugv2',
 )
 EVENT_INDEX = {n: i for i, n in enumerate(EVENT_NAMES)}
@@ -179,35 +180,230 @@ MARKED = (
     False, False, False, False, False, False, False, False,
     False, True, True, False, False, False,
 )
-ROW = (
-    0, 2, 6, 12, 18, 22, 29, 35, 39, 46, 51, 53, 61, 66, 74, 78,
-    85, 89, 96, 106, 111, 115, 120, 123, 127, 130, 136, 142, 146, 153, 160,
+# DELTA[state] = {event: target state}: the transitions leaving each state.
+DELTA = (
+    {  # 0: ST_B1_B1_s3
+        EV_ugv1_receive_mission: ST_B1_B1_s1,
+        EV_ugv2_receive_mission: ST_B1_B1_s1,
+    },
+    {  # 1: ST_B1_B1_s1
+        EV_ugv1_start_mission: ST_B2_B1_s2,
+        EV_ugv1_receive_mission: ST_B1_B1_s1,
+        EV_ugv2_start_mission: ST_B1_B2_s2,
+        EV_ugv2_receive_mission: ST_B1_B1_s1,
+    },
+    {  # 2: ST_B2_B1_s2
+        EV_ugv1_detect_obstacle: ST_B3_B1_s2,
+        EV_ugv1_network_connected: ST_B4_B1_s2,
+        EV_ugv1_keep_mission: ST_B2_B1_s2,
+        EV_ugv1_clear_mission: ST_B1_B1_s3,
+        EV_ugv2_start_mission: ST_B2_B2_s2,
+        EV_ugv2_receive_mission: ST_B2_B1_s2,
+    },
+    {  # 3: ST_B1_B2_s2
+        EV_ugv1_start_mission: ST_B2_B2_s2,
+        EV_ugv1_receive_mission: ST_B1_B2_s2,
+        EV_ugv2_detect_obstacle: ST_B1_B3_s2,
+        EV_ugv2_network_connected: ST_B1_B4_s2,
+        EV_ugv2_keep_mission: ST_B1_B2_s2,
+        EV_ugv2_clear_mission: ST_B1_B1_s3,
+    },
+    {  # 4: ST_B3_B1_s2
+        EV_ugv1_detect_free: ST_B2_B1_s2,
+        EV_ugv1_keep_avoiding: ST_B3_B1_s2,
+        EV_ugv2_start_mission: ST_B3_B2_s2,
+        EV_ugv2_receive_mission: ST_B3_B1_s2,
+    },
+    {  # 5: ST_B4_B1_s2
+        EV_ugv1_detect_obstacle: ST_B3_B1_s2,
+        EV_ugv1_network_disconnected: ST_B2_B1_s2,
+        EV_ugv1_keep_formation: ST_B4_B1_s2,
+        EV_ugv1_finish_mission: ST_B1_B1_s4,
+        EV_ugv1_break_formation: ST_B2_B1_s2,
+        EV_ugv2_start_mission: ST_B4_B2_s2,
+        EV_ugv2_receive_mission: ST_B4_B1_s2,
+    },
+    {  # 6: ST_B2_B2_s2
+        EV_ugv1_detect_obstacle: ST_B3_B2_s2,
+        EV_ugv1_network_connected: ST_B4_B2_s2,
+        EV_ugv1_keep_mission: ST_B2_B2_s2,
+        EV_ugv2_detect_obstacle: ST_B2_B3_s2,
+        EV_ugv2_network_connected: ST_B2_B4_s2,
+        EV_ugv2_keep_mission: ST_B2_B2_s2,
+    },
+    {  # 7: ST_B1_B3_s2
+        EV_ugv1_start_mission: ST_B2_B3_s2,
+        EV_ugv1_receive_mission: ST_B1_B3_s2,
+        EV_ugv2_detect_free: ST_B1_B2_s2,
+        EV_ugv2_keep_avoiding: ST_B1_B3_s2,
+    },
+    {  # 8: ST_B1_B4_s2
+        EV_ugv1_start_mission: ST_B2_B4_s2,
+        EV_ugv1_receive_mission: ST_B1_B4_s2,
+        EV_ugv2_detect_obstacle: ST_B1_B3_s2,
+        EV_ugv2_network_disconnected: ST_B1_B2_s2,
+        EV_ugv2_keep_formation: ST_B1_B4_s2,
+        EV_ugv2_finish_mission: ST_B1_B1_s4,
+        EV_ugv2_break_formation: ST_B1_B2_s2,
+    },
+    {  # 9: ST_B3_B2_s2
+        EV_ugv1_detect_free: ST_B2_B2_s2,
+        EV_ugv1_keep_avoiding: ST_B3_B2_s2,
+        EV_ugv2_detect_obstacle: ST_B3_B3_s2,
+        EV_ugv2_network_connected: ST_B3_B4_s2,
+        EV_ugv2_keep_mission: ST_B3_B2_s2,
+    },
+    {  # 10: ST_B1_B1_s4
+        EV_ugv1_receive_mission: ST_B1_B1_s1,
+        EV_ugv2_receive_mission: ST_B1_B1_s1,
+    },
+    {  # 11: ST_B4_B2_s2
+        EV_ugv1_detect_obstacle: ST_B3_B2_s2,
+        EV_ugv1_network_disconnected: ST_B2_B2_s2,
+        EV_ugv1_keep_formation: ST_B4_B2_s2,
+        EV_ugv1_finish_mission: ST_B1_B2_s4,
+        EV_ugv1_break_formation: ST_B2_B2_s2,
+        EV_ugv2_detect_obstacle: ST_B4_B3_s2,
+        EV_ugv2_network_connected: ST_B4_B4_s2,
+        EV_ugv2_keep_mission: ST_B4_B2_s2,
+    },
+    {  # 12: ST_B2_B3_s2
+        EV_ugv1_detect_obstacle: ST_B3_B3_s2,
+        EV_ugv1_network_connected: ST_B4_B3_s2,
+        EV_ugv1_keep_mission: ST_B2_B3_s2,
+        EV_ugv2_detect_free: ST_B2_B2_s2,
+        EV_ugv2_keep_avoiding: ST_B2_B3_s2,
+    },
+    {  # 13: ST_B2_B4_s2
+        EV_ugv1_detect_obstacle: ST_B3_B4_s2,
+        EV_ugv1_network_connected: ST_B4_B4_s2,
+        EV_ugv1_keep_mission: ST_B2_B4_s2,
+        EV_ugv2_detect_obstacle: ST_B2_B3_s2,
+        EV_ugv2_network_disconnected: ST_B2_B2_s2,
+        EV_ugv2_keep_formation: ST_B2_B4_s2,
+        EV_ugv2_finish_mission: ST_B2_B1_s4,
+        EV_ugv2_break_formation: ST_B2_B2_s2,
+    },
+    {  # 14: ST_B3_B3_s2
+        EV_ugv1_detect_free: ST_B2_B3_s2,
+        EV_ugv1_keep_avoiding: ST_B3_B3_s2,
+        EV_ugv2_detect_free: ST_B3_B2_s2,
+        EV_ugv2_keep_avoiding: ST_B3_B3_s2,
+    },
+    {  # 15: ST_B3_B4_s2
+        EV_ugv1_detect_free: ST_B2_B4_s2,
+        EV_ugv1_keep_avoiding: ST_B3_B4_s2,
+        EV_ugv2_detect_obstacle: ST_B3_B3_s2,
+        EV_ugv2_network_disconnected: ST_B3_B2_s2,
+        EV_ugv2_keep_formation: ST_B3_B4_s2,
+        EV_ugv2_finish_mission: ST_B3_B1_s4,
+        EV_ugv2_break_formation: ST_B3_B2_s2,
+    },
+    {  # 16: ST_B1_B2_s4
+        EV_ugv1_receive_mission: ST_B1_B2_s1,
+        EV_ugv2_detect_obstacle: ST_B1_B3_s4,
+        EV_ugv2_network_connected: ST_B1_B4_s4,
+        EV_ugv2_keep_mission: ST_B1_B2_s4,
+    },
+    {  # 17: ST_B4_B3_s2
+        EV_ugv1_detect_obstacle: ST_B3_B3_s2,
+        EV_ugv1_network_disconnected: ST_B2_B3_s2,
+        EV_ugv1_keep_formation: ST_B4_B3_s2,
+        EV_ugv1_finish_mission: ST_B1_B3_s4,
+        EV_ugv1_break_formation: ST_B2_B3_s2,
+        EV_ugv2_detect_free: ST_B4_B2_s2,
+        EV_ugv2_keep_avoiding: ST_B4_B3_s2,
+    },
+    {  # 18: ST_B4_B4_s2
+        EV_ugv1_detect_obstacle: ST_B3_B4_s2,
+        EV_ugv1_network_disconnected: ST_B2_B4_s2,
+        EV_ugv1_keep_formation: ST_B4_B4_s2,
+        EV_ugv1_finish_mission: ST_B1_B4_s4,
+        EV_ugv1_break_formation: ST_B2_B4_s2,
+        EV_ugv2_detect_obstacle: ST_B4_B3_s2,
+        EV_ugv2_network_disconnected: ST_B4_B2_s2,
+        EV_ugv2_keep_formation: ST_B4_B4_s2,
+        EV_ugv2_finish_mission: ST_B4_B1_s4,
+        EV_ugv2_break_formation: ST_B4_B2_s2,
+    },
+    {  # 19: ST_B1_B2_s1
+        EV_ugv1_start_mission: ST_B2_B2_s2,
+        EV_ugv1_receive_mission: ST_B1_B2_s1,
+        EV_ugv2_detect_obstacle: ST_B1_B3_s1,
+        EV_ugv2_network_connected: ST_B1_B4_s1,
+        EV_ugv2_keep_mission: ST_B1_B2_s1,
+    },
+    {  # 20: ST_B2_B1_s4
+        EV_ugv1_detect_obstacle: ST_B3_B1_s4,
+        EV_ugv1_network_connected: ST_B4_B1_s4,
+        EV_ugv1_keep_mission: ST_B2_B1_s4,
+        EV_ugv2_receive_mission: ST_B2_B1_s1,
+    },
+    {  # 21: ST_B2_B1_s1
+        EV_ugv1_detect_obstacle: ST_B3_B1_s1,
+        EV_ugv1_network_connected: ST_B4_B1_s1,
+        EV_ugv1_keep_mission: ST_B2_B1_s1,
+        EV_ugv2_start_mission: ST_B2_B2_s2,
+        EV_ugv2_receive_mission: ST_B2_B1_s1,
+    },
+    {  # 22: ST_B3_B1_s4
+        EV_ugv1_detect_free: ST_B2_B1_s4,
+        EV_ugv1_keep_avoiding: ST_B3_B1_s4,
+        EV_ugv2_receive_mission: ST_B3_B1_s1,
+    },
+    {  # 23: ST_B3_B1_s1
+        EV_ugv1_detect_free: ST_B2_B1_s1,
+        EV_ugv1_keep_avoiding: ST_B3_B1_s1,
+        EV_ugv2_start_mission: ST_B3_B2_s2,
+        EV_ugv2_receive_mission: ST_B3_B1_s1,
+    },
+    {  # 24: ST_B1_B3_s4
+        EV_ugv1_receive_mission: ST_B1_B3_s1,
+        EV_ugv2_detect_free: ST_B1_B2_s4,
+        EV_ugv2_keep_avoiding: ST_B1_B3_s4,
+    },
+    {  # 25: ST_B1_B4_s4
+        EV_ugv1_receive_mission: ST_B1_B4_s1,
+        EV_ugv2_detect_obstacle: ST_B1_B3_s4,
+        EV_ugv2_network_disconnected: ST_B1_B2_s4,
+        EV_ugv2_keep_formation: ST_B1_B4_s4,
+        EV_ugv2_finish_mission: ST_B1_B1_s4,
+        EV_ugv2_break_formation: ST_B1_B2_s4,
+    },
+    {  # 26: ST_B4_B1_s4
+        EV_ugv1_detect_obstacle: ST_B3_B1_s4,
+        EV_ugv1_network_disconnected: ST_B2_B1_s4,
+        EV_ugv1_keep_formation: ST_B4_B1_s4,
+        EV_ugv1_finish_mission: ST_B1_B1_s4,
+        EV_ugv1_break_formation: ST_B2_B1_s4,
+        EV_ugv2_receive_mission: ST_B4_B1_s1,
+    },
+    {  # 27: ST_B1_B3_s1
+        EV_ugv1_start_mission: ST_B2_B3_s2,
+        EV_ugv1_receive_mission: ST_B1_B3_s1,
+        EV_ugv2_detect_free: ST_B1_B2_s1,
+        EV_ugv2_keep_avoiding: ST_B1_B3_s1,
+    },
+    {  # 28: ST_B1_B4_s1
+        EV_ugv1_start_mission: ST_B2_B4_s2,
+        EV_ugv1_receive_mission: ST_B1_B4_s1,
+        EV_ugv2_detect_obstacle: ST_B1_B3_s1,
+        EV_ugv2_network_disconnected: ST_B1_B2_s1,
+        EV_ugv2_keep_formation: ST_B1_B4_s1,
+        EV_ugv2_finish_mission: ST_B1_B1_s1,
+        EV_ugv2_break_formation: ST_B1_B2_s1,
+    },
+    {  # 29: ST_B4_B1_s1
+        EV_ugv1_detect_obstacle: ST_B3_B1_s1,
+        EV_ugv1_network_disconnected: ST_B2_B1_s1,
+        EV_ugv1_keep_formation: ST_B4_B1_s1,
+        EV_ugv1_finish_mission: ST_B1_B1_s1,
+        EV_ugv1_break_formation: ST_B2_B1_s1,
+        EV_ugv2_start_mission: ST_B4_B2_s2,
+        EV_ugv2_receive_mission: ST_B4_B1_s1,
+    },
 )
-TEV = (
-    8, 20, 0, 8, 12, 20, 1, 4, 7, 10, 12, 20, 0, 8, 13, 16,
-    19, 22, 2, 3, 12, 20, 1, 5, 6, 9, 11, 12, 20, 1, 4, 7,
-    13, 16, 19, 0, 8, 14, 15, 0, 8, 13, 17, 18, 21, 23, 2, 3,
-    13, 16, 19, 8, 20, 1, 5, 6, 9, 11, 13, 16, 19, 1, 4, 7,
-    14, 15, 1, 4, 7, 13, 17, 18, 21, 23, 2, 3, 14, 15, 2, 3,
-    13, 17, 18, 21, 23, 8, 13, 16, 19, 1, 5, 6, 9, 11, 14, 15,
-    1, 5, 6, 9, 11, 13, 17, 18, 21, 23, 0, 8, 13, 16, 19, 1,
-    4, 7, 20, 1, 4, 7, 12, 20, 2, 3, 20, 2, 3, 12, 20, 8,
-    14, 15, 8, 13, 17, 18, 21, 23, 1, 5, 6, 9, 11, 20, 0, 8,
-    14, 15, 0, 8, 13, 17, 18, 21, 23, 1, 5, 6, 9, 11, 12, 20,
-)
-TDST = (
-    1, 1, 2, 1, 3, 1, 4, 5, 2, 0, 6, 2, 6, 3, 7, 8,
-    3, 0, 2, 4, 9, 4, 4, 2, 5, 10, 2, 11, 5, 9, 11, 6,
-    12, 13, 6, 12, 7, 3, 7, 13, 8, 7, 3, 8, 10, 3, 6, 9,
-    14, 15, 9, 1, 1, 9, 6, 11, 16, 6, 17, 18, 11, 14, 17, 12,
-    6, 12, 15, 18, 13, 12, 6, 13, 20, 6, 12, 14, 9, 14, 13, 15,
-    14, 9, 15, 22, 9, 19, 24, 25, 16, 14, 12, 17, 24, 12, 11, 17,
-    15, 13, 18, 25, 13, 17, 11, 18, 26, 11, 6, 19, 27, 28, 19, 22,
-    26, 20, 21, 23, 29, 21, 6, 21, 20, 22, 23, 21, 23, 9, 23, 27,
-    16, 24, 28, 24, 16, 25, 10, 16, 22, 20, 26, 10, 20, 29, 12, 27,
-    19, 27, 13, 28, 27, 19, 28, 1, 19, 23, 21, 29, 1, 21, 11, 29,
-)
-ROBOT_EVENTS = (
+EVENTS_OF_ROBOT = (
     (0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11),
     (12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23),
 )
@@ -223,27 +419,24 @@ class Supervisor:
         """Back to the initial state."""
         self.current = INITIAL
 
-    def _find(self, state, event):
-        for k in range(ROW[state], ROW[state + 1]):
-            if TEV[k] == event:
-                return k
-        return -1
-
     def step(self, event):
         """True if ``event`` (an index) is enabled now, and take it; False leaves the state."""
-        if not 0 <= event < N_EVENTS:
+        target = DELTA[self.current].get(event)
+        if target is None:
             return False
-        k = self._find(self.current, event)
-        if k < 0:
-            return False
-        self.current = TDST[k]
+        self.current = target
         return True
+
+    def allows(self, event):
+        """Whether ``event`` (an index) is enabled now; the state is unchanged."""
+        return event in DELTA[self.current]
 
     def enabled(self, robot):
         """Indices of ``robot``'s events enabled now, ascending ([] for an unknown robot)."""
         if not 0 <= robot < N_ROBOTS:
             return []
-        return [e for e in ROBOT_EVENTS[robot] if self._find(self.current, e) >= 0]
+        out = DELTA[self.current]
+        return [e for e in EVENTS_OF_ROBOT[robot] if e in out]
 
     def state(self):
         """Current state index."""
@@ -257,6 +450,7 @@ class Supervisor:
 _DEFAULT = Supervisor()
 reset = _DEFAULT.reset
 step = _DEFAULT.step
+allows = _DEFAULT.allows
 enabled = _DEFAULT.enabled
 state = _DEFAULT.state
 marked = _DEFAULT.marked
