@@ -917,7 +917,8 @@ def serve(
     """Run the supervisors of a system as a process on Eclipse Zenoh until stopped.
 
     \b
-    Example: hshc serve models/field_team.yaml --listen tcp/127.0.0.1:7447
+    It runs until SIGTERM or Ctrl-C.  To try it: hshc serve models/field_team.yaml, and in
+    another shell: hshc simulate scenarios/case1.yaml --bus zenoh --out out/bus
 
     Robots report events on PREFIX/robot/<robot>/event; after every event the process
     publishes PREFIX/state and each robot's PREFIX/robot/<robot>/enabled (JSON, see
