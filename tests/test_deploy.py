@@ -8,6 +8,7 @@ the ``eclipse-zenoh`` package is missing (``pip install 'hshc[deploy]'``).
 from __future__ import annotations
 
 import json
+import re
 import signal
 import socket
 import subprocess
@@ -171,6 +172,7 @@ def _trace(args: list[str], out: Path) -> str:
 
 def test_simulate_against_serve_gives_the_in_process_trace(tmp_path: Path) -> None:
     pytest.importorskip("zenoh")
+    pytest.importorskip("pybullet")
     endpoint = f"tcp/127.0.0.1:{_free_port()}"
     with _serve(endpoint):
         bus = _trace(["--bus", "zenoh", "--connect", endpoint], tmp_path / "bus")
@@ -202,3 +204,27 @@ def test_serve_rejects_a_bad_endpoint() -> None:
         text=True,
     )
     assert r.returncode == 2 and "bad Zenoh endpoint" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_a_robot_without_hshc_talks_to_serve() -> None:
+    """examples/deploy/robot.py (plain zenoh and json, as docs/deploy.md shows) against serve."""
+    pytest.importorskip("zenoh")
+    script = REPO / "examples" / "deploy" / "robot.py"
+    text = script.read_text()
+    assert not re.search(r"^\s*(import|from)\s+hshc\b", text, re.MULTILINE)
+    endpoint = f"tcp/127.0.0.1:{_free_port()}"
+    events = ["uav.arm", "uav.arm", "uav.disarm"]
+    with _serve(endpoint):
+        r = subprocess.run(
+            [sys.executable, str(script), endpoint, "hshc/field_team", "uav", *events],
+            capture_output=True,
+            text=True,
+        )
+    assert r.returncode == 0, r.stderr
+    lines = [ln.split() for ln in r.stdout.splitlines()]
+    assert [ln[:2] for ln in lines] == [
+        ["uav.arm", "accepted"],
+        ["uav.arm", "refused"],
+        ["uav.disarm", "accepted"],
+    ]
+    assert "uav.disarm" in lines[0][2:] and "uav.arm" in lines[2][2:]
