@@ -13,10 +13,12 @@ import signal
 import socket
 import subprocess
 import sys
+import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 from functools import cache
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -140,6 +142,15 @@ def test_serve_answers_events_and_shows_a_dropped_robot_as_stale() -> None:
             snap = watcher.snapshot()
             assert snap["supervisors"] == ["S_A1", "S_A2", "S_A3", "S_B1", "S_B2", "S_B3"]
             assert snap["stale"] == ["uav", "ugv1", "ugv2"] and snap["enabled"]["uav"] == []
+            cdr: list[bytes] = []
+            got = threading.Condition()
+
+            def on_cdr(sample: Any) -> None:
+                with got:
+                    cdr.append(sample.payload.to_bytes())
+                    got.notify_all()
+
+            watcher.session.declare_subscriber("hshc/field_team/robot/uav/enabled/cdr", on_cdr)
             uav = BusClient("hshc/field_team", ["uav"], [endpoint], timeout=30)
             assert uav.wait_connected()["stale"] == ["ugv1", "ugv2"]
             m = uav.report("uav", "uav.arm")
@@ -147,10 +158,21 @@ def test_serve_answers_events_and_shows_a_dropped_robot_as_stale() -> None:
             assert "uav.disarm" in m["enabled"]["uav"] and "uav.arm" not in m["enabled"]["uav"]
             m = uav.report("uav", "uav.arm")  # refused: already armed
             assert m["after"]["accepted"] is False and m["seq"] == 2
+            from hshc.deploy.cdr import decode_enabled
+
+            with got:  # the ROS 2 (CDR) message of the same answer
+                assert got.wait_for(lambda: any(decode_enabled(b)["seq"] == 2 for b in cdr), 60)
+            last = [decode_enabled(b) for b in cdr if decode_enabled(b)["seq"] == 2][-1]
+            assert last == {
+                "robot": "uav",
+                "seq": 2,
+                "stale": False,
+                "enabled": m["enabled"]["uav"],
+            }
             uav.close()  # the connection drops: uav is stale, nothing of it enabled
             with watcher._cond:
-                watcher._cond.wait_for(
-                    lambda: bool(watcher.last and "uav" in watcher.last["stale"])
+                assert watcher._cond.wait_for(
+                    lambda: bool(watcher.last and "uav" in watcher.last["stale"]), 60
                 )
             assert watcher.last is not None and watcher.last["enabled"]["uav"] == []
         finally:
@@ -228,3 +250,43 @@ def test_a_robot_without_hshc_talks_to_serve() -> None:
         ["uav.disarm", "accepted"],
     ]
     assert "uav.disarm" in lines[0][2:] and "uav.arm" in lines[2][2:]
+
+
+@pytest.mark.parametrize(
+    "msg",
+    [
+        ("uav", 0, False, []),
+        ("ugv1", 3, True, ["ugv1.arm"]),
+        ("é-bot", 2**40 + 5, False, ["a", "bb", "ccc", "dddd", "", "ü.x"]),
+    ],
+)
+def test_cdr_message_matches_the_ros2_serializer(msg: tuple) -> None:
+    """hshc.deploy.cdr writes what a ROS 2 CDR serializer (rosbags) writes, and reads it."""
+    from hshc.deploy.cdr import (
+        ENABLED_EVENTS_MSG,
+        ENABLED_EVENTS_TYPE,
+        decode_enabled,
+        encode_enabled,
+    )
+
+    typesys = pytest.importorskip("rosbags.typesys")
+    store = typesys.get_typestore(typesys.Stores.ROS2_HUMBLE)
+    store.register(typesys.get_types_from_msg(ENABLED_EVENTS_MSG, ENABLED_EVENTS_TYPE))
+    robot, seq, stale, enabled = msg
+    ref = store.types[ENABLED_EVENTS_TYPE](robot=robot, seq=seq, stale=stale, enabled=enabled)
+    want = bytes(store.serialize_cdr(ref, ENABLED_EVENTS_TYPE))
+    got = encode_enabled(robot, seq, stale, enabled)
+    assert got == want
+    assert decode_enabled(got) == {"robot": robot, "seq": seq, "stale": stale, "enabled": enabled}
+    back = store.deserialize_cdr(got, ENABLED_EVENTS_TYPE)
+    assert (back.robot, back.seq, back.stale, list(back.enabled)) == msg[:3] + (enabled,)
+
+
+def test_cdr_reader_refuses_cut_messages() -> None:
+    from hshc.deploy.cdr import decode_enabled, encode_enabled
+
+    data = encode_enabled("uav", 1, False, ["uav.arm"])
+    with pytest.raises(ProtocolError):
+        decode_enabled(data[:-3])
+    with pytest.raises(ProtocolError):
+        decode_enabled(b"\x01\x00" + data[2:])

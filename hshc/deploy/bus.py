@@ -2,10 +2,11 @@
 
 :class:`SupervisorServer` (``hshc serve``) subscribes to ``P/robot/*/event``, runs a
 :class:`~hshc.deploy.protocol.TeamSupervisor`, and after every event publishes
-``P/state`` and each robot's ``P/robot/<r>/enabled``; it answers ``P/snapshot`` queries
-and follows the robots' liveliness tokens ``P/alive/<r>`` (a robot whose token goes is
-stale).  :class:`BusClient` reports events and waits for the answer; :class:`BusBank`
-wraps it in the interface of :class:`hshc.sim.supervision.SupervisorBank`, so the
+``P/state`` and each robot's ``P/robot/<r>/enabled`` (JSON) and
+``P/robot/<r>/enabled/cdr`` (the ROS 2 message of :mod:`hshc.deploy.cdr`); it answers
+``P/snapshot`` queries and follows the robots' liveliness tokens ``P/alive/<r>`` (a robot
+whose token goes is stale).  :class:`BusClient` reports events and waits for the answer;
+:class:`BusBank` wraps it in the interface of :class:`hshc.sim.supervision.SupervisorBank`, so the
 simulator's runtime can be the plant of a supervisor process.
 
 Sessions are Zenoh peers with multicast scouting off that listen and connect only on the
@@ -25,6 +26,7 @@ from hshc import __version__
 from hshc.des import Automaton
 from hshc.errors import HshcError
 
+from .cdr import encode_enabled
 from .protocol import Keys, ProtocolError, TeamSupervisor, decode_event, encode
 
 __all__ = [
@@ -126,6 +128,7 @@ class SupervisorServer:
         self.session = _open(zenoh_config(listen=listen))
         k = self.keys
         self._pubs = {r: self.session.declare_publisher(k.enabled(r)) for r in team.robot_events}
+        self._cdr = {r: self.session.declare_publisher(k.enabled_cdr(r)) for r in team.robot_events}
         self._state_pub = self.session.declare_publisher(k.state)
         self._subs = [
             self.session.declare_subscriber(k.all_events, self._on_event),
@@ -139,7 +142,9 @@ class SupervisorServer:
     def _publish(self, msg: Mapping[str, Any]) -> None:
         self._state_pub.put(encode(msg))
         for r, pub in self._pubs.items():
-            pub.put(encode(self.team.robot_message(r, msg)))
+            one = self.team.robot_message(r, msg)
+            pub.put(encode(one))
+            self._cdr[r].put(encode_enabled(r, one["seq"], one["stale"], one["enabled"]))
 
     def _on_event(self, sample: Any) -> None:
         try:

@@ -15,6 +15,8 @@ key                       who writes    message
 ========================  ============  ==============================================
 ``P/robot/<r>/event``     robot ``r``   ``{"robot", "event", "id"}``: an event happened
 ``P/robot/<r>/enabled``   supervisor    ``{"robot", "seq", "stale", "enabled", "after"}``
+``P/robot/<r>/enabled/``  supervisor    the same (without ``after``) as the ROS 2 message
+``cdr``                                 ``hshc_msgs/msg/EnabledEvents`` in CDR
 ``P/state``               supervisor    ``{"seq", "after", "states", "marked", "stale",
                                         "enabled"}`` after every event and change
 ``P/snapshot``            supervisor    (queryable) the ``P/state`` message plus
@@ -85,6 +87,16 @@ class Keys:
             Instance name.
         """
         return f"{self.prefix}/robot/{robot}/enabled"
+
+    def enabled_cdr(self, robot: str) -> str:
+        """Where ``robot``'s enabled events are published as CDR (:mod:`hshc.deploy.cdr`).
+
+        Parameters
+        ----------
+        robot : str
+            Instance name.
+        """
+        return f"{self.prefix}/robot/{robot}/enabled/cdr"
 
     def alive(self, robot: str) -> str:
         """``robot``'s liveliness token.
