@@ -16,6 +16,7 @@ import math
 import time as _time
 from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -28,7 +29,7 @@ from .generator import PriorityExecutive, RandomExecutive
 from .loop import Simulation, run
 from .network import network_events
 from .result import RunInfo, RunResult, summarize
-from .runtime import HybridRobot, Runtime
+from .runtime import HybridRobot, Runtime, SupervisorBank
 from .scenario import Scenario, attached_hosts
 from .world import World, orchard_obstacles
 
@@ -121,6 +122,7 @@ def simulate(
     inject: Sequence[tuple[float, str, str]] = (),
     supervision: bool = True,
     executive: str = "priority",
+    bus: Callable[[SupervisorBank], Any] | None = None,
 ) -> RunResult:
     """Run a scenario and return its trace, telemetry and summary.
 
@@ -148,6 +150,11 @@ def simulate(
     executive : {'priority', 'random'}
         The generator's priority choice, or a seeded uniform choice among every enabled
         controllable event the plant can take (a stress test).
+    bus : callable, optional
+        ``bus(bank)`` returns the bank the runtime asks instead of its in-process
+        :class:`SupervisorBank` (``hshc simulate --bus zenoh``:
+        :class:`hshc.deploy.bus.BusBank`); the closed-loop monitor keeps the in-process
+        supervisors.
 
     Raises
     ------
@@ -181,6 +188,8 @@ def simulate(
     specs = [s.automaton.renamed(s.name) for s in system.specs]
     ex = PriorityExecutive() if executive == "priority" else RandomExecutive(run_seed)
     rt = Runtime(robots, sups, specs, ex)
+    if bus is not None:  # issue 28: the supervisor process answers over a message bus
+        rt.bank = bus(rt.bank)
     bodies = [n for n in system.instances if n not in hosts]
     limit = min(f.mission.max_time, max_time if max_time is not None else math.inf)
     faults = FaultPlan(f.faults, bodies, run_seed, limit)
