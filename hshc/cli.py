@@ -73,6 +73,21 @@ class _Fail(HshcError):
     """A user-facing failure of the command line itself: message printed, exit code 2."""
 
 
+def _file_kinds(path: Path | None = None) -> None:
+    """Import the owners of the upper layers' file kinds (they register themselves in
+    :data:`hshc.model.kinds.FILE_KINDS`): the automaton files of other tools, scenarios,
+    campaigns.  With ``path``, only when the file is not of a kind already registered
+    (a model file needs none of them: no import cost for it)."""
+    if path is not None:
+        from hshc.model.kinds import kind_of
+
+        if kind_of(path) is not None:
+            return
+    import hshc.campaign  # noqa: F401
+    import hshc.sim.scenario  # noqa: F401
+    import hshc.synthesis.io  # noqa: F401
+
+
 def _err(msg: str) -> None:
     typer.echo(msg.rstrip("\n"), err=True)
 
@@ -168,8 +183,12 @@ def validate(
     \b
     Example: hshc validate models/ specs/
     """
-    from hshc.model.kinds import SUFFIXES, validate_file
+    from hshc.model.kinds import suffixes, validate_file
     from hshc.model.loader import display_path
+
+    if any(p.is_dir() for p in paths):
+        _file_kinds()  # every suffix a folder may hold
+    known = suffixes()
 
     bad = 0
     for p in paths:
@@ -181,7 +200,7 @@ def validate(
             sorted(
                 x
                 for x in p.rglob("*")
-                if x.suffix.lower() in SUFFIXES
+                if x.suffix.lower() in known
                 and x.is_file()
                 and not any(part.startswith(".") for part in x.relative_to(p).parts)
             )
@@ -189,6 +208,7 @@ def validate(
             else [p]
         )
         for f in files:
+            _file_kinds(f)
             diags = validate_file(f)
             if diags:
                 bad += 1
@@ -457,6 +477,7 @@ def _synth_system(
 
     if not path.is_file():
         raise _Fail(f"{path}: no such file")
+    _file_kinds(path)
     expect_kind(path, "system")
     sysm = load_system(path, params or None)
     res = synthesize(sysm, mode=mode, method=method, max_states=limit, progress=update)
@@ -585,6 +606,8 @@ def schema(
       # yaml-language-server: $schema=schemas/automaton.schema.json
     """
     from hshc.model.kinds import schema_texts
+
+    _file_kinds()
     from hshc.synthesis import write_files
 
     with _user_errors():
@@ -968,6 +991,7 @@ def _team_supervisors(
 
     if not system.is_file():
         raise _Fail(f"{system}: no such file")
+    _file_kinds(system)
     expect_kind(system, "system")
     sysm = load_system(system, params or None)
     res = synthesize(sysm, max_states=limit)

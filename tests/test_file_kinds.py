@@ -8,10 +8,13 @@ from pathlib import Path
 
 import pytest
 
+from hshc.cli import _file_kinds
 from hshc.model import ModelError
 from hshc.model.errors import Diagnostic
 from hshc.model.kinds import FILE_KINDS, FileKind, kind_of, schema_texts, validate_file
 from hshc.model.schema import FILE_MODELS
+
+_file_kinds()  # the upper layers register their kinds as the command line does
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -28,6 +31,18 @@ def _load_widget(path):
 
 def test_every_model_kind_and_the_simulation_kinds_are_registered():
     assert set(FILE_MODELS) | {"scenario", "campaign", "gen", "ads", "des"} == set(FILE_KINDS)
+
+
+def test_the_model_layer_names_no_upper_layer_not_even_by_string():
+    """Issue 23: the owners register their kinds; hshc/model mentions none of them."""
+    import re
+
+    ref = re.compile(r"hshc\.(sim|campaign|synthesis|export|review|control|cli)\b[\w.]*(:\w+)?")
+    for f in (ROOT / "hshc" / "model").glob("*.py"):
+        for node in ast.walk(ast.parse(f.read_text())):
+            if isinstance(node, ast.Constant) and isinstance(node.value, str):
+                # a module path as a value (importlib, 'module:attr'), not prose naming one
+                assert not ref.fullmatch(node.value.strip()), (f.name, node.value)
 
 
 def test_the_schemas_come_from_the_registry_and_match_the_checked_in_files():

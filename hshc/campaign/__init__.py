@@ -29,7 +29,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 from hshc.model.errors import Collector
-from hshc.model.kinds import read_kind_file
+from hshc.model.kinds import FileKind, read_kind_file, register
 from hshc.model.parse import display_path
 from hshc.sim.faults import FaultDecl
 
@@ -334,7 +334,7 @@ def explain(s: dict) -> tuple[str, int]:
     ), unexplained
 
 
-def _row(spec_id: str, scenario: str, fault: str, params: str, s: dict, trace_faults: int) -> dict:
+def _row(spec_id: str, scenario: str, fault: str, params: str, s: dict) -> dict:
     return {
         "run_id": spec_id,
         "scenario": scenario,
@@ -352,7 +352,7 @@ def _row(spec_id: str, scenario: str, fault: str, params: str, s: dict, trace_fa
         "collisions": int(s["collisions"]),
         "min_clearance_m": s["min_robot_obstacle_distance_m"],
         "min_robot_distance_m": s["min_robot_robot_distance_m"],
-        "fault_events": trace_faults,
+        "fault_events": int(s.get("fault_events", 0)),
         **dict(zip(("explanation", "unexplained"), explain(s), strict=True)),
     }
 
@@ -390,16 +390,14 @@ def run_one(scenario_file: str, out: str, meta: tuple[str, str, str, str]) -> di
     """
     from hshc.sim.outputs import write_outputs
     from hshc.sim.runner import simulate
-    from hshc.sim.scenario import attached_hosts, load_scenario
+    from hshc.sim.scenario import load_scenario
 
     # the workers share the cores: one ray-cast thread each (the same scans, no contention)
     os.environ["HSHC_RAY_THREADS"] = "1"
     scn = load_scenario(scenario_file)
     res = simulate(scn, supervisors=_supervisors(scn))
     write_outputs(res, out, plots=False, inputs=[Path(scenario_file), *scn.system.sources])
-    sub = attached_hosts(scn.system)
-    n = sum(1 for _t, r, _m, _e in res.trace if r in sub)
-    return _row(*meta, res.summary, n)
+    return _row(*meta, res.summary)
 
 
 def _done_row(folder: Path, meta: tuple[str, str, str, str]) -> dict | None:
@@ -409,11 +407,9 @@ def _done_row(folder: Path, meta: tuple[str, str, str, str]) -> dict | None:
         return None
     try:
         s = json.loads(p.read_text())
-        trace = (folder / "trace.csv").read_text().splitlines()[1:]
     except (OSError, ValueError):
         return None
-    n = sum(1 for line in trace if line.split(",")[1].endswith("_faults"))
-    return _row(*meta, s, n)
+    return _row(*meta, s)
 
 
 def run_campaign(
@@ -803,3 +799,6 @@ def _plots(rows: list[dict]) -> dict[str, bytes]:
     fig.tight_layout()
     out["violations_by_fault.png"] = png(fig)
     return out
+
+
+register(FileKind("campaign", load_campaign, "hshc campaign", schema=CampaignFile))

@@ -6,12 +6,13 @@ here) and ``hshc schema`` (the JSON Schemas).  A YAML file says its kind in its
 ``kind:`` key; the files of other tools are known by their suffix (``.gen``, ``.ads``,
 ``.des``).
 
-Kinds of upper layers (``scenario`` in :mod:`hshc.sim.scenario`, ``campaign`` in
-:mod:`hshc.campaign`, the automaton files of :mod:`hshc.synthesis.io`) are named by
-module path and imported only when such a file is met, so this module imports no upper
-layer (docs/engine.md, "Layers").  To add a kind: write its pydantic schema, its loader
-(raising :class:`~hshc.model.ModelError` with every problem) and one :class:`FileKind`
-line below.
+The model files' kinds are registered here.  Kinds of upper layers are registered by
+the layers that own them, with :func:`register`, when they are imported (``scenario``
+by :mod:`hshc.sim.scenario`, ``campaign`` by :mod:`hshc.campaign`, the automaton files
+of other tools by :mod:`hshc.synthesis.io`), so this module names no upper layer, not
+even by string (docs/engine.md, "Layers"); the command line imports every owner before
+it asks the table.  To add a kind: write its pydantic schema, its loader (raising
+:class:`~hshc.model.ModelError` with every problem) and register one :class:`FileKind`.
 """
 
 from __future__ import annotations
@@ -35,6 +36,8 @@ __all__ = [
     "FILE_KINDS",
     "SUFFIXES",
     "FileKind",
+    "register",
+    "suffixes",
     "expect_kind",
     "kind_of",
     "read_kind_file",
@@ -43,8 +46,11 @@ __all__ = [
 ]
 
 
-def _resolve(ref: str) -> Any:
-    """``'module:attribute'`` -> the attribute (the module is imported now)."""
+def _resolve(ref: Any) -> Any:
+    """``'module:attribute'`` -> the attribute (the module is imported now); an object
+    is itself (a kind registered by its owner gives its loader and schema directly)."""
+    if not isinstance(ref, str):
+        return ref
     module, _, attr = ref.partition(":")
     return getattr(importlib.import_module(module), attr)
 
@@ -57,16 +63,16 @@ class FileKind:
     ----------
     name : str
         The ``kind:`` value (YAML) or the suffix without its dot (``gen``).
-    loader : str
-        ``'module:function'``: ``function(path)`` reads, validates and checks the file
-        and raises an :class:`~hshc.errors.HshcError` with every problem.
+    loader : str or callable
+        ``function(path)`` (or ``'module:function'`` of this layer) reads, validates and
+        checks the file and raises an :class:`~hshc.errors.HshcError` with every problem.
     read_by : str
         The commands that read such a file (for messages).
-    schema : str or None
-        ``'module:Class'``: the kind's strict pydantic schema (``None`` for the files of
-        other tools).
-    checks : str or None
-        ``'module:function'``: ``function(path) -> list of Diagnostic`` when validation
+    schema : type, str or None
+        The kind's strict pydantic schema (or ``'module:Class'``; ``None`` for the files
+        of other tools).
+    checks : callable, str or None
+        ``function(path) -> list of Diagnostic`` when validation
         checks more than the loader does (a system file expands its team); else the
         loader is the check.
     suffix : str or None
@@ -76,10 +82,10 @@ class FileKind:
     """
 
     name: str
-    loader: str
+    loader: Any
     read_by: str
-    schema: str | None = None
-    checks: str | None = None
+    schema: Any = None
+    checks: Any = None
     suffix: str | None = None
     by_alias: bool = False
 
@@ -154,41 +160,34 @@ FILE_KINDS: dict[str, FileKind] = {
         _model_kind("specification", "SpecificationFile", "hshc synth --spec, systems"),
         _model_kind("policies", "PoliciesFile", "systems"),
         _model_kind("system", "SystemFile", "hshc synth, hshc review, scenarios"),
-        FileKind(
-            "scenario",
-            "hshc.sim.scenario:load_scenario",
-            "hshc simulate, campaigns",
-            schema="hshc.sim.scenario:ScenarioFile",
-        ),
-        FileKind(
-            "campaign",
-            "hshc.campaign:load_campaign",
-            "hshc campaign",
-            schema="hshc.campaign:CampaignFile",
-        ),
-        FileKind(
-            "gen",
-            "hshc.synthesis.io:load_automaton_file",
-            "hshc synth --plant/--spec, hshc diagram (libFAUDES)",
-            suffix=".gen",
-        ),
-        FileKind(
-            "ads",
-            "hshc.synthesis.io:load_automaton_file",
-            "hshc synth --plant/--spec, hshc diagram (TCT)",
-            suffix=".ads",
-        ),
-        FileKind(
-            "des",
-            "hshc.synthesis.io:load_automaton_file",
-            "hshc synth --plant/--spec, hshc diagram (pitct)",
-            suffix=".des",
-        ),
     )
 }
 
-#: Suffixes of the files ``hshc validate`` looks at in a folder.
-SUFFIXES: tuple[str, ...] = (".yaml", ".yml", *(k.suffix for k in FILE_KINDS.values() if k.suffix))
+
+def register(kind: FileKind) -> FileKind:
+    """Add ``kind`` to :data:`FILE_KINDS` (its owner's layer calls this on import).
+
+    Parameters
+    ----------
+    kind : FileKind
+
+    Returns
+    -------
+    FileKind
+        ``kind``, so an owner can keep it.
+    """
+    FILE_KINDS[kind.name] = kind
+    return kind
+
+
+#: Suffixes of the YAML files ``hshc validate`` looks at in a folder.
+SUFFIXES: tuple[str, ...] = (".yaml", ".yml")
+
+
+def suffixes() -> tuple[str, ...]:
+    """Suffixes of the files ``hshc validate`` looks at in a folder: YAML, and those of
+    every registered kind of another tool's files."""
+    return (*SUFFIXES, *(k.suffix for k in FILE_KINDS.values() if k.suffix))
 
 
 def kind_of(path: str | Path) -> FileKind | None:

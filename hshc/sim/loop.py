@@ -138,6 +138,7 @@ class Simulation:
         self.net = CommGraph(names, fleet.hubs, f.comm, self.dt, seed, groups)
         self.maps = RobotMaps(names, self.template)
         self.by_name = {r.name: r for r in rt.robots}
+        self.hosts = dict(hosts)
         self.attached = [r.name for r in rt.robots if r.name in hosts]
         self.log = RunLog.start(
             [*names, *self.attached],
@@ -173,7 +174,7 @@ class Simulation:
             )
         mark_maps(self.maps, self.seen, health)
         view = communicate(t, fleet, self.net, self.maps, self.by_name, self.faults, self.log)
-        fired = decide(t, self.dt, rt, quantities(fleet, self.seen, view, health, self.attached))
+        fired = decide(t, self.dt, rt, quantities(fleet, self.seen, view, health, self.hosts))
         fired += inject_due(t, rt, self.injections)
         actuate(fleet, self.by_name, self.seen, view, health, self.dt, self.subs, self.world)
         record(t, self.dt, fleet, self.by_name, self.log, self.world, tick, fired)
@@ -200,7 +201,21 @@ def fault_health(
 ) -> dict[str, Health]:
     """Reads the fault plan at ``t``; writes the missions a late offer sends now.
 
-    Returns each robot's :class:`Health` (all nominal in a run without faults)."""
+    Returns each robot's :class:`Health` (all nominal in a run without faults).
+
+    Parameters
+    ----------
+    t : float
+        Simulated time (s).
+    faults : FaultPlan
+        The run's faults.
+    names : sequence of str
+        The robots, in the graph's node order.
+    by_name : dict
+        Robot -> its hybrid robot (mode, terms, mission).
+    offers : dict
+        Robot -> when its mission is offered (None: never).
+    """
     if not faults:
         return dict.fromkeys(names, NOMINAL)
     for n, at in offers.items():
@@ -240,7 +255,25 @@ def sense(
     """Reads the bodies (through each odometry's drift), the lidars of robots running a
     sensing term (sensor ticks) and the fans of flying robots on their mission (fan
     ticks); a failed lidar returns nothing.  Returns the new :class:`Perception` (robots
-    not scanned keep their last reading)."""
+    not scanned keep their last reading).
+
+    Parameters
+    ----------
+    tick : int
+        The tick's number.
+    t : float
+        Simulated time (s).
+    fleet : Fleet
+        The run's bodies.
+    sensors : Sensors
+        The run's lidar, fan, rates and noise.
+    by_name : dict
+        Robot -> its hybrid robot (mode, terms, mission).
+    health : dict
+        Robot -> its :class:`Health` this tick.
+    before : Perception
+        Last tick's perception.
+    """
     for u in fleet.uavs:
         u.read(health[u.name].drift)
     for g in fleet.groups:
@@ -328,7 +361,25 @@ def perceived(
     """Reads the fresh scans (sensor ticks) and the robots' health; returns what the
     robots perceive: other robots as discs, then the lidar faults (no returns after a
     failure or in a dropout, extra noise in a burst; a reading not refreshed this tick
-    gets neither teammates nor noise)."""
+    gets neither teammates nor noise).
+
+    Parameters
+    ----------
+    tick : int
+        The tick's number.
+    fleet : Fleet
+        The run's bodies.
+    sensors : Sensors
+        The run's lidar, fan, rates and noise.
+    by_name : dict
+        Robot -> its hybrid robot (mode, terms, mission).
+    health : dict
+        Robot -> its :class:`Health` this tick.
+    seen : Perception
+        This tick's perception.
+    faults : FaultPlan
+        The run's faults.
+    """
     if tick % sensors.sense_every:
         return seen
     readings, rng = dict(seen.readings), sensors.lidar.max_range
@@ -380,7 +431,17 @@ def _noise(r: Reading, h: Health, rng, max_range: float) -> Reading:
 
 def mark_maps(maps: RobotMaps, seen: Perception, health: dict[str, Health]) -> None:
     """Reads the tick's hits; writes them into each robot's own map (none from a failed
-    lidar or during a dropout)."""
+    lidar or during a dropout).
+
+    Parameters
+    ----------
+    maps : RobotMaps
+        Each robot's occupancy map.
+    seen : Perception
+        This tick's perception.
+    health : dict
+        Robot -> its :class:`Health` this tick.
+    """
     for name, pts in seen.hits.items():
         h = health[name]
         if h.lidar_ok and not h.dropout:
@@ -400,7 +461,25 @@ def communicate(
     """Reads the robots' positions and the radio faults; builds the graph C of the tick,
     merges the maps over its components, gives each group the map it holds (a group
     replans if it blocks its route) and plans a group's route once one of its members'
-    missions has started.  Returns the tick's :class:`NetView`."""
+    missions has started.  Returns the tick's :class:`NetView`.
+
+    Parameters
+    ----------
+    t : float
+        Simulated time (s).
+    fleet : Fleet
+        The run's bodies.
+    net : CommGraph
+        The connectivity graph C.
+    maps : RobotMaps
+        Each robot's occupancy map.
+    by_name : dict
+        Robot -> its hybrid robot (mode, terms, mission).
+    faults : FaultPlan
+        The run's faults.
+    log : RunLog
+        The run's log.
+    """
     down = radio_down(t, faults, fleet.names) if faults else [False] * len(fleet.names)
     net.update(t, fleet.positions(), down)
     maps.relay(net.components)
@@ -420,7 +499,17 @@ def communicate(
 def radio_down(t: float, faults: FaultPlan, names: Sequence[str]) -> list[bool]:
     """Robots whose radio has no link this tick, in the graph's node order: a dead radio
     or a partition cuts every link of the robot; a packet-loss fault cuts them for a tick
-    with its probability (drawn from the faults' own stream)."""
+    with its probability (drawn from the faults' own stream).
+
+    Parameters
+    ----------
+    t : float
+        Simulated time (s).
+    faults : FaultPlan
+        The run's faults.
+    names : sequence of str
+        The robots, in the graph's node order.
+    """
 
     def down(n: str) -> bool:
         if faults.active("link_loss", n, t) or faults.active("partition", n, t):
@@ -433,9 +522,28 @@ def radio_down(t: float, faults: FaultPlan, names: Sequence[str]) -> list[bool]:
 
 # --------------------------------------------------------------------------- 3. decide
 def quantities(
-    fleet: Fleet, seen: Perception, view: NetView, health: dict[str, Health], attached=()
+    fleet: Fleet,
+    seen: Perception,
+    view: NetView,
+    health: dict[str, Health],
+    hosts: dict[str, str] | None = None,
 ) -> dict[str, dict]:
-    """Every robot's measured sources (a fault subplant reads its host's)."""
+    """Every robot's measured sources (a fault subplant reads its host's: ``hosts``, from
+    :func:`hshc.sim.scenario.attached_hosts`).
+
+    Parameters
+    ----------
+    fleet : Fleet
+        The run's bodies.
+    seen : Perception
+        This tick's perception.
+    view : NetView
+        This tick's network.
+    health : dict
+        Robot -> its :class:`Health` this tick.
+    hosts : dict, optional
+        Fault subplant -> the robot it is attached to.
+    """
     q: dict[str, dict] = {}
     for u in fleet.uavs:
         q[u.name] = u.quantities(seen.readings[u.name], view.connected[u.name], health[u.name])
@@ -444,19 +552,41 @@ def quantities(
             q[n] = team.quantities(k, seen.readings[n], view.connected[n], health[n])
     for s in fleet.stations:
         q[s.name] = s.quantities(None, view.connected[s.name], health[s.name])
-    for n in attached:
-        q[n] = q[n.rsplit("_", 1)[0]]
+    for n, host in (hosts or {}).items():
+        q[n] = q[host]
     return q
 
 
 def decide(t: float, dt: float, rt: Runtime, q: dict[str, dict]) -> list[Firing]:
     """Reads the quantities; the runtime's tick (events from guards, requests,
-    enablement, choice) advances plant, supervisors and monitors.  Returns the events."""
+    enablement, choice) advances plant, supervisors and monitors.  Returns the events.
+
+    Parameters
+    ----------
+    t : float
+        Simulated time (s).
+    dt : float
+        Control period (s).
+    rt : Runtime
+        The hierarchical runtime.
+    q : dict
+        Robot -> its measured quantities.
+    """
     return rt.step(t, dt, q)
 
 
 def inject_due(t: float, rt: Runtime, injections: list) -> list[Firing]:
-    """Events due now that bypass the executive (monitor tests); pops them."""
+    """Events due now that bypass the executive (monitor tests); pops them.
+
+    Parameters
+    ----------
+    t : float
+        Simulated time (s).
+    rt : Runtime
+        The hierarchical runtime.
+    injections : list
+        (time, robot, event) still to inject, sorted.
+    """
     out = []
     while injections and injections[0][0] <= t + 1e-12:
         _, rob, ev = injections.pop(0)
@@ -476,7 +606,27 @@ def actuate(
     world: World,
 ) -> None:
     """Reads each robot's controller and active terms, its reading, links and health;
-    each robot's controller runs; then the world's ``subs`` physics steps."""
+    each robot's controller runs; then the world's ``subs`` physics steps.
+
+    Parameters
+    ----------
+    fleet : Fleet
+        The run's bodies.
+    by_name : dict
+        Robot -> its hybrid robot (mode, terms, mission).
+    seen : Perception
+        This tick's perception.
+    view : NetView
+        This tick's network.
+    health : dict
+        Robot -> its :class:`Health` this tick.
+    dt : float
+        Control period (s).
+    subs : int
+        Physics steps per control tick.
+    world : World
+        The PyBullet scene.
+    """
     for u in fleet.uavs:
         r = by_name[u.name]
         u.control(r.controller, r.terms, dt, seen.readings[u.name].nearest)
@@ -506,7 +656,27 @@ def record(
     fired: list[Firing],
 ) -> None:
     """Reads the robots and the events fired; writes the run's log: events, time in
-    mode, active terms, telemetry, contacts and distances, formation samples."""
+    mode, active terms, telemetry, contacts and distances, formation samples.
+
+    Parameters
+    ----------
+    t : float
+        Simulated time (s).
+    dt : float
+        Control period (s).
+    fleet : Fleet
+        The run's bodies.
+    by_name : dict
+        Robot -> its hybrid robot (mode, terms, mission).
+    log : RunLog
+        The run's log.
+    world : World
+        The PyBullet scene.
+    tick : int
+        The tick's number.
+    fired : list of Firing
+        The tick's events.
+    """
     log.events(t, fired)
     for n in log.mode_time:
         r = by_name[n]
@@ -528,7 +698,19 @@ def record(
 
 
 def contacts(stats: Stats, world: World, fleet: Fleet, t: float) -> None:
-    """Reads the robots' contact points; writes new contacts (collisions) to ``stats``."""
+    """Reads the robots' contact points; writes new contacts (collisions) to ``stats``.
+
+    Parameters
+    ----------
+    stats : Stats
+        The run's safety bookkeeping.
+    world : World
+        The PyBullet scene.
+    fleet : Fleet
+        The run's bodies.
+    t : float
+        Simulated time (s).
+    """
     c, others, now = world.client, stats.others, set()
     for b in stats.bodies:
         for cp in p.getContactPoints(b, physicsClientId=c):
@@ -541,7 +723,17 @@ def contacts(stats: Stats, world: World, fleet: Fleet, t: float) -> None:
 
 def formation_samples(stats: Stats, fleet: Fleet, by_name: dict[str, HybridRobot]) -> None:
     """Reads each group's chain pairs; writes their distance while both drive (and while
-    both run the formation term) to ``stats``."""
+    both run the formation term) to ``stats``.
+
+    Parameters
+    ----------
+    stats : Stats
+        The run's safety bookkeeping.
+    fleet : Fleet
+        The run's bodies.
+    by_name : dict
+        Robot -> its hybrid robot (mode, terms, mission).
+    """
     for team in fleet.groups:
         for k in range(len(team.names) - 1):
             a, b = team.pose[k], team.pose[k + 1]
@@ -553,7 +745,19 @@ def formation_samples(stats: Stats, fleet: Fleet, by_name: dict[str, HybridRobot
 
 def distances(stats: Stats, world: World, fleet: Fleet, tick: int) -> None:
     """Reads the bodies' closest points; writes the least robot-robot and robot-obstacle
-    distances so far to ``stats`` (only bodies that moved can have come closer)."""
+    distances so far to ``stats`` (only bodies that moved can have come closer).
+
+    Parameters
+    ----------
+    stats : Stats
+        The run's safety bookkeeping.
+    world : World
+        The PyBullet scene.
+    fleet : Fleet
+        The run's bodies.
+    tick : int
+        The tick's number.
+    """
     c, bodies, static = world.client, stats.bodies, list(world.static_ids)
     moving = [
         *(tick == 0 or not u.idle for u in fleet.uavs),
@@ -572,7 +776,19 @@ def distances(stats: Stats, world: World, fleet: Fleet, tick: int) -> None:
 
 def stalled(t: float, log: RunLog, fleet: Fleet, limit: float) -> bool:
     """No event for ``limit`` s and no robot moving (and, checked by the caller, no fault
-    still to start or end): the run cannot progress."""
+    still to start or end): the run cannot progress.
+
+    Parameters
+    ----------
+    t : float
+        Simulated time (s).
+    log : RunLog
+        The run's log.
+    fleet : Fleet
+        The run's bodies.
+    limit : float
+        Seconds.
+    """
     if t - log.last_event < limit:
         return False
     if any(math.hypot(*u.vel) > 0.05 for u in fleet.uavs):

@@ -326,6 +326,8 @@ def summarize(scn, rt: Runtime, res: RunResult, log: RunLog, info: RunInfo) -> d
             for n in names
         },
         "events_total": len(res.trace),
+        # events of the fault subplants (the kind "fault": hshc.sim.scenario.attached_hosts)
+        "fault_events": sum(1 for _t, r, _s, _e in res.trace if res.kinds.get(r) == "fault"),
         "events": {n: dict(sorted(events_per[n].items())) for n in names},
         "mode_entries": _mode_entries(res.trace, res.initial_modes),
         "time_in_mode_s": {

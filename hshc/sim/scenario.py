@@ -23,7 +23,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from hshc.control.registry import CONTROLLERS
 from hshc.model import System, load_system
 from hshc.model.errors import Collector, did_you_mean
-from hshc.model.kinds import read_kind_file
+from hshc.model.kinds import FileKind, read_kind_file, register
 from hshc.model.parse import display_path
 
 from .faults import UAV_ONLY, UGV_ONLY, FaultDecl
@@ -1033,3 +1033,6 @@ def load_scenario(path: str | Path, parameters: dict[str, Any] | None = None) ->
     _check_team(f, team, system, doc.positions, out)
     out.raise_if_any()
     return Scenario(f, system, path, team)
+
+
+register(FileKind("scenario", load_scenario, "hshc simulate, campaigns", schema=ScenarioFile))

@@ -322,3 +322,21 @@ def read_quick_form(
         ]
     )
     return G, K, source
+
+
+def _register_kinds() -> None:
+    """The automaton files of other tools, as kinds of :data:`hshc.model.kinds.FILE_KINDS`."""
+    from hshc.model.kinds import FileKind, register
+
+    for name, tool in (("gen", "libFAUDES"), ("ads", "TCT"), ("des", "pitct")):
+        register(
+            FileKind(
+                name,
+                load_automaton_file,
+                f"hshc synth --plant/--spec, hshc diagram ({tool})",
+                suffix=f".{name}",
+            )
+        )
+
+
+_register_kinds()
