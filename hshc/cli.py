@@ -102,6 +102,10 @@ def _check_writable(path: Path, *, folder: bool) -> None:
         raise _Fail(f"{path}: exists and is not a folder")
     if not folder and path.is_dir():
         raise _Fail(f"{path}: is a folder, expected a file name")
+    if not folder:
+        from hshc.fsio import check_output_file
+
+        check_output_file(path)  # a device, FIFO or link is refused, never replaced
     for parent in path.parents:
         if parent.exists():
             if not parent.is_dir():

@@ -11,8 +11,17 @@ files publishes them with :func:`publish_set`:
 3. with SIGINT/SIGTERM/SIGHUP blocked, each staged file is renamed onto its target (the
    previous file kept aside until the end); a failure puts every previous file back;
 4. files that an earlier hshc run wrote into the same output folder (listed in its
-   ``.hshc-manifest.json``) and that this run does not write are removed, and the
-   manifest is replaced.
+   ``.hshc-manifest.json`` with the SHA-256 of what it wrote) and that this run does not
+   write are removed, and the manifest is replaced.
+
+What is already in a folder is not trusted: a target that is a special file (device,
+FIFO, socket, ``/dev/null``, ``/dev/stdout``) or a symbolic link is refused, never
+replaced; no write or removal goes through a symbolic link below the folder; a stale
+file is removed only if it is a regular file inside the folder whose content is still
+what the manifest says hshc wrote (a copied or crafted manifest removes nothing else).
+Two runs publishing into one folder take turns: each holds an exclusive lock
+(``flock``) on the folder while it stages and publishes, and a run that has to wait
+says so.
 
 Messages name the targets, never the staging files.  This module imports only the
 standard library so that every layer may use it.
@@ -20,10 +29,14 @@ standard library so that every layer may use it.
 
 from __future__ import annotations
 
+import fcntl
+import hashlib
 import json
 import os
 import shutil
 import signal
+import stat
+import sys
 import tempfile
 import threading
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
@@ -42,6 +55,7 @@ __all__ = [
     "write_atomic",
     "publish_set",
     "check_targets",
+    "check_output_file",
     "deferred_signals",
 ]
 
@@ -81,14 +95,88 @@ def _bytes(data: str | bytes) -> bytes:
     return data.encode("utf-8") if isinstance(data, str) else data
 
 
-def _write_new(path: Path, data: Data) -> int:
+def _write_new(path: Path, data: Data) -> tuple[int, str]:
     """Create ``path`` (which must not exist) with ``data`` and the umask's permissions;
-    the number of bytes written."""
-    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666 & ~_umask())
+    the number of bytes written and their SHA-256 (hex)."""
+    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW, 0o666 & ~_umask())
+    h = hashlib.sha256()
+    n = 0
     with os.fdopen(fd, "wb") as f:
-        if callable(data):
-            return sum(f.write(chunk) for chunk in data())
-        return f.write(_bytes(data))
+        for chunk in data() if callable(data) else (_bytes(data),):
+            h.update(chunk)
+            n += f.write(chunk)
+    return n, h.hexdigest()
+
+
+def _file_sha256(path: Path) -> str | None:
+    """SHA-256 of a regular file reached without following a link (None otherwise)."""
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK)
+    except OSError:
+        return None
+    with os.fdopen(fd, "rb") as f:
+        if not stat.S_ISREG(os.fstat(f.fileno()).st_mode):
+            return None
+        h = hashlib.sha256()
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+        return h.hexdigest()
+
+
+def _kind(mode: int) -> str:
+    """What a non-regular file is, in words."""
+    if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
+        return "a device"
+    if stat.S_ISFIFO(mode):
+        return "a FIFO (named pipe)"
+    if stat.S_ISSOCK(mode):
+        return "a socket"
+    if stat.S_ISDIR(mode):
+        return "a folder"
+    return "not a regular file"
+
+
+def check_output_file(path: str | os.PathLike[str]) -> None:
+    """Refuse an output path that names anything but a regular file or nothing.
+
+    hshc replaces outputs by renaming a new file onto them, so a device (``/dev/null``),
+    a FIFO, a socket or a symbolic link (``/dev/stdout``) named as an output would be
+    replaced by a regular file; such a target is refused instead.
+
+    Parameters
+    ----------
+    path : str | os.PathLike[str]
+
+    Raises
+    ------
+    OutputError
+        Saying what the path is.
+
+    Examples
+    --------
+    >>> check_output_file("/dev/null")
+    Traceback (most recent call last):
+    ...
+    hshc.fsio.OutputError: /dev/null: is a device; hshc writes outputs only as regular ...
+    """
+    try:
+        st = os.lstat(path)
+    except FileNotFoundError:
+        return
+    except OSError as e:
+        raise OutputError(f"{path}: cannot check it ({e.strerror or e})") from None
+    if stat.S_ISLNK(st.st_mode):
+        raise OutputError(
+            f"{path}: is a symbolic link; hshc replaces only regular files "
+            "(remove the link or name another file)"
+        )
+    if stat.S_ISDIR(st.st_mode):
+        raise OutputError(f"{path}: is a folder, expected a file name")
+    if not stat.S_ISREG(st.st_mode):
+        raise OutputError(
+            f"{path}: is {_kind(st.st_mode)}; hshc writes outputs only as regular files "
+            "(name a file)"
+        )
 
 
 def _human(n: int) -> str:
@@ -122,6 +210,7 @@ def write_atomic(path: str | os.PathLike[str], data: Data) -> None:
     """
     target = Path(path)
     folder = target.parent
+    check_output_file(target)
     fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{target.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "wb") as f:
@@ -161,6 +250,7 @@ class OutputGroup:
     manifest: bool = True
     command: str = "hshc"
     _stage: Path | None = field(default=None, repr=False)
+    _digests: dict[str, str] = field(default_factory=dict, repr=False)
 
 
 def _same(a: Path, b: Path) -> bool:
@@ -180,7 +270,7 @@ def _safe_name(name: str) -> bool:
 
 
 def check_targets(targets: Sequence[Path], inputs: Iterable[Path]) -> None:
-    """Refuse targets that are inputs, named twice, or folders.
+    """Refuse targets that are inputs, named twice, folders, links or special files.
 
     Parameters
     ----------
@@ -202,8 +292,29 @@ def check_targets(targets: Sequence[Path], inputs: Iterable[Path]) -> None:
         for i in ins:
             if _same(i, t):
                 raise OutputError(f"{t}: is an input of this run; refusing to overwrite it")
-        if t.is_dir() and not t.is_symlink():
-            raise OutputError(f"{t}: is a folder, expected a file name")
+        check_output_file(t)
+
+
+def _check_inside(folder: Path, name: str) -> None:
+    """Refuse a target ``folder/name`` whose path below ``folder`` goes through a link
+    (a write there would land outside the folder) or through a file."""
+    parts = name.split("/")
+    for i in range(1, len(parts)):
+        sub = folder.joinpath(*parts[:i])
+        try:
+            st = os.lstat(sub)
+        except FileNotFoundError:
+            return
+        except OSError as e:
+            raise OutputError(f"{sub}: cannot check it ({e.strerror or e})") from None
+        if stat.S_ISLNK(st.st_mode):
+            raise OutputError(
+                f"{sub}: is a symbolic link inside the output folder; hshc does not "
+                "write through links (remove it)"
+            )
+        if not stat.S_ISDIR(st.st_mode):
+            raise OutputError(f"{sub}: exists and is not a folder")
+    check_output_file(folder / name)
 
 
 @contextmanager
@@ -237,7 +348,8 @@ def deferred_signals() -> Iterator[None]:
 
 
 def _remove_stale_stages(folder: Path) -> None:
-    """Staging folders a killed (SIGKILL) earlier run left behind."""
+    """Staging folders a killed (SIGKILL) earlier run left behind (called with the
+    folder's lock held, so no live run's stage is among them)."""
     with suppress(OSError):
         for p in folder.iterdir():
             if p.name.startswith(STAGE_PREFIX) and p.is_dir() and not p.is_symlink():
@@ -254,19 +366,47 @@ def _mkdirs(folder: Path) -> None:
         raise OutputError(f"{folder}: cannot create the folder ({e.strerror or e})") from None
 
 
+def _say(message: str) -> None:
+    print(message, file=sys.stderr, flush=True)
+
+
+@contextmanager
+def _locked(folders: Iterable[Path], wait: Callable[[str], None]) -> Iterator[None]:
+    """Hold an exclusive ``flock`` on each folder (in a fixed order, each folder once);
+    a folder another run holds is waited for, after ``wait`` is told."""
+    fds: list[int] = []
+    try:
+        for folder in sorted({os.path.realpath(f) for f in folders}):
+            try:
+                fd = os.open(folder, os.O_RDONLY | os.O_DIRECTORY)
+            except OSError as e:
+                raise OutputError(f"{folder}: cannot open the folder ({e.strerror or e})") from None
+            fds.append(fd)
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                wait(
+                    f"{folder}: another hshc run is writing into this folder; "
+                    "waiting for it to finish"
+                )
+                fcntl.flock(fd, fcntl.LOCK_EX)
+        yield
+    finally:
+        for fd in reversed(fds):
+            os.close(fd)  # releases the lock
+
+
 def _stage(group: OutputGroup, progress: Callable[[str], None] | None = None) -> None:
-    _mkdirs(group.folder)
-    _remove_stale_stages(group.folder)
     try:
         stage = group._stage = Path(tempfile.mkdtemp(dir=group.folder, prefix=STAGE_PREFIX))
         (stage / "new").mkdir()
     except OSError as e:
         raise OutputError(f"{group.folder}: cannot write there ({e.strerror or e})") from None
 
-    def write(name: str) -> tuple[str, int]:
+    def write(name: str) -> tuple[str, int, str]:
         try:
             (stage / "new" / name).parent.mkdir(parents=True, exist_ok=True)
-            return name, _write_new(stage / "new" / name, group.files[name])
+            return name, *_write_new(stage / "new" / name, group.files[name])
         except OSError as e:
             raise OutputError(
                 f"{group.folder / name}: cannot write it ({e.strerror or e})"
@@ -274,31 +414,57 @@ def _stage(group: OutputGroup, progress: Callable[[str], None] | None = None) ->
 
     names = sorted(group.files, key=lambda n: (-_WEIGHT.get(Path(n).suffix, 0), n))
     with ThreadPoolExecutor(max_workers=WRITER_THREADS) as pool:
-        for name, size in pool.map(write, names):
+        for name, size, digest in pool.map(write, names):
+            group._digests[name] = digest
             if progress is not None:
                 progress(f"wrote {name} ({_human(size)})")
 
 
-def _read_manifest(folder: Path) -> dict[str, list[str]]:
-    """``{command: [file names]}`` of the folder's manifest (empty if none or unreadable)."""
+@dataclass
+class _Manifest:
+    """An output folder's manifest: each command's file names and their SHA-256."""
+
+    names: dict[str, list[str]] = field(default_factory=dict)
+    digests: dict[str, dict[str, str]] = field(default_factory=dict)
+
+
+def _read_manifest(folder: Path) -> _Manifest:
+    """The folder's manifest (empty if none, unreadable, a link or not a regular file)."""
     try:
-        if (folder / MANIFEST).stat().st_size > 1_000_000:
-            return {}
-        doc = json.loads((folder / MANIFEST).read_text(encoding="utf-8"))
+        fd = os.open(folder / MANIFEST, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK)
+    except OSError:
+        return _Manifest()
+    try:
+        with os.fdopen(fd, "rb") as f:
+            st = os.fstat(f.fileno())
+            if not stat.S_ISREG(st.st_mode) or st.st_size > 4_000_000:
+                return _Manifest()
+            doc = json.loads(f.read().decode("utf-8"))
     except (OSError, ValueError):
-        return {}
+        return _Manifest()
     runs = doc.get("commands") if isinstance(doc, dict) else None
     if not isinstance(runs, dict):
-        return {}
-    return {
+        return _Manifest()
+    names = {
         str(k): [n for n in v if isinstance(n, str) and _safe_name(n) and n != MANIFEST]
         for k, v in runs.items()
         if isinstance(v, list)
     }
+    sums = doc.get("sha256")
+    digests = {
+        str(k): {str(n): d for n, d in v.items() if isinstance(d, str)}
+        for k, v in (sums.items() if isinstance(sums, dict) else ())
+        if isinstance(v, dict)
+    }
+    return _Manifest(names, digests)
 
 
-def _manifest_text(runs: Mapping[str, Iterable[str]]) -> str:
-    doc = {"written_by": "hshc", "commands": {k: sorted(v) for k, v in sorted(runs.items())}}
+def _manifest_text(m: _Manifest) -> str:
+    doc = {
+        "written_by": "hshc",
+        "commands": {k: sorted(v) for k, v in sorted(m.names.items())},
+        "sha256": {k: dict(sorted(m.digests.get(k, {}).items())) for k in sorted(m.names)},
+    }
     return json.dumps(doc, indent=2) + "\n"
 
 
@@ -309,15 +475,17 @@ def _swap_in(group: OutputGroup, done: list[tuple[Path, Path | None]]) -> None:
     keep.mkdir()
     names = list(group.files)
     if group.manifest:
-        runs = _read_manifest(group.folder)
-        runs[group.command] = names
-        _write_new(group._stage / "new" / MANIFEST, _manifest_text(runs))
+        m = _read_manifest(group.folder)
+        m.names[group.command] = names
+        m.digests[group.command] = dict(group._digests)
+        _write_new(group._stage / "new" / MANIFEST, _manifest_text(m))
         names = [*names, MANIFEST]
     for name in names:
         target = group.folder / name
         old: Path | None = None
+        _check_inside(group.folder, name)
         _mkdirs(target.parent)
-        if target.exists() or target.is_symlink():
+        if target.exists():
             old = keep / name
             old.parent.mkdir(parents=True, exist_ok=True)
             os.replace(target, old)
@@ -337,20 +505,37 @@ def _roll_back(done: list[tuple[Path, Path | None]]) -> None:
                 target.unlink()
 
 
-def _remove_stale(group: OutputGroup, stale: list[str], inputs: Sequence[Path]) -> None:
-    for name in stale:
+def _remove_stale(group: OutputGroup, stale: Mapping[str, str], inputs: Sequence[Path]) -> None:
+    """Remove the files an earlier run of the same command wrote (``{name: sha256}``)
+    that this run does not: only regular files reached without a link inside the
+    folder, and only while their content is still what that run wrote."""
+    for name, digest in stale.items():
         p = group.folder / name
         if name in group.files or any(_same(p, i) for i in inputs):
             continue
-        if p.is_file() or p.is_symlink():
+        try:
+            _check_inside(group.folder, name)
+        except OutputError:
+            continue
+        if _file_sha256(p) == digest:
             with suppress(OSError):
                 p.unlink()
+
+
+def _stale_of(group: OutputGroup) -> dict[str, str]:
+    """``{name: sha256}`` of the files the folder's manifest says this command wrote."""
+    if not group.manifest:
+        return {}
+    m = _read_manifest(group.folder)
+    sums = m.digests.get(group.command, {})
+    return {n: sums[n] for n in m.names.get(group.command, []) if n in sums}
 
 
 def publish_set(
     groups: Sequence[OutputGroup],
     inputs: Iterable[Path] = (),
     progress: Callable[[str], None] | None = None,
+    wait: Callable[[str], None] | None = None,
 ) -> list[Path]:
     """Write every file of ``groups``, all of them or none.
 
@@ -362,6 +547,9 @@ def publish_set(
         Files the run read; no output may replace one of them.
     progress : callable, optional
         Called with ``wrote NAME (SIZE)`` as each file is staged.
+    wait : callable, optional
+        Told (default: a line on stderr) when another run holds a folder's lock and
+        this one waits for it.
 
     Returns
     -------
@@ -371,8 +559,9 @@ def publish_set(
     Raises
     ------
     OutputError
-        A target is an input, is named twice or is a folder, or a file cannot be
-        written; nothing was changed then (stale staging folders aside).
+        A target is an input, is named twice, is a folder, a link or a special file,
+        lies behind a link inside its folder, or a file cannot be written; nothing
+        was changed then (stale staging folders aside).
 
     Examples
     --------
@@ -391,30 +580,35 @@ def publish_set(
             raise OutputError(f"{g.folder / bad[0]}: not a valid output file name")
     targets = [g.folder / n for g in groups for n in g.files]
     check_targets(targets, ins)
+    for g in groups:
+        for n in g.files:
+            _check_inside(g.folder, n)
+        _mkdirs(g.folder)
     done: list[tuple[Path, Path | None]] = []
-    try:
-        for g in groups:
-            _stage(g, progress)
-        with deferred_signals():
-            stale = {
-                id(g): _read_manifest(g.folder).get(g.command, []) if g.manifest else []
-                for g in groups
-            }
-            try:
-                for g in groups:
-                    _swap_in(g, done)
-            except OSError as e:
-                _roll_back(done)
-                if isinstance(e, OutputError):
-                    raise
-                raise OutputError(
-                    f"{e.filename or 'output'}: cannot write it ({e.strerror or e})"
-                ) from None
+    with _locked((g.folder for g in groups), wait or _say):
+        try:
+            for folder in {os.path.realpath(g.folder): g.folder for g in groups}.values():
+                _remove_stale_stages(folder)
             for g in groups:
-                _remove_stale(g, stale[id(g)], ins)
-    finally:
-        for g in groups:
-            if g._stage is not None:
-                shutil.rmtree(g._stage, ignore_errors=True)
-                g._stage = None
+                _stage(g, progress)
+            with deferred_signals():
+                stale = {id(g): _stale_of(g) for g in groups}
+                try:
+                    for g in groups:
+                        _swap_in(g, done)
+                except OSError as e:
+                    _roll_back(done)
+                    if isinstance(e, OutputError):
+                        raise
+                    raise OutputError(
+                        f"{e.filename or 'output'}: cannot write it ({e.strerror or e})"
+                    ) from None
+                for g in groups:
+                    _remove_stale(g, stale[id(g)], ins)
+        finally:
+            for g in groups:
+                if g._stage is not None:
+                    shutil.rmtree(g._stage, ignore_errors=True)
+                    g._stage = None
+                g._digests.clear()
     return targets

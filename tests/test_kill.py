@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import hashlib
 import importlib.util
+import json
 import os
 import random
 import shutil
@@ -203,7 +204,13 @@ def test_killing_simulate_stops_the_plot_helpers(project, tmp_path):
         code, err = kill_at([*args, "--max-time", "2"], project, tmp, delay)
         no_debris(out, tmp)
         now = digest(out)
-        changing = {"summary.json"}  # its wall-clock fields differ from run to run
+        # summary.json's wall-clock fields differ from run to run, and so does the
+        # manifest's SHA-256 of it; the manifest's list of files must not
+        changing = {"summary.json", ".hshc-manifest.json"}
+        listed = json.loads((out / ".hshc-manifest.json").read_text(encoding="utf-8"))
+        assert sorted(listed["commands"]["simulate"]) == sorted(
+            k for k in now if k != ".hshc-manifest.json"
+        )
         assert {k for k in now if k not in changing} in (
             {k for k in first if k not in changing},
             {k for k in second if k not in changing},

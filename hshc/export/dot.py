@@ -135,7 +135,16 @@ def render_bytes(dot_text: str, fmt: str) -> bytes:
     DotRenderError
         The format is unknown, Graphviz's ``dot`` program is not installed, or it
         rejected the input.
+
+    Notes
+    -----
+    ``dot`` runs in a private temporary folder, removed afterwards: some formats
+    (``vrml`` writes a ``nodeN.png`` per node) write side files into the current
+    folder, and none of them may land in the user's.
     """
+    import subprocess
+    import tempfile
+
     import graphviz
 
     if fmt not in graphviz.FORMATS:
@@ -143,16 +152,20 @@ def render_bytes(dot_text: str, fmt: str) -> bytes:
             f"unknown Graphviz format {fmt!r}; expected one of "
             f"{', '.join(sorted(graphviz.FORMATS))}"
         )
-    try:
-        return graphviz.Source(dot_text).pipe(format=fmt, quiet=True)
-    except graphviz.ExecutableNotFound:
+    exe = shutil.which("dot")
+    if exe is None:
         raise DotRenderError(
             "Graphviz's 'dot' program was not found on PATH; install graphviz "
             "(e.g. 'apt-get install graphviz' or 'brew install graphviz')"
-        ) from None
-    except graphviz.CalledProcessError as e:
-        err = (e.stderr or b"").decode("utf-8", "replace").strip()
-        raise DotRenderError(f"dot -T{fmt} failed (exit {e.returncode}): {err}") from None
+        )
+    with tempfile.TemporaryDirectory(prefix="hshc-dot-") as cwd:
+        r = subprocess.run(
+            [exe, f"-T{fmt}"], input=dot_text.encode("utf-8"), capture_output=True, cwd=cwd
+        )
+    if r.returncode != 0:
+        err = r.stderr.decode("utf-8", "replace").strip()
+        raise DotRenderError(f"dot -T{fmt} failed (exit {r.returncode}): {err}")
+    return r.stdout
 
 
 def render(dot_text: str, fmt: str, out_path: str | os.PathLike[str]) -> Path:

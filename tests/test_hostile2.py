@@ -1,0 +1,202 @@
+"""Issue 24: hostile input, round two.
+
+One section per class of the issue that this file covers: outputs that trust their
+folder (1), markup injection in the pages hshc writes (2), review reading blobs (9),
+outputs that load back (10), reports that claim no more than was checked (11), the
+smaller ones (12) and a ``.gen`` of 300 k events (6).  Every command runs in-process
+through typer's ``CliRunner``; :func:`run` fails on any escaped exception.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import threading
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from hshc import fsio
+from hshc.cli import app
+
+REPO = Path(__file__).resolve().parents[1]
+runner = CliRunner()
+FACTORY = "models/factory/factory.yaml"
+
+
+def run(*args: object):
+    """Invoke ``hshc args``; fail if an exception (a traceback for the user) escaped."""
+    r = runner.invoke(app, [str(a) for a in args])
+    if r.exception is not None and not isinstance(r.exception, SystemExit):
+        raise AssertionError(
+            f"hshc {' '.join(map(str, args))} raised "
+            f"{type(r.exception).__name__}: {r.exception}\n{r.output}"
+        )
+    assert "Traceback" not in r.output
+    return r
+
+
+@pytest.fixture
+def project(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """A copy of the factory models and specs, the current folder, marked as a project."""
+    root = tmp_path / "proj"
+    for sub in ("models/factory", "specs/factory"):
+        shutil.copytree(REPO / sub, root / sub)
+    (root / "pyproject.toml").write_text("", encoding="utf-8")
+    monkeypatch.chdir(root)
+    return root
+
+
+# ------------------------------------------------------------------ class 1
+def test_a_fifo_as_json_output_is_refused_not_replaced(project):
+    fifo = project / "pipe"
+    os.mkfifo(fifo)
+    r = run("synth", FACTORY, "--out", "o", "--json", fifo)
+    assert r.exit_code == 2, r.output
+    assert "pipe: is a FIFO" in r.output
+    assert fifo.is_fifo()
+    assert not (project / "o").exists()  # refused before any work
+
+
+def _device(path: Path) -> Path:
+    """A character device (the same as /dev/null) at ``path``; tests never name the real
+    /dev/null as an output, since code without the fix replaces it (as root)."""
+    import stat
+
+    try:
+        os.mknod(path, 0o666 | stat.S_IFCHR, os.makedev(1, 3))
+    except PermissionError:
+        pytest.skip("creating a device node needs root (CAP_MKNOD)")
+    return path
+
+
+def test_a_device_is_never_replaced_by_an_output_set(tmp_path):
+    null = _device(tmp_path / "null")
+    with pytest.raises(fsio.OutputError, match="null: is a device"):
+        fsio.publish_set([fsio.OutputGroup(null.parent, {null.name: "x"}, manifest=False)])
+    with pytest.raises(fsio.OutputError, match="null: is a device"):
+        fsio.write_atomic(null, "x")
+    assert null.is_char_device()
+    r = run("synth", REPO / FACTORY, "--out", tmp_path / "o", "--json", null)
+    assert r.exit_code == 2 and f"{null}: is a device" in r.output, r.output
+    assert null.is_char_device()
+    with pytest.raises(fsio.OutputError, match="/dev/null: is a device"):
+        fsio.check_output_file("/dev/null")  # only looks
+
+
+def test_a_link_as_output_is_refused(tmp_path):
+    (tmp_path / "real.json").write_text("keep", encoding="utf-8")
+    (tmp_path / "link.json").symlink_to(tmp_path / "real.json")
+    r = run("synth", REPO / FACTORY, "--out", tmp_path / "o", "--json", tmp_path / "link.json")
+    assert r.exit_code == 2 and "link.json: is a symbolic link" in r.output, r.output
+    assert (tmp_path / "link.json").is_symlink()
+    assert (tmp_path / "real.json").read_text(encoding="utf-8") == "keep"
+
+
+def test_writes_do_not_follow_a_linked_subfolder(tmp_path):
+    out, outside = tmp_path / "o", tmp_path / "outside"
+    out.mkdir()
+    outside.mkdir()
+    (outside / "a.txt").write_text("keep", encoding="utf-8")
+    (out / "sub").symlink_to(outside)
+    with pytest.raises(fsio.OutputError, match="sub: is a symbolic link inside"):
+        fsio.publish_set([fsio.OutputGroup(out, {"sub/a.txt": "new", "b.txt": "new"})])
+    assert (outside / "a.txt").read_text(encoding="utf-8") == "keep"
+    assert not (out / "b.txt").exists()  # all or nothing
+
+
+def _manifest(out: Path, names: dict[str, str]) -> None:
+    """A manifest that says command ``synth`` wrote ``names`` (``{name: sha256}``)."""
+    doc = {"commands": {"synth": sorted(names)}, "sha256": {"synth": names}}
+    (out / fsio.MANIFEST).write_text(json.dumps(doc), encoding="utf-8")
+
+
+def test_a_manifest_through_a_linked_subfolder_removes_nothing_outside(tmp_path):
+    import hashlib
+
+    out, outside = tmp_path / "o", tmp_path / "outside"
+    out.mkdir()
+    outside.mkdir()
+    (outside / "victim.txt").write_text("keep", encoding="utf-8")
+    (out / "sub").symlink_to(outside)
+    _manifest(out, {"sub/victim.txt": hashlib.sha256(b"keep").hexdigest()})
+    fsio.publish_set([fsio.OutputGroup(out, {"a": "1"}, command="synth")])
+    assert (outside / "victim.txt").read_text(encoding="utf-8") == "keep"
+
+
+def test_a_manifest_removes_no_file_hshc_did_not_write(tmp_path):
+    out = tmp_path / "o"
+    fsio.publish_set([fsio.OutputGroup(out, {"a": "1", "b": "2"}, command="synth")])
+    (out / "b").write_text("the user's own content now", encoding="utf-8")
+    (out / "c").write_text("mine", encoding="utf-8")
+    doc = json.loads((out / fsio.MANIFEST).read_text(encoding="utf-8"))
+    doc["commands"]["synth"].append("c")  # a copied or crafted entry, no digest
+    (out / fsio.MANIFEST).write_text(json.dumps(doc), encoding="utf-8")
+    fsio.publish_set([fsio.OutputGroup(out, {"a": "1"}, command="synth")])
+    assert (out / "b").read_text(encoding="utf-8") == "the user's own content now"
+    assert (out / "c").read_text(encoding="utf-8") == "mine"
+
+
+def test_a_stale_file_hshc_wrote_is_still_removed(tmp_path):
+    out = tmp_path / "o"
+    fsio.publish_set([fsio.OutputGroup(out, {"a": "1", "sub/b": "2"}, command="synth")])
+    fsio.publish_set([fsio.OutputGroup(out, {"a": "1"}, command="synth")])
+    assert not (out / "sub/b").exists() and (out / "a").read_text(encoding="utf-8") == "1"
+
+
+def test_a_second_run_waits_for_the_folder_lock_and_both_succeed(tmp_path):
+    out = tmp_path / "o"
+    fsio.publish_set([fsio.OutputGroup(out, {"a": "0"}, command="synth")])
+    entered, release = threading.Event(), threading.Event()
+    waits: list[str] = []
+
+    def slow():
+        entered.set()
+        release.wait(30)
+        yield b"first"
+
+    first = threading.Thread(
+        target=fsio.publish_set, args=([fsio.OutputGroup(out, {"a": slow}, command="synth")],)
+    )
+    first.start()
+    entered.wait(30)
+
+    def second() -> None:
+        fsio.publish_set(
+            [fsio.OutputGroup(out, {"b": "second"}, command="simulate")], wait=waits.append
+        )
+
+    t2 = threading.Thread(target=second)
+    t2.start()
+    while not waits and t2.is_alive():  # the second run reports that it waits
+        t2.join(0.01)
+    assert waits and "another hshc run is writing into this folder" in waits[0]
+    assert str(out) in waits[0]
+    release.set()
+    first.join(30)
+    t2.join(30)
+    assert (out / "a").read_text(encoding="utf-8") == "first"
+    assert (out / "b").read_text(encoding="utf-8") == "second"
+    assert not [p for p in out.iterdir() if p.name.startswith(fsio.STAGE_PREFIX)]
+
+
+def test_two_processes_into_one_out_both_succeed(tmp_path):
+    out = tmp_path / "o"
+    cmd = [sys.executable, "-m", "hshc.cli", "-q", "synth", str(REPO / FACTORY), "--out", str(out)]
+    procs = [subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True) for _ in range(2)]
+    errs = [p.communicate(timeout=300)[1] for p in procs]
+    assert [p.returncode for p in procs] == [0, 0], errs
+    assert (out / "report.txt").is_file()
+
+
+@pytest.mark.skipif(shutil.which("dot") is None, reason="Graphviz 'dot' not installed")
+def test_diagram_vrml_writes_nothing_into_the_working_folder(project, tmp_path):
+    before = sorted(p.name for p in project.iterdir())
+    r = run("diagram", "models/factory/m1.yaml", "--format", "vrml", "--out", tmp_path / "m1.wrl")
+    assert r.exit_code == 0, r.output
+    assert (tmp_path / "m1.wrl").stat().st_size > 0
+    assert sorted(p.name for p in project.iterdir()) == before
