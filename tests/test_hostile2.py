@@ -200,3 +200,121 @@ def test_diagram_vrml_writes_nothing_into_the_working_folder(project, tmp_path):
     assert r.exit_code == 0, r.output
     assert (tmp_path / "m1.wrl").stat().st_size > 0
     assert sorted(p.name for p in project.iterdir()) == before
+
+
+# ------------------------------------------------------------------ class 2
+EVIL = '<img src=x onerror="window.__pwned=(window.__pwned||0)+1">"\'&'
+
+
+def _hostile_replay(tmp_path: Path) -> tuple[Path, dict]:
+    """A replay page of a short real run whose every text from a model, a file name or a
+    scenario is :data:`EVIL` (a supervisor named after its file, a robot, events,
+    modes, states, the scenario's name)."""
+    pytest.importorskip("pybullet")
+    from hshc.sim import replay
+    from hshc.sim.runner import simulate
+    from hshc.sim.scenario import load_scenario
+
+    res = simulate(load_scenario(REPO / "scenarios" / "case1.yaml"), max_time=2.0)
+    data = replay.replay_data(res, graphviz=True)
+    data["scenario"] = EVIL
+    for k, r in enumerate(data["robots"]):
+        r["name"] = f"{EVIL}r{k}"
+        r["mode"] = [EVIL] * len(r["mode"])
+    for k, s in enumerate(data["supervisors"]):
+        s["name"] = f"{EVIL}s{k}"
+        s["layout"] = EVIL
+        s["states"] = [EVIL] * len(s["states"])
+        s["disabled"] = [[EVIL] for _ in s["disabled"]]
+        s["svg"] = replay.supervisor_svg(res.supervisors[k].renamed(EVIL))[0]
+    for e in data["events"]:
+        e.update(robot=EVIL, event=EVIL, mode=EVIL, deciders=[EVIL])
+    page = tmp_path / "replay.html"
+    page.write_text(replay._page(data), encoding="utf-8")
+    return page, data
+
+
+def test_replay_escapes_names_from_models_and_files_in_a_real_browser(tmp_path):
+    page, data = _hostile_replay(tmp_path)
+    import test_sim_replay as browser_test
+
+    with browser_test._browser() as pw:
+        browser = pw.chromium.launch(executable_path=browser_test.CHROMIUM, args=browser_test.FLAGS)
+        try:
+            tab = browser.new_page()
+            errors: list[str] = []
+            tab.on("pageerror", lambda e: errors.append(str(e)))
+            tab.goto(page.as_uri())
+            tab.wait_for_selector("body[data-ready='1']", timeout=20_000)
+            assert tab.evaluate("window.__pwned") is None  # no handler ran
+            assert tab.evaluate("document.querySelectorAll('img').length") == 0
+            heads = tab.eval_on_selector_all("#sups h2", "hs => hs.map(h => h.textContent)")
+            assert f"{EVIL}s0 ({EVIL})" in heads  # shown as text
+            cells = tab.eval_on_selector_all("#log td", "ts => ts.map(t => t.textContent)")
+            assert EVIL in cells
+            assert tab.title() == f"{EVIL}: replay"
+            assert not errors, errors
+        finally:
+            browser.close()
+    assert data["events"], "the run fired no event: the log part tested nothing"
+
+
+@pytest.mark.parametrize("graphviz", [True, False])
+def test_supervisor_drawings_escape_the_names(graphviz):
+    pytest.importorskip("pybullet")
+    from hshc.des.automaton import Automaton
+    from hshc.sim.replay import supervisor_svg
+
+    A = Automaton.from_lists(
+        EVIL, [EVIL, "q"], [EVIL], [(EVIL, EVIL, "q")], EVIL, marked=["q"], controllable=[EVIL]
+    )
+    svg, _ = supervisor_svg(A, graphviz)
+    assert "<img" not in svg and 'onerror="' not in svg
+
+
+def test_replay_templates_escape_every_interpolated_text():
+    """Without a browser: every ``${...}`` that reaches ``innerHTML`` in the page's script
+    goes through ``esc()``, except numbers (``fmt``), the drawing (``s.svg``, itself
+    escaped, see the next test) and constant words."""
+    import re
+
+    from hshc.sim.replay import JS
+
+    safe = {"fmt(e.t)", "s.svg", "e.controllable ? 'c' : 'u'"}
+    safe.add("e.controllable ? 'controllable' : 'uncontrollable'")
+    for block in re.findall(r"innerHTML = (.*?);\n", JS, re.S):
+        for expr in re.findall(r"\$\{(.*?)\}", block):
+            assert expr.startswith("esc(") or expr in safe, expr
+
+
+def _campaign_module():
+    import importlib
+
+    for name in ("hshc.campaign", "hshc.sim.campaign"):
+        try:
+            return importlib.import_module(name)
+        except ImportError:
+            continue
+    pytest.skip("no campaign module")
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="campaign.md is written by hshc/sim/campaign.py, which the lead is moving to "
+    "hshc/campaign in this round; the fix is campaign_md(...) wrapping f.description in "
+    "hshc.export.markdown.md_text (and md_text(..., cell=True) for table cells)",
+)
+def test_campaign_md_escapes_the_description():
+    pytest.importorskip("pydantic")
+    mod = _campaign_module()
+    f = mod.load_campaign(REPO / "campaigns" / "smoke.yaml")
+    md = mod.campaign_md([], f.model_copy(update={"description": EVIL + " [x](javascript:f())"}))
+    assert "<img" not in md and "](javascript:" not in md
+
+
+def test_md_text_makes_markup_plain_text():
+    from hshc.export.markdown import md_text
+
+    out = md_text(EVIL + " **b** [x](javascript:f()) | c\nd", cell=True)
+    assert "<img" not in out and "**" not in out and "](" not in out
+    assert "\n" not in out and " | " not in out

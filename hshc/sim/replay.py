@@ -292,6 +292,9 @@ const NS = 'http://www.w3.org/2000/svg';
 const slider = $('slider');
 slider.max = D.t.length - 1;
 const fmt = (v) => v.toFixed(2);
+// every text from a model, a file name or a scenario goes into markup through esc()
+const esc = (v) => String(v).replace(/[&<>"']/g,
+  (c) => ({'&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;', "'": '&#39;'})[c]);
 function el(tag, attrs, parent) {
   const e = document.createElementNS(NS, tag);
   for (const k in attrs) e.setAttribute(k, attrs[k]);
@@ -325,8 +328,8 @@ for (const r of D.robots) {
   marks[r.name] = el('circle', {r: r.kind === 'uav' ? 0.3 : 0.25, fill: r.color, stroke: '#000',
                                 'stroke-width': 0.03, id: 'robot-' + r.name}, g);
   const tr = document.createElement('tr');
-  tr.innerHTML = `<td style="color:${r.color}">&#9679; ${r.name}</td><td id="pos-${r.name}"></td>` +
-                 `<td id="mode-${r.name}"></td>`;
+  tr.innerHTML = `<td style="color:${esc(r.color)}">&#9679; ${esc(r.name)}</td>` +
+                 `<td id="pos-${esc(r.name)}"></td><td id="mode-${esc(r.name)}"></td>`;
   $('readout').appendChild(tr);
 }
 // ---- supervisors
@@ -334,9 +337,9 @@ const SUP = D.supervisors.map((s) => {
   const box = document.createElement('div');
   box.className = 'sup';
   box.id = 'sup-' + s.name;
-  box.innerHTML = `<h2>${s.name} <small>(${s.layout})</small></h2><div class="now">state ` +
-    `<b class="state" id="state-${s.name}"></b>; disables now: <span class="dis" ` +
-    `id="dis-${s.name}"></span></div><div class="svgbox">${s.svg}</div>`;
+  box.innerHTML = `<h2>${esc(s.name)} <small>(${esc(s.layout)})</small></h2><div class="now">` +
+    `state <b class="state" id="state-${esc(s.name)}"></b>; disables now: <span class="dis" ` +
+    `id="dis-${esc(s.name)}"></span></div><div class="svgbox">${s.svg}</div>`;
   $('sups').appendChild(box);
   const nodes = {};
   for (const n of box.querySelectorAll('g.node')) nodes[n.querySelector('title').textContent] = n;
@@ -357,9 +360,10 @@ const log = $('log');
 D.events.forEach((e, k) => {
   const tr = document.createElement('tr');
   tr.dataset.k = k;
-  tr.innerHTML = `<td>${fmt(e.t)}</td><td>${e.robot}</td><td>${e.event}</td>` +
-    `<td>${e.mode}</td><td class="${e.controllable ? 'c' : 'u'}">` +
-    `${e.controllable ? 'controllable' : 'uncontrollable'}</td><td>${e.deciders.join(', ')}</td>`;
+  tr.innerHTML = `<td>${fmt(e.t)}</td><td>${esc(e.robot)}</td><td>${esc(e.event)}</td>` +
+    `<td>${esc(e.mode)}</td><td class="${e.controllable ? 'c' : 'u'}">` +
+    `${e.controllable ? 'controllable' : 'uncontrollable'}</td>` +
+    `<td>${esc(e.deciders.join(', '))}</td>`;
   log.appendChild(tr);
 });
 const rows = Array.from(log.children);
