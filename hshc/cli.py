@@ -113,6 +113,29 @@ def _check_writable(path: Path, *, folder: bool) -> None:
             break
 
 
+def _need_file(path: Path) -> None:
+    """Fail unless ``path`` is a regular file, saying what it is instead."""
+    import stat
+
+    try:
+        mode = path.stat().st_mode
+    except FileNotFoundError:
+        raise _Fail(f"{path}: no such file") from None
+    except OSError as e:
+        raise _Fail(f"{path}: cannot read it ({e.strerror or e})") from None
+    if stat.S_ISDIR(mode):
+        raise _Fail(f"{path}: is a folder, expected a YAML file")
+    if not stat.S_ISREG(mode):
+        what = (
+            "a FIFO (named pipe)"
+            if stat.S_ISFIFO(mode)
+            else "a device"
+            if stat.S_ISCHR(mode) or stat.S_ISBLK(mode)
+            else "a socket"
+        )
+        raise _Fail(f"{path}: is {what}, not a regular file; expected a YAML file")
+
+
 def _version(value: bool) -> None:
     if value:
         typer.echo(f"hshc {__version__}")
@@ -459,8 +482,7 @@ def _synth_system(
     from hshc.model.loader import display_path
     from hshc.synthesis import synthesize
 
-    if not path.is_file():
-        raise _Fail(f"{path}: no such file")
+    _need_file(path)
     expect_kind(path, "system")
     sysm = load_system(path, params or None)
     res = synthesize(sysm, mode=mode, method=method, max_states=limit, progress=update)
@@ -739,8 +761,7 @@ def simulate(
         if max_time is not None and not max_time > 0:
             raise _Fail(f"--max-time {max_time}: must be > 0")
         _check_writable(out, folder=True)
-        if not scenario.is_file():
-            raise _Fail(f"{scenario}: no such file")
+        _need_file(scenario)
         if (
             gui
             and sys.platform.startswith("linux")
@@ -875,8 +896,7 @@ def campaign(
     with _user_errors():
         if workers < 1:
             raise _Fail(f"--workers {workers}: must be >= 1")
-        if not campaign_file.is_file():
-            raise _Fail(f"{campaign_file}: no such file")
+        _need_file(campaign_file)
         _check_writable(out, folder=True)
         try:
             import dask.distributed  # noqa: F401

@@ -318,3 +318,58 @@ def test_md_text_makes_markup_plain_text():
     out = md_text(EVIL + " **b** [x](javascript:f()) | c\nd", cell=True)
     assert "<img" not in out and "**" not in out and "](" not in out
     assert "\n" not in out and " | " not in out
+
+
+# ------------------------------------------------------------------ class 12
+@pytest.mark.parametrize(
+    "value", ["1_0", "\u0661", "\uff12", "nan", "inf", "-infinity", "1_0.5", "0x2", "2 3"]
+)
+def test_a_parameter_override_takes_ascii_numbers_only(tmp_path, value):
+    out = tmp_path / "o"
+    r = run("synth", REPO / "models/field_team.yaml", "-p", f"n_ugv={value}", "--out", out)
+    assert r.exit_code == 2, r.output
+    assert f"parameter override n_ugv={value!r}: expected a number" in r.output
+    assert "field_team.yaml:24:" in r.output  # located at the parameter
+
+
+def test_parameter_numbers_still_parse():
+    from hshc.model.system import _coerce
+
+    assert [_coerce(v) for v in ("3", "+2", "-1", "0.5", ".5", "1e3", "2.", "TRUE")] == [
+        3,
+        2,
+        -1,
+        0.5,
+        0.5,
+        1000.0,
+        2.0,
+        True,
+    ]
+
+
+def test_a_count_of_zero_is_reported_where_the_group_is_bound(tmp_path):
+    r = run("synth", REPO / "models/field_team.yaml", "-p", "n_ugv=0", "--out", tmp_path / "o")
+    assert r.exit_code == 2, r.output
+    lines = [x for x in r.output.splitlines() if x.strip()]
+    assert lines[0].startswith(f"{REPO / 'models/field_team.yaml'}:33:") or lines[0].startswith(
+        "models/field_team.yaml:33:"
+    ), r.output
+    assert "group 'ugv', which has none (its count n_ugv = 0, line 28)" in lines[0]
+    assert "shares no event" not in r.output
+    assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("command", ["simulate", "campaign"])
+@pytest.mark.parametrize("kind", ["device", "fifo", "folder"])
+def test_a_special_file_given_to_simulate_or_campaign_is_named_as_such(tmp_path, command, kind):
+    target = tmp_path / "in.yaml"
+    if kind == "device":
+        _device(target)
+    elif kind == "fifo":
+        os.mkfifo(target)
+    else:
+        target.mkdir()
+    r = run(command, target, "--out", tmp_path / "o")
+    assert r.exit_code == 2, r.output
+    want = {"device": "is a device", "fifo": "is a FIFO", "folder": "is a folder"}[kind]
+    assert f"{target}: {want}" in r.output and "no such file" not in r.output

@@ -371,6 +371,17 @@ class _Builder:
         return comps
 
     # ----------------------------------------------------------------- specs
+    def count_note(self, group: str) -> str:
+        """`` (its count n_ugv = 0, line 28)`` for a counted group, else ``''``."""
+        for i, decl in enumerate(self.file.instances):
+            name = decl.group or decl.name.replace("{i}", "").strip("_")
+            if decl.count is not None and name == group:
+                c = decl.count
+                value = f"{c} = {self.params.get(c)!r}" if isinstance(c, str) else repr(c)
+                line = self.pos.value(("instances", i, "count"))[0]
+                return f" (its count {value}, line {line})"
+        return ""
+
     def target(self, value: str | list[str], role: str, where: tuple[Any, ...]) -> list[str]:
         """Instances a role is bound to (instance names, group names or 'all')."""
         names = [i.name for i in self.instances]
@@ -378,6 +389,12 @@ class _Builder:
             if role in self.failed or value in self.failed:
                 return []  # the count is wrong; reported at the instance
             if role in self.groups:
+                if not self.groups[role]:
+                    self.out.add(
+                        self.pos.value(where),
+                        f"'all' binds role {role!r} to the instances of group {role!r}, "
+                        f"which has none{self.count_note(role)}",
+                    )
                 return list(self.groups[role])
             if role in names:
                 return [role]
@@ -393,6 +410,12 @@ class _Builder:
         for k, v in enumerate(items):
             at = where if isinstance(value, str) else (*where, k)
             if v in self.groups:
+                if not self.groups[v]:
+                    self.out.add(
+                        self.pos.value(at),
+                        f"role {role!r} is bound to group {v!r}, which has no instances"
+                        f"{self.count_note(v)}",
+                    )
                 found += self.groups[v]
             elif v in names:
                 found.append(v)
@@ -660,12 +683,17 @@ def _coerce(v: Any) -> Scalar | None:
         t = v.strip().lower()
         if t in ("true", "false"):
             return t == "true"
-        for conv in (int, float):
-            try:
-                return conv(t)
-            except ValueError:
-                pass
+        # ASCII digits only: Python's int() and float() also take '1_0', other scripts'
+        # digits ('\u0661') and 'nan'/'inf', none of which is a number a user means here
+        if _INT.fullmatch(t):
+            return int(t)
+        if _FLOAT.fullmatch(t):
+            return float(t)
     return None
+
+
+_INT = re.compile(r"[+-]?[0-9]+", re.ASCII)
+_FLOAT = re.compile(r"[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)(e[+-]?[0-9]+)?", re.ASCII)
 
 
 #: Files or folders that mark the top folder of a project.
