@@ -373,3 +373,51 @@ def test_a_special_file_given_to_simulate_or_campaign_is_named_as_such(tmp_path,
     assert r.exit_code == 2, r.output
     want = {"device": "is a device", "fifo": "is a FIFO", "folder": "is a folder"}[kind]
     assert f"{target}: {want}" in r.output and "no such file" not in r.output
+
+
+# ------------------------------------------------------------------ class 6 (.gen part)
+def _gen_with_events(path: Path, n: int, extra: str = "") -> Path:
+    events = " ".join(f"e{i}" for i in range(n)) + extra
+    path.write_text(
+        f'<Generator name="B" ftype="System">\n<Alphabet> {events} </Alphabet>\n'
+        "<States> a </States>\n<TransRel> a e0 a </TransRel>\n"
+        "<InitStates> a </InitStates>\n<MarkedStates> a </MarkedStates>\n</Generator>\n",
+        encoding="utf-8",
+    )
+    return path
+
+
+def test_a_gen_with_too_many_events_is_a_located_error_naming_the_file(tmp_path):
+    from hshc.des.automaton import MAX_EVENTS
+
+    gen = _gen_with_events(tmp_path / "big.gen", MAX_EVENTS + 10)
+    r = run("validate", gen)
+    assert r.exit_code == 2, r.output
+    col = len("<Alphabet> ") + len(" ".join(f"e{i}" for i in range(MAX_EVENTS))) + 2
+    assert f"{gen}:2:{col}: more than {MAX_EVENTS} events" in r.output, r.output[:300]
+
+
+def test_the_gen_duplicate_event_check_is_linear(tmp_path, monkeypatch):
+    """The duplicate check costs about one comparison per event, not a scan of the
+    events so far (300 k events took more than 200 s): counted, not timed."""
+    from hshc.export import gen as genmod
+
+    compares = 0
+
+    class Name(str):
+        __hash__ = str.__hash__
+
+        def __eq__(self, other: object) -> bool:
+            nonlocal compares
+            compares += 1
+            return str.__eq__(self, other)
+
+    real = genmod._unescape
+    monkeypatch.setattr(genmod, "_unescape", lambda t: Name(real(t)))
+    n = 3000
+    A = genmod.read_gen(_gen_with_events(tmp_path / "g.gen", n).read_text(encoding="utf-8"))
+    assert A.n_events == n
+    assert compares < 10 * n, compares  # a scan of the list so far: n * n / 2
+    monkeypatch.undo()
+    r = run("validate", _gen_with_events(tmp_path / "d.gen", 3, " e1"))
+    assert r.exit_code == 2 and "d.gen:2:" in r.output and "duplicate event 'e1'" in r.output

@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hshc.des.automaton import Automaton, DESError
+from hshc.des.automaton import MAX_EVENTS, Automaton, DESError
 from hshc.export import rows
 from hshc.export.rows import CHUNK
 from hshc.fsio import write_atomic
@@ -311,14 +311,18 @@ class _Parser:
     def alphabet(self) -> tuple[list[str], list[bool], list[bool]]:
         self.begin("Alphabet")
         events: list[str] = []
+        seen: set[str] = set()  # a set: the list's `in` made 300 k events quadratic
         ctrl: list[bool] = []
         obs: list[bool] = []
         while not self.at_end("Alphabet"):
             tok = self.next()
             if tok.kind != "string":
                 raise self.expected(tok, "an event name")
-            if tok.value in events:
+            if tok.value in seen:
                 raise self.error(tok, f"duplicate event {short(tok.value)}")
+            if len(events) >= MAX_EVENTS:
+                raise self.error(tok, f"more than {MAX_EVENTS} events (event indices are 16-bit)")
+            seen.add(tok.value)
             c, o = False, True
             if self.peek().kind == "option":
                 c, o = self._flags(self.next(), tok.value)
