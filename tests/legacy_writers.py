@@ -15,7 +15,7 @@ import numpy as np
 
 from hshc.des import Automaton
 from hshc.export.ads import tct_event_numbers
-from hshc.export.yamlfmt import identifier_names
+from hshc.export.yamlfmt import event_names, identifier_names
 
 
 # ---- yaml
@@ -25,14 +25,20 @@ def _yq(s: str) -> str:
 
 def write_yaml(A: Automaton, *, description: str = "", header: str = "") -> str:
     lines = [f"# {h}" if h else "#" for h in header.splitlines()]
-    lines += ["kind: automaton", f"name: {_yq(re.sub(r'[^A-Za-z0-9_]', '_', A.name))}"]
+    # issue 24 class 10: a name that is no YAML model name becomes one ('0' -> 'q0'),
+    # and so does an event name (its original kept as the event's description)
+    name = re.sub(r"[^A-Za-z0-9_]", "_", A.name)
+    name = name if re.match(r"^[A-Za-z_][A-Za-z0-9_]*$", name) else f"q{name}"
+    lines += ["kind: automaton", f"name: {_yq(name)}"]
     if description:
         lines.append(f"description: {_yq(description)}")
     lines.append("events:" if A.n_events else "events: []")
-    for e, c, o in zip(A.events, A.controllable, A.observable, strict=True):
+    evs = event_names(list(A.events))
+    for e, n, c, o in zip(A.events, evs, A.controllable, A.observable, strict=True):
         lines.append(
-            f"  - {{name: {_yq(e)}, controllable: {str(bool(c)).lower()}, "
-            f"observable: {str(bool(o)).lower()}}}"
+            f"  - {{name: {_yq(n)}, controllable: {str(bool(c)).lower()}, "
+            f"observable: {str(bool(o)).lower()}"
+            + (f", description: {_yq(e)}}}" if n != e else "}")
         )
     names = [A.state_name(i) for i in range(A.n_states)]
     ids = identifier_names(names)
@@ -48,7 +54,7 @@ def write_yaml(A: Automaton, *, description: str = "", header: str = "") -> str:
         lines.append("  - {" + ", ".join(attrs) + "}")
     lines.append("transitions:" if A.n_transitions else "transitions: []")
     for a, e, b in zip(A.src.tolist(), A.evt.tolist(), A.dst.tolist(), strict=True):
-        lines.append(f"  - {{from: {_yq(ids[a])}, event: {_yq(A.events[e])}, to: {_yq(ids[b])}}}")
+        lines.append(f"  - {{from: {_yq(ids[a])}, event: {_yq(evs[e])}, to: {_yq(ids[b])}}}")
     return "\n".join(lines) + "\n"
 
 

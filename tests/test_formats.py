@@ -394,10 +394,16 @@ def test_gen_errors_are_des_errors_and_name_the_file(tmp_path):
         read_gen(path)
 
 
-def test_write_gen_rejects_unwritable_names():
-    A = Automaton.from_lists("q", ["a#1"], ["e"], [], "a#1")
-    with pytest.raises(GenFormatError, match=r"cannot write state 'a#1' to a \.gen file"):
-        write_gen(A)
+def test_write_gen_writes_every_name_so_that_it_reads_back():
+    # issue 24 class 10: '#', '"' and control characters were refused; they are
+    # quoted and written as entities now (libFAUDES itself takes neither '"' nor spaces)
+    A = Automaton.from_lists('q"1', ["a#1", 'b "x"\n'], ["e", 'f"'], [("a#1", 'f"', "a#1")], "a#1")
+    text = write_gen(A)
+    assert '"a#1"' in text and '"b &quot;x&quot;&#10;"' in text and "f&quot;" in text
+    B = read_gen(text)
+    assert (B.name, list(B.events), B.state_names) == (A.name, list(A.events), A.state_names)
+    with pytest.raises(GenFormatError, match="cannot write an empty event name"):
+        write_gen(Automaton.from_lists("q", ["a"], [""], [], "a"))
 
 
 def test_save_gen_is_atomic_and_leaves_no_temp_files(tmp_path):

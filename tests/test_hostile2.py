@@ -421,3 +421,84 @@ def test_the_gen_duplicate_event_check_is_linear(tmp_path, monkeypatch):
     monkeypatch.undo()
     r = run("validate", _gen_with_events(tmp_path / "d.gen", 3, " e1"))
     assert r.exit_code == 2 and "d.gen:2:" in r.output and "duplicate event 'e1'" in r.output
+
+
+# ------------------------------------------------------------------ class 10
+def _names_automaton(name: str, events: list[str], states: list[str]):
+    from hshc.des.automaton import Automaton
+
+    a, b = states
+    e, f = events
+    return Automaton.from_lists(
+        name, states, events, [(a, e, b), (b, f, a), (b, e, b)], a, marked=[a], controllable=[e]
+    )
+
+
+_NAME = __import__("hypothesis").strategies.text(
+    alphabet=__import__("hypothesis").strategies.characters(
+        blacklist_categories=("Cs",)  # lone surrogates are not text
+    ),
+    min_size=1,
+    max_size=12,
+)
+
+
+def _two(names):
+    return names.filter(lambda p: p[0] != p[1])
+
+
+def test_names_with_quotes_entities_and_controls_load_back_from_every_output(tmp_path):
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
+
+    from hshc.export import read_ads, read_gen, write_ads, write_gen
+    from hshc.export.yamlfmt import event_names, identifier_names, write_yaml
+    from hshc.model import load_automaton
+
+    folder = tmp_path / "f"
+    folder.mkdir()
+
+    @settings(max_examples=150, deadline=None)
+    @given(_NAME, _two(st.tuples(_NAME, _NAME)), _two(st.tuples(_NAME, _NAME)))
+    def check(name, events, states):
+        A = _names_automaton(name, list(events), list(states))
+        G = read_gen(write_gen(A))  # .gen: every name exactly
+        assert (G.name, list(G.events), G.state_names) == (A.name, list(A.events), A.state_names)
+        assert G.transitions() == A.transitions()
+        (folder / "a.yaml").write_text(write_yaml(A), encoding="utf-8")
+        Y = load_automaton(folder / "a.yaml")  # YAML: loads, names made valid
+        assert list(Y.events) == event_names(list(A.events))
+        assert list(Y.state_names) == identifier_names(list(A.state_names))
+        assert Y.n_transitions == A.n_transitions
+        (folder / "a.ads").write_text(write_ads(A), encoding="utf-8")
+        assert read_ads(folder / "a.ads").n_transitions == A.n_transitions
+
+    check()
+
+
+def test_synth_outputs_from_a_gen_with_entity_names_validate(tmp_path):
+    plant = tmp_path / "p.gen"
+    plant.write_text(
+        '<Generator name="P&amp;Q" ftype="System">\n'
+        '<Alphabet> "a&lt;b" +C+ "c&quot;d" "e f" </Alphabet>\n'
+        '<States> "x&quot;y" "z&amp;w" </States>\n'
+        '<TransRel> "x&quot;y" "a&lt;b" "z&amp;w"  "z&amp;w" "c&quot;d" "x&quot;y"\n'
+        '"z&amp;w" "e f" "z&amp;w" </TransRel>\n'
+        '<InitStates> "x&quot;y" </InitStates>\n<MarkedStates> "x&quot;y" </MarkedStates>\n'
+        "</Generator>\n",
+        encoding="utf-8",
+    )
+    spec = tmp_path / "s.gen"
+    spec.write_text(plant.read_text(encoding="utf-8").replace("P&amp;Q", "S&lt;1"))
+    out = tmp_path / "o"
+    r = run("synth", "--plant", plant, "--spec", spec, "--out", out)
+    assert r.exit_code == 0, r.output
+    written = sorted(p for p in out.iterdir() if p.suffix in (".yaml", ".gen", ".ads"))
+    assert [p.name for p in written] == ["SUPER.ads", "SUPER.gen", "SUPER.yaml"]
+    for p in written:
+        v = run("validate", p)
+        assert v.exit_code == 0, v.output
+    from hshc.export import read_gen
+
+    assert list(read_gen(out / "SUPER.gen").events) == ["a<b", 'c"d', "e f"]
+    assert 'description: "a<b"' in (out / "SUPER.yaml").read_text(encoding="utf-8")

@@ -899,15 +899,34 @@ _COLUMNS = 6
 
 
 def _symbol(s: str, what: str) -> str:
-    if not s or any(c in s for c in '"#') or any(ord(c) < 32 for c in s):
-        raise GenFormatError(
-            f"cannot write {what} {short(s)} to a .gen file: names must be non-empty and "
-            "contain no '\"', '#' or control characters"
-        )
-    esc = s.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
-    if not (s[0].isascii() and s[0].isalpha()) or " " in s:
+    """A name as a ``.gen`` symbol that :func:`read_gen` reads back as the same name.
+
+    ``&``, ``<``, ``>``, ``"`` and control characters are written as XML entities
+    (``&quot;``, ``&#10;``); a name that does not start with an ASCII letter, or holds
+    white space or ``#`` (an index in a bare state symbol), is double-quoted.
+    """
+    if not s:
+        raise GenFormatError(f"cannot write an empty {what} name to a .gen file")
+    esc = _entities(s)
+    if not (s[0].isascii() and s[0].isalpha()) or any(c.isspace() or c in '#"' for c in s):
         return f'"{esc}"'
     return esc
+
+
+_ESCAPE = re.compile(r'[&<>"\x00-\x1f\x7f]')
+_ESCAPES = {"&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;"}
+
+
+def _entities(s: str, quote: bool = True) -> str:
+    """``s`` with ``&``, ``<``, ``>``, control characters (and ``"``) as XML entities."""
+    return _ESCAPE.sub(
+        lambda m: (
+            m.group()
+            if m.group() == '"' and not quote
+            else _ESCAPES.get(m.group()) or f"&#{ord(m.group())};"
+        ),
+        s,
+    )
 
 
 def _field(tok: str) -> str:
@@ -1131,11 +1150,11 @@ def iter_gen(A: Automaton) -> Iterator[bytes | memoryview]:
         if flags:
             alphabet.append(f"+{flags}+")
             n_attr += 1
-    attr_name = A.name.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+    attr_name = _entities(A.name, quote=False)  # the comment below: no line break
     head = (
         '<Generator ftype="System">'
         if A.name == "Generator"
-        else (f'<Generator name="{attr_name.replace(chr(34), "&quot;")}" ftype="System">')
+        else (f'<Generator name="{_entities(A.name)}" ftype="System">')
     )
     n_sym = 0 if refs.anonymous else n
     stats = [

@@ -20,7 +20,7 @@ from hshc.des import Automaton
 from hshc.export import rows
 from hshc.export.rows import CHUNK, Field, Num, Strings, Text, Tok
 
-__all__ = ["write_yaml", "iter_yaml", "identifier_names"]
+__all__ = ["write_yaml", "iter_yaml", "identifier_names", "event_names"]
 
 _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
@@ -51,8 +51,46 @@ def identifier_names(names: list[str]) -> list[str]:
     return out
 
 
+def event_names(events: list[str]) -> list[str]:
+    """Event names a ``kind: automaton`` file accepts: a valid name is kept, another one
+    (read from a ``.gen`` or ``.ads`` file: ``a<b``, ``e f``) becomes a distinct
+    identifier, its original kept in the event's ``description``.
+
+    Parameters
+    ----------
+    events : list[str]
+
+    Examples
+    --------
+    >>> event_names(["uav.go", "a<b", "a_b", "e f"])
+    ['uav.go', 'a_b_2', 'a_b', 'e_f']
+    """
+    used = {e for e in events if _EVENT_NAME.fullmatch(e)}
+    out: list[str] = []
+    for e in events:
+        if _EVENT_NAME.fullmatch(e):
+            out.append(e)
+            continue
+        base = re.sub(r"[^A-Za-z0-9_]+", "_", e).strip("_")
+        if not _IDENT.match(base):
+            base = f"e{base}"
+        cand, k = base, 2
+        while cand in used:
+            cand, k = f"{base}_{k}", k + 1
+        used.add(cand)
+        out.append(cand)
+    return out
+
+
 def _q(s: str) -> str:
-    return json.dumps(s, ensure_ascii=False)
+    """A YAML double-quoted string; characters YAML does not allow raw (DEL, the C1
+    controls, U+FFFE/U+FFFF) are escaped as ``\\uXXXX``."""
+    return _NONPRINTABLE.sub(
+        lambda m: f"\\u{ord(m.group()):04x}", json.dumps(s, ensure_ascii=False)
+    )
+
+
+_NONPRINTABLE = re.compile("[\x7f-\x84\x86-\x9f\ufffe\uffff]")
 
 
 def write_yaml(A: Automaton, *, description: str = "", header: str = "") -> str:
@@ -100,14 +138,17 @@ def iter_yaml(
     header : str, optional
     """
     lines = [f"# {h}" if h else "#" for h in header.splitlines()]
-    lines += ["kind: automaton", f"name: {_q(re.sub(r'[^A-Za-z0-9_]', '_', A.name))}"]
+    name = re.sub(r"[^A-Za-z0-9_]", "_", A.name)
+    name = name if _IDENT.match(name) else f"q{name}"  # '0' or '' is not a name
+    lines += ["kind: automaton", f"name: {_q(name)}"]
     if description:
         lines.append(f"description: {_q(description)}")
     lines.append("events:" if A.n_events else "events: []")
-    for e, c, o in zip(A.events, A.controllable, A.observable, strict=True):
+    names = event_names(list(A.events))
+    for e, n, c, o in zip(A.events, names, A.controllable, A.observable, strict=True):
         lines.append(
-            f"  - {{name: {_q(e)}, controllable: {str(bool(c)).lower()}, "
-            f"observable: {str(bool(o)).lower()}}}"
+            f"  - {{name: {_q(n)}, controllable: {str(bool(c)).lower()}, "
+            f"observable: {str(bool(o)).lower()}" + (f", description: {_q(e)}}}" if n != e else "}")
         )
     lines.append("states:" if A.n_states else "states: []")
     yield ("\n".join(lines) + "\n").encode("utf-8")
@@ -116,7 +157,7 @@ def iter_yaml(
         idx = np.arange(lo, min(lo + CHUNK, A.n_states), dtype=np.int64)
         yield _state_lines(ids, idx, idx == A.initial, A.marked[idx]).data  # no copy
     yield b"transitions:\n" if A.n_transitions else b"transitions: []\n"
-    evq = Strings([_q(e) for e in A.events])
+    evq = Strings([_q(e) for e in names])
     for lo in range(0, A.n_transitions, CHUNK):
         sl = slice(lo, lo + CHUNK)
         yield _transition_lines(ids, evq, A.src[sl], A.evt[sl], A.dst[sl]).data
