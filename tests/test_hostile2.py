@@ -18,6 +18,7 @@ import threading
 from pathlib import Path
 
 import pytest
+from builders import git
 from typer.testing import CliRunner
 
 from hshc import fsio
@@ -502,3 +503,82 @@ def test_synth_outputs_from_a_gen_with_entity_names_validate(tmp_path):
 
     assert list(read_gen(out / "SUPER.gen").events) == ["a<b", 'c"d', "e f"]
     assert 'description: "a<b"' in (out / "SUPER.yaml").read_text(encoding="utf-8")
+
+
+# ------------------------------------------------------------------ class 9
+def _repo(project: Path) -> Path:
+    git(project, "init", "-q", "-b", "main")
+    git(project, "add", ".")
+    git(project, "commit", "-q", "-m", "base")
+    return project
+
+
+def test_review_reads_files_marked_export_ignore(project):
+    _repo(project)
+    (project / ".gitattributes").write_text(
+        "specs/** export-ignore\nmodels/factory/m2.yaml export-ignore\n", encoding="utf-8"
+    )
+    git(project, "add", ".")
+    git(project, "commit", "-q", "-m", "attributes")
+    r = run("review", "HEAD~1", "HEAD", FACTORY, "-f", "text")
+    assert r.exit_code == 0, r.output  # git archive left the specs out: "no such file"
+    assert "no such file" not in r.output
+
+
+def test_review_reads_the_committed_bytes_not_export_subst(project):
+    _repo(project)
+    spec = project / "specs/factory/buffer.yaml"
+    spec.write_text(
+        spec.read_text(encoding="utf-8").replace("kind:", "# $Format:%H$\nkind:", 1),
+        encoding="utf-8",
+    )
+    git(project, "commit", "-q", "-am", "a comment")
+    (project / ".gitattributes").write_text("*.yaml export-subst\n", encoding="utf-8")
+    git(project, "add", ".")
+    git(project, "commit", "-q", "-m", "attributes")
+    from hshc.review.sources import open_tree
+
+    committed = subprocess.run(
+        ["git", "-C", str(project), "show", "HEAD:specs/factory/buffer.yaml"],
+        capture_output=True,
+        check=True,
+    ).stdout
+    with open_tree("HEAD", project) as tree:
+        assert (tree.root / "specs/factory/buffer.yaml").read_bytes() == committed
+    assert b"$Format:%H$" in committed
+
+
+def test_review_does_not_read_a_submodule(project, tmp_path):
+    _repo(project)
+    head = (
+        subprocess.run(
+            ["git", "-C", str(project), "rev-parse", "HEAD"], capture_output=True, check=True
+        )
+        .stdout.decode()
+        .strip()
+    )
+    git(project, "update-index", "--add", "--cacheinfo", f"160000,{head},vendor")
+    git(project, "commit", "-q", "-m", "a submodule")
+    from hshc.review.sources import open_tree
+
+    with open_tree("HEAD", project) as tree:
+        assert (tree.root / "vendor").is_dir() and not list((tree.root / "vendor").iterdir())
+        assert (tree.root / FACTORY).is_file()
+    r = run("review", "HEAD~1", "HEAD", FACTORY, "-f", "text")
+    assert r.exit_code == 0, r.output
+
+
+def test_review_passes_git_s_own_refusal_through(project, tmp_path, monkeypatch):
+    _repo(project)
+    if os.geteuid() != 0:
+        pytest.skip("changing the repository's owner needs root")
+    os.chown(project / ".git", 12345, 12345)  # not ours: git refuses (safe.directory)
+    monkeypatch.setenv("GIT_CONFIG_GLOBAL", str(tmp_path / "empty.gitconfig"))
+    monkeypatch.setenv("GIT_CONFIG_NOSYSTEM", "1")
+    probe = subprocess.run(["git", "-C", str(project), "status"], capture_output=True)
+    if probe.returncode == 0:
+        pytest.skip("this git does not refuse a repository of another owner")
+    r = run("review", "HEAD~1", "HEAD", FACTORY, "-f", "text")
+    assert r.exit_code == 2, r.output
+    assert "dubious ownership" in r.output and "safe.directory" in r.output
+    assert "not in a git repository" not in r.output

@@ -1,19 +1,21 @@
 """Where the two versions of a review come from: files, folders or git revisions.
 
 A side of a review (``BASE`` or ``HEAD``) that exists as a file or folder is read from
-disk; anything else is a git revision of the repository, whose tree is extracted into a
-temporary folder with ``git archive``.  Every problem is a :class:`ReviewInputError`
-whose message says what is wrong, and model errors found in an extracted tree name the
-file as ``REV:path`` instead of the temporary folder.
+disk; anything else is a git revision of the repository, whose committed blobs are
+written into a temporary folder (``git ls-tree`` and ``git cat-file --batch``; not
+``git archive``, whose output the revision's own ``.gitattributes`` changes with
+``export-ignore`` and ``export-subst``).  Submodules are not read (their folder stays
+empty).  Every problem is a :class:`ReviewInputError` whose message says what is wrong
+(git's own message where git refused), and model errors found in an extracted tree name
+the file as ``REV:path`` instead of the temporary folder.
 """
 
 from __future__ import annotations
 
-import io
 import os
+import posixpath
 import re
 import subprocess
-import tarfile
 import tempfile
 from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
@@ -107,9 +109,15 @@ def _commit(repo: Path, rev: str) -> tuple[Path, str]:
     """The repository's top folder and the commit id of ``rev``."""
     top = _git(repo, "rev-parse", "--show-toplevel")
     if top.returncode != 0:
-        raise ReviewInputError(
-            f"{rev!r} is not a file or folder, and {os.path.normpath(str(repo))} is not in a "
-            "git repository to look it up as a revision"
+        said = top.stderr.decode("utf-8", "replace").strip()
+        if not said or "not a git repository" in said.lower():
+            raise ReviewInputError(
+                f"{rev!r} is not a file or folder, and {os.path.normpath(str(repo))} is not "
+                "in a git repository to look it up as a revision"
+            )
+        raise ReviewInputError(  # e.g. a safe.directory refusal: git says what to do
+            f"{rev!r} is not a file or folder, and git cannot look it up as a revision "
+            f"in {os.path.normpath(str(repo))}: {said}"
         )
     sha = _git(repo, "rev-parse", "--verify", "--quiet", f"{rev}^{{commit}}")
     if sha.returncode != 0 or rev.startswith("-"):
@@ -160,13 +168,11 @@ def open_tree(ref: str, repo: str | Path = ".") -> Iterator[Tree]:
         yield Tree(ref, p if p.is_dir() else p.parent, p if p.is_file() else None)
         return
     top, sha = _commit(Path(repo), ref)
-    arch = _git(top, "archive", "--format=tar", sha)
-    if arch.returncode != 0:
-        raise ReviewInputError(f"git archive {ref}: {arch.stderr.decode().strip()}")
+    entries = _ls_tree(top, sha, ref)
     _remove_orphans()
     with tempfile.TemporaryDirectory(prefix=f"{_TMP_PREFIX}{os.getpid()}-") as tmp:
         root = Path(tmp).resolve()
-        _extract(arch.stdout, root, ref)
+        _write_tree(top, entries, root, ref)
         yield Tree(ref, root, None, sha, top)
 
 
@@ -206,21 +212,84 @@ def _remove_orphans() -> None:
                 pass
 
 
-def _extract(archive: bytes, root: Path, ref: str) -> None:
-    """Unpack ``git archive`` output into ``root``; links out of the tree are refused."""
-    with tarfile.open(fileobj=io.BytesIO(archive)) as tar:
-        try:
-            tar.extractall(root, filter="data")
-        except tarfile.FilterError as e:
-            member = getattr(e, "tarinfo", None)
-            name = member.name if member is not None else "?"
+def _git_said(proc: subprocess.CompletedProcess[bytes]) -> str:
+    return proc.stderr.decode("utf-8", "replace").strip() or f"exit {proc.returncode}"
+
+
+def _ls_tree(top: Path, sha: str, ref: str) -> list[tuple[str, str, str]]:
+    """``(mode, object id, path)`` of every blob and submodule of the commit's tree."""
+    ls = _git(top, "ls-tree", "-r", "-z", "--full-tree", sha)
+    if ls.returncode != 0:
+        raise ReviewInputError(f"git ls-tree {ref}: {_git_said(ls)}")
+    out = []
+    for item in ls.stdout.split(b"\0"):
+        if not item:
+            continue
+        meta, _, path = item.partition(b"\t")
+        mode, _kind, oid = meta.decode("ascii").split(" ")
+        name = path.decode("utf-8", "surrogateescape")
+        parts = name.split("/")
+        if name.startswith("/") or any(p in ("", ".", "..", ".git") for p in parts):
+            raise ReviewInputError(f"{ref}:{name}: not a plain path inside the tree")
+        out.append((mode, oid, name))
+    return out
+
+
+def _cat_blobs(top: Path, oids: list[str], ref: str) -> list[bytes]:
+    """The contents of the blobs ``oids``, in order (one ``git cat-file --batch``)."""
+    if not oids:
+        return []
+    try:
+        proc = subprocess.run(
+            ["git", "-C", str(top), "cat-file", "--batch"],
+            input="".join(f"{o}\n" for o in oids).encode("ascii"),
+            capture_output=True,
+            check=False,
+        )
+    except FileNotFoundError:
+        raise ReviewInputError("git is not installed; give two files or folders instead") from None
+    if proc.returncode != 0:
+        raise ReviewInputError(f"git cat-file {ref}: {_git_said(proc)}")
+    data, at, blobs = proc.stdout, 0, []
+    for oid in oids:
+        nl = data.index(b"\n", at)
+        head = data[at:nl].split(b" ")
+        if len(head) != 3 or head[0].decode("ascii") != oid:
+            raise ReviewInputError(f"git cat-file {ref}: unexpected answer for {oid}")
+        size = int(head[2])
+        blobs.append(data[nl + 1 : nl + 1 + size])
+        at = nl + 1 + size + 1  # the content, then a newline
+    return blobs
+
+
+def _write_tree(top: Path, entries: list[tuple[str, str, str]], root: Path, ref: str) -> None:
+    """Write the blobs of ``entries`` below ``root``: files first, then the links (each
+    checked to point inside the tree), so no file is written through a link;
+    submodules (mode 160000) become empty folders, as in a fresh clone."""
+    blobs = [(m, o, n) for m, o, n in entries if m != "160000"]
+    contents = _cat_blobs(top, [o for _m, o, _n in blobs], ref)
+    links = []
+    for (mode, _oid, name), data in zip(blobs, contents, strict=True):
+        if mode == "120000":
+            links.append((name, data.decode("utf-8", "surrogateescape")))
+            continue
+        target = root / name
+        target.parent.mkdir(parents=True, exist_ok=True)
+        fd = os.open(target, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW, 0o644)
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+    for m, _o, name in entries:
+        if m == "160000":
+            (root / name).mkdir(parents=True, exist_ok=True)
+    for name, dest in links:
+        inside_tree = posixpath.normpath(posixpath.join(posixpath.dirname(name), dest))
+        if dest.startswith("/") or inside_tree == ".." or inside_tree.startswith("../"):
             raise ReviewInputError(
-                f"{ref}:{name}: a link that points outside the tree "
-                f"({type(e).__name__}); refusing to review a tree that reads files outside "
-                "itself"
-            ) from None
-        except (tarfile.TarError, OSError) as e:
-            raise ReviewInputError(f"git archive {ref}: cannot unpack the tree ({e})") from None
+                f"{ref}:{name}: a link that points outside the tree ({dest}); refusing to "
+                "review a tree that reads files outside itself"
+            )
+        (root / name).parent.mkdir(parents=True, exist_ok=True)
+        os.symlink(dest, root / name)
 
 
 def _system_files(root: Path) -> list[Path]:
