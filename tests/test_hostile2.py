@@ -582,3 +582,109 @@ def test_review_passes_git_s_own_refusal_through(project, tmp_path, monkeypatch)
     assert r.exit_code == 2, r.output
     assert "dubious ownership" in r.output and "safe.directory" in r.output
     assert "not in a git repository" not in r.output
+
+
+# ------------------------------------------------------------------ class 11
+def _shared_u_team():
+    """G1 (``a``, ``b`` controllable; ``u`` uncontrollable into a dead end) and G3, which
+    shares ``u`` but never takes it: locally S1 must disable ``a`` (u could follow), in
+    the team u never happens.  Not a product system, so the theorem does not apply, and
+    modular != centralized.  Two identical robots r1, r2 give the symmetry method a
+    group to reduce."""
+    from hshc.des.automaton import Automaton
+    from hshc.synthesis.results import SpecInput
+
+    G1 = Automaton.from_lists(
+        "g1", ["0", "1", "2"], ["a", "b", "u"],
+        [("0", "a", "1"), ("1", "b", "0"), ("1", "u", "2")], "0", ["0"], ["a", "b"],
+    )  # fmt: skip
+    G3 = Automaton.from_lists("g3", ["0"], ["u", "c"], [("0", "c", "0")], "0", ["0"], ["c"])
+    R = [
+        Automaton.from_lists(
+            f"r{k}",
+            ["0", "1"],
+            [f"r{k}.d"],
+            [("0", f"r{k}.d", "1"), ("1", f"r{k}.d", "0")],
+            "0",
+            ["0"],
+            [f"r{k}.d"],
+        )  # fmt: skip
+        for k in (1, 2)
+    ]
+    H1 = Automaton.from_lists(
+        "h1", ["h"], ["a", "b"], [("h", "a", "h"), ("h", "b", "h")], "h", ["h"], ["a", "b"]
+    )
+    return [G1, G3, *R], [SpecInput("H1", H1)]
+
+
+@pytest.mark.parametrize("method", ["explicit", "symmetric"])
+def test_the_theorem_is_not_cited_on_a_plant_with_a_shared_uncontrollable_event(method):
+    from hshc.synthesis import modular
+    from hshc.synthesis.report import report_text, synthesis_json
+
+    comps, specs = _shared_u_team()
+    res = modular("shared_u", comps, specs, method=method)
+    assert res.nonconflicting is True and res.modular_equals_centralized is False
+    eq = [c for c in res.checks if c.name == "modular = centralized"]
+    assert [c.holds for c in eq] == [False], [c.method for c in eq]
+    assert not any(c.method.startswith("theorem") for c in res.checks)
+    assert synthesis_json(res)["modular_equals_centralized"] is False
+    assert "theorem" not in report_text(res)
+
+
+@pytest.mark.parametrize("method", ["explicit", "symmetric"])
+def test_without_the_centralized_supervisor_the_equality_is_not_claimed(method):
+    from hshc.synthesis import modular
+
+    comps, specs = _shared_u_team()
+    res = modular("shared_u", comps, specs, method=method, centralized=False)
+    assert res.modular_equals_centralized is None
+    assert not any(c.method.startswith("theorem") for c in res.checks)
+
+
+def test_the_theorem_is_cited_where_its_condition_was_checked():
+    from hshc.model import load_system
+    from hshc.synthesis import synthesize
+
+    res = synthesize(load_system(REPO / "models/field_team.yaml"), mode="modular")
+    cited = [c for c in res.checks if c.method.startswith("theorem")]
+    assert len(cited) == 1 and cited[0].holds is True
+    assert "condition checked" in cited[0].method and "product system" in cited[0].method
+
+
+@pytest.fixture(scope="module")
+def team3():
+    """The paper's field team at N=3, by the explicit and by the symmetry method."""
+    from hshc.model import load_system
+    from hshc.synthesis import synthesize
+
+    s = load_system(REPO / "models/field_team.yaml", {"n_ugv": 3})
+    return (
+        synthesize(s, mode="modular", method="explicit"),
+        synthesize(s, mode="modular", method="symmetric"),
+    )
+
+
+def test_synthesis_json_supervisor_sizes_are_the_team_s_whichever_method(team3):
+    import jsonschema
+
+    from hshc.synthesis.report import synthesis_json
+    from hshc.synthesis.schema import synthesis_schema
+
+    explicit, symmetric = (synthesis_json(r) for r in team3)
+    for doc in (explicit, symmetric):
+        jsonschema.Draft202012Validator(synthesis_schema()).validate(doc)
+    size = {s["name"]: (s["states"], s["transitions"]) for s in explicit["supervisors"]}
+    assert {s["name"]: (s["states"], s["transitions"]) for s in symmetric["supervisors"]} == size
+    b3 = next(s for s in symmetric["supervisors"] if s["name"] == "S_B3")
+    assert (b3["states"], b3["transitions"]) == (138, 1140)  # the team's
+    assert b3["quotient"] == {"states": 40, "transitions": 230}  # what S_B3.* hold
+    assert all(s["quotient"] is None for s in explicit["supervisors"])
+
+
+def test_checks_without_a_group_are_not_labelled_symmetry_reduction(team3):
+    _explicit, symmetric = team3
+    for c in symmetric.checks:
+        if c.subject in ("K_A1", "K_A2", "S_A1", "S_A2"):  # the UAV alone
+            assert not c.method.startswith("symmetry"), (c.subject, c.method)
+    assert any(c.method.startswith("symmetry") for c in symmetric.checks if c.subject == "K_B3")

@@ -334,10 +334,18 @@ def synthesis_json(res: SynthesisResult) -> dict[str, Any]:
             }
         )
     sups = []
+    quotient = {r.s_name: r for r in res.specs if getattr(r, "on_quotient", False)}
     for S, data, reduced in _supervisors(res):
+        q = quotient.get(S.name) if not isinstance(res, MonolithicResult) else None
+        team = q.size if q is not None else (S.n_states, S.n_transitions)
         sups.append(
             {
-                **_size(S),
+                "name": S.name,
+                "states": team[0],  # the team's, whichever method decided (issue 24)
+                "transitions": team[1],
+                "quotient": None
+                if q is None
+                else {"states": S.n_states, "transitions": S.n_transitions},
                 "empty": S.is_empty,
                 "control_states": _n_rows(data),
                 "reduced": None if reduced is None else _size(reduced),

@@ -17,7 +17,7 @@ internals (no import cycle).
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -39,6 +39,8 @@ __all__ = [
     "SynthesisError",
     "SynthesisResult",
     "THEOREM",
+    "not_decided",
+    "theorem_condition",
     "spec_name",
     "supervisor_name",
 ]
@@ -48,12 +50,67 @@ Progress = Callable[[str], None]
 #: Method name of checks decided on the explicit product of the team.
 EXPLICIT = "explicit product"
 
-#: Why modular = centralized follows from nonconflict (cited in reports).
+#: Why modular = centralized follows from nonconflict (cited in reports, and only where
+#: :func:`theorem_condition` found its condition to hold).
 THEOREM = (
     "theorem: nonconflicting local modular supervisors S_i = supC(K_i, G_sub,i) of a "
     "product system give L(G || S_1 || ... || S_n) = supC(K_1 || ... || K_n, G) "
-    "(Wonham & Ramadge 1988; de Queiroz & Cury 2000)"
+    "(Wonham & Ramadge 1988; de Queiroz & Cury 2000); its condition checked: no two "
+    "components share an event (a product system) and every specification is over "
+    "its local plant's events"
 )
+
+
+def theorem_condition(components: Sequence[Automaton], specs: Sequence[SpecInput]) -> str:
+    """Why :data:`THEOREM` does not apply to a team, or ``''`` when its condition holds.
+
+    The condition: the components' alphabets are pairwise disjoint (``G`` is a product
+    system) and every event of every specification is an event of some component (so
+    ``K_i = H_i || G_sub,i`` is a local specification of its local plant).
+
+    Parameters
+    ----------
+    components : sequence of Automaton
+        The team's components (not a quotient).
+    specs : sequence of SpecInput
+        The bound specifications.
+
+    Examples
+    --------
+    >>> a = Automaton.from_lists("a", ["0"], ["x", "u"], [], "0")
+    >>> b = Automaton.from_lists("b", ["0"], ["y", "u"], [], "0")
+    >>> theorem_condition([a, b], [])
+    "components 'a' and 'b' share event 'u' (not a product system)"
+    """
+    owner: dict[str, str] = {}
+    for c in components:
+        for e in c.events:
+            if e in owner:
+                return (
+                    f"components {owner[e]!r} and {c.name!r} share event {e!r} "
+                    "(not a product system)"
+                )
+            owner[e] = c.name
+    for s in specs:
+        extra = [e for e in s.automaton.events if e not in owner]
+        if extra:
+            return f"specification {s.name!r} has an event of no component ({extra[0]!r})"
+    return ""
+
+
+def not_decided(why: str) -> str:
+    """The method of a ``modular = centralized`` check left undecided.
+
+    Parameters
+    ----------
+    why : str
+        Why the theorem does not apply (:func:`theorem_condition`).
+    """
+    return (
+        f"not decided: the theorem does not apply ({why}) and the centralized "
+        "supervisor was not computed"
+    )
+
 
 #: ``method='auto'`` decides everything on the explicit product up to this many plant
 #: states (the paper's team up to 6 UGVs) and uses the symmetry reduction beyond.

@@ -87,9 +87,45 @@ def synthesis_schema() -> dict[str, Any]:
     supervisor = {
         "type": "object",
         "additionalProperties": False,
-        "required": ["name", "states", "transitions", "empty", "control_states", "reduced"],
+        "required": [
+            "name",
+            "states",
+            "transitions",
+            "quotient",
+            "empty",
+            "control_states",
+            "reduced",
+        ],
         "properties": {
             **_SIZE["properties"],
+            "states": {
+                "type": "integer",
+                "minimum": 0,
+                "description": "States of the supervisor for the team (also when it was "
+                "computed on a symmetry quotient).",
+            },
+            "transitions": {
+                "type": "integer",
+                "minimum": 0,
+                "description": "Transitions for the team (as 'states').",
+            },
+            "quotient": {
+                "oneOf": [
+                    {"type": "null"},
+                    {
+                        "type": "object",
+                        "additionalProperties": False,
+                        "required": ["states", "transitions"],
+                        "properties": {
+                            "states": {"type": "integer", "minimum": 0},
+                            "transitions": {"type": "integer", "minimum": 0},
+                        },
+                    },
+                ],
+                "description": "Sizes of the automaton computed and written (S_X.*) when "
+                "it ranges over a symmetry quotient (orbits of the team's states); null "
+                "when it is the team's own automaton. control_states counts its states.",
+            },
             "empty": {
                 "type": "boolean",
                 "description": "No controllable, nonblocking behaviour exists.",

@@ -41,8 +41,10 @@ from .results import (
     SpecInput,
     SpecResult,
     SymmetricResult,
+    not_decided,
     spec_name,
     supervisor_name,
+    theorem_condition,
 )
 from .steps import _one_spec, _spec_checks, _upper
 
@@ -237,7 +239,7 @@ def modular_symmetric(
     for s in specs:
         progress(f"synthesizing {supervisor_name(s.name)} on the quotient")
         results.append(_quotient_spec(qcomps, s, groups, log, max_states, method, members))
-    checks = [c for r in results for c in _spec_checks(r, method)]
+    checks = [c for r in results for c in _spec_checks(r, r.method)]  # no group: explicit
     qsups = [
         lift_spec(r.supervisor, groups)
         if not r.on_quotient and r.used == "direct"
@@ -260,9 +262,14 @@ def modular_symmetric(
         )
     )
     central, equal, csize = None, None, None
-    if nonconf:
+    why_not = theorem_condition(components, specs)
+    if nonconf and not why_not:
         equal = True
         checks.append(Check("modular = centralized", "Sync(PLANT,S_*) vs S", True, THEOREM))
+    elif nonconf and not centralized:
+        checks.append(
+            Check("modular = centralized", "Sync(PLANT,S_*) vs S", None, not_decided(why_not))
+        )
     if centralized:
         progress(f"centralized supervisor on the quotient ({qplant.n_states:,} plant orbits)")
         ks = [lift_spec(r.spec, groups) for r in results]

@@ -43,6 +43,7 @@ from .results import (
     SynthesisResult,
     spec_name,
     supervisor_name,
+    theorem_condition,
 )
 from .steps import _check_names, _Log, _one_spec, _plant_lines, _quiet, _size, _spec_checks
 from .symmetric import modular_symmetric, reducible_groups
@@ -107,8 +108,9 @@ def modular(
         Also compute the centralized supervisor and compare it with the modular
         closed loop (a cross-check for the report; the simulator skips it).  Without
         it, ``centralized`` and ``modular_equals_centralized`` of the result are
-        ``None`` -- unless the supervisors are nonconflicting and the symmetry method
-        runs, where the equality follows from :data:`THEOREM`.
+        ``None`` -- unless the supervisors are nonconflicting, the symmetry method
+        runs and :func:`theorem_condition` holds, where the equality follows from
+        :data:`THEOREM`.
     method : {'auto', 'explicit', 'symmetric'}
         ``explicit``: every product over the team's own states.  ``symmetric``: groups
         of identical instances that every specification treats alike are replaced by
@@ -213,7 +215,7 @@ def _modular_explicit(
                 f"{EXPLICIT}: Langequal(Sync(PLANT,S_*),Supcon(PLANT,K_*))",
             )
         )
-        if nonconf:
+        if nonconf and not theorem_condition(components, specs):
             checks.append(Check("modular = centralized", "Sync(PLANT,S_*) vs S", True, THEOREM))
     return ModularResult(
         system=system,
