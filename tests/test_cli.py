@@ -559,6 +559,7 @@ def test_quick_form(tmp_path, quick_inputs):
             "name": "SUPER",
             "states": S.n_states,
             "transitions": S.n_transitions,
+            "quotient": None,
             "empty": False,
             "control_states": 4,
             "reduced": None,
