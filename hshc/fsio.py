@@ -390,6 +390,8 @@ def _locked(folders: Iterable[Path], wait: Callable[[str], None]) -> Iterator[No
                     "waiting for it to finish"
                 )
                 fcntl.flock(fd, fcntl.LOCK_EX)
+            except OSError:  # a file system without locks (some network mounts)
+                pass
         yield
     finally:
         for fd in reversed(fds):
