@@ -166,9 +166,14 @@ def check_output_file(path: str | os.PathLike[str]) -> None:
     except OSError as e:
         raise OutputError(f"{path}: cannot check it ({e.strerror or e})") from None
     if stat.S_ISLNK(st.st_mode):
+        try:
+            to = os.stat(path).st_mode
+        except OSError:
+            to = None
+        what = "" if to is None or stat.S_ISREG(to) else f" to {_kind(to)}"
         raise OutputError(
-            f"{path}: is a symbolic link; hshc replaces only regular files "
-            "(remove the link or name another file)"
+            f"{path}: is a symbolic link{what}; hshc writes outputs only as regular files "
+            "and never replaces a link (name a regular file)"
         )
     if stat.S_ISDIR(st.st_mode):
         raise OutputError(f"{path}: is a folder, expected a file name")
