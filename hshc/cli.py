@@ -117,11 +117,38 @@ def _check_writable(path: Path, *, folder: bool) -> None:
         raise _Fail(f"{path}: exists and is not a folder")
     if not folder and path.is_dir():
         raise _Fail(f"{path}: is a folder, expected a file name")
+    if not folder:
+        from hshc.fsio import check_output_file
+
+        check_output_file(path)  # a device, FIFO or link is refused, never replaced
     for parent in path.parents:
         if parent.exists():
             if not parent.is_dir():
                 raise _Fail(f"{parent}: exists and is not a folder")
             break
+
+
+def _need_file(path: Path) -> None:
+    """Fail unless ``path`` is a regular file, saying what it is instead."""
+    import stat
+
+    try:
+        mode = path.stat().st_mode
+    except FileNotFoundError:
+        raise _Fail(f"{path}: no such file") from None
+    except OSError as e:
+        raise _Fail(f"{path}: cannot read it ({e.strerror or e})") from None
+    if stat.S_ISDIR(mode):
+        raise _Fail(f"{path}: is a folder, expected a YAML file")
+    if not stat.S_ISREG(mode):
+        what = (
+            "a FIFO (named pipe)"
+            if stat.S_ISFIFO(mode)
+            else "a device"
+            if stat.S_ISCHR(mode) or stat.S_ISBLK(mode)
+            else "a socket"
+        )
+        raise _Fail(f"{path}: is {what}, not a regular file; expected a YAML file")
 
 
 def _version(value: bool) -> None:
@@ -475,8 +502,7 @@ def _synth_system(
     from hshc.model.loader import display_path
     from hshc.synthesis import synthesize
 
-    if not path.is_file():
-        raise _Fail(f"{path}: no such file")
+    _need_file(path)
     _file_kinds(path)
     expect_kind(path, "system")
     sysm = load_system(path, params or None)
@@ -783,8 +809,7 @@ def simulate(
         if max_time is not None and not max_time > 0:
             raise _Fail(f"--max-time {max_time}: must be > 0")
         _check_writable(out, folder=True)
-        if not scenario.is_file():
-            raise _Fail(f"{scenario}: no such file")
+        _need_file(scenario)
         if (
             gui
             and sys.platform.startswith("linux")
@@ -989,8 +1014,7 @@ def _team_supervisors(
     from hshc.model.kinds import expect_kind
     from hshc.synthesis import runnable_supervisors, synthesize
 
-    if not system.is_file():
-        raise _Fail(f"{system}: no such file")
+    _need_file(system)
     _file_kinds(system)
     expect_kind(system, "system")
     sysm = load_system(system, params or None)
@@ -1093,8 +1117,7 @@ def campaign(
     with _user_errors():
         if workers < 1:
             raise _Fail(f"--workers {workers}: must be >= 1")
-        if not campaign_file.is_file():
-            raise _Fail(f"{campaign_file}: no such file")
+        _need_file(campaign_file)
         _check_writable(out, folder=True)
         try:
             import dask.distributed  # noqa: F401

@@ -698,10 +698,12 @@ def campaign_md(rows: list[dict], f: CampaignFile) -> str:
     rows : list[dict]
     f : CampaignFile
     """
+    from hshc.export.markdown import md_text
+
     lines = [
-        f"# Campaign {f.name}",
+        f"# Campaign {md_text(f.name)}",
         "",
-        f.description,
+        md_text(f.description),
         "",
         f"{len(rows)} runs; {len(violations(rows))} with a specification, monitor or "
         "invariant violation; collisions, violations and incomplete missions not "
@@ -715,7 +717,8 @@ def campaign_md(rows: list[dict], f: CampaignFile) -> str:
     for sc, fa in keys:
         a = _agg([r for r in rows if (r["scenario"], r["fault"]) == (sc, fa)])
         lines.append(
-            f"| {sc} | {fa} | {a['runs']} | {a['complete']} | {a['spec']} | "
+            f"| {md_text(sc, cell=True)} | {md_text(fa, cell=True)} | {a['runs']} | "
+            f"{a['complete']} | {a['spec']} | "
             f"{a['monitor']} | {a['invariant']} | {a['collisions']} | {a['time']} | "
             f"{a['clearance']} |"
         )
@@ -735,10 +738,11 @@ def campaign_md(rows: list[dict], f: CampaignFile) -> str:
             "|---|---|---|---|---|---|---|---|",
         ]
         lines += [
-            f"| {r['run_id']} | {r['end_reason']} | {r['collisions']} | "
+            f"| {md_text(r['run_id'], cell=True)} | {md_text(r['end_reason'], cell=True)} | "
+            f"{r['collisions']} | "
             f"{r['spec_violations']} | {r['monitor_violations']} | "
             f"{r['invariant_violations']} | {r['fault_events']} | "
-            f"{_cut(r['explanation'])} |"
+            f"{md_text(_cut(r['explanation']), cell=True)} |"
             for r in odd
         ]
     lines += [
