@@ -22,9 +22,10 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from hshc.control.registry import CONTROLLERS
 from hshc.model import System, load_system
-from hshc.model.errors import Collector, did_you_mean
+from hshc.model.errors import Collector, did_you_mean, excerpt
 from hshc.model.kinds import FileKind, read_kind_file, register
 from hshc.model.parse import display_path
+from hshc.model.system import inside, project_root
 
 from .faults import UAV_ONLY, UGV_ONLY, FaultDecl
 from .signals import SOURCES
@@ -523,6 +524,20 @@ MAX_EXTENT = 1.0e5
 MAX_MAP_CELLS = 25_000_000
 MAX_SURVEY_LINES = 10_000
 MAX_PATH_POINTS = 1_000_000
+#: Trees of the orchard and cubes of the world (static bodies; each costs every step).
+MAX_TREES, MAX_CUBES = 5_000, 1_000
+#: Telemetry rows a run may log (robots x ticks; about 200 bytes each in memory).
+MAX_ROWS = 5_000_000
+#: Fault onsets a run may draw (every robot a rate fault targets, over max_time).
+MAX_ONSETS = 100_000
+#: Control rates (Hz) the runtime is sound at: below 20 Hz a robot moves too far between
+#: two decisions for the guards' hysteresis (the paper logs at 50 Hz); physics rates up
+#: to PHYSICS_MAX, at most PHYSICS_PER_TICK steps per control tick.
+CONTROL_HZ = (20, 1000)
+PHYSICS_MAX, PHYSICS_PER_TICK = 10_000, 100
+#: Radius (m) of each body kind's footprint on the ground: a robot may not start closer
+#: than this to an obstacle or than the sum of two to another robot.
+FOOTPRINT = {"quadrotor": 0.32, "unicycle": 0.37, "static": 0.15}
 
 
 def _path_length(p: CirclePath | StraightPath) -> float:
@@ -552,6 +567,7 @@ def _sizes(f: ScenarioFile, team: Team, pos: Any, out: Collector) -> bool:
             f"cells (at most {MAX_MAP_CELLS:,}): use a coarser map resolution",
         )
         bad = True
+    bad |= _counts(f, team, pos, out)
     for k, m in enumerate(team.missions):
         at = team.where[("mission", k)]
         if isinstance(m, SurveyMission):
@@ -570,6 +586,53 @@ def _sizes(f: ScenarioFile, team: Team, pos: Any, out: Collector) -> bool:
                 pos.value(at if at == ("mission", "path") else (*at, "path")),
                 f"the mission path is {_path_length(m.path):.3g} m long "
                 f"(at most {0.2 * MAX_PATH_POINTS:g} m)",
+            )
+            bad = True
+    return bad
+
+
+def _trees(f: ScenarioFile) -> int:
+    o = f.world.orchard
+    if o is None:
+        return 0
+    return sum(int(math.dist(r.start, r.end) / r.spacing + 1e-9) + 1 for r in o.rows)
+
+
+def _counts(f: ScenarioFile, team: Team, pos: Any, out: Collector) -> bool:
+    """Trees, cubes, telemetry rows and fault onsets are bounded; True when one is not."""
+    bad = False
+    if _trees(f) > MAX_TREES:
+        out.add(
+            pos.key(("world", "orchard")),
+            f"the orchard has {_trees(f):,} trees (at most {MAX_TREES:,}): use a larger spacing",
+        )
+        bad = True
+    if len(f.world.cubes) > MAX_CUBES:
+        out.add(
+            pos.key(("world", "cubes")), f"{len(f.world.cubes):,} cubes (at most {MAX_CUBES:,})"
+        )
+        bad = True
+    rows = len(team.robots) * f.mission.max_time * f.rates.control_hz
+    if rows > MAX_ROWS:
+        out.add(
+            pos.value(("mission", "max_time"))
+            if "max_time" in f.mission.model_fields_set
+            else pos.key(("rates",))
+            if "rates" in f.model_fields_set
+            else (1, 1),
+            f"max_time {f.mission.max_time:g} s x {f.rates.control_hz} Hz x "
+            f"{len(team.robots)} robots is {rows:.3g} telemetry rows (at most {MAX_ROWS:,})",
+        )
+        bad = True
+    n = len(team.robots)
+    for i, fd in enumerate(f.faults):
+        hits = n if fd.robot == "all" else 1
+        if fd.rate is not None and fd.rate * f.mission.max_time / 60.0 * hits > MAX_ONSETS:
+            out.add(
+                pos.value(("faults", i, "rate")),
+                f"fault {fd.kind!r}: rate {fd.rate:g} per minute over {f.mission.max_time:g} s "
+                f"draws about {fd.rate * f.mission.max_time / 60.0 * hits:.3g} onsets "
+                f"(at most {MAX_ONSETS:,})",
             )
             bad = True
     return bad
@@ -663,10 +726,64 @@ def _check_survey(m: SurveyMission, at: tuple, b: Sequence[float], pos: Any, out
             out.add(where, f"hold point {q} is outside the field bounds {b}")
 
 
+def _square_distance(x: float, y: float, cx: float, cy: float, half: float, yaw: float) -> float:
+    """Distance from (x, y) to a square of half side ``half`` centred at (cx, cy)."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    u, v = c * (x - cx) + s * (y - cy), -s * (x - cx) + c * (y - cy)
+    return math.hypot(max(abs(u) - half, 0.0), max(abs(v) - half, 0.0))
+
+
+def _check_clear(f: ScenarioFile, team: Team, pos: Any, out: Collector) -> None:
+    """Every cube stands in the field; no robot starts inside a cube, a trunk or another
+    robot (its footprint, :data:`FOOTPRINT`, overlapping)."""
+    b = f.world.bounds
+    for i, c in enumerate(f.world.cubes):
+        if not _inside(b, *c.center):
+            out.add(pos.value(("world", "cubes", i, "center")), f"cube {c.center} is outside {b}")
+    o = f.world.orchard
+    trunks = [
+        (r.start[0] + (r.end[0] - r.start[0]) * t, r.start[1] + (r.end[1] - r.start[1]) * t)
+        for r in (o.rows if o else [])
+        for k in range(int(math.dist(r.start, r.end) / r.spacing + 1e-9) + 1)
+        for t in [k * r.spacing / math.dist(r.start, r.end) if math.dist(r.start, r.end) else 0.0]
+    ]
+    tr = o.trunk_radius if o else 0.0
+    placed: list[tuple[str, float, float, float]] = []
+    for r in team.robots:
+        rad, (x, y) = FOOTPRINT.get(r.body or "unicycle", 0.37), r.start[:2]
+        at = pos.value((*team.where[r.instance], "start"))
+        for c in f.world.cubes:
+            yaw = math.radians(c.yaw_deg)
+            if _square_distance(x, y, c.center[0], c.center[1], c.size / 2, yaw) < rad:
+                out.add(at, f"robot {r.instance!r} starts inside the cube at {c.center}")
+        for tx, ty in trunks:
+            if math.hypot(x - tx, y - ty) < rad + tr:
+                out.add(
+                    at, f"robot {r.instance!r} starts inside the tree trunk at ({tx:g}, {ty:g})"
+                )
+                break
+        for name, ox, oy, orad in placed:
+            if math.hypot(x - ox, y - oy) < rad + orad:
+                out.add(at, f"robot {r.instance!r} starts inside robot {name!r}")
+        placed.append((r.instance, x, y, rad))
+
+
 def _check(f: ScenarioFile, pos: Any, out: Collector) -> Team | None:
     """The checks that need no system: rates, style, sizes, places; the team, or None
     when the file cannot describe one."""
     r = f.rates
+    if not CONTROL_HZ[0] <= r.control_hz <= CONTROL_HZ[1]:
+        out.add(
+            pos.value(("rates", "control_hz")),
+            f"control_hz {r.control_hz} is outside {CONTROL_HZ[0]}..{CONTROL_HZ[1]} Hz: below "
+            f"{CONTROL_HZ[0]} Hz a robot moves too far between two decisions for its guards",
+        )
+    if r.physics_hz > PHYSICS_MAX or r.physics_hz > PHYSICS_PER_TICK * r.control_hz:
+        out.add(
+            pos.value(("rates", "physics_hz")),
+            f"physics_hz {r.physics_hz}: at most {PHYSICS_MAX:,} Hz and "
+            f"{PHYSICS_PER_TICK} physics steps per control tick",
+        )
     if r.physics_hz % r.control_hz:
         out.add(
             pos.value(("rates", "physics_hz")),
@@ -1019,6 +1136,18 @@ def load_scenario(path: str | Path, parameters: dict[str, Any] | None = None) ->
     plain = _check(f, doc.positions, out)
     out.raise_if_any()
     sys_path = path.parent / f.system
+    # the scenario's project, or the one hshc runs in (a campaign's run folders may lie
+    # outside the project whose models they name)
+    roots = [project_root(path), project_root(Path.cwd() / "scenario.yaml")]
+    if not any(inside(sys_path, r) for r in roots):
+        out.add(
+            doc.positions.value(("system",)),
+            f"system file {excerpt(f.system)} leaves the project folder "
+            f"{display_path(roots[0])}; it must be inside it or inside the project hshc runs "
+            "in (a folder holding .git, pyproject.toml or .hshc-project marks the top of a "
+            "project)",
+        )
+        out.raise_if_any()
     if not sys_path.is_file():
         out.add(
             doc.positions.value(("system",)),
@@ -1030,6 +1159,7 @@ def load_scenario(path: str | Path, parameters: dict[str, Any] | None = None) ->
     if plain is None:  # _check said why (raise_if_any above)
         out.raise_if_any()
     team = _team(f, system)
+    _check_clear(f, team, doc.positions, out)
     _check_team(f, team, system, doc.positions, out)
     out.raise_if_any()
     return Scenario(f, system, path, team)

@@ -18,7 +18,10 @@ import numpy as np
 from ._pb import pybullet as p
 from .errors import SimError
 
-__all__ = ["Obstacles", "World", "orchard_obstacles", "SimError"]
+__all__ = ["Obstacles", "World", "orchard_obstacles", "SimError", "COMPOUND_MAX"]
+
+#: Shapes of one static compound body (PyBullet's visual shape arrays take at most 16).
+COMPOUND_MAX = 16
 
 
 @dataclass(frozen=True)
@@ -163,17 +166,16 @@ class World:
 
     def _compound(self, geom: int, positions: list, color: list, **kw) -> None:
         c, n = self.client, len(positions)
-        # Bullet limits a compound's children; chunk so any orchard size works.
-        for lo in range(0, n, 64):
-            sl = slice(lo, lo + 64)
+        # Bullet's visual shape arrays hold at most 16 shapes (pybullet 3.2: 17 crash the
+        # process in createVisualShapeArray): chunk so that any orchard size works.
+        for lo in range(0, n, COMPOUND_MAX):
+            sl = slice(lo, lo + COMPOUND_MAX)
             part = {k: v[sl] for k, v in kw.items()}
             m = len(positions[sl])
             col = p.createCollisionShapeArray(
                 [geom] * m, collisionFramePositions=positions[sl], physicsClientId=c, **part
             )
             vkw = dict(part)
-            if "lengths" in vkw:
-                vkw["lengths"] = vkw["lengths"]
             vis = p.createVisualShapeArray(
                 [geom] * m,
                 visualFramePositions=positions[sl],
