@@ -15,6 +15,7 @@ from .errors import Collector, did_you_mean
 from .expr import Expression, ExpressionError, Type, parse_expression
 from .schema import (
     AutomatonFile,
+    DataTransitionDecl,
     HybridAutomatonFile,
     PoliciesFile,
     SpecificationFile,
@@ -87,6 +88,10 @@ def _check_determinism(
             seen[key] = i
             continue
         j = seen[key]
+        if any(
+            isinstance(x, DataTransitionDecl) and x.guard is not None for x in (t, transitions[j])
+        ):
+            continue  # guarded: checked on the reachable valuations (hshc.model.data)
         line = pos.value(("transitions", j))[0]
         if transitions[j].target == t.target:
             msg = (

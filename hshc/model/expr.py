@@ -615,6 +615,22 @@ class _Translator:
             self.error(node, f"unknown name {n!r}{did_you_mean(n, known)}")
         return None
 
+    def visit_Attribute(self, node: ast.Attribute) -> Node | None:
+        """A qualified name ``component.location`` or ``component.variable``, when the
+        caller allows it (guards over a team); any other attribute access is refused."""
+        parts, cur = [node.attr], node.value
+        while isinstance(cur, ast.Attribute):
+            parts.append(cur.attr)
+            cur = cur.value
+        if isinstance(cur, ast.Name):
+            dotted = ".".join([cur.id, *reversed(parts)])
+            if dotted in self.names and not any(x.startswith("__") for x in dotted.split(".")):
+                self.used.add(dotted)
+                return Name(dotted, self.names[dotted])
+        dot = (node.end_col_offset or 0) - len(node.attr) - 1  # point at the '.'
+        self.error(node, f"attribute access '.{node.attr}' is not allowed", col=dot)
+        return None
+
     def visit_UnaryOp(self, node: ast.UnaryOp) -> Node | None:
         operand = self.visit(node.operand)
         if isinstance(node.op, ast.Not):

@@ -9,7 +9,7 @@ resets and flows.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from types import MappingProxyType
@@ -17,6 +17,8 @@ from typing import Any, ClassVar
 
 from hshc.des import Automaton
 
+from .data import DataCompiled, DataLayout, expand
+from .errors import Collector
 from .expr import Expression, Value
 from .schema import (
     AutomatonFile,
@@ -38,7 +40,50 @@ __all__ = [
     "SpecificationModel",
     "PoliciesModel",
     "SystemModel",
+    "expand_model",
 ]
+
+
+def expand_model(
+    doc: Any,
+    data: DataCompiled,
+    pos: Positions,
+    out: Collector,
+    params: Mapping[str, Any],
+    name: str | None = None,
+    rename: Mapping[str, Sequence[str]] | None = None,
+    attrs: tuple[Sequence[str], Sequence[str]] | None = None,
+) -> tuple[Automaton, DataLayout]:
+    """Expand a plant or spec file with variables (:func:`hshc.model.data.expand`).
+
+    Parameters
+    ----------
+    doc : AutomatonFile or SpecificationFile
+    data : DataCompiled
+    pos : Positions
+    out : Collector
+    params : Mapping[str, Any]
+        System parameters its bounds may name.
+    name : str, optional
+        Of the result (the file's name by default).
+    rename : mapping, optional
+        Event as written -> events it stands for (a bound spec: team events).
+    attrs : (controllable, observable), optional
+        Event attributes (default: as the file declares them).
+    """
+    rename = rename or {e.name: [e.name] for e in doc.events}
+    events = list(dict.fromkeys(g for e in doc.events for g in rename.get(e.name, [])))
+    if attrs is None:
+        attrs = (
+            [e.name for e in doc.events if e.controllable],
+            [e.name for e in doc.events if e.observable is not False],
+        )
+    trans = [
+        (t.source, g, t.target, i)
+        for i, t in enumerate(doc.transitions)
+        for g in rename.get(t.event, [])
+    ]
+    return expand(name or doc.name, doc, data, trans, events, attrs[0], attrs[1], params, pos, out)
 
 
 def _automaton(name: str, doc: Any, controllable: list[str], observable: list[str]) -> Automaton:
@@ -99,15 +144,40 @@ class AutomatonModel(Model):
 
     kind: ClassVar[str] = "automaton"
     file: AutomatonFile | HybridAutomatonFile
+    data: DataCompiled | None = field(default=None, compare=False, repr=False)
+
+    def expanded(
+        self, name: str | None = None, params: Mapping[str, Any] | None = None
+    ) -> tuple[Automaton, DataLayout | None]:
+        """The plant as an automaton, with the layout of its states when it has variables.
+
+        Parameters
+        ----------
+        name : str, optional
+        params : mapping, optional
+            System parameters its variables' bounds may name.
+
+        Raises
+        ------
+        ModelError
+            An update leaves its range, guards overlap, or a bound is unknown.
+        """
+        if self.data is None:
+            return self.to_automaton(name), None
+        out = Collector(str(self.path))
+        return expand_model(self.file, self.data, self.positions, out, params or {}, name)
 
     def to_automaton(self, name: str | None = None) -> Automaton:
-        """The plant as an :class:`~hshc.des.Automaton` (events in file order).
+        """The plant as an :class:`~hshc.des.Automaton` (events in file order); with
+        variables, its expansion (location x valuation, reachable part).
 
         Parameters
         ----------
         name : str, optional
             Name of the automaton; the model's name by default.
         """
+        if self.data is not None:
+            return self.expanded(name)[0]
         return _automaton(
             name or self.name,
             self.file,
@@ -215,6 +285,7 @@ class SpecificationModel(Model):
 
     kind: ClassVar[str] = "specification"
     file: SpecificationFile
+    data: DataCompiled | None = field(default=None, compare=False, repr=False)
 
     @property
     def policies(self) -> tuple[str, ...]:
@@ -230,12 +301,16 @@ class SpecificationModel(Model):
         """The spec on its own, events as written; unstated events are uncontrollable.
 
         For the spec bound to plants (controllability from the plants) use
-        :func:`hshc.model.load_system`.
+        :func:`hshc.model.load_system`.  With variables, the expansion (a bound that
+        names a system parameter is unknown here: ModelError).
 
         Parameters
         ----------
         name : str | None, optional
         """
+        if self.data is not None:
+            out = Collector(str(self.path))
+            return expand_model(self.file, self.data, self.positions, out, {}, name)[0]
         return _automaton(
             name or self.name,
             self.file,

@@ -13,6 +13,7 @@ from types import MappingProxyType
 from typing import Any
 
 from .checks import check_automaton, check_hybrid, check_policies
+from .data import DataCompiled, check_data
 from .errors import Collector, Diagnostic, ModelError, did_you_mean, excerpt
 from .models import (
     AutomatonModel,
@@ -23,6 +24,7 @@ from .models import (
     Request,
     SpecificationModel,
     SystemModel,
+    expand_model,
 )
 from .schema import (
     FILE_MODELS,
@@ -33,7 +35,7 @@ from .schema import (
     SystemFile,
 )
 from .validation import validate_document
-from .yamlio import YamlDocument, read_yaml
+from .yamlio import Positions, YamlDocument, read_yaml
 
 __all__ = ["parse_model", "display_path", "parse_kind_file"]
 
@@ -96,6 +98,23 @@ def _hybrid(doc: YamlDocument, file: HybridAutomatonFile, out: Collector) -> Hyb
     )
 
 
+def _data(
+    file: AutomatonFile | SpecificationFile, pos: Positions, out: Collector
+) -> DataCompiled | None:
+    """The checked variables, guards and updates of a file that has any."""
+    if not file.vars and not any(t.guard is not None or t.updates for t in file.transitions):
+        return None
+    data = check_data(file, pos, out)
+    if not out.diagnostics and all(
+        isinstance(b, int) for v in file.vars.values() for b in v.range or ()
+    ):
+        try:  # bounds known: expand now, so overflows are found at validate time
+            expand_model(file, data, pos, out, {})
+        except ModelError:
+            pass  # reported in ``out``
+    return data
+
+
 def parse_model(path: str | Path, out: Collector) -> Model | None:
     """Load one model file, adding every problem to ``out`` instead of raising.
 
@@ -124,12 +143,12 @@ def parse_model(path: str | Path, out: Collector) -> Model | None:
     pos = doc.positions
     if isinstance(file, AutomatonFile):
         check_automaton(file, pos, out)
-        return AutomatonModel(doc.path, file, pos)
+        return AutomatonModel(doc.path, file, pos, data=_data(file, pos, out))
     if isinstance(file, HybridAutomatonFile):
         return _hybrid(doc, file, out)
     if isinstance(file, SpecificationFile):
         check_automaton(file, pos, out)
-        return SpecificationModel(doc.path, file, pos)
+        return SpecificationModel(doc.path, file, pos, data=_data(file, pos, out))
     if isinstance(file, PoliciesFile):
         check_policies(file, pos, out)
         return PoliciesModel(doc.path, file, pos)

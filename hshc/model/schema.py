@@ -21,6 +21,8 @@ __all__ = [
     "EventDecl",
     "StateDecl",
     "TransitionDecl",
+    "DataVarDecl",
+    "DataTransitionDecl",
     "AutomatonFile",
     "VariableDecl",
     "ParameterDecl",
@@ -102,13 +104,51 @@ class TransitionDecl(_Strict):
     description: str = Field("", description="Notes on this transition.")
 
 
+class DataVarDecl(_Strict):
+    """A bounded discrete variable of a plant or specification (``vars:``)."""
+
+    type: Literal["int", "bool"] = Field(description="Value type: int (bounded) or bool.")
+    range: list[int | Ident] | None = Field(
+        None,
+        min_length=2,
+        max_length=2,
+        description="int only: [low, high], inclusive; each bound an integer or the name of "
+        "a system parameter (e.g. [0, n_ugv]).",
+    )
+    init: int | bool | None = Field(
+        None, description="Initial value (default: the low bound, or false)."
+    )
+    description: str = Field("", description="What the variable counts or records.")
+
+
+class DataTransitionDecl(TransitionDecl):
+    """A transition of a plant or specification, optionally guarded and updating
+    variables; several transitions may leave a state on one event when their guards
+    exclude each other."""
+
+    guard: str | bool | None = Field(
+        None,
+        description="Boolean expression over the variables (and system parameters): the "
+        "transition exists only where it holds.",
+    )
+    updates: dict[Ident, int | bool | str] = Field(
+        default_factory=dict,
+        description="Variable -> new value (a constant or an expression over the values "
+        "before the transition); unmentioned variables keep their value.",
+    )
+
+
 class AutomatonFile(_FileBase):
     """A discrete plant: a deterministic finite automaton (``kind: automaton``)."""
 
     kind: Literal["automaton"] = Field(description="File kind.")
+    vars: dict[Ident, DataVarDecl] = Field(
+        default_factory=dict,
+        description="Bounded int and bool variables; a state is a location and a valuation.",
+    )
     events: list[EventDecl] = Field(description="The alphabet with event attributes.")
     states: list[StateDecl] = Field(description="The states; one is initial.")
-    transitions: list[TransitionDecl] = Field(
+    transitions: list[DataTransitionDecl] = Field(
         default_factory=list, description="The transitions; deterministic."
     )
 
@@ -293,11 +333,16 @@ class SpecificationFile(_FileBase):
     policies: list[Ident] = Field(
         default_factory=list, description="Ids of the policies this spec implements."
     )
+    vars: dict[Ident, DataVarDecl] = Field(
+        default_factory=dict,
+        description="Bounded int and bool variables, e.g. a counter of the instances that "
+        "finished; updates may happen on any event, controllable or not.",
+    )
     events: list[SpecEventDecl] = Field(
         description="The spec's alphabet: 'event' / 'role.event' or mappings."
     )
     states: list[StateDecl] = Field(description="The states; one is initial.")
-    transitions: list[TransitionDecl] = Field(
+    transitions: list[DataTransitionDecl] = Field(
         default_factory=list, description="The transitions; deterministic."
     )
 

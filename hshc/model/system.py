@@ -19,6 +19,7 @@ from typing import Any
 
 from hshc.des import Automaton, AutomatonError
 
+from .data import DataLayout
 from .errors import Collector, Diagnostic, ModelError, did_you_mean, excerpt
 from .models import (
     AutomatonModel,
@@ -27,6 +28,7 @@ from .models import (
     PoliciesModel,
     SpecificationModel,
     SystemModel,
+    expand_model,
 )
 from .parse import display_path, parse_model
 from .schema import IDENT, SpecBinding, SystemFile
@@ -54,12 +56,15 @@ class Spec:
         Ids of the policies the spec implements.
     source : Path
         The specification file.
+    layout : DataLayout or None
+        With variables: which location and valuation each state of ``automaton`` is.
     """
 
     name: str
     automaton: Automaton
     policies: tuple[str, ...]
     source: Path
+    layout: DataLayout | None = None
 
 
 @dataclass(frozen=True)
@@ -94,6 +99,9 @@ class System:
         The system file.
     sources : tuple of Path
         Every file the system was read from (the system file first).
+    layouts : dict of str to DataLayout
+        Component or spec automaton name -> location x valuation of its states, for
+        those declared with variables.
     """
 
     name: str
@@ -109,6 +117,7 @@ class System:
     shared_events: tuple[str, ...] = ()
     path: Path = Path()
     sources: tuple[Path, ...] = ()
+    layouts: dict[str, DataLayout] = field(default_factory=dict)
 
     @property
     def instances(self) -> list[str]:
@@ -155,6 +164,8 @@ class _Builder:
         self.shared = list(dict.fromkeys(self.file.shared_events))
         self.team: dict[str, tuple[bool, bool]] = {}
         self.event_map: dict[str, dict[str, str]] = {}
+        self.layouts: dict[str, DataLayout] = {}
+        self.params: dict[str, Scalar] = {}
 
     # ----------------------------------------------------------------- helpers
     def diagnostics(self) -> list[Diagnostic]:
@@ -338,13 +349,29 @@ class _Builder:
         return ok
 
     # ----------------------------------------------------------------- events
+    def plant_automaton(self, inst: _Instance) -> Automaton:
+        """The instance's automaton; a model with variables expanded with the system's
+        parameters (its problems go to the model's file)."""
+        m = inst.model
+        assert m is not None
+        if m.data is None:
+            return m.to_automaton(inst.name)
+        key = self.display(m.path)
+        fout = self.files.setdefault(key, Collector(key))
+        try:
+            a, layout = expand_model(m.file, m.data, m.positions, fout, self.params, inst.name)
+        except ModelError:
+            return Automaton.from_lists(inst.name, ["error"], [], [], "error")
+        self.layouts[inst.name] = layout
+        return a
+
     def components(self) -> list[Automaton]:
         comps: list[Automaton] = []
         owner: dict[str, tuple[str, bool]] = {}
         for inst in self.instances:
             if inst.model is None:
                 continue
-            a = inst.model.to_automaton(inst.name)
+            a = self.plant_automaton(inst)
             mapping = {e: e if e in self.shared else f"{inst.name}.{e}" for e in a.events}
             self.event_map[inst.name] = mapping
             for e, c, o in zip(a.events, a.controllable, a.observable, strict=True):
@@ -517,6 +544,8 @@ class _Builder:
             for g in expansion.get(t.event, [])
         ]
         initial = next(s.name for s in spec.file.states if s.initial)
+        if spec.data is not None:
+            return self.data_spec(name, spec, expansion, events, sfile)
         try:
             a = Automaton.from_lists(
                 name,
@@ -532,6 +561,30 @@ class _Builder:
             sfile.add((1, 1), f"bound as {name!r}: {err}")
             a = Automaton.from_lists(name, [initial], [], [], initial)
         return Spec(name, a, spec.policies, spec.path)
+
+    def data_spec(
+        self,
+        name: str,
+        spec: SpecificationModel,
+        expansion: Mapping[str, list[str]],
+        events: list[str],
+        sfile: Collector,
+    ) -> Spec:
+        """A bound spec with variables, expanded over its team events."""
+        assert spec.data is not None
+        attrs = (
+            [g for g in events if self.team.get(g, (False, True))[0]],
+            [g for g in events if self.team.get(g, (False, True))[1]],
+        )
+        try:
+            a, layout = expand_model(
+                spec.file, spec.data, spec.positions, sfile, self.params, name, expansion, attrs
+            )
+        except ModelError:
+            a = Automaton.from_lists(name, ["error"], [], [], "error")
+            return Spec(name, a, spec.policies, spec.path)
+        self.layouts[name] = layout
+        return Spec(name, a, spec.policies, spec.path, layout)
 
     def team_events(
         self,
@@ -630,6 +683,7 @@ class _Builder:
             shared_events=tuple(self.shared),
             path=self.model.path,
             sources=(self.model.path, *(Path(k) for k in self.cache)),
+            layouts=self.layouts,
         )
 
     def check_spec_names(self, specs: list[Spec]) -> None:

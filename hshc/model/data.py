@@ -1,0 +1,372 @@
+"""Bounded discrete variables of plants and specifications: checking and exact expansion.
+
+A plant or specification may declare ``vars`` (bounded ``int`` with a ``range``, or
+``bool``); its transitions may carry a ``guard`` and ``updates`` over them, written in
+the safe expression language of :mod:`hshc.model.expr` (never ``eval``).  Such an
+extended finite automaton has the same meaning as the plain automaton whose states are
+the pairs (location, valuation) reachable from the initial pair: :func:`expand` builds
+it, with a :class:`DataLayout` that says which location and valuation each state is (the
+symbolic engine encodes both in BDD bits from it).  Problems are reported where they are
+in the file: an update leaving its variable's range is an error at that update, found
+while expanding (at validate time for files whose bounds are known then, and for every
+system file).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from hshc.des import Automaton
+
+from .errors import Collector, ModelError, did_you_mean
+from .expr import Expression, ExpressionError, Type, parse_expression
+from .yamlio import Positions
+
+__all__ = ["DataVar", "DataLayout", "DataCompiled", "check_data", "expand", "MAX_DATA_STATES"]
+
+#: Largest expansion (location x valuation pairs) of one automaton with variables.
+MAX_DATA_STATES = 1_000_000
+
+
+@dataclass(frozen=True)
+class DataVar:
+    """A variable with its bounds resolved (a bool is the range [0, 1])."""
+
+    name: str
+    type: str
+    lo: int
+    hi: int
+    init: int
+
+
+@dataclass(frozen=True)
+class DataLayout:
+    """Which location and valuation every state of an expanded automaton is.
+
+    Attributes
+    ----------
+    locations : tuple of str
+        Location names in file order.
+    variables : tuple of DataVar
+        The variables in file order.
+    states : tuple of (int, tuple of int)
+        Per expanded state (in the automaton's state order): location index and the
+        values (bools as 0/1).
+    """
+
+    locations: tuple[str, ...]
+    variables: tuple[DataVar, ...]
+    states: tuple[tuple[int, tuple[int, ...]], ...]
+
+
+@dataclass(frozen=True)
+class DataCompiled:
+    """The checked guards and updates of a file, per transition index."""
+
+    guards: Mapping[int, Expression]
+    updates: Mapping[int, Mapping[str, Expression]]
+    bound_names: tuple[str, ...]
+
+
+def _names(doc: Any) -> dict[str, Type]:
+    names: dict[str, Type] = {}
+    for v in doc.vars.values():
+        for b in v.range or ():
+            if isinstance(b, str):
+                names[b] = "real"
+    names.update({n: ("bool" if v.type == "bool" else "real") for n, v in doc.vars.items()})
+    return names
+
+
+def _parse(
+    text: Any, path: tuple[Any, ...], what: str, names: Mapping[str, Type], expect: Type,
+    pos: Positions, out: Collector,
+) -> Expression | None:  # fmt: skip
+    src = ("true" if text else "false") if isinstance(text, bool) else str(text)
+    try:
+        ex = parse_expression(src, names, expect=expect)
+    except ExpressionError as e:
+        for _, offset, msg in e.problems:
+            where = pos.inside(path, offset) if isinstance(text, str) else pos.value(path)
+            out.add(where, f"{what}: {msg}")
+        return None
+    return ex
+
+
+def _check_decls(doc: Any, pos: Positions, out: Collector) -> None:
+    for n, v in doc.vars.items():
+        at = ("vars", n)
+        if v.type == "int" and v.range is None:
+            out.add(pos.key(at), f"int variable {n!r} needs a 'range: [low, high]'")
+        if v.type == "bool" and v.range is not None:
+            out.add(pos.key((*at, "range")), f"bool variable {n!r} takes no 'range'")
+        if v.init is not None and isinstance(v.init, bool) != (v.type == "bool"):
+            out.add(pos.value((*at, "init")), f"initial value of {v.type} variable {n!r}")
+        r = v.range or []
+        if len(r) == 2 and all(isinstance(b, int) for b in r):
+            lo, hi = r
+            if lo > hi:
+                out.add(pos.value((*at, "range")), f"empty range [{lo}, {hi}] of {n!r}")
+            elif isinstance(v.init, int) and not isinstance(v.init, bool):
+                if not lo <= v.init <= hi:
+                    out.add(
+                        pos.value((*at, "init")),
+                        f"initial value {v.init} of {n!r} is outside its range [{lo}, {hi}]",
+                    )
+
+
+def check_data(doc: Any, pos: Positions, out: Collector) -> DataCompiled:
+    """Check the ``vars`` of a file and the guards and updates of its transitions.
+
+    Parameters
+    ----------
+    doc : AutomatonFile or SpecificationFile
+        The validated file.
+    pos : Positions
+        Where its parts are.
+    out : Collector
+        Receives every problem, placed at the variable, guard or update.
+
+    Returns
+    -------
+    DataCompiled
+        The expressions that parsed (the others are reported).
+    """
+    _check_decls(doc, pos, out)
+    names = _names(doc)
+    guards: dict[int, Expression] = {}
+    updates: dict[int, dict[str, Expression]] = {}
+    for i, t in enumerate(doc.transitions):
+        at = ("transitions", i)
+        if t.guard is not None:
+            g = _parse(t.guard, (*at, "guard"), "guard", names, "bool", pos, out)
+            if g is not None:
+                guards[i] = g
+        for var, value in t.updates.items():
+            where = (*at, "updates", var)
+            if var not in doc.vars:
+                out.add(
+                    pos.key(where),
+                    f"update of unknown variable {var!r}{did_you_mean(var, doc.vars)}"
+                    + ("" if doc.vars else " (declare it under 'vars')"),
+                )
+                continue
+            want: Type = "bool" if doc.vars[var].type == "bool" else "real"
+            u = _parse(value, where, f"update of {var!r}", names, want, pos, out)
+            if u is not None:
+                updates.setdefault(i, {})[var] = u
+    bounds = tuple(sorted(n for n in names if n not in doc.vars))
+    return DataCompiled(guards, updates, bounds)
+
+
+def resolve_vars(
+    doc: Any, params: Mapping[str, Any], pos: Positions, out: Collector
+) -> tuple[DataVar, ...] | None:
+    """The variables with their bounds resolved against ``params`` (None on a problem).
+
+    Parameters
+    ----------
+    doc : AutomatonFile or SpecificationFile
+    params : Mapping[str, Any]
+        System parameters the bounds may name.
+    pos : Positions
+    out : Collector
+    """
+    found: list[DataVar] = []
+    ok = True
+    for n, v in doc.vars.items():
+        if v.type == "bool":
+            found.append(DataVar(n, "bool", 0, 1, int(bool(v.init))))
+            continue
+        bounds: list[int] = []
+        for k, b in enumerate(v.range or [0, 0]):
+            x = params.get(b) if isinstance(b, str) else b
+            if isinstance(x, bool) or not isinstance(x, int | float) or not float(x).is_integer():
+                why = "no such system parameter" if x is None else f"= {x!r} is not an integer"
+                out.add(pos.value(("vars", n, "range", k)), f"range bound {b!r} of {n!r}: {why}")
+                ok = False
+                break
+            bounds.append(int(x))
+        if len(bounds) < 2:
+            continue
+        lo, hi = bounds
+        init = lo if v.init is None else int(v.init)
+        if lo > hi or not lo <= init <= hi:
+            out.add(
+                pos.value(("vars", n)),
+                f"variable {n!r}: range [{lo}, {hi}] with initial value {init} is empty or "
+                "does not hold the initial value",
+            )
+            ok = False
+        found.append(DataVar(n, "int", lo, hi, init))
+    return tuple(found) if ok else None
+
+
+def _state_name(loc: str, variables: Sequence[DataVar], values: Sequence[int]) -> str:
+    if not variables:
+        return loc
+    parts = [
+        f"{v.name}={('true' if x else 'false') if v.type == 'bool' else x}"
+        for v, x in zip(variables, values, strict=True)
+    ]
+    return f"{loc}{{{','.join(parts)}}}"
+
+
+def _env(
+    params: Mapping[str, Any], variables: Sequence[DataVar], values: Sequence[int]
+) -> dict[str, Any]:
+    env: dict[str, Any] = {k: float(v) for k, v in params.items() if not isinstance(v, bool)}
+    for v, x in zip(variables, values, strict=True):
+        env[v.name] = bool(x) if v.type == "bool" else float(x)
+    return env
+
+
+class _Expander:
+    """Breadth-first expansion of (location, valuation) pairs."""
+
+    def __init__(self, doc: Any, data: DataCompiled, variables: Sequence[DataVar], params,
+                 pos: Positions, out: Collector):  # fmt: skip
+        self.doc, self.data, self.vars, self.params = doc, data, tuple(variables), params
+        self.pos, self.out = pos, out
+        self.index = {v.name: k for k, v in enumerate(self.vars)}
+        self.reported: set[tuple[int, str]] = set()
+
+    def report(self, i: int, key: str, where: tuple[Any, ...], msg: str) -> None:
+        if (i, key) not in self.reported:
+            self.reported.add((i, key))
+            self.out.add(self.pos.value(where), msg)
+
+    def successor(self, i: int, loc: str, values: tuple[int, ...]) -> tuple[int, ...] | None:
+        env = _env(self.params, self.vars, values)
+        g = self.data.guards.get(i)
+        if g is not None and not g.evaluate(env):
+            return None
+        new = list(values)
+        for var, u in self.data.updates.get(i, {}).items():
+            d = self.vars[self.index[var]]
+            x = u.evaluate(env)
+            at = ("transitions", i, "updates", var)
+            here = _state_name(loc, self.vars, values)
+            if d.type == "int" and (
+                isinstance(x, bool) or not math.isfinite(x) or not float(x).is_integer()
+            ):
+                self.report(i, var, at, f"update of {var!r} gives {x!r} in {here}: not an integer")
+                return None
+            y = int(x)
+            if not d.lo <= y <= d.hi:
+                self.report(
+                    i,
+                    var,
+                    at,
+                    f"update of {var!r} gives {y}, outside its range [{d.lo}, {d.hi}] "
+                    f"(reachable: from {here}); add a guard or widen the range",
+                )
+                return None
+            new[self.index[var]] = y
+        return tuple(new)
+
+
+def expand(
+    name: str,
+    doc: Any,
+    data: DataCompiled,
+    transitions: Sequence[tuple[str, str, str, int]],
+    events: Sequence[str],
+    controllable: Sequence[str],
+    observable: Sequence[str],
+    params: Mapping[str, Any],
+    pos: Positions,
+    out: Collector,
+) -> tuple[Automaton, DataLayout]:
+    """The plain automaton of an automaton with variables: its reachable part of
+    locations x valuations.
+
+    Parameters
+    ----------
+    name : str
+        Name of the result.
+    doc : AutomatonFile or SpecificationFile
+        The validated file (its ``vars`` and ``states``).
+    data : DataCompiled
+        From :func:`check_data`.
+    transitions : sequence of (source, event, target, index)
+        The transitions with the event names to use (a bound spec: team events), each
+        with the index of its declaration in ``doc.transitions``.
+    events, controllable, observable : sequence of str
+        The alphabet and its attributes.
+    params : mapping
+        System parameters (bounds named in ``range``).
+    pos : Positions
+    out : Collector
+        Receives overflows, nondeterminism and size problems, at their lines.
+
+    Returns
+    -------
+    (Automaton, DataLayout)
+
+    Raises
+    ------
+    ModelError
+        When a problem was found (every one of them is in ``out`` too).
+    """
+    variables = resolve_vars(doc, params, pos, out)
+    out.raise_if_any()
+    assert variables is not None
+    locs = [s.name for s in doc.states]
+    li = {n: k for k, n in enumerate(locs)}
+    by_src: dict[int, list[tuple[str, int, int]]] = {}
+    for src, ev, dst, i in transitions:
+        by_src.setdefault(li[src], []).append((ev, li[dst], i))
+    ex = _Expander(doc, data, variables, params, pos, out)
+    loc0 = li[next(s.name for s in doc.states if s.initial)]
+    start = (loc0, tuple(v.init for v in variables))
+    seen = {start: 0}
+    order = [start]
+    trans: list[tuple[int, str, int]] = []
+    k = 0
+    while k < len(order):
+        loc, values = order[k]
+        taken: dict[str, int] = {}
+        for ev, to, i in by_src.get(loc, []):
+            nv = ex.successor(i, locs[loc], values)
+            if nv is None:
+                continue
+            if ev in taken:
+                ex.report(
+                    i,
+                    "nondet",
+                    ("transitions", i),
+                    f"nondeterministic: in {_state_name(locs[loc], variables, values)} the "
+                    f"guards of this transition and of the one at line "
+                    f"{pos.value(('transitions', taken[ev]))[0]} both hold on {ev!r}",
+                )
+                continue
+            taken[ev] = i
+            nxt = (to, nv)
+            if nxt not in seen:
+                if len(order) >= MAX_DATA_STATES:
+                    out.add(
+                        pos.key(("vars",)),
+                        f"{name}: more than {MAX_DATA_STATES:,} location x valuation pairs",
+                    )
+                    raise ModelError(out.diagnostics)
+                seen[nxt] = len(order)
+                order.append(nxt)
+            trans.append((k, ev, seen[nxt]))
+        k += 1
+    out.raise_if_any()
+    names = [_state_name(locs[q], variables, v) for q, v in order]
+    a = Automaton.from_lists(
+        name,
+        names,
+        list(events),
+        [(names[s], e, names[d]) for s, e, d in trans],
+        names[0],
+        marked=[names[j] for j, (q, _) in enumerate(order) if doc.states[q].marked],
+        controllable=list(controllable),
+        observable=list(observable),
+    )
+    return a, DataLayout(tuple(locs), variables, tuple(order))
