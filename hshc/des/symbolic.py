@@ -8,9 +8,18 @@ others keep their state and are not mentioned), and the supcon fixpoint of
 :func:`hshc.des.fixpoint.supcon_fixpoint` is run on state *sets*: remove the states
 where the specification blocks an uncontrollable plant event, close backward under
 uncontrollable transitions, keep what can reach a marked state, repeat; then keep what is
-reachable.  Only sizes come out (:class:`SymbolicSupcon`); the explicit engine remains
-the one that builds supervisors.  Needs the ``dd`` package (``pip install dd``; its
-wheels ship CUDD).
+reachable.  :func:`symbolic_supcon` only counts (:class:`SymbolicSupcon`);
+:func:`symbolic_supervisor` keeps the supervisor's state set on BDDs
+(:class:`SymbolicSupervisor`) for the guards of :mod:`hshc.des.guards`.
+
+A component's state may be split into *fields* (:class:`StateFields`: its location and
+the values of its variables, issue 25), each encoded in its own bits, so that a guard
+can speak of ``H_A3.finished >= 2``; a plain automaton has one field, its state.  The
+components are ordered by the FORCE heuristic (Aloul, Markov, Sakallah, GLSVLSI 2003; as
+Eclipse ESCET CIF does): components that share events are pulled together.  A BDD
+manager that grows past ``max_nodes`` stops the run with the step, event and components
+at which it did (:class:`BDDBlowUp`).  Needs the ``dd`` package (``pip install dd``;
+its wheels ship CUDD).
 
 References
 ----------
@@ -19,19 +28,34 @@ checking: 10^20 states and beyond", LICS 1990.
 S. Miremadi, K. Åkesson, B. Lennartson, "Symbolic computation of reduced guards in
 supervisory control", IEEE T-ASE 8(4), 2011 (BDD-based supervisor synthesis as in
 Supremica).
+F. A. Aloul, I. L. Markov, K. A. Sakallah, "FORCE: a fast and easy-to-implement
+variable-ordering heuristic", GLSVLSI 2003.
 """
 
 from __future__ import annotations
 
 import math
 import time
+import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 from .automaton import Automaton, DESError
 from .product import align
 
-__all__ = ["SymbolicSupcon", "symbolic_supcon"]
+__all__ = [
+    "BDDBlowUp",
+    "StateFields",
+    "SymbolicSupcon",
+    "SymbolicSupervisor",
+    "force_order",
+    "symbolic_supcon",
+    "symbolic_supervisor",
+]
+
+#: Default limit of live BDD nodes (about 1.5 GB in CUDD) before a run stops.
+DEFAULT_MAX_NODES = 40_000_000
 
 
 @dataclass(frozen=True)
@@ -48,6 +72,8 @@ class SymbolicSupcon:
         Nodes of the supervisor's state-set BDD.
     seconds : float
         Wall time of the computation.
+    peak_nodes : int
+        Largest number of live nodes in the BDD manager during the run.
     """
 
     states: int
@@ -55,6 +81,57 @@ class SymbolicSupcon:
     iterations: int
     bdd_nodes: int
     seconds: float
+    peak_nodes: int = 0
+
+
+class BDDBlowUp(DESError):
+    """A BDD step grew past the node limit; the message names the step and the event."""
+
+
+@dataclass(frozen=True)
+class StateFields:
+    """How the states of one component split into fields, each encoded in its own bits.
+
+    Attributes
+    ----------
+    names : tuple of str
+        Field names; the first is the location (``""`` for a plain automaton).
+    sizes : tuple of int
+        Number of values of each field.
+    offsets : tuple of int
+        Value of code 0 of each field (an int variable's low bound; 0 otherwise).
+    kinds : tuple of str
+        ``'loc'``, ``'int'`` or ``'bool'`` per field.
+    labels : tuple of str
+        Location names (codes of the first field).
+    codes : tuple of tuple of int
+        Per state of the automaton, the code (0-based) of each field.
+    """
+
+    names: tuple[str, ...]
+    sizes: tuple[int, ...]
+    offsets: tuple[int, ...]
+    kinds: tuple[str, ...]
+    labels: tuple[str, ...]
+    codes: tuple[tuple[int, ...], ...]
+
+    @staticmethod
+    def plain(a: Automaton) -> StateFields:
+        """One field: the automaton's state (named by its state names).
+
+        Parameters
+        ----------
+        a : Automaton
+        """
+        labels = tuple(a.state_name(q) for q in range(a.n_states))
+        return StateFields(
+            ("",),
+            (max(a.n_states, 1),),
+            (0,),
+            ("loc",),
+            labels,
+            tuple((q,) for q in range(a.n_states)),
+        )
 
 
 def _bits(n: int) -> int:
@@ -62,23 +139,37 @@ def _bits(n: int) -> int:
 
 
 class _Encoding:
-    """BDD variables of every component, and its states as cubes."""
+    """BDD variables of every component's fields, and its states as cubes."""
 
-    def __init__(self, bdd, factors: Sequence[Automaton], order: Sequence[int]):
-        self.bdd = bdd
-        self.cur = [[f"x{k}_{i}" for i in range(_bits(f.n_states))] for k, f in enumerate(factors)]
+    def __init__(self, bdd, fields: Sequence[StateFields], order: Sequence[int]):
+        self.bdd, self.fields = bdd, list(fields)
+        # per component, per field, the variable names of its bits (low bit first)
+        self.field_vars = [
+            [[f"x{k}_{j}_{i}" for i in range(_bits(n))] for j, n in enumerate(f.sizes)]
+            for k, f in enumerate(fields)
+        ]
+        self.cur = [[v for fv in c for v in fv] for c in self.field_vars]
         self.nxt = [[v + "p" for v in c] for c in self.cur]
         for k in order:
             for a, b in zip(self.cur[k], self.nxt[k], strict=True):
                 bdd.declare(a, b)  # interleaved: good for relational products
+        self._cubes: dict[tuple[int, int, bool], object] = {}
+
+    def value(self, k: int, j: int, code: int, primed: bool = False):
+        u = self.bdd.true
+        for i, v in enumerate(self.field_vars[k][j]):
+            lit = self.bdd.var(v + ("p" if primed else ""))
+            u &= lit if (code >> i) & 1 else ~lit
+        return u
 
     def state(self, k: int, q: int, primed: bool = False):
-        names = self.nxt[k] if primed else self.cur[k]
-        u = self.bdd.true
-        for i, v in enumerate(names):
-            lit = self.bdd.var(v)
-            u &= lit if (q >> i) & 1 else ~lit
-        return u
+        key = (k, q, primed)
+        if key not in self._cubes:
+            u = self.bdd.true
+            for j, c in enumerate(self.fields[k].codes[q]):
+                u &= self.value(k, j, c, primed)
+            self._cubes[key] = u
+        return self._cubes[key]
 
     def valid(self, k: int, n: int):
         u = self.bdd.false
@@ -87,10 +178,325 @@ class _Encoding:
         return u
 
 
+def force_order(factors: Sequence[Automaton], start: Sequence[int], rounds: int = 20) -> list[int]:
+    """Component order by FORCE: each event pulls the components that have it towards
+    their centre of gravity; repeated while the total span of the events shrinks.
+
+    Parameters
+    ----------
+    factors : sequence of Automaton
+        The components (plant and specifications).
+    start : sequence of int
+        Initial order (indices into ``factors``).
+    rounds : int
+        At most this many rounds.
+
+    Returns
+    -------
+    list of int
+        The order, a permutation of ``start``.
+
+    Examples
+    --------
+    >>> A = [Automaton.from_lists(f"A{i}", ["0"], [f"e{i}", f"e{i+1}"], [], "0")
+    ...      for i in range(4)]
+    >>> force_order(A, [0, 2, 1, 3])
+    [0, 1, 2, 3]
+    """
+    edges: dict[str, list[int]] = {}
+    for k, f in enumerate(factors):
+        for e in f.events:
+            edges.setdefault(e, []).append(k)
+    hyper = [ks for ks in edges.values() if len(ks) > 1]
+    order = list(start)
+
+    def span(o: list[int]) -> int:
+        at = {k: i for i, k in enumerate(o)}
+        return sum(max(at[k] for k in ks) - min(at[k] for k in ks) for ks in hyper)
+
+    best = span(order)
+    for _ in range(rounds):
+        at = {k: float(i) for i, k in enumerate(order)}
+        cog = [sum(at[k] for k in ks) / len(ks) for ks in hyper]
+        pull: dict[int, list[float]] = {}
+        for c, ks in zip(cog, hyper, strict=True):
+            for k in ks:
+                pull.setdefault(k, []).append(c)
+        new = sorted(
+            order, key=lambda k: (sum(pull.get(k, [at[k]])) / len(pull.get(k, [at[k]])), at[k])
+        )
+        s = span(new)
+        if s >= best:
+            break
+        order, best = new, s
+    return order
+
+
+class _Watch:
+    """Live-node limit of the BDD manager, looked at every ``every`` seconds (reading the
+    node count clears CUDD's dead nodes, which slows a run that reads it at every
+    image), and the peak CUDD records."""
+
+    def __init__(self, bdd, max_nodes: int, every: float = 0.25):
+        self.bdd, self.max_nodes, self.every = bdd, max_nodes, every
+        self.last = time.perf_counter() - every
+
+    @property
+    def peak(self) -> int:
+        """Most live nodes the manager held so far (CUDD's own record)."""
+        with warnings.catch_warnings():  # dd warns about a changed unit of 'mem'
+            warnings.simplefilter("ignore")
+            return int(self.bdd.statistics()["peak_live_nodes"])
+
+    def check(self, step: str, event: str | None = None, components: Sequence[str] = ()) -> None:
+        now = time.perf_counter()
+        if now - self.last < self.every:
+            return
+        self.last = now
+        n = len(self.bdd)
+        if n > self.max_nodes:
+            where = f" on event {event!r}" if event else ""
+            comps = f" (components {', '.join(components)})" if components else ""
+            raise BDDBlowUp(
+                f"symbolic synthesis: the BDDs grew beyond {self.max_nodes:,} live nodes "
+                f"at {step}{where}{comps}; try another component order or fewer components"
+            )
+
+
+@dataclass
+class SymbolicSupervisor:
+    """supcon(plant, spec) on BDDs: the supervisor's reachable state set and what it is
+    made of, for guards (:mod:`hshc.des.guards`) and counts.
+
+    Attributes
+    ----------
+    bdd : dd.cudd.BDD
+        The manager.
+    factors : list of Automaton
+        Plant components, then specifications.
+    n_plant : int
+        How many of ``factors`` are plant components.
+    fields : list of StateFields
+        Per factor.
+    events, controllable : tuple
+        The alphabet and its controllability (the plant's).
+    reach : BDD node
+        The supervisor's reachable states (false: empty supervisor).
+    good : BDD node
+        The controllable, nonblocking fixpoint (before reachability).
+    iterations : int
+    peak_nodes : int
+    seconds : float
+        Wall time so far.
+    """
+
+    bdd: Any
+    factors: list[Automaton]
+    n_plant: int
+    fields: list[StateFields]
+    enc: _Encoding
+    events: tuple[str, ...]
+    controllable: tuple[bool, ...]
+    trans: dict
+    reach: Any
+    good: Any
+    iterations: int
+    watch: _Watch
+    seconds: float
+
+    @property
+    def peak_nodes(self) -> int:
+        """Largest number of live BDD nodes seen."""
+        return self.watch.peak
+
+    @property
+    def nvars(self) -> int:
+        """Number of current-state BDD variables."""
+        return sum(len(c) for c in self.enc.cur)
+
+    def counts(self) -> tuple[int, int]:
+        """States and transitions of the supervisor."""
+        bdd, enc, R = self.bdd, self.enc, self.reach
+        if R == bdd.false:
+            return 0, 0
+        states = int(bdd.count(R, nvars=self.nvars))
+        transitions = 0
+        for e, (T, ks) in self.trans.items():
+            Rp = bdd.let({a: b for k in ks for a, b in zip(enc.cur[k], enc.nxt[k], strict=True)}, R)
+            u = T & R & Rp
+            transitions += int(bdd.count(u, nvars=self.nvars + sum(len(enc.nxt[k]) for k in ks)))
+            self.watch.check("counting transitions", e)
+        return states, transitions
+
+    def allowed(self, e: str):
+        """States of the supervisor from which ``e`` leads to a supervisor state.
+
+        Parameters
+        ----------
+        e : str
+        """
+        ops = _Ops(self.bdd, self.enc, self.factors, self.trans)
+        return self.reach & ops.pre(self.reach, e)
+
+    def enabled_by(self, e: str, ks: Sequence[int]):
+        """States where all factors ``ks`` having ``e`` can take it.
+
+        Parameters
+        ----------
+        e : str
+        ks : sequence of int
+        """
+        T, tks = self.trans[e]
+        sub = self.bdd.true
+        for k in ks:
+            if k in tks:
+                sub &= self.local_enabled(k, e)
+        return sub
+
+    def local_enabled(self, k: int, e: str):
+        """States where factor ``k`` has a transition on ``e``.
+
+        Parameters
+        ----------
+        k : int
+        e : str
+        """
+        f = self.factors[k]
+        u = self.bdd.false
+        j = f.event_index(e)
+        for a, ev in zip(f.src.tolist(), f.evt.tolist(), strict=True):
+            if ev == j:
+                u |= self.enc.state(k, a)
+        return u
+
+
+def _check_alphabet(plant: list[Automaton], spec: list[Automaton]):
+    factors = plant + spec
+    alpha = align(factors, authority=plant)
+    plant_events = set().union(*(p.event_set for p in plant))
+    for s in spec:
+        extra = [e for e in s.events if e not in plant_events]
+        if extra:
+            raise DESError(f"specification uses event {extra[0]!r} that no plant component has")
+    return factors, alpha
+
+
+def symbolic_supervisor(
+    plant: Sequence[Automaton],
+    spec: Sequence[Automaton],
+    fields: Sequence[StateFields | None] | None = None,
+    *,
+    order: str = "force",
+    max_nodes: int = DEFAULT_MAX_NODES,
+    progress: Callable[[str], None] | None = None,
+    check_every: float = 0.25,
+) -> SymbolicSupervisor:
+    """supcon(plant, spec) on BDDs, kept as a state set (see :class:`SymbolicSupervisor`).
+
+    Parameters
+    ----------
+    plant, spec : sequence of Automaton
+        As for :func:`hshc.des.supcon` (specifications use only plant events).
+    fields : sequence of StateFields or None, optional
+        Per component (plant then spec), how its states split into location and
+        variables (None: one field, the state).
+    order : {'force', 'given'}
+        Component order of the BDD variables: FORCE (:func:`force_order`) starting from
+        each spec next to the last plant component it shares events with, or that
+        starting order itself.
+    max_nodes : int
+        Stop with :class:`BDDBlowUp` when the manager holds more live nodes.
+    progress : callable, optional
+        Receives one line per step.
+    check_every : float
+        Seconds between two looks at the manager's size.
+
+    Returns
+    -------
+    SymbolicSupervisor
+
+    Raises
+    ------
+    DESError
+        ``dd.cudd`` missing, a spec event no plant has, or a blow-up (:class:`BDDBlowUp`).
+    """
+    try:
+        from dd import cudd
+    except ImportError as err:  # pragma: no cover - depends on the installation
+        raise DESError(
+            "symbolic synthesis needs the 'dd' package with CUDD: pip install dd"
+        ) from err
+    t0 = time.perf_counter()
+    plant, spec = list(plant), list(spec)
+    factors, alpha = _check_alphabet(plant, spec)
+    flds = [
+        (f if f is not None else StateFields.plain(a))
+        for a, f in zip(factors, fields or [None] * len(factors), strict=True)
+    ]
+    start = _order(plant, spec)
+    comp_order = force_order(factors, start) if order == "force" else start
+    bdd = cudd.BDD()
+    watch = _Watch(bdd, max_nodes, check_every)
+    say = progress or (lambda _: None)
+    say("symbolic: component order " + " ".join(factors[k].name for k in comp_order))
+    enc = _Encoding(bdd, flds, comp_order)
+    valid, marked, init = bdd.true, bdd.true, bdd.true
+    for k, f in enumerate(factors):
+        valid &= enc.valid(k, f.n_states)
+        mk = bdd.false
+        for q in range(f.n_states):
+            if f.marked[q]:
+                mk |= enc.state(k, q)
+        marked &= mk
+        init &= enc.state(k, f.initial)
+        watch.check("encoding the states", components=[f.name])
+    rel = _relations(enc, factors, watch)
+    trans = {}
+    for e in alpha.events:
+        trans[e] = _event_relation(enc, factors, rel, e)
+        watch.check("the transition relation", e, [factors[k].name for k in trans[e][1]])
+    unc = [e for e, c in zip(alpha.events, alpha.controllable, strict=True) if not c]
+    nplant = len(plant)
+    bad = bdd.false
+    for e in unc:
+        pk = [k for k in range(nplant) if e in factors[k].event_set]
+        sk = [k for k in range(nplant, len(factors)) if e in factors[k].event_set]
+        if sk:
+            pe, se = bdd.true, bdd.true
+            for k in pk:
+                pe &= rel[(k, e)][1]
+            for k in sk:
+                se &= rel[(k, e)][1]
+            bad |= pe & ~se
+    ops = _Ops(bdd, enc, factors, trans, watch)
+    Z = valid & ~bad
+    rounds = 0
+    while True:
+        rounds += 1
+        prev = Z
+        Z &= ~ops.backward(valid & ~Z, unc, step=f"round {rounds}: uncontrollable backward")
+        Z = ops.backward(marked & Z, alpha.events, within=Z, step=f"round {rounds}: coreach")
+        say(f"symbolic supcon: round {rounds}, {len(Z):,} BDD nodes")
+        if Z == prev:
+            break
+    if (init & ~Z) != bdd.false:
+        R = bdd.false
+    else:
+        R = ops.forward(init, alpha.events, within=Z)
+    return SymbolicSupervisor(
+        bdd, factors, nplant, flds, enc, alpha.events, tuple(bool(c) for c in alpha.controllable),
+        trans, R, Z, rounds, watch, time.perf_counter() - t0,
+    )  # fmt: skip
+
+
 def symbolic_supcon(
     plant: Sequence[Automaton],
     spec: Sequence[Automaton],
     progress: Callable[[str], None] | None = None,
+    *,
+    fields: Sequence[StateFields | None] | None = None,
+    order: str = "force",
+    max_nodes: int = DEFAULT_MAX_NODES,
 ) -> SymbolicSupcon:
     """Count the states and transitions of supcon(plant, spec) on BDDs.
 
@@ -98,10 +504,11 @@ def symbolic_supcon(
     ----------
     plant, spec : sequence of Automaton
         As for :func:`hshc.des.supcon` (specifications use only plant events; an
-        event is uncontrollable as the plant says).  List components so that those
-        sharing events are adjacent: that is the BDD variable order.
+        event is uncontrollable as the plant says).
     progress : callable, optional
         Receives one line per fixpoint round with the size of the current set.
+    fields, order, max_nodes
+        As for :func:`symbolic_supervisor`.
 
     Returns
     -------
@@ -121,71 +528,14 @@ def symbolic_supcon(
     >>> r.states, r.transitions
     (1, 0)
     """
-    try:
-        from dd import cudd
-    except ImportError as err:  # pragma: no cover - depends on the installation
-        raise DESError("symbolic_supcon needs the 'dd' package with CUDD: pip install dd") from err
     t0 = time.perf_counter()
-    plant, spec = list(plant), list(spec)
-    factors = plant + spec
-    alpha = align(factors, authority=plant)
-    plant_events = set().union(*(p.event_set for p in plant))
-    for s in spec:
-        extra = [e for e in s.events if e not in plant_events]
-        if extra:
-            raise DESError(f"specification uses event {extra[0]!r} that no plant component has")
-    bdd = cudd.BDD()
-    enc = _Encoding(bdd, factors, _order(plant, spec))
-    rel, enabled = _relations(enc, factors, alpha.events)
-    valid = bdd.true
-    for k, f in enumerate(factors):
-        valid &= enc.valid(k, f.n_states)
-    marked, init = bdd.true, bdd.true
-    for k, f in enumerate(factors):
-        mk = bdd.false
-        for q in range(f.n_states):
-            if f.marked[q]:
-                mk |= enc.state(k, q)
-        marked &= mk
-        init &= enc.state(k, f.initial)
-    nplant = len(plant)
-    bad = bdd.false
-    unc = [e for e, c in zip(alpha.events, alpha.controllable, strict=True) if not c]
-    for e in unc:
-        pk = [k for k in range(nplant) if e in factors[k].event_set]
-        sk = [k for k in range(nplant, len(factors)) if e in factors[k].event_set]
-        if sk:
-            pe = bdd.true
-            for k in pk:
-                pe &= enabled[(k, e)]
-            se = bdd.true
-            for k in sk:
-                se &= enabled[(k, e)]
-            bad |= pe & ~se
-    trans = {e: _event_relation(enc, factors, rel, e) for e in alpha.events}
-    ops = _Ops(bdd, enc, factors, trans)
-    Z = valid & ~bad
-    rounds = 0
-    while True:
-        rounds += 1
-        prev = Z
-        Z &= ~ops.backward(valid & ~Z, unc)
-        Z = ops.backward(marked & Z, alpha.events, within=Z)
-        if progress is not None:
-            progress(f"symbolic supcon: round {rounds}, {len(Z):,} BDD nodes")
-        if Z == prev:
-            break
-    if (init & ~Z) != bdd.false:
-        return SymbolicSupcon(0, 0, rounds, 0, time.perf_counter() - t0)
-    R = ops.forward(init, alpha.events, within=Z)
-    nvars = sum(len(c) for c in enc.cur)
-    states = int(bdd.count(R, nvars=nvars))
-    transitions = 0
-    for T, ks in trans.values():
-        Rp = bdd.let({a: b for k in ks for a, b in zip(enc.cur[k], enc.nxt[k], strict=True)}, R)
-        u = T & R & Rp
-        transitions += int(bdd.count(u, nvars=nvars + sum(len(enc.nxt[k]) for k in ks)))
-    return SymbolicSupcon(states, transitions, rounds, len(R), time.perf_counter() - t0)
+    sup = symbolic_supervisor(
+        plant, spec, fields, order=order, max_nodes=max_nodes, progress=progress
+    )
+    states, transitions = sup.counts()
+    seconds = time.perf_counter() - t0
+    nodes = len(sup.reach) if states else 0
+    return SymbolicSupcon(states, transitions, sup.iterations, nodes, seconds, sup.peak_nodes)
 
 
 def _order(plant: Sequence[Automaton], spec: Sequence[Automaton]) -> list[int]:
@@ -198,37 +548,40 @@ def _order(plant: Sequence[Automaton], spec: Sequence[Automaton]) -> list[int]:
     return [k for slot in slots for k in slot]
 
 
-def _relations(enc: _Encoding, factors: Sequence[Automaton], events: Sequence[str]):
+def _relations(enc: _Encoding, factors: Sequence[Automaton], watch: _Watch):
     """Per (component, event): local relation R(x, x') and enabling predicate."""
     bdd = enc.bdd
-    rel, enabled = {}, {}
+    rel = {}
     for k, f in enumerate(factors):
-        for e in f.events:
-            rel[(k, e)] = bdd.false
-            enabled[(k, e)] = bdd.false
+        loc: dict[str, list] = {e: [bdd.false, bdd.false] for e in f.events}
         for a, ev, b in zip(f.src.tolist(), f.evt.tolist(), f.dst.tolist(), strict=True):
             e = f.events[ev]
             here = enc.state(k, a)
-            rel[(k, e)] |= here & enc.state(k, b, primed=True)
-            enabled[(k, e)] |= here
-    return rel, enabled
+            loc[e][0] |= here & enc.state(k, b, primed=True)
+            loc[e][1] |= here
+        for e, (r, en) in loc.items():
+            rel[(k, e)] = (r, en)
+        watch.check("the local transition relations", components=[f.name])
+    return rel
 
 
 def _event_relation(enc: _Encoding, factors: Sequence[Automaton], rel: dict, e: str):
     ks = [k for k, f in enumerate(factors) if e in f.event_set]
     T = enc.bdd.true
     for k in ks:
-        T &= rel[(k, e)]
+        T &= rel[(k, e)][0]
     return T, ks
 
 
 class _Ops:
     """Pre- and post-images over the partitioned transition relation."""
 
-    def __init__(self, bdd, enc: _Encoding, factors: Sequence[Automaton], trans: dict):
-        self.bdd, self.enc, self.trans = bdd, enc, trans
+    def __init__(self, bdd, enc: _Encoding, factors: Sequence[Automaton], trans: dict,
+                 watch: _Watch | None = None):  # fmt: skip
+        self.bdd, self.enc, self.trans, self.watch = bdd, enc, trans, watch
         self.to_next = {}
         self.to_cur = {}
+        self.names = {e: [factors[k].name for k in ks] for e, (_, ks) in trans.items()}
         for e, (_, ks) in trans.items():
             self.to_next[e] = {
                 a: b for k in ks for a, b in zip(enc.cur[k], enc.nxt[k], strict=True)
@@ -245,7 +598,11 @@ class _Ops:
         img = self.bdd.exist(list(self.to_next[e]), T & Z)
         return self.bdd.let(self.to_cur[e], img)
 
-    def backward(self, target, events: Sequence[str], within=None):
+    def _check(self, step: str, e: str) -> None:
+        if self.watch is not None:
+            self.watch.check(step, e, self.names[e])
+
+    def backward(self, target, events: Sequence[str], within=None, step: str = "backward"):
         """States reaching ``target`` by ``events`` (staying ``within``, if given)."""
         Y = target
         while True:
@@ -253,6 +610,7 @@ class _Ops:
             for e in events:  # chaining: each event's image feeds the next one
                 p = self.pre(Y, e)
                 Y |= p if within is None else (p & within)
+                self._check(step, e)
             if Y == start:
                 return Y
 
@@ -262,5 +620,6 @@ class _Ops:
             start = Y
             for e in events:
                 Y |= self.post(Y, e) & within
+                self._check("reachability", e)
             if Y == start:
                 return Y

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from hshc.des import Automaton
@@ -69,6 +69,7 @@ class DataCompiled:
     guards: Mapping[int, Expression]
     updates: Mapping[int, Mapping[str, Expression]]
     bound_names: tuple[str, ...]
+    marked: Mapping[int, Expression] = field(default_factory=dict)
 
 
 def _names(doc: Any) -> dict[str, Type]:
@@ -158,8 +159,14 @@ def check_data(doc: Any, pos: Positions, out: Collector) -> DataCompiled:
             u = _parse(value, where, f"update of {var!r}", names, want, pos, out)
             if u is not None:
                 updates.setdefault(i, {})[var] = u
+    marked: dict[int, Expression] = {}
+    for i, st in enumerate(doc.states):
+        if isinstance(st.marked, str):
+            m = _parse(st.marked, ("states", i, "marked"), "marking", names, "bool", pos, out)
+            if m is not None:
+                marked[i] = m
     bounds = tuple(sorted(n for n in names if n not in doc.vars))
-    return DataCompiled(guards, updates, bounds)
+    return DataCompiled(guards, updates, bounds, marked)
 
 
 def resolve_vars(
@@ -238,6 +245,13 @@ class _Expander:
         if (i, key) not in self.reported:
             self.reported.add((i, key))
             self.out.add(self.pos.value(where), msg)
+
+    def marked(self, q: int, values: tuple[int, ...]) -> bool:
+        m = self.doc.states[q].marked
+        if isinstance(m, bool):
+            return m
+        ex = self.data.marked.get(q)
+        return ex is not None and bool(ex.evaluate(_env(self.params, self.vars, values)))
 
     def successor(self, i: int, loc: str, values: tuple[int, ...]) -> tuple[int, ...] | None:
         env = _env(self.params, self.vars, values)
@@ -365,7 +379,7 @@ def expand(
         list(events),
         [(names[s], e, names[d]) for s, e, d in trans],
         names[0],
-        marked=[names[j] for j, (q, _) in enumerate(order) if doc.states[q].marked],
+        marked=[names[j] for j, (q, v) in enumerate(order) if ex.marked(q, v)],
         controllable=list(controllable),
         observable=list(observable),
     )

@@ -98,16 +98,38 @@ def _hybrid(doc: YamlDocument, file: HybridAutomatonFile, out: Collector) -> Hyb
     )
 
 
+#: Largest location x valuation domain a file is expanded for at validate time (to find
+#: overflows there); larger ones (a written-back supervisor of a big team) are checked
+#: when a system or a command expands them.
+VALIDATE_EXPANSION = 100_000
+
+
+def _domain(file: AutomatonFile | SpecificationFile) -> float:
+    """Size of the location x valuation domain, inf when a bound is a parameter."""
+    n = float(max(len(file.states), 1))
+    for v in file.vars.values():
+        if v.type == "bool":
+            n *= 2
+            continue
+        r = v.range or []
+        if len(r) != 2 or not all(isinstance(b, int) for b in r):
+            return float("inf")
+        n *= max(int(r[1]) - int(r[0]) + 1, 1)
+    return n
+
+
 def _data(
     file: AutomatonFile | SpecificationFile, pos: Positions, out: Collector
 ) -> DataCompiled | None:
     """The checked variables, guards and updates of a file that has any."""
-    if not file.vars and not any(t.guard is not None or t.updates for t in file.transitions):
+    if (
+        not file.vars
+        and not any(t.guard is not None or t.updates for t in file.transitions)
+        and not any(isinstance(st.marked, str) for st in file.states)
+    ):
         return None
     data = check_data(file, pos, out)
-    if not out.diagnostics and all(
-        isinstance(b, int) for v in file.vars.values() for b in v.range or ()
-    ):
+    if not out.diagnostics and _domain(file) <= VALIDATE_EXPANSION:
         try:  # bounds known: expand now, so overflows are found at validate time
             expand_model(file, data, pos, out, {})
         except ModelError:

@@ -23,6 +23,7 @@ __all__ = [
     "TransitionDecl",
     "DataVarDecl",
     "DataTransitionDecl",
+    "DataStateDecl",
     "AutomatonFile",
     "VariableDecl",
     "ParameterDecl",
@@ -121,6 +122,17 @@ class DataVarDecl(_Strict):
     description: str = Field("", description="What the variable counts or records.")
 
 
+class DataStateDecl(StateDecl):
+    """A location of a plant or specification; with variables its marking may be an
+    expression over them (the pairs where it holds are marked)."""
+
+    marked: bool | str = Field(  # type: ignore[assignment]
+        False,
+        description="A marked location (true), or a boolean expression over the variables: "
+        "the location is marked where it holds.",
+    )
+
+
 class DataTransitionDecl(TransitionDecl):
     """A transition of a plant or specification, optionally guarded and updating
     variables; several transitions may leave a state on one event when their guards
@@ -147,7 +159,7 @@ class AutomatonFile(_FileBase):
         description="Bounded int and bool variables; a state is a location and a valuation.",
     )
     events: list[EventDecl] = Field(description="The alphabet with event attributes.")
-    states: list[StateDecl] = Field(description="The states; one is initial.")
+    states: list[DataStateDecl] = Field(description="The states; one is initial.")
     transitions: list[DataTransitionDecl] = Field(
         default_factory=list, description="The transitions; deterministic."
     )
@@ -341,7 +353,7 @@ class SpecificationFile(_FileBase):
     events: list[SpecEventDecl] = Field(
         description="The spec's alphabet: 'event' / 'role.event' or mappings."
     )
-    states: list[StateDecl] = Field(description="The states; one is initial.")
+    states: list[DataStateDecl] = Field(description="The states; one is initial.")
     transitions: list[DataTransitionDecl] = Field(
         default_factory=list, description="The transitions; deterministic."
     )

@@ -1,0 +1,161 @@
+"""Supervisors as guards (issue 25): the symbolic supervisor, its reduced guards and the
+model written back, against the explicit engine and libFAUDES."""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from strategies import plant_and_spec
+
+from hshc.des import language_equal, supcon, sync
+from hshc.model import load_model, load_system
+
+pytest.importorskip("dd.cudd")
+
+from hshc.des.symbolic import BDDBlowUp, symbolic_supcon, symbolic_supervisor  # noqa: E402
+from hshc.synthesis.guarded import fields_of, symbolic_synthesis  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "benchmarks"))
+from transfer_line import transfer_line  # noqa: E402
+
+EXAMPLES = int(os.environ.get("HSHC_HYPOTHESIS_EXAMPLES", "60"))
+
+
+def _closed_loop(text: str, tmp_path: Path):
+    p = tmp_path / "S_guards.yaml"
+    p.write_text(text, encoding="utf-8")
+    return load_model(p).to_automaton()
+
+
+def _explicit(S):
+    return supcon(sync(*S.components), sync(*(s.automaton for s in S.specs)))
+
+
+@pytest.mark.parametrize(
+    ("path", "params"),
+    [
+        ("models/factory/factory.yaml", {}),
+        ("models/field_team.yaml", {"n_ugv": 1}),
+        ("models/field_team.yaml", {"n_ugv": 2}),
+        ("models/field_team_pol3.yaml", {"n_ugv": 2}),
+    ],
+)
+def test_written_guards_close_the_loop(path, params, tmp_path):
+    """Load the written model, expand it, compare its language with the explicit
+    supervisor's; sizes agree too."""
+    S = load_system(ROOT / path, params)
+    r = symbolic_synthesis(S)
+    E = _explicit(S)
+    assert (r.states, r.transitions) == (E.n_states, E.n_transitions)
+    A = _closed_loop(r.model_text, tmp_path)
+    assert language_equal(A, E)
+    assert A.n_states == E.n_states
+
+
+def test_pol3_land_guard_reads_the_counter():
+    r = symbolic_synthesis(load_system(ROOT / "models/field_team_pol3.yaml", {"n_ugv": 2}))
+    assert set(r.guards) >= {"uav.land", "ugv1.start_mission"}
+    assert all(isinstance(g, str) and g for g in r.guards.values())
+    # the counting spec's variable is a field of its own: it is named in the model
+    assert "H_A3_finished: {type: int, range: [0, 2], init: 0}" in r.model_text
+
+
+def test_factory_guard_is_the_classic_one():
+    r = symbolic_synthesis(load_system(ROOT / "models/factory/factory.yaml"))
+    assert r.guards["m1.start"] == "Buffer_empty"
+    assert r.guards["m2_1.start"] == "true"
+
+
+@pytest.mark.parametrize("n", [2, 3, 4])
+def test_transfer_line_guards(n, tmp_path):
+    machines, buffers = transfer_line(n, 2)
+    from hshc.des.guards import render, supervisor_guards
+    from hshc.synthesis.guarded import _Names, guard_model_text
+
+    fields = [fields_of(a, None) for a in machines + buffers]
+    sup = symbolic_supervisor(machines, buffers, fields)
+    guards = supervisor_guards(sup)
+    names = _Names(sup.factors, sup.fields)
+    texts = {g.event: render(g, sup.fields, names.location, names.variable) for g in guards}
+    assert texts["s1"] == "B1 <= 1"  # buffers are ints: a machine starts unless it would overflow
+    A = _closed_loop(guard_model_text("S", sup, texts, names, f"TL({n},2)"), tmp_path)
+    assert language_equal(A, supcon(machines, buffers))
+
+
+@settings(
+    max_examples=EXAMPLES,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+)
+@given(ps=plant_and_spec(1, 3, max_states=4, spec_max_states=4))
+def test_random_guards_give_the_supervisor_language(ps, tmp_path_factory):
+    """Property: the written-back guard model has the language of the explicit supcon."""
+    from hshc.des.guards import render, supervisor_guards
+    from hshc.synthesis.guarded import _Names, guard_model_text
+
+    plants, spec = ps
+    S = supcon(plants, spec)
+    sup = symbolic_supervisor(plants, [spec], [fields_of(a, None) for a in [*plants, spec]])
+    assert sup.counts() == (S.n_states, S.n_transitions)
+    if S.is_empty:
+        return
+    names = _Names(sup.factors, sup.fields)
+    texts = {
+        g.event: render(g, sup.fields, names.location, names.variable)
+        for g in supervisor_guards(sup)
+    }
+    A = _closed_loop(
+        guard_model_text("S", sup, texts, names, "random"), tmp_path_factory.mktemp("g")
+    )
+    assert language_equal(A, S)
+
+
+@pytest.mark.parametrize("n", [1, 2, 3])
+def test_variables_in_bits_count_like_the_expansion(n):
+    """The counting spec encoded as location + variable bits gives the counts of the
+    same spec as a plain automaton (one field)."""
+    S = load_system(ROOT / "models/field_team_pol3.yaml", {"n_ugv": n})
+    plant, specs = list(S.components), [s.automaton for s in S.specs]
+    fields = [fields_of(a, S.layouts.get(a.name)) for a in plant + specs]
+    a = symbolic_supcon(plant, specs, fields=fields)
+    b = symbolic_supcon(plant, specs)
+    E = _explicit(S)
+    assert (a.states, a.transitions) == (b.states, b.transitions) == (E.n_states, E.n_transitions)
+
+
+def test_libfaudes_agrees_on_the_expanded_counting_spec():
+    faudes = pytest.importorskip("faudes")
+    from refs import from_faudes, to_faudes
+
+    S = load_system(ROOT / "models/field_team_pol3.yaml", {"n_ugv": 2})
+    G = sync(*S.components)
+    K = sync(*(s.automaton for s in S.specs))
+    k = to_faudes(K)
+    missing = faudes.EventSet()
+    for e in sorted(G.event_set - K.event_set):
+        missing.Insert(e)
+    faudes.SelfLoop(k, missing)
+    sup = faudes.System()
+    faudes.SupCon(to_faudes(G), k, sup)
+    faudes.Trim(sup)
+    F = from_faudes(sup)
+    E = supcon(G, K)
+    assert language_equal(F, E)
+    r = symbolic_synthesis(S, write_model=False)
+    assert (r.states, r.transitions) == (E.n_states, E.n_transitions)
+
+
+def test_blow_up_names_the_step_and_event():
+    machines, buffers = transfer_line(6, 2)
+    with pytest.raises(BDDBlowUp, match=r"beyond 50 live nodes at encoding the states \(comp"):
+        symbolic_supervisor(machines, buffers, max_nodes=50, check_every=0.0)
+    with pytest.raises(
+        BDDBlowUp, match=r"beyond 200 live nodes at round 1: \w+ backward on event 'f1' \(comp"
+    ):
+        symbolic_supervisor(machines, buffers, max_nodes=200, check_every=0.0)
