@@ -54,6 +54,7 @@ class Method(StrEnum):
     auto = "auto"
     explicit = "explicit"
     symmetric = "symmetric"
+    symbolic = "symbolic"
 
 
 class ReviewFormat(StrEnum):
@@ -331,7 +332,8 @@ def synth(
         Method,
         typer.Option(
             help="How products are explored (auto: explicit up to 25,000 plant states, then "
-            "the exact symmetry reduction of identical instances)."
+            "the exact symmetry reduction of identical instances; symbolic: one supervisor "
+            "on BDDs, written as a guard per controllable event)."
         ),
     ] = Method.auto,
     progress: Annotated[
@@ -382,6 +384,9 @@ def synth(
             raise _Fail("nothing to synthesize: give a system file or --plant ... --spec ...")
         if progress:  # every step as a line, as --verbose
             _VERBOSITY["level"] = max(_VERBOSITY["level"], 2)
+        if method is Method.symbolic:
+            _synth_symbolic(system, plant, spec, json_path, mode, param, out, strict)
+            return
         update, stop = _progress()
         try:
             if system is not None:
@@ -440,6 +445,47 @@ def _parse_formats(text: str | None) -> list[str] | None:
     if bad or not items:
         raise _Fail(f"--formats {text!r}: expected a comma-separated list of {', '.join(FORMATS)}")
     return items
+
+
+def _synth_symbolic(
+    system: Path | None,
+    plant: list[Path] | None,
+    spec: list[Path] | None,
+    json_path: Path | None,
+    mode: Mode | None,
+    param: list[str] | None,
+    out: Path,
+    strict: bool,
+) -> None:
+    """``hshc synth SYSTEM --method symbolic``: one supervisor on BDDs, as guards
+    (report.txt and S_guards.yaml, the closed loop as a model with variables)."""
+    from hshc.fsio import OutputGroup, publish_set
+    from hshc.model import load_system
+    from hshc.model.kinds import expect_kind
+    from hshc.synthesis.guarded import symbolic_synthesis
+
+    if system is None or plant or spec or json_path is not None or mode is not None:
+        raise _Fail(
+            "--method symbolic takes a system file, without --plant/--spec, --json or "
+            "--mode: it computes one supervisor for all specifications on BDDs"
+        )
+    if not system.is_file():
+        raise _Fail(f"{system}: no such file")
+    expect_kind(system, "system")
+    update, stop = _progress()
+    try:
+        sysm = load_system(system, _parse_params(param or []) or None)
+        res = symbolic_synthesis(sysm, progress=update)
+        files = {"report.txt": res.report(), "S_guards.yaml": res.model_text}
+        update("writing files")
+        publish_set([OutputGroup(out, files, command="synth")], list(sysm.sources), progress=update)
+    finally:
+        stop()
+    for w in res.warnings:
+        _err(f"warning: {w}")
+    typer.echo(f"wrote {len(files)} files to {out}")
+    if strict and res.warnings:
+        raise typer.Exit(EXIT_REGRESSION)
 
 
 def _synth_system(

@@ -156,6 +156,27 @@ def test_blow_up_names_the_step_and_event():
     with pytest.raises(BDDBlowUp, match=r"beyond 50 live nodes at encoding the states \(comp"):
         symbolic_supervisor(machines, buffers, max_nodes=50, check_every=0.0)
     with pytest.raises(
-        BDDBlowUp, match=r"beyond 200 live nodes at round 1: \w+ backward on event 'f1' \(comp"
+        BDDBlowUp,
+        match=r"beyond 200 live nodes at clustering the transition relation on event 'f1' "
+        r"\(components M1, B1\)",
     ):
         symbolic_supervisor(machines, buffers, max_nodes=200, check_every=0.0)
+
+
+def test_cli_synth_symbolic_writes_a_model_that_validates(tmp_path):
+    from typer.testing import CliRunner
+
+    from hshc.cli import app
+    from hshc.model import validate_path
+
+    runner = CliRunner()
+    out = tmp_path / "out"
+    args = ["synth", str(ROOT / "models/field_team_pol3.yaml"), "--method", "symbolic"]
+    r = runner.invoke(app, [*args, "-p", "n_ugv=2", "--out", str(out)])
+    assert r.exit_code == 0, r.output
+    report = (out / "report.txt").read_text()
+    assert "Guards (reduced" in report and "uav.keep_mission:" in report
+    assert "peak BDD nodes" in report
+    assert validate_path(out / "S_guards.yaml") == []
+    bad = runner.invoke(app, [*args, "--mode", "modular", "--out", str(tmp_path / "o2")])
+    assert bad.exit_code == 2 and "--method symbolic takes a system file" in bad.output

@@ -248,7 +248,13 @@ class _Watch:
             warnings.simplefilter("ignore")
             return int(self.bdd.statistics()["peak_live_nodes"])
 
-    def check(self, step: str, event: str | None = None, components: Sequence[str] = ()) -> None:
+    def check(
+        self,
+        step: str,
+        event: str | None = None,
+        components: Sequence[str] = (),
+        owner: str | None = None,
+    ) -> None:
         now = time.perf_counter()
         if now - self.last < self.every:
             return
@@ -256,6 +262,8 @@ class _Watch:
         n = len(self.bdd)
         if n > self.max_nodes:
             where = f" on event {event!r}" if event else ""
+            if owner is not None:
+                where = f", image by the events of {owner!r}"
             comps = f" (components {', '.join(components)})" if components else ""
             raise BDDBlowUp(
                 f"symbolic synthesis: the BDDs grew beyond {self.max_nodes:,} live nodes "
@@ -303,6 +311,7 @@ class SymbolicSupervisor:
     iterations: int
     watch: _Watch
     seconds: float
+    _ops: Any = None
 
     @property
     def peak_nodes(self) -> int:
@@ -335,8 +344,9 @@ class SymbolicSupervisor:
         ----------
         e : str
         """
-        ops = _Ops(self.bdd, self.enc, self.factors, self.trans)
-        return self.reach & ops.pre(self.reach, e)
+        if self._ops is None:
+            self._ops = _Ops(self.bdd, self.enc, self.factors, self.trans)
+        return self.reach & self._ops.pre(self.reach, e)
 
     def enabled_by(self, e: str, ks: Sequence[int]):
         """States where all factors ``ks`` having ``e`` can take it.
@@ -468,7 +478,7 @@ def symbolic_supervisor(
             for k in sk:
                 se &= rel[(k, e)][1]
             bad |= pe & ~se
-    ops = _Ops(bdd, enc, factors, trans, watch)
+    ops = _Ops(bdd, enc, factors, trans, watch, nplant)
     Z = valid & ~bad
     rounds = 0
     while True:
@@ -574,11 +584,24 @@ def _event_relation(enc: _Encoding, factors: Sequence[Automaton], rel: dict, e: 
 
 
 class _Ops:
-    """Pre- and post-images over the partitioned transition relation."""
+    """Pre- and post-images over the partitioned transition relation.
+
+    Fixpoints iterate over *clusters*: the events of one plant component (a robot, a
+    machine) are joined in one relation over the union of their components, with the
+    components an event does not move kept as they are, so a sweep over a team of 100
+    robots takes 100 relational products instead of 1,200 (the clustering of Burch,
+    Clarke and Long, "Symbolic model checking with partitioned transition relations",
+    1991).  Each product is one ``and_exists`` of CUDD.
+    """
 
     def __init__(self, bdd, enc: _Encoding, factors: Sequence[Automaton], trans: dict,
-                 watch: _Watch | None = None):  # fmt: skip
+                 watch: _Watch | None = None, n_plant: int | None = None):  # fmt: skip
+        from dd import cudd
+
+        self._and_exists = cudd.and_exists
         self.bdd, self.enc, self.trans, self.watch = bdd, enc, trans, watch
+        self.factors = factors
+        self.n_plant = len(factors) if n_plant is None else n_plant
         self.to_next = {}
         self.to_cur = {}
         self.names = {e: [factors[k].name for k in ks] for e, (_, ks) in trans.items()}
@@ -587,39 +610,97 @@ class _Ops:
                 a: b for k in ks for a, b in zip(enc.cur[k], enc.nxt[k], strict=True)
             }
             self.to_cur[e] = {b: a for a, b in self.to_next[e].items()}
+        self._clusters: dict[tuple[str, ...], list] = {}
+
+    def _identity(self, k: int):
+        u = self.bdd.true
+        for a, b in zip(self.enc.cur[k], self.enc.nxt[k], strict=True):
+            u &= self.bdd.var(a).equiv(self.bdd.var(b))
+        return u
+
+    def clusters(self, events: Sequence[str]) -> list:
+        """The events grouped by the first plant component that has them: per group
+        (name, relation, components, current->next, next->current, current vars, next vars)."""
+        key = tuple(events)
+        if key in self._clusters:
+            return self._clusters[key]
+        groups: dict[int, list[str]] = {}
+        for e in events:
+            ks = self.trans[e][1]
+            owner = min((k for k in ks if k < self.n_plant), default=ks[0] if ks else -1)
+            groups.setdefault(owner, []).append(e)
+        out = []
+        for owner, evs in groups.items():
+            ks = sorted({k for e in evs for k in self.trans[e][1]})
+            T = self.bdd.false
+            for e in evs:
+                Te, kse = self.trans[e]
+                for k in ks:
+                    if k not in kse:
+                        Te &= self._identity(k)
+                T |= Te
+            to_next = {
+                a: b for k in ks for a, b in zip(self.enc.cur[k], self.enc.nxt[k], strict=True)
+            }
+            to_cur = {b: a for a, b in to_next.items()}
+            name = self.factors[owner].name if owner >= 0 else evs[0]
+            out.append((name, T, ks, to_next, to_cur, list(to_next), list(to_cur)))
+            if self.watch is not None:
+                self.watch.check(
+                    "clustering the transition relation", evs[0], [self.factors[k].name for k in ks]
+                )
+        self._clusters[key] = out
+        return out
 
     def pre(self, Z, e: str):
         T, _ = self.trans[e]
         Zp = self.bdd.let(self.to_next[e], Z)
-        return self.bdd.exist(list(self.to_cur[e]), T & Zp)
+        return self._and_exists(T, Zp, list(self.to_cur[e]))
 
     def post(self, Z, e: str):
         T, _ = self.trans[e]
-        img = self.bdd.exist(list(self.to_next[e]), T & Z)
+        img = self._and_exists(T, Z, list(self.to_next[e]))
         return self.bdd.let(self.to_cur[e], img)
 
-    def _check(self, step: str, e: str) -> None:
+    def _check(self, step: str, name: str, ks: Sequence[int]) -> None:
         if self.watch is not None:
-            self.watch.check(step, e, self.names[e])
+            self.watch.check(step, None, [self.factors[k].name for k in ks], owner=name)
 
     def backward(self, target, events: Sequence[str], within=None, step: str = "backward"):
-        """States reaching ``target`` by ``events`` (staying ``within``, if given)."""
+        """States reaching ``target`` by ``events`` (staying ``within``, if given).
+
+        Chaining with local saturation: each cluster's image is applied until it adds
+        nothing before the next cluster's (3-4 times fewer products than one image per
+        cluster and sweep on the field team).
+        """
         Y = target
+        cl = self.clusters(events)
         while True:
             start = Y
-            for e in events:  # chaining: each event's image feeds the next one
-                p = self.pre(Y, e)
-                Y |= p if within is None else (p & within)
-                self._check(step, e)
+            for name, T, ks, to_next, _, _, nxt in cl:
+                while True:
+                    before = Y
+                    p = self._and_exists(T, self.bdd.let(to_next, Y), nxt)
+                    Y |= p if within is None else (p & within)
+                    self._check(step, name, ks)
+                    if Y == before:
+                        break
             if Y == start:
                 return Y
 
     def forward(self, source, events: Sequence[str], within):
+        """States reached from ``source`` by ``events`` inside ``within`` (chaining
+        with local saturation, as :meth:`backward`)."""
         Y = source
+        cl = self.clusters(events)
         while True:
             start = Y
-            for e in events:
-                Y |= self.post(Y, e) & within
-                self._check("reachability", e)
+            for name, T, ks, _, to_cur, cur, _ in cl:
+                while True:
+                    before = Y
+                    Y |= self.bdd.let(to_cur, self._and_exists(T, Y, cur)) & within
+                    self._check("reachability", name, ks)
+                    if Y == before:
+                        break
             if Y == start:
                 return Y

@@ -174,7 +174,7 @@ class GuardedResult:
             "",
             f"supervisor (closed loop): {self.states:,} states, {self.transitions:,} transitions",
             f"fixpoint rounds: {self.iterations}, peak BDD nodes: {self.peak_nodes:,}",
-            "BDD component order (FORCE): " + " ".join(self.order),
+            "BDD component order (FORCE to start, then CUDD reordering): " + " ".join(self.order),
             "time: " + ", ".join(f"{k} {v:.2f} s" for k, v in self.seconds.items()),
             "",
             "Guards (reduced against what plant and specifications already guarantee; the",
