@@ -180,3 +180,26 @@ def test_cli_synth_symbolic_writes_a_model_that_validates(tmp_path):
     assert validate_path(out / "S_guards.yaml") == []
     bad = runner.invoke(app, [*args, "--mode", "modular", "--out", str(tmp_path / "o2")])
     assert bad.exit_code == 2 and "--method symbolic takes a system file" in bad.output
+
+
+def test_data_runner_executes_the_guard_model_like_its_expansion(tmp_path):
+    """The on-line runner of S_guards.yaml (what a simulator would call) enables, along
+    a walk, exactly the events of the explicit supervisor."""
+    import random
+
+    from hshc.model.data import DataRunner
+
+    S = load_system(ROOT / "models/field_team.yaml", {"n_ugv": 1})
+    p = tmp_path / "S_guards.yaml"
+    p.write_text(symbolic_synthesis(S).model_text)
+    run = DataRunner(load_model(p))
+    E = _explicit(S)
+    d = E.delta()
+    q, rng = E.initial, random.Random(7)
+    for _ in range(300):
+        on = [e for j, e in enumerate(E.events) if d[q, j] >= 0]
+        assert sorted(e for e in run.events if run.enabled(e)) == sorted(on)
+        assert run.marked() == bool(E.marked[q])
+        e = rng.choice(on)
+        run.execute(e)
+        q = int(d[q, E.event_index(e)])

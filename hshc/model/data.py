@@ -25,7 +25,16 @@ from .errors import Collector, ModelError, did_you_mean
 from .expr import Expression, ExpressionError, Type, parse_expression
 from .yamlio import Positions
 
-__all__ = ["DataVar", "DataLayout", "DataCompiled", "check_data", "expand", "MAX_DATA_STATES"]
+__all__ = [
+    "DataVar",
+    "DataLayout",
+    "DataCompiled",
+    "DataRunner",
+    "check_data",
+    "expand",
+    "resolve_vars",
+    "MAX_DATA_STATES",
+]
 
 #: Largest expansion (location x valuation pairs) of one automaton with variables.
 MAX_DATA_STATES = 1_000_000
@@ -384,3 +393,105 @@ def expand(
         observable=list(observable),
     )
     return a, DataLayout(tuple(locs), variables, tuple(order))
+
+
+class DataRunner:
+    """Executes a model with variables on line, without expanding it: the interface of
+    an on-line supervisor of :mod:`hshc.sim.supervision` (``name``, ``events``,
+    ``enabled``, ``execute``, ``state_name``, ``marked``, ``reset``), e.g. for the
+    ``S_guards.yaml`` that ``hshc synth --method symbolic`` writes.
+
+    Parameters
+    ----------
+    model : AutomatonModel or SpecificationModel
+        A loaded model with variables (``model.data`` set).
+    params : mapping, optional
+        System parameters its bounds name.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> from hshc.model import load_model
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "c.yaml"
+    >>> _ = p.write_text('''
+    ... kind: automaton
+    ... name: C
+    ... vars: {n: {type: int, range: [0, 1]}}
+    ... events: [{name: inc, controllable: true}, {name: dec, controllable: false}]
+    ... states: [{name: s, initial: true, marked: "n == 0"}]
+    ... transitions:
+    ...   - {from: s, event: inc, to: s, guard: "n < 1", updates: {n: "n + 1"}}
+    ...   - {from: s, event: dec, to: s, guard: "n > 0", updates: {n: "n - 1"}}
+    ... ''')
+    >>> r = DataRunner(load_model(p))
+    >>> r.enabled("inc"), r.enabled("dec")
+    (True, False)
+    >>> r.execute("inc"); r.state_name(), r.marked(), r.enabled("inc")
+    ('s{n=1}', False, False)
+    """
+
+    def __init__(self, model: Any, params: Mapping[str, Any] | None = None):
+        if model.data is None:
+            raise ValueError(f"model {model.name!r} has no variables; use its automaton")
+        self.model, self.name = model, model.name
+        self.events = tuple(e.name for e in model.file.events)
+        out = Collector(str(model.path))
+        variables = resolve_vars(model.file, params or {}, model.positions, out)
+        out.raise_if_any()
+        assert variables is not None
+        self._ex = _Expander(model.file, model.data, variables, params or {}, model.positions, out)
+        self._locs = {s.name: k for k, s in enumerate(model.file.states)}
+        self._by: dict[tuple[int, str], list[tuple[int, int]]] = {}
+        for i, t in enumerate(model.file.transitions):
+            key = (self._locs[t.source], t.event)
+            self._by.setdefault(key, []).append((i, self._locs[t.target]))
+        self.reset()
+
+    def reset(self) -> None:
+        """Back to the initial location and valuation."""
+        loc0 = next(k for k, s in enumerate(self.model.file.states) if s.initial)
+        self.state = (loc0, tuple(v.init for v in self._ex.vars))
+
+    def _step(self, event: str) -> tuple[int, tuple[int, ...]] | None:
+        loc, values = self.state
+        name = self.model.file.states[loc].name
+        for i, dst in self._by.get((loc, event), []):
+            nv = self._ex.successor(i, name, values)
+            if nv is not None:
+                return dst, nv
+        return None
+
+    def enabled(self, event: str) -> bool:
+        """Whether ``event`` can happen now (a transition on it whose guard holds).
+
+        Parameters
+        ----------
+        event : str
+        """
+        return self._step(event) is not None
+
+    def execute(self, event: str) -> None:
+        """Take ``event``.
+
+        Parameters
+        ----------
+        event : str
+
+        Raises
+        ------
+        ValueError
+            The event is not enabled.
+        """
+        nxt = self._step(event)
+        if nxt is None:
+            raise ValueError(f"{self.name}: {event!r} is not enabled in {self.state_name()}")
+        self.state = nxt
+
+    def state_name(self) -> str:
+        """The current location and valuation, as the expansion names it."""
+        loc, values = self.state
+        return _state_name(self.model.file.states[loc].name, self._ex.vars, values)
+
+    def marked(self) -> bool:
+        """Whether the current pair is marked."""
+        return self._ex.marked(*self.state)
