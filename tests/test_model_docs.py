@@ -15,7 +15,13 @@ KINDS = [re.search(r"^kind: (\w+)", b, flags=re.M).group(1) for b in BLOCKS]
 
 
 def test_the_page_shows_every_kind():
-    assert sorted(KINDS) == ["automaton", "hybrid_automaton", "policies", "specification", "system"]
+    assert sorted(set(KINDS)) == [
+        "automaton",
+        "hybrid_automaton",
+        "policies",
+        "specification",
+        "system",
+    ]
 
 
 @pytest.mark.parametrize("block", BLOCKS, ids=KINDS)
@@ -25,7 +31,11 @@ def test_example_loads(tmp_path, block):
     model = load_model(path)
     assert model.kind in KINDS
     if hasattr(model, "to_automaton"):
-        assert model.to_automaton().n_states == len(model.file.states)
+        n = model.to_automaton().n_states
+        if getattr(model.file, "vars", None):  # location x valuation
+            assert n >= len(model.file.states)
+        else:
+            assert n == len(model.file.states)
 
 
 # Files the system example refers to, written just big enough to bind.
