@@ -237,7 +237,7 @@ class _Watch:
     node count clears CUDD's dead nodes, which slows a run that reads it at every
     image), and the peak CUDD records."""
 
-    def __init__(self, bdd, max_nodes: int, every: float = 0.25):
+    def __init__(self, bdd, max_nodes: int, every: float = 1.0):
         self.bdd, self.max_nodes, self.every = bdd, max_nodes, every
         self.last = time.perf_counter() - every
 
@@ -399,7 +399,7 @@ def symbolic_supervisor(
     order: str = "force",
     max_nodes: int = DEFAULT_MAX_NODES,
     progress: Callable[[str], None] | None = None,
-    check_every: float = 0.25,
+    check_every: float = 1.0,
 ) -> SymbolicSupervisor:
     """supcon(plant, spec) on BDDs, kept as a state set (see :class:`SymbolicSupervisor`).
 
