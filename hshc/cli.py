@@ -484,6 +484,7 @@ def _synth_symbolic(
     for w in res.warnings:
         _err(f"warning: {w}")
     typer.echo(f"wrote {len(files)} files to {out}")
+    typer.echo(f"{res.timing()}; peak {res.peak_nodes:,} live BDD nodes")
     if strict and res.warnings:
         raise typer.Exit(EXIT_REGRESSION)
 

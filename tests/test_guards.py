@@ -154,13 +154,13 @@ def test_libfaudes_agrees_on_the_expanded_counting_spec():
 def test_blow_up_names_the_step_and_event():
     machines, buffers = transfer_line(6, 2)
     with pytest.raises(BDDBlowUp, match=r"beyond 50 live nodes at encoding the states \(comp"):
-        symbolic_supervisor(machines, buffers, max_nodes=50, check_every=0.0)
+        symbolic_supervisor(machines, buffers, max_nodes=50, check_every=1)
     with pytest.raises(
         BDDBlowUp,
         match=r"beyond 200 live nodes at clustering the transition relation on event 'f1' "
         r"\(components M1, B1\)",
     ):
-        symbolic_supervisor(machines, buffers, max_nodes=200, check_every=0.0)
+        symbolic_supervisor(machines, buffers, max_nodes=200, check_every=1)
 
 
 def test_cli_synth_symbolic_writes_a_model_that_validates(tmp_path):
@@ -203,3 +203,11 @@ def test_data_runner_executes_the_guard_model_like_its_expansion(tmp_path):
         e = rng.choice(on)
         run.execute(e)
         q = int(d[q, E.event_index(e)])
+
+
+def test_symbolic_outputs_are_the_same_on_every_run():
+    """Byte-identical report and model for identical inputs (FORCE order, no dynamic
+    reordering, node-count checks by steps)."""
+    S = load_system(ROOT / "models/field_team_pol3.yaml", {"n_ugv": 2})
+    a, b = symbolic_synthesis(S), symbolic_synthesis(S)
+    assert a.report() == b.report() and a.model_text == b.model_text

@@ -233,13 +233,14 @@ def force_order(factors: Sequence[Automaton], start: Sequence[int], rounds: int 
 
 
 class _Watch:
-    """Live-node limit of the BDD manager, looked at every ``every`` seconds (reading the
+    """Live-node limit of the BDD manager, looked at every ``every`` steps (reading the
     node count clears CUDD's dead nodes, which slows a run that reads it at every
-    image), and the peak CUDD records."""
+    image; counting steps rather than seconds keeps runs identical), and the peak CUDD
+    records."""
 
-    def __init__(self, bdd, max_nodes: int, every: float = 1.0):
-        self.bdd, self.max_nodes, self.every = bdd, max_nodes, every
-        self.last = time.perf_counter() - every
+    def __init__(self, bdd, max_nodes: int, every: int = 64):
+        self.bdd, self.max_nodes, self.every = bdd, max_nodes, max(1, every)
+        self.calls = 0
 
     @property
     def peak(self) -> int:
@@ -255,10 +256,9 @@ class _Watch:
         components: Sequence[str] = (),
         owner: str | None = None,
     ) -> None:
-        now = time.perf_counter()
-        if now - self.last < self.every:
+        self.calls += 1
+        if self.calls % self.every:
             return
-        self.last = now
         n = len(self.bdd)
         if n > self.max_nodes:
             where = f" on event {event!r}" if event else ""
@@ -399,7 +399,8 @@ def symbolic_supervisor(
     order: str = "force",
     max_nodes: int = DEFAULT_MAX_NODES,
     progress: Callable[[str], None] | None = None,
-    check_every: float = 1.0,
+    check_every: int = 64,
+    reorder: bool = False,
 ) -> SymbolicSupervisor:
     """supcon(plant, spec) on BDDs, kept as a state set (see :class:`SymbolicSupervisor`).
 
@@ -418,8 +419,11 @@ def symbolic_supervisor(
         Stop with :class:`BDDBlowUp` when the manager holds more live nodes.
     progress : callable, optional
         Receives one line per step.
-    check_every : float
-        Seconds between two looks at the manager's size.
+    check_every : int
+        Steps (images, relations) between two looks at the manager's size.
+    reorder : bool
+        Let CUDD reorder variables dynamically (off by default: the FORCE order is
+        kept, so guards and reports are the same on every run).
 
     Returns
     -------
@@ -446,6 +450,7 @@ def symbolic_supervisor(
     start = _order(plant, spec)
     comp_order = force_order(factors, start) if order == "force" else start
     bdd = cudd.BDD()
+    bdd.configure(reordering=reorder)
     watch = _Watch(bdd, max_nodes, check_every)
     say = progress or (lambda _: None)
     say("symbolic: component order " + " ".join(factors[k].name for k in comp_order))

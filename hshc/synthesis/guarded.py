@@ -167,15 +167,19 @@ class GuardedResult:
     log: list[str] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
 
+    def timing(self) -> str:
+        """Seconds per step, one line (kept out of the report, which is the same on
+        every run)."""
+        return "symbolic: " + ", ".join(f"{k} {v:.2f} s" for k, v in self.seconds.items())
+
     def report(self) -> str:
-        """The plain-text report (report.txt)."""
+        """The plain-text report (report.txt): identical for identical inputs."""
         lines = [
             f"hshc synth --method symbolic: {self.system}",
             "",
             f"supervisor (closed loop): {self.states:,} states, {self.transitions:,} transitions",
             f"fixpoint rounds: {self.iterations}, peak BDD nodes: {self.peak_nodes:,}",
-            "BDD component order (FORCE to start, then CUDD reordering): " + " ".join(self.order),
-            "time: " + ", ".join(f"{k} {v:.2f} s" for k, v in self.seconds.items()),
+            "BDD component order (FORCE): " + " ".join(self.order),
             "",
             "Guards (reduced against what plant and specifications already guarantee; the",
             "supervisor enables a controllable event where the plant can take it and:)",
