@@ -8,7 +8,8 @@ import sys
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, event, given, settings
+from hypothesis import strategies as st
 from strategies import plant_and_spec
 
 from hshc.des import language_equal, supcon, sync
@@ -211,3 +212,85 @@ def test_symbolic_outputs_are_the_same_on_every_run():
     S = load_system(ROOT / "models/field_team_pol3.yaml", {"n_ugv": 2})
     a, b = symbolic_synthesis(S), symbolic_synthesis(S)
     assert a.report() == b.report() and a.model_text == b.model_text
+
+
+@st.composite
+def _counter_spec(draw, events: list[str], controllable: set[str]) -> str:
+    """A random specification with a counter ``n`` in [0, k] and a flag ``b``: random
+    guards and (clamped) updates on random transitions over ``events``."""
+    k = draw(st.integers(1, 3))
+    locs = ["l0", "l1"][: draw(st.integers(1, 2))]
+    marks = [draw(st.sampled_from(["true", '"n == 0"', '"not b"'])) for _ in locs]
+    guards = ["", "n < {c}", "n >= {c}", "b", "not b", "n == {c} or b"]
+    updates = ["", 'n: "min(n + 1, {k})"', 'n: "max(n - 1, 0)"', "n: 0", 'b: "not b"', 'b: "n > 0"']
+    lines = [
+        "kind: specification",
+        "name: K",
+        f"vars: {{n: {{type: int, range: [0, {k}]}}, b: {{type: bool}}}}",
+        "events:",
+        *(
+            f"  - {{name: {e}, controllable: {'true' if e in controllable else 'false'}}}"
+            for e in events
+        ),
+        "states:",
+        *(
+            f"  - {{name: {q}{', initial: true' if q == 'l0' else ''}, marked: {m}}}"
+            for q, m in zip(locs, marks, strict=True)
+        ),
+        "transitions:",
+    ]
+    seen = set()
+    for _ in range(draw(st.integers(1, 8))):
+        q, e, r = (
+            draw(st.sampled_from(locs)),
+            draw(st.sampled_from(events)),
+            draw(st.sampled_from(locs)),
+        )
+        if (q, e) in seen:
+            continue  # one transition per location and event: guards may not overlap
+        seen.add((q, e))
+        c = draw(st.integers(0, k))
+        g = draw(st.sampled_from(guards)).format(c=c)
+        u = draw(st.sampled_from(updates)).format(k=k)
+        t = f"  - {{from: {q}, event: {e}, to: {r}"
+        t += f', guard: "{g}"' if g else ""
+        t += f", updates: {{{u}}}" if u else ""
+        lines.append(t + "}")
+    return "\n".join(lines) + "\n"
+
+
+@settings(
+    max_examples=max(10, EXAMPLES // 2),
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+)
+@given(data=st.data())
+def test_random_specs_with_variables_explicit_and_symbolic_agree(data, tmp_path_factory):
+    """Property (issue 25, item 2): a spec with variables, expanded for the explicit
+    engine and encoded in location + variable bits for the symbolic one, gives the same
+    supervisor: same sizes, and the written-back guard model has its language."""
+    from hshc.des.guards import render, supervisor_guards
+    from hshc.synthesis.guarded import _Names, guard_model_text
+
+    plants, spec = data.draw(plant_and_spec(1, 2, max_states=3, spec_max_states=1))
+    events = list(spec.events)
+    ctrl = {e for g in plants for e, c in zip(g.events, g.controllable, strict=True) if c}
+    d = tmp_path_factory.mktemp("efa")
+    (d / "k.yaml").write_text(data.draw(_counter_spec(events, ctrl)))
+    K, layout = load_model(d / "k.yaml").expanded()
+    E = supcon(plants, K)
+    sup = symbolic_supervisor(
+        plants, [K], [*(fields_of(a, None) for a in plants), fields_of(K, layout)]
+    )
+    assert sup.counts() == (E.n_states, E.n_transitions)
+    event("empty supervisor" if E.is_empty else f"{K.n_states} spec states")
+    if E.is_empty:
+        return
+    names = _Names(sup.factors, sup.fields)
+    texts = {
+        g.event: render(g, sup.fields, names.location, names.variable)
+        for g in supervisor_guards(sup)
+    }
+    A = _closed_loop(guard_model_text("S", sup, texts, names, "random"), d)
+    assert language_equal(A, E)

@@ -37,11 +37,12 @@ def test_transfer_line_counts(n):
         assert (S.n_states, S.n_transitions) == (2 * 5 ** (n - 1), 16 * (2 * n + 1) * 5 ** (n - 3))
 
 
-@pytest.mark.parametrize("n", [12, 16])
+@pytest.mark.parametrize("n", [12, 16, 24])
 def test_transfer_lines_beyond_explicit_memory(n):
     """TL(12, 2) (98 M states, 781 M transitions) and TL(16, 2) follow the closed form
     2 * 5^(N-1) states, 16 (2N+1) 5^(N-3) transitions that the explicit engine and
-    libFAUDES give for N <= 10 (docs/performance.md)."""
+    libFAUDES give for N <= 10 (docs/performance.md); exactly, beyond CUDD's double (N = 24:
+    2.4·10^16 states > 2^53)."""
     machines, buffers = transfer_line(n, 2)
     r = symbolic_supcon(machines, buffers)
     assert (r.states, r.transitions) == (2 * 5 ** (n - 1), 16 * (2 * n + 1) * 5 ** (n - 3))

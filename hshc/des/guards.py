@@ -30,7 +30,7 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 from .automaton import DESError
-from .symbolic import StateFields, SymbolicSupervisor
+from .symbolic import StateFields, SymbolicSupervisor, exact_count
 
 __all__ = ["Guard", "supervisor_guards", "render", "MAX_CUBES"]
 
@@ -187,7 +187,8 @@ def supervisor_guards(sup: SymbolicSupervisor) -> list[Guard]:
         allowed = sup.allowed(e)
         forbidden = care & ~allowed
         sup.watch.check("the guards", e)
-        n_forb = int(bdd.count(forbidden, nvars=sup.nvars)) if forbidden != bdd.false else 0
+        cur = [v for c in sup.enc.cur for v in c]
+        n_forb = exact_count(bdd, forbidden, cur) if forbidden != bdd.false else 0
         if care == bdd.false or forbidden == bdd.false:
             out.append(Guard(e, ({},), False, n_forb, 1))
             continue

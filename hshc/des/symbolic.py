@@ -38,7 +38,7 @@ import math
 import time
 import warnings
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from .automaton import Automaton, DESError
@@ -49,6 +49,7 @@ __all__ = [
     "StateFields",
     "SymbolicSupcon",
     "SymbolicSupervisor",
+    "exact_count",
     "force_order",
     "symbolic_supcon",
     "symbolic_supervisor",
@@ -132,6 +133,52 @@ class StateFields:
             labels,
             tuple((q,) for q in range(a.n_states)),
         )
+
+
+def exact_count(bdd, u, names: Sequence[str]) -> int:
+    """Number of assignments of the variables ``names`` that satisfy ``u``, exactly.
+
+    CUDD counts in a double, which is exact only up to 2^53 (TL(30, 2) has 3.7·10^20
+    states); this walks the BDD with Python integers, once per node and level.
+
+    Parameters
+    ----------
+    bdd : dd.cudd.BDD
+    u : BDD node
+        Its support must lie in ``names``.
+    names : sequence of str
+        The variables counted over.
+
+    Examples
+    --------
+    >>> from dd import cudd
+    >>> b = cudd.BDD(); b.declare("x", "y", "z")
+    >>> exact_count(b, b.var("x") | b.var("z"), ["x", "y", "z"])
+    6
+    """
+    vs = sorted(names, key=bdd.level_of_var)
+    pos = {bdd.level_of_var(v): i for i, v in enumerate(vs)}
+    n = len(vs)
+    memo: dict[int, int] = {}
+
+    def at(v) -> int:  # position in vs of v's top variable (n for a constant)
+        return n if v == bdd.true or v == bdd.false else pos[bdd.level_of_var(v.var)]
+
+    def f(v) -> int:  # assignments of vs[at(v):] satisfying v
+        if v == bdd.false:
+            return 0
+        if v == bdd.true:
+            return 1
+        key = int(v)
+        r = memo.get(key)
+        if r is None:
+            i = at(v)
+            lo, hi = (~v.low, ~v.high) if v.negated else (v.low, v.high)
+            r = (f(lo) << (at(lo) - i - 1)) + (f(hi) << (at(hi) - i - 1))
+            memo[key] = r
+        return r
+
+    return f(u) << at(u)
 
 
 def _bits(n: int) -> int:
@@ -312,6 +359,7 @@ class SymbolicSupervisor:
     watch: _Watch
     seconds: float
     _ops: Any = None
+    _allowed: dict = field(default_factory=dict)
 
     @property
     def peak_nodes(self) -> int:
@@ -324,16 +372,20 @@ class SymbolicSupervisor:
         return sum(len(c) for c in self.enc.cur)
 
     def counts(self) -> tuple[int, int]:
-        """States and transitions of the supervisor."""
-        bdd, enc, R = self.bdd, self.enc, self.reach
+        """States and transitions of the supervisor, exactly.
+
+        Every component is deterministic, so the transitions on ``e`` are as many as
+        the supervisor states from which ``e`` stays in the supervisor
+        (:meth:`allowed`): one count over the current-state bits per event.
+        """
+        bdd, R = self.bdd, self.reach
         if R == bdd.false:
             return 0, 0
-        states = int(bdd.count(R, nvars=self.nvars))
+        cur = [v for c in self.enc.cur for v in c]
+        states = exact_count(bdd, R, cur)
         transitions = 0
-        for e, (T, ks) in self.trans.items():
-            Rp = bdd.let({a: b for k in ks for a, b in zip(enc.cur[k], enc.nxt[k], strict=True)}, R)
-            u = T & R & Rp
-            transitions += int(bdd.count(u, nvars=self.nvars + sum(len(enc.nxt[k]) for k in ks)))
+        for e in self.trans:
+            transitions += exact_count(bdd, self.allowed(e), cur)
             self.watch.check("counting transitions", e)
         return states, transitions
 
@@ -344,9 +396,11 @@ class SymbolicSupervisor:
         ----------
         e : str
         """
-        if self._ops is None:
-            self._ops = _Ops(self.bdd, self.enc, self.factors, self.trans)
-        return self.reach & self._ops.pre(self.reach, e)
+        if e not in self._allowed:
+            if self._ops is None:
+                self._ops = _Ops(self.bdd, self.enc, self.factors, self.trans)
+            self._allowed[e] = self.reach & self._ops.pre(self.reach, e)
+        return self._allowed[e]
 
     def enabled_by(self, e: str, ks: Sequence[int]):
         """States where all factors ``ks`` having ``e`` can take it.

@@ -287,6 +287,28 @@ class SpecificationModel(Model):
     file: SpecificationFile
     data: DataCompiled | None = field(default=None, compare=False, repr=False)
 
+    def expanded(
+        self, name: str | None = None, params: Mapping[str, Any] | None = None
+    ) -> tuple[Automaton, DataLayout | None]:
+        """The spec on its own (events as written), with the layout of its states when
+        it has variables.
+
+        Parameters
+        ----------
+        name : str, optional
+        params : mapping, optional
+            System parameters its variables' bounds may name.
+
+        Raises
+        ------
+        ModelError
+            An update leaves its range, guards overlap, or a bound is unknown.
+        """
+        if self.data is None:
+            return self.to_automaton(name), None
+        out = Collector(str(self.path))
+        return expand_model(self.file, self.data, self.positions, out, params or {}, name)
+
     @property
     def policies(self) -> tuple[str, ...]:
         """Ids of the policies this spec implements."""
@@ -309,8 +331,7 @@ class SpecificationModel(Model):
         name : str | None, optional
         """
         if self.data is not None:
-            out = Collector(str(self.path))
-            return expand_model(self.file, self.data, self.positions, out, {}, name)[0]
+            return self.expanded(name)[0]
         return _automaton(
             name or self.name,
             self.file,
