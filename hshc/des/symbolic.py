@@ -135,7 +135,7 @@ class StateFields:
         )
 
 
-def exact_count(bdd, u, names: Sequence[str]) -> int:
+def exact_count(bdd, u, names: Sequence[str], memo: dict[int, int] | None = None) -> int:
     """Number of assignments of the variables ``names`` that satisfy ``u``, exactly.
 
     CUDD counts in a double, which is exact only up to 2^53 (TL(30, 2) has 3.7·10^20
@@ -148,6 +148,10 @@ def exact_count(bdd, u, names: Sequence[str]) -> int:
         Its support must lie in ``names``.
     names : sequence of str
         The variables counted over.
+    memo : dict, optional
+        Counts of nodes already seen, shared between calls over the same ``names``
+        while their roots are alive (the supervisor's transitions per event share most
+        of their nodes).
 
     Examples
     --------
@@ -159,7 +163,7 @@ def exact_count(bdd, u, names: Sequence[str]) -> int:
     vs = sorted(names, key=bdd.level_of_var)
     pos = {bdd.level_of_var(v): i for i, v in enumerate(vs)}
     n = len(vs)
-    memo: dict[int, int] = {}
+    memo = {} if memo is None else memo
 
     def at(v) -> int:  # position in vs of v's top variable (n for a constant)
         return n if v == bdd.true or v == bdd.false else pos[bdd.level_of_var(v.var)]
@@ -382,10 +386,11 @@ class SymbolicSupervisor:
         if R == bdd.false:
             return 0, 0
         cur = [v for c in self.enc.cur for v in c]
-        states = exact_count(bdd, R, cur)
+        memo: dict[int, int] = {}  # the roots stay alive in self._allowed meanwhile
+        states = exact_count(bdd, R, cur, memo)
         transitions = 0
         for e in self.trans:
-            transitions += exact_count(bdd, self.allowed(e), cur)
+            transitions += exact_count(bdd, self.allowed(e), cur, memo)
             self.watch.check("counting transitions", e)
         return states, transitions
 
