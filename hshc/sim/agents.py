@@ -658,11 +658,28 @@ class UnicycleTeam:
 
     def _bearings(self, form: list) -> list:
         """The shape of the formation: for each formation pair ``(i, j)`` the wanted
-        direction of ``d_i - d_j`` -- along the route's tangent at the target (column)
-        or across it to the left (line abreast), the lower index ahead or on the left."""
+        direction of ``d_i - d_j``, the lower index ahead or on the left -- across the
+        route's tangent at the target to the left (line abreast), or along the route's
+        tangent at the pair's own place in the column (its midpoint's arc length: the
+        target's, offset by the pair's rank from the column's centre times ``D_f``), so
+        that a long column bends along the route instead of turning as one rigid bar
+        about its centre (docs/control.md, "Formation shape").  A pair of two is at the
+        column's centre: the tangent at the target."""
         tx, ty = self.tangent
-        b = (tx, ty) if self.shape == "column" else (-ty, tx)
-        return [(i, j, (b[0], b[1]) if j > i else (-b[0], -b[1])) for i, j in form]
+        if self.shape != "column":
+            b = (-ty, tx)
+            return [(i, j, b if j > i else (-b[0], -b[1])) for i, j in form]
+        out = []
+        for i, j in form:
+            g, lo = self._members[i], min(i, j)
+            m = ((len(g) - 1) / 2 - g.index(lo) - 0.5) * self.D_f if lo in g else 0.0
+            if m != 0.0 and self.route is not None:
+                t = self.route.point(self.s + m)[1]
+                b = (t[0], t[1]) if any(t) else (tx, ty)
+            else:
+                b = (tx, ty)
+            out.append((i, j, b if j > i else (-b[0], -b[1])))
+        return out
 
     def control(
         self, controllers: Sequence[str | None], terms: Sequence[Sequence[str]], dt: float
