@@ -1,0 +1,70 @@
+"""Team size is a parameter of every path (issue 23): n UGVs on the paper's four paths.
+
+The scenarios are those of ``tests/ugv_sweep.py`` (the case's world, UAV and mission,
+``n`` UGVs started in two rows near the path's start).  The suite runs a few sizes per
+path, the ones known to complete (the whole 1 .. 10 sweep, with the sizes that do not
+complete yet, is ``benchmarks/ugv_sweep.py``, its table in docs/simulation.md); each
+run must complete with no collision and no specification, monitor or invariant
+violation.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("pybullet", reason="the sim extra is not installed")
+
+from ugv_sweep import SPACING, sweep_scenario, ugv_starts  # noqa: E402
+
+from hshc.sim.runner import simulate, synthesize_supervisors  # noqa: E402
+from hshc.sim.scenario import load_scenario  # noqa: E402
+
+#: (case, n) run in the suite; max_time 200 s (the longest of these completes at 129 s)
+RUNS = [("case1", 3), ("case2", 3), ("case2", 10), ("case3", 3), ("case4", 3), ("case4", 10)]
+
+
+@pytest.fixture(scope="module")
+def supervisors(tmp_path_factory):
+    d = tmp_path_factory.mktemp("sup")
+    out = {}
+    for n in sorted({n for _c, n in RUNS}):
+        f = d / f"n{n}.yaml"
+        f.write_text(sweep_scenario("case2", n))
+        out[n] = synthesize_supervisors(load_scenario(f))
+    return out
+
+
+def _load(tmp: Path, case: str, n: int, max_time: float | None = None):
+    f = tmp / f"{case}_n{n}.yaml"
+    f.write_text(sweep_scenario(case, n, max_time))
+    return load_scenario(f)
+
+
+@pytest.mark.parametrize("case", ["case1", "case2", "case3", "case4"])
+def test_the_starts_are_spaced_for_every_size(case):
+    for n in range(1, 11):
+        pts = ugv_starts(case, n)
+        assert len(pts) == n
+        gaps = [math.dist(a, b) for i, a in enumerate(pts) for b in pts[i + 1 :]]
+        assert min(gaps, default=SPACING) >= SPACING - 1e-9, (case, n)
+
+
+@pytest.mark.parametrize("case", ["case1", "case4"])
+def test_a_sweep_scenario_loads_with_its_team(tmp_path, case):
+    scn = _load(tmp_path, case, 10)
+    ugvs = [r.instance for r in scn.team.robots if r.instance.startswith("ugv")]
+    assert ugvs == [f"ugv{k + 1}" for k in range(10)]
+
+
+@pytest.mark.parametrize(("case", "n"), RUNS)
+def test_every_size_completes_without_collision(tmp_path, supervisors, case, n):
+    s = simulate(_load(tmp_path, case, n, 200.0), supervisors=supervisors[n]).summary
+    assert s["mission_complete"], (s["end_reason"], s["final_modes"])
+    assert s["collisions"] == 0, s["collision_log"][:10]
+    assert s["spec_violations"] == 0, s["spec_violation_log"][:10]
+    assert s["monitor_violations"] == 0, s["monitor_log"][:10]
+    assert s["invariant_violations"] == 0, s["invariant_violation_log"][:10]
+    assert set(s["final_modes"].values()) <= {"A1", "B1"}
