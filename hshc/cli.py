@@ -1138,6 +1138,10 @@ def campaign(
                 log=None if sys.stderr.isatty() else (lambda m: typer.echo(m, err=True)),
                 progress=bar,
             )
+        except KeyboardInterrupt:
+            stop()
+            _err(f"campaign interrupted; completed runs kept in {out} (run again to resume)")
+            raise typer.Exit(128 + 2) from None  # SIGINT, as the shell reports it
         finally:
             stop()
     from hshc.campaign import load_campaign, plan_runs

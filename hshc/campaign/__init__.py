@@ -21,28 +21,42 @@ import math
 import os
 import re
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from hshc.model.errors import Collector
+from hshc.errors import HshcError
+from hshc.model.errors import Collector, Diagnostic, ModelError
 from hshc.model.kinds import FileKind, read_kind_file, register
 from hshc.model.parse import display_path
 from hshc.sim.faults import FaultDecl
 
 __all__ = [
+    "CampaignError",
     "CampaignFile",
     "RunSpec",
     "load_campaign",
     "plan_runs",
+    "run_key",
     "run_one",
+    "inputs_digest",
+    "write_record",
     "run_campaign",
+    "check_scheduler",
     "campaign_schema",
     "ROW_COLUMNS",
 ]
+
+
+#: The largest seed: seeds are stored in ``results.parquet`` as int64.
+MAX_SEED = 2**63 - 1
+
+
+class CampaignError(HshcError):
+    """A campaign that cannot run: a bad ``--scheduler``, a scheduler that does not answer."""
 
 
 class _Strict(BaseModel):
@@ -66,7 +80,7 @@ class FaultSet(_Strict):
 class SeedsDecl(_Strict):
     """Seeds ``start .. start + count - 1``."""
 
-    start: int = Field(0, ge=0, description="First seed.")
+    start: int = Field(0, ge=0, le=MAX_SEED, description="First seed.")
     count: int = Field(description="Number of seeds.", ge=1, le=100_000)
 
 
@@ -79,7 +93,7 @@ class CampaignFile(_Strict):
     )
     description: str = Field("", description="What it checks.")
     scenarios: list[str] = Field(min_length=1, description="Scenario files, relative to this file.")
-    seeds: SeedsDecl | list[Annotated[int, Field(ge=0)]] = Field(
+    seeds: SeedsDecl | list[Annotated[int, Field(ge=0, le=MAX_SEED)]] = Field(
         description="Seeds: a list, or {start, count}."
     )
     faults: list[FaultSet] = Field(
@@ -120,7 +134,13 @@ class RunSpec:
 
 
 def load_campaign(path: str | Path) -> CampaignFile:
-    """Read and validate a campaign file; every problem as ``path:line:column: message``.
+    """Read, validate and check a campaign file; every problem as ``path:line:column: message``.
+
+    Checks what ``hshc campaign`` needs before it starts (so ``hshc validate`` says ok only
+    to campaigns that run): the files exist, every scenario loads as a scenario, no seed,
+    scenario or parameter value is listed twice (two runs would share a folder and a row),
+    the seeds fit in 64 bits, and every run's materialized scenario (the scenario with
+    the run's faults, system and parameters) loads.
 
     Parameters
     ----------
@@ -134,33 +154,141 @@ def load_campaign(path: str | Path) -> CampaignFile:
     path = Path(path)
     out = Collector(display_path(path))
     f, doc = read_kind_file(path, "campaign", out)
+    pos = doc.positions.value
+    _check_files(f, path, pos, out)
+    _check_twice(f, path, pos, out)
+    out.raise_if_any()
+    _check_sources(f, path, pos, out)
+    out.raise_if_any()
+    _check_materialized(f, path, pos, out)
+    out.raise_if_any()
+    return f
+
+
+def _check_files(f: CampaignFile, path: Path, pos, out: Collector) -> None:
+    """The scenarios and systems named exist and are regular files (not this campaign)."""
+    me = path.resolve()
     for i, s in enumerate(f.scenarios):
-        if not (path.parent / s).is_file():
-            out.add(doc.positions.value(("scenarios", i)), f"scenario {s!r} not found")
+        p = path.parent / s
+        if not p.is_file():
+            out.add(pos(("scenarios", i)), f"scenario {s!r} not found")
+        elif p.resolve() == me:
+            out.add(pos(("scenarios", i)), f"scenario {s!r} is this campaign file")
     for i, fs in enumerate(f.faults):
         if fs.system is not None and not (path.parent / fs.system).is_file():
-            out.add(
-                doc.positions.value(("faults", i, "system")), f"system file {fs.system!r} not found"
-            )
+            out.add(pos(("faults", i, "system")), f"system file {fs.system!r} not found")
+
+
+def _check_twice(f: CampaignFile, path: Path, pos, out: Collector) -> None:
+    """No fault set, scenario, seed or parameter value is listed twice."""
     names = [fs.name for fs in f.faults]
     for i, n in enumerate(names):
         if names.index(n) != i:
-            out.add(doc.positions.value(("faults", i, "name")), f"fault set {n!r} is used twice")
-    out.raise_if_any()
-    return f
+            out.add(pos(("faults", i, "name")), f"fault set {n!r} is used twice")
+    seen: dict[Path, str] = {}
+    for i, s in enumerate(f.scenarios):
+        p = (path.parent / s).resolve()
+        if p in seen:
+            out.add(
+                pos(("scenarios", i)),
+                f"scenario {s!r} is listed twice (also as {seen[p]!r}): its runs would "
+                "share folders and rows",
+            )
+        seen.setdefault(p, s)
+    if isinstance(f.seeds, SeedsDecl):
+        if f.seeds.start + f.seeds.count - 1 > MAX_SEED:
+            out.add(pos(("seeds", "count")), f"the last seed is beyond {MAX_SEED} (64 bits)")
+    else:
+        for i, v in enumerate(f.seeds):
+            if f.seeds.index(v) != i:
+                out.add(pos(("seeds", i)), f"seed {v} is listed twice")
+    for k, vals in f.parameters.items():
+        for i, x in enumerate(vals):
+            if any(x == w for w in vals[:i]):
+                out.add(pos(("parameters", k, i)), f"parameter {k} value {x!r} is listed twice")
+
+
+def _check_sources(f: CampaignFile, path: Path, pos, out: Collector) -> None:
+    """Every scenario named loads as a scenario (not a model, a campaign, /etc/passwd)."""
+    from hshc.sim.scenario import load_scenario
+
+    for i, s in enumerate(f.scenarios):
+        try:
+            load_scenario(path.parent / s)
+        except ModelError as e:
+            out.add(pos(("scenarios", i)), f"scenario {s!r} does not load: see below")
+            out.diagnostics.extend(e.diagnostics)
+        except HshcError as e:
+            out.add(pos(("scenarios", i)), f"scenario {s!r} does not load: {e}")
+
+
+def _check_materialized(f: CampaignFile, path: Path, pos, out: Collector) -> None:
+    """Every (scenario, fault set, parameters) of the grid materializes into a scenario
+    that loads: what ``hshc campaign`` checks before any run, in a temporary folder."""
+    import tempfile
+
+    from hshc.sim.scenario import load_scenario
+
+    firsts: dict[tuple, RunSpec] = {}
+    for spec in plan_runs(f, path.parent, sample=False):
+        firsts.setdefault((spec.scenario, spec.fault.name, spec.params), spec)
+    with tempfile.TemporaryDirectory(prefix="hshc-campaign-check-") as tmp:
+        for n, spec in enumerate(firsts.values()):
+            where = pos(("faults", f.faults.index(spec.fault)))
+            shown = f"runs/{spec.run_id}/scenario.yaml"
+            try:
+                scn_file = materialize(spec, f, path.parent, Path(tmp) / str(n))
+                load_scenario(scn_file)
+            except ModelError as e:
+                out.add(where, f"run {spec.run_id} does not load: see below")
+                out.diagnostics.extend(
+                    Diagnostic(shown, d.line, d.column, d.message)
+                    if d.path.endswith(f"{n}/scenario.yaml")
+                    else d
+                    for d in e.diagnostics
+                )
+            except (HshcError, KeyError, TypeError, ValueError) as e:
+                out.add(where, f"run {spec.run_id} does not load: {type(e).__name__}: {e}")
 
 
 def _slug(text: str) -> str:
     return re.sub(r"[^A-Za-z0-9_\-=.]+", "_", text)
 
 
-def plan_runs(f: CampaignFile, base: Path) -> list[RunSpec]:
+def run_key(scenario: str, fault: str, params: tuple[tuple[str, Any], ...], seed: int) -> str:
+    """What a run is, as text: its scenario (relative to the campaign's folder), fault
+    set, parameter values (typed: ``1``, ``1.0`` and ``true`` differ) and seed.
+
+    Parameters
+    ----------
+    scenario : str
+    fault : str
+    params : tuple of (name, value)
+    seed : int
+
+    Examples
+    --------
+    >>> run_key("../scenarios/case1.yaml", "none", (("n_ugv", 2),), 3)
+    '["../scenarios/case1.yaml", "none", [["n_ugv", 2]], 3]'
+    """
+    return json.dumps([scenario, fault, [list(p) for p in params], seed])
+
+
+def plan_runs(f: CampaignFile, base: Path, sample: bool = True) -> list[RunSpec]:
     """The campaign's runs in a fixed order (the grid, or its seeded sample).
+
+    A run's id is readable (scenario stem, fault set, parameters, seed) and ends with
+    the first 8 hex digits of the SHA-1 of its :func:`run_key`: two runs never share a
+    folder or a row (not two files named ``case1.yaml`` in two folders, not names whose
+    parts join to the same text), and a run keeps its id across resumes.
 
     Parameters
     ----------
     f : CampaignFile
     base : Path
+        The campaign file's folder.
+    sample : bool
+        Draw the campaign's ``sample`` (default); False: the whole grid.
     """
     seeds = (
         list(range(f.seeds.start, f.seeds.start + f.seeds.count))
@@ -173,11 +301,17 @@ def plan_runs(f: CampaignFile, base: Path) -> list[RunSpec]:
         for vals in itertools.product(*[v for _, v in axes])
     ] or [()]
     runs = []
+    top = base.resolve()
     for scn, fs, params, seed in itertools.product(f.scenarios, f.faults, grids, seeds):
+        resolved = (base / scn).resolve()
+        key = run_key(Path(os.path.relpath(resolved, top)).as_posix(), fs.name, params, seed)
         ptxt = ",".join(f"{k}={v}" for k, v in params)
-        rid = _slug("-".join(x for x in (Path(scn).stem, fs.name, ptxt, f"s{seed}") if x))
-        runs.append(RunSpec(rid, (base / scn).resolve(), fs, params, seed))
-    if f.sample is not None and f.sample < len(runs):
+        readable = _slug("-".join(x for x in (Path(scn).stem, fs.name, ptxt, f"s{seed}") if x))
+        rid = f"{readable[:80]}-{hashlib.sha1(key.encode()).hexdigest()[:8]}"
+        runs.append(RunSpec(rid, resolved, fs, params, seed))
+    if len({r.run_id for r in runs}) != len(runs):  # only if SHA-1 collides in 32 bits
+        raise CampaignError(f"campaign {f.name}: two runs have the same id")
+    if sample and f.sample is not None and f.sample < len(runs):
         import numpy as np
 
         pick = np.random.default_rng(f.sample_seed).choice(len(runs), f.sample, replace=False)
@@ -375,9 +509,57 @@ def _supervisors(scn) -> list:
     return _SUPERVISORS[key]
 
 
+#: The file in a run's folder that says what the run was made from and what it wrote:
+#: ``{"inputs": SHA-256 of its inputs, "outputs": {name: SHA-256}}``.  Written after the
+#: outputs; a run without it (or whose inputs or outputs differ from it) is run again.
+RECORD = "campaign-run.json"
+
+#: The outputs of a run a resume checks (what the row is read from, and the trace).
+RUN_OUTPUTS = ("summary.json", "trace.csv", "telemetry.csv")
+
+
+def inputs_digest(scenario_file: str | Path, sources: Iterable[str | Path]) -> str:
+    """SHA-256 of a run's inputs: its materialized scenario and the system files it loads.
+
+    Parameters
+    ----------
+    scenario_file : str | Path
+        The run's ``scenario.yaml``.
+    sources : iterable of path
+        The files of its system (``Scenario.system.sources``).
+    """
+    h = hashlib.sha256(Path(scenario_file).read_bytes())
+    for src in sources:
+        data = Path(src).read_bytes()
+        h.update(b"\0%d\0" % len(data) + data)
+    return h.hexdigest()
+
+
+def write_record(folder: str | Path, digest: str) -> None:
+    """Record a completed run: its inputs' digest and the SHA-256 of its outputs.
+
+    Parameters
+    ----------
+    folder : str | Path
+        The run's folder.
+    digest : str
+        :func:`inputs_digest` of its inputs.
+    """
+    from hshc.fsio import write_atomic
+
+    folder = Path(folder)
+    outs = {n: hashlib.sha256((folder / n).read_bytes()).hexdigest() for n in RUN_OUTPUTS}
+    rec = {"inputs": digest, "outputs": outs}
+    write_atomic(folder / RECORD, (json.dumps(rec, indent=1, sort_keys=True) + "\n").encode())
+
+
 def run_one(scenario_file: str, out: str, meta: tuple[str, str, str, str]) -> dict:
     """Simulate one materialized run into ``out`` (what ``hshc simulate --no-plots``
-    writes) and return its row.  Runs in a Dask worker.
+    writes), record it (:data:`RECORD`) and return its row.  Runs in a Dask worker.
+
+    An error of the run (a scenario that no longer loads, a model error) is returned as
+    ``{"error": message}``, not raised: it would fail again, and Dask retries only what
+    raises.  A run whose worker dies is what Dask retries.
 
     Parameters
     ----------
@@ -388,28 +570,53 @@ def run_one(scenario_file: str, out: str, meta: tuple[str, str, str, str]) -> di
     meta : tuple of str
         Run id, scenario, fault set and parameters, for the row.
     """
-    from hshc.sim.outputs import write_outputs
-    from hshc.sim.runner import simulate
-    from hshc.sim.scenario import load_scenario
-
-    # the workers share the cores: one ray-cast thread each (the same scans, no contention)
-    os.environ["HSHC_RAY_THREADS"] = "1"
-    scn = load_scenario(scenario_file)
-    res = simulate(scn, supervisors=_supervisors(scn))
-    write_outputs(res, out, plots=False, inputs=[Path(scenario_file), *scn.system.sources])
-    return _row(*meta, res.summary)
-
-
-def _done_row(folder: Path, meta: tuple[str, str, str, str]) -> dict | None:
-    """The row of a completed run (its summary.json exists), else None."""
-    p = folder / "summary.json"
-    if not p.is_file():
-        return None
     try:
-        s = json.loads(p.read_text())
-    except (OSError, ValueError):
-        return None
-    return _row(*meta, s)
+        from hshc.sim.outputs import write_outputs
+        from hshc.sim.runner import simulate
+        from hshc.sim.scenario import load_scenario
+
+        # the workers share the cores: one ray-cast thread each (the same scans)
+        os.environ["HSHC_RAY_THREADS"] = "1"
+        (Path(out) / RECORD).unlink(missing_ok=True)
+        scn = load_scenario(scenario_file)
+        digest = inputs_digest(scenario_file, scn.system.sources)
+        res = simulate(scn, supervisors=_supervisors(scn))
+        write_outputs(res, out, plots=False, inputs=[Path(scenario_file), *scn.system.sources])
+        write_record(out, digest)
+        return _row(*meta, res.summary)
+    except Exception as e:  # noqa: BLE001 -- deterministic: reported once, not retried
+        return {"error": f"{type(e).__name__}: {e}"}
+
+
+def _done_row(
+    folder: Path, meta: tuple[str, str, str, str], digest: str
+) -> tuple[dict | None, str]:
+    """The row of a completed run, or None and why it is to be run (again): no record
+    (never run, interrupted, an older hshc), other inputs, outputs missing, truncated or
+    changed, a malformed ``summary.json``.  The reason is empty for a run never started."""
+    try:
+        rec = json.loads((folder / RECORD).read_text())
+        if not isinstance(rec, dict) or not isinstance(rec.get("outputs"), dict):
+            raise ValueError("not a record")
+    except FileNotFoundError:
+        started = any((folder / n).exists() for n in RUN_OUTPUTS)
+        return None, "its outputs have no record of their inputs" if started else ""
+    except (OSError, ValueError) as e:
+        return None, f"its {RECORD} is unreadable ({e})"
+    if rec.get("inputs") != digest:
+        return None, "its inputs changed (scenario, system, faults or parameters)"
+    for name in RUN_OUTPUTS:
+        try:
+            got = hashlib.sha256((folder / name).read_bytes()).hexdigest()
+        except OSError:
+            return None, f"its {name} is missing"
+        if got != rec["outputs"].get(name):
+            return None, f"its {name} is truncated or changed"
+    try:
+        s = json.loads((folder / "summary.json").read_text())
+        return _row(*meta, s), ""
+    except (OSError, ValueError, KeyError, TypeError, AttributeError) as e:
+        return None, f"its summary.json is malformed ({type(e).__name__}: {e})"
 
 
 def run_campaign(
@@ -454,37 +661,86 @@ def run_campaign(
 
     rows: dict[str, dict] = {}
     todo: list[tuple] = []
-    checked: set[tuple] = set()
+    if scheduler is not None:
+        check_scheduler(scheduler)
     # the cluster starts (worker processes spawn and import) while the runs are written
     cluster = (
         _Cluster(scheduler, workers)
-        if any(not (out / "runs" / s.run_id / "summary.json").is_file() for s in runs)
+        if any(not (out / "runs" / s.run_id / RECORD).is_file() for s in runs)
         else None
     )
     try:
-        _prepare(runs, f, path, out, rows, todo, checked)
+        _prepare(runs, f, path, out, rows, todo, say)
+        say(
+            f"campaign {f.name}: {len(runs)} runs, {len(rows)} already complete, "
+            f"{len(todo)} to run on {scheduler or f'a LocalCluster of {workers} workers'}"
+        )
+        if todo:
+            cluster = cluster or _Cluster(scheduler, workers)
+            _dask_runs(todo, rows, cluster.client(), f.retries, say, progress, len(runs))
+    except KeyboardInterrupt:
+        import logging
+
+        # the workers are stopped mid-run: Dask's warnings about killing them say nothing
+        logging.getLogger("distributed").setLevel(logging.CRITICAL)
+        say(f"interrupted: {len(rows)} of {len(runs)} runs complete are kept (resume: run again)")
+        _finish(cluster, logf, rows, runs, out, f)
+        raise
     except BaseException:
         if cluster is not None:
             cluster.close()
+        logf.close()
         raise
-    say(
-        f"campaign {f.name}: {len(runs)} runs, {len(rows)} already complete, "
-        f"{len(todo)} to run on {scheduler or f'a LocalCluster of {workers} workers'}"
-    )
+    return _finish(cluster, logf, rows, runs, out, f)
+
+
+def _finish(cluster, logf, rows: dict, runs: list, out: Path, f: CampaignFile) -> list[dict]:
+    """Close the cluster and the log; write the results of the completed runs."""
     if cluster is not None:
-        try:
-            if todo:
-                _dask_runs(todo, rows, cluster.client(), f.retries, say, progress, len(runs))
-        finally:
-            cluster.close()
+        cluster.close()
     logf.close()
     ordered = [rows[s.run_id] for s in runs if s.run_id in rows]
     write_results(ordered, out, f)
     return ordered
 
 
-def _prepare(runs, f, path: Path, out: Path, rows: dict, todo: list, checked: set) -> None:
-    """Materialize every run's scenario; read the rows of completed runs, list the rest."""
+def check_scheduler(address: str, timeout: float = 5.0) -> None:
+    """Fail at once, naming the address, unless a scheduler may be listening there.
+
+    Parameters
+    ----------
+    address : str
+        ``tcp://HOST:PORT`` (or ``tls://``, or ``HOST:PORT``).
+    timeout : float
+        Seconds to wait for the TCP connection.
+
+    Raises
+    ------
+    CampaignError
+        Not such an address, or nothing accepts connections there.
+    """
+    import socket
+
+    m = re.fullmatch(r"(?:(tcp|tls)://)?(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9_.\-]+):(\d{1,5})/?", address)
+    if m is None or not 0 < int(m[3]) < 65536:
+        raise CampaignError(
+            f"--scheduler {address}: not a scheduler address (expected tcp://HOST:PORT)"
+        )
+    host, port = m[2].strip("[]"), int(m[3])
+    try:
+        socket.create_connection((host, port), timeout=timeout).close()
+    except OSError as e:
+        raise CampaignError(
+            f"--scheduler {address}: cannot connect to {host}:{port} ({e.strerror or e})"
+        ) from None
+
+
+def _prepare(runs, f, path: Path, out: Path, rows: dict, todo: list, say) -> None:
+    """Materialize every run's scenario; read the rows of completed runs whose record
+    matches their inputs and outputs, list the rest (saying why one is run again)."""
+    from hshc.sim.scenario import load_scenario
+
+    sources: dict[tuple, list] = {}
     for spec in runs:
         folder = out / "runs" / spec.run_id
         scn_file = materialize(spec, f, path.parent, folder)
@@ -495,15 +751,14 @@ def _prepare(runs, f, path: Path, out: Path, rows: dict, todo: list, checked: se
             ",".join(f"{k}={v}" for k, v in spec.params),
         )
         combo = (spec.scenario, spec.fault.name, spec.params)
-        if combo not in checked:  # bad input fails here (exit 2), not in a worker
-            from hshc.sim.scenario import load_scenario
-
-            load_scenario(scn_file)
-            checked.add(combo)
-        row = _done_row(folder, meta)
+        if combo not in sources:  # bad input fails here (exit 2), not in a worker
+            sources[combo] = list(load_scenario(scn_file).system.sources)
+        row, why = _done_row(folder, meta, inputs_digest(scn_file, sources[combo]))
         if row is not None:
             rows[spec.run_id] = row
         else:
+            if why:
+                say(f"run {spec.run_id}: {why}; running it again")
             todo.append((spec, str(scn_file), str(folder), meta))
 
 
@@ -543,6 +798,11 @@ class _Cluster:
         self._thread.start()
 
     def _start(self) -> None:
+        import signal
+
+        # Ctrl-C is the command's: this thread, the cluster's threads it starts and the
+        # worker processes they spawn (a mask is inherited) never see SIGINT
+        signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
         try:
             import dask
             from dask.distributed import Client, LocalCluster
@@ -565,8 +825,11 @@ class _Cluster:
     def client(self):
         """The connected client (waits for the start); the start's error is raised here."""
         self._thread.join()
-        if self._error is not None:
-            raise self._error
+        e = self._error
+        if isinstance(e, (OSError, TimeoutError, ValueError)) and self._scheduler is not None:
+            raise CampaignError(f"--scheduler {self._scheduler}: {type(e).__name__}: {e}") from e
+        if e is not None:
+            raise e
         return self._client
 
     def close(self) -> None:
@@ -601,7 +864,9 @@ def _dask_runs(todo, rows, client, retries, say, progress, total) -> None:
         try:
             row = fut.result()
         except Exception as e:  # noqa: BLE001 -- a run that failed is reported, not fatal
-            say(f"run {spec.run_id} FAILED: {type(e).__name__}: {e}")
+            row = {"error": f"{type(e).__name__}: {e}"}
+        if "error" in row:
+            say(f"run {spec.run_id} FAILED: {row['error']}")
             continue
         rows[spec.run_id] = row
         done += 1
