@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import importlib.util
 import os
+import re
 import socket
 import subprocess
 import sys
@@ -91,7 +92,7 @@ def test_local_cluster_campaign_resumes_and_matches_simulate(tmp_path):
     assert "4 already complete, 0 to run" in (out / "campaign.log").read_text()
     assert again == first
     # a run's outputs are byte-identical to hshc simulate's on its scenario file
-    run = out / "runs" / "case1-lidar-s2"
+    (run,) = (out / "runs").glob("case1-lidar-s2-*")
     direct = tmp_path / "direct"
     r = subprocess.run(
         [
@@ -218,38 +219,39 @@ def test_bad_campaign_is_a_located_error(tmp_path):
 
 
 def test_a_run_with_a_violation_makes_the_campaign_exit_1(tmp_path):
-    """Resume reads a completed run's summary.json; one violating run gates the campaign."""
+    """Resume reads a completed run's summary.json; one violating run gates the campaign.
+
+    The run is made violating after the fact, record included (what a run that really
+    violated writes): a summary edited without its record would be run again."""
     import json
 
     c = _campaign(tmp_path, "[3]").read_text().split("faults:")[0]
     p = tmp_path / "one.yaml"
-    p.write_text(c)
-    run = tmp_path / "o" / "runs" / "case1-none-s3"
-    run.mkdir(parents=True)
-    summary = {
-        "seed": 3,
-        "mission_complete": True,
-        "end_reason": "complete",
-        "mission_time_s": 80.0,
-        "sim_time_s": 81.0,
-        "wall_time_s": 4.0,
-        "spec_violations": 1,
-        "monitor_violations": 0,
-        "invariant_violations": 0,
-        "collisions": 0,
-        "min_robot_obstacle_distance_m": 0.3,
-        "min_robot_robot_distance_m": 0.4,
-    }
+    p.write_text(c.replace("max_time: 8.0", "max_time: 1.0"))
+
+    def campaign():
+        return subprocess.run(
+            [sys.executable, "-m", "hshc.cli", "campaign", str(p), "--out", str(tmp_path / "o")],
+            capture_output=True,
+            text=True,
+            cwd=ROOT,
+        )
+
+    assert campaign().returncode == 0
+    (run,) = (tmp_path / "o" / "runs").glob("case1-none-s3-*")
+    summary = json.loads((run / "summary.json").read_text())
+    summary["spec_violations"] = 1
     (run / "summary.json").write_text(json.dumps(summary))
-    (run / "trace.csv").write_text("time,robot,state,event\n")
-    r = subprocess.run(
-        [sys.executable, "-m", "hshc.cli", "campaign", str(p), "--out", str(tmp_path / "o")],
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
+    code = (
+        "import json\nfrom hshc.campaign import RECORD, write_record\n"
+        f"rec = json.load(open({str(run)!r} + '/' + RECORD))\n"
+        f"write_record({str(run)!r}, rec['inputs'])\n"
     )
+    _run_in_subprocess(code)
+    r = campaign()
     assert r.returncode == 1, r.stderr
-    assert "violation: case1-none-s3 (spec=1" in r.stdout
+    assert "1 already complete, 0 to run" in r.stderr
+    assert f"violation: {run.name} (spec=1" in r.stdout
     t = _read_parquet(tmp_path / "o" / "results.parquet")
     assert [x["spec_violations"] for x in t] == [1]
 
@@ -298,12 +300,13 @@ def test_team_size_axis_materializes_loadable_scenarios(tmp_path):
     )
     f = load_campaign(p)
     runs = plan_runs(f, tmp_path)
-    assert [r.run_id for r in runs] == [
+    assert [r.run_id.rsplit("-", 1)[0] for r in runs] == [
         "case4-none-n_ugv=2-s4",
         "case4-none-n_ugv=2-s5",
         "case4-none-n_ugv=3-s4",
         "case4-none-n_ugv=3-s5",
     ]
+    assert all(re.fullmatch(r"[0-9a-f]{8}", r.run_id.rsplit("-", 1)[1]) for r in runs)
     path = materialize(runs[3], f, tmp_path, tmp_path / "r")
     # loaded in a subprocess: importing the simulator starts threads that do not block
     # signals, which the SIGTERM test of test_hostile.py (run later) depends on

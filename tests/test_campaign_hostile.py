@@ -7,6 +7,7 @@ from __future__ import annotations
 import importlib.util
 import json
 import os
+import re
 import shutil
 import signal
 import socket
@@ -184,8 +185,10 @@ def test_a_run_that_fails_is_returned_not_raised_so_dask_does_not_retry_it(tmp_p
 def test_resume_reruns_a_run_whose_inputs_or_outputs_changed(tmp_path):
     """A changed campaign, a changed system file, a truncated trace, a missing telemetry
     and a malformed summary.json each make the run run again, and the log says why."""
-    system = tmp_path / "sys"
+    (tmp_path / ".hshc-project").touch()  # the copied models' ../specs stay inside it
+    system = tmp_path / "models"
     shutil.copytree(ROOT / "models", system)
+    shutil.copytree(ROOT / "specs", tmp_path / "specs")
     scn = _scenario_copy(tmp_path / "s.yaml")
     scn.write_text(
         "\n".join(
@@ -232,7 +235,9 @@ print(json.dumps(times))
         assert why in log, (why, log)
     assert log.count("its inputs changed") == 2
     assert log.count("running it again") == 5
-    assert log.rstrip().endswith("1 runs, 1 already complete, 0 to run on a LocalCluster of 1 workers")
+    assert log.rstrip().endswith(
+        "1 runs, 1 already complete, 0 to run on a LocalCluster of 1 workers"
+    )
 
 
 # ------------------------------------------------------------------ class 12: Ctrl-C
@@ -269,5 +274,8 @@ def test_ctrl_c_stops_with_one_message_and_keeps_the_completed_rows(tmp_path):
     assert 1 <= len(done) < 4
     r = _cli("campaign", str(c), "--out", str(out), "--workers", "1")
     assert r.returncode == 0, r.stderr[-2000:]
-    assert f"{len(done)} already complete, {4 - len(done)} to run" in r.stderr
+    # a run the worker finished after the interrupt (its record written, its row not yet
+    # collected) counts as complete too: it is not run again
+    k = int(re.search(r"(\d+) already complete, (\d+) to run", r.stderr)[1])
+    assert len(done) <= k < 4 and f"{k} already complete, {4 - k} to run" in r.stderr
     assert len(_rows(out / "results.parquet")) == 4

@@ -17,6 +17,7 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
+import logging
 import math
 import os
 import re
@@ -32,6 +33,7 @@ from hshc.errors import HshcError
 from hshc.model.errors import Collector, Diagnostic, ModelError
 from hshc.model.kinds import FileKind, read_kind_file, register
 from hshc.model.parse import display_path
+from hshc.model.system import project_root
 from hshc.sim.faults import FaultDecl
 
 __all__ = [
@@ -238,7 +240,7 @@ def _check_materialized(f: CampaignFile, path: Path, pos, out: Collector) -> Non
             shown = f"runs/{spec.run_id}/scenario.yaml"
             try:
                 scn_file = materialize(spec, f, path.parent, Path(tmp) / str(n))
-                load_scenario(scn_file)
+                load_scenario(scn_file, project=project_root(spec.scenario))
             except ModelError as e:
                 out.add(where, f"run {spec.run_id} does not load: see below")
                 out.diagnostics.extend(
@@ -553,7 +555,9 @@ def write_record(folder: str | Path, digest: str) -> None:
     write_atomic(folder / RECORD, (json.dumps(rec, indent=1, sort_keys=True) + "\n").encode())
 
 
-def run_one(scenario_file: str, out: str, meta: tuple[str, str, str, str]) -> dict:
+def run_one(
+    scenario_file: str, out: str, meta: tuple[str, str, str, str], project: str | None = None
+) -> dict:
     """Simulate one materialized run into ``out`` (what ``hshc simulate --no-plots``
     writes), record it (:data:`RECORD`) and return its row.  Runs in a Dask worker.
 
@@ -569,6 +573,8 @@ def run_one(scenario_file: str, out: str, meta: tuple[str, str, str, str]) -> di
         Its output folder.
     meta : tuple of str
         Run id, scenario, fault set and parameters, for the row.
+    project : str, optional
+        The project of the scenario the campaign named (its system may lie there).
     """
     try:
         from hshc.sim.outputs import write_outputs
@@ -578,7 +584,7 @@ def run_one(scenario_file: str, out: str, meta: tuple[str, str, str, str]) -> di
         # the workers share the cores: one ray-cast thread each (the same scans)
         os.environ["HSHC_RAY_THREADS"] = "1"
         (Path(out) / RECORD).unlink(missing_ok=True)
-        scn = load_scenario(scenario_file)
+        scn = load_scenario(scenario_file, project=project)
         digest = inputs_digest(scenario_file, scn.system.sources)
         res = simulate(scn, supervisors=_supervisors(scn))
         write_outputs(res, out, plots=False, inputs=[Path(scenario_file), *scn.system.sources])
@@ -679,8 +685,6 @@ def run_campaign(
             cluster = cluster or _Cluster(scheduler, workers)
             _dask_runs(todo, rows, cluster.client(), f.retries, say, progress, len(runs))
     except KeyboardInterrupt:
-        import logging
-
         # the workers are stopped mid-run: Dask's warnings about killing them say nothing
         logging.getLogger("distributed").setLevel(logging.CRITICAL)
         say(f"interrupted: {len(rows)} of {len(runs)} runs complete are kept (resume: run again)")
@@ -752,7 +756,8 @@ def _prepare(runs, f, path: Path, out: Path, rows: dict, todo: list, say) -> Non
         )
         combo = (spec.scenario, spec.fault.name, spec.params)
         if combo not in sources:  # bad input fails here (exit 2), not in a worker
-            sources[combo] = list(load_scenario(scn_file).system.sources)
+            scn = load_scenario(scn_file, project=project_root(spec.scenario))
+            sources[combo] = list(scn.system.sources)
         row, why = _done_row(folder, meta, inputs_digest(scn_file, sources[combo]))
         if row is not None:
             rows[spec.run_id] = row
@@ -817,6 +822,9 @@ class _Cluster:
                     processes=True,
                     dashboard_address=None,
                     host="127.0.0.1",
+                    # the workers' own warnings (a task cancelled by Ctrl-C, a worker
+                    # shut down with the cluster) say nothing the campaign log does not
+                    silence_logs=logging.ERROR,
                 )
             self._client = Client(self._cluster)
         except BaseException as e:  # noqa: BLE001 -- re-raised in the caller's thread
@@ -851,6 +859,7 @@ def _dask_runs(todo, rows, client, retries, say, progress, total) -> None:
             scn,
             folder,
             meta,
+            str(project_root(spec.scenario)),
             key=f"run-{spec.run_id}-{_digest(scn)}",
             retries=retries,
             pure=False,

@@ -13,6 +13,7 @@ afterwards with the same positions.
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -1114,7 +1115,9 @@ def check_model_for_body(hy: Any, body: str, out: Collector) -> None:
     _check_sources(hy, body, out)
 
 
-def load_scenario(path: str | Path, parameters: dict[str, Any] | None = None) -> Scenario:
+def load_scenario(
+    path: str | Path, parameters: dict[str, Any] | None = None, project: str | Path | None = None
+) -> Scenario:
     """Read, validate and check a scenario file and load its team.
 
     Parameters
@@ -1123,6 +1126,10 @@ def load_scenario(path: str | Path, parameters: dict[str, Any] | None = None) ->
         The scenario file.
     parameters : dict, optional
         Extra system-parameter overrides (win over the file's ``parameters``).
+    project : str or Path, optional
+        A further project folder the system file may lie in: a campaign's run scenario
+        is written into the run's folder, and its system belongs to the project of the
+        scenario the campaign named.
 
     Raises
     ------
@@ -1139,6 +1146,8 @@ def load_scenario(path: str | Path, parameters: dict[str, Any] | None = None) ->
     # the scenario's project, or the one hshc runs in (a campaign's run folders may lie
     # outside the project whose models they name)
     roots = [project_root(path), project_root(Path.cwd() / "scenario.yaml")]
+    if project is not None:
+        roots.append(Path(os.path.abspath(project)))
     if not any(inside(sys_path, r) for r in roots):
         out.add(
             doc.positions.value(("system",)),
