@@ -22,11 +22,17 @@ CLUSTER_GAP = 0.5
 
 
 def ray_threads() -> int:
-    """Threads for a lidar's ray casts: ``HSHC_RAY_THREADS`` (0, the default: all cores)."""
+    """Threads for a lidar's ray casts: ``HSHC_RAY_THREADS`` (default 1; 0: all cores).
+
+    One thread by default: a scan of a few hundred beams is done in well under a
+    millisecond, and with ``numThreads=0`` PyBullet hands it to worker threads that, on
+    a loaded machine, the calling thread waits for while they are descheduled (case 1:
+    1.45-2.16 s of wall against 0.22 s of CPU in the casts).
+    """
     try:
-        return max(int(os.environ.get("HSHC_RAY_THREADS", "0")), 0)
+        return max(int(os.environ.get("HSHC_RAY_THREADS", "1")), 0)
     except ValueError:
-        return 0
+        return 1
 
 
 class Lidar2D:
@@ -46,8 +52,7 @@ class Lidar2D:
 
     def __init__(self, client: int, rays: int, max_range: float, ignore: set[int]):
         self.client, self.max_range, self.ignore = client, float(max_range), ignore
-        #: threads of each cast: all cores (0) for one run; 1 when runs share the cores
-        #: (a campaign sets HSHC_RAY_THREADS=1 in its workers)
+        #: threads of each cast (:func:`ray_threads`)
         self.threads = ray_threads()
         self.angles = np.linspace(-math.pi, math.pi, rays, endpoint=False)
         self._c, self._s = np.cos(self.angles), np.sin(self.angles)
@@ -60,7 +65,7 @@ class Lidar2D:
         """Return the ranges (K,) and the world hit points (K, 2) of one scan.
 
         ``offset`` starts every beam that far from the centre (outside the own hull).
-        The beams are cast on all cores (``numThreads=0``, or ``HSHC_RAY_THREADS``); each
+        The beams are cast on one thread (``HSHC_RAY_THREADS`` sets more); each
         beam's result does not depend on the others, so scans stay deterministic.
 
         Parameters
@@ -108,6 +113,10 @@ class DownwardFan:
         self.client, self.ground, self.ignore = client, ground_ids, ignore
         half = math.radians(fov_deg) / 2
         self.tilt = np.linspace(-half, half, rays)
+        self.threads = ray_threads()
+        self._t = np.tan(self.tilt)
+        self._start = np.empty((rays, 3))
+        self._end = np.empty((rays, 3))
 
     def scan(
         self, x: float, y: float, z: float, heading: float, reach: float = 20.0
@@ -124,19 +133,17 @@ class DownwardFan:
         """
         # the fan is perpendicular to the heading: lateral unit vector
         lx, ly = -math.sin(heading), math.cos(heading)
-        t = np.tan(self.tilt)
-        ends = np.column_stack([x + lx * t * reach, y + ly * t * reach, np.full(len(t), z - reach)])
-        start = np.tile([x, y, z - 0.1], (len(t), 1))
-        res = p.rayTestBatch(start.tolist(), ends.tolist(), physicsClientId=self.client)
-        occ: list = []
-        free: list = []
-        for uid, _l, _f, pos, _n in res:
-            if uid < 0 or uid in self.ignore:
-                continue
-            (free if uid in self.ground else occ).append(pos[:2])
+        t = self._t
+        start, end = self._start, self._end
+        start[:, 0], start[:, 1], start[:, 2] = x, y, z - 0.1
+        end[:, 0], end[:, 1], end[:, 2] = x + lx * t * reach, y + ly * t * reach, z - reach
+        res = p.rayTestBatch(start, end, numThreads=self.threads, physicsClientId=self.client)
+        skip, ground = self.ignore, self.ground
+        occ = [h[3][:2] for h in res if h[0] >= 0 and h[0] not in skip and h[0] not in ground]
+        free = [h[3][:2] for h in res if h[0] in ground and h[0] not in skip]
         return (
-            np.asarray(occ, dtype=float).reshape(-1, 2),
-            np.asarray(free, dtype=float).reshape(-1, 2),
+            np.array(occ, dtype=float).reshape(-1, 2),
+            np.array(free, dtype=float).reshape(-1, 2),
         )
 
 
