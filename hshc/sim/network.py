@@ -1,5 +1,5 @@
-"""The radio: the connectivity graph C of Sec. 2.2 as a :mod:`networkx` graph, and the
-occupancy maps every robot holds, relayed over its live links.
+"""The radio: the connectivity graph C of Sec. 2.2 (adjacency lists, and a
+:mod:`networkx` view on demand), and the occupancy maps every robot holds, relayed over its live links.
 
 :class:`CommGraph` builds C every control tick: one node per robot (the UAV included), an
 edge between two robots whose 3-D distance is within ``comm.range`` and whose radios work.
@@ -37,13 +37,6 @@ import numpy as np
 from hshc.control import OccupancyGrid
 
 from .errors import SimDependencyError
-
-try:
-    import networkx as nx
-except ImportError as e:  # pragma: no cover - depends on the environment
-    raise SimDependencyError(
-        "hshc.sim needs networkx, which is not installed: pip install 'hshc[sim]'"
-    ) from e
 
 __all__ = [
     "CommGraph",
@@ -116,18 +109,20 @@ class CommGraph:
         self.rng = np.random.default_rng([int(seed), _LOSS_SALT])
         n = len(self.names)
         self.pairs = [(i, j) for i in range(n) for j in range(i + 1, n)]
+        self._pi = np.array([i for i, _ in self.pairs], dtype=np.intp)
+        self._pj = np.array([j for _, j in self.pairs], dtype=np.intp)
         #: ticks since a packet last passed on each pair (in range, radios up)
-        self._silent = [self.timeout] * len(self.pairs)
+        self._silent = np.full(len(self.pairs), self.timeout, dtype=np.int64)
         self._queue: deque = deque()
         self.edges: tuple[tuple[int, int], ...] = ()
-        self.graph = nx.Graph()
-        self.graph.add_nodes_from(self.names)
+        self._graph = None
         self.components: list[list[str]] = [[x] for x in sorted(self.names)]
         self._pos: list = [(0.0, 0.0, 0.0)] * n
         self._index = {x: k for k, x in enumerate(self.names)}
         #: per node (by index): the indices of its neighbours, and its component's nodes
         self._adj: list[tuple[int, ...]] = [()] * n
         self._comp: list[frozenset[int]] = [frozenset({k}) for k in range(n)]
+        self._nbrs: list[frozenset[int]] = [frozenset()] * n
         self._matrix: dict[tuple[str, ...], list[list[bool]]] = {}
         self._conn: dict[str, bool] = dict.fromkeys(self.names, False)
         self._hubs = frozenset(self._index[h] for h in self.hubs)
@@ -143,25 +138,31 @@ class CommGraph:
         self.log: list[tuple[float, tuple[tuple[str, str], ...]]] = []
 
     def _links(self, pos: Sequence[Sequence[float]], down: Sequence[bool]) -> tuple:
-        """Edges that carry a packet this tick: in range, both radios up, not lost."""
-        out = []
-        loss, r2, silent = self.loss, self.range2, self._silent
-        for k, (i, j) in enumerate(self.pairs):
-            a, b = pos[i], pos[j]
-            near = (
-                not down[i]
-                and not down[j]
-                and (a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2 + (a[2] - b[2]) ** 2 <= r2
-            )
-            if near and not (loss > 0.0 and float(self.rng.random()) < loss):
-                silent[k] = 0
-            elif near:
-                silent[k] += 1
-            else:
-                silent[k] = self.timeout  # out of range or a dead radio: down at once
-            if silent[k] < self.timeout:
-                out.append((i, j))
-        return tuple(out)
+        """Edges that carry a packet this tick: in range, both radios up, not lost.
+
+        One vectorised pass over all pairs; the packet-loss draws are made for the pairs
+        in range, in pair order (the same numbers as one draw per such pair).
+        """
+        if not self.pairs:
+            return ()
+        xyz = np.asarray(pos, dtype=float).reshape(-1, 3)
+        up = ~np.asarray(down, dtype=bool)
+        i, j = self._pi, self._pj
+        a, b = xyz[i], xyz[j]
+        d2 = (a[:, 0] - b[:, 0]) ** 2 + (a[:, 1] - b[:, 1]) ** 2 + (a[:, 2] - b[:, 2]) ** 2
+        near = up[i] & up[j] & (d2 <= self.range2)
+        silent = self._silent
+        if self.loss > 0.0:
+            k = np.flatnonzero(near)
+            lost = np.zeros(len(near), dtype=bool)
+            lost[k] = self.rng.random(len(k)) < self.loss
+            silent[near & lost] += 1
+            silent[near & ~lost] = 0
+        else:
+            silent[near] = 0
+        silent[~near] = self.timeout  # out of range or a dead radio: down at once
+        pairs = self.pairs
+        return tuple(pairs[k] for k in np.flatnonzero(silent < self.timeout).tolist())
 
     def update(self, t: float, pos: Sequence[Sequence[float]], down: Sequence[bool]) -> None:
         """Build this tick's graph; with a latency, perceive the one of ``latency`` earlier.
@@ -186,19 +187,39 @@ class CommGraph:
             return
         self.edges = edges
         names = self.names
-        g = nx.Graph()
-        g.add_nodes_from(names)
-        g.add_edges_from((names[i], names[j]) for i, j in edges)
-        self.graph = g
-        self.components = sorted(sorted(c) for c in nx.connected_components(g))
-        idx = self._index
-        self._adj = [tuple(idx[b] for b in g.adj[a]) for a in names]
-        for c in self.components:
-            members = frozenset(idx[x] for x in c)
-            for k in members:
-                self._comp[k] = members
+        self._graph = None
+        adj: list[list[int]] = [[] for _ in names]
+        for i, j in edges:
+            adj[i].append(j)
+            adj[j].append(i)
+        self._adj = [tuple(a) for a in adj]
+        self._nbrs = [frozenset(a) for a in adj]
+        comps = _components(self._adj)
+        self.components = sorted(sorted(names[k] for k in c) for c in comps)
+        for c in comps:
+            for k in c:
+                self._comp[k] = c
         self._matrix = {}
         self.log.append((round(t, 6), tuple((names[i], names[j]) for i, j in edges)))
+
+    @property
+    def graph(self):
+        """The perceived graph as a :class:`networkx.Graph` (built on demand, cached while
+        the graph is unchanged; the simulation itself never needs it)."""
+        if self._graph is None:
+            try:
+                import networkx as nx
+            except ImportError as e:  # pragma: no cover - depends on the environment
+                raise SimDependencyError(
+                    "CommGraph.graph needs networkx, which is not installed: "
+                    "pip install 'hshc[sim]'"
+                ) from e
+            names = self.names
+            g = nx.Graph()
+            g.add_nodes_from(names)
+            g.add_edges_from((names[i], names[j]) for i, j in self.edges)
+            self._graph = g
+        return self._graph
 
     def neighbours(self, name: str) -> set[str]:
         """``N_i``: the robots ``name`` receives information from.
@@ -208,7 +229,8 @@ class CommGraph:
         name : str
             A robot (node).
         """
-        return set(self.graph.adj[name])
+        names = self.names
+        return {names[k] for k in self._adj[self._index[name]]}
 
     def component(self, name: str) -> list[str]:
         """The robots ``name`` reaches, multi-hop (itself included), sorted.
@@ -264,8 +286,9 @@ class CommGraph:
         key = tuple(names)
         hit = self._matrix.get(key)
         if hit is None:
-            adj = self.graph.adj
-            hit = [[a != b and b in adj[a] for b in names] for a in names]
+            idx, nbrs = self._index, self._nbrs
+            ks = [idx[x] for x in names]
+            hit = [[a != b and b in nbrs[a] for b in ks] for a in ks]
             self._matrix[key] = hit
         return hit
 
@@ -416,6 +439,34 @@ def footprint_cells(
     return cells[grid.in_bounds(cells)]
 
 
+def _components(adj: Sequence[Sequence[int]]) -> list[frozenset[int]]:
+    """Connected components of the graph of adjacency lists ``adj`` (breadth first)."""
+    seen = [False] * len(adj)
+    out = []
+    for s in range(len(adj)):
+        if seen[s]:
+            continue
+        seen[s] = True
+        comp, todo = [s], [s]
+        while todo:
+            for j in adj[todo.pop()]:
+                if not seen[j]:
+                    seen[j] = True
+                    comp.append(j)
+                    todo.append(j)
+        out.append(frozenset(comp))
+    return out
+
+
+def _adjacency(nodes: Sequence[str], edges: Sequence[tuple[str, str]]) -> list[list[int]]:
+    idx = {x: k for k, x in enumerate(nodes)}
+    adj: list[list[int]] = [[] for _ in nodes]
+    for a, b in edges:
+        adj[idx[a]].append(idx[b])
+        adj[idx[b]].append(idx[a])
+    return adj
+
+
 def component_count(nodes: Sequence[str], edges: Sequence[tuple[str, str]]) -> int:
     """Number of connected components of the graph ``(nodes, edges)``.
 
@@ -431,10 +482,7 @@ def component_count(nodes: Sequence[str], edges: Sequence[tuple[str, str]]) -> i
     >>> component_count(["uav", "a", "b"], [("a", "b")])
     2
     """
-    g = nx.Graph()
-    g.add_nodes_from(nodes)
-    g.add_edges_from(edges)
-    return nx.number_connected_components(g)
+    return len(_components(_adjacency(nodes, edges)))
 
 
 def component_of(nodes: Sequence[str], edges: Sequence[tuple[str, str]], node: str) -> set[str]:
@@ -454,10 +502,12 @@ def component_of(nodes: Sequence[str], edges: Sequence[tuple[str, str]], node: s
     >>> sorted(component_of(["uav", "a", "b"], [("a", "uav")], "uav"))
     ['a', 'uav']
     """
-    g = nx.Graph()
-    g.add_nodes_from(nodes)
-    g.add_edges_from(edges)
-    return set(nx.node_connected_component(g, node))
+    nodes = list(nodes)
+    k = nodes.index(node)
+    for c in _components(_adjacency(nodes, edges)):
+        if k in c:
+            return {nodes[m] for m in c}
+    raise KeyError(node)  # pragma: no cover - nodes.index raised already
 
 
 def network_events(hybrid) -> set[str]:
