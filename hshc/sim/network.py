@@ -1,5 +1,6 @@
 """The radio: the connectivity graph C of Sec. 2.2 (adjacency lists, and a
-:mod:`networkx` view on demand), and the occupancy maps every robot holds, relayed over its live links.
+:mod:`networkx` view on demand), and the occupancy maps every robot holds, relayed over
+its live links.
 
 :class:`CommGraph` builds C every control tick: one node per robot (the UAV included), an
 edge between two robots whose 3-D distance is within ``comm.range`` and whose radios work.
