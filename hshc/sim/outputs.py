@@ -104,17 +104,34 @@ def summary_json(res: RunResult) -> str:
     return json.dumps(res.summary, indent=2, sort_keys=True) + "\n"
 
 
+#: the last result's series: (its telemetry list, the series); every plot reads them
+_SERIES_CACHE: list = []
+
+
 def _series(res: RunResult):
-    """Per robot: times (T,), xyz (T, 3), modes (T,)."""
+    """Per robot: times (T,), xyz (T, 3), modes (T,) (read only).
+
+    Computed in one pass over the telemetry and kept for the result whose telemetry
+    list it was computed from (the plots of one result ask for it up to five times).
+    """
+    key = (res.telemetry, res.robots, len(res.telemetry))
+    if _SERIES_CACHE:
+        (tel, robots, n), hit = _SERIES_CACHE
+        if tel is res.telemetry and robots is res.robots and n == key[2]:
+            return hit
+    rows_of: dict[str, list] = {}
+    for r in res.telemetry:
+        rows_of.setdefault(r[1], []).append(r)
     out = {}
     for name in res.robots:
         if res.kinds[name] == "fault":  # a fault subplant has no body (no telemetry)
             continue
-        rows = [r for r in res.telemetry if r[1] == name]
+        rows = rows_of.get(name, [])
         t = np.array([r[0] for r in rows])
         xyz = np.array([r[2:5] for r in rows], float).reshape(-1, 3)
         modes = [r[-1] for r in rows]
         out[name] = (t, xyz, modes)
+    _SERIES_CACHE[:] = [key, out]
     return out
 
 
@@ -926,9 +943,8 @@ def _plot_helper(conn, parent_ends: list | None = None, parent: int | None = Non
     if parent is not None and os.getppid() != parent:  # it died before the signal was armed
         return
     try:
-        # below the simulation in priority: it is the critical path until the run ends
-        if hasattr(os, "nice"):
-            os.nice(10)
+        # not niced: once the run ends, the helpers' plots are the critical path (a
+        # niced helper waits behind every other process of a loaded machine)
         _plt()
         while True:
             job = conn.recv()

@@ -10,12 +10,25 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Mapping, Sequence, Set
 
 import numpy as np
 
 from ._pb import pybullet as p
 
-__all__ = ["Lidar2D", "DownwardFan", "closest_distance", "obstacle_clusters"]
+__all__ = [
+    "Lidar2D",
+    "DownwardFan",
+    "closest_distance",
+    "bounding_radii",
+    "DistancePruner",
+    "contact_pairs",
+    "obstacle_clusters",
+]
+
+#: Slack (m) added to every pruning bound: Bullet's collision margins (0.04 m on convex
+#: shapes) can make a reported distance a little smaller than the true gap.
+PRUNE_SLACK = 0.1
 
 #: Two neighbouring beams' hits closer than this (m) belong to one obstacle.
 CLUSTER_GAP = 0.5
@@ -164,6 +177,153 @@ def closest_distance(client: int, body: int, others: list[int], max_distance: fl
             if pt[8] < best:
                 best = pt[8]
     return float(best)
+
+
+def bounding_radii(client: int, bodies: Sequence[int]) -> dict[int, float]:
+    """Radius of a ball about each body's base position that holds the whole body.
+
+    One ``getAABB`` per link, at the bodies' current poses: the farthest corner of the
+    union of the links' boxes from the base position.  A ball about the base holds the
+    body in every pose of a rigid body; a body with moving links (wheels, rotors) keeps
+    them within it while they turn about axes inside it.
+
+    Parameters
+    ----------
+    client : int
+        PyBullet client.
+    bodies : sequence of int
+        Body ids.
+    """
+    out = {}
+    for b in bodies:
+        base = np.asarray(p.getBasePositionAndOrientation(b, physicsClientId=client)[0])
+        links = range(-1, p.getNumJoints(b, physicsClientId=client))
+        boxes = [p.getAABB(b, k, physicsClientId=client) for k in links]
+        lo = np.min([bx[0] for bx in boxes], axis=0)
+        hi = np.max([bx[1] for bx in boxes], axis=0)
+        corners = np.array(
+            [[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
+        )
+        out[b] = float(np.max(np.linalg.norm(corners - base, axis=1)))
+    return out
+
+
+class DistancePruner:
+    """:func:`closest_distance` that skips the bodies too far to matter.
+
+    A body ``o`` whose base lies farther from ``body``'s base than ``max_distance`` plus
+    both bounding radii (:func:`bounding_radii`, measured once) plus
+    :data:`PRUNE_SLACK` cannot have a surface point within ``max_distance``, so
+    ``getClosestPoints`` is not called for it; the result is that of
+    :func:`closest_distance` over all of ``others``.
+
+    Parameters
+    ----------
+    client : int
+        PyBullet client.
+    bodies : sequence of int
+        Every body that may be queried (robots and static obstacles); their radii are
+        measured here.
+    static : sequence of int, optional
+        Bodies that never move: their base positions are read once.
+
+    Examples
+    --------
+    >>> c = p.connect(p.DIRECT)
+    >>> box = p.createCollisionShape(p.GEOM_BOX, halfExtents=[0.5] * 3, physicsClientId=c)
+    >>> a, b, far = (p.createMultiBody(0, box, basePosition=[x, 0, 0], physicsClientId=c)
+    ...              for x in (0.0, 1.5, 40.0))
+    >>> d = DistancePruner(c, [a, b, far], static=[b, far])
+    >>> round(d.closest(a, [b, far], 3.0), 3), d.queries
+    (0.5, 1)
+    >>> p.disconnect(c)
+    """
+
+    def __init__(self, client: int, bodies: Sequence[int], static: Sequence[int] = ()):
+        self.client = client
+        self.radius = bounding_radii(client, bodies)
+        self._fixed = {b: self._base(b) for b in static}
+        #: getClosestPoints calls made (for benchmarks and tests)
+        self.queries = 0
+
+    def _base(self, b: int) -> tuple[float, float, float]:
+        x, y, z = p.getBasePositionAndOrientation(b, physicsClientId=self.client)[0]
+        return (x, y, z)
+
+    def closest(
+        self,
+        body: int,
+        others: Sequence[int],
+        max_distance: float,
+        where: Mapping[int, Sequence[float]] | None = None,
+    ) -> float:
+        """Smallest surface distance from ``body`` to ``others`` (as :func:`closest_distance`).
+
+        Parameters
+        ----------
+        body : int
+        others : sequence of int
+        max_distance : float
+        where : mapping of int to (x, y, z), optional
+            Base positions of moving bodies this tick, if the caller has them already
+            (otherwise read with ``getBasePositionAndOrientation``).
+        """
+        c, fixed, rad = self.client, self._fixed, self.radius
+        where = where or {}
+
+        def at(b: int):
+            q = fixed.get(b)
+            if q is None:
+                q = where.get(b)
+            return self._base(b) if q is None else q
+
+        a, ra = at(body), rad[body]
+        best = max_distance
+        for o in others:
+            q = at(o)
+            bound = best + ra + rad[o] + PRUNE_SLACK
+            if (a[0] - q[0]) ** 2 + (a[1] - q[1]) ** 2 + (a[2] - q[2]) ** 2 > bound * bound:
+                continue
+            self.queries += 1
+            for pt in p.getClosestPoints(body, o, max_distance, physicsClientId=c):
+                if pt[8] < best:
+                    best = pt[8]
+        return float(best)
+
+
+def contact_pairs(client: int, robots: Set[int], others: Set[int]) -> set[tuple[int, int]]:
+    """The pairs ``(min, max)`` of bodies in contact this tick with at least one robot.
+
+    One ``getContactPoints`` call for the whole world, filtered to the pairs of a body of
+    ``robots`` and a different body of ``others`` (what a loop of one call per robot,
+    keeping the contacts with ``others``, finds).
+
+    Parameters
+    ----------
+    client : int
+        PyBullet client.
+    robots : set of int
+        The robots' bodies.
+    others : set of int
+        The bodies a contact with counts (obstacles and robots; not the ground).
+
+    Examples
+    --------
+    >>> c = p.connect(p.DIRECT)
+    >>> box = p.createCollisionShape(p.GEOM_BOX, halfExtents=[0.5] * 3, physicsClientId=c)
+    >>> a, b = (p.createMultiBody(1, box, basePosition=[x, 0, 0], physicsClientId=c)
+    ...         for x in (0.0, 0.99))
+    >>> _ = p.stepSimulation(physicsClientId=c)
+    >>> contact_pairs(c, {a}, {a, b}) == {(a, b)}
+    True
+    >>> p.disconnect(c)
+    """
+    now = set()
+    for cp in p.getContactPoints(physicsClientId=client):
+        a, b = cp[1], cp[2]
+        if a != b and ((a in robots and b in others) or (b in robots and a in others)):
+            now.add((min(a, b), max(a, b)))
+    return now
 
 
 def obstacle_clusters(
