@@ -287,3 +287,22 @@ def test_comm_rows_are_pairs_for_small_teams_and_paths_to_the_uav_for_large_ones
     large = _link_intervals(fake(7), 10.0)  # 21 pairs: one row per robot
     assert list(large) == [f"g{k} reaches uav" for k in range(1, 7)]
     assert all(spans == [(0.0, 4.0)] for spans in large.values())  # multi-hop, then cut
+
+
+def test_vectorised_links_equal_the_loop():
+    """The numpy pass over many pairs gives the loop's links, silences and draws."""
+    c = SimpleNamespace(
+        range=6.0, formation_range=1.5, packet_loss=0.3, link_timeout=0.06, latency=0.0
+    )
+    names = ["uav", *(f"u{k}" for k in range(11))]
+    fast, slow = (CommGraph(names, "uav", c, 0.02, 4) for _ in range(2))
+    assert fast._vector
+    slow._vector = False
+    rng = np.random.default_rng(2)
+    pos = rng.uniform(0, 10, (len(names), 3))
+    for _ in range(300):
+        pos += rng.normal(0, 0.3, pos.shape)
+        down = list(rng.random(len(names)) < 0.1)
+        p = [tuple(x) for x in pos]
+        assert fast._links(p, down) == slow._links(p, down)
+    assert fast._silent.tolist() == slow._silent_list

@@ -52,6 +52,10 @@ __all__ = [
 #: The signal source whose value :meth:`CommGraph.connected` gives.
 NETWORK_SOURCE = "network.connected"
 
+#: From this many robot pairs on, :meth:`CommGraph._links` is one numpy pass (one
+#: update of 3 robots: 2.3 us by the loop, 18 us by numpy; 22 robots: 143 us, 38 us).
+VECTOR_PAIRS = 40
+
 #: Salt of the packet-loss generator's seed (independent of the sensor-noise generator).
 _LOSS_SALT = 0x636F6D6D
 
@@ -112,8 +116,11 @@ class CommGraph:
         self.pairs = [(i, j) for i in range(n) for j in range(i + 1, n)]
         self._pi = np.array([i for i, _ in self.pairs], dtype=np.intp)
         self._pj = np.array([j for _, j in self.pairs], dtype=np.intp)
-        #: ticks since a packet last passed on each pair (in range, radios up)
+        #: ticks since a packet last passed on each pair (in range, radios up); a numpy
+        #: pass over the pairs pays from about 40 pairs (9 robots) on, a loop below
+        self._vector = len(self.pairs) >= VECTOR_PAIRS
         self._silent = np.full(len(self.pairs), self.timeout, dtype=np.int64)
+        self._silent_list = [self.timeout] * len(self.pairs)
         self._queue: deque = deque()
         self.edges: tuple[tuple[int, int], ...] = ()
         self._graph = None
@@ -141,11 +148,12 @@ class CommGraph:
     def _links(self, pos: Sequence[Sequence[float]], down: Sequence[bool]) -> tuple:
         """Edges that carry a packet this tick: in range, both radios up, not lost.
 
-        One vectorised pass over all pairs; the packet-loss draws are made for the pairs
-        in range, in pair order (the same numbers as one draw per such pair).
+        From :data:`VECTOR_PAIRS` pairs on one numpy pass over all pairs, whose
+        packet-loss draws are made for the pairs in range, in pair order (the same numbers
+        as the loop's one draw per such pair).
         """
-        if not self.pairs:
-            return ()
+        if not self._vector:
+            return self._links_loop(pos, down)
         xyz = np.asarray(pos, dtype=float).reshape(-1, 3)
         up = ~np.asarray(down, dtype=bool)
         i, j = self._pi, self._pj
@@ -164,6 +172,26 @@ class CommGraph:
         silent[~near] = self.timeout  # out of range or a dead radio: down at once
         pairs = self.pairs
         return tuple(pairs[k] for k in np.flatnonzero(silent < self.timeout).tolist())
+
+    def _links_loop(self, pos: Sequence[Sequence[float]], down: Sequence[bool]) -> tuple:
+        out = []
+        loss, r2, silent = self.loss, self.range2, self._silent_list
+        for k, (i, j) in enumerate(self.pairs):
+            a, b = pos[i], pos[j]
+            near = (
+                not down[i]
+                and not down[j]
+                and (a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2 + (a[2] - b[2]) ** 2 <= r2
+            )
+            if near and not (loss > 0.0 and float(self.rng.random()) < loss):
+                silent[k] = 0
+            elif near:
+                silent[k] += 1
+            else:
+                silent[k] = self.timeout  # out of range or a dead radio: down at once
+            if silent[k] < self.timeout:
+                out.append((i, j))
+        return tuple(out)
 
     def update(self, t: float, pos: Sequence[Sequence[float]], down: Sequence[bool]) -> None:
         """Build this tick's graph; with a latency, perceive the one of ``latency`` earlier.
