@@ -167,12 +167,12 @@ WHOLE_AS_LIMIT = 8_000_000 * 1024
 def read_back(path: str) -> dict:
     """Read a supervisor file the way ``hshc`` reads inputs, then write it again with the
     writer of its format, in this (fresh) process: seconds of each and the bytes."""
-    from hshc.cli import _keep_freed_memory
+    from hshc.ostune import keep_freed_memory
     from hshc.export.gen import iter_gen
     from hshc.export.yamlfmt import iter_yaml
     from hshc.synthesis.io import YAML_HEADER, load_automaton_file
 
-    _keep_freed_memory()  # as hshc synth runs
+    keep_freed_memory()  # as hshc synth runs
     t = time.perf_counter()
     A = load_automaton_file(path)
     read_s = time.perf_counter() - t

@@ -20,6 +20,7 @@ import typer
 
 from hshc import __version__
 from hshc.errors import HshcError
+from hshc.ostune import keep_freed_memory
 
 app = typer.Typer(
     name="hshc",
@@ -286,27 +287,6 @@ def _progress() -> tuple[Callable[[str], None], Callable[[], None]]:
     return update, status.stop
 
 
-def _keep_freed_memory() -> None:
-    """Let glibc keep freed large blocks for reuse instead of returning them to the OS.
-
-    The engine and the writers allocate large numpy temporaries over and over (a BFS
-    level, a chunk of text); by default each one above 128 KiB-32 MiB is a fresh
-    ``mmap``, so every page is faulted in again, which at TL(10,2) costs seconds.  With
-    a high mmap threshold and no trimming the freed memory is reused; the peak hardly
-    moves (it is the live data that sets it).  Elsewhere than glibc: nothing happens.
-    """
-    if not sys.platform.startswith("linux"):
-        return
-    import ctypes
-
-    try:
-        libc = ctypes.CDLL("libc.so.6")
-        libc.mallopt(-3, 1 << 30)  # M_MMAP_THRESHOLD: blocks up to 1 GiB from the heap
-        libc.mallopt(-1, (1 << 31) - 1)  # M_TRIM_THRESHOLD: keep the heap's free top
-    except (OSError, AttributeError):
-        pass
-
-
 def _parse_params(items: list[str]) -> dict[str, str]:
     out = {}
     for it in items:
@@ -417,7 +397,7 @@ def synth(
     """
     from hshc.des import DEFAULT_MAX_STATES
 
-    _keep_freed_memory()
+    keep_freed_memory()
     limit = DEFAULT_MAX_STATES if max_states is None else max_states
     with _user_errors():
         if limit < 1:
@@ -866,7 +846,7 @@ def simulate(
                 "--gui needs a display, and DISPLAY is not set; run without --gui "
                 "(or under xvfb-run)"
             )
-        from hshc.sim.outputs import PlotWorkers, write_outputs
+        from hshc.sim.outputs.files import PlotWorkers, write_outputs
 
         if mp4:
             try:
@@ -874,7 +854,7 @@ def simulate(
             except ImportError:
                 raise _Fail("--mp4 needs imageio-ffmpeg: pip install 'hshc[sim]'") from None
         if mcap:  # a missing package is reported before the run, not after it
-            from hshc.sim.recording import check_available
+            from hshc.sim.outputs.recording import check_available
 
             check_available()
 

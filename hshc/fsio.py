@@ -46,6 +46,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from hshc.errors import HshcError
+from hshc.ostune import WRITER_THREADS
 
 __all__ = [
     "OutputError",
@@ -68,9 +69,8 @@ STAGE_PREFIX = ".hshc-stage-"
 #: file streamed, never held whole in memory).
 Data = str | bytes | Callable[[], Iterable[bytes | memoryview]]
 
-#: Files of one set are written by this many threads (streamed writers spend their time
-#: in numpy, which releases the GIL); the largest kinds start first.
-WRITER_THREADS = 2
+#: Files of one set are written by :data:`hshc.ostune.WRITER_THREADS` threads; the largest
+#: kinds start first.
 _WEIGHT = {".yaml": 3, ".gen": 2, ".ads": 1}
 
 

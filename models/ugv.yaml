@@ -58,7 +58,7 @@ parameters:
   T_stop: {value: 3.0, min: 0, unit: s, description: "settling bound: a UGV entering Stationary has stopped within this time (case 1: 0.45 s from 0.40 m/s)"}
 signals:
   - {name: obstacle_distance, unit: m, source: lidar.min_range, description: "distance ||d_i - d^o_j|| to the nearest obstacle (lidar)"}
-  # network.connected (hshc/sim/network.py): this UGV is in the UAV's connected component of the
+  # network.connected (hshc/sim/world/network.py): this UGV is in the UAV's connected component of the
   # radio graph C (edges: robots within comm.range, multi-hop) and, with more than one UGV, has
   # a UGV of N_i within comm.formation_range (a formation neighbour).
   - {name: network_connected, type: bool, source: network.connected, description: "in the UAV's component of the radio graph C, with a formation neighbour in N_i"}

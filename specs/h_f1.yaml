@@ -3,7 +3,7 @@
 # H_F1 -- safe reaction to a UGV lidar failure (issue 16, POL11): while the UGV's lidar is
 # failed (ugvf.sensor_fault .. ugvf.sensor_restored) the UGV may not start a mission, keep
 # following the path, keep the formation or command avoidance: it stays stopped (its
-# drive controller runs no sensing term without a lidar, hshc.sim.agents) and the team's
+# drive controller runs no sensing term without a lidar, hshc.sim.robots.agents) and the team's
 # route waits for it.  Bound once per UGV with its own fault subplant.
 kind: specification
 name: H_F1

@@ -241,7 +241,7 @@ def _attribute_writes(tree: ast.AST) -> list[tuple[str, int, str]]:
 def test_no_phase_of_the_loop_writes_into_another_modules_objects():
     """Issue 23: each phase of a tick reads typed values and calls the robots' own
     methods; only the Simulation sets its own attributes (``self.x``)."""
-    tree = ast.parse((PKG / "sim" / "loop.py").read_text())
+    tree = ast.parse((PKG / "sim" / "loop" / "tick.py").read_text())
     own = {n.name for n in ast.walk(tree) if isinstance(n, ast.ClassDef)}
     bad = [
         (fn, line, target)
@@ -253,7 +253,7 @@ def test_no_phase_of_the_loop_writes_into_another_modules_objects():
 
 def test_the_tick_reads_in_one_screen():
     """Issue 23: ``Simulation.tick`` calls the phases and is at most 30 lines."""
-    tree = ast.parse((PKG / "sim" / "loop.py").read_text())
+    tree = ast.parse((PKG / "sim" / "loop" / "tick.py").read_text())
     tick = next(n for n in ast.walk(tree) if isinstance(n, ast.FunctionDef) and n.name == "tick")
     assert tick.end_lineno - tick.lineno + 1 <= 30
     called = {
@@ -262,3 +262,78 @@ def test_the_tick_reads_in_one_screen():
         if isinstance(c, ast.Call) and isinstance(c.func, ast.Name)
     }
     assert {"sense", "communicate", "decide", "actuate", "record"} <= called
+
+
+#: the simulator's folders, lowest first (issue 23): the world knows no robot, the robots
+#: no loop, the result no loop at run time, the outputs read the result (and the bank's
+#: names, for the supervisors' timeline); only the runner sees everything
+SIM_RANK = {
+    "errors": 0,
+    "_pb": 0,
+    "world": 1,
+    "robots": 2,
+    "scenario": 3,
+    "result": 4,
+    "loop": 5,
+    "outputs": 6,
+    "runner": 7,
+}
+
+
+def _runtime_imports(path: Path) -> set[str]:
+    """Like :func:`_imports`, without what ``if TYPE_CHECKING:`` imports (annotations)."""
+    tree = ast.parse(path.read_text())
+    for node in ast.walk(tree):
+        if isinstance(node, ast.If) and ast.unparse(node.test).endswith("TYPE_CHECKING"):
+            node.body = [ast.Pass()]
+    tmp = ast.unparse(tree)
+    out = set()
+    for node in ast.walk(ast.parse(tmp)):
+        if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("hshc.sim."):
+            out.add(node.module)
+        elif isinstance(node, ast.Import):
+            out |= {a.name for a in node.names if a.name.startswith("hshc.sim.")}
+        elif isinstance(node, ast.ImportFrom) and node.level:
+            out.add("hshc.sim.<relative>")
+    return out
+
+
+def test_the_simulator_folders_import_downwards():
+    sim = PKG / "sim"
+    bad = []
+    for f in sim.rglob("*.py"):
+        part = f.relative_to(sim).parts[0].removesuffix(".py")
+        if part == "__init__":
+            continue
+        for d in _runtime_imports(f):
+            if f.relative_to(sim).parts[0] == "scenario" and d == "hshc.sim.<relative>":
+                continue  # the scenario package's modules import each other
+            other = d.split(".")[2]
+            if other not in SIM_RANK or SIM_RANK[other] > SIM_RANK[part]:
+                bad.append((str(f.relative_to(sim)), d))
+    assert bad == []
+    assert set(SIM_RANK) >= {p.stem for p in sim.iterdir() if p.name != "__init__.py"} - {
+        "__pycache__"
+    }
+
+
+def test_operating_system_settings_live_in_one_module():
+    """The allocator, thread counts and helper processes are set in hshc/ostune.py only
+    (issue 23): no other module calls mallopt, picks a multiprocessing start method,
+    sets the ray-cast threads or holds Dask's worker settings."""
+    markers = {"mallopt", "get_context", "get_all_start_methods", "cpu_count"}
+    texts = ("HSHC_RAY_THREADS", "distributed.nanny", "MALLOC_")
+    bad = []
+    for f in PKG.rglob("*.py"):
+        if f.name == "ostune.py":
+            continue
+        for node in ast.walk(ast.parse(f.read_text())):
+            if isinstance(node, ast.Attribute) and node.attr in markers:
+                bad.append((f.name, node.lineno, node.attr))
+            elif (
+                isinstance(node, ast.Constant)
+                and isinstance(node.value, str)
+                and node.value.startswith(texts)
+            ):
+                bad.append((f.name, node.lineno, node.value))
+    assert bad == []

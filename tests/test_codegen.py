@@ -21,7 +21,7 @@ from typer.testing import CliRunner
 from hshc.cli import app, codegen_files
 from hshc.des import Automaton
 from hshc.export.codegen import CodegenError, Provenance, component, generate, sanitize
-from hshc.sim.supervision import SupervisorBank
+from hshc.sim.loop.supervision import SupervisorBank
 
 REPO = Path(__file__).resolve().parents[1]
 TEAM = "models/field_team.yaml"

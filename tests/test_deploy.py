@@ -25,7 +25,7 @@ import pytest
 
 from hshc.deploy import ProtocolError, TeamSupervisor, decode_event
 from hshc.des import Automaton
-from hshc.sim.supervision import SupervisorBank
+from hshc.sim.loop.supervision import SupervisorBank
 
 REPO = Path(__file__).resolve().parents[1]
 TEAM = REPO / "models" / "field_team.yaml"

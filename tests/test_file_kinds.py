@@ -89,7 +89,7 @@ def test_no_command_recognizes_a_kind_by_matching_error_text():
     assert not [t for t in texts if "unknown kind" in t]
 
 
-@pytest.mark.parametrize("module", ["sim/scenario.py", "campaign/__init__.py"])
+@pytest.mark.parametrize("module", ["sim/scenario/loader.py", "campaign/__init__.py"])
 def test_the_simulation_kinds_read_through_the_registry(module):
     names = set()
     for n in ast.walk(ast.parse((ROOT / "hshc" / module).read_text())):

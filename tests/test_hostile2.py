@@ -212,7 +212,7 @@ def _hostile_replay(tmp_path: Path) -> tuple[Path, dict]:
     scenario is :data:`EVIL` (a supervisor named after its file, a robot, events,
     modes, states, the scenario's name)."""
     pytest.importorskip("pybullet")
-    from hshc.sim import replay
+    from hshc.sim.outputs import replay
     from hshc.sim.runner import simulate
     from hshc.sim.scenario import load_scenario
 
@@ -264,7 +264,7 @@ def test_replay_escapes_names_from_models_and_files_in_a_real_browser(tmp_path):
 def test_supervisor_drawings_escape_the_names(graphviz):
     pytest.importorskip("pybullet")
     from hshc.des.automaton import Automaton
-    from hshc.sim.replay import supervisor_svg
+    from hshc.sim.outputs.replay import supervisor_svg
 
     A = Automaton.from_lists(
         EVIL, [EVIL, "q"], [EVIL], [(EVIL, EVIL, "q")], EVIL, marked=["q"], controllable=[EVIL]
@@ -279,7 +279,7 @@ def test_replay_templates_escape_every_interpolated_text():
     escaped, see the next test) and constant words."""
     import re
 
-    from hshc.sim.replay import JS
+    from hshc.sim.outputs.replay import JS
 
     safe = {"fmt(e.t)", "s.svg", "e.controllable ? 'c' : 'u'"}
     safe.add("e.controllable ? 'controllable' : 'uncontrollable'")

@@ -22,7 +22,7 @@ from hshc.control import (  # noqa: E402
 )
 from hshc.control.quadrotor import NED_TO_ENU  # noqa: E402
 from hshc.sim._pb import pybullet as p  # noqa: E402
-from hshc.sim.bodies import AttitudeLoop, DiffDrive, Quadrotor  # noqa: E402
+from hshc.sim.world.bodies import AttitudeLoop, DiffDrive, Quadrotor  # noqa: E402
 
 
 @pytest.fixture
@@ -149,7 +149,7 @@ def test_importing_pybullet_prints_no_banner():
 def test_lidar_gives_one_obstacle_point_per_obstacle_in_range(client):
     """O_i of eq. uo: a scan among three cubes (two in range of u^o, one farther) gives
     three obstacle points, each the nearest return of its cube, nearest first."""
-    from hshc.sim.sensors import Lidar2D, obstacle_clusters
+    from hshc.sim.world.sensors import Lidar2D, obstacle_clusters
 
     box = p.createCollisionShape(p.GEOM_BOX, halfExtents=[0.3, 0.3, 0.3], physicsClientId=client)
     for x, y in ((1.2, 0.0), (-0.2, -1.5), (0.0, 3.5)):

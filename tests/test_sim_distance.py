@@ -8,7 +8,7 @@ import pytest
 pytest.importorskip("pybullet")
 
 from hshc.sim._pb import pybullet as p  # noqa: E402
-from hshc.sim.sensors import (  # noqa: E402
+from hshc.sim.world.sensors import (  # noqa: E402
     DistancePruner,
     bounding_radii,
     closest_distance,

@@ -18,7 +18,7 @@ from typer.testing import CliRunner
 
 pytest.importorskip("pybullet", reason="the sim extra is not installed")
 
-from hshc.sim.outputs import (  # noqa: E402
+from hshc.sim.outputs.files import (  # noqa: E402
     TELEMETRY_COLUMNS,
     summary_json,
     telemetry_csv,
@@ -165,7 +165,7 @@ def test_without_the_formation_term_the_band_is_lost(runs, supervisors, monkeypa
     """The ablation: the supervisors still select u_formation, the term adds nothing.
     The UGVs share one target and track it with their formation's centre, so nothing
     else spaces them: the pair stays where it joined, outside the band."""
-    from hshc.sim.agents import UnicycleTeam
+    from hshc.sim.robots.agents import UnicycleTeam
 
     monkeypatch.setattr(UnicycleTeam, "ablate", frozenset({"u_formation"}))
     off = simulate(load_scenario(ROOT / "scenarios" / "case4.yaml"), supervisors=supervisors)
@@ -363,7 +363,7 @@ def test_cli_gif_and_bad_supervisor_folder(tmp_path):
 def test_plot_helpers_draw_the_same_bytes_and_survive_a_dead_helper(runs, tmp_path):
     """PlotWorkers' PNGs equal in-process drawing; a helper that died is replaced by
     drawing in process, so no plot is lost."""
-    from hshc.sim.outputs import PlotWorkers
+    from hshc.sim.outputs.files import PlotWorkers
 
     res = runs["case2"]
     here = write_outputs(res, tmp_path / "here")

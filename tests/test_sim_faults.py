@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from hshc.model import ModelError
-from hshc.sim.faults import FaultDecl, FaultPlan
+from hshc.sim.world.faults import FaultDecl, FaultPlan
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE = ROOT / "scenarios" / "faults_case1.yaml"
@@ -86,7 +86,7 @@ def test_lidar_failure_fires_the_uncontrollable_event(tmp_path):
     assert s["end_reason"] == "max_time" and s["mission_complete"] is False
     assert s["final_modes"]["ugv1_faults"] == "F_lidar"
     # the run's outputs hold the fault subplant's rows and draw without error
-    from hshc.sim.outputs import write_outputs
+    from hshc.sim.outputs.files import write_outputs
 
     write_outputs(res, tmp_path / "out", plots=True)
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
@@ -151,8 +151,8 @@ def test_a_ugv_held_at_low_wheel_speed_still_answers_a_later_command():
     import numpy as np
 
     from hshc.control import DiffDriveParams
-    from hshc.sim.bodies import DiffDrive
-    from hshc.sim.world import Obstacles, World
+    from hshc.sim.world.bodies import DiffDrive
+    from hshc.sim.world.scene import Obstacles, World
 
     obs = Obstacles(
         np.zeros((0, 2)), 0.15, 1.2, np.zeros((0, 3)), 0.7, np.zeros((0, 3)), np.zeros(0)

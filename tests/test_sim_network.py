@@ -16,8 +16,8 @@ from hypothesis import strategies as st
 
 from hshc.control import OccupancyGrid
 from hshc.model import ModelError
-from hshc.sim.network import CommGraph, RobotMaps, footprint_cells
 from hshc.sim.scenario import load_scenario
+from hshc.sim.world.network import CommGraph, RobotMaps, footprint_cells
 
 ROOT = Path(__file__).resolve().parents[1]
 DT = 0.02
@@ -158,8 +158,8 @@ def test_a_bad_radio_parameter_is_a_located_error(tmp_path):
 
 def test_radio_faults_cut_the_robots_links_in_the_graph():
     pytest.importorskip("pybullet", reason="the sim extra is not installed")
-    from hshc.sim.faults import FaultDecl, FaultPlan
-    from hshc.sim.loop import radio_down
+    from hshc.sim.loop.tick import radio_down
+    from hshc.sim.world.faults import FaultDecl, FaultPlan
 
     plan = FaultPlan(
         [
@@ -248,7 +248,7 @@ def test_map_and_comm_plots_draw_the_run_and_are_deterministic(radio):
     pytest.importorskip("matplotlib")
     import matplotlib.pyplot as plt
 
-    from hshc.sim.outputs import PLOTS, _png, plot_comm, plot_map
+    from hshc.sim.outputs.files import PLOTS, _png, plot_comm, plot_map
 
     assert {"map.png", "comm.png"} <= set(PLOTS)
     fig = plot_map(radio)
@@ -271,7 +271,7 @@ def test_map_and_comm_plots_draw_the_run_and_are_deterministic(radio):
 
 
 def test_comm_rows_are_pairs_for_small_teams_and_paths_to_the_uav_for_large_ones():
-    from hshc.sim.outputs import _link_intervals
+    from hshc.sim.outputs.files import _link_intervals
 
     def fake(n):
         robots = ["uav", *(f"g{k}" for k in range(1, n))]

@@ -14,7 +14,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hshc.control import OccupancyGrid
-from hshc.sim.planning import (
+from hshc.sim.robots.planning import (
     mission_waypoints,
     plan_route,
     route_blocked_by,
@@ -97,9 +97,9 @@ def test_planning_is_deterministic():
 @pytest.fixture()
 def team():
     pytest.importorskip("pybullet", reason="the sim extra is not installed")
-    from hshc.sim.agents import UnicycleTeam
+    from hshc.sim.robots.agents import UnicycleTeam
     from hshc.sim.scenario import load_scenario
-    from hshc.sim.world import World, orchard_obstacles
+    from hshc.sim.world.scene import World, orchard_obstacles
 
     scn = load_scenario(ROOT / "scenarios" / "case3.yaml")
     f = scn.file

@@ -12,7 +12,7 @@ from typer.testing import CliRunner
 pytest.importorskip("pybullet")
 pytest.importorskip("matplotlib")
 
-from hshc.sim.outputs import (  # noqa: E402
+from hshc.sim.outputs.files import (  # noqa: E402
     plot_kind,
     plot_relative_distance,
     plot_trajectories,
@@ -120,7 +120,7 @@ def test_cli_mp4_without_gif(tmp_path):
     frames = iio.imread(out / "animation.mp4", index=None, extension=".mp4")
     assert frames.shape == (10, 480, 640, 3)
     assert frames.std() > 5  # a picture, not a blank
-    from hshc.sim.outputs import _mp4
+    from hshc.sim.outputs.files import _mp4
 
     again = _mp4(list(iio.imread(out / "animation.mp4", index=None, extension=".mp4")))
     assert again == _mp4(list(iio.imread(out / "animation.mp4", index=None, extension=".mp4")))

@@ -20,8 +20,8 @@ from mcap.decoder import DecoderFactory as _Base  # noqa: E402
 from mcap.reader import make_reader  # noqa: E402
 from mcap_protobuf.decoder import DecoderFactory as ProtobufDecoders  # noqa: E402
 
-from hshc.sim.outputs import write_outputs  # noqa: E402
-from hshc.sim.recording import run_mcap  # noqa: E402
+from hshc.sim.outputs.files import write_outputs  # noqa: E402
+from hshc.sim.outputs.recording import run_mcap  # noqa: E402
 from hshc.sim.runner import simulate  # noqa: E402
 from hshc.sim.scenario import load_scenario  # noqa: E402
 
@@ -206,7 +206,7 @@ def test_cli_writes_run_mcap_and_replay_html(tmp_path):
 
 def test_cli_without_the_recording_packages_exits_2_before_running(tmp_path, monkeypatch):
     from hshc.cli import app
-    from hshc.sim import recording
+    from hshc.sim.outputs import recording
 
     def missing():
         raise recording.RecordingUnavailable(f"No module named 'mcap'; {recording.MCAP_HINT}")

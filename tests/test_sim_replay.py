@@ -12,8 +12,8 @@ import pytest
 
 pytest.importorskip("pybullet")
 
-from hshc.sim.outputs import write_outputs  # noqa: E402
-from hshc.sim.replay import disabled_events, replay_data, replay_html  # noqa: E402
+from hshc.sim.outputs.files import write_outputs  # noqa: E402
+from hshc.sim.outputs.replay import disabled_events, replay_data, replay_html  # noqa: E402
 from hshc.sim.runner import simulate  # noqa: E402
 from hshc.sim.scenario import load_scenario  # noqa: E402
 

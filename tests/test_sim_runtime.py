@@ -1,5 +1,5 @@
 """The hierarchical runtime without physics: generator, enabling, executive, edge-triggered
-guards, monitors, control terms (hshc.sim.runtime on a tiny hand-made two-robot team)."""
+guards, monitors, control terms (hshc.sim.loop.runtime on a tiny hand-made two-robot team)."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import pytest
 
 from hshc.des import Automaton
 from hshc.model import load_model
-from hshc.sim.runtime import HybridRobot, Monitor, Runtime, SupervisorBank
+from hshc.sim.loop.runtime import HybridRobot, Monitor, Runtime, SupervisorBank
 
 BOT = """\
 kind: hybrid_automaton

@@ -25,7 +25,7 @@ pytest.importorskip("pybullet")
 
 from hshc.model import load_model  # noqa: E402
 from hshc.sim import runner as sim_runner  # noqa: E402
-from hshc.sim.generator import RandomExecutive  # noqa: E402
+from hshc.sim.loop.generator import RandomExecutive  # noqa: E402
 from hshc.sim.runner import simulate, synthesize_supervisors  # noqa: E402
 from hshc.sim.scenario import load_scenario  # noqa: E402
 

@@ -4,7 +4,7 @@ A campaign file lists scenarios and the axes swept (a full grid) or sampled: see
 sets, system-parameter values (e.g. ``n_ugv``).  Every run is materialized as its own
 scenario file ``runs/<id>/scenario.yaml`` (the source scenario with the run's seed, faults
 and parameters), so ``hshc simulate runs/<id>/scenario.yaml`` reproduces it byte for byte;
-the run's outputs are written next to it by the same :func:`hshc.sim.outputs.write_outputs`.
+the run's outputs are written next to it by the same :func:`hshc.sim.outputs.files.write_outputs`.
 
 Runs go to a Dask cluster: an embedded ``LocalCluster`` or a running scheduler.  A run
 whose ``summary.json`` exists is complete and skipped (resume); a task whose worker dies
@@ -34,7 +34,8 @@ from hshc.model.errors import Collector, Diagnostic, ModelError
 from hshc.model.kinds import FileKind, read_kind_file, register
 from hshc.model.parse import display_path
 from hshc.model.system import project_root
-from hshc.sim.faults import FaultDecl
+from hshc.ostune import DASK_WORKER_CONFIG, one_ray_thread
+from hshc.sim.world.faults import FaultDecl
 
 __all__ = [
     "CampaignError",
@@ -577,12 +578,11 @@ def run_one(
         The project of the scenario the campaign named (its system may lie there).
     """
     try:
-        from hshc.sim.outputs import write_outputs
+        from hshc.sim.outputs.files import write_outputs
         from hshc.sim.runner import simulate
         from hshc.sim.scenario import load_scenario
 
-        # the workers share the cores: one ray-cast thread each (the same scans)
-        os.environ["HSHC_RAY_THREADS"] = "1"
+        one_ray_thread()  # the workers share the cores (the same scans)
         (Path(out) / RECORD).unlink(missing_ok=True)
         scn = load_scenario(scenario_file, project=project)
         digest = inputs_digest(scenario_file, scn.system.sources)
@@ -767,25 +767,8 @@ def _prepare(runs, f, path: Path, out: Path, rows: dict, todo: list, say) -> Non
             todo.append((spec, str(scn_file), str(folder), meta))
 
 
-#: Worker settings of the embedded LocalCluster.  A run is one long pure-Python task, and
-#: every periodic callback of a worker's event loop takes the GIL from it: no statistical
-#: profiler (it samples the run's stack every 10 ms), no GIL monitor, the event-loop
-#: tick every 1 s (20 ms by default) and the system and memory monitors every 1-5 s
-#: (0.1-0.5 s).  Measured on 6 runs of case 1 on one worker, twice: 17.6 and 15.4 s of
-#: runs against 19.5 and 17.9 s with Dask's defaults (the same runs in a plain loop:
-#: 17.1 and 18.2 s).  Dask also starts its workers with ``MALLOC_TRIM_THRESHOLD_=65536``
-#: (freed memory goes back to the OS at once, which also turns off glibc's adaptive mmap
-#: threshold): a run then takes twice the page faults of the same run in a plain process
-#: (10.7 k against 5.4 k for a run of case 1) and more system time, so the workers keep
-#: glibc's defaults, as ``hshc simulate`` does.
-WORKER_CONFIG = {
-    "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
-    "distributed.worker.profile.enabled": False,
-    "distributed.admin.system-monitor.gil.enabled": False,
-    "distributed.admin.tick.interval": "1s",
-    "distributed.admin.system-monitor.interval": "5s",
-    "distributed.worker.memory.monitor-interval": "1s",
-}
+#: Worker settings of the embedded LocalCluster: :data:`hshc.ostune.DASK_WORKER_CONFIG`.
+WORKER_CONFIG = DASK_WORKER_CONFIG
 
 
 class _Cluster:

@@ -6,8 +6,9 @@
 ``P/robot/<r>/enabled/cdr`` (the ROS 2 message of :mod:`hshc.deploy.cdr`); it answers
 ``P/snapshot`` queries and follows the robots' liveliness tokens ``P/alive/<r>`` (a robot
 whose token goes is stale).  :class:`BusClient` reports events and waits for the answer;
-:class:`BusBank` wraps it in the interface of :class:`hshc.sim.supervision.SupervisorBank`, so the
-simulator's runtime can be the plant of a supervisor process.
+:class:`BusBank` wraps it in the interface of
+:class:`hshc.sim.loop.supervision.SupervisorBank`, so the simulator's runtime can be the
+plant of a supervisor process.
 
 Sessions are Zenoh peers with multicast scouting off that listen and connect only on the
 endpoints given (``tcp/127.0.0.1:7447`` by default): nothing leaves the loopback
@@ -306,8 +307,8 @@ class BusClient:
 class BusBank:
     """The supervisor bank of the simulator, answered by a supervisor process on the bus.
 
-    Offers what :class:`hshc.sim.runtime.Runtime` asks of a
-    :class:`~hshc.sim.supervision.SupervisorBank`: ``enabled``, ``execute``,
+    Offers what :class:`hshc.sim.loop.runtime.Runtime` asks of a
+    :class:`~hshc.sim.loop.supervision.SupervisorBank`: ``enabled``, ``execute``,
     ``deciders``, ``marked``, ``state_names`` and ``automata``.  The local bank it wraps
     gives only the static facts (which supervisors decide an event, their names); every
     answer about the current state comes from the process.  A stale robot's events are

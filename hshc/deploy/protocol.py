@@ -1,7 +1,7 @@
 """The supervisor process's state and its messages, without any bus (pure, testable).
 
 :class:`TeamSupervisor` runs every supervisor of a team by the rule of
-:class:`hshc.sim.supervision.SupervisorBank`: an event is enabled when every supervisor
+:class:`hshc.sim.loop.supervision.SupervisorBank`: an event is enabled when every supervisor
 whose alphabet contains it has a transition on it from its current state; a reported
 event advances every supervisor that can take it (an event is a fact of the plant: it is
 never undone, and ``accepted`` says whether the supervisors had enabled it).  A robot

@@ -11,7 +11,7 @@ Each supervisor becomes one self-contained component that depends on nothing of 
   Python as the returned list).
 
 An event is enabled when the supervisor has a transition on it from its current state,
-the rule of :class:`hshc.sim.supervision.SupervisorBank`; an event outside the
+the rule of :class:`hshc.sim.loop.supervision.SupervisorBank`; an event outside the
 supervisor's alphabet is not its concern (it has no index in the component).  C tables
 are constant arrays of the smallest unsigned type that holds their values: transitions
 sorted by (state, event) in compressed rows, so ``step`` scans the current state's row;

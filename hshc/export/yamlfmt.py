@@ -9,7 +9,6 @@ original name is kept as the state's description.
 from __future__ import annotations
 
 import json
-import os
 import re
 from collections.abc import Callable, Iterator
 from typing import Any
@@ -19,6 +18,7 @@ import numpy as np
 from hshc.des import Automaton
 from hshc.export import rows
 from hshc.export.rows import CHUNK, Field, Num, Strings, Text, Tok
+from hshc.ostune import READ_THREADS
 
 __all__ = ["write_yaml", "iter_yaml", "identifier_names", "event_names"]
 
@@ -389,8 +389,6 @@ def _transitions(
 
 
 # --------------------------------------------------------------------------- big files
-#: Threads of the array reader of anonymous automata for large files.
-READ_THREADS = min(os.cpu_count() or 1, 2)
 #: Lines the array reader of anonymous automata converts at once (about 400 kB of the
 #: file: its arrays stay in the core's cache; 1 << 18 lines took 1.7 times as long).
 _ROWS = 1 << 13

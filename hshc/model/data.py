@@ -397,7 +397,7 @@ def expand(
 
 class DataRunner:
     """Executes a model with variables on line, without expanding it: the interface of
-    an on-line supervisor of :mod:`hshc.sim.supervision` (``name``, ``events``,
+    an on-line supervisor of the simulator's supervision (``name``, ``events``,
     ``enabled``, ``execute``, ``state_name``, ``marked``, ``reset``), e.g. for the
     ``S_guards.yaml`` that ``hshc synth --method symbolic`` writes.
 

@@ -16,15 +16,15 @@ __all__ = ["load_scenario", "simulate", "write_outputs"]
 
 def __getattr__(name: str):
     if name == "load_scenario":
-        from .scenario import load_scenario
+        from hshc.sim.scenario import load_scenario
 
         return load_scenario
     if name == "simulate":
-        from .runner import simulate
+        from hshc.sim.runner import simulate
 
         return simulate
     if name == "write_outputs":
-        from .outputs import write_outputs
+        from hshc.sim.outputs.files import write_outputs
 
         return write_outputs
     raise AttributeError(name)

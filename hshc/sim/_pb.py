@@ -14,7 +14,7 @@ import os
 import sys
 from typing import Any
 
-from .errors import SimDependencyError
+from hshc.sim.errors import SimDependencyError
 
 __all__ = ["pybullet", "SimDependencyError"]
 

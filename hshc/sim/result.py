@@ -1,10 +1,11 @@
 """The result of a run, as a typed value the outputs read (no PyBullet here).
 
-:class:`RunLog` is what the loop (:mod:`hshc.sim.loop`) records tick by tick;
+:class:`RunLog` is what the loop (:mod:`hshc.sim.loop.tick`) records tick by tick;
 :class:`RunResult` is the finished run: trace, telemetry, routes, maps, the supervisors
 used, and ``summary`` (``summary.json``), built by :func:`summarize` from the log and the
 runtime's monitors.  Tables, plots, media, MCAP and the replay page
-(:mod:`hshc.sim.outputs`, :mod:`hshc.sim.recording`, :mod:`hshc.sim.replay`) read only this.
+(:mod:`hshc.sim.outputs.files`, :mod:`hshc.sim.outputs.recording`,
+:mod:`hshc.sim.outputs.replay`) read only this.
 """
 
 from __future__ import annotations
@@ -16,12 +17,11 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from hshc.des import Automaton
-
-from .network import component_count
+from hshc.sim.world.network import component_count
 
 if TYPE_CHECKING:
-    from .runtime import Firing, Runtime
-    from .world import Obstacles
+    from hshc.sim.loop.runtime import Firing, Runtime
+    from hshc.sim.world.scene import Obstacles
 
 __all__ = ["RunResult", "RunLog", "RunInfo", "Stats", "summarize"]
 
@@ -184,7 +184,7 @@ class RunLog:
 
 @dataclass
 class RunResult:
-    """Everything a run produced (outputs are built from it by :mod:`hshc.sim.outputs`)."""
+    """Everything a run produced (outputs are built from it by :mod:`hshc.sim.outputs.files`)."""
 
     scenario: str
     robots: list[str]

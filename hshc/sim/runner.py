@@ -2,7 +2,7 @@
 
 It builds the runtime (each instance's hybrid robot, the supervisors, the
 specification monitors, the executive), the world and the fault plan, ticks the
-:class:`~hshc.sim.loop.Simulation` (five phases: sense, communicate, decide, actuate,
+:class:`~hshc.sim.loop.tick.Simulation` (five phases: sense, communicate, decide, actuate,
 record) until the mission completes or the time is up, and returns the typed
 :class:`~hshc.sim.result.RunResult`.  Which robot is which body and what each does come
 from the scenario (``robots:``, ``missions:``); which mode runs which controller and
@@ -21,17 +21,16 @@ from typing import Any
 import numpy as np
 
 from hshc.des import Automaton
-
-from ._pb import pybullet as p
-from .errors import SimError
-from .faults import FaultPlan
-from .generator import PriorityExecutive, RandomExecutive
-from .loop import Simulation, run
-from .network import network_events
-from .result import RunInfo, RunResult, summarize
-from .runtime import HybridRobot, Runtime, SupervisorBank
-from .scenario import Scenario, attached_hosts
-from .world import World, orchard_obstacles
+from hshc.sim._pb import pybullet as p
+from hshc.sim.errors import SimError
+from hshc.sim.loop.generator import PriorityExecutive, RandomExecutive
+from hshc.sim.loop.runtime import HybridRobot, Runtime, SupervisorBank
+from hshc.sim.loop.tick import Simulation, run
+from hshc.sim.result import RunInfo, RunResult, summarize
+from hshc.sim.scenario import Scenario, attached_hosts
+from hshc.sim.world.faults import FaultPlan
+from hshc.sim.world.network import network_events
+from hshc.sim.world.scene import World, orchard_obstacles
 
 __all__ = ["RunResult", "simulate", "synthesize_supervisors", "load_supervisors"]
 
@@ -45,7 +44,7 @@ def synthesize_supervisors(scn: Scenario) -> list:
     (reduced supervisors, centralized comparison), which ``hshc synth`` computes.  A
     supervisor of a large team computed on the symmetry quotient is an on-line
     supervisor (:class:`hshc.des.symmetry.SymmetricSupervisor`), which the runtime's
-    :class:`~hshc.sim.supervision.SupervisorBank` executes like an automaton.
+    :class:`~hshc.sim.loop.supervision.SupervisorBank` executes like an automaton.
 
     Parameters
     ----------

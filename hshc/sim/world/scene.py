@@ -5,7 +5,7 @@ the time step, disables real-time stepping and builds the static scenery of a
 :class:`~hshc.sim.scenario.Scenario` as *one* static compound body per obstacle kind
 (trunks, canopies, cubes), which keeps Bullet's broad phase cheap however many trees
 there are.  The geometry is also kept as numpy arrays (:class:`Obstacles`) for planning,
-plots and the exact distances of :mod:`hshc.sim.sensors`.
+plots and the exact distances of :mod:`hshc.sim.world.sensors`.
 """
 
 from __future__ import annotations
@@ -15,8 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._pb import pybullet as p
-from .errors import SimError
+from hshc.sim._pb import pybullet as p
+from hshc.sim.errors import SimError
 
 __all__ = ["Obstacles", "World", "orchard_obstacles", "SimError", "COMPOUND_MAX"]
 

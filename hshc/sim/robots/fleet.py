@@ -3,7 +3,7 @@
 Each robot of the scenario gets the body its ``body:`` (or its model's controllers)
 names, from :data:`BODY_KINDS`: a ``quadrotor`` flies its own survey strip or holds its
 station, the ``unicycle`` robots of one ``path`` or ``waypoints`` mission form one
-group (:class:`~hshc.sim.agents.UnicycleTeam`: the group's route, target and formation),
+group (:class:`~hshc.sim.robots.agents.UnicycleTeam`: the group's route, target and formation),
 and a ``static`` body stands where it is put.  Which robot is which body comes from the
 scenario and the models only, never from a name or a position in a list.
 """
@@ -12,8 +12,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .agents import Quadrotor3D, Station, UnicycleTeam
-from .world import World
+from hshc.sim.robots.agents import Quadrotor3D, Station, UnicycleTeam
+from hshc.sim.world.scene import World
 
 __all__ = ["Fleet", "BODY_KINDS", "KIND_LABELS"]
 

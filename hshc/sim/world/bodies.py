@@ -18,8 +18,7 @@ import numpy as np
 
 from hshc.control import DiffDriveParams, QuadrotorParams
 from hshc.control.quadrotor import AttitudeLoop
-
-from ._pb import pybullet as p
+from hshc.sim._pb import pybullet as p
 
 __all__ = ["Quadrotor", "DiffDrive", "Post", "AttitudeLoop"]
 

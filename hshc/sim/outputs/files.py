@@ -16,14 +16,14 @@ from __future__ import annotations
 import dataclasses
 import io
 import json
-import multiprocessing
 import os
 from collections.abc import Iterable
 from pathlib import Path
 
 import numpy as np
 
-from .result import RunResult
+from hshc.ostune import helper_context
+from hshc.sim.result import RunResult
 
 __all__ = [
     "trace_csv",
@@ -561,7 +561,7 @@ def _link_intervals(res: RunResult, end: float) -> dict[str, list]:
     """Row -> [(start, duration)] while it held in the perceived graph: each pair's link,
     or, for a team with more than :data:`COMM_PAIRS_MAX` pairs, each robot's path to the
     UAV (multi-hop)."""
-    from .network import component_of
+    from hshc.sim.world.network import component_of
 
     nodes = [n for n in res.robots if res.kinds[n] != "fault"]
     pairs = [(a, b) for i, a in enumerate(nodes) for b in nodes[i + 1 :]]
@@ -608,7 +608,7 @@ def plot_comm(res: RunResult):
         The run's result.
     """
     plt = _plt()
-    from .network import component_count
+    from hshc.sim.world.network import component_count
 
     end = float(res.summary.get("sim_time_s", res.telemetry[-1][0] if res.telemetry else 1.0))
     links = _link_intervals(res, end)
@@ -758,7 +758,7 @@ def _mp4(frames: list[np.ndarray]) -> bytes:
     try:
         import imageio_ffmpeg  # noqa: F401
     except ImportError as e:
-        from .errors import SimDependencyError
+        from hshc.sim.errors import SimDependencyError
 
         raise SimDependencyError("--mp4 needs imageio-ffmpeg: pip install 'hshc[sim]'") from e
     return iio.imwrite(
@@ -807,13 +807,7 @@ class PlotWorkers:
     TIMEOUT_S = 120.0
 
     def __init__(self, n: int = 2):
-        methods = multiprocessing.get_all_start_methods()
-        # fork before any simulator or thread exists: the child starts in milliseconds
-        ctx = (
-            multiprocessing.get_context("fork")
-            if "fork" in methods
-            else multiprocessing.get_context("spawn")
-        )
+        ctx = helper_context()
         self._helpers: list = []
         for _ in range(n):
             try:
@@ -973,8 +967,8 @@ def write_outputs(
     """Build every output in memory, then publish the whole set into ``out`` at once.
 
     With ``workers`` the plots are drawn by those helper processes (same bytes).  With
-    ``mcap`` also ``run.mcap`` (:mod:`hshc.sim.recording`), with ``html`` also
-    ``replay.html`` (:mod:`hshc.sim.replay`).  The run's animation frames (if it rendered
+    ``mcap`` also ``run.mcap`` (:mod:`hshc.sim.outputs.recording`), with ``html`` also
+    ``replay.html`` (:mod:`hshc.sim.outputs.replay`).  The run's animation frames (if it rendered
     any) become ``animation.gif`` unless ``gif`` is False, and ``animation.mp4`` with
     ``mp4``.  No
     output may replace one of ``inputs``; files an earlier run wrote into ``out`` and
@@ -1012,11 +1006,11 @@ def write_outputs(
     if res.frames and mp4:
         files["animation.mp4"] = _mp4(res.frames)
     if mcap:
-        from .recording import run_mcap
+        from hshc.sim.outputs.recording import run_mcap
 
         files["run.mcap"] = run_mcap(res)
     if html:
-        from .replay import replay_html
+        from hshc.sim.outputs.replay import replay_html
 
         files["replay.html"] = replay_html(res).encode()
     from hshc.fsio import OutputGroup, publish_set

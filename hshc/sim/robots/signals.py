@@ -3,7 +3,7 @@
 A hybrid model names, for every variable and signal, the quantity it is (``source``):
 ``body.*`` and ``vp.*`` from the physics and the VP law, ``lidar.min_range`` from the
 sensors, ``network.connected`` from the radio, ``lidar.ok`` and ``radio.ok`` from the
-robot's health (false after an injected failure, :mod:`hshc.sim.faults`), ``mission.*``
+robot's health (false after an injected failure, :mod:`hshc.sim.world.faults`), ``mission.*``
 from the robot's mission life cycle, ``control.active`` from the active control terms, and
 ``clock`` for a clock.  :data:`SOURCES` is the vocabulary per body kind; the scenario
 loader rejects a source the body does not provide.

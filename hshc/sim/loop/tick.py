@@ -6,7 +6,7 @@
 2. :func:`communicate` -- the connectivity graph C of the tick (radio links, packet loss,
    latency, radio faults as cut links), each robot's ``network.connected``, the maps merged
    over its components, a group's route planned once its mission starts;
-3. :func:`decide` -- the hierarchical runtime (:class:`~hshc.sim.runtime.Runtime`):
+3. :func:`decide` -- the hierarchical runtime (:class:`~hshc.sim.loop.runtime.Runtime`):
    events from guards, requests, enablement by the supervisors, the executive's choice;
 4. :func:`actuate` -- each robot's controller runs the terms its events selected; the
    world steps the physics ``physics_hz / control_hz`` times;
@@ -28,16 +28,15 @@ from typing import Any
 import numpy as np
 
 from hshc.control import OccupancyGrid
-
-from ._pb import pybullet as p
-from .agents import SENSING_TERMS, Quadrotor3D, UnicycleTeam, fly
-from .faults import FaultPlan
-from .fleet import Fleet
-from .network import CommGraph, RobotMaps, footprint_cells
-from .result import RunLog, Stats
-from .runtime import Firing, HybridRobot, Runtime
-from .sensors import DownwardFan, Lidar2D, closest_distance, obstacle_clusters
-from .world import World
+from hshc.sim._pb import pybullet as p
+from hshc.sim.loop.runtime import Firing, HybridRobot, Runtime
+from hshc.sim.result import RunLog, Stats
+from hshc.sim.robots.agents import SENSING_TERMS, Quadrotor3D, UnicycleTeam, fly
+from hshc.sim.robots.fleet import Fleet
+from hshc.sim.world.faults import FaultPlan
+from hshc.sim.world.network import CommGraph, RobotMaps, footprint_cells
+from hshc.sim.world.scene import World
+from hshc.sim.world.sensors import DownwardFan, Lidar2D, closest_distance, obstacle_clusters
 
 __all__ = ["Simulation", "Reading", "Health", "Perception", "NetView"]
 
@@ -53,7 +52,7 @@ class Reading:
 
 @dataclass(frozen=True)
 class Health:
-    """A robot's health in one tick (injected faults, :mod:`hshc.sim.faults`)."""
+    """A robot's health in one tick (injected faults, :mod:`hshc.sim.world.faults`)."""
 
     lidar_ok: bool = True
     link_ok: bool = True

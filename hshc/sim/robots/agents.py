@@ -34,11 +34,10 @@ from hshc.control import (
 )
 from hshc.control.planning import ScalarPathFollower
 from hshc.control.registry import REFERENCE_TERMS
-
-from ._pb import pybullet as p
-from .bodies import AttitudeLoop, DiffDrive, Post, Quadrotor
-from .planning import mission_waypoints, plan_route, route_blocked_by, survey_path
-from .world import World
+from hshc.sim._pb import pybullet as p
+from hshc.sim.robots.planning import mission_waypoints, plan_route, route_blocked_by, survey_path
+from hshc.sim.world.bodies import AttitudeLoop, DiffDrive, Post, Quadrotor
+from hshc.sim.world.scene import World
 
 __all__ = [
     "Quadrotor3D",
@@ -461,7 +460,7 @@ class UnicycleTeam:
         self._members: list[tuple[int, ...]] = [(k,) for k in range(n)]
         self._centres = self._formation_centres()
         self.tangent: tuple[float, ...] = (1.0, 0.0)
-        #: j in N_i of the connectivity graph (hshc.sim.network): u^f pulls only over links
+        #: j in N_i of the connectivity graph (hshc.sim.world.network): u^f pulls only over links
         self.links = [[i != j for j in range(n)] for i in range(n)]
 
     def read(self, drifts: Sequence[tuple[float, float]] | None = None) -> None:

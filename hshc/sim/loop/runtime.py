@@ -9,7 +9,7 @@ One :meth:`Runtime.step` per control tick does, for each robot in instance order
    evaluation in this mode, or the mode was just entered), lowest ``priority`` first.
    Uncontrollable events are never requested and never refused;
 3. the robot's event generator requests controllable events from its own mode and
-   signals (:class:`hshc.sim.generator.EventGenerator`);
+   signals (:class:`hshc.sim.loop.generator.EventGenerator`);
 4. the supervisors' current states give the enabled set;
 5. the executive picks at most one event among requested and enabled (guards re-evaluated
    after step 2's event);
@@ -31,10 +31,9 @@ from dataclasses import dataclass, field
 
 from hshc.des import Automaton
 from hshc.model import HybridAutomatonModel
-
-from .generator import EventGenerator, PriorityExecutive
-from .signals import Mission
-from .supervision import Monitor, SpecMonitor, SupervisorBank
+from hshc.sim.loop.generator import EventGenerator, PriorityExecutive
+from hshc.sim.loop.supervision import Monitor, SpecMonitor, SupervisorBank
+from hshc.sim.robots.signals import Mission
 
 __all__ = ["HybridRobot", "Runtime", "Firing", "SupervisorBank", "Monitor", "SpecMonitor"]
 

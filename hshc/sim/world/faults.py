@@ -64,7 +64,7 @@ class FaultDecl(BaseModel):
 
     model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
 
-    kind: Literal[FAULT_KINDS] = Field(description="What fails (see hshc.sim.faults).")  # type: ignore[valid-type]
+    kind: Literal[FAULT_KINDS] = Field(description="What fails (see hshc.sim.world.faults).")  # type: ignore[valid-type]
     robot: str = Field("all", description="Instance it hits, or 'all'.")
     at: Num | None = Field(None, ge=0, description="Onset time, s (or give 'rate').")
     rate: Num | None = Field(

@@ -28,9 +28,8 @@ import numpy as np
 
 from hshc.des import Automaton
 from hshc.export.dot import to_dot
-
-from .recording import robot_series, supervisor_timeline
-from .result import RunResult
+from hshc.sim.outputs.recording import robot_series, supervisor_timeline
+from hshc.sim.result import RunResult
 
 __all__ = ["replay_html", "supervisor_svg", "disabled_events", "replay_data"]
 

@@ -36,8 +36,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from hshc.control import OccupancyGrid
-
-from .errors import SimDependencyError
+from hshc.sim.errors import SimDependencyError
 
 __all__ = [
     "CommGraph",

@@ -9,12 +9,12 @@ for the exact surface distances reported in ``summary.json``.
 from __future__ import annotations
 
 import math
-import os
 from collections.abc import Mapping, Sequence, Set
 
 import numpy as np
 
-from ._pb import pybullet as p
+from hshc.ostune import ray_threads
+from hshc.sim._pb import pybullet as p
 
 __all__ = [
     "Lidar2D",
@@ -32,20 +32,6 @@ PRUNE_SLACK = 0.1
 
 #: Two neighbouring beams' hits closer than this (m) belong to one obstacle.
 CLUSTER_GAP = 0.5
-
-
-def ray_threads() -> int:
-    """Threads for a lidar's ray casts: ``HSHC_RAY_THREADS`` (default 1; 0: all cores).
-
-    One thread by default: a scan of a few hundred beams is done in well under a
-    millisecond, and with ``numThreads=0`` PyBullet hands it to worker threads that, on
-    a loaded machine, the calling thread waits for while they are descheduled (case 1:
-    1.45-2.16 s of wall against 0.22 s of CPU in the casts).
-    """
-    try:
-        return max(int(os.environ.get("HSHC_RAY_THREADS", "1")), 0)
-    except ValueError:
-        return 1
 
 
 class Lidar2D:
@@ -271,8 +257,8 @@ class DistancePruner:
         c, fixed, rad = self.client, self._fixed, self.radius
         where = where or {}
 
-        def at(b: int):
-            q = fixed.get(b)
+        def at(b: int) -> Sequence[float]:
+            q: Sequence[float] | None = fixed.get(b)
             if q is None:
                 q = where.get(b)
             return self._base(b) if q is None else q

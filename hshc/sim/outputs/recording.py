@@ -23,7 +23,7 @@ run gives the same bytes.  Channels (frame ``world``; times in ns of simulated t
     supervisors that enabled it (``Firing.deciders``) and the mode after it.
 
 Supervisor states are recomputed by replaying the executed team events through
-:class:`hshc.sim.supervision.SupervisorBank` (:func:`supervisor_timeline`).
+:class:`hshc.sim.loop.supervision.SupervisorBank` (:func:`supervisor_timeline`).
 """
 
 from __future__ import annotations
@@ -37,9 +37,9 @@ from typing import Any
 
 import numpy as np
 
-from .errors import SimDependencyError
-from .result import RunResult
-from .supervision import SupervisorBank
+from hshc.sim.errors import SimDependencyError
+from hshc.sim.loop.supervision import SupervisorBank
+from hshc.sim.result import RunResult
 
 __all__ = [
     "run_mcap",

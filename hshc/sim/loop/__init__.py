@@ -1,0 +1,1 @@
+"""The loop: the tick and its phases, the runtime, event generators, supervision."""

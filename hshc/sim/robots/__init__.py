@@ -1,0 +1,1 @@
+"""The robots: bodies' controllers and kinds (fleet), planning, mission signals."""

@@ -1,0 +1,1 @@
+"""The physical world: the PyBullet scene, bodies, sensors, radio network, faults."""
