@@ -923,7 +923,7 @@ def simulate(
 def _check_supervisors(folder: Path | None, sups: list[Any] | None) -> None:
     """An empty supervisor (a specification with no reachable marked state) cannot run."""
     for a in sups or []:
-        if a.is_empty:
+        if getattr(a, "is_empty", False):  # an on-line supervisor is never empty
             f = folder / f"{a.name}.yaml" if folder is not None else Path(a.name)
             raise _Fail(
                 f"{f}:1:1: supervisor {a.name!r} is empty (its specification "

@@ -294,3 +294,35 @@ def test_random_specs_with_variables_explicit_and_symbolic_agree(data, tmp_path_
     }
     A = _closed_loop(guard_model_text("S", sup, texts, names, "random"), d)
     assert language_equal(A, E)
+
+
+def test_case1_runs_the_same_under_the_guards_as_under_the_automaton(tmp_path):
+    """issue 25, item 4: ``S_guards.yaml`` drives ``hshc simulate`` (evaluated on line,
+    never expanded) and gives case 1 the trace of the monolithic supervisor SUPER.yaml."""
+    import subprocess
+
+    pytest.importorskip("pybullet")
+
+    def hshc(*args: str) -> None:
+        r = subprocess.run(
+            [sys.executable, "-m", "hshc.cli", *args],
+            capture_output=True,
+            text=True,
+            cwd=ROOT,
+            timeout=600,
+        )
+        assert r.returncode == 0, r.stderr[-3000:]
+
+    team, case1 = str(ROOT / "models" / "field_team.yaml"), str(ROOT / "scenarios" / "case1.yaml")
+    hshc("synth", team, "--method", "symbolic", "--out", str(tmp_path / "g"))
+    hshc("synth", team, "--mode", "monolithic", "--out", str(tmp_path / "m"))
+    assert not (tmp_path / "g" / "SUPER.yaml").exists()
+    traces = []
+    for sup in ("g", "m"):
+        out = tmp_path / f"run-{sup}"
+        hshc(
+            "simulate", case1, "--supervisors", str(tmp_path / sup), "--out", str(out), "--no-plots"
+        )
+        traces.append((out / "trace.csv").read_bytes())
+    assert traces[0] == traces[1]
+    assert traces[0].count(b"\n") > 20

@@ -188,3 +188,49 @@ def test_robots_and_the_sugar_exclude_each_other(tmp_path):
     assert any("'uav' is sugar for 'robots:'; give one or the other" in e for e in errs), errs
     errs = _bad(tmp_path, ROBOTS, "")
     assert any("'robots:' needs 'missions:'" in e for e in errs), errs
+
+
+def _held_up(system: str | None):
+    """scenarios/pol3_held_up.yaml, under its own system or under ``system``."""
+    f = ROOT / "scenarios" / "pol3_held_up.yaml"
+    if system is None:
+        return simulate(load_scenario(f))
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as d:
+        g = Path(d) / "held_up.yaml"
+        g.write_text(
+            f.read_text().replace(
+                "system: ../models/field_team_pol3.yaml", f"system: {ROOT / 'models' / system}"
+            )
+        )
+        return simulate(load_scenario(g, project=ROOT))
+
+
+def _times(res, robot: str, event: str) -> list[float]:
+    return [t for t, r, _s, e in res.trace if r == robot and e == event]
+
+
+def test_the_uav_hovers_until_the_last_ugv_has_finished():
+    """issue 25, item 3: POL3 counted.  ugv2 is held up (a lane three times as long, a
+    cube on it); the UAV lands only after ugv2's finish_mission and hovers until then."""
+    res = _held_up(None)
+    s = res.summary
+    assert s["mission_complete"] and s["spec_violations"] == s["monitor_violations"] == 0
+    f1, f2 = _times(res, "ugv1", "finish_mission"), _times(res, "ugv2", "finish_mission")
+    (land,) = _times(res, "uav", "land")
+    assert len(f1) == len(f2) == 1 and f1[0] + 10.0 < f2[0] < land
+    assert s["mode_entries"]["ugv2"].get("B3", 0) >= 1  # held up in avoidance
+    # between the first finish and the landing the UAV fires nothing: it hovers
+    assert not [e for t, r, _s, e in res.trace if r == "uav" and f1[0] < t < land]
+    up = [r for r in res.telemetry if r[1] == "uav" and f1[0] < r[0] < land]
+    assert up and all(r[4] > 0.5 for r in up)  # z: in the air all the while
+
+
+def test_without_the_count_the_uav_lands_after_the_first_ugv():
+    """The same run under models/field_team.yaml (H_A3 cannot count): the UAV lands
+    right after ugv1 finishes, while ugv2 still drives: the bug the count fixes."""
+    res = _held_up("field_team.yaml")
+    f1, f2 = _times(res, "ugv1", "finish_mission"), _times(res, "ugv2", "finish_mission")
+    (land,) = _times(res, "uav", "land")
+    assert f1[0] < land < (f2[0] if f2 else math.inf)

@@ -85,7 +85,7 @@ def load_supervisors(folder: str | Path, scn: Scenario, which: str = "auto") -> 
 
     team = set().union(*(c.event_set for c in scn.system.components))
     sups = load_supervisor_folder(folder, team, which)
-    if [a.name for a in sups] == ["SUPER"] or any(
+    if [a.name for a in sups] in (["SUPER"], ["S_guards"]) or any(
         isinstance(a, Automaton) and a.is_empty for a in sups
     ):
         return sups  # an empty one is the first problem to report (simulate says which)

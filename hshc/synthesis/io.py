@@ -181,7 +181,10 @@ def content_bytes(content: Content) -> bytes:
 
 
 #: What :func:`load_supervisor_folder` picks from a folder ``hshc synth`` wrote.
-SUPERVISOR_CHOICES = ("auto", "full", "reduced", "monolithic")
+SUPERVISOR_CHOICES = ("auto", "full", "reduced", "monolithic", "guards")
+
+#: The supervisor as guards that ``hshc synth --method symbolic`` writes.
+GUARDS_FILE = "S_guards.yaml"
 
 
 def supervisor_files_in(folder: str | Path, which: str = "auto") -> list[Path]:
@@ -189,8 +192,10 @@ def supervisor_files_in(folder: str | Path, which: str = "auto") -> list[Path]:
 
     ``full``: every ``S_X.yaml`` (modular, one per spec); ``reduced``: ``S_X.reduced.yaml``
     where it exists, else ``S_X.yaml`` (a spec used directly has no reduced form);
-    ``monolithic``: ``SUPER.yaml``; ``auto``: ``full`` if there is any ``S_X.yaml``, else
-    ``monolithic``.
+    ``monolithic``: ``SUPER.yaml``; ``guards``: ``S_guards.yaml`` (the supervisor as
+    guards over a model with variables, from ``hshc synth --method symbolic``); ``auto``:
+    ``full`` if there is any ``S_X.yaml``, else ``monolithic`` if there is ``SUPER.yaml``,
+    else ``guards``.
 
     Parameters
     ----------
@@ -206,15 +211,26 @@ def supervisor_files_in(folder: str | Path, which: str = "auto") -> list[Path]:
     if which not in SUPERVISOR_CHOICES:
         raise InputError(f"supervisors {which!r}: expected one of {', '.join(SUPERVISOR_CHOICES)}")
     root = Path(folder)
-    full = sorted(p for p in root.glob("S_*.yaml") if not p.name.endswith(".reduced.yaml"))
-    mono = root / "SUPER.yaml"
+    full = sorted(
+        p
+        for p in root.glob("S_*.yaml")
+        if not p.name.endswith(".reduced.yaml") and p.name != GUARDS_FILE
+    )
+    mono, guards = root / "SUPER.yaml", root / GUARDS_FILE
     if which == "auto":
-        if not full and not mono.is_file():
+        if not full and not mono.is_file() and not guards.is_file():
             raise InputError(
-                f"{folder}: no supervisor files S_*.yaml here, nor SUPER.yaml "
-                "(write them with: hshc synth SYSTEM --out DIR)"
+                f"{folder}: no supervisor files S_*.yaml here, nor SUPER.yaml, nor "
+                f"{GUARDS_FILE} (write them with: hshc synth SYSTEM --out DIR)"
             )
-        which = "full" if full else "monolithic"
+        which = "full" if full else "monolithic" if mono.is_file() else "guards"
+    if which == "guards":
+        if not guards.is_file():
+            raise InputError(
+                f"{folder}: no {GUARDS_FILE} here (write it with: hshc synth SYSTEM "
+                "--method symbolic --out DIR)"
+            )
+        return [guards]
     if which == "monolithic":
         if not mono.is_file():
             raise InputError(
@@ -264,8 +280,11 @@ def load_supervisor_folder(
     from hshc.model.errors import Diagnostic
 
     team = set(team_events)
-    out = []
+    out: list = []
     for f in supervisor_files_in(folder, which):
+        if f.name == GUARDS_FILE:
+            out.append(_guards_runner(f, team))
+            continue
         a = load_automaton(f)
         extra = sorted(a.event_set - team)
         if extra:
@@ -283,6 +302,28 @@ def load_supervisor_folder(
             a = a.renamed(f.name.removesuffix(".reduced.yaml"))
         out.append(a)
     return out
+
+
+def _guards_runner(path: Path, team: set[str]):
+    """``S_guards.yaml`` as an on-line supervisor: its guards evaluated as events come
+    (:class:`hshc.model.data.DataRunner`), never expanded."""
+    from hshc.model import ModelError, load_model
+    from hshc.model.data import DataRunner
+    from hshc.model.errors import Diagnostic
+
+    model = load_model(path)
+    if getattr(model, "data", None) is None:
+        raise ModelError([Diagnostic(str(path), 1, 1, "not a supervisor as guards (no vars)")])
+    extra = sorted(set(e.name for e in model.file.events) - team)
+    if extra:
+        raise ModelError(
+            [
+                Diagnostic(
+                    str(path), 1, 1, f"supervisor uses event {extra[0]!r}, which no robot has"
+                )
+            ]
+        )
+    return DataRunner(model)
 
 
 def read_quick_form(

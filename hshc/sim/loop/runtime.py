@@ -26,6 +26,8 @@ the hybrid models; it holds no name of the paper's.
 
 from __future__ import annotations
 
+import copy
+
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
@@ -308,7 +310,9 @@ class Runtime:
     ):
         self.robots = list(robots)
         self.bank = SupervisorBank(supervisors)
-        self.monitor = Monitor([r.component for r in self.robots], supervisors)
+        # the monitor tracks its own copy of an on-line supervisor (it holds its state)
+        own = [s if isinstance(s, Automaton) else copy.deepcopy(s) for s in supervisors]
+        self.monitor = Monitor([r.component for r in self.robots], own)
         self.specs = SpecMonitor(specs)
         self.executive = executive if executive is not None else PriorityExecutive()
         #: robot -> mode -> [samples checked, samples violated, first violation time]

@@ -27,7 +27,8 @@ class _Tracker:
 
     An :class:`Automaton` is tracked on its transition array; an *on-line* supervisor (an
     object with ``events``, ``enabled(event)``, ``execute(event)``, ``state_name()`` and
-    ``quotient``, such as :class:`hshc.des.symmetry.SymmetricSupervisor` of a large team)
+    ``quotient``, such as :class:`hshc.des.symmetry.SymmetricSupervisor` of a large team,
+    or ``marked()`` instead of ``quotient``: a supervisor as guards, ``S_guards.yaml``)
     through its methods.
     """
 
@@ -69,7 +70,7 @@ class _Tracker:
     def marked(self) -> bool:
         """Every automaton is in a marked state."""
         return all(
-            bool(a.marked[s]) if isinstance(a, Automaton) else bool(a.quotient.marked[a.state])
+            bool(a.marked[s]) if isinstance(a, Automaton) else _online_marked(a)
             for a, s in zip(self.automata, self.state, strict=True)
         )
 
@@ -79,6 +80,13 @@ class _Tracker:
             a.name: a.state_name(s) if isinstance(a, Automaton) else a.state_name()
             for a, s in zip(self.automata, self.state, strict=True)
         }
+
+
+def _online_marked(a) -> bool:
+    """Whether an on-line supervisor is in a marked state: its own ``marked()`` (a
+    supervisor as guards, :class:`hshc.model.data.DataRunner`), else its quotient's."""
+    m = getattr(a, "marked", None)
+    return bool(m()) if callable(m) else bool(a.quotient.marked[a.state])
 
 
 class SupervisorBank(_Tracker):
