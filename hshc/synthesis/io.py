@@ -317,11 +317,7 @@ def _guards_runner(path: Path, team: set[str]):
     extra = sorted(set(e.name for e in model.file.events) - team)
     if extra:
         raise ModelError(
-            [
-                Diagnostic(
-                    str(path), 1, 1, f"supervisor uses event {extra[0]!r}, which no robot has"
-                )
-            ]
+            [Diagnostic(str(path), 1, 1, f"supervisor uses event {extra[0]!r}, which no robot has")]
         )
     return DataRunner(model)
 

@@ -27,7 +27,6 @@ the hybrid models; it holds no name of the paper's.
 from __future__ import annotations
 
 import copy
-
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
