@@ -279,3 +279,20 @@ def test_ctrl_c_stops_with_one_message_and_keeps_the_completed_rows(tmp_path):
     k = int(re.search(r"(\d+) already complete, (\d+) to run", r.stderr)[1])
     assert len(done) <= k < 4 and f"{k} already complete, {4 - k} to run" in r.stderr
     assert len(_rows(out / "results.parquet")) == 4
+
+
+# ------------------------------------------------------------------ class 8: the project
+def test_files_outside_the_project_are_refused_unread(tmp_path):
+    """A campaign's scenario or fault system outside the project (the campaign's, or the
+    one hshc runs in) is refused at its line, and nothing of the file is echoed (the
+    first line of /etc/passwd was)."""
+    c = tmp_path / "c.yaml"
+    c.write_text(
+        f"kind: campaign\nname: p\nscenarios: [/etc/passwd, {CASE1}]\nseeds: [1]\nfaults:\n"
+        "  - name: f\n    system: /etc/hostname\n"
+    )
+    for cmd in (["validate", str(c)], ["campaign", str(c), "--out", str(tmp_path / "o")]):
+        r = _cli(*cmd)
+        _assert_clean_error(r, f"{c}:3:13: scenario '/etc/passwd' leaves the project folder")
+        assert f"{c}:7:13: system file '/etc/hostname' leaves the project folder" in r.stderr
+        assert "root:" not in r.stderr and "does not load" not in r.stderr

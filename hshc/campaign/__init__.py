@@ -30,10 +30,10 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 from hshc.errors import HshcError
-from hshc.model.errors import Collector, Diagnostic, ModelError
+from hshc.model.errors import Collector, Diagnostic, ModelError, excerpt
 from hshc.model.kinds import FileKind, read_kind_file, register
 from hshc.model.parse import display_path
-from hshc.model.system import project_root
+from hshc.model.system import inside, project_root
 from hshc.ostune import DASK_WORKER_CONFIG, one_ray_thread
 from hshc.sim.world.faults import FaultDecl
 
@@ -169,16 +169,33 @@ def load_campaign(path: str | Path) -> CampaignFile:
 
 
 def _check_files(f: CampaignFile, path: Path, pos, out: Collector) -> None:
-    """The scenarios and systems named exist and are regular files (not this campaign)."""
+    """The scenarios and systems named lie inside the project (the campaign's, or the one
+    hshc runs in), exist and are regular files (not this campaign).  A file outside the
+    project is refused before it is read: its content is never echoed."""
     me = path.resolve()
+    roots = [project_root(path), project_root(Path.cwd() / "campaign.yaml")]
+    where = (
+        f"the project folder {display_path(roots[0])}; it must be inside it or inside the "
+        "project hshc runs in (a folder holding .git, pyproject.toml or .hshc-project marks "
+        "the top of a project)"
+    )
     for i, s in enumerate(f.scenarios):
         p = path.parent / s
-        if not p.is_file():
+        if not any(inside(p, r) for r in roots):
+            out.add(pos(("scenarios", i)), f"scenario {excerpt(s)} leaves {where}")
+        elif not p.is_file():
             out.add(pos(("scenarios", i)), f"scenario {s!r} not found")
         elif p.resolve() == me:
             out.add(pos(("scenarios", i)), f"scenario {s!r} is this campaign file")
     for i, fs in enumerate(f.faults):
-        if fs.system is not None and not (path.parent / fs.system).is_file():
+        if fs.system is None:
+            continue
+        p = path.parent / fs.system
+        if not any(inside(p, r) for r in roots):
+            out.add(
+                pos(("faults", i, "system")), f"system file {excerpt(fs.system)} leaves {where}"
+            )
+        elif not p.is_file():
             out.add(pos(("faults", i, "system")), f"system file {fs.system!r} not found")
 
 
