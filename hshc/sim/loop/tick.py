@@ -28,7 +28,6 @@ from typing import Any
 import numpy as np
 
 from hshc.control import OccupancyGrid
-from hshc.sim._pb import pybullet as p
 from hshc.sim.loop.runtime import Firing, HybridRobot, Runtime
 from hshc.sim.result import RunLog, Stats
 from hshc.sim.robots.agents import SENSING_TERMS, Quadrotor3D, UnicycleTeam, fly
@@ -36,7 +35,13 @@ from hshc.sim.robots.fleet import Fleet
 from hshc.sim.world.faults import FaultPlan
 from hshc.sim.world.network import CommGraph, RobotMaps, footprint_cells
 from hshc.sim.world.scene import World
-from hshc.sim.world.sensors import DownwardFan, Lidar2D, closest_distance, obstacle_clusters
+from hshc.sim.world.sensors import (
+    DistancePruner,
+    DownwardFan,
+    Lidar2D,
+    contact_pairs,
+    obstacle_clusters,
+)
 
 __all__ = ["Simulation", "Reading", "Health", "Perception", "NetView"]
 
@@ -145,6 +150,9 @@ class Simulation:
             every=self.sensors.sense_every,
             footprint=_footprint(self.template, world),
         )
+        static = list(world.static_ids)
+        #: closest-point queries pruned by the bodies' bounding radii (same distances)
+        self.pruner = DistancePruner(world.client, [*fleet.body_ids(), *static], static)
         if f.map.known:  # the team is given the map: every robot holds the obstacles
             for n in names:
                 self.maps.mark(n, _known_points(self.template, self.log.footprint, world))
@@ -176,7 +184,7 @@ class Simulation:
         fired = decide(t, self.dt, rt, quantities(fleet, self.seen, view, health, self.hosts))
         fired += inject_due(t, rt, self.injections)
         actuate(fleet, self.by_name, self.seen, view, health, self.dt, self.subs, self.world)
-        record(t, self.dt, fleet, self.by_name, self.log, self.world, tick, fired)
+        record(t, self.dt, fleet, self.by_name, self.log, self.world, tick, fired, self.pruner)
         return fired
 
 
@@ -653,6 +661,7 @@ def record(
     world: World,
     tick: int,
     fired: list[Firing],
+    pruner: DistancePruner,
 ) -> None:
     """Reads the robots and the events fired; writes the run's log: events, time in
     mode, active terms, telemetry, contacts and distances, formation samples.
@@ -675,6 +684,8 @@ def record(
         The tick's number.
     fired : list of Firing
         The tick's events.
+    pruner : DistancePruner
+        The run's pruned closest-point queries.
     """
     log.events(t, fired)
     for n in log.mode_time:
@@ -693,7 +704,7 @@ def record(
     contacts(log.stats, world, fleet, t)
     formation_samples(log.stats, fleet, by_name)
     if tick % log.every == 0:
-        distances(log.stats, world, fleet, tick)
+        distances(log.stats, world, fleet, tick, pruner)
 
 
 def contacts(stats: Stats, world: World, fleet: Fleet, t: float) -> None:
@@ -710,12 +721,7 @@ def contacts(stats: Stats, world: World, fleet: Fleet, t: float) -> None:
     t : float
         Simulated time (s).
     """
-    c, others, now = world.client, stats.others, set()
-    for b in stats.bodies:
-        for cp in p.getContactPoints(b, physicsClientId=c):
-            o = cp[2]
-            if o in others and o != b:
-                now.add((min(b, o), max(b, o)))
+    now = contact_pairs(world.client, set(stats.bodies), stats.others)
     if now != stats.contacts:
         stats.touching(t, now, dict(zip(fleet.body_ids(), fleet.names, strict=True)))
 
@@ -742,7 +748,7 @@ def formation_samples(stats: Stats, fleet: Fleet, by_name: dict[str, HybridRobot
                 stats.pair(math.hypot(a[0] - b[0], a[1] - b[1]), both)
 
 
-def distances(stats: Stats, world: World, fleet: Fleet, tick: int) -> None:
+def distances(stats: Stats, world: World, fleet: Fleet, tick: int, pruner: DistancePruner) -> None:
     """Reads the bodies' closest points; writes the least robot-robot and robot-obstacle
     distances so far to ``stats`` (only bodies that moved can have come closer).
 
@@ -756,8 +762,10 @@ def distances(stats: Stats, world: World, fleet: Fleet, tick: int) -> None:
         The run's bodies.
     tick : int
         The tick's number.
+    pruner : DistancePruner
+        Closest-point queries that skip the bodies too far to matter.
     """
-    c, bodies, static = world.client, stats.bodies, list(world.static_ids)
+    bodies, static = stats.bodies, list(world.static_ids)
     moving = [
         *(tick == 0 or not u.idle for u in fleet.uavs),
         *(tick == 0 or not b._parked for g in fleet.groups for b in g.bodies),
@@ -767,10 +775,10 @@ def distances(stats: Stats, world: World, fleet: Fleet, tick: int) -> None:
     # broadphase discard every farther pair (same result, a fraction of the cost)
     for i, b in enumerate(bodies):
         if moving[i]:
-            stats.closer(ro=closest_distance(c, b, static, min(3.0, stats.min_ro)))
+            stats.closer(ro=pruner.closest(b, static, min(3.0, stats.min_ro)))
         for j in range(i + 1, len(bodies)):
             if moving[i] or moving[j]:
-                stats.closer(rr=closest_distance(c, b, [bodies[j]], min(5.0, stats.min_rr)))
+                stats.closer(rr=pruner.closest(b, [bodies[j]], min(5.0, stats.min_rr)))
 
 
 def stalled(t: float, log: RunLog, fleet: Fleet, limit: float) -> bool:
