@@ -348,8 +348,8 @@ def symbolic_synthesis(
     >>> from hshc.model import load_system
     >>> root = Path(__file__).resolve().parents[2]
     >>> r = symbolic_synthesis(load_system(root / "models/factory/factory.yaml"))
-    >>> r.states > 0, sorted(r.guards)[:1]
-    (True, ['m1.start'])
+    >>> r.states > 0, sorted(r.guards)[:2]
+    (True, ['m1.repair', 'm1.start'])
     """
     from hshc.des.symbolic import DEFAULT_MAX_NODES
 
