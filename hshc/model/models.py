@@ -162,10 +162,7 @@ class AutomatonModel(Model):
         ModelError
             An update leaves its range, guards overlap, or a bound is unknown.
         """
-        if self.data is None:
-            return self.to_automaton(name), None
-        out = Collector(str(self.path))
-        return expand_model(self.file, self.data, self.positions, out, params or {}, name)
+        return _with_layout(self, name, params)
 
     def to_automaton(self, name: str | None = None) -> Automaton:
         """The plant as an :class:`~hshc.des.Automaton` (events in file order); with
@@ -304,10 +301,7 @@ class SpecificationModel(Model):
         ModelError
             An update leaves its range, guards overlap, or a bound is unknown.
         """
-        if self.data is None:
-            return self.to_automaton(name), None
-        out = Collector(str(self.path))
-        return expand_model(self.file, self.data, self.positions, out, params or {}, name)
+        return _with_layout(self, name, params)
 
     @property
     def policies(self) -> tuple[str, ...]:
@@ -359,3 +353,12 @@ class SystemModel(Model):
 
     kind: ClassVar[str] = "system"
     file: SystemFile
+
+
+def _with_layout(m: Any, name: str | None, params: Mapping[str, Any] | None):
+    """``m`` as an automaton, with the layout of its states when it has variables (the
+    one expansion of a plant and of a specification)."""
+    if m.data is None:
+        return m.to_automaton(name), None
+    out = Collector(str(m.path))
+    return expand_model(m.file, m.data, m.positions, out, params or {}, name)
