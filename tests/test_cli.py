@@ -855,6 +855,7 @@ def test_validate_checks_scenario_files(tmp_path, monkeypatch):
     assert r.stdout.splitlines() == [f"scenarios/case{i}.yaml: ok" for i in range(1, 5)] + [
         "scenarios/faults_case1.yaml: ok",
         "scenarios/mast.yaml: ok",
+        "scenarios/pol3_held_up.yaml: ok",
         "scenarios/radio.yaml: ok",
         "scenarios/sensors.yaml: ok",
         "scenarios/two_groups.yaml: ok",
