@@ -788,6 +788,27 @@ def _prepare(runs, f, path: Path, out: Path, rows: dict, todo: list, say) -> Non
 WORKER_CONFIG = DASK_WORKER_CONFIG
 
 
+def _ignoring_interrupts():
+    """A Dask worker plugin whose ``setup`` makes the worker ignore SIGINT (pickled by
+    value: distributed is imported only where a campaign runs)."""
+    from distributed.diagnostics.plugin import WorkerPlugin
+
+    class IgnoreInterrupt(WorkerPlugin):
+        def setup(self, worker) -> None:
+            _ignore_interrupt()
+
+    return IgnoreInterrupt()
+
+
+def _ignore_interrupt() -> None:
+    """In a worker process: SIGINT ignored (its main thread; elsewhere nothing)."""
+    import signal
+    import threading
+
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 class _Cluster:
     """A Dask client, connected in a background thread: an embedded ``LocalCluster`` of
     ``workers`` single-threaded processes, or a running ``scheduler``."""
@@ -827,6 +848,9 @@ class _Cluster:
                     silence_logs=logging.ERROR,
                 )
             self._client = Client(self._cluster)
+            # Ctrl-C reaches every process of the terminal's group, the embedded workers
+            # too: they ignore it (the command stops them), so none prints a traceback
+            self._client.register_plugin(_ignoring_interrupts(), name="hshc-ignore-sigint")
         except BaseException as e:  # noqa: BLE001 -- re-raised in the caller's thread
             self._error = e
 
