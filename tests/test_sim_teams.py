@@ -234,3 +234,47 @@ def test_without_the_count_the_uav_lands_after_the_first_ugv():
     f1, f2 = _times(res, "ugv1", "finish_mission"), _times(res, "ugv2", "finish_mission")
     (land,) = _times(res, "uav", "land")
     assert f1[0] < land < (f2[0] if f2 else math.inf)
+
+
+def test_a_run_that_does_not_complete_says_who_is_left_where(tmp_path):
+    """issue 26, item 4 (in part): summary.json's ``unfinished`` names each robot that
+    ended in a mode its model does not mark, since when and where; the command's one-line
+    summary says it too.  A complete run has none."""
+    import subprocess
+    import sys
+
+    case1 = ROOT / "scenarios" / "case1.yaml"
+    res = simulate(load_scenario(case1), max_time=30.0)
+    s = res.summary
+    assert not s["mission_complete"] and s["end_reason"] == "max_time"
+    # at 30 s the UAV surveys; the UGVs wait in B1, which their model marks
+    (u,) = s["unfinished"]
+    entered = [t for t, r, st, _e in res.trace if r == "uav" and st == u["mode"]][0]
+    last = [row for row in res.telemetry if row[1] == "uav"][-1]
+    assert (u["robot"], u["since_s"]) == ("uav", entered)
+    assert u["at"] == [round(last[2], 3), round(last[3], 3)]
+    out = tmp_path / "o"
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "hshc.cli",
+            "simulate",
+            str(case1),
+            "--out",
+            str(out),
+            "--no-plots",
+            "--max-time",
+            "30",
+        ],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=300,
+    )
+    assert r.returncode == 0, r.stderr
+    assert f"; not complete (max_time): uav in {u['mode']} since {entered:.2f} s at (" in r.stdout
+
+
+def test_a_complete_run_leaves_no_one_unfinished(runs):
+    assert all(runs[n].summary["unfinished"] == [] for n in NEW)

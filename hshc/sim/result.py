@@ -265,6 +265,39 @@ class RunInfo:
     band: tuple[float, float]
 
 
+def unfinished(rt: Runtime, res: RunResult) -> list[dict]:
+    """Why a run did not complete: each robot that ended in a mode its model does not
+    mark (a task left undone), with the mode, since when it was in it and where it was.
+
+    Parameters
+    ----------
+    rt : Runtime
+        The run's runtime (the robots' final modes).
+    res : RunResult
+        Its trace and telemetry.
+    """
+    since: dict[str, float] = {}
+    mode: dict[str, str] = {}
+    for t, robot, state, _event in res.trace:
+        if mode.get(robot) != state:
+            mode[robot], since[robot] = state, t
+    where = {row[1]: (row[2], row[3]) for row in res.telemetry}
+    out = []
+    for r in rt.robots:
+        if bool(r.component.marked[r.mode]):
+            continue
+        x, y = where.get(r.name, (None, None))
+        out.append(
+            {
+                "robot": r.name,
+                "mode": r.mode_name,
+                "since_s": round(since.get(r.name, 0.0), 6),
+                "at": None if x is None else [round(float(x), 3), round(float(y), 3)],
+            }
+        )
+    return out
+
+
 def summarize(scn, rt: Runtime, res: RunResult, log: RunLog, info: RunInfo) -> dict:
     """``summary.json`` of a finished run (without ``planning``, ``groups``, ``map``
     and ``faults``, which the run adds from its fleet and fault plan).
@@ -301,6 +334,7 @@ def summarize(scn, rt: Runtime, res: RunResult, log: RunLog, info: RunInfo) -> d
         "mission_complete": done_at is not None,
         "end_reason": end_reason,
         "mission_time_s": None if done_at is None else round(done_at, 6),
+        "unfinished": [] if done_at is not None else unfinished(rt, res),
         "collisions": int(stats.collisions),
         "collision_log": [{"time": t, "bodies": [a, b]} for t, a, b in stats.contact_log[:200]],
         "monitor_violations": int(rt.monitor.violations),
