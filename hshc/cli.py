@@ -915,8 +915,7 @@ def simulate(
         f"(x{s['real_time_factor']}), mission_complete={s['mission_complete']}, "
         f"collisions={s['collisions']}, monitor_violations={s['monitor_violations']}, "
         f"spec_violations={s['spec_violations']}, "
-        f"invariant_violations={s['invariant_violations']}"
-        + _unfinished_text(s)
+        f"invariant_violations={s['invariant_violations']}" + _unfinished_text(s)
     )
     typer.echo(f"wrote {len(written)} files to {out}")
 
