@@ -398,19 +398,9 @@ def perceived(
             h = health[n]
             if not h.lidar_ok or h.dropout:
                 readings[n] = Reading(rng)
-                continue
-            if not SENSING_TERMS & set(by_name[n].terms):
-                continue  # not scanned this tick (as sense decides)
-            x, y, _ = team.pose[k]
-            r = readings[n]
-            for other, j in every:
-                hx, hy, _ = other.pose[j]
-                c = math.hypot(hx - x, hy - y)
-                mine = other is team
-                if mine and (j == k or not faults or not (halted[j] or c < TEAMMATE_NEAR)):
-                    continue
-                r = _disc(r, x, y, hx, hy, c)
-            readings[n] = _noise(r, h, noise, rng)
+            elif SENSING_TERMS & set(by_name[n].terms):  # scanned this tick (as sense decides)
+                r = _with_robots(readings[n], team, k, every, halted, bool(faults))
+                readings[n] = _noise(r, h, noise, rng)
     for u in fleet.uavs:
         h = health[u.name]
         if not h.lidar_ok or h.dropout:
@@ -418,6 +408,20 @@ def perceived(
         else:
             readings[u.name] = _noise(readings[u.name], h, noise, rng)
     return Perception(readings, seen.hits)
+
+
+def _with_robots(r: Reading, team, k: int, every: list, halted: list, faults: bool) -> Reading:
+    """UGV ``k`` of ``team``'s reading with the other robots in it as discs: every robot
+    of another group; a teammate only in a faulty run, when it is halted or near."""
+    x, y, _ = team.pose[k]
+    for other, j in every:
+        hx, hy, _ = other.pose[j]
+        c = math.hypot(hx - x, hy - y)
+        mine = other is team
+        if mine and (j == k or not faults or not (halted[j] or c < TEAMMATE_NEAR)):
+            continue
+        r = _disc(r, x, y, hx, hy, c)
+    return r
 
 
 def _disc(r: Reading, x, y, hx, hy, c: float) -> Reading:
