@@ -244,11 +244,15 @@ class HybridEventDecl(EventDecl):
         "active terms. Omitted: the event leaves them (or the new mode's entry terms).",
     )
     effect: (
-        Literal["mission.receive", "mission.start", "mission.finish", "mission.clear"] | None
+        Literal[
+            "mission.receive", "mission.start", "mission.finish", "mission.clear", "route.replan"
+        ]
+        | None
     ) = Field(
         None,
         description="Step of the robot's mission life cycle this event performs "
-        "(offered -> received -> active -> finished -> cleared).",
+        "(offered -> received -> active -> finished -> cleared), or 'route.replan': the "
+        "robot (or the robot a subplant is attached to) plans a detour on the map it holds.",
     )
     priority: int = Field(
         0,
@@ -414,9 +418,11 @@ class SpecBinding(_Strict):
         description="Spec name in reports, e.g. H_A1 (with for_each: may use {i}, {instance})."
     )
     file: str = Field(description="Path of the specification file.")
-    bind: dict[Ident, Ident | list[Ident]] = Field(
+    bind: dict[Ident, Annotated[str, StringConstraints(pattern=TEMPLATE)] | list[Ident]] = Field(
         default_factory=dict,
-        description="Role -> instance, list of instances, group name, or 'all'.",
+        description="Role -> instance, list of instances, group name, or 'all'; with "
+        "for_each, an instance name may use {i} and {instance} of the copy (e.g. "
+        "ugvr: '{instance}_route' pairs each UGV with its own subplant).",
     )
     for_each: Ident | None = Field(
         None, description="Replicate the spec once per instance of this group (or role)."

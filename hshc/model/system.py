@@ -477,7 +477,18 @@ class _Builder:
             return []
         roles = set(spec.roles) | ({default} if bare and default else set())
         binding: dict[str, list[str]] = {}
+        templated: dict[str, str] = {}
         for role, value in b.bind.items():
+            if isinstance(value, str) and "{" in value and role in roles:
+                if b.for_each is None:
+                    self.out.add(
+                        self.pos.value((*where, "bind", role)),
+                        f"binding {value!r} of role {role!r} has a placeholder but the spec "
+                        "has no 'for_each'",
+                    )
+                    return []
+                templated[role] = value  # resolved per copy (replicate)
+                continue
             if role not in roles:
                 self.out.add(
                     self.pos.key((*where, "bind", role)),
@@ -501,7 +512,7 @@ class _Builder:
                 )
                 return []
             return [self.spec_automaton(b.name, spec, binding, policies)]
-        return self.replicate(k, b, spec, roles, binding, policies)
+        return self.replicate(k, b, spec, roles, binding, policies, templated)
 
     def replicate(
         self,
@@ -511,6 +522,7 @@ class _Builder:
         roles: set[str],
         binding: dict[str, list[str]],
         policies: Mapping[str, str] | None,
+        templated: Mapping[str, str] | None = None,
     ) -> list[Spec]:
         where = ("specifications", k)
         role = b.for_each
@@ -528,15 +540,22 @@ class _Builder:
             )
             return []
         members = binding.get(role) or self.target(role, role, (*where, "for_each"))
-        return [
-            self.spec_automaton(
-                b.name.replace("{i}", str(n)).replace("{instance}", inst),
-                spec,
-                {**binding, role: [inst]},
-                policies,
+
+        def fill(text: str, n: int, inst: str) -> str:
+            return text.replace("{i}", str(n)).replace("{instance}", inst)
+
+        out = []
+        for n, inst in enumerate(members, 1):
+            paired = {
+                r: self.target(fill(t, n, inst), r, (*where, "bind", r))
+                for r, t in (templated or {}).items()
+            }
+            out.append(
+                self.spec_automaton(
+                    fill(b.name, n, inst), spec, {**binding, **paired, role: [inst]}, policies
+                )
             )
-            for n, inst in enumerate(members, 1)
-        ]
+        return out
 
     def spec_automaton(
         self,
