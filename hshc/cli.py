@@ -915,21 +915,16 @@ def simulate(
         f"(x{s['real_time_factor']}), mission_complete={s['mission_complete']}, "
         f"collisions={s['collisions']}, monitor_violations={s['monitor_violations']}, "
         f"spec_violations={s['spec_violations']}, "
-        f"invariant_violations={s['invariant_violations']}" + _unfinished_text(s)
+        f"invariant_violations={s['invariant_violations']}" + _unfinished(s)
     )
     typer.echo(f"wrote {len(written)} files to {out}")
 
 
-def _unfinished_text(s: dict) -> str:
+def _unfinished(s: dict) -> str:
     """``; not complete (max_time): ugv1 in B3 since 44.70 s at (5.50, 0.01), ...``."""
-    if s["mission_complete"]:
-        return ""
-    parts = [
-        f"{u['robot']} in {u['mode']} since {u['since_s']:.2f} s"
-        + ("" if u["at"] is None else f" at ({u['at'][0]:.2f}, {u['at'][1]:.2f})")
-        for u in s.get("unfinished", [])
-    ]
-    return f"; not complete ({s['end_reason']})" + (": " + ", ".join(parts) if parts else "")
+    from hshc.sim.result import unfinished_text
+
+    return "" if s["mission_complete"] else f"; {unfinished_text(s)}"
 
 
 def _check_supervisors(folder: Path | None, sups: list[Any] | None) -> None:

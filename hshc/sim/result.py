@@ -23,7 +23,7 @@ if TYPE_CHECKING:
     from hshc.sim.loop.runtime import Firing, Runtime
     from hshc.sim.world.scene import Obstacles
 
-__all__ = ["RunResult", "RunLog", "RunInfo", "Stats", "summarize"]
+__all__ = ["RunResult", "RunLog", "RunInfo", "Stats", "summarize", "unfinished_text"]
 
 
 @dataclass
@@ -40,6 +40,9 @@ class Stats:
     driving: list = field(default_factory=list)
     #: (time, body, body) of every new contact (campaigns explain them by their faults)
     contact_log: list = field(default_factory=list)
+    #: robot -> its cross-track errors (m) while it follows its route outside avoidance,
+    #: from the first time it is within ACQUIRED_M of its place (the start's approach aside)
+    cross_track: dict = field(default_factory=dict)
 
     def touching(self, t: float, now: set, names: dict[int, str]) -> None:
         """The pairs of bodies in contact at ``t`` are ``now``: count the new ones.
@@ -298,6 +301,19 @@ def unfinished(rt: Runtime, res: RunResult) -> list[dict]:
     return out
 
 
+def _tracking(stats: Stats) -> dict:
+    """``summary.json``'s ``tracking``: per ground robot, its cross-track error (RMS, max)."""
+    out = {}
+    for n, xs in sorted(stats.cross_track.items()):
+        a = np.array(xs, float)
+        out[n] = {
+            "samples": int(len(a)),
+            "rms_m": round(float(np.sqrt(np.mean(a * a))), 4) if len(a) else None,
+            "max_m": round(float(a.max()), 4) if len(a) else None,
+        }
+    return out
+
+
 def summarize(scn, rt: Runtime, res: RunResult, log: RunLog, info: RunInfo) -> dict:
     """``summary.json`` of a finished run (without ``planning``, ``groups``, ``map``
     and ``faults``, which the run adds from its fleet and fault plan).
@@ -318,6 +334,9 @@ def summarize(scn, rt: Runtime, res: RunResult, log: RunLog, info: RunInfo) -> d
     names = res.robots
     form = _stat(stats.formation, band)
     form["band_m"] = list(band)
+    d = np.array(stats.formation, float)
+    mid = (band[0] + band[1]) / 2
+    form["error_rms_m"] = round(float(np.sqrt(np.mean((d - mid) ** 2))), 4) if len(d) else None
     form["all_driving"] = _stat(stats.driving, band)
     spec_log = rt.specs.log
     return {
@@ -374,6 +393,7 @@ def summarize(scn, rt: Runtime, res: RunResult, log: RunLog, info: RunInfo) -> d
         if math.isinf(stats.min_ro)
         else round(stats.min_ro, 4),
         "formation": form,
+        "tracking": _tracking(stats),
         "network": _network_summary(scn, res, events_per),
     }
 
@@ -395,3 +415,26 @@ def _network_summary(scn, res: RunResult, events_per: dict) -> dict:
             n: {e: events_per[n].get(e, 0) for e in res.network_events.get(n, [])} for n in nodes
         },
     }
+
+
+def unfinished_text(s: dict) -> str:
+    """Why a run did not complete, from its summary: the end reason and every robot left
+    in an unmarked mode, with since when and where.
+
+    Parameters
+    ----------
+    s : dict
+        The run's ``summary.json``.
+
+    Examples
+    --------
+    >>> unfinished_text({"end_reason": "max_time", "unfinished": [{"robot": "ugv1",
+    ...     "mode": "B3", "since_s": 44.7, "at": [5.5, 0.01]}]})
+    'not complete (max_time): ugv1 in B3 since 44.70 s at (5.50, 0.01)'
+    """
+    parts = [
+        f"{u['robot']} in {u['mode']} since {u['since_s']:.2f} s"
+        + ("" if u["at"] is None else f" at ({u['at'][0]:.2f}, {u['at'][1]:.2f})")
+        for u in s.get("unfinished", [])
+    ]
+    return f"not complete ({s.get('end_reason', '')})" + (": " + ", ".join(parts) if parts else "")

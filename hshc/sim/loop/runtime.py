@@ -34,7 +34,7 @@ from hshc.des import Automaton
 from hshc.model import HybridAutomatonModel
 from hshc.sim.loop.generator import EventGenerator, PriorityExecutive
 from hshc.sim.loop.supervision import Monitor, SpecMonitor, SupervisorBank
-from hshc.sim.robots.signals import Mission
+from hshc.sim.robots.signals import BODY_EFFECTS, Mission
 
 __all__ = ["HybridRobot", "Runtime", "Firing", "SupervisorBank", "Monitor", "SpecMonitor"]
 
@@ -74,6 +74,8 @@ class HybridRobot:
         hy = self.hybrid
         self.mode = self.component.initial
         self.mission = Mission()
+        #: body effects (``route.replan``) executed and not yet performed by the body
+        self.requests: list[str] = []
         init = hy.initial_values()
         self.clocks = {
             v.name: float(init.get(v.name, 0.0)) for v in hy.variables if v.source == "clock"
@@ -232,7 +234,10 @@ class HybridRobot:
         ctl = self.control.get(local)
         if ctl is not None and frozenset(ctl) != frozenset(self.terms):
             return False
-        return self.mission.after(self.effect.get(local)) == self.mission.state
+        effect = self.effect.get(local)
+        if effect in BODY_EFFECTS:
+            return False
+        return self.mission.after(effect) == self.mission.state
 
     def fire(self, local: str, env: Mapping[str, object]) -> None:
         """Take the transition on ``local``: resets, new mode, control terms, effect.
@@ -258,7 +263,10 @@ class HybridRobot:
                 ctl = flow.terms if flow is not None else ()
         if ctl is not None:
             self.terms = ctl
-        self.mission.apply(self.effect.get(local))
+        effect = self.effect.get(local)
+        if effect in BODY_EFFECTS:
+            self.requests.append(effect)  # the body's controller performs it (actuate)
+        self.mission.apply(effect)
 
 
 @dataclass(frozen=True)

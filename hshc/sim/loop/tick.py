@@ -183,7 +183,10 @@ class Simulation:
         view = communicate(t, fleet, self.net, self.maps, self.by_name, self.faults, self.log)
         fired = decide(t, self.dt, rt, quantities(fleet, self.seen, view, health, self.hosts))
         fired += inject_due(t, rt, self.injections)
-        actuate(fleet, self.by_name, self.seen, view, health, self.dt, self.subs, self.world)
+        replan = body_requests(rt, self.hosts)
+        actuate(
+            fleet, self.by_name, self.seen, view, health, self.dt, self.subs, self.world, replan
+        )
         record(t, self.dt, fleet, self.by_name, self.log, self.world, tick, fired, self.pruner)
         return fired
 
@@ -606,6 +609,25 @@ def inject_due(t: float, rt: Runtime, injections: list) -> list[Firing]:
 
 
 # -------------------------------------------------------------------------- 4. actuate
+def body_requests(rt: Runtime, hosts: dict[str, str]) -> set[str]:
+    """Reads and clears the body effects the tick's events executed (``route.replan``);
+    returns the robots whose body performs one (a subplant's goes to its host).
+
+    Parameters
+    ----------
+    rt : Runtime
+        The hierarchical runtime.
+    hosts : dict
+        Subplant -> the robot it is attached to.
+    """
+    out = set()
+    for r in rt.robots:
+        if r.requests:
+            out.add(hosts.get(r.name, r.name))
+            r.requests.clear()
+    return out
+
+
 def actuate(
     fleet: Fleet,
     by_name: dict[str, HybridRobot],
@@ -615,9 +637,11 @@ def actuate(
     dt: float,
     subs: int,
     world: World,
+    replan: set[str] | frozenset[str] = frozenset(),
 ) -> None:
     """Reads each robot's controller and active terms, its reading, links and health;
-    each robot's controller runs; then the world's ``subs`` physics steps.
+    each robot's controller runs (a robot in ``replan`` first plans a detour); then the
+    world's ``subs`` physics steps.
 
     Parameters
     ----------
@@ -637,6 +661,8 @@ def actuate(
         Physics steps per control tick.
     world : World
         The PyBullet scene.
+    replan : set of str, optional
+        Robots whose body performs ``route.replan`` this tick (:func:`body_requests`).
     """
     for u in fleet.uavs:
         r = by_name[u.name]
@@ -651,6 +677,7 @@ def actuate(
             lidar_ok=[health[n].lidar_ok for n in g.names],
             stuck=[health[n].stuck for n in g.names],
             links=links,
+            replan=[n in replan for n in g.names] if replan else None,
         )
     fly(fleet.uavs, subs, world.step, [health[u.name].wind for u in fleet.uavs])
 
@@ -709,6 +736,7 @@ def record(
     formation_samples(log.stats, fleet, by_name)
     if tick % log.every == 0:
         distances(log.stats, world, fleet, tick, pruner)
+        cross_track(log.stats, fleet, by_name)
 
 
 def contacts(stats: Stats, world: World, fleet: Fleet, t: float) -> None:
@@ -728,6 +756,40 @@ def contacts(stats: Stats, world: World, fleet: Fleet, t: float) -> None:
     now = contact_pairs(world.client, set(stats.bodies), stats.others)
     if now != stats.contacts:
         stats.touching(t, now, dict(zip(fleet.body_ids(), fleet.names, strict=True)))
+
+
+#: a robot's cross-track error counts from the first time it is this close to its place (m)
+ACQUIRED_M = 0.2
+
+
+def cross_track(stats: Stats, fleet: Fleet, by_name: dict[str, HybridRobot]) -> None:
+    """Reads each ground robot's distance from its place across the route; writes it to
+    ``stats`` while the robot follows the route outside avoidance (``u_tracking`` without
+    ``u_obstacle``, no detour), from the first time it was within :data:`ACQUIRED_M`.
+
+    Parameters
+    ----------
+    stats : Stats
+        The run's bookkeeping.
+    fleet : Fleet
+        The run's bodies.
+    by_name : dict
+        Robot -> its hybrid robot (mode, terms, mission).
+    """
+    for team in fleet.groups:
+        for k, n in enumerate(team.names):
+            terms = by_name[n].terms
+            if "u_tracking" not in terms or "u_obstacle" in terms:
+                continue
+            e = team.cross_track(k)
+            if e is None:
+                continue
+            xs = stats.cross_track.get(n)
+            if xs is None:
+                if e > ACQUIRED_M:
+                    continue
+                xs = stats.cross_track[n] = []
+            xs.append(e)
 
 
 def formation_samples(stats: Stats, fleet: Fleet, by_name: dict[str, HybridRobot]) -> None:

@@ -36,6 +36,7 @@ from hshc.control.planning import ScalarPathFollower
 from hshc.control.registry import REFERENCE_TERMS
 from hshc.sim._pb import pybullet as p
 from hshc.sim.robots.planning import mission_waypoints, plan_route, route_blocked_by, survey_path
+from hshc.sim.robots.recovery import RouteRecovery, arc_near
 from hshc.sim.world.bodies import AttitudeLoop, DiffDrive, Post, Quadrotor
 from hshc.sim.world.scene import World
 
@@ -462,6 +463,8 @@ class UnicycleTeam:
         self.tangent: tuple[float, ...] = (1.0, 0.0)
         #: j in N_i of the connectivity graph (hshc.sim.world.network): u^f pulls only over links
         self.links = [[i != j for j in range(n)] for i in range(n)]
+        #: progress while avoiding, and detours (``route.*`` sources, ``route.replan``)
+        self.recovery = RouteRecovery(n, prm.get("obstacle_range", 1.0), self.MAX_GAP)
 
     def read(self, drifts: Sequence[tuple[float, float]] | None = None) -> None:
         """Read every body's pose and velocity from PyBullet, as each odometry sees it
@@ -525,6 +528,7 @@ class UnicycleTeam:
         self.s = 0.0
         self.target, self.tangent = self.route.point(0.0)
         self._centres = self._formation_centres()
+        self.recovery.route_changed()
         return route.points
 
     def plan(self, scn=None) -> np.ndarray:
@@ -618,7 +622,29 @@ class UnicycleTeam:
             "lidar.ok": health.lidar_ok,
             "radio.ok": health.link_ok,
             "drive.ok": not self.stalled[k],
+            "route.avoiding": self.recovery.avoiding[k],
+            "route.progress_age": self.recovery.age(k),
+            "route.detour": self.recovery.paths[k] is not None,
         }
+
+    def cross_track(self, k: int) -> float | None:
+        """UGV ``k``'s distance (m) from its place across the route: the route itself in
+        a column, ``D_f`` steps beside it in a line abreast (the first member on the
+        left); None without a route or on a detour.
+
+        Parameters
+        ----------
+        k : int
+            Index of the UGV in the team.
+        """
+        if self.route is None or self.recovery.paths[k] is not None:
+            return None
+        x, y, _ = self.pose[k]
+        (qx, qy), (tx, ty) = self.route.point(arc_near(self.route, (x, y), self.s))
+        left = tx * (y - qy) - ty * (x - qx)
+        n = len(self.names)
+        want = ((n - 1) / 2 - k) * self.D_f if self.shape == "line_abreast" else 0.0
+        return abs(left - want)
 
     def _route_targets(self, tracking: list[bool], refs: list, dt: float) -> tuple[list, list]:
         """The common target and its velocity (for every VP); it advances only while
@@ -643,6 +669,28 @@ class UnicycleTeam:
         going = ok and self.s < self.route.length
         tv = (self.speed * tan[0], self.speed * tan[1]) if going else (0.0, 0.0)
         return [self.target] * n, [tv] * n
+
+    def _replan(self, replan: Sequence[bool]) -> None:
+        """Plan the detour of every member that executed ``route.replan``."""
+        for k, r in enumerate(replan):
+            if r:
+                self.recovery.plan(
+                    k, self.route, self.s, self._grid(), self.pose[k], self.nearest[k], self.speed
+                )
+
+    def _detour_targets(self, refs: list, targets: list, tvel: list, dt: float) -> None:
+        """A detouring member tracks its detour's own target with its VP; one back on the
+        route moves the shared target on to where it rejoined."""
+        for k, f in enumerate(self.recovery.paths):
+            if f is None:
+                continue
+            st = self.recovery.step(k, self.vp[k], dt)
+            if st is None:  # rejoined: the others follow from there (the target waits)
+                if self.route is not None:
+                    self.s = min(max(self.s, self.recovery.rejoin[k]), self.route.length)
+                continue
+            targets[k], tvel[k] = st
+            refs[k] = self.vp[k]
 
     def _edges(self, moving: list[bool], forming: list[bool]) -> tuple[list, list]:
         """u^f pairs: the chain pairs of UGVs running u_formation; every other close pair
@@ -723,6 +771,7 @@ class UnicycleTeam:
         lidar_ok: Sequence[bool] | None = None,
         stuck: Sequence[bool] | None = None,
         links: list[list[bool]] | None = None,
+        replan: Sequence[bool] | None = None,
     ) -> None:
         """DES->CTS for the whole team: one step of the VP law, then wheel speeds.
 
@@ -738,9 +787,20 @@ class UnicycleTeam:
             Per member: its lidar works; its wheels are stuck (injected faults).
         links : list of list of bool, optional
             ``links[i][j]``: member ``i`` hears member ``j`` over the radio (N_i).
+        replan : sequence of bool, optional
+            Per member: it executed ``route.replan`` this tick (plan its detour).
         """
         n = len(self.names)
         self.nearest = list(nearest) if nearest is not None else [None] * n
+        self.recovery.update(
+            self.route,
+            self.s,
+            self.pose,
+            [c == "drive" and "u_obstacle" in terms[k] for k, c in enumerate(controllers)],
+            dt,
+        )
+        if replan is not None:
+            self._replan(replan)
         self.lidar_ok = list(lidar_ok) if lidar_ok is not None else [True] * n
         self.stuck = list(stuck) if stuck is not None else [False] * n
         if links is not None:
@@ -758,9 +818,16 @@ class UnicycleTeam:
         self._stopped = False
         tracking = [moving[k] and "u_tracking" in terms[k] for k in range(n)]
         forming = [moving[k] and "u_formation" in terms[k] for k in range(n)]
+        detour = [p is not None for p in self.recovery.paths]
+        if any(detour):  # a detouring UGV is outside its formation and the shared target
+            forming = [f and not detour[k] for k, f in enumerate(forming)]
         edges, form = self._edges(moving, forming)
         refs = self._refs(form)
-        targets, tvel = self._route_targets(tracking, refs, dt)
+        targets, tvel = self._route_targets(
+            [t and not detour[k] for k, t in enumerate(tracking)], refs, dt
+        )
+        if any(detour):
+            self._detour_targets(refs, targets, tvel, dt)
         bearings = self._bearings(form)
         if "u_formation" in self.ablate:  # the formation term adds nothing
             edges = [e for e in edges if e not in set(form)]

@@ -24,7 +24,7 @@ Examples
 
 from __future__ import annotations
 
-__all__ = ["SOURCES", "Mission", "MISSION_STEPS"]
+__all__ = ["SOURCES", "BODY_EFFECTS", "Mission", "MISSION_STEPS"]
 
 _COMMON = (
     "body.x",
@@ -51,11 +51,20 @@ _COMMON = (
     "radio.ok",
 )
 
+#: A ground robot's route recovery (:class:`hshc.sim.robots.agents.UnicycleTeam`): it runs
+#: the obstacle term; seconds since it last came closer to its route's end; on a detour.
+_ROUTE = ("route.avoiding", "route.progress_age", "route.detour")
+
+#: Effects that act on the robot's body (the one a subplant is attached to), not on its
+#: mission: ``route.replan`` plans a detour on the map the robot holds.
+BODY_EFFECTS = frozenset({"route.replan"})
+
 #: Sources each body kind provides.
 SOURCES: dict[str, frozenset[str]] = {
     "quadrotor": frozenset((*_COMMON, "body.z", "body.vz", "vp.z", "vp.vz")),
-    # drive.ok: the wheels turn as commanded (motor current / encoders; false while stuck)
-    "unicycle": frozenset((*_COMMON, "drive.ok")),
+    # drive.ok: the wheels turn as commanded (motor current / encoders; false while stuck);
+    # route.*: the robot's progress on its route and its detours (route recovery)
+    "unicycle": frozenset((*_COMMON, "drive.ok", *_ROUTE)),
     # a sensor station or a mast: it stands where it is put (no VP, no lidar of its own)
     "static": frozenset(
         (
@@ -72,7 +81,7 @@ SOURCES: dict[str, frozenset[str]] = {
         )
     ),
     # a fault subplant attached to a robot (ugv1_faults -> ugv1) reads its host's sources
-    "attached": frozenset((*_COMMON, "drive.ok")),
+    "attached": frozenset((*_COMMON, "drive.ok", *_ROUTE)),
 }
 
 #: effect -> (states it acts from, state it leads to)
@@ -105,7 +114,7 @@ class Mission:
         ----------
         effect : str | None
         """
-        if effect is None:
+        if effect is None or effect in BODY_EFFECTS:
             return self.state
         sources, target = MISSION_STEPS[effect]
         return target if self.state in sources else self.state
