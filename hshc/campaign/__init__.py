@@ -29,6 +29,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from hshc.campaign.layouts import LayoutsDecl, draw_layout, route_check
 from hshc.errors import HshcError
 from hshc.model.errors import Collector, Diagnostic, ModelError, excerpt
 from hshc.model.kinds import FileKind, read_kind_file, register
@@ -107,6 +108,11 @@ class CampaignFile(_Strict):
     parameters: dict[str, list[int | float | bool]] = Field(
         default_factory=dict, description="System-parameter axes, e.g. {n_ugv: [2, 3]}."
     )
+    layouts: LayoutsDecl | None = Field(
+        None,
+        description="Random-layout axis: this many seeded cube layouts per scenario, "
+        "on and near each ground mission's route (they replace the scenario's cubes).",
+    )
     sample: int | None = Field(
         None,
         ge=1,
@@ -134,6 +140,8 @@ class RunSpec:
     fault: FaultSet
     params: tuple[tuple[str, Any], ...]
     seed: int
+    #: index of the random layout (None: the scenario's own cubes)
+    layout: int | None = None
 
 
 def load_campaign(path: str | Path) -> CampaignFile:
@@ -275,7 +283,13 @@ def _slug(text: str) -> str:
     return re.sub(r"[^A-Za-z0-9_\-=.]+", "_", text)
 
 
-def run_key(scenario: str, fault: str, params: tuple[tuple[str, Any], ...], seed: int) -> str:
+def run_key(
+    scenario: str,
+    fault: str,
+    params: tuple[tuple[str, Any], ...],
+    seed: int,
+    layout: int | None = None,
+) -> str:
     """What a run is, as text: its scenario (relative to the campaign's folder), fault
     set, parameter values (typed: ``1``, ``1.0`` and ``true`` differ) and seed.
 
@@ -291,7 +305,8 @@ def run_key(scenario: str, fault: str, params: tuple[tuple[str, Any], ...], seed
     >>> run_key("../scenarios/case1.yaml", "none", (("n_ugv", 2),), 3)
     '["../scenarios/case1.yaml", "none", [["n_ugv", 2]], 3]'
     """
-    return json.dumps([scenario, fault, [list(p) for p in params], seed])
+    key: list[Any] = [scenario, fault, [list(p) for p in params], seed]
+    return json.dumps(key if layout is None else [*key, layout])
 
 
 def plan_runs(f: CampaignFile, base: Path, sample: bool = True) -> list[RunSpec]:
@@ -322,13 +337,19 @@ def plan_runs(f: CampaignFile, base: Path, sample: bool = True) -> list[RunSpec]
     ] or [()]
     runs = []
     top = base.resolve()
-    for scn, fs, params, seed in itertools.product(f.scenarios, f.faults, grids, seeds):
+    layouts: list[int | None] = list(range(f.layouts.count)) if f.layouts else [None]
+    for scn, fs, params, lay, seed in itertools.product(
+        f.scenarios, f.faults, grids, layouts, seeds
+    ):
         resolved = (base / scn).resolve()
-        key = run_key(Path(os.path.relpath(resolved, top)).as_posix(), fs.name, params, seed)
+        rel = Path(os.path.relpath(resolved, top)).as_posix()
+        key = run_key(rel, fs.name, params, seed, lay)
         ptxt = ",".join(f"{k}={v}" for k, v in params)
-        readable = _slug("-".join(x for x in (Path(scn).stem, fs.name, ptxt, f"s{seed}") if x))
+        ltxt = "" if lay is None else f"l{lay}"
+        parts = (Path(scn).stem, fs.name, ptxt, ltxt, f"s{seed}")
+        readable = _slug("-".join(x for x in parts if x))
         rid = f"{readable[:80]}-{hashlib.sha1(key.encode()).hexdigest()[:8]}"
-        runs.append(RunSpec(rid, resolved, fs, params, seed))
+        runs.append(RunSpec(rid, resolved, fs, params, seed, lay))
     if len({r.run_id for r in runs}) != len(runs):  # only if SHA-1 collides in 32 bits
         raise CampaignError(f"campaign {f.name}: two runs have the same id")
     if sample and f.sample is not None and f.sample < len(runs):
@@ -368,9 +389,13 @@ def materialize(spec: RunSpec, f: CampaignFile, base: Path, folder: Path) -> Pat
         data["faults"] = [fd.model_dump(exclude_defaults=True) for fd in spec.fault.faults]
     if f.max_time is not None:
         data.setdefault("mission", {})["max_time"] = f.max_time
+    lay = ""
+    if spec.layout is not None and f.layouts is not None:
+        data["world"] = {**data["world"], "cubes": _layout(spec, f.layouts)}
+        lay = f", random layout {spec.layout}"
     text = (
         f"# run {spec.run_id} of a campaign: {spec.scenario.name}, faults "
-        f"{spec.fault.name}, seed {spec.seed}\n" + yaml.safe_dump(data, sort_keys=True)
+        f"{spec.fault.name}{lay}, seed {spec.seed}\n" + yaml.safe_dump(data, sort_keys=True)
     )
     from hshc.fsio import write_atomic
 
@@ -379,6 +404,22 @@ def materialize(spec: RunSpec, f: CampaignFile, base: Path, folder: Path) -> Pat
     if not path.is_file() or path.read_text() != text:
         write_atomic(path, text.encode())
     return path
+
+
+#: Source scenarios loaded to draw layouts, by path (a campaign draws many from each).
+_LAYOUT_SOURCES: dict[Path, Any] = {}
+
+
+def _layout(spec: RunSpec, d: LayoutsDecl) -> list[dict]:
+    """The cubes of the run's layout, drawn around its source scenario's team and routes."""
+    from hshc.sim.scenario import load_scenario
+
+    if spec.scenario not in _LAYOUT_SOURCES:
+        _LAYOUT_SOURCES[spec.scenario] = load_scenario(
+            spec.scenario, project=project_root(spec.scenario)
+        )
+    assert spec.layout is not None
+    return draw_layout(_LAYOUT_SOURCES[spec.scenario], d, spec.layout, spec.scenario.stem)
 
 
 def _ugvs(given: list[dict], n: int, bounds: list[float]) -> list[dict]:
@@ -417,7 +458,11 @@ ROW_COLUMNS = (
     "fault_events",
     "explanation",
     "unexplained",
+    "layout",
 )
+
+#: ``end_reason`` of a run not simulated: its random layout leaves no route to a target.
+NO_ROUTE = "no_route"
 
 #: A fault explains a collision, violation or stall that starts within this long (s)
 #: after the fault ends (the team recovering from it: catching up, re-forming).
@@ -453,7 +498,10 @@ def explain(s: dict) -> tuple[str, int]:
         for v in s.get("invariant_violation_log", [])
     ]
     if not s.get("mission_complete", True):
-        items.append((f"incomplete ({s.get('end_reason', '')})", s.get("sim_time_s", 0.0), set()))
+        from hshc.sim.result import unfinished_text
+
+        who = {u["robot"] for u in s.get("unfinished", [])}
+        items.append((unfinished_text(s), s.get("sim_time_s", 0.0), who))
     parts: list[list] = []  # [what, first t, last t, count, why]
     unexplained = 0
     for what, t, who in items:
@@ -488,8 +536,9 @@ def explain(s: dict) -> tuple[str, int]:
     ), unexplained
 
 
-def _row(spec_id: str, scenario: str, fault: str, params: str, s: dict) -> dict:
+def _row(spec_id: str, scenario: str, fault: str, params: str, s: dict, layout: int = -1) -> dict:
     return {
+        "layout": layout,
         "run_id": spec_id,
         "scenario": scenario,
         "fault": fault,
@@ -606,9 +655,37 @@ def run_one(
         res = simulate(scn, supervisors=_supervisors(scn))
         write_outputs(res, out, plots=False, inputs=[Path(scenario_file), *scn.system.sources])
         write_record(out, digest)
-        return _row(*meta, res.summary)
+        return _meta_row(meta, res.summary)
     except Exception as e:  # noqa: BLE001 -- deterministic: reported once, not retried
         return {"error": f"{type(e).__name__}: {e}"}
+
+
+def _meta_row(meta: tuple, s: dict) -> dict:
+    """The row of a run from its meta (id, scenario, faults, parameters[, layout]) and
+    its summary."""
+    lay = int(meta[4]) if len(meta) > 4 else -1
+    return _row(str(meta[0]), str(meta[1]), str(meta[2]), str(meta[3]), s, layout=lay)
+
+
+def _no_route_row(meta: tuple, seed: int, why: str) -> dict:
+    """The row of a run not simulated: its layout leaves a target unreachable."""
+    s = {
+        "seed": seed,
+        "mission_complete": False,
+        "end_reason": NO_ROUTE,
+        "mission_time_s": None,
+        "sim_time_s": 0.0,
+        "wall_time_s": 0.0,
+        "spec_violations": 0,
+        "monitor_violations": 0,
+        "invariant_violations": 0,
+        "collisions": 0,
+        "min_robot_obstacle_distance_m": None,
+        "min_robot_robot_distance_m": None,
+    }
+    row = _meta_row(meta, s)
+    row["explanation"], row["unexplained"] = why, 0
+    return row
 
 
 def _done_row(
@@ -637,7 +714,7 @@ def _done_row(
             return None, f"its {name} is truncated or changed"
     try:
         s = json.loads((folder / "summary.json").read_text())
-        return _row(*meta, s), ""
+        return _meta_row(meta, s), ""
     except (OSError, ValueError, KeyError, TypeError, AttributeError) as e:
         return None, f"its summary.json is malformed ({type(e).__name__}: {e})"
 
@@ -762,15 +839,24 @@ def _prepare(runs, f, path: Path, out: Path, rows: dict, todo: list, say) -> Non
     from hshc.sim.scenario import load_scenario
 
     sources: dict[tuple, list] = {}
+    routes: dict[tuple, str | None] = {}
     for spec in runs:
         folder = out / "runs" / spec.run_id
         scn_file = materialize(spec, f, path.parent, folder)
-        meta = (
+        meta: tuple = (
             spec.run_id,
             spec.scenario.stem,
             spec.fault.name,
             ",".join(f"{k}={v}" for k, v in spec.params),
         )
+        if spec.layout is not None and f.layouts is not None:
+            meta = (*meta, spec.layout)
+            lay = (spec.scenario, spec.layout)
+            if lay not in routes:  # checked before the run: not a failure of the team
+                routes[lay] = route_check(_LAYOUT_SOURCES[spec.scenario], _layout(spec, f.layouts))
+            if routes[lay] is not None:
+                rows[spec.run_id] = _no_route_row(meta, spec.seed, str(routes[lay]))
+                continue
         combo = (spec.scenario, spec.fault.name, spec.params)
         if combo not in sources:  # bad input fails here (exit 2), not in a worker
             scn = load_scenario(scn_file, project=project_root(spec.scenario))
@@ -998,11 +1084,22 @@ def campaign_md(rows: list[dict], f: CampaignFile) -> str:
     """
     from hshc.export.markdown import md_text
 
+    skipped = [r for r in rows if r["end_reason"] == NO_ROUTE]
+    rows = [r for r in rows if r["end_reason"] != NO_ROUTE]
     lines = [
         f"# Campaign {md_text(f.name)}",
         "",
         md_text(f.description),
         "",
+        *(
+            [
+                f"{len(skipped)} random layouts leave a target unreachable: detected before "
+                "the run, listed below, not run and not counted.",
+                "",
+            ]
+            if skipped
+            else []
+        ),
         f"{len(rows)} runs; {len(violations(rows))} with a specification, monitor or "
         "invariant violation; collisions, violations and incomplete missions not "
         f"explained by a fault: {sum(r['unexplained'] for r in rows)}.",
@@ -1042,6 +1139,18 @@ def campaign_md(rows: list[dict], f: CampaignFile) -> str:
             f"{r['invariant_violations']} | {r['fault_events']} | "
             f"{md_text(_cut(r['explanation']), cell=True)} |"
             for r in odd
+        ]
+    if skipped:
+        lines += [
+            "",
+            "## Layouts without a route (not run)",
+            "",
+            "| run | why |",
+            "|---|---|",
+        ]
+        lines += [
+            f"| {md_text(r['run_id'], cell=True)} | {md_text(r['explanation'], cell=True)} |"
+            for r in skipped
         ]
     lines += [
         "",
