@@ -31,6 +31,7 @@ from .control import (
     supcon_with_data,
     supreduce,
 )
+from .localize import LocalController, is_control_equivalent, localize
 from .ops import (
     accessible,
     coaccessible,
@@ -52,6 +53,7 @@ __all__ = [
     "Automaton",
     "AutomatonError",
     "Counterexample",
+    "LocalController",
     "DESError",
     "NoInitialStateError",
     "NondeterminismError",
@@ -67,11 +69,13 @@ __all__ = [
     "supcon_with_data",
     "controllability_counterexample",
     "distinguishing_string",
+    "is_control_equivalent",
     "is_controllable",
     "is_nonblocking",
     "is_sublanguage",
     "isomorphic",
     "language_equal",
+    "localize",
     "meet",
     "minstate",
     "nonconflicting",

@@ -534,12 +534,22 @@ def supreduce(G: Plant, S: Automaton, name: str | None = None) -> Automaton:
     return _reduced_quotient(S, cells, E, M, reached, name)
 
 
-def _consistent_pairs(E: np.ndarray, D: np.ndarray, M: np.ndarray, T: np.ndarray) -> np.ndarray:
+def _consistent_pairs(
+    E: np.ndarray,
+    D: np.ndarray,
+    M: np.ndarray,
+    T: np.ndarray,
+    events: np.ndarray | None = None,
+) -> np.ndarray:
     """``ok[a, b]``: supervisor states a and b are control consistent (all pairs at once).
 
     Neither enables (``E``) an event the other disables (``D``), and where the plant
-    can be marked at both (``T``), both or neither is marked (``M``).
+    can be marked at both (``T``), both or neither is marked (``M``).  With ``events``
+    (a boolean mask over S's events), only those events' enablement is compared: the
+    consistency of one agent's local controller (:func:`hshc.des.localize`).
     """
+    if events is not None:
+        E, D = E[:, events], D[:, events]
     clash = (E.astype(np.int32) @ D.astype(np.int32).T) > 0
     return ~(clash | clash.T | (T[:, None] & T[None, :] & (M[:, None] != M[None, :])))
 

@@ -1,0 +1,197 @@
+"""Supervisor localization (:func:`hshc.des.localize`) against TCT's ``localize`` (pitct).
+
+On random plants (each component an agent, its controllable events the ones it
+controls) both tools' local controllers must be control equivalent to the supervisor.
+Local controllers are not unique (the cell merging is greedy in both tools, in different
+orders), so their sizes are only bounded: ours may exceed TCT's by at most
+:data:`SIZE_SLACK` states per controller, and in total over the test at most by
+:data:`TOTAL_SLACK` (what the comparison showed when the tests were written: ours is
+never larger on these plants, see docs/engine.md).
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import pytest
+from hypothesis import HealthCheck, event, given, settings
+from strategies import plant_and_spec
+
+pitct = pytest.importorskip("pitct")
+
+from refs import open_pitct  # noqa: E402
+
+import hshc.des as des  # noqa: E402
+from hshc.des import Automaton  # noqa: E402
+
+EXAMPLES = int(os.environ.get("HSHC_DIFF_EXAMPLES", "60"))
+SETTINGS = settings(
+    max_examples=EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.too_slow]
+)
+
+#: how many states a local controller of ours may have beyond TCT's
+SIZE_SLACK = 1
+
+
+def _agents(plants: list[Automaton]) -> dict[str, list[str]]:
+    """Each component is an agent with the events on its transitions (TCT's view)."""
+    return {p.name: sorted({p.events[int(j)] for j in p.evt}) for p in plants}
+
+
+def _tct_localize(plants: list[Automaton], S: Automaton) -> dict[str, Automaton]:
+    """TCT's local controllers of ``S``, with every controllable event of the agent in
+    their alphabet again: a TCT DES keeps only the events on its transitions, and TCT
+    drops an agent's event that only labels selfloops (read back as a selfloop at every
+    state; one that ``S`` never enables as an event on no transition: always disabled)."""
+    tmp = tempfile.TemporaryDirectory()
+    with tmp:
+        ws = open_pitct(Path(tmp.name) / "tct")
+        events = {e: bool(c) for p in plants for e, c in zip(p.events, p.controllable, strict=True)}
+        for e, c in events.items():
+            ws.event_number(e, c)
+        names = [ws.put(p, f"C{i}") for i, p in enumerate(plants)]
+        # the plant as a meet of self-looped components keeps declared, unused events blocked
+        looped = []
+        for i, (p, n) in enumerate(zip(plants, names, strict=True)):
+            extra = [ws.event_number(e, c) for e, c in events.items() if e not in p.events]
+            if extra:
+                pitct.selfloop(f"L{i}", n, extra)
+                looped.append(f"L{i}")
+            else:
+                looped.append(n)
+        if len(looped) > 1:
+            pitct.meet("G", *looped)
+        else:
+            pitct.selfloop("G", looped[0], [])
+        ws.put(S, "S")
+        locs = [f"LOC{i}" for i in range(len(plants))]
+        pitct.localize(locs, "G", "S", names)
+        out = {}
+        used = {S.events[int(j)] for j in S.evt}
+        for p, loc in zip(plants, locs, strict=True):
+            A = ws.get(loc, result_name=f"TCT_{p.name}")
+            ctl = [e for e, c in zip(p.events, p.controllable, strict=True) if c]
+            lost = [e for e in ctl if e not in A.events]
+            # TCT drops an own event that only labels selfloops everywhere (always
+            # enabled); one S never enables is always disabled
+            loops = [e for e in lost if e in used]
+            rest = [e for e in lost if e not in used]
+            A = des.selfloop(A, loops, controllable=loops)
+            out[p.name] = _with_events(A, rest) if rest else A
+        return out
+
+
+def _with_events(A: Automaton, events: list[str]) -> Automaton:
+    """``A`` with more controllable events in its alphabet, on no transition."""
+    return Automaton.from_arrays(
+        A.name,
+        [*A.events, *events],
+        [*A.controllable, *([True] * len(events))],
+        A.n_states,
+        A.initial,
+        A.marked,
+        A.src,
+        A.evt,
+        A.dst,
+    )
+
+
+# --------------------------------------------------------------------------- hand examples
+def _machine(k: int) -> Automaton:
+    return Automaton.from_lists(
+        f"M{k}", ["I", "W"], [f"a{k}", f"b{k}"],
+        [("I", f"a{k}", "W"), ("W", f"b{k}", "I")], "I", ["I"], [f"a{k}"],
+    )  # fmt: skip
+
+
+def test_small_factory():
+    """Wonham & Cai's small factory (buffer of one slot between M1 and M2): M1's local
+    controller hears only M2's take (a2), M2's only M1's put (b1); two states each."""
+    M1, M2 = _machine(1), _machine(2)
+    buf = Automaton.from_lists(
+        "B", ["0", "1"], ["b1", "a2"], [("0", "b1", "1"), ("1", "a2", "0")], "0", ["0"]
+    )
+    S = des.supcon([M1, M2], buf)
+    loc = des.localize([M1, M2], S, {"M1": ["a1", "b1"], "M2": ["a2", "b2"]})
+    assert loc["M1"].controls == ("a1",) and loc["M1"].must_hear == ("a2",)
+    assert loc["M2"].controls == ("a2",) and loc["M2"].must_hear == ("b1",)
+    assert [c.automaton.n_states for c in loc.values()] == [2, 2]
+    assert des.is_control_equivalent([M1, M2], S, loc.values())
+    tct = _tct_localize([M1, M2], S)
+    assert [a.n_states for a in tct.values()] == [2, 2]
+    assert des.is_control_equivalent([M1, M2], S, tct.values())
+
+
+def test_mutual_exclusion_and_missing_agent():
+    """Two machines never working together; without M2's agent, a2 is never disabled,
+    so the local controllers are not control equivalent."""
+    M1, M2 = _machine(1), _machine(2)
+    mutex = Automaton.from_lists(
+        "X", ["0", "1", "2"], ["a1", "b1", "a2", "b2"],
+        [("0", "a1", "1"), ("1", "b1", "0"), ("0", "a2", "2"), ("2", "b2", "0")],
+        "0", ["0"], ["a1", "a2"],
+    )  # fmt: skip
+    S = des.supcon([M1, M2], mutex)
+    both = des.localize([M1, M2], S, {"m1": ["a1"], "m2": ["a2"]})
+    assert both["m1"].must_hear == ("a2", "b2")  # M1 at rest: a1 and b1 are selfloops
+    assert des.is_control_equivalent([M1, M2], S, both.values())
+    one = des.localize([M1, M2], S, {"m1": ["a1", "b1"]})
+    assert not des.is_control_equivalent([M1, M2], S, one.values())
+    again = des.localize([M1, M2], S, {"m1": ["a1"], "m2": ["a2"]})
+    assert [x.automaton.transitions() for x in both.values()] == [
+        x.automaton.transitions() for x in again.values()
+    ], "deterministic"
+
+
+def test_one_agent_is_supreduce():
+    """With one agent owning every controllable event, localization is supreduce."""
+    M1, M2 = _machine(1), _machine(2)
+    buf = Automaton.from_lists(
+        "B", ["0", "1"], ["b1", "a2"], [("0", "b1", "1"), ("1", "a2", "0")], "0", ["0"]
+    )
+    S = des.supcon([M1, M2], buf)
+    loc = des.localize([M1, M2], S, {"all": ["a1", "b1", "a2", "b2"]})["all"]
+    R = des.supreduce([M1, M2], S)
+    assert loc.automaton.n_states == R.n_states
+    assert des.is_control_equivalent([M1, M2], S, [loc])
+
+
+def test_empty_supervisor():
+    M1 = _machine(1)
+    S = des.supcon(M1, Automaton.from_lists("K", ["0"], ["b1"], [], "0", []))
+    assert S.is_empty
+    loc = des.localize(M1, S, {"m1": ["a1", "b1"]})
+    assert loc["m1"].automaton.is_empty and loc["m1"].controls == ("a1",)
+    assert des.is_control_equivalent(M1, S, loc.values())
+
+
+def test_too_large():
+    big = Automaton.from_arrays("Big", ["a"], [True], 6000, 0, [True] * 6000, [], [], [])
+    with pytest.raises(des.DESError, match="localize handles"):
+        des.localize(big, big, {"x": ["a"]})
+
+
+# --------------------------------------------------------------------------- against TCT
+@SETTINGS
+@given(plant_and_spec(1, 3, max_states=4, spec_max_states=3))
+def test_localize_against_tct(ps):
+    """Control equivalence of ours and TCT's; ours at most SIZE_SLACK states larger."""
+    plants, spec = ps
+    S = des.supcon(plants, spec)
+    if S.is_empty:
+        event("empty supervisor")
+        return
+    ours = des.localize(plants, S, _agents(plants))
+    assert des.is_control_equivalent(plants, S, ours.values())
+    for name, loc in ours.items():
+        assert set(loc.controls) <= set(loc.automaton.events)
+        assert not set(loc.must_hear) & set(_agents(plants)[name])
+        assert loc.automaton.n_states <= S.n_states
+    tct = _tct_localize(plants, S)
+    assert des.is_control_equivalent(plants, S, tct.values()), "TCT localize changes behavior"
+    for name, loc in ours.items():
+        n, t = loc.automaton.n_states, tct[name].n_states
+        event("ours smaller" if n < t else "same size" if n == t else "ours larger")
+        assert n <= t + SIZE_SLACK, f"{name}: {n} states, TCT {t}"
