@@ -379,6 +379,16 @@ def synth(
             "conflicting closed loop, modular smaller than centralized.",
         ),
     ] = False,
+    localize: Annotated[
+        bool,
+        typer.Option(
+            "--localize",
+            help="Also split every supervisor into local controllers, one per robot of its "
+            "plant (Cai & Wonham supervisor localization, TCT localize), written as "
+            "DIR/local/<supervisor>__<robot>.*, with their sizes, control equivalence and "
+            "the other robots' events each robot must hear in the report.",
+        ),
+    ] = False,
 ) -> None:
     """Synthesize supervisors and write report.txt, synthesis.json and each supervisor.
 
@@ -393,7 +403,8 @@ def synth(
     supervisors as S_X.reduced.*, long control data as S_XDAT.txt.  Bad verdicts are
     printed as warnings; with --strict they exit 1.  A supervisor computed on the symmetry
     quotient of a large team goes to DIR/orbits/ (its events are group.event@state; run
-    it with hshc.synthesis.verified_supervisors).
+    it with hshc.synthesis.verified_supervisors).  --localize adds one local controller
+    per robot and supervisor in DIR/local/.
     """
     from hshc.des import DEFAULT_MAX_STATES
 
@@ -412,6 +423,11 @@ def synth(
         if progress:  # every step as a line, as --verbose
             _VERBOSITY["level"] = max(_VERBOSITY["level"], 2)
         if method is Method.symbolic:
+            if localize:
+                raise _Fail(
+                    "--localize needs explicit supervisors: not with --method symbolic "
+                    "(its supervisor is a guard per event)"
+                )
             _synth_symbolic(system, plant, spec, json_path, mode, param, out, strict)
             return
         update, stop = _progress()
@@ -439,8 +455,18 @@ def synth(
                     "warning: Graphviz 'dot' not found, SVG diagrams skipped "
                     "(install it, e.g. apt-get install graphviz)"
                 )
+            locs = None
+            if localize:
+                from hshc.synthesis.localization import localize_result
+
+                locs = localize_result(res, update)
             files = output_files(
-                res, source, formats=asked, svg=svg, svg_ok=not wants_svg or has_graphviz()
+                res,
+                source,
+                formats=asked,
+                svg=svg,
+                svg_ok=not wants_svg or has_graphviz(),
+                localization=locs,
             )
             update("writing files")
             groups = [OutputGroup(out, files, command="synth")]
@@ -448,7 +474,7 @@ def synth(
                 groups.append(
                     OutputGroup(
                         json_path.parent,
-                        {json_path.name: dumps(synthesis_json(res))},
+                        {json_path.name: dumps(synthesis_json(res, locs))},
                         manifest=False,
                     )
                 )

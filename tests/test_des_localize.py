@@ -65,7 +65,12 @@ def _tct_localize(plants: list[Automaton], S: Automaton) -> dict[str, Automaton]
             pitct.meet("G", *looped)
         else:
             pitct.selfloop("G", looped[0], [])
-        ws.put(S, "S")
+        # TCT's localize needs a sub-DES of G (else it writes nothing): G x S, with S
+        # self-looped with the plant events it lacks
+        ws.put(S, "S0")
+        lack = [ws.event_number(e, c) for e, c in events.items() if e not in S.events]
+        pitct.selfloop("S1", "S0", lack)
+        pitct.meet("S", "G", "S1")
         locs = [f"LOC{i}" for i in range(len(plants))]
         pitct.localize(locs, "G", "S", names)
         out = {}
@@ -73,7 +78,7 @@ def _tct_localize(plants: list[Automaton], S: Automaton) -> dict[str, Automaton]
         for p, loc in zip(plants, locs, strict=True):
             A = ws.get(loc, result_name=f"TCT_{p.name}")
             ctl = [e for e, c in zip(p.events, p.controllable, strict=True) if c]
-            lost = [e for e in ctl if e not in A.events]
+            lost = [e for e in ctl if e not in A.events and e in S.event_set]
             # TCT drops an own event that only labels selfloops everywhere (always
             # enabled); one S never enables is always disabled
             loops = [e for e in lost if e in used]

@@ -47,8 +47,10 @@ class LocalController:
         The local controller; its alphabet is :attr:`controls` plus :attr:`must_hear`
         plus the agent's own events that change its state.
     controls : tuple of str
-        The agent's controllable events in the supervisor's alphabet (the events it
-        enables and disables), in the supervisor's event order.
+        The agent's controllable events that ``S`` disables somewhere or that change
+        the local controller's state, in the supervisor's event order (an event ``S``
+        never disables and that only labels selfloops is left to the plant and out of
+        the alphabet, as in TCT).
     must_hear : tuple of str
         Events of other agents (or of nobody's listed events) on which the local
         controller changes state: it must be told of them.  In the supervisor's order.
@@ -114,7 +116,9 @@ def localize(
     consistent), so the quotient is a congruence: this is supervisor reduction with an
     event mask.  An event of another agent that only labels selfloops of the quotient
     is dropped from the local controller's alphabet (it never needs to hear it); the
-    remaining foreign events are :attr:`LocalController.must_hear`.
+    remaining foreign events are :attr:`LocalController.must_hear`; an event of the
+    agent itself is dropped too when it only labels selfloops, and one of its
+    controllable events only when, besides, ``S`` never disables it.
 
     The merging is greedy, so the local controllers are small but not minimal (finding
     minimal ones is NP-hard); TCT's ``localize`` uses another order and can differ in
@@ -159,6 +163,7 @@ def localize(
         return out
     E, D, M, T, reached = _control_info(plant, S)
     delta = S.delta()
+    disabled = D[reached].any(axis=0)
     for a, evs in own.items():
         mine = np.array([e in evs for e in S.events], dtype=bool)
         mask = mine & S.controllable
@@ -167,9 +172,10 @@ def localize(
         full = _reduced_quotient(S, cells, E, M, reached, name.format(supervisor=S.name, agent=a))
         moves = np.zeros(S.n_events, dtype=bool)
         moves[full.evt[full.src != full.dst]] = True
-        keep = tuple(e for j, e in enumerate(S.events) if mask[j] or moves[j])
+        free = ~moves & ~disabled  # never disabled, never a move: the plant alone decides
+        ctl = tuple(e for j, e in enumerate(S.events) if mask[j] and not free[j])
+        keep = tuple(e for j, e in enumerate(S.events) if (mask[j] and not free[j]) or moves[j])
         hear = tuple(e for j, e in enumerate(S.events) if moves[j] and not mine[j])
-        ctl = tuple(e for j, e in enumerate(S.events) if mask[j])
         out[a] = LocalController(a, _restricted(S, full, keep), ctl, hear)
     return out
 

@@ -20,6 +20,7 @@ from hshc.export.ads import iter_ads
 from hshc.export.gen import iter_gen
 from hshc.export.yamlfmt import iter_yaml
 
+from .localization import Localization, local_stem, robot_needs
 from .results import EXPLICIT, MonolithicResult, SpecResult, SynthesisResult
 
 __all__ = [
@@ -215,7 +216,12 @@ def _central_section(res: MonolithicResult) -> list[str]:
     return out + [""]
 
 
-def report_text(res: SynthesisResult, source: str = "", notes: Iterable[str] = ()) -> str:
+def report_text(
+    res: SynthesisResult,
+    source: str = "",
+    notes: Iterable[str] = (),
+    localization: list[Localization] | None = None,
+) -> str:
     """The TCT-style ``report.txt`` of a synthesis run.
 
     ``notes`` are lines for a closing ``## Files`` section (files skipped or moved out).
@@ -226,6 +232,8 @@ def report_text(res: SynthesisResult, source: str = "", notes: Iterable[str] = (
         The synthesis result.
     source : str, optional
     notes : Iterable[str], optional
+    localization : list of Localization, optional
+        Local controllers (``hshc synth --localize``), for a ``## Localization`` section.
     """
     head = [f"# hshc {__version__} synthesis report: {res.system} ({res.mode})"]
     if source:
@@ -274,6 +282,8 @@ def report_text(res: SynthesisResult, source: str = "", notes: Iterable[str] = (
                 f"{_yn(r.controllable_as_given)}, nonblocking as given "
                 f"{_yn(r.nonblocking_as_given)}"
             )
+    if localization is not None:
+        lines += _localization_lines(res, localization)
     if res.warnings:
         lines += ["", "## Warnings", ""]
         lines += [f"  WARNING: {w}" for w in res.warnings]
@@ -282,6 +292,81 @@ def report_text(res: SynthesisResult, source: str = "", notes: Iterable[str] = (
         lines += ["", "## Files", ""]
         lines += [f"  {n}" for n in notes]
     return "\n".join(lines).rstrip() + "\n"
+
+
+def _localization_lines(res: SynthesisResult, locs: list[Localization]) -> list[str]:
+    """The ``## Localization`` section: TCT ``localize`` lines per supervisor, then what
+    each robot must hear."""
+    out = [
+        "",
+        "## Localization (Cai & Wonham 2010, TCT localize: one local controller per robot)",
+        "",
+    ]
+    for loc in locs:
+        if loc.skipped is not None:
+            out += [f"  {loc.supervisor}: not localized, {loc.skipped}", ""]
+            continue
+        out.append(f"  {loc.supervisor} on {loc.plant}:")
+        for c in loc.controllers:
+            A = c.automaton
+            out.append(
+                f"    localize           : {A.name} = Localize({loc.plant},{loc.supervisor},"
+                f"{c.agent})  ({A.n_states} states, {A.n_transitions} transitions)"
+            )
+            out.append(f"      controls         : {', '.join(c.controls) or '-'}")
+            out.append(f"      must hear        : {', '.join(c.must_hear) or '-'}")
+        out.append(f"    control-equivalent : {_yn(loc.equivalent)}")
+        out.append("")
+    skipped = sum(loc.skipped is not None for loc in locs)
+    out.append(
+        "  events each robot must receive from the other robots ("
+        + ("all supervisors" if not skipped else f"{len(locs) - skipped} localized supervisors")
+        + "):"
+    )
+    for need in robot_needs(res, locs):
+        heard = "; ".join(
+            f"{who or '(no robot)'}: {', '.join(evs)}" for who, evs in need.hears.items()
+        )
+        out.append(f"    {need.robot:<8} {heard or '-'}")
+    return out
+
+
+def localization_json(res: SynthesisResult, locs: list[Localization]) -> dict[str, Any]:
+    """The ``localization`` key of ``synthesis.json`` (``hshc synth --localize``).
+
+    Parameters
+    ----------
+    res : SynthesisResult
+        The synthesis result.
+    locs : list of Localization
+        Its localization (:func:`~hshc.synthesis.localization.localize_result`).
+    """
+    return {
+        "supervisors": [
+            {
+                "supervisor": loc.supervisor,
+                "plant": loc.plant,
+                "control_equivalent": loc.equivalent,
+                "skipped": loc.skipped,
+                "local": [
+                    {
+                        "robot": c.agent,
+                        "name": c.automaton.name,
+                        "states": c.automaton.n_states,
+                        "transitions": c.automaton.n_transitions,
+                        "controls": list(c.controls),
+                        "must_hear": list(c.must_hear),
+                    }
+                    for c in loc.controllers
+                ],
+            }
+            for loc in locs
+        ],
+        "robots": [
+            {"robot": n.robot, "hears": {k: list(v) for k, v in n.hears.items()}}
+            for n in robot_needs(res, locs)
+        ],
+    }
 
 
 def _size(a: Automaton) -> dict[str, Any]:
@@ -295,7 +380,9 @@ def _witness(r: SpecResult) -> dict[str, Any] | None:
     return {"string": list(c.string), "event": c.event, "state": c.state}
 
 
-def synthesis_json(res: SynthesisResult) -> dict[str, Any]:
+def synthesis_json(
+    res: SynthesisResult, localization: list[Localization] | None = None
+) -> dict[str, Any]:
     """The ``synthesis.json`` document, the same shape for the team and the quick form.
 
     ``schemas/synthesis.schema.json`` describes it; the keys ``components``, ``specs``,
@@ -305,6 +392,8 @@ def synthesis_json(res: SynthesisResult) -> dict[str, Any]:
     ----------
     res : SynthesisResult
         The synthesis result.
+    localization : list of Localization, optional
+        Local controllers (``hshc synth --localize``): adds the ``localization`` key.
     """
     comps = [
         {"name": c.name, "states": c.n_states, "transitions": c.n_transitions, "events": c.n_events}
@@ -369,6 +458,8 @@ def synthesis_json(res: SynthesisResult) -> dict[str, Any]:
     doc["method"] = res.method
     doc["conflict_witness"] = None if res.conflict_witness is None else list(res.conflict_witness)
     doc["checks"] = [c.as_json() for c in res.checks]
+    if localization is not None:
+        doc["localization"] = localization_json(res, localization)
     return doc
 
 
@@ -497,6 +588,7 @@ def output_files(
     draw_limit: int | None = None,
     svg: bool = False,
     svg_ok: bool = True,
+    localization: list[Localization] | None = None,
 ) -> dict[str, Content]:
     """Every file ``hshc synth`` writes for a result, as ``{relative path: content}``.
 
@@ -517,6 +609,10 @@ def output_files(
         With the default formats, also SVG drawings (of supervisors small enough).
     svg_ok : bool
         Whether Graphviz can render SVG; if not, SVG files are skipped with a note.
+    localization : list of Localization, optional
+        Local controllers (``hshc synth --localize``), written as
+        ``local/<supervisor>__<robot>.*`` in the same formats, with a report section
+        and the ``localization`` key of ``synthesis.json``.
 
     Notes
     -----
@@ -571,8 +667,22 @@ def output_files(
                 f"{S.name}DAT.txt: the control data of {S.name} "
                 f"({_n_rows(data):,} states), summarized above"
             )
-    files["report.txt"] = report_text(res, source, notes)
-    files["synthesis.json"] = dumps(synthesis_json(res))
+    for loc in localization or []:
+        for c in loc.controllers:
+            A = c.automaton
+            lf, lskip = _plan(A, asked, draw_limit, svg, svg_ok)
+            notes += lskip
+            note = (
+                f"local controller of {loc.supervisor} for {c.agent} (Cai & Wonham "
+                f"localization); controls {', '.join(c.controls) or 'nothing'}; must hear "
+                f"{', '.join(c.must_hear) or 'nothing'}"
+            )
+            sub = supervisor_files(
+                A, note=note, stem=local_stem(loc.supervisor, c.agent), formats=lf
+            )
+            files.update({f"local/{k}": v for k, v in sub.items()})
+    files["report.txt"] = report_text(res, source, notes, localization)
+    files["synthesis.json"] = dumps(synthesis_json(res, localization))
     return files
 
 

@@ -41,6 +41,78 @@ _WITNESS = {
 }
 
 
+_NAMES: dict[str, Any] = {"type": "array", "items": {"type": "string"}}
+
+_LOCALIZATION: dict[str, Any] = {
+    "type": "object",
+    "description": "Only with 'hshc synth --localize': every supervisor's local "
+    "controllers (one per robot of its local plant; Cai & Wonham 2010, TCT localize) "
+    "and, per robot, the other robots' events it must hear.",
+    "additionalProperties": False,
+    "required": ["supervisors", "robots"],
+    "properties": {
+        "supervisors": {
+            "type": "array",
+            "items": {
+                "type": "object",
+                "additionalProperties": False,
+                "required": ["supervisor", "plant", "control_equivalent", "skipped", "local"],
+                "properties": {
+                    "supervisor": {"type": "string"},
+                    "plant": {"type": "string"},
+                    "control_equivalent": {
+                        "type": ["boolean", "null"],
+                        "description": "The plant under the local controllers has the "
+                        "supervisor's closed and marked language (null: skipped).",
+                    },
+                    "skipped": {"type": ["string", "null"], "description": "Why not localized."},
+                    "local": {
+                        "type": "array",
+                        "items": {
+                            "type": "object",
+                            "additionalProperties": False,
+                            "required": [
+                                "robot",
+                                "name",
+                                "states",
+                                "transitions",
+                                "controls",
+                                "must_hear",
+                            ],
+                            "properties": {
+                                "robot": {"type": "string"},
+                                "name": {"type": "string", "description": "File stem in local/."},
+                                "states": {"type": "integer", "minimum": 0},
+                                "transitions": {"type": "integer", "minimum": 0},
+                                "controls": _NAMES,
+                                "must_hear": _NAMES,
+                            },
+                        },
+                    },
+                },
+            },
+        },
+        "robots": {
+            "type": "array",
+            "items": {
+                "type": "object",
+                "additionalProperties": False,
+                "required": ["robot", "hears"],
+                "properties": {
+                    "robot": {"type": "string"},
+                    "hears": {
+                        "type": "object",
+                        "description": "Other robot -> its events this robot's local "
+                        "controllers change state on.",
+                        "additionalProperties": _NAMES,
+                    },
+                },
+            },
+        },
+    },
+}
+
+
 def synthesis_schema() -> dict[str, Any]:
     """The JSON Schema (draft 2020-12) of the ``synthesis.json`` document.
 
@@ -237,6 +309,7 @@ def synthesis_schema() -> dict[str, Any]:
                     },
                 },
             },
+            "localization": _LOCALIZATION,
         },
     }
 
