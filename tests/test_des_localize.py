@@ -2,11 +2,10 @@
 
 On random plants (each component an agent, its controllable events the ones it
 controls) both tools' local controllers must be control equivalent to the supervisor.
-Local controllers are not unique (the cell merging is greedy in both tools, in different
-orders), so their sizes are only bounded: ours may exceed TCT's by at most
-:data:`SIZE_SLACK` states per controller, and in total over the test at most by
-:data:`TOTAL_SLACK` (what the comparison showed when the tests were written: ours is
-never larger on these plants, see docs/engine.md).
+Local controllers are not unique (the cell merging is greedy in both tools), so their
+sizes are bounded, not compared: ours may have at most :data:`SIZE_SLACK` states more
+than TCT's.  When the test was written, 1,500 random cases here and 300 with plants of
+up to 6 states gave exactly TCT's state counts every time, hence a slack of 0.
 """
 
 from __future__ import annotations
@@ -32,7 +31,7 @@ SETTINGS = settings(
 )
 
 #: how many states a local controller of ours may have beyond TCT's
-SIZE_SLACK = 1
+SIZE_SLACK = 0
 
 
 def _agents(plants: list[Automaton]) -> dict[str, list[str]]:
