@@ -199,3 +199,34 @@ def test_localize_against_tct(ps):
         n, t = loc.automaton.n_states, tct[name].n_states
         event("ours smaller" if n < t else "same size" if n == t else "ours larger")
         assert n <= t + SIZE_SLACK, f"{name}: {n} states, TCT {t}"
+
+
+# --------------------------------------------------------------------------- the paper team
+#: (states per local controller) of ours and of TCT's localize of G x S, the paper team
+#: with 2 UGVs; ours localizes a specification used directly (S_A3, S_B1, S_B2) on its own
+#: few states, TCT needs G x S (a sub-DES of G), hence S_B2's 2 against 3
+PAPER_SIZES = {
+    "S_A1": ([2], [2]),
+    "S_A2": ([2], [2]),
+    "S_A3": ([5, 3, 3], [5, 3, 3]),
+    "S_B1": ([3, 4, 4], [3, 4, 4]),
+    "S_B2": ([2, 2], [3, 3]),
+    "S_B3": ([8, 8], [8, 8]),
+}
+
+
+def test_paper_team_against_tct():
+    from hshc.model import load_system
+    from hshc.synthesis import synthesize
+
+    repo = Path(__file__).resolve().parents[1]
+    res = synthesize(load_system(repo / "models" / "field_team.yaml"), method="explicit")
+    comps = {c.name: c for c in res.components}
+    for r in res.specs:
+        plant = [comps[n] for n in r.local_plant]
+        ours = des.localize(plant, r.supervisor, {c.name: c.events for c in plant})
+        assert des.is_control_equivalent(plant, r.supervisor, ours.values()), r.s_name
+        tct = _tct_localize(plant, r.supervisor)
+        assert des.is_control_equivalent(plant, r.supervisor, tct.values()), r.s_name
+        sizes = ([c.automaton.n_states for c in ours.values()], [a.n_states for a in tct.values()])
+        assert sizes == PAPER_SIZES[r.s_name], r.s_name
