@@ -158,7 +158,7 @@ def localize(
     if S.is_empty:
         for a, evs in own.items():
             ctl = tuple(e for e, c in zip(S.events, S.controllable, strict=True) if c and e in evs)
-            loc = _restricted(S, S.renamed(name.format(supervisor=S.name, agent=a)), ctl)
+            loc = _restricted(S.renamed(name.format(supervisor=S.name, agent=a)), ctl)
             out[a] = LocalController(a, loc, ctl, ())
         return out
     E, D, M, T, reached = _control_info(plant, S)
@@ -176,11 +176,11 @@ def localize(
         ctl = tuple(e for j, e in enumerate(S.events) if mask[j] and not free[j])
         keep = tuple(e for j, e in enumerate(S.events) if (mask[j] and not free[j]) or moves[j])
         hear = tuple(e for j, e in enumerate(S.events) if moves[j] and not mine[j])
-        out[a] = LocalController(a, _restricted(S, full, keep), ctl, hear)
+        out[a] = LocalController(a, _restricted(full, keep), ctl, hear)
     return out
 
 
-def _restricted(S: Automaton, A: Automaton, keep: Iterable[str]) -> Automaton:
+def _restricted(A: Automaton, keep: Iterable[str]) -> Automaton:
     """``A`` over the events ``keep`` only (the dropped events label selfloops only)."""
     keep_set = set(keep)
     idx = [j for j, e in enumerate(A.events) if e in keep_set]
