@@ -253,6 +253,15 @@ def report_text(res: SynthesisResult, source: str = "", notes: Iterable[str] = (
                 "    shortest witness (after it no marked state can be reached): "
                 + (" ".join(res.conflict_witness) or "ε")
             )
+        if res.conflict_specs:
+            lines.append(
+                "  conflicting specifications (a minimal set: without any one of them the "
+                f"rest are nonconflicting): {', '.join(res.conflict_specs)}"
+            )
+            lines.append(
+                "    shortest witness (after it no marked state can be reached): "
+                + (" ".join(res.conflict_specs_witness or ()) or "ε")
+            )
         lines.append(
             f"  modular = centralized (same closed and marked language): "
             f"{_yn(res.modular_equals_centralized)}"
@@ -261,6 +270,11 @@ def report_text(res: SynthesisResult, source: str = "", notes: Iterable[str] = (
             lines.append(
                 f"  centralized supervisor S: {res.central_size[0]} states, "
                 f"{res.central_size[1]} transitions"
+                + (
+                    " (EMPTY: the specifications together admit no nonblocking behaviour)"
+                    if res.central_empty
+                    else ""
+                )
             )
     elif isinstance(res, MonolithicResult):
         c = res.centralized

@@ -287,6 +287,13 @@ class SynthesisResult:
     conflict_witness: tuple[str, ...] | None = None
     form: str = "team"
     central_data: ControlTable | None = None
+    conflict_specs: tuple[str, ...] = ()
+    conflict_specs_witness: tuple[str, ...] | None = None
+
+    @property
+    def central_empty(self) -> bool:
+        """Whether the centralized supervisor was computed and is empty ``(0,0)``."""
+        return self.central_size is not None and self.central_size[0] == 0
 
     @property
     def empty_supervisors(self) -> list[str]:
@@ -302,12 +309,27 @@ class SynthesisResult:
             for s in self.empty_supervisors
         ]
         if not self.nonconflicting and not self.empty_supervisors:
+            if self.mode != "modular":
+                out.append("the supervised plant is blocking")
+            elif self.conflict_specs:
+                w = " ".join(self.conflict_specs_witness or ()) or "ε"
+                out.append(
+                    "the supervised plant is blocking: specifications "
+                    f"{_and(self.conflict_specs)} conflict (a minimal set; after {w} no "
+                    "marked state can be reached)"
+                )
+            else:
+                out.append("the supervised plant is blocking (the supervisors conflict)")
+        if self.central_empty:
+            # the modular closed loop then allows *more* (blocking strings): the
+            # comparison's usual warning would say the opposite of what happened
             out.append(
-                "the supervised plant is blocking (the supervisors conflict)"
-                if self.mode == "modular"
-                else "the supervised plant is blocking"
+                "the specifications together admit no nonblocking behaviour: the "
+                "centralized supervisor S = Supcon(PLANT, "
+                + "&".join(spec_name(r.name) for r in self.specs)
+                + ") is empty (0,0)"
             )
-        if self.modular_equals_centralized is False:
+        elif self.modular_equals_centralized is False:
             out.append("the modular supervisors allow less than the centralized supervisor")
         return out
 
@@ -373,6 +395,11 @@ class MonolithicResult(SynthesisResult):
     def supervisors(self) -> list[Any]:
         """The one supervisor, as a list."""
         return [self.centralized]
+
+
+def _and(names: Sequence[str]) -> str:
+    """``A``, ``A and B``, ``A, B and C``."""
+    return names[0] if len(names) == 1 else f"{', '.join(names[:-1])} and {names[-1]}"
 
 
 def spec_name(name: str) -> str:

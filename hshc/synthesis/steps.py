@@ -180,3 +180,46 @@ def _spec_checks(r: SpecResult, method: str) -> list[Check]:
     )
     out.append(Check("supervisor controllable and nonblocking", r.s_name, True, how))
     return out
+
+
+def _minimal_conflict(
+    plant: Sequence[Automaton], sups: Sequence[Automaton], max_states: int
+) -> tuple[list[int], tuple[str, ...] | None]:
+    """A minimal set of conflicting supervisors (indices into ``sups``) and its witness.
+
+    Deletion-based: each supervisor in turn is dropped when the others still conflict
+    with the plant (their closed loop is blocking, as the nonconflict check decides),
+    so that without any one of those kept the rest are nonconflicting.  The witness is
+    a shortest string of ``plant || kept`` after which no marked state can be reached.
+    Called only when all of ``sups`` conflict; ``plant`` may be the team's components
+    or a quotient's.
+
+    Examples
+    --------
+    >>> G = Automaton.from_lists("G", ["0", "1", "2", "3"], ["a", "b", "c"],
+    ...     [("0", "a", "1"), ("1", "b", "3"), ("0", "b", "2"), ("2", "a", "3"),
+    ...      ("0", "c", "0")], "0", ["3"], ["a", "b", "c"])
+    >>> ab = Automaton.from_lists("AB", ["0", "1", "2"], ["a", "b"],
+    ...     [("0", "a", "1"), ("1", "b", "2")], "0", ["2"], ["a", "b"])
+    >>> ba = Automaton.from_lists("BA", ["0", "1", "2"], ["a", "b"],
+    ...     [("0", "b", "1"), ("1", "a", "2")], "0", ["2"], ["a", "b"])
+    >>> free = Automaton.from_lists("C", ["0"], ["c"], [("0", "c", "0")], "0", ["0"], ["c"])
+    >>> _minimal_conflict([G], [free, ab, ba], 1000)
+    ([1, 2], ())
+    """
+    from hshc.des import blocking_witness
+
+    def loop(keep: list[int]) -> Automaton:
+        return sync(*plant, *(sups[j] for j in keep), max_states=max_states, state_names=False)
+
+    def conflict(keep: list[int]) -> bool:
+        L = loop(keep)
+        return not L.is_empty and not is_nonblocking(L)
+
+    keep = list(range(len(sups)))
+    for i in range(len(sups)):
+        rest = [j for j in keep if j != i]
+        if rest and conflict(rest):
+            keep = rest
+    L = loop(keep)
+    return keep, None if L.is_empty else blocking_witness(L)

@@ -46,7 +46,7 @@ from .results import (
     supervisor_name,
     theorem_condition,
 )
-from .steps import _one_spec, _spec_checks, _upper
+from .steps import _minimal_conflict, _one_spec, _spec_checks, _upper
 
 __all__ = ["modular_symmetric", "reducible_groups", "symmetry_method"]
 
@@ -261,6 +261,29 @@ def modular_symmetric(
             "nonconflicting", f"PLANT,{sups}", nonconf, f"{method}, composed step by step", witness
         )
     )
+    culprits: tuple[str, ...] = ()
+    culprit_witness = None
+    if raw is not None and len(qsups) > 1:
+        progress("finding a minimal set of conflicting specifications")
+        keep, qw = _minimal_conflict([qplant], qsups, max_states)
+        culprits = tuple(results[j].name for j in keep)
+        culprit_witness = None if qw is None else concretize(qw, groups)
+        kept = ",".join(results[j].s_name for j in keep)
+        log.append(
+            f"false = Nonconflict(PLANT,{kept})  minimal: without any one of them the "
+            "rest are nonconflicting"
+        )
+        if len(keep) < len(qsups):
+            checks.append(
+                Check(
+                    "nonconflicting",
+                    f"PLANT,{kept}",
+                    False,
+                    f"{method}; a minimal conflicting set (without any one of them the "
+                    "rest are nonconflicting)",
+                    culprit_witness,
+                )
+            )
     central, equal, csize = None, None, None
     why_not = theorem_condition(components, specs)
     if nonconf and not why_not:
@@ -307,4 +330,6 @@ def modular_symmetric(
         groups=list(groups),
         central_size=csize,
         conflict_witness=witness,
+        conflict_specs=culprits,
+        conflict_specs_witness=culprit_witness,
     )

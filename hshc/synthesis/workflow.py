@@ -45,7 +45,16 @@ from .results import (
     supervisor_name,
     theorem_condition,
 )
-from .steps import _check_names, _Log, _one_spec, _plant_lines, _quiet, _size, _spec_checks
+from .steps import (
+    _check_names,
+    _Log,
+    _minimal_conflict,
+    _one_spec,
+    _plant_lines,
+    _quiet,
+    _size,
+    _spec_checks,
+)
 from .symmetric import modular_symmetric, reducible_groups
 
 if TYPE_CHECKING:
@@ -196,6 +205,27 @@ def _modular_explicit(
             witness,
         )
     )
+    culprits: tuple[str, ...] = ()
+    culprit_witness = None
+    if witness is not None and len(sups) > 1:
+        progress("finding a minimal set of conflicting specifications")
+        keep, culprit_witness = _minimal_conflict(components, sups, max_states)
+        culprits = tuple(results[j].name for j in keep)
+        log.append(
+            f"false = Nonconflict(PLANT,{','.join(results[j].s_name for j in keep)})  "
+            "minimal: without any one of them the rest are nonconflicting"
+        )
+        if len(keep) < len(sups):
+            checks.append(
+                Check(
+                    "nonconflicting",
+                    "PLANT," + ",".join(results[j].s_name for j in keep),
+                    False,
+                    f"{EXPLICIT}; a minimal conflicting set (without any one of them "
+                    "the rest are nonconflicting)",
+                    culprit_witness,
+                )
+            )
     central, equal = None, None
     if centralized:
         progress(f"computing the centralized supervisor over {plant.n_states:,} plant states")
@@ -230,6 +260,8 @@ def _modular_explicit(
         checks=checks,
         central_size=None if central is None else (central.n_states, central.n_transitions),
         conflict_witness=witness,
+        conflict_specs=culprits,
+        conflict_specs_witness=culprit_witness,
     )
 
 
