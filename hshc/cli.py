@@ -355,6 +355,16 @@ def synth(
     svg: Annotated[
         bool, typer.Option("--svg", help="Also render the diagrams as SVG (needs Graphviz).")
     ] = False,
+    svg_budget: Annotated[
+        float,
+        typer.Option(
+            "--svg-budget",
+            metavar="SECONDS",
+            help="Time each SVG layout may take: dot first, then the faster sfdp (straight "
+            "edges; at once above 1,000 edges); a drawing over budget with both is skipped "
+            "with a warning.",
+        ),
+    ] = 10.0,
     method: Annotated[
         Method,
         typer.Option(
@@ -402,6 +412,8 @@ def synth(
     with _user_errors():
         if limit < 1:
             raise _Fail(f"--max-states {limit}: must be at least 1")
+        if not svg_budget > 0:
+            raise _Fail(f"--svg-budget {svg_budget:g}: must be more than 0 seconds")
         for target in (out, *([json_path] if json_path else [])):
             _check_writable(target, folder=target is out)
         asked = _parse_formats(formats)
@@ -439,8 +451,16 @@ def synth(
                     "warning: Graphviz 'dot' not found, SVG diagrams skipped "
                     "(install it, e.g. apt-get install graphviz)"
                 )
+            skipped: list[str] = []
             files = output_files(
-                res, source, formats=asked, svg=svg, svg_ok=not wants_svg or has_graphviz()
+                res,
+                source,
+                formats=asked,
+                svg=svg,
+                svg_ok=not wants_svg or has_graphviz(),
+                svg_budget=svg_budget,
+                progress=update,
+                warnings=skipped,
             )
             update("writing files")
             groups = [OutputGroup(out, files, command="synth")]
@@ -455,7 +475,7 @@ def synth(
             publish_set(groups, inputs, progress=update)
         finally:
             stop()
-    for w in res.warnings:
+    for w in [*res.warnings, *skipped]:
         _err(f"warning: {w}")
     typer.echo(f"wrote {len(files)} files to {out}")
     if strict and res.warnings:

@@ -10,11 +10,19 @@
 
 from __future__ import annotations
 
-import pytest
+from pathlib import Path
 
+import pytest
+from typer.testing import CliRunner
+
+from hshc.cli import app
 from hshc.des import Automaton
-from hshc.synthesis import SpecInput, modular, synthesis_json
+from hshc.export import DotTimeoutError, has_graphviz, render_within, to_dot
+from hshc.model import load_system
+from hshc.synthesis import SpecInput, modular, output_files, synthesis_json, synthesize
 from hshc.synthesis.report import report_text
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def two_ways() -> Automaton:
@@ -106,3 +114,58 @@ def test_no_minimal_set_when_nonconflicting():
     r = modular("ok", [two_ways()], [SpecInput("H_AB", order("a", "b"))])
     assert r.nonconflicting and r.conflict_specs == () and r.conflict_specs_witness is None
     assert "conflicting specifications" not in report_text(r)
+
+
+# ------------------------------------------------------------------ item 5: drawings
+needs_dot = pytest.mark.skipif(not has_graphviz(), reason="Graphviz is not installed")
+FACTORY = ROOT / "models/factory/factory.yaml"
+
+
+@needs_dot
+def test_render_within_a_tiny_budget_times_out():
+    text = to_dot(two_ways())
+    with pytest.raises(DotTimeoutError, match="ran longer than"):
+        render_within(text, "svg", 1e-6)
+    data, layout = render_within(text, "svg", 60.0)
+    assert layout == "dot" and b"<svg" in data
+
+
+@needs_dot
+def test_large_drawings_go_straight_to_the_fast_layout(monkeypatch):
+    import hshc.export.dot as dot
+
+    monkeypatch.setattr(dot, "FAST_LAYOUT_EDGES", 0)
+    data, layout = dot.render_within(to_dot(two_ways()), "svg", 60.0)
+    assert layout == "sfdp" and b"<svg" in data
+    res = synthesize(load_system(FACTORY))
+    files = output_files(res, svg=True, svg_budget=60.0)
+    assert "S_Buffer.svg: laid out with sfdp (straight edges)" in files["report.txt"]
+    assert "<svg" in files["S_Buffer.svg"]  # type: ignore[operator]
+
+
+@needs_dot
+def test_a_drawing_over_budget_is_skipped_with_a_warning_and_no_file(tmp_path):
+    res = synthesize(load_system(FACTORY))
+    said: list[str] = []
+    warned: list[str] = []
+    files = output_files(res, svg=True, svg_budget=1e-6, progress=said.append, warnings=warned)
+    assert not any(k.endswith(".svg") for k in files)
+    assert "S_Buffer.dot" in files  # the DOT text is still written
+    assert said[0].startswith("drawing 1/") and "(8 states, 13 transitions)" in " ".join(said)
+    assert (
+        "S_Buffer.svg not written: its layout ran over the drawing budget of 1e-06 s "
+        "(8 states, 13 transitions)"
+    ) in warned[0]
+    assert warned[0] in files["report.txt"]  # type: ignore[operator]
+    # the command: a warning on stderr, no .svg (nor a partial one) in the folder
+    out = tmp_path / "out"
+    r = CliRunner().invoke(
+        app, ["synth", str(FACTORY), "--out", str(out), "--svg", "--svg-budget", "0.000001"]
+    )
+    assert r.exit_code == 0, r.output
+    assert "warning: S_Buffer.svg not written: its layout ran over" in r.output
+    left = sorted(p.name for p in out.rglob("*"))
+    assert not any(".svg" in n or "stage" in n for n in left), left
+    assert "S_Buffer.dot" in left
+    r = CliRunner().invoke(app, ["synth", str(FACTORY), "--out", str(out), "--svg-budget", "0"])
+    assert r.exit_code == 2 and "--svg-budget 0: must be more than 0 seconds" in r.output

@@ -7,12 +7,21 @@ events) as Graphviz DOT text.
 """
 
 from hshc.export.ads import AdsFormatError, read_ads, read_pitct_des, save_ads, write_ads
-from hshc.export.dot import DotRenderError, has_graphviz, render, render_bytes, to_dot
+from hshc.export.dot import (
+    DotRenderError,
+    DotTimeoutError,
+    has_graphviz,
+    render,
+    render_bytes,
+    render_within,
+    to_dot,
+)
 from hshc.export.gen import GenFormatError, read_gen, save_gen, write_gen
 
 __all__ = [
     "AdsFormatError",
     "DotRenderError",
+    "DotTimeoutError",
     "GenFormatError",
     "read_ads",
     "read_gen",
@@ -20,6 +29,7 @@ __all__ = [
     "has_graphviz",
     "render",
     "render_bytes",
+    "render_within",
     "save_ads",
     "save_gen",
     "to_dot",

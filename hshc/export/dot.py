@@ -10,17 +10,39 @@ from __future__ import annotations
 
 import os
 import shutil
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 
 from hshc.des.automaton import Automaton
 from hshc.errors import HshcError
 
-__all__ = ["DotRenderError", "to_dot", "render", "render_bytes", "has_graphviz"]
+__all__ = [
+    "DotRenderError",
+    "DotTimeoutError",
+    "FAST_LAYOUT",
+    "FAST_LAYOUT_EDGES",
+    "to_dot",
+    "render",
+    "render_bytes",
+    "render_within",
+    "has_graphviz",
+]
+
+#: The fallback layout of a drawing ``dot`` cannot lay out within its budget: ``sfdp``
+#: (force-directed, multilevel) with straight edges; on the 606-state, 5,962-edge
+#: S_B3 of a 5-robot team it takes about 4 s where ``dot`` takes more than 6 minutes.
+FAST_LAYOUT = ("sfdp", "-Goverlap=scale", "-Gsplines=line")
+#: Drawings with more edges than this go straight to :data:`FAST_LAYOUT` (``dot``'s
+#: crossing minimization grows much faster than linearly in the edges).
+FAST_LAYOUT_EDGES = 1_000
 
 
 class DotRenderError(HshcError, RuntimeError):
     """Graphviz is missing or failed to render a drawing."""
+
+
+class DotTimeoutError(DotRenderError):
+    """A Graphviz layout ran longer than its time budget (the program was killed)."""
 
 
 def _q(s: str) -> str:
@@ -120,7 +142,9 @@ def to_dot(
     return "\n".join(lines) + "\n"
 
 
-def render_bytes(dot_text: str, fmt: str) -> bytes:
+def render_bytes(
+    dot_text: str, fmt: str, *, timeout: float | None = None, layout: Sequence[str] = ("dot",)
+) -> bytes:
     """Render DOT text with Graphviz (through the ``graphviz`` package) in format ``fmt``.
 
     Parameters
@@ -129,16 +153,22 @@ def render_bytes(dot_text: str, fmt: str) -> bytes:
         DOT text, e.g. from :func:`to_dot`.
     fmt : str
         Any Graphviz output format (``"svg"``, ``"png"``, ``"pdf"``...).
+    timeout : float, optional
+        Seconds the layout may take; the program is killed beyond them.
+    layout : sequence of str
+        The Graphviz program and its options (``("dot",)``; :data:`FAST_LAYOUT`).
 
     Raises
     ------
     DotRenderError
-        The format is unknown, Graphviz's ``dot`` program is not installed, or it
-        rejected the input.
+        The format is unknown, the Graphviz program is not installed, or it rejected
+        the input.
+    DotTimeoutError
+        The layout ran longer than ``timeout`` (nothing is returned, nothing written).
 
     Notes
     -----
-    ``dot`` runs in a private temporary folder, removed afterwards: some formats
+    The program runs in a private temporary folder, removed afterwards: some formats
     (``vrml`` writes a ``nodeN.png`` per node) write side files into the current
     folder, and none of them may land in the user's.
     """
@@ -152,20 +182,71 @@ def render_bytes(dot_text: str, fmt: str) -> bytes:
             f"unknown Graphviz format {fmt!r}; expected one of "
             f"{', '.join(sorted(graphviz.FORMATS))}"
         )
-    exe = shutil.which("dot")
+    prog, *opts = layout
+    exe = shutil.which(prog)
     if exe is None:
         raise DotRenderError(
-            "Graphviz's 'dot' program was not found on PATH; install graphviz "
+            f"Graphviz's {prog!r} program was not found on PATH; install graphviz "
             "(e.g. 'apt-get install graphviz' or 'brew install graphviz')"
         )
     with tempfile.TemporaryDirectory(prefix="hshc-dot-") as cwd:
-        r = subprocess.run(
-            [exe, f"-T{fmt}"], input=dot_text.encode("utf-8"), capture_output=True, cwd=cwd
-        )
+        try:
+            r = subprocess.run(
+                [exe, *opts, f"-T{fmt}"],
+                input=dot_text.encode("utf-8"),
+                capture_output=True,
+                cwd=cwd,
+                timeout=timeout,
+            )
+        except subprocess.TimeoutExpired:  # run() has killed and reaped it
+            raise DotTimeoutError(
+                f"{prog} -T{fmt} ran longer than {timeout:g} s and was stopped"
+            ) from None
     if r.returncode != 0:
         err = r.stderr.decode("utf-8", "replace").strip()
-        raise DotRenderError(f"dot -T{fmt} failed (exit {r.returncode}): {err}")
+        raise DotRenderError(f"{prog} -T{fmt} failed (exit {r.returncode}): {err}")
     return r.stdout
+
+
+def render_within(
+    dot_text: str, fmt: str, budget: float, *, edges: int | None = None
+) -> tuple[bytes, str]:
+    """Render within a time budget: ``dot``, then the fast layout if ``dot`` runs over.
+
+    Each layout gets ``budget`` seconds, so a drawing takes at most twice that.  A
+    drawing of more than :data:`FAST_LAYOUT_EDGES` edges goes straight to
+    :data:`FAST_LAYOUT`, with no second try.
+
+    Parameters
+    ----------
+    dot_text : str
+        DOT text, e.g. from :func:`to_dot`.
+    fmt : str
+        A Graphviz output format.
+    budget : float
+        Seconds each layout may take.
+    edges : int, optional
+        The drawing's edges (by default counted in ``dot_text``).
+
+    Returns
+    -------
+    (bytes, str)
+        The drawing and the program that laid it out (``dot`` or ``sfdp``).
+
+    Raises
+    ------
+    DotTimeoutError
+        Every layout tried ran over the budget.
+    DotRenderError
+        See :func:`render_bytes`.
+    """
+    n = dot_text.count("->") if edges is None else edges
+    if n <= FAST_LAYOUT_EDGES:
+        try:
+            return render_bytes(dot_text, fmt, timeout=budget), "dot"
+        except DotTimeoutError:
+            pass  # the fast layout, with its own budget
+    return render_bytes(dot_text, fmt, timeout=budget, layout=FAST_LAYOUT), FAST_LAYOUT[0]
 
 
 def render(dot_text: str, fmt: str, out_path: str | os.PathLike[str]) -> Path:

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Callable, Iterable, Iterator, Mapping
+from dataclasses import dataclass
 from functools import partial
 from typing import Any
 
@@ -453,10 +454,81 @@ def supervisor_files(
         if "dot" in fmts:
             out[f"{stem}.dot"] = dot
         if "svg" in fmts:
-            from hshc.export import render_bytes
-
-            out[f"{stem}.svg"] = _stream(lambda: [render_bytes(dot, "svg")])
+            out[f"{stem}.svg"] = _Drawing(dot, f"{stem}.svg", S.n_states, S.n_transitions)
     return out
+
+
+@dataclass(frozen=True)
+class _Drawing:
+    """An SVG drawing still to render: callable as streamed content (no time limit), or
+    rendered within a budget by :func:`_draw_all`."""
+
+    dot: str
+    file: str
+    states: int
+    transitions: int
+
+    def __call__(self) -> list[bytes]:
+        from hshc.export import render_bytes
+
+        return [render_bytes(self.dot, "svg")]
+
+    @property
+    def size(self) -> str:
+        return f"{self.states:,} states, {self.transitions:,} transitions"
+
+
+def _draw_all(
+    files: dict[str, Content],
+    budget: float,
+    progress: Callable[[str], None],
+    warnings: list[str],
+) -> list[str]:
+    """Render every :class:`_Drawing` of ``files`` within ``budget`` seconds per layout.
+
+    A drawing ``dot`` cannot lay out in time is redrawn with the fast layout
+    (:func:`hshc.export.render_within`); one that runs over with it too is dropped from
+    ``files`` (so no file, and no half-written one) and a warning is appended to
+    ``warnings``.  Two drawings are laid out at a time.  Returns the report's notes.
+    """
+    from concurrent.futures import ThreadPoolExecutor
+
+    from hshc.export import DotTimeoutError, render_within
+
+    todo = [(k, v) for k, v in files.items() if isinstance(v, _Drawing)]
+    if not todo:
+        return []
+
+    def draw(job: tuple[int, tuple[str, _Drawing]]) -> tuple[str, bytes | None, str]:
+        i, (key, d) = job
+        progress(f"drawing {i}/{len(todo)}: {d.file} ({d.size})")
+        try:
+            data, layout = render_within(d.dot, "svg", budget, edges=d.transitions)
+        except DotTimeoutError:
+            return key, None, ""
+        return key, data, layout
+
+    notes = []
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        for key, data, layout in pool.map(draw, enumerate(todo, 1)):
+            d = files[key]
+            assert isinstance(d, _Drawing)
+            if data is None:
+                del files[key]
+                msg = (
+                    f"{key} not written: its layout ran over the drawing budget of "
+                    f"{budget:g} s ({d.size}); raise it with --svg-budget SECONDS"
+                )
+                warnings.append(msg)
+                notes.append(msg)
+                continue
+            files[key] = data.decode("utf-8")
+            if layout != "dot":
+                notes.append(
+                    f"{key}: laid out with {layout} (straight edges), faster than dot "
+                    f"for its size ({d.size})"
+                )
+    return notes
 
 
 def _plan(
@@ -511,6 +583,9 @@ def output_files(
     draw_limit: int | None = None,
     svg: bool = False,
     svg_ok: bool = True,
+    svg_budget: float | None = None,
+    progress: Callable[[str], None] | None = None,
+    warnings: list[str] | None = None,
 ) -> dict[str, Content]:
     """Every file ``hshc synth`` writes for a result, as ``{relative path: content}``.
 
@@ -531,6 +606,16 @@ def output_files(
         With the default formats, also SVG drawings (of supervisors small enough).
     svg_ok : bool
         Whether Graphviz can render SVG; if not, SVG files are skipped with a note.
+    svg_budget : float, optional
+        Render the SVG drawings here, each layout within this many seconds: ``dot``,
+        then (or, above :data:`hshc.export.dot.FAST_LAYOUT_EDGES` edges, only) the
+        faster ``sfdp``; a drawing over budget with both is not written, and the
+        report and ``warnings`` say so.  By default SVG content is rendered, without
+        a time limit, when the file is written.
+    progress : callable, optional
+        Told ``drawing i/n: FILE (N states, M transitions)`` as each drawing starts.
+    warnings : list, optional
+        Receives a line for every drawing skipped.
 
     Notes
     -----
@@ -585,6 +670,13 @@ def output_files(
                 f"{S.name}DAT.txt: the control data of {S.name} "
                 f"({_n_rows(data):,} states), summarized above"
             )
+    if svg_budget is not None:
+        notes += _draw_all(
+            files,
+            svg_budget,
+            progress or (lambda _m: None),
+            [] if warnings is None else warnings,
+        )
     files["report.txt"] = report_text(res, source, notes)
     files["synthesis.json"] = dumps(synthesis_json(res))
     return files
