@@ -116,6 +116,23 @@ def test_no_minimal_set_when_nonconflicting():
     assert "conflicting specifications" not in report_text(r)
 
 
+# ------------------------------------------------------------------ item 4b
+def test_role_bound_to_a_group_fires_on_any_member():
+    sysm = load_system(ROOT / "models/factory/factory.yaml", {"n_m2": "2"})
+    assert [s.roles for s in sysm.specs] == [(("m2", ("m2_1", "m2_2")),)]
+    for mode in ("modular", "monolithic"):
+        text = report_text(synthesize(sysm, mode=mode))
+        assert (
+            "  role m2 -> any of m2_1, m2_2: a transition on m2.start fires on whichever "
+            "member's event comes first (m2_1.start or m2_2.start), and so for every m2.* "
+            "event\n"
+        ) in text, mode
+    # a role bound to one instance (m1, and m2 -> all with n_m2 = 1) gets no such line
+    one = load_system(ROOT / "models/factory/factory.yaml")
+    assert [s.roles for s in one.specs] == [()]
+    assert "  role " not in report_text(synthesize(one))
+
+
 # ------------------------------------------------------------------ item 5: drawings
 needs_dot = pytest.mark.skipif(not has_graphviz(), reason="Graphviz is not installed")
 FACTORY = ROOT / "models/factory/factory.yaml"

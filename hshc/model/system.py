@@ -13,7 +13,7 @@ from __future__ import annotations
 import os
 import re
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -58,6 +58,9 @@ class Spec:
         The specification file.
     layout : DataLayout or None
         With variables: which location and valuation each state of ``automaton`` is.
+    roles : tuple of (str, tuple of str)
+        Every role bound to more than one instance (a group, ``all``) and its members:
+        a transition on ``role.e`` fires on any member's ``e``.
     """
 
     name: str
@@ -65,6 +68,7 @@ class Spec:
     policies: tuple[str, ...]
     source: Path
     layout: DataLayout | None = None
+    roles: tuple[tuple[str, tuple[str, ...]], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -567,8 +571,9 @@ class _Builder:
             for g in expansion.get(t.event, [])
         ]
         initial = next(s.name for s in spec.file.states if s.initial)
+        roles = tuple((r, tuple(m)) for r, m in sorted(binding.items()) if len(m) > 1)
         if spec.data is not None:
-            return self.data_spec(name, spec, expansion, events, sfile)
+            return replace(self.data_spec(name, spec, expansion, events, sfile), roles=roles)
         try:
             a = Automaton.from_lists(
                 name,
@@ -583,7 +588,7 @@ class _Builder:
         except AutomatonError as err:
             sfile.add((1, 1), f"bound as {name!r}: {err}")
             a = Automaton.from_lists(name, [initial], [], [], initial)
-        return Spec(name, a, spec.policies, spec.path)
+        return Spec(name, a, spec.policies, spec.path, roles=roles)
 
     def data_spec(
         self,

@@ -21,7 +21,7 @@ from hshc.export.ads import iter_ads
 from hshc.export.gen import iter_gen
 from hshc.export.yamlfmt import iter_yaml
 
-from .results import EXPLICIT, MonolithicResult, SpecResult, SynthesisResult
+from .results import EXPLICIT, MonolithicResult, SpecResult, SpecVerdict, SynthesisResult
 
 __all__ = [
     "CONTROL_ROWS_IN_REPORT",
@@ -140,8 +140,9 @@ def _spec_section(r: SpecResult, mode: str) -> list[str]:
         f"  specification   : {r.spec.name}  ({r.spec.n_states} states, "
         f"{r.spec.n_transitions} transitions, {r.spec.n_events} events)",
         f"  method          : {r.method}",
-        f"  controllable as given : {_yn(r.controllable_as_given)}",
     ]
+    out += _role_lines(r)
+    out.append(f"  controllable as given : {_yn(r.controllable_as_given)}")
     if r.counterexample is not None:
         c = r.counterexample
         s = " ".join(c.string) if c.string else "ε (at the start)"
@@ -183,6 +184,25 @@ def _spec_section(r: SpecResult, mode: str) -> list[str]:
         ]
     out += data_lines
     out.append("")
+    return out
+
+
+def _role_lines(r: SpecVerdict) -> list[str]:
+    """``role ugv -> any of ugv1, ugv2: ...`` for every role bound to several instances."""
+    out = []
+    for role, members in r.roles:
+        first = members[0] + "."
+        local = next((e[len(first) :] for e in r.spec.events if e.startswith(first)), None)
+        head = f"  role {role} -> any of {_names(list(members))}"
+        if local is None:
+            out.append(f"{head}: its transitions fire on any member's event")
+            continue
+        alts = " or ".join(f"{m}.{local}" for m in members[:3])
+        more = f" or ... ({len(members)} members)" if len(members) > 3 else ""
+        out.append(
+            f"{head}: a transition on {role}.{local} fires on whichever member's event "
+            f"comes first ({alts}{more}), and so for every {role}.* event"
+        )
     return out
 
 

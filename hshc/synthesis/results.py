@@ -195,6 +195,9 @@ class SpecVerdict:
     used : str
         How the specification is enforced; a monolithic run enforces every one through
         its single supcon (``synthesis.json`` ``specs[].used``).
+    roles : tuple of (str, tuple of str)
+        Roles of the specification bound to several instances (a group, ``all``) and
+        their members (:attr:`hshc.model.Spec.roles`); the report explains them.
     """
 
     name: str
@@ -207,6 +210,7 @@ class SpecVerdict:
     counterexample: Counterexample | None
     method: str = EXPLICIT
     used: str = "supcon"
+    roles: tuple[tuple[str, tuple[str, ...]], ...] = ()
 
     @property
     def k_name(self) -> str:

@@ -526,12 +526,30 @@ def synthesize(
     """
     specs = [SpecInput(s.name, s.automaton, tuple(s.policies)) for s in system.specs]
     chosen = mode or system.mode
+    res: ModularResult | MonolithicResult
     if chosen == "monolithic":
-        return monolithic(
+        res = monolithic(
             system.name, system.components, specs, max_states=max_states, progress=progress
         )
-    if chosen != "modular":
+    elif chosen != "modular":
         raise SynthesisError(f"mode {chosen!r}: expected 'modular' or 'monolithic'")
+    else:
+        res = _modular_of(system, specs, max_states, progress, reduce, centralized, method)
+    roles = {s.name: s.roles for s in system.specs}
+    for r in res.specs:
+        r.roles = roles.get(r.name, ())
+    return res
+
+
+def _modular_of(
+    system: System,
+    specs: list[SpecInput],
+    max_states: int,
+    progress: Progress,
+    reduce: bool,
+    centralized: bool,
+    method: str,
+) -> ModularResult:
     return modular(
         system.name,
         system.components,
