@@ -602,3 +602,66 @@ def test_doc_example_output_is_what_the_review_prints(repo):
     for line in example.splitlines():
         if line != "...":
             assert line in res.output.splitlines(), line
+
+
+# ------------------------------------------------------------------ issue 29, item 4c
+def test_new_conflict_shows_the_blocking_witness_and_the_minimal_set(pair):
+    base, head = pair
+    add_starve(head)
+    r = review(str(base), str(head))
+    assert r.new_conflict == ((), ("Buffer", "Starve"))
+    md, txt = review_markdown(r), review_text(r)
+    assert (
+        "> - nonconflicting: yes → no\n"
+        ">   - shortest witness of the conflict (after it no marked state can be reached): "
+        "`(empty string)`\n"
+        ">   - conflicting specifications (a minimal set: without any one of them the rest "
+        "are nonconflicting): Buffer, Starve\n"
+    ) in md
+    assert (
+        "  nonconflicting: yes -> no\n"
+        "    shortest witness of the conflict (after it no marked state can be reached): "
+        "(empty string)\n"
+    ) in txt
+    # no new conflict, no witness line
+    assert review(str(base), str(base)).new_conflict is None
+
+
+def test_renamed_spec_is_recognised(pair):
+    base, head = pair
+    edit(head, SYSTEM, "{name: Buffer,", "{name: Store,")
+    r = review(str(base), str(head))
+    assert [(m.kind, m.removed, m.added) for m in r.moves] == [("renamed", "Buffer", ("Store",))]
+    md, txt = review_markdown(r), review_text(r)
+    assert "Recognised: Buffer was renamed Store (same language)." in md
+    assert "| Buffer | POL1, POL2 | renamed to Store |" in md
+    assert "| Store | POL1, POL2 | renamed from Buffer |" in md
+    assert "  recognised: Buffer was renamed Store (same language)\n" in txt
+    assert r.exit_code == 0 and not r.behaviour.changed
+
+
+def test_split_spec_is_recognised(pair):
+    base, head = pair
+    for f in ("no_overflow.yaml", "no_underflow.yaml"):
+        shutil.copy(DATA / f, head / "specs/factory" / f)
+    edit(
+        head,
+        SYSTEM,
+        "  - {name: Buffer, file: ../../specs/factory/buffer.yaml, bind: {m1: m1, m2: all}}\n",
+        "  - {name: NoOverflow, file: ../../specs/factory/no_overflow.yaml, "
+        "bind: {m1: m1, m2: all}}\n"
+        "  - {name: NoUnderflow, file: ../../specs/factory/no_underflow.yaml, "
+        "bind: {m1: m1, m2: all}}\n",
+    )
+    r = review(str(base), str(head))
+    assert [(m.kind, m.removed, m.added, m.same_language) for m in r.moves] == [
+        ("split", "Buffer", ("NoOverflow", "NoUnderflow"), True)
+    ]
+    md, txt = review_markdown(r), review_text(r)
+    assert (
+        "Recognised: Buffer was split into NoOverflow and NoUnderflow (together the same language)."
+    ) in md
+    assert "| Buffer | POL1, POL2 | split into NoOverflow, NoUnderflow |" in md
+    assert "### NoUnderflow (POL1): split from Buffer" in md
+    assert "  recognised: Buffer was split into NoOverflow and NoUnderflow" in txt
+    assert not r.behaviour.changed

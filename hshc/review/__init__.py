@@ -22,6 +22,7 @@ _EXPORTS = {
     "Review": "changes",
     "ReviewInputError": "sources",
     "SpecReview": "changes",
+    "SpecMove": "changes",
     "SpecSide": "changes",
     "VerdictChange": "changes",
     "Version": "changes",

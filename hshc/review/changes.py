@@ -10,6 +10,7 @@ renamed states, reordered transitions, reformatted YAML -- report no behaviour c
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
@@ -27,6 +28,7 @@ __all__ = [
     "VerdictChange",
     "SpecSide",
     "SpecReview",
+    "SpecMove",
     "ComponentReview",
     "Review",
     "compare",
@@ -266,6 +268,70 @@ class SpecReview:
 
 
 @dataclass(frozen=True)
+class SpecMove:
+    """A removed spec recognised among the added ones: renamed, or split in two.
+
+    Attributes
+    ----------
+    kind : {'renamed', 'split'}
+        ``renamed``: one added spec has the removed one's alphabet and languages.
+        ``split``: two added specs together cover its events and its policies.
+    removed : str
+    added : tuple of str
+        The new name, or the two specs it was split into.
+    same_language : bool
+        Whether the added specs together (their product) have the removed spec's
+        languages: always for a rename; for a split, whether nothing was lost or added.
+    """
+
+    kind: str
+    removed: str
+    added: tuple[str, ...]
+    same_language: bool
+
+
+def _moves(specs: Sequence[SpecReview], max_states: int) -> list[SpecMove]:
+    """Renamed and split specs among the removed and added ones, removed names sorted."""
+    gone = [s for s in specs if s.status == "removed" and s.base is not None]
+    new = {s.name: s.head for s in specs if s.status == "added" and s.head is not None}
+    out: list[SpecMove] = []
+    for s in gone:
+        b = s.base
+        assert b is not None
+        same = next(
+            (
+                n
+                for n, h in new.items()
+                if h.spec.event_set == b.spec.event_set and language_equal(b.spec, h.spec)
+            ),
+            None,
+        )
+        if same is not None:
+            del new[same]
+            out.append(SpecMove("renamed", s.name, (same,), True))
+    for s in gone:
+        b = s.base
+        assert b is not None
+        if any(m.removed == s.name for m in out):
+            continue
+        for n1, n2 in itertools.combinations(sorted(new), 2):
+            h1, h2 = new[n1], new[n2]
+            if not (
+                b.spec.event_set <= h1.spec.event_set | h2.spec.event_set
+                and set(b.policies) <= set(h1.policies) | set(h2.policies)
+                and b.spec.event_set & h1.spec.event_set
+                and b.spec.event_set & h2.spec.event_set
+            ):
+                continue
+            both = sync(h1.spec, h2.spec, max_states=max_states, state_names=False)
+            equal = both.event_set == b.spec.event_set and language_equal(both, b.spec)
+            del new[n1], new[n2]
+            out.append(SpecMove("split", s.name, (n1, n2), equal))
+            break
+    return out
+
+
+@dataclass(frozen=True)
 class ComponentReview:
     """How one plant component (robot instance) changed.
 
@@ -325,6 +391,8 @@ class Review:
         Team verdicts that changed.
     k : int
         Most witnesses listed per direction.
+    moves : list of SpecMove
+        Removed specs recognised among the added ones (renamed, split).
     """
 
     base: Version
@@ -334,6 +402,26 @@ class Review:
     behaviour: Difference
     verdicts: list[VerdictChange]
     k: int
+    moves: list[SpecMove] = field(default_factory=list)
+
+    @property
+    def new_conflict(self) -> tuple[tuple[str, ...], tuple[str, ...]] | None:
+        """When nonconflicting went yes -> no: the head's shortest blocking witness and
+        its minimal set of conflicting specifications (may be empty), else None."""
+        b, h = self.base.result, self.head.result
+        if not b.nonconflicting or h.nonconflicting or h.conflict_witness is None:
+            return None
+        return h.conflict_witness, h.conflict_specs
+
+    def move_of(self, name: str) -> SpecMove | None:
+        """The rename or split ``name`` takes part in (removed or added), if any.
+
+        Parameters
+        ----------
+        name : str
+            A spec's name, in either version.
+        """
+        return next((m for m in self.moves if name == m.removed or name in m.added), None)
 
     @property
     def changed_specs(self) -> list[SpecReview]:
@@ -521,4 +609,5 @@ def compare(
         difference(base.supervised, head.supervised, k, max_states=max_states),
         _verdict_changes(SYSTEM_VERDICTS, _system_verdicts(base), _system_verdicts(head)),
         k,
+        _moves(specs, max_states),
     )

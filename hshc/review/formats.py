@@ -16,6 +16,7 @@ from .changes import (
     ComponentReview,
     Difference,
     Review,
+    SpecMove,
     SpecReview,
     SpecSide,
     VerdictChange,
@@ -131,6 +132,46 @@ def _witness_lists(d: Difference, k: int, item: Callable[[Witness], str]) -> lis
     return lines
 
 
+def _move_line(m: SpecMove) -> str:
+    """``Buffer was renamed Store (same language)`` / ``... split into A and B (...)``."""
+    if m.kind == "renamed":
+        return f"{m.removed} was renamed {m.added[0]} (same language)"
+    how = (
+        "together the same language"
+        if m.same_language
+        else "together a different language: see their behaviour below"
+    )
+    return f"{m.removed} was split into {' and '.join(m.added)} ({how})"
+
+
+def _status(r: Review, s: SpecReview) -> str:
+    """The status of a spec as shown: a rename or split instead of removed/added."""
+    m = r.move_of(s.name)
+    if m is None:
+        return s.status
+    if m.kind == "renamed":
+        return f"renamed to {m.added[0]}" if s.name == m.removed else f"renamed from {m.removed}"
+    return f"split into {', '.join(m.added)}" if s.name == m.removed else f"split from {m.removed}"
+
+
+def _conflict_lines(r: Review, code: str = "") -> list[str]:
+    """The head's blocking witness (and minimal conflicting set) of a new conflict."""
+    c = r.new_conflict
+    if c is None:
+        return []
+    w, culprits = c
+    out = [
+        f"shortest witness of the conflict (after it no marked state can be reached): "
+        f"{code}{_string(w)}{code}"
+    ]
+    if culprits:
+        out.append(
+            "conflicting specifications (a minimal set: without any one of them the rest "
+            f"are nonconflicting): {', '.join(culprits)}"
+        )
+    return out
+
+
 # ------------------------------------------------------------------ markdown
 def _md_header(r: Review) -> list[str]:
     out = [
@@ -142,7 +183,10 @@ def _md_header(r: Review) -> list[str]:
     ]
     if r.regressions:
         out += ["> [!CAUTION]", "> **A verdict regressed** (exit code 1):"]
-        out += [f"> - {x.replace('->', '→')}" for x in r.regressions]
+        for x in r.regressions:
+            out.append(f"> - {x.replace('->', '→')}")
+            if x.startswith("nonconflicting:"):
+                out += [f">   - {line}" for line in _conflict_lines(r, "`")]
     else:
         out.append("No verdict regressed.")
     out.append("")
@@ -174,12 +218,14 @@ def _md_summary(r: Review) -> list[str]:
         )
         sup = f"{_states(_side_sup(s.base))} → {_states(_side_sup(s.head))}"
         out.append(
-            f"| {s.name} | {', '.join(s.policies) or '—'} | {s.status} | {spec} | "
+            f"| {s.name} | {', '.join(s.policies) or '—'} | {_status(r, s)} | {spec} | "
             f"{sup} | {verdicts} | {_yn(s.behaviour.changed)} |"
         )
     unchanged = [s.name for s in r.specs if s.status == "unchanged"]
     if unchanged:
         out += ["", f"Unchanged: {', '.join(unchanged)}."]
+    if r.moves:
+        out += ["", *(f"Recognised: {_move_line(m)}." for m in r.moves)]
     return [*out, ""]
 
 
@@ -254,9 +300,9 @@ def _policy_texts(r: Review) -> dict[str, str]:
     return {**r.base.system.policies, **r.head.system.policies}
 
 
-def _md_spec(s: SpecReview, k: int, texts: dict[str, str]) -> list[str]:
+def _md_spec(s: SpecReview, k: int, texts: dict[str, str], status: str) -> list[str]:
     pol = f" ({', '.join(s.policies)})" if s.policies else ""
-    out = [f"### {s.name}{pol}: {s.status}", ""]
+    out = [f"### {s.name}{pol}: {status}", ""]
     out += [f"- {p}: {texts[p]}" for p in s.policies if texts.get(p)]
     out += [f"- {line}" for line in _side_lines(s, "→")]
     plant = ", ".join(_either(s).plant)
@@ -309,7 +355,7 @@ def review_markdown(review: Review) -> str:
     out += _md_components(review)
     texts = _policy_texts(review)
     for s in review.changed_specs:
-        out += _md_spec(s, review.k, texts)
+        out += _md_spec(s, review.k, texts, _status(review, s))
     return "\n".join(out).rstrip("\n") + "\n"
 
 
@@ -318,9 +364,9 @@ def _txt_witnesses(d: Difference, k: int, indent: str) -> list[str]:
     return [f"{indent}{line}" for line in _witness_lists(d, k, lambda w: f"    {_string(w)}")]
 
 
-def _txt_spec(s: SpecReview, k: int, texts: dict[str, str]) -> list[str]:
+def _txt_spec(s: SpecReview, k: int, texts: dict[str, str], status: str) -> list[str]:
     pol = f" [{', '.join(s.policies)}]" if s.policies else ""
-    out = [f"{s.name}{pol}: {s.status}, behaviour change: {_yn(s.behaviour.changed)}"]
+    out = [f"{s.name}{pol}: {status}, behaviour change: {_yn(s.behaviour.changed)}"]
     out += [f"  {p}: {texts[p]}" for p in s.policies if texts.get(p)]
     out += [f"  {line}" for line in _side_lines(s, "->")]
     if s.behaviour.changed:
@@ -357,7 +403,11 @@ def review_text(review: Review) -> str:
         f"base {b.label} ({b.source}) -> head {h.label} ({h.source})",
     ]
     if r.regressions:
-        out += ["VERDICT REGRESSED (exit code 1):", *(f"  {x}" for x in r.regressions)]
+        out.append("VERDICT REGRESSED (exit code 1):")
+        for x in r.regressions:
+            out.append(f"  {x}")
+            if x.startswith("nonconflicting:"):
+                out += [f"    {line}" for line in _conflict_lines(r)]
     else:
         out.append("no verdict regressed")
     out.append(
@@ -389,9 +439,10 @@ def review_text(review: Review) -> str:
         out.append("")
     changed = r.changed_specs
     out.append(f"specs: {len(changed)} of {len(r.specs)} changed")
+    out += [f"  recognised: {_move_line(m)}" for m in r.moves]
     texts = _policy_texts(r)
     for s in changed:
-        out += _txt_spec(s, r.k, texts)
+        out += _txt_spec(s, r.k, texts, _status(r, s))
     unchanged = [s.name for s in r.specs if s.status == "unchanged"]
     if unchanged:
         out.append(f"unchanged: {', '.join(unchanged)}")
