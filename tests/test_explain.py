@@ -84,7 +84,10 @@ def test_minimal_conflicting_set_names_exactly_the_pair_with_a_witness(where):
     assert any("H_AB and H_BA conflict" in w for w in r.warnings)
     doc = synthesis_json(r)
     minimal = [c for c in doc["checks"] if c["subject"] == "PLANT,S_AB,S_BA"]
-    assert len(minimal) == 1 and minimal[0]["holds"] is False and minimal[0]["witness"] == []
+    assert [(c["check"], c["holds"], c["witness"]) for c in minimal] == [
+        ("conflicting (a minimal set)", True, [])
+    ]
+    assert [c["holds"] for c in doc["checks"] if c["check"] == "nonconflicting"] == [False]
 
 
 def test_minimal_set_with_a_nonempty_witness():

@@ -276,11 +276,10 @@ def modular_symmetric(
         if len(keep) < len(qsups):
             checks.append(
                 Check(
-                    "nonconflicting",
+                    "conflicting (a minimal set)",
                     f"PLANT,{kept}",
-                    False,
-                    f"{method}; a minimal conflicting set (without any one of them the "
-                    "rest are nonconflicting)",
+                    True,
+                    f"{method}; without any one of them the rest are nonconflicting",
                     culprit_witness,
                 )
             )

@@ -218,11 +218,10 @@ def _modular_explicit(
         if len(keep) < len(sups):
             checks.append(
                 Check(
-                    "nonconflicting",
+                    "conflicting (a minimal set)",
                     "PLANT," + ",".join(results[j].s_name for j in keep),
-                    False,
-                    f"{EXPLICIT}; a minimal conflicting set (without any one of them "
-                    "the rest are nonconflicting)",
+                    True,
+                    f"{EXPLICIT}; without any one of them the rest are nonconflicting",
                     culprit_witness,
                 )
             )
