@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Callable, Iterable, Iterator, Mapping
+from dataclasses import dataclass
 from functools import partial
 from typing import Any
 
@@ -21,7 +22,7 @@ from hshc.export.gen import iter_gen
 from hshc.export.yamlfmt import iter_yaml
 
 from .localization import Localization, local_stem, robot_needs
-from .results import EXPLICIT, MonolithicResult, SpecResult, SynthesisResult
+from .results import EXPLICIT, MonolithicResult, SpecResult, SpecVerdict, SynthesisResult
 
 __all__ = [
     "CONTROL_ROWS_IN_REPORT",
@@ -140,8 +141,9 @@ def _spec_section(r: SpecResult, mode: str) -> list[str]:
         f"  specification   : {r.spec.name}  ({r.spec.n_states} states, "
         f"{r.spec.n_transitions} transitions, {r.spec.n_events} events)",
         f"  method          : {r.method}",
-        f"  controllable as given : {_yn(r.controllable_as_given)}",
     ]
+    out += _role_lines(r)
+    out.append(f"  controllable as given : {_yn(r.controllable_as_given)}")
     if r.counterexample is not None:
         c = r.counterexample
         s = " ".join(c.string) if c.string else "ε (at the start)"
@@ -183,6 +185,25 @@ def _spec_section(r: SpecResult, mode: str) -> list[str]:
         ]
     out += data_lines
     out.append("")
+    return out
+
+
+def _role_lines(r: SpecVerdict) -> list[str]:
+    """``role ugv -> any of ugv1, ugv2: ...`` for every role bound to several instances."""
+    out = []
+    for role, members in r.roles:
+        first = members[0] + "."
+        local = next((e[len(first) :] for e in r.spec.events if e.startswith(first)), None)
+        head = f"  role {role} -> any of {_names(list(members))}"
+        if local is None:
+            out.append(f"{head}: its transitions fire on any member's event")
+            continue
+        alts = " or ".join(f"{m}.{local}" for m in members[:3])
+        more = f" or ... ({len(members)} members)" if len(members) > 3 else ""
+        out.append(
+            f"{head}: a transition on {role}.{local} fires on whichever member's event "
+            f"comes first ({alts}{more}), and so for every {role}.* event"
+        )
     return out
 
 
@@ -261,6 +282,15 @@ def report_text(
                 "    shortest witness (after it no marked state can be reached): "
                 + (" ".join(res.conflict_witness) or "ε")
             )
+        if res.conflict_specs:
+            lines.append(
+                "  conflicting specifications (a minimal set: without any one of them the "
+                f"rest are nonconflicting): {', '.join(res.conflict_specs)}"
+            )
+            lines.append(
+                "    shortest witness (after it no marked state can be reached): "
+                + (" ".join(res.conflict_specs_witness or ()) or "ε")
+            )
         lines.append(
             f"  modular = centralized (same closed and marked language): "
             f"{_yn(res.modular_equals_centralized)}"
@@ -269,6 +299,11 @@ def report_text(
             lines.append(
                 f"  centralized supervisor S: {res.central_size[0]} states, "
                 f"{res.central_size[1]} transitions"
+                + (
+                    " (EMPTY: the specifications together admit no nonblocking behaviour)"
+                    if res.central_empty
+                    else ""
+                )
             )
     elif isinstance(res, MonolithicResult):
         c = res.centralized
@@ -530,10 +565,81 @@ def supervisor_files(
         if "dot" in fmts:
             out[f"{stem}.dot"] = dot
         if "svg" in fmts:
-            from hshc.export import render_bytes
-
-            out[f"{stem}.svg"] = _stream(lambda: [render_bytes(dot, "svg")])
+            out[f"{stem}.svg"] = _Drawing(dot, f"{stem}.svg", S.n_states, S.n_transitions)
     return out
+
+
+@dataclass(frozen=True)
+class _Drawing:
+    """An SVG drawing still to render: callable as streamed content (no time limit), or
+    rendered within a budget by :func:`_draw_all`."""
+
+    dot: str
+    file: str
+    states: int
+    transitions: int
+
+    def __call__(self) -> list[bytes]:
+        from hshc.export import render_bytes
+
+        return [render_bytes(self.dot, "svg")]
+
+    @property
+    def size(self) -> str:
+        return f"{self.states:,} states, {self.transitions:,} transitions"
+
+
+def _draw_all(
+    files: dict[str, Content],
+    budget: float,
+    progress: Callable[[str], None],
+    warnings: list[str],
+) -> list[str]:
+    """Render every :class:`_Drawing` of ``files`` within ``budget`` seconds per layout.
+
+    A drawing ``dot`` cannot lay out in time is redrawn with the fast layout
+    (:func:`hshc.export.render_within`); one that runs over with it too is dropped from
+    ``files`` (so no file, and no half-written one) and a warning is appended to
+    ``warnings``.  Two drawings are laid out at a time.  Returns the report's notes.
+    """
+    from concurrent.futures import ThreadPoolExecutor
+
+    from hshc.export import DotTimeoutError, render_within
+
+    todo = [(k, v) for k, v in files.items() if isinstance(v, _Drawing)]
+    if not todo:
+        return []
+
+    def draw(job: tuple[int, tuple[str, _Drawing]]) -> tuple[str, bytes | None, str]:
+        i, (key, d) = job
+        progress(f"drawing {i}/{len(todo)}: {d.file} ({d.size})")
+        try:
+            data, layout = render_within(d.dot, "svg", budget, edges=d.transitions)
+        except DotTimeoutError:
+            return key, None, ""
+        return key, data, layout
+
+    notes = []
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        for key, data, layout in pool.map(draw, enumerate(todo, 1)):
+            d = files[key]
+            assert isinstance(d, _Drawing)
+            if data is None:
+                del files[key]
+                msg = (
+                    f"{key} not written: its layout ran over the drawing budget of "
+                    f"{budget:g} s ({d.size}); raise it with --svg-budget SECONDS"
+                )
+                warnings.append(msg)
+                notes.append(msg)
+                continue
+            files[key] = data.decode("utf-8")
+            if layout != "dot":
+                notes.append(
+                    f"{key}: laid out with {layout} (straight edges), faster than dot "
+                    f"for its size ({d.size})"
+                )
+    return notes
 
 
 def _plan(
@@ -589,6 +695,9 @@ def output_files(
     svg: bool = False,
     svg_ok: bool = True,
     localization: list[Localization] | None = None,
+    svg_budget: float | None = None,
+    progress: Callable[[str], None] | None = None,
+    warnings: list[str] | None = None,
 ) -> dict[str, Content]:
     """Every file ``hshc synth`` writes for a result, as ``{relative path: content}``.
 
@@ -613,6 +722,16 @@ def output_files(
         Local controllers (``hshc synth --localize``), written as
         ``local/<supervisor>__<robot>.*`` in the same formats, with a report section
         and the ``localization`` key of ``synthesis.json``.
+    svg_budget : float, optional
+        Render the SVG drawings here, each layout within this many seconds: ``dot``,
+        then (or, above :data:`hshc.export.dot.FAST_LAYOUT_EDGES` edges, only) the
+        faster ``sfdp``; a drawing over budget with both is not written, and the
+        report and ``warnings`` say so.  By default SVG content is rendered, without
+        a time limit, when the file is written.
+    progress : callable, optional
+        Told ``drawing i/n: FILE (N states, M transitions)`` as each drawing starts.
+    warnings : list, optional
+        Receives a line for every drawing skipped.
 
     Notes
     -----
@@ -681,6 +800,13 @@ def output_files(
                 A, note=note, stem=local_stem(loc.supervisor, c.agent), formats=lf
             )
             files.update({f"local/{k}": v for k, v in sub.items()})
+    if svg_budget is not None:
+        notes += _draw_all(
+            files,
+            svg_budget,
+            progress or (lambda _m: None),
+            [] if warnings is None else warnings,
+        )
     files["report.txt"] = report_text(res, source, notes, localization)
     files["synthesis.json"] = dumps(synthesis_json(res, localization))
     return files
