@@ -861,6 +861,7 @@ def test_validate_checks_scenario_files(tmp_path, monkeypatch):
         "scenarios/two_groups.yaml: ok",
         "scenarios/uav_ugv.yaml: ok",
         "scenarios/ugv_alone.yaml: ok",
+        "scenarios/unmapped_cube.yaml: ok",
     ]
     bad = tmp_path / "bad.yaml"
     bad.write_text("kind: scenario\nname: x\nsystem: 3\n", encoding="utf-8")

@@ -299,6 +299,9 @@ def run_key(
     fault : str
     params : tuple of (name, value)
     seed : int
+    layout : int, optional
+        Index of the run's random layout (left out of the key when None, so runs of
+        campaigns without layouts keep their ids).
 
     Examples
     --------
