@@ -166,11 +166,32 @@ def test_slider_shows_states_positions_and_log_in_a_real_browser(run, tmp_path):
                 page.wait_for_timeout(100)
             assert int(page.input_value("#slider")) > i + 5
             page.click("#play")
+            # the run stops at 40 s, incomplete: the header says why, the map and the log
+            # mark where and since when each robot was left
+            stall = replay_data(res)["stall"]
+            assert page.text_content("#stall") == stall["text"]
+            assert page.locator("circle.stalled").count() == sum(
+                u["at"] is not None for u in stall["robots"]
+            )
+            assert page.locator("#log tr.stall-at").count() >= 1
             assert not errors, errors
             assert not fetched, fetched
         finally:
             browser.close()
     assert (tmp_path / "replay.png").stat().st_size > 10_000
+
+
+def test_an_incomplete_run_is_marked_with_who_is_left_where(run):
+    res, *_ = run  # case 1 stopped at 40 s (issue 26, item 4)
+    assert not res.summary["mission_complete"]
+    stall = replay_data(res)["stall"]
+    assert stall["text"].startswith("not complete (max_time): ")
+    assert [u["robot"] for u in stall["robots"]] == [
+        u["robot"] for u in res.summary["unfinished"]
+    ]
+    assert all(f"{u['robot']} in {u['mode']}" in stall["text"] for u in stall["robots"])
+    done = simulate(load_scenario(ROOT / "scenarios" / "unmapped_cube.yaml"))
+    assert done.summary["mission_complete"] and replay_data(done)["stall"] is None
 
 
 def test_a_run_without_supervisors_has_a_page_saying_so():

@@ -254,11 +254,30 @@ def replay_data(res: RunResult, graphviz: bool = True) -> dict:
         "supervisors": sups,
         "events": events,
         "initial_modes": dict(res.initial_modes),
+        "stall": _stall(res.summary),
+    }
+
+
+def _stall(s: dict) -> dict | None:
+    """A run that did not complete: the one-line reason and where each robot was left
+    (the page marks them on the map and at the event that left them there)."""
+    if not s or s.get("mission_complete", True):
+        return None
+    from hshc.sim.result import unfinished_text
+
+    return {
+        "text": unfinished_text(s),
+        "robots": [
+            {"robot": u["robot"], "mode": u["mode"], "since_s": u["since_s"], "at": u["at"]}
+            for u in s.get("unfinished", [])
+        ],
     }
 
 
 CSS = """
 body{font-family:system-ui,sans-serif;margin:0;background:#fafafa;color:#222}
+#stall{color:#b00;font-weight:bold}
+tr.stall-at td{color:#b00;font-weight:bold}
 header{position:sticky;top:0;background:#fff;border-bottom:1px solid #ccc;padding:6px 10px;
   display:flex;gap:10px;align-items:center;z-index:2}
 #slider{flex:1}
@@ -331,6 +350,16 @@ for (const r of D.robots) {
                  `<td id="pos-${esc(r.name)}"></td><td id="mode-${esc(r.name)}"></td>`;
   $('readout').appendChild(tr);
 }
+// ---- a run that did not complete: the reason, where each robot was left and since when
+if (D.stall) {
+  const b = document.createElement('span');
+  b.id = 'stall';
+  b.textContent = D.stall.text;
+  document.querySelector('header').appendChild(b);
+  for (const u of D.stall.robots) if (u.at)
+    el('circle', {cx: u.at[0], cy: u.at[1], r: 0.5, fill: 'none', stroke: '#d00',
+                  'stroke-width': 0.08, class: 'stalled', id: 'stall-' + u.robot}, g);
+}
 // ---- supervisors
 const SUP = D.supervisors.map((s) => {
   const box = document.createElement('div');
@@ -366,6 +395,14 @@ D.events.forEach((e, k) => {
   log.appendChild(tr);
 });
 const rows = Array.from(log.children);
+if (D.stall) for (const u of D.stall.robots) {
+  let k = -1;  // the event that put the robot in the mode it was left in
+  D.events.forEach((e, j) => { if (e.robot === u.robot && e.t <= u.since_s + 1e-9) k = j; });
+  if (k >= 0) {
+    rows[k].classList.add('stall-at');
+    rows[k].children[2].textContent += ` (left in ${u.mode} from here: not complete)`;
+  }
+}
 // number of events with time <= t (binary search)
 function executed(t) {
   let lo = 0, hi = D.events.length;
@@ -399,7 +436,10 @@ function show(i) {
     for (const [t, evs] of sv.labels) t.classList.toggle('disabled-now', evs.some(e => dis.has(e)));
   }
   if (k !== lastK) {
-    rows.forEach((r, j) => { r.className = j < k - 1 ? '' : (j === k - 1 ? 'current' : 'future'); });
+    rows.forEach((r, j) => {
+      r.classList.toggle('current', j === k - 1);
+      r.classList.toggle('future', j > k - 1);
+    });
     const box = $('logbox');
     const cur = rows[Math.max(0, k - 1)];
     if (cur) box.scrollTop = Math.max(0, cur.offsetTop - box.clientHeight / 2);
