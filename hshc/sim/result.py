@@ -41,8 +41,10 @@ class Stats:
     #: (time, body, body) of every new contact (campaigns explain them by their faults)
     contact_log: list = field(default_factory=list)
     #: robot -> its cross-track errors (m) while it follows its route outside avoidance,
-    #: from the first time it is within ACQUIRED_M of its place (the start's approach aside)
+    #: from the time it is within ACQUIRED_M of its place (at the start, after avoiding)
     cross_track: dict = field(default_factory=dict)
+    #: robots back in their place since they last avoided (their samples count)
+    on_route: set = field(default_factory=set)
 
     def touching(self, t: float, now: set, names: dict[int, str]) -> None:
         """The pairs of bodies in contact at ``t`` are ``now``: count the new ones.

@@ -765,7 +765,8 @@ ACQUIRED_M = 0.2
 def cross_track(stats: Stats, fleet: Fleet, by_name: dict[str, HybridRobot]) -> None:
     """Reads each ground robot's distance from its place across the route; writes it to
     ``stats`` while the robot follows the route outside avoidance (``u_tracking`` without
-    ``u_obstacle``, no detour), from the first time it was within :data:`ACQUIRED_M`.
+    ``u_obstacle``, no detour): from the first time it is within :data:`ACQUIRED_M` of
+    its place, at the start and again after each avoidance (its way back is part of it).
 
     Parameters
     ----------
@@ -779,17 +780,15 @@ def cross_track(stats: Stats, fleet: Fleet, by_name: dict[str, HybridRobot]) -> 
     for team in fleet.groups:
         for k, n in enumerate(team.names):
             terms = by_name[n].terms
-            if "u_tracking" not in terms or "u_obstacle" in terms:
+            e = team.cross_track(k) if "u_tracking" in terms else None
+            if e is None or "u_obstacle" in terms:  # avoiding (or on a detour): it left
+                stats.on_route.discard(n)  # its place, and counts again once back in it
                 continue
-            e = team.cross_track(k)
-            if e is None:
-                continue
-            xs = stats.cross_track.get(n)
-            if xs is None:
+            if n not in stats.on_route:
                 if e > ACQUIRED_M:
                     continue
-                xs = stats.cross_track[n] = []
-            xs.append(e)
+                stats.on_route.add(n)
+            stats.cross_track.setdefault(n, []).append(e)
 
 
 def formation_samples(stats: Stats, fleet: Fleet, by_name: dict[str, HybridRobot]) -> None:
