@@ -40,8 +40,8 @@ import numpy as np
 
 from .automaton import Automaton, DESError
 from .control import supcon
-from .ops import as_components, language_equal, minstate, project, sync, trim
-from .product import _check_spec_events
+from .ops import as_components, from_exploration, language_equal, minstate, project, sync, trim
+from .product import _check_spec_events, explore
 
 __all__ = [
     "ObservationCounterexample",
@@ -102,6 +102,7 @@ class _Track:
     g_mark: list[bool]
     k_mark: list[bool]
     obs: list[bool]
+    spec_states: list[tuple[int, ...] | None] | None = None
 
     @property
     def n_events(self) -> int:
@@ -161,7 +162,14 @@ def _track(G: Plant, K: Plant, observable_events: Iterable[str] | None) -> _Trac
         gm[t] and ks is not None and all(bool(sp.marked[k]) for sp, k in zip(specs, ks, strict=True))
         for t, (_, ks) in enumerate(order)
     ]
-    return _Track(g, table, in_k, gm, km, obs)
+    return _Track(g, table, in_k, gm, km, obs, [ks for _, ks in order])
+
+
+def _legal(g: Automaton, specs: list[Automaton], name: str) -> Automaton:
+    """Trim automaton for ``Lm(G) ∩ Lm(K)`` with the plant's event attributes."""
+    if g.is_empty or any(k.is_empty for k in specs):
+        return Automaton.empty(name, g.events, g.controllable, g.observable)
+    return trim(from_exploration(explore([g], specs), name))
 
 
 def _spec_step(
@@ -648,7 +656,7 @@ def supconnorm(
     obs = _observable_mask(g, observable_events)
     keep = [e for e, o in zip(g.events, obs, strict=True) if o]
     _check_spec_events([g], specs)
-    J = minstate(trim(sync(g, *specs, name=nm)))
+    J = minstate(_legal(g, specs, nm))
     for _ in range(SUP_ITERATIONS):
         if J.is_empty:
             return _numbered(J)
@@ -661,3 +669,260 @@ def supconnorm(
         J = nxt
     raise DESError(f"supconnorm did not settle within {SUP_ITERATIONS} rounds")
 
+
+
+# --------------------------------------------------------------------------- observability
+def observability_counterexample(
+    G: Plant,
+    K: Plant,
+    *,
+    all_events: bool = True,
+    observable_events: Iterable[str] | None = None,
+) -> ObservationCounterexample | None:
+    """Two look-alike strings showing that ``K`` is not observable w.r.t. ``G``, or None.
+
+    Parameters
+    ----------
+    G : Automaton or sequence of Automaton
+        The plant.
+    K : Automaton or sequence of Automaton
+        The specification: closed language ``L(G) ∩ L(K)``, marked ``Lm(G) ∩ Lm(K)``.
+    all_events : bool, optional
+        Check every event ``σ`` (TCT ``observable``; the default), or only the
+        controllable ones (Lin & Wonham's original definition, enough for a
+        controllable ``K``).
+    observable_events : iterable of str, optional
+        The events ``P`` keeps (default: those the plant flags observable).
+
+    Returns
+    -------
+    ObservationCounterexample or None
+        Strings ``s``, ``s'`` in ``L(G) ∩ L(K)`` with ``P(s) = P(s')`` such that
+        ``s σ`` stays in the specification while ``s' σ`` is a plant string outside it
+        (``string = s σ``, ``other = s' σ``), or ``s`` is marked in the specification
+        and ``s'`` is marked in the plant only (``event`` None).  Fewest moves of the
+        twin search.
+
+    Notes
+    -----
+    Breadth-first search of the twin plant (both copies inside the specification,
+    unobservable events move one copy, observable events both); the definition of Lin &
+    Wonham (1988) with the marking condition of Wonham & Cai (2019, Sect. 6.2).
+
+    References
+    ----------
+    F. Lin and W. M. Wonham, Information Sciences 44(3), 1988.
+    W. M. Wonham and K. Cai, *Supervisory Control of Discrete-Event Systems*, Springer,
+    2019, Sect. 6.2.
+
+    Examples
+    --------
+    >>> G = Automaton.from_lists("G", ["0", "1", "2", "3"], ["u", "c"],
+    ...     [("0", "u", "1"), ("0", "c", "2"), ("1", "c", "3")], "0", ["0", "1", "2", "3"],
+    ...     controllable=["c"], observable=["c"])
+    >>> K = Automaton.from_lists("K", ["0", "1", "2"], ["u", "c"],
+    ...     [("0", "u", "1"), ("0", "c", "2")], "0", ["0", "1", "2"])
+    >>> print(observability_counterexample(G, K))
+    c and u c look alike: after both, c stays in the specification after the first, leaves it after the second
+    """
+    tr = _track(G, K, observable_events)
+    tab, ink, km, gm = tr.table, tr.in_k, tr.k_mark, tr.g_mark
+    ctrl = tr.G.controllable
+    events = [e for e in range(tr.n_events) if all_events or ctrl[e]]
+
+    def bad(t1: int, t2: int) -> tuple[int | None, bool, str] | None:
+        for e in events:
+            a, b = tab[t1][e], tab[t2][e]
+            if a >= 0 and ink[a] and b >= 0 and not ink[b]:
+                return e, True, (
+                    f"after both, {tr.G.events[e]} stays in the specification after the "
+                    "first, leaves it after the second"
+                )
+        if km[t1] and gm[t2] and not km[t2]:
+            return None, False, "the first is marked in the specification, the second only in the plant"
+        return None
+
+    return _twin_search(tr, False, bad)
+
+
+def is_observable(
+    G: Plant,
+    K: Plant,
+    *,
+    all_events: bool = True,
+    observable_events: Iterable[str] | None = None,
+) -> bool:
+    """Whether ``K`` is ``(G, P)``-observable (TCT ``observable``).
+
+    Parameters
+    ----------
+    G : Automaton or sequence of Automaton
+        The plant.
+    K : Automaton or sequence of Automaton
+        The specification: closed language ``L(G) ∩ L(K)``, marked ``Lm(G) ∩ Lm(K)``.
+    all_events : bool, optional
+        Check every event (default), or only the controllable ones.
+    observable_events : iterable of str, optional
+        The events ``P`` keeps (default: those the plant flags observable).
+
+    Returns
+    -------
+    bool
+
+    Notes
+    -----
+    :func:`observability_counterexample` is None.
+
+    References
+    ----------
+    F. Lin and W. M. Wonham, Information Sciences 44(3), 1988.
+
+    Examples
+    --------
+    >>> G = Automaton.from_lists("G", ["0", "1", "2"], ["u", "c"],
+    ...     [("0", "u", "1"), ("1", "c", "2")], "0", ["0", "1", "2"],
+    ...     controllable=["c"], observable=["c"])
+    >>> is_observable(G, G)
+    True
+    """
+    return (
+        observability_counterexample(
+            G, K, all_events=all_events, observable_events=observable_events
+        )
+        is None
+    )
+
+
+# --------------------------------------------------------------------------- supconrobs
+def _completed(A: Automaton) -> Automaton:
+    """``A`` with an unmarked dump state (the last) that takes every missing transition."""
+    n, m = A.n_states, A.n_events
+    D = A.delta()
+    s, e = np.nonzero(D < 0)
+    src = np.concatenate([A.src, s, np.full(m, n)])
+    evt = np.concatenate([A.evt, e, np.arange(m)])
+    dst = np.concatenate([A.dst, np.full(len(s), n), np.full(m, n)])
+    return Automaton.from_arrays(
+        A.name,
+        A.events,
+        A.controllable,
+        n + 1,
+        A.initial,
+        np.append(A.marked, False),
+        src,
+        evt,
+        dst,
+        observable=A.observable,
+    )
+
+
+def _robs_round(g: Automaton, C: Automaton, J: Automaton, obs: list[str], name: str) -> Automaton:
+    """``J`` without the strings that break relative observability w.r.t. ``C``.
+
+    A string ``s σ`` of ``pr(J)`` goes when a look-alike ``s'`` of ``s`` in ``pr(C)``
+    has ``s' σ ∈ L(G) - pr(J)``; a marked ``s`` of ``J`` is unmarked when a look-alike
+    ``s'`` in ``pr(C) ∩ Lm(G)`` is not in ``J``.
+    """
+    Jc = _completed(J)
+    dump = J.n_states
+    tr = _track(g, [C, Jc], obs)
+    assert tr.spec_states is not None
+    jst = [-1 if ks is None else ks[1] for ks in tr.spec_states]
+    in_j = [tr.in_k[t] and jst[t] != dump for t in range(len(jst))]
+    j_mark = [in_j[t] and tr.g_mark[t] and bool(Jc.marked[jst[t]]) for t in range(len(jst))]
+    states, table = _estimates(tr, lambda t: in_j[t], lambda t: tr.in_k[t])
+    tab, gm, ink = tr.table, tr.g_mark, tr.in_k
+    for i, (t, S) in enumerate(states):
+        for e, d in enumerate(table[i]):
+            if d < 0:
+                continue
+            if any((b := tab[x][e]) >= 0 and not in_j[b] for x in S):
+                table[i][e] = -1
+    marked = [
+        j_mark[t] and not any(gm[x] and ink[x] and not j_mark[x] for x in S) for t, S in states
+    ]
+    return trim(_automaton(tr, states, table, marked, name))
+
+
+def supconrobs(
+    G: Plant,
+    K: Plant,
+    name: str | None = None,
+    *,
+    observable_events: Iterable[str] | None = None,
+) -> Automaton:
+    """Supremal controllable and relatively observable sublanguage of ``Lm(G) ∩ Lm(K)``.
+
+    Parameters
+    ----------
+    G : Automaton or sequence of Automaton
+        The plant.
+    K : Automaton or sequence of Automaton
+        The specification (self-looped with the plant events it lacks).
+    name : str, optional
+        Name of the result (default ``Supconrobs(G,K)``).
+    observable_events : iterable of str, optional
+        The events ``P`` keeps (default: those the plant flags observable).
+
+    Returns
+    -------
+    Automaton
+        Minimal trim automaton for the largest ``J ⊆ C`` that is controllable w.r.t.
+        ``L(G)`` and ``C``-observable, with the ambient language
+        ``C = Lm(supcon(G, K))`` (TCT ``supconrobs``); empty if there is none.
+
+    Raises
+    ------
+    DESError
+        If the iteration does not settle within :data:`SUP_ITERATIONS` rounds.
+
+    Notes
+    -----
+    ``J`` is *relatively observable* w.r.t. the ambient ``C`` (Cai, Zhang & Wonham 2015)
+    when for all look-alikes ``P(s) = P(s')``: ``s σ ∈ pr(J)``, ``s' ∈ pr(C)`` and
+    ``s' σ ∈ L(G)`` imply ``s' σ ∈ pr(J)``; and ``s ∈ J``, ``s' ∈ pr(C) ∩ Lm(G)``
+    imply ``s' ∈ J``.  The ambient is the supremal controllable sublanguage of
+    ``Lm(G) ∩ Lm(K)``, not ``Lm(G) ∩ Lm(K)`` itself: that is what TCT computes (with
+    the larger ambient, look-alikes the supervisor never lets happen would count).
+    Starting from ``J = C``, every round removes the strings ``s σ`` (and unmarks the
+    strings ``s``) that break the definition, on the product of ``J`` with the observer
+    estimate of the look-alikes in ``pr(C) x J``, then applies
+    :func:`~hshc.des.control.supcon` (which also trims); the rounds stop when the
+    language no longer changes.  A round removes nothing that a controllable
+    ``C``-observable sublanguage contains, so the fixpoint is the supremal one.
+
+    References
+    ----------
+    K. Cai, R. Zhang and W. M. Wonham, "Relative observability of discrete-event systems
+    and its supremal sublanguages", IEEE Trans. Automatic Control 60(3), 2015.
+
+    Examples
+    --------
+    >>> G = Automaton.from_lists("G", ["0", "1", "2", "3"], ["u", "c"],
+    ...     [("0", "u", "1"), ("0", "c", "2"), ("1", "c", "3")], "0", ["0", "1", "2", "3"],
+    ...     controllable=["c"], observable=["c"])
+    >>> K = Automaton.from_lists("K", ["0", "1", "2"], ["u", "c"],
+    ...     [("0", "u", "1"), ("0", "c", "2")], "0", ["0", "1", "2"])
+    >>> supconrobs(G, K).transitions()
+    [('0', 'u', '1')]
+    """
+    g = _plant(G)
+    specs = as_components(K)
+    _check_spec_events([g], specs)
+    nm = name or f"Supconrobs({g.name},{','.join(k.name for k in specs)})"
+    obs = [e for e, o in zip(g.events, _observable_mask(g, observable_events), strict=True) if o]
+    E = _legal(g, specs, nm)
+    if E.is_empty:
+        return _numbered(E)
+    C = J = minstate(supcon(g, E, name=nm))  # the ambient language, as in TCT
+    for _ in range(SUP_ITERATIONS):
+        if J.is_empty:
+            return _numbered(J)
+        R = _robs_round(g, C, J, obs, nm)
+        if R.is_empty:
+            return _numbered(R)
+        nxt = minstate(supcon(g, R, name=nm))
+        if language_equal(nxt, J):
+            return _numbered(nxt)
+        J = nxt
+    raise DESError(f"supconrobs did not settle within {SUP_ITERATIONS} rounds")
