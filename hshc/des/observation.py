@@ -598,9 +598,10 @@ def supconnorm(
     K: Plant,
     name: str | None = None,
     *,
+    marked: bool = False,
     observable_events: Iterable[str] | None = None,
 ) -> Automaton:
-    """Supremal controllable sublanguage of ``E = Lm(G) ∩ Lm(K)`` whose closure is normal.
+    """Supremal controllable and normal sublanguage of ``E = Lm(G) ∩ Lm(K)``.
 
     Parameters
     ----------
@@ -610,6 +611,10 @@ def supconnorm(
         The specification (self-looped with the plant events it lacks).
     name : str, optional
         Name of the result (default ``Supconnorm(G,K)``).
+    marked : bool, optional
+        Require the marked language ``J`` to be ``(Lm(G), P)``-normal (TCT
+        ``supscop``) instead of its closure ``pr(J)`` being ``(L(G), P)``-normal
+        (libFAUDES ``SupConNorm``, the default).
     observable_events : iterable of str, optional
         The events ``P`` keeps (default: those the plant flags observable).
 
@@ -617,8 +622,7 @@ def supconnorm(
     -------
     Automaton
         Minimal trim automaton for the largest ``J ⊆ E`` that is controllable w.r.t.
-        ``L(G)`` and whose closure ``pr(J)`` is ``(L(G), P)``-normal (TCT ``supscop``,
-        libFAUDES ``SupConNorm`` for a trim plant); empty if there is none.
+        ``L(G)`` and normal as ``marked`` says; empty if there is none.
 
     Raises
     ------
@@ -629,15 +633,17 @@ def supconnorm(
     -----
     The iteration of Cho & Marcus (1989), as libFAUDES runs it: ``J₀ = E``;
     ``J_{i+1} = supcon(G, Lm(J_i) ∩ N_i)`` with ``N_i`` the supremal normal closed
-    sublanguage of ``pr(J_i)`` (:func:`supnorm` with ``closed=True``), until two rounds
-    give the same language.  Every round keeps every controllable ``J`` with normal
-    closure, so the fixpoint is the supremal one.
+    sublanguage of ``pr(J_i)`` (with ``marked``: the supremal normal sublanguage of
+    ``J_i``, :func:`supnorm`), until two rounds give the same language.  No round
+    removes a string of a controllable normal sublanguage of ``E``, so the fixpoint
+    is the supremal one.  libFAUDES trims the plant first: for a blocking plant its
+    ``SupConNorm`` is this function applied to ``trim(G)``.
 
     References
     ----------
     H. Cho and S. I. Marcus, Math. Control Signals Systems 2(1), 1989.
     W. M. Wonham and K. Cai, *Supervisory Control of Discrete-Event Systems*, Springer,
-    2019, Sect. 6.5.
+    2019, Sect. 6.5 (TCT ``supscop``).
 
     Examples
     --------
@@ -660,7 +666,7 @@ def supconnorm(
     for _ in range(SUP_ITERATIONS):
         if J.is_empty:
             return _numbered(J)
-        N = supnorm(g, J, closed=True, observable_events=keep)
+        N = supnorm(g, J, closed=not marked, observable_events=keep)
         if N.is_empty:  # (supcon's product cannot start in an empty spec)
             return _numbered(N.renamed(nm))
         nxt = minstate(supcon(g, [J, N], name=nm))
