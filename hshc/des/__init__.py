@@ -31,6 +31,17 @@ from .control import (
     supcon_with_data,
     supreduce,
 )
+from .observation import (
+    ObservationCounterexample,
+    is_normal,
+    is_observable,
+    normality_counterexample,
+    observability_counterexample,
+    observer,
+    supconnorm,
+    supconrobs,
+    supnorm,
+)
 from .ops import (
     accessible,
     coaccessible,
@@ -75,6 +86,15 @@ __all__ = [
     "meet",
     "minstate",
     "nonconflicting",
+    "ObservationCounterexample",
+    "is_normal",
+    "is_observable",
+    "normality_counterexample",
+    "observability_counterexample",
+    "observer",
+    "supconnorm",
+    "supconrobs",
+    "supnorm",
     "project",
     "selfloop",
     "supcon",

@@ -62,7 +62,6 @@ Plant = Automaton | Sequence[Automaton]
 SUP_ITERATIONS = 1_000
 
 
-
 @dataclass(frozen=True)
 class ObservationCounterexample:
     """Two strings the supervisor cannot tell apart, only one of which is legal.
@@ -136,7 +135,10 @@ def _track(G: Plant, K: Plant, observable_events: Iterable[str] | None) -> _Trac
     gd = g.delta().tolist()
     cols = [[sp.events.index(e) if e in sp.event_set else -1 for e in g.events] for sp in specs]
     sd = [sp.delta().tolist() for sp in specs]
-    start = (g.initial, None if any(sp.is_empty for sp in specs) else tuple(sp.initial for sp in specs))
+    start = (
+        g.initial,
+        None if any(sp.is_empty for sp in specs) else tuple(sp.initial for sp in specs),
+    )
     index = {start: 0}
     order = [start]
     table: list[list[int]] = []
@@ -159,7 +161,9 @@ def _track(G: Plant, K: Plant, observable_events: Iterable[str] | None) -> _Trac
     gm = [bool(g.marked[x]) for x, _ in order]
     in_k = [ks is not None for _, ks in order]
     km = [
-        gm[t] and ks is not None and all(bool(sp.marked[k]) for sp, k in zip(specs, ks, strict=True))
+        gm[t]
+        and ks is not None
+        and all(bool(sp.marked[k]) for sp, k in zip(specs, ks, strict=True))
         for t, (_, ks) in enumerate(order)
     ]
     return _Track(g, table, in_k, gm, km, obs, [ks for _, ks in order])
@@ -333,12 +337,12 @@ def _witness(
         cur = parent[prev]
     s1.reverse()
     s2.reverse()
-    e, extend_first, why = v
-    if e is None:
+    last, extend_first, why = v
+    if last is None:
         return ObservationCounterexample(tuple(s1), tuple(s2), None, why)
     if extend_first:
-        s1.append(ev[e])
-    return ObservationCounterexample(tuple(s1), (*s2, ev[e]), ev[e], why)
+        s1.append(ev[last])
+    return ObservationCounterexample(tuple(s1), (*s2, ev[last]), ev[last], why)
 
 
 # --------------------------------------------------------------------------- normality
@@ -387,7 +391,7 @@ def normality_counterexample(
     >>> K = Automaton.from_lists("K", ["0", "1"], ["u", "a"], [("0", "a", "1")], "0",
     ...     ["0", "1"], observable=["a"])
     >>> print(normality_counterexample(G, K))
-    ε and u look alike: u is in the plant, not in the specification
+    ε and u look alike: u is in the plant, not in K
     """
     tr = _track(G, K, observable_events)
     km, gm, ink = tr.k_mark, tr.g_mark, tr.in_k
@@ -396,7 +400,7 @@ def normality_counterexample(
 
         def bad(t1: int, t2: int) -> tuple[int | None, bool, str] | None:
             if km[t1] and gm[t2] and not km[t2]:
-                return None, False, "the second is marked in the plant, not in the specification"
+                return None, False, "the second is marked in the plant, not in K"
             return None
 
         return _twin_search(tr, True, bad)
@@ -409,10 +413,10 @@ def normality_counterexample(
             if b < 0 or ink[b]:
                 continue
             if not obs[e]:
-                return e, False, f"{tr.G.events[e]} is in the plant, not in the specification"
+                return e, False, f"{tr.G.events[e]} is in the plant, not in K"
             a = tab[t1][e]
             if a >= 0 and ink[a]:
-                return e, True, f"{tr.G.events[e]} is in the plant, not in the specification"
+                return e, True, f"{tr.G.events[e]} is in the plant, not in K"
         return None
 
     return _twin_search(tr, False, leaves)
@@ -458,8 +462,7 @@ def is_normal(
     (True, False)
     """
     return (
-        normality_counterexample(G, K, marked=marked, observable_events=observable_events)
-        is None
+        normality_counterexample(G, K, marked=marked, observable_events=observable_events) is None
     )
 
 
@@ -676,7 +679,6 @@ def supconnorm(
     raise DESError(f"supconnorm did not settle within {SUP_ITERATIONS} rounds")
 
 
-
 # --------------------------------------------------------------------------- observability
 def observability_counterexample(
     G: Plant,
@@ -729,7 +731,7 @@ def observability_counterexample(
     >>> K = Automaton.from_lists("K", ["0", "1", "2"], ["u", "c"],
     ...     [("0", "u", "1"), ("0", "c", "2")], "0", ["0", "1", "2"])
     >>> print(observability_counterexample(G, K))
-    c and u c look alike: after both, c stays in the specification after the first, leaves it after the second
+    c and u c look alike: c extends the first inside K, the second outside
     """
     tr = _track(G, K, observable_events)
     tab, ink, km, gm = tr.table, tr.in_k, tr.k_mark, tr.g_mark
@@ -740,12 +742,9 @@ def observability_counterexample(
         for e in events:
             a, b = tab[t1][e], tab[t2][e]
             if a >= 0 and ink[a] and b >= 0 and not ink[b]:
-                return e, True, (
-                    f"after both, {tr.G.events[e]} stays in the specification after the "
-                    "first, leaves it after the second"
-                )
+                return e, True, f"{tr.G.events[e]} extends the first inside K, the second outside"
         if km[t1] and gm[t2] and not km[t2]:
-            return None, False, "the first is marked in the specification, the second only in the plant"
+            return None, False, "the first is marked in K, the second only in the plant"
         return None
 
     return _twin_search(tr, False, bad)
@@ -838,7 +837,7 @@ def _robs_round(g: Automaton, C: Automaton, J: Automaton, obs: list[str], name: 
     j_mark = [in_j[t] and tr.g_mark[t] and bool(Jc.marked[jst[t]]) for t in range(len(jst))]
     states, table = _estimates(tr, lambda t: in_j[t], lambda t: tr.in_k[t])
     tab, gm, ink = tr.table, tr.g_mark, tr.in_k
-    for i, (t, S) in enumerate(states):
+    for i, (_, S) in enumerate(states):
         for e, d in enumerate(table[i]):
             if d < 0:
                 continue
