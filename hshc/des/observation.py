@@ -589,11 +589,11 @@ def supnorm(
         if not states or dead[0]:
             return _automaton(tr, [], [], [], nm)
         A = _automaton(tr, states, _kill(table, dead), [not d for d in dead], nm)
-        return minstate(trim(A))
+        return _numbered(minstate(trim(A)))
     km, gm = tr.k_mark, tr.g_mark
     marked = [km[t] and not any(gm[x] and not km[x] for x in S) for t, S in states]
     A = _automaton(tr, states, table, marked, nm)
-    return minstate(trim(A))
+    return _numbered(minstate(trim(A)))
 
 
 def supconnorm(
@@ -615,9 +615,9 @@ def supconnorm(
     name : str, optional
         Name of the result (default ``Supconnorm(G,K)``).
     marked : bool, optional
-        Require the marked language ``J`` to be ``(Lm(G), P)``-normal (TCT
-        ``supscop``) instead of its closure ``pr(J)`` being ``(L(G), P)``-normal
-        (libFAUDES ``SupConNorm``, the default).
+        Require the marked language ``J`` to be ``(Lm(G), P)``-normal as well as its
+        closure ``pr(J)`` to be ``(L(G), P)``-normal (TCT ``supscop``); by default only
+        the closure (libFAUDES ``SupConNorm``).
     observable_events : iterable of str, optional
         The events ``P`` keeps (default: those the plant flags observable).
 
@@ -636,8 +636,9 @@ def supconnorm(
     -----
     The iteration of Cho & Marcus (1989), as libFAUDES runs it: ``J₀ = E``;
     ``J_{i+1} = supcon(G, Lm(J_i) ∩ N_i)`` with ``N_i`` the supremal normal closed
-    sublanguage of ``pr(J_i)`` (with ``marked``: the supremal normal sublanguage of
-    ``J_i``, :func:`supnorm`), until two rounds give the same language.  No round
+    sublanguage of ``pr(J_i)`` (with ``marked``, also intersected with the supremal
+    normal sublanguage of ``J_i``, :func:`supnorm`), until two rounds give the same
+    language.  No round
     removes a string of a controllable normal sublanguage of ``E``, so the fixpoint
     is the supremal one.  libFAUDES trims the plant first: for a blocking plant its
     ``SupConNorm`` is this function applied to ``trim(G)``.
@@ -669,10 +670,12 @@ def supconnorm(
     for _ in range(SUP_ITERATIONS):
         if J.is_empty:
             return _numbered(J)
-        N = supnorm(g, J, closed=not marked, observable_events=keep)
-        if N.is_empty:  # (supcon's product cannot start in an empty spec)
-            return _numbered(N.renamed(nm))
-        nxt = minstate(supcon(g, [J, N], name=nm))
+        N = [supnorm(g, J, closed=True, observable_events=keep)]
+        if marked:
+            N.append(supnorm(g, J, observable_events=keep))
+        if any(n.is_empty for n in N):  # (supcon's product cannot start in an empty spec)
+            return _numbered(Automaton.empty(nm, g.events, g.controllable, g.observable))
+        nxt = minstate(supcon(g, [J, *N], name=nm))
         if language_equal(nxt, J):
             return _numbered(nxt)
         J = nxt
