@@ -7,14 +7,16 @@ automaton or several whose conjunction is meant), self-looped with the plant eve
 lacks as in :func:`~hshc.des.control.supcon`; ``observable_events`` overrides the plant's
 observability flags.
 
-Conventions (the same as TCT's, checked against pitct and libFAUDES in
-``tests/test_des_observation.py``):
+Conventions (TCT's, checked against pitct and libFAUDES in
+``tests/test_des_observation.py``, which also lists where libFAUDES differs):
 
-* the *legal language* is ``E = Lm(G) ∩ Lm(K)``, its closure ``pr(E)``;
-* normality is ``(L(G), P)``-normality: ``L(G) ∩ P⁻¹P(pr E) = pr(E)`` for the closed
-  check and ``L(G) ∩ P⁻¹P(E) = E`` for the marked one (:func:`is_normal`);
-* the supremal sublanguages are returned trim, as marked languages (their closed
-  language is the closure of the marked one).
+* the *legal language* is ``E = Lm(G) ∩ Lm(K)``; the closed one ``L(G) ∩ L(K)``
+  (``pr(E)`` when ``G x K`` is trim);
+* closed normality is ``(L(G), P)``-normality, ``L(G) ∩ P⁻¹P(L) = L`` for
+  ``L = L(G) ∩ L(K)``; marked normality is ``(Lm(G), P)``-normality,
+  ``Lm(G) ∩ P⁻¹P(E) = E`` (:func:`is_normal`, :func:`supnorm`);
+* the supremal sublanguages are returned minimal and trim, as marked languages (their
+  closed language is the closure of the marked one), states named by index.
 
 References
 ----------
@@ -362,8 +364,8 @@ def normality_counterexample(
     K : Automaton or sequence of Automaton
         The specification (self-looped with the plant events it lacks).
     marked : bool, optional
-        Check the marked language ``E = Lm(G) ∩ Lm(K)`` (``L(G) ∩ P⁻¹P(E) = E``)
-        instead of the closed one ``L(G) ∩ L(K)``.
+        Check the marked language ``E = Lm(G) ∩ Lm(K)`` (``Lm(G) ∩ P⁻¹P(E) = E``)
+        instead of the closed one ``L(G) ∩ L(K)`` (``L(G) ∩ P⁻¹P(L) = L``).
     observable_events : iterable of str, optional
         The events ``P`` keeps (default: those the plant flags observable).
 
@@ -429,14 +431,15 @@ def is_normal(
     marked: bool = False,
     observable_events: Iterable[str] | None = None,
 ) -> bool:
-    """Whether ``K`` is ``(L(G), P)``-normal: ``L(G) ∩ P⁻¹P(L) = L`` for its language ``L``.
+    """Whether ``K`` is normal: ``M ∩ P⁻¹P(L) = L`` for its language ``L`` in ``M``.
 
     Parameters
     ----------
     G : Automaton or sequence of Automaton
         The plant.
     K : Automaton or sequence of Automaton
-        The specification; ``L = L(G) ∩ L(K)`` (closed) or ``Lm(G) ∩ Lm(K)``.
+        The specification; ``L = L(G) ∩ L(K)`` in ``M = L(G)`` (closed), or
+        ``L = Lm(G) ∩ Lm(K)`` in ``M = Lm(G)`` (marked).
     marked : bool, optional
         Check the marked language instead of the closed one.
     observable_events : iterable of str, optional
@@ -536,7 +539,7 @@ def supnorm(
     closed: bool = False,
     observable_events: Iterable[str] | None = None,
 ) -> Automaton:
-    """Supremal ``(L(G), P)``-normal sublanguage of ``E = Lm(G) ∩ Lm(K)``.
+    """Supremal ``(Lm(G), P)``-normal sublanguage of ``E = Lm(G) ∩ Lm(K)`` (TCT ``supnorm``).
 
     Parameters
     ----------
@@ -556,14 +559,18 @@ def supnorm(
     -------
     Automaton
         Minimal trim automaton over the plant's alphabet; ``Lm`` is
-        ``E - P⁻¹P(L(G) - E)`` (TCT ``supnorm``), or with ``closed`` the language
-        ``pr(E') - P⁻¹(P(L(G) - pr E'))Σ*`` for ``pr E' = L(G) ∩ L(K)``.
+        ``E - P⁻¹P(Lm(G) - E)`` (TCT ``supnorm``), or with ``closed`` the closed
+        language ``L - P⁻¹P(L(G) - L)Σ*`` for ``L = L(G) ∩ L(K)`` (libFAUDES
+        ``SupNormClosed``).  libFAUDES ``SupNorm`` differs: it takes the closed
+        language of its candidate, ``L - P⁻¹P(L(G) - L)`` (this function on all-marked
+        plant and specification).
 
     Notes
     -----
     The formula of Lin & Wonham (1988) and Brandt et al. (1990), evaluated on the product
     of ``G x K`` with the observer estimate of the look-alike plant strings: a string is
-    removed (unmarked) when some look-alike plant string is outside ``E``.
+    unmarked when some look-alike marked plant string is outside ``E`` (with ``closed``:
+    removed with all its extensions when a look-alike plant string leaves ``L``).
 
     References
     ----------
