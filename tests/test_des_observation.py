@@ -460,3 +460,16 @@ def test_foreign_spec_event():
     for f in (des.supnorm, des.supconnorm, des.supconrobs, des.is_normal, des.is_observable):
         with pytest.raises(AlphabetError):
             f(G, K)
+
+
+def test_state_limit(monkeypatch):
+    """The Python-level constructions stop with StateLimitError past their bound."""
+    from hshc.des import observation
+
+    G = Automaton.from_lists(
+        "G", ["0", "1", "2"], ["a"], [("0", "a", "1"), ("1", "a", "2")], "0", ["2"]
+    )
+    monkeypatch.setattr(observation, "OBSERVATION_MAX_STATES", 2)
+    for f in (des.supnorm, des.is_normal, des.supconrobs):
+        with pytest.raises(des.StateLimitError, match="OBSERVATION_MAX_STATES"):
+            f(G, G)

@@ -40,7 +40,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .automaton import Automaton, DESError
+from .automaton import Automaton, DESError, StateLimitError
 from .control import supcon
 from .ops import as_components, from_exploration, language_equal, minstate, project, sync, trim
 from .product import _check_spec_events, explore
@@ -56,12 +56,24 @@ __all__ = [
     "observability_counterexample",
     "supconrobs",
     "SUP_ITERATIONS",
+    "OBSERVATION_MAX_STATES",
 ]
 
 Plant = Automaton | Sequence[Automaton]
 
 #: Bound on the rounds of the iterative syntheses (supconnorm, supconrobs).
 SUP_ITERATIONS = 1_000
+
+#: The constructions here are Python loops over dictionaries (subset constructions and
+#: twin plants, for models of modest size); beyond this many states they stop.
+OBSERVATION_MAX_STATES = 2_000_000
+
+
+def _grown(n: int, what: str) -> None:
+    if n > OBSERVATION_MAX_STATES:
+        raise StateLimitError(
+            f"{what} grew past {OBSERVATION_MAX_STATES:,} states (OBSERVATION_MAX_STATES)"
+        )
 
 
 @dataclass(frozen=True)
@@ -158,6 +170,7 @@ def _track(G: Plant, K: Plant, observable_events: Iterable[str] | None) -> _Trac
             if key not in index:
                 index[key] = len(order)
                 order.append(key)
+                _grown(len(order), "the plant x specification product")
             row[e] = index[key]
         table.append(row)
     gm = [bool(g.marked[x]) for x, _ in order]
@@ -192,11 +205,6 @@ def _spec_step(
             return None
         nk.append(z)
     return tuple(nk)
-
-
-def _track_of(A: Automaton, G: Automaton, obs: list[bool]) -> _Track:
-    """``A`` (over ``G``'s events, a sublanguage of ``L(G)``) as a track of itself."""
-    return _track(G, [A], [e for e, o in zip(G.events, obs, strict=True) if o])
 
 
 def _automaton(
@@ -317,6 +325,7 @@ def _twin_search(
                 if nxt not in parent:
                     parent[nxt] = (p, e, side)
                     q.append(nxt)
+                    _grown(len(parent), "the twin plant")
     return None
 
 
@@ -515,6 +524,7 @@ def _estimates(
             if key not in index:
                 index[key] = len(order)
                 order.append(key)
+                _grown(len(order), "the observer estimate")
             row[e] = index[key]
         table.append(row)
     return order, table
