@@ -32,6 +32,17 @@ from .control import (
     supreduce,
 )
 from .localize import LocalController, is_control_equivalent, localize
+from .observation import (
+    ObservationCounterexample,
+    is_normal,
+    is_observable,
+    normality_counterexample,
+    observability_counterexample,
+    observer,
+    supconnorm,
+    supconrobs,
+    supnorm,
+)
 from .ops import (
     accessible,
     coaccessible,
@@ -79,6 +90,15 @@ __all__ = [
     "meet",
     "minstate",
     "nonconflicting",
+    "ObservationCounterexample",
+    "is_normal",
+    "is_observable",
+    "normality_counterexample",
+    "observability_counterexample",
+    "observer",
+    "supconnorm",
+    "supconrobs",
+    "supnorm",
     "project",
     "selfloop",
     "supcon",
