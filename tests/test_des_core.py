@@ -293,3 +293,14 @@ def test_alphabet_beyond_the_event_dtype_is_a_clear_error():
     events = [f"e{i}" for i in range(MAX_EVENTS + 1)]
     with pytest.raises(AlphabetError, match=rf"{MAX_EVENTS + 1} events; at most {MAX_EVENTS}"):
         Automaton.from_arrays("big", events, [True] * len(events), 1, 0, [True], [0], [0], [0])
+
+
+def test_an_empty_factor_gives_an_empty_product_not_an_index_error():
+    """Regression (found by the partial-observation tests): supcon with an empty
+    specification raised IndexError in the product's marking."""
+    from hshc.des import meet, supcon, sync
+
+    G = Automaton.from_lists("G", ["a"], ["x"], [("a", "x", "a")], "a", ["a"], controllable=["x"])
+    E = Automaton.empty("E", ["x"], [True])
+    for A in (supcon(G, E), sync(G, E), sync(E, G), meet(G, E)):
+        assert A.is_empty and A.events == ("x",)

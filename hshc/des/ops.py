@@ -109,7 +109,7 @@ def from_exploration(
         state_names = (n if keep is None else int(keep.sum())) <= NAME_STATES_UP_TO
     if keep is None:
         keep = np.ones(n, dtype=bool)
-    if not keep[0]:
+    if n == 0 or not keep[0]:  # nothing reachable (an empty factor), or the initial cut
         return Automaton.empty(
             name, x.alphabet.events, x.alphabet.controllable, x.alphabet.observable
         )

@@ -367,6 +367,22 @@ def explore(
     _check_spec_events(plant, spec)
     part, spart = _event_participants(plant, spec, alpha, meet)
     weights, space = _radix(factors)
+    if any(f.n_states == 0 for f in factors):  # an empty factor: the product is empty
+        e = np.zeros(0, dtype=IDX)
+        no = np.zeros(0, dtype=bool)
+        return Exploration(
+            alpha,
+            factors,
+            weights,
+            np.zeros(0, np.int64),
+            e,
+            e.astype(EVT),
+            e,
+            e,
+            e.astype(EVT),
+            no,
+            no,
+        )
     init = int(sum(int(f.initial) * int(w) for f, w in zip(factors, weights, strict=True)))
     index = _Index(space)
     index.add(np.array([init], dtype=np.int64), 0)
