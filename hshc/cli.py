@@ -690,6 +690,15 @@ def schema(
     out: Annotated[
         Path, typer.Option("--out", "-o", metavar="DIR", help="Folder for the schema files.")
     ] = Path("schemas"),
+    reference: Annotated[
+        Path | None,
+        typer.Option(
+            "--reference",
+            metavar="DIR",
+            help="Also write the language reference (Markdown, one page per kind) into DIR "
+            "(docs/reference); its examples are quoted from the repository's files.",
+        ),
+    ] = None,
 ) -> None:
     """Write the JSON Schema of every file kind (<kind>.schema.json) for editors, and of
     the synthesis.json that 'hshc synth' writes (synthesis.schema.json).
@@ -711,8 +720,49 @@ def schema(
         files = schema_texts()  # every input kind of the registry
         files["synthesis.schema.json"] = synthesis_schema_text()  # the output
         write_files(out, files)
+        pages = reference_pages() if reference is not None else {}
+        if reference is not None:
+            write_files(reference, pages)
     for k in sorted(files):
         typer.echo(f"wrote {out / k}")
+    for k in sorted(pages):
+        typer.echo(f"wrote {reference / k}")  # type: ignore[operator]
+
+
+def reference_pages(root: Path | None = None) -> dict[str, str]:
+    """The pages of docs/reference (``hshc schema --reference``), generated from every
+    registered kind's schema, the repository's files and the simulator's sources.
+
+    Parameters
+    ----------
+    root : Path, optional
+        The repository whose models, specs, scenarios and campaigns give the examples
+        (default: the one this hshc is in).
+
+    Returns
+    -------
+    dict
+        File name -> Markdown text.
+    """
+    import json
+
+    from hshc.model.docgen import read_documents
+    from hshc.model.docgen import reference_pages as pages
+    from hshc.model.kinds import FILE_KINDS
+    from hshc.model.schema import HybridEventDecl
+    from hshc.sim.robots.signals import SOURCES
+
+    _file_kinds()
+    root = root if root is not None else Path(__file__).resolve().parents[1]
+    schemas = {
+        name: json.loads(text)
+        for name, k in FILE_KINDS.items()
+        if (text := k.schema_text()) is not None
+    }
+    effect = HybridEventDecl.model_json_schema()["properties"]["effect"]
+    effects = [v for b in effect["anyOf"] for v in b.get("enum", [])]
+    documents = read_documents(root, ("specs", "models", "scenarios", "campaigns", "examples"))
+    return pages(schemas, documents, {k: sorted(v) for k, v in SOURCES.items()}, effects)
 
 
 # ------------------------------------------------------------------ simulate
