@@ -762,7 +762,15 @@ def reference_pages(root: Path | None = None) -> dict[str, str]:
     effect = HybridEventDecl.model_json_schema()["properties"]["effect"]
     effects = [v for b in effect["anyOf"] for v in b.get("enum", [])]
     documents = read_documents(root, ("specs", "models", "scenarios", "campaigns", "examples"))
-    return pages(schemas, documents, {k: sorted(v) for k, v in SOURCES.items()}, effects)
+    from hshc.control.registry import BODIES, CONTROLLERS, TERMS
+    from hshc.model.docgen import controllers_page
+
+    ctl = {
+        n: {"body": c.body, "terms": c.terms, "params": c.params, "description": c.description}
+        for n, c in CONTROLLERS.items()
+    }
+    sources = {k: sorted(v) for k, v in SOURCES.items()}
+    return pages(schemas, documents, sources, effects, controllers_page(ctl, TERMS, BODIES))
 
 
 # ------------------------------------------------------------------ simulate

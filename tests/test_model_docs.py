@@ -109,3 +109,38 @@ def test_system_example_expands(tmp_path):
     )
     assert S.hybrid["ugv2"].parameters["D_o"] == 2.0
     assert S.mode == "modular"
+
+
+# The run-time keys section quotes the paper's models in ```yml blocks (excerpts, not
+# files): every quoted item is in the file it names, with the values shown.
+ROOT = DOC.parents[1]
+EXCERPTS = re.findall(r"```yml\n(# (\S+\.yaml).*?)```", DOC.read_text(encoding="utf-8"), re.S)
+
+
+def _subset(part, whole) -> bool:
+    if isinstance(part, dict):
+        return isinstance(whole, dict) and all(
+            k in whole and _subset(v, whole[k]) for k, v in part.items()
+        )
+    return part == whole
+
+
+@pytest.mark.parametrize("block, file", EXCERPTS, ids=[f for _, f in EXCERPTS])
+def test_run_time_excerpt_is_true_of_its_file(block, file):
+    import yaml
+
+    quoted = yaml.safe_load(block)
+    model = yaml.safe_load((ROOT / file).read_text(encoding="utf-8"))
+    assert quoted
+    for key, items in quoted.items():
+        for item in items:
+            ident = "event" if key == "generator" else "name"
+            same = [x for x in model[key] if x.get(ident) == item[ident]]
+            if key == "generator":
+                same = [x for x in same if _subset(item, x)]
+            assert len(same) == 1 and _subset(item, same[0]), (file, key, item)
+
+
+def test_the_run_time_section_quotes_both_paper_models():
+    assert {f for _, f in EXCERPTS} == {"models/ugv.yaml", "models/uav.yaml"}
+    assert len(EXCERPTS) >= 5
