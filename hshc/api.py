@@ -3,28 +3,18 @@
 Everything a script or a notebook needs, from YAML files to verified supervisors to a
 simulated run, re-exported from the layer that owns it (``docs/architecture.md``):
 
-================================  ====================================================
-models (:mod:`hshc.model`)        :func:`load_system`, :func:`load_model`,
-                                  :func:`load_automaton`, :func:`validate_path`,
-                                  :class:`System`, :class:`Spec`, :class:`ModelError`,
-                                  :class:`Diagnostic`
-automata (:mod:`hshc.des`)        :class:`Automaton`, :func:`supcon`, :func:`sync`,
-                                  :func:`meet`, :func:`trim`, :func:`project`,
-                                  :func:`supreduce`, :func:`is_controllable`,
-                                  :func:`is_nonblocking`, :func:`nonconflicting`,
-                                  :func:`blocking_witness`
-synthesis (:mod:`hshc.synthesis`) :func:`synthesize`, :func:`runnable_supervisors`,
-                                  :func:`verified_supervisors`, :func:`modular`,
-                                  :func:`monolithic`, :func:`quick`,
-                                  :func:`report_text`, :func:`output_files`,
-                                  :func:`write_files`, :class:`SynthesisResult`,
-                                  :class:`SynthesisError`
-simulation (:mod:`hshc.sim`)      :func:`load_scenario`, :func:`simulate`,
-                                  :func:`write_outputs` (imported when first used:
-                                  they need the ``sim`` extra, PyBullet)
-review (:mod:`hshc.review`)       :func:`review` (imported when first used)
-errors (:mod:`hshc.errors`)       :class:`HshcError`, the root of every user error
-================================  ====================================================
+* models (`hshc.model`): `load_system`, `load_model`, `load_automaton`,
+  `validate_path`, `System`, `Spec`, `ModelError`, `Diagnostic`;
+* automata (`hshc.des`): `Automaton`, `supcon`, `sync`, `meet`, `trim`, `project`,
+  `supreduce`, `is_controllable`, `is_nonblocking`, `nonconflicting`,
+  `blocking_witness`;
+* synthesis (`hshc.synthesis`): `synthesize`, `runnable_supervisors`,
+  `verified_supervisors`, `modular`, `monolithic`, `quick`, `report_text`,
+  `output_files`, `write_files`, `SynthesisResult`, `SynthesisError`;
+* simulation (`hshc.sim`): `load_scenario`, `simulate`, `write_outputs` (imported when
+  first used: they need the ``sim`` extra, PyBullet);
+* review (`hshc.review`): `review` (imported when first used);
+* errors (`hshc.errors`): `HshcError`, the root of every user error.
 
 Importing this module imports neither PyBullet nor the simulator; ``simulate`` and
 ``load_scenario`` are looked up on first use.

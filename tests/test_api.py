@@ -16,7 +16,7 @@ def test_every_public_name_resolves():
 
 def test_the_docstring_names_every_export():
     doc = api.__doc__ or ""
-    missing = [n for n in api.__all__ if f":func:`{n}`" not in doc and f":class:`{n}`" not in doc]
+    missing = [n for n in api.__all__ if f"`{n}`" not in doc]
     assert missing == []
 
 
