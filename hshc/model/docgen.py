@@ -490,8 +490,10 @@ def controllers_page(
         "A mode's `flow: {controller, terms, params}` (kind `hybrid_automaton`) names one "
         "of these controllers; `terms` (and an event's `control`) name the terms of the "
         "virtual-point law d' = u^u + u^f + u^o it runs; `params` give the parameters "
-        "(numbers or expressions over the model's parameters).  The scenario's body of "
-        "the instance must be the controller's body.",
+        "(numbers or expressions over the model's parameters): every parameter listed "
+        "for the controller must be given (`hshc validate` names the missing ones), and "
+        "the gains must be positive.  The scenario's body of the instance must be the "
+        "controller's body.",
         "",
         "## Bodies",
         "",
