@@ -11,6 +11,7 @@ theme:
   navigation_depth: 3
 exclude_docs: |
   diagrams/*.py
+  griffe_roles.py
   tutorial/*.ipynb
   tutorial/*.py
 validation:
@@ -32,6 +33,8 @@ plugins:
         python:
           paths: [.]
           options:
+            extensions:
+              - docs/griffe_roles.py:SphinxRoles
             docstring_style: numpy
             show_source: false
             show_root_heading: true
