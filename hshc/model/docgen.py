@@ -317,7 +317,7 @@ def _placeholder(schema: Mapping[str, Any], node: Mapping[str, Any], key: str) -
     if t == "string":
         return key if "pattern" in node else "..."
     if t == "array":
-        return [_placeholder(schema, node.get("items", {}), key)]
+        return [_placeholder(schema, node.get("items", {}), key)] * max(1, node.get("minItems", 1))
     if "properties" in node:
         req = node.get("required", list(node["properties"])[:1])
         return {k: _placeholder(schema, node["properties"][k], k) for k in req}
