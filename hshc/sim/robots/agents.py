@@ -670,6 +670,19 @@ class UnicycleTeam:
         tv = (self.speed * tan[0], self.speed * tan[1]) if going else (0.0, 0.0)
         return [self.target] * n, [tv] * n
 
+    def _own_tangents(self, tvel: list, detour: list[bool]) -> None:
+        """The target's velocity feeds each VP forward along the route's tangent at the
+        VP's own place, not at the target: a column's leader on a bend, ahead of the
+        target, would otherwise be pushed off the route to the outside."""
+        if self.route is None or self.shape != "column":
+            return
+        for k, v in enumerate(tvel):
+            if detour[k] or not any(v):
+                continue
+            _, t = self.route.point(arc_near(self.route, self.vp[k], self.s))
+            if any(t):
+                tvel[k] = (self.speed * t[0], self.speed * t[1])
+
     def _replan(self, replan: Sequence[bool]) -> None:
         """Plan the detour of every member that executed ``route.replan``."""
         for k, r in enumerate(replan):
@@ -740,25 +753,30 @@ class UnicycleTeam:
     def _bearings(self, form: list) -> list:
         """The shape of the formation: for each formation pair ``(i, j)`` the wanted
         direction of ``d_i - d_j``, the lower index ahead or on the left -- across the
-        route's tangent at the target to the left (line abreast), or along the route's
-        tangent at the pair's own place in the column (its midpoint's arc length: the
-        target's, offset by the pair's rank from the column's centre times ``D_f``), so
-        that a long column bends along the route instead of turning as one rigid bar
-        about its centre (docs/control.md, "Formation shape").  A pair of two is at the
-        column's centre: the tangent at the target."""
+        route's tangent at the target to the left (line abreast), or, in a column, along
+        the chord between the pair's two places on the route (``D_f / 2`` before and
+        after its midpoint's arc length: the target's, offset by the pair's rank from the
+        column's centre times ``D_f``), so that a column bends along the route instead
+        of turning as one rigid bar, and its leader stays on the route where the route
+        turns ahead of the target (docs/control.md, "Formation shape")."""
         tx, ty = self.tangent
         if self.shape != "column":
             b = (-ty, tx)
             return [(i, j, b if j > i else (-b[0], -b[1])) for i, j in form]
         out = []
+        half = self.D_f / 2
         for i, j in form:
             g, lo = self._members[i], min(i, j)
             m = ((len(g) - 1) / 2 - g.index(lo) - 0.5) * self.D_f if lo in g else 0.0
-            if m != 0.0 and self.route is not None:
-                t = self.route.point(self.s + m)[1]
-                b = (t[0], t[1]) if any(t) else (tx, ty)
-            else:
-                b = (tx, ty)
+            b = (tx, ty)
+            if self.route is not None:  # the chord between the pair's places on the route
+                c = (sum(self.vp[q][0] for q in g) / len(g), sum(self.vp[q][1] for q in g) / len(g))
+                mid = arc_near(self.route, c, self.s) + m  # where the formation is, not T
+                (ax, ay), _ = self.route.point(mid + half)
+                (cx, cy), _ = self.route.point(mid - half)
+                n = math.hypot(ax - cx, ay - cy)
+                if n > 1e-6:
+                    b = ((ax - cx) / n, (ay - cy) / n)
             out.append((i, j, b if j > i else (-b[0], -b[1])))
         return out
 
@@ -826,6 +844,7 @@ class UnicycleTeam:
         targets, tvel = self._route_targets(
             [t and not detour[k] for k, t in enumerate(tracking)], refs, dt
         )
+        self._own_tangents(tvel, detour)
         if any(detour):
             self._detour_targets(refs, targets, tvel, dt)
         bearings = self._bearings(form)

@@ -25,6 +25,7 @@ __all__ = [
     "plan_route",
     "route_free",
     "route_blocked_by",
+    "round_corners",
     "survey_path",
 ]
 
@@ -89,6 +90,72 @@ def _leg(inflated: OccupancyGrid, a: np.ndarray, b: np.ndarray) -> np.ndarray | 
     return None if cells is None else shortcut(inflated, cells)
 
 
+#: a route's corners are rounded within this distance of the corner (m), where the
+#: rounded corner stays as free as the corner (:func:`round_corners`)
+CORNER_RADIUS = 0.6
+
+
+def round_corners(
+    points: np.ndarray,
+    inflated: OccupancyGrid,
+    radius: float = CORNER_RADIUS,
+    index: bool = False,
+):
+    """The polyline ``points`` with each interior corner replaced by a quadratic Bezier
+    arc from ``c`` before to ``c`` after it (``c`` at most ``radius`` and 45 % of either
+    segment), halved until the arc is free on ``inflated`` (kept sharp otherwise).
+
+    A* with shortcuts gives straight legs joined at corners; a unicycle cannot turn on
+    the spot and its place in a column jumps with the route's direction at a corner,
+    so it swings off the route there (issue 26: the cross-track error).
+
+    Parameters
+    ----------
+    points : numpy.ndarray, shape (K, 2)
+        The polyline; its end points are kept.
+    inflated : OccupancyGrid
+        The planner's inflated map (the arcs must be free on it; inflate it one cell
+        more than the planner's map, as :func:`plan_route` does: a point in a free cell
+        may be up to a cell closer to an obstacle than the cell's centre).
+    radius : float
+        Largest distance of an arc's ends from its corner (m).
+    index : bool
+        Also return, per input point, the index of the output point that stands for it
+        (an arc's middle: where the route passes its corner).
+
+    Examples
+    --------
+    >>> g = OccupancyGrid.empty((0.0, 0.0, 4.0, 4.0), 0.1)
+    >>> r = round_corners(np.array([[0.5, 0.5], [3.0, 0.5], [3.0, 3.0]]), g)
+    >>> len(r), bool(np.allclose(r[0], [0.5, 0.5]) and np.allclose(r[-1], [3.0, 3.0]))
+    (9, True)
+    """
+    pts = np.asarray(points, float)
+    if len(pts) < 3:
+        return (pts, list(range(len(pts)))) if index else pts
+    out = [pts[0]]
+    where = [0]
+    t = np.linspace(0.0, 1.0, 7)[:, None]
+    for a, p, b in zip(pts[:-2], pts[1:-1], pts[2:], strict=True):
+        la, lb = float(np.linalg.norm(p - a)), float(np.linalg.norm(b - p))
+        c = min(radius, 0.45 * la, 0.45 * lb)
+        arc = None
+        for _ in range(4):
+            if c < 1e-3:
+                break
+            u, v = p - (p - a) / la * c, p + (b - p) / lb * c
+            cand = (1 - t) ** 2 * u + 2 * (1 - t) * t * p + t**2 * v
+            if inflated.is_free(cand).all():
+                arc = cand
+                break
+            c /= 2
+        where.append(len(out) + (3 if arc is not None else 0))
+        out.extend(arc if arc is not None else [p])
+    where.append(len(out))
+    out.append(pts[-1])
+    return (np.array(out), where) if index else np.array(out)
+
+
 def plan_route(grid: OccupancyGrid, start, waypoints: np.ndarray, inflation: float) -> Route:
     """Plan from ``start`` through every reachable waypoint on ``grid`` inflated.
 
@@ -113,19 +180,23 @@ def plan_route(grid: OccupancyGrid, start, waypoints: np.ndarray, inflation: flo
     inflated = grid.inflate(inflation) if inflation > 0 else grid
     here = np.asarray(start, float)[:2]
     pts = [here]
-    arc, reached, pending = 0.0, [], 0
+    at: list[int] = []  # per waypoint: the index in pts of the vertex where it is reached
     free = inflated.is_free(np.asarray(waypoints, float))
+    pending = 0
     for w, ok in zip(np.asarray(waypoints, float), free, strict=True):
         leg = None if not ok or np.allclose(w, here) else _leg(inflated, here, w)
         if leg is None:
             pending += 1
             continue
-        arc += float(np.linalg.norm(np.diff(leg, axis=0), axis=1).sum())
         pts.extend(leg[1:])
-        reached.extend([arc] * (pending + 1))
+        at.extend([len(pts) - 1] * (pending + 1))
         pending, here = 0, w
-    reached.extend([arc] * pending)  # the last waypoints could not be reached
-    return Route(np.array(pts), tuple(reached))
+    at.extend([len(pts) - 1] * pending)  # the last waypoints could not be reached
+    # every corner rounded (within legs and at waypoints), a cell clearer than A* keeps
+    margin = grid.inflate(inflation + grid.resolution) if len(pts) > 2 else inflated
+    rounded, where = round_corners(np.array(pts), margin, index=True)
+    arcs = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(rounded, axis=0), axis=1))])
+    return Route(rounded, tuple(float(arcs[where[i]]) for i in at))
 
 
 def route_free(
