@@ -787,12 +787,15 @@ def simulate(
         typer.Option("--seed", metavar="N", help="Seed of the run (default: the scenario's seed)."),
     ] = None,
     supervisors: Annotated[
-        Path | None,
+        str | None,
         typer.Option(
             "--supervisors",
-            metavar="DIR",
+            metavar="DIR|local",
             help="Folder written by 'hshc synth': its S_*.yaml, or SUPER.yaml of --mode "
-            "monolithic (default: synthesize in process).",
+            "monolithic (default: synthesize in process).  local: synthesize, localize "
+            "to one local controller per robot and run them distributed, the events "
+            "sent as messages over the radio graph (writes messages.csv; a folder "
+            "named local: ./local/).",
         ),
     ] = None,
     reduced: Annotated[
@@ -870,7 +873,7 @@ def simulate(
     trajectories.png, states.png, events.png, relative_distance.png, uav.png, ugv.png,
     map.png (the shared occupancy map), comm.png (the radio graph over time) and, with
     --gif, animation.gif; with --mp4 animation.mp4; with --mcap run.mcap; with --html
-    replay.html.
+    replay.html; with --supervisors local messages.csv (the event messages).
     """
     with _user_errors():
         if seed is not None and seed < 0:
@@ -907,11 +910,13 @@ def simulate(
             from hshc.sim.runner import simulate as run_simulation
             from hshc.sim.scenario import load_scenario
 
+            local = _asks_local(supervisors, reduced, supervision, bus)
             scn = load_scenario(scenario)
+            folder = None if supervisors is None or local else Path(supervisors)
             sups = None
-            if supervisors is not None:
-                sups = load_supervisors(supervisors, scn, "reduced" if reduced else "auto")
-            _check_supervisors(supervisors, sups)
+            if folder is not None:
+                sups = load_supervisors(folder, scn, "reduced" if reduced else "auto")
+            _check_supervisors(folder, sups)
             client = _bus_hook(connect, prefix, scn.system) if _asks_bus(supervision, bus) else None
             update, stop = _progress_bar()
             try:
@@ -926,6 +931,7 @@ def simulate(
                     supervision=supervision is Supervision.on,
                     executive=executive.value,
                     bus=client,
+                    distributed=local,
                 )
             except ValueError as e:
                 _control_failure(scenario, e)
@@ -935,8 +941,8 @@ def simulate(
                 if client is not None:
                     client.close()
             inputs = [scenario, *scn.system.sources]
-            if supervisors is not None and supervisors.is_dir():
-                inputs += sorted(supervisors.iterdir())
+            if folder is not None and folder.is_dir():
+                inputs += sorted(folder.iterdir())
             written = write_outputs(
                 res,
                 out,
@@ -960,6 +966,20 @@ def simulate(
         f"invariant_violations={s['invariant_violations']}" + _unfinished(s)
     )
     typer.echo(f"wrote {len(written)} files to {out}")
+
+
+def _asks_local(supervisors: str | None, reduced: bool, supervision: Any, bus: Bus) -> bool:
+    """Whether ``--supervisors local`` asks for distributed execution (issue 27), and
+    that nothing else given contradicts it."""
+    if supervisors != "local":
+        return False
+    if reduced:
+        raise _Fail("--reduced needs a folder of supervisors; --supervisors local localizes")
+    if supervision.value == "off":
+        raise _Fail("--supervisors local runs local controllers; it needs --supervision on")
+    if bus is Bus.zenoh:
+        raise _Fail("--supervisors local and --bus zenoh: choose one way to run the supervisors")
+    return True
 
 
 def _unfinished(s: dict) -> str:

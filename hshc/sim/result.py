@@ -223,6 +223,9 @@ class RunResult:
     routes: dict[str, np.ndarray] = field(default_factory=dict)
     #: what the loop logged (the summary's sources)
     log: RunLog | None = None
+    #: with distributed execution (``--supervisors local``): every event message
+    #: (:class:`hshc.sim.loop.distributed.Message`), in the order sent; None otherwise
+    messages: list | None = None
 
 
 def _stat(xs: list[float], band: tuple[float, float]) -> dict:

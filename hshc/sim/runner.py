@@ -23,6 +23,7 @@ import numpy as np
 from hshc.des import Automaton
 from hshc.sim._pb import pybullet as p
 from hshc.sim.errors import SimError
+from hshc.sim.loop.distributed import DistributedBank
 from hshc.sim.loop.generator import PriorityExecutive, RandomExecutive
 from hshc.sim.loop.runtime import HybridRobot, Runtime, SupervisorBank
 from hshc.sim.loop.tick import Simulation, run
@@ -32,7 +33,13 @@ from hshc.sim.world.faults import FaultPlan
 from hshc.sim.world.network import network_events
 from hshc.sim.world.scene import World, orchard_obstacles
 
-__all__ = ["RunResult", "simulate", "synthesize_supervisors", "load_supervisors"]
+__all__ = [
+    "RunResult",
+    "simulate",
+    "synthesize_supervisors",
+    "localized_supervisors",
+    "load_supervisors",
+]
 
 
 def synthesize_supervisors(scn: Scenario) -> list:
@@ -55,6 +62,56 @@ def synthesize_supervisors(scn: Scenario) -> list:
 
     res = synthesize(scn.system, reduce=False, centralized=False)
     return list(runnable_supervisors(res))
+
+
+def localized_supervisors(scn: Scenario) -> tuple[list, dict[str, list[Automaton]]]:
+    """The system's modular supervisors and, per robot, its local controllers.
+
+    Synthesizes like :func:`synthesize_supervisors`, then splits every supervisor into
+    one local controller per robot of its local plant
+    (:func:`hshc.synthesis.localization.localize_result`; a robot's events are those of
+    its plant component), each checked control equivalent to its supervisor.
+
+    Parameters
+    ----------
+    scn : Scenario
+        The loaded scenario.
+
+    Returns
+    -------
+    (list, dict)
+        The supervisors (for the closed-loop monitor), and robot -> its local
+        controllers, robots in instance order, controllers in supervisor order.
+
+    Raises
+    ------
+    SimError
+        A supervisor cannot be localized (computed on a symmetry quotient, too large)
+        or its local controllers are not control equivalent to it.
+    """
+    from hshc.synthesis import runnable_supervisors, synthesize
+    from hshc.synthesis.localization import localize_result
+
+    res = synthesize(scn.system, reduce=False, centralized=False)
+    sups = list(runnable_supervisors(res))
+    out: dict[str, list[Automaton]] = {n: [] for n in scn.system.instances}
+    for loc in localize_result(res):
+        if loc.skipped is not None or not loc.equivalent:
+            why = loc.skipped or "its local controllers are not control equivalent to it"
+            raise SimError(f"--supervisors local: {loc.supervisor} cannot be localized: {why}")
+        for c in loc.controllers:
+            out[c.agent].append(c.automaton)
+    return sups, out
+
+
+def _distributed(scn: Scenario, sups: list, locs: dict, seed: int) -> DistributedBank:
+    """The :class:`~hshc.sim.loop.distributed.DistributedBank` of a run."""
+    system, f = scn.system, scn.file
+    owner = {team: r for r, m in system.event_map.items() for team in m.values()}
+    delay = int(round(float(f.comm.latency) * f.rates.control_hz))
+    return DistributedBank(
+        sups, locs, owner, attached_hosts(system), delay, f.comm.packet_loss, seed
+    )
 
 
 def load_supervisors(folder: str | Path, scn: Scenario, which: str = "auto") -> list:
@@ -122,6 +179,7 @@ def simulate(
     supervision: bool = True,
     executive: str = "priority",
     bus: Callable[[SupervisorBank], Any] | None = None,
+    distributed: bool = False,
 ) -> RunResult:
     """Run a scenario and return its trace, telemetry and summary.
 
@@ -154,21 +212,25 @@ def simulate(
         :class:`SupervisorBank` (``hshc simulate --bus zenoh``:
         :class:`hshc.deploy.bus.BusBank`); the closed-loop monitor keeps the in-process
         supervisors.
+    distributed : bool
+        Run the supervisors localized, one local controller per robot, the events
+        passed as messages over the radio graph (``hshc simulate --supervisors local``,
+        :mod:`hshc.sim.loop.distributed`); synthesized and localized in process
+        (:func:`localized_supervisors`).  The messages are in ``res.messages`` and
+        counted in ``summary["distributed"]``.
 
     Raises
     ------
     SimError
-        A supervisor is empty (no supervised behaviour exists), or an unknown executive.
+        A supervisor is empty (no supervised behaviour exists), an unknown executive,
+        or ``distributed`` with supervisors given, supervision off or a bus.
     """
     wall0 = _time.perf_counter()
     f = scn.file
     run_seed = f.seed if seed is None else seed
     if executive not in EXECUTIVE_NAMES:
         raise SimError(f"unknown executive {executive!r} (choose: {', '.join(EXECUTIVE_NAMES)})")
-    if not supervision:
-        sups: list[Automaton] = []
-    else:
-        sups = list(supervisors) if supervisors is not None else synthesize_supervisors(scn)
+    sups, locs = _supervisors(scn, supervisors, supervision, distributed, bus)
     empty = [s.name for s in sups if isinstance(s, Automaton) and s.is_empty]
     if empty:
         raise SimError(
@@ -189,6 +251,9 @@ def simulate(
     rt = Runtime(robots, sups, specs, ex)
     if bus is not None:  # issue 28: the supervisor process answers over a message bus
         rt.bank = bus(rt.bank)
+    dbank = _distributed(scn, sups, locs, run_seed) if locs is not None else None
+    if dbank is not None:  # issue 27: each robot its local controllers, events as messages
+        rt.bank = dbank  # type: ignore[assignment]
     bodies = [n for n in system.instances if n not in hosts]
     limit = min(f.mission.max_time, max_time if max_time is not None else math.inf)
     faults = FaultPlan(f.faults, bodies, run_seed, limit)
@@ -216,7 +281,24 @@ def simulate(
     )
     res.summary.update(summarize(scn, rt, res, sim.log, info))
     res.summary["faults"] = faults.log()
+    if dbank is not None:
+        res.messages = dbank.log
+        res.summary["distributed"] = dbank.summary()
     return res
+
+
+def _supervisors(scn: Scenario, given, supervision: bool, distributed: bool, bus):
+    """The run's supervisors, and with ``distributed`` each robot's local controllers."""
+    if distributed and (given is not None or not supervision or bus is not None):
+        raise SimError(
+            "distributed execution synthesizes and localizes the supervisors in process; "
+            "it takes no supervisors, no bus, and needs supervision on"
+        )
+    if distributed:
+        return localized_supervisors(scn)
+    if not supervision:
+        return [], None
+    return (list(given) if given is not None else synthesize_supervisors(scn)), None
 
 
 def _hooks(sim: Simulation, f, gif: bool, gui: bool, progress, limit: float):

@@ -5,7 +5,8 @@
    faults act here as filters on what is perceived (:func:`perceived`);
 2. :func:`communicate` -- the connectivity graph C of the tick (radio links, packet loss,
    latency, radio faults as cut links), each robot's ``network.connected``, the maps merged
-   over its components, a group's route planned once its mission starts;
+   over its components, a group's route planned once its mission starts; with local
+   controllers (:func:`deliver`) the event messages due now arrive over C;
 3. :func:`decide` -- the hierarchical runtime (:class:`~hshc.sim.loop.runtime.Runtime`):
    events from guards, requests, enablement by the supervisors, the executive's choice;
 4. :func:`actuate` -- each robot's controller runs the terms its events selected; the
@@ -28,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from hshc.control import OccupancyGrid
+from hshc.sim.loop.distributed import DistributedBank
 from hshc.sim.loop.runtime import Firing, HybridRobot, Runtime
 from hshc.sim.result import RunLog, Stats
 from hshc.sim.robots.agents import SENSING_TERMS, Quadrotor3D, UnicycleTeam, fly
@@ -181,6 +183,7 @@ class Simulation:
             )
         mark_maps(self.maps, self.seen, health)
         view = communicate(t, fleet, self.net, self.maps, self.by_name, self.faults, self.log)
+        deliver(tick, t, rt, self.net)
         fired = decide(t, self.dt, rt, quantities(fleet, self.seen, view, health, self.hosts))
         fired += inject_due(t, rt, self.injections)
         replan = body_requests(rt, self.hosts)
@@ -532,6 +535,26 @@ def radio_down(t: float, faults: FaultPlan, names: Sequence[str]) -> list[bool]:
         return w is not None and float(faults.noise.random()) < w.magnitude
 
     return [down(n) for n in names]
+
+
+def deliver(tick: int, t: float, rt: Runtime, net: CommGraph) -> None:
+    """Reads the graph C of the tick; a distributed bank (``--supervisors local``,
+    :class:`~hshc.sim.loop.distributed.DistributedBank`) delivers the event messages due
+    now to the robots the senders reach.  Other banks have no messages.
+
+    Parameters
+    ----------
+    tick : int
+        The tick's number.
+    t : float
+        Simulated time (s).
+    rt : Runtime
+        The hierarchical runtime.
+    net : CommGraph
+        The connectivity graph C.
+    """
+    if isinstance(rt.bank, DistributedBank):
+        rt.bank.deliver(tick, t, net)
 
 
 # --------------------------------------------------------------------------- 3. decide

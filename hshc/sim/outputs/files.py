@@ -6,7 +6,8 @@ vp_z,mode``), ``summary.json`` and the paper's plots (Sec. 5.2): trajectories wi
 obstacles, state transitions per robot, event occurrences, the UGVs' relative distance
 with the 0.9-1.1 m band, the per-kind panels of cases 3 and 4 (``uav.png``,
 ``ugv.png``: states above events), the shared occupancy map over the true obstacles
-(``map.png``) and the connectivity graph over time (``comm.png``).  Text is
+(``map.png``) and the connectivity graph over time (``comm.png``); a distributed run
+(``--supervisors local``) adds ``messages.csv``, its event messages.  Text is
 byte-identical for identical runs except ``wall_time_s`` and ``real_time_factor`` in the
 summary.
 """
@@ -29,6 +30,7 @@ __all__ = [
     "trace_csv",
     "telemetry_csv",
     "summary_json",
+    "messages_csv",
     "plot_trajectories",
     "plot_states",
     "plot_events",
@@ -91,6 +93,34 @@ def telemetry_csv(res: RunResult) -> str:
         t, robot, *nums, mode = row
         buf.write(f"{t:.2f},{robot}," + ",".join(f"{float(v):.4f}" for v in nums) + f",{mode}\n")
     return buf.getvalue()
+
+
+#: Columns of ``messages.csv`` (a distributed run's event messages).
+MESSAGE_COLUMNS = ("send_time", "deliver_time", "sender", "receiver", "event", "attempts")
+
+
+def messages_csv(res: RunResult) -> str:
+    """``messages.csv`` of a distributed run: one row per event message, in the order
+    sent (``deliver_time`` empty: not delivered when the run ended; ``attempts``: the
+    first transmission and every resend after a loss).
+
+    >>> from types import SimpleNamespace as NS
+    >>> m = NS(sent=1.0, delivered=1.3, sender="uav", receiver="ugv1", event="uav.land",
+    ...        attempts=2)
+    >>> print(messages_csv(NS(messages=[m])), end="")
+    send_time,deliver_time,sender,receiver,event,attempts
+    1.00,1.30,uav,ugv1,uav.land,2
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result (``res.messages`` not None).
+    """
+    lines = [",".join(MESSAGE_COLUMNS)]
+    for m in res.messages or ():
+        at = "" if m.delivered is None else f"{m.delivered:.2f}"
+        lines.append(f"{m.sent:.2f},{at},{m.sender},{m.receiver},{m.event},{m.attempts}")
+    return "\n".join(lines) + "\n"
 
 
 def summary_json(res: RunResult) -> str:
@@ -995,6 +1025,8 @@ def write_outputs(
         "telemetry.csv": telemetry_csv(res).encode(),
         "summary.json": summary_json(res).encode(),
     }
+    if res.messages is not None:
+        files["messages.csv"] = messages_csv(res).encode()
     if plots:
         if pending is not None:
             files.update(workers.collect(pending))  # type: ignore[union-attr]

@@ -21,6 +21,9 @@ run gives the same bytes.  Channels (frame ``world``; times in ns of simulated t
 ``/events`` (``foxglove.Log``, one per row of ``trace.csv``) and ``/events/detail``
     (JSON ``hshc.Event``): robot, local and team event, controllability, the
     supervisors that enabled it (``Firing.deciders``) and the mode after it.
+``/messages`` (JSON ``hshc.EventMessage``, a distributed run only: ``--supervisors local``)
+    every event message at its delivery (at its sending if it never arrived): sender,
+    receiver, team event, send and delivery time (-1: not delivered), attempts.
 
 Supervisor states are recomputed by replaying the executed team events through
 :class:`hshc.sim.loop.supervision.SupervisorBank` (:func:`supervisor_timeline`).
@@ -83,6 +86,23 @@ EVENT_SCHEMA = {
         "mode": {"type": "string"},
         "controllable": {"type": "boolean"},
         "enabled_by": {"type": "array", "items": {"type": "string"}},
+    },
+}
+
+MESSAGE_SCHEMA = {
+    "title": "hshc.EventMessage",
+    "type": "object",
+    "properties": {
+        "timestamp": {
+            "type": "object",
+            "properties": {"sec": {"type": "integer"}, "nsec": {"type": "integer"}},
+        },
+        "sender": {"type": "string"},
+        "receiver": {"type": "string"},
+        "event": {"type": "string"},
+        "send_time": {"type": "number"},
+        "deliver_time": {"type": "number"},
+        "attempts": {"type": "integer"},
     },
 }
 
@@ -465,7 +485,25 @@ def _channels(m, res: RunResult) -> list[tuple[str, str, Any]]:
         ]
     ch += [(f"/supervisor/{a.name}/state", "json", STATE_SCHEMA) for a in res.supervisors]
     ch += [("/events", "pb", m["Log"]), ("/events/detail", "json", EVENT_SCHEMA)]
+    if res.messages is not None:
+        ch.append(("/messages", "json", MESSAGE_SCHEMA))
     return ch
+
+
+def _message_records(res: RunResult) -> Iterator[tuple[float, str, bytes]]:
+    """A distributed run's event messages, each at its delivery (or its sending)."""
+    for msg in res.messages or ():
+        t = msg.sent if msg.delivered is None else msg.delivered
+        rec = {
+            "timestamp": _jstamp(t),
+            "sender": msg.sender,
+            "receiver": msg.receiver,
+            "event": msg.event,
+            "send_time": msg.sent,
+            "deliver_time": -1.0 if msg.delivered is None else msg.delivered,
+            "attempts": msg.attempts,
+        }
+        yield t, "/messages", _json(rec)
 
 
 def run_mcap(res: RunResult) -> bytes:
@@ -504,6 +542,7 @@ def run_mcap(res: RunResult) -> bytes:
         msgs.append((0.0, "/map", grid.SerializeToString()))
     msgs += _tick_messages(m, res, robot_series(res))
     msgs += _discrete_messages(m, res)
+    msgs += _message_records(res)
     msgs.sort(key=lambda x: _ns(x[0]))  # stable: same-time messages keep their order
     seq: dict[str, int] = {}
     for t, topic, data in msgs:
