@@ -188,9 +188,15 @@ def test_radio_with_latency_counts_its_messages_and_has_no_violation(radio_late)
     assert s["monitor_violations"] == 0 and s["spec_violations"] == 0
 
 
-def test_a_distributed_run_is_deterministic_and_its_counts_add_up():
+@pytest.fixture(scope="module")
+def lossy():
+    """Two 30 s runs of radio.yaml with 0.3 s latency and 30 % packet loss."""
     scn = _comm(load_scenario(ROOT / "scenarios" / "radio.yaml"), latency=0.3, packet_loss=0.3)
-    a, b = (simulate(scn, distributed=True, max_time=30.0) for _ in range(2))
+    return [simulate(scn, distributed=True, max_time=30.0) for _ in range(2)]
+
+
+def test_a_distributed_run_is_deterministic_and_its_counts_add_up(lossy):
+    a, b = lossy
     assert trace_csv(a) == trace_csv(b) and messages_csv(a) == messages_csv(b)
     d = a.summary["distributed"]
     per, total = d["messages"], d["messages_total"]
@@ -203,3 +209,24 @@ def test_a_distributed_run_is_deterministic_and_its_counts_add_up():
     # a message lost last and not yet resent when the run ended is lost but not resent
     waiting = sum(1 for m in a.messages if m.delivered is None and m.attempts)
     assert total["lost"] - total["resent"] == waiting
+
+
+def test_the_recording_has_a_channel_of_the_messages(lossy):
+    pytest.importorskip("mcap")
+    pytest.importorskip("foxglove_schemas_protobuf")
+    import io
+    import json
+
+    from mcap.reader import make_reader
+
+    from hshc.sim.outputs.recording import run_mcap
+
+    a = lossy[0]
+    reader = make_reader(io.BytesIO(run_mcap(a)))
+    got = [
+        json.loads(msg.data) for _s, ch, msg in reader.iter_messages() if ch.topic == "/messages"
+    ]
+    assert len(got) == len(a.messages) > 0
+    assert {(g["sender"], g["receiver"], g["event"]) for g in got} == {
+        (m.sender, m.receiver, m.event) for m in a.messages
+    }
