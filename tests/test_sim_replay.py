@@ -186,9 +186,7 @@ def test_an_incomplete_run_is_marked_with_who_is_left_where(run):
     assert not res.summary["mission_complete"]
     stall = replay_data(res)["stall"]
     assert stall["text"].startswith("not complete (max_time): ")
-    assert [u["robot"] for u in stall["robots"]] == [
-        u["robot"] for u in res.summary["unfinished"]
-    ]
+    assert [u["robot"] for u in stall["robots"]] == [u["robot"] for u in res.summary["unfinished"]]
     assert all(f"{u['robot']} in {u['mode']}" in stall["text"] for u in stall["robots"])
     done = simulate(load_scenario(ROOT / "scenarios" / "unmapped_cube.yaml"))
     assert done.summary["mission_complete"] and replay_data(done)["stall"] is None
