@@ -238,17 +238,10 @@ def simulate(
             "specification, so there is nothing to run (see hshc synth's report)"
         )
     system = scn.system
-    robots = [
-        HybridRobot(n, system.component(n), system.hybrid[n], system.event_map[n])
-        for n in system.instances
-    ]
     hosts = attached_hosts(system)
-    for r in robots:  # a fault subplant, or a model with no mission effect, has no mission
-        if r.name in hosts or not any(r.effect.values()):
-            r.mission.finished_once = True
     specs = [s.automaton.renamed(s.name) for s in system.specs]
     ex = PriorityExecutive() if executive == "priority" else RandomExecutive(run_seed)
-    rt = Runtime(robots, sups, specs, ex)
+    rt = Runtime(_robots(scn, hosts), sups, specs, ex)
     if bus is not None:  # issue 28: the supervisor process answers over a message bus
         rt.bank = bus(rt.bank)
     dbank = _distributed(scn, sups, locs, run_seed) if locs is not None else None
@@ -279,12 +272,31 @@ def simulate(
         executive,
         first.band if first is not None else (0.0, 0.0),
     )
+    _summary(res, scn, sim, rt, info, faults, dbank)
+    return res
+
+
+def _robots(scn: Scenario, hosts: dict[str, str]) -> list[HybridRobot]:
+    """Every instance's hybrid robot; a fault subplant, or a model with no mission
+    effect, has no mission (it counts as finished)."""
+    system = scn.system
+    robots = [
+        HybridRobot(n, system.component(n), system.hybrid[n], system.event_map[n])
+        for n in system.instances
+    ]
+    for r in robots:
+        if r.name in hosts or not any(r.effect.values()):
+            r.mission.finished_once = True
+    return robots
+
+
+def _summary(res: RunResult, scn: Scenario, sim, rt, info, faults, dbank) -> None:
+    """The run's ``summary.json``, into ``res.summary``."""
     res.summary.update(summarize(scn, rt, res, sim.log, info))
     res.summary["faults"] = faults.log()
     if dbank is not None:
         res.messages = dbank.log
         res.summary["distributed"] = dbank.summary()
-    return res
 
 
 def _supervisors(scn: Scenario, given, supervision: bool, distributed: bool, bus):

@@ -810,13 +810,8 @@ class UnicycleTeam:
         """
         n = len(self.names)
         self.nearest = list(nearest) if nearest is not None else [None] * n
-        self.recovery.update(
-            self.route,
-            self.s,
-            self.pose,
-            [c == "drive" and "u_obstacle" in terms[k] for k, c in enumerate(controllers)],
-            dt,
-        )
+        avoiding = [c == "drive" and "u_obstacle" in terms[k] for k, c in enumerate(controllers)]
+        self.recovery.update(self.route, self.s, self.pose, avoiding, dt)
         if replan is not None:
             self._replan(replan)
         self.lidar_ok = list(lidar_ok) if lidar_ok is not None else [True] * n
@@ -836,8 +831,21 @@ class UnicycleTeam:
         self._stopped = False
         tracking = [moving[k] and "u_tracking" in terms[k] for k in range(n)]
         forming = [moving[k] and "u_formation" in terms[k] for k in range(n)]
+        edges, form, refs, targets, tvel, bearings = self._references(moving, tracking, forming, dt)
+        obs = [
+            self.nearest[k] if moving[k] and "u_obstacle" in terms[k] else None for k in range(n)
+        ]
+        new_vp, new_vel = self.swarm.step_terms_plain(
+            self.vp, targets, tvel, tracking, obs, edges, form, dt, refs, bearings
+        )
+        self._drive(moving, new_vp, new_vel)
+
+    def _references(self, moving: list, tracking: list, forming: list, dt: float) -> tuple:
+        """The VP law's inputs: potential pairs, formation pairs, each VP's tracked point,
+        its target and target velocity (a detouring UGV's its own, outside the formation
+        and the shared target), and the formation's bearings."""
         detour = [p is not None for p in self.recovery.paths]
-        if any(detour):  # a detouring UGV is outside its formation and the shared target
+        if any(detour):
             forming = [f and not detour[k] for k, f in enumerate(forming)]
         edges, form = self._edges(moving, forming)
         refs = self._refs(form)
@@ -851,15 +859,13 @@ class UnicycleTeam:
         if "u_formation" in self.ablate:  # the formation term adds nothing
             edges = [e for e in edges if e not in set(form)]
             bearings = []
-        obs = [
-            self.nearest[k] if moving[k] and "u_obstacle" in terms[k] else None for k in range(n)
-        ]
-        new_vp, new_vel = self.swarm.step_terms_plain(
-            self.vp, targets, tvel, tracking, obs, edges, form, dt, refs, bearings
-        )
-        # a halted UGV's VP stays where it is; so does the VP of one whose drive reports
-        # a stall (it would run ahead of the stuck body and pull it across an obstacle)
-        free = [moving[k] and not self.stuck[k] for k in range(n)]
+        return edges, form, refs, targets, tvel, bearings
+
+    def _drive(self, moving: list[bool], new_vp: list, new_vel: list) -> None:
+        """The VPs move to ``new_vp``; each moving body's tracker gives its wheel speeds.
+        A halted UGV's VP stays where it is; so does the VP of one whose drive reports a
+        stall (it would run ahead of the stuck body and pull it across an obstacle)."""
+        free = [m and not self.stuck[k] for k, m in enumerate(moving)]
         if not all(free):
             new_vp = [v if free[k] else self.vp[k] for k, v in enumerate(new_vp)]
             new_vel = [v if free[k] else (0.0, 0.0) for k, v in enumerate(new_vel)]
@@ -867,7 +873,7 @@ class UnicycleTeam:
         trk, pr = self.tracker, self.params
         half, r = pr.track / 2.0, pr.wheel_radius
         for k, b in enumerate(self.bodies):
-            if moving[k] and not self.stuck[k]:
+            if free[k]:
                 x, y, psi = self.pose[k]
                 v, w = trk.command_plain(
                     x, y, psi, new_vp[k][0], new_vp[k][1], new_vel[k][0], new_vel[k][1]
