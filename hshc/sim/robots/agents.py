@@ -22,7 +22,6 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from hshc.control import (
-    DiffDriveParams,
     FormationPotential,
     ObstaclePotential,
     OccupancyGrid,
@@ -30,8 +29,8 @@ from hshc.control import (
     QuadrotorController,
     QuadrotorParams,
     SwarmController,
-    UnicycleTracker,
 )
+from hshc.control.laws import drive_laws
 from hshc.control.planning import ScalarPathFollower
 from hshc.control.registry import REFERENCE_TERMS
 from hshc.sim._pb import pybullet as p
@@ -382,10 +381,9 @@ class UnicycleTeam:
         self.names = names
         mission = scn.team.mission_of(names[0])
         prm = controller_params(hybrids[0], "drive")
-        self.D_f = prm.get("spacing", 1.0)
-        self.band = (prm.get("spacing_min", 0.9), prm.get("spacing_max", 1.1))
-        v_max = prm.get("speed_limit", 0.5)
-        self.params = DiffDriveParams(max_linear=v_max)
+        laws = drive_laws(prm, f.comm.formation_range)
+        self.D_f, self.band, self.params = laws.spacing, laws.band, laws.params
+        self.tracker, self.formation, self.swarm = laws.tracker, laws.formation, laws.swarm
         starts = {r.instance: r.start for r in scn.team.robots}
         self.bodies = [
             DiffDrive(
@@ -396,26 +394,6 @@ class UnicycleTeam:
             )
             for k, n in enumerate(names)
         ]
-        self.tracker = UnicycleTracker(
-            self.params, lookahead=prm.get("lookahead", 0.15), gain=prm.get("heading_gain", 1.5)
-        )
-        self.formation = FormationPotential(
-            self.D_f, *self.band, gain=prm.get("formation_gain", 0.01)
-        )
-        self.swarm = SwarmController(
-            self.formation,
-            ObstaclePotential(prm.get("obstacle_range", 1.0), prm.get("obstacle_gain", 0.08)),
-            PIDGains(
-                kp=prm.get("tracking_gain", 1.5),
-                ki=prm.get("tracking_integral", 0.2),
-                kp_ramp=prm.get("tracking_ramp", 0.0),
-            ),
-            comm_range=f.comm.formation_range,
-            max_speed=v_max,
-            max_tracking_speed=v_max,
-            shape_gain=prm.get("shape_gain", 1.0),
-            shape_cap=prm.get("shape_speed", math.inf),
-        )
         n = len(names)
         self.pose = [tuple(float(v) for v in b.pose()) for b in self.bodies]
         self.vel = [(0.0, 0.0, 0.0)] * n
