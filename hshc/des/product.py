@@ -368,21 +368,7 @@ def explore(
     part, spart = _event_participants(plant, spec, alpha, meet)
     weights, space = _radix(factors)
     if any(f.n_states == 0 for f in factors):  # an empty factor: the product is empty
-        e = np.zeros(0, dtype=IDX)
-        no = np.zeros(0, dtype=bool)
-        return Exploration(
-            alpha,
-            factors,
-            weights,
-            np.zeros(0, np.int64),
-            e,
-            e.astype(EVT),
-            e,
-            e,
-            e.astype(EVT),
-            no,
-            no,
-        )
+        return _empty_exploration(alpha, factors, weights)
     init = int(sum(int(f.initial) * int(w) for f, w in zip(factors, weights, strict=True)))
     index = _Index(space)
     index.add(np.array([init], dtype=np.int64), 0)
@@ -415,6 +401,13 @@ def explore(
         if len(frontier):
             layers.codes.append(frontier)
     return layers.exploration(alpha, factors, weights)
+
+
+def _empty_exploration(alpha: Alphabet, factors: list[Automaton], weights) -> Exploration:
+    """The exploration of a product with an empty factor: no state at all."""
+    e, no = np.zeros(0, dtype=IDX), np.zeros(0, dtype=bool)
+    ev = e.astype(EVT)
+    return Exploration(alpha, factors, weights, np.zeros(0, np.int64), e, ev, e, e, ev, no, no)
 
 
 def _check_layer(
