@@ -664,12 +664,10 @@ class UnicycleTeam:
     def _replan(self, replan: Sequence[bool]) -> None:
         """Plan the detour of every member that executed ``route.replan``."""
         for k, r in enumerate(replan):
-            if not r:
-                continue
-            seen = [] if self.nearest[k] is None else [tuple(q[:2]) for q in self.nearest[k]]
-            # the teammates are obstacles to the detour too (the map holds none of them)
-            seen += [self.pose[j][:2] for j in range(len(self.names)) if j != k]
-            self.recovery.plan(k, self.route, self.s, self._grid(), self.pose[k], seen, self.speed)
+            if r:
+                self.recovery.plan(
+                    k, self.route, self.s, self._grid(), self.pose[k], self.nearest[k], self.speed
+                )
 
     def _detour_targets(self, refs: list, targets: list, tvel: list, dt: float) -> None:
         """A detouring member tracks its detour's own target with its VP; one back on the
