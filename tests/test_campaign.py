@@ -264,7 +264,11 @@ def test_validate_checks_campaign_files(tmp_path):
         cwd=ROOT,
     )
     assert r.returncode == 0, r.stderr
-    assert r.stdout.splitlines() == ["campaigns/faults200.yaml: ok", "campaigns/smoke.yaml: ok"]
+    assert r.stdout.splitlines() == [
+        "campaigns/faults200.yaml: ok",
+        "campaigns/layouts200.yaml: ok",
+        "campaigns/smoke.yaml: ok",
+    ]
     p = tmp_path / "bad.yaml"
     p.write_text("kind: campaign\nname: x\nscenarios: [nowhere.yaml]\nseeds: [1]\n")
     r = subprocess.run(

@@ -244,8 +244,8 @@ print(json.dumps(times))
 def test_ctrl_c_stops_with_one_message_and_keeps_the_completed_rows(tmp_path):
     c = tmp_path / "c.yaml"
     c.write_text(
-        f"kind: campaign\nname: int\nscenarios: [{CASE1}]\nseeds: {{start: 1, count: 4}}\n"
-        "max_time: 30.0\n"
+        f"kind: campaign\nname: int\nscenarios: [{CASE1}]\nseeds: {{start: 1, count: 8}}\n"
+        "max_time: 60.0\n"  # long enough that runs are still to do at the interrupt
     )
     out = tmp_path / "o"
     p = subprocess.Popen(
@@ -258,7 +258,7 @@ def test_ctrl_c_stops_with_one_message_and_keeps_the_completed_rows(tmp_path):
     )
     try:
         log = out / "campaign.log"
-        while not (log.is_file() and "[1/4]" in log.read_text()):
+        while not (log.is_file() and "[1/8]" in log.read_text()):
             assert p.poll() is None, p.communicate()
             time.sleep(0.1)
         os.killpg(p.pid, signal.SIGINT)  # what Ctrl-C sends: to every process of the group
@@ -271,14 +271,14 @@ def test_ctrl_c_stops_with_one_message_and_keeps_the_completed_rows(tmp_path):
     assert "WARNING" not in err, err
     assert err.count("campaign interrupted") == 1, err
     done = _rows(out / "results.parquet")
-    assert 1 <= len(done) < 4
+    assert 1 <= len(done) < 8
     r = _cli("campaign", str(c), "--out", str(out), "--workers", "1")
     assert r.returncode == 0, r.stderr[-2000:]
     # a run the worker finished after the interrupt (its record written, its row not yet
     # collected) counts as complete too: it is not run again
     k = int(re.search(r"(\d+) already complete, (\d+) to run", r.stderr)[1])
-    assert len(done) <= k < 4 and f"{k} already complete, {4 - k} to run" in r.stderr
-    assert len(_rows(out / "results.parquet")) == 4
+    assert len(done) <= k < 8 and f"{k} already complete, {8 - k} to run" in r.stderr
+    assert len(_rows(out / "results.parquet")) == 8
 
 
 # ------------------------------------------------------------------ class 8: the project

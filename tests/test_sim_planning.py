@@ -15,6 +15,7 @@ from hypothesis import strategies as st
 
 from hshc.control import OccupancyGrid
 from hshc.sim.robots.planning import (
+    CORNER_RADIUS,
     mission_waypoints,
     plan_route,
     route_blocked_by,
@@ -74,10 +75,11 @@ def test_route_avoids_every_mapped_cube_with_the_inflation_margin(inflation):
     assert clearance >= inflation - 0.1 * math.sqrt(2) / 2
     assert route_free(grid, route.points, inflation - 0.1 * math.sqrt(2) / 2 - 1e-9)
     assert not route_free(grid, np.array([[3.0, 0.0], [17.0, 0.0]]), inflation)
-    # waypoints in an inflated cube are left out, every other one is on the route
+    # waypoints in an inflated cube are left out; the route passes every other one, at
+    # most half the corner radius away where it rounds a corner there (round_corners)
     free = grid.inflate(inflation).is_free(mission_waypoints(line, 1.5))
     on = [
-        np.min(np.linalg.norm(route.points - w, axis=1)) < 1e-9
+        np.min(np.linalg.norm(_dense(route.points) - w, axis=1)) <= CORNER_RADIUS / 2 + 0.01
         for w in mission_waypoints(line, 1.5)
     ]
     assert on == free.tolist() and not free.all()
@@ -113,7 +115,8 @@ def test_a_map_change_that_blocks_the_route_causes_a_replan(team):
     empty = OccupancyGrid.empty((0.0, -7.0, 18.0, 7.0), 0.1)
     assert team.set_map(empty) is False and team.route is None  # no route yet: held
     first = team.plan().copy()
-    assert np.allclose(first[-1], [17.0, 0.0]) and np.allclose(first[1:, 1], 0.0)  # the lane
+    on_lane = first[first[:, 0] >= 3.0 + CORNER_RADIUS]  # past the rounded turn onto it
+    assert np.allclose(first[-1], [17.0, 0.0]) and np.allclose(on_lane[:, 1], 0.0)  # the lane
     far = _mapped([((9.0, 5.0), 0.6)])  # a new cube away from the lane
     assert team.set_map(far) is False and team.replans == 0
     blocked = _mapped([((9.0, 5.0), 0.6), ((9.0, 0.0), 0.6)])

@@ -150,7 +150,8 @@ def test_slider_shows_states_positions_and_log_in_a_real_browser(run, tmp_path):
             cur = page.locator("#log tr.current td")
             last = [r for r in trace if float(r["time"]) <= t_ev][-1]
             assert cur.nth(0).text_content() == f"{float(last['time']):.2f}"
-            assert cur.nth(2).text_content() == last["event"]
+            # (the event that left a robot where the run ended says so after its name)
+            assert cur.nth(2).text_content().split(" (left in ")[0] == last["event"]
             # one tick earlier the supervisor was still in its previous state
             _move(page, i - 1)
             assert page.text_content(f"#state-{sup.name}") == _replayed_state(sup, before)
