@@ -30,7 +30,7 @@ class _Net:
         return next(c for c in self.comps if name in c)
 
 
-def _toy(delay: int, loss: float = 0.0, seed: int = 0) -> DistributedBank:
+def _toy(delay: int, loss: float = 0.0, seed: int = 0, hears=None) -> DistributedBank:
     """Two machines that must not work at once (hshc.des.localize's example)."""
     M1 = Automaton.from_lists(
         "M1", ["i", "w"], ["a1", "b1"], [("i", "a1", "w"), ("w", "b1", "i")], "i", ["i"], ["a1"]
@@ -50,7 +50,7 @@ def _toy(delay: int, loss: float = 0.0, seed: int = 0) -> DistributedBank:
     loc = localize([M1, M2], S, {"m1": ["a1", "b1"], "m2": ["a2", "b2"]})
     owner = {"a1": "m1", "b1": "m1", "a2": "m2", "b2": "m2"}
     ctl = {a: [c.automaton] for a, c in loc.items()}
-    return DistributedBank([S], ctl, owner, {}, delay, loss, seed)
+    return DistributedBank([S], ctl, owner, {}, delay, loss, seed, hears)
 
 
 def test_a_message_arrives_after_the_latency_and_until_then_the_receiver_is_stale():
@@ -86,6 +86,27 @@ def test_a_message_waits_for_a_path_and_messages_keep_their_order():
     assert [m.delivered for m in bank.log] == [0.02, 0.02]
     assert bank.enabled("a2") and bank.marked()  # a1 then b1: m2's controller is back at 0
     assert not any(m.rejected for m in bank.log)
+
+
+def test_a_direct_link_delivers_in_the_tick_whatever_the_radio_and_extra_hearers_get_it():
+    # m2 hears a1 over a wire; m1 hears a2 and b2 over the radio and, declared, also b2
+    hears = {"m2": {"a1": "direct", "b1": "direct"}, "m1": {"a2": "radio", "b2": "radio"}}
+    bank = _toy(delay=5, loss=0.9, seed=1, hears=hears)
+    apart = _Net(["m1"], ["m2"])
+    bank.deliver(0, 0.0, apart)
+    bank.execute("a1")
+    [m] = bank.log
+    assert m.delivered == 0.0 and m.attempts == 1 and not bank.pending
+    assert not bank.enabled("a2")  # m2 knows at once that m1 works
+    bank.execute("b1")
+    assert bank.enabled("a2") and bank.marked()
+    bank.execute("a2")  # over the radio, apart: waits
+    assert [x.event for x in bank.pending] == ["a2"] and bank.enabled("a1")
+    # without the declaration m2 hears a1 over the radio: not delivered while apart
+    plain = _toy(delay=5)
+    plain.deliver(0, 0.0, apart)
+    plain.execute("a1")
+    assert plain.pending and plain.enabled("a2")
 
 
 def test_a_lost_message_is_resent_on_the_next_tick_until_it_arrives():

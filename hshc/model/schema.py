@@ -437,6 +437,26 @@ class SynthesisDecl(_Strict):
     )
 
 
+class ObservationDecl(_Strict):
+    """Which other robots' events one robot (or every member of a group) hears, and over
+    which link.  A robot always observes its own events; a robot the system's
+    ``observation`` does not name hears what its local controllers need, over the radio."""
+
+    robot: Annotated[str, StringConstraints(pattern=IDENT)] = Field(
+        description="The hearing robot: an instance, a group (each member), or 'all'."
+    )
+    hears: list[Annotated[str, StringConstraints(pattern=EVENT)]] = Field(
+        min_length=1,
+        description="Team events it receives: 'instance.event', 'group.event' (each "
+        "member's), or a shared event.",
+    )
+    link: Literal["radio", "direct"] = Field(
+        "radio",
+        description="radio: over the connectivity graph C, with comm.latency and "
+        "comm.packet_loss; direct: a wired or on-board link, delivered in the tick.",
+    )
+
+
 class SystemFile(_FileBase):
     """A team of plants with its specifications (``kind: system``)."""
 
@@ -454,6 +474,11 @@ class SystemFile(_FileBase):
     )
     synthesis: SynthesisDecl = Field(
         default=SynthesisDecl(mode="modular"), description="Synthesis settings."
+    )
+    observation: list[ObservationDecl] = Field(
+        default_factory=list,
+        description="Per robot, the other robots' events it hears and their link "
+        "(distributed execution, --localize); default: what its local controllers need.",
     )
 
 

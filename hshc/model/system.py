@@ -106,6 +106,10 @@ class System:
     layouts : dict of str to DataLayout
         Component or spec automaton name -> location x valuation of its states, for
         those declared with variables.
+    observation : dict of str to dict of str to str
+        Robot -> the other robots' team events it hears -> their link (``radio`` or
+        ``direct``), for the robots the system's ``observation`` names (in instance
+        order); a robot not in it hears what its local controllers need, over the radio.
     """
 
     name: str
@@ -122,6 +126,7 @@ class System:
     path: Path = Path()
     sources: tuple[Path, ...] = ()
     layouts: dict[str, DataLayout] = field(default_factory=dict)
+    observation: dict[str, dict[str, str]] = field(default_factory=dict)
 
     @property
     def instances(self) -> list[str]:
@@ -711,6 +716,7 @@ class _Builder:
             if isinstance(sm, SpecificationModel):
                 specs += self.bind_spec(k, b, sm, policies)
         self.check_spec_names(specs)
+        observation = self.observation()
         found = self.diagnostics()
         if found:
             raise ModelError(found)
@@ -731,7 +737,98 @@ class _Builder:
             path=self.model.path,
             sources=(self.model.path, *(Path(k) for k in self.cache)),
             layouts=self.layouts,
+            observation=observation,
         )
+
+    # ----------------------------------------------------------------- observation
+    def observation(self) -> dict[str, dict[str, str]]:
+        """The ``observation`` entries resolved: robot -> heard team event -> link, with
+        every robot, event and contradiction reported at its line."""
+        names = [i.name for i in self.instances]
+        owners: dict[str, list[str]] = {}
+        for inst, m in self.event_map.items():
+            for team in m.values():
+                owners.setdefault(team, []).append(inst)
+        out: dict[str, dict[str, str]] = {}
+        where_of: dict[tuple[str, str], int] = {}
+        for k, decl in enumerate(self.file.observation):
+            robots = self.observers(k, decl.robot, names)
+            events: list[tuple[int, str, bool]] = []
+            for j, ref in enumerate(decl.hears):
+                events += self.heard_events(k, j, ref, owners)
+            for r in robots:
+                for j, e, explicit in events:
+                    at = ("observation", k, "hears", j)
+                    if r in owners.get(e, ()):
+                        if explicit:  # a group's event: each member hears the others'
+                            self.out.add(
+                                self.pos.value(at),
+                                f"{e!r} is an event of {r!r} itself: a robot observes its "
+                                "own events, list only what it hears from the others",
+                            )
+                        continue
+                    had = out.setdefault(r, {}).get(e)
+                    if had is not None and had != decl.link:
+                        line = self.pos.value(("observation", where_of[(r, e)]))[0]
+                        self.out.add(
+                            self.pos.value(("observation", k, "link")),
+                            f"{r!r} hears {e!r} over {decl.link!r} here and over {had!r} "
+                            f"at line {line}: one link per event",
+                        )
+                        continue
+                    out[r][e] = decl.link
+                    where_of.setdefault((r, e), k)
+        order = {n: i for i, n in enumerate(names)}
+        return {r: out[r] for r in sorted(out, key=order.__getitem__)}
+
+    def observers(self, k: int, robot: str, names: list[str]) -> list[str]:
+        """The robots an ``observation`` entry is for: an instance, a group, or all."""
+        if robot == "all":
+            return list(names)
+        if robot in self.groups:
+            return list(self.groups[robot])
+        if robot in names:
+            return [robot]
+        if robot not in self.failed:
+            self.out.add(
+                self.pos.value(("observation", k, "robot")),
+                f"observation of unknown robot {robot!r} (an instance, a group or 'all')"
+                + did_you_mean(robot, [*names, *self.groups]),
+            )
+        return []
+
+    def heard_events(
+        self, k: int, j: int, ref: str, owners: Mapping[str, list[str]]
+    ) -> list[tuple[int, str, bool]]:
+        """The team events an entry of ``hears`` names (``group.e``: every member's), each
+        observable, with whether it was named as such (not through a group); problems at
+        the entry's line."""
+        at = self.pos.value(("observation", k, "hears", j))
+        head, _, local = ref.partition(".")
+        explicit = ref in owners
+        if explicit:
+            events = [ref]
+        elif local and head in self.groups:
+            events = [
+                self.event_map[m][local]
+                for m in self.groups[head]
+                if local in self.event_map.get(m, {})
+            ]
+        else:
+            events = []
+        if not events:
+            if head not in self.failed:
+                self.out.add(at, f"unknown team event {ref!r}" + did_you_mean(ref, list(owners)))
+            return []
+        hidden = [e for e in events if not self.team.get(e, (False, True))[1]]
+        if hidden:
+            self.out.add(
+                at,
+                f"event {hidden[0]!r} is declared observable: false in its model: no "
+                "robot can hear it",
+            )
+            return []
+        return [(j, e, explicit) for e in events]
 
     def check_spec_names(self, specs: list[Spec]) -> None:
         seen: set[str] = set()

@@ -30,6 +30,8 @@ __all__ = [
     "SpecReview",
     "SpecMove",
     "ComponentReview",
+    "ObservationChange",
+    "observation_changes",
     "Review",
     "compare",
     "SPEC_VERDICTS",
@@ -347,6 +349,8 @@ class ComponentReview:
     controllability : list of (str, bool or None, bool or None)
         Events whose controllability differs: (event, before, after); None where the
         component does not have the event.
+    observability : list of (str, bool, bool)
+        Events whose observability differs: (event, before, after).
     """
 
     name: str
@@ -355,6 +359,63 @@ class ComponentReview:
     head: Automaton | None
     behaviour: Difference
     controllability: list[tuple[str, bool | None, bool | None]]
+    observability: list[tuple[str, bool, bool]] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class ObservationChange:
+    """How what one robot hears from the others changed (the system's ``observation``).
+
+    Attributes
+    ----------
+    robot : str
+    gained, lost : list of (str, str)
+        Events (and their link) it hears only in the head / only in the base.
+    relinked : list of (str, str, str)
+        Events it hears in both over another link: (event, before, after).
+    declared : (bool, bool)
+        Whether the system names the robot in base and head (a robot it does not name
+        hears what its local controllers need).
+    """
+
+    robot: str
+    gained: list[tuple[str, str]]
+    lost: list[tuple[str, str]]
+    relinked: list[tuple[str, str, str]]
+    declared: tuple[bool, bool]
+
+
+def observation_changes(
+    base: Mapping[str, Mapping[str, str]], head: Mapping[str, Mapping[str, str]]
+) -> list[ObservationChange]:
+    """The robots whose declared observation differs, sorted by name.
+
+    Parameters
+    ----------
+    base, head : mapping of str to mapping of str to str
+        :attr:`hshc.model.System.observation` of each version.
+
+    Examples
+    --------
+    >>> [c] = observation_changes({"b": {"a.x": "radio"}}, {"b": {"a.x": "direct", "a.y": "radio"}})
+    >>> c.gained, c.lost, c.relinked
+    ([('a.y', 'radio')], [], [('a.x', 'radio', 'direct')])
+    """
+    out = []
+    for r in sorted(set(base) | set(head)):
+        b, h = dict(base.get(r, {})), dict(head.get(r, {}))
+        if b == h and (r in base) == (r in head):
+            continue
+        out.append(
+            ObservationChange(
+                r,
+                [(e, h[e]) for e in h if e not in b],
+                [(e, b[e]) for e in b if e not in h],
+                [(e, b[e], h[e]) for e in b if e in h and b[e] != h[e]],
+                (r in base, r in head),
+            )
+        )
+    return out
 
 
 def _component_review(
@@ -363,6 +424,9 @@ def _component_review(
     cb = {} if b is None else {e: bool(c) for e, c in zip(b.events, b.controllable, strict=True)}
     ch = {} if h is None else {e: bool(c) for e, c in zip(h.events, h.controllable, strict=True)}
     ctrl = [(e, cb.get(e), ch.get(e)) for e in sorted(set(cb) & set(ch)) if cb[e] != ch[e]]
+    ob = {} if b is None else {e: bool(o) for e, o in zip(b.events, b.observable, strict=True)}
+    oh = {} if h is None else {e: bool(o) for e, o in zip(h.events, h.observable, strict=True)}
+    obs = [(e, ob[e], oh[e]) for e in sorted(set(ob) & set(oh)) if ob[e] != oh[e]]
     if b is None or h is None:  # the team-level witnesses show what it means
         return ComponentReview(
             name, "added" if h is not None else "removed", b, h, Difference(True), []
@@ -370,8 +434,8 @@ def _component_review(
     diff = difference(b, h, k)
     if b.event_set != h.event_set and not diff.changed:
         diff = Difference(True)  # same strings, other alphabet: other synchronization
-    status = "changed" if diff.changed or ctrl else "unchanged"
-    return ComponentReview(name, status, b, h, diff, ctrl)
+    status = "changed" if diff.changed or ctrl or obs else "unchanged"
+    return ComponentReview(name, status, b, h, diff, ctrl, obs)
 
 
 @dataclass(frozen=True)
@@ -393,6 +457,8 @@ class Review:
         Most witnesses listed per direction.
     moves : list of SpecMove
         Removed specs recognised among the added ones (renamed, split).
+    observation : list of ObservationChange
+        Robots whose declared observation changed.
     """
 
     base: Version
@@ -403,6 +469,7 @@ class Review:
     verdicts: list[VerdictChange]
     k: int
     moves: list[SpecMove] = field(default_factory=list)
+    observation: list[ObservationChange] = field(default_factory=list)
 
     @property
     def new_conflict(self) -> tuple[tuple[str, ...], tuple[str, ...]] | None:
@@ -610,4 +677,5 @@ def compare(
         _verdict_changes(SYSTEM_VERDICTS, _system_verdicts(base), _system_verdicts(head)),
         k,
         _moves(specs, max_states),
+        observation_changes(base.system.observation, head.system.observation),
     )

@@ -15,6 +15,7 @@ from .changes import (
     SPEC_VERDICTS,
     ComponentReview,
     Difference,
+    ObservationChange,
     Review,
     SpecMove,
     SpecReview,
@@ -260,7 +261,35 @@ def _component_lines(c: ComponentReview, arrow: str) -> list[str]:
     if gone or new:
         out.append("events: " + ", ".join([*(f"+{e}" for e in new), *(f"-{e}" for e in gone)]))
     out += [f"{e}: {_ctrl(x)} {arrow} {_ctrl(y)}" for e, x, y in c.controllability]
+    out += [f"{e}: {_obs(x)} {arrow} {_obs(y)}" for e, x, y in c.observability]
     return out
+
+
+def _obs(v: bool) -> str:
+    return "observable" if v else "unobservable"
+
+
+def _observation_lines(c: ObservationChange, arrow: str) -> list[str]:
+    """What one robot hears, before and after (no bullets)."""
+    out = []
+    if c.declared != (True, True):
+        word = {True: "declared", False: "what it needs (not declared)"}
+        out.append(f"observation: {word[c.declared[0]]} {arrow} {word[c.declared[1]]}")
+    if c.gained:
+        out.append("now hears: " + ", ".join(f"{e} ({link})" for e, link in c.gained))
+    if c.lost:
+        out.append("no longer hears: " + ", ".join(f"{e} ({link})" for e, link in c.lost))
+    out += [f"{e}: over {x} {arrow} over {y}" for e, x, y in c.relinked]
+    return out
+
+
+def _md_observation(r: Review) -> list[str]:
+    if not r.observation:
+        return []
+    out = ["### Observation (what each robot hears from the others)", ""]
+    for c in r.observation:
+        out += [f"- `{c.robot}`: {line}" for line in _observation_lines(c, "→")]
+    return [*out, ""]
 
 
 def _md_components(r: Review) -> list[str]:
@@ -353,6 +382,7 @@ def review_markdown(review: Review) -> str:
     """
     out = _md_header(review) + _md_summary(review) + _md_team(review)
     out += _md_components(review)
+    out += _md_observation(review)
     texts = _policy_texts(review)
     for s in review.changed_specs:
         out += _md_spec(s, review.k, texts, _status(review, s))
@@ -436,6 +466,11 @@ def review_text(review: Review) -> str:
             out += [f"  {line}" for line in _component_lines(c, "->")]
             if c.status == "changed" and c.behaviour.changed:
                 out += _txt_witnesses(c.behaviour, r.k, "  ")
+        out.append("")
+    if r.observation:
+        out.append(f"observation: {len(r.observation)} robots hear otherwise")
+        for oc in r.observation:
+            out += [f"  {oc.robot}: {line}" for line in _observation_lines(oc, "->")]
         out.append("")
     changed = r.changed_specs
     out.append(f"specs: {len(changed)} of {len(r.specs)} changed")

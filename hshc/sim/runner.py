@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from hshc.des import Automaton
+from hshc.model.parse import display_path
 from hshc.sim._pb import pybullet as p
 from hshc.sim.errors import SimError
 from hshc.sim.loop.distributed import DistributedBank
@@ -90,17 +91,33 @@ def localized_supervisors(scn: Scenario) -> tuple[list, dict[str, list[Automaton
         or its local controllers are not control equivalent to it.
     """
     from hshc.synthesis import runnable_supervisors, synthesize
-    from hshc.synthesis.localization import localize_result
+    from hshc.synthesis.localization import localize_result, observation_plan
 
     res = synthesize(scn.system, reduce=False, centralized=False)
     sups = list(runnable_supervisors(res))
     out: dict[str, list[Automaton]] = {n: [] for n in scn.system.instances}
-    for loc in localize_result(res):
+    locs = localize_result(res)
+    for loc in locs:
         if loc.skipped is not None or not loc.equivalent:
             why = loc.skipped or "its local controllers are not control equivalent to it"
             raise SimError(f"--supervisors local: {loc.supervisor} cannot be localized: {why}")
         for c in loc.controllers:
             out[c.agent].append(c.automaton)
+    for ob in observation_plan(res, locs):
+        if ob.unobservable:
+            raise SimError(
+                f"--supervisors local: {ob.robot}'s local controllers need "
+                f"{', '.join(ob.unobservable)}, declared observable: false (no robot can "
+                "send it): run the supervisors centralized, or synthesize for partial "
+                "observation"
+            )
+        if ob.missing:
+            raise SimError(
+                f"--supervisors local: {ob.robot}'s local controllers need "
+                f"{', '.join(ob.missing)}, which the system's observation does not give it "
+                f"({display_path(scn.system.path)}; hshc synth --localize lists what each "
+                "robot must hear)"
+            )
     return sups, out
 
 
@@ -109,8 +126,12 @@ def _distributed(scn: Scenario, sups: list, locs: dict, seed: int) -> Distribute
     system, f = scn.system, scn.file
     owner = {team: r for r, m in system.event_map.items() for team in m.values()}
     delay = int(round(float(f.comm.latency) * f.rates.control_hz))
+    hears = {
+        r: {e: link for e, link in heard.items() if e in owner}
+        for r, heard in system.observation.items()
+    }
     return DistributedBank(
-        sups, locs, owner, attached_hosts(system), delay, f.comm.packet_loss, seed
+        sups, locs, owner, attached_hosts(system), delay, f.comm.packet_loss, seed, hears
     )
 
 

@@ -29,7 +29,9 @@ __all__ = [
     "LOCALIZE_MAX_PLANT",
     "Localization",
     "RobotNeeds",
+    "RobotObservation",
     "localize_result",
+    "observation_plan",
     "robot_needs",
     "local_stem",
 ]
@@ -84,6 +86,80 @@ class RobotNeeds:
 
     robot: str
     hears: dict[str, tuple[str, ...]]
+
+
+@dataclass(frozen=True)
+class RobotObservation:
+    """What one robot hears from the others and over which link, against what its local
+    controllers need.
+
+    Attributes
+    ----------
+    robot : str
+    declared : bool
+        The system's ``observation`` names the robot; otherwise it hears what it needs,
+        over the radio.
+    hears : dict of str to str
+        Team event -> link (``radio``, ``direct``): what the robot receives.
+    missing : tuple of str
+        Events its local controllers change state on that it does not hear (declared
+        robots only): the local controllers cannot run with this observation.
+    unobservable : tuple of str
+        Events it needs that are declared ``observable: false``: no robot can send them.
+    unused : tuple of str
+        Events it is declared to hear that no local controller of it needs.
+    """
+
+    robot: str
+    declared: bool
+    hears: dict[str, str]
+    missing: tuple[str, ...] = ()
+    unobservable: tuple[str, ...] = ()
+    unused: tuple[str, ...] = ()
+
+    @property
+    def ok(self) -> bool:
+        """It hears every event it needs, and each can be heard."""
+        return not self.missing and not self.unobservable
+
+
+def observation_plan(res: SynthesisResult, locs: list[Localization]) -> list[RobotObservation]:
+    """Per robot, the events it receives (the system's ``observation``, else what its
+    local controllers need over the radio) checked against what they need.
+
+    Parameters
+    ----------
+    res : SynthesisResult
+        The synthesis result (its :attr:`~SynthesisResult.observation` is the system's).
+    locs : list of Localization
+        Its localization (:func:`localize_result`).
+
+    Returns
+    -------
+    list of RobotObservation
+        One per component of ``res``, in instance order.
+    """
+    hidden = {
+        e
+        for comp in res.components
+        for e, o in zip(comp.events, comp.observable, strict=True)
+        if not o
+    }
+    out = []
+    for need in robot_needs(res, locs):
+        needed = [e for evs in need.hears.values() for e in evs]
+        declared = res.observation.get(need.robot)
+        if declared is None:
+            hears = {e: "radio" for e in needed if e not in hidden}
+            missing: tuple[str, ...] = ()
+            unused: tuple[str, ...] = ()
+        else:
+            hears = dict(declared)
+            missing = tuple(e for e in needed if e not in hears and e not in hidden)
+            unused = tuple(e for e in hears if e not in needed)
+        bad = tuple(e for e in needed if e in hidden)
+        out.append(RobotObservation(need.robot, declared is not None, hears, missing, bad, unused))
+    return out
 
 
 def local_stem(supervisor: str, robot: str) -> str:

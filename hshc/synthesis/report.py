@@ -21,7 +21,13 @@ from hshc.export.ads import iter_ads
 from hshc.export.gen import iter_gen
 from hshc.export.yamlfmt import iter_yaml
 
-from .localization import Localization, local_stem, robot_needs
+from .localization import (
+    Localization,
+    RobotObservation,
+    local_stem,
+    observation_plan,
+    robot_needs,
+)
 from .results import EXPLICIT, MonolithicResult, SpecResult, SpecVerdict, SynthesisResult
 
 __all__ = [
@@ -319,6 +325,8 @@ def report_text(
             )
     if localization is not None:
         lines += _localization_lines(res, localization)
+    else:
+        lines += _declared_observation(res)
     if res.warnings:
         lines += ["", "## Warnings", ""]
         lines += [f"  WARNING: {w}" for w in res.warnings]
@@ -363,7 +371,83 @@ def _localization_lines(res: SynthesisResult, locs: list[Localization]) -> list[
             f"{who or '(no robot)'}: {', '.join(evs)}" for who, evs in need.hears.items()
         )
         out.append(f"    {need.robot:<8} {heard or '-'}")
+    return out + _observation_lines(observation_plan(res, locs))
+
+
+def _declared_observation(res: SynthesisResult) -> list[str]:
+    """An ``## Observation`` section: the events declared unobservable and what each
+    robot the system's ``observation`` names hears (none when neither is there)."""
+    hidden = [
+        e for c in res.components for e, o in zip(c.events, c.observable, strict=True) if not o
+    ]
+    if not hidden and not res.observation:
+        return []
+    out = ["", "## Observation", ""]
+    if hidden:
+        out.append(f"  unobservable events : {', '.join(hidden)}")
+    for robot, heard in res.observation.items():
+        by: dict[str, list[str]] = {}
+        for e, link in heard.items():
+            by.setdefault(link, []).append(e)
+        out.append(
+            f"  {robot:<8} hears    : "
+            + "; ".join(f"over {k}: {', '.join(v)}" for k, v in sorted(by.items()))
+        )
+    out.append("  (hshc synth --localize checks this against what each robot must hear)")
     return out
+
+
+def _observation_lines(plan: list[RobotObservation]) -> list[str]:
+    """What each robot hears and over which link, checked against what it needs."""
+    if not any(p.declared or p.unobservable for p in plan):
+        return [
+            "",
+            "  observation: every robot hears what its local controllers need, over the "
+            "radio (the system declares no 'observation')",
+        ]
+    out = [
+        "",
+        "  observation (the system's 'observation'; a robot it does not name hears what "
+        "it needs, over the radio):",
+    ]
+    for p in plan:
+        links: dict[str, int] = {}
+        for link in p.hears.values():
+            links[link] = links.get(link, 0) + 1
+        how = ", ".join(f"{n} over {k}" for k, n in sorted(links.items())) or "nothing"
+        out.append(
+            f"    {p.robot:<8} {'declared' if p.declared else 'default '}: hears {how}: "
+            + ("ok" if p.ok else "FAILS")
+        )
+        if p.missing:
+            out.append(f"      does not hear    : {', '.join(p.missing)}")
+        if p.unobservable:
+            out.append(f"      needs unobservable: {', '.join(p.unobservable)}")
+        if p.unused:
+            out.append(f"      hears, not needed: {', '.join(p.unused)}")
+    return out
+
+
+def observation_json(res: SynthesisResult, locs: list[Localization]) -> list[dict[str, Any]]:
+    """Per robot, what it hears (event -> link) and what it misses.
+
+    Parameters
+    ----------
+    res : SynthesisResult
+    locs : list of Localization
+    """
+    return [
+        {
+            "robot": p.robot,
+            "declared": p.declared,
+            "hears": dict(p.hears),
+            "missing": list(p.missing),
+            "unobservable": list(p.unobservable),
+            "unused": list(p.unused),
+            "ok": p.ok,
+        }
+        for p in observation_plan(res, locs)
+    ]
 
 
 def localization_json(res: SynthesisResult, locs: list[Localization]) -> dict[str, Any]:
@@ -401,6 +485,7 @@ def localization_json(res: SynthesisResult, locs: list[Localization]) -> dict[st
             {"robot": n.robot, "hears": {k: list(v) for k, v in n.hears.items()}}
             for n in robot_needs(res, locs)
         ],
+        "observation": observation_json(res, locs),
     }
 
 

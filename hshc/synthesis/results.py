@@ -293,6 +293,8 @@ class SynthesisResult:
     central_data: ControlTable | None = None
     conflict_specs: tuple[str, ...] = ()
     conflict_specs_witness: tuple[str, ...] | None = None
+    #: the system's declared ``observation`` (robot -> heard team event -> link)
+    observation: dict[str, dict[str, str]] = field(default_factory=dict)
 
     @property
     def central_empty(self) -> bool:

@@ -49,7 +49,7 @@ _LOCALIZATION: dict[str, Any] = {
     "controllers (one per robot of its local plant; Cai & Wonham 2010, TCT localize) "
     "and, per robot, the other robots' events it must hear.",
     "additionalProperties": False,
-    "required": ["supervisors", "robots"],
+    "required": ["supervisors", "robots", "observation"],
     "properties": {
         "supervisors": {
             "type": "array",
@@ -106,6 +106,37 @@ _LOCALIZATION: dict[str, Any] = {
                         "controllers change state on.",
                         "additionalProperties": _NAMES,
                     },
+                },
+            },
+        },
+        "observation": {
+            "type": "array",
+            "description": "Per robot, what it receives (the system's 'observation', else "
+            "what it needs over the radio) against what its local controllers need.",
+            "items": {
+                "type": "object",
+                "additionalProperties": False,
+                "required": [
+                    "robot",
+                    "declared",
+                    "hears",
+                    "missing",
+                    "unobservable",
+                    "unused",
+                    "ok",
+                ],
+                "properties": {
+                    "robot": {"type": "string"},
+                    "declared": {"type": "boolean"},
+                    "hears": {
+                        "type": "object",
+                        "description": "Team event -> link (radio, direct).",
+                        "additionalProperties": {"enum": ["radio", "direct"]},
+                    },
+                    "missing": _NAMES,
+                    "unobservable": _NAMES,
+                    "unused": _NAMES,
+                    "ok": {"type": "boolean"},
                 },
             },
         },

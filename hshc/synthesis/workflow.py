@@ -537,6 +537,7 @@ def synthesize(
     roles = {s.name: s.roles for s in system.specs}
     for r in res.specs:
         r.roles = roles.get(r.name, ())
+    res.observation = {r: dict(v) for r, v in system.observation.items()}
     return res
 
 

@@ -18,6 +18,10 @@ Cai & Wonham 2010), and each robot holds its own.
   the next tick, until it arrives.  Messages between two robots arrive in the order they
   were sent (a message waits behind an earlier one of the same sender to the same
   receiver); among senders, in the order the events happened.
+* Who hears what, and over which link, is the system's ``observation`` where it names the
+  robot (:func:`hshc.synthesis.localization.observation_plan`): a ``direct`` link (wired,
+  on board) delivers in the tick it was sent, never lost and whatever the graph; a robot
+  the system does not name hears what its local controllers need, over the radio.
 * The receiver's local controllers advance when the message arrives.  A local controller
   that cannot take the event in its state then (its view of the team went stale, and its
   robot acted on it) stays where it is: the delivery is counted as *rejected*.
@@ -104,6 +108,10 @@ class DistributedBank:
         ``comm.packet_loss``: probability that one delivery attempt is lost.
     seed : int
         The run's seed.
+    hears : mapping of str to mapping of str to str, optional
+        Robot -> the team events it receives -> their link (``radio``, ``direct``);
+        default: every robot receives, over the radio, the events its local controllers
+        have in their alphabets.
     """
 
     def __init__(
@@ -115,6 +123,7 @@ class DistributedBank:
         delay: int,
         loss: float,
         seed: int,
+        hears: Mapping[str, Mapping[str, str]] | None = None,
     ):
         self.automata = list(supervisors)
         self.robots = list(controllers)
@@ -122,9 +131,16 @@ class DistributedBank:
         self.owner, self.hosts = dict(owner), dict(hosts)
         self.delay, self.loss = int(delay), float(loss)
         self.rng = np.random.default_rng([int(seed), _MSG_SALT])
-        #: team event -> the other robots whose local controllers must hear it
+        #: robot -> team event -> link, of what each robot receives
+        self.hears = {
+            q: dict(hears[q])
+            if hears is not None and q in hears
+            else {e: "radio" for e in self.local[q].holders}
+            for q in self.robots
+        }
+        #: team event -> the other robots that receive it
         self.listeners = {
-            e: [q for q in self.robots if q != r and e in self.local[q].holders]
+            e: [q for q in self.robots if q != r and e in self.hears[q]]
             for e, r in self.owner.items()
         }
         self.log: list[Message] = []
@@ -178,10 +194,11 @@ class DistributedBank:
         self._check_stale(r, event)
         self.local[r].execute(event)
         for q in self.listeners[event]:
-            m = Message(r, q, event, round(self.now, 6), self.tick + self.delay)
+            direct = self.hears[q].get(event) == "direct"
+            m = Message(r, q, event, round(self.now, 6), self.tick + (0 if direct else self.delay))
             self.log.append(m)
             self.pending.append(m)
-            if self.delay == 0 and self._try(m):
+            if (direct or self.delay == 0) and self._try(m):
                 self.pending.pop()
 
     def _check_stale(self, r: str, event: str) -> None:
@@ -217,13 +234,16 @@ class DistributedBank:
     def _try(self, m: Message) -> bool:
         """One delivery attempt of ``m`` now; whether it arrived."""
         ch = (m.sender, m.receiver)
-        if ch in self._blocked or m.due > self.tick or not self._reaches(m.sender, m.receiver):
+        if self.hears[m.receiver].get(m.event) == "direct":
+            m.attempts += 1  # a wired or on-board link: now, never lost
+        elif ch in self._blocked or m.due > self.tick or not self._reaches(*ch):
             self._blocked.add(ch)
             return False
-        m.attempts += 1
-        if self.loss > 0.0 and float(self.rng.random()) < self.loss:
-            self._blocked.add(ch)  # resent on the next tick
-            return False
+        else:
+            m.attempts += 1
+            if self.loss > 0.0 and float(self.rng.random()) < self.loss:
+                self._blocked.add(ch)  # resent on the next tick
+                return False
         bank = self.local[m.receiver]
         m.rejected = bool(bank.blockers(m.event))
         bank.execute(m.event)
