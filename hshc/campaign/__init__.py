@@ -81,11 +81,32 @@ class FaultSet(_Strict):
     )
 
 
+class CommAxes(_Strict):
+    """Radio axes: every run takes one value of each (the scenario's ``comm`` otherwise)."""
+
+    packet_loss: list[Annotated[float, Field(ge=0, lt=1, allow_inf_nan=False)]] | None = Field(
+        None,
+        min_length=1,
+        description="Values of comm.packet_loss (the probability that a link loses a "
+        "tick's packet, and a message one delivery attempt).",
+    )
+    latency: list[Annotated[float, Field(ge=0, le=10, allow_inf_nan=False)]] | None = Field(
+        None, min_length=1, description="Values of comm.latency, s."
+    )
+
+
 class SeedsDecl(_Strict):
     """Seeds ``start .. start + count - 1``."""
 
     start: int = Field(0, ge=0, le=MAX_SEED, description="First seed.")
     count: int = Field(description="Number of seeds.", ge=1, le=100_000)
+
+
+Supervision = Literal["central", "local"]
+
+
+def _central() -> list[Supervision]:
+    return ["central"]
 
 
 class CampaignFile(_Strict):
@@ -112,6 +133,16 @@ class CampaignFile(_Strict):
         None,
         description="Random-layout axis: this many seeded cube layouts per scenario, "
         "on and near each ground mission's route (they replace the scenario's cubes).",
+    )
+    supervision: list[Supervision] = Field(
+        default_factory=_central,
+        min_length=1,
+        description="Supervision axis: central (the modular supervisors in one place) "
+        "and/or local (each robot its local controllers, events as radio messages: "
+        "hshc simulate --supervisors local).",
+    )
+    comm: CommAxes | None = Field(
+        None, description="Radio axes (packet loss, latency), swept over every run."
     )
     sample: int | None = Field(
         None,
@@ -142,6 +173,10 @@ class RunSpec:
     seed: int
     #: index of the random layout (None: the scenario's own cubes)
     layout: int | None = None
+    #: ``central`` or ``local`` supervision
+    supervision: str = "central"
+    #: the run's ``comm`` values from the campaign's axes (``packet_loss``, ``latency``)
+    comm: tuple[tuple[str, float], ...] = ()
 
 
 def load_campaign(path: str | Path) -> CampaignFile:
@@ -234,6 +269,14 @@ def _check_twice(f: CampaignFile, path: Path, pos, out: Collector) -> None:
         for i, x in enumerate(vals):
             if any(x == w for w in vals[:i]):
                 out.add(pos(("parameters", k, i)), f"parameter {k} value {x!r} is listed twice")
+    for i, sup in enumerate(f.supervision):
+        if sup in f.supervision[:i]:
+            out.add(pos(("supervision", i)), f"supervision {sup!r} is listed twice")
+    for k in ("packet_loss", "latency"):
+        vals = getattr(f.comm, k, None) or []
+        for i, x in enumerate(vals):
+            if x in vals[:i]:
+                out.add(pos(("comm", k, i)), f"comm.{k} value {x!r} is listed twice")
 
 
 def _check_sources(f: CampaignFile, path: Path, pos, out: Collector) -> None:
@@ -289,6 +332,8 @@ def run_key(
     params: tuple[tuple[str, Any], ...],
     seed: int,
     layout: int | None = None,
+    supervision: str = "central",
+    comm: tuple[tuple[str, float], ...] = (),
 ) -> str:
     """What a run is, as text: its scenario (relative to the campaign's folder), fault
     set, parameter values (typed: ``1``, ``1.0`` and ``true`` differ) and seed.
@@ -302,6 +347,9 @@ def run_key(
     layout : int, optional
         Index of the run's random layout (left out of the key when None, so runs of
         campaigns without layouts keep their ids).
+    supervision : str
+        ``central`` or ``local``; with ``comm`` (the run's radio values) left out of the
+        key when at their defaults, for the same reason.
 
     Examples
     --------
@@ -309,7 +357,11 @@ def run_key(
     '["../scenarios/case1.yaml", "none", [["n_ugv", 2]], 3]'
     """
     key: list[Any] = [scenario, fault, [list(p) for p in params], seed]
-    return json.dumps(key if layout is None else [*key, layout])
+    if layout is not None:
+        key.append(layout)
+    if supervision != "central" or comm:
+        key.append({"supervision": supervision, "comm": [list(c) for c in comm]})
+    return json.dumps(key)
 
 
 def plan_runs(f: CampaignFile, base: Path, sample: bool = True) -> list[RunSpec]:
@@ -341,18 +393,20 @@ def plan_runs(f: CampaignFile, base: Path, sample: bool = True) -> list[RunSpec]
     runs = []
     top = base.resolve()
     layouts: list[int | None] = list(range(f.layouts.count)) if f.layouts else [None]
-    for scn, fs, params, lay, seed in itertools.product(
-        f.scenarios, f.faults, grids, layouts, seeds
+    for scn, fs, params, lay, sup, comm, seed in itertools.product(
+        f.scenarios, f.faults, grids, layouts, f.supervision, _comm_grid(f), seeds
     ):
         resolved = (base / scn).resolve()
         rel = Path(os.path.relpath(resolved, top)).as_posix()
-        key = run_key(rel, fs.name, params, seed, lay)
+        key = run_key(rel, fs.name, params, seed, lay, sup, comm)
         ptxt = ",".join(f"{k}={v}" for k, v in params)
         ltxt = "" if lay is None else f"l{lay}"
-        parts = (Path(scn).stem, fs.name, ptxt, ltxt, f"s{seed}")
+        stxt = "" if sup == "central" and len(f.supervision) == 1 else sup
+        ctxt = ",".join(f"{_SHORT[k]}{v:g}" for k, v in comm)
+        parts = (Path(scn).stem, fs.name, ptxt, ltxt, stxt, ctxt, f"s{seed}")
         readable = _slug("-".join(x for x in parts if x))
         rid = f"{readable[:80]}-{hashlib.sha1(key.encode()).hexdigest()[:8]}"
-        runs.append(RunSpec(rid, resolved, fs, params, seed, lay))
+        runs.append(RunSpec(rid, resolved, fs, params, seed, lay, sup, comm))
     if len({r.run_id for r in runs}) != len(runs):  # only if SHA-1 collides in 32 bits
         raise CampaignError(f"campaign {f.name}: two runs have the same id")
     if sample and f.sample is not None and f.sample < len(runs):
@@ -361,6 +415,25 @@ def plan_runs(f: CampaignFile, base: Path, sample: bool = True) -> list[RunSpec]
         pick = np.random.default_rng(f.sample_seed).choice(len(runs), f.sample, replace=False)
         runs = [runs[i] for i in sorted(int(i) for i in pick)]
     return runs
+
+
+#: Short names of the radio axes in run ids.
+_SHORT = {"packet_loss": "loss", "latency": "lat"}
+
+
+def _comm_grid(f: CampaignFile) -> list[tuple[tuple[str, float], ...]]:
+    """Every combination of the campaign's radio axes (one empty one without them)."""
+    if f.comm is None:
+        return [()]
+    axes: list[tuple[str, list[float]]] = [
+        (k, v)
+        for k, v in (("packet_loss", f.comm.packet_loss), ("latency", f.comm.latency))
+        if v is not None
+    ]
+    return [
+        tuple(zip([k for k, _ in axes], vals, strict=True))
+        for vals in itertools.product(*[v for _, v in axes])
+    ] or [()]
 
 
 def materialize(spec: RunSpec, f: CampaignFile, base: Path, folder: Path) -> Path:
@@ -390,15 +463,22 @@ def materialize(spec: RunSpec, f: CampaignFile, base: Path, folder: Path) -> Pat
             data["ugvs"] = _ugvs(data["ugvs"], int(n), data["world"]["bounds"])
     if spec.fault.faults:
         data["faults"] = [fd.model_dump(exclude_defaults=True) for fd in spec.fault.faults]
+    if spec.comm:
+        data["comm"] = {**data.get("comm", {}), **dict(spec.comm)}
     if f.max_time is not None:
         data.setdefault("mission", {})["max_time"] = f.max_time
     lay = ""
     if spec.layout is not None and f.layouts is not None:
         data["world"] = {**data["world"], "cubes": _layout(spec, f.layouts)}
         lay = f", random layout {spec.layout}"
+    how = (
+        ""
+        if spec.supervision == "central"
+        else "\n# supervision local: hshc simulate scenario.yaml --supervisors local"
+    )
     text = (
         f"# run {spec.run_id} of a campaign: {spec.scenario.name}, faults "
-        f"{spec.fault.name}{lay}, seed {spec.seed}\n" + yaml.safe_dump(data, sort_keys=True)
+        f"{spec.fault.name}{lay}, seed {spec.seed}{how}\n" + yaml.safe_dump(data, sort_keys=True)
     )
     from hshc.fsio import write_atomic
 
@@ -462,6 +542,12 @@ ROW_COLUMNS = (
     "explanation",
     "unexplained",
     "layout",
+    "supervision",
+    "packet_loss",
+    "latency_s",
+    "messages",
+    "messages_lost",
+    "stale_decisions",
 )
 
 #: ``end_reason`` of a run not simulated: its random layout leaves no route to a target.
@@ -539,9 +625,26 @@ def explain(s: dict) -> tuple[str, int]:
     ), unexplained
 
 
-def _row(spec_id: str, scenario: str, fault: str, params: str, s: dict, layout: int = -1) -> dict:
+def _row(
+    spec_id: str,
+    scenario: str,
+    fault: str,
+    params: str,
+    s: dict,
+    layout: int = -1,
+    radio: tuple[str, float | None, float | None] = ("central", None, None),
+) -> dict:
+    dist = s.get("distributed") or {}
+    total = dist.get("messages_total") or {}
+    stale = dist.get("stale_decisions") or {}
     return {
         "layout": layout,
+        "supervision": radio[0],
+        "packet_loss": radio[1],
+        "latency_s": radio[2],
+        "messages": int(total.get("sent", 0)),
+        "messages_lost": int(total.get("lost", 0)),
+        "stale_decisions": int(sum(stale.values())),
         "run_id": spec_id,
         "scenario": scenario,
         "fault": fault,
@@ -625,9 +728,7 @@ def write_record(folder: str | Path, digest: str) -> None:
     write_atomic(folder / RECORD, (json.dumps(rec, indent=1, sort_keys=True) + "\n").encode())
 
 
-def run_one(
-    scenario_file: str, out: str, meta: tuple[str, str, str, str], project: str | None = None
-) -> dict:
+def run_one(scenario_file: str, out: str, meta: tuple, project: str | None = None) -> dict:
     """Simulate one materialized run into ``out`` (what ``hshc simulate --no-plots``
     writes), record it (:data:`RECORD`) and return its row.  Runs in a Dask worker.
 
@@ -641,8 +742,10 @@ def run_one(
         The run's materialized scenario.
     out : str
         Its output folder.
-    meta : tuple of str
-        Run id, scenario, fault set and parameters, for the row.
+    meta : tuple
+        Run id, scenario, fault set and parameters, for the row; then, optionally, the
+        layout index (-1: none), the supervision (``central`` or ``local``: distributed
+        execution of the localized supervisors) and the radio's packet loss and latency.
     project : str, optional
         The project of the scenario the campaign named (its system may lie there).
     """
@@ -655,7 +758,10 @@ def run_one(
         (Path(out) / RECORD).unlink(missing_ok=True)
         scn = load_scenario(scenario_file, project=project)
         digest = inputs_digest(scenario_file, scn.system.sources)
-        res = simulate(scn, supervisors=_supervisors(scn))
+        if len(meta) > 5 and meta[5] == "local":
+            res = simulate(scn, distributed=True)
+        else:
+            res = simulate(scn, supervisors=_supervisors(scn))
         write_outputs(res, out, plots=False, inputs=[Path(scenario_file), *scn.system.sources])
         write_record(out, digest)
         return _meta_row(meta, res.summary)
@@ -667,7 +773,8 @@ def _meta_row(meta: tuple, s: dict) -> dict:
     """The row of a run from its meta (id, scenario, faults, parameters[, layout]) and
     its summary."""
     lay = int(meta[4]) if len(meta) > 4 else -1
-    return _row(str(meta[0]), str(meta[1]), str(meta[2]), str(meta[3]), s, layout=lay)
+    radio = (str(meta[5]), meta[6], meta[7]) if len(meta) > 7 else ("central", None, None)
+    return _row(str(meta[0]), str(meta[1]), str(meta[2]), str(meta[3]), s, lay, radio)
 
 
 def _no_route_row(meta: tuple, seed: int, why: str) -> dict:
@@ -691,9 +798,7 @@ def _no_route_row(meta: tuple, seed: int, why: str) -> dict:
     return row
 
 
-def _done_row(
-    folder: Path, meta: tuple[str, str, str, str], digest: str
-) -> tuple[dict | None, str]:
+def _done_row(folder: Path, meta: tuple, digest: str) -> tuple[dict | None, str]:
     """The row of a completed run, or None and why it is to be run (again): no record
     (never run, interrupted, an older hshc), other inputs, outputs missing, truncated or
     changed, a malformed ``summary.json``.  The reason is empty for a run never started."""
@@ -841,30 +946,33 @@ def _prepare(runs, f, path: Path, out: Path, rows: dict, todo: list, say) -> Non
     matches their inputs and outputs, list the rest (saying why one is run again)."""
     from hshc.sim.scenario import load_scenario
 
-    sources: dict[tuple, list] = {}
+    sources: dict[tuple, tuple[list, float, float]] = {}
     routes: dict[tuple, str | None] = {}
     for spec in runs:
         folder = out / "runs" / spec.run_id
         scn_file = materialize(spec, f, path.parent, folder)
+        combo = (spec.scenario, spec.fault.name, spec.params, spec.comm)
+        if combo not in sources:  # bad input fails here (exit 2), not in a worker
+            scn = load_scenario(scn_file, project=project_root(spec.scenario))
+            c = scn.file.comm
+            sources[combo] = (list(scn.system.sources), float(c.packet_loss), float(c.latency))
         meta: tuple = (
             spec.run_id,
             spec.scenario.stem,
             spec.fault.name,
             ",".join(f"{k}={v}" for k, v in spec.params),
+            -1 if spec.layout is None else spec.layout,
+            spec.supervision,
+            *sources[combo][1:],
         )
         if spec.layout is not None and f.layouts is not None:
-            meta = (*meta, spec.layout)
             lay = (spec.scenario, spec.layout)
             if lay not in routes:  # checked before the run: not a failure of the team
                 routes[lay] = route_check(_LAYOUT_SOURCES[spec.scenario], _layout(spec, f.layouts))
             if routes[lay] is not None:
                 rows[spec.run_id] = _no_route_row(meta, spec.seed, str(routes[lay]))
                 continue
-        combo = (spec.scenario, spec.fault.name, spec.params)
-        if combo not in sources:  # bad input fails here (exit 2), not in a worker
-            scn = load_scenario(scn_file, project=project_root(spec.scenario))
-            sources[combo] = list(scn.system.sources)
-        row, why = _done_row(folder, meta, inputs_digest(scn_file, sources[combo]))
+        row, why = _done_row(folder, meta, inputs_digest(scn_file, sources[combo][0]))
         if row is not None:
             rows[spec.run_id] = row
         else:
@@ -1125,6 +1233,8 @@ def campaign_md(rows: list[dict], f: CampaignFile) -> str:
         f"| **all** | | {a['runs']} | {a['complete']} | {a['spec']} | {a['monitor']} "
         f"| {a['invariant']} | {a['collisions']} | {a['time']} | {a['clearance']} |"
     )
+    if len(f.supervision) > 1 or f.comm is not None:
+        lines += _radio_table(rows)
     odd = [r for r in rows if r["collisions"] or not r["mission_complete"] or r in violations(rows)]
     if odd:
         lines += [
@@ -1162,6 +1272,45 @@ def campaign_md(rows: list[dict], f: CampaignFile) -> str:
         "",
     ]
     return "\n".join(lines)
+
+
+def _radio_table(rows: list[dict]) -> list[str]:
+    """Per supervision, packet loss and latency: completion, its time, violations, and the
+    messages of the local controllers (means per run)."""
+    out = [
+        "",
+        "## Supervision and radio",
+        "",
+        "Local supervision: each robot runs its local controllers and hears the others' "
+        "events as radio messages (lost ones are resent); central: the supervisors in one "
+        "place see every event at once.  Messages, lost attempts and stale decisions (a "
+        "robot deciding while a message to it is in flight) are means per run.",
+        "",
+        "| supervision | packet loss | latency (s) | runs | complete | mean completion (s) "
+        "| spec | monitor | invariant | collisions | messages | lost | stale decisions |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    keys = sorted(
+        {(r["supervision"], r["packet_loss"] or 0.0, r["latency_s"] or 0.0) for r in rows}
+    )
+    for sup, loss, lat in keys:
+        group = [
+            r
+            for r in rows
+            if (r["supervision"], r["packet_loss"] or 0.0, r["latency_s"] or 0.0)
+            == (sup, loss, lat)
+        ]
+        a, n = _agg(group), len(group)
+
+        def mean(col: str, rs: list[dict] = group, n: int = n) -> str:
+            return f"{sum(r[col] for r in rs) / n:.1f}"
+
+        out.append(
+            f"| {sup} | {loss:g} | {lat:g} | {n} | {a['complete']} | {a['time']} | "
+            f"{a['spec']} | {a['monitor']} | {a['invariant']} | {a['collisions']} | "
+            f"{mean('messages')} | {mean('messages_lost')} | {mean('stale_decisions')} |"
+        )
+    return out
 
 
 def _cut(text: str, n: int = 4) -> str:
