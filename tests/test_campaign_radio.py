@@ -93,4 +93,6 @@ def test_local_and_central_runs_over_a_lossy_late_radio(tmp_path):
     assert summary["distributed"]["messages_total"]["sent"] == local["messages"]
     md = (out / "campaign.md").read_text()
     assert "## Supervision and radio" in md
-    assert "| central | 0.3 | 0.5 | 1 | 0 |" in md and "| local | 0.3 | 0.5 | 1 | 0 |" in md
+    assert "| case1 | central | 0.3 | 0.5 | 1 | 0 |" in md
+    assert "| case1 | local | 0.3 | 0.5 | 1 | 0 |" in md
+    assert local["stale_disabled_if_told"] >= 0 and central["stale_disabled_if_told"] == 0

@@ -548,6 +548,7 @@ ROW_COLUMNS = (
     "messages",
     "messages_lost",
     "stale_decisions",
+    "stale_disabled_if_told",
 )
 
 #: ``end_reason`` of a run not simulated: its random layout leaves no route to a target.
@@ -637,6 +638,7 @@ def _row(
     dist = s.get("distributed") or {}
     total = dist.get("messages_total") or {}
     stale = dist.get("stale_decisions") or {}
+    unsafe = dist.get("stale_decisions_disabled_if_told") or {}
     return {
         "layout": layout,
         "supervision": radio[0],
@@ -645,6 +647,7 @@ def _row(
         "messages": int(total.get("sent", 0)),
         "messages_lost": int(total.get("lost", 0)),
         "stale_decisions": int(sum(stale.values())),
+        "stale_disabled_if_told": int(sum(unsafe.values())),
         "run_id": spec_id,
         "scenario": scenario,
         "fault": fault,
@@ -1275,8 +1278,10 @@ def campaign_md(rows: list[dict], f: CampaignFile) -> str:
 
 
 def _radio_table(rows: list[dict]) -> list[str]:
-    """Per supervision, packet loss and latency: completion, its time, violations, and the
-    messages of the local controllers (means per run)."""
+    """Per scenario, supervision, packet loss and latency: completion, its time,
+    violations, and the messages of the local controllers (means per run)."""
+    from hshc.export.markdown import md_text
+
     out = [
         "",
         "## Supervision and radio",
@@ -1284,31 +1289,31 @@ def _radio_table(rows: list[dict]) -> list[str]:
         "Local supervision: each robot runs its local controllers and hears the others' "
         "events as radio messages (lost ones are resent); central: the supervisors in one "
         "place see every event at once.  Messages, lost attempts and stale decisions (a "
-        "robot deciding while a message to it is in flight) are means per run.",
+        "robot deciding while a message to it is in flight) are means per run; "
+        "'disabled if told' counts the stale decisions its local controllers would have "
+        "refused had every message arrived at once (the races the delays lose).",
         "",
-        "| supervision | packet loss | latency (s) | runs | complete | mean completion (s) "
-        "| spec | monitor | invariant | collisions | messages | lost | stale decisions |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| scenario | supervision | packet loss | latency (s) | runs | complete "
+        "| mean completion (s) | spec | monitor | invariant | collisions | messages | lost "
+        "| stale decisions | disabled if told |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
-    keys = sorted(
-        {(r["supervision"], r["packet_loss"] or 0.0, r["latency_s"] or 0.0) for r in rows}
-    )
-    for sup, loss, lat in keys:
-        group = [
-            r
-            for r in rows
-            if (r["supervision"], r["packet_loss"] or 0.0, r["latency_s"] or 0.0)
-            == (sup, loss, lat)
-        ]
+
+    def key(r: dict) -> tuple:
+        return (r["scenario"], r["supervision"], r["packet_loss"] or 0.0, r["latency_s"] or 0.0)
+
+    for sc, sup, loss, lat in sorted({key(r) for r in rows}):
+        group = [r for r in rows if key(r) == (sc, sup, loss, lat)]
         a, n = _agg(group), len(group)
 
         def mean(col: str, rs: list[dict] = group, n: int = n) -> str:
             return f"{sum(r[col] for r in rs) / n:.1f}"
 
         out.append(
-            f"| {sup} | {loss:g} | {lat:g} | {n} | {a['complete']} | {a['time']} | "
-            f"{a['spec']} | {a['monitor']} | {a['invariant']} | {a['collisions']} | "
-            f"{mean('messages')} | {mean('messages_lost')} | {mean('stale_decisions')} |"
+            f"| {md_text(sc, cell=True)} | {sup} | {loss:g} | {lat:g} | {n} | {a['complete']} "
+            f"| {a['time']} | {a['spec']} | {a['monitor']} | {a['invariant']} | "
+            f"{a['collisions']} | {mean('messages')} | {mean('messages_lost')} | "
+            f"{mean('stale_decisions')} | {sum(r['stale_disabled_if_told'] for r in group)} |"
         )
     return out
 
