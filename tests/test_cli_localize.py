@@ -121,19 +121,38 @@ def test_deterministic(team_out, tmp_path, monkeypatch):
         assert (again / n).read_bytes() == (team_out / n).read_bytes(), n
 
 
-def test_large_team_skips_with_reasons(tmp_path, monkeypatch):
-    """n_ugv = 10: the UAV-only supervisors are localized, the others say why not."""
+def test_large_team_localizes_on_bdds_and_skips_the_quotient_supervisor(tmp_path, monkeypatch):
+    """n_ugv = 10: plants of 10^6-5·10^6 states are localized on BDDs (control data and
+    control equivalence), S_B3 (computed on the symmetry quotient) says why not."""
     monkeypatch.chdir(REPO)
     out = tmp_path / "ten"
     assert run("synth", TEAM, "-p", "n_ugv=10", "--localize", "--out", out).exit_code == 0
     doc = json.loads((out / "synthesis.json").read_text(encoding="utf-8"))
-    sk = {x["supervisor"]: x["skipped"] for x in doc["localization"]["supervisors"]}
-    assert sk["S_A1"] is None and sk["S_A2"] is None
-    assert "symmetry quotient" in sk["S_B3"]
-    assert all("above the explicit localization limit" in sk[s] for s in ("S_A3", "S_B1", "S_B2"))
-    assert sorted(p.name for p in (out / "local").iterdir()) == sorted(
-        f"S_A{i}__uav.{e}" for i in (1, 2) for e in ("yaml", "gen", "ads", "dot")
-    )
+    sups = {x["supervisor"]: x for x in doc["localization"]["supervisors"]}
+    assert "symmetry quotient" in sups["S_B3"]["skipped"]
+    for s in ("S_A1", "S_A2", "S_A3", "S_B1", "S_B2"):
+        assert sups[s]["skipped"] is None and sups[s]["control_equivalent"] is True, s
+    sizes = {(x["robot"], x["states"]) for x in sups["S_A3"]["local"]}
+    assert sizes == {("uav", 5), *((f"ugv{i}", 3) for i in range(1, 11))}
+    [uav] = [x for x in sups["S_A3"]["local"] if x["robot"] == "uav"]
+    # POL3: the UAV's local controller of S_A3 listens to every UGV's finish
+    assert uav["must_hear"] == [f"ugv{i}.finish_mission" for i in range(1, 11)]
+    assert len(list((out / "local").glob("S_B2__ugv*.yaml"))) == 10
+
+
+def test_bdd_localization_writes_the_explicit_local_controllers(tmp_path, monkeypatch):
+    """The same team (n_ugv = 3) localized explicitly and on BDDs: the same files."""
+    import hshc.synthesis.localization as loc
+
+    monkeypatch.chdir(REPO)
+    a, b = tmp_path / "explicit", tmp_path / "bdd"
+    assert run("synth", TEAM, "-p", "n_ugv=3", "--localize", "--out", a).exit_code == 0
+    monkeypatch.setattr(loc, "LOCALIZE_MAX_PLANT", 0)
+    assert run("synth", TEAM, "-p", "n_ugv=3", "--localize", "--out", b).exit_code == 0
+    files = sorted(p.name for p in (a / "local").iterdir())
+    assert files and files == sorted(p.name for p in (b / "local").iterdir())
+    for name in files:
+        assert (a / "local" / name).read_bytes() == (b / "local" / name).read_bytes(), name
 
 
 def test_not_with_symbolic(tmp_path, monkeypatch):

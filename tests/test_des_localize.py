@@ -230,3 +230,43 @@ def test_paper_team_against_tct():
         assert des.is_control_equivalent(plant, r.supervisor, tct.values()), r.s_name
         sizes = ([c.automaton.n_states for c in ours.values()], [a.n_states for a in tct.values()])
         assert sizes == PAPER_SIZES[r.s_name], r.s_name
+
+
+# --------------------------------------------------------------------------- symbolic
+def _same(A: Automaton, B: Automaton) -> bool:
+    return (
+        list(A.events) == list(B.events)
+        and A.n_states == B.n_states
+        and sorted(zip(A.src.tolist(), A.evt.tolist(), A.dst.tolist(), strict=True))
+        == sorted(zip(B.src.tolist(), B.evt.tolist(), B.dst.tolist(), strict=True))
+        and A.marked.tolist() == B.marked.tolist()
+        and A.initial == B.initial
+    )
+
+
+@SETTINGS
+@given(plant_and_spec(1, 3, max_states=4, spec_max_states=3))
+def test_symbolic_control_data_gives_the_explicit_local_controllers(ps):
+    """localize(symbolic=True) reads the control data off BDDs: the same local
+    controllers as the explicit exploration; and the BDD control-equivalence check
+    agrees with the explicit one, also on controllers that are not equivalent."""
+    plants, spec = ps
+    S = des.supcon(plants, spec)
+    if S.is_empty:
+        return
+    agents = _agents(plants)
+    ours = des.localize(plants, S, agents)
+    sym = des.localize(plants, S, agents, symbolic=True)
+    for a in agents:
+        assert _same(ours[a].automaton, sym[a].automaton), a
+        assert (ours[a].controls, ours[a].must_hear) == (sym[a].controls, sym[a].must_hear)
+    assert des.is_control_equivalent(plants, S, sym.values(), symbolic=True)
+    for drop in agents:  # without one agent's controller: equivalent only if it did nothing
+        rest = [c for a, c in ours.items() if a != drop]
+        assert des.is_control_equivalent(plants, S, rest, symbolic=True) == (
+            des.is_control_equivalent(plants, S, rest)
+        )
+    # the plant alone (no controllers): equivalent iff S restricts nothing
+    assert des.is_control_equivalent(plants, S, [], symbolic=True) == (
+        des.is_control_equivalent(plants, S, [])
+    )

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -73,6 +74,7 @@ def localize(
     agents: Mapping[str, Iterable[str]],
     *,
     name: str = "{supervisor}_LOC_{agent}",
+    symbolic: bool = False,
 ) -> dict[str, LocalController]:
     """Local controllers of supervisor ``S``, one per agent (TCT ``localize``).
 
@@ -92,6 +94,11 @@ def localize(
         equivalent to ``S``.
     name : str, optional
         Name pattern of the local controllers, with ``{supervisor}`` and ``{agent}``.
+    symbolic : bool
+        Find what the plant allows at each supervisor state (the control data) on BDDs
+        (:func:`~hshc.des.symbolic.symbolic_reachable`) instead of exploring ``G ∥ S``
+        state by state: for plants of millions of states under a small supervisor.
+        The local controllers are the same.
 
     Returns
     -------
@@ -161,7 +168,7 @@ def localize(
             loc = _restricted(S.renamed(name.format(supervisor=S.name, agent=a)), ctl)
             out[a] = LocalController(a, loc, ctl, ())
         return out
-    E, D, M, T, reached = _control_info(plant, S)
+    E, D, M, T, reached = (_symbolic_control_info if symbolic else _control_info)(plant, S)
     delta = S.delta()
     disabled = D[reached].any(axis=0)
     for a, evs in own.items():
@@ -178,6 +185,33 @@ def localize(
         hear = tuple(e for j, e in enumerate(S.events) if moves[j] and not mine[j])
         out[a] = LocalController(a, _restricted(full, keep), ctl, hear)
     return out
+
+
+def _symbolic_control_info(plant: list[Automaton], S: Automaton):
+    """:func:`hshc.des.control._control_info` on BDDs: per state of ``S``, its enabled
+    events E, the events the plant allows at a reachable ``(g, x)`` and ``S`` does not
+    (D), S-marked M, plant-marked at some reachable ``(g, x)`` (T), and reached."""
+    from .symbolic import symbolic_reachable
+
+    R = symbolic_reachable(plant, [S])
+    bdd, enc, k = R.bdd, R.enc, len(plant)
+    n, m = S.n_states, S.n_events
+    pm = bdd.true
+    for j in range(k):
+        u = bdd.false
+        for q in np.flatnonzero(plant[j].marked).tolist():
+            u |= enc.state(j, q)
+        pm &= u
+    at = [R.reach & enc.state(k, x) for x in range(n)]
+    reached = np.array([a != bdd.false for a in at], dtype=bool)
+    T = np.array([(a & pm) != bdd.false for a in at], dtype=bool)
+    E = S.delta() >= 0
+    D = np.zeros((n, m), dtype=bool)
+    for j, e in enumerate(S.events):
+        allowed = R.enabled_by(e, range(k))
+        for x in np.flatnonzero(reached & ~E[:, j]).tolist():
+            D[x, j] = (at[x] & allowed) != bdd.false
+    return E, D, S.marked.copy(), T, reached
 
 
 def _restricted(A: Automaton, keep: Iterable[str]) -> Automaton:
@@ -206,7 +240,11 @@ def _restricted(A: Automaton, keep: Iterable[str]) -> Automaton:
 
 
 def is_control_equivalent(
-    G: Plant, S: Automaton, local: Iterable[Automaton | LocalController]
+    G: Plant,
+    S: Automaton,
+    local: Iterable[Automaton | LocalController],
+    *,
+    symbolic: bool = False,
 ) -> bool:
     """Whether the plant under the local controllers has the closed loop of ``S``.
 
@@ -218,6 +256,12 @@ def is_control_equivalent(
         The supervisor the local controllers stand for.
     local : iterable of Automaton or LocalController
         The local controllers (e.g. ``localize(G, S, agents).values()``).
+    symbolic : bool
+        Decide it on BDDs: in every reachable state of ``G ∥ S ∥ LOC_1 ∥ ... ∥ LOC_n``
+        and for every event the plant allows there, ``S`` allows it exactly when all
+        local controllers having it do, and where the plant is marked ``S`` is marked
+        exactly when they all are (the two closed loops are deterministic and start
+        together, so this is the equality of both languages).
 
     Returns
     -------
@@ -247,4 +291,32 @@ def is_control_equivalent(
     """
     plant = as_components(G)
     locs = [x.automaton if isinstance(x, LocalController) else x for x in local]
+    if symbolic:
+        return _symbolic_equivalent(plant, S, locs)
     return language_equal(sync(*plant, *locs), sync(*plant, S))
+
+
+def _symbolic_equivalent(plant: list[Automaton], S: Automaton, locs: list[Automaton]) -> bool:
+    """:func:`is_control_equivalent` on BDDs (see there)."""
+    from .symbolic import symbolic_reachable
+
+    R = symbolic_reachable(plant, [S, *locs])
+    bdd, enc, k = R.bdd, R.enc, len(plant)
+    ls = list(range(k + 1, k + 1 + len(locs)))
+    for e in R.events:
+        by_s = R.enabled_by(e, [k])
+        by_l = R.enabled_by(e, ls)
+        if (R.reach & R.enabled_by(e, range(k)) & ((by_s & ~by_l) | (~by_s & by_l))) != bdd.false:
+            return False
+
+    def marked(ks) -> Any:
+        u = bdd.true
+        for j in ks:
+            v = bdd.false
+            for q in np.flatnonzero(R.factors[j].marked).tolist():
+                v |= enc.state(j, q)
+            u &= v
+        return u
+
+    pm, sm, lm = marked(range(k)), marked([k]), marked(ls)
+    return (R.reach & pm & ((sm & ~lm) | (~sm & lm))) == bdd.false

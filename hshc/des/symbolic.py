@@ -52,6 +52,7 @@ __all__ = [
     "exact_count",
     "force_order",
     "symbolic_supcon",
+    "symbolic_reachable",
     "symbolic_supervisor",
 ]
 
@@ -450,6 +451,89 @@ def _check_alphabet(plant: list[Automaton], spec: list[Automaton]):
     return factors, alpha
 
 
+def _setup(plant, spec, fields, order, max_nodes, progress, check_every, reorder):
+    """The manager, encoding and transition relations of plant and spec components."""
+    try:
+        from dd import cudd
+    except ImportError as err:  # pragma: no cover - depends on the installation
+        raise DESError(
+            "symbolic synthesis needs the 'dd' package with CUDD: pip install dd"
+        ) from err
+    factors, alpha = _check_alphabet(plant, spec)
+    flds = [
+        (f if f is not None else StateFields.plain(a))
+        for a, f in zip(factors, fields or [None] * len(factors), strict=True)
+    ]
+    start = _order(plant, spec)
+    comp_order = force_order(factors, start) if order == "force" else start
+    bdd = cudd.BDD()
+    bdd.configure(reordering=reorder)
+    watch = _Watch(bdd, max_nodes, check_every)
+    say = progress or (lambda _: None)
+    say("symbolic: component order " + " ".join(factors[k].name for k in comp_order))
+    enc = _Encoding(bdd, flds, comp_order)
+    valid, marked, init = bdd.true, bdd.true, bdd.true
+    for k, f in enumerate(factors):
+        valid &= enc.valid(k, f.n_states)
+        mk = bdd.false
+        for q in range(f.n_states):
+            if f.marked[q]:
+                mk |= enc.state(k, q)
+        marked &= mk
+        init &= enc.state(k, f.initial)
+        watch.check("encoding the states", components=[f.name])
+    rel = _relations(enc, factors, watch)
+    trans = {}
+    for e in alpha.events:
+        trans[e] = _event_relation(enc, factors, rel, e)
+        watch.check("the transition relation", e, [factors[k].name for k in trans[e][1]])
+    return bdd, factors, alpha, flds, enc, watch, valid, marked, init, rel, trans
+
+
+def symbolic_reachable(
+    plant: Sequence[Automaton],
+    others: Sequence[Automaton],
+    *,
+    max_nodes: int = DEFAULT_MAX_NODES,
+    progress: Callable[[str], None] | None = None,
+) -> SymbolicSupervisor:
+    """The reachable states of the synchronous product of ``plant`` and ``others`` on
+    BDDs (no fixpoint: ``good`` is every valid state), with what a
+    :class:`SymbolicSupervisor` offers (:meth:`~SymbolicSupervisor.local_enabled`,
+    the encoding) to ask questions of it state set by state set.
+
+    Parameters
+    ----------
+    plant : sequence of Automaton
+        The plant components.
+    others : sequence of Automaton
+        Automata over plant events (a supervisor, local controllers).
+    max_nodes : int
+        Stop with :class:`BDDBlowUp` when the manager holds more live nodes.
+    progress : callable, optional
+
+    Examples
+    --------
+    >>> M = Automaton.from_lists("M", ["i", "b"], ["s", "f"],
+    ...     [("i", "s", "b"), ("b", "f", "i")], "i", ["i"], ["s"])
+    >>> R = symbolic_reachable([M, M.renamed("N")], [])
+    >>> R.counts()
+    (2, 2)
+    """
+    t0 = time.perf_counter()
+    plant, others = list(plant), list(others)
+    bdd, factors, alpha, flds, enc, watch, valid, _, init, _, trans = _setup(
+        plant, others, None, "force", max_nodes, progress, 64, False
+    )
+    ops = _Ops(bdd, enc, factors, trans, watch, len(plant))
+    R = ops.forward(init, alpha.events, within=valid)
+    return SymbolicSupervisor(
+        bdd, factors, len(plant), flds, enc, alpha.events,
+        tuple(bool(c) for c in alpha.controllable), trans, R, valid, 0, watch,
+        time.perf_counter() - t0,
+    )  # fmt: skip
+
+
 def symbolic_supervisor(
     plant: Sequence[Automaton],
     spec: Sequence[Automaton],
@@ -493,42 +577,12 @@ def symbolic_supervisor(
     DESError
         ``dd.cudd`` missing, a spec event no plant has, or a blow-up (:class:`BDDBlowUp`).
     """
-    try:
-        from dd import cudd
-    except ImportError as err:  # pragma: no cover - depends on the installation
-        raise DESError(
-            "symbolic synthesis needs the 'dd' package with CUDD: pip install dd"
-        ) from err
     t0 = time.perf_counter()
     plant, spec = list(plant), list(spec)
-    factors, alpha = _check_alphabet(plant, spec)
-    flds = [
-        (f if f is not None else StateFields.plain(a))
-        for a, f in zip(factors, fields or [None] * len(factors), strict=True)
-    ]
-    start = _order(plant, spec)
-    comp_order = force_order(factors, start) if order == "force" else start
-    bdd = cudd.BDD()
-    bdd.configure(reordering=reorder)
-    watch = _Watch(bdd, max_nodes, check_every)
+    bdd, factors, alpha, flds, enc, watch, valid, marked, init, rel, trans = _setup(
+        plant, spec, fields, order, max_nodes, progress, check_every, reorder
+    )
     say = progress or (lambda _: None)
-    say("symbolic: component order " + " ".join(factors[k].name for k in comp_order))
-    enc = _Encoding(bdd, flds, comp_order)
-    valid, marked, init = bdd.true, bdd.true, bdd.true
-    for k, f in enumerate(factors):
-        valid &= enc.valid(k, f.n_states)
-        mk = bdd.false
-        for q in range(f.n_states):
-            if f.marked[q]:
-                mk |= enc.state(k, q)
-        marked &= mk
-        init &= enc.state(k, f.initial)
-        watch.check("encoding the states", components=[f.name])
-    rel = _relations(enc, factors, watch)
-    trans = {}
-    for e in alpha.events:
-        trans[e] = _event_relation(enc, factors, rel, e)
-        watch.check("the transition relation", e, [factors[k].name for k in trans[e][1]])
     unc = [e for e, c in zip(alpha.events, alpha.controllable, strict=True) if not c]
     nplant = len(plant)
     bad = bdd.false

@@ -37,9 +37,10 @@ __all__ = [
 ]
 
 #: Localization explores the supervisor's plant explicitly (and the plant under all
-#: local controllers, for control equivalence): above this many local-plant states
-#: (product of the component sizes) a supervisor is skipped.  The paper team's largest
-#: local plant is 5 * 4**n_ugv states: up to n_ugv = 6.
+#: local controllers, for control equivalence) up to this many local-plant states
+#: (product of the component sizes); above, it reads the control data and decides
+#: control equivalence on BDDs (:func:`hshc.des.localize` with ``symbolic=True``).  The
+#: paper team's largest local plant is 5 * 4**n_ugv states: explicit up to n_ugv = 6.
 LOCALIZE_MAX_PLANT = 25_000
 
 
@@ -210,9 +211,9 @@ def localize_result(
     A supervisor's plant is its local plant (Algorithm 1's ``G_sub``; the whole plant
     for a monolithic run); each component of it is one agent whose controllable events
     are the component's.  Supervisors computed on a symmetry quotient, larger than
-    :data:`~hshc.des.control.SUPREDUCE_MAX_STATES` states, with a plant of more than
-    :data:`LOCALIZE_MAX_PLANT` states, or empty are skipped, with the reason in
-    :attr:`Localization.skipped`.
+    :data:`~hshc.des.control.SUPREDUCE_MAX_STATES` states, or empty are skipped, with
+    the reason in :attr:`Localization.skipped`; one whose plant has more than
+    :data:`LOCALIZE_MAX_PLANT` states is localized on BDDs.
 
     References
     ----------
@@ -239,21 +240,19 @@ def localize_result(
         if why is None and S.n_states > SUPREDUCE_MAX_STATES:
             why = f"{S.n_states:,} states, above localize's limit of {SUPREDUCE_MAX_STATES:,}"
         space = math.prod(max(by_name[r].n_states, 1) for r in robots)
-        if why is None and space > LOCALIZE_MAX_PLANT:
-            why = (
-                f"its plant has {space:,} states, above the explicit localization limit "
-                f"of {LOCALIZE_MAX_PLANT:,} (localization on the symmetry quotient is not "
-                "implemented)"
-            )
         if why is not None:
             out.append(Localization(S.name, gname, (), None, why))
             continue
+        big = space > LOCALIZE_MAX_PLANT
         if progress is not None:
-            progress(f"localizing {S.name} ({S.n_states} states) for {', '.join(robots)}")
+            progress(
+                f"localizing {S.name} ({S.n_states} states) for {', '.join(robots)}"
+                + (f" on BDDs (plant of {space:,} states)" if big else "")
+            )
         plant = [by_name[r] for r in robots]
         agents = {c.name: c.events for c in plant}
-        locs = localize(plant, S, agents, name=local_stem(S.name, "{agent}"))
-        ok = is_control_equivalent(plant, S, locs.values())
+        locs = localize(plant, S, agents, name=local_stem(S.name, "{agent}"), symbolic=big)
+        ok = is_control_equivalent(plant, S, locs.values(), symbolic=big)
         out.append(Localization(S.name, gname, tuple(locs.values()), ok))
     return out
 
