@@ -251,3 +251,49 @@ def test_the_recording_has_a_channel_of_the_messages(lossy):
     assert {(g["sender"], g["receiver"], g["event"]) for g in got} == {
         (m.sender, m.receiver, m.event) for m in a.messages
     }
+
+
+def test_the_replay_page_lists_the_messages_and_draws_those_in_flight(lossy, tmp_path):
+    from hshc.sim.outputs.replay import replay_data, replay_html
+
+    a = lossy[0]
+    data = replay_data(a, graphviz=False)
+    assert [(m["sender"], m["receiver"], m["event"], m["sent"]) for m in data["messages"]] == [
+        (m.sender, m.receiver, m.event, m.sent) for m in a.messages
+    ]
+    page_file = tmp_path / "replay.html"
+    page_file.write_text(replay_html(a, graphviz=False))
+    # a message that spent some time in flight, and a time inside that window
+    m = max((m for m in a.messages if m.delivered is not None), key=lambda m: m.delivered - m.sent)
+    times = data["t"]
+    i = next(k for k, t in enumerate(times) if m.sent + 1e-9 < t < m.delivered - 1e-9)
+    j = next(k for k, t in enumerate(times) if t >= m.delivered + 1e-9)
+    k = a.messages.index(m)
+    import test_sim_replay as tr
+
+    with tr._browser() as pw:
+        browser = pw.chromium.launch(executable_path=tr.CHROMIUM, args=tr.FLAGS)
+        try:
+            page = browser.new_page()
+            errors: list[str] = []
+            page.on("pageerror", lambda e: errors.append(str(e)))
+            page.goto(page_file.as_uri())
+            page.wait_for_selector("body[data-ready='1']", timeout=20_000)
+            rows = page.query_selector_all("#msgs tr")
+            assert len(rows) == len(a.messages)
+            tr._move(page, i)
+            assert "inflight" in rows[k].get_attribute("class")
+            lines = page.query_selector_all("line.msg")
+            assert lines[k].get_attribute("visibility") == "visible"
+            tr._move(page, j)
+            assert "inflight" not in (rows[k].get_attribute("class") or "")
+            assert lines[k].get_attribute("visibility") == "hidden"
+            tr._move(page, 0)
+            assert all(
+                "future" in (r.get_attribute("class") or "")
+                for r, x in zip(rows, a.messages, strict=True)
+                if x.sent > times[0] + 1e-9
+            )
+            assert errors == []
+        finally:
+            browser.close()

@@ -255,6 +255,18 @@ def replay_data(res: RunResult, graphviz: bool = True) -> dict:
         "events": events,
         "initial_modes": dict(res.initial_modes),
         "stall": _stall(res.summary),
+        "messages": [
+            {
+                "sender": m.sender,
+                "receiver": m.receiver,
+                "event": m.event,
+                "sent": m.sent,
+                "delivered": m.delivered,
+                "attempts": m.attempts,
+                "rejected": bool(m.rejected),
+            }
+            for m in (res.messages or [])
+        ],
     }
 
 
@@ -301,6 +313,10 @@ g.edge text.disabled-now{fill:#c62828;text-decoration:line-through}
 #log tr.future{color:#aaa}
 #log tr.current{background:#fff3c4}
 #log .u{color:#6a1b9a}
+#msgbox{max-height:220px;overflow:auto;grid-column:1 / span 2}
+#msgs tr.future{color:#aaa}
+#msgs tr.inflight{background:#e3f2fd;font-weight:bold}
+#msgs tr.rejected td{color:#b00}
 """
 
 JS = r"""
@@ -446,6 +462,46 @@ function show(i) {
     lastK = k;
   }
 }
+// ---- event messages of distributed execution (--supervisors local): a row each, and a
+// dashed line from sender to receiver on the map while the message is in flight
+const MSG = [];
+if (D.messages.length) {
+  const box = document.createElement('section');
+  box.id = 'msgbox';
+  box.innerHTML = '<h2>Event messages between the robots (in flight: blue, and dashed on ' +
+    'the map)</h2><table><thead><tr><th>sent (s)</th><th>from</th><th>to</th><th>event</th>' +
+    '<th>delivered (s)</th><th>attempts</th></tr></thead><tbody id="msgs"></tbody></table>';
+  document.querySelector('main').appendChild(box);
+  const pos = {};
+  D.robots.forEach((r) => { pos[r.name] = r; });
+  for (const m of D.messages) {
+    const tr = document.createElement('tr');
+    tr.innerHTML = `<td>${fmt(m.sent)}</td><td>${esc(m.sender)}</td><td>${esc(m.receiver)}</td>` +
+      `<td>${esc(m.event)}</td><td>${m.delivered === null ? 'never' : fmt(m.delivered)}` +
+      `${m.rejected ? ' (rejected)' : ''}</td><td>${m.attempts}</td>`;
+    if (m.rejected) tr.classList.add('rejected');
+    $('msgs').appendChild(tr);
+    const ln = el('line', {stroke: '#1565c0', 'stroke-width': 0.05, 'stroke-dasharray': '0.12 0.08',
+                           class: 'msg', visibility: 'hidden'}, g);
+    MSG.push({m, tr, ln, a: pos[m.sender], b: pos[m.receiver]});
+  }
+}
+function showMessages(i) {
+  const t = D.t[i];
+  for (const x of MSG) {
+    const sent = x.m.sent <= t + 1e-9;
+    const flying = sent && (x.m.delivered === null || x.m.delivered > t + 1e-9);
+    x.tr.classList.toggle('future', !sent);
+    x.tr.classList.toggle('inflight', flying);
+    const on = flying && x.a && x.b;
+    x.ln.setAttribute('visibility', on ? 'visible' : 'hidden');
+    if (on) {
+      x.ln.setAttribute('x1', x.a.x[i]); x.ln.setAttribute('y1', x.a.y[i]);
+      x.ln.setAttribute('x2', x.b.x[i]); x.ln.setAttribute('y2', x.b.y[i]);
+    }
+  }
+}
+slider.addEventListener('input', () => showMessages(+slider.value));
 slider.addEventListener('input', () => show(+slider.value));
 let timer = null;
 $('play').addEventListener('click', () => {
@@ -454,11 +510,12 @@ $('play').addEventListener('click', () => {
   timer = setInterval(() => {
     const step = +$('speed').value;
     const i = Math.min(+slider.max, +slider.value + step);
-    slider.value = i; show(i);
+    slider.value = i; show(i); showMessages(i);
     if (i >= +slider.max) { clearInterval(timer); timer = null; $('play').textContent = 'Play'; }
   }, 50);
 });
 show(0);
+showMessages(0);
 document.body.dataset.ready = '1';
 """
 
