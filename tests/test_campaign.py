@@ -268,6 +268,7 @@ def test_validate_checks_campaign_files(tmp_path):
         "campaigns/faults200.yaml: ok",
         "campaigns/layouts200.yaml: ok",
         "campaigns/radio_local.yaml: ok",
+        "campaigns/random_exec.yaml: ok",
         "campaigns/smoke.yaml: ok",
     ]
     p = tmp_path / "bad.yaml"

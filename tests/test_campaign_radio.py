@@ -48,6 +48,57 @@ def test_the_axes_make_one_run_each_with_its_own_id_and_scenario(tmp_path):
     assert plain.supervision == "central" and plain.comm == ()
 
 
+def test_the_executive_axis_runs_the_random_executive_with_its_seed(tmp_path):
+    c = _campaign(tmp_path, "executive: [priority, random]\nparameters: {n_ugv: [1]}\n")
+    runs = plan_runs(load_campaign(c), c.parent)
+    assert [r.executive for r in runs] == ["priority", "random"]
+    assert runs[1].run_id.startswith("case1-none-n_ugv=1-random-s1-")
+    out = tmp_path / "out"
+    code = (
+        "import json\nfrom hshc.campaign import run_campaign\n"
+        f"rows = run_campaign({str(c)!r}, {str(out)!r}, workers=2)\n"
+        "print(json.dumps(sorted(rows, key=lambda r: r['executive'])))\n"
+    )
+    r = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=600
+    )
+    assert r.returncode == 0, r.stderr[-3000:]
+    import json
+
+    pri, rnd = json.loads(r.stdout.splitlines()[-1])
+    assert (pri["executive"], rnd["executive"]) == ("priority", "random")
+    folder = out / "runs" / rnd["run_id"]
+    assert (folder / "scenario.yaml").read_text().splitlines()[1] == (
+        "# reproduce: hshc simulate scenario.yaml --executive random"
+    )
+    # the run is what hshc simulate --executive random gives on its scenario file
+    from typer.testing import CliRunner
+
+    from hshc.cli import app
+
+    again = tmp_path / "again"
+    res = CliRunner().invoke(
+        app,
+        [
+            "simulate",
+            str(folder / "scenario.yaml"),
+            "--executive",
+            "random",
+            "--no-plots",
+            "-o",
+            str(again),
+        ],
+    )
+    assert res.exit_code == 0, res.output
+    assert (again / "trace.csv").read_bytes() == (folder / "trace.csv").read_bytes()
+    assert (folder / "trace.csv").read_bytes() != (
+        out / "runs" / pri["run_id"] / "trace.csv"
+    ).read_bytes()
+    md = (out / "campaign.md").read_text()
+    assert "## By parameters and executive" in md
+    assert "| case1 | n\\_ugv=1 | random | 1 |" in md
+
+
 def test_duplicate_axis_values_are_located_errors(tmp_path):
     c = _campaign(
         tmp_path, "supervision: [local, local]\ncomm: {packet_loss: [0.1, 0.1], latency: [2]}\n"
@@ -88,7 +139,8 @@ def test_local_and_central_runs_over_a_lossy_late_radio(tmp_path):
     assert local["messages_lost"] > 0  # 30 % of the attempts
     folder = out / "runs" / local["run_id"]
     scn = (folder / "scenario.yaml").read_text()
-    assert "--supervisors local" in scn.splitlines()[1] and "packet_loss: 0.3" in scn
+    assert scn.splitlines()[1] == "# reproduce: hshc simulate scenario.yaml --supervisors local"
+    assert "packet_loss: 0.3" in scn
     summary = json.loads((folder / "summary.json").read_text())
     assert summary["distributed"]["messages_total"]["sent"] == local["messages"]
     md = (out / "campaign.md").read_text()

@@ -103,10 +103,15 @@ class SeedsDecl(_Strict):
 
 
 Supervision = Literal["central", "local"]
+Executive = Literal["priority", "random"]
 
 
 def _central() -> list[Supervision]:
     return ["central"]
+
+
+def _priority() -> list[Executive]:
+    return ["priority"]
 
 
 class CampaignFile(_Strict):
@@ -144,6 +149,13 @@ class CampaignFile(_Strict):
     comm: CommAxes | None = Field(
         None, description="Radio axes (packet loss, latency), swept over every run."
     )
+    executive: list[Executive] = Field(
+        default_factory=_priority,
+        min_length=1,
+        description="Executive axis: priority (the event generators' choice) and/or random "
+        "(a seeded uniform choice among the enabled events: hshc simulate --executive "
+        "random, a stress test of the supervisors).",
+    )
     sample: int | None = Field(
         None,
         ge=1,
@@ -177,6 +189,8 @@ class RunSpec:
     supervision: str = "central"
     #: the run's ``comm`` values from the campaign's axes (``packet_loss``, ``latency``)
     comm: tuple[tuple[str, float], ...] = ()
+    #: ``priority`` or ``random`` executive
+    executive: str = "priority"
 
 
 def load_campaign(path: str | Path) -> CampaignFile:
@@ -272,6 +286,9 @@ def _check_twice(f: CampaignFile, path: Path, pos, out: Collector) -> None:
     for i, sup in enumerate(f.supervision):
         if sup in f.supervision[:i]:
             out.add(pos(("supervision", i)), f"supervision {sup!r} is listed twice")
+    for i, ex in enumerate(f.executive):
+        if ex in f.executive[:i]:
+            out.add(pos(("executive", i)), f"executive {ex!r} is listed twice")
     for k in ("packet_loss", "latency"):
         vals = getattr(f.comm, k, None) or []
         for i, x in enumerate(vals):
@@ -334,6 +351,7 @@ def run_key(
     layout: int | None = None,
     supervision: str = "central",
     comm: tuple[tuple[str, float], ...] = (),
+    executive: str = "priority",
 ) -> str:
     """What a run is, as text: its scenario (relative to the campaign's folder), fault
     set, parameter values (typed: ``1``, ``1.0`` and ``true`` differ) and seed.
@@ -348,8 +366,8 @@ def run_key(
         Index of the run's random layout (left out of the key when None, so runs of
         campaigns without layouts keep their ids).
     supervision : str
-        ``central`` or ``local``; with ``comm`` (the run's radio values) left out of the
-        key when at their defaults, for the same reason.
+        ``central`` or ``local``; with ``comm`` (the run's radio values) and
+        ``executive`` left out of the key when at their defaults, for the same reason.
 
     Examples
     --------
@@ -361,6 +379,8 @@ def run_key(
         key.append(layout)
     if supervision != "central" or comm:
         key.append({"supervision": supervision, "comm": [list(c) for c in comm]})
+    if executive != "priority":
+        key.append({"executive": executive})
     return json.dumps(key)
 
 
@@ -393,20 +413,21 @@ def plan_runs(f: CampaignFile, base: Path, sample: bool = True) -> list[RunSpec]
     runs = []
     top = base.resolve()
     layouts: list[int | None] = list(range(f.layouts.count)) if f.layouts else [None]
-    for scn, fs, params, lay, sup, comm, seed in itertools.product(
-        f.scenarios, f.faults, grids, layouts, f.supervision, _comm_grid(f), seeds
+    for scn, fs, params, lay, sup, comm, ex, seed in itertools.product(
+        f.scenarios, f.faults, grids, layouts, f.supervision, _comm_grid(f), f.executive, seeds
     ):
         resolved = (base / scn).resolve()
         rel = Path(os.path.relpath(resolved, top)).as_posix()
-        key = run_key(rel, fs.name, params, seed, lay, sup, comm)
+        key = run_key(rel, fs.name, params, seed, lay, sup, comm, ex)
         ptxt = ",".join(f"{k}={v}" for k, v in params)
         ltxt = "" if lay is None else f"l{lay}"
         stxt = "" if sup == "central" and len(f.supervision) == 1 else sup
         ctxt = ",".join(f"{_SHORT[k]}{v:g}" for k, v in comm)
-        parts = (Path(scn).stem, fs.name, ptxt, ltxt, stxt, ctxt, f"s{seed}")
+        etxt = "" if ex == "priority" and len(f.executive) == 1 else ex
+        parts = (Path(scn).stem, fs.name, ptxt, ltxt, stxt, ctxt, etxt, f"s{seed}")
         readable = _slug("-".join(x for x in parts if x))
         rid = f"{readable[:80]}-{hashlib.sha1(key.encode()).hexdigest()[:8]}"
-        runs.append(RunSpec(rid, resolved, fs, params, seed, lay, sup, comm))
+        runs.append(RunSpec(rid, resolved, fs, params, seed, lay, sup, comm, ex))
     if len({r.run_id for r in runs}) != len(runs):  # only if SHA-1 collides in 32 bits
         raise CampaignError(f"campaign {f.name}: two runs have the same id")
     if sample and f.sample is not None and f.sample < len(runs):
@@ -471,11 +492,11 @@ def materialize(spec: RunSpec, f: CampaignFile, base: Path, folder: Path) -> Pat
     if spec.layout is not None and f.layouts is not None:
         data["world"] = {**data["world"], "cubes": _layout(spec, f.layouts)}
         lay = f", random layout {spec.layout}"
-    how = (
-        ""
-        if spec.supervision == "central"
-        else "\n# supervision local: hshc simulate scenario.yaml --supervisors local"
-    )
+    opts = [
+        *(["--supervisors local"] if spec.supervision != "central" else []),
+        *(["--executive random"] if spec.executive != "priority" else []),
+    ]
+    how = f"\n# reproduce: hshc simulate scenario.yaml {' '.join(opts)}" if opts else ""
     text = (
         f"# run {spec.run_id} of a campaign: {spec.scenario.name}, faults "
         f"{spec.fault.name}{lay}, seed {spec.seed}{how}\n" + yaml.safe_dump(data, sort_keys=True)
@@ -549,6 +570,7 @@ ROW_COLUMNS = (
     "messages_lost",
     "stale_decisions",
     "stale_disabled_if_told",
+    "executive",
 )
 
 #: ``end_reason`` of a run not simulated: its random layout leaves no route to a target.
@@ -748,7 +770,8 @@ def run_one(scenario_file: str, out: str, meta: tuple, project: str | None = Non
     meta : tuple
         Run id, scenario, fault set and parameters, for the row; then, optionally, the
         layout index (-1: none), the supervision (``central`` or ``local``: distributed
-        execution of the localized supervisors) and the radio's packet loss and latency.
+        execution of the localized supervisors), the radio's packet loss and latency,
+        and the executive (``priority`` or ``random``).
     project : str, optional
         The project of the scenario the campaign named (its system may lie there).
     """
@@ -761,10 +784,11 @@ def run_one(scenario_file: str, out: str, meta: tuple, project: str | None = Non
         (Path(out) / RECORD).unlink(missing_ok=True)
         scn = load_scenario(scenario_file, project=project)
         digest = inputs_digest(scenario_file, scn.system.sources)
+        ex = str(meta[8]) if len(meta) > 8 else "priority"
         if len(meta) > 5 and meta[5] == "local":
-            res = simulate(scn, distributed=True)
+            res = simulate(scn, distributed=True, executive=ex)
         else:
-            res = simulate(scn, supervisors=_supervisors(scn))
+            res = simulate(scn, supervisors=_supervisors(scn), executive=ex)
         write_outputs(res, out, plots=False, inputs=[Path(scenario_file), *scn.system.sources])
         write_record(out, digest)
         return _meta_row(meta, res.summary)
@@ -777,7 +801,9 @@ def _meta_row(meta: tuple, s: dict) -> dict:
     its summary."""
     lay = int(meta[4]) if len(meta) > 4 else -1
     radio = (str(meta[5]), meta[6], meta[7]) if len(meta) > 7 else ("central", None, None)
-    return _row(str(meta[0]), str(meta[1]), str(meta[2]), str(meta[3]), s, lay, radio)
+    row = _row(str(meta[0]), str(meta[1]), str(meta[2]), str(meta[3]), s, lay, radio)
+    row["executive"] = str(meta[8]) if len(meta) > 8 else "priority"
+    return row
 
 
 def _no_route_row(meta: tuple, seed: int, why: str) -> dict:
@@ -967,6 +993,7 @@ def _prepare(runs, f, path: Path, out: Path, rows: dict, todo: list, say) -> Non
             -1 if spec.layout is None else spec.layout,
             spec.supervision,
             *sources[combo][1:],
+            spec.executive,
         )
         if spec.layout is not None and f.layouts is not None:
             lay = (spec.scenario, spec.layout)
@@ -1238,6 +1265,8 @@ def campaign_md(rows: list[dict], f: CampaignFile) -> str:
     )
     if len(f.supervision) > 1 or f.comm is not None:
         lines += _radio_table(rows)
+    if f.parameters or f.executive != ["priority"]:
+        lines += _axes_table(rows)
     odd = [r for r in rows if r["collisions"] or not r["mission_complete"] or r in violations(rows)]
     if odd:
         lines += [
@@ -1314,6 +1343,32 @@ def _radio_table(rows: list[dict]) -> list[str]:
             f"| {a['time']} | {a['spec']} | {a['monitor']} | {a['invariant']} | "
             f"{a['collisions']} | {mean('messages')} | {mean('messages_lost')} | "
             f"{mean('stale_decisions')} | {sum(r['stale_disabled_if_told'] for r in group)} |"
+        )
+    return out
+
+
+def _axes_table(rows: list[dict]) -> list[str]:
+    """Per scenario, parameter values and executive: completion and violations."""
+    from hshc.export.markdown import md_text
+
+    out = [
+        "",
+        "## By parameters and executive",
+        "",
+        "| scenario | parameters | executive | runs | complete | mean completion (s) | spec "
+        "| monitor | invariant | collisions |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+
+    def key(r: dict) -> tuple:
+        return (r["scenario"], r["parameters"], r["executive"])
+
+    for sc, par, ex in sorted({key(r) for r in rows}):
+        a = _agg([r for r in rows if key(r) == (sc, par, ex)])
+        out.append(
+            f"| {md_text(sc, cell=True)} | {md_text(par or '-', cell=True)} | {ex} | "
+            f"{a['runs']} | {a['complete']} | {a['time']} | {a['spec']} | {a['monitor']} | "
+            f"{a['invariant']} | {a['collisions']} |"
         )
     return out
 
