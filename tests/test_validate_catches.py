@@ -62,3 +62,41 @@ def test_a_bad_controller_parameter_is_found_by_validate_and_simulate_alike(
     assert re.search(message, sim.stderr), sim.stderr
     assert "Traceback" not in val.stderr + sim.stderr
     assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
+
+
+def _uav_project(tmp_path: Path, uav_edit) -> Path:
+    """A copy of the paper's team with its UAV model edited; returns case 1."""
+    (tmp_path / ".hshc-project").write_text("")
+    for d in ("models", "specs", "scenarios"):
+        shutil.copytree(ROOT / d, tmp_path / d)
+    uav = tmp_path / "models" / "uav.yaml"
+    uav.write_text(uav_edit(uav.read_text()))
+    return tmp_path / "scenarios" / "case1.yaml"
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        (  # the cruise speed limit: simulate's swarm law refused it, validate said ok
+            lambda t: t.replace("v_max: {value: 2.0", "v_max: {value: 0.0", 1),
+            r"uav\.yaml:\d+:\d+: mode 'A\d': controller 'quadrotor': max_speed must be > 0",
+        ),
+        (  # the landing speed
+            lambda t: t.replace("v_land: {value: 0.8", "v_land: {value: 0.0", 1),
+            r"uav\.yaml:\d+:\d+: mode 'A\d': controller 'quadrotor': max_speed must be > 0",
+        ),
+        (  # the obstacle potential's gain
+            lambda t: t.replace("k_o: {value: 0.2", "k_o: {value: 0.0", 1),
+            r"uav\.yaml:\d+:\d+: mode 'A\d': controller 'quadrotor': influence and gain",
+        ),
+    ],
+)
+def test_a_bad_quadrotor_parameter_is_found_by_validate_and_simulate_alike(tmp_path, edit, message):
+    import re
+
+    val, sim = _both(_uav_project(tmp_path, edit), tmp_path)
+    assert val.returncode == 2 and sim.returncode == 2, (val.stderr, sim.stderr)
+    assert re.search(message, val.stdout + val.stderr), val.stdout + val.stderr
+    assert re.search(message, sim.stderr), sim.stderr
+    assert "Traceback" not in val.stderr + sim.stderr
+    assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())

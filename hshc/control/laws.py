@@ -3,8 +3,10 @@
 One place builds them, so that what the simulator runs and what ``hshc validate`` checks
 are the same objects: :func:`drive_laws` for the ``drive`` controller of a unicycle group
 (the look-ahead tracker, the formation potential and the swarm controller with its
-obstacle potential and tracking PID).  A parameter a law refuses raises
-:class:`~hshc.control.errors.ControlParameterError` naming it.
+obstacle potential and tracking PID), :func:`quadrotor_laws` for the ``quadrotor``
+controller of a UAV (its virtual point's swarm law at cruise and at landing speed).  A
+parameter a law refuses raises :class:`~hshc.control.errors.ControlParameterError`
+naming it.
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ from hshc.control.potentials import FormationPotential, ObstaclePotential
 from hshc.control.swarm import PIDGains, SwarmController
 from hshc.control.ugv import DiffDriveParams, UnicycleTracker
 
-__all__ = ["DriveLaws", "drive_laws"]
+__all__ = ["DriveLaws", "QuadrotorLaws", "drive_laws", "quadrotor_laws"]
 
 
 @dataclass(frozen=True)
@@ -81,3 +83,48 @@ def drive_laws(prm: Mapping[str, float], formation_range: float) -> DriveLaws:
         shape_cap=prm.get("shape_speed", math.inf),
     )
     return DriveLaws(params, tracker, formation, swarm, spacing, band)
+
+
+@dataclass(frozen=True)
+class QuadrotorLaws:
+    """The laws of a UAV's ``quadrotor`` controller: the virtual point's swarm law at
+    the cruise speed limit and at the landing speed (keyed by the speed)."""
+
+    cruise_height: float
+    speed: float
+    landing_speed: float
+    laws: dict[float, SwarmController]
+
+
+def quadrotor_laws(prm: Mapping[str, float]) -> QuadrotorLaws:
+    """Build the ``quadrotor`` controller's laws from its flow parameters.
+
+    Parameters
+    ----------
+    prm : mapping of str to float
+        ``cruise_height``, ``speed_limit``, ``landing_speed``, ``tracking_gain``,
+        ``obstacle_range``, ``obstacle_gain``; missing ones take the defaults.
+
+    Raises
+    ------
+    ControlParameterError
+        A parameter a law refuses (a speed or a gain that is not positive).
+
+    Examples
+    --------
+    >>> sorted(quadrotor_laws({}).laws)
+    [0.8, 2.0]
+    >>> quadrotor_laws({"landing_speed": 0.0})
+    Traceback (most recent call last):
+    ...
+    hshc.control.errors.ControlParameterError: max_speed must be > 0, got 0.0
+    """
+    speed, land = prm.get("speed_limit", 2.0), prm.get("landing_speed", 0.8)
+    obstacle = ObstaclePotential(prm.get("obstacle_range", 1.5), prm.get("obstacle_gain", 0.2))
+    pid = PIDGains(kp=prm.get("tracking_gain", 1.5), ki=0.0)
+    far = FormationPotential(1.0, 0.5, 2.0)  # a single VP: no formation pairs
+    laws = {
+        v: SwarmController(far, obstacle, pid, comm_range=2.0, max_speed=v, max_tracking_speed=v)
+        for v in (speed, land)
+    }
+    return QuadrotorLaws(prm.get("cruise_height", 3.0), speed, land, laws)

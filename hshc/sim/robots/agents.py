@@ -22,15 +22,11 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from hshc.control import (
-    FormationPotential,
-    ObstaclePotential,
     OccupancyGrid,
-    PIDGains,
     QuadrotorController,
     QuadrotorParams,
-    SwarmController,
 )
-from hshc.control.laws import drive_laws
+from hshc.control.laws import drive_laws, quadrotor_laws
 from hshc.control.planning import ScalarPathFollower
 from hshc.control.registry import REFERENCE_TERMS
 from hshc.sim._pb import pybullet as p
@@ -172,18 +168,9 @@ class Quadrotor3D:
         self.body = Quadrotor(world.client, self.params, (x, y, 0.0), self.yaw)
         self.att = AttitudeLoop(self.params)
         self.pos_ctl = QuadrotorController(self.params)
-        self.cruise = prm.get("cruise_height", 3.0)
-        speed, land = prm.get("speed_limit", 2.0), prm.get("landing_speed", 0.8)
-        obstacle = ObstaclePotential(prm.get("obstacle_range", 1.5), prm.get("obstacle_gain", 0.2))
-        pid = PIDGains(kp=prm.get("tracking_gain", 1.5), ki=0.0)
-        far = FormationPotential(1.0, 0.5, 2.0)  # a single VP: no formation pairs
-        self.laws = {
-            v: SwarmController(
-                far, obstacle, pid, comm_range=2.0, max_speed=v, max_tracking_speed=v
-            )
-            for v in (speed, land)
-        }
-        self.speed, self.land_speed = speed, land
+        fly = quadrotor_laws(prm)  # the laws hshc validate checks (hshc.control.laws)
+        self.cruise, self.laws = fly.cruise_height, fly.laws
+        self.speed, self.land_speed = fly.speed, fly.landing_speed
         self.survey = flight_route(mission, f.world.bounds, self.cruise, (x, y), strip)
         self.route = ScalarPathFollower(
             self.survey, mission.speed if mission is not None else 1.5, max_lead=2.0

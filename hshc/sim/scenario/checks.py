@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from hshc.control.errors import ControlParameterError
-from hshc.control.laws import drive_laws
+from hshc.control.laws import drive_laws, quadrotor_laws
 from hshc.control.registry import CONTROLLERS
 from hshc.model import System
 from hshc.model.errors import Collector, did_you_mean
@@ -531,9 +531,10 @@ def _check_flows(hy: Any, ctl_of: dict[str, str], body: str, out: Collector) -> 
                 )
                 continue
             vals[k] = float(v.evaluate(consts) if hasattr(v, "evaluate") else v)
-        if st.flow.controller == "drive" and len(vals) == len(c.params):
+        build = {"drive": lambda v: drive_laws(v, math.inf), "quadrotor": quadrotor_laws}
+        if st.flow.controller in build and len(vals) == len(c.params):
             try:  # the laws the simulator builds from them (hshc.control.laws)
-                drive_laws(vals, math.inf)  # the scenario's range is checked apart
+                build[st.flow.controller](vals)  # the scenario's range is checked apart
             except ControlParameterError as e:
                 out.add(
                     pos.value(("states", i, "flow", "params")),
