@@ -52,6 +52,8 @@ __all__ = [
     "exact_count",
     "force_order",
     "symbolic_supcon",
+    "ModularCheck",
+    "modular_check",
     "symbolic_reachable",
     "symbolic_supervisor",
 ]
@@ -294,6 +296,13 @@ class _Watch:
         self.bdd, self.max_nodes, self.every = bdd, max_nodes, max(1, every)
         self.calls = 0
 
+    def live(self) -> int:
+        """Live nodes of the manager, read in constant time (CUDD's node keys less its
+        dead ones; ``len(bdd)`` walks the whole unique table, 40 ms at 10^6 nodes)."""
+        with warnings.catch_warnings():  # dd warns about a changed unit of 'mem'
+            warnings.simplefilter("ignore")
+            return int(self.bdd.statistics(exact_node_count=False)["n_nodes"])
+
     @property
     def peak(self) -> int:
         """Most live nodes the manager held so far (CUDD's own record)."""
@@ -311,7 +320,7 @@ class _Watch:
         self.calls += 1
         if self.calls % self.every:
             return
-        n = len(self.bdd)
+        n = self.live()
         if n > self.max_nodes:
             where = f" on event {event!r}" if event else ""
             if owner is not None:
@@ -365,6 +374,8 @@ class SymbolicSupervisor:
     seconds: float
     _ops: Any = None
     _allowed: dict = field(default_factory=dict)
+    #: (component, event) -> (local relation, enabling predicate)
+    rel: dict = field(default_factory=dict)
 
     @property
     def peak_nodes(self) -> int:
@@ -597,24 +608,170 @@ def symbolic_supervisor(
                 se &= rel[(k, e)][1]
             bad |= pe & ~se
     ops = _Ops(bdd, enc, factors, trans, watch, nplant)
-    Z = valid & ~bad
-    rounds = 0
-    while True:
-        rounds += 1
-        prev = Z
-        Z &= ~ops.backward(valid & ~Z, unc, step=f"round {rounds}: uncontrollable backward")
-        Z = ops.backward(marked & Z, alpha.events, within=Z, step=f"round {rounds}: coreach")
-        say(f"symbolic supcon: round {rounds}, {len(Z):,} BDD nodes")
-        if Z == prev:
-            break
+    Z, rounds = _fixpoint(ops, valid, marked, valid & ~bad, unc, alpha.events, "", say)
     if (init & ~Z) != bdd.false:
         R = bdd.false
     else:
         R = ops.forward(init, alpha.events, within=Z)
     return SymbolicSupervisor(
         bdd, factors, nplant, flds, enc, alpha.events, tuple(bool(c) for c in alpha.controllable),
-        trans, R, Z, rounds, watch, time.perf_counter() - t0,
+        trans, R, Z, rounds, watch, time.perf_counter() - t0, rel=rel,
     )  # fmt: skip
+
+
+@dataclass(frozen=True)
+class ModularCheck:
+    """Algorithm 1 on BDDs: one supervisor per specification on its local plant, and the
+    team verdicts of their conjunction (:func:`modular_check`).
+
+    Attributes
+    ----------
+    states : tuple of int
+        Reachable states of each modular supervisor (``supcon(G_sub,i, K_i)``), in spec
+        order.
+    nonconflicting : bool
+        The plant under all modular supervisors is nonblocking.
+    equals_centralized : bool
+        Its closed and marked languages are the monolithic supervisor's.
+    seconds : float
+    """
+
+    states: tuple[int, ...]
+    nonconflicting: bool
+    equals_centralized: bool
+    seconds: float
+
+
+def _fixpoint(ops: _Ops, valid, marked, Z, unc, events, name: str, say) -> tuple[Any, int]:
+    """The supcon fixpoint from ``Z`` (valid states without a bad one): per round, drop
+    what reaches outside by uncontrollable events, keep what reaches a marked state.
+
+    A round after which no uncontrollable event leaves ``Z`` would give ``Z`` again (a
+    coreach result is coreachable within itself), so it is decided by one pre-image
+    instead of two fixpoints; it still counts as a round.
+    """
+    rounds = 0
+    tag = f"{name}: " if name else ""
+    while True:
+        rounds += 1
+        prev = Z
+        Z &= ~ops.backward(valid & ~Z, unc, step=f"{tag}round {rounds}: uncontrollable backward")
+        Z = ops.backward(marked & Z, events, within=Z, step=f"{tag}round {rounds}: coreach")
+        say(f"symbolic supcon: {tag}round {rounds}, {len(Z):,} BDD nodes")
+        if Z == prev:
+            return Z, rounds
+        if (Z & ops.pre_once(valid & ~Z, unc)) == ops.bdd.false:
+            return Z, rounds + 1
+
+
+def _conj(bdd, items) -> Any:
+    u = bdd.true
+    for x in items:
+        u &= x
+    return u
+
+
+def modular_check(
+    sup: SymbolicSupervisor,
+    local_plants: Sequence[Sequence[int]],
+    progress: Callable[[str], None] | None = None,
+) -> ModularCheck:
+    """The modular supervisors of ``sup``'s specifications and their nonconflict, in
+    ``sup``'s manager.
+
+    For specification ``i`` (factor ``n_plant + i`` of ``sup``) and its local plant
+    (``local_plants[i]``: indices of the plant components sharing events with it,
+    Algorithm 1's ``G_sub,i``) the supcon fixpoint runs over the relations of those
+    factors alone, so the supervisor's reachable set ``R_i`` depends on their bits only.
+    The plant under all supervisors moves by the full transition relation and stays
+    inside ``R_1 ∧ ... ∧ R_n`` (an event of ``G_sub,i`` must lead to a state of
+    ``R_i``; one outside it leaves its bits unchanged): its reachable set ``Reach`` is a
+    forward fixpoint, it is nonconflicting iff every state of ``Reach`` reaches a
+    marked one inside ``Reach``, and it has the monolithic supervisor's languages iff
+    ``Reach`` equals ``sup.reach`` (both are deterministic products of the same
+    factors, with the same marking).
+
+    Parameters
+    ----------
+    sup : SymbolicSupervisor
+        The monolithic supervisor of all specifications (:func:`symbolic_supervisor`).
+    local_plants : sequence of sequence of int
+        Per specification, its local plant components.
+    progress : callable, optional
+
+    Examples
+    --------
+    >>> M1 = Automaton.from_lists("M1", ["i", "w"], ["a1", "b1"],
+    ...     [("i", "a1", "w"), ("w", "b1", "i")], "i", ["i"], ["a1"])
+    >>> M2 = Automaton.from_lists("M2", ["i", "w"], ["a2", "b2"],
+    ...     [("i", "a2", "w"), ("w", "b2", "i")], "i", ["i"], ["a2"])
+    >>> B = Automaton.from_lists("B", ["0", "1"], ["b1", "a2"],
+    ...     [("0", "b1", "1"), ("1", "a2", "0")], "0", ["0"], ["a2"])
+    >>> m = modular_check(symbolic_supervisor([M1, M2], [B]), [[0, 1]])
+    >>> m.states, m.nonconflicting, m.equals_centralized
+    ((6,), True, True)
+    """
+    t0 = time.perf_counter()
+    bdd, enc, F, n = sup.bdd, sup.enc, sup.factors, sup.n_plant
+    say = progress or (lambda _: None)
+    unc = {e for e, c in zip(sup.events, sup.controllable, strict=True) if not c}
+    C, sizes = bdd.true, []
+    for j, P in enumerate(local_plants):
+        s = n + j
+        ks_all = sorted({*P, s})
+        evs = [e for e in sup.events if any(e in F[k].event_set for k in P)]
+        trans = {}
+        for e in evs:
+            ks = [k for k in ks_all if e in F[k].event_set]
+            trans[e] = (_conj(bdd, (sup.rel[(k, e)][0] for k in ks)), ks)
+        ops = _Ops(bdd, enc, F, trans, sup.watch, n)
+        valid = _conj(bdd, (enc.valid(k, F[k].n_states) for k in ks_all))
+        marked = _conj(
+            bdd,
+            (
+                _conj_or(bdd, (enc.state(k, q) for q in range(F[k].n_states) if F[k].marked[q]))
+                for k in ks_all
+            ),
+        )
+        init = _conj(bdd, (enc.state(k, F[k].initial) for k in ks_all))
+        bad = bdd.false
+        for e in evs:
+            if e in unc and e in F[s].event_set:
+                pe = _conj(bdd, (sup.rel[(k, e)][1] for k in P if e in F[k].event_set))
+                bad |= pe & ~sup.rel[(s, e)][1]
+        uev = [e for e in evs if e in unc]
+        Z, _ = _fixpoint(ops, valid, marked, valid & ~bad, uev, evs, F[s].name, lambda _: None)
+        R = bdd.false if (init & ~Z) != bdd.false else ops.forward(init, evs, within=Z)
+        C &= R
+        sizes.append(exact_count(bdd, R, [v for k in ks_all for v in enc.cur[k]]))
+        say(f"symbolic modular: supervisor of {F[s].name}: {sizes[-1]:,} states")
+    full = sup._ops or _Ops(bdd, enc, F, sup.trans, sup.watch, n)
+    sup._ops = full
+    init = _conj(bdd, (enc.state(k, f.initial) for k, f in enumerate(F)))
+    if (init & ~C) != bdd.false:
+        reach = bdd.false
+    else:
+        reach = full.forward(init, sup.events, within=C)
+    marked_all = _conj(
+        bdd,
+        (_conj_or(bdd, (enc.state(k, q) for q in range(f.n_states) if f.marked[q])) for k, f in
+         enumerate(F)),
+    )  # fmt: skip
+    same = reach == sup.reach
+    if same:  # the monolithic supervisor's reachable set: nonblocking by construction
+        nonconf = reach != bdd.false
+    else:
+        co = full.backward(marked_all & reach, sup.events, within=reach, step="modular: coreach")
+        nonconf = reach != bdd.false and (reach & ~co) == bdd.false
+    say(f"symbolic modular: nonconflicting {'yes' if nonconf else 'no'}")
+    return ModularCheck(tuple(sizes), nonconf, same, time.perf_counter() - t0)
+
+
+def _conj_or(bdd, items) -> Any:
+    u = bdd.false
+    for x in items:
+        u |= x
+    return u
 
 
 def symbolic_supcon(
@@ -805,6 +962,14 @@ class _Ops:
                         break
             if Y == start:
                 return Y
+
+    def pre_once(self, Y, events: Sequence[str]):
+        """States with a transition on one of ``events`` into ``Y`` (one pre-image)."""
+        out = self.bdd.false
+        for name, T, ks, to_next, _, _, nxt in self.clusters(events):
+            out |= self._and_exists(T, self.bdd.let(to_next, Y), nxt)
+            self._check("one pre-image", name, ks)
+        return out
 
     def forward(self, source, events: Sequence[str], within):
         """States reached from ``source`` by ``events`` inside ``within`` (chaining

@@ -24,7 +24,12 @@ from typing import TYPE_CHECKING, Any
 
 from hshc.des import Automaton
 from hshc.des.guards import Guard, render, supervisor_guards
-from hshc.des.symbolic import StateFields, SymbolicSupervisor, symbolic_supervisor
+from hshc.des.symbolic import (
+    StateFields,
+    SymbolicSupervisor,
+    modular_check,
+    symbolic_supervisor,
+)
 
 from .results import Progress, SynthesisError
 from .steps import _quiet
@@ -152,6 +157,11 @@ class GuardedResult:
         Component order of the BDD variables (FORCE).
     model_text : str
         The closed loop as a ``kind: automaton`` file with the guards.
+    modular : list of (str, int)
+        Algorithm 1 on BDDs (a modular system with more than one specification): each
+        specification's supervisor on its local plant and its reachable states.
+    nonconflicting, modular_equals_centralized : bool or None
+        The team verdicts of the modular supervisors (None: not computed).
     """
 
     system: str
@@ -166,6 +176,9 @@ class GuardedResult:
     model_text: str = ""
     log: list[str] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
+    modular: list[tuple[str, int]] = field(default_factory=list)
+    nonconflicting: bool | None = None
+    modular_equals_centralized: bool | None = None
 
     def timing(self) -> str:
         """Seconds per step, one line (kept out of the report, which is the same on
@@ -188,6 +201,21 @@ class GuardedResult:
             lines.append(
                 f"  {e}: {g}"
                 + ("" if g == "true" else f"   [disabled in {self.forbidden[e]:,} states]")
+            )
+        if self.nonconflicting is not None:
+            yn = {True: "yes", False: "no"}
+            lines += [
+                "",
+                "Modular supervisors (Algorithm 1 on BDDs: supcon of each specification on "
+                "its local plant)",
+            ]
+            lines += [f"  S_{name}: {n:,} states" for name, n in self.modular]
+            lines.append(
+                f"  nonconflicting (plant with all modular supervisors): {yn[self.nonconflicting]}"
+            )
+            lines.append(
+                "  modular = centralized (same closed and marked language): "
+                f"{yn[bool(self.modular_equals_centralized)]}"
             )
         lines += ["", "Written back: S_guards.yaml (kind: automaton with variables)."]
         lines += [f"warning: {w}" for w in self.warnings]
@@ -370,6 +398,11 @@ def symbolic_synthesis(
     t3 = time.perf_counter()
     text = guard_model_text("S_guards", sup, texts, names, system.name) if write_model else ""
     t4 = time.perf_counter()
+    mod = None
+    if system.mode == "modular" and len(specs) > 1:
+        local = [[k for k, g in enumerate(plant) if g.event_set & h.event_set] for h in specs]
+        mod = modular_check(sup, local, progress)
+    t5 = time.perf_counter()
     order = [sup.factors[k].name for k in _order_of(sup)]
     res = GuardedResult(
         system.name,
@@ -384,10 +417,20 @@ def symbolic_synthesis(
             "counting": t2 - t1,
             "guards": t3 - t2,
             "written model": t4 - t3,
+            **({"modular and nonconflict": t5 - t4} if mod is not None else {}),
         },
         order,
         text,
     )
+    if mod is not None:
+        short = [s.name[2:] if s.name.startswith("H_") else s.name for s in system.specs]
+        res.modular = list(zip(short, mod.states, strict=True))
+        res.nonconflicting = mod.nonconflicting
+        res.modular_equals_centralized = mod.equals_centralized
+        if not mod.nonconflicting:
+            res.warnings.append("the modular supervisors conflict (the supervised plant blocks)")
+        elif not mod.equals_centralized:
+            res.warnings.append("the modular supervisors allow less than the centralized one")
     if states == 0:
         res.warnings.append("the supervisor is empty: no controllable, nonblocking behaviour")
     return res
