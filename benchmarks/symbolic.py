@@ -120,7 +120,10 @@ def run_synth(args: list[str], out: Path, gb: float, timeout: float) -> dict:
         m = re.search(r"peak BDD nodes: ([\d,]+)", text)
         if m:
             r["peak_nodes"] = int(m.group(1).replace(",", ""))
-        r["guards"] = len(re.findall(r"^  \S+: ", text, re.M))
+        block = text.split("Guards (", 1)[-1].split("\n\n", 1)[0]
+        r["guards"] = len(re.findall(r"^  \S+: ", block, re.M))
+        m = re.search(r"nonconflicting \(plant with all modular supervisors\): (\w+)", text)
+        r["nonconflicting"] = m.group(1) if m else "–"
     sj = out / "synthesis.json"
     if sj.is_file():  # the explicit engine's monolithic supervisor
         sup = json.loads(sj.read_text())["supervisors"][0]
@@ -192,8 +195,8 @@ def table(rows: list) -> list[str]:
         "<!-- symbolic-guards:begin -->",
         "",
         "| case | supervisor states | transitions | symbolic s | peak BDD nodes | peak MiB "
-        "| guards | explicit s | explicit MiB |",
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "| guards | modular nonconflicting | explicit s | explicit MiB |",
+        "|---|---:|---:|---:|---:|---:|---:|---|---:|---:|",
     ]
     for name, s, e in rows:
         st = f"{s['states']:,}" if "states" in s else str(s.get("rc"))
@@ -201,6 +204,7 @@ def table(rows: list) -> list[str]:
         out.append(
             f"| {name} | {st} | {tr} | {_s(s.get('seconds'))} | "
             f"{s.get('peak_nodes', 0):,} | {s.get('peak_mib', 0):.0f} | {s.get('guards', '')} | "
+            f"{s.get('nonconflicting', '–')} | "
             + (f"{_s(e.get('seconds'))} | {e.get('peak_mib', 0):.0f} |" if e else "– | – |")
         )
     out += ["", "<!-- symbolic-guards:end -->"]

@@ -167,9 +167,9 @@ WHOLE_AS_LIMIT = 8_000_000 * 1024
 def read_back(path: str) -> dict:
     """Read a supervisor file the way ``hshc`` reads inputs, then write it again with the
     writer of its format, in this (fresh) process: seconds of each and the bytes."""
-    from hshc.ostune import keep_freed_memory
     from hshc.export.gen import iter_gen
     from hshc.export.yamlfmt import iter_yaml
+    from hshc.ostune import keep_freed_memory
     from hshc.synthesis.io import YAML_HEADER, load_automaton_file
 
     keep_freed_memory()  # as hshc synth runs
