@@ -253,3 +253,46 @@ def test_random_executive_under_supervision_never_violates_a_spec(seed):
     assert s["executive"] == "random"
     assert s["spec_violations"] == 0 and s["monitor_violations"] == 0
     assert s["events_total"] > 20
+
+
+def test_the_avoidance_reflex_acts_on_the_measured_distance():
+    """u^o alone (B3 or A5 just entered): an obstacle the lidar measured within D_o but
+    lying beyond the potential's influence of the VP still pushes it away."""
+    from hshc.control.potentials import FormationPotential, ObstaclePotential
+    from hshc.control.swarm import PIDGains, SwarmController
+
+    ctl = SwarmController(
+        FormationPotential(1.0, 0.9, 1.1), ObstaclePotential(1.0, 0.08), PIDGains(1.0, 0.0)
+    )
+    args = ([(0.0, 0.0)], [(0.0, 0.0)], [(0.0, 0.0)], [False], [[(1.1, 0.0)]], [], [], 0.02)
+    _, still = ctl.step_terms_plain(*args)
+    _, pushed = ctl.step_terms_plain(*args, None, (), [0.97])
+    assert still == [(0.0, 0.0)]
+    assert pushed[0][0] < 0 and pushed[0][1] == 0.0  # away from the obstacle
+    # within the influence the potential acts as before, the reflex adds nothing
+    near = (args[0], *args[1:4], [[(0.9, 0.0)]], *args[5:])
+    assert ctl.step_terms_plain(*near) == ctl.step_terms_plain(*near, None, (), [0.5])
+
+
+def test_random_executive_keeps_the_safety_invariant_with_three_ugvs(tmp_path):
+    """campaigns/random_exec.yaml found it (case 2, 3 UGVs, seed 10): the third UGV starts
+    0.9 m from the orchard row; the random executive drives it in formation, the lidar
+    detects a trunk (noisy range below D_o) while the VP, 0.17 m ahead, is beyond Phi^o's
+    influence, and keep_avoiding is not chosen in that tick: u^o alone was zero, the VP
+    stood still, and B3's invariant (the VP moves) failed.  The reflex acts on the
+    measured distance."""
+    import yaml
+
+    from hshc.campaign import _ugvs
+
+    d = yaml.safe_load((ROOT / "scenarios" / "case2.yaml").read_text())
+    d["system"] = str(ROOT / "models" / "field_team.yaml")
+    d["parameters"] = {"n_ugv": 3}
+    d["ugvs"] = _ugvs(d["ugvs"], 3, d["world"]["bounds"])
+    p = tmp_path / "case2_3.yaml"
+    p.write_text(yaml.safe_dump(d))
+    res = simulate(load_scenario(p, project=ROOT), executive="random", seed=10, max_time=45.0)
+    entered = [(round(t, 2), f.robot) for t, f in res.firings if f.event == "detect_obstacle"]
+    assert (42.1, "ugv3") in entered  # the situation arises
+    assert res.summary["invariant_violations"] == 0, res.summary["invariant_violation_log"]
+    assert res.summary["spec_violations"] == res.summary["monitor_violations"] == 0

@@ -640,6 +640,7 @@ class SwarmController:
         dt: float,
         refs: Sequence[Sequence[float]] | None = None,
         bearings: Sequence[tuple[int, int, Sequence[float]]] = (),
+        reflex: Sequence[float | None] | None = None,
     ) -> tuple[list[tuple[float, ...]], list[tuple[float, ...]]]:
         """:meth:`step_terms` on plain rows, for a tick of a small team: the same law,
         several times faster than numpy on a few 2- or 3-vectors (pinned to it by
@@ -662,6 +663,13 @@ class SwarmController:
             The tracked points (default: the VPs).
         bearings : Sequence[tuple[int, int, Sequence[float]]], optional
             The shape terms (:func:`shape_plain`).
+        reflex : Sequence[float | None], optional
+            Per member, the obstacle distance its sensor measured when ``u^o`` is its
+            only term (the avoidance reflex on detection), else None.  When no obstacle
+            point lies within the potential's influence of the VP (the sensor sits on
+            the body, which the VP leads, and its range is noisy), the nearest point
+            pushes the VP as the potential would at the measured distance: the reflex
+            acts on what was detected.
 
         Examples
         --------
@@ -683,6 +691,7 @@ class SwarmController:
         allowed = [math.inf] * n
         infl, cap, obstacle = self.obstacle.influence, self.force_cap, self.obstacle
         for k in range(n):
+            pushed = False
             for o in obstacle_points(obstacles[k]):
                 off = [vps[k][i] - o[i] for i in range(dim)]
                 rho = math.sqrt(sum(c * c for c in off))
@@ -690,8 +699,19 @@ class SwarmController:
                     push = min(-obstacle.derivative_plain(rho), cap)
                     for i in range(dim):
                         u[k][i] += push * off[i] / rho
+                    pushed = True
                 if rho > 0:
                     allowed[k] = min(allowed[k], self.step_fraction * rho)
+            meas = reflex[k] if reflex is not None else None
+            if meas is not None and not pushed and 0 < meas < infl:
+                pts = obstacle_points(obstacles[k])
+                if pts:
+                    off = [vps[k][i] - pts[0][i] for i in range(dim)]
+                    rho = math.sqrt(sum(c * c for c in off))
+                    if rho > 0:
+                        push = min(-obstacle.derivative_plain(meas), cap)
+                        for i in range(dim):
+                            u[k][i] += push * off[i] / rho
         for i, j in limit_edges:
             d = math.dist(vps[i], vps[j])
             allowed[i] = min(allowed[i], 0.5 * self.step_fraction * self.pair_margin(d))

@@ -689,7 +689,8 @@ def actuate(
     """
     for u in fleet.uavs:
         r = by_name[u.name]
-        u.control(r.controller, r.terms, dt, seen.readings[u.name].nearest)
+        seen_u = seen.readings[u.name]
+        u.control(r.controller, r.terms, dt, seen_u.nearest, seen_u.distance)
     for g, links in zip(fleet.groups, view.links, strict=True):
         rs = [by_name[n] for n in g.names]
         g.control(
@@ -701,6 +702,7 @@ def actuate(
             stuck=[health[n].stuck for n in g.names],
             links=links,
             replan=[n in replan for n in g.names] if replan else None,
+            measured=[seen.readings[n].distance for n in g.names],
         )
     fly(fleet.uavs, subs, world.step, [health[u.name].wind for u in fleet.uavs])
 

@@ -243,7 +243,12 @@ class Quadrotor3D:
         self.idle = True
 
     def control(
-        self, controller: str | None, terms: Sequence[str], dt: float, nearest=None
+        self,
+        controller: str | None,
+        terms: Sequence[str],
+        dt: float,
+        nearest=None,
+        measured: float | None = None,
     ) -> None:
         """DES->CTS: the controller and its active terms set the VP and the desired force.
 
@@ -255,6 +260,9 @@ class Quadrotor3D:
             Time step (s).
         nearest : list of points, optional
             The obstacle points the lidar sees in range (for ``u_obstacle``).
+        measured : float, optional
+            The nearest obstacle distance the lidar measured (the avoidance reflex, when
+            ``u_obstacle`` is the only term, acts on it).
         """
         ref = _reference(terms)
         h = self.pos[2]
@@ -280,7 +288,10 @@ class Quadrotor3D:
             tgt = vp
         obs = nearest if "u_obstacle" in terms else None  # every obstacle point in range
         law = self.laws[self.land_speed if ref == "u_descend" else self.speed]
-        new, vel = law.step_terms_plain([vp], [tgt], [tv], [ref is not None], [obs], [], [], dt)
+        reflex = [measured] if measured is not None and tuple(terms) == ("u_obstacle",) else None
+        new, vel = law.step_terms_plain(
+            [vp], [tgt], [tv], [ref is not None], [obs], [], [], dt, None, (), reflex
+        )
         self.vp, self.vp_vel = new[0], vel[0]
         vp, u = self.vp, self.vp_vel
         # ENU -> NED is (x, y, z) -> (y, x, -z), its own inverse
@@ -755,6 +766,7 @@ class UnicycleTeam:
         stuck: Sequence[bool] | None = None,
         links: list[list[bool]] | None = None,
         replan: Sequence[bool] | None = None,
+        measured: Sequence[float] | None = None,
     ) -> None:
         """DES->CTS for the whole team: one step of the VP law, then wheel speeds.
 
@@ -772,6 +784,9 @@ class UnicycleTeam:
             ``links[i][j]``: member ``i`` hears member ``j`` over the radio (N_i).
         replan : sequence of bool, optional
             Per member: it executed ``route.replan`` this tick (plan its detour).
+        measured : sequence of float, optional
+            Per member, the nearest obstacle distance its lidar measured (the avoidance
+            reflex of a member whose only term is ``u_obstacle`` acts on it).
         """
         n = len(self.names)
         self.nearest = list(nearest) if nearest is not None else [None] * n
@@ -800,8 +815,13 @@ class UnicycleTeam:
         obs = [
             self.nearest[k] if moving[k] and "u_obstacle" in terms[k] else None for k in range(n)
         ]
+        reflex = None
+        if measured is not None:
+            only = [moving[k] and tuple(terms[k]) == ("u_obstacle",) for k in range(n)]
+            if any(only):
+                reflex = [float(measured[k]) if only[k] else None for k in range(n)]
         new_vp, new_vel = self.swarm.step_terms_plain(
-            self.vp, targets, tvel, tracking, obs, edges, form, dt, refs, bearings
+            self.vp, targets, tvel, tracking, obs, edges, form, dt, refs, bearings, reflex
         )
         self._drive(moving, new_vp, new_vel)
 
