@@ -255,19 +255,24 @@ def replay_data(res: RunResult, graphviz: bool = True) -> dict:
         "events": events,
         "initial_modes": dict(res.initial_modes),
         "stall": _stall(res.summary),
-        "messages": [
-            {
-                "sender": m.sender,
-                "receiver": m.receiver,
-                "event": m.event,
-                "sent": m.sent,
-                "delivered": m.delivered,
-                "attempts": m.attempts,
-                "rejected": bool(m.rejected),
-            }
-            for m in (res.messages or [])
-        ],
+        "messages": _messages(res),
     }
+
+
+def _messages(res: RunResult) -> list[dict]:
+    """The event messages of a distributed run (``--supervisors local``), as sent."""
+    return [
+        {
+            "sender": m.sender,
+            "receiver": m.receiver,
+            "event": m.event,
+            "sent": m.sent,
+            "delivered": m.delivered,
+            "attempts": m.attempts,
+            "rejected": bool(m.rejected),
+        }
+        for m in (res.messages or [])
+    ]
 
 
 def _stall(s: dict) -> dict | None:

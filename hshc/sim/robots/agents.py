@@ -802,11 +802,7 @@ class UnicycleTeam:
         # a UGV whose lidar failed runs no term (each needs the lidar): it stops
         moving = [c == "drive" and self.lidar_ok[k] for k, c in enumerate(controllers)]
         if not any(moving):
-            self.vp_vel = [(0.0, 0.0)] * n
-            if not self._stopped:
-                for b in self.bodies:
-                    b.drive(0.0, 0.0)
-                self._stopped = True
+            self._halt()
             return
         self._stopped = False
         tracking = [moving[k] and "u_tracking" in terms[k] for k in range(n)]
@@ -815,15 +811,19 @@ class UnicycleTeam:
         obs = [
             self.nearest[k] if moving[k] and "u_obstacle" in terms[k] else None for k in range(n)
         ]
-        reflex = None
-        if measured is not None:
-            only = [moving[k] and tuple(terms[k]) == ("u_obstacle",) for k in range(n)]
-            if any(only):
-                reflex = [float(measured[k]) if only[k] else None for k in range(n)]
         new_vp, new_vel = self.swarm.step_terms_plain(
-            self.vp, targets, tvel, tracking, obs, edges, form, dt, refs, bearings, reflex
-        )
+            self.vp, targets, tvel, tracking, obs, edges, form, dt, refs, bearings,
+            _reflex(moving, terms, measured),
+        )  # fmt: skip
         self._drive(moving, new_vp, new_vel)
+
+    def _halt(self) -> None:
+        """No member drives: every VP rests and the wheels stop (once)."""
+        self.vp_vel = [(0.0, 0.0)] * len(self.names)
+        if not self._stopped:
+            for b in self.bodies:
+                b.drive(0.0, 0.0)
+            self._stopped = True
 
     def _references(self, moving: list, tracking: list, forming: list, dt: float) -> tuple:
         """The VP law's inputs: potential pairs, formation pairs, each VP's tracked point,
@@ -866,6 +866,15 @@ class UnicycleTeam:
                 b.drive((v - half * w) / r, (v + half * w) / r)
             else:
                 b.drive(0.0, 0.0)
+
+
+def _reflex(moving: list[bool], terms: Sequence[Sequence[str]], measured) -> list | None:
+    """Per member, the measured obstacle distance if ``u_obstacle`` is its only term (the
+    avoidance reflex acts on it, :meth:`SwarmController.step_terms_plain`), else None."""
+    if measured is None:
+        return None
+    only = [m and tuple(terms[k]) == ("u_obstacle",) for k, m in enumerate(moving)]
+    return [float(measured[k]) if o else None for k, o in enumerate(only)] if any(only) else None
 
 
 class Station:

@@ -531,15 +531,10 @@ def _check_flows(hy: Any, ctl_of: dict[str, str], body: str, out: Collector) -> 
                 )
                 continue
             vals[k] = float(v.evaluate(consts) if hasattr(v, "evaluate") else v)
-        build = {"drive": lambda v: drive_laws(v, math.inf), "quadrotor": quadrotor_laws}
-        if st.flow.controller in build and len(vals) == len(c.params):
-            try:  # the laws the simulator builds from them (hshc.control.laws)
-                build[st.flow.controller](vals)  # the scenario's range is checked apart
-            except ControlParameterError as e:
-                out.add(
-                    pos.value(("states", i, "flow", "params")),
-                    f"mode {st.name!r}: controller {st.flow.controller!r}: {e}",
-                )
+        if len(vals) == len(c.params):
+            _check_laws(
+                st.name, st.flow.controller, vals, pos.value(("states", i, "flow", "params")), out
+            )
         prev = seen.setdefault(st.flow.controller, vals)
         if prev != vals:
             out.add(
@@ -548,6 +543,18 @@ def _check_flows(hy: Any, ctl_of: dict[str, str], body: str, out: Collector) -> 
                 f"parameters of controller {st.flow.controller!r} differ from another "
                 "mode's (one controller per body has one set of parameters)",
             )
+
+
+def _check_laws(mode: str, controller: str, vals: dict[str, float], at, out: Collector) -> None:
+    """Build the controller's laws from its parameters as the simulator does
+    (:mod:`hshc.control.laws`); a parameter they refuse is an error at ``at``."""
+    build = {"drive": lambda v: drive_laws(v, math.inf), "quadrotor": quadrotor_laws}
+    if controller not in build:
+        return
+    try:
+        build[controller](vals)  # the scenario's formation range is checked apart
+    except ControlParameterError as e:
+        out.add(at, f"mode {mode!r}: controller {controller!r}: {e}")
 
 
 def _check_controls(hy: Any, ctl_of: dict[str, str], out: Collector) -> None:
