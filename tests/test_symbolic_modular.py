@@ -102,3 +102,29 @@ def test_the_repository_systems_give_the_explicit_verdicts_and_sizes(system, par
     assert m.equals_centralized == explicit.modular_equals_centralized
     for spec, n in zip(specs, m.states, strict=True):
         assert n == supcon([plants[k] for k in _local(plants, spec)], spec).n_states
+
+
+def test_synth_symbolic_reports_the_modular_supervisors_and_their_verdicts(tmp_path):
+    from typer.testing import CliRunner
+
+    from hshc.cli import app
+
+    r = CliRunner().invoke(
+        app,
+        [
+            "synth",
+            str(ROOT / "models/field_team.yaml"),
+            "--method",
+            "symbolic",
+            "-o",
+            str(tmp_path),
+        ],
+    )
+    assert r.exit_code == 0, r.output
+    text = (tmp_path / "report.txt").read_text()
+    # the explicit engine's Supcon sizes (report.txt of hshc synth): 5, 6, 192, 125, 29, 30
+    for name, n in (("A1", 5), ("A2", 6), ("A3", 192), ("B1", 125), ("B2", 29), ("B3", 30)):
+        assert f"  S_{name}: {n} states\n" in text
+    assert "  nonconflicting (plant with all modular supervisors): yes\n" in text
+    assert "  modular = centralized (same closed and marked language): yes\n" in text
+    assert "modular and nonconflict" in r.output
