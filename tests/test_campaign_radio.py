@@ -5,6 +5,7 @@ scenarios, rows and the ``campaign.md`` table."""
 from __future__ import annotations
 
 import importlib.util
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -18,6 +19,21 @@ if importlib.util.find_spec("distributed") is None or importlib.util.find_spec("
     pytest.skip("needs the campaign and sim extras", allow_module_level=True)
 
 ROOT = Path(__file__).resolve().parents[1]
+
+
+def _rows(c: Path, out: Path, key: str) -> list[dict]:
+    """Run the campaign in a fresh interpreter (Dask leaves threads behind); its rows
+    sorted by ``key``."""
+    code = (
+        "import json\nfrom hshc.campaign import run_campaign\n"
+        f"rows = run_campaign({str(c)!r}, {str(out)!r}, workers=2)\n"
+        f"print(json.dumps(sorted(rows, key=lambda r: r[{key!r}])))\n"
+    )
+    r = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=600
+    )
+    assert r.returncode == 0, r.stderr[-3000:]
+    return json.loads(r.stdout.splitlines()[-1])
 
 
 def _campaign(tmp_path: Path, axes: str) -> Path:
@@ -54,18 +70,7 @@ def test_the_executive_axis_runs_the_random_executive_with_its_seed(tmp_path):
     assert [r.executive for r in runs] == ["priority", "random"]
     assert runs[1].run_id.startswith("case1-none-n_ugv=1-random-s1-")
     out = tmp_path / "out"
-    code = (
-        "import json\nfrom hshc.campaign import run_campaign\n"
-        f"rows = run_campaign({str(c)!r}, {str(out)!r}, workers=2)\n"
-        "print(json.dumps(sorted(rows, key=lambda r: r['executive'])))\n"
-    )
-    r = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=600
-    )
-    assert r.returncode == 0, r.stderr[-3000:]
-    import json
-
-    pri, rnd = json.loads(r.stdout.splitlines()[-1])
+    pri, rnd = _rows(c, out, "executive")
     assert (pri["executive"], rnd["executive"]) == ("priority", "random")
     folder = out / "runs" / rnd["run_id"]
     assert (folder / "scenario.yaml").read_text().splitlines()[1] == (
@@ -119,18 +124,7 @@ def test_local_and_central_runs_over_a_lossy_late_radio(tmp_path):
         tmp_path, "supervision: [central, local]\ncomm: {packet_loss: [0.3], latency: [0.5]}\n"
     )
     out = tmp_path / "out"
-    code = (
-        "import json\nfrom hshc.campaign import run_campaign\n"
-        f"rows = run_campaign({str(c)!r}, {str(out)!r}, workers=2)\n"
-        "print(json.dumps(sorted(rows, key=lambda r: r['supervision'])))\n"
-    )
-    r = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=600
-    )
-    assert r.returncode == 0, r.stderr[-3000:]
-    import json
-
-    central, local = json.loads(r.stdout.splitlines()[-1])
+    central, local = _rows(c, out, "supervision")
     for row in (central, local):
         assert (row["packet_loss"], row["latency_s"]) == (0.3, 0.5)
         assert row["spec_violations"] == row["monitor_violations"] == 0

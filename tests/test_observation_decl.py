@@ -157,6 +157,11 @@ def test_local_supervision_refuses_an_observation_that_misses_a_needed_event(tmp
     assert not (tmp_path / "run" / "trace.csv").exists()
 
 
+def _review(tmp_path: Path, fmt: str):
+    args = [str(tmp_path / "base"), str(tmp_path / "head"), "models/factory/factory.yaml"]
+    return CliRunner().invoke(app, ["review", *args, "--format", fmt])
+
+
 def test_review_shows_what_a_robot_hears_and_an_event_made_unobservable(tmp_path):
     sides = {}
     for side in ("base", "head"):
@@ -177,17 +182,7 @@ def test_review_shows_what_a_robot_hears_and_an_event_made_unobservable(tmp_path
             "{name: finish, controllable: false, observable: false,",
         )
     )
-    r = CliRunner().invoke(
-        app,
-        [
-            "review",
-            str(tmp_path / "base"),
-            str(tmp_path / "head"),
-            "models/factory/factory.yaml",
-            "--format",
-            "text",
-        ],
-    )
+    r = _review(tmp_path, "text")
     assert r.exit_code == 0, r.output
     assert "observation: 2 robots hear otherwise" in r.output
     assert "  m1: observation: what it needs (not declared) -> declared" in r.output
@@ -196,16 +191,6 @@ def test_review_shows_what_a_robot_hears_and_an_event_made_unobservable(tmp_path
     assert "  finish: observable -> unobservable" in r.output or (
         "m2_1.finish: observable -> unobservable" in r.output
     ), r.output
-    md = CliRunner().invoke(
-        app,
-        [
-            "review",
-            str(tmp_path / "base"),
-            str(tmp_path / "head"),
-            "models/factory/factory.yaml",
-            "--format",
-            "markdown",
-        ],
-    )
+    md = _review(tmp_path, "markdown")
     assert "### Observation (what each robot hears from the others)" in md.output
     assert "- `m2_1`: m1.finish: over radio → over direct" in md.output

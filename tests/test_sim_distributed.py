@@ -271,29 +271,20 @@ def test_the_replay_page_lists_the_messages_and_draws_those_in_flight(lossy, tmp
     k = a.messages.index(m)
     import test_sim_replay as tr
 
-    with tr._browser() as pw:
-        browser = pw.chromium.launch(executable_path=tr.CHROMIUM, args=tr.FLAGS)
-        try:
-            page = browser.new_page()
-            errors: list[str] = []
-            page.on("pageerror", lambda e: errors.append(str(e)))
-            page.goto(page_file.as_uri())
-            page.wait_for_selector("body[data-ready='1']", timeout=20_000)
-            rows = page.query_selector_all("#msgs tr")
-            assert len(rows) == len(a.messages)
-            tr._move(page, i)
-            assert "inflight" in rows[k].get_attribute("class")
-            lines = page.query_selector_all("line.msg")
-            assert lines[k].get_attribute("visibility") == "visible"
-            tr._move(page, j)
-            assert "inflight" not in (rows[k].get_attribute("class") or "")
-            assert lines[k].get_attribute("visibility") == "hidden"
-            tr._move(page, 0)
-            assert all(
-                "future" in (r.get_attribute("class") or "")
-                for r, x in zip(rows, a.messages, strict=True)
-                if x.sent > times[0] + 1e-9
-            )
-            assert errors == []
-        finally:
-            browser.close()
+    with tr.opened(page_file) as (page, errors):
+        rows = page.query_selector_all("#msgs tr")
+        assert len(rows) == len(a.messages)
+        tr._move(page, i)
+        assert "inflight" in rows[k].get_attribute("class")
+        lines = page.query_selector_all("line.msg")
+        assert lines[k].get_attribute("visibility") == "visible"
+        tr._move(page, j)
+        assert "inflight" not in (rows[k].get_attribute("class") or "")
+        assert lines[k].get_attribute("visibility") == "hidden"
+        tr._move(page, 0)
+        assert all(
+            "future" in (r.get_attribute("class") or "")
+            for r, x in zip(rows, a.messages, strict=True)
+            if x.sent > times[0] + 1e-9
+        )
+        assert errors == []

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import os
 import re
@@ -76,6 +77,22 @@ def _browser():
         "playwright.sync_api", reason="playwright is not installed (pip install -e '.[test]')"
     )
     return sync.sync_playwright()
+
+
+@contextlib.contextmanager
+def opened(path: Path):
+    """A headless page showing ``path``, loaded, and the list of its script errors."""
+    with _browser() as pw:
+        browser = pw.chromium.launch(executable_path=CHROMIUM, args=FLAGS)
+        try:
+            page = browser.new_page()
+            errors: list[str] = []
+            page.on("pageerror", lambda e: errors.append(str(e)))
+            page.goto(path.as_uri())
+            page.wait_for_selector("body[data-ready='1']", timeout=20_000)
+            yield page, errors
+        finally:
+            browser.close()
 
 
 def _move(page, index: int) -> None:
