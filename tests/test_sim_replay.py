@@ -217,3 +217,36 @@ def test_a_run_without_supervisors_has_a_page_saying_so():
     data = replay_data(res)
     assert data["supervisors"] == [] and len(data["events"]) == len(res.trace) > 0
     assert "--supervision off" in replay_html(res)
+
+
+def test_symmetric_and_guard_supervisors_get_panels(tmp_path):
+    """The replay and the recording of a team whose S_B3 is computed on the symmetry
+    quotient (two_groups), and of a run under the guards of --method symbolic: before,
+    both stopped with a traceback."""
+    from typer.testing import CliRunner
+
+    from hshc.cli import app
+
+    res = simulate(load_scenario(ROOT / "scenarios" / "two_groups.yaml"), max_time=8.0)
+    data = replay_data(res, graphviz=False)
+    quot = [s for s in data["supervisors"] if s["layout"].endswith("symmetry quotient")]
+    assert quot and all(len(s["timeline"]) == len(data["events"]) + 1 for s in quot)
+    assert all(0 <= q < len(s["states"]) for s in quot for q in s["timeline"])
+    from hshc.sim.outputs.recording import run_mcap
+
+    pytest.importorskip("mcap")
+    assert len(run_mcap(res)) > 0
+    synth = tmp_path / "g"
+    r = CliRunner().invoke(
+        app,
+        ["synth", str(ROOT / "models/field_team.yaml"), "--method", "symbolic", "-o", str(synth)],
+    )
+    assert r.exit_code == 0, r.output
+    out = tmp_path / "run"
+    r = CliRunner().invoke(
+        app,
+        ["simulate", str(ROOT / "scenarios/case1.yaml"), "--supervisors", str(synth),
+         "--max-time", "10", "--html", "--no-plots", "-o", str(out)],
+    )  # fmt: skip
+    assert r.exit_code == 0, r.output
+    assert "(held as guards: no graph)" in (out / "replay.html").read_text()

@@ -40,6 +40,7 @@ from typing import Any
 
 import numpy as np
 
+from hshc.des import Automaton
 from hshc.sim.errors import SimDependencyError
 from hshc.sim.loop.supervision import SupervisorBank
 from hshc.sim.result import RunResult
@@ -119,6 +120,34 @@ class SupervisorStep:
     index: int
     team_event: str
     states: dict[str, str]
+
+
+def alphabet(sup) -> frozenset[str]:
+    """The team events a supervisor of a run knows: an automaton's, a symmetric
+    supervisor's (its members' events) or a guard supervisor's.
+
+    Parameters
+    ----------
+    sup : Automaton, SymmetricSupervisor or DataRunner
+    """
+    if isinstance(sup, Automaton):
+        return sup.event_set
+    return frozenset(sup.events)
+
+
+def drawable(sup) -> Automaton | None:
+    """The automaton a page can draw for a supervisor of a run: itself, the quotient of
+    a symmetric supervisor (its states are those its state names come from), or None
+    for a supervisor held as guards.
+
+    Parameters
+    ----------
+    sup : Automaton, SymmetricSupervisor or DataRunner
+    """
+    if isinstance(sup, Automaton):
+        return sup
+    quotient = getattr(sup, "quotient", None)
+    return quotient.renamed(sup.name) if isinstance(quotient, Automaton) else None
 
 
 def supervisor_timeline(res: RunResult) -> tuple[dict[str, str], list[SupervisorStep]]:
@@ -407,7 +436,7 @@ def _discrete_messages(m, res: RunResult) -> Iterator[tuple[float, str, bytes]]:
             f"/supervisor/{s}/state",
             _json({"timestamp": _jstamp(0.0), "name": s, "state": q, "previous": "", "event": ""}),
         )
-    alphabets = {a.name: a.event_set for a in res.supervisors}
+    alphabets = {a.name: alphabet(a) for a in res.supervisors}
     before = dict(init)
     for (t, fz), step in zip(res.firings, steps, strict=True):
         t = float(t)

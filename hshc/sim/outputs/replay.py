@@ -28,7 +28,7 @@ import numpy as np
 
 from hshc.des import Automaton
 from hshc.export.dot import to_dot
-from hshc.sim.outputs.recording import robot_series, supervisor_timeline
+from hshc.sim.outputs.recording import drawable, robot_series, supervisor_timeline
 from hshc.sim.result import RunResult
 
 __all__ = ["replay_html", "supervisor_svg", "disabled_events", "replay_data"]
@@ -206,19 +206,8 @@ def replay_data(res: RunResult, graphviz: bool = True) -> dict:
     t = _r(series[res.robots[0]]["t"]) if res.robots else []
     init, steps = supervisor_timeline(res)
     sups = []
-    for a in res.supervisors:
-        svg, layout = supervisor_svg(a, graphviz)
-        idx = {a.state_name(i): i for i in range(a.n_states)}
-        sups.append(
-            {
-                "name": a.name,
-                "svg": svg,
-                "layout": layout,
-                "states": [a.state_name(i) for i in range(a.n_states)],
-                "disabled": disabled_events(a),
-                "timeline": [idx[init[a.name]], *(idx[s.states[a.name]] for s in steps)],
-            }
-        )
+    for sup in res.supervisors:
+        sups.append(_panel(sup, init, steps, graphviz))
     events = [
         {
             "t": round(float(tt), 3),
@@ -256,6 +245,37 @@ def replay_data(res: RunResult, graphviz: bool = True) -> dict:
         "initial_modes": dict(res.initial_modes),
         "stall": _stall(res.summary),
         "messages": _messages(res),
+    }
+
+
+def _panel(sup, init: dict[str, str], steps: list, graphviz: bool) -> dict:
+    """One supervisor's panel: its graph, states, disabled events per state and the state
+    after every event.  A symmetric supervisor is drawn as its quotient (states are
+    counts of members per local state, events ``group.event@state``); a supervisor held
+    as guards has no graph, only its states as they were visited."""
+    a = drawable(sup)
+    if a is None:
+        seen = list(dict.fromkeys([init[sup.name], *(s.states[sup.name] for s in steps)]))
+        pos = {q: i for i, q in enumerate(seen)}
+        return {
+            "name": sup.name,
+            "svg": "<p>(held as guards: no graph)</p>",
+            "layout": "guards",
+            "states": seen,
+            "disabled": [[] for _ in seen],
+            "timeline": [pos[init[sup.name]], *(pos[s.states[sup.name]] for s in steps)],
+        }
+    svg, layout = supervisor_svg(a, graphviz)
+    if a is not sup:
+        layout += ", symmetry quotient"
+    idx = {a.state_name(i): i for i in range(a.n_states)}
+    return {
+        "name": a.name,
+        "svg": svg,
+        "layout": layout,
+        "states": [a.state_name(i) for i in range(a.n_states)],
+        "disabled": disabled_events(a),
+        "timeline": [idx[init[a.name]], *(idx[s.states[a.name]] for s in steps)],
     }
 
 
