@@ -236,6 +236,20 @@ def test_symmetric_and_guard_supervisors_get_panels(tmp_path):
 
     pytest.importorskip("mcap")
     assert len(run_mcap(res)) > 0
+    if os.path.exists(CHROMIUM):  # 12 supervisors: folded, their states still listed
+        page_file = tmp_path / "replay.html"
+        page_file.write_text(replay_html(res, graphviz=False))
+        with opened(page_file) as (page, errors):
+            assert (
+                page.eval_on_selector_all("details.sup", "ds => ds.filter(d => d.open).length") == 0
+            )
+            name = quot[0]["name"]
+            _move(page, len(data["t"]) - 1)
+            last = quot[0]["states"][quot[0]["timeline"][-1]]
+            assert page.text_content(f"#state-{name}") == last
+            page.click(f"#sup-{name} summary")
+            assert page.eval_on_selector(f"#sup-{name}", "d => d.open") is True
+            assert errors == []
     synth = tmp_path / "g"
     r = CliRunner().invoke(
         app,

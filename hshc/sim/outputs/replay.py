@@ -331,6 +331,8 @@ td,th{padding:1px 6px;text-align:left}
 .sup .svgbox{overflow:auto;max-height:340px}
 .sup svg{max-width:100%;height:auto}
 .sup .now{font-size:12px}
+.sup summary{cursor:pointer}
+.sup summary h2{display:inline;font-size:13px}
 .dis{color:#c62828}
 g.node.current ellipse{fill:#ffd54f;fill-opacity:.65;stroke:#d32f2f;stroke-width:3}
 g.edge text.disabled-now{fill:#c62828;text-decoration:line-through}
@@ -402,13 +404,18 @@ if (D.stall) {
                   'stroke-width': 0.08, class: 'stalled', id: 'stall-' + u.robot}, g);
 }
 // ---- supervisors
+// a panel per supervisor; its summary line (name, current state, what it disables) stays
+// visible when the graph is folded: teams of many robots start folded, a table of states
+const FOLD = D.supervisors.length > 6;
 const SUP = D.supervisors.map((s) => {
-  const box = document.createElement('div');
+  const box = document.createElement('details');
   box.className = 'sup';
   box.id = 'sup-' + s.name;
-  box.innerHTML = `<h2>${esc(s.name)} <small>(${esc(s.layout)})</small></h2><div class="now">` +
-    `state <b class="state" id="state-${esc(s.name)}"></b>; disables now: <span class="dis" ` +
-    `id="dis-${esc(s.name)}"></span></div><div class="svgbox">${s.svg}</div>`;
+  box.open = !FOLD;
+  box.innerHTML = `<summary><h2>${esc(s.name)} <small>(${esc(s.layout)})</small></h2> ` +
+    `<span class="now">state <b class="state" id="state-${esc(s.name)}"></b>; disables now: ` +
+    `<span class="dis" id="dis-${esc(s.name)}"></span></span></summary>` +
+    `<div class="svgbox">${s.svg}</div>`;
   $('sups').appendChild(box);
   const nodes = {};
   for (const n of box.querySelectorAll('g.node')) nodes[n.querySelector('title').textContent] = n;
@@ -561,7 +568,8 @@ def _page(data: dict) -> str:
 <main>
 <section><h2>World from above</h2><svg id="world" xmlns="http://www.w3.org/2000/svg"></svg>
 <table id="readout"><tr><th>robot</th><th>position (m)</th><th>mode</th></tr></table></section>
-<section id="sups"><h2>Supervisors: current state highlighted, disabled events in red</h2></section>
+<section id="sups"><h2>Supervisors: current state highlighted, disabled events in red
+(click a name to fold or unfold its graph)</h2></section>
 <section id="logbox"><h2>Events</h2><table><thead><tr><th>t (s)</th><th>robot</th>
 <th>event</th><th>mode after</th><th>kind</th><th>supervisors that decide it</th></tr></thead>
 <tbody id="log"></tbody></table></section>
