@@ -20,8 +20,6 @@ import html
 import json
 import math
 import re
-import shutil
-import subprocess
 from typing import Any
 
 import numpy as np
@@ -68,20 +66,23 @@ def disabled_events(A: Automaton) -> list[list[str]]:
     ]
 
 
+#: Seconds each Graphviz layout of one supervisor may take (``dot``, then ``sfdp``; past
+#: both the built-in layout is used), as ``hshc synth --svg-budget`` does for drawings.
+LAYOUT_BUDGET = 4.0
+
+
 def _graphviz_svg(dot_text: str) -> str | None:
-    """SVG text from ``dot -Tsvg``, or None when Graphviz is missing or fails."""
-    exe = shutil.which("dot")
-    if exe is None:
+    """SVG text laid out within :data:`LAYOUT_BUDGET` (``dot``, else the fast ``sfdp``
+    layout), or None when Graphviz is missing, fails or runs over."""
+    from hshc.export import DotRenderError, has_graphviz, render_within
+
+    if not has_graphviz():
         return None
     try:
-        proc = subprocess.run(
-            [exe, "-Tsvg"], input=dot_text.encode(), capture_output=True, check=False, timeout=60
-        )
-    except (OSError, subprocess.TimeoutExpired):
+        data, _prog = render_within(dot_text, "svg", LAYOUT_BUDGET)
+    except DotRenderError:
         return None
-    if proc.returncode != 0:
-        return None
-    svg = proc.stdout.decode("utf-8", "replace")
+    svg = data.decode("utf-8", "replace")
     k = svg.find("<svg")
     return _strip_ids(svg[k:]) if k >= 0 else None
 
