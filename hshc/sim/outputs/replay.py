@@ -509,9 +509,10 @@ if (D.messages.length) {
   D.robots.forEach((r) => { pos[r.name] = r; });
   for (const m of D.messages) {
     const tr = document.createElement('tr');
-    tr.innerHTML = `<td>${fmt(m.sent)}</td><td>${esc(m.sender)}</td><td>${esc(m.receiver)}</td>` +
-      `<td>${esc(m.event)}</td><td>${m.delivered === null ? 'never' : fmt(m.delivered)}` +
-      `${m.rejected ? ' (rejected)' : ''}</td><td>${m.attempts}</td>`;
+    const when = m.delivered === null ? 'never' : fmt(m.delivered);
+    tr.innerHTML = `<td>${esc(fmt(m.sent))}</td><td>${esc(m.sender)}</td>` +
+      `<td>${esc(m.receiver)}</td><td>${esc(m.event)}</td>` +
+      `<td>${esc(when + (m.rejected ? ' (rejected)' : ''))}</td><td>${esc(m.attempts)}</td>`;
     if (m.rejected) tr.classList.add('rejected');
     $('msgs').appendChild(tr);
     const ln = el('line', {stroke: '#1565c0', 'stroke-width': 0.05, 'stroke-dasharray': '0.12 0.08',
