@@ -12,6 +12,7 @@ import hashlib
 import importlib.util
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -543,13 +544,15 @@ def test_simulate_controller_parameter_out_of_range_is_exit_2(team):
     assert f"models/uav.yaml:{line}:" in r.output
     assert "parameter 'D_o' must be at least 0 (min), got -1" in r.output
     _edit(team / "models/uav.yaml", "D_o: {value: -1.0,", "D_o: {value: 1.5,")
-    # inside it, but not a value the controller accepts (a gain of 0)
+    # inside it, but not a value the controller accepts (a gain of 0): the laws are built
+    # as the simulator builds them and the error is at the mode's flow (issue 29 item 6)
     _edit(team / "models/uav.yaml", "k_o: {value: 0.2,", "k_o: {value: 0.0,")
     r = run("simulate", "scenarios/case1.yaml", "--max-time", "1", "--no-plots", "--out", "s")
     assert r.exit_code == 2, r.output
-    assert r.output.startswith(
-        "scenarios/case1.yaml:1:1: a controller parameter of the team is out of range: "
-    )
+    assert re.search(
+        r"models/uav\.yaml:\d+:\d+: mode 'A\d': controller 'quadrotor': influence and gain",
+        r.output,
+    ), r.output
     assert "Traceback" not in r.output and not (team / "s").exists()
 
 

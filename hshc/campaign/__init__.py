@@ -366,8 +366,12 @@ def run_key(
         Index of the run's random layout (left out of the key when None, so runs of
         campaigns without layouts keep their ids).
     supervision : str
-        ``central`` or ``local``; with ``comm`` (the run's radio values) and
-        ``executive`` left out of the key when at their defaults, for the same reason.
+        ``central`` or ``local``.
+    comm : tuple of (name, value)
+        The run's radio values from the campaign's ``comm`` axes.
+    executive : str
+        ``priority`` or ``random``.  These three are left out of the key when at their
+        defaults, for the same reason.
 
     Examples
     --------
