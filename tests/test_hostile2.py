@@ -239,24 +239,15 @@ def test_replay_escapes_names_from_models_and_files_in_a_real_browser(tmp_path):
     page, data = _hostile_replay(tmp_path)
     import test_sim_replay as browser_test
 
-    with browser_test._browser() as pw:
-        browser = pw.chromium.launch(executable_path=browser_test.CHROMIUM, args=browser_test.FLAGS)
-        try:
-            tab = browser.new_page()
-            errors: list[str] = []
-            tab.on("pageerror", lambda e: errors.append(str(e)))
-            tab.goto(page.as_uri())
-            tab.wait_for_selector("body[data-ready='1']", timeout=20_000)
-            assert tab.evaluate("window.__pwned") is None  # no handler ran
-            assert tab.evaluate("document.querySelectorAll('img').length") == 0
-            heads = tab.eval_on_selector_all("#sups h2", "hs => hs.map(h => h.textContent)")
-            assert f"{EVIL}s0 ({EVIL})" in heads  # shown as text
-            cells = tab.eval_on_selector_all("#log td", "ts => ts.map(t => t.textContent)")
-            assert EVIL in cells
-            assert tab.title() == f"{EVIL}: replay"
-            assert not errors, errors
-        finally:
-            browser.close()
+    with browser_test.opened(page) as (tab, errors):
+        assert tab.evaluate("window.__pwned") is None  # no handler ran
+        assert tab.evaluate("document.querySelectorAll('img').length") == 0
+        heads = tab.eval_on_selector_all("#sups h2", "hs => hs.map(h => h.textContent)")
+        assert f"{EVIL}s0 ({EVIL})" in heads  # shown as text
+        cells = tab.eval_on_selector_all("#log td", "ts => ts.map(t => t.textContent)")
+        assert EVIL in cells
+        assert tab.title() == f"{EVIL}: replay"
+        assert not errors, errors
     assert data["events"], "the run fired no event: the log part tested nothing"
 
 
