@@ -26,8 +26,12 @@ import hshc.des as des  # noqa: E402
 from hshc.des import Automaton  # noqa: E402
 
 EXAMPLES = int(os.environ.get("HSHC_DIFF_EXAMPLES", "60"))
+#: Fixed examples (the same on every run, as CI must be); HSHC_DIFF_RANDOM=1 explores.
 SETTINGS = settings(
-    max_examples=EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.too_slow]
+    max_examples=EXAMPLES,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow],
+    derandomize=os.environ.get("HSHC_DIFF_RANDOM") != "1",
 )
 
 #: how many states a local controller of ours may have beyond TCT's

@@ -46,8 +46,13 @@ from hshc.des.automaton import AlphabetError, Automaton  # noqa: E402
 from hshc.des.observation import ObservationCounterexample  # noqa: E402
 
 EXAMPLES = int(os.environ.get("HSHC_OBS_EXAMPLES", "40"))
+#: Fixed examples (the same on every run, as CI must be); HSHC_OBS_RANDOM=1 explores.
+#: A random draw once made TCT's own supconrobs run for minutes at 9 GB.
 SETTINGS = settings(
-    max_examples=EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.too_slow]
+    max_examples=EXAMPLES,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow],
+    derandomize=os.environ.get("HSHC_OBS_RANDOM") != "1",
 )
 
 

@@ -55,7 +55,12 @@ def two_specs(draw):
     return plants, [one, two]
 
 
-@settings(max_examples=EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(
+    max_examples=EXAMPLES,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow],
+    derandomize=os.environ.get("HSHC_DIFF_RANDOM") != "1",
+)
 @given(two_specs())
 def test_modular_check_agrees_with_the_explicit_engine(ps):
     plants, specs = ps
