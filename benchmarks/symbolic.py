@@ -11,8 +11,8 @@ Cases, each a fresh process timed from outside under an 8 GB address-space limit
   supervisor sizes of both must agree (else the benchmark stops).
 * The field team ``models/field_team.yaml`` with ``-p n_ugv=N``.
 
-The report's peak BDD nodes (CUDD's peak of live nodes) and the step times are read
-from ``report.txt``.  Run ``python benchmarks/symbolic.py [--write-doc]`` (see
+The peak BDD nodes (CUDD's peak of live nodes) and the step times are read from the
+process's output (the report leaves them out: it is the same on every run).  Run ``python benchmarks/symbolic.py [--write-doc]`` (see
 benchmarks/README.md); ``--write-doc`` rewrites the table in docs/performance.md.
 """
 
@@ -117,7 +117,7 @@ def run_synth(args: list[str], out: Path, gb: float, timeout: float) -> dict:
         m = re.search(r"supervisor \(closed loop\): ([\d,]+) states, ([\d,]+) transitions", text)
         if m:
             r["states"], r["transitions"] = (int(x.replace(",", "")) for x in m.groups())
-        m = re.search(r"peak BDD nodes: ([\d,]+)", text)
+        m = re.search(r"peak ([\d,]+) live BDD nodes", p.stdout)  # not in the report
         if m:
             r["peak_nodes"] = int(m.group(1).replace(",", ""))
         block = text.split("Guards (", 1)[-1].split("\n\n", 1)[0]

@@ -177,7 +177,7 @@ def test_cli_synth_symbolic_writes_a_model_that_validates(tmp_path):
     assert r.exit_code == 0, r.output
     report = (out / "report.txt").read_text()
     assert "Guards (reduced" in report and "uav.keep_mission:" in report
-    assert "peak BDD nodes" in report
+    assert "fixpoint rounds: " in report and "live BDD nodes" in r.output
     assert validate_path(out / "S_guards.yaml") == []
     bad = runner.invoke(app, [*args, "--mode", "modular", "--out", str(tmp_path / "o2")])
     assert bad.exit_code == 2 and "--method symbolic takes a system file" in bad.output

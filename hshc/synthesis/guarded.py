@@ -182,7 +182,8 @@ class GuardedResult:
 
     def timing(self) -> str:
         """Seconds per step, one line (kept out of the report, which is the same on
-        every run)."""
+        every run; so is the peak of live BDD nodes, which moves with the moments
+        CUDD's dead nodes are collected)."""
         return "symbolic: " + ", ".join(f"{k} {v:.2f} s" for k, v in self.seconds.items())
 
     def report(self) -> str:
@@ -191,7 +192,7 @@ class GuardedResult:
             f"hshc synth --method symbolic: {self.system}",
             "",
             f"supervisor (closed loop): {self.states:,} states, {self.transitions:,} transitions",
-            f"fixpoint rounds: {self.iterations}, peak BDD nodes: {self.peak_nodes:,}",
+            f"fixpoint rounds: {self.iterations}",
             "BDD component order (FORCE): " + " ".join(self.order),
             "",
             "Guards (reduced against what plant and specifications already guarantee; the",
