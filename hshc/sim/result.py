@@ -434,8 +434,8 @@ def unfinished_text(s: dict) -> str:
     Examples
     --------
     >>> unfinished_text({"end_reason": "max_time", "unfinished": [{"robot": "ugv1",
-    ...     "mode": "B3", "since_s": 44.7, "at": [5.5, 0.01]}]})
-    'not complete (max_time): ugv1 in B3 since 44.70 s at (5.50, 0.01)'
+    ...     "mode": "Avoiding", "since_s": 44.7, "at": [5.5, 0.01]}]})
+    'not complete (max_time): ugv1 in Avoiding since 44.70 s at (5.50, 0.01)'
     """
     parts = [
         f"{u['robot']} in {u['mode']} since {u['since_s']:.2f} s"

@@ -189,11 +189,31 @@ def replay_data(res: RunResult, graphviz: bool = True) -> dict:
     """
     series = robot_series(res)
     o = res.obstacles
-    robots = []
+    init, steps = supervisor_timeline(res)
+    return {
+        "scenario": res.scenario,
+        "bounds": _r(res.bounds),
+        "t": _r(series[res.robots[0]]["t"]) if res.robots else [],
+        "robots": _robots(res, series),
+        "trees": [[*_r(p), round(o.trunk_radius, 3), round(o.canopy_radius, 3)] for p in o.trunks],
+        "cubes": [[*_r(c), round(float(s), 3)] for c, s in zip(o.cubes, o.cube_sizes, strict=True)],
+        "survey": [_r(p[:2]) for p in np.asarray(res.survey, float)],
+        "path": [] if res.planned_path is None else [_r(p[:2]) for p in res.planned_path],
+        "map": _map(res),
+        "supervisors": [_panel(sup, init, steps, graphviz) for sup in res.supervisors],
+        "events": _events(res),
+        "initial_modes": dict(res.initial_modes),
+        "stall": _stall(res.summary),
+        "messages": _messages(res),
+    }
+
+
+def _robots(res: RunResult, series: dict) -> list[dict]:
+    """Per robot: name, body kind, colour, its path (x, y, z) and mode at every tick."""
+    out = []
     for k, name in enumerate(res.robots):
         s = series[name]
-        modes = s["mode"]
-        robots.append(
+        out.append(
             {
                 "name": name,
                 "kind": res.kinds[name],
@@ -201,15 +221,15 @@ def replay_data(res: RunResult, graphviz: bool = True) -> dict:
                 "x": _r(s["xyz"][:, 0]),
                 "y": _r(s["xyz"][:, 1]),
                 "z": _r(s["xyz"][:, 2]),
-                "mode": modes,
+                "mode": s["mode"],
             }
         )
-    t = _r(series[res.robots[0]]["t"]) if res.robots else []
-    init, steps = supervisor_timeline(res)
-    sups = []
-    for sup in res.supervisors:
-        sups.append(_panel(sup, init, steps, graphviz))
-    events = [
+    return out
+
+
+def _events(res: RunResult) -> list[dict]:
+    """The executed events in order, with the mode after each and who decided it."""
+    return [
         {
             "t": round(float(tt), 3),
             "robot": fz.robot,
@@ -221,32 +241,20 @@ def replay_data(res: RunResult, graphviz: bool = True) -> dict:
         }
         for tt, fz in res.firings
     ]
-    occ: list[Any] | dict[str, Any] = []
-    if res.map_occupied is not None:
-        nx, ny = res.map_occupied.shape
-        x0, y0, x1, y1 = res.bounds
-        cw, ch = (x1 - x0) / nx, (y1 - y0) / ny
-        cells = [
-            [round(x0 + i * cw, 3), round(y0 + j * ch, 3)]
-            for i, j in zip(*np.nonzero(res.map_occupied), strict=True)
-        ]
-        occ = {"cells": cells, "w": round(cw, 4), "h": round(ch, 4)}
-    return {
-        "scenario": res.scenario,
-        "bounds": _r(res.bounds),
-        "t": t,
-        "robots": robots,
-        "trees": [[*_r(p), round(o.trunk_radius, 3), round(o.canopy_radius, 3)] for p in o.trunks],
-        "cubes": [[*_r(c), round(float(s), 3)] for c, s in zip(o.cubes, o.cube_sizes, strict=True)],
-        "survey": [_r(p[:2]) for p in np.asarray(res.survey, float)],
-        "path": [] if res.planned_path is None else [_r(p[:2]) for p in res.planned_path],
-        "map": occ,
-        "supervisors": sups,
-        "events": events,
-        "initial_modes": dict(res.initial_modes),
-        "stall": _stall(res.summary),
-        "messages": _messages(res),
-    }
+
+
+def _map(res: RunResult) -> list[Any] | dict[str, Any]:
+    """The occupied cells of the team's shared map at the end (empty without a map)."""
+    if res.map_occupied is None:
+        return []
+    nx, ny = res.map_occupied.shape
+    x0, y0, x1, y1 = res.bounds
+    cw, ch = (x1 - x0) / nx, (y1 - y0) / ny
+    cells = [
+        [round(x0 + i * cw, 3), round(y0 + j * ch, 3)]
+        for i, j in zip(*np.nonzero(res.map_occupied), strict=True)
+    ]
+    return {"cells": cells, "w": round(cw, 4), "h": round(ch, 4)}
 
 
 def _panel(sup, init: dict[str, str], steps: list, graphviz: bool) -> dict:

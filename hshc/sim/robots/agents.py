@@ -57,8 +57,8 @@ TOUCH_H = 0.02
 #: Below this height a descending quadrotor tilts at most LAND_TILT (rad): a UAV leaning
 #: into a gust (11 degrees at 3 N) would touch down on one corner of its frame first, its
 #: centre still 4 cm up and briefly at rest -- "on the ground, at rest" for a moment, then
-#: falling flat with its motors off (an A1 breach in the fault campaign).  A nominal
-#: descent never tilts this much (the four cases are byte-identical).
+#: falling flat with its motors off (a breach of the idle mode's invariant in the fault
+#: campaign).  A nominal descent never tilts this much (the four cases are byte-identical).
 LAND_LEVEL_H, LAND_TILT = 0.3, math.radians(4.0)
 
 
