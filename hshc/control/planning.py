@@ -654,6 +654,18 @@ class ScalarPathFollower:
         self.pts = [tuple(v) for v in pts.tolist()]
         self.speed, self.max_lead, self.s = float(speed), max_lead, 0.0
         self.length = self.arc[-1]
+        self._segments: tuple[np.ndarray, ...] | None = None
+
+    def segments(self) -> tuple[np.ndarray, ...]:
+        """The path's segments as arrays ``x, y, dx, dy, length^2`` (the last floored at
+        1e-18), built on the first call (for nearest-point searches over many segments).
+        """
+        if self._segments is None:
+            a = np.asarray(self.pts, float)
+            d = a[1:] - a[:-1]
+            ln2 = np.maximum(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1], 1e-18)
+            self._segments = (a[:-1, 0], a[:-1, 1], d[:, 0], d[:, 1], ln2)
+        return self._segments
 
     @property
     def done(self) -> bool:

@@ -49,19 +49,20 @@ def arc_near(route: ScalarPathFollower, point, hint: float, window: float = 6.0)
     >>> arc_near(r, (3.0, 0.5), 2.0), arc_near(r, (4.5, 2.0), 2.0)
     (3.0, 6.0)
     """
-    arc = route.arc
-    if route.length == 0 or len(route.pts) < 2:
+    arc, pts = route.arc, route.pts
+    if route.length == 0 or len(pts) < 2:
         return 0.0
     i0 = max(bisect.bisect_right(arc, hint - window) - 1, 0)
-    i1 = min(bisect.bisect_right(arc, hint + window), len(route.pts) - 1)
-    a = np.asarray(route.pts[i0:i1], float)
-    b = np.asarray(route.pts[i0 + 1 : i1 + 1], float)
-    d = b - a
-    ln2 = np.maximum((d * d).sum(axis=1), 1e-18)
-    p = np.asarray(point, float)[:2]
-    t = np.clip(((p - a) * d).sum(axis=1) / ln2, 0.0, 1.0)
-    dist = np.linalg.norm(a + d * t[:, None] - p, axis=1)
-    j = int(np.argmin(dist))
+    i1 = min(bisect.bisect_right(arc, hint + window), len(pts) - 1)
+    # the segments' arrays are the route's, built once (1.3 s of case 1 went into
+    # converting the window's points on every call); same operations in the same order
+    # as before, so the same bits
+    X, Y, DX, DY, L2 = route.segments()
+    ax, ay, dx, dy, ln2 = X[i0:i1], Y[i0:i1], DX[i0:i1], DY[i0:i1], L2[i0:i1]
+    px, py = float(point[0]), float(point[1])
+    t = np.clip(((px - ax) * dx + (py - ay) * dy) / ln2, 0.0, 1.0)
+    ex, ey = ax + dx * t - px, ay + dy * t - py
+    j = int(np.argmin(np.sqrt(ex * ex + ey * ey)))
     return float(arc[i0 + j] + t[j] * math.sqrt(ln2[j]))
 
 
