@@ -433,6 +433,18 @@ def _two(names):
     return names.filter(lambda p: p[0] != p[1])
 
 
+@pytest.mark.parametrize("name", ["Transitions", "State size", "Marker states:", "Vocal states"])
+def test_an_automaton_named_like_an_ads_header_loads_back(tmp_path, name):
+    """Found by the property test below: the name line of an automaton called
+    ``Transitions`` was read as the transitions header, and the file did not load."""
+    from hshc.export import read_ads, write_ads
+
+    A = _names_automaton(name, ["0", "00"], ["0", "00"])
+    (tmp_path / "a.ads").write_text(write_ads(A), encoding="utf-8")
+    B = read_ads(tmp_path / "a.ads")
+    assert (B.name, B.n_transitions, B.n_states) == (name, A.n_transitions, A.n_states)
+
+
 def test_names_with_quotes_entities_and_controls_load_back_from_every_output(tmp_path):
     from hypothesis import given, settings
     from hypothesis import strategies as st

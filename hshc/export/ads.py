@@ -231,6 +231,8 @@ def _ads_header(A: Automaton, num: np.ndarray) -> list[str]:
         order = [A.initial] + [i for i in range(n) if i != A.initial]
         lines += [f"# hshc: state {k} = {json.dumps(names[s])}" for k, s in enumerate(order)]
     name_line = re.sub(r"\s+", "_", A.name.strip()) or "DES"
+    if any(name_line.startswith(h) for h in _PREFIX.values()):  # not read as a header
+        name_line = "DES_" + name_line
     return lines + [
         "",
         name_line,
