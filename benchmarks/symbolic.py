@@ -12,8 +12,9 @@ Cases, each a fresh process timed from outside under an 8 GB address-space limit
 * The field team ``models/field_team.yaml`` with ``-p n_ugv=N``.
 
 The peak BDD nodes (CUDD's peak of live nodes) and the step times are read from the
-process's output (the report leaves them out: it is the same on every run).  Run ``python benchmarks/symbolic.py [--write-doc]`` (see
-benchmarks/README.md); ``--write-doc`` rewrites the table in docs/performance.md.
+process's output (the report leaves them out: it is the same on every run).  Run
+``python benchmarks/symbolic.py [--write-doc]`` (see benchmarks/README.md); ``--write-doc``
+rewrites the table in docs/performance.md.
 """
 
 from __future__ import annotations

@@ -224,7 +224,10 @@ def test_outputs_have_the_documented_columns(runs, tmp_path):
 @pytest.mark.parametrize("case", CASES)
 def test_the_paper_cases_keep_their_golden_traces(runs, case):
     """Issue 23: the loop's redesign (robots and missions as data) left every event of
-    the four cases where it was (trace.csv of ad69c82, before the redesign)."""
+    the four cases where it was (trace.csv of ad69c82, before the redesign); rewritten
+    once since, when a VP outside the formation began to track its own place in it
+    instead of the group's target (docs/control.md, "Tracking term"): the same events,
+    at slightly different times (the sequence of each case unchanged)."""
     golden = (ROOT / "tests" / "golden" / "sim" / f"{case}.trace.csv").read_text()
     assert trace_csv(runs[case]) == golden
 

@@ -1,11 +1,11 @@
 """Team size is a parameter of every path (issue 23): n UGVs on the paper's four paths.
 
 The scenarios are those of ``tests/ugv_sweep.py`` (the case's world, UAV and mission,
-``n`` UGVs started in two rows near the path's start).  The suite runs a few sizes per
-path, the ones known to complete (the whole 1 .. 10 sweep, with the sizes that do not
-complete yet, is ``benchmarks/ugv_sweep.py``, its table in docs/simulation.md); each
-run must complete with no collision and no specification, monitor or invariant
-violation.
+``n`` UGVs started in two rows near the path's start; on the cube paths a route that
+keeps out of the obstacle range).  The suite runs a few sizes per path, small and large
+(the whole 1 .. 10 sweep is ``benchmarks/ugv_sweep.py``, its table in
+docs/simulation.md); each run must complete with no collision and no specification,
+monitor or invariant violation.
 """
 
 from __future__ import annotations
@@ -17,13 +17,22 @@ import pytest
 
 pytest.importorskip("pybullet", reason="the sim extra is not installed")
 
-from ugv_sweep import SPACING, sweep_scenario, ugv_starts  # noqa: E402
+from ugv_sweep import ROUTE_CLEARANCE, SPACING, sweep_scenario, ugv_starts  # noqa: E402
 
 from hshc.sim.runner import simulate, synthesize_supervisors  # noqa: E402
 from hshc.sim.scenario import load_scenario  # noqa: E402
 
-#: (case, n) run in the suite; max_time 200 s (the longest of these completes at 129 s)
-RUNS = [("case1", 3), ("case2", 3), ("case2", 10), ("case3", 3), ("case4", 3), ("case4", 10)]
+#: (case, n) run in the suite; max_time 200 s (the longest of these completes at 155 s)
+RUNS = [
+    ("case1", 3),
+    ("case1", 9),
+    ("case2", 3),
+    ("case2", 10),
+    ("case3", 3),
+    ("case3", 10),
+    ("case4", 3),
+    ("case4", 10),
+]
 
 
 @pytest.fixture(scope="module")
@@ -50,6 +59,11 @@ def test_the_starts_are_spaced_for_every_size(case):
         assert len(pts) == n
         gaps = [math.dist(a, b) for i, a in enumerate(pts) for b in pts[i + 1 :]]
         assert min(gaps, default=SPACING) >= SPACING - 1e-9, (case, n)
+
+
+def test_the_cube_paths_plan_routes_out_of_the_obstacle_range(tmp_path):
+    for case, want in (("case1", ROUTE_CLEARANCE), ("case2", 0.55), ("case3", ROUTE_CLEARANCE)):
+        assert _load(tmp_path, case, 5).file.map.inflation == want, case
 
 
 @pytest.mark.parametrize("case", ["case1", "case4"])

@@ -7,7 +7,14 @@ rows beside it (outside it, parallel to its tangent at the start, the places nea
 start first, ugv1 ahead); on the straight lane (cases 3, 4) in two rows across the lane
 at its start, centred on it, ugv1 on the left.  Every start keeps 1.2 m from every other
 and from the UAV's start, 1.05 m (beyond ``D_o``) of clearance from every trunk and
-cube, and 0.7 m from the field's edge.  Used by ``tests/test_sim_sweep.py`` and
+cube, and 0.7 m from the field's edge.  On a path with cubes (cases 1 and 3) the
+scenario declares ``map: {inflation: ROUTE_CLEARANCE}``: the route A* plans around the
+mapped cubes keeps out of the band where B3 is entered and left (``D_o + D_hyst`` =
+1.3 m) with 0.2 m for the column's tracking error.  With the paper's 0.55 m the route
+passes within ``D_o`` of every cube; two to four UGVs pass it in turn, but from five
+on a UGV that avoids a cube can rest in B3 where its own place on the route holds it,
+short of free space, and the column waits for it (docs/simulation.md, "Team size on
+the paper's paths").  Used by ``tests/test_sim_sweep.py`` and
 ``benchmarks/ugv_sweep.py``.
 """
 
@@ -26,6 +33,8 @@ SPACING = 1.2
 CLEARANCE = 1.05
 #: least distance of a start from the field's edge (m)
 EDGE = 0.7
+#: ``map.inflation`` of a sweep scenario on a path with cubes (m): D_o + D_hyst + 0.2
+ROUTE_CLEARANCE = 1.5
 
 
 def _case(case: str) -> dict:
@@ -146,6 +155,8 @@ def sweep_scenario(case: str, n: int, max_time: float | None = None) -> str:
     ]
     if max_time is not None:
         f["mission"]["max_time"] = float(max_time)
+    if f["world"].get("cubes"):
+        f["map"] = {**f.get("map", {}), "inflation": ROUTE_CLEARANCE}
     return yaml.safe_dump(f, sort_keys=False)
 
 

@@ -361,12 +361,13 @@ class UnicycleTeam:
     The UGVs share one target point ``T`` moving along the route; a VP in formation
     tracks ``T`` with the centre of its formation (so ``u^u`` moves the formation, not
     its spacing), and ``u^f`` alone spaces and shapes it (``mission.formation``: a
-    column along the route or a line abreast across it).  ``nearest[k]`` holds the
+    column along the route or a line abreast across it); a VP outside the formation
+    tracks its own place in it (:meth:`place`).  ``nearest[k]`` holds the
     obstacle points UGV ``k``'s lidar sees in range, one per obstacle (nearest first).
     """
 
     kind = "unicycle"
-    #: the target waits while a tracking VP's reference is this far from it (m)
+    #: the target waits while a tracking VP's reference is this far from its own target (m)
     MAX_GAP = 1.0
     #: ... and while every tracking robot's look-ahead point is this close to its VP (m)
     MAX_LAG = 0.1
@@ -618,18 +619,24 @@ class UnicycleTeam:
         x, y, _ = self.pose[k]
         (qx, qy), (tx, ty) = self.route.point(arc_near(self.route, (x, y), self.s))
         left = tx * (y - qy) - ty * (x - qx)
-        n = len(self.names)
-        want = ((n - 1) / 2 - k) * self.D_f if self.shape == "line_abreast" else 0.0
-        return abs(left - want)
+        return abs(left - self.place(k)[1])
 
     def _route_targets(self, tracking: list[bool], refs: list, dt: float) -> tuple[list, list]:
-        """The common target and its velocity (for every VP); it advances only while
-        every tracking VP's reference keeps up (within ``MAX_GAP``) and every tracking
-        robot keeps up with its VP (look-ahead point within ``MAX_LAG``)."""
+        """Each VP's target and its velocity: the group's target ``T``, offset to the
+        place of what the VP tracks (:meth:`place`; a formation's centre tracks the mean
+        place of its members, which is ``T`` itself for a formation of the whole group;
+        a VP outside a formation, in B2 or B3, tracks its own place, not ``T``: the rear
+        of a long column would otherwise be pulled forward into the UGVs ahead of it
+        while ``T`` waits for it).  ``T`` advances only while every tracking VP's
+        reference keeps up with its target (within ``MAX_GAP``) and every tracking robot
+        keeps up with its VP (look-ahead point within ``MAX_LAG``)."""
         n = len(self.names)
         if self.route is None or not any(tracking):
             return list(self.vp), [(0.0, 0.0)] * n
-        gap = max(math.dist(self.target, refs[k]) for k in range(n) if tracking[k])
+        offs = [self._offset(k) for k in range(n)]
+        s, route = self.s, self.route
+        want = [self._at(s, offs[k]) if tracking[k] else None for k in range(n)]
+        gap = max(math.dist(want[k], refs[k]) for k in range(n) if tracking[k])
         ell = self.tracker.lookahead
         lag = max(
             math.hypot(x + ell * math.cos(q) - self.vp[k][0], y + ell * math.sin(q) - self.vp[k][1])
@@ -638,13 +645,55 @@ class UnicycleTeam:
         )
         ok = gap < self.MAX_GAP and lag < self.MAX_LAG
         if ok:
-            self.s = min(self.s + self.speed * dt, self.route.length)
-        self.target, tan = self.route.point(self.s)
+            self.s = min(self.s + self.speed * dt, route.length)
+        self.target, tan = route.point(self.s)
         if any(tan):
             self.tangent = tan
-        going = ok and self.s < self.route.length
-        tv = (self.speed * tan[0], self.speed * tan[1]) if going else (0.0, 0.0)
-        return [self.target] * n, [tv] * n
+        going = ok and self.s < route.length
+        targets, tvel = [], []
+        for k in range(n):
+            if offs[k] == (0.0, 0.0):
+                pt, tk = self.target, tan
+            else:
+                pt, tk = self._at(self.s, offs[k], with_tangent=True)
+            targets.append(pt)
+            tvel.append((self.speed * tk[0], self.speed * tk[1]) if going else (0.0, 0.0))
+        return targets, tvel
+
+    def place(self, k: int) -> tuple[float, float]:
+        """Member ``k``'s place in the group relative to ``T``: ``(along, left)`` in
+        metres, ``D_f`` apart in the group's order (a column along the route, the first
+        member ahead; a line abreast across it, the first member on the left); the
+        places' mean is ``T``.
+
+        Parameters
+        ----------
+        k : int
+            Index of the UGV in the group.
+        """
+        rank = (len(self.names) - 1) / 2 - k
+        if self.shape == "line_abreast":  # (the offset cross_track measures too)
+            return (0.0, rank * self.D_f)
+        return (rank * self.D_f, 0.0)
+
+    def _offset(self, k: int) -> tuple[float, float]:
+        """The place of VP ``k``'s reference: the mean place of its formation's members
+        (its own outside a formation; (0, 0), ``T``, for the whole group)."""
+        g = self._members[k]
+        if len(g) == len(self.names):
+            return (0.0, 0.0)
+        ps = [self.place(j) for j in g]
+        return (sum(q[0] for q in ps) / len(g), sum(q[1] for q in ps) / len(g))
+
+    def _at(self, s: float, off: tuple[float, float], with_tangent: bool = False):
+        """The point ``off`` = (along, left) from arc ``s`` of the route, along it and
+        then across its tangent at ``s`` (clipped to the route's ends), and with
+        ``with_tangent`` the route's tangent there."""
+        (qx, qy), t = self.route.point(s + off[0])
+        if off[1]:
+            (_, _), t0 = self.route.point(s)
+            qx, qy = qx - t0[1] * off[1], qy + t0[0] * off[1]
+        return ((qx, qy), t) if with_tangent else (qx, qy)
 
     def _own_tangents(self, tvel: list, detour: list[bool]) -> None:
         """The target's velocity feeds each VP forward along the route's tangent at the
