@@ -30,6 +30,10 @@ Usage::
     python benchmarks/simulation.py --no-team --no-groups
     python benchmarks/simulation.py --profile    # with the PyBullet share
 
+The timed processes run with hshc's bytecode written beforehand (``compileall``) and
+without ``PYTHONDONTWRITEBYTECODE``, as an installed copy runs; with that variable set
+(as in this sandbox) every process compiles hshc's modules again, 0.3-0.5 s of each row.
+
 Wall times vary with machine load; run on an otherwise idle machine.
 """
 
@@ -165,6 +169,24 @@ runpy.run_module("hshc.cli", run_name="__main__")
 """
 
 
+def child_env() -> dict[str, str]:
+    """The environment of the timed processes: this one's, without
+    ``PYTHONDONTWRITEBYTECODE`` (a sandbox's setting: with it every run compiles hshc's
+    modules again, about 0.3-0.5 s, which no installed copy does)."""
+    return {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+
+
+def compile_package() -> None:
+    """Write hshc's bytecode once before the timed runs (what ``pip install`` and a first
+    run of an editable install leave behind)."""
+    subprocess.run(
+        [sys.executable, "-m", "compileall", "-q", str(ROOT / "hshc")],
+        check=True,
+        env=child_env(),
+        stdout=subprocess.DEVNULL,
+    )
+
+
 def run(path: Path, plots: bool, profile: bool = False, extra: tuple[str, ...] = ()) -> dict:
     """Time ``hshc simulate`` as a user runs it: one fresh process, wall clock outside
     (supervisors synthesized and verified in process, as by default)."""
@@ -175,7 +197,7 @@ def run(path: Path, plots: bool, profile: bool = False, extra: tuple[str, ...] =
         cmd = [*head, "simulate", str(path), "--out", str(out), *extra]
         if not plots:
             cmd.append("--no-plots")
-        env = {**os.environ, "HSHC_BENCH_PROFILE": str(prof)}
+        env = {**child_env(), "HSHC_BENCH_PROFILE": str(prof)}
         log = Path(tmp) / "stderr.txt"
         with log.open("wb") as err:  # a file, not a pipe: a full pipe would block the run
             t0 = time.perf_counter()
@@ -252,6 +274,7 @@ def main() -> None:
     )
     print("|---|---|---|---|---|---|---|---|---|---|---|---|" + "---|" * (5 * a.profile))
     print(f"<!-- load average at start: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores -->")
+    compile_package()
     with tempfile.TemporaryDirectory() as tmp:
         for hz in a.physics_hz:
             for c in a.cases:

@@ -790,18 +790,28 @@ class UnicycleTeam:
             return [(i, j, b if j > i else (-b[0], -b[1])) for i, j in form]
         out = []
         half = self.D_f / 2
+        mids: dict[tuple[int, ...], float] = {}  # per formation: its centre's arc
+        chords: dict[tuple[tuple[int, ...], int], tuple[float, float]] = {}  # per pair
         for i, j in form:
             g, lo = self._members[i], min(i, j)
-            m = ((len(g) - 1) / 2 - g.index(lo) - 0.5) * self.D_f if lo in g else 0.0
-            b = (tx, ty)
-            if self.route is not None:  # the chord between the pair's places on the route
-                c = (sum(self.vp[q][0] for q in g) / len(g), sum(self.vp[q][1] for q in g) / len(g))
-                mid = arc_near(self.route, c, self.s) + m  # where the formation is, not T
-                (ax, ay), _ = self.route.point(mid + half)
-                (cx, cy), _ = self.route.point(mid - half)
-                n = math.hypot(ax - cx, ay - cy)
-                if n > 1e-6:
-                    b = ((ax - cx) / n, (ay - cy) / n)
+            b = chords.get((g, lo))
+            if b is None:
+                b = (tx, ty)
+                if self.route is not None:  # the chord between the pair's places
+                    m = ((len(g) - 1) / 2 - g.index(lo) - 0.5) * self.D_f if lo in g else 0.0
+                    if g not in mids:  # where the formation is, not T
+                        c = (
+                            sum(self.vp[q][0] for q in g) / len(g),
+                            sum(self.vp[q][1] for q in g) / len(g),
+                        )
+                        mids[g] = arc_near(self.route, c, self.s)
+                    mid = mids[g] + m
+                    (ax, ay), _ = self.route.point(mid + half)
+                    (cx, cy), _ = self.route.point(mid - half)
+                    n = math.hypot(ax - cx, ay - cy)
+                    if n > 1e-6:
+                        b = ((ax - cx) / n, (ay - cy) / n)
+                chords[(g, lo)] = b
             out.append((i, j, b if j > i else (-b[0], -b[1])))
         return out
 
