@@ -635,8 +635,7 @@ class UnicycleTeam:
             return list(self.vp), [(0.0, 0.0)] * n
         offs = [self._offset(k) for k in range(n)]
         s, route = self.s, self.route
-        want = [self._at(s, offs[k]) if tracking[k] else None for k in range(n)]
-        gap = max(math.dist(want[k], refs[k]) for k in range(n) if tracking[k])
+        gap = max(math.dist(self._at(s, offs[k]), refs[k]) for k in range(n) if tracking[k])
         ell = self.tracker.lookahead
         lag = max(
             math.hypot(x + ell * math.cos(q) - self.vp[k][0], y + ell * math.sin(q) - self.vp[k][1])
@@ -689,9 +688,11 @@ class UnicycleTeam:
         """The point ``off`` = (along, left) from arc ``s`` of the route, along it and
         then across its tangent at ``s`` (clipped to the route's ends), and with
         ``with_tangent`` the route's tangent there."""
-        (qx, qy), t = self.route.point(s + off[0])
+        route = self.route
+        assert route is not None  # called only with a route
+        (qx, qy), t = route.point(s + off[0])
         if off[1]:
-            (_, _), t0 = self.route.point(s)
+            (_, _), t0 = route.point(s)
             qx, qy = qx - t0[1] * off[1], qy + t0[0] * off[1]
         return ((qx, qy), t) if with_tangent else (qx, qy)
 
@@ -794,8 +795,10 @@ class UnicycleTeam:
         chords: dict[tuple[tuple[int, ...], int], tuple[float, float]] = {}  # per pair
         for i, j in form:
             g, lo = self._members[i], min(i, j)
-            b = chords.get((g, lo))
-            if b is None:
+            known = chords.get((g, lo))
+            if known is not None:
+                b = known
+            else:
                 b = (tx, ty)
                 if self.route is not None:  # the chord between the pair's places
                     m = ((len(g) - 1) / 2 - g.index(lo) - 0.5) * self.D_f if lo in g else 0.0
