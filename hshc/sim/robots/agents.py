@@ -625,9 +625,9 @@ class UnicycleTeam:
         """Each VP's target and its velocity: the group's target ``T``, offset to the
         place of what the VP tracks (:meth:`place`; a formation's centre tracks the mean
         place of its members, which is ``T`` itself for a formation of the whole group;
-        a VP outside a formation, in B2 or B3, tracks its own place, not ``T``: the rear
-        of a long column would otherwise be pulled forward into the UGVs ahead of it
-        while ``T`` waits for it).  ``T`` advances only while every tracking VP's
+        a VP outside a formation, navigating alone or avoiding, tracks its own place,
+        not ``T``: the rear of a long column would otherwise be pulled forward into the
+        UGVs ahead of it while ``T`` waits for it).  ``T`` advances only while every tracking VP's
         reference keeps up with its target (within ``MAX_GAP``) and every tracking robot
         keeps up with its VP (look-ahead point within ``MAX_LAG``)."""
         n = len(self.names)
