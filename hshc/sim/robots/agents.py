@@ -409,6 +409,22 @@ class UnicycleTeam:
         self.stuck = [False] * n
         #: the wheels were stuck during the last physics steps (what the drive reports)
         self.stalled = [False] * n
+        self._init_mission(f, mission, n)
+        self._stopped = False
+        #: formation graph: UGV k and k+1 (Sec. 2.2's desired distances)
+        self.chain = [[abs(i - j) == 1 for j in range(n)] for i in range(n)]
+        self.target: tuple[float, ...] = tuple(self.vp[0])
+        self._members: list[tuple[int, ...]] = [(k,) for k in range(n)]
+        self._centres = self._formation_centres()
+        self.tangent: tuple[float, ...] = (1.0, 0.0)
+        #: j in N_i of the connectivity graph (hshc.sim.world.network): u^f pulls only over links
+        self.links = [[i != j for j in range(n)] for i in range(n)]
+        #: progress while avoiding, and detours (``route.*`` sources, ``route.replan``)
+        self.recovery = RouteRecovery(n, prm.get("obstacle_range", 1.0), self.MAX_GAP)
+
+    def _init_mission(self, f, mission, n: int) -> None:
+        """The group's mission state: its map and route (none yet), speed, shape and
+        waypoints, the planner's clearance, and the target's arc on the route."""
         self.map: OccupancyGrid | None = None
         self.route: ScalarPathFollower | None = None
         self.planned: np.ndarray | None = None
@@ -431,17 +447,6 @@ class UnicycleTeam:
         self._s0 = 0.0  # arc length driven before the current route (replans)
         #: indices into ``waypoints`` of the current route's waypoints (``reached``'s order)
         self._wp: list[int] = list(range(len(self.waypoints)))
-        self._stopped = False
-        #: formation graph: UGV k and k+1 (Sec. 2.2's desired distances)
-        self.chain = [[abs(i - j) == 1 for j in range(n)] for i in range(n)]
-        self.target: tuple[float, ...] = tuple(self.vp[0])
-        self._members: list[tuple[int, ...]] = [(k,) for k in range(n)]
-        self._centres = self._formation_centres()
-        self.tangent: tuple[float, ...] = (1.0, 0.0)
-        #: j in N_i of the connectivity graph (hshc.sim.world.network): u^f pulls only over links
-        self.links = [[i != j for j in range(n)] for i in range(n)]
-        #: progress while avoiding, and detours (``route.*`` sources, ``route.replan``)
-        self.recovery = RouteRecovery(n, prm.get("obstacle_range", 1.0), self.MAX_GAP)
 
     def read(self, drifts: Sequence[tuple[float, float]] | None = None) -> None:
         """Read every body's pose and velocity from PyBullet, as each odometry sees it

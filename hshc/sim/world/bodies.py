@@ -109,6 +109,43 @@ class Quadrotor:
         p.applyExternalTorque(self.id, -1, self._torque, p.LINK_FRAME, physicsClientId=self.client)
 
 
+def _diffdrive_shapes(client: int, r: float, b: float, color) -> tuple[int, ...]:
+    """Collision and visual shapes of a :class:`DiffDrive`: the chassis box, the wheel
+    cylinders (radius ``r``, track ``b``) and the caster sphere (radius ``r / 2``)."""
+    half = [0.25, 0.5 * b - 0.04, 0.06]
+    body_col = p.createCollisionShape(
+        p.GEOM_BOX,
+        halfExtents=half,
+        collisionFramePosition=[-0.05, 0, 0.04],
+        physicsClientId=client,
+    )
+    body_vis = p.createVisualShape(
+        p.GEOM_BOX,
+        halfExtents=half,
+        rgbaColor=list(color),
+        visualFramePosition=[-0.05, 0, 0.04],
+        physicsClientId=client,
+    )
+    wq = p.getQuaternionFromEuler([math.pi / 2, 0, 0])
+    wheel_col = p.createCollisionShape(
+        p.GEOM_CYLINDER,
+        radius=r,
+        height=0.04,
+        collisionFrameOrientation=wq,
+        physicsClientId=client,
+    )
+    wheel_vis = p.createVisualShape(
+        p.GEOM_CYLINDER,
+        radius=r,
+        length=0.04,
+        rgbaColor=[0.1, 0.1, 0.1, 1],
+        visualFrameOrientation=wq,
+        physicsClientId=client,
+    )
+    caster_col = p.createCollisionShape(p.GEOM_SPHERE, radius=0.5 * r, physicsClientId=client)
+    return body_col, body_vis, wheel_col, wheel_vis, caster_col
+
+
 class DiffDrive:
     """A two-wheel differential-drive body with a frictionless rear caster.
 
@@ -127,38 +164,10 @@ class DiffDrive:
     def __init__(self, client: int, params: DiffDriveParams, pose, color=(0.1, 0.3, 0.9, 1)):
         self.client, self.params = client, params
         r, b = params.wheel_radius, params.track
-        half = [0.25, 0.5 * b - 0.04, 0.06]
-        body_col = p.createCollisionShape(
-            p.GEOM_BOX,
-            halfExtents=half,
-            collisionFramePosition=[-0.05, 0, 0.04],
-            physicsClientId=client,
-        )
-        body_vis = p.createVisualShape(
-            p.GEOM_BOX,
-            halfExtents=half,
-            rgbaColor=list(color),
-            visualFramePosition=[-0.05, 0, 0.04],
-            physicsClientId=client,
-        )
-        wq = p.getQuaternionFromEuler([math.pi / 2, 0, 0])
-        wheel_col = p.createCollisionShape(
-            p.GEOM_CYLINDER,
-            radius=r,
-            height=0.04,
-            collisionFrameOrientation=wq,
-            physicsClientId=client,
-        )
-        wheel_vis = p.createVisualShape(
-            p.GEOM_CYLINDER,
-            radius=r,
-            length=0.04,
-            rgbaColor=[0.1, 0.1, 0.1, 1],
-            visualFrameOrientation=wq,
-            physicsClientId=client,
+        body_col, body_vis, wheel_col, wheel_vis, caster_col = _diffdrive_shapes(
+            client, r, b, color
         )
         cr = 0.5 * r
-        caster_col = p.createCollisionShape(p.GEOM_SPHERE, radius=cr, physicsClientId=client)
         x, y, psi = (float(v) for v in pose)
         self.id = p.createMultiBody(
             baseMass=4.0,
