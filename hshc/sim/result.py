@@ -332,33 +332,45 @@ def summarize(scn, rt: Runtime, res: RunResult, log: RunLog, info: RunInfo) -> d
     log : RunLog
     info : RunInfo
     """
-    stats, mode_time, events_per = log.stats, log.mode_time, log.events_per
-    done_at, end_reason, band = log.done_at, log.end_reason, info.band
-    sim_time, wall, seed = info.sim_time, info.wall, info.seed
-    supervision, executive = info.supervision, info.executive
-    names = res.robots
-    form = _stat(stats.formation, band)
-    form["band_m"] = list(band)
-    d = np.array(stats.formation, float)
-    mid = (band[0] + band[1]) / 2
-    form["error_rms_m"] = round(float(np.sqrt(np.mean((d - mid) ** 2))), 4) if len(d) else None
-    form["all_driving"] = _stat(stats.driving, band)
-    spec_log = rt.specs.log
+    stats, mode_time, events_per, done_at = log.stats, log.mode_time, log.events_per, log.done_at
+    sim_time, wall, names = info.sim_time, info.wall, res.robots
     return {
         "scenario": scn.name,
-        "seed": seed,
-        "supervision": "on" if supervision else "off",
+        "seed": info.seed,
+        "supervision": "on" if info.supervision else "off",
         "supervisors": [a.name for a in rt.bank.automata],
-        "executive": executive,
+        "executive": info.executive,
         "sim_time_s": sim_time,
         "wall_time_s": round(wall, 3),
         "real_time_factor": round(sim_time / wall, 2) if wall > 0 else None,
         "physics_hz": scn.file.rates.physics_hz,
         "control_hz": scn.file.rates.control_hz,
         "mission_complete": done_at is not None,
-        "end_reason": end_reason,
+        "end_reason": log.end_reason,
         "mission_time_s": None if done_at is None else round(done_at, 6),
         "unfinished": [] if done_at is not None else unfinished(rt, res),
+        **_safety(rt, stats, names),
+        "events_total": len(res.trace),
+        # events of the fault subplants (the kind "fault": hshc.sim.scenario.attached_hosts)
+        "fault_events": sum(1 for _t, r, _s, _e in res.trace if res.kinds.get(r) == "fault"),
+        "events": {n: dict(sorted(events_per[n].items())) for n in names},
+        "mode_entries": _mode_entries(res.trace, res.initial_modes),
+        "time_in_mode_s": {
+            n: {m: round(v, 6) for m, v in sorted(mode_time[n].items())} for n in names
+        },
+        "final_modes": {r.name: r.mode_name for r in rt.robots},
+        "supervisor_states": rt.bank.state_names(),
+        "formation": _formation(stats, info.band),
+        "tracking": _tracking(stats),
+        "network": _network_summary(scn, res, events_per),
+    }
+
+
+def _safety(rt: Runtime, stats, names: list[str]) -> dict:
+    """The summary's contacts, monitor, specification and invariant violations, and
+    least distances."""
+    spec_log = rt.specs.log
+    return {
         "collisions": int(stats.collisions),
         "collision_log": [{"time": t, "bodies": [a, b]} for t, a, b in stats.contact_log[:200]],
         "monitor_violations": int(rt.monitor.violations),
@@ -383,24 +395,23 @@ def summarize(scn, rt: Runtime, res: RunResult, log: RunLog, info: RunInfo) -> d
             }
             for n in names
         },
-        "events_total": len(res.trace),
-        # events of the fault subplants (the kind "fault": hshc.sim.scenario.attached_hosts)
-        "fault_events": sum(1 for _t, r, _s, _e in res.trace if res.kinds.get(r) == "fault"),
-        "events": {n: dict(sorted(events_per[n].items())) for n in names},
-        "mode_entries": _mode_entries(res.trace, res.initial_modes),
-        "time_in_mode_s": {
-            n: {m: round(v, 6) for m, v in sorted(mode_time[n].items())} for n in names
-        },
-        "final_modes": {r.name: r.mode_name for r in rt.robots},
-        "supervisor_states": rt.bank.state_names(),
         "min_robot_robot_distance_m": None if math.isinf(stats.min_rr) else round(stats.min_rr, 4),
         "min_robot_obstacle_distance_m": None
         if math.isinf(stats.min_ro)
         else round(stats.min_ro, 4),
-        "formation": form,
-        "tracking": _tracking(stats),
-        "network": _network_summary(scn, res, events_per),
     }
+
+
+def _formation(stats, band: tuple[float, float]) -> dict:
+    """The summary's formation statistics: chain-pair distances in formation, their
+    error about the band's middle, and of every pair while both drive."""
+    form = _stat(stats.formation, band)
+    form["band_m"] = list(band)
+    d = np.array(stats.formation, float)
+    mid = (band[0] + band[1]) / 2
+    form["error_rms_m"] = round(float(np.sqrt(np.mean((d - mid) ** 2))), 4) if len(d) else None
+    form["all_driving"] = _stat(stats.driving, band)
+    return form
 
 
 def _network_summary(scn, res: RunResult, events_per: dict) -> dict:

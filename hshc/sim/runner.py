@@ -208,56 +208,84 @@ def simulate(
     ----------
     scn : Scenario
         From :func:`hshc.sim.scenario.load_scenario`.
-    gui : bool
-        Open a PyBullet window (the run stays deterministic).
-    gif : bool
-        Render offscreen frames (5 per simulated second) for an animation.
+    gui, gif : bool
+        Open a PyBullet window (still deterministic); render 5 offscreen frames a second.
     seed : int, optional
-        Overrides the scenario's seed (sensor noise, and the random executive).
+        Overrides the scenario's seed (sensor noise, the random executive).
     supervisors : sequence of Automaton, optional
         Default: synthesized in process from the scenario's system.
     max_time : float, optional
-        Stop earlier than ``mission.max_time`` (short test runs).
-    progress : callable, optional
-        ``progress(sim_time, limit)`` after every simulated second.
-    inject : sequence of (time, robot, local event)
-        Events executed bypassing the executive (monitor tests).
+        Stop before ``mission.max_time``.
+    progress, inject : optional
+        ``progress(sim_time, limit)`` every simulated second; ``(time, robot, event)``
+        executed bypassing the executive (monitor tests).
     supervision : bool
-        False runs the plant alone: every controllable event is enabled (an ablation;
-        the specification monitor then measures what the supervisors prevent).
+        False: the plant alone, every controllable event enabled (an ablation).
     executive : {'priority', 'random'}
-        The generator's priority choice, or a seeded uniform choice among every enabled
-        controllable event the plant can take (a stress test).
+        The generators' priority choice, or a seeded uniform one (a stress test).
     bus : callable, optional
-        ``bus(bank)`` returns the bank the runtime asks instead of its in-process
-        :class:`SupervisorBank` (``hshc simulate --bus zenoh``:
-        :class:`hshc.deploy.bus.BusBank`); the closed-loop monitor keeps the in-process
-        supervisors.
+        ``bus(bank)``: the bank the runtime asks instead (``--bus zenoh``).
     distributed : bool
-        Run the supervisors localized, one local controller per robot, the events
-        passed as messages over the radio graph (``hshc simulate --supervisors local``,
-        :mod:`hshc.sim.loop.distributed`); synthesized and localized in process
-        (:func:`localized_supervisors`).  The messages are in ``res.messages`` and
-        counted in ``summary["distributed"]``.
+        One local controller per robot, events as radio messages
+        (``--supervisors local``, :mod:`hshc.sim.loop.distributed`).
 
     Raises
     ------
     SimError
-        A supervisor is empty (no supervised behaviour exists), an unknown executive,
-        or ``distributed`` with supervisors given, supervision off or a bus.
+        An empty supervisor, an unknown executive, or ``distributed`` with supervisors
+        given, supervision off or a bus.
     """
     wall0 = _time.perf_counter()
+    run_seed = scn.file.seed if seed is None else seed
+    sups, locs = _checked_supervisors(scn, supervisors, supervision, distributed, bus, executive)
+    rt, dbank, hosts, specs = _runtime(scn, sups, locs, executive, run_seed, bus)
+    res, sim, faults = _execute(scn, rt, hosts, run_seed, max_time, gui, gif, progress, inject)
+    wall = _time.perf_counter() - wall0
+    res.supervisors, res.specs = list(sups), specs
+    first = sim.fleet.groups[0] if sim.fleet.groups else None
+    band = first.band if first is not None else (0.0, 0.0)
+    info = RunInfo(res.summary["sim_time_s"], wall, run_seed, supervision, executive, band)
+    _summary(res, scn, sim, rt, info, faults, dbank)
+    return res
+
+
+def _execute(scn: Scenario, rt, hosts, run_seed: int, max_time, gui, gif, progress, inject):
+    """Build the world and the fault plan, run the loop, close the world: the result
+    (before its summary), the simulation and the faults."""
     f = scn.file
-    run_seed = f.seed if seed is None else seed
+    limit = min(f.mission.max_time, max_time if max_time is not None else math.inf)
+    bodies = [n for n in scn.system.instances if n not in hosts]
+    faults = FaultPlan(f.faults, bodies, run_seed, limit)
+    world = World(orchard_obstacles(f), f.rates.physics_hz, gui, f.rates.solver_iterations)
+    try:
+        sim = Simulation(
+            scn, world, rt, faults, hosts, np.random.default_rng(run_seed), run_seed, inject
+        )
+        hooks = _hooks(sim, f, gif, gui, progress, limit)
+        res = _result(scn, sim, run(sim, limit, f.mission.end_hold, f.mission.stall_time, hooks))
+    finally:
+        world.close()
+    return res, sim, faults
+
+
+def _checked_supervisors(scn: Scenario, given, supervision, distributed, bus, executive):
+    """:func:`_supervisors` after checking the executive's name; refuses an empty one."""
     if executive not in EXECUTIVE_NAMES:
         raise SimError(f"unknown executive {executive!r} (choose: {', '.join(EXECUTIVE_NAMES)})")
-    sups, locs = _supervisors(scn, supervisors, supervision, distributed, bus)
+    sups, locs = _supervisors(scn, given, supervision, distributed, bus)
     empty = [s.name for s in sups if isinstance(s, Automaton) and s.is_empty]
     if empty:
         raise SimError(
             f"supervisor {empty[0]} is empty: no behaviour of the team satisfies its "
             "specification, so there is nothing to run (see hshc synth's report)"
         )
+    return sups, locs
+
+
+def _runtime(scn: Scenario, sups, locs, executive: str, run_seed: int, bus):
+    """The run's runtime (robots, supervisors, specification monitor, executive), with
+    its bank on the bus or distributed; also the distributed bank, the hosts and the
+    specifications."""
     system = scn.system
     hosts = attached_hosts(system)
     specs = [s.automaton.renamed(s.name) for s in system.specs]
@@ -268,33 +296,7 @@ def simulate(
     dbank = _distributed(scn, sups, locs, run_seed) if locs is not None else None
     if dbank is not None:  # issue 27: each robot its local controllers, events as messages
         rt.bank = dbank  # type: ignore[assignment]
-    bodies = [n for n in system.instances if n not in hosts]
-    limit = min(f.mission.max_time, max_time if max_time is not None else math.inf)
-    faults = FaultPlan(f.faults, bodies, run_seed, limit)
-    obstacles = orchard_obstacles(f)
-    world = World(obstacles, f.rates.physics_hz, gui, f.rates.solver_iterations)
-    try:
-        sim = Simulation(
-            scn, world, rt, faults, hosts, np.random.default_rng(run_seed), run_seed, inject
-        )
-        hooks = _hooks(sim, f, gif, gui, progress, limit)
-        ticks = run(sim, limit, f.mission.end_hold, f.mission.stall_time, hooks)
-        res = _result(scn, sim, ticks)
-    finally:
-        world.close()
-    wall = _time.perf_counter() - wall0
-    res.supervisors, res.specs = list(sups), specs
-    first = sim.fleet.groups[0] if sim.fleet.groups else None
-    info = RunInfo(
-        res.summary["sim_time_s"],
-        wall,
-        run_seed,
-        supervision,
-        executive,
-        first.band if first is not None else (0.0, 0.0),
-    )
-    _summary(res, scn, sim, rt, info, faults, dbank)
-    return res
+    return rt, dbank, hosts, specs
 
 
 def _robots(scn: Scenario, hosts: dict[str, str]) -> list[HybridRobot]:

@@ -228,21 +228,10 @@ def _limits(res: RunResult, margin: float = 0.5) -> tuple[float, float, float, f
     return float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])
 
 
-def plot_trajectories(res: RunResult):
-    """Top view: orchard, cubes, the UAV's survey, the planned UGV path, trajectories.
-
-    The legend (robots, trees, cubes, plans) sits outside the axes, and the limits hold
-    every trajectory, so nothing of the scene is covered or clipped.
-
-    Parameters
-    ----------
-    res : RunResult
-        The run's result.
-    """
-    plt = _plt()
+def _draw_scene(ax, res: RunResult) -> None:
+    """The orchard's canopies and trunks and the cubes, labelled once each."""
     from matplotlib.patches import Circle, Polygon
 
-    fig, ax = plt.subplots(figsize=(9.0, 6.0), layout="constrained")
     o = res.obstacles
     for k, (x, y) in enumerate(o.trunks):
         first = k == 0
@@ -269,6 +258,21 @@ def plot_trajectories(res: RunResult):
             for a, b in ((-h, -h), (h, -h), (h, h), (-h, h))
         ]
         ax.add_patch(Polygon(pts, color="goldenrod", label="cube (obstacle)" if k == 0 else None))
+
+
+def plot_trajectories(res: RunResult):
+    """Top view: orchard, cubes, the UAV's survey, the planned UGV path, trajectories.
+
+    The legend (robots, trees, cubes, plans) sits outside the axes, and the limits hold
+    every trajectory, so nothing of the scene is covered or clipped.
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
+    """
+    fig, ax = _plt().subplots(figsize=(9.0, 6.0), layout="constrained")
+    _draw_scene(ax, res)
     flights, drives = _routes(res)
     for k, fr in enumerate(flights):
         label = "UAV survey (planned)" if k == 0 else None
@@ -510,22 +514,10 @@ def _obstacle_outlines(ax, res: RunResult) -> None:
         )
 
 
-def plot_map(res: RunResult):
-    """``map.png``: the occupancy map the whole team holds at the end.
-
-    The map (every robot's scans, merged over the links) is drawn as cells over the true
-    obstacles; the cubes' footprint cells the map missed are marked.
-
-    Parameters
-    ----------
-    res : RunResult
-        The run's result.
-    """
-    plt = _plt()
+def _draw_cells(ax, res: RunResult) -> None:
+    """The team's occupancy map as grey cells."""
     from matplotlib.colors import ListedColormap
-    from matplotlib.patches import Patch
 
-    fig, ax = plt.subplots(figsize=(9.0, 6.0), layout="constrained")
     occ = res.map_occupied
     h = res.map_resolution
     x0, y0 = res.map_origin
@@ -540,8 +532,11 @@ def plot_map(res: RunResult):
             vmin=0,
             vmax=1,
         )
-    _obstacle_outlines(ax, res)
-    m = res.summary.get("map", {})
+
+
+def _draw_missed(ax, res: RunResult) -> None:
+    """The cubes' footprint cells the team's map does not hold, as red crosses."""
+    occ, h = res.map_occupied, res.map_resolution
     fp = res.footprint
     if fp is not None and len(fp) and occ is not None:
         miss = fp[~occ[fp[:, 0], fp[:, 1]]]
@@ -556,6 +551,27 @@ def plot_map(res: RunResult):
                 mew=0.8,
                 label="cube footprint cell not mapped",
             )
+
+
+def plot_map(res: RunResult):
+    """``map.png``: the occupancy map the whole team holds at the end.
+
+    The map (every robot's scans, merged over the links) is drawn as cells over the true
+    obstacles; the cubes' footprint cells the map missed are marked.
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
+    """
+    from matplotlib.patches import Patch
+
+    fig, ax = _plt().subplots(figsize=(9.0, 6.0), layout="constrained")
+    _draw_cells(ax, res)
+    h = res.map_resolution
+    _obstacle_outlines(ax, res)
+    m = res.summary.get("map", {})
+    _draw_missed(ax, res)
     handles, labels = ax.get_legend_handles_labels()
     handles.insert(0, Patch(color="0.25", label=f"occupied cell ({h:g} m)"))
     ax.set_xlim(res.bounds[0], res.bounds[2])
@@ -624,40 +640,10 @@ def _link_intervals(res: RunResult, end: float) -> dict[str, list]:
     return out
 
 
-def plot_comm(res: RunResult):
-    """``comm.png``: the connectivity graph over time.
-
-    Every pair's radio link (top; in a team of more than :data:`COMM_PAIRS_MAX` pairs,
-    every robot's multi-hop path to the UAV), the number of connected components
-    (bottom), and the events the network raised (the models' events whose guards read
-    ``network.connected``) as markers.
-
-    Parameters
-    ----------
-    res : RunResult
-        The run's result.
-    """
-    plt = _plt()
+def _draw_components(bottom, res: RunResult, end: float) -> None:
+    """The number of connected components of the radio graph over time."""
     from hshc.sim.world.network import component_count
 
-    end = float(res.summary.get("sim_time_s", res.telemetry[-1][0] if res.telemetry else 1.0))
-    links = _link_intervals(res, end)
-    fig, (top, bottom) = plt.subplots(
-        2,
-        1,
-        figsize=(8, 2.0 + 0.35 * len(links) + 1.8),
-        sharex=True,
-        layout="constrained",
-        gridspec_kw={"height_ratios": [max(1.0, 0.35 * len(links)), 1.6]},
-    )
-    what = "path to the UAV" if any(" reaches " in r for r in links) else "link up"
-    for i, spans in enumerate(links.values()):
-        top.broken_barh(
-            spans, (i - 0.35, 0.7), color="tab:blue", alpha=0.7, label=what if i == 0 else None
-        )
-    top.set_yticks(range(len(links)), list(links), fontsize=7)
-    top.set_ylim(-0.7, max(len(links), 1) - 0.3)
-    top.grid(alpha=0.3, axis="x")
     nodes = [n for n in res.robots if res.kinds[n] != "fault"]
     ts, counts = [], []
     for t, edges in res.comm_log:
@@ -677,6 +663,11 @@ def plot_comm(res: RunResult):
     bottom.set_ylabel("components")
     bottom.set_xlabel("time (s)")
     bottom.grid(alpha=0.3)
+
+
+def _draw_network_events(top, bottom, res: RunResult) -> None:
+    """The events the network raised, as vertical lines on both axes (one style per
+    event, labelled once per robot and event)."""
     styles = ["-", "--", ":", "-."]
     kinds: list[str] = []
     for t, r, _s, e in res.trace:
@@ -692,6 +683,42 @@ def plot_comm(res: RunResult):
                     ls=styles[kinds.index(e) % 4],
                     label=f"{r}: {e}" if first and ax is bottom else None,
                 )
+
+
+def plot_comm(res: RunResult):
+    """``comm.png``: the connectivity graph over time.
+
+    Every pair's radio link (top; in a team of more than :data:`COMM_PAIRS_MAX` pairs,
+    every robot's multi-hop path to the UAV), the number of connected components
+    (bottom), and the events the network raised (the models' events whose guards read
+    ``network.connected``) as markers.
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
+    """
+    plt = _plt()
+    end = float(res.summary.get("sim_time_s", res.telemetry[-1][0] if res.telemetry else 1.0))
+    links = _link_intervals(res, end)
+    fig, (top, bottom) = plt.subplots(
+        2,
+        1,
+        figsize=(8, 2.0 + 0.35 * len(links) + 1.8),
+        sharex=True,
+        layout="constrained",
+        gridspec_kw={"height_ratios": [max(1.0, 0.35 * len(links)), 1.6]},
+    )
+    what = "path to the UAV" if any(" reaches " in r for r in links) else "link up"
+    for i, spans in enumerate(links.values()):
+        top.broken_barh(
+            spans, (i - 0.35, 0.7), color="tab:blue", alpha=0.7, label=what if i == 0 else None
+        )
+    top.set_yticks(range(len(links)), list(links), fontsize=7)
+    top.set_ylim(-0.7, max(len(links), 1) - 0.3)
+    top.grid(alpha=0.3, axis="x")
+    _draw_components(bottom, res, end)
+    _draw_network_events(top, bottom, res)
     top.set_title(
         f"{res.scenario}: connectivity graph C over time "
         f"(radio range {res.summary.get('network', {}).get('range_m', '?')} m)"
@@ -983,41 +1010,9 @@ def _plot_helper(conn, parent_ends: list | None = None, parent: int | None = Non
         return
 
 
-def write_outputs(
-    res: RunResult,
-    out: str | Path,
-    plots: bool = True,
-    workers: PlotWorkers | None = None,
-    inputs: Iterable[Path] = (),
-    mcap: bool = False,
-    html: bool = False,
-    gif: bool = True,
-    mp4: bool = False,
-) -> list[Path]:
-    """Build every output in memory, then publish the whole set into ``out`` at once.
-
-    With ``workers`` the plots are drawn by those helper processes (same bytes).  With
-    ``mcap`` also ``run.mcap`` (:mod:`hshc.sim.outputs.recording`), with ``html`` also
-    ``replay.html`` (:mod:`hshc.sim.outputs.replay`).  The run's animation frames (if it rendered
-    any) become ``animation.gif`` unless ``gif`` is False, and ``animation.mp4`` with
-    ``mp4``.  No
-    output may replace one of ``inputs``; files an earlier run wrote into ``out`` and
-    this one does not are removed (see :func:`hshc.fsio.publish_set`).
-    Returns the paths written, in order.
-
-    Parameters
-    ----------
-    res : RunResult
-        The run's result.
-    out : str | Path
-    plots : bool, optional
-    workers : PlotWorkers | None, optional
-    inputs : Iterable[Path], optional
-    mcap : bool, optional
-    html : bool, optional
-    gif : bool, optional
-    mp4 : bool, optional
-    """
+def _tables_and_plots(res: RunResult, plots: bool, workers: PlotWorkers | None) -> dict:
+    """The CSV and JSON files and the PNG plots (drawn by ``workers`` while the tables
+    are written, when given)."""
     names = plots_for(res)
     pending = workers.submit(res, names) if plots and workers is not None else None
     files: dict[str, bytes] = {
@@ -1033,6 +1028,40 @@ def write_outputs(
         else:
             for name in names:
                 files[name] = _png(PLOTS[name](res))
+    return files
+
+
+def write_outputs(
+    res: RunResult,
+    out: str | Path,
+    plots: bool = True,
+    workers: PlotWorkers | None = None,
+    inputs: Iterable[Path] = (),
+    mcap: bool = False,
+    html: bool = False,
+    gif: bool = True,
+    mp4: bool = False,
+) -> list[Path]:
+    """Build every output in memory, then publish the whole set into ``out`` at once.
+
+    With ``workers`` the plots are drawn by those helper processes (same bytes); with
+    ``mcap`` also ``run.mcap`` (:mod:`hshc.sim.outputs.recording`), with ``html``
+    ``replay.html`` (:mod:`hshc.sim.outputs.replay`); the run's animation frames become
+    ``animation.gif`` (unless ``gif`` is False) and with ``mp4`` ``animation.mp4``.  No
+    output may replace one of ``inputs``; files an earlier run wrote into ``out`` and
+    this one does not are removed (:func:`hshc.fsio.publish_set`).  Returns the paths
+    written, in order.
+
+    Parameters
+    ----------
+    res : RunResult
+        The run's result.
+    out : str | Path
+    plots, mcap, html, gif, mp4 : bool, optional
+    workers : PlotWorkers | None, optional
+    inputs : Iterable[Path], optional
+    """
+    files = _tables_and_plots(res, plots, workers)
     if res.frames and gif:
         files["animation.gif"] = _gif(res.frames)
     if res.frames and mp4:

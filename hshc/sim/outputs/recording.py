@@ -287,17 +287,8 @@ ROBOT_RGB = {"uav": (0.84, 0.15, 0.16), "ugv": (0.12, 0.47, 0.71)}
 
 
 # ------------------------------------------------------------------ scene content
-def _scene(m, res: RunResult):
-    """The static world (t = 0) as one ``SceneUpdate``."""
-    up = m["SceneUpdate"]()
-    x0, y0, x1, y1 = res.bounds
-    o = res.obstacles
-    ground = up.entities.add(frame_id="world", id="ground")
-    c = ground.cubes.add()
-    c.pose.position.x, c.pose.position.y, c.pose.position.z = (x0 + x1) / 2, (y0 + y1) / 2, -0.01
-    c.pose.orientation.w = 1.0
-    c.size.x, c.size.y, c.size.z = x1 - x0, y1 - y0, 0.02
-    _rgba(c.color, 0.55, 0.62, 0.45)
+def _trees(up, o) -> None:
+    """The orchard's trunks (cylinders) and canopies (spheres) as one scene entity."""
     trees = up.entities.add(frame_id="world", id="trees")
     for (x, y), (cx, cy, cz) in zip(o.trunks, o.canopies, strict=True):
         cy_ = trees.cylinders.add()
@@ -313,6 +304,20 @@ def _scene(m, res: RunResult):
         s.pose.orientation.w = 1.0
         s.size.x = s.size.y = s.size.z = 2 * o.canopy_radius
         _rgba(s.color, 0.17, 0.63, 0.17, 0.5)
+
+
+def _scene(m, res: RunResult):
+    """The static world (t = 0) as one ``SceneUpdate``."""
+    up = m["SceneUpdate"]()
+    x0, y0, x1, y1 = res.bounds
+    o = res.obstacles
+    ground = up.entities.add(frame_id="world", id="ground")
+    c = ground.cubes.add()
+    c.pose.position.x, c.pose.position.y, c.pose.position.z = (x0 + x1) / 2, (y0 + y1) / 2, -0.01
+    c.pose.orientation.w = 1.0
+    c.size.x, c.size.y, c.size.z = x1 - x0, y1 - y0, 0.02
+    _rgba(c.color, 0.55, 0.62, 0.45)
+    _trees(up, o)
     cubes = up.entities.add(frame_id="world", id="cubes")
     for (x, y, yaw), size, h in zip(o.cubes, o.cube_sizes, o.heights(), strict=True):
         k = cubes.cubes.add()
@@ -417,70 +422,21 @@ def _discrete_messages(m, res: RunResult) -> Iterator[tuple[float, str, bytes]]:
     init, steps = supervisor_timeline(res)
     mode = dict(res.initial_modes)
     for name in res.robots:
-        yield (
-            0.0,
-            f"/{name}/state",
-            _json(
-                {
-                    "timestamp": _jstamp(0.0),
-                    "name": name,
-                    "state": mode[name],
-                    "previous": "",
-                    "event": "",
-                }
-            ),
-        )
+        yield 0.0, f"/{name}/state", _state(0.0, name, mode[name], "", "")
     for s, q in init.items():
-        yield (
-            0.0,
-            f"/supervisor/{s}/state",
-            _json({"timestamp": _jstamp(0.0), "name": s, "state": q, "previous": "", "event": ""}),
-        )
+        yield 0.0, f"/supervisor/{s}/state", _state(0.0, s, q, "", "")
     alphabets = {a.name: alphabet(a) for a in res.supervisors}
     before = dict(init)
     for (t, fz), step in zip(res.firings, steps, strict=True):
         t = float(t)
-        yield (
-            t,
-            f"/{fz.robot}/state",
-            _json(
-                {
-                    "timestamp": _jstamp(t),
-                    "name": fz.robot,
-                    "state": fz.mode,
-                    "previous": mode[fz.robot],
-                    "event": fz.event,
-                }
-            ),
-        )
+        yield t, f"/{fz.robot}/state", _state(t, fz.robot, fz.mode, mode[fz.robot], fz.event)
         mode[fz.robot] = fz.mode
         for s, q in step.states.items():
             if fz.team_event in alphabets[s]:
-                yield (
-                    t,
-                    f"/supervisor/{s}/state",
-                    _json(
-                        {
-                            "timestamp": _jstamp(t),
-                            "name": s,
-                            "state": q,
-                            "previous": before[s],
-                            "event": fz.team_event,
-                        }
-                    ),
-                )
+                msg = _state(t, s, q, before[s], fz.team_event)
+                yield t, f"/supervisor/{s}/state", msg
         before = dict(step.states)
-        kind = "controllable" if fz.controllable else "uncontrollable"
-        by = ", ".join(fz.deciders) if fz.deciders else "no supervisor"
-        verb = "enabled by" if fz.controllable else "tracked by"
-        log = m["Log"](
-            level=2,
-            name=fz.robot,
-            file=kind,
-            message=(f"{fz.robot}.{fz.event} [{fz.team_event}] -> {fz.mode} ({kind}; {verb} {by})"),
-        )
-        _stamp(log.timestamp, t)
-        yield t, "/events", log.SerializeToString()
+        yield t, "/events", _event_log(m, t, fz)
         yield (
             t,
             "/events/detail",
@@ -496,6 +452,28 @@ def _discrete_messages(m, res: RunResult) -> Iterator[tuple[float, str, bytes]]:
                 }
             ),
         )
+
+
+def _state(t: float, name: str, state: str, previous: str, event: str) -> bytes:
+    """A robot's or a supervisor's state message at ``t``."""
+    msg = {"timestamp": _jstamp(t), "name": name, "state": state}
+    msg["previous"], msg["event"] = previous, event
+    return _json(msg)
+
+
+def _event_log(m, t: float, fz) -> bytes:
+    """The foxglove Log record of one firing: who, what, and which supervisors decided."""
+    kind = "controllable" if fz.controllable else "uncontrollable"
+    by = ", ".join(fz.deciders) if fz.deciders else "no supervisor"
+    verb = "enabled by" if fz.controllable else "tracked by"
+    log = m["Log"](
+        level=2,
+        name=fz.robot,
+        file=kind,
+        message=(f"{fz.robot}.{fz.event} [{fz.team_event}] -> {fz.mode} ({kind}; {verb} {by})"),
+    )
+    _stamp(log.timestamp, t)
+    return log.SerializeToString()
 
 
 def _channels(m, res: RunResult) -> list[tuple[str, str, Any]]:

@@ -92,6 +92,27 @@ def _strip_ids(svg: str) -> str:
     return re.sub(r' id="(graph|node|edge)\d+"', "", svg)
 
 
+def _svg_edge(pos: list, a: int, b: int, evs: list[str]) -> str:
+    """One edge of :func:`_builtin_svg`: a line (a loop above the state for a
+    self-loop) from state ``a`` to ``b`` with its events."""
+    (x0, y0), (x1, y1) = pos[a], pos[b]
+    label = html.escape(", ".join(evs))
+    title = f"s{a}&#45;&gt;s{b}"
+    if a == b:
+        path = f'<circle cx="{x0:.1f}" cy="{y0 - 38:.1f}" r="14" fill="none" stroke="black"/>'
+        tx, ty = x0, y0 - 56
+    else:
+        path = (
+            f'<line x1="{x0:.1f}" y1="{y0:.1f}" x2="{x1:.1f}" y2="{y1:.1f}" '
+            'stroke="black" marker-end="url(#arrow)"/>'
+        )
+        tx, ty = x0 + 0.6 * (x1 - x0), y0 + 0.6 * (y1 - y0)
+    return (
+        f'<g class="edge"><title>{title}</title>{path}<text text-anchor="middle" '
+        f'x="{tx:.1f}" y="{ty:.1f}" font-size="10">{label}</text></g>'
+    )
+
+
 def _builtin_svg(A: Automaton) -> str:
     """States on a circle, one straight edge per (source, target) with its events.
 
@@ -116,23 +137,7 @@ def _builtin_svg(A: Automaton) -> str:
         f'viewBox="0 0 {2 * cx:.0f} {2 * cy:.0f}" xmlns="http://www.w3.org/2000/svg">',
         f'<g class="graph"><title>{html.escape(A.name)}</title>',
     ]
-    for (a, b), evs in sorted(edges.items()):
-        (x0, y0), (x1, y1) = pos[a], pos[b]
-        label = html.escape(", ".join(evs))
-        title = f"s{a}&#45;&gt;s{b}"
-        if a == b:
-            path = f'<circle cx="{x0:.1f}" cy="{y0 - 38:.1f}" r="14" fill="none" stroke="black"/>'
-            tx, ty = x0, y0 - 56
-        else:
-            path = (
-                f'<line x1="{x0:.1f}" y1="{y0:.1f}" x2="{x1:.1f}" y2="{y1:.1f}" '
-                'stroke="black" marker-end="url(#arrow)"/>'
-            )
-            tx, ty = x0 + 0.6 * (x1 - x0), y0 + 0.6 * (y1 - y0)
-        parts.append(
-            f'<g class="edge"><title>{title}</title>{path}<text text-anchor="middle" '
-            f'x="{tx:.1f}" y="{ty:.1f}" font-size="10">{label}</text></g>'
-        )
+    parts += [_svg_edge(pos, a, b, evs) for (a, b), evs in sorted(edges.items())]
     for i in range(A.n_states):
         x, y = pos[i]
         ring = (
