@@ -271,7 +271,8 @@ def plot_trajectories(res: RunResult):
     res : RunResult
         The run's result.
     """
-    fig, ax = _plt().subplots(figsize=(9.0, 6.0), layout="constrained")
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(9.0, 6.0), layout="constrained")
     _draw_scene(ax, res)
     flights, drives = _routes(res)
     for k, fr in enumerate(flights):
