@@ -2,10 +2,15 @@
 
 :class:`World` opens a physics client (``DIRECT`` by default, ``GUI`` on request), fixes
 the time step, disables real-time stepping and builds the static scenery of a
-:class:`~hshc.sim.scenario.Scenario` as *one* static compound body per obstacle kind
-(trunks, canopies, cubes), which keeps Bullet's broad phase cheap however many trees
-there are.  The geometry is also kept as numpy arrays (:class:`Obstacles`) for planning,
-plots and the exact distances of :mod:`hshc.sim.world.sensors`.
+:class:`~hshc.sim.scenario.Scenario`: static rigid bodies of a few neighbouring trees
+each (:func:`tree_chunks`) and one per cube.  A body's bounding box is then close to its
+trees, so Bullet's broad phase drops every robot-tree pair that is not close.  The
+scenery used to be one compound per kind, whose box covered the whole orchard: every
+robot overlapped it, and Bullet tested each robot's shapes against the compound's
+children on every step (about a third of each step's time with 20 UGVs, for the same
+contacts).  The geometry is also kept as numpy
+arrays (:class:`Obstacles`) for planning, plots and the exact distances of
+:mod:`hshc.sim.world.sensors`.
 """
 
 from __future__ import annotations
@@ -18,10 +23,12 @@ import numpy as np
 from hshc.sim._pb import pybullet as p
 from hshc.sim.errors import SimError
 
-__all__ = ["Obstacles", "World", "orchard_obstacles", "SimError", "COMPOUND_MAX"]
+__all__ = ["Obstacles", "World", "orchard_obstacles", "tree_chunks", "SimError"]
 
-#: Shapes of one static compound body (PyBullet's visual shape arrays take at most 16).
-COMPOUND_MAX = 16
+#: Trees of one static body (two shapes each; PyBullet's visual shape arrays take 16).
+CHUNK_TREES = 8
+#: Largest side (m) of the box of one body's trunks.
+CHUNK_SPAN = 8.0
 
 
 @dataclass(frozen=True)
@@ -92,6 +99,32 @@ def orchard_obstacles(scn) -> Obstacles:
     return Obstacles(trunks_a, tr, th, canopies, cr, cubes, sizes, heights)
 
 
+def tree_chunks(trunks: np.ndarray) -> list[list[int]]:
+    """Split the trees, in their order, into runs of neighbours for one body each.
+
+    A run takes the next tree while it keeps at most :data:`CHUNK_TREES` trees and its
+    trunks' bounding box at most :data:`CHUNK_SPAN` m on each side.  Bullet tests a robot
+    against a body's shapes whenever the robot is inside the body's bounding box, so a
+    body must be small; and every body costs a little on each step, so a body holds
+    several trees.
+
+    >>> tree_chunks(np.array([[0.0, 0.0], [4.0, 0.0], [8.0, 0.0], [12.0, 0.0], [0.0, 9.0]]))
+    [[0, 1, 2], [3], [4]]
+    """
+    chunks: list[list[int]] = []
+    lo = hi = np.zeros(2)
+    for i, xy in enumerate(np.asarray(trunks, float).reshape(-1, 2)):
+        if chunks and len(chunks[-1]) < CHUNK_TREES:
+            nlo, nhi = np.minimum(lo, xy), np.maximum(hi, xy)
+            if float(np.max(nhi - nlo)) <= CHUNK_SPAN:
+                chunks[-1].append(i)
+                lo, hi = nlo, nhi
+                continue
+        chunks.append([i])
+        lo = hi = xy
+    return chunks
+
+
 class World:
     """A PyBullet client with the static scene built.
 
@@ -139,22 +172,8 @@ class World:
         self.ground = p.createMultiBody(0, ground, gvis, physicsClientId=c)
         self.static_ids: list[int] = []
         o = obstacles
-        if len(o.trunks):
-            n = len(o.trunks)
-            pos = [[x, y, 0.5 * o.trunk_height] for x, y in o.trunks]
-            self._compound(
-                p.GEOM_CYLINDER,
-                pos,
-                [0.45, 0.3, 0.15, 1],
-                radii=[o.trunk_radius] * n,
-                lengths=[o.trunk_height] * n,
-            )
-            self._compound(
-                p.GEOM_SPHERE,
-                o.canopies.tolist(),
-                [0.15, 0.55, 0.15, 1],
-                radii=[o.canopy_radius] * n,
-            )
+        for trees in tree_chunks(o.trunks):
+            self._trees(trees)
         for (x, y, yaw), s, z in zip(o.cubes, o.cube_sizes, o.heights(), strict=True):
             h, hz = 0.5 * float(s), 0.5 * float(z)
             col = p.createCollisionShape(p.GEOM_BOX, halfExtents=[h, h, hz], physicsClientId=c)
@@ -162,28 +181,40 @@ class World:
                 p.GEOM_BOX, halfExtents=[h, h, hz], rgbaColor=[0.8, 0.6, 0.1, 1], physicsClientId=c
             )
             q = (0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2))
-            self.static_ids.append(p.createMultiBody(0, col, vis, [x, y, hz], q, physicsClientId=c))
+            self.static_ids.append(
+                p.createMultiBody(
+                    0, col, vis, [x, y, hz], q, useMaximalCoordinates=True, physicsClientId=c
+                )
+            )
 
-    def _compound(self, geom: int, positions: list, color: list, **kw) -> None:
-        c, n = self.client, len(positions)
-        # Bullet's visual shape arrays hold at most 16 shapes (pybullet 3.2: 17 crash the
-        # process in createVisualShapeArray): chunk so that any orchard size works.
-        for lo in range(0, n, COMPOUND_MAX):
-            sl = slice(lo, lo + COMPOUND_MAX)
-            part = {k: v[sl] for k, v in kw.items()}
-            m = len(positions[sl])
-            col = p.createCollisionShapeArray(
-                [geom] * m, collisionFramePositions=positions[sl], physicsClientId=c, **part
-            )
-            vkw = dict(part)
-            vis = p.createVisualShapeArray(
-                [geom] * m,
-                visualFramePositions=positions[sl],
-                rgbaColors=[color] * m,
-                physicsClientId=c,
-                **vkw,
-            )
-            self.static_ids.append(p.createMultiBody(0, col, vis, physicsClientId=c))
+    def _trees(self, trees: list[int]) -> None:
+        """Trees ``trees`` (indices into the obstacles) as one static rigid body: each
+        tree's trunk cylinder and canopy sphere."""
+        c, o = self.client, self.obstacles
+        geoms, pos, radii, lengths, colors = [], [], [], [], []
+        for i in trees:
+            x, y = o.trunks[i].tolist()
+            geoms += [p.GEOM_CYLINDER, p.GEOM_SPHERE]
+            pos += [[x, y, 0.5 * o.trunk_height], o.canopies[i].tolist()]
+            radii += [o.trunk_radius, o.canopy_radius]
+            lengths += [o.trunk_height, 0.0]
+            colors += [[0.45, 0.3, 0.15, 1], [0.15, 0.55, 0.15, 1]]
+        col = p.createCollisionShapeArray(
+            geoms, radii=radii, lengths=lengths, collisionFramePositions=pos, physicsClientId=c
+        )
+        vis = p.createVisualShapeArray(
+            geoms,
+            radii=radii,
+            lengths=lengths,
+            visualFramePositions=pos,
+            rgbaColors=colors,
+            physicsClientId=c,
+        )
+        # maximal coordinates: a static rigid body, which Bullet leaves out of each step's
+        # integration and bounding-box updates (a fixed multibody costs about 2 us a step)
+        self.static_ids.append(
+            p.createMultiBody(0, col, vis, useMaximalCoordinates=True, physicsClientId=c)
+        )
 
     def step(self) -> None:
         """Advance the physics by one fixed step."""
