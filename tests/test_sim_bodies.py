@@ -164,3 +164,29 @@ def test_lidar_gives_one_obstacle_point_per_obstacle_in_range(client):
     d = [math.hypot(*o) for o in obs]
     assert d == sorted(d) and math.isclose(d[0], float(ranges.min()), abs_tol=1e-6)
     assert obstacle_clusters(np.full(360, 5.0), pts, 5.0) == []  # nothing in range
+
+
+def _model_param(name: str) -> float:
+    import yaml
+
+    root = __import__("pathlib").Path(__file__).resolve().parents[1]
+    doc = yaml.safe_load((root / "models" / "ugv.yaml").read_text())
+    return float(doc["parameters"][name]["value"])
+
+
+def test_the_ugv_hull_lies_within_half_d_min_of_its_virtual_point(client):
+    """The VP law keeps two VPs at least d_min apart; that keeps the hulls apart only if
+    each hull lies within d_min / 2 of its VP (the look-ahead point, ell ahead of the
+    axle) whatever the headings.  The first hull reached 0.30 m behind the axle, 0.45 m
+    (= d_min / 2) behind the VP: two UGVs backing towards each other touched with their
+    VPs 0.94 m apart (ten UGVs on case 1)."""
+    d_min, ell = _model_param("d_min"), _model_param("ell")
+    body = DiffDrive(client, DiffDriveParams(), (0.0, 0.0, 0.0))
+    far = 0.0
+    for link in (-1, 0, 1, 2):
+        lo, hi = p.getAABB(body.id, link, physicsClientId=client)
+        for x in (lo[0], hi[0]):
+            for y in (lo[1], hi[1]):
+                far = max(far, math.hypot(x - ell, y))
+    # Bullet pads each box by its collision margin (some mm): the bound holds with room
+    assert far < 0.5 * d_min - 0.01, far

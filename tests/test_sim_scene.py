@@ -7,8 +7,16 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hshc.sim._pb import pybullet as p
-from hshc.sim.world.scene import CHUNK_SPAN, CHUNK_TREES, Obstacles, World, tree_chunks
+pytest.importorskip("pybullet", reason="the sim extra is not installed")
+
+from hshc.sim._pb import pybullet as p  # noqa: E402
+from hshc.sim.world.scene import (  # noqa: E402
+    CHUNK_SPAN,
+    CHUNK_TREES,
+    Obstacles,
+    World,
+    tree_chunks,
+)
 
 coords = st.floats(-60.0, 60.0, allow_nan=False)
 

@@ -22,10 +22,11 @@ from ugv_sweep import ROUTE_CLEARANCE, SPACING, sweep_scenario, ugv_starts  # no
 from hshc.sim.runner import simulate, synthesize_supervisors  # noqa: E402
 from hshc.sim.scenario import load_scenario  # noqa: E402
 
-#: (case, n) run in the suite; max_time 200 s (the longest of these completes at 155 s)
+#: (case, n) run in the suite; max_time 250 s (the longest, 10 UGVs on case 1, completes
+#: at 208 s)
 RUNS = [
     ("case1", 3),
-    ("case1", 9),
+    ("case1", 10),
     ("case2", 3),
     ("case2", 10),
     ("case3", 3),
@@ -75,7 +76,7 @@ def test_a_sweep_scenario_loads_with_its_team(tmp_path, case):
 
 @pytest.mark.parametrize(("case", "n"), RUNS)
 def test_every_size_completes_without_collision(tmp_path, supervisors, case, n):
-    s = simulate(_load(tmp_path, case, n, 200.0), supervisors=supervisors[n]).summary
+    s = simulate(_load(tmp_path, case, n, 250.0), supervisors=supervisors[n]).summary
     assert s["mission_complete"], (s["end_reason"], s["final_modes"])
     assert s["collisions"] == 0, s["collision_log"][:10]
     assert s["spec_violations"] == 0, s["spec_violation_log"][:10]

@@ -354,7 +354,7 @@ def _noisy(
 
 #: A robot the lidar sees (of another group, or in a run with faults a halted teammate or
 #: one nearer than TEAMMATE_NEAR) is a disc of this radius (m) around its centre: its own
-#: half diagonal (0.32) and most of the observer's, so the obstacle term (which stops the
+#: half diagonal (0.27) and most of the observer's, so the obstacle term (which stops the
 #: VP some 0.3 m short of the disc) leaves a gap between the two hulls.
 TEAMMATE_RADIUS = 0.45
 #: Centre distance (m) below which a moving teammate is an obstacle (with faults): under

@@ -112,18 +112,18 @@ class Quadrotor:
 def _diffdrive_shapes(client: int, r: float, b: float, color) -> tuple[int, ...]:
     """Collision and visual shapes of a :class:`DiffDrive`: the chassis box, the wheel
     cylinders (radius ``r``, track ``b``) and the caster sphere (radius ``r / 2``)."""
-    half = [0.25, 0.5 * b - 0.04, 0.06]
+    half = [0.2, 0.5 * b - 0.04, 0.06]
     body_col = p.createCollisionShape(
         p.GEOM_BOX,
         halfExtents=half,
-        collisionFramePosition=[-0.05, 0, 0.04],
+        collisionFramePosition=[0.0, 0, 0.04],
         physicsClientId=client,
     )
     body_vis = p.createVisualShape(
         p.GEOM_BOX,
         halfExtents=half,
         rgbaColor=list(color),
-        visualFramePosition=[-0.05, 0, 0.04],
+        visualFramePosition=[0.0, 0, 0.04],
         physicsClientId=client,
     )
     wq = p.getQuaternionFromEuler([math.pi / 2, 0, 0])
@@ -178,7 +178,7 @@ class DiffDrive:
             linkMasses=[0.3, 0.3, 0.1],
             linkCollisionShapeIndices=[wheel_col, wheel_col, caster_col],
             linkVisualShapeIndices=[wheel_vis, wheel_vis, -1],
-            linkPositions=[[0, 0.5 * b, 0], [0, -0.5 * b, 0], [-0.22, 0, cr - r]],
+            linkPositions=[[0, 0.5 * b, 0], [0, -0.5 * b, 0], [-0.15, 0, cr - r]],
             linkOrientations=[[0, 0, 0, 1]] * 3,
             linkInertialFramePositions=[[0, 0, 0]] * 3,
             linkInertialFrameOrientations=[[0, 0, 0, 1]] * 3,

@@ -108,6 +108,13 @@ def tree_chunks(trunks: np.ndarray) -> list[list[int]]:
     body must be small; and every body costs a little on each step, so a body holds
     several trees.
 
+    Parameters
+    ----------
+    trunks : numpy.ndarray, shape (T, 2)
+        The trees' trunk centres, in the scenario's order (row by row).
+
+    Examples
+    --------
     >>> tree_chunks(np.array([[0.0, 0.0], [4.0, 0.0], [8.0, 0.0], [12.0, 0.0], [0.0, 9.0]]))
     [[0, 1, 2], [3], [4]]
     """
