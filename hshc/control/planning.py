@@ -680,13 +680,17 @@ class ScalarPathFollower:
         s : float
         """
         s = min(max(s, 0.0), self.length)
-        if len(self.pts) == 1 or self.length == 0:
-            return self.pts[0], tuple(0.0 for _ in self.pts[0])
-        k = min(max(bisect.bisect_right(self.arc, s) - 1, 0), len(self.tan) - 1)
-        while k < len(self.tan) - 1 and self.arc[k + 1] - self.arc[k] == 0:
+        pts, tan, arc = self.pts, self.tan, self.arc
+        if len(pts) == 1 or self.length == 0:
+            return pts[0], tuple(0.0 for _ in pts[0])
+        last = len(tan) - 1
+        k = min(max(bisect.bisect_right(arc, s) - 1, 0), last)
+        while k < last and arc[k + 1] - arc[k] == 0:
             k += 1
-        t, p0 = self.tan[k], self.pts[k]
-        d = s - self.arc[k]
+        t, p0 = tan[k], pts[k]
+        d = s - arc[k]
+        if len(p0) == 2:  # the planar case, without the generator (same operations)
+            return (p0[0] + t[0] * d, p0[1] + t[1] * d), t
         return tuple(p0[i] + t[i] * d for i in range(len(p0))), t
 
     def step(self, dt: float, tracked=None) -> tuple[tuple[float, ...], tuple[float, ...]]:

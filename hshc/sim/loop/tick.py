@@ -803,9 +803,11 @@ def cross_track(stats: Stats, fleet: Fleet, by_name: dict[str, HybridRobot]) -> 
         Robot -> its hybrid robot (mode, terms, mission).
     """
     for team in fleet.groups:
+        tracking = [k for k, n in enumerate(team.names) if "u_tracking" in by_name[n].terms]
+        errs = dict(zip(tracking, team.cross_tracks(tracking), strict=True))
         for k, n in enumerate(team.names):
             terms = by_name[n].terms
-            e = team.cross_track(k) if "u_tracking" in terms else None
+            e = errs.get(k)
             if e is None or "u_obstacle" in terms:  # avoiding (or on a detour): it left
                 stats.on_route.discard(n)  # its place, and counts again once back in it
                 continue
@@ -863,12 +865,13 @@ def distances(stats: Stats, world: World, fleet: Fleet, tick: int, pruner: Dista
     ]
     # only a distance below the minimum so far matters: querying up to it lets Bullet's
     # broadphase discard every farther pair (same result, a fraction of the cost)
+    where = pruner.positions(bodies)  # every query of this tick reads them once
     for i, b in enumerate(bodies):
         if moving[i]:
-            stats.closer(ro=pruner.closest(b, static, min(3.0, stats.min_ro)))
+            stats.closer(ro=pruner.closest(b, static, min(3.0, stats.min_ro), where))
         for j in range(i + 1, len(bodies)):
             if moving[i] or moving[j]:
-                stats.closer(rr=pruner.closest(b, [bodies[j]], min(5.0, stats.min_rr)))
+                stats.closer(rr=pruner.closest(b, [bodies[j]], min(5.0, stats.min_rr), where))
 
 
 def stalled(t: float, log: RunLog, fleet: Fleet, limit: float) -> bool:

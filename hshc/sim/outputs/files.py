@@ -87,12 +87,14 @@ def telemetry_csv(res: RunResult) -> str:
     res : RunResult
         The run's result.
     """
-    buf = io.StringIO()
-    buf.write(",".join(TELEMETRY_COLUMNS) + "\n")
+    lines = [",".join(TELEMETRY_COLUMNS) + "\n"]
+    formats: dict[int, str] = {}  # one %-format per row length ("%.4f" is f"{v:.4f}")
     for row in res.telemetry:
-        t, robot, *nums, mode = row
-        buf.write(f"{t:.2f},{robot}," + ",".join(f"{float(v):.4f}" for v in nums) + f",{mode}\n")
-    return buf.getvalue()
+        fmt = formats.get(len(row))
+        if fmt is None:
+            fmt = formats[len(row)] = "%.2f,%s," + ",".join(["%.4f"] * (len(row) - 3)) + ",%s\n"
+        lines.append(fmt % tuple(row))
+    return "".join(lines)
 
 
 #: Columns of ``messages.csv`` (a distributed run's event messages).
@@ -834,14 +836,16 @@ class PlotWorkers:
 
     Importing matplotlib and drawing four figures costs about 1.5 s, a quarter of a
     whole case-1 run.  Each helper imports matplotlib on the other core while the main
-    process simulates, then renders its share of :data:`PLOTS` from the finished
-    :class:`RunResult`.  The bytes are those of in-process rendering (same code, same
-    matplotlib); if a helper cannot start or dies, :meth:`render` draws in process.
+    process simulates, then receives the finished :class:`RunResult` once and draws
+    :data:`PLOTS` one at a time, the next one whenever it is free (heaviest first,
+    :attr:`ORDER`).  The bytes are those of in-process rendering (same code, same
+    matplotlib, whichever helper draws a plot); if a helper cannot start or dies, its
+    plots are drawn in process.
 
     Parameters
     ----------
     n : int
-        Number of helpers (the plots are split between them).
+        Number of helpers (the plots are shared between them).
 
     Examples
     --------
@@ -850,18 +854,21 @@ class PlotWorkers:
     1
     """
 
-    #: plot -> helper, balanced by measured cost (events.png is the heaviest)
-    SHARE = {
-        "trajectories.png": 0,
-        "states.png": 0,
-        "events.png": 1,
-        "relative_distance.png": 1,
-        "uav.png": 0,
-        "ugv.png": 1,
-        "map.png": 0,
-        "comm.png": 1,
-    }
-    #: longest wait for a helper's plots (a 400 s mission draws in under 3 s)
+    #: the order plots are handed out in, heaviest first (measured with 10 UGVs, whose
+    #: per-robot plots dominate): a helper that is free takes the next one, so the two
+    #: finish together whatever the team (a fixed split left one helper drawing 2.8 s
+    #: and the other 1.1 s for the 10-UGV benchmark team)
+    ORDER = (
+        "comm.png",
+        "ugv.png",
+        "events.png",
+        "relative_distance.png",
+        "trajectories.png",
+        "map.png",
+        "states.png",
+        "uav.png",
+    )
+    #: longest wait for one plot of a helper (a 400 s mission draws in under 3 s)
     TIMEOUT_S = 120.0
 
     def __init__(self, n: int = 2):
@@ -897,8 +904,13 @@ class PlotWorkers:
         """
         return self.collect(self.submit(res, names))
 
-    def submit(self, res: RunResult, names: list[str]) -> tuple:
-        """Hand the plots ``names`` to the helpers; :meth:`collect` returns their bytes.
+    def _order(self, names: list[str]) -> list[str]:
+        rank = {n: i for i, n in enumerate(self.ORDER)}
+        return sorted(names, key=lambda n: (rank.get(n, len(rank)), n))
+
+    def submit(self, res: RunResult, names: list[str]) -> dict:
+        """Hand the run and one plot to each helper; :meth:`collect` hands out the rest
+        as helpers finish and returns the bytes.
 
         Parameters
         ----------
@@ -907,44 +919,59 @@ class PlotWorkers:
         names : list[str]
         """
         res = dataclasses.replace(res, frames=[])  # the GIF frames stay here
-        jobs: dict[int, list[str]] = {}
-        for name in names:
-            k = self.SHARE.get(name, 0) % max(len(self._helpers), 1)
-            jobs.setdefault(k, []).append(name)
-        sent = set()
-        for k, share in jobs.items():
-            if k < len(self._helpers):
-                try:
-                    self._helpers[k][1].send((res, share))
-                    sent.add(k)
-                except (OSError, ValueError):
-                    pass
-        return res, names, jobs, sent
+        todo = self._order(names)
+        busy: dict[int, str] = {}
+        for k, (proc, conn) in enumerate(self._helpers):
+            if not todo or not proc.is_alive():
+                continue
+            try:
+                conn.send((res, [todo[0]]))  # the run travels once per helper
+            except (OSError, ValueError):
+                continue
+            busy[k] = todo.pop(0)
+        return {"res": res, "names": list(names), "todo": todo, "busy": busy}
 
-    def collect(self, pending: tuple) -> dict[str, bytes]:
+    def collect(self, pending: dict) -> dict[str, bytes]:
         """The bytes of a :meth:`submit`; plots whose helper failed are drawn here.
 
         Parameters
         ----------
-        pending : tuple
+        pending : dict
         """
-        res, names, jobs, sent = pending
+        from multiprocessing.connection import wait
+
+        res, todo, busy = pending["res"], pending["todo"], pending["busy"]
         out: dict[str, bytes] = {}
-        for k, share in jobs.items():
-            got = None
-            if k in sent:
+        while busy:
+            conns = {self._helpers[k][1]: k for k in busy}
+            ready = wait(list(conns), timeout=self.TIMEOUT_S)
+            if not ready:  # every busy helper hangs: given up on (stopped), drawn here
+                for k in busy:
+                    self._helpers[k][0].kill()
+                todo = list(busy.values()) + todo
+                busy = {}
+                break
+            for ready_conn in ready:
+                k = conns[ready_conn]
                 conn = self._helpers[k][1]
-                try:  # a helper that hangs is given up on (and stopped), not waited for
-                    if conn.poll(self.TIMEOUT_S):
-                        got = conn.recv()
-                    else:
-                        self._helpers[k][0].kill()
+                name = busy.pop(k)
+                try:
+                    got = conn.recv()
                 except (EOFError, OSError):
                     got = None
-            if not isinstance(got, dict):  # no helper, or it failed: draw here
-                got = {name: _png(PLOTS[name](res)) for name in share}
-            out.update(got)
-        return {name: out[name] for name in names}
+                if not isinstance(got, dict):  # it failed: its plot is drawn here
+                    out[name] = _png(PLOTS[name](res))
+                    continue
+                out.update(got)
+                if todo:
+                    try:
+                        conn.send((None, [todo[0]]))
+                        busy[k] = todo.pop(0)
+                    except (OSError, ValueError):
+                        pass
+        for name in todo:  # no helper left: drawn here
+            out[name] = _png(PLOTS[name](res))
+        return {name: out[name] for name in pending["names"]}
 
     def close(self) -> None:
         """Stop the helpers (idempotent)."""
@@ -998,11 +1025,14 @@ def _plot_helper(conn, parent_ends: list | None = None, parent: int | None = Non
         # not niced: once the run ends, the helpers' plots are the critical path (a
         # niced helper waits behind every other process of a loaded machine)
         _plt()
+        res: RunResult | None = None
         while True:
             job = conn.recv()
             if job is None:
                 return
-            res, names = job
+            given, names = job
+            res = given if given is not None else res  # the run, sent with its first plot
+            assert res is not None, "the first job carries the run"
             try:
                 conn.send({name: _png(PLOTS[name](res)) for name in names})
             except Exception as e:  # noqa: BLE001 - reported to the parent, which redraws

@@ -31,7 +31,7 @@ from hshc.control.planning import ScalarPathFollower
 from hshc.control.registry import REFERENCE_TERMS
 from hshc.sim._pb import pybullet as p
 from hshc.sim.robots.planning import mission_waypoints, plan_route, route_blocked_by, survey_path
-from hshc.sim.robots.recovery import RouteRecovery, arc_near
+from hshc.sim.robots.recovery import RouteRecovery, arc_near, arc_near_many
 from hshc.sim.world.bodies import AttitudeLoop, DiffDrive, Post, Quadrotor
 from hshc.sim.world.scene import World
 
@@ -619,12 +619,26 @@ class UnicycleTeam:
         k : int
             Index of the UGV in the team.
         """
-        if self.route is None or self.recovery.paths[k] is not None:
-            return None
-        x, y, _ = self.pose[k]
-        (qx, qy), (tx, ty) = self.route.point(arc_near(self.route, (x, y), self.s))
-        left = tx * (y - qy) - ty * (x - qx)
-        return abs(left - self.place(k)[1])
+        return self.cross_tracks([k])[0]
+
+    def cross_tracks(self, ks: Sequence[int]) -> list[float | None]:
+        """:meth:`cross_track` of each member ``ks`` (one search of the route for all).
+
+        Parameters
+        ----------
+        ks : sequence of int
+            Indices of UGVs in the team.
+        """
+        route = self.route
+        on = [k for k in ks if route is not None and self.recovery.paths[k] is None]
+        out: dict[int, float] = {}
+        if route is not None and on:
+            xy = [(self.pose[k][0], self.pose[k][1]) for k in on]
+            for k, (x, y), a in zip(on, xy, arc_near_many(route, xy, self.s), strict=True):
+                (qx, qy), (tx, ty) = route.point(a)
+                left = tx * (y - qy) - ty * (x - qx)
+                out[k] = abs(left - self.place(k)[1])
+        return [out.get(k) for k in ks]
 
     def _route_targets(self, tracking: list[bool], refs: list, dt: float) -> tuple[list, list]:
         """Each VP's target and its velocity: the group's target ``T``, offset to the
@@ -705,12 +719,12 @@ class UnicycleTeam:
         """The target's velocity feeds each VP forward along the route's tangent at the
         VP's own place, not at the target: a column's leader on a bend, ahead of the
         target, would otherwise be pushed off the route to the outside."""
-        if self.route is None or self.shape != "column":
+        route = self.route
+        if route is None or self.shape != "column":
             return
-        for k, v in enumerate(tvel):
-            if detour[k] or not any(v):
-                continue
-            _, t = self.route.point(arc_near(self.route, self.vp[k], self.s))
+        ks = [k for k, v in enumerate(tvel) if not detour[k] and any(v)]
+        for k, a in zip(ks, arc_near_many(route, [self.vp[k] for k in ks], self.s), strict=True):
+            _, t = route.point(a)
             if any(t):
                 tvel[k] = (self.speed * t[0], self.speed * t[1])
 

@@ -25,7 +25,7 @@ from hshc.control import OccupancyGrid
 from hshc.control.planning import ScalarPathFollower
 from hshc.sim.robots.planning import plan_route
 
-__all__ = ["RouteRecovery", "arc_near"]
+__all__ = ["RouteRecovery", "arc_near", "arc_near_many"]
 
 
 def arc_near(route: ScalarPathFollower, point, hint: float, window: float = 6.0) -> float:
@@ -64,6 +64,44 @@ def arc_near(route: ScalarPathFollower, point, hint: float, window: float = 6.0)
     ex, ey = ax + dx * t - px, ay + dy * t - py
     j = int(np.argmin(np.sqrt(ex * ex + ey * ey)))
     return float(arc[i0 + j] + t[j] * math.sqrt(ln2[j]))
+
+
+def arc_near_many(route: ScalarPathFollower, points, hint: float, window: float = 6.0) -> list:
+    """:func:`arc_near` of each of ``points`` (the same window), in one pass over the
+    window's segments: the same operations per point, so the same bits as one call each.
+
+    Parameters
+    ----------
+    route : ScalarPathFollower
+        The route.
+    points : sequence of (x, y)
+        The points.
+    hint : float
+        Arc length near which to look.
+    window : float
+        Half-width of the arc interval searched (m).
+
+    Examples
+    --------
+    >>> r = ScalarPathFollower([(0.0, 0.0), (4.0, 0.0), (4.0, 4.0)], 1.0)
+    >>> arc_near_many(r, [(3.0, 0.5), (4.5, 2.0)], 2.0)
+    [3.0, 6.0]
+    """
+    arc, pts = route.arc, route.pts
+    if not len(points):
+        return []
+    if route.length == 0 or len(pts) < 2:
+        return [0.0] * len(points)
+    i0 = max(bisect.bisect_right(arc, hint - window) - 1, 0)
+    i1 = min(bisect.bisect_right(arc, hint + window), len(pts) - 1)
+    X, Y, DX, DY, L2 = route.segments()
+    ax, ay, dx, dy, ln2 = X[i0:i1], Y[i0:i1], DX[i0:i1], DY[i0:i1], L2[i0:i1]
+    pp = np.asarray([(float(q[0]), float(q[1])) for q in points])
+    px, py = pp[:, :1], pp[:, 1:]
+    t = np.clip(((px - ax) * dx + (py - ay) * dy) / ln2, 0.0, 1.0)
+    ex, ey = ax + dx * t - px, ay + dy * t - py
+    js = np.argmin(np.sqrt(ex * ex + ey * ey), axis=1).tolist()
+    return [float(arc[i0 + j] + t[m, j] * math.sqrt(ln2[j])) for m, j in enumerate(js)]
 
 
 class RouteRecovery:
@@ -125,11 +163,15 @@ class RouteRecovery:
             Control period (s).
         """
         self.clock += dt
+        ks = [k for k, a in enumerate(avoiding) if a] if route is not None else []
+        arcs: dict[int, float] = {}
+        if route is not None and ks:
+            arcs = dict(zip(ks, arc_near_many(route, [poses[k] for k in ks], s), strict=True))
         for k, a in enumerate(avoiding):
             if not a or route is None:
                 self.avoiding[k] = False
                 continue
-            togo = route.length - arc_near(route, poses[k], s)
+            togo = route.length - arcs[k]
             if not self.avoiding[k] or togo < self._best[k] - self.PROGRESS:
                 self._best[k], self._best_t[k] = togo, self.clock
             self.avoiding[k] = True

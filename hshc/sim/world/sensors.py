@@ -236,6 +236,16 @@ class DistancePruner:
         x, y, z = p.getBasePositionAndOrientation(b, physicsClientId=self.client)[0]
         return (x, y, z)
 
+    def positions(self, bodies: Sequence[int]) -> dict[int, tuple[float, float, float]]:
+        """Base positions of ``bodies`` now (the ``where`` of :meth:`closest`, read once
+        for many queries in one tick).
+
+        Parameters
+        ----------
+        bodies : sequence of int
+        """
+        return {b: self._base(b) for b in bodies}
+
     def closest(
         self,
         body: int,
@@ -312,6 +322,17 @@ def contact_pairs(client: int, robots: Set[int], others: Set[int]) -> set[tuple[
     return now
 
 
+_PREVIOUS: dict[int, np.ndarray] = {}
+
+
+def _previous(k: int) -> np.ndarray:
+    """Index of each beam's neighbour before it in a 360-degree scan of ``k`` beams."""
+    prev = _PREVIOUS.get(k)
+    if prev is None:
+        prev = _PREVIOUS[k] = np.roll(np.arange(k), 1)
+    return prev
+
+
 def obstacle_clusters(
     ranges: np.ndarray, points: np.ndarray, max_range: float, gap: float = CLUSTER_GAP
 ) -> list[tuple[float, float]]:
@@ -343,20 +364,21 @@ def obstacle_clusters(
     if not hit.any():
         return []
     k = len(r)
-    prev = np.roll(np.arange(k), 1)
+    prev = _previous(k)
     xy = np.asarray(points, float)[:, :2]
     joined = hit & hit[prev] & (np.linalg.norm(xy - xy[prev], axis=1) < gap)
     if joined.all():
-        groups = [list(range(k))]
+        best = [int(np.argmin(r))]  # one cluster: its nearest hit (the first of equals)
     else:
         first = int(np.argmin(joined))  # a beam that starts a cluster or sees nothing
-        groups = []
-        for i in np.roll(np.arange(k), -first).tolist():
-            if not hit[i]:
-                continue
-            if not joined[i]:
-                groups.append([])
-            groups[-1].append(i)
-    best = [min(g, key=lambda i: (r[i], i)) for g in groups]
-    best.sort(key=lambda i: (r[i], i))
+        order = np.concatenate((np.arange(first, k), np.arange(first)))
+        h = order[hit[order]]  # the hits from there on, in angular order
+        group = np.cumsum(~joined[h])  # the first hit starts a cluster (its previous
+        # beam is ``first``, which starts one or sees nothing)
+        rh = r[h]
+        by = np.lexsort((h, rh, group))  # per cluster: nearest first, then lowest beam
+        lead = np.ones(len(by), bool)
+        lead[1:] = group[by][1:] != group[by][:-1]
+        cand = h[by][lead]
+        best = cand[np.lexsort((cand, r[cand]))].tolist()  # nearest first, then beam
     return [(float(xy[i, 0]), float(xy[i, 1])) for i in best]
