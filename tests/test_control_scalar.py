@@ -249,3 +249,62 @@ def test_scalar_path_follower_matches_path_follower(path, data, speed, lead):
         np.testing.assert_allclose(pa, pb, rtol=1e-9, atol=1e-9)
         np.testing.assert_allclose(va, vb, rtol=1e-9, atol=1e-9)
         assert a.done == b.done
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    vps=st.lists(st.tuples(st.floats(-3, 3), st.floats(-3, 3)), min_size=1, max_size=4),
+    data=st.data(),
+)
+def test_planar_step_terms_plain_is_the_general_code_bit_for_bit(vps, data):
+    """The unrolled planar path of ``step_terms_plain`` (tracking, formation, shape,
+    obstacle term, reflex and step limits) gives exactly the floats of the general code
+    on the same inputs, so the simulator's traces do not depend on which one runs."""
+    from hshc.control import swarm
+    from hshc.control.swarm import PIDGains, SwarmController
+
+    n = len(vps)
+    ctl = [
+        SwarmController(
+            FormationPotential(1.0, 0.6, 1.6, gain=0.05),
+            ObstaclePotential(1.0, 0.1),
+            PIDGains(kp=1.5, ki=0.2, kd=0.05, kp_ramp=0.05),
+            comm_range=2.0,
+            max_speed=0.6,
+            max_tracking_speed=0.5,
+            shape_gain=0.8,
+            shape_cap=0.3,
+        )
+        for _ in range(2)
+    ]
+    c = st.floats(-3, 3)
+    state = [list(vps), list(vps)]
+    pairs = [(i, j) for i in range(n) for j in range(n) if i != j]
+    for _ in range(3):
+        tg = [(data.draw(c), data.draw(c)) for _ in range(n)]
+        tv = [(data.draw(speed), data.draw(speed)) for _ in range(n)]
+        on = data.draw(st.lists(st.booleans(), min_size=n, max_size=n))
+        refs = data.draw(st.none() | st.lists(st.tuples(c, c), min_size=n, max_size=n))
+        obs = [data.draw(st.lists(st.tuples(c, c), max_size=3)) for _ in range(n)]
+        edges = data.draw(st.lists(st.sampled_from(pairs), unique=True)) if pairs else []
+        lim = data.draw(st.lists(st.sampled_from(pairs), unique=True)) if pairs else []
+        unit = st.sampled_from([(1.0, 0.0), (0.0, 1.0), (-0.6, 0.8), (0.0, -1.0)])
+        bear = data.draw(st.lists(st.tuples(st.sampled_from(pairs), unit))) if pairs else []
+        bear = [(i, j, b) for (i, j), b in bear]
+        reflex = data.draw(
+            st.none() | st.lists(st.none() | st.floats(0.01, 1.5), min_size=n, max_size=n)
+        )
+        out = []
+        for k, unroll in enumerate((True, False)):
+            swarm.UNROLL_PLANAR = unroll
+            try:
+                out.append(
+                    ctl[k].step_terms_plain(
+                        state[k], tg, tv, on, obs, edges, lim, 0.02, refs, bear, reflex
+                    )
+                )
+            finally:
+                swarm.UNROLL_PLANAR = True
+        assert out[0] == out[1]
+        assert ctl[0].row_integral == ctl[1].row_integral
+        state = [out[0][0], out[1][0]]

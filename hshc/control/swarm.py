@@ -105,6 +105,18 @@ def formation_plain(
     """
     dim = len(points[0]) if len(points) else 2
     out = [[0.0] * dim for _ in points]
+    if dim == 2 and UNROLL_PLANAR:  # the planar case unrolled: the same operations
+        for i, j in edges:
+            pi, pj = points[i], points[j]
+            o0, o1 = pi[0] - pj[0], pi[1] - pj[1]
+            d = math.sqrt(o0 * o0 + o1 * o1)
+            if i == j or not d > 0:
+                continue
+            dphi = min(max(potential.derivative_plain(d), -cap), cap)
+            oi = out[i]
+            oi[0] -= dphi * (o0 / d)
+            oi[1] -= dphi * (o1 / d)
+        return out
     for i, j in edges:
         off = [points[i][k] - points[j][k] for k in range(dim)]
         d = math.sqrt(sum(c * c for c in off))
@@ -135,6 +147,30 @@ def obstacle_points(o) -> list:
     if isinstance(o[0], (int, float)):
         return [o]
     return list(o)
+
+
+#: the plain laws run their planar case through unrolled code (the same floating-point
+#: operations in the same order as the general code, several times fewer interpreter
+#: steps); False runs the general code (tests compare the two bit for bit)
+UNROLL_PLANAR = True
+
+
+def _shape_push2(o0: float, o1: float, b: Sequence[float]) -> tuple[float, float] | None:
+    """:func:`_shape_push` of a planar offset, unrolled (the same operations; ``0.0 +``
+    starts each dot product as ``sum`` does)."""
+    rho = math.sqrt(o0 * o0 + o1 * o1)
+    if not rho > 0:
+        return None
+    r0, r1 = o0 / rho, o1 / rho
+    c = 0.0 + b[0] * r0 + b[1] * r1
+    t0, t1 = b[0] - c * r0, b[1] - c * r1
+    if c < 0:  # more than 90 degrees off: turn at the full rate
+        nt = math.sqrt(t0 * t0 + t1 * t1)
+        if nt > 1e-12:
+            t0, t1 = t0 / nt, t1 / nt
+        else:  # exactly reversed: turn counter-clockwise
+            t0, t1 = -r1, r0
+    return rho * t0, rho * t1
 
 
 def _shape_push(off: Sequence[float], b: Sequence[float]) -> list[float] | None:
@@ -194,6 +230,23 @@ def shape_plain(
     """
     dim = len(points[0]) if len(points) else 2
     out = [[0.0] * dim for _ in points]
+    if dim == 2 and UNROLL_PLANAR:  # the planar case unrolled: the same operations
+        half = 0.5 * gain
+        for i, j, b in bearings:
+            if i == j:
+                continue
+            pi, pj = points[i], points[j]
+            t2 = _shape_push2(pi[0] - pj[0], pi[1] - pj[1], b)
+            if t2 is None:
+                continue
+            u0, u1 = half * t2[0], half * t2[1]
+            n = math.sqrt(u0 * u0 + u1 * u1)
+            if n > cap:
+                u0, u1 = u0 * (cap / n), u1 * (cap / n)
+            oi = out[i]
+            oi[0] += u0
+            oi[1] += u1
+        return out
     for i, j, b in bearings:
         if i == j:
             continue
@@ -524,6 +577,20 @@ class SwarmController:
             it, prev = self.row_integral[k], self.row_prev[k]  # type: ignore[index]
             self.row_on[k] += dt  # type: ignore[index]
             kp = g.kp_plain(self.row_on[k])  # type: ignore[index]
+            if dim == 2 and UNROLL_PLANAR:  # unrolled: the same operations, same order
+                e0, e1 = e
+                i0 = it[0] = min(max(it[0] + e0 * dt, -lim), lim)
+                i1 = it[1] = min(max(it[1] + e1 * dt, -lim), lim)
+                u0 = kp * e0 + g.ki * i0 + g.kd * ((e0 - prev[0]) / dt)
+                u1 = kp * e1 + g.ki * i1 + g.kd * ((e1 - prev[1]) / dt)
+                if target_velocities is not None:  # deviation: feed-forward
+                    tvk = target_velocities[k]
+                    u0 += tvk[0]
+                    u1 += tvk[1]
+                self.row_prev[k] = e  # type: ignore[index]
+                n = math.sqrt(u0 * u0 + u1 * u1)
+                out.append([u0 * (vmax / n), u1 * (vmax / n)] if n > vmax else [u0, u1])
+                continue
             u = [0.0] * dim
             for i in range(dim):
                 it[i] = min(max(it[i] + e[i] * dt, -lim), lim)
@@ -688,6 +755,8 @@ class SwarmController:
         if bearings:
             us = shape_plain(vps, bearings, self.shape_gain, self.shape_cap)
             u = [[a[i] + b[i] for i in range(dim)] for a, b in zip(u, us, strict=True)]
+        if dim == 2 and UNROLL_PLANAR:
+            return self._step_plain2(vps, u, obstacles, limit_edges, dt, reflex)
         allowed = [math.inf] * n
         infl, cap, obstacle = self.obstacle.influence, self.force_cap, self.obstacle
         for k in range(n):
@@ -728,6 +797,63 @@ class SwarmController:
                 st = [c * (allowed[k] / sn) for c in st]
             new_vp.append(tuple(vps[k][i] + st[i] for i in range(dim)))
             new_vel.append(tuple(c / dt for c in st))
+        return new_vp, new_vel
+
+    def _step_plain2(
+        self,
+        vps: Sequence[Sequence[float]],
+        u: list[list[float]],
+        obstacles: Sequence,
+        limit_edges: Sequence[tuple[int, int]],
+        dt: float,
+        reflex: Sequence[float | None] | None,
+    ) -> tuple[list[tuple[float, ...]], list[tuple[float, ...]]]:
+        """The rest of :meth:`step_terms_plain` for planar VPs (``u`` holds the tracking,
+        formation and shape terms): the obstacle term, the saturation and the step
+        limits, unrolled; the same operations in the same order as the general code."""
+        n = len(vps)
+        allowed = [math.inf] * n
+        infl, cap, obstacle = self.obstacle.influence, self.force_cap, self.obstacle
+        frac = self.step_fraction
+        for k in range(n):
+            pushed = False
+            vx, vy = vps[k][0], vps[k][1]
+            uk = u[k]
+            pts = obstacle_points(obstacles[k])
+            for o in pts:
+                o0, o1 = vx - o[0], vy - o[1]
+                rho = math.sqrt(o0 * o0 + o1 * o1)
+                if 0 < rho < infl:
+                    push = min(-obstacle.derivative_plain(rho), cap)
+                    uk[0] += push * o0 / rho
+                    uk[1] += push * o1 / rho
+                    pushed = True
+                if rho > 0:
+                    allowed[k] = min(allowed[k], frac * rho)
+            meas = reflex[k] if reflex is not None else None
+            if meas is not None and not pushed and 0 < meas < infl and pts:
+                o0, o1 = vx - pts[0][0], vy - pts[0][1]
+                rho = math.sqrt(o0 * o0 + o1 * o1)
+                if rho > 0:
+                    push = min(-obstacle.derivative_plain(meas), cap)
+                    uk[0] += push * o0 / rho
+                    uk[1] += push * o1 / rho
+        for i, j in limit_edges:
+            d = math.dist(vps[i], vps[j])
+            allowed[i] = min(allowed[i], 0.5 * frac * self.pair_margin(d))
+        new_vp, new_vel = [], []
+        vmax = self.max_speed
+        for k in range(n):
+            u0, u1 = u[k]
+            norm = math.sqrt(u0 * u0 + u1 * u1)
+            if norm > vmax:
+                u0, u1 = u0 * (vmax / norm), u1 * (vmax / norm)
+            s0, s1 = u0 * dt, u1 * dt
+            sn = math.sqrt(s0 * s0 + s1 * s1)
+            if sn > allowed[k]:
+                s0, s1 = s0 * (allowed[k] / sn), s1 * (allowed[k] / sn)
+            new_vp.append((vps[k][0] + s0, vps[k][1] + s1))
+            new_vel.append((s0 / dt, s1 / dt))
         return new_vp, new_vel
 
     def pair_margin(self, d: float) -> float:
