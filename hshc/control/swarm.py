@@ -841,7 +841,8 @@ class SwarmController:
         for i, j in limit_edges:
             d = math.dist(vps[i], vps[j])
             allowed[i] = min(allowed[i], 0.5 * frac * self.pair_margin(d))
-        new_vp, new_vel = [], []
+        new_vp: list[tuple[float, ...]] = []
+        new_vel: list[tuple[float, ...]] = []
         vmax = self.max_speed
         for k in range(n):
             u0, u1 = u[k]
