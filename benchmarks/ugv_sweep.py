@@ -11,6 +11,7 @@ Usage::
     python benchmarks/ugv_sweep.py                     # all 40 runs
     python benchmarks/ugv_sweep.py --n 1 5 10 --cases case2 --json out.json
     python benchmarks/ugv_sweep.py --write-doc          # rewrite the table in docs/simulation.md
+    python benchmarks/ugv_sweep.py --n 4 7 9 --seed 2 3 4 5 6   # other seeds (one line each)
 """
 
 from __future__ import annotations
@@ -33,10 +34,12 @@ from hshc.sim.scenario import load_scenario  # noqa: E402
 BEGIN, END = "<!-- ugv-sweep:begin -->", "<!-- ugv-sweep:end -->"
 
 
-def run_one(case: str, n: int, sup, tmp: Path, max_time: float | None) -> dict:
-    """Run ``case`` with ``n`` UGVs; the row of the table."""
+def run_one(
+    case: str, n: int, sup, tmp: Path, max_time: float | None, seed: int | None = None
+) -> dict:
+    """Run ``case`` with ``n`` UGVs (and ``seed``, default the case's); the row."""
     f = tmp / f"{case}_n{n}.yaml"
-    f.write_text(sweep_scenario(case, n, max_time))
+    f.write_text(sweep_scenario(case, n, max_time, seed))
     scn = load_scenario(f)
     t0 = time.perf_counter()
     s = simulate(scn, supervisors=sup).summary
@@ -45,6 +48,7 @@ def run_one(case: str, n: int, sup, tmp: Path, max_time: float | None) -> dict:
     return {
         "case": case,
         "n": n,
+        "seed": scn.file.seed,
         "complete": s["mission_complete"],
         "mission_time_s": s["mission_time_s"],
         "collisions": s["collisions"],
@@ -62,19 +66,26 @@ def run_one(case: str, n: int, sup, tmp: Path, max_time: float | None) -> dict:
 def table(rows: list[dict]) -> str:
     """The rows as a Markdown table: one line per ``n``, one cell per case."""
     cases = sorted({r["case"] for r in rows})
-    head = "| n | " + " | ".join(cases) + " |\n|---|" + "---|" * len(cases) + "\n"
+    seeds = {r.get("seed") for r in rows}
+    many = len(seeds) > 1  # one line per (n, seed)
+    first = "| n | seed | " if many else "| n | "
+    head = first + " | ".join(cases) + " |\n|---|" + "---|" * (len(cases) + many) + "\n"
     lines = []
-    for n in sorted({r["n"] for r in rows}):
+    for n, seed in sorted({(r["n"], r.get("seed", 0)) for r in rows}):
         cells = []
         for c in cases:
-            r = next((r for r in rows if r["n"] == n and r["case"] == c), None)
+            r = next(
+                (r for r in rows if r["n"] == n and r["case"] == c and r.get("seed", 0) == seed),
+                None,
+            )
             if r is None:
                 cells.append("")
                 continue
             v = r["spec"] + r["monitor"] + r["invariant"]
             t = f"{r['mission_time_s']:.1f} s" if r["complete"] else "**not complete**"
             cells.append(f"{t}, {r['collisions']} coll., {v} viol., min {r['min_rr_m']} m")
-        lines.append(f"| {n} | " + " | ".join(cells) + " |")
+        lead = f"| {n} | {seed} | " if many else f"| {n} | "
+        lines.append(lead + " | ".join(cells) + " |")
     return head + "\n".join(lines) + "\n"
 
 
@@ -85,6 +96,7 @@ def main() -> None:
     ap.add_argument("--cases", nargs="+", default=list(CASES))
     ap.add_argument("--max-time", type=float, default=None)
     ap.add_argument("--json", type=Path, default=None)
+    ap.add_argument("--seed", type=int, nargs="+", default=[None], help="default: the case's")
     ap.add_argument("--write-doc", action="store_true")
     a = ap.parse_args()
     rows = []
@@ -95,9 +107,10 @@ def main() -> None:
             f.write_text(sweep_scenario(a.cases[0], n))
             sup = synthesize_supervisors(load_scenario(f))
             for c in a.cases:
-                r = run_one(c, n, sup, tmp, a.max_time)
-                rows.append(r)
-                print(json.dumps(r), flush=True)
+                for seed in a.seed:
+                    r = run_one(c, n, sup, tmp, a.max_time, seed)
+                    rows.append(r)
+                    print(json.dumps(r), flush=True)
     if a.json is not None:
         a.json.write_text(json.dumps(rows, indent=1) + "\n")
     text = table(rows)

@@ -225,10 +225,11 @@ def test_outputs_have_the_documented_columns(runs, tmp_path):
 def test_the_paper_cases_keep_their_golden_traces(runs, case):
     """Issue 23: the loop's redesign (robots and missions as data) left every event of
     the four cases where it was (trace.csv of ad69c82, before the redesign); rewritten
-    twice since, when a VP outside the formation began to track its own place in it
-    instead of the group's target (docs/control.md, "Tracking term"), and when the UGV's
-    chassis was shortened to lie within d_min / 2 of its VP (docs/simulation.md, "UGV"):
-    the same events, at slightly different times (the sequence of each case unchanged)."""
+    since when a VP outside the formation began to track its own place in it instead of
+    the group's target (docs/control.md, "Tracking term"), when the UGV's chassis was
+    shortened to lie within d_min / 2 of its VP (docs/simulation.md, "UGV"), and (case 1)
+    when a replan began to keep the stretch of route behind the target: the same events,
+    at slightly different times (the sequence of each case unchanged)."""
     golden = (ROOT / "tests" / "golden" / "sim" / f"{case}.trace.csv").read_text()
     assert trace_csv(runs[case]) == golden
 

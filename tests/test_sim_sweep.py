@@ -83,3 +83,21 @@ def test_every_size_completes_without_collision(tmp_path, supervisors, case, n):
     assert s["monitor_violations"] == 0, s["monitor_log"][:10]
     assert s["invariant_violations"] == 0, s["invariant_violation_log"][:10]
     assert set(s["final_modes"].values()) <= {"A1", "B1"}
+
+
+def test_a_replan_keeps_the_places_behind_the_target(tmp_path):
+    """Seven UGVs on case 1 with seed 5: the map the UAV keeps sending blocks the route
+    while the column drives, and the team replans from its target.  The new route must
+    begin with the stretch the column is still on: when it began at the target, every
+    place behind the target fell on the route's start (the target itself), the rear UGV
+    could not reach it past the column, the target waited for it, and the run ended at
+    max_time with ugv7 in B3 beside the first cube (400 s; 120 s with the stretch)."""
+    f = tmp_path / "case1_n7_s5.yaml"
+    f.write_text(sweep_scenario("case1", 7, 250.0, seed=5))
+    with_sup = synthesize_supervisors(load_scenario(f))
+    res = simulate(load_scenario(f), supervisors=with_sup)
+    s = res.summary
+    assert s["planning"]["replans"] >= 3, s["planning"]  # it replanned while driving
+    assert s["mission_complete"], (s["end_reason"], s["final_modes"])
+    assert s["collisions"] == 0, s["collision_log"][:10]
+    assert s["spec_violations"] + s["monitor_violations"] + s["invariant_violations"] == 0

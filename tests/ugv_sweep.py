@@ -132,7 +132,9 @@ def ugv_starts(case: str, n: int) -> list[tuple[float, float]]:
     raise ValueError(f"{case}: no room for {n} UGVs")
 
 
-def sweep_scenario(case: str, n: int, max_time: float | None = None) -> str:
+def sweep_scenario(
+    case: str, n: int, max_time: float | None = None, seed: int | None = None
+) -> str:
     """The text of ``case``'s scenario with ``n`` UGVs (see the module).
 
     Parameters
@@ -143,8 +145,12 @@ def sweep_scenario(case: str, n: int, max_time: float | None = None) -> str:
         Number of UGVs.
     max_time : float, optional
         The mission's ``max_time`` (default: the case's).
+    seed : int, optional
+        The run's seed (default: the case's).
     """
     f = _case(case)
+    if seed is not None:
+        f["seed"] = int(seed)
     f["name"] = f"{case}_n{n}"
     f["description"] = f"{case}'s path with {n} UGVs (team-size sweep)."
     f["system"] = str(ROOT / "models" / "field_team.yaml")

@@ -497,21 +497,45 @@ class UnicycleTeam:
             sum(v[1] for v in self.vp) / len(self.vp),
         )
 
-    def _set_route(self, start, waypoints: np.ndarray, s0: float) -> np.ndarray:
+    def _set_route(
+        self, start, waypoints: np.ndarray, s0: float, behind: np.ndarray | None = None
+    ) -> np.ndarray:
         """Plan from ``start`` through ``waypoints``; the target restarts at the route's
-        start; ``s0`` is the arc length already driven (waypoint bookkeeping)."""
+        start, or, with ``behind`` (the driven route's last stretch, ending at
+        ``start``), after that stretch, which the new route begins with; ``s0`` is the
+        arc length already driven (waypoint bookkeeping)."""
         route = plan_route(self._grid(), start, waypoints, self.inflation)
-        self.route = ScalarPathFollower(route.points, self.speed)
-        self.planned = route.points
+        pts = route.points
+        if behind is not None and len(behind) > 1:
+            pts = np.vstack([behind[:-1], route.points])
+        self.route = ScalarPathFollower(pts, self.speed)
+        self.planned = pts
         self.reached = tuple(s0 + r for r in route.reached)
-        self._s0 = s0
+        back = self.route.arc[len(pts) - len(route.points)]  # the target's arc on it
+        self._s0 = s0 - back
         if s0 == 0.0:  # a new plan from the start: all the mission's waypoints
             self._wp = list(range(len(self.waypoints)))
-        self.s = 0.0
-        self.target, self.tangent = self.route.point(0.0)
+        self.s = back
+        self.target, self.tangent = self.route.point(back)
         self._centres = self._formation_centres()
         self.recovery.route_changed()
         return route.points
+
+    def _behind(self) -> np.ndarray:
+        """The route's stretch behind the target that the rearmost place can lie on
+        (the column's half length, ``(n - 1) / 2`` steps of ``D_f``), ending at the
+        target: a replan keeps it, so that the places behind the target do not all
+        fall on the new route's start."""
+        route = self.route
+        assert route is not None  # called on a replan
+        back = (len(self.names) - 1) / 2 * self.D_f
+        a = max(self.s - back, 0.0)
+        k0 = bisect.bisect_right(route.arc, a)
+        k1 = bisect.bisect_left(route.arc, self.s)
+        mid = [route.pts[k] for k in range(k0, k1)]
+        ends = [route.point(a)[0], *mid, route.point(self.s)[0]]
+        kept = [q for i, q in enumerate(ends) if i == 0 or q != ends[i - 1]]
+        return np.array(kept, float)
 
     def plan(self, scn=None) -> np.ndarray:
         """The team's route: A* on the map the UGVs hold (an empty map if they hold
@@ -554,8 +578,11 @@ class UnicycleTeam:
         if not todo:
             return False
         t = np.array([self.target], float)
-        start = self.target if grid.inflate(self.inflation).is_free(t)[0] else self._centre()
-        self._set_route(start, self.waypoints[todo], here)
+        if grid.inflate(self.inflation).is_free(t)[0]:  # on from the target: the places
+            # behind it stay on the stretch the column is still driving
+            self._set_route(self.target, self.waypoints[todo], here, self._behind())
+        else:
+            self._set_route(self._centre(), self.waypoints[todo], here)
         self._wp = todo
         self.replans += 1
         return True
