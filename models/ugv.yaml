@@ -64,7 +64,7 @@ signals:
   - {name: network_connected, type: bool, source: network.connected, description: "in the UAV's component of the radio graph C, with a formation neighbour in N_i"}
   - {name: mission_uploaded, type: bool, source: mission.uploaded, description: "the ground station has sent a mission that is not received yet"}
   - {name: mission_loaded, type: bool, source: mission.loaded, description: "a received mission that is not started yet"}
-  - {name: goal_distance, unit: m, source: mission.goal_distance, description: "distance still to go to the mission target: the shared target's remaining route plus the distance of the centre of the UGV's connected formation to the target (docs/simulation.md)"}
+  - {name: goal_distance, unit: m, source: mission.goal_distance, description: "distance still to go to the mission target: the shared target's remaining route (it stops where the column's head is at the target) plus the distance of the centre of the UGV's connected formation to the mean of its members' places there (docs/simulation.md)"}
   - {name: drive_ok, type: bool, source: drive.ok, description: "the wheels turn as commanded (the drive reports no stall: motor current, encoders)"}
 events:
   - {name: start_mission, controllable: true, label: "β1", effect: mission.start, description: "Start mission"}

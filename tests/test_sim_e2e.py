@@ -227,9 +227,11 @@ def test_the_paper_cases_keep_their_golden_traces(runs, case):
     the four cases where it was (trace.csv of ad69c82, before the redesign); rewritten
     since when a VP outside the formation began to track its own place in it instead of
     the group's target (docs/control.md, "Tracking term"), when the UGV's chassis was
-    shortened to lie within d_min / 2 of its VP (docs/simulation.md, "UGV"), and (case 1)
-    when a replan began to keep the stretch of route behind the target: the same events,
-    at slightly different times (the sequence of each case unchanged)."""
+    shortened to lie within d_min / 2 of its VP (docs/simulation.md, "UGV"), when (case 1)
+    a replan began to keep the stretch of route behind the target, and when a column's
+    target began to stop with the head's place at the route's end (cases 1 to 3 finish
+    1.2 s earlier): the same events, at slightly different times (the sequence of each
+    case unchanged)."""
     golden = (ROOT / "tests" / "golden" / "sim" / f"{case}.trace.csv").read_text()
     assert trace_csv(runs[case]) == golden
 

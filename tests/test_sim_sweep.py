@@ -19,6 +19,7 @@ pytest.importorskip("pybullet", reason="the sim extra is not installed")
 
 from ugv_sweep import ROUTE_CLEARANCE, SPACING, sweep_scenario, ugv_starts  # noqa: E402
 
+from hshc.sim.robots.planning import mission_waypoints  # noqa: E402
 from hshc.sim.runner import simulate, synthesize_supervisors  # noqa: E402
 from hshc.sim.scenario import load_scenario  # noqa: E402
 
@@ -74,10 +75,24 @@ def test_a_sweep_scenario_loads_with_its_team(tmp_path, case):
     assert ugvs == [f"ugv{k + 1}" for k in range(10)]
 
 
+def _final_xy(res) -> dict[str, tuple[float, float]]:
+    return {row[1]: (row[2], row[3]) for row in res.telemetry}
+
+
 @pytest.mark.parametrize(("case", "n"), RUNS)
 def test_every_size_completes_without_collision(tmp_path, supervisors, case, n):
-    s = simulate(_load(tmp_path, case, n, 250.0), supervisors=supervisors[n]).summary
+    scn = _load(tmp_path, case, n, 250.0)
+    res = simulate(scn, supervisors=supervisors[n])
+    s = res.summary
     assert s["mission_complete"], (s["end_reason"], s["final_modes"])
+    m = scn.file.mission
+    end = mission_waypoints(m.path, m.waypoint_spacing)[-1]
+    xy = _final_xy(res)
+    ugvs = [f"ugv{k + 1}" for k in range(n)]
+    if s["planning"]["formation_shape"] == "column":  # the head arrives, the rest behind
+        lead = math.dist(xy["ugv1"], end)
+        assert lead < 0.6, (case, n, lead)
+        assert min(ugvs, key=lambda u: math.dist(xy[u], end)) == "ugv1"
     assert s["collisions"] == 0, s["collision_log"][:10]
     assert s["spec_violations"] == 0, s["spec_violation_log"][:10]
     assert s["monitor_violations"] == 0, s["monitor_log"][:10]
@@ -91,7 +106,8 @@ def test_a_replan_keeps_the_places_behind_the_target(tmp_path):
     begin with the stretch the column is still on: when it began at the target, every
     place behind the target fell on the route's start (the target itself), the rear UGV
     could not reach it past the column, the target waited for it, and the run ended at
-    max_time with ugv7 in B3 beside the first cube (400 s; 120 s with the stretch)."""
+    max_time with ugv7 in B3 beside the first cube (400 s; 113 s with the stretch and the
+    column's head arriving at the target)."""
     f = tmp_path / "case1_n7_s5.yaml"
     f.write_text(sweep_scenario("case1", 7, 250.0, seed=5))
     with_sup = synthesize_supervisors(load_scenario(f))
@@ -99,5 +115,12 @@ def test_a_replan_keeps_the_places_behind_the_target(tmp_path):
     s = res.summary
     assert s["planning"]["replans"] >= 3, s["planning"]  # it replanned while driving
     assert s["mission_complete"], (s["end_reason"], s["final_modes"])
+    # the column ends with its head at the target and the rest on the route behind it
+    # (its centre about three spacings back), not gathered around the target
+    m = load_scenario(f).file.mission
+    end = mission_waypoints(m.path, m.waypoint_spacing)[-1]
+    xy = [p for name, p in _final_xy(res).items() if name.startswith("ugv")]
+    centre = (sum(p[0] for p in xy) / len(xy), sum(p[1] for p in xy) / len(xy))
+    assert math.dist(centre, end) > 2.0, (centre, end)
     assert s["collisions"] == 0, s["collision_log"][:10]
     assert s["spec_violations"] + s["monitor_violations"] + s["invariant_violations"] == 0

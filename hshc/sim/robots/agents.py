@@ -479,9 +479,13 @@ class UnicycleTeam:
                 runs[-1].append(k)
             else:
                 runs.append([k])
+        self._run_places = []
         for g in runs:
             c = (sum(q[j][0] for j in g) / len(g), sum(q[j][1] for j in g) / len(g))
             out.extend([c] * len(g))
+            ps = [self.place(j) for j in g]
+            m = (sum(v[0] for v in ps) / len(g), sum(v[1] for v in ps) / len(g))
+            self._run_places.extend([m] * len(g))
         return out
 
     def _grid(self) -> OccupancyGrid:
@@ -589,9 +593,11 @@ class UnicycleTeam:
 
     def quantities(self, k: int, reading, connected: bool, health) -> dict[str, object]:
         """The measured sources of UGV ``k``.  ``mission.goal_distance`` is the common
-        target's remaining arc plus the distance to the mission target from the centre
-        of the look-ahead points of UGV ``k`` and the UGVs it is linked to through
-        formation neighbours in range: the formation, not one UGV, reaches the target.
+        target's remaining arc (to where it stops, :meth:`_last_arc`: the column's head
+        place at the mission target) plus the distance from the centre of the look-ahead
+        points of UGV ``k`` and the UGVs it is linked to through formation neighbours in
+        range to the mean of their places there: the formation, not one UGV, arrives,
+        and a part of the group (or one UGV) left behind arrives at its own places.
 
         Parameters
         ----------
@@ -607,8 +613,9 @@ class UnicycleTeam:
         x, y, psi = self.pose[k]
         goal = 1e9
         if self.route is not None:
-            rest = max(self.route.length - self.s, 0.0)
-            end = self.route.pts[-1]
+            last = self._last_arc()
+            rest = max(last - self.s, 0.0)
+            end = self._at(last, self._run_places[k])
             cx, cy = self._centres[k]
             goal = rest + math.hypot(cx - end[0], cy - end[1])
         vp, u, vw = self.vp[k], self.vp_vel[k], self.vw[k]
@@ -690,11 +697,11 @@ class UnicycleTeam:
         )
         ok = gap < self.MAX_GAP and lag < self.MAX_LAG
         if ok:
-            self.s = min(self.s + self.speed * dt, route.length)
+            self.s = min(self.s + self.speed * dt, self._last_arc())
         self.target, tan = route.point(self.s)
         if any(tan):
             self.tangent = tan
-        going = ok and self.s < route.length
+        going = ok and self.s < self._last_arc()
         targets, tvel = [], []
         for k in range(n):
             if offs[k] == (0.0, 0.0):
@@ -704,6 +711,17 @@ class UnicycleTeam:
             targets.append(pt)
             tvel.append((self.speed * tk[0], self.speed * tk[1]) if going else (0.0, 0.0))
         return targets, tvel
+
+    def _last_arc(self) -> float:
+        """Where the group's target stops: ``D_f (n - 1) / 2`` before the route's end in
+        a column, so that the head's place is the end and every other place lies behind
+        it on the route (the end itself in a line abreast).  The target used to go on to
+        the end: the places ahead of it were clipped there, the front half of a long
+        column gathered around one point, and a UGV left behind beside a cube had its
+        place taken (ten UGVs on case 1, seeds 3 to 5: max_time, one UGV in B3)."""
+        assert self.route is not None
+        head = max(self.place(k)[0] for k in range(len(self.names)))
+        return max(self.route.length - head, 0.0)
 
     def place(self, k: int) -> tuple[float, float]:
         """Member ``k``'s place in the group relative to ``T``: ``(along, left)`` in
@@ -772,7 +790,7 @@ class UnicycleTeam:
             st = self.recovery.step(k, self.vp[k], dt)
             if st is None:  # rejoined: the others follow from there (the target waits)
                 if self.route is not None:
-                    self.s = min(max(self.s, self.recovery.rejoin[k]), self.route.length)
+                    self.s = min(max(self.s, self.recovery.rejoin[k]), self._last_arc())
                 continue
             targets[k], tvel[k] = st
             refs[k] = self.vp[k]
