@@ -153,6 +153,25 @@ def test_pair_margin_matches_pair_margins(vps):
     np.testing.assert_allclose(want, got, rtol=1e-12, atol=1e-12)
 
 
+def _controller_pair(pid):
+    """Two identical swarm controllers (one per form of the law compared)."""
+    from hshc.control.swarm import SwarmController
+
+    return [
+        SwarmController(
+            FormationPotential(1.0, 0.6, 1.6, gain=0.05),
+            ObstaclePotential(1.0, 0.1),
+            pid,
+            comm_range=2.0,
+            max_speed=0.6,
+            max_tracking_speed=0.5,
+            shape_gain=0.8,
+            shape_cap=0.3,
+        )
+        for _ in range(2)
+    ]
+
+
 @settings(max_examples=150, deadline=None)
 @given(
     vps=st.lists(st.tuples(cm, cm), min_size=1, max_size=5),
@@ -164,24 +183,12 @@ def test_step_terms_rows_matches_step_terms(vps, data, dim3, ramp):
     """The simulator's per-tick VP law is the vectorised law, term switches included:
     K_P(t), tracked reference points, u^o summed over several obstacle points, the
     formation's shape term."""
-    from hshc.control.swarm import PIDGains, SwarmController
+    from hshc.control.swarm import PIDGains
 
     n = len(vps)
     dim = 3 if dim3 else 2
     pts = [tuple(v) + ((0.5,) if dim3 else ()) for v in vps]
-    ctl = [
-        SwarmController(
-            FormationPotential(1.0, 0.6, 1.6, gain=0.05),
-            ObstaclePotential(1.0, 0.1),
-            PIDGains(kp=1.5, ki=0.2, kp_ramp=ramp),
-            comm_range=2.0,
-            max_speed=0.6,
-            max_tracking_speed=0.5,
-            shape_gain=0.8,
-            shape_cap=0.3,
-        )
-        for _ in range(2)
-    ]
+    ctl = _controller_pair(PIDGains(kp=1.5, ki=0.2, kp_ramp=ramp))
     state_a = np.array(pts, float)
     state_b = list(pts)
     coord = st.floats(-3, 3)
@@ -261,22 +268,10 @@ def test_planar_step_terms_plain_is_the_general_code_bit_for_bit(vps, data):
     obstacle term, reflex and step limits) gives exactly the floats of the general code
     on the same inputs, so the simulator's traces do not depend on which one runs."""
     from hshc.control import swarm
-    from hshc.control.swarm import PIDGains, SwarmController
+    from hshc.control.swarm import PIDGains
 
     n = len(vps)
-    ctl = [
-        SwarmController(
-            FormationPotential(1.0, 0.6, 1.6, gain=0.05),
-            ObstaclePotential(1.0, 0.1),
-            PIDGains(kp=1.5, ki=0.2, kd=0.05, kp_ramp=0.05),
-            comm_range=2.0,
-            max_speed=0.6,
-            max_tracking_speed=0.5,
-            shape_gain=0.8,
-            shape_cap=0.3,
-        )
-        for _ in range(2)
-    ]
+    ctl = _controller_pair(PIDGains(kp=1.5, ki=0.2, kd=0.05, kp_ramp=0.05))
     c = st.floats(-3, 3)
     state = [list(vps), list(vps)]
     pairs = [(i, j) for i in range(n) for j in range(n) if i != j]
