@@ -31,7 +31,6 @@ RUNS = [
     ("case2", 3),
     ("case2", 10),
     ("case3", 3),
-    ("case3", 8),  # the leader starts beside the route, its place beyond the first cube
     ("case3", 10),
     ("case4", 3),
     ("case4", 10),

@@ -710,33 +710,7 @@ class UnicycleTeam:
                 pt, tk = self._at(self.s, offs[k], with_tangent=True)
             targets.append(pt)
             tvel.append((self.speed * tk[0], self.speed * tk[1]) if going else (0.0, 0.0))
-        self._lead_along(targets, offs)
         return targets, tvel
-
-    def _lead_along(self, targets: list, offs: list) -> None:
-        """A VP alone (outside any formation) more than ``D_f`` behind its place along the
-        route is led along the route, ``D_f`` ahead of its own projection on it, instead
-        of straight at its place: the straight line from a start beside the route to a
-        place beyond a bend passes the obstacle the route bends around (eight UGVs on
-        case 3: the leader, started beside the route's start, cut towards its place past
-        the first cube, rested in B3 against it and was pushed into it, 7 contacts).  The
-        target still waits for the VP's place (``MAX_GAP``); a VP within ``D_f`` of its
-        place, and every VP in a formation, track as before (the paper's cases never
-        lead: their traces are unchanged)."""
-        route = self.route
-        assert route is not None
-        ks = [
-            k
-            for k in range(len(self.names))
-            if len(self._members[k]) == 1 and offs[k] != (0.0, 0.0)
-        ]
-        if not ks:
-            return
-        arcs = arc_near_many(route, [self.vp[k] for k in ks], self.s)
-        for k, a in zip(ks, arcs, strict=True):
-            want = self.s + offs[k][0]
-            if a + self.D_f < want:
-                targets[k] = self._at(a + self.D_f, (0.0, offs[k][1]))
 
     def _last_arc(self) -> float:
         """Where the group's target stops: ``D_f (n - 1) / 2`` before the route's end in
