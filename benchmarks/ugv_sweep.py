@@ -66,16 +66,26 @@ def run_one(
 def table(rows: list[dict]) -> str:
     """The rows as a Markdown table: one line per ``n``, one cell per case."""
     cases = sorted({r["case"] for r in rows})
-    seeds = {r.get("seed") for r in rows}
-    many = len(seeds) > 1  # one line per (n, seed)
+    # one line per n, or per (n, seed) when a case was run with several seeds (each case
+    # has its own default seed)
+    many = any(
+        len({r.get("seed") for r in rows if r["case"] == c and r["n"] == n}) > 1
+        for c in cases
+        for n in {r["n"] for r in rows}
+    )
     first = "| n | seed | " if many else "| n | "
     head = first + " | ".join(cases) + " |\n|---|" + "---|" * (len(cases) + many) + "\n"
     lines = []
-    for n, seed in sorted({(r["n"], r.get("seed", 0)) for r in rows}):
+    keys = sorted({(r["n"], r.get("seed", 0) if many else 0) for r in rows})
+    for n, seed in keys:
         cells = []
         for c in cases:
             r = next(
-                (r for r in rows if r["n"] == n and r["case"] == c and r.get("seed", 0) == seed),
+                (
+                    r
+                    for r in rows
+                    if r["n"] == n and r["case"] == c and (not many or r.get("seed", 0) == seed)
+                ),
                 None,
             )
             if r is None:
