@@ -718,7 +718,7 @@ class UnicycleTeam:
         it on the route (the end itself in a line abreast).  The target used to go on to
         the end: the places ahead of it were clipped there, the front half of a long
         column gathered around one point, and a UGV left behind beside a cube had its
-        place taken (ten UGVs on case 1, seeds 3 to 5: max_time, one UGV in B3)."""
+        place taken (ten UGVs on case 1, seeds 3 to 5: max_time, one UGV avoiding a cube)."""
         assert self.route is not None
         head = max(self.place(k)[0] for k in range(len(self.names)))
         return max(self.route.length - head, 0.0)
