@@ -124,12 +124,18 @@ def test_a_map_change_that_blocks_the_route_causes_a_replan(team):
     assert route_free(blocked, team.planned, team.inflation - 0.08)
     assert np.allclose(team.planned[-1], [17.0, 0.0])
     assert team.set_map(blocked) is False and team.replans == 1  # unchanged: no replan
-    # replanning starts from where the team's target is, not from the team's start
+    # replanning starts from where the team's target is, not from the team's start; the
+    # new route begins with the stretch behind it that the column's places lie on (half
+    # the column: (n - 1) / 2 spacings), so the target keeps its place on it
     team.s = 6.0
-    here = team.route.point(6.0)[0]
+    old = team.route
+    here = old.point(6.0)[0]
     team.target = here
     assert team.set_map(_mapped([((9.0, 5.0), 0.6), ((9.0, 0.0), 0.6), ((12.0, 0.0), 0.6)])) is True
-    assert np.allclose(team.planned[0], here) and team.replans == 2
+    back = (len(team.names) - 1) / 2 * team.D_f
+    assert team.replans == 2 and team.s == pytest.approx(back)
+    assert np.allclose(team.route.point(team.s)[0], here) and np.allclose(team.target, here)
+    assert np.allclose(team.planned[0], old.point(6.0 - back)[0])
 
 
 def test_survey_is_a_lawn_mower_over_the_field():

@@ -75,6 +75,10 @@ def test_a_sweep_scenario_loads_with_its_team(tmp_path, case):
     assert ugvs == [f"ugv{k + 1}" for k in range(10)]
 
 
+#: the formation spacing D_f of models/ugv.yaml (m)
+SPACING_D_F = 1.0
+
+
 def _final_xy(res) -> dict[str, tuple[float, float]]:
     return {row[1]: (row[2], row[3]) for row in res.telemetry}
 
@@ -88,11 +92,14 @@ def test_every_size_completes_without_collision(tmp_path, supervisors, case, n):
     m = scn.file.mission
     end = mission_waypoints(m.path, m.waypoint_spacing)[-1]
     xy = _final_xy(res)
-    ugvs = [f"ugv{k + 1}" for k in range(n)]
-    if s["planning"]["formation_shape"] == "column":  # the head arrives, the rest behind
-        lead = math.dist(xy["ugv1"], end)
-        assert lead < 0.6, (case, n, lead)
-        assert min(ugvs, key=lambda u: math.dist(xy[u], end)) == "ugv1"
+    ugvs = [xy[f"ugv{k + 1}"] for k in range(n)]
+    head = (n - 1) / 2 * SPACING_D_F  # the head's place, ahead of the group's target
+    if s["planning"]["formation_shape"] == "column" and n >= 3:
+        # the target stops where the head's place is the end, so the team's centre ends
+        # about ``head`` back (its finish is the centre's: within goal_tol of the target)
+        # and not at the end, where the front half of the column used to gather
+        centre = (sum(p[0] for p in ugvs) / n, sum(p[1] for p in ugvs) / n)
+        assert math.dist(centre, end) > 0.6 * head, (case, n, centre, end)
     assert s["collisions"] == 0, s["collision_log"][:10]
     assert s["spec_violations"] == 0, s["spec_violation_log"][:10]
     assert s["monitor_violations"] == 0, s["monitor_log"][:10]
