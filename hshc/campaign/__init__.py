@@ -922,6 +922,8 @@ def run_campaign(
     except KeyboardInterrupt:
         # the workers are stopped mid-run: Dask's warnings about killing them say nothing
         logging.getLogger("distributed").setLevel(logging.CRITICAL)
+        if cluster is not None:
+            cluster.quiet()
         say(f"interrupted: {len(rows)} of {len(runs)} runs complete are kept (resume: run again)")
         _finish(cluster, logf, rows, runs, out, f)
         raise
@@ -1040,6 +1042,11 @@ def _ignore_interrupt() -> None:
         signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+def _quiet_dask_logs() -> None:
+    """In a worker or nanny process: Dask's logs off (see :meth:`_Cluster.quiet`)."""
+    logging.getLogger("distributed").setLevel(logging.CRITICAL)
+
+
 class _Cluster:
     """A Dask client, connected in a background thread: an embedded ``LocalCluster`` of
     ``workers`` single-threaded processes, or a running ``scheduler``."""
@@ -1094,6 +1101,21 @@ class _Cluster:
         if e is not None:
             raise e
         return self._client
+
+    def quiet(self) -> None:
+        """Before an interrupted campaign closes the embedded cluster: its workers' and
+        nannies' Dask logs off.  A worker's heartbeat that meets the closing scheduler
+        logs an error with a traceback on the terminal (seen once in the Ctrl-C test of
+        ``tests/test_campaign_hostile.py``), which says nothing the campaign's own
+        message does not.  Workers of a ``--scheduler`` are not ours to quiet."""
+        self._thread.join()
+        if self._cluster is None or self._client is None:
+            return
+        for nanny in (False, True):
+            try:
+                self._client.run(_quiet_dask_logs, nanny=nanny)
+            except Exception:  # noqa: BLE001, S110 -- a worker already gone has no logs
+                pass
 
     def close(self) -> None:
         """Close the client and the embedded cluster (after the start has ended)."""
