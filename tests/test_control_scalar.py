@@ -153,7 +153,7 @@ def test_pair_margin_matches_pair_margins(vps):
     np.testing.assert_allclose(want, got, rtol=1e-12, atol=1e-12)
 
 
-def _controller_pair(pid):
+def _controller_pair(pid, hull_guard=0.0):
     """Two identical swarm controllers (one per form of the law compared)."""
     from hshc.control.swarm import SwarmController
 
@@ -167,6 +167,7 @@ def _controller_pair(pid):
             max_tracking_speed=0.5,
             shape_gain=0.8,
             shape_cap=0.3,
+            hull_guard=hull_guard,
         )
         for _ in range(2)
     ]
@@ -265,13 +266,14 @@ def test_scalar_path_follower_matches_path_follower(path, data, speed, lead):
 )
 def test_planar_step_terms_plain_is_the_general_code_bit_for_bit(vps, data):
     """The unrolled planar path of ``step_terms_plain`` (tracking, formation, shape,
-    obstacle term, reflex and step limits) gives exactly the floats of the general code
-    on the same inputs, so the simulator's traces do not depend on which one runs."""
+    obstacle term, reflex, hull term and step limits) gives exactly the floats of the
+    general code on the same inputs, so the simulator's traces do not depend on which one
+    runs."""
     from hshc.control import swarm
     from hshc.control.swarm import PIDGains
 
     n = len(vps)
-    ctl = _controller_pair(PIDGains(kp=1.5, ki=0.2, kd=0.05, kp_ramp=0.05))
+    ctl = _controller_pair(PIDGains(kp=1.5, ki=0.2, kd=0.05, kp_ramp=0.05), hull_guard=0.6)
     c = st.floats(-3, 3)
     state = [list(vps), list(vps)]
     pairs = [(i, j) for i in range(n) for j in range(n) if i != j]
@@ -289,13 +291,15 @@ def test_planar_step_terms_plain_is_the_general_code_bit_for_bit(vps, data):
         reflex = data.draw(
             st.none() | st.lists(st.none() | st.floats(0.01, 1.5), min_size=n, max_size=n)
         )
+        body = st.tuples(st.tuples(c, c), st.floats(0.01, 1.0))
+        hull = data.draw(st.none() | st.lists(st.none() | body, min_size=n, max_size=n))
         out = []
         for k, unroll in enumerate((True, False)):
             swarm.UNROLL_PLANAR = unroll
             try:
                 out.append(
                     ctl[k].step_terms_plain(
-                        state[k], tg, tv, on, obs, edges, lim, 0.02, refs, bear, reflex
+                        state[k], tg, tv, on, obs, edges, lim, 0.02, refs, bear, reflex, hull
                     )
                 )
             finally:
@@ -303,3 +307,26 @@ def test_planar_step_terms_plain_is_the_general_code_bit_for_bit(vps, data):
         assert out[0] == out[1]
         assert ctl[0].row_integral == ctl[1].row_integral
         state = [out[0][0], out[1][0]]
+
+
+def test_the_hull_term_pushes_the_vp_away_from_what_the_body_nears():
+    """Below ``hull_guard`` the VP is pushed as the obstacle potential would push the body
+    at its measured clearance, along the direction from the obstacle point nearest the
+    body to the body; at or above the guard, or with the guard off, nothing changes."""
+    from hshc.control.swarm import PIDGains
+
+    ctl = _controller_pair(PIDGains(kp=1.0, ki=0.0), hull_guard=0.5)[0]
+    off = _controller_pair(PIDGains(kp=1.0, ki=0.0))[0]
+    # both points are beyond D_o = 1 m of the VP: no u^o on the VP itself
+    vp, pts = [(1.0, 0.0)], [[(0.0, 2.0), (1.0, 1.2)]]
+    body = [((0.6, 0.8), 0.3)]  # the body lags; it is 0.3 m from what it sees
+    args = (vp, [(1.0, 0.0)], [(0.0, 0.0)], [False], pts, [], [], 0.02)
+    still = off.step_terms_plain(*args, hull=body)
+    assert still[0] == vp and still[1] == [(0.0, 0.0)]
+    moved, vel = ctl.step_terms_plain(*args, hull=body)
+    # the nearest point to the body is (1.0, 1.2): pushed along (0.6-1.0, 0.8-1.2)
+    assert vel[0][0] < 0 and vel[0][1] < 0
+    assert abs(vel[0][0] - vel[0][1]) < 1e-12
+    assert math.isclose(math.hypot(*vel[0]), ctl.max_speed)  # saturated at 0.3 m: strong
+    far = ctl.step_terms_plain(*args, hull=[((0.6, 0.8), 0.5)])
+    assert far[1] == [(0.0, 0.0)]  # at the guard: off

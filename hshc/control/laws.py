@@ -81,6 +81,7 @@ def drive_laws(prm: Mapping[str, float], formation_range: float) -> DriveLaws:
         max_tracking_speed=v_max,
         shape_gain=prm.get("shape_gain", 1.0),
         shape_cap=prm.get("shape_speed", math.inf),
+        hull_guard=prm.get("hull_guard", 0.0),
     )
     return DriveLaws(params, tracker, formation, swarm, spacing, band)
 

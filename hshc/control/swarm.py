@@ -128,6 +128,16 @@ def formation_plain(
     return out
 
 
+def _nearest_point(points: list, at: Sequence[float]):
+    """The first of ``points`` nearest ``at`` (None if there is none)."""
+    best, d2 = None, math.inf
+    for o in points:
+        e = sum((a - b) * (a - b) for a, b in zip(at, o, strict=True))
+        if e < d2:
+            best, d2 = o, e
+    return best
+
+
 def obstacle_points(o) -> list:
     """The obstacle points of one VP as a list: ``None`` (none), one point, or a list of
     points (an entry of ``step_terms_plain``'s ``obstacles``).
@@ -392,6 +402,10 @@ class SwarmController:
         Turn rate scale (1/s) of the formation's shape term (:func:`shape_plain`).
     shape_cap : float
         Largest speed (m/s) of the shape term per pair.
+    hull_guard : float
+        Clearance (m) of a robot's body, as its sensor measures it, below which ``u^o``
+        also acts on the body's side (the hull term of :meth:`step_terms_plain`); 0
+        turns it off.
 
     Attributes
     ----------
@@ -438,6 +452,7 @@ class SwarmController:
     row_on: list | None = None
     shape_gain: float = 1.0
     shape_cap: float = math.inf
+    hull_guard: float = 0.0
 
     def __post_init__(self) -> None:
         if self.comm_range < self.formation.d_max:
@@ -452,6 +467,8 @@ class SwarmController:
         for name in ("max_speed", "max_tracking_speed", "force_cap"):
             if not getattr(self, name) > 0:
                 raise ControlParameterError(f"{name} must be > 0, got {getattr(self, name)}")
+        if not self.hull_guard >= 0:
+            raise ControlParameterError(f"hull_guard must be >= 0, got {self.hull_guard}")
 
     def reset(self) -> None:
         """Forget the PID integral and the previous error."""
@@ -708,6 +725,7 @@ class SwarmController:
         refs: Sequence[Sequence[float]] | None = None,
         bearings: Sequence[tuple[int, int, Sequence[float]]] = (),
         reflex: Sequence[float | None] | None = None,
+        hull: Sequence[tuple[Sequence[float], float] | None] | None = None,
     ) -> tuple[list[tuple[float, ...]], list[tuple[float, ...]]]:
         """:meth:`step_terms` on plain rows, for a tick of a small team: the same law,
         several times faster than numpy on a few 2- or 3-vectors (pinned to it by
@@ -737,6 +755,13 @@ class SwarmController:
             the body, which the VP leads, and its range is noisy), the nearest point
             pushes the VP as the potential would at the measured distance: the reflex
             acts on what was detected.
+        hull : Sequence[tuple[Sequence[float], float] | None], optional
+            Per member whose obstacle term acts, its body's position and the clearance
+            its sensor measured, else None.  When that clearance is below
+            :attr:`hull_guard`, the VP is also pushed as the potential would push the
+            body at that clearance, away from the obstacle point nearest the body: the
+            VP keeps its own clearance, but the body that tracks it from behind can
+            cut a corner the VP goes round, and meet the obstacle with its hull.
 
         Examples
         --------
@@ -756,7 +781,7 @@ class SwarmController:
             us = shape_plain(vps, bearings, self.shape_gain, self.shape_cap)
             u = [[a[i] + b[i] for i in range(dim)] for a, b in zip(u, us, strict=True)]
         if dim == 2 and UNROLL_PLANAR:
-            return self._step_plain2(vps, u, obstacles, limit_edges, dt, reflex)
+            return self._step_plain2(vps, u, obstacles, limit_edges, dt, reflex, hull)
         allowed = [math.inf] * n
         infl, cap, obstacle = self.obstacle.influence, self.force_cap, self.obstacle
         for k in range(n):
@@ -781,6 +806,16 @@ class SwarmController:
                         push = min(-obstacle.derivative_plain(meas), cap)
                         for i in range(dim):
                             u[k][i] += push * off[i] / rho
+            body = hull[k] if hull is not None else None
+            if body is not None and 0 < body[1] < self.hull_guard:
+                near = _nearest_point(obstacle_points(obstacles[k]), body[0])
+                if near is not None:
+                    off = [body[0][i] - near[i] for i in range(dim)]
+                    r = math.sqrt(sum(c * c for c in off))
+                    if r > 0:
+                        push = min(-obstacle.derivative_plain(body[1]), cap)
+                        for i in range(dim):
+                            u[k][i] += push * off[i] / r
         for i, j in limit_edges:
             d = math.dist(vps[i], vps[j])
             allowed[i] = min(allowed[i], 0.5 * self.step_fraction * self.pair_margin(d))
@@ -807,6 +842,7 @@ class SwarmController:
         limit_edges: Sequence[tuple[int, int]],
         dt: float,
         reflex: Sequence[float | None] | None,
+        hull: Sequence[tuple[Sequence[float], float] | None] | None = None,
     ) -> tuple[list[tuple[float, ...]], list[tuple[float, ...]]]:
         """The rest of :meth:`step_terms_plain` for planar VPs (``u`` holds the tracking,
         formation and shape terms): the obstacle term, the saturation and the step
@@ -838,6 +874,16 @@ class SwarmController:
                     push = min(-obstacle.derivative_plain(meas), cap)
                     uk[0] += push * o0 / rho
                     uk[1] += push * o1 / rho
+            body = hull[k] if hull is not None else None
+            if body is not None and 0 < body[1] < self.hull_guard:
+                near = _nearest_point(pts, body[0])
+                if near is not None:
+                    o0, o1 = body[0][0] - near[0], body[0][1] - near[1]
+                    r = math.sqrt(o0 * o0 + o1 * o1)
+                    if r > 0:
+                        push = min(-obstacle.derivative_plain(body[1]), cap)
+                        uk[0] += push * o0 / r
+                        uk[1] += push * o1 / r
         for i, j in limit_edges:
             d = math.dist(vps[i], vps[j])
             allowed[i] = min(allowed[i], 0.5 * frac * self.pair_margin(d))
