@@ -54,6 +54,7 @@ parameters:
   k_o: {value: 0.08, min: 0, unit: m^3/s, description: "gain eta of the obstacle potential Phi^o"}
   ell: {value: 0.15, min: 0, unit: m, description: "look-ahead of the unicycle tracker (the VP is held this far ahead)"}
   k_psi: {value: 1.5, min: 0, unit: 1/s, description: "gain of the unicycle tracker"}
+  D_h: {value: 0.5, min: 0, unit: m, description: "hull guard: below this clearance of the body (its lidar), u^o also pushes the VP away from the obstacle point nearest the body (the body, which tracks the VP from behind, can cut a corner the VP goes round; its half diagonal is 0.27 m)"}
   goal_tol: {value: 0.3, min: 0, unit: m, description: "mission finished within this distance of the target"}
   T_stop: {value: 3.0, min: 0, unit: s, description: "settling bound: a UGV entering Stationary has stopped within this time (case 1: 0.45 s from 0.40 m/s)"}
 signals:
@@ -64,7 +65,7 @@ signals:
   - {name: network_connected, type: bool, source: network.connected, description: "in the UAV's component of the radio graph C, with a formation neighbour in N_i"}
   - {name: mission_uploaded, type: bool, source: mission.uploaded, description: "the ground station has sent a mission that is not received yet"}
   - {name: mission_loaded, type: bool, source: mission.loaded, description: "a received mission that is not started yet"}
-  - {name: goal_distance, unit: m, source: mission.goal_distance, description: "distance still to go to the mission target: the shared target's remaining route (it stops where the column's head is at the target) plus the distance of the centre of the UGV's connected formation to the mean of its members' places there (docs/simulation.md)"}
+  - {name: goal_distance, unit: m, source: mission.goal_distance, description: "distance still to go to the mission target: the shared target's remaining route (it stops where the column's head is at the target) plus the distance of the centre of the UGV's connected formation to the mean of its members' places there; a member whose mission finished counts as arrived (docs/simulation.md)"}
   - {name: drive_ok, type: bool, source: drive.ok, description: "the wheels turn as commanded (the drive reports no stall: motor current, encoders)"}
 events:
   - {name: start_mission, controllable: true, label: "β1", effect: mission.start, description: "Start mission"}
@@ -89,11 +90,11 @@ states:
     invariant: "abs(v) <= v_eps or tau < T_stop"
   - name: B2
     description: "Navigation: the VP follows the planned path (u^u), obstacle-free"
-    flow: &drive {controller: drive, params: {speed_limit: "v_max", tracking_gain: "k_u", tracking_integral: "k_i", tracking_ramp: "T_P", shape_gain: "k_b", shape_speed: "v_b", spacing: "D_f", spacing_min: "d_min", spacing_max: "d_max", formation_gain: "k_f", obstacle_range: "D_o", obstacle_gain: "k_o", lookahead: "ell", heading_gain: "k_psi"}}
+    flow: &drive {controller: drive, params: {speed_limit: "v_max", tracking_gain: "k_u", tracking_integral: "k_i", tracking_ramp: "T_P", shape_gain: "k_b", shape_speed: "v_b", spacing: "D_f", spacing_min: "d_min", spacing_max: "d_max", formation_gain: "k_f", obstacle_range: "D_o", obstacle_gain: "k_o", lookahead: "ell", heading_gain: "k_psi", hull_guard: "D_h"}}
     invariant: "obstacle_distance >= D_o"
   - name: B3
     description: "Safety: obstacle avoidance (u^o dominates)"
-    flow: {controller: drive, terms: [u_obstacle], params: {speed_limit: "v_max", tracking_gain: "k_u", tracking_integral: "k_i", tracking_ramp: "T_P", shape_gain: "k_b", shape_speed: "v_b", spacing: "D_f", spacing_min: "d_min", spacing_max: "d_max", formation_gain: "k_f", obstacle_range: "D_o", obstacle_gain: "k_o", lookahead: "ell", heading_gain: "k_psi"}}
+    flow: {controller: drive, terms: [u_obstacle], params: {speed_limit: "v_max", tracking_gain: "k_u", tracking_integral: "k_i", tracking_ramp: "T_P", shape_gain: "k_b", shape_speed: "v_b", spacing: "D_f", spacing_min: "d_min", spacing_max: "d_max", formation_gain: "k_f", obstacle_range: "D_o", obstacle_gain: "k_o", lookahead: "ell", heading_gain: "k_psi", hull_guard: "D_h"}}
     # Sec. 4.2: ||R_i-dot|| > 0, ||d_i-dot|| > 0 and ||d_i - d^o_j|| < D_o (we allow the
     # hysteresis band up to D_o + D_hyst, where free space is declared).  A UGV whose
     # wheels are stuck (its drive reports the stall: drive_ok false) does not move, and
@@ -103,7 +104,7 @@ states:
   - name: B4
     description: "Formation: formation control u^f with the team, following the path"
     marked: true
-    flow: {controller: drive, terms: [u_tracking], params: {speed_limit: "v_max", tracking_gain: "k_u", tracking_integral: "k_i", tracking_ramp: "T_P", shape_gain: "k_b", shape_speed: "v_b", spacing: "D_f", spacing_min: "d_min", spacing_max: "d_max", formation_gain: "k_f", obstacle_range: "D_o", obstacle_gain: "k_o", lookahead: "ell", heading_gain: "k_psi"}}
+    flow: {controller: drive, terms: [u_tracking], params: {speed_limit: "v_max", tracking_gain: "k_u", tracking_integral: "k_i", tracking_ramp: "T_P", shape_gain: "k_b", shape_speed: "v_b", spacing: "D_f", spacing_min: "d_min", spacing_max: "d_max", formation_gain: "k_f", obstacle_range: "D_o", obstacle_gain: "k_o", lookahead: "ell", heading_gain: "k_psi", hull_guard: "D_h"}}
     invariant: "network_connected and obstacle_distance >= D_o"
 transitions:
   # ---- B1 Stationary (2): POL5, mission received and started while stopped

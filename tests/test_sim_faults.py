@@ -118,7 +118,7 @@ def test_permanent_lidar_failure_stops_the_team_safely(tmp_path):
     res = simulate(load_scenario(CASE))
     s = res.summary
     assert s["mission_complete"] is False and s["end_reason"] == "stalled"
-    assert s["sim_time_s"] < 200.0  # stalled (at 134 s), long before max_time 400 s
+    assert s["sim_time_s"] < 200.0  # stalled (at 143.7 s), long before max_time 400 s
     assert s["spec_violations"] == s["monitor_violations"] == s["invariant_violations"] == 0
     assert s["collisions"] == 0
     assert s["min_robot_robot_distance_m"] > 0.2  # ugv2 keeps off the halted ugv1

@@ -165,3 +165,42 @@ def test_the_incremental_block_check_is_route_free_on_the_new_cells(data, inflat
     )
     full = replace(g, occupied=mask, known=mask)
     assert route_blocked_by(g, mask, pts, inflation) == (not route_free(full, pts, inflation))
+
+
+def test_a_standing_teammate_is_no_formation_partner_and_a_parked_one_has_arrived(team):
+    """A UGV that stands (its mission finished, or halted) is no u^f partner of a
+    neighbour that forms, and one whose mission finished counts as arrived in its part of
+    the chain: the part arrives when the others' offsets from their places, summed over
+    the part, are small.  Before, a UGV that rejoined its column after the rest had
+    finished formed with a parked UGV, whose fixed VP held the formation's centre short
+    of its target, and was measured with the parked ones where they stopped: it stayed in
+    Formation to max_time (nine UGVs on case 1 with seed 6)."""
+    team.plan()
+    ell = team.tracker.lookahead
+    last = team._last_arc()
+    p0, p1 = (team._at(last, team.place(k)) for k in (0, 1))
+    team.pose = [(p0[0] - ell, p0[1], 0.0), (p1[0] - ell - 0.4, p1[1], 0.0)]  # ugv2 short
+    team.vp = [(x + ell, y) for x, y, _ in team.pose]
+    team.links = [[True, True], [True, True]]
+    both = [True, True]
+    _edges, form = team._edges(both, both)
+    assert (1, 0) in form and (0, 1) in form
+    _edges, form = team._edges([False, True], [False, True])
+    assert form == []  # ugv1 stands: ugv2 keeps only the repulsive part below D_f
+    team._driving = both
+    team._centres = team._formation_centres()
+    driving = team._arrival(1, last)  # both drive: the centre is 0.2 m short
+    assert driving == pytest.approx(0.2, abs=1e-6)
+    team._driving = [False, True]  # ugv1 finished: only ugv2's 0.4 m, shared by two
+    team._centres = team._formation_centres()
+    assert team._arrival(1, last) == pytest.approx(0.2, abs=1e-6)
+    team.pose[1] = (p1[0] - ell - 0.6, p1[1], 0.0)  # ugv2 0.6 m short, ugv1 0.3 m short
+    team.pose[0] = (p0[0] - ell - 0.3, p0[1], 0.0)
+    team._centres = team._formation_centres()
+    assert team._arrival(1, last) == pytest.approx(0.3, abs=1e-6)  # ugv1's 0.3 not counted
+    team._driving = both
+    team._centres = team._formation_centres()
+    assert team._arrival(1, last) == pytest.approx(0.45, abs=1e-6)  # both: 0.9 / 2
+    team.lidar_ok = [False, True]  # ugv1 halted by a fault, not finished: it counts
+    team._driving = [False, True]
+    assert team._arrival(1, last) == pytest.approx(0.45, abs=1e-6)

@@ -11,6 +11,7 @@ monitor or invariant violation.
 from __future__ import annotations
 
 import math
+import shutil
 from pathlib import Path
 
 import pytest
@@ -131,3 +132,44 @@ def test_a_replan_keeps_the_places_behind_the_target(tmp_path):
     assert math.dist(centre, end) > 2.0, (centre, end)
     assert s["collisions"] == 0, s["collision_log"][:10]
     assert s["spec_violations"] + s["monitor_violations"] + s["invariant_violations"] == 0
+
+
+def _without_hull_guard(tmp: Path) -> Path:
+    """A copy of the project's models and specifications (a project folder of its own)
+    whose field_team.yaml turns every UGV's hull guard off (``D_h = 0``)."""
+    root = Path(__file__).resolve().parents[1]
+    proj = tmp / "no_hull"
+    for d in ("models", "specs"):
+        shutil.copytree(root / d, proj / d)
+    (proj / ".hshc-project").write_text("")
+    f = proj / "models" / "field_team.yaml"
+    old = "model: ugv.yaml, count: n_ugv}"
+    text = f.read_text()
+    assert old in text
+    f.write_text(text.replace(old, "model: ugv.yaml, count: n_ugv, parameters: {D_h: 0.0}}"))
+    return f
+
+
+def test_the_hull_term_keeps_the_leader_off_the_first_cube(tmp_path):
+    """Eight UGVs on case 3 (its seed): the leader, started beside the lane, drives at
+    its place beyond the first cube and goes round the cube's corner in B3, its VP held
+    0.45 m from the cube, where the tracking pull and u^o balance.  The body follows
+    the VP from behind and cut the corner: without the hull term its hull met the cube
+    at about 49 s, and the run ended at max_time with the leader wedged there (7
+    contacts).  With the term (``D_h``) no body touches anything."""
+    text = sweep_scenario("case3", 8, 70.0)
+    on = tmp_path / "on.yaml"
+    on.write_text(text)
+    system = Path(__file__).resolve().parents[1] / "models" / "field_team.yaml"
+    changed = _without_hull_guard(tmp_path)
+    off = changed.parents[1] / "off.yaml"
+    off.write_text(text.replace(str(system), str(changed)))
+    sup = synthesize_supervisors(load_scenario(on))
+    hit = simulate(load_scenario(off), supervisors=sup).summary
+    assert hit["collisions"] > 0  # the ablation: the leader's hull meets the cube
+    assert any("ugv1" in str(c) for c in hit["collision_log"]), hit["collision_log"][:5]
+    res = simulate(load_scenario(on), supervisors=sup)
+    s = res.summary
+    assert s["collisions"] == 0, s["collision_log"][:10]
+    assert s["spec_violations"] + s["monitor_violations"] + s["invariant_violations"] == 0
+    assert _final_xy(res)["ugv1"][0] > 7.0  # past the first cube (x 5.7 .. 6.3)

@@ -5,7 +5,7 @@
  * Inputs (sha256):
  *   4f726a7200cc8a994dbdcf61dea023191b241df32e04408ee0b23538b8cd6ef3  models/field_team.yaml
  *   90fd602f0bafa9de6c00931efc2a0324527929d689231cf20786659000118ed7  models/uav.yaml
- *   67dde487982275dc7b7f26da090a3a24f2054eeeacf08d305161a9cfdf800a9a  models/ugv.yaml
+ *   e49ed38ad13bd0526dd23b09dedf65f92f23d1833150d9f0fd4c684fb326743a  models/ugv.yaml
  *   79d6f2e5fe7338f0d961bbbe68d1fa7e7563f43ceb4a14dc24fcfac8ab28b64b  specs/policies.yaml
  *   87dd0aa1a154a0fbc2ea715b62245280e176d5bebdc41b6cfbd98c72a100820e  specs/h_a1.yaml
  *   d08e53437aaba198124f400af7063f1a0f7cbdf59f958c70ba5d328b7459742d  specs/h_a2.yaml

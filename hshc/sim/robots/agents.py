@@ -415,6 +415,9 @@ class UnicycleTeam:
         self.chain = [[abs(i - j) == 1 for j in range(n)] for i in range(n)]
         self.target: tuple[float, ...] = tuple(self.vp[0])
         self._members: list[tuple[int, ...]] = [(k,) for k in range(n)]
+        #: per member: it drove in the last control step (a standing UGV, parked or
+        #: halted, belongs to no part of the chain that arrives)
+        self._driving = [False] * n
         self._centres = self._formation_centres()
         self.tangent: tuple[float, ...] = (1.0, 0.0)
         #: j in N_i of the connectivity graph (hshc.sim.world.network): u^f pulls only over links
@@ -479,14 +482,38 @@ class UnicycleTeam:
                 runs[-1].append(k)
             else:
                 runs.append([k])
-        self._run_places = []
+        self._run_places: list[tuple[float, float]] = []
+        self._run_of: list[tuple[int, ...]] = []
+        self._ahead = q
         for g in runs:
             c = (sum(q[j][0] for j in g) / len(g), sum(q[j][1] for j in g) / len(g))
             out.extend([c] * len(g))
             ps = [self.place(j) for j in g]
             m = (sum(v[0] for v in ps) / len(g), sum(v[1] for v in ps) / len(g))
             self._run_places.extend([m] * len(g))
+            self._run_of.extend([tuple(g)] * len(g))
         return out
+
+    def _arrival(self, k: int, last: float) -> float:
+        """How far UGV ``k``'s connected part of the chain is from arriving with the
+        target at arc ``last``: its centre's distance to the place of its mean place.  A
+        member whose mission finished (parked with a working lidar) counts as arrived:
+        the others' offsets from their places, summed over the part and shared by all
+        its members.  Measured with the parked UGVs where they stopped, a UGV that
+        rejoined its column after the rest had finished could never arrive (nine UGVs
+        on case 1 with seed 6: ugv9 in Formation to max_time)."""
+        g = self._run_of[k]
+        done = [not self._driving[j] and self.lidar_ok[j] for j in g]
+        if not any(done) or all(done):
+            end = self._at(last, self._run_places[k])
+            cx, cy = self._centres[k]
+            return math.hypot(cx - end[0], cy - end[1])
+        ex = ey = 0.0
+        for j, d in zip(g, done, strict=True):
+            if not d:
+                px, py = self._at(last, self.place(j))
+                ex, ey = ex + self._ahead[j][0] - px, ey + self._ahead[j][1] - py
+        return math.hypot(ex, ey) / len(g)
 
     def _grid(self) -> OccupancyGrid:
         return (
@@ -597,7 +624,8 @@ class UnicycleTeam:
         place at the mission target) plus the distance from the centre of the look-ahead
         points of UGV ``k`` and the UGVs it is linked to through formation neighbours in
         range to the mean of their places there: the formation, not one UGV, arrives,
-        and a part of the group (or one UGV) left behind arrives at its own places.
+        and a part of the group (or one UGV) left behind arrives at its own places; a
+        member whose mission finished counts as arrived (:meth:`_arrival`).
 
         Parameters
         ----------
@@ -615,9 +643,7 @@ class UnicycleTeam:
         if self.route is not None:
             last = self._last_arc()
             rest = max(last - self.s, 0.0)
-            end = self._at(last, self._run_places[k])
-            cx, cy = self._centres[k]
-            goal = rest + math.hypot(cx - end[0], cy - end[1])
+            goal = rest + self._arrival(k, last)
         vp, u, vw = self.vp[k], self.vp_vel[k], self.vw[k]
         vx, vy, _ = self.vel[k]
         return {
@@ -796,8 +822,12 @@ class UnicycleTeam:
             refs[k] = self.vp[k]
 
     def _edges(self, moving: list[bool], forming: list[bool]) -> tuple[list, list]:
-        """u^f pairs: the chain pairs of UGVs running u_formation; every other close pair
-        of a moving UGV keeps only the repulsive (collision-avoiding) part: d < D_f."""
+        """u^f pairs: the chain pairs of UGVs running u_formation with a UGV that drives;
+        every other close pair of a moving UGV keeps only the repulsive
+        (collision-avoiding) part: d < D_f.  A teammate that stands (parked: its mission
+        finished, or halted) is no formation partner: it holds no place and its VP does
+        not move, so a formation centre with it could not reach the target (a UGV that
+        rejoined its column after the others had finished stayed in Formation)."""
         n, vp, rng = len(self.names), self.vp, self.swarm.comm_range
         form, edges = [], []
         for i in range(n):
@@ -807,7 +837,7 @@ class UnicycleTeam:
                 d = math.dist(vp[i], vp[j])
                 if d > rng:
                     continue
-                if forming[i] and self.chain[i][j] and self.links[i][j]:
+                if forming[i] and moving[j] and self.chain[i][j] and self.links[i][j]:
                     form.append((i, j))
                     edges.append((i, j))
                 elif moving[i] and d < self.D_f:
@@ -939,12 +969,24 @@ class UnicycleTeam:
         ]
         new_vp, new_vel = self.swarm.step_terms_plain(
             self.vp, targets, tvel, tracking, obs, edges, form, dt, refs, bearings,
-            _reflex(moving, terms, measured),
+            _reflex(moving, terms, measured), self._hull(obs, measured),
         )  # fmt: skip
         self._drive(moving, new_vp, new_vel)
 
+    def _hull(self, obs: list, measured) -> list | None:
+        """Per member whose obstacle term acts, its body's position and measured
+        clearance (the hull term of the VP law), else None; None if the law has no hull
+        guard."""
+        if measured is None or not self.swarm.hull_guard > 0:
+            return None
+        return [
+            None if o is None else ((self.pose[k][0], self.pose[k][1]), float(measured[k]))
+            for k, o in enumerate(obs)
+        ]
+
     def _halt(self) -> None:
         """No member drives: every VP rests and the wheels stop (once)."""
+        self._driving = [False] * len(self.names)
         self.vp_vel = [(0.0, 0.0)] * len(self.names)
         if not self._stopped:
             for b in self.bodies:
@@ -976,6 +1018,7 @@ class UnicycleTeam:
         """The VPs move to ``new_vp``; each moving body's tracker gives its wheel speeds.
         A halted UGV's VP stays where it is; so does the VP of one whose drive reports a
         stall (it would run ahead of the stuck body and pull it across an obstacle)."""
+        self._driving = list(moving)
         free = [m and not self.stuck[k] for k, m in enumerate(moving)]
         if not all(free):
             new_vp = [v if free[k] else self.vp[k] for k, v in enumerate(new_vp)]
