@@ -57,6 +57,7 @@ def run_one(
         "invariant": s["invariant_violations"],
         "b3_entries": b3,
         "min_rr_m": s["min_robot_robot_distance_m"],
+        "stop_shift_m": s["planning"]["stop_shift_m"],
         "end_reason": s["end_reason"],
         "final_modes": s["final_modes"],
         "wall_s": round(wall, 1),

@@ -204,3 +204,44 @@ def test_a_standing_teammate_is_no_formation_partner_and_a_parked_one_has_arrive
     team.lidar_ok = [False, True]  # ugv1 halted by a fault, not finished: it counts
     team._driving = [False, True]
     assert team._arrival(1, last) == pytest.approx(0.45, abs=1e-6)
+
+
+def test_the_stop_moves_where_every_place_keeps_clear_of_the_mapped_cubes(team):
+    """The group's target stops where the head's place is the route's end unless a
+    member's place there lies within ``stop_clearance`` of a mapped cell (a UGV resting
+    there stays in Safety and cannot finish).  Then it stops at the nearest stop whose
+    places keep it: on past the end (the route extended along its end's tangent) or
+    back along the route, at most the column's length plus the clearance away; with
+    none, at the end, and ``stop_clear`` says so."""
+    c = team.stop_clearance
+    n = len(team.names)
+    empty = OccupancyGrid.empty((0.0, -7.0, 18.0, 7.0), 0.1)
+    team.set_map(empty)
+    team.plan()
+    end = team.route.length
+    head = max(team.place(k)[0] for k in range(n))
+    assert team._last_arc() == pytest.approx(end - head) and team.stop_shift == 0.0
+
+    def places(grid):
+        at = np.array([team._at(team._last_arc(), team.place(k)) for k in range(n)])
+        occ = grid.cell_to_world(np.argwhere(grid.occupied))
+        return at, float(np.min(np.linalg.norm(at[:, None] - occ[None], axis=2)))
+
+    behind = _mapped([((15.0, 1.2), 0.6)])  # beside the rear place (16, 0): 1.1 m
+    assert places(behind)[1] < c  # (measured with the stop as it was)
+    assert team.set_map(behind) is False  # the route is not blocked: no replan
+    at, clear = places(behind)
+    assert team.stop_clear and clear >= c and 0.3 < team.stop_shift < 1.0  # on
+    assert team.planned[-1][0] > 17.0 and at[:, 0].max() > 17.0  # past the end
+    assert np.allclose(team.planned[:, 1][team.planned[:, 0] > 16.0], 0.0)  # on the tangent
+    team.map = None  # (as a new map would find it)
+    at_end = _mapped([((17.0, 1.2), 0.6)])  # beside the end: nothing on, back 1.4 m
+    team.set_map(at_end)
+    at, clear = places(at_end)
+    assert team.stop_clear and clear >= c and -c <= team.stop_shift < -1.0
+    assert np.allclose(team.planned[-1], [17.0, 0.0])  # not extended
+    team.map = None
+    boxed = _mapped([((17.0, 1.2), 0.6), ((14.6, 1.0), 0.6)])  # no stop within reach
+    team.set_map(boxed)
+    assert not team.stop_clear and team.stop_shift == 0.0
+    assert team._last_arc() == pytest.approx(team.route.length - head)

@@ -173,3 +173,43 @@ def test_the_hull_term_keeps_the_leader_off_the_first_cube(tmp_path):
     assert s["collisions"] == 0, s["collision_log"][:10]
     assert s["spec_violations"] + s["monitor_violations"] + s["invariant_violations"] == 0
     assert _final_xy(res)["ugv1"][0] > 7.0  # past the first cube (x 5.7 .. 6.3)
+
+
+def _case1_three(tmp: Path, extra: str = "") -> Path:
+    """Case 1 as shipped (the paper's 0.55 m route) with a third UGV 1.2 m behind the
+    second (as hshc.campaign adds UGVs), to 130 s; ``extra`` appended (top-level keys)."""
+    root = Path(__file__).resolve().parents[1]
+    text = (root / "scenarios" / "case1.yaml").read_text()
+    text = text.replace("../models/field_team.yaml", str(root / "models" / "field_team.yaml"))
+    text = text.replace("n_ugv: 2", "n_ugv: 3").replace("max_time: 400.0", "max_time: 130.0")
+    two = "  - {instance: ugv2, start: [6.9, -5.1, 0.0]}\n"
+    assert two in text
+    text = text.replace(two, two + "  - {instance: ugv3, start: [5.7, -5.1, 0.0]}\n")
+    f = tmp / f"case1_three{'_' + str(len(extra)) if extra else ''}.yaml"
+    f.write_text(text + extra)
+    return f
+
+
+def test_three_ugvs_on_case1_stop_where_the_rear_keeps_clear_of_the_cube(tmp_path):
+    """Three UGVs on case 1 with the paper's route: with the head's place at the route's
+    end, the rear place lies 2 m back, beside the cube at (6.1, -2.45); ugv3 rested
+    there in Safety, which has no exit but free space, and the run ended at max_time.
+    The ablation (``map: {stop_clearance: 0}``) shows it.  With the stop moved on past
+    the end (the route extended along its end's tangent) until every place keeps
+    ``stop_clearance``, the three finish."""
+    on = load_scenario(_case1_three(tmp_path))
+    sup = synthesize_supervisors(on)
+    off = simulate(
+        load_scenario(_case1_three(tmp_path, "map: {stop_clearance: 0}\n")), supervisors=sup
+    )
+    s = off.summary
+    assert not s["mission_complete"] and s["final_modes"]["ugv3"] == "B3", s["final_modes"]
+    assert s["planning"]["stop_shift_m"] == 0.0
+    res = simulate(on, supervisors=sup)
+    s = res.summary
+    assert s["mission_complete"], (s["end_reason"], s["final_modes"])
+    assert s["planning"]["stop_keeps_clearance"] and 0.0 < s["planning"]["stop_shift_m"] < 3.6
+    assert s["collisions"] == 0, s["collision_log"][:10]
+    assert s["spec_violations"] + s["monitor_violations"] + s["invariant_violations"] == 0
+    cube = (6.1, -2.45)
+    assert min(math.dist(p, cube) for p in _final_xy(res).values()) > 1.3 + 0.3

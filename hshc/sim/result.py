@@ -447,10 +447,22 @@ def unfinished_text(s: dict) -> str:
     >>> unfinished_text({"end_reason": "max_time", "unfinished": [{"robot": "ugv1",
     ...     "mode": "Avoiding", "since_s": 44.7, "at": [5.5, 0.01]}]})
     'not complete (max_time): ugv1 in Avoiding since 44.70 s at (5.50, 0.01)'
+    >>> print(unfinished_text({"end_reason": "max_time", "unfinished": [{"robot": "ugv3",
+    ...     "mode": "B3", "since_s": 73.6, "at": None}], "planning": {
+    ...     "stop_keeps_clearance": False, "stop_clearance_m": 1.5}}))
+    not complete (max_time): ugv3 in B3 since 73.60 s, no stop near the route's end
+    keeps stop_clearance (1.5 m) from the mapped obstacles
     """
     parts = [
         f"{u['robot']} in {u['mode']} since {u['since_s']:.2f} s"
         + ("" if u["at"] is None else f" at ({u['at'][0]:.2f}, {u['at'][1]:.2f})")
         for u in s.get("unfinished", [])
     ]
+    for g in s.get("groups") or [{"robots": None, **s.get("planning", {})}]:
+        if parts and g.get("stop_keeps_clearance") is False:
+            who = "" if g.get("robots") is None else f" of {', '.join(g['robots'])}"
+            parts.append(
+                f"no stop near the route's end{who} keeps stop_clearance "
+                f"({g.get('stop_clearance_m')} m) from the mapped obstacles"
+            )
     return f"not complete ({s.get('end_reason', '')})" + (": " + ", ".join(parts) if parts else "")

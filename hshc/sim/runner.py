@@ -405,6 +405,9 @@ def _planning(team) -> dict:
         "route_length_m": None
         if pts is None
         else round(float(np.linalg.norm(np.diff(pts, axis=0), axis=1).sum()), 4),
+        "stop_clearance_m": None if team is None else team.stop_clearance,
+        "stop_keeps_clearance": None if team is None else team.stop_clear,
+        "stop_shift_m": 0.0 if team is None else round(team.stop_shift, 4),
     }
 
 

@@ -30,7 +30,14 @@ from hshc.control.laws import drive_laws, quadrotor_laws
 from hshc.control.planning import ScalarPathFollower
 from hshc.control.registry import REFERENCE_TERMS
 from hshc.sim._pb import pybullet as p
-from hshc.sim.robots.planning import mission_waypoints, plan_route, route_blocked_by, survey_path
+from hshc.sim.robots.planning import (
+    end_extension,
+    mission_waypoints,
+    plan_route,
+    route_blocked_by,
+    stop_keeps_clear,
+    survey_path,
+)
 from hshc.sim.robots.recovery import RouteRecovery, arc_near, arc_near_many
 from hshc.sim.world.bodies import AttitudeLoop, DiffDrive, Post, Quadrotor
 from hshc.sim.world.scene import World
@@ -445,6 +452,13 @@ class UnicycleTeam:
             (n - 1) * self.D_f / 2 if self.shape == "line_abreast" else 0.0
         )
         self._bounds, self._resolution = tuple(f.world.bounds), f.map.resolution
+        #: where the group stops, each place keeps this from every mapped cell (0: off)
+        self.stop_clearance = f.map.stop_clearance
+        self._stop = 0.0  # the target's arc where it stops (:meth:`_choose_stop`)
+        #: False when no stop near the route's end keeps ``stop_clearance``
+        self.stop_clear = True
+        self.stop_shift = 0.0  # how far (m) the stop moved from the end, on is positive
+        self._planned: tuple | None = None  # the route as planned, before any extension
         self.replans = 0
         self.s = 0.0
         self._s0 = 0.0  # arc length driven before the current route (replans)
@@ -541,6 +555,8 @@ class UnicycleTeam:
             pts = np.vstack([behind[:-1], route.points])
         self.route = ScalarPathFollower(pts, self.speed)
         self.planned = pts
+        self._planned = (self.route, pts)
+        self._choose_stop()
         self.reached = tuple(s0 + r for r in route.reached)
         back = self.route.arc[len(pts) - len(route.points)]  # the target's arc on it
         self._s0 = s0 - back
@@ -551,6 +567,69 @@ class UnicycleTeam:
         self._centres = self._formation_centres()
         self.recovery.route_changed()
         return route.points
+
+    def _choose_stop(self) -> None:
+        """Where the group's target stops (:meth:`_last_arc`): where the head's place is
+        the route's end (the end itself in a line abreast), unless a member's place there
+        lies within ``stop_clearance`` of a mapped cell.  A UGV resting there stays in
+        Safety and cannot finish (three UGVs on case 1 with the paper's route: the rear
+        place 2 m back, beside a cube, ugv3 in Safety to max_time).  Then the nearest
+        stop whose places all keep it: on past the end, the route extended as far as it
+        is free (at most the column's length plus the clearance; a closed path again
+        from its start, else along the end's tangent), or back along the route by at
+        most the clearance (an obstacle at the end); with none, the end (``stop_clear``
+        False).  Unbounded, the search stopped three UGVs on case 3 before the first
+        cube, 13 m short of the target, and called the mission complete; bounded by the
+        column's length, ten UGVs on case 3 (routes 1.5 m clear) stopped 8.7 m short."""
+        assert self._planned is not None
+        self.route, self.planned = self._planned
+        n, route, step = len(self.names), self.route, self._resolution
+        head = max(self.place(k)[0] for k in range(n))
+        end = self._stop = max(route.length - head, 0.0)
+        occ = self._occupied()
+        if self.stop_clearance <= 0 or self._keeps_clear(end, occ):
+            self.stop_clear, self.stop_shift = True, 0.0
+            return
+        more = (n - 1) * self.D_f + self.stop_clearance  # the farthest on it moves
+        early = np.arange(end, end - self.stop_clearance - 1e-9, -step)[1:]
+        back = next((float(a) for a in early if a >= 0 and self._keeps_clear(a, occ)), None)
+        ext = end_extension(self._grid().inflate(self.inflation), self._onwards(more), more)
+        if len(ext):
+            pts = np.vstack([self.planned, ext])
+            self.route = ScalarPathFollower(pts, self.speed)
+            last = self.route.length - head
+            on = (a for a in np.arange(end, last + 1e-9, step)[1:] if self._keeps_clear(a, occ))
+            ahead = next(on, None)
+            if ahead is not None and (back is None or ahead - end <= end - back):
+                self._stop, self.planned, self.stop_clear = float(ahead), pts, True
+                self.stop_shift = self._stop - end
+                return
+            self.route = route
+        self._stop, self.stop_clear = (end, False) if back is None else (back, True)
+        self.stop_shift = self._stop - end
+
+    def _onwards(self, more: float) -> np.ndarray:
+        """Where the route goes on past its end, ``more`` metres: a closed mission path
+        (a circle) again from its start, else straight along the end's tangent."""
+        route = self.route
+        assert route is not None
+        end, wp = np.asarray(route.pts[-1], float), self.waypoints
+        if len(wp) > 2 and np.allclose(wp[0], wp[-1]) and np.allclose(wp[-1], end):
+            return np.vstack([end, wp[1:]])
+        tan = np.asarray(route.point(route.length)[1], float)
+        return np.vstack([end, end + more * tan])
+
+    def _occupied(self) -> np.ndarray:
+        """Centres (M, 2) of the occupied cells of the map the group holds."""
+        if self.map is None:
+            return np.empty((0, 2))
+        return self.map.cell_to_world(np.argwhere(self.map.occupied))
+
+    def _keeps_clear(self, s: float, occ: np.ndarray) -> bool:
+        """True when every member's place with the target at arc ``s`` keeps
+        ``stop_clearance`` from the cells ``occ``."""
+        at = np.array([self._at(s, self.place(k)) for k in range(len(self.names))], float)
+        return stop_keeps_clear(at, occ, self.stop_clearance)
 
     def _behind(self) -> np.ndarray:
         """The route's stretch behind the target that the rearmost place can lie on
@@ -597,6 +676,8 @@ class UnicycleTeam:
         if self.route is None:
             return False
         new = grid.occupied if old is None else grid.occupied & ~old.occupied
+        if new.any():  # the stop may lie beside what the map now holds
+            self._choose_stop()
         here = self._s0 + self.s
         k = max(bisect.bisect_right(self.route.arc, self.s) - 1, 0)
         ahead = np.array([self.target, *self.route.pts[k + 1 :]], float)
@@ -739,15 +820,14 @@ class UnicycleTeam:
         return targets, tvel
 
     def _last_arc(self) -> float:
-        """Where the group's target stops: ``D_f (n - 1) / 2`` before the route's end in
-        a column, so that the head's place is the end and every other place lies behind
-        it on the route (the end itself in a line abreast).  The target used to go on to
-        the end: the places ahead of it were clipped there, the front half of a long
+        """Where the group's target stops (:meth:`_choose_stop`): ``D_f (n - 1) / 2``
+        before the route's end in a column, so that the head's place is the end and
+        every other place lies behind it on the route (the end itself in a line abreast),
+        unless a place there lies too near a mapped obstacle.  The target used to go on
+        to the end: the places ahead of it were clipped there, the front half of a long
         column gathered around one point, and a UGV left behind beside a cube had its
         place taken (ten UGVs on case 1, seeds 3 to 5: max_time, one UGV avoiding a cube)."""
-        assert self.route is not None
-        head = max(self.place(k)[0] for k in range(len(self.names)))
-        return max(self.route.length - head, 0.0)
+        return self._stop
 
     def place(self, k: int) -> tuple[float, float]:
         """Member ``k``'s place in the group relative to ``T``: ``(along, left)`` in

@@ -26,6 +26,8 @@ __all__ = [
     "route_free",
     "route_blocked_by",
     "round_corners",
+    "stop_keeps_clear",
+    "end_extension",
     "survey_path",
 ]
 
@@ -281,6 +283,68 @@ def route_blocked_by(
         if (d2 <= r * r).any():
             return True
     return False
+
+
+def stop_keeps_clear(places: np.ndarray, occupied: np.ndarray, clearance: float) -> bool:
+    """True when every point of ``places`` (K, 2) is at least ``clearance`` from every
+    point of ``occupied`` (M, 2, the mapped cells' centres).
+
+    Parameters
+    ----------
+    places : numpy.ndarray, shape (K, 2)
+        Where the group's members rest.
+    occupied : numpy.ndarray, shape (M, 2)
+        Centres of the occupied cells of the map the group holds.
+    clearance : float
+        The least distance (m).
+
+    Examples
+    --------
+    >>> occ = np.array([[0.0, 0.0]])
+    >>> stop_keeps_clear(np.array([[2.0, 0.0], [0.0, 1.5]]), occ, 1.5)
+    True
+    >>> stop_keeps_clear(np.array([[2.0, 0.0], [0.0, 1.4]]), occ, 1.5)
+    False
+    """
+    lo, hi = places.min(axis=0) - clearance, places.max(axis=0) + clearance
+    near = occupied[np.all((occupied >= lo) & (occupied <= hi), axis=1)]
+    if not len(near):
+        return True
+    d2 = ((places[:, None, :] - near[None, :, :]) ** 2).sum(axis=2)
+    return bool(d2.min() >= clearance * clearance)
+
+
+def end_extension(free: OccupancyGrid, way: np.ndarray, length: float) -> np.ndarray:
+    """Points (K, 2) along the polyline ``way`` from its first point (left out),
+    ``free.resolution`` apart and at most ``length`` along it, up to the first that is
+    not free on ``free`` (the map inflated by the planner's clearance; outside the map is
+    not free).  Empty when the first is not.
+
+    Parameters
+    ----------
+    free : OccupancyGrid
+        The inflated map.
+    way : numpy.ndarray, shape (M, 2)
+        Where to go on from the route's end (its first point): the end's tangent, or a
+        closed path's first stretch again.
+    length : float
+        How far on at most (m).
+
+    Examples
+    --------
+    >>> g = OccupancyGrid.empty((0.0, 0.0, 4.0, 1.0), 0.5)
+    >>> end_extension(g, np.array([[1.0, 0.5], [11.0, 0.5]]), 10.0)[:, 0].tolist()
+    [1.5, 2.0, 2.5, 3.0, 3.5]
+    """
+    way = np.asarray(way, float)
+    seg = np.linalg.norm(np.diff(way, axis=0), axis=1)
+    arc = np.concatenate([[0.0], np.cumsum(seg)])
+    d = np.arange(1, int(min(length, arc[-1]) / free.resolution + 1e-9) + 1) * free.resolution
+    if not len(d):
+        return np.empty((0, 2))
+    pts = np.column_stack([np.interp(d, arc, way[:, 0]), np.interp(d, arc, way[:, 1])])
+    ok = free.is_free(pts)
+    return pts[: len(ok) if ok.all() else int(ok.argmin())]
 
 
 def survey_path(bounds, spacing: float, altitude: float, start, end) -> np.ndarray:

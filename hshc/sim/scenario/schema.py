@@ -279,6 +279,17 @@ class MapDecl(_Strict):
     )
     resolution: Pos = Field(0.1, description="Cell size, m.")
     inflation: Num = Field(0.55, ge=0, description="Obstacle inflation for A*, m.")
+    stop_clearance: Num = Field(
+        1.5,
+        ge=0,
+        description="Where a group stops, each member's place keeps this far from the "
+        "centre of every mapped cell, m (0: off).  A UGV resting closer than its model's "
+        "free-space threshold (D_o + D_hyst = 1.3 m from the surface in models/ugv.yaml) "
+        "stays in Safety and cannot finish; the default adds the look-ahead and half a "
+        "cell's diagonal.  When the route's end does not keep it, the group stops further "
+        "on (the route extended along its end's tangent, where free) or up to this far "
+        "back, whichever is nearer.",
+    )
 
 
 class RatesDecl(_Strict):
