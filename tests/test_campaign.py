@@ -270,6 +270,7 @@ def test_validate_checks_campaign_files(tmp_path):
         "campaigns/radio_local.yaml: ok",
         "campaigns/random_exec.yaml: ok",
         "campaigns/smoke.yaml: ok",
+        "campaigns/team_sizes.yaml: ok",
     ]
     p = tmp_path / "bad.yaml"
     p.write_text("kind: campaign\nname: x\nscenarios: [nowhere.yaml]\nseeds: [1]\n")
