@@ -793,13 +793,8 @@ def plots_for(res: RunResult) -> list[str]:
 
 
 def _png(fig) -> bytes:
-    """The figure as PNG bytes (110 dpi, no software tag, so the bytes are the same on
-    every run).  zlib level 1, not Pillow's 6: a quarter of ``savefig`` goes, the files
-    grow by 10-20 % (docs/performance.md)."""
     buf = io.BytesIO()
-    fig.savefig(
-        buf, format="png", dpi=110, metadata={"Software": None}, pil_kwargs={"compress_level": 1}
-    )
+    fig.savefig(buf, format="png", dpi=110, metadata={"Software": None})
     _plt().close(fig)
     return buf.getvalue()
 
