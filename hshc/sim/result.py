@@ -448,9 +448,9 @@ def unfinished_text(s: dict) -> str:
     ...     "mode": "Avoiding", "since_s": 44.7, "at": [5.5, 0.01]}]})
     'not complete (max_time): ugv1 in Avoiding since 44.70 s at (5.50, 0.01)'
     >>> print(unfinished_text({"end_reason": "max_time", "unfinished": [{"robot": "ugv3",
-    ...     "mode": "B3", "since_s": 73.6, "at": None}], "planning": {
+    ...     "mode": "Avoiding", "since_s": 73.6, "at": None}], "planning": {
     ...     "stop_keeps_clearance": False, "stop_clearance_m": 1.5}}))
-    not complete (max_time): ugv3 in B3 since 73.60 s, no stop near the route's end
+    not complete (max_time): ugv3 in Avoiding since 73.60 s, no stop near the route's end
     keeps stop_clearance (1.5 m) from the mapped obstacles
     """
     parts = [
